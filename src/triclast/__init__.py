@@ -1,0 +1,39 @@
+"""triclast: the reference-exact statistical fracture model of a granular aggregate with explicit voids.
+
+Robertson & Bolton's 2D model (extending McDowell, Bolton & Robertson 1996):
+rigid right-isosceles triangles in a sample periodic in x with a floor,
+random removal and a kinematic rule to make a loose packing, then Weibull
+fracture under a stress ramp.  Every coordinate is an exact dyadic
+rational; see docs/model.md for the contract (MODEL.md version 1).
+"""
+
+__version__ = "0.1.0"
+#: the version of the model contract (MODEL.md) this code implements
+CONTRACT_VERSION = 1
+
+from triclast.errors import (  # noqa: E402
+    InvariantError,
+    PrecisionError,
+    RunawayError,
+    SceneError,
+    StateFormatError,
+    TriclastError,
+)
+from triclast.state import FLOOR, State, Tri  # noqa: E402
+from triclast.simulation import Reporter, Simulation  # noqa: E402
+
+__all__ = [
+    "__version__",
+    "CONTRACT_VERSION",
+    "State",
+    "Tri",
+    "FLOOR",
+    "Simulation",
+    "Reporter",
+    "TriclastError",
+    "SceneError",
+    "StateFormatError",
+    "PrecisionError",
+    "InvariantError",
+    "RunawayError",
+]

@@ -1,0 +1,57 @@
+"""Invariant checks on a state, exact (used by tests, validation and --check)."""
+
+from __future__ import annotations
+
+from triclast.errors import InvariantError
+from triclast.kernel.sweep import DIRECTION_NAMES, Overlap, enter2, overlaps
+
+__all__ = ["overlapping_pairs", "unresting", "check_state"]
+
+
+def overlapping_pairs(state, limit=None):
+    """Pairs (a, b, ox) of triangles (a < b, or a == b with a nonzero image shift) whose interiors overlap."""
+    out = []
+    for t in state:
+        s = t.s
+        for b, ox in state.neighbours((s[0], s[2], s[1], s[3])):
+            if (b.id > t.id or (b is t and ox > 0)) and overlaps(s, b.s, ox):
+                out.append((t.id, b.id, ox))
+                if limit and len(out) >= limit:
+                    return out
+    return out
+
+
+def unresting(state):
+    """[(id, direction name)] of triangles that could still fall in some direction."""
+    out = []
+    for t in state:
+        s = t.s
+        if s[2] == 0:
+            continue
+        h = max(s[1] - s[0], s[3] - s[2])
+        cands = [(b, ox) for b, ox in state.neighbours((s[0] - h, s[2] - h, s[1] + h, s[3])) if b is not t]
+        for d in range(3):
+            blocked = False
+            for b, ox in cands:
+                try:
+                    if enter2(s, b.s, ox, d) == 0:
+                        blocked = True
+                        break
+                except Overlap:
+                    blocked = True
+                    break
+            if not blocked:
+                out.append((t.id, DIRECTION_NAMES[d]))
+    return out
+
+
+def check_state(state, resting=True):
+    pairs = overlapping_pairs(state, limit=1)
+    if pairs:
+        a, b, ox = pairs[0]
+        raise InvariantError(f"interiors of triangles {a} and {b} overlap")
+    if resting:
+        bad = unresting(state)
+        if bad:
+            tid, d = bad[0]
+            raise InvariantError(f"triangle {tid} is not blocked in direction {d} after settling")

@@ -1,0 +1,50 @@
+"""Replenishment with fresh rows at the top of the sample (R12)."""
+
+from __future__ import annotations
+
+from triclast.errors import SceneError
+from triclast.state import PATTERNS
+
+__all__ = ["Replenishment"]
+
+
+class Replenishment:
+    """While the highest point is <= H - 1, add a row in [0, W] x [H - 1, H] and settle.
+
+    Parameters
+    ----------
+    pattern : {"/", "\\\\"}
+        How the fresh squares are split (the sample's pattern, R5).
+    """
+
+    name = "replenishment"
+
+    def __init__(self, pattern="/"):
+        if pattern not in PATTERNS:
+            raise SceneError(f"pattern must be '/' or '\\\\', not {pattern!r}")
+        self.pattern = pattern
+        self.state = None
+        self.settle = None
+        self.events = None
+        self.rows = 0
+
+    def attach(self, sim):
+        self.state = sim.state
+        self.events = sim.events
+        falling = sim.effect("falling")
+        self.settle = falling.settle if falling is not None else (lambda: None)
+
+    def apply(self):
+        """Add rows until the top exceeds H - 1; returns the number of rows added."""
+        st = self.state
+        added = 0
+        while st.top() <= (st.H - 1) * st.one:
+            ids = st.add_row(st.H - 1, self.pattern)
+            for tid in ids:
+                st.push(tid)
+            if self.events is not None:
+                self.events.append(("add", ids))
+            self.settle()
+            added += 1
+            self.rows += 1
+        return added

@@ -1,0 +1,44 @@
+"""Exception types.
+
+Every error a user can cause (a bad scene, a bad file, a value out of
+range) is a :class:`TriclastError`; the command line prints its message as
+one line and exits with status 2.  Anything else is a bug in triclast.
+"""
+
+__all__ = [
+    "TriclastError",
+    "SceneError",
+    "StateFormatError",
+    "PrecisionError",
+    "InvariantError",
+    "RunawayError",
+]
+
+
+class TriclastError(Exception):
+    """Base class of the errors a user can cause and fix."""
+
+
+class SceneError(TriclastError, ValueError):
+    """A scene or option is invalid: unknown key, value out of range, bad triangle."""
+
+
+class StateFormatError(TriclastError, ValueError):
+    """A state, golden or scene file cannot be read: wrong version, missing keys, bad values."""
+
+
+class PrecisionError(TriclastError, ArithmeticError):
+    """A coordinate is not exactly representable in float64 where float64 was required.
+
+    triclast's own kinematics never needs float64 (it is exact on integers);
+    this is raised by adapters that hand coordinates to float libraries
+    (Shapely predicates, float-based accuracy modes) instead of rounding.
+    """
+
+
+class InvariantError(RuntimeError):
+    """The engine found a broken invariant (interiors overlapping): a bug, please report it."""
+
+
+class RunawayError(TriclastError, RuntimeError):
+    """The kinematic rule exceeded its move guard (MODEL.md R8)."""

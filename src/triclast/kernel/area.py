@@ -1,0 +1,184 @@
+"""Exact areas of triangles inside axis-aligned regions (MODEL.md R13).
+
+All results are exact :class:`fractions.Fraction` values in the state's
+units (the caller divides by ``4**scale``).  Region bounds may be any
+rationals (``0.1 H`` need not be dyadic).
+
+Examples
+--------
+>>> from fractions import Fraction
+>>> c = (1, 0, 1, 1, 0, 0)               # area 1/2, y from 0 to 1
+>>> area_below(c, Fraction(1, 2))         # the part below y = 1/2
+Fraction(3, 8)
+>>> clip_area(c, 0, 0, 1, 1), clip_area(c, Fraction(1, 2), 0, 1, 1)
+(Fraction(1, 2), Fraction(3, 8))
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+__all__ = ["area_below", "clip_area"]
+
+
+def area_below(c, y):
+    """Area of the triangle *c* below the horizontal line at height *y*.
+
+    Piecewise quadratic in y between the sorted vertex heights.
+    """
+    ya, yb, yc = sorted((c[1], c[3], c[5]))
+    px, py, qx, qy, rx, ry = c
+    a2 = abs((qx - px) * (ry - py) - (qy - py) * (rx - px))
+    if y <= ya:
+        return Fraction(0)
+    if y >= yc:
+        return Fraction(a2, 2)
+    if y <= yb:
+        # below the middle vertex the cut is a triangle similar to the lower part
+        return Fraction(a2, 2) * (y - ya) ** 2 / ((yc - ya) * (yb - ya))
+    return Fraction(a2, 2) * (1 - Fraction((yc - y) ** 2) / ((yc - ya) * (yc - yb)))
+
+
+def _clip(poly, inside, cross):
+    out = []
+    n = len(poly)
+    for i in range(n):
+        cur, prev = poly[i], poly[i - 1]
+        cin, pin = inside(cur), inside(prev)
+        if cin:
+            if not pin:
+                out.append(cross(prev, cur))
+            out.append(cur)
+        elif pin:
+            out.append(cross(prev, cur))
+    return out
+
+
+def _xcut(c):
+    def cross(p, q):
+        t = Fraction(c - p[0]) / (q[0] - p[0])
+        return (c, p[1] + t * (q[1] - p[1]))
+
+    return cross
+
+
+def _ycut(c):
+    def cross(p, q):
+        t = Fraction(c - p[1]) / (q[1] - p[1])
+        return (p[0] + t * (q[0] - p[0]), c)
+
+    return cross
+
+
+def clip_area(c, x0, y0, x1, y1):
+    """Area of triangle *c* inside the rectangle [x0, x1] x [y0, y1] (exact)."""
+    px, py, qx, qy, rx, ry = c
+    if max(px, qx, rx) <= x0 or min(px, qx, rx) >= x1 or max(py, qy, ry) <= y0 or min(py, qy, ry) >= y1:
+        return Fraction(0)
+    poly = [(px, py), (qx, qy), (rx, ry)]
+    poly = _clip(poly, lambda p: p[0] >= x0, _xcut(x0))
+    if poly:
+        poly = _clip(poly, lambda p: p[0] <= x1, _xcut(x1))
+    if poly:
+        poly = _clip(poly, lambda p: p[1] >= y0, _ycut(y0))
+    if poly:
+        poly = _clip(poly, lambda p: p[1] <= y1, _ycut(y1))
+    if len(poly) < 3:
+        return Fraction(0)
+    s = 0
+    for i in range(len(poly)):
+        (ax, ay), (bx, by) = poly[i - 1], poly[i]
+        s += ax * by - ay * bx
+    return abs(Fraction(s)) / 2
+
+
+def band_areas(coords, scale, bounds):
+    """Exact areas of triangles inside horizontal bands spanning the whole period.
+
+    A band [y_k, y_k+1] x [0, W] meets every triangle through exactly one
+    image's worth of area, so no wrap-around is needed.  Integer arithmetic
+    over one common denominator keeps this fast enough to run after every
+    iteration.
+
+    Parameters
+    ----------
+    coords : iterable of 6-tuples of int
+        Triangle coordinates at *scale*.
+    scale : int
+    bounds : sequence of Fraction
+        Increasing band boundaries in real units (any rationals).
+
+    Returns
+    -------
+    list of Fraction
+        Covered area of each of the ``len(bounds) - 1`` bands, real units.
+
+    Examples
+    --------
+    >>> from fractions import Fraction as F
+    >>> band_areas([(1, 0, 1, 1, 0, 0)], 0, [F(0), F(1, 2), F(1)])
+    [Fraction(3, 8), Fraction(1, 8)]
+    """
+    from bisect import bisect_right
+    from math import lcm
+
+    one = 1 << scale
+    scaled = [Fraction(b) * one for b in bounds]
+    m = 1
+    for b in scaled:
+        m = lcm(m, b.denominator)
+    big = [int(b * m) for b in scaled]
+    nb = len(big) - 1
+    k2 = 2 * scale + 4
+    unit = 1 << k2
+    full = [0] * nb
+    part = [0] * nb
+    odd = [Fraction(0)] * nb
+    m2u = m * m * unit
+    lo_b, hi_b = big[0], big[-1]
+    for c in coords:
+        y1, y2, y3 = c[1], c[3], c[5]
+        if y1 > y2:
+            y1, y2 = y2, y1
+        if y2 > y3:
+            y2, y3 = y3, y2
+            if y1 > y2:
+                y1, y2 = y2, y1
+        ya, yb, yc = y1 * m, y2 * m, y3 * m
+        if yc <= lo_b or ya >= hi_b:
+            continue
+        k = bisect_right(big, ya) - 1
+        if k >= 0 and k < nb and yc <= big[k + 1]:
+            full[k] += abs((c[2] - c[0]) * (c[5] - c[1]) - (c[3] - c[1]) * (c[4] - c[0]))
+            continue
+        a2 = abs((c[2] - c[0]) * (c[5] - c[1]) - (c[3] - c[1]) * (c[4] - c[0]))
+        p1 = (y3 - y1) * (y2 - y1)
+        p2 = (y3 - y1) * (y3 - y2)
+
+        def below(y):
+            # area below y in units of 1 / (2 m^2 2^k2) scaled^2
+            if y <= ya:
+                return 0
+            if y >= yc:
+                return a2 * m2u
+            if y <= yb:
+                num = a2 * (y - ya) ** 2 * unit
+                q, rem = divmod(num, p1)
+                return q if not rem else Fraction(num, p1)
+            num = a2 * (yc - y) ** 2 * unit
+            q, rem = divmod(num, p2)
+            return a2 * m2u - (q if not rem else Fraction(num, p2))
+
+        kk = max(k, 0)
+        prev = below(big[kk])
+        while kk < nb and big[kk] < yc:
+            cur = below(big[kk + 1])
+            diff = cur - prev
+            if isinstance(diff, Fraction):
+                odd[kk] += diff
+            else:
+                part[kk] += diff
+            prev = cur
+            kk += 1
+    den = 2 * m2u * one * one
+    return [Fraction(full[i] * m2u + part[i], den) + odd[i] / den for i in range(nb)]

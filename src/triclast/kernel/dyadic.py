@@ -1,0 +1,123 @@
+"""Exact dyadic coordinates: integers over a shared power of two.
+
+A state keeps every coordinate as an integer ``n`` that stands for
+``n / 2**S``; ``S`` (the state's *scale*) grows by one whenever an operation
+needs one more bit (a split of an odd sum, a diagonal drop of half an odd
+difference).  This module is the one place that converts between that
+representation, exact fractions, text and float64.
+
+Examples
+--------
+>>> parse("3/4"), parse(0.5), parse("-2")
+(Fraction(3, 4), Fraction(1, 2), Fraction(-2, 1))
+>>> to_scaled(parse("3/4"), 2)
+3
+>>> fmt(3, 2), fmt(4, 2), fmt(0, 5)
+('3/4', '1/1', '0/1')
+>>> float64_exact(3, 2), float64_exact((1 << 60) + 1, 0)
+(True, False)
+"""
+
+from __future__ import annotations
+
+import math
+from fractions import Fraction
+
+__all__ = [
+    "parse",
+    "is_dyadic",
+    "denominator_bits",
+    "to_scaled",
+    "to_fraction",
+    "fmt",
+    "float64_exact",
+    "to_float",
+]
+
+
+def is_dyadic(value: Fraction) -> bool:
+    """True when the reduced denominator of *value* is a power of two."""
+    den = value.denominator
+    return den & (den - 1) == 0
+
+
+def denominator_bits(value: Fraction) -> int:
+    """The k in ``value = n / 2**k`` (reduced); *value* must be dyadic."""
+    return value.denominator.bit_length() - 1
+
+
+def parse(value) -> Fraction:
+    """Read one coordinate exactly, refusing anything that is not dyadic.
+
+    Accepts an ``int``, a ``Fraction``, a string ``"num/den"`` or a decimal
+    string (``"0.75"``), or a finite float whose shortest decimal form is a
+    dyadic rational (so ``0.5`` is accepted and ``0.1``, which a user means
+    as one tenth, is refused).  Raises ``ValueError`` with the reason.
+    """
+    if isinstance(value, bool):
+        raise ValueError(f"{value!r} is a boolean, not a coordinate")
+    if isinstance(value, int):
+        return Fraction(value)
+    if isinstance(value, Fraction):
+        result = value
+    elif isinstance(value, float):
+        if not math.isfinite(value):
+            raise ValueError(f"{value!r} is not a finite number")
+        result = Fraction(repr(value))
+    elif isinstance(value, str):
+        text = value.strip()
+        try:
+            result = Fraction(text)
+        except (ValueError, ZeroDivisionError):
+            raise ValueError(f"{value!r} is not a number (write an integer, 'num/den' or a decimal)") from None
+        if text.lower().lstrip("+-") in ("nan", "inf", "infinity"):
+            raise ValueError(f"{value!r} is not a finite number")
+    else:
+        raise ValueError(f"{value!r} ({type(value).__name__}) is not a coordinate")
+    if not is_dyadic(result):
+        raise ValueError(
+            f"{value!r} is not a dyadic rational (its denominator {result.denominator} is not a power of two)"
+        )
+    return result
+
+
+def to_scaled(value: Fraction, scale: int) -> int:
+    """The integer numerator of *value* over ``2**scale`` (must divide exactly)."""
+    num = value.numerator << scale
+    q, rem = divmod(num, value.denominator)
+    if rem:
+        raise ValueError(f"{value} needs more than {scale} fractional bits")
+    return q
+
+
+def to_fraction(n: int, scale: int) -> Fraction:
+    """``n / 2**scale`` as a reduced Fraction."""
+    return Fraction(n, 1 << scale)
+
+
+def fmt(n: int, scale: int) -> str:
+    """``n / 2**scale`` as the reduced text ``num/den`` (denominator always written)."""
+    if n == 0:
+        return "0/1"
+    tz = (n & -n).bit_length() - 1
+    k = min(tz, scale)
+    return f"{n >> k}/{1 << (scale - k)}"
+
+
+def float64_exact(n: int, scale: int) -> bool:
+    """True when ``n / 2**scale`` is exactly a float64 (53-bit significand, in range)."""
+    if n == 0:
+        return True
+    m = abs(n)
+    tz = (m & -m).bit_length() - 1
+    odd = m >> tz
+    exp = tz - scale  # value = odd * 2**exp
+    if odd.bit_length() > 53:
+        return False
+    top = exp + odd.bit_length()  # value < 2**top
+    return -1074 <= exp and top <= 1024
+
+
+def to_float(n: int, scale: int) -> float:
+    """``n / 2**scale`` correctly rounded to float64 (exact when :func:`float64_exact`)."""
+    return n / (1 << scale) if scale >= 0 else float(n << -scale)

@@ -1,0 +1,126 @@
+"""The shape: a right-isosceles triangle (P, Q, R) on integer coordinates.
+
+A triangle's coordinates are the tuple ``(px, py, qx, qy, rx, ry)`` of
+integers at the state's scale (see :mod:`triclast.kernel.dyadic`); P is the
+right-angle vertex and P, Q, R run counter-clockwise (MODEL.md R2).
+
+Examples
+--------
+>>> c = (1, 0, 1, 1, 0, 0)            # the lower "/" half of the unit square
+>>> generation(c, 0), area2(c)
+(0, 1)
+>>> split(c, 0) is None                # the midpoint of QR needs one more bit
+True
+>>> a, b = split(scale_coords(c, 1), 1)
+>>> a, b
+((1, 1, 2, 0, 2, 2), (1, 1, 0, 0, 2, 0))
+>>> generation(a, 1), generation(b, 1)
+(1, 1)
+"""
+
+from __future__ import annotations
+
+__all__ = [
+    "supports",
+    "shift_supports",
+    "translate",
+    "scale_coords",
+    "split",
+    "area2",
+    "leg2",
+    "generation",
+    "shape_error",
+    "vertices",
+]
+
+
+def supports(c):
+    """The eight projections (x0, x1, y0, y1, u0, u1, w0, w1), u = x + y, w = x - y."""
+    px, py, qx, qy, rx, ry = c
+    pu, qu, ru = px + py, qx + qy, rx + ry
+    pw, qw, rw = px - py, qx - qy, rx - ry
+    return (
+        min(px, qx, rx),
+        max(px, qx, rx),
+        min(py, qy, ry),
+        max(py, qy, ry),
+        min(pu, qu, ru),
+        max(pu, qu, ru),
+        min(pw, qw, rw),
+        max(pw, qw, rw),
+    )
+
+
+def shift_supports(s, dx, dy):
+    """Supports after a translation by (dx, dy)."""
+    du, dw = dx + dy, dx - dy
+    return (s[0] + dx, s[1] + dx, s[2] + dy, s[3] + dy, s[4] + du, s[5] + du, s[6] + dw, s[7] + dw)
+
+
+def translate(c, dx, dy):
+    px, py, qx, qy, rx, ry = c
+    return (px + dx, py + dy, qx + dx, qy + dy, rx + dx, ry + dy)
+
+
+def scale_coords(c, bits):
+    """Coordinates re-expressed at a scale *bits* finer (exact)."""
+    return tuple(v << bits for v in c)
+
+
+def vertices(c):
+    """((px, py), (qx, qy), (rx, ry))."""
+    return ((c[0], c[1]), (c[2], c[3]), (c[4], c[5]))
+
+
+def split(c, scale):
+    """The two children (A, B) of MODEL.md R4, or None if M needs one more bit.
+
+    M = (Q + R) / 2 is the foot of the altitude from P; A = (M, P, Q) and
+    B = (M, R, P).  Neither child is normalised for wrap-around here.
+    """
+    px, py, qx, qy, rx, ry = c
+    sx, sy = qx + rx, qy + ry
+    if sx & 1 or sy & 1:
+        return None
+    mx, my = sx >> 1, sy >> 1
+    return (mx, my, px, py, qx, qy), (mx, my, rx, ry, px, py)
+
+
+def area2(c):
+    """Twice the (signed, counter-clockwise positive) area."""
+    px, py, qx, qy, rx, ry = c
+    return (qx - px) * (ry - py) - (qy - py) * (rx - px)
+
+
+def leg2(c):
+    px, py, qx, qy = c[0], c[1], c[2], c[3]
+    return (qx - px) ** 2 + (qy - py) ** 2
+
+
+def generation(c, scale):
+    """r such that the squared leg is 2**-r (MODEL.md R1), for a valid shape."""
+    l2 = leg2(c)
+    return 2 * scale - (l2.bit_length() - 1)
+
+
+def shape_error(c):
+    """None for a valid model triangle, else the reason it is not one.
+
+    Valid: right angle at P, equal legs, counter-clockwise, and a squared
+    leg that is a power of two (which, for dyadic coordinates, forces every
+    edge to be horizontal, vertical or at 45 degrees).
+    """
+    px, py, qx, qy, rx, ry = c
+    ax, ay, bx, by = qx - px, qy - py, rx - px, ry - py
+    la, lb = ax * ax + ay * ay, bx * bx + by * by
+    if la == 0 or lb == 0:
+        return "it has a zero-length leg"
+    if ax * bx + ay * by != 0:
+        return "the angle at P is not a right angle"
+    if la != lb:
+        return "the legs PQ and PR differ in length (not isosceles)"
+    if ax * by - ay * bx <= 0:
+        return "P, Q, R run clockwise (they must run counter-clockwise)"
+    if la & (la - 1):
+        return "the squared leg is not a power of two, so it is no generation of the model (R1)"
+    return None

@@ -1,0 +1,130 @@
+"""Exact measures of a state: porosity, void ratio, layers, slices (R13).
+
+All areas are exact Fractions; floats appear only when a caller converts
+a finished result for a table or a plot.
+
+Examples
+--------
+>>> from triclast.state import State
+>>> st = State.solid(2, 2)
+>>> porosity(st, Region(0, 0, 2, 2)), void_ratio(st, Region(0, 0, 2, 2))
+(Fraction(0, 1), Fraction(0, 1))
+>>> st.remove(0) and None
+>>> porosity(st, Region(0, 0, 2, 2))
+Fraction(1, 8)
+>>> [float(p) for p in layer_porosities(st, 2)]
+[0.25, 0.0]
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from fractions import Fraction
+
+from triclast.kernel.area import band_areas, clip_area
+
+__all__ = [
+    "Region",
+    "covered_area",
+    "porosity",
+    "void_ratio",
+    "layer_porosities",
+    "subsample",
+    "subsample_void_ratio",
+    "vertical_slices",
+    "slice_porosities",
+    "total_area",
+]
+
+
+@dataclass(frozen=True)
+class Region:
+    """An axis-aligned rectangle [x0, x1] x [y0, y1] (real units, any rationals).
+
+    x wraps with the period of the state; a region as wide as the period
+    (or wider) covers every x.
+    """
+
+    x0: Fraction
+    y0: Fraction
+    x1: Fraction
+    y1: Fraction
+
+    def __post_init__(self):
+        for k in ("x0", "y0", "x1", "y1"):
+            object.__setattr__(self, k, Fraction(getattr(self, k)))
+        if not (self.x1 > self.x0 and self.y1 > self.y0):
+            raise ValueError(f"region {self} is empty")
+
+    @property
+    def area(self):
+        return (self.x1 - self.x0) * (self.y1 - self.y0)
+
+
+def total_area(state):
+    """Sum of the exact triangle areas."""
+    return sum((t.area for t in state), Fraction(0))
+
+
+def covered_area(state, region):
+    """Exact area of the region covered by triangles (every image counted)."""
+    w = state.W
+    if region.x1 - region.x0 >= w and region.x0 == 0 and region.x1 == w:
+        return band_areas((t.c for t in state), state.scale, [region.y0, region.y1])[0]
+    one = state.one
+    sx0, sy0 = region.x0 * one, region.y0 * one
+    sx1, sy1 = region.x1 * one, region.y1 * one
+    box = (math.floor(sx0), math.floor(sy0), math.ceil(sx1), math.ceil(sy1))
+    acc = Fraction(0)
+    for t, ox in state.neighbours(box):
+        c = t.c
+        if ox:
+            c = (c[0] + ox, c[1], c[2] + ox, c[3], c[4] + ox, c[5])
+        acc += clip_area(c, sx0, sy0, sx1, sy1)
+    return acc / (one * one)
+
+
+def porosity(state, region):
+    """1 - covered / area of the region (R13)."""
+    return 1 - covered_area(state, region) / region.area
+
+
+def void_ratio(state, region):
+    """Void area / covered area (R13); infinite (``math.inf``) for an empty region."""
+    cov = covered_area(state, region)
+    if cov == 0:
+        return math.inf
+    return (region.area - cov) / cov
+
+
+def layer_porosities(state, n=20, height=None):
+    """Porosity of *n* equal horizontal layers over [0, W] x [0, H] (R13)."""
+    h = state.H if height is None else height
+    bounds = [Fraction(h * k, n) for k in range(n + 1)]
+    areas = band_areas((t.c for t in state), state.scale, bounds)
+    layer = Fraction(state.W * h, n)
+    return [1 - a / layer for a in areas]
+
+
+def subsample(state, lo=Fraction(1, 10), hi=Fraction(6, 10)):
+    """The sub-sample region [0, W] x [lo H, hi H] (R13 default 10 % to 60 %)."""
+    return Region(0, Fraction(lo) * state.H, state.W, Fraction(hi) * state.H)
+
+
+def subsample_void_ratio(state):
+    """Void ratio of the default sub-sample."""
+    return void_ratio(state, subsample(state))
+
+
+def vertical_slices(state, n=20, y0=None, y1=None):
+    """*n* equal vertical slices over [0, W] of the sub-sample's height (R13)."""
+    sub = subsample(state)
+    y0 = sub.y0 if y0 is None else Fraction(y0)
+    y1 = sub.y1 if y1 is None else Fraction(y1)
+    return [Region(Fraction(state.W * k, n), y0, Fraction(state.W * (k + 1), n), y1) for k in range(n)]
+
+
+def slice_porosities(state, n=20):
+    """Porosity of the *n* vertical slices of :func:`vertical_slices`."""
+    return [porosity(state, r) for r in vertical_slices(state, n)]

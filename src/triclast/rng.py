@@ -1,0 +1,108 @@
+"""The contract random stream (MODEL.md R14) and the draw tape.
+
+One stream of uniform doubles feeds every decision, in the order the rules
+draw them.  The reference generator is numpy's PCG64 bit generator; each
+draw takes the next 64-bit output ``raw`` and uses ``b = raw >> 11`` (53
+bits), ``u = b * 2**-53``, which is what ``numpy.random.Generator.random``
+returns.  Raw outputs are fetched in blocks for speed; the stream is the
+same.
+
+Examples
+--------
+>>> s = Stream(0)
+>>> u = s.uniform("diagonal", 7)
+>>> import numpy as np
+>>> u == np.random.Generator(np.random.PCG64(0)).random()
+True
+>>> Stream(0, tape=True).uniform("remove", None) == u
+True
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["Stream", "Draw", "PURPOSES"]
+
+_BLOCK = 1024
+_SCALE = 2.0**-53
+
+#: the decisions a draw can feed
+PURPOSES = ("remove", "diagonal", "fracture")
+
+
+class Draw(tuple):
+    """One recorded draw: (index, b, purpose, subject, outcome)."""
+
+    __slots__ = ()
+
+    index = property(lambda self: self[0])
+    bits = property(lambda self: self[1])
+    u = property(lambda self: self[1] * _SCALE)
+    purpose = property(lambda self: self[2])
+    subject = property(lambda self: self[3])
+
+
+class Stream:
+    """The single stream of uniform doubles of a run.
+
+    Parameters
+    ----------
+    seed : int or None
+        Seed for ``numpy.random.PCG64`` (through its SeedSequence).
+    state : dict, optional
+        Start instead from a PCG64 state ``{"state": int, "inc": int}``
+        (as recorded in a run's files), with ``drawn`` draws already taken.
+    tape : bool
+        Record every draw as ``[index, b, purpose, subject]`` in
+        :attr:`tape`; the decision it fed is appended by the engine.
+    """
+
+    def __init__(self, seed=0, *, state=None, drawn=0, tape=False):
+        self._bitgen = np.random.PCG64(seed)
+        if state is not None:
+            st = self._bitgen.state
+            st["state"] = {"state": int(state["state"]), "inc": int(state["inc"])}
+            st["has_uint32"] = 0
+            st["uinteger"] = 0
+            self._bitgen.state = st
+        st = self._bitgen.state["state"]
+        self.initial_state = {"state": int(st["state"]), "inc": int(st["inc"])}
+        self.seed = seed
+        self.drawn = 0
+        self._buf = []
+        self._pos = 0
+        self.tape = [] if tape else None
+        if drawn:
+            self._bitgen.advance(drawn)
+            self.drawn = drawn
+
+    def _next_bits(self):
+        if self._pos == len(self._buf):
+            raw = self._bitgen.random_raw(_BLOCK)
+            self._buf = (raw >> np.uint64(11)).tolist()
+            self._pos = 0
+        b = self._buf[self._pos]
+        self._pos += 1
+        self.drawn += 1
+        return b
+
+    def bits(self, purpose, subject):
+        """The next 53-bit integer b (u = b / 2**53), recorded on the tape."""
+        b = self._next_bits()
+        if self.tape is not None:
+            self.tape.append([self.drawn - 1, b, purpose, subject])
+        return b
+
+    def uniform(self, purpose, subject):
+        """The next u in [0, 1), recorded on the tape."""
+        return self.bits(purpose, subject) * _SCALE
+
+    def note(self, outcome):
+        """Attach the decision the last draw fed to its tape entry."""
+        if self.tape is not None:
+            self.tape[-1].append(outcome)
+
+    def snapshot(self):
+        """What a saved state needs to resume the stream: initial state and draws taken."""
+        return {"pcg64": dict(self.initial_state), "drawn": self.drawn}

@@ -1,0 +1,173 @@
+"""The simulation: a state, the effects switched on, and reporters.
+
+Examples
+--------
+>>> from triclast.state import State
+>>> from triclast.effects import Falling, Removal, Replenishment
+>>> sim = Simulation(State.solid(4, 4), seed=1,
+...                  effects=[Removal(), Falling(), Replenishment("/")])
+>>> sim.initialise(20)
+>>> sim.iteration, len(sim.state) > 0
+(20, True)
+>>> sim.check()      # no overlaps, everything resting
+"""
+
+from __future__ import annotations
+
+from triclast.errors import SceneError
+from triclast.rng import Stream
+
+__all__ = ["Simulation", "Reporter"]
+
+_ORDER = ("removal", "falling", "replenishment", "fracture")
+
+
+class Reporter:
+    """Base class of reporters: a consumer that says what it needs.
+
+    Subclasses override the hooks they use.  ``needs`` names the measures
+    a reporter asks for (``"layers"``, ``"subsample"``, ``"coordination"``);
+    the simulation computes only those.
+    """
+
+    needs: tuple = ()
+
+    def on_start(self, sim):
+        pass
+
+    def on_iteration(self, sim):
+        pass
+
+    def on_pass(self, sim, summary):
+        pass
+
+    def on_level(self, sim, point):
+        pass
+
+    def on_finish(self, sim):
+        pass
+
+
+class Simulation:
+    """Run only the effects that were added, in the contract's order.
+
+    Parameters
+    ----------
+    state : State
+    seed : int, optional
+        Seed of the PCG64 stream (ignored when *stream* is given).
+    stream : Stream, optional
+    effects : sequence
+        Effect objects (removal, falling, replenishment, fracture); each is
+        attached to this simulation.  Missing effects are simply not run.
+    reporters : sequence of Reporter
+    events : bool
+        Keep an event log in :attr:`events` (moves, removals, rows, splits).
+    tape : bool
+        Record every random draw with its purpose (``stream.tape``).
+
+    Notes
+    -----
+    One initialisation iteration (:meth:`initialise`, R12)::
+
+        removal.apply()            # if on: draw u, remove triangle k, vacate it
+        falling.settle()           # if on: empty the unstable list (R11)
+        replenishment.apply()      # if on: fresh rows while top <= H - 1, settle
+        for each reporter: on_iteration(sim)
+
+    One compression pass (:meth:`compress`, R17-R18)::
+
+        fracture.run_pass()        # C at the pass start, one draw per triangle,
+                                   # splits in id order (vacate, children listed)
+        falling.settle()           # if on
+        fracture.ramp()            # level complete when 50 B < n: record, s *= 1.01
+        for each reporter: on_pass(sim, summary) [and on_level(sim, point)]
+    """
+
+    def __init__(self, state, seed=0, *, stream=None, effects=(), reporters=(), events=False, tape=False):
+        self.state = state
+        self.stream = stream if stream is not None else Stream(seed, tape=tape)
+        self.events = [] if events else None
+        self.iteration = 0
+        self._effects = {}
+        for e in effects:
+            if e.name in self._effects:
+                raise SceneError(f"effect {e.name!r} added twice")
+            self._effects[e.name] = e
+        self.reporters = list(reporters)
+        for name in _ORDER:
+            if name in self._effects:
+                self._effects[name].attach(self)
+        self._started = False
+
+    def effect(self, name):
+        """The effect called *name*, or None when it is switched off."""
+        return self._effects.get(name)
+
+    @property
+    def effects(self):
+        return [self._effects[n] for n in _ORDER if n in self._effects]
+
+    def needs(self, what):
+        """True when some reporter asked for the measure *what*."""
+        return any(what in r.needs for r in self.reporters)
+
+    def __repr__(self):
+        names = ", ".join(e.name for e in self.effects) or "no effects"
+        return f"<Simulation {len(self.state)} triangles, iteration {self.iteration}, draws {self.stream.drawn}; {names}>"
+
+    def _start(self):
+        if not self._started:
+            self._started = True
+            falling = self.effect("falling")
+            if falling is not None:
+                falling.record_all()
+                falling.settle()
+            for r in self.reporters:
+                r.on_start(self)
+
+    def start(self):
+        """Record the constraints of every triangle (ascending id) and settle anything loose."""
+        self._start()
+
+    def initialise(self, iterations, progress=None):
+        """Run *iterations* initialisation iterations (R12)."""
+        if not isinstance(iterations, int) or iterations < 0:
+            raise SceneError(f"iterations must be a non-negative integer, got {iterations!r}")
+        self._start()
+        removal = self.effect("removal")
+        falling = self.effect("falling")
+        replenish = self.effect("replenishment")
+        reporters = self.reporters
+        for _ in range(iterations):
+            if removal is not None:
+                removal.apply()
+            if falling is not None:
+                falling.settle()
+            if replenish is not None:
+                replenish.apply()
+            self.iteration += 1
+            for r in reporters:
+                r.on_iteration(self)
+            if progress is not None:
+                progress(self)
+
+    def settle(self):
+        """Settle the unstable list now (needs the falling effect)."""
+        falling = self.effect("falling")
+        if falling is None:
+            raise SceneError("this simulation has no falling effect to settle with")
+        falling.settle()
+
+    def finish(self):
+        for r in self.reporters:
+            r.on_finish(self)
+
+    def check(self):
+        """Check the invariants: no two interiors overlap, every triangle rests (R7, R11).
+
+        Raises InvariantError naming the triangles.  Exact, O(n) queries.
+        """
+        from triclast.checks import check_state
+
+        check_state(self.state, resting=self.effect("falling") is not None)

@@ -1,0 +1,366 @@
+"""The state of a sample: triangles by id, constraints, the unstable list.
+
+Coordinates are integers at the state's *scale* S (a coordinate n stands
+for n / 2**S, see :mod:`triclast.kernel.dyadic`).  When an operation needs
+a finer scale, :meth:`State.rescale` doubles every integer; nothing is ever
+rounded.
+
+Examples
+--------
+>>> st = State.solid(2, 1)
+>>> len(st), st.scale, [t.id for t in st]
+(4, 0, [0, 1, 2, 3])
+>>> st[2].vertices()       # lower "/" of the last column, shifted by -W (R3, R5)
+((Fraction(0, 1), Fraction(0, 1)), (Fraction(0, 1), Fraction(1, 1)), (Fraction(-1, 1), Fraction(0, 1)))
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from fractions import Fraction
+
+from triclast.errors import SceneError
+from triclast.index import SpatialIndex, widen
+from triclast.kernel import dyadic
+from triclast.kernel.triangle import (
+    area2,
+    generation,
+    scale_coords,
+    shift_supports,
+    supports,
+    translate,
+)
+
+__all__ = ["State", "Tri", "FLOOR", "PATTERNS", "square_halves"]
+
+#: the constraint recorded for a triangle that touches the floor (R9)
+FLOOR = -1
+
+PATTERNS = ("/", "\\")
+
+
+def square_halves(i, j, pattern, one=1):
+    """The two triangles of square [i, i+1] x [j, j+1] (R5): (lower, upper) coordinates."""
+    x0, y0, x1, y1 = i * one, j * one, (i + 1) * one, (j + 1) * one
+    if pattern == "/":
+        return (x1, y0, x1, y1, x0, y0), (x0, y1, x0, y0, x1, y1)
+    if pattern == "\\":
+        return (x0, y0, x1, y0, x0, y1), (x1, y1, x0, y1, x1, y0)
+    raise SceneError(f"pattern must be '/' or '\\\\', not {pattern!r}")
+
+
+class Tri:
+    """One triangle of a state.
+
+    Attributes
+    ----------
+    id : int
+    r : int
+        Generation (R1): the leg is 2**(-r/2).
+    c : tuple of 6 int
+        (px, py, qx, qy, rx, ry) at the state's scale.
+    s : tuple of 8 int
+        Supports (see :mod:`triclast.kernel.sweep`).
+    box : tuple of 4 float
+        The box inserted in the R-tree for this triangle.
+    cons : tuple of 3 int or None
+        Recorded constraints (D, L, R): a triangle id or FLOOR (R9).
+    """
+
+    __slots__ = ("id", "r", "c", "s", "box", "cons", "_state")
+
+    def __init__(self, tid, r, c, state):
+        self.id = tid
+        self.r = r
+        self.c = c
+        self.s = supports(c)
+        self.box = None
+        self.cons = None
+        self._state = state
+
+    def __repr__(self):
+        p, q, r = self.vertices()
+        return f"<Tri {self.id} r={self.r} P={_pt(p)} Q={_pt(q)} R={_pt(r)}>"
+
+    def vertices(self):
+        """((Px, Py), (Qx, Qy), (Rx, Ry)) as exact Fractions."""
+        sc = self._state.scale
+        c = self.c
+        f = dyadic.to_fraction
+        return ((f(c[0], sc), f(c[1], sc)), (f(c[2], sc), f(c[3], sc)), (f(c[4], sc), f(c[5], sc)))
+
+    @property
+    def area(self):
+        """Exact area (a Fraction)."""
+        return Fraction(area2(self.c), 2 << (2 * self._state.scale))
+
+    @property
+    def leg(self):
+        """Leg length d = 2**(-r/2) as a float (the Weibull size, R1)."""
+        return 2.0 ** (-self.r / 2)
+
+    @property
+    def bottom(self):
+        return dyadic.to_fraction(self.s[2], self._state.scale)
+
+    @property
+    def top(self):
+        return dyadic.to_fraction(self.s[3], self._state.scale)
+
+    def on_floor(self):
+        return self.s[2] == 0
+
+
+def _pt(p):
+    return f"({p[0]},{p[1]})"
+
+
+class State:
+    """Triangles by id, their constraints and the unstable list.
+
+    Parameters
+    ----------
+    width, height : int
+        W (the period in x, >= 2) and H (the sample height of R12/R13).
+    scale : int
+        Initial number of fractional bits S.
+    """
+
+    def __init__(self, width, height, scale=0):
+        if not isinstance(width, int) or width < 2:
+            raise SceneError(f"width W must be an integer >= 2 (R3), got {width!r}")
+        if not isinstance(height, int) or height < 1:
+            raise SceneError(f"height H must be an integer >= 1, got {height!r}")
+        self.W = width
+        self.H = height
+        self.scale = scale
+        self.one = 1 << scale
+        self.Wsc = width << scale
+        self._inv = 2.0**-scale
+        self.tris: dict[int, Tri] = {}
+        self.next_id = 0
+        self.dependents: dict[int, set] = {}
+        self.unstable = deque()
+        self.queued = set()
+        self.index = SpatialIndex(width)
+        #: bumped by every rescale: integers held outside the state are stale
+        self.epoch = 0
+
+    # ------------------------------------------------------------------ access
+    def __len__(self):
+        return len(self.tris)
+
+    def __iter__(self):
+        return iter(self.tris.values())
+
+    def __getitem__(self, tid):
+        return self.tris[tid]
+
+    def __contains__(self, tid):
+        return tid in self.tris
+
+    def ids(self):
+        """Ids in ascending order (new ids are always the largest, so dict order is id order)."""
+        return list(self.tris)
+
+    def __repr__(self):
+        return f"<State W={self.W} H={self.H} triangles={len(self)} scale=2^-{self.scale} unstable={len(self.unstable)}>"
+
+    # ---------------------------------------------------------------- building
+    @classmethod
+    def solid(cls, nx=10, ny=10, pattern="/"):
+        """The solid array of R5: nx x ny unit squares, each split by *pattern*."""
+        if not isinstance(nx, int) or nx < 2:
+            raise SceneError(f"nx must be an integer >= 2, got {nx!r}")
+        if not isinstance(ny, int) or ny < 1:
+            raise SceneError(f"ny must be an integer >= 1, got {ny!r}")
+        st = cls(nx, ny)
+        for j in range(ny):
+            st.add_row(j, pattern)
+        return st
+
+    def add_row(self, j, pattern):
+        """Add the 2 W triangles of row [0, W] x [j, j+1] (R5 order); returns their ids."""
+        ids = []
+        for i in range(self.W):
+            for c in square_halves(i, j, pattern, self.one):
+                ids.append(self.add(c, 0).id)
+        return ids
+
+    def add(self, c, r=None, tid=None):
+        """Add a triangle with coordinates *c* at the current scale; returns it.
+
+        It is normalised (R3), indexed, and takes the next free id unless
+        *tid* is given (which must be >= every id used so far).
+        """
+        if tid is None:
+            tid = self.next_id
+        elif tid < self.next_id:
+            raise SceneError(f"triangle id {tid} is not above every id used so far ({self.next_id - 1}); ids are never reused")
+        self.next_id = tid + 1
+        if r is None:
+            r = generation(c, self.scale)
+        k = c[0] // self.Wsc
+        if k:
+            c = translate(c, -k * self.Wsc, 0)
+        t = Tri(tid, r, c, self)
+        self.tris[tid] = t
+        self._index(t)
+        return t
+
+    def remove(self, tid):
+        """Remove a triangle (the caller vacates it first, R10)."""
+        t = self.tris.pop(tid)
+        self.index.delete(tid)
+        self._unrecord(t)
+        self.dependents.pop(tid, None)
+        return t
+
+    # ---------------------------------------------------------------- geometry
+    def _box(self, s):
+        inv = self._inv
+        return widen(s[0] * inv, s[2] * inv, s[1] * inv, s[3] * inv)
+
+    def _index(self, t):
+        t.box = self._box(t.s)
+        self.index.insert(t.id, t.box)
+
+    def reindex(self, t):
+        """Bring the R-tree entry of *t* up to date after moves."""
+        box = self._box(t.s)
+        if box != t.box:
+            self.index.update(t.id, box)
+            t.box = box
+
+    def move(self, t, dx, dy):
+        """Translate *t* by (dx, dy) and normalise it (R3); True if it wrapped.
+
+        The R-tree is not touched: call :meth:`reindex` when the triangle
+        has finished moving.
+        """
+        c = translate(t.c, dx, dy)
+        k = c[0] // self.Wsc
+        if k:
+            dx -= k * self.Wsc
+            c = translate(c, -k * self.Wsc, 0)
+        t.c = c
+        t.s = shift_supports(t.s, dx, dy)
+        return k != 0
+
+    def replace(self, t, c):
+        """Give *t* new coordinates (normalised, re-indexed)."""
+        k = c[0] // self.Wsc
+        if k:
+            c = translate(c, -k * self.Wsc, 0)
+        t.c = c
+        t.s = supports(c)
+        self.reindex(t)
+
+    def rescale(self, bits=1):
+        """Refine the scale by *bits*: every integer is multiplied by 2**bits (exact)."""
+        self.scale += bits
+        self.one <<= bits
+        self.Wsc <<= bits
+        self._inv = 2.0**-self.scale
+        for t in self.tris.values():
+            t.c = scale_coords(t.c, bits)
+            t.s = scale_coords(t.s, bits)
+        self.epoch += 1
+
+    def float64_exact(self):
+        """True when every coordinate is exactly a float64."""
+        sc = self.scale
+        return all(dyadic.float64_exact(v, sc) for t in self.tris.values() for v in t.c)
+
+    def bits_needed(self):
+        """The number of fractional bits the coordinates really use (<= scale)."""
+        acc = 0
+        for t in self.tris.values():
+            for v in t.c:
+                acc |= v
+        if acc == 0:
+            return 0
+        tz = (acc & -acc).bit_length() - 1
+        return max(0, self.scale - tz)
+
+    def compact(self):
+        """Drop trailing zero bits common to all coordinates (scale as small as possible)."""
+        excess = self.scale - self.bits_needed()
+        if excess > 0:
+            self.scale -= excess
+            self.one >>= excess
+            self.Wsc >>= excess
+            self._inv = 2.0**-self.scale
+            for t in self.tris.values():
+                t.c = tuple(v >> excess for v in t.c)
+                t.s = tuple(v >> excess for v in t.s)
+            self.epoch += 1
+
+    def top(self):
+        """Highest point of all triangles (scaled integer; 0 for an empty sample)."""
+        return max((t.s[3] for t in self.tris.values()), default=0)
+
+    def neighbours(self, box):
+        """(Tri, ox) for every image whose box meets the integer *box* (x0, y0, x1, y1).
+
+        ox is the image's shift in scaled units.
+        """
+        inv = self._inv
+        fbox = widen(box[0] * inv, box[1] * inv, box[2] * inv, box[3] * inv)
+        tris = self.tris
+        wsc = self.Wsc
+        return [(tris[tid], j * wsc) for tid, j in self.index.query(fbox)]
+
+    # ------------------------------------------------------------- constraints
+    def record(self, t, cons):
+        """Record constraints (D, L, R) for *t* (R9), keeping the reverse map."""
+        old = t.cons
+        if old == cons:
+            return
+        deps = self.dependents
+        if old is not None:
+            for c in set(old):
+                if c != FLOOR:
+                    s = deps.get(c)
+                    if s is not None:
+                        s.discard(t.id)
+        for c in set(cons):
+            if c != FLOOR:
+                deps.setdefault(c, set()).add(t.id)
+        t.cons = cons
+
+    def _unrecord(self, t):
+        if t.cons is not None:
+            for c in set(t.cons):
+                if c != FLOOR:
+                    s = self.dependents.get(c)
+                    if s is not None:
+                        s.discard(t.id)
+            t.cons = None
+
+    def vacate(self, tid):
+        """R10: append every triangle that recorded *tid*, not already listed, in id order."""
+        deps = self.dependents.get(tid)
+        if not deps:
+            return
+        queued = self.queued
+        for d in sorted(deps):
+            if d not in queued:
+                queued.add(d)
+                self.unstable.append(d)
+
+    def push(self, tid):
+        """Append *tid* to the unstable list unless it is already on it."""
+        if tid not in self.queued:
+            self.queued.add(tid)
+            self.unstable.append(tid)
+
+    def pop(self):
+        tid = self.unstable.popleft()
+        self.queued.discard(tid)
+        return tid
+
+    # ------------------------------------------------------------------ export
+    def exact_vertices(self):
+        """{id: (r, ((Px,Py),(Qx,Qy),(Rx,Ry)))} with exact Fractions."""
+        return {t.id: (t.r, t.vertices()) for t in self}
