@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["Stream", "Draw", "PURPOSES"]
+__all__ = ["Stream", "ReplayStream", "Draw", "PURPOSES"]
 
 _BLOCK = 1024
 _SCALE = 2.0**-53
@@ -106,3 +106,39 @@ class Stream:
     def snapshot(self):
         """What a saved state needs to resume the stream: initial state and draws taken."""
         return {"pcg64": dict(self.initial_state), "drawn": self.drawn}
+
+
+class ReplayStream(Stream):
+    """A stream that replays given draws instead of generating them.
+
+    *values* are 53-bit integers b (or floats u in [0, 1) that are exact
+    multiples of 2**-53).  Used to replay a golden tape and, in tests, to
+    script decisions.  Running out of values raises IndexError.
+
+    >>> s = ReplayStream([0.25, 0.75])
+    >>> s.uniform("diagonal", 1), s.uniform("diagonal", 1)
+    (0.25, 0.75)
+    """
+
+    def __init__(self, values, *, tape=False):
+        self.initial_state = None
+        self.seed = None
+        self.drawn = 0
+        self.tape = [] if tape else None
+        bits = []
+        for v in values:
+            if isinstance(v, float):
+                b = v * 2.0**53
+                if not (0 <= v < 1) or b != int(b):
+                    raise ValueError(f"{v!r} is not a multiple of 2**-53 in [0, 1)")
+                v = int(b)
+            bits.append(int(v))
+        self._values = bits
+
+    def _next_bits(self):
+        b = self._values[self.drawn]
+        self.drawn += 1
+        return b
+
+    def snapshot(self):
+        return {"pcg64": None, "drawn": self.drawn}

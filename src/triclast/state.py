@@ -145,6 +145,8 @@ class State:
         self.index = SpatialIndex(width)
         #: bumped by every rescale: integers held outside the state are stale
         self.epoch = 0
+        #: ids added, removed or moved since a consumer last cleared it (cached contacts)
+        self.changed = set()
 
     # ------------------------------------------------------------------ access
     def __len__(self):
@@ -206,12 +208,14 @@ class State:
         t = Tri(tid, r, c, self)
         self.tris[tid] = t
         self._index(t)
+        self.changed.add(tid)
         return t
 
     def remove(self, tid):
         """Remove a triangle (the caller vacates it first, R10)."""
         t = self.tris.pop(tid)
         self.index.delete(tid)
+        self.changed.add(tid)
         self._unrecord(t)
         self.dependents.pop(tid, None)
         return t
@@ -245,6 +249,7 @@ class State:
             c = translate(c, -k * self.Wsc, 0)
         t.c = c
         t.s = shift_supports(t.s, dx, dy)
+        self.changed.add(t.id)
         return k != 0
 
     def replace(self, t, c):
@@ -255,6 +260,7 @@ class State:
         t.c = c
         t.s = supports(c)
         self.reindex(t)
+        self.changed.add(t.id)
 
     def rescale(self, bits=1):
         """Refine the scale by *bits*: every integer is multiplied by 2**bits (exact)."""

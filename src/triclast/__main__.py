@@ -1,0 +1,5 @@
+import sys
+
+from triclast.cli import main
+
+sys.exit(main())

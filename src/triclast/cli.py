@@ -1,0 +1,61 @@
+"""The command line: ``triclast <command> ...``.
+
+It parses and validates, then calls the same API a notebook calls.  A
+user's mistake (bad option, bad file) prints one line ``triclast: error:
+...`` and exits with status 2; no traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from triclast.errors import TriclastError
+
+__all__ = ["main"]
+
+#: subcommand modules under triclast.commands, in the order of ``--help``
+COMMANDS = ("init", "paper", "golden", "check", "bench", "ensemble", "calibrate")
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):
+        self.exit(2, f"triclast: error: {message}\n")
+
+
+def build_parser():
+    import triclast
+
+    p = _Parser(prog="triclast", description="Exact statistical fracture model of a granular aggregate with explicit voids.")
+    p.add_argument("--version", action="version", version=f"triclast {triclast.__version__} (model contract {triclast.CONTRACT_VERSION})")
+    sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    sub.required = True
+    mods = {}
+    for name in COMMANDS:
+        try:
+            mod = importlib.import_module(f"triclast.commands.{name}")
+        except ModuleNotFoundError as exc:
+            if exc.name == f"triclast.commands.{name}":
+                continue
+            raise
+        mod.add_parser(sub)
+        mods[name] = mod
+    return p, mods
+
+
+def main(argv=None):
+    parser, mods = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return mods[args.command].run(args) or 0
+    except TriclastError as exc:
+        print(f"triclast: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("triclast: interrupted; the output folder is marked 'interrupted' in its run.json", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

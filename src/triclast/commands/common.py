@@ -1,0 +1,59 @@
+"""Options shared by several subcommands."""
+
+from __future__ import annotations
+
+import sys
+
+from triclast.errors import SceneError
+from triclast.scene import load_scene
+
+__all__ = ["add_scene_options", "scene_from_args", "progress_bar"]
+
+
+def _seed(text):
+    try:
+        v = int(text, 10)
+    except ValueError:
+        raise SceneError(f"--seed must be a non-negative integer, got {text!r}") from None
+    return v
+
+
+def add_scene_options(p, iterations_default=None):
+    g = p.add_argument_group("scene")
+    g.add_argument("scene", nargs="?", default=None, metavar="SCENE.toml", help="scene file (TOML); defaults otherwise")
+    g.add_argument("--seed", type=str, default=None, help="seed of the PCG64 stream (default 0)")
+    g.add_argument("--iterations", type=str, default=None, help="initialisation iterations (default 1000)")
+    g.add_argument("--nx", type=str, default=None, help="solid array width in squares (default 10, >= 2)")
+    g.add_argument("--ny", type=str, default=None, help="solid array height in squares (default 10, >= 1)")
+    g.add_argument("--pattern", choices=["/", "\\"], default=None, help='split pattern of the squares (default "/")')
+
+
+def _intarg(name, text):
+    if text is None:
+        return None
+    try:
+        return int(text, 10)
+    except ValueError:
+        raise SceneError(f"--{name} must be an integer, got {text!r}") from None
+
+
+def scene_from_args(args, **extra):
+    """The scene of a file (or defaults) with the command-line overrides applied and validated."""
+    over = dict(
+        seed=_intarg("seed", args.seed),
+        iterations=_intarg("iterations", args.iterations),
+        nx=_intarg("nx", args.nx),
+        ny=_intarg("ny", args.ny),
+        pattern=args.pattern,
+    )
+    over.update(extra)
+    return load_scene(args.scene, **over)
+
+
+def progress_bar(total, desc, quiet=False, unit="it"):
+    """A tqdm bar on a terminal; None (no output) when quiet or not a terminal."""
+    if quiet or not sys.stderr.isatty():
+        return None
+    from tqdm import tqdm
+
+    return tqdm(total=total, desc=desc, unit=unit, dynamic_ncols=True, leave=True)

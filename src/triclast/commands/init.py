@@ -1,0 +1,106 @@
+"""``triclast init``: make a loose sample (R12) and write its files."""
+
+from __future__ import annotations
+
+import time
+
+from triclast import measures
+from triclast.commands.common import add_scene_options, progress_bar, scene_from_args
+from triclast.io import save_state, state_hash, write_atomic, write_json
+from triclast.output import RunFolder
+from triclast.reporters import LayerProfile
+
+HELP = "make a loose sample: removal, falling and replenishment (R12)"
+
+
+def add_parser(sub):
+    p = sub.add_parser("init", help=HELP, description=HELP)
+    add_scene_options(p)
+    p.add_argument("--out", required=True, help="output folder (created; must be empty unless --force)")
+    p.add_argument("--force", action="store_true", help="write into a non-empty output folder")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--tape", action="store_true", help="record every random draw with its purpose (tape.csv)")
+    p.add_argument("--svg", action="store_true", help="also write the pictures as SVG")
+    return p
+
+
+def fmt_fraction(f):
+    return None if f is None else f"{f.numerator}/{f.denominator}"
+
+
+def write_tape(path, tape):
+    lines = ["index,b,u,purpose,subject,outcome"]
+    for row in tape:
+        idx, b, purpose, subject = row[:4]
+        outcome = row[4] if len(row) > 4 else ""
+        lines.append(f"{idx},{b},{b * 2.0**-53!r},{purpose},{'' if subject is None else subject},{'' if outcome is None else outcome}")
+    write_atomic(path, "\n".join(lines) + "\n")
+
+
+def write_layers_csv(path, rows):
+    n = len(rows[0]["layers"]) if rows else 0
+    head = ["iteration", "triangles", "subsample_void_ratio"] + [f"layer_{k + 1:02d}" for k in range(n)]
+    out = [",".join(head)]
+    for r in rows:
+        e = r["subsample_e"]
+        out.append(",".join([str(r["iteration"]), str(r["triangles"]), "inf" if e is None else repr(float(e))]
+                            + [repr(float(p)) for p in r["layers"]]))
+    write_atomic(path, "\n".join(out) + "\n")
+
+
+def pictures(folder, solid, state, svg=False):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from triclast import plot
+
+    exts = ["png", "svg"] if svg else ["png"]
+    for ext in exts:
+        ax = plot.draw_sample(solid, color_by=None, title="Solid array")
+        plot.save(ax, folder.file(f"fig01_solid_array.{ext}"), caption=f"Fig. 1 - Solid array of {len(solid)} triangles.")
+        ax = plot.draw_sample(state, color_by=None, title="Loose sample")
+        plot.save(ax, folder.file(f"fig02_loose_sample.{ext}"), caption=f"Fig. 2 - Generation of 'initial' sample ({len(state)} triangles).")
+
+
+def run(args):
+    scene = scene_from_args(args, fracture=False)
+    sim_tape = bool(args.tape)
+    prof = LayerProfile(scene.layers, scene.subsample)
+    sim = scene.build_simulation(tape=sim_tape, reporters=[prof])
+    solid = scene.build_state()
+    bar = progress_bar(scene.iterations, "init", args.quiet)
+    with RunFolder(args.out, force=args.force, command="init", info={"seed": scene.seed}) as folder:
+        write_json(folder.file("scene.json"), scene.to_dict())
+        t0 = time.perf_counter()
+        try:
+            sim.initialise(scene.iterations, progress=(lambda s: bar.update(1)) if bar else None)
+        finally:
+            if bar:
+                bar.close()
+            # whatever happened, keep what was computed: the state and the profile so far
+            save_state(folder.file("state.json"), sim.state, sim.stream)
+            if prof.rows:
+                write_layers_csv(folder.file("layers.csv"), prof.rows)
+            if sim_tape:
+                write_tape(folder.file("tape.csv"), sim.stream.tape)
+        seconds = time.perf_counter() - t0
+        e = measures.subsample_void_ratio(sim.state)
+        st = sim.state
+        write_json(folder.file("summary.json"), {
+            "iterations": sim.iteration,
+            "triangles": len(st),
+            "subsample": [fmt_fraction(v) for v in scene.subsample],
+            "subsample_void_ratio": fmt_fraction(e),
+            "subsample_void_ratio_float": float(e),
+            "subsample_porosity": fmt_fraction(measures.porosity(st, measures.subsample(st))),
+            "draws": sim.stream.drawn,
+            "pcg64_initial": {k: str(v) for k, v in sim.stream.initial_state.items()},
+            "scale_bits": st.scale,
+            "float64_exact": st.float64_exact(),
+            "sha256": state_hash(st),
+            "seconds": round(seconds, 3),
+        })
+        pictures(folder, solid, st, svg=args.svg)
+    if not args.quiet:
+        print(f"{args.out}: {len(st)} triangles after {sim.iteration} iterations, sub-sample void ratio {float(e):.4f} ({seconds:.2f} s)")
+    return 0

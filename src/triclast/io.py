@@ -1,0 +1,231 @@
+"""State files and the canonical hash (MODEL.md R20).
+
+The state format (``triclast-state``, version 1) is JSON::
+
+    {
+      "format": "triclast-state", "version": 1, "contract": 1,
+      "width": 10, "height": 10, "next_id": 219,
+      "triangles": [[id, r, "Px", "Py", "Qx", "Qy", "Rx", "Ry"], ...],
+      "constraints": {"id": [D, L, R], ...},      # optional; -1 = floor
+      "unstable": [id, ...],                       # optional
+      "rng": {"pcg64": {"state": "...", "inc": "..."}, "drawn": 7096},  # optional
+      "sha256": "..."                              # canonical hash, checked on load
+    }
+
+Every coordinate is the exact reduced fraction ``"num/den"``; big integers
+(the PCG64 state) are decimal strings so that no JSON reader rounds them.
+See docs/formats.md.
+
+Examples
+--------
+>>> from triclast.state import State
+>>> st = State(2, 1); _ = st.add((1, 0, 1, 1, 0, 0))
+>>> canonical_text(st)
+'0 0 1/1 0/1 1/1 1/1 0/1 0/1\\n'
+>>> state_hash(st)[:16]
+'7a6c0dc88505ebd3'
+>>> back = state_from_dict(state_to_dict(st))
+>>> state_hash(back) == state_hash(st)
+True
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import tempfile
+from pathlib import Path
+
+from triclast import CONTRACT_VERSION
+from triclast.errors import StateFormatError, TriclastError
+from triclast.kernel.dyadic import fmt
+
+__all__ = [
+    "STATE_FORMAT",
+    "STATE_VERSION",
+    "canonical_text",
+    "state_hash",
+    "state_to_dict",
+    "state_from_dict",
+    "save_state",
+    "load_state",
+    "write_atomic",
+    "write_json",
+]
+
+STATE_FORMAT = "triclast-state"
+STATE_VERSION = 1
+
+
+def _row(t, scale):
+    c = t.c
+    return [t.id, t.r] + [fmt(v, scale) for v in c]
+
+
+def canonical_text(state):
+    """The text whose SHA-256 is the canonical hash of a state (R20)."""
+    sc = state.scale
+    return "".join(" ".join(str(v) for v in _row(t, sc)) + "\n" for t in state)
+
+
+def state_hash(state):
+    """SHA-256 (hex) of :func:`canonical_text` (R20)."""
+    return hashlib.sha256(canonical_text(state).encode("ascii")).hexdigest()
+
+
+def state_to_dict(state, stream=None):
+    """A JSON-ready dict of the state (exact)."""
+    sc = state.scale
+    d = {
+        "format": STATE_FORMAT,
+        "version": STATE_VERSION,
+        "contract": CONTRACT_VERSION,
+        "width": state.W,
+        "height": state.H,
+        "next_id": state.next_id,
+        "triangles": [_row(t, sc) for t in state],
+        "constraints": {str(t.id): list(t.cons) for t in state if t.cons is not None},
+        "unstable": list(state.unstable),
+    }
+    if stream is not None:
+        snap = stream.snapshot()
+        d["rng"] = {
+            "pcg64": {"state": str(snap["pcg64"]["state"]), "inc": str(snap["pcg64"]["inc"])},
+            "drawn": snap["drawn"],
+        }
+    d["sha256"] = state_hash(state)
+    return d
+
+
+def _need(d, key, kind, where="state file"):
+    if key not in d:
+        raise StateFormatError(f"{where}: missing key {key!r}")
+    v = d[key]
+    if not isinstance(v, kind) or isinstance(v, bool):
+        raise StateFormatError(f"{where}: {key!r} must be {getattr(kind, '__name__', kind)}, not {type(v).__name__}")
+    return v
+
+
+def state_from_dict(d, where="state file", validate=True):
+    """Rebuild a State from :func:`state_to_dict` output, checking everything.
+
+    Raises StateFormatError naming what is wrong.
+    """
+    from triclast.scene import build_hand_made
+
+    if not isinstance(d, dict):
+        raise StateFormatError(f"{where}: not a JSON object")
+    if d.get("format") != STATE_FORMAT:
+        raise StateFormatError(f"{where}: not a triclast state (format {d.get('format')!r}, expected {STATE_FORMAT!r})")
+    version = d.get("version")
+    if version != STATE_VERSION:
+        raise StateFormatError(f"{where}: state format version {version!r} is not supported (this triclast reads version {STATE_VERSION})")
+    contract = d.get("contract", CONTRACT_VERSION)
+    if contract != CONTRACT_VERSION:
+        raise StateFormatError(f"{where}: written for model contract {contract!r}, this triclast implements contract {CONTRACT_VERSION}")
+    width = _need(d, "width", int, where)
+    height = _need(d, "height", int, where)
+    rows = _need(d, "triangles", list, where)
+    tris = []
+    for i, row in enumerate(rows):
+        if not isinstance(row, list) or len(row) != 8:
+            raise StateFormatError(f"{where}: triangles[{i}] must be [id, r, Px, Py, Qx, Qy, Rx, Ry]")
+        tid, r = row[0], row[1]
+        if not isinstance(tid, int) or isinstance(tid, bool) or tid < 0:
+            raise StateFormatError(f"{where}: triangles[{i}] has a bad id {tid!r}")
+        if not isinstance(r, int) or isinstance(r, bool):
+            raise StateFormatError(f"{where}: triangle {tid} has a bad generation {r!r}")
+        tris.append({"id": tid, "r": r, "p": row[2:4], "q": row[4:6], "r_": row[6:8]})
+    try:
+        state = build_hand_made(
+            width,
+            height,
+            [(t["p"], t["q"], t["r_"]) for t in tris],
+            ids=[t["id"] for t in tris],
+            generations=[t["r"] for t in tris],
+            validate=validate,
+        )
+    except TriclastError as exc:
+        raise StateFormatError(f"{where}: {exc}") from None
+    next_id = d.get("next_id", state.next_id)
+    if not isinstance(next_id, int) or next_id < state.next_id:
+        raise StateFormatError(f"{where}: next_id {next_id!r} is below an id in use")
+    state.next_id = next_id
+    cons = d.get("constraints", {})
+    if not isinstance(cons, dict):
+        raise StateFormatError(f"{where}: constraints must be an object")
+    for key, val in cons.items():
+        try:
+            tid = int(key)
+        except ValueError:
+            raise StateFormatError(f"{where}: constraint key {key!r} is not an id") from None
+        if tid not in state or not isinstance(val, list) or len(val) != 3 or not all(isinstance(v, int) for v in val):
+            raise StateFormatError(f"{where}: bad constraints for triangle {key}")
+        state.record(state[tid], tuple(val))
+    for tid in d.get("unstable", []):
+        if not isinstance(tid, int):
+            raise StateFormatError(f"{where}: unstable list holds {tid!r}, not an id")
+        state.push(tid)
+    want = d.get("sha256")
+    if want is not None and want != state_hash(state):
+        raise StateFormatError(f"{where}: canonical hash does not match the triangles (file altered or truncated)")
+    return state
+
+
+def write_atomic(path, data, mode="w"):
+    """Write a file so that it is either complete or absent (temp file + rename)."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, mode + ("b" if isinstance(data, bytes) else "")) as fh:
+            fh.write(data)
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except FileNotFoundError:
+            pass
+        raise
+
+
+def write_json(path, obj):
+    write_atomic(path, json.dumps(obj, indent=1) + "\n")
+
+
+def save_state(path, state, stream=None):
+    """Write *state* (and the stream's position) as a version-1 state file."""
+    write_json(path, state_to_dict(state, stream))
+
+
+def read_json(path, what="file"):
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except FileNotFoundError:
+        raise StateFormatError(f"{path}: no such {what}") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise StateFormatError(f"{path}: cannot read ({exc})") from None
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise StateFormatError(f"{path}: not valid JSON ({exc.msg} at line {exc.lineno}); truncated?") from None
+
+
+def load_state(path, with_stream=False):
+    """Read a state file; with *with_stream*, also the Stream positioned where it was saved."""
+    d = read_json(path, "state file")
+    state = state_from_dict(d, where=str(path))
+    if not with_stream:
+        return state
+    from triclast.rng import Stream
+
+    rng = d.get("rng")
+    if rng is None:
+        raise StateFormatError(f"{path}: holds no random stream position ('rng')")
+    try:
+        stream = Stream(state={"state": int(rng["pcg64"]["state"]), "inc": int(rng["pcg64"]["inc"])}, drawn=int(rng["drawn"]))
+    except (KeyError, TypeError, ValueError):
+        raise StateFormatError(f"{path}: bad 'rng' entry") from None
+    return state, stream

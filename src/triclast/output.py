@@ -1,0 +1,117 @@
+"""Output folders that never look finished when they are not.
+
+A run folder holds ``run.json`` whose ``status`` is ``"running"`` while the
+run goes on, ``"complete"`` only after every file was written, and
+``"interrupted"`` (Ctrl-C) or ``"failed"`` otherwise.  Every file inside is
+written atomically (temp file + rename), so no file is ever half-written.
+"""
+
+from __future__ import annotations
+
+import json
+import platform
+import shutil
+import sys
+import time
+from pathlib import Path
+
+from triclast.errors import SceneError
+from triclast.io import write_json
+
+__all__ = ["RunFolder", "versions"]
+
+
+def versions():
+    """Versions of triclast and of the libraries that can change an answer or a picture."""
+    import matplotlib
+    import numpy
+    import rtree
+    import shapely
+
+    import triclast
+
+    return {
+        "triclast": triclast.__version__,
+        "contract": triclast.CONTRACT_VERSION,
+        "python": platform.python_version(),
+        "numpy": numpy.__version__,
+        "shapely": shapely.__version__,
+        "geos": shapely.geos_version_string,
+        "rtree": rtree.__version__,
+        "libspatialindex": rtree.core.rt.SIDX_Version().decode() if hasattr(rtree.core.rt, "SIDX_Version") else None,
+        "matplotlib": matplotlib.__version__,
+    }
+
+
+class RunFolder:
+    """Context manager for a run's output folder.
+
+    Parameters
+    ----------
+    path : path-like
+    force : bool
+        Allow writing into an existing non-empty folder (its old run.json
+        is replaced at once by a "running" one).
+    command : str
+        What is running, recorded in run.json.
+    """
+
+    def __init__(self, path, force=False, command="", info=None):
+        self.path = Path(path)
+        self.command = command
+        self.info = dict(info or {})
+        if self.path.exists() and not self.path.is_dir():
+            raise SceneError(f"output path {self.path} exists and is not a folder")
+        if self.path.is_dir() and any(self.path.iterdir()) and not force:
+            raise SceneError(f"output folder {self.path} is not empty; choose another --out or pass --force")
+        self.force = force
+        self.files = []
+        self.t0 = None
+
+    def __enter__(self):
+        if self.force and self.path.is_dir():
+            for child in self.path.iterdir():
+                if child.is_dir():
+                    shutil.rmtree(child)
+                else:
+                    child.unlink()
+        self.path.mkdir(parents=True, exist_ok=True)
+        self.t0 = time.perf_counter()
+        self._status("running")
+        return self
+
+    def file(self, name):
+        p = self.path / name
+        self.files.append(name)
+        return p
+
+    def _status(self, status, error=None):
+        body = {
+            "status": status,
+            "command": self.command,
+            "argv": sys.argv[1:],
+            "started": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
+            "seconds": round(time.perf_counter() - self.t0, 3) if self.t0 else 0.0,
+            "files": sorted(set(self.files)),
+            "versions": versions(),
+        }
+        body.update(self.info)
+        if error:
+            body["error"] = error
+        write_json(self.path / "run.json", body)
+
+    def __exit__(self, etype, exc, tb):
+        if etype is None:
+            self._status("complete")
+        elif issubclass(etype, KeyboardInterrupt):
+            self._status("interrupted", "interrupted by the user (Ctrl-C); the files present are what was finished")
+        else:
+            self._status("failed", f"{etype.__name__}: {exc}")
+        return False
+
+
+def read_status(path):
+    try:
+        return json.loads((Path(path) / "run.json").read_text()).get("status")
+    except (OSError, ValueError):
+        return None

@@ -1,0 +1,391 @@
+"""Scenes: what to simulate, from a TOML file, a dict, or by hand.
+
+A scene names the sample (a solid array, or hand-made triangles), the
+seed, which effects are switched on, and their parameters.  Every key is
+validated; an unknown key or a value out of range raises SceneError with
+a message naming the key.
+
+Scene file (TOML), every key optional::
+
+    [sample]
+    nx = 10            # solid array of nx x ny unit squares (R5), nx >= 2
+    ny = 10
+    pattern = "/"      # or "\\\\"
+    # hand-made instead of the solid array:
+    # width = 4
+    # height = 4
+    # triangles = [ { p = [1, 0], q = [1, 1], r = [0, 0] }, ... ]   # id = optional
+
+    [run]
+    seed = 0
+    iterations = 1000  # initialisation iterations (R12)
+
+    [effects]
+    removal = true
+    falling = true
+    replenishment = true
+    fracture = true
+
+    [fracture]
+    m = 3.0            # Weibull modulus
+    a = 3.0            # coordination exponent
+    s0 = 1.0
+    eps = "1/1000000"  # contact tolerance of R15
+    passes = 1193      # stop rules: any that is set
+    max_stress = 1e9
+    max_triangles = 2083
+
+    [measures]
+    layers = 20
+    slices = 20
+    subsample = ["1/10", "6/10"]
+
+Examples
+--------
+>>> sc = Scene.from_dict({"sample": {"nx": 4, "ny": 3}, "run": {"seed": 5}})
+>>> sc.nx, sc.ny, sc.seed, sc.iterations
+(4, 3, 5, 1000)
+>>> Scene.from_dict({"sample": {"nz": 4}})
+Traceback (most recent call last):
+...
+triclast.errors.SceneError: unknown key 'sample.nz' (known keys: height, nx, ny, pattern, triangles, width)
+>>> st = build_hand_made(4, 2, [((1, 0), (1, 1), (0, 0)), ((1, 1), (1, 2), (0, 1))])
+>>> len(st), st.scale
+(2, 0)
+>>> build_hand_made(4, 2, [((1, 0), (1, 1), (0, 0)), (("1/2", 0), ("1/2", 1), (0, 0))])
+Traceback (most recent call last):
+...
+triclast.errors.SceneError: triangle 1: the legs PQ and PR differ in length (not isosceles)
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import tomllib
+from dataclasses import dataclass, field
+from fractions import Fraction
+from pathlib import Path
+
+from triclast.errors import SceneError
+from triclast.kernel import dyadic
+from triclast.kernel.sweep import overlaps
+from triclast.kernel.triangle import generation, shape_error
+from triclast.state import PATTERNS, State
+
+__all__ = ["Scene", "build_hand_made", "load_scene", "DEFAULT_M", "DEFAULT_A"]
+
+#: default Weibull modulus and coordination exponent (see docs/calibration.md)
+DEFAULT_M = 3.0
+DEFAULT_A = 3.0
+
+_SECTIONS = {
+    "sample": {"nx", "ny", "pattern", "width", "height", "triangles"},
+    "run": {"seed", "iterations"},
+    "effects": {"removal", "falling", "replenishment", "fracture"},
+    "fracture": {"m", "a", "s0", "eps", "passes", "max_stress", "max_triangles"},
+    "measures": {"layers", "slices", "subsample"},
+}
+
+
+def _int(key, v, lo=None):
+    if isinstance(v, bool) or not isinstance(v, int):
+        raise SceneError(f"{key} must be an integer, got {v!r}")
+    if lo is not None and v < lo:
+        raise SceneError(f"{key} must be >= {lo}, got {v}")
+    return v
+
+
+def _num(key, v, positive=True):
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        raise SceneError(f"{key} must be a number, got {v!r}")
+    v = float(v)
+    if v != v or v in (float("inf"), float("-inf")):
+        raise SceneError(f"{key} must be finite, got {v!r}")
+    if positive and v <= 0:
+        raise SceneError(f"{key} must be > 0, got {v}")
+    return v
+
+
+def _frac(key, v):
+    try:
+        if isinstance(v, float):
+            return Fraction(repr(v))
+        return Fraction(v)
+    except (TypeError, ValueError, ZeroDivisionError):
+        raise SceneError(f"{key} must be a number or 'num/den', got {v!r}") from None
+
+
+@dataclass
+class Scene:
+    """A validated scene (see the module docstring for the file keys)."""
+
+    nx: int = 10
+    ny: int = 10
+    pattern: str = "/"
+    width: int | None = None
+    height: int | None = None
+    triangles: list | None = None
+    seed: int = 0
+    iterations: int = 1000
+    removal: bool = True
+    falling: bool = True
+    replenishment: bool = True
+    fracture: bool = True
+    m: float = DEFAULT_M
+    a: float = DEFAULT_A
+    s0: float = 1.0
+    eps: Fraction = field(default_factory=lambda: Fraction(1, 10**6))
+    passes: int | None = None
+    max_stress: float | None = None
+    max_triangles: int | None = None
+    layers: int = 20
+    slices: int = 20
+    subsample: tuple = (Fraction(1, 10), Fraction(6, 10))
+
+    def __post_init__(self):
+        self.validate()
+
+    # -------------------------------------------------------------- validation
+    def validate(self):
+        _int("sample.nx", self.nx, 2)
+        _int("sample.ny", self.ny, 1)
+        if self.pattern not in PATTERNS:
+            raise SceneError(f"sample.pattern must be '/' or '\\\\', got {self.pattern!r}")
+        if self.triangles is not None:
+            if self.width is None or self.height is None:
+                raise SceneError("a hand-made sample (sample.triangles) needs sample.width and sample.height")
+        if self.width is not None:
+            _int("sample.width", self.width, 2)
+        if self.height is not None:
+            _int("sample.height", self.height, 1)
+        _int("run.seed", self.seed, 0)
+        _int("run.iterations", self.iterations, 0)
+        for k in ("removal", "falling", "replenishment", "fracture"):
+            if not isinstance(getattr(self, k), bool):
+                raise SceneError(f"effects.{k} must be true or false, got {getattr(self, k)!r}")
+        self.m = _num("fracture.m", self.m)
+        self.a = _num("fracture.a", self.a, positive=False)
+        if self.a < 0:
+            raise SceneError(f"fracture.a must be >= 0, got {self.a}")
+        self.s0 = _num("fracture.s0", self.s0)
+        self.eps = _frac("fracture.eps", self.eps)
+        if not 0 <= self.eps < 1:
+            raise SceneError(f"fracture.eps must be in [0, 1), got {self.eps}")
+        if self.passes is not None:
+            _int("fracture.passes", self.passes, 0)
+        if self.max_stress is not None:
+            self.max_stress = _num("fracture.max_stress", self.max_stress)
+        if self.max_triangles is not None:
+            _int("fracture.max_triangles", self.max_triangles, 1)
+        _int("measures.layers", self.layers, 1)
+        _int("measures.slices", self.slices, 1)
+        lo, hi = (_frac("measures.subsample", v) for v in self.subsample)
+        if not 0 <= lo < hi <= 1:
+            raise SceneError(f"measures.subsample must be two fractions 0 <= lo < hi <= 1, got {self.subsample!r}")
+        self.subsample = (lo, hi)
+
+    # ---------------------------------------------------------------- reading
+    @classmethod
+    def from_dict(cls, d, **overrides):
+        """A scene from nested sections (as in the TOML file), then *overrides* (field=value)."""
+        if not isinstance(d, dict):
+            raise SceneError("a scene must be a table of sections")
+        kw = {}
+        for sec, body in d.items():
+            if sec not in _SECTIONS:
+                raise SceneError(f"unknown section [{sec}] (known sections: {', '.join(sorted(_SECTIONS))})")
+            if not isinstance(body, dict):
+                raise SceneError(f"[{sec}] must be a table")
+            for key, val in body.items():
+                if key not in _SECTIONS[sec]:
+                    raise SceneError(f"unknown key '{sec}.{key}' (known keys: {', '.join(sorted(_SECTIONS[sec]))})")
+                kw[key] = val
+        for k, v in overrides.items():
+            if v is not None:
+                kw[k] = v
+        if "subsample" in kw:
+            v = kw["subsample"]
+            if not isinstance(v, (list, tuple)) or len(v) != 2:
+                raise SceneError("measures.subsample must be a list of two fractions [lo, hi]")
+            kw["subsample"] = tuple(v)
+        return cls(**kw)
+
+    @classmethod
+    def from_toml(cls, path, **overrides):
+        """Read a TOML scene file."""
+        path = Path(path)
+        try:
+            raw = tomllib.loads(path.read_text())
+        except FileNotFoundError:
+            raise SceneError(f"scene file {path} does not exist") from None
+        except (OSError, UnicodeDecodeError) as exc:
+            raise SceneError(f"cannot read scene file {path}: {exc}") from None
+        except tomllib.TOMLDecodeError as exc:
+            raise SceneError(f"scene file {path} is not valid TOML: {exc}") from None
+        return cls.from_dict(raw, **overrides)
+
+    def to_dict(self):
+        """Nested sections, ready for TOML or JSON (fractions as 'num/den')."""
+
+        def enc(v):
+            if isinstance(v, Fraction):
+                return f"{v.numerator}/{v.denominator}"
+            if isinstance(v, tuple):
+                return [enc(x) for x in v]
+            return v
+
+        out = {}
+        for sec, keys in _SECTIONS.items():
+            body = {}
+            for k in sorted(keys):
+                v = getattr(self, k)
+                if v is not None:
+                    body[k] = enc(v)
+            out[sec] = body
+        if self.triangles is None:
+            for k in ("triangles", "width", "height"):
+                out["sample"].pop(k, None)
+        else:
+            out["sample"]["triangles"] = [
+                {kk: (enc_pt(vv) if kk in ("p", "q", "r") else vv) for kk, vv in t.items()} for t in self.triangles
+            ]
+        return out
+
+    def replace(self, **changes):
+        return dataclasses.replace(self, **changes)
+
+    # --------------------------------------------------------------- building
+    @property
+    def W(self):
+        return self.width if self.triangles is not None else self.nx
+
+    @property
+    def H(self):
+        return self.height if self.triangles is not None else self.ny
+
+    def build_state(self):
+        """The starting state: the solid array (R5) or the hand-made triangles, validated."""
+        if self.triangles is None:
+            return State.solid(self.nx, self.ny, self.pattern)
+        pts, ids = [], []
+        for i, t in enumerate(self.triangles):
+            if not isinstance(t, dict) or not {"p", "q", "r"} <= set(t) or set(t) - {"p", "q", "r", "id"}:
+                raise SceneError(f"sample.triangles[{i}] must be a table with keys p, q, r (and optionally id)")
+            pts.append((t["p"], t["q"], t["r"]))
+            ids.append(t.get("id"))
+        if all(i is None for i in ids):
+            ids = None
+        elif any(i is None for i in ids):
+            raise SceneError("sample.triangles: give an id to every triangle or to none")
+        return build_hand_made(self.width, self.height, pts, ids=ids)
+
+    def build_simulation(self, *, events=False, tape=False, reporters=()):
+        """A Simulation with the effects this scene switches on."""
+        from triclast.effects import Falling, Removal, Replenishment
+        from triclast.simulation import Simulation
+
+        effects = []
+        if self.removal:
+            effects.append(Removal())
+        if self.falling:
+            effects.append(Falling())
+        if self.replenishment:
+            effects.append(Replenishment(self.pattern))
+        if self.fracture:
+            try:
+                from triclast.effects.fracture import Fracture
+            except ImportError:  # pragma: no cover - fracture not built
+                Fracture = None
+            if Fracture is not None:
+                effects.append(
+                    Fracture(
+                        m=self.m,
+                        a=self.a,
+                        s0=self.s0,
+                        eps=self.eps,
+                        max_passes=self.passes,
+                        max_stress=self.max_stress,
+                        max_triangles=self.max_triangles,
+                    )
+                )
+        return Simulation(self.build_state(), seed=self.seed, effects=effects, reporters=reporters, events=events, tape=tape)
+
+
+def enc_pt(p):
+    return [f"{Fraction(v).numerator}/{Fraction(v).denominator}" if not isinstance(v, int) else v for v in p]
+
+
+def load_scene(path=None, **overrides):
+    """A scene from a TOML file (or the defaults when *path* is None), with overrides."""
+    if path is None:
+        return Scene.from_dict({}, **overrides)
+    return Scene.from_toml(path, **overrides)
+
+
+def _point(name, p):
+    if not isinstance(p, (list, tuple)) or len(p) != 2:
+        raise SceneError(f"{name} must be a pair [x, y], got {p!r}")
+    try:
+        return dyadic.parse(p[0]), dyadic.parse(p[1])
+    except ValueError as exc:
+        raise SceneError(f"{name}: {exc}") from None
+
+
+def build_hand_made(width, height, triangles, ids=None, generations=None, validate=True):
+    """A State from a list of triangles ((Px, Py), (Qx, Qy), (Rx, Ry)).
+
+    Coordinates may be ints, 'num/den' strings, dyadic decimals or
+    Fractions.  Each triangle is checked (right isosceles with the right
+    angle at P, counter-clockwise, a generation of the model, dyadic,
+    y >= 0) and so is every pair (no overlapping interiors, images across
+    the wrap-around included); an error names the triangle or the pair.
+    The right-angle vertex is normalised into [0, W) (R3).
+    """
+    if isinstance(width, bool) or not isinstance(width, int) or width < 2:
+        raise SceneError(f"width must be an integer >= 2 (R3), got {width!r}")
+    if isinstance(height, bool) or not isinstance(height, int) or height < 1:
+        raise SceneError(f"height must be an integer >= 1, got {height!r}")
+    if ids is not None:
+        if len(ids) != len(triangles):
+            raise SceneError("ids and triangles differ in number")
+        seen = set()
+        for i in ids:
+            if isinstance(i, bool) or not isinstance(i, int) or i < 0:
+                raise SceneError(f"triangle id {i!r} is not a non-negative integer")
+            if i in seen:
+                raise SceneError(f"triangle id {i} appears twice")
+            seen.add(i)
+    exact = []
+    for k, tri in enumerate(triangles):
+        name = f"triangle {ids[k] if ids is not None else k}"
+        if not isinstance(tri, (list, tuple)) or len(tri) != 3:
+            raise SceneError(f"{name} must be three points (P, Q, R)")
+        exact.append([_point(f"{name} {v}", p) for v, p in zip("PQR", tri)])
+    bits = 0
+    for pts in exact:
+        for x, y in pts:
+            bits = max(bits, dyadic.denominator_bits(x), dyadic.denominator_bits(y))
+    state = State(width, height, scale=bits)
+    order = sorted(range(len(exact)), key=lambda k: ids[k]) if ids is not None else range(len(exact))
+    for k in order:
+        name = f"triangle {ids[k] if ids is not None else k}"
+        c = tuple(dyadic.to_scaled(v, bits) for pt in exact[k] for v in pt)
+        why = shape_error(c)
+        if why:
+            raise SceneError(f"{name}: {why}")
+        if min(c[1], c[3], c[5]) < 0:
+            raise SceneError(f"{name}: it reaches below the floor y = 0")
+        r = generation(c, bits)
+        if generations is not None and generations[k] != r:
+            raise SceneError(f"{name}: generation {generations[k]} does not match its leg (generation {r})")
+        state.add(c, r, tid=ids[k] if ids is not None else None)
+    if validate:
+        for t in state:
+            s = t.s
+            for b, ox in state.neighbours((s[0], s[2], s[1], s[3])):
+                if (b.id > t.id or (b is t and ox > 0)) and overlaps(s, b.s, ox):
+                    if b is t:
+                        raise SceneError(f"triangle {t.id} overlaps its own wrap-around image (W is too small)")
+                    raise SceneError(f"triangles {t.id} and {b.id} overlap (their interiors intersect)")
+    state.compact()
+    return state
