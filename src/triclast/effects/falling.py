@@ -180,6 +180,8 @@ class Falling:
             if drop2:
                 self._move(t, D, drop2)
                 moves += 1
+                if moves > self.max_moves:
+                    self._runaway(t)
             if t.s[2] == 0:
                 cons = (FLOOR, FLOOR, FLOOR)
                 break
@@ -199,13 +201,17 @@ class Falling:
                     cons = (cd, c1, c2) if first == L else (cd, c2, c1)
                     break
             moves += 1
+            if moves > self.max_moves:
+                self._runaway(t)
             if t.s[2] == 0:
                 cons = (FLOOR, FLOOR, FLOOR)
                 break
-            if moves > self.max_moves:
-                raise RunawayError(f"triangle {t.id} made more than {self.max_moves} moves in one application of the rule (R8 guard)")
         self.state.reindex(t)
         return cons
+
+    def _runaway(self, t):
+        self.state.reindex(t)
+        raise RunawayError(f"triangle {t.id} made more than {self.max_moves} moves in one application of the rule (R8 guard)")
 
     # ------------------------------------------------------------ settling R11
     def settle(self):
@@ -228,9 +234,16 @@ class Falling:
         self._ct = None
 
     def record_all(self):
-        """Record constraints of every triangle in ascending id order (start of R12)."""
+        """Record constraints of every triangle in ascending id order (start of R12).
+
+        Triangles that already hold constraints (a state read back from a
+        file) or wait on the unstable list keep what they have, so that a
+        resumed run vacates exactly as the uninterrupted one would.
+        """
         st = self.state
         for t in list(st):
+            if t.cons is not None or t.id in st.queued:
+                continue
             cons = self.blocked(t)
             if cons is None:
                 st.push(t.id)

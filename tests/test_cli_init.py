@@ -1,0 +1,88 @@
+"""The command line: `triclast init` outputs, determinism, and clear errors."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from triclast.cli import main
+
+
+def run_cli(*args):
+    return subprocess.run([sys.executable, "-m", "triclast", *args], capture_output=True, text=True)
+
+
+def test_init_writes_complete_folder(tmp_path):
+    out = tmp_path / "run"
+    assert main(["init", "--seed", "1", "--iterations", "40", "--nx", "5", "--ny", "5", "--out", str(out), "--quiet", "--tape"]) == 0
+    names = {p.name for p in out.iterdir()}
+    assert {"run.json", "state.json", "layers.csv", "summary.json", "scene.json", "tape.csv",
+            "fig01_solid_array.png", "fig02_loose_sample.png"} <= names
+    assert json.loads((out / "run.json").read_text())["status"] == "complete"
+    rows = (out / "layers.csv").read_text().splitlines()
+    assert len(rows) == 1 + 41 and rows[0].startswith("iteration,triangles,subsample_void_ratio,layer_01")
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["iterations"] == 40 and "/" in summary["subsample_void_ratio"]
+
+
+def test_init_is_byte_identical_for_the_same_seed(tmp_path):
+    for name in ("a", "b"):
+        assert main(["init", "--seed", "4", "--iterations", "30", "--nx", "4", "--ny", "4", "--out", str(tmp_path / name), "--quiet"]) == 0
+    for f in ("state.json", "layers.csv", "scene.json"):
+        assert (tmp_path / "a" / f).read_bytes() == (tmp_path / "b" / f).read_bytes()
+
+
+def test_init_from_scene_file(tmp_path):
+    scene = tmp_path / "s.toml"
+    scene.write_text('[sample]\nnx = 4\nny = 3\npattern = "\\\\"\n[run]\nseed = 2\niterations = 10\n')
+    out = tmp_path / "o"
+    assert main(["init", str(scene), "--out", str(out), "--quiet"]) == 0
+    assert json.loads((out / "scene.json").read_text())["sample"]["pattern"] == "\\"
+
+
+@pytest.mark.parametrize("args,needle", [
+    (["--nx", "1"], "sample.nx must be >= 2"),
+    (["--iterations", "-5"], "run.iterations must be >= 0"),
+    (["--seed", "zero"], "--seed must be an integer"),
+    (["/no/such/scene.toml"], "does not exist"),
+])
+def test_init_bad_input_one_line_exit_2_no_folder(tmp_path, args, needle):
+    out = tmp_path / "never"
+    r = run_cli("init", *args, "--out", str(out))
+    assert r.returncode == 2
+    assert needle in r.stderr
+    assert "Traceback" not in r.stderr and len(r.stderr.strip().splitlines()) == 1
+    assert not out.exists()
+
+
+def test_init_unknown_key_names_the_key(tmp_path):
+    scene = tmp_path / "bad.toml"
+    scene.write_text("[sample]\nnxx = 4\n")
+    r = run_cli("init", str(scene), "--out", str(tmp_path / "o"))
+    assert r.returncode == 2 and "unknown key 'sample.nxx'" in r.stderr
+
+
+def test_init_refuses_non_empty_folder(tmp_path):
+    (tmp_path / "x").mkdir()
+    (tmp_path / "x" / "keep.txt").write_text("mine")
+    r = run_cli("init", "--iterations", "1", "--out", str(tmp_path / "x"))
+    assert r.returncode == 2 and "not empty" in r.stderr
+    assert (tmp_path / "x" / "keep.txt").read_text() == "mine"
+
+
+def test_init_interrupted_is_marked_and_keeps_state(tmp_path, monkeypatch):
+    from triclast.simulation import Simulation
+
+    real = Simulation.initialise
+
+    def interrupted(self, n, progress=None):
+        real(self, 3)
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(Simulation, "initialise", interrupted)
+    out = tmp_path / "o"
+    assert main(["init", "--iterations", "50", "--nx", "4", "--ny", "4", "--out", str(out), "--quiet"]) == 130
+    run = json.loads((out / "run.json").read_text())
+    assert run["status"] == "interrupted"
+    assert (out / "state.json").exists() and not (out / "summary.json").exists()
