@@ -75,6 +75,12 @@ class SpatialIndex:
             self._tree.insert(tid, box)
             self._boxes[tid] = box
 
+    def extend_reach(self, reach):
+        """Allow stored boxes to stick out of [0, W] by *reach* (legs longer than 1)."""
+        if reach > self._hi - self.width:
+            self._lo = -reach
+            self._hi = self.width + reach
+
     def shifts(self, x0, x1):
         """The shifts j for which [x0 - jW, x1 - jW] can meet a stored box."""
         w = self.width

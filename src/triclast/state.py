@@ -202,6 +202,9 @@ class State:
         self.next_id = tid + 1
         if r is None:
             r = generation(c, self.scale)
+        if r < 0:
+            # legs longer than d0 reach further than one unit from P
+            self.index.extend_reach(2.0 ** ((1 - r) // 2))
         k = c[0] // self.Wsc
         if k:
             c = translate(c, -k * self.Wsc, 0)
