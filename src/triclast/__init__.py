@@ -21,6 +21,18 @@ from triclast.errors import (  # noqa: E402
 )
 from triclast.state import FLOOR, State, Tri  # noqa: E402
 from triclast.simulation import Reporter, Simulation  # noqa: E402
+from triclast.scene import Scene, load_scene  # noqa: E402
+from triclast.api import (  # noqa: E402
+    compress,
+    fall_one,
+    hand_made,
+    iterate,
+    new_simulation,
+    one_pass,
+    remove_one,
+    settle,
+    solid,
+)
 
 __all__ = [
     "__version__",
@@ -36,4 +48,15 @@ __all__ = [
     "PrecisionError",
     "InvariantError",
     "RunawayError",
+    "Scene",
+    "load_scene",
+    "solid",
+    "hand_made",
+    "new_simulation",
+    "remove_one",
+    "fall_one",
+    "settle",
+    "iterate",
+    "one_pass",
+    "compress",
 ]

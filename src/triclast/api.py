@@ -1,0 +1,390 @@
+"""A small convenience layer for notebooks: build, switch effects on, step.
+
+Everything here is a thin wrapper over :class:`~triclast.state.State`,
+:class:`~triclast.simulation.Simulation` and the effects; the names are
+exported from :mod:`triclast` itself.
+
+- build: :func:`solid`, :func:`hand_made`, :func:`new_simulation`;
+- step: :func:`remove_one` (one removal), :func:`fall_one` (one entry of
+  the unstable list, R11), :func:`settle`, :func:`iterate` (N
+  initialisation iterations, R12), :func:`one_pass` and :func:`compress`
+  (fracture passes, R17-R18).
+
+Inspecting is :mod:`triclast.inspect`, drawing :mod:`triclast.plot`.
+
+Examples
+--------
+>>> import triclast
+>>> sim = triclast.new_simulation(triclast.solid(4, 4), seed=2)
+>>> triclast.remove_one(sim), list(sim.state.unstable)   # R10 lists what rested on it
+(8, [16, 18])
+>>> print(triclast.fall_one(sim))                        # R11, one entry of the list
+triangle 16 does not move; it rests on D 9, L 9, R 9
+>>> triclast.settle(sim), triclast.iterate(sim, 5).iteration
+(0, 5)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+
+from triclast.errors import SceneError
+from triclast.kernel.sweep import DIRECTION_NAMES
+
+__all__ = [
+    "solid",
+    "hand_made",
+    "new_simulation",
+    "remove_one",
+    "fall_one",
+    "Fall",
+    "settle",
+    "iterate",
+    "one_pass",
+    "compress",
+    "EFFECTS",
+]
+
+#: the effect names :func:`new_simulation` understands, in the order a simulation runs them
+EFFECTS = ("removal", "falling", "replenishment", "fracture")
+
+
+def solid(nx=10, ny=10, pattern="/"):
+    """The solid array of R5: nx x ny unit squares, each split in two by *pattern*.
+
+    Examples
+    --------
+    >>> st = solid(3, 2)
+    >>> len(st), st.W, st.H
+    (12, 3, 2)
+    """
+    from triclast.state import State
+
+    return State.solid(nx, ny, pattern)
+
+
+def hand_made(width, height, triangles, ids=None):
+    """A state from triangles given by hand, each ((Px, Py), (Qx, Qy), (Rx, Ry)).
+
+    Coordinates may be ints, Fractions, dyadic decimals ("0.75") or
+    "num/den" strings; every triangle and every pair is checked (see
+    :func:`triclast.scene.build_hand_made`).
+
+    Examples
+    --------
+    >>> st = hand_made(4, 3, [((2, 0), (2, 1), (1, 0)), (("5/2", 2), ("5/2", 3), ("3/2", 2))])
+    >>> len(st), st.scale, st[1].vertices()[0]
+    (2, 1, (Fraction(5, 2), Fraction(2, 1)))
+    """
+    from triclast.scene import build_hand_made
+
+    return build_hand_made(width, height, triangles, ids=ids)
+
+
+def _effect(name, pattern, fracture):
+    from triclast.effects import Falling, Removal, Replenishment
+
+    if name == "removal":
+        return Removal()
+    if name == "falling":
+        return Falling()
+    if name == "replenishment":
+        return Replenishment(pattern)
+    if name == "fracture":
+        from triclast.effects.fracture import Fracture
+        from triclast.scene import DEFAULT_A, DEFAULT_M
+
+        kw = {"m": DEFAULT_M, "a": DEFAULT_A}
+        kw.update(fracture or {})
+        return Fracture(**kw)
+    raise SceneError(f"unknown effect {name!r} (known effects: {', '.join(EFFECTS)})")
+
+
+def new_simulation(sample=None, *, seed=0, effects=("removal", "falling", "replenishment"), fracture=None,
+                   pattern="/", draws=None, reporters=(), events=True, tape=False):
+    """A simulation of a state or a scene, with the effects you switch on.
+
+    Parameters
+    ----------
+    sample : State, Scene, str, Path, dict or None
+        A state (used as it is: the simulation changes it), a
+        :class:`~triclast.scene.Scene`, a scene file (TOML) or a scene as
+        a dict; None is the default 10 x 10 solid array.  A scene brings
+        its own seed and effects: *seed*, *effects* and *fracture* are
+        then ignored.
+    seed : int
+        Seed of the contract stream (R14).
+    effects : sequence of str or effect objects
+        Any of "removal", "falling", "replenishment", "fracture" (or
+        effect instances); they always run in the contract's order.
+    fracture : dict, optional
+        Keyword arguments of :class:`~triclast.effects.fracture.Fracture`
+        (m, a, s0, eps, max_passes, max_stress, max_triangles); m and a
+        default to the scene defaults.
+    pattern : {"/", "\\\\"}
+        The split pattern of replenishment rows.
+    draws : sequence of float or int, optional
+        Script the random draws instead of seeding the stream (floats u
+        that are multiples of 2**-53, or 53-bit integers): handy to force
+        a diagonal choice in a hand-made scene.
+    reporters : sequence of Reporter
+        E.g. :class:`triclast.reporters.LayerProfile` to record the
+        porosity profile after every iteration.
+    events, tape : bool
+        Keep the event log (moves, rests, removals; on by default here,
+        :func:`fall_one` reports moves from it) and the tape of draws.
+
+    Returns
+    -------
+    Simulation
+
+    Examples
+    --------
+    >>> sim = new_simulation(solid(3, 3), seed=4)
+    >>> [e.name for e in sim.effects]
+    ['removal', 'falling', 'replenishment']
+    >>> sim = new_simulation(hand_made(4, 4, [((2, 2), (2, 3), (1, 2))]), effects=["falling"], draws=[0.75])
+    >>> sim.state.push(0); settle(sim)
+    1
+    >>> sim.state[0].vertices()
+    ((Fraction(2, 1), Fraction(0, 1)), (Fraction(2, 1), Fraction(1, 1)), (Fraction(1, 1), Fraction(0, 1)))
+    """
+    from pathlib import Path
+
+    from triclast.rng import ReplayStream
+    from triclast.scene import Scene, load_scene
+    from triclast.simulation import Simulation
+    from triclast.state import State
+
+    if sample is None:
+        sample = Scene(fracture=False)
+    if isinstance(sample, (str, Path)):
+        sample = load_scene(sample)
+    if isinstance(sample, dict):
+        sample = Scene.from_dict(sample)
+    if isinstance(sample, Scene):
+        sim = sample.build_simulation(events=events, tape=tape, reporters=reporters)
+        if draws is not None:
+            raise SceneError("draws= scripts a hand-built simulation; a scene brings its own seed")
+        return sim
+    if not isinstance(sample, State):
+        raise SceneError(f"new_simulation() needs a State, a Scene, a scene file or a dict, got {type(sample).__name__}")
+    objs = [e if not isinstance(e, str) else _effect(e, pattern, fracture) for e in effects]
+    stream = ReplayStream(list(draws), tape=tape) if draws is not None else None
+    return Simulation(sample, seed=seed, stream=stream, effects=objs, reporters=reporters, events=events, tape=tape)
+
+
+@dataclass
+class Fall:
+    """What one application of the kinematic rule did (see :func:`fall_one`).
+
+    Attributes
+    ----------
+    id : int
+    start, end : tuple of 3 points
+        P, Q, R before and after, exact Fractions.
+    moves : list of (str, Fraction)
+        Each move as (direction "D", "L" or "R", vertical drop s).
+    constraints : tuple of 3 int
+        What was recorded (D, L, R), FLOOR = -1 (R9).
+    draws : int
+        Random draws the rule took (one per diagonal decision, R8).
+    """
+
+    id: int
+    start: tuple
+    end: tuple
+    moves: list
+    constraints: tuple
+    draws: int
+
+    @property
+    def drop(self):
+        """Total vertical drop (a Fraction)."""
+        return sum((s for _, s in self.moves), Fraction(0))
+
+    def __str__(self):
+        from triclast.inspect import _who, fmt_point
+
+        cons = ", ".join(f"{n} {_who(c)}" for n, c in zip(DIRECTION_NAMES, self.constraints))
+        if not self.moves:
+            return f"triangle {self.id} does not move; it rests on {cons}"
+        path = ", ".join(f"{d} {s}" for d, s in self.moves)
+        return (f"triangle {self.id} moves {path}: P {fmt_point(self.start[0])} -> {fmt_point(self.end[0])}; "
+                f"it rests on {cons}")
+
+
+def _falling(sim):
+    f = sim.effect("falling")
+    if f is None:
+        raise SceneError("this simulation has no falling effect")
+    return f
+
+
+def fall_one(sim, tid=None):
+    """Process one entry of the unstable list exactly as R11 does; or apply the rule to *tid* now.
+
+    Parameters
+    ----------
+    sim : Simulation
+        It needs the falling effect.
+    tid : int, optional
+        None takes the first entry of the unstable list (skipping ids that
+        no longer exist, as R11 does).  An id applies R11's step to that
+        triangle at once, out of the contract's order (by hand): it stays
+        on the unstable list if it was there.
+
+    Returns
+    -------
+    Fall or None
+        None when the unstable list is empty.
+
+    Examples
+    --------
+    A triangle above another's hypotenuse: it drops 1 onto the top corner,
+    u = 0.75 >= 0.5 tries R first (blocked by that corner), then L slides
+    it down the slope to the floor.
+
+    >>> sim = new_simulation(hand_made(4, 4, [((1, 0), (1, 1), (0, 0)), ((1, 2), (1, 3), (0, 2))]),
+    ...                      effects=["falling"], draws=[0.75])
+    >>> sim.state.push(1)
+    >>> f = fall_one(sim); f.moves, f.constraints, f.draws
+    ([('D', Fraction(1, 1)), ('L', Fraction(1, 1))], (-1, -1, -1), 1)
+    >>> fall_one(sim) is None
+    True
+    """
+    falling = _falling(sim)
+    st = sim.state
+    if tid is None:
+        while st.unstable:
+            tid = st.pop()
+            if tid in st:
+                break
+        else:
+            return None
+    t = st[tid]
+    start = t.vertices()
+    drawn = sim.stream.drawn
+    log = falling.events
+    own = log is None
+    if own:
+        # borrow a log for this one application: the moves are what the caller asked for
+        falling.events = log = []
+    n0 = len(log)
+    falling.invalidate()
+    try:
+        cons = falling.blocked(t)
+        if cons is None:
+            st.vacate(tid)
+            cons = falling.apply_rule(t)
+        st.record(t, cons)
+        if not own:
+            log.append(("rest", tid, cons))
+    finally:
+        falling.invalidate()
+        if own:
+            falling.events = None
+    moves = [(DIRECTION_NAMES[e[2]], Fraction(e[3], 1 << e[4])) for e in log[n0:] if e[0] == "move"]
+    return Fall(tid, start, t.vertices(), moves, cons, sim.stream.drawn - drawn)
+
+
+def remove_one(sim, tid=None):
+    """One removal: the random one of R12 (a draw), or triangle *tid* by hand (no draw).
+
+    Either way the removed triangle is vacated first (R10): whatever
+    rested on it goes on the unstable list.  Nothing falls until you
+    settle.
+
+    Returns
+    -------
+    int or None
+        The id removed (None for an empty sample).
+
+    Examples
+    --------
+    Triangle 10 recorded 4, whose top corner pokes into its lower edge
+    (R9 records the smallest of its blockers, 4 and 5):
+
+    >>> sim = new_simulation(solid(3, 3), seed=0)
+    >>> remove_one(sim, 4), list(sim.state.unstable)
+    (4, [10])
+    """
+    st = sim.state
+    if tid is None:
+        removal = sim.effect("removal")
+        if removal is None:
+            raise SceneError("this simulation has no removal effect: give the id to remove")
+        sim.start()
+        return removal.apply()
+    if tid not in st:
+        raise KeyError(f"there is no triangle {tid} in this state")
+    sim.start()
+    st.vacate(tid)
+    st.remove(tid)
+    if sim.events is not None:
+        sim.events.append(("remove", tid))
+    f = sim.effect("falling")
+    if f is not None:
+        f.invalidate()
+    return tid
+
+
+def settle(sim):
+    """Settle the unstable list (R11); returns the number of moves made.
+
+    Examples
+    --------
+    A triangle held above another's hypotenuse: D onto its corner, then
+    L (u = 0.25 < 0.5) down the slope to the floor, two moves.
+
+    >>> sim = new_simulation(hand_made(4, 4, [((1, 0), (1, 1), (0, 0)), ((1, 2), (1, 3), (0, 2))]),
+    ...                      effects=["falling"], draws=[0.25])
+    >>> settle(sim), len(sim.state.unstable), sim.state[1].vertices()[0]
+    (2, 0, (Fraction(0, 1), Fraction(0, 1)))
+    """
+    falling = _falling(sim)
+    before = falling.moves
+    sim.start()
+    sim.settle()
+    return falling.moves - before
+
+
+def iterate(sim, n=1):
+    """Run *n* initialisation iterations (R12: removal, settle, replenishment); returns *sim*.
+
+    Examples
+    --------
+    >>> iterate(new_simulation(solid(4, 4), seed=1), 10).iteration
+    10
+    """
+    sim.initialise(n)
+    return sim
+
+
+def one_pass(sim):
+    """One fracture pass (R17), settled and booked (R18); returns its summary.
+
+    The summary holds ``pass``, ``stress``, ``n``, ``fractures``,
+    ``triangles``, ``level_complete`` and ``first``.
+
+    Examples
+    --------
+    >>> sim = new_simulation(solid(3, 3), seed=0, effects=["falling", "fracture"])
+    >>> s = one_pass(sim); s["pass"], s["first"], s["fractures"], s["triangles"]
+    (1, True, 1, 19)
+    """
+    sim.compress(passes=1)
+    return sim.effect("fracture").history[-1]
+
+
+def compress(sim, passes=None):
+    """Run fracture passes until *passes* ran or a stop rule holds; returns why it stopped.
+
+    Examples
+    --------
+    >>> sim = new_simulation(solid(3, 3), seed=0, effects=["falling", "fracture"], fracture={"max_triangles": 30})
+    >>> compress(sim), len(sim.state) >= 30
+    ('triangles', True)
+    """
+    return sim.compress(passes=passes)

@@ -1,0 +1,657 @@
+"""Looking inside a state: one triangle, its neighbours, why it cannot fall, its contacts.
+
+Everything here is exact and read-only: the answers are Fractions and
+ids, computed by the same kernel the engine uses
+(:meth:`triclast.effects.falling.Falling.maxfall` for falls,
+:mod:`triclast.kernel.contact` for the contacts of R15), and nothing in
+the state or the simulation changes when you ask.  Every function takes
+a :class:`~triclast.state.State` or a
+:class:`~triclast.simulation.Simulation` (its state is used).
+
+Examples
+--------
+A triangle resting with its right-angle corner on the top of another's
+hypotenuse (``hand_made`` ids are 0, 1 in the order given):
+
+>>> from triclast.scene import build_hand_made
+>>> st = build_hand_made(4, 4, [((2, 0), (2, 1), (1, 0)), ((2, 1), (2, 2), (1, 1))])
+>>> print(why_blocked(st, 1))
+triangle 1 can fall: D blocked by 0; L falls 1 to the floor; R blocked by 0
+>>> [str(s) for s in sweeps(st, 1)]
+['D: blocked by 0 at (2, 1)', 'L: falls 1 to the floor at (0, 0)-(1, 0)', 'R: blocked by 0 at (2, 1)']
+>>> [(c.id, c.kind) for c in contacts(st, 1)]
+[(0, 'corner-corner')]
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+
+from triclast.kernel.contact import EPS, contact_kind, margin, sqdist_ratio, support_test
+from triclast.kernel.sweep import DIRECTION_NAMES, DISPLACEMENT, enter2
+from triclast.state import FLOOR
+
+__all__ = [
+    "TriangleInfo",
+    "Sweep",
+    "Contact",
+    "Neighbour",
+    "triangle",
+    "constraints",
+    "dependents",
+    "neighbours",
+    "sweep",
+    "sweeps",
+    "why_blocked",
+    "contacts",
+    "coordination",
+    "coordination_numbers",
+    "contact_graph",
+    "describe",
+    "fmt_point",
+]
+
+
+# ------------------------------------------------------------------ helpers
+def _state(obj):
+    return getattr(obj, "state", obj)
+
+
+def _eps(obj, eps):
+    """The tolerance asked for, else the simulation's fracture eps, else R15's default."""
+    if eps is not None:
+        return Fraction(eps)
+    effect = getattr(obj, "effect", None)
+    fr = effect("fracture") if effect is not None else None
+    return getattr(fr, "eps", EPS) if fr is not None else EPS
+
+
+def _direction(d):
+    if isinstance(d, str):
+        try:
+            return DIRECTION_NAMES.index(d.upper())
+        except ValueError:
+            raise ValueError(f"direction must be one of D, L, R (or 0, 1, 2), got {d!r}") from None
+    if d not in (0, 1, 2):
+        raise ValueError(f"direction must be one of D, L, R (or 0, 1, 2), got {d!r}")
+    return d
+
+
+def _tri(state, tid):
+    try:
+        return state[tid]
+    except KeyError:
+        raise KeyError(f"there is no triangle {tid} in this state") from None
+
+
+def _fq(v):
+    return str(v.numerator) if v.denominator == 1 else f"{v.numerator}/{v.denominator}"
+
+
+def fmt_point(p):
+    """A point of exact Fractions as short text.
+
+    Examples
+    --------
+    >>> fmt_point((Fraction(1, 2), Fraction(3)))
+    '(1/2, 3)'
+    """
+    return f"({_fq(Fraction(p[0]))}, {_fq(Fraction(p[1]))})"
+
+
+def _who(b):
+    return "the floor" if b == FLOOR else str(b)
+
+
+def _falling(state):
+    """A fresh Falling on *state*: a simulation's own one keeps a candidate cache we must not disturb."""
+    from triclast.effects.falling import Falling
+
+    class _Host:
+        pass
+
+    host = _Host()
+    host.state, host.stream, host.events = state, None, None
+    f = Falling()
+    f.attach(host)
+    return f
+
+
+def _pts(c, ox=0, oy=0):
+    return [(c[0] + ox, c[1] + oy), (c[2] + ox, c[3] + oy), (c[4] + ox, c[5] + oy)]
+
+
+def _on_segment(p, a, b):
+    cr = (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0])
+    if cr:
+        return False
+    dot = (p[0] - a[0]) * (b[0] - a[0]) + (p[1] - a[1]) * (b[1] - a[1])
+    return 0 <= dot <= (b[0] - a[0]) ** 2 + (b[1] - a[1]) ** 2
+
+
+def _touching_set(p1, p2):
+    """The common points of two closed triangles whose interiors are disjoint: () or 1 or 2 end points.
+
+    Their intersection is convex, and a proper crossing of two edges would
+    make the interiors overlap, so its end points are vertices of one lying
+    on the boundary of the other.
+    """
+    found = []
+    for pts, other in ((p1, p2), (p2, p1)):
+        edges = ((other[0], other[1]), (other[1], other[2]), (other[2], other[0]))
+        for p in pts:
+            if p not in found and any(_on_segment(p, a, b) for a, b in edges):
+                found.append(p)
+    if len(found) <= 2:
+        return tuple(sorted(found))
+    # collinear points of one segment: keep its two ends
+    found.sort()
+    return (found[0], found[-1])
+
+
+def _frac_pts(points, den):
+    return tuple((Fraction(x, den), Fraction(y, den)) for x, y in points)
+
+
+# ------------------------------------------------------------ one triangle
+@dataclass(frozen=True)
+class TriangleInfo:
+    """What a state knows about one triangle.
+
+    Attributes
+    ----------
+    id, r : int
+        Id and generation (R1).
+    leg : float
+        Leg length ``2**(-r/2)``.
+    vertices : tuple of 3 points
+        P, Q, R as exact Fractions (R2, normalised by R3).
+    area : Fraction
+    constraints : dict or None
+        ``{"D": id, "L": id, "R": id}`` as recorded (R9), FLOOR (-1) for the
+        floor; None while the triangle has not rested yet.
+    dependents : tuple of int
+        The triangles that recorded this one as a constraint: they go on
+        the unstable list when it leaves (R10).
+    unstable : bool
+        Whether it waits on the unstable list (R11).
+    """
+
+    id: int
+    r: int
+    leg: float
+    vertices: tuple
+    area: Fraction
+    constraints: dict | None
+    dependents: tuple
+    unstable: bool
+
+    def __str__(self):
+        p, q, r = (fmt_point(v) for v in self.vertices)
+        cons = "not recorded" if self.constraints is None else ", ".join(
+            f"{k} {_who(v)}" for k, v in self.constraints.items())
+        deps = ", ".join(map(str, self.dependents)) or "none"
+        flag = " (on the unstable list)" if self.unstable else ""
+        return (f"triangle {self.id}{flag}: generation {self.r}, leg {self.leg:g}, area {_fq(self.area)}, "
+                f"P={p} Q={q} R={r}; constraints: {cons}; recorded by: {deps}")
+
+
+def triangle(obj, tid):
+    """Everything the state records about triangle *tid*.
+
+    Parameters
+    ----------
+    obj : State or Simulation
+    tid : int
+
+    Returns
+    -------
+    TriangleInfo
+
+    Examples
+    --------
+    >>> from triclast.state import State
+    >>> from triclast.effects import Falling
+    >>> from triclast.simulation import Simulation
+    >>> sim = Simulation(State.solid(2, 2), effects=[Falling()]); sim.start()
+    >>> print(triangle(sim, 1))
+    triangle 1: generation 0, leg 1, area 1/2, P=(0, 1) Q=(0, 0) R=(1, 1); constraints: D the floor, L the floor, R the floor; recorded by: 4, 5, 6, 7
+    """
+    st = _state(obj)
+    t = _tri(st, tid)
+    cons = None if t.cons is None else dict(zip(DIRECTION_NAMES, t.cons))
+    return TriangleInfo(t.id, t.r, t.leg, t.vertices(), t.area, cons, dependents(st, tid), tid in st.queued)
+
+
+def constraints(obj, tid):
+    """The recorded constraints of *tid* (R9): ``{"D": id, "L": id, "R": id}``, FLOOR = -1; None if not recorded.
+
+    Examples
+    --------
+    >>> from triclast.state import State, FLOOR
+    >>> from triclast.effects import Falling
+    >>> from triclast.simulation import Simulation
+    >>> sim = Simulation(State.solid(2, 2), effects=[Falling()]); sim.start()
+    >>> constraints(sim, 0) == {"D": FLOOR, "L": FLOOR, "R": FLOOR}, constraints(sim, 4)
+    (True, {'D': 0, 'L': 1, 'R': 0})
+    """
+    t = _tri(_state(obj), tid)
+    return None if t.cons is None else dict(zip(DIRECTION_NAMES, t.cons))
+
+
+def dependents(obj, tid):
+    """Ids (ascending) of the triangles that recorded *tid* as a constraint: those R10 vacates.
+
+    Examples
+    --------
+    >>> from triclast.state import State
+    >>> from triclast.effects import Falling
+    >>> from triclast.simulation import Simulation
+    >>> sim = Simulation(State.solid(2, 2), effects=[Falling()]); sim.start()
+    >>> dependents(sim, 0), dependents(sim, 7)
+    ((4, 6), ())
+    """
+    st = _state(obj)
+    _tri(st, tid)
+    return tuple(sorted(st.dependents.get(tid, ())))
+
+
+# --------------------------------------------------------------- neighbours
+@dataclass(frozen=True)
+class Neighbour:
+    """Another triangle (or one of its images) near a triangle.
+
+    Attributes
+    ----------
+    id : int
+    image : int
+        k of the image ``B + k W`` that is near (0 for the stored position).
+    sqdist : Fraction
+        Exact squared distance in real units.
+    """
+
+    id: int
+    image: int
+    sqdist: Fraction
+
+
+def neighbours(obj, tid, within=0):
+    """The triangles (and images) at distance <= *within* of *tid*, nearest first, exact.
+
+    Parameters
+    ----------
+    within : number
+        A distance in real units (exact: ints, Fractions or 'num/den');
+        the default 0 lists the triangles that touch *tid*.
+
+    Returns
+    -------
+    list of Neighbour
+        Sorted by squared distance, then id, then image.
+
+    Examples
+    --------
+    >>> from triclast.state import State
+    >>> st = State.solid(2, 1)            # 4 triangles in a row of two squares
+    >>> [(n.id, n.image, n.sqdist) for n in neighbours(st, 0)]
+    [(1, 0, Fraction(0, 1)), (2, 0, Fraction(0, 1)), (2, 1, Fraction(0, 1)), (3, 0, Fraction(0, 1))]
+
+    Triangle 2 touches 0 twice, corner to corner: at (0, 0), and through its
+    image shifted by W at (1, 0).
+    """
+    st = _state(obj)
+    t = _tri(st, tid)
+    lim = Fraction(within)
+    if lim < 0:
+        raise ValueError(f"within must be >= 0, got {within!r}")
+    one = st.one
+    g = -(-lim.numerator * one // lim.denominator) + 1
+    s = t.s
+    wsc = st.Wsc
+    out = []
+    lim2 = lim * lim * one * one
+    for b, ox in st.neighbours((s[0] - g, s[2] - g, s[1] + g, s[3] + g)):
+        if b is t:
+            continue
+        num, den = sqdist_ratio(t.c, b.c, ox)
+        if num * lim2.denominator <= lim2.numerator * den:
+            out.append(Neighbour(b.id, ox // wsc, Fraction(num, den * one * one)))
+    out.sort(key=lambda n: (n.sqdist, n.id, n.image))
+    return out
+
+
+# ------------------------------------------------------------------- sweeps
+@dataclass(frozen=True)
+class Sweep:
+    """One direction of R7 for one triangle: how far it can fall and what stops it.
+
+    Attributes
+    ----------
+    id : int
+        The falling triangle.
+    direction : str
+        "D", "L" or "R" (R6).
+    drop : Fraction
+        maxfall: the largest vertical drop s without overlapping (R7).
+    blocker : int
+        What R9 records for this direction: FLOOR, or the smallest id that
+        stops the fall.
+    blockers : tuple of int
+        Every obstacle that stops it at that drop (FLOOR first, then ids
+        ascending): all of them touch the triangle once it has fallen.
+    end : tuple of 3 points
+        P, Q, R after falling *drop* (not normalised into [0, W)).
+    contacts : tuple of (int, int, tuple of points)
+        For each obstacle: (id or FLOOR, image k, the common points of the
+        two closed shapes at the end of the fall, as 1 point or the 2 ends
+        of a segment).
+    """
+
+    id: int
+    direction: str
+    drop: Fraction
+    blocker: int
+    blockers: tuple
+    end: tuple
+    contacts: tuple
+
+    @property
+    def blocked(self):
+        """True when the triangle cannot move at all in this direction (maxfall = 0)."""
+        return self.drop == 0
+
+    def __str__(self):
+        if self.blocker == FLOOR:
+            pts = [pt for b, _, pt in self.contacts if b == FLOOR]
+        else:
+            pts = [pt for b, _, pt in self.contacts if b == self.blocker]
+        where = " at " + "-".join(fmt_point(p) for p in pts[0]) if pts and pts[0] else ""
+        others = [b for b in self.blockers if b != self.blocker]
+        also = f" (also {', '.join(_who(b) for b in others)})" if others else ""
+        if self.blocked:
+            return f"{self.direction}: blocked by {_who(self.blocker)}{also}{where}"
+        return f"{self.direction}: falls {_fq(self.drop)} to {_who(self.blocker)}{also}{where}"
+
+
+def sweep(obj, tid, direction):
+    """maxfall of *tid* in one direction (R7), every obstacle that ends it and where they touch.
+
+    The drop and the recorded blocker are those of
+    :meth:`~triclast.effects.falling.Falling.maxfall`; the other obstacles
+    at the same drop and the contact points are found with the same exact
+    sweep (:func:`triclast.kernel.sweep.enter2`).
+
+    Parameters
+    ----------
+    obj : State or Simulation
+    tid : int
+    direction : {"D", "L", "R"} or {0, 1, 2}
+
+    Returns
+    -------
+    Sweep
+
+    Examples
+    --------
+    Two supports under one falling triangle, both reached after a drop of
+    2: the smaller id is recorded (R9), the other is listed too.
+
+    >>> from triclast.scene import build_hand_made
+    >>> st = build_hand_made(4, 6, [((1, 1), (1, 0), (2, 1)), ((2, 0), (2, 1), (1, 0)), ((2, 3), (2, 4), (1, 3))])
+    >>> s = sweep(st, 2, "D")
+    >>> s.drop, s.blocker, s.blockers
+    (Fraction(2, 1), 0, (0, 1))
+    >>> print(s)
+    D: falls 2 to 0 (also 1) at (1, 1)-(2, 1)
+    """
+    st = _state(obj)
+    t = _tri(st, tid)
+    d = _direction(direction)
+    drop2, blocker = _falling(st).maxfall(t, d)
+    dx, dy = DISPLACEMENT[d]
+    den = 2 * st.one
+    # work at twice the scale: a diagonal drop may be half an odd number of units
+    moved = tuple(2 * v for v in t.c)
+    moved = (moved[0] + dx * drop2, moved[1] + dy * drop2, moved[2] + dx * drop2, moved[3] + dy * drop2,
+             moved[4] + dx * drop2, moved[5] + dy * drop2)
+    mp = _pts(moved)
+    found = []
+    s = t.s
+    if 2 * s[2] == drop2:
+        ys = sorted(p for p in mp if p[1] == 0)
+        found.append((FLOOR, 0, _frac_pts((ys[0], ys[-1]) if len(ys) > 1 else ys, den)))
+    reach = (drop2 + 1) // 2 + 1
+    box = (s[0] - (reach if dx < 0 else 1), s[2] - reach, s[1] + (reach if dx > 0 else 1), s[3] + 1)
+    hits = []
+    for b, ox in st.neighbours(box):
+        if b is t:
+            continue
+        if enter2(t.s, b.s, ox, d) == drop2:
+            hits.append((b.id, ox))
+    hits.sort()
+    for bid, ox in hits:
+        bp = _pts(tuple(2 * v for v in st[bid].c), 2 * ox)
+        found.append((bid, ox // st.Wsc, _frac_pts(_touching_set(mp, bp), den)))
+    ids = []
+    for b, _, _ in found:
+        if b not in ids:
+            ids.append(b)
+    end = _frac_pts(mp, den)
+    return Sweep(t.id, DIRECTION_NAMES[d], Fraction(drop2, den), blocker, tuple(ids), end, tuple(found))
+
+
+def sweeps(obj, tid):
+    """The three sweeps of *tid*, in the order D, L, R (see :func:`sweep`).
+
+    Examples
+    --------
+    >>> from triclast.state import State
+    >>> [s.blocker for s in sweeps(State.solid(2, 2), 5)]    # upper row: rests on the lower row
+    [1, 3, 1]
+    """
+    return tuple(sweep(obj, tid, d) for d in (0, 1, 2))
+
+
+def why_blocked(obj, tid):
+    """A one-line explanation of whether *tid* can fall and what blocks it in each direction.
+
+    A triangle rests (R11) when it is blocked in all three directions; the
+    line then lists the constraints R9 records.
+
+    Examples
+    --------
+    >>> from triclast.state import State
+    >>> print(why_blocked(State.solid(2, 2), 5))
+    triangle 5 rests: D blocked by 1 (also 4); L blocked by 3 (also 6); R blocked by 1 (also 4, 7)
+    >>> print(why_blocked(State.solid(2, 2), 0))
+    triangle 0 rests: it touches the floor
+    """
+    st = _state(obj)
+    t = _tri(st, tid)
+    if t.on_floor():
+        return f"triangle {tid} rests: it touches the floor"
+    parts = []
+    ok = True
+    for s in sweeps(st, tid):
+        ok = ok and s.blocked
+        if s.blocked:
+            others = [b for b in s.blockers if b != s.blocker]
+            also = f" (also {', '.join(_who(b) for b in others)})" if others else ""
+            parts.append(f"{s.direction} blocked by {_who(s.blocker)}{also}")
+        else:
+            parts.append(f"{s.direction} falls {_fq(s.drop)} to {_who(s.blocker)}")
+    return f"triangle {tid} {'rests' if ok else 'can fall'}: " + "; ".join(parts)
+
+
+# ----------------------------------------------------------------- contacts
+@dataclass(frozen=True)
+class Contact:
+    """One coordination contact of R15.
+
+    Attributes
+    ----------
+    id : int
+        The other triangle.
+    image : int
+        k of the image ``B + k W`` in contact.
+    kind : str
+        "edge-edge", "edge-corner" or "corner-corner"
+        (:func:`triclast.kernel.contact.contact_kind`).
+    sqdist : Fraction
+        Exact squared distance in real units (0 when they touch).
+    """
+
+    id: int
+    image: int
+    kind: str
+    sqdist: Fraction
+
+
+def _contact_candidates(st, t, eps):
+    g = margin(t.r, st.scale, eps)
+    s = t.s
+    return st.neighbours((s[0] - g, s[2] - g, s[1] + g, s[3] + g))
+
+
+def contacts(obj, tid, eps=None):
+    """The contacts of *tid* that R15 counts, with their kind; the floor is not one.
+
+    Parameters
+    ----------
+    eps : Fraction, int or str, optional
+        The relative tolerance; default the simulation's fracture eps, or
+        R15's 1/10**6.
+
+    Returns
+    -------
+    list of Contact
+        Sorted by id then image; a triangle touching through two images
+        appears twice but counts once in :func:`coordination`.
+
+    Examples
+    --------
+    >>> from triclast.state import State
+    >>> [(c.id, c.kind) for c in contacts(State.solid(3, 2), 0)]
+    [(1, 'edge-edge'), (2, 'corner-corner'), (3, 'edge-edge'), (4, 'corner-corner'), (6, 'corner-corner'), (8, 'corner-corner'), (9, 'corner-corner')]
+    """
+    st = _state(obj)
+    t = _tri(st, tid)
+    e = _eps(obj, eps)
+    out = []
+    sc = st.scale
+    norm = st.one * st.one
+    for b, ox in _contact_candidates(st, t, e):
+        if b is t:
+            continue
+        kind = contact_kind(t.c, b.c, ox, t.r, b.r, sc, e)
+        if kind is not None:
+            num, den = sqdist_ratio(t.c, b.c, ox)
+            out.append(Contact(b.id, ox // st.Wsc, kind, Fraction(num, den * norm)))
+    out.sort(key=lambda c: (c.id, c.image))
+    return out
+
+
+def coordination(obj, tid, eps=None):
+    """R15's coordination number C of *tid*: distinct other triangles in contact.
+
+    Examples
+    --------
+    >>> from triclast.state import State
+    >>> coordination(State.solid(3, 2), 0), coordination(State.solid(3, 2), 1)
+    (7, 9)
+    """
+    return len({c.id for c in contacts(obj, tid, eps)})
+
+
+def coordination_numbers(obj, eps=None):
+    """{id: C} for every triangle (R15), computed afresh and exactly.
+
+    This never touches a simulation's own contact cache (its
+    ``state.changed`` bookkeeping), so it is safe to call between passes.
+
+    Examples
+    --------
+    >>> from triclast.state import State
+    >>> sorted(set(coordination_numbers(State.solid(3, 2)).values()))
+    [7, 9]
+    """
+    st = _state(obj)
+    e = _eps(obj, eps)
+    adj = {tid: set() for tid in st.tris}
+    sc = st.scale
+    for t in st:
+        for b, ox in _contact_candidates(st, t, e):
+            if b.id <= t.id:
+                continue
+            lo = max(t.r, b.r)
+            p, q = e.numerator, e.denominator
+            lhs, rhs = q * q, p * p << (2 * sc)
+            if lo >= 0:
+                lhs <<= lo
+            else:
+                rhs <<= -lo
+            hit = support_test(t.c, b.c, ox, lhs, rhs, t.s, b.s)
+            if hit is None:
+                num, den = sqdist_ratio(t.c, b.c, ox)
+                hit = num * lhs <= den * rhs
+            if hit:
+                adj[t.id].add(b.id)
+                adj[b.id].add(t.id)
+    return {tid: len(s) for tid, s in adj.items()}
+
+
+def contact_graph(obj, eps=None):
+    """Every contact of R15 once: a list of (a, b, image, kind) with a < b.
+
+    *image* is the k of the image ``b + k W`` in contact with a.
+
+    Examples
+    --------
+    >>> from triclast.state import State
+    >>> g = contact_graph(State.solid(2, 1))
+    >>> len(g), g[0]
+    (8, (0, 1, 0, 'edge-edge'))
+    >>> from collections import Counter
+    >>> sorted(Counter(k for *_, k in g).items())
+    [('corner-corner', 4), ('edge-edge', 4)]
+    """
+    st = _state(obj)
+    e = _eps(obj, eps)
+    sc = st.scale
+    out = []
+    for t in st:
+        for b, ox in _contact_candidates(st, t, e):
+            if b.id <= t.id:
+                continue
+            kind = contact_kind(t.c, b.c, ox, t.r, b.r, sc, e)
+            if kind is not None:
+                out.append((t.id, b.id, ox // st.Wsc, kind))
+    out.sort()
+    return out
+
+
+# ------------------------------------------------------------------ summary
+def describe(obj, tid, eps=None):
+    """A printable report on *tid*: what is recorded, each sweep, each contact.
+
+    Examples
+    --------
+    >>> from triclast.scene import build_hand_made
+    >>> st = build_hand_made(4, 4, [((2, 0), (2, 1), (1, 0)), ((2, 1), (2, 2), (1, 1))])
+    >>> print(describe(st, 1))
+    triangle 1: generation 0, leg 1, area 1/2, P=(2, 1) Q=(2, 2) R=(1, 1); constraints: not recorded; recorded by: none
+      D: blocked by 0 at (2, 1)
+      L: falls 1 to the floor at (0, 0)-(1, 0)
+      R: blocked by 0 at (2, 1)
+      contacts (C = 1): 0 corner-corner
+    """
+    info = triangle(obj, tid)
+    lines = [str(info)]
+    for s in sweeps(obj, tid):
+        lines.append(f"  {s}")
+    cs = contacts(obj, tid, eps)
+    n = len({c.id for c in cs})
+    body = ", ".join(f"{c.id}{'' if c.image == 0 else f'[{c.image:+d}W]'} {c.kind}" for c in cs) or "none"
+    lines.append(f"  contacts (C = {n}): {body}")
+    return "\n".join(lines)
