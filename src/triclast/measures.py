@@ -128,3 +128,62 @@ def vertical_slices(state, n=20, y0=None, y1=None):
 def slice_porosities(state, n=20):
     """Porosity of the *n* vertical slices of :func:`vertical_slices`."""
     return [porosity(state, r) for r in vertical_slices(state, n)]
+
+
+def in_region_by_centroid(state, region):
+    """Triangles whose exact centroid lies in *region* (x taken modulo W); [0, x1) x [y0, y1)."""
+    out = []
+    one3 = 3 * state.one
+    w = state.W
+    for t in state:
+        c = t.c
+        cx = Fraction(c[0] + c[2] + c[4], one3)
+        cy = Fraction(c[1] + c[3] + c[5], one3)
+        cx = cx - w * math.floor(cx / w)
+        if region.y0 <= cy < region.y1 and region.x0 <= cx < region.x1:
+            out.append(t)
+    return out
+
+
+def grading(state, region=None):
+    """Grading by number: [(r, d, count, percent_finer)] for every size present, largest first.
+
+    *percent_finer* is the percentage (by number) of triangles with size
+    <= d among those whose centroid lies in *region* (default: the
+    sub-sample).  Sizes are legs d = 2**(-r/2).
+    """
+    region = subsample(state) if region is None else region
+    counts = {}
+    for t in in_region_by_centroid(state, region):
+        counts[t.r] = counts.get(t.r, 0) + 1
+    total = sum(counts.values())
+    rows = []
+    finer = total
+    for r in sorted(counts):
+        rows.append((r, 2.0 ** (-r / 2), counts[r], 100.0 * finer / total if total else 0.0))
+        finer -= counts[r]
+    return rows
+
+
+def fractal_dimension(rows, min_count=1):
+    """Fit N(size >= d) ~ d**(-D) over the sizes present; returns (D, (d_small, d_large), points).
+
+    *rows* from :func:`grading`.  The fit is least squares of log N(>= d)
+    against log d over every size with at least *min_count* triangles,
+    excluding the largest size (the unbroken originals, which are not part
+    of the fragment population).  None when fewer than three sizes remain.
+    """
+    import numpy as np
+
+    pts = []
+    cum = 0
+    for r, d, n, _ in sorted(rows, key=lambda x: x[0]):
+        cum += n  # N(size >= d_r): every triangle of generation <= r
+        pts.append((d, cum, n))
+    pts = [(d, nge) for d, nge, n in pts[1:] if n >= min_count]
+    if len(pts) < 3:
+        return None, None, pts
+    x = np.log([p[0] for p in pts])
+    y = np.log([p[1] for p in pts])
+    slope = np.polyfit(x, y, 1)[0]
+    return float(-slope), (min(p[0] for p in pts), max(p[0] for p in pts)), pts

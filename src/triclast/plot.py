@@ -184,7 +184,8 @@ def save(ax_or_fig, path, caption=None, dpi=130):
 
     fig = ax_or_fig.figure if hasattr(ax_or_fig, "figure") and not hasattr(ax_or_fig, "savefig") else ax_or_fig
     if caption:
-        fig.text(0.5, 0.005, caption, ha="center", va="bottom", fontsize=8, wrap=True)
+        # below everything already drawn; bbox_inches="tight" grows the canvas to hold it
+        fig.text(0.5, -0.01, caption, ha="center", va="top", fontsize=8, wrap=True)
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=path.suffix)
@@ -199,3 +200,56 @@ def save(ax_or_fig, path, caption=None, dpi=130):
 
         plt.close(fig)
     return path
+
+
+def draw_compression_curve(curve, ax=None, label=None, key="void_ratio", **kw):
+    """Void ratio against log stress, one point per completed level (figures 7 and 9)."""
+    ax = _axes(ax, (6, 4))
+    xs = [float(p["stress"]) for p in curve]
+    ys = [float(p[key]) for p in curve]
+    ax.semilogx(xs, ys, marker=".", ms=3, lw=1, label=label, **kw)
+    ax.set_xlabel("macroscopic stress σ/σ0 (log scale)")
+    ax.set_ylabel("void ratio e")
+    return ax
+
+
+def draw_grading(rows, ax=None, label=None, **kw):
+    """Percentage by number finer than or equal to each size, log size axis (figure 10)."""
+    ax = _axes(ax, (6, 4))
+    ds = [r[1] for r in rows]
+    ps = [r[3] for r in rows]
+    ax.semilogx(ds, ps, marker="o", ms=4, label=label, **kw)
+    ax.set_xlabel("size d (leg length, log scale)")
+    ax.set_ylabel("percentage equal or smaller than (by number)")
+    ax.set_ylim(0, 105)
+    return ax
+
+
+def draw_weibull(ms=(1, 3, 5, 10), ax=None):
+    """The Weibull survival probability exp(-(σ/σ0)^m) (figure 5)."""
+    ax = _axes(ax, (5, 4))
+    s = np.linspace(0, 2.5, 400)
+    for m in ms:
+        ax.plot(s, np.exp(-(s**m)), label=f"m = {m:g}")
+    ax.axhline(math.exp(-1), color="0.5", lw=0.7, ls=":")
+    ax.text(2.45, math.exp(-1) + 0.02, "37 %", ha="right", fontsize=8, color="0.3")
+    ax.set_xlabel("σ / σ0")
+    ax.set_ylabel("survival probability Ps")
+    ax.legend(fontsize=8)
+    return ax
+
+
+def draw_triangles(triangles, width, height, ax=None, cmap="viridis", linewidth=0.2):
+    """Draw (id, r, vertices) triples shaded by generation (e.g. the implicit model, figure 6)."""
+    from matplotlib.collections import PolyCollection
+
+    ax = _axes(ax)
+    polys = [np.array([[float(x), float(y)] for x, y in v]) for _, _, v in triangles]
+    vals = np.array([r for _, r, _ in triangles], dtype=float)
+    coll = PolyCollection(polys, array=vals, cmap=cmap, edgecolors="k", linewidths=linewidth)
+    ax.add_collection(coll)
+    ax.set_xlim(0, width)
+    ax.set_ylim(0, height)
+    ax.set_aspect("equal")
+    ax.figure.colorbar(coll, ax=ax, label="generation r", shrink=0.7)
+    return ax

@@ -1,0 +1,105 @@
+"""``triclast paper``: reproduce the paper's figures 1-11 and write report.md."""
+
+from __future__ import annotations
+
+import time
+
+from triclast.commands.common import add_scene_options, progress_bar, scene_from_args
+from triclast.errors import SceneError
+from triclast.output import RunFolder
+
+HELP = "reproduce the paper: figures 1-11 and report.md from the default scene"
+
+#: the paper's figure 8 is "after 1193 iterations", "containing 2083 triangles"
+PAPER_PASSES = 1193
+PAPER_TRIANGLES = 2083
+
+
+def _num(name, text, kind=float):
+    if text is None:
+        return None
+    try:
+        return kind(text)
+    except ValueError:
+        raise SceneError(f"--{name} must be a number, got {text!r}") from None
+
+
+def add_parser(sub):
+    p = sub.add_parser("paper", help=HELP, description=HELP)
+    add_scene_options(p)
+    g = p.add_argument_group("fracture")
+    g.add_argument("--m", default=None, help="Weibull modulus")
+    g.add_argument("--a", default=None, help="coordination exponent")
+    g.add_argument("--s0", default=None, help="reference stress (default 1)")
+    g.add_argument("--eps", default=None, help="contact tolerance of R15, exact (default 1/1000000)")
+    g.add_argument("--passes", default=None, help=f"stop after this many passes (default {PAPER_PASSES})")
+    g.add_argument("--max-triangles", default=None, help=f"stop at this many triangles (default {PAPER_TRIANGLES})")
+    g.add_argument("--max-stress", default=None, help="stop when the stress would exceed this")
+    g = p.add_argument_group("figures")
+    g.add_argument("--no-fig4", action="store_true", help="skip figure 4's long initialisation study")
+    g.add_argument("--fig4-iterations", default="10000", help="length of figure 4's study (default 10000)")
+    g.add_argument("--fig4-period", default="1000", help="averaging period of figure 4 (default 1000)")
+    g.add_argument("--K", default=None, help="work-equation constant of the implicit model (default 0.0003)")
+    g.add_argument("--e0", default=None, help="initial void ratio of the implicit model (default 0.8)")
+    g.add_argument("--snapshots", default="", help="comma-separated passes after which to save the state (snapshots/)")
+    g.add_argument("--svg", action="store_true", help="also write SVG pictures")
+    p.add_argument("--out", required=True, help="output folder (created; must be empty unless --force)")
+    p.add_argument("--force", action="store_true", help="write into a non-empty output folder")
+    p.add_argument("--quiet", action="store_true", help="no progress bar, no messages")
+    return p
+
+
+def run(args):
+    from triclast.paper import PaperOptions, reproduce
+
+    extra = dict(
+        m=_num("m", args.m), a=_num("a", args.a), s0=_num("s0", args.s0), eps=args.eps,
+        passes=_num("passes", args.passes, int), max_triangles=_num("max-triangles", args.max_triangles, int),
+        max_stress=_num("max-stress", args.max_stress), fracture=True,
+    )
+    scene = scene_from_args(args, **extra)
+    if scene.passes is None and scene.max_triangles is None and scene.max_stress is None:
+        scene = scene.replace(passes=PAPER_PASSES, max_triangles=PAPER_TRIANGLES)
+    try:
+        snaps = tuple(int(x) for x in args.snapshots.split(",") if x.strip())
+    except ValueError:
+        raise SceneError(f"--snapshots must be comma-separated pass numbers, got {args.snapshots!r}") from None
+    fig4_it = _num("fig4-iterations", args.fig4_iterations, int)
+    fig4_per = _num("fig4-period", args.fig4_period, int)
+    if fig4_per <= 0 or fig4_it < fig4_per:
+        raise SceneError("--fig4-period must be > 0 and no longer than --fig4-iterations")
+    opts = PaperOptions(fig4=not args.no_fig4, fig4_iterations=fig4_it, fig4_period=fig4_per, snapshots=snaps, svg=args.svg)
+    if args.K is not None:
+        opts.K = _num("K", args.K)
+    if args.e0 is not None:
+        opts.e0 = _num("e0", args.e0)
+    bars = {}
+
+    def progress(stage, obj, info):
+        bar = bars.get(stage)
+        if bar is None:
+            total = {"init": scene.iterations, "fig4": opts.fig4_iterations}.get(stage, scene.passes)
+            bar = bars[stage] = progress_bar(total, stage, args.quiet, unit="it" if stage in ("init", "fig4") else "pass")
+            if bar is None:
+                bars[stage] = False
+                return
+        if bar is False:
+            return
+        bar.update(1)
+        if stage == "compress":
+            bar.set_postfix(stress=f"{info.stress:.4g}" if info.stress else "-", passes=info.passes, triangles=len(obj.state))
+        elif stage == "implicit":
+            bar.set_postfix(stress=f"{obj.ramp.stress:.4g}", triangles=len(obj))
+
+    t0 = time.perf_counter()
+    log = None if args.quiet else (lambda msg: print(msg, flush=True))
+    with RunFolder(args.out, force=args.force, command="paper", info={"seed": scene.seed}) as folder:
+        try:
+            reproduce(scene, folder, opts, progress=progress, log=log)
+        finally:
+            for bar in bars.values():
+                if bar:
+                    bar.close()
+    if log:
+        log(f"{args.out}: figures 1-11 and report.md written in {time.perf_counter() - t0:.1f} s")
+    return 0

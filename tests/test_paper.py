@@ -1,0 +1,71 @@
+"""`triclast paper`: every figure and the report are written; interruption is marked."""
+
+import json
+
+import pytest
+
+from triclast.cli import main
+from triclast.measures import fractal_dimension, grading
+
+SMALL = ["--nx", "4", "--ny", "4", "--iterations", "20", "--passes", "12", "--m", "3", "--a", "3",
+         "--fig4-iterations", "200", "--fig4-period", "100", "--quiet"]
+
+
+def test_paper_writes_eleven_figures_and_report(tmp_path):
+    out = tmp_path / "paper"
+    assert main(["paper", *SMALL, "--out", str(out), "--snapshots", "5"]) == 0
+    names = {p.name for p in out.iterdir()}
+    figs = sorted(n for n in names if n.startswith("fig") and n.endswith(".png"))
+    assert [f[:5] for f in figs] == [f"fig{k:02d}" for k in range(1, 12)]
+    for f in ("report.md", "compression.csv", "grading.csv", "slices.csv", "summary.json", "state_final.json"):
+        assert f in names
+    assert (out / "snapshots" / "pass_00005.json").exists()
+    report = (out / "report.md").read_text()
+    for k in range(1, 12):
+        assert f"### Figure {k}:" in report
+    assert "m = 3, a = 3" in report
+    run = json.loads((out / "run.json").read_text())
+    assert run["status"] == "complete"
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["final"]["passes"] == 12
+    rows = (out / "compression.csv").read_text().splitlines()
+    assert rows[0].startswith("level,pass,stress,void_ratio")
+    assert len(rows) - 1 == summary["final"]["levels"]
+
+
+def test_paper_interrupted_is_marked_incomplete(tmp_path, monkeypatch):
+    from triclast.simulation import Simulation
+
+    def boom(self, *a, **k):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(Simulation, "compress", boom)
+    out = tmp_path / "p"
+    assert main(["paper", *SMALL, "--no-fig4", "--out", str(out)]) == 130
+    run = json.loads((out / "run.json").read_text())
+    assert run["status"] == "interrupted"
+    assert not (out / "report.md").exists()
+
+
+def test_paper_bad_option_exit_2(tmp_path, capsys):
+    assert main(["paper", "--m", "-1", "--out", str(tmp_path / "x"), "--quiet"]) == 2
+    assert "m" in capsys.readouterr().err
+    assert not (tmp_path / "x").exists()
+
+
+def test_grading_percent_finer_and_fractal_dimension():
+    from triclast.state import State
+
+    st = State.solid(4, 10)
+    rows = grading(st)
+    assert rows == [(0, 1.0, 40, 100.0)]
+    # a synthetic fractal population: N(size >= d) = d**-2 exactly (sizes d_r = 2**(-r/2), N = 2**r)
+    n = {0: 1, **{r: 2**r - 2 ** (r - 1) for r in range(1, 12)}}
+    total = sum(n.values())
+    finer, syn = total, []
+    for r in range(12):
+        syn.append((r, 2 ** (-r / 2), n[r], 100 * finer / total))
+        finer -= n[r]
+    D, (lo, hi), _ = fractal_dimension(syn)
+    assert D == pytest.approx(2.0, abs=1e-9)
+    assert (lo, hi) == (2 ** (-11 / 2), 2 ** -0.5)  # the unbroken size is left out of the fit
