@@ -113,8 +113,15 @@ class Simulation:
         return any(what in r.needs for r in self.reporters)
 
     def __repr__(self):
-        names = ", ".join(e.name for e in self.effects) or "no effects"
-        return f"<Simulation {len(self.state)} triangles, iteration {self.iteration}, draws {self.stream.drawn}; {names}>"
+        from triclast.display import simulation_text
+
+        return simulation_text(self)
+
+    def _repr_svg_(self):
+        """Jupyter: the sample with a summary caption (see :func:`triclast.display.simulation_svg`)."""
+        from triclast.display import simulation_svg
+
+        return simulation_svg(self)
 
     def _start(self):
         if not self._started:

@@ -82,6 +82,12 @@ class Tri:
         p, q, r = self.vertices()
         return f"<Tri {self.id} r={self.r} P={_pt(p)} Q={_pt(q)} R={_pt(r)}>"
 
+    def _repr_svg_(self):
+        """Jupyter: the triangle in its neighbourhood (see :func:`triclast.display.tri_svg`)."""
+        from triclast.display import tri_svg
+
+        return tri_svg(self)
+
     def vertices(self):
         """((Px, Py), (Qx, Qy), (Rx, Ry)) as exact Fractions."""
         sc = self._state.scale
@@ -167,6 +173,12 @@ class State:
 
     def __repr__(self):
         return f"<State W={self.W} H={self.H} triangles={len(self)} scale=2^-{self.scale} unstable={len(self.unstable)}>"
+
+    def _repr_svg_(self):
+        """Jupyter: the sample as SVG, size-capped (see :func:`triclast.display.state_svg`)."""
+        from triclast.display import state_svg
+
+        return state_svg(self)
 
     # ---------------------------------------------------------------- building
     @classmethod
