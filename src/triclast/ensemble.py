@@ -261,7 +261,7 @@ def _sub_bounds(state, subsample):
 
 
 def grading(state, subsample=(Fraction(1, 10), Fraction(6, 10))):
-    """Triangles by generation, over the sample and the sub-sample (centroid inside its band).
+    """Triangles by generation, over the sample and the sub-sample (centroid in [lo H, hi H)).
 
     Returns
     -------
@@ -287,7 +287,7 @@ def grading(state, subsample=(Fraction(1, 10), Fraction(6, 10))):
         r = t.r
         counts[r] = counts.get(r, 0) + 1
         cy = t.c[1] + t.c[3] + t.c[5]  # 3 x centroid height, exact at the state's scale
-        if lo3 <= cy <= hi3:
+        if lo3 <= cy < hi3:
             sub[r] = sub.get(r, 0) + 1
     if not counts:
         return []
@@ -305,33 +305,21 @@ def grading(state, subsample=(Fraction(1, 10), Fraction(6, 10))):
     return rows
 
 
-def fractal_dimension(counts):
-    """D of N(size >= d) ~ d**-D, least squares in log-log over the generations present.
+def fractal_dimension(state, subsample=(Fraction(1, 10), Fraction(6, 10))):
+    """The sub-sample's fractal dimension from :func:`triclast.measures.fractal_dimension`, if available.
 
-    *counts* maps generation r (size 2**(-r/2)) to a number of triangles;
-    None when fewer than three sizes are present (no slope to speak of).
-
-    The cumulative count doubles each generation while d shrinks by sqrt(2):
-
-    >>> round(fractal_dimension({0: 1, 1: 1, 2: 2, 3: 4, 4: 8}), 12)
-    2.0
-    >>> fractal_dimension({0: 5, 1: 3}) is None
-    True
+    None when this triclast's measures have no fractal dimension, or when
+    the fit has too few sizes to stand on.
     """
-    gens = sorted(r for r, n in counts.items() if n > 0)
-    if len(gens) < 3:
+    from triclast import measures
+
+    fd = getattr(measures, "fractal_dimension", None)
+    gr = getattr(measures, "grading", None)
+    if fd is None or gr is None:
         return None
-    xs, ys, cum = [], [], 0
-    for r in range(gens[-1] + 1):
-        cum += counts.get(r, 0)
-        if counts.get(r, 0) > 0:
-            xs.append(-r / 2 * math.log(2.0))
-            ys.append(math.log(cum))
-    n = len(xs)
-    mx, my = sum(xs) / n, sum(ys) / n
-    sxx = sum((x - mx) ** 2 for x in xs)
-    sxy = sum((x - mx) * (y - my) for x, y in zip(xs, ys))
-    return -sxy / sxx
+    res = fd(gr(state, measures.subsample(state, *subsample)))
+    d = res[0] if isinstance(res, tuple) else res
+    return None if d is None else float(d)
 
 
 def _f(v):
@@ -400,7 +388,7 @@ def _compute(task):
     row.update({
         "triangles": len(st),
         "void_ratio": e,
-        "fractal_dimension": fractal_dimension({g["generation"]: g["count_subsample"] for g in grades}),
+        "fractal_dimension": fractal_dimension(st, scene.subsample),
         "generations": max((t.r for t in st), default=None),
         "sha256": state_hash(st),
     })
@@ -704,7 +692,7 @@ def run_ensemble(tasks, out, executor=None, *, force=False, progress=True, fn=No
     out = Path(out)
     if out.exists() and not out.is_dir():
         raise SceneError(f"output path {out} exists and is not a folder")
-    if out.is_dir() and any(out.iterdir()) and not (out / "ensemble.json").exists():
+    if out.is_dir() and any(p.name not in ("ensemble.json", "tasks") for p in out.iterdir()) and not (out / "ensemble.json").exists():
         raise SceneError(f"output folder {out} is not empty and holds no ensemble; choose another --out")
     names = [t.name for t in tasks]
     if len(set(names)) != len(names):

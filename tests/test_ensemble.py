@@ -1,0 +1,150 @@
+"""Ensembles: executor independence, resuming, failures (issue 8).
+
+Tasks are pure functions of (scene, seed, parameters), so the combined
+table may differ between executors only in the run-time column.
+"""
+
+import csv
+import importlib.util
+import json
+import os
+
+import pytest
+
+from triclast import ensemble as ens
+from triclast.cli import main
+from triclast.errors import SceneError
+from triclast.io import state_hash
+from triclast.scene import Scene
+
+HAS_DASK = importlib.util.find_spec("distributed") is not None
+HAS_FRACTURE = importlib.util.find_spec("triclast.effects.fracture") is not None
+
+
+def small_tasks(seeds="0:4", fracture=False):
+    base = Scene(nx=4, ny=4, iterations=40, fracture=fracture, max_triangles=90 if fracture else None)
+    return ens.make_tasks(base, ens.parse_seeds(seeds), [ens.parse_param("iterations=30,40")])
+
+
+def table_without_time(path):
+    with open(path, newline="") as fh:
+        rows = list(csv.reader(fh))
+    k = rows[0].index("seconds")
+    return [r[:k] + r[k + 1:] for r in rows]
+
+
+def test_rows_are_the_plain_scene_runs_R14_R20(tmp_path):
+    # a task is the scene's own run: same seed, same stream (R14), same final state (R20)
+    tasks = small_tasks("3:5")
+    res = ens.run_ensemble(tasks, tmp_path / "e", ens.SerialExecutor(), progress=False)
+    for t, row in zip(tasks, res.rows):
+        sc = t.scene()
+        sim = sc.build_simulation()
+        sim.initialise(sc.iterations)
+        assert row["sha256"] == state_hash(sim.state)
+        assert row["triangles"] == len(sim.state)
+        assert (row["seed"], row["iterations"]) == (sc.seed, sc.iterations)
+    # different seeds and parameters really are different runs
+    assert len({r["sha256"] for r in res.rows}) == len(res.rows)
+
+
+def test_table_identical_with_1_and_2_jobs_and_dask(tmp_path):
+    tasks = small_tasks(fracture=HAS_FRACTURE)
+    tables = []
+    executors = [("serial", ens.make_executor(1)), ("local2", ens.make_executor(2))]
+    if HAS_DASK:
+        executors.append(("dask", ens.make_executor(2, "local:2")))
+    for name, ex in executors:
+        res = ens.run_ensemble(tasks, tmp_path / name, ex, progress=False)
+        assert res.failed == [] and res.ran == len(tasks)
+        tables.append(table_without_time(res.table))
+    assert len(tables[0]) == len(tasks) + 1
+    for t in tables[1:]:
+        assert t == tables[0]
+    if not HAS_DASK:
+        pytest.skip("dask.distributed not installed: the Dask LocalCluster leg was not run")
+
+
+def test_resume_skips_complete_tasks(tmp_path):
+    tasks = small_tasks("0:3")
+    out = tmp_path / "e"
+    first = ens.run_ensemble(tasks, out, ens.SerialExecutor(), progress=False)
+    keep = out / "tasks" / tasks[0].name / "state.json"
+    stamp = os.stat(keep).st_mtime_ns
+    # an interrupted ensemble: one task was stopped half-way, one never started
+    run_json = out / "tasks" / tasks[1].name / "run.json"
+    body = json.loads(run_json.read_text())
+    body["status"] = "interrupted"
+    run_json.write_text(json.dumps(body))
+    for p in (out / "tasks" / tasks[2].name).iterdir():
+        p.unlink()
+    (out / "tasks" / tasks[2].name).rmdir()
+    again = ens.run_ensemble(tasks, out, ens.SerialExecutor(), progress=False)
+    assert (again.ran, again.skipped) == (2, len(tasks) - 2)
+    assert os.stat(keep).st_mtime_ns == stamp
+    assert table_without_time(again.table) == table_without_time(first.table)
+    assert [r["sha256"] for r in again.rows] == [r["sha256"] for r in first.rows]
+    forced = ens.run_ensemble(tasks, out, ens.SerialExecutor(), progress=False, force=True)
+    assert (forced.ran, forced.skipped) == (len(tasks), 0)
+
+
+def test_resume_refuses_a_folder_of_another_task(tmp_path):
+    out = tmp_path / "e"
+    ens.run_ensemble(small_tasks("0:1"), out, ens.SerialExecutor(), progress=False)
+    other = ens.make_tasks(Scene(nx=5, ny=4, iterations=40, fracture=False), [0], [ens.parse_param("iterations=30")])
+    assert other[0].name == small_tasks("0:1")[0].name
+    with pytest.raises(SceneError, match="holds a different task"):
+        ens.run_ensemble(other, out, ens.SerialExecutor(), progress=False)
+
+
+@pytest.mark.parametrize("jobs", [1, 2])
+def test_failing_task_is_reported_and_others_finish(tmp_path, jobs):
+    tasks = small_tasks("0:3")
+    out = tmp_path / "e"
+    bad = tasks[2]
+    (out / "tasks").mkdir(parents=True)
+    (out / "tasks" / bad.name).write_text("a file where the task's folder should be\n")
+    res = ens.run_ensemble(tasks, out, ens.make_executor(jobs), progress=False)
+    assert [n for n, _ in res.failed] == [bad.name]
+    assert "is not a folder" in res.failed[0][1]
+    status = {r["task"]: r["status"] for r in ens.read_table(res.table)}
+    assert status.pop(bad.name) == "failed"
+    assert set(status.values()) == {"complete"} and len(status) == len(tasks) - 1
+    manifest = json.loads((out / "ensemble.json").read_text())
+    assert manifest["status"] == "complete" and manifest["failed"][0]["task"] == bad.name
+    # fixed, the rerun computes the failed task only
+    (out / "tasks" / bad.name).unlink()
+    again = ens.run_ensemble(tasks, out, ens.make_executor(jobs), progress=False)
+    assert (again.ran, again.failed) == (1, [])
+
+
+def test_grid_order_names_and_validation():
+    tasks = ens.make_tasks(Scene(fracture=False), [0, 1], [ens.parse_param("m=1,2"), ens.parse_param("a=3")])
+    assert [t.name for t in tasks] == ["m1_a3_seed0000", "m1_a3_seed0001", "m2_a3_seed0000", "m2_a3_seed0001"]
+    assert len({t.key for t in tasks}) == 4
+    with pytest.raises(SceneError, match="m=-1"):
+        ens.make_tasks(Scene(fracture=False), [0], [ens.parse_param("m=-1")])
+    with pytest.raises(SceneError, match="not a valid int"):
+        ens.parse_param("iterations=2.5")
+
+
+@pytest.mark.skipif(not HAS_FRACTURE, reason="the fracture effect has not landed")
+def test_cli_ensemble_writes_table_folders_and_plots(tmp_path, capsys):
+    scene = tmp_path / "s.toml"
+    scene.write_text("[sample]\nnx = 4\nny = 4\n[run]\niterations = 30\n[fracture]\nmax_triangles = 80\n")
+    out = tmp_path / "e"
+    rc = main(["ensemble", str(scene), "--seeds", "0:2", "--param", "a=3,5", "--jobs", "1", "--out", str(out), "--quiet"])
+    assert rc == 0
+    rows = ens.read_table(out / "ensemble.csv")
+    assert [r["task"] for r in rows] == ["a3_seed0000", "a3_seed0001", "a5_seed0000", "a5_seed0001"]
+    assert all(int(r["triangles"]) >= 80 and int(r["passes"]) > 0 for r in rows)
+    for name in ("compression", "triangles", "grading", "headline"):
+        assert (out / "plots" / f"{name}.png").stat().st_size > 0
+    curve = ens.read_task_csv(out, "a3_seed0000", "history")
+    assert len(curve) == int(rows[0]["passes"])
+
+
+def test_cli_ensemble_without_stop_rule_is_a_user_error(tmp_path, capsys):
+    rc = main(["ensemble", "--seeds", "0:1", "--out", str(tmp_path / "e"), "--quiet"])
+    assert rc == 2
+    assert "no stop rule" in capsys.readouterr().err
