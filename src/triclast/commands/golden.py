@@ -1,0 +1,110 @@
+"""``triclast golden``: write golden sets (one scene, a seed range, or the built-in suite)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from triclast import golden, suite
+from triclast.errors import SceneError
+from triclast.scene import Scene
+
+HELP = "write a golden set: scene, PCG64 state, draw tape, event log, snapshots, curves"
+
+
+def add_parser(sub):
+    p = sub.add_parser("golden", help=HELP, description=HELP + ". See docs/formats.md and docs/checking-an-engine.md.")
+    p.add_argument("scene", nargs="?", default=None, metavar="SCENE", help="a scene file (TOML) or a built-in suite name (see --list)")
+    p.add_argument("--seed", default=None, help="seed of the PCG64 stream (default: the scene's)")
+    p.add_argument("--seeds", default=None, metavar="A:B", help="one golden set per seed A, A+1, ..., B-1 in OUT/seed-NNNN (an ensemble)")
+    p.add_argument("--iterations", default=None, help="initialisation iterations (default: the scene's)")
+    p.add_argument("--passes", default=None, help="compression passes (default: the scene's)")
+    p.add_argument("--snapshot", action="append", default=None, metavar="STEP",
+                   help="snapshot step i<iteration> or p<pass> (repeatable; default i0, i1, i2, i4, ... and p1, p2, p4, ...)")
+    p.add_argument("--out", default=None, help="output folder (must be empty unless --force)")
+    p.add_argument("--force", action="store_true", help="replace a non-empty output folder")
+    p.add_argument("--list", action="store_true", help="list the built-in suite and exit")
+    p.add_argument("--suite", default=None, metavar="DIR", help="write every built-in scene to DIR/<name>")
+    p.add_argument("--quiet", action="store_true", help="print nothing on success")
+    return p
+
+
+def _int(name, text, lo=0):
+    if text is None:
+        return None
+    try:
+        v = int(text, 10)
+    except ValueError:
+        raise SceneError(f"--{name} must be an integer, got {text!r}") from None
+    if v < lo:
+        raise SceneError(f"--{name} must be >= {lo}, got {v}")
+    return v
+
+
+def _scene(text):
+    if text in suite.SUITE:
+        return suite.scene(text), text
+    path = Path(text)
+    if path.suffix == ".toml" or path.exists():
+        return Scene.from_toml(path), path.stem
+    raise SceneError(f"{text!r} is neither a scene file nor a built-in scene (known: {', '.join(suite.names())})")
+
+
+def _line(name, man):
+    r = man["run"]
+    return (f"{name}: {r['iterations']} iterations, {r['passes']} passes, {r['draws']} draws, {r['events']} events, "
+            f"{r['triangles']} triangles (generation <= {r['max_generation']})")
+
+
+def run(args):
+    if args.list:
+        for name in suite.names():
+            print(f"{name:22s} {suite.describe(name)}")
+        return 0
+    if args.suite:
+        if args.scene:
+            raise SceneError("give a SCENE or --suite, not both")
+        out = Path(args.suite)
+        if out.is_dir() and any(out.iterdir()) and not args.force:
+            raise SceneError(f"output folder {out} is not empty; choose another folder or pass --force")
+        for name in suite.names():
+            s = suite.SUITE[name]
+            man = golden.generate(s.scene(), out / name, name=name, steps=list(s.steps) if s.steps else None, force=args.force)
+            if not args.quiet:
+                print(_line(name, man))
+        return 0
+    if not args.scene:
+        raise SceneError("give a SCENE (a TOML file or a built-in name), --suite DIR or --list")
+    if not args.out:
+        raise SceneError("--out is required")
+    sc, name = _scene(args.scene)
+    over = {"iterations": _int("iterations", args.iterations), "passes": _int("passes", args.passes)}
+    if over["passes"] is not None:
+        over["fracture"] = True
+    sc = sc.replace(**{k: v for k, v in over.items() if v is not None})
+    steps = args.snapshot
+    if steps:
+        steps = [golden.step_label(*golden.parse_step(s)) for s in steps]
+    elif name in suite.SUITE and suite.SUITE[name].steps:
+        steps = list(suite.SUITE[name].steps)
+    if args.seeds:
+        try:
+            a, b = (int(v, 10) for v in args.seeds.split(":"))
+        except ValueError:
+            raise SceneError(f"--seeds must be A:B (two integers), got {args.seeds!r}") from None
+        if not 0 <= a < b:
+            raise SceneError(f"--seeds A:B needs 0 <= A < B, got {args.seeds!r}")
+        out = Path(args.out)
+        if out.is_dir() and any(out.iterdir()) and not args.force:
+            raise SceneError(f"output folder {out} is not empty; choose another --out or pass --force")
+        for seed in range(a, b):
+            man = golden.generate(sc.replace(seed=seed), out / f"seed-{seed:04d}", name=name, steps=steps, force=args.force)
+            if not args.quiet:
+                print(_line(f"{name} seed {seed}", man))
+        return 0
+    seed = _int("seed", args.seed)
+    if seed is not None:
+        sc = sc.replace(seed=seed)
+    man = golden.generate(sc, args.out, name=name, steps=steps, force=args.force)
+    if not args.quiet:
+        print(_line(f"{args.out}", man))
+    return 0
