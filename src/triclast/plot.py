@@ -253,3 +253,286 @@ def draw_triangles(triangles, width, height, ax=None, cmap="viridis", linewidth=
     ax.set_aspect("equal")
     ax.figure.colorbar(coll, ax=ax, label="generation r", shrink=0.7)
     return ax
+
+
+# ------------------------------------------------------- debugging pictures
+_DIR_COLOURS = ("tab:blue", "tab:orange", "tab:green")
+_KIND_COLOURS = {"edge-edge": "tab:blue", "edge-corner": "tab:orange", "corner-corner": "tab:green"}
+
+
+def _window_polys(state, x0, y0, x1, y1):
+    """[(Tri, float vertices)] of every triangle image meeting the window (any x, images included)."""
+    one = state.one
+    inv = 1.0 / one
+    box = (math.floor(x0 * one) - 1, math.floor(y0 * one) - 1, math.ceil(x1 * one) + 1, math.ceil(y1 * one) + 1)
+    out = []
+    for t, ox in state.neighbours(box):
+        c = t.c
+        xy = np.array([[c[0] + ox, c[1]], [c[2] + ox, c[3]], [c[4] + ox, c[5]]], dtype=float) * inv
+        out.append((t, xy))
+    return out
+
+
+def _frac_xy(points):
+    return np.array([[float(x), float(y)] for x, y in points])
+
+
+def _hull(points):
+    """Convex hull (counter-clockwise) of a few float points: the region a straight sweep covers."""
+    pts = sorted(set(map(tuple, points)))
+    if len(pts) <= 2:
+        return np.array(pts)
+
+    def half(seq):
+        h = []
+        for p in seq:
+            while len(h) >= 2 and (h[-1][0] - h[-2][0]) * (p[1] - h[-2][1]) - (h[-1][1] - h[-2][1]) * (p[0] - h[-2][0]) <= 0:
+                h.pop()
+            h.append(p)
+        return h
+
+    lo, hi = half(pts), half(reversed(pts))
+    return np.array(lo[:-1] + hi[:-1])
+
+
+def draw_sweep(state, tid, direction=None, ax=None, zoom=True, labels=True):
+    """One triangle's sweep in each direction (R7): the path, the end, every blocker, the contact points.
+
+    For each direction the swept region is shaded, the end position drawn
+    dashed, the triangles that end the fall are filled red (darker: the
+    one R9 records) and the common points at the end of the fall are
+    marked: a dot for a point contact, a thick stroke for a segment.
+
+    Parameters
+    ----------
+    state : State or Simulation
+    tid : int
+    direction : {"D", "L", "R"}, optional
+        One direction only; default all three.
+    zoom : bool
+        Frame the triangle's neighbourhood (the whole sample otherwise).
+    labels : bool
+        Write ids in the window.
+
+    Returns
+    -------
+    matplotlib Axes
+
+    Examples
+    --------
+    >>> import matplotlib; matplotlib.use("Agg")
+    >>> from triclast.scene import build_hand_made
+    >>> st = build_hand_made(4, 4, [((2, 0), (2, 1), (1, 0)), ((2, 1), (2, 2), (1, 1))])
+    >>> ax = draw_sweep(st, 1)
+    >>> [t.get_text() for t in ax.get_legend().get_texts()]
+    ['D: blocked by 0 at (2, 1)', 'L: falls 1 to the floor at (0, 0)-(1, 0)', 'R: blocked by 0 at (2, 1)']
+    """
+    from matplotlib.collections import PolyCollection
+    from matplotlib.patches import Polygon
+
+    from triclast import inspect as tin
+    from triclast.state import FLOOR
+
+    state = getattr(state, "state", state)
+    ax = _axes(ax)
+    t = state[tid]
+    found = tin.sweeps(state, tid) if direction is None else (tin.sweep(state, tid, direction),)
+    start = _frac_xy(t.vertices())
+    pts = [start] + [_frac_xy(s.end) for s in found]
+    allxy = np.vstack(pts)
+    if zoom:
+        g = max(0.5, t.leg)
+        x0, x1 = allxy[:, 0].min() - g, allxy[:, 0].max() + g
+        y0, y1 = max(0.0, allxy[:, 1].min() - g), allxy[:, 1].max() + g
+    else:
+        x0, x1, y0, y1 = 0.0, float(state.W), 0.0, max(state.H, state.top() / state.one)
+    win = _window_polys(state, x0, y0, x1, y1)
+    ax.add_collection(PolyCollection([xy for b, xy in win if b is not t] or np.zeros((0, 3, 2)),
+                                     facecolors="0.85", edgecolors="0.3", linewidths=0.5))
+    w = state.W
+    for s in found:
+        d = "DLR".index(s.direction)
+        col = _DIR_COLOURS[d]
+        end = _frac_xy(s.end)
+        for bid, k, _ in s.contacts:
+            if bid == FLOOR:
+                continue
+            b = state[bid]
+            bxy = _frac_xy(b.vertices()) + [k * w, 0.0]
+            strong = bid == s.blocker
+            ax.add_patch(Polygon(bxy, closed=True, fc="tab:red", alpha=0.75 if strong else 0.35, ec="k", lw=0.8))
+        if s.drop:
+            ax.add_patch(Polygon(_hull(np.vstack([start, end])), closed=True, fc=col, alpha=0.12, ec="none"))
+        ax.add_patch(Polygon(end, closed=True, fc="none", ec=col, lw=1.4, ls="--", label=str(s)))
+        for _, _, cp in s.contacts:
+            xy = _frac_xy(cp)
+            if len(xy) == 1:
+                ax.plot(xy[:, 0], xy[:, 1], "o", ms=7, mfc=col, mec="k", zorder=5)
+            elif len(xy) == 2:
+                ax.plot(xy[:, 0], xy[:, 1], "-", lw=4, color=col, solid_capstyle="round", zorder=5)
+    ax.add_patch(Polygon(start, closed=True, fc="gold", ec="k", lw=1.2, zorder=4))
+    if labels:
+        for b, xy in win:
+            cx, cy = xy.mean(axis=0)
+            if x0 <= cx <= x1 and y0 <= cy <= y1:
+                ax.text(cx, cy, str(b.id), ha="center", va="center", fontsize=8, zorder=6,
+                        fontweight="bold" if b is t else "normal")
+    if y0 <= 0:
+        ax.axhline(0, color="sienna", lw=2.5)
+    ax.set_xlim(x0, x1)
+    ax.set_ylim(y0 - (0.05 if y0 <= 0 else 0), y1)
+    ax.set_aspect("equal")
+    ax.legend(fontsize=7, loc="upper right")
+    ax.set_title(tin.why_blocked(state, tid), fontsize=8)
+    return ax
+
+
+def draw_contacts(state, ax=None, eps=None, show_sample=True, labels=False):
+    """The contacts of R15 as a graph: a node per triangle, an edge per contact, coloured by kind.
+
+    Nodes sit at the centroids and are shaded by the coordination number
+    C; an edge through the wrap-around is drawn on both sides of the seam.
+
+    Parameters
+    ----------
+    state : State or Simulation
+    eps : Fraction, optional
+        The tolerance (default the simulation's, or 1/10**6).
+    show_sample : bool
+        Draw the triangles faintly underneath.
+    labels : bool
+        Write C next to each node.
+
+    Returns
+    -------
+    matplotlib Axes
+
+    Examples
+    --------
+    >>> import matplotlib; matplotlib.use("Agg")
+    >>> from triclast.state import State
+    >>> ax = draw_contacts(State.solid(2, 1))
+    >>> [t.get_text() for t in ax.get_legend().get_texts()]
+    ['edge-edge (4)', 'corner-corner (4)']
+    """
+    from matplotlib.collections import LineCollection
+
+    from triclast import inspect as tin
+
+    obj = state
+    state = getattr(state, "state", state)
+    ax = _axes(ax)
+    if show_sample:
+        draw_sample(state, ax=ax, color_by=None, edgecolor="0.6", linewidth=0.3, frame=False)
+        for coll in ax.collections:
+            coll.set_alpha(0.35)
+    w = state.W
+    inv = 1.0 / state.one
+    cen = {t.id: np.array([(t.c[0] + t.c[2] + t.c[4]) / 3 * inv, (t.c[1] + t.c[3] + t.c[5]) / 3 * inv]) for t in state}
+    graph = tin.contact_graph(obj, eps)
+    for kind in ("edge-edge", "edge-corner", "corner-corner"):
+        segs = []
+        for a, b, k, kd in graph:
+            if kd != kind:
+                continue
+            pa, pb = cen[a], cen[b] + [k * w, 0.0]
+            for shift in (-w, 0, w):
+                segs.append([pa + [shift, 0.0], pb + [shift, 0.0]])
+        n = sum(1 for *_, kd in graph if kd == kind)
+        if n:
+            ax.add_collection(LineCollection(segs, colors=_KIND_COLOURS[kind], linewidths=1.2, label=f"{kind} ({n})"))
+    cs = tin.coordination_numbers(obj, eps)
+    xy = np.array([cen[i] for i in cs]) if cs else np.zeros((0, 2))
+    vals = np.array([cs[i] for i in cs], dtype=float)
+    xy_in = xy.copy()
+    if len(xy_in):
+        xy_in[:, 0] %= w
+    sc = ax.scatter(xy_in[:, 0], xy_in[:, 1], c=vals, cmap="plasma", s=14, zorder=3, edgecolors="k", linewidths=0.3)
+    if labels:
+        for (x, y), c in zip(xy_in, vals):
+            ax.text(x, y, f" {int(c)}", fontsize=6, va="bottom")
+    ax.figure.colorbar(sc, ax=ax, label="coordination number C", shrink=0.6)
+    ax.set_xlim(0, w)
+    ax.set_ylim(0, max(state.H, state.top() * inv))
+    ax.set_aspect("equal")
+    ax.legend(fontsize=7, loc="upper right")
+    return ax
+
+
+def draw_layer_bands(state, n=20, ax=None, text=True):
+    """The sample with its *n* horizontal layers (R13) shaded by porosity, the value written at the side.
+
+    The shades are drawn behind the triangles, so each void shows the
+    porosity of its layer.
+
+    Returns
+    -------
+    matplotlib Axes
+
+    Examples
+    --------
+    >>> import matplotlib; matplotlib.use("Agg")
+    >>> from triclast.state import State
+    >>> st = State.solid(2, 2); _ = st.remove(5)
+    >>> ax = draw_layer_bands(st, n=2)
+    >>> [t.get_text() for t in ax.texts]
+    ['0.0 %', '25.0 %']
+    """
+    from matplotlib.patches import Rectangle
+
+    from triclast import measures
+
+    state = getattr(state, "state", state)
+    ax = _axes(ax)
+    draw_sample(state, ax=ax, color_by=None, linewidth=0.2, frame=True)
+    ps = measures.layer_porosities(state, n)
+    h = state.H / n
+    for k, p in enumerate(ps):
+        # behind the triangles: the voids show their layer's shade
+        ax.add_patch(Rectangle((0, k * h), state.W, h, fc="tab:red", alpha=0.15 + 0.85 * float(p), ec="0.3", lw=0.4,
+                               zorder=0))
+        if text:
+            ax.text(state.W * 1.01, (k + 0.5) * h, f"{100 * float(p):.1f} %", va="center", fontsize=7, clip_on=False)
+    ax.set_title(f"porosity of {n} layers (R13)", fontsize=9)
+    return ax
+
+
+def draw_slice_bands(state, n=20, ax=None, text=True):
+    """The sub-sample (R13, 10 % to 60 % of H) and its *n* vertical slices shaded by porosity.
+
+    Returns
+    -------
+    matplotlib Axes
+
+    Examples
+    --------
+    >>> import matplotlib; matplotlib.use("Agg")
+    >>> from triclast.state import State
+    >>> st = State.solid(2, 10); _ = st.remove(8)      # half a unit square out of a 1 x 5 slice
+    >>> ax = draw_slice_bands(st, n=2)
+    >>> [t.get_text() for t in ax.texts]
+    ['10', '0']
+    """
+    from matplotlib.patches import Rectangle
+
+    from triclast import measures
+
+    state = getattr(state, "state", state)
+    ax = _axes(ax)
+    draw_sample(state, ax=ax, color_by=None, linewidth=0.2, frame=True)
+    regions = measures.vertical_slices(state, n)
+    ps = measures.slice_porosities(state, n)
+    for reg, p in zip(regions, ps):
+        x0, y0 = float(reg.x0), float(reg.y0)
+        ax.add_patch(Rectangle((x0, y0), float(reg.x1 - reg.x0), float(reg.y1 - reg.y0), fc="tab:blue",
+                               alpha=0.15 + 0.85 * float(p), ec="0.2", lw=0.5, zorder=0))
+        if text:
+            ax.text((x0 + float(reg.x1)) / 2, float(reg.y1), f"{100 * float(p):.0f}", ha="center", va="bottom",
+                    fontsize=6)
+    sub = measures.subsample(state)
+    ax.add_patch(Rectangle((0, float(sub.y0)), state.W, float(sub.y1 - sub.y0), fc="none", ec="tab:blue", lw=1.5))
+    ax.set_title(f"percentage void of {n} slices of the sub-sample (R13)", fontsize=9)
+    return ax
+
+
+__all__ += ["draw_sweep", "draw_contacts", "draw_layer_bands", "draw_slice_bands"]
