@@ -159,6 +159,66 @@ class Simulation:
             if progress is not None:
                 progress(self)
 
+    def compress(self, passes=None, progress=None):
+        """Run compression passes (R17-R18) until *passes* ran or a stop rule of the fracture effect holds.
+
+        Parameters
+        ----------
+        passes : int, optional
+            The most passes to run in this call.  None runs until one of
+            the fracture effect's stop rules (max_passes, max_stress,
+            max_triangles) holds; it is an error when there is none.
+        progress : callable, optional
+            Called as ``progress(sim)`` after every pass.
+
+        Returns
+        -------
+        str
+            Why the call ended: ``"passes"`` (this call's *passes*, or the
+            effect's max_passes), ``"stress"``, ``"triangles"`` or
+            ``"empty"`` (see :meth:`triclast.effects.fracture.Ramp.stop_reason`).
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> from triclast.effects import Falling
+        >>> from triclast.effects.fracture import Fracture
+        >>> sim = Simulation(State.solid(3, 3), seed=0, effects=[Falling(), Fracture(m=3, a=3, max_triangles=20)])
+        >>> sim.compress()
+        'triangles'
+        >>> len(sim.state) >= 20, sim.effect("fracture").curve[0]["fractures"]
+        (True, 1)
+        """
+        fracture = self.effect("fracture")
+        if fracture is None:
+            raise SceneError("this simulation has no fracture effect to compress with")
+        if passes is not None and (isinstance(passes, bool) or not isinstance(passes, int) or passes < 0):
+            raise SceneError(f"passes must be a non-negative integer or None, got {passes!r}")
+        if passes is None and not fracture.has_stop_rule():
+            raise SceneError("compress() needs a number of passes or a stop rule (max_passes, max_stress, max_triangles)")
+        self._start()
+        falling = self.effect("falling")
+        reporters = self.reporters
+        done = 0
+        while True:
+            reason = fracture.stop_reason()
+            if reason is not None:
+                return reason
+            if passes is not None and done >= passes:
+                return "passes"
+            fracture.run_pass()
+            if falling is not None:
+                falling.settle()
+            summary, point = fracture.ramp()
+            done += 1
+            for r in reporters:
+                r.on_pass(self, summary)
+            if point is not None:
+                for r in reporters:
+                    r.on_level(self, point)
+            if progress is not None:
+                progress(self)
+
     def settle(self):
         """Settle the unstable list now (needs the falling effect)."""
         falling = self.effect("falling")

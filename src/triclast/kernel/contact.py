@@ -45,6 +45,7 @@ Fraction(1, 2)
 from __future__ import annotations
 
 from fractions import Fraction
+from math import isqrt
 
 __all__ = [
     "EPS",
@@ -231,8 +232,6 @@ def margin(r, scale, eps=EPS):
 
 
 def _isqrt_ceil(n):
-    from math import isqrt
-
     g = isqrt(n)
     return g if g * g == n else g + 1
 
