@@ -6,7 +6,8 @@ methods and never reaches into another effect; the
 """
 
 from triclast.effects.falling import Falling
+from triclast.effects.fracture import Fracture
 from triclast.effects.removal import Removal
 from triclast.effects.replenish import Replenishment
 
-__all__ = ["Falling", "Removal", "Replenishment"]
+__all__ = ["Falling", "Fracture", "Removal", "Replenishment"]
