@@ -10,7 +10,14 @@ from triclast.cli import main
 
 
 def run_cli(*args):
-    return subprocess.run([sys.executable, "-m", "triclast", *args], capture_output=True, text=True)
+    """Run the command line in a child process on this source tree (what a user's shell sees)."""
+    import os
+    from pathlib import Path
+
+    import triclast
+
+    env = dict(os.environ, PYTHONPATH=str(Path(triclast.__file__).resolve().parents[1]))
+    return subprocess.run([sys.executable, "-m", "triclast", *args], capture_output=True, text=True, env=env)
 
 
 def test_init_writes_complete_folder(tmp_path):
