@@ -27,11 +27,13 @@ from triclast.api import (  # noqa: E402
     fall_one,
     hand_made,
     iterate,
+    move_one,
     new_simulation,
     one_pass,
     remove_one,
     settle,
     solid,
+    split_one,
 )
 
 __all__ = [
@@ -55,6 +57,8 @@ __all__ = [
     "new_simulation",
     "remove_one",
     "fall_one",
+    "move_one",
+    "split_one",
     "settle",
     "iterate",
     "one_pass",

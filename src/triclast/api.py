@@ -6,7 +6,8 @@ exported from :mod:`triclast` itself.
 
 - build: :func:`solid`, :func:`hand_made`, :func:`new_simulation`;
 - step: :func:`remove_one` (one removal), :func:`fall_one` (one entry of
-  the unstable list, R11), :func:`settle`, :func:`iterate` (N
+  the unstable list, R11), :func:`move_one` (one move of R8, by hand),
+  :func:`split_one` (one split of R4, by hand), :func:`settle`, :func:`iterate` (N
   initialisation iterations, R12), :func:`one_pass` and :func:`compress`
   (fracture passes, R17-R18).
 
@@ -38,6 +39,8 @@ __all__ = [
     "new_simulation",
     "remove_one",
     "fall_one",
+    "move_one",
+    "split_one",
     "Fall",
     "settle",
     "iterate",
@@ -287,6 +290,99 @@ def fall_one(sim, tid=None):
             falling.events = None
     moves = [(DIRECTION_NAMES[e[2]], Fraction(e[3], 1 << e[4])) for e in log[n0:] if e[0] == "move"]
     return Fall(tid, start, t.vertices(), moves, cons, sim.stream.drawn - drawn)
+
+
+def move_one(sim, tid, direction):
+    """Drop *tid* by its maxfall in one direction (one move of R8, by hand; no draw, nothing recorded).
+
+    Walking the kinematic rule by hand, with :func:`triclast.inspect.sweep`
+    to see what each move will meet, is how to follow a fall you do not
+    understand; :func:`fall_one` then shows what the engine does.
+
+    Parameters
+    ----------
+    sim : Simulation
+    tid : int
+    direction : {"D", "L", "R"}
+
+    Returns
+    -------
+    Sweep
+        The sweep that was carried out (drop, blockers, contact points).
+
+    Examples
+    --------
+    >>> sim = new_simulation(hand_made(4, 4, [((1, 0), (1, 1), (0, 0)), ((1, 2), (1, 3), (0, 2))]), effects=["falling"])
+    >>> str(move_one(sim, 1, "D")), str(move_one(sim, 1, "L"))
+    ('D: falls 1 to 0 at (1, 1)', 'L: falls 1 to the floor at (-1, 0)-(0, 0)')
+    >>> sim.state[1].vertices()[0]                  # P, normalised into [0, W) (R3)
+    (Fraction(0, 1), Fraction(0, 1))
+    """
+    from triclast.inspect import sweep
+    from triclast.kernel.sweep import DISPLACEMENT
+
+    st = sim.state
+    sw = sweep(sim, tid, direction)
+    t = st[tid]
+    if sw.drop:
+        d = DIRECTION_NAMES.index(sw.direction)
+        num = sw.drop.numerator
+        bits = max(0, sw.drop.denominator.bit_length() - 1 - st.scale)
+        if bits:
+            st.rescale(bits)
+        drop = num * st.one // sw.drop.denominator
+        dx, dy = DISPLACEMENT[d]
+        st.move(t, dx * drop, dy * drop)
+        st.reindex(t)
+        if sim.events is not None:
+            sim.events.append(("move", tid, d, drop, st.scale))
+    f = sim.effect("falling")
+    if f is not None:
+        f.invalidate()
+    return sw
+
+
+def split_one(sim, tid):
+    """Split *tid* in two (R4) as a fracture does (R17): vacate it, add A then B, list them unstable.
+
+    Nothing falls until you settle.
+
+    Returns
+    -------
+    (int, int)
+        The ids of the children A = (M, P, Q) and B = (M, R, P).
+
+    Examples
+    --------
+    >>> sim = new_simulation(solid(2, 1), effects=["falling"])
+    >>> split_one(sim, 1), list(sim.state.unstable)
+    ((4, 5), [4, 5])
+    >>> sim.state[4].vertices(), sim.state[4].r
+    (((Fraction(1, 2), Fraction(1, 2)), (Fraction(0, 1), Fraction(1, 1)), (Fraction(0, 1), Fraction(0, 1))), 1)
+    """
+    from triclast.kernel.triangle import split
+
+    st = sim.state
+    if tid not in st:
+        raise KeyError(f"there is no triangle {tid} in this state")
+    sim.start()
+    t = st[tid]
+    kids = split(t.c, st.scale)
+    if kids is None:
+        st.rescale(1)
+        kids = split(t.c, st.scale)
+    st.vacate(tid)
+    st.remove(tid)
+    a = st.add(kids[0], t.r + 1)
+    b = st.add(kids[1], t.r + 1)
+    st.push(a.id)
+    st.push(b.id)
+    if sim.events is not None:
+        sim.events.append(("split", tid, a.id, b.id))
+    f = sim.effect("falling")
+    if f is not None:
+        f.invalidate()
+    return a.id, b.id
 
 
 def remove_one(sim, tid=None):

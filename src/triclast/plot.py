@@ -383,7 +383,10 @@ def draw_sweep(state, tid, direction=None, ax=None, zoom=True, labels=True):
     ax.set_ylim(y0 - (0.05 if y0 <= 0 else 0), y1)
     ax.set_aspect("equal")
     ax.legend(fontsize=7, loc="upper right")
-    ax.set_title(tin.why_blocked(state, tid), fontsize=8)
+    import textwrap
+
+    title = tin.why_blocked(state, tid) if direction is None else f"triangle {tid}, {found[0].direction}"
+    ax.set_title("\n".join(textwrap.wrap(title, 60)), fontsize=8)
     return ax
 
 

@@ -1,0 +1,134 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#   kernelspec:
+#     display_name: Python 3
+#     language: python
+#     name: python3
+# ---
+
+# %% [markdown]
+# # Fracture by hand
+#
+# Coordination numbers with every kind of contact (R15), a split (R4) and the
+# children falling, then one fracture pass (R16, R17) checked draw by draw.
+
+# %%
+from fractions import Fraction
+
+import matplotlib.pyplot as plt
+
+import triclast
+from triclast import inspect, plot
+from triclast.effects.fracture import effective_c, failure_probability
+
+try:
+    from IPython.display import display
+except ImportError:
+    display = print
+
+# %% [markdown]
+# ## A scene with every kind of contact
+#
+# Two gaps are far below what a picture shows: g = 2^-21 (about 4.8e-7, less
+# than eps = 1e-6, so it counts as a contact) and h = 2^-19 (a distance of
+# h / sqrt(2), about 1.3e-6: no contact).  Both are exact.
+
+# %%
+g, h = Fraction(1, 2**21), Fraction(1, 2**19)
+SCENE = [
+    ((1, 0), (1, 1), (0, 0)),                                     # 0, 1: the unit square [0, 1]^2
+    ((0, 1), (0, 0), (1, 1)),
+    ((1, 1), (1, 2), (0, 1)),                                     # 2: on 1's flat top; we split it below
+    ((4, 0), (4, 1), (3, 0)),                                     # 3: hypotenuse (3, 0)-(4, 1)
+    ((Fraction(7, 2), Fraction(1, 2)), (Fraction(7, 2), 1), (3, Fraction(1, 2))),  # 4: corners on 3 and 5
+    ((3, 0), (3, 1), (2, 0)),                                     # 5: its leg x = 3 holds 4's corner
+    ((4 + g, 1), (4 + g, 0), (5 + g, 1)),                         # 6: g to the right of 3
+    ((5 + g + h, 0), (5 + g + h, 1), (4 + g + h, 0)),             # 7: 6's square partner, shifted by h
+]
+st = triclast.hand_made(6, 3, SCENE)
+display(st)
+ax = plot.draw_sample(st, labels=True, title="the scene")
+
+# %% [markdown]
+# Each contact and its kind: edge-edge (parallel edges overlapping over a
+# length), edge-corner (a corner on the inside of an edge), corner-corner.
+# The floor is not a contact.  C counts distinct triangles.
+
+# %%
+for t in st:
+    cs = inspect.contacts(st, t.id)
+    kinds = ", ".join(f"{c.id} {c.kind}" + (f" (gap^2 = {c.sqdist})" if c.sqdist else "") for c in cs)
+    print(f"triangle {t.id}: C = {inspect.coordination(st, t.id)}: {kinds or 'none'}")
+assert inspect.contacts(st, 6)[0].sqdist == g * g       # the exact squared gap
+assert inspect.coordination(st, 7) == 0                  # h / sqrt(2) > 1e-6
+ax = plot.draw_contacts(st, labels=True)
+
+# %% [markdown]
+# The tolerance is a parameter (exact, any rational).  With eps = 1e-5 the gap
+# h counts too.
+
+# %%
+print("C with eps = 1e-5:", inspect.coordination_numbers(st, eps=Fraction(1, 10**5)))
+
+# %% [markdown]
+# ## A split, and the children falling
+#
+# Triangle 2 splits at M, the midpoint of its hypotenuse QR (R4): A = (M, P, Q)
+# takes the next id, then B = (M, R, P).  Both go on the unstable list.  A
+# rests only on a corner and on B's leg, along which it can slide down and to
+# the right; B lies flat on triangle 1.
+
+# %%
+sim = triclast.new_simulation(st, effects=["falling"], draws=[0.75], tape=True)
+a, b = triclast.split_one(sim, 2)
+print(f"children {a} (A) and {b} (B); unstable list {list(sim.state.unstable)}")
+print(inspect.describe(sim, a))
+ax = plot.draw_sweep(sim, a)
+
+# %% [markdown]
+# Settling, one entry at a time.  A is blocked straight down, so the rule
+# draws u (0.75: R first) and A slides 1 down B's leg to the floor.
+
+# %%
+while (step := triclast.fall_one(sim)) is not None:
+    print(step)
+sim.check()
+display(sim)
+ax = plot.draw_sample(sim.state, labels=True, title="after the split")
+
+# %% [markdown]
+# ## One pass by hand (R16, R17)
+#
+# At stress s every triangle fractures when its draw u is below
+# Pf = 1 - exp(-(d/d0)^2 (s/s0)^m / (C_eff - 2)^a), with C_eff = C when
+# C >= 3 and 10 otherwise.  We run one pass of the fracture effect at s = 2
+# (given, so this is not a first pass) and check each decision against the
+# formula, from the tape of draws.
+
+# %%
+m, a_exp, stress = 3.0, 3.0, 2.0
+state = sim.state
+cs = inspect.coordination_numbers(state)
+run = triclast.new_simulation(state, seed=7, effects=["falling", "fracture"], tape=True,
+                              fracture={"m": m, "a": a_exp, "stress": stress})
+ids = state.ids()
+gens = {tid: state[tid].r for tid in ids}
+summary = triclast.one_pass(run)
+print(summary)
+for index, bits, purpose, subject, outcome in run.stream.tape:
+    if purpose != "fracture":
+        continue
+    u = bits * 2.0**-53
+    pf = failure_probability(stress, cs[subject], gens[subject], m, a_exp)
+    print(f"triangle {subject}: r = {gens[subject]}, C = {cs[subject]} (C_eff = {effective_c(cs[subject])}), "
+          f"Pf = {pf:.4f}, u = {u:.4f} -> {'fractures' if outcome else 'survives'}")
+    assert outcome == (u < pf)
+display(run)
+fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 3.5))
+plot.draw_sample(run.state, ax=a1, title="after the pass (generation)")
+plot.draw_contacts(run, ax=a2)
