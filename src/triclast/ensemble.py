@@ -504,6 +504,7 @@ class LocalExecutor:
     def __init__(self, jobs=None):
         self.workers = jobs or default_jobs()
         self.pool = None
+        self._futures = []
 
     def __enter__(self):
         import multiprocessing
@@ -518,6 +519,13 @@ class LocalExecutor:
         return self
 
     def __exit__(self, etype, exc, tb):
+        if etype is not None:
+            # Ctrl-C or an error: stop now, not after the queued tasks; the folders of
+            # the tasks cut short say "running" and are rerun by the next call
+            for f in self._futures:
+                f.cancel()
+            for p in list((getattr(self.pool, "_processes", None) or {}).values()):
+                p.terminate()
         self.pool.shutdown(wait=etype is None, cancel_futures=True)
         return False
 
@@ -525,6 +533,7 @@ class LocalExecutor:
         from concurrent.futures import as_completed
 
         futures = {self.pool.submit(fn, t): t for t in tasks}
+        self._futures = list(futures)
         for fut in as_completed(futures):
             t = futures[fut]
             try:

@@ -1,0 +1,102 @@
+"""Ensemble overhead: N short tasks serial, on local processes, and on a Dask LocalCluster.
+
+    PYTHONPATH=src python bench/ensemble.py [--tasks 64] [--jobs 2] [--iterations 300] [--passes 40]
+
+Each task is the default 10 x 10 scene with a short initialisation and a
+short compression.  Reported: wall time of each executor (start-up of the
+pool or cluster included, and also shown apart), the sum of the tasks' own
+run times, and the ratios parallel / serial (ideal: 1 / jobs) and Dask /
+local processes (ideal: 1).  The combined tables are compared too: they
+must be identical except for the run-time column.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import os
+import platform
+import shutil
+import tempfile
+import time
+from pathlib import Path
+
+from triclast import ensemble as ens
+from triclast.scene import Scene
+
+
+def table_without_time(path):
+    with open(path, newline="") as fh:
+        rows = list(csv.reader(fh))
+    k = rows[0].index("seconds")
+    return [r[:k] + r[k + 1:] for r in rows]
+
+
+def timed(tasks, root, executor):
+    t0 = time.perf_counter()
+    with executor:
+        t1 = time.perf_counter()
+    start = t1 - t0  # start-up alone, measured on a throw-away instance
+    t0 = time.perf_counter()
+    res = ens.run_ensemble(tasks, root, executor_clone(executor), progress=False)
+    wall = time.perf_counter() - t0
+    assert not res.failed, res.failed
+    return {"wall": wall, "startup": start, "task_seconds": sum(r["seconds"] for r in res.rows), "table": res.table}
+
+
+def executor_clone(ex):
+    if isinstance(ex, ens.SerialExecutor):
+        return ens.SerialExecutor()
+    if isinstance(ex, ens.LocalExecutor):
+        return ens.LocalExecutor(ex.workers)
+    return ens.DaskExecutor(ex.address, ex.jobs)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--tasks", type=int, default=64)
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--iterations", type=int, default=300)
+    ap.add_argument("--passes", type=int, default=40)
+    ap.add_argument("--no-dask", action="store_true")
+    ap.add_argument("--json", default=None, help="also write the numbers here")
+    args = ap.parse_args()
+
+    base = Scene(iterations=args.iterations, passes=args.passes)
+    tasks = ens.make_tasks(base, list(range(args.tasks)))
+    tmp = Path(tempfile.mkdtemp(prefix="triclast-bench-ensemble-"))
+    runs = [("serial", ens.SerialExecutor()), (f"local processes x{args.jobs}", ens.LocalExecutor(args.jobs))]
+    if not args.no_dask:
+        try:
+            import distributed  # noqa: F401
+
+            runs.append((f"dask LocalCluster x{args.jobs}", ens.DaskExecutor(f"local:{args.jobs}")))
+        except ImportError:
+            print("dask.distributed not installed: the Dask leg is skipped")
+    out = {}
+    try:
+        for k, (name, ex) in enumerate(runs):
+            out[name] = timed(tasks, tmp / f"run{k}", ex)
+        ref = table_without_time(out["serial"]["table"])
+        same = all(table_without_time(v["table"]) == ref for v in out.values())
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+    serial = out["serial"]["wall"]
+    local = out[runs[1][0]]["wall"]
+    print(f"{args.tasks} tasks (10 x 10, {args.iterations} iterations, {args.passes} passes), "
+          f"{platform.processor() or platform.machine()}, {os.cpu_count()} cpus, load {os.getloadavg()[0]:.2f}")
+    print("| executor | wall s | start-up s | sum of task s | wall / serial | wall / local processes |")
+    print("|---|---|---|---|---|---|")
+    for name, v in out.items():
+        print(f"| {name} | {v['wall']:.2f} | {v['startup']:.2f} | {v['task_seconds']:.2f} | "
+              f"{v['wall'] / serial:.3f} | {v['wall'] / local:.3f} |")
+    print(f"tables identical except run time: {same}")
+    if args.json:
+        Path(args.json).write_text(json.dumps({k: {kk: vv for kk, vv in v.items() if kk != "table"} for k, v in out.items()}, indent=1))
+    return 0 if same else 1
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
