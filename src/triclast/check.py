@@ -178,7 +178,7 @@ def load_candidate(path, lenient=False):
     cand = Candidate(path)
     p = path / "events.jsonl"
     if p.exists():
-        cand.events = check_events(read_jsonl(p, what="event log"), p)
+        cand.events = check_events(read_jsonl(p, what="event log"), p, lenient)
     p = path / "tape.jsonl"
     if p.exists():
         cand.draws = check_draws(read_jsonl(p, what="tape"), p)
@@ -455,27 +455,21 @@ def _tri(v):
 
 
 def compare_curves(golden, ccurves, dev):
-    marks = {}
-    levels = {}
-    for i, ev in enumerate(golden.events):
-        if ev["k"] == "iteration":
-            marks[ev["n"]] = i
-        elif ev["k"] == "level":
-            levels[ev["level"]] = i
+    # a curve row belongs to the moment it was measured: "events" logged so far
     g = golden.curves
     crow = {r.get("iteration"): r for r in ccurves.get("initialisation", []) if isinstance(r, dict)}
     for row in g.get("initialisation", []):
         c = crow.get(row["iteration"])
         if c is None:
             continue
-        ev = marks.get(row["iteration"], 0)
+        ev = max(0, row.get("events", 1) - 1)
         if "triangles" in c and c["triangles"] != row["triangles"]:
             return Divergence("curves", ev, f"initialisation iteration {row['iteration']}: triangle count differs", expected=row, found=c)
         if "void_ratio" in c and not dev.quantity("void_ratio", _exact(row["void_ratio"], "golden"), _exact(c["void_ratio"], "candidate curves")):
             return Divergence("curves", ev, f"initialisation iteration {row['iteration']}: void ratio differs", expected=row, found=c, decision=False)
     cpts = [p for p in ccurves.get("compression", []) if isinstance(p, dict)]
     for k, p in enumerate(g.get("compression", [])):
-        ev = levels.get(p["level"], len(golden.events))
+        ev = max(0, p.get("events", len(golden.events)) - 1)
         if k >= len(cpts):
             if cpts or "compression" in ccurves:
                 return Divergence("curves", ev, f"the candidate's compression curve ends after {k} levels", expected=p, found=None)
@@ -606,13 +600,14 @@ def _moved(c, ev):
     return _poly(c, (dx * s, dy * s))
 
 
-def picture(golden, cand, report, path, radius=2.5):
+def picture(golden, cand, report, path, radius=None):
     """Draw the neighbourhood of the first divergence, golden and candidate overlaid; returns the path.
 
     Events: the golden state just before the event (grey), the triangle
     (gold), where golden moves it (blue) and where the candidate does (red,
     dashed), the blocker triclast found (hatched red).  States: golden
-    triangles grey, the candidate's outlined red.
+    triangles grey, the candidate's outlined red.  *radius* (half the
+    window) defaults to six legs of the triangle, at least 1.
     """
     import matplotlib
 
@@ -637,13 +632,15 @@ def picture(golden, cand, report, path, radius=2.5):
         if tid is not None and tid in st:
             t = st[tid]
             tc = [Fraction(v, st.one) for v in t.c]
-            ax.add_patch(Polygon(_poly(tc), closed=True, fc="gold", ec="k", label=f"triangle {tid} before"))
+            rests = " (the candidate rests it here)" if c.get("k") == "rest" and c.get("id") == tid else ""
+            ax.add_patch(Polygon(_poly(tc), closed=True, fc="gold", ec="k", label=f"triangle {tid} before{rests}"))
             if g.get("k") == "move":
                 ax.add_patch(Polygon(_moved(tc, g), closed=True, fill=False, ec="tab:blue", lw=2, label=f"golden: {g['dir']} by {g['drop']}"))
             if c.get("k") == "move" and c.get("id") == tid:
                 ax.add_patch(Polygon(_moved(tc, c), closed=True, fill=False, ec="tab:red", lw=2, ls="--",
                                      label=f"candidate: {c['dir']} by {c['drop']}"))
             center = _poly(tc).mean(axis=0)
+            leg = 2.0 ** (-t.r / 2)
         title = f"{d.where}: {d.what}\n(golden event {d.event}, {d.context.get('during', '')})"
     else:
         step = d.where.split(" ", 1)[1] if d.where.startswith("snapshot") else None
@@ -656,24 +653,32 @@ def picture(golden, cand, report, path, radius=2.5):
         src = ctris.get(d.triangle) or snap.triangles.get(d.triangle)
         if src is not None:
             center = _poly(src[1]).mean(axis=0)
+            leg = 2.0 ** (-src[0] / 2)
         ax.plot([], [], color="tab:red", ls="--", label="candidate")
         title = f"{d.where}: {d.what}"
     if center is not None:
+        if radius is None:
+            radius = max(1.0, 6 * leg)
         ax.set_xlim(center[0] - radius, center[0] + radius)
         ax.set_ylim(max(-0.2, center[1] - radius), center[1] + radius)
+    for txt in ax.texts:
+        txt.set_clip_on(True)
     ax.set_title(title, fontsize=8)
     ax.legend(fontsize=7, loc="upper right")
     return plot.save(ax, path, caption="grey: golden state; red dashed: candidate")
 
 
 # --------------------------------------------------------------- ensembles
-def ensemble_quantities(curves, stresses=None):
+def ensemble_quantities(curves, stresses=None, counts=None):
     """Scalar quantities of one run's curves.json for the statistical check.
 
     ``first_stress`` (the stress of the first pass), ``initial_void_ratio``
     (after initialisation), ``void_ratio@s`` and ``triangles@s`` (at the
-    last completed level with stress <= s, for each s of *stresses*) and
-    ``grading_r`` (fraction of the final triangles of generation r).
+    last completed level with stress <= s, for each s of *stresses*; a run
+    without such a level gives no value), ``stress@N`` (the stress of the
+    first completed level with at least N triangles, for each N of
+    *counts*) and ``grading_r`` (fraction of the final triangles of
+    generation r).
     """
     q = {}
     init = curves.get("initialisation") or []
@@ -690,6 +695,10 @@ def ensemble_quantities(curves, stresses=None):
             if p.get("void_ratio") is not None:
                 q[f"void_ratio@{s:.4g}"] = float(Fraction(p["void_ratio"]))
             q[f"triangles@{s:.4g}"] = float(p["triangles"])
+    for n in counts or ():
+        sel = [p for p in pts if p["triangles"] >= n]
+        if sel:
+            q[f"stress@{n}"] = float(sel[0]["stress"])
     grading = curves.get("grading") or {}
     total = sum(grading.values())
     if total:
@@ -725,9 +734,12 @@ def ensemble_compare(reference, candidate, alpha=0.01, n_stresses=4):
     alpha : float
         Family-wise error rate over all quantities (Holm-Bonferroni).
     n_stresses : int
-        Stresses at which void ratio and triangle count are compared:
-        geometrically spaced between the largest first stress and the
-        smallest last level stress of the reference runs.
+        Stresses at which void ratio and triangle count are compared,
+        geometrically spaced between the upper quartile of the reference
+        runs' first stresses and the lower quartile of their last level
+        stresses; and as many triangle counts N at which the stress is
+        compared, evenly spaced between the median count after
+        initialisation and the smallest final count.
 
     Returns
     -------
@@ -739,14 +751,23 @@ def ensemble_compare(reference, candidate, alpha=0.01, n_stresses=4):
 
     ref = reference if isinstance(reference, list) else _read_runs(reference)
     cnd = candidate if isinstance(candidate, list) else _read_runs(candidate)
+    import numpy as np
+
     firsts = [r["passes"][0]["stress"] for r in ref if r.get("passes")]
     lasts = [r["compression"][-1]["stress"] for r in ref if r.get("compression")]
-    stresses = []
-    if firsts and lasts and min(lasts) > max(firsts):
-        lo, hi = max(firsts), min(lasts)
-        stresses = [lo * (hi / lo) ** (k / max(1, n_stresses - 1)) for k in range(n_stresses)]
-    qr = [ensemble_quantities(r, stresses) for r in ref]
-    qc = [ensemble_quantities(r, stresses) for r in cnd]
+    stresses, counts = [], []
+    if firsts and lasts:
+        lo, hi = float(np.quantile(firsts, 0.75)), float(np.quantile(lasts, 0.25))
+        if hi > lo:
+            stresses = [lo * (hi / lo) ** (k / max(1, n_stresses - 1)) for k in range(n_stresses)]
+    starts = [r["initialisation"][-1]["triangles"] for r in ref if r.get("initialisation")]
+    ends = [r["compression"][-1]["triangles"] for r in ref if r.get("compression")]
+    if starts and ends:
+        lo, hi = int(np.median(starts)), min(ends)
+        if hi > lo:
+            counts = sorted({lo + round((hi - lo) * (k + 1) / n_stresses) for k in range(n_stresses)})
+    qr = [ensemble_quantities(r, stresses, counts) for r in ref]
+    qc = [ensemble_quantities(r, stresses, counts) for r in cnd]
     names = sorted({k for q in qr for k in q} & {k for q in qc for k in q})
     rows = []
     for name in names:
@@ -766,7 +787,7 @@ def ensemble_compare(reference, candidate, alpha=0.01, n_stresses=4):
         rows[i]["p_holm"] = running
         rows[i]["differs"] = running < alpha
     return {"alpha": alpha, "test": "two-sample Kolmogorov-Smirnov per quantity, Holm-Bonferroni over quantities",
-            "n_ref": len(ref), "n_cand": len(cnd), "stresses": stresses, "quantities": rows,
+            "n_ref": len(ref), "n_cand": len(cnd), "stresses": stresses, "counts": counts, "quantities": rows,
             "differ": [r["name"] for r in rows if r["differs"]]}
 
 

@@ -356,7 +356,7 @@ class _Recorder(Reporter):
 
         e = subsample_void_ratio(sim.state)
         self.init_rows.append({"iteration": sim.iteration, "triangles": len(sim.state), "draws": sim.stream.drawn,
-                               "void_ratio": frac(e) if isinstance(e, Fraction) else None})
+                               "events": len(sim.events), "void_ratio": frac(e) if isinstance(e, Fraction) else None})
 
     def _remember(self, sim):
         self._gens = {t.id: t.r for t in sim.state}
@@ -398,7 +398,7 @@ class _Recorder(Reporter):
 
     def on_level(self, sim, point):
         sim.events.append(("level", point))
-        self.points.append(_point(point))
+        self.points.append({**_point(point), "events": len(sim.events)})
 
 
 def _tape_rows(stream, at, facts):
@@ -799,8 +799,11 @@ _EVENT_KEYS = {
 _DRAW_KEYS = ("i", "b", "purpose")
 
 
-def check_events(events, path):
-    """Check every event has a known kind and its keys (StateFormatError naming the line)."""
+def check_events(events, path, lenient=False):
+    """Check every event has a known kind and its keys (StateFormatError naming the line).
+
+    *lenient* accepts drops written as floats or decimals (a candidate checked with a tolerance).
+    """
     for n, ev in enumerate(events):
         kind = ev.get("k")
         if kind not in _EVENT_KEYS:
@@ -811,7 +814,12 @@ def check_events(events, path):
         if kind == "move" and ev["dir"] not in _DIR:
             raise StateFormatError(f"{path}: event {n}: direction {ev['dir']!r} is not D, L or R")
         if kind == "move":
-            unfrac(ev["drop"], f"{path}: event {n} drop")
+            drop = ev["drop"]
+            if lenient and isinstance(drop, float) and math.isfinite(drop):
+                continue
+            if isinstance(drop, float) or isinstance(drop, str) and "." in drop and not lenient:
+                raise StateFormatError(f"{path}: event {n}: drop {drop!r} is rounded; write exact numbers as 'num/den' (or check with --tolerance)")
+            unfrac(drop, f"{path}: event {n} drop")
     return events
 
 

@@ -1,0 +1,194 @@
+"""Golden sets: every file kind round-trips, generation is deterministic, the reader refuses bad files.
+
+R14 (the PCG64 state and the tape replay the run), R20 (state hashes), and
+the golden format of docs/formats.md.
+"""
+
+import json
+import re
+import subprocess
+import sys
+from fractions import Fraction
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from triclast import golden
+from triclast.cli import main
+from triclast.errors import InvariantError, StateFormatError
+from triclast.io import state_hash, state_to_dict
+from triclast.rng import Stream
+from triclast.scene import Scene
+
+SMALL = dict(nx=4, ny=3, iterations=12, seed=5, passes=6)
+
+
+@pytest.fixture(scope="module")
+def gdir(tmp_path_factory):
+    out = tmp_path_factory.mktemp("golden") / "g"
+    golden.generate(Scene(**SMALL), out)
+    return out
+
+
+def test_generation_is_byte_identical(tmp_path, gdir):
+    golden.generate(Scene(**SMALL), tmp_path / "again")
+    a = {p.relative_to(gdir): p.read_bytes() for p in sorted(gdir.rglob("*")) if p.is_file()}
+    b = {p.relative_to(tmp_path / "again"): p.read_bytes() for p in sorted((tmp_path / "again").rglob("*")) if p.is_file()}
+    assert a.keys() == b.keys() and a == b
+    assert {"golden.json", "tape.jsonl", "events.jsonl", "curves.json", "state.json", "start.json"} <= {str(p) for p in a}
+
+
+def test_r14_pcg64_state_and_tape_replay_the_draws(gdir):
+    g = golden.load(gdir)
+    s = Stream(state=g.pcg64)
+    assert [s.bits("x", None) for _ in range(len(g.draws))] == g.draws.bits()
+    assert np.array_equal(g.draws.u, np.array(g.draws.bits(), dtype=np.float64) * 2.0**-53)
+    # the PCG64 state is the one numpy's SeedSequence makes from the seed
+    assert g.pcg64 == Stream(g.seed).initial_state
+    assert set(g.draws.purpose) == {"remove", "diagonal", "fracture"}
+
+
+def test_every_file_kind_round_trips(gdir):
+    g = golden.load(gdir)
+    # manifest: the scene read back writes the same scene
+    assert g.scene.to_dict() == g.manifest["scene"]
+    # tape and event log: reading and writing the lines again gives the same bytes
+    for name, rows in (("tape.jsonl", g.draws.rows), ("events.jsonl", g.events)):
+        text = "".join(json.dumps(r, separators=(",", ":")) + "\n" for r in rows)
+        assert text == (gdir / name).read_text()
+    # states: each snapshot rebuilt as a State writes the same file
+    for snap in list(g.snapshots.values()) + [g.final, g.start]:
+        st = snap.state()
+        d = state_to_dict(st)
+        assert state_hash(st) == snap.sha256 == d["sha256"]
+        assert d["triangles"] == snap.data["triangles"]
+        assert snap.coords.shape == (len(st), 6) and snap.float64_exact
+    assert json.loads((gdir / "curves.json").read_text()) == g.curves
+
+
+def test_event_log_replays_to_every_snapshot_and_the_final_state(gdir):
+    g = golden.load(gdir)
+    rp = g.replayer()
+    marks = sorted((s.event, s) for s in g.snapshots.values())
+    for ev_index, snap in marks:
+        rp.run(g.events, ev_index)
+        assert state_hash(rp.state) == snap.sha256, snap.step
+    rp.run(g.events)
+    assert state_hash(rp.state) == g.final.sha256
+
+
+def test_moves_carry_exact_drops_blockers_and_positions(gdir):
+    g = golden.load(gdir)
+    moves = [e for e in g.events if e["k"] == "move"]
+    assert moves and all(re.fullmatch(r"-?\d+/\d+", e["drop"]) for e in moves)
+    assert all(e["blocker"] == -1 or isinstance(e["blocker"], int) for e in moves)
+    assert all(Fraction(e["drop"]) > 0 for e in moves)
+    kinds = {e["k"] for e in g.events}
+    assert {"remove", "move", "rest", "iteration", "split", "pass"} <= kinds
+
+
+def test_replayer_refuses_a_falsified_drop(gdir):
+    g = golden.load(gdir)
+    events = [dict(e) for e in g.events]
+    i = next(k for k, e in enumerate(events) if e["k"] == "move")
+    events[i]["drop"] = golden.frac(Fraction(events[i]["drop"]) + Fraction(1, 4))
+    with pytest.raises(InvariantError, match=f"event {i}: triangle {events[i]['id']} moves"):
+        g.replayer().run(events)
+
+
+def test_r17_fracture_draws_carry_c_and_pf(gdir):
+    g = golden.load(gdir)
+    fr = [r for r in g.draws.rows if r["purpose"] == "fracture"]
+    first_pass = [r for r in fr if "s" in r]
+    assert first_pass and all("pf" in r for r in fr if "s" not in r)
+    # the first pass fractures exactly the triangle of the smallest stress (R17)
+    broke = [r for r in first_pass if r["outcome"]]
+    assert len(broke) == 1 and broke[0]["s"] == min(r["s"] for r in first_pass)
+    # later passes: outcome is u < Pf
+    assert all(r["outcome"] == (r["u"] < r["pf"]) for r in fr if "pf" in r)
+
+
+def _cli(*args):
+    return main([str(a) for a in args])
+
+
+def _copy(src, dst):
+    import shutil
+
+    shutil.copytree(src, dst)
+    return dst
+
+
+def test_truncated_golden_file_is_exit_2(tmp_path, gdir, capsys):
+    bad = _copy(gdir, tmp_path / "bad")
+    text = (bad / "events.jsonl").read_text()
+    (bad / "events.jsonl").write_text(text[: len(text) // 2])
+    assert _cli("check", bad, gdir, "--out", tmp_path / "o") == 2
+    err = capsys.readouterr().err
+    assert "events.jsonl" in err and "truncated" in err and err.count("\n") == 1
+
+
+def test_wrong_version_is_exit_2(tmp_path, gdir, capsys):
+    bad = _copy(gdir, tmp_path / "bad")
+    man = json.loads((bad / "golden.json").read_text())
+    man["version"] = 99
+    (bad / "golden.json").write_text(json.dumps(man))
+    assert _cli("check", bad, gdir, "--out", tmp_path / "o") == 2
+    assert "golden format version 99 is not supported" in capsys.readouterr().err
+
+
+def test_missing_manifest_key_is_exit_2(tmp_path, gdir, capsys):
+    bad = _copy(gdir, tmp_path / "bad")
+    man = json.loads((bad / "golden.json").read_text())
+    del man["pcg64"]
+    (bad / "golden.json").write_text(json.dumps(man))
+    assert _cli("check", bad, gdir, "--out", tmp_path / "o") == 2
+    assert "missing key 'pcg64'" in capsys.readouterr().err
+
+
+def test_truncated_manifest_is_exit_2(tmp_path, gdir, capsys):
+    bad = _copy(gdir, tmp_path / "bad")
+    (bad / "golden.json").write_text((bad / "golden.json").read_text()[:100])
+    assert _cli("check", bad, gdir, "--out", tmp_path / "o") == 2
+    assert "not valid JSON" in capsys.readouterr().err
+
+
+def test_reader_names_a_bad_event(tmp_path, gdir):
+    bad = _copy(gdir, tmp_path / "bad")
+    lines = (bad / "events.jsonl").read_text().splitlines()
+    i = next(k for k, line in enumerate(lines) if '"move"' in line)
+    ev = json.loads(lines[i])
+    del ev["drop"]
+    lines[i] = json.dumps(ev)
+    (bad / "events.jsonl").write_text("\n".join(lines) + "\n")
+    with pytest.raises(StateFormatError, match="SHA-256 differs"):
+        golden.load(bad)
+    with pytest.raises(StateFormatError, match=f"event {i} \\(move\\) is missing key 'drop'"):
+        golden.load(bad, verify=False)
+
+
+def test_golden_command_writes_a_scene_file_and_refuses_a_full_folder(tmp_path, capsys):
+    toml = tmp_path / "s.toml"
+    toml.write_text('[sample]\nnx = 3\nny = 2\n[run]\niterations = 3\n[effects]\nfracture = false\n')
+    assert _cli("golden", toml, "--seed", 9, "--out", tmp_path / "g", "--quiet") == 0
+    g = golden.load(tmp_path / "g")
+    assert g.seed == 9 and g.manifest["name"] == "s" and g.run["iterations"] == 3
+    assert _cli("golden", toml, "--out", tmp_path / "g") == 2
+    assert "not empty" in capsys.readouterr().err
+    assert _cli("golden", "no-such-scene", "--out", tmp_path / "h") == 2
+    assert "neither a scene file nor a built-in scene" in capsys.readouterr().err
+
+
+def test_golden_seed_range_writes_an_ensemble(tmp_path):
+    assert _cli("golden", "random-4x4-s0", "--seeds", "3:5", "--iterations", 4, "--passes", 2, "--out", tmp_path / "e", "--quiet") == 0
+    seeds = [golden.load(p).seed for p in sorted((tmp_path / "e").iterdir())]
+    assert seeds == [3, 4]
+
+
+def test_python_m_triclast_golden_list():
+    out = subprocess.run([sys.executable, "-m", "triclast", "golden", "--list"], capture_output=True, text=True,
+                         env={"PYTHONPATH": str(Path(__file__).parents[1] / "src")})
+    assert out.returncode == 0
+    assert {"slide-hypotenuse", "corner-on-corner", "wrap-around", "fragment-cascade", "paper-20"} <= {
+        line.split()[0] for line in out.stdout.splitlines()}
