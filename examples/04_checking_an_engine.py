@@ -1,0 +1,115 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#   kernelspec:
+#     display_name: Python 3
+#     language: python
+#     name: python3
+# ---
+
+# %% [markdown]
+# # Checking an engine against a golden set
+#
+# triclast is the reference: another engine (faster, in another language, in
+# float) is right when it makes the same decisions from the same random
+# numbers.  Here we write a golden set, read it, record a deliberately wrong
+# engine in the same formats, and read the divergence report.  The command
+# line does the same with `triclast golden` and `triclast check`
+# (docs/cli.md).
+
+# %%
+import tempfile
+from pathlib import Path
+
+from triclast import check, golden
+from triclast.scene import Scene
+
+try:
+    from IPython.display import Image, display
+except ImportError:
+    Image, display = None, print
+
+work = Path(tempfile.mkdtemp(prefix="triclast-check-", dir="."))  # a fresh folder next to the notebook
+
+# %% [markdown]
+# ## A golden set
+#
+# A small scene: the 5 x 5 solid array, 40 initialisation iterations, then 4
+# compression passes.  The folder holds the scene, the PCG64 state, every draw
+# with its purpose (R14), the event log, snapshots and the curves.
+
+# %%
+scene = Scene(nx=5, ny=5, seed=3, iterations=40, passes=4, m=3.0, a=3.0)
+manifest = golden.generate(scene, work / "golden")
+print(sorted(p.name for p in (work / "golden").iterdir()))
+print(manifest["run"])
+
+# %%
+g = golden.load(work / "golden")
+print(f"seed {g.seed}, {len(g.draws)} draws, {len(g.events)} events, snapshots {sorted(g.snapshots)}")
+for ev in g.events[:6]:
+    print(ev)
+
+# %% [markdown]
+# The tape replays: the recorded PCG64 state gives the same 53-bit integers b
+# (u = b / 2^53) in an engine of any language.
+
+# %%
+stream = g.stream()
+assert all(int(b) == stream.bits(None, None) for b in g.draws.b[:100])
+print("first draws:", [int(b) for b in g.draws.b[:3]])
+
+# %% [markdown]
+# ## A candidate with a bug
+#
+# A plausible mistake: when a triangle leaves, the candidate puts the
+# triangles that rested on it on the unstable list in *descending* id order
+# (say, from iterating a set), where R10 says ascending.  We record its run in
+# the golden formats (`verify=False`: a defective engine cannot pass the
+# replay check a golden set gets).
+
+# %%
+buggy = scene.build_simulation(events=True, tape=True)
+st = buggy.state
+
+
+def vacate_descending(tid):
+    for d in sorted(st.dependents.get(tid, ()), reverse=True):
+        st.push(d)
+
+
+st.vacate = vacate_descending
+golden.generate(scene, work / "candidate", sim=buggy, verify=False)
+
+# %% [markdown]
+# ## The report
+#
+# `compare` walks each file the candidate provides and reports the first
+# divergence in run order, with its context: the phase of the run, the
+# events just before, the triangle and what each side did.
+
+# %%
+cand = check.load_candidate(work / "candidate")
+report = check.compare(g, cand)
+print(report.text())
+assert report.status == "diverge"
+
+# %% [markdown]
+# The neighbourhood at that moment, both versions overlaid.
+
+# %%
+pic = check.picture(g, cand, report, work / "divergence.png")
+print("picture:", pic)
+if Image is not None:
+    display(Image(filename=str(work / "divergence.png")))
+
+# %% [markdown]
+# An engine that follows the contract agrees with the golden set file by file.
+
+# %%
+honest = golden.generate(scene, work / "honest", sim=scene.build_simulation(events=True, tape=True))
+print(check.compare(g, check.load_candidate(work / "honest")).text().splitlines()[0])
