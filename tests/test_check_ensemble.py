@@ -43,7 +43,7 @@ def test_same_engine_other_seeds_shows_no_difference(reference):
 def test_wrong_coordination_exponent_is_told_apart(reference):
     res = check.ensemble_compare(reference, curves(range(100, 124), a=1.5))
     # the compression curve (stress at given triangle counts) moves; so does the grading
-    assert all(n in res["differ"] for n in res["counts"] and [f"stress@{c}" for c in res["counts"]]), check.ensemble_text(res)
+    assert res["counts"] and all(f"stress@{c}" in res["differ"] for c in res["counts"]), check.ensemble_text(res)
     assert any(n.startswith("grading_") for n in res["differ"])
     # the loose samples are made the same way: initialisation does not differ
     assert "initial_void_ratio" not in res["differ"]
