@@ -19,7 +19,9 @@ Layout of an ensemble folder::
     DIR/ensemble.json          status running/complete/interrupted/failed, the grid, the failures
     DIR/ensemble.csv           one row per task, in grid order (see COLUMNS)
     DIR/tasks/<name>/          one RunFolder per task: run.json, scene.json,
-                               summary.json, state.json, curve.csv, history.csv, grading.csv
+                               summary.json, state.json, curve.csv, history.csv, grading.csv,
+                               curves.json (the golden-set layout: ``triclast check --ensemble``
+                               compares DIR/tasks with another engine's run folders)
 
 Examples
 --------
@@ -429,6 +431,7 @@ def run_task(task, root):
                 ["pass", "level", "stress", "n", "fractures", "triangles", "level_complete"], history))
             write_atomic(rf.file("grading.csv"), _csv_text(
                 ["generation", "size", "count", "count_subsample", "percent_finer"], grades))
+            write_json(rf.file("curves.json"), _curves_json(row, curve, history, grades))
             exact = dict(row)
             exact["void_ratio_initial"] = _frac_text(row["void_ratio_initial"])
             exact["void_ratio"] = _frac_text(row["void_ratio"])
@@ -438,6 +441,23 @@ def run_task(task, root):
         row["error"] = f"{type(exc).__name__}: {exc}"
         row["traceback"] = traceback.format_exc()
     return _json_row(row)
+
+
+def _curves_json(row, curve, history, grades):
+    """The curves in the layout of a golden set's curves.json, for ``triclast check --ensemble``."""
+    pts = []
+    for p in curve:
+        q = {k: v for k, v in p.items() if k != "by_generation"}
+        q["void_ratio"] = _frac_text(p.get("void_ratio")) if isinstance(p.get("void_ratio"), Fraction) else None
+        q["by_generation"] = {str(r): n for r, n in p.get("by_generation", {}).items()}
+        pts.append(q)
+    return {
+        "initialisation": [{"iteration": row["iterations"], "triangles": row["triangles_initial"],
+                            "void_ratio": _frac_text(row["void_ratio_initial"])}],
+        "passes": history,
+        "compression": pts,
+        "grading": {str(g["generation"]): g["count"] for g in grades if g["count"]},
+    }
 
 
 def _json_row(row):
