@@ -27,3 +27,21 @@ def init_sim(nx=10, ny=10, seed=0, pattern="/", events=False, tape=False):
 
     return Simulation(State.solid(nx, ny, pattern), seed=seed,
                       effects=[Removal(), Falling(), Replenishment(pattern)], events=events, tape=tape)
+
+
+# --- hypothesis profiles (robustness suite, docs/robustness.md) ---------------
+# "ci" (default) keeps the whole suite fast; HYPOTHESIS_PROFILE=long runs many more examples.
+import os as _os
+
+from hypothesis import HealthCheck as _HealthCheck
+from hypothesis import settings as _settings
+
+_settings.register_profile(
+    "ci", max_examples=60, deadline=None, derandomize=True, print_blob=True,
+    suppress_health_check=[_HealthCheck.too_slow, _HealthCheck.filter_too_much, _HealthCheck.data_too_large],
+)
+_settings.register_profile(
+    "long", max_examples=3000, deadline=None, print_blob=True,
+    suppress_health_check=[_HealthCheck.too_slow, _HealthCheck.filter_too_much, _HealthCheck.data_too_large],
+)
+_settings.load_profile(_os.environ.get("HYPOTHESIS_PROFILE", "ci"))

@@ -107,6 +107,11 @@ def _need(d, key, kind, where="state file"):
     return v
 
 
+def _is_id(v, lowest=0):
+    # bool is an int in Python: True would silently stand for triangle 1
+    return isinstance(v, int) and not isinstance(v, bool) and v >= lowest
+
+
 def state_from_dict(d, where="state file", validate=True):
     """Rebuild a State from :func:`state_to_dict` output, checking everything.
 
@@ -149,7 +154,7 @@ def state_from_dict(d, where="state file", validate=True):
     except TriclastError as exc:
         raise StateFormatError(f"{where}: {exc}") from None
     next_id = d.get("next_id", state.next_id)
-    if not isinstance(next_id, int) or next_id < state.next_id:
+    if not _is_id(next_id) or next_id < state.next_id:
         raise StateFormatError(f"{where}: next_id {next_id!r} is below an id in use")
     state.next_id = next_id
     cons = d.get("constraints", {})
@@ -160,11 +165,16 @@ def state_from_dict(d, where="state file", validate=True):
             tid = int(key)
         except ValueError:
             raise StateFormatError(f"{where}: constraint key {key!r} is not an id") from None
-        if tid not in state or not isinstance(val, list) or len(val) != 3 or not all(isinstance(v, int) for v in val):
+        if tid not in state or not isinstance(val, list) or len(val) != 3 or not all(_is_id(v, -1) for v in val):
             raise StateFormatError(f"{where}: bad constraints for triangle {key}")
+        if any(v >= state.next_id for v in val):
+            raise StateFormatError(f"{where}: constraints of triangle {key} name an id never used ({val})")
         state.record(state[tid], tuple(val))
-    for tid in d.get("unstable", []):
-        if not isinstance(tid, int):
+    unstable = d.get("unstable", [])
+    if not isinstance(unstable, list):
+        raise StateFormatError(f"{where}: unstable must be a list of ids")
+    for tid in unstable:
+        if not _is_id(tid):
             raise StateFormatError(f"{where}: unstable list holds {tid!r}, not an id")
         state.push(tid)
     want = d.get("sha256")

@@ -98,7 +98,10 @@ def _int(key, v, lo=None):
 def _num(key, v, positive=True):
     if isinstance(v, bool) or not isinstance(v, (int, float)):
         raise SceneError(f"{key} must be a number, got {v!r}")
-    v = float(v)
+    try:
+        v = float(v)
+    except OverflowError:  # an integer too large for float64
+        raise SceneError(f"{key} must be finite, got an integer of {v.bit_length()} bits") from None
     if v != v or v in (float("inf"), float("-inf")):
         raise SceneError(f"{key} must be finite, got {v!r}")
     if positive and v <= 0:
@@ -152,6 +155,8 @@ class Scene:
         if self.pattern not in PATTERNS:
             raise SceneError(f"sample.pattern must be '/' or '\\\\', got {self.pattern!r}")
         if self.triangles is not None:
+            if not isinstance(self.triangles, (list, tuple)):
+                raise SceneError(f"sample.triangles must be a list of tables, got {type(self.triangles).__name__}")
             if self.width is None or self.height is None:
                 raise SceneError("a hand-made sample (sample.triangles) needs sample.width and sample.height")
         if self.width is not None:
@@ -345,7 +350,11 @@ def build_hand_made(width, height, triangles, ids=None, generations=None, valida
         raise SceneError(f"width must be an integer >= 2 (R3), got {width!r}")
     if isinstance(height, bool) or not isinstance(height, int) or height < 1:
         raise SceneError(f"height must be an integer >= 1, got {height!r}")
+    if not isinstance(triangles, (list, tuple)):
+        raise SceneError(f"triangles must be a list of (P, Q, R), got {type(triangles).__name__}")
     if ids is not None:
+        if not isinstance(ids, (list, tuple)):
+            raise SceneError(f"ids must be a list of integers, got {type(ids).__name__}")
         if len(ids) != len(triangles):
             raise SceneError("ids and triangles differ in number")
         seen = set()
@@ -376,6 +385,9 @@ def build_hand_made(width, height, triangles, ids=None, generations=None, valida
         if min(c[1], c[3], c[5]) < 0:
             raise SceneError(f"{name}: it reaches below the floor y = 0")
         r = generation(c, bits)
+        if r < 0:
+            # R1: legs are 2**(-r/2) <= 1; the R-tree's wrap-around images rely on it too
+            raise SceneError(f"{name}: its legs are longer than 1 (generation {r}); the model's triangles have r >= 0 (R1)")
         if generations is not None and generations[k] != r:
             raise SceneError(f"{name}: generation {generations[k]} does not match its leg (generation {r})")
         state.add(c, r, tid=ids[k] if ids is not None else None)

@@ -19,7 +19,7 @@ from __future__ import annotations
 from collections import deque
 from fractions import Fraction
 
-from triclast.errors import SceneError
+from triclast.errors import PrecisionError, SceneError
 from triclast.index import SpatialIndex, widen
 from triclast.kernel import dyadic
 from triclast.kernel.triangle import (
@@ -37,6 +37,13 @@ __all__ = ["State", "Tri", "FLOOR", "PATTERNS", "square_halves"]
 FLOOR = -1
 
 PATTERNS = ("/", "\\")
+
+
+def _inverse(scale):
+    """2**-scale as a float when multiplying by it is exact (None: past float64's exponents)."""
+    # 2**-1022 is the smallest normal power; well above it a product n * 2**-S of a
+    # rounded n is still one correct rounding, below it it is not (and 2**-1075 is 0.0)
+    return 2.0**-scale if scale <= 1000 else None
 
 
 def square_halves(i, j, pattern, one=1):
@@ -142,7 +149,7 @@ class State:
         self.scale = scale
         self.one = 1 << scale
         self.Wsc = width << scale
-        self._inv = 2.0**-scale
+        self._inv = _inverse(scale)
         self.tris: dict[int, Tri] = {}
         self.next_id = 0
         self.dependents: dict[int, set] = {}
@@ -237,8 +244,25 @@ class State:
 
     # ---------------------------------------------------------------- geometry
     def _box(self, s):
+        return self._fbox(s[0], s[2], s[1], s[3])
+
+    def _fbox(self, x0, y0, x1, y1):
+        """The float box (x0, y0, x1, y1) of integer bounds, rounded outward."""
         inv = self._inv
-        return widen(s[0] * inv, s[2] * inv, s[1] * inv, s[3] * inv)
+        try:
+            if inv is not None:
+                return widen(x0 * inv, y0 * inv, x1 * inv, y1 * inv)
+        except OverflowError:
+            pass  # an integer beyond float64 although its value is not: divide instead
+        one = self.one
+        try:
+            # int / int is correctly rounded for any size, so widen() still holds
+            return widen(x0 / one, y0 / one, x1 / one, y1 / one)
+        except OverflowError:
+            raise PrecisionError(
+                f"a coordinate of about 2**{(max(abs(x0), abs(y0), abs(x1), abs(y1)) >> self.scale).bit_length()} is beyond"
+                " the float64 range that the R-tree index needs (|x|, |y| < 2**1024)"
+            ) from None
 
     def _index(self, t):
         t.box = self._box(t.s)
@@ -282,7 +306,7 @@ class State:
         self.scale += bits
         self.one <<= bits
         self.Wsc <<= bits
-        self._inv = 2.0**-self.scale
+        self._inv = _inverse(self.scale)
         for t in self.tris.values():
             t.c = scale_coords(t.c, bits)
             t.s = scale_coords(t.s, bits)
@@ -311,7 +335,7 @@ class State:
             self.scale -= excess
             self.one >>= excess
             self.Wsc >>= excess
-            self._inv = 2.0**-self.scale
+            self._inv = _inverse(self.scale)
             for t in self.tris.values():
                 t.c = tuple(v >> excess for v in t.c)
                 t.s = tuple(v >> excess for v in t.s)
@@ -326,8 +350,7 @@ class State:
 
         ox is the image's shift in scaled units.
         """
-        inv = self._inv
-        fbox = widen(box[0] * inv, box[1] * inv, box[2] * inv, box[3] * inv)
+        fbox = self._fbox(box[0], box[1], box[2], box[3])
         tris = self.tris
         wsc = self.Wsc
         return [(tris[tid], j * wsc) for tid, j in self.index.query(fbox)]
