@@ -254,6 +254,8 @@ def fall_one(sim, tid=None):
     >>> sim.state.push(1)
     >>> f = fall_one(sim); f.moves, f.constraints, f.draws
     ([('D', Fraction(1, 1)), ('L', Fraction(1, 1))], (-1, -1, -1), 1)
+    >>> print(f)
+    triangle 1 moves D 1, L 1: P (1, 2) -> (0, 0); it rests on D the floor, L the floor, R the floor
     >>> fall_one(sim) is None
     True
     """
@@ -345,7 +347,8 @@ def move_one(sim, tid, direction):
 def split_one(sim, tid):
     """Split *tid* in two (R4) as a fracture does (R17): vacate it, add A then B, list them unstable.
 
-    Nothing falls until you settle.
+    Nothing falls until you settle.  Like :func:`remove_one`, it starts a
+    simulation that has not started yet.
 
     Returns
     -------
@@ -390,7 +393,9 @@ def remove_one(sim, tid=None):
 
     Either way the removed triangle is vacated first (R10): whatever
     rested on it goes on the unstable list.  Nothing falls until you
-    settle.
+    settle.  A simulation that has not started yet starts first (as
+    R12 does: the constraints of every triangle are recorded and
+    anything loose settles).
 
     Returns
     -------
