@@ -92,3 +92,11 @@ def test_generation_colours_differ_between_generations():
         fills.setdefault(r, set()).add(p.get("fill"))
     assert len(fills) == 2 and all(len(v) == 1 for v in fills.values())
     assert fills[0] != fills[1]
+
+
+def test_rasterising_leaves_the_pyplot_backend_alone():
+    import matplotlib
+
+    before = matplotlib.get_backend()
+    display.state_svg(triclast.solid(3, 3), max_vector=0)
+    assert matplotlib.get_backend() == before

@@ -121,10 +121,10 @@ def _svg_open(cv, below=0):
 
 
 def _raster(state, width, color_by, highlight):
-    """PNG bytes of the whole sample drawn by matplotlib (Agg), for big samples."""
-    import matplotlib
+    """PNG bytes of the whole sample drawn by matplotlib (Agg), for big samples.
 
-    matplotlib.use("Agg", force=False)
+    A bare Figure on an Agg canvas: pyplot and the notebook's backend are left alone.
+    """
     from matplotlib.figure import Figure
     from matplotlib.backends.backend_agg import FigureCanvasAgg
 
