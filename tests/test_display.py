@@ -98,5 +98,9 @@ def test_rasterising_leaves_the_pyplot_backend_alone():
     import matplotlib
 
     before = matplotlib.get_backend()
-    display.state_svg(triclast.solid(3, 3), max_vector=0)
-    assert matplotlib.get_backend() == before
+    matplotlib.use("svg")            # stands for a notebook's inline backend: anything but Agg
+    try:
+        display.state_svg(triclast.solid(3, 3), max_vector=0)
+        assert matplotlib.get_backend() == "svg"
+    finally:
+        matplotlib.use(before)
