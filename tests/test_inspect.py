@@ -242,3 +242,26 @@ def test_inspect_refuses_unknown_ids_and_directions():
         inspect.triangle(st, 9)
     with pytest.raises(ValueError, match="direction"):
         inspect.sweep(st, 0, "U")
+
+
+def test_new_simulation_from_a_state_a_scene_file_and_a_dict(tmp_path):
+    path = tmp_path / "s.toml"
+    path.write_text("[sample]\nnx = 3\nny = 2\n[run]\nseed = 4\n[effects]\nfracture = false\n")
+    from_file = triclast.new_simulation(path)
+    from_dict = triclast.new_simulation({"sample": {"nx": 3, "ny": 2}, "run": {"seed": 4},
+                                        "effects": {"fracture": False}})
+    by_hand = triclast.new_simulation(triclast.solid(3, 2), seed=4)
+    for sim in (from_file, from_dict, by_hand):
+        triclast.iterate(sim, 5)
+    assert state_hash(from_file.state) == state_hash(from_dict.state) == state_hash(by_hand.state)
+    assert [e.name for e in by_hand.effects] == ["removal", "falling", "replenishment"]
+
+
+def test_step_functions_name_what_is_missing():
+    sim = triclast.new_simulation(triclast.solid(2, 1), effects=["removal"])
+    with pytest.raises(triclast.SceneError, match="no falling effect"):
+        triclast.fall_one(sim)
+    with pytest.raises(triclast.SceneError, match="unknown effect 'gravity'"):
+        triclast.new_simulation(triclast.solid(2, 1), effects=["gravity"])
+    with pytest.raises(triclast.SceneError, match="no removal effect"):
+        triclast.remove_one(triclast.new_simulation(triclast.solid(2, 1), effects=["falling"]))
