@@ -29,6 +29,7 @@ def test_example_runs(path, tmp_path):
 
 # ------------------------------------------------------------------ the docs
 DOCS = ROOT / "docs"
+REGEN = "regenerate it with `python3 tests/test_examples.py`"
 
 
 def test_docs_api_names_exist():
@@ -63,10 +64,10 @@ def test_docs_cli_lists_every_command_and_flag():
     parser, mods = build_parser()
     sub = next(a for a in parser._actions if a.__class__.__name__ == "_SubParsersAction")
     for name in mods:
-        assert f"## triclast {name}" in text, f"docs/cli.md lacks `triclast {name}`: regenerate it"
+        assert f"## triclast {name}" in text, f"docs/cli.md lacks `triclast {name}`: {REGEN}"
         for action in sub.choices[name]._actions:
             for opt in action.option_strings:
-                assert opt in text, f"docs/cli.md lacks {name} {opt}: regenerate it"
+                assert opt in text, f"docs/cli.md lacks {name} {opt}: {REGEN}"
 
 
 def test_docs_links_between_pages_resolve():
@@ -94,3 +95,104 @@ def test_tutorial_runs_and_prints_what_it_says(tmp_path):
     assert "\n0.16279" in out and "\n0 0.33159" in out and "\n1 0.33490" in out
     assert "\n202 2.47469" in out and " 0.17085" in out and " 985 37 2\n" in out
     assert (tmp_path / "compression.png").exists() and (tmp_path / "compressed.json").exists()
+
+
+
+# --------------------------------------------- docs/cli.md, from every --help
+CLI_HEAD = """# The command line
+
+`triclast COMMAND ...` (or `python3 -m triclast COMMAND ...`).  Every
+command parses and validates its options, then calls the same Python API a
+notebook calls ([api.md](api.md)).  This page is generated from each
+command's `--help`; the scene file keys are at the end.
+
+Exit status: 0 on success; 2 for a mistake the user can fix (a bad option,
+scene key or file), printed as one line `triclast: error: ...`; 130 when
+interrupted (Ctrl-C), with the output folder's `run.json` marked
+`interrupted`.  `triclast check` exits 1 when the candidate diverges.
+Output folders must be empty unless `--force`; every file is written
+atomically, and the same scene and seed give byte-identical results (the
+recorded times in `run.json` and summaries aside).
+
+Commands: {commands}.
+
+## triclast
+
+```
+{main_help}
+```
+"""
+
+CLI_SCENES = '''
+## Scene files
+
+A scene is a TOML file; every section and key is optional, and an unknown
+section or key, or a value out of range, stops the command with a message
+naming it (`triclast: error: unknown key 'fracture.mm' (known keys: ...)`).
+Command-line options (`--seed`, `--nx`, ...) override the file.
+
+| key | default | meaning |
+|---|---|---|
+| `sample.nx`, `sample.ny` | 10, 10 | the solid array of nx x ny unit squares (R5); nx >= 2, ny >= 1; W = nx, H = ny |
+| `sample.pattern` | `"/"` | how the squares are split: `"/"` or `"\\\\"` (R5) |
+| `sample.width`, `sample.height` | | W and H of a hand-made sample (needed with `sample.triangles`) |
+| `sample.triangles` | | hand-made triangles instead of the solid array: `[{p = [x, y], q = [x, y], r = [x, y]}, ...]`, P the right angle, counter-clockwise (R2); coordinates as integers, `"num/den"` strings or dyadic decimals; optional `id` on every triangle or none |
+| `run.seed` | 0 | seed of the PCG64 stream (R14) |
+| `run.iterations` | 1000 | initialisation iterations (R12) |
+| `effects.removal`, `effects.falling`, `effects.replenishment`, `effects.fracture` | true | which effects run |
+| `fracture.m` | 3.0 | Weibull modulus (> 0); the paper gives none (R18a) |
+| `fracture.a` | 3.0 | coordination exponent (>= 0) |
+| `fracture.s0` | 1.0 | reference stress (> 0) |
+| `fracture.eps` | `"1/1000000"` | contact tolerance of R15, an exact rational in [0, 1) |
+| `fracture.passes`, `fracture.max_stress`, `fracture.max_triangles` | none | stop rules of the compression: it stops at the first that holds |
+| `measures.layers`, `measures.slices` | 20, 20 | numbers of horizontal layers and vertical slices (R13) |
+| `measures.subsample` | `["1/10", "6/10"]` | the sub-sample's bottom and top as fractions of H (R13) |
+
+Example: a hand-made scene with only the falling effect.
+
+```toml
+[sample]
+width = 4
+height = 4
+triangles = [
+  { p = [1, 0], q = [1, 1], r = [0, 0] },
+  { p = [1, 2], q = [1, 3], r = [0, 2] },
+]
+
+[run]
+iterations = 0
+
+[effects]
+removal = false
+replenishment = false
+fracture = false
+```
+'''
+
+
+def _helptext(*args):
+    env = dict(os.environ, COLUMNS="88")
+    env["PYTHONPATH"] = str(ROOT / "src") + os.pathsep + env.get("PYTHONPATH", "")
+    out = subprocess.run([sys.executable, "-m", "triclast", *args, "--help"], env=env, capture_output=True, text=True,
+                         check=True)
+    return out.stdout.rstrip()
+
+
+def cli_markdown():
+    """The text of docs/cli.md: each command's --help, the exit codes and the scene file keys."""
+    from triclast.cli import build_parser
+
+    _, mods = build_parser()
+    commands = ", ".join(f"[`{n}`](#triclast-{n})" for n in mods)
+    parts = [CLI_HEAD.replace("{commands}", commands).replace("{main_help}", _helptext())]
+    for name in mods:
+        parts.append(f"\n## triclast {name}\n\n```\n{_helptext(name)}\n```\n")
+    parts.append(CLI_SCENES)
+    return "".join(parts)
+
+
+if __name__ == "__main__":
+    # python3 tests/test_examples.py: regenerate docs/cli.md after a command or a flag changed
+    sys.path.insert(0, str(ROOT / "src"))
+    (DOCS / "cli.md").write_text(cli_markdown())
+    print("wrote", DOCS / "cli.md")
