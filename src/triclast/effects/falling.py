@@ -9,8 +9,9 @@ swept box stays inside the queried box.
 
 from __future__ import annotations
 
-from triclast.errors import InvariantError, RunawayError
-from triclast.kernel.sweep import D, DISPLACEMENT, L, R, Overlap, enter2
+from triclast.errors import InvariantError, RunawayError, SceneError
+from triclast.kernel.kernels import EXACT
+from triclast.kernel.sweep import D, DISPLACEMENT, L, R, Overlap
 from triclast.state import FLOOR
 
 __all__ = ["Falling", "MAX_MOVES"]
@@ -26,6 +27,12 @@ class Falling:
     ----------
     max_moves : int
         Guard on the moves of one application of the kinematic rule.
+    kernel : triclast.kernel.kernels.Kernel, optional
+        The geometry kernel (the accuracy mode, see
+        :mod:`triclast.kernel.kernels`); default the state's own
+        (``state.kernel``), else the exact kernel.  Only the arithmetic is
+        plugged in: the rule, the candidates and the settling are the same
+        in every mode.
 
     Notes
     -----
@@ -35,8 +42,11 @@ class Falling:
 
     name = "falling"
 
-    def __init__(self, max_moves=MAX_MOVES):
+    def __init__(self, max_moves=MAX_MOVES, kernel=None):
         self.max_moves = max_moves
+        self.kernel = kernel
+        self._enter = None
+        self._halve = None
         self.state = None
         self.stream = None
         self.events = None
@@ -48,6 +58,13 @@ class Falling:
 
     def attach(self, sim):
         self.state = sim.state
+        own = getattr(sim.state, "kernel", EXACT)
+        if self.kernel is None:
+            self.kernel = own
+        elif self.kernel.native != own.native or (not own.native and type(self.kernel) is not type(own)):
+            raise SceneError(f"the {self.kernel.label} kernel cannot run on a state that holds {own.name} coordinates")
+        self._enter = self.kernel.enter2
+        self._halve = self.kernel.halve
         self.stream = sim.stream
         self.events = sim.events
 
@@ -118,6 +135,7 @@ class Falling:
                 cov = self._covered(t, d)
             tbest = None
             tbid = None
+            enter2 = self._enter
             try:
                 for bs, bid, ox in self._cands:
                     lo = enter2(s, bs, ox, d)
@@ -131,7 +149,8 @@ class Falling:
                 best, blocker = tbest, tbid
             if best <= cov:
                 return best, blocker
-            depth = min(max(4 * depth, cov // 2 + 1), (best + 1) // 2)
+            # ceil(best / 2), written so that it also holds for a kernel whose drops are not integers
+            depth = min(max(4 * depth, cov // 2 + 1), -(-best // 2))
             self._ct = None
 
     def _overlap(self, t):
@@ -139,7 +158,7 @@ class Falling:
         for b, ox in st.neighbours((t.s[0], t.s[2], t.s[1], t.s[3])):
             if b is not t:
                 try:
-                    enter2(t.s, b.s, ox, D)
+                    self._enter(t.s, b.s, ox, D)
                 except Overlap:
                     raise InvariantError(f"triangles {t.id} and {b.id} overlap: the state is not a valid packing") from None
         raise InvariantError(f"triangle {t.id} overlaps another triangle")
@@ -159,11 +178,7 @@ class Falling:
     # ------------------------------------------------------- kinematic rule R8
     def _move(self, t, d, drop2):
         st = self.state
-        if drop2 & 1:
-            st.rescale(1)
-            drop = drop2
-        else:
-            drop = drop2 >> 1
+        drop = self._halve(st, drop2)
         dx, dy = DISPLACEMENT[d]
         if st.move(t, dx * drop, dy * drop):
             self._ct = None

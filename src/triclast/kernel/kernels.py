@@ -1,0 +1,485 @@
+"""Pluggable geometry kernels: what accuracy costs (the accuracy modes).
+
+One engine (:class:`triclast.effects.falling.Falling`) runs every mode; a
+*kernel* is the arithmetic it plugs in.  A kernel answers four questions:
+
+``enter2(a, b, ox, d)``
+    the doubled drop at which triangle *a* (supports, see
+    :mod:`triclast.kernel.sweep`), moving in direction *d*, first meets
+    *b* shifted by *ox* in x; None when it never does; raises
+    :class:`~triclast.kernel.sweep.Overlap` when they overlap already;
+``halve(state, drop2)``
+    the drop itself, in the state's coordinates (the exact kernel refines
+    the state's scale when the doubled drop is odd);
+``split(c, state)``
+    the children (A, B) of R4, unnormalised;
+``number(n, scale)`` / ``fraction(v)``
+    from the exact dyadic ``n / 2**scale`` into the kernel's numbers and
+    back, exactly (every float64 is a dyadic rational, so ``fraction`` of
+    a float is exact too).
+
+The modes
+---------
+``exact``
+    integers over a shared power of two (the reference engine): never
+    rounds, never raises for precision.
+``rational``
+    every coordinate and every drop a :class:`fractions.Fraction`, and the
+    sweep written independently of :func:`~triclast.kernel.sweep.enter2`
+    (per axis, the open interval of s in which the projections overlap,
+    divided by the axis velocity).  Slow; the reference the others are
+    compared with.  It must agree with ``exact`` bit for bit.
+``float-eps``
+    plain float64 with a tolerance *eps*, the way a typical engine is
+    written: gaps below eps count as contact (blocked), overlaps of less
+    than eps are forgiven, and sliding is allowed when the overlap
+    interval is shorter than eps.
+``stepping``
+    float64, falling by fixed steps *h*, with an overlap test at every
+    step (the way a naive engine is written); a triangle stops one step
+    before the first overlapping position.  Contacts are never met
+    exactly unless every gap is a multiple of h.
+
+The floor (y >= 0) stays with the engine in every mode: it is exact.
+
+Examples
+--------
+>>> from triclast.kernel.triangle import supports
+>>> above, below = supports((1, 2, 1, 3, 0, 2)), supports((1, 0, 1, 1, 0, 0))
+>>> EXACT.enter2(above, below, 0, 0)
+2
+>>> rat = RationalKernel()
+>>> fa = tuple(rat.number(v, 0) for v in above); fb = tuple(rat.number(v, 0) for v in below)
+>>> rat.enter2(fa, fb, 0, 0)
+Fraction(2, 1)
+>>> FloatEpsKernel(1e-9).enter2(tuple(map(float, above)), tuple(map(float, below)), 0.0, 0)
+2.0
+>>> SteppingKernel(0.25).enter2(tuple(map(float, above)), tuple(map(float, below)), 0.0, 0)
+2.0
+>>> SteppingKernel(0.3).enter2(tuple(map(float, above)), tuple(map(float, below)), 0.0, 0)   # 3 steps of 0.3
+1.7999999999999998
+"""
+
+from __future__ import annotations
+
+import math
+from fractions import Fraction
+
+from triclast.kernel.sweep import DISPLACEMENT, Overlap, enter2 as _exact_enter2
+from triclast.kernel.triangle import split as _exact_split
+
+__all__ = [
+    "Kernel",
+    "ExactKernel",
+    "RationalKernel",
+    "FloatEpsKernel",
+    "SteppingKernel",
+    "EXACT",
+    "MODES",
+    "make_kernel",
+    "sqdist",
+]
+
+#: the accuracy modes, in order of the benchmark's tables
+MODES = ("exact", "rational", "float-eps", "stepping")
+
+# axis normals (x, y, u = x + y, w = x - y): the velocity of a projection
+# per unit of vertical drop in direction d is the normal dotted with the
+# displacement; x enters every axis but y with coefficient 1, so an image
+# shift ox moves the x, u and w projections alike.
+_NORMALS = ((1, 0), (0, 1), (1, 1), (1, -1))
+_VEL = tuple(tuple(nx * dx + ny * dy for nx, ny in _NORMALS) for dx, dy in DISPLACEMENT)
+_SHIFTS = (1, 0, 1, 1)
+
+
+# ------------------------------------------------------------- contacts R15
+_EDGES = ((0, 1), (1, 2), (2, 0))
+
+
+def _seg2(px, py, ax, ay, bx, by):
+    dx, dy = bx - ax, by - ay
+    qx, qy = px - ax, py - ay
+    t = qx * dx + qy * dy
+    if t <= 0:
+        return qx * qx + qy * qy
+    l2 = dx * dx + dy * dy
+    if t >= l2:
+        qx, qy = px - bx, py - by
+        return qx * qx + qy * qy
+    cr = dx * qy - dy * qx
+    return cr * cr / l2
+
+
+def sqdist(c1, c2, ox=0):
+    """Squared distance between two disjoint triangles in the numbers they hold (Fractions or floats).
+
+    The smallest vertex-to-edge distance, both ways (the closest points of
+    two convex polygons with disjoint interiors include a vertex); *c2* is
+    shifted by *ox* in x.  Exact for Fractions, rounded for floats.
+
+    >>> sqdist((1.0, 0.0, 1.0, 1.0, 0.0, 0.0), (3.0, 1.0, 3.0, 2.0, 2.0, 1.0))
+    1.0
+    """
+    p1 = ((c1[0], c1[1]), (c1[2], c1[3]), (c1[4], c1[5]))
+    p2 = ((c2[0] + ox, c2[1]), (c2[2] + ox, c2[3]), (c2[4] + ox, c2[5]))
+    best = None
+    for pts, other in ((p1, p2), (p2, p1)):
+        for i, j in _EDGES:
+            ax, ay = other[i]
+            bx, by = other[j]
+            for px, py in pts:
+                v = _seg2(px, py, ax, ay, bx, by)
+                if best is None or v < best:
+                    best = v
+                    if not best:
+                        return best
+    return best
+
+
+class Kernel:
+    """The interface of a geometry kernel (see the module docstring).
+
+    Attributes
+    ----------
+    name : str
+        The mode (one of :data:`MODES`).
+    exact : bool
+        True when the kernel's answers are the contract's (no rounding).
+    native : bool
+        True when the kernel runs on a plain :class:`~triclast.state.State`
+        (integers at a scale); False when it needs a state holding its
+        own numbers (:class:`triclast.accuracy.ModeState`).
+    """
+
+    name = "?"
+    exact = False
+    native = False
+    #: the kernel's number type, applied to coordinates entering a state (ints of a fresh row)
+    coerce = None
+
+    @property
+    def label(self):
+        """A short text naming the mode and its setting, e.g. ``float-eps eps=1e-06``."""
+        return self.name
+
+    @property
+    def setting(self):
+        """The mode's parameter as a dict (empty when it has none)."""
+        return {}
+
+    def __repr__(self):
+        return f"<{type(self).__name__} {self.label}>"
+
+    def number(self, n, scale):
+        raise NotImplementedError
+
+    def fraction(self, v):
+        """The exact value of a kernel number (a Fraction)."""
+        return Fraction(v)
+
+    def enter2(self, a, b, ox, d):
+        raise NotImplementedError
+
+    def halve(self, state, drop2):
+        raise NotImplementedError
+
+    def split(self, c, state):
+        raise NotImplementedError
+
+    def contact(self, c1, c2, ox, r1, r2, eps):
+        """True when two triangles are in contact by R15 (distance <= eps * min(d1, d2)), in this kernel's arithmetic."""
+        raise NotImplementedError
+
+
+class ExactKernel(Kernel):
+    """Integers over the state's shared power of two (the reference engine).
+
+    ``enter2`` is :func:`triclast.kernel.sweep.enter2` itself, so plugging
+    this kernel in costs the engine nothing.
+    """
+
+    name = "exact"
+    exact = True
+    native = True
+    enter2 = staticmethod(_exact_enter2)
+
+    @staticmethod
+    def halve(state, drop2):
+        # an odd doubled drop is half a unit of the current scale: one more bit
+        if drop2 & 1:
+            state.rescale(1)
+            return drop2
+        return drop2 >> 1
+
+    @staticmethod
+    def split(c, state):
+        kids = _exact_split(c, state.scale)
+        if kids is None:
+            state.rescale(1)
+            kids = _exact_split(tuple(v << 1 for v in c), state.scale)
+        return kids
+
+    def number(self, n, scale):
+        if scale:
+            raise ValueError("the exact kernel keeps integers at the state's scale")
+        return n
+
+    def fraction(self, v):
+        return Fraction(v)
+
+
+#: the default kernel (stateless: one instance serves every engine)
+EXACT = ExactKernel()
+
+
+def _midpoint_split(c, half):
+    px, py, qx, qy, rx, ry = c
+    mx, my = (qx + rx) * half, (qy + ry) * half
+    return (mx, my, px, py, qx, qy), (mx, my, rx, ry, px, py)
+
+
+class RationalKernel(Kernel):
+    """Every coordinate and every drop a Fraction; the sweep written per axis.
+
+    The sweep does not share code with :func:`triclast.kernel.sweep.enter2`:
+    for each of the four axes it takes the open interval of the drop s in
+    which the projections of the moving and the fixed triangle overlap,
+    ``((b0 - a1) / v, (b1 - a0) / v)`` for a velocity v != 0 (swapped when
+    v < 0), and the interiors overlap on the intersection of the four.
+    """
+
+    name = "rational"
+    exact = True
+    coerce = Fraction
+    _half = Fraction(1, 2)
+
+    def number(self, n, scale):
+        return Fraction(n, 1 << scale)
+
+    def enter2(self, a, b, ox, d):
+        lo = hi = None
+        vel = _VEL[d]
+        for k in range(4):
+            a0, a1 = a[2 * k], a[2 * k + 1]
+            b0, b1 = b[2 * k], b[2 * k + 1]
+            if _SHIFTS[k]:
+                b0, b1 = b0 + ox, b1 + ox
+            v = vel[k]
+            if v == 0:
+                if not (a0 < b1 and b0 < a1):
+                    return None
+                continue
+            t0, t1 = Fraction(b0 - a1) / v, Fraction(b1 - a0) / v
+            if v < 0:
+                t0, t1 = t1, t0
+            if lo is None or t0 > lo:
+                lo = t0
+            if hi is None or t1 < hi:
+                hi = t1
+        if lo >= hi or hi <= 0:
+            return None
+        if lo < 0:
+            raise Overlap()
+        return 2 * lo
+
+    def halve(self, state, drop2):
+        return drop2 * self._half
+
+    def split(self, c, state):
+        return _midpoint_split(c, self._half)
+
+    def contact(self, c1, c2, ox, r1, r2, eps):
+        # squared distance <= eps**2 * min(d)**2 with d**2 = 2**-r, all exact
+        rmax = max(r1, r2)
+        tol = Fraction(eps) ** 2 * (Fraction(1, 1 << rmax) if rmax >= 0 else (1 << -rmax))
+        return sqdist(c1, c2, ox) <= tol
+
+
+class _FloatKernel(Kernel):
+    coerce = float
+
+    def number(self, n, scale):
+        v = n / (1 << scale) if scale >= 0 else float(n << -scale)
+        if Fraction(v) != Fraction(n, 1 << scale):
+            raise ValueError(f"{n}/2**{scale} is not exactly a float64")
+        return v
+
+    def halve(self, state, drop2):
+        return drop2 * 0.5
+
+    def split(self, c, state):
+        return _midpoint_split(c, 0.5)
+
+    #: added to the tolerance of R15 in the contact test
+    contact_eps = 0.0
+
+    def contact(self, c1, c2, ox, r1, r2, eps):
+        tol = float(eps) * 2.0 ** (-max(r1, r2) / 2) + self.contact_eps
+        return sqdist(c1, c2, ox) <= tol * tol
+
+
+class FloatEpsKernel(_FloatKernel):
+    """float64 with a tolerance *eps* in the blocking tests (a typical engine).
+
+    Parameters
+    ----------
+    eps : float
+        Gaps below eps count as contact, overlaps below eps are forgiven,
+        and an overlap window shorter than eps counts as a slide.  In the
+        contact test of R15 the tolerance is ``eps_R15 * min(d) + eps``.
+    """
+
+    name = "float-eps"
+
+    def __init__(self, eps=1e-9):
+        eps = float(eps)
+        if not (eps >= 0 and math.isfinite(eps)):
+            raise ValueError(f"eps must be a finite number >= 0, got {eps!r}")
+        self.eps = eps
+        self.contact_eps = eps
+
+    @property
+    def label(self):
+        return f"float-eps eps={self.eps:g}"
+
+    @property
+    def setting(self):
+        return {"eps": self.eps}
+
+    def enter2(self, a, b, ox, d):
+        eps = self.eps
+        lo = -math.inf
+        hi = math.inf
+        vel = _VEL[d]
+        for k in range(4):
+            a0, a1 = a[2 * k], a[2 * k + 1]
+            b0, b1 = b[2 * k], b[2 * k + 1]
+            if _SHIFTS[k]:
+                b0, b1 = b0 + ox, b1 + ox
+            v = vel[k]
+            if v == 0:
+                # closer than eps on a fixed axis: touching, free to slide
+                if not (a0 < b1 - eps and b0 < a1 - eps):
+                    return None
+                continue
+            t0, t1 = (b0 - a1) / v, (b1 - a0) / v
+            if v < 0:
+                t0, t1 = t1, t0
+            if t0 > lo:
+                lo = t0
+            if t1 < hi:
+                hi = t1
+        if hi - lo <= eps or hi <= eps:
+            return None
+        if lo < -eps:
+            raise Overlap()
+        if lo < eps:
+            return 0.0
+        return 2.0 * lo
+
+
+class SteppingKernel(_FloatKernel):
+    """float64, falling by fixed steps *h*, an overlap test at every step (a naive engine).
+
+    The moving triangle is tried at drops h, 2h, 3h, ... (each ``k * h``
+    in float64) until the first position where its interior overlaps the
+    other's, and stops one step before; once it has passed below the other
+    triangle there is nothing to meet.  A window of overlap that falls
+    between two steps is missed (the triangle tunnels through a corner).
+
+    Parameters
+    ----------
+    h : float
+        The step, a vertical drop (> 0).
+    """
+
+    name = "stepping"
+
+    def __init__(self, h=1 / 16):
+        h = float(h)
+        if not (h > 0 and math.isfinite(h)):
+            raise ValueError(f"the step h must be a finite number > 0, got {h!r}")
+        self.h = h
+
+    @property
+    def label(self):
+        f = Fraction(self.h)
+        text = f"1/{f.denominator}" if f.numerator == 1 and f.denominator & (f.denominator - 1) == 0 else f"{self.h:g}"
+        return f"stepping h={text}"
+
+    @property
+    def setting(self):
+        return {"h": self.h}
+
+    def enter2(self, a, b, ox, d):
+        ax0, ax1, ay0, ay1, au0, au1, aw0, aw1 = a
+        bx0, bx1, by0, by1, bu0, bu1, bw0, bw1 = b
+        bx0 += ox
+        bx1 += ox
+        bu0 += ox
+        bu1 += ox
+        bw0 += ox
+        bw1 += ox
+        dx = DISPLACEMENT[d][0]
+        # the axis that does not move must overlap, or they never meet
+        if d == 0:
+            if not (ax0 < bx1 and bx0 < ax1):
+                return None
+        elif d == 1:
+            if not (aw0 < bw1 and bw0 < aw1):
+                return None
+        elif not (au0 < bu1 and bu0 < au1):
+            return None
+        du, dw = dx - 1, dx + 1
+
+        def hit(s):
+            x, u, w = dx * s, du * s, dw * s
+            return (
+                ax0 + x < bx1 and bx0 < ax1 + x
+                and ay0 - s < by1 and by0 < ay1 - s
+                and au0 + u < bu1 and bu0 < au1 + u
+                and aw0 + w < bw1 and bw0 < aw1 + w
+            )
+
+        if hit(0.0):
+            raise Overlap()
+        past = ay1 - by0  # below this drop a lies entirely under b
+        h = self.h
+        k = 1
+        while True:
+            s = k * h
+            if s >= past:
+                return None
+            if hit(s):
+                return 2.0 * ((k - 1) * h)
+            k += 1
+
+
+def make_kernel(mode="exact", *, eps=None, h=None):
+    """The kernel of an accuracy mode.
+
+    Parameters
+    ----------
+    mode : {"exact", "rational", "float-eps", "stepping"}
+    eps : float, optional
+        The tolerance of ``float-eps`` (default 1e-9).
+    h : float, optional
+        The step of ``stepping`` (default 1/16).
+
+    Examples
+    --------
+    >>> make_kernel("float-eps", eps=1e-6).label, make_kernel("stepping", h=1/64).label
+    ('float-eps eps=1e-06', 'stepping h=1/64')
+    >>> make_kernel("exact") is EXACT
+    True
+    """
+    if mode == "exact":
+        return EXACT
+    if mode == "rational":
+        return RationalKernel()
+    if mode == "float-eps":
+        return FloatEpsKernel(1e-9 if eps is None else eps)
+    if mode == "stepping":
+        return SteppingKernel(1 / 16 if h is None else h)
+    raise ValueError(f"unknown accuracy mode {mode!r} (known: {', '.join(MODES)})")
+
