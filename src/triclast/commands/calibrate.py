@@ -97,6 +97,20 @@ def draw_reading_map(table, reading, ax, target_iterations=cal.TARGET_ITERATIONS
     return im
 
 
+def relative_curves(root, members):
+    """Per run, (s / s_first, e - e0) and (triangles, e - e0) step curves from its level points."""
+    by_stress, by_count = [], []
+    for t, r in members:
+        pts = ens.read_task_csv(root, t.name, "curve")
+        hist = ens.read_task_csv(root, t.name, "history")
+        if not hist:
+            continue
+        s1, e0 = hist[0]["stress"], r["void_ratio_initial"]
+        by_stress.append(([1.0] + [p["stress"] / s1 for p in pts], [0.0] + [p["void_ratio"] - e0 for p in pts]))
+        by_count.append(([r["triangles_initial"]] + [p["triangles"] for p in pts], [0.0] + [p["void_ratio"] - e0 for p in pts]))
+    return by_stress, by_count
+
+
 def plot_calibration(root, tasks, rows, study, target_iterations=cal.TARGET_ITERATIONS):
     """calibration.png (one map per reading) and calibration_curves.png (the closest combinations)."""
     import matplotlib
@@ -118,31 +132,27 @@ def plot_calibration(root, tasks, rows, study, target_iterations=cal.TARGET_ITER
                                f"white = {target_iterations} (the paper), red = later, blue = earlier; '>' = cut short by the pass cap.")
     grouped = groups(tasks, rows)
     picks = []
-    for k in ("pass", "level", "init+pass"):
+    for k in ("pass", "init+pass", "init+level"):
         for r in cal.best(study.table, 1, k):
-            if ((("m", r["m"]), ("a", r["a"]))) not in picks:
+            if (("m", r["m"]), ("a", r["a"])) not in picks:
                 picks.append((("m", r["m"]), ("a", r["a"])))
-    default = (("m", 3.0), ("a", 3.0))
-    if default in grouped and default not in picks:
-        picks.append(default)
+    for extra in ((("m", 3.0), ("a", 3.0)), (("m", 2.0), ("a", 0.0))):
+        if extra in grouped and extra not in picks:
+            picks.append(extra)
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for i, params in enumerate(picks):
-        members = grouped.get(params, [])
         lab = ", ".join(f"{k}={v:g}" for k, v in params)
-        draw_band(_curves(root, members, "void_ratio"), axes[0], color=colors[i % len(colors)], label=lab)
-        # void ratio against pass: the shape the paper's figure 9 may be plotted against
-        pcurves = []
-        for t, r in members:
-            pts = ens.read_task_csv(root, t.name, "curve")
-            pcurves.append(([0] + [p["pass"] for p in pts], [r["void_ratio_initial"]] + [p["void_ratio"] for p in pts]))
-        draw_band(pcurves, axes[1], log_x=False, color=colors[i % len(colors)], label=lab)
-    axes[0].set_xlabel("stress s / s0")
-    axes[1].set_xlabel("pass")
+        by_stress, by_count = relative_curves(root, grouped.get(params, []))
+        draw_band(by_stress, axes[0], color=colors[i % len(colors)], label=lab)
+        draw_band(by_count, axes[1], log_x=True, color=colors[i % len(colors)], label=lab)
+    axes[0].set_xlabel("stress / stress of the first pass")
+    axes[1].set_xlabel("triangles")
     for ax in axes:
-        ax.set_ylabel("sub-sample void ratio e")
+        ax.set_ylabel("e - e0 (sub-sample void ratio minus the loose sample's)")
         ax.legend(fontsize=7)
     fig.subplots_adjust(bottom=0.17)
     p2 = root / "plots" / "calibration_curves.png"
-    plot.save(fig, p2, caption="Compression curves (median, 5-95 % band over seeds) of the closest (m, a) per reading, and m = a = 3.")
+    plot.save(fig, p2, caption="Change of the sub-sample void ratio from the loose sample (median, 5-95 % band over seeds) "
+                               "for the closest (m, a) of three readings, m = a = 3 and m = 2, a = 0.")
     return [p1, p2]
