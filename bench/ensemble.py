@@ -34,10 +34,11 @@ def table_without_time(path):
 
 
 def timed(tasks, root, executor):
+    # start-up alone, on a throw-away instance: start the workers and give each a trivial job
     t0 = time.perf_counter()
-    with executor:
-        t1 = time.perf_counter()
-    start = t1 - t0  # start-up alone, measured on a throw-away instance
+    with executor as ex:
+        list(ex.run(str, tasks[: ex.workers]))
+    start = time.perf_counter() - t0
     t0 = time.perf_counter()
     res = ens.run_ensemble(tasks, root, executor_clone(executor), progress=False)
     wall = time.perf_counter() - t0
@@ -87,10 +88,14 @@ def main():
     local = out[runs[1][0]]["wall"]
     print(f"{args.tasks} tasks (10 x 10, {args.iterations} iterations, {args.passes} passes), "
           f"{platform.processor() or platform.machine()}, {os.cpu_count()} cpus, load {os.getloadavg()[0]:.2f}")
-    print("| executor | wall s | start-up s | sum of task s | wall / serial | wall / local processes |")
-    print("|---|---|---|---|---|---|")
+    print("| executor | wall s | start-up s | sum of task s | overhead s | wall / serial | wall / local processes |")
+    print("|---|---|---|---|---|---|---|")
+    workers = {"serial": 1}
     for name, v in out.items():
-        print(f"| {name} | {v['wall']:.2f} | {v['startup']:.2f} | {v['task_seconds']:.2f} | "
+        # overhead: what the wall time holds beyond the tasks' own time shared over the workers;
+        # unlike the ratios it does not move when other jobs slow the tasks down
+        over = v["wall"] - v["task_seconds"] / workers.get(name, args.jobs)
+        print(f"| {name} | {v['wall']:.2f} | {v['startup']:.2f} | {v['task_seconds']:.2f} | {over:.2f} | "
               f"{v['wall'] / serial:.3f} | {v['wall'] / local:.3f} |")
     print(f"tables identical except run time: {same}")
     if args.json:

@@ -22,9 +22,9 @@ HELP = "the R18a study: which (m, a) and reading of 'iteration' give 2083 triang
 def add_parser(sub):
     p = sub.add_parser("calibrate", help=HELP, description=HELP)
     p.add_argument("scene", nargs="?", default=None, metavar="SCENE.toml", help="base scene (default: the paper's 10 x 10, 1000 iterations)")
-    p.add_argument("--seeds", default="0:8", help="seeds, START:STOP or A,B,C (default 0:8)")
+    p.add_argument("--seeds", default="0:6", help="seeds, START:STOP or A,B,C (default 0:6, as in docs/calibration.md)")
     p.add_argument("--m", default="0.5,1,1.5,2,3,5", help="Weibull moduli (default 0.5,1,1.5,2,3,5)")
-    p.add_argument("--a", default="1,3,5,8,10,12", help="coordination exponents (default 1,3,5,8,10,12)")
+    p.add_argument("--a", default="0,3,5,8,12", help="coordination exponents (default 0,3,5,8,12)")
     p.add_argument("--target-triangles", type=int, default=cal.TARGET_TRIANGLES, help="the paper's count (2083)")
     p.add_argument("--target-iterations", type=int, default=cal.TARGET_ITERATIONS, help="the paper's iterations (1193)")
     p.add_argument("--max-passes", type=int, default=5000, help="pass cap of each run (default 5000; runs cut short are censored)")
