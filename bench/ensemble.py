@@ -46,6 +46,29 @@ def timed(tasks, root, executor):
     return {"wall": wall, "startup": start, "task_seconds": sum(r["seconds"] for r in res.rows), "table": res.table}
 
 
+def _burn(n):
+    acc = 0
+    for i in range(n):
+        acc += i * i
+    return acc
+
+
+def machine_ceiling(jobs, n=3_000_000, k=8):
+    """wall(k loops on *jobs* processes) / wall(k loops serial): the best an ensemble can do here."""
+    from concurrent.futures import ProcessPoolExecutor
+
+    t0 = time.perf_counter()
+    for _ in range(k):
+        _burn(n)
+    serial = time.perf_counter() - t0
+    with ProcessPoolExecutor(jobs) as ex:
+        list(ex.map(_burn, [1000] * jobs))  # start the workers first
+        t0 = time.perf_counter()
+        list(ex.map(_burn, [n] * k))
+        par = time.perf_counter() - t0
+    return par / serial
+
+
 def executor_clone(ex):
     if isinstance(ex, ens.SerialExecutor):
         return ens.SerialExecutor()
@@ -76,6 +99,7 @@ def main():
         except ImportError:
             print("dask.distributed not installed: the Dask leg is skipped")
     out = {}
+    ceiling = machine_ceiling(args.jobs)
     try:
         for k, (name, ex) in enumerate(runs):
             out[name] = timed(tasks, tmp / f"run{k}", ex)
@@ -98,8 +122,12 @@ def main():
         print(f"| {name} | {v['wall']:.2f} | {v['startup']:.2f} | {v['task_seconds']:.2f} | {over:.2f} | "
               f"{v['wall'] / serial:.3f} | {v['wall'] / local:.3f} |")
     print(f"tables identical except run time: {same}")
+    print(f"machine ceiling: a pure-Python loop on {args.jobs} processes takes {ceiling:.3f} of its serial time "
+          f"(ideal {1 / args.jobs:.3f}); local processes / serial above should be compared with this")
     if args.json:
-        Path(args.json).write_text(json.dumps({k: {kk: vv for kk, vv in v.items() if kk != "table"} for k, v in out.items()}, indent=1))
+        body = {k: {kk: vv for kk, vv in v.items() if kk != "table"} for k, v in out.items()}
+        body["machine_ceiling"] = ceiling
+        Path(args.json).write_text(json.dumps(body, indent=1))
     return 0 if same else 1
 
 
