@@ -1,0 +1,395 @@
+"""What accuracy costs in time: every accuracy mode against the exact reference.
+
+Run from the repository root::
+
+    PYTHONPATH=src python bench/accuracy.py --quick --out /tmp/acc      # a few minutes
+    PYTHONPATH=src python bench/accuracy.py --out /tmp/acc --docs       # the full study, docs/accuracy.md
+
+or ``triclast bench accuracy --out DIR [--quick] [--docs]``.
+
+For each scene (solid array nx x ny, pattern "/"), seed and mode setting
+the same run is made: ``iterations`` initialisation iterations (R12), then
+``passes`` compression passes (R15-R18, m = a = 3), with the event log on.
+Per run: the wall time of the iterations and of the passes (the state's
+constraints are recorded before the clock starts); against the exact run
+of the same scene and seed: the first diverging event, the final
+sub-sample void ratio difference, broken invariants left (overlaps,
+unstable triangles; exact checks on the exported state), the mean
+coordination number difference (R15, exact on both).  ``rational`` is
+the reference the contract names; wherever it ran, its hash and event log
+are checked equal to ``exact`` (they always were), so the others are
+compared with the cheaper ``exact`` log.  A run that raises (an overlap
+found by the engine, the R8 guard) is a failure: it counts as diverged at
+the event where it stopped.
+
+Timing: the seed-0 run of each setting is repeated ``repeats`` times in
+this one process; the table shows the median with min and max.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime
+import json
+import os
+import platform
+import statistics
+import sys
+import time
+from pathlib import Path
+
+from triclast.accuracy import compare_runs, first_divergence, mode_hash, mode_simulation, share_diverged
+from triclast.kernel.kernels import make_kernel
+
+FRACTURE = dict(m=3.0, a=3.0)
+
+#: (mode, setting) in table order
+SETTINGS = [("exact", {}), ("rational", {})] + [("float-eps", {"eps": e}) for e in (1e-3, 1e-6, 1e-9, 1e-12)] + [
+    ("stepping", {"h": h}) for h in (1 / 4, 1 / 16, 1 / 64, 1 / 256, 0.1)
+]
+QUICK_SETTINGS = [("exact", {}), ("rational", {}), ("float-eps", {"eps": 1e-3}), ("float-eps", {"eps": 1e-12}),
+                  ("stepping", {"h": 1 / 4}), ("stepping", {"h": 1 / 64})]
+
+#: per scene: seeds, iterations, passes, repeats of the seed-0 run
+FULL = {
+    (5, 5): dict(seeds=(0, 1, 2, 3, 4), iterations=1000, passes=100, repeats=3),
+    # 250 passes: the finest features reach about 2**-12, below the coarsest eps
+    (10, 10): dict(seeds=(0, 1), iterations=1000, passes=250, repeats=2),
+    (40, 40): dict(seeds=(0,), iterations=1000, passes=30, repeats=1, skip=("stepping h=1/256", "stepping h=0.1")),
+}
+QUICK = {
+    (5, 5): dict(seeds=(0, 1), iterations=300, passes=40, repeats=1),
+    (10, 10): dict(seeds=(0, 1), iterations=200, passes=30, repeats=2),
+}
+GROWTH_SIZES = (10, 20, 40)
+DIVERGE_N = 1000
+
+
+def machine():
+    cpu = "?"
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    try:
+        load = os.getloadavg()[0]
+    except OSError:
+        load = None
+    return {
+        "date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
+        "nproc": os.cpu_count(),
+        "cpu": cpu,
+        "python": platform.python_version(),
+        "platform": platform.platform(),
+        "load_at_start": load,
+    }
+
+
+def label(mode, setting):
+    return make_kernel(mode, **setting).label
+
+
+def one_run(mode, setting, nx, ny, seed, iterations, passes):
+    """Run once; returns (sim, init seconds, compress seconds, error text or None)."""
+    sim = mode_simulation(mode, nx=nx, ny=ny, seed=seed, events=True, fracture=dict(FRACTURE), **setting)
+    err = None
+    ti = tc = None
+    try:
+        sim.start()  # constraints of the solid array: not part of an iteration
+        t0 = time.perf_counter()
+        sim.initialise(iterations)
+        ti = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        sim.compress(passes)
+        tc = time.perf_counter() - t0
+    except Exception as exc:  # a failure of the mode is a result, not a crash of the benchmark
+        err = f"{type(exc).__name__}: {exc}"
+    return sim, ti, tc, err
+
+
+def _stats(xs):
+    xs = [x for x in xs if x is not None]
+    if not xs:
+        return None
+    return {"median": statistics.median(xs), "min": min(xs), "max": max(xs), "n": len(xs)}
+
+
+def run_scene(nx, ny, cfg, settings, log=print):
+    """All settings on one scene; returns a list of rows (one per setting)."""
+    iters, passes = cfg["iterations"], cfg["passes"]
+    refs = {}
+    for seed in cfg["seeds"]:
+        t0 = time.perf_counter()
+        refs[seed] = one_run("exact", {}, nx, ny, seed, iters, passes)
+        if refs[seed][3]:
+            raise RuntimeError(f"the exact reference failed: {refs[seed][3]}")
+        log(f"  {nx}x{ny} seed {seed}: exact reference {time.perf_counter() - t0:.1f} s, {len(refs[seed][0].events)} events")
+    rows = []
+    for mode, setting in settings:
+        name = label(mode, setting)
+        if name in cfg.get("skip", ()):
+            continue
+        times_i, times_c, runs = [], [], []
+        for seed in cfg["seeds"]:
+            ref = refs[seed][0]
+            if mode == "exact":
+                sim, ti, tc, err = refs[seed]
+            else:
+                sim, ti, tc, err = one_run(mode, setting, nx, ny, seed, iters, passes)
+            if seed == cfg["seeds"][0]:
+                times_i.append(ti)
+                times_c.append(tc)
+                for _ in range(cfg["repeats"] - 1):
+                    _, ti2, tc2, _ = one_run(mode, setting, nx, ny, seed, iters, passes)
+                    times_i.append(ti2)
+                    times_c.append(tc2)
+            m = compare_runs(ref, sim, coordination=True)
+            if err is not None and m["first"] is None:
+                m["first"] = len(sim.events)
+            m.update(seed=seed, error=err, ref_events=len(ref.events), triangles=len(sim.state))
+            if mode == "rational":
+                m["agrees_with_exact"] = m["same_hash"] and first_divergence(ref.events, sim.events) is None
+            runs.append(m)
+        firsts = [r["first"] for r in runs]
+        row = {
+            "scene": f"{nx}x{ny}",
+            "mode": mode,
+            "setting": setting,
+            "label": name,
+            "iterations": iters,
+            "passes": passes,
+            "init_per_1000": _stats([None if t is None else t * 1000 / iters for t in times_i]),
+            "compress_per_100": _stats([None if t is None else t * 100 / passes for t in times_c]) if passes else None,
+            "runs": runs,
+            "diverged": sum(f is not None for f in firsts),
+            "share_within_n": share_diverged(firsts, DIVERGE_N),
+            "first_median": statistics.median([f for f in firsts if f is not None]) if any(f is not None for f in firsts) else None,
+            "de_max": max(abs(r["de"]) for r in runs),
+            "overlaps": sum(r["overlaps"] for r in runs),
+            "unstable": sum(r["unstable"] for r in runs),
+            "dc_mean": statistics.mean(abs(r.get("dc", 0.0)) for r in runs),
+            "failures": sum(r["error"] is not None for r in runs),
+        }
+        rows.append(row)
+        ti = row["init_per_1000"]
+        log(f"  {nx}x{ny} {name:24s} init {ti['median'] if ti else float('nan'):8.2f} s/1000  diverged {row['diverged']}/{len(runs)}"
+            f"  first {row['first_median']}  |de| {row['de_max']:.3g}  overlaps {row['overlaps']} unstable {row['unstable']} failures {row['failures']}")
+    return rows
+
+
+def growth(sizes=GROWTH_SIZES, quick=False, log=print):
+    """Time per iteration and per pass against triangle count, exact and rational.
+
+    Each sample runs as many iterations as a fixed share of its triangles
+    (the looseness of the sample, which decides what an iteration costs,
+    then matches across sizes), then a few passes.
+    """
+    share = 0.1 if quick else 0.4
+    out = []
+    for mode in ("exact", "rational"):
+        for n in sizes:
+            iters = max(10, int(share * 2 * n * n))
+            passes = (5 if quick else 20) if mode == "exact" else (2 if quick else 5)
+            sim = mode_simulation(mode, nx=n, ny=n, seed=0, fracture=dict(FRACTURE))
+            sim.start()
+            n0 = len(sim.state)
+            t0 = time.perf_counter()
+            sim.initialise(iters)
+            ti = (time.perf_counter() - t0) / iters
+            n1 = len(sim.state)
+            t0 = time.perf_counter()
+            sim.compress(passes)
+            tp = (time.perf_counter() - t0) / passes
+            n2 = len(sim.state)
+            out.append({"mode": mode, "n": n, "triangles_init": (n0 + n1) / 2, "per_iteration": ti,
+                        "triangles_compress": (n1 + n2) / 2, "per_pass": tp, "iterations": iters, "passes": passes})
+            log(f"  growth {mode} {n}x{n}: {ti * 1e3:.2f} ms/iteration over {iters} ({(n0 + n1) / 2:.0f} triangles), "
+                f"{tp * 1e3:.1f} ms/pass over {passes}")
+    return out
+
+
+# ------------------------------------------------------------------ output
+def _t(s):
+    if s is None:
+        return "failed"
+    return f"{s['median']:.2f} ({s['min']:.2f}-{s['max']:.2f})" if s["n"] > 1 else f"{s['median']:.2f}"
+
+
+def table(rows):
+    head = ("| scene | mode | init s / 1000 it | compress s / 100 passes | diverged runs | "
+            f"share within {DIVERGE_N} events | median first event | max abs de | overlaps | unstable | mean abs dC | failures |")
+    lines = [head, "|" + "---|" * 12]
+    for r in rows:
+        n = len(r["runs"])
+        first = "-" if r["first_median"] is None else f"{r['first_median']:.0f}"
+        lines.append(
+            f"| {r['scene']} | {r['label']} | {_t(r['init_per_1000'])} | {_t(r['compress_per_100'])} | {r['diverged']}/{n} | "
+            f"{r['share_within_n']:.2f} | {first} | {r['de_max']:.2g} | {r['overlaps']} | {r['unstable']} | {r['dc_mean']:.3g} | {r['failures']} |"
+        )
+    return "\n".join(lines)
+
+
+def plot(rows, growth_rows, path, growth_path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(8.5, 5.5))
+    markers = {"5x5": "s", "10x10": "o", "40x40": "^"}
+    colors = {"exact": "black", "rational": "tab:blue", "float-eps": "tab:orange", "stepping": "tab:red"}
+    top = max(max(run["ref_events"] for run in r["runs"]) for r in rows) * 2
+    for r in rows:
+        ti, tc = r["init_per_1000"], r["compress_per_100"]
+        if ti is None:
+            continue
+        x = ti["median"] + (tc["median"] if tc else 0.0)
+        firsts = [run["first"] for run in r["runs"]]
+        y = statistics.median([f if f is not None else top for f in firsts])
+        ax.scatter([x], [max(y, 1)], marker=markers.get(r["scene"], "o"), color=colors[r["mode"]], s=45,
+                   edgecolors="none" if r["failures"] == 0 else "black")
+        if r["scene"] == "10x10":
+            ax.annotate(r["label"].replace(r["mode"] + " ", ""), (x, max(y, 1)), fontsize=7, xytext=(4, 2),
+                        textcoords="offset points")
+    ax.axhline(top, color="grey", lw=0.6, ls=":")
+    ax.text(0.01, top, "never diverged", va="bottom", fontsize=8, color="grey",
+            transform=ax.get_yaxis_transform())
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("seconds per 1000 initialisation iterations + 100 compression passes (median)")
+    ax.set_ylabel("first diverging event (median over seeds)")
+    from matplotlib.lines import Line2D
+
+    handles = [Line2D([], [], marker="o", ls="", color=c, label=m) for m, c in colors.items()]
+    handles += [Line2D([], [], marker=mk, ls="", color="grey", label=s) for s, mk in markers.items()
+                if any(r["scene"] == s for r in rows)]
+    ax.legend(handles=handles, fontsize=8, loc="lower right")
+    ax.set_title("What accuracy costs: time against divergence from the exact engine", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+
+    fig, axes = plt.subplots(1, 2, figsize=(9, 4))
+    for mode, c in (("exact", "black"), ("rational", "tab:blue")):
+        g = [x for x in growth_rows if x["mode"] == mode]
+        axes[0].loglog([x["triangles_init"] for x in g], [x["per_iteration"] * 1e3 for x in g], "o-", color=c, label=mode)
+        axes[1].loglog([x["triangles_compress"] for x in g], [x["per_pass"] * 1e3 for x in g], "o-", color=c, label=mode)
+    axes[0].set_xlabel("triangles")
+    axes[0].set_ylabel("ms per initialisation iteration")
+    axes[1].set_xlabel("triangles")
+    axes[1].set_ylabel("ms per compression pass")
+    for a in axes:
+        a.legend(fontsize=8)
+        a.grid(True, which="both", lw=0.3)
+    fig.suptitle("How cost grows with the sample (10x10, 20x20, 40x40)", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(growth_path, dpi=130)
+    plt.close(fig)
+
+
+def slope(xs, ys):
+    """Least-squares slope of log y against log x (the growth exponent)."""
+    import math
+
+    lx = [math.log(x) for x in xs]
+    ly = [math.log(y) for y in ys]
+    mx, my = statistics.mean(lx), statistics.mean(ly)
+    return sum((a - mx) * (b - my) for a, b in zip(lx, ly)) / sum((a - mx) ** 2 for a in lx)
+
+
+def growth_table(growth_rows):
+    lines = ["| mode | sample | triangles (init) | ms / iteration | triangles (compress) | ms / pass |", "|---|---|---|---|---|---|"]
+    for g in growth_rows:
+        lines.append(f"| {g['mode']} | {g['n']}x{g['n']} | {g['triangles_init']:.0f} | {g['per_iteration'] * 1e3:.2f} | "
+                     f"{g['triangles_compress']:.0f} | {g['per_pass'] * 1e3:.1f} |")
+    for mode in ("exact", "rational"):
+        g = [x for x in growth_rows if x["mode"] == mode]
+        if len(g) >= 2:
+            si = slope([x["triangles_init"] for x in g], [x["per_iteration"] for x in g])
+            sp = slope([x["triangles_compress"] for x in g], [x["per_pass"] for x in g])
+            lines.append(f"\nFitted growth, {mode}: time per iteration ~ n^{si:.2f}, time per pass ~ n^{sp:.2f} (n triangles).")
+    return "\n".join(lines)
+
+
+def run(out, quick=False, docs=None, log=print):
+    """Run the benchmark, write results.json, table.md and the plots into *out* (and docs/ if *docs*)."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    info = machine()
+    cfgs = QUICK if quick else FULL
+    settings = QUICK_SETTINGS if quick else SETTINGS
+    t0 = time.perf_counter()
+    rows = []
+    for (nx, ny), cfg in cfgs.items():
+        log(f"scene {nx}x{ny}: seeds {list(cfg['seeds'])}, {cfg['iterations']} iterations, {cfg['passes']} passes")
+        rows += run_scene(nx, ny, cfg, settings, log)
+    log("cost growth")
+    grow = growth(quick=quick, log=log)
+    info["seconds"] = round(time.perf_counter() - t0, 1)
+    info["quick"] = quick
+    results = {"machine": info, "config": {f"{k[0]}x{k[1]}": v for k, v in cfgs.items()}, "fracture": FRACTURE,
+               "rows": rows, "growth": grow}
+    (out / "results.json").write_text(json.dumps(results, indent=1, default=str) + "\n")
+    (out / "table.md").write_text(table(rows) + "\n\n" + growth_table(grow) + "\n")
+    plot(rows, grow, out / "accuracy.png", out / "accuracy_growth.png")
+    if docs is not None:
+        write_docs(results, Path(docs), out)
+    log(f"done in {info['seconds']} s: {out}")
+    return results
+
+
+def write_docs(results, docs, out):
+    """docs/accuracy.md with the table, the plots and the reading (the reading is in docs/accuracy.md's template)."""
+    import shutil
+
+    docs.mkdir(parents=True, exist_ok=True)
+    shutil.copy(out / "accuracy.png", docs / "accuracy.png")
+    shutil.copy(out / "accuracy_growth.png", docs / "accuracy_growth.png")
+    md = docs / "accuracy.md"
+    text = md.read_text() if md.exists() else ""
+    m = results["machine"]
+    block = [
+        "<!-- results: generated by bench/accuracy.py; everything between these markers is rewritten -->",
+        f"Measured {m['date']} on {m['nproc']} x {m['cpu']}, Python {m['python']} ({m['platform']}); "
+        f"load average {m['load_at_start']:.2f} at the start (other jobs shared the machine); "
+        f"the whole study took {m['seconds']:.0f} s{' (--quick)' if m['quick'] else ''}.",
+        "",
+        "Runs: " + "; ".join(f"{k}: seeds {list(v['seeds'])}, {v['iterations']} iterations then {v['passes']} passes, "
+                             f"{v['repeats']} timing repeat(s)" for k, v in results["config"].items()) + ".",
+        "",
+        table(results["rows"]),
+        "",
+        "![time against divergence](accuracy.png)",
+        "",
+        "### How cost grows",
+        "",
+        growth_table(results["growth"]),
+        "",
+        "![cost growth](accuracy_growth.png)",
+        "<!-- end of results -->",
+    ]
+    start, end = "<!-- results:", "<!-- end of results -->"
+    if start in text and end in text:
+        a = text.index(start)
+        b = text.index(end) + len(end)
+        text = text[:a] + "\n".join(block) + text[b:]
+    else:
+        text = text + "\n## Results\n\n" + "\n".join(block) + "\n"
+    md.write_text(text)
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--out", required=True, help="folder for results.json, table.md and the plots")
+    p.add_argument("--quick", action="store_true", help="a few minutes: fewer settings, seeds, iterations")
+    p.add_argument("--docs", nargs="?", const="docs", default=None, help="also rewrite the results of docs/accuracy.md")
+    args = p.parse_args(argv)
+    run(args.out, quick=args.quick, docs=args.docs, log=lambda s: print(s, flush=True))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

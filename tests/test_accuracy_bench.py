@@ -1,0 +1,36 @@
+"""The accuracy benchmark's machinery on a tiny configuration (the study itself lives in bench/)."""
+
+import pytest
+
+from triclast.commands.bench import bench_dir, load
+
+pytest.importorskip("triclast.effects.fracture")
+
+
+def test_bench_rows_report_what_the_runs_did():
+    acc = load("accuracy")
+    cfg = dict(seeds=(0, 1), iterations=30, passes=25, repeats=2)
+    settings = [("exact", {}), ("rational", {}), ("stepping", {"h": 1 / 4})]
+    rows = acc.run_scene(4, 4, cfg, settings, log=lambda s: None)
+    by = {r["label"]: r for r in rows}
+    assert set(by) == {"exact", "rational", "stepping h=1/4"}
+    ex, ra, st = by["exact"], by["rational"], by["stepping h=1/4"]
+    assert ex["diverged"] == 0 and ex["de_max"] == 0 and ex["overlaps"] == 0
+    assert all(run["agrees_with_exact"] for run in ra["runs"]) and ra["diverged"] == 0
+    assert ex["init_per_1000"]["n"] == 2 and ex["init_per_1000"]["min"] <= ex["init_per_1000"]["median"]
+    # the compression splits to half units and below: a quarter step cannot follow
+    assert st["diverged"] >= 1
+    assert st["first_median"] is not None and st["first_median"] < max(r["ref_events"] for r in st["runs"])
+    text = acc.table(rows)
+    assert text.count("\n") == len(rows) + 1 and "stepping h=1/4" in text
+
+
+def test_bench_command_finds_the_studies():
+    assert (bench_dir() / "accuracy.py").is_file() and (bench_dir() / "speed.py").is_file()
+    from triclast.cli import build_parser
+
+    parser, _ = build_parser()
+    args = parser.parse_args(["bench", "accuracy", "--out", "x", "--quick"])
+    assert args.bench == "accuracy" and args.quick and args.docs is None
+    args = parser.parse_args(["bench", "speed", "--out", "x", "--docs"])
+    assert args.docs == "docs"
