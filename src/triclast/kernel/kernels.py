@@ -347,35 +347,75 @@ class FloatEpsKernel(_FloatKernel):
         return {"eps": self.eps}
 
     def enter2(self, a, b, ox, d):
+        # written out per direction like the exact sweep, so that the time
+        # measured is the price of floats and eps, not of a generic loop;
+        # drops are doubled here too, so the tolerance on them is 2 eps
         eps = self.eps
-        lo = -math.inf
-        hi = math.inf
-        vel = _VEL[d]
-        for k in range(4):
-            a0, a1 = a[2 * k], a[2 * k + 1]
-            b0, b1 = b[2 * k], b[2 * k + 1]
-            if _SHIFTS[k]:
-                b0, b1 = b0 + ox, b1 + ox
-            v = vel[k]
-            if v == 0:
-                # closer than eps on a fixed axis: touching, free to slide
-                if not (a0 < b1 - eps and b0 < a1 - eps):
-                    return None
-                continue
-            t0, t1 = (b0 - a1) / v, (b1 - a0) / v
-            if v < 0:
-                t0, t1 = t1, t0
-            if t0 > lo:
-                lo = t0
-            if t1 < hi:
-                hi = t1
-        if hi - lo <= eps or hi <= eps:
+        e2 = eps + eps
+        ax0, ax1, ay0, ay1, au0, au1, aw0, aw1 = a
+        bx0, bx1, by0, by1, bu0, bu1, bw0, bw1 = b
+        if ox:
+            bx0 += ox
+            bx1 += ox
+            bu0 += ox
+            bu1 += ox
+            bw0 += ox
+            bw1 += ox
+        lo = 2.0 * (ay0 - by1)
+        hi = 2.0 * (ay1 - by0)
+        if d == 0:
+            # closer than eps on the fixed axis: touching, free to slide
+            if bx1 <= ax0 + eps or ax1 <= bx0 + eps:
+                return None
+            t = 2.0 * (au0 - bu1)
+            if t > lo:
+                lo = t
+            t = 2.0 * (au1 - bu0)
+            if t < hi:
+                hi = t
+            t = 2.0 * (bw0 - aw1)
+            if t > lo:
+                lo = t
+            t = 2.0 * (bw1 - aw0)
+            if t < hi:
+                hi = t
+        elif d == 1:
+            if bw1 <= aw0 + eps or aw1 <= bw0 + eps:
+                return None
+            t = 2.0 * (ax0 - bx1)
+            if t > lo:
+                lo = t
+            t = 2.0 * (ax1 - bx0)
+            if t < hi:
+                hi = t
+            t = au0 - bu1
+            if t > lo:
+                lo = t
+            t = au1 - bu0
+            if t < hi:
+                hi = t
+        else:
+            if bu1 <= au0 + eps or au1 <= bu0 + eps:
+                return None
+            t = 2.0 * (bx0 - ax1)
+            if t > lo:
+                lo = t
+            t = 2.0 * (bx1 - ax0)
+            if t < hi:
+                hi = t
+            t = bw0 - aw1
+            if t > lo:
+                lo = t
+            t = bw1 - aw0
+            if t < hi:
+                hi = t
+        if lo >= hi - e2 or hi <= e2:
             return None
-        if lo < -eps:
+        if lo < -e2:
             raise Overlap()
-        if lo < eps:
+        if lo < e2:
             return 0.0
-        return 2.0 * lo
+        return lo
 
 
 class SteppingKernel(_FloatKernel):
