@@ -62,7 +62,8 @@ QUICK = {
     (10, 10): dict(seeds=(0, 1), iterations=200, passes=30, repeats=2),
 }
 GROWTH_SIZES = (10, 20, 40)
-DIVERGE_N = 1000
+#: the share of runs diverging within this many events of the start of the compression
+DIVERGE_N = 2000
 
 
 def machine():
@@ -102,6 +103,7 @@ def one_run(mode, setting, nx, ny, seed, iterations, passes):
         t0 = time.perf_counter()
         sim.initialise(iterations)
         ti = time.perf_counter() - t0
+        sim.init_events = len(sim.events)
         t0 = time.perf_counter()
         sim.compress(passes)
         tc = time.perf_counter() - t0
@@ -115,6 +117,12 @@ def _stats(xs):
     if not xs:
         return None
     return {"median": statistics.median(xs), "min": min(xs), "max": max(xs), "n": len(xs)}
+
+
+def share_within(runs, n=None):
+    """Share of runs that diverged before *n* events into the compression (no run diverged in the initialisation)."""
+    n = DIVERGE_N if n is None else n
+    return share_diverged([None if r["first"] is None else r["first"] - r["ref_init_events"] for r in runs], n)
 
 
 def run_scene(nx, ny, cfg, settings, log=print):
@@ -149,7 +157,10 @@ def run_scene(nx, ny, cfg, settings, log=print):
             m = compare_runs(ref, sim, coordination=True)
             if err is not None and m["first"] is None:
                 m["first"] = len(sim.events)
-            m.update(seed=seed, error=err, ref_events=len(ref.events), triangles=len(sim.state))
+            m.update(seed=seed, error=err, ref_events=len(ref.events), ref_init_events=ref.init_events,
+                     triangles=len(sim.state))
+            # where it went wrong: in the initialisation or in the compression
+            m["stage"] = None if m["first"] is None else ("init" if m["first"] < ref.init_events else "compress")
             if mode == "rational":
                 m["agrees_with_exact"] = m["same_hash"] and first_divergence(ref.events, sim.events) is None
             runs.append(m)
@@ -165,13 +176,14 @@ def run_scene(nx, ny, cfg, settings, log=print):
             "compress_per_100": _stats([None if t is None else t * 100 / passes for t in times_c]) if passes else None,
             "runs": runs,
             "diverged": sum(f is not None for f in firsts),
-            "share_within_n": share_diverged(firsts, DIVERGE_N),
+            "share_within_n": share_within(runs),
             "first_median": statistics.median([f for f in firsts if f is not None]) if any(f is not None for f in firsts) else None,
             "de_max": max(abs(r["de"]) for r in runs),
             "overlaps": sum(r["overlaps"] for r in runs),
             "unstable": sum(r["unstable"] for r in runs),
             "dc_mean": statistics.mean(abs(r.get("dc", 0.0)) for r in runs),
             "failures": sum(r["error"] is not None for r in runs),
+            "diverged_in_init": sum(r["stage"] == "init" for r in runs),
         }
         rows.append(row)
         ti = row["init_per_1000"]
@@ -214,20 +226,21 @@ def growth(sizes=GROWTH_SIZES, quick=False, log=print):
 # ------------------------------------------------------------------ output
 def _t(s):
     if s is None:
-        return "failed"
+        return "- (seed 0 failed)"
     return f"{s['median']:.2f} ({s['min']:.2f}-{s['max']:.2f})" if s["n"] > 1 else f"{s['median']:.2f}"
 
 
 def table(rows):
     head = ("| scene | mode | init s / 1000 it | compress s / 100 passes | diverged runs | "
-            f"share within {DIVERGE_N} events | median first event | max abs de | overlaps | unstable | mean abs dC | failures |")
-    lines = [head, "|" + "---|" * 12]
+            f"share diverged within {DIVERGE_N} events of compression | median first divergence, events into compression | diverged in init | max abs de | overlaps | unstable | mean abs dC | failures |")
+    lines = [head, "|" + "---|" * 13]
     for r in rows:
         n = len(r["runs"])
-        first = "-" if r["first_median"] is None else f"{r['first_median']:.0f}"
+        into = [run["first"] - run["ref_init_events"] for run in r["runs"] if run["first"] is not None]
+        first = "-" if not into else f"{statistics.median(into):.0f}"
         lines.append(
             f"| {r['scene']} | {r['label']} | {_t(r['init_per_1000'])} | {_t(r['compress_per_100'])} | {r['diverged']}/{n} | "
-            f"{r['share_within_n']:.2f} | {first} | {r['de_max']:.2g} | {r['overlaps']} | {r['unstable']} | {r['dc_mean']:.3g} | {r['failures']} |"
+            f"{r['share_within_n']:.2f} | {first} | {r.get('diverged_in_init', '?')} | {r['de_max']:.2g} | {r['overlaps']} | {r['unstable']} | {r['dc_mean']:.3g} | {r['failures']} |"
         )
     return "\n".join(lines)
 
@@ -237,37 +250,38 @@ def plot(rows, growth_rows, path, growth_path):
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import NullFormatter
 
-    fig, ax = plt.subplots(figsize=(8.5, 5.5))
-    markers = {"5x5": "s", "10x10": "o", "40x40": "^"}
+    scenes = list(dict.fromkeys(r["scene"] for r in rows))
     colors = {"exact": "black", "rational": "tab:blue", "float-eps": "tab:orange", "stepping": "tab:red"}
-    top = max(max(run["ref_events"] for run in r["runs"]) for r in rows) * 2
-    for r in rows:
-        ti, tc = r["init_per_1000"], r["compress_per_100"]
-        if ti is None:
-            continue
-        x = ti["median"] + (tc["median"] if tc else 0.0)
-        firsts = [run["first"] for run in r["runs"]]
-        y = statistics.median([f if f is not None else top for f in firsts])
-        ax.scatter([x], [max(y, 1)], marker=markers.get(r["scene"], "o"), color=colors[r["mode"]], s=45,
-                   edgecolors="none" if r["failures"] == 0 else "black")
-        if r["scene"] == "10x10":
-            ax.annotate(r["label"].replace(r["mode"] + " ", ""), (x, max(y, 1)), fontsize=7, xytext=(4, 2),
-                        textcoords="offset points")
-    ax.axhline(top, color="grey", lw=0.6, ls=":")
-    ax.text(0.01, top, "never diverged", va="bottom", fontsize=8, color="grey",
-            transform=ax.get_yaxis_transform())
-    ax.set_xscale("log")
-    ax.set_yscale("log")
-    ax.set_xlabel("seconds per 1000 initialisation iterations + 100 compression passes (median)")
-    ax.set_ylabel("first diverging event (median over seeds)")
+    fig, axes = plt.subplots(1, len(scenes), figsize=(4.2 * len(scenes), 4.6), sharey=True, squeeze=False)
+    for ax, scene in zip(axes[0], scenes):
+        for r in (r for r in rows if r["scene"] == scene):
+            ti, tc = r["init_per_1000"], r["compress_per_100"]
+            if ti is None:
+                continue
+            x = ti["median"] + (tc["median"] if tc else 0.0)
+            # how far into the reference log the run stayed identical (1 = to the end)
+            fr = [1.0 if run["first"] is None else run["first"] / run["ref_events"] for run in r["runs"]]
+            y = statistics.median(fr)
+            failed = r["failures"] > 0
+            ax.scatter([x], [y], color=colors[r["mode"]], s=40, zorder=3,
+                       facecolors="none" if failed else colors[r["mode"]], linewidths=1.5)
+            short = r["label"].replace("float-eps ", "").replace("stepping ", "")
+            ax.annotate(short, (x, y), fontsize=6.5, rotation=50, xytext=(2, 3), textcoords="offset points")
+        ax.set_xscale("log")
+        ax.xaxis.set_minor_formatter(NullFormatter())
+        ax.set_ylim(-0.05, 1.25)
+        ax.axhline(1.0, color="grey", lw=0.5, ls=":")
+        ax.set_title(f"{scene}", fontsize=9)
+        ax.set_xlabel("s per 1000 iterations + 100 passes (median)", fontsize=8)
+    axes[0][0].set_ylabel("share of the exact event log before the first divergence\n(median over seeds; 1 = never diverged)", fontsize=8)
     from matplotlib.lines import Line2D
 
     handles = [Line2D([], [], marker="o", ls="", color=c, label=m) for m, c in colors.items()]
-    handles += [Line2D([], [], marker=mk, ls="", color="grey", label=s) for s, mk in markers.items()
-                if any(r["scene"] == s for r in rows)]
-    ax.legend(handles=handles, fontsize=8, loc="lower right")
-    ax.set_title("What accuracy costs: time against divergence from the exact engine", fontsize=10)
+    handles.append(Line2D([], [], marker="o", ls="", color="grey", markerfacecolor="none", label="a run failed"))
+    axes[0][-1].legend(handles=handles, fontsize=7, loc="lower right")
+    fig.suptitle("What accuracy costs: time against divergence from the exact engine", fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=130)
     plt.close(fig)
@@ -282,6 +296,8 @@ def plot(rows, growth_rows, path, growth_path):
     axes[1].set_xlabel("triangles")
     axes[1].set_ylabel("ms per compression pass")
     for a in axes:
+        a.xaxis.set_minor_formatter(NullFormatter())
+        a.yaxis.set_minor_formatter(NullFormatter())
         a.legend(fontsize=8)
         a.grid(True, which="both", lw=0.3)
     fig.suptitle("How cost grows with the sample (10x10, 20x20, 40x40)", fontsize=10)

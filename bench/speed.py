@@ -132,6 +132,10 @@ def plot(grow, path):
     xs = [g["triangles"] for g in grow]
     ys = [g["per_iteration"] * 1e3 for g in grow]
     ax.loglog(xs, ys, "o-", color="black")
+    from matplotlib.ticker import NullFormatter
+
+    ax.xaxis.set_minor_formatter(NullFormatter())
+    ax.yaxis.set_minor_formatter(NullFormatter())
     for g, x, y in zip(grow, xs, ys):
         ax.annotate(f"{g['n']}x{g['n']}", (x, y), fontsize=8, xytext=(4, -10), textcoords="offset points")
     ax.set_xlabel("triangles")
@@ -149,7 +153,7 @@ def section(res, image=None):
     lines = [
         SECTION,
         "",
-        f"Measured {m['date']} with bench/speed.py on {m['nproc']} x {m['cpu']} (nproc {m['nproc']}), "
+        f"Measured {m['date']} with bench/speed.py on {m['cpu']} (nproc {m['nproc']}), "
         f"Python {m['python']}; load average {m['load_at_start']:.2f} at the start (the machine was shared).",
         "",
         f"- Default sample (10x10, seed 0, {r['iterations']} iterations, constraints of the solid array recorded "
@@ -157,18 +161,22 @@ def section(res, image=None):
         f"{r['median']:.3f} s per {r['iterations']} iterations (median of {len(r['seconds'])}; "
         f"min {r['min']:.3f}, max {r['max']:.3f}); {r['moves']} moves, {r['triangles']} triangles at the end.",
         "",
-        f"| sample | iterations | mean triangles | ms per iteration (median, min-max of {res['growth_repeats']}) | moves per iteration |",
-        "|---|---|---|---|---|",
+        f"| sample | iterations | mean triangles | ms per iteration (median, min-max of {res['growth_repeats']}) | moves per iteration | us per move |",
+        "|---|---|---|---|---|---|",
     ]
     for g in grow:
         lines.append(f"| {g['n']}x{g['n']} | {g['iterations']} | {g['triangles']:.0f} | "
-                     f"{g['per_iteration'] * 1e3:.3f} ({g['min'] * 1e3:.3f}-{g['max'] * 1e3:.3f}) | {g['moves_per_iteration']:.1f} |")
+                     f"{g['per_iteration'] * 1e3:.3f} ({g['min'] * 1e3:.3f}-{g['max'] * 1e3:.3f}) | {g['moves_per_iteration']:.1f} | "
+                     f"{g['per_iteration'] / g['moves_per_iteration'] * 1e6:.0f} |")
+    km = slope([g["triangles"] for g in grow], [g["moves_per_iteration"] for g in grow])
     lines += [
         "",
         f"Each sample runs {res['growth'][0]['iterations'] / (2 * res['growth'][0]['n'] ** 2):.0%} of its triangle count in iterations, so all are equally loose when measured. "
-        f"Fitted: time per iteration ~ n^{k:.2f} in the triangle count n. An iteration is local (one removal, "
-        f"the cascade above it, a fresh row now and then); what grows with n is the R-tree's depth, the "
-        f"ascending-id list of the removal and the scan for the highest point before replenishing (both O(n)).",
+        f"Fitted: time per iteration ~ n^{k:.2f} in the triangle count n, and moves per iteration ~ n^{km:.2f}: "
+        f"the growth is the work itself (a fresh row holds 2 nx triangles, about sqrt(2 n), and a wider sample's "
+        f"cascades are longer), while the cost of one move, with the maxfalls and R-tree queries around it, stays "
+        f"about flat. The O(n) parts of an iteration (the ascending-id list of the removal, the scan for the "
+        f"highest point before replenishing) do not show yet at 3000 triangles.",
         "",
     ]
     if image:
