@@ -93,3 +93,16 @@ def test_init_interrupted_is_marked_and_keeps_state(tmp_path, monkeypatch):
     run = json.loads((out / "run.json").read_text())
     assert run["status"] == "interrupted"
     assert (out / "state.json").exists() and not (out / "summary.json").exists()
+
+
+def test_init_accuracy_modes_write_exact_states(tmp_path):
+    hashes = {}
+    for mode in ("exact", "rational", "float-eps"):
+        out = tmp_path / mode
+        assert main(["init", "--seed", "3", "--iterations", "40", "--nx", "5", "--ny", "5", "--accuracy", mode,
+                     "--out", str(out), "--quiet"]) == 0
+        summary = json.loads((out / "summary.json").read_text())
+        assert summary["accuracy"] == mode
+        hashes[mode] = summary["sha256"]
+    # initialisation never leaves the integers, so no mode has anything to round
+    assert len(set(hashes.values())) == 1

@@ -29,14 +29,16 @@ class LayerProfile(Reporter):
 
     needs = ("layers", "subsample")
 
-    def __init__(self, n=20, subsample=(Fraction(1, 10), Fraction(6, 10)), every=1):
+    def __init__(self, n=20, subsample=(Fraction(1, 10), Fraction(6, 10)), every=1, view=None):
         self.n = n
+        #: how to get the exact integer state from the simulation's state (accuracy modes)
+        self.view = view
         self.subsample = subsample
         self.every = every
         self.rows = []
 
     def _row(self, sim):
-        st = sim.state
+        st = sim.state if self.view is None else self.view(sim.state)
         h = st.H
         bounds = [Fraction(h * k, self.n) for k in range(self.n + 1)]
         lo, hi = (Fraction(v) * h for v in self.subsample)

@@ -21,6 +21,9 @@ def add_parser(sub):
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--tape", action="store_true", help="record every random draw with its purpose (tape.csv)")
     p.add_argument("--svg", action="store_true", help="also write the pictures as SVG")
+    from triclast.accuracy import add_accuracy_options
+
+    add_accuracy_options(p)
     return p
 
 
@@ -62,11 +65,26 @@ def pictures(folder, solid, state, svg=False):
         plot.save(ax, folder.file(f"fig02_loose_sample.{ext}"), caption=f"Fig. 2 - Generation of 'initial' sample ({len(state)} triangles).")
 
 
+def _simulation(scene, args, tape):
+    """The scene's simulation, in the accuracy mode asked for (exact by default)."""
+    from triclast.accuracy import export, kernel_from_args, mode_simulation
+    from triclast.kernel.kernels import EXACT
+
+    kernel = kernel_from_args(args)
+    if kernel is EXACT:
+        prof = LayerProfile(scene.layers, scene.subsample)
+        return scene.build_simulation(tape=tape, reporters=[prof]), prof, (lambda st: st)
+    prof = LayerProfile(scene.layers, scene.subsample, view=export)
+    state = scene.build_state() if scene.triangles is not None else None
+    sim = mode_simulation(kernel, nx=scene.nx, ny=scene.ny, pattern=scene.pattern, state=state, seed=scene.seed, tape=tape)
+    sim.reporters.append(prof)
+    return sim, prof, export
+
+
 def run(args):
     scene = scene_from_args(args, fracture=False)
     sim_tape = bool(args.tape)
-    prof = LayerProfile(scene.layers, scene.subsample)
-    sim = scene.build_simulation(tape=sim_tape, reporters=[prof])
+    sim, prof, exact_view = _simulation(scene, args, sim_tape)
     solid = scene.build_state()
     bar = progress_bar(scene.iterations, "init", args.quiet)
     with RunFolder(args.out, force=args.force, command="init", info={"seed": scene.seed}) as folder:
@@ -78,14 +96,14 @@ def run(args):
             if bar:
                 bar.close()
             # whatever happened, keep what was computed: the state and the profile so far
-            save_state(folder.file("state.json"), sim.state, sim.stream)
+            save_state(folder.file("state.json"), exact_view(sim.state), sim.stream)
             if prof.rows:
                 write_layers_csv(folder.file("layers.csv"), prof.rows)
             if sim_tape:
                 write_tape(folder.file("tape.csv"), sim.stream.tape)
         seconds = time.perf_counter() - t0
-        e = measures.subsample_void_ratio(sim.state)
-        st = sim.state
+        st = exact_view(sim.state)
+        e = measures.subsample_void_ratio(st)
         write_json(folder.file("summary.json"), {
             "iterations": sim.iteration,
             "triangles": len(st),
@@ -99,6 +117,7 @@ def run(args):
             "float64_exact": st.float64_exact(),
             "sha256": state_hash(st),
             "seconds": round(seconds, 3),
+            "accuracy": args.accuracy,
         })
         pictures(folder, solid, st, svg=args.svg)
     if not args.quiet:
