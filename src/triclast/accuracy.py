@@ -102,7 +102,7 @@ def _generation(c):
 
 def kernel_of(state):
     """The kernel a state's coordinates belong to (the exact one for a plain State)."""
-    return getattr(state, "kernel", EXACT)
+    return state.kernel
 
 
 def _copy_bookkeeping(src, dst):
@@ -297,20 +297,6 @@ def _mode_classes():
         def attach(self, sim):
             super().attach(sim)
             self.contacts = ModeCoordination(sim.state, self.eps, self.incremental, kernel=self.kernel)
-
-        def _split(self, tid):
-            st = self.state
-            t = st[tid]
-            kids = self.kernel.split(t.c, st)
-            st.vacate(tid)
-            st.remove(tid)
-            r = t.r + 1
-            a = st.add(kids[0], r)
-            b = st.add(kids[1], r)
-            st.push(a.id)
-            st.push(b.id)
-            if self.events is not None:
-                self.events.append(("split", tid, a.id, b.id))
 
         def _measure(self, stress, by_generation):
             from triclast.measures import subsample_void_ratio

@@ -363,23 +363,11 @@ def split_one(sim, tid):
     >>> sim.state[4].vertices(), sim.state[4].r
     (((Fraction(1, 2), Fraction(1, 2)), (Fraction(0, 1), Fraction(1, 1)), (Fraction(0, 1), Fraction(0, 1))), 1)
     """
-    from triclast.kernel.triangle import split
-
     st = sim.state
     if tid not in st:
         raise KeyError(f"there is no triangle {tid} in this state")
     sim.start()
-    t = st[tid]
-    kids = split(t.c, st.scale)
-    if kids is None:
-        st.rescale(1)
-        kids = split(t.c, st.scale)
-    st.vacate(tid)
-    st.remove(tid)
-    a = st.add(kids[0], t.r + 1)
-    b = st.add(kids[1], t.r + 1)
-    st.push(a.id)
-    st.push(b.id)
+    a, b = st.split(tid)
     if sim.events is not None:
         sim.events.append(("split", tid, a.id, b.id))
     f = sim.effect("falling")

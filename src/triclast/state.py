@@ -22,6 +22,7 @@ from fractions import Fraction
 from triclast.errors import PrecisionError, SceneError
 from triclast.index import SpatialIndex, widen
 from triclast.kernel import dyadic
+from triclast.kernel.kernels import EXACT
 from triclast.kernel.triangle import (
     area2,
     generation,
@@ -139,6 +140,9 @@ class State:
         Initial number of fractional bits S.
     """
 
+    #: the arithmetic of the coordinates (see :mod:`triclast.kernel.kernels`)
+    kernel = EXACT
+
     def __init__(self, width, height, scale=0):
         if not isinstance(width, int) or width < 2:
             raise SceneError(f"width W must be an integer >= 2 (R3), got {width!r}")
@@ -232,6 +236,24 @@ class State:
         self._index(t)
         self.changed.add(tid)
         return t
+
+    def split(self, tid):
+        """Replace *tid* by its children as a fracture does (R4, R10, R17); returns (A, B).
+
+        The parent is vacated and removed, the children A = (M, P, Q) and
+        B = (M, R, P) take the next two ids and are appended to the
+        unstable list in that order.  The scale is refined first when the
+        midpoint M needs one more bit.
+        """
+        t = self.tris[tid]
+        kids = self.kernel.split(t.c, self)
+        self.vacate(tid)
+        self.remove(tid)
+        a = self.add(kids[0], t.r + 1)
+        b = self.add(kids[1], t.r + 1)
+        self.push(a.id)
+        self.push(b.id)
+        return a, b
 
     def remove(self, tid):
         """Remove a triangle (the caller vacates it first, R10)."""

@@ -10,7 +10,6 @@ swept box stays inside the queried box.
 from __future__ import annotations
 
 from triclast.errors import InvariantError, RunawayError, SceneError
-from triclast.kernel.kernels import EXACT
 from triclast.kernel.sweep import D, DISPLACEMENT, L, R, Overlap
 from triclast.state import FLOOR
 
@@ -58,7 +57,7 @@ class Falling:
 
     def attach(self, sim):
         self.state = sim.state
-        own = getattr(sim.state, "kernel", EXACT)
+        own = sim.state.kernel
         if self.kernel is None:
             self.kernel = own
         elif self.kernel.native != own.native or (not own.native and type(self.kernel) is not type(own)):

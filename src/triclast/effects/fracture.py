@@ -39,7 +39,6 @@ from fractions import Fraction
 
 from triclast.errors import SceneError
 from triclast.kernel.contact import EPS, margin, sqdist_ratio, support_test
-from triclast.kernel.triangle import split
 
 __all__ = [
     "Fracture",
@@ -694,19 +693,7 @@ class Fracture:
         return ids
 
     def _split(self, tid):
-        st = self.state
-        t = st[tid]
-        kids = split(t.c, st.scale)
-        if kids is None:
-            st.rescale(1)
-            kids = split(t.c, st.scale)
-        st.vacate(tid)
-        st.remove(tid)
-        r = t.r + 1
-        a = st.add(kids[0], r)
-        b = st.add(kids[1], r)
-        st.push(a.id)
-        st.push(b.id)
+        a, b = self.state.split(tid)
         if self.events is not None:
             self.events.append(("split", tid, a.id, b.id))
 

@@ -47,6 +47,8 @@ from __future__ import annotations
 from fractions import Fraction
 from math import isqrt
 
+from triclast.kernel.triangle import shift_supports, supports
+
 __all__ = [
     "EPS",
     "sqdist",
@@ -237,22 +239,8 @@ def _isqrt_ceil(n):
 
 
 def _supports(c, ox=0):
-    px, py, qx, qy, rx, ry = c
-    px += ox
-    qx += ox
-    rx += ox
-    pu, qu, ru = px + py, qx + qy, rx + ry
-    pw, qw, rw = px - py, qx - qy, rx - ry
-    return (
-        min(px, qx, rx),
-        max(px, qx, rx),
-        min(py, qy, ry),
-        max(py, qy, ry),
-        min(pu, qu, ru),
-        max(pu, qu, ru),
-        min(pw, qw, rw),
-        max(pw, qw, rw),
-    )
+    sup = supports(c)
+    return shift_supports(sup, ox, 0) if ox else sup
 
 
 def support_test(c1, c2, ox, lhs, rhs, s1=None, s2=None):
