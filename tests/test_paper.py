@@ -69,3 +69,12 @@ def test_grading_percent_finer_and_fractal_dimension():
     D, (lo, hi), _ = fractal_dimension(syn)
     assert D == pytest.approx(2.0, abs=1e-9)
     assert (lo, hi) == (2 ** (-11 / 2), 2 ** -0.5)  # the unbroken size is left out of the fit
+
+
+def test_paper_svg_on_request(tmp_path):
+    out = tmp_path / "svg"
+    assert main(["paper", *SMALL, "--no-fig4", "--svg", "--out", str(out)]) == 0
+    pngs = {p.stem for p in out.glob("fig*.png")}
+    svgs = {p.stem for p in out.glob("fig*.svg")}
+    assert pngs == svgs and len(pngs) == 10  # figure 4's study switched off
+    assert "### Figure 4:" in (out / "report.md").read_text()

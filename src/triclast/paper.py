@@ -90,17 +90,10 @@ def _csv(path, header, rows):
 def _save(folder, ax, name, caption, svg):
     from triclast import plot
 
-    import matplotlib.pyplot as plt
-
-    fig = ax.figure
-    exts = ("png", "svg") if svg else ("png",)
-    for i, ext in enumerate(exts):
-        if i:  # plot.save closes the figure; draw nothing twice: save svg first time round instead
-            break
     if svg:
-        fig.savefig(folder.file(f"{name}.svg"), bbox_inches="tight")
-    plot.save(fig, folder.file(f"{name}.png"), caption=caption)
-    plt.close(fig)
+        plot.save(ax.figure, folder.file(f"{name}.svg"), caption=caption, close=False)
+        caption = None  # already on the figure
+    plot.save(ax.figure, folder.file(f"{name}.png"), caption=caption)
 
 
 def _shape_of_curve(curve):

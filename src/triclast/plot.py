@@ -176,8 +176,11 @@ def _attached_falling(state):
     return f
 
 
-def save(ax_or_fig, path, caption=None, dpi=130):
-    """Save a figure (PNG, or SVG by suffix) atomically, with an optional caption below."""
+def save(ax_or_fig, path, caption=None, dpi=130, close=True):
+    """Save a figure (PNG, or SVG by suffix) atomically, with an optional caption below.
+
+    The figure is closed afterwards unless *close* is False.
+    """
     import os
     import tempfile
     from pathlib import Path
@@ -196,9 +199,10 @@ def save(ax_or_fig, path, caption=None, dpi=130):
     finally:
         if os.path.exists(tmp):
             os.unlink(tmp)
-        import matplotlib.pyplot as plt
+        if close:
+            import matplotlib.pyplot as plt
 
-        plt.close(fig)
+            plt.close(fig)
     return path
 
 
