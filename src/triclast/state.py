@@ -104,6 +104,13 @@ class Tri:
         return ((f(c[0], sc), f(c[1], sc)), (f(c[2], sc), f(c[3], sc)), (f(c[4], sc), f(c[5], sc)))
 
     @property
+    def polygon(self):
+        """The Shapely polygon (float64, exact or PrecisionError; see :mod:`triclast.geometry`)."""
+        from triclast.geometry import polygon
+
+        return polygon(self)
+
+    @property
     def area(self):
         """Exact area (a Fraction)."""
         return Fraction(area2(self.c), 2 << (2 * self._state.scale))
