@@ -175,3 +175,16 @@ def test_round_trip_of_a_deep_state_is_exact():
     back = state_from_dict(json.loads(json.dumps(state_to_dict(st_))))
     assert back.scale == 70 and state_hash(back) == state_hash(st_)
     assert State.float64_exact(back) is False
+
+
+@pytest.mark.parametrize("bad", ["1e2000000", "1e-2000000", "1" * 5000, "1/" + "2" * 5000])
+def test_regression_huge_decimal_strings_are_refused_quickly(bad):
+    # caught: "1e2000000" made Fraction build a two-million-digit integer (0.6 s) and then failed with
+    # Python's int-to-string digit limit, a message that names neither the triangle nor the problem
+    with pytest.raises(SceneError, match="exponent|too long"):
+        build_hand_made(4, 4, [((bad, 0), (1, 1), (0, 0))])
+    d = _good_state_dict()
+    d.pop("sha256")
+    d["triangles"][0][2] = bad
+    with pytest.raises(StateFormatError):
+        state_from_dict(d)

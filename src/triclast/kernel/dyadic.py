@@ -21,6 +21,7 @@ Examples
 from __future__ import annotations
 
 import math
+import re
 from fractions import Fraction
 
 __all__ = [
@@ -46,6 +47,26 @@ def denominator_bits(value: Fraction) -> int:
     return value.denominator.bit_length() - 1
 
 
+# A coordinate string longer than this, or a decimal exponent beyond it, is
+# refused before Fraction expands it: "1e2000000" would otherwise build a
+# two-million-digit integer only to be rejected later with an error about
+# int-to-string conversion limits.  2**-1100 (beyond any float64) written
+# out in decimal needs about 1100 digits, so nothing a scene can use is lost.
+_MAX_TEXT = 4000
+_MAX_EXPONENT = 2000
+_EXPONENT = re.compile(r"[eE]([+-]?\d+)\s*$")
+
+
+def _refuse_huge(value, text: str) -> None:
+    if len(text) > _MAX_TEXT:
+        raise ValueError(f"a coordinate of {len(text)} characters is too long (at most {_MAX_TEXT})")
+    match = _EXPONENT.search(text)
+    if match and abs(int(match.group(1))) > _MAX_EXPONENT:
+        raise ValueError(
+            f"{value!r} has a decimal exponent beyond +-{_MAX_EXPONENT}: far outside any sample"
+        )
+
+
 def parse(value) -> Fraction:
     """Read one coordinate exactly, refusing anything that is not dyadic.
 
@@ -66,6 +87,7 @@ def parse(value) -> Fraction:
         result = Fraction(repr(value))
     elif isinstance(value, str):
         text = value.strip()
+        _refuse_huge(value, text)
         try:
             result = Fraction(text)
         except (ValueError, ZeroDivisionError):
