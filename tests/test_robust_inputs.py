@@ -188,3 +188,10 @@ def test_regression_huge_decimal_strings_are_refused_quickly(bad):
     d["triangles"][0][2] = bad
     with pytest.raises(StateFormatError):
         state_from_dict(d)
+
+
+@pytest.mark.parametrize("key", ["width", "height"])
+def test_regression_width_without_triangles_is_refused_not_ignored(key):
+    # caught: sample.width = 20 with no sample.triangles ran the default 10 x 10 array without a word
+    with pytest.raises(SceneError, match=f"sample.{key} sizes a hand-made sample.*sample.nx"):
+        Scene.from_dict({"sample": {key: 20}})

@@ -159,6 +159,12 @@ class Scene:
                 raise SceneError(f"sample.triangles must be a list of tables, got {type(self.triangles).__name__}")
             if self.width is None or self.height is None:
                 raise SceneError("a hand-made sample (sample.triangles) needs sample.width and sample.height")
+        elif self.width is not None or self.height is not None:
+            # Ignoring them silently would run a 10 x 10 array for a user who asked for 20 x 20.
+            key = "sample.width" if self.width is not None else "sample.height"
+            raise SceneError(
+                f"{key} sizes a hand-made sample (sample.triangles); size the solid array with sample.nx and sample.ny"
+            )
         if self.width is not None:
             _int("sample.width", self.width, 2)
         if self.height is not None:
