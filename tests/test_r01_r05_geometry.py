@@ -25,8 +25,8 @@ def test_r2_counter_clockwise_right_angle_at_p_required():
 
 def test_r3_right_angle_vertex_normalised_into_period():
     st = build_hand_made(4, 4, [((5, 0), (5, 1), (4, 0))])
-    (px, py), _, (rx, ry) = st[0].vertices()[0], None, st[0].vertices()[2]
-    assert (px, rx) == (1, 0)
+    (px, py), _, (rx, ry) = st[0].vertices()
+    assert (px, py, rx, ry) == (1, 0, 0, 0)
     st = build_hand_made(4, 4, [((0, 0), (0, 1), (-1, 0))])  # sticks out to the left: kept as is
     assert st[0].vertices()[2] == (-1, 0)
 

@@ -2,7 +2,6 @@
 
 from fractions import Fraction as F
 
-import pytest
 
 from triclast.kernel.sweep import D, L, R
 

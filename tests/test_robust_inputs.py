@@ -195,3 +195,17 @@ def test_regression_width_without_triangles_is_refused_not_ignored(key):
     # caught: sample.width = 20 with no sample.triangles ran the default 10 x 10 array without a word
     with pytest.raises(SceneError, match=f"sample.{key} sizes a hand-made sample.*sample.nx"):
         Scene.from_dict({"sample": {key: 20}})
+
+
+@pytest.mark.parametrize("body", ['{"width": ' + "1" * 5000 + "}", "[" * 100000])
+def test_regression_json_python_refuses_is_a_state_format_error(tmp_path, body):
+    # caught: an integer of 5000 digits raised ValueError (Python's digit limit) and deep nesting
+    # RecursionError, as tracebacks, from every reader of JSON files
+    from triclast.golden import read_jsonl
+    p = tmp_path / "state.json"
+    p.write_text(body)
+    with pytest.raises(StateFormatError, match="state.json"):
+        load_state(p)
+    p.write_text(body + "\n")
+    with pytest.raises(StateFormatError, match="line 1"):
+        read_jsonl(p)

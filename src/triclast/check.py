@@ -36,7 +36,6 @@ Examples
 from __future__ import annotations
 
 import hashlib
-import json
 import math
 from dataclasses import dataclass, field
 from fractions import Fraction
@@ -44,6 +43,7 @@ from pathlib import Path
 
 from triclast.errors import StateFormatError
 from triclast.golden import check_draws, check_events, frac, read_jsonl
+from triclast.io import parse_json
 
 __all__ = [
     "Candidate",
@@ -121,10 +121,7 @@ def read_state_triangles(path, lenient=False):
         text = path.read_text()
     except (OSError, UnicodeDecodeError) as exc:
         raise StateFormatError(f"{path}: cannot read ({exc})") from None
-    try:
-        d = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise StateFormatError(f"{path}: not valid JSON ({exc.msg} at line {exc.lineno}); truncated?") from None
+    d = parse_json(text, path)
     if not isinstance(d, dict):
         raise StateFormatError(f"{path}: not a JSON object")
     if "format" in d and d["format"] != "triclast-state":
@@ -192,9 +189,10 @@ def load_candidate(path, lenient=False):
     p = path / "curves.json"
     if p.exists():
         try:
-            cand.curves = json.loads(p.read_text())
-        except json.JSONDecodeError as exc:
-            raise StateFormatError(f"{p}: not valid JSON ({exc.msg} at line {exc.lineno}); truncated?") from None
+            text = p.read_text()
+        except (OSError, UnicodeDecodeError) as exc:
+            raise StateFormatError(f"{p}: cannot read ({exc})") from None
+        cand.curves = parse_json(text, p)
         if not isinstance(cand.curves, dict):
             raise StateFormatError(f"{p}: not a JSON object")
     if not cand.provided:
@@ -716,9 +714,10 @@ def _read_runs(path):
         f = sub / "curves.json"
         if f.exists():
             try:
-                runs.append(json.loads(f.read_text()))
-            except json.JSONDecodeError as exc:
-                raise StateFormatError(f"{f}: not valid JSON ({exc.msg}); truncated?") from None
+                text = f.read_text()
+            except (OSError, UnicodeDecodeError) as exc:
+                raise StateFormatError(f"{f}: cannot read ({exc})") from None
+            runs.append(parse_json(text, f))
     if len(runs) < 2:
         raise StateFormatError(f"{path}: an ensemble needs at least 2 run folders holding curves.json, found {len(runs)}")
     return runs

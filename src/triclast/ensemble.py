@@ -51,7 +51,7 @@ from fractions import Fraction
 from pathlib import Path
 
 from triclast.errors import SceneError
-from triclast.io import read_json, save_state, state_hash, write_atomic, write_json
+from triclast.io import save_state, state_hash, write_atomic, write_json
 from triclast.output import RunFolder, read_status
 from triclast.scene import Scene
 

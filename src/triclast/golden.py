@@ -52,7 +52,7 @@ import numpy as np
 
 from triclast import CONTRACT_VERSION
 from triclast.errors import InvariantError, SceneError, StateFormatError, TriclastError
-from triclast.io import state_from_dict, state_hash, state_to_dict
+from triclast.io import parse_json, state_from_dict, state_hash, state_to_dict
 from triclast.kernel.sweep import DIRECTION_NAMES, DISPLACEMENT
 from triclast.kernel.triangle import split
 from triclast.simulation import Reporter
@@ -758,10 +758,7 @@ def _read_text(path, what):
 
 
 def _json(path, text):
-    try:
-        return json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise StateFormatError(f"{path}: not valid JSON ({exc.msg} at line {exc.lineno}); truncated?") from None
+    return parse_json(text, path)
 
 
 def read_jsonl(path, text=None, what="file"):
@@ -773,10 +770,7 @@ def read_jsonl(path, text=None, what="file"):
     for n, line in enumerate(text.splitlines(), 1):
         if not line.strip():
             continue
-        try:
-            obj = json.loads(line)
-        except json.JSONDecodeError as exc:
-            raise StateFormatError(f"{path}: line {n} is not valid JSON ({exc.msg}); truncated?") from None
+        obj = parse_json(line, path, line=n)
         if not isinstance(obj, dict):
             raise StateFormatError(f"{path}: line {n} is not a JSON object")
         out.append(obj)

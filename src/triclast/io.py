@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import sys
 import os
 import tempfile
 from pathlib import Path
@@ -217,10 +218,29 @@ def read_json(path, what="file"):
         raise StateFormatError(f"{path}: no such {what}") from None
     except (OSError, UnicodeDecodeError) as exc:
         raise StateFormatError(f"{path}: cannot read ({exc})") from None
+    return parse_json(text, path)
+
+
+def parse_json(text, path, line=None):
+    """``json.loads`` with every way it can fail turned into one StateFormatError line.
+
+    Besides malformed JSON, Python refuses integers of more than 4300 digits
+    (``ValueError``) and nesting deeper than its recursion limit
+    (``RecursionError``); neither is a file triclast writes, and both must
+    read as "this file is wrong", not as a traceback.
+    """
+    where = f"{path}: line {line}" if line is not None else f"{path}:"
     try:
         return json.loads(text)
     except json.JSONDecodeError as exc:
-        raise StateFormatError(f"{path}: not valid JSON ({exc.msg} at line {exc.lineno}); truncated?") from None
+        at = "" if line is not None else f" at line {exc.lineno}"
+        raise StateFormatError(f"{where} not valid JSON ({exc.msg}{at}); truncated?") from None
+    except RecursionError:
+        raise StateFormatError(f"{where} JSON nested too deeply to be a triclast file") from None
+    except ValueError:  # the int digit limit is json's only other ValueError
+        raise StateFormatError(
+            f"{where} holds an integer of more than {sys.get_int_max_str_digits()} digits, which no triclast file has"
+        ) from None
 
 
 def load_state(path, with_stream=False):

@@ -139,7 +139,6 @@ def reproduce(scene, folder, options=None, progress=None, log=print):
 
     matplotlib.use("Agg")
     from triclast import plot
-    from triclast.effects.fracture import Fracture
     from triclast.effects.implicit import ImplicitModel
 
     opt = options or PaperOptions()

@@ -138,7 +138,6 @@ def draw_triangle_sweep(state, tid, ax=None, falling=None):
     """One triangle's maxfall in each direction, with the blocking triangle highlighted."""
     from matplotlib.patches import Polygon
 
-    from triclast.effects.falling import Falling
     from triclast.kernel.sweep import DIRECTION_NAMES, DISPLACEMENT
 
     ax = _axes(ax)

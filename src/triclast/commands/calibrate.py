@@ -119,7 +119,7 @@ def plot_calibration(root, tasks, rows, study, target_iterations=cal.TARGET_ITER
     import matplotlib.pyplot as plt
 
     from triclast import plot
-    from triclast.commands.ensemble import draw_band, _curves, groups
+    from triclast.commands.ensemble import draw_band, groups
 
     root = Path(root)
     fig, axes = plt.subplots(1, len(cal.READINGS), figsize=(3.6 * len(cal.READINGS), 3.6))
