@@ -108,8 +108,12 @@ command's `--help`; the scene file keys are at the end.
 
 Exit status: 0 on success; 2 for a mistake the user can fix (a bad option,
 scene key or file), printed as one line `triclast: error: ...`; 130 when
-interrupted (Ctrl-C), with the output folder's `run.json` marked
-`interrupted`.  `triclast check` exits 1 when the candidate diverges.
+interrupted (Ctrl-C or SIGTERM), with the output folder's `run.json` marked
+`interrupted`.  `triclast paper` writes a checkpoint as it goes and, when
+interrupted during the compression, finishes the pass under way and writes
+one more; `triclast paper --out DIR --resume` continues from it and writes
+the same files the uninterrupted run would have written (a second Ctrl-C
+stops at once, losing only the passes since the last checkpoint).  `triclast check` exits 1 when the candidate diverges.
 Output folders must be empty unless `--force`; every file is written
 atomically, and the same scene and seed give byte-identical results (the
 recorded times in `run.json` and summaries aside).

@@ -18,7 +18,7 @@ from pathlib import Path
 from triclast.errors import SceneError
 from triclast.io import write_json
 
-__all__ = ["RunFolder", "versions"]
+__all__ = ["RunFolder", "versions", "read_run", "read_status"]
 
 
 def versions():
@@ -54,22 +54,42 @@ class RunFolder:
         is replaced at once by a "running" one).
     command : str
         What is running, recorded in run.json.
+    resume : bool
+        Continue the unfinished run in *path* (its files are kept, its
+        run.json keeps the command line that started it).
+    argv : list of str, optional
+        The command line recorded in run.json (default ``sys.argv[1:]``).
     """
 
-    def __init__(self, path, force=False, command="", info=None):
+    def __init__(self, path, force=False, command="", info=None, resume=False, argv=None):
         self.path = Path(path)
         self.command = command
         self.info = dict(info or {})
+        self.files = []
+        self.resume = resume
+        self.argv = list(sys.argv[1:] if argv is None else argv)
         if self.path.exists() and not self.path.is_dir():
             raise SceneError(f"output path {self.path} exists and is not a folder")
-        if self.path.is_dir() and any(self.path.iterdir()) and not force:
+        if resume:
+            previous = read_run(self.path)
+            if previous is None:
+                raise SceneError(f"{self.path} holds no run to resume (no readable run.json)")
+            if previous.get("command") != command:
+                raise SceneError(f"{self.path} holds a '{previous.get('command')}' run, not a '{command}' run")
+            if previous.get("status") == "complete":
+                raise SceneError(f"{self.path} is complete: nothing to resume")
+            self.previous = previous
+            # run.json keeps the command that started the run: a resume re-reads it
+            self.argv = previous.get("argv", [])
+            self.info["resumed"] = previous.get("resumed", 0) + 1
+            self.files = [f for f in previous.get("files", []) if (self.path / f).exists()]
+        elif self.path.is_dir() and any(self.path.iterdir()) and not force:
             raise SceneError(f"output folder {self.path} is not empty; choose another --out or pass --force")
         self.force = force
-        self.files = []
         self.t0 = None
 
     def __enter__(self):
-        if self.force and self.path.is_dir():
+        if self.force and not self.resume and self.path.is_dir():
             for child in self.path.iterdir():
                 if child.is_dir():
                     shutil.rmtree(child)
@@ -89,7 +109,7 @@ class RunFolder:
         body = {
             "status": status,
             "command": self.command,
-            "argv": sys.argv[1:],
+            "argv": self.argv,
             "started": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
             "seconds": round(time.perf_counter() - self.t0, 3) if self.t0 else 0.0,
             "files": sorted(set(self.files)),
@@ -104,14 +124,21 @@ class RunFolder:
         if etype is None:
             self._status("complete")
         elif issubclass(etype, KeyboardInterrupt):
-            self._status("interrupted", "interrupted by the user (Ctrl-C); the files present are what was finished")
+            self._status("interrupted", "interrupted (Ctrl-C or SIGTERM); the files present are what was finished")
         else:
             self._status("failed", f"{etype.__name__}: {exc}")
         return False
 
 
-def read_status(path):
+def read_run(path):
+    """The run.json of a run folder as a dict, or None when there is none or it is unreadable."""
     try:
-        return json.loads((Path(path) / "run.json").read_text()).get("status")
-    except (OSError, ValueError):
+        d = json.loads((Path(path) / "run.json").read_text())
+    except (OSError, ValueError, RecursionError):
         return None
+    return d if isinstance(d, dict) else None
+
+
+def read_status(path):
+    d = read_run(path)
+    return None if d is None else d.get("status")

@@ -15,21 +15,32 @@ Run order::
     implicit-voids model (R19)                    -> figures 6, 7
     compression of the loose sample (R15-R18)     -> figures 8, 9, 10, 11
     report.md
+
+A checkpoint (``checkpoint.json``, :mod:`triclast.checkpoint`) is written
+after each of the first three stages and during the compression; a run
+resumed from it skips the finished stages and continues the compression at
+the pass where it stopped, writing the same data files.
 """
 
 from __future__ import annotations
 
 import math
 import time
+import contextlib
+import dataclasses
 from dataclasses import dataclass, field
 from fractions import Fraction
 
+from triclast import checkpoint as ckpt
 from triclast import measures
 from triclast.io import save_state, state_hash, write_atomic, write_json
 from triclast.reporters import LayerProfile
 from triclast.simulation import Reporter
 
-__all__ = ["PaperOptions", "reproduce", "PAPER"]
+__all__ = ["PaperOptions", "reproduce", "PAPER", "CHECKPOINT"]
+
+#: the checkpoint file of an unfinished paper run, in its output folder
+CHECKPOINT = "checkpoint.json"
 
 #: what the paper says of each figure (quoted or closely paraphrased from the seed text)
 PAPER = {
@@ -65,6 +76,17 @@ class PaperOptions:
     snapshots: tuple = ()
     svg: bool = False
     extra: dict = field(default_factory=dict)
+
+    def as_dict(self):
+        d = dataclasses.asdict(self)
+        d["snapshots"] = list(self.snapshots)
+        return d
+
+    @classmethod
+    def from_dict(cls, d):
+        d = dict(d)
+        d["snapshots"] = tuple(d.get("snapshots", ()))
+        return cls(**d)
 
 
 class _Snapshots(Reporter):
@@ -117,7 +139,8 @@ def _shape_of_curve(curve):
             "decades": hi - lo, "min_e": min(es)}
 
 
-def reproduce(scene, folder, options=None, progress=None, log=print):
+def reproduce(scene, folder, options=None, progress=None, log=print, *, resume=None, checkpoint_every=60.0,
+              interrupts=None):
     """Run the paper reproduction of *scene* into the open RunFolder *folder*.
 
     Parameters
@@ -129,6 +152,14 @@ def reproduce(scene, folder, options=None, progress=None, log=print):
         ``progress(stage, sim_or_model, info)`` for progress bars.
     log : callable
         Where one-line stage messages go (None for silence).
+    resume : dict, optional
+        A checkpoint read by :func:`triclast.checkpoint.load` from this
+        folder: finished stages are skipped, the compression continues.
+    checkpoint_every : float
+        Seconds of compression between checkpoints.
+    interrupts : triclast.checkpoint.Interrupts, optional
+        Stop requests (SIGINT, SIGTERM) honoured after the pass under way,
+        once its checkpoint is written.
 
     Returns
     -------
@@ -139,47 +170,79 @@ def reproduce(scene, folder, options=None, progress=None, log=print):
 
     matplotlib.use("Agg")
     from triclast import plot
-    from triclast.effects.implicit import ImplicitModel
 
     opt = options or PaperOptions()
     say = log or (lambda *a, **k: None)
     times = {}
     summary = {"scene": scene.to_dict(), "figures": {}}
-    write_json(folder.file("scene.json"), scene.to_dict())
+    done = dict(resume["stages"]) if resume else {}
+    cp_path = folder.path / CHECKPOINT
+    if resume is None:
+        write_json(folder.file("scene.json"), scene.to_dict())
+    else:
+        folder.file("scene.json")
 
     def fig(n, ax, name, caption):
         _save(folder, ax, name, f"Fig. {n} - {caption}", opt.svg)
         summary["figures"][n] = f"{name}.png"
 
-    # 1 ---------------------------------------------------------------- solid
+    def checkpoint(at):
+        ckpt.save(cp_path, at, command="paper", scene=scene, stages=done, options=opt.as_dict())
+
+    def skip(stage, *figures):
+        if stage not in done:
+            return False
+        for n, name in figures:
+            summary["figures"][n] = f"{name}.png"
+            folder.file(f"{name}.png")
+        return True
+
     solid = scene.build_state()
-    fig(1, plot.draw_sample(solid, color_by=None, title="Solid array"), "fig01_solid_array",
-        f"Solid array of {len(solid)} triangles (pattern '{scene.pattern}').")
+    sim = None
+    if not skip("init", (1, "fig01_solid_array"), (2, "fig02_loose_sample"), (3, "fig03_directions")):
+        # 1 ------------------------------------------------------------ solid
+        fig(1, plot.draw_sample(solid, color_by=None, title="Solid array"), "fig01_solid_array",
+            f"Solid array of {len(solid)} triangles (pattern '{scene.pattern}').")
 
-    # 2 ------------------------------------------------------ initialisation
-    t0 = time.perf_counter()
-    prof = LayerProfile(scene.layers, scene.subsample)
-    sim = scene.build_simulation(reporters=[prof])
-    sim.initialise(scene.iterations, progress=(lambda s: progress("init", s, None)) if progress else None)
-    times["initialisation"] = time.perf_counter() - t0
-    loose = sim.state
-    n_loose = len(loose)
-    e_loose = measures.subsample_void_ratio(loose)
-    save_state(folder.file("state_loose.json"), loose, sim.stream)
-    from triclast.commands.init import write_layers_csv
+        # 2 -------------------------------------------------- initialisation
+        t0 = time.perf_counter()
+        prof = LayerProfile(scene.layers, scene.subsample)
+        sim = scene.build_simulation(reporters=[prof])
+        sim.initialise(scene.iterations, progress=(lambda s: progress("init", s, None)) if progress else None)
+        loose = sim.state
+        e_loose = measures.subsample_void_ratio(loose)
+        save_state(folder.file("state_loose.json"), loose, sim.stream)
+        from triclast.commands.init import write_layers_csv
 
-    write_layers_csv(folder.file("layers.csv"), prof.rows)
-    fig(2, plot.draw_sample(loose, color_by=None, title=f"Loose sample after {scene.iterations} iterations"),
-        "fig02_loose_sample", f"Generation of 'initial' sample: {len(loose)} triangles after {scene.iterations} iterations; "
-        f"sub-sample void ratio {float(e_loose):.3f}.")
-    say(f"initialisation: {scene.iterations} iterations, {len(loose)} triangles, e_sub = {float(e_loose):.4f} ({times['initialisation']:.1f} s)")
+        write_layers_csv(folder.file("layers.csv"), prof.rows)
+        sim.reporters.remove(prof)  # the compression does not need the layers after every iteration
+        fig(2, plot.draw_sample(loose, color_by=None, title=f"Loose sample after {scene.iterations} iterations"),
+            "fig02_loose_sample", f"Generation of 'initial' sample: {len(loose)} triangles after {scene.iterations} iterations; "
+            f"sub-sample void ratio {float(e_loose):.3f}.")
+        done["init"] = {"triangles": len(loose), "subsample_void_ratio": _frac(e_loose),
+                        "seconds": time.perf_counter() - t0}
+        say(f"initialisation: {scene.iterations} iterations, {len(loose)} triangles, e_sub = {float(e_loose):.4f} "
+            f"({done['init']['seconds']:.1f} s)")
 
-    # 3 ----------------------------------------------------------- directions
-    fig(3, plot.draw_directions(), "fig03_directions", "Directions in which particles may fall.")
+        # 3 ------------------------------------------------------- directions
+        fig(3, plot.draw_directions(), "fig03_directions", "Directions in which particles may fall.")
+        checkpoint(sim)
+    else:
+        sim = ckpt.resume_simulation(resume, scene)
+        folder.file("state_loose.json"), folder.file("layers.csv")
+    times["initialisation"] = done["init"]["seconds"]
+    n_loose = done["init"]["triangles"]
+    e_loose = Fraction(done["init"]["subsample_void_ratio"])
 
     # 4 -------------------------------------------------------- layer study
-    fig4 = None
-    if opt.fig4:
+    if skip("fig4", *([(4, "fig04_average_porosity")] if done.get("fig4") else [])):
+        fig4 = done["fig4"]
+        if fig4:
+            folder.file("fig04_periods.csv")
+            times["fig4_study"] = fig4["seconds"]
+    elif not opt.fig4:
+        fig4 = done["fig4"] = None
+    else:
         t0 = time.perf_counter()
         study = LayerProfile(scene.layers, scene.subsample)
         ssim = scene.replace(fracture=False).build_simulation(reporters=[study])
@@ -208,33 +271,17 @@ def reproduce(scene, folder, options=None, progress=None, log=print):
                     float(sum((1 - 1 / (1 + r["subsample_e"]) for r in study.rows if lo < r["iteration"] <= hi), Fraction(0))
                           / max(1, hi - lo)) for lo, hi, _ in periods],
                 "subsample_e_first_100": sub_series[1:101]}
+        done["fig4"] = fig4
         say(f"figure 4 study: {opt.fig4_iterations} iterations ({times['fig4_study']:.1f} s)")
+        checkpoint(sim)
 
-    # 5 -------------------------------------------------------------- Weibull
-    fig(5, plot.draw_weibull(), "fig05_weibull", "The Weibull function Ps = exp(-(σ/σ0)^m).")
-
-    # 6, 7 ------------------------------------------------------- implicit
-    t0 = time.perf_counter()
-    model = ImplicitModel(scene.nx, scene.ny, scene.pattern, m=scene.m, a=scene.a, s0=scene.s0,
-                          K=opt.K, e0=opt.e0, seed=scene.seed)
-    ipasses = opt.implicit_passes if opt.implicit_passes is not None else scene.passes
-    itris = opt.implicit_triangles if opt.implicit_triangles is not None else scene.max_triangles
-    if ipasses is None and itris is None:
-        ipasses = 200
-    icurve, itriangles = model.run(passes=ipasses, max_triangles=itris,
-                                   progress=(lambda m, s: progress("implicit", m, s)) if progress else None)
-    times["implicit"] = time.perf_counter() - t0
-    gens = sorted({r for _, r, _ in itriangles})
-    fig(6, plot.draw_triangles(itriangles, scene.nx, scene.ny), "fig06_implicit_fractal",
-        f"Fractal geometry of the implicit-voids model after {model.ramp.passes} passes "
-        f"(stress {model.ramp.stress:.3g}): {len(itriangles)} triangles, generations {gens[0]}-{gens[-1]}.")
-    ax = plot.draw_compression_curve(icurve)
-    ax.set_title("Work equation (implicit voids)")
-    fig(7, ax, "fig07_implicit_compression", f"Compression curve using the work equation (K = {opt.K:g}, e0 = {opt.e0:g}).")
-    _csv(folder.file("implicit_compression.csv"), ["level", "pass", "stress", "void_ratio", "de", "triangles", "fractures", "passes"],
-         [[p["level"], p["pass"], repr(p["stress"]), repr(float(p["void_ratio"])), repr(p["de"]), p["triangles"], p["fractures"], p["passes"]]
-          for p in icurve])
-    say(f"implicit model: {model.ramp.passes} passes, {len(itriangles)} triangles ({times['implicit']:.1f} s)")
+    if not skip("implicit", (5, "fig05_weibull"), (6, "fig06_implicit_fractal"), (7, "fig07_implicit_compression")):
+        done["implicit"] = _implicit(scene, opt, plot, fig, folder, progress, say)
+        checkpoint(sim)
+    else:
+        folder.file("implicit_compression.csv")
+    implicit = done["implicit"]
+    times["implicit"] = implicit["seconds"]
 
     # 8-11 ------------------------------------------------------ compression
     fracture = sim.effect("fracture")
@@ -243,9 +290,22 @@ def reproduce(scene, folder, options=None, progress=None, log=print):
         fracture = sim.effect("fracture")
     if opt.snapshots:
         sim.reporters.append(_Snapshots(folder, opt.snapshots))
+        for k in opt.snapshots:
+            if k <= fracture.passes and (folder.path / f"snapshots/pass_{k:05d}.json").exists():
+                folder.file(f"snapshots/pass_{k:05d}.json")
+    before = done.get("compression_seconds", 0.0)
     t0 = time.perf_counter()
-    reason = sim.compress(progress=(lambda s: progress("compress", s, fracture)) if progress else None)
-    times["compression"] = time.perf_counter() - t0
+
+    def compression_checkpoint(at):
+        done["compression_seconds"] = before + time.perf_counter() - t0
+        checkpoint(at)
+
+    sim.reporters.append(ckpt.Checkpointer(compression_checkpoint, every=checkpoint_every, interrupts=interrupts))
+    if fracture.passes:
+        say(f"compression: resumed at pass {fracture.passes} ({len(sim.state)} triangles, stress {fracture.stress:.4g})")
+    with interrupts.deferred() if interrupts is not None else contextlib.nullcontext():
+        reason = sim.compress(progress=(lambda s: progress("compress", s, fracture)) if progress else None)
+    times["compression"] = before + time.perf_counter() - t0
     final = sim.state
     save_state(folder.file("state_final.json"), final, sim.stream)
     curve = fracture.curve
@@ -289,17 +349,48 @@ def reproduce(scene, folder, options=None, progress=None, log=print):
             "generations": sorted({t.r for t in final}),
             "coordination_computed": fracture.c_computed, "coordination_saved": fracture.c_saved,
         },
-        "implicit": {"passes": model.ramp.passes, "triangles": len(itriangles), "K": opt.K, "e0": opt.e0,
-                     "final_void_ratio": float(model.void_ratio)},
+        "implicit": {k: v for k, v in implicit.items() if k not in ("shape", "seconds")},
         "fig4": fig4,
         "shape": _shape_of_curve(curve),
-        "implicit_shape": _shape_of_curve(icurve),
+        "implicit_shape": implicit["shape"],
         "slices": {"min": float(min(slices)), "max": float(max(slices))},
         "seconds": {k: round(v, 3) for k, v in times.items()},
     })
     write_json(folder.file("summary.json"), summary)
     write_atomic(folder.file("report.md"), report(scene, opt, summary))
+    cp_path.unlink(missing_ok=True)  # complete: state_final.json and the data files hold everything
     return summary
+
+
+def _implicit(scene, opt, plot, fig, folder, progress, say):
+    """Figures 5-7: the Weibull function and the implicit-voids model (R19); returns the stage's results."""
+    from triclast.effects.implicit import ImplicitModel
+
+    fig(5, plot.draw_weibull(), "fig05_weibull", "The Weibull function Ps = exp(-(σ/σ0)^m).")
+    t0 = time.perf_counter()
+    model = ImplicitModel(scene.nx, scene.ny, scene.pattern, m=scene.m, a=scene.a, s0=scene.s0,
+                          K=opt.K, e0=opt.e0, seed=scene.seed)
+    ipasses = opt.implicit_passes if opt.implicit_passes is not None else scene.passes
+    itris = opt.implicit_triangles if opt.implicit_triangles is not None else scene.max_triangles
+    if ipasses is None and itris is None:
+        ipasses = 200
+    icurve, itriangles = model.run(passes=ipasses, max_triangles=itris,
+                                   progress=(lambda m, s: progress("implicit", m, s)) if progress else None)
+    seconds = time.perf_counter() - t0
+    gens = sorted({r for _, r, _ in itriangles})
+    fig(6, plot.draw_triangles(itriangles, scene.nx, scene.ny), "fig06_implicit_fractal",
+        f"Fractal geometry of the implicit-voids model after {model.ramp.passes} passes "
+        f"(stress {model.ramp.stress:.3g}): {len(itriangles)} triangles, generations {gens[0]}-{gens[-1]}.")
+    ax = plot.draw_compression_curve(icurve)
+    ax.set_title("Work equation (implicit voids)")
+    fig(7, ax, "fig07_implicit_compression", f"Compression curve using the work equation (K = {opt.K:g}, e0 = {opt.e0:g}).")
+    _csv(folder.file("implicit_compression.csv"), ["level", "pass", "stress", "void_ratio", "de", "triangles", "fractures", "passes"],
+         [[p["level"], p["pass"], repr(p["stress"]), repr(float(p["void_ratio"])), repr(p["de"]), p["triangles"], p["fractures"], p["passes"]]
+          for p in icurve])
+    say(f"implicit model: {model.ramp.passes} passes, {len(itriangles)} triangles ({seconds:.1f} s)")
+
+    return {"passes": model.ramp.passes, "triangles": len(itriangles), "K": opt.K, "e0": opt.e0,
+            "final_void_ratio": float(model.void_ratio), "shape": _shape_of_curve(icurve), "seconds": seconds}
 
 
 def _with_fracture(scene, sim):

@@ -290,8 +290,12 @@ class Scene:
             raise SceneError("sample.triangles: give an id to every triangle or to none")
         return build_hand_made(self.width, self.height, pts, ids=ids)
 
-    def build_simulation(self, *, events=False, tape=False, reporters=()):
-        """A Simulation with the effects this scene switches on."""
+    def build_simulation(self, *, events=False, tape=False, reporters=(), state=None, stream=None):
+        """A Simulation with the effects this scene switches on.
+
+        *state* and *stream* (a state read back from a file and its stream)
+        continue a run instead of starting one from :meth:`build_state`.
+        """
         from triclast.effects import Falling, Removal, Replenishment
         from triclast.simulation import Simulation
 
@@ -319,7 +323,9 @@ class Scene:
                         max_triangles=self.max_triangles,
                     )
                 )
-        return Simulation(self.build_state(), seed=self.seed, effects=effects, reporters=reporters, events=events, tape=tape)
+        if state is None:
+            state = self.build_state()
+        return Simulation(state, seed=self.seed, stream=stream, effects=effects, reporters=reporters, events=events, tape=tape)
 
 
 def enc_pt(p):

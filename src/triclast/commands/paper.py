@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import sys
 import time
 
 from triclast.commands.common import add_scene_options, progress_bar, scene_from_args
@@ -46,11 +47,105 @@ def add_parser(sub):
     p.add_argument("--out", required=True, help="output folder (created; must be empty unless --force)")
     p.add_argument("--force", action="store_true", help="write into a non-empty output folder")
     p.add_argument("--quiet", action="store_true", help="no progress bar, no messages")
+    g = p.add_argument_group("interruption")
+    g.add_argument("--resume", action="store_true",
+                   help="continue the interrupted run in --out from its checkpoint.json (same scene and options)")
+    g.add_argument("--checkpoint-every", default="60", metavar="SECONDS",
+                   help="seconds of compression between checkpoints (default 60); Ctrl-C or SIGTERM also writes one")
     return p
 
 
+#: options a resumed run takes from its checkpoint, not from the command line
+_FROM_CHECKPOINT = ("scene", "seed", "iterations", "nx", "ny", "pattern", "m", "a", "s0", "eps", "passes",
+                    "max_triangles", "max_stress", "no_fig4", "fig4_iterations", "fig4_period", "K", "e0",
+                    "snapshots", "svg", "force")
+
+
+def _resume(args, every, progress, log):
+    from triclast import checkpoint as ckpt
+    from triclast.cli import build_parser
+    from triclast.paper import CHECKPOINT, PaperOptions, reproduce
+    from triclast.scene import Scene
+
+    defaults = build_parser()[0].parse_args(["paper", "--out", args.out])
+    given = [k for k in _FROM_CHECKPOINT if getattr(args, k) != getattr(defaults, k)]
+    if given:
+        flag = given[0] if given[0] == "scene" else "--" + given[0].replace("_", "-")
+        raise SceneError(f"--resume continues {args.out} with the scene and options it started with; drop {flag}")
+    folder = RunFolder(args.out, command="paper", resume=True, argv=getattr(args, "argv", None))
+    cp = ckpt.load(folder.path / CHECKPOINT)
+    if cp["command"] != "paper":
+        raise SceneError(f"{folder.path / CHECKPOINT} is the checkpoint of a '{cp['command']}' run, not of 'paper'")
+    try:
+        scene = Scene.from_dict(cp["scene"])
+        opts = PaperOptions.from_dict(cp["options"])
+    except (TypeError, ValueError) as exc:
+        raise SceneError(f"{folder.path / CHECKPOINT}: bad options ({exc})") from None
+    with folder, ckpt.Interrupts() as stops:
+        reproduce(scene, folder, opts, progress=progress(scene, opts), log=log, resume=cp,
+                  checkpoint_every=every, interrupts=stops)
+    return 0
+
+
+def _hint(out):
+    from pathlib import Path
+
+    from triclast.paper import CHECKPOINT
+
+    if (Path(out) / CHECKPOINT).exists():
+        print(f"triclast: {Path(out) / CHECKPOINT} holds the run so far; continue it with: "
+              f"triclast paper --out {out} --resume", file=sys.stderr)
+
+
+def _progress(args, bars):
+    def make(scene, opts):
+        def progress(stage, obj, info):
+            bar = bars.get(stage)
+            if bar is None:
+                total = {"init": scene.iterations, "fig4": opts.fig4_iterations}.get(stage, scene.passes)
+                bar = bars[stage] = progress_bar(total, stage, args.quiet, unit="it" if stage in ("init", "fig4") else "pass")
+                if bar is None:
+                    bars[stage] = False
+                    return
+                if stage == "compress" and info.passes:
+                    bar.update(info.passes - 1)  # resumed: the passes already done
+            if bar is False:
+                return
+            bar.update(1)
+            if stage == "compress":
+                bar.set_postfix(stress=f"{info.stress:.4g}" if info.stress else "-", passes=info.passes, triangles=len(obj.state))
+            elif stage == "implicit":
+                bar.set_postfix(stress=f"{obj.ramp.stress:.4g}", triangles=len(obj))
+
+        return progress
+
+    return make
+
+
 def run(args):
+    from triclast import checkpoint as ckpt
     from triclast.paper import PaperOptions, reproduce
+
+    every = _num("checkpoint-every", args.checkpoint_every)
+    if not (every >= 0 and every != float("inf")):
+        raise SceneError(f"--checkpoint-every must be a number of seconds >= 0, got {args.checkpoint_every!r}")
+    bars = {}
+    t0 = time.perf_counter()
+    log = None if args.quiet else (lambda msg: print(msg, flush=True))
+    make_progress = _progress(args, bars)
+    if args.resume:
+        try:
+            _resume(args, every, make_progress, log)
+        except KeyboardInterrupt:
+            _hint(args.out)
+            raise
+        finally:
+            for bar in bars.values():
+                if bar:
+                    bar.close()
+        if log:
+            log(f"{args.out}: resumed; figures 1-11 and report.md written in {time.perf_counter() - t0:.1f} s")
+        return 0
 
     extra = dict(
         m=_num("m", args.m), a=_num("a", args.a), s0=_num("s0", args.s0), eps=args.eps,
@@ -73,33 +168,19 @@ def run(args):
         opts.K = _num("K", args.K)
     if args.e0 is not None:
         opts.e0 = _num("e0", args.e0)
-    bars = {}
-
-    def progress(stage, obj, info):
-        bar = bars.get(stage)
-        if bar is None:
-            total = {"init": scene.iterations, "fig4": opts.fig4_iterations}.get(stage, scene.passes)
-            bar = bars[stage] = progress_bar(total, stage, args.quiet, unit="it" if stage in ("init", "fig4") else "pass")
-            if bar is None:
-                bars[stage] = False
-                return
-        if bar is False:
-            return
-        bar.update(1)
-        if stage == "compress":
-            bar.set_postfix(stress=f"{info.stress:.4g}" if info.stress else "-", passes=info.passes, triangles=len(obj.state))
-        elif stage == "implicit":
-            bar.set_postfix(stress=f"{obj.ramp.stress:.4g}", triangles=len(obj))
-
-    t0 = time.perf_counter()
-    log = None if args.quiet else (lambda msg: print(msg, flush=True))
-    with RunFolder(args.out, force=args.force, command="paper", info={"seed": scene.seed}) as folder:
-        try:
-            reproduce(scene, folder, opts, progress=progress, log=log)
-        finally:
-            for bar in bars.values():
-                if bar:
-                    bar.close()
+    try:
+        with RunFolder(args.out, force=args.force, command="paper", info={"seed": scene.seed},
+                       argv=getattr(args, "argv", None)) as folder, ckpt.Interrupts() as stops:
+            try:
+                reproduce(scene, folder, opts, progress=make_progress(scene, opts), log=log, checkpoint_every=every,
+                          interrupts=stops)
+            finally:
+                for bar in bars.values():
+                    if bar:
+                        bar.close()
+    except KeyboardInterrupt:
+        _hint(args.out)
+        raise
     if log:
         log(f"{args.out}: figures 1-11 and report.md written in {time.perf_counter() - t0:.1f} s")
     return 0

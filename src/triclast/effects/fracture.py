@@ -315,6 +315,38 @@ class Ramp:
             self.stress = stress
         return summary, point
 
+    def to_dict(self):
+        """The ramp's progress as JSON-ready data (exact: Fractions as 'num/den', floats round-trip).
+
+        >>> rp = Ramp(2.0); _ = rp.end_pass(2.0, 102, [1], 103)
+        >>> Ramp.from_dict(rp.to_dict()).to_dict() == rp.to_dict()
+        True
+        """
+        return {
+            "stress": self.stress,
+            "passes": self.passes,
+            "level": self.level,
+            "fractures": self.fractures,
+            "level_passes": self.level_passes,
+            "level_fractures": self.level_fractures,
+            "level_by_generation": [[r, c] for r, c in sorted(self.level_by_generation.items())],
+            "curve": [encode_point(p) for p in self.curve],
+        }
+
+    @classmethod
+    def from_dict(cls, d):
+        """The ramp :meth:`to_dict` wrote (``KeyError``/``TypeError``/``ValueError`` on a malformed one)."""
+        stress = d["stress"]
+        rp = cls(None if stress is None else float(stress))
+        for k in ("passes", "level", "fractures", "level_passes", "level_fractures"):
+            v = d[k]
+            if isinstance(v, bool) or not isinstance(v, int) or v < 0:
+                raise ValueError(f"ramp {k} must be a non-negative integer, got {v!r}")
+            setattr(rp, k, v)
+        rp.level_by_generation = {int(r): int(c) for r, c in d["level_by_generation"]}
+        rp.curve = [decode_point(p) for p in d["curve"]]
+        return rp
+
     def stop_reason(self, n, max_passes=None, max_stress=None, max_triangles=None):
         """Why a run must stop before its next pass, or None.
 
@@ -331,6 +363,30 @@ class Ramp:
         if max_triangles is not None and n >= max_triangles:
             return "triangles"
         return None
+
+
+def encode_point(p):
+    """A compression-curve point (or pass summary) as JSON: Fractions 'num/den', {int: int} as pairs."""
+    out = {}
+    for k, v in p.items():
+        if isinstance(v, Fraction):
+            v = {"fraction": f"{v.numerator}/{v.denominator}"}
+        elif isinstance(v, dict):
+            v = {"pairs": [[a, b] for a, b in v.items()]}
+        out[k] = v
+    return out
+
+
+def decode_point(p):
+    """The inverse of :func:`encode_point`."""
+    out = {}
+    for k, v in p.items():
+        if isinstance(v, dict) and set(v) == {"fraction"}:
+            v = Fraction(v["fraction"])
+        elif isinstance(v, dict) and set(v) == {"pairs"}:
+            v = {int(a): int(b) for a, b in v["pairs"]}
+        out[k] = v
+    return out
 
 
 def validate_stops(max_passes, max_stress, max_triangles):
@@ -661,6 +717,32 @@ class Fracture:
 
     def has_stop_rule(self):
         return self.max_passes is not None or self.max_stress is not None or self.max_triangles is not None
+
+    # ------------------------------------------------------------ checkpoint
+    def progress(self):
+        """What a checkpoint needs to continue this compression (between passes only).
+
+        The coordination cache is not part of it: C is exact, so a resumed
+        run recomputes every C once at its first pass and finds the same
+        numbers (only :attr:`c_computed` and :attr:`c_saved`, counts of
+        work done, differ from an uninterrupted run).
+        """
+        if self._pending is not None:
+            raise SceneError("a pass is half done (run_pass without ramp); checkpoint between passes")
+        return {
+            "ramp": self._ramp.to_dict(),
+            "history": [encode_point(h) for h in self.history],
+            "c_computed": self.c_computed,
+            "c_saved": self.c_saved,
+        }
+
+    def restore(self, progress):
+        """Continue the compression :meth:`progress` described (call after attaching)."""
+        self._ramp = Ramp.from_dict(progress["ramp"])
+        self.history = [decode_point(h) for h in progress["history"]]
+        if self.contacts is not None:
+            self.contacts.computed = int(progress["c_computed"])
+            self.contacts.saved = int(progress["c_saved"])
 
     # ----------------------------------------------------------------- pass
     def update_coordination(self):

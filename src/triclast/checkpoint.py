@@ -1,0 +1,228 @@
+"""Checkpoints: an interrupted run continues where it stopped, exactly.
+
+A compression of a large sample runs for minutes to hours; Ctrl-C, a
+scheduler's SIGTERM or a lost machine must not cost all of it.  A
+checkpoint file holds everything a run needs to go on as if it had never
+stopped:
+
+- the state and the stream's position, as a version-1 state file body
+  (``docs/formats.md``), so the triangles, constraints and unstable list
+  are exactly those of the moment it was written;
+- the fracture effect's progress (:meth:`triclast.effects.fracture.Fracture.progress`):
+  the stress ramp, the compression curve so far, the pass summaries;
+- the results of the stages that are already finished (for ``triclast
+  paper``: the initialisation, figure 4's study, the implicit model), so a
+  resumed run skips them.
+
+It is written between passes only (a pass half done is not a state a run
+can continue from), atomically, every ``every`` seconds and when the run is
+asked to stop.  :class:`Interrupts` turns the first SIGINT or SIGTERM into
+such a request while a compression runs: the pass under way finishes, the
+checkpoint is written, and only then does the run stop with
+``KeyboardInterrupt``.  A second Ctrl-C stops at once (the last checkpoint
+written stays valid).
+
+A run resumed from a checkpoint writes byte-identical data files to the
+uninterrupted run (``tests/test_checkpoint.py`` checks it); only timings and
+the coordination cache's work counters differ.
+
+Examples
+--------
+>>> import tempfile, pathlib
+>>> from triclast.scene import Scene
+>>> scene = Scene.from_dict({"sample": {"nx": 3, "ny": 3}, "run": {"iterations": 20},
+...                          "effects": {"fracture": True}, "fracture": {"m": 3, "a": 3, "max_triangles": 40}})
+>>> sim = scene.build_simulation(); sim.initialise(20); _ = sim.compress(passes=3)
+>>> path = pathlib.Path(tempfile.mkdtemp()) / "checkpoint.json"
+>>> save(path, sim, command="example", scene=scene)
+>>> back = resume_simulation(load(path), scene)
+>>> back.effect("fracture").passes, len(back.state) == len(sim.state)
+(3, True)
+>>> sim.compress() == back.compress(), sim.state.tris.keys() == back.state.tris.keys()
+(True, True)
+"""
+
+from __future__ import annotations
+
+import contextlib
+import signal
+import threading
+import time
+from pathlib import Path
+
+from triclast.errors import StateFormatError
+from triclast.io import parse_json, state_from_dict, state_to_dict, write_json
+from triclast.simulation import Reporter
+
+__all__ = ["FORMAT", "VERSION", "Interrupts", "Checkpointer", "save", "load", "resume_simulation", "payload"]
+
+FORMAT = "triclast-checkpoint"
+VERSION = 1
+
+
+def payload(sim, *, command, scene, stages=None, options=None):
+    """The JSON-ready body of a checkpoint of *sim* (between passes or iterations)."""
+    fracture = sim.effect("fracture")
+    return {
+        "format": FORMAT,
+        "version": VERSION,
+        "command": command,
+        "scene": scene.to_dict(),
+        "options": options or {},
+        "stages": stages or {},
+        "iteration": sim.iteration,
+        "state": state_to_dict(sim.state, sim.stream),
+        "fracture": fracture.progress() if fracture is not None else None,
+        "written": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
+    }
+
+
+def save(path, sim, *, command, scene, stages=None, options=None):
+    """Write a checkpoint of *sim* to *path* atomically."""
+    write_json(path, payload(sim, command=command, scene=scene, stages=stages, options=options))
+
+
+def load(path):
+    """Read a checkpoint file; StateFormatError (one line naming the file) when it is not one."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except FileNotFoundError:
+        raise StateFormatError(f"{path}: no checkpoint here (the run finished, or stopped before writing one)") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise StateFormatError(f"{path}: cannot read ({exc})") from None
+    d = parse_json(text, path)
+    if not isinstance(d, dict) or d.get("format") != FORMAT:
+        raise StateFormatError(f"{path}: not a triclast checkpoint (format must be {FORMAT!r})")
+    if d.get("version") != VERSION:
+        raise StateFormatError(f"{path}: checkpoint version {d.get('version')!r} is not supported (this triclast reads {VERSION})")
+    for key, kind in (("scene", dict), ("stages", dict), ("state", dict), ("iteration", int), ("command", str)):
+        if not isinstance(d.get(key), kind) or isinstance(d.get(key), bool):
+            raise StateFormatError(f"{path}: checkpoint key {key!r} is missing or not a {kind.__name__}")
+    d["path"] = str(path)
+    return d
+
+
+def resume_simulation(checkpoint, scene, reporters=()):
+    """The simulation a checkpoint describes, ready to go on (its effects from *scene*)."""
+    from triclast.rng import Stream
+
+    where = checkpoint.get("path", "checkpoint")
+    state = state_from_dict(checkpoint["state"], where=where)
+    rng = checkpoint["state"].get("rng")
+    try:
+        stream = Stream(state={"state": int(rng["pcg64"]["state"]), "inc": int(rng["pcg64"]["inc"])}, drawn=int(rng["drawn"]))
+    except (KeyError, TypeError, ValueError):
+        raise StateFormatError(f"{where}: the state's 'rng' entry is missing or malformed") from None
+    sim = scene.build_simulation(state=state, stream=stream, reporters=reporters)
+    # Constraints and the unstable list come from the file; recording them
+    # afresh (Simulation.start) could pick other blockers and change R10.
+    sim._started = True
+    sim.iteration = checkpoint["iteration"]
+    fracture = sim.effect("fracture")
+    progress = checkpoint.get("fracture")
+    if fracture is not None and progress is not None:
+        try:
+            fracture.restore(progress)
+        except (KeyError, TypeError, ValueError) as exc:
+            raise StateFormatError(f"{where}: the fracture progress is malformed ({exc})") from None
+    return sim
+
+
+class Interrupts:
+    """Context manager: SIGINT and SIGTERM stop the run, cleanly where a checkpoint can be written.
+
+    Outside :meth:`deferred` both raise ``KeyboardInterrupt`` at once (so
+    SIGTERM, which would otherwise kill the process and leave its run
+    folder saying "running", marks it "interrupted").  Inside it, the first
+    signal only sets :attr:`requested`; a :class:`Checkpointer` then writes
+    the checkpoint after the pass under way and stops the run.  A second
+    Ctrl-C stops at once.  Outside the main thread, where handlers cannot
+    be installed, it does nothing.
+
+    Attributes
+    ----------
+    requested : str or None
+        The name of the signal that asked for a stop.
+    """
+
+    SIGNALS = ("SIGINT", "SIGTERM")
+
+    def __init__(self):
+        self.requested = None
+        self._old = {}
+        self._defer = False
+
+    def request(self, name="request"):
+        """Ask for a stop as a signal would (tests, notebooks)."""
+        self.requested = name
+
+    def _handler(self, signum, frame):
+        name = signal.Signals(signum).name
+        if not self._defer or (self.requested is not None and name == "SIGINT"):
+            raise KeyboardInterrupt(name)
+        self.requested = name
+
+    @contextlib.contextmanager
+    def deferred(self):
+        """Within: a signal waits for the next checkpoint instead of stopping at once."""
+        self._defer = True
+        try:
+            yield self
+        finally:
+            self._defer = False
+
+    def __enter__(self):
+        if threading.current_thread() is threading.main_thread():
+            for name in self.SIGNALS:
+                sig = getattr(signal, name, None)
+                if sig is not None:
+                    self._old[sig] = signal.signal(sig, self._handler)
+        return self
+
+    def __exit__(self, *exc):
+        for sig, old in self._old.items():
+            signal.signal(sig, old)
+        self._old = {}
+        return False
+
+
+class Checkpointer(Reporter):
+    """Write a checkpoint every *every* seconds of passes, and stop cleanly when asked.
+
+    Parameters
+    ----------
+    path : path-like
+    write : callable
+        ``write(sim)`` writes the checkpoint (the caller knows the stages).
+    every : float
+        Seconds between checkpoints (0: after every pass).
+    interrupts : Interrupts, optional
+        When it holds a request, the checkpoint is written after the pass
+        and ``KeyboardInterrupt`` stops the run.
+    """
+
+    needs = ()
+
+    def __init__(self, write, every=60.0, interrupts=None, clock=time.monotonic):
+        self.write = write
+        self.every = every
+        self.interrupts = interrupts
+        self.clock = clock
+        self.last = clock()
+        self.written = 0
+
+    def _due(self, sim):
+        stop = self.interrupts is not None and self.interrupts.requested is not None
+        if stop or self.clock() - self.last >= self.every:
+            self.write(sim)
+            self.written += 1
+            self.last = self.clock()
+        if stop:
+            raise KeyboardInterrupt(f"stopped by {self.interrupts.requested} after a checkpoint")
+
+    def on_pass(self, sim, summary):
+        self._due(sim)
+
+    def on_iteration(self, sim):
+        self._due(sim)
