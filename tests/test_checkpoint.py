@@ -201,3 +201,11 @@ def test_sigterm_marks_an_init_folder_interrupted(tmp_path):
     assert child.returncode == 130, err
     assert json.loads((out / "run.json").read_text())["status"] == "interrupted"
     assert "Traceback" not in err
+    # stopped between two iterations: the saved state is whole (it loads with full validation, and rests)
+    from triclast.io import load_state
+
+    from triclast.checks import check_state
+
+    state = load_state(out / "state.json")
+    assert not state.unstable
+    check_state(state, resting=True)

@@ -54,7 +54,7 @@ from triclast.errors import StateFormatError
 from triclast.io import parse_json, state_from_dict, state_to_dict, write_json
 from triclast.simulation import Reporter
 
-__all__ = ["FORMAT", "VERSION", "Interrupts", "Checkpointer", "save", "load", "resume_simulation", "payload"]
+__all__ = ["FORMAT", "VERSION", "Interrupts", "Checkpointer", "StopWhenAsked", "save", "load", "resume_simulation", "payload"]
 
 FORMAT = "triclast-checkpoint"
 VERSION = 1
@@ -226,3 +226,26 @@ class Checkpointer(Reporter):
 
     def on_iteration(self, sim):
         self._due(sim)
+
+
+class StopWhenAsked(Reporter):
+    """Stop a run at the next iteration or pass boundary once *interrupts* holds a request.
+
+    What a command saves after ``KeyboardInterrupt`` is then a state between
+    two iterations, never one caught half-way through a move.
+    """
+
+    needs = ()
+
+    def __init__(self, interrupts):
+        self.interrupts = interrupts
+
+    def _check(self):
+        if self.interrupts.requested is not None:
+            raise KeyboardInterrupt(f"stopped by {self.interrupts.requested}")
+
+    def on_iteration(self, sim):
+        self._check()
+
+    def on_pass(self, sim, summary):
+        self._check()

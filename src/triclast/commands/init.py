@@ -5,6 +5,7 @@ from __future__ import annotations
 import time
 
 from triclast import measures
+from triclast.checkpoint import Interrupts, StopWhenAsked
 from triclast.commands.common import add_scene_options, progress_bar, scene_from_args
 from triclast.io import save_state, state_hash, write_atomic, write_json
 from triclast.output import RunFolder
@@ -87,11 +88,15 @@ def run(args):
     sim, prof, exact_view = _simulation(scene, args, sim_tape)
     solid = scene.build_state()
     bar = progress_bar(scene.iterations, "init", args.quiet)
-    with RunFolder(args.out, force=args.force, command="init", info={"seed": scene.seed}) as folder:
+    with RunFolder(args.out, force=args.force, command="init", info={"seed": scene.seed},
+                   argv=getattr(args, "argv", None)) as folder:
         write_json(folder.file("scene.json"), scene.to_dict())
         t0 = time.perf_counter()
         try:
-            sim.initialise(scene.iterations, progress=(lambda s: bar.update(1)) if bar else None)
+            # a signal stops the run between two iterations, so the state saved below is whole
+            with Interrupts() as stops, stops.deferred():
+                sim.reporters.append(StopWhenAsked(stops))
+                sim.initialise(scene.iterations, progress=(lambda s: bar.update(1)) if bar else None)
         finally:
             if bar:
                 bar.close()
