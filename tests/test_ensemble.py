@@ -166,3 +166,37 @@ def test_statistical_check_reads_ensemble_folders(tmp_path):
     assert any(n.startswith("grading_") for n in names)
     # m = 1, a = 8 breaks at far higher stresses than m = a = 3 (6 runs each: KS p = 0.002 at best)
     assert "first_stress" in res["differ"] and "initial_void_ratio" not in res["differ"]
+
+
+@pytest.mark.parametrize("sig", ["SIGTERM", "SIGINT"])
+def test_a_signal_stops_local_workers_cleanly_and_a_rerun_finishes(tmp_path, sig):
+    # caught: terminating the workers after cancelling their futures by hand raced the pool's manager
+    # thread, which printed a traceback (InvalidStateError on a cancelled future) on Ctrl-C and SIGTERM
+    import signal
+    import subprocess
+    import sys
+    import time
+    from pathlib import Path
+
+    scene = tmp_path / "scene.toml"
+    scene.write_text("[sample]\nnx = 6\nny = 6\n[run]\niterations = 300\n[fracture]\nm = 3\na = 3\nmax_triangles = 400\n")
+    out = tmp_path / "e"
+    args = [sys.executable, "-m", "triclast", "ensemble", str(scene), "--seeds", "0:60", "--out", str(out), "--jobs", "2"]
+    env = dict(os.environ, PYTHONPATH=str(Path(__file__).parents[1] / "src"))
+    child = subprocess.Popen(args, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and child.poll() is None:
+        done = list((out / "tasks").glob("*/summary.json")) if (out / "tasks").is_dir() else []
+        if len(done) >= 4:
+            break
+        time.sleep(0.02)
+    if child.poll() is None:
+        os.killpg(child.pid, getattr(signal, sig))  # the whole group, as a terminal's Ctrl-C
+    _, err = child.communicate(timeout=60)
+    if child.returncode == 0:
+        pytest.skip("the ensemble finished before the signal arrived")
+    assert child.returncode == 130 and "Traceback" not in err, err
+    assert json.loads((out / "ensemble.json").read_text())["status"] == "interrupted"
+    assert main(["ensemble", str(scene), "--seeds", "0:60", "--out", str(out), "--jobs", "2"]) == 0
+    assert json.loads((out / "ensemble.json").read_text())["status"] == "complete"
+    assert len(ens.read_table(out / "ensemble.csv")) == 60

@@ -524,7 +524,6 @@ class LocalExecutor:
     def __init__(self, jobs=None):
         self.workers = jobs or default_jobs()
         self.pool = None
-        self._futures = []
 
     def __enter__(self):
         import multiprocessing
@@ -539,21 +538,26 @@ class LocalExecutor:
         return self
 
     def __exit__(self, etype, exc, tb):
-        if etype is not None:
-            # Ctrl-C or an error: stop now, not after the queued tasks; the folders of
-            # the tasks cut short say "running" and are rerun by the next call
-            for f in self._futures:
-                f.cancel()
-            for p in list((getattr(self.pool, "_processes", None) or {}).values()):
-                p.terminate()
-        self.pool.shutdown(wait=etype is None, cancel_futures=True)
+        if etype is None:
+            self.pool.shutdown(wait=True)
+            return False
+        # Ctrl-C, SIGTERM or an error: stop now, not after the queued tasks; the folders
+        # of the tasks cut short say "running" and are rerun by the next call.  The pool
+        # cancels its queued futures itself (cancelling them here races its manager
+        # thread, which then fails on a cancelled future: CPython's InvalidStateError),
+        # and only then are the running workers terminated.
+        processes = list((getattr(self.pool, "_processes", None) or {}).values())
+        self.pool.shutdown(wait=False, cancel_futures=True)
+        for p in processes:
+            p.terminate()
+        for p in processes:
+            p.join(timeout=10)
         return False
 
     def run(self, fn, tasks):
         from concurrent.futures import as_completed
 
         futures = {self.pool.submit(fn, t): t for t in tasks}
-        self._futures = list(futures)
         for fut in as_completed(futures):
             t = futures[fut]
             try:
