@@ -51,7 +51,7 @@ import time
 from pathlib import Path
 
 from triclast.errors import StateFormatError
-from triclast.io import parse_json, state_from_dict, state_to_dict, write_json
+from triclast.io import read_json, state_from_dict, state_to_dict, write_json
 from triclast.simulation import Reporter
 
 __all__ = ["FORMAT", "VERSION", "Interrupts", "Checkpointer", "StopWhenAsked", "save", "load", "resume_simulation", "payload"]
@@ -85,13 +85,7 @@ def save(path, sim, *, command, scene, stages=None, options=None):
 def load(path):
     """Read a checkpoint file; StateFormatError (one line naming the file) when it is not one."""
     path = Path(path)
-    try:
-        text = path.read_text()
-    except FileNotFoundError:
-        raise StateFormatError(f"{path}: no checkpoint here (the run finished, or stopped before writing one)") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise StateFormatError(f"{path}: cannot read ({exc})") from None
-    d = parse_json(text, path)
+    d = read_json(path, missing="no checkpoint here (the run finished, or stopped before writing one)")
     if not isinstance(d, dict) or d.get("format") != FORMAT:
         raise StateFormatError(f"{path}: not a triclast checkpoint (format must be {FORMAT!r})")
     if d.get("version") != VERSION:

@@ -210,12 +210,13 @@ def save_state(path, state, stream=None):
     write_json(path, state_to_dict(state, stream))
 
 
-def read_json(path, what="file"):
+def read_json(path, what="file", missing=None):
+    """The JSON in *path*; StateFormatError naming the file (*missing*: the message when it does not exist)."""
     path = Path(path)
     try:
         text = path.read_text()
     except FileNotFoundError:
-        raise StateFormatError(f"{path}: no such {what}") from None
+        raise StateFormatError(f"{path}: {missing or f'no such {what}'}") from None
     except (OSError, UnicodeDecodeError) as exc:
         raise StateFormatError(f"{path}: cannot read ({exc})") from None
     return parse_json(text, path)
