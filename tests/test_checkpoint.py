@@ -157,7 +157,7 @@ def test_resume_refuses_what_it_cannot_continue(reference, tmp_path, capsys):
     bad.mkdir()
     (bad / "run.json").write_text(json.dumps({"status": "interrupted", "command": "paper", "argv": []}))
     assert main(["paper", "--out", str(bad), "--resume"]) == 2
-    assert "no checkpoint here" in capsys.readouterr().err
+    assert "holds no checkpoint.json" in capsys.readouterr().err
     (bad / "checkpoint.json").write_text('{"format": "triclast-checkpoint", "version": 7}')
     assert main(["paper", "--out", str(bad), "--resume"]) == 2
     assert "checkpoint version 7 is not supported" in capsys.readouterr().err

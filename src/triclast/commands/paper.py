@@ -73,6 +73,9 @@ def _resume(args, every, progress, log):
         flag = given[0] if given[0] == "scene" else "--" + given[0].replace("_", "-")
         raise SceneError(f"--resume continues {args.out} with the scene and options it started with; drop {flag}")
     folder = RunFolder(args.out, command="paper", resume=True, argv=getattr(args, "argv", None))
+    if not (folder.path / CHECKPOINT).exists():
+        raise SceneError(f"{folder.path} holds no {CHECKPOINT} (the run stopped before its initialisation ended); "
+                         "start it again with the same command and --force")
     cp = ckpt.load(folder.path / CHECKPOINT)
     if cp["command"] != "paper":
         raise SceneError(f"{folder.path / CHECKPOINT} is the checkpoint of a '{cp['command']}' run, not of 'paper'")
