@@ -51,7 +51,7 @@ import time
 from pathlib import Path
 
 from triclast.errors import StateFormatError
-from triclast.io import read_json, state_from_dict, state_to_dict, write_json
+from triclast.io import read_json, state_from_dict, state_to_dict, stream_from_dict, write_json
 from triclast.simulation import Reporter
 
 __all__ = ["FORMAT", "VERSION", "Interrupts", "Checkpointer", "StopWhenAsked", "save", "load", "resume_simulation", "payload"]
@@ -99,15 +99,9 @@ def load(path):
 
 def resume_simulation(checkpoint, scene, reporters=()):
     """The simulation a checkpoint describes, ready to go on (its effects from *scene*)."""
-    from triclast.rng import Stream
-
     where = checkpoint.get("path", "checkpoint")
     state = state_from_dict(checkpoint["state"], where=where)
-    rng = checkpoint["state"].get("rng")
-    try:
-        stream = Stream(state={"state": int(rng["pcg64"]["state"]), "inc": int(rng["pcg64"]["inc"])}, drawn=int(rng["drawn"]))
-    except (KeyError, TypeError, ValueError):
-        raise StateFormatError(f"{where}: the state's 'rng' entry is missing or malformed") from None
+    stream = stream_from_dict(checkpoint["state"], where=where)
     sim = scene.build_simulation(state=state, stream=stream, reporters=reporters)
     # Constraints and the unstable list come from the file; recording them
     # afresh (Simulation.start) could pick other blockers and change R10.
@@ -147,10 +141,6 @@ class Interrupts:
         self._old = {}
         self._defer = False
 
-    def request(self, name="request"):
-        """Ask for a stop as a signal would (tests, notebooks)."""
-        self.requested = name
-
     def _handler(self, signum, frame):
         name = signal.Signals(signum).name
         if not self._defer or (self.requested is not None and name == "SIGINT"):
@@ -186,7 +176,6 @@ class Checkpointer(Reporter):
 
     Parameters
     ----------
-    path : path-like
     write : callable
         ``write(sim)`` writes the checkpoint (the caller knows the stages).
     every : float
@@ -204,22 +193,14 @@ class Checkpointer(Reporter):
         self.interrupts = interrupts
         self.clock = clock
         self.last = clock()
-        self.written = 0
 
-    def _due(self, sim):
+    def on_pass(self, sim, summary):
         stop = self.interrupts is not None and self.interrupts.requested is not None
         if stop or self.clock() - self.last >= self.every:
             self.write(sim)
-            self.written += 1
             self.last = self.clock()
         if stop:
             raise KeyboardInterrupt(f"stopped by {self.interrupts.requested} after a checkpoint")
-
-    def on_pass(self, sim, summary):
-        self._due(sim)
-
-    def on_iteration(self, sim):
-        self._due(sim)
 
 
 class StopWhenAsked(Reporter):

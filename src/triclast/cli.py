@@ -8,12 +8,10 @@ user's mistake (bad option, bad file) prints one line ``triclast: error:
 from __future__ import annotations
 
 import argparse
-import contextlib
 import importlib
-import signal
 import sys
-import threading
 
+from triclast.checkpoint import Interrupts
 from triclast.errors import TriclastError
 
 __all__ = ["main"]
@@ -47,33 +45,14 @@ def build_parser():
     return p, mods
 
 
-@contextlib.contextmanager
-def _sigterm_interrupts():
-    """SIGTERM (a scheduler's, or ``timeout``'s) stops a command as Ctrl-C does.
-
-    Without this the process dies at once and its output folder keeps
-    saying "running"; with it the folder is marked "interrupted".
-    """
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-
-    def stop(signum, frame):
-        raise KeyboardInterrupt("SIGTERM")
-
-    old = signal.signal(signal.SIGTERM, stop)
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGTERM, old)
-
-
 def main(argv=None):
     parser, mods = build_parser()
     args = parser.parse_args(argv)
     args.argv = list(sys.argv[1:] if argv is None else argv)  # what run.json records
     try:
-        with _sigterm_interrupts():
+        # SIGTERM (a scheduler's, or timeout's) stops a command as Ctrl-C does, so its
+        # output folder says "interrupted" rather than "running" forever
+        with Interrupts():
             return mods[args.command].run(args) or 0
     except TriclastError as exc:
         print(f"triclast: error: {exc}", file=sys.stderr)

@@ -33,8 +33,8 @@ from __future__ import annotations
 
 import hashlib
 import json
-import sys
 import os
+import sys
 import tempfile
 from pathlib import Path
 
@@ -250,13 +250,17 @@ def load_state(path, with_stream=False):
     state = state_from_dict(d, where=str(path))
     if not with_stream:
         return state
+    return state, stream_from_dict(d, where=path)
+
+
+def stream_from_dict(d, where="state file"):
+    """The Stream a state dict's ``rng`` entry describes, positioned where it was saved."""
     from triclast.rng import Stream
 
     rng = d.get("rng")
     if rng is None:
-        raise StateFormatError(f"{path}: holds no random stream position ('rng')")
+        raise StateFormatError(f"{where}: holds no random stream position ('rng')")
     try:
-        stream = Stream(state={"state": int(rng["pcg64"]["state"]), "inc": int(rng["pcg64"]["inc"])}, drawn=int(rng["drawn"]))
+        return Stream(state={"state": int(rng["pcg64"]["state"]), "inc": int(rng["pcg64"]["inc"])}, drawn=int(rng["drawn"]))
     except (KeyError, TypeError, ValueError):
-        raise StateFormatError(f"{path}: bad 'rng' entry") from None
-    return state, stream
+        raise StateFormatError(f"{where}: bad 'rng' entry") from None

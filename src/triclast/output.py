@@ -78,7 +78,6 @@ class RunFolder:
                 raise SceneError(f"{self.path} holds a '{previous.get('command')}' run, not a '{command}' run")
             if previous.get("status") == "complete":
                 raise SceneError(f"{self.path} is complete: nothing to resume")
-            self.previous = previous
             # run.json keeps the command that started the run: a resume re-reads it
             self.argv = previous.get("argv", [])
             self.info["resumed"] = previous.get("resumed", 0) + 1

@@ -24,10 +24,10 @@ the pass where it stopped, writing the same data files.
 
 from __future__ import annotations
 
-import math
-import time
 import contextlib
 import dataclasses
+import math
+import time
 from dataclasses import dataclass, field
 from fractions import Fraction
 
@@ -235,9 +235,10 @@ def reproduce(scene, folder, options=None, progress=None, log=print, *, resume=N
     e_loose = Fraction(done["init"]["subsample_void_ratio"])
 
     # 4 -------------------------------------------------------- layer study
-    if skip("fig4", *([(4, "fig04_average_porosity")] if done.get("fig4") else [])):
-        fig4 = done["fig4"]
+    if "fig4" in done:
+        fig4 = done["fig4"]  # None when the study was switched off
         if fig4:
+            skip("fig4", (4, "fig04_average_porosity"))
             folder.file("fig04_periods.csv")
             times["fig4_study"] = fig4["seconds"]
     elif not opt.fig4:

@@ -87,7 +87,6 @@ def _resume(args, every, progress, log):
     with folder, ckpt.Interrupts() as stops:
         reproduce(scene, folder, opts, progress=progress(scene, opts), log=log, resume=cp,
                   checkpoint_every=every, interrupts=stops)
-    return 0
 
 
 def _hint(out):
@@ -126,29 +125,30 @@ def _progress(args, bars):
 
 
 def run(args):
-    from triclast import checkpoint as ckpt
-    from triclast.paper import PaperOptions, reproduce
-
     every = _num("checkpoint-every", args.checkpoint_every)
     if not (every >= 0 and every != float("inf")):
         raise SceneError(f"--checkpoint-every must be a number of seconds >= 0, got {args.checkpoint_every!r}")
     bars = {}
     t0 = time.perf_counter()
     log = None if args.quiet else (lambda msg: print(msg, flush=True))
-    make_progress = _progress(args, bars)
-    if args.resume:
-        try:
-            _resume(args, every, make_progress, log)
-        except KeyboardInterrupt:
-            _hint(args.out)
-            raise
-        finally:
-            for bar in bars.values():
-                if bar:
-                    bar.close()
-        if log:
-            log(f"{args.out}: resumed; figures 1-11 and report.md written in {time.perf_counter() - t0:.1f} s")
-        return 0
+    try:
+        (_resume if args.resume else _start)(args, every, _progress(args, bars), log)
+    except KeyboardInterrupt:
+        _hint(args.out)
+        raise
+    finally:
+        for bar in bars.values():
+            if bar:
+                bar.close()
+    if log:
+        done = "resumed; figures" if args.resume else "figures"
+        log(f"{args.out}: {done} 1-11 and report.md written in {time.perf_counter() - t0:.1f} s")
+    return 0
+
+
+def _start(args, every, progress, log):
+    from triclast import checkpoint as ckpt
+    from triclast.paper import PaperOptions, reproduce
 
     extra = dict(
         m=_num("m", args.m), a=_num("a", args.a), s0=_num("s0", args.s0), eps=args.eps,
@@ -171,19 +171,6 @@ def run(args):
         opts.K = _num("K", args.K)
     if args.e0 is not None:
         opts.e0 = _num("e0", args.e0)
-    try:
-        with RunFolder(args.out, force=args.force, command="paper", info={"seed": scene.seed},
-                       argv=getattr(args, "argv", None)) as folder, ckpt.Interrupts() as stops:
-            try:
-                reproduce(scene, folder, opts, progress=make_progress(scene, opts), log=log, checkpoint_every=every,
-                          interrupts=stops)
-            finally:
-                for bar in bars.values():
-                    if bar:
-                        bar.close()
-    except KeyboardInterrupt:
-        _hint(args.out)
-        raise
-    if log:
-        log(f"{args.out}: figures 1-11 and report.md written in {time.perf_counter() - t0:.1f} s")
-    return 0
+    with RunFolder(args.out, force=args.force, command="paper", info={"seed": scene.seed},
+                   argv=getattr(args, "argv", None)) as folder, ckpt.Interrupts() as stops:
+        reproduce(scene, folder, opts, progress=progress(scene, opts), log=log, checkpoint_every=every, interrupts=stops)
