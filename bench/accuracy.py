@@ -39,7 +39,7 @@ import time
 from pathlib import Path
 
 from triclast.accuracy import compare_runs, first_divergence, mode_simulation, share_diverged
-from triclast.kernel.kernels import make_kernel
+from triclast.kernel.modes import make_kernel
 
 FRACTURE = dict(m=3.0, a=3.0)
 

@@ -25,7 +25,7 @@
 import matplotlib.pyplot as plt
 
 import triclast
-from triclast import inspect, measures, plot
+from triclast import diagnostics, measures, plot
 from triclast.reporters import LayerProfile
 
 try:
@@ -78,7 +78,7 @@ print("moves made while settling the rest:", triclast.settle(sim))
 
 # %%
 tid = sim.state.ids()[-1]
-print(inspect.describe(sim, tid))
+print(diagnostics.describe(sim, tid))
 
 # %% [markdown]
 # ## The loose sample (R12)

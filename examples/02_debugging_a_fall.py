@@ -26,7 +26,7 @@ from fractions import Fraction
 import matplotlib.pyplot as plt
 
 import triclast
-from triclast import inspect, plot
+from triclast import diagnostics
 
 try:
     from IPython.display import display
@@ -60,7 +60,7 @@ def scene():
 st = scene()
 print(st)
 for i in range(len(SCENE) - 1):
-    print(inspect.why_blocked(st, i))
+    print(diagnostics.why_blocked(st, i))
 display(st)
 
 # %% [markdown]
@@ -72,12 +72,12 @@ display(st)
 
 # %%
 sim = triclast.new_simulation(scene(), effects=["falling"])
-print(inspect.describe(sim, FALLING))
-ax = plot.draw_sweep(sim, FALLING)
+print(diagnostics.describe(sim, FALLING))
+ax = diagnostics.draw_sweep(sim, FALLING)
 
 # %%
 print(triclast.move_one(sim, FALLING, "D"))
-ax = plot.draw_sweep(sim, FALLING)
+ax = diagnostics.draw_sweep(sim, FALLING)
 
 # %% [markdown]
 # **Step 3: a diagonal.**  Now it is blocked straight down (by the slope's top
@@ -88,7 +88,7 @@ ax = plot.draw_sweep(sim, FALLING)
 # 1/2.
 
 # %%
-for s in inspect.sweeps(sim, FALLING):
+for s in diagnostics.sweeps(sim, FALLING):
     print(s)
 print(triclast.move_one(sim, FALLING, "L"))
 
@@ -98,11 +98,11 @@ print(triclast.move_one(sim, FALLING, "L"))
 # slope's hypotenuse) and the small one; R9 records the smaller id, 4.
 
 # %%
-print(inspect.why_blocked(sim, FALLING))
-print(inspect.describe(sim, FALLING))
+print(diagnostics.why_blocked(sim, FALLING))
+print(diagnostics.describe(sim, FALLING))
 fig, axes = plt.subplots(1, 3, figsize=(14, 4.5))
 for d, a in zip("DLR", axes):
-    plot.draw_sweep(sim, FALLING, direction=d, ax=a)
+    diagnostics.draw_sweep(sim, FALLING, direction=d, ax=a)
 by_hand = sim.state[FALLING].vertices()
 
 # %% [markdown]

@@ -23,8 +23,8 @@ from fractions import Fraction
 import matplotlib.pyplot as plt
 
 import triclast
-from triclast import inspect, plot
-from triclast.effects.fracture import effective_c, failure_probability
+from triclast import diagnostics, plot
+from triclast.effects.weibull import effective_c, failure_probability
 
 try:
     from IPython.display import display
@@ -61,19 +61,19 @@ ax = plot.draw_sample(st, labels=True, title="the scene")
 
 # %%
 for t in st:
-    cs = inspect.contacts(st, t.id)
+    cs = diagnostics.contacts(st, t.id)
     kinds = ", ".join(f"{c.id} {c.kind}" + (f" (gap^2 = {c.sqdist})" if c.sqdist else "") for c in cs)
-    print(f"triangle {t.id}: C = {inspect.coordination(st, t.id)}: {kinds or 'none'}")
-assert inspect.contacts(st, 6)[0].sqdist == g * g       # the exact squared gap
-assert inspect.coordination(st, 7) == 0                  # h / sqrt(2) > 1e-6
-ax = plot.draw_contacts(st, labels=True)
+    print(f"triangle {t.id}: C = {diagnostics.coordination(st, t.id)}: {kinds or 'none'}")
+assert diagnostics.contacts(st, 6)[0].sqdist == g * g       # the exact squared gap
+assert diagnostics.coordination(st, 7) == 0                  # h / sqrt(2) > 1e-6
+ax = diagnostics.draw_contacts(st, labels=True)
 
 # %% [markdown]
 # The tolerance is a parameter (exact, any rational).  With eps = 1e-5 the gap
 # h counts too.
 
 # %%
-print("C with eps = 1e-5:", inspect.coordination_numbers(st, eps=Fraction(1, 10**5)))
+print("C with eps = 1e-5:", diagnostics.coordination_numbers(st, eps=Fraction(1, 10**5)))
 
 # %% [markdown]
 # ## A split, and the children falling
@@ -87,8 +87,8 @@ print("C with eps = 1e-5:", inspect.coordination_numbers(st, eps=Fraction(1, 10*
 sim = triclast.new_simulation(st, effects=["falling"], draws=[0.75], tape=True)
 a, b = triclast.split_one(sim, 2)
 print(f"children {a} (A) and {b} (B); unstable list {list(sim.state.unstable)}")
-print(inspect.describe(sim, a))
-ax = plot.draw_sweep(sim, a)
+print(diagnostics.describe(sim, a))
+ax = diagnostics.draw_sweep(sim, a)
 
 # %% [markdown]
 # Settling, one entry at a time.  A is blocked straight down, so the rule
@@ -113,7 +113,7 @@ ax = plot.draw_sample(sim.state, labels=True, title="after the split")
 # %%
 m, a_exp, stress = 3.0, 3.0, 2.0
 state = sim.state
-cs = inspect.coordination_numbers(state)
+cs = diagnostics.coordination_numbers(state)
 run = triclast.new_simulation(state, seed=7, effects=["falling", "fracture"], tape=True,
                               fracture={"m": m, "a": a_exp, "stress": stress})
 ids = state.ids()
@@ -131,4 +131,4 @@ for index, bits, purpose, subject, outcome in run.stream.tape:
 display(run)
 fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 3.5))
 plot.draw_sample(run.state, ax=a1, title="after the pass (generation)")
-plot.draw_contacts(run, ax=a2)
+diagnostics.draw_contacts(run, ax=a2)

@@ -25,7 +25,8 @@
 import tempfile
 from pathlib import Path
 
-from triclast import check, golden
+from triclast import golden
+from triclast.golden import check
 from triclast.scene import Scene
 
 try:

@@ -12,16 +12,15 @@ import pytest
 
 from triclast.accuracy import (
     compare_runs,
-    export,
     first_divergence,
     invariants,
     mode_simulation,
     normal_event,
     share_diverged,
-    to_mode_state,
     void_ratio_difference,
 )
-from triclast.kernel.kernels import ExactKernel, FloatEpsKernel
+from triclast.kernel.exact import ExactKernel
+from triclast.kernel.modes import FloatEpsKernel
 from triclast.scene import build_hand_made
 from triclast.state import State
 
@@ -30,6 +29,7 @@ class Saboteur(ExactKernel):
     """The exact kernel, except that move number *k* (0-based) drops half as far."""
 
     def __init__(self, k):
+        super().__init__()
         self.k = k
         self.calls = 0
 
@@ -100,7 +100,7 @@ def test_r13_void_ratio_difference_of_a_known_removal():
     holed.remove(2 * 10 * 2)  # lower half of square (0, 2): inside the sub-sample [0,10] x [1,6]
     # sub-sample area 50, covered 49.5: e = 0.5 / 49.5
     assert void_ratio_difference(holed, solid) == pytest.approx(1 / 99, rel=1e-15)
-    assert void_ratio_difference(to_mode_state(holed, FloatEpsKernel()), solid) == pytest.approx(1 / 99, rel=1e-15)
+    assert void_ratio_difference(holed.copy(FloatEpsKernel()), solid) == pytest.approx(1 / 99, rel=1e-15)
     assert void_ratio_difference(solid, solid) == 0.0
 
 
@@ -111,16 +111,16 @@ def test_r7_r11_invariants_count_overlaps_and_loose_triangles():
     # an overlapping triangle counts as blocked, not as loose: it is one broken invariant, not two
     assert invariants(overlapping) == {"overlaps": 1, "unstable": 0}
     assert invariants(loose) == {"overlaps": 0, "unstable": 1}
-    assert invariants(to_mode_state(loose, FloatEpsKernel())) == {"overlaps": 0, "unstable": 1}
+    assert invariants(loose.copy(FloatEpsKernel())) == {"overlaps": 0, "unstable": 1}
     assert invariants(State.solid(3, 3)) == {"overlaps": 0, "unstable": 0}
 
 
 def test_export_is_exact_for_floats_that_left_the_grid():
-    st = to_mode_state(build_hand_made(4, 4, [((1, 0), (1, 1), (0, 0))]), FloatEpsKernel())
+    st = build_hand_made(4, 4, [((1, 0), (1, 1), (0, 0))]).copy(FloatEpsKernel())
     t = st[0]
     st.move(t, 0.1, 0.0)  # 0.1 is a float64, hence a dyadic rational with 55 fractional bits
     st.reindex(t)
-    ex = export(st)
+    ex = st.exact()
     assert ex[0].vertices()[0][0] == F(1.1) == F(1 + 0.1)
     # R.x = 0 + 0.1 is the float 0.1 itself, the finest coordinate: 55 fractional bits
     assert ex[0].vertices()[2][0] == F(0.1)

@@ -10,11 +10,12 @@ from fractions import Fraction as F
 
 import pytest
 
-from triclast.accuracy import ModeState, export, mode_hash, mode_simulation, to_mode_state
+from triclast.accuracy import mode_hash, mode_simulation
 from triclast.effects import Falling
-from triclast.errors import SceneError
+from triclast.errors import InvariantError, SceneError
 from triclast.io import state_hash
-from triclast.kernel.kernels import EXACT, FloatEpsKernel, RationalKernel, SteppingKernel, make_kernel
+from triclast.kernel.exact import EXACT
+from triclast.kernel.modes import FloatEpsKernel, RationalKernel, SteppingKernel, make_kernel
 from triclast.kernel.sweep import D, L, R
 from triclast.rng import ReplayStream
 from triclast.scene import build_hand_made
@@ -35,8 +36,8 @@ BELOW = ((1, 0), (1, 1), (0, 0))  # lower "/" of square (0, 0)
 
 
 def sim_in(kernel, width, height, triangles, draws=(), ids=None):
-    state = to_mode_state(build_hand_made(width, height, triangles, ids=ids), kernel)
-    return Simulation(state, stream=ReplayStream(list(draws)), effects=[Falling(kernel=kernel)], events=True)
+    state = build_hand_made(width, height, triangles, ids=ids).copy(kernel)
+    return Simulation(state, stream=ReplayStream(list(draws)), effects=[Falling()], events=True)
 
 
 def drop(sim, tid, d):
@@ -61,7 +62,7 @@ def test_r7_slide_along_a_hypotenuse_in_every_mode(kernel):
     assert drop(sim, 1, R) == (0, 0)
     assert drop(sim, 1, L) == (1, -1)  # the whole hypotenuse, down to the floor
     settle_all(sim)
-    assert export(sim.state)[1].vertices() == ((1, 0), (1, 1), (0, 0))
+    assert sim.state.exact()[1].vertices() == ((1, 0), (1, 1), (0, 0))
 
 
 @pytest.mark.parametrize("kernel", RIGHT_ON_QUARTERS, ids=IDS)
@@ -76,7 +77,7 @@ def test_r3_r7_wrap_around_image_blocks_in_every_mode(kernel):
     # stands triangle 0, also stored shifted; P of the faller comes down onto Q of triangle 0
     tris = [((4, 0), (4, 1), (3, 0)), ((4, 2), (4, 3), (3, 2)), ((1, 0), (1, 1), (0, 0))]
     sim = sim_in(kernel, 4, 4, tris)
-    assert export(sim.state)[1].vertices()[0] == (0, 2)
+    assert sim.state.exact()[1].vertices()[0] == (0, 2)
     assert drop(sim, 1, D) == (1, 0)
     # then it slides down the hypotenuse of 0's image (L) to the floor: P goes from (4, 1) to
     # (3, 0), stored as is since P.x = -1 is normalised back into [0, W) (R3)
@@ -84,7 +85,7 @@ def test_r3_r7_wrap_around_image_blocks_in_every_mode(kernel):
     sim.stream = sim.effect("falling").stream = ReplayStream([0.25])
     sim.settle()
     assert [e[:4] for e in sim.events if e[0] == "move"] == [("move", 1, D, 1), ("move", 1, L, 1)]
-    assert export(sim.state)[1].vertices() == ((3, 0), (3, 1), (2, 0))
+    assert sim.state.exact()[1].vertices() == ((3, 0), (3, 1), (2, 0))
 
 
 @pytest.mark.parametrize("kernel", RIGHT_ON_QUARTERS, ids=IDS)
@@ -125,17 +126,22 @@ def test_float_eps_takes_a_gap_below_eps_for_a_contact():
 
 
 def test_mode_state_holds_the_kernels_numbers():
-    st = to_mode_state(build_hand_made(4, 4, [BELOW]), FloatEpsKernel())
-    assert isinstance(st, ModeState) and all(type(v) is float for v in st[0].c)
-    assert state_hash(export(st)) == state_hash(build_hand_made(4, 4, [BELOW]))
+    st = build_hand_made(4, 4, [BELOW]).copy(FloatEpsKernel())
+    assert st.kernel.name == "float-eps" and all(type(v) is float for v in st[0].c)
+    assert state_hash(st.exact()) == state_hash(build_hand_made(4, 4, [BELOW]))
     row = st.add_row(3, "/")  # a fresh row arrives as integers
     assert all(type(v) is float for v in st[row[0]].c)
 
 
-def test_a_kernel_refuses_a_state_of_other_numbers():
-    st = build_hand_made(4, 4, [BELOW])
+def test_effects_take_the_kernel_of_the_state_they_attach_to():
+    # a state holds one kernel; an effect cannot bring another (the old mismatch cannot be written)
+    st = build_hand_made(4, 4, [BELOW]).copy(RationalKernel())
+    sim = Simulation(st, effects=[Falling()])
+    assert sim.effect("falling").kernel is st.kernel
+    with pytest.raises(InvariantError):
+        st.rescale(1)  # a state of Fractions has no scale to refine
     with pytest.raises(SceneError):
-        Simulation(st, effects=[Falling(kernel=RationalKernel())])
+        Falling(max_moves=-1)
 
 
 @pytest.mark.parametrize("seed", [0, 1, 2, 3])
@@ -150,7 +156,6 @@ def test_r20_rational_agrees_with_exact_on_random_initialisations(seed):
 
 @pytest.mark.parametrize("seed", [4, 5])
 def test_r20_rational_agrees_with_exact_through_compression(seed):
-    pytest.importorskip("triclast.effects.fracture")
     hashes = {}
     for mode in ("exact", "rational"):
         sim = mode_simulation(mode, nx=4, ny=4, seed=seed, fracture=dict(m=3, a=3))

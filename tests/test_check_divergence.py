@@ -15,32 +15,31 @@ from fractions import Fraction
 
 import pytest
 
-import triclast.effects.fracture as fracture_module
-from triclast import check, golden, suite
+import triclast.effects.weibull as weibull_module
+from triclast import golden
+from triclast.golden import check, suite
 from triclast.cli import main
-from triclast.effects.falling import Falling
 from triclast.errors import StateFormatError
-from triclast.simulation import Simulation
+from triclast.kernel.exact import ExactKernel
 
 
-class EpsilonFalling(Falling):
-    """R7 broken: a fall of at most eps counts as blocked."""
+class EpsilonKernel(ExactKernel):
+    """R7 broken: a fall of at most eps onto another triangle counts as blocked."""
 
-    eps = Fraction(1, 2)
+    def __init__(self, eps=Fraction(1, 2)):
+        super().__init__()
+        self.eps = eps
 
-    def maxfall(self, t, d):
-        drop2, blocker = super().maxfall(t, d)
-        if 0 < drop2 <= 2 * self.eps * self.state.one:
+    def first_contact(self, state, t, d, cands):
+        drop2, blocker = super().first_contact(state, t, d, cands)
+        if drop2 is not None and 0 < drop2 <= 2 * self.eps * state.one:
             return 0, blocker
         return drop2, blocker
 
 
-def engine(scene, falling=None, stream=None):
-    """The scene's simulation with its falling effect swapped, events and tape on."""
-    effects = scene.build_simulation().effects
-    if falling is not None:
-        effects = [falling if e.name == "falling" else e for e in effects]
-    return Simulation(scene.build_state(), seed=scene.seed, stream=stream, effects=effects, events=True, tape=True)
+def engine(scene, kernel=None, stream=None):
+    """The scene's simulation, its geometry in *kernel* (a defective one), events and tape on."""
+    return scene.build_simulation(stream=stream, kernel=kernel, events=True, tape=True)
 
 
 def candidate(tmp_path, scene, sim, name="cand", keep=("events.jsonl", "tape.jsonl", "state.json", "snapshots", "curves.json")):
@@ -100,7 +99,7 @@ def test_r14_a_candidate_driven_by_the_tape_follows_the_run(tmp_path, cascade):
 
 def test_r07_epsilon_in_the_blocking_test_is_caught_at_the_first_wrong_event(tmp_path, wrap, capsys):
     sc, g = wrap
-    sim = engine(sc, falling=EpsilonFalling())
+    sim = engine(sc, kernel=EpsilonKernel())
     cand = candidate(tmp_path, sc, sim)
     cevents = [json.loads(line) for line in (cand / "events.jsonl").read_text().splitlines()]
     want = first_difference(g.events, cevents)
@@ -125,9 +124,7 @@ def test_r07_epsilon_in_the_blocking_test_is_caught_at_the_first_wrong_event(tmp
 
 def test_r07_defect_in_a_random_sample_found_from_the_final_state_alone(tmp_path, cascade):
     sc, g = cascade
-    eps = EpsilonFalling()
-    eps.eps = Fraction(1, 8)
-    cand = candidate(tmp_path, sc, engine(sc, falling=eps), keep=("state.json",))
+    cand = candidate(tmp_path, sc, engine(sc, kernel=EpsilonKernel(Fraction(1, 8))), keep=("state.json",))
     rep = check.compare(g, check.load_candidate(cand))
     assert rep.status == "diverge" and rep.first.where == "final state" and rep.compared == ["final state"]
     assert rep.first.triangle is not None
@@ -137,12 +134,12 @@ def test_r07_defect_in_a_random_sample_found_from_the_final_state_alone(tmp_path
 
 def test_r16_wrong_effective_coordination_is_caught_at_the_fracture_draw(tmp_path, cascade, monkeypatch):
     sc, g = cascade
-    real = fracture_module.failure_probability
+    real = weibull_module.failure_probability
 
     def wrong(s, c, r, m, a, s0=1.0):
         return real(s, 3 if c == 2 else c, r, m, a, s0)
 
-    monkeypatch.setattr(fracture_module, "failure_probability", wrong)
+    monkeypatch.setattr(weibull_module, "failure_probability", wrong)
     cand = candidate(tmp_path, sc, engine(sc))
     monkeypatch.undo()
     # the first fracture decision the defect changes: a triangle of C = 2 that golden kept

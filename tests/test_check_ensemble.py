@@ -10,7 +10,8 @@ import json
 
 import pytest
 
-from triclast import check, golden
+from triclast import golden
+from triclast.golden import ensemble_check
 from triclast.cli import main
 from triclast.scene import Scene
 
@@ -33,17 +34,17 @@ def reference():
 
 
 def test_same_engine_other_seeds_shows_no_difference(reference):
-    res = check.ensemble_compare(reference, curves(range(100, 124)))
-    assert res["differ"] == [], check.ensemble_text(res)
+    res = ensemble_check.ensemble_compare(reference, curves(range(100, 124)))
+    assert res["differ"] == [], ensemble_check.ensemble_text(res)
     names = {q["name"] for q in res["quantities"]}
     assert {"first_stress", "initial_void_ratio"} <= names and any(n.startswith("void_ratio@") for n in names)
     assert all(0 <= q["p"] <= q["p_holm"] <= 1 for q in res["quantities"])
 
 
 def test_wrong_coordination_exponent_is_told_apart(reference):
-    res = check.ensemble_compare(reference, curves(range(100, 124), a=1.5))
+    res = ensemble_check.ensemble_compare(reference, curves(range(100, 124), a=1.5))
     # the compression curve (stress at given triangle counts) moves; so does the grading
-    assert res["counts"] and all(f"stress@{c}" in res["differ"] for c in res["counts"]), check.ensemble_text(res)
+    assert res["counts"] and all(f"stress@{c}" in res["differ"] for c in res["counts"]), ensemble_check.ensemble_text(res)
     assert any(n.startswith("grading_") for n in res["differ"])
     # the loose samples are made the same way: initialisation does not differ
     assert "initial_void_ratio" not in res["differ"]

@@ -2,7 +2,8 @@
 
 import time
 
-from triclast import check, golden, suite
+from triclast import golden
+from triclast.golden import check, suite
 from triclast.cli import main
 from triclast.simulation import Simulation
 

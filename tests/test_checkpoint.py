@@ -204,7 +204,7 @@ def test_sigterm_marks_an_init_folder_interrupted(tmp_path):
     # stopped between two iterations: the saved state is whole (it loads with full validation, and rests)
     from triclast.io import load_state
 
-    from triclast.checks import check_state
+    from triclast.invariants import check_state
 
     state = load_state(out / "state.json")
     assert not state.unstable

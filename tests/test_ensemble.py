@@ -153,14 +153,14 @@ def test_cli_ensemble_without_stop_rule_is_a_user_error(tmp_path, capsys):
 @pytest.mark.skipif(not HAS_FRACTURE or importlib.util.find_spec("scipy") is None, reason="needs fracture and scipy")
 def test_statistical_check_reads_ensemble_folders(tmp_path):
     # the golden issue's statistical check runs on ensemble output as it is
-    from triclast import check
+    from triclast.golden import ensemble_check
 
     base = Scene(nx=4, ny=4, iterations=30, max_triangles=70)
     a = ens.run_ensemble(ens.make_tasks(base, range(0, 6)), tmp_path / "a", ens.SerialExecutor(), progress=False)
     b = ens.run_ensemble(ens.make_tasks(base.replace(m=1.0, a=8.0), range(6, 12)), tmp_path / "b",
                          ens.SerialExecutor(), progress=False)
     assert not a.failed and not b.failed
-    res = check.ensemble_compare(tmp_path / "a" / "tasks", tmp_path / "b" / "tasks", alpha=0.05)
+    res = ensemble_check.ensemble_compare(tmp_path / "a" / "tasks", tmp_path / "b" / "tasks", alpha=0.05)
     names = {q["name"] for q in res["quantities"]}
     assert {"initial_void_ratio", "first_stress"} <= names
     assert any(n.startswith("grading_") for n in names)

@@ -4,7 +4,7 @@ import importlib.util
 
 import pytest
 
-from triclast import calibrate as cal
+from triclast.ensemble import calibrate as cal
 from triclast import ensemble as ens
 from triclast.cli import main
 from triclast.scene import Scene

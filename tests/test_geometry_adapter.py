@@ -3,7 +3,7 @@
 import pytest
 import shapely
 
-from triclast import geometry
+from triclast.kernel import shapely_ as geometry
 from triclast.errors import PrecisionError
 from triclast.scene import build_hand_made
 from triclast.state import State

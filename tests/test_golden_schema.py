@@ -6,7 +6,8 @@ from pathlib import Path
 
 import pytest
 
-from triclast import golden, suite
+from triclast import golden
+from triclast.golden import suite
 
 jsonschema = pytest.importorskip("jsonschema")
 

@@ -58,7 +58,8 @@ def test_grading_percent_finer_and_fractal_dimension():
 
     st = State.solid(4, 10)
     rows = grading(st)
-    assert rows == [(0, 1.0, 40, 100.0)]
+    assert rows == [(0, 1.0, 40, 100.0, 80)]  # the sub-sample [1, 6] holds half of the 80
+    assert (rows[0].count, rows[0].count_sample, rows[0].percent_finer) == (40, 80, 100.0)
     # a synthetic fractal population: N(size >= d) = d**-2 exactly (sizes d_r = 2**(-r/2), N = 2**r)
     n = {0: 1, **{r: 2**r - 2 ** (r - 1) for r in range(1, 12)}}
     total = sum(n.values())

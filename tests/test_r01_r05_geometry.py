@@ -71,7 +71,7 @@ def test_r5_solid_array_backslash():
 @pytest.mark.parametrize("pattern", ["/", "\\"])
 @pytest.mark.parametrize("nx,ny", [(2, 1), (3, 4), (10, 10)])
 def test_r5_solid_array_tiles_exactly(pattern, nx, ny):
-    from triclast.checks import overlapping_pairs
+    from triclast.invariants import overlapping_pairs
     from triclast.measures import total_area
 
     st = State.solid(nx, ny, pattern)

@@ -67,7 +67,7 @@ def test_half_unit_diagonal_drop_adds_a_bit():
     d2, who = fall.maxfall(t, R)
     assert (d2, who) == (3, 0)
     assert sim.state.scale == 0
-    fall._move(t, R, d2)
+    fall.move(t, R, d2)
     assert sim.state.scale == 1  # one more bit, nothing rounded
     assert t.vertices() == ((F(5, 2), F(3, 2)), (F(5, 2), F(1, 2)), (F(7, 2), F(3, 2)))
     assert fall.maxfall(t, R)[0] == 0

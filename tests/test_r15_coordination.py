@@ -8,7 +8,8 @@ from hypothesis import strategies as st_
 from shapely.geometry import Polygon
 
 from triclast.effects import Falling, Removal, Replenishment
-from triclast.effects.fracture import Coordination, Fracture
+from triclast.effects.coordination import Coordination
+from triclast.effects.fracture import Fracture
 from triclast.kernel import dyadic
 from triclast.kernel.contact import EPS, contact_kind, margin, sqdist, within
 from triclast.kernel.sweep import overlaps
@@ -230,7 +231,9 @@ def brute_force(st, eps=EPS):
 
 def test_state_records_what_changed():
     st = State.solid(3, 2)
-    st.changed.clear()
+    st.remove(0)
+    assert st.changed is None  # nobody asked: nothing is kept (a run without fracture stays small)
+    st.track_changes()
     t = st[7]
     st.move(t, 0, 1)
     st.remove(3)

@@ -6,7 +6,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from triclast.effects.fracture import Fracture, effective_c, failure_probability, first_stress
+from triclast.effects.fracture import Fracture
+from triclast.effects.weibull import effective_c, failure_probability, first_stress
 from triclast.errors import SceneError
 
 

@@ -5,7 +5,9 @@ from fractions import Fraction
 import pytest
 
 from triclast.effects import Falling, Removal, Replenishment
-from triclast.effects.fracture import Coordination, Fracture, failure_probability, first_stress
+from triclast.effects.coordination import Coordination
+from triclast.effects.fracture import Fracture
+from triclast.effects.weibull import failure_probability, first_stress
 from triclast.errors import SceneError
 from triclast.measures import total_area
 from triclast.simulation import Simulation
@@ -52,7 +54,7 @@ def test_first_pass_fractures_exactly_the_weakest():
 
 
 def test_first_pass_ties_go_to_the_lowest_id():
-    from triclast.effects.fracture import decide
+    from triclast.effects.weibull import decide
     from triclast.rng import ReplayStream
 
     stream = ReplayStream([0.25, 0.25, 0.25], tape=True)

@@ -1,7 +1,8 @@
 """Invariants of a compression: no overlaps, everything resting, area and draws conserved."""
 
 from triclast.effects import Falling, Removal, Replenishment
-from triclast.effects.fracture import Coordination, Fracture
+from triclast.effects.coordination import Coordination
+from triclast.effects.fracture import Fracture
 from triclast.measures import total_area
 from triclast.simulation import Simulation
 from triclast.state import State

@@ -3,7 +3,8 @@
 import pytest
 
 from triclast.effects import Falling, Removal, Replenishment
-from triclast.effects.fracture import Fracture, Ramp
+from triclast.effects.fracture import Fracture
+from triclast.effects.ramp import Ramp
 from triclast.errors import SceneError
 from triclast.measures import subsample_void_ratio
 from triclast.simulation import Reporter, Simulation

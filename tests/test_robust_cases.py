@@ -301,7 +301,7 @@ def test_r02_head_on_diagonal_stop_adds_exactly_one_bit_at_depth():
     d2, who = fall.maxfall(sim.state[1], R)
     # gap in x - y between Q (x - y = -1 + ulp) and the support's line x - y = 2 is 3 - ulp
     assert (F(d2, 2 * sim.state.one), who) == ((3 - ulp) / 2, 0)
-    fall._move(sim.state[1], R, d2)
+    fall.move(sim.state[1], R, d2)
     assert sim.state.scale == 61
     s = (3 - ulp) / 2
     assert sim.state[1].vertices() == exact(((1 + ulp + s, 3 - s), (1 + ulp + s, 2 - s), (2 + ulp + s, 3 - s)))

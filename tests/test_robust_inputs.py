@@ -201,7 +201,7 @@ def test_regression_width_without_triangles_is_refused_not_ignored(key):
 def test_regression_json_python_refuses_is_a_state_format_error(tmp_path, body):
     # caught: an integer of 5000 digits raised ValueError (Python's digit limit) and deep nesting
     # RecursionError, as tracebacks, from every reader of JSON files
-    from triclast.golden import read_jsonl
+    from triclast.golden.format import read_jsonl
     p = tmp_path / "state.json"
     p.write_text(body)
     with pytest.raises(StateFormatError, match="state.json"):

@@ -7,10 +7,7 @@ fracture under a stress ramp.  Every coordinate is an exact dyadic
 rational; see docs/model.md for the contract (MODEL.md version 1).
 """
 
-__version__ = "0.1.0"
-#: the version of the model contract (MODEL.md) this code implements
-CONTRACT_VERSION = 1
-
+from triclast.contract import CONTRACT_VERSION, VERSION as __version__
 from triclast.errors import (  # noqa: E402
     InvariantError,
     PrecisionError,

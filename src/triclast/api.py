@@ -4,14 +4,24 @@ Everything here is a thin wrapper over :class:`~triclast.state.State`,
 :class:`~triclast.simulation.Simulation` and the effects; the names are
 exported from :mod:`triclast` itself.
 
-- build: :func:`solid`, :func:`hand_made`, :func:`new_simulation`;
-- step: :func:`remove_one` (one removal), :func:`fall_one` (one entry of
-  the unstable list, R11), :func:`move_one` (one move of R8, by hand),
-  :func:`split_one` (one split of R4, by hand), :func:`settle`, :func:`iterate` (N
-  initialisation iterations, R12), :func:`one_pass` and :func:`compress`
-  (fracture passes, R17-R18).
+- build: :func:`solid`, :func:`hand_made` (with recorded constraints, an
+  unstable list and a next id if you give them), :func:`new_simulation`;
+- step: :func:`remove_one` (one removal), :func:`enqueue` (put a triangle
+  on the unstable list), :func:`fall_one` (one entry of the unstable list,
+  R11), :func:`move_one` (one move of R8, by hand), :func:`split_one` (one
+  split of R4, by hand), :func:`settle`, :func:`iterate` (N initialisation
+  iterations, R12), :func:`one_pass` and :func:`compress` (fracture
+  passes, R17-R18).
 
-Inspecting is :mod:`triclast.inspect`, drawing :mod:`triclast.plot`.
+A simulation whose state holds no recorded constraints (a fresh solid
+array, a hand-made state) is *started* by the first step that needs it:
+the constraints of every triangle are recorded and anything loose settles
+(R12).  A state that holds recorded constraints (read from a file, or
+hand-made with them) is taken as it is: operations apply to it exactly as
+loaded, and nothing settles until you call :func:`settle` (see
+:meth:`triclast.simulation.Simulation.resume`).
+
+Diagnostics are :mod:`triclast.diagnostics`, drawing :mod:`triclast.plot`.
 
 Examples
 --------
@@ -30,7 +40,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from fractions import Fraction
 
-from triclast.errors import SceneError
+from triclast.errors import NoSuchTriangle, SceneError
 from triclast.kernel.sweep import DIRECTION_NAMES
 
 __all__ = [
@@ -38,6 +48,7 @@ __all__ = [
     "hand_made",
     "new_simulation",
     "remove_one",
+    "enqueue",
     "fall_one",
     "move_one",
     "split_one",
@@ -51,6 +62,8 @@ __all__ = [
 
 #: the effect names :func:`new_simulation` understands, in the order a simulation runs them
 EFFECTS = ("removal", "falling", "replenishment", "fracture")
+
+_UNSET = object()
 
 
 def solid(nx=10, ny=10, pattern="/"):
@@ -67,44 +80,41 @@ def solid(nx=10, ny=10, pattern="/"):
     return State.solid(nx, ny, pattern)
 
 
-def hand_made(width, height, triangles, ids=None):
+def hand_made(width, height, triangles, ids=None, *, constraints=None, unstable=None, next_id=None):
     """A state from triangles given by hand, each ((Px, Py), (Qx, Qy), (Rx, Ry)).
 
     Coordinates may be ints, Fractions, dyadic decimals ("0.75") or
     "num/den" strings; every triangle and every pair is checked (see
     :func:`triclast.scene.build_hand_made`).
 
+    Parameters
+    ----------
+    constraints : dict id -> (D, L, R), optional
+        Recorded constraints (R9; FLOOR = -1), as a run would have left
+        them: a simulation then takes the state as it is (see the module
+        docstring) instead of recording them afresh.
+    unstable : list of int, optional
+        The unstable list, first to be taken first (R11).
+    next_id : int, optional
+        The id the next new triangle takes (default one above the largest).
+
     Examples
     --------
     >>> st = hand_made(4, 3, [((2, 0), (2, 1), (1, 0)), (("5/2", 2), ("5/2", 3), ("3/2", 2))])
     >>> len(st), st.scale, st[1].vertices()[0]
     (2, 1, (Fraction(5, 2), Fraction(2, 1)))
+    >>> st = hand_made(4, 3, [((2, 0), (2, 1), (1, 0))], constraints={0: (-1, -1, -1)}, next_id=7)
+    >>> st[0].cons, st.next_id
+    ((-1, -1, -1), 7)
     """
-    from triclast.scene import build_hand_made
+    from triclast.scene import build_hand_made, set_bookkeeping
 
-    return build_hand_made(width, height, triangles, ids=ids)
-
-
-def _effect(name, pattern, fracture):
-    from triclast.effects import Falling, Removal, Replenishment
-
-    if name == "removal":
-        return Removal()
-    if name == "falling":
-        return Falling()
-    if name == "replenishment":
-        return Replenishment(pattern)
-    if name == "fracture":
-        from triclast.effects.fracture import Fracture
-        from triclast.scene import DEFAULT_A, DEFAULT_M
-
-        kw = {"m": DEFAULT_M, "a": DEFAULT_A}
-        kw.update(fracture or {})
-        return Fracture(**kw)
-    raise SceneError(f"unknown effect {name!r} (known effects: {', '.join(EFFECTS)})")
+    state = build_hand_made(width, height, triangles, ids=ids)
+    set_bookkeeping(state, constraints=constraints, unstable=unstable, next_id=next_id)
+    return state
 
 
-def new_simulation(sample=None, *, seed=0, effects=("removal", "falling", "replenishment"), fracture=None,
+def new_simulation(sample=None, *, seed=_UNSET, effects=_UNSET, fracture=_UNSET,
                    pattern="/", draws=None, reporters=(), events=True, tape=False):
     """A simulation of a state or a scene, with the effects you switch on.
 
@@ -114,13 +124,14 @@ def new_simulation(sample=None, *, seed=0, effects=("removal", "falling", "reple
         A state (used as it is: the simulation changes it), a
         :class:`~triclast.scene.Scene`, a scene file (TOML) or a scene as
         a dict; None is the default 10 x 10 solid array.  A scene brings
-        its own seed and effects: *seed*, *effects* and *fracture* are
-        then ignored.
+        its own seed and effects: giving *seed*, *effects* or *fracture*
+        with one is an error.
     seed : int
-        Seed of the contract stream (R14).
+        Seed of the contract stream (R14), default 0.
     effects : sequence of str or effect objects
         Any of "removal", "falling", "replenishment", "fracture" (or
         effect instances); they always run in the contract's order.
+        Default removal, falling and replenishment.
     fracture : dict, optional
         Keyword arguments of :class:`~triclast.effects.fracture.Fracture`
         (m, a, s0, eps, max_passes, max_stress, max_triangles); m and a
@@ -160,20 +171,31 @@ def new_simulation(sample=None, *, seed=0, effects=("removal", "falling", "reple
     from triclast.simulation import Simulation
     from triclast.state import State
 
+    from triclast.effects import make_effect
+    from triclast.scene import DEFAULT_A, DEFAULT_M
+
     if sample is None:
-        sample = Scene(fracture=False)
+        sample = State.solid(10, 10, pattern)
     if isinstance(sample, (str, Path)):
         sample = load_scene(sample)
     if isinstance(sample, dict):
         sample = Scene.from_dict(sample)
     if isinstance(sample, Scene):
-        sim = sample.build_simulation(events=events, tape=tape, reporters=reporters)
+        given = [k for k, v in (("seed", seed), ("effects", effects), ("fracture", fracture)) if v is not _UNSET]
+        if given:
+            raise SceneError(f"a scene brings its own seed and effects: set {', '.join(given)} in the scene, not here")
         if draws is not None:
             raise SceneError("draws= scripts a hand-built simulation; a scene brings its own seed")
-        return sim
+        return sample.build_simulation(events=events, tape=tape, reporters=reporters)
     if not isinstance(sample, State):
         raise SceneError(f"new_simulation() needs a State, a Scene, a scene file or a dict, got {type(sample).__name__}")
-    objs = [e if not isinstance(e, str) else _effect(e, pattern, fracture) for e in effects]
+    seed = 0 if seed is _UNSET else seed
+    effects = ("removal", "falling", "replenishment") if effects is _UNSET else effects
+    fracture = {} if fracture is _UNSET or fracture is None else fracture
+    if isinstance(effects, str):
+        raise SceneError(f"effects must be a list of names, got the string {effects!r}")
+    kw = {"m": DEFAULT_M, "a": DEFAULT_A, **fracture}
+    objs = [e if not isinstance(e, str) else make_effect(e, pattern=pattern, fracture=kw) for e in effects]
     stream = ReplayStream(list(draws), tape=tape) if draws is not None else None
     return Simulation(sample, seed=seed, stream=stream, effects=objs, reporters=reporters, events=events, tape=tape)
 
@@ -208,7 +230,7 @@ class Fall:
         return sum((s for _, s in self.moves), Fraction(0))
 
     def __str__(self):
-        from triclast.inspect import _who, fmt_point
+        from triclast.diagnostics import _who, fmt_point
 
         cons = ", ".join(f"{n} {_who(c)}" for n, c in zip(DIRECTION_NAMES, self.constraints))
         if not self.moves:
@@ -268,36 +290,47 @@ def fall_one(sim, tid=None):
                 break
         else:
             return None
-    t = st[tid]
+    t = _existing(sim, tid)
     start = t.vertices()
     drawn = sim.stream.drawn
-    log = falling.events
-    own = log is None
-    if own:
-        # borrow a log for this one application: the moves are what the caller asked for
-        falling.events = log = []
-    n0 = len(log)
+    trace = []
+    # a hand step may follow hand moves the effect's candidate cache has not seen
     falling.invalidate()
     try:
-        cons = falling.blocked(t)
-        if cons is None:
-            st.vacate(tid)
-            cons = falling.apply_rule(t)
-        st.record(t, cons)
-        if not own:
-            log.append(("rest", tid, cons))
+        cons = falling.step(t, trace)
     finally:
         falling.invalidate()
-        if own:
-            falling.events = None
-    moves = [(DIRECTION_NAMES[e[2]], Fraction(e[3], 1 << e[4])) for e in log[n0:] if e[0] == "move"]
+    moves = [(DIRECTION_NAMES[d], Fraction(drop, 1 << scale)) for d, drop, scale in trace]
     return Fall(tid, start, t.vertices(), moves, cons, sim.stream.drawn - drawn)
+
+
+def _begin(sim):
+    """Start a simulation that has not started (fresh state), or take a loaded state as it is (see the module docstring)."""
+    if not sim.started:
+        if any(t.cons is not None for t in sim.state):
+            sim.resume()
+        else:
+            sim.start()
+
+
+def _existing(sim, tid):
+    if isinstance(tid, bool) or not isinstance(tid, int) or tid not in sim.state:
+        raise NoSuchTriangle(f"there is no triangle {tid!r} in this state")
+    return sim.state[tid]
+
+
+def _logged_falling(sim):
+    """The simulation's falling effect, or a detached one (a hand move needs the engine's step either way)."""
+    from triclast.effects.falling import Falling
+
+    f = sim.effect("falling")
+    return f if f is not None else Falling.detached(sim.state)
 
 
 def move_one(sim, tid, direction):
     """Drop *tid* by its maxfall in one direction (one move of R8, by hand; no draw, nothing recorded).
 
-    Walking the kinematic rule by hand, with :func:`triclast.inspect.sweep`
+    Walking the kinematic rule by hand, with :func:`triclast.diagnostics.sweep`
     to see what each move will meet, is how to follow a fall you do not
     understand; :func:`fall_one` then shows what the engine does.
 
@@ -320,35 +353,42 @@ def move_one(sim, tid, direction):
     >>> sim.state[1].vertices()[0]                  # P, normalised into [0, W) (R3)
     (Fraction(0, 1), Fraction(0, 1))
     """
-    from triclast.inspect import sweep
-    from triclast.kernel.sweep import DISPLACEMENT
+    from triclast.diagnostics import direction_index, sweep
 
     st = sim.state
-    sw = sweep(sim, tid, direction)
-    t = st[tid]
+    t = _existing(sim, tid)
+    d = direction_index(direction)
+    sw = sweep(sim, tid, d)
     if sw.drop:
-        d = DIRECTION_NAMES.index(sw.direction)
-        num = sw.drop.numerator
-        bits = max(0, sw.drop.denominator.bit_length() - 1 - st.scale)
-        if bits:
-            st.rescale(bits)
-        drop = num * st.one // sw.drop.denominator
-        dx, dy = DISPLACEMENT[d]
-        st.move(t, dx * drop, dy * drop)
+        falling = _logged_falling(sim)
+        # the sweep's drop is exact: at the state's scale it is an integer number of half units
+        while (sw.drop * 2 * st.one).denominator != 1:
+            st.rescale(1)
+        falling.move(t, d, int(sw.drop * 2 * st.one))
         st.reindex(t)
-        if sim.events is not None:
-            sim.events.append(("move", tid, d, drop, st.scale))
-    f = sim.effect("falling")
-    if f is not None:
-        f.invalidate()
+        falling.invalidate()
     return sw
+
+
+def enqueue(sim, tid):
+    """Append *tid* to the unstable list (R11) unless it is on it already; nothing falls until you settle.
+
+    Examples
+    --------
+    >>> sim = new_simulation(hand_made(4, 4, [((2, 2), (2, 3), (1, 2))]), effects=["falling"], draws=[0.75])
+    >>> enqueue(sim, 0); list(sim.state.unstable)
+    [0]
+    """
+    _existing(sim, tid)
+    _begin(sim)
+    sim.state.push(tid)
 
 
 def split_one(sim, tid):
     """Split *tid* in two (R4) as a fracture does (R17): vacate it, add A then B, list them unstable.
 
     Nothing falls until you settle.  Like :func:`remove_one`, it starts a
-    simulation that has not started yet.
+    simulation whose state holds no recorded constraints yet.
 
     Returns
     -------
@@ -363,11 +403,9 @@ def split_one(sim, tid):
     >>> sim.state[4].vertices(), sim.state[4].r
     (((Fraction(1, 2), Fraction(1, 2)), (Fraction(0, 1), Fraction(1, 1)), (Fraction(0, 1), Fraction(0, 1))), 1)
     """
-    st = sim.state
-    if tid not in st:
-        raise KeyError(f"there is no triangle {tid} in this state")
-    sim.start()
-    a, b = st.split(tid)
+    _existing(sim, tid)
+    _begin(sim)
+    a, b = sim.state.split(tid)
     if sim.events is not None:
         sim.events.append(("split", tid, a.id, b.id))
     f = sim.effect("falling")
@@ -381,9 +419,9 @@ def remove_one(sim, tid=None):
 
     Either way the removed triangle is vacated first (R10): whatever
     rested on it goes on the unstable list.  Nothing falls until you
-    settle.  A simulation that has not started yet starts first (as
-    R12 does: the constraints of every triangle are recorded and
-    anything loose settles).
+    settle.  A simulation whose state holds no recorded constraints starts
+    first (as R12 does: the constraints of every triangle are recorded and
+    anything loose settles); a loaded state is taken as it is.
 
     Returns
     -------
@@ -404,11 +442,10 @@ def remove_one(sim, tid=None):
         removal = sim.effect("removal")
         if removal is None:
             raise SceneError("this simulation has no removal effect: give the id to remove")
-        sim.start()
+        _begin(sim)
         return removal.apply()
-    if tid not in st:
-        raise KeyError(f"there is no triangle {tid} in this state")
-    sim.start()
+    _existing(sim, tid)
+    _begin(sim)
     st.vacate(tid)
     st.remove(tid)
     if sim.events is not None:
@@ -434,7 +471,7 @@ def settle(sim):
     """
     falling = _falling(sim)
     before = falling.moves
-    sim.start()
+    _begin(sim)
     sim.settle()
     return falling.moves - before
 

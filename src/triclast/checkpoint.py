@@ -105,8 +105,7 @@ def resume_simulation(checkpoint, scene, reporters=()):
     sim = scene.build_simulation(state=state, stream=stream, reporters=reporters)
     # Constraints and the unstable list come from the file; recording them
     # afresh (Simulation.start) could pick other blockers and change R10.
-    sim._started = True
-    sim.iteration = checkpoint["iteration"]
+    sim.resume(iteration=checkpoint["iteration"])
     fracture = sim.effect("fracture")
     progress = checkpoint.get("fracture")
     if fracture is not None and progress is not None:

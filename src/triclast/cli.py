@@ -26,20 +26,15 @@ class _Parser(argparse.ArgumentParser):
 
 
 def build_parser():
-    import triclast
+    from triclast.contract import CONTRACT_VERSION, VERSION
 
     p = _Parser(prog="triclast", description="Exact statistical fracture model of a granular aggregate with explicit voids.")
-    p.add_argument("--version", action="version", version=f"triclast {triclast.__version__} (model contract {triclast.CONTRACT_VERSION})")
+    p.add_argument("--version", action="version", version=f"triclast {VERSION} (model contract {CONTRACT_VERSION})")
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
     mods = {}
     for name in COMMANDS:
-        try:
-            mod = importlib.import_module(f"triclast.commands.{name}")
-        except ModuleNotFoundError as exc:
-            if exc.name == f"triclast.commands.{name}":
-                continue
-            raise
+        mod = importlib.import_module(f"triclast.commands.{name}")
         mod.add_parser(sub)
         mods[name] = mod
     return p, mods

@@ -293,7 +293,7 @@ def tri_svg(tri, width=280, margin=None):
 
 
 def _fracture_text(sim):
-    fr = sim.effect("fracture") if hasattr(sim, "effect") else None
+    fr = sim.effect("fracture")
     if fr is None:
         return ""
     stress = getattr(fr, "stress", None)

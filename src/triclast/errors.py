@@ -12,6 +12,7 @@ __all__ = [
     "PrecisionError",
     "InvariantError",
     "RunawayError",
+    "NoSuchTriangle",
 ]
 
 
@@ -25,6 +26,14 @@ class SceneError(TriclastError, ValueError):
 
 class StateFormatError(TriclastError, ValueError):
     """A state, golden or scene file cannot be read: wrong version, missing keys, bad values."""
+
+
+class NoSuchTriangle(TriclastError, KeyError):
+    """An id names no triangle of the state (a KeyError too, as a dict lookup would raise)."""
+
+    def __str__(self):
+        # KeyError would quote the message
+        return str(self.args[0]) if self.args else ""
 
 
 class PrecisionError(TriclastError, ArithmeticError):

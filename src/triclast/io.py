@@ -38,7 +38,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from triclast import CONTRACT_VERSION
+from triclast.contract import CONTRACT_VERSION
 from triclast.errors import StateFormatError, TriclastError
 from triclast.kernel.dyadic import fmt
 
@@ -53,6 +53,12 @@ __all__ = [
     "load_state",
     "write_atomic",
     "write_json",
+    "read_text",
+    "read_json",
+    "parse_json",
+    "load_state",
+    "save_state",
+    "stream_from_dict",
 ]
 
 STATE_FORMAT = "triclast-state"
@@ -108,17 +114,12 @@ def _need(d, key, kind, where="state file"):
     return v
 
 
-def _is_id(v, lowest=0):
-    # bool is an int in Python: True would silently stand for triangle 1
-    return isinstance(v, int) and not isinstance(v, bool) and v >= lowest
-
-
 def state_from_dict(d, where="state file", validate=True):
     """Rebuild a State from :func:`state_to_dict` output, checking everything.
 
     Raises StateFormatError naming what is wrong.
     """
-    from triclast.scene import build_hand_made
+    from triclast.scene import build_hand_made, set_bookkeeping
 
     if not isinstance(d, dict):
         raise StateFormatError(f"{where}: not a JSON object")
@@ -154,30 +155,11 @@ def state_from_dict(d, where="state file", validate=True):
         )
     except TriclastError as exc:
         raise StateFormatError(f"{where}: {exc}") from None
-    next_id = d.get("next_id", state.next_id)
-    if not _is_id(next_id) or next_id < state.next_id:
-        raise StateFormatError(f"{where}: next_id {next_id!r} is below an id in use")
-    state.next_id = next_id
-    cons = d.get("constraints", {})
-    if not isinstance(cons, dict):
-        raise StateFormatError(f"{where}: constraints must be an object")
-    for key, val in cons.items():
-        try:
-            tid = int(key)
-        except ValueError:
-            raise StateFormatError(f"{where}: constraint key {key!r} is not an id") from None
-        if tid not in state or not isinstance(val, list) or len(val) != 3 or not all(_is_id(v, -1) for v in val):
-            raise StateFormatError(f"{where}: bad constraints for triangle {key}")
-        if any(v >= state.next_id for v in val):
-            raise StateFormatError(f"{where}: constraints of triangle {key} name an id never used ({val})")
-        state.record(state[tid], tuple(val))
-    unstable = d.get("unstable", [])
-    if not isinstance(unstable, list):
-        raise StateFormatError(f"{where}: unstable must be a list of ids")
-    for tid in unstable:
-        if not _is_id(tid):
-            raise StateFormatError(f"{where}: unstable list holds {tid!r}, not an id")
-        state.push(tid)
+    try:
+        set_bookkeeping(state, constraints=d.get("constraints", {}), unstable=d.get("unstable", []),
+                        next_id=d.get("next_id", state.next_id))
+    except TriclastError as exc:
+        raise StateFormatError(f"{where}: {exc}") from None
     want = d.get("sha256")
     if want is not None and want != state_hash(state):
         raise StateFormatError(f"{where}: canonical hash does not match the triangles (file altered or truncated)")
@@ -210,16 +192,20 @@ def save_state(path, state, stream=None):
     write_json(path, state_to_dict(state, stream))
 
 
-def read_json(path, what="file", missing=None):
-    """The JSON in *path*; StateFormatError naming the file (*missing*: the message when it does not exist)."""
+def read_text(path, what="file", missing=None):
+    """The text of *path*; StateFormatError naming the file (*missing*: the message when it does not exist)."""
     path = Path(path)
     try:
-        text = path.read_text()
+        return path.read_text()
     except FileNotFoundError:
         raise StateFormatError(f"{path}: {missing or f'no such {what}'}") from None
     except (OSError, UnicodeDecodeError) as exc:
         raise StateFormatError(f"{path}: cannot read ({exc})") from None
-    return parse_json(text, path)
+
+
+def read_json(path, what="file", missing=None):
+    """The JSON in *path*; StateFormatError naming the file (*missing*: the message when it does not exist)."""
+    return parse_json(read_text(path, what, missing), path)
 
 
 def parse_json(text, path, line=None):

@@ -21,6 +21,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from fractions import Fraction
+from typing import NamedTuple
 
 from triclast.kernel.area import band_areas, clip_area
 
@@ -35,6 +36,10 @@ __all__ = [
     "vertical_slices",
     "slice_porosities",
     "total_area",
+    "in_region_by_centroid",
+    "GradingRow",
+    "grading",
+    "fractal_dimension",
 ]
 
 
@@ -145,39 +150,69 @@ def in_region_by_centroid(state, region):
     return out
 
 
+class GradingRow(NamedTuple):
+    """One size of a grading (see :func:`grading`)."""
+
+    #: r: the leg is 2**(-r/2) (R1)
+    generation: int
+    #: the leg length d = 2**(-r/2)
+    size: float
+    #: triangles of this size whose centroid lies in the region
+    count: int
+    #: percentage by number, among the region's triangles, of those of size <= d (figure 10); None for an empty region
+    percent_finer: float | None
+    #: triangles of this size in the whole sample
+    count_sample: int
+
+
 def grading(state, region=None):
-    """Grading by number: [(r, d, count, percent_finer)] for every size present, largest first.
+    """Grading by number: one :class:`GradingRow` per generation from 0 to the deepest in the sample.
 
     *percent_finer* is the percentage (by number) of triangles with size
     <= d among those whose centroid lies in *region* (default: the
-    sub-sample).  Sizes are legs d = 2**(-r/2).
+    sub-sample; x taken modulo W, the region half-open [x0, x1) x [y0, y1)).
+    Sizes are legs d = 2**(-r/2).
+
+    Examples
+    --------
+    >>> from triclast.state import State
+    >>> grading(State.solid(2, 10))
+    [GradingRow(generation=0, size=1.0, count=20, percent_finer=100.0, count_sample=40)]
     """
     region = subsample(state) if region is None else region
     counts = {}
-    for t in in_region_by_centroid(state, region):
+    for t in state:
         counts[t.r] = counts.get(t.r, 0) + 1
-    total = sum(counts.values())
+    if not counts:
+        return []
+    inside = {}
+    for t in in_region_by_centroid(state, region):
+        inside[t.r] = inside.get(t.r, 0) + 1
+    total = sum(inside.values())
     rows = []
     finer = total
-    for r in sorted(counts):
-        rows.append((r, 2.0 ** (-r / 2), counts[r], 100.0 * finer / total if total else 0.0))
-        finer -= counts[r]
+    for r in range(min(0, min(counts)), max(counts) + 1):
+        rows.append(GradingRow(r, 2.0 ** (-r / 2), inside.get(r, 0), 100.0 * finer / total if total else None,
+                               counts.get(r, 0)))
+        finer -= inside.get(r, 0)
     return rows
 
 
 def fractal_dimension(rows, min_count=1):
     """Fit N(size >= d) ~ d**(-D) over the sizes present; returns (D, (d_small, d_large), points).
 
-    *rows* from :func:`grading`.  The fit is least squares of log N(>= d)
-    against log d over every size with at least *min_count* triangles,
-    excluding the largest size (the unbroken originals, which are not part
-    of the fragment population).  None when fewer than three sizes remain.
+    *rows* from :func:`grading` (``(generation, size, count, ...)``).  The
+    fit is least squares of log N(>= d) against log d over every size with
+    at least *min_count* triangles, excluding the largest size present (the
+    unbroken originals, which are not part of the fragment population).
+    None when fewer than three sizes remain.
     """
     import numpy as np
 
     pts = []
     cum = 0
-    for r, d, n, _ in sorted(rows, key=lambda x: x[0]):
+    present = [row for row in rows if row[2] > 0]
+    for r, d, n, *_ in sorted(present, key=lambda x: x[0]):
         cum += n  # N(size >= d_r): every triangle of generation <= r
         pts.append((d, cum, n))
     pts = [(d, nge) for d, nge, n in pts[1:] if n >= min_count]

@@ -146,7 +146,7 @@ def reproduce(scene, folder, options=None, progress=None, log=print, *, resume=N
     Parameters
     ----------
     scene : triclast.scene.Scene
-    folder : triclast.output.RunFolder
+    folder : triclast.runfolder.RunFolder
     options : PaperOptions
     progress : callable, optional
         ``progress(stage, sim_or_model, info)`` for progress bars.
@@ -212,9 +212,8 @@ def reproduce(scene, folder, options=None, progress=None, log=print, *, resume=N
         loose = sim.state
         e_loose = measures.subsample_void_ratio(loose)
         save_state(folder.file("state_loose.json"), loose, sim.stream)
-        from triclast.commands.init import write_layers_csv
 
-        write_layers_csv(folder.file("layers.csv"), prof.rows)
+        write_atomic(folder.file("layers.csv"), prof.to_csv())
         sim.reporters.remove(prof)  # the compression does not need the layers after every iteration
         fig(2, plot.draw_sample(loose, color_by=None, title=f"Loose sample after {scene.iterations} iterations"),
             "fig02_loose_sample", f"Generation of 'initial' sample: {len(loose)} triangles after {scene.iterations} iterations; "
@@ -287,7 +286,7 @@ def reproduce(scene, folder, options=None, progress=None, log=print, *, resume=N
     # 8-11 ------------------------------------------------------ compression
     fracture = sim.effect("fracture")
     if fracture is None:
-        sim = _with_fracture(scene, sim)
+        sim.add(scene.build_effects(["fracture"])[0])
         fracture = sim.effect("fracture")
     if opt.snapshots:
         sim.reporters.append(_Snapshots(folder, opt.snapshots))
@@ -318,13 +317,14 @@ def reproduce(scene, folder, options=None, progress=None, log=print, *, resume=N
     ax = plot.draw_compression_curve(curve)
     ax.set_title("Void ratio of the sub-sample from areas")
     fig(9, ax, "fig09_compression_curve", "Compression curve calculated from area (sub-sample void ratio against log stress).")
-    grading = measures.grading(final)
+    # the sizes present in the sub-sample, as the figure and its table show them
+    grading = [g for g in measures.grading(final) if g.count]
     D, fit_range, _ = measures.fractal_dimension(grading)
     ax = plot.draw_grading(grading)
     ax.set_title("Grading of the sub-sample" + (f" (fractal dimension {D:.2f})" if D else ""))
     fig(10, ax, "fig10_grading", "Distribution of particle sizes in the sub-sample (by number).")
     _csv(folder.file("grading.csv"), ["generation", "size", "count", "percent_finer"],
-         [[r, repr(d), n, repr(p)] for r, d, n, p in grading])
+         [[g.generation, repr(g.size), g.count, repr(g.percent_finer)] for g in grading])
     slices = measures.slice_porosities(final, scene.slices)
     ax = plot.draw_slices(slices, scene.W)
     ax.set_title(f"Porosity of {scene.slices} vertical slices over the sub-sample height")
@@ -365,7 +365,7 @@ def reproduce(scene, folder, options=None, progress=None, log=print, *, resume=N
 
 def _implicit(scene, opt, plot, fig, folder, progress, say):
     """Figures 5-7: the Weibull function and the implicit-voids model (R19); returns the stage's results."""
-    from triclast.effects.implicit import ImplicitModel
+    from triclast.implicit import ImplicitModel
 
     fig(5, plot.draw_weibull(), "fig05_weibull", "The Weibull function Ps = exp(-(σ/σ0)^m).")
     t0 = time.perf_counter()
@@ -394,19 +394,6 @@ def _implicit(scene, opt, plot, fig, folder, progress, say):
             "final_void_ratio": float(model.void_ratio), "shape": _shape_of_curve(icurve), "seconds": seconds}
 
 
-def _with_fracture(scene, sim):
-    """Add a fracture effect to an initialised simulation built without one."""
-    from triclast.effects.fracture import Fracture
-    from triclast.simulation import Simulation
-
-    effects = [e for e in sim.effects] + [Fracture(m=scene.m, a=scene.a, s0=scene.s0, eps=scene.eps, max_passes=scene.passes,
-                                                   max_stress=scene.max_stress, max_triangles=scene.max_triangles)]
-    new = Simulation(sim.state, stream=sim.stream, effects=effects, reporters=sim.reporters)
-    new._started = True
-    new.iteration = sim.iteration
-    return new
-
-
 def _write_curve(folder, curve):
     gens = sorted({r for p in curve for r in p["by_generation"]})
     head = ["level", "pass", "stress", "void_ratio", "void_ratio_exact", "triangles", "fractures", "passes"] + [f"fractures_r{r}" for r in gens]
@@ -418,7 +405,7 @@ def _write_curve(folder, curve):
 
 
 def _versions_line():
-    from triclast.output import versions
+    from triclast.runfolder import versions
 
     v = versions()
     return ", ".join(f"{k} {v[k]}" for k in ("triclast", "contract", "python", "numpy", "shapely", "geos", "rtree", "matplotlib") if v.get(k))

@@ -16,12 +16,12 @@ __all__ = [
     "draw_directions",
     "draw_layer_profile",
     "draw_slices",
-    "draw_triangle_sweep",
     "save",
 ]
 
 
-def _axes(ax, figsize=(6, 6)):
+def axes(ax, figsize=(6, 6)):
+    """*ax*, or the axes of a new figure when None (what every drawing function starts with)."""
     if ax is None:
         import matplotlib.pyplot as plt
 
@@ -60,7 +60,7 @@ def draw_sample(state, ax=None, color_by="generation", cmap="viridis", edgecolor
     """
     from matplotlib.collections import PolyCollection
 
-    ax = _axes(ax)
+    ax = axes(ax)
     polys, tris = _polys(state)
     if color_by in ("generation", "size"):
         vals = np.array([t.r for t in tris], dtype=float)
@@ -98,7 +98,7 @@ def draw_directions(ax=None):
     """The three fall directions D, L, R of a triangle (the paper's figure 3)."""
     from matplotlib.patches import Polygon
 
-    ax = _axes(ax, (4, 4))
+    ax = axes(ax, (4, 4))
     tri = np.array([[1.0, 2.0], [1.0, 3.0], [0.0, 2.0]]) + [0.5, 0]
     ax.add_patch(Polygon(tri, closed=True, fc="0.8", ec="k"))
     c = tri.mean(axis=0)
@@ -114,7 +114,7 @@ def draw_directions(ax=None):
 
 def draw_layer_profile(porosities, height, ax=None, label=None, **kw):
     """Porosity of horizontal layers against height (the paper's figure 4)."""
-    ax = _axes(ax, (5, 5))
+    ax = axes(ax, (5, 5))
     n = len(porosities)
     mids = [(k + 0.5) * height / n for k in range(n)]
     ax.plot([float(p) for p in porosities], mids, marker="o", ms=3, label=label, **kw)
@@ -126,53 +126,12 @@ def draw_layer_profile(porosities, height, ax=None, label=None, **kw):
 
 def draw_slices(porosities, width, ax=None, **kw):
     """Porosity of vertical slices (the paper's figure 11), in percent void."""
-    ax = _axes(ax, (6, 3.5))
+    ax = axes(ax, (6, 3.5))
     n = len(porosities)
     ax.bar([(k + 0.5) * width / n for k in range(n)], [100 * float(p) for p in porosities], width=width / n * 0.9, **kw)
     ax.set_xlabel("x")
     ax.set_ylabel("percentage void")
     return ax
-
-
-def draw_triangle_sweep(state, tid, ax=None, falling=None):
-    """One triangle's maxfall in each direction, with the blocking triangle highlighted."""
-    from matplotlib.patches import Polygon
-
-    from triclast.kernel.sweep import DIRECTION_NAMES, DISPLACEMENT
-
-    ax = _axes(ax)
-    t = state[tid]
-    fall = falling or _attached_falling(state)
-    inv = 1.0 / state.one
-    xy = np.array([[t.c[0], t.c[1]], [t.c[2], t.c[3]], [t.c[4], t.c[5]]], dtype=float) * inv
-    blockers = []
-    for d, color in zip(range(3), ("tab:blue", "tab:orange", "tab:green")):
-        drop2, blocker = fall.maxfall(t, d)
-        s = drop2 / 2 * inv
-        dx, dy = DISPLACEMENT[d]
-        ax.add_patch(Polygon(xy + [dx * s, dy * s], closed=True, fc="none", ec=color, ls="--",
-                             label=f"{DIRECTION_NAMES[d]}: drop {s:g}, blocker {'floor' if blocker < 0 else blocker}"))
-        if blocker >= 0:
-            blockers.append(blocker)
-    draw_sample(state, ax=ax, color_by=None, highlight=set(blockers), labels=len(state) <= 60)
-    ax.add_patch(Polygon(xy, closed=True, fc="gold", ec="k"))
-    ax.legend(fontsize=7, loc="upper right")
-    return ax
-
-
-def _attached_falling(state):
-    from triclast.effects.falling import Falling
-
-    class _Sim:
-        pass
-
-    sim = _Sim()
-    sim.state = state
-    sim.stream = None
-    sim.events = None
-    f = Falling()
-    f.attach(sim)
-    return f
 
 
 def save(ax_or_fig, path, caption=None, dpi=130, close=True):
@@ -207,7 +166,7 @@ def save(ax_or_fig, path, caption=None, dpi=130, close=True):
 
 def draw_compression_curve(curve, ax=None, label=None, key="void_ratio", **kw):
     """Void ratio against log stress, one point per completed level (figures 7 and 9)."""
-    ax = _axes(ax, (6, 4))
+    ax = axes(ax, (6, 4))
     xs = [float(p["stress"]) for p in curve]
     ys = [float(p[key]) for p in curve]
     ax.semilogx(xs, ys, marker=".", ms=3, lw=1, label=label, **kw)
@@ -218,7 +177,7 @@ def draw_compression_curve(curve, ax=None, label=None, key="void_ratio", **kw):
 
 def draw_grading(rows, ax=None, label=None, **kw):
     """Percentage by number finer than or equal to each size, log size axis (figure 10)."""
-    ax = _axes(ax, (6, 4))
+    ax = axes(ax, (6, 4))
     ds = [r[1] for r in rows]
     ps = [r[3] for r in rows]
     ax.semilogx(ds, ps, marker="o", ms=4, label=label, **kw)
@@ -230,7 +189,7 @@ def draw_grading(rows, ax=None, label=None, **kw):
 
 def draw_weibull(ms=(1, 3, 5, 10), ax=None):
     """The Weibull survival probability exp(-(σ/σ0)^m) (figure 5)."""
-    ax = _axes(ax, (5, 4))
+    ax = axes(ax, (5, 4))
     s = np.linspace(0, 2.5, 400)
     for m in ms:
         ax.plot(s, np.exp(-(s**m)), label=f"m = {m:g}")
@@ -246,7 +205,7 @@ def draw_triangles(triangles, width, height, ax=None, cmap="viridis", linewidth=
     """Draw (id, r, vertices) triples shaded by generation (e.g. the implicit model, figure 6)."""
     from matplotlib.collections import PolyCollection
 
-    ax = _axes(ax)
+    ax = axes(ax)
     polys = [np.array([[float(x), float(y)] for x, y in v]) for _, _, v in triangles]
     vals = np.array([r for _, r, _ in triangles], dtype=float)
     coll = PolyCollection(polys, array=vals, cmap=cmap, edgecolors="k", linewidths=linewidth)
@@ -255,213 +214,6 @@ def draw_triangles(triangles, width, height, ax=None, cmap="viridis", linewidth=
     ax.set_ylim(0, height)
     ax.set_aspect("equal")
     ax.figure.colorbar(coll, ax=ax, label="generation r", shrink=0.7)
-    return ax
-
-
-# ------------------------------------------------------- debugging pictures
-_DIR_COLOURS = ("tab:blue", "tab:orange", "tab:green")
-_KIND_COLOURS = {"edge-edge": "tab:blue", "edge-corner": "tab:orange", "corner-corner": "tab:green"}
-
-
-def _window_polys(state, x0, y0, x1, y1):
-    """[(Tri, float vertices)] of every triangle image meeting the window (any x, images included)."""
-    one = state.one
-    inv = 1.0 / one
-    box = (math.floor(x0 * one) - 1, math.floor(y0 * one) - 1, math.ceil(x1 * one) + 1, math.ceil(y1 * one) + 1)
-    out = []
-    for t, ox in state.neighbours(box):
-        c = t.c
-        xy = np.array([[c[0] + ox, c[1]], [c[2] + ox, c[3]], [c[4] + ox, c[5]]], dtype=float) * inv
-        out.append((t, xy))
-    return out
-
-
-def _frac_xy(points):
-    return np.array([[float(x), float(y)] for x, y in points])
-
-
-def _hull(points):
-    """Convex hull (counter-clockwise) of a few float points: the region a straight sweep covers."""
-    pts = sorted(set(map(tuple, points)))
-    if len(pts) <= 2:
-        return np.array(pts)
-
-    def half(seq):
-        h = []
-        for p in seq:
-            while len(h) >= 2 and (h[-1][0] - h[-2][0]) * (p[1] - h[-2][1]) - (h[-1][1] - h[-2][1]) * (p[0] - h[-2][0]) <= 0:
-                h.pop()
-            h.append(p)
-        return h
-
-    lo, hi = half(pts), half(reversed(pts))
-    return np.array(lo[:-1] + hi[:-1])
-
-
-def draw_sweep(state, tid, direction=None, ax=None, zoom=True, labels=True):
-    """One triangle's sweep in each direction (R7): the path, the end, every blocker, the contact points.
-
-    For each direction the swept region is shaded, the end position drawn
-    dashed, the triangles that end the fall are filled red (darker: the
-    one R9 records) and the common points at the end of the fall are
-    marked: a dot for a point contact, a thick stroke for a segment.
-
-    Parameters
-    ----------
-    state : State or Simulation
-    tid : int
-    direction : {"D", "L", "R"}, optional
-        One direction only; default all three.
-    zoom : bool
-        Frame the triangle's neighbourhood (the whole sample otherwise).
-    labels : bool
-        Write ids in the window.
-
-    Returns
-    -------
-    matplotlib Axes
-
-    Examples
-    --------
-    >>> import matplotlib; matplotlib.use("Agg")
-    >>> from triclast.scene import build_hand_made
-    >>> st = build_hand_made(4, 4, [((2, 0), (2, 1), (1, 0)), ((2, 1), (2, 2), (1, 1))])
-    >>> ax = draw_sweep(st, 1)
-    >>> [t.get_text() for t in ax.get_legend().get_texts()]
-    ['D: blocked by 0 at (2, 1)', 'L: falls 1 to the floor at (0, 0)-(1, 0)', 'R: blocked by 0 at (2, 1)']
-    """
-    from matplotlib.collections import PolyCollection
-    from matplotlib.patches import Polygon
-
-    from triclast import inspect as tin
-    from triclast.state import FLOOR
-
-    state = getattr(state, "state", state)
-    ax = _axes(ax)
-    t = state[tid]
-    found = tin.sweeps(state, tid) if direction is None else (tin.sweep(state, tid, direction),)
-    start = _frac_xy(t.vertices())
-    pts = [start] + [_frac_xy(s.end) for s in found]
-    allxy = np.vstack(pts)
-    if zoom:
-        g = max(0.5, t.leg)
-        x0, x1 = allxy[:, 0].min() - g, allxy[:, 0].max() + g
-        y0, y1 = max(0.0, allxy[:, 1].min() - g), allxy[:, 1].max() + g
-    else:
-        x0, x1, y0, y1 = 0.0, float(state.W), 0.0, max(state.H, state.top() / state.one)
-    win = _window_polys(state, x0, y0, x1, y1)
-    ax.add_collection(PolyCollection([xy for b, xy in win if b is not t] or np.zeros((0, 3, 2)),
-                                     facecolors="0.85", edgecolors="0.3", linewidths=0.5))
-    w = state.W
-    for s in found:
-        d = "DLR".index(s.direction)
-        col = _DIR_COLOURS[d]
-        end = _frac_xy(s.end)
-        for bid, k, _ in s.contacts:
-            if bid == FLOOR:
-                continue
-            b = state[bid]
-            bxy = _frac_xy(b.vertices()) + [k * w, 0.0]
-            strong = bid == s.blocker
-            ax.add_patch(Polygon(bxy, closed=True, fc="tab:red", alpha=0.75 if strong else 0.35, ec="k", lw=0.8))
-        if s.drop:
-            ax.add_patch(Polygon(_hull(np.vstack([start, end])), closed=True, fc=col, alpha=0.12, ec="none"))
-        ax.add_patch(Polygon(end, closed=True, fc="none", ec=col, lw=1.4, ls="--", label=str(s)))
-        for _, _, cp in s.contacts:
-            xy = _frac_xy(cp)
-            if len(xy) == 1:
-                ax.plot(xy[:, 0], xy[:, 1], "o", ms=7, mfc=col, mec="k", zorder=5)
-            elif len(xy) == 2:
-                ax.plot(xy[:, 0], xy[:, 1], "-", lw=4, color=col, solid_capstyle="round", zorder=5)
-    ax.add_patch(Polygon(start, closed=True, fc="gold", ec="k", lw=1.2, zorder=4))
-    if labels:
-        for b, xy in win:
-            cx, cy = xy.mean(axis=0)
-            if x0 <= cx <= x1 and y0 <= cy <= y1:
-                ax.text(cx, cy, str(b.id), ha="center", va="center", fontsize=8, zorder=6,
-                        fontweight="bold" if b is t else "normal")
-    if y0 <= 0:
-        ax.axhline(0, color="sienna", lw=2.5)
-    ax.set_xlim(x0, x1)
-    ax.set_ylim(y0 - (0.05 if y0 <= 0 else 0), y1)
-    ax.set_aspect("equal")
-    ax.legend(fontsize=7, loc="upper right")
-    import textwrap
-
-    title = tin.why_blocked(state, tid) if direction is None else f"triangle {tid}, {found[0].direction}"
-    ax.set_title("\n".join(textwrap.wrap(title, 60)), fontsize=8)
-    return ax
-
-
-def draw_contacts(state, ax=None, eps=None, show_sample=True, labels=False):
-    """The contacts of R15 as a graph: a node per triangle, an edge per contact, coloured by kind.
-
-    Nodes sit at the centroids and are shaded by the coordination number
-    C; an edge through the wrap-around is drawn on both sides of the seam.
-
-    Parameters
-    ----------
-    state : State or Simulation
-    eps : Fraction, optional
-        The tolerance (default the simulation's, or 1/10**6).
-    show_sample : bool
-        Draw the triangles faintly underneath.
-    labels : bool
-        Write C next to each node.
-
-    Returns
-    -------
-    matplotlib Axes
-
-    Examples
-    --------
-    >>> import matplotlib; matplotlib.use("Agg")
-    >>> from triclast.state import State
-    >>> ax = draw_contacts(State.solid(2, 1))
-    >>> [t.get_text() for t in ax.get_legend().get_texts()]
-    ['edge-edge (4)', 'corner-corner (4)']
-    """
-    from matplotlib.collections import LineCollection
-
-    from triclast import inspect as tin
-
-    obj = state
-    state = getattr(state, "state", state)
-    ax = _axes(ax)
-    if show_sample:
-        draw_sample(state, ax=ax, color_by=None, edgecolor="0.6", linewidth=0.3, frame=False)
-        for coll in ax.collections:
-            coll.set_alpha(0.35)
-    w = state.W
-    inv = 1.0 / state.one
-    cen = {t.id: np.array([(t.c[0] + t.c[2] + t.c[4]) / 3 * inv, (t.c[1] + t.c[3] + t.c[5]) / 3 * inv]) for t in state}
-    graph = tin.contact_graph(obj, eps)
-    for kind in ("edge-edge", "edge-corner", "corner-corner"):
-        segs = []
-        for a, b, k, kd in graph:
-            if kd != kind:
-                continue
-            pa, pb = cen[a], cen[b] + [k * w, 0.0]
-            for shift in (-w, 0, w):
-                segs.append([pa + [shift, 0.0], pb + [shift, 0.0]])
-        n = sum(1 for *_, kd in graph if kd == kind)
-        if n:
-            ax.add_collection(LineCollection(segs, colors=_KIND_COLOURS[kind], linewidths=1.2, label=f"{kind} ({n})"))
-    cs = tin.coordination_numbers(obj, eps)
-    xy = np.array([cen[i] for i in cs]) if cs else np.zeros((0, 2))
-    vals = np.array([cs[i] for i in cs], dtype=float)
-    xy_in = xy.copy()
-    if len(xy_in):
-        xy_in[:, 0] %= w
-    sc = ax.scatter(xy_in[:, 0], xy_in[:, 1], c=vals, cmap="plasma", s=14, zorder=3, edgecolors="k", linewidths=0.3)
-    if labels:
-        for (x, y), c in zip(xy_in, vals):
-            ax.text(x, y, f" {int(c)}", fontsize=6, va="bottom")
-    ax.figure.colorbar(sc, ax=ax, label="coordination number C", shrink=0.6)
-    ax.set_xlim(0, w)
-    ax.set_ylim(0, max(state.H, state.top() * inv))
-    ax.set_aspect("equal")
-    ax.legend(fontsize=7, loc="upper right")
     return ax
 
 
@@ -489,7 +241,7 @@ def draw_layer_bands(state, n=20, ax=None, text=True):
     from triclast import measures
 
     state = getattr(state, "state", state)
-    ax = _axes(ax)
+    ax = axes(ax)
     draw_sample(state, ax=ax, color_by=None, linewidth=0.2, frame=True)
     ps = measures.layer_porosities(state, n)
     h = state.H / n
@@ -524,7 +276,7 @@ def draw_slice_bands(state, n=20, ax=None, text=True):
     from triclast import measures
 
     state = getattr(state, "state", state)
-    ax = _axes(ax)
+    ax = axes(ax)
     draw_sample(state, ax=ax, color_by=None, linewidth=0.2, frame=True)
     regions = measures.vertical_slices(state, n)
     ps = measures.slice_porosities(state, n)
@@ -541,4 +293,4 @@ def draw_slice_bands(state, n=20, ax=None, text=True):
     return ax
 
 
-__all__ += ["draw_sweep", "draw_contacts", "draw_layer_bands", "draw_slice_bands"]
+__all__ += ["draw_layer_bands", "draw_slice_bands"]

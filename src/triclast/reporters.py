@@ -29,16 +29,14 @@ class LayerProfile(Reporter):
 
     needs = ("layers", "subsample")
 
-    def __init__(self, n=20, subsample=(Fraction(1, 10), Fraction(6, 10)), every=1, view=None):
+    def __init__(self, n=20, subsample=(Fraction(1, 10), Fraction(6, 10)), every=1):
         self.n = n
-        #: how to get the exact integer state from the simulation's state (accuracy modes)
-        self.view = view
         self.subsample = subsample
         self.every = every
         self.rows = []
 
     def _row(self, sim):
-        st = sim.state if self.view is None else self.view(sim.state)
+        st = sim.state.exact()
         h = st.H
         bounds = [Fraction(h * k, self.n) for k in range(self.n + 1)]
         lo, hi = (Fraction(v) * h for v in self.subsample)
@@ -68,4 +66,14 @@ class LayerProfile(Reporter):
             return None
         return [sum(col, Fraction(0)) / len(sel) for col in zip(*sel)]
 
-
+    def to_csv(self):
+        """The rows as CSV text: iteration, triangles, subsample_void_ratio, layer_01 ... (floats that round-trip)."""
+        rows = self.rows
+        n = len(rows[0]["layers"]) if rows else 0
+        head = ["iteration", "triangles", "subsample_void_ratio"] + [f"layer_{k + 1:02d}" for k in range(n)]
+        out = [",".join(head)]
+        for r in rows:
+            e = r["subsample_e"]
+            out.append(",".join([str(r["iteration"]), str(r["triangles"]), "inf" if e is None else repr(float(e))]
+                                + [repr(float(p)) for p in r["layers"]]))
+        return "\n".join(out) + "\n"

@@ -12,6 +12,8 @@ Examples
 >>> s = Stream(0)
 >>> u = s.uniform("diagonal", 7)
 >>> import numpy as np
+
+from triclast.errors import SceneError
 >>> u == np.random.Generator(np.random.PCG64(0)).random()
 True
 >>> Stream(0, tape=True).uniform("remove", None) == u
@@ -21,6 +23,8 @@ True
 from __future__ import annotations
 
 import numpy as np
+
+from triclast.errors import SceneError
 
 __all__ = ["Stream", "ReplayStream", "Draw", "PURPOSES"]
 
@@ -73,6 +77,7 @@ class Stream:
         self._buf = []
         self._pos = 0
         self.tape = [] if tape else None
+        self._listeners = []
         if drawn:
             self._bitgen.advance(drawn)
             self.drawn = drawn
@@ -88,11 +93,33 @@ class Stream:
         return b
 
     def bits(self, purpose, subject):
-        """The next 53-bit integer b (u = b / 2**53), recorded on the tape."""
+        """The next 53-bit integer b (u = b / 2**53), recorded on the tape and told to the listeners."""
         b = self._next_bits()
         if self.tape is not None:
             self.tape.append([self.drawn - 1, b, purpose, subject])
+        if self._listeners:
+            for fn in self._listeners:
+                fn(self.drawn - 1, b, purpose, subject)
         return b
+
+    def listen(self, fn):
+        """Call ``fn(index, b, purpose, subject)`` after every draw; returns *fn*.
+
+        The public hook for whoever needs to know when a draw happens (the
+        golden recorder stamps each draw with the event it belongs to):
+        nothing patches the stream.
+
+        >>> s = Stream(0); seen = []
+        >>> _ = s.listen(lambda i, b, purpose, subject: seen.append((i, purpose)))
+        >>> _ = s.uniform("diagonal", 3); seen
+        [(0, 'diagonal')]
+        """
+        self._listeners.append(fn)
+        return fn
+
+    def unlisten(self, fn):
+        """Stop calling *fn* (see :meth:`listen`)."""
+        self._listeners.remove(fn)
 
     def uniform(self, purpose, subject):
         """The next u in [0, 1), recorded on the tape."""
@@ -113,7 +140,7 @@ class ReplayStream(Stream):
 
     *values* are 53-bit integers b (or floats u in [0, 1) that are exact
     multiples of 2**-53).  Used to replay a golden tape and, in tests, to
-    script decisions.  Running out of values raises IndexError.
+    script decisions.  Running out of values raises SceneError.
 
     >>> s = ReplayStream([0.25, 0.75])
     >>> s.uniform("diagonal", 1), s.uniform("diagonal", 1)
@@ -125,6 +152,7 @@ class ReplayStream(Stream):
         self.seed = None
         self.drawn = 0
         self.tape = [] if tape else None
+        self._listeners = []
         bits = []
         for v in values:
             if isinstance(v, float):
@@ -136,6 +164,8 @@ class ReplayStream(Stream):
         self._values = bits
 
     def _next_bits(self):
+        if self.drawn >= len(self._values):
+            raise SceneError(f"the scripted stream ran out: the run asked for draw {self.drawn + 1} of {len(self._values)}")
         b = self._values[self.drawn]
         self.drawn += 1
         return b

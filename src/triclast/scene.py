@@ -66,13 +66,14 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 from pathlib import Path
 
+from triclast.effects import EFFECTS, build_effects
 from triclast.errors import SceneError
 from triclast.kernel import dyadic
 from triclast.kernel.sweep import overlaps
 from triclast.kernel.triangle import generation, shape_error
 from triclast.state import PATTERNS, State
 
-__all__ = ["Scene", "build_hand_made", "load_scene", "DEFAULT_M", "DEFAULT_A"]
+__all__ = ["Scene", "build_hand_made", "set_bookkeeping", "load_scene", "DEFAULT_M", "DEFAULT_A"]
 
 #: default Weibull modulus and coordination exponent (see docs/calibration.md)
 DEFAULT_M = 3.0
@@ -274,10 +275,14 @@ class Scene:
     def H(self):
         return self.height if self.triangles is not None else self.ny
 
-    def build_state(self):
-        """The starting state: the solid array (R5) or the hand-made triangles, validated."""
+    def build_state(self, kernel=None):
+        """The starting state: the solid array (R5) or the hand-made triangles, validated.
+
+        *kernel* (default the exact one) is the geometry the state's
+        effects will ask (:mod:`triclast.kernel.protocol`).
+        """
         if self.triangles is None:
-            return State.solid(self.nx, self.ny, self.pattern)
+            return State.solid(self.nx, self.ny, self.pattern, kernel=kernel)
         pts, ids = [], []
         for i, t in enumerate(self.triangles):
             if not isinstance(t, dict) or not {"p", "q", "r"} <= set(t) or set(t) - {"p", "q", "r", "id"}:
@@ -288,44 +293,37 @@ class Scene:
             ids = None
         elif any(i is None for i in ids):
             raise SceneError("sample.triangles: give an id to every triangle or to none")
-        return build_hand_made(self.width, self.height, pts, ids=ids)
+        state = build_hand_made(self.width, self.height, pts, ids=ids)
+        return state if kernel is None else state.copy(kernel)
 
-    def build_simulation(self, *, events=False, tape=False, reporters=(), state=None, stream=None):
+    @property
+    def effect_names(self):
+        """The effects this scene switches on, in the simulation's order."""
+        return [n for n in EFFECTS if getattr(self, n)]
+
+    def fracture_parameters(self):
+        """The keyword arguments of :class:`~triclast.effects.fracture.Fracture` this scene gives."""
+        return {"m": self.m, "a": self.a, "s0": self.s0, "eps": self.eps, "max_passes": self.passes,
+                "max_stress": self.max_stress, "max_triangles": self.max_triangles}
+
+    def build_effects(self, names=None):
+        """The effects this scene switches on (or those of *names*), built with its parameters."""
+        return build_effects(self.effect_names if names is None else names, pattern=self.pattern,
+                             fracture=self.fracture_parameters())
+
+    def build_simulation(self, *, events=False, tape=False, reporters=(), state=None, stream=None, kernel=None):
         """A Simulation with the effects this scene switches on.
 
         *state* and *stream* (a state read back from a file and its stream)
-        continue a run instead of starting one from :meth:`build_state`.
+        continue a run instead of starting one from :meth:`build_state`
+        (with *kernel*, default the exact one).
         """
-        from triclast.effects import Falling, Removal, Replenishment
         from triclast.simulation import Simulation
 
-        effects = []
-        if self.removal:
-            effects.append(Removal())
-        if self.falling:
-            effects.append(Falling())
-        if self.replenishment:
-            effects.append(Replenishment(self.pattern))
-        if self.fracture:
-            try:
-                from triclast.effects.fracture import Fracture
-            except ImportError:  # pragma: no cover - fracture not built
-                Fracture = None
-            if Fracture is not None:
-                effects.append(
-                    Fracture(
-                        m=self.m,
-                        a=self.a,
-                        s0=self.s0,
-                        eps=self.eps,
-                        max_passes=self.passes,
-                        max_stress=self.max_stress,
-                        max_triangles=self.max_triangles,
-                    )
-                )
         if state is None:
-            state = self.build_state()
-        return Simulation(state, seed=self.seed, stream=stream, effects=effects, reporters=reporters, events=events, tape=tape)
+            state = self.build_state(kernel)
+        return Simulation(state, seed=self.seed, stream=stream, effects=self.build_effects(), reporters=reporters,
+                          events=events, tape=tape)
 
 
 def enc_pt(p):
@@ -346,6 +344,61 @@ def _point(name, p):
         return dyadic.parse(p[0]), dyadic.parse(p[1])
     except ValueError as exc:
         raise SceneError(f"{name}: {exc}") from None
+
+
+def _is_id(v, lowest=0):
+    # bool is an int in Python: True would silently stand for triangle 1
+    return isinstance(v, int) and not isinstance(v, bool) and v >= lowest
+
+
+def set_bookkeeping(state, *, constraints=None, unstable=None, next_id=None):
+    """Give a state the bookkeeping a run leaves: recorded constraints, the unstable list, the next id.
+
+    Parameters
+    ----------
+    constraints : dict id -> (D, L, R), optional
+        Ids may be ints or their decimal strings (as in a state file);
+        each constraint is FLOOR (-1) or an id below the next id (R9).
+    unstable : list of int, optional
+        First to be taken first (R11); ids need not exist (R11 skips them).
+    next_id : int, optional
+        At least one above every id in use (ids are never reused, R5).
+
+    Raises SceneError naming what is wrong.
+
+    Examples
+    --------
+    >>> st = build_hand_made(4, 2, [((1, 0), (1, 1), (0, 0))])
+    >>> set_bookkeeping(st, constraints={"0": [-1, -1, -1]}, unstable=[0], next_id=3)
+    >>> st[0].cons, list(st.unstable), st.next_id
+    ((-1, -1, -1), [0], 3)
+    """
+    if next_id is not None:
+        if not _is_id(next_id) or next_id < state.next_id:
+            raise SceneError(f"next_id {next_id!r} is below an id in use (it must be at least {state.next_id})")
+        state.next_id = next_id
+    if constraints is not None:
+        if not isinstance(constraints, dict):
+            raise SceneError("constraints must be a mapping id -> [D, L, R]")
+        for key, val in constraints.items():
+            try:
+                tid = int(key)
+            except (TypeError, ValueError):
+                raise SceneError(f"constraint key {key!r} is not an id") from None
+            if tid not in state:
+                raise SceneError(f"constraints name triangle {key}, which is not in the state")
+            if not isinstance(val, (list, tuple)) or len(val) != 3 or not all(_is_id(v, -1) for v in val):
+                raise SceneError(f"bad constraints for triangle {key}: {val!r} (three ids, -1 for the floor)")
+            if any(v >= state.next_id for v in val):
+                raise SceneError(f"constraints of triangle {key} name an id never used ({list(val)})")
+            state.record(state[tid], tuple(val))
+    if unstable is not None:
+        if not isinstance(unstable, (list, tuple)):
+            raise SceneError("unstable must be a list of ids")
+        for tid in unstable:
+            if not _is_id(tid):
+                raise SceneError(f"the unstable list holds {tid!r}, not an id")
+            state.push(tid)
 
 
 def build_hand_made(width, height, triangles, ids=None, generations=None, validate=True):

@@ -14,12 +14,11 @@ Examples
 
 from __future__ import annotations
 
+from triclast.effects.base import ORDER as _ORDER
 from triclast.errors import SceneError
 from triclast.rng import Stream
 
 __all__ = ["Simulation", "Reporter"]
-
-_ORDER = ("removal", "falling", "replenishment", "fracture")
 
 
 class Reporter:
@@ -90,19 +89,38 @@ class Simulation:
         self.events = [] if events else None
         self.iteration = 0
         self._effects = {}
-        for e in effects:
-            if e.name in self._effects:
-                raise SceneError(f"effect {e.name!r} added twice")
-            self._effects[e.name] = e
         self.reporters = list(reporters)
-        for name in _ORDER:
-            if name in self._effects:
-                self._effects[name].attach(self)
         self._started = False
+        for e in sorted(effects, key=_rank):
+            self.add(e)
+
+    def add(self, effect):
+        """Switch an effect on: attach it to this simulation (its loop runs effects in the contract's order).
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> from triclast.effects import Falling, Fracture
+        >>> sim = Simulation(State.solid(3, 3), effects=[Falling()])
+        >>> sim.add(Fracture(m=3, a=3, max_passes=1)); sim.compress()
+        'passes'
+        """
+        name = getattr(effect, "name", None)
+        if name not in _ORDER:
+            raise SceneError(f"{effect!r} is not an effect (its name must be one of {', '.join(_ORDER)})")
+        if name in self._effects:
+            raise SceneError(f"effect {name!r} added twice")
+        self._effects[name] = effect
+        effect.attach(self)
 
     def effect(self, name):
         """The effect called *name*, or None when it is switched off."""
         return self._effects.get(name)
+
+    @property
+    def started(self):
+        """Whether the run has started (constraints recorded, see :meth:`start` and :meth:`resume`)."""
+        return self._started
 
     @property
     def effects(self):
@@ -134,8 +152,28 @@ class Simulation:
                 r.on_start(self)
 
     def start(self):
-        """Record the constraints of every triangle (ascending id) and settle anything loose."""
+        """Record the constraints of every triangle (ascending id) and settle anything loose.
+
+        Triangles that hold constraints already (a state read from a file)
+        keep them.  :meth:`initialise` and :meth:`compress` start a run that
+        has not started.
+        """
         self._start()
+
+    def resume(self, iteration=None):
+        """Continue a run from its state as it is: no constraints recorded, nothing settled first.
+
+        A state read back mid-run (a checkpoint, a snapshot an engine
+        author wants to step from) carries its recorded constraints and
+        unstable list; recording afresh could pick other blockers and change
+        what R10 vacates.  *iteration* sets the initialisation iterations
+        already done.  Reporters get no ``on_start``.
+        """
+        if iteration is not None:
+            if isinstance(iteration, bool) or not isinstance(iteration, int) or iteration < 0:
+                raise SceneError(f"iteration must be a non-negative integer, got {iteration!r}")
+            self.iteration = iteration
+        self._started = True
 
     def initialise(self, iterations, progress=None):
         """Run *iterations* initialisation iterations (R12)."""
@@ -176,7 +214,7 @@ class Simulation:
         str
             Why the call ended: ``"passes"`` (this call's *passes*, or the
             effect's max_passes), ``"stress"``, ``"triangles"`` or
-            ``"empty"`` (see :meth:`triclast.effects.fracture.Ramp.stop_reason`).
+            ``"empty"`` (see :meth:`triclast.effects.ramp.Ramp.stop_reason`).
 
         Examples
         --------
@@ -219,11 +257,13 @@ class Simulation:
             if progress is not None:
                 progress(self)
 
-    def settle(self):
-        """Settle the unstable list now (needs the falling effect)."""
+    def settle(self, strict=True):
+        """Settle the unstable list now (R11); without a falling effect an error, or nothing when not *strict*."""
         falling = self.effect("falling")
         if falling is None:
-            raise SceneError("this simulation has no falling effect to settle with")
+            if strict:
+                raise SceneError("this simulation has no falling effect to settle with")
+            return
         falling.settle()
 
     def finish(self):
@@ -235,6 +275,11 @@ class Simulation:
 
         Raises InvariantError naming the triangles.  Exact, O(n) queries.
         """
-        from triclast.checks import check_state
+        from triclast.invariants import check_state
 
-        check_state(self.state, resting=self.effect("falling") is not None)
+        check_state(self.state.exact(), resting=self.effect("falling") is not None)
+
+
+def _rank(effect):
+    name = getattr(effect, "name", None)
+    return _ORDER.index(name) if name in _ORDER else len(_ORDER)

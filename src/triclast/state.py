@@ -19,10 +19,10 @@ from __future__ import annotations
 from collections import deque
 from fractions import Fraction
 
-from triclast.errors import PrecisionError, SceneError
+from triclast.errors import InvariantError, PrecisionError, SceneError
 from triclast.index import SpatialIndex, widen
 from triclast.kernel import dyadic
-from triclast.kernel.kernels import EXACT
+from triclast.kernel.exact import EXACT
 from triclast.kernel.triangle import (
     area2,
     generation,
@@ -105,8 +105,8 @@ class Tri:
 
     @property
     def polygon(self):
-        """The Shapely polygon (float64, exact or PrecisionError; see :mod:`triclast.geometry`)."""
-        from triclast.geometry import polygon
+        """The Shapely polygon (float64, exact or PrecisionError; see :mod:`triclast.kernel.shapely_`)."""
+        from triclast.kernel.shapely_ import polygon
 
         return polygon(self)
 
@@ -132,12 +132,18 @@ class Tri:
         return self.s[2] == 0
 
 
+def _generation(c):
+    """r of a triangle held in a non-native kernel's numbers (its squared leg is 2**-r exactly)."""
+    leg2 = Fraction(c[2] - c[0]) ** 2 + Fraction(c[3] - c[1]) ** 2
+    return leg2.denominator.bit_length() - leg2.numerator.bit_length()
+
+
 def _pt(p):
     return f"({p[0]},{p[1]})"
 
 
 class State:
-    """Triangles by id, their constraints and the unstable list.
+    """Triangles by id, their constraints, the unstable list, and the kernel that does their geometry.
 
     Parameters
     ----------
@@ -145,16 +151,25 @@ class State:
         W (the period in x, >= 2) and H (the sample height of R12/R13).
     scale : int
         Initial number of fractional bits S.
+    kernel : triclast.kernel.protocol.Kernel, optional
+        The geometry every effect asks (default the exact kernel).  A
+        native kernel keeps integers at the shared scale; another keeps its
+        own numbers at scale 0 (the accuracy modes, :mod:`triclast.kernel.modes`).
+
+    Attributes
+    ----------
+    kernel : Kernel
+        Chosen once, here: effects attach to it, they never bring their own.
     """
 
-    #: the arithmetic of the coordinates (see :mod:`triclast.kernel.kernels`)
-    kernel = EXACT
-
-    def __init__(self, width, height, scale=0):
+    def __init__(self, width, height, scale=0, kernel=None):
         if not isinstance(width, int) or width < 2:
             raise SceneError(f"width W must be an integer >= 2 (R3), got {width!r}")
         if not isinstance(height, int) or height < 1:
             raise SceneError(f"height H must be an integer >= 1, got {height!r}")
+        self.kernel = EXACT if kernel is None else kernel
+        if not self.kernel.native and scale:
+            raise SceneError(f"a {self.kernel.name} state holds its own numbers at scale 0, not 2^-{scale}")
         self.W = width
         self.H = height
         self.scale = scale
@@ -169,8 +184,9 @@ class State:
         self.index = SpatialIndex(width)
         #: bumped by every rescale: integers held outside the state are stale
         self.epoch = 0
-        #: ids added, removed or moved since a consumer last cleared it (cached contacts)
-        self.changed = set()
+        #: ids added, removed or moved since a consumer last cleared it (cached contacts);
+        #: None until a consumer asks for it (:meth:`track_changes`), so a run without one keeps nothing
+        self.changed = None
 
     # ------------------------------------------------------------------ access
     def __len__(self):
@@ -190,7 +206,8 @@ class State:
         return list(self.tris)
 
     def __repr__(self):
-        return f"<State W={self.W} H={self.H} triangles={len(self)} scale=2^-{self.scale} unstable={len(self.unstable)}>"
+        kind = f"scale=2^-{self.scale}" if self.kernel.native else self.kernel.label
+        return f"<State W={self.W} H={self.H} triangles={len(self)} {kind} unstable={len(self.unstable)}>"
 
     def _repr_svg_(self):
         """Jupyter: the sample as SVG, size-capped (see :func:`triclast.display.state_svg`)."""
@@ -200,13 +217,13 @@ class State:
 
     # ---------------------------------------------------------------- building
     @classmethod
-    def solid(cls, nx=10, ny=10, pattern="/"):
+    def solid(cls, nx=10, ny=10, pattern="/", kernel=None):
         """The solid array of R5: nx x ny unit squares, each split by *pattern*."""
         if not isinstance(nx, int) or nx < 2:
             raise SceneError(f"nx must be an integer >= 2, got {nx!r}")
         if not isinstance(ny, int) or ny < 1:
             raise SceneError(f"ny must be an integer >= 1, got {ny!r}")
-        st = cls(nx, ny)
+        st = cls(nx, ny, kernel=kernel)
         for j in range(ny):
             st.add_row(j, pattern)
         return st
@@ -223,15 +240,19 @@ class State:
         """Add a triangle with coordinates *c* at the current scale; returns it.
 
         It is normalised (R3), indexed, and takes the next free id unless
-        *tid* is given (which must be >= every id used so far).
+        *tid* is given (which must be >= every id used so far).  Integer
+        coordinates enter a non-native kernel's state as its own numbers.
         """
+        kernel = self.kernel
+        if not kernel.native:
+            c = kernel.coerce(c)
         if tid is None:
             tid = self.next_id
         elif tid < self.next_id:
             raise SceneError(f"triangle id {tid} is not above every id used so far ({self.next_id - 1}); ids are never reused")
         self.next_id = tid + 1
         if r is None:
-            r = generation(c, self.scale)
+            r = generation(c, self.scale) if kernel.native else _generation(c)
         if r < 0:
             # legs longer than d0 reach further than one unit from P
             self.index.extend_reach(2.0 ** ((1 - r) // 2))
@@ -241,32 +262,37 @@ class State:
         t = Tri(tid, r, c, self)
         self.tris[tid] = t
         self._index(t)
-        self.changed.add(tid)
+        if self.changed is not None:
+            self.changed.add(tid)
         return t
 
-    def split(self, tid):
+    def split(self, tid, enqueue=True):
         """Replace *tid* by its children as a fracture does (R4, R10, R17); returns (A, B).
 
         The parent is vacated and removed, the children A = (M, P, Q) and
         B = (M, R, P) take the next two ids and are appended to the
         unstable list in that order.  The scale is refined first when the
-        midpoint M needs one more bit.
+        midpoint M needs one more bit.  With ``enqueue=False`` (a replay of
+        a logged split) nothing is vacated or listed: only the triangles change.
         """
         t = self.tris[tid]
-        kids = self.kernel.split(t.c, self)
-        self.vacate(tid)
+        kids = self.kernel.split(self, t.c)
+        if enqueue:
+            self.vacate(tid)
         self.remove(tid)
         a = self.add(kids[0], t.r + 1)
         b = self.add(kids[1], t.r + 1)
-        self.push(a.id)
-        self.push(b.id)
+        if enqueue:
+            self.push(a.id)
+            self.push(b.id)
         return a, b
 
     def remove(self, tid):
         """Remove a triangle (the caller vacates it first, R10)."""
         t = self.tris.pop(tid)
         self.index.delete(tid)
-        self.changed.add(tid)
+        if self.changed is not None:
+            self.changed.add(tid)
         self._unrecord(t)
         self.dependents.pop(tid, None)
         return t
@@ -317,7 +343,8 @@ class State:
             c = translate(c, -k * self.Wsc, 0)
         t.c = c
         t.s = shift_supports(t.s, dx, dy)
-        self.changed.add(t.id)
+        if self.changed is not None:
+            self.changed.add(t.id)
         return k != 0
 
     def replace(self, t, c):
@@ -328,10 +355,13 @@ class State:
         t.c = c
         t.s = supports(c)
         self.reindex(t)
-        self.changed.add(t.id)
+        if self.changed is not None:
+            self.changed.add(t.id)
 
     def rescale(self, bits=1):
         """Refine the scale by *bits*: every integer is multiplied by 2**bits (exact)."""
+        if not self.kernel.native:
+            raise InvariantError(f"a {self.kernel.name} state has no scale to refine")
         self.scale += bits
         self.one <<= bits
         self.Wsc <<= bits
@@ -341,8 +371,21 @@ class State:
             t.s = scale_coords(t.s, bits)
         self.epoch += 1
 
+    def track_changes(self):
+        """Start (or keep) recording in :attr:`changed` the ids added, removed or moved; returns the set.
+
+        A consumer that caches per-triangle answers (the incremental
+        contact graph of R15) reads and clears it; nothing is recorded
+        while no consumer asked.
+        """
+        if self.changed is None:
+            self.changed = set()
+        return self.changed
+
     def float64_exact(self):
         """True when every coordinate is exactly a float64."""
+        if not self.kernel.native:
+            return self.exact().float64_exact()
         sc = self.scale
         return all(dyadic.float64_exact(v, sc) for t in self.tris.values() for v in t.c)
 
@@ -359,6 +402,8 @@ class State:
 
     def compact(self):
         """Drop trailing zero bits common to all coordinates (scale as small as possible)."""
+        if not self.kernel.native:
+            return
         excess = self.scale - self.bits_needed()
         if excess > 0:
             self.scale -= excess
@@ -434,6 +479,70 @@ class State:
         return tid
 
     # ------------------------------------------------------------------ export
+    def exact(self):
+        """This state in exact integers at a shared power of two (itself when its kernel is native).
+
+        Every float64 and every dyadic Fraction is an integer over a power
+        of two, so nothing rounds: the exact state is what the kernel
+        computed, ready for the canonical hash, the exact measures and the
+        invariant checks.  Constraints, the unstable list and next id are kept.
+
+        Raises
+        ------
+        InvariantError
+            If a coordinate is not dyadic (no model state can hold it).
+        """
+        if self.kernel.native:
+            return self
+        fr = self.kernel.fraction
+        vals = {}
+        bits = 0
+        for t in self:
+            c = tuple(fr(v) for v in t.c)
+            for v in c:
+                if not dyadic.is_dyadic(v):
+                    raise InvariantError(f"triangle {t.id} holds the coordinate {v}, which is not dyadic")
+                bits = max(bits, dyadic.denominator_bits(v))
+            vals[t.id] = (t.r, c)
+        out = State(self.W, self.H, scale=bits)
+        for tid, (r, c) in vals.items():
+            out.add(tuple(dyadic.to_scaled(v, bits) for v in c), r, tid=tid)
+        out.copy_bookkeeping(self)
+        return out
+
+    def copy(self, kernel=None):
+        """A copy of this state (constraints, unstable list and next id kept), in *kernel*'s numbers.
+
+        Examples
+        --------
+        >>> from triclast.kernel.modes import RationalKernel
+        >>> State.solid(2, 1).copy(RationalKernel())[2].c
+        (Fraction(0, 1), Fraction(0, 1), Fraction(0, 1), Fraction(1, 1), Fraction(-1, 1), Fraction(0, 1))
+        """
+        kernel = self.kernel if kernel is None else kernel
+        src = self.exact()
+        if kernel.native:
+            out = State(src.W, src.H, scale=src.scale, kernel=kernel)
+            for t in src:
+                out.add(t.c, t.r, tid=t.id)
+        else:
+            out = State(src.W, src.H, kernel=kernel)
+            sc = src.scale
+            num = kernel.number
+            for t in src:
+                out.add(tuple(num(v, sc) for v in t.c), t.r, tid=t.id)
+        out.copy_bookkeeping(src)
+        return out
+
+    def copy_bookkeeping(self, src):
+        """Take *src*'s next id, recorded constraints and unstable list (same ids)."""
+        self.next_id = src.next_id
+        for t in src:
+            if t.cons is not None:
+                self.record(self[t.id], t.cons)
+        for tid in src.unstable:
+            self.push(tid)
+
     def exact_vertices(self):
         """{id: (r, ((Px,Py),(Qx,Qy),(Rx,Ry)))} with exact Fractions."""
         return {t.id: (t.r, t.vertices()) for t in self}

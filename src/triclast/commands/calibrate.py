@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from triclast import calibrate as cal
+from triclast.ensemble import calibrate as cal
 from triclast import ensemble as ens
 from triclast.commands.ensemble import add_ensemble_options, jobs_from_args
 from triclast.errors import SceneError

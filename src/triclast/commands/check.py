@@ -5,7 +5,8 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from triclast import check, golden
+from triclast import golden
+from triclast.golden import check, ensemble_check
 from triclast.errors import SceneError
 from triclast.io import write_atomic
 
@@ -40,8 +41,8 @@ def run(args):
     out = Path(args.out) if args.out else Path(args.candidate) / "check"
     if args.ensemble:
         alpha = _float("alpha", args.alpha)
-        res = check.ensemble_compare(args.golden, args.candidate, alpha=alpha)
-        text = check.ensemble_text(res)
+        res = ensemble_check.ensemble_compare(args.golden, args.candidate, alpha=alpha)
+        text = ensemble_check.ensemble_text(res)
         write_atomic(out / "ensemble.json", json.dumps(res, indent=1) + "\n")
         print(text if not args.quiet else text.splitlines()[-1])
         return 1 if res["differ"] else 0

@@ -4,10 +4,13 @@ from __future__ import annotations
 
 import sys
 
+from fractions import Fraction
+
 from triclast.errors import SceneError
+from triclast.kernel.modes import MODES, make_kernel
 from triclast.scene import load_scene
 
-__all__ = ["add_scene_options", "scene_from_args", "progress_bar"]
+__all__ = ["add_scene_options", "scene_from_args", "progress_bar", "add_accuracy_options", "kernel_from_args"]
 
 
 def _seed(text):
@@ -57,3 +60,26 @@ def progress_bar(total, desc, quiet=False, unit="it"):
     from tqdm import tqdm
 
     return tqdm(total=total, desc=desc, unit=unit, dynamic_ncols=True, leave=True)
+
+
+def add_accuracy_options(p):
+    """Add ``--accuracy MODE``, ``--eps`` and ``--step`` to an argparse parser."""
+    g = p.add_argument_group("accuracy")
+    g.add_argument("--accuracy", choices=MODES, default="exact",
+                   help="geometry kernel: exact (default), rational (slow reference), float-eps, stepping")
+    g.add_argument("--eps", type=float, default=None, help="tolerance of --accuracy float-eps (default 1e-9)")
+    g.add_argument("--step", type=str, default=None, help="step h of --accuracy stepping, e.g. 1/64 (default 1/16)")
+
+
+def kernel_from_args(args):
+    """The kernel selected by :func:`add_accuracy_options`."""
+    h = None
+    if getattr(args, "step", None) is not None:
+        try:
+            h = float(Fraction(args.step))
+        except (ValueError, ZeroDivisionError):
+            raise SceneError(f"--step must be a number such as 1/64, got {args.step!r}") from None
+    try:
+        return make_kernel(args.accuracy, eps=args.eps, h=h)
+    except ValueError as exc:
+        raise SceneError(str(exc)) from None

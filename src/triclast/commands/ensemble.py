@@ -95,7 +95,7 @@ def groups(tasks, rows):
 
 
 def label(params):
-    return ", ".join(f"{k}={ens._fmt_value(v)}" for k, v in params) or "all seeds"
+    return ", ".join(f"{k}={ens.fmt_value(v)}" for k, v in params) or "all seeds"
 
 
 def _curves(root, members, key):

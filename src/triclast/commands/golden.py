@@ -4,7 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from triclast import golden, suite
+from triclast import golden
+from triclast.golden import suite
 from triclast.errors import SceneError
 from triclast.scene import Scene
 

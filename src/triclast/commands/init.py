@@ -6,9 +6,9 @@ import time
 
 from triclast import measures
 from triclast.checkpoint import Interrupts, StopWhenAsked
-from triclast.commands.common import add_scene_options, progress_bar, scene_from_args
+from triclast.commands.common import add_accuracy_options, add_scene_options, kernel_from_args, progress_bar, scene_from_args
 from triclast.io import save_state, state_hash, write_atomic, write_json
-from triclast.output import RunFolder
+from triclast.runfolder import RunFolder
 from triclast.reporters import LayerProfile
 
 HELP = "make a loose sample: removal, falling and replenishment (R12)"
@@ -22,8 +22,6 @@ def add_parser(sub):
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--tape", action="store_true", help="record every random draw with its purpose (tape.csv)")
     p.add_argument("--svg", action="store_true", help="also write the pictures as SVG")
-    from triclast.accuracy import add_accuracy_options
-
     add_accuracy_options(p)
     return p
 
@@ -41,17 +39,6 @@ def write_tape(path, tape):
     write_atomic(path, "\n".join(lines) + "\n")
 
 
-def write_layers_csv(path, rows):
-    n = len(rows[0]["layers"]) if rows else 0
-    head = ["iteration", "triangles", "subsample_void_ratio"] + [f"layer_{k + 1:02d}" for k in range(n)]
-    out = [",".join(head)]
-    for r in rows:
-        e = r["subsample_e"]
-        out.append(",".join([str(r["iteration"]), str(r["triangles"]), "inf" if e is None else repr(float(e))]
-                            + [repr(float(p)) for p in r["layers"]]))
-    write_atomic(path, "\n".join(out) + "\n")
-
-
 def pictures(folder, solid, state, svg=False):
     import matplotlib
 
@@ -66,26 +53,12 @@ def pictures(folder, solid, state, svg=False):
         plot.save(ax, folder.file(f"fig02_loose_sample.{ext}"), caption=f"Fig. 2 - Generation of 'initial' sample ({len(state)} triangles).")
 
 
-def _simulation(scene, args, tape):
-    """The scene's simulation, in the accuracy mode asked for (exact by default)."""
-    from triclast.accuracy import export, kernel_from_args, mode_simulation
-    from triclast.kernel.kernels import EXACT
-
-    kernel = kernel_from_args(args)
-    if kernel is EXACT:
-        prof = LayerProfile(scene.layers, scene.subsample)
-        return scene.build_simulation(tape=tape, reporters=[prof]), prof, (lambda st: st)
-    prof = LayerProfile(scene.layers, scene.subsample, view=export)
-    state = scene.build_state() if scene.triangles is not None else None
-    sim = mode_simulation(kernel, nx=scene.nx, ny=scene.ny, pattern=scene.pattern, state=state, seed=scene.seed, tape=tape)
-    sim.reporters.append(prof)
-    return sim, prof, export
-
-
 def run(args):
     scene = scene_from_args(args, fracture=False)
     sim_tape = bool(args.tape)
-    sim, prof, exact_view = _simulation(scene, args, sim_tape)
+    prof = LayerProfile(scene.layers, scene.subsample)
+    # the scene's simulation, its geometry in the accuracy mode asked for (exact by default)
+    sim = scene.build_simulation(tape=sim_tape, reporters=[prof], kernel=kernel_from_args(args))
     solid = scene.build_state()
     bar = progress_bar(scene.iterations, "init", args.quiet)
     with RunFolder(args.out, force=args.force, command="init", info={"seed": scene.seed},
@@ -101,13 +74,13 @@ def run(args):
             if bar:
                 bar.close()
             # whatever happened, keep what was computed: the state and the profile so far
-            save_state(folder.file("state.json"), exact_view(sim.state), sim.stream)
+            save_state(folder.file("state.json"), sim.state.exact(), sim.stream)
             if prof.rows:
-                write_layers_csv(folder.file("layers.csv"), prof.rows)
+                write_atomic(folder.file("layers.csv"), prof.to_csv())
             if sim_tape:
                 write_tape(folder.file("tape.csv"), sim.stream.tape)
         seconds = time.perf_counter() - t0
-        st = exact_view(sim.state)
+        st = sim.state.exact()
         e = measures.subsample_void_ratio(st)
         write_json(folder.file("summary.json"), {
             "iterations": sim.iteration,

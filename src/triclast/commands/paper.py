@@ -7,7 +7,7 @@ import time
 
 from triclast.commands.common import add_scene_options, progress_bar, scene_from_args
 from triclast.errors import SceneError
-from triclast.output import RunFolder
+from triclast.runfolder import RunFolder
 
 HELP = "reproduce the paper: figures 1-11 and report.md from the default scene"
 

@@ -1,37 +1,62 @@
 """Falling: maxfall, the kinematic rule, constraints and settling (R7-R11).
 
-This is the hot loop of triclast.  The exact decisions are made by
-:func:`triclast.kernel.sweep.enter2` on integers; the R-tree only proposes
-candidates.  During one application of the rule only the falling triangle
-moves, so the candidates of one query are reused for every sweep whose
-swept box stays inside the queried box.
+This is the hot loop of triclast.  The decisions are the state's kernel's
+(:meth:`~triclast.kernel.protocol.Kernel.first_contact`; for the exact
+kernel, :func:`triclast.kernel.sweep.enter2` on integers); the R-tree only
+proposes candidates.  During one application of the rule only the falling
+triangle moves, so the candidates of one query are reused for every sweep
+whose swept box stays inside the queried box.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
+from triclast.effects.base import Detached
 from triclast.errors import InvariantError, RunawayError, SceneError
 from triclast.kernel.sweep import D, DISPLACEMENT, L, R, Overlap
 from triclast.state import FLOOR
 
-__all__ = ["Falling", "MAX_MOVES"]
+__all__ = ["Falling", "SweepResult", "MAX_MOVES"]
 
 #: guard on the moves of one application of the rule (R8)
 MAX_MOVES = 10**6
 
 
+@dataclass(frozen=True)
+class SweepResult:
+    """The full answer of one sweep (R7, R9): what :meth:`Falling.sweep` returns.
+
+    Attributes
+    ----------
+    drop2 : int or kernel number
+        Twice maxfall, in the state's units.
+    blocker : int
+        What R9 records: FLOOR, or the smallest id that stops the fall.
+    floor : bool
+        Whether the floor ends the fall (the triangle then touches y = 0).
+    blockers : tuple of (int, int)
+        Every triangle image ``(id, ox)`` met at exactly that drop, ascending
+        (ox the image shift in state units).
+    """
+
+    drop2: object
+    blocker: int
+    floor: bool
+    blockers: tuple
+
+
 class Falling:
     """The falling effect: settles the unstable list (R11).
+
+    Its geometry is the state's kernel (``state.kernel``): only the
+    arithmetic differs between kernels; the rule, the candidates and the
+    settling are the same.
 
     Parameters
     ----------
     max_moves : int
         Guard on the moves of one application of the kinematic rule.
-    kernel : triclast.kernel.kernels.Kernel, optional
-        The geometry kernel (the accuracy mode, see
-        :mod:`triclast.kernel.kernels`); default the state's own
-        (``state.kernel``), else the exact kernel.  Only the arithmetic is
-        plugged in: the rule, the candidates and the settling are the same
-        in every mode.
 
     Notes
     -----
@@ -41,11 +66,11 @@ class Falling:
 
     name = "falling"
 
-    def __init__(self, max_moves=MAX_MOVES, kernel=None):
+    def __init__(self, max_moves=MAX_MOVES):
+        if isinstance(max_moves, bool) or not isinstance(max_moves, int) or max_moves < 0:
+            raise SceneError(f"max_moves must be a non-negative integer, got {max_moves!r}")
         self.max_moves = max_moves
-        self.kernel = kernel
-        self._enter = None
-        self._halve = None
+        self.kernel = None
         self.state = None
         self.stream = None
         self.events = None
@@ -57,22 +82,28 @@ class Falling:
 
     def attach(self, sim):
         self.state = sim.state
-        own = sim.state.kernel
-        if self.kernel is None:
-            self.kernel = own
-        elif self.kernel.native != own.native or (not own.native and type(self.kernel) is not type(own)):
-            raise SceneError(f"the {self.kernel.label} kernel cannot run on a state that holds {own.name} coordinates")
-        self._enter = self.kernel.enter2
-        self._halve = self.kernel.halve
+        self.kernel = sim.state.kernel
         self.stream = sim.stream
         self.events = sim.events
 
+    @classmethod
+    def detached(cls, state, max_moves=MAX_MOVES):
+        """A falling effect on *state* alone (no stream, no event log), for tools.
+
+        Its maxfall, sweeps and moves are the engine's; it keeps its own
+        candidate cache, so a simulation's effect is left undisturbed.
+        """
+        f = cls(max_moves)
+        f.attach(Detached(state))
+        return f
+
     # -------------------------------------------------------- candidate cache
     def _query(self, t, box):
+        st = self.state
         self._ct = t
         self._cbox = box
-        self._cepoch = self.state.epoch
-        self._cands = [(b.s, b.id, ox) for b, ox in self.state.neighbours(box) if b is not t]
+        self._cepoch = st.epoch
+        self._cands = self.kernel.candidates(st, t, [(b, ox) for b, ox in st.neighbours(box) if b is not t])
 
     def _covered(self, t, d):
         """Doubled drop up to which the cached candidates are complete for *t*, d; -1 if none."""
@@ -132,14 +163,8 @@ class Falling:
                     box = (x0 - margin, y0 - depth, x1 + max(depth, margin), y1)
                 self._query(t, box)
                 cov = self._covered(t, d)
-            tbest = None
-            tbid = None
-            enter2 = self._enter
             try:
-                for bs, bid, ox in self._cands:
-                    lo = enter2(s, bs, ox, d)
-                    if lo is not None and (tbest is None or lo < tbest or (lo == tbest and bid < tbid)):
-                        tbest, tbid = lo, bid
+                tbest, tbid = self.kernel.first_contact(self.state, t, d, self._cands)
             except Overlap:
                 self._overlap(t)
             if tbest is None or floor2 <= tbest:
@@ -154,13 +179,36 @@ class Falling:
 
     def _overlap(self, t):
         st = self.state
+        kernel = self.kernel
         for b, ox in st.neighbours((t.s[0], t.s[2], t.s[1], t.s[3])):
             if b is not t:
                 try:
-                    self._enter(t.s, b.s, ox, D)
+                    kernel.first_contact(st, t, D, kernel.candidates(st, t, [(b, ox)]))
                 except Overlap:
                     raise InvariantError(f"triangles {t.id} and {b.id} overlap: the state is not a valid packing") from None
         raise InvariantError(f"triangle {t.id} overlaps another triangle")
+
+    def sweep(self, t, d):
+        """The full answer of a sweep of *t* in *d*: drop, recorded blocker, floor, every blocker (R7, R9).
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> f = Falling.detached(State.solid(2, 2))
+        >>> f.sweep(f.state[5], 0)
+        SweepResult(drop2=0, blocker=1, floor=False, blockers=((1, 0), (4, 0)))
+        """
+        drop2, blocker = self.maxfall(t, d)
+        st = self.state
+        s = t.s
+        dx = DISPLACEMENT[d][0]
+        # every triangle the fall can reach lies in the box swept down to drop2
+        reach = drop2 / 2 + 1 if not st.kernel.native else (drop2 + 1) // 2 + 1
+        box = (s[0] - (reach if dx < 0 else 1), s[2] - reach, s[1] + (reach if dx > 0 else 1), s[3] + 1)
+        kernel = self.kernel
+        cands = kernel.candidates(st, t, [(b, ox) for b, ox in st.neighbours(box) if b is not t])
+        hits = kernel.contacts_at(st, t, d, cands, drop2)
+        return SweepResult(drop2, blocker, 2 * s[2] == drop2, tuple(hits))
 
     def blocked(self, t):
         """The constraints (D, L, R) if *t* is blocked in all three directions, else None."""
@@ -175,24 +223,37 @@ class Falling:
         return tuple(cons)
 
     # ------------------------------------------------------- kinematic rule R8
-    def _move(self, t, d, drop2):
+    def move(self, t, d, drop2, trace=None):
+        """Move *t* by the doubled drop *drop2* in direction *d* (one move of R8), normalised by R3.
+
+        The drop is the kernel's (:meth:`~triclast.kernel.protocol.Kernel.halve`:
+        an odd doubled drop refines an exact state's scale first).  The
+        move is logged when the host keeps an event log; the R-tree entry
+        is brought up to date by :meth:`~triclast.state.State.reindex` (the rule does it once,
+        when the triangle rests).
+        """
         st = self.state
-        drop = self._halve(st, drop2)
+        drop = self.kernel.halve(st, drop2)
         dx, dy = DISPLACEMENT[d]
         if st.move(t, dx * drop, dy * drop):
             self._ct = None
         self.moves += 1
         if self.events is not None:
             self.events.append(("move", t.id, d, drop, st.scale))
+        if trace is not None:
+            trace.append((d, drop, st.scale))
 
-    def apply_rule(self, t):
-        """Apply the kinematic rule (R8) to *t*; returns its constraints (D, L, R)."""
+    def apply_rule(self, t, trace=None):
+        """Apply the kinematic rule (R8) to *t*; returns its constraints (D, L, R).
+
+        *trace*, a list, receives ``(direction, drop, scale)`` for every move.
+        """
         stream = self.stream
         moves = 0
         while True:
             drop2, cd = self.maxfall(t, D)
             if drop2:
-                self._move(t, D, drop2)
+                self.move(t, D, drop2, trace)
                 moves += 1
                 if moves > self.max_moves:
                     self._runaway(t)
@@ -204,12 +265,12 @@ class Falling:
             drop2, c1 = self.maxfall(t, first)
             if drop2:
                 stream.note(first)
-                self._move(t, first, drop2)
+                self.move(t, first, drop2, trace)
             else:
                 drop2, c2 = self.maxfall(t, other)
                 if drop2:
                     stream.note(other)
-                    self._move(t, other, drop2)
+                    self.move(t, other, drop2, trace)
                 else:
                     stream.note(None)
                     cons = (cd, c1, c2) if first == L else (cd, c2, c1)
@@ -232,20 +293,27 @@ class Falling:
         """Empty the unstable list (R11)."""
         st = self.state
         tris = st.tris
-        ev = self.events
         while st.unstable:
-            tid = st.pop()
-            t = tris.get(tid)
-            if t is None:
-                continue
-            cons = self.blocked(t)
-            if cons is None:
-                st.vacate(tid)
-                cons = self.apply_rule(t)
-            st.record(t, cons)
-            if ev is not None:
-                ev.append(("rest", tid, cons))
+            t = tris.get(st.pop())
+            if t is not None:
+                self.step(t)
         self._ct = None
+
+    def step(self, t, trace=None):
+        """R11's step for *t*, taken off the unstable list: record its constraints if it is blocked
+        in all three directions, else vacate it (R10) and apply the rule; returns the constraints.
+
+        *trace* as in :meth:`apply_rule`.
+        """
+        st = self.state
+        cons = self.blocked(t)
+        if cons is None:
+            st.vacate(t.id)
+            cons = self.apply_rule(t, trace)
+        st.record(t, cons)
+        if self.events is not None:
+            self.events.append(("rest", t.id, cons))
+        return cons
 
     def record_all(self):
         """Record constraints of every triangle in ascending id order (start of R12).

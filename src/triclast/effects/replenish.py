@@ -24,15 +24,14 @@ class Replenishment:
             raise SceneError(f"pattern must be '/' or '\\\\', not {pattern!r}")
         self.pattern = pattern
         self.state = None
-        self.settle = None
+        self.sim = None
         self.events = None
         self.rows = 0
 
     def attach(self, sim):
+        self.sim = sim
         self.state = sim.state
         self.events = sim.events
-        falling = sim.effect("falling")
-        self.settle = falling.settle if falling is not None else (lambda: None)
 
     def apply(self):
         """Add rows until the top exceeds H - 1; returns the number of rows added."""
@@ -44,7 +43,8 @@ class Replenishment:
                 st.push(tid)
             if self.events is not None:
                 self.events.append(("add", ids))
-            self.settle()
+            # each row settles before the next test of the top (R12), if falling is on
+            self.sim.settle(strict=False)
             added += 1
             self.rows += 1
         return added

@@ -1,13 +1,25 @@
-"""The exact geometry kernel.
+"""Geometry, behind one protocol.
 
-Everything exact in triclast is computed here, on plain Python integers:
-a coordinate is an integer numerator over a power of two ``2**S`` shared by
-the whole state (see :mod:`triclast.kernel.dyadic`).  Integers never round,
-so no epsilon and no rounding enters the kinematics, the splits or the
-areas.  This package imports nothing else of triclast, and nothing of
-Shapely or the R-tree: those are adapters that sit above it.
+A :class:`~triclast.state.State` holds one kernel (:mod:`.protocol`);
+every effect and measure asks it.  The modules here:
+
+- exact building blocks on plain integers at a shared ``2**S``:
+  :mod:`.dyadic` (numbers), :mod:`.triangle` (the shape, R1-R4),
+  :mod:`.sweep` (R6-R7), :mod:`.contact` (R15, R19), :mod:`.area` (R13);
+- :mod:`.protocol`, the interface a kernel implements;
+- :mod:`.exact`, the reference kernel (integers never round, so no epsilon
+  and no rounding enters the kinematics, the splits or the areas);
+- :mod:`.modes`, the accuracy modes (rational, float-eps, stepping) that
+  show what accuracy costs;
+- :mod:`.shapely_`, triangles as Shapely polygons.
+
+This package imports nothing of triclast above it (bar the error types),
+and the exact modules nothing of Shapely or the R-tree.
 """
 
-from triclast.kernel.sweep import D, L, R, DIRECTIONS, DIRECTION_NAMES, Overlap
+from triclast.kernel.exact import EXACT, ExactKernel
+from triclast.kernel.modes import MODES, make_kernel
+from triclast.kernel.protocol import Kernel
+from triclast.kernel.sweep import D, DIRECTION_NAMES, DIRECTIONS, L, R, Overlap
 
-__all__ = ["D", "L", "R", "DIRECTIONS", "DIRECTION_NAMES", "Overlap"]
+__all__ = ["Kernel", "ExactKernel", "EXACT", "MODES", "make_kernel", "D", "L", "R", "DIRECTIONS", "DIRECTION_NAMES", "Overlap"]

@@ -54,6 +54,8 @@ __all__ = [
     "sqdist",
     "sqdist_ratio",
     "within",
+    "in_contact",
+    "Tolerance",
     "margin",
     "support_test",
     "contact_kind",
@@ -158,16 +160,7 @@ def _eps(eps):
 
 def _bound(r1, r2, scale, eps):
     """(lhs, rhs) multipliers: a squared distance num/den is within when num*lhs <= den*rhs."""
-    p, q = _eps(eps)
-    rmax = max(r1, r2)
-    lhs = q * q
-    rhs = p * p << (2 * scale)
-    # d**2 = 2**-rmax: move the power of two to whichever side keeps integers
-    if rmax >= 0:
-        lhs <<= rmax
-    else:
-        rhs <<= -rmax
-    return lhs, rhs
+    return Tolerance(eps).bounds(max(r1, r2), scale)
 
 
 def within(c1, c2, ox, r1, r2, scale, eps=EPS):
@@ -205,11 +198,72 @@ def within(c1, c2, ox, r1, r2, scale, eps=EPS):
     True
     """
     lhs, rhs = _bound(r1, r2, scale, eps)
-    s = support_test(c1, c2, ox, lhs, rhs)
-    if s is not None:
-        return s
-    num, den = sqdist_ratio(c1, c2, ox)
-    return num * lhs <= den * rhs
+    return in_contact(c1, c2, ox, lhs, rhs)
+
+
+def in_contact(c1, c2, ox, lhs, rhs, s1=None, s2=None):
+    """The one exact pair test of R15, on precomputed bounds (see :func:`within` and :class:`Tolerance`).
+
+    The supports decide nearly every pair (:func:`support_test`); the exact
+    vertex-to-edge distance decides the rest: ``num * lhs <= den * rhs``.
+    *s1*, *s2* may pass precomputed supports (*s2* unshifted).
+
+    Examples
+    --------
+    >>> in_contact((1, 0, 1, 1, 0, 0), (0, 1, 0, 0, 1, 1), 0, 1, 0)    # a shared edge, zero tolerance
+    True
+    """
+    hit = support_test(c1, c2, ox, lhs, rhs, s1, s2)
+    if hit is None:
+        num, den = sqdist_ratio(c1, c2, ox)
+        hit = num * lhs <= den * rhs
+    return hit
+
+
+class Tolerance:
+    """R15's tolerance *eps* as exact integer bounds and box margins, cached by generation and scale.
+
+    Parameters
+    ----------
+    eps : Fraction, int or str
+        The relative tolerance (exact rational, >= 0).
+
+    Examples
+    --------
+    >>> tol = Tolerance()
+    >>> tol.bounds(0, 20) == _bound(0, 0, 20, EPS), tol.margin(0, 30)
+    (True, 1074)
+    """
+
+    __slots__ = ("eps", "_p2", "_q2", "_bounds", "_margins")
+
+    def __init__(self, eps=EPS):
+        p, q = _eps(eps)
+        self.eps = Fraction(p, q)
+        self._p2, self._q2 = p * p, q * q
+        self._bounds = {}
+        self._margins = {}
+
+    def bounds(self, rmax, scale):
+        """(lhs, rhs): a squared distance num/den (scaled units) is within when num * lhs <= den * rhs."""
+        key = (rmax, scale)
+        b = self._bounds.get(key)
+        if b is None:
+            lhs, rhs = self._q2, self._p2 << (2 * scale)
+            if rmax >= 0:
+                lhs <<= rmax
+            else:
+                rhs <<= -rmax
+            b = self._bounds[key] = (lhs, rhs)
+        return b
+
+    def margin(self, r, scale):
+        """:func:`margin` of a triangle of generation *r* at *scale*."""
+        key = (r, scale)
+        g = self._margins.get(key)
+        if g is None:
+            g = self._margins[key] = margin(r, scale, self.eps)
+        return g
 
 
 def margin(r, scale, eps=EPS):

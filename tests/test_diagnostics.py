@@ -1,6 +1,6 @@
 """Inspection and the step API: sweeps, blockers, contact points, contacts, by-hand steps (R4, R7-R11, R15).
 
-Each answer of :mod:`triclast.inspect` is checked against a second,
+Each answer of :mod:`triclast.diagnostics` is checked against a second,
 independent computation: brute force over every triangle and image with
 the exact predicates, the engine's own records, or the fracture effect's
 incremental contact graph.
@@ -11,9 +11,9 @@ from fractions import Fraction as F
 import pytest
 
 import triclast
-from triclast import inspect
+from triclast import diagnostics
 from triclast.effects import Falling, Removal
-from triclast.effects.fracture import Coordination
+from triclast.effects.coordination import Coordination
 from triclast.io import state_hash
 from triclast.kernel.contact import sqdist_ratio
 from triclast.kernel.sweep import DISPLACEMENT, overlaps
@@ -61,7 +61,7 @@ def test_r07_sweep_lists_exactly_the_obstacles_just_beyond_the_drop(loose):
     checked = 0
     for t in list(st)[::3]:
         for d in "DLR":
-            sw = inspect.sweep(st, t.id, d)
+            sw = diagnostics.sweep(st, t.id, d)
             k = 4 * 2 * st.one                      # work at scale + 3 bits: 2 for "a quarter", 1 for halves
             drop_units = sw.drop * k                # doubled-scale units times 4
             assert drop_units.denominator == 1
@@ -87,7 +87,7 @@ def test_r07_contact_points_lie_on_both_shapes_at_the_end_of_the_fall(loose):
     st = loose.state
     w = st.W
     for t in list(st)[:60]:
-        for sw in inspect.sweeps(st, t.id):
+        for sw in diagnostics.sweeps(st, t.id):
             assert sw.contacts, sw
             for bid, k, pts in sw.contacts:
                 assert 1 <= len(pts) <= 2
@@ -108,7 +108,7 @@ def test_r09_recorded_constraints_still_block(loose):
     stale = 0
     for t in st:
         assert t.cons is not None
-        sws = inspect.sweeps(st, t.id)
+        sws = diagnostics.sweeps(st, t.id)
         assert all(s.blocked for s in sws)
         for s, c in zip(sws, t.cons):
             assert c in s.blockers, (t.id, s, c)
@@ -120,7 +120,7 @@ def test_r10_dependents_are_the_triangles_that_recorded_it(loose):
     st = loose.state
     for t in list(st)[:80]:
         brute = tuple(sorted(b.id for b in st if b.cons is not None and t.id in b.cons))
-        assert inspect.dependents(st, t.id) == brute
+        assert diagnostics.dependents(st, t.id) == brute
 
 
 def test_neighbours_match_brute_force_distances(loose):
@@ -136,19 +136,20 @@ def test_neighbours_match_brute_force_distances(loose):
                 d2 = F(num, den * st.one * st.one)
                 if d2 <= lim * lim:
                     brute.append((b.id, ox // st.Wsc, d2))
-        got = [(n.id, n.image, n.sqdist) for n in inspect.neighbours(st, t.id, within=lim)]
+        got = [(n.id, n.image, n.sqdist) for n in diagnostics.neighbours(st, t.id, within=lim)]
         assert sorted(got) == sorted(brute)
 
 
 def test_r15_coordination_matches_the_fracture_effects_contact_graph(loose):
     st = loose.state
+    st.track_changes().add(0)              # as if a simulation's incremental cache had a change pending
     before = set(st.changed)
-    mine = inspect.coordination_numbers(st)
+    mine = diagnostics.coordination_numbers(st)
     assert st.changed == before            # a simulation's incremental cache is left alone
     theirs = Coordination(st, incremental=False).update()
     assert mine == theirs
-    assert all(inspect.coordination(st, tid) == c for tid, c in list(mine.items())[:50])
-    edges = inspect.contact_graph(st)
+    assert all(diagnostics.coordination(st, tid) == c for tid, c in list(mine.items())[:50])
+    edges = diagnostics.contact_graph(st)
     degree = {}
     for a, b, _, _ in {(a, b, 0, 0) for a, b, _, _ in edges}:
         degree[a] = degree.get(a, 0) + 1
@@ -164,22 +165,22 @@ def test_r15_contact_kinds_in_a_hand_made_scene():
         ((4, 0), (4, 1), (3, 0)), ((F(7, 2), F(1, 2)), (F(7, 2), 1), (3, F(1, 2))), ((3, 0), (3, 1), (2, 0)),
         ((4 + g, 1), (4 + g, 0), (5 + g, 1)), ((5 + g + h, 0), (5 + g + h, 1), (4 + g + h, 0)),
     ])
-    kinds = {t.id: [(c.id, c.kind) for c in inspect.contacts(st, t.id)] for t in st}
+    kinds = {t.id: [(c.id, c.kind) for c in diagnostics.contacts(st, t.id)] for t in st}
     assert kinds[0] == [(1, "edge-edge"), (2, "corner-corner")]
     assert kinds[4] == [(3, "edge-corner"), (5, "edge-corner")]   # P on 3's hypotenuse, R on 5's leg
     assert kinds[3] == [(4, "edge-corner"), (5, "corner-corner"), (6, "edge-edge")]
-    assert inspect.contacts(st, 6)[0].sqdist == g * g               # within eps: 2**-21 < 1e-6
+    assert diagnostics.contacts(st, 6)[0].sqdist == g * g               # within eps: 2**-21 < 1e-6
     assert kinds[7] == []                                           # h / sqrt(2) > 1e-6
     # a larger tolerance takes in the second gap (6, at h / sqrt(2)) and 3's corner (4, 0), g + h away
-    assert [c.id for c in inspect.contacts(st, 7, eps=F(1, 10**5))] == [3, 6]
+    assert [c.id for c in diagnostics.contacts(st, 7, eps=F(1, 10**5))] == [3, 6]
 
 
 def test_r15_tolerance_is_exact_at_its_boundary():
     # two unit triangles side by side at a horizontal gap of exactly eps = 2**-20
     gap = F(1, 2**20)
     st = triclast.hand_made(4, 2, [((1, 0), (1, 1), (0, 0)), ((1 + gap, 1), (1 + gap, 0), (2 + gap, 1))])
-    assert inspect.coordination(st, 0, eps=gap) == 1
-    assert inspect.coordination(st, 0, eps=gap - F(1, 2**40)) == 0
+    assert diagnostics.coordination(st, 0, eps=gap) == 1
+    assert diagnostics.coordination(st, 0, eps=gap - F(1, 2**40)) == 0
 
 
 def test_r11_fall_one_steps_reproduce_settle():
@@ -193,7 +194,7 @@ def test_r11_fall_one_steps_reproduce_settle():
         while (step := triclast.fall_one(b)) is not None:
             moved += len(step.moves)
             # R9 at the moment of resting: the floor, else the smallest id that blocks
-            assert step.constraints == tuple(s.blocker for s in inspect.sweeps(b, step.id))
+            assert step.constraints == tuple(s.blocker for s in diagnostics.sweeps(b, step.id))
         assert state_hash(a.state) == state_hash(b.state)
         assert a.stream.drawn == b.stream.drawn
     assert moved > 0
@@ -203,12 +204,12 @@ def test_r08_walk_by_hand_matches_the_engine():
     scene = [((3, 0), (3, 1), (2, 0)), ((2, 1), (2, 0), (3, 1)), ((2, 0), (2, 1), (1, 0)), ((1, 1), (1, 0), (2, 1)),
              ((3, 1), (3, 2), (2, 1)), (("7/4", 1), ("7/4", "3/2"), ("5/4", 1)), ((3, 3), (3, 4), (2, 3))]
     hand = triclast.new_simulation(triclast.hand_made(5, 5, scene), effects=["falling"])
-    assert inspect.sweep(hand, 6, "D").drop == 1
+    assert diagnostics.sweep(hand, 6, "D").drop == 1
     triclast.move_one(hand, 6, "D")
-    sw = inspect.sweep(hand, 6, "L")
+    sw = diagnostics.sweep(hand, 6, "L")
     assert (sw.drop, sw.blocker) == (F(1, 2), 5)
     triclast.move_one(hand, 6, "L")
-    assert all(s.blocked for s in inspect.sweeps(hand, 6))
+    assert all(s.blocked for s in diagnostics.sweeps(hand, 6))
     engine = triclast.new_simulation(triclast.hand_made(5, 5, scene), effects=["falling"], draws=[0.25, 0.75])
     engine.state.push(6)
     step = triclast.fall_one(engine)
@@ -239,9 +240,9 @@ def test_r04_r17_split_one_matches_a_fracture_pass():
 def test_inspect_refuses_unknown_ids_and_directions():
     st = triclast.solid(2, 1)
     with pytest.raises(KeyError, match="no triangle 9"):
-        inspect.triangle(st, 9)
+        diagnostics.triangle(st, 9)
     with pytest.raises(ValueError, match="direction"):
-        inspect.sweep(st, 0, "U")
+        diagnostics.sweep(st, 0, "U")
 
 
 def test_new_simulation_from_a_state_a_scene_file_and_a_dict(tmp_path):

@@ -1,4 +1,4 @@
-"""Invariant checks on a state, exact (used by tests, validation and --check)."""
+"""Invariants of a state, checked exactly: no overlapping interiors, everything resting (R7, R11)."""
 
 from __future__ import annotations
 

@@ -40,6 +40,7 @@ import math
 from dataclasses import dataclass
 
 from triclast import ensemble as ens
+from triclast.ensemble.run import csv_text
 from triclast.errors import SceneError
 from triclast.io import write_atomic
 
@@ -243,8 +244,8 @@ def write_tables(root, study):
     from pathlib import Path
 
     root = Path(root)
-    write_atomic(root / "calibration_runs.csv", ens._csv_text(RUN_COLUMNS, study.runs))
-    write_atomic(root / "calibration.csv", ens._csv_text(TABLE_COLUMNS, study.table))
+    write_atomic(root / "calibration_runs.csv", csv_text(RUN_COLUMNS, study.runs))
+    write_atomic(root / "calibration.csv", csv_text(TABLE_COLUMNS, study.table))
     return root / "calibration.csv"
 
 

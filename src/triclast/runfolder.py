@@ -28,11 +28,11 @@ def versions():
     import rtree
     import shapely
 
-    import triclast
+    from triclast.contract import CONTRACT_VERSION, VERSION
 
     return {
-        "triclast": triclast.__version__,
-        "contract": triclast.CONTRACT_VERSION,
+        "triclast": VERSION,
+        "contract": CONTRACT_VERSION,
         "python": platform.python_version(),
         "numpy": numpy.__version__,
         "shapely": shapely.__version__,

@@ -4,8 +4,8 @@ The solid array of R5, periodic in x *and* y; nothing moves, nothing falls.
 A triangle's coordination number C is the number of triangles that share a
 piece of edge of positive length with it (the array has no gaps, so
 C >= 3).  Passes and the stress ramp are those of R17-R18, run by the same
-helpers as the explicit model (:func:`~triclast.effects.fracture.decide`,
-:class:`~triclast.effects.fracture.Ramp`); a fractured triangle is replaced
+helpers as the explicit model (:func:`~triclast.effects.weibull.decide`,
+:class:`~triclast.effects.ramp.Ramp`); a fractured triangle is replaced
 in place by its two children (R4).  The voids are not in the geometry:
 the void ratio starts at e0 and drops at the end of every level by the
 work equation
@@ -37,7 +37,8 @@ import math
 from typing import NamedTuple
 
 from triclast.errors import SceneError
-from triclast.effects.fracture import Ramp, decide, validate_stops, validate_weibull
+from triclast.effects.ramp import Ramp, validate_stops
+from triclast.effects.weibull import decide, validate_weibull
 from triclast.kernel import dyadic
 from triclast.kernel.contact import shares_edge
 from triclast.kernel.triangle import scale_coords, split

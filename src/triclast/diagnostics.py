@@ -1,8 +1,8 @@
-"""Looking inside a state: one triangle, its neighbours, why it cannot fall, its contacts.
+"""Diagnostics: one triangle, its neighbours, why it cannot fall, its contacts.
 
 Everything here is exact and read-only: the answers are Fractions and
-ids, computed by the same kernel the engine uses
-(:meth:`triclast.effects.falling.Falling.maxfall` for falls,
+ids, computed by the engine itself (:meth:`triclast.effects.falling.Falling.sweep`
+for falls, :class:`triclast.effects.coordination.Coordination` and
 :mod:`triclast.kernel.contact` for the contacts of R15), and nothing in
 the state or the simulation changes when you ask.  Every function takes
 a :class:`~triclast.state.State` or a
@@ -25,11 +25,19 @@ triangle 1 can fall: D blocked by 0; L falls 1 to the floor; R blocked by 0
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from fractions import Fraction
 
-from triclast.kernel.contact import EPS, contact_kind, margin, sqdist_ratio, support_test
-from triclast.kernel.sweep import DIRECTION_NAMES, DISPLACEMENT, enter2
+import numpy as np
+
+from triclast import plot
+
+from triclast.effects.coordination import Coordination
+from triclast.effects.falling import Falling
+from triclast.errors import NoSuchTriangle, SceneError
+from triclast.kernel.contact import EPS, contact_kind, margin, sqdist_ratio
+from triclast.kernel.sweep import DIRECTION_NAMES, DISPLACEMENT
 from triclast.state import FLOOR
 
 __all__ = [
@@ -50,6 +58,10 @@ __all__ = [
     "contact_graph",
     "describe",
     "fmt_point",
+    "direction_index",
+    "triangle_of",
+    "draw_sweep",
+    "draw_contacts",
 ]
 
 
@@ -67,22 +79,26 @@ def _eps(obj, eps):
     return getattr(fr, "eps", EPS) if fr is not None else EPS
 
 
-def _direction(d):
+def direction_index(d):
+    """0, 1, 2 for "D", "L", "R" (or the number itself); SceneError for anything else.
+
+    >>> direction_index("l"), direction_index(2)
+    (1, 2)
+    """
     if isinstance(d, str):
-        try:
+        if d.upper() in DIRECTION_NAMES:
             return DIRECTION_NAMES.index(d.upper())
-        except ValueError:
-            raise ValueError(f"direction must be one of D, L, R (or 0, 1, 2), got {d!r}") from None
-    if d not in (0, 1, 2):
-        raise ValueError(f"direction must be one of D, L, R (or 0, 1, 2), got {d!r}")
-    return d
+    elif not isinstance(d, bool) and d in (0, 1, 2):
+        return d
+    raise SceneError(f"direction must be one of D, L, R (or 0, 1, 2), got {d!r}")
 
 
-def _tri(state, tid):
+def triangle_of(state, tid):
+    """``state[tid]``, or NoSuchTriangle naming the id."""
     try:
         return state[tid]
-    except KeyError:
-        raise KeyError(f"there is no triangle {tid} in this state") from None
+    except (KeyError, TypeError):
+        raise NoSuchTriangle(f"there is no triangle {tid!r} in this state") from None
 
 
 def _fq(v):
@@ -102,20 +118,6 @@ def fmt_point(p):
 
 def _who(b):
     return "the floor" if b == FLOOR else str(b)
-
-
-def _falling(state):
-    """A fresh Falling on *state*: a simulation's own one keeps a candidate cache we must not disturb."""
-    from triclast.effects.falling import Falling
-
-    class _Host:
-        pass
-
-    host = _Host()
-    host.state, host.stream, host.events = state, None, None
-    f = Falling()
-    f.attach(host)
-    return f
 
 
 def _pts(c, ox=0, oy=0):
@@ -219,7 +221,7 @@ def triangle(obj, tid):
     triangle 1: generation 0, leg 1, area 1/2, P=(0, 1) Q=(0, 0) R=(1, 1); constraints: D the floor, L the floor, R the floor; recorded by: 4, 5, 6, 7
     """
     st = _state(obj)
-    t = _tri(st, tid)
+    t = triangle_of(st, tid)
     cons = None if t.cons is None else dict(zip(DIRECTION_NAMES, t.cons))
     return TriangleInfo(t.id, t.r, t.leg, t.vertices(), t.area, cons, dependents(st, tid), tid in st.queued)
 
@@ -236,7 +238,7 @@ def constraints(obj, tid):
     >>> constraints(sim, 0) == {"D": FLOOR, "L": FLOOR, "R": FLOOR}, constraints(sim, 4)
     (True, {'D': 0, 'L': 1, 'R': 0})
     """
-    t = _tri(_state(obj), tid)
+    t = triangle_of(_state(obj), tid)
     return None if t.cons is None else dict(zip(DIRECTION_NAMES, t.cons))
 
 
@@ -253,7 +255,7 @@ def dependents(obj, tid):
     ((4, 6), ())
     """
     st = _state(obj)
-    _tri(st, tid)
+    triangle_of(st, tid)
     return tuple(sorted(st.dependents.get(tid, ())))
 
 
@@ -301,7 +303,7 @@ def neighbours(obj, tid, within=0):
     image shifted by W at (1, 0).
     """
     st = _state(obj)
-    t = _tri(st, tid)
+    t = triangle_of(st, tid)
     lim = Fraction(within)
     if lim < 0:
         raise ValueError(f"within must be >= 0, got {within!r}")
@@ -380,7 +382,7 @@ def sweep(obj, tid, direction):
     The drop and the recorded blocker are those of
     :meth:`~triclast.effects.falling.Falling.maxfall`; the other obstacles
     at the same drop and the contact points are found with the same exact
-    sweep (:func:`triclast.kernel.sweep.enter2`).
+    sweep (the state's kernel, :meth:`~triclast.effects.falling.Falling.sweep`).
 
     Parameters
     ----------
@@ -406,9 +408,11 @@ def sweep(obj, tid, direction):
     D: falls 2 to 0 (also 1) at (1, 1)-(2, 1)
     """
     st = _state(obj)
-    t = _tri(st, tid)
-    d = _direction(direction)
-    drop2, blocker = _falling(st).maxfall(t, d)
+    t = triangle_of(st, tid)
+    d = direction_index(direction)
+    # a fresh effect: a simulation's own one keeps a candidate cache we must not disturb
+    res = Falling.detached(st).sweep(t, d)
+    drop2 = res.drop2
     dx, dy = DISPLACEMENT[d]
     den = 2 * st.one
     # work at twice the scale: a diagonal drop may be half an odd number of units
@@ -417,20 +421,10 @@ def sweep(obj, tid, direction):
              moved[4] + dx * drop2, moved[5] + dy * drop2)
     mp = _pts(moved)
     found = []
-    s = t.s
-    if 2 * s[2] == drop2:
+    if res.floor:
         ys = sorted(p for p in mp if p[1] == 0)
         found.append((FLOOR, 0, _frac_pts((ys[0], ys[-1]) if len(ys) > 1 else ys, den)))
-    reach = (drop2 + 1) // 2 + 1
-    box = (s[0] - (reach if dx < 0 else 1), s[2] - reach, s[1] + (reach if dx > 0 else 1), s[3] + 1)
-    hits = []
-    for b, ox in st.neighbours(box):
-        if b is t:
-            continue
-        if enter2(t.s, b.s, ox, d) == drop2:
-            hits.append((b.id, ox))
-    hits.sort()
-    for bid, ox in hits:
+    for bid, ox in res.blockers:
         bp = _pts(tuple(2 * v for v in st[bid].c), 2 * ox)
         found.append((bid, ox // st.Wsc, _frac_pts(_touching_set(mp, bp), den)))
     ids = []
@@ -438,7 +432,7 @@ def sweep(obj, tid, direction):
         if b not in ids:
             ids.append(b)
     end = _frac_pts(mp, den)
-    return Sweep(t.id, DIRECTION_NAMES[d], Fraction(drop2, den), blocker, tuple(ids), end, tuple(found))
+    return Sweep(t.id, DIRECTION_NAMES[d], Fraction(drop2, den), res.blocker, tuple(ids), end, tuple(found))
 
 
 def sweeps(obj, tid):
@@ -468,7 +462,7 @@ def why_blocked(obj, tid):
     triangle 0 rests: it touches the floor
     """
     st = _state(obj)
-    t = _tri(st, tid)
+    t = triangle_of(st, tid)
     if t.on_floor():
         return f"triangle {tid} rests: it touches the floor"
     parts = []
@@ -536,7 +530,7 @@ def contacts(obj, tid, eps=None):
     [(1, 'edge-edge'), (2, 'corner-corner'), (3, 'edge-edge'), (4, 'corner-corner'), (6, 'corner-corner'), (8, 'corner-corner'), (9, 'corner-corner')]
     """
     st = _state(obj)
-    t = _tri(st, tid)
+    t = triangle_of(st, tid)
     e = _eps(obj, eps)
     out = []
     sc = st.scale
@@ -577,28 +571,8 @@ def coordination_numbers(obj, eps=None):
     [7, 9]
     """
     st = _state(obj)
-    e = _eps(obj, eps)
-    adj = {tid: set() for tid in st.tris}
-    sc = st.scale
-    for t in st:
-        for b, ox in _contact_candidates(st, t, e):
-            if b.id <= t.id:
-                continue
-            lo = max(t.r, b.r)
-            p, q = e.numerator, e.denominator
-            lhs, rhs = q * q, p * p << (2 * sc)
-            if lo >= 0:
-                lhs <<= lo
-            else:
-                rhs <<= -lo
-            hit = support_test(t.c, b.c, ox, lhs, rhs, t.s, b.s)
-            if hit is None:
-                num, den = sqdist_ratio(t.c, b.c, ox)
-                hit = num * lhs <= den * rhs
-            if hit:
-                adj[t.id].add(b.id)
-                adj[b.id].add(t.id)
-    return {tid: len(s) for tid, s in adj.items()}
+    # a fresh graph: the simulation's own incremental one is left alone
+    return Coordination(st, _eps(obj, eps), incremental=False).update()
 
 
 def contact_graph(obj, eps=None):
@@ -655,3 +629,207 @@ def describe(obj, tid, eps=None):
     body = ", ".join(f"{c.id}{'' if c.image == 0 else f'[{c.image:+d}W]'} {c.kind}" for c in cs) or "none"
     lines.append(f"  contacts (C = {n}): {body}")
     return "\n".join(lines)
+
+
+# ------------------------------------------------------------ pictures
+_DIR_COLOURS = ("tab:blue", "tab:orange", "tab:green")
+_KIND_COLOURS = {"edge-edge": "tab:blue", "edge-corner": "tab:orange", "corner-corner": "tab:green"}
+
+
+def _window_polys(state, x0, y0, x1, y1):
+    """[(Tri, float vertices)] of every triangle image meeting the window (any x, images included)."""
+    one = state.one
+    inv = 1.0 / one
+    box = (math.floor(x0 * one) - 1, math.floor(y0 * one) - 1, math.ceil(x1 * one) + 1, math.ceil(y1 * one) + 1)
+    out = []
+    for t, ox in state.neighbours(box):
+        c = t.c
+        xy = np.array([[c[0] + ox, c[1]], [c[2] + ox, c[3]], [c[4] + ox, c[5]]], dtype=float) * inv
+        out.append((t, xy))
+    return out
+
+
+def _frac_xy(points):
+    return np.array([[float(x), float(y)] for x, y in points])
+
+
+def _hull(points):
+    """Convex hull (counter-clockwise) of a few float points: the region a straight sweep covers."""
+    pts = sorted(set(map(tuple, points)))
+    if len(pts) <= 2:
+        return np.array(pts)
+
+    def half(seq):
+        h = []
+        for p in seq:
+            while len(h) >= 2 and (h[-1][0] - h[-2][0]) * (p[1] - h[-2][1]) - (h[-1][1] - h[-2][1]) * (p[0] - h[-2][0]) <= 0:
+                h.pop()
+            h.append(p)
+        return h
+
+    lo, hi = half(pts), half(reversed(pts))
+    return np.array(lo[:-1] + hi[:-1])
+
+
+def draw_sweep(state, tid, direction=None, ax=None, zoom=True, labels=True):
+    """One triangle's sweep in each direction (R7): the path, the end, every blocker, the contact points.
+
+    For each direction the swept region is shaded, the end position drawn
+    dashed, the triangles that end the fall are filled red (darker: the
+    one R9 records) and the common points at the end of the fall are
+    marked: a dot for a point contact, a thick stroke for a segment.
+
+    Parameters
+    ----------
+    state : State or Simulation
+    tid : int
+    direction : {"D", "L", "R"}, optional
+        One direction only; default all three.
+    zoom : bool
+        Frame the triangle's neighbourhood (the whole sample otherwise).
+    labels : bool
+        Write ids in the window.
+
+    Returns
+    -------
+    matplotlib Axes
+
+    Examples
+    --------
+    >>> import matplotlib; matplotlib.use("Agg")
+    >>> from triclast.scene import build_hand_made
+    >>> st = build_hand_made(4, 4, [((2, 0), (2, 1), (1, 0)), ((2, 1), (2, 2), (1, 1))])
+    >>> ax = draw_sweep(st, 1)
+    >>> [t.get_text() for t in ax.get_legend().get_texts()]
+    ['D: blocked by 0 at (2, 1)', 'L: falls 1 to the floor at (0, 0)-(1, 0)', 'R: blocked by 0 at (2, 1)']
+    """
+    from matplotlib.collections import PolyCollection
+    from matplotlib.patches import Polygon
+
+    
+    state = getattr(state, "state", state)
+    ax = plot.axes(ax)
+    t = state[tid]
+    found = sweeps(state, tid) if direction is None else (sweep(state, tid, direction),)
+    start = _frac_xy(t.vertices())
+    pts = [start] + [_frac_xy(s.end) for s in found]
+    allxy = np.vstack(pts)
+    if zoom:
+        g = max(0.5, t.leg)
+        x0, x1 = allxy[:, 0].min() - g, allxy[:, 0].max() + g
+        y0, y1 = max(0.0, allxy[:, 1].min() - g), allxy[:, 1].max() + g
+    else:
+        x0, x1, y0, y1 = 0.0, float(state.W), 0.0, max(state.H, state.top() / state.one)
+    win = _window_polys(state, x0, y0, x1, y1)
+    ax.add_collection(PolyCollection([xy for b, xy in win if b is not t] or np.zeros((0, 3, 2)),
+                                     facecolors="0.85", edgecolors="0.3", linewidths=0.5))
+    w = state.W
+    for s in found:
+        d = "DLR".index(s.direction)
+        col = _DIR_COLOURS[d]
+        end = _frac_xy(s.end)
+        for bid, k, _ in s.contacts:
+            if bid == FLOOR:
+                continue
+            b = state[bid]
+            bxy = _frac_xy(b.vertices()) + [k * w, 0.0]
+            strong = bid == s.blocker
+            ax.add_patch(Polygon(bxy, closed=True, fc="tab:red", alpha=0.75 if strong else 0.35, ec="k", lw=0.8))
+        if s.drop:
+            ax.add_patch(Polygon(_hull(np.vstack([start, end])), closed=True, fc=col, alpha=0.12, ec="none"))
+        ax.add_patch(Polygon(end, closed=True, fc="none", ec=col, lw=1.4, ls="--", label=str(s)))
+        for _, _, cp in s.contacts:
+            xy = _frac_xy(cp)
+            if len(xy) == 1:
+                ax.plot(xy[:, 0], xy[:, 1], "o", ms=7, mfc=col, mec="k", zorder=5)
+            elif len(xy) == 2:
+                ax.plot(xy[:, 0], xy[:, 1], "-", lw=4, color=col, solid_capstyle="round", zorder=5)
+    ax.add_patch(Polygon(start, closed=True, fc="gold", ec="k", lw=1.2, zorder=4))
+    if labels:
+        for b, xy in win:
+            cx, cy = xy.mean(axis=0)
+            if x0 <= cx <= x1 and y0 <= cy <= y1:
+                ax.text(cx, cy, str(b.id), ha="center", va="center", fontsize=8, zorder=6,
+                        fontweight="bold" if b is t else "normal")
+    if y0 <= 0:
+        ax.axhline(0, color="sienna", lw=2.5)
+    ax.set_xlim(x0, x1)
+    ax.set_ylim(y0 - (0.05 if y0 <= 0 else 0), y1)
+    ax.set_aspect("equal")
+    ax.legend(fontsize=7, loc="upper right")
+    import textwrap
+
+    title = why_blocked(state, tid) if direction is None else f"triangle {tid}, {found[0].direction}"
+    ax.set_title("\n".join(textwrap.wrap(title, 60)), fontsize=8)
+    return ax
+
+
+def draw_contacts(state, ax=None, eps=None, show_sample=True, labels=False):
+    """The contacts of R15 as a graph: a node per triangle, an edge per contact, coloured by kind.
+
+    Nodes sit at the centroids and are shaded by the coordination number
+    C; an edge through the wrap-around is drawn on both sides of the seam.
+
+    Parameters
+    ----------
+    state : State or Simulation
+    eps : Fraction, optional
+        The tolerance (default the simulation's, or 1/10**6).
+    show_sample : bool
+        Draw the triangles faintly underneath.
+    labels : bool
+        Write C next to each node.
+
+    Returns
+    -------
+    matplotlib Axes
+
+    Examples
+    --------
+    >>> import matplotlib; matplotlib.use("Agg")
+    >>> from triclast.state import State
+    >>> ax = draw_contacts(State.solid(2, 1))
+    >>> [t.get_text() for t in ax.get_legend().get_texts()]
+    ['edge-edge (4)', 'corner-corner (4)']
+    """
+    from matplotlib.collections import LineCollection
+
+    
+    obj = state
+    state = getattr(state, "state", state)
+    ax = plot.axes(ax)
+    if show_sample:
+        plot.draw_sample(state, ax=ax, color_by=None, edgecolor="0.6", linewidth=0.3, frame=False)
+        for coll in ax.collections:
+            coll.set_alpha(0.35)
+    w = state.W
+    inv = 1.0 / state.one
+    cen = {t.id: np.array([(t.c[0] + t.c[2] + t.c[4]) / 3 * inv, (t.c[1] + t.c[3] + t.c[5]) / 3 * inv]) for t in state}
+    graph = contact_graph(obj, eps)
+    for kind in ("edge-edge", "edge-corner", "corner-corner"):
+        segs = []
+        for a, b, k, kd in graph:
+            if kd != kind:
+                continue
+            pa, pb = cen[a], cen[b] + [k * w, 0.0]
+            for shift in (-w, 0, w):
+                segs.append([pa + [shift, 0.0], pb + [shift, 0.0]])
+        n = sum(1 for *_, kd in graph if kd == kind)
+        if n:
+            ax.add_collection(LineCollection(segs, colors=_KIND_COLOURS[kind], linewidths=1.2, label=f"{kind} ({n})"))
+    cs = coordination_numbers(obj, eps)
+    xy = np.array([cen[i] for i in cs]) if cs else np.zeros((0, 2))
+    vals = np.array([cs[i] for i in cs], dtype=float)
+    xy_in = xy.copy()
+    if len(xy_in):
+        xy_in[:, 0] %= w
+    sc = ax.scatter(xy_in[:, 0], xy_in[:, 1], c=vals, cmap="plasma", s=14, zorder=3, edgecolors="k", linewidths=0.3)
+    if labels:
+        for (x, y), c in zip(xy_in, vals):
+            ax.text(x, y, f" {int(c)}", fontsize=6, va="bottom")
+    ax.figure.colorbar(sc, ax=ax, label="coordination number C", shrink=0.6)
+    ax.set_xlim(0, w)
+    ax.set_ylim(0, max(state.H, state.top() * inv))
+    ax.set_aspect("equal")
+    ax.legend(fontsize=7, loc="upper right")
+    return ax

@@ -1,22 +1,10 @@
-"""Pluggable geometry kernels: what accuracy costs (the accuracy modes).
+"""The accuracy modes: kernels that show what accuracy costs.
 
-One engine (:class:`triclast.effects.falling.Falling`) runs every mode; a
-*kernel* is the arithmetic it plugs in.  A kernel answers four questions:
-
-``enter2(a, b, ox, d)``
-    the doubled drop at which triangle *a* (supports, see
-    :mod:`triclast.kernel.sweep`), moving in direction *d*, first meets
-    *b* shifted by *ox* in x; None when it never does; raises
-    :class:`~triclast.kernel.sweep.Overlap` when they overlap already;
-``halve(state, drop2)``
-    the drop itself, in the state's coordinates (the exact kernel refines
-    the state's scale when the doubled drop is odd);
-``split(c, state)``
-    the children (A, B) of R4, unnormalised;
-``number(n, scale)`` / ``fraction(v)``
-    from the exact dyadic ``n / 2**scale`` into the kernel's numbers and
-    back, exactly (every float64 is a dyadic rational, so ``fraction`` of
-    a float is exact too).
+Each is a :class:`~triclast.kernel.protocol.Kernel` that holds its own
+numbers in the state (scale 0), run by the same engine as the reference
+(:mod:`triclast.kernel.exact`): the rule, the candidates, the constraints,
+the unstable list and the random stream are shared; only the arithmetic
+of sweeps, moves, splits and contacts differs.
 
 The modes
 ---------
@@ -65,16 +53,14 @@ from __future__ import annotations
 import math
 from fractions import Fraction
 
-from triclast.kernel.sweep import DISPLACEMENT, Overlap, enter2 as _exact_enter2
-from triclast.kernel.triangle import split as _exact_split
+from triclast.kernel.exact import EXACT
+from triclast.kernel.protocol import Kernel
+from triclast.kernel.sweep import DISPLACEMENT, Overlap
 
 __all__ = [
-    "Kernel",
-    "ExactKernel",
     "RationalKernel",
     "FloatEpsKernel",
     "SteppingKernel",
-    "EXACT",
     "MODES",
     "make_kernel",
     "sqdist",
@@ -136,102 +122,6 @@ def sqdist(c1, c2, ox=0):
     return best
 
 
-class Kernel:
-    """The interface of a geometry kernel (see the module docstring).
-
-    Attributes
-    ----------
-    name : str
-        The mode (one of :data:`MODES`).
-    exact : bool
-        True when the kernel's answers are the contract's (no rounding).
-    native : bool
-        True when the kernel runs on a plain :class:`~triclast.state.State`
-        (integers at a scale); False when it needs a state holding its
-        own numbers (:class:`triclast.accuracy.ModeState`).
-    """
-
-    name = "?"
-    exact = False
-    native = False
-    #: the kernel's number type, applied to coordinates entering a state (ints of a fresh row)
-    coerce = None
-
-    @property
-    def label(self):
-        """A short text naming the mode and its setting, e.g. ``float-eps eps=1e-06``."""
-        return self.name
-
-    @property
-    def setting(self):
-        """The mode's parameter as a dict (empty when it has none)."""
-        return {}
-
-    def __repr__(self):
-        return f"<{type(self).__name__} {self.label}>"
-
-    def number(self, n, scale):
-        raise NotImplementedError
-
-    def fraction(self, v):
-        """The exact value of a kernel number (a Fraction)."""
-        return Fraction(v)
-
-    def enter2(self, a, b, ox, d):
-        raise NotImplementedError
-
-    def halve(self, state, drop2):
-        raise NotImplementedError
-
-    def split(self, c, state):
-        raise NotImplementedError
-
-    def contact(self, c1, c2, ox, r1, r2, eps):
-        """True when two triangles are in contact by R15 (distance <= eps * min(d1, d2)), in this kernel's arithmetic."""
-        raise NotImplementedError
-
-
-class ExactKernel(Kernel):
-    """Integers over the state's shared power of two (the reference engine).
-
-    ``enter2`` is :func:`triclast.kernel.sweep.enter2` itself, so plugging
-    this kernel in costs the engine nothing.
-    """
-
-    name = "exact"
-    exact = True
-    native = True
-    enter2 = staticmethod(_exact_enter2)
-
-    @staticmethod
-    def halve(state, drop2):
-        # an odd doubled drop is half a unit of the current scale: one more bit
-        if drop2 & 1:
-            state.rescale(1)
-            return drop2
-        return drop2 >> 1
-
-    @staticmethod
-    def split(c, state):
-        kids = _exact_split(c, state.scale)
-        if kids is None:
-            state.rescale(1)
-            kids = _exact_split(tuple(v << 1 for v in c), state.scale)
-        return kids
-
-    def number(self, n, scale):
-        if scale:
-            raise ValueError("the exact kernel keeps integers at the state's scale")
-        return n
-
-    def fraction(self, v):
-        return Fraction(v)
-
-
-#: the default kernel (stateless: one instance serves every engine)
-EXACT = ExactKernel()
-
-
 def _midpoint_split(c, half):
     px, py, qx, qy, rx, ry = c
     mx, my = (qx + rx) * half, (qy + ry) * half
@@ -250,7 +140,6 @@ class RationalKernel(Kernel):
 
     name = "rational"
     exact = True
-    coerce = Fraction
     _half = Fraction(1, 2)
 
     def number(self, n, scale):
@@ -282,11 +171,18 @@ class RationalKernel(Kernel):
             raise Overlap()
         return 2 * lo
 
+    def coerce(self, c):
+        return tuple(Fraction(v) for v in c)
+
     def halve(self, state, drop2):
         return drop2 * self._half
 
-    def split(self, c, state):
+    def split(self, state, c):
         return _midpoint_split(c, self._half)
+
+    def reach(self, state, r, eps):
+        # the box is only a candidate filter: grow it generously (the test itself is exact)
+        return 2 * float(eps) * 2.0 ** (-r / 2) + 1e-9
 
     def contact(self, c1, c2, ox, r1, r2, eps):
         # squared distance <= eps**2 * min(d)**2 with d**2 = 2**-r, all exact
@@ -296,7 +192,8 @@ class RationalKernel(Kernel):
 
 
 class _FloatKernel(Kernel):
-    coerce = float
+    def coerce(self, c):
+        return tuple(float(v) for v in c)
 
     def number(self, n, scale):
         v = n / (1 << scale) if scale >= 0 else float(n << -scale)
@@ -307,11 +204,15 @@ class _FloatKernel(Kernel):
     def halve(self, state, drop2):
         return drop2 * 0.5
 
-    def split(self, c, state):
+    def split(self, state, c):
         return _midpoint_split(c, 0.5)
 
     #: added to the tolerance of R15 in the contact test
     contact_eps = 0.0
+
+    def reach(self, state, r, eps):
+        # the box is only a candidate filter: grow it generously
+        return 2 * (float(eps) * 2.0 ** (-r / 2) + self.contact_eps) + 1e-9
 
     def contact(self, c1, c2, ox, r1, r2, eps):
         tol = float(eps) * 2.0 ** (-max(r1, r2) / 2) + self.contact_eps

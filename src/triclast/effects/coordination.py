@@ -1,0 +1,136 @@
+"""The contact graph of R15, kept up to date incrementally, through the state's kernel."""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+from triclast.kernel.contact import EPS
+
+__all__ = ["Coordination"]
+
+
+class Coordination:
+    """The contact graph of R15 over a state, kept up to date incrementally.
+
+    A pair is in contact when its distance is at most ``eps * min(d1,
+    d2)`` over every wrap-around image; the floor is no triangle.  Every
+    pair is decided by the state's kernel
+    (:meth:`~triclast.kernel.protocol.Kernel.touching`; for the exact
+    kernel the integer test :func:`triclast.kernel.contact.in_contact`),
+    among the candidates the R-tree proposes for the box grown by the
+    kernel's :meth:`~triclast.kernel.protocol.Kernel.reach`.
+
+    Only triangles listed in ``state.changed`` (added, removed or moved
+    since the last :meth:`update`) are tested again: their old links are
+    dropped and their new ones found, from both ends.
+
+    Parameters
+    ----------
+    state : State
+    eps : Fraction
+        The relative tolerance (exact).
+    incremental : bool
+        False recomputes every triangle at every update (for checks and
+        benchmarks).
+
+    Attributes
+    ----------
+    adj : dict id -> set of ids
+        The neighbours in contact.
+    computed, saved : int
+        Triangles whose contacts were computed, and those whose cached
+        coordination number was reused, summed over the updates.
+
+    Examples
+    --------
+    In the solid array corners count too: the lower half of the first
+    square touches 2 triangles along its edges (the floor is none) and 5
+    more at its corners.
+
+    >>> from triclast.state import State
+
+    >>> st = State.solid(3, 2)
+    >>> co = Coordination(st)
+    >>> c = co.update(); c[0], c[1]
+    (7, 9)
+    >>> st.remove(1) and None           # only triangle 1 changed: one removal
+    >>> c = co.update(); c[0], co.computed, co.saved
+    (6, 12, 11)
+    """
+
+    def __init__(self, state, eps=EPS, incremental=True):
+        self.state = state
+        self.eps = Fraction(eps)
+        self.incremental = incremental
+        self.adj = None
+        self.computed = 0
+        self.saved = 0
+        self.updates = 0
+        if incremental:
+            state.track_changes()
+
+    def invalidate(self):
+        """Forget everything: the next update recomputes every triangle."""
+        self.adj = None
+
+    def numbers(self):
+        """{id: C} from the current graph (call :meth:`update` first)."""
+        return {tid: len(s) for tid, s in self.adj.items()}
+
+    def update(self):
+        """Bring the graph up to date with the state; returns {id: C}."""
+        st = self.state
+        tris = st.tris
+        if not self.incremental:
+            # a graph of its own: the state's change record belongs to the incremental consumer
+            adj = self.adj = {tid: set() for tid in tris}
+            todo = list(tris)
+        elif self.adj is None:
+            adj = self.adj = {tid: set() for tid in tris}
+            todo = list(tris)
+            st.track_changes().clear()
+        else:
+            changed = st.changed
+            adj = self.adj
+            for tid in changed:
+                old = adj.pop(tid, None)
+                if old:
+                    for nb in old:
+                        s = adj.get(nb)
+                        if s is not None:
+                            s.discard(tid)
+            todo = sorted(tid for tid in changed if tid in tris)
+            for tid in todo:
+                adj[tid] = set()
+            changed.clear()
+            if len(adj) != len(tris):
+                # something changed the state without telling state.changed
+                self.adj = None
+                return self.update()
+        self._compute(todo)
+        self.updates += 1
+        self.computed += len(todo)
+        self.saved += len(tris) - len(todo)
+        return {tid: len(s) for tid, s in adj.items()}
+
+    def _compute(self, todo):
+        st = self.state
+        kernel = st.kernel
+        eps = self.eps
+        reach = kernel.reach
+        touching = kernel.touching
+        adj = self.adj
+        neighbours = st.neighbours
+        done = set()
+        for tid in todo:
+            t = st.tris[tid]
+            s = t.s
+            g = reach(st, t.r, eps)
+            # a pair between two recomputed triangles was decided from the first of them
+            pairs = [(b, ox) for b, ox in neighbours((s[0] - g, s[2] - g, s[1] + g, s[3] + g))
+                     if b is not t and b.id not in done]
+            mine = adj[tid]
+            for bid in touching(st, t, pairs, eps):
+                mine.add(bid)
+                adj[bid].add(tid)
+            done.add(tid)

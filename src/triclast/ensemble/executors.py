@@ -1,0 +1,157 @@
+"""Where an ensemble's tasks run: this process, local processes, or a Dask cluster."""
+
+from __future__ import annotations
+
+import os
+import time
+
+from triclast.errors import SceneError
+
+__all__ = ["SerialExecutor", "LocalExecutor", "DaskExecutor", "make_executor", "default_jobs"]
+
+
+def default_jobs():
+    """The cores this process may use."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover - not Linux
+        return os.cpu_count() or 1
+
+
+class SerialExecutor:
+    """Run the tasks one after the other in this process (``--jobs 1``)."""
+
+    workers = 1
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        return False
+
+    def run(self, fn, tasks):
+        """Yield (task, row) as each finishes, or (task, exception) when the machinery failed."""
+        for t in tasks:
+            yield t, fn(t)
+
+
+class LocalExecutor:
+    """Local processes (``concurrent.futures.ProcessPoolExecutor``), ``jobs`` at a time.
+
+    Workers are forked from a clean server process that already imported
+    triclast (the ``forkserver`` start method on POSIX), so they start fast
+    and never inherit this process's threads (the progress bar has one).
+    """
+
+    def __init__(self, jobs=None):
+        self.workers = jobs or default_jobs()
+        self.pool = None
+
+    def __enter__(self):
+        import multiprocessing
+        from concurrent.futures import ProcessPoolExecutor
+
+        methods = multiprocessing.get_all_start_methods()
+        ctx = multiprocessing.get_context("forkserver" if "forkserver" in methods else "spawn")
+        if ctx.get_start_method() == "forkserver":
+            # imported once in the server instead of once per worker
+            ctx.set_forkserver_preload(["triclast.ensemble", "triclast.effects", "triclast.measures", "matplotlib"])
+        self.pool = ProcessPoolExecutor(max_workers=self.workers, mp_context=ctx)
+        return self
+
+    def __exit__(self, etype, exc, tb):
+        if etype is None:
+            self.pool.shutdown(wait=True)
+            return False
+        # Ctrl-C, SIGTERM or an error: stop now, not after the queued tasks; the folders
+        # of the tasks cut short say "running" and are rerun by the next call.  The pool
+        # cancels its queued futures itself (cancelling them here races its manager
+        # thread, which then fails on a cancelled future: CPython's InvalidStateError),
+        # and only then are the running workers terminated.
+        processes = list((getattr(self.pool, "_processes", None) or {}).values())
+        self.pool.shutdown(wait=False, cancel_futures=True)
+        for p in processes:
+            p.terminate()
+        for p in processes:
+            p.join(timeout=10)
+        return False
+
+    def run(self, fn, tasks):
+        from concurrent.futures import as_completed
+
+        futures = {self.pool.submit(fn, t): t for t in tasks}
+        for fut in as_completed(futures):
+            t = futures[fut]
+            try:
+                yield t, fut.result()
+            except Exception as exc:  # a worker died (BrokenProcessPool) or could not unpickle
+                yield t, exc
+
+
+class DaskExecutor:
+    """``dask.distributed``: a scheduler at *address*, or ``"local"`` / ``"local:N"`` for a LocalCluster.
+
+    The workers must import the same triclast and see the output folder at
+    the same path (a shared file system), since each task writes its own
+    result folder.
+    """
+
+    def __init__(self, address, jobs=None):
+        self.address = address
+        self.jobs = jobs
+        self.client = None
+        self.cluster = None
+        self.workers = None
+
+    def __enter__(self):
+        try:
+            from dask.distributed import Client, LocalCluster
+        except ImportError:
+            raise SceneError("--scheduler needs dask.distributed: pip install 'triclast[dask]'") from None
+        addr = str(self.address)
+        if addr == "local" or addr.startswith("local:"):
+            import logging
+
+            n = int(addr.split(":", 1)[1]) if ":" in addr else (self.jobs or default_jobs())
+            self.cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                                        dashboard_address=None, silence_logs=logging.ERROR)
+            self.client = Client(self.cluster)
+        else:
+            try:
+                self.client = Client(addr, timeout="20s")
+            except (OSError, TimeoutError) as exc:
+                raise SceneError(f"cannot reach the Dask scheduler at {addr}: {exc}") from None
+        info = self.client.scheduler_info()
+        self.workers = max(1, sum(w.get("nthreads", 1) for w in info.get("workers", {}).values()))
+        return self
+
+    def __exit__(self, *exc):
+        self.client.close()
+        if self.cluster is not None:
+            self.cluster.close()
+        return False
+
+    def run(self, fn, tasks):
+        from dask.distributed import as_completed
+
+        futures = {}
+        for t in tasks:
+            futures[self.client.submit(fn, t, pure=False, key=f"triclast-{t.name}-{t.key[:12]}-{time.time_ns()}")] = t
+        for fut in as_completed(list(futures)):
+            t = futures[fut]
+            try:
+                yield t, fut.result()
+            except Exception as exc:  # KilledWorker, lost scheduler, ...
+                yield t, exc
+            finally:
+                fut.release()
+
+
+def make_executor(jobs=None, scheduler=None):
+    """Dask when *scheduler* is given, else local processes (serial for one job)."""
+    if jobs is not None and (isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1):
+        raise SceneError(f"--jobs must be a positive integer, got {jobs!r}")
+    if scheduler:
+        return DaskExecutor(scheduler, jobs)
+    jobs = jobs or default_jobs()
+    return SerialExecutor() if jobs == 1 else LocalExecutor(jobs)

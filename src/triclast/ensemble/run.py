@@ -1,0 +1,432 @@
+"""Running an ensemble: one task into its folder, many with an executor, the combined table."""
+
+from __future__ import annotations
+
+import csv
+import functools
+import io
+import json
+import math
+import sys
+import time
+import traceback
+from dataclasses import dataclass
+from fractions import Fraction
+from pathlib import Path
+
+from triclast.ensemble.executors import make_executor
+from triclast.errors import SceneError
+from triclast.io import save_state, state_hash, write_atomic, write_json
+from triclast.runfolder import RunFolder, read_status
+
+__all__ = [
+    "COLUMNS",
+    "run_task",
+    "run_ensemble",
+    "EnsembleResult",
+    "completed_row",
+    "table_columns",
+    "read_table",
+    "read_task_csv",
+    "band",
+    "csv_text",
+]
+
+#: the measures of a task's row, in table order (parameter columns come after ``seed``)
+COLUMNS = (
+    "task",
+    "seed",
+    "status",
+    "iterations",
+    "triangles_initial",
+    "void_ratio_initial",
+    "triangles",
+    "passes",
+    "levels",
+    "stress",
+    "stop",
+    "void_ratio",
+    "fractal_dimension",
+    "generations",
+    "sha256",
+    "seconds",
+    "error",
+)
+
+
+def _f(v):
+    """A number for a table: exact Fractions as floats, None stays None."""
+    if v is None:
+        return None
+    if isinstance(v, Fraction):
+        return float(v)
+    return v
+
+
+def _frac_text(v):
+    return None if v is None else f"{v.numerator}/{v.denominator}"
+
+
+def csv_text(header, rows):
+    """CSV text of dict rows under *header* (None as an empty cell, floats that round-trip)."""
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(header)
+    for r in rows:
+        w.writerow(["" if r.get(h) is None else _cell(r.get(h)) for h in header])
+    return buf.getvalue()
+
+
+def _cell(v):
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, float):
+        return repr(v)
+    if isinstance(v, Fraction):
+        return repr(float(v))
+    return str(v)
+
+
+def _compute(task):
+    """Run the task's scene; returns (state, stream, summary dict, curve rows, history rows)."""
+    from triclast import measures
+
+    scene = task.scene()
+    t0 = time.perf_counter()
+    sim = scene.build_simulation()
+    sim.initialise(scene.iterations)
+    st = sim.state
+    sub = measures.subsample(st, *scene.subsample)
+    e0 = measures.void_ratio(st, sub)
+    row = {
+        "iterations": sim.iteration,
+        "triangles_initial": len(st),
+        "void_ratio_initial": e0,
+    }
+    curve, history = [], []
+    fr = None
+    if scene.fracture:
+        fr = sim.effect("fracture")
+        row["stop"] = sim.compress()
+        history = [dict(h) for h in fr.history]
+        curve = [dict(p) for p in fr.curve]
+        row["passes"] = fr.passes
+        row["levels"] = fr.level
+        row["stress"] = history[-1]["stress"] if history else None
+    e = measures.void_ratio(st, sub)
+    rows = measures.grading(st, sub)
+    grades = [{"generation": g.generation, "size": g.size, "count": g.count_sample, "count_subsample": g.count,
+               "percent_finer": g.percent_finer} for g in rows]
+    row.update({
+        "triangles": len(st),
+        "void_ratio": e,
+        "fractal_dimension": measures.fractal_dimension(rows)[0],
+        "generations": max((t.r for t in st), default=None),
+        "sha256": state_hash(st),
+    })
+    row["seconds"] = round(time.perf_counter() - t0, 3)
+    return sim, row, curve, history, grades
+
+
+def _row_base(task):
+    row = {"task": task.name, "seed": task.seed}
+    for k, v in task.params:
+        row[_param_column(k)] = v
+    return row
+
+
+def _param_column(key):
+    return f"param_{key}" if key in COLUMNS else key
+
+
+def run_task(task, root):
+    """Run one task into ``root/tasks/<name>/`` and return its summary row (a dict).
+
+    Never raises for a failure of the task itself: the row then has
+    ``status = "failed"`` and ``error`` (the folder's run.json says the
+    same).  Only an interrupt (Ctrl-C) propagates.
+    """
+    folder = Path(root) / "tasks" / task.name
+    row = _row_base(task)
+    try:
+        with RunFolder(folder, force=True, command="ensemble task", info={"task": task.name, "key": task.key}) as rf:
+            write_atomic(rf.file("scene.json"), json.dumps(json.loads(task.scene_dict), indent=1) + "\n")
+            sim, meas, curve, history, grades = _compute(task)
+            row.update(meas)
+            row["status"] = "complete"
+            save_state(rf.file("state.json"), sim.state, sim.stream)
+            write_atomic(rf.file("curve.csv"), csv_text(
+                ["level", "pass", "stress", "void_ratio", "triangles", "fractures", "passes"], curve))
+            write_atomic(rf.file("history.csv"), csv_text(
+                ["pass", "level", "stress", "n", "fractures", "triangles", "level_complete"], history))
+            write_atomic(rf.file("grading.csv"), csv_text(
+                ["generation", "size", "count", "count_subsample", "percent_finer"], grades))
+            write_json(rf.file("curves.json"), _curves_json(row, curve, history, grades))
+            exact = dict(row)
+            exact["void_ratio_initial"] = _frac_text(row["void_ratio_initial"])
+            exact["void_ratio"] = _frac_text(row["void_ratio"])
+            write_json(rf.file("summary.json"), {"key": task.key, "row": _json_row(row), "exact": _json_row(exact)})
+    except Exception as exc:  # a failed task is a row, not the end of the ensemble
+        row["status"] = "failed"
+        row["error"] = f"{type(exc).__name__}: {exc}"
+        row["traceback"] = traceback.format_exc()
+    return _json_row(row)
+
+
+def _curves_json(row, curve, history, grades):
+    """The curves in the layout of a golden set's curves.json, for ``triclast check --ensemble``."""
+    pts = []
+    for p in curve:
+        q = {k: v for k, v in p.items() if k != "by_generation"}
+        q["void_ratio"] = _frac_text(p.get("void_ratio")) if isinstance(p.get("void_ratio"), Fraction) else None
+        q["by_generation"] = {str(r): n for r, n in p.get("by_generation", {}).items()}
+        pts.append(q)
+    return {
+        "initialisation": [{"iteration": row["iterations"], "triangles": row["triangles_initial"],
+                            "void_ratio": _frac_text(row["void_ratio_initial"])}],
+        "passes": history,
+        "compression": pts,
+        "grading": {str(g["generation"]): g["count"] for g in grades if g["count"]},
+    }
+
+
+def _json_row(row):
+    out = {}
+    for k, v in row.items():
+        if isinstance(v, Fraction):
+            v = float(v)
+        if isinstance(v, float) and not math.isfinite(v):
+            v = None
+        out[k] = v
+    return out
+
+
+def completed_row(task, root):
+    """The row of a task whose folder is complete and holds this very task; else None."""
+    folder = Path(root) / "tasks" / task.name
+    if read_status(folder) != "complete":
+        return None
+    try:
+        summary = json.loads((folder / "summary.json").read_text())
+    except (OSError, ValueError):
+        return None
+    if summary.get("key") != task.key:
+        raise SceneError(
+            f"{folder} holds a different task (another scene or parameters); use another --out, or --force to rerun it"
+        )
+    return summary["row"]
+
+
+# ----------------------------------------------------------------- progress
+class _Progress:
+    """One bar for the ensemble: done, failed, running (on a terminal only)."""
+
+    def __init__(self, total, workers, skipped, enabled=True, desc="ensemble"):
+        self.total, self.workers = total, workers
+        self.done = skipped
+        self.failed = 0
+        self.bar = None
+        if enabled and sys.stderr.isatty():
+            from tqdm import tqdm
+
+            self.bar = tqdm(total=total, initial=skipped, desc=desc, unit="task", dynamic_ncols=True)
+            self._post()
+
+    def _post(self):
+        running = min(self.workers, self.total - self.done - self.failed)
+        self.bar.set_postfix_str(f"done {self.done}, failed {self.failed}, running {running}", refresh=False)
+
+    def update(self, ok, message=None):
+        if ok:
+            self.done += 1
+        else:
+            self.failed += 1
+        if self.bar is not None:
+            self._post()
+            self.bar.update(1)
+            if message:
+                self.bar.write(message, file=sys.stderr)
+        elif message:
+            print(message, file=sys.stderr)
+
+    def close(self):
+        if self.bar is not None:
+            self.bar.close()
+
+
+# --------------------------------------------------------------- ensemble
+@dataclass
+class EnsembleResult:
+    """What an ensemble run produced.
+
+    Attributes
+    ----------
+    rows : list of dict
+        One per task, in grid order.
+    ran, skipped : int
+        Tasks computed now, and tasks found complete and not rerun.
+    failed : list of (task name, error)
+    table : Path
+        The combined CSV table.
+    """
+
+    rows: list
+    ran: int
+    skipped: int
+    failed: list
+    table: Path
+    seconds: float = 0.0
+
+
+def table_columns(tasks):
+    cols = ["task", "seed"] + [_param_column(k) for k, _ in (tasks[0].params if tasks else ())]
+    return cols + [c for c in COLUMNS if c not in ("task", "seed")]
+
+
+def run_ensemble(tasks, out, executor=None, *, force=False, progress=True, fn=None, info=None):
+    """Run *tasks* into the folder *out*; returns an :class:`EnsembleResult`.
+
+    Parameters
+    ----------
+    tasks : list of Task
+    out : path-like
+        The ensemble folder (created).  A folder of an earlier run is
+        resumed: complete tasks are not rerun.
+    executor : SerialExecutor, LocalExecutor or DaskExecutor, optional
+        Default: local processes on every core.
+    force : bool
+        Rerun complete tasks too.
+    progress : bool
+        A progress bar on a terminal.
+    fn : callable, optional
+        The task function ``fn(task) -> row`` (default :func:`run_task`
+        into *out*); it must be picklable for processes and Dask.
+    info : dict, optional
+        Extra entries for ``ensemble.json`` (the command, the grid).
+    """
+    out = Path(out)
+    if out.exists() and not out.is_dir():
+        raise SceneError(f"output path {out} exists and is not a folder")
+    if out.is_dir() and any(p.name not in ("ensemble.json", "tasks") for p in out.iterdir()) and not (out / "ensemble.json").exists():
+        raise SceneError(f"output folder {out} is not empty and holds no ensemble; choose another --out")
+    names = [t.name for t in tasks]
+    if len(set(names)) != len(names):
+        raise SceneError("two tasks have the same name")
+    out.mkdir(parents=True, exist_ok=True)
+    executor = executor if executor is not None else make_executor()
+    fn = fn if fn is not None else functools.partial(run_task, root=str(out))
+    rows = {}
+    todo = []
+    for t in tasks:
+        row = None if force else completed_row(t, out)
+        if row is None:
+            todo.append(t)
+        else:
+            rows[t.name] = row
+    skipped = len(tasks) - len(todo)
+    manifest = {
+        "format": "triclast-ensemble",
+        "version": 1,
+        "tasks": len(tasks),
+        "names": names,
+        **(info or {}),
+    }
+    t0 = time.perf_counter()
+
+    def status(s, failed=()):
+        write_json(out / "ensemble.json", {"status": s, **manifest, "skipped": skipped,
+                                           "seconds": round(time.perf_counter() - t0, 3),
+                                           "failed": [{"task": n, "error": e} for n, e in failed]})
+
+    status("running")
+    failed = []
+    bar = None
+    try:
+        with executor as ex:
+            bar = _Progress(len(tasks), ex.workers, skipped, progress)
+            for t, res in ex.run(fn, todo):
+                if isinstance(res, BaseException):
+                    res = dict(_row_base(t), status="failed", error=f"{type(res).__name__}: {res}")
+                rows[t.name] = res
+                ok = res.get("status") == "complete"
+                if not ok:
+                    failed.append((t.name, res.get("error")))
+                bar.update(ok, None if ok else f"task {t.name} failed: {res.get('error')}")
+    except KeyboardInterrupt:
+        status("interrupted", failed)
+        raise
+    except BaseException:
+        status("failed", failed)
+        raise
+    finally:
+        if bar is not None:
+            bar.close()
+    ordered = [rows[n] for n in names]
+    table = out / "ensemble.csv"
+    write_atomic(table, csv_text(table_columns(tasks), ordered))
+    status("complete", failed)
+    return EnsembleResult(ordered, len(todo), skipped, failed, table, round(time.perf_counter() - t0, 3))
+
+
+# ------------------------------------------------------------------ reading
+def read_table(path):
+    """The combined table as a list of dicts of strings (``csv.DictReader``)."""
+    with open(path, newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
+def read_task_csv(root, name, which):
+    """A task's ``curve``, ``history`` or ``grading`` table as dicts of floats (None for empty cells)."""
+    path = Path(root) / "tasks" / name / f"{which}.csv"
+    out = []
+    with open(path, newline="") as fh:
+        for r in csv.DictReader(fh):
+            out.append({k: _num(v) for k, v in r.items()})
+    return out
+
+
+def _num(v):
+    if v == "":
+        return None
+    if v in ("true", "false"):
+        return v == "true"
+    try:
+        return int(v)
+    except ValueError:
+        return float(v)
+
+
+def band(curves, grid, lo=5, hi=95):
+    """Median and (lo, hi) percentiles over curves at the points of *grid*.
+
+    Each curve is (xs, ys) with xs ascending: a step function that holds
+    y from each x to the next one, undefined before its first x and after
+    its last.  Points where fewer than half of the curves are defined are
+    NaN (a band of a few survivors would mislead).
+
+    >>> import numpy as np
+    >>> med, a, b = band([([1, 2], [10, 20]), ([1, 3], [30, 40])], np.array([1.0, 2.5]))
+    >>> med.tolist(), a.tolist()[0], b.tolist()[1]   # at 2.5 only the second curve is defined
+    ([20.0, 30.0], 11.0, 30.0)
+    """
+    import numpy as np
+
+    grid = np.asarray(grid, dtype=float)
+    vals = np.full((len(curves), len(grid)), np.nan)
+    for i, (xs, ys) in enumerate(curves):
+        xs = np.asarray(xs, dtype=float)
+        ys = np.asarray(ys, dtype=float)
+        if len(xs) == 0:
+            continue
+        k = np.searchsorted(xs, grid, side="right") - 1
+        ok = (k >= 0) & (grid <= xs[-1])
+        vals[i, ok] = ys[k[ok]]
+    enough = np.sum(~np.isnan(vals), axis=0) * 2 >= max(1, len(curves))
+    med = np.full(len(grid), np.nan)
+    plo, phi = med.copy(), med.copy()
+    if enough.any():
+        sub = vals[:, enough]
+        med[enough] = np.nanmedian(sub, axis=0)
+        plo[enough] = np.nanpercentile(sub, lo, axis=0)
+        phi[enough] = np.nanpercentile(sub, hi, axis=0)
+    return med, plo, phi

@@ -1,0 +1,170 @@
+"""The grid of an ensemble: seeds, parameters, and the tasks they make (one scene each)."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from dataclasses import dataclass
+
+from triclast.errors import SceneError
+from triclast.scene import Scene
+
+__all__ = ["Task", "parse_seeds", "parse_param", "make_tasks", "fmt_value", "PARAM_TYPES"]
+
+# the scene fields a --param may vary, with the type of their values
+PARAM_TYPES = {
+    "nx": int,
+    "ny": int,
+    "pattern": str,
+    "iterations": int,
+    "removal": bool,
+    "falling": bool,
+    "replenishment": bool,
+    "fracture": bool,
+    "m": float,
+    "a": float,
+    "s0": float,
+    "eps": str,
+    "passes": int,
+    "max_stress": float,
+    "max_triangles": int,
+    "layers": int,
+    "slices": int,
+}
+
+
+def parse_seeds(text):
+    """Seeds from ``START:STOP[:STEP]`` (STOP excluded, as in Python), ``N`` or ``A,B,C``.
+
+    >>> parse_seeds("0:4"), parse_seeds("7"), parse_seeds("3,1,2"), parse_seeds("0:10:4")
+    ([0, 1, 2, 3], [7], [3, 1, 2], [0, 4, 8])
+    >>> parse_seeds("4:2")
+    Traceback (most recent call last):
+    ...
+    triclast.errors.SceneError: --seeds 4:2 is empty (START:STOP excludes STOP)
+    """
+    s = str(text).strip()
+    try:
+        if ":" in s:
+            parts = [int(p, 10) for p in s.split(":")]
+            if len(parts) not in (2, 3) or (len(parts) == 3 and parts[2] <= 0):
+                raise ValueError
+            seeds = list(range(*parts))
+        else:
+            seeds = [int(p, 10) for p in s.split(",")]
+    except ValueError:
+        raise SceneError(f"--seeds must be START:STOP[:STEP], N or A,B,C with non-negative integers, got {text!r}") from None
+    if not seeds:
+        raise SceneError(f"--seeds {text} is empty (START:STOP excludes STOP)")
+    if min(seeds) < 0:
+        raise SceneError(f"--seeds must be non-negative, got {text!r}")
+    if len(set(seeds)) != len(seeds):
+        raise SceneError(f"--seeds {text} names a seed twice")
+    return seeds
+
+
+def _cast(key, kind, text):
+    t = text.strip()
+    try:
+        if kind is bool:
+            if t.lower() in ("true", "1", "yes", "on"):
+                return True
+            if t.lower() in ("false", "0", "no", "off"):
+                return False
+            raise ValueError
+        if kind is int:
+            return int(t, 10)
+        if kind is float:
+            return float(t)
+        return t
+    except ValueError:
+        raise SceneError(f"--param {key}: {text!r} is not a valid {kind.__name__}") from None
+
+
+def parse_param(text):
+    """``KEY=V1,V2,...`` -> (key, [values]); KEY is a scene field (m, a, s0, iterations, ...).
+
+    >>> parse_param("m=1,2.5,3"), parse_param("fracture=false")
+    (('m', [1.0, 2.5, 3.0]), ('fracture', [False]))
+    >>> parse_param("seed=1")
+    Traceback (most recent call last):
+    ...
+    triclast.errors.SceneError: --param seed: not a parameter that can vary (use --seeds for seeds); known: a, eps, falling, fracture, iterations, layers, m, max_stress, max_triangles, nx, ny, passes, pattern, removal, replenishment, s0, slices
+    """
+    if "=" not in text:
+        raise SceneError(f"--param must be KEY=V1,V2,..., got {text!r}")
+    key, _, vals = text.partition("=")
+    key = key.strip()
+    if key not in PARAM_TYPES:
+        hint = " (use --seeds for seeds)" if key == "seed" else ""
+        raise SceneError(f"--param {key}: not a parameter that can vary{hint}; known: {', '.join(sorted(PARAM_TYPES))}")
+    values = [_cast(key, PARAM_TYPES[key], v) for v in vals.split(",") if v.strip()]
+    if not values:
+        raise SceneError(f"--param {key}: no values")
+    if len(set(map(repr, values))) != len(values):
+        raise SceneError(f"--param {key}: a value appears twice")
+    return key, values
+
+
+def fmt_value(v):
+    """A parameter value as it appears in a task name (no slashes)."""
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, float):
+        r = repr(v)
+        return r[:-2] if r.endswith(".0") else r
+    return str(v).replace("/", "over").replace("\\", "bs")
+
+
+@dataclass(frozen=True)
+class Task:
+    """One run of an ensemble: a whole scene (seed and parameters applied) and its name.
+
+    Attributes
+    ----------
+    name : str
+        The result folder's name, from the parameters and the seed.
+    scene_dict : str
+        The full scene as canonical JSON (sorted keys); :meth:`scene` rebuilds it.
+    seed : int
+    params : tuple of (key, value)
+        The parameters this task varies, in the grid's order.
+    """
+
+    name: str
+    scene_dict: str
+    seed: int
+    params: tuple = ()
+
+    @property
+    def key(self):
+        """SHA-256 of the scene JSON: two tasks with the same key compute the same thing."""
+        return hashlib.sha256(self.scene_dict.encode()).hexdigest()
+
+    def scene(self):
+        return Scene.from_dict(json.loads(self.scene_dict))
+
+
+def make_tasks(base, seeds, params=()):
+    """Every combination of *params* (a list of (key, values)) with every seed, as Tasks.
+
+    The order is the grid's: the first parameter varies slowest, the seed
+    fastest.  Every scene is validated here, before anything runs.
+    """
+    keys = [k for k, _ in params]
+    if len(set(keys)) != len(keys):
+        raise SceneError("a --param key appears twice")
+    combos = [()]
+    for key, values in params:
+        combos = [c + ((key, v),) for c in combos for v in values]
+    tasks = []
+    for combo in combos:
+        for seed in seeds:
+            try:
+                sc = base.replace(seed=seed, **dict(combo))
+            except SceneError as exc:
+                where = ", ".join(f"{k}={fmt_value(v)}" for k, v in combo)
+                raise SceneError(f"{where}: {exc}") from None
+            name = "_".join([f"{k}{fmt_value(v)}" for k, v in combo] + [f"seed{seed:04d}"])
+            tasks.append(Task(name, json.dumps(sc.to_dict(), sort_keys=True), seed, combo))
+    return tasks

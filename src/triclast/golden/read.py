@@ -1,0 +1,248 @@
+"""Reading a golden set: the manifest, the tape as numpy columns, the events, snapshots as exact states."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from triclast.contract import CONTRACT_VERSION
+from triclast.errors import StateFormatError, TriclastError
+from triclast.golden.format import (
+    GOLDEN_FORMAT,
+    GOLDEN_VERSION,
+    sha256_text,
+    check_draws,
+    check_events,
+    read_jsonl,
+    triangles_of,
+)
+from triclast.golden.replay import Replayer
+from triclast.io import parse_json, read_text, state_from_dict
+
+__all__ = ["Golden", "Draws", "Snapshot", "load"]
+
+
+class Draws:
+    """The draw tape as numpy columns (one entry per draw, in contract order).
+
+    Attributes
+    ----------
+    index : int64 array
+    b : uint64 array
+        The 53-bit integers; ``u = b * 2**-53`` exactly.
+    u : float64 array
+    purpose : str array ("remove", "diagonal", "fracture")
+    subject : int64 array
+        n (triangles present) for a removal, else the triangle's id; -1 when none.
+    event : int64 array
+        Events logged before the draw (the draw belongs to event ``event``).
+    outcome : object array
+        Removed id, "L"/"R"/None, or True/False.
+    rows : list of dict
+        The entries as read (including ``c``, ``r``, ``pf`` or ``s`` for fracture draws).
+    """
+
+    def __init__(self, rows):
+        self.rows = rows
+        self.index = np.array([r["i"] for r in rows], dtype=np.int64)
+        self.b = np.array([r["b"] for r in rows], dtype=np.uint64)
+        self.u = self.b.astype(np.float64) * 2.0**-53
+        self.purpose = np.array([r["purpose"] for r in rows], dtype=str)
+        self.subject = np.array([-1 if r.get("subject") is None else r["subject"] for r in rows], dtype=np.int64)
+        self.event = np.array([r.get("event", -1) for r in rows], dtype=np.int64)
+        self.outcome = np.array([r.get("outcome") for r in rows] + [None], dtype=object)[:-1]
+
+    def __len__(self):
+        return len(self.rows)
+
+    def bits(self):
+        """The b values as Python ints (for :class:`triclast.rng.ReplayStream`)."""
+        return [r["b"] for r in self.rows]
+
+
+@dataclass
+class Snapshot:
+    """One state of a golden set: exact triangles plus numpy views.
+
+    ``triangles`` maps id -> (r, (Px, Py, Qx, Qy, Rx, Ry)) with exact
+    Fractions; ``ids``, ``r`` and ``coords`` (float64, n x 6) are numpy
+    arrays in ascending id order (``coords`` rounds only when
+    ``float64_exact`` is False).
+    """
+
+    step: str
+    data: dict
+    event: int = -1
+    draws: int = -1
+    triangles: dict = field(default_factory=dict)
+
+    @property
+    def ids(self):
+        return np.array(list(self.triangles), dtype=np.int64)
+
+    @property
+    def r(self):
+        return np.array([v[0] for v in self.triangles.values()], dtype=np.int64)
+
+    @property
+    def coords(self):
+        return np.array([[float(x) for x in v[1]] for v in self.triangles.values()], dtype=np.float64).reshape(-1, 6)
+
+    @property
+    def float64_exact(self):
+        return all(float(x) == x for v in self.triangles.values() for x in v[1])
+
+    @property
+    def sha256(self):
+        return self.data.get("sha256")
+
+    def state(self):
+        """The snapshot as a validated :class:`~triclast.state.State`."""
+        return state_from_dict(self.data, where=f"snapshot {self.step}")
+
+
+@dataclass
+class Golden:
+    """A golden set read by :func:`load` (plain Python and numpy objects).
+
+    Attributes
+    ----------
+    path : Path
+    manifest : dict
+        golden.json as read.
+    scene : Scene
+    seed : int
+    pcg64 : dict
+        ``{"state": int, "inc": int}``, the bit generator's initial state.
+    draws : Draws
+    events : list of dict
+        The event log (see docs/formats.md for each kind).
+    snapshots : dict step -> Snapshot
+    final : Snapshot
+        The final state (``state.json``).
+    start : Snapshot
+        The state before the first event (``start.json``).
+    curves : dict
+    """
+
+    path: Path
+    manifest: dict
+    scene: object
+    draws: Draws
+    events: list
+    snapshots: dict
+    final: Snapshot
+    start: Snapshot
+    curves: dict
+
+    @property
+    def seed(self):
+        return self.manifest["seed"]
+
+    @property
+    def pcg64(self):
+        p = self.manifest["pcg64"]
+        return {"state": int(p["state"]), "inc": int(p["inc"])}
+
+    @property
+    def run(self):
+        return self.manifest["run"]
+
+    @property
+    def versions(self):
+        return self.manifest["versions"]
+
+    def stream(self):
+        """A :class:`triclast.rng.Stream` at the run's first draw."""
+        from triclast.rng import Stream
+
+        return Stream(state=self.pcg64)
+
+    def replay_stream(self, tape=True):
+        """A :class:`triclast.rng.ReplayStream` that hands out the tape's draws in order."""
+        from triclast.rng import ReplayStream
+
+        return ReplayStream(self.draws.bits(), tape=tape)
+
+    def replayer(self):
+        """A :class:`Replayer` at the start of the run (apply events to walk it forward)."""
+        return Replayer(self.start.state(), self.scene.pattern)
+
+    def state_at(self, event):
+        """The exact State just before event *event* (replayed from the start)."""
+        return self.replayer().run(self.events, event).state
+
+    def pass_bounds(self):
+        """[(pass number, first event index, pass event index)] of the compression passes."""
+        out, begin = [], None
+        for i, ev in enumerate(self.events):
+            if ev["k"] in ("iteration", "level"):
+                begin = i + 1
+            elif ev["k"] == "pass":
+                out.append((ev["pass"], begin if begin is not None else 0, i))
+                begin = i + 1
+        return out
+
+
+def load(path, verify=True):
+    """Read a golden set folder (see the module docstring); StateFormatError on anything wrong.
+
+    Parameters
+    ----------
+    path : path-like
+    verify : bool
+        Check the SHA-256 of every file against the manifest (a truncated
+        or edited file is named).
+    """
+    from triclast.scene import Scene
+
+    path = Path(path)
+    if not path.is_dir():
+        raise StateFormatError(f"{path}: no such golden set folder")
+    mpath = path / "golden.json"
+    man = parse_json(read_text(mpath, missing="missing manifest golden.json"), mpath)
+    if not isinstance(man, dict):
+        raise StateFormatError(f"{mpath}: not a JSON object")
+    if man.get("format") != GOLDEN_FORMAT:
+        raise StateFormatError(f"{mpath}: not a golden set (format {man.get('format')!r}, expected {GOLDEN_FORMAT!r})")
+    if man.get("version") != GOLDEN_VERSION:
+        raise StateFormatError(f"{mpath}: golden format version {man.get('version')!r} is not supported (this triclast reads version {GOLDEN_VERSION})")
+    if man.get("contract") != CONTRACT_VERSION:
+        raise StateFormatError(f"{mpath}: written for model contract {man.get('contract')!r}, this triclast implements contract {CONTRACT_VERSION}")
+    for key in ("scene", "seed", "pcg64", "run", "snapshots", "files"):
+        if key not in man:
+            raise StateFormatError(f"{mpath}: missing key {key!r}")
+    texts = {}
+    for rel, want in man["files"].items():
+        p = path / rel
+        texts[rel] = read_text(p, missing=f"missing file listed in {mpath.name}")
+        if verify and sha256_text(texts[rel]) != want:
+            raise StateFormatError(f"{p}: SHA-256 differs from the manifest (file truncated or edited)")
+    for rel in ("tape.jsonl", "events.jsonl", "curves.json", "state.json", "start.json"):
+        if rel not in texts:
+            raise StateFormatError(f"{mpath}: 'files' does not list {rel}")
+    try:
+        scene = Scene.from_dict(man["scene"])
+    except TriclastError as exc:
+        raise StateFormatError(f"{mpath}: bad scene ({exc})") from None
+    draws = Draws(check_draws(read_jsonl(path / "tape.jsonl", texts["tape.jsonl"]), path / "tape.jsonl"))
+    events = check_events(read_jsonl(path / "events.jsonl", texts["events.jsonl"]), path / "events.jsonl")
+    curves = parse_json(texts["curves.json"], path / "curves.json")
+
+    def snap(rel, step, event=-1, draws=-1):
+        d = parse_json(texts[rel], path / rel)
+        if not isinstance(d, dict):
+            raise StateFormatError(f"{path / rel}: not a JSON object")
+        return Snapshot(step, d, event, draws, triangles_of(d, str(path / rel)))
+
+    snaps = {}
+    for s in man["snapshots"]:
+        snaps[s["step"]] = snap(s["file"], s["step"], s["event"], s["draws"])
+    run = man["run"]
+    final = snap("state.json", "final", run.get("events", len(events)), run.get("draws", len(draws)))
+    start = snap("start.json", "start", 0, 0)
+    if len(draws) != run.get("draws") or len(events) != run.get("events"):
+        raise StateFormatError(f"{mpath}: run says {run.get('draws')} draws and {run.get('events')} events, the files hold {len(draws)} and {len(events)}")
+    return Golden(path, man, scene, draws, events, snaps, final, start, curves)

@@ -1,0 +1,265 @@
+"""Recording a run as a golden set: events, tape, curves, snapshots, manifest; written whole or not at all."""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import tempfile
+from fractions import Fraction
+from pathlib import Path
+
+from triclast.contract import CONTRACT_VERSION
+from triclast.errors import InvariantError, SceneError
+from triclast.golden.format import (
+    GOLDEN_FORMAT,
+    GOLDEN_VERSION,
+    U_RULE,
+    dumps,
+    dumps_line,
+    float_pair,
+    sha256_text,
+    default_steps,
+    encode_event,
+    encode_point,
+    frac,
+    frac_int,
+    parse_step,
+    step_label,
+)
+from triclast.golden.replay import Replayer
+from triclast.io import state_from_dict, state_hash, state_to_dict
+from triclast.kernel.sweep import DIRECTION_NAMES
+from triclast.effects.weibull import failure_probability, first_stress
+from triclast.measures import grading, subsample_void_ratio
+from triclast.simulation import Reporter
+
+__all__ = ["build_files", "generate"]
+
+
+class _Recorder(Reporter):
+    """Event markers, curves, snapshots and the fracture facts of each draw, as the run goes."""
+
+    def __init__(self, steps):
+        self.steps = set(steps)
+        self.snapshots = []
+        self.init_rows = []
+        self.passes = []
+        self.points = []
+        self.draw_facts = {}
+        self._gens = {}
+        self._tape_pos = 0
+
+    def _snap(self, sim, kind, n):
+        label = step_label(kind, n)
+        if label in self.steps:
+            stream = sim.stream if sim.stream.initial_state is not None else None
+            self.snapshots.append((label, len(sim.events), sim.stream.drawn, state_to_dict(sim.state, stream)))
+
+    def _curve_row(self, sim):
+        e = subsample_void_ratio(sim.state.exact())
+        self.init_rows.append({"iteration": sim.iteration, "triangles": len(sim.state), "draws": sim.stream.drawn,
+                               "events": len(sim.events), "void_ratio": frac(e) if isinstance(e, Fraction) else None})
+
+    def _remember(self, sim):
+        self._gens = {t.id: t.r for t in sim.state}
+        self._tape_pos = len(sim.stream.tape)
+
+    def on_start(self, sim):
+        self._curve_row(sim)
+        self._snap(sim, "i", 0)
+        self._remember(sim)
+
+    def on_iteration(self, sim):
+        sim.events.append(("iteration", sim.iteration))
+        self._curve_row(sim)
+        self._snap(sim, "i", sim.iteration)
+        self._remember(sim)
+
+    def on_pass(self, sim, summary):
+        fr = sim.effect("fracture")
+        coord = fr.coordination
+        tape = sim.stream.tape
+        stress = summary["stress"]
+        for row in tape[self._tape_pos:]:
+            if row[2] != "fracture":
+                continue
+            tid = row[3]
+            c, r = coord[tid], self._gens[tid]
+            u = row[1] * 2.0**-53
+            if summary["first"]:
+                fact = {"c": c, "r": r, "s": first_stress(u, c, r, fr.m, fr.a, fr.s0)}
+            else:
+                fact = {"c": c, "r": r, "pf": failure_probability(stress, c, r, fr.m, fr.a, fr.s0)}
+            self.draw_facts[row[0]] = fact
+        sim.events.append(("pass", summary))
+        self.passes.append(encode_event(("pass", summary)))
+        self._snap(sim, "p", summary["pass"])
+        self._remember(sim)
+
+    def on_level(self, sim, point):
+        sim.events.append(("level", point))
+        self.points.append({**encode_point(point), "events": len(sim.events)})
+
+
+def _tape_rows(stream, at, facts):
+    rows = []
+    for k, row in enumerate(stream.tape):
+        idx, b, purpose, subject = row[:4]
+        outcome = row[4] if len(row) > 4 else None
+        if purpose == "diagonal" and outcome is not None:
+            outcome = DIRECTION_NAMES[outcome]
+        d = {"i": idx, "b": b, "u": b * 2.0**-53, "purpose": purpose, "subject": subject, "outcome": outcome, "event": at[k]}
+        f = facts.get(idx)
+        if f is not None:
+            d.update({key: (v if key in ("c", "r") else float_pair(v)[0]) for key, v in f.items()})
+        rows.append(d)
+    return rows
+
+
+def _run(scene, steps, sim=None):
+    """Run *scene* with events and tape on; returns (sim, recorder, stop reason, start state dict, draw events)."""
+    rec = _Recorder(steps)
+    if sim is None:
+        sim = scene.build_simulation(events=True, tape=True, reporters=[rec])
+    else:
+        if sim.events is None or sim.stream.tape is None:
+            raise SceneError("a simulation recorded as a golden set or candidate needs events=True and tape=True")
+        sim.reporters.append(rec)
+    start = state_to_dict(sim.state)
+    events = sim.events
+    at = []
+    # which event a draw belongs to: the number of events logged before it
+    listener = sim.stream.listen(lambda index, b, purpose, subject: at.append(len(events)))
+    try:
+        sim.initialise(scene.iterations)
+        reason = None
+        fr = sim.effect("fracture")
+        if fr is not None and fr.has_stop_rule():
+            reason = sim.compress()
+        sim.finish()
+    finally:
+        sim.stream.unlisten(listener)
+    return sim, rec, reason, start, at
+
+
+def build_files(scene, name=None, steps=None, sim=None, verify=True):
+    """Run *scene* and return the golden set as {relative path: text} (nothing written).
+
+    Parameters
+    ----------
+    scene : Scene
+    name : str, optional
+        The set's name (a suite name or a scene file's stem).
+    steps : list of str, optional
+        Snapshot steps (``i<k>``, ``p<k>``); :func:`default_steps` otherwise.
+    sim : Simulation, optional
+        Run this simulation (built with ``events=True, tape=True``, not yet
+        started) instead of the scene's own: how a test records a
+        deliberately different engine as a candidate.
+    verify : bool
+        Replay the event log against the exact geometry (every move's drop
+        must equal its maxfall) and annotate moves with blocker and
+        position.  A golden set always is; a defective candidate cannot be.
+    """
+    from triclast.runfolder import versions
+
+    if steps is None:
+        steps = default_steps(scene.iterations, scene.passes if scene.fracture else 0)
+    for s in steps:
+        parse_step(s)
+    sim, rec, reason, start, at = _run(scene, steps, sim)
+    st = sim.state
+    events = [encode_event(e) for e in sim.events]
+    if verify:
+        # replay the log from the start: every move is checked against the exact
+        # maxfall and annotated with its blocker and the position it reaches
+        rp = Replayer(state_from_dict(start, where="start state"), scene.pattern)
+        snaps = sorted(rec.snapshots, key=lambda s: s[1])
+        k = 0
+        for i, ev in enumerate(events):
+            while k < len(snaps) and snaps[k][1] == i:
+                if state_hash(rp.state) != snaps[k][3]["sha256"]:
+                    raise InvariantError(f"replayed event log disagrees with snapshot {snaps[k][0]}")
+                k += 1
+            ev.update(rp.apply(ev))
+        if state_hash(rp.state) != state_hash(st):
+            raise InvariantError("the replayed event log does not end in the final state")
+    files = {}
+    files["tape.jsonl"] = "".join(dumps_line(r) + "\n" for r in _tape_rows(sim.stream, at, rec.draw_facts))
+    files["events.jsonl"] = "".join(dumps_line(e) + "\n" for e in events)
+    files["curves.json"] = dumps({
+        "initialisation": rec.init_rows,
+        "passes": rec.passes,
+        "compression": rec.points,
+        "grading": {str(g.generation): g.count_sample for g in grading(st) if g.count_sample},
+    })
+    stream = sim.stream if sim.stream.initial_state is not None else None
+    files["state.json"] = dumps(state_to_dict(st, stream))
+    files["start.json"] = dumps(start)
+    snap_list = []
+    for label, ev_i, drawn, d in sorted(rec.snapshots):
+        path = f"snapshots/{label}.json"
+        files[path] = dumps(d)
+        snap_list.append({"step": label, "file": path, "event": ev_i, "draws": drawn, "sha256": d["sha256"]})
+    fr = sim.effect("fracture")
+    init = sim.stream.initial_state or {"state": None, "inc": None}
+    manifest = {
+        "format": GOLDEN_FORMAT,
+        "version": GOLDEN_VERSION,
+        "contract": CONTRACT_VERSION,
+        "name": name,
+        "versions": versions(),
+        "scene": scene.to_dict(),
+        "seed": scene.seed,
+        "pcg64": {"state": frac_int(init["state"]), "inc": frac_int(init["inc"])},
+        "u_rule": U_RULE,
+        "run": {
+            "iterations": sim.iteration,
+            "passes": fr.passes if fr is not None else 0,
+            "stop": reason,
+            "draws": sim.stream.drawn,
+            "events": len(events),
+            "triangles": len(st),
+            "max_generation": max((t.r for t in st), default=0),
+            "scale": st.bits_needed(),
+            "float64_exact": st.float64_exact(),
+            "sha256": state_hash(st),
+        },
+        "snapshots": snap_list,
+        "files": {p: sha256_text(files[p]) for p in sorted(files)},
+    }
+    files["golden.json"] = dumps(manifest)
+    return files
+
+
+def generate(scene, out, name=None, steps=None, force=False, sim=None, verify=True):
+    """Run *scene* and write its golden set to the folder *out*; returns the manifest.
+
+    The folder is written whole or not at all (a temporary sibling folder
+    renamed at the end).  An existing non-empty *out* is an error unless
+    *force*.  Same scene and seed give byte-identical files.  *sim* and
+    *verify* as in :func:`build_files`.
+    """
+    out = Path(out)
+    if out.exists() and not out.is_dir():
+        raise SceneError(f"output path {out} exists and is not a folder")
+    if out.is_dir() and any(out.iterdir()) and not force:
+        raise SceneError(f"output folder {out} is not empty; choose another --out or pass --force")
+    files = build_files(scene, name=name, steps=steps, sim=sim, verify=verify)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(dir=out.parent, prefix=f".{out.name}.", suffix=".tmp"))
+    try:
+        for rel, text in files.items():
+            p = tmp / rel
+            p.parent.mkdir(parents=True, exist_ok=True)
+            p.write_text(text)
+        if out.exists():
+            shutil.rmtree(out)
+        os.replace(tmp, out)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return json.loads(files["golden.json"])
+
+

@@ -1,0 +1,107 @@
+"""Replaying a run from its start and its event log, with every move checked against the geometry."""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+from triclast.effects.falling import Falling
+from triclast.errors import InvariantError
+from triclast.golden.format import frac
+from triclast.kernel.sweep import DIRECTION_NAMES
+
+__all__ = ["Replayer"]
+
+_DIR = {name: d for d, name in enumerate(DIRECTION_NAMES)}
+
+
+class Replayer:
+    """Rebuild a run's states from its start and its event log, without any kinematics.
+
+    Removals remove, moves translate by the logged exact drop, rows and
+    splits add the logged ids.  Before each move the exact maxfall of the
+    triangle in the logged direction is computed and must equal the logged
+    drop; it also names the blocker (R9's smallest id, -1 for the floor).
+    So a replayed log is checked against the geometry at every step.
+
+    Parameters
+    ----------
+    state : State
+        The start of the run (the scene's state before the first event).
+    pattern : str
+        The sample's pattern (for rows added by replenishment).
+
+    Examples
+    --------
+    >>> from triclast.scene import build_hand_made
+    >>> st = build_hand_made(4, 4, [((2, 3), (2, 4), (1, 3))])
+    >>> rp = Replayer(st)
+    >>> rp.apply({"k": "move", "id": 0, "dir": "D", "drop": "3/1"})
+    {'blocker': -1, 'p': ['2/1', '0/1']}
+    >>> rp.apply({"k": "move", "id": 0, "dir": "D", "drop": "1/1"})
+    Traceback (most recent call last):
+    ...
+    triclast.errors.InvariantError: event 1: triangle 0 moves D by 1/1 but its maxfall is 0/1
+    """
+
+    def __init__(self, state, pattern="/"):
+        self.state = state
+        self.pattern = pattern
+        # the engine's own maxfall and move, on this state alone (no stream, no log)
+        self.falling = Falling.detached(state)
+        self.index = 0
+
+    def _fail(self, msg):
+        raise InvariantError(f"event {self.index}: {msg}")
+
+    def apply(self, ev):
+        """Apply one decoded event; returns extra facts ({"blocker", "p"} for a move, else {})."""
+        st = self.state
+        kind = ev["k"]
+        info = {}
+        try:
+            if kind == "remove":
+                st.remove(ev["id"])
+            elif kind == "move":
+                info = self._move(ev)
+            elif kind == "add":
+                ids = st.add_row(st.H - 1, self.pattern)
+                if ids != list(ev["ids"]):
+                    self._fail(f"the added row has ids {ids}, the log says {ev['ids']}")
+            elif kind == "split":
+                tid = ev["id"]
+                a, b = st.split(tid, enqueue=False)
+                if [a.id, b.id] != list(ev["children"]):
+                    self._fail(f"triangle {tid} splits into {a.id}, {b.id}, the log says {ev['children']}")
+            elif kind == "rest":
+                t = st[ev["id"]]
+                st.record(t, tuple(ev["cons"]))
+        except KeyError as exc:
+            self._fail(f"{kind} of triangle {exc.args[0]}, which does not exist")
+        self.falling.invalidate()
+        self.index += 1
+        return info
+
+    def _move(self, ev):
+        st = self.state
+        t = st[ev["id"]]
+        d = _DIR[ev["dir"]]
+        drop = Fraction(ev["drop"])
+        while (drop * 2 * st.one).denominator != 1:
+            st.rescale(1)
+        want2 = int(drop * 2 * st.one)
+        got2, blocker = self.falling.maxfall(t, d)
+        if got2 != want2:
+            self._fail(f"triangle {t.id} moves {ev['dir']} by {frac(drop)} but its maxfall is {frac(Fraction(got2, 2 * st.one))}")
+        self.falling.move(t, d, want2)
+        st.reindex(t)
+        p = t.vertices()[0]
+        return {"blocker": blocker, "p": [frac(p[0]), frac(p[1])]}
+
+    def run(self, events, stop=None):
+        """Apply events[index:stop]; returns self."""
+        stop = len(events) if stop is None else stop
+        while self.index < stop:
+            self.apply(events[self.index])
+        return self
+
+
