@@ -1669,12 +1669,12 @@ static int check_golden(const char *dir)
                 state_remove_at(&st, (size_t)at);
         } else if (strcmp(kind, "move") == 0) {
             /* R6 + R3: an exact drop s in D, L or R, then P.x back into [0, W) */
-            const char *dir = jstr(jget(&line, "dir")), *drop = jstr(jget(&line, "drop"));
+            const char *dname = jstr(jget(&line, "dir")), *drop = jstr(jget(&line, "drop"));
             JV *p = jget(&line, "p");
             Dy s;
             n_moves++;
             dy_init(&s);
-            if (!dir || (strcmp(dir, "D") && strcmp(dir, "L") && strcmp(dir, "R")) || !drop)
+            if (!dname || (strcmp(dname, "D") && strcmp(dname, "L") && strcmp(dname, "R")) || !drop)
                 die("%s line %ld: a move needs \"dir\" D, L or R and a \"drop\"", jl.path, jl.line);
             if ((err = dy_parse(&s, drop)) != NULL)
                 die("%s line %ld: drop \"%s\": %s", jl.path, jl.line, drop, err);
@@ -1683,7 +1683,7 @@ static int check_golden(const char *dir)
             else {
                 if (s.n.neg || big_is_zero(&s.n))
                     bad_event(index, "move of triangle %lld with drop %s: only positive drops are logged", (long long)id, drop);
-                move(&st.t[at], dir[0], &s);
+                move(&st.t[at], dname[0], &s);
                 normalise(&st.t[at], st.W);
                 if (p) {
                     Dy px, py;
@@ -1698,7 +1698,7 @@ static int check_golden(const char *dir)
                         dy_text(&a, &st.t[at].c[0]);
                         buf_puts(&a, ", ");
                         dy_text(&a, &st.t[at].c[1]);
-                        bad_event(index, "move of %lld by %s %s gives P = (%s), the event says (%s, %s)", (long long)id, dir,
+                        bad_event(index, "move of %lld by %s %s gives P = (%s), the event says (%s, %s)", (long long)id, dname,
                                   drop, a.s, jstr(&p->items[0]), jstr(&p->items[1]));
                         free(a.s);
                     }
