@@ -17,7 +17,7 @@ from triclast.errors import TriclastError
 __all__ = ["main"]
 
 #: subcommand modules under triclast.commands, in the order of ``--help``
-COMMANDS = ("init", "paper", "golden", "check", "bench", "ensemble", "calibrate")
+COMMANDS = ("init", "paper", "golden", "check", "view", "export", "bench", "ensemble", "calibrate")
 
 
 class _Parser(argparse.ArgumentParser):

@@ -1,0 +1,142 @@
+"""Step through a run: an event viewer in one self-contained HTML page.
+
+The page holds the run's start and its event log (no picture per frame)
+and rebuilds the state at any event in the browser, in exact arithmetic
+(BigInt numerators over one power of two, as :mod:`triclast.state` keeps
+them), so it agrees with the engine to the last bit and a run of 100,000
+events stays a few MB.  It draws the triangle of each event, its swept path
+and blocker, the constraints a rest records, the children of a split, the
+images across the seam, and the random draw the event used.  With a
+candidate it shows both runs side by side, opened at the first divergence
+``triclast check`` reports.
+
+Examples
+--------
+>>> import tempfile, pathlib
+>>> from triclast import golden
+>>> from triclast.scene import Scene
+>>> out = pathlib.Path(tempfile.mkdtemp()) / "g"
+>>> _ = golden.generate(Scene(nx=3, ny=3, iterations=3, seed=1, fracture=False), out)
+>>> text = page(out)
+>>> text.startswith("<!DOCTYPE html>") and "triclast-data" in text
+True
+>>> write(out, out.parent / "view.html").name
+'view.html'
+>>> "<iframe" in html(out)
+True
+"""
+
+from __future__ import annotations
+
+import html as _html
+from pathlib import Path
+
+from triclast.view.page import build
+from triclast.view.source import Recorder, RunData, from_candidate, record, source
+
+__all__ = ["page", "write", "html", "Viewer", "record", "Recorder", "RunData", "divergence_of"]
+
+
+def divergence_of(gold, candidate):
+    """(report, divergence dict for the page) of ``triclast check`` on a golden set and a candidate folder."""
+    from triclast import check, golden
+
+    g = gold if isinstance(gold, golden.Golden) else golden.load(gold)
+    rep = check.compare(g, check.load_candidate(candidate))
+    if rep.first is None:
+        return rep, None
+    d = rep.first
+    div = {
+        "event": d.event,
+        "index": d.index,
+        "triangle": d.triangle,
+        "where": d.where,
+        "what": d.what,
+        "status": rep.status,
+        "text": rep.text(),
+    }
+    return rep, div
+
+
+def page(obj, candidate=None, event=None, select=None, title=None):
+    """The viewer page (a whole HTML document, as text) for *obj*.
+
+    Parameters
+    ----------
+    obj : path, Golden, Simulation or RunData
+        A golden set (folder or :class:`triclast.golden.Golden`), a run
+        folder holding ``start.json`` and ``events.jsonl``, or a
+        :class:`triclast.Simulation` built with ``events=True`` (and
+        ``tape=True`` for the draws; call :func:`record` on it before it
+        runs to keep its start and its iteration and pass markers).
+    candidate : path, optional
+        A candidate folder (``triclast check`` format, with an event log):
+        shown beside *obj* (which must be a golden set), opened at the first
+        divergence that :func:`triclast.check.compare` reports.
+    event : int, optional
+        The event to open at (default 0, or the divergence).
+    select : int, optional
+        A triangle id to select.
+    """
+    from triclast import golden
+
+    if candidate is not None:
+        if isinstance(obj, (str, Path)):
+            obj = golden.load(obj)
+        if not isinstance(obj, golden.Golden):
+            from triclast.errors import SceneError
+
+            raise SceneError("a candidate is compared with a golden set: give the golden set folder first")
+        gold = source(obj)
+        cand = from_candidate(candidate, gold)
+        rep, div = divergence_of(obj, candidate)
+        if div is None:
+            cand.notes.insert(0, f"triclast check: {rep.text().splitlines()[0]}")
+        return build([gold, cand], divergence=div, open_event=event, select=select, title=title)
+    return build([source(obj)], open_event=event, select=select, title=title)
+
+
+def write(obj, out, candidate=None, event=None, select=None, title=None):
+    """Write the page of *obj* (see :func:`page`) to the file *out*; returns its Path."""
+    from triclast.io import write_atomic
+
+    out = Path(out)
+    write_atomic(out, page(obj, candidate=candidate, event=event, select=select, title=title))
+    return out
+
+
+def html(obj, candidate=None, event=None, select=None, height=620):
+    """The viewer as an ``<iframe srcdoc=...>`` for a notebook cell (Jupyter: ``IPython.display.HTML(html(g))``).
+
+    The iframe keeps the page's script and style apart from the notebook's.
+    """
+    text = page(obj, candidate=candidate, event=event, select=select)
+    return (f'<iframe srcdoc="{_html.escape(text, quote=True)}" style="width:100%;height:{int(height)}px;border:1px solid #ccd" '
+            'title="triclast view"></iframe>')
+
+
+class Viewer:
+    """A run to step through in a notebook: ``Viewer(golden_dir)`` as a cell's last line shows it.
+
+    Parameters as :func:`page`; ``height`` is the iframe's height in pixels.
+    """
+
+    def __init__(self, obj, candidate=None, event=None, select=None, height=620):
+        self.obj = obj
+        self.candidate = candidate
+        self.event = event
+        self.select = select
+        self.height = height
+
+    def page(self):
+        return page(self.obj, candidate=self.candidate, event=self.event, select=self.select)
+
+    def save(self, out):
+        """Write the standalone page to *out*; returns its Path."""
+        return write(self.obj, out, candidate=self.candidate, event=self.event, select=self.select)
+
+    def _repr_html_(self):
+        return html(self.obj, candidate=self.candidate, event=self.event, select=self.select, height=self.height)
+
+    def __repr__(self):
+        return f"<triclast.view.Viewer of {self.obj!r}{' against ' + repr(self.candidate) if self.candidate else ''}>"

@@ -1,0 +1,195 @@
+"""The page: one self-contained HTML file (inline script, style and data; nothing fetched).
+
+The data is compact and columnar: the start as integers over one power of
+two, the events as one character per event plus the arrays each kind
+needs, the draws as columns.  The page rebuilds every frame from them in
+exact arithmetic (``viewer.js``).
+"""
+
+from __future__ import annotations
+
+import html as _html
+import json
+import math
+from fractions import Fraction
+from importlib import resources
+
+__all__ = ["encode_run", "build", "VIEW_FORMAT", "VIEW_VERSION"]
+
+VIEW_FORMAT = "triclast-view"
+VIEW_VERSION = 1
+
+_CODE = {"remove": "r", "rest": "s", "add": "a", "split": "b", "iteration": "i", "pass": "p", "level": "l"}
+_SAFE = 2**53
+
+
+def _int(v):
+    """An integer for JSON: a number when JavaScript reads it exactly, else a decimal string (BigInt reads both)."""
+    return v if -_SAFE < v < _SAFE else str(v)
+
+
+def _finite(x):
+    """A float for JSON (inf and nan have no JSON spelling: None)."""
+    return x if isinstance(x, (int, float)) and math.isfinite(x) else None
+
+
+def _frac(f):
+    f = Fraction(f)
+    return f"{f.numerator}/{f.denominator}"
+
+
+def _plain(v):
+    if isinstance(v, Fraction):
+        return _frac(v)
+    if isinstance(v, dict):
+        return {str(k): _plain(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [_plain(x) for x in v]
+    return v
+
+
+def encode_start(start, constraints):
+    """{"scale", "triangles": [[id, r, px, py, qx, qy, rx, ry] as integers over 2**scale], "constraints"}."""
+    scale = 0
+    for r, c in start.values():
+        for x in c:
+            d = Fraction(x).denominator
+            scale = max(scale, d.bit_length() - 1)
+    one = 1 << scale
+    rows = []
+    for tid, (r, c) in sorted(start.items()):
+        rows.append([tid, r] + [_int(int(Fraction(x) * one)) for x in c])
+    return {"scale": scale, "triangles": rows, "constraints": {str(k): list(v) for k, v in constraints.items()}}
+
+
+def encode_events(events):
+    k, ids, drops, blockers, cons, kids, adds, info = [], [], [], [], [], [], [], {}
+    any_blocker = False
+    for i, ev in enumerate(events):
+        kind = ev["k"]
+        if kind == "move":
+            k.append(ev["dir"])
+            ids.append(ev["id"])
+            drops.append(_frac(Fraction(ev["drop"])))
+            b = ev.get("blocker")
+            blockers.append(b)
+            any_blocker |= b is not None
+        elif kind in ("remove", "rest", "split"):
+            k.append(_CODE[kind])
+            ids.append(ev["id"])
+            if kind == "rest":
+                cons.extend(int(c) for c in ev["cons"])
+            elif kind == "split":
+                kids.extend(int(c) for c in ev["children"])
+        elif kind == "add":
+            k.append("a")
+            ids.append(ev["ids"][0] if ev["ids"] else -1)
+            adds.append([int(t) for t in ev["ids"]])
+        elif kind in ("iteration", "pass", "level"):
+            k.append(_CODE[kind])
+            ids.append(ev.get({"iteration": "n", "pass": "pass", "level": "level"}[kind], -1))
+            if kind != "iteration":
+                info[str(i)] = {key: _finite(v) if isinstance(v, float) else _plain(v) for key, v in ev.items() if key not in ("k", "by_generation")}
+        else:
+            k.append("?")
+            ids.append(-1)
+            info[str(i)] = _plain(ev)
+    out = {"k": "".join(k), "id": ids, "drop": drops, "cons": cons, "kids": kids, "add": adds, "info": info}
+    if any_blocker:
+        out["blocker"] = blockers
+    return out
+
+
+def encode_tape(draws):
+    """Columns of the draws; None when they do not say which event they belong to."""
+    if not draws:
+        return None
+    if any("event" not in r or r.get("event") is None for r in draws):
+        return None
+    b, p, s, o, e, c, r, f, fk = [], [], [], [], [], [], [], [], []
+    last = 0
+    for row in draws:
+        purpose = row["purpose"]
+        b.append(int(row["b"]))
+        subject = row.get("subject")
+        s.append(-1 if subject is None else int(subject))
+        out = row.get("outcome")
+        ev = int(row["event"])
+        e.append(ev - last)
+        last = ev
+        if purpose == "remove":
+            p.append("r")
+            o.append(-1 if out is None else int(out))
+        elif purpose == "diagonal":
+            p.append("d")
+            o.append({None: 0, "L": 1, "R": 2, 1: 1, 2: 2}.get(out, 0))
+        elif purpose == "fracture":
+            p.append("f")
+            o.append(1 if out else 0)
+            c.append(row.get("c"))
+            r.append(row.get("r"))
+            if row.get("pf") is not None:
+                fk.append("p")
+                f.append(_finite(row["pf"]))
+            else:
+                fk.append("s")
+                f.append(_finite(row.get("s")))
+        else:
+            p.append("?")
+            o.append(-1)
+    return {"b": b, "p": "".join(p), "s": s, "o": o, "e": e, "c": c, "r": r, "f": f, "fk": "".join(fk),
+            "i0": int(draws[0].get("i", 0))}
+
+
+def encode_run(rd):
+    """The JSON-ready description of one run (RunData) for the page."""
+    return {
+        "label": rd.label,
+        "name": rd.name,
+        "width": rd.width,
+        "height": rd.height,
+        "pattern": rd.pattern,
+        "start": encode_start(rd.start, rd.constraints),
+        "events": encode_events(rd.events),
+        "tape": encode_tape(rd.draws),
+        "checks": [[int(ev), label, sha] for ev, label, sha in rd.checks],
+        "notes": list(rd.notes),
+    }
+
+
+def _asset(name):
+    return resources.files("triclast.view").joinpath(name).read_text(encoding="utf-8")
+
+
+def _script_safe(text):
+    # inside <script>, "</" could close the element and "<!--" open a comment
+    return text.replace("</", "<\\/").replace("<!--", "<\\!--")
+
+
+def build(runs, divergence=None, open_event=None, select=None, title=None):
+    """The HTML text of the page for *runs* (RunData; golden first, candidate second).
+
+    *divergence*: the first divergence of a check (``{"event", "index",
+    "triangle", "text", ...}``), opened at load.  *open_event*: the event
+    the page opens at otherwise.  *select*: a triangle id selected at load.
+    """
+    if title is None:
+        title = "triclast view: " + " vs ".join(f"{r.label} {r.name}".strip() for r in runs)
+    data = {
+        "format": VIEW_FORMAT,
+        "version": VIEW_VERSION,
+        "runs": [encode_run(r) for r in runs],
+        "divergence": divergence,
+        "open": {"event": open_event or 0, "sel": select},
+    }
+    page = _asset("template.html")
+    parts = {
+        "__TITLE__": _html.escape(title),
+        "__CSS__": _asset("viewer.css"),
+        "__DATA__": _script_safe(json.dumps(data, separators=(",", ":"), allow_nan=False)),
+        "__JS__": _script_safe(_asset("viewer.js")),
+    }
+    # one pass, so that nothing inserted is searched for placeholders again
+    import re
+
+    return re.sub("|".join(parts), lambda m: parts[m.group(0)], page)

@@ -1,0 +1,204 @@
+"""ParaView files of a run: every recorded state as VTK polydata (.vtp) and a .pvd time series.
+
+One polygon per triangle (P, Q, R, counter-clockwise, z = 0), float64
+coordinates, and per-triangle cell fields:
+
+=================  ==========================================================
+``id``             the triangle's id
+``generation``     r (R1); the leg is 2**(-r/2)
+``constraint_D``   recorded constraints (R9) in D, L, R: a triangle id, -1 the
+``constraint_L``   floor, -2 none recorded in that state
+``constraint_R``
+``coordination``   C of R15 (exact, the scene's eps) in that state
+=================  ==========================================================
+
+Coordinates are written as float64 only when every one of them is exactly
+a float64 (a dyadic rational with at most 53 significant bits and a
+float64 exponent); otherwise :func:`export` refuses with PrecisionError
+naming the triangle, unless ``inexact="flag"``, which rounds to nearest
+and adds a cell field ``inexact`` (1 where a vertex was rounded).
+
+The time of each state in the .pvd: the start is -1, snapshot ``i<n>``
+(after initialisation iteration n) is n, snapshot ``p<n>`` (after
+compression pass n) is I + n with I the run's iterations, the final state
+I + P.  Written with VTK's own XML writer (``pip install triclast[vtk]``).
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from fractions import Fraction
+from pathlib import Path
+from xml.sax.saxutils import quoteattr
+
+from triclast.errors import PrecisionError, SceneError, StateFormatError
+
+__all__ = ["export", "states_of", "NO_CONSTRAINT"]
+
+#: the constraint field's value where no constraint is recorded
+NO_CONSTRAINT = -2
+
+
+def _vtk():
+    try:
+        from vtkmodules.util.numpy_support import numpy_to_vtk, numpy_to_vtkIdTypeArray
+        from vtkmodules.vtkCommonCore import vtkPoints
+        from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
+        from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter
+    except ImportError:
+        raise SceneError("triclast export vtk needs VTK's Python package: pip install 'triclast[vtk]' (or pip install vtk)") from None
+    return numpy_to_vtk, numpy_to_vtkIdTypeArray, vtkPoints, vtkCellArray, vtkPolyData, vtkXMLPolyDataWriter
+
+
+def states_of(path):
+    """[(label, time, state dict)] of a golden set or a run folder, in run order, and the scene's eps.
+
+    A golden set gives its start, every snapshot and its final state; a run
+    folder its ``start.json`` (if any), ``snapshots/*.json`` and ``state.json``.
+    """
+    from triclast import golden
+    from triclast.io import parse_json
+
+    path = Path(path)
+    if not path.is_dir():
+        raise StateFormatError(f"{path}: no such folder")
+    out = []
+    if (path / "golden.json").exists():
+        g = golden.load(path)
+        its = g.run["iterations"]
+        out.append(("start", -1.0, g.start.data))
+        for step, snap in sorted(g.snapshots.items(), key=lambda kv: (kv[1].event, kv[0])):
+            kind, n = golden.parse_step(step)
+            out.append((step, float(n if kind == "i" else its + n), snap.data))
+        out.append(("final", float(its + g.run["passes"]), g.final.data))
+        return out, g.scene.eps
+
+    def read(p):
+        try:
+            return parse_json(p.read_text(), p)
+        except (OSError, UnicodeDecodeError) as exc:
+            raise StateFormatError(f"{p}: cannot read ({exc})") from None
+
+    eps = Fraction(1, 10**6)
+    if (path / "scene.json").exists():
+        from triclast.scene import Scene
+
+        eps = Scene.from_dict(read(path / "scene.json")).eps
+    if (path / "start.json").exists():
+        out.append(("start", -1.0, read(path / "start.json")))
+    snaps = sorted((path / "snapshots").glob("*.json")) if (path / "snapshots").is_dir() else []
+    last = 0.0
+    for p in snaps:
+        kind, n = golden.parse_step(p.stem)
+        out.append((p.stem, float(n), read(p)))
+        last = max(last, float(n))
+    if (path / "state.json").exists():
+        out.append(("final", last + 1 if snaps else 0.0, read(path / "state.json")))
+    if not out:
+        raise StateFormatError(f"{path}: no state to export (golden.json, start.json, snapshots/*.json or state.json)")
+    return out, eps
+
+
+def _exact_float(x, tid, label, inexact):
+    f = float(x)
+    if Fraction(f) != x:
+        if inexact == "flag":
+            return f, True
+        raise PrecisionError(f"{label}: triangle {tid} has the coordinate {x} that float64 cannot hold exactly; "
+                             "export with --inexact flag to round it and mark the triangle (cell field 'inexact')")
+    return f, False
+
+
+def write_vtp(st, path, label, eps, inexact="refuse"):
+    """Write one State as a .vtp file; returns {"triangles", "inexact"}."""
+    import numpy as np
+
+    from triclast.effects.fracture import Coordination
+
+    numpy_to_vtk, numpy_to_vtkIdTypeArray, vtkPoints, vtkCellArray, vtkPolyData, vtkXMLPolyDataWriter = _vtk()
+    tris = list(st)
+    n = len(tris)
+    pts = np.zeros((3 * n, 3), dtype=np.float64)
+    flag = np.zeros(n, dtype=np.uint8)
+    ids = np.zeros(n, dtype=np.int64)
+    gen = np.zeros(n, dtype=np.int32)
+    cons = np.full((n, 3), NO_CONSTRAINT, dtype=np.int64)
+    coord = Coordination(st, eps).update() if n else {}
+    cc = np.zeros(n, dtype=np.int32)
+    for k, t in enumerate(tris):
+        for v, (x, y) in enumerate(t.vertices()):
+            fx, bx = _exact_float(x, t.id, label, inexact)
+            fy, by = _exact_float(y, t.id, label, inexact)
+            pts[3 * k + v] = (fx, fy, 0.0)
+            flag[k] |= bx or by
+        ids[k] = t.id
+        gen[k] = t.r
+        if t.cons is not None:
+            cons[k] = t.cons
+        cc[k] = coord.get(t.id, 0)
+    poly = vtkPolyData()
+    vp = vtkPoints()
+    vp.SetData(numpy_to_vtk(pts, deep=True))
+    poly.SetPoints(vp)
+    cells = vtkCellArray()
+    offsets = np.arange(0, 3 * n + 1, 3, dtype=np.int64)
+    conn = np.arange(3 * n, dtype=np.int64)
+    cells.SetData(numpy_to_vtkIdTypeArray(offsets, deep=True), numpy_to_vtkIdTypeArray(conn, deep=True))
+    poly.SetPolys(cells)
+    fields = [("id", ids), ("generation", gen), ("constraint_D", cons[:, 0].copy()), ("constraint_L", cons[:, 1].copy()),
+              ("constraint_R", cons[:, 2].copy()), ("coordination", cc)]
+    if inexact == "flag":
+        fields.append(("inexact", flag))
+    for name, arr in fields:
+        a = numpy_to_vtk(arr, deep=True)
+        a.SetName(name)
+        poly.GetCellData().AddArray(a)
+    w = vtkXMLPolyDataWriter()
+    w.SetFileName(str(path))
+    w.SetInputData(poly)
+    w.SetDataModeToBinary()
+    if not w.Write():
+        raise SceneError(f"{path}: VTK could not write the file")
+    return {"triangles": n, "inexact": int(flag.sum())}
+
+
+def export(run, out, inexact="refuse"):
+    """Write every state of *run* (a golden set or run folder) as .vtp files beside the .pvd file *out*.
+
+    Returns a dict: ``pvd`` (Path), ``files`` ([{"label", "time", "file", "triangles", "inexact"}]).
+    The .vtp files go into ``<out stem>_vtp/`` next to *out*.
+    """
+    from triclast.io import state_from_dict
+
+    if inexact not in ("refuse", "flag"):
+        raise SceneError(f"inexact must be 'refuse' or 'flag', not {inexact!r}")
+    _vtk()
+    out = Path(out)
+    if out.suffix != ".pvd":
+        raise SceneError(f"--out {out}: the time series file must end in .pvd")
+    states, eps = states_of(run)
+    folder = out.parent / f"{out.stem}_vtp"
+    folder.mkdir(parents=True, exist_ok=True)
+    written = []
+    for label, time, d in states:
+        st = state_from_dict(d, where=f"{run}: {label}", validate=False)
+        name = f"{label}.vtp"
+        info = write_vtp(st, folder / name, f"{run}: {label}", eps, inexact=inexact)
+        written.append({"label": label, "time": time, "file": f"{folder.name}/{name}", **info})
+    # one dataset per time: the later state of a time wins (the final state over the last snapshot)
+    by_time = {}
+    for w in written:
+        by_time[w["time"]] = w
+    lines = ['<?xml version="1.0"?>',
+             "<!-- triclast export vtk: start at time -1, snapshot i<n> at n, p<n> at I + n, final at I + P (I iterations, P passes) -->",
+             '<VTKFile type="Collection" version="0.1" byte_order="LittleEndian">', "  <Collection>"]
+    for t in sorted(by_time):
+        w = by_time[t]
+        lines.append(f'    <DataSet timestep={quoteattr(repr(t))} group="" part="0" file={quoteattr(w["file"])} name={quoteattr(w["label"])}/>')
+    lines += ["  </Collection>", "</VTKFile>", ""]
+    fd, tmp = tempfile.mkstemp(dir=out.parent, prefix=f".{out.name}.", suffix=".tmp")
+    with os.fdopen(fd, "w") as fh:
+        fh.write("\n".join(lines))
+    os.replace(tmp, out)
+    return {"pvd": out, "files": written}
