@@ -692,7 +692,7 @@
 
   function publish() {
     const ex = $("#exact");
-    ex.textContent = JSON.stringify(exactDump());
+    ex.textContent = JSON.stringify(multi !== null ? multi : exactDump());
     const s = $("#status");
     s.dataset.ready = "1";
     s.dataset.event = String(ui.i);
@@ -776,13 +776,33 @@
     }
   }
 
+  // #event=N (open there), ids=1,2|all (what #exact lists), sel=ID, focus=1;
+  // for tests: events=a,b,c (#exact lists the frames of several events),
+  // keys=ArrowRight,Shift+ArrowLeft,n (pressed in order), search=ID (typed in the search box)
   function readHash() {
     const h = new URLSearchParams(location.hash.replace(/^#/, ""));
+    let moved = false;
     if (h.has("ids")) ui.ids = h.get("ids") === "all" ? "all" : h.get("ids").split(",").filter((x) => x !== "").map(Number);
     if (h.has("sel")) ui.sel = h.get("sel") === "" ? null : Number(h.get("sel"));
-    if (h.has("event")) { setEvent(Number(h.get("event")), { focus: h.has("focus") }); return true; }
-    return false;
+    if (h.has("event")) { setEvent(Number(h.get("event")), { focus: h.has("focus") }); moved = true; }
+    if (h.has("search")) { const box = $("#search"); box.value = h.get("search"); box.dispatchEvent(new Event("change")); moved = true; }
+    if (h.has("keys")) {
+      for (const key of h.get("keys").split(",").filter((x) => x !== "")) {
+        const shift = /^Shift[ +]./.test(key); // "+" reads as a space in a URL query
+        document.dispatchEvent(new KeyboardEvent("keydown", { key: shift ? key.slice(6) : key, shiftKey: shift, bubbles: true }));
+      }
+      moved = true;
+    }
+    if (h.has("events")) {
+      const frames = [];
+      for (const e of h.get("events").split(",").filter((x) => x !== "")) { setEvent(Number(e)); frames.push(exactDump()); }
+      multi = frames;
+      moved = true;
+    }
+    if (moved) publish();
+    return moved;
   }
+  let multi = null;
 
   // ----------------------------------------------------------- verification
   async function verify() {

@@ -1,0 +1,212 @@
+"""triclast view in a real headless browser: the page's exact replay equals the engine's states.
+
+The page is opened by Debian's chromium (``apt-get install chromium``;
+.ci/run installs it) with ``--dump-dom``: the URL fragment tells it which
+events to step to (``#events=a,b``), which keys to press and which
+triangles to report, and it writes their exact coordinates into
+``<pre id="exact">``.  Nothing is downloaded at test time.  Without a
+browser these tests skip, except under CI (env CI set), where they fail.
+"""
+
+import html
+import json
+import os
+import re
+import shutil
+import subprocess
+import time
+from fractions import Fraction
+
+import pytest
+
+from triclast import check, golden, suite, view
+from triclast.cli import main
+from triclast.kernel.sweep import DISPLACEMENT
+from triclast.scene import Scene
+
+BROWSER = next((shutil.which(n) for n in ("chromium", "chromium-browser", "google-chrome") if shutil.which(n)), None)
+FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking", "--disable-component-update",
+         "--disable-sync", "--no-first-run", "--window-size=1280,800"]
+
+
+@pytest.fixture(scope="module")
+def browser():
+    if BROWSER is None:
+        if os.environ.get("CI"):
+            pytest.fail("no chromium on this machine: .ci/run must install it (apt-get install -y chromium)")
+        pytest.skip("no chromium here (apt-get install chromium)")
+    return BROWSER
+
+
+def open_page(browser, page, fragment, tmp_path, budget=True):
+    """Load *page* at #fragment; returns (exact JSON, status attributes, seconds the browser took)."""
+    prof = tmp_path / f"profile-{time.monotonic_ns()}"
+    args = [browser, *FLAGS, f"--user-data-dir={prof}"]
+    if budget:
+        args.append("--virtual-time-budget=20000")  # let the page's async hash check finish
+    args += ["--dump-dom", f"file://{page}#{fragment}"]
+    t0 = time.perf_counter()
+    proc = subprocess.run(args, capture_output=True, text=True, timeout=120)
+    seconds = time.perf_counter() - t0
+    shutil.rmtree(prof, ignore_errors=True)
+    dom = proc.stdout
+    assert proc.returncode == 0 and "triclast-data" in dom, proc.stderr[-2000:]
+    m = re.search(r'<pre id="exact"[^>]*>(.*?)</pre>', dom, re.S)
+    exact = json.loads(html.unescape(m.group(1)))
+    s = re.search(r'<div id="status"([^>]*)>', dom).group(1)
+    status = {k: html.unescape(v) for k, v in re.findall(r'data-([a-z-]+)="([^"]*)"', s)}
+    return exact, status, seconds
+
+
+def engine_rows(state):
+    """{id: [r, "num/den" x 6]} of a State, as the page writes them."""
+    return {str(t.id): [t.r] + [golden.frac(x) for p in t.vertices() for x in p] for t in state}
+
+
+@pytest.fixture(scope="module")
+def sets(tmp_path_factory):
+    root = tmp_path_factory.mktemp("view")
+    out = {}
+    for name in ("wrap-around", "fragment-cascade", "paper-20"):
+        golden.generate(suite.scene(name), root / name, name=name)
+        out[name] = golden.load(root / name)
+    return out
+
+
+@pytest.mark.parametrize("name", ["wrap-around", "fragment-cascade", "paper-20"])
+def test_page_replays_exactly_what_the_engine_did(browser, sets, name, tmp_path):
+    g = sets[name]
+    page = view.write(g.path, tmp_path / "view.html")
+    n = len(g.events)
+    kinds = {}
+    for i, ev in enumerate(g.events):
+        kinds.setdefault(ev["k"], i + 1)  # just after the first event of each kind
+    at = sorted({0, 1, n // 3, n // 2, n - 1, n, *kinds.values()})
+    exact, status, _ = open_page(browser, page, f"events={','.join(map(str, at))}&ids=all", tmp_path)
+    assert status["verify"] == "ok" and int(status["verified"]) == len(g.snapshots) + 1, status
+    rp = g.replayer()
+    for frame, i in zip(exact, at):
+        rp.run(g.events, i)
+        got = frame["runs"][0]
+        assert frame["event"] == i and got["event"] == i and got["broken"] is None
+        assert got["triangles"] == engine_rows(rp.state), f"{name}: the page's state before event {i} differs from the engine's"
+
+
+def test_wrapping_triangles_are_stored_as_R3_says(browser, sets, tmp_path):
+    # wrap-around: a triangle crosses the seam; the page's P.x stays in [0, W) like the engine's
+    g = sets["wrap-around"]
+    page = view.write(g.path, tmp_path / "view.html")
+    exact, _, _ = open_page(browser, page, f"events=0,{len(g.events)}&ids=all", tmp_path)
+    start, final = (f["runs"][0]["triangles"] for f in exact)
+    assert final == {str(k): [r] + [golden.frac(x) for x in c] for k, (r, c) in g.final.triangles.items()}
+    for tris in (start, final):
+        assert all(0 <= Fraction(row[1]) < g.scene.W for row in tris.values())
+    # the triangle stored sticking out over x = W (R3): its Q or R is beyond the seam
+    assert any(not 0 <= Fraction(x) <= g.scene.W for row in start.values() for x in (row[3], row[5])), "nothing sticks out over the seam"
+
+
+def test_keys_and_search_step_through_a_triangle(browser, sets, tmp_path):
+    g = sets["paper-20"]
+    page = view.write(g.path, tmp_path / "view.html")
+    tid = next(ev["id"] for ev in g.events if ev["k"] == "move")
+    mine = [i for i, ev in enumerate(g.events) if ev.get("id") == tid or tid in ev.get("ids", []) or tid in ev.get("children", [])]
+    assert len(mine) >= 3
+    start = mine[0]
+    _, st, _ = open_page(browser, page, f"event={start}&sel={tid}&keys=n,n,p,ArrowRight,ArrowRight,ArrowLeft", tmp_path)
+    assert int(st["event"]) == mine[1] + 1 and st["sel"] == str(tid)
+    _, st, _ = open_page(browser, page, f"event={start}&sel={tid}&keys=Shift+ArrowRight,Shift+ArrowRight,Shift+ArrowLeft,End,Home", tmp_path)
+    assert int(st["event"]) == 0
+    _, st, _ = open_page(browser, page, f"event={start}&sel={tid}&keys=Shift+ArrowRight,Shift+ArrowRight", tmp_path)
+    assert int(st["event"]) == mine[2]
+    # searching an id that does not exist yet jumps to its first event (it is made by a later add or split)
+    late = max(t for t in g.final.triangles)
+    first = next(i for i, ev in enumerate(g.events) if late in ev.get("ids", []) or late in ev.get("children", []))
+    exact, st, _ = open_page(browser, page, f"event=0&search={late}", tmp_path)
+    assert st["sel"] == str(late) and int(st["event"]) == first
+
+
+def defective_copy(g, tmp_path):
+    """A candidate folder: the golden log with one drop halved (the first diagonal move after a few events)."""
+    events = [dict(ev) for ev in g.events]
+    k = next(i for i, ev in enumerate(events) if ev["k"] == "move" and ev["dir"] != "D" and i > 20)
+    events[k]["drop"] = golden.frac(Fraction(events[k]["drop"]) / 2)
+    events[k].pop("blocker")
+    events[k].pop("p")
+    cand = tmp_path / "cand"
+    cand.mkdir()
+    (cand / "events.jsonl").write_text("".join(json.dumps(e) + "\n" for e in events))
+    return cand, k
+
+
+def test_candidate_opens_at_the_checkers_divergence_with_both_versions(browser, sets, tmp_path):
+    g = sets["fragment-cascade"]
+    cand, k = defective_copy(g, tmp_path)
+    rep = check.compare(g, check.load_candidate(cand))
+    assert rep.first.event == k and rep.first.what.endswith("drop differs")
+    out = tmp_path / "cand.html"
+    assert main(["view", str(g.path), "--candidate", str(cand), "--out", str(out), "--quiet"]) == 0
+    tid = g.events[k]["id"]
+    # as it opens: the divergence's event in both runs, its triangle selected
+    exact, st, _ = open_page(browser, out, "", tmp_path)
+    assert int(st["event"]) == rep.first.event and int(st["cand-event"]) == rep.first.index and st["sel"] == str(rep.first.triangle)
+    before = g.state_at(k)
+    assert exact["runs"][0]["triangles"][str(tid)] == engine_rows(before)[str(tid)] == exact["runs"][1]["triangles"][str(tid)]
+    # one event later: golden moved by its drop, the candidate by half of it
+    exact, st, _ = open_page(browser, out, f"events={k},{k + 1}&ids={tid}", tmp_path)
+    after = g.state_at(k + 1)
+    assert exact[1]["runs"][0]["triangles"][str(tid)] == engine_rows(after)[str(tid)]
+    dx, dy = DISPLACEMENT["DLR".index(g.events[k]["dir"])]
+    s = Fraction(g.events[k]["drop"]) / 2
+    p, q, r = before[tid].vertices()
+    moved = [x + dx * s if n % 2 == 0 else x + dy * s for n, x in enumerate([*p, *q, *r])]
+    shift = (moved[0] // g.scene.W) * g.scene.W
+    moved = [x - shift if n % 2 == 0 else x for n, x in enumerate(moved)]
+    assert exact[1]["runs"][1]["triangles"][str(tid)] == [before[tid].r] + [golden.frac(x) for x in moved]
+    assert exact[1]["runs"][0]["triangles"][str(tid)] != exact[1]["runs"][1]["triangles"][str(tid)]
+
+
+def test_run_folder_and_recorded_simulation(browser, sets, tmp_path):
+    # a run folder: start + events (+ tape, final state), no manifest
+    g = sets["paper-20"]
+    run = tmp_path / "run"
+    run.mkdir()
+    for f in ("start.json", "events.jsonl", "tape.jsonl", "state.json"):
+        shutil.copy(g.path / f, run / f)
+    (run / "scene.json").write_text(json.dumps(g.manifest["scene"]))
+    page = view.write(run, tmp_path / "run.html")
+    exact, st, _ = open_page(browser, page, f"event={len(g.events)}&ids=all", tmp_path)
+    assert st["verify"] == "ok" and st["verified"] == "1"
+    assert exact["runs"][0]["triangles"] == {str(k): [r] + [golden.frac(x) for x in c] for k, (r, c) in g.final.triangles.items()}
+    # a simulation recorded from its start (triclast.view.record), through the notebook function
+    sc = Scene(nx=4, ny=4, seed=3, iterations=12, passes=3)
+    sim = sc.build_simulation(events=True, tape=True)
+    view.record(sim)
+    sim.initialise(sc.iterations)
+    sim.compress(3)
+    text = view.Viewer(sim)._repr_html_()
+    assert text.startswith("<iframe srcdoc=")
+    page = tmp_path / "sim.html"
+    page.write_text(html.unescape(re.search(r'srcdoc="(.*?)" style=', text, re.S).group(1)))
+    exact, st, _ = open_page(browser, page, f"event={len(sim.events)}&ids=all", tmp_path)
+    assert st["verify"] == "ok"
+    assert exact["runs"][0]["triangles"] == engine_rows(sim.state)
+
+
+def test_a_long_run_stays_small_and_loads_fast(browser, tmp_path):
+    # >= 100,000 events: 6,300 initialisation iterations of the paper's sample, then 100 passes
+    sc = Scene(nx=10, ny=10, seed=5, iterations=6300, passes=100)
+    golden.generate(sc, tmp_path / "long", name="long")
+    g = golden.load(tmp_path / "long")
+    assert len(g.events) >= 100_000
+    page = view.write(g.path, tmp_path / "long.html")
+    size = page.stat().st_size
+    assert size < 8e6, f"{size / 1e6:.1f} MB"
+    last = len(g.events)
+    mid = max(s.event for s in g.snapshots.values() if s.event < last)
+    step = next(k for k, s in g.snapshots.items() if s.event == mid)
+    exact, st, seconds = open_page(browser, page, f"events={mid},{last}&ids=all", tmp_path, budget=False)
+    assert exact[0]["runs"][0]["triangles"] == {str(k): [r] + [golden.frac(x) for x in c] for k, (r, c) in g.snapshots[step].triangles.items()}
+    assert exact[1]["runs"][0]["triangles"] == {str(k): [r] + [golden.frac(x) for x in c] for k, (r, c) in g.final.triangles.items()}
+    print(f"\nlong run: {last} events, {len(g.draws)} draws, page {size / 1e6:.2f} MB, in-page replay and first frame "
+          f"{st['init-ms']} ms, browser start to DOM dump {seconds:.2f} s")
+    assert int(st["init-ms"]) < 5000 and seconds < 20
