@@ -31,8 +31,9 @@ from __future__ import annotations
 import html as _html
 from pathlib import Path
 
-from triclast.view.page import build
-from triclast.view.source import Recorder, RunData, from_candidate, record, source
+from triclast.view.encode import build
+from triclast.view.source import Recorder, RunData, from_candidate, record
+from triclast.view.source import source as _source
 
 __all__ = ["page", "write", "html", "Viewer", "record", "Recorder", "RunData", "divergence_of"]
 
@@ -87,13 +88,13 @@ def page(obj, candidate=None, event=None, select=None, title=None):
             from triclast.errors import SceneError
 
             raise SceneError("a candidate is compared with a golden set: give the golden set folder first")
-        gold = source(obj)
+        gold = _source(obj)
         cand = from_candidate(candidate, gold)
         rep, div = divergence_of(obj, candidate)
         if div is None:
             cand.notes.insert(0, f"triclast check: {rep.text().splitlines()[0]}")
         return build([gold, cand], divergence=div, open_event=event, select=select, title=title)
-    return build([source(obj)], open_event=event, select=select, title=title)
+    return build([_source(obj)], open_event=event, select=select, title=title)
 
 
 def write(obj, out, candidate=None, event=None, select=None, title=None):
