@@ -113,3 +113,23 @@ if Image is not None:
 # %%
 honest = golden.generate(scene, work / "honest", sim=scene.build_simulation(events=True, tape=True))
 print(check.compare(g, check.load_candidate(work / "honest")).text().splitlines()[0])
+
+# %% [markdown]
+# ## Step through the divergence
+#
+# `triclast.view` rebuilds both runs in the browser from their starts and
+# event logs, exactly, and opens them side by side at the first divergence
+# the checker reports: the triangle in both versions (golden blue, candidate
+# red dashed), its swept path, its blocker, the draw the event used.  Arrow
+# keys step through the events, Shift+arrows through the events of the
+# selected triangle.  In Jupyter the viewer shows inline; `save` writes the
+# same page as one self-contained HTML file (`triclast view golden
+# --candidate candidate --out divergence.html` on the command line).
+
+# %%
+from triclast import view
+
+viewer = view.Viewer(work / "golden", candidate=work / "candidate")
+page = viewer.save(work / "divergence.html")
+print(f"{page}: {page.stat().st_size / 1e3:.0f} kB, opens at golden event {report.first.event}")
+display(viewer)

@@ -174,7 +174,7 @@ def build(runs, divergence=None, open_event=None, select=None, title=None):
     the page opens at otherwise.  *select*: a triangle id selected at load.
     """
     if title is None:
-        title = "triclast view: " + " vs ".join(f"{r.label} {r.name}".strip() for r in runs)
+        title = "triclast view: " + " vs ".join(r.label if r.name in ("", r.label) else f"{r.label} {r.name}" for r in runs)
     data = {
         "format": VIEW_FORMAT,
         "version": VIEW_VERSION,

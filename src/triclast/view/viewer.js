@@ -437,17 +437,21 @@
     const parts = [];
     const labels = [];
     const X = (x) => (x - v.cx) * v.z + w / 2, Y = (y) => h / 2 - (y - v.cy) * v.z;
-    const shape = (f, cls, style, label, tag) => {
+    const tagged = new Set(); // triangles that carry a tag: their plain id label is left out
+    const shape = (f, cls, style, label, tag, tid) => {
+      if (tid !== undefined) tagged.add(tid);
       const xs = Math.min(f[0], f[2], f[4]), xe = Math.max(f[0], f[2], f[4]);
       const ys = Math.min(f[1], f[3], f[5]), ye = Math.max(f[1], f[3], f[5]);
       if (ye < vy0 || ys > vy1) return;
       for (const k of shifts(xs, xe, vx0, vx1, W, ui.images)) {
         const cl = cls + (k !== 0 ? " image" : "");
         parts.push('<polygon class="' + cl + '"' + (style ? ' style="' + style + '"' : "") + ' points="' + pointsOf(f, k * W, v, w, h) + '"/>');
-        if (label !== null && label !== undefined) labels.push([(f[0] + f[2] + f[4]) / 3 + k * W, (f[1] + f[3] + f[5]) / 3, label, tag]);
+        if (label !== null && label !== undefined) labels.push([(f[0] + f[2] + f[4]) / 3 + k * W, (f[1] + f[3] + f[5]) / 3, label, tag, tid]);
       }
     };
     // the sample
+    parts.push('<defs><pattern id="tv-hatch" width="7" height="7" patternUnits="userSpaceOnUse" patternTransform="rotate(45)">' +
+      '<rect width="7" height="7" fill="#1f77b4" fill-opacity="0.12"/><line x1="0" y1="0" x2="0" y2="7" stroke="#1f77b4" stroke-width="2.5" stroke-opacity="0.7"/></pattern></defs>');
     parts.push('<rect x="0" y="0" width="' + w + '" height="' + h + '" fill="#fff"/>');
     const drawLabels = ui.labels;
     let nl = 0;
@@ -456,7 +460,7 @@
       const legPx = Math.pow(2, -t.r / 2) * v.z;
       const lab = drawLabels && legPx > 26 && nl < 600 ? t.id : null;
       if (lab !== null) nl++;
-      shape(f, "tri", "fill:" + genColor(t.r), lab, "");
+      shape(f, "tri", "fill:" + genColor(t.r), lab, "", undefined);
     }
     // floor and seam
     parts.push('<line class="floor" x1="0" x2="' + w + '" y1="' + Y(0).toFixed(2) + '" y2="' + Y(0).toFixed(2) + '"/>');
@@ -481,9 +485,9 @@
           parts.push('<polygon class="swept" points="' + hp.map((q) => X(q[0] + kk * W).toFixed(2) + "," + Y(q[1]).toFixed(2)).join(" ") + '"/>');
         }
         const b = run.blk ? run.blk[run.aux[fi]] : null;
-        if (b !== null && b !== undefined && b >= 0 && st.tris.has(b)) shape(floats(st.tris.get(b)), "blocker", "", "blocker " + b, "tag");
+        if (b !== null && b !== undefined && b >= 0 && st.tris.has(b)) shape(floats(st.tris.get(b)), "blocker", "", "blocker " + b, "tag", b);
         if (b === -1) parts.push('<line class="floor hit" x1="0" x2="' + w + '" y1="' + Y(0).toFixed(2) + '" y2="' + Y(0).toFixed(2) + '"/>');
-        shape(f, "subject", "", id, "big");
+        shape(f, "subject", "", id, "big", id);
         shape(g, "after", "", null);
       } else if (k === "s" && t) {
         const a = 3 * run.aux[fi];
@@ -493,15 +497,15 @@
           if (c >= 0 && st.tris.has(c)) shape(floats(st.tris.get(c)), "cons cons-" + d, "", null);
         });
         if (cons.includes(-1)) parts.push('<line class="floor hit" x1="0" x2="' + w + '" y1="' + Y(0).toFixed(2) + '" y2="' + Y(0).toFixed(2) + '"/>');
-        shape(floats(t), "subject", "", id, "big");
+        shape(floats(t), "subject", "", id, "big", id);
         const tags = {};
         "DLR".split("").forEach((d, q) => { const c = cons[q]; if (c >= 0) tags[c] = (tags[c] || "") + d; });
-        for (const c in tags) { const u = st.tris.get(Number(c)); if (u) { const f = floats(u); shape(f, "cons", "fill:none;stroke:none", tags[c] + " " + c, "tag"); } }
+        for (const c in tags) { const u = st.tris.get(Number(c)); if (u) { const f = floats(u); shape(f, "cons", "fill:none;stroke:none", tags[c] + " " + c, "tag", Number(c)); } }
       } else if (k === "r" && t) {
-        shape(floats(t), "removed", "", "removed " + id, "tag");
+        shape(floats(t), "removed", "", "removed " + id, "tag", id);
       } else if (k === "b" && t) {
         const f = floats(t);
-        shape(f, "subject", "", id, "big");
+        shape(f, "subject", "", id, "big", id);
         const a = 2 * run.aux[fi];
         const mx = (f[2] + f[4]) / 2, my = (f[3] + f[5]) / 2;
         shape([mx, my, f[0], f[1], f[2], f[3]], "child", "", "A " + run.kids[a], "tag");
@@ -527,7 +531,8 @@
       }
     }
     // labels on top
-    for (const [x, y, text, tag] of labels) {
+    for (const [x, y, text, tag, tid] of labels) {
+      if (tag === "" && typeof text === "number" && tagged.has(text)) continue;
       const sx = X(x), sy = Y(y);
       if (sx < -20 || sx > w + 20 || sy < -20 || sy > h + 20) continue;
       parts.push('<text class="' + (tag === "tag" ? "tag" : "lbl" + (tag === "big" ? " big" : "")) + '" x="' + sx.toFixed(1) + '" y="' + sy.toFixed(1) + '">' + esc(text) + "</text>");
@@ -542,7 +547,7 @@
     p.svg.setAttribute("viewBox", "0 0 " + w + " " + h);
     p.svg.innerHTML = parts.join("");
     const where = run === G ? "" : " (golden event " + ui.i + ")";
-    p.title.textContent = run.label + (run.name ? " " + run.name : "") + ": event " + fi + " / " + run.N + where + ", " + st.tris.size + " triangles, scale 2^-" + st.S + (run.broken ? " \u2014 replay stops at event " + run.broken.event + ": " + run.broken.message : "");
+    p.title.textContent = run.label + (run.name && run.name !== run.label ? " " + run.name : "") + ": event " + fi + " / " + run.N + where + ", " + st.tris.size + " triangles, scale 2^-" + st.S + (run.broken ? " \u2014 replay stops at event " + run.broken.event + ": " + run.broken.message : "");
   }
 
   // ----------------------------------------------------------- side panel
