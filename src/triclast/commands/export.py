@@ -20,6 +20,11 @@ def add_parser(sub):
                    help="a coordinate that is not exactly a float64: refuse (default, an error naming the triangle) or flag"
                         " (round to nearest and mark the triangle in the cell field 'inexact')")
     v.add_argument("--quiet", action="store_true", help="print nothing on success")
+    # `triclast export --help` shows each format's options too
+    import argparse
+
+    p.formatter_class = argparse.RawDescriptionHelpFormatter
+    p.epilog = "triclast export vtk:\n\n" + v.format_help()
     return p
 
 
