@@ -144,3 +144,16 @@ def test_notebook_helpers(cascade, tmp_path):
     assert page_data(view.html(cascade, event=5).replace("&quot;", '"').replace("&lt;", "<").replace("&gt;", ">").replace("&amp;", "&"))["open"]["event"] == 5
     with pytest.raises(SceneError, match="cannot view"):
         view.page(42)
+
+
+def test_the_pages_assets_are_packaged():
+    # CI tests the source tree; an installed triclast must carry the template, script and style too
+    import fnmatch
+    import tomllib
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    globs = tomllib.loads((root / "pyproject.toml").read_text())["tool"]["setuptools"]["package-data"]["triclast.view"]
+    assets = [f.name for f in (root / "src" / "triclast" / "view").iterdir() if f.suffix in (".js", ".css", ".html")]
+    assert sorted(assets) == ["template.html", "viewer.css", "viewer.js"]
+    assert all(any(fnmatch.fnmatch(a, g) for g in globs) for a in assets)
