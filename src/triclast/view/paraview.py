@@ -40,6 +40,13 @@ __all__ = ["export", "states_of", "NO_CONSTRAINT"]
 NO_CONSTRAINT = -2
 
 
+def _step(text, where):
+    """("i", 10) for a snapshot step "i0010"; StateFormatError otherwise."""
+    if len(text) < 2 or text[0] not in "ip" or not text[1:].isdigit():
+        raise StateFormatError(f"{where}: snapshot step {text!r} is not i<iteration> or p<pass>")
+    return text[0], int(text[1:])
+
+
 def _vtk():
     try:
         from vtkmodules.util.numpy_support import numpy_to_vtk, numpy_to_vtkIdTypeArray
@@ -69,7 +76,7 @@ def states_of(path):
         its = g.run["iterations"]
         out.append(("start", -1.0, g.start.data))
         for step, snap in sorted(g.snapshots.items(), key=lambda kv: (kv[1].event, kv[0])):
-            kind, n = golden.parse_step(step)
+            kind, n = _step(step, path)
             out.append((step, float(n if kind == "i" else its + n), snap.data))
         out.append(("final", float(its + g.run["passes"]), g.final.data))
         return out, g.scene.eps
@@ -90,7 +97,7 @@ def states_of(path):
     snaps = sorted((path / "snapshots").glob("*.json")) if (path / "snapshots").is_dir() else []
     last = 0.0
     for p in snaps:
-        kind, n = golden.parse_step(p.stem)
+        kind, n = _step(p.stem, p)
         out.append((p.stem, float(n), read(p)))
         last = max(last, float(n))
     if (path / "state.json").exists():
