@@ -108,7 +108,8 @@ ax = plot.draw_sample(sim.state, labels=True, title="after the split")
 # Pf = 1 - exp(-(d/d0)^2 (s/s0)^m / (C_eff - 2)^a), with C_eff = C when
 # C >= 3 and 10 otherwise.  We run one pass of the fracture effect at s = 2
 # (given, so this is not a first pass) and check each decision against the
-# formula, from the tape of draws.
+# formula, from the tape of draws (each fracture draw also carries the C, r
+# and Pf the engine decided with).
 
 # %%
 m, a_exp, stress = 3.0, 3.0, 2.0
@@ -120,11 +121,13 @@ ids = state.ids()
 gens = {tid: state[tid].r for tid in ids}
 summary = triclast.one_pass(run)
 print(summary)
-for index, bits, purpose, subject, outcome in run.stream.tape:
-    if purpose != "fracture":
+for row in run.stream.tape:
+    if row[2] != "fracture":  # a diagonal draw of the settling
         continue
+    index, bits, purpose, subject, outcome, facts = row
     u = bits * 2.0**-53
     pf = failure_probability(stress, cs[subject], gens[subject], m, a_exp)
+    assert (facts["c"], facts["r"], facts["pf"]) == (cs[subject], gens[subject], pf)
     print(f"triangle {subject}: r = {gens[subject]}, C = {cs[subject]} (C_eff = {effective_c(cs[subject])}), "
           f"Pf = {pf:.4f}, u = {u:.4f} -> {'fractures' if outcome else 'survives'}")
     assert outcome == (u < pf)

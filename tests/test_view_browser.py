@@ -19,7 +19,8 @@ from fractions import Fraction
 
 import pytest
 
-from triclast import check, golden, suite, view
+from triclast import golden, view
+from triclast.golden import check, suite
 from triclast.cli import main
 from triclast.kernel.sweep import DISPLACEMENT
 from triclast.scene import Scene
@@ -177,10 +178,9 @@ def test_run_folder_and_recorded_simulation(browser, sets, tmp_path):
     exact, st, _ = open_page(browser, page, f"event={len(g.events)}&ids=all", tmp_path)
     assert st["verify"] == "ok" and st["verified"] == "1"
     assert exact["runs"][0]["triangles"] == {str(k): [r] + [golden.frac(x) for x in c] for k, (r, c) in g.final.triangles.items()}
-    # a simulation recorded from its start (triclast.view.record), through the notebook function
+    # a simulation with its event log, through the notebook function
     sc = Scene(nx=4, ny=4, seed=3, iterations=12, passes=3)
     sim = sc.build_simulation(events=True, tape=True)
-    view.record(sim)
     sim.initialise(sc.iterations)
     sim.compress(3)
     text = view.Viewer(sim)._repr_html_()

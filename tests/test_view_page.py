@@ -6,7 +6,8 @@ import shutil
 
 import pytest
 
-from triclast import golden, suite, view
+from triclast import golden, view
+from triclast.golden import suite
 from triclast.cli import main
 from triclast.errors import SceneError, StateFormatError
 from triclast.scene import Scene
@@ -61,11 +62,10 @@ def test_big_numbers_and_script_text_are_safe():
         source.check_events([{"k": "jump", "id": 1}], "log")
 
 
-def test_a_simulation_recorded_from_its_start_gives_the_golden_sets_page():
+def test_a_simulation_with_events_gives_the_golden_sets_page():
     sc = Scene(nx=3, ny=3, seed=1, iterations=6, passes=2)
     files = golden.build_files(sc)
     sim = sc.build_simulation(events=True, tape=True)
-    view.record(sim)
     sim.initialise(sc.iterations)
     sim.compress(2)
     rd = source.from_simulation(sim)
@@ -76,31 +76,17 @@ def test_a_simulation_recorded_from_its_start_gives_the_golden_sets_page():
            [(d["b"], d["event"], d.get("c"), d.get("pf"), d.get("s")) for d in rd.draws]
     start = json.loads(files["start.json"])
     assert pagemod.encode_start(rd.start, {})["triangles"] == [[row[0], row[1]] + [int(x.split("/")[0]) for x in row[2:]] for row in start["triangles"]]
-    with pytest.raises(SceneError, match="before the simulation runs"):
-        view.record(sc.build_simulation(events=True, tape=True)).__class__(sim)
 
 
-def test_an_unrecorded_simulation_is_unwound_to_its_start_when_it_can_be():
-    # falling and fracture only (no removal): the log can be undone from the end
-    sc = suite.scene("wrap-around")
-    sim = sc.build_simulation(events=True, tape=True)
-    sim.initialise(0)
-    rd = source.from_simulation(sim)
-    want = {t.id: (t.r, tuple(x for p in t.vertices() for x in p)) for t in sc.build_state()}
-    assert rd.start == want
-    assert rd.draws and all(d["event"] is not None for d in rd.draws)
-    assert any("not recorded" in n for n in rd.notes)
-    # splits are undone too
-    sc = Scene(nx=3, ny=3, seed=0, iterations=0, passes=4, fracture=True)
-    sc2 = sc.build_simulation(events=True, tape=True)
-    sc2.compress(4)
-    assert any(e[0] == "split" for e in sc2.events)
-    assert source.from_simulation(sc2).start == {t.id: (t.r, tuple(x for p in t.vertices() for x in p)) for t in sc.build_state()}
-    # removals cannot be undone
+def test_a_simulation_without_an_event_log_or_tape_is_told_what_it_lacks():
+    sim = Scene(nx=3, ny=3, seed=0, iterations=2, fracture=False).build_simulation()
+    with pytest.raises(SceneError, match="events=True"):
+        source.from_simulation(sim)
     sim = Scene(nx=3, ny=3, seed=0, iterations=2, fracture=False).build_simulation(events=True)
     sim.initialise(2)
-    with pytest.raises(SceneError, match="record"):
-        source.from_simulation(sim)
+    rd = source.from_simulation(sim)
+    assert rd.draws is None and any("tape=True" in n for n in rd.notes)
+    assert rd.start == {t.id: (t.r, tuple(x for p in t.vertices() for x in p)) for t in Scene(nx=3, ny=3).build_state()}
 
 
 def test_view_command_and_its_errors(cascade, tmp_path, capsys):

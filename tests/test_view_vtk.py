@@ -7,9 +7,10 @@ from fractions import Fraction
 import numpy as np
 import pytest
 
-from triclast import golden, suite
+from triclast import golden
+from triclast.golden import suite
 from triclast.cli import main
-from triclast.effects.fracture import Coordination
+from triclast.effects.coordination import Coordination
 from triclast.io import save_state, state_from_dict
 from triclast.scene import build_hand_made
 

@@ -59,7 +59,9 @@ class Stream:
         (as recorded in a run's files), with ``drawn`` draws already taken.
     tape : bool
         Record every draw as ``[index, b, purpose, subject]`` in
-        :attr:`tape`; the decision it fed is appended by the engine.
+        :attr:`tape`; the decision it fed is appended by the engine, and
+        for a fracture draw what decided it (``{"c", "r", "pf"}``, or
+        ``{"c", "r", "s"}`` on the first pass).
     """
 
     def __init__(self, seed=0, *, state=None, drawn=0, tape=False):
@@ -125,10 +127,12 @@ class Stream:
         """The next u in [0, 1), recorded on the tape."""
         return self.bits(purpose, subject) * _SCALE
 
-    def note(self, outcome):
-        """Attach the decision the last draw fed to its tape entry."""
+    def note(self, outcome, facts=None):
+        """Attach the decision the last draw fed to its tape entry (and *facts*, a dict of what decided it)."""
         if self.tape is not None:
             self.tape[-1].append(outcome)
+            if facts is not None:
+                self.tape[-1].append(facts)
 
     def snapshot(self):
         """What a saved state needs to resume the stream: initial state and draws taken."""

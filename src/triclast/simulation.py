@@ -61,9 +61,13 @@ class Simulation:
         attached to this simulation.  Missing effects are simply not run.
     reporters : sequence of Reporter
     events : bool
-        Keep an event log in :attr:`events` (moves, removals, rows, splits).
+        Keep an event log in :attr:`events` (removals, moves, rests, rows,
+        splits, and the end of every iteration, pass and level), with the
+        state it starts from in :attr:`events_start`.
     tape : bool
-        Record every random draw with its purpose (``stream.tape``).
+        Record every random draw with its purpose (``stream.tape``); with
+        *events* too, :attr:`draw_events` holds for each draw the number of
+        events logged before it (the event it belongs to).
 
     Notes
     -----
@@ -87,6 +91,18 @@ class Simulation:
         self.state = state
         self.stream = stream if stream is not None else Stream(seed, tape=tape)
         self.events = [] if events else None
+        #: the state the event log starts from (state-file dict), when events are kept
+        self.events_start = None
+        #: for each draw, the number of events logged before it (events and tape kept)
+        self.draw_events = None
+        if events:
+            from triclast.io import state_to_dict
+
+            self.events_start = state_to_dict(state.exact())
+            if self.stream.tape is not None:
+                log, at = self.events, []
+                self.draw_events = at
+                self.stream.listen(lambda index, b, purpose, subject: at.append(len(log)))
         self.iteration = 0
         self._effects = {}
         self.reporters = list(reporters)
@@ -192,6 +208,8 @@ class Simulation:
             if replenish is not None:
                 replenish.apply()
             self.iteration += 1
+            if self.events is not None:
+                self.events.append(("iteration", self.iteration))
             for r in reporters:
                 r.on_iteration(self)
             if progress is not None:
@@ -249,9 +267,13 @@ class Simulation:
                 falling.settle()
             summary, point = fracture.ramp()
             done += 1
+            if self.events is not None:
+                self.events.append(("pass", summary))
             for r in reporters:
                 r.on_pass(self, summary)
             if point is not None:
+                if self.events is not None:
+                    self.events.append(("level", point))
                 for r in reporters:
                     r.on_level(self, point)
             if progress is not None:

@@ -125,7 +125,8 @@ def decide(stream, items, stress, m, a, s0=1.0):
     Parameters
     ----------
     stream : triclast.rng.Stream
-        Draws ``uniform("fracture", id)`` and notes True/False on the tape.
+        Draws ``uniform("fracture", id)`` and notes True/False on the tape,
+        with what decided it (C, r and Pf, or the first pass's stress s).
     items : sequence of (id, r, C)
         Every triangle present at the start of the pass, ascending id, with
         its coordination number from the start of the pass.
@@ -159,13 +160,14 @@ def decide(stream, items, stress, m, a, s0=1.0):
         entries = []
         for tid, r, c in items:
             u = uniform("fracture", tid)
-            if tape is not None:
-                entries.append((tape[-1], tid))
             s = first_stress(u, c, r, m, a, s0)
+            if tape is not None:
+                entries.append((tape[-1], tid, {"c": c, "r": r, "s": s}))
             if best is None or s < best:
                 best, bid = s, tid
-        for entry, tid in entries:
+        for entry, tid, facts in entries:
             entry.append(tid == bid)
+            entry.append(facts)
         return best, ([] if bid is None else [bid])
     note = stream.note
     cache = {}
@@ -178,7 +180,7 @@ def decide(stream, items, stress, m, a, s0=1.0):
             pf = cache[key] = failure_probability(stress, c, r, m, a, s0)
         f = u < pf
         if tape is not None:
-            note(f)
+            note(f, {"c": c, "r": r, "pf": pf})
         if f:
             fractured.append(tid)
     return stress, fractured

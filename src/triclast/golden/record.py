@@ -30,15 +30,14 @@ from triclast.golden.format import (
 from triclast.golden.replay import Replayer
 from triclast.io import state_from_dict, state_hash, state_to_dict
 from triclast.kernel.sweep import DIRECTION_NAMES
-from triclast.effects.weibull import failure_probability, first_stress
 from triclast.measures import grading, subsample_void_ratio
 from triclast.simulation import Reporter
 
-__all__ = ["build_files", "generate"]
+__all__ = ["build_files", "generate", "tape_rows"]
 
 
 class _Recorder(Reporter):
-    """Event markers, curves, snapshots and the fracture facts of each draw, as the run goes."""
+    """Curves and snapshots, as the run goes (the simulation itself logs events and the facts of each draw)."""
 
     def __init__(self, steps):
         self.steps = set(steps)
@@ -46,9 +45,6 @@ class _Recorder(Reporter):
         self.init_rows = []
         self.passes = []
         self.points = []
-        self.draw_facts = {}
-        self._gens = {}
-        self._tape_pos = 0
 
     def _snap(self, sim, kind, n):
         label = step_label(kind, n)
@@ -61,58 +57,36 @@ class _Recorder(Reporter):
         self.init_rows.append({"iteration": sim.iteration, "triangles": len(sim.state), "draws": sim.stream.drawn,
                                "events": len(sim.events), "void_ratio": frac(e) if isinstance(e, Fraction) else None})
 
-    def _remember(self, sim):
-        self._gens = {t.id: t.r for t in sim.state}
-        self._tape_pos = len(sim.stream.tape)
-
     def on_start(self, sim):
         self._curve_row(sim)
         self._snap(sim, "i", 0)
-        self._remember(sim)
 
     def on_iteration(self, sim):
-        sim.events.append(("iteration", sim.iteration))
         self._curve_row(sim)
         self._snap(sim, "i", sim.iteration)
-        self._remember(sim)
 
     def on_pass(self, sim, summary):
-        fr = sim.effect("fracture")
-        coord = fr.coordination
-        tape = sim.stream.tape
-        stress = summary["stress"]
-        for row in tape[self._tape_pos:]:
-            if row[2] != "fracture":
-                continue
-            tid = row[3]
-            c, r = coord[tid], self._gens[tid]
-            u = row[1] * 2.0**-53
-            if summary["first"]:
-                fact = {"c": c, "r": r, "s": first_stress(u, c, r, fr.m, fr.a, fr.s0)}
-            else:
-                fact = {"c": c, "r": r, "pf": failure_probability(stress, c, r, fr.m, fr.a, fr.s0)}
-            self.draw_facts[row[0]] = fact
-        sim.events.append(("pass", summary))
         self.passes.append(encode_event(("pass", summary)))
         self._snap(sim, "p", summary["pass"])
-        self._remember(sim)
 
     def on_level(self, sim, point):
-        sim.events.append(("level", point))
         self.points.append({**encode_point(point), "events": len(sim.events)})
 
 
-def _tape_rows(stream, at, facts):
+def tape_rows(tape, at):
+    """The tape as the rows of tape.jsonl: each draw with its decision, the event it belongs to and its facts.
+
+    *tape* is ``stream.tape``, *at* the simulation's ``draw_events``.
+    """
     rows = []
-    for k, row in enumerate(stream.tape):
+    for k, row in enumerate(tape):
         idx, b, purpose, subject = row[:4]
         outcome = row[4] if len(row) > 4 else None
         if purpose == "diagonal" and outcome is not None:
             outcome = DIRECTION_NAMES[outcome]
         d = {"i": idx, "b": b, "u": b * 2.0**-53, "purpose": purpose, "subject": subject, "outcome": outcome, "event": at[k]}
-        f = facts.get(idx)
-        if f is not None:
-            d.update({key: (v if key in ("c", "r") else float_pair(v)[0]) for key, v in f.items()})
+        if len(row) > 5:
+            d.update({key: (v if key in ("c", "r") else float_pair(v)[0]) for key, v in row[5].items()})
         rows.append(d)
     return rows
 
@@ -126,21 +100,15 @@ def _run(scene, steps, sim=None):
         if sim.events is None or sim.stream.tape is None:
             raise SceneError("a simulation recorded as a golden set or candidate needs events=True and tape=True")
         sim.reporters.append(rec)
-    start = state_to_dict(sim.state)
-    events = sim.events
-    at = []
-    # which event a draw belongs to: the number of events logged before it
-    listener = sim.stream.listen(lambda index, b, purpose, subject: at.append(len(events)))
-    try:
-        sim.initialise(scene.iterations)
-        reason = None
-        fr = sim.effect("fracture")
-        if fr is not None and fr.has_stop_rule():
-            reason = sim.compress()
-        sim.finish()
-    finally:
-        sim.stream.unlisten(listener)
-    return sim, rec, reason, start, at
+    if sim.events or sim.started:
+        raise SceneError("a simulation recorded as a golden set must not have run yet")
+    sim.initialise(scene.iterations)
+    reason = None
+    fr = sim.effect("fracture")
+    if fr is not None and fr.has_stop_rule():
+        reason = sim.compress()
+    sim.finish()
+    return sim, rec, reason, sim.events_start, sim.draw_events
 
 
 def build_files(scene, name=None, steps=None, sim=None, verify=True):
@@ -186,7 +154,7 @@ def build_files(scene, name=None, steps=None, sim=None, verify=True):
         if state_hash(rp.state) != state_hash(st):
             raise InvariantError("the replayed event log does not end in the final state")
     files = {}
-    files["tape.jsonl"] = "".join(dumps_line(r) + "\n" for r in _tape_rows(sim.stream, at, rec.draw_facts))
+    files["tape.jsonl"] = "".join(dumps_line(r) + "\n" for r in tape_rows(sim.stream.tape, at))
     files["events.jsonl"] = "".join(dumps_line(e) + "\n" for e in events)
     files["curves.json"] = dumps({
         "initialisation": rec.init_rows,

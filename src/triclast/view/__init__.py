@@ -32,15 +32,16 @@ import html as _html
 from pathlib import Path
 
 from triclast.view.encode import build
-from triclast.view.source import Recorder, RunData, from_candidate, record
+from triclast.view.source import RunData, from_candidate
 from triclast.view.source import source as _source
 
-__all__ = ["page", "write", "html", "Viewer", "record", "Recorder", "RunData", "divergence_of"]
+__all__ = ["page", "write", "html", "Viewer", "RunData", "divergence_of"]
 
 
 def divergence_of(gold, candidate):
     """(report, divergence dict for the page) of ``triclast check`` on a golden set and a candidate folder."""
-    from triclast import check, golden
+    from triclast import golden
+    from triclast.golden import check
 
     g = gold if isinstance(gold, golden.Golden) else golden.load(gold)
     rep = check.compare(g, check.load_candidate(candidate))
@@ -68,12 +69,11 @@ def page(obj, candidate=None, event=None, select=None, title=None):
         A golden set (folder or :class:`triclast.golden.Golden`), a run
         folder holding ``start.json`` and ``events.jsonl``, or a
         :class:`triclast.Simulation` built with ``events=True`` (and
-        ``tape=True`` for the draws; call :func:`record` on it before it
-        runs to keep its start and its iteration and pass markers).
+        ``tape=True`` for the draws).
     candidate : path, optional
         A candidate folder (``triclast check`` format, with an event log):
         shown beside *obj* (which must be a golden set), opened at the first
-        divergence that :func:`triclast.check.compare` reports.
+        divergence that :func:`triclast.golden.check.compare` reports.
     event : int, optional
         The event to open at (default 0, or the divergence).
     select : int, optional

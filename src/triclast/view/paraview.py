@@ -121,7 +121,7 @@ def write_vtp(st, path, label, eps, inexact="refuse"):
     """Write one State as a .vtp file; returns {"triangles", "inexact"}."""
     import numpy as np
 
-    from triclast.effects.fracture import Coordination
+    from triclast.effects.coordination import Coordination
 
     numpy_to_vtk, numpy_to_vtkIdTypeArray, vtkPoints, vtkCellArray, vtkPolyData, vtkXMLPolyDataWriter = _vtk()
     tris = list(st)

@@ -16,9 +16,8 @@ from fractions import Fraction
 from pathlib import Path
 
 from triclast.errors import SceneError, StateFormatError
-from triclast.simulation import Reporter
 
-__all__ = ["RunData", "from_golden", "from_folder", "from_candidate", "from_simulation", "record", "Recorder", "source"]
+__all__ = ["RunData", "from_golden", "from_folder", "from_candidate", "from_simulation", "source"]
 
 #: event kinds and the keys the page needs to replay them
 EVENT_KEYS = {
@@ -227,7 +226,7 @@ def from_candidate(path, gold):
     *gold* is the golden set's RunData.  The candidate's final ``state.json``,
     when present, is the hash its replay is checked against.
     """
-    from triclast import check
+    from triclast.golden import check
 
     path = Path(path)
     cand = check.load_candidate(path)
@@ -254,181 +253,33 @@ def from_candidate(path, gold):
 
 
 # ------------------------------------------------------------ simulations
-class Recorder(Reporter):
-    """Remembers what the viewer needs of a simulation as it runs; attach it with :func:`record`.
-
-    It keeps the start state, which event each draw belongs to, and logs
-    iteration, pass and level markers and the fracture facts (C, r, Pf or
-    s) of each draw, as a golden set does.
-    """
-
-    def __init__(self, sim):
-        from triclast.io import state_to_dict
-
-        if sim.events is None:
-            raise SceneError("the viewer needs the event log: build the simulation with events=True")
-        if sim.events:
-            raise SceneError("record(sim) must be called before the simulation runs: it keeps the start state")
-        self.start = state_to_dict(sim.state)
-        self.at = []
-        self.facts = {}
-        self._gens = {t.id: t.r for t in sim.state}
-        self._tape_pos = 0
-        events = sim.events
-        bits = sim.stream.bits
-
-        def counted(purpose, subject):
-            self.at.append(len(events))
-            return bits(purpose, subject)
-
-        sim.stream.bits = counted
-
-    def _remember(self, sim):
-        self._gens = {t.id: t.r for t in sim.state}
-        tape = sim.stream.tape
-        self._tape_pos = len(tape) if tape is not None else 0
-
-    def on_start(self, sim):
-        self._remember(sim)
-
-    def on_iteration(self, sim):
-        sim.events.append(("iteration", sim.iteration))
-        self._remember(sim)
-
-    def on_pass(self, sim, summary):
-        from triclast.effects.fracture import failure_probability, first_stress
-
-        fr = sim.effect("fracture")
-        tape = sim.stream.tape
-        if tape is not None and fr is not None:
-            coord = fr.coordination
-            for row in tape[self._tape_pos:]:
-                if row[2] != "fracture":
-                    continue
-                tid = row[3]
-                c, r = coord[tid], self._gens[tid]
-                u = row[1] * 2.0**-53
-                if summary["first"]:
-                    self.facts[row[0]] = {"c": c, "r": r, "s": first_stress(u, c, r, fr.m, fr.a, fr.s0)}
-                else:
-                    self.facts[row[0]] = {"c": c, "r": r, "pf": failure_probability(summary["stress"], c, r, fr.m, fr.a, fr.s0)}
-        sim.events.append(("pass", summary))
-        self._remember(sim)
-
-    def on_level(self, sim, point):
-        sim.events.append(("level", point))
-
-
-def record(sim):
-    """Make *sim* viewable: call before running it (``sim = scene.build_simulation(events=True, tape=True)``).
-
-    Returns the :class:`Recorder` (also appended to ``sim.reporters``).
-    """
-    for r in sim.reporters:
-        if isinstance(r, Recorder):
-            return r
-    rec = Recorder(sim)
-    sim.reporters.append(rec)
-    return rec
-
-
-def _unwind(sim, events):
-    """The start of a simulation that was not recorded: its state with the log undone, or SceneError."""
-    from triclast.kernel.sweep import DISPLACEMENT
-
-    W = sim.state.W
-    tris = {t.id: (t.r, [x for p in t.vertices() for x in p]) for t in sim.state}
-
-    def norm(c):
-        k = c[0] // W  # Fraction floor division
-        return [c[0] - k * W, c[1], c[2] - k * W, c[3], c[4] - k * W, c[5]] if k else c
-
-    for i in range(len(events) - 1, -1, -1):
-        ev = events[i]
-        k = ev["k"]
-        if k == "move":
-            r, c = tris[ev["id"]]
-            dx, dy = DISPLACEMENT["DLR".index(ev["dir"])]
-            s = Fraction(ev["drop"])
-            tris[ev["id"]] = (r, norm([c[0] - dx * s, c[1] - dy * s, c[2] - dx * s, c[3] - dy * s, c[4] - dx * s, c[5] - dy * s]))
-        elif k == "split":
-            a_id, b_id = ev["children"]
-            (ra, a), (_, b) = tris.pop(a_id), tris.pop(b_id)
-            # A = (M, P, Q), B = (M, R, P), each normalised on its own: align B's P with A's
-            sx = a[2] - b[4]
-            tris[ev["id"]] = (ra - 1, norm([a[2], a[3], a[4], a[5], b[2] + sx, b[3]]))
-        elif k == "add":
-            for tid in ev["ids"]:
-                tris.pop(tid)
-        elif k == "remove":
-            raise SceneError(f"this simulation removed triangle {ev['id']} (event {i}) and was not recorded from its start, so its start "
-                             "cannot be rebuilt; call triclast.view.record(sim) before running it")
-    return {tid: (r, tuple(c)) for tid, (r, c) in sorted(tris.items())}
-
-
-def _tape_events(tape, events):
-    """Which event each draw belongs to, for a simulation that was not recorded (removal and diagonal draws)."""
-    out = []
-    e = 0
-    n = len(events)
-    for row in tape:
-        purpose, subject = row[2], row[3]
-        outcome = row[4] if len(row) > 4 else None
-        j = e
-        while j < n:
-            ev = events[j]
-            if purpose == "remove" and ev["k"] == "remove":
-                break
-            if purpose == "diagonal" and ev.get("id") == subject and (
-                    (outcome is not None and ev["k"] == "move" and ev["dir"] == "DLR"[outcome]) or (outcome is None and ev["k"] == "rest")):
-                break
-            j += 1
-        if j >= n:
-            return None
-        out.append(j)
-        e = j
-    return out
-
-
 def from_simulation(sim, label="simulation", name=None):
-    """A :class:`triclast.Simulation` that kept its event log (``events=True``; ``tape=True`` for the draws)."""
+    """A :class:`triclast.Simulation` that kept its event log (``events=True``; ``tape=True`` for the draws).
+
+    The simulation keeps the state its log starts from
+    (:attr:`~triclast.simulation.Simulation.events_start`) and, with a tape,
+    the event each draw belongs to and the facts of each fracture draw, so
+    its page is the page of the golden set of the same run.
+    """
     from triclast.golden import encode_event
+    from triclast.golden.record import tape_rows
+    from triclast.io import state_hash
 
     if sim.events is None:
         raise SceneError("the viewer needs the event log: build the simulation with events=True (and tape=True for the draws)")
-    rec = next((r for r in sim.reporters if isinstance(r, Recorder)), None)
     events = [encode_event(e) for e in sim.events]
+    W, H, start, cons = _tris_of_state_dict(sim.events_start, "the simulation's start", validate=False)
     notes = []
-    if rec is not None:
-        W, H, start, cons = _tris_of_state_dict(rec.start, "the recorded start", validate=False)
-        at = rec.at
-        facts = rec.facts
-    else:
-        W, H = sim.state.W, sim.state.H
-        start, cons = _unwind(sim, events), {}
-        at = _tape_events(sim.stream.tape, events) if sim.stream.tape is not None else None
-        facts = {}
-        notes.append("not recorded from its start (triclast.view.record): start rebuilt by undoing the log; no iteration or pass markers")
     draws = None
-    tape = sim.stream.tape
-    if tape is not None and at is not None:
-        draws = []
-        for k, row in enumerate(tape):
-            idx, b, purpose, subject = row[:4]
-            outcome = row[4] if len(row) > 4 else None
-            if purpose == "diagonal" and outcome is not None:
-                outcome = "DLR"[outcome]
-            d = {"i": idx, "b": b, "purpose": purpose, "subject": subject, "outcome": outcome, "event": at[k]}
-            d.update(facts.get(idx, {}))
-            draws.append(d)
-    elif tape is None:
+    if sim.stream.tape is not None:
+        draws = tape_rows(sim.stream.tape, sim.draw_events)
+    else:
         notes.append("no tape (build the simulation with tape=True to see the draws)")
     rep = sim.effect("replenishment")
-    pattern = getattr(rep, "pattern", "/")
-    from triclast.io import state_hash
-
+    pattern = rep.pattern if rep is not None else "/"
     return RunData(label=label, name=name or "", width=W, height=H, pattern=pattern, start=start, constraints=cons,
-                   events=events, draws=draws, checks=[(len(events), "current state", state_hash(sim.state))], notes=notes)
+                   events=events, draws=draws, checks=[(len(events), "current state", state_hash(sim.state.exact()))],
+                   notes=notes)
 
 
 def source(obj, label=None):
