@@ -21,6 +21,7 @@ from triclast.simulation import Reporter, Simulation  # noqa: E402
 from triclast.scene import Scene, load_scene  # noqa: E402
 from triclast.api import (  # noqa: E402
     compress,
+    enqueue,
     fall_one,
     hand_made,
     iterate,
@@ -53,6 +54,7 @@ __all__ = [
     "hand_made",
     "new_simulation",
     "remove_one",
+    "enqueue",
     "fall_one",
     "move_one",
     "split_one",

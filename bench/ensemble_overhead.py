@@ -1,6 +1,6 @@
 """Ensemble overhead: N short tasks serial, on local processes, and on a Dask LocalCluster.
 
-    PYTHONPATH=src python bench/ensemble.py [--tasks 64] [--jobs 2] [--iterations 300] [--passes 40]
+    PYTHONPATH=src python bench/ensemble_overhead.py [--tasks 64] [--jobs 2] [--iterations 300] [--passes 40]
 
 Each task is the default 10 x 10 scene with a short initialisation and a
 short compression.  Reported: wall time of each executor (start-up of the
