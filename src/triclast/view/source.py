@@ -16,6 +16,9 @@ from fractions import Fraction
 from pathlib import Path
 
 from triclast.errors import SceneError, StateFormatError
+from triclast.golden.check import hash_triangles
+from triclast.golden.format import read_jsonl
+from triclast.io import read_json
 
 __all__ = ["RunData", "from_golden", "from_folder", "from_candidate", "from_simulation", "source"]
 
@@ -92,36 +95,7 @@ def _dyadic(v, where):
 
 
 def _read_json(path, what):
-    from triclast.io import parse_json
-
-    try:
-        text = Path(path).read_text()
-    except FileNotFoundError:
-        raise StateFormatError(f"{path}: missing {what}") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise StateFormatError(f"{path}: cannot read ({exc})") from None
-    return parse_json(text, path)
-
-
-def _read_jsonl(path, what):
-    from triclast.io import parse_json
-
-    try:
-        text = Path(path).read_text()
-    except FileNotFoundError:
-        raise StateFormatError(f"{path}: missing {what}") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise StateFormatError(f"{path}: cannot read ({exc})") from None
-    out = []
-    for n, line in enumerate(text.splitlines(), 1):
-        if line.strip():
-            obj = parse_json(line, path, line=n)
-            if not isinstance(obj, dict):
-                raise StateFormatError(f"{path}: line {n} is not a JSON object")
-            out.append(obj)
-    if text and not text.endswith("\n"):
-        raise StateFormatError(f"{path}: the last line has no newline; the file is truncated")
-    return out
+    return read_json(path, missing=f"missing {what}")
 
 
 def check_events(events, where):
@@ -148,16 +122,6 @@ def _tris_of_state_dict(d, where, validate=True):
     tris = {t.id: (t.r, tuple(x for p in t.vertices() for x in p)) for t in st}
     cons = {t.id: list(t.cons) for t in st if t.cons is not None}
     return st.W, st.H, tris, cons
-
-
-def _hash(tris):
-    import hashlib
-
-    def fr(x):
-        return f"{x.numerator}/{x.denominator}"
-
-    text = "".join(f"{tid} {r} " + " ".join(fr(x) for x in c) + "\n" for tid, (r, c) in sorted(tris.items()))
-    return hashlib.sha256(text.encode("ascii")).hexdigest()
 
 
 # ------------------------------------------------------------------ sources
@@ -205,9 +169,9 @@ def from_folder(path, label=None):
         raise StateFormatError(f"{path}: has events.jsonl but no start.json, the state before the first event; "
                                "the viewer replays the log from it (a candidate folder: use --candidate with its golden set)")
     W, H, start, cons = _tris_of_state_dict(_read_json(path / "start.json", "start state"), str(path / "start.json"))
-    events = check_events(_read_jsonl(path / "events.jsonl", "event log"), path / "events.jsonl")
+    events = check_events(read_jsonl(path / "events.jsonl", what="event log"), path / "events.jsonl")
     pattern, note = _pattern_of(path)
-    draws = _read_jsonl(path / "tape.jsonl", "tape") if (path / "tape.jsonl").exists() else None
+    draws = read_jsonl(path / "tape.jsonl", what="tape") if (path / "tape.jsonl").exists() else None
     if draws is not None and any("event" not in r for r in draws):
         draws = None
     checks = []
@@ -247,7 +211,7 @@ def from_candidate(path, gold):
     draws = cand.draws if cand.draws is not None and all("event" in r for r in cand.draws) else None
     checks = []
     if cand.final is not None:
-        checks.append((len(events), "state.json", _hash(cand.final)))
+        checks.append((len(events), "state.json", hash_triangles(cand.final)))
     return RunData(label="candidate", name=path.name, width=W, height=H, pattern=gold.pattern, start=start, constraints=cons,
                    events=events, draws=draws, checks=checks, path=str(path), notes=notes)
 
