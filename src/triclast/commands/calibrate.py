@@ -7,12 +7,11 @@ DIR/calibration.csv and DIR/plots/calibration*.png.  See docs/calibration.md.
 
 from __future__ import annotations
 
-import math
-from pathlib import Path
 
 from triclast.ensemble import calibrate as cal
 from triclast import ensemble as ens
 from triclast.commands.ensemble import add_ensemble_options, jobs_from_args
+from triclast.ensemble.plots import plot_calibration
 from triclast.errors import SceneError
 from triclast.scene import load_scene
 
@@ -69,90 +68,3 @@ def run(args):
 
 def _g(v):
     return "-" if v is None else f"{v:.2f}"
-
-
-def draw_reading_map(table, reading, ax, target_iterations=cal.TARGET_ITERATIONS):
-    """log10(median I / target) over the (m, a) grid for one reading; cells annotated with I."""
-    import numpy as np
-
-    rows = [r for r in table if r["reading"] == reading]
-    ms = sorted({r["m"] for r in rows})
-    as_ = sorted({r["a"] for r in rows})
-    z = np.full((len(as_), len(ms)), np.nan)
-    for r in rows:
-        i, j = as_.index(r["a"]), ms.index(r["m"])
-        z[i, j] = math.log10(r["I_median"] / target_iterations) if r["I_median"] > 0 else np.nan
-    lim = max(0.5, float(np.nanmax(np.abs(z)))) if np.isfinite(z).any() else 1
-    im = ax.imshow(z, origin="lower", cmap="RdBu_r", vmin=-lim, vmax=lim, aspect="auto")
-    for r in rows:
-        i, j = as_.index(r["a"]), ms.index(r["m"])
-        ax.text(j, i, f"{'>' if r['lower_bound'] else ''}{r['I_median']:.0f}", ha="center", va="center", fontsize=6)
-    ax.set_xticks(range(len(ms)))
-    ax.set_xticklabels([f"{v:g}" for v in ms])
-    ax.set_yticks(range(len(as_)))
-    ax.set_yticklabels([f"{v:g}" for v in as_])
-    ax.set_xlabel("m")
-    ax.set_ylabel("a")
-    ax.set_title(f"iteration = {reading}", fontsize=9)
-    return im
-
-
-def relative_curves(root, members):
-    """Per run, (s / s_first, e - e0) and (triangles, e - e0) step curves from its level points."""
-    by_stress, by_count = [], []
-    for t, r in members:
-        pts = ens.read_task_csv(root, t.name, "curve")
-        hist = ens.read_task_csv(root, t.name, "history")
-        if not hist:
-            continue
-        s1, e0 = hist[0]["stress"], r["void_ratio_initial"]
-        by_stress.append(([1.0] + [p["stress"] / s1 for p in pts], [0.0] + [p["void_ratio"] - e0 for p in pts]))
-        by_count.append(([r["triangles_initial"]] + [p["triangles"] for p in pts], [0.0] + [p["void_ratio"] - e0 for p in pts]))
-    return by_stress, by_count
-
-
-def plot_calibration(root, tasks, rows, study, target_iterations=cal.TARGET_ITERATIONS):
-    """calibration.png (one map per reading) and calibration_curves.png (the closest combinations)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from triclast import plot
-    from triclast.commands.ensemble import draw_band, groups
-
-    root = Path(root)
-    fig, axes = plt.subplots(1, len(cal.READINGS), figsize=(3.6 * len(cal.READINGS), 3.6))
-    im = None
-    for ax, k in zip(axes, cal.READINGS):
-        im = draw_reading_map(study.table, k, ax, target_iterations)
-    fig.colorbar(im, ax=axes, shrink=0.8, label=f"log10(median I / {target_iterations})")
-    p1 = root / "plots" / "calibration.png"
-    plot.save(fig, p1, caption=f"Median iteration I at which the count reaches the paper's triangles, per reading; "
-                               f"white = {target_iterations} (the paper), red = later, blue = earlier; '>' = cut short by the pass cap.")
-    grouped = groups(tasks, rows)
-    picks = []
-    for k in ("pass", "init+pass", "init+level"):
-        for r in cal.best(study.table, 1, k):
-            if (("m", r["m"]), ("a", r["a"])) not in picks:
-                picks.append((("m", r["m"]), ("a", r["a"])))
-    for extra in ((("m", 3.0), ("a", 3.0)), (("m", 2.0), ("a", 0.0))):
-        if extra in grouped and extra not in picks:
-            picks.append(extra)
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
-    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
-    for i, params in enumerate(picks):
-        lab = ", ".join(f"{k}={v:g}" for k, v in params)
-        by_stress, by_count = relative_curves(root, grouped.get(params, []))
-        draw_band(by_stress, axes[0], color=colors[i % len(colors)], label=lab)
-        draw_band(by_count, axes[1], log_x=True, color=colors[i % len(colors)], label=lab)
-    axes[0].set_xlabel("stress / stress of the first pass")
-    axes[1].set_xlabel("triangles")
-    for ax in axes:
-        ax.set_ylabel("e - e0 (sub-sample void ratio minus the loose sample's)")
-        ax.legend(fontsize=7)
-    fig.subplots_adjust(bottom=0.17)
-    p2 = root / "plots" / "calibration_curves.png"
-    plot.save(fig, p2, caption="Change of the sub-sample void ratio from the loose sample (median, 5-95 % band over seeds) "
-                               "for the closest (m, a) of three readings, m = a = 3 and m = 2, a = 0.")
-    return [p1, p2]
