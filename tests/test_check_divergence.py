@@ -213,7 +213,8 @@ def test_bad_candidate_files_are_exit_2(tmp_path, wrap, capsys):
         "truncated-state": {"state.json": g.final.data and json.dumps(g.final.data)[:80]},
         "wrong-version": {"state.json": json.dumps({**g.final.data, "version": 7})},
         "missing-triangles": {"state.json": json.dumps({k: v for k, v in g.final.data.items() if k != "triangles"})},
-        "event-missing-key": {"events.jsonl": json.dumps({"k": "move", "id": 3, "dir": "L"}) + "\n"},
+        "event-missing-key": {"events.jsonl": json.dumps({"k": "move", "dir": "L"}) + "\n"},
+        "event-bad-value": {"events.jsonl": json.dumps({"k": "pass", "pass": 1, "stress": "high"}) + "\n"},
         "tape-bad-b": {"tape.jsonl": json.dumps({"i": 0, "b": -4, "purpose": "diagonal"}) + "\n"},
     }
     expect = {
@@ -221,7 +222,8 @@ def test_bad_candidate_files_are_exit_2(tmp_path, wrap, capsys):
         "truncated-state": "not valid JSON",
         "wrong-version": "state format version 7 is not supported",
         "missing-triangles": "missing key 'triangles'",
-        "event-missing-key": "missing key 'drop'",
+        "event-missing-key": "missing key 'id'",
+        "event-bad-value": "stress must be a number",
         "tape-bad-b": "b must be an integer",
     }
     for name, files in cases.items():

@@ -137,9 +137,9 @@ Command-line options (`--seed`, `--nx`, ...) override the file.
 
 | key | default | meaning |
 |---|---|---|
-| `sample.nx`, `sample.ny` | 10, 10 | the solid array of nx x ny unit squares (R5); nx >= 2, ny >= 1; W = nx, H = ny |
+| `sample.nx`, `sample.ny` | 10, 10 | the solid array of nx x ny unit squares (R5); nx >= 2, ny >= 1; W = nx, H = ny; no part of a hand-made sample (not written for one) |
 | `sample.pattern` | `"/"` | how the squares are split: `"/"` or `"\\\\"` (R5) |
-| `sample.width`, `sample.height` | | W and H of a hand-made sample (needed with `sample.triangles`) |
+| `sample.width`, `sample.height` | | W and H of a hand-made sample (needed with `sample.triangles`); a fresh row of replenishment (R12) is W squares [i, i+1] x [H - 1, H] split with `sample.pattern` |
 | `sample.triangles` | | hand-made triangles instead of the solid array: `[{p = [x, y], q = [x, y], r = [x, y]}, ...]`, P the right angle, counter-clockwise (R2); coordinates as integers, `"num/den"` strings or dyadic decimals; optional `id` on every triangle or none |
 | `run.seed` | 0 | seed of the PCG64 stream (R14) |
 | `run.iterations` | 1000 | initialisation iterations (R12) |

@@ -237,7 +237,17 @@ class Scene:
         return cls.from_dict(raw, **overrides)
 
     def to_dict(self):
-        """Nested sections, ready for TOML or JSON (fractions as 'num/den')."""
+        """Nested sections, ready for TOML or JSON (fractions as 'num/den').
+
+        A hand-made sample is written with its ``width`` and ``height`` and
+        without ``nx``, ``ny`` (they size the solid array only):
+
+        >>> tri = {"p": [1, 0], "q": [1, 1], "r": [0, 0]}
+        >>> sorted(Scene.from_dict({"sample": {"width": 4, "height": 2, "triangles": [tri]}}).to_dict()["sample"])
+        ['height', 'pattern', 'triangles', 'width']
+        >>> sorted(Scene(nx=4, ny=3).to_dict()["sample"])
+        ['nx', 'ny', 'pattern']
+        """
 
         def enc(v):
             if isinstance(v, Fraction):
@@ -258,6 +268,11 @@ class Scene:
             for k in ("triangles", "width", "height"):
                 out["sample"].pop(k, None)
         else:
+            # W and H of a hand-made sample are width and height (a fresh row has W
+            # squares, R12); nx and ny size the solid array only and would read as a
+            # second, contradicting size
+            for k in ("nx", "ny"):
+                out["sample"].pop(k, None)
             out["sample"]["triangles"] = [
                 {kk: (enc_pt(vv) if kk in ("p", "q", "r") else vv) for kk, vv in t.items()} for t in self.triangles
             ]

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import json
+import os
+import sys
 from pathlib import Path
 
 from triclast import golden
@@ -16,7 +18,8 @@ HELP = "check a candidate engine's files against a golden set (or two ensembles,
 def add_parser(sub):
     p = sub.add_parser("check", help=HELP, description=HELP + ". Exit 0: agree, 1: diverge, 2: unreadable input. See docs/checking-an-engine.md.")
     p.add_argument("golden", metavar="GOLDEN_DIR", help="golden set folder (with --ensemble: folder of reference run folders)")
-    p.add_argument("candidate", metavar="CANDIDATE_DIR", help="candidate folder: any of events.jsonl, tape.jsonl, state.json, snapshots/, curves.json")
+    p.add_argument("candidate", metavar="CANDIDATE_DIR",
+                   help="candidate folder: any of events.jsonl, tape.jsonl, state.json, snapshots/, curves.json (compared: what it gives)")
     p.add_argument("--tolerance", default=None, metavar="X",
                    help="float engines: numbers may differ by up to X (drops, vertices, void ratios; stress relatively); decisions must agree")
     p.add_argument("--out", default=None, help="where to write report.json and divergence.png (default CANDIDATE_DIR/check)")
@@ -44,7 +47,7 @@ def run(args):
         res = ensemble_check.ensemble_compare(args.golden, args.candidate, alpha=alpha)
         text = ensemble_check.ensemble_text(res)
         write_atomic(out / "ensemble.json", json.dumps(res, indent=1) + "\n")
-        print(text if not args.quiet else text.splitlines()[-1])
+        _say(text if not args.quiet else text.splitlines()[-1])
         return 1 if res["differ"] else 0
     tol = _float("tolerance", args.tolerance) if args.tolerance is not None else None
     g = golden.load(args.golden)
@@ -55,5 +58,17 @@ def run(args):
     if rep.first is not None and not args.no_picture:
         path = check.picture(g, cand, rep, out / "divergence.png")
         text += f"\npicture of the neighbourhood: {path}"
-    print(text if not args.quiet else text.splitlines()[0])
+    _say(text if not args.quiet else text.splitlines()[0])
     return rep.exit_code
+
+
+def _say(text):
+    """Print the report; a reader that stops early (``| head -1``) does not change the verdict's exit status."""
+    try:
+        print(text, flush=True)
+    except BrokenPipeError:
+        # the verdict stands (report.json is written); point stdout at devnull so
+        # that the interpreter's last flush does not fail a second time
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)

@@ -8,12 +8,23 @@ first divergence in run order (the earliest event it touches), with its
 context; :func:`picture` draws the neighbourhood at that moment with both
 versions overlaid.
 
+What is compared is what the candidate gives: the event kinds it logs
+and, in each event, the keys it gives (only the key naming the event is
+required: ``id``, ``ids``, ``n``, ``pass`` or ``level``); in a state, the
+triangles always, and ``next_id`` (R5), ``constraints`` (R9),
+``unstable`` (R11) and ``rng`` (R14) when present; in the curves, each
+list or table it holds.  A file that holds nothing to compare, or a
+candidate of another scene or seed, is an error (exit 2), never an
+agreement.
+
 Exact mode (the default) asks for the same decisions and the same exact
 numbers.  Tolerance mode (``tolerance=x``) is for engines that work in
 float: decisions (which triangle, which direction, which constraints,
 fractured or not, which ids) must still agree; numbers (drops, vertex
 coordinates, void ratios, stresses) may differ by up to *x*, and the
-largest deviation of each quantity is reported.
+largest deviation of each quantity is reported.  Coordinates are compared
+modulo the period W in x (R3): a triangle a float engine stored just
+across the seam is off by its real offset, not by W.
 
 A fracture decision with ``|u - Pf| < 1e-12`` (R16), or a first pass whose
 two smallest stresses are that close, is a near-tie: when the first
@@ -36,18 +47,29 @@ Examples
 
 from __future__ import annotations
 
+import bisect
 import hashlib
-import math
 from dataclasses import dataclass, field
 from fractions import Fraction
 from pathlib import Path
 
-from triclast.errors import StateFormatError
-from triclast.golden.format import check_draws, check_events, frac, read_jsonl
+from triclast.errors import SceneError, StateFormatError, TriclastError
+from triclast.golden.format import (
+    EVENT_ALL_KEYS,
+    check_draws,
+    check_event_values,
+    check_events,
+    exact_value,
+    frac,
+    parse_step,
+    read_jsonl,
+    step_label,
+)
 from triclast.io import parse_json
 
 __all__ = [
     "Candidate",
+    "CandidateMismatch",
     "Divergence",
     "Report",
     "load_candidate",
@@ -55,6 +77,9 @@ __all__ = [
     "picture",
     "hash_triangles",
     "NEAR_TIE",
+    "STATE_KEYS",
+    "DRAW_KEYS_COMPARED",
+    "CURVE_KEYS",
 ]
 
 #: R16: a fracture decision this close to Pf is a near-tie, not a divergence
@@ -63,40 +88,24 @@ NEAR_TIE = 1e-12
 #: numbers that may differ in tolerance mode; everything else is a decision
 QUANTITIES = {"drop", "stress", "void_ratio", "coordinates"}
 
-_FIELDS = {
-    "remove": ("id",),
-    "move": ("id", "dir", "drop", "blocker"),
-    "rest": ("id", "cons"),
-    "add": ("ids",),
-    "split": ("id", "children"),
-    "iteration": ("n",),
-    "pass": ("pass", "n", "fractures", "triangles", "level_complete", "first", "stress"),
-    "level": ("level", "pass", "triangles", "fractures", "passes", "stress", "void_ratio"),
-}
+#: what of a candidate's state file is compared, besides the triangles (each when present)
+STATE_KEYS = ("width", "height", "next_id", "constraints", "unstable", "rng")
+
+#: the keys of a candidate's draw that are compared (u is b * 2**-53; pf and s are float64 facts, R16)
+DRAW_KEYS_COMPARED = ("b", "purpose", "subject", "outcome", "c", "r")
+
+#: the parts of curves.json; each one a candidate gives is compared whole
+CURVE_KEYS = ("initialisation", "passes", "compression", "grading")
+
+#: keys of an initialisation row that are compared ("events" counts the candidate's own log, which may hold a subset)
+_INIT_KEYS = ("iteration", "triangles", "draws", "void_ratio")
+
+
+class CandidateMismatch(TriclastError, ValueError):
+    """The candidate is a run of another scene or seed than the golden set: nothing to compare step by step."""
 
 
 # ------------------------------------------------------------ candidates
-def _num(v, where, lenient):
-    """An exact number from a file: 'num/den' or an int; in *lenient* mode also decimals and JSON floats."""
-    if isinstance(v, bool) or v is None:
-        raise StateFormatError(f"{where}: {v!r} is not a number")
-    if isinstance(v, int):
-        return Fraction(v)
-    if isinstance(v, float):
-        if not lenient or not math.isfinite(v):
-            raise StateFormatError(f"{where}: {v!r} is a float; write exact numbers as 'num/den' (or check with --tolerance)")
-        return Fraction(v)
-    if isinstance(v, str):
-        try:
-            f = Fraction(v)
-        except (ValueError, ZeroDivisionError):
-            raise StateFormatError(f"{where}: {v!r} is not a number 'num/den'") from None
-        if "/" not in v and not lenient and not v.strip().lstrip("+-").isdigit():
-            raise StateFormatError(f"{where}: {v!r} is a decimal; write exact numbers as 'num/den' (or check with --tolerance)")
-        return f
-    raise StateFormatError(f"{where}: {v!r} is not a number")
-
-
 def hash_triangles(tris):
     """The canonical hash (R20) of {id: (r, 6 Fractions)}.
 
@@ -108,12 +117,58 @@ def hash_triangles(tris):
     return hashlib.sha256(text.encode("ascii")).hexdigest()
 
 
-def read_state_triangles(path, lenient=False):
-    """{id: (r, 6 Fractions)} from a state file, checking only what a comparison needs.
+def _is_int(v, lo=None):
+    return isinstance(v, int) and not isinstance(v, bool) and (lo is None or v >= lo)
+
+
+def _book(d, path):
+    """The bookkeeping a candidate's state gives (of :data:`STATE_KEYS`), checked for type; ints for ids."""
+    book = {}
+    for key, lo in (("width", 2), ("height", 1), ("next_id", 0)):
+        if key in d:
+            if not _is_int(d[key], lo):
+                raise StateFormatError(f"{path}: {key} must be an integer >= {lo}, got {d[key]!r}")
+            book[key] = d[key]
+    if "constraints" in d:
+        cons = d["constraints"]
+        if not isinstance(cons, dict):
+            raise StateFormatError(f"{path}: constraints must be an object id -> [D, L, R]")
+        out = {}
+        for k, v in cons.items():
+            if not k.isdigit() or not isinstance(v, list) or len(v) != 3 or not all(_is_int(x, -1) for x in v):
+                raise StateFormatError(f"{path}: constraints[{k!r}] must be [D, L, R], ids or -1 for the floor, got {v!r}")
+            out[int(k)] = list(v)
+        book["constraints"] = out
+    if "unstable" in d:
+        if not isinstance(d["unstable"], list) or not all(_is_int(x, 0) for x in d["unstable"]):
+            raise StateFormatError(f"{path}: unstable must be a list of ids, got {d['unstable']!r}")
+        book["unstable"] = list(d["unstable"])
+    if "rng" in d:
+        rng = d["rng"]
+        if not isinstance(rng, dict):
+            raise StateFormatError(f"{path}: rng must be an object {{pcg64, drawn}}")
+        out = {}
+        if "drawn" in rng:
+            if not _is_int(rng["drawn"], 0):
+                raise StateFormatError(f"{path}: rng.drawn must be an integer >= 0, got {rng['drawn']!r}")
+            out["drawn"] = rng["drawn"]
+        if rng.get("pcg64") is not None:
+            pc = rng["pcg64"]
+            try:
+                out["pcg64"] = {"state": int(pc["state"]), "inc": int(pc["inc"])}
+            except (TypeError, KeyError, ValueError):
+                raise StateFormatError(f"{path}: rng.pcg64 must be {{\"state\": decimal string, \"inc\": decimal string}}") from None
+        book["rng"] = out
+    return book
+
+
+def read_candidate_state(path, lenient=False):
+    """({id: (r, 6 Fractions)}, bookkeeping) of a candidate's state file, checking only what a comparison needs.
 
     A candidate's state is not validated as a packing (an overlap is a
     divergence to report, not an unreadable file).  The ``sha256`` field,
-    when present, must match the triangles (exact mode).
+    when present, must match the triangles (exact mode).  The bookkeeping
+    holds the keys of :data:`STATE_KEYS` the file gives.
     """
     path = Path(path)
     try:
@@ -137,21 +192,61 @@ def read_state_triangles(path, lenient=False):
         if not isinstance(row, list) or len(row) != 8:
             raise StateFormatError(f"{path}: triangles[{i}] must be [id, r, Px, Py, Qx, Qy, Rx, Ry]")
         tid, r = row[0], row[1]
-        if isinstance(tid, bool) or not isinstance(tid, int) or isinstance(r, bool) or not isinstance(r, int):
+        if not _is_int(tid) or not _is_int(r):
             raise StateFormatError(f"{path}: triangles[{i}] must start with integer id and generation")
         if tid in tris:
             raise StateFormatError(f"{path}: triangle id {tid} appears twice")
-        tris[tid] = (r, tuple(_num(v, f"{path}: triangle {tid}", lenient) for v in row[2:]))
+        tris[tid] = (r, tuple(exact_value(v, f"{path}: triangle {tid}", lenient) for v in row[2:]))
     tris = dict(sorted(tris.items()))
     want = d.get("sha256")
     if want is not None and not lenient and want != hash_triangles(tris):
         raise StateFormatError(f"{path}: canonical hash does not match the triangles (file altered or truncated)")
-    return tris
+    return tris, _book(d, path)
+
+
+def read_state_triangles(path, lenient=False):
+    """{id: (r, 6 Fractions)} of a candidate's state file (:func:`read_candidate_state` without the bookkeeping)."""
+    return read_candidate_state(path, lenient)[0]
+
+
+def _check_curves(d, path, lenient):
+    """A candidate's curves.json: an object with at least one of :data:`CURVE_KEYS`, rows of sound types."""
+    if not isinstance(d, dict):
+        raise StateFormatError(f"{path}: not a JSON object")
+    if not any(k in d for k in CURVE_KEYS):
+        raise StateFormatError(f"{path}: holds none of {', '.join(CURVE_KEYS)}: nothing to compare")
+    for key, kind in (("initialisation", None), ("passes", "pass"), ("compression", "level")):
+        if key not in d:
+            continue
+        rows = d[key]
+        if not isinstance(rows, list) or not all(isinstance(r, dict) for r in rows):
+            raise StateFormatError(f"{path}: {key} must be a list of objects")
+        for n, row in enumerate(rows):
+            where = f"{path}: {key}[{n}]"
+            if kind is not None:
+                check_event_values(kind, row, where, lenient)
+                continue
+            for k in ("iteration", "triangles", "draws", "events"):
+                if k in row and not _is_int(row[k], 0):
+                    raise StateFormatError(f"{where}: {k} must be a non-negative integer, got {row[k]!r}")
+            if row.get("void_ratio") is not None:
+                exact_value(row["void_ratio"], f"{where} void_ratio", lenient)
+    if "grading" in d:
+        gr = d["grading"]
+        if not isinstance(gr, dict) or not all(k.isdigit() and _is_int(v, 0) for k, v in gr.items()):
+            raise StateFormatError(f"{path}: grading must be an object generation -> count")
+    return d
 
 
 @dataclass
 class Candidate:
-    """The files a candidate folder provides (None where absent)."""
+    """The files a candidate folder provides (None where absent).
+
+    ``final`` and each of ``snapshots`` map id -> (r, 6 Fractions);
+    ``books`` holds, for ``"final"`` and each snapshot step, what else
+    the state file gives (:data:`STATE_KEYS`); ``files`` names the file
+    behind each part (for messages); ``unread`` notes the files left out.
+    """
 
     path: Path
     events: list | None = None
@@ -159,6 +254,9 @@ class Candidate:
     final: dict | None = None
     snapshots: dict = field(default_factory=dict)
     curves: dict | None = None
+    books: dict = field(default_factory=dict)
+    files: dict = field(default_factory=dict)
+    unread: list = field(default_factory=list)
 
     @property
     def provided(self):
@@ -166,36 +264,61 @@ class Candidate:
         return out + [f"snapshot {s}" for s in sorted(self.snapshots)]
 
 
+_CANDIDATE_FILES = "events.jsonl, tape.jsonl, state.json, snapshots/*.json, curves.json"
+
+
 def load_candidate(path, lenient=False):
-    """Read whichever of the known files a candidate folder holds; StateFormatError if unreadable or empty."""
+    """Read whichever of the known files a candidate folder holds; StateFormatError if unreadable or empty.
+
+    A file that is there but holds nothing to compare (an event log or
+    tape without a line, a curves.json without any of :data:`CURVE_KEYS`)
+    is an error: an empty file must not read as an agreement.
+    """
     path = Path(path)
-    if not path.is_dir():
+    if not path.exists():
         raise StateFormatError(f"{path}: no such candidate folder")
+    if not path.is_dir():
+        raise StateFormatError(f"{path}: is a file, not a candidate folder; a candidate is a folder holding any of "
+                               f"{_CANDIDATE_FILES} (a single final state goes in as CANDIDATE/state.json)")
     cand = Candidate(path)
     p = path / "events.jsonl"
     if p.exists():
-        cand.events = check_events(read_jsonl(p, what="event log"), p, lenient)
+        cand.events = check_events(read_jsonl(p, what="event log"), p, lenient, candidate=True)
+        if not cand.events:
+            raise StateFormatError(f"{p}: holds no event: nothing to compare (log your events, or leave the file out)")
+        cand.files["events"] = p
     p = path / "tape.jsonl"
     if p.exists():
-        cand.draws = check_draws(read_jsonl(p, what="tape"), p)
+        cand.draws = check_draws(read_jsonl(p, what="tape"), p, candidate=True)
+        if not cand.draws:
+            raise StateFormatError(f"{p}: holds no draw: nothing to compare (write your draws, or leave the file out)")
+        cand.files["tape"] = p
     p = path / "state.json"
     if p.exists():
-        cand.final = read_state_triangles(p, lenient)
+        cand.final, cand.books["final"] = read_candidate_state(p, lenient)
+        cand.files["final state"] = p
     snapdir = path / "snapshots"
     if snapdir.is_dir():
         for f in sorted(snapdir.glob("*.json")):
-            cand.snapshots[f.stem] = read_state_triangles(f, lenient)
+            try:
+                step = step_label(*parse_step(f.stem))  # i4.json is i0004
+            except SceneError:
+                cand.unread.append(f"note: {f} is not named after a snapshot step (i<iteration> or p<pass>); not compared")
+                continue
+            if step in cand.snapshots:
+                raise StateFormatError(f"{f}: a second file for snapshot {step} ({cand.files[f'snapshot {step}'].name} is the first)")
+            cand.snapshots[step], cand.books[step] = read_candidate_state(f, lenient)
+            cand.files[f"snapshot {step}"] = f
     p = path / "curves.json"
     if p.exists():
         try:
             text = p.read_text()
         except (OSError, UnicodeDecodeError) as exc:
             raise StateFormatError(f"{p}: cannot read ({exc})") from None
-        cand.curves = parse_json(text, p)
-        if not isinstance(cand.curves, dict):
-            raise StateFormatError(f"{p}: not a JSON object")
+        cand.curves = _check_curves(parse_json(text, p), p, lenient)
+        cand.files["curves"] = p
     if not cand.provided:
-        raise StateFormatError(f"{path}: holds none of events.jsonl, tape.jsonl, state.json, snapshots/*.json, curves.json")
+        raise StateFormatError(f"{path}: holds none of {_CANDIDATE_FILES}")
     return cand
 
 
@@ -206,7 +329,8 @@ class Divergence:
 
     ``event`` is the golden event index the difference belongs to (its
     position in the run); ``index`` the entry in that file (event line,
-    draw index); ``decision`` False for a number beyond the tolerance.
+    draw index, curve row); ``decision`` False for a number beyond the
+    tolerance.
     """
 
     where: str
@@ -240,7 +364,8 @@ class Report:
     status is ``"agree"``, ``"diverge"`` or ``"near-tie"``; ``first`` the
     earliest divergence (None when they agree); ``divergences`` the first
     one of each file; ``deviations`` the largest |difference| of each
-    quantity (tolerance mode; exact mode records them too, 0 when equal).
+    quantity (tolerance mode; exact mode records them too, 0 when equal);
+    ``notes`` what was not compared and why.
     """
 
     status: str
@@ -281,7 +406,7 @@ class Report:
                 lines.append(f"  triangle {d.triangle}")
             lines.append(f"  expected: {_show(d.expected)}")
             lines.append(f"  found:    {_show(d.found)}")
-            for key in ("before", "blocker", "blocker_vertices", "expected_vertices", "found_vertices", "deviation"):
+            for key in ("before", "blocker", "blocker_vertices", "deviation", "replay_error"):
                 if key in d.context:
                     lines.append(f"  {key.replace('_', ' ')}: {_show(d.context[key])}")
             for ev in d.context.get("previous", []):
@@ -310,64 +435,138 @@ def _show(v):
 
 
 # ---------------------------------------------------------- comparisons
+def _frac_or_float(v):
+    return v if isinstance(v, float) else Fraction(v)
+
+
 class _Dev:
-    def __init__(self, tol):
+    """Agreement of numbers (exact, or within the tolerance) and the largest deviation of each quantity."""
+
+    def __init__(self, tol, width):
         self.tol = tol
+        self.W = Fraction(width)
         self.max = {}
+
+    def _record(self, name, diff):
+        self.max[name] = max(self.max.get(name, 0.0), diff)
 
     def quantity(self, name, a, b):
         """True when a and b agree (exactly, or within the tolerance); records the deviation."""
         if a is None or b is None:
             return a is None and b is None
-        diff = abs(float(Fraction(a) - Fraction(b))) if not isinstance(a, float) and not isinstance(b, float) else abs(float(a) - float(b))
+        a, b = _frac_or_float(a), _frac_or_float(b)
+        diff = abs(float(a) - float(b)) if isinstance(a, float) or isinstance(b, float) else abs(float(a - b))
         if name == "stress":
             diff = diff / max(abs(float(a)), 1e-300)
-        self.max[name] = max(self.max.get(name, 0.0), diff)
+        self._record(name, diff)
         if self.tol is None:
-            return Fraction(a) == Fraction(b) if not isinstance(a, float) else float(a) == float(b)
+            return a == b
         return diff <= self.tol
 
+    def offset(self, g, c):
+        """Largest |difference| of two coordinate lists (x, y, x, y, ...), x taken modulo W (R3).
 
-def _exact(v, where):
-    if isinstance(v, float):
-        return v
-    return _num(v, where, True) if v is not None else None
+        The candidate's points are shifted together by the whole multiple
+        of W that brings its first x nearest to golden's: a triangle stored
+        just across the seam is off by its real offset.
+        """
+        k = round((g[0] - c[0]) / self.W)
+        shift = k * self.W
+        return max(abs(float(g[i] - c[i] - (shift if i % 2 == 0 else 0))) for i in range(len(g)))
+
+    def points(self, g, c):
+        """True when the coordinate lists agree; records the deviation under "coordinates"."""
+        worst = self.offset(g, c)
+        self._record("coordinates", worst)
+        return tuple(g) == tuple(c) if self.tol is None else worst <= self.tol
 
 
 def _event_diff(g, c, dev):
-    """None when the events agree, else (field, expected, found, decision)."""
+    """None when the events agree on every key the candidate gives, else (key, expected, found, decision)."""
     if g["k"] != c["k"]:
         return "kind", g, c, True
-    for key in _FIELDS[g["k"]]:
-        if key not in c:
+    for key in EVENT_ALL_KEYS[g["k"]]:
+        if key not in c or key not in g:
             continue
-        a, b = g.get(key), c[key]
+        a, b = g[key], c[key]
         if key in ("drop", "void_ratio"):
-            if not dev.quantity(key, _exact(a, "golden"), _exact(b, f"candidate {key}")):
+            if not dev.quantity(key, a, b):
                 return key, a, b, False
-        elif key == "stress":
-            if not dev.quantity("stress", a, b if b is None else float(b)):
+        elif key in ("stress", "stress_hex"):
+            gs = g.get("stress")
+            cs = b if key == "stress" or b is None else float.fromhex(b)
+            if not dev.quantity("stress", gs, cs if cs is None else float(cs)):
                 return key, a, b, False
+        elif key == "p":
+            if not dev.points([Fraction(x) for x in a], [_frac_or_float(x) for x in b]):
+                return key, a, b, False
+        elif key == "by_generation":
+            if {int(k): v for k, v in a.items()} != {int(k): v for k, v in b.items()}:
+                return key, a, b, True
         elif a != b:
             return key, a, b, True
     return None
 
 
-def _during(golden, i):
-    """Which iteration or pass golden event *i* belongs to, in words."""
-    its = passes = 0
-    for ev in golden.events[:i]:
-        if ev["k"] == "iteration":
-            its = ev["n"]
-        elif ev["k"] == "pass":
-            passes = ev["pass"]
-    if passes or any(ev["k"] == "pass" for ev in golden.events[i:i + 1]):
-        return f"compression pass {passes + 1}"
-    if i < len(golden.events) and golden.events[i]["k"] == "iteration":
-        return f"end of initialisation iteration {golden.events[i]['n']}"
-    if its == 0 and not any(ev["k"] == "remove" for ev in golden.events[:i]):
-        return "settling the start (constraints of the initial state, R12)"
-    return f"initialisation iteration {its + 1}"
+class _Phases:
+    """Which part of the run a golden event belongs to, in words (the "during" of a report).
+
+    The initialisation runs from the first removal (R12) to the marker of
+    its last iteration; the compression starts with the first pass's
+    fracture draws (the tape says at which event); before the first
+    removal, a hand-made start settles (R11).
+    """
+
+    def __init__(self, golden):
+        ev = golden.events
+        rows = golden.draws.rows
+        self.ev = ev
+        self.run = golden.run
+        self.its = [i for i, e in enumerate(ev) if e["k"] == "iteration"]
+        self.passes = [i for i, e in enumerate(ev) if e["k"] == "pass"]
+        self.comp = next((r["event"] for r in rows if r["purpose"] == "fracture" and "event" in r), None)
+        if self.comp is None and self.passes:
+            before = [i for i in self.its if i < self.passes[0]]
+            self.comp = before[-1] + 1 if before else 0
+        self.init = next((r["event"] for r in rows if r["purpose"] == "remove" and "event" in r), None)
+        if self.init is None and self.its:
+            self.init = 0
+
+    def end(self):
+        p, n = self.run.get("passes") or 0, self.run.get("iterations") or 0
+        if p:
+            return f"the end of the run, after compression pass {p}"
+        if n:
+            return f"the end of the run, after initialisation iteration {n}"
+        return "the end of the run"
+
+    def during(self, i):
+        """What golden event *i* is part of."""
+        if i >= len(self.ev):
+            return f"after the last golden event: {self.end()}"
+        e = self.ev[i]
+        if self.comp is not None and i >= self.comp:
+            if e["k"] == "level":
+                return f"compression pass {e['pass']}, the end of level {e['level']}"
+            if e["k"] == "pass":
+                return f"the end of compression pass {e['pass']}"
+            k = bisect.bisect_left(self.passes, i)
+            return f"compression pass {self.ev[self.passes[k - 1]]['pass'] + 1 if k else 1}"
+        if self.init is None or i < self.init:
+            return "settling the start, R11 on the triangles not blocked at first"
+        if e["k"] == "iteration":
+            return f"the end of initialisation iteration {e['n']}"
+        k = bisect.bisect_left(self.its, i)
+        return f"initialisation iteration {self.ev[self.its[k - 1]]['n'] + 1 if k else 1}"
+
+    def after(self, step):
+        """The moment of a state: a snapshot step (``i0004``, ``p0002``) or ``"final"``."""
+        if step == "final":
+            return self.end()
+        n = int(step[1:])
+        if step[0] == "p":
+            return f"after compression pass {n}"
+        return f"after initialisation iteration {n}" if n else "after settling the start (iteration 0)"
 
 
 def _vertices(st, tid):
@@ -389,6 +588,8 @@ def compare_events(golden, cev, dev):
         if diff is not None:
             key, a, b, decision = diff
             what = f"{g['k']} of triangle {g.get('id')}: {key} differs" if key != "kind" else f"expected a {g['k']} event, found a {c['k']} event"
+            if key != "kind" and "id" not in g:
+                what = f"{g['k']} {g[EVENT_ALL_KEYS[g['k']][0]]}: {key} differs"
             return Divergence("events", i, what, index=j, triangle=g.get("id", c.get("id")), expected=g, found=c, decision=decision)
     if len(cev) > len(gsel):
         i = len(golden.events)
@@ -403,11 +604,15 @@ def compare_draws(golden, cdraws):
         if j >= len(cdraws):
             return Divergence("tape", g.get("event", 0), f"the candidate's tape ends after {j} draws", index=j, triangle=None, expected=_draw(g), found=None)
         c = cdraws[j]
-        for key in ("b", "purpose", "subject", "outcome"):
+        for key in DRAW_KEYS_COMPARED:
             if key in c and c[key] != g.get(key):
                 tri = g["subject"] if g["purpose"] != "remove" else g.get("outcome")
-                return Divergence("tape", g.get("event", 0), f"draw {j} ({g['purpose']}): {key} differs", index=j, triangle=tri,
-                                  expected=_draw(g), found=_draw(c))
+                what = f"draw {j} ({g['purpose']}): {key} differs"
+                if j == 0 and key == "b":
+                    what += "; the very first draw, so the stream itself differs (another seed, or not R14's PCG64 from golden.json's state)"
+                elif j == 0 and key == "subject" and g["purpose"] == "remove":
+                    what += f"; the first removal is among {c[key]} triangles, golden's among {g[key]} (another scene?)"
+                return Divergence("tape", g.get("event", 0), what, index=j, triangle=tri, expected=_draw(g), found=_draw(c))
     if len(cdraws) > len(grows):
         return Divergence("tape", len(golden.events), f"the candidate draws {len(cdraws) - len(grows)} more numbers than golden",
                           index=len(grows), expected=None, found=_draw(cdraws[len(grows)]))
@@ -415,14 +620,13 @@ def compare_draws(golden, cdraws):
 
 
 def _draw(r):
-    return {k: r[k] for k in ("i", "b", "purpose", "subject", "outcome", "pf", "s") if k in r}
+    return {k: r[k] for k in ("i", "b", "purpose", "subject", "outcome", "c", "r", "pf", "s") if k in r}
 
 
-def compare_triangles(where, event, gtris, ctris, dev, name="coordinates"):
-    """First differing triangle (smallest id) of two {id: (r, coords)} maps."""
-    gids, cids = set(gtris), set(ctris)
+def compare_triangles(where, event, gtris, ctris, dev):
+    """First differing triangle (smallest id) of two {id: (r, coords)} maps; x compared modulo W (R3)."""
     first = None
-    for tid in sorted(gids | cids):
+    for tid in sorted(set(gtris) | set(ctris)):
         if tid not in ctris:
             d = Divergence(where, event, f"triangle {tid} is missing from the candidate", triangle=tid, expected=_tri(gtris[tid]), found=None)
         elif tid not in gtris:
@@ -431,14 +635,15 @@ def compare_triangles(where, event, gtris, ctris, dev, name="coordinates"):
             (gr, gc), (cr, cc) = gtris[tid], ctris[tid]
             if gr != cr:
                 d = Divergence(where, event, f"triangle {tid}: generation differs", triangle=tid, expected=_tri(gtris[tid]), found=_tri(ctris[tid]))
+            elif dev.points(gc, cc):
+                continue
             else:
-                worst = max(abs(float(a - b)) for a, b in zip(gc, cc))
-                dev.max[name] = max(dev.max.get(name, 0.0), worst)
-                ok = gc == cc if dev.tol is None else worst <= dev.tol
-                if ok:
-                    continue
-                d = Divergence(where, event, f"triangle {tid}: vertices differ", triangle=tid, expected=_tri(gtris[tid]),
-                               found=_tri(ctris[tid]), decision=False, context={"deviation": worst})
+                worst = dev.offset(gc, cc)
+                what = f"triangle {tid}: vertices differ"
+                if worst == 0:
+                    what += f" by a whole period: P.x = {frac(cc[0])} is not normalised to 0 <= P.x < W = {frac(dev.W)} (R3)"
+                d = Divergence(where, event, what, triangle=tid, expected=_tri(gtris[tid]), found=_tri(ctris[tid]),
+                               decision=False, context={"deviation": worst})
         if first is None:
             first = d
             if dev.tol is None:
@@ -446,41 +651,90 @@ def compare_triangles(where, event, gtris, ctris, dev, name="coordinates"):
     return first
 
 
+def compare_books(where, event, gdata, book):
+    """The bookkeeping of a state (R5 next id, R9 constraints, R11 unstable list, R14 draws taken), where the candidate gives it."""
+    if "next_id" in book and "next_id" in gdata and book["next_id"] != gdata["next_id"]:
+        return Divergence(where, event, "next_id differs (R5: a new triangle takes the largest id ever used + 1)",
+                          expected=gdata["next_id"], found=book["next_id"])
+    if "constraints" in book:
+        gcons = {int(k): list(v) for k, v in (gdata.get("constraints") or {}).items()}
+        ccons = book["constraints"]
+        for tid in sorted(set(gcons) | set(ccons)):
+            if gcons.get(tid) != ccons.get(tid):
+                what = (f"triangle {tid}: constraints differ (R9)" if tid in gcons and tid in ccons else
+                        f"triangle {tid}: constraints recorded {'only by golden' if tid in gcons else 'only by the candidate'} (R9)")
+                return Divergence(where, event, what, triangle=tid, expected=gcons.get(tid), found=ccons.get(tid))
+    if "unstable" in book and book["unstable"] != list(gdata.get("unstable") or []):
+        return Divergence(where, event, "the unstable list differs (R11)", expected=list(gdata.get("unstable") or []), found=book["unstable"])
+    grng = gdata.get("rng") or {}
+    crng = book.get("rng") or {}
+    if "drawn" in crng and "drawn" in grng and crng["drawn"] != grng["drawn"]:
+        return Divergence(where, event, "the number of draws taken differs (rng.drawn, R14)", expected=grng["drawn"], found=crng["drawn"])
+    return None
+
+
+def compare_state(where, event, gtris, gdata, ctris, book, dev):
+    return compare_triangles(where, event, gtris, ctris, dev) or compare_books(where, event, gdata, book)
+
+
 def _tri(v):
     r, c = v
     return {"r": r, "P": [frac(c[0]), frac(c[1])], "Q": [frac(c[2]), frac(c[3])], "R": [frac(c[4]), frac(c[5])]}
 
 
-def compare_curves(golden, ccurves, dev):
-    # a curve row belongs to the moment it was measured: "events" logged so far
+def compare_curves(golden, ccurves, dev, phases):
+    """Each part of curves.json the candidate gives, whole: row by row, the keys each row gives."""
     g = golden.curves
-    crow = {r.get("iteration"): r for r in ccurves.get("initialisation", []) if isinstance(r, dict)}
-    for row in g.get("initialisation", []):
-        c = crow.get(row["iteration"])
-        if c is None:
+
+    def div(ev, what, during, index=None, expected=None, found=None, decision=True):
+        return Divergence("curves", ev, what, index=index, expected=expected, found=found, decision=decision,
+                          context={"during": during})
+
+    if "initialisation" in ccurves:
+        grows, crows = g.get("initialisation", []), ccurves["initialisation"]
+        for j, row in enumerate(grows):
+            ev = max(0, row.get("events", 1) - 1)
+            during = phases.after(f"i{row['iteration']}")
+            if j >= len(crows):
+                return div(ev, f"the candidate's initialisation curve ends after {j} rows; golden has {len(grows)} (one per iteration from 0)",
+                           during, j, row)
+            c = crows[j]
+            for key in _INIT_KEYS:
+                if key not in c:
+                    continue
+                if key == "void_ratio":
+                    if not dev.quantity("void_ratio", row["void_ratio"], c["void_ratio"]):
+                        return div(ev, f"initialisation row {j}: void ratio differs", during, j, row, c, decision=False)
+                elif c[key] != row.get(key):
+                    return div(ev, f"initialisation row {j}: {key} differs", during, j, row, c)
+        if len(crows) > len(grows):
+            return div(len(golden.events), f"the candidate's initialisation curve has {len(crows) - len(grows)} more rows than golden",
+                       phases.end(), len(grows), None, crows[len(grows)])
+    pass_event = {e["pass"]: i for i, e in enumerate(golden.events) if e["k"] == "pass"}
+    for key, kind in (("passes", "pass"), ("compression", "level")):
+        if key not in ccurves:
             continue
-        ev = max(0, row.get("events", 1) - 1)
-        if "triangles" in c and c["triangles"] != row["triangles"]:
-            return Divergence("curves", ev, f"initialisation iteration {row['iteration']}: triangle count differs", expected=row, found=c)
-        if "void_ratio" in c and not dev.quantity("void_ratio", _exact(row["void_ratio"], "golden"), _exact(c["void_ratio"], "candidate curves")):
-            return Divergence("curves", ev, f"initialisation iteration {row['iteration']}: void ratio differs", expected=row, found=c, decision=False)
-    cpts = [p for p in ccurves.get("compression", []) if isinstance(p, dict)]
-    for k, p in enumerate(g.get("compression", [])):
-        ev = max(0, p.get("events", len(golden.events)) - 1)
-        if k >= len(cpts):
-            if cpts or "compression" in ccurves:
-                return Divergence("curves", ev, f"the candidate's compression curve ends after {k} levels", expected=p, found=None)
-            break
-        c = cpts[k]
-        for key in ("level", "pass", "triangles", "fractures", "passes"):
-            if key in c and c[key] != p[key]:
-                return Divergence("curves", ev, f"compression level {p['level']}: {key} differs", expected=p, found=c)
-        if "stress" in c and not dev.quantity("stress", p["stress"], float(c["stress"])):
-            return Divergence("curves", ev, f"compression level {p['level']}: stress differs", expected=p, found=c, decision=False)
-        if "void_ratio" in c and not dev.quantity("void_ratio", _exact(p["void_ratio"], "golden"), _exact(c["void_ratio"], "candidate curves")):
-            return Divergence("curves", ev, f"compression level {p['level']}: void ratio differs", expected=p, found=c, decision=False)
-    if "grading" in ccurves and ccurves["grading"] != g.get("grading"):
-        return Divergence("curves", len(golden.events), "final grading (triangles by generation) differs", expected=g.get("grading"), found=ccurves["grading"])
+        grows, crows = g.get(key, []), ccurves[key]
+        for j, row in enumerate(grows):
+            if kind == "pass":
+                ev, during = pass_event.get(row["pass"], len(golden.events)), f"the end of compression pass {row['pass']}"
+            else:
+                ev, during = max(0, row.get("events", len(golden.events)) - 1), f"compression pass {row['pass']}, the end of level {row['level']}"
+            if j >= len(crows):
+                return div(ev, f"the candidate's {key} curve ends after {j} rows; golden has {len(grows)}", during, j, row)
+            diff = _event_diff({**row, "k": kind}, {**crows[j], "k": kind}, dev)
+            if diff is not None:
+                k, a, b, decision = diff
+                name = f"pass {row['pass']}" if kind == "pass" else f"level {row['level']}"
+                return div(ev, f"{key} row {j} ({name}): {k} differs", during, j, row, crows[j], decision)
+        if len(crows) > len(grows):
+            return div(len(golden.events), f"the candidate's {key} curve has {len(crows) - len(grows)} more rows than golden",
+                       phases.end(), len(grows), None, crows[len(grows)])
+    if "grading" in ccurves:
+        ggr = {int(k): v for k, v in (g.get("grading") or {}).items()}
+        if {int(k): v for k, v in ccurves["grading"].items()} != ggr:
+            return div(len(golden.events), "final grading (triangles by generation) differs", phases.end(), None,
+                       g.get("grading"), ccurves["grading"])
     return None
 
 
@@ -508,12 +762,64 @@ def _near_tie(golden, event):
     return None
 
 
+def _same_run(golden, cand):
+    """CandidateMismatch when a candidate state says it is a run of another scene (W, H) or seed (the PCG64 start)."""
+    W, H = golden.final.data["width"], golden.final.data["height"]
+    init = golden.manifest.get("pcg64") or {}
+    for part, book in sorted(cand.books.items()):
+        f = cand.files["final state" if part == "final" else f"snapshot {part}"]
+        cw, ch = book.get("width", W), book.get("height", H)
+        if (cw, ch) != (W, H):
+            raise CandidateMismatch(f"{f}: the candidate's sample is {cw} x {ch} (width x height), the golden set {golden.path}'s "
+                                    f"is {W} x {H}: a run of another scene; check it against the golden set of its own scene and seed")
+        pc = (book.get("rng") or {}).get("pcg64")
+        if pc is not None and init.get("state") is not None and (pc["state"], pc["inc"]) != (int(init["state"]), int(init["inc"])):
+            raise CandidateMismatch(f"{f}: the candidate's stream starts from another PCG64 state than {golden.path}/golden.json's "
+                                    f"(rng.pcg64): a run of another seed; check it against the golden set of its own scene and seed")
+
+
+def _notes(golden, cand):
+    """What the candidate's event log leaves uncompared: kinds it does not log, keys none of its events give, unknown keys."""
+    if cand.events is None:
+        return []
+    notes = []
+    gkinds = {e["k"] for e in golden.events}
+    ckinds = {e["k"] for e in cand.events}
+    missing = [k for k in EVENT_ALL_KEYS if k in gkinds and k not in ckinds]
+    if missing:
+        notes.append(f"note: events of kind {', '.join(missing)} are not compared (the candidate logs none)")
+    given = {}
+    unknown = set()
+    for e in cand.events:
+        known = EVENT_ALL_KEYS[e["k"]]
+        for key in e:
+            if key in known:
+                given.setdefault(e["k"], set()).add(key)
+            elif key != "k":
+                unknown.add(f"{e['k']}.{key}")
+    absent = []
+    for kind in EVENT_ALL_KEYS:
+        if kind in ckinds:
+            keys = [k for k in EVENT_ALL_KEYS[kind] if k not in given.get(kind, ())]
+            if keys:
+                absent.append(f"{kind} {', '.join(keys)}")
+    if absent:
+        notes.append(f"note: event keys not compared (no candidate event gives them): {'; '.join(absent)}")
+    if unknown:
+        notes.append(f"note: keys that are no key of their event kind, not compared: {', '.join(sorted(unknown))}")
+    return notes
+
+
 def compare(golden, cand, tolerance=None):
     """Compare a candidate (:func:`load_candidate`) with a golden set (:func:`triclast.golden.load`).
 
-    Returns a :class:`Report`; its ``exit_code`` is 0 (agree or near-tie) or 1 (diverge).
+    Returns a :class:`Report`; its ``exit_code`` is 0 (agree or near-tie) or
+    1 (diverge).  Raises :class:`CandidateMismatch` when a candidate state
+    is a run of another scene or seed.
     """
-    dev = _Dev(tolerance)
+    _same_run(golden, cand)
+    dev = _Dev(tolerance, golden.final.data["width"])
+    phases = _Phases(golden)
     found = []
     compared = []
     if cand.events is not None:
@@ -526,31 +832,34 @@ def compare(golden, cand, tolerance=None):
         d = compare_draws(golden, cand.draws)
         if d:
             found.append(d)
-    notes = []
+    notes = _notes(golden, cand) + list(cand.unread)
     for step in sorted(cand.snapshots):
         snap = golden.snapshots.get(step)
         if snap is None:
             notes.append(f"note: the golden set has no snapshot {step}; not compared")
             continue
         compared.append(f"snapshot {step}")
-        d = compare_triangles(f"snapshot {step}", snap.event, snap.triangles, cand.snapshots[step], dev)
+        d = compare_state(f"snapshot {step}", snap.event, snap.triangles, snap.data, cand.snapshots[step], cand.books.get(step, {}), dev)
         if d:
+            d.context.setdefault("during", phases.after(step))
             found.append(d)
     if cand.final is not None:
         compared.append("final state")
-        d = compare_triangles("final state", len(golden.events), golden.final.triangles, cand.final, dev)
+        d = compare_state("final state", len(golden.events), golden.final.triangles, golden.final.data, cand.final,
+                          cand.books.get("final", {}), dev)
         if d:
+            d.context.setdefault("during", phases.after("final"))
             found.append(d)
     if cand.curves is not None:
         compared.append("curves")
-        d = compare_curves(golden, cand.curves, dev)
+        d = compare_curves(golden, cand.curves, dev, phases)
         if d:
             found.append(d)
     found.sort(key=lambda d: (d.event, _ORDER[d.where.split(" ")[0] if d.where.startswith("snapshot") else d.where]))
     rep = Report("agree" if not found else "diverge", compared, found[0] if found else None, found,
                  {k: v for k, v in dev.max.items()}, tolerance, notes=notes)
     if rep.first is not None:
-        _add_context(golden, rep.first)
+        _add_context(golden, rep.first, phases)
         nt = _near_tie(golden, rep.first.event)
         if nt is not None:
             rep.status = "near-tie"
@@ -558,9 +867,9 @@ def compare(golden, cand, tolerance=None):
     return rep
 
 
-def _add_context(golden, d):
+def _add_context(golden, d, phases):
     ctx = d.context
-    ctx["during"] = _during(golden, d.event)
+    ctx.setdefault("during", phases.during(d.event))
     if d.where == "events" or d.where == "tape":
         i = min(d.event, len(golden.events))
         ctx["previous"] = golden.events[max(0, i - 3):i]
@@ -576,9 +885,6 @@ def _add_context(golden, d):
         if g.get("k") == "move":
             ctx["blocker"] = "floor" if g.get("blocker") == -1 else g.get("blocker")
             ctx["blocker_vertices"] = _vertices(st, g.get("blocker"))
-    elif d.triangle is not None:
-        ctx["expected_vertices"] = d.expected
-        ctx["found_vertices"] = d.found
 
 
 # --------------------------------------------------------------- picture
@@ -603,7 +909,8 @@ def picture(golden, cand, report, path, radius=None):
     Events: the golden state just before the event (grey), the triangle
     (gold), where golden moves it (blue) and where the candidate does (red,
     dashed), the blocker triclast found (hatched red).  States: golden
-    triangles grey, the candidate's outlined red.  *radius* (half the
+    triangles grey, the candidate's outlined red.  Curves: the golden
+    sample when the differing number was measured.  *radius* (half the
     window) defaults to six legs of the triangle, at least 1.
     """
     import matplotlib
@@ -633,11 +940,15 @@ def picture(golden, cand, report, path, radius=None):
             ax.add_patch(Polygon(_poly(tc), closed=True, fc="gold", ec="k", label=f"triangle {tid} before{rests}"))
             if g.get("k") == "move":
                 ax.add_patch(Polygon(_moved(tc, g), closed=True, fill=False, ec="tab:blue", lw=2, label=f"golden: {g['dir']} by {g['drop']}"))
-            if c.get("k") == "move" and c.get("id") == tid:
+            if c.get("k") == "move" and c.get("id") == tid and "dir" in c and "drop" in c:
                 ax.add_patch(Polygon(_moved(tc, c), closed=True, fill=False, ec="tab:red", lw=2, ls="--",
                                      label=f"candidate: {c['dir']} by {c['drop']}"))
             center = _poly(tc).mean(axis=0)
             leg = 2.0 ** (-t.r / 2)
+        title = f"{d.where}: {d.what}\n(golden event {d.event}, {d.context.get('during', '')})"
+    elif d.where == "curves":
+        # a measured number differs: the golden sample at that moment, for orientation
+        plot.draw_sample(golden.state_at(min(d.event + 1, len(golden.events))), ax=ax, color_by=None, labels=True)
         title = f"{d.where}: {d.what}\n(golden event {d.event}, {d.context.get('during', '')})"
     else:
         step = d.where.split(" ", 1)[1] if d.where.startswith("snapshot") else None
@@ -661,5 +972,9 @@ def picture(golden, cand, report, path, radius=None):
     for txt in ax.texts:
         txt.set_clip_on(True)
     ax.set_title(title, fontsize=8)
-    ax.legend(fontsize=7, loc="upper right")
-    return plot.save(ax, path, caption="grey: golden state; red dashed: candidate")
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=7, loc="upper right")
+    ax.set_xlabel("x (d0, the side of an initial square)")
+    ax.set_ylabel("y (d0)")
+    caption = "grey: golden state" if d.where == "curves" else "grey: golden state; red dashed: candidate"
+    return plot.save(ax, path, caption=caption)

@@ -13,6 +13,7 @@ from __future__ import annotations
 import hashlib
 import json
 import math
+import re
 from fractions import Fraction
 from pathlib import Path
 
@@ -37,6 +38,12 @@ __all__ = [
     "check_draws",
     "triangles_of",
     "EVENT_KEYS",
+    "EVENT_ALL_KEYS",
+    "CANDIDATE_EVENT_KEYS",
+    "DRAW_KEYS",
+    "CANDIDATE_DRAW_KEYS",
+    "exact_value",
+    "check_event_values",
     "dumps",
     "dumps_line",
     "sha256_text",
@@ -214,6 +221,7 @@ def read_jsonl(path, text=None, what="file"):
     return out
 
 
+#: the keys a golden set's event log always holds, per kind (the golden reader requires them)
 EVENT_KEYS = {
     "remove": ("id",),
     "move": ("id", "dir", "drop"),
@@ -225,41 +233,198 @@ EVENT_KEYS = {
     "level": ("level", "stress", "triangles"),
 }
 
-_DRAW_KEYS = ("i", "b", "purpose")
+#: every key of each kind, in the order of docs/formats.md (blocker and p of a move are written by the replay)
+EVENT_ALL_KEYS = {
+    "remove": ("id",),
+    "move": ("id", "dir", "drop", "blocker", "p"),
+    "rest": ("id", "cons"),
+    "add": ("ids",),
+    "split": ("id", "children"),
+    "iteration": ("n",),
+    "pass": ("pass", "level", "stress", "stress_hex", "n", "fractures", "triangles", "level_complete", "first"),
+    "level": ("level", "pass", "stress", "stress_hex", "void_ratio", "triangles", "fractures", "by_generation", "passes"),
+}
+
+#: the one key besides ``k`` that a candidate's event must give: what the event is about
+CANDIDATE_EVENT_KEYS = {kind: keys[:1] for kind, keys in EVENT_ALL_KEYS.items()}
+
+#: the keys a golden set's draw always holds; a candidate's draw needs only ``b``
+DRAW_KEYS = ("i", "b", "purpose", "subject", "outcome")
+CANDIDATE_DRAW_KEYS = ("b",)
+
+_PURPOSES = ("remove", "diagonal", "fracture")
+
+#: an exact number as written: integer or "num/den" (group 1: the denominator)
+_EXACT = re.compile(r"-?[0-9]+(?:/([0-9]+))?")
 
 
-def check_events(events, path, lenient=False):
-    """Check every event has a known kind and its keys (StateFormatError naming the line).
+def _is_int(v):
+    return isinstance(v, int) and not isinstance(v, bool)
 
-    *lenient* accepts drops written as floats or decimals (a candidate checked with a tolerance).
+
+def _is_number(v):
+    return _is_int(v) or isinstance(v, float) and math.isfinite(v)
+
+
+def exact_value(v, where, lenient=False):
+    """An exact number of a file as a Fraction: ``"num/den"`` or an integer; *lenient* also takes decimals and floats.
+
+    >>> exact_value("3/4", "x"), exact_value(2, "x"), exact_value("0.5", "x", lenient=True)
+    (Fraction(3, 4), Fraction(2, 1), Fraction(1, 2))
+    >>> exact_value(0.5, "event 3 drop")
+    Traceback (most recent call last):
+    ...
+    triclast.errors.StateFormatError: event 3 drop: 0.5 is rounded; write exact numbers as 'num/den' (or check with --tolerance)
     """
+    if _is_int(v):
+        return Fraction(v)
+    if isinstance(v, float):
+        if not math.isfinite(v):
+            raise StateFormatError(f"{where}: {v!r} is not a finite number")
+        if not lenient:
+            raise StateFormatError(f"{where}: {v!r} is rounded; write exact numbers as 'num/den' (or check with --tolerance)")
+        return Fraction(v)
+    if isinstance(v, str):
+        try:
+            f = Fraction(v)
+        except (ValueError, ZeroDivisionError):
+            raise StateFormatError(f"{where}: {v!r} is not a number 'num/den'") from None
+        if "/" not in v and not lenient and not v.strip().lstrip("+-").isdigit():
+            raise StateFormatError(f"{where}: {v!r} is rounded; write exact numbers as 'num/den' (or check with --tolerance)")
+        return f
+    raise StateFormatError(f"{where}: {v!r} is not a number 'num/den'")
+
+
+def _check_exact(v, where, lenient):
+    """:func:`exact_value` without building the Fraction when *v* is plainly exact (reading a long log)."""
+    if type(v) is str:
+        m = _EXACT.fullmatch(v)
+        if m is not None and (m.group(1) is None or m.group(1).strip("0")):
+            return
+    exact_value(v, where, lenient)
+
+
+def _ints(v, n=None, lo=None):
+    return (isinstance(v, list) and (n is None or len(v) == n)
+            and all(_is_int(x) and (lo is None or x >= lo) for x in v))
+
+
+def _value_error(key, v):
+    """What is wrong with the value *v* of key *key* of a *kind* event (None when it is fine)."""
+    if key in ("id", "n", "pass", "level", "fractures", "triangles", "passes"):
+        return None if _is_int(v) and v >= 0 else "a non-negative integer"
+    if key == "blocker":
+        return None if _is_int(v) and v >= -1 else "an integer >= -1 (-1: the floor)"
+    if key == "dir":
+        return None if v in _DIR else "D, L or R"
+    if key == "cons":
+        return None if _ints(v, 3, -1) else "a list of 3 integers [D, L, R] (-1: the floor)"
+    if key == "children":
+        return None if _ints(v, 2, 0) else "a list of 2 ids [A, B]"
+    if key == "ids":
+        return None if _ints(v, None, 0) else "a list of ids"
+    if key in ("level_complete", "first"):
+        return None if isinstance(v, bool) else "true or false"
+    if key == "stress":
+        return None if v is None or _is_number(v) else "a number"
+    if key == "stress_hex":
+        if v is None:
+            return None
+        try:
+            float.fromhex(v)
+        except (TypeError, ValueError):
+            return "a float64 in float.hex form, e.g. '0x1.8p+0'"
+        return None
+    if key == "by_generation":
+        ok = isinstance(v, dict) and all(k.isdigit() and _is_int(x) and x >= 0 for k, x in v.items())
+        return None if ok else "an object generation -> count"
+    return None  # drop, p, void_ratio: exact numbers, checked by the caller
+
+
+def check_event_values(kind, obj, where, lenient=False):
+    """Check the type of every key of a *kind* event that *obj* gives (StateFormatError naming *where*).
+
+    The rows of a candidate's ``curves.json`` (``passes``, ``compression``)
+    are checked with it too.
+    """
+    for key in EVENT_ALL_KEYS[kind]:
+        if key not in obj:
+            continue
+        v = obj[key]
+        if key == "drop":
+            _check_exact(v, f"{where} drop", lenient)
+        elif key == "void_ratio":
+            if v is not None:
+                _check_exact(v, f"{where} void_ratio", lenient)
+        elif key == "p":
+            if not isinstance(v, list) or len(v) != 2:
+                raise StateFormatError(f"{where} ({kind}): p must be [Px, Py], got {v!r}")
+            for x in v:
+                _check_exact(x, f"{where} p", lenient)
+        else:
+            bad = _value_error(key, v)
+            if bad is not None:
+                if key == "dir":
+                    raise StateFormatError(f"{where}: direction {v!r} is not D, L or R")
+                raise StateFormatError(f"{where} ({kind}): {key} must be {bad}, got {v!r}")
+
+
+def check_events(events, path, lenient=False, candidate=False):
+    """Check every event: a known kind, its keys, and the type of every key it gives (StateFormatError naming the event).
+
+    A golden set's event holds the keys of :data:`EVENT_KEYS`; a
+    candidate's (*candidate*) needs only the first key of its kind
+    (:data:`CANDIDATE_EVENT_KEYS`).  *lenient* accepts drops, positions and
+    void ratios written as floats or decimals (a candidate checked with a
+    tolerance).  Keys that are no key of the kind are left alone (the
+    checker names them).
+
+    >>> check_events([{"k": "pass", "pass": 3}], "log", candidate=True)
+    [{'k': 'pass', 'pass': 3}]
+    >>> check_events([{"k": "pass", "pass": 3}], "log")
+    Traceback (most recent call last):
+    ...
+    triclast.errors.StateFormatError: log: event 0 (pass) is missing key 'stress'
+    """
+    need = CANDIDATE_EVENT_KEYS if candidate else EVENT_KEYS
+    path = str(path)
     for n, ev in enumerate(events):
         kind = ev.get("k")
         if kind not in EVENT_KEYS:
             raise StateFormatError(f"{path}: event {n} has unknown kind {kind!r} (known: {', '.join(EVENT_KEYS)})")
-        for key in EVENT_KEYS[kind]:
+        for key in need[kind]:
             if key not in ev:
                 raise StateFormatError(f"{path}: event {n} ({kind}) is missing key {key!r}")
-        if kind == "move" and ev["dir"] not in _DIR:
-            raise StateFormatError(f"{path}: event {n}: direction {ev['dir']!r} is not D, L or R")
-        if kind == "move":
-            drop = ev["drop"]
-            if lenient and isinstance(drop, float) and math.isfinite(drop):
-                continue
-            if isinstance(drop, float) or isinstance(drop, str) and "." in drop and not lenient:
-                raise StateFormatError(f"{path}: event {n}: drop {drop!r} is rounded; write exact numbers as 'num/den' (or check with --tolerance)")
-            unfrac(drop, f"{path}: event {n} drop")
+        check_event_values(kind, ev, f"{path}: event {n}", lenient)
     return events
 
 
-def check_draws(rows, path):
+def check_draws(rows, path, candidate=False):
+    """Check every draw has its keys (all of :data:`DRAW_KEYS`; a *candidate*'s: ``b``) and sound values.
+
+    ``i``, when given, must be the draw's place in the file (from 0): a tape
+    lists the draws in the order they are taken.
+    """
+    need = CANDIDATE_DRAW_KEYS if candidate else DRAW_KEYS
+    path = str(path)
     for n, r in enumerate(rows):
-        for key in _DRAW_KEYS:
-            if key not in r:
-                raise StateFormatError(f"{path}: draw on line {n + 1} is missing key {key!r}")
+        if not all(key in r for key in need):
+            key = next(key for key in need if key not in r)
+            raise StateFormatError(f"{path}: draw on line {n + 1} is missing key {key!r}")
         b = r["b"]
-        if isinstance(b, bool) or not isinstance(b, int) or not 0 <= b < 2**53:
-            raise StateFormatError(f"{path}: draw {r['i']}: b must be an integer in [0, 2**53), got {b!r}")
+        if type(b) is not int or not 0 <= b < 2**53:
+            raise StateFormatError(f"{path}: draw {r.get('i', n)}: b must be an integer in [0, 2**53), got {b!r}")
+        if r.get("i", n) != n:
+            raise StateFormatError(f"{path}: draw on line {n + 1} has i = {r['i']!r}; the draws are listed in order, i = {n}")
+        if r.get("purpose", "remove") not in _PURPOSES:
+            raise StateFormatError(f"{path}: draw {n}: purpose {r['purpose']!r} is not one of {', '.join(_PURPOSES)}")
+        for key in ("subject", "c", "r"):
+            v = r.get(key)
+            if v is not None and type(v) is not int:
+                raise StateFormatError(f"{path}: draw {n}: {key} must be an integer, got {v!r}")
+        out = r.get("outcome")
+        if out is not None and not isinstance(out, (bool, int, str)):
+            raise StateFormatError(f"{path}: draw {n}: outcome must be an id, a direction, true/false or null, got {out!r}")
     return rows
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import bisect
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -175,13 +176,23 @@ class Golden:
         return self.replayer().run(self.events, event).state
 
     def pass_bounds(self):
-        """[(pass number, first event index, pass event index)] of the compression passes."""
+        """[(pass number, first event index, pass event index)] of the compression passes.
+
+        A pass begins where its fracture draws are taken (their ``event``),
+        so the first pass of a run without iterations does not take in the
+        settling of a hand-made start.
+        """
+        starts = sorted({r["event"] for r in self.draws.rows if r["purpose"] == "fracture" and "event" in r})
         out, begin = [], None
         for i, ev in enumerate(self.events):
             if ev["k"] in ("iteration", "level"):
                 begin = i + 1
             elif ev["k"] == "pass":
-                out.append((ev["pass"], begin if begin is not None else 0, i))
+                b = begin if begin is not None else 0
+                k = bisect.bisect_left(starts, b)
+                if k < len(starts) and starts[k] <= i:
+                    b = starts[k]
+                out.append((ev["pass"], b, i))
                 begin = i + 1
         return out
 
@@ -199,8 +210,10 @@ def load(path, verify=True):
     from triclast.scene import Scene
 
     path = Path(path)
-    if not path.is_dir():
+    if not path.exists():
         raise StateFormatError(f"{path}: no such golden set folder")
+    if not path.is_dir():
+        raise StateFormatError(f"{path}: is a file, not a golden set folder (one holding golden.json)")
     mpath = path / "golden.json"
     man = parse_json(read_text(mpath, missing="missing manifest golden.json"), mpath)
     if not isinstance(man, dict):

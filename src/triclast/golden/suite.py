@@ -25,7 +25,7 @@ from dataclasses import dataclass
 from triclast.errors import SceneError
 from triclast.scene import Scene
 
-__all__ = ["SuiteScene", "SUITE", "names", "scene", "describe"]
+__all__ = ["SuiteScene", "SUITE", "names", "scene", "describe", "markdown_table"]
 
 
 def _lower(i, j, pattern="/"):
@@ -128,17 +128,19 @@ def _solid(nx, ny, iterations, passes=None, seed=0, pattern="/", max_triangles=N
 SUITE = {
     s.name: s
     for s in (
-        SuiteScene("slide-hypotenuse", "unit triangles land on 45-degree slopes and slide their length to the floor (R7, R8)", _slide),
-        SuiteScene("corner-on-corner", "corners meeting corners: falling past, blocked down but free diagonally (R7)", _corner),
+        SuiteScene("slide-hypotenuse", "unit triangles land on 45-degree slopes and slide their length to the floor, one from half-way up"
+                   " (touching is not blocking, R7, R8)", _slide),
+        SuiteScene("corner-on-corner", "corners meeting corners: falling past, blocked down but free diagonally, apex on apex (R7)", _corner),
         SuiteScene("wrap-around", "a slide across the seam x = W, and a triangle stored sticking out over it (R3)", _wrap),
-        SuiteScene("fragment-cascade", "a 3 x 3 loose sample crushed to 120 triangles: deep generations, fragments falling into voids (R15-R18)",
+        SuiteScene("fragment-cascade", "a 3 x 3 sample, 6 iterations, crushed until it holds 120 triangles or more (it stops at 122):"
+                   " generations down to 10, fragments falling into voids (R15-R18)",
                    _solid(3, 3, 6, seed=4, max_triangles=120)),
         SuiteScene("paper-20", "the paper's 10 x 10 sample: 20 iterations, 10 passes", _solid(10, 10, 20, passes=10)),
         SuiteScene("paper-100", "the paper's 10 x 10 sample: 100 iterations, 40 passes", _solid(10, 10, 100, passes=40)),
         SuiteScene("paper-300", "the paper's 10 x 10 sample: 300 iterations, 80 passes", _solid(10, 10, 300, passes=80)),
         SuiteScene("random-4x4-s0", "a 4 x 4 random sample, seed 0: 30 iterations, 30 passes", _solid(4, 4, 30, passes=30, seed=0)),
         SuiteScene("random-4x4-s1", "a 4 x 4 random sample, seed 1: 30 iterations, 30 passes", _solid(4, 4, 30, passes=30, seed=1)),
-        SuiteScene("random-5x3-backslash", 'a 5 x 3 sample of pattern "\\": 25 iterations, 30 passes',
+        SuiteScene("random-5x3-backslash", "a 5 x 3 sample of the backslash pattern, seed 3: 25 iterations, 30 passes",
                    _solid(5, 3, 25, passes=30, seed=3, pattern="\\")),
     )
 }
@@ -158,4 +160,16 @@ def scene(name):
 
 
 def describe(name):
+    """The one-line description of the scene *name* (what it tests; ``triclast golden --list``)."""
     return SUITE[name].description
+
+
+def markdown_table():
+    """The suite as the Markdown table of docs/checking-an-engine.md (a test keeps the page equal to it).
+
+    >>> print(markdown_table().splitlines()[2])
+    | `slide-hypotenuse` | unit triangles land on 45-degree slopes and slide their length to the floor, one from half-way up (touching is not blocking, R7, R8) |
+    """
+    rows = ["| name | what it tests |", "|---|---|"]
+    rows += [f"| `{s.name}` | {s.description} |" for s in SUITE.values()]
+    return "\n".join(rows) + "\n"
