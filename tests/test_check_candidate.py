@@ -216,6 +216,11 @@ def test_a_candidate_of_another_scene_or_seed_says_so(tmp_path, paper20, capsys)
     shutil.copy(seed / "tape.jsonl", tape_only)
     rep = check.compare(paper20, check.load_candidate(tape_only))
     assert rep.first.index == 0 and "the very first draw, so the stream itself differs" in rep.first.what
+    events_only = tmp_path / "events-only"
+    events_only.mkdir()
+    shutil.copy(seed / "events.jsonl", events_only)
+    rep = check.compare(paper20, check.load_candidate(events_only))
+    assert rep.first.index == 0 and "the very first event: is the candidate a run of this golden set's scene and seed?" in rep.first.what
 
 
 def test_a_file_where_a_folder_belongs_says_what_it_is(tmp_path, paper20, capsys):

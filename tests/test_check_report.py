@@ -204,7 +204,7 @@ def test_report_json_holds_only_documented_keys(tmp_path, paper100, slide, capsy
     seen = set()
     for name, cand in cases.items():
         out = tmp_path / f"out-{name}"
-        code = main(["check", str(g.path), str(cand), "--out", str(out)])
+        code = main(["check", str(g.path), str(cand), "--out", str(out), "--no-picture"])
         capsys.readouterr()
         rep = json.loads((out / "report.json").read_text())
         v.validate(rep)

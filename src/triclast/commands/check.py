@@ -16,7 +16,7 @@ HELP = "check a candidate engine's files against a golden set (or two ensembles,
 
 
 def add_parser(sub):
-    p = sub.add_parser("check", help=HELP, description=HELP + ". Exit 0: agree, 1: diverge, 2: unreadable input. See docs/checking-an-engine.md.")
+    p = sub.add_parser("check", help=HELP, description=HELP + ". Exit 0: agree, 1: diverge, 2: unreadable input, nothing to compare, or a candidate of another scene or seed. See docs/checking-an-engine.md.")
     p.add_argument("golden", metavar="GOLDEN_DIR", help="golden set folder (with --ensemble: folder of reference run folders)")
     p.add_argument("candidate", metavar="CANDIDATE_DIR",
                    help="candidate folder: any of events.jsonl, tape.jsonl, state.json, snapshots/, curves.json (compared: what it gives)")

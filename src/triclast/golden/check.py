@@ -590,6 +590,8 @@ def compare_events(golden, cev, dev):
             what = f"{g['k']} of triangle {g.get('id')}: {key} differs" if key != "kind" else f"expected a {g['k']} event, found a {c['k']} event"
             if key != "kind" and "id" not in g:
                 what = f"{g['k']} {g[EVENT_ALL_KEYS[g['k']][0]]}: {key} differs"
+            if j == 0:
+                what += "; the very first event: is the candidate a run of this golden set's scene and seed?"
             return Divergence("events", i, what, index=j, triangle=g.get("id", c.get("id")), expected=g, found=c, decision=decision)
     if len(cev) > len(gsel):
         i = len(golden.events)
