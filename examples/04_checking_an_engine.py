@@ -27,6 +27,7 @@ from pathlib import Path
 
 from triclast import golden
 from triclast.golden import check
+from triclast.state import State
 from triclast.scene import Scene
 
 try:
@@ -74,16 +75,15 @@ print("first draws:", [int(b) for b in g.draws.b[:3]])
 # replay check a golden set gets).
 
 # %%
-buggy = scene.build_simulation(events=True, tape=True)
-st = buggy.state
+class DescendingState(State):
+    """Another engine's state: R10 broken, the dependents listed in descending id order."""
+
+    def vacate(self, tid):
+        for d in sorted(self.dependents.get(tid, ()), reverse=True):
+            self.push(d)
 
 
-def vacate_descending(tid):
-    for d in sorted(st.dependents.get(tid, ()), reverse=True):
-        st.push(d)
-
-
-st.vacate = vacate_descending
+buggy = scene.build_simulation(state=DescendingState.solid(scene.nx, scene.ny, scene.pattern), events=True, tape=True)
 golden.generate(scene, work / "candidate", sim=buggy, verify=False)
 
 # %% [markdown]
