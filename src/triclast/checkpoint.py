@@ -122,7 +122,7 @@ class Interrupts:
     Outside :meth:`deferred` both raise ``KeyboardInterrupt`` at once (so
     SIGTERM, which would otherwise kill the process and leave its run
     folder saying "running", marks it "interrupted").  Inside it, the first
-    signal only sets :attr:`requested`; a :class:`Checkpointer` then writes
+    signal only sets ``requested``; a :class:`Checkpointer` then writes
     the checkpoint after the pass under way and stops the run.  A second
     Ctrl-C stops at once.  Outside the main thread, where handlers cannot
     be installed, it does nothing.

@@ -294,3 +294,6 @@ def draw_slice_bands(state, n=20, ax=None, text=True):
 
 
 __all__ += ["draw_layer_bands", "draw_slice_bands"]
+
+# drawn by the paper and named in docs/api.md (Drawing)
+__all__ += ["draw_compression_curve", "draw_grading", "draw_weibull"]

@@ -59,7 +59,7 @@ class Stream:
         (as recorded in a run's files), with ``drawn`` draws already taken.
     tape : bool
         Record every draw as ``[index, b, purpose, subject]`` in
-        :attr:`tape`; the decision it fed is appended by the engine, and
+        ``tape``; the decision it fed is appended by the engine, and
         for a fracture draw what decided it (``{"c", "r", "pf"}``, or
         ``{"c", "r", "s"}`` on the first pass).
     """

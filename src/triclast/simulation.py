@@ -61,7 +61,7 @@ class Simulation:
         attached to this simulation.  Missing effects are simply not run.
     reporters : sequence of Reporter
     events : bool
-        Keep an event log in :attr:`events` (removals, moves, rests, rows,
+        Keep an event log in ``events`` (removals, moves, rests, rows,
         splits, and the end of every iteration, pass and level), with the
         state it starts from in :attr:`events_start`.
     tape : bool

@@ -197,7 +197,7 @@ def _pct(vals, q):
 def summarise(runs, target_iterations=TARGET_ITERATIONS):
     """One row per (m, a, reading): median and 5-95 % of I over seeds, censoring, error, curve shape.
 
-    ``error`` is |ln(median I / 1193)| (a factor, on a log scale: 0.1 is
+    ``error`` is ``|ln(median I / 1193)|`` (a factor, on a log scale: 0.1 is
     about 10 % off); with censored runs the median is a lower bound when
     at least half the seeds are censored, and the row says so.
     """

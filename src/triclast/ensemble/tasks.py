@@ -142,6 +142,7 @@ class Task:
         return hashlib.sha256(self.scene_dict.encode()).hexdigest()
 
     def scene(self):
+        """The task's :class:`~triclast.scene.Scene`, rebuilt from ``scene_dict``."""
         return Scene.from_dict(json.loads(self.scene_dict))
 
 

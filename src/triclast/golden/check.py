@@ -363,7 +363,7 @@ class Report:
 
     status is ``"agree"``, ``"diverge"`` or ``"near-tie"``; ``first`` the
     earliest divergence (None when they agree); ``divergences`` the first
-    one of each file; ``deviations`` the largest |difference| of each
+    one of each file; ``deviations`` the largest ``|difference|`` of each
     quantity (tolerance mode; exact mode records them too, 0 when equal);
     ``notes`` what was not compared and why.
     """
@@ -464,7 +464,7 @@ class _Dev:
         return diff <= self.tol
 
     def offset(self, g, c):
-        """Largest |difference| of two coordinate lists (x, y, x, y, ...), x taken modulo W (R3).
+        """Largest ``|difference|`` of two coordinate lists (x, y, x, y, ...), x taken modulo W (R3).
 
         The candidate's points are shifted together by the whole multiple
         of W that brings its first x nearest to golden's: a triangle stored

@@ -36,6 +36,7 @@ Contacts (R15)
     the R-tree proposes every triangle within the tolerance;
     ``touching(state, t, pairs, eps)`` the ids among ``pairs`` in contact
     with *t* (distance <= ``eps * min(d_t, d_b)``).
+
 The floor (y >= 0) is not asked: it is exact in every kernel, and the
 falling effect handles it itself.
 
