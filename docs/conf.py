@@ -34,7 +34,7 @@ import triclast  # noqa: E402  (after the path above)
 
 project = "triclast"
 author = "the triclast authors"
-copyright = "the triclast authors"  # noqa: A001  (the name Sphinx reads)
+copyright = "the triclast authors"
 version = release = triclast.__version__
 
 extensions = [
@@ -65,6 +65,8 @@ suppress_warnings = ["misc.highlighting_failure"]
 myst_enable_extensions = ["colon_fence", "dollarmath"]
 # GitHub's anchors (`cli.md#triclast-paper`): the pages link to headings that way
 myst_heading_anchors = 4
+# a fence without a language (commands, --help texts) is shown as it is, not guessed to be Python
+highlight_language = "text"
 source_suffix = {".md": "myst-nb", ".rst": "restructuredtext", ".py": "myst-nb"}
 
 # -------------------------------------------------------------- notebooks
@@ -103,11 +105,13 @@ _copy_notebooks()
 # -------------------------------------------------------------- site map
 # appended to index.md when Sphinx reads it (the page on GitHub keeps its own table of links)
 SITE_TOC = {
-    "User guide": ["tutorial", "api", "cli", "notebooks/index"],
-    "The model": ["model", "fracture"],
-    "Engine authors": ["checking-an-engine", "formats", "debugging"],
-    "Studies": ["ensembles", "calibration", "robustness", "accuracy", "performance"],
-    "Reference": ["reference/index"],
+    "User guide": ["Tutorial <tutorial>", "Python API <api>", "Command line <cli>", "Notebooks <notebooks/index>"],
+    "The model": ["Model <model>", "Fracture <fracture>"],
+    "Engine authors": ["Checking an engine <checking-an-engine>", "File formats <formats>",
+                       "Event viewer <debugging>"],
+    "Studies": ["Ensembles <ensembles>", "Calibration <calibration>", "Robustness <robustness>",
+                "Accuracy <accuracy>", "Performance <performance>"],
+    "Reference": ["API reference <reference/index>"],
 }
 
 # -------------------------------------------------------------- API reference
@@ -128,6 +132,9 @@ html_theme_options = {
     "header_links_before_dropdown": 6,
 }
 html_static_path = []
+# a page with no pages under it shows no (empty) section navigation
+html_sidebars = {doc: [] for pages in SITE_TOC.values() for doc in
+                 ["index"] + [e.split("<")[-1].rstrip(">") for e in pages] if not doc.endswith("/index")}
 html_show_sourcelink = False
 
 
