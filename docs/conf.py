@@ -48,17 +48,17 @@ root_doc = "index"
 exclude_patterns = ["_build", "_ext", "conf.py", "vectors", "Thumbs.db", ".DS_Store"]
 
 # -------------------------------------------------------------- checking
-# every cross-reference must resolve (a renamed function fails the build); external names have no
-# inventory to resolve against (the build runs without network, so no intersphinx): they are listed here
+# every cross-reference must resolve (a renamed function fails the build).  Names of other packages have no
+# inventory to resolve against (the build runs without network, so no intersphinx): a dotted name in one of
+# these packages is taken as it is (today: fractions.Fraction and pathlib.Path, in signatures)
 nitpicky = True
 nitpick_ignore_regex = [
-    (r"py:.*", r"(numpy|np|matplotlib|shapely|rtree|dask|distributed|vtk|fractions|pathlib|collections|typing"
-               r"|argparse|concurrent|io|os|json|tomllib|subprocess|signal|hashlib|random)(\..*)?"),
-    (r"py:.*", r"(Fraction|Path|Axes|Figure|ndarray|Polygon|Callable|Iterable|Iterator|Sequence|Mapping)"),
+    (r"py:.*", r"(fractions|pathlib|collections|typing|argparse|concurrent|numpy|matplotlib|shapely|rtree|dask"
+               r"|distributed|vtk)\..+"),
 ]
-# a schematic JSON example ("...") is highlighted in Sphinx's relaxed mode: that is no broken page
 # `triclast.cli` and `triclast.commands...` in a page stay literals: argparse only, documented by cli.md
 triclast_xref_unlisted = ("triclast.cli", "triclast.commands")
+# a schematic JSON example ("...") is highlighted in Sphinx's relaxed mode: that is no broken page
 suppress_warnings = ["misc.highlighting_failure"]
 
 # -------------------------------------------------------------- MyST pages
@@ -117,7 +117,6 @@ SITE_TOC = {
 # -------------------------------------------------------------- API reference
 autodoc_member_order = "bysource"
 autodoc_typehints = "signature"
-autodoc_mock_imports = []
 numpydoc_show_class_members = False  # autodoc's :members: lists them once
 numpydoc_class_members_toctree = False
 numpydoc_xref_param_type = False
