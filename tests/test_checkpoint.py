@@ -85,17 +85,18 @@ def test_signal_in_compression_stops_after_the_pass_and_resume_matches(reference
 
 
 def test_sigterm_before_the_compression_stops_at_once_and_resume_skips_finished_stages(reference, tmp_path, monkeypatch):
-    import triclast.paper as paper
+    import triclast.paper.implicit_voids as implicit_voids
+    from triclast.reporters import LayerProfile
 
     out = tmp_path / "paper"
-    real = paper._implicit
-    monkeypatch.setattr(paper, "_implicit", lambda *a, **k: os.kill(os.getpid(), signal.SIGTERM))
+    real = implicit_voids.stage
+    monkeypatch.setattr(implicit_voids, "stage", lambda *a, **k: os.kill(os.getpid(), signal.SIGTERM))
     assert main(["paper", "--out", str(out)] + SMALL) == 130
     assert json.loads((out / "run.json").read_text())["status"] == "interrupted"
     assert set(ckpt.load(out / "checkpoint.json")["stages"]) == {"init", "fig4"}
     calls = []
-    monkeypatch.setattr(paper, "_implicit", lambda *a, **k: calls.append(1) or real(*a, **k))
-    monkeypatch.setattr(paper.LayerProfile, "on_iteration", lambda *a: pytest.fail("a finished stage ran again"))
+    monkeypatch.setattr(implicit_voids, "stage", lambda *a, **k: calls.append(1) or real(*a, **k))
+    monkeypatch.setattr(LayerProfile, "on_iteration", lambda *a: pytest.fail("a finished stage ran again"))
     assert main(["paper", "--out", str(out), "--resume", "--quiet"]) == 0
     assert calls == [1]
     _same_as(reference, out)

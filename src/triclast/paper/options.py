@@ -1,0 +1,57 @@
+"""What the paper reproduction runs besides the scene, and what the paper says of each figure."""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+
+__all__ = ["PaperOptions", "PAPER", "CHECKPOINT"]
+
+#: the checkpoint file of an unfinished paper run, in its output folder
+CHECKPOINT = "checkpoint.json"
+
+#: what the paper says of each figure (quoted or closely paraphrased from the seed text)
+PAPER = {
+    1: "A solid array of 200 triangles containing no voids is created.",
+    2: "Particles are removed one at a time, the rest fall and slide by the kinematic rules, fresh blocks of triangles replenish the top; "
+       "after enough iterations a region of the sample can be described as 'loose'.",
+    3: "Triangles do not rotate and fall in three directions: vertically, or downwards at 45 degrees.",
+    4: "The porosity of 20 horizontal layers averaged over periods of 1000 iterations within a 10,000-iteration initialisation; "
+       "from it the sub-sample from 10 % to 60 % of the height was chosen. 1000 iterations suffice; the sub-sample porosity "
+       "rises rapidly to a reasonably stable level long before.",
+    5: "The Weibull function: sigma_0 is the stress at which about 37 % of samples survive; m measures the variability.",
+    6: "Fractal geometry of the broken fragments after a significant increase in stress (implicit voids).",
+    7: "The compression curve from the work equation (implicit voids).",
+    8: "The sample after 1193 iterations, containing 2083 triangles.",
+    9: "The compression curve from areas: a significant fall during the first stages of fracturing, then larger triangles form "
+       "a stable structure through which the smaller ones cannot fall, and the curve begins to level out.",
+    10: "The grading curve of the sub-sample (percentage equal or smaller than, by number).",
+    11: "Porosity within 20 vertical slices through the sample space: the values within the sub-sample are reasonably consistent.",
+}
+
+
+@dataclass
+class PaperOptions:
+    """What :func:`~triclast.paper.reproduce` runs besides the scene itself."""
+
+    fig4: bool = True
+    fig4_iterations: int = 10000
+    fig4_period: int = 1000
+    implicit_passes: int | None = None
+    implicit_triangles: int | None = None
+    K: float = 0.0003
+    e0: float = 0.8
+    snapshots: tuple = ()
+    svg: bool = False
+    extra: dict = field(default_factory=dict)
+
+    def as_dict(self):
+        d = dataclasses.asdict(self)
+        d["snapshots"] = list(self.snapshots)
+        return d
+
+    @classmethod
+    def from_dict(cls, d):
+        d = dict(d)
+        d["snapshots"] = tuple(d.get("snapshots", ()))
+        return cls(**d)
