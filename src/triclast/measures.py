@@ -37,6 +37,7 @@ __all__ = [
     "slice_porosities",
     "total_area",
     "in_region_by_centroid",
+    "generation_counts",
     "GradingRow",
     "grading",
     "fractal_dimension",
@@ -150,6 +151,37 @@ def in_region_by_centroid(state, region):
     return out
 
 
+def generation_counts(state, region=None):
+    """({r: triangles of generation r whose centroid lies in *region*}, {r: triangles of generation r in the sample}).
+
+    The region rule is :func:`in_region_by_centroid`'s (default region: the
+    sub-sample); a region spanning the whole period is decided in integers.
+
+    >>> from triclast.state import State
+    >>> generation_counts(State.solid(2, 10))
+    ({0: 20}, {0: 40})
+    """
+    region = subsample(state) if region is None else region
+    every = {}
+    for t in state:
+        every[t.r] = every.get(t.r, 0) + 1
+    inside = {}
+    if region.x0 == 0 and region.x1 == state.W:
+        # y0 <= (y_P + y_Q + y_R) / (3 one) < y1, multiplied out over the bounds' denominators
+        one3 = 3 * state.one
+        n0, d0 = region.y0.numerator * one3, region.y0.denominator
+        n1, d1 = region.y1.numerator * one3, region.y1.denominator
+        for t in state:
+            c = t.c
+            sy = c[1] + c[3] + c[5]
+            if n0 <= sy * d0 and sy * d1 < n1:
+                inside[t.r] = inside.get(t.r, 0) + 1
+    else:
+        for t in in_region_by_centroid(state, region):
+            inside[t.r] = inside.get(t.r, 0) + 1
+    return dict(sorted(inside.items())), dict(sorted(every.items()))
+
+
 class GradingRow(NamedTuple):
     """One size of a grading (see :func:`grading`)."""
 
@@ -180,14 +212,9 @@ def grading(state, region=None):
     [GradingRow(generation=0, size=1.0, count=20, percent_finer=100.0, count_sample=40)]
     """
     region = subsample(state) if region is None else region
-    counts = {}
-    for t in state:
-        counts[t.r] = counts.get(t.r, 0) + 1
+    inside, counts = generation_counts(state, region)
     if not counts:
         return []
-    inside = {}
-    for t in in_region_by_centroid(state, region):
-        inside[t.r] = inside.get(t.r, 0) + 1
     total = sum(inside.values())
     rows = []
     finer = total

@@ -12,12 +12,31 @@ import math
 import numpy as np
 
 __all__ = [
+    "log_ticks",
     "draw_sample",
     "draw_directions",
     "draw_layer_profile",
     "draw_slices",
     "save",
 ]
+
+
+def log_ticks(ax, axis="x"):
+    """Plain tick labels (1, 2, 5, 10, 20, ...) on a log axis, whatever its span (no 2x10^0 minor labels).
+
+    >>> import matplotlib; matplotlib.use("Agg")
+    >>> import matplotlib.pyplot as plt
+    >>> _, ax = plt.subplots(); _ = ax.semilogx([1, 3], [0, 1]); log_ticks(ax)
+    >>> ax.figure.canvas.draw(); [t.get_text() for t in ax.get_xticklabels() if 1 <= t.get_position()[0] <= 3]
+    ['1', '2']
+    >>> plt.close(ax.figure)
+    """
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+
+    a = ax.xaxis if axis == "x" else ax.yaxis
+    a.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
+    a.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+    a.set_minor_formatter(NullFormatter())
 
 
 def axes(ax, figsize=(6, 6)):

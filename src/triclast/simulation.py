@@ -37,6 +37,9 @@ class Reporter:
     def on_iteration(self, sim):
         pass
 
+    def on_pass_start(self, sim):
+        pass
+
     def on_pass(self, sim, summary):
         pass
 
@@ -80,6 +83,7 @@ class Simulation:
 
     One compression pass (:meth:`compress`, R17-R18)::
 
+        for each reporter: on_pass_start(sim)
         fracture.run_pass()        # C at the pass start, one draw per triangle,
                                    # splits in id order (vacate, children listed)
         falling.settle()           # if on
@@ -262,6 +266,8 @@ class Simulation:
                 return reason
             if passes is not None and done >= passes:
                 return "passes"
+            for r in reporters:
+                r.on_pass_start(self)
             fracture.run_pass()
             if falling is not None:
                 falling.settle()

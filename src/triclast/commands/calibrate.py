@@ -1,8 +1,11 @@
-"""``triclast calibrate``: which (m, a) and which reading of "iteration" match the paper (R18a).
+"""``triclast calibrate``: which (m, a) and which reading of "iteration" match the paper (R18a),
+and (``--study shape``) which (m, a) give the paper's curve shape.
 
 Runs the grid on the ensemble mechanism (DIR/tasks/, DIR/ensemble.csv,
 resumable, local processes or Dask), then writes DIR/calibration_runs.csv,
-DIR/calibration.csv and DIR/plots/calibration*.png.  See docs/calibration.md.
+DIR/calibration.csv and DIR/plots/calibration*.png; with ``--study shape``
+DIR/shape_runs.csv, DIR/shape.csv and DIR/plots/shape*.png.  See
+docs/calibration.md.
 """
 
 from __future__ import annotations
@@ -22,9 +25,12 @@ HELP = "the R18a study: which (m, a) and reading of 'iteration' give 2083 triang
 def add_parser(sub):
     p = sub.add_parser("calibrate", help=HELP, description=HELP)
     p.add_argument("scene", nargs="?", default=None, metavar="SCENE.toml", help="base scene (default: the paper's 10 x 10, 1000 iterations)")
-    p.add_argument("--seeds", default="0:6", help="seeds, START:STOP or A,B,C (default 0:6, as in docs/calibration.md)")
-    p.add_argument("--m", default="0.5,1,1.5,2,3,5", help="Weibull moduli (default 0.5,1,1.5,2,3,5)")
-    p.add_argument("--a", default="0,3,5,8,12", help="coordination exponents (default 0,3,5,8,12)")
+    p.add_argument("--study", choices=("count", "shape"), default="count",
+                   help="count: the triangle count after 1193 iterations (default); shape: the compression curve's shape, "
+                        "under three readings of the sub-sample's void ratio")
+    p.add_argument("--seeds", default=None, help="seeds, START:STOP or A,B,C (default 0:6 for count, 0:8 for shape)")
+    p.add_argument("--m", default=None, help="Weibull moduli (default 0.5,1,1.5,2,3,5 for count, 1,2,3,5 for shape)")
+    p.add_argument("--a", default=None, help="coordination exponents (default 0,3,5,8,12 for count, 0,0.5,1,1.5,2,3 for shape)")
     p.add_argument("--target-triangles", type=int, default=cal.TARGET_TRIANGLES, help="the paper's count (2083)")
     p.add_argument("--target-iterations", type=int, default=cal.TARGET_ITERATIONS, help="the paper's iterations (1193)")
     p.add_argument("--max-passes", type=int, default=5000, help="pass cap of each run (default 5000; runs cut short are censored)")
@@ -42,15 +48,22 @@ def _floats(name, text):
     return vals
 
 
+#: the grid of each study when --seeds, --m or --a are not given
+DEFAULTS = {"count": ("0:6", "0.5,1,1.5,2,3,5", "0,3,5,8,12"), "shape": ("0:8", "1,2,3,5", "0,0.5,1,1.5,2,3")}
+
+
 def run(args):
     base = load_scene(args.scene)
-    seeds = ens.parse_seeds(args.seeds)
-    ms, as_ = _floats("m", args.m), _floats("a", args.a)
+    d_seeds, d_m, d_a = DEFAULTS[args.study]
+    seeds = ens.parse_seeds(args.seeds or d_seeds)
+    ms, as_ = _floats("m", args.m or d_m), _floats("a", args.a or d_a)
     if args.target_triangles < 1 or args.target_iterations < 1 or args.max_passes < 1:
         raise SceneError("--target-triangles, --target-iterations and --max-passes must be positive")
+    if args.study == "shape":
+        return run_shape(args, base, seeds, ms, as_)
     tasks = cal.calibration_tasks(base, seeds, ms, as_, args.target_triangles, args.max_passes)
     executor = ens.make_executor(jobs_from_args(args), args.scheduler)
-    info = {"command": "calibrate", "scene": args.scene, "seeds": args.seeds, "m": ms, "a": as_,
+    info = {"command": "calibrate", "scene": args.scene, "seeds": args.seeds or d_seeds, "m": ms, "a": as_,
             "target_triangles": args.target_triangles, "target_iterations": args.target_iterations,
             "max_passes": args.max_passes}
     res = ens.run_ensemble(tasks, args.out, executor, force=args.force, progress=not args.quiet, info=info)
@@ -156,3 +169,166 @@ def plot_calibration(root, tasks, rows, study, target_iterations=cal.TARGET_ITER
     plot.save(fig, p2, caption="Change of the sub-sample void ratio from the loose sample (median, 5-95 % band over seeds) "
                                "for the closest (m, a) of three readings, m = a = 3 and m = 2, a = 0.")
     return [p1, p2]
+
+
+# ------------------------------------------------------------ curve shape
+def run_shape(args, base, seeds, ms, as_):
+    """``--study shape``: the grid with the void-ratio readings and the boundary flow recorded; tables and plots."""
+    tasks = cal.shape_tasks(base, seeds, ms, as_, args.target_triangles, args.max_passes)
+    executor = ens.make_executor(jobs_from_args(args), args.scheduler)
+    info = {"command": "calibrate --study shape", "scene": args.scene, "seeds": [seeds[0], seeds[-1] + 1], "m": ms,
+            "a": as_, "target_triangles": args.target_triangles, "max_passes": args.max_passes}
+    res = ens.run_ensemble(tasks, args.out, executor, force=args.force, progress=not args.quiet, info=info)
+    runs = cal.analyse_shape(args.out, tasks, res.rows)
+    table = cal.summarise_shape(runs)
+    path = cal.write_shape_tables(args.out, runs, table)
+    if runs:
+        plot_shape(args.out, tasks, res.rows, table)
+    if not args.quiet:
+        print(f"{args.out}: {len(tasks)} runs ({res.ran} run now, {res.skipped} already complete, {len(res.failed)} failed); table {path}")
+        for r in table:
+            if r["reading"] == "fixed":
+                print(f"  m={r['m']:g} a={r['a']:g}: fall of e {_g(r['fall_median'])} (5-95 %: {_g(r['fall_p5'])}-{_g(r['fall_p95'])}), "
+                      f"early {_g(r['early_median'])}: {r['verdict']}")
+    return 1 if res.failed else 0
+
+
+def reading_curves(root, members, reading):
+    """Per run, the step curve (stress / stress of the first pass, e - e0) of one reading of the void ratio."""
+    out = []
+    for t, _ in members:
+        rows = ens.read_task_csv(root, t.name, "readings")
+        hist = ens.read_task_csv(root, t.name, "history")
+        if not rows or not hist:
+            continue
+        s1, e0 = hist[0]["stress"], rows[0][reading]
+        pts = [r for r in rows[1:] if r[reading] is not None]
+        out.append(([1.0] + [r["stress"] / s1 for r in pts], [0.0] + [r[reading] - e0 for r in pts]))
+    return out
+
+
+def flow_curves(root, members):
+    """Per run, cumulative solid area in at the top and out at the bottom (d0^2) against stress / first stress."""
+    ins, outs = [], []
+    for t, _ in members:
+        rows = ens.read_task_csv(root, t.name, "flow")
+        if not rows:
+            continue
+        s1 = rows[0]["stress"]
+        xs, a, b = [1.0], [0.0], [0.0]
+        for r in rows:
+            xs.append(r["stress"] / s1)
+            a.append(a[-1] + r["in_top_whole"] + r["in_top_fragments"])
+            b.append(b[-1] + r["out_bottom_whole"] + r["out_bottom_fragments"])
+        ins.append((xs, a))
+        outs.append((xs, b))
+    return ins, outs
+
+
+READING_LABELS = {"fixed": "window fixed at initialisation (R13: 10-60 % of H)",
+                  "moving": "window at 10-60 % of the current height",
+                  "whole": "whole sample below its highest point"}
+
+
+def _grid_axes(ms, as_, title):
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(len(ms), len(as_), figsize=(2.3 * len(as_) + 0.8, 1.9 * len(ms) + 0.9),
+                             sharex=True, sharey=True, squeeze=False)
+    fig.suptitle(title, fontsize=10)
+    return fig, axes
+
+
+def plot_shape(root, tasks, rows, table):
+    """plots/shape_map.png, plots/shape_curves_<reading>.png (one per reading) and plots/shape_flow.png."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    from triclast import plot
+    from triclast.commands.ensemble import draw_band, groups
+
+    root = Path(root)
+    grouped = groups(tasks, rows)
+    ms = sorted({r["m"] for r in table})
+    as_ = sorted({r["a"] for r in table})
+    cell = {(r["m"], r["a"], r["reading"]): r for r in table}
+    paths = []
+    colors = {"fixed": "tab:blue", "moving": "tab:orange", "whole": "tab:green"}
+    for reading in cal.SHAPE_READINGS:
+        fig, axes = _grid_axes(ms, as_, f"Change of the void ratio, {READING_LABELS[reading]}: median and 5-95 % band over seeds")
+        for i, m in enumerate(ms):
+            for j, a in enumerate(as_):
+                ax = axes[i][j]
+                members = grouped.get((("m", m), ("a", a)), [])
+                draw_band(reading_curves(root, members, reading), ax, color=colors[reading])
+                ax.axhline(0, color="0.6", lw=0.5)
+                plot.log_ticks(ax)
+                r = cell.get((m, a, reading))
+                if r:
+                    ax.set_title(f"m={m:g}, a={a:g}: fall {_g(r['fall_median'])}, early {_g(r['early_median'])}\n{r['verdict']}",
+                                 fontsize=6.5)
+                if i == len(ms) - 1:
+                    ax.set_xlabel("σ / σ of the first pass", fontsize=7)
+                if j == 0:
+                    ax.set_ylabel("e - e0", fontsize=7)
+                ax.tick_params(labelsize=6)
+        fig.tight_layout(rect=(0, 0.03, 1, 0.96))
+        p = root / "plots" / f"shape_curves_{reading}.png"
+        plot.save(fig, p, dpi=150, caption=f"Rows: m; columns: a. {len(next(iter(grouped.values()), []))} seeds a cell, each run "
+                                           "compressed to 2083 triangles; x is the stress relative to each run's first pass.")
+        paths.append(p)
+    # maps of early and fall for each reading
+    fig, axes = plt.subplots(2, len(cal.SHAPE_READINGS), figsize=(4.2 * len(cal.SHAPE_READINGS), 6.6), squeeze=False)
+    for j, reading in enumerate(cal.SHAPE_READINGS):
+        for i, (key, lab, cmap, lim) in enumerate((("early_median", "early share (median)", "RdBu_r", (0, 1)),
+                                                   ("fall_median", "fall of e (median)", "viridis", None))):
+            z = np.full((len(as_), len(ms)), np.nan)
+            for r in table:
+                if r["reading"] == reading and r[key] is not None:
+                    z[as_.index(r["a"]), ms.index(r["m"])] = r[key]
+            ax = axes[i][j]
+            im = ax.imshow(z, origin="lower", aspect="auto", cmap=cmap,
+                           vmin=lim[0] if lim else None, vmax=lim[1] if lim else None)
+            for r in table:
+                if r["reading"] == reading and r[key] is not None:
+                    ax.text(ms.index(r["m"]), as_.index(r["a"]), f"{r[key]:.2f}" if key == "early_median" else f"{r[key]:.3f}",
+                            ha="center", va="center", fontsize=6.5,
+                            bbox=dict(boxstyle="round,pad=0.15", fc="w", ec="none", alpha=0.7))
+            ax.set_xticks(range(len(ms)))
+            ax.set_xticklabels([f"{v:g}" for v in ms])
+            ax.set_yticks(range(len(as_)))
+            ax.set_yticklabels([f"{v:g}" for v in as_])
+            ax.set_xlabel("Weibull modulus m")
+            ax.set_ylabel("coordination exponent a")
+            ax.set_title(f"{lab}\n{reading}: {READING_LABELS[reading]}", fontsize=7.5)
+            fig.colorbar(im, ax=ax, shrink=0.8)
+    fig.tight_layout()
+    p = root / "plots" / "shape_map.png"
+    plot.save(fig, p, dpi=150, caption="Top: early = fall1 / (|fall1| + |fall2|), the share of the fall of e in the first half of "
+                                       "the log-stress range (1 = all early, 0.5 = straight, 0 = all late). Bottom: e0 - e at 2083 triangles.")
+    paths.append(p)
+    # the flow across the fixed window's bounds
+    fig, axes = _grid_axes(ms, as_, "Solid area across the sub-sample's bounds (cumulative, d0²): in at the top, out at the bottom")
+    for i, m in enumerate(ms):
+        for j, a in enumerate(as_):
+            ax = axes[i][j]
+            ins, outs = flow_curves(root, grouped.get((("m", m), ("a", a)), []))
+            draw_band(ins, ax, color="tab:red", label="in at the top" if (i, j) == (0, 0) else None)
+            draw_band(outs, ax, color="tab:purple", label="out at the bottom" if (i, j) == (0, 0) else None)
+            plot.log_ticks(ax)
+            ax.set_title(f"m={m:g}, a={a:g}", fontsize=7)
+            if i == len(ms) - 1:
+                ax.set_xlabel("σ / σ of the first pass", fontsize=7)
+            if j == 0:
+                ax.set_ylabel("area (d0²)", fontsize=7)
+            ax.tick_params(labelsize=6)
+    axes[0][0].legend(fontsize=6)
+    fig.tight_layout(rect=(0, 0.03, 1, 0.96))
+    p = root / "plots" / "shape_flow.png"
+    plot.save(fig, p, dpi=150, caption="The sub-sample window (R13) changes its void ratio only by "
+                                       "this flow (splitting conserves area). Median and 5-95 % band over seeds.")
+    paths.append(p)
+    return paths

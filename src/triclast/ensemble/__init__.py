@@ -21,7 +21,9 @@ Layout of an ensemble folder::
     DIR/tasks/<name>/          one RunFolder per task: run.json, scene.json,
                                summary.json, state.json, curve.csv, history.csv, grading.csv,
                                curves.json (the golden-set layout: ``triclast check --ensemble``
-                               compares DIR/tasks with another engine's run folders)
+                               compares DIR/tasks with another engine's run folders);
+                               readings.csv, flow.csv, grading_history.csv when the task asks
+                               for those extra measures (:data:`EXTRAS`)
 
 The package: :mod:`.tasks` (the grid), :mod:`.executors` (where tasks
 run), :mod:`.run` (a task's folder, the ensemble, the table, bands over
@@ -41,6 +43,7 @@ Examples
 from triclast.ensemble.executors import DaskExecutor, LocalExecutor, SerialExecutor, default_jobs, make_executor
 from triclast.ensemble.run import (
     COLUMNS,
+    EXTRAS,
     EnsembleResult,
     band,
     completed_row,
@@ -55,6 +58,7 @@ from triclast.ensemble.tasks import Task, fmt_value, make_tasks, parse_param, pa
 __all__ = [
     "Task",
     "COLUMNS",
+    "EXTRAS",
     "parse_seeds",
     "parse_param",
     "make_tasks",

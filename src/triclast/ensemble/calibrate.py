@@ -55,6 +55,13 @@ __all__ = [
     "analyse",
     "summarise",
     "Study",
+    "SHAPE_READINGS",
+    "shape_tasks",
+    "flow_totals",
+    "analyse_shape",
+    "shape_verdict",
+    "summarise_shape",
+    "write_shape_tables",
 ]
 
 #: the paper's figure 8: 2083 triangles after 1193 iterations
@@ -253,3 +260,142 @@ def best(table, n=5, reading=None):
     """The *n* rows closest to the paper (smallest error), not lower bounds; optionally one reading."""
     rows = [r for r in table if r["error"] is not None and not r["lower_bound"] and (reading is None or r["reading"] == reading)]
     return sorted(rows, key=lambda r: r["error"])[:n]
+
+
+# ------------------------------------------------------------ curve shape
+#: the readings of "void ratio of the sub-sample" (see triclast.reporters.VoidRatioReadings)
+SHAPE_READINGS = ("fixed", "moving", "whole")
+SHAPE_M = (1.0, 2.0, 3.0, 5.0)
+SHAPE_A = (0.0, 0.5, 1.0, 1.5, 2.0, 3.0)
+#: thresholds of :func:`shape_verdict`
+STEEP_EARLY = 2 / 3
+MIN_FALL = 0.02
+NO_FALL = 0.01
+
+
+def shape_tasks(base, seeds, ms=SHAPE_M, as_=SHAPE_A, target=TARGET_TRIANGLES, max_passes=5000):
+    """The curve-shape grid: every (m, a) with every seed, to *target* triangles, recording the readings and the flow."""
+    if not ms or not as_:
+        raise SceneError("the shape study needs at least one m and one a")
+    sc = base.replace(fracture=True, max_triangles=target, passes=max_passes, max_stress=None)
+    return ens.make_tasks(sc, seeds, [("m", list(ms)), ("a", list(as_))], extras=("readings", "flow"))
+
+
+def flow_totals(flow, s_first=None, s_end=None):
+    """Sums of a run's flow rows (areas in d0^2), over the run and over the first half of its log-stress range.
+
+    >>> rows = [{"stress": 1.0, "in_top_whole": 0.0, "in_top_fragments": 0.5, "out_bottom_whole": 1.0,
+    ...          "out_bottom_fragments": 0.25}, {"stress": 100.0, "in_top_whole": 0.0, "in_top_fragments": 0.5,
+    ...          "out_bottom_whole": 0.0, "out_bottom_fragments": 0.25}]
+    >>> t = flow_totals(rows); t["in_top"], t["out_bottom"], t["out_bottom_first_half"]
+    (1.0, 1.5, 1.25)
+    """
+    keys = ("in_top_whole", "in_top_fragments", "out_bottom_whole", "out_bottom_fragments")
+    out = {k: math.fsum(r[k] for r in flow) for k in keys}
+    out["in_top"] = out["in_top_whole"] + out["in_top_fragments"]
+    out["out_bottom"] = out["out_bottom_whole"] + out["out_bottom_fragments"]
+    if flow:
+        s_first = flow[0]["stress"] if s_first is None else s_first
+        s_end = flow[-1]["stress"] if s_end is None else s_end
+        mid = math.sqrt(s_first * s_end)
+        first = [r for r in flow if r["stress"] <= mid]
+        out["in_top_first_half"] = math.fsum(r["in_top_whole"] + r["in_top_fragments"] for r in first)
+        out["out_bottom_first_half"] = math.fsum(r["out_bottom_whole"] + r["out_bottom_fragments"] for r in first)
+    else:
+        out["in_top_first_half"] = out["out_bottom_first_half"] = 0.0
+    return out
+
+
+def analyse_shape(root, tasks, rows):
+    """Per complete task and reading: e0, e_end, the total fall, fall1, fall2, early; and the run's flow totals."""
+    runs = []
+    for t, row in zip(tasks, rows):
+        if row.get("status") != "complete":
+            continue
+        hist = ens.read_task_csv(root, t.name, "history")
+        readings = ens.read_task_csv(root, t.name, "readings")
+        flow = ens.read_task_csv(root, t.name, "flow")
+        if not hist or not readings:
+            continue
+        p = dict(t.params)
+        s_first = hist[0]["stress"]
+        fl = flow_totals(flow, s_first, readings[-1]["stress"] if len(readings) > 1 else None)
+        for k in SHAPE_READINGS:
+            e0 = readings[0][k]
+            pts = [{"stress": r["stress"], "void_ratio": r[k]} for r in readings[1:] if r[k] is not None]
+            sh = curve_shape(e0, s_first, pts)
+            run = {"task": t.name, "m": p["m"], "a": p["a"], "seed": t.seed, "reading": k, "e0": e0,
+                   "fall": (e0 - sh["e_end"]) if sh["e_end"] is not None else None,
+                   "top_end": readings[-1]["top"], "triangles": row["triangles"], "passes": row["passes"], **sh}
+            if k == "fixed":
+                run.update(fl)
+            runs.append(run)
+    return runs
+
+
+def shape_verdict(early_median, fall_median, early_over_half):
+    """The verdict of a cell from the medians over its seeds and the share of seeds whose ``early`` exceeds 1/2.
+
+    - ``steep, then level``: median early >= 2/3, median fall >= 0.02 and
+      at least 3/4 of the seeds with early > 1/2;
+    - ``no compression``: |median fall| < 0.01;
+    - ``dilates``: median fall <= -0.01 (e grows);
+    - ``steepening``: median early < 1/3 (the fall comes late);
+    - ``about straight``: the rest (a fall spread over the log-stress range).
+
+    >>> shape_verdict(0.8, 0.05, 1.0), shape_verdict(0.8, 0.005, 1.0), shape_verdict(0.2, 0.05, 0.0)
+    ('steep, then level', 'no compression', 'steepening')
+    >>> shape_verdict(0.55, 0.05, 0.6)
+    'about straight'
+    """
+    if fall_median is None or abs(fall_median) < NO_FALL:
+        return "no compression"
+    if fall_median < 0:
+        return "dilates"
+    if early_median is not None and early_median >= STEEP_EARLY and fall_median >= MIN_FALL and early_over_half >= 0.75:
+        return "steep, then level"
+    if early_median is not None and early_median < 1 / 3:
+        return "steepening"
+    return "about straight"
+
+
+def summarise_shape(runs):
+    """One row per (m, a, reading): medians and 5-95 % of the fall and of early over the seeds, the verdict."""
+    table = []
+    for m, a, k in sorted({(r["m"], r["a"], r["reading"]) for r in runs}, key=lambda x: (x[0], x[1], SHAPE_READINGS.index(x[2]))):
+        group = [r for r in runs if (r["m"], r["a"], r["reading"]) == (m, a, k)]
+        falls = [r["fall"] for r in group if r["fall"] is not None]
+        early = [r["early"] for r in group if r["early"] is not None]
+        over = sum(1 for v in early if v > 0.5) / len(group) if group else 0.0
+        row = {"m": m, "a": a, "reading": k, "seeds": len(group),
+               "e0_median": _median([r["e0"] for r in group]),
+               "fall_median": _median(falls), "fall_p5": _pct(falls, 5), "fall_p95": _pct(falls, 95),
+               "fall1_median": _median([r["fall1"] for r in group]), "fall2_median": _median([r["fall2"] for r in group]),
+               "early_median": _median(early), "early_p5": _pct(early, 5), "early_p95": _pct(early, 95),
+               "early_over_half": over, "decades_median": _median([r["decades"] for r in group]),
+               "passes_median": _median([r["passes"] for r in group])}
+        for f in ("in_top", "out_bottom", "in_top_fragments", "out_bottom_whole", "out_bottom_fragments", "out_bottom_first_half"):
+            vals = [r[f] for r in group if r.get(f) is not None]
+            row[f + "_median"] = _median(vals) if vals else None
+        row["verdict"] = shape_verdict(row["early_median"], row["fall_median"], over)
+        table.append(row)
+    return table
+
+
+SHAPE_RUN_COLUMNS = ["task", "m", "a", "seed", "reading", "e0", "e_end", "fall", "fall1", "fall2", "early", "decades",
+                     "top_end", "triangles", "passes", "in_top_whole", "in_top_fragments", "out_bottom_whole",
+                     "out_bottom_fragments", "in_top", "out_bottom", "in_top_first_half", "out_bottom_first_half"]
+SHAPE_COLUMNS = ["m", "a", "reading", "seeds", "e0_median", "fall_median", "fall_p5", "fall_p95", "fall1_median",
+                 "fall2_median", "early_median", "early_p5", "early_p95", "early_over_half", "decades_median",
+                 "passes_median", "in_top_median", "out_bottom_median", "in_top_fragments_median",
+                 "out_bottom_whole_median", "out_bottom_fragments_median", "out_bottom_first_half_median", "verdict"]
+
+
+def write_shape_tables(root, runs, table):
+    """shape_runs.csv (one row per run and reading) and shape.csv (one per m, a, reading)."""
+    from pathlib import Path
+
+    root = Path(root)
+    write_atomic(root / "shape_runs.csv", csv_text(SHAPE_RUN_COLUMNS, runs))
+    write_atomic(root / "shape.csv", csv_text(SHAPE_COLUMNS, table))
+    return root / "shape.csv"

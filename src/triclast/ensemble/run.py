@@ -21,6 +21,7 @@ from triclast.runfolder import RunFolder, read_status
 
 __all__ = [
     "COLUMNS",
+    "EXTRAS",
     "run_task",
     "run_ensemble",
     "EnsembleResult",
@@ -52,6 +53,34 @@ COLUMNS = (
     "seconds",
     "error",
 )
+
+
+#: measures a task may record besides the standard ones, and the file each writes into its folder
+EXTRAS = {
+    "readings": "readings.csv",   # the sub-sample's void ratio under three readings, per level (VoidRatioReadings)
+    "flow": "flow.csv",           # solid area across the sub-sample's bounds, per pass (BoundaryFlow)
+    "grading": "grading_history.csv",  # sub-sample triangles by generation, per level (GradingHistory)
+}
+
+
+def _extra_reporters(task, scene):
+    from triclast import reporters as rp
+
+    kinds = {"readings": rp.VoidRatioReadings, "flow": rp.BoundaryFlow, "grading": rp.GradingHistory}
+    return {x: kinds[x](scene.subsample) for x in task.extras}
+
+
+def grading_history_csv(rows):
+    """CSV text of :class:`~triclast.reporters.GradingHistory` rows: level, pass, stress, n_r0, n_r1, ..."""
+    gens = sorted({r for row in rows for r in row["counts"]})
+    top = max(gens, default=-1)
+    head = ["level", "pass", "stress"] + [f"n_r{r}" for r in range(top + 1)]
+    out = [",".join(head)]
+    for row in rows:
+        cells = ["" if row["level"] is None else str(row["level"]), str(row["pass"]),
+                 "" if row["stress"] is None else repr(float(row["stress"]))]
+        out.append(",".join(cells + [str(row["counts"].get(r, 0)) for r in range(top + 1)]))
+    return "\n".join(out) + "\n"
 
 
 def _f(v):
@@ -88,12 +117,13 @@ def _cell(v):
 
 
 def _compute(task):
-    """Run the task's scene; returns (state, stream, summary dict, curve rows, history rows)."""
+    """Run the task's scene; returns (simulation, summary dict, curve rows, history rows, grading rows, {extra: reporter})."""
     from triclast import measures
 
     scene = task.scene()
     t0 = time.perf_counter()
-    sim = scene.build_simulation()
+    extra = _extra_reporters(task, scene)
+    sim = scene.build_simulation(reporters=list(extra.values()))
     sim.initialise(scene.iterations)
     st = sim.state
     sub = measures.subsample(st, *scene.subsample)
@@ -125,7 +155,7 @@ def _compute(task):
         "sha256": state_hash(st),
     })
     row["seconds"] = round(time.perf_counter() - t0, 3)
-    return sim, row, curve, history, grades
+    return sim, row, curve, history, grades, extra
 
 
 def _row_base(task):
@@ -151,7 +181,7 @@ def run_task(task, root):
     try:
         with RunFolder(folder, force=True, command="ensemble task", info={"task": task.name, "key": task.key}) as rf:
             write_atomic(rf.file("scene.json"), json.dumps(json.loads(task.scene_dict), indent=1) + "\n")
-            sim, meas, curve, history, grades = _compute(task)
+            sim, meas, curve, history, grades, extra = _compute(task)
             row.update(meas)
             row["status"] = "complete"
             save_state(rf.file("state.json"), sim.state, sim.stream)
@@ -162,6 +192,9 @@ def run_task(task, root):
             write_atomic(rf.file("grading.csv"), csv_text(
                 ["generation", "size", "count", "count_subsample", "percent_finer"], grades))
             write_json(rf.file("curves.json"), _curves_json(row, curve, history, grades))
+            for x, rep in extra.items():
+                text = grading_history_csv(rep.rows) if x == "grading" else rep.to_csv()
+                write_atomic(rf.file(EXTRAS[x]), text)
             exact = dict(row)
             exact["void_ratio_initial"] = _frac_text(row["void_ratio_initial"])
             exact["void_ratio"] = _frac_text(row["void_ratio"])

@@ -129,28 +129,41 @@ class Task:
     seed : int
     params : tuple of (key, value)
         The parameters this task varies, in the grid's order.
+    extras : tuple of str
+        Measures the task records besides the standard ones (see
+        :data:`triclast.ensemble.run.EXTRAS`): ``"readings"``, ``"flow"``,
+        ``"grading"``.
     """
 
     name: str
     scene_dict: str
     seed: int
     params: tuple = ()
+    extras: tuple = ()
 
     @property
     def key(self):
-        """SHA-256 of the scene JSON: two tasks with the same key compute the same thing."""
-        return hashlib.sha256(self.scene_dict.encode()).hexdigest()
+        """SHA-256 of the scene JSON (and of the extras, when any): two tasks with the same key compute the same thing."""
+        text = self.scene_dict if not self.extras else self.scene_dict + "\nextras " + ",".join(self.extras)
+        return hashlib.sha256(text.encode()).hexdigest()
 
     def scene(self):
         return Scene.from_dict(json.loads(self.scene_dict))
 
 
-def make_tasks(base, seeds, params=()):
+def make_tasks(base, seeds, params=(), extras=()):
     """Every combination of *params* (a list of (key, values)) with every seed, as Tasks.
 
     The order is the grid's: the first parameter varies slowest, the seed
     fastest.  Every scene is validated here, before anything runs.
+    *extras* names measures every task records besides the standard ones.
     """
+    from triclast.ensemble.run import EXTRAS
+
+    extras = tuple(extras)
+    for x in extras:
+        if x not in EXTRAS:
+            raise SceneError(f"unknown extra measure {x!r} (known: {', '.join(EXTRAS)})")
     keys = [k for k, _ in params]
     if len(set(keys)) != len(keys):
         raise SceneError("a --param key appears twice")
@@ -166,5 +179,5 @@ def make_tasks(base, seeds, params=()):
                 where = ", ".join(f"{k}={fmt_value(v)}" for k, v in combo)
                 raise SceneError(f"{where}: {exc}") from None
             name = "_".join([f"{k}{fmt_value(v)}" for k, v in combo] + [f"seed{seed:04d}"])
-            tasks.append(Task(name, json.dumps(sc.to_dict(), sort_keys=True), seed, combo))
+            tasks.append(Task(name, json.dumps(sc.to_dict(), sort_keys=True), seed, combo, extras))
     return tasks
