@@ -16,8 +16,12 @@ def test_paper_writes_eleven_figures_and_report(tmp_path):
     assert main(["paper", *SMALL, "--out", str(out), "--snapshots", "5"]) == 0
     names = {p.name for p in out.iterdir()}
     figs = sorted(n for n in names if n.startswith("fig") and n.endswith(".png"))
-    assert [f[:5] for f in figs] == [f"fig{k:02d}" for k in range(1, 12)]
-    for f in ("report.md", "compression.csv", "grading.csv", "slices.csv", "summary.json", "state_final.json"):
+    assert sorted({f[:5] for f in figs}) == [f"fig{k:02d}" for k in range(1, 12)]
+    assert {"fig07b_work_equation.png", "fig09b_readings.png", "fig10b_fractal.png", "fig10c_fractal_vs_stress.png",
+            "fig11b_porosity_by_height.png"} <= set(figs)
+    for f in ("report.md", "compression.csv", "grading.csv", "slices.csv", "summary.json", "state_final.json",
+              "flow.csv", "readings.csv", "grading_history.csv", "work_equation.csv", "fractal_history.csv",
+              "slices_full.csv", "implicit_grading.csv", "implicit_grading_history.csv"):
         assert f in names
     assert (out / "snapshots" / "pass_00005.json").exists()
     report = (out / "report.md").read_text()
@@ -77,5 +81,88 @@ def test_paper_svg_on_request(tmp_path):
     assert main(["paper", *SMALL, "--no-fig4", "--svg", "--out", str(out)]) == 0
     pngs = {p.stem for p in out.glob("fig*.png")}
     svgs = {p.stem for p in out.glob("fig*.svg")}
-    assert pngs == svgs and len(pngs) == 10  # figure 4's study switched off
+    assert pngs == svgs and len(pngs) == 15  # figure 4's study switched off
     assert "### Figure 4:" in (out / "report.md").read_text()
+
+
+def test_report_explains_figure_9_by_the_flow_and_names_no_unset_stop_rule(tmp_path):
+    out = tmp_path / "p"
+    assert main(["paper", *SMALL, "--no-fig4", "--out", str(out)]) == 0
+    report = (out / "report.md").read_text()
+    summary = json.loads((out / "summary.json").read_text())
+    assert "stress None" not in report and "stop after 12 passes" in report
+    flow = summary["analysis"]["this"]["flow"]
+    assert f"{flow['in_top']:.3f} d0² came in at the top" in report
+    assert "- Why:" in report and "Figure 7b" in report
+    fit = summary["final"]["fractal"]["number"]
+    if fit:
+        assert f"D = {fit['D']:.2f}, R² {fit['r2']:.3f}" in report
+    # the work equation on the explicit run is eq. 5 on its own fractures, level by level
+    from triclast.implicit import work_equation_de
+    from triclast.paper.analysis import read_run
+
+    run = read_run(out)
+    total = 0.0
+    for p, w in zip(run["curve"], run["work_equation"]):
+        total += work_equation_de(p["stress"], p["by_generation"], 0.0003)
+        assert w["delta_e_work"] == pytest.approx(-total, rel=1e-12, abs=1e-15)
+        assert w["delta_e_area"] == pytest.approx(p["void_ratio"] - run["readings"][0]["fixed"], abs=1e-15)
+
+
+def test_paper_seeds_bands_spread_and_a_resume_of_the_seeds(tmp_path, capsys):
+    out = tmp_path / "s"
+    args = ["paper", *SMALL, "--no-fig4", "--seeds", "3:6", "--out", str(out)]
+    assert main(args) == 0
+    tasks = sorted(p.name for p in (out / "seeds" / "tasks").iterdir())
+    assert tasks == ["seed0004", "seed0005"]  # seed 3 is the run of --out itself
+    for t in tasks:
+        run = json.loads((out / "seeds" / "tasks" / t / "run.json").read_text())
+        assert run["status"] == "complete"
+        assert (out / "seeds" / "tasks" / t / "flow.csv").exists()
+        assert not list((out / "seeds" / "tasks" / t).glob("*.png"))  # data only
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["seed"] == 3 and summary["analysis"]["seeds"] == [3, 4, 5]
+    assert summary["analysis"]["spread"]["triangles"]["n"] == 3
+    report = (out / "report.md").read_text()
+    assert "## Spread over the seeds" in report and "| triangles at the stop |" in report
+    # the seeds' data are those of plain single-seed runs
+    one = tmp_path / "one"
+    assert main(["paper", *SMALL, "--no-fig4", "--seed", "4", "--out", str(one)]) == 0
+    for f in ("compression.csv", "flow.csv", "state_final.json", "grading.csv"):
+        assert (out / "seeds" / "tasks" / "seed0004" / f).read_bytes() == (one / f).read_bytes(), f
+    assert main(["paper", *SMALL, "--seed", "1", "--seeds", "3:6", "--out", str(tmp_path / "x")]) == 2
+    assert "disagree" in capsys.readouterr().err
+    assert main(["paper", *SMALL, "--jobs", "2", "--out", str(tmp_path / "y")]) == 2
+    assert "--seeds" in capsys.readouterr().err
+
+
+def test_progress_bar_total_follows_the_stop_rule_and_ends_full():
+    from triclast.commands.paper import StopRuleBar
+
+    class Bar:
+        def __init__(self):
+            self.n, self.total, self.unit = 0, None, ""
+
+        def set_description_str(self, s):
+            self.desc = s
+
+        def set_postfix(self, **kw):
+            pass
+
+        def refresh(self):
+            pass
+
+    bar = StopRuleBar(Bar(), passes=1193, triangles=2083)
+    bar.update(1, 161, 0.5)
+    assert (bar.bar.n, bar.bar.total) == (161, 2083) and "2083 triangles" in bar.bar.desc
+    bar.update(230, 2120, 3.0)  # the triangle rule stopped the run: full, not 230/1193
+    assert bar.bar.n == bar.bar.total == 2083
+    bar = StopRuleBar(Bar(), passes=10, triangles=10**6)
+    bar.update(10, 300, 1.0)
+    assert (bar.bar.n, bar.bar.total) == (10, 10) and "10 passes" in bar.bar.desc
+    bar = StopRuleBar(Bar(), stress=8.0)
+    bar.update(1, 100, 1.0)
+    bar.update(50, 900, 4.0)
+    assert (bar.bar.n, bar.bar.total) == (67, 100)
+    bar.finish()
+    assert bar.bar.n == 100

@@ -41,6 +41,9 @@ __all__ = [
     "GradingRow",
     "grading",
     "fractal_dimension",
+    "FractalFit",
+    "grading_points",
+    "fractal_fit",
 ]
 
 
@@ -225,6 +228,18 @@ def grading(state, region=None):
     return rows
 
 
+def _lsq(x, y):
+    """Least squares y = a + b x: (b, a, R^2) (R^2 = 1 for a perfect or a flat fit of two or more points)."""
+    import numpy as np
+
+    x = np.asarray(x, dtype=float)
+    y = np.asarray(y, dtype=float)
+    b, a = np.polyfit(x, y, 1)
+    ss = float(np.sum((y - y.mean()) ** 2))
+    res = float(np.sum((y - (a + b * x)) ** 2))
+    return float(b), float(a), (1.0 - res / ss) if ss > 0 else 1.0
+
+
 def fractal_dimension(rows, min_count=1):
     """Fit N(size >= d) ~ d**(-D) over the sizes present; returns (D, (d_small, d_large), points).
 
@@ -233,9 +248,11 @@ def fractal_dimension(rows, min_count=1):
     at least *min_count* triangles, excluding the largest size present (the
     unbroken originals, which are not part of the fragment population).
     None when fewer than three sizes remain.
-    """
-    import numpy as np
 
+    This is the fit over *every* size, whether or not the grading is a
+    power law there; :func:`fractal_fit` chooses the range by a stated rule
+    and says how good the fit is (R^2).
+    """
     pts = []
     cum = 0
     present = [row for row in rows if row[2] > 0]
@@ -245,7 +262,112 @@ def fractal_dimension(rows, min_count=1):
     pts = [(d, nge) for d, nge, n in pts[1:] if n >= min_count]
     if len(pts) < 3:
         return None, None, pts
-    x = np.log([p[0] for p in pts])
-    y = np.log([p[1] for p in pts])
-    slope = np.polyfit(x, y, 1)[0]
+    import numpy as np
+
+    slope = np.polyfit(np.log([p[0] for p in pts]), np.log([p[1] for p in pts]), 1)[0]
     return float(-slope), (min(p[0] for p in pts), max(p[0] for p in pts)), pts
+
+
+class FractalFit(NamedTuple):
+    """A power-law fit of a grading (see :func:`fractal_fit`)."""
+
+    #: the fractal dimension: N(>= d) ~ d^-D (number form) or A(< d) / A ~ d^(2 - D) (mass form, 2D)
+    D: float
+    #: R^2 of the least-squares line in log-log
+    r2: float
+    #: the fit range of sizes (leg lengths, d0)
+    d_min: float
+    d_max: float
+    #: how many sizes the fit spans
+    sizes: int
+    #: "number" or "mass"
+    form: str
+    #: whether the rule found a range with R^2 >= the threshold (else: the best range of the shortest length)
+    power_law: bool
+    #: every point of the form, (d, y), the largest size included (y = N(>= d), or the area fraction finer than d)
+    points: tuple
+
+
+#: the fit-range rule of :func:`fractal_fit`
+FIT_MIN_SIZES = 4
+FIT_MIN_R2 = 0.99
+
+
+def grading_points(rows, form="number"):
+    """The points of a grading's log-log plot, largest size first: (d, N(>= d)) or (d, A(< d) / A).
+
+    *rows*: ``(generation, size, count, ...)`` (e.g. :func:`grading` rows,
+    or ``(r, 2**(-r/2), n)`` triples); sizes with no triangle are left out.
+    In the mass form (areas in 2D: a triangle of generation r has area
+    2**-r / 2), A(< d) is the area of the sizes strictly smaller than d,
+    so the finest size present has the value 0.
+
+    >>> grading_points([(0, 1.0, 1), (1, 2 ** -0.5, 2), (2, 0.5, 4)])
+    ((1.0, 1), (0.7071067811865476, 3), (0.5, 7))
+    >>> grading_points([(0, 1.0, 1), (1, 2 ** -0.5, 2), (2, 0.5, 4)], "mass")
+    ((1.0, 0.6666666666666666), (0.7071067811865476, 0.3333333333333333), (0.5, 0.0))
+    """
+    present = sorted((row for row in rows if row[2] > 0), key=lambda x: x[0])
+    if form == "number":
+        out, cum = [], 0
+        for r, d, n, *_ in present:
+            cum += n
+            out.append((d, cum))
+        return tuple(out)
+    if form != "mass":
+        raise ValueError(f"form must be 'number' or 'mass', not {form!r}")
+    area = {r: n * 2.0 ** (-r) for r, d, n, *_ in present}
+    total = math.fsum(area.values())
+    out = []
+    for r, d, n, *_ in present:
+        finer = math.fsum(v for q, v in area.items() if q > r)
+        out.append((d, finer / total if total else 0.0))
+    return tuple(out)
+
+
+def fractal_fit(rows, form="number", min_sizes=FIT_MIN_SIZES, min_r2=FIT_MIN_R2):
+    """The fractal dimension of a grading, fitted over a range chosen by a stated rule.
+
+    The rule: leave out the largest size present (the unbroken originals,
+    not part of the fragment population; in the mass form its point is
+    trivially the total) and every size at which the form's value is 0;
+    over the remaining sizes, take the widest run of consecutive sizes (at
+    least *min_sizes*) whose least-squares line in log-log has R^2 >=
+    *min_r2*; among runs equally wide, the one with the highest R^2.  When
+    no run qualifies, the best run of *min_sizes* sizes is returned with
+    ``power_law = False``.  None when fewer than *min_sizes* sizes remain.
+
+    Number form: log N(>= d) = c - D log d.  Mass form (2D, area): log
+    A(< d) / A = c + (2 - D) log d.
+
+    Examples
+    --------
+    A population with N(>= d) = d**-2 exactly is a power law over every size:
+
+    >>> n = {0: 1, **{r: 2**r - 2 ** (r - 1) for r in range(1, 12)}}
+    >>> fit = fractal_fit([(r, 2 ** (-r / 2), n[r]) for r in range(12)])
+    >>> round(fit.D, 9), fit.sizes, fit.power_law, fit.d_max == 2 ** -0.5
+    (2.0, 11, True, True)
+    >>> fractal_fit([(0, 1.0, 5), (1, 0.7, 3)]) is None
+    True
+    """
+    pts = grading_points(rows, form)
+    cand = [(d, y) for d, y in pts[1:] if y > 0]
+    if len(cand) < min_sizes:
+        return None
+    x = [math.log(d) for d, _ in cand]
+    y = [math.log(v) for _, v in cand]
+    best = None
+    for i in range(len(cand)):
+        for j in range(i + min_sizes, len(cand) + 1):
+            b, _, r2 = _lsq(x[i:j], y[i:j])
+            ok = r2 >= min_r2
+            if not ok and j - i > min_sizes:
+                continue  # without a qualifying run, only the shortest runs compete
+            key = (ok, j - i if ok else 0, r2)
+            if best is None or key > best[0]:
+                best = (key, i, j, b, r2)
+    (ok, _, _), i, j, b, r2 = best
+    D = -b if form == "number" else 2.0 - b
+    sizes = [d for d, _ in cand[i:j]]
+    return FractalFit(float(D), float(r2), min(sizes), max(sizes), j - i, form, bool(ok), pts)

@@ -64,8 +64,12 @@ def _polys(state, clip=True):
     return out, tris
 
 
+#: the unit of every length: the leg of an initial triangle (the side of an initial square), R1
+LENGTH = "d0"
+
+
 def draw_sample(state, ax=None, color_by="generation", cmap="viridis", edgecolor="k", linewidth=0.3,
-                frame=True, labels=False, highlight=(), title=None, colorbar=False):
+                frame=True, labels=False, highlight=(), title=None, colorbar=False, subsample=None, axis_labels=True):
     """Draw the sample in [0, W] x [0, H'] with the wrap-around images.
 
     Parameters
@@ -76,6 +80,11 @@ def draw_sample(state, ax=None, color_by="generation", cmap="viridis", edgecolor
         Write each triangle's id at its centroid (small samples).
     highlight : iterable of int
         Ids drawn in red on top.
+    subsample : (lo, hi), optional
+        Mark the sub-sample [lo H, hi H] (fractions of H, R13) by two dashed
+        lines and a label at the side.
+    axis_labels : bool
+        Label the axes x / d0 and y / d0 (lengths in units of d0, R1).
     """
     from matplotlib.collections import PolyCollection
 
@@ -107,9 +116,37 @@ def draw_sample(state, ax=None, color_by="generation", cmap="viridis", edgecolor
     if frame:
         ax.plot([0, state.W, state.W, 0, 0], [0, 0, state.H, state.H, 0], color="0.4", lw=0.6, ls="--")
     if colorbar and color_by in ("generation", "size"):
-        ax.figure.colorbar(coll, ax=ax, label="generation r" if color_by == "generation" else "size d", shrink=0.7)
+        cb = ax.figure.colorbar(coll, ax=ax, label="generation r" if color_by == "generation" else f"size d / {LENGTH}",
+                                shrink=0.7)
+        if color_by == "generation" and len(vals):
+            _generation_ticks(cb, vals)
+    if subsample is not None:
+        mark_subsample(ax, state.W, state.H, subsample)
+    if axis_labels:
+        ax.set_xlabel(f"x / {LENGTH}")
+        ax.set_ylabel(f"y / {LENGTH}")
     if title:
         ax.set_title(title)
+    return ax
+
+
+def _generation_ticks(cb, vals):
+    """Whole-number ticks on a colour bar of generations (every one up to 16 of them)."""
+    lo, hi = int(vals.min()), int(vals.max())
+    step = 1 + (hi - lo) // 16
+    cb.set_ticks(range(lo, hi + 1, step))
+
+
+def mark_subsample(ax, width, height, subsample, color="tab:red", text=True):
+    """Two dashed lines at lo H and hi H and, outside the frame, the label "sub-sample"."""
+    lo, hi = (float(v) * height for v in subsample)
+    for y in (lo, hi):
+        ax.axhline(y, color=color, lw=1.0, ls="--", zorder=5)
+    if text:
+        ax.annotate("", xy=(width * 1.015, lo), xytext=(width * 1.015, hi), annotation_clip=False,
+                    arrowprops=dict(arrowstyle="<->", color=color, lw=1.0))
+        ax.text(width * 1.03, (lo + hi) / 2, "sub-sample", color=color, fontsize=7, va="center", ha="left", rotation=90,
+                clip_on=False)
     return ax
 
 
@@ -137,8 +174,8 @@ def draw_layer_profile(porosities, height, ax=None, label=None, **kw):
     n = len(porosities)
     mids = [(k + 0.5) * height / n for k in range(n)]
     ax.plot([float(p) for p in porosities], mids, marker="o", ms=3, label=label, **kw)
-    ax.set_xlabel("porosity")
-    ax.set_ylabel("height")
+    ax.set_xlabel("porosity (void area / layer area)")
+    ax.set_ylabel(f"height y / {LENGTH} (layer mid-height)")
     ax.set_ylim(0, height)
     return ax
 
@@ -148,8 +185,8 @@ def draw_slices(porosities, width, ax=None, **kw):
     ax = axes(ax, (6, 3.5))
     n = len(porosities)
     ax.bar([(k + 0.5) * width / n for k in range(n)], [100 * float(p) for p in porosities], width=width / n * 0.9, **kw)
-    ax.set_xlabel("x")
-    ax.set_ylabel("percentage void")
+    ax.set_xlabel(f"slice position x / {LENGTH}")
+    ax.set_ylabel("percentage void (%)")
     return ax
 
 
@@ -164,8 +201,14 @@ def save(ax_or_fig, path, caption=None, dpi=130, close=True):
 
     fig = ax_or_fig.figure if hasattr(ax_or_fig, "figure") and not hasattr(ax_or_fig, "savefig") else ax_or_fig
     if caption:
-        # below everything already drawn; bbox_inches="tight" grows the canvas to hold it
-        fig.text(0.5, -0.01, caption, ha="center", va="top", fontsize=8, wrap=True)
+        # just below everything already drawn (not below the figure's empty margin);
+        # bbox_inches="tight" grows the canvas to hold it
+        try:
+            bb = fig.get_tightbbox(fig.canvas.get_renderer())
+            y = bb.y0 / fig.get_figheight() - 0.01
+        except (AttributeError, ValueError):  # a backend without a renderer
+            y = -0.01
+        fig.text(0.5, y, caption, ha="center", va="top", fontsize=8, wrap=True)
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=path.suffix)
@@ -190,7 +233,8 @@ def draw_compression_curve(curve, ax=None, label=None, key="void_ratio", **kw):
     ys = [float(p[key]) for p in curve]
     ax.semilogx(xs, ys, marker=".", ms=3, lw=1, label=label, **kw)
     ax.set_xlabel("macroscopic stress σ/σ0 (log scale)")
-    ax.set_ylabel("void ratio e")
+    ax.set_ylabel("void ratio e (void area / solid area)")
+    log_ticks(ax)
     return ax
 
 
@@ -200,7 +244,7 @@ def draw_grading(rows, ax=None, label=None, **kw):
     ds = [r[1] for r in rows]
     ps = [r[3] for r in rows]
     ax.semilogx(ds, ps, marker="o", ms=4, label=label, **kw)
-    ax.set_xlabel("size d (leg length, log scale)")
+    ax.set_xlabel(f"size d / {LENGTH} (leg length, log scale)")
     ax.set_ylabel("percentage equal or smaller than (by number)")
     ax.set_ylim(0, 105)
     return ax
@@ -232,7 +276,11 @@ def draw_triangles(triangles, width, height, ax=None, cmap="viridis", linewidth=
     ax.set_xlim(0, width)
     ax.set_ylim(0, height)
     ax.set_aspect("equal")
-    ax.figure.colorbar(coll, ax=ax, label="generation r", shrink=0.7)
+    cb = ax.figure.colorbar(coll, ax=ax, label="generation r", shrink=0.7)
+    if len(vals):
+        _generation_ticks(cb, vals)
+    ax.set_xlabel(f"x / {LENGTH}")
+    ax.set_ylabel(f"y / {LENGTH}")
     return ax
 
 
@@ -312,4 +360,4 @@ def draw_slice_bands(state, n=20, ax=None, text=True):
     return ax
 
 
-__all__ += ["draw_layer_bands", "draw_slice_bands"]
+__all__ += ["draw_layer_bands", "draw_slice_bands", "mark_subsample", "LENGTH"]

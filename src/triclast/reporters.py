@@ -14,6 +14,7 @@ from __future__ import annotations
 
 from fractions import Fraction
 
+from triclast.effects.ramp import decode_point, encode_point
 from triclast.kernel.area import band_areas
 from triclast.simulation import Reporter
 
@@ -147,12 +148,13 @@ class BoundaryFlow(Reporter):
                 "above_hi": above_hi, "whole": whole}
 
     def on_pass_start(self, sim):
-        if self._before is None:
-            self._before = self._measure(sim.state.exact())
+        if self._before is None:  # the first pass, or the first after a resume (restore keeps the start)
             st = sim.state.exact()
-            w = st.W * (self._before["hi"] - self._before["lo"])
-            s = self._before["window"]
-            self.start = {"solid": s, "void_ratio": (w - s) / s if s else None}
+            self._before = self._measure(st)
+            if self.start is None:
+                w = st.W * (self._before["hi"] - self._before["lo"])
+                s = self._before["window"]
+                self.start = {"solid": s, "void_ratio": (w - s) / s if s else None}
 
     def on_pass(self, sim, summary):
         from triclast.kernel.area import area_below
@@ -187,6 +189,20 @@ class BoundaryFlow(Reporter):
             "solid": s, "void_ratio": (region - s) / s if s else None,
         })
         self._before = a
+
+    def progress(self):
+        """The rows and the start as JSON-ready data, for a checkpoint (:meth:`restore` reads it back).
+
+        The state at the end of the last pass is not kept: a resumed run
+        measures it again from the state it continues from.
+        """
+        return {"rows": [encode_point(r) for r in self.rows],
+                "start": encode_point(self.start) if self.start is not None else None}
+
+    def restore(self, progress):
+        self.rows = [decode_point(r) for r in progress["rows"]]
+        self.start = decode_point(progress["start"]) if progress["start"] is not None else None
+        self._before = None
 
     def by_level(self):
         """The rows summed over each completed level (one dict per level, the flows and the last pass's numbers)."""
@@ -281,8 +297,19 @@ class VoidRatioReadings(Reporter):
         if not self.rows:
             self.rows.append({"level": None, "pass": 0, "stress": None, **self.measure(sim.state)})
 
-    def on_level(self, sim, point):
-        self.rows.append({"level": point["level"], "pass": point["pass"], "stress": point["stress"], **self.measure(sim.state)})
+    def on_pass(self, sim, summary):
+        # the state of a completed level's point (recorded here, not in on_level, so that a
+        # checkpoint written after this pass holds it)
+        if summary["level_complete"]:
+            self.rows.append({"level": summary["level"], "pass": summary["pass"], "stress": summary["stress"],
+                              **self.measure(sim.state)})
+
+    def progress(self):
+        """The rows as JSON-ready data, for a checkpoint (:meth:`restore` reads it back)."""
+        return {"rows": [encode_point(r) for r in self.rows]}
+
+    def restore(self, progress):
+        self.rows = [decode_point(r) for r in progress["rows"]]
 
     HEADER = ["level", "pass", "stress", "top", "fixed", "moving", "whole"]
 
@@ -300,6 +327,16 @@ class GradingHistory(Reporter):
 
     Rows: ``{"level", "pass", "stress", "counts": {r: n}}``; the first row
     (pass 0) is the state before the first pass.
+
+    Examples
+    --------
+    >>> from triclast.scene import Scene
+    >>> gh = GradingHistory()
+    >>> sim = Scene(nx=4, ny=4, iterations=30, m=3, a=3, passes=20).build_simulation(reporters=[gh])
+    >>> sim.initialise(30); sim.compress()
+    'passes'
+    >>> gh.rows[0]["counts"], sum(gh.rows[-1]["counts"].values()) >= sum(gh.rows[0]["counts"].values())
+    ({0: 12}, True)
     """
 
     needs = ("grading",)
@@ -319,9 +356,28 @@ class GradingHistory(Reporter):
         if not self.rows:
             self.rows.append({"level": None, "pass": 0, "stress": None, "counts": self.counts(sim.state)})
 
-    def on_level(self, sim, point):
-        self.rows.append({"level": point["level"], "pass": point["pass"], "stress": point["stress"],
-                          "counts": self.counts(sim.state)})
+    def on_pass(self, sim, summary):
+        if summary["level_complete"]:
+            self.rows.append({"level": summary["level"], "pass": summary["pass"], "stress": summary["stress"],
+                              "counts": self.counts(sim.state)})
+
+    def progress(self):
+        """The rows as JSON-ready data, for a checkpoint (:meth:`restore` reads it back)."""
+        return {"rows": [encode_point(r) for r in self.rows]}
+
+    def restore(self, progress):
+        self.rows = [decode_point(r) for r in progress["rows"]]
+
+    def to_csv(self):
+        """CSV text: level, pass, stress, n_r0, n_r1, ... (the first row, pass 0, before the first pass)."""
+        top = max((r for row in self.rows for r in row["counts"]), default=-1)
+        head = ["level", "pass", "stress"] + [f"n_r{r}" for r in range(top + 1)]
+        out = [",".join(head)]
+        for row in self.rows:
+            cells = ["" if row["level"] is None else str(row["level"]), str(row["pass"]),
+                     "" if row["stress"] is None else repr(float(row["stress"]))]
+            out.append(",".join(cells + [str(row["counts"].get(r, 0)) for r in range(top + 1)]))
+        return "\n".join(out) + "\n"
 
 
 __all__ += ["BoundaryFlow", "VoidRatioReadings", "GradingHistory"]

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import sys
 import time
 
@@ -44,6 +45,13 @@ def add_parser(sub):
     g.add_argument("--e0", default=None, help="initial void ratio of the implicit model (default 0.8)")
     g.add_argument("--snapshots", default="", help="comma-separated passes after which to save the state (snapshots/)")
     g.add_argument("--svg", action="store_true", help="also write SVG pictures")
+    g = p.add_argument_group("seeds")
+    g.add_argument("--seeds", default=None, metavar="A:B",
+                   help="run seeds A to B-1 (seed A in --out, the others' data in --out/seeds/): figures 4, 9, 10 and 11 "
+                        "get the median and 5-95 %% band over the seeds, report.md the spread")
+    g.add_argument("--jobs", default=None, help="local worker processes for --seeds (default 1: this process)")
+    g.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                   help="run the --seeds on a Dask cluster (tcp://host:8786, or local[:N])")
     p.add_argument("--out", required=True, help="output folder (created; must be empty unless --force)")
     p.add_argument("--force", action="store_true", help="write into a non-empty output folder")
     p.add_argument("--quiet", action="store_true", help="no progress bar, no messages")
@@ -58,7 +66,18 @@ def add_parser(sub):
 #: options a resumed run takes from its checkpoint, not from the command line
 _FROM_CHECKPOINT = ("scene", "seed", "iterations", "nx", "ny", "pattern", "m", "a", "s0", "eps", "passes",
                     "max_triangles", "max_stress", "no_fig4", "fig4_iterations", "fig4_period", "K", "e0",
-                    "snapshots", "svg", "force")
+                    "snapshots", "svg", "force", "seeds")
+
+
+def _executor(args):
+    """Where the further seeds run: --scheduler (Dask), --jobs N local processes, or this process."""
+    from triclast import ensemble as ens
+    from triclast.commands.ensemble import jobs_from_args
+
+    jobs = jobs_from_args(args)
+    if args.scheduler:
+        return ens.make_executor(jobs, args.scheduler)
+    return ens.make_executor(jobs or 1)
 
 
 def _resume(args, every, progress, log):
@@ -84,9 +103,10 @@ def _resume(args, every, progress, log):
         opts = PaperOptions.from_dict(cp["options"])
     except (TypeError, ValueError) as exc:
         raise SceneError(f"{folder.path / CHECKPOINT}: bad options ({exc})") from None
+    executor = _executor(args)
     with folder, ckpt.Interrupts() as stops:
         reproduce(scene, folder, opts, progress=progress(scene, opts), log=log, resume=cp,
-                  checkpoint_every=every, interrupts=stops)
+                  checkpoint_every=every, interrupts=stops, executor=executor)
 
 
 def _hint(out):
@@ -99,25 +119,108 @@ def _hint(out):
               f"triclast paper --out {out} --resume", file=sys.stderr)
 
 
+class StopRuleBar:
+    """A progress bar whose total is the stop rule nearest to ending the run, ending at 100 %.
+
+    A compression stops at whichever of its rules holds first (R18:
+    passes, a triangle count, a stress); the bar follows the rule that is
+    furthest along, in its own units (triangles towards max_triangles,
+    passes towards the pass cap, or per cent of the log-stress range
+    towards max_stress), and :meth:`finish` fills it when the run ends.
+
+    Examples
+    --------
+    >>> bar = StopRuleBar(None, passes=1193, triangles=2083)
+    >>> bar.rule(passes=10, triangles=300, stress=1.0), bar.rule(passes=1000, triangles=300, stress=1.0)
+    (('triangles', 300, 2083), ('passes', 1000, 1193))
+    """
+
+    def __init__(self, bar, passes=None, triangles=None, stress=None):
+        self.bar = bar
+        self.limits = {"passes": passes, "triangles": triangles, "stress": stress}
+        self.s_first = None
+        self.current = None
+
+    def rule(self, passes, triangles, stress):
+        """(rule, progress, total) of the rule furthest along."""
+        best = None
+        for name, lim in self.limits.items():
+            if lim is None:
+                continue
+            if name == "passes":
+                cand = (passes / lim if lim else 1.0, name, passes, lim)
+            elif name == "triangles":
+                cand = (triangles / lim, name, triangles, lim)
+            else:
+                if self.s_first is None and stress:
+                    self.s_first = stress
+                if not (stress and self.s_first and lim > self.s_first):
+                    continue
+                f = max(0.0, math.log(stress / self.s_first) / math.log(lim / self.s_first))
+                cand = (f, name, round(100 * f), 100)
+            if best is None or cand[0] > best[0]:
+                best = cand
+        if best is None:
+            return ("passes", passes, None)
+        return best[1:]
+
+    def update(self, passes, triangles, stress, **postfix):
+        name, n, total = self.rule(passes, triangles, stress)
+        if self.bar is None:
+            return
+        if name != self.current:
+            self.current = name
+            unit = {"passes": "pass", "triangles": "tri", "stress": "%"}[name]
+            self.bar.unit = unit
+            self.bar.set_description_str({"passes": f"{self.stage} (to {total} passes)",
+                                          "triangles": f"{self.stage} (to {total} triangles)",
+                                          "stress": f"{self.stage} (to σ/σ0 {self.limits['stress']:g})"}[name])
+        self.bar.total = total
+        self.bar.n = min(n, total) if total else n
+        self.bar.set_postfix(passes=passes, triangles=triangles, stress=f"{stress:.4g}" if stress else "-", refresh=False, **postfix)
+        self.bar.refresh()
+
+    def finish(self):
+        if self.bar is not None and self.bar.total:
+            self.bar.n = self.bar.total
+            self.bar.refresh()
+
+    stage = "compress"
+
+
 def _progress(args, bars):
     def make(scene, opts):
         def progress(stage, obj, info):
+            if stage == "compress-done":
+                if bars.get("compress"):
+                    bars["compress"].finish()
+                return
             bar = bars.get(stage)
             if bar is None:
-                total = {"init": scene.iterations, "fig4": opts.fig4_iterations}.get(stage, scene.passes)
-                bar = bars[stage] = progress_bar(total, stage, args.quiet, unit="it" if stage in ("init", "fig4") else "pass")
-                if bar is None:
-                    bars[stage] = False
-                    return
-                if stage == "compress" and info.passes:
-                    bar.update(info.passes - 1)  # resumed: the passes already done
+                if stage in ("compress", "implicit"):
+                    tq = progress_bar(None, stage, args.quiet, unit="pass")
+                    if stage == "compress":
+                        bar = StopRuleBar(tq, scene.passes, scene.max_triangles, scene.max_stress)
+                    else:
+                        ip = opts.implicit_passes if opts.implicit_passes is not None else scene.passes
+                        it = opts.implicit_triangles if opts.implicit_triangles is not None else scene.max_triangles
+                        bar = StopRuleBar(tq, ip if (ip is not None or it is not None) else 200, it)
+                    bar.stage = stage
+                    bars[stage] = bar if tq is not None else False
+                else:
+                    total = {"init": scene.iterations, "fig4": opts.fig4_iterations}.get(stage)
+                    bar = bars[stage] = progress_bar(total, stage, args.quiet, unit="it")
+                    if bar is None:
+                        bars[stage] = False
+                bar = bars[stage]
             if bar is False:
                 return
-            bar.update(1)
             if stage == "compress":
-                bar.set_postfix(stress=f"{info.stress:.4g}" if info.stress else "-", passes=info.passes, triangles=len(obj.state))
+                bar.update(info.passes, len(obj.state), info.stress)
             elif stage == "implicit":
-                bar.set_postfix(stress=f"{obj.ramp.stress:.4g}", triangles=len(obj))
+                bar.update(obj.ramp.passes, len(obj), obj.ramp.stress)
+            else:
+                bar.update(1)
 
         return progress
 
@@ -138,7 +241,9 @@ def run(args):
         raise
     finally:
         for bar in bars.values():
-            if bar:
+            if isinstance(bar, StopRuleBar):
+                bar.bar.close()
+            elif bar:
                 bar.close()
     if log:
         done = "resumed; figures" if args.resume else "figures"
@@ -155,9 +260,20 @@ def _start(args, every, progress, log):
         passes=_num("passes", args.passes, int), max_triangles=_num("max-triangles", args.max_triangles, int),
         max_stress=_num("max-stress", args.max_stress), fracture=True,
     )
+    seeds = ()
+    if args.seeds is not None:
+        from triclast import ensemble as ens
+
+        seeds = ens.parse_seeds(args.seeds)
+        if args.seed is not None and args.seed.strip() != str(seeds[0]):
+            raise SceneError(f"--seed {args.seed} and --seeds {args.seeds} disagree: seed A of --seeds is the run of --out; drop --seed")
+        extra["seed"] = seeds[0]
+    elif args.jobs is not None or args.scheduler is not None:
+        raise SceneError("--jobs and --scheduler run the further seeds of --seeds A:B; add --seeds, or drop them")
     scene = scene_from_args(args, **extra)
     if scene.passes is None and scene.max_triangles is None and scene.max_stress is None:
         scene = scene.replace(passes=PAPER_PASSES, max_triangles=PAPER_TRIANGLES)
+    executor = _executor(args) if seeds else None
     try:
         snaps = tuple(int(x) for x in args.snapshots.split(",") if x.strip())
     except ValueError:
@@ -166,11 +282,13 @@ def _start(args, every, progress, log):
     fig4_per = _num("fig4-period", args.fig4_period, int)
     if fig4_per <= 0 or fig4_it < fig4_per:
         raise SceneError("--fig4-period must be > 0 and no longer than --fig4-iterations")
-    opts = PaperOptions(fig4=not args.no_fig4, fig4_iterations=fig4_it, fig4_period=fig4_per, snapshots=snaps, svg=args.svg)
+    opts = PaperOptions(fig4=not args.no_fig4, fig4_iterations=fig4_it, fig4_period=fig4_per, snapshots=snaps, svg=args.svg,
+                        seeds=tuple(seeds[1:]))
     if args.K is not None:
         opts.K = _num("K", args.K)
     if args.e0 is not None:
         opts.e0 = _num("e0", args.e0)
     with RunFolder(args.out, force=args.force, command="paper", info={"seed": scene.seed},
                    argv=getattr(args, "argv", None)) as folder, ckpt.Interrupts() as stops:
-        reproduce(scene, folder, opts, progress=progress(scene, opts), log=log, checkpoint_every=every, interrupts=stops)
+        reproduce(scene, folder, opts, progress=progress(scene, opts), log=log, checkpoint_every=every, interrupts=stops,
+                  executor=executor)

@@ -70,19 +70,6 @@ def _extra_reporters(task, scene):
     return {x: kinds[x](scene.subsample) for x in task.extras}
 
 
-def grading_history_csv(rows):
-    """CSV text of :class:`~triclast.reporters.GradingHistory` rows: level, pass, stress, n_r0, n_r1, ..."""
-    gens = sorted({r for row in rows for r in row["counts"]})
-    top = max(gens, default=-1)
-    head = ["level", "pass", "stress"] + [f"n_r{r}" for r in range(top + 1)]
-    out = [",".join(head)]
-    for row in rows:
-        cells = ["" if row["level"] is None else str(row["level"]), str(row["pass"]),
-                 "" if row["stress"] is None else repr(float(row["stress"]))]
-        out.append(",".join(cells + [str(row["counts"].get(r, 0)) for r in range(top + 1)]))
-    return "\n".join(out) + "\n"
-
-
 def _f(v):
     """A number for a table: exact Fractions as floats, None stays None."""
     if v is None:
@@ -193,8 +180,7 @@ def run_task(task, root):
                 ["generation", "size", "count", "count_subsample", "percent_finer"], grades))
             write_json(rf.file("curves.json"), _curves_json(row, curve, history, grades))
             for x, rep in extra.items():
-                text = grading_history_csv(rep.rows) if x == "grading" else rep.to_csv()
-                write_atomic(rf.file(EXTRAS[x]), text)
+                write_atomic(rf.file(EXTRAS[x]), rep.to_csv())
             exact = dict(row)
             exact["void_ratio_initial"] = _frac_text(row["void_ratio_initial"])
             exact["void_ratio"] = _frac_text(row["void_ratio"])

@@ -133,6 +133,10 @@ class Task:
         Measures the task records besides the standard ones (see
         :data:`triclast.ensemble.run.EXTRAS`): ``"readings"``, ``"flow"``,
         ``"grading"``.
+    options : str
+        Canonical JSON of the options of a task function other than
+        :func:`~triclast.ensemble.run_task` (e.g. ``triclast paper
+        --seeds``), empty for none; part of the key.
     """
 
     name: str
@@ -140,27 +144,34 @@ class Task:
     seed: int
     params: tuple = ()
     extras: tuple = ()
+    options: str = ""
 
     @property
     def key(self):
-        """SHA-256 of the scene JSON (and of the extras, when any): two tasks with the same key compute the same thing."""
-        text = self.scene_dict if not self.extras else self.scene_dict + "\nextras " + ",".join(self.extras)
+        """SHA-256 of the scene JSON (and of the extras and options, when any): two tasks with the same key compute the same thing."""
+        text = self.scene_dict
+        if self.extras:
+            text += "\nextras " + ",".join(self.extras)
+        if self.options:
+            text += "\noptions " + self.options
         return hashlib.sha256(text.encode()).hexdigest()
 
     def scene(self):
         return Scene.from_dict(json.loads(self.scene_dict))
 
 
-def make_tasks(base, seeds, params=(), extras=()):
+def make_tasks(base, seeds, params=(), extras=(), options=None):
     """Every combination of *params* (a list of (key, values)) with every seed, as Tasks.
 
     The order is the grid's: the first parameter varies slowest, the seed
     fastest.  Every scene is validated here, before anything runs.
-    *extras* names measures every task records besides the standard ones.
+    *extras* names measures every task records besides the standard ones;
+    *options* (a JSON-ready dict) are the options of the task function.
     """
     from triclast.ensemble.run import EXTRAS
 
     extras = tuple(extras)
+    opts = json.dumps(options, sort_keys=True) if options else ""
     for x in extras:
         if x not in EXTRAS:
             raise SceneError(f"unknown extra measure {x!r} (known: {', '.join(EXTRAS)})")
@@ -179,5 +190,5 @@ def make_tasks(base, seeds, params=(), extras=()):
                 where = ", ".join(f"{k}={fmt_value(v)}" for k, v in combo)
                 raise SceneError(f"{where}: {exc}") from None
             name = "_".join([f"{k}{fmt_value(v)}" for k, v in combo] + [f"seed{seed:04d}"])
-            tasks.append(Task(name, json.dumps(sc.to_dict(), sort_keys=True), seed, combo, extras))
+            tasks.append(Task(name, json.dumps(sc.to_dict(), sort_keys=True), seed, combo, extras, opts))
     return tasks

@@ -1,37 +1,80 @@
-"""Figures 8-11: the compressed sample, its compression curve, grading and vertical slices."""
+"""The compression's tables (figures 8-11): curve, grading, slices, layers, and the measures recorded during it."""
 
 from __future__ import annotations
 
 from triclast import measures
+from triclast.implicit import work_equation_de
 from triclast.paper.files import frac, write_csv, write_curve
 
-__all__ = ["figures"]
+__all__ = ["tables", "fit_dict", "work_equation"]
 
 
-def figures(scene, final, fracture, plot, fig, folder):
-    """Draw figures 8-11 of the compressed *final* state and write their tables; returns their numbers."""
+def fit_dict(fit):
+    """A :class:`~triclast.measures.FractalFit` as JSON-ready numbers (None stays None)."""
+    if fit is None:
+        return None
+    return {"D": fit.D, "r2": fit.r2, "d_min": fit.d_min, "d_max": fit.d_max, "sizes": fit.sizes, "power_law": fit.power_law}
+
+
+def work_equation(curve, K):
+    """The work equation (eq. 5, R19) applied to an explicit run's own fractures, level by level.
+
+    Returns one dict per level point: stress, de = (K / σ) Σ_r B_r d_r of the
+    level's fractures, and the cumulative change ``delta_e`` (<= 0) from the
+    start of the compression.
+
+    >>> work_equation([{"stress": 2.0, "by_generation": {0: 2}}, {"stress": 4.0, "by_generation": {2: 4}}], 0.5)
+    [{'stress': 2.0, 'de': 0.5, 'delta_e': -0.5}, {'stress': 4.0, 'de': 0.25, 'delta_e': -0.75}]
+    """
+    out, total = [], 0.0
+    for p in curve:
+        de = work_equation_de(p["stress"], p["by_generation"], K)
+        total += de
+        out.append({"stress": p["stress"], "de": de, "delta_e": -total})
+    return out
+
+
+def tables(scene, final, fracture, reps, folder, opt):
+    """Write the compression's data files; returns the fits and slice porosities the summary needs.
+
+    Files: compression.csv, grading.csv, slices.csv, layers_final.csv (as
+    before), slices_full.csv (the slices through the whole sample space
+    [0, H]), flow.csv, readings.csv, grading_history.csv (the reporters),
+    work_equation.csv (eq. 5 on this run's fractures), fractal_history.csv
+    (the fractal fit of the sub-sample after every level).
+    """
     curve = fracture.curve
     write_curve(folder, curve)
-    fig(8, plot.draw_sample(final, color_by="generation", colorbar=True, linewidth=0.1,
-                            title=f"{len(final)} triangles after {fracture.passes} passes"),
-        "fig08_compressed_sample", f"Sample containing {len(final)} triangles after {fracture.passes} passes "
-        f"({fracture.level} stress levels), shaded by generation.")
-    ax = plot.draw_compression_curve(curve)
-    ax.set_title("Void ratio of the sub-sample from areas")
-    fig(9, ax, "fig09_compression_curve", "Compression curve calculated from area (sub-sample void ratio against log stress).")
     # the sizes present in the sub-sample, as the figure and its table show them
     grading = [g for g in measures.grading(final) if g.count]
-    D, fit_range, _ = measures.fractal_dimension(grading)
-    ax = plot.draw_grading(grading)
-    ax.set_title("Grading of the sub-sample" + (f" (fractal dimension {D:.2f})" if D else ""))
-    fig(10, ax, "fig10_grading", "Distribution of particle sizes in the sub-sample (by number).")
     write_csv(folder.file("grading.csv"), ["generation", "size", "count", "percent_finer"],
               [[g.generation, repr(g.size), g.count, repr(g.percent_finer)] for g in grading])
     slices = measures.slice_porosities(final, scene.slices)
-    ax = plot.draw_slices(slices, scene.W)
-    ax.set_title(f"Porosity of {scene.slices} vertical slices over the sub-sample height")
-    fig(11, ax, "fig11_vertical_slices", "Porosity within vertical slices (percentage void).")
     layers = measures.layer_porosities(final, scene.layers)
     write_csv(folder.file("slices.csv"), ["slice", "porosity"], [[k + 1, frac(p)] for k, p in enumerate(slices)])
     write_csv(folder.file("layers_final.csv"), ["layer", "porosity"], [[k + 1, frac(p)] for k, p in enumerate(layers)])
-    return {"fractal_dimension": D, "fractal_fit_range": fit_range, "slices": slices}
+    full = [measures.porosity(final, r) for r in measures.vertical_slices(final, scene.slices, 0, final.H)]
+    write_csv(folder.file("slices_full.csv"), ["slice", "porosity"], [[k + 1, frac(p)] for k, p in enumerate(full)])
+    from triclast.io import write_atomic
+
+    for name, rep in (("flow.csv", reps["flow"]), ("readings.csv", reps["readings"]), ("grading_history.csv", reps["grading"])):
+        write_atomic(folder.file(name), rep.to_csv())
+    write_csv(folder.file("work_equation.csv"), ["level", "stress", "de", "delta_e_work", "delta_e_area"],
+              [[p["level"], repr(p["stress"]), repr(w["de"]), repr(w["delta_e"]),
+                repr(float(p["void_ratio"] - reps["readings"].rows[0]["fixed"]))]
+               for p, w in zip(curve, work_equation(curve, opt.K))] if reps["readings"].rows else [])
+    hist = []
+    for row in reps["grading"].rows:
+        rows = [(r, 2.0 ** (-r / 2), n) for r, n in row["counts"].items()]
+        fn, fm = measures.fractal_fit(rows, "number"), measures.fractal_fit(rows, "mass")
+        hist.append([row["level"] if row["level"] is not None else "", row["pass"],
+                     repr(row["stress"]) if row["stress"] is not None else ""]
+                    + ([repr(fn.D), repr(fn.r2), repr(fn.d_min), repr(fn.d_max), fn.sizes, str(fn.power_law).lower()] if fn else [""] * 6)
+                    + ([repr(fm.D), repr(fm.r2)] if fm else ["", ""]))
+    write_csv(folder.file("fractal_history.csv"), ["level", "pass", "stress", "D_number", "r2_number", "d_min", "d_max",
+                                                   "sizes", "power_law", "D_mass", "r2_mass"], hist)
+    all_sizes = measures.fractal_dimension(grading)
+    fits = {"number": fit_dict(measures.fractal_fit(grading, "number")),
+            "mass": fit_dict(measures.fractal_fit(grading, "mass")),
+            "all_sizes": {"D": all_sizes[0], "d_min": all_sizes[1][0], "d_max": all_sizes[1][1]} if all_sizes[0] else None}
+    return {"fractal": fits, "slices": slices, "slices_full": full}

@@ -5,7 +5,6 @@ from __future__ import annotations
 import time
 from fractions import Fraction
 
-from triclast import measures
 from triclast.paper.files import write_csv
 from triclast.reporters import LayerProfile
 
@@ -13,30 +12,24 @@ __all__ = ["study"]
 
 
 def study(scene, opt, solid, fig, folder, progress, say):
-    """Run figure 4's study, draw it and write fig04_periods.csv; returns the stage's results (a dict)."""
-    from triclast import plot
+    """Run figure 4's study and write fig04_periods.csv; returns the stage's results (a dict).
 
+    The figure is drawn from fig04_periods.csv at the end of the run
+    (:func:`triclast.paper.figures.average_porosity`), with the other seeds'
+    band when there are any.
+    """
     t0 = time.perf_counter()
     prof = LayerProfile(scene.layers, scene.subsample)
     ssim = scene.replace(fracture=False).build_simulation(reporters=[prof])
     ssim.initialise(opt.fig4_iterations, progress=(lambda s: progress("fig4", s, None)) if progress else None)
     seconds = time.perf_counter() - t0
     periods = []
-    ax = None
     rows = []
     for k in range(opt.fig4_iterations // opt.fig4_period):
         lo, hi = k * opt.fig4_period, (k + 1) * opt.fig4_period
         mean = prof.mean_profile(lo, hi)
         periods.append((lo, hi, mean))
-        ax = plot.draw_layer_profile(mean, scene.H, ax=ax, label=f"{lo + 1}-{hi}", lw=0.8)
         rows.append([f"{lo + 1}-{hi}"] + [repr(float(p)) for p in mean])
-    sub = measures.subsample(solid)
-    ax.axhspan(float(sub.y0), float(sub.y1), color="0.9", zorder=-1)
-    ax.legend(fontsize=6, title="iterations", title_fontsize=7)
-    ax.set_title("Average porosity of 20 layers")
-    fig(4, ax, "fig04_average_porosity",
-        f"Average porosity of {scene.layers} layers over each {opt.fig4_period}-iteration period of a "
-        f"{opt.fig4_iterations}-iteration initialisation (shaded: the sub-sample).")
     write_csv(folder.file("fig04_periods.csv"), ["iterations"] + [f"layer_{k + 1:02d}" for k in range(scene.layers)], rows)
     sub_series = [float(r["subsample_e"]) for r in prof.rows if r["subsample_e"] is not None]
     result = {"seconds": seconds, "periods": len(periods),

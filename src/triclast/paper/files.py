@@ -16,14 +16,18 @@ def write_csv(path, header, rows):
     write_atomic(path, "\n".join([",".join(header)] + [",".join(str(v) for v in r) for r in rows]) + "\n")
 
 
-def save_figure(folder, ax, name, caption, svg):
-    """``name.png`` in *folder* (and ``name.svg`` with *svg*), the caption under the picture."""
+def save_figure(folder, ax, name, caption, svg, dpi=None):
+    """``name.png`` in *folder* (and ``name.svg`` with *svg*), the caption under the picture.
+
+    *dpi*: the PNG's resolution (default 150; figure 8, whose smallest
+    fragments have legs of a few hundredths of d0, asks for 300).
+    """
     from triclast import plot
 
     if svg:
         plot.save(ax.figure, folder.file(f"{name}.svg"), caption=caption, close=False)
         caption = None  # already on the figure
-    plot.save(ax.figure, folder.file(f"{name}.png"), caption=caption)
+    plot.save(ax.figure, folder.file(f"{name}.png"), caption=caption, dpi=dpi or 150)
 
 
 def write_curve(folder, curve):

@@ -7,12 +7,39 @@ import time
 from triclast.paper.files import write_csv
 from triclast.paper.report import shape_of_curve
 
-__all__ = ["stage"]
+__all__ = ["stage", "FILES", "counts_by_level"]
+
+#: the data files of this stage
+FILES = ("implicit_compression.csv", "implicit_grading.csv", "implicit_grading_history.csv")
+
+
+def counts_by_level(n0, curve):
+    """Triangles of each generation after every level of an implicit run, from its fractures alone.
+
+    Every fracture of a generation-r triangle replaces it by two of
+    generation r + 1 (R4), so the counts follow from the curve's
+    ``by_generation``; returns one ``{r: n}`` per point, the first (before
+    any level) ``{0: n0}``.
+
+    >>> counts_by_level(4, [{"by_generation": {0: 1}}, {"by_generation": {0: 1, 1: 1}}])
+    [{0: 4}, {0: 3, 1: 2}, {0: 2, 1: 3, 2: 2}]
+    """
+    now = {0: n0}
+    out = [dict(now)]
+    for p in curve:
+        for r, b in sorted(p["by_generation"].items()):
+            now[r] -= b
+            now[r + 1] = now.get(r + 1, 0) + 2 * b
+        now = {r: n for r, n in sorted(now.items()) if n}
+        out.append(dict(now))
+    return out
 
 
 def stage(scene, opt, plot, fig, folder, progress, say):
     """Figures 5-7: the Weibull function and the implicit-voids model (R19); returns the stage's results."""
+    from triclast import measures
     from triclast.implicit import ImplicitModel
+    from triclast.paper import figures
 
     fig(5, plot.draw_weibull(), "fig05_weibull", "The Weibull function Ps = exp(-(σ/σ0)^m).")
     t0 = time.perf_counter()
@@ -26,16 +53,31 @@ def stage(scene, opt, plot, fig, folder, progress, say):
                                    progress=(lambda m, s: progress("implicit", m, s)) if progress else None)
     seconds = time.perf_counter() - t0
     gens = sorted({r for _, r, _ in itriangles})
-    fig(6, plot.draw_triangles(itriangles, scene.nx, scene.ny), "fig06_implicit_fractal",
-        f"Fractal geometry of the implicit-voids model after {model.ramp.passes} passes "
-        f"(stress {model.ramp.stress:.3g}): {len(itriangles)} triangles, generations {gens[0]}-{gens[-1]}.")
-    ax = plot.draw_compression_curve(icurve)
-    ax.set_title("Work equation (implicit voids)")
-    fig(7, ax, "fig07_implicit_compression", f"Compression curve using the work equation (K = {opt.K:g}, e0 = {opt.e0:g}).")
+    if opt.figures:
+        fig(6, figures.implicit_fragments(itriangles, scene), "fig06_implicit_fractal",
+            f"Fractal geometry of the implicit-voids model (McDowell, Bolton & Robertson 1996: nothing moves, no voids in the "
+            f"geometry) after {model.ramp.passes} passes (stress σ/σ0 = {model.ramp.stress:.3g}): {len(itriangles)} triangles, "
+            f"generations {gens[0]}-{gens[-1]}. The paper's caption reads 'for explicit voids'; its text says this figure is the "
+            "earlier, implicit model, which is what is drawn.")
+        fig(7, figures.implicit_compression(icurve, opt), "fig07_implicit_compression",
+            f"Compression curve using the work equation de = (K/σ) Σ B_r d_r (eq. 5; K = {opt.K:g}, e0 = {opt.e0:g}: "
+            "the paper gives neither).")
     write_csv(folder.file("implicit_compression.csv"), ["level", "pass", "stress", "void_ratio", "de", "triangles", "fractures", "passes"],
               [[p["level"], p["pass"], repr(p["stress"]), repr(float(p["void_ratio"])), repr(p["de"]), p["triangles"], p["fractures"], p["passes"]]
                for p in icurve])
+    counts = {}
+    for _, r, _ in itriangles:
+        counts[r] = counts.get(r, 0) + 1
+    grading = [(r, 2.0 ** (-r / 2), counts.get(r, 0)) for r in range(max(counts) + 1)]
+    write_csv(folder.file("implicit_grading.csv"), ["generation", "size", "count"], [[r, repr(d), n] for r, d, n in grading])
+    history = counts_by_level(2 * scene.nx * scene.ny, icurve)
+    top = max(max(h) for h in history)
+    write_csv(folder.file("implicit_grading_history.csv"), ["level", "pass", "stress"] + [f"n_r{r}" for r in range(top + 1)],
+              [["" if i == 0 else icurve[i - 1]["level"], 0 if i == 0 else icurve[i - 1]["pass"],
+                "" if i == 0 else repr(icurve[i - 1]["stress"])] + [h.get(r, 0) for r in range(top + 1)]
+               for i, h in enumerate(history)])
     say(f"implicit model: {model.ramp.passes} passes, {len(itriangles)} triangles ({seconds:.1f} s)")
-
+    fit = measures.fractal_fit(grading)
     return {"passes": model.ramp.passes, "triangles": len(itriangles), "K": opt.K, "e0": opt.e0,
-            "final_void_ratio": float(model.void_ratio), "shape": shape_of_curve(icurve), "seconds": seconds}
+            "final_void_ratio": float(model.void_ratio), "stress": model.ramp.stress,
+            "fractal_dimension": fit.D if fit else None, "shape": shape_of_curve(icurve), "seconds": seconds}

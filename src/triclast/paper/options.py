@@ -5,10 +5,14 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass, field
 
-__all__ = ["PaperOptions", "PAPER", "CHECKPOINT"]
+__all__ = ["PaperOptions", "PAPER", "CHECKPOINT", "PAPER_ITERATIONS", "PAPER_TRIANGLES"]
 
 #: the checkpoint file of an unfinished paper run, in its output folder
 CHECKPOINT = "checkpoint.json"
+
+#: the paper's figure 8: "the sample after 1193 iterations", "containing 2083 triangles"
+PAPER_ITERATIONS = 1193
+PAPER_TRIANGLES = 2083
 
 #: what the paper says of each figure (quoted or closely paraphrased from the seed text)
 PAPER = {
@@ -44,14 +48,20 @@ class PaperOptions:
     snapshots: tuple = ()
     svg: bool = False
     extra: dict = field(default_factory=dict)
+    #: draw the figures and write report.md (False: the data files only, as a seed of ``--seeds`` does)
+    figures: bool = True
+    #: further seeds whose runs give figures 4, 9, 10 and 11 their bands (``--seeds A:B``: A+1 ... B-1)
+    seeds: tuple = ()
 
     def as_dict(self):
         d = dataclasses.asdict(self)
         d["snapshots"] = list(self.snapshots)
+        d["seeds"] = list(self.seeds)
         return d
 
     @classmethod
     def from_dict(cls, d):
         d = dict(d)
         d["snapshots"] = tuple(d.get("snapshots", ()))
+        d["seeds"] = tuple(d.get("seeds", ()))
         return cls(**d)

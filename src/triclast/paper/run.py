@@ -9,31 +9,45 @@ from fractions import Fraction
 from triclast import checkpoint as ckpt
 from triclast import measures
 from triclast.io import save_state, state_hash, write_atomic, write_json
-from triclast.paper import explicit, implicit_voids
+from triclast.paper import analysis, explicit, figures, implicit_voids
 from triclast.paper import fig4 as fig4_study
 from triclast.paper.files import frac, save_figure
-from triclast.paper.options import CHECKPOINT, PaperOptions
+from triclast.paper.options import CHECKPOINT, PAPER_ITERATIONS, PaperOptions
 from triclast.paper.report import report, shape_of_curve
-from triclast.reporters import LayerProfile
+from triclast.reporters import BoundaryFlow, GradingHistory, LayerProfile, VoidRatioReadings
 from triclast.simulation import Reporter
 
-__all__ = ["reproduce"]
+__all__ = ["reproduce", "compression_reporters", "ITERATION_STATE"]
+
+#: the state after the pass that makes 1193 iterations under the reading "initialisation + passes"
+ITERATION_STATE = f"state_iteration{PAPER_ITERATIONS}.json"
 
 
 class _Snapshots(Reporter):
-    """Save the state after chosen compression passes."""
+    """Save the state after chosen compression passes (file name: *name(pass)*)."""
 
-    def __init__(self, folder, passes):
+    def __init__(self, folder, passes, name=lambda k: f"snapshots/pass_{k:05d}.json"):
         self.folder = folder
         self.passes = set(passes)
+        self.name = name
 
     def on_pass(self, sim, summary):
         if summary["pass"] in self.passes:
-            save_state(self.folder.file(f"snapshots/pass_{summary['pass']:05d}.json"), sim.state, sim.stream)
+            save_state(self.folder.file(self.name(summary["pass"])), sim.state, sim.stream)
+
+
+def compression_reporters(scene, progress=None):
+    """The measures the paper's figures 9-11 need during the compression (restored from a checkpoint's *progress*)."""
+    reps = {"flow": BoundaryFlow(scene.subsample), "readings": VoidRatioReadings(scene.subsample),
+            "grading": GradingHistory(scene.subsample)}
+    for k, rep in reps.items():
+        if progress and k in progress:
+            rep.restore(progress[k])
+    return reps
 
 
 def reproduce(scene, folder, options=None, progress=None, log=print, *, resume=None, checkpoint_every=60.0,
-              interrupts=None):
+              interrupts=None, executor=None):
     """Run the paper reproduction of *scene* into the open RunFolder *folder*.
 
     Parameters
@@ -53,6 +67,9 @@ def reproduce(scene, folder, options=None, progress=None, log=print, *, resume=N
     interrupts : triclast.checkpoint.Interrupts, optional
         Stop requests (SIGINT, SIGTERM) honoured after the pass under way,
         once its checkpoint is written.
+    executor : optional
+        Where the further seeds of ``options.seeds`` run (an executor of
+        :mod:`triclast.ensemble.executors`; default: this process).
 
     Returns
     -------
@@ -75,18 +92,23 @@ def reproduce(scene, folder, options=None, progress=None, log=print, *, resume=N
     else:
         folder.file("scene.json")
 
-    def fig(n, ax, name, caption):
-        save_figure(folder, ax, name, f"Fig. {n} - {caption}", opt.svg)
-        summary["figures"][n] = f"{name}.png"
+    def fig(n, ax, name, caption, dpi=None):
+        if opt.figures:
+            save_figure(folder, ax, name, f"Fig. {n} - {caption}", opt.svg, dpi)
+            summary["figures"][str(n)] = f"{name}.png"
+        else:
+            import matplotlib.pyplot as plt
+
+            plt.close(ax.figure)
 
     def checkpoint(at):
         ckpt.save(cp_path, at, command="paper", scene=scene, stages=done, options=opt.as_dict())
 
-    def skip(stage, *figures):
+    def skip(stage, *figs):
         if stage not in done:
             return False
-        for n, name in figures:
-            summary["figures"][n] = f"{name}.png"
+        for n, name in figs if opt.figures else ():
+            summary["figures"][str(n)] = f"{name}.png"
             folder.file(f"{name}.png")
         return True
 
@@ -94,8 +116,9 @@ def reproduce(scene, folder, options=None, progress=None, log=print, *, resume=N
     sim = None
     if not skip("init", (1, "fig01_solid_array"), (2, "fig02_loose_sample"), (3, "fig03_directions")):
         # 1 ------------------------------------------------------------ solid
-        fig(1, plot.draw_sample(solid, color_by=None, title="Solid array"), "fig01_solid_array",
-            f"Solid array of {len(solid)} triangles (pattern '{scene.pattern}').")
+        if opt.figures:
+            fig(1, figures.solid_array(solid, scene), "fig01_solid_array",
+                f"Solid array of {len(solid)} triangles (pattern '{scene.pattern}'), {scene.nx} x {scene.ny} squares of side d0.")
 
         # 2 -------------------------------------------------- initialisation
         t0 = time.perf_counter()
@@ -108,16 +131,19 @@ def reproduce(scene, folder, options=None, progress=None, log=print, *, resume=N
 
         write_atomic(folder.file("layers.csv"), prof.to_csv())
         sim.reporters.remove(prof)  # the compression does not need the layers after every iteration
-        fig(2, plot.draw_sample(loose, color_by=None, title=f"Loose sample after {scene.iterations} iterations"),
-            "fig02_loose_sample", f"Generation of 'initial' sample: {len(loose)} triangles after {scene.iterations} iterations; "
-            f"sub-sample void ratio {float(e_loose):.3f}.")
+        if opt.figures:
+            fig(2, figures.loose_sample(loose, scene), "fig02_loose_sample",
+                f"Generation of 'initial' sample: {len(loose)} triangles after {scene.iterations} iterations; "
+                f"sub-sample (dashed, {float(scene.subsample[0]) * 100:g}-{float(scene.subsample[1]) * 100:g} % of H) "
+                f"void ratio {float(e_loose):.3f}.")
         done["init"] = {"triangles": len(loose), "subsample_void_ratio": frac(e_loose),
                         "seconds": time.perf_counter() - t0}
         say(f"initialisation: {scene.iterations} iterations, {len(loose)} triangles, e_sub = {float(e_loose):.4f} "
             f"({done['init']['seconds']:.1f} s)")
 
         # 3 ------------------------------------------------------- directions
-        fig(3, plot.draw_directions(), "fig03_directions", "Directions in which particles may fall.")
+        if opt.figures:
+            fig(3, plot.draw_directions(), "fig03_directions", "Directions in which particles may fall.")
         checkpoint(sim)
     else:
         sim = ckpt.resume_simulation(resume, scene)
@@ -130,7 +156,6 @@ def reproduce(scene, folder, options=None, progress=None, log=print, *, resume=N
     if "fig4" in done:
         fig4 = done["fig4"]  # None when the study was switched off
         if fig4:
-            skip("fig4", (4, "fig04_average_porosity"))
             folder.file("fig04_periods.csv")
             times["fig4_study"] = fig4["seconds"]
     elif not opt.fig4:
@@ -144,7 +169,8 @@ def reproduce(scene, folder, options=None, progress=None, log=print, *, resume=N
         done["implicit"] = implicit_voids.stage(scene, opt, plot, fig, folder, progress, say)
         checkpoint(sim)
     else:
-        folder.file("implicit_compression.csv")
+        for name in implicit_voids.FILES:
+            folder.file(name)
     implicit = done["implicit"]
     times["implicit"] = implicit["seconds"]
 
@@ -153,16 +179,25 @@ def reproduce(scene, folder, options=None, progress=None, log=print, *, resume=N
     if fracture is None:
         sim.add(scene.build_effects(["fracture"])[0])
         fracture = sim.effect("fracture")
+    reps = compression_reporters(scene, done.get("reporters"))
+    sim.reporters.extend(reps.values())
+    keep = {}
+    k1193 = PAPER_ITERATIONS - scene.iterations
+    if k1193 > 0:
+        keep[k1193] = ITERATION_STATE
     if opt.snapshots:
-        sim.reporters.append(_Snapshots(folder, opt.snapshots))
-        for k in opt.snapshots:
-            if k <= fracture.passes and (folder.path / f"snapshots/pass_{k:05d}.json").exists():
-                folder.file(f"snapshots/pass_{k:05d}.json")
+        keep.update({k: f"snapshots/pass_{k:05d}.json" for k in opt.snapshots if k not in keep})
+    if keep:
+        sim.reporters.append(_Snapshots(folder, keep, name=keep.get))
+        for k, name in keep.items():
+            if k <= fracture.passes and (folder.path / name).exists():
+                folder.file(name)
     before = done.get("compression_seconds", 0.0)
     t0 = time.perf_counter()
 
     def compression_checkpoint(at):
         done["compression_seconds"] = before + time.perf_counter() - t0
+        done["reporters"] = {k: rep.progress() for k, rep in reps.items()}
         checkpoint(at)
 
     sim.reporters.append(ckpt.Checkpointer(compression_checkpoint, every=checkpoint_every, interrupts=interrupts))
@@ -170,16 +205,18 @@ def reproduce(scene, folder, options=None, progress=None, log=print, *, resume=N
         say(f"compression: resumed at pass {fracture.passes} ({len(sim.state)} triangles, stress {fracture.stress:.4g})")
     with interrupts.deferred() if interrupts is not None else contextlib.nullcontext():
         reason = sim.compress(progress=(lambda s: progress("compress", s, fracture)) if progress else None)
+    if progress:
+        progress("compress-done", sim, fracture)
     times["compression"] = before + time.perf_counter() - t0
     final = sim.state
     save_state(folder.file("state_final.json"), final, sim.stream)
-    drawn = explicit.figures(scene, final, fracture, plot, fig, folder)
+    tables = explicit.tables(scene, final, fracture, reps, folder, opt)
     curve = fracture.curve
-    D, fit_range, slices = drawn["fractal_dimension"], drawn["fractal_fit_range"], drawn["slices"]
     say(f"compression: {fracture.passes} passes, {fracture.level} levels, {len(final)} triangles, stopped by {reason} "
         f"({times['compression']:.1f} s)")
 
     e_final = measures.subsample_void_ratio(final)
+    fits = tables["fractal"]
     summary.update({
         "seed": scene.seed,
         "pcg64_initial": {k: str(v) for k, v in sim.stream.initial_state.items()},
@@ -189,8 +226,10 @@ def reproduce(scene, folder, options=None, progress=None, log=print, *, resume=N
             "triangles": len(final), "passes": fracture.passes, "levels": fracture.level, "stress": fracture.stress,
             "stopped_by": reason, "subsample_void_ratio": frac(e_final), "float": float(e_final),
             "sha256": state_hash(final), "scale_bits": final.scale, "bits_needed": final.bits_needed(),
-            "float64_exact": final.float64_exact(), "fractal_dimension": D,
-            "fractal_fit_range": list(fit_range) if fit_range else None,
+            "float64_exact": final.float64_exact(),
+            "fractal_dimension": fits["number"]["D"] if fits.get("number") else None,
+            "fractal_fit_range": [fits["number"]["d_min"], fits["number"]["d_max"]] if fits.get("number") else None,
+            "fractal": fits,
             "generations": sorted({t.r for t in final}),
             "coordination_computed": fracture.c_computed, "coordination_saved": fracture.c_saved,
         },
@@ -198,10 +237,30 @@ def reproduce(scene, folder, options=None, progress=None, log=print, *, resume=N
         "fig4": fig4,
         "shape": shape_of_curve(curve),
         "implicit_shape": implicit["shape"],
-        "slices": {"min": float(min(slices)), "max": float(max(slices))},
-        "seconds": {k: round(v, 3) for k, v in times.items()},
+        "slices": {"min": float(min(tables["slices"])), "max": float(max(tables["slices"])),
+                   "full_min": float(min(tables["slices_full"])), "full_max": float(max(tables["slices_full"]))},
     })
+
+    # further seeds --------------------------------------------------------
+    others = []
+    if opt.seeds:
+        from triclast.paper import seeds as seeds_stage
+
+        compression_checkpoint(sim)  # a stop in the seeds' stage resumes here, not in the compression
+        t1 = time.perf_counter()
+        others = seeds_stage.run(scene, opt, folder, executor=executor, say=say, progress=progress is not None)
+        times["seeds"] = time.perf_counter() - t1
+
+    if opt.figures:
+        t1 = time.perf_counter()
+        me = analysis.read_run(folder.path)
+        everyone = [me] + others
+        summary["analysis"] = analysis.analyse(scene, opt, me, everyone, done.get("fig4"))
+        figures.draw_all(scene, opt, fig, folder, me, everyone, summary["analysis"])
+        times["figures"] = time.perf_counter() - t1
+    summary["seconds"] = {k: round(v, 3) for k, v in times.items()}
     write_json(folder.file("summary.json"), summary)
-    write_atomic(folder.file("report.md"), report(scene, opt, summary))
+    if opt.figures:
+        write_atomic(folder.file("report.md"), report(scene, opt, summary))
     cp_path.unlink(missing_ok=True)  # complete: state_final.json and the data files hold everything
     return summary

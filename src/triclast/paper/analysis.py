@@ -1,0 +1,278 @@
+"""The numbers report.md and the figures quote: read back from a run's data files, for one seed or many.
+
+:func:`read_run` reads the data files a paper run (or one seed of
+``--seeds``) wrote into its folder; :func:`analyse` turns them into the
+numbers that explain, figure by figure, where and why the run differs from
+the paper.  Everything here is computed from the files, so a seeds run's
+spread comes from exactly the numbers each seed's folder holds.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+from pathlib import Path
+
+__all__ = ["read_run", "analyse", "spread", "curve_story", "flow_story", "level_flow"]
+
+
+def _num(v):
+    if v == "":
+        return None
+    if v in ("true", "false"):
+        return v == "true"
+    if "/" in v and v.replace("/", "").lstrip("-").isdigit():
+        n, d = v.split("/")
+        return int(n) / int(d)
+    try:
+        return int(v)
+    except ValueError:
+        pass
+    try:
+        return float(v)
+    except ValueError:
+        return v  # a label, such as figure 4's "1-1000"
+
+
+def _csv(path):
+    if not Path(path).exists():
+        return None
+    with open(path, newline="") as fh:
+        return [{k: _num(v) for k, v in r.items()} for r in csv.DictReader(fh)]
+
+
+def read_run(folder):
+    """The data files of a paper run in *folder*, as plain numbers (None for a file the run did not write)."""
+    folder = Path(folder)
+    scene = json.loads((folder / "scene.json").read_text())
+    out = {"folder": str(folder), "seed": scene.get("run", {}).get("seed", 0)}
+    curve = _csv(folder / "compression.csv") or []
+    for p in curve:
+        p["by_generation"] = {int(k[len("fractures_r"):]): v for k, v in p.items() if k.startswith("fractures_r") and v}
+    out["curve"] = curve
+    for name in ("readings", "flow", "grading", "grading_history", "fractal_history", "slices", "slices_full",
+                 "layers_final", "work_equation", "implicit_compression", "implicit_grading", "implicit_grading_history"):
+        out[name] = _csv(folder / f"{name}.csv")
+    rows = _csv(folder / "fig04_periods.csv")
+    out["fig4"] = None if rows is None else [(r["iterations"], [v for k, v in r.items() if k.startswith("layer_")]) for r in rows]
+    layers = _csv(folder / "layers.csv")
+    out["layers_loose"] = [v for k, v in layers[-1].items() if k.startswith("layer_")] if layers else None
+    from triclast.paper.run import ITERATION_STATE
+
+    st = folder / ITERATION_STATE
+    out["iteration_state_triangles"] = len(json.loads(st.read_text())["triangles"]) if st.exists() else None
+    st = folder / "state_final.json"
+    out["final_triangles"] = len(json.loads(st.read_text())["triangles"]) if st.exists() else None
+    return out
+
+
+def spread(values):
+    """{"median", "p5", "p95", "n"} of the numbers in *values* that are not None (None when there are none).
+
+    >>> spread([1, 2, 3, None])
+    {'median': 2.0, 'p5': 1.1, 'p95': 2.9, 'n': 3}
+    """
+    import numpy as np
+
+    vals = [v for v in values if v is not None and not (isinstance(v, float) and math.isnan(v))]
+    if not vals:
+        return None
+    return {"median": float(np.median(vals)), "p5": float(np.percentile(vals, 5)), "p95": float(np.percentile(vals, 95)),
+            "n": len(vals)}
+
+
+def _frac_pos(s, s1, s2):
+    """Where stress *s* lies in [s1, s2] on a log scale (0 at s1, 1 at s2)."""
+    return (math.log(s) - math.log(s1)) / (math.log(s2) - math.log(s1)) if s2 > s1 else 0.0
+
+
+def curve_story(e0, curve):
+    """The shape of an area-based compression curve in numbers (e from the loose sample's e0, one point per level).
+
+    ``flat_until``: the share of the log-stress range (from the first
+    level to the last) over which e stays exactly at e0; ``e_max``,
+    ``e_min`` with where they occur (the same share); ``net`` = e0 - e_end;
+    ``fall1``, ``fall2``, ``early`` as :func:`triclast.ensemble.calibrate.curve_shape`.
+
+    >>> st = curve_story(0.2, [{"stress": 1.0, "void_ratio": 0.2}, {"stress": 10.0, "void_ratio": 0.2},
+    ...                        {"stress": 100.0, "void_ratio": 0.19}])
+    >>> st["flat_until"], st["net"] == 0.2 - 0.19, st["early"]
+    (0.5, True, 0.0)
+    """
+    from triclast.ensemble.calibrate import curve_shape
+
+    if not curve:
+        return None
+    s1, s2 = curve[0]["stress"], curve[-1]["stress"]
+    es = [p["void_ratio"] for p in curve]
+    moved = next((i for i, e in enumerate(es) if e != e0), None)
+    flat = 1.0 if moved is None else (_frac_pos(curve[moved - 1]["stress"], s1, s2) if moved > 0 else 0.0)
+    imax = max(range(len(es)), key=lambda i: es[i])
+    imin = min(range(len(es)), key=lambda i: es[i])
+    sh = curve_shape(e0, s1, curve)
+    return {"e0": e0, "e_end": es[-1], "net": e0 - es[-1], "flat_until": flat,
+            "flat_levels": moved if moved is not None else len(es),
+            "flat_stress": s2 if moved is None else (curve[moved - 1]["stress"] if moved > 0 else None),
+            "e_max": es[imax], "e_max_at": _frac_pos(curve[imax]["stress"], s1, s2), "e_max_stress": curve[imax]["stress"],
+            "e_min": es[imin], "e_min_at": _frac_pos(curve[imin]["stress"], s1, s2), "e_min_stress": curve[imin]["stress"],
+            "decades": math.log10(s2 / s1) if s2 > s1 else 0.0, "stress_first": s1, "stress_last": s2,
+            "fall1": sh["fall1"], "fall2": sh["fall2"], "early": sh["early"],
+            "range": max(es + [e0]) - min(es + [e0])}
+
+
+FLOW_KEYS = ("in_top_whole", "in_top_fragments", "out_bottom_whole", "out_bottom_fragments")
+
+
+def level_flow(flow):
+    """The flow rows summed over each completed level: one dict per level (stress, the four flows, solid after it)."""
+    out, acc = [], None
+    for r in flow or ():
+        if acc is None:
+            acc = {k: 0.0 for k in FLOW_KEYS}
+        for k in FLOW_KEYS:
+            acc[k] += r[k]
+        if r["level_complete"]:
+            acc.update({"level": r["level"], "pass": r["pass"], "stress": r["stress"], "solid": r["solid"]})
+            out.append(acc)
+            acc = None
+    return out
+
+
+def flow_story(flow, curve, e0, until=None):
+    """The flow across the sub-sample's bounds in numbers: totals by class, when it starts, what it does to e.
+
+    *until*: a stress; ``in_until`` and ``out_until`` are the flows up to it
+    (e.g. to the curve's highest e).
+    """
+    if not flow or not curve:
+        return None
+    tot = {k: math.fsum(r[k] for r in flow) for k in FLOW_KEYS}
+    t_in = tot["in_top_whole"] + tot["in_top_fragments"]
+    t_out = tot["out_bottom_whole"] + tot["out_bottom_fragments"]
+    first = next((r for r in flow if any(r[k] > 0 for k in FLOW_KEYS)), None)
+    passes_flow = sum(1 for r in flow if any(r[k] > 0 for k in FLOW_KEYS))
+    fractures = sum(r["fractures"] for r in flow)
+    before = sum(r["fractures"] for r in flow if first is None or r["pass"] < first["pass"])
+    s1, s2 = curve[0]["stress"], curve[-1]["stress"]
+    solid0 = flow[0]["solid"] - (flow[0]["in_top_whole"] + flow[0]["in_top_fragments"]
+                                 - flow[0]["out_bottom_whole"] - flow[0]["out_bottom_fragments"])
+    region = solid0 * (1 + e0)
+    mid = math.sqrt(s1 * s2)
+    half = [r for r in flow if r["stress"] <= mid]
+    net_first_half = math.fsum(r["in_top_whole"] + r["in_top_fragments"] - r["out_bottom_whole"] - r["out_bottom_fragments"]
+                               for r in half)
+    upto = [r for r in flow if until is not None and r["stress"] <= until]
+    return {**tot, "in_top": t_in, "out_bottom": t_out, "net": t_in - t_out,
+            "in_until": math.fsum(r["in_top_whole"] + r["in_top_fragments"] for r in upto),
+            "out_until": math.fsum(r["out_bottom_whole"] + r["out_bottom_fragments"] for r in upto),
+            "solid_start": solid0, "region": region, "solid_end": flow[-1]["solid"],
+            "passes": len(flow), "passes_with_flow": passes_flow, "fractures": fractures,
+            "first_flow_pass": first["pass"] if first else None,
+            "first_flow_stress": first["stress"] if first else None,
+            "first_flow_at": _frac_pos(first["stress"], s1, s2) if first else None,
+            "fractures_before_flow": before, "net_first_half": net_first_half,
+            # e = (region - solid) / solid: the change one d0^2 of net inflow makes at the start
+            "de_per_area": region / solid0 ** 2 if solid0 else None}
+
+
+def analyse(scene, opt, me, everyone, fig4=None):
+    """The numbers of report.md: this run's (*me*) stories and, over *everyone* (this run first), their spread."""
+    from triclast.ensemble.calibrate import curve_shape
+    from triclast.measures import fractal_fit
+    from triclast.paper.explicit import fit_dict
+
+    def one(run):
+        rd = run["readings"] or []
+        e0 = rd[0]["fixed"] if rd else None
+        story = curve_story(e0, run["curve"]) if e0 is not None else None
+        flow = flow_story(run["flow"], run["curve"], e0, story["e_max_stress"] if story else None) if e0 is not None else None
+        readings = {}
+        if rd:
+            s1 = run["curve"][0]["stress"] if run["curve"] else None
+            for k in ("fixed", "moving", "whole"):
+                pts = [{"stress": r["stress"], "void_ratio": r[k]} for r in rd[1:] if r[k] is not None]
+                sh = curve_shape(rd[0][k], s1, pts) if s1 else None
+                readings[k] = {"e0": rd[0][k], "e_end": pts[-1]["void_ratio"] if pts else None,
+                               "fall": rd[0][k] - pts[-1]["void_ratio"] if pts else None,
+                               "early": sh["early"] if sh else None}
+            readings["top_start"], readings["top_end"] = rd[0]["top"], rd[-1]["top"]
+            readings["top_min"] = min(r["top"] for r in rd)
+        grading = [(g["generation"], g["size"], g["count"]) for g in run["grading"] or ()]
+        igrading = [(g["generation"], g["size"], g["count"]) for g in run["implicit_grading"] or ()]
+        fits = {"number": fit_dict(fractal_fit(grading, "number")), "mass": fit_dict(fractal_fit(grading, "mass")),
+                "implicit_number": fit_dict(fractal_fit(igrading, "number")),
+                "implicit_mass": fit_dict(fractal_fit(igrading, "mass"))}
+        from triclast.measures import grading_points
+
+        pts = grading_points(grading)
+        fits["slopes"] = [-(math.log(y2) - math.log(y1)) / (math.log(d2) - math.log(d1))
+                          for (d1, y1), (d2, y2) in zip(pts, pts[1:])]
+        we = run["work_equation"] or []
+        work = None
+        if we:
+            wshape = curve_shape(0.0, we[0]["stress"], [{"stress": w["stress"], "void_ratio": w["delta_e_work"]} for w in we])
+            ashape = curve_shape(0.0, we[0]["stress"], [{"stress": w["stress"], "void_ratio": w["delta_e_area"]} for w in we])
+            work = {"delta_e_work": we[-1]["delta_e_work"], "delta_e_area": we[-1]["delta_e_area"],
+                    "early_work": wshape["early"], "early_area": ashape["early"],
+                    "K_matching": (opt.K * we[-1]["delta_e_area"] / we[-1]["delta_e_work"]) if we[-1]["delta_e_work"] else None}
+        ic = run["implicit_compression"] or []
+        implicit = None
+        if ic:
+            ish = curve_shape(opt.e0, ic[0]["stress"], ic)
+            implicit = {"e_end": ic[-1]["void_ratio"], "fall": opt.e0 - ic[-1]["void_ratio"], "early": ish["early"],
+                        "decades": ish["decades"], "triangles": ic[-1]["triangles"]}
+        fh = [r for r in run["fractal_history"] or () if r["D_number"] is not None]
+        dvs = None
+        if fh:
+            law = [r for r in fh if r["power_law"]]
+            dvs = {"first_stress": fh[0]["stress"], "levels_with_fit": len(fh), "levels_power_law": len(law),
+                   "D_first": fh[0]["D_number"], "D_last": fh[-1]["D_number"],
+                   "D_min": min(r["D_number"] for r in fh), "D_max": max(r["D_number"] for r in fh)}
+        sl = [r["porosity"] for r in run["slices"] or ()]
+        sf = [r["porosity"] for r in run["slices_full"] or ()]
+
+        def cv(v):
+            import numpy as np
+
+            return float(np.std(v) / np.mean(v)) if v and np.mean(v) > 0 else None
+
+        last = run["curve"][-1] if run["curve"] else {}
+        return {"seed": run["seed"], "story": story, "flow": flow, "readings": readings, "fractal": fits,
+                "fractal_vs_stress": dvs, "work": work, "implicit": implicit,
+                "slices": {"min": min(sl) if sl else None, "max": max(sl) if sl else None, "cv": cv(sl),
+                           "full_min": min(sf) if sf else None, "full_max": max(sf) if sf else None, "full_cv": cv(sf)},
+                "triangles": run["final_triangles"], "levels": len(run["curve"]),
+                "passes": run["flow"][-1]["pass"] if run["flow"] else last.get("pass"),
+                "iteration_state_triangles": run["iteration_state_triangles"]}
+
+    runs = [one(r) for r in everyone]
+    mine = runs[0]
+    out = {"this": mine, "seeds": [r["seed"] for r in runs]}
+    if len(runs) > 1:
+        def get(path):
+            vals = []
+            for r in runs:
+                v = r
+                for k in path:
+                    v = v.get(k) if isinstance(v, dict) else None
+                vals.append(v)
+            return spread(vals)
+
+        out["spread"] = {
+            "e0": get(("story", "e0")), "e_end": get(("story", "e_end")), "net": get(("story", "net")),
+            "early": get(("story", "early")), "flat_until": get(("story", "flat_until")), "range": get(("story", "range")),
+            "in_top": get(("flow", "in_top")), "out_bottom": get(("flow", "out_bottom")), "flow_net": get(("flow", "net")),
+            "fall_moving": get(("readings", "moving", "fall")), "fall_whole": get(("readings", "whole", "fall")),
+            "early_moving": get(("readings", "moving", "early")), "early_whole": get(("readings", "whole", "early")),
+            "triangles": get(("triangles",)), "passes": get(("passes",)), "levels": get(("levels",)),
+            "iteration_state_triangles": get(("iteration_state_triangles",)),
+            "D_number": get(("fractal", "number", "D")), "r2_number": get(("fractal", "number", "r2")),
+            "D_mass": get(("fractal", "mass", "D")), "D_implicit": get(("fractal", "implicit_number", "D")),
+            "r2_implicit": get(("fractal", "implicit_number", "r2")),
+            "early_work": get(("work", "early_work")), "early_area": get(("work", "early_area")),
+            "slices_cv": get(("slices", "cv")), "slices_full_cv": get(("slices", "full_cv")),
+            "implicit_fall": get(("implicit", "fall")), "implicit_early": get(("implicit", "early")),
+        }
+        out["runs"] = runs
+    return out

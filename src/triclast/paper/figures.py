@@ -1,0 +1,567 @@
+"""The paper reproduction's figures, drawn from the run's data (and, with ``--seeds``, every seed's).
+
+Conventions (docs/paper.md): lengths in d0, the leg of an initial
+triangle (R1: the side of an initial square); stress as σ/σ0; void ratio
+e = void area / solid area (R13); the sub-sample marked by dashed lines;
+with several seeds, seed A (the run of this folder) is drawn as a line,
+the median of all seeds as a thick line and their 5-95 % band shaded.
+"""
+
+from __future__ import annotations
+
+from triclast.plot import LENGTH, log_ticks, mark_subsample
+
+__all__ = ["draw_all", "solid_array", "loose_sample", "implicit_fragments", "implicit_compression"]
+
+SIGMA = "macroscopic stress σ/σ0 (log scale)"
+E_LABEL = "void ratio e (void area / solid area)"
+SEED_COLOR = "tab:blue"
+BAND_COLOR = "0.35"
+
+
+def _plt():
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+# --------------------------------------------------------------- stages 1-7
+def solid_array(state, scene):
+    from triclast import plot
+
+    ax = plot.draw_sample(state, color_by=None, title=f"Solid array: {len(state)} triangles, no voids")
+    return ax
+
+
+def loose_sample(state, scene):
+    from triclast import plot
+
+    return plot.draw_sample(state, color_by=None, subsample=scene.subsample,
+                            title=f"Loose sample after {scene.iterations} iterations ({len(state)} triangles)")
+
+
+def implicit_fragments(triangles, scene):
+    from triclast import plot
+
+    ax = plot.axes(None, (6.5, 6))
+    plot.draw_triangles(triangles, scene.nx, scene.ny, ax=ax, linewidth=0.05)
+    ax.set_title(f"Implicit-voids model: {len(triangles)} triangles in place")
+    return ax
+
+
+def implicit_compression(icurve, opt):
+    from triclast import plot
+
+    ax = plot.draw_compression_curve(icurve, label="work equation (implicit voids)")
+    ax.set_title("Compression curve from the work equation (implicit voids)")
+    ax.legend(fontsize=8)
+    return ax
+
+
+# ------------------------------------------------------------------ helpers
+def _has_x(ax):
+    """True when some line or collection on *ax* has a positive x (a log axis can show it)."""
+    import numpy as np
+
+    for line in ax.get_lines():
+        if line.get_transform() != ax.transData:  # axhline and the like: x in axes units
+            continue
+        x = np.asarray(line.get_xdata(), dtype=float)
+        if x.size and np.nanmax(x) > 0:
+            return True
+    return any(len(c.get_paths()) for c in ax.collections)
+
+
+def _log_x(ax, empty="no completed stress level: nothing to draw"):
+    """A log x axis with plain ticks, or, on an axis with no data, a note saying so."""
+    if _has_x(ax):
+        ax.set_xscale("log")
+        log_ticks(ax)
+        return True
+    ax.set_xscale("linear")
+    ax.text(0.5, 0.5, empty, ha="center", va="center", transform=ax.transAxes, fontsize=8)
+    return False
+
+
+def _band(ax, curves, color=BAND_COLOR, label=None, log_x=True, npts=300):
+    """Median and 5-95 % band of step curves (x ascending) over seeds; nothing for fewer than two curves."""
+    import numpy as np
+
+    from triclast.ensemble import band
+
+    curves = [c for c in curves if len(c[0])]
+    if len(curves) < 2:
+        return
+    xs = [x for c in curves for x in c[0]]
+    lo, hi = min(xs), max(xs)
+    grid = np.geomspace(lo, hi, npts) if log_x and lo > 0 and hi > lo else np.linspace(lo, hi, npts)
+    med, p5, p95 = band(curves, grid)
+    ax.fill_between(grid, p5, p95, color=color, alpha=0.22, lw=0, label=f"5-95 % of {len(curves)} seeds")
+    ax.plot(grid, med, color=color, lw=2.0, label=label or f"median of {len(curves)} seeds")
+
+
+def _seeds_text(everyone):
+    seeds = [r["seed"] for r in everyone]
+    return f"seeds {seeds[0]}-{seeds[-1]}" if seeds == list(range(seeds[0], seeds[-1] + 1)) else "seeds " + ", ".join(map(str, seeds))
+
+
+def _e_curve(run, key="fixed", relative=False):
+    """(stress, e) step curve of a run's reading *key*, from the loose sample at the first level's stress."""
+    rd = run["readings"] or []
+    if len(rd) < 2:
+        return [], []
+    e0 = rd[0][key]
+    pts = [r for r in rd[1:] if r[key] is not None]
+    xs = [pts[0]["stress"]] + [r["stress"] for r in pts]
+    ys = [e0] + [r[key] for r in pts]
+    if relative:
+        ys = [y - e0 for y in ys]
+    return xs, ys
+
+
+# ---------------------------------------------------------------- figure 4
+def average_porosity(scene, opt, me, everyone):
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(6.2, 5.6))
+    n = scene.layers
+    mids = [(k + 0.5) * scene.H / n for k in range(n)]
+    cmap = plt.get_cmap("viridis")
+    periods = me["fig4"]
+    for i, (label, prof) in enumerate(periods):
+        ax.plot(prof, mids, marker="o", ms=2.5, lw=0.8, color=cmap(i / max(1, len(periods) - 1)), label=f"{label}")
+    import numpy as np
+
+    others = [r["fig4"] for r in everyone if r["fig4"]]
+    if len(others) > 1:
+        means = np.array([np.mean([p for _, p in f], axis=0) for f in others])
+        ax.fill_betweenx(mids, np.percentile(means, 5, axis=0), np.percentile(means, 95, axis=0), color=BAND_COLOR,
+                         alpha=0.25, lw=0, label=f"5-95 % of {len(others)} seeds\n(mean of all periods)")
+        ax.plot(np.median(means, axis=0), mids, color="k", lw=2, label="median of the seeds")
+    mark_subsample(ax, 1.0, scene.H, scene.subsample, text=False)
+    ax.text(0.99, float(scene.subsample[1]) * scene.H, "sub-sample ", color="tab:red", ha="right", va="bottom", fontsize=7,
+            transform=ax.get_yaxis_transform())
+    ax.set_xlim(0, 1)
+    ax.set_ylim(0, scene.H)
+    ax.set_xlabel("porosity (void area / layer area)")
+    ax.set_ylabel(f"height y / {LENGTH} (layer mid-height)")
+    ax.legend(fontsize=6, title=f"iterations (seed {me['seed']})", title_fontsize=7, loc="center right")
+    ax.set_title(f"Average porosity of {n} layers" + (f", {_seeds_text(everyone)}" if len(others) > 1 else ""))
+    return ax
+
+
+# ---------------------------------------------------------------- figure 7b
+def work_equation_figure(scene, opt, me, an):
+    plt = _plt()
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.3))
+    we = me["work_equation"] or []
+    ic = me["implicit_compression"] or []
+    if we:
+        xs = [w["stress"] for w in we]
+        for ax, norm in ((a1, False), (a2, True)):
+            ya = [w["delta_e_area"] for w in we]
+            yw = [w["delta_e_work"] for w in we]
+            yi = [p["void_ratio"] - opt.e0 for p in ic]
+            if norm:
+                ya = [y / abs(ya[-1]) for y in ya] if ya[-1] else ya
+                yw = [y / abs(yw[-1]) for y in yw] if yw[-1] else yw
+                yi = [y / abs(yi[-1]) for y in yi] if yi and yi[-1] else yi
+            ax.semilogx(xs, ya, color=SEED_COLOR, lw=1.5, label="explicit run: from areas (figure 9)")
+            ax.semilogx(xs, yw, color="tab:red", lw=1.5, label=f"explicit run: work equation, K = {opt.K:g}")
+            if ic:
+                ax.semilogx([p["stress"] for p in ic], yi, color="tab:green", lw=1.2, ls="--",
+                            label="implicit model: work equation (figure 7)")
+            ax.axhline(0, color="0.6", lw=0.5)
+            ax.set_xlabel(SIGMA)
+            log_ticks(ax)
+        a1.set_ylabel("change of void ratio e - e(start)")
+        a2.set_ylabel("change of e / |its final change|")
+        a1.set_title("Each as the change from its start")
+        a2.set_title("Normalised: the shapes alone")
+        a1.legend(fontsize=7)
+    return a1
+
+
+# ---------------------------------------------------------------- figure 8
+def compressed_sample(scene, folder, me, an):
+    import numpy as np
+
+    from triclast import plot
+    from triclast.io import load_state
+    from triclast.paper.options import PAPER_ITERATIONS
+    from triclast.paper.run import ITERATION_STATE
+
+    plt = _plt()
+    final = load_state(folder.path / "state_final.json")
+    early_path = folder.path / ITERATION_STATE
+    early = load_state(early_path) if early_path.exists() else None
+    fig, axes = plt.subplots(1, 3, figsize=(17, 6.4), gridspec_kw={"width_ratios": [1, 1, 0.9], "wspace": 0.32})
+    gmax = max(t.r for t in final)
+    k = PAPER_ITERATIONS - scene.iterations
+    curve = me["curve"]
+    passes = curve[-1]["pass"] if curve else 0
+    if early is not None:
+        plot.draw_sample(early, ax=axes[0], color_by="generation", linewidth=0.05, subsample=scene.subsample)
+        axes[0].collections[0].set_clim(0, gmax)
+        axes[0].set_title(f"(a) after {k} passes = {scene.iterations} + {k} = {PAPER_ITERATIONS} iterations\n"
+                          f"(reading 'initialisation + passes'): {len(early)} triangles", fontsize=9)
+    else:
+        axes[0].text(0.5, 0.5, f"the run stopped before pass {k}\n({scene.iterations} + {k} = {PAPER_ITERATIONS} iterations)",
+                     ha="center", va="center", transform=axes[0].transAxes)
+        axes[0].set_axis_off()
+    plot.draw_sample(final, ax=axes[1], color_by="generation", linewidth=0.05, subsample=scene.subsample)
+    coll = axes[1].collections[0]
+    coll.set_clim(0, gmax)
+    axes[1].set_title(f"(b) after {passes} passes (the stop rule): {len(final)} triangles\n(the paper: 2083)", fontsize=9)
+    # (c): a close-up around the finest fragments
+    finest = [t for t in final if t.r == gmax]
+    inv = 1.0 / final.one
+    cx = float(np.mean([(t.c[0] + t.c[2] + t.c[4]) * inv / 3 for t in finest])) % final.W
+    cy = float(np.mean([(t.c[1] + t.c[3] + t.c[5]) * inv / 3 for t in finest]))
+    half = 1.0
+    x0 = min(max(cx - half, 0), final.W - 2 * half)
+    y0 = max(cy - half, 0)
+    plot.draw_sample(final, ax=axes[2], color_by="generation", linewidth=0.15, frame=False)
+    axes[2].collections[0].set_clim(0, gmax)
+    axes[2].set_xlim(x0, x0 + 2 * half)
+    axes[2].set_ylim(y0, y0 + 2 * half)
+    axes[2].set_title(f"(c) close-up of (b): 2 d0 x 2 d0 around the\nfinest fragments (generation {gmax}, "
+                      f"leg {2 ** (-gmax / 2):.3f} d0)", fontsize=9)
+    from matplotlib.patches import Rectangle
+
+    axes[1].add_patch(Rectangle((x0, y0), 2 * half, 2 * half, fc="none", ec="tab:orange", lw=1.2))
+    for y in (float(scene.subsample[0]) * scene.H, float(scene.subsample[1]) * scene.H):
+        if y0 < y < y0 + 2 * half:
+            axes[2].axhline(y, color="tab:red", ls="--", lw=1.0)
+    cb = fig.colorbar(coll, ax=axes, shrink=0.75, label="generation r (leg 2^(-r/2) d0)", pad=0.02)
+    cb.set_ticks(range(0, gmax + 1, 1 + gmax // 16))
+    return axes[1]
+
+
+# ---------------------------------------------------------------- figure 9
+def compression_curve(scene, opt, me, everyone, an):
+    plt = _plt()
+    many = len(everyone) > 1
+    fig, axes = plt.subplots(3, 1, figsize=(7.2, 9.6), sharex=True, gridspec_kw={"height_ratios": [1.1, 1, 1.1]})
+    a, b, c = axes
+    story = an["this"]["story"]
+    xs, ys = _e_curve(me)
+    if many:
+        _band(a, [_e_curve(r) for r in everyone])
+        _band(b, [_e_curve(r, relative=True) for r in everyone])
+    a.step(xs, ys, where="post", color=SEED_COLOR, lw=1.4, label=f"seed {me['seed']} (points: levels)")
+    a.plot(xs[1:], ys[1:], ".", ms=2.5, color=SEED_COLOR)
+    top = max([y for _, e in ([_e_curve(r) for r in everyone]) for y in e] + [0.05])
+    a.set_ylim(0, 1.2 * top)
+    a.set_ylabel(E_LABEL)
+    a.set_title("(a) void ratio of the sub-sample, from areas (the paper's axis range: from 0)", fontsize=9)
+    if a.get_legend_handles_labels()[0]:
+        a.legend(fontsize=7, loc="lower left")
+    dx, dy = _e_curve(me, relative=True)
+    b.step(dx, dy, where="post", color=SEED_COLOR, lw=1.4, label=f"seed {me['seed']}")
+    b.axhline(0, color="0.6", lw=0.5)
+    b.set_ylabel("e - e0 (e0: the loose sample)")
+    if story:
+        b.set_title(f"(b) its change, magnified: flat for the first {100 * story['flat_until']:.0f} % of the log-stress range, "
+                    f"net {-story['net']:+.4f}", fontsize=9)
+    if b.get_legend_handles_labels()[0]:
+        b.legend(fontsize=7, loc="lower left")
+    # (c): cumulative flow of solid area across the window's bounds
+    from triclast.paper.analysis import FLOW_KEYS, level_flow
+
+    lv = level_flow(me["flow"])
+    if lv:
+        s = [lv[0]["stress"]] + [r["stress"] for r in lv]
+        style = {"in_top_fragments": ("in at the top: fragments", "tab:red", "-"),
+                 "in_top_whole": ("in at the top: whole triangles", "tab:orange", "-"),
+                 "out_bottom_fragments": ("out at the bottom: fragments", "tab:purple", "-"),
+                 "out_bottom_whole": ("out at the bottom: whole triangles", "tab:brown", "-")}
+        for k in FLOW_KEYS:
+            acc, ys_ = 0.0, [0.0]
+            for r in lv:
+                acc += r[k]
+                ys_.append(acc if k.startswith("in") else -acc)
+            lab, col, ls = style[k]
+            c.step(s, ys_, where="post", color=col, ls=ls, lw=1.1, label=lab)
+        net, ys_ = 0.0, [0.0]
+        for r in lv:
+            net += r["in_top_whole"] + r["in_top_fragments"] - r["out_bottom_whole"] - r["out_bottom_fragments"]
+            ys_.append(net)
+        c.step(s, ys_, where="post", color="k", lw=1.8, label="net gain of the sub-sample's solid")
+        if many:
+            curves = []
+            for r in everyone:
+                q = level_flow(r["flow"])
+                if q:
+                    acc, yy = 0.0, [0.0]
+                    for p in q:
+                        acc += p["in_top_whole"] + p["in_top_fragments"] - p["out_bottom_whole"] - p["out_bottom_fragments"]
+                        yy.append(acc)
+                    curves.append(([q[0]["stress"]] + [p["stress"] for p in q], yy))
+            _band(c, curves, label="net gain: median of the seeds")
+    c.axhline(0, color="0.6", lw=0.5)
+    c.set_ylabel(f"solid area / {LENGTH}² (cumulative)")
+    c.set_title("(c) what moves e: solid area crossing the sub-sample's top (+) and bottom (-)", fontsize=9)
+    if c.get_legend_handles_labels()[0]:
+        c.legend(fontsize=6.5, loc="upper left", ncol=2)
+    c.set_xlabel(SIGMA)
+    # the three panels share x: one decision for all
+    if any(_has_x(ax) for ax in (a, b, c)):
+        c.set_xscale("log")
+        log_ticks(c)
+    else:
+        for ax in (a, b, c):
+            ax.text(0.5, 0.5, "no completed stress level: nothing to draw", ha="center", va="center",
+                    transform=ax.transAxes, fontsize=8)
+    fig.align_ylabels(axes)
+    fig.tight_layout()
+    return a
+
+
+def readings_figure(scene, opt, me, everyone, an):
+    plt = _plt()
+    fig, axes = plt.subplots(1, 2, figsize=(11.5, 4.4))
+    colors = {"fixed": "tab:blue", "moving": "tab:orange", "whole": "tab:green"}
+    labels = {"fixed": f"window fixed at initialisation, {float(scene.subsample[0]) * 100:g}-{float(scene.subsample[1]) * 100:g} % of H (R13)",
+              "moving": f"window at {float(scene.subsample[0]) * 100:g}-{float(scene.subsample[1]) * 100:g} % of the current height",
+              "whole": "whole sample below its highest point"}
+    styles = {"fixed": ("-", 2.6), "moving": ("--", 1.4), "whole": (":", 1.8)}
+    for k in ("fixed", "moving", "whole"):
+        ls, lw = styles[k]
+        xs, ys = _e_curve(me, k)
+        axes[0].step(xs, ys, where="post", color=colors[k], ls=ls, lw=lw, label=labels[k])
+        dx, dy = _e_curve(me, k, relative=True)
+        axes[1].step(dx, dy, where="post", color=colors[k], ls=ls, lw=lw, label=f"seed {me['seed']}")
+        if len(everyone) > 1:
+            _band(axes[1], [_e_curve(r, k, relative=True) for r in everyone], color=colors[k], label=f"median of {len(everyone)} seeds")
+    axes[0].set_ylabel(E_LABEL)
+    axes[0].set_ylim(0, None)
+    axes[0].legend(fontsize=7, loc="lower left")
+    axes[0].set_title(f"(a) seed {me['seed']}: three readings of 'void ratio of the sub-sample'", fontsize=9)
+    axes[1].axhline(0, color="0.6", lw=0.5)
+    axes[1].set_ylabel("e - e0 (e0: the loose sample)")
+    axes[1].set_title("(b) the change of each from the loose sample", fontsize=9)
+    handles, labs = axes[1].get_legend_handles_labels()
+    if len(everyone) > 1:
+        axes[1].legend(handles[:3], [f"{k}: seed {me['seed']}, band {len(everyone)} seeds" for k in ("fixed", "moving", "whole")],
+                       fontsize=7, loc="lower left")
+    for ax in axes:
+        ax.set_xlabel(SIGMA)
+        _log_x(ax)
+    rd = an["this"].get("readings") or {}
+    if rd.get("top_start") is not None:
+        fig.suptitle(f"the sample's highest point: {rd['top_start']:.4g} d0 before the compression, {rd['top_end']:.4g} d0 after"
+                     + (" and never lower: the moving window is the fixed one" if rd["top_min"] == rd["top_start"] == scene.H else
+                        f", {rd['top_min']:.4g} d0 at the lowest"),
+                     fontsize=8, y=0.99)
+    fig.tight_layout()
+    return axes[0]
+
+
+# ---------------------------------------------------------------- figure 10
+def grading_figure(scene, me, everyone, an):
+    import numpy as np
+
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    g = me["grading"] or []
+    if len(everyone) > 1:
+        depth = max(max((r["generation"] for r in run["grading"] or ()), default=0) for run in everyone) + 1
+        vals = np.full((len(everyone), depth), np.nan)
+        for i, run in enumerate(everyone):
+            pct = {r["generation"]: r["percent_finer"] for r in run["grading"] or ()}
+            last = 100.0
+            for j in range(depth):
+                # a size absent from a run: as many finer as at the next larger size present, or 0 below the finest
+                if j in pct:
+                    last = pct[j]
+                    vals[i, j] = last
+                else:
+                    vals[i, j] = 0.0 if j > max(pct, default=-1) else last
+        sizes = 2.0 ** (-np.arange(depth) / 2)
+        ax.fill_between(sizes, np.percentile(vals, 5, axis=0), np.percentile(vals, 95, axis=0), color=BAND_COLOR, alpha=0.22,
+                        lw=0, label=f"5-95 % of {len(everyone)} seeds")
+        ax.plot(sizes, np.median(vals, axis=0), color=BAND_COLOR, lw=2, label=f"median of {len(everyone)} seeds")
+    ax.semilogx([r["size"] for r in g], [r["percent_finer"] for r in g], marker="o", ms=4, color=SEED_COLOR,
+                label=f"seed {me['seed']}")
+    ax.set_xlabel(f"size d / {LENGTH} (leg length, log scale)")
+    ax.set_ylabel("percentage equal or smaller than, by number (%)")
+    ax.set_ylim(0, 105)
+    if _log_x(ax, "no triangle in the sub-sample"):
+        ax.legend(fontsize=7)
+    ax.set_title("Grading of the sub-sample (by number)")
+    return ax
+
+
+def fractal_figure(scene, me, everyone, an):
+    from triclast.measures import fractal_fit, grading_points
+
+    plt = _plt()
+    fig, axes = plt.subplots(1, 2, figsize=(11.5, 4.6))
+    grading = [(r["generation"], r["size"], r["count"]) for r in me["grading"] or ()]
+    igrading = [(r["generation"], r["size"], r["count"]) for r in me["implicit_grading"] or ()]
+    spr = an.get("spread", {})
+    for ax, form in zip(axes, ("number", "mass")):
+        for rows, name, col, mk in ((grading, f"explicit, sub-sample (seed {me['seed']})", SEED_COLOR, "o"),
+                                    (igrading, "implicit model, whole array", "tab:green", "s")):
+            pts = [p for p in grading_points(rows, form) if p[1] > 0]
+            if not pts:
+                continue
+            fit = fractal_fit(rows, form)
+            ax.loglog([p[0] for p in pts], [p[1] for p in pts], mk, ms=4, color=col, mfc="none", label=name)
+            if fit:
+                inside = [p for p in pts if fit.d_min <= p[0] <= fit.d_max]
+                ds = [fit.d_min, fit.d_max]
+                # the fitted line through the range's points (least squares in log-log)
+                import numpy as np
+
+                b, a0 = np.polyfit(np.log([p[0] for p in inside]), np.log([p[1] for p in inside]), 1)
+                ax.loglog(ds, np.exp(a0 + b * np.log(ds)), "-", color=col, lw=2.2, alpha=0.8,
+                          label=f"  fit over d = {fit.d_min:.3g}-{fit.d_max:.3g} d0 ({fit.sizes} sizes): D = {fit.D:.2f}, "
+                                f"R² = {fit.r2:.3f}" + ("" if fit.power_law else " (no range reaches R² 0.99)"))
+        ax.set_xlabel(f"size d / {LENGTH} (leg length)")
+        ax.legend(fontsize=6.5, loc="upper center", bbox_to_anchor=(0.5, -0.13), frameon=False)
+    d = spr.get("D_number")
+    axes[0].set_ylabel("N(size >= d): number of triangles at least as large")
+    axes[0].set_title("(a) number form: N(>= d) ~ d^-D" + (f"\nD over {d['n']} seeds: median {d['median']:.2f}, "
+                                                             f"5-95 % {d['p5']:.2f}-{d['p95']:.2f}" if d else ""), fontsize=9)
+    d = spr.get("D_mass")
+    axes[1].set_ylabel("A(< d) / A: area fraction of smaller triangles")
+    axes[1].set_title("(b) mass (area) form: A(< d)/A ~ d^(2-D)" + (f"\nD over {d['n']} seeds: median {d['median']:.2f}, "
+                                                                     f"5-95 % {d['p5']:.2f}-{d['p95']:.2f}" if d else ""), fontsize=9)
+    return axes[0]
+
+
+def fractal_vs_stress(scene, me, everyone, an):
+    from triclast.measures import fractal_fit
+
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(7, 4.4))
+    fh = [r for r in me["fractal_history"] or () if r["D_number"] is not None]
+    if fh:
+        law = [r for r in fh if r["power_law"]]
+        nolaw = [r for r in fh if not r["power_law"]]
+        ax.semilogx([r["stress"] for r in law], [r["D_number"] for r in law], "o", ms=3, color=SEED_COLOR,
+                    label=f"explicit, sub-sample (seed {me['seed']}): a range with R² >= 0.99")
+        ax.semilogx([r["stress"] for r in nolaw], [r["D_number"] for r in nolaw], "o", ms=3, mfc="none", color=SEED_COLOR,
+                    label="  no range reaches R² 0.99 (best 4 sizes)")
+    ih = me["implicit_grading_history"] or []
+    pts = []
+    for row in ih:
+        if row["stress"] is None:
+            continue
+        rows = [(int(k[3:]), 2.0 ** (-int(k[3:]) / 2), v) for k, v in row.items() if k.startswith("n_r") and v]
+        fit = fractal_fit(rows)
+        if fit:
+            pts.append((row["stress"], fit.D, fit.power_law))
+    if pts:
+        ax.semilogx([p[0] for p in pts if p[2]], [p[1] for p in pts if p[2]], "s", ms=3, color="tab:green",
+                    label="implicit model, whole array: R² >= 0.99")
+        ax.semilogx([p[0] for p in pts if not p[2]], [p[1] for p in pts if not p[2]], "s", ms=3, mfc="none", color="tab:green",
+                    label="  no range reaches R² 0.99")
+    if len(everyone) > 1:
+        curves = []
+        for run in everyone:
+            q = [r for r in run["fractal_history"] or () if r["D_number"] is not None]
+            if q:
+                curves.append(([r["stress"] for r in q], [r["D_number"] for r in q]))
+        _band(ax, curves, label=f"explicit: median of {len(curves)} seeds")
+    ax.set_xlabel(SIGMA)
+    ax.set_ylabel("fractal dimension D (number form)")
+    if _log_x(ax, "no level has 4 sizes below the largest: no fit"):
+        ax.legend(fontsize=6.5)
+    ax.set_title("Fractal dimension of the grading against stress (fit rule: docs/paper.md)", fontsize=9)
+    return ax
+
+
+# ---------------------------------------------------------------- figure 11
+def slices_figure(scene, me, everyone, an):
+    import numpy as np
+
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(7.5, 4.2))
+    n = scene.slices
+    w = scene.W / n
+    xs = np.array([(k + 0.5) * w for k in range(n)])
+    sl = [100 * r["porosity"] for r in me["slices"] or ()]
+    sf = [100 * r["porosity"] for r in me["slices_full"] or ()]
+    lo, hi = (float(v) * 100 for v in scene.subsample)
+    ax.bar(xs - w * 0.2, sl, width=w * 0.4, color=SEED_COLOR, label=f"over the sub-sample's height ({lo:g}-{hi:g} % of H)")
+    ax.bar(xs + w * 0.2, sf, width=w * 0.4, color="tab:orange", label=f"through the entire sample space (0-H, H = {scene.H} d0)")
+    if len(everyone) > 1:
+        for key, dx, col in (("slices", -0.2, "k"), ("slices_full", 0.2, "k")):
+            vals = np.array([[100 * r["porosity"] for r in run[key]] for run in everyone if run[key]])
+            if len(vals) > 1:
+                med = np.median(vals, axis=0)
+                ax.errorbar(xs + w * dx, med, yerr=[med - np.percentile(vals, 5, axis=0), np.percentile(vals, 95, axis=0) - med],
+                            fmt="_", color=col, ms=6, lw=0.8, capsize=1.5,
+                            label=f"median and 5-95 % of {len(vals)} seeds" if key == "slices" else None)
+    ax.set_xlabel(f"slice position x / {LENGTH} ({n} slices of width {w:g} d0)")
+    ax.set_ylabel("percentage void (%)")
+    ax.set_xlim(0, scene.W)
+    ax.legend(fontsize=7)
+    ax.set_title(f"Porosity within {n} vertical slices (seed {me['seed']})")
+    return ax
+
+
+def layers_figure(scene, me, everyone, an):
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(5.6, 5.6))
+    n = scene.layers
+    mids = [(k + 0.5) * scene.H / n for k in range(n)]
+    if me["layers_loose"]:
+        ax.plot(me["layers_loose"], mids, "o-", ms=3, color="0.5", label=f"loose sample (after {scene.iterations} iterations)")
+    if me["layers_final"]:
+        ax.plot([r["porosity"] for r in me["layers_final"]], mids, "o-", ms=3, color=SEED_COLOR, label="after the compression")
+    mark_subsample(ax, 1.0, scene.H, scene.subsample, text=False)
+    ax.set_xlim(0, 1)
+    ax.set_ylim(0, scene.H)
+    ax.set_xlabel("porosity (void area / layer area)")
+    ax.set_ylabel(f"height y / {LENGTH} (layer mid-height)")
+    ax.legend(fontsize=7, loc="upper right")
+    ax.set_title(f"Porosity of {n} layers by height (seed {me['seed']}); dashed: the sub-sample", fontsize=9)
+    return ax
+
+
+# ------------------------------------------------------------------- all
+def draw_all(scene, opt, fig, folder, me, everyone, an):
+    """Figures 4, 7b, 8-11 and their companions from the data (*me*: this run; *everyone*: every seed)."""
+    this = an["this"]
+    many = len(everyone) > 1
+    band = f" Shaded: 5-95 % of {len(everyone)} seeds ({_seeds_text(everyone)}), thick line: their median." if many else ""
+    if me["fig4"]:
+        fig(4, average_porosity(scene, opt, me, everyone), "fig04_average_porosity",
+            f"Average porosity of {scene.layers} layers over each {opt.fig4_period}-iteration period of a "
+            f"{opt.fig4_iterations}-iteration initialisation (seed {me['seed']}); dashed: the sub-sample." + band)
+    if me["work_equation"]:
+        w = this["work"]
+        fig("7b", work_equation_figure(scene, opt, me, an), "fig07b_work_equation",
+            "The paper's contrast of figures 7 and 9: the work equation (eq. 5) applied to this explicit run's own fractures, "
+            f"level by level, beside the area-based void ratio and the implicit model's curve. Share of each change in the first "
+            f"half of the log-stress range (early): areas {_g(w['early_area'])}, work equation {_g(w['early_work'])}.")
+    fig(8, compressed_sample(scene, folder, me, an), "fig08_compressed_sample",
+        "The compressed sample, shaded by generation; dashed: the sub-sample. The paper's 'after 1193 iterations' read as "
+        "1000 initialisation iterations + 193 passes (docs/calibration.md) and the sample at the 2083-triangle stop.", dpi=300)
+    story = this["story"]
+    fig(9, compression_curve(scene, opt, me, everyone, an), "fig09_compression_curve",
+        "Compression curve calculated from area (sub-sample void ratio against log stress), its change magnified, and the "
+        "flow of solid area across the sub-sample's bounds that alone changes it (splitting conserves area)." + band
+        + (f" Seed {me['seed']}: e0 = {story['e0']:.4f}, final {story['e_end']:.4f}." if story else ""))
+    fig("9b", readings_figure(scene, opt, me, everyone, an), "fig09b_readings",
+        "Three readings of the paper's 'void ratio of the sub-sample': the window fixed at initialisation (the contract's, R13), "
+        "a window at the same fractions of the sample's current height, and the whole sample below its highest point." + band)
+    fig(10, grading_figure(scene, me, everyone, an), "fig10_grading",
+        "Distribution of particle sizes in the sub-sample (by number; triangles counted by their centroid)." + band)
+    fig("10b", fractal_figure(scene, me, everyone, an), "fig10b_fractal",
+        "Gradings on log-log axes, number and mass (area) forms, for the explicit run's sub-sample and the implicit model's "
+        "fragments (figure 6); the fit range is the widest run of >= 4 consecutive sizes, below the largest, with R² >= 0.99.")
+    fig("10c", fractal_vs_stress(scene, me, everyone, an), "fig10c_fractal_vs_stress",
+        "The fractal dimension (number form, same fit rule) after every stress level." + band)
+    fig(11, slices_figure(scene, me, everyone, an), "fig11_vertical_slices",
+        "Porosity within vertical slices, two readings of the paper's 'through the entire sample space': over the "
+        "sub-sample's height (R13) and over the whole sample space [0, H]." + (" Bars: seed A; ticks: median and 5-95 % of the seeds." if many else ""))
+    fig("11b", layers_figure(scene, me, everyone, an), "fig11b_porosity_by_height",
+        "Porosity of the horizontal layers by height before and after the compression (layers.csv, layers_final.csv).")
+
+
+def _g(v):
+    return "-" if v is None else f"{v:.2f}"
