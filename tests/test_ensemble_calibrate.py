@@ -60,3 +60,53 @@ def test_cli_calibrate_writes_tables_and_plots(tmp_path):
     assert len(ens.read_table(out / "calibration_runs.csv")) == 4
     assert (out / "plots" / "calibration.png").stat().st_size > 0
     assert (out / "plots" / "calibration_curves.png").stat().st_size > 0
+
+
+def test_shape_study_readings_verdicts_and_plots_R13(tmp_path):
+    scene = tmp_path / "s.toml"
+    scene.write_text("[sample]\nnx = 4\nny = 4\n[run]\niterations = 30\n")
+    out = tmp_path / "shape"
+    rc = main(["calibrate", str(scene), "--study", "shape", "--seeds", "0:2", "--m", "2", "--a", "0,3",
+               "--target-triangles", "150", "--jobs", "1", "--out", str(out), "--quiet"])
+    assert rc == 0
+    table = ens.read_table(out / "shape.csv")
+    assert len(table) == 2 * len(cal.SHAPE_READINGS)
+    assert {r["verdict"] for r in table} <= {"steep, then level", "no compression", "dilates", "steepening", "about straight"}
+    runs = ens.read_table(out / "shape_runs.csv")
+    assert len(runs) == 4 * len(cal.SHAPE_READINGS)
+    for name in ("shape_map", "shape_curves_fixed", "shape_curves_moving", "shape_curves_whole", "shape_flow"):
+        assert (out / "plots" / f"{name}.png").exists()
+    # the fixed reading's fall is the plain run's change of the sub-sample's void ratio (R13)
+    sc = Scene.from_toml(scene).replace(seed=1, m=2.0, a=3.0, fracture=True, max_triangles=150, passes=5000)
+    sim = sc.build_simulation()
+    sim.initialise(30)
+    from triclast import measures
+
+    e0 = measures.subsample_void_ratio(sim.state)
+    sim.compress()
+    curve = sim.effect("fracture").curve
+    (row,) = [r for r in runs if r["task"] == "m2_a3_seed0001" and r["reading"] == "fixed"]
+    assert float(row["fall"]) == float(e0 - curve[-1]["void_ratio"])
+    # the flow totals explain the fall: in - out is the solid the window gained
+    flow = ens.read_task_csv(out, "m2_a3_seed0001", "flow")
+    assert float(row["in_top"]) - float(row["out_bottom"]) == pytest.approx(flow[-1]["solid"] - flow[0]["solid"]
+                                                                            + flow[0]["in_top_whole"] + flow[0]["in_top_fragments"]
+                                                                            - flow[0]["out_bottom_whole"] - flow[0]["out_bottom_fragments"])
+
+
+def test_task_key_covers_extras_and_options():
+    base = Scene(nx=3, ny=3, iterations=5, fracture=False)
+    plain, = ens.make_tasks(base, [0])
+    flow, = ens.make_tasks(base, [0], extras=("flow",))
+    opt, = ens.make_tasks(base, [0], options={"paper": {"fig4": False}})
+    assert len({plain.key, flow.key, opt.key}) == 3
+    assert plain.key == ens.make_tasks(base, [0])[0].key  # a plain task's key is what it always was
+    with pytest.raises(Exception, match="unknown extra measure"):
+        ens.make_tasks(base, [0], extras=("volume",))
+
+
+def test_shape_verdict_thresholds():
+    assert cal.shape_verdict(0.7, 0.03, 0.8) == "steep, then level"
+    assert cal.shape_verdict(0.7, 0.03, 0.5) == "about straight"  # too few seeds agree
+    assert cal.shape_verdict(0.9, 0.015, 1.0) == "about straight"  # a fall too small to call a shape
+    assert cal.shape_verdict(None, -0.05, 0.0) == "dilates"

@@ -159,8 +159,9 @@ def plot_calibration(root, tasks, rows, study, target_iterations=cal.TARGET_ITER
         by_stress, by_count = relative_curves(root, grouped.get(params, []))
         draw_band(by_stress, axes[0], color=colors[i % len(colors)], label=lab)
         draw_band(by_count, axes[1], log_x=True, color=colors[i % len(colors)], label=lab)
-    axes[0].set_xlabel("stress / stress of the first pass")
-    axes[1].set_xlabel("triangles")
+    axes[0].set_xlabel("σ / σ of the first pass (log scale)")
+    axes[1].set_xlabel("triangles (log scale)")
+    plot.log_ticks(axes[0])
     for ax in axes:
         ax.set_ylabel("e - e0 (sub-sample void ratio minus the loose sample's)")
         ax.legend(fontsize=7)

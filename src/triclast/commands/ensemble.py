@@ -141,8 +141,8 @@ def draw_compression_bands(root, grouped, ax, key="void_ratio"):
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for i, (params, members) in enumerate(grouped.items()):
         draw_band(_curves(root, members, key), ax, color=colors[i % len(colors)], label=label(params))
-    ax.set_xlabel("stress s / s0")
-    ax.set_ylabel("sub-sample void ratio e" if key == "void_ratio" else "triangles")
+    ax.set_xlabel("macroscopic stress σ/σ0 (log scale)")
+    ax.set_ylabel("sub-sample void ratio e (void area / solid area)" if key == "void_ratio" else "triangles")
     ax.legend(fontsize=7)
     return ax
 
@@ -167,7 +167,7 @@ def draw_grading_bands(root, grouped, ax):
         ax.plot(sizes, np.median(vals, axis=0), color=c, marker=".", label=f"{label(params)} (n={len(rows)})")
         ax.fill_between(sizes, np.percentile(vals, 5, axis=0), np.percentile(vals, 95, axis=0), color=c, alpha=0.2, lw=0)
     ax.set_xscale("log")
-    ax.set_xlabel("leg d / d0")
+    ax.set_xlabel("size d / d0 (leg length, log scale)")
     ax.set_ylabel("% of sub-sample triangles with size <= d (by number)")
     ax.legend(fontsize=7)
     return ax

@@ -517,7 +517,7 @@ def layers_figure(scene, me, everyone, an):
     ax.set_ylim(0, scene.H)
     ax.set_xlabel("porosity (void area / layer area)")
     ax.set_ylabel(f"height y / {LENGTH} (layer mid-height)")
-    ax.legend(fontsize=7, loc="upper right")
+    ax.legend(fontsize=7, loc="center right")
     ax.set_title(f"Porosity of {n} layers by height (seed {me['seed']}); dashed: the sub-sample", fontsize=9)
     return ax
 
