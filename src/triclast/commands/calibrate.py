@@ -208,6 +208,17 @@ def reading_curves(root, members, reading):
     return out
 
 
+def normalised(curves):
+    """The curves with x rescaled to the position in each run's own log-stress range (0 at its first pass, 1 at its end)."""
+    out = []
+    for xs, ys in curves:
+        if len(xs) < 2 or xs[-1] <= xs[0]:
+            continue
+        lo, hi = math.log(xs[0]), math.log(xs[-1])
+        out.append(([(math.log(x) - lo) / (hi - lo) for x in xs], ys))
+    return out
+
+
 def flow_curves(root, members):
     """Per run, cumulative solid area in at the top and out at the bottom (d0^2) against stress / first stress."""
     ins, outs = [], []
@@ -281,6 +292,38 @@ def plot_shape(root, tasks, rows, table):
         plot.save(fig, p, dpi=150, caption=f"Rows: m; columns: a. {len(next(iter(grouped.values()), []))} seeds a cell, each run "
                                            "compressed to 2083 triangles; x is the stress relative to each run's first pass.")
         paths.append(p)
+    # the same, each run's log-stress range rescaled to [0, 1]: every run is defined over the whole axis,
+    # and the value at 1/2 is the fall of its first half (the 'early' share's numerator)
+    fig, axes = _grid_axes(ms, as_, "Change of the void ratio against the position in each run's log-stress range: "
+                                    "median of the seeds, band 5-95 % (fixed window)")
+    for i, m in enumerate(ms):
+        for j, a in enumerate(as_):
+            ax = axes[i][j]
+            members = grouped.get((("m", m), ("a", a)), [])
+            for reading in cal.SHAPE_READINGS:
+                curves = normalised(reading_curves(root, members, reading))
+                if reading == "fixed":
+                    draw_band(curves, ax, log_x=False, color=colors[reading], label=reading if (i, j) == (0, 0) else None)
+                elif curves:
+                    med, _, _ = ens.band(curves, np.linspace(0, 1, 200))
+                    ax.plot(np.linspace(0, 1, 200), med, color=colors[reading], lw=1, ls="--" if reading == "moving" else ":",
+                            label=f"{reading} (median)" if (i, j) == (0, 0) else None)
+            ax.axhline(0, color="0.6", lw=0.5)
+            ax.axvline(0.5, color="0.8", lw=0.5)
+            r = cell.get((m, a, "fixed"))
+            if r:
+                ax.set_title(f"m={m:g}, a={a:g}: {r['verdict']}", fontsize=7)
+            if i == len(ms) - 1:
+                ax.set_xlabel("position in the run's log σ range", fontsize=7)
+            if j == 0:
+                ax.set_ylabel("e - e0", fontsize=7)
+            ax.tick_params(labelsize=6)
+    axes[0][0].legend(fontsize=5.5, loc="lower left")
+    fig.tight_layout(rect=(0, 0.03, 1, 0.96))
+    p = root / "plots" / "shape_normalised.png"
+    plot.save(fig, p, dpi=150, caption="x = log(σ/σ1) / log(σ_end/σ1) for each run (σ1: its first pass; σ_end: its last level). "
+                                       "A 'steep, then level' curve falls left of the grey line at 1/2 and is flat right of it.")
+    paths.append(p)
     # maps of early and fall for each reading
     fig, axes = plt.subplots(2, len(cal.SHAPE_READINGS), figsize=(4.2 * len(cal.SHAPE_READINGS), 6.6), squeeze=False)
     for j, reading in enumerate(cal.SHAPE_READINGS):
@@ -305,7 +348,7 @@ def plot_shape(root, tasks, rows, table):
             ax.set_xlabel("Weibull modulus m")
             ax.set_ylabel("coordination exponent a")
             ax.set_title(f"{lab}\n{reading}: {READING_LABELS[reading]}", fontsize=7.5)
-            fig.colorbar(im, ax=ax, shrink=0.8)
+            fig.colorbar(im, ax=ax, shrink=0.8, label=lab.replace(" (median)", ""))
     fig.tight_layout()
     p = root / "plots" / "shape_map.png"
     plot.save(fig, p, dpi=150, caption="Top: early = fall1 / (|fall1| + |fall2|), the share of the fall of e in the first half of "
