@@ -109,7 +109,7 @@ def test_report_explains_figure_9_by_the_flow_and_names_no_unset_stop_rule(tmp_p
         assert w["delta_e_area"] == pytest.approx(p["void_ratio"] - run["readings"][0]["fixed"], abs=1e-15)
 
 
-def test_paper_seeds_bands_spread_and_a_resume_of_the_seeds(tmp_path, capsys):
+def test_paper_seeds_bands_spread_and_a_resume_of_the_seeds(tmp_path, capsys, monkeypatch):
     out = tmp_path / "s"
     args = ["paper", *SMALL, "--no-fig4", "--seeds", "3:6", "--out", str(out)]
     assert main(args) == 0
@@ -130,6 +130,27 @@ def test_paper_seeds_bands_spread_and_a_resume_of_the_seeds(tmp_path, capsys):
     assert main(["paper", *SMALL, "--no-fig4", "--seed", "4", "--out", str(one)]) == 0
     for f in ("compression.csv", "flow.csv", "state_final.json", "grading.csv"):
         assert (out / "seeds" / "tasks" / "seed0004" / f).read_bytes() == (one / f).read_bytes(), f
+    # Ctrl-C in the seeds' stage: resumed from the checkpoint written when seed 3's compression ended,
+    # the complete seed is not run again and the files are those of the uninterrupted run
+    import triclast.paper.seeds as seeds_stage
+
+    real, calls = seeds_stage.seed_task, []
+
+    def stop_at_the_second(task, root):
+        calls.append(task.name)
+        if len(calls) == 2:
+            raise KeyboardInterrupt
+        return real(task, root)
+
+    monkeypatch.setattr(seeds_stage, "seed_task", stop_at_the_second)
+    cut = tmp_path / "cut"
+    assert main(["paper", *SMALL, "--no-fig4", "--seeds", "3:6", "--out", str(cut)]) == 130
+    assert (cut / "checkpoint.json").exists() and json.loads((cut / "run.json").read_text())["status"] == "interrupted"
+    monkeypatch.setattr(seeds_stage, "seed_task", lambda task, root: calls.append(task.name) or real(task, root))
+    assert main(["paper", "--out", str(cut), "--resume", "--quiet"]) == 0
+    assert calls == ["seed0004", "seed0005", "seed0005"]
+    for f in ("compression.csv", "flow.csv", "seeds/tasks/seed0004/flow.csv", "seeds/tasks/seed0005/state_final.json"):
+        assert (cut / f).read_bytes() == (out / f).read_bytes(), f
     assert main(["paper", *SMALL, "--seed", "1", "--seeds", "3:6", "--out", str(tmp_path / "x")]) == 2
     assert "disagree" in capsys.readouterr().err
     assert main(["paper", *SMALL, "--jobs", "2", "--out", str(tmp_path / "y")]) == 2

@@ -172,9 +172,11 @@ class StopRuleBar:
             self.current = name
             unit = {"passes": "pass", "triangles": "tri", "stress": "%"}[name]
             self.bar.unit = unit
-            self.bar.set_description_str({"passes": f"{self.stage} (to {total} passes)",
-                                          "triangles": f"{self.stage} (to {total} triangles)",
-                                          "stress": f"{self.stage} (to σ/σ0 {self.limits['stress']:g})"}[name])
+            if name == "stress":
+                desc = f"{self.stage} (to σ/σ0 {self.limits['stress']:g})"
+            else:
+                desc = f"{self.stage} (to {total} {name})"
+            self.bar.set_description_str(desc)
         self.bar.total = total
         self.bar.n = min(n, total) if total else n
         self.bar.set_postfix(passes=passes, triangles=triangles, stress=f"{stress:.4g}" if stress else "-", refresh=False, **postfix)

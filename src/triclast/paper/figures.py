@@ -83,13 +83,23 @@ def _log_x(ax, empty="no completed stress level: nothing to draw"):
     return False
 
 
-def _band(ax, curves, color=BAND_COLOR, label=None, log_x=True, npts=300):
-    """Median and 5-95 % band of step curves (x ascending) over seeds; nothing for fewer than two curves."""
+def _band(ax, curves, color=BAND_COLOR, label=None, log_x=True, npts=300, hold_from=True):
+    """Median and 5-95 % band of step curves (x ascending) over seeds; nothing for fewer than two curves.
+
+    With *hold_from*, every curve starts at the smallest first x of them all
+    with its own first value: below the stress of its first fracture a run
+    is still its loose sample.  After its last point a curve is undefined,
+    and the band is drawn only where at least half of the curves are
+    (:func:`triclast.ensemble.band`).
+    """
     import numpy as np
 
     from triclast.ensemble import band
 
     curves = [c for c in curves if len(c[0])]
+    if hold_from and curves:
+        x0 = min(c[0][0] for c in curves)
+        curves = [([x0] + list(xs), [ys[0]] + list(ys)) if xs[0] > x0 else (xs, ys) for xs, ys in curves]
     if len(curves) < 2:
         return
     xs = [x for c in curves for x in c[0]]
@@ -138,8 +148,8 @@ def average_porosity(scene, opt, me, everyone):
                          alpha=0.25, lw=0, label=f"5-95 % of {len(others)} seeds\n(mean of all periods)")
         ax.plot(np.median(means, axis=0), mids, color="k", lw=2, label="median of the seeds")
     mark_subsample(ax, 1.0, scene.H, scene.subsample, text=False)
-    ax.text(0.99, float(scene.subsample[1]) * scene.H, "sub-sample ", color="tab:red", ha="right", va="bottom", fontsize=7,
-            transform=ax.get_yaxis_transform())
+    ax.text(0.01, float(scene.subsample[1]) * scene.H, " sub-sample (below)", color="tab:red", ha="left", va="bottom",
+            fontsize=7, transform=ax.get_yaxis_transform())
     ax.set_xlim(0, 1)
     ax.set_ylim(0, scene.H)
     ax.set_xlabel("porosity (void area / layer area)")
@@ -330,7 +340,7 @@ def readings_figure(scene, opt, me, everyone, an):
         xs, ys = _e_curve(me, k)
         axes[0].step(xs, ys, where="post", color=colors[k], ls=ls, lw=lw, label=labels[k])
         dx, dy = _e_curve(me, k, relative=True)
-        axes[1].step(dx, dy, where="post", color=colors[k], ls=ls, lw=lw, label=f"seed {me['seed']}")
+        axes[1].step(dx, dy, where="post", color=colors[k], ls=ls, lw=1.0 if len(everyone) > 1 else lw, label=f"seed {me['seed']}")
         if len(everyone) > 1:
             _band(axes[1], [_e_curve(r, k, relative=True) for r in everyone], color=colors[k], label=f"median of {len(everyone)} seeds")
     axes[0].set_ylabel(E_LABEL)
@@ -340,16 +350,21 @@ def readings_figure(scene, opt, me, everyone, an):
     axes[1].axhline(0, color="0.6", lw=0.5)
     axes[1].set_ylabel("e - e0 (e0: the loose sample)")
     axes[1].set_title("(b) the change of each from the loose sample", fontsize=9)
-    handles, labs = axes[1].get_legend_handles_labels()
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    handles = [Line2D([], [], color=colors[k], ls=styles[k][0], lw=1.5, label=k) for k in ("fixed", "moving", "whole")]
     if len(everyone) > 1:
-        axes[1].legend(handles[:3], [f"{k}: seed {me['seed']}, band {len(everyone)} seeds" for k in ("fixed", "moving", "whole")],
-                       fontsize=7, loc="lower left")
+        handles += [Line2D([], [], color="0.3", lw=1.0, label=f"thin: seed {me['seed']}"),
+                    Line2D([], [], color="0.3", lw=2.0, label=f"thick: median of {len(everyone)} seeds"),
+                    Patch(color="0.3", alpha=0.22, label="shaded: 5-95 %")]
+    axes[1].legend(handles=handles, fontsize=7, loc="lower left")
     for ax in axes:
         ax.set_xlabel(SIGMA)
         _log_x(ax)
     rd = an["this"].get("readings") or {}
     if rd.get("top_start") is not None:
-        fig.suptitle(f"the sample's highest point: {rd['top_start']:.4g} d0 before the compression, {rd['top_end']:.4g} d0 after"
+        fig.suptitle(f"seed {me['seed']}: the sample's highest point {rd['top_start']:.4g} d0 before the compression, {rd['top_end']:.4g} d0 after"
                      + (" and never lower: the moving window is the fixed one" if rd["top_min"] == rd["top_start"] == scene.H else
                         f", {rd['top_min']:.4g} d0 at the lowest"),
                      fontsize=8, y=0.99)
@@ -464,7 +479,7 @@ def fractal_vs_stress(scene, me, everyone, an):
             q = [r for r in run["fractal_history"] or () if r["D_number"] is not None]
             if q:
                 curves.append(([r["stress"] for r in q], [r["D_number"] for r in q]))
-        _band(ax, curves, label=f"explicit: median of {len(curves)} seeds")
+        _band(ax, curves, label=f"explicit: median of {len(curves)} seeds", hold_from=False)
     ax.set_xlabel(SIGMA)
     ax.set_ylabel("fractal dimension D (number form)")
     if _log_x(ax, "no level has 4 sizes below the largest: no fit"):
