@@ -11,9 +11,15 @@ SMALL = ["--nx", "4", "--ny", "4", "--iterations", "20", "--passes", "12", "--m"
          "--fig4-iterations", "200", "--fig4-period", "100", "--quiet"]
 
 
-def test_paper_writes_eleven_figures_and_report(tmp_path):
-    out = tmp_path / "paper"
+@pytest.fixture(scope="module")
+def small_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("paper") / "paper"
     assert main(["paper", *SMALL, "--out", str(out), "--snapshots", "5"]) == 0
+    return out
+
+
+def test_paper_writes_eleven_figures_and_report(small_run):
+    out = small_run
     names = {p.name for p in out.iterdir()}
     figs = sorted(n for n in names if n.startswith("fig") and n.endswith(".png"))
     assert sorted({f[:5] for f in figs}) == [f"fig{k:02d}" for k in range(1, 12)]
@@ -85,9 +91,8 @@ def test_paper_svg_on_request(tmp_path):
     assert "### Figure 4:" in (out / "report.md").read_text()
 
 
-def test_report_explains_figure_9_by_the_flow_and_names_no_unset_stop_rule(tmp_path):
-    out = tmp_path / "p"
-    assert main(["paper", *SMALL, "--no-fig4", "--out", str(out)]) == 0
+def test_report_explains_figure_9_by_the_flow_and_names_no_unset_stop_rule(small_run):
+    out = small_run
     report = (out / "report.md").read_text()
     summary = json.loads((out / "summary.json").read_text())
     assert "stress None" not in report and "stop after 12 passes" in report
@@ -125,9 +130,15 @@ def test_paper_seeds_bands_spread_and_a_resume_of_the_seeds(tmp_path, capsys, mo
     assert summary["analysis"]["spread"]["triangles"]["n"] == 3
     report = (out / "report.md").read_text()
     assert "## Spread over the seeds" in report and "| triangles at the stop |" in report
-    # the seeds' data are those of plain single-seed runs
+    # the seeds' data are those of plain single-seed runs (data only: no pictures needed to compare)
+    from triclast.paper import PaperOptions, reproduce
+    from triclast.runfolder import RunFolder
+    from triclast.scene import Scene
+
     one = tmp_path / "one"
-    assert main(["paper", *SMALL, "--no-fig4", "--seed", "4", "--out", str(one)]) == 0
+    scene = Scene.from_dict(json.loads((out / "scene.json").read_text())).replace(seed=4)
+    with RunFolder(one, command="paper") as rf:
+        reproduce(scene, rf, PaperOptions(fig4=False, figures=False), log=None)
     for f in ("compression.csv", "flow.csv", "state_final.json", "grading.csv"):
         assert (out / "seeds" / "tasks" / "seed0004" / f).read_bytes() == (one / f).read_bytes(), f
     # Ctrl-C in the seeds' stage: resumed from the checkpoint written when seed 3's compression ended,
