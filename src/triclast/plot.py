@@ -258,7 +258,7 @@ def draw_weibull(ms=(1, 3, 5, 10), ax=None):
         ax.plot(s, np.exp(-(s**m)), label=f"m = {m:g}")
     ax.axhline(math.exp(-1), color="0.5", lw=0.7, ls=":")
     ax.text(2.45, math.exp(-1) + 0.02, "37 %", ha="right", fontsize=8, color="0.3")
-    ax.set_xlabel("σ / σ0")
+    ax.set_xlabel("stress σ/σ0")
     ax.set_ylabel("survival probability Ps")
     ax.legend(fontsize=8)
     return ax
