@@ -109,7 +109,7 @@ SITE_TOC = {
     "The model": ["Model <model>", "Fracture <fracture>"],
     "Engine authors": ["Checking an engine <checking-an-engine>", "File formats <formats>",
                        "Event viewer <debugging>"],
-    "Studies": ["Ensembles <ensembles>", "Calibration <calibration>", "Robustness <robustness>",
+    "Studies": ["The paper reproduced <paper>", "Ensembles <ensembles>", "Calibration <calibration>", "Robustness <robustness>",
                 "Accuracy <accuracy>", "Performance <performance>"],
     "Reference": ["API reference <reference/index>"],
 }

@@ -1,8 +1,8 @@
-"""Pictures of ensembles: median and 5-95 % bands over seeds, spreads, the calibration maps.
+"""Pictures of ensembles: median and 5-95 % bands over seeds, spreads, the calibration maps, the curve-shape study.
 
-Every drawing function takes the axes to draw on; :func:`plot_ensemble`
-and :func:`plot_calibration` write the PNGs of ``triclast ensemble`` and
-``triclast calibrate`` into ``DIR/plots``.
+Every drawing function takes the axes to draw on; :func:`plot_ensemble`,
+:func:`plot_calibration` and :func:`plot_shape` write the PNGs of
+``triclast ensemble`` and ``triclast calibrate`` into ``DIR/plots``.
 """
 
 from __future__ import annotations
@@ -26,7 +26,15 @@ __all__ = [
     "draw_reading_map",
     "relative_curves",
     "plot_calibration",
+    "reading_curves",
+    "normalised",
+    "flow_curves",
+    "plot_shape",
 ]
+
+
+def _fmt(v):
+    return "-" if v is None else f"{v:.2f}"
 
 
 def groups(tasks, rows):
@@ -86,8 +94,8 @@ def draw_compression_bands(root, grouped, ax, key="void_ratio"):
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for i, (params, members) in enumerate(grouped.items()):
         draw_band(step_curves(root, members, key), ax, color=colors[i % len(colors)], label=label(params))
-    ax.set_xlabel("stress s / s0")
-    ax.set_ylabel("sub-sample void ratio e" if key == "void_ratio" else "triangles")
+    ax.set_xlabel("macroscopic stress σ/σ0 (log scale)")
+    ax.set_ylabel("sub-sample void ratio e (void area / solid area)" if key == "void_ratio" else "triangles")
     ax.legend(fontsize=7)
     return ax
 
@@ -112,7 +120,7 @@ def draw_grading_bands(root, grouped, ax):
         ax.plot(sizes, np.median(vals, axis=0), color=c, marker=".", label=f"{label(params)} (n={len(rows)})")
         ax.fill_between(sizes, np.percentile(vals, 5, axis=0), np.percentile(vals, 95, axis=0), color=c, alpha=0.2, lw=0)
     ax.set_xscale("log")
-    ax.set_xlabel("leg d / d0")
+    ax.set_xlabel("size d / d0 (leg length, log scale)")
     ax.set_ylabel("% of sub-sample triangles with size <= d (by number)")
     ax.legend(fontsize=7)
     return ax
@@ -253,8 +261,9 @@ def plot_calibration(root, tasks, rows, study, target_iterations=cal.TARGET_ITER
         by_stress, by_count = relative_curves(root, grouped.get(params, []))
         draw_band(by_stress, axes[0], color=colors[i % len(colors)], label=lab)
         draw_band(by_count, axes[1], log_x=True, color=colors[i % len(colors)], label=lab)
-    axes[0].set_xlabel("stress / stress of the first pass")
-    axes[1].set_xlabel("triangles")
+    axes[0].set_xlabel("σ / σ of the first pass (log scale)")
+    axes[1].set_xlabel("triangles (log scale)")
+    plot.log_ticks(axes[0])
     for ax in axes:
         ax.set_ylabel("e - e0 (sub-sample void ratio minus the loose sample's)")
         ax.legend(fontsize=7)
@@ -263,3 +272,186 @@ def plot_calibration(root, tasks, rows, study, target_iterations=cal.TARGET_ITER
     plot.save(fig, p2, caption="Change of the sub-sample void ratio from the loose sample (median, 5-95 % band over seeds) "
                                "for the closest (m, a) of three readings, m = a = 3 and m = 2, a = 0.")
     return [p1, p2]
+
+
+def reading_curves(root, members, reading):
+    """Per run, the step curve (stress / stress of the first pass, e - e0) of one reading of the void ratio."""
+    out = []
+    for t, _ in members:
+        rows = read_task_csv(root, t.name, "readings")
+        hist = read_task_csv(root, t.name, "history")
+        if not rows or not hist:
+            continue
+        s1, e0 = hist[0]["stress"], rows[0][reading]
+        pts = [r for r in rows[1:] if r[reading] is not None]
+        out.append(([1.0] + [r["stress"] / s1 for r in pts], [0.0] + [r[reading] - e0 for r in pts]))
+    return out
+
+
+def normalised(curves):
+    """The curves with x rescaled to the position in each run's own log-stress range (0 at its first pass, 1 at its end)."""
+    out = []
+    for xs, ys in curves:
+        if len(xs) < 2 or xs[-1] <= xs[0]:
+            continue
+        lo, hi = math.log(xs[0]), math.log(xs[-1])
+        out.append(([(math.log(x) - lo) / (hi - lo) for x in xs], ys))
+    return out
+
+
+def flow_curves(root, members):
+    """Per run, cumulative solid area in at the top and out at the bottom (d0^2) against stress / first stress."""
+    ins, outs = [], []
+    for t, _ in members:
+        rows = read_task_csv(root, t.name, "flow")
+        if not rows:
+            continue
+        s1 = rows[0]["stress"]
+        xs, a, b = [1.0], [0.0], [0.0]
+        for r in rows:
+            xs.append(r["stress"] / s1)
+            a.append(a[-1] + r["in_top_whole"] + r["in_top_fragments"])
+            b.append(b[-1] + r["out_bottom_whole"] + r["out_bottom_fragments"])
+        ins.append((xs, a))
+        outs.append((xs, b))
+    return ins, outs
+
+
+READING_LABELS = {"fixed": "window fixed at initialisation (R13: 10-60 % of H)",
+                  "moving": "window at 10-60 % of the current height",
+                  "whole": "whole sample below its highest point"}
+
+
+def _grid_axes(ms, as_, title):
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(len(ms), len(as_), figsize=(2.3 * len(as_) + 0.8, 1.9 * len(ms) + 0.9),
+                             sharex=True, sharey=True, squeeze=False)
+    fig.suptitle(title, fontsize=10)
+    return fig, axes
+
+
+def plot_shape(root, tasks, rows, table):
+    """plots/shape_map.png, plots/shape_curves_<reading>.png (one per reading) and plots/shape_flow.png."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    from triclast import plot
+
+    root = Path(root)
+    grouped = groups(tasks, rows)
+    ms = sorted({r["m"] for r in table})
+    as_ = sorted({r["a"] for r in table})
+    cell = {(r["m"], r["a"], r["reading"]): r for r in table}
+    paths = []
+    colors = {"fixed": "tab:blue", "moving": "tab:orange", "whole": "tab:green"}
+    for reading in cal.SHAPE_READINGS:
+        fig, axes = _grid_axes(ms, as_, f"Change of the void ratio, {READING_LABELS[reading]}: median and 5-95 % band over seeds")
+        for i, m in enumerate(ms):
+            for j, a in enumerate(as_):
+                ax = axes[i][j]
+                members = grouped.get((("m", m), ("a", a)), [])
+                draw_band(reading_curves(root, members, reading), ax, color=colors[reading])
+                ax.axhline(0, color="0.6", lw=0.5)
+                plot.log_ticks(ax)
+                r = cell.get((m, a, reading))
+                if r:
+                    ax.set_title(f"m={m:g}, a={a:g}: fall {_fmt(r['fall_median'])}, early {_fmt(r['early_median'])}\n{r['verdict']}",
+                                 fontsize=6.5)
+                if i == len(ms) - 1:
+                    ax.set_xlabel("σ / σ of the first pass", fontsize=7)
+                if j == 0:
+                    ax.set_ylabel("e - e0", fontsize=7)
+                ax.tick_params(labelsize=6)
+        fig.tight_layout(rect=(0, 0.03, 1, 0.96))
+        p = root / "plots" / f"shape_curves_{reading}.png"
+        plot.save(fig, p, dpi=150, caption=f"Rows: m; columns: a. {len(next(iter(grouped.values()), []))} seeds a cell, each run "
+                                           "compressed to 2083 triangles; x is the stress relative to each run's first pass.")
+        paths.append(p)
+    # the same, each run's log-stress range rescaled to [0, 1]: every run is defined over the whole axis,
+    # and the value at 1/2 is the fall of its first half (the 'early' share's numerator)
+    fig, axes = _grid_axes(ms, as_, "Change of the void ratio against the position in each run's log-stress range: "
+                                    "median of the seeds, band 5-95 % (fixed window)")
+    for i, m in enumerate(ms):
+        for j, a in enumerate(as_):
+            ax = axes[i][j]
+            members = grouped.get((("m", m), ("a", a)), [])
+            for reading in cal.SHAPE_READINGS:
+                curves = normalised(reading_curves(root, members, reading))
+                if reading == "fixed":
+                    draw_band(curves, ax, log_x=False, color=colors[reading], label=reading if (i, j) == (0, 0) else None)
+                elif curves:
+                    med, _, _ = band(curves, np.linspace(0, 1, 200))
+                    ax.plot(np.linspace(0, 1, 200), med, color=colors[reading], lw=1, ls="--" if reading == "moving" else ":",
+                            label=f"{reading} (median)" if (i, j) == (0, 0) else None)
+            ax.axhline(0, color="0.6", lw=0.5)
+            ax.axvline(0.5, color="0.8", lw=0.5)
+            r = cell.get((m, a, "fixed"))
+            if r:
+                ax.set_title(f"m={m:g}, a={a:g}: {r['verdict']}", fontsize=7)
+            if i == len(ms) - 1:
+                ax.set_xlabel("position in the run's log σ range", fontsize=7)
+            if j == 0:
+                ax.set_ylabel("e - e0", fontsize=7)
+            ax.tick_params(labelsize=6)
+    axes[0][0].legend(fontsize=5.5, loc="lower left")
+    fig.tight_layout(rect=(0, 0.03, 1, 0.96))
+    p = root / "plots" / "shape_normalised.png"
+    plot.save(fig, p, dpi=150, caption="x = log(σ/σ1) / log(σ_end/σ1) for each run (σ1: its first pass; σ_end: its last level). "
+                                       "A 'steep, then level' curve falls left of the grey line at 1/2 and is flat right of it.")
+    paths.append(p)
+    # maps of early and fall for each reading
+    fig, axes = plt.subplots(2, len(cal.SHAPE_READINGS), figsize=(4.2 * len(cal.SHAPE_READINGS), 6.6), squeeze=False)
+    for j, reading in enumerate(cal.SHAPE_READINGS):
+        for i, (key, lab, cmap, lim) in enumerate((("early_median", "early share (median)", "RdBu_r", (0, 1)),
+                                                   ("fall_median", "fall of e (median)", "viridis", None))):
+            z = np.full((len(as_), len(ms)), np.nan)
+            for r in table:
+                if r["reading"] == reading and r[key] is not None:
+                    z[as_.index(r["a"]), ms.index(r["m"])] = r[key]
+            ax = axes[i][j]
+            im = ax.imshow(z, origin="lower", aspect="auto", cmap=cmap,
+                           vmin=lim[0] if lim else None, vmax=lim[1] if lim else None)
+            for r in table:
+                if r["reading"] == reading and r[key] is not None:
+                    ax.text(ms.index(r["m"]), as_.index(r["a"]), f"{r[key]:.2f}" if key == "early_median" else f"{r[key]:.3f}",
+                            ha="center", va="center", fontsize=6.5,
+                            bbox=dict(boxstyle="round,pad=0.15", fc="w", ec="none", alpha=0.7))
+            ax.set_xticks(range(len(ms)))
+            ax.set_xticklabels([f"{v:g}" for v in ms])
+            ax.set_yticks(range(len(as_)))
+            ax.set_yticklabels([f"{v:g}" for v in as_])
+            ax.set_xlabel("Weibull modulus m")
+            ax.set_ylabel("coordination exponent a")
+            ax.set_title(f"{lab}\n{reading}: {READING_LABELS[reading]}", fontsize=7.5)
+            fig.colorbar(im, ax=ax, shrink=0.8, label=lab.replace(" (median)", ""))
+    fig.tight_layout()
+    p = root / "plots" / "shape_map.png"
+    plot.save(fig, p, dpi=150, caption="Top: early = fall1 / (|fall1| + |fall2|), the share of the fall of e in the first half of "
+                                       "the log-stress range (1 = all early, 0.5 = straight, 0 = all late). Bottom: e0 - e at 2083 triangles.")
+    paths.append(p)
+    # the flow across the fixed window's bounds
+    fig, axes = _grid_axes(ms, as_, "Solid area across the sub-sample's bounds (cumulative, d0²): in at the top, out at the bottom")
+    for i, m in enumerate(ms):
+        for j, a in enumerate(as_):
+            ax = axes[i][j]
+            ins, outs = flow_curves(root, grouped.get((("m", m), ("a", a)), []))
+            draw_band(ins, ax, color="tab:red", label="in at the top" if (i, j) == (0, 0) else None)
+            draw_band(outs, ax, color="tab:purple", label="out at the bottom" if (i, j) == (0, 0) else None)
+            plot.log_ticks(ax)
+            ax.set_title(f"m={m:g}, a={a:g}", fontsize=7)
+            if i == len(ms) - 1:
+                ax.set_xlabel("σ / σ of the first pass", fontsize=7)
+            if j == 0:
+                ax.set_ylabel("area (d0²)", fontsize=7)
+            ax.tick_params(labelsize=6)
+    axes[0][0].legend(fontsize=6)
+    fig.tight_layout(rect=(0, 0.03, 1, 0.96))
+    p = root / "plots" / "shape_flow.png"
+    plot.save(fig, p, dpi=150, caption="The sub-sample window (R13) changes its void ratio only by "
+                                       "this flow (splitting conserves area). Median and 5-95 % band over seeds.")
+    paths.append(p)
+    return paths
