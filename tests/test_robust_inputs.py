@@ -12,10 +12,12 @@ from fractions import Fraction as F
 import pytest
 from hypothesis import given, strategies as st
 
-from triclast.errors import PrecisionError, SceneError, StateFormatError, TriclastError
+from triclast.errors import SceneError, StateFormatError, TriclastError
 from triclast.io import load_state, state_from_dict, state_hash, state_to_dict
 from triclast.scene import Scene, build_hand_made
-from triclast.state import State
+from triclast.effects import Falling
+from triclast.simulation import Simulation
+from triclast.state import FLOOR, State
 
 GOOD = [((1, 0), (1, 1), (0, 0)), ((0, 1), (0, 0), (1, 1))]
 
@@ -144,11 +146,16 @@ def test_regression_triangles_not_a_list(bad):
         build_hand_made(4, 4, None)
 
 
-def test_regression_huge_coordinates_raise_precision_error():
-    # caught: a triangle at y = 10**400 raised OverflowError from the R-tree box conversion
+def test_regression_huge_coordinates_are_held_exactly():
+    # caught: a triangle at y = 10**400 raised OverflowError from the R-tree's float box conversion;
+    # then a PrecisionError, as long as the index needed float64 boxes. The index now files exact
+    # integers, so the triangle falls to the floor in one exact move (R7, R8).
     y = 10**400
-    with pytest.raises(PrecisionError, match="float64 range"):
-        build_hand_made(4, 4, [((1, y), (1, y + 1), (0, y))])
+    state = build_hand_made(4, 4, [((1, y), (1, y + 1), (0, y)), ((3, 2), (3, 3), (2, 2))])
+    sim = Simulation(state, effects=[Falling()])
+    assert sim.effect("falling").maxfall(state[0], 0) == (2 * y, FLOOR)
+    sim.start()
+    assert state[0].c == (1, 0, 1, 1, 0, 0) and state[1].c == (3, 0, 3, 1, 2, 0)
 
 
 @pytest.mark.parametrize("cons", [[True, -1, -1], [-1, -7, -1], [99, -1, -1], [-1, -1, 1.0]])

@@ -3,7 +3,7 @@
 Mirroring in x swaps L and R, so a mirrored scene replayed with mirrored
 draws (b -> 2**53 - 1 - b flips u < 0.5) gives the mirrored result exactly;
 a dyadic translation in x (with wrap) and scaling by 2 change nothing but
-the coordinates; the R-tree's insertion order changes nothing.  After any
+the coordinates; the spatial index's insertion order changes nothing.  After any
 settle: no interior overlaps (checked by the oracle's exact areas), every
 triangle blocked in all three directions (oracle maxfall), determinism.
 """
@@ -31,15 +31,15 @@ TOP = 2**53 - 1
 def run(width, tris, draws, height=8, index_order=None):
     st_ = build_hand_made(width, height, [sg.to_points(t) for t in tris])
     if index_order is not None:
-        # rebuild the R-tree with another insertion order, after some churn
-        idx = SpatialIndex(width)
+        # rebuild the spatial index with another insertion order, after some churn
+        idx = SpatialIndex(st_)
         ids = list(st_.tris)
         index_order.shuffle(ids)
         for tid in ids:
-            idx.insert(tid, st_[tid].box)
+            idx.insert(st_[tid])
         for tid in ids[: len(ids) // 2]:
             idx.delete(tid)
-            idx.insert(tid, st_[tid].box)
+            idx.insert(st_[tid])
         st_.index = idx
     sim = Simulation(st_, stream=ReplayStream(list(draws), tape=True), effects=[Falling()], events=True)
     sim.start()
@@ -101,7 +101,7 @@ def test_r01_scaling_by_two_changes_only_coordinates(scene, draws):
 
 
 @given(sg.scenes(max_tris=8), sg.draws(300), st.randoms(use_true_random=False))
-def test_r07_rtree_insertion_order_changes_nothing(scene, draws, rnd):
+def test_r07_index_insertion_order_changes_nothing(scene, draws, rnd):
     width, tris = scene
     a = run(width, tris, draws)
     b = run(width, tris, draws, index_order=rnd)

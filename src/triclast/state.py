@@ -16,11 +16,12 @@ Examples
 
 from __future__ import annotations
 
+from bisect import bisect_left
 from collections import deque
 from fractions import Fraction
 
-from triclast.errors import InvariantError, PrecisionError, SceneError
-from triclast.index import SpatialIndex, widen
+from triclast.errors import InvariantError, SceneError
+from triclast.index import SpatialIndex
 from triclast.kernel import dyadic
 from triclast.kernel.exact import EXACT
 from triclast.kernel.triangle import (
@@ -38,13 +39,6 @@ __all__ = ["State", "Tri", "FLOOR", "PATTERNS", "square_halves"]
 FLOOR = -1
 
 PATTERNS = ("/", "\\")
-
-
-def _inverse(scale):
-    """2**-scale as a float when multiplying by it is exact (None: past float64's exponents)."""
-    # 2**-1022 is the smallest normal power; well above it a product n * 2**-S of a
-    # rounded n is still one correct rounding, below it it is not (and 2**-1075 is 0.0)
-    return 2.0**-scale if scale <= 1000 else None
 
 
 def square_halves(i, j, pattern, one=1):
@@ -69,20 +63,17 @@ class Tri:
         (px, py, qx, qy, rx, ry) at the state's scale.
     s : tuple of 8 int
         Supports (see :mod:`triclast.kernel.sweep`).
-    box : tuple of 4 float
-        The box inserted in the R-tree for this triangle.
     cons : tuple of 3 int or None
         Recorded constraints (D, L, R): a triangle id or FLOOR (R9).
     """
 
-    __slots__ = ("id", "r", "c", "s", "box", "cons", "_state")
+    __slots__ = ("id", "r", "c", "s", "cons", "_state")
 
     def __init__(self, tid, r, c, state):
         self.id = tid
         self.r = r
         self.c = c
         self.s = supports(c)
-        self.box = None
         self.cons = None
         self._state = state
 
@@ -175,13 +166,14 @@ class State:
         self.scale = scale
         self.one = 1 << scale
         self.Wsc = width << scale
-        self._inv = _inverse(scale)
         self.tris: dict[int, Tri] = {}
         self.next_id = 0
         self.dependents: dict[int, set] = {}
         self.unstable = deque()
         self.queued = set()
-        self.index = SpatialIndex(width)
+        self.index = SpatialIndex(self)
+        # ascending ids, kept up to date once something asked for the k-th (the removal of R12)
+        self._order = None
         #: bumped by every rescale: integers held outside the state are stale
         self.epoch = 0
         #: ids added, removed or moved since a consumer last cleared it (cached contacts);
@@ -253,15 +245,14 @@ class State:
         self.next_id = tid + 1
         if r is None:
             r = generation(c, self.scale) if kernel.native else _generation(c)
-        if r < 0:
-            # legs longer than d0 reach further than one unit from P
-            self.index.extend_reach(2.0 ** ((1 - r) // 2))
         k = c[0] // self.Wsc
         if k:
             c = translate(c, -k * self.Wsc, 0)
         t = Tri(tid, r, c, self)
         self.tris[tid] = t
-        self._index(t)
+        self.index.insert(t)
+        if self._order is not None:
+            self._order.append(tid)
         if self.changed is not None:
             self.changed.add(tid)
         return t
@@ -291,6 +282,9 @@ class State:
         """Remove a triangle (the caller vacates it first, R10)."""
         t = self.tris.pop(tid)
         self.index.delete(tid)
+        order = self._order
+        if order is not None:
+            del order[bisect_left(order, tid)]
         if self.changed is not None:
             self.changed.add(tid)
         self._unrecord(t)
@@ -298,37 +292,9 @@ class State:
         return t
 
     # ---------------------------------------------------------------- geometry
-    def _box(self, s):
-        return self._fbox(s[0], s[2], s[1], s[3])
-
-    def _fbox(self, x0, y0, x1, y1):
-        """The float box (x0, y0, x1, y1) of integer bounds, rounded outward."""
-        inv = self._inv
-        try:
-            if inv is not None:
-                return widen(x0 * inv, y0 * inv, x1 * inv, y1 * inv)
-        except OverflowError:
-            pass  # an integer beyond float64 although its value is not: divide instead
-        one = self.one
-        try:
-            # int / int is correctly rounded for any size, so widen() still holds
-            return widen(x0 / one, y0 / one, x1 / one, y1 / one)
-        except OverflowError:
-            raise PrecisionError(
-                f"a coordinate of about 2**{(max(abs(x0), abs(y0), abs(x1), abs(y1)) >> self.scale).bit_length()} is beyond"
-                " the float64 range that the R-tree index needs (|x|, |y| < 2**1024)"
-            ) from None
-
-    def _index(self, t):
-        t.box = self._box(t.s)
-        self.index.insert(t.id, t.box)
-
     def reindex(self, t):
         """Bring the R-tree entry of *t* up to date after moves."""
-        box = self._box(t.s)
-        if box != t.box:
-            self.index.update(t.id, box)
-            t.box = box
+        self.index.update(t)
 
     def move(self, t, dx, dy):
         """Translate *t* by (dx, dy) and normalise it (R3); True if it wrapped.
@@ -365,7 +331,6 @@ class State:
         self.scale += bits
         self.one <<= bits
         self.Wsc <<= bits
-        self._inv = _inverse(self.scale)
         for t in self.tris.values():
             t.c = scale_coords(t.c, bits)
             t.s = scale_coords(t.s, bits)
@@ -409,7 +374,6 @@ class State:
             self.scale -= excess
             self.one >>= excess
             self.Wsc >>= excess
-            self._inv = _inverse(self.scale)
             for t in self.tris.values():
                 t.c = tuple(v >> excess for v in t.c)
                 t.s = tuple(v >> excess for v in t.s)
@@ -419,15 +383,37 @@ class State:
         """Highest point of all triangles (scaled integer; 0 for an empty sample)."""
         return max((t.s[3] for t in self.tris.values()), default=0)
 
-    def neighbours(self, box):
-        """(Tri, ox) for every image whose box meets the integer *box* (x0, y0, x1, y1).
+    def reaches_above(self, y):
+        """True when the highest point of some triangle lies strictly above *y* (scaled), i.e. ``top() > y``.
 
-        ox is the image's shift in scaled units.
+        Reads only the top rows of the index, so a check after every
+        iteration (R12's replenishment) does not cost O(n).
+
+        >>> st = State.solid(3, 2)
+        >>> st.reaches_above(1), st.reaches_above(2), st.top()
+        (True, False, 2)
         """
-        fbox = self._fbox(box[0], box[1], box[2], box[3])
-        tris = self.tris
-        wsc = self.Wsc
-        return [(tris[tid], j * wsc) for tid, j in self.index.query(fbox)]
+        return self.index.reaches_above(y)
+
+    def nth_id(self, k):
+        """The id at position *k* of the ascending-id list (R12's removal), without building the list each time.
+
+        >>> st = State.solid(3, 2); _ = st.remove(1), st.remove(4)
+        >>> st.nth_id(0), st.nth_id(1), st.nth_id(3), st.ids()[3]
+        (0, 2, 5, 5)
+        """
+        order = self._order
+        if order is None:
+            order = self._order = list(self.tris)
+        return order[k]
+
+    def neighbours(self, box):
+        """(Tri, ox) for every image whose box meets the closed box *box* (x0, y0, x1, y1), in the state's numbers.
+
+        ox is the image's shift in scaled units.  The index proposes; exact
+        tests decide (see :mod:`triclast.index`).
+        """
+        return self.index.query(box[0], box[1], box[2], box[3])
 
     # ------------------------------------------------------------- constraints
     def record(self, t, cons):

@@ -212,15 +212,18 @@ class Falling:
 
     def blocked(self, t):
         """The constraints (D, L, R) if *t* is blocked in all three directions, else None."""
+        return self._blocked(t)[0]
+
+    def _blocked(self, t):
+        """(constraints or None, the sweeps done: {direction: (drop2, blocker)}) at *t*'s position."""
         if t.s[2] == 0:
-            return (FLOOR, FLOOR, FLOOR)
-        cons = []
+            return (FLOOR, FLOOR, FLOOR), None
+        known = {}
         for d in (D, L, R):
-            drop2, blocker = self.maxfall(t, d)
+            drop2, blocker = known[d] = self.maxfall(t, d)
             if drop2:
-                return None
-            cons.append(blocker)
-        return tuple(cons)
+                return None, known
+        return (known[D][1], known[L][1], known[R][1]), known
 
     # ------------------------------------------------------- kinematic rule R8
     def move(self, t, d, drop2, trace=None):
@@ -243,17 +246,33 @@ class Falling:
         if trace is not None:
             trace.append((d, drop, st.scale))
 
-    def apply_rule(self, t, trace=None):
+    def apply_rule(self, t, trace=None, known=None):
         """Apply the kinematic rule (R8) to *t*; returns its constraints (D, L, R).
 
         *trace*, a list, receives ``(direction, drop, scale)`` for every move.
+        *known* holds sweeps already done at *t*'s position,
+        ``{direction: (drop2, blocker)}`` (what :meth:`step`'s resting check
+        found), so that they are not done twice.
         """
         stream = self.stream
+        maxfall = self.maxfall
         moves = 0
+        # A sweep's answer is reused only while nothing has moved since it was made, and after a
+        # move by maxfall(d) the triangle touches what stopped it: maxfall(d) is then 0, with the
+        # same smallest blocker (the candidates met at exactly that drop are the ones met at 0).
+        known = dict(known) if known else {}
+
+        def sweep(d):
+            r = known.get(d)
+            if r is None:
+                r = known[d] = maxfall(t, d)
+            return r
+
         while True:
-            drop2, cd = self.maxfall(t, D)
+            drop2, cd = sweep(D)
             if drop2:
                 self.move(t, D, drop2, trace)
+                known = {D: (0, cd)}
                 moves += 1
                 if moves > self.max_moves:
                     self._runaway(t)
@@ -262,15 +281,17 @@ class Falling:
                 break
             u = stream.uniform("diagonal", t.id)
             first, other = (L, R) if u < 0.5 else (R, L)
-            drop2, c1 = self.maxfall(t, first)
+            drop2, c1 = sweep(first)
             if drop2:
                 stream.note(first)
                 self.move(t, first, drop2, trace)
+                known = {first: (0, c1)}
             else:
-                drop2, c2 = self.maxfall(t, other)
+                drop2, c2 = sweep(other)
                 if drop2:
                     stream.note(other)
                     self.move(t, other, drop2, trace)
+                    known = {other: (0, c2)}
                 else:
                     stream.note(None)
                     cons = (cd, c1, c2) if first == L else (cd, c2, c1)
@@ -306,10 +327,10 @@ class Falling:
         *trace* as in :meth:`apply_rule`.
         """
         st = self.state
-        cons = self.blocked(t)
+        cons, known = self._blocked(t)
         if cons is None:
-            st.vacate(t.id)
-            cons = self.apply_rule(t, trace)
+            st.vacate(t.id)  # changes no position: the resting check's sweeps still hold
+            cons = self.apply_rule(t, trace, known)
         st.record(t, cons)
         if self.events is not None:
             self.events.append(("rest", t.id, cons))

@@ -33,7 +33,7 @@ class Removal:
             return None
         b = self.stream.bits("remove", n)
         k = (b * n) >> 53
-        tid = st.ids()[k]
+        tid = st.nth_id(k)
         self.stream.note(tid)
         st.vacate(tid)
         st.remove(tid)

@@ -37,7 +37,7 @@ class Replenishment:
         """Add rows until the top exceeds H - 1; returns the number of rows added."""
         st = self.state
         added = 0
-        while st.top() <= (st.H - 1) * st.one:
+        while not st.reaches_above((st.H - 1) * st.one):  # top() <= H - 1, read from the index's top rows
             ids = st.add_row(st.H - 1, self.pattern)
             for tid in ids:
                 st.push(tid)

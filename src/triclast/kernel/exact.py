@@ -4,9 +4,19 @@ Every answer is exact: sweeps are integer subtractions
 (:func:`triclast.kernel.sweep.enter2`), contacts integer inequalities
 (:func:`triclast.kernel.contact.in_contact`), and an odd doubled drop or
 an odd midpoint refines the state's scale by one bit
-(:meth:`~triclast.state.State.rescale`) instead of rounding.  Plugging
-this kernel in costs the engine nothing: the loops of
-:class:`~triclast.kernel.protocol.Kernel` run on ``enter2`` itself.
+(:meth:`~triclast.state.State.rescale`) instead of rounding.
+
+The sweep over a candidate set is the hot loop of the whole engine, so
+this kernel writes it out once per direction instead of calling
+``enter2`` for each candidate: :meth:`ExactKernel.candidates` shifts each
+image once and sorts the set by the candidates' tops, highest first, and
+:meth:`ExactKernel.first_contact` runs ``enter2``'s integer arithmetic
+inline and stops as soon as no remaining candidate can stop the fall
+earlier (a candidate whose top lies lower than the drop found so far
+cannot).  Every candidate whose top lies above the triangle's bottom is
+still swept, so an overlap is still detected.  The answers are
+``enter2``'s, pair for pair (tests/test_r06_r07_maxfall.py checks them
+against the pairwise loop).
 
 Examples
 --------
@@ -22,14 +32,17 @@ from fractions import Fraction
 
 from triclast.kernel.contact import Tolerance, in_contact
 from triclast.kernel.protocol import Kernel
-from triclast.kernel.sweep import enter2 as _enter2
+from triclast.kernel.sweep import Overlap, enter2 as _enter2
 from triclast.kernel.triangle import split as _split
 
 __all__ = ["ExactKernel", "EXACT"]
 
 
 class ExactKernel(Kernel):
-    """Integers over the state's shared power of two (the reference engine)."""
+    """Integers over the state's shared power of two (the reference engine).
+
+    Candidates are ``(supports shifted by ox, id, ox)``, highest top first.
+    """
 
     name = "exact"
     exact = True
@@ -54,6 +67,118 @@ class ExactKernel(Kernel):
             state.rescale(1)
             kids = _split(tuple(v << 1 for v in c), state.scale)
         return kids
+
+    # ---------------------------------------------------------------- sweeps
+    @staticmethod
+    def candidates(state, t, pairs):
+        out = []
+        for b, ox in pairs:
+            s = b.s
+            if ox:
+                s = (s[0] + ox, s[1] + ox, s[2], s[3], s[4] + ox, s[5] + ox, s[6] + ox, s[7] + ox)
+            out.append((s, b.id, ox))
+        # highest top first: first_contact stops at the first top below the drop found so far
+        out.sort(key=_top, reverse=True)
+        return out
+
+    @staticmethod
+    def first_contact(state, t, d, cands):
+        # enter2 (triclast.kernel.sweep) written out per direction; see the module docstring
+        ax0, ax1, ay0, ay1, au0, au1, aw0, aw1 = t.s
+        best = bid = None
+        stop = None  # a candidate with 2 * top < stop cannot meet t before the drop found so far
+        if d == 0:
+            for s, cid, _ in cands:
+                if stop is not None and 2 * s[3] < stop:
+                    break
+                bx0, bx1, by0, by1, bu0, bu1, bw0, bw1 = s
+                if bx1 <= ax0 or ax1 <= bx0:  # x does not move: must overlap already
+                    continue
+                # every axis moves by -s or +s: the halved interval, doubled at the end
+                lo = ay0 - by1
+                hi = ay1 - by0
+                v = au0 - bu1
+                if v > lo:
+                    lo = v
+                v = au1 - bu0
+                if v < hi:
+                    hi = v
+                v = bw0 - aw1
+                if v > lo:
+                    lo = v
+                v = bw1 - aw0
+                if v < hi:
+                    hi = v
+                if lo >= hi or hi <= 0:
+                    continue
+                if lo < 0:
+                    raise Overlap()
+                lo += lo
+                if best is None or lo < best or (lo == best and cid < bid):
+                    best, bid = lo, cid
+                    stop = 2 * ay0 - lo
+        elif d == 1:
+            for s, cid, _ in cands:
+                if stop is not None and 2 * s[3] < stop:
+                    break
+                bx0, bx1, by0, by1, bu0, bu1, bw0, bw1 = s
+                if bw1 <= aw0 or aw1 <= bw0:  # w = x - y does not move
+                    continue
+                lo = 2 * (ay0 - by1)
+                hi = 2 * (ay1 - by0)
+                v = 2 * (ax0 - bx1)  # x moves by -s
+                if v > lo:
+                    lo = v
+                v = 2 * (ax1 - bx0)
+                if v < hi:
+                    hi = v
+                v = au0 - bu1  # u moves by -2s
+                if v > lo:
+                    lo = v
+                v = au1 - bu0
+                if v < hi:
+                    hi = v
+                if lo >= hi or hi <= 0:
+                    continue
+                if lo < 0:
+                    raise Overlap()
+                if best is None or lo < best or (lo == best and cid < bid):
+                    best, bid = lo, cid
+                    stop = 2 * ay0 - lo
+        else:
+            for s, cid, _ in cands:
+                if stop is not None and 2 * s[3] < stop:
+                    break
+                bx0, bx1, by0, by1, bu0, bu1, bw0, bw1 = s
+                if bu1 <= au0 or au1 <= bu0:  # u = x + y does not move
+                    continue
+                lo = 2 * (ay0 - by1)
+                hi = 2 * (ay1 - by0)
+                v = 2 * (bx0 - ax1)  # x moves by +s
+                if v > lo:
+                    lo = v
+                v = 2 * (bx1 - ax0)
+                if v < hi:
+                    hi = v
+                v = bw0 - aw1  # w moves by +2s
+                if v > lo:
+                    lo = v
+                v = bw1 - aw0
+                if v < hi:
+                    hi = v
+                if lo >= hi or hi <= 0:
+                    continue
+                if lo < 0:
+                    raise Overlap()
+                if best is None or lo < best or (lo == best and cid < bid):
+                    best, bid = lo, cid
+                    stop = 2 * ay0 - lo
+        return best, bid
+
+    @staticmethod
+    def contacts_at(state, t, d, cands, drop2):
+        s = t.s
+        return sorted((cid, ox) for bs, cid, ox in cands if _enter2(s, bs, 0, d) == drop2)
 
     def number(self, n, scale):
         if scale:
@@ -84,6 +209,10 @@ class ExactKernel(Kernel):
             if in_contact(c, b.c, ox, lhs, rhs, s, b.s):
                 out.append(b.id)
         return out
+
+
+def _top(c):
+    return c[0][3]
 
 
 #: the reference kernel (one instance serves every state)
