@@ -92,6 +92,7 @@ class SpatialIndex:
         self._rows = {}  # level -> {cy: {id: Tri}} at the level's own cells (for reaches_above)
         self._top = {}  # level -> highest cy ever filed
         self._lmin = None  # coarsest level ever filed: how far a stored box may stick out of [0, W]
+        self._reach_key = self._reach_val = None
 
     def __len__(self):
         return len(self._where)
@@ -145,12 +146,12 @@ class SpatialIndex:
             g = grids.get((level, pl))
             if g is None:
                 g = grids[(level, pl)] = {}
-            col = g.get(cx)
-            if col is None:
-                col = g[cx] = {}
-            c = col.get(cy)
+            row = g.get(cy)
+            if row is None:
+                row = g[cy] = {}
+            c = row.get(cx)
             if c is None:
-                col[cy] = {t.id: t}
+                row[cx] = {t.id: t}
             else:
                 c[t.id] = t
         cy = cells[level][1]
@@ -169,13 +170,13 @@ class SpatialIndex:
         level, cells = self._where.pop(tid)
         grids = self._grids
         for pl, (cx, cy) in cells.items():
-            col = grids[(level, pl)][cx]
-            c = col[cy]
+            row = grids[(level, pl)][cy]
+            c = row[cx]
             del c[tid]
             if not c:
-                del col[cy]
-                if not col:
-                    del grids[(level, pl)][cx]
+                del row[cx]
+                if not row:
+                    del grids[(level, pl)][cy]
         del self._members[level][tid]
         rows = self._rows[level]
         cy = cells[level][1]
@@ -200,63 +201,102 @@ class SpatialIndex:
         self._file(t, level)
 
     # ------------------------------------------------------------ queries
-    def query(self, x0, y0, x1, y1):
-        """Every ``(Tri, ox)`` whose box, shifted by ox = j W, meets the closed box [x0, x1] x [y0, y1]."""
+    def _reach(self):
+        """How far a stored box may stick out of [0, W], in the state's numbers (cached per scale)."""
+        st = self._state
+        key = (st.scale, self._lmin)
+        if self._reach_key != key:
+            lmin = self._lmin
+            sc = st.scale if self._native else 0
+            self._reach_val = 1 << (sc - lmin) if sc >= lmin else Fraction(1, 1 << (lmin - sc))
+            self._reach_key = key
+        return self._reach_val
+
+    def query(self, x0, y0, x1, y1, exclude=None, below=False):
+        """Every ``(Tri, ox)`` whose box, shifted by ox = j W, meets the closed box [x0, x1] x [y0, y1].
+
+        With *below*, a box that starts at or above y1 (touching the query
+        box's top edge from above) is left out: it cannot meet anything
+        inside the box that moves downwards.  Rows of cells are read from
+        the top down, so the hits come roughly from the highest to the
+        lowest.  *exclude*, a triangle, is left out.
+        """
         if not self._where:
             return []
         st = self._state
         native = self._native
         W = st.Wsc
-        lmin = self._lmin
-        if native:
-            sc = st.scale
-            reach = 1 << (sc - lmin) if sc >= lmin else Fraction(1, 1 << (lmin - sc))
-        else:
-            reach = (1 << -lmin) if lmin <= 0 else Fraction(1, 1 << lmin)
+        sc = st.scale
+        reach = self._reach()
         # the shifts j for which [x0 - jW, x1 - jW] can meet [-reach, W + reach]
         jlo = -int((W + reach - x0) // W)
         jhi = int((x1 + reach) // W)
+        # "starts at or below the top": y0 <= y1, or strictly below it
+        if not below:
+            yb = y1
+        elif native or isinstance(y1, int):
+            yb = y1 - 1
+        else:
+            yb = math.nextafter(y1, -math.inf) if isinstance(y1, float) else None
+        if yb is None:  # a Fraction: no next number below; filter exactly
+            return [(t, ox) for t, ox in self.query(x0, y0, x1, y1, exclude) if t.s[2] < y1]
         out = []
+        add = out.append
         grids = self._grids
         for level, members in self._members.items():
             if not members:
                 continue
+            pyr = self._pyr[level]
             for j in range(jlo, jhi + 1):
                 ox = j * W
-                qx0, qx1 = x0 - ox, x1 - ox
-                for pl in self._pyr[level]:
+                qx0 = x0 - ox
+                qx1 = x1 - ox
+                for pl in pyr:
+                    # the cells of the box, one more to the left and below; columns clipped to where
+                    # lower left corners are filed (from -reach to W: P.x lies in [0, W))
                     if native:
                         sh = sc - pl
-                        cx0, cx1 = (qx0 >> sh) - 1, qx1 >> sh
-                        cy0, cy1 = (y0 >> sh) - 1, y1 >> sh
+                        cx0 = (qx0 >> sh) - 1
+                        cx1 = qx1 >> sh
+                        cy0 = (y0 >> sh) - 1
+                        cy1 = yb >> sh
+                        lo = -reach >> sh
+                        hi = (W - 1) >> sh
                     else:
                         cx0, cx1 = _floor_at(qx0, pl) - 1, _floor_at(qx1, pl)
-                        cy0, cy1 = _floor_at(y0, pl) - 1, _floor_at(y1, pl)
+                        cy0, cy1 = _floor_at(y0, pl) - 1, _floor_at(yb, pl)
+                        lo, hi = _floor_at(-reach, pl), _floor_at(W, pl)
+                    if cx0 < lo:
+                        cx0 = lo
+                    if cx1 > hi:
+                        cx1 = hi
                     n = (cx1 - cx0 + 1) * (cy1 - cy0 + 1)
                     if n <= LIMIT:
                         break
+                if cx1 < cx0:
+                    continue
                 if n > len(members):
                     # fewer members than cells (a box far taller or wider than the sample): scan them
                     for t in members.values():
                         s = t.s
-                        if s[0] <= qx1 and s[1] >= qx0 and s[2] <= y1 and s[3] >= y0:
-                            out.append((t, ox))
+                        if s[0] <= qx1 and s[1] >= qx0 and s[2] <= yb and s[3] >= y0 and t is not exclude:
+                            add((t, ox))
                     continue
-                g = grids[(level, pl)]
-                get = g.get
-                for cx in range(cx0, cx1 + 1):
-                    col = get(cx)
-                    if col is None:
+                get = grids[(level, pl)].get
+                xs = range(cx0, cx1 + 1)
+                for cy in range(cy1, cy0 - 1, -1):
+                    row = get(cy)
+                    if row is None:
                         continue
-                    cget = col.get
-                    for cy in range(cy0, cy1 + 1):
-                        c = cget(cy)
+                    rget = row.get
+                    for cx in xs:
+                        c = rget(cx)
                         if c is None:
                             continue
                         for t in c.values():
                             s = t.s
-                            if s[0] <= qx1 and s[1] >= qx0 and s[2] <= y1 and s[3] >= y0:
-                                out.append((t, ox))
+                            if s[0] <= qx1 and s[1] >= qx0 and s[2] <= yb and s[3] >= y0 and t is not exclude:
+                                add((t, ox))
         return out
 
     def reaches_above(self, y):

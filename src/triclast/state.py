@@ -407,13 +407,16 @@ class State:
             order = self._order = list(self.tris)
         return order[k]
 
-    def neighbours(self, box):
+    def neighbours(self, box, exclude=None, below=False):
         """(Tri, ox) for every image whose box meets the closed box *box* (x0, y0, x1, y1), in the state's numbers.
 
-        ox is the image's shift in scaled units.  The index proposes; exact
-        tests decide (see :mod:`triclast.index`).
+        ox is the image's shift in scaled units; *exclude*, a triangle, is
+        left out (all its images); with *below*, so are the boxes that start
+        at or above the top of *box* (nothing there can meet a triangle
+        inside *box* that falls).  The index proposes; exact tests decide
+        (see :mod:`triclast.index`).
         """
-        return self.index.query(box[0], box[1], box[2], box[3])
+        return self.index.query(box[0], box[1], box[2], box[3], exclude, below)
 
     # ------------------------------------------------------------- constraints
     def record(self, t, cons):

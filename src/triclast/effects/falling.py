@@ -103,10 +103,14 @@ class Falling:
         self._ct = t
         self._cbox = box
         self._cepoch = st.epoch
-        self._cands = self.kernel.candidates(st, t, [(b, ox) for b, ox in st.neighbours(box) if b is not t])
+        # every direction moves down: a triangle starting at or above t's top (the box's) cannot meet it
+        self._cands = self.kernel.candidates(st, t, st.neighbours(box, t, below=True))
 
     def _covered(self, t, d):
-        """Doubled drop up to which the cached candidates are complete for *t*, d; -1 if none."""
+        """Doubled drop up to which the cached candidates are complete for *t*, d; -1 if none.
+
+        Up to that drop *t*'s box stays inside the queried box.
+        """
         if self._ct is not t or self._cepoch != self.state.epoch:
             return -1
         cx0, cy0, cx1, cy1 = self._cbox

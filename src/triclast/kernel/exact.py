@@ -77,8 +77,6 @@ class ExactKernel(Kernel):
             if ox:
                 s = (s[0] + ox, s[1] + ox, s[2], s[3], s[4] + ox, s[5] + ox, s[6] + ox, s[7] + ox)
             out.append((s, b.id, ox))
-        # highest top first: first_contact stops at the first top below the drop found so far
-        out.sort(key=_top, reverse=True)
         return out
 
     @staticmethod
@@ -90,7 +88,7 @@ class ExactKernel(Kernel):
         if d == 0:
             for s, cid, _ in cands:
                 if stop is not None and 2 * s[3] < stop:
-                    break
+                    continue
                 bx0, bx1, by0, by1, bu0, bu1, bw0, bw1 = s
                 if bx1 <= ax0 or ax1 <= bx0:  # x does not move: must overlap already
                     continue
@@ -120,7 +118,7 @@ class ExactKernel(Kernel):
         elif d == 1:
             for s, cid, _ in cands:
                 if stop is not None and 2 * s[3] < stop:
-                    break
+                    continue
                 bx0, bx1, by0, by1, bu0, bu1, bw0, bw1 = s
                 if bw1 <= aw0 or aw1 <= bw0:  # w = x - y does not move
                     continue
@@ -148,7 +146,7 @@ class ExactKernel(Kernel):
         else:
             for s, cid, _ in cands:
                 if stop is not None and 2 * s[3] < stop:
-                    break
+                    continue
                 bx0, bx1, by0, by1, bu0, bu1, bw0, bw1 = s
                 if bu1 <= au0 or au1 <= bu0:  # u = x + y does not move
                     continue
@@ -209,10 +207,6 @@ class ExactKernel(Kernel):
             if in_contact(c, b.c, ox, lhs, rhs, s, b.s):
                 out.append(b.id)
         return out
-
-
-def _top(c):
-    return c[0][3]
 
 
 #: the reference kernel (one instance serves every state)
