@@ -1,87 +1,289 @@
-"""Speed of the exact engine in initialisation (R12): iterations per second, growth, profile.
+"""Speed of the exact engine: this tree against a base commit, side by side, plus growth and a profile.
 
 Run from the repository root::
 
-    PYTHONPATH=src python bench/speed.py --out /tmp/speed [--quick] [--docs]
+    python bench/speed.py --out /tmp/speed [--quick] [--base 5a4b90c] [--also 9ca633a] [--docs]
 
 or ``triclast bench speed --out DIR``.
 
-- iterations per second of R12 on the default 10x10 sample, seed 0, 1000
-  iterations (the solid array's constraints recorded before the clock
-  starts), median with min and max of repeated runs in this one process;
-- how one iteration's cost grows with the sample: 10x10, 20x20, 40x40,
-  each run for as many iterations as 40 % of its triangles (so that the
-  samples are equally loose when measured), with the fitted exponent of
-  time per iteration against triangle count;
-- a cProfile summary of one 1000-iteration run of the default sample:
-  where the time goes (own time per function, and the cumulative time of
-  the engine's stages).
+Every timed run is a child process (``python bench/speed.py --child
+JSON``) with PYTHONPATH pointing at one source tree: this one, or a base
+commit checked out into a temporary git worktree (removed afterwards).
+Both trees are byte-compiled first, as an installed package is.  The
+repeats are interleaved (base, this, base, this, ...), so the machine's
+load, which on a shared machine changes from minute to minute, falls on
+both alike; the tables give the median and the minimum of each and the
+ratio of the medians.  Every child also reports the R20 hash of the state
+it ended with: a base and this tree that disagree are reported as an
+error, not as a speed.
+
+What is measured:
+
+- ``init``: the initialisation (R12) of a solid nx x ny sample, seed 0,
+  the solid array's constraints recorded before the clock starts
+  (``Simulation.start``), on 10x10, 40x40 and 100x100;
+- ``compress``: a 10x10 sample initialised 1000 iterations (not timed),
+  then 200 compression passes (m = a = 3) and on to 5000 triangles;
+- ``process``: ``python -m triclast init`` as a whole process (default
+  scene: 10x10, 1000 iterations), with and without its pictures, against
+  the same iterations in process (``Scene.build_simulation`` +
+  ``initialise``, reporters off);
+- ``paper`` (``--paper``): ``python -m triclast paper`` with defaults;
+- growth (this tree only): time per iteration and per compression pass,
+  and memory per triangle, on 10x10, 20x20, 40x40, 100x100 and 200x100;
+- a cProfile summary of 1000 iterations of the default sample.
 
 ``--docs`` rewrites the "Initialisation (R12)" section of
-docs/performance.md (other sections are left as they are).
+docs/performance.md with the tables (other sections are left as they are).
 """
 
 from __future__ import annotations
 
 import argparse
-import cProfile
-import io
 import json
 import math
-import pstats
+import os
 import statistics
+import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
-from triclast.effects import Falling, Removal, Replenishment
-from triclast.simulation import Simulation
-from triclast.state import State
-
-SIZES = (10, 20, 40)
+HERE = Path(__file__).resolve()
+ROOT = HERE.parents[1]
 SECTION = "## Initialisation (R12)"
+BASE = "5a4b90c"
+
+# ----------------------------------------------------------------- child side
+
+
+def _sim(nx, ny, seed=0, pattern="/"):
+    from triclast.effects import Falling, Removal, Replenishment
+    from triclast.simulation import Simulation
+    from triclast.state import State
+
+    return Simulation(State.solid(nx, ny, pattern), seed=seed, effects=[Removal(), Falling(), Replenishment(pattern)])
+
+
+def _rss_mb():
+    import resource
+
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+
+
+def child(spec):
+    """One measurement in this process (the tree on PYTHONPATH); returns a dict."""
+    from triclast.io import state_hash
+
+    task = spec["task"]
+    if task == "init":
+        sim = _sim(spec["nx"], spec["ny"], spec.get("seed", 0))
+        sim.start()
+        t0, c0 = time.perf_counter(), time.process_time()
+        sim.initialise(spec["iterations"])
+        wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+        return {"wall": wall, "cpu": cpu, "hash": state_hash(sim.state), "triangles": len(sim.state),
+                "moves": sim.effect("falling").moves, "rss_mb": _rss_mb()}
+    if task == "engine":
+        # what `triclast init` runs, in process: the default scene's simulation (start included), no reporters
+        from triclast.scene import Scene
+
+        t0, c0 = time.perf_counter(), time.process_time()
+        sim = Scene().replace(fracture=False).build_simulation()
+        sim.initialise(spec["iterations"])
+        return {"wall": time.perf_counter() - t0, "cpu": time.process_time() - c0, "hash": state_hash(sim.state)}
+    if task == "compress":
+        from triclast.effects import Falling
+        from triclast.effects.fracture import Fracture
+        from triclast.simulation import Simulation
+
+        sim = _sim(10, 10)
+        sim.initialise(spec.get("iterations", 1000))
+        comp = Simulation(sim.state, stream=sim.stream,
+                          effects=[Falling(), Fracture(m=3, a=3, max_triangles=spec["max_triangles"])])
+        comp.start()
+        t0, c0 = time.perf_counter(), time.process_time()
+        comp.compress(spec["passes"])
+        first, first_cpu = time.perf_counter() - t0, time.process_time() - c0
+        comp.compress()
+        return {"wall": first, "cpu": first_cpu, "wall_all": time.perf_counter() - t0,
+                "cpu_all": time.process_time() - c0, "hash": state_hash(comp.state), "triangles": len(comp.state),
+                "passes": comp.effect("fracture").passes}
+    if task == "growth":
+        return _growth_child(spec)
+    if task == "memory":
+        import gc
+        import tracemalloc
+
+        tracemalloc.start()
+        sim = _sim(spec["nx"], spec["ny"])
+        sim.start()
+        gc.collect()
+        cur, _ = tracemalloc.get_traced_memory()
+        return {"bytes": cur, "triangles": len(sim.state)}
+    raise SystemExit(f"unknown task {task!r}")
+
+
+def _growth_child(spec):
+    from triclast.effects import Falling
+    from triclast.effects.fracture import Fracture
+    from triclast.simulation import Simulation
+
+    nx, ny = spec["nx"], spec["ny"]
+    sim = _sim(nx, ny)
+    t0 = time.perf_counter()
+    sim.start()
+    start = time.perf_counter() - t0
+    warm = spec["warm"]
+    sim.initialise(warm)  # loosen first: a solid sample's first removals hardly move anything
+    fall = sim.effect("falling")
+    m0 = fall.moves
+    t0, c0 = time.perf_counter(), time.process_time()
+    sim.initialise(spec["iterations"])
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    moves = fall.moves - m0
+    n_init = len(sim.state)
+    comp = Simulation(sim.state, stream=sim.stream, effects=[Falling(), Fracture(m=3, a=3)])
+    comp.start()
+    t0, c0 = time.perf_counter(), time.process_time()
+    comp.compress(spec["passes"])
+    pwall, pcpu = time.perf_counter() - t0, time.process_time() - c0
+    return {"nx": nx, "ny": ny, "start": start, "iterations": spec["iterations"], "warm": warm,
+            "per_iteration": wall / spec["iterations"], "per_iteration_cpu": cpu / spec["iterations"],
+            "moves_per_iteration": moves / spec["iterations"], "triangles": n_init,
+            "top": sim.state.top() / sim.state.one, "passes": spec["passes"], "per_pass": pwall / spec["passes"],
+            "per_pass_cpu": pcpu / spec["passes"], "triangles_after_passes": len(comp.state), "rss_mb": _rss_mb()}
+
+
+# ---------------------------------------------------------------- parent side
 
 
 def machine():
-    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    sys.path.insert(0, str(HERE.parent))
     from accuracy import machine as _m
 
     return _m()
 
 
-def make(n, seed=0):
-    sim = Simulation(State.solid(n, n), seed=seed, effects=[Removal(), Falling(), Replenishment("/")])
-    sim.start()
-    return sim
+def worktree(rev, where):
+    """A detached worktree of *rev* under *where* (byte-compiled); returns its path."""
+    path = Path(where) / f"triclast-{rev}"
+    subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "--detach", "--force", str(path), rev],
+                   check=True, capture_output=True)
+    compile_tree(path / "src")
+    return path
 
 
-def rate(iterations=1000, repeats=5):
-    times = []
-    for _ in range(repeats):
-        sim = make(10)
-        t0 = time.perf_counter()
-        sim.initialise(iterations)
-        times.append(time.perf_counter() - t0)
-    return {"iterations": iterations, "seconds": times, "median": statistics.median(times), "min": min(times),
-            "max": max(times), "per_second": iterations / statistics.median(times), "triangles": len(sim.state),
-            "moves": sim.effect("falling").moves}
+def drop_worktree(path):
+    subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(path)], capture_output=True)
 
 
-def growth(share=0.4, repeats=3):
-    out = []
-    for n in SIZES:
-        iters = max(20, int(share * 2 * n * n))
-        ts = []
-        for _ in range(repeats):
-            sim = make(n)
-            n0 = len(sim.state)
-            t0 = time.perf_counter()
-            sim.initialise(iters)
-            ts.append(time.perf_counter() - t0)
-        out.append({"n": n, "iterations": iters, "triangles": (n0 + len(sim.state)) / 2,
-                    "per_iteration": statistics.median(ts) / iters, "min": min(ts) / iters, "max": max(ts) / iters,
-                    "moves_per_iteration": sim.effect("falling").moves / iters})
+def compile_tree(src):
+    subprocess.run([sys.executable, "-m", "compileall", "-q", str(src)], check=True, capture_output=True)
+
+
+def _env(src):
+    env = dict(os.environ, PYTHONPATH=str(src))
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
+    return env
+
+
+def run_child(src, spec):
+    out = subprocess.run([sys.executable, str(HERE), "--child", json.dumps(spec)], env=_env(src),
+                         capture_output=True, text=True)
+    if out.returncode:
+        raise RuntimeError(f"child {spec} on {src} failed:\n{out.stderr}")
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def run_cli(src, args, folder):
+    """Wall and CPU time of ``python -m triclast ARGS --out folder`` as a whole process."""
+    t0 = time.perf_counter()
+    r0 = os.times()
+    p = subprocess.run([sys.executable, "-m", "triclast", *args, "--out", str(folder), "--force"], env=_env(src),
+                       capture_output=True, text=True)
+    wall = time.perf_counter() - t0
+    r1 = os.times()
+    if p.returncode:
+        raise RuntimeError(f"triclast {' '.join(args)} on {src} failed:\n{p.stderr}")
+    return {"wall": wall, "cpu": (r1.children_user - r0.children_user) + (r1.children_system - r0.children_system)}
+
+
+def summary(xs):
+    xs = sorted(xs)
+    return {"median": statistics.median(xs), "min": xs[0], "max": xs[-1], "n": len(xs), "all": xs}
+
+
+def side_by_side(trees, spec, repeats, log, key="wall"):
+    """Interleaved repeats of *spec* on every tree; {label: {"wall": summary, "cpu": summary, ...}}."""
+    res = {lab: [] for lab in trees}
+    for r in range(repeats):
+        for lab, src in trees.items():
+            res[lab].append(run_child(src, spec))
+    hashes = {lab: {x["hash"] for x in rows} for lab, rows in res.items()}
+    ref = next(iter(hashes.values()))
+    if any(h != ref or len(h) != 1 for h in hashes.values()):
+        raise RuntimeError(f"{spec}: the trees end in different states: {hashes}")
+    out = {}
+    for lab, rows in res.items():
+        out[lab] = {k: summary([x[k] for x in rows]) for k in rows[0] if isinstance(rows[0][k], float)}
+        out[lab]["hash"] = rows[0]["hash"]
+        for k in ("triangles", "moves", "passes"):
+            if k in rows[0]:
+                out[lab][k] = rows[0][k]
+    log("  " + "; ".join(f"{lab} {out[lab][key]['median']:.3f} s (min {out[lab][key]['min']:.3f})" for lab in trees))
     return out
+
+
+def process_bench(src, repeats, log, iterations=1000):
+    """``triclast init`` as a whole process (with and without pictures) against the same run in process."""
+    rows = {"engine": [], "process": [], "process_no_pictures": []}
+    with tempfile.TemporaryDirectory(prefix="triclast-speed-") as tmp:
+        for r in range(repeats):
+            rows["engine"].append(run_child(src, {"task": "engine", "iterations": iterations}))
+            rows["process_no_pictures"].append(run_cli(src, ["init", "--quiet", "--no-pictures", "--iterations", str(iterations)],
+                                                       Path(tmp) / "a"))
+            rows["process"].append(run_cli(src, ["init", "--quiet", "--iterations", str(iterations)], Path(tmp) / "b"))
+    out = {k: {"wall": summary([x["wall"] for x in v]), "cpu": summary([x["cpu"] for x in v])} for k, v in rows.items()}
+    for k in ("process", "process_no_pictures"):
+        out[k]["ratio_wall"] = out[k]["wall"]["median"] / out["engine"]["wall"]["median"]
+        out[k]["ratio_cpu"] = out[k]["cpu"]["median"] / out["engine"]["cpu"]["median"]
+    log(f"  in process {out['engine']['wall']['median']:.3f} s; whole process {out['process_no_pictures']['wall']['median']:.3f} s "
+        f"without pictures ({out['process_no_pictures']['ratio_wall']:.2f}x), {out['process']['wall']['median']:.3f} s with "
+        f"({out['process']['ratio_wall']:.2f}x)")
+    return out
+
+
+def paper_bench(trees, repeats, log):
+    res = {lab: [] for lab in trees}
+    with tempfile.TemporaryDirectory(prefix="triclast-speed-") as tmp:
+        for r in range(repeats):
+            for lab, src in trees.items():
+                res[lab].append(run_cli(src, ["paper", "--quiet"], Path(tmp) / lab))
+    out = {lab: {"wall": summary([x["wall"] for x in v]), "cpu": summary([x["cpu"] for x in v])} for lab, v in res.items()}
+    log("  " + "; ".join(f"{lab} {out[lab]['wall']['median']:.1f} s" for lab in trees))
+    return out
+
+
+GROWTH = ((10, 10), (20, 20), (40, 40), (100, 100), (200, 100))
+
+
+def growth(src, log, quick=False):
+    rows = []
+    for nx, ny in GROWTH:
+        n = 2 * nx * ny
+        # loosen with 20 % of the triangle count in iterations, then time 10 % more (at least 100)
+        warm = max(50, n // 5) if not quick else max(20, n // 50)
+        iters = max(100, n // 10) if not quick else max(20, n // 100)
+        passes = 20 if not quick else 3
+        row = run_child(src, {"task": "growth", "nx": nx, "ny": ny, "warm": warm, "iterations": iters, "passes": passes})
+        mem = run_child(src, {"task": "memory", "nx": nx, "ny": ny})
+        row["bytes_per_triangle"] = mem["bytes"] / mem["triangles"]
+        rows.append(row)
+        log(f"  {nx}x{ny}: {row['per_iteration'] * 1e3:.2f} ms/iteration ({row['moves_per_iteration']:.1f} moves), "
+            f"{row['per_pass'] * 1e3:.1f} ms/pass, {row['bytes_per_triangle']:.0f} B/triangle, RSS {row['rss_mb']:.0f} MB")
+    return rows
 
 
 def slope(xs, ys):
@@ -91,13 +293,19 @@ def slope(xs, ys):
 
 
 def profile(iterations=1000):
-    sim = make(10)
+    """cProfile of the default sample in this process (this tree)."""
+    import cProfile
+    import io
+    import pstats
+
+    sys.path.insert(0, str(ROOT / "src"))
+    sim = _sim(10, 10)
+    sim.start()
     pr = cProfile.Profile()
     pr.enable()
     sim.initialise(iterations)
     pr.disable()
     st = pstats.Stats(pr)
-    total = st.total_tt
     rows = []
     for (fn, line, name), (cc, nc, tt, ct, _) in st.stats.items():
         rows.append({"function": f"{Path(fn).name}:{line}({name})", "calls": nc, "own": tt, "cumulative": ct})
@@ -105,106 +313,107 @@ def profile(iterations=1000):
     buf = io.StringIO()
     pstats.Stats(pr, stream=buf).sort_stats("tottime").print_stats(25)
     stages = {}
-    # (label, file, function): cumulative times, nested (settle contains blocked and apply_rule, ...)
     for lab, fname, func in (
         ("settling (R11), all of it", "falling.py", "settle"),
-        ("  blocked: the three maxfalls of a resting check", "falling.py", "blocked"),
+        ("  resting checks: the sweeps of a step", "falling.py", "_blocked"),
         ("  apply_rule: the kinematic rule (R8)", "falling.py", "apply_rule"),
         ("maxfall (R7), every call", "falling.py", "maxfall"),
-        ("  exact sweeps, enter2", "sweep.py", "enter2"),
-        ("  candidate queries (R-tree, images)", "falling.py", "_query"),
-        ("R-tree updates after a move (reindex)", "state.py", "reindex"),
+        ("  exact sweeps (first_contact)", "exact.py", "first_contact"),
+        ("  candidate queries (grid, images)", "falling.py", "_query"),
+        ("index updates after a move (reindex)", "state.py", "reindex"),
         ("removal (R12 draw, vacate, remove)", "removal.py", "apply"),
-        ("replenishment (scan for the top, rows, their settling)", "replenish.py", "apply"),
+        ("replenishment (top rows, fresh rows, their settling)", "replenish.py", "apply"),
     ):
-        ct = sum(r["cumulative"] for r in rows if r["function"].startswith(f"{fname}:") and r["function"].endswith(f"({func})"))
-        stages[lab] = ct
-    return {"total": total, "top": rows[:15], "stages": stages, "text": buf.getvalue()}
+        stages[lab] = sum(r["cumulative"] for r in rows if r["function"].startswith(f"{fname}:") and r["function"].endswith(f"({func})"))
+    return {"total": st.total_tt, "top": rows[:15], "stages": stages, "text": buf.getvalue()}
 
 
-def plot(grow, path):
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(5, 3.8))
-    xs = [g["triangles"] for g in grow]
-    ys = [g["per_iteration"] * 1e3 for g in grow]
-    ax.loglog(xs, ys, "o-", color="black")
-    from matplotlib.ticker import NullFormatter
-
-    ax.xaxis.set_minor_formatter(NullFormatter())
-    ax.yaxis.set_minor_formatter(NullFormatter())
-    for g, x, y in zip(grow, xs, ys):
-        ax.annotate(f"{g['n']}x{g['n']}", (x, y), fontsize=8, xytext=(4, -10), textcoords="offset points")
-    ax.set_xlabel("triangles")
-    ax.set_ylabel("ms per iteration (R12)")
-    ax.grid(True, which="both", lw=0.3)
-    ax.set_title("Exact engine: cost of one initialisation iteration", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
+# --------------------------------------------------------------------- report
 
 
-def section(res, image=None):
-    m, r, grow, prof = res["machine"], res["rate"], res["growth"], res["profile"]
-    k = slope([g["triangles"] for g in grow], [g["per_iteration"] for g in grow])
+def _row(lab, s, key="wall"):
+    v = s[key]
+    return f"{v['median']:.3f} ({v['min']:.3f}-{v['max']:.3f})"
+
+
+def section(res):
+    m = res["machine"]
+    base = res["base"]
     lines = [
         SECTION,
         "",
-        f"Measured {m['date']} with bench/speed.py on {m['cpu']} (nproc {m['nproc']}), "
-        f"Python {m['python']}; load average {m['load_at_start']:.2f} at the start (the machine was shared).",
+        f"Measured {m['date']} with `python bench/speed.py` on {m['cpu']} (nproc {m['nproc']}), Python {m['python']}; "
+        f"load average {m['load_at_start']:.1f} at the start: the machine's 2 cores were shared with other engineers' "
+        "tests and runs all along, so single timings swing by a factor of two. Every number below is a child process; "
+        f"the base commit ({base}) and this tree ran interleaved, {res['repeats']} times each, so the load fell on both alike. "
+        "Seconds are wall-clock medians (min-max in brackets); the ratio is base / this of the medians. "
+        "Both trees ended every run in the same state (R20 hash), checked by the benchmark.",
         "",
-        f"- Default sample (10x10, seed 0, {r['iterations']} iterations, constraints of the solid array recorded "
-        f"before the clock starts): **{r['per_second']:.0f} iterations per second**, "
-        f"{r['median']:.3f} s per {r['iterations']} iterations (median of {len(r['seconds'])}; "
-        f"min {r['min']:.3f}, max {r['max']:.3f}); {r['moves']} moves, {r['triangles']} triangles at the end.",
-        "",
-        f"| sample | iterations | mean triangles | ms per iteration (median, min-max of {res['growth_repeats']}) | moves per iteration | us per move |",
-        "|---|---|---|---|---|---|",
+        "| run | base s | this tree s | ratio |",
+        "|---|---|---|---|",
     ]
-    for g in grow:
-        lines.append(f"| {g['n']}x{g['n']} | {g['iterations']} | {g['triangles']:.0f} | "
-                     f"{g['per_iteration'] * 1e3:.3f} ({g['min'] * 1e3:.3f}-{g['max'] * 1e3:.3f}) | {g['moves_per_iteration']:.1f} | "
-                     f"{g['per_iteration'] / g['moves_per_iteration'] * 1e6:.0f} |")
-    km = slope([g["triangles"] for g in grow], [g["moves_per_iteration"] for g in grow])
-    lines += [
-        "",
-        f"Each sample runs {res['growth'][0]['iterations'] / (2 * res['growth'][0]['n'] ** 2):.0%} of its triangle count in iterations, so all are equally loose when measured. "
-        f"Fitted: time per iteration ~ n^{k:.2f} in the triangle count n, and moves per iteration ~ n^{km:.2f}: "
-        f"the growth is the work itself (a fresh row holds 2 nx triangles, about sqrt(2 n), and a wider sample's "
-        f"cascades are longer), while the cost of one move, with the maxfalls and R-tree queries around it, stays "
-        f"about flat. The O(n) parts of an iteration (the ascending-id list of the removal, the scan for the "
-        f"highest point before replenishing) do not show yet at 3000 triangles.",
-        "",
-    ]
-    if image:
-        lines += [f"![cost per iteration]({image})", ""]
-    lines += [
-        f"Where the time goes (cProfile, one {r['iterations']}-iteration run of the default sample; "
-        f"profiling slows it to {prof['total']:.2f} s): cumulative time of the engine's stages",
-        "",
-        "| stage | cumulative s | share |",
-        "|---|---|---|",
-    ]
-    for key, ct in prof["stages"].items():
-        lines.append(f"| {key.replace('  ', '&nbsp;&nbsp;- ')} | {ct:.3f} | {ct / prof['total']:.0%} |")
-    lines += ["", "Own time, the top functions:", "", "| function | calls | own s | cumulative s |", "|---|---|---|---|"]
-    for row in prof["top"][:12]:
-        lines.append(f"| `{row['function']}` | {row['calls']} | {row['own']:.3f} | {row['cumulative']:.3f} |")
-    lines.append("")
+    for name, r in res["compare"].items():
+        b, a = r[base], r["this"]
+        lines.append(f"| {name} | {_row(base, b)} | {_row('this', a)} | **{b['wall']['median'] / a['wall']['median']:.2f}x** |")
+    lines += [""]
+    if res.get("also"):
+        for rev, table in res["also"].items():
+            lines += [f"The redesign's base ({rev}) against {base} (before this issue), same method:", "",
+                      f"| run | {rev} s | {base} s | ratio {rev} / {base} |", "|---|---|---|---|"]
+            for name, r in table.items():
+                b, a = r[rev], r[base]
+                lines.append(f"| {name} | {_row(rev, b)} | {_row(base, a)} | {b['wall']['median'] / a['wall']['median']:.2f} |")
+            lines.append("")
+    p = res.get("process")
+    if p:
+        lines += [
+            f"`triclast init` as a whole process (default scene, 1000 iterations) against the same iterations in process "
+            f"({p['engine']['wall']['median']:.3f} s): {p['process_no_pictures']['wall']['median']:.3f} s with `--no-pictures` "
+            f"(**{p['process_no_pictures']['ratio_wall']:.2f}x**; CPU {p['process_no_pictures']['ratio_cpu']:.2f}x), "
+            f"{p['process']['wall']['median']:.3f} s with its two pictures ({p['process']['ratio_wall']:.2f}x; matplotlib's "
+            "import and two figures).",
+            "",
+        ]
+    pa = res.get("paper")
+    if pa:
+        lines += ["`triclast paper` with defaults (figure 4's 10,000-iteration study included): "
+                  + "; ".join(f"{lab} {v['wall']['median']:.1f} s (min {v['wall']['min']:.1f})" for lab, v in pa.items()) + ".", ""]
+    g = res.get("growth")
+    if g:
+        lines += [
+            "Growth (this tree): each sample loosened with 20 % of its triangle count in iterations, then timed over 10 % more "
+            "(at least 100), then 20 compression passes (m = a = 3) from there.",
+            "",
+            "| sample | triangles | height fallen through (top) | ms per iteration | moves per iteration | us per move | ms per pass | bytes per triangle | RSS MB |",
+            "|---|---|---|---|---|---|---|---|---|",
+        ]
+        for r in g:
+            lines.append(f"| {r['nx']}x{r['ny']} | {r['triangles']} | {r['top']:.0f} | {r['per_iteration'] * 1e3:.2f} | "
+                         f"{r['moves_per_iteration']:.1f} | {r['per_iteration'] / max(r['moves_per_iteration'], 1e-9) * 1e6:.0f} | "
+                         f"{r['per_pass'] * 1e3:.1f} | {r['bytes_per_triangle']:.0f} | {r['rss_mb']:.0f} |")
+        ns = [r["triangles"] for r in g]
+        lines += ["", f"Fitted over all five: ms per iteration ~ n^{slope(ns, [r['per_iteration'] for r in g]):.2f}, "
+                  f"moves per iteration ~ n^{slope(ns, [r['moves_per_iteration'] for r in g]):.2f}, "
+                  f"us per move ~ n^{slope(ns, [r['per_iteration'] / r['moves_per_iteration'] for r in g]):.2f}, "
+                  f"ms per pass ~ n^{slope(ns, [r['per_pass'] for r in g]):.2f} (n the triangle count).", ""]
+    prof = res.get("profile")
+    if prof:
+        lines += [f"Where the time goes (cProfile, 1000 iterations of the default sample; profiling slows it to {prof['total']:.2f} s):",
+                  "", "| stage | cumulative s | share |", "|---|---|---|"]
+        for key, ct in prof["stages"].items():
+            lines.append(f"| {key.replace('  ', '&nbsp;&nbsp;- ')} | {ct:.3f} | {ct / prof['total']:.0%} |")
+        lines += ["", "| function | calls | own s | cumulative s |", "|---|---|---|---|"]
+        for row in prof["top"][:10]:
+            lines.append(f"| `{row['function']}` | {row['calls']} | {row['own']:.3f} | {row['cumulative']:.3f} |")
+        lines.append("")
     return "\n".join(lines)
 
 
-def write_docs(res, docs, out):
-    import shutil
-
-    docs.mkdir(parents=True, exist_ok=True)
-    shutil.copy(out / "speed_growth.png", docs / "performance_init_growth.png")
+def write_docs(res, docs):
+    docs = Path(docs)
     md = docs / "performance.md"
-    text = md.read_text() if md.exists() else "# Performance\n\nMeasured figures of the exact engine, one section per stage.\n\n"
-    new = section(res, "performance_init_growth.png")
+    text = md.read_text() if md.exists() else "# Performance\n\n"
+    new = section(res)
     if SECTION in text:
         a = text.index(SECTION)
         b = text.find("\n## ", a + len(SECTION))
@@ -214,37 +423,85 @@ def write_docs(res, docs, out):
     md.write_text(text)
 
 
-def run(out, quick=False, docs=None, log=print):
+def run(out, quick=False, docs=None, log=print, base=BASE, also=(), repeats=None, paper=False, parts=None):
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    res = {"machine": machine()}
-    log("rate: 10x10, 1000 iterations")
-    res["rate"] = rate(1000 if not quick else 300, 5 if not quick else 2)
-    log(f"  {res['rate']['per_second']:.0f} iterations/s")
-    log("growth: 10x10, 20x20, 40x40")
-    res["growth_repeats"] = 3 if not quick else 1
-    res["growth"] = growth(0.4 if not quick else 0.1, res["growth_repeats"])
-    for g in res["growth"]:
-        log(f"  {g['n']}x{g['n']}: {g['per_iteration'] * 1e3:.3f} ms/iteration ({g['triangles']:.0f} triangles)")
-    log("profile")
-    res["profile"] = profile(1000 if not quick else 300)
-    (out / "profile.txt").write_text(res["profile"]["text"])
-    (out / "speed.json").write_text(json.dumps({k: v for k, v in res.items()}, indent=1, default=str) + "\n")
-    plot(res["growth"], out / "speed_growth.png")
-    (out / "performance_section.md").write_text(section(res, "speed_growth.png"))
+    parts = set(parts or ("compare", "process", "growth", "profile"))
+    repeats = repeats or (5 if not quick else 2)
+    res = {"machine": machine(), "base": base, "repeats": repeats}
+    this = ROOT / "src"
+    compile_tree(this)
+    with tempfile.TemporaryDirectory(prefix="triclast-bench-") as tmp:
+        trees = {}
+        try:
+            for rev in (base, *also):
+                log(f"worktree of {rev}")
+                trees[rev] = worktree(rev, tmp) / "src"
+            init_runs = {"init 10x10, 1000 iterations": {"task": "init", "nx": 10, "ny": 10, "iterations": 1000 if not quick else 200},
+                         "init 40x40, 1000 iterations": {"task": "init", "nx": 40, "ny": 40, "iterations": 1000 if not quick else 100},
+                         "init 100x100, 1000 iterations": {"task": "init", "nx": 100, "ny": 100, "iterations": 1000 if not quick else 50}}
+            comp_runs = {"compression, 200 passes": {"task": "compress", "passes": 200 if not quick else 20, "max_triangles": 5000 if not quick else 600}}
+            if "compare" in parts:
+                res["compare"] = {}
+                for name, spec in {**init_runs, **comp_runs}.items():
+                    log(f"{name}: {base} against this tree")
+                    res["compare"][name] = side_by_side({base: trees[base], "this": this}, spec, repeats, log)
+                    if spec["task"] == "compress":
+                        r = res["compare"][name]
+                        res["compare"][f"compression to {r['this']['triangles']} triangles ({r['this']['passes']} passes)"] = {
+                            lab: {"wall": v["wall_all"], "cpu": v["cpu_all"]} for lab, v in r.items()}
+                res["also"] = {}
+                for rev in also:
+                    res["also"][rev] = {}
+                    for name, spec in {**init_runs, **comp_runs}.items():
+                        log(f"{name}: {rev} against {base}")
+                        r = res["also"][rev][name] = side_by_side({rev: trees[rev], base: trees[base]}, spec, repeats, log)
+                        if spec["task"] == "compress":
+                            res["also"][rev][f"compression to {r[base]['triangles']} triangles ({r[base]['passes']} passes)"] = {
+                                lab: {"wall": v["wall_all"], "cpu": v["cpu_all"]} for lab, v in r.items()}
+            if paper:
+                log("triclast paper: base against this tree")
+                res["paper"] = paper_bench({base: trees[base], "this": this}, max(2, repeats // 2), log)
+        finally:
+            for src in trees.values():
+                drop_worktree(src.parent)
+    if "process" in parts:
+        log("triclast init as a whole process")
+        res["process"] = process_bench(this, repeats, log)
+    if "growth" in parts:
+        log("growth")
+        res["growth"] = growth(this, log, quick)
+    if "profile" in parts:
+        log("profile")
+        res["profile"] = profile(1000 if not quick else 200)
+        (out / "profile.txt").write_text(res["profile"]["text"])
+    (out / "speed.json").write_text(json.dumps(res, indent=1, default=str) + "\n")
+    (out / "performance_section.md").write_text(section(res))
     if docs is not None:
-        write_docs(res, Path(docs), out)
+        write_docs(res, docs)
     log(f"done: {out}")
     return res
 
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("--out", required=True)
+    p.add_argument("--child", help=argparse.SUPPRESS)
+    p.add_argument("--out")
     p.add_argument("--quick", action="store_true")
     p.add_argument("--docs", nargs="?", const="docs", default=None)
+    p.add_argument("--base", default=BASE, help=f"the commit to compare with (default {BASE})")
+    p.add_argument("--also", nargs="*", default=[], help="more commits, each compared with --base")
+    p.add_argument("--repeats", type=int, default=None)
+    p.add_argument("--paper", action="store_true", help="also time `triclast paper` (slow)")
+    p.add_argument("--parts", nargs="*", choices=["compare", "process", "growth", "profile"], default=None)
     args = p.parse_args(argv)
-    run(args.out, quick=args.quick, docs=args.docs, log=lambda s: print(s, flush=True))
+    if args.child:
+        print(json.dumps(child(json.loads(args.child))))
+        return 0
+    if not args.out:
+        p.error("--out is required")
+    run(args.out, quick=args.quick, docs=args.docs, log=lambda s: print(s, flush=True), base=args.base, also=args.also,
+        repeats=args.repeats, paper=args.paper, parts=args.parts)
     return 0
 
 

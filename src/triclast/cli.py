@@ -25,7 +25,13 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"triclast: error: {message}\n")
 
 
-def build_parser():
+def build_parser(only=None):
+    """The parser of every command, or of the command *only* alone (what a run of it needs).
+
+    Each command's module is imported to build its parser; a run imports
+    only its own, so ``triclast init`` does not load what ``triclast check``
+    or ``triclast ensemble`` need.
+    """
     from triclast.contract import CONTRACT_VERSION, VERSION
 
     p = _Parser(prog="triclast", description="Exact statistical fracture model of a granular aggregate with explicit voids.")
@@ -33,7 +39,7 @@ def build_parser():
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
     mods = {}
-    for name in COMMANDS:
+    for name in COMMANDS if only is None else (only,):
         mod = importlib.import_module(f"triclast.commands.{name}")
         mod.add_parser(sub)
         mods[name] = mod
@@ -41,7 +47,10 @@ def build_parser():
 
 
 def main(argv=None):
-    parser, mods = build_parser()
+    args = list(sys.argv[1:] if argv is None else argv)
+    # "triclast init ...": build that command's parser only (help and errors that list the
+    # commands, "triclast --help" or an unknown name, still build them all)
+    parser, mods = build_parser(args[0] if args and args[0] in COMMANDS else None)
     args = parser.parse_args(argv)
     args.argv = list(sys.argv[1:] if argv is None else argv)  # what run.json records
     try:

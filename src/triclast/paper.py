@@ -215,6 +215,7 @@ def reproduce(scene, folder, options=None, progress=None, log=print, *, resume=N
 
         write_atomic(folder.file("layers.csv"), prof.to_csv())
         sim.reporters.remove(prof)  # the compression does not need the layers after every iteration
+        prof.close()
         fig(2, plot.draw_sample(loose, color_by=None, title=f"Loose sample after {scene.iterations} iterations"),
             "fig02_loose_sample", f"Generation of 'initial' sample: {len(loose)} triangles after {scene.iterations} iterations; "
             f"sub-sample void ratio {float(e_loose):.3f}.")
@@ -265,11 +266,16 @@ def reproduce(scene, folder, options=None, progress=None, log=print, *, resume=N
             f"Average porosity of {scene.layers} layers over each {opt.fig4_period}-iteration period of a "
             f"{opt.fig4_iterations}-iteration initialisation (shaded: the sub-sample).")
         _csv(folder.file("fig04_periods.csv"), ["iterations"] + [f"layer_{k + 1:02d}" for k in range(scene.layers)], rows)
-        sub_series = [float(r["subsample_e"]) for r in study.rows if r["subsample_e"] is not None]
+        study.close()
+        sub_series = []
+        for r in study.rows:
+            if len(sub_series) > 100:
+                break
+            if r["subsample_e"] is not None:
+                sub_series.append(r.subsample_e_float())
         fig4 = {"seconds": times["fig4_study"], "periods": len(periods),
                 "subsample_porosity_by_period": [
-                    float(sum((1 - 1 / (1 + r["subsample_e"]) for r in study.rows if lo < r["iteration"] <= hi), Fraction(0))
-                          / max(1, hi - lo)) for lo, hi, _ in periods],
+                    float(study.subsample_porosity_sum(lo, hi) / max(1, hi - lo)) for lo, hi, _ in periods],
                 "subsample_e_first_100": sub_series[1:101]}
         done["fig4"] = fig4
         say(f"figure 4 study: {opt.fig4_iterations} iterations ({times['fig4_study']:.1f} s)")

@@ -12,19 +12,192 @@ Examples
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from fractions import Fraction
+from math import lcm
 
-from triclast.kernel.area import band_areas
+from triclast.kernel.area import band_areas, band_parts
 from triclast.simulation import Reporter
 
-__all__ = ["LayerProfile"]
+__all__ = ["LayerProfile", "ProfileRow", "BandTracker"]
+
+
+class BandTracker:
+    """Covered area of fixed horizontal bands over the whole period, kept up to date from the state's changes.
+
+    Each triangle's parts (:func:`~triclast.kernel.area.band_parts`, integers
+    for model triangles) are kept; after a change only the triangles the
+    state reports as added, removed or moved (:meth:`~triclast.state.State.watch`)
+    are recomputed, so a profile after every iteration costs what the
+    iteration moved, not the whole sample.  A change of scale recomputes
+    everything (the integers' unit changed).  Native (exact-kernel) states only.
+
+    Parameters
+    ----------
+    state : State
+    bounds : sequence of Fraction
+        Increasing band boundaries in real units.
+
+    Attributes
+    ----------
+    totals : list of int
+        Covered area of each band in units of ``1 / (2 m**2 4**S)``.
+    widths : list of int
+        The area of each band (W times its height) in the same units.
+
+    Examples
+    --------
+    >>> from triclast.state import State
+    >>> st = State.solid(2, 2)
+    >>> bt = BandTracker(st, [Fraction(0), Fraction(1, 2), Fraction(2)])
+    >>> bt.areas()
+    [Fraction(1, 1), Fraction(3, 1)]
+    >>> _ = st.remove(0); bt.areas()
+    [Fraction(5, 8), Fraction(23, 8)]
+    """
+
+    def __init__(self, state, bounds):
+        self.state = state
+        self.bounds = [Fraction(b) for b in bounds]
+        self._seen = state.watch()
+        self.rebuilds = 0
+        self._rebuild()
+
+    def close(self):
+        """Stop following the state."""
+        self.state.unwatch(self._seen)
+
+    def _rebuild(self):
+        st = self.state
+        one = st.one
+        scaled = [b * one for b in self.bounds]
+        m = 1
+        for b in scaled:
+            m = lcm(m, b.denominator)
+        self.m = m
+        self.big = big = [int(b * m) for b in scaled]
+        self.widths = [2 * m * st.Wsc * (big[k + 1] - big[k]) for k in range(len(big) - 1)]
+        self.totals = [0] * (len(big) - 1)
+        self.parts = {}
+        self._cache = {}
+        self._seen.clear()
+        for t in st:
+            self._add(t)
+        self.epoch = st.epoch
+        self.rebuilds += 1
+
+    def _add(self, t):
+        c = t.c
+        # the parts depend only on the three heights and the area: an initialisation's triangles
+        # sit at a few heights, so most are looked up
+        key = (c[1], c[3], c[5], c[0] - c[2], c[0] - c[4])
+        parts = self._cache.get(key)
+        if parts is None:
+            if len(self._cache) > 65536:
+                self._cache.clear()
+            parts = self._cache[key] = band_parts(c, self.big, self.m)
+        if parts:
+            totals = self.totals
+            for k, v in parts:
+                totals[k] += v
+            self.parts[t.id] = parts
+
+    def update(self):
+        """Bring the totals up to date with the state; returns them."""
+        st = self.state
+        if st.epoch != self.epoch:
+            self._rebuild()
+            return self.totals
+        seen = self._seen
+        if seen:
+            tris = st.tris
+            parts = self.parts
+            totals = self.totals
+            for tid in seen:
+                old = parts.pop(tid, None)
+                if old:
+                    for k, v in old:
+                        totals[k] -= v
+                t = tris.get(tid)
+                if t is not None:
+                    self._add(t)
+            seen.clear()
+        return self.totals
+
+    def areas(self):
+        """The covered area of each band as exact Fractions (real units)."""
+        tot = self.update()
+        den = 2 * self.m * self.m * self.state.one * self.state.one
+        return [Fraction(a) / den for a in tot]
+
+
+class ProfileRow(Mapping):
+    """One row of a :class:`LayerProfile`: ``iteration``, ``triangles``, ``subsample_e``, ``layers``.
+
+    A read-only mapping that holds integers and makes the exact Fractions
+    (porosity of each layer, the sub-sample void ratio, or None for an
+    empty sub-sample) only when they are read.
+    """
+
+    __slots__ = ("iteration", "triangles", "_cov", "_area", "_pairs", "_e", "_cache")
+
+    _KEYS = ("iteration", "triangles", "subsample_e", "layers")
+
+    def __init__(self, iteration, triangles, layers, e, covered=None, areas=None):
+        self.iteration = iteration
+        self.triangles = triangles
+        self._pairs = layers  # [(num, den)] of each layer's porosity, or None: made from covered and areas
+        self._cov = covered  # covered area of each layer, integers in the unit of areas
+        self._area = areas  # area of each layer
+        self._e = e  # (num, den) of the sub-sample void ratio, or None
+        self._cache = None
+
+    @property
+    def _layers(self):
+        if self._pairs is None:
+            self._pairs = [(w - a, w) for a, w in zip(self._cov, self._area)]
+            self._cov = self._area = None
+        return self._pairs
+
+    def __getitem__(self, key):
+        if key == "iteration":
+            return self.iteration
+        if key == "triangles":
+            return self.triangles
+        if key == "subsample_e":
+            return None if self._e is None else Fraction(*self._e)
+        if key == "layers":
+            if self._cache is None:
+                self._cache = [Fraction(n, d) for n, d in self._layers]
+            return list(self._cache)
+        raise KeyError(key)
+
+    def __iter__(self):
+        return iter(self._KEYS)
+
+    def __len__(self):
+        return 4
+
+    def __repr__(self):
+        return f"ProfileRow({dict(self)!r})"
+
+    def layer_floats(self):
+        """Each layer's porosity as the float nearest to it."""
+        return [n / d for n, d in self._layers]
+
+    def subsample_e_float(self):
+        """The sub-sample void ratio as the float nearest to it (inf for an empty sub-sample)."""
+        return float("inf") if self._e is None else self._e[0] / self._e[1]
 
 
 class LayerProfile(Reporter):
     """Porosity of *n* horizontal layers and the sub-sample void ratio after every iteration (R13).
 
-    Rows hold exact Fractions: ``{"iteration", "triangles", "subsample_e", "layers": [...]}``;
-    iteration 0 is the state before the first iteration.
+    Rows (:class:`ProfileRow`) read like dicts of exact Fractions:
+    ``{"iteration", "triangles", "subsample_e", "layers": [...]}``;
+    iteration 0 is the state before the first iteration.  On an exact
+    state the areas are kept up to date incrementally in integers
+    (:class:`BandTracker`), so a row costs what the iteration moved.
     """
 
     needs = ("layers", "subsample")
@@ -34,9 +207,57 @@ class LayerProfile(Reporter):
         self.subsample = subsample
         self.every = every
         self.rows = []
+        self._tracker = None
+
+    def close(self):
+        """Stop following the simulation's state (when the profile is no longer wanted)."""
+        if self._tracker is not None:
+            self._tracker.close()
+            self._tracker = None
+
+    def _bands(self, st):
+        """The tracker of *st* and, per layer and for the sub-sample, the elementary bands it sums."""
+        tr = self._tracker
+        if tr is not None and tr.state is st:
+            return tr
+        self.close()
+        h = st.H
+        layers = [Fraction(h * k, self.n) for k in range(self.n + 1)]
+        lo, hi = (Fraction(v) * h for v in self.subsample)
+        bounds = sorted(set(layers) | {lo, hi})
+        tr = self._tracker = BandTracker(st, bounds)
+        at = {b: i for i, b in enumerate(bounds)}
+        self._layer_bands = [range(at[layers[k]], at[layers[k + 1]]) for k in range(self.n)]
+        # the usual case: the sub-sample's bounds are layer bounds, every layer one band
+        self._one_to_one = len(bounds) == self.n + 1
+        self._sub_bands = range(at[lo], at[hi]) if lo <= hi else None
+        return tr
 
     def _row(self, sim):
-        st = sim.state.exact()
+        st = sim.state
+        if not st.kernel.native:
+            return self._row_full(sim, st.exact())
+        tr = self._bands(st)
+        tot = tr.update()
+        wid = tr.widths
+        if self._one_to_one:
+            layers = None  # made when read, from a copy of the totals
+        else:
+            layers = []
+            for bands in self._layer_bands:
+                a = sum(tot[k] for k in bands)
+                w = sum(wid[k] for k in bands)
+                layers.append((w - a, w))
+        sb = self._sub_bands
+        if sb is None:
+            return self._row_full(sim, st)
+        sub = sum(tot[sb.start:sb.stop])
+        region = sum(wid[sb.start:sb.stop])
+        return ProfileRow(sim.iteration, len(st), layers, (region - sub, sub) if sub else None,
+                          covered=tot[:] if layers is None else None, areas=wid)
+
+    def _row_full(self, sim, st):
+        # the whole sample each time: states in a kernel's own numbers (the accuracy modes)
         h = st.H
         bounds = [Fraction(h * k, self.n) for k in range(self.n + 1)]
         lo, hi = (Fraction(v) * h for v in self.subsample)
@@ -45,12 +266,9 @@ class LayerProfile(Reporter):
         layer = Fraction(st.W * h, self.n)
         region = st.W * (hi - lo)
         e = (region - sub) / sub if sub else None
-        return {
-            "iteration": sim.iteration,
-            "triangles": len(st),
-            "subsample_e": e,
-            "layers": [1 - a / layer for a in areas],
-        }
+        ps = [1 - a / layer for a in areas]
+        return ProfileRow(sim.iteration, len(st), [(p.numerator, p.denominator) for p in ps],
+                          None if e is None else (e.numerator, e.denominator))
 
     def on_start(self, sim):
         self.rows.append(self._row(sim))
@@ -59,21 +277,42 @@ class LayerProfile(Reporter):
         if sim.iteration % self.every == 0:
             self.rows.append(self._row(sim))
 
+    def _select(self, start, stop):
+        return [r for r in self.rows if start < r.iteration <= stop]
+
     def mean_profile(self, start, stop):
-        """Mean porosity of each layer over iterations start < i <= stop (the paper's figure 4)."""
-        sel = [r["layers"] for r in self.rows if start < r["iteration"] <= stop]
+        """Mean porosity of each layer over iterations start < i <= stop (the paper's figure 4), exact."""
+        sel = self._select(start, stop)
         if not sel:
             return None
-        return [sum(col, Fraction(0)) / len(sel) for col in zip(*sel)]
+        out = []
+        for k in range(len(sel[0]._layers)):
+            col = [r._layers[k] for r in sel]
+            den = col[0][1]
+            if all(d == den for _, d in col):
+                out.append(Fraction(sum(n for n, _ in col), den * len(sel)))
+            else:
+                out.append(sum((Fraction(n, d) for n, d in col), Fraction(0)) / len(sel))
+        return out
+
+    def subsample_porosity_sum(self, start, stop):
+        """The sum of the sub-sample porosity e / (1 + e) over iterations start < i <= stop, exact.
+
+        (e = (R - s) / s, so e / (1 + e) = (R - s) / R; an empty sub-sample counts as porosity 1.)
+        """
+        total = Fraction(0)
+        for r in self._select(start, stop):
+            total += 1 if r._e is None else Fraction(r._e[0], r._e[0] + r._e[1])
+        return total
 
     def to_csv(self):
         """The rows as CSV text: iteration, triangles, subsample_void_ratio, layer_01 ... (floats that round-trip)."""
         rows = self.rows
-        n = len(rows[0]["layers"]) if rows else 0
+        n = len(rows[0]._layers) if rows else 0
         head = ["iteration", "triangles", "subsample_void_ratio"] + [f"layer_{k + 1:02d}" for k in range(n)]
         out = [",".join(head)]
         for r in rows:
-            e = r["subsample_e"]
-            out.append(",".join([str(r["iteration"]), str(r["triangles"]), "inf" if e is None else repr(float(e))]
-                                + [repr(float(p)) for p in r["layers"]]))
+            e = r._e
+            out.append(",".join([str(r.iteration), str(r.triangles), "inf" if e is None else repr(e[0] / e[1])]
+                                + [repr(n / d) for n, d in r._layers]))
         return "\n".join(out) + "\n"

@@ -9,8 +9,6 @@ written atomically (temp file + rename), so no file is ever half-written.
 from __future__ import annotations
 
 import json
-import platform
-import shutil
 import sys
 import time
 from pathlib import Path
@@ -21,25 +19,42 @@ from triclast.io import write_json
 __all__ = ["RunFolder", "versions", "read_run", "read_status"]
 
 
-def versions():
-    """Versions of triclast and of the libraries that can change an answer or a picture."""
-    import matplotlib
-    import numpy
-    import rtree
-    import shapely
+def versions(load=False):
+    """Versions of triclast and of the libraries that can change an answer or a picture.
+
+    A library this process has not loaded cannot have changed anything
+    in it: by default it is left out (its key holds None) rather than
+    imported just to be named, which would cost a run like ``triclast
+    init`` more than its iterations (matplotlib and shapely take a few
+    tenths of a second to import).  *load* imports them all (a golden
+    file names every one).  The engine uses no R-tree since issue 15 (its
+    spatial index is triclast's own grid): ``rtree`` is listed only when
+    something loaded it.
+    """
+    import sys
 
     from triclast.contract import CONTRACT_VERSION, VERSION
 
+    if load:
+        import matplotlib  # noqa: F401
+        import numpy  # noqa: F401
+        import shapely  # noqa: F401
+
+    def mod(name):
+        return sys.modules.get(name)
+
+    numpy, shapely, matplotlib, rtree = mod("numpy"), mod("shapely"), mod("matplotlib"), mod("rtree")
     return {
         "triclast": VERSION,
         "contract": CONTRACT_VERSION,
-        "python": platform.python_version(),
-        "numpy": numpy.__version__,
-        "shapely": shapely.__version__,
-        "geos": shapely.geos_version_string,
-        "rtree": rtree.__version__,
-        "libspatialindex": rtree.core.rt.SIDX_Version().decode() if hasattr(rtree.core.rt, "SIDX_Version") else None,
-        "matplotlib": matplotlib.__version__,
+        "python": sys.version.split()[0],  # what platform.python_version() says, without importing it
+        "numpy": numpy.__version__ if numpy else None,
+        "shapely": shapely.__version__ if shapely else None,
+        "geos": shapely.geos_version_string if shapely else None,
+        "rtree": rtree.__version__ if rtree else None,
+        "libspatialindex": (rtree.core.rt.SIDX_Version().decode()
+                            if rtree and hasattr(rtree, "core") and hasattr(rtree.core.rt, "SIDX_Version") else None),
+        "matplotlib": matplotlib.__version__ if matplotlib else None,
     }
 
 
@@ -91,6 +106,8 @@ class RunFolder:
         if self.force and not self.resume and self.path.is_dir():
             for child in self.path.iterdir():
                 if child.is_dir():
+                    import shutil
+
                     shutil.rmtree(child)
                 else:
                     child.unlink()

@@ -61,7 +61,6 @@ triclast.errors.SceneError: triangle 1: the legs PQ and PR differ in length (not
 from __future__ import annotations
 
 import dataclasses
-import tomllib
 from dataclasses import dataclass, field
 from fractions import Fraction
 from pathlib import Path
@@ -225,6 +224,8 @@ class Scene:
     @classmethod
     def from_toml(cls, path, **overrides):
         """Read a TOML scene file."""
+        import tomllib  # here: a run from defaults never needs it
+
         path = Path(path)
         try:
             raw = tomllib.loads(path.read_text())

@@ -179,6 +179,8 @@ class State:
         #: ids added, removed or moved since a consumer last cleared it (cached contacts);
         #: None until a consumer asks for it (:meth:`track_changes`), so a run without one keeps nothing
         self.changed = None
+        #: every set that receives changed ids: :attr:`changed` and the sets handed out by :meth:`watch`
+        self._sinks = ()
 
     # ------------------------------------------------------------------ access
     def __len__(self):
@@ -253,8 +255,8 @@ class State:
         self.index.insert(t)
         if self._order is not None:
             self._order.append(tid)
-        if self.changed is not None:
-            self.changed.add(tid)
+        for w in self._sinks:
+            w.add(tid)
         return t
 
     def split(self, tid, enqueue=True):
@@ -285,8 +287,8 @@ class State:
         order = self._order
         if order is not None:
             del order[bisect_left(order, tid)]
-        if self.changed is not None:
-            self.changed.add(tid)
+        for w in self._sinks:
+            w.add(tid)
         self._unrecord(t)
         self.dependents.pop(tid, None)
         return t
@@ -309,8 +311,8 @@ class State:
             c = translate(c, -k * self.Wsc, 0)
         t.c = c
         t.s = shift_supports(t.s, dx, dy)
-        if self.changed is not None:
-            self.changed.add(t.id)
+        for w in self._sinks:
+            w.add(t.id)
         return k != 0
 
     def replace(self, t, c):
@@ -321,8 +323,8 @@ class State:
         t.c = c
         t.s = supports(c)
         self.reindex(t)
-        if self.changed is not None:
-            self.changed.add(t.id)
+        for w in self._sinks:
+            w.add(t.id)
 
     def rescale(self, bits=1):
         """Refine the scale by *bits*: every integer is multiplied by 2**bits (exact)."""
@@ -345,7 +347,28 @@ class State:
         """
         if self.changed is None:
             self.changed = set()
+            self._sinks += (self.changed,)
         return self.changed
+
+    def watch(self):
+        """A new set that receives, from now on, the ids added, removed or moved (the caller clears it).
+
+        For a consumer of its own (the incremental layer profile), so that
+        it does not share :attr:`changed` with the contact graph.
+
+        >>> st = State.solid(2, 1); seen = st.watch()
+        >>> _ = st.remove(1); st.move(st[2], 0, 1)
+        False
+        >>> sorted(seen), st.changed
+        ([1, 2], None)
+        """
+        w = set()
+        self._sinks += (w,)
+        return w
+
+    def unwatch(self, w):
+        """Stop filling the set *w* handed out by :meth:`watch`."""
+        self._sinks = tuple(x for x in self._sinks if x is not w)
 
     def float64_exact(self):
         """True when every coordinate is exactly a float64."""

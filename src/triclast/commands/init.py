@@ -22,6 +22,8 @@ def add_parser(sub):
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--tape", action="store_true", help="record every random draw with its purpose (tape.csv)")
     p.add_argument("--svg", action="store_true", help="also write the pictures as SVG")
+    p.add_argument("--no-pictures", action="store_true",
+                   help="write no pictures (fig01, fig02): matplotlib is then never imported, which saves most of a short run's time")
     add_accuracy_options(p)
     return p
 
@@ -59,7 +61,7 @@ def run(args):
     prof = LayerProfile(scene.layers, scene.subsample)
     # the scene's simulation, its geometry in the accuracy mode asked for (exact by default)
     sim = scene.build_simulation(tape=sim_tape, reporters=[prof], kernel=kernel_from_args(args))
-    solid = scene.build_state()
+    solid = scene.build_state() if not args.no_pictures else None
     bar = progress_bar(scene.iterations, "init", args.quiet)
     with RunFolder(args.out, force=args.force, command="init", info={"seed": scene.seed},
                    argv=getattr(args, "argv", None)) as folder:
@@ -97,7 +99,8 @@ def run(args):
             "seconds": round(seconds, 3),
             "accuracy": args.accuracy,
         })
-        pictures(folder, solid, st, svg=args.svg)
+        if not args.no_pictures:
+            pictures(folder, solid, st, svg=args.svg)
     if not args.quiet:
         print(f"{args.out}: {len(st)} triangles after {sim.iteration} iterations, sub-sample void ratio {float(e):.4f} ({seconds:.2f} s)")
     return 0

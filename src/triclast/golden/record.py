@@ -177,7 +177,7 @@ def build_files(scene, name=None, steps=None, sim=None, verify=True):
         "version": GOLDEN_VERSION,
         "contract": CONTRACT_VERSION,
         "name": name,
-        "versions": versions(),
+        "versions": versions(load=True),
         "scene": scene.to_dict(),
         "seed": scene.seed,
         "pcg64": {"state": frac_int(init["state"]), "inc": frac_int(init["inc"])},

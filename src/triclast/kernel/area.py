@@ -18,7 +18,7 @@ from __future__ import annotations
 
 from fractions import Fraction
 
-__all__ = ["area_below", "clip_area"]
+__all__ = ["area_below", "clip_area", "band_areas", "band_parts"]
 
 
 def area_below(c, y):
@@ -182,3 +182,82 @@ def band_areas(coords, scale, bounds):
             kk += 1
     den = 2 * m2u * one * one
     return [Fraction(full[i] * m2u + part[i], den) + odd[i] / den for i in range(nb)]
+
+
+def band_parts(c, big, m=1):
+    """Twice the area of one triangle inside each band, exactly, in integers when it can.
+
+    The bands are ``[big[k], big[k+1]]`` (increasing integers) on a grid
+    *m* times finer than the triangle's coordinates *c* (integers at some
+    scale), i.e. the band boundaries are ``big[k] / m`` in the coordinates'
+    units.  A part is ``m**2`` times twice the area in the band, so for a
+    model triangle (right isosceles, legs axis-aligned or at 45 degrees)
+    every part is an integer: the area below a height is the square of a
+    height difference times 1 or 2 (or the whole minus one).  For any other
+    triangle a part that does not divide exactly is a Fraction.
+
+    Parameters
+    ----------
+    c : 6-tuple of int
+    big : sequence of int
+        Band boundaries times m, increasing.
+    m : int
+
+    Returns
+    -------
+    list of (int, int or Fraction)
+        (band index, part) for every band the triangle covers some of;
+        the parts add up to ``m**2`` times twice its area inside
+        [big[0], big[-1]].
+
+    Examples
+    --------
+    >>> band_parts((1, 0, 1, 1, 0, 0), [0, 1, 2], 2)     # bands [0, 1/2] and [1/2, 1]: areas 3/8, 1/8
+    [(0, 3), (1, 1)]
+    """
+    from bisect import bisect_right
+
+    y1, y2, y3 = c[1], c[3], c[5]
+    if y1 > y2:
+        y1, y2 = y2, y1
+    if y2 > y3:
+        y2, y3 = y3, y2
+        if y1 > y2:
+            y1, y2 = y2, y1
+    ya, yb, yc = y1 * m, y2 * m, y3 * m
+    nb = len(big) - 1
+    if yc <= big[0] or ya >= big[nb]:
+        return []
+    a2 = abs((c[2] - c[0]) * (c[5] - c[1]) - (c[3] - c[1]) * (c[4] - c[0]))
+    full = a2 * m * m
+    k = bisect_right(big, ya) - 1
+    if k >= 0 and yc <= big[k + 1]:
+        return [(k, full)]
+    p1 = (y3 - y1) * (y2 - y1)
+    p2 = (y3 - y1) * (y3 - y2)
+
+    def below(y):
+        # m**2 times twice the area below the fine height y: (y - ya)**2 a2 / p1, or from the top
+        if y <= ya:
+            return 0
+        if y >= yc:
+            return full
+        if y <= yb:
+            num = a2 * (y - ya) ** 2
+            q, rem = divmod(num, p1)
+            return q if not rem else Fraction(num, p1)
+        num = a2 * (yc - y) ** 2
+        q, rem = divmod(num, p2)
+        return full - (q if not rem else Fraction(num, p2))
+
+    out = []
+    if k < 0:
+        k = 0
+    prev = below(big[k])
+    while k < nb and big[k] < yc:
+        cur = below(big[k + 1])
+        if cur != prev:
+            out.append((k, cur - prev))
+        prev = cur
+        k += 1
+    return out
