@@ -79,3 +79,39 @@ def test_paper_svg_on_request(tmp_path):
     svgs = {p.stem for p in out.glob("fig*.svg")}
     assert pngs == svgs and len(pngs) == 10  # figure 4's study switched off
     assert "### Figure 4:" in (out / "report.md").read_text()
+
+
+def test_paper_figure4_study_in_a_second_process_gives_the_serial_bytes(tmp_path):
+    outs = {}
+    for name, extra in (("par", []), ("ser", ["--serial"])):
+        outs[name] = tmp_path / name
+        assert main(["paper", *SMALL, *extra, "--out", str(outs[name])]) == 0
+    for f in ("fig04_periods.csv", "layers.csv", "compression.csv", "state_final.json"):
+        assert (outs["par"] / f).read_bytes() == (outs["ser"] / f).read_bytes(), f
+    a, b = (json.loads((outs[k] / "summary.json").read_text())["fig4"] for k in ("par", "ser"))
+    a.pop("seconds"), b.pop("seconds")
+    assert a == b and a["periods"] == 2 and len(a["subsample_e_first_100"]) == 100
+
+
+def test_paper_background_study_is_stopped_when_the_run_is(tmp_path, monkeypatch):
+    import triclast.paper as paper
+
+    started = []
+    real = paper._Background.start
+
+    def start(scene, opt):
+        bg = real(scene, opt)
+        started.append(bg)
+        return bg
+
+    def boom(*a, **k):
+        raise KeyboardInterrupt
+
+    import triclast.plot
+
+    monkeypatch.setattr(paper._Background, "start", staticmethod(start))
+    monkeypatch.setattr(triclast.plot, "draw_directions", boom)  # figure 3: after the start, before the study is awaited
+    big = [a if a != "200" else "100000" for a in SMALL]  # a study far longer than the run before the interrupt
+    assert main(["paper", *big, "--out", str(tmp_path / "p")]) == 130
+    if started and started[0] is not None:  # a machine with one CPU runs no second process
+        assert started[0].proc.poll() is not None  # ended, not left running

@@ -75,6 +75,8 @@ class PaperOptions:
     e0: float = 0.8
     snapshots: tuple = ()
     svg: bool = False
+    #: run figure 4's study in a second process, beside the other stages (when there is a second CPU)
+    parallel: bool = True
     extra: dict = field(default_factory=dict)
 
     def as_dict(self):
@@ -199,6 +201,19 @@ def reproduce(scene, folder, options=None, progress=None, log=print, *, resume=N
 
     solid = scene.build_state()
     sim = None
+    # figure 4's study is a simulation of its own: on a second core it runs while the stages before it do
+    background = _Background.start(scene, opt) if opt.fig4 and opt.parallel and "fig4" not in done else None
+    try:
+        return _stages(scene, folder, opt, progress, say, resume, checkpoint_every, interrupts, plot, times,
+                       summary, done, cp_path, fig, checkpoint, skip, solid, sim, background)
+    finally:
+        if background is not None:
+            background.stop()
+
+
+def _stages(scene, folder, opt, progress, say, resume, checkpoint_every, interrupts, plot, times, summary, done,
+            cp_path, fig, checkpoint, skip, solid, sim, background):
+    """The stages of :func:`reproduce` (its state passed in), so that reproduce can stop the background study."""
     if not skip("init", (1, "fig01_solid_array"), (2, "fig02_loose_sample"), (3, "fig03_directions")):
         # 1 ------------------------------------------------------------ solid
         fig(1, plot.draw_sample(solid, color_by=None, title="Solid array"), "fig01_solid_array",
@@ -244,17 +259,15 @@ def reproduce(scene, folder, options=None, progress=None, log=print, *, resume=N
     elif not opt.fig4:
         fig4 = done["fig4"] = None
     else:
-        t0 = time.perf_counter()
-        study = LayerProfile(scene.layers, scene.subsample)
-        ssim = scene.replace(fracture=False).build_simulation(reporters=[study])
-        ssim.initialise(opt.fig4_iterations, progress=(lambda s: progress("fig4", s, None)) if progress else None)
-        times["fig4_study"] = time.perf_counter() - t0
+        res = background.result(progress) if background is not None else None
+        if res is None:  # no second process (or it failed): the study runs here
+            res = _study(scene, opt.fig4_iterations, opt.fig4_period,
+                         progress=(lambda s: progress("fig4", s, None)) if progress else None)
+        times["fig4_study"] = res["seconds"]
         periods = []
         ax = None
         rows = []
-        for k in range(opt.fig4_iterations // opt.fig4_period):
-            lo, hi = k * opt.fig4_period, (k + 1) * opt.fig4_period
-            mean = study.mean_profile(lo, hi)
+        for (lo, hi), mean in zip(res["periods"], res["means"]):
             periods.append((lo, hi, mean))
             ax = plot.draw_layer_profile(mean, scene.H, ax=ax, label=f"{lo + 1}-{hi}", lw=0.8)
             rows.append([f"{lo + 1}-{hi}"] + [repr(float(p)) for p in mean])
@@ -266,16 +279,9 @@ def reproduce(scene, folder, options=None, progress=None, log=print, *, resume=N
             f"Average porosity of {scene.layers} layers over each {opt.fig4_period}-iteration period of a "
             f"{opt.fig4_iterations}-iteration initialisation (shaded: the sub-sample).")
         _csv(folder.file("fig04_periods.csv"), ["iterations"] + [f"layer_{k + 1:02d}" for k in range(scene.layers)], rows)
-        study.close()
-        sub_series = []
-        for r in study.rows:
-            if len(sub_series) > 100:
-                break
-            if r["subsample_e"] is not None:
-                sub_series.append(r.subsample_e_float())
+        sub_series = res["sub_series"]
         fig4 = {"seconds": times["fig4_study"], "periods": len(periods),
-                "subsample_porosity_by_period": [
-                    float(study.subsample_porosity_sum(lo, hi) / max(1, hi - lo)) for lo, hi, _ in periods],
+                "subsample_porosity_by_period": [float(ps / max(1, hi - lo)) for (lo, hi, _), ps in zip(periods, res["porosity_sums"])],
                 "subsample_e_first_100": sub_series[1:101]}
         done["fig4"] = fig4
         say(f"figure 4 study: {opt.fig4_iterations} iterations ({times['fig4_study']:.1f} s)")
@@ -367,6 +373,134 @@ def reproduce(scene, folder, options=None, progress=None, log=print, *, resume=N
     write_atomic(folder.file("report.md"), report(scene, opt, summary))
     cp_path.unlink(missing_ok=True)  # complete: state_final.json and the data files hold everything
     return summary
+
+
+def _study(scene, iterations, period, progress=None):
+    """Figure 4's study: *iterations* of the scene's initialisation with the layers after every one.
+
+    Returns what the figure, its CSV and the summary need: the seconds it
+    took, the periods ``(lo, hi)``, each period's exact mean layer
+    porosities, each period's exact sum of sub-sample porosities, and the
+    first 101 sub-sample void ratios as floats.
+    """
+    t0 = time.perf_counter()
+    study = LayerProfile(scene.layers, scene.subsample)
+    ssim = scene.replace(fracture=False).build_simulation(reporters=[study])
+    ssim.initialise(iterations, progress=progress)
+    seconds = time.perf_counter() - t0
+    spans = [(k * period, (k + 1) * period) for k in range(iterations // period)]
+    sub_series = []
+    for r in study.rows:
+        if len(sub_series) > 100:
+            break
+        if r["subsample_e"] is not None:
+            sub_series.append(r.subsample_e_float())
+    res = {"seconds": seconds, "periods": spans, "means": [study.mean_profile(lo, hi) for lo, hi in spans],
+           "porosity_sums": [study.subsample_porosity_sum(lo, hi) for lo, hi in spans], "sub_series": sub_series}
+    study.close()
+    return res
+
+
+def _study_child():
+    """The study in a child process (see :class:`_Background`): the job on stdin, progress and the result on stdout."""
+    import json
+    import signal
+    import sys
+
+    from triclast.scene import Scene
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's to handle; it stops this process
+    job = json.loads(sys.stdin.read())
+    out = sys.stdout
+    every = max(1, job["iterations"] // 200)
+
+    def progress(sim):
+        if sim.iteration % every == 0:
+            out.write(f"P {sim.iteration}\n")
+            out.flush()
+
+    res = _study(Scene.from_dict(job["scene"]), job["iterations"], job["period"], progress)
+    res["means"] = [[[f.numerator, f.denominator] for f in mean] for mean in res["means"]]
+    res["porosity_sums"] = [[f.numerator, f.denominator] for f in res["porosity_sums"]]
+    out.write("R " + json.dumps(res) + "\n")
+    out.flush()
+
+
+class _Background:
+    """Figure 4's study in a child process (``python -c ... _study_child()``), results as exact numbers on a pipe.
+
+    The child computes exactly what :func:`_study` computes here (the same
+    scene and seed give the same simulation), so the figure, its CSV and
+    the summary are byte for byte those of a serial run.  When no child
+    can be started, or it fails, :meth:`result` returns None and the study
+    runs in the parent as before.
+    """
+
+    def __init__(self, proc, iterations):
+        self.proc = proc
+        self.iterations = iterations
+
+    @classmethod
+    def start(cls, scene, opt):
+        import json
+        import os
+        import subprocess
+        import sys
+        from pathlib import Path
+
+        try:
+            n = len(os.sched_getaffinity(0))
+        except (AttributeError, OSError):
+            n = os.cpu_count() or 1
+        if n < 2:
+            return None
+        here = str(Path(__file__).resolve().parents[1])
+        env = dict(os.environ, PYTHONPATH=os.pathsep.join([here] + [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p]))
+        try:
+            proc = subprocess.Popen([sys.executable, "-c", "from triclast.paper import _study_child; _study_child()"],
+                                    stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, env=env,
+                                    text=True)
+            proc.stdin.write(json.dumps({"scene": scene.to_dict(), "iterations": opt.fig4_iterations, "period": opt.fig4_period}))
+            proc.stdin.close()
+        except OSError:
+            return None
+        return cls(proc, opt.fig4_iterations)
+
+    def result(self, progress=None):
+        """Wait for the child (advancing the "fig4" progress bar); its result, or None when it failed."""
+        import json
+
+        done = 0
+        res = None
+        try:
+            for line in self.proc.stdout:
+                if line.startswith("P "):
+                    k = int(line[2:])
+                    if progress:
+                        for _ in range(k - done):
+                            progress("fig4", None, None)
+                    done = k
+                elif line.startswith("R "):
+                    res = json.loads(line[2:])
+        except (OSError, ValueError):
+            res = None
+        if self.proc.wait() != 0 or res is None:
+            return None
+        if progress:
+            for _ in range(self.iterations - done):
+                progress("fig4", None, None)
+        res["periods"] = [tuple(p) for p in res["periods"]]
+        res["means"] = [[Fraction(n, d) for n, d in mean] for mean in res["means"]]
+        res["porosity_sums"] = [Fraction(n, d) for n, d in res["porosity_sums"]]
+        return res
+
+    def stop(self):
+        """End the child if it still runs (an interrupted or failed run)."""
+        if self.proc.poll() is None:
+            self.proc.kill()
+            self.proc.wait()
+        if self.proc.stdout:
+            self.proc.stdout.close()
 
 
 def _implicit(scene, opt, plot, fig, folder, progress, say):

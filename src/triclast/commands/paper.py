@@ -44,6 +44,9 @@ def add_parser(sub):
     g.add_argument("--e0", default=None, help="initial void ratio of the implicit model (default 0.8)")
     g.add_argument("--snapshots", default="", help="comma-separated passes after which to save the state (snapshots/)")
     g.add_argument("--svg", action="store_true", help="also write SVG pictures")
+    g.add_argument("--serial", action="store_true",
+                   help="run figure 4's study in this process (by default it runs in a second one, beside the other stages, "
+                        "when there is a second CPU; the results are the same)")
     p.add_argument("--out", required=True, help="output folder (created; must be empty unless --force)")
     p.add_argument("--force", action="store_true", help="write into a non-empty output folder")
     p.add_argument("--quiet", action="store_true", help="no progress bar, no messages")
@@ -82,6 +85,7 @@ def _resume(args, every, progress, log):
     try:
         scene = Scene.from_dict(cp["scene"])
         opts = PaperOptions.from_dict(cp["options"])
+        opts.parallel = not args.serial  # how to run, not what: a resumed run may choose again
     except (TypeError, ValueError) as exc:
         raise SceneError(f"{folder.path / CHECKPOINT}: bad options ({exc})") from None
     with folder, ckpt.Interrupts() as stops:
@@ -166,7 +170,8 @@ def _start(args, every, progress, log):
     fig4_per = _num("fig4-period", args.fig4_period, int)
     if fig4_per <= 0 or fig4_it < fig4_per:
         raise SceneError("--fig4-period must be > 0 and no longer than --fig4-iterations")
-    opts = PaperOptions(fig4=not args.no_fig4, fig4_iterations=fig4_it, fig4_period=fig4_per, snapshots=snaps, svg=args.svg)
+    opts = PaperOptions(fig4=not args.no_fig4, fig4_iterations=fig4_it, fig4_period=fig4_per, snapshots=snaps, svg=args.svg,
+                        parallel=not args.serial)
     if args.K is not None:
         opts.K = _num("K", args.K)
     if args.e0 is not None:

@@ -41,7 +41,7 @@ __all__ = ["ExactKernel", "EXACT"]
 class ExactKernel(Kernel):
     """Integers over the state's shared power of two (the reference engine).
 
-    Candidates are ``(supports shifted by ox, id, ox)``, highest top first.
+    Candidates are the ``(Tri, ox)`` pairs themselves.
     """
 
     name = "exact"
@@ -71,26 +71,31 @@ class ExactKernel(Kernel):
     # ---------------------------------------------------------------- sweeps
     @staticmethod
     def candidates(state, t, pairs):
-        out = []
-        for b, ox in pairs:
-            s = b.s
-            if ox:
-                s = (s[0] + ox, s[1] + ox, s[2], s[3], s[4] + ox, s[5] + ox, s[6] + ox, s[7] + ox)
-            out.append((s, b.id, ox))
-        return out
+        # the pairs as they come: the sweep reads each triangle's supports itself
+        return pairs
 
     @staticmethod
     def first_contact(state, t, d, cands):
         # enter2 (triclast.kernel.sweep) written out per direction; see the module docstring
         ax0, ax1, ay0, ay1, au0, au1, aw0, aw1 = t.s
         best = bid = None
-        stop = None  # a candidate with 2 * top < stop cannot meet t before the drop found so far
+        stop = _NEVER  # a candidate with 2 * top < stop cannot meet t before the drop found so far
         if d == 0:
-            for s, cid, _ in cands:
-                if stop is not None and 2 * s[3] < stop:
+            for b, ox in cands:
+                s = b.s
+                if 2 * s[3] < stop:
                     continue
                 bx0, bx1, by0, by1, bu0, bu1, bw0, bw1 = s
-                if bx1 <= ax0 or ax1 <= bx0:  # x does not move: must overlap already
+                if ox:
+                    bx0 += ox
+                    bx1 += ox
+                    if bx1 <= ax0 or ax1 <= bx0:  # x does not move: must overlap already
+                        continue
+                    bu0 += ox
+                    bu1 += ox
+                    bw0 += ox
+                    bw1 += ox
+                elif bx1 <= ax0 or ax1 <= bx0:
                     continue
                 # every axis moves by -s or +s: the halved interval, doubled at the end
                 lo = ay0 - by1
@@ -112,15 +117,25 @@ class ExactKernel(Kernel):
                 if lo < 0:
                     raise Overlap()
                 lo += lo
-                if best is None or lo < best or (lo == best and cid < bid):
-                    best, bid = lo, cid
+                if best is None or lo < best or (lo == best and b.id < bid):
+                    best, bid = lo, b.id
                     stop = 2 * ay0 - lo
         elif d == 1:
-            for s, cid, _ in cands:
-                if stop is not None and 2 * s[3] < stop:
+            for b, ox in cands:
+                s = b.s
+                if 2 * s[3] < stop:
                     continue
                 bx0, bx1, by0, by1, bu0, bu1, bw0, bw1 = s
-                if bw1 <= aw0 or aw1 <= bw0:  # w = x - y does not move
+                if ox:
+                    bw0 += ox
+                    bw1 += ox
+                    if bw1 <= aw0 or aw1 <= bw0:  # w = x - y does not move
+                        continue
+                    bx0 += ox
+                    bx1 += ox
+                    bu0 += ox
+                    bu1 += ox
+                elif bw1 <= aw0 or aw1 <= bw0:
                     continue
                 lo = 2 * (ay0 - by1)
                 hi = 2 * (ay1 - by0)
@@ -140,15 +155,25 @@ class ExactKernel(Kernel):
                     continue
                 if lo < 0:
                     raise Overlap()
-                if best is None or lo < best or (lo == best and cid < bid):
-                    best, bid = lo, cid
+                if best is None or lo < best or (lo == best and b.id < bid):
+                    best, bid = lo, b.id
                     stop = 2 * ay0 - lo
         else:
-            for s, cid, _ in cands:
-                if stop is not None and 2 * s[3] < stop:
+            for b, ox in cands:
+                s = b.s
+                if 2 * s[3] < stop:
                     continue
                 bx0, bx1, by0, by1, bu0, bu1, bw0, bw1 = s
-                if bu1 <= au0 or au1 <= bu0:  # u = x + y does not move
+                if ox:
+                    bu0 += ox
+                    bu1 += ox
+                    if bu1 <= au0 or au1 <= bu0:  # u = x + y does not move
+                        continue
+                    bx0 += ox
+                    bx1 += ox
+                    bw0 += ox
+                    bw1 += ox
+                elif bu1 <= au0 or au1 <= bu0:
                     continue
                 lo = 2 * (ay0 - by1)
                 hi = 2 * (ay1 - by0)
@@ -168,15 +193,15 @@ class ExactKernel(Kernel):
                     continue
                 if lo < 0:
                     raise Overlap()
-                if best is None or lo < best or (lo == best and cid < bid):
-                    best, bid = lo, cid
+                if best is None or lo < best or (lo == best and b.id < bid):
+                    best, bid = lo, b.id
                     stop = 2 * ay0 - lo
         return best, bid
 
     @staticmethod
     def contacts_at(state, t, d, cands, drop2):
         s = t.s
-        return sorted((cid, ox) for bs, cid, ox in cands if _enter2(s, bs, 0, d) == drop2)
+        return sorted((b.id, ox) for b, ox in cands if _enter2(s, b.s, ox, d) == drop2)
 
     def number(self, n, scale):
         if scale:
@@ -208,6 +233,8 @@ class ExactKernel(Kernel):
                 out.append(b.id)
         return out
 
+
+_NEVER = float("-inf")  # no candidate is skipped before a first contact is found
 
 #: the reference kernel (one instance serves every state)
 EXACT = ExactKernel()
