@@ -200,3 +200,72 @@ def test_a_signal_stops_local_workers_cleanly_and_a_rerun_finishes(tmp_path, sig
     assert main(["ensemble", str(scene), "--seeds", "0:60", "--out", str(out), "--jobs", "2"]) == 0
     assert json.loads((out / "ensemble.json").read_text())["status"] == "complete"
     assert len(ens.read_table(out / "ensemble.csv")) == 60
+
+
+def _folder_bytes(folder):
+    """Every file of a task folder but the times (run.json, the row's seconds)."""
+    out = {}
+    for p in sorted(folder.rglob("*")):
+        if p.is_file() and p.name != "run.json":
+            data = p.read_bytes()
+            if p.name == "summary.json":
+                d = json.loads(data)
+                for part in ("row", "exact"):
+                    d[part].pop("seconds", None)
+                data = json.dumps(d, sort_keys=True).encode()
+            out[p.relative_to(folder).as_posix()] = data
+    return out
+
+
+@pytest.mark.skipif(not HAS_DASK, reason="dask.distributed not installed")
+def test_dask_workers_need_no_shared_disk_results_travel_as_values(tmp_path):
+    # workers with temporary folders of their own; each task runs under its worker's local
+    # directory and sends its folder back as bytes; the client alone writes the ensemble folder
+    import logging
+
+    from dask.distributed import Client, LocalCluster
+
+    from triclast.ensemble.run import run_task_files
+
+    tasks = small_tasks("0:2", fracture=HAS_FRACTURE)
+    serial = ens.run_ensemble(tasks, tmp_path / "serial", ens.SerialExecutor(), progress=False)
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
+                      local_directory=str(tmp_path / "workers"), silence_logs=logging.ERROR) as cluster:
+        with Client(cluster) as client:
+            dirs = client.run(lambda dask_worker: dask_worker.local_directory)
+            assert len(set(dirs.values())) == 2  # one folder per worker
+            res = client.submit(run_task_files, tasks[0], pure=False).result()
+            assert any(res["ran_in"].startswith(d) for d in dirs.values())
+            assert not os.path.exists(res["ran_in"])  # the worker's temporary folder is gone
+            assert res["row"]["status"] == "complete" and "state.json" in res["files"]
+        out = tmp_path / "dask"
+        got = ens.run_ensemble(tasks, out, ens.DaskExecutor(cluster.scheduler_address), progress=False)
+    assert got.failed == [] and table_without_time(got.table) == table_without_time(serial.table)
+    for t in tasks:
+        assert _folder_bytes(out / "tasks" / t.name) == _folder_bytes(tmp_path / "serial" / "tasks" / t.name)
+        assert json.loads((out / "tasks" / t.name / "run.json").read_text())["status"] == "complete"
+    assert not list((out / "tasks").glob(".*"))  # no partial folders left behind
+    # resumed: complete folders written by the client count as done
+    again = ens.run_ensemble(tasks, out, ens.SerialExecutor(), progress=False)
+    assert (again.ran, again.skipped) == (0, len(tasks))
+
+
+def test_received_task_folder_replaces_an_old_one_at_once(tmp_path):
+    from triclast.ensemble.run import receive_task_files, run_task_files
+
+    t = small_tasks("0:1")[0]
+    old = tmp_path / "tasks" / t.name
+    old.mkdir(parents=True)
+    (old / "stale.txt").write_text("from a run cut short\n")
+    row = receive_task_files(tmp_path, t, run_task_files(t))
+    assert row["status"] == "complete"
+    assert not (old / "stale.txt").exists() and (old / "state.json").is_file()
+    assert sorted(p.name for p in (tmp_path / "tasks").iterdir()) == [t.name]
+    (tmp_path / "tasks" / "x").mkdir()
+    bad = tmp_path / "tasks" / t.name
+    import shutil
+
+    shutil.rmtree(bad)
+    bad.write_text("a file where the folder goes\n")
+    row = receive_task_files(tmp_path, t, run_task_files(t))
+    assert row["status"] == "failed" and "is not a folder" in row["error"]

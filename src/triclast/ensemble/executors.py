@@ -91,10 +91,16 @@ class LocalExecutor:
 class DaskExecutor:
     """``dask.distributed``: a scheduler at *address*, or ``"local"`` / ``"local:N"`` for a LocalCluster.
 
-    The workers must import the same triclast and see the output folder at
-    the same path (a shared file system), since each task writes its own
-    result folder.
+    The workers must import the same triclast; they need not see the
+    output folder.  Each task runs in a temporary folder under its
+    worker's local directory and its files travel back through the
+    scheduler as the task's result (:func:`triclast.ensemble.run.run_task_files`);
+    this process writes them into the ensemble folder.  So a cluster of
+    machines that share no disk works.
     """
+
+    #: tasks send their folders back as bytes (see run_ensemble)
+    ships_files = True
 
     def __init__(self, address, jobs=None):
         self.address = address

@@ -7,7 +7,9 @@ import functools
 import io
 import json
 import math
+import os
 import sys
+import tempfile
 import time
 import traceback
 from dataclasses import dataclass
@@ -22,6 +24,8 @@ from triclast.runfolder import RunFolder, read_status
 __all__ = [
     "COLUMNS",
     "run_task",
+    "run_task_files",
+    "receive_task_files",
     "run_ensemble",
     "EnsembleResult",
     "completed_row",
@@ -173,6 +177,84 @@ def run_task(task, root):
     return _json_row(row)
 
 
+def _worker_directory():
+    """A folder of this worker's own: a Dask worker's local_directory, else None (the system's temporary folder)."""
+    try:
+        from distributed import get_worker
+    except ImportError:
+        return None
+    try:
+        return get_worker().local_directory
+    except ValueError:  # not inside a Dask worker
+        return None
+
+
+def run_task_files(task):
+    """Run one task in a temporary folder of the worker's own; return its row and its files as bytes.
+
+    For workers that share no file system with the client (a Dask cluster
+    of separate machines): the task's folder is made exactly as
+    :func:`run_task` makes it, but under the worker's local directory, read
+    back, and removed; the client writes it into the ensemble folder with
+    :func:`receive_task_files`.  Returns ``{"row": row, "files": {name:
+    bytes}, "ran_in": the temporary folder}``.
+    """
+    import shutil
+
+    tmp = tempfile.mkdtemp(prefix="triclast-task-", dir=_worker_directory())
+    try:
+        row = run_task(task, tmp)
+        folder = Path(tmp) / "tasks" / task.name
+        files = {}
+        if folder.is_dir():
+            for p in sorted(folder.rglob("*")):
+                if p.is_file():
+                    files[p.relative_to(folder).as_posix()] = p.read_bytes()
+        return {"row": row, "files": files, "ran_in": tmp}
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+def receive_task_files(root, task, result):
+    """Write the files a worker sent back (:func:`run_task_files`) as ``root/tasks/<name>/``; returns the row.
+
+    The folder is assembled beside its place and renamed into it, so it
+    is never seen half-written: an earlier folder of the task (cut short,
+    failed, or complete and rerun with --force) is replaced at once.  A
+    folder that cannot be written makes the row a failure, as it would
+    have been on the worker.
+    """
+    import shutil
+
+    row = dict(result["row"])
+    tasks = Path(root) / "tasks"
+    final = tasks / task.name
+    try:
+        if final.exists() and not final.is_dir():
+            raise OSError(f"{final} is not a folder")
+        tasks.mkdir(parents=True, exist_ok=True)
+        part = Path(tempfile.mkdtemp(prefix=f".{task.name}.", suffix=".partial", dir=tasks))
+        try:
+            for name, data in result["files"].items():
+                dest = part / name
+                dest.parent.mkdir(parents=True, exist_ok=True)
+                dest.write_bytes(data)
+            if final.exists():
+                old = Path(tempfile.mkdtemp(prefix=f".{task.name}.", suffix=".old", dir=tasks))
+                os.replace(final, old / "x")
+                os.replace(part, final)
+                shutil.rmtree(old, ignore_errors=True)
+            else:
+                os.replace(part, final)
+        finally:
+            if part.exists():
+                shutil.rmtree(part, ignore_errors=True)
+    except OSError as exc:
+        row["status"] = "failed"
+        row["error"] = f"{type(exc).__name__}: {exc}"
+    return row
+
+
 def _curves_json(row, curve, history, grades):
     """The curves in the layout of a golden set's curves.json, for ``triclast check --ensemble``."""
     pts = []
@@ -300,7 +382,9 @@ def run_ensemble(tasks, out, executor=None, *, force=False, progress=True, fn=No
         A progress bar on a terminal.
     fn : callable, optional
         The task function ``fn(task) -> row`` (default :func:`run_task`
-        into *out*); it must be picklable for processes and Dask.
+        into *out*; on an executor that ``ships_files``, Dask, the worker
+        runs :func:`run_task_files` and this process writes the files it
+        sends back into *out*); it must be picklable for processes and Dask.
     info : dict, optional
         Extra entries for ``ensemble.json`` (the command, the grid).
     """
@@ -314,7 +398,13 @@ def run_ensemble(tasks, out, executor=None, *, force=False, progress=True, fn=No
         raise SceneError("two tasks have the same name")
     out.mkdir(parents=True, exist_ok=True)
     executor = executor if executor is not None else make_executor()
-    fn = fn if fn is not None else functools.partial(run_task, root=str(out))
+    receive = None
+    if fn is None:
+        if getattr(executor, "ships_files", False):
+            # workers that may share no disk with us: they send each task's folder back as bytes
+            fn, receive = run_task_files, functools.partial(receive_task_files, out)
+        else:
+            fn = functools.partial(run_task, root=str(out))
     rows = {}
     todo = []
     for t in tasks:
@@ -347,6 +437,8 @@ def run_ensemble(tasks, out, executor=None, *, force=False, progress=True, fn=No
             for t, res in ex.run(fn, todo):
                 if isinstance(res, BaseException):
                     res = dict(_row_base(t), status="failed", error=f"{type(res).__name__}: {res}")
+                elif receive is not None:
+                    res = receive(t, res)
                 rows[t.name] = res
                 ok = res.get("status") == "complete"
                 if not ok:
