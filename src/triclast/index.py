@@ -138,11 +138,11 @@ class SpatialIndex:
             if self._lmin is None or level < self._lmin:
                 self._lmin = level
         s = t.s
-        cells = {}
+        cells = []
         grids = self._grids
         for pl in pyr:
             cx, cy = self._cell(s, level, pl)
-            cells[pl] = (cx, cy)
+            cells.append((cx, cy))
             g = grids.get((level, pl))
             if g is None:
                 g = grids[(level, pl)] = {}
@@ -151,10 +151,10 @@ class SpatialIndex:
                 row = g[cy] = {}
             c = row.get(cx)
             if c is None:
-                row[cx] = {t.id: t}
+                row[cx] = [t]
             else:
-                c[t.id] = t
-        cy = cells[level][1]
+                c.append(t)
+        cy = cells[0][1]
         if cy > self._top.get(level, cy - 1):
             self._top[level] = cy
         row = self._rows[level].get(cy)
@@ -163,23 +163,26 @@ class SpatialIndex:
         else:
             row[t.id] = t
         self._members[level][t.id] = t
-        self._where[t.id] = (level, cells)
+        # (level, the cell at each of its grids, finest first): a tuple, the smallest record per triangle
+        self._where[t.id] = (level, tuple(cells))
 
     def delete(self, tid):
         """Forget triangle *tid*."""
         level, cells = self._where.pop(tid)
+        t = self._members[level].pop(tid)
         grids = self._grids
-        for pl, (cx, cy) in cells.items():
-            row = grids[(level, pl)][cy]
+        for pl, (cx, cy) in zip(self._pyr[level], cells):
+            g = grids[(level, pl)]
+            row = g[cy]
             c = row[cx]
-            del c[tid]
-            if not c:
+            if len(c) == 1:
                 del row[cx]
                 if not row:
-                    del grids[(level, pl)][cy]
-        del self._members[level][tid]
+                    del g[cy]
+            else:
+                c.remove(t)
         rows = self._rows[level]
-        cy = cells[level][1]
+        cy = cells[0][1]
         row = rows[cy]
         del row[tid]
         if not row:
@@ -190,11 +193,11 @@ class SpatialIndex:
         level, cells = self._where[t.id]
         # the coarser cells are floors of the level's own cell: unchanged with it
         if self._native:
-            if self._cell(t.s, level, level) == cells[level]:
+            if self._cell(t.s, level, level) == cells[0]:
                 return
         else:
             new = self._level(t.s)  # a rounded translation may change a float box's size
-            if new == level and self._cell(t.s, level, level) == cells[level]:
+            if new == level and self._cell(t.s, level, level) == cells[0]:
                 return
             level = new
         self.delete(t.id)
@@ -293,7 +296,7 @@ class SpatialIndex:
                         c = rget(cx)
                         if c is None:
                             continue
-                        for t in c.values():
+                        for t in c:
                             s = t.s
                             if s[0] <= qx1 and s[1] >= qx0 and s[2] <= yb and s[3] >= y0 and t is not exclude:
                                 add((t, ox))
