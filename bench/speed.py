@@ -112,6 +112,8 @@ def child(spec):
                 "passes": comp.effect("fracture").passes}
     if task == "growth":
         return _growth_child(spec)
+    if task == "profile":
+        return profile(spec["iterations"])
     if task == "memory":
         import gc
         import tracemalloc
@@ -164,6 +166,13 @@ def machine():
     from accuracy import machine as _m
 
     return _m()
+
+
+def _describe(root):
+    """The commit this tree is at, and whether its source differs from it."""
+    head = subprocess.run(["git", "-C", str(root), "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
+    dirty = subprocess.run(["git", "-C", str(root), "status", "--porcelain", "src"], capture_output=True, text=True).stdout.strip()
+    return head + (" (with uncommitted changes)" if dirty else "")
 
 
 def worktree(rev, where):
@@ -298,7 +307,6 @@ def profile(iterations=1000):
     import io
     import pstats
 
-    sys.path.insert(0, str(ROOT / "src"))
     sim = _sim(10, 10)
     sim.start()
     pr = cProfile.Profile()
@@ -345,7 +353,7 @@ def section(res):
         f"Measured {m['date']} with `python bench/speed.py` on {m['cpu']} (nproc {m['nproc']}), Python {m['python']}; "
         f"load average {m['load_at_start']:.1f} at the start: the machine's 2 cores were shared with other engineers' "
         "tests and runs all along, so single timings swing by a factor of two. Every number below is a child process; "
-        f"the base commit ({base}) and this tree ran interleaved, {res['repeats']} times each, so the load fell on both alike. "
+        f"the base commit ({base}) and this tree ({res.get('this', '?')}) ran interleaved, {res['repeats']} times each, so the load fell on both alike. "
         "Seconds are wall-clock medians (min-max in brackets); the ratio is base / this of the medians. "
         "Both trees ended every run in the same state (R20 hash), checked by the benchmark.",
         "",
@@ -429,9 +437,14 @@ def run(out, quick=False, docs=None, log=print, base=BASE, also=(), repeats=None
     parts = set(parts or ("compare", "process", "growth", "profile"))
     repeats = repeats or (5 if not quick else 2)
     res = {"machine": machine(), "base": base, "repeats": repeats}
-    this = ROOT / "src"
-    compile_tree(this)
     with tempfile.TemporaryDirectory(prefix="triclast-bench-") as tmp:
+        import shutil
+
+        # a copy of this tree's source as it is now: edits made while the benchmark runs do not leak in
+        this = Path(tmp) / "this" / "src"
+        shutil.copytree(ROOT / "src", this, ignore=shutil.ignore_patterns("__pycache__", "*.pyc"))
+        compile_tree(this)
+        res["this"] = _describe(ROOT)
         trees = {}
         try:
             for rev in (base, *also):
@@ -465,16 +478,16 @@ def run(out, quick=False, docs=None, log=print, base=BASE, also=(), repeats=None
         finally:
             for src in trees.values():
                 drop_worktree(src.parent)
-    if "process" in parts:
-        log("triclast init as a whole process")
-        res["process"] = process_bench(this, repeats, log)
-    if "growth" in parts:
-        log("growth")
-        res["growth"] = growth(this, log, quick)
-    if "profile" in parts:
-        log("profile")
-        res["profile"] = profile(1000 if not quick else 200)
-        (out / "profile.txt").write_text(res["profile"]["text"])
+        if "process" in parts:
+            log("triclast init as a whole process")
+            res["process"] = process_bench(this, repeats, log)
+        if "growth" in parts:
+            log("growth")
+            res["growth"] = growth(this, log, quick)
+        if "profile" in parts:
+            log("profile")
+            res["profile"] = run_child(this, {"task": "profile", "iterations": 1000 if not quick else 200})
+            (out / "profile.txt").write_text(res["profile"]["text"])
     (out / "speed.json").write_text(json.dumps(res, indent=1, default=str) + "\n")
     (out / "performance_section.md").write_text(section(res))
     if docs is not None:
