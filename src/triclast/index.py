@@ -302,6 +302,16 @@ class SpatialIndex:
                                 add((t, ox))
         return out
 
+    def shifts(self, x0, x1):
+        """The shifts j for which [x0 - j W, x1 - j W] (real units, floats) can meet a filed box.
+
+        For tools that query a float structure of their own image by image
+        (the Shapely kernel); :meth:`query` finds the shifts itself, exactly.
+        """
+        w = float(self._state.W)
+        reach = 2.0 ** -self._lmin if self._lmin is not None else 1.0
+        return range(math.ceil((x0 - w - reach) / w), math.floor((x1 + reach) / w) + 1)
+
     def reaches_above(self, y):
         """True when the top of some filed triangle lies strictly above *y* (state numbers).
 

@@ -16,11 +16,12 @@ Examples
 
 from __future__ import annotations
 
+import math
 from bisect import bisect_left
 from collections import deque
 from fractions import Fraction
 
-from triclast.errors import InvariantError, SceneError
+from triclast.errors import InvariantError, PrecisionError, SceneError
 from triclast.index import SpatialIndex
 from triclast.kernel import dyadic
 from triclast.kernel.exact import EXACT
@@ -100,6 +101,26 @@ class Tri:
         from triclast.kernel.shapely_ import polygon
 
         return polygon(self)
+
+    @property
+    def box(self):
+        """A float box (x0, y0, x1, y1) in real units that surely contains the triangle (rounded outward).
+
+        For tools that hand triangles to a float library (the Shapely
+        kernel's STRtree); the engine's own index files exact integers.
+        Raises PrecisionError past float64's range.
+
+        >>> State.solid(2, 1)[0].box == (math.nextafter(0.0, -1), math.nextafter(0.0, -1), math.nextafter(1.0, 2), math.nextafter(1.0, 2))
+        True
+        """
+        s = self.s
+        st = self._state
+        one = st.one if st.kernel.native else 1
+        try:
+            return (math.nextafter(s[0] / one, -math.inf), math.nextafter(s[2] / one, -math.inf),
+                    math.nextafter(s[1] / one, math.inf), math.nextafter(s[3] / one, math.inf))
+        except OverflowError:
+            raise PrecisionError(f"triangle {self.id} lies beyond the float64 range (|x|, |y| < 2**1024)") from None
 
     @property
     def area(self):
