@@ -258,33 +258,16 @@ def _stages(scene, folder, opt, progress, say, resume, checkpoint_every, interru
             times["fig4_study"] = fig4["seconds"]
     elif not opt.fig4:
         fig4 = done["fig4"] = None
+    elif background is not None and not background.finished():
+        # the second process is still on it: figure 4 is drawn after the compression, so that this
+        # process does not wait (its place in the summary and the timings is kept)
+        fig4 = None
+        times["fig4_study"] = None
+        summary["figures"][4] = "fig04_average_porosity.png"
     else:
-        res = background.result(progress) if background is not None else None
-        if res is None:  # no second process (or it failed): the study runs here
-            res = _study(scene, opt.fig4_iterations, opt.fig4_period,
-                         progress=(lambda s: progress("fig4", s, None)) if progress else None)
-        times["fig4_study"] = res["seconds"]
-        periods = []
-        ax = None
-        rows = []
-        for (lo, hi), mean in zip(res["periods"], res["means"]):
-            periods.append((lo, hi, mean))
-            ax = plot.draw_layer_profile(mean, scene.H, ax=ax, label=f"{lo + 1}-{hi}", lw=0.8)
-            rows.append([f"{lo + 1}-{hi}"] + [repr(float(p)) for p in mean])
-        sub = measures.subsample(solid)
-        ax.axhspan(float(sub.y0), float(sub.y1), color="0.9", zorder=-1)
-        ax.legend(fontsize=6, title="iterations", title_fontsize=7)
-        ax.set_title("Average porosity of 20 layers")
-        fig(4, ax, "fig04_average_porosity",
-            f"Average porosity of {scene.layers} layers over each {opt.fig4_period}-iteration period of a "
-            f"{opt.fig4_iterations}-iteration initialisation (shaded: the sub-sample).")
-        _csv(folder.file("fig04_periods.csv"), ["iterations"] + [f"layer_{k + 1:02d}" for k in range(scene.layers)], rows)
-        sub_series = res["sub_series"]
-        fig4 = {"seconds": times["fig4_study"], "periods": len(periods),
-                "subsample_porosity_by_period": [float(ps / max(1, hi - lo)) for (lo, hi, _), ps in zip(periods, res["porosity_sums"])],
-                "subsample_e_first_100": sub_series[1:101]}
+        fig4 = _figure4(scene, opt, plot, fig, folder, progress, say, solid, background)
+        times["fig4_study"] = fig4["seconds"]
         done["fig4"] = fig4
-        say(f"figure 4 study: {opt.fig4_iterations} iterations ({times['fig4_study']:.1f} s)")
         checkpoint(sim)
 
     if not skip("implicit", (5, "fig05_weibull"), (6, "fig06_implicit_fractal"), (7, "fig07_implicit_compression")):
@@ -346,6 +329,10 @@ def _stages(scene, folder, opt, progress, say, resume, checkpoint_every, interru
     _csv(folder.file("layers_final.csv"), ["layer", "porosity"], [[k + 1, _frac(p)] for k, p in enumerate(layers)])
     say(f"compression: {fracture.passes} passes, {fracture.level} levels, {len(final)} triangles, stopped by {reason} "
         f"({times['compression']:.1f} s)")
+    if "fig4" not in done:  # the study was left to the second process (see above)
+        fig4 = _figure4(scene, opt, plot, fig, folder, progress, say, solid, background)
+        times["fig4_study"] = fig4["seconds"]
+        done["fig4"] = fig4
 
     e_final = measures.subsample_void_ratio(final)
     summary.update({
@@ -373,6 +360,34 @@ def _stages(scene, folder, opt, progress, say, resume, checkpoint_every, interru
     write_atomic(folder.file("report.md"), report(scene, opt, summary))
     cp_path.unlink(missing_ok=True)  # complete: state_final.json and the data files hold everything
     return summary
+
+
+def _figure4(scene, opt, plot, fig, folder, progress, say, solid, background):
+    """Figure 4, its CSV and its summary entry, from the study (the second process's, or run here)."""
+    res = background.result(progress) if background is not None else None
+    if res is None:  # no second process (or it failed): the study runs here
+        res = _study(scene, opt.fig4_iterations, opt.fig4_period,
+                     progress=(lambda s: progress("fig4", s, None)) if progress else None)
+    periods = []
+    ax = None
+    rows = []
+    for (lo, hi), mean in zip(res["periods"], res["means"]):
+        periods.append((lo, hi, mean))
+        ax = plot.draw_layer_profile(mean, scene.H, ax=ax, label=f"{lo + 1}-{hi}", lw=0.8)
+        rows.append([f"{lo + 1}-{hi}"] + [repr(float(p)) for p in mean])
+    sub = measures.subsample(solid)
+    ax.axhspan(float(sub.y0), float(sub.y1), color="0.9", zorder=-1)
+    ax.legend(fontsize=6, title="iterations", title_fontsize=7)
+    ax.set_title("Average porosity of 20 layers")
+    fig(4, ax, "fig04_average_porosity",
+        f"Average porosity of {scene.layers} layers over each {opt.fig4_period}-iteration period of a "
+        f"{opt.fig4_iterations}-iteration initialisation (shaded: the sub-sample).")
+    _csv(folder.file("fig04_periods.csv"), ["iterations"] + [f"layer_{k + 1:02d}" for k in range(scene.layers)], rows)
+    sub_series = res["sub_series"]
+    say(f"figure 4 study: {opt.fig4_iterations} iterations ({res['seconds']:.1f} s)")
+    return {"seconds": res["seconds"], "periods": len(periods),
+            "subsample_porosity_by_period": [float(ps / max(1, hi - lo)) for (lo, hi, _), ps in zip(periods, res["porosity_sums"])],
+            "subsample_e_first_100": sub_series[1:101]}
 
 
 def _study(scene, iterations, period, progress=None):
@@ -465,6 +480,10 @@ class _Background:
         except OSError:
             return None
         return cls(proc, opt.fig4_iterations)
+
+    def finished(self):
+        """True when the child has ended (its result is ready, or it failed)."""
+        return self.proc.poll() is not None
 
     def result(self, progress=None):
         """Wait for the child (advancing the "fig4" progress bar); its result, or None when it failed."""
