@@ -167,13 +167,19 @@ def state_from_dict(d, where="state file", validate=True):
 
 
 def write_atomic(path, data, mode="w"):
-    """Write a file so that it is either complete or absent (temp file + rename)."""
+    """Write a file so that it is either complete or absent (temp file + rename).
+
+    *data* is text, bytes, or a function that writes into the open (text) file.
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
         with os.fdopen(fd, mode + ("b" if isinstance(data, bytes) else "")) as fh:
-            fh.write(data)
+            if callable(data):
+                data(fh)
+            else:
+                fh.write(data)
         os.replace(tmp, path)
     except BaseException:
         try:
@@ -184,7 +190,12 @@ def write_atomic(path, data, mode="w"):
 
 
 def write_json(path, obj):
-    write_atomic(path, json.dumps(obj, indent=1) + "\n")
+    # streamed: the same text as json.dumps(obj, indent=1) + "\n", without holding it all (a large state's file)
+    def write(fh):
+        json.dump(obj, fh, indent=1)
+        fh.write("\n")
+
+    write_atomic(path, write)
 
 
 def save_state(path, state, stream=None):
