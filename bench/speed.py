@@ -357,13 +357,13 @@ def section(res):
         "Seconds are wall-clock medians (min-max in brackets); the ratio is base / this of the medians. "
         "Both trees ended every run in the same state (R20 hash), checked by the benchmark.",
         "",
-        "| run | base s | this tree s | ratio |",
-        "|---|---|---|---|",
     ]
-    for name, r in res["compare"].items():
-        b, a = r[base], r["this"]
-        lines.append(f"| {name} | {_row(base, b)} | {_row('this', a)} | **{b['wall']['median'] / a['wall']['median']:.2f}x** |")
-    lines += [""]
+    if res.get("compare"):
+        lines += ["| run | base s | this tree s | ratio |", "|---|---|---|---|"]
+        for name, r in res["compare"].items():
+            b, a = r[base], r["this"]
+            lines.append(f"| {name} | {_row(base, b)} | {_row('this', a)} | **{b['wall']['median'] / a['wall']['median']:.2f}x** |")
+        lines += [""]
     if res.get("also"):
         for rev, table in res["also"].items():
             lines += [f"The redesign's base ({rev}) against {base} (before this issue), same method:", "",
@@ -376,16 +376,20 @@ def section(res):
     if p:
         lines += [
             f"`triclast init` as a whole process (default scene, 1000 iterations) against the same iterations in process "
-            f"({p['engine']['wall']['median']:.3f} s): {p['process_no_pictures']['wall']['median']:.3f} s with `--no-pictures` "
-            f"(**{p['process_no_pictures']['ratio_wall']:.2f}x**; CPU {p['process_no_pictures']['ratio_cpu']:.2f}x), "
+            f"({p['engine']['wall']['median']:.3f} s, CPU {p['engine']['cpu']['median']:.3f} s): "
+            f"{p['process_no_pictures']['wall']['median']:.3f} s with `--no-pictures` "
+            f"(**{p['process_no_pictures']['ratio_wall']:.2f}x**; CPU {p['process_no_pictures']['cpu']['median']:.3f} s, "
+            f"{p['process_no_pictures']['ratio_cpu']:.2f}x), "
             f"{p['process']['wall']['median']:.3f} s with its two pictures ({p['process']['ratio_wall']:.2f}x; matplotlib's "
             "import and two figures).",
             "",
         ]
     pa = res.get("paper")
     if pa:
-        lines += ["`triclast paper` with defaults (figure 4's 10,000-iteration study included): "
-                  + "; ".join(f"{lab} {v['wall']['median']:.1f} s (min {v['wall']['min']:.1f})" for lab, v in pa.items()) + ".", ""]
+        lines += ["`triclast paper` with defaults (figure 4's 10,000-iteration study included), wall-clock and CPU "
+                  "(both processes): "
+                  + "; ".join(f"{lab} {v['wall']['median']:.1f} s (min {v['wall']['min']:.1f}; CPU {v['cpu']['median']:.1f} s)"
+                              for lab, v in pa.items()) + ".", ""]
     g = res.get("growth")
     if g:
         lines += [

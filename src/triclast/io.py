@@ -31,11 +31,9 @@ True
 
 from __future__ import annotations
 
-import hashlib
 import json
 import os
 import sys
-import tempfile
 from pathlib import Path
 
 from triclast.contract import CONTRACT_VERSION
@@ -76,9 +74,18 @@ def canonical_text(state):
     return "".join(" ".join(str(v) for v in _row(t, sc)) + "\n" for t in state)
 
 
+def _sha256():
+    # the built-in SHA-256, without loading OpenSSL through hashlib (a few ms of every command)
+    try:
+        from _sha256 import sha256
+    except ImportError:  # pragma: no cover - a Python built without it
+        from hashlib import sha256
+    return sha256
+
+
 def state_hash(state):
     """SHA-256 (hex) of :func:`canonical_text` (R20)."""
-    return hashlib.sha256(canonical_text(state).encode("ascii")).hexdigest()
+    return _sha256()(canonical_text(state).encode("ascii")).hexdigest()
 
 
 def state_to_dict(state, stream=None):
@@ -173,7 +180,15 @@ def write_atomic(path, data, mode="w"):
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    # a fresh name beside the file (what tempfile.mkstemp does, without importing tempfile and
+    # random); created with the permissions an ordinary open() gives, not mkstemp's 0600
+    while True:
+        tmp = path.parent / f".{path.name}.{os.urandom(6).hex()}.tmp"
+        try:
+            fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
+            break
+        except FileExistsError:
+            continue
     try:
         with os.fdopen(fd, mode + ("b" if isinstance(data, bytes) else "")) as fh:
             if callable(data):
