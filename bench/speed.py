@@ -208,15 +208,21 @@ def run_child(src, spec):
 
 def run_cli(src, args, folder):
     """Wall and CPU time of ``python -m triclast ARGS --out folder`` as a whole process."""
+    import resource
+
+    def used():
+        r = resource.getrusage(resource.RUSAGE_CHILDREN)  # microseconds (os.times counts in 10 ms ticks)
+        return r.ru_utime + r.ru_stime
+
     t0 = time.perf_counter()
-    r0 = os.times()
+    c0 = used()
     p = subprocess.run([sys.executable, "-m", "triclast", *args, "--out", str(folder), "--force"], env=_env(src),
                        capture_output=True, text=True)
     wall = time.perf_counter() - t0
-    r1 = os.times()
+    cpu = used() - c0
     if p.returncode:
         raise RuntimeError(f"triclast {' '.join(args)} on {src} failed:\n{p.stderr}")
-    return {"wall": wall, "cpu": (r1.children_user - r0.children_user) + (r1.children_system - r0.children_system)}
+    return {"wall": wall, "cpu": cpu}
 
 
 def summary(xs):

@@ -311,8 +311,16 @@ class LayerProfile(Reporter):
         n = len(rows[0]._layers) if rows else 0
         head = ["iteration", "triangles", "subsample_void_ratio"] + [f"layer_{k + 1:02d}" for k in range(n)]
         out = [",".join(head)]
+        text = {}  # (num, den) -> its float's text: a profile repeats few values, and repr is the cost
+
+        def fmt(n, d):
+            t = text.get((n, d))
+            if t is None:
+                t = text[(n, d)] = repr(n / d)
+            return t
+
         for r in rows:
             e = r._e
-            out.append(",".join([str(r.iteration), str(r.triangles), "inf" if e is None else repr(e[0] / e[1])]
-                                + [repr(n / d) for n, d in r._layers]))
+            out.append(",".join([str(r.iteration), str(r.triangles), "inf" if e is None else fmt(*e)]
+                                + [fmt(n, d) for n, d in r._layers]))
         return "\n".join(out) + "\n"
