@@ -115,8 +115,9 @@ one more; `triclast paper --out DIR --resume` continues from it and writes
 the same files the uninterrupted run would have written (a second Ctrl-C
 stops at once, losing only the passes since the last checkpoint).  `triclast check` exits 1 when the candidate diverges.
 Output folders must be empty unless `--force`; every file is written
-atomically, and the same scene and seed give byte-identical results (the
-recorded times in `run.json` and summaries aside).
+atomically (with the permissions the umask gives an ordinary file), and the
+same scene and seed give byte-identical results (the recorded times in
+`run.json` and summaries aside).
 
 Commands: {commands}.
 
