@@ -19,6 +19,9 @@ error, not as a speed.
 
 What is measured:
 
+- ``hashes``: final R20 hashes, draws and moves of a dozen initialisations
+  (several seeds, sizes and both patterns) in every tree; any difference
+  stops the benchmark;
 - ``init``: the initialisation (R12) of a solid nx x ny sample, seed 0,
   the solid array's constraints recorded before the clock starts
   (``Simulation.start``), on 10x10, 40x40 and 100x100;
@@ -114,6 +117,14 @@ def child(spec):
         return _growth_child(spec)
     if task == "profile":
         return profile(spec["iterations"])
+    if task == "hashes":
+        out = []
+        for nx, ny, pattern, seed, iterations in spec["cases"]:
+            sim = _sim(nx, ny, seed, pattern)
+            sim.initialise(iterations)
+            out.append([nx, ny, pattern, seed, iterations, state_hash(sim.state), sim.stream.drawn,
+                        sim.effect("falling").moves])
+        return {"runs": out}
     if task == "memory":
         import gc
         import tracemalloc
@@ -283,6 +294,23 @@ def paper_bench(trees, repeats, log):
 
 GROWTH = ((10, 10), (20, 20), (40, 40), (100, 100), (200, 100))
 
+#: initialisations whose final states must agree between the trees: (nx, ny, pattern, seed, iterations)
+HASH_CASES = ([(10, 10, "/", s, 1000) for s in range(4)] + [(20, 20, "/", 1, 600), (40, 40, "/", 2, 400), (7, 5, "\\", 3, 700),
+              (13, 4, "/", 5, 500), (3, 9, "\\", 6, 400), (100, 100, "/", 0, 150), (200, 100, "\\", 7, 100)])
+
+
+def hashes(trees, log, quick=False):
+    """R20 hashes, draws and moves of the HASH_CASES initialisations in every tree; raises when they differ."""
+    cases = HASH_CASES if not quick else HASH_CASES[:3]
+    got = {lab: run_child(src, {"task": "hashes", "cases": cases})["runs"] for lab, src in trees.items()}
+    ref = next(iter(got.values()))
+    for lab, runs in got.items():
+        if runs != ref:
+            bad = [r[:5] for r, q in zip(runs, ref) if r != q]
+            raise RuntimeError(f"{lab} ends in other states than {next(iter(got))} for {bad}")
+    log(f"  {len(cases)} initialisations, the same final state (R20 hash), draws and moves in {', '.join(trees)}")
+    return {"cases": len(cases), "runs": ref}
+
 
 def growth(src, log, quick=False):
     rows = []
@@ -364,6 +392,11 @@ def section(res):
         "Both trees ended every run in the same state (R20 hash), checked by the benchmark.",
         "",
     ]
+    if res.get("hashes"):
+        h = res["hashes"]
+        lines += [f"Exactness: {h['cases']} initialisations (10x10 seeds 0-3 for 1000 iterations, 20x20, 40x40, 7x5 and "
+                  "3x9 with pattern \\, 13x4, 100x100, 200x100) end in the same state (R20 hash), with the same draws "
+                  "and moves, in every tree compared.", ""]
     if res.get("compare"):
         lines += ["| run | base s | this tree s | ratio |", "|---|---|---|---|"]
         for name, r in res["compare"].items():
@@ -444,7 +477,7 @@ def write_docs(res, docs):
 def run(out, quick=False, docs=None, log=print, base=BASE, also=(), repeats=None, paper=False, parts=None):
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    parts = set(parts or ("compare", "process", "growth", "profile"))
+    parts = set(parts or ("hashes", "compare", "process", "growth", "profile"))
     repeats = repeats or (5 if not quick else 2)
     res = {"machine": machine(), "base": base, "repeats": repeats}
     with tempfile.TemporaryDirectory(prefix="triclast-bench-") as tmp:
@@ -464,6 +497,9 @@ def run(out, quick=False, docs=None, log=print, base=BASE, also=(), repeats=None
                          "init 40x40, 1000 iterations": {"task": "init", "nx": 40, "ny": 40, "iterations": 1000 if not quick else 100},
                          "init 100x100, 1000 iterations": {"task": "init", "nx": 100, "ny": 100, "iterations": 1000 if not quick else 50}}
             comp_runs = {"compression, 200 passes": {"task": "compress", "passes": 200 if not quick else 20, "max_triangles": 5000 if not quick else 600}}
+            if "hashes" in parts:
+                log("final states: " + ", ".join([base, *also, "this tree"]))
+                res["hashes"] = hashes({**trees, "this": this}, log, quick)
             if "compare" in parts:
                 res["compare"] = {}
                 for name, spec in {**init_runs, **comp_runs}.items():
@@ -516,7 +552,7 @@ def main(argv=None):
     p.add_argument("--also", nargs="*", default=[], help="more commits, each compared with --base")
     p.add_argument("--repeats", type=int, default=None)
     p.add_argument("--paper", action="store_true", help="also time `triclast paper` (slow)")
-    p.add_argument("--parts", nargs="*", choices=["compare", "process", "growth", "profile"], default=None)
+    p.add_argument("--parts", nargs="*", choices=["hashes", "compare", "process", "growth", "profile"], default=None)
     args = p.parse_args(argv)
     if args.child:
         print(json.dumps(child(json.loads(args.child))))
