@@ -168,12 +168,24 @@ def reproduce(scene, folder, options=None, progress=None, log=print, *, resume=N
     dict
         The summary written to summary.json.
     """
+    opt = options or PaperOptions()
+    # figure 4's study is a simulation of its own: on a second core it runs while the other stages do
+    # (started first, before matplotlib's import)
+    background = _Background.start(scene, opt) if opt.fig4 and opt.parallel and "fig4" not in (resume or {}).get("stages", {}) else None
+    try:
+        return _reproduce(scene, folder, opt, progress, log, resume, checkpoint_every, interrupts, background)
+    finally:
+        if background is not None:
+            background.stop()
+
+
+def _reproduce(scene, folder, opt, progress, log, resume, checkpoint_every, interrupts, background):
+    """The body of :func:`reproduce` (which starts and stops the background study around it)."""
     import matplotlib
 
     matplotlib.use("Agg")
     from triclast import plot
 
-    opt = options or PaperOptions()
     say = log or (lambda *a, **k: None)
     times = {}
     summary = {"scene": scene.to_dict(), "figures": {}}
@@ -201,19 +213,6 @@ def reproduce(scene, folder, options=None, progress=None, log=print, *, resume=N
 
     solid = scene.build_state()
     sim = None
-    # figure 4's study is a simulation of its own: on a second core it runs while the stages before it do
-    background = _Background.start(scene, opt) if opt.fig4 and opt.parallel and "fig4" not in done else None
-    try:
-        return _stages(scene, folder, opt, progress, say, resume, checkpoint_every, interrupts, plot, times,
-                       summary, done, cp_path, fig, checkpoint, skip, solid, sim, background)
-    finally:
-        if background is not None:
-            background.stop()
-
-
-def _stages(scene, folder, opt, progress, say, resume, checkpoint_every, interrupts, plot, times, summary, done,
-            cp_path, fig, checkpoint, skip, solid, sim, background):
-    """The stages of :func:`reproduce` (its state passed in), so that reproduce can stop the background study."""
     if not skip("init", (1, "fig01_solid_array"), (2, "fig02_loose_sample"), (3, "fig03_directions")):
         # 1 ------------------------------------------------------------ solid
         fig(1, plot.draw_sample(solid, color_by=None, title="Solid array"), "fig01_solid_array",
