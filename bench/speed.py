@@ -493,10 +493,11 @@ def run(out, quick=False, docs=None, log=print, base=BASE, also=(), repeats=None
             for rev in (base, *also):
                 log(f"worktree of {rev}")
                 trees[rev] = worktree(rev, tmp) / "src"
-            init_runs = {"init 10x10, 1000 iterations": {"task": "init", "nx": 10, "ny": 10, "iterations": 1000 if not quick else 200},
-                         "init 40x40, 1000 iterations": {"task": "init", "nx": 40, "ny": 40, "iterations": 1000 if not quick else 100},
-                         "init 100x100, 1000 iterations": {"task": "init", "nx": 100, "ny": 100, "iterations": 1000 if not quick else 50}}
-            comp_runs = {"compression, 200 passes": {"task": "compress", "passes": 200 if not quick else 20, "max_triangles": 5000 if not quick else 600}}
+            init_runs = {}
+            for n, it in ((10, 1000 if not quick else 200), (40, 1000 if not quick else 100), (100, 1000 if not quick else 50)):
+                init_runs[f"init {n}x{n}, {it} iterations"] = {"task": "init", "nx": n, "ny": n, "iterations": it}
+            passes = 200 if not quick else 20
+            comp_runs = {f"compression, {passes} passes": {"task": "compress", "passes": passes, "max_triangles": 5000 if not quick else 600}}
             if "hashes" in parts:
                 log("final states: " + ", ".join([base, *also, "this tree"]))
                 res["hashes"] = hashes({**trees, "this": this}, log, quick)
