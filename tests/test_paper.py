@@ -115,3 +115,18 @@ def test_paper_background_study_is_stopped_when_the_run_is(tmp_path, monkeypatch
     assert main(["paper", *big, "--out", str(tmp_path / "p")]) == 130
     if started and started[0] is not None:  # a machine with one CPU runs no second process
         assert started[0].proc.poll() is not None  # ended, not left running
+
+
+def test_paper_runs_the_study_itself_when_the_second_process_fails(tmp_path, monkeypatch):
+    import shutil
+    import sys
+
+    false = shutil.which("false")
+    if false is None:
+        pytest.skip("no `false` program to stand in for a Python that cannot start")
+    ref = tmp_path / "ser"
+    assert main(["paper", *SMALL, "--serial", "--out", str(ref)]) == 0
+    monkeypatch.setattr(sys, "executable", false)  # the child exits at once, with status 1
+    out = tmp_path / "failed-child"
+    assert main(["paper", *SMALL, "--out", str(out)]) == 0
+    assert (out / "fig04_periods.csv").read_bytes() == (ref / "fig04_periods.csv").read_bytes()
