@@ -1,7 +1,7 @@
 """The spatial index (R3, R7): every image whose box meets a query box, exactly, against a brute force.
 
-The grid files each triangle by the cell of its box's lower left corner at
-its own level, with coarser copies; a query must return exactly the pairs
+The R-tree holds outward-rounded float boxes and the index filters its
+hits exactly; a query must return exactly the pairs
 (triangle, image shift) whose closed boxes meet the closed query box (the
 index filters exactly, on the triangles' supports), whatever the mix of
 generations, the scale, the kind of number (exact integers, floats,
@@ -72,7 +72,6 @@ def compressed():
     sim = mode_simulation("exact", nx=6, ny=6, seed=1, fracture=dict(m=3, a=3, max_triangles=700))
     sim.initialise(200)
     sim.compress()
-    assert len(sim.state.index.levels()) >= 3
     return sim.state
 
 

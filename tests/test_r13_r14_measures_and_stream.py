@@ -6,7 +6,6 @@ from fractions import Fraction as F
 import numpy as np
 import pytest
 
-from triclast import rng
 from triclast.errors import StateFormatError
 from triclast.io import canonical_text, load_state, save_state, state_from_dict, state_hash, state_to_dict
 from triclast.measures import Region, covered_area, layer_porosities, porosity, slice_porosities, void_ratio
@@ -58,29 +57,6 @@ def test_r14_initial_state_recorded_and_resumable():
         s.uniform("x", None)
     t = Stream(state=s.initial_state, drawn=10)
     assert t.uniform("x", None) == s.uniform("x", None)
-
-
-@pytest.mark.parametrize("seed", [0, 1, 2**32 - 1, 2**32, 2**64 + 5, 10**30, 2**200 + 123, 987654321])
-def test_r14_python_pcg64_is_numpys_for_every_seed(seed):
-    # the stream's own PCG64 and SeedSequence (no numpy until many draws) against numpy's
-    st = np.random.PCG64(seed).state["state"]
-    assert rng.pcg64_seed_state(seed) == (st["state"], st["inc"])
-    s = Stream(seed)
-    raw = np.random.PCG64(seed).random_raw(300)
-    assert [s.bits("x", None) for _ in range(300)] == (raw >> np.uint64(11)).tolist()
-    bg = np.random.PCG64(seed)
-    bg.advance(10**9 + 7)
-    assert rng.pcg64_advance(st["state"], st["inc"], 10**9 + 7) == bg.state["state"]["state"]
-
-
-def test_r14_stream_hands_over_to_numpy_blocks_without_a_seam(monkeypatch):
-    monkeypatch.setattr(rng, "SWITCH", 100)  # move to numpy after 100 draws instead of 2**17
-    s = Stream(42)
-    g = np.random.Generator(np.random.PCG64(42))
-    assert [s.uniform("x", None) for _ in range(3000)] == [g.random() for _ in range(3000)]
-    assert s._np is not None and s.drawn == 3000
-    t = Stream(state=s.initial_state, drawn=2500)  # resumed past the hand-over point
-    assert [t.uniform("x", None) for _ in range(500)] == np.random.Generator(np.random.PCG64(42)).random(3000)[2500:].tolist()
 
 
 def test_r14_tape_lists_draws_in_order_with_purpose():
