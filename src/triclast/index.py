@@ -84,6 +84,10 @@ class SpatialIndex:
         self._native = state.kernel.native
         props = rtree.index.Property()
         props.dimension = 2
+        # quadratic splits: a settling triangle is deleted and inserted again every time it comes to rest,
+        # and the R*-tree's forced reinsertions make that ten times dearer (measured: ~300 us against ~30)
+        props.variant = rtree.index.RT_Quadratic
+        props.fill_factor = 0.4
         self._tree = rtree.index.Index(properties=props, interleaved=True)
         self._boxes = {}  # id -> the float box inserted (what a delete must be given)
         self._tris = {}  # id -> Tri
