@@ -27,9 +27,7 @@ def versions(load=False):
     imported just to be named, which would cost a run like ``triclast
     init`` more than its iterations (matplotlib and shapely take a few
     tenths of a second to import).  *load* imports them all (a golden
-    file names every one).  The engine uses no R-tree since issue 15 (its
-    spatial index is triclast's own grid): ``rtree`` is listed only when
-    something loaded it.
+    file names every one).
     """
     import sys
 
