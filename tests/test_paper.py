@@ -198,3 +198,54 @@ def test_progress_bar_total_follows_the_stop_rule_and_ends_full():
     assert (bar.bar.n, bar.bar.total) == (67, 100)
     bar.finish()
     assert bar.bar.n == 100
+
+
+def test_paper_figure4_study_in_a_second_process_gives_the_serial_bytes(tmp_path):
+    outs = {}
+    for name, extra in (("par", []), ("ser", ["--serial"])):
+        outs[name] = tmp_path / name
+        assert main(["paper", *SMALL, *extra, "--out", str(outs[name])]) == 0
+    for f in ("fig04_periods.csv", "layers.csv", "compression.csv", "state_final.json"):
+        assert (outs["par"] / f).read_bytes() == (outs["ser"] / f).read_bytes(), f
+    a, b = (json.loads((outs[k] / "summary.json").read_text())["fig4"] for k in ("par", "ser"))
+    a.pop("seconds"), b.pop("seconds")
+    assert a == b and a["periods"] == 2 and len(a["subsample_e_first_100"]) == 100
+
+
+def test_paper_background_study_is_stopped_when_the_run_is(tmp_path, monkeypatch):
+    import triclast.paper.fig4 as paper
+
+    started = []
+    real = paper.Background.start
+
+    def start(scene, opt):
+        bg = real(scene, opt)
+        started.append(bg)
+        return bg
+
+    def boom(*a, **k):
+        raise KeyboardInterrupt
+
+    import triclast.plot
+
+    monkeypatch.setattr(paper.Background, "start", staticmethod(start))
+    monkeypatch.setattr(triclast.plot, "draw_directions", boom)  # figure 3: after the start, before the study is awaited
+    big = [a if a != "200" else "100000" for a in SMALL]  # a study far longer than the run before the interrupt
+    assert main(["paper", *big, "--out", str(tmp_path / "p")]) == 130
+    if started and started[0] is not None:  # a machine with one CPU runs no second process
+        assert started[0].proc.poll() is not None  # ended, not left running
+
+
+def test_paper_runs_the_study_itself_when_the_second_process_fails(tmp_path, monkeypatch):
+    import shutil
+    import sys
+
+    false = shutil.which("false")
+    if false is None:
+        pytest.skip("no `false` program to stand in for a Python that cannot start")
+    ref = tmp_path / "ser"
+    assert main(["paper", *SMALL, "--serial", "--out", str(ref)]) == 0
+    monkeypatch.setattr(sys, "executable", false)  # the child exits at once, with status 1
+    out = tmp_path / "failed-child"
+    assert main(["paper", *SMALL, "--out", str(out)]) == 0
+    assert (out / "fig04_periods.csv").read_bytes() == (ref / "fig04_periods.csv").read_bytes()

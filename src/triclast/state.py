@@ -16,11 +16,13 @@ Examples
 
 from __future__ import annotations
 
+import math
+from bisect import bisect_left
 from collections import deque
 from fractions import Fraction
 
 from triclast.errors import InvariantError, PrecisionError, SceneError
-from triclast.index import SpatialIndex, widen
+from triclast.index import SpatialIndex
 from triclast.kernel import dyadic
 from triclast.kernel.exact import EXACT
 from triclast.kernel.triangle import (
@@ -38,13 +40,6 @@ __all__ = ["State", "Tri", "FLOOR", "PATTERNS", "square_halves"]
 FLOOR = -1
 
 PATTERNS = ("/", "\\")
-
-
-def _inverse(scale):
-    """2**-scale as a float when multiplying by it is exact (None: past float64's exponents)."""
-    # 2**-1022 is the smallest normal power; well above it a product n * 2**-S of a
-    # rounded n is still one correct rounding, below it it is not (and 2**-1075 is 0.0)
-    return 2.0**-scale if scale <= 1000 else None
 
 
 def square_halves(i, j, pattern, one=1):
@@ -69,20 +64,17 @@ class Tri:
         (px, py, qx, qy, rx, ry) at the state's scale.
     s : tuple of 8 int
         Supports (see :mod:`triclast.kernel.sweep`).
-    box : tuple of 4 float
-        The box inserted in the R-tree for this triangle.
     cons : tuple of 3 int or None
         Recorded constraints (D, L, R): a triangle id or FLOOR (R9).
     """
 
-    __slots__ = ("id", "r", "c", "s", "box", "cons", "_state")
+    __slots__ = ("id", "r", "c", "s", "cons", "_state")
 
     def __init__(self, tid, r, c, state):
         self.id = tid
         self.r = r
         self.c = c
         self.s = supports(c)
-        self.box = None
         self.cons = None
         self._state = state
 
@@ -109,6 +101,26 @@ class Tri:
         from triclast.kernel.shapely_ import polygon
 
         return polygon(self)
+
+    @property
+    def box(self):
+        """A float box (x0, y0, x1, y1) in real units that surely contains the triangle (rounded outward).
+
+        For tools that hand triangles to a float library (the Shapely
+        kernel's STRtree); the engine's own index files exact integers.
+        Raises PrecisionError past float64's range.
+
+        >>> State.solid(2, 1)[0].box == (math.nextafter(0.0, -1), math.nextafter(0.0, -1), math.nextafter(1.0, 2), math.nextafter(1.0, 2))
+        True
+        """
+        s = self.s
+        st = self._state
+        one = st.one if st.kernel.native else 1
+        try:
+            return (math.nextafter(s[0] / one, -math.inf), math.nextafter(s[2] / one, -math.inf),
+                    math.nextafter(s[1] / one, math.inf), math.nextafter(s[3] / one, math.inf))
+        except OverflowError:
+            raise PrecisionError(f"triangle {self.id} lies beyond the float64 range (|x|, |y| < 2**1024)") from None
 
     @property
     def area(self):
@@ -175,18 +187,21 @@ class State:
         self.scale = scale
         self.one = 1 << scale
         self.Wsc = width << scale
-        self._inv = _inverse(scale)
         self.tris: dict[int, Tri] = {}
         self.next_id = 0
         self.dependents: dict[int, set] = {}
         self.unstable = deque()
         self.queued = set()
-        self.index = SpatialIndex(width)
+        self.index = SpatialIndex(self)
+        # ascending ids, kept up to date once something asked for the k-th (the removal of R12)
+        self._order = None
         #: bumped by every rescale: integers held outside the state are stale
         self.epoch = 0
         #: ids added, removed or moved since a consumer last cleared it (cached contacts);
         #: None until a consumer asks for it (:meth:`track_changes`), so a run without one keeps nothing
         self.changed = None
+        #: every set that receives changed ids: :attr:`changed` and the sets handed out by :meth:`watch`
+        self._sinks = ()
 
     # ------------------------------------------------------------------ access
     def __len__(self):
@@ -253,17 +268,16 @@ class State:
         self.next_id = tid + 1
         if r is None:
             r = generation(c, self.scale) if kernel.native else _generation(c)
-        if r < 0:
-            # legs longer than d0 reach further than one unit from P
-            self.index.extend_reach(2.0 ** ((1 - r) // 2))
         k = c[0] // self.Wsc
         if k:
             c = translate(c, -k * self.Wsc, 0)
         t = Tri(tid, r, c, self)
         self.tris[tid] = t
-        self._index(t)
-        if self.changed is not None:
-            self.changed.add(tid)
+        self.index.insert(t)
+        if self._order is not None:
+            self._order.append(tid)
+        for w in self._sinks:
+            w.add(tid)
         return t
 
     def split(self, tid, enqueue=True):
@@ -291,44 +305,19 @@ class State:
         """Remove a triangle (the caller vacates it first, R10)."""
         t = self.tris.pop(tid)
         self.index.delete(tid)
-        if self.changed is not None:
-            self.changed.add(tid)
+        order = self._order
+        if order is not None:
+            del order[bisect_left(order, tid)]
+        for w in self._sinks:
+            w.add(tid)
         self._unrecord(t)
         self.dependents.pop(tid, None)
         return t
 
     # ---------------------------------------------------------------- geometry
-    def _box(self, s):
-        return self._fbox(s[0], s[2], s[1], s[3])
-
-    def _fbox(self, x0, y0, x1, y1):
-        """The float box (x0, y0, x1, y1) of integer bounds, rounded outward."""
-        inv = self._inv
-        try:
-            if inv is not None:
-                return widen(x0 * inv, y0 * inv, x1 * inv, y1 * inv)
-        except OverflowError:
-            pass  # an integer beyond float64 although its value is not: divide instead
-        one = self.one
-        try:
-            # int / int is correctly rounded for any size, so widen() still holds
-            return widen(x0 / one, y0 / one, x1 / one, y1 / one)
-        except OverflowError:
-            raise PrecisionError(
-                f"a coordinate of about 2**{(max(abs(x0), abs(y0), abs(x1), abs(y1)) >> self.scale).bit_length()} is beyond"
-                " the float64 range that the R-tree index needs (|x|, |y| < 2**1024)"
-            ) from None
-
-    def _index(self, t):
-        t.box = self._box(t.s)
-        self.index.insert(t.id, t.box)
-
     def reindex(self, t):
         """Bring the R-tree entry of *t* up to date after moves."""
-        box = self._box(t.s)
-        if box != t.box:
-            self.index.update(t.id, box)
-            t.box = box
+        self.index.update(t)
 
     def move(self, t, dx, dy):
         """Translate *t* by (dx, dy) and normalise it (R3); True if it wrapped.
@@ -343,8 +332,8 @@ class State:
             c = translate(c, -k * self.Wsc, 0)
         t.c = c
         t.s = shift_supports(t.s, dx, dy)
-        if self.changed is not None:
-            self.changed.add(t.id)
+        for w in self._sinks:
+            w.add(t.id)
         return k != 0
 
     def replace(self, t, c):
@@ -355,8 +344,8 @@ class State:
         t.c = c
         t.s = supports(c)
         self.reindex(t)
-        if self.changed is not None:
-            self.changed.add(t.id)
+        for w in self._sinks:
+            w.add(t.id)
 
     def rescale(self, bits=1):
         """Refine the scale by *bits*: every integer is multiplied by 2**bits (exact)."""
@@ -365,7 +354,6 @@ class State:
         self.scale += bits
         self.one <<= bits
         self.Wsc <<= bits
-        self._inv = _inverse(self.scale)
         for t in self.tris.values():
             t.c = scale_coords(t.c, bits)
             t.s = scale_coords(t.s, bits)
@@ -380,7 +368,28 @@ class State:
         """
         if self.changed is None:
             self.changed = set()
+            self._sinks += (self.changed,)
         return self.changed
+
+    def watch(self):
+        """A new set that receives, from now on, the ids added, removed or moved (the caller clears it).
+
+        For a consumer of its own (the incremental layer profile), so that
+        it does not share :attr:`changed` with the contact graph.
+
+        >>> st = State.solid(2, 1); seen = st.watch()
+        >>> _ = st.remove(1); st.move(st[2], 0, 1)
+        False
+        >>> sorted(seen), st.changed
+        ([1, 2], None)
+        """
+        w = set()
+        self._sinks += (w,)
+        return w
+
+    def unwatch(self, w):
+        """Stop filling the set *w* handed out by :meth:`watch`."""
+        self._sinks = tuple(x for x in self._sinks if x is not w)
 
     def float64_exact(self):
         """True when every coordinate is exactly a float64."""
@@ -409,7 +418,6 @@ class State:
             self.scale -= excess
             self.one >>= excess
             self.Wsc >>= excess
-            self._inv = _inverse(self.scale)
             for t in self.tris.values():
                 t.c = tuple(v >> excess for v in t.c)
                 t.s = tuple(v >> excess for v in t.s)
@@ -419,15 +427,40 @@ class State:
         """Highest point of all triangles (scaled integer; 0 for an empty sample)."""
         return max((t.s[3] for t in self.tris.values()), default=0)
 
-    def neighbours(self, box):
-        """(Tri, ox) for every image whose box meets the integer *box* (x0, y0, x1, y1).
+    def reaches_above(self, y):
+        """True when the highest point of some triangle lies strictly above *y* (scaled), i.e. ``top() > y``.
 
-        ox is the image's shift in scaled units.
+        Reads only the top rows of the index, so a check after every
+        iteration (R12's replenishment) does not cost O(n).
+
+        >>> st = State.solid(3, 2)
+        >>> st.reaches_above(1), st.reaches_above(2), st.top()
+        (True, False, 2)
         """
-        fbox = self._fbox(box[0], box[1], box[2], box[3])
-        tris = self.tris
-        wsc = self.Wsc
-        return [(tris[tid], j * wsc) for tid, j in self.index.query(fbox)]
+        return self.index.reaches_above(y)
+
+    def nth_id(self, k):
+        """The id at position *k* of the ascending-id list (R12's removal), without building the list each time.
+
+        >>> st = State.solid(3, 2); _ = st.remove(1), st.remove(4)
+        >>> st.nth_id(0), st.nth_id(1), st.nth_id(3), st.ids()[3]
+        (0, 2, 5, 5)
+        """
+        order = self._order
+        if order is None:
+            order = self._order = list(self.tris)
+        return order[k]
+
+    def neighbours(self, box, exclude=None, below=False):
+        """(Tri, ox) for every image whose box meets the closed box *box* (x0, y0, x1, y1), in the state's numbers.
+
+        ox is the image's shift in scaled units; *exclude*, a triangle, is
+        left out (all its images); with *below*, so are the boxes that start
+        at or above the top of *box* (nothing there can meet a triangle
+        inside *box* that falls).  The index proposes; exact tests decide
+        (see :mod:`triclast.index`).
+        """
+        return self.index.query(box[0], box[1], box[2], box[3], exclude, below)
 
     # ------------------------------------------------------------- constraints
     def record(self, t, cons):

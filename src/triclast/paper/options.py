@@ -52,6 +52,8 @@ class PaperOptions:
     figures: bool = True
     #: further seeds whose runs give figures 4, 9, 10 and 11 their bands (``--seeds A:B``: A+1 ... B-1)
     seeds: tuple = ()
+    #: run figure 4's study in a second process, beside the other stages (when there is a second CPU)
+    parallel: bool = True
 
     def as_dict(self):
         d = dataclasses.asdict(self)

@@ -76,12 +76,25 @@ def reproduce(scene, folder, options=None, progress=None, log=print, *, resume=N
     dict
         The summary written to summary.json.
     """
+    opt = options or PaperOptions()
+    # figure 4's study is a simulation of its own: on a second core it runs while the other stages do
+    # (started first, before matplotlib's import)
+    stages = (resume or {}).get("stages", {})
+    background = fig4_study.Background.start(scene, opt) if opt.fig4 and opt.parallel and "fig4" not in stages else None
+    try:
+        return _reproduce(scene, folder, opt, progress, log, resume, checkpoint_every, interrupts, executor, background)
+    finally:
+        if background is not None:
+            background.stop()
+
+
+def _reproduce(scene, folder, opt, progress, log, resume, checkpoint_every, interrupts, executor, background):
+    """The body of :func:`reproduce` (which starts and stops the background study around it)."""
     import matplotlib
 
     matplotlib.use("Agg")
     from triclast import plot
 
-    opt = options or PaperOptions()
     say = log or (lambda *a, **k: None)
     times = {}
     summary = {"scene": scene.to_dict(), "figures": {}}
@@ -160,8 +173,11 @@ def reproduce(scene, folder, options=None, progress=None, log=print, *, resume=N
             times["fig4_study"] = fig4["seconds"]
     elif not opt.fig4:
         fig4 = done["fig4"] = None
+    elif background is not None and not background.finished():
+        fig4 = None  # the second process is still on it: taken after the compression, so that this one does not wait
+        times["fig4_study"] = None  # its place in the timings is kept
     else:
-        fig4 = done["fig4"] = fig4_study.study(scene, opt, solid, fig, folder, progress, say)
+        fig4 = done["fig4"] = fig4_study.study(scene, opt, solid, fig, folder, progress, say, background)
         times["fig4_study"] = fig4["seconds"]
         checkpoint(sim)
 
@@ -214,6 +230,9 @@ def reproduce(scene, folder, options=None, progress=None, log=print, *, resume=N
     curve = fracture.curve
     say(f"compression: {fracture.passes} passes, {fracture.level} levels, {len(final)} triangles, stopped by {reason} "
         f"({times['compression']:.1f} s)")
+    if "fig4" not in done:  # left to the second process (see above)
+        fig4 = done["fig4"] = fig4_study.study(scene, opt, solid, fig, folder, progress, say, background)
+        times["fig4_study"] = fig4["seconds"]
 
     e_final = measures.subsample_void_ratio(final)
     fits = tables["fractal"]

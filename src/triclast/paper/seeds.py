@@ -28,7 +28,8 @@ def _task_options(opt):
     from triclast.paper.options import PaperOptions
 
     d = opt.as_dict()
-    d.update(figures=False, seeds=[], snapshots=[], svg=False)
+    # a seed is a task of its own on a worker: no second process of its own for figure 4
+    d.update(figures=False, seeds=[], snapshots=[], svg=False, parallel=False)
     return PaperOptions.from_dict(d).as_dict()
 
 
