@@ -17,22 +17,16 @@ from pathlib import Path
 
 from triclast.errors import SceneError, StateFormatError
 from triclast.golden.check import hash_triangles
-from triclast.golden.format import read_jsonl
+from triclast.golden.format import CANDIDATE_EVENT_KEYS, read_jsonl
+from triclast.golden.format import EVENT_KEYS as EVENT_KEYS_GOLDEN
 from triclast.io import read_json
 
 __all__ = ["RunData", "from_golden", "from_folder", "from_candidate", "from_simulation", "source"]
 
-#: event kinds and the keys the page needs to replay them
-EVENT_KEYS = {
-    "remove": ("id",),
-    "move": ("id", "dir", "drop"),
-    "rest": ("id", "cons"),
-    "add": ("ids",),
-    "split": ("id", "children"),
-    "iteration": ("n",),
-    "pass": ("pass",),
-    "level": ("level",),
-}
+#: event kinds and the keys the page needs to replay them: a change of the triangles needs every key a
+#: golden set's event always has (golden.format.EVENT_KEYS), a marker only the key that names it
+EVENT_KEYS = {kind: (EVENT_KEYS_GOLDEN[kind] if kind in ("remove", "move", "rest", "add", "split") else keys)
+              for kind, keys in CANDIDATE_EVENT_KEYS.items()}
 
 
 @dataclass
