@@ -151,7 +151,13 @@ class Falling:
             return 0, FLOOR
         margin = max(s[1] - s[0], s[3] - s[2])
         depth = margin
+        # depth at least quadruples per widening until it covers the floor: log4(floor2) + 2
+        # widenings always suffice; the bound only trips on a bug (or a mutant) that stops it growing
+        widenings = int(floor2).bit_length() + 8
         while True:
+            widenings -= 1
+            if widenings < 0:
+                raise InvariantError(f"maxfall of triangle {t.id} did not converge (candidate box stopped growing)")
             cov = self._covered(t, d)
             if cov < 0:
                 x0, x1, y0, y1 = s[0], s[1], s[2], s[3]
