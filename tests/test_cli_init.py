@@ -78,21 +78,44 @@ def test_init_refuses_non_empty_folder(tmp_path):
     assert (tmp_path / "x" / "keep.txt").read_text() == "mine"
 
 
-def test_init_interrupted_is_marked_and_keeps_state(tmp_path, monkeypatch):
+def test_init_interrupted_between_iterations_keeps_a_whole_state(tmp_path, monkeypatch):
+    from triclast.checkpoint import Stopped
+    from triclast.io import load_state
     from triclast.simulation import Simulation
 
     real = Simulation.initialise
 
     def interrupted(self, n, progress=None):
         real(self, 3)
-        raise KeyboardInterrupt
+        raise Stopped("stopped by SIGTERM")  # what StopWhenAsked raises at an iteration's end
 
     monkeypatch.setattr(Simulation, "initialise", interrupted)
     out = tmp_path / "o"
     assert main(["init", "--iterations", "50", "--nx", "4", "--ny", "4", "--out", str(out), "--quiet"]) == 130
     run = json.loads((out / "run.json").read_text())
-    assert run["status"] == "interrupted"
+    assert run["status"] == "interrupted" and run["iterations_done"] == 3
+    assert "after iteration 3 of 50" in run["error"]
     assert (out / "state.json").exists() and not (out / "summary.json").exists()
+    assert len((out / "layers.csv").read_text().splitlines()) == 1 + 4  # iterations 0-3
+    load_state(out / "state.json")
+
+
+def test_init_interrupted_inside_an_iteration_saves_no_state(tmp_path, monkeypatch, capsys):
+    from triclast.simulation import Simulation
+
+    real = Simulation.initialise
+
+    def interrupted(self, n, progress=None):
+        real(self, 3)
+        raise KeyboardInterrupt  # a hard stop: anywhere, half-way through a move
+
+    monkeypatch.setattr(Simulation, "initialise", interrupted)
+    out = tmp_path / "o"
+    assert main(["init", "--iterations", "50", "--nx", "4", "--ny", "4", "--out", str(out), "--quiet"]) == 130
+    run = json.loads((out / "run.json").read_text())
+    assert run["status"] == "interrupted" and "inside iteration 4 of 50" in run["error"]
+    assert not (out / "state.json").exists() and not (out / "summary.json").exists()
+    assert f"{out} is marked 'interrupted'" in capsys.readouterr().err
 
 
 def test_init_accuracy_modes_write_exact_states(tmp_path):

@@ -19,8 +19,9 @@ can continue from), atomically, every ``every`` seconds and when the run is
 asked to stop.  :class:`Interrupts` turns the first SIGINT or SIGTERM into
 such a request while a compression runs: the pass under way finishes, the
 checkpoint is written, and only then does the run stop with
-``KeyboardInterrupt``.  A second Ctrl-C stops at once (the last checkpoint
-written stays valid).
+``KeyboardInterrupt`` (:class:`Stopped`).  A second signal, or a pass that
+has not ended :attr:`Interrupts.GRACE` seconds after the first, stops at once
+(the last checkpoint written stays valid).
 
 A run resumed from a checkpoint writes byte-identical data files to the
 uninterrupted run (``tests/test_checkpoint.py`` checks it); only timings and
@@ -44,7 +45,10 @@ Examples
 
 from __future__ import annotations
 
+import _thread
 import contextlib
+import hashlib
+import json
 import signal
 import threading
 import time
@@ -54,7 +58,7 @@ from triclast.errors import StateFormatError
 from triclast.io import read_json, state_from_dict, state_to_dict, stream_from_dict, write_json
 from triclast.simulation import Reporter
 
-__all__ = ["FORMAT", "VERSION", "Interrupts", "Checkpointer", "StopWhenAsked", "save", "load", "resume_simulation", "payload"]
+__all__ = ["FORMAT", "VERSION", "Interrupts", "Stopped", "Checkpointer", "StopWhenAsked", "save", "load", "resume_simulation", "payload", "body_hash"]
 
 FORMAT = "triclast-checkpoint"
 VERSION = 1
@@ -77,19 +81,42 @@ def payload(sim, *, command, scene, stages=None, options=None):
     }
 
 
+def body_hash(d):
+    """SHA-256 of a checkpoint body without its ``sha256`` entry, as JSON reads it back (sorted keys, no spaces).
+
+    The whole checkpoint is covered, not only its state: a truncated
+    compression curve, an edited scene or option would otherwise resume
+    into a run reported complete with wrong results.
+    """
+    body = {k: v for k, v in d.items() if k not in ("sha256", "path")}
+    # through JSON and back, so that the hash of what is saved equals the hash of what is read
+    text = json.dumps(json.loads(json.dumps(body)), sort_keys=True, separators=(",", ":"), allow_nan=True)
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
 def save(path, sim, *, command, scene, stages=None, options=None):
-    """Write a checkpoint of *sim* to *path* atomically."""
-    write_json(path, payload(sim, command=command, scene=scene, stages=stages, options=options))
+    """Write a checkpoint of *sim* to *path* atomically, with the hash of its whole body."""
+    body = payload(sim, command=command, scene=scene, stages=stages, options=options)
+    body["sha256"] = body_hash(body)
+    write_json(path, body)
 
 
 def load(path):
-    """Read a checkpoint file; StateFormatError (one line naming the file) when it is not one."""
+    """Read a checkpoint file; StateFormatError (one line naming the file) when it is not one.
+
+    The hash of the whole body must match: any edit or truncation is refused.
+    """
     path = Path(path)
     d = read_json(path, missing="no checkpoint here (the run finished, or stopped before writing one)")
     if not isinstance(d, dict) or d.get("format") != FORMAT:
         raise StateFormatError(f"{path}: not a triclast checkpoint (format must be {FORMAT!r})")
     if d.get("version") != VERSION:
         raise StateFormatError(f"{path}: checkpoint version {d.get('version')!r} is not supported (this triclast reads {VERSION})")
+    if not isinstance(d.get("sha256"), str):
+        raise StateFormatError(f"{path}: the checkpoint holds no sha256 of its contents; start the run again with --force")
+    if d["sha256"] != body_hash(d):
+        raise StateFormatError(f"{path}: the checkpoint's contents do not match its sha256 (file altered or truncated); "
+                               "start the run again with --force")
     for key, kind in (("scene", dict), ("stages", dict), ("state", dict), ("iteration", int), ("command", str)):
         if not isinstance(d.get(key), kind) or isinstance(d.get(key), bool):
             raise StateFormatError(f"{path}: checkpoint key {key!r} is missing or not a {kind.__name__}")
@@ -124,7 +151,8 @@ class Interrupts:
     folder saying "running", marks it "interrupted").  Inside it, the first
     signal only sets :attr:`requested`; a :class:`Checkpointer` then writes
     the checkpoint after the pass under way and stops the run.  A second
-    Ctrl-C stops at once.  Outside the main thread, where handlers cannot
+    signal (SIGINT or SIGTERM) stops at once, and so does the end of a grace
+    period (:attr:`GRACE` seconds) the pass or iteration under way did not meet.  Outside the main thread, where handlers cannot
     be installed, it does nothing.
 
     Attributes
@@ -135,16 +163,27 @@ class Interrupts:
 
     SIGNALS = ("SIGINT", "SIGTERM")
 
-    def __init__(self):
+    #: seconds a deferred stop may wait for the pass or iteration under way before the run stops at once
+    GRACE = 5.0
+
+    def __init__(self, grace=None):
         self.requested = None
         self._old = {}
         self._defer = False
+        self.grace = self.GRACE if grace is None else grace
+        self._timer = None
 
     def _handler(self, signum, frame):
         name = signal.Signals(signum).name
-        if not self._defer or (self.requested is not None and name == "SIGINT"):
+        if not self._defer or self.requested is not None:
+            # not deferring, or a second signal (Ctrl-C, SIGTERM or the grace timer): stop now
             raise KeyboardInterrupt(name)
         self.requested = name
+        # an iteration or pass that does not end within the grace period must not hold the
+        # signal for ever: the timer delivers a second one
+        self._timer = threading.Timer(self.grace, _thread.interrupt_main)
+        self._timer.daemon = True
+        self._timer.start()
 
     @contextlib.contextmanager
     def deferred(self):
@@ -164,10 +203,17 @@ class Interrupts:
         return self
 
     def __exit__(self, *exc):
+        if self._timer is not None:
+            self._timer.cancel()
+            self._timer = None
         for sig, old in self._old.items():
             signal.signal(sig, old)
         self._old = {}
         return False
+
+
+class Stopped(KeyboardInterrupt):
+    """A run stopped on request between two iterations or passes: its state is whole (not caught mid-move)."""
 
 
 class Checkpointer(Reporter):
@@ -199,7 +245,7 @@ class Checkpointer(Reporter):
             self.write(sim)
             self.last = self.clock()
         if stop:
-            raise KeyboardInterrupt(f"stopped by {self.interrupts.requested} after a checkpoint")
+            raise Stopped(f"stopped by {self.interrupts.requested} after a checkpoint")
 
 
 class StopWhenAsked(Reporter):
@@ -216,7 +262,7 @@ class StopWhenAsked(Reporter):
 
     def _check(self):
         if self.interrupts.requested is not None:
-            raise KeyboardInterrupt(f"stopped by {self.interrupts.requested}")
+            raise Stopped(f"stopped by {self.interrupts.requested}")
 
     def on_iteration(self, sim):
         self._check()

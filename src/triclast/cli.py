@@ -12,7 +12,7 @@ import importlib
 import sys
 
 from triclast.checkpoint import Interrupts
-from triclast.errors import TriclastError
+from triclast.errors import TriclastError, output_error
 
 __all__ = ["main"]
 
@@ -52,8 +52,14 @@ def main(argv=None):
     except TriclastError as exc:
         print(f"triclast: error: {exc}", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
-        print("triclast: interrupted; the output folder is marked 'interrupted' in its run.json", file=sys.stderr)
+    except OSError as exc:
+        # every writer turns its OSErrors into OutputError; this is the net under a reader or library that does not
+        print(f"triclast: error: {output_error(exc, doing='use')}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt as exc:
+        folder = getattr(exc, "triclast_folder", None)
+        where = f"; {folder} is marked 'interrupted' in its run.json" if folder else "; no output folder was written"
+        print(f"triclast: interrupted{where}", file=sys.stderr)
         return 130
 
 

@@ -13,6 +13,8 @@ __all__ = [
     "InvariantError",
     "RunawayError",
     "NoSuchTriangle",
+    "OutputError",
+    "output_error",
 ]
 
 
@@ -51,3 +53,20 @@ class InvariantError(RuntimeError):
 
 class RunawayError(TriclastError, RuntimeError):
     """The kinematic rule exceeded its move guard (MODEL.md R8)."""
+
+
+class OutputError(TriclastError, OSError):
+    """An output file or folder cannot be written (or replaced): the message names the path and the reason."""
+
+
+def output_error(exc, path=None, doing="write"):
+    """The :class:`OutputError` of an ``OSError`` *exc* met writing *path*: one line, path and reason.
+
+    Examples
+    --------
+    >>> str(output_error(NotADirectoryError(20, "Not a directory", "/etc/passwd/x")))
+    'cannot write /etc/passwd/x: Not a directory'
+    """
+    where = exc.filename if getattr(exc, "filename", None) else path
+    reason = exc.strerror or str(exc) or type(exc).__name__
+    return OutputError(f"cannot {doing} {where}: {reason}")

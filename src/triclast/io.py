@@ -31,6 +31,7 @@ True
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
 import os
@@ -39,7 +40,7 @@ import tempfile
 from pathlib import Path
 
 from triclast.contract import CONTRACT_VERSION
-from triclast.errors import StateFormatError, TriclastError
+from triclast.errors import OutputError, StateFormatError, TriclastError
 from triclast.kernel.dyadic import fmt
 
 __all__ = [
@@ -51,7 +52,9 @@ __all__ = [
     "state_from_dict",
     "save_state",
     "load_state",
+    "atomic_path",
     "write_atomic",
+    "make_folder",
     "write_json",
     "read_text",
     "read_json",
@@ -166,21 +169,95 @@ def state_from_dict(d, where="state file", validate=True):
     return state
 
 
-def write_atomic(path, data, mode="w"):
-    """Write a file so that it is either complete or absent (temp file + rename)."""
+def _umask():
+    # os.umask can only be read by setting it; done once, at import, before any thread starts
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+#: the process's umask: output files get the permissions any other program's would (0666 & ~umask)
+_UMASK = _umask()
+
+
+@contextlib.contextmanager
+def atomic_path(path):
+    """Yield a temporary path beside *path*; on success it is renamed to *path*, else removed.
+
+    The one way triclast writes a file: the file is either complete or
+    absent, it gets the permissions the user's umask gives any new file
+    (not the 0600 of a temporary file), and every ``OSError`` (a parent
+    that is a file, a read-only folder, a name too long) becomes one
+    :class:`~triclast.errors.OutputError` naming the path and the reason.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> target = pathlib.Path(tempfile.mkdtemp()) / "out" / "a.txt"
+    >>> with atomic_path(target) as tmp:
+    ...     _ = tmp.write_text("whole")
+    >>> target.read_text(), sorted(p.name for p in target.parent.iterdir())
+    ('whole', ['a.txt'])
+    >>> with atomic_path(target / "under-a-file") as tmp:  # doctest: +ELLIPSIS
+    ...     pass
+    Traceback (most recent call last):
+    ...
+    triclast.errors.OutputError: cannot create the folder .../a.txt: a file of that name exists
+    """
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    if not path.name:
+        raise OutputError(f"cannot write {str(path)!r}: not a file name")
+    tmp = None
     try:
-        with os.fdopen(fd, mode + ("b" if isinstance(data, bytes) else "")) as fh:
-            fh.write(data)
+        make_folder(path.parent)
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name[:200]}.", suffix=".tmp")
+        os.close(fd)
+        tmp = Path(tmp)
+        yield tmp
+        os.chmod(tmp, 0o666 & ~_UMASK)
         os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
+        tmp = None
+    except OSError as exc:
+        if isinstance(exc, TriclastError):
+            raise
+        raise OutputError(f"cannot write {path}: {exc.strerror or exc}") from None
+    finally:
+        if tmp is not None:
+            try:
+                os.unlink(tmp)
+            except OSError:
+                pass
+
+
+def make_folder(path):
+    """Create the folder *path* and its parents; OutputError (one line) when that cannot be done.
+
+    >>> make_folder("/proc/version/sub")
+    Traceback (most recent call last):
+    ...
+    triclast.errors.OutputError: cannot create the folder /proc/version/sub: /proc/version is a file, not a folder
+    """
+    path = Path(path)
+    if path.is_dir():
+        return path
+    for up in (path, *path.parents):
+        if up.exists() or up.is_symlink():
+            if not up.is_dir():
+                why = "a file of that name exists" if up == path else f"{up} is a file, not a folder"
+                raise OutputError(f"cannot create the folder {path}: {why}")
+            break
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise OutputError(f"cannot create the folder {path}: {exc.strerror or exc}") from None
+    return path
+
+
+def write_atomic(path, data, mode="w"):
+    """Write a file so that it is either complete or absent (see :func:`atomic_path`)."""
+    with atomic_path(path) as tmp:
+        with open(tmp, mode + ("b" if isinstance(data, bytes) else "")) as fh:
+            fh.write(data)
 
 
 def write_json(path, obj):

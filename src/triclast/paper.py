@@ -77,6 +77,46 @@ class PaperOptions:
     svg: bool = False
     extra: dict = field(default_factory=dict)
 
+    def __post_init__(self):
+        self.validate()
+
+    def validate(self, passes=None):
+        """SceneError naming the option that is wrong (before any work starts); *passes*: the scene's stop rule.
+
+        >>> PaperOptions(e0=-3)
+        Traceback (most recent call last):
+        ...
+        triclast.errors.SceneError: --e0 must be a finite void ratio >= 0, got -3
+        >>> PaperOptions(snapshots=(5, 999)).validate(passes=50)
+        Traceback (most recent call last):
+        ...
+        triclast.errors.SceneError: --snapshots 999 is after the last pass (--passes 50)
+        """
+        from triclast.errors import SceneError
+
+        def number(name, v, ok, what):
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or not ok(v):
+                raise SceneError(f"--{name} must be {what}, got {v!r}")
+
+        number("K", self.K, lambda v: v > 0, "a finite number > 0")
+        number("e0", self.e0, lambda v: v >= 0, "a finite void ratio >= 0")
+        for name, v, lo in (("fig4-iterations", self.fig4_iterations, 1), ("fig4-period", self.fig4_period, 1)):
+            if isinstance(v, bool) or not isinstance(v, int) or v < lo:
+                raise SceneError(f"--{name} must be an integer >= {lo}, got {v!r}")
+        if self.fig4 and self.fig4_iterations < self.fig4_period:
+            raise SceneError("--fig4-period must be no longer than --fig4-iterations")
+        for name in ("implicit_passes", "implicit_triangles"):
+            v = getattr(self, name)
+            if v is not None and (isinstance(v, bool) or not isinstance(v, int) or v < 0):
+                raise SceneError(f"{name} must be a non-negative integer or None, got {v!r}")
+        for k in self.snapshots:
+            if isinstance(k, bool) or not isinstance(k, int) or k < 1:
+                raise SceneError(f"--snapshots must be pass numbers >= 1, got {k!r}")
+            if passes is not None and k > passes:
+                raise SceneError(f"--snapshots {k} is after the last pass (--passes {passes})")
+        if len(set(self.snapshots)) != len(self.snapshots):
+            raise SceneError("--snapshots names a pass twice")
+
     def as_dict(self):
         d = dataclasses.asdict(self)
         d["snapshots"] = list(self.snapshots)
@@ -103,6 +143,11 @@ class _Snapshots(Reporter):
 
 def _frac(f):
     return None if f is None else f"{f.numerator}/{f.denominator}"
+
+
+def _g(v, spec):
+    """A number for a caption; a run that stopped before its first pass has no stress yet."""
+    return "not reached (no pass ran)" if v is None else format(v, spec)
 
 
 def _csv(path, header, rows):
@@ -302,7 +347,7 @@ def reproduce(scene, folder, options=None, progress=None, log=print, *, resume=N
 
     sim.reporters.append(ckpt.Checkpointer(compression_checkpoint, every=checkpoint_every, interrupts=interrupts))
     if fracture.passes:
-        say(f"compression: resumed at pass {fracture.passes} ({len(sim.state)} triangles, stress {fracture.stress:.4g})")
+        say(f"compression: resumed at pass {fracture.passes} ({len(sim.state)} triangles, stress {_g(fracture.stress, '.4g')})")
     with interrupts.deferred() if interrupts is not None else contextlib.nullcontext():
         reason = sim.compress(progress=(lambda s: progress("compress", s, fracture)) if progress else None)
     times["compression"] = before + time.perf_counter() - t0
@@ -381,7 +426,7 @@ def _implicit(scene, opt, plot, fig, folder, progress, say):
     gens = sorted({r for _, r, _ in itriangles})
     fig(6, plot.draw_triangles(itriangles, scene.nx, scene.ny), "fig06_implicit_fractal",
         f"Fractal geometry of the implicit-voids model after {model.ramp.passes} passes "
-        f"(stress {model.ramp.stress:.3g}): {len(itriangles)} triangles, generations {gens[0]}-{gens[-1]}.")
+        f"(stress {_g(model.ramp.stress, '.3g')}): {len(itriangles)} triangles, generations {gens[0]}-{gens[-1]}.")
     ax = plot.draw_compression_curve(icurve)
     ax.set_title("Work equation (implicit voids)")
     fig(7, ax, "fig07_implicit_compression", f"Compression curve using the work equation (K = {opt.K:g}, e0 = {opt.e0:g}).")
@@ -465,7 +510,7 @@ def report(scene, opt, s):
                 "The work equation's curve depends on K and e0, which the paper does not give; ours are chosen for a visible curve.")
     else:
         item(7, "too few stress levels for a curve.")
-    item(8, f"{f['triangles']} triangles after {f['passes']} passes ({f['levels']} stress levels, final stress {f['stress']:.4g}), "
+    item(8, f"{f['triangles']} triangles after {f['passes']} passes ({f['levels']} stress levels, final stress {_g(f['stress'], '.4g')}), "
             f"stopped by the {f['stopped_by']} rule; generations {f['generations'][0]}-{f['generations'][-1]}. "
             + ("This matches the paper's 2083 triangles only through the stop rule; the paper's 1193 'iterations' are not reached at this count."
                if f["stopped_by"] == "triangles" and f["passes"] < 1193 else ""))

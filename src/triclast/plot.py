@@ -139,24 +139,19 @@ def save(ax_or_fig, path, caption=None, dpi=130, close=True):
 
     The figure is closed afterwards unless *close* is False.
     """
-    import os
-    import tempfile
     from pathlib import Path
 
     fig = ax_or_fig.figure if hasattr(ax_or_fig, "figure") and not hasattr(ax_or_fig, "savefig") else ax_or_fig
     if caption:
         # below everything already drawn; bbox_inches="tight" grows the canvas to hold it
         fig.text(0.5, -0.01, caption, ha="center", va="top", fontsize=8, wrap=True)
+    from triclast.io import atomic_path
+
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=path.suffix)
-    os.close(fd)
     try:
-        fig.savefig(tmp, dpi=dpi, bbox_inches="tight")
-        os.replace(tmp, path)
+        with atomic_path(path) as tmp:
+            fig.savefig(tmp, dpi=dpi, bbox_inches="tight", format=path.suffix.lstrip(".") or "png")
     finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
         if close:
             import matplotlib.pyplot as plt
 

@@ -1,24 +1,56 @@
-"""Output folders that never look finished when they are not.
+"""Output folders: the one writer of a run's folder, which never looks finished when it is not.
 
 A run folder holds ``run.json`` whose ``status`` is ``"running"`` while the
 run goes on, ``"complete"`` only after every file was written, and
-``"interrupted"`` (Ctrl-C) or ``"failed"`` otherwise.  Every file inside is
-written atomically (temp file + rename), so no file is ever half-written.
+``"interrupted"`` (Ctrl-C, SIGTERM) or ``"failed"`` otherwise.  It also
+records the process (``pid``, ``host``): :func:`read_status` reports a
+folder whose run.json says ``"running"`` but whose process is gone as
+``"died"`` (a SIGKILL, a lost machine).  Every file inside is written
+atomically (:func:`triclast.io.atomic_path`), so no file is ever
+half-written, and is listed in run.json's ``files`` *before* it is written.
+
+Users' files are sacred.  ``--force`` replaces only what triclast wrote:
+the files a run.json (or a golden set's golden.json) lists, its
+checkpoint and its temporary files (:func:`owned_entries`).  A folder that
+holds anything else is refused, whole, with a line naming what is in the
+way; an empty path is never taken for the current folder.
+
+Examples
+--------
+>>> import pathlib, tempfile
+>>> out = pathlib.Path(tempfile.mkdtemp()) / "run"
+>>> with RunFolder(out, command="example", argv=[]) as folder:
+...     _ = folder.file("a.txt").write_text("result")
+>>> read_status(out), sorted(p.name for p in out.iterdir())
+('complete', ['a.txt', 'run.json'])
+>>> _ = (out / "thesis.tex").write_text("mine")
+>>> RunFolder(out, force=True, command="example")  # doctest: +ELLIPSIS
+Traceback (most recent call last):
+...
+triclast.errors.SceneError: output folder ... holds files triclast did not write (thesis.tex); --force replaces only triclast's own output: choose another --out
 """
 
 from __future__ import annotations
 
 import json
+import os
 import platform
-import shutil
+import socket
 import sys
 import time
 from pathlib import Path
 
-from triclast.errors import SceneError
-from triclast.io import write_json
+from triclast.errors import OutputError, SceneError
+from triclast.io import make_folder, write_json
 
-__all__ = ["RunFolder", "versions", "read_run", "read_status"]
+__all__ = ["RunFolder", "RUN_FORMAT", "versions", "read_run", "read_status", "output_path", "owned_entries",
+           "clear_output", "process_alive"]
+
+#: the ``format`` of run.json
+RUN_FORMAT = "triclast-run"
+
+#: files a triclast run may leave beside those its run.json lists
+_ALWAYS_OWNED = ("run.json", "checkpoint.json")
 
 
 def versions():
@@ -43,15 +75,159 @@ def versions():
     }
 
 
+def output_path(path, what="--out"):
+    """*path* as a Path, refusing an empty one (``Path("")`` would be the current folder).
+
+    >>> output_path("")
+    Traceback (most recent call last):
+    ...
+    triclast.errors.SceneError: --out is empty; name the output folder (use '.' if you really mean this folder)
+    """
+    if path is None or (isinstance(path, str) and not path.strip()):
+        raise SceneError(f"{what} is empty; name the output folder (use '.' if you really mean this folder)")
+    try:
+        return Path(path)
+    except TypeError:
+        raise SceneError(f"{what} must be a path, got {path!r}") from None
+
+
+def _process_start(pid):
+    """The start time of process *pid* in clock ticks since boot (Linux), or None."""
+    try:
+        with open(f"/proc/{pid}/stat") as fh:
+            text = fh.read()
+        return int(text[text.rindex(")") + 2:].split()[19])
+    except (OSError, ValueError, IndexError):
+        return None
+
+
+def process_alive(pid, start=None):
+    """Whether process *pid* of this host still runs (and, with *start*, is the same process, not a reused pid)."""
+    if isinstance(pid, bool) or not isinstance(pid, int) or pid <= 0:
+        return False
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # exists, someone else's
+        pass
+    except OSError:
+        return False
+    if start is not None:
+        now = _process_start(pid)
+        if now is not None and now != start:
+            return False
+    return True
+
+
+def _listed(d, key):
+    v = d.get(key) if isinstance(d, dict) else None
+    if isinstance(v, dict):
+        v = list(v)
+    return {f for f in v if isinstance(f, str)} if isinstance(v, list) else set()
+
+
+def _json(path):
+    try:
+        d = json.loads(path.read_text())
+    except (OSError, ValueError, RecursionError):
+        return None
+    return d if isinstance(d, dict) else None
+
+
+def owned_entries(path):
+    """What in the folder *path* triclast wrote, as (owned, foreign): relative paths, sorted.
+
+    Owned: run.json and what it lists (a run folder), or golden.json and
+    what it lists (a golden set), their checkpoint, and triclast's
+    temporary files (``.NAME.XXXX.tmp``); a sub-folder is owned when all it
+    holds is.  Everything else is foreign.
+    """
+    path = Path(path)
+    listed = set()
+    run = _json(path / "run.json")
+    if run is not None and (run.get("format") == RUN_FORMAT or {"status", "command", "versions"} <= set(run)):
+        listed |= _listed(run, "files") | set(_ALWAYS_OWNED)
+    gold = _json(path / "golden.json")
+    if gold is not None and gold.get("format") == "triclast-golden":
+        listed |= _listed(gold, "files") | {"golden.json"}
+    owned, foreign = [], []
+
+    def walk(folder, rel):
+        mine = True
+        for child in sorted(folder.iterdir(), key=lambda p: p.name):
+            name = f"{rel}{child.name}"
+            if child.is_dir() and not child.is_symlink():
+                if not walk(child, name + "/"):
+                    mine = False
+                continue
+            if name in listed or (child.name.startswith(".") and child.name.endswith(".tmp") and listed):
+                owned.append(name)
+            else:
+                foreign.append(name)
+                mine = False
+        if rel and mine:
+            owned.append(rel.rstrip("/"))
+        return mine
+
+    try:
+        walk(path, "")
+    except OSError as exc:
+        raise OutputError(f"cannot read the folder {path}: {exc.strerror or exc}") from None
+    return sorted(owned), sorted(foreign)
+
+
+def clear_output(path, force, what="output folder"):
+    """Check that *path* may be written: absent, empty, or (with *force*) holding only triclast's files.
+
+    Returns the entries that replacing it must remove first (relative
+    paths, files before their folders).  Raises SceneError when the
+    folder is not empty and *force* is off, or when it holds anything
+    triclast did not write (then nothing is removed, even with *force*).
+    """
+    path = Path(path)
+    if path.exists() and not path.is_dir():
+        raise SceneError(f"output path {path} exists and is not a folder")
+    try:
+        empty = not path.is_dir() or not any(path.iterdir())
+    except OSError as exc:
+        raise OutputError(f"cannot read the folder {path}: {exc.strerror or exc}") from None
+    if empty:
+        return []
+    if not force:
+        raise SceneError(f"{what} {path} is not empty; choose another --out or pass --force")
+    owned, foreign = owned_entries(path)
+    if foreign:
+        shown = ", ".join(foreign[:3]) + (f" and {len(foreign) - 3} more" if len(foreign) > 3 else "")
+        raise SceneError(f"{what} {path} holds files triclast did not write ({shown}); "
+                         "--force replaces only triclast's own output: choose another --out")
+    # deepest first, so that a folder is empty when its turn comes
+    return sorted(owned, key=lambda rel: (-rel.count("/"), (path / rel).is_dir(), rel))
+
+
+def remove_entries(path, entries):
+    """Remove *entries* (from :func:`clear_output`) of the folder *path*; OutputError on failure."""
+    path = Path(path)
+    for rel in entries:
+        p = path / rel
+        try:
+            if p.is_dir() and not p.is_symlink():
+                p.rmdir()
+            else:
+                p.unlink(missing_ok=True)
+        except OSError as exc:
+            raise OutputError(f"cannot replace {p}: {exc.strerror or exc}") from None
+
+
 class RunFolder:
-    """Context manager for a run's output folder.
+    """Context manager for a run's output folder (see the module docstring).
 
     Parameters
     ----------
     path : path-like
     force : bool
-        Allow writing into an existing non-empty folder (its old run.json
-        is replaced at once by a "running" one).
+        Replace the files of an earlier triclast run in *path* (only
+        those: a folder holding anything else is refused).
     command : str
         What is running, recorded in run.json.
     resume : bool
@@ -62,12 +238,14 @@ class RunFolder:
     """
 
     def __init__(self, path, force=False, command="", info=None, resume=False, argv=None):
-        self.path = Path(path)
+        self.path = output_path(path)
         self.command = command
         self.info = dict(info or {})
         self.files = []
         self.resume = resume
         self.argv = list(sys.argv[1:] if argv is None else argv)
+        self._versions = None
+        self._remove = []
         if self.path.exists() and not self.path.is_dir():
             raise SceneError(f"output path {self.path} exists and is not a folder")
         if resume:
@@ -76,43 +254,53 @@ class RunFolder:
                 raise SceneError(f"{self.path} holds no run to resume (no readable run.json)")
             if previous.get("command") != command:
                 raise SceneError(f"{self.path} holds a '{previous.get('command')}' run, not a '{command}' run")
-            if previous.get("status") == "complete":
+            status = read_status(self.path)
+            if status == "complete":
                 raise SceneError(f"{self.path} is complete: nothing to resume")
+            if status == "running":
+                raise SceneError(f"{self.path} is still running (process {previous.get('pid')} on {previous.get('host')}); "
+                                 "stop it first")
             # run.json keeps the command that started the run: a resume re-reads it
             self.argv = previous.get("argv", [])
             self.info["resumed"] = previous.get("resumed", 0) + 1
-            self.files = [f for f in previous.get("files", []) if (self.path / f).exists()]
-        elif self.path.is_dir() and any(self.path.iterdir()) and not force:
-            raise SceneError(f"output folder {self.path} is not empty; choose another --out or pass --force")
+            self.files = [f for f in previous.get("files", []) if isinstance(f, str) and (self.path / f).exists()]
+        else:
+            self._remove = clear_output(self.path, force)
         self.force = force
         self.t0 = None
 
     def __enter__(self):
-        if self.force and not self.resume and self.path.is_dir():
-            for child in self.path.iterdir():
-                if child.is_dir():
-                    shutil.rmtree(child)
-                else:
-                    child.unlink()
-        self.path.mkdir(parents=True, exist_ok=True)
+        remove_entries(self.path, self._remove)
+        make_folder(self.path)
         self.t0 = time.perf_counter()
         self._status("running")
         return self
 
     def file(self, name):
+        """The path of the file *name* in the folder, listed in run.json before anything writes it."""
         p = self.path / name
-        self.files.append(name)
+        if name not in self.files:
+            self.files.append(name)
+            if self.t0 is not None:
+                # listed before it exists: a run killed while writing it leaves a folder --force may replace
+                self._status("running")
         return p
 
     def _status(self, status, error=None):
+        if self._versions is None:
+            self._versions = versions()
         body = {
+            "format": RUN_FORMAT,
             "status": status,
             "command": self.command,
             "argv": self.argv,
             "started": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
             "seconds": round(time.perf_counter() - self.t0, 3) if self.t0 else 0.0,
             "files": sorted(set(self.files)),
-            "versions": versions(),
+            "pid": os.getpid(),
+            "pid_start": _process_start(os.getpid()),
+            "host": socket.gethostname(),
+            "versions": self._versions,
         }
         body.update(self.info)
         if error:
@@ -120,24 +308,42 @@ class RunFolder:
         write_json(self.path / "run.json", body)
 
     def __exit__(self, etype, exc, tb):
-        if etype is None:
-            self._status("complete")
-        elif issubclass(etype, KeyboardInterrupt):
-            self._status("interrupted", "interrupted (Ctrl-C or SIGTERM); the files present are what was finished")
-        else:
-            self._status("failed", f"{etype.__name__}: {exc}")
+        try:
+            if etype is None:
+                self._status("complete")
+            elif issubclass(etype, KeyboardInterrupt):
+                self._status("interrupted", self.info.get("stopped", "interrupted (Ctrl-C or SIGTERM): the run is not complete"))
+                if exc is not None:
+                    exc.triclast_folder = str(self.path)  # the CLI says which folder it marked
+            else:
+                self._status("failed", f"{etype.__name__}: {exc}")
+        except OutputError:
+            if etype is None:
+                raise
+            # the folder cannot be written any more: the error under way is the one to report
         return False
 
 
 def read_run(path):
     """The run.json of a run folder as a dict, or None when there is none or it is unreadable."""
-    try:
-        d = json.loads((Path(path) / "run.json").read_text())
-    except (OSError, ValueError, RecursionError):
-        return None
-    return d if isinstance(d, dict) else None
+    return _json(Path(path) / "run.json")
 
 
 def read_status(path):
+    """run.json's status; ``"died"`` for a folder still "running" whose process on this host is gone.
+
+    >>> import pathlib, tempfile, json
+    >>> out = pathlib.Path(tempfile.mkdtemp())
+    >>> _ = (out / "run.json").write_text(json.dumps({"status": "running", "pid": 2**22 + 1, "host": socket.gethostname()}))
+    >>> read_status(out)
+    'died'
+    """
     d = read_run(path)
-    return None if d is None else d.get("status")
+    if d is None:
+        return None
+    status = d.get("status")
+    if status == "running" and d.get("host") == socket.gethostname() and "pid" in d:
+        start = d.get("pid_start")
+        if not process_alive(d.get("pid"), start if isinstance(start, int) else None):
+            return "died"
+    return status

@@ -73,11 +73,41 @@ from triclast.kernel.sweep import overlaps
 from triclast.kernel.triangle import generation, shape_error
 from triclast.state import PATTERNS, State
 
-__all__ = ["Scene", "build_hand_made", "set_bookkeeping", "load_scene", "DEFAULT_M", "DEFAULT_A"]
+__all__ = ["Scene", "build_hand_made", "set_bookkeeping", "load_scene", "DEFAULT_M", "DEFAULT_A", "LIMITS", "size_problem"]
 
 #: default Weibull modulus and coordination exponent (see docs/calibration.md)
 DEFAULT_M = 3.0
 DEFAULT_A = 3.0
+
+#: what this machine does in reasonable time (docs/cli.md); the command line's --no-size-limit lifts them
+LIMITS = {
+    # a 158 x 158 solid array: building it takes seconds, an iteration about a second
+    "triangles": 50_000,
+    # layers and slices are measured after every iteration
+    "layers": 10_000,
+    "slices": 10_000,
+}
+
+
+def size_problem(scene):
+    """None when *scene* is within :data:`LIMITS`, else the sentence that says which limit it passes.
+
+    >>> size_problem(Scene(nx=10**6, ny=10))
+    'the solid array of 1000000 x 10 squares holds 20000000 triangles, more than the 50000 this machine handles in reasonable time'
+    >>> size_problem(Scene()) is None
+    True
+    """
+    n = 2 * scene.nx * scene.ny if scene.triangles is None else len(scene.triangles)
+    if n > LIMITS["triangles"]:
+        what = (f"the solid array of {scene.nx} x {scene.ny} squares holds" if scene.triangles is None
+                else "the hand-made sample holds")
+        return f"{what} {n} triangles, more than the {LIMITS['triangles']} this machine handles in reasonable time"
+    for key in ("layers", "slices"):
+        v = getattr(scene, key)
+        if v > LIMITS[key]:
+            return f"measures.{key} = {v} is more than {LIMITS[key]} (they are measured after every iteration)"
+    return None
+
 
 _SECTIONS = {
     "sample": {"nx", "ny", "pattern", "width", "height", "triangles"},
@@ -212,7 +242,10 @@ class Scene:
                 if key not in _SECTIONS[sec]:
                     raise SceneError(f"unknown key '{sec}.{key}' (known keys: {', '.join(sorted(_SECTIONS[sec]))})")
                 kw[key] = val
+        fields = {f.name for f in dataclasses.fields(cls)}
         for k, v in overrides.items():
+            if k not in fields:
+                raise SceneError(f"unknown scene setting {k!r} (known: {', '.join(sorted(fields))})")
             if v is not None:
                 kw[k] = v
         if "subsample" in kw:

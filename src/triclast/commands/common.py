@@ -10,7 +10,13 @@ from triclast.errors import SceneError
 from triclast.kernel.modes import MODES, make_kernel
 from triclast.scene import load_scene
 
-__all__ = ["add_scene_options", "scene_from_args", "progress_bar", "add_accuracy_options", "kernel_from_args"]
+__all__ = ["add_scene_options", "scene_from_args", "progress_bar", "add_accuracy_options", "kernel_from_args",
+           "add_size_option", "check_size", "MIN_STEP", "MAX_EPS"]
+
+#: the smallest --step of --accuracy stepping: a fall of one unit takes 1/h tests per candidate
+MIN_STEP = 2.0**-16
+#: the largest --eps of --accuracy float-eps: a tolerance near a leg lets triangles pass through each other
+MAX_EPS = 2.0**-10
 
 
 def _seed(text):
@@ -29,7 +35,32 @@ def add_scene_options(p, iterations_default=None):
     g.add_argument("--nx", type=str, default=None, help="solid array width in squares (default 10, >= 2)")
     g.add_argument("--ny", type=str, default=None, help="solid array height in squares (default 10, >= 1)")
     g.add_argument("--pattern", choices=["/", "\\"], default=None, help='split pattern of the squares (default "/")')
+    add_size_option(g)
 
+
+def add_size_option(p):
+    """``--no-size-limit``: run sizes beyond :data:`triclast.scene.LIMITS` (and tiny steps) anyway."""
+    p.add_argument("--no-size-limit", action="store_true",
+                   help="run a sample (or --step, --eps) beyond what this machine does in reasonable time")
+
+
+def check_size(scene, args, kernel=None):
+    """SceneError naming the limit when *scene* (or *kernel*'s setting) is too big, unless --no-size-limit."""
+    from triclast.scene import size_problem
+
+    if getattr(args, "no_size_limit", False):
+        return
+    why = size_problem(scene)
+    if why is None and kernel is not None:
+        h = getattr(kernel, "h", None)
+        eps = getattr(kernel, "eps", None) if kernel.name == "float-eps" else None
+        if h is not None and h < MIN_STEP:
+            why = f"--step {h:g} takes {1 / h:.3g} tests per unit of fall; the smallest step is 1/{int(1 / MIN_STEP)}"
+        elif eps is not None and eps > MAX_EPS:
+            why = (f"--eps {eps:g} is a tolerance close to a triangle's size (it lets triangles pass through each other); "
+                   f"the largest is {MAX_EPS:g}")
+    if why:
+        raise SceneError(f"{why}; pass --no-size-limit to run it anyway")
 
 def _intarg(name, text):
     if text is None:
@@ -72,12 +103,18 @@ def add_accuracy_options(p):
 
 
 def kernel_from_args(args):
-    """The kernel selected by :func:`add_accuracy_options`."""
+    """The kernel selected by :func:`add_accuracy_options`; --eps and --step only with the mode they set."""
+    if args.eps is not None and args.accuracy != "float-eps":
+        raise SceneError(f"--eps sets the tolerance of --accuracy float-eps, not of --accuracy {args.accuracy}; "
+                         "drop --eps or add --accuracy float-eps")
+    if args.step is not None and args.accuracy != "stepping":
+        raise SceneError(f"--step sets the step of --accuracy stepping, not of --accuracy {args.accuracy}; "
+                         "drop --step or add --accuracy stepping")
     h = None
     if getattr(args, "step", None) is not None:
         try:
             h = float(Fraction(args.step))
-        except (ValueError, ZeroDivisionError):
+        except (ValueError, ZeroDivisionError, OverflowError):
             raise SceneError(f"--step must be a number such as 1/64, got {args.step!r}") from None
     try:
         return make_kernel(args.accuracy, eps=args.eps, h=h)

@@ -5,8 +5,9 @@ from __future__ import annotations
 import time
 
 from triclast import measures
-from triclast.checkpoint import Interrupts, StopWhenAsked
-from triclast.commands.common import add_accuracy_options, add_scene_options, kernel_from_args, progress_bar, scene_from_args
+from triclast.checkpoint import Interrupts, StopWhenAsked, Stopped
+from triclast.commands.common import (add_accuracy_options, add_scene_options, check_size, kernel_from_args, progress_bar,
+                                      scene_from_args)
 from triclast.io import save_state, state_hash, write_atomic, write_json
 from triclast.runfolder import RunFolder
 from triclast.reporters import LayerProfile
@@ -55,30 +56,48 @@ def pictures(folder, solid, state, svg=False):
 
 def run(args):
     scene = scene_from_args(args, fracture=False)
+    kernel = kernel_from_args(args)
+    check_size(scene, args, kernel)
     sim_tape = bool(args.tape)
     prof = LayerProfile(scene.layers, scene.subsample)
     # the scene's simulation, its geometry in the accuracy mode asked for (exact by default)
-    sim = scene.build_simulation(tape=sim_tape, reporters=[prof], kernel=kernel_from_args(args))
+    sim = scene.build_simulation(tape=sim_tape, reporters=[prof], kernel=kernel)
     solid = scene.build_state()
     bar = progress_bar(scene.iterations, "init", args.quiet)
     with RunFolder(args.out, force=args.force, command="init", info={"seed": scene.seed},
                    argv=getattr(args, "argv", None)) as folder:
         write_json(folder.file("scene.json"), scene.to_dict())
         t0 = time.perf_counter()
-        try:
-            # a signal stops the run between two iterations, so the state saved below is whole
-            with Interrupts() as stops, stops.deferred():
-                sim.reporters.append(StopWhenAsked(stops))
-                sim.initialise(scene.iterations, progress=(lambda s: bar.update(1)) if bar else None)
-        finally:
-            if bar:
-                bar.close()
-            # whatever happened, keep what was computed: the state and the profile so far
+
+        def keep(done):
+            # the state and the profile after *done* whole iterations
             save_state(folder.file("state.json"), sim.state.exact(), sim.stream)
             if prof.rows:
                 write_atomic(folder.file("layers.csv"), prof.to_csv())
             if sim_tape:
                 write_tape(folder.file("tape.csv"), sim.stream.tape)
+            folder.info["iterations_done"] = done
+
+        try:
+            # a signal stops the run between two iterations, so the state saved is whole
+            with Interrupts() as stops, stops.deferred():
+                sim.reporters.append(StopWhenAsked(stops))
+                sim.initialise(scene.iterations, progress=(lambda s: bar.update(1)) if bar else None)
+        except Stopped:
+            keep(sim.iteration)
+            folder.info["stopped"] = (f"interrupted after iteration {sim.iteration} of {scene.iterations}: "
+                                      f"state.json and layers.csv hold the sample after {sim.iteration} iterations")
+            raise
+        except KeyboardInterrupt:
+            # stopped inside an iteration: that state is no sample of the model; nothing is kept
+            folder.info["iterations_done"] = sim.iteration
+            folder.info["stopped"] = (f"interrupted inside iteration {sim.iteration + 1} of {scene.iterations}; "
+                                      "no state was saved (it would be caught half-way through the iteration)")
+            raise
+        finally:
+            if bar:
+                bar.close()
+        keep(sim.iteration)
         seconds = time.perf_counter() - t0
         st = sim.state.exact()
         e = measures.subsample_void_ratio(st)
@@ -87,7 +106,7 @@ def run(args):
             "triangles": len(st),
             "subsample": [fmt_fraction(v) for v in scene.subsample],
             "subsample_void_ratio": fmt_fraction(e),
-            "subsample_void_ratio_float": float(e),
+            "subsample_void_ratio_float": None if e is None else float(e),
             "subsample_porosity": fmt_fraction(measures.porosity(st, measures.subsample(st))),
             "draws": sim.stream.drawn,
             "pcg64_initial": {k: str(v) for k, v in sim.stream.initial_state.items()},
@@ -99,5 +118,6 @@ def run(args):
         })
         pictures(folder, solid, st, svg=args.svg)
     if not args.quiet:
-        print(f"{args.out}: {len(st)} triangles after {sim.iteration} iterations, sub-sample void ratio {float(e):.4f} ({seconds:.2f} s)")
+        shown = "undefined (no triangle in it)" if e is None else f"{float(e):.4f}"
+        print(f"{args.out}: {len(st)} triangles after {sim.iteration} iterations, sub-sample void ratio {shown} ({seconds:.2f} s)")
     return 0

@@ -2,10 +2,11 @@
 
 from __future__ import annotations
 
+import math
 import sys
 import time
 
-from triclast.commands.common import add_scene_options, progress_bar, scene_from_args
+from triclast.commands.common import add_scene_options, check_size, progress_bar, scene_from_args
 from triclast.errors import SceneError
 from triclast.runfolder import RunFolder
 
@@ -20,9 +21,12 @@ def _num(name, text, kind=float):
     if text is None:
         return None
     try:
-        return kind(text)
-    except ValueError:
-        raise SceneError(f"--{name} must be a number, got {text!r}") from None
+        v = kind(text) if kind is not int else int(text, 10)
+    except (ValueError, OverflowError):
+        raise SceneError(f"--{name} must be {'an integer' if kind is int else 'a number'}, got {text!r}") from None
+    if kind is float and not math.isfinite(v):
+        raise SceneError(f"--{name} must be a finite number, got {text!r}")
+    return v
 
 
 def add_parser(sub):
@@ -76,7 +80,12 @@ def _resume(args, every, progress, log):
     if not (folder.path / CHECKPOINT).exists():
         raise SceneError(f"{folder.path} holds no {CHECKPOINT} (the run stopped before its initialisation ended); "
                          "start it again with the same command and --force")
+    from triclast.io import read_json
+
     cp = ckpt.load(folder.path / CHECKPOINT)
+    if cp["scene"] != read_json(folder.path / "scene.json", "scene file"):
+        raise SceneError(f"{folder.path / CHECKPOINT}: the checkpoint's scene is not the run folder's scene.json; "
+                         "start the run again with --force")
     if cp["command"] != "paper":
         raise SceneError(f"{folder.path / CHECKPOINT} is the checkpoint of a '{cp['command']}' run, not of 'paper'")
     try:
@@ -150,6 +159,7 @@ def _start(args, every, progress, log):
     from triclast import checkpoint as ckpt
     from triclast.paper import PaperOptions, reproduce
 
+    # every option is checked here, before the folder is touched and before any work
     extra = dict(
         m=_num("m", args.m), a=_num("a", args.a), s0=_num("s0", args.s0), eps=args.eps,
         passes=_num("passes", args.passes, int), max_triangles=_num("max-triangles", args.max_triangles, int),
@@ -158,19 +168,15 @@ def _start(args, every, progress, log):
     scene = scene_from_args(args, **extra)
     if scene.passes is None and scene.max_triangles is None and scene.max_stress is None:
         scene = scene.replace(passes=PAPER_PASSES, max_triangles=PAPER_TRIANGLES)
+    check_size(scene, args)
     try:
-        snaps = tuple(int(x) for x in args.snapshots.split(",") if x.strip())
+        snaps = tuple(int(x, 10) for x in args.snapshots.split(",") if x.strip())
     except ValueError:
         raise SceneError(f"--snapshots must be comma-separated pass numbers, got {args.snapshots!r}") from None
-    fig4_it = _num("fig4-iterations", args.fig4_iterations, int)
-    fig4_per = _num("fig4-period", args.fig4_period, int)
-    if fig4_per <= 0 or fig4_it < fig4_per:
-        raise SceneError("--fig4-period must be > 0 and no longer than --fig4-iterations")
-    opts = PaperOptions(fig4=not args.no_fig4, fig4_iterations=fig4_it, fig4_period=fig4_per, snapshots=snaps, svg=args.svg)
-    if args.K is not None:
-        opts.K = _num("K", args.K)
-    if args.e0 is not None:
-        opts.e0 = _num("e0", args.e0)
+    opts = PaperOptions(fig4=not args.no_fig4, fig4_iterations=_num("fig4-iterations", args.fig4_iterations, int),
+                        fig4_period=_num("fig4-period", args.fig4_period, int), snapshots=snaps, svg=args.svg,
+                        **{k: _num(k, getattr(args, k)) for k in ("K", "e0") if getattr(args, k) is not None})
+    opts.validate(passes=scene.passes)
     with RunFolder(args.out, force=args.force, command="paper", info={"seed": scene.seed},
                    argv=getattr(args, "argv", None)) as folder, ckpt.Interrupts() as stops:
         reproduce(scene, folder, opts, progress=progress(scene, opts), log=log, checkpoint_every=every, interrupts=stops)

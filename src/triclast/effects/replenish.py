@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from triclast.errors import SceneError
+from triclast.errors import RunawayError, SceneError
 from triclast.state import PATTERNS
 
 __all__ = ["Replenishment"]
@@ -47,4 +47,12 @@ class Replenishment:
             self.sim.settle(strict=False)
             added += 1
             self.rows += 1
+            # Rows stop once the top passes H - 1: every triangle then lies in [0, H - 1],
+            # which holds an area of W (H - 1) at most, and each row adds W.  More than H
+            # rows means triangles passed through each other (a kernel that forgives
+            # overlaps): an error, not an endless loop.
+            if added > st.H:
+                raise RunawayError(f"replenishment added {added} rows in one iteration and the top is still below "
+                                   f"H - 1 = {st.H - 1}: the geometry lets triangles pass through each other "
+                                   f"(accuracy mode {st.kernel.name})")
         return added

@@ -16,8 +16,8 @@ from pathlib import Path
 
 from triclast.ensemble.executors import make_executor
 from triclast.errors import SceneError
-from triclast.io import save_state, state_hash, write_atomic, write_json
-from triclast.runfolder import RunFolder, read_status
+from triclast.io import make_folder, save_state, state_hash, write_atomic, write_json
+from triclast.runfolder import RunFolder, output_path, read_status
 
 __all__ = [
     "COLUMNS",
@@ -304,7 +304,7 @@ def run_ensemble(tasks, out, executor=None, *, force=False, progress=True, fn=No
     info : dict, optional
         Extra entries for ``ensemble.json`` (the command, the grid).
     """
-    out = Path(out)
+    out = output_path(out)
     if out.exists() and not out.is_dir():
         raise SceneError(f"output path {out} exists and is not a folder")
     if out.is_dir() and any(p.name not in ("ensemble.json", "tasks") for p in out.iterdir()) and not (out / "ensemble.json").exists():
@@ -312,7 +312,7 @@ def run_ensemble(tasks, out, executor=None, *, force=False, progress=True, fn=No
     names = [t.name for t in tasks]
     if len(set(names)) != len(names):
         raise SceneError("two tasks have the same name")
-    out.mkdir(parents=True, exist_ok=True)
+    make_folder(out)
     executor = executor if executor is not None else make_executor()
     fn = fn if fn is not None else functools.partial(run_task, root=str(out))
     rows = {}

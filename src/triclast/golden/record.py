@@ -10,7 +10,7 @@ from fractions import Fraction
 from pathlib import Path
 
 from triclast.contract import CONTRACT_VERSION
-from triclast.errors import InvariantError, SceneError
+from triclast.errors import InvariantError, OutputError, SceneError
 from triclast.golden.format import (
     GOLDEN_FORMAT,
     GOLDEN_VERSION,
@@ -34,6 +34,12 @@ from triclast.measures import grading, subsample_void_ratio
 from triclast.simulation import Reporter
 
 __all__ = ["build_files", "generate", "tape_rows"]
+
+
+def _umask():
+    from triclast.io import _UMASK
+
+    return _UMASK
 
 
 class _Recorder(Reporter):
@@ -209,22 +215,33 @@ def generate(scene, out, name=None, steps=None, force=False, sim=None, verify=Tr
     *force*.  Same scene and seed give byte-identical files.  *sim* and
     *verify* as in :func:`build_files`.
     """
-    out = Path(out)
-    if out.exists() and not out.is_dir():
-        raise SceneError(f"output path {out} exists and is not a folder")
-    if out.is_dir() and any(out.iterdir()) and not force:
-        raise SceneError(f"output folder {out} is not empty; choose another --out or pass --force")
+    from triclast.io import atomic_path, make_folder
+    from triclast.runfolder import clear_output, output_path, remove_entries
+
+    out = output_path(out)
+    clear_output(out, force)  # before the run: a refused folder costs nothing
     files = build_files(scene, name=name, steps=steps, sim=sim, verify=verify)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(dir=out.parent, prefix=f".{out.name}.", suffix=".tmp"))
+    make_folder(out.parent)
+    try:
+        tmp = Path(tempfile.mkdtemp(dir=out.parent, prefix=f".{out.name[:200]}.", suffix=".tmp"))
+    except OSError as exc:
+        raise OutputError(f"cannot write {out}: {exc.strerror or exc}") from None
     try:
         for rel, text in files.items():
-            p = tmp / rel
-            p.parent.mkdir(parents=True, exist_ok=True)
-            p.write_text(text)
+            with atomic_path(tmp / rel) as p:
+                p.write_text(text)
+        os.chmod(tmp, 0o777 & ~_umask())
+        # only what an earlier golden set (or run) wrote is removed; anything else refuses, untouched
+        remove_entries(out, clear_output(out, force))
         if out.exists():
-            shutil.rmtree(out)
-        os.replace(tmp, out)
+            try:
+                out.rmdir()
+            except OSError as exc:
+                raise OutputError(f"cannot replace {out}: {exc.strerror or exc}") from None
+        try:
+            os.replace(tmp, out)
+        except OSError as exc:
+            raise OutputError(f"cannot write {out}: {exc.strerror or exc}") from None
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise

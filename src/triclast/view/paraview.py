@@ -186,7 +186,9 @@ def export(run, out, inexact="refuse"):
         raise SceneError(f"--out {out}: the time series file must end in .pvd")
     states, eps = states_of(run)
     folder = out.parent / f"{out.stem}_vtp"
-    folder.mkdir(parents=True, exist_ok=True)
+    from triclast.io import make_folder
+
+    make_folder(folder)
     written = []
     for label, time, d in states:
         st = state_from_dict(d, where=f"{run}: {label}", validate=False)
