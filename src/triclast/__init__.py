@@ -21,6 +21,7 @@ from triclast.simulation import Reporter, Simulation  # noqa: E402
 from triclast.scene import Scene, load_scene  # noqa: E402
 from triclast.api import (  # noqa: E402
     compress,
+    enqueue,
     fall_one,
     hand_made,
     iterate,
@@ -41,6 +42,7 @@ __all__ = [
     "FLOOR",
     "Simulation",
     "Reporter",
+    "enqueue",
     "TriclastError",
     "SceneError",
     "StateFormatError",

@@ -192,8 +192,12 @@ def new_simulation(sample=None, *, seed=_UNSET, effects=_UNSET, fracture=_UNSET,
     seed = 0 if seed is _UNSET else seed
     effects = ("removal", "falling", "replenishment") if effects is _UNSET else effects
     fracture = {} if fracture is _UNSET or fracture is None else fracture
-    if isinstance(effects, str):
-        raise SceneError(f"effects must be a list of names, got the string {effects!r}")
+    if isinstance(effects, str) or not isinstance(effects, (list, tuple)):
+        raise SceneError(f"effects must be a list of names, got {effects!r}")
+    if not isinstance(fracture, dict):
+        raise SceneError(f"fracture must be a dict of Fracture's keyword arguments, got {fracture!r}")
+    if draws is not None and (isinstance(draws, (str, bytes)) or not hasattr(draws, "__iter__")):
+        raise SceneError(f"draws must be a list of floats u or 53-bit integers, got {draws!r}")
     kw = {"m": DEFAULT_M, "a": DEFAULT_A, **fracture}
     objs = [e if not isinstance(e, str) else make_effect(e, pattern=pattern, fracture=kw) for e in effects]
     stream = ReplayStream(list(draws), tape=tape) if draws is not None else None

@@ -58,7 +58,7 @@ def main(argv=None):
         return 2
     except KeyboardInterrupt as exc:
         folder = getattr(exc, "triclast_folder", None)
-        where = f"; {folder} is marked 'interrupted' in its run.json" if folder else "; no output folder was written"
+        where = f"; {folder} is marked 'interrupted' in its run.json" if folder else "; nothing was left half-written"
         print(f"triclast: interrupted{where}", file=sys.stderr)
         return 130
 

@@ -803,8 +803,8 @@ def draw_contacts(state, ax=None, eps=None, show_sample=True, labels=False):
         for coll in ax.collections:
             coll.set_alpha(0.35)
     w = state.W
-    inv = 1.0 / state.one
-    cen = {t.id: np.array([(t.c[0] + t.c[2] + t.c[4]) / 3 * inv, (t.c[1] + t.c[3] + t.c[5]) / 3 * inv]) for t in state}
+    one = 3 * state.one  # int / int is correctly rounded at any scale (1.0 / 2**S overflows past S = 1023)
+    cen = {t.id: np.array([(t.c[0] + t.c[2] + t.c[4]) / one, (t.c[1] + t.c[3] + t.c[5]) / one]) for t in state}
     graph = contact_graph(obj, eps)
     for kind in ("edge-edge", "edge-corner", "corner-corner"):
         segs = []
@@ -829,7 +829,7 @@ def draw_contacts(state, ax=None, eps=None, show_sample=True, labels=False):
             ax.text(x, y, f" {int(c)}", fontsize=6, va="bottom")
     ax.figure.colorbar(sc, ax=ax, label="coordination number C", shrink=0.6)
     ax.set_xlim(0, w)
-    ax.set_ylim(0, max(state.H, state.top() * inv))
+    ax.set_ylim(0, max(state.H, state.top() / state.one))
     ax.set_aspect("equal")
     ax.legend(fontsize=7, loc="upper right")
     return ax

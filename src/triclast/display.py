@@ -97,6 +97,22 @@ class _Canvas:
         return f'<polygon points="{pts}" {attrs}>{body}</polygon>' if body else f'<polygon points="{pts}" {attrs}/>'
 
 
+class _Per:
+    """``n * _Per(one)`` is ``n / one``, correctly rounded at any scale (``1.0 / 2**S`` overflows past S = 1023).
+
+    >>> 3 * _Per(2**3000) == 3 / 2**3000, 2**3001 * _Per(2**3000)
+    (True, 2.0)
+    """
+
+    __slots__ = ("one",)
+
+    def __init__(self, one):
+        self.one = one
+
+    def __rmul__(self, n):
+        return n / self.one
+
+
 def _float_xy(t, inv, ox=0.0):
     c = t.c
     return ((c[0] * inv + ox, c[1] * inv), (c[2] * inv + ox, c[3] * inv), (c[4] * inv + ox, c[5] * inv))
@@ -190,7 +206,7 @@ def state_svg(state, width=WIDTH, highlight=(), labels=None, caption=None, max_v
         out.append(f'<image x="0" y="0" width="{cv.w:.2f}" height="{cv.h:.2f}" preserveAspectRatio="none" '
                    f'href="data:image/png;base64,{png}"/>')
     else:
-        inv = 1.0 / state.one
+        inv = _Per(state.one)
         rmax = max((t.r for t in state), default=0)
         out.append('<defs><clipPath id="dom"><rect x="0" y="0" width="{:.2f}" height="{:.2f}"/></clipPath></defs>'
                    .format(cv.w, cv.h))
@@ -245,7 +261,7 @@ def tri_svg(tri, width=280, margin=None):
     True
     """
     st = tri._state
-    inv = 1.0 / st.one
+    inv = _Per(st.one)
     s = tri.s
     g = margin if margin is not None else max(0.5, tri.leg)
     x0, x1, y0, y1 = s[0] * inv - g, s[1] * inv + g, max(0.0, s[2] * inv - g), s[3] * inv + g

@@ -23,6 +23,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 from typing import NamedTuple
 
+from triclast.errors import SceneError
 from triclast.kernel.area import band_areas, clip_area
 
 __all__ = [
@@ -58,9 +59,12 @@ class Region:
 
     def __post_init__(self):
         for k in ("x0", "y0", "x1", "y1"):
-            object.__setattr__(self, k, Fraction(getattr(self, k)))
+            try:
+                object.__setattr__(self, k, Fraction(getattr(self, k)))
+            except (TypeError, ValueError, ZeroDivisionError, OverflowError):
+                raise SceneError(f"region {k} must be a number, got {getattr(self, k)!r}") from None
         if not (self.x1 > self.x0 and self.y1 > self.y0):
-            raise ValueError(f"region {self} is empty")
+            raise SceneError(f"region [{self.x0}, {self.x1}] x [{self.y0}, {self.y1}] is empty (need x0 < x1 and y0 < y1)")
 
     @property
     def area(self):
@@ -72,8 +76,21 @@ def total_area(state):
     return sum((t.area for t in state), Fraction(0))
 
 
+def _region(region):
+    if not isinstance(region, Region):
+        raise SceneError(f"a region must be a triclast.measures.Region, got {type(region).__name__}")
+    return region
+
+
+def _count(name, n):
+    if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+        raise SceneError(f"{name} must be a positive integer, got {n!r}")
+    return n
+
+
 def covered_area(state, region):
     """Exact area of the region covered by triangles (every image counted)."""
+    region = _region(region)
     w = state.W
     if region.x1 - region.x0 >= w and region.x0 == 0 and region.x1 == w:
         return band_areas((t.c for t in state), state.scale, [region.y0, region.y1])[0]
@@ -105,6 +122,7 @@ def void_ratio(state, region):
 
 def layer_porosities(state, n=20, height=None):
     """Porosity of *n* equal horizontal layers over [0, W] x [0, H] (R13)."""
+    _count("the number of layers n", n)
     h = state.H if height is None else height
     bounds = [Fraction(h * k, n) for k in range(n + 1)]
     areas = band_areas((t.c for t in state), state.scale, bounds)
@@ -124,6 +142,7 @@ def subsample_void_ratio(state):
 
 def vertical_slices(state, n=20, y0=None, y1=None):
     """*n* equal vertical slices over [0, W] of the sub-sample's height (R13)."""
+    _count("the number of slices n", n)
     sub = subsample(state)
     y0 = sub.y0 if y0 is None else Fraction(y0)
     y1 = sub.y1 if y1 is None else Fraction(y1)
@@ -179,7 +198,7 @@ def grading(state, region=None):
     >>> grading(State.solid(2, 10))
     [GradingRow(generation=0, size=1.0, count=20, percent_finer=100.0, count_sample=40)]
     """
-    region = subsample(state) if region is None else region
+    region = subsample(state) if region is None else _region(region)
     counts = {}
     for t in state:
         counts[t.r] = counts.get(t.r, 0) + 1

@@ -30,13 +30,19 @@ def axes(ax, figsize=(6, 6)):
 
 
 def _polys(state, clip=True):
-    """Float vertex arrays of every triangle and the images that show in [0, W]."""
-    inv = 1.0 / state.one
+    """Float vertex arrays of every triangle and the images that show in [0, W].
+
+    Coordinates are rounded to float64 one by one (``n / 2**S``, correctly
+    rounded at any scale: ``1.0 / 2**S`` overflows past S = 1023).  A
+    triangle far smaller than float64's spacing at its position collapses
+    to a point or a segment; :func:`draw_sample` marks those.
+    """
+    one = state.one
     w = state.W
     out, tris = [], []
     for t in state:
         c = t.c
-        xy = np.array([[c[0], c[1]], [c[2], c[3]], [c[4], c[5]]], dtype=float) * inv
+        xy = np.array([[c[0] / one, c[1] / one], [c[2] / one, c[3] / one], [c[4] / one, c[5] / one]], dtype=float)
         for k in (-1, 0, 1):
             shifted = xy + [k * w, 0.0]
             if k == 0 or (shifted[:, 0].max() > 0 and shifted[:, 0].min() < w):
@@ -72,6 +78,13 @@ def draw_sample(state, ax=None, color_by="generation", cmap="viridis", edgecolor
     else:
         coll = PolyCollection(polys, facecolors="0.75", edgecolors=edgecolor, linewidths=linewidth)
     ax.add_collection(coll)
+    # fragments below float64's resolution where they lie have no area in the picture: dots, and say so
+    flat = [p for p in polys if abs((p[1, 0] - p[0, 0]) * (p[2, 1] - p[0, 1]) - (p[1, 1] - p[0, 1]) * (p[2, 0] - p[0, 0])) == 0]
+    if flat:
+        pts = np.array([p.mean(axis=0) for p in flat])
+        ax.plot(pts[:, 0], pts[:, 1], ".", color="tab:red", ms=4,
+                label=f"{len(flat)} triangle{'s' * (len(flat) > 1)} too small for float64 here, drawn as dots")
+        ax.legend(fontsize=7, loc="upper right")
     hl = set(highlight)
     if hl:
         sel = [p for p, t in zip(polys, tris) if t.id in hl]

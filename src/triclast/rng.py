@@ -65,6 +65,8 @@ class Stream:
     """
 
     def __init__(self, seed=0, *, state=None, drawn=0, tape=False):
+        if seed is not None and (isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0):
+            raise SceneError(f"seed must be a non-negative integer, got {seed!r}")
         self._bitgen = np.random.PCG64(seed)
         if state is not None:
             st = self._bitgen.state
@@ -162,8 +164,10 @@ class ReplayStream(Stream):
             if isinstance(v, float):
                 b = v * 2.0**53
                 if not (0 <= v < 1) or b != int(b):
-                    raise ValueError(f"{v!r} is not a multiple of 2**-53 in [0, 1)")
+                    raise SceneError(f"draw {v!r} is not a multiple of 2**-53 in [0, 1)")
                 v = int(b)
+            elif isinstance(v, bool) or not isinstance(v, (int, np.integer)) or not 0 <= v < 2**53:
+                raise SceneError(f"draw {v!r} is neither a float u in [0, 1) nor a 53-bit integer b")
             bits.append(int(v))
         self._values = bits
 

@@ -79,6 +79,10 @@ __all__ = ["Scene", "build_hand_made", "set_bookkeeping", "load_scene", "DEFAULT
 DEFAULT_M = 3.0
 DEFAULT_A = 3.0
 
+#: below this Weibull modulus, (C_eff - 2)**a * ldexp(-log1p(-u), r) ** (1/m) overflows or underflows
+#: float64 for draws u near 0 (|ln 2**-53| / m > 745): R17's first stress is then 0 or inf
+MIN_M = 0.05
+
 #: what this machine does in reasonable time (docs/cli.md); the command line's --no-size-limit lifts them
 LIMITS = {
     # a 158 x 158 solid array: building it takes seconds, an iteration about a second
@@ -206,6 +210,10 @@ class Scene:
             if not isinstance(getattr(self, k), bool):
                 raise SceneError(f"effects.{k} must be true or false, got {getattr(self, k)!r}")
         self.m = _num("fracture.m", self.m)
+        if self.m < MIN_M:
+            # R17's first stress is s0 * (...)**(1/m): for m this small it is 0 or inf for nearly every draw
+            raise SceneError(f"fracture.m = {self.m:g} is too small: the first stress s0 * (...)**(1/m) of R17 leaves "
+                             f"float64's range for nearly every draw (m must be >= {MIN_M:g})")
         self.a = _num("fracture.a", self.a, positive=False)
         if self.a < 0:
             raise SceneError(f"fracture.a must be >= 0, got {self.a}")

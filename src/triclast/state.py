@@ -196,7 +196,12 @@ class State:
         return iter(self.tris.values())
 
     def __getitem__(self, tid):
-        return self.tris[tid]
+        try:
+            return self.tris[tid]
+        except (KeyError, TypeError):
+            from triclast.errors import NoSuchTriangle
+
+            raise NoSuchTriangle(f"there is no triangle {tid!r} in this state") from None
 
     def __contains__(self, tid):
         return tid in self.tris

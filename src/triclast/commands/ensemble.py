@@ -22,7 +22,7 @@ def add_parser(sub):
     p = sub.add_parser("ensemble", help=HELP, description=HELP)
     add_ensemble_options(p)
     p.add_argument("scene", nargs="?", default=None, metavar="SCENE.toml", help="scene file (TOML); defaults otherwise")
-    p.add_argument("--seeds", default="0:8", help="START:STOP[:STEP] (STOP excluded), N or A,B,C (default 0:8)")
+    p.add_argument("--seeds", default="0:8", help="seeds: START:STOP[:STEP] (STOP excluded; 0:N is N seeds), a list A,B,C, or one seed S (default 0:8)")
     p.add_argument("--param", action="append", default=[], metavar="KEY=V1,V2,...",
                    help="vary a scene parameter (m, a, s0, iterations, nx, ny, passes, max_triangles, ...); repeat for a grid")
     p.add_argument("--no-plots", action="store_true", help="skip the ensemble plots")
@@ -37,6 +37,9 @@ def add_ensemble_options(p):
     p.add_argument("--out", required=True, help="ensemble folder; an existing one is resumed (complete tasks are kept)")
     p.add_argument("--force", action="store_true", help="rerun complete tasks too")
     p.add_argument("--quiet", action="store_true", help="no progress bar and no summary line")
+    from triclast.commands.common import add_size_option
+
+    add_size_option(p)
 
 
 def jobs_from_args(args):
@@ -51,9 +54,16 @@ def jobs_from_args(args):
     return j
 
 
-def check_stop_rules(tasks):
+def check_stop_rules(tasks, args=None):
+    from triclast.commands.common import check_size
+
     for t in tasks:
         sc = t.scene()
+        if args is not None:
+            try:
+                check_size(sc, args)
+            except SceneError as exc:
+                raise SceneError(f"task {t.name}: {exc}") from None
         if sc.fracture and sc.passes is None and sc.max_stress is None and sc.max_triangles is None:
             raise SceneError(
                 f"task {t.name}: fracture is on but the compression has no stop rule; set [fracture] passes, "
@@ -66,7 +76,7 @@ def run(args):
     seeds = ens.parse_seeds(args.seeds)
     params = [ens.parse_param(p) for p in args.param]
     tasks = ens.make_tasks(base, seeds, params)
-    check_stop_rules(tasks)
+    check_stop_rules(tasks, args)
     executor = ens.make_executor(jobs_from_args(args), args.scheduler)
     info = {"command": "ensemble", "scene": args.scene, "seeds": args.seeds, "params": args.param}
     res = ens.run_ensemble(tasks, args.out, executor, force=args.force, progress=not args.quiet, info=info)

@@ -7,6 +7,9 @@ from pathlib import Path
 from triclast import golden
 from triclast.golden import suite
 from triclast.errors import SceneError
+from triclast.commands.common import add_size_option, check_size
+from triclast.ensemble.tasks import MAX_TASKS
+from triclast.runfolder import clear_output, output_path
 from triclast.scene import Scene
 
 HELP = "write a golden set: scene, PCG64 state, draw tape, event log, snapshots, curves"
@@ -26,6 +29,7 @@ def add_parser(sub):
     p.add_argument("--list", action="store_true", help="list the built-in suite and exit")
     p.add_argument("--suite", default=None, metavar="DIR", help="write every built-in scene to DIR/<name>")
     p.add_argument("--quiet", action="store_true", help="print nothing on success")
+    add_size_option(p)
     return p
 
 
@@ -64,9 +68,13 @@ def run(args):
     if args.suite:
         if args.scene:
             raise SceneError("give a SCENE or --suite, not both")
-        out = Path(args.suite)
+        out = output_path(args.suite, "--suite")
+        if out.exists() and not out.is_dir():
+            raise SceneError(f"--suite {out} exists and is not a folder")
         if out.is_dir() and any(out.iterdir()) and not args.force:
             raise SceneError(f"output folder {out} is not empty; choose another folder or pass --force")
+        for name in suite.names():
+            clear_output(out / name, args.force)  # refused before the first set is written
         for name in suite.names():
             s = suite.SUITE[name]
             man = golden.generate(s.scene(), out / name, name=name, steps=list(s.steps) if s.steps else None, force=args.force)
@@ -75,13 +83,16 @@ def run(args):
         return 0
     if not args.scene:
         raise SceneError("give a SCENE (a TOML file or a built-in name), --suite DIR or --list")
-    if not args.out:
+    if args.out is None:
         raise SceneError("--out is required")
+    if args.seed is not None and args.seeds is not None:
+        raise SceneError("give --seed (one golden set) or --seeds A:B (one per seed), not both")
     sc, name = _scene(args.scene)
     over = {"iterations": _int("iterations", args.iterations), "passes": _int("passes", args.passes)}
     if over["passes"] is not None:
         over["fracture"] = True
     sc = sc.replace(**{k: v for k, v in over.items() if v is not None})
+    check_size(sc, args)
     steps = args.snapshot
     if steps:
         steps = [golden.step_label(*golden.parse_step(s)) for s in steps]
@@ -94,9 +105,15 @@ def run(args):
             raise SceneError(f"--seeds must be A:B (two integers), got {args.seeds!r}") from None
         if not 0 <= a < b:
             raise SceneError(f"--seeds A:B needs 0 <= A < B, got {args.seeds!r}")
-        out = Path(args.out)
+        if b - a > MAX_TASKS:
+            raise SceneError(f"--seeds {args.seeds} names {b - a} seeds, more than {MAX_TASKS}")
+        out = output_path(args.out)
+        if out.exists() and not out.is_dir():
+            raise SceneError(f"output path {out} exists and is not a folder")
         if out.is_dir() and any(out.iterdir()) and not args.force:
             raise SceneError(f"output folder {out} is not empty; choose another --out or pass --force")
+        for seed in range(a, b):
+            clear_output(out / f"seed-{seed:04d}", args.force)
         for seed in range(a, b):
             man = golden.generate(sc.replace(seed=seed), out / f"seed-{seed:04d}", name=name, steps=steps, force=args.force)
             if not args.quiet:

@@ -168,6 +168,11 @@ def decide(stream, items, stress, m, a, s0=1.0):
         for entry, tid, facts in entries:
             entry.append(tid == bid)
             entry.append(facts)
+        if bid is not None and not 0 < best < math.inf:
+            # 0 never rises under R18's ramp (0 * 1.01 = 0) and inf breaks every triangle: no compression
+            # either way.  It takes an m whose 1/m power leaves float64's range (or a draw u = 0).
+            raise SceneError(f"the first pass's stress comes out as {best!r} in float64 (fracture.m = {m:g}, "
+                             f"a = {a:g}): the stress ramp of R18 cannot start from it; choose a larger m")
         return best, ([] if bid is None else [bid])
     note = stream.note
     cache = {}

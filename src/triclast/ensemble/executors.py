@@ -151,7 +151,14 @@ def make_executor(jobs=None, scheduler=None):
     """Dask when *scheduler* is given, else local processes (serial for one job)."""
     if jobs is not None and (isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1):
         raise SceneError(f"--jobs must be a positive integer, got {jobs!r}")
-    if scheduler:
-        return DaskExecutor(scheduler, jobs)
+    if scheduler is not None:
+        addr = str(scheduler).strip()
+        if not addr:
+            raise SceneError("--scheduler is empty; give tcp://host:port, 'local' or 'local:N'")
+        if addr.startswith("local:"):
+            n = addr.split(":", 1)[1]
+            if not n.isdigit() or int(n) < 1:
+                raise SceneError(f"--scheduler local:N needs N >= 1 workers, got {scheduler!r}")
+        return DaskExecutor(addr, jobs)
     jobs = jobs or default_jobs()
     return SerialExecutor() if jobs == 1 else LocalExecutor(jobs)

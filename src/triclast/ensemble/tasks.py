@@ -33,8 +33,15 @@ PARAM_TYPES = {
 }
 
 
+#: the most tasks (seeds x parameter values) one ensemble runs
+MAX_TASKS = 100_000
+
+
 def parse_seeds(text):
-    """Seeds from ``START:STOP[:STEP]`` (STOP excluded, as in Python), ``N`` or ``A,B,C``.
+    """Seeds from ``START:STOP[:STEP]`` (STOP excluded, as in Python), a list ``A,B,C``, or one seed ``S``.
+
+    A single number is one seed, not a count: ``0:N`` is N seeds.  At most
+    :data:`MAX_TASKS` seeds.
 
     >>> parse_seeds("0:4"), parse_seeds("7"), parse_seeds("3,1,2"), parse_seeds("0:10:4")
     ([0, 1, 2, 3], [7], [3, 1, 2], [0, 4, 8])
@@ -49,11 +56,13 @@ def parse_seeds(text):
             parts = [int(p, 10) for p in s.split(":")]
             if len(parts) not in (2, 3) or (len(parts) == 3 and parts[2] <= 0):
                 raise ValueError
+            if len(range(*parts)) > MAX_TASKS:
+                raise SceneError(f"--seeds {text} names {len(range(*parts))} seeds, more than {MAX_TASKS}")
             seeds = list(range(*parts))
         else:
             seeds = [int(p, 10) for p in s.split(",")]
     except ValueError:
-        raise SceneError(f"--seeds must be START:STOP[:STEP], N or A,B,C with non-negative integers, got {text!r}") from None
+        raise SceneError(f"--seeds must be START:STOP[:STEP], A,B,C or one seed S (non-negative integers), got {text!r}") from None
     if not seeds:
         raise SceneError(f"--seeds {text} is empty (START:STOP excludes STOP)")
     if min(seeds) < 0:
@@ -154,6 +163,11 @@ def make_tasks(base, seeds, params=()):
     keys = [k for k, _ in params]
     if len(set(keys)) != len(keys):
         raise SceneError("a --param key appears twice")
+    n = len(seeds)
+    for _, values in params:
+        n *= len(values)
+    if n > MAX_TASKS:
+        raise SceneError(f"the grid holds {n} tasks, more than {MAX_TASKS}; run it in parts")
     combos = [()]
     for key, values in params:
         combos = [c + ((key, v),) for c in combos for v in values]

@@ -140,6 +140,16 @@ def build_files(scene, name=None, steps=None, sim=None, verify=True):
 
     if steps is None:
         steps = default_steps(scene.iterations, scene.passes if scene.fracture else 0)
+    else:
+        # a step the run never reaches would silently be missing from the set
+        for s in steps:
+            kind, n = parse_step(s)
+            if kind == "i" and n > scene.iterations:
+                raise SceneError(f"snapshot step {s}: the run has {scene.iterations} iterations")
+            if kind == "p" and (not scene.fracture or (scene.passes is None and not (scene.max_stress or scene.max_triangles))):
+                raise SceneError(f"snapshot step {s}: the run has no compression passes")
+            if kind == "p" and (n < 1 or (scene.passes is not None and n > scene.passes)):
+                raise SceneError(f"snapshot step {s}: passes run from p1 to p{scene.passes}")
     for s in steps:
         parse_step(s)
     sim, rec, reason, start, at = _run(scene, steps, sim)
