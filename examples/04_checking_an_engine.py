@@ -34,7 +34,9 @@ try:
 except ImportError:
     Image, display = None, print
 
-work = Path(tempfile.mkdtemp(prefix="triclast-check-", dir="."))  # a fresh folder next to the notebook
+# a fresh folder in the system's temporary folder: running the notebook leaves nothing beside it
+work = Path(tempfile.mkdtemp(prefix="triclast-check-"))
+print(work)
 
 # %% [markdown]
 # ## A golden set

@@ -107,16 +107,38 @@ notebook calls ([api.md](api.md)).  This page is generated from each
 command's `--help`; the scene file keys are at the end.
 
 Exit status: 0 on success; 2 for a mistake the user can fix (a bad option,
-scene key or file), printed as one line `triclast: error: ...`; 130 when
+scene key or file) and for an output that cannot be written (a path under a
+file, a read-only folder, a name too long), printed as one line
+`triclast: error: ...` naming the path or option and what is wrong; 130 when
 interrupted (Ctrl-C or SIGTERM), with the output folder's `run.json` marked
-`interrupted`.  `triclast paper` writes a checkpoint as it goes and, when
-interrupted during the compression, finishes the pass under way and writes
-one more; `triclast paper --out DIR --resume` continues from it and writes
-the same files the uninterrupted run would have written (a second Ctrl-C
-stops at once, losing only the passes since the last checkpoint).  `triclast check` exits 1 when the candidate diverges.
-Output folders must be empty unless `--force`; every file is written
-atomically, and the same scene and seed give byte-identical results (the
-recorded times in `run.json` and summaries aside).
+`interrupted`.  Every option is checked before any work starts.
+`triclast init` and `triclast paper` stop at the end of the iteration or
+pass under way; a second signal, or an iteration that has not ended 5 s
+after the first, stops at once (then `init` keeps no state: it would be
+caught half-way).  `triclast paper` writes a checkpoint as it goes (its
+whole body hashed: an edited checkpoint is refused) and, when interrupted
+during the compression, finishes the pass under way and writes one more;
+`triclast paper --out DIR --resume` continues from it and writes the same
+files the uninterrupted run would have written.  `triclast check` exits 1
+when the candidate diverges.
+
+Output folders must be empty unless `--force`, and `--force` replaces only
+what triclast wrote there: the files its `run.json` (or a golden set's
+`golden.json`) lists.  A folder that holds anything else (your notes, a
+`.git`) is refused whole, and an empty `--out` is never taken for the
+current folder.  `run.json` lists every file before it is written and
+records the process (`pid`, `host`): a folder still saying `running` whose
+process is gone (SIGKILL, a lost machine) reads as `died`
+(`triclast.runfolder.read_status`), and `--force` may replace it.  Every
+file is written atomically with the permissions your umask gives, and the
+same scene and seed give byte-identical results (the recorded times in
+`run.json` and summaries aside).
+
+Sizes beyond what one machine does in reasonable time are refused up front,
+naming the limit: a solid array of more than 50000 triangles, more than
+10000 layers or slices, `--accuracy stepping` with a step below 1/65536,
+`--accuracy float-eps` with an eps above 2^-10 (it lets triangles pass
+through each other).  `--no-size-limit` runs them anyway.
 
 Commands: {commands}.
 

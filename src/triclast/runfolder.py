@@ -158,7 +158,11 @@ def owned_entries(path):
         for child in sorted(folder.iterdir(), key=lambda p: p.name):
             name = f"{rel}{child.name}"
             if child.is_dir() and not child.is_symlink():
-                if not walk(child, name + "/"):
+                # a folder is triclast's when it holds only triclast's files, at least one
+                # (a user's empty folder is the user's), or when it is itself listed
+                if not walk(child, name + "/") or not (any(child.iterdir()) or name in listed):
+                    if name not in foreign and not any(f.startswith(name + "/") for f in foreign):
+                        foreign.append(name)
                     mine = False
                 continue
             if name in listed or (child.name.startswith(".") and child.name.endswith(".tmp") and listed):
