@@ -293,3 +293,21 @@ def test_a_run_without_fracture_keeps_no_change_set():
     sim.initialise(5)
     sim.compress()
     assert sim.state.changed is not None and len(sim.state.changed) <= len(sim.state) + sim.state.next_id
+
+
+def test_an_immutable_folder_is_one_line(tmp_path, capsys):
+    import shutil
+    import subprocess
+
+    locked = tmp_path / "locked"
+    locked.mkdir()
+    if shutil.which("chattr") is None or subprocess.run(["chattr", "+i", str(locked)], capture_output=True).returncode:
+        pytest.skip("chattr +i is not available here")
+    try:
+        for argv in (["init"] + SMALL, ["golden", "slide-hypotenuse", "--quiet"]):
+            assert main(argv + ["--out", str(locked / "x")]) == 2
+            err = capsys.readouterr().err
+            assert err.startswith("triclast: error: cannot ") and "Operation not permitted" in err and "\n" not in err.strip()
+    finally:
+        subprocess.run(["chattr", "-i", str(locked)])
+    assert not any(locked.iterdir())

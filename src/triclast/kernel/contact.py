@@ -47,7 +47,7 @@ from __future__ import annotations
 from fractions import Fraction
 from math import isqrt
 
-from triclast.kernel.triangle import shift_supports, supports
+from triclast.kernel.triangle import supports
 
 __all__ = [
     "EPS",
@@ -292,11 +292,6 @@ def _isqrt_ceil(n):
     return g if g * g == n else g + 1
 
 
-def _supports(c, ox=0):
-    sup = supports(c)
-    return shift_supports(sup, ox, 0) if ox else sup
-
-
 def support_test(c1, c2, ox, lhs, rhs, s1=None, s2=None):
     """Decide a contact from the supports alone, or None when the exact distance is needed.
 
@@ -312,8 +307,8 @@ def support_test(c1, c2, ox, lhs, rhs, s1=None, s2=None):
     >>> support_test((1, 0, 1, 1, 0, 0), (1, 0, 1, 1, 0, 0), 5, 1, 1)   # 4 apart, tolerance 1
     False
     """
-    a = s1 if s1 is not None else _supports(c1)
-    b = s2 if s2 is not None else _supports(c2)
+    a = s1 if s1 is not None else supports(c1)
+    b = s2 if s2 is not None else supports(c2)
     gx = max(b[0] + ox - a[1], a[0] - b[1] - ox)
     gy = max(b[2] - a[3], a[2] - b[3])
     g = gx if gx > gy else gy
