@@ -10,6 +10,8 @@ rational; see docs/model.md for the contract (MODEL.md version 1).
 from triclast.contract import CONTRACT_VERSION, VERSION as __version__
 from triclast.errors import (  # noqa: E402
     InvariantError,
+    NoSuchTriangle,
+    OutputError,
     PrecisionError,
     RunawayError,
     SceneError,
@@ -45,6 +47,8 @@ __all__ = [
     "enqueue",
     "TriclastError",
     "SceneError",
+    "NoSuchTriangle",
+    "OutputError",
     "StateFormatError",
     "PrecisionError",
     "InvariantError",

@@ -61,7 +61,8 @@ from triclast.simulation import Reporter
 __all__ = ["FORMAT", "VERSION", "Interrupts", "Stopped", "Checkpointer", "StopWhenAsked", "save", "load", "resume_simulation", "payload", "body_hash"]
 
 FORMAT = "triclast-checkpoint"
-VERSION = 1
+#: 2: the whole body is hashed (``sha256``); version 1 hashed only the state
+VERSION = 2
 
 
 def payload(sim, *, command, scene, stages=None, options=None):
@@ -111,7 +112,8 @@ def load(path):
     if not isinstance(d, dict) or d.get("format") != FORMAT:
         raise StateFormatError(f"{path}: not a triclast checkpoint (format must be {FORMAT!r})")
     if d.get("version") != VERSION:
-        raise StateFormatError(f"{path}: checkpoint version {d.get('version')!r} is not supported (this triclast reads {VERSION})")
+        raise StateFormatError(f"{path}: checkpoint version {d.get('version')!r} is not supported (this triclast reads {VERSION}); "
+                               "start the run again with --force")
     if not isinstance(d.get("sha256"), str):
         raise StateFormatError(f"{path}: the checkpoint holds no sha256 of its contents; start the run again with --force")
     if d["sha256"] != body_hash(d):
