@@ -132,6 +132,7 @@ def box(tmp_path_factory):
     (root / "mine" / "thesis.tex").write_text("x\n")
     (root / "mine" / ".git").mkdir()
     (root / "afile").write_text("a regular file\n")
+    (root / "mine.pvd").write_text("<my own ParaView collection/>\n")
     (root / "scenes").mkdir()
     (root / "scenes" / "good.toml").write_text(GOOD_TOML)
     for name, text in SCENES.items():
@@ -380,6 +381,9 @@ def _cli_cases():
         C("view nothing", "view", "{box}/nothere", "--out", "{box}/o.html", out=["o.html"]),
         C("view user folder", "view", "{box}/mine", "--out", "{box}/o.html", out=["o.html"]),
         C("view --out under a file", "view", "{box}/G", "--out", "{box}/afile/v.html"),
+        C("view --out a user's file", "view", "{box}/G", "--out", "{box}/work/thesis.tex", needle="not written by triclast"),
+        C("view --out a folder", "view", "{box}/G", "--out", "{box}/mine"),
+        C("export vtk --out a user's .pvd", "export", "vtk", "{box}/G", "--out", "{box}/mine.pvd", needle="not written by triclast"),
         C("export vtk bad suffix", "export", "vtk", "{box}/G", "--out", "{box}/o.txt", out=["o.txt"]),
         C("export vtk a file", "export", "vtk", "{box}/afile", "--out", "{box}/o.pvd", out=["o.pvd", "o_vtp"]),
         C("no command",),

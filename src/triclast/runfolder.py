@@ -44,7 +44,7 @@ from triclast.errors import OutputError, SceneError
 from triclast.io import make_folder, write_json
 
 __all__ = ["RunFolder", "RUN_FORMAT", "versions", "read_run", "read_status", "output_path", "owned_entries",
-           "clear_output", "process_alive"]
+           "clear_output", "remove_entries", "check_replaceable", "process_alive"]
 
 #: the ``format`` of run.json
 RUN_FORMAT = "triclast-run"
@@ -89,6 +89,34 @@ def output_path(path, what="--out"):
         return Path(path)
     except TypeError:
         raise SceneError(f"{what} must be a path, got {path!r}") from None
+
+
+def check_replaceable(path, marker, what="--out"):
+    """SceneError when the file *path* exists and is not one triclast wrote (its first 4 kB lack *marker*).
+
+    A single-file output (``triclast view --out page.html``) may replace an
+    earlier page, never a file of the user's that happens to have that name.
+
+    >>> import pathlib, tempfile
+    >>> p = pathlib.Path(tempfile.mkdtemp()) / "thesis.tex"
+    >>> _ = p.write_text("my thesis")
+    >>> check_replaceable(p, "triclast view")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    triclast.errors.SceneError: --out .../thesis.tex exists and was not written by triclast; choose another --out
+    """
+    path = output_path(path, what)
+    if path.is_dir():
+        raise SceneError(f"{what} {path} is a folder; give the file to write")
+    if path.exists() or path.is_symlink():
+        try:
+            with open(path, "rb") as fh:
+                head = fh.read(4096)
+        except OSError:
+            head = b""
+        if marker.encode() not in head:
+            raise SceneError(f"{what} {path} exists and was not written by triclast; choose another --out")
+    return path
 
 
 def _process_start(pid):

@@ -12,7 +12,7 @@ from pathlib import Path
 
 from triclast.ensemble import calibrate as cal
 from triclast import ensemble as ens
-from triclast.commands.ensemble import add_ensemble_options, jobs_from_args
+from triclast.commands.ensemble import add_ensemble_options, check_stop_rules, jobs_from_args
 from triclast.errors import SceneError
 from triclast.scene import load_scene
 
@@ -49,6 +49,7 @@ def run(args):
     if args.target_triangles < 1 or args.target_iterations < 1 or args.max_passes < 1:
         raise SceneError("--target-triangles, --target-iterations and --max-passes must be positive")
     tasks = cal.calibration_tasks(base, seeds, ms, as_, args.target_triangles, args.max_passes)
+    check_stop_rules(tasks, args)  # the size limits too, before anything runs
     executor = ens.make_executor(jobs_from_args(args), args.scheduler)
     info = {"command": "calibrate", "scene": args.scene, "seeds": args.seeds, "m": ms, "a": as_,
             "target_triangles": args.target_triangles, "target_iterations": args.target_iterations,

@@ -100,8 +100,10 @@ def page(obj, candidate=None, event=None, select=None, title=None):
 def write(obj, out, candidate=None, event=None, select=None, title=None):
     """Write the page of *obj* (see :func:`page`) to the file *out*; returns its Path."""
     from triclast.io import write_atomic
+    from triclast.runfolder import check_replaceable
 
-    out = Path(out)
+    # an earlier page may be replaced, a user's file of that name never
+    out = check_replaceable(out, '<meta name="generator" content="triclast view">')
     write_atomic(out, page(obj, candidate=candidate, event=event, select=select, title=title))
     return out
 

@@ -26,13 +26,12 @@ I + P.  Written with VTK's own XML writer (``pip install triclast[vtk]``).
 
 from __future__ import annotations
 
-import os
-import tempfile
 from fractions import Fraction
 from pathlib import Path
 from xml.sax.saxutils import quoteattr
 
 from triclast.errors import PrecisionError, SceneError, StateFormatError
+from triclast.io import write_atomic
 
 __all__ = ["export", "states_of", "NO_CONSTRAINT"]
 
@@ -181,9 +180,12 @@ def export(run, out, inexact="refuse"):
     if inexact not in ("refuse", "flag"):
         raise SceneError(f"inexact must be 'refuse' or 'flag', not {inexact!r}")
     _vtk()
+    from triclast.runfolder import check_replaceable
+
     out = Path(out)
     if out.suffix != ".pvd":
         raise SceneError(f"--out {out}: the time series file must end in .pvd")
+    check_replaceable(out, "triclast export vtk")
     states, eps = states_of(run)
     folder = out.parent / f"{out.stem}_vtp"
     from triclast.io import make_folder
@@ -206,8 +208,5 @@ def export(run, out, inexact="refuse"):
         w = by_time[t]
         lines.append(f'    <DataSet timestep={quoteattr(repr(t))} group="" part="0" file={quoteattr(w["file"])} name={quoteattr(w["label"])}/>')
     lines += ["  </Collection>", "</VTKFile>", ""]
-    fd, tmp = tempfile.mkstemp(dir=out.parent, prefix=f".{out.name}.", suffix=".tmp")
-    with os.fdopen(fd, "w") as fh:
-        fh.write("\n".join(lines))
-    os.replace(tmp, out)
+    write_atomic(out, "\n".join(lines))
     return {"pvd": out, "files": written}
