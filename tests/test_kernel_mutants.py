@@ -313,7 +313,7 @@ def test_exact_kernel_touching_uses_the_smaller_triangle():
 def test_exact_kernel_numbers_halves_and_splits_without_wasting_bits():
     k = ExactKernel()
     assert k.number(5, 0) == 5 and k.fraction(3) == F(3)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match="the exact kernel keeps integers at the state's scale"):
         k.number(5, 3)
     st = State(4, 4)
     assert k.halve(st, 6) == 3 and st.scale == 0       # an even doubled drop: no new bit
@@ -340,6 +340,7 @@ def test_shape_error_names_each_way_a_triangle_is_wrong():
 
 def test_vertices_and_split_of_every_orientation():
     for r, c in _shapes(scale=3):
+        c = (c[0] + 16, c[1] + 24, c[2] + 16, c[3] + 24, c[4] + 16, c[5] + 24)  # no coordinate equals another
         assert vertices(c) == ((c[0], c[1]), (c[2], c[3]), (c[4], c[5]))
         kids = split(c, 3)
         m = ((c[2] + c[4]) // 2, (c[3] + c[5]) // 2)
@@ -468,9 +469,47 @@ def test_invalidate_forgets_candidates_after_another_triangle_moved():
 
 
 def test_overlapping_triangles_are_reported_by_id():
-    st = build_hand_made(4, 4, [((1, 1), (1, 2), (0, 1)), ((1, 1), (1, 2), (0, 1))], ids=[3, 8], validate=False)
-    f = Falling.detached(st)
-    with pytest.raises(InvariantError, match="triangles 8 and 3 overlap|triangles 3 and 8 overlap"):
-        f.maxfall(st[8], D)
+    # 8 lies inside 3, near 3's bottom-left: found by a query of 3's own box, nothing smaller
+    big = ((3, 1), (3, 2), (2, 1))
+    small = ((F(11, 4), 1), (F(11, 4), F(5, 4)), (F(5, 2), 1))
+    st = build_hand_made(4, 4, [big, small], ids=[3, 8], validate=False)
+    with pytest.raises(InvariantError, match="triangles 3 and 8 overlap: the state is not a valid packing"):
+        Falling.detached(st).maxfall(st[3], D)
+    with pytest.raises(InvariantError, match="triangles 8 and 3 overlap"):
+        Falling.detached(st).maxfall(st[8], D)
     sc = Scene(nx=3, ny=3, iterations=3, fracture=False)
     assert sc.build_simulation().state.kernel is EXACT
+
+
+def _compressed():
+    sc = Scene(nx=4, ny=4, iterations=30, seed=2, m=3.0, a=3.0, max_triangles=110)
+    sim = sc.build_simulation()
+    sim.initialise(30)
+    sim.compress()
+    return sim.state
+
+
+@pytest.mark.parametrize("mode", ["exact", "float-eps"])
+def test_sweep_lists_exactly_the_images_met_at_the_drop(mode):
+    """Falling.sweep's blockers against every triangle and every image, no R-tree (a compressed state)."""
+    from triclast.kernel.modes import make_kernel
+
+    st = _compressed()
+    if mode != "exact":
+        st = st.copy(make_kernel(mode))
+    kernel = st.kernel
+    f = Falling.detached(st)
+    k = int(st.H // st.W) + 3
+    met = 0
+    for t in st:
+        pairs = [(b, j * st.Wsc) for b in st for j in range(-k, k + 1) if b is not t]
+        cands = kernel.candidates(st, t, pairs)
+        for d in (D, L, R):
+            res = f.sweep(t, d)
+            assert (res.drop2, res.blocker) == f.maxfall(t, d)
+            assert res.floor == (res.drop2 == 2 * t.s[2])
+            assert res.blockers == tuple(kernel.contacts_at(st, t, d, cands, res.drop2)), (t.id, d)
+            if not res.floor:
+                assert res.blocker == min(b for b, _ in res.blockers)
+            met += len(res.blockers)
+    assert met > 100
