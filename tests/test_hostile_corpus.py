@@ -377,6 +377,8 @@ def _cli_cases():
     ]
     # --- view, export, calibrate, bench: bad inputs
     cases += [
+        C("view --event beyond the run", "view", "{box}/G", "--event", "999999", "--out", "{box}/o.html", out=["o.html"],
+          needle="not an event"),
         C("view a file", "view", "{box}/afile", "--out", "{box}/o.html", out=["o.html"]),
         C("view nothing", "view", "{box}/nothere", "--out", "{box}/o.html", out=["o.html"]),
         C("view user folder", "view", "{box}/mine", "--out", "{box}/o.html", out=["o.html"]),
@@ -386,6 +388,10 @@ def _cli_cases():
         C("export vtk --out a user's .pvd", "export", "vtk", "{box}/G", "--out", "{box}/mine.pvd", needle="not written by triclast"),
         C("export vtk bad suffix", "export", "vtk", "{box}/G", "--out", "{box}/o.txt", out=["o.txt"]),
         C("export vtk a file", "export", "vtk", "{box}/afile", "--out", "{box}/o.pvd", out=["o.pvd", "o_vtp"]),
+        C("bench --out a user's folder", "bench", "speed", "--quick", "--out", "{box}/mine", needle="not empty"),
+        C("bench --out a user's folder --force", "bench", "speed", "--quick", "--out", "{box}/mine", "--force",
+          needle="did not write"),
+        C("bench --out a file", "bench", "speed", "--quick", "--out", "{box}/afile"),
         C("no command",),
         C("unknown command", "frobnicate"),
     ]

@@ -40,11 +40,13 @@ def add_parser(sub):
     bsub.required = True
     a = bsub.add_parser("accuracy", help="every accuracy mode: time per 1000 iterations / 100 passes and divergence from exact")
     a.add_argument("--out", required=True, help="output folder (results.json, table.md, plots)")
+    a.add_argument("--force", action="store_true", help="replace an earlier result in --out")
     a.add_argument("--quick", action="store_true", help="a few minutes: fewer settings, seeds and iterations")
     a.add_argument("--docs", nargs="?", const="docs", default=None, metavar="DIR",
                    help="also rewrite the results section of DIR/accuracy.md (default docs)")
     s = bsub.add_parser("speed", help="iterations per second of R12, cost growth with the sample, a cProfile summary")
     s.add_argument("--out", required=True, help="output folder (speed.json, profile.txt, plot)")
+    s.add_argument("--force", action="store_true", help="replace an earlier result in --out")
     s.add_argument("--quick", action="store_true", help="fewer repeats and iterations")
     s.add_argument("--docs", nargs="?", const="docs", default=None, metavar="DIR",
                    help="also rewrite the 'Initialisation (R12)' section of DIR/performance.md (default docs)")
@@ -52,6 +54,13 @@ def add_parser(sub):
 
 
 def run(args):
+    from triclast.runfolder import RunFolder
+
     mod = load(args.bench)
-    mod.run(args.out, quick=args.quick, docs=args.docs, log=lambda s: print(s, flush=True))
+    # a run folder like any other: a user's folder is never written into, --force replaces only an earlier result
+    with RunFolder(args.out, force=args.force, command=f"bench {args.bench}", argv=getattr(args, "argv", None)) as folder:
+        mod.run(folder.path, quick=args.quick, docs=args.docs, log=lambda s: print(s, flush=True))
+        for p in sorted(folder.path.rglob("*")):
+            if p.is_file() and p.name != "run.json" and not p.name.endswith(".tmp"):
+                folder.file(p.relative_to(folder.path).as_posix())
     return 0

@@ -173,6 +173,10 @@ def build(runs, divergence=None, open_event=None, select=None, title=None):
     "triangle", "text", ...}``), opened at load.  *open_event*: the event
     the page opens at otherwise.  *select*: a triangle id selected at load.
     """
+    if open_event is not None and runs and not 0 <= open_event <= len(runs[0].events):
+        from triclast.errors import SceneError
+
+        raise SceneError(f"--event {open_event} is not an event of this run (it has events 0 to {len(runs[0].events)})")
     if title is None:
         title = "triclast view: " + " vs ".join(r.label if r.name in ("", r.label) else f"{r.label} {r.name}" for r in runs)
     data = {
