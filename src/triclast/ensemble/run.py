@@ -333,8 +333,12 @@ def run_ensemble(tasks, out, executor=None, *, force=False, progress=True, fn=No
     }
     t0 = time.perf_counter()
 
+    import os
+    import socket
+
     def status(s, failed=()):
-        write_json(out / "ensemble.json", {"status": s, **manifest, "skipped": skipped,
+        write_json(out / "ensemble.json", {"status": s, **manifest, "skipped": skipped, "pid": os.getpid(),
+                                           "host": socket.gethostname(),
                                            "seconds": round(time.perf_counter() - t0, 3),
                                            "failed": [{"task": n, "error": e} for n, e in failed]})
 
