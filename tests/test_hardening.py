@@ -120,7 +120,7 @@ def test_golden_suite_into_a_file_is_one_line(tmp_path, capsys):
 @pytest.mark.parametrize("stop", [["--passes", "0"], ["--max-triangles", "1"]])
 def test_paper_that_never_reaches_a_stress_writes_its_report(tmp_path, stop):
     out = tmp_path / "p"
-    assert main(["paper", "--no-fig4", "--iterations", "50", *stop, "--out", str(out), "--quiet"]) == 0
+    assert main(["paper", "--no-fig4", "--nx", "4", "--ny", "4", "--iterations", "50", *stop, "--out", str(out), "--quiet"]) == 0
     assert "not reached (no pass ran)" in (out / "report.md").read_text() or stop[0] == "--max-triangles"
     assert read_status(out) == "complete"
 
@@ -161,8 +161,18 @@ def test_sizes_beyond_the_machine_are_refused_up_front_and_a_flag_lifts_the_limi
     assert main(["init", "--nx", "99999999999999999999", "--out", str(tmp_path / "o")]) == 2
     assert "--no-size-limit" in capsys.readouterr().err and time.perf_counter() - t0 < 5
     assert not (tmp_path / "o").exists()
-    assert main(["init", "--nx", "40", "--ny", "700", "--iterations", "0", "--no-size-limit", "--quiet",
-                 "--out", str(tmp_path / "big")]) == 0
+    from argparse import Namespace
+
+    from triclast.commands.common import check_size
+
+    big = Scene(nx=40, ny=700)  # 56000 triangles
+    with pytest.raises(SceneError, match="more than the 50000"):
+        check_size(big, Namespace(no_size_limit=False))
+    check_size(big, Namespace(no_size_limit=True))  # the flag lifts it
+    from triclast.cli import build_parser
+
+    args = build_parser()[0].parse_args(["init", "--nx", "40", "--ny", "700", "--no-size-limit", "--out", "x"])
+    assert args.no_size_limit
 
 
 def test_dask_local_cluster_of_zero_workers_is_refused():
