@@ -313,8 +313,9 @@ def test_exact_kernel_touching_uses_the_smaller_triangle():
 def test_exact_kernel_numbers_halves_and_splits_without_wasting_bits():
     k = ExactKernel()
     assert k.number(5, 0) == 5 and k.fraction(3) == F(3)
-    with pytest.raises(ValueError, match="the exact kernel keeps integers at the state's scale"):
+    with pytest.raises(ValueError) as info:
         k.number(5, 3)
+    assert str(info.value) == "the exact kernel keeps integers at the state's scale"
     st = State(4, 4)
     assert k.halve(st, 6) == 3 and st.scale == 0       # an even doubled drop: no new bit
     assert k.halve(st, 7) == 7 and st.scale == 1       # odd: one more bit, the drop is 7 halves
@@ -444,6 +445,12 @@ def test_sweep_reports_every_blocker_at_the_drop_and_the_floor():
     assert res.blockers == ((1, -4 * 2 * st.one),)
     res = f.sweep(st[2], D)
     assert F(res.drop2, 2 * st.one) == 7 and res.blocker == 0 and res.blockers == ((0, 0),)
+    # the same fall in float64 (a kernel that is not native: its drops are real lengths)
+    from triclast.kernel.modes import make_kernel
+
+    fst = st.copy(make_kernel("float-eps"))
+    res = Falling.detached(fst).sweep(fst[2], L)
+    assert res.drop2 == 15.0 and res.blocker == 1 and [b for b, _ in res.blockers] == [1]
 
 
 def test_sweep_of_a_detached_effect_leaves_the_state_alone():
@@ -482,11 +489,15 @@ def test_overlapping_triangles_are_reported_by_id():
 
 
 def _compressed():
-    sc = Scene(nx=4, ny=4, iterations=30, seed=2, m=3.0, a=3.0, max_triangles=110)
+    """A compressed sample with every other triangle taken out (not settled): room to fall in every direction."""
+    sc = Scene(nx=4, ny=6, iterations=30, seed=2, m=3.0, a=3.0, max_triangles=150)
     sim = sc.build_simulation()
     sim.initialise(30)
     sim.compress()
-    return sim.state
+    st = sim.state
+    for tid in sorted(st.tris)[::2]:
+        st.remove(tid)
+    return st
 
 
 @pytest.mark.parametrize("mode", ["exact", "float-eps"])
@@ -500,7 +511,7 @@ def test_sweep_lists_exactly_the_images_met_at_the_drop(mode):
     kernel = st.kernel
     f = Falling.detached(st)
     k = int(st.H // st.W) + 3
-    met = 0
+    met = far = 0
     for t in st:
         pairs = [(b, j * st.Wsc) for b in st for j in range(-k, k + 1) if b is not t]
         cands = kernel.candidates(st, t, pairs)
@@ -512,4 +523,5 @@ def test_sweep_lists_exactly_the_images_met_at_the_drop(mode):
             if not res.floor:
                 assert res.blocker == min(b for b, _ in res.blockers)
             met += len(res.blockers)
-    assert met > 100
+            far += res.drop2 >= 2 * st.one and not res.floor
+    assert met > 100 and far > 10  # blockers met after long falls, not only where triangles rest
