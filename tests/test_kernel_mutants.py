@@ -525,3 +525,22 @@ def test_sweep_lists_exactly_the_images_met_at_the_drop(mode):
             met += len(res.blockers)
             far += res.drop2 >= 2 * st.one and not res.floor
     assert met > 100 and far > 10  # blockers met after long falls, not only where triangles rest
+
+
+def _open_overlap(c1, c2, ox=0):
+    """Interiors overlap: the open projections meet on x, y, x + y and x - y (every edge normal of the model)."""
+    return all(g < 0 for g in _axis_gaps(c1, c2, ox))
+
+
+def test_overlaps_is_an_open_overlap_on_every_axis_with_any_image():
+    n = 0
+    for k, (r1, c1, r2, c2) in enumerate(PAIRS[::2]):
+        for ox in (0, 1, -1, 16 * ((k % 5) - 2)):
+            c2s = (c2[0] - ox, c2[1], c2[2] - ox, c2[3], c2[4] - ox, c2[5])  # its image +ox is where the lattice put it
+            for dx in (-2, 0, 2):  # and some pairs pushed into each other
+                c3 = (c2s[0] + dx, c2s[1], c2s[2] + dx, c2s[3], c2s[4] + dx, c2s[5])
+                want = _open_overlap(c1, c3, ox)
+                assert overlaps(supports(c1), supports(c3), ox) == want
+                n += want
+        assert overlaps(supports(c1), supports(c2)) == _open_overlap(c1, c2)  # the default: no shift
+    assert n > 100
