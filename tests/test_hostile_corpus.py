@@ -525,9 +525,10 @@ def _child(args, cwd):
 
 def _wait_for_status(out, status, timeout=60):
     t0 = time.monotonic()
+    wanted = {status} if isinstance(status, str) else set(status)
     while time.monotonic() - t0 < timeout:
         try:
-            if json.loads((out / "run.json").read_text()).get("status") == status:
+            if json.loads((out / "run.json").read_text()).get("status") in wanted:
                 return True
         except (OSError, ValueError):
             pass
@@ -543,10 +544,12 @@ def test_sigterm_stops_a_run_stuck_inside_one_iteration(tmp_path, mode):
     out = tmp_path / "o"
     p = _child(["init", "--nx", "4", "--ny", "4", "--iterations", "1000", "--out", str(out), "--quiet", *mode], tmp_path)
     try:
-        assert _wait_for_status(out, "running")
+        # float-eps may stop by itself (the replenishment guard) before any signal
+        assert _wait_for_status(out, ("running", "failed"))
         time.sleep(1.0)
         t0 = time.monotonic()
-        p.send_signal(signal.SIGTERM)
+        if p.poll() is None:
+            p.send_signal(signal.SIGTERM)
         _, err = p.communicate(timeout=30)
         waited = time.monotonic() - t0
     finally:
