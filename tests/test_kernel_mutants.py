@@ -544,3 +544,35 @@ def test_overlaps_is_an_open_overlap_on_every_axis_with_any_image():
                 n += want
         assert overlaps(supports(c1), supports(c2)) == _open_overlap(c1, c2)  # the default: no shift
     assert n > 100
+
+
+def test_r08_trace_and_move_count_when_the_first_diagonal_is_blocked():
+    # u = 3/4 tries R first: blocked by the support's corner; the other direction, L, slides to the floor
+    tris = [((1, 0), (1, 1), (0, 0)), ((1, 2), (1, 3), (0, 2))]
+    sim = falling_sim(4, 4, tris, draws=[0.75])
+    f = sim.effect("falling")
+    trace = []
+    assert f.step(sim.state[1], trace) == (FLOOR, FLOOR, FLOOR)
+    assert trace == [(D, 1, 0), (L, 1, 0)] and f.moves == 2
+    assert sim.stream.tape[0][4] == L
+    sim = falling_sim(4, 4, tris, draws=[0.75])
+    sim.state.push(1)
+    sim.settle()
+    assert sim.effect("falling").moves == 2  # what api.settle reports as the moves made
+
+
+def test_record_all_keeps_what_a_loaded_state_recorded_and_records_the_rest():
+    # 0 on the floor with a flat top, 1 flush on it (blocked in all three ways by 0), 2 alone on the floor
+    tris = [((1, 1), (1, 0), (2, 1)), ((2, 1), (2, 2), (1, 1)), ((4, 0), (4, 1), (3, 0))]
+    st = build_hand_made(4, 4, tris)
+    f = Falling.detached(st)
+    assert f.blocked(st[1]) == (0, 0, 0)
+    st.record(st[0], (FLOOR, FLOOR, FLOOR))
+    st.record(st[1], (FLOOR, 2, FLOOR))  # as a file recorded it: kept, not recomputed (R10 depends on it)
+    f.record_all()
+    assert st[1].cons == (FLOOR, 2, FLOOR) and st[2].cons == (FLOOR, FLOOR, FLOOR)
+    st = build_hand_made(4, 4, tris)
+    st.push(1)  # waiting on the unstable list: left for settling
+    f = Falling.detached(st)
+    f.record_all()
+    assert st[1].cons is None and st[0].cons == st[2].cons == (FLOOR, FLOOR, FLOOR)
