@@ -174,6 +174,7 @@ class Interrupts:
         self._defer = False
         self.grace = self.GRACE if grace is None else grace
         self._timer = None
+        self._active = False
 
     def _handler(self, signum, frame):
         name = signal.Signals(signum).name
@@ -183,9 +184,15 @@ class Interrupts:
         self.requested = name
         # an iteration or pass that does not end within the grace period must not hold the
         # signal for ever: the timer delivers a second one
-        self._timer = threading.Timer(self.grace, _thread.interrupt_main)
+        self._timer = threading.Timer(self.grace, self._fire)
         self._timer.daemon = True
         self._timer.start()
+
+    def _fire(self):
+        # only while this context is active: a timer that fires as the run ends must not
+        # interrupt whatever the process does next
+        if self._active:
+            _thread.interrupt_main()
 
     @contextlib.contextmanager
     def deferred(self):
@@ -197,6 +204,7 @@ class Interrupts:
             self._defer = False
 
     def __enter__(self):
+        self._active = True
         if threading.current_thread() is threading.main_thread():
             for name in self.SIGNALS:
                 sig = getattr(signal, name, None)
@@ -205,6 +213,7 @@ class Interrupts:
         return self
 
     def __exit__(self, *exc):
+        self._active = False
         if self._timer is not None:
             self._timer.cancel()
             self._timer = None
