@@ -31,13 +31,14 @@ True
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import sys
 from pathlib import Path
 
 from triclast.contract import CONTRACT_VERSION
-from triclast.errors import StateFormatError, TriclastError
+from triclast.errors import OutputError, StateFormatError, TriclastError
 from triclast.kernel.dyadic import fmt
 
 __all__ = [
@@ -49,7 +50,9 @@ __all__ = [
     "state_from_dict",
     "save_state",
     "load_state",
+    "atomic_path",
     "write_atomic",
+    "make_folder",
     "write_json",
     "read_text",
     "read_json",
@@ -173,35 +176,107 @@ def state_from_dict(d, where="state file", validate=True):
     return state
 
 
+def _read_umask():
+    # os.umask can only be read by setting it; done once, at import, before any thread starts
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+#: the process's umask: what triclast's files and folders get is what any other program's would
+UMASK = _read_umask()
+
+
+@contextlib.contextmanager
+def atomic_path(path):
+    """Yield a temporary path beside *path*; on success it is renamed to *path*, else removed.
+
+    The one way triclast writes a file: the file is either complete or
+    absent, it gets the permissions the user's umask gives any new file
+    (it is created as ``open()`` creates one, not with a temporary file's
+    0600), and every ``OSError`` (a parent that is a file, a read-only
+    folder, a name too long) becomes one
+    :class:`~triclast.errors.OutputError` naming the path and the reason.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> target = pathlib.Path(tempfile.mkdtemp()) / "out" / "a.txt"
+    >>> with atomic_path(target) as tmp:
+    ...     _ = tmp.write_text("whole")
+    >>> target.read_text(), sorted(p.name for p in target.parent.iterdir())
+    ('whole', ['a.txt'])
+    >>> with atomic_path(target / "under-a-file") as tmp:  # doctest: +ELLIPSIS
+    ...     pass
+    Traceback (most recent call last):
+    ...
+    triclast.errors.OutputError: cannot create the folder .../a.txt: a file of that name exists
+    """
+    path = Path(path)
+    if not path.name:
+        raise OutputError(f"cannot write {str(path)!r}: not a file name")
+    tmp = None
+    try:
+        make_folder(path.parent)
+        # a fresh name beside the file (what tempfile.mkstemp does, without importing tempfile and
+        # random), created with the mode an ordinary open() gives: 0666 less the umask
+        while True:
+            tmp = path.parent / f".{path.name[:200]}.{os.urandom(6).hex()}.tmp"
+            try:
+                os.close(os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666))
+                break
+            except FileExistsError:
+                continue
+        yield tmp
+        os.replace(tmp, path)
+        tmp = None
+    except OSError as exc:
+        if isinstance(exc, TriclastError):
+            raise
+        raise OutputError(f"cannot write {path}: {exc.strerror or exc}") from None
+    finally:
+        if tmp is not None:
+            try:
+                os.unlink(tmp)
+            except OSError:
+                pass
+
+
+def make_folder(path):
+    """Create the folder *path* and its parents; OutputError (one line) when that cannot be done.
+
+    >>> make_folder("/proc/version/sub")
+    Traceback (most recent call last):
+    ...
+    triclast.errors.OutputError: cannot create the folder /proc/version/sub: /proc/version is a file, not a folder
+    """
+    path = Path(path)
+    if path.is_dir():
+        return path
+    for up in (path, *path.parents):
+        if up.exists() or up.is_symlink():
+            if not up.is_dir():
+                why = "a file of that name exists" if up == path else f"{up} is a file, not a folder"
+                raise OutputError(f"cannot create the folder {path}: {why}")
+            break
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise OutputError(f"cannot create the folder {path}: {exc.strerror or exc}") from None
+    return path
+
+
 def write_atomic(path, data, mode="w"):
-    """Write a file so that it is either complete or absent (temp file + rename).
+    """Write a file so that it is either complete or absent (see :func:`atomic_path`).
 
     *data* is text, bytes, or a function that writes into the open (text) file.
     """
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    # a fresh name beside the file (what tempfile.mkstemp does, without importing tempfile and
-    # random); created with the permissions an ordinary open() gives, not mkstemp's 0600
-    while True:
-        tmp = path.parent / f".{path.name}.{os.urandom(6).hex()}.tmp"
-        try:
-            fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
-            break
-        except FileExistsError:
-            continue
-    try:
-        with os.fdopen(fd, mode + ("b" if isinstance(data, bytes) else "")) as fh:
+    with atomic_path(path) as tmp:
+        with open(tmp, mode + ("b" if isinstance(data, bytes) else "")) as fh:
             if callable(data):
                 data(fh)
             else:
                 fh.write(data)
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
 
 
 def write_json(path, obj):

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from triclast.ensemble import calibrate as cal
 from triclast import ensemble as ens
-from triclast.commands.ensemble import add_ensemble_options, jobs_from_args
+from triclast.commands.ensemble import add_ensemble_options, check_stop_rules, jobs_from_args
 from triclast.ensemble.plots import plot_calibration, plot_shape
 from triclast.errors import SceneError
 from triclast.scene import load_scene
@@ -61,6 +61,7 @@ def run(args):
     if args.study == "shape":
         return run_shape(args, base, seeds, ms, as_)
     tasks = cal.calibration_tasks(base, seeds, ms, as_, args.target_triangles, args.max_passes)
+    check_stop_rules(tasks, args)  # the size limits too, before anything runs
     executor = ens.make_executor(jobs_from_args(args), args.scheduler)
     info = {"command": "calibrate", "scene": args.scene, "seeds": args.seeds or d_seeds, "m": ms, "a": as_,
             "target_triangles": args.target_triangles, "target_iterations": args.target_iterations,

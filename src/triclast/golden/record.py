@@ -10,7 +10,7 @@ from fractions import Fraction
 from pathlib import Path
 
 from triclast.contract import CONTRACT_VERSION
-from triclast.errors import InvariantError, SceneError
+from triclast.errors import InvariantError, OutputError, SceneError
 from triclast.golden.format import (
     GOLDEN_FORMAT,
     GOLDEN_VERSION,
@@ -28,7 +28,7 @@ from triclast.golden.format import (
     step_label,
 )
 from triclast.golden.replay import Replayer
-from triclast.io import state_from_dict, state_hash, state_to_dict
+from triclast.io import UMASK, state_from_dict, state_hash, state_to_dict
 from triclast.kernel.sweep import DIRECTION_NAMES
 from triclast.measures import grading, subsample_void_ratio
 from triclast.simulation import Reporter
@@ -134,6 +134,16 @@ def build_files(scene, name=None, steps=None, sim=None, verify=True):
 
     if steps is None:
         steps = default_steps(scene.iterations, scene.passes if scene.fracture else 0)
+    else:
+        # a step the run never reaches would silently be missing from the set
+        for s in steps:
+            kind, n = parse_step(s)
+            if kind == "i" and n > scene.iterations:
+                raise SceneError(f"snapshot step {s}: the run has {scene.iterations} iterations")
+            if kind == "p" and (not scene.fracture or (scene.passes is None and not (scene.max_stress or scene.max_triangles))):
+                raise SceneError(f"snapshot step {s}: the run has no compression passes")
+            if kind == "p" and (n < 1 or (scene.passes is not None and n > scene.passes)):
+                raise SceneError(f"snapshot step {s}: passes run from p1 to p{scene.passes}")
     for s in steps:
         parse_step(s)
     sim, rec, reason, start, at = _run(scene, steps, sim)
@@ -209,22 +219,33 @@ def generate(scene, out, name=None, steps=None, force=False, sim=None, verify=Tr
     *force*.  Same scene and seed give byte-identical files.  *sim* and
     *verify* as in :func:`build_files`.
     """
-    out = Path(out)
-    if out.exists() and not out.is_dir():
-        raise SceneError(f"output path {out} exists and is not a folder")
-    if out.is_dir() and any(out.iterdir()) and not force:
-        raise SceneError(f"output folder {out} is not empty; choose another --out or pass --force")
+    from triclast.io import atomic_path, make_folder
+    from triclast.runfolder import clear_output, output_path, remove_entries
+
+    out = output_path(out)
+    clear_output(out, force)  # before the run: a refused folder costs nothing
     files = build_files(scene, name=name, steps=steps, sim=sim, verify=verify)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(dir=out.parent, prefix=f".{out.name}.", suffix=".tmp"))
+    make_folder(out.parent)
+    try:
+        tmp = Path(tempfile.mkdtemp(dir=out.parent, prefix=f".{out.name[:200]}.", suffix=".tmp"))
+    except OSError as exc:
+        raise OutputError(f"cannot write {out}: {exc.strerror or exc}") from None
     try:
         for rel, text in files.items():
-            p = tmp / rel
-            p.parent.mkdir(parents=True, exist_ok=True)
-            p.write_text(text)
+            with atomic_path(tmp / rel) as p:
+                p.write_text(text)
+        os.chmod(tmp, 0o777 & ~UMASK)
+        # only what an earlier golden set (or run) wrote is removed; anything else refuses, untouched
+        remove_entries(out, clear_output(out, force))
         if out.exists():
-            shutil.rmtree(out)
-        os.replace(tmp, out)
+            try:
+                out.rmdir()
+            except OSError as exc:
+                raise OutputError(f"cannot replace {out}: {exc.strerror or exc}") from None
+        try:
+            os.replace(tmp, out)
+        except OSError as exc:
+            raise OutputError(f"cannot write {out}: {exc.strerror or exc}") from None
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise

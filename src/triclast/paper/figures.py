@@ -435,7 +435,8 @@ def fractal_figure(scene, me, everyone, an):
                           label=f"  fit over d = {fit.d_min:.3g}-{fit.d_max:.3g} d0 ({fit.sizes} sizes): D = {fit.D:.2f}, "
                                 f"R² = {fit.r2:.3f}" + ("" if fit.power_law else " (no range reaches R² 0.99)"))
         ax.set_xlabel(f"size d / {LENGTH} (leg length)")
-        ax.legend(fontsize=6.5, loc="upper center", bbox_to_anchor=(0.5, -0.13), frameon=False)
+        if ax.get_legend_handles_labels()[0]:  # a run that broke nothing has no fragments to fit
+            ax.legend(fontsize=6.5, loc="upper center", bbox_to_anchor=(0.5, -0.13), frameon=False)
     d = spr.get("D_number")
     axes[0].set_ylabel("N(size >= d): number of triangles at least as large")
     axes[0].set_title("(a) number form: N(>= d) ~ d^-D" + (f"\nD over {d['n']} seeds: median {d['median']:.2f}, "

@@ -39,3 +39,8 @@ def write_curve(folder, curve):
         rows.append([p["level"], p["pass"], repr(p["stress"]), repr(float(p["void_ratio"])), frac(p["void_ratio"]),
                      p["triangles"], p["fractures"], p["passes"]] + [p["by_generation"].get(r, 0) for r in gens])
     write_csv(folder.file("compression.csv"), head, rows)
+
+
+def fmt_g(v, spec):
+    """A number for a caption or a message; a run that stopped before its first pass has no stress yet."""
+    return "not reached (no pass ran)" if v is None else format(v, spec)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import time
 
-from triclast.paper.files import write_csv
+from triclast.paper.files import fmt_g, write_csv
 from triclast.paper.report import shape_of_curve
 
 __all__ = ["stage", "FILES", "counts_by_level"]
@@ -56,7 +56,7 @@ def stage(scene, opt, plot, fig, folder, progress, say):
     if opt.figures:
         fig(6, figures.implicit_fragments(itriangles, scene), "fig06_implicit_fractal",
             f"Fractal geometry of the implicit-voids model (McDowell, Bolton & Robertson 1996: nothing moves, no voids in the "
-            f"geometry) after {model.ramp.passes} passes (stress σ/σ0 = {model.ramp.stress:.3g}): {len(itriangles)} triangles, "
+            f"geometry) after {model.ramp.passes} passes (stress σ/σ0 = {fmt_g(model.ramp.stress, '.3g')}): {len(itriangles)} triangles, "
             f"generations {gens[0]}-{gens[-1]}. The paper's caption reads 'for explicit voids'; its text says this figure is the "
             "earlier, implicit model, which is what is drawn.")
         fig(7, figures.implicit_compression(icurve, opt), "fig07_implicit_compression",

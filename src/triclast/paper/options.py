@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 from dataclasses import dataclass, field
 
 __all__ = ["PaperOptions", "PAPER", "CHECKPOINT", "PAPER_ITERATIONS", "PAPER_TRIANGLES"]
@@ -54,6 +55,46 @@ class PaperOptions:
     seeds: tuple = ()
     #: run figure 4's study in a second process, beside the other stages (when there is a second CPU)
     parallel: bool = True
+
+    def __post_init__(self):
+        self.validate()
+
+    def validate(self, passes=None):
+        """SceneError naming the option that is wrong (before any work starts); *passes*: the scene's stop rule.
+
+        >>> PaperOptions(e0=-3)
+        Traceback (most recent call last):
+        ...
+        triclast.errors.SceneError: --e0 must be a finite void ratio >= 0, got -3
+        >>> PaperOptions(snapshots=(5, 999)).validate(passes=50)
+        Traceback (most recent call last):
+        ...
+        triclast.errors.SceneError: --snapshots 999 is after the last pass (--passes 50)
+        """
+        from triclast.errors import SceneError
+
+        def number(name, v, ok, what):
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or not ok(v):
+                raise SceneError(f"--{name} must be {what}, got {v!r}")
+
+        number("K", self.K, lambda v: v > 0, "a finite number > 0")
+        number("e0", self.e0, lambda v: v >= 0, "a finite void ratio >= 0")
+        for name, v, lo in (("fig4-iterations", self.fig4_iterations, 1), ("fig4-period", self.fig4_period, 1)):
+            if isinstance(v, bool) or not isinstance(v, int) or v < lo:
+                raise SceneError(f"--{name} must be an integer >= {lo}, got {v!r}")
+        if self.fig4 and self.fig4_iterations < self.fig4_period:
+            raise SceneError("--fig4-period must be no longer than --fig4-iterations")
+        for name in ("implicit_passes", "implicit_triangles"):
+            v = getattr(self, name)
+            if v is not None and (isinstance(v, bool) or not isinstance(v, int) or v < 0):
+                raise SceneError(f"{name} must be a non-negative integer or None, got {v!r}")
+        for k in self.snapshots:
+            if isinstance(k, bool) or not isinstance(k, int) or k < 1:
+                raise SceneError(f"--snapshots must be pass numbers >= 1, got {k!r}")
+            if passes is not None and k > passes:
+                raise SceneError(f"--snapshots {k} is after the last pass (--passes {passes})")
+        if len(set(self.snapshots)) != len(self.snapshots):
+            raise SceneError("--snapshots names a pass twice")
 
     def as_dict(self):
         d = dataclasses.asdict(self)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from triclast.paper.files import fmt_g
+
 import math
 
 from triclast.paper.options import PAPER
@@ -177,7 +179,7 @@ def report(scene, opt, s):
              "this is the contrast the paper draws between figures 7 and 9: the work equation turns every fracture into a fall "
              "of e, so it falls wherever fractures happen, steepening as they multiply; the area-based e moves only when "
              "solid crosses the sub-sample's bounds (figure 9), which fractures in place do not make it do.")
-    item(8, f"{f['triangles']} triangles after {f['passes']} passes ({f['levels']} stress levels, final stress σ/σ0 = {f['stress']:.4g}), "
+    item(8, f"{f['triangles']} triangles after {f['passes']} passes ({f['levels']} stress levels, final stress σ/σ0 = {fmt_g(f['stress'], '.4g')}), "
             f"stopped by the {f['stopped_by']} rule; generations {f['generations'][0]}-{f['generations'][-1]}"
             + (f"; after {scene.iterations} + {k1193} = 1193 iterations (the 'initialisation + passes' reading, panel a) "
                f"{me['iteration_state_triangles']} triangles" if me.get("iteration_state_triangles") is not None else

@@ -11,7 +11,7 @@ from triclast import measures
 from triclast.io import save_state, state_hash, write_atomic, write_json
 from triclast.paper import analysis, explicit, figures, implicit_voids
 from triclast.paper import fig4 as fig4_study
-from triclast.paper.files import frac, save_figure
+from triclast.paper.files import fmt_g, frac, save_figure
 from triclast.paper.options import CHECKPOINT, PAPER_ITERATIONS, PaperOptions
 from triclast.paper.report import report, shape_of_curve
 from triclast.reporters import BoundaryFlow, GradingHistory, LayerProfile, VoidRatioReadings
@@ -218,7 +218,7 @@ def _reproduce(scene, folder, opt, progress, log, resume, checkpoint_every, inte
 
     sim.reporters.append(ckpt.Checkpointer(compression_checkpoint, every=checkpoint_every, interrupts=interrupts))
     if fracture.passes:
-        say(f"compression: resumed at pass {fracture.passes} ({len(sim.state)} triangles, stress {fracture.stress:.4g})")
+        say(f"compression: resumed at pass {fracture.passes} ({len(sim.state)} triangles, stress {fmt_g(fracture.stress, '.4g')})")
     with interrupts.deferred() if interrupts is not None else contextlib.nullcontext():
         reason = sim.compress(progress=(lambda s: progress("compress", s, fracture)) if progress else None)
     if progress:
