@@ -6,10 +6,30 @@ from triclast.scene import build_hand_made
 from triclast.simulation import Simulation
 
 
-def falling_sim(width, height, triangles, draws=(), ids=None, events=True):
-    """A simulation of a hand-made scene with only the falling effect, on scripted draws."""
+def falling_sim(width, height, triangles, draws=(), ids=None, events=True, kernel=None):
+    """A simulation of a hand-made scene with only the falling effect, on scripted draws (in *kernel*, default exact)."""
     state = build_hand_made(width, height, triangles, ids=ids)
+    if kernel is not None:
+        state = state.copy(kernel)
     return Simulation(state, stream=ReplayStream(list(draws), tape=True), effects=[Falling()], events=events)
+
+
+#: the kernels whose answers must be the contract's (the hard cases run in each)
+CERTIFIED = ("exact", "shapely")
+
+
+@pytest.fixture(params=CERTIFIED)
+def kernel(request):
+    """A certified kernel (exact, or Shapely certified against it); a Shapely one must never have doubted itself."""
+    from triclast.kernel.modes import make_kernel
+
+    k = make_kernel(request.param)
+    yield k
+    if k.name == "shapely":
+        from triclast.kernel.shapely_kernel import SWEEP_EVENT, SWEEP_GRID
+
+        # GEOS and the float entry disagreeing would be counted here: it must not happen
+        assert k.fallbacks[SWEEP_EVENT] == 0 and k.fallbacks[SWEEP_GRID] == 0, k.fallbacks
 
 
 def coords(sim, tid):

@@ -3,7 +3,9 @@
 Mirroring in x swaps L and R, so a mirrored scene replayed with mirrored
 draws (b -> 2**53 - 1 - b flips u < 0.5) gives the mirrored result exactly;
 a dyadic translation in x (with wrap) and scaling by 2 change nothing but
-the coordinates; the R-tree's insertion order changes nothing.  After any
+the coordinates; the R-tree's insertion order changes nothing.  The
+properties that run the engine hold in each certified kernel (``exact``,
+``shapely``).  After any
 settle: no interior overlaps (checked by the oracle's exact areas), every
 triangle blocked in all three directions (oracle maxfall), determinism.
 """
@@ -14,13 +16,16 @@ import sys
 from fractions import Fraction as F
 from pathlib import Path
 
+import pytest
 from hypothesis import given, settings, strategies as st
 
 import bruteforce as bf
 import strategies as sg
+from conftest import CERTIFIED
 from triclast.effects import Falling
 from triclast.index import SpatialIndex
 from triclast.io import state_hash
+from triclast.kernel.modes import make_kernel
 from triclast.rng import ReplayStream
 from triclast.scene import build_hand_made
 from triclast.simulation import Simulation
@@ -28,8 +33,8 @@ from triclast.simulation import Simulation
 TOP = 2**53 - 1
 
 
-def run(width, tris, draws, height=8, index_order=None):
-    st_ = build_hand_made(width, height, [sg.to_points(t) for t in tris])
+def run(width, tris, draws, height=8, index_order=None, mode="exact"):
+    st_ = build_hand_made(width, height, [sg.to_points(t) for t in tris]).copy(make_kernel(mode))
     if index_order is not None:
         # rebuild the R-tree with another insertion order, after some churn
         idx = SpatialIndex(width)
@@ -59,11 +64,12 @@ def same_up_to_period(a, b, width):
     return bf.normalise(bf.frac_tri(a), width) == bf.normalise(bf.frac_tri(b), width)
 
 
+@pytest.mark.parametrize("mode", CERTIFIED)
 @given(sg.scenes(max_tris=7), sg.draws(300))
-def test_r06_mirror_in_x_swaps_l_and_r(scene, draws):
+def test_r06_mirror_in_x_swaps_l_and_r(mode, scene, draws):
     width, tris = scene
-    a = run(width, tris, draws)
-    b = run(width, [mirror_tri(t) for t in tris], [TOP - x for x in draws])
+    a = run(width, tris, draws, mode=mode)
+    b = run(width, [mirror_tri(t) for t in tris], [TOP - x for x in draws], mode=mode)
     assert a.stream.drawn == b.stream.drawn
     swap = {1: 2, 2: 1, None: None}
     assert [swap[e[4]] for e in a.stream.tape] == [e[4] for e in b.stream.tape]
@@ -74,12 +80,13 @@ def test_r06_mirror_in_x_swaps_l_and_r(scene, draws):
         assert u.cons == (d, r, l)
 
 
+@pytest.mark.parametrize("mode", CERTIFIED)
 @given(sg.scenes(max_tris=7), sg.draws(300), st.integers(-64, 64), st.sampled_from([0, 1, 3, 20, 61]))
-def test_r03_dyadic_translation_in_x_with_wrap_changes_only_coordinates(scene, draws, k, bits):
+def test_r03_dyadic_translation_in_x_with_wrap_changes_only_coordinates(mode, scene, draws, k, bits):
     width, tris = scene
     dx = F(k, 2**bits)
-    a = run(width, tris, draws)
-    b = run(width, [bf.shift(t, dx) for t in tris], draws)
+    a = run(width, tris, draws, mode=mode)
+    b = run(width, [bf.shift(t, dx) for t in tris], draws, mode=mode)
     assert [e[4] for e in a.stream.tape] == [e[4] for e in b.stream.tape]
     for t in a.state:
         u = b.state[t.id]
@@ -87,11 +94,12 @@ def test_r03_dyadic_translation_in_x_with_wrap_changes_only_coordinates(scene, d
         assert t.cons == u.cons
 
 
+@pytest.mark.parametrize("mode", CERTIFIED)
 @given(sg.scenes(max_tris=6, min_gen=2, max_gen=7), sg.draws(300))
-def test_r01_scaling_by_two_changes_only_coordinates(scene, draws):
+def test_r01_scaling_by_two_changes_only_coordinates(mode, scene, draws):
     width, tris = scene
-    a = run(width, tris, draws)
-    b = run(2 * width, [tuple((2 * x, 2 * y) for x, y in t) for t in tris], draws, height=16)
+    a = run(width, tris, draws, mode=mode)
+    b = run(2 * width, [tuple((2 * x, 2 * y) for x, y in t) for t in tris], draws, height=16, mode=mode)
     assert [e[4] for e in a.stream.tape] == [e[4] for e in b.stream.tape]
     for t in a.state:
         u = b.state[t.id]
@@ -100,19 +108,21 @@ def test_r01_scaling_by_two_changes_only_coordinates(scene, draws):
         assert t.cons == u.cons
 
 
+@pytest.mark.parametrize("mode", CERTIFIED)
 @given(sg.scenes(max_tris=8), sg.draws(300), st.randoms(use_true_random=False))
-def test_r07_rtree_insertion_order_changes_nothing(scene, draws, rnd):
+def test_r07_rtree_insertion_order_changes_nothing(mode, scene, draws, rnd):
     width, tris = scene
-    a = run(width, tris, draws)
-    b = run(width, tris, draws, index_order=rnd)
+    a = run(width, tris, draws, mode=mode)
+    b = run(width, tris, draws, index_order=rnd, mode=mode)
     assert result(a) == result(b)
     assert a.events == b.events
 
 
+@pytest.mark.parametrize("mode", CERTIFIED)
 @given(sg.scenes(max_tris=8), sg.draws(300))
-def test_r07_r11_after_settling_no_overlap_and_everything_rests(scene, draws):
+def test_r07_r11_after_settling_no_overlap_and_everything_rests(mode, scene, draws):
     width, tris = scene
-    sim = run(width, tris, draws)
+    sim = run(width, tris, draws, mode=mode)
     verts = {t.id: t.vertices() for t in sim.state}
     assert bf.overlapping(verts, width) == []
     for tid, tri in verts.items():

@@ -15,10 +15,10 @@ class Coordination:
     A pair is in contact when its distance is at most ``eps * min(d1,
     d2)`` over every wrap-around image; the floor is no triangle.  Every
     pair is decided by the state's kernel
-    (:meth:`~triclast.kernel.protocol.Kernel.touching`; for the exact
-    kernel the integer test :func:`triclast.kernel.contact.in_contact`),
+    (:meth:`~triclast.kernel.protocol.Kernel.contact_pairs`; for the exact
+    kernel the integer test :func:`triclast.kernel.contact.in_contact`
     among the candidates the R-tree proposes for the box grown by the
-    kernel's :meth:`~triclast.kernel.protocol.Kernel.reach`.
+    kernel's :meth:`~triclast.kernel.protocol.Kernel.reach`).
 
     Only triangles listed in ``state.changed`` (added, removed or moved
     since the last :meth:`update`) are tested again: their old links are
@@ -115,22 +115,8 @@ class Coordination:
 
     def _compute(self, todo):
         st = self.state
-        kernel = st.kernel
-        eps = self.eps
-        reach = kernel.reach
-        touching = kernel.touching
         adj = self.adj
-        neighbours = st.neighbours
-        done = set()
-        for tid in todo:
-            t = st.tris[tid]
-            s = t.s
-            g = reach(st, t.r, eps)
-            # a pair between two recomputed triangles was decided from the first of them
-            pairs = [(b, ox) for b, ox in neighbours((s[0] - g, s[2] - g, s[1] + g, s[3] + g))
-                     if b is not t and b.id not in done]
-            mine = adj[tid]
-            for bid in touching(st, t, pairs, eps):
-                mine.add(bid)
-                adj[bid].add(tid)
-            done.add(tid)
+        # the kernel finds the contacts of the whole set (per triangle, or in one query)
+        for a, b in st.kernel.contact_pairs(st, todo, self.eps):
+            adj[a].add(b)
+            adj[b].add(a)

@@ -27,6 +27,14 @@ The modes
     step (the way a naive engine is written); a triangle stops one step
     before the first overlapping position.  Contacts are never met
     exactly unless every gap is a multiple of h.
+``shapely``
+    the design card's engine (:mod:`triclast.kernel.shapely_kernel`):
+    Shapely polygons, GEOS predicates for the sweeps and GEOS distances
+    for the contacts, every float answer certified (a doubtful one goes
+    to the exact kernel and is counted), so it agrees with ``exact`` bit
+    for bit.
+``shapely-float``
+    the same kernel trusting every float64 answer.
 
 The floor (y >= 0) stays with the engine in every mode: it is exact.
 
@@ -67,7 +75,7 @@ __all__ = [
 ]
 
 #: the accuracy modes, in order of the benchmark's tables
-MODES = ("exact", "rational", "float-eps", "stepping")
+MODES = ("exact", "rational", "float-eps", "stepping", "shapely", "shapely-float")
 
 # axis normals (x, y, u = x + y, w = x - y): the velocity of a projection
 # per unit of vertical drop in direction d is the normal dotted with the
@@ -396,16 +404,20 @@ class SteppingKernel(_FloatKernel):
             k += 1
 
 
-def make_kernel(mode="exact", *, eps=None, h=None):
+def make_kernel(mode="exact", *, eps=None, h=None, contacts=None):
     """The kernel of an accuracy mode.
 
     Parameters
     ----------
-    mode : {"exact", "rational", "float-eps", "stepping"}
+    mode : {"exact", "rational", "float-eps", "stepping", "shapely", "shapely-float"}
     eps : float, optional
         The tolerance of ``float-eps`` (default 1e-9).
     h : float, optional
         The step of ``stepping`` (default 1/16).
+    contacts : {"pass", "triangle"}, optional
+        How ``shapely`` and ``shapely-float`` find the contacts of R15
+        (default ``"pass"``: one vectorised query per update; see
+        :class:`~triclast.kernel.shapely_kernel.ShapelyKernel`).
 
     Examples
     --------
@@ -413,7 +425,15 @@ def make_kernel(mode="exact", *, eps=None, h=None):
     ('float-eps eps=1e-06', 'stepping h=1/64')
     >>> make_kernel("exact") is EXACT
     True
+    >>> make_kernel("shapely").exact, make_kernel("shapely-float").exact
+    (True, False)
     """
+    if mode in ("shapely", "shapely-float"):
+        from triclast.kernel.shapely_kernel import ShapelyKernel
+
+        return ShapelyKernel(certify=mode == "shapely", contacts="pass" if contacts is None else contacts)
+    if contacts is not None:
+        raise ValueError(f"contacts is a setting of the shapely modes, not of {mode!r}")
     if mode == "exact":
         return EXACT
     if mode == "rational":
@@ -423,4 +443,3 @@ def make_kernel(mode="exact", *, eps=None, h=None):
     if mode == "stepping":
         return SteppingKernel(1 / 16 if h is None else h)
     raise ValueError(f"unknown accuracy mode {mode!r} (known: {', '.join(MODES)})")
-

@@ -35,7 +35,10 @@ Contacts (R15)
     ``reach(state, r, eps)`` is how far to grow a triangle's box so that
     the R-tree proposes every triangle within the tolerance;
     ``touching(state, t, pairs, eps)`` the ids among ``pairs`` in contact
-    with *t* (distance <= ``eps * min(d_t, d_b)``).
+    with *t* (distance <= ``eps * min(d_t, d_b)``); ``contact_pairs(state,
+    tids, eps)`` every contact of a set of triangles at once (the default
+    asks ``touching`` per triangle; a vectorised kernel answers the whole
+    set in one query).
 The floor (y >= 0) is not asked: it is exact in every kernel, and the
 falling effect handles it itself.
 
@@ -172,3 +175,37 @@ class Kernel:
         contact = self.contact
         c, r = t.c, t.r
         return [b.id for b, ox in pairs if contact(c, b.c, ox, r, b.r, eps)]
+
+    def contact_pairs(self, state, tids, eps):
+        """Every contact of R15 of the triangles *tids* (ascending ids), as ``(a, b)`` id pairs, a in *tids*.
+
+        A pair of two triangles of *tids* is listed once, from the first
+        of them; a pair may repeat (two images in contact).  The default
+        asks :meth:`touching` for each triangle, on the R-tree's
+        candidates in its box grown by :meth:`reach`; a kernel that
+        decides a whole update at once (one vectorised query) overrides
+        this.
+
+        >>> from triclast.kernel.exact import EXACT
+        >>> from triclast.kernel.contact import EPS
+        >>> from triclast.state import State
+        >>> st = State.solid(3, 1)
+        >>> sorted(EXACT.contact_pairs(st, [0, 1], EPS))[:4]
+        [(0, 1), (0, 2), (0, 3), (0, 4)]
+        """
+        tris = state.tris
+        reach = self.reach
+        touching = self.touching
+        neighbours = state.neighbours
+        done = set()
+        out = []
+        for tid in tids:
+            t = tris[tid]
+            s = t.s
+            g = reach(state, t.r, eps)
+            # a pair between two of tids was decided from the first of them
+            pairs = [(b, ox) for b, ox in neighbours((s[0] - g, s[2] - g, s[1] + g, s[3] + g))
+                     if b is not t and b.id not in done]
+            out.extend((tid, bid) for bid in touching(state, t, pairs, eps))
+            done.add(tid)
+        return out
