@@ -84,6 +84,23 @@ def test_signal_in_compression_stops_after_the_pass_and_resume_matches(reference
     _same_as(reference, out)
 
 
+def test_shapely_paper_interrupted_and_resumed_writes_the_exact_kernels_data(reference, tmp_path, monkeypatch):
+    # the certified Shapely kernel gives the exact kernel's run (R20), and a resumed run keeps its kernel
+    out = tmp_path / "paper"
+    _signal_at_pass(monkeypatch, 5, signal.SIGINT)
+    assert main(["paper", "--out", str(out), "--accuracy", "shapely", "--checkpoint-every", "1000"] + SMALL) == 130
+    assert ckpt.load(out / "checkpoint.json")["options"]["accuracy"] == {"mode": "shapely"}
+    monkeypatch.undo()
+    assert main(["paper", "--out", str(out), "--resume", "--quiet", "--accuracy", "rational"]) == 2  # not an option of a resume
+    assert main(["paper", "--out", str(out), "--resume", "--quiet"]) == 0
+    for name in DATA:
+        assert (out / name).read_bytes() == (reference / name).read_bytes(), name
+    got, want = _summary(out), _summary(reference)
+    assert got.pop("kernel")["mode"] == "shapely" and want.pop("kernel") == {"mode": "exact", "setting": {}}
+    assert got == want
+    assert "accuracy mode shapely" in (out / "report.md").read_text()
+
+
 def test_sigterm_before_the_compression_stops_at_once_and_resume_skips_finished_stages(reference, tmp_path, monkeypatch):
     import triclast.paper as paper
 

@@ -97,12 +97,15 @@ def test_init_interrupted_is_marked_and_keeps_state(tmp_path, monkeypatch):
 
 def test_init_accuracy_modes_write_exact_states(tmp_path):
     hashes = {}
-    for mode in ("exact", "rational", "float-eps"):
+    for mode in ("exact", "rational", "float-eps", "shapely", "shapely-float"):
         out = tmp_path / mode
         assert main(["init", "--seed", "3", "--iterations", "40", "--nx", "5", "--ny", "5", "--accuracy", mode,
                      "--out", str(out), "--quiet"]) == 0
         summary = json.loads((out / "summary.json").read_text())
-        assert summary["accuracy"] == mode
+        assert summary["accuracy"] == mode == summary["kernel"]["mode"]
+        if mode.startswith("shapely"):
+            # every sweep was GEOS's, and on integers nothing needed the exact kernel
+            assert summary["kernel"]["decisions"]["sweep"] > 0 and summary["kernel"]["fallbacks"] == {}
         hashes[mode] = summary["sha256"]
     # initialisation never leaves the integers, so no mode has anything to round
     assert len(set(hashes.values())) == 1

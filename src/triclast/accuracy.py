@@ -38,6 +38,7 @@ __all__ = [
     "void_ratio_difference",
     "mean_coordination",
     "compare_runs",
+    "describe_kernel",
 ]
 
 
@@ -191,3 +192,25 @@ def compare_runs(ref_sim, sim, coordination=False):
     if coordination:
         out["dc"] = mean_coordination(sim.state) - mean_coordination(ref_sim.state)
     return out
+
+
+def describe_kernel(summary):
+    """One line for a user on the kernel a run used, from :meth:`~triclast.kernel.protocol.Kernel.summary`.
+
+    >>> describe_kernel({"mode": "exact", "setting": {}})
+    'the exact kernel (integers over a shared power of two)'
+    >>> describe_kernel({"mode": "shapely", "setting": {}, "decisions": {"contact": 5, "sweep": 95},
+    ...                  "fallbacks": {"contact: coordinate beyond float64": 2}})
+    'accuracy mode shapely: 100 geometric decisions, 2 handed to the exact kernel (2 contact: coordinate beyond float64)'
+    """
+    if not summary or summary["mode"] == "exact":
+        return "the exact kernel (integers over a shared power of two)"
+    setting = summary.get("setting") or {}
+    text = "accuracy mode " + " ".join([summary["mode"]] + [f"{k}={v}" for k, v in setting.items()])
+    if "fallbacks" in summary:
+        dec = sum(summary["decisions"].values())
+        fb = sum(summary["fallbacks"].values())
+        text += f": {dec} geometric decisions, {fb} handed to the exact kernel"
+        if fb:
+            text += " (" + ", ".join(f"{n} {kind}" for kind, n in summary["fallbacks"].items()) + ")"
+    return text

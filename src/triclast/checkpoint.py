@@ -97,10 +97,12 @@ def load(path):
     return d
 
 
-def resume_simulation(checkpoint, scene, reporters=()):
-    """The simulation a checkpoint describes, ready to go on (its effects from *scene*)."""
+def resume_simulation(checkpoint, scene, reporters=(), kernel=None):
+    """The simulation a checkpoint describes, ready to go on (its effects from *scene*, its geometry *kernel*'s)."""
     where = checkpoint.get("path", "checkpoint")
     state = state_from_dict(checkpoint["state"], where=where)
+    if kernel is not None:
+        state = state.copy(kernel)
     stream = stream_from_dict(checkpoint["state"], where=where)
     sim = scene.build_simulation(state=state, stream=stream, reporters=reporters)
     # Constraints and the unstable list come from the file; recording them

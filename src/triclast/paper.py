@@ -76,6 +76,16 @@ class PaperOptions:
     snapshots: tuple = ()
     svg: bool = False
     extra: dict = field(default_factory=dict)
+    #: the accuracy mode's keyword arguments for :func:`triclast.kernel.modes.make_kernel` (empty: exact)
+    accuracy: dict = field(default_factory=dict)
+
+    def kernel(self):
+        """The geometry kernel of the run (:mod:`triclast.kernel.modes`); None for the exact default."""
+        if not self.accuracy:
+            return None
+        from triclast.kernel.modes import make_kernel
+
+        return make_kernel(**self.accuracy)
 
     def as_dict(self):
         d = dataclasses.asdict(self)
@@ -198,6 +208,7 @@ def reproduce(scene, folder, options=None, progress=None, log=print, *, resume=N
         return True
 
     solid = scene.build_state()
+    kernel = opt.kernel()
     sim = None
     if not skip("init", (1, "fig01_solid_array"), (2, "fig02_loose_sample"), (3, "fig03_directions")):
         # 1 ------------------------------------------------------------ solid
@@ -207,7 +218,7 @@ def reproduce(scene, folder, options=None, progress=None, log=print, *, resume=N
         # 2 -------------------------------------------------- initialisation
         t0 = time.perf_counter()
         prof = LayerProfile(scene.layers, scene.subsample)
-        sim = scene.build_simulation(reporters=[prof])
+        sim = scene.build_simulation(reporters=[prof], kernel=kernel)
         sim.initialise(scene.iterations, progress=(lambda s: progress("init", s, None)) if progress else None)
         loose = sim.state
         e_loose = measures.subsample_void_ratio(loose)
@@ -227,7 +238,7 @@ def reproduce(scene, folder, options=None, progress=None, log=print, *, resume=N
         fig(3, plot.draw_directions(), "fig03_directions", "Directions in which particles may fall.")
         checkpoint(sim)
     else:
-        sim = ckpt.resume_simulation(resume, scene)
+        sim = ckpt.resume_simulation(resume, scene, kernel=kernel)
         folder.file("state_loose.json"), folder.file("layers.csv")
     times["initialisation"] = done["init"]["seconds"]
     n_loose = done["init"]["triangles"]
@@ -245,7 +256,7 @@ def reproduce(scene, folder, options=None, progress=None, log=print, *, resume=N
     else:
         t0 = time.perf_counter()
         study = LayerProfile(scene.layers, scene.subsample)
-        ssim = scene.replace(fracture=False).build_simulation(reporters=[study])
+        ssim = scene.replace(fracture=False).build_simulation(reporters=[study], kernel=opt.kernel())
         ssim.initialise(opt.fig4_iterations, progress=(lambda s: progress("fig4", s, None)) if progress else None)
         times["fig4_study"] = time.perf_counter() - t0
         periods = []
@@ -356,6 +367,7 @@ def reproduce(scene, folder, options=None, progress=None, log=print, *, resume=N
         "implicit_shape": implicit["shape"],
         "slices": {"min": float(min(slices)), "max": float(max(slices))},
         "seconds": {k: round(v, 3) for k, v in times.items()},
+        "kernel": final.kernel.summary(),
     })
     write_json(folder.file("summary.json"), summary)
     write_atomic(folder.file("report.md"), report(scene, opt, summary))
@@ -413,6 +425,8 @@ def _versions_line():
 
 def report(scene, opt, s):
     """The text of report.md: parameters, versions, timings, and each figure against the paper."""
+    from triclast.accuracy import describe_kernel
+
     f = s["final"]
     lo = s["loose"]
     sh = s["shape"]
@@ -431,6 +445,7 @@ def report(scene, opt, s):
         f"- fracture: m = {scene.m:g}, a = {scene.a:g}, s0 = {scene.s0:g}, eps = {scene.eps}; stop after "
         f"{scene.passes} passes or at {scene.max_triangles} triangles or stress {scene.max_stress}",
         f"- implicit model: K = {opt.K:g}, e0 = {opt.e0:g}",
+        f"- geometry: {describe_kernel(s.get('kernel'))}",
         f"- versions: {_versions_line()}",
         "- run time: " + ", ".join(f"{k} {v:.1f} s" for k, v in s["seconds"].items()),
         "",

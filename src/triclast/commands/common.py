@@ -62,12 +62,19 @@ def progress_bar(total, desc, quiet=False, unit="it"):
     return tqdm(total=total, desc=desc, unit=unit, dynamic_ncols=True, leave=True)
 
 
-def add_accuracy_options(p):
-    """Add ``--accuracy MODE``, ``--eps`` and ``--step`` to an argparse parser."""
+def add_accuracy_options(p, eps_flag="--eps"):
+    """Add ``--accuracy MODE``, the float-eps tolerance (``--eps``, or *eps_flag*) and ``--step`` to a parser.
+
+    A command whose ``--eps`` already means something else (``paper``: the
+    contact tolerance of R15) names the float-eps tolerance otherwise.
+    """
     g = p.add_argument_group("accuracy")
     g.add_argument("--accuracy", choices=MODES, default="exact",
-                   help="geometry kernel: exact (default), rational (slow reference), float-eps, stepping")
-    g.add_argument("--eps", type=float, default=None, help="tolerance of --accuracy float-eps (default 1e-9)")
+                   help="geometry kernel: exact (default), rational (slow reference), float-eps, stepping, "
+                        "shapely (Shapely/GEOS geometry certified against exact: the same results), "
+                        "shapely-float (Shapely/GEOS in plain float64)")
+    g.add_argument(eps_flag, dest="accuracy_eps", type=float, default=None,
+                   help="tolerance of --accuracy float-eps (default 1e-9)")
     g.add_argument("--step", type=str, default=None, help="step h of --accuracy stepping, e.g. 1/64 (default 1/16)")
 
 
@@ -80,6 +87,6 @@ def kernel_from_args(args):
         except (ValueError, ZeroDivisionError):
             raise SceneError(f"--step must be a number such as 1/64, got {args.step!r}") from None
     try:
-        return make_kernel(args.accuracy, eps=args.eps, h=h)
+        return make_kernel(args.accuracy, eps=args.accuracy_eps, h=h)
     except ValueError as exc:
         raise SceneError(str(exc)) from None

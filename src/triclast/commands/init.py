@@ -58,7 +58,8 @@ def run(args):
     sim_tape = bool(args.tape)
     prof = LayerProfile(scene.layers, scene.subsample)
     # the scene's simulation, its geometry in the accuracy mode asked for (exact by default)
-    sim = scene.build_simulation(tape=sim_tape, reporters=[prof], kernel=kernel_from_args(args))
+    kernel = kernel_from_args(args)
+    sim = scene.build_simulation(tape=sim_tape, reporters=[prof], kernel=kernel)
     solid = scene.build_state()
     bar = progress_bar(scene.iterations, "init", args.quiet)
     with RunFolder(args.out, force=args.force, command="init", info={"seed": scene.seed},
@@ -96,8 +97,13 @@ def run(args):
             "sha256": state_hash(st),
             "seconds": round(seconds, 3),
             "accuracy": args.accuracy,
+            "kernel": kernel.summary(),
         })
         pictures(folder, solid, st, svg=args.svg)
     if not args.quiet:
         print(f"{args.out}: {len(st)} triangles after {sim.iteration} iterations, sub-sample void ratio {float(e):.4f} ({seconds:.2f} s)")
+        if kernel.name != "exact":
+            from triclast.accuracy import describe_kernel
+
+            print(f"geometry: {describe_kernel(kernel.summary())}")
     return 0

@@ -5,7 +5,7 @@ from __future__ import annotations
 import sys
 import time
 
-from triclast.commands.common import add_scene_options, progress_bar, scene_from_args
+from triclast.commands.common import add_accuracy_options, add_scene_options, kernel_from_args, progress_bar, scene_from_args
 from triclast.errors import SceneError
 from triclast.runfolder import RunFolder
 
@@ -44,6 +44,8 @@ def add_parser(sub):
     g.add_argument("--e0", default=None, help="initial void ratio of the implicit model (default 0.8)")
     g.add_argument("--snapshots", default="", help="comma-separated passes after which to save the state (snapshots/)")
     g.add_argument("--svg", action="store_true", help="also write SVG pictures")
+    # --eps is the contact tolerance of R15 here, so float-eps's own tolerance is --accuracy-eps
+    add_accuracy_options(p, eps_flag="--accuracy-eps")
     p.add_argument("--out", required=True, help="output folder (created; must be empty unless --force)")
     p.add_argument("--force", action="store_true", help="write into a non-empty output folder")
     p.add_argument("--quiet", action="store_true", help="no progress bar, no messages")
@@ -58,7 +60,7 @@ def add_parser(sub):
 #: options a resumed run takes from its checkpoint, not from the command line
 _FROM_CHECKPOINT = ("scene", "seed", "iterations", "nx", "ny", "pattern", "m", "a", "s0", "eps", "passes",
                     "max_triangles", "max_stress", "no_fig4", "fig4_iterations", "fig4_period", "K", "e0",
-                    "snapshots", "svg", "force")
+                    "snapshots", "svg", "force", "accuracy", "accuracy_eps", "step")
 
 
 def _resume(args, every, progress, log):
@@ -166,7 +168,10 @@ def _start(args, every, progress, log):
     fig4_per = _num("fig4-period", args.fig4_period, int)
     if fig4_per <= 0 or fig4_it < fig4_per:
         raise SceneError("--fig4-period must be > 0 and no longer than --fig4-iterations")
-    opts = PaperOptions(fig4=not args.no_fig4, fig4_iterations=fig4_it, fig4_period=fig4_per, snapshots=snaps, svg=args.svg)
+    kernel = kernel_from_args(args)  # validated before anything is written
+    accuracy = {} if kernel.name == "exact" else {"mode": kernel.name, **kernel.setting}
+    opts = PaperOptions(fig4=not args.no_fig4, fig4_iterations=fig4_it, fig4_period=fig4_per, snapshots=snaps, svg=args.svg,
+                        accuracy=accuracy)
     if args.K is not None:
         opts.K = _num("K", args.K)
     if args.e0 is not None:

@@ -111,6 +111,15 @@ class Kernel:
     def __repr__(self):
         return f"<{type(self).__name__} {self.label}>"
 
+    def summary(self):
+        """What a run's summary records of its kernel: ``{"mode": name, "setting": {...}}`` (a kernel may add counts).
+
+        >>> from triclast.kernel.exact import EXACT
+        >>> EXACT.summary()
+        {'mode': 'exact', 'setting': {}}
+        """
+        return {"mode": self.name, "setting": self.setting}
+
     # ---------------------------------------------------------------- numbers
     def number(self, n, scale):
         """The exact dyadic ``n / 2**scale`` as a kernel number (ValueError when it cannot be held exactly)."""

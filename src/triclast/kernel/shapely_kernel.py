@@ -307,6 +307,11 @@ class ShapelyKernel(Kernel):
         """``{"decisions": {...}, "fallbacks": {...}}``: what the kernel decided and what it handed to exact."""
         return {"decisions": dict(sorted(self.decisions.items())), "fallbacks": dict(sorted(self.fallbacks.items()))}
 
+    def summary(self):
+        out = super().summary()
+        out.update(self.counts())
+        return out
+
     # ---------------------------------------------------------------- numbers
     number = EXACT.number
     fraction = EXACT.fraction
