@@ -171,7 +171,7 @@ def kernel_contacts(kernel, width, tris, eps):
     s = t.s
     pairs = [(b, ox) for b, ox in st.neighbours((s[0] - g, s[2] - g, s[1] + g, s[3] + g)) if b is not t]
     one = sorted(set(kernel.touching(st, t, pairs, eps)))
-    assert one == sorted({b for a, b in kernel.contact_pairs(st, [0], eps)})
+    assert one == sorted({b for a, bs in kernel.contacts_of(st, [0], eps) for b in bs})
     return one
 
 

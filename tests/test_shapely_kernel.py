@@ -91,8 +91,8 @@ def test_r07_r15_every_decision_agrees_with_the_exact_kernel(scene, eps, rnd):
     ids = list(sh.tris)
     for mode in ("pass", "triangle"):
         kk = ShapelyKernel(contacts=mode)
-        got = {frozenset(p) for p in kk.contact_pairs(ex.copy(kk), ids, eps)}
-        assert got == {frozenset(p) for p in EXACT.contact_pairs(ex, ids, eps)}, mode
+        got = {frozenset((a, b)) for a, bs in kk.contacts_of(ex.copy(kk), ids, eps) for b in bs}
+        assert got == {frozenset((a, b)) for a, bs in EXACT.contacts_of(ex, ids, eps) for b in bs}, mode
     assert_no_inconsistency(k)
 
 

@@ -15,7 +15,7 @@ class Coordination:
     A pair is in contact when its distance is at most ``eps * min(d1,
     d2)`` over every wrap-around image; the floor is no triangle.  Every
     pair is decided by the state's kernel
-    (:meth:`~triclast.kernel.protocol.Kernel.contact_pairs`; for the exact
+    (:meth:`~triclast.kernel.protocol.Kernel.contacts_of`; for the exact
     kernel the integer test :func:`triclast.kernel.contact.in_contact`
     among the candidates the R-tree proposes for the box grown by the
     kernel's :meth:`~triclast.kernel.protocol.Kernel.reach`).
@@ -117,6 +117,8 @@ class Coordination:
         st = self.state
         adj = self.adj
         # the kernel finds the contacts of the whole set (per triangle, or in one query)
-        for a, b in st.kernel.contact_pairs(st, todo, self.eps):
-            adj[a].add(b)
-            adj[b].add(a)
+        for tid, ids in st.kernel.contacts_of(st, todo, self.eps):
+            mine = adj[tid]
+            for bid in ids:
+                mine.add(bid)
+                adj[bid].add(tid)

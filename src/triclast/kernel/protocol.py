@@ -35,7 +35,7 @@ Contacts (R15)
     ``reach(state, r, eps)`` is how far to grow a triangle's box so that
     the R-tree proposes every triangle within the tolerance;
     ``touching(state, t, pairs, eps)`` the ids among ``pairs`` in contact
-    with *t* (distance <= ``eps * min(d_t, d_b)``); ``contact_pairs(state,
+    with *t* (distance <= ``eps * min(d_t, d_b)``); ``contacts_of(state,
     tids, eps)`` every contact of a set of triangles at once (the default
     asks ``touching`` per triangle; a vectorised kernel answers the whole
     set in one query).
@@ -185,11 +185,11 @@ class Kernel:
         c, r = t.c, t.r
         return [b.id for b, ox in pairs if contact(c, b.c, ox, r, b.r, eps)]
 
-    def contact_pairs(self, state, tids, eps):
-        """Every contact of R15 of the triangles *tids* (ascending ids), as ``(a, b)`` id pairs, a in *tids*.
+    def contacts_of(self, state, tids, eps):
+        """The contacts of R15 of the triangles *tids* (ascending ids): ``[(tid, [ids in contact]), ...]``.
 
         A pair of two triangles of *tids* is listed once, from the first
-        of them; a pair may repeat (two images in contact).  The default
+        of them; an id may repeat (two images in contact).  The default
         asks :meth:`touching` for each triangle, on the R-tree's
         candidates in its box grown by :meth:`reach`; a kernel that
         decides a whole update at once (one vectorised query) overrides
@@ -199,8 +199,8 @@ class Kernel:
         >>> from triclast.kernel.contact import EPS
         >>> from triclast.state import State
         >>> st = State.solid(3, 1)
-        >>> sorted(EXACT.contact_pairs(st, [0, 1], EPS))[:4]
-        [(0, 1), (0, 2), (0, 3), (0, 4)]
+        >>> [(tid, sorted(ids)) for tid, ids in EXACT.contacts_of(st, [0, 1], EPS)]
+        [(0, [1, 2, 3, 4]), (1, [3, 4, 5])]
         """
         tris = state.tris
         reach = self.reach
@@ -215,6 +215,6 @@ class Kernel:
             # a pair between two of tids was decided from the first of them
             pairs = [(b, ox) for b, ox in neighbours((s[0] - g, s[2] - g, s[1] + g, s[3] + g))
                      if b is not t and b.id not in done]
-            out.extend((tid, bid) for bid in touching(state, t, pairs, eps))
+            out.append((tid, touching(state, t, pairs, eps)))
             done.add(tid)
         return out

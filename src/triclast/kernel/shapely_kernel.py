@@ -24,7 +24,7 @@ Contacts (R15)
     ``shapely.distance`` against the tolerance ``eps * min(d)``, either per
     triangle (:meth:`ShapelyKernel.touching`, vectorised over its R-tree
     candidates) or for a whole update at once
-    (:meth:`ShapelyKernel.contact_pairs`: one ``STRtree`` query with the
+    (:meth:`ShapelyKernel.contacts_of`: one ``STRtree`` query with the
     ``dwithin`` predicate, then one vectorised distance call).
 
 Certification
@@ -609,7 +609,7 @@ class ShapelyKernel(Kernel):
         return out
 
     def contact(self, c1, c2, ox, r1, r2, eps):
-        raise NotImplementedError("the Shapely kernel decides contacts on a state: use touching or contact_pairs")
+        raise NotImplementedError("the Shapely kernel decides contacts on a state: use touching or contacts_of")
 
     def touching(self, state, t, pairs, eps):
         if not pairs:
@@ -622,9 +622,9 @@ class ShapelyKernel(Kernel):
                            [ox for _, ox in pairs], [(t, b) for b, _ in pairs])
         return [b.id for (b, _), yes in zip(pairs, got) if yes]
 
-    def contact_pairs(self, state, tids, eps):
+    def contacts_of(self, state, tids, eps):
         if self.contacts == "triangle":
-            return super().contact_pairs(state, tids, eps)
+            return super().contacts_of(state, tids, eps)
         tris = state.tris
         if not tids:
             return []
@@ -668,10 +668,8 @@ class ShapelyKernel(Kernel):
             oxs.append(qshift[q])
             tp.append((a, b))
         got = self._decide(state, eps, left, right, np.array(rl, dtype=np.int64), np.array(rr, dtype=np.int64), oxs, tp)
-        out = []
-        seen = set()
+        found = {}
         for (a, b), yes in zip(tp, got):
-            if yes and (a.id, b.id) not in seen:
-                seen.add((a.id, b.id))
-                out.append((a.id, b.id))
-        return out
+            if yes:
+                found.setdefault(a.id, []).append(b.id)
+        return [(tid, found.get(tid, [])) for tid in tids]
