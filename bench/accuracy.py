@@ -24,6 +24,17 @@ the event where it stopped.
 
 Timing: the seed-0 run of each setting is repeated ``repeats`` times in
 this one process; the table shows the median with min and max.
+
+The Shapely kernel (``shapely``, certified against exact, and
+``shapely-float``, plain float64) gets three more studies: the decisions it
+handed to the exact kernel, by kind (every row); ``kernel_costs``, the
+price of one decision (a sweep: first_contact per call; a contact count:
+the exact kernel's per-triangle loop against GEOS per triangle and GEOS
+for the whole set at once); and ``divergence``, at least 20 seeds of the
+default sample and 20 scenes of fragments deeper than float64, where
+``shapely-float`` shows what plain float64 geometry does.  ``paper`` times
+the paper's default run (10x10, 1000 iterations, then the compression to
+2083 triangles) in every mode.
 """
 
 from __future__ import annotations
@@ -33,12 +44,15 @@ import datetime
 import json
 import os
 import platform
+import random
 import statistics
 import sys
 import time
 from pathlib import Path
 
-from triclast.accuracy import compare_runs, first_divergence, mode_simulation, share_diverged
+from fractions import Fraction
+
+from triclast.accuracy import compare_runs, first_divergence, mode_hash, mode_simulation, share_diverged
 from triclast.kernel.modes import make_kernel
 
 FRACTURE = dict(m=3.0, a=3.0)
@@ -46,9 +60,12 @@ FRACTURE = dict(m=3.0, a=3.0)
 #: (mode, setting) in table order
 SETTINGS = [("exact", {}), ("rational", {})] + [("float-eps", {"eps": e}) for e in (1e-3, 1e-6, 1e-9, 1e-12)] + [
     ("stepping", {"h": h}) for h in (1 / 4, 1 / 16, 1 / 64, 1 / 256, 0.1)
-]
+] + [("shapely", {}), ("shapely-float", {})]
 QUICK_SETTINGS = [("exact", {}), ("rational", {}), ("float-eps", {"eps": 1e-3}), ("float-eps", {"eps": 1e-12}),
-                  ("stepping", {"h": 1 / 4}), ("stepping", {"h": 1 / 64})]
+                  ("stepping", {"h": 1 / 4}), ("stepping", {"h": 1 / 64}), ("shapely", {}), ("shapely-float", {})]
+#: the paper's default run (10x10, seed 0, 1000 iterations, compression to 2083 triangles or 1193 passes), per mode
+PAPER_SETTINGS = [("exact", {}), ("rational", {}), ("float-eps", {"eps": 1e-9}), ("stepping", {"h": 1 / 64}),
+                  ("shapely", {}), ("shapely-float", {})]
 
 #: per scene: seeds, iterations, passes, repeats of the seed-0 run
 FULL = {
@@ -119,6 +136,32 @@ def _stats(xs):
     return {"median": statistics.median(xs), "min": min(xs), "max": max(xs), "n": len(xs)}
 
 
+def merge_counts(summaries):
+    """Decisions and fallbacks of several runs' kernels, summed (None for a kernel that counts nothing)."""
+    out = None
+    for k in summaries:
+        if "decisions" not in k:
+            continue
+        if out is None:
+            out = {"decisions": {}, "fallbacks": {}}
+        for part in ("decisions", "fallbacks"):
+            for kind, n in k[part].items():
+                out[part][kind] = out[part].get(kind, 0) + n
+    return out
+
+
+def fallback_text(counts):
+    """'0 of 1.2e+06' or '12 of 3.4e+05 (coordinate beyond float64 12)' for a table cell; '-' when not counted."""
+    if not counts:
+        return "-"
+    dec = sum(counts["decisions"].values())
+    fb = sum(counts["fallbacks"].values())
+    text = f"{fb} of {dec:.2g}"
+    if fb:
+        text += " (" + "; ".join(f"{kind} {n}" for kind, n in sorted(counts["fallbacks"].items())) + ")"
+    return text
+
+
 def share_within(runs, n=None):
     """Share of runs that diverged before *n* events into the compression (no run diverged in the initialisation)."""
     n = DIVERGE_N if n is None else n
@@ -158,7 +201,7 @@ def run_scene(nx, ny, cfg, settings, log=print):
             if err is not None and m["first"] is None:
                 m["first"] = len(sim.events)
             m.update(seed=seed, error=err, ref_events=len(ref.events), ref_init_events=ref.init_events,
-                     triangles=len(sim.state))
+                     triangles=len(sim.state), kernel=sim.state.kernel.summary())
             # where it went wrong: in the initialisation or in the compression
             m["stage"] = None if m["first"] is None else ("init" if m["first"] < ref.init_events else "compress")
             if mode == "rational":
@@ -184,6 +227,7 @@ def run_scene(nx, ny, cfg, settings, log=print):
             "dc_mean": statistics.mean(abs(r.get("dc", 0.0)) for r in runs),
             "failures": sum(r["error"] is not None for r in runs),
             "diverged_in_init": sum(r["stage"] == "init" for r in runs),
+            "kernel": merge_counts(r["kernel"] for r in runs),
         }
         rows.append(row)
         ti = row["init_per_1000"]
@@ -192,8 +236,8 @@ def run_scene(nx, ny, cfg, settings, log=print):
     return rows
 
 
-def growth(sizes=GROWTH_SIZES, quick=False, log=print):
-    """Time per iteration and per pass against triangle count, exact and rational.
+def growth(sizes=GROWTH_SIZES, quick=False, log=print, modes=("exact", "rational", "shapely")):
+    """Time per iteration and per pass against triangle count, exact, rational and shapely.
 
     Each sample runs as many iterations as a fixed share of its triangles
     (the looseness of the sample, which decides what an iteration costs,
@@ -201,10 +245,10 @@ def growth(sizes=GROWTH_SIZES, quick=False, log=print):
     """
     share = 0.1 if quick else 0.4
     out = []
-    for mode in ("exact", "rational"):
+    for mode in modes:
         for n in sizes:
             iters = max(10, int(share * 2 * n * n))
-            passes = (5 if quick else 20) if mode == "exact" else (2 if quick else 5)
+            passes = (2 if quick else 5) if mode == "rational" else (5 if quick else 20)
             sim = mode_simulation(mode, nx=n, ny=n, seed=0, fracture=dict(FRACTURE))
             sim.start()
             n0 = len(sim.state)
@@ -223,6 +267,216 @@ def growth(sizes=GROWTH_SIZES, quick=False, log=print):
     return out
 
 
+# ------------------------------------------------------------ the paper's default run, per mode
+def paper_default(settings=PAPER_SETTINGS, quick=False, log=print):
+    """The paper's default run in each mode: 10x10, seed 0, 1000 iterations, then compression to 2083 triangles."""
+    n, iters = (5, 300) if quick else (10, 1000)
+    stop = dict(max_triangles=400 if quick else 2083, max_passes=1193)
+    ref_hash = None
+    out = []
+    for mode, setting in settings:
+        sim = mode_simulation(mode, nx=n, ny=n, seed=0, fracture=dict(FRACTURE, **stop), **setting)
+        row = {"label": label(mode, setting), "mode": mode, "scene": f"{n}x{n}", "iterations": iters, "error": None}
+        try:
+            sim.start()
+            t0 = time.perf_counter()
+            sim.initialise(iters)
+            row["init_s"] = time.perf_counter() - t0
+            t0 = time.perf_counter()
+            row["stopped_by"] = sim.compress()
+            row["compress_s"] = time.perf_counter() - t0
+        except Exception as exc:  # a failure of the mode is a result
+            row["error"] = f"{type(exc).__name__}: {exc}"
+        fr = sim.effect("fracture")
+        row.update(passes=fr.passes, triangles=len(sim.state), kernel=sim.state.kernel.summary())
+        try:
+            row["hash"] = mode_hash(sim.state)
+        except Exception as exc:
+            row["hash"] = f"({type(exc).__name__})"
+        if mode == "exact":
+            ref_hash = row["hash"]
+        row["same_hash"] = row["hash"] == ref_hash
+        out.append(row)
+        log(f"  paper default {row['label']:18s} init {row.get('init_s', float('nan')):7.2f} s  compression "
+            f"{row.get('compress_s', float('nan')):7.2f} s  {row['passes']} passes {row['triangles']} triangles  "
+            f"same hash {row['same_hash']}  {row['error'] or ''}")
+    return out
+
+
+def paper_table(rows):
+    lines = ["| mode | init s (1000 it) | compression s | passes | triangles | hash = exact | decisions handed to exact (kinds) | failure |",
+             "|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        ti = f"{r['init_s']:.2f}" if "init_s" in r else "-"
+        tc = f"{r['compress_s']:.2f}" if "compress_s" in r else "-"
+        counts = r["kernel"] if "decisions" in r["kernel"] else None
+        lines.append(f"| {r['label']} | {ti} | {tc} | {r['passes']} | {r['triangles']} | {'yes' if r['same_hash'] else 'no'} | "
+                     f"{fallback_text(counts)} | {r['error'] or '-'} |")
+    return "\n".join(lines)
+
+
+# ------------------------------------------------------------ the price of one decision
+def kernel_costs(sizes=GROWTH_SIZES, quick=False, log=print):
+    """What a sweep and a contact count cost in each kernel, on loose samples of each size.
+
+    Sweeps: every triangle in every direction, its maxfall from a fresh
+    R-tree query (the engine's own call), per call.  Contacts: one full
+    count (every triangle, R15), the exact kernel's per-triangle loop
+    against GEOS per triangle and GEOS for the whole set at once.
+    """
+    from triclast.effects import Falling
+    from triclast.effects.coordination import Coordination
+
+    kernels = [("exact", lambda: make_kernel("exact")), ("shapely", lambda: make_kernel("shapely")),
+               ("shapely contacts=triangle", lambda: make_kernel("shapely", contacts="triangle")),
+               ("shapely-float", lambda: make_kernel("shapely-float"))]
+    repeats = 1 if quick else 3
+    out = []
+    for n in sizes:
+        base = mode_simulation("exact", nx=n, ny=n, seed=0)
+        base.initialise(max(10, int(0.1 * 2 * n * n)))
+        for name, make in kernels:
+            st = base.state.copy(make())
+            f = Falling.detached(st)
+            tris = list(st)
+            best_sweep = best_count = None
+            for _ in range(repeats):
+                t0 = time.process_time()
+                for t in tris:
+                    for d in (0, 1, 2):
+                        f.invalidate()
+                        f.maxfall(t, d)
+                dt = (time.process_time() - t0) / (3 * len(tris))
+                best_sweep = dt if best_sweep is None else min(best_sweep, dt)
+                co = Coordination(st, incremental=False)
+                t0 = time.process_time()
+                c = co.update()
+                dt = time.process_time() - t0
+                best_count = dt if best_count is None else min(best_count, dt)
+            row = {"n": n, "kernel": name, "triangles": len(tris), "maxfall_us": best_sweep * 1e6,
+                   "count_ms": best_count * 1e3, "contacts": sum(c.values())}
+            out.append(row)
+            log(f"  kernel costs {n}x{n} {name:26s} maxfall {row['maxfall_us']:7.1f} us   full contact count {row['count_ms']:8.1f} ms"
+                f"  ({row['contacts']} contact ends)")
+    return out
+
+
+def costs_table(rows):
+    lines = ["| sample | triangles | kernel | one maxfall (us, CPU) | one full contact count (ms, CPU) |", "|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r['n']}x{r['n']} | {r['triangles']} | {r['kernel']} | {r['maxfall_us']:.1f} | {r['count_ms']:.1f} |")
+    return "\n".join(lines)
+
+
+# ------------------------------------------------------------ divergence of shapely-float
+def deep_fragment(r):
+    """The unit lower "/" triangle split r times keeping child A (R4), moved to the origin: exact Fractions."""
+    pts = [Fraction(v) for v in (1, 0, 1, 1, 0, 0)]
+    for _ in range(r):
+        px, py, qx, qy, rx, ry = pts
+        pts = [(qx + rx) / 2, (qy + ry) / 2, px, py, qx, qy]
+    x0, y0 = min(pts[0::2]), min(pts[1::2])
+    return [(pts[i] - x0, pts[i + 1] - y0) for i in (0, 2, 4)]
+
+
+def deep_scene(seed, fragments=12):
+    """A floor row of four unit squares and *fragments* fragments of generation 40-120 dropped onto it.
+
+    Each fragment sits in its own cell of a 1/4 grid, nudged inside it by
+    a random dyadic offset as fine as its own size, so that its coordinates
+    need up to about 70 bits: deeper than any float64 holds.
+    """
+    from triclast.scene import build_hand_made
+    from triclast.state import square_halves
+
+    rng = random.Random(seed)
+    tris = []
+    for i in range(4):
+        for c in square_halves(i, 0, "/"):
+            tris.append(((c[0], c[1]), (c[2], c[3]), (c[4], c[5])))
+    for i, j in rng.sample([(i, j) for i in range(16) for j in range(6, 30)], fragments):
+        r = rng.randrange(40, 121)
+        bits = r // 2 + 11
+        ox = Fraction(i, 4) + Fraction(rng.randrange(2 ** (bits - 3)), 2**bits)
+        oy = Fraction(j, 4) + Fraction(rng.randrange(2 ** (bits - 3)), 2**bits)
+        tris.append(tuple((x + ox, y + oy) for x, y in deep_fragment(r)))
+    return build_hand_made(4, 8, tris)
+
+
+def _diverged_run(ref, sim, err):
+    first = first_divergence(ref.events, sim.events)
+    if err is not None and first is None:
+        first = len(sim.events)
+    try:
+        same = mode_hash(sim.state) == mode_hash(ref.state)
+    except Exception:
+        same = False
+    return {"first": first, "same_hash": same and err is None, "error": err, "kernel": sim.state.kernel.summary(),
+            "events": len(ref.events)}
+
+
+def divergence(seeds=range(20), quick=False, log=print):
+    """Shapely (certified) and shapely-float against exact on many seeds: the default sample, and deep scenes."""
+    from triclast.effects import Falling
+    from triclast.simulation import Simulation
+
+    n, iters, passes = (4, 100, 20) if quick else (5, 1000, 100)
+    seeds = list(seeds)
+    out = {"sample": {"scene": f"{n}x{n}", "iterations": iters, "passes": passes, "seeds": seeds, "runs": {}},
+           "deep": {"scene": "4 x 1 floor row + 12 fragments of generation 40-120", "seeds": seeds, "runs": {}}}
+    for mode in ("shapely", "shapely-float"):
+        out["sample"]["runs"][mode] = []
+        out["deep"]["runs"][mode] = []
+    for seed in seeds:
+        ref, *_ = one_run("exact", {}, n, n, seed, iters, passes)
+        for mode in ("shapely", "shapely-float"):
+            sim, _, _, err = one_run(mode, {}, n, n, seed, iters, passes)
+            out["sample"]["runs"][mode].append(_diverged_run(ref, sim, err))
+        base = deep_scene(seed)
+        sims = {}
+        for mode in ("exact", "shapely", "shapely-float"):
+            sim = Simulation(base.copy(make_kernel(mode)), seed=seed, effects=[Falling()], events=True)
+            err = None
+            try:
+                sim.start()
+            except Exception as exc:
+                err = f"{type(exc).__name__}: {exc}"
+            if mode == "exact" and err:
+                raise RuntimeError(f"the exact reference failed on deep scene {seed}: {err}")
+            sims[mode] = (sim, err)
+        for mode in ("shapely", "shapely-float"):
+            out["deep"]["runs"][mode].append(_diverged_run(sims["exact"][0], *sims[mode]))
+        log(f"  divergence seed {seed}: " + ", ".join(
+            f"{part} {mode} first {out[part]['runs'][mode][-1]['first']}" for part in ("sample", "deep") for mode in ("shapely", "shapely-float")))
+    for part in ("sample", "deep"):
+        for mode, runs in out[part]["runs"].items():
+            firsts = [r["first"] for r in runs if r["first"] is not None]
+            out[part][mode] = {
+                "diverged": len(firsts), "runs": len(runs), "share": len(firsts) / len(runs),
+                "first_median": statistics.median(firsts) if firsts else None,
+                "first_min": min(firsts) if firsts else None,
+                "failures": sum(r["error"] is not None for r in runs),
+                "same_hash": sum(r["same_hash"] for r in runs),
+                "events_median": statistics.median(r["events"] for r in runs),
+                "kernel": merge_counts(r["kernel"] for r in runs),
+            }
+    return out
+
+
+def divergence_table(div):
+    lines = ["| scene | mode | runs | diverged | share diverged | first diverging event (median, min) | events in the exact run (median) | "
+             "same hash | failures | decisions handed to exact (kinds) |", "|---|---|---|---|---|---|---|---|---|---|"]
+    for part in ("sample", "deep"):
+        d = div[part]
+        scene = d["scene"] + (f", {d['iterations']} iterations then {d['passes']} passes" if part == "sample" else ", settled")
+        for mode in ("shapely", "shapely-float"):
+            r = d[mode]
+            first = "-" if r["first_median"] is None else f"{r['first_median']:.0f}, {r['first_min']}"
+            lines.append(f"| {scene} | {mode} | {r['runs']} | {r['diverged']} | {r['share']:.2f} | {first} | {r['events_median']:.0f} | "
+                         f"{r['same_hash']}/{r['runs']} | {r['failures']} | {fallback_text(r['kernel'])} |")
+    return "\n".join(lines)
+
+
 # ------------------------------------------------------------------ output
 def _t(s):
     if s is None:
@@ -232,15 +486,17 @@ def _t(s):
 
 def table(rows):
     head = ("| scene | mode | init s / 1000 it | compress s / 100 passes | diverged runs | "
-            f"share diverged within {DIVERGE_N} events of compression | median first divergence, events into compression | diverged in init | max abs de | overlaps | unstable | mean abs dC | failures |")
-    lines = [head, "|" + "---|" * 13]
+            f"share diverged within {DIVERGE_N} events of compression | median first divergence, events into compression | diverged in init | max abs de | overlaps | unstable | mean abs dC | failures | "
+            "decisions handed to exact (kinds) |")
+    lines = [head, "|" + "---|" * 14]
     for r in rows:
         n = len(r["runs"])
         into = [run["first"] - run["ref_init_events"] for run in r["runs"] if run["first"] is not None]
         first = "-" if not into else f"{statistics.median(into):.0f}"
         lines.append(
             f"| {r['scene']} | {r['label']} | {_t(r['init_per_1000'])} | {_t(r['compress_per_100'])} | {r['diverged']}/{n} | "
-            f"{r['share_within_n']:.2f} | {first} | {r.get('diverged_in_init', '?')} | {r['de_max']:.2g} | {r['overlaps']} | {r['unstable']} | {r['dc_mean']:.3g} | {r['failures']} |"
+            f"{r['share_within_n']:.2f} | {first} | {r.get('diverged_in_init', '?')} | {r['de_max']:.2g} | {r['overlaps']} | {r['unstable']} | {r['dc_mean']:.3g} | {r['failures']} | "
+            f"{fallback_text(r.get('kernel'))} |"
         )
     return "\n".join(lines)
 
@@ -253,7 +509,8 @@ def plot(rows, growth_rows, path, growth_path):
     from matplotlib.ticker import NullFormatter
 
     scenes = list(dict.fromkeys(r["scene"] for r in rows))
-    colors = {"exact": "black", "rational": "tab:blue", "float-eps": "tab:orange", "stepping": "tab:red"}
+    colors = {"exact": "black", "rational": "tab:blue", "float-eps": "tab:orange", "stepping": "tab:red",
+              "shapely": "tab:green", "shapely-float": "tab:purple"}
     fig, axes = plt.subplots(1, len(scenes), figsize=(4.2 * len(scenes), 4.6), sharey=True, squeeze=False)
     for ax, scene in zip(axes[0], scenes):
         for r in (r for r in rows if r["scene"] == scene):
@@ -267,7 +524,7 @@ def plot(rows, growth_rows, path, growth_path):
             failed = r["failures"] > 0
             ax.scatter([x], [y], color=colors[r["mode"]], s=40, zorder=3,
                        facecolors="none" if failed else colors[r["mode"]], linewidths=1.5)
-            short = r["label"].replace("float-eps ", "").replace("stepping ", "")
+            short = r["label"].replace("float-eps ", "").replace("stepping ", "").replace("shapely-float", "float").replace("shapely", "")
             ax.annotate(short, (x, y), fontsize=6.5, rotation=50, xytext=(2, 3), textcoords="offset points")
         ax.set_xscale("log")
         ax.xaxis.set_minor_formatter(NullFormatter())
@@ -287,8 +544,10 @@ def plot(rows, growth_rows, path, growth_path):
     plt.close(fig)
 
     fig, axes = plt.subplots(1, 2, figsize=(9, 4))
-    for mode, c in (("exact", "black"), ("rational", "tab:blue")):
+    for mode, c in (("exact", "black"), ("rational", "tab:blue"), ("shapely", "tab:green")):
         g = [x for x in growth_rows if x["mode"] == mode]
+        if not g:
+            continue
         axes[0].loglog([x["triangles_init"] for x in g], [x["per_iteration"] * 1e3 for x in g], "o-", color=c, label=mode)
         axes[1].loglog([x["triangles_compress"] for x in g], [x["per_pass"] * 1e3 for x in g], "o-", color=c, label=mode)
     axes[0].set_xlabel("triangles")
@@ -321,7 +580,7 @@ def growth_table(growth_rows):
     for g in growth_rows:
         lines.append(f"| {g['mode']} | {g['n']}x{g['n']} | {g['triangles_init']:.0f} | {g['per_iteration'] * 1e3:.2f} | "
                      f"{g['triangles_compress']:.0f} | {g['per_pass'] * 1e3:.1f} |")
-    for mode in ("exact", "rational"):
+    for mode in ("exact", "rational", "shapely"):
         g = [x for x in growth_rows if x["mode"] == mode]
         if len(g) >= 2:
             si = slope([x["triangles_init"] for x in g], [x["per_iteration"] for x in g])
@@ -344,12 +603,19 @@ def run(out, quick=False, docs=None, log=print):
         rows += run_scene(nx, ny, cfg, settings, log)
     log("cost growth")
     grow = growth(quick=quick, log=log)
+    log("the paper's default run")
+    paper = paper_default(quick=quick, log=log)
+    log("the price of one decision")
+    costs = kernel_costs(sizes=(10, 20) if quick else GROWTH_SIZES, quick=quick, log=log)
+    log("divergence of the Shapely kernels")
+    div = divergence(seeds=range(3) if quick else range(20), quick=quick, log=log)
     info["seconds"] = round(time.perf_counter() - t0, 1)
     info["quick"] = quick
     results = {"machine": info, "config": {f"{k[0]}x{k[1]}": v for k, v in cfgs.items()}, "fracture": FRACTURE,
-               "rows": rows, "growth": grow}
+               "rows": rows, "growth": grow, "paper": paper, "costs": costs, "divergence": div}
     (out / "results.json").write_text(json.dumps(results, indent=1, default=str) + "\n")
-    (out / "table.md").write_text(table(rows) + "\n\n" + growth_table(grow) + "\n")
+    (out / "table.md").write_text("\n\n".join([table(rows), growth_table(grow), paper_table(paper), costs_table(costs),
+                                                divergence_table(div)]) + "\n")
     plot(rows, grow, out / "accuracy.png", out / "accuracy_growth.png")
     if docs is not None:
         write_docs(results, Path(docs), out)
@@ -385,6 +651,25 @@ def write_docs(results, docs, out):
         growth_table(results["growth"]),
         "",
         "![cost growth](accuracy_growth.png)",
+        "",
+        "### The paper's default run in each mode",
+        "",
+        f"{results['paper'][0]['scene']} sample, seed 0, {results['paper'][0]['iterations']} iterations, then the compression "
+        "(m = a = 3) until 2083 triangles or 1193 passes; one run each, wall time.",
+        "",
+        paper_table(results["paper"]),
+        "",
+        "### The price of one decision (Shapely against exact)",
+        "",
+        "Loose samples (0.2 n^2 iterations of the n x n sample, seed 0); CPU time, best of the repeats. A maxfall is the "
+        "engine's own call from a fresh R-tree query (every triangle, every direction); a full contact count is R15 for "
+        "every triangle at once (a compression pass recomputes only the triangles that changed).",
+        "",
+        costs_table(results["costs"]),
+        "",
+        "### Divergence of the Shapely kernels from exact",
+        "",
+        divergence_table(results["divergence"]),
         "<!-- end of results -->",
     ]
     start, end = "<!-- results:", "<!-- end of results -->"

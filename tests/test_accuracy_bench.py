@@ -34,3 +34,22 @@ def test_bench_command_finds_the_studies():
     assert args.bench == "accuracy" and args.quick and args.docs is None
     args = parser.parse_args(["bench", "speed", "--out", "x", "--docs"])
     assert args.docs == "docs"
+
+
+def test_bench_shapely_studies_report_fallbacks_and_divergence():
+    acc = load("accuracy")
+    rows = acc.run_scene(4, 4, dict(seeds=(0,), iterations=20, passes=10, repeats=1),
+                         [("exact", {}), ("shapely", {}), ("shapely-float", {})], log=lambda s: None)
+    by = {r["label"]: r for r in rows}
+    assert by["exact"]["kernel"] is None and by["shapely"]["kernel"]["decisions"]["sweep"] > 0
+    assert by["shapely"]["diverged"] == 0 and "of" in acc.table(rows).splitlines()[-2]
+    # deep fragments: the certified kernel hands them to exact and agrees; plain float64 cannot
+    div = acc.divergence(seeds=range(1), quick=True, log=lambda s: None)
+    deep = div["deep"]
+    assert deep["shapely"]["diverged"] == 0 and deep["shapely"]["same_hash"] == 1
+    assert sum(deep["shapely"]["kernel"]["fallbacks"].values()) > 0
+    assert deep["shapely-float"]["diverged"] == 1
+    assert div["sample"]["shapely"]["diverged"] == 0
+    costs = acc.kernel_costs(sizes=(4,), quick=True, log=lambda s: None)
+    assert len({c["contacts"] for c in costs}) == 1  # every kernel counts the same contacts
+    assert "shapely-float" in acc.divergence_table(div) and "maxfall" in acc.costs_table(costs)

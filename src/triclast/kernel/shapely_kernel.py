@@ -103,6 +103,7 @@ Examples
 from __future__ import annotations
 
 import math
+import struct
 import weakref
 from collections import Counter
 
@@ -197,7 +198,7 @@ class ShapelyCandidates:
         Their bit profiles (lowest set bit, bit length of the largest integer).
     """
 
-    __slots__ = ("pairs", "ids", "oxs", "sups", "imgs", "geoms", "box", "tz", "bl", "y0", "span", "tzmin", "blmax")
+    __slots__ = ("pairs", "ids", "oxs", "sups", "imgs", "geoms", "box", "y0", "span", "tzmin", "blmax")
 
     def __init__(self, pairs, imgs):
         self.pairs = pairs
@@ -211,8 +212,6 @@ class ShapelyCandidates:
         self.box = (lo[:, 0], hi[:, 0], lo[:, 1], hi[:, 1])    # x0, x1, y0, y1 of each polygon
         tz = [im.tz for im in imgs]
         bl = [im.bl for im in imgs]
-        self.tz = np.array(tz, dtype=np.int64)
-        self.bl = np.array(bl, dtype=np.int64)
         # the whole set's bit profile: certifies every pair at once when it is narrow enough
         self.span = max((y - x for x, y in zip(tz, bl)), default=0)
         self.tzmin = min(tz, default=0)
@@ -221,6 +220,14 @@ class ShapelyCandidates:
 
     def __len__(self):
         return len(self.pairs)
+
+    @property
+    def tz(self):
+        return np.array([im.tz for im in self.imgs], dtype=np.int64)
+
+    @property
+    def bl(self):
+        return np.array([im.bl for im in self.imgs], dtype=np.int64)
 
 
 def entry_float(txy, bxy, dx, limit=_INF):
@@ -402,7 +409,10 @@ class ShapelyKernel(Kernel):
             else:
                 out.append((x + wx, y + wy))
                 out.append((x, y))
-        return shapely.polygons(out)
+        # as WKB (little-endian polygon, one closed ring): the doubles go in bit for bit, and it is
+        # cheaper than building the polygon from a coordinate array
+        n = len(out) + 1
+        return shapely.from_wkb(struct.pack(f"<BIII{2 * n}d", 1, 3, 1, n, *[v for p in out for v in p], *out[0]))
 
     def _prepare(self, state, t, d, cands):
         """What a sweep needs: the exact answers of the uncertified candidates, and the others in order.
