@@ -73,7 +73,7 @@ def add_accuracy_options(p, eps_flag="--eps"):
                    help="geometry kernel: exact (default), rational (slow reference), float-eps, stepping, "
                         "shapely (Shapely/GEOS geometry certified against exact: the same results), "
                         "shapely-float (Shapely/GEOS in plain float64)")
-    g.add_argument(eps_flag, dest="accuracy_eps", type=float, default=None,
+    g.add_argument(eps_flag, dest="accuracy_eps", metavar="EPS", type=float, default=None,
                    help="tolerance of --accuracy float-eps (default 1e-9)")
     g.add_argument("--step", type=str, default=None, help="step h of --accuracy stepping, e.g. 1/64 (default 1/16)")
 

@@ -151,11 +151,12 @@ def _lowbit(n):
 class _Img:
     """One image of a triangle: float coordinates, bit profile, and its polygon (built on demand)."""
 
-    __slots__ = ("c", "xy", "tz", "bl", "poly")
+    __slots__ = ("c", "xy", "box", "tz", "bl", "poly")
 
     def __init__(self, c, scale):
         self.c = c
-        self.xy = tuple(dyadic.to_float(v, scale) for v in c)
+        xy = self.xy = tuple(dyadic.to_float(v, scale) for v in c)
+        self.box = (min(xy[0], xy[2], xy[4]), max(xy[0], xy[2], xy[4]), min(xy[1], xy[3], xy[5]), max(xy[1], xy[3], xy[5]))
         acc = 0
         top = 0
         for v in c:
@@ -206,10 +207,9 @@ class ShapelyCandidates:
         self.oxs = [ox for _, ox in pairs]
         self.sups = [b.s for b, _ in pairs]
         self.imgs = imgs
-        self.geoms = np.array([im.poly for im in imgs] + [None], dtype=object)[:-1]
-        xy = np.array([im.xy for im in imgs], dtype=np.float64).reshape(len(imgs), 3, 2)
-        lo, hi = xy.min(axis=1), xy.max(axis=1)
-        self.box = (lo[:, 0], hi[:, 0], lo[:, 1], hi[:, 1])    # x0, x1, y0, y1 of each polygon
+        self.geoms = np.array([im.poly for im in imgs], dtype=object)
+        box = np.array([im.box for im in imgs], dtype=np.float64).reshape(len(imgs), 4)
+        self.box = (box[:, 0], box[:, 1], box[:, 2], box[:, 3])    # x0, x1, y0, y1 of each polygon
         tz = [im.tz for im in imgs]
         bl = [im.bl for im in imgs]
         # the whole set's bit profile: certifies every pair at once when it is narrow enough
@@ -375,7 +375,13 @@ class ShapelyKernel(Kernel):
     # ----------------------------------------------------------------- sweeps
     def candidates(self, state, t, pairs):
         cache = self._cache(state)
-        imgs = [self._image(cache, state, b, ox) for b, ox in pairs]
+        scale = state.scale
+        imgs = []
+        for b, ox in pairs:
+            # the common case inline: the image is cached and its triangle has not moved
+            e = cache.get(b.id)
+            im = e.imgs.get(ox) if e is not None and e.c is b.c and e.scale == scale else None
+            imgs.append(im if im is not None else self._image(cache, state, b, ox))
         self._polygons(imgs)
         return ShapelyCandidates(list(pairs), imgs)
 
