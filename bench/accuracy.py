@@ -524,7 +524,7 @@ def plot(rows, growth_rows, path, growth_path):
             failed = r["failures"] > 0
             ax.scatter([x], [y], color=colors[r["mode"]], s=40, zorder=3,
                        facecolors="none" if failed else colors[r["mode"]], linewidths=1.5)
-            short = r["label"].replace("float-eps ", "").replace("stepping ", "").replace("shapely-float", "float").replace("shapely", "")
+            short = r["label"].replace("float-eps ", "").replace("stepping ", "").replace("shapely-float", "sh-float")
             ax.annotate(short, (x, y), fontsize=6.5, rotation=50, xytext=(2, 3), textcoords="offset points")
         ax.set_xscale("log")
         ax.xaxis.set_minor_formatter(NullFormatter())
