@@ -9,12 +9,16 @@ every effect and measure asks it.  The modules here:
 - :mod:`.protocol`, the interface a kernel implements;
 - :mod:`.exact`, the reference kernel (integers never round, so no epsilon
   and no rounding enters the kinematics, the splits or the areas);
-- :mod:`.modes`, the accuracy modes (rational, float-eps, stepping) that
-  show what accuracy costs;
-- :mod:`.shapely_`, triangles as Shapely polygons.
+- :mod:`.modes`, the accuracy modes (rational, float-eps, stepping,
+  shapely, shapely-float) that show what accuracy costs;
+- :mod:`.shapely_kernel`, the design card's engine: Shapely polygons,
+  GEOS predicates and distances, every float answer certified against the
+  exact kernel (or, as ``shapely-float``, trusted);
+- :mod:`.shapely_`, triangles as Shapely polygons (export and checks).
 
 This package imports nothing of triclast above it (bar the error types),
-and the exact modules nothing of Shapely or the R-tree.
+and the exact modules nothing of Shapely or the R-tree (the Shapely kernel
+is imported only when a Shapely mode is asked for).
 """
 
 from triclast.kernel.exact import EXACT, ExactKernel
