@@ -172,6 +172,13 @@ class _Img:
         return all(dyadic.float64_exact(v, scale) for v in self.c)
 
 
+def _geoms(imgs):
+    """The polygons of *imgs* as a 1-d numpy object array (what Shapely's vectorised functions take)."""
+    out = np.empty(len(imgs), dtype=object)
+    out[:] = [im.poly for im in imgs]
+    return out
+
+
 class _Entry:
     __slots__ = ("c", "scale", "imgs")
 
@@ -207,7 +214,7 @@ class ShapelyCandidates:
         self.oxs = [ox for _, ox in pairs]
         self.sups = [b.s for b, _ in pairs]
         self.imgs = imgs
-        self.geoms = np.array([im.poly for im in imgs], dtype=object)
+        self.geoms = _geoms(imgs)
         box = np.array([im.box for im in imgs], dtype=np.float64).reshape(len(imgs), 4)
         self.box = (box[:, 0], box[:, 1], box[:, 2], box[:, 3])    # x0, x1, y0, y1 of each polygon
         tz = [im.tz for im in imgs]
@@ -597,8 +604,7 @@ class ShapelyKernel(Kernel):
         if dist is None:
             self._polygons(left)
             self._polygons(right)
-            dist = shapely.distance(np.array([im.poly for im in left] + [None], dtype=object)[:-1],
-                                    np.array([im.poly for im in right] + [None], dtype=object)[:-1])
+            dist = shapely.distance(_geoms(left), _geoms(right))
         rmax = np.maximum(rl, rr)
         tol = np.ldexp(float(eps), -(rmax >> 1)) * np.where(rmax & 1, _SQRT_HALF, 1.0)
         if not self.certify:
@@ -648,7 +654,7 @@ class ShapelyKernel(Kernel):
         allt = list(tris.values())
         prim = [self._image(cache, state, b, 0) for b in allt]
         self._polygons(prim)
-        tree = shapely.STRtree(np.array([im.poly for im in prim] + [None], dtype=object)[:-1])
+        tree = shapely.STRtree(_geoms(prim))
         wsc = state.Wsc
         index = state.index
         rmin = min(b.r for b in allt)
@@ -666,8 +672,7 @@ class ShapelyKernel(Kernel):
                 qtri.append(a)
                 qshift.append(j * wsc)
         self._polygons(qimgs)
-        qi, ti = tree.query(np.array([im.poly for im in qimgs] + [None], dtype=object)[:-1],
-                            predicate="dwithin", distance=reach)
+        qi, ti = tree.query(_geoms(qimgs), predicate="dwithin", distance=reach)
         recomputed = set(tids)
         order = {tid: k for k, tid in enumerate(tids)}
         left, right, rl, rr, oxs, tp = [], [], [], [], [], []
