@@ -79,11 +79,29 @@ def test_signal_in_compression_stops_after_the_pass_and_resume_matches(reference
     assert run["status"] == "interrupted"
     cp = ckpt.load(out / "checkpoint.json")
     assert cp["fracture"]["ramp"]["passes"] == 7  # the pass under way finished, then the checkpoint was written
-    assert set(cp["stages"]) >= {"init", "fig4", "implicit"}
+    # figure 4's study may still be on the second core: it is taken after the compression then
+    assert set(cp["stages"]) >= {"init", "implicit"}
     assert not (out / "compression.csv").exists() and not (out / "state_final.json").exists()
     monkeypatch.undo()
     assert main(["paper", "--out", str(out), "--resume", "--quiet"]) == 0
     _same_as(reference, out)
+
+
+def test_shapely_paper_interrupted_and_resumed_writes_the_exact_kernels_data(reference, tmp_path, monkeypatch):
+    # the certified Shapely kernel gives the exact kernel's run (R20), and a resumed run keeps its kernel
+    out = tmp_path / "paper"
+    _signal_at_pass(monkeypatch, 5, signal.SIGINT)
+    assert main(["paper", "--out", str(out), "--accuracy", "shapely", "--checkpoint-every", "1000"] + SMALL) == 130
+    assert ckpt.load(out / "checkpoint.json")["options"]["accuracy"] == {"mode": "shapely"}
+    monkeypatch.undo()
+    assert main(["paper", "--out", str(out), "--resume", "--quiet", "--accuracy", "rational"]) == 2  # not an option of a resume
+    assert main(["paper", "--out", str(out), "--resume", "--quiet"]) == 0
+    for name in DATA:
+        assert (out / name).read_bytes() == (reference / name).read_bytes(), name
+    got, want = _summary(out), _summary(reference)
+    assert got.pop("kernel")["mode"] == "shapely" and want.pop("kernel") == {"mode": "exact", "setting": {}}
+    assert got == want
+    assert "accuracy mode shapely" in (out / "report.md").read_text()
 
 
 def test_sigterm_before_the_compression_stops_at_once_and_resume_skips_finished_stages(reference, tmp_path, monkeypatch):
@@ -93,13 +111,14 @@ def test_sigterm_before_the_compression_stops_at_once_and_resume_skips_finished_
     out = tmp_path / "paper"
     real = implicit_voids.stage
     monkeypatch.setattr(implicit_voids, "stage", lambda *a, **k: os.kill(os.getpid(), signal.SIGTERM))
-    assert main(["paper", "--out", str(out)] + SMALL) == 130
+    # --serial: the stages finish in their written order (a second process may still be on figure 4's study)
+    assert main(["paper", "--out", str(out), "--serial"] + SMALL) == 130
     assert json.loads((out / "run.json").read_text())["status"] == "interrupted"
     assert set(ckpt.load(out / "checkpoint.json")["stages"]) == {"init", "fig4"}
     calls = []
     monkeypatch.setattr(implicit_voids, "stage", lambda *a, **k: calls.append(1) or real(*a, **k))
     monkeypatch.setattr(LayerProfile, "on_iteration", lambda *a: pytest.fail("a finished stage ran again"))
-    assert main(["paper", "--out", str(out), "--resume", "--quiet"]) == 0
+    assert main(["paper", "--out", str(out), "--resume", "--quiet", "--serial"]) == 0
     assert calls == [1]
     _same_as(reference, out)
 

@@ -117,10 +117,15 @@ def run(args):
             "sha256": state_hash(st),
             "seconds": round(seconds, 3),
             "accuracy": args.accuracy,
+            "kernel": kernel.summary(),
         })
         if not args.no_pictures:
             pictures(folder, solid, st, svg=args.svg)
     if not args.quiet:
         shown = "undefined (no triangle in it)" if e is None else f"{float(e):.4f}"
         print(f"{args.out}: {len(st)} triangles after {sim.iteration} iterations, sub-sample void ratio {shown} ({seconds:.2f} s)")
+        if kernel.name != "exact":
+            from triclast.accuracy import describe_kernel
+
+            print(f"geometry: {describe_kernel(kernel.summary())}")
     return 0

@@ -6,7 +6,8 @@ import math
 import sys
 import time
 
-from triclast.commands.common import add_scene_options, check_size, progress_bar, scene_from_args
+from triclast.commands.common import (add_accuracy_options, add_scene_options, check_size, kernel_from_args, progress_bar,
+                                     scene_from_args)
 from triclast.errors import SceneError
 from triclast.runfolder import RunFolder
 
@@ -58,6 +59,8 @@ def add_parser(sub):
     g.add_argument("--jobs", default=None, help="local worker processes for --seeds (default 1: this process)")
     g.add_argument("--scheduler", default=None, metavar="ADDRESS",
                    help="run the --seeds on a Dask cluster (tcp://host:8786, or local[:N])")
+    # --eps is the contact tolerance of R15 here, so float-eps's own tolerance is --accuracy-eps
+    add_accuracy_options(p, eps_flag="--accuracy-eps")
     p.add_argument("--out", required=True, help="output folder (created; must be empty unless --force)")
     p.add_argument("--force", action="store_true", help="write into a non-empty output folder")
     p.add_argument("--quiet", action="store_true", help="no progress bar, no messages")
@@ -72,7 +75,7 @@ def add_parser(sub):
 #: options a resumed run takes from its checkpoint, not from the command line
 _FROM_CHECKPOINT = ("scene", "seed", "iterations", "nx", "ny", "pattern", "m", "a", "s0", "eps", "passes",
                     "max_triangles", "max_stress", "no_fig4", "fig4_iterations", "fig4_period", "K", "e0",
-                    "snapshots", "svg", "force", "seeds")
+                    "snapshots", "svg", "force", "seeds", "accuracy", "accuracy_eps", "step")
 
 
 def _executor(args):
@@ -294,9 +297,11 @@ def _start(args, every, progress, log):
         snaps = tuple(int(x, 10) for x in args.snapshots.split(",") if x.strip())
     except ValueError:
         raise SceneError(f"--snapshots must be comma-separated pass numbers, got {args.snapshots!r}") from None
+    kernel = kernel_from_args(args)  # validated before anything is written
+    accuracy = {} if kernel.name == "exact" else {"mode": kernel.name, **kernel.setting}
     opts = PaperOptions(fig4=not args.no_fig4, fig4_iterations=_num("fig4-iterations", args.fig4_iterations, int),
                         fig4_period=_num("fig4-period", args.fig4_period, int), snapshots=snaps, svg=args.svg,
-                        seeds=tuple(seeds[1:]), parallel=not args.serial,
+                        seeds=tuple(seeds[1:]), parallel=not args.serial, accuracy=accuracy,
                         **{k: _num(k, getattr(args, k)) for k in ("K", "e0") if getattr(args, k) is not None})
     opts.validate(passes=scene.passes)
     with RunFolder(args.out, force=args.force, command="paper", info={"seed": scene.seed},

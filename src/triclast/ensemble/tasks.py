@@ -9,7 +9,7 @@ from dataclasses import dataclass
 from triclast.errors import SceneError
 from triclast.scene import Scene
 
-__all__ = ["Task", "parse_seeds", "parse_param", "make_tasks", "fmt_value", "PARAM_TYPES"]
+__all__ = ["Task", "parse_seeds", "parse_param", "make_tasks", "fmt_value", "PARAM_TYPES", "MAX_TASKS"]
 
 # the scene fields a --param may vary, with the type of their values
 PARAM_TYPES = {

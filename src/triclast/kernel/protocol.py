@@ -35,7 +35,10 @@ Contacts (R15)
     ``reach(state, r, eps)`` is how far to grow a triangle's box so that
     the R-tree proposes every triangle within the tolerance;
     ``touching(state, t, pairs, eps)`` the ids among ``pairs`` in contact
-    with *t* (distance <= ``eps * min(d_t, d_b)``).
+    with *t* (distance <= ``eps * min(d_t, d_b)``); ``contacts_of(state,
+    tids, eps)`` every contact of a set of triangles at once (the default
+    asks ``touching`` per triangle; a vectorised kernel answers the whole
+    set in one query).
 
 The floor (y >= 0) is not asked: it is exact in every kernel, and the
 falling effect handles it itself.
@@ -109,6 +112,15 @@ class Kernel:
     def __repr__(self):
         return f"<{type(self).__name__} {self.label}>"
 
+    def summary(self):
+        """What a run's summary records of its kernel: ``{"mode": name, "setting": {...}}`` (a kernel may add counts).
+
+        >>> from triclast.kernel.exact import EXACT
+        >>> EXACT.summary()
+        {'mode': 'exact', 'setting': {}}
+        """
+        return {"mode": self.name, "setting": self.setting}
+
     # ---------------------------------------------------------------- numbers
     def number(self, n, scale):
         """The exact dyadic ``n / 2**scale`` as a kernel number (ValueError when it cannot be held exactly)."""
@@ -173,3 +185,37 @@ class Kernel:
         contact = self.contact
         c, r = t.c, t.r
         return [b.id for b, ox in pairs if contact(c, b.c, ox, r, b.r, eps)]
+
+    def contacts_of(self, state, tids, eps):
+        """The contacts of R15 of the triangles *tids* (ascending ids): ``[(tid, [ids in contact]), ...]``.
+
+        A pair of two triangles of *tids* is listed once, from the first
+        of them; an id may repeat (two images in contact).  The default
+        asks :meth:`touching` for each triangle, on the R-tree's
+        candidates in its box grown by :meth:`reach`; a kernel that
+        decides a whole update at once (one vectorised query) overrides
+        this.
+
+        >>> from triclast.kernel.exact import EXACT
+        >>> from triclast.kernel.contact import EPS
+        >>> from triclast.state import State
+        >>> st = State.solid(3, 1)
+        >>> [(tid, sorted(ids)) for tid, ids in EXACT.contacts_of(st, [0, 1], EPS)]
+        [(0, [1, 2, 3, 4]), (1, [3, 4, 5])]
+        """
+        tris = state.tris
+        reach = self.reach
+        touching = self.touching
+        neighbours = state.neighbours
+        done = set()
+        out = []
+        for tid in tids:
+            t = tris[tid]
+            s = t.s
+            g = reach(state, t.r, eps)
+            # a pair between two of tids was decided from the first of them
+            pairs = [(b, ox) for b, ox in neighbours((s[0] - g, s[2] - g, s[1] + g, s[3] + g))
+                     if b is not t and b.id not in done]
+            out.append((tid, touching(state, t, pairs, eps)))
+            done.add(tid)
+        return out

@@ -26,7 +26,7 @@ def study(scene, opt, solid, fig, folder, progress, say, background=None):
     """
     res = background.result(progress) if background is not None else None
     if res is None:  # no second process, or it failed: the study runs here
-        res = compute(scene, opt.fig4_iterations, opt.fig4_period,
+        res = compute(scene, opt.fig4_iterations, opt.fig4_period, accuracy=opt.accuracy,
                       progress=(lambda s: progress("fig4", s, None)) if progress else None)
     rows = [[f"{lo + 1}-{hi}"] + [repr(float(p)) for p in mean] for (lo, hi), mean in zip(res["periods"], res["means"])]
     write_csv(folder.file("fig04_periods.csv"), ["iterations"] + [f"layer_{k + 1:02d}" for k in range(scene.layers)], rows)
@@ -37,7 +37,7 @@ def study(scene, opt, solid, fig, folder, progress, say, background=None):
             "subsample_e_first_100": res["sub_series"][1:101]}
 
 
-def compute(scene, iterations, period, progress=None):
+def compute(scene, iterations, period, progress=None, accuracy=None):
     """Figure 4's study, the computation: *iterations* of the scene's initialisation with the layers after every one.
 
     Returns what the figure, its CSV and the summary need: the seconds it
@@ -47,7 +47,12 @@ def compute(scene, iterations, period, progress=None):
     """
     t0 = time.perf_counter()
     study = LayerProfile(scene.layers, scene.subsample)
-    ssim = scene.replace(fracture=False).build_simulation(reporters=[study])
+    kernel = None
+    if accuracy:
+        from triclast.kernel.modes import make_kernel
+
+        kernel = make_kernel(**accuracy)
+    ssim = scene.replace(fracture=False).build_simulation(reporters=[study], kernel=kernel)
     ssim.initialise(iterations, progress=progress)
     seconds = time.perf_counter() - t0
     spans = [(k * period, (k + 1) * period) for k in range(iterations // period)]
@@ -81,7 +86,7 @@ def child():
             out.write(f"P {sim.iteration}\n")
             out.flush()
 
-    res = compute(Scene.from_dict(job["scene"]), job["iterations"], job["period"], progress)
+    res = compute(Scene.from_dict(job["scene"]), job["iterations"], job["period"], progress, job.get("accuracy"))
     res["means"] = [[[f.numerator, f.denominator] for f in mean] for mean in res["means"]]
     res["porosity_sums"] = [[f.numerator, f.denominator] for f in res["porosity_sums"]]
     out.write("R " + json.dumps(res) + "\n")
@@ -122,7 +127,8 @@ class Background:
             proc = subprocess.Popen([sys.executable, "-c", "from triclast.paper.fig4 import child; child()"],
                                     stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, env=env,
                                     text=True)
-            proc.stdin.write(json.dumps({"scene": scene.to_dict(), "iterations": opt.fig4_iterations, "period": opt.fig4_period}))
+            proc.stdin.write(json.dumps({"scene": scene.to_dict(), "iterations": opt.fig4_iterations, "period": opt.fig4_period,
+                                         "accuracy": opt.accuracy}))
             proc.stdin.close()
         except OSError:
             return None

@@ -55,6 +55,16 @@ class PaperOptions:
     seeds: tuple = ()
     #: run figure 4's study in a second process, beside the other stages (when there is a second CPU)
     parallel: bool = True
+    #: the accuracy mode's keyword arguments for :func:`triclast.kernel.modes.make_kernel` (empty: exact)
+    accuracy: dict = field(default_factory=dict)
+
+    def kernel(self):
+        """The geometry kernel of the run (:mod:`triclast.kernel.modes`); None for the exact default."""
+        if not self.accuracy:
+            return None
+        from triclast.kernel.modes import make_kernel
+
+        return make_kernel(**self.accuracy)
 
     def __post_init__(self):
         self.validate()

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from triclast.accuracy import describe_kernel
 from triclast.paper.files import fmt_g
 
 import math
@@ -92,6 +93,7 @@ def report(scene, opt, s):
         f"(y = {ylo:g}-{yhi:g} d0)",
         f"- fracture: m = {scene.m:g}, a = {scene.a:g}, s0 = {scene.s0:g}, eps = {scene.eps}; stop {stop_rules(scene)}",
         f"- implicit model: K = {opt.K:g}, e0 = {opt.e0:g}",
+        f"- geometry: {describe_kernel(s.get('kernel'))}",
     ]
     if many:
         lines.append(f"- seeds: {seeds[0]} (this folder, drawn as a line) and {len(seeds) - 1} more ({seeds[1]}-{seeds[-1]}, "

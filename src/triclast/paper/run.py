@@ -136,7 +136,7 @@ def _reproduce(scene, folder, opt, progress, log, resume, checkpoint_every, inte
         # 2 -------------------------------------------------- initialisation
         t0 = time.perf_counter()
         prof = LayerProfile(scene.layers, scene.subsample)
-        sim = scene.build_simulation(reporters=[prof])
+        sim = scene.build_simulation(reporters=[prof], kernel=opt.kernel())
         sim.initialise(scene.iterations, progress=(lambda s: progress("init", s, None)) if progress else None)
         loose = sim.state
         e_loose = measures.subsample_void_ratio(loose)
@@ -159,7 +159,7 @@ def _reproduce(scene, folder, opt, progress, log, resume, checkpoint_every, inte
             fig(3, plot.draw_directions(), "fig03_directions", "Directions in which particles may fall.")
         checkpoint(sim)
     else:
-        sim = ckpt.resume_simulation(resume, scene)
+        sim = ckpt.resume_simulation(resume, scene, kernel=opt.kernel())
         folder.file("state_loose.json"), folder.file("layers.csv")
     times["initialisation"] = done["init"]["seconds"]
     n_loose = done["init"]["triangles"]
@@ -258,6 +258,7 @@ def _reproduce(scene, folder, opt, progress, log, resume, checkpoint_every, inte
         "implicit_shape": implicit["shape"],
         "slices": {"min": float(min(tables["slices"])), "max": float(max(tables["slices"])),
                    "full_min": float(min(tables["slices_full"])), "full_max": float(max(tables["slices_full"]))},
+        "kernel": final.kernel.summary(),
     })
 
     # further seeds --------------------------------------------------------
