@@ -1,7 +1,7 @@
 """The spatial index (R3, R7): every image whose box meets a query box, exactly, against a brute force.
 
-The R-tree holds outward-rounded float boxes and the index filters its
-hits exactly; a query must return exactly the pairs
+The R-tree holds each box exactly when float64 can, else rounded outward
+(and then the index filters its hits exactly); a query must return exactly the pairs
 (triangle, image shift) whose closed boxes meet the closed query box (the
 index filters exactly, on the triangles' supports), whatever the mix of
 generations, the scale, the kind of number (exact integers, floats,
@@ -131,3 +131,68 @@ def test_r12_reaches_above_is_top_above(compressed):
             if isinstance(y, F) and st.kernel.native:
                 y = int(y)
             assert st.reaches_above(y) == (top > y)
+
+
+def _offset_solid(nx, ny, bits, every=1):
+    """A solid array at scale *bits* in which every *every*-th triangle is nudged up by 2**-bits (so, for
+    bits > 53 with coordinates near 1, its box is no float64: the index stores it rounded outward)."""
+    st = State(nx, ny + 2, scale=bits)
+    one = st.one
+    from triclast.state import square_halves
+
+    k = 0
+    for j in range(ny):
+        for i in range(nx):
+            for c in square_halves(i, j, "/", one):
+                lift = 1 if k % every == 0 else 0
+                st.add(tuple(v + (lift if n % 2 else 0) for n, v in enumerate(c)), 0)
+                k += 1
+    return st
+
+
+def test_r07_below_and_exclude_exact_when_every_box_is_a_float():
+    # every box exact: the R-tree's own closed-box test answers, the top bound just under y1 for `below`
+    st = State.solid(6, 4)
+    assert not st.index._rounded
+    rnd = random.Random(5)
+    for box in boxes(st, rnd, 80):
+        t = rnd.choice(list(st))
+        assert got(st, box, below=True, exclude=t) == brute(st, box, below=True, exclude=t)
+        assert got(st, box, below=True) == brute(st, box, below=True)
+
+
+@pytest.mark.parametrize("every", [1, 3])
+def test_r07_query_exact_when_boxes_need_more_than_53_bits(every):
+    # some (or all) boxes need 61 bits: stored rounded outward, every hit tested exactly; queries whose
+    # bounds are no float64 either (a box edge 2**-61 beside a triangle's) must not lose a touching box
+    st = _offset_solid(5, 3, 61, every)
+    assert st.index._rounded
+    rnd = random.Random(6)
+    one = st.one
+    qs = boxes(st, rnd, 40)
+    for t in list(st)[:12]:
+        s = t.s
+        qs += [(s[0], s[2], s[1], s[3]), (s[1], s[3], s[1] + one, s[3] + 1), (s[0] - one, s[2] - one, s[0] - 1, s[2] - 1)]
+    for box in qs:
+        t = rnd.choice(list(st))
+        assert got(st, box) == brute(st, box)
+        assert got(st, box, below=True, exclude=t) == brute(st, box, below=True, exclude=t)
+
+
+def test_r07_index_goes_back_to_the_floats_answer_when_the_rounded_boxes_leave():
+    st = _offset_solid(4, 2, 61, 5)
+    rounded = set(st.index._rounded)
+    assert rounded
+    for tid in rounded:
+        st.remove(tid)
+    assert not st.index._rounded  # exact again: queries are answered by the R-tree's test alone
+    rnd = random.Random(7)
+    one = st.one
+    qs = boxes(st, rnd, 30)
+    for t in list(st)[:10]:
+        s = t.s
+        # bounds 2**-61 off the triangle's edges: no float64, so these queries are tested exactly
+        qs += [(s[0], s[3] + 1, s[1], s[3] + one), (s[0], s[2] - one, s[1], s[2] - 1), (s[1] + 1, s[2], s[1] + one, s[3])]
+    for box in qs:
+        assert got(st, box, below=True) == brute(st, box, below=True)
+        assert got(st, box) == brute(st, box)

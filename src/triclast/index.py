@@ -6,15 +6,21 @@ looked up at every shift ``j W`` that can reach a stored box, and each hit
 is returned as ``(Tri, ox)``, ox = ``j W`` in the state's numbers: the
 image ``B + j W`` of triangle B meets the query box.
 
-The R-tree holds float64 boxes, widened outward by one ulp on each side so
-that rounding can only add candidates, never lose one; every candidate is
-then tested exactly, on the triangle's supports, so a query's answer is
-exact (closed boxes: touching boxes meet).  A coordinate beyond float64's
-range is clamped to the largest finite float: lower bounds are rounded
-down and upper bounds up, both monotone, so two exact boxes that meet
-still have meeting float boxes, and the exact test decides as everywhere
-(a triangle 10**400 above the floor is held and falls exactly).  ``rtree`` deletes an entry only
-when it is given the very box that was inserted (and silently deletes
+The R-tree holds float64 boxes.  A triangle whose box float64 holds
+exactly (every box of an initialisation, and of a compression until its
+coordinates need more than 53 bits) is stored with exactly that box; any
+other box is widened outward by one ulp on each side, so that rounding can
+only add candidates, never lose one.  While every stored box is exact and
+the query's bounds are exact floats too, the R-tree's closed-box test *is*
+the exact test, and its hits are the answer; otherwise every candidate is
+tested exactly, on the triangle's supports.  Either way a query's answer
+is exact (closed boxes: touching boxes meet).  A coordinate beyond
+float64's range is clamped to the largest finite float: lower bounds are
+rounded down and upper bounds up, both monotone, so two exact boxes that
+meet still have meeting float boxes, and the exact test decides as
+everywhere (a triangle 10**400 above the floor is held and falls
+exactly).  ``rtree`` deletes an entry only when it is given the very box
+that was inserted (and silently deletes
 nothing otherwise), so the inserted box of every id is kept here.
 
 Examples
@@ -39,6 +45,15 @@ __all__ = ["SpatialIndex", "widen"]
 _inf = math.inf
 _next = math.nextafter
 _MAX = sys.float_info.max
+
+
+def _exact(n, one):
+    """n / one as a float when float64 holds it exactly, else None (n an integer, one a power of two)."""
+    try:
+        f = n / one
+        return f if f * one == n else None
+    except OverflowError:
+        return None
 
 
 def widen(x0, y0, x1, y1):
@@ -88,10 +103,18 @@ class SpatialIndex:
         # and the R*-tree's forced reinsertions make that ten times dearer (measured: ~300 us against ~30)
         props.variant = rtree.index.RT_Quadratic
         props.fill_factor = 0.4
+        # small nodes: a query of a few neighbours then tests tens of boxes, not a leaf of a hundred, and
+        # inserts and deletes touch small nodes (measured: init 10x10 about 15 % faster than 100, 40x40 a third)
+        props.leaf_capacity = 16
+        props.index_capacity = 16
+        props.near_minimum_overlap_factor = 8  # an R*-tree setting that libspatialindex checks against the capacities
         self._tree = rtree.index.Index(properties=props, interleaved=True)
         self._boxes = {}  # id -> the float box inserted (what a delete must be given)
         self._tris = {}  # id -> Tri
-        self._reach = 1.0  # how far (real units) a stored box may stick out of [0, W]: its widest side
+        self._rounded = set()  # ids whose stored box is rounded outward (not exactly their triangle's box)
+        # every stored box lies in [lo, hi] in x (the smallest x0 and largest x1 ever stored): the shifts to look at
+        self._lo = _inf
+        self._hi = -_inf
 
     def __len__(self):
         return len(self._boxes)
@@ -105,46 +128,64 @@ class SpatialIndex:
         one = self._state.one if self._native else 1
         return _down(x0, one), _down(y0, one), _up(x1, one), _up(y1, one)
 
+    def _stored(self, s):
+        """The float box to store for supports *s*: exactly the triangle's box when float64 holds it, else rounded outward."""
+        if self._native:
+            one = self._state.one
+            box = _exact(s[0], one), _exact(s[2], one), _exact(s[1], one), _exact(s[3], one)
+            if None not in box:
+                return box, True
+        return self._fbox(s[0], s[2], s[1], s[3]), False
+
     def box(self, tid):
-        """The box inserted for *tid* (real units, float, rounded outward)."""
+        """The box inserted for *tid* (real units, float; rounded outward when float64 cannot hold it)."""
         return self._boxes[tid]
 
     # ------------------------------------------------------------ changes
+    def _add(self, tid, box, exact):
+        self._tree.insert(tid, box)
+        self._boxes[tid] = box
+        if not exact:
+            self._rounded.add(tid)
+        if box[0] < self._lo:
+            self._lo = box[0]
+        if box[2] > self._hi:
+            self._hi = box[2]
+
+    def _drop(self, tid):
+        self._tree.delete(tid, self._boxes.pop(tid))
+        self._rounded.discard(tid)
+
     def insert(self, t):
         """Insert triangle *t* by its current supports."""
         tid = t.id
         if tid in self._boxes:
             raise KeyError(f"triangle {tid} is already indexed")
-        s = t.s
-        box = self._fbox(s[0], s[2], s[1], s[3])
-        self._tree.insert(tid, box)
-        self._boxes[tid] = box
+        box, exact = self._stored(t.s)
+        self._add(tid, box, exact)
         self._tris[tid] = t
-        side = max(box[2] - box[0], box[3] - box[1])
-        if side > self._reach:
-            self._reach = side
 
     def delete(self, tid):
         """Forget triangle *tid*."""
-        self._tree.delete(tid, self._boxes.pop(tid))
+        self._drop(tid)
         del self._tris[tid]
 
     def update(self, t):
         """Bring the entry of *t* up to date after it moved (nothing to do when its float box is the same)."""
-        s = t.s
-        box = self._fbox(s[0], s[2], s[1], s[3])
-        old = self._boxes[t.id]
-        if box != old:
-            self._tree.delete(t.id, old)
-            self._tree.insert(t.id, box)
-            self._boxes[t.id] = box
+        box, exact = self._stored(t.s)
+        tid = t.id
+        if box != self._boxes[tid]:
+            self._drop(tid)
+            self._add(tid, box, exact)
 
     # ------------------------------------------------------------ queries
     def shifts(self, x0, x1):
         """The shifts j for which [x0 - j W, x1 - j W] (real units, floats) can meet a stored box."""
+        if not self._boxes:
+            return range(0)
         w = float(self._state.W)
-        reach = self._reach
-        return range(math.ceil((x0 - w - reach) / w), math.floor((x1 + reach) / w) + 1)
+        # the float rounding of these bounds can only add a shift whose query then finds nothing
+        return range(math.ceil((x0 - self._hi) / w), math.floor((x1 - self._lo) / w) + 1)
 
     def query(self, x0, y0, x1, y1, exclude=None, below=False):
         """Every ``(Tri, ox)`` whose box, shifted by ox = j W, meets the closed box [x0, x1] x [y0, y1].
@@ -153,27 +194,62 @@ class SpatialIndex:
         at or above y1 (touching the query box's top edge from above) is left
         out: it cannot meet anything inside the box that moves downwards.
         *exclude*, a triangle, is left out.
+
+        When every stored box is exactly its triangle's box and float64
+        holds the query's bounds exactly, the R-tree's closed-box test is
+        the exact test (with *below*, the top bound is the float just
+        under y1: a box starting below y1 starts at or below it), so its
+        hits are taken as they are; otherwise every hit of the outward
+        rounded boxes is tested exactly.
         """
         if not self._boxes:
             return []
         st = self._state
-        W = st.Wsc if self._native else st.W
-        fx0, fy0, fx1, fy1 = self._fbox(x0, y0, x1, y1)
-        w = float(st.W)
         tris = self._tris
         hits = self._tree.intersection
+        if self._native and not self._rounded:
+            one = st.one
+            fy0, fy1 = _exact(y0, one), _exact(y1, one)
+            if fy0 is not None and fy1 is not None:
+                if below:
+                    fy1 = _next(fy1, -_inf)
+                if fy0 <= fy1:
+                    W = st.Wsc
+                    xid = None
+                    if exclude is not None:
+                        xid = exclude.id
+                        if tris.get(xid) is not exclude:  # not this index's triangle: leave out nothing by id
+                            xid = None
+                    out = []
+                    for j in self.shifts(_down(x0, one), _up(x1, one)):
+                        ox = j * W
+                        fx0, fx1 = _exact(x0 - ox, one), _exact(x1 - ox, one)
+                        if fx0 is None or fx1 is None:
+                            out += self._filtered(x0, y0, x1, y1, exclude, below, j)
+                        else:
+                            out += [(tris[tid], ox) for tid in hits((fx0, fy0, fx1, fy1)) if tid != xid]
+                    return out
+        fx0, _, fx1, _ = self._fbox(x0, y0, x1, y1)
+        out = []
+        for j in self.shifts(fx0, fx1):
+            out += self._filtered(x0, y0, x1, y1, exclude, below, j)
+        return out
+
+    def _filtered(self, x0, y0, x1, y1, exclude, below, j):
+        """The hits at shift *j* of the outward rounded query box, each tested exactly."""
+        st = self._state
+        W = st.Wsc if self._native else st.W
+        ox = j * W
+        qx0, qx1 = x0 - ox, x1 - ox
+        tris = self._tris
         out = []
         add = out.append
-        for j in self.shifts(fx0, fx1):
-            ox = j * W
-            off = j * w
-            qx0, qx1 = x0 - ox, x1 - ox
-            for tid in hits((fx0 - off, fy0, fx1 - off, fy1) if j else (fx0, fy0, fx1, fy1)):
-                t = tris[tid]
-                s = t.s
-                # the exact closed-box test: the R-tree's rounded boxes only propose
-                if s[0] <= qx1 and s[1] >= qx0 and s[3] >= y0 and (s[2] < y1 if below else s[2] <= y1) and t is not exclude:
-                    add((t, ox))
+        for tid in self._tree.intersection(self._fbox(qx0, y0, qx1, y1)):
+            t = tris[tid]
+            s = t.s
+            # the exact closed-box test: the R-tree's rounded boxes only propose
+            if s[0] <= qx1 and s[1] >= qx0 and s[3] >= y0 and (s[2] < y1 if below else s[2] <= y1) and t is not exclude:
+                add((t, ox))
         return out
 
     def reaches_above(self, y):

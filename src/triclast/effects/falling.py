@@ -155,17 +155,20 @@ class Falling:
             return 0, FLOOR
         margin = max(s[1] - s[0], s[3] - s[2])
         depth = margin
+        own = False  # whether the cached candidates come from a query of this call
         while True:
             cov = self._covered(t, d)
             if cov < 0:
+                # the box swept by a fall of up to depth in d: no margin on a side the fall does not move to
                 x0, x1, y0, y1 = s[0], s[1], s[2], s[3]
                 if d == D:
-                    box = (x0 - margin, y0 - depth, x1 + margin, y1)
+                    box = (x0, y0 - depth, x1, y1)
                 elif d == L:
-                    box = (x0 - max(depth, margin), y0 - depth, x1 + margin, y1)
+                    box = (x0 - depth, y0 - depth, x1, y1)
                 else:
-                    box = (x0 - margin, y0 - depth, x1 + max(depth, margin), y1)
+                    box = (x0, y0 - depth, x1 + depth, y1)
                 self._query(t, box)
+                own = True
                 cov = self._covered(t, d)
             try:
                 tbest, tbid = self.kernel.first_contact(self.state, t, d, self._cands)
@@ -177,8 +180,9 @@ class Falling:
                 best, blocker = tbest, tbid
             if best <= cov:
                 return best, blocker
-            # ceil(best / 2), written so that it also holds for a kernel whose drops are not integers
-            depth = min(max(4 * depth, cov // 2 + 1), -(-best // 2))
+            if own:
+                # ceil(best / 2), written so that it also holds for a kernel whose drops are not integers
+                depth = min(max(4 * depth, cov // 2 + 1), -(-best // 2))
             self._ct = None
 
     def _overlap(self, t):
