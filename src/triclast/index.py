@@ -256,6 +256,11 @@ class SpatialIndex:
         """True when the top of some indexed triangle lies strictly above *y* (state numbers)."""
         if not self._boxes:
             return False
+        if self._native and not self._rounded:
+            fy = _exact(y, self._state.one)
+            if fy is not None and fy < _MAX:
+                # exact boxes: a top above y is a stored top at or above the next float; count them in the R-tree
+                return self._tree.count((-_MAX, _next(fy, _inf), _MAX, _MAX)) > 0
         fy = self._fbox(0, y, 0, y)[1]
         tris = self._tris
         for tid in self._tree.intersection((-_MAX, fy, _MAX, _MAX)):

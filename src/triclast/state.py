@@ -469,15 +469,21 @@ class State:
         if old == cons:
             return
         deps = self.dependents
+        tid = t.id
+        # a constraint named twice is discarded or added twice: sets make that harmless
         if old is not None:
-            for c in set(old):
+            for c in old:
                 if c != FLOOR:
                     s = deps.get(c)
                     if s is not None:
-                        s.discard(t.id)
-        for c in set(cons):
+                        s.discard(tid)
+        for c in cons:
             if c != FLOOR:
-                deps.setdefault(c, set()).add(t.id)
+                s = deps.get(c)
+                if s is None:
+                    deps[c] = {tid}
+                else:
+                    s.add(tid)
         t.cons = cons
 
     def _unrecord(self, t):
