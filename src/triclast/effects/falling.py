@@ -79,6 +79,8 @@ class Falling:
         self._cbox = None
         self._cands = ()
         self._cepoch = -1
+        self._call = None
+        self._cmoves = -1
 
     def attach(self, sim):
         self.state = sim.state
@@ -98,13 +100,28 @@ class Falling:
         return f
 
     # -------------------------------------------------------- candidate cache
-    def _query(self, t, box):
+    def _query(self, t, box, shared=False):
         st = self.state
         self._ct = t
         self._cbox = box
         self._cepoch = st.epoch
-        # every direction moves down: a triangle starting at or above t's top (the box's) cannot meet it
-        self._cands = self.kernel.candidates(st, t, st.neighbours(box, t, below=True))
+        # every direction moves down: a triangle starting at or above the box's top cannot meet one inside it
+        if shared:
+            # kept whole (t included) for the next resting check, which may take it over while nothing moves
+            pairs = self._call = st.neighbours(box, below=True)
+            self._cmoves = self.moves
+            pairs = [p for p in pairs if p[0] is not t]
+        else:
+            self._call = None
+            pairs = st.neighbours(box, t, below=True)
+        self._cands = self.kernel.candidates(st, t, pairs)
+
+    def _adopt(self, t):
+        """Take over the shared candidates (:meth:`_query` with *shared*) for *t* if nothing moved since."""
+        pairs = self._call
+        if pairs is not None and self._ct is not t and self._cmoves == self.moves and self._cepoch == self.state.epoch:
+            self._ct = t
+            self._cands = self.kernel.candidates(self.state, t, [p for p in pairs if p[0] is not t])
 
     def _covered(self, t, d):
         """Doubled drop up to which the cached candidates are complete for *t*, d; -1 if none.
@@ -136,6 +153,7 @@ class Falling:
     def invalidate(self):
         """Forget cached candidates (after anything but the falling triangle moved)."""
         self._ct = None
+        self._call = None
 
     # ------------------------------------------------------------- maxfall R7
     def maxfall(self, t, d):
@@ -222,10 +240,25 @@ class Falling:
         """The constraints (D, L, R) if *t* is blocked in all three directions, else None."""
         return self._blocked(t)[0]
 
-    def _blocked(self, t):
-        """(constraints or None, the sweeps done: {direction: (drop2, blocker)}) at *t*'s position."""
-        if t.s[2] == 0:
+    def _blocked(self, t, after=None):
+        """(constraints or None, the sweeps done: {direction: (drop2, blocker)}) at *t*'s position.
+
+        *after*, the triangle whose resting check comes next, if known: when
+        it lies beside *t*, one query serves both checks (nothing moves
+        between them unless *t* falls).
+        """
+        s = t.s
+        if s[2] == 0:
             return (FLOOR, FLOOR, FLOOR), None
+        self._adopt(t)
+        if after is not None and self._covered(t, D) < 0:
+            # a blocked check needs the triangles touching t's box, a fall straight down those below it: the
+            # box of maxfall's first query (D), joined with the next check's when the two lie side by side
+            a = after.s
+            m = max(s[1] - s[0], s[3] - s[2])
+            n = max(a[1] - a[0], a[3] - a[2])
+            if -m <= a[0] - s[0] <= m and -m <= a[2] - s[2] <= m and a[2] > 0:
+                self._query(t, (min(s[0], a[0]), min(s[2] - m, a[2] - n), max(s[1], a[1]), max(s[3], a[3])), shared=True)
         known = {}
         for d in (D, L, R):
             drop2, blocker = known[d] = self.maxfall(t, d)
@@ -322,20 +355,22 @@ class Falling:
         """Empty the unstable list (R11)."""
         st = self.state
         tris = st.tris
-        while st.unstable:
+        unstable = st.unstable
+        while unstable:
             t = tris.get(st.pop())
             if t is not None:
-                self.step(t)
-        self._ct = None
+                self.step(t, after=tris.get(unstable[0]) if unstable else None)
+        self.invalidate()
 
-    def step(self, t, trace=None):
+    def step(self, t, trace=None, after=None):
         """R11's step for *t*, taken off the unstable list: record its constraints if it is blocked
         in all three directions, else vacate it (R10) and apply the rule; returns the constraints.
 
-        *trace* as in :meth:`apply_rule`.
+        *trace* as in :meth:`apply_rule`; *after*, the triangle next on the
+        unstable list (its resting check may share this one's query).
         """
         st = self.state
-        cons, known = self._blocked(t)
+        cons, known = self._blocked(t, after)
         if cons is None:
             st.vacate(t.id)  # changes no position: the resting check's sweeps still hold
             cons = self.apply_rule(t, trace, known)
@@ -360,4 +395,4 @@ class Falling:
                 st.push(t.id)
             else:
                 st.record(t, cons)
-        self._ct = None
+        self.invalidate()
