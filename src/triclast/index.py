@@ -115,6 +115,7 @@ class SpatialIndex:
         # every stored box lies in [lo, hi] in x (the smallest x0 and largest x1 ever stored): the shifts to look at
         self._lo = _inf
         self._hi = -_inf
+        self._w = float(state.W)
 
     def __len__(self):
         return len(self._boxes)
@@ -183,7 +184,7 @@ class SpatialIndex:
         """The shifts j for which [x0 - j W, x1 - j W] (real units, floats) can meet a stored box."""
         if not self._boxes:
             return range(0)
-        w = float(self._state.W)
+        w = self._w
         # the float rounding of these bounds can only add a shift whose query then finds nothing
         return range(math.ceil((x0 - self._hi) / w), math.floor((x1 - self._lo) / w) + 1)
 
@@ -209,25 +210,34 @@ class SpatialIndex:
         hits = self._tree.intersection
         if self._native and not self._rounded:
             one = st.one
-            fy0, fy1 = _exact(y0, one), _exact(y1, one)
-            if fy0 is not None and fy1 is not None:
+            try:
+                fx0, fy0, fx1, fy1 = x0 / one, y0 / one, x1 / one, y1 / one
+                exact = fx0 * one == x0 and fy0 * one == y0 and fx1 * one == x1 and fy1 * one == y1
+            except OverflowError:
+                exact = False
+            if exact:
                 if below:
                     fy1 = _next(fy1, -_inf)
                 if fy0 <= fy1:
-                    W = st.Wsc
                     xid = None
                     if exclude is not None:
                         xid = exclude.id
                         if tris.get(xid) is not exclude:  # not this index's triangle: leave out nothing by id
                             xid = None
+                    w = self._w
+                    j0 = math.ceil((fx0 - self._hi) / w)
+                    j1 = math.floor((fx1 - self._lo) / w)
+                    if j0 == j1 == 0:  # only the stored boxes themselves can meet it: one look-up
+                        return [(tris[tid], 0) for tid in hits((fx0, fy0, fx1, fy1)) if tid != xid]
+                    W = st.Wsc
                     out = []
-                    for j in self.shifts(_down(x0, one), _up(x1, one)):
+                    for j in range(j0, j1 + 1):
                         ox = j * W
-                        fx0, fx1 = _exact(x0 - ox, one), _exact(x1 - ox, one)
-                        if fx0 is None or fx1 is None:
+                        qx0, qx1 = _exact(x0 - ox, one), _exact(x1 - ox, one)
+                        if qx0 is None or qx1 is None:
                             out += self._filtered(x0, y0, x1, y1, exclude, below, j)
                         else:
-                            out += [(tris[tid], ox) for tid in hits((fx0, fy0, fx1, fy1)) if tid != xid]
+                            out += [(tris[tid], ox) for tid in hits((qx0, fy0, qx1, fy1)) if tid != xid]
                     return out
         fx0, _, fx1, _ = self._fbox(x0, y0, x1, y1)
         out = []

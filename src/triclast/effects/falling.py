@@ -257,7 +257,7 @@ class Falling:
             a = after.s
             m = max(s[1] - s[0], s[3] - s[2])
             n = max(a[1] - a[0], a[3] - a[2])
-            if -m <= a[0] - s[0] <= m and -m <= a[2] - s[2] <= m and a[2] > 0:
+            if -2 * m <= a[0] - s[0] <= 2 * m and -m <= a[2] - s[2] <= m and a[2] > 0:
                 self._query(t, (min(s[0], a[0]), min(s[2] - m, a[2] - n), max(s[1], a[1]), max(s[3], a[3])), shared=True)
         known = {}
         for d in (D, L, R):
