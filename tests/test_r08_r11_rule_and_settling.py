@@ -97,3 +97,38 @@ def test_r8_guard_raises_not_silent():
     sim.state.push(1)
     with pytest.raises(RunawayError, match="triangle 1"):
         sim.settle()
+
+
+def test_r11_a_check_that_takes_over_its_neighbours_query_sees_what_a_fresh_query_sees():
+    # settling lets the next resting check take over the candidates of the one before when the two lie
+    # side by side; in between only the first triangle can have moved (it falls when its support is gone)
+    from conftest import init_sim
+
+    from triclast.effects import Falling
+    from triclast.kernel.sweep import D, L, R
+    from triclast.simulation import Simulation
+
+    base = init_sim(6, 6, seed=4)
+    base.initialise(60)
+    st = base.state
+    tris = sorted(st, key=lambda t: t.id)
+    one = st.one
+    pairs = [(a, b) for a in tris for b in tris if a is not b and b.s[2] > 0
+             and abs(a.s[0] - b.s[0]) <= one and abs(a.s[2] - b.s[2]) <= one][::7][:40]
+    assert len(pairs) >= 20
+    moved = 0
+    for a, b in pairs:
+        c = st.copy()
+        ta, tb = c[a.id], c[b.id]
+        if ta.cons and ta.cons[0] != FLOOR and ta.cons[0] != tb.id:
+            c.remove(ta.cons[0])  # take away what holds it: it falls (or slides) before tb is checked
+        sim = Simulation(c, seed=a.id, effects=[Falling()])
+        f = sim.effect("falling")
+        before = ta.c
+        f.step(ta, after=tb)
+        moved += ta.c != before
+        fresh = Falling.detached(c)
+        assert f.blocked(tb) == fresh.blocked(tb)
+        for d in (D, L, R):
+            assert f.maxfall(tb, d) == Falling.detached(c).maxfall(tb, d), (a.id, b.id, d)
+    assert moved >= 5  # the case that matters: the candidates taken over after the first one fell

@@ -80,7 +80,6 @@ class Falling:
         self._cands = ()
         self._cepoch = -1
         self._call = None
-        self._cmoves = -1
 
     def attach(self, sim):
         self.state = sim.state
@@ -107,9 +106,8 @@ class Falling:
         self._cepoch = st.epoch
         # every direction moves down: a triangle starting at or above the box's top cannot meet one inside it
         if shared:
-            # kept whole (t included) for the next resting check, which may take it over while nothing moves
+            # kept whole (t included) for the next resting checks (see _adopt)
             pairs = self._call = st.neighbours(box, below=True)
-            self._cmoves = self.moves
             pairs = [p for p in pairs if p[0] is not t]
         else:
             self._call = None
@@ -117,9 +115,16 @@ class Falling:
         self._cands = self.kernel.candidates(st, t, pairs)
 
     def _adopt(self, t):
-        """Take over the shared candidates (:meth:`_query` with *shared*) for *t* if nothing moved since."""
+        """Take over the shared candidates (:meth:`_query` with *shared*) for *t*.
+
+        They are every triangle whose box met the shared box when it was
+        queried; since then only triangles among them have moved (a move of
+        any other, or a wrap-around, forgets them: :meth:`move`), so they
+        still hold every triangle that meets any box inside the shared one,
+        each at its current position.
+        """
         pairs = self._call
-        if pairs is not None and self._ct is not t and self._cmoves == self.moves and self._cepoch == self.state.epoch:
+        if pairs is not None and self._ct is not t and self._cepoch == self.state.epoch:
             self._ct = t
             self._cands = self.kernel.candidates(self.state, t, [p for p in pairs if p[0] is not t])
 
@@ -244,8 +249,8 @@ class Falling:
         """(constraints or None, the sweeps done: {direction: (drop2, blocker)}) at *t*'s position.
 
         *after*, the triangle whose resting check comes next, if known: when
-        it lies beside *t*, one query serves both checks (nothing moves
-        between them unless *t* falls).
+        it lies beside *t*, one query serves both checks (see :meth:`_adopt`:
+        between them only *t* can move).
         """
         s = t.s
         if s[2] == 0:
@@ -279,8 +284,10 @@ class Falling:
         st = self.state
         drop = self.kernel.halve(st, drop2)
         dx, dy = DISPLACEMENT[d]
+        if t is not self._ct:
+            self.invalidate()  # cached candidates are complete only while their own subject alone moves
         if st.move(t, dx * drop, dy * drop):
-            self._ct = None
+            self.invalidate()  # a wrap-around changes the image shifts of the cached pairs
         self.moves += 1
         if self.events is not None:
             self.events.append(("move", t.id, d, drop, st.scale))
@@ -356,11 +363,13 @@ class Falling:
         st = self.state
         tris = st.tris
         unstable = st.unstable
-        while unstable:
-            t = tris.get(st.pop())
-            if t is not None:
-                self.step(t, after=tris.get(unstable[0]) if unstable else None)
-        self.invalidate()
+        try:
+            while unstable:
+                t = tris.get(st.pop())
+                if t is not None:
+                    self.step(t, after=tris.get(unstable[0]) if unstable else None)
+        finally:
+            self.invalidate()  # what happens next (removals, splits, fresh rows) moves other triangles
 
     def step(self, t, trace=None, after=None):
         """R11's step for *t*, taken off the unstable list: record its constraints if it is blocked
