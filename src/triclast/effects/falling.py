@@ -79,6 +79,7 @@ class Falling:
         self._cbox = None
         self._cands = ()
         self._cepoch = -1
+        self._call = None
 
     def attach(self, sim):
         self.state = sim.state
@@ -98,13 +99,34 @@ class Falling:
         return f
 
     # -------------------------------------------------------- candidate cache
-    def _query(self, t, box):
+    def _query(self, t, box, shared=False):
         st = self.state
         self._ct = t
         self._cbox = box
         self._cepoch = st.epoch
-        # every direction moves down: a triangle starting at or above t's top (the box's) cannot meet it
-        self._cands = self.kernel.candidates(st, t, st.neighbours(box, t, below=True))
+        # every direction moves down: a triangle starting at or above the box's top cannot meet one inside it
+        if shared:
+            # kept whole (t included) for the next resting checks (see _adopt)
+            pairs = self._call = st.neighbours(box, below=True)
+            pairs = [p for p in pairs if p[0] is not t]
+        else:
+            self._call = None
+            pairs = st.neighbours(box, t, below=True)
+        self._cands = self.kernel.candidates(st, t, pairs)
+
+    def _adopt(self, t):
+        """Take over the shared candidates (:meth:`_query` with *shared*) for *t*.
+
+        They are every triangle whose box met the shared box when it was
+        queried; since then only triangles among them have moved (a move of
+        any other, or a wrap-around, forgets them: :meth:`move`), so they
+        still hold every triangle that meets any box inside the shared one,
+        each at its current position.
+        """
+        pairs = self._call
+        if pairs is not None and self._ct is not t and self._cepoch == self.state.epoch:
+            self._ct = t
+            self._cands = self.kernel.candidates(self.state, t, [p for p in pairs if p[0] is not t])
 
     def _covered(self, t, d):
         """Doubled drop up to which the cached candidates are complete for *t*, d; -1 if none.
@@ -136,6 +158,7 @@ class Falling:
     def invalidate(self):
         """Forget cached candidates (after anything but the falling triangle moved)."""
         self._ct = None
+        self._call = None
 
     # ------------------------------------------------------------- maxfall R7
     def maxfall(self, t, d):
@@ -158,20 +181,23 @@ class Falling:
         # depth at least quadruples per widening until it covers the floor: log4(floor2) + 2
         # widenings always suffice; the bound only trips on a bug (or a mutant) that stops it growing
         widenings = int(floor2).bit_length() + 8
+        own = False  # whether the cached candidates come from a query of this call
         while True:
             widenings -= 1
             if widenings < 0:
                 raise InvariantError(f"maxfall of triangle {t.id} did not converge (candidate box stopped growing)")
             cov = self._covered(t, d)
             if cov < 0:
+                # the box swept by a fall of up to depth in d: no margin on a side the fall does not move to
                 x0, x1, y0, y1 = s[0], s[1], s[2], s[3]
                 if d == D:
-                    box = (x0 - margin, y0 - depth, x1 + margin, y1)
+                    box = (x0, y0 - depth, x1, y1)
                 elif d == L:
-                    box = (x0 - max(depth, margin), y0 - depth, x1 + margin, y1)
+                    box = (x0 - depth, y0 - depth, x1, y1)
                 else:
-                    box = (x0 - margin, y0 - depth, x1 + max(depth, margin), y1)
+                    box = (x0, y0 - depth, x1 + depth, y1)
                 self._query(t, box)
+                own = True
                 cov = self._covered(t, d)
             try:
                 tbest, tbid = self.kernel.first_contact(self.state, t, d, self._cands)
@@ -183,8 +209,9 @@ class Falling:
                 best, blocker = tbest, tbid
             if best <= cov:
                 return best, blocker
-            # ceil(best / 2), written so that it also holds for a kernel whose drops are not integers
-            depth = min(max(4 * depth, cov // 2 + 1), -(-best // 2))
+            if own:
+                # ceil(best / 2), written so that it also holds for a kernel whose drops are not integers
+                depth = min(max(4 * depth, cov // 2 + 1), -(-best // 2))
             self._ct = None
 
     def _overlap(self, t):
@@ -224,10 +251,25 @@ class Falling:
         """The constraints (D, L, R) if *t* is blocked in all three directions, else None."""
         return self._blocked(t)[0]
 
-    def _blocked(self, t):
-        """(constraints or None, the sweeps done: {direction: (drop2, blocker)}) at *t*'s position."""
-        if t.s[2] == 0:
+    def _blocked(self, t, after=None):
+        """(constraints or None, the sweeps done: {direction: (drop2, blocker)}) at *t*'s position.
+
+        *after*, the triangle whose resting check comes next, if known: when
+        it lies beside *t*, one query serves both checks (see :meth:`_adopt`:
+        between them only *t* can move).
+        """
+        s = t.s
+        if s[2] == 0:
             return (FLOOR, FLOOR, FLOOR), None
+        self._adopt(t)
+        if after is not None and self._covered(t, D) < 0:
+            # a blocked check needs the triangles touching t's box, a fall straight down those below it: the
+            # box of maxfall's first query (D), joined with the next check's when the two lie side by side
+            a = after.s
+            m = max(s[1] - s[0], s[3] - s[2])
+            n = max(a[1] - a[0], a[3] - a[2])
+            if -2 * m <= a[0] - s[0] <= 2 * m and -m <= a[2] - s[2] <= m and a[2] > 0:
+                self._query(t, (min(s[0], a[0]), min(s[2] - m, a[2] - n), max(s[1], a[1]), max(s[3], a[3])), shared=True)
         known = {}
         for d in (D, L, R):
             drop2, blocker = known[d] = self.maxfall(t, d)
@@ -248,8 +290,10 @@ class Falling:
         st = self.state
         drop = self.kernel.halve(st, drop2)
         dx, dy = DISPLACEMENT[d]
+        if t is not self._ct:
+            self.invalidate()  # cached candidates are complete only while their own subject alone moves
         if st.move(t, dx * drop, dy * drop):
-            self._ct = None
+            self.invalidate()  # a wrap-around changes the image shifts of the cached pairs
         self.moves += 1
         if self.events is not None:
             self.events.append(("move", t.id, d, drop, st.scale))
@@ -324,20 +368,24 @@ class Falling:
         """Empty the unstable list (R11)."""
         st = self.state
         tris = st.tris
-        while st.unstable:
-            t = tris.get(st.pop())
-            if t is not None:
-                self.step(t)
-        self._ct = None
+        unstable = st.unstable
+        try:
+            while unstable:
+                t = tris.get(st.pop())
+                if t is not None:
+                    self.step(t, after=tris.get(unstable[0]) if unstable else None)
+        finally:
+            self.invalidate()  # what happens next (removals, splits, fresh rows) moves other triangles
 
-    def step(self, t, trace=None):
+    def step(self, t, trace=None, after=None):
         """R11's step for *t*, taken off the unstable list: record its constraints if it is blocked
         in all three directions, else vacate it (R10) and apply the rule; returns the constraints.
 
-        *trace* as in :meth:`apply_rule`.
+        *trace* as in :meth:`apply_rule`; *after*, the triangle next on the
+        unstable list (its resting check may share this one's query).
         """
         st = self.state
-        cons, known = self._blocked(t)
+        cons, known = self._blocked(t, after)
         if cons is None:
             st.vacate(t.id)  # changes no position: the resting check's sweeps still hold
             cons = self.apply_rule(t, trace, known)
@@ -362,4 +410,4 @@ class Falling:
                 st.push(t.id)
             else:
                 st.record(t, cons)
-        self._ct = None
+        self.invalidate()
