@@ -48,9 +48,8 @@ import random
 import statistics
 import sys
 import time
-from pathlib import Path
-
 from fractions import Fraction
+from pathlib import Path
 
 from triclast.accuracy import compare_runs, first_divergence, mode_hash, mode_simulation, share_diverged
 from triclast.kernel.modes import make_kernel
@@ -97,7 +96,7 @@ def machine():
     except OSError:
         load = None
     return {
-        "date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
+        "date": datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC"),
         "nproc": os.cpu_count(),
         "cpu": cpu,
         "python": platform.python_version(),
@@ -231,8 +230,9 @@ def run_scene(nx, ny, cfg, settings, log=print):
         }
         rows.append(row)
         ti = row["init_per_1000"]
-        log(f"  {nx}x{ny} {name:24s} init {ti['median'] if ti else float('nan'):8.2f} s/1000  diverged {row['diverged']}/{len(runs)}"
-            f"  first {row['first_median']}  |de| {row['de_max']:.3g}  overlaps {row['overlaps']} unstable {row['unstable']} failures {row['failures']}")
+        log(f"  {nx}x{ny} {name:24s} init {ti['median'] if ti else float('nan'):8.2f} s/1000"
+            f"  diverged {row['diverged']}/{len(runs)}  first {row['first_median']}  |de| {row['de_max']:.3g}"
+            f"  overlaps {row['overlaps']} unstable {row['unstable']} failures {row['failures']}")
     return rows
 
 
@@ -304,7 +304,8 @@ def paper_default(settings=PAPER_SETTINGS, quick=False, log=print):
 
 
 def paper_table(rows):
-    lines = ["| mode | init s (1000 it) | compression s | passes | triangles | hash = exact | decisions handed to exact (kinds) | failure |",
+    lines = ["| mode | init s (1000 it) | compression s | passes | triangles | hash = exact "
+             "| decisions handed to exact (kinds) | failure |",
              "|---|---|---|---|---|---|---|---|"]
     for r in rows:
         ti = f"{r['init_s']:.2f}" if "init_s" in r else "-"
@@ -447,7 +448,8 @@ def divergence(seeds=range(20), quick=False, log=print):
         for mode in ("shapely", "shapely-float"):
             out["deep"]["runs"][mode].append(_diverged_run(sims["exact"][0], *sims[mode]))
         log(f"  divergence seed {seed}: " + ", ".join(
-            f"{part} {mode} first {out[part]['runs'][mode][-1]['first']}" for part in ("sample", "deep") for mode in ("shapely", "shapely-float")))
+            f"{part} {mode} first {out[part]['runs'][mode][-1]['first']}"
+            for part in ("sample", "deep") for mode in ("shapely", "shapely-float")))
     for part in ("sample", "deep"):
         for mode, runs in out[part]["runs"].items():
             firsts = [r["first"] for r in runs if r["first"] is not None]
@@ -486,7 +488,9 @@ def _t(s):
 
 def table(rows):
     head = ("| scene | mode | init s / 1000 it | compress s / 100 passes | diverged runs | "
-            f"share diverged within {DIVERGE_N} events of compression | median first divergence, events into compression | diverged in init | max abs de | overlaps | unstable | mean abs dC | failures | "
+            f"share diverged within {DIVERGE_N} events of compression | "
+            "median first divergence, events into compression | diverged in init | max abs de | overlaps | unstable | "
+            "mean abs dC | failures | "
             "decisions handed to exact (kinds) |")
     lines = [head, "|" + "---|" * 14]
     for r in rows:
@@ -495,7 +499,8 @@ def table(rows):
         first = "-" if not into else f"{statistics.median(into):.0f}"
         lines.append(
             f"| {r['scene']} | {r['label']} | {_t(r['init_per_1000'])} | {_t(r['compress_per_100'])} | {r['diverged']}/{n} | "
-            f"{r['share_within_n']:.2f} | {first} | {r.get('diverged_in_init', '?')} | {r['de_max']:.2g} | {r['overlaps']} | {r['unstable']} | {r['dc_mean']:.3g} | {r['failures']} | "
+            f"{r['share_within_n']:.2f} | {first} | {r.get('diverged_in_init', '?')} | {r['de_max']:.2g} | "
+            f"{r['overlaps']} | {r['unstable']} | {r['dc_mean']:.3g} | {r['failures']} | "
             f"{fallback_text(r.get('kernel'))} |"
         )
     return "\n".join(lines)

@@ -22,10 +22,10 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
-from triclast.effects import Falling, Removal, Replenishment  # noqa: E402
-from triclast.effects.fracture import Fracture  # noqa: E402
-from triclast.simulation import Simulation  # noqa: E402
-from triclast.state import State  # noqa: E402
+from triclast.effects import Falling, Removal, Replenishment
+from triclast.effects.fracture import Fracture
+from triclast.simulation import Simulation
+from triclast.state import State
 
 
 def main(argv=None):

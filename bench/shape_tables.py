@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import functools
 import json
 import math
 import statistics
@@ -21,6 +22,9 @@ from pathlib import Path
 
 from triclast import ensemble as ens
 
+
+def _median(rows, key):
+    return statistics.median(float(r[key]) for r in rows)
 
 def flat_share(root, task):
     """Share of the run's log-stress range (first level to last) over which e of the fixed window stays at e0."""
@@ -55,13 +59,14 @@ def main():
                   f"{f(r['early_median'], '.2f')} ({f(r['early_p5'], '.2f')} to {f(r['early_p95'], '.2f')}) | "
                   f"{100 * float(r['early_over_half']):.0f} % | {r['verdict']} |")
     print()
-    print("| m | a | e flat for (median share of the log-stress range) | in at the top (d0²) | out at the bottom (d0²) | of it fragments: in / out | decades of stress |")
+    print("| m | a | e flat for (median share of the log-stress range) | in at the top (d0²) | out at the bottom (d0²) "
+          "| of it fragments: in / out | decades of stress |")
     print("|---|---|---|---|---|---|---|")
     for m, a in cells:
         names = sorted({r["task"] for r in runs if (float(r["m"]), float(r["a"])) == (m, a)})
         flats = [v for v in (flat_share(root, n) for n in names) if v is not None]
         fixed = [r for r in runs if r["task"] in names and r["reading"] == "fixed"]
-        med = lambda k: statistics.median(float(r[k]) for r in fixed)  # noqa: E731
+        med = functools.partial(_median, fixed)
         print(f"| {m:g} | {a:g} | {statistics.median(flats):.2f} | {med('in_top'):.2f} | {med('out_bottom'):.2f} | "
               f"{med('in_top_fragments'):.2f} / {med('out_bottom_fragments'):.2f} | {med('decades'):.2f} |")
     info = json.loads((root / "ensemble.json").read_text())

@@ -244,7 +244,7 @@ def summary(xs):
 def side_by_side(trees, spec, repeats, log, key="wall"):
     """Interleaved repeats of *spec* on every tree; {label: {"wall": summary, "cpu": summary, ...}}."""
     res = {lab: [] for lab in trees}
-    for r in range(repeats):
+    for _r in range(repeats):
         for lab, src in trees.items():
             res[lab].append(run_child(src, spec))
     hashes = {lab: {x["hash"] for x in rows} for lab, rows in res.items()}
@@ -266,7 +266,7 @@ def process_bench(src, repeats, log, iterations=1000):
     """``triclast init`` as a whole process (with and without pictures) against the same run in process."""
     rows = {"engine": [], "process": [], "process_no_pictures": []}
     with tempfile.TemporaryDirectory(prefix="triclast-speed-") as tmp:
-        for r in range(repeats):
+        for _r in range(repeats):
             rows["engine"].append(run_child(src, {"task": "engine", "iterations": iterations}))
             rows["process_no_pictures"].append(run_cli(src, ["init", "--quiet", "--no-pictures", "--iterations", str(iterations)],
                                                        Path(tmp) / "a"))
@@ -284,7 +284,7 @@ def process_bench(src, repeats, log, iterations=1000):
 def paper_bench(trees, repeats, log):
     res = {lab: [] for lab in trees}
     with tempfile.TemporaryDirectory(prefix="triclast-speed-") as tmp:
-        for r in range(repeats):
+        for _r in range(repeats):
             for lab, src in trees.items():
                 res[lab].append(run_cli(src, ["paper", "--quiet"], Path(tmp) / lab))
     out = {lab: {"wall": summary([x["wall"] for x in v]), "cpu": summary([x["cpu"] for x in v])} for lab, v in res.items()}
@@ -349,7 +349,7 @@ def profile(iterations=1000):
     pr.disable()
     st = pstats.Stats(pr)
     rows = []
-    for (fn, line, name), (cc, nc, tt, ct, _) in st.stats.items():
+    for (fn, line, name), (_cc, nc, tt, ct, _) in st.stats.items():
         rows.append({"function": f"{Path(fn).name}:{line}({name})", "calls": nc, "own": tt, "cumulative": ct})
     rows.sort(key=lambda r: -r["own"])
     buf = io.StringIO()
@@ -387,7 +387,8 @@ def section(res):
         f"Measured {m['date']} with `python bench/speed.py` on {m['cpu']} (nproc {m['nproc']}), Python {m['python']}; "
         f"load average {m['load_at_start']:.1f} at the start: the machine's 2 cores were shared with other engineers' "
         "tests and runs all along, so single timings swing by a factor of two. Every number below is a child process; "
-        f"the base commit ({base}) and this tree ({res.get('this', '?')}) ran interleaved, {res['repeats']} times each, so the load fell on both alike. "
+        f"the base commit ({base}) and this tree ({res.get('this', '?')}) ran interleaved, {res['repeats']} times each, "
+        "so the load fell on both alike. "
         "Seconds are wall-clock medians (min-max in brackets); the ratio is base / this of the medians. "
         "Both trees ended every run in the same state (R20 hash), checked by the benchmark.",
         "",
@@ -435,7 +436,8 @@ def section(res):
             "Growth (this tree): each sample loosened with 20 % of its triangle count in iterations, then timed over 10 % more "
             "(at least 100), then 20 compression passes (m = a = 3) from there.",
             "",
-            "| sample | triangles | height fallen through (top) | ms per iteration | moves per iteration | us per move | ms per pass | bytes per triangle | RSS MB |",
+            "| sample | triangles | height fallen through (top) | ms per iteration | moves per iteration | us per move "
+            "| ms per pass | bytes per triangle | RSS MB |",
             "|---|---|---|---|---|---|---|---|---|",
         ]
         for r in g:
@@ -497,7 +499,8 @@ def run(out, quick=False, docs=None, log=print, base=BASE, also=(), repeats=None
             for n, it in ((10, 1000 if not quick else 200), (40, 1000 if not quick else 100), (100, 1000 if not quick else 50)):
                 init_runs[f"init {n}x{n}, {it} iterations"] = {"task": "init", "nx": n, "ny": n, "iterations": it}
             passes = 200 if not quick else 20
-            comp_runs = {f"compression, {passes} passes": {"task": "compress", "passes": passes, "max_triangles": 5000 if not quick else 600}}
+            comp_runs = {f"compression, {passes} passes": {"task": "compress", "passes": passes,
+                                                          "max_triangles": 5000 if not quick else 600}}
             if "hashes" in parts:
                 log("final states: " + ", ".join([base, *also, "this tree"]))
                 res["hashes"] = hashes({**trees, "this": this}, log, quick)

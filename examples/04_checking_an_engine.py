@@ -27,8 +27,8 @@ from pathlib import Path
 
 from triclast import golden
 from triclast.golden import check
-from triclast.state import State
 from triclast.scene import Scene
+from triclast.state import State
 
 try:
     from IPython.display import Image, display

@@ -1,4 +1,8 @@
+import os as _os
+
 import pytest
+from hypothesis import HealthCheck as _HealthCheck
+from hypothesis import settings as _settings
 
 from triclast.effects import Falling, Removal, Replenishment
 from triclast.rng import ReplayStream
@@ -51,10 +55,6 @@ def init_sim(nx=10, ny=10, seed=0, pattern="/", events=False, tape=False):
 
 # --- hypothesis profiles (robustness suite, docs/robustness.md) ---------------
 # "ci" (default) keeps the whole suite fast; HYPOTHESIS_PROFILE=long runs many more examples.
-import os as _os
-
-from hypothesis import HealthCheck as _HealthCheck
-from hypothesis import settings as _settings
 
 _settings.register_profile(
     "ci", max_examples=60, deadline=None, derandomize=True, print_blob=True,

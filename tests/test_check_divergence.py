@@ -17,9 +17,9 @@ import pytest
 
 import triclast.effects.weibull as weibull_module
 from triclast import golden
-from triclast.golden import check, suite
 from triclast.cli import main
 from triclast.errors import StateFormatError
+from triclast.golden import check, suite
 from triclast.kernel.exact import ExactKernel
 
 
@@ -153,7 +153,7 @@ def test_r16_wrong_effective_coordination_is_caught_at_the_fracture_draw(tmp_pat
 
 
 def _pass_of(g, draw):
-    for p, begin, end in g.pass_bounds():
+    for p, begin, _end in g.pass_bounds():
         if begin == draw["event"]:
             return p
     raise AssertionError("draw outside every pass")

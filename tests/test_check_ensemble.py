@@ -11,8 +11,8 @@ import json
 import pytest
 
 from triclast import golden
-from triclast.golden import ensemble_check
 from triclast.cli import main
+from triclast.golden import ensemble_check
 from triclast.scene import Scene
 
 pytest.importorskip("scipy")

@@ -3,8 +3,8 @@
 import time
 
 from triclast import golden
-from triclast.golden import check, suite
 from triclast.cli import main
+from triclast.golden import check, suite
 from triclast.simulation import Simulation
 
 
@@ -54,7 +54,7 @@ def test_hand_made_cases_do_what_their_names_say(tmp_path):
             x0 = st.state[ev["id"]].vertices()[0][0]
             st.apply(ev)
             x1 = Fraction(ev["p"][0])
-            crossed |= ev["dir"] == "R" and x1 < x0 or ev["dir"] == "L" and x1 > x0
+            crossed |= (ev["dir"] == "R" and x1 < x0) or (ev["dir"] == "L" and x1 > x0)
             assert 0 <= x1 < W
         else:
             st.apply(ev)

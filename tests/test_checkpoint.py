@@ -224,9 +224,8 @@ def test_sigterm_marks_an_init_folder_interrupted(tmp_path):
     assert json.loads((out / "run.json").read_text())["status"] == "interrupted"
     assert "Traceback" not in err
     # stopped between two iterations: the saved state is whole (it loads with full validation, and rests)
-    from triclast.io import load_state
-
     from triclast.invariants import check_state
+    from triclast.io import load_state
 
     state = load_state(out / "state.json")
     assert not state.unstable

@@ -11,6 +11,7 @@ from fractions import Fraction as F
 import pytest
 
 import triclast
+from conftest import init_sim
 from triclast import diagnostics
 from triclast.effects import Falling, Removal
 from triclast.effects.coordination import Coordination
@@ -21,8 +22,6 @@ from triclast.kernel.triangle import supports
 from triclast.rng import ReplayStream
 from triclast.simulation import Simulation
 from triclast.state import FLOOR
-
-from conftest import init_sim
 
 
 @pytest.fixture(scope="module")

@@ -4,9 +4,9 @@ import importlib.util
 
 import pytest
 
-from triclast.ensemble import calibrate as cal
 from triclast import ensemble as ens
 from triclast.cli import main
+from triclast.ensemble import calibrate as cal
 from triclast.scene import Scene
 
 pytestmark = pytest.mark.skipif(importlib.util.find_spec("triclast.effects.fracture") is None,

@@ -150,6 +150,32 @@ Commands: {commands}.
 ```
 """
 
+# the rows of the scene-file table in docs/cli.md: key, default, meaning
+SCENE_KEYS = [
+    ('`sample.nx`, `sample.ny`', '10, 10',
+     'the solid array of nx x ny unit squares (R5); nx >= 2, ny >= 1; W = nx, H = ny; no part of a '
+     'hand-made sample (not written for one)'),
+    ('`sample.pattern`', '`"/"`', 'how the squares are split: `"/"` or `"\\\\"` (R5)'),
+    ('`sample.width`, `sample.height`', '',
+     'W and H of a hand-made sample (needed with `sample.triangles`); a fresh row of replenishment (R12) '
+     'is W squares [i, i+1] x [H - 1, H] split with `sample.pattern`'),
+    ('`sample.triangles`', '',
+     'hand-made triangles instead of the solid array: `[{p = [x, y], q = [x, y], r = [x, y]}, ...]`, P the'
+     ' right angle, counter-clockwise (R2); coordinates as integers, `"num/den"` strings or dyadic '
+     'decimals; optional `id` on every triangle or none'),
+    ('`run.seed`', '0', 'seed of the PCG64 stream (R14)'),
+    ('`run.iterations`', '1000', 'initialisation iterations (R12)'),
+    ('`effects.removal`, `effects.falling`, `effects.replenishment`, `effects.fracture`', 'true', 'which effects run'),
+    ('`fracture.m`', '3.0', 'Weibull modulus (> 0); the paper gives none (R18a)'),
+    ('`fracture.a`', '3.0', 'coordination exponent (>= 0)'),
+    ('`fracture.s0`', '1.0', 'reference stress (> 0)'),
+    ('`fracture.eps`', '`"1/1000000"`', 'contact tolerance of R15, an exact rational in [0, 1)'),
+    ('`fracture.passes`, `fracture.max_stress`, `fracture.max_triangles`', 'none',
+     'stop rules of the compression: it stops at the first that holds'),
+    ('`measures.layers`, `measures.slices`', '20, 20', 'numbers of horizontal layers and vertical slices (R13)'),
+    ('`measures.subsample`', '`["1/10", "6/10"]`', "the sub-sample's bottom and top as fractions of H (R13)"),
+]
+
 CLI_SCENES = '''
 ## Scene files
 
@@ -158,22 +184,7 @@ section or key, or a value out of range, stops the command with a message
 naming it (`triclast: error: unknown key 'fracture.mm' (known keys: ...)`).
 Command-line options (`--seed`, `--nx`, ...) override the file.
 
-| key | default | meaning |
-|---|---|---|
-| `sample.nx`, `sample.ny` | 10, 10 | the solid array of nx x ny unit squares (R5); nx >= 2, ny >= 1; W = nx, H = ny; no part of a hand-made sample (not written for one) |
-| `sample.pattern` | `"/"` | how the squares are split: `"/"` or `"\\\\"` (R5) |
-| `sample.width`, `sample.height` | | W and H of a hand-made sample (needed with `sample.triangles`); a fresh row of replenishment (R12) is W squares [i, i+1] x [H - 1, H] split with `sample.pattern` |
-| `sample.triangles` | | hand-made triangles instead of the solid array: `[{p = [x, y], q = [x, y], r = [x, y]}, ...]`, P the right angle, counter-clockwise (R2); coordinates as integers, `"num/den"` strings or dyadic decimals; optional `id` on every triangle or none |
-| `run.seed` | 0 | seed of the PCG64 stream (R14) |
-| `run.iterations` | 1000 | initialisation iterations (R12) |
-| `effects.removal`, `effects.falling`, `effects.replenishment`, `effects.fracture` | true | which effects run |
-| `fracture.m` | 3.0 | Weibull modulus (> 0); the paper gives none (R18a) |
-| `fracture.a` | 3.0 | coordination exponent (>= 0) |
-| `fracture.s0` | 1.0 | reference stress (> 0) |
-| `fracture.eps` | `"1/1000000"` | contact tolerance of R15, an exact rational in [0, 1) |
-| `fracture.passes`, `fracture.max_stress`, `fracture.max_triangles` | none | stop rules of the compression: it stops at the first that holds |
-| `measures.layers`, `measures.slices` | 20, 20 | numbers of horizontal layers and vertical slices (R13) |
-| `measures.subsample` | `["1/10", "6/10"]` | the sub-sample's bottom and top as fractions of H (R13) |
+{scene_keys}
 
 Example: a hand-made scene with only the falling effect.
 
@@ -214,7 +225,9 @@ def cli_markdown():
     parts = [CLI_HEAD.replace("{commands}", commands).replace("{main_help}", _helptext())]
     for name in mods:
         parts.append(f"\n## triclast {name}\n\n```\n{_helptext(name)}\n```\n")
-    parts.append(CLI_SCENES)
+    rows = ["|" + "|".join(f" {cell} " if cell else " " for cell in row) + "|" for row in SCENE_KEYS]
+    table = "\n".join(["| key | default | meaning |", "|---|---|---|", *rows])
+    parts.append(CLI_SCENES.replace("{scene_keys}", table))
     return "".join(parts)
 
 

@@ -3,12 +3,11 @@
 import pytest
 import shapely
 
-from triclast.kernel import shapely_ as geometry
+from conftest import init_sim
 from triclast.errors import PrecisionError
+from triclast.kernel import shapely_ as geometry
 from triclast.scene import build_hand_made
 from triclast.state import State
-
-from conftest import init_sim
 
 
 def test_polygon_is_exact_or_refuses():

@@ -111,4 +111,5 @@ def test_r12_a_fresh_row_of_a_hand_made_sample_has_width_squares(tmp_path):
     adds = [e for e in gh.events if e["k"] == "add"]
     assert adds and all(len(e["ids"]) == 2 * 3 for e in adds)
     assert gh.events == gs.events and gh.final.sha256 == gs.final.sha256
-    assert json.loads((tmp_path / "hand" / "golden.json").read_text())["scene"]["sample"].keys() == {"width", "height", "pattern", "triangles"}
+    sample = json.loads((tmp_path / "hand" / "golden.json").read_text())["scene"]["sample"]
+    assert sample.keys() == {"width", "height", "pattern", "triangles"}

@@ -130,7 +130,7 @@ def test_a_weibull_modulus_so_small_that_the_first_stress_is_zero_is_refused():
     from triclast.implicit import ImplicitModel
     from triclast.rng import Stream
 
-    with pytest.raises(SceneError, match="fracture.m"):
+    with pytest.raises(SceneError, match=r"fracture\.m"):
         Scene(m=1e-300)
     with pytest.raises(SceneError, match="first pass's stress"):
         decide(Stream(0), [(0, 0, 3), (1, 0, 3)], None, 1e-300, 3.0)

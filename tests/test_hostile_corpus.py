@@ -181,7 +181,8 @@ def box(tmp_path_factory):
     _interrupted_paper(root / "P_int")
     cp = json.loads((root / "P_int" / "checkpoint.json").read_text())
     variants = {
-        "P_truncated_curve": lambda d: d["fracture"]["ramp"]["curve"].pop() if d["fracture"]["ramp"]["curve"] else d["fracture"]["ramp"].update(passes=1),
+        "P_truncated_curve": lambda d: (d["fracture"]["ramp"]["curve"].pop() if d["fracture"]["ramp"]["curve"]
+                                        else d["fracture"]["ramp"].update(passes=1)),
         "P_edited_scene": lambda d: d["scene"]["fracture"].update(m=5.0),
         "P_edited_state": lambda d: d["state"]["triangles"].pop(),
         "P_no_hash": lambda d: d.pop("sha256"),
@@ -237,7 +238,8 @@ def _cli_cases():
             cases.append(C(f"init {flag}={v!r}", *INIT, flag, v, "--out", o, out=["o"]))
     cases += [
         C("init huge array", *INIT, "--nx", "100000", "--ny", "100", "--out", o, out=["o"], needle="--no-size-limit"),
-        C("init eps without float-eps", *INIT, "--accuracy", "exact", "--eps", "0.5", "--step", "1/3", "--out", o, out=["o"], needle="--eps"),
+        C("init eps without float-eps", *INIT, "--accuracy", "exact", "--eps", "0.5", "--step", "1/3", "--out", o,
+          out=["o"], needle="--eps"),
         C("init step without stepping", *INIT, "--step", "1/3", "--out", o, out=["o"], needle="--step"),
         C("init eps nan", *INIT, "--accuracy", "float-eps", "--eps", "nan", "--out", o, out=["o"]),
         C("init eps negative", *INIT, "--accuracy", "float-eps", "--eps", "-1", "--out", o, out=["o"]),
@@ -433,8 +435,10 @@ def _api_cases():
         "new_simulation draws 1.5": lambda: triclast.new_simulation(triclast.solid(), draws=[1.5]),
         "new_simulation draws text": lambda: triclast.new_simulation(triclast.solid(), draws=["x"]),
         "new_simulation draws 2**60": lambda: triclast.new_simulation(triclast.solid(), draws=[2**60]),
-        "new_simulation fracture m=-1": lambda: triclast.new_simulation(triclast.solid(), effects=["falling", "fracture"], fracture={"m": -1}),
-        "new_simulation fracture key": lambda: triclast.new_simulation(triclast.solid(), effects=["falling", "fracture"], fracture={"zz": 1}),
+        "new_simulation fracture m=-1": lambda: triclast.new_simulation(triclast.solid(), effects=["falling", "fracture"],
+                                                                        fracture={"m": -1}),
+        "new_simulation fracture key": lambda: triclast.new_simulation(triclast.solid(), effects=["falling", "fracture"],
+                                                                       fracture={"zz": 1}),
         "replayed stream runs out": ran_out,
         "iterate -1": lambda: triclast.iterate(sim(), -1),
         "iterate 1.5": lambda: triclast.iterate(sim(), 1.5),

@@ -21,8 +21,18 @@ from conftest import falling_sim
 from triclast.effects.falling import Falling
 from triclast.errors import InvariantError, RunawayError
 from triclast.kernel import contact
-from triclast.kernel.contact import (EPS, Tolerance, contact_kind, in_contact, margin, shares_edge, sqdist, sqdist_ratio,
-                                     support_test, within)
+from triclast.kernel.contact import (
+    EPS,
+    Tolerance,
+    contact_kind,
+    in_contact,
+    margin,
+    shares_edge,
+    sqdist,
+    sqdist_ratio,
+    support_test,
+    within,
+)
 from triclast.kernel.exact import EXACT, ExactKernel
 from triclast.kernel.sweep import D, L, R, overlaps
 from triclast.kernel.triangle import shape_error, split, supports, vertices
@@ -133,7 +143,7 @@ def test_the_lattice_holds_every_situation_the_kernel_distinguishes():
     kinds = {kind_oracle(c1, c2, 0, r1, r2, 2, F(3, 2)) for r1, c1, r2, c2 in PAIRS}
     assert kinds == {None, "edge-edge", "edge-corner", "corner-corner"}
     ties = 0
-    for r1, c1, r2, c2 in PAIRS:
+    for _r1, c1, _r2, c2 in PAIRS:
         found = list(_pairs(c1, c2))
         best = min(d for d, _ in found)
         ends = {end for d, end in found if d == best}
@@ -143,7 +153,7 @@ def test_the_lattice_holds_every_situation_the_kernel_distinguishes():
 
 # ------------------------------------------------------------- distances
 def test_sqdist_is_the_smallest_vertex_to_edge_distance_with_any_image_shift():
-    for k, (r1, c1, r2, c2) in enumerate(PAIRS[::7]):
+    for k, (_r1, c1, _r2, c2) in enumerate(PAIRS[::7]):
         ox, oy = (k % 5) - 2, (k % 3) - 1
         want = dist2(c1, c2, 16 * ox, 16 * oy)
         assert sqdist(c1, c2, 16 * ox, 16 * oy) == want
@@ -235,7 +245,7 @@ def test_contact_kind_ties_between_a_corner_and_an_edge():
 
 def test_shares_edge_is_an_exact_common_piece_of_edge_with_any_image():
     n = 0
-    for k, (r1, c1, r2, c2) in enumerate(PAIRS[::2]):
+    for k, (_r1, c1, _r2, c2) in enumerate(PAIRS[::2]):
         ox, oy = 16 * ((k % 3) - 1), 16 * ((k % 5) - 2)
         c2s = (c2[0] - ox, c2[1] - oy, c2[2] - ox, c2[3] - oy, c2[4] - ox, c2[5] - oy)
         a, b = _pts(c1), _pts(c2s, ox, oy)
@@ -340,7 +350,7 @@ def test_shape_error_names_each_way_a_triangle_is_wrong():
 
 
 def test_vertices_and_split_of_every_orientation():
-    for r, c in _shapes(scale=3):
+    for _r, c in _shapes(scale=3):
         c = (c[0] + 16, c[1] + 24, c[2] + 16, c[3] + 24, c[4] + 16, c[5] + 24)  # no coordinate equals another
         assert vertices(c) == ((c[0], c[1]), (c[2], c[3]), (c[4], c[5]))
         kids = split(c, 3)
@@ -534,7 +544,7 @@ def _open_overlap(c1, c2, ox=0):
 
 def test_overlaps_is_an_open_overlap_on_every_axis_with_any_image():
     n = 0
-    for k, (r1, c1, r2, c2) in enumerate(PAIRS[::2]):
+    for k, (_r1, c1, _r2, c2) in enumerate(PAIRS[::2]):
         for ox in (0, 1, -1, 16 * ((k % 5) - 2)):
             c2s = (c2[0] - ox, c2[1], c2[2] - ox, c2[3], c2[4] - ox, c2[5])  # its image +ox is where the lattice put it
             for dx in (-2, 0, 2):  # and some pairs pushed into each other

@@ -2,10 +2,8 @@
 
 from fractions import Fraction as F
 
-
-from triclast.kernel.sweep import D, L, R
-
 from conftest import falling_sim
+from triclast.kernel.sweep import D, L, R
 
 BELOW = ((1, 0), (1, 1), (0, 0))  # lower "/" of square (0, 0): hypotenuse from (0,0) to (1,1)
 

@@ -1,8 +1,7 @@
 """R8-R11: the kinematic rule, constraints, vacating and the FIFO unstable list."""
 
-from triclast.state import FLOOR
-
 from conftest import falling_sim
+from triclast.state import FLOOR
 
 SUPPORT = ((2, 0), (2, 1), (1, 0))       # lower "/" of square (1, 0): hypotenuse (1,0)-(2,1)
 ON_CORNER = ((2, 1), (2, 2), (1, 1))     # same shape, its right angle on the support's top corner
@@ -103,7 +102,6 @@ def test_r11_a_check_that_takes_over_its_neighbours_query_sees_what_a_fresh_quer
     # settling lets the next resting check take over the candidates of the one before when the two lie
     # side by side; in between only the first triangle can have moved (it falls when its support is gone)
     from conftest import init_sim
-
     from triclast.effects import Falling
     from triclast.kernel.sweep import D, L, R
     from triclast.simulation import Simulation

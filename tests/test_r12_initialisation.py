@@ -4,14 +4,13 @@ from fractions import Fraction as F
 
 import pytest
 
+from conftest import init_sim
 from triclast.effects import Falling, Removal, Replenishment
 from triclast.io import state_hash
 from triclast.measures import total_area
 from triclast.rng import ReplayStream
 from triclast.simulation import Simulation
 from triclast.state import State
-
-from conftest import init_sim
 
 
 def test_r12_removal_index_is_exact_floor_not_float_product():
@@ -80,8 +79,8 @@ def test_r12_invariants_after_random_runs(seed):
         for k in (-1, 0, 1):
             polys[(t.id, k)] = Polygon([(float(x) + k * st.W, float(y)) for x, y in t.vertices()])
     items = list(polys.items())
-    for i, ((ida, ka), pa) in enumerate(items):
-        for (idb, kb), pb in items[i + 1:]:
+    for i, ((ida, _ka), pa) in enumerate(items):
+        for (idb, _kb), pb in items[i + 1:]:
             if ida != idb:
                 assert pa.intersection(pb).area == 0, (ida, idb)
     assert total_area(st) == F(len(st), 2)

@@ -6,14 +6,13 @@ from fractions import Fraction as F
 import numpy as np
 import pytest
 
+from conftest import init_sim
 from triclast.errors import StateFormatError
 from triclast.io import canonical_text, load_state, save_state, state_from_dict, state_hash, state_to_dict
 from triclast.measures import Region, covered_area, layer_porosities, porosity, slice_porosities, void_ratio
 from triclast.rng import Stream
 from triclast.scene import build_hand_made
 from triclast.state import State
-
-from conftest import init_sim
 
 
 def test_r13_layers_of_a_known_state():

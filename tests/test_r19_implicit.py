@@ -6,8 +6,8 @@ from fractions import Fraction
 import pytest
 
 from triclast.effects.weibull import failure_probability
-from triclast.implicit import ImplicitModel
 from triclast.errors import SceneError
+from triclast.implicit import ImplicitModel
 from triclast.kernel.contact import shares_edge
 from triclast.kernel.triangle import area2
 

@@ -10,12 +10,13 @@ import math
 from fractions import Fraction as F
 
 import pytest
-from hypothesis import given, strategies as st
+from hypothesis import given
+from hypothesis import strategies as st
 
+from triclast.effects import Falling
 from triclast.errors import SceneError, StateFormatError, TriclastError
 from triclast.io import load_state, state_from_dict, state_hash, state_to_dict
 from triclast.scene import Scene, build_hand_made
-from triclast.effects import Falling
 from triclast.simulation import Simulation
 from triclast.state import FLOOR, State
 
@@ -23,10 +24,14 @@ GOOD = [((1, 0), (1, 1), (0, 0)), ((0, 1), (0, 0), (1, 1))]
 
 weird_scalars = st.one_of(
     st.none(), st.booleans(), st.integers(), st.integers(-(2**2000), 2**2000),
-    st.floats(allow_nan=True, allow_infinity=True), st.sampled_from([0.1, -0.0, 1e308, 5e-324, "0.1", "nan", "inf", "-inf", "1/0", "1/3", "", " ", "0x10", "1e400", "½", "3/4"]),
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.sampled_from([0.1, -0.0, 1e308, 5e-324, "0.1", "nan", "inf", "-inf", "1/0", "1/3", "", " ", "0x10", "1e400",
+                     "½", "3/4"]),
     st.text(max_size=8), st.binary(max_size=8),
 )
-weird = st.recursive(weird_scalars, lambda c: st.one_of(st.lists(c, max_size=4), st.dictionaries(st.text(max_size=6), c, max_size=4)), max_leaves=12)
+weird = st.recursive(weird_scalars,
+                     lambda c: st.one_of(st.lists(c, max_size=4), st.dictionaries(st.text(max_size=6), c, max_size=4)),
+                     max_leaves=12)
 
 
 def _only_clear_errors(fn, *args, **kw):
@@ -133,7 +138,7 @@ def test_regression_negative_generation_is_refused():
 
 def test_regression_huge_integer_parameter_is_a_scene_error():
     # caught: fracture.m = 10**400 raised OverflowError from float()
-    with pytest.raises(SceneError, match="fracture.m"):
+    with pytest.raises(SceneError, match=r"fracture\.m"):
         Scene.from_dict({"fracture": {"m": 10**400}})
 
 
@@ -188,7 +193,7 @@ def test_round_trip_of_a_deep_state_is_exact():
 def test_regression_huge_decimal_strings_are_refused_quickly(bad):
     # caught: "1e2000000" made Fraction build a two-million-digit integer (0.6 s) and then failed with
     # Python's int-to-string digit limit, a message that names neither the triangle nor the problem
-    with pytest.raises(SceneError, match="exponent|too long"):
+    with pytest.raises(SceneError, match=r"exponent|too long"):
         build_hand_made(4, 4, [((bad, 0), (1, 1), (0, 0))])
     d = _good_state_dict()
     d.pop("sha256")
@@ -211,7 +216,7 @@ def test_regression_json_python_refuses_is_a_state_format_error(tmp_path, body):
     from triclast.golden.format import read_jsonl
     p = tmp_path / "state.json"
     p.write_text(body)
-    with pytest.raises(StateFormatError, match="state.json"):
+    with pytest.raises(StateFormatError, match=r"state\.json"):
         load_state(p)
     p.write_text(body + "\n")
     with pytest.raises(StateFormatError, match="line 1"):

@@ -17,7 +17,8 @@ from fractions import Fraction as F
 from pathlib import Path
 
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import bruteforce as bf
 import strategies as sg
@@ -76,8 +77,8 @@ def test_r06_mirror_in_x_swaps_l_and_r(mode, scene, draws):
     for t in a.state:
         u = b.state[t.id]
         assert same_up_to_period(mirror_tri(t.vertices()), u.vertices(), width)
-        d, l, r = t.cons
-        assert u.cons == (d, r, l)
+        down, left, right = t.cons
+        assert u.cons == (down, right, left)
 
 
 @pytest.mark.parametrize("mode", CERTIFIED)

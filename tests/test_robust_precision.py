@@ -9,7 +9,8 @@ import sys
 from fractions import Fraction as F
 
 import pytest
-from hypothesis import given, strategies as st
+from hypothesis import given
+from hypothesis import strategies as st
 
 from conftest import falling_sim, init_sim
 from triclast.errors import PrecisionError
@@ -89,8 +90,8 @@ def test_initialisation_stays_on_integers():
 
 
 def _compress_bits(seed, iterations, passes, nx=6, ny=6):
-    from triclast.effects.fracture import Fracture
     from triclast.effects import Falling, Removal, Replenishment
+    from triclast.effects.fracture import Fracture
     from triclast.simulation import Simulation
     from triclast.state import State
 

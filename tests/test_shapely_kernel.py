@@ -12,7 +12,8 @@ certification) must show the answers plain float64 geometry gives there.
 from fractions import Fraction as F
 
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import strategies as sg
 from triclast.accuracy import mode_hash, mode_simulation
@@ -30,7 +31,7 @@ from triclast.kernel.shapely_kernel import (
     SWEEP_GRID,
     ShapelyKernel,
 )
-from triclast.kernel.sweep import D, L, R, Overlap
+from triclast.kernel.sweep import D, L, Overlap, R
 from triclast.scene import build_hand_made
 from triclast.state import FLOOR
 

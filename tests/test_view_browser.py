@@ -20,8 +20,8 @@ from fractions import Fraction
 import pytest
 
 from triclast import golden, view
-from triclast.golden import check, suite
 from triclast.cli import main
+from triclast.golden import check, suite
 from triclast.kernel.sweep import DISPLACEMENT
 from triclast.scene import Scene
 
@@ -115,7 +115,8 @@ def test_keys_and_search_step_through_a_triangle(browser, sets, tmp_path):
     start = mine[0]
     _, st, _ = open_page(browser, page, f"event={start}&sel={tid}&keys=n,n,p,ArrowRight,ArrowRight,ArrowLeft", tmp_path)
     assert int(st["event"]) == mine[1] + 1 and st["sel"] == str(tid)
-    _, st, _ = open_page(browser, page, f"event={start}&sel={tid}&keys=Shift+ArrowRight,Shift+ArrowRight,Shift+ArrowLeft,End,Home", tmp_path)
+    keys = "Shift+ArrowRight,Shift+ArrowRight,Shift+ArrowLeft,End,Home"
+    _, st, _ = open_page(browser, page, f"event={start}&sel={tid}&keys={keys}", tmp_path)
     assert int(st["event"]) == 0
     _, st, _ = open_page(browser, page, f"event={start}&sel={tid}&keys=Shift+ArrowRight,Shift+ArrowRight", tmp_path)
     assert int(st["event"]) == mine[2]
@@ -205,7 +206,8 @@ def test_a_long_run_stays_small_and_loads_fast(browser, tmp_path):
     mid = max(s.event for s in g.snapshots.values() if s.event < last)
     step = next(k for k, s in g.snapshots.items() if s.event == mid)
     exact, st, seconds = open_page(browser, page, f"events={mid},{last}&ids=all", tmp_path, budget=False)
-    assert exact[0]["runs"][0]["triangles"] == {str(k): [r] + [golden.frac(x) for x in c] for k, (r, c) in g.snapshots[step].triangles.items()}
+    want = {str(k): [r] + [golden.frac(x) for x in c] for k, (r, c) in g.snapshots[step].triangles.items()}
+    assert exact[0]["runs"][0]["triangles"] == want
     assert exact[1]["runs"][0]["triangles"] == {str(k): [r] + [golden.frac(x) for x in c] for k, (r, c) in g.final.triangles.items()}
     print(f"\nlong run: {last} events, {len(g.draws)} draws, page {size / 1e6:.2f} MB, in-page replay and first frame "
           f"{st['init-ms']} ms, browser start to DOM dump {seconds:.2f} s")

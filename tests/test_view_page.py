@@ -7,9 +7,9 @@ import shutil
 import pytest
 
 from triclast import golden, view
-from triclast.golden import suite
 from triclast.cli import main
 from triclast.errors import SceneError, StateFormatError
+from triclast.golden import suite
 from triclast.scene import Scene
 from triclast.view import encode as pagemod
 from triclast.view import source
@@ -47,7 +47,8 @@ def test_the_page_is_self_contained(cascade):
         r, c = cascade.start.triangles[row[0]]
         assert row[1] == r and [int(v) for v in row[2:]] == [x * one for x in c]
     # the page checks its replay against every recorded state
-    assert [c[2] for c in run["checks"]] == [s.sha256 for s in sorted(cascade.snapshots.values(), key=lambda s: s.event)] + [cascade.final.sha256]
+    snapshots = sorted(cascade.snapshots.values(), key=lambda s: s.event)
+    assert [c[2] for c in run["checks"]] == [s.sha256 for s in snapshots] + [cascade.final.sha256]
 
 
 def test_big_numbers_and_script_text_are_safe():
@@ -75,7 +76,8 @@ def test_a_simulation_with_events_gives_the_golden_sets_page():
     assert [(t["b"], t["event"], t.get("c"), t.get("pf"), t.get("s")) for t in tape] == \
            [(d["b"], d["event"], d.get("c"), d.get("pf"), d.get("s")) for d in rd.draws]
     start = json.loads(files["start.json"])
-    assert pagemod.encode_start(rd.start, {})["triangles"] == [[row[0], row[1]] + [int(x.split("/")[0]) for x in row[2:]] for row in start["triangles"]]
+    want = [[row[0], row[1]] + [int(x.split("/")[0]) for x in row[2:]] for row in start["triangles"]]
+    assert pagemod.encode_start(rd.start, {})["triangles"] == want
 
 
 def test_a_simulation_without_an_event_log_or_tape_is_told_what_it_lacks():
@@ -127,7 +129,8 @@ def test_notebook_helpers(cascade, tmp_path):
     v = view.Viewer(cascade.path, event=5)
     assert v._repr_html_().startswith("<iframe srcdoc=") and "triclast.view.Viewer" in repr(v)
     assert v.save(tmp_path / "n.html").read_text() == v.page()
-    assert page_data(view.html(cascade, event=5).replace("&quot;", '"').replace("&lt;", "<").replace("&gt;", ">").replace("&amp;", "&"))["open"]["event"] == 5
+    text = view.html(cascade, event=5).replace("&quot;", '"').replace("&lt;", "<").replace("&gt;", ">").replace("&amp;", "&")
+    assert page_data(text)["open"]["event"] == 5
     with pytest.raises(SceneError, match="cannot view"):
         view.page(42)
 

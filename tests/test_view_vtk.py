@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from triclast import golden
-from triclast.golden import suite
 from triclast.cli import main
 from triclast.effects.coordination import Coordination
+from triclast.golden import suite
 from triclast.io import save_state, state_from_dict
 from triclast.scene import build_hand_made
 
@@ -89,7 +89,8 @@ def test_every_state_reads_back_exactly(cascade, tmp_path, capsys):
 
 def test_a_coordinate_float64_cannot_hold_is_refused_or_flagged(tmp_path, capsys):
     tiny = Fraction(1, 2**60)
-    st = build_hand_made(4, 4, [((1, 0), (1, 1), (0, 0)), ((Fraction(5, 2) + tiny, 2), (Fraction(5, 2) + tiny, 3), (Fraction(3, 2) + tiny, 2))])
+    x = Fraction(5, 2) + tiny
+    st = build_hand_made(4, 4, [((1, 0), (1, 1), (0, 0)), ((x, 2), (x, 3), (x - 1, 2))])
     run = tmp_path / "run"
     run.mkdir()
     save_state(run / "state.json", st)
