@@ -361,7 +361,7 @@ def profile(iterations=1000):
         ("  apply_rule: the kinematic rule (R8)", "falling.py", "apply_rule"),
         ("maxfall (R7), every call", "falling.py", "maxfall"),
         ("  exact sweeps (first_contact)", "exact.py", "first_contact"),
-        ("  candidate queries (grid, images)", "falling.py", "_query"),
+        ("  candidate queries (R-tree, images)", "falling.py", "_query"),
         ("index updates after a move (reindex)", "state.py", "reindex"),
         ("removal (R12 draw, vacate, remove)", "removal.py", "apply"),
         ("replenishment (top rows, fresh rows, their settling)", "replenish.py", "apply"),
