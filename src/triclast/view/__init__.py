@@ -31,6 +31,9 @@ from __future__ import annotations
 import html as _html
 from pathlib import Path
 
+from triclast.golden.check import Report
+from triclast.golden.read import Golden
+from triclast.simulation import Simulation
 from triclast.view.encode import build
 from triclast.view.source import RunData, from_candidate
 from triclast.view.source import source as _source
@@ -38,7 +41,7 @@ from triclast.view.source import source as _source
 __all__ = ["page", "write", "html", "Viewer", "RunData", "divergence_of"]
 
 
-def divergence_of(gold, candidate):
+def divergence_of(gold: Golden | str | Path, candidate: str | Path) -> tuple[Report, dict[str, object] | None]:
     """(report, divergence dict for the page) of ``triclast check`` on a golden set and a candidate folder."""
     from triclast import golden
     from triclast.golden import check
@@ -60,7 +63,8 @@ def divergence_of(gold, candidate):
     return rep, div
 
 
-def page(obj, candidate=None, event=None, select=None, title=None):
+def page(obj: Golden | Simulation | RunData | str | Path, candidate: str | Path | None = None, event: int | None = None,
+         select: int | None = None, title: str | None = None) -> str:
     """The viewer page (a whole HTML document, as text) for *obj*.
 
     Parameters
@@ -97,18 +101,20 @@ def page(obj, candidate=None, event=None, select=None, title=None):
     return build([_source(obj)], open_event=event, select=select, title=title)
 
 
-def write(obj, out, candidate=None, event=None, select=None, title=None):
+def write(obj: Golden | Simulation | RunData | str | Path, out: str | Path, candidate: str | Path | None = None,
+          event: int | None = None, select: int | None = None, title: str | None = None) -> Path:
     """Write the page of *obj* (see :func:`page`) to the file *out*; returns its Path."""
     from triclast.io import write_atomic
     from triclast.runfolder import check_replaceable
 
     # an earlier page may be replaced, a user's file of that name never
-    out = check_replaceable(out, '<meta name="generator" content="triclast view">')
-    write_atomic(out, page(obj, candidate=candidate, event=event, select=select, title=title))
-    return out
+    path = check_replaceable(out, '<meta name="generator" content="triclast view">')
+    write_atomic(path, page(obj, candidate=candidate, event=event, select=select, title=title))
+    return path
 
 
-def html(obj, candidate=None, event=None, select=None, height=620):
+def html(obj: Golden | Simulation | RunData | str | Path, candidate: str | Path | None = None, event: int | None = None,
+         select: int | None = None, height: int = 620) -> str:
     """The viewer as an ``<iframe srcdoc=...>`` for a notebook cell (Jupyter: ``IPython.display.HTML(html(g))``).
 
     The iframe keeps the page's script and style apart from the notebook's.
@@ -124,22 +130,23 @@ class Viewer:
     Parameters as :func:`page`; ``height`` is the iframe's height in pixels.
     """
 
-    def __init__(self, obj, candidate=None, event=None, select=None, height=620):
+    def __init__(self, obj: Golden | Simulation | RunData | str | Path, candidate: str | Path | None = None,
+                 event: int | None = None, select: int | None = None, height: int = 620) -> None:
         self.obj = obj
         self.candidate = candidate
         self.event = event
         self.select = select
         self.height = height
 
-    def page(self):
+    def page(self) -> str:
         return page(self.obj, candidate=self.candidate, event=self.event, select=self.select)
 
-    def save(self, out):
+    def save(self, out: str | Path) -> Path:
         """Write the standalone page to *out*; returns its Path."""
         return write(self.obj, out, candidate=self.candidate, event=self.event, select=self.select)
 
-    def _repr_html_(self):
+    def _repr_html_(self) -> str:
         return html(self.obj, candidate=self.candidate, event=self.event, select=self.select, height=self.height)
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return f"<triclast.view.Viewer of {self.obj!r}{' against ' + repr(self.candidate) if self.candidate else ''}>"

@@ -11,8 +11,11 @@ from __future__ import annotations
 import html as _html
 import json
 import math
+from collections.abc import Iterable, Mapping, Sequence
 from fractions import Fraction
 from importlib import resources
+
+from triclast.view.source import JSONObject, RunData, StartTriangle
 
 __all__ = ["encode_run", "build", "VIEW_FORMAT", "VIEW_VERSION"]
 
@@ -23,22 +26,22 @@ _CODE = {"remove": "r", "rest": "s", "add": "a", "split": "b", "iteration": "i",
 _SAFE = 2**53
 
 
-def _int(v):
+def _int(v: int) -> int | str:
     """An integer for JSON: a number when JavaScript reads it exactly, else a decimal string (BigInt reads both)."""
     return v if -_SAFE < v < _SAFE else str(v)
 
 
-def _finite(x):
+def _finite(x: object) -> int | float | None:
     """A float for JSON (inf and nan have no JSON spelling: None)."""
     return x if isinstance(x, (int, float)) and math.isfinite(x) else None
 
 
-def _frac(f):
+def _frac(f: Fraction | int | str) -> str:
     f = Fraction(f)
     return f"{f.numerator}/{f.denominator}"
 
 
-def _plain(v):
+def _plain(v: object) -> object:
     if isinstance(v, Fraction):
         return _frac(v)
     if isinstance(v, dict):
@@ -48,22 +51,29 @@ def _plain(v):
     return v
 
 
-def encode_start(start, constraints):
+def encode_start(start: Mapping[int, StartTriangle], constraints: Mapping[int, Iterable[int]]) -> JSONObject:
     """{"scale", "triangles": [[id, r, px, py, qx, qy, rx, ry] as integers over 2**scale], "constraints"}."""
     scale = 0
-    for r, c in start.values():
+    for _r, c in start.values():
         for x in c:
             d = Fraction(x).denominator
             scale = max(scale, d.bit_length() - 1)
     one = 1 << scale
-    rows = []
+    rows: list[list[int | str]] = []
     for tid, (r, c) in sorted(start.items()):
-        rows.append([tid, r] + [_int(int(Fraction(x) * one)) for x in c])
+        rows.append([tid, r, *[_int(int(Fraction(x) * one)) for x in c]])
     return {"scale": scale, "triangles": rows, "constraints": {str(k): list(v) for k, v in constraints.items()}}
 
 
-def encode_events(events):
-    k, ids, drops, blockers, cons, kids, adds, info = [], [], [], [], [], [], [], {}
+def encode_events(events: Iterable[JSONObject]) -> JSONObject:
+    k: list[str] = []
+    ids: list[int] = []
+    drops: list[str] = []
+    blockers: list[int | None] = []
+    cons: list[int] = []
+    kids: list[int] = []
+    adds: list[list[int]] = []
+    info: dict[str, object] = {}
     any_blocker = False
     for i, ev in enumerate(events):
         kind = ev["k"]
@@ -89,7 +99,8 @@ def encode_events(events):
             k.append(_CODE[kind])
             ids.append(ev.get({"iteration": "n", "pass": "pass", "level": "level"}[kind], -1))
             if kind != "iteration":
-                info[str(i)] = {key: _finite(v) if isinstance(v, float) else _plain(v) for key, v in ev.items() if key not in ("k", "by_generation")}
+                info[str(i)] = {key: _finite(v) if isinstance(v, float) else _plain(v) for key, v in ev.items()
+                                if key not in ("k", "by_generation")}
         else:
             k.append("?")
             ids.append(-1)
@@ -100,13 +111,21 @@ def encode_events(events):
     return out
 
 
-def encode_tape(draws):
+def encode_tape(draws: Sequence[JSONObject] | None) -> JSONObject | None:
     """Columns of the draws; None when they do not say which event they belong to."""
     if not draws:
         return None
     if any("event" not in r or r.get("event") is None for r in draws):
         return None
-    b, p, s, o, e, c, r, f, fk = [], [], [], [], [], [], [], [], []
+    b: list[int] = []
+    p: list[str] = []
+    s: list[int] = []
+    o: list[int] = []
+    e: list[int] = []
+    c: list[object] = []
+    r: list[object] = []
+    f: list[int | float | None] = []
+    fk: list[str] = []
     last = 0
     for row in draws:
         purpose = row["purpose"]
@@ -141,7 +160,7 @@ def encode_tape(draws):
             "i0": int(draws[0].get("i", 0))}
 
 
-def encode_run(rd):
+def encode_run(rd: RunData) -> JSONObject:
     """The JSON-ready description of one run (RunData) for the page."""
     return {
         "label": rd.label,
@@ -157,16 +176,17 @@ def encode_run(rd):
     }
 
 
-def _asset(name):
+def _asset(name: str) -> str:
     return resources.files("triclast.view").joinpath(name).read_text(encoding="utf-8")
 
 
-def _script_safe(text):
+def _script_safe(text: str) -> str:
     # inside <script>, "</" could close the element and "<!--" open a comment
     return text.replace("</", "<\\/").replace("<!--", "<\\!--")
 
 
-def build(runs, divergence=None, open_event=None, select=None, title=None):
+def build(runs: Sequence[RunData], divergence: Mapping[str, object] | None = None, open_event: int | None = None,
+          select: int | None = None, title: str | None = None) -> str:
     """The HTML text of the page for *runs* (RunData; golden first, candidate second).
 
     *divergence*: the first divergence of a check (``{"event", "index",

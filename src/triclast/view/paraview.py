@@ -26,27 +26,58 @@ I + P.  Written with VTK's own XML writer (``pip install triclast[vtk]``).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from fractions import Fraction
 from pathlib import Path
+from typing import Any, Literal, TypedDict
 from xml.sax.saxutils import quoteattr
 
 from triclast.errors import PrecisionError, SceneError, StateFormatError
 from triclast.io import write_atomic
+from triclast.state import State
 
-__all__ = ["export", "states_of", "NO_CONSTRAINT"]
+__all__ = ["export", "states_of", "NO_CONSTRAINT", "Inexact", "VtpCounts", "VtpFile", "Export", "StateEntry"]
+
+#: what :func:`export` does with a coordinate float64 cannot hold: refuse (PrecisionError) or flag it
+Inexact = Literal["refuse", "flag"]
+
+#: one state of a run as :func:`states_of` lists it: (label, time in the .pvd, state-file dict)
+StateEntry = tuple[str, float, dict[str, Any]]
 
 #: the constraint field's value where no constraint is recorded
 NO_CONSTRAINT = -2
 
 
-def _step(text, where):
+class VtpCounts(TypedDict):
+    """What :func:`write_vtp` wrote: the triangles, and how many of them were rounded (``inexact="flag"``)."""
+
+    triangles: int
+    inexact: int
+
+
+class VtpFile(VtpCounts):
+    """One .vtp file :func:`export` wrote: its state's label, its time in the .pvd and its path beside the .pvd."""
+
+    label: str
+    time: float
+    file: str
+
+
+class Export(TypedDict):
+    """What :func:`export` returns: the .pvd file and every .vtp file, in run order."""
+
+    pvd: Path
+    files: list[VtpFile]
+
+
+def _step(text: str, where: str | Path) -> tuple[str, int]:
     """("i", 10) for a snapshot step "i0010"; StateFormatError otherwise."""
     if len(text) < 2 or text[0] not in "ip" or not text[1:].isdigit():
         raise StateFormatError(f"{where}: snapshot step {text!r} is not i<iteration> or p<pass>")
     return text[0], int(text[1:])
 
 
-def _vtk():
+def _vtk() -> tuple[Callable[..., Any], Callable[..., Any], type[Any], type[Any], type[Any], type[Any]]:
     try:
         from vtkmodules.util.numpy_support import numpy_to_vtk, numpy_to_vtkIdTypeArray
         from vtkmodules.vtkCommonCore import vtkPoints
@@ -57,7 +88,7 @@ def _vtk():
     return numpy_to_vtk, numpy_to_vtkIdTypeArray, vtkPoints, vtkCellArray, vtkPolyData, vtkXMLPolyDataWriter
 
 
-def states_of(path):
+def states_of(path: str | Path) -> tuple[list[StateEntry], Fraction]:
     """[(label, time, state dict)] of a golden set or a run folder, in run order, and the scene's eps.
 
     A golden set gives its start, every snapshot and its final state; a run
@@ -69,7 +100,7 @@ def states_of(path):
     path = Path(path)
     if not path.is_dir():
         raise StateFormatError(f"{path}: no such folder")
-    out = []
+    out: list[StateEntry] = []
     if (path / "golden.json").exists():
         g = golden.load(path)
         its = g.run["iterations"]
@@ -80,7 +111,7 @@ def states_of(path):
         out.append(("final", float(its + g.run["passes"]), g.final.data))
         return out, g.scene.eps
 
-    def read(p):
+    def read(p: Path) -> Any:
         try:
             return parse_json(p.read_text(), p)
         except (OSError, UnicodeDecodeError) as exc:
@@ -106,7 +137,7 @@ def states_of(path):
     return out, eps
 
 
-def _exact_float(x, tid, label, inexact):
+def _exact_float(x: Fraction, tid: int, label: str, inexact: Inexact) -> tuple[float, bool]:
     f = float(x)
     if Fraction(f) != x:
         if inexact == "flag":
@@ -116,7 +147,7 @@ def _exact_float(x, tid, label, inexact):
     return f, False
 
 
-def write_vtp(st, path, label, eps, inexact="refuse"):
+def write_vtp(st: State, path: str | Path, label: str, eps: Fraction, inexact: Inexact = "refuse") -> VtpCounts:
     """Write one State as a .vtp file; returns {"triangles", "inexact"}."""
     import numpy as np
 
@@ -169,7 +200,7 @@ def write_vtp(st, path, label, eps, inexact="refuse"):
     return {"triangles": n, "inexact": int(flag.sum())}
 
 
-def export(run, out, inexact="refuse"):
+def export(run: str | Path, out: str | Path, inexact: Inexact = "refuse") -> Export:
     """Write every state of *run* (a golden set or run folder) as .vtp files beside the .pvd file *out*.
 
     Returns a dict: ``pvd`` (Path), ``files`` ([{"label", "time", "file", "triangles", "inexact"}]).
@@ -191,14 +222,14 @@ def export(run, out, inexact="refuse"):
     from triclast.io import make_folder
 
     make_folder(folder)
-    written = []
+    written: list[VtpFile] = []
     for label, time, d in states:
         st = state_from_dict(d, where=f"{run}: {label}", validate=False)
         name = f"{label}.vtp"
         info = write_vtp(st, folder / name, f"{run}: {label}", eps, inexact=inexact)
         written.append({"label": label, "time": time, "file": f"{folder.name}/{name}", **info})
     # one dataset per time: the later state of a time wins (the final state over the last snapshot)
-    by_time = {}
+    by_time: dict[float, VtpFile] = {}
     for w in written:
         by_time[w["time"]] = w
     lines = ['<?xml version="1.0"?>',
@@ -206,7 +237,8 @@ def export(run, out, inexact="refuse"):
              '<VTKFile type="Collection" version="0.1" byte_order="LittleEndian">', "  <Collection>"]
     for t in sorted(by_time):
         w = by_time[t]
-        lines.append(f'    <DataSet timestep={quoteattr(repr(t))} group="" part="0" file={quoteattr(w["file"])} name={quoteattr(w["label"])}/>')
+        lines.append(f'    <DataSet timestep={quoteattr(repr(t))} group="" part="0" file={quoteattr(w["file"])} '
+                     f'name={quoteattr(w["label"])}/>')
     lines += ["  </Collection>", "</VTKFile>", ""]
     write_atomic(out, "\n".join(lines))
     return {"pvd": out, "files": written}

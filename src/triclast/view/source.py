@@ -14,14 +14,24 @@ import json
 from dataclasses import dataclass, field
 from fractions import Fraction
 from pathlib import Path
+from typing import Any
 
 from triclast.errors import SceneError, StateFormatError
 from triclast.golden.check import hash_triangles
 from triclast.golden.format import CANDIDATE_EVENT_KEYS, read_jsonl
 from triclast.golden.format import EVENT_KEYS as EVENT_KEYS_GOLDEN
+from triclast.golden.read import Golden
 from triclast.io import read_json
+from triclast.simulation import Simulation
 
-__all__ = ["RunData", "from_golden", "from_folder", "from_candidate", "from_simulation", "source"]
+__all__ = ["RunData", "from_golden", "from_folder", "from_candidate", "from_simulation", "source", "JSONObject", "StartTriangle"]
+
+#: a JSON object as a file holds it (an event, a tape row, a state file): its values are whatever the JSON
+#: says (``json.loads`` types them Any), checked where they are used (:func:`check_events`)
+JSONObject = dict[str, Any]
+
+#: a triangle of a start: (r, (Px, Py, Qx, Qy, Rx, Ry)) as exact Fractions
+StartTriangle = tuple[int, tuple[Fraction, ...]]
 
 #: event kinds and the keys the page needs to replay them: a change of the triangles needs every key a
 #: golden set's event always has (golden.format.EVENT_KEYS), a marker only the key that names it
@@ -59,17 +69,17 @@ class RunData:
     width: int
     height: int
     pattern: str
-    start: dict
-    events: list
-    draws: list | None = None
-    checks: list = field(default_factory=list)
-    constraints: dict = field(default_factory=dict)
+    start: dict[int, StartTriangle]
+    events: list[JSONObject]
+    draws: list[JSONObject] | None = None
+    checks: list[tuple[int, str, str]] = field(default_factory=list)
+    constraints: dict[int, list[int]] = field(default_factory=dict)
     path: str | None = None
-    notes: list = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
 
 
 # ------------------------------------------------------------------ helpers
-def _fraction(v, where):
+def _fraction(v: Fraction | int | float | str | None, where: str) -> Fraction:
     if isinstance(v, bool) or v is None:
         raise StateFormatError(f"{where}: {v!r} is not a number")
     if isinstance(v, float):
@@ -80,7 +90,7 @@ def _fraction(v, where):
         raise StateFormatError(f"{where}: {v!r} is not an exact number 'num/den'") from None
 
 
-def _dyadic(v, where):
+def _dyadic(v: Fraction | int | float | str | None, where: str) -> Fraction:
     f = _fraction(v, where)
     d = f.denominator
     if d & (d - 1):
@@ -88,11 +98,11 @@ def _dyadic(v, where):
     return f
 
 
-def _read_json(path, what):
+def _read_json(path: Path, what: str) -> Any:
     return read_json(path, missing=f"missing {what}")
 
 
-def check_events(events, where):
+def check_events(events: list[JSONObject], where: str | Path) -> list[JSONObject]:
     """Every event has a kind the page knows and the keys it needs; drops are dyadic (StateFormatError naming the event)."""
     for n, ev in enumerate(events):
         kind = ev.get("k")
@@ -108,7 +118,8 @@ def check_events(events, where):
     return events
 
 
-def _tris_of_state_dict(d, where, validate=True):
+def _tris_of_state_dict(d: JSONObject, where: str, validate: bool = True
+                        ) -> tuple[int, int, dict[int, StartTriangle], dict[int, list[int]]]:
     """(W, H, {id: (r, 6 Fractions)}, constraints) of a state-format dict."""
     from triclast.io import state_from_dict
 
@@ -119,7 +130,7 @@ def _tris_of_state_dict(d, where, validate=True):
 
 
 # ------------------------------------------------------------------ sources
-def from_golden(g, label="golden"):
+def from_golden(g: Golden, label: str = "golden") -> RunData:
     """A golden set (:class:`triclast.golden.Golden`) as RunData, checked against every snapshot and the final state."""
     start = g.start.data
     checks = [(s.event, step, s.sha256) for step, s in sorted(g.snapshots.items(), key=lambda kv: kv[1].event) if s.sha256]
@@ -139,7 +150,7 @@ def from_golden(g, label="golden"):
     )
 
 
-def _pattern_of(folder):
+def _pattern_of(folder: str | Path) -> tuple[str, str | None]:
     p = Path(folder) / "scene.json"
     if p.exists():
         from triclast.scene import Scene
@@ -148,7 +159,7 @@ def _pattern_of(folder):
     return "/", "no scene.json: rows added by replenishment are drawn with the default pattern '/'"
 
 
-def from_folder(path, label=None):
+def from_folder(path: str | Path, label: str | None = None) -> RunData:
     """A golden set folder, or a run folder with ``start.json`` and ``events.jsonl``."""
     from triclast import golden
 
@@ -178,7 +189,7 @@ def from_folder(path, label=None):
                    events=events, draws=draws, checks=checks, path=str(path), notes=[note] if note else [])
 
 
-def from_candidate(path, gold):
+def from_candidate(path: str | Path, gold: RunData) -> RunData:
     """A candidate folder (``triclast check`` format) as RunData, replayed from its own start.json or the golden start.
 
     *gold* is the golden set's RunData.  The candidate's final ``state.json``,
@@ -211,7 +222,7 @@ def from_candidate(path, gold):
 
 
 # ------------------------------------------------------------ simulations
-def from_simulation(sim, label="simulation", name=None):
+def from_simulation(sim: Simulation, label: str = "simulation", name: str | None = None) -> RunData:
     """A :class:`triclast.Simulation` that kept its event log (``events=True``; ``tape=True`` for the draws).
 
     The simulation keeps the state its log starts from
@@ -226,6 +237,7 @@ def from_simulation(sim, label="simulation", name=None):
     if sim.events is None:
         raise SceneError("the viewer needs the event log: build the simulation with events=True (and tape=True for the draws)")
     events = [encode_event(e) for e in sim.events]
+    assert sim.events_start is not None  # kept with the event log (Simulation(events=True))
     W, H, start, cons = _tris_of_state_dict(sim.events_start, "the simulation's start", validate=False)
     notes = []
     draws = None
@@ -240,7 +252,7 @@ def from_simulation(sim, label="simulation", name=None):
                    notes=notes)
 
 
-def source(obj, label=None):
+def source(obj: Golden | Simulation | RunData | str | Path, label: str | None = None) -> RunData:
     """RunData of a golden set, a folder path, a Simulation or a RunData."""
     from triclast import golden
     from triclast.simulation import Simulation
@@ -253,8 +265,9 @@ def source(obj, label=None):
         return from_simulation(obj, label=label or "simulation")
     if isinstance(obj, (str, Path)):
         return from_folder(obj, label=label)
-    raise SceneError(f"cannot view a {type(obj).__name__}: give a golden set folder, a run folder, a triclast.golden.Golden or a Simulation")
+    raise SceneError(f"cannot view a {type(obj).__name__}: give a golden set folder, a run folder, "
+                     "a triclast.golden.Golden or a Simulation")
 
 
-def dumps(obj):
+def dumps(obj: object) -> str:
     return json.dumps(obj, separators=(",", ":"))
