@@ -29,6 +29,17 @@ from __future__ import annotations
 import base64
 import io
 from html import escape
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    # only for the type checker: this module imports no engine code (the names are spelled out in full in the
+    # public signatures, so that the API reference links them without importing them)
+    import collections.abc
+    from fractions import Fraction
+
+    import triclast.simulation
+    import triclast.state
+    from triclast.state import State, Tri
 
 __all__ = [
     "MAX_VECTOR",
@@ -49,7 +60,7 @@ WIDTH = 480
 _PALETTE = ("#440154", "#482878", "#3e4989", "#31688e", "#26828e", "#1f9e89", "#35b779", "#6ece58", "#b5de2b", "#fde725")
 
 
-def generation_colour(r, rmax=None):
+def generation_colour(r: int, rmax: int | None = None) -> str:
     """The fill colour of generation *r* (viridis), spread over 0..*rmax* when given.
 
     Examples
@@ -66,11 +77,11 @@ def generation_colour(r, rmax=None):
     return _PALETTE[max(0, min(len(_PALETTE) - 1, k))]
 
 
-def _fq(v):
+def _fq(v: Fraction) -> str:
     return str(v.numerator) if v.denominator == 1 else f"{v.numerator}/{v.denominator}"
 
 
-def _tip(t):
+def _tip(t: Tri) -> str:
     p, q, r = t.vertices()
     pts = " ".join(f"({_fq(a)}, {_fq(b)})" for a, b in (p, q, r))
     cons = ""
@@ -79,19 +90,23 @@ def _tip(t):
     return escape(f"triangle {t.id}, generation {t.r}: {pts}{cons}")
 
 
+#: a triangle's three vertices as floats, for drawing
+_XY = tuple[tuple[float, float], tuple[float, float], tuple[float, float]]
+
+
 class _Canvas:
     """Model coordinates [x0, x1] x [y0, y1] onto pixels (y up)."""
 
-    def __init__(self, x0, y0, x1, y1, width):
+    def __init__(self, x0: float, y0: float, x1: float, y1: float, width: int) -> None:
         self.x0, self.y1 = x0, y1
         self.k = width / (x1 - x0)
         self.w = width
         self.h = max(1.0, (y1 - y0) * self.k)
 
-    def pt(self, x, y):
+    def pt(self, x: float, y: float) -> str:
         return f"{(x - self.x0) * self.k:.2f},{(self.y1 - y) * self.k:.2f}"
 
-    def poly(self, xy, attrs, tip=None):
+    def poly(self, xy: collections.abc.Iterable[tuple[float, float]], attrs: str, tip: str | None = None) -> str:
         pts = " ".join(self.pt(x, y) for x, y in xy)
         body = f"<title>{tip}</title>" if tip else ""
         return f'<polygon points="{pts}" {attrs}>{body}</polygon>' if body else f'<polygon points="{pts}" {attrs}/>'
@@ -106,43 +121,43 @@ class _Per:
 
     __slots__ = ("one",)
 
-    def __init__(self, one):
+    def __init__(self, one: int) -> None:
         self.one = one
 
-    def __rmul__(self, n):
+    def __rmul__(self, n: int) -> float:
         return n / self.one
 
 
-def _float_xy(t, inv, ox=0.0):
+def _float_xy(t: Tri, inv: _Per, ox: float = 0.0) -> _XY:
     c = t.c
     return ((c[0] * inv + ox, c[1] * inv), (c[2] * inv + ox, c[3] * inv), (c[4] * inv + ox, c[5] * inv))
 
 
-def _images(state, t, inv, x0, x1):
+def _images(state: State, t: Tri, inv: _Per, x0: float, x1: float) -> list[_XY]:
     """Float vertices of every image of *t* that shows in [x0, x1]."""
     w = state.W
     s = t.s
     lo, hi = s[0] * inv, s[1] * inv
-    out = []
+    out: list[_XY] = []
     for k in (-2, -1, 0, 1, 2):
         if lo + k * w < x1 and hi + k * w > x0:
             out.append(_float_xy(t, inv, k * w))
     return out
 
 
-def _svg_open(cv, below=0):
+def _svg_open(cv: _Canvas, below: float = 0) -> str:
     """The <svg> element for the canvas plus *below* pixels of caption."""
     return (f'<svg xmlns="http://www.w3.org/2000/svg" width="{cv.w:.0f}" height="{cv.h + below:.0f}" '
             f'viewBox="0 0 {cv.w:.2f} {cv.h + below:.2f}" font-family="sans-serif">')
 
 
-def _raster(state, width, color_by, highlight):
+def _raster(state: State, width: int, color_by: str | None, highlight: collections.abc.Collection[int]) -> bytes:
     """PNG bytes of the whole sample drawn by matplotlib (Agg), for big samples.
 
     A bare Figure on an Agg canvas: pyplot and the notebook's backend are left alone.
     """
-    from matplotlib.figure import Figure
     from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
 
     from triclast import plot
 
@@ -159,8 +174,9 @@ def _raster(state, width, color_by, highlight):
     return buf.getvalue()
 
 
-def state_svg(state, width=WIDTH, highlight=(), labels=None, caption=None, max_vector=MAX_VECTOR,
-              color_by="generation"):
+def state_svg(state: triclast.state.State, width: int = WIDTH, highlight: collections.abc.Iterable[int] = (),
+              labels: bool | None = None, caption: str | None = None, max_vector: int = MAX_VECTOR,
+              color_by: str | None = "generation") -> str:
     """The sample as an SVG string: [0, W] x [0, max(H, top)] with the wrap-around images.
 
     Parameters
@@ -208,9 +224,9 @@ def state_svg(state, width=WIDTH, highlight=(), labels=None, caption=None, max_v
     else:
         inv = _Per(state.one)
         rmax = max((t.r for t in state), default=0)
-        out.append('<defs><clipPath id="dom"><rect x="0" y="0" width="{:.2f}" height="{:.2f}"/></clipPath></defs>'
-                   .format(cv.w, cv.h))
-        out.append('<rect x="0" y="0" width="100%" height="{:.2f}" fill="white"/>'.format(cv.h))
+        out.append(f'<defs><clipPath id="dom"><rect x="0" y="0" width="{cv.w:.2f}" height="{cv.h:.2f}"/></clipPath></defs>'
+                   )
+        out.append(f'<rect x="0" y="0" width="100%" height="{cv.h:.2f}" fill="white"/>')
         out.append('<g clip-path="url(#dom)" stroke="black" stroke-width="0.5" stroke-linejoin="round">')
         show = (n <= 80) if labels is None else labels
         texts = []
@@ -242,7 +258,7 @@ def state_svg(state, width=WIDTH, highlight=(), labels=None, caption=None, max_v
     return "".join(out)
 
 
-def tri_svg(tri, width=280, margin=None):
+def tri_svg(tri: triclast.state.Tri, width: int = 280, margin: float | None = None) -> str:
     """One triangle in its neighbourhood: it in gold, what it rests on in red, the rest grey.
 
     The window is the triangle's box grown by *margin* (default one leg,
@@ -269,7 +285,7 @@ def tri_svg(tri, width=280, margin=None):
     lines = [f"triangle {tri.id}, generation {tri.r}, leg {tri.leg:g}"]
     p, q, r = tri.vertices()
     lines.append("P=({}, {}) Q=({}, {}) R=({}, {})".format(*(_fq(v) for pt in (p, q, r) for v in pt)))
-    cons = set()
+    cons: set[int] = set()
     if tri.cons is not None:
         cons = {c for c in tri.cons if c >= 0}
         lines.append("rests on " + ", ".join(f"{n} {'floor' if c < 0 else c}" for n, c in zip("DLR", tri.cons)))
@@ -308,7 +324,7 @@ def tri_svg(tri, width=280, margin=None):
     return "".join(out)
 
 
-def _fracture_text(sim):
+def _fracture_text(sim: triclast.simulation.Simulation) -> str:
     fr = sim.effect("fracture")
     if fr is None:
         return ""
@@ -318,7 +334,7 @@ def _fracture_text(sim):
     return f", pass {passes}, stress {s}"
 
 
-def simulation_text(sim):
+def simulation_text(sim: triclast.simulation.Simulation) -> str:
     """A short text summary: triangles, iteration, pass and stress when fracturing, draws, effects.
 
     Examples
@@ -334,7 +350,7 @@ def simulation_text(sim):
             f"draws {sim.stream.drawn}, unstable {len(sim.state.unstable)}; {names}>")
 
 
-def simulation_svg(sim, width=WIDTH, max_vector=MAX_VECTOR):
+def simulation_svg(sim: triclast.simulation.Simulation, width: int = WIDTH, max_vector: int = MAX_VECTOR) -> str:
     """The simulation's sample (:func:`state_svg`) with its summary as the caption.
 
     Examples
