@@ -8,8 +8,25 @@ drawing (a picture may round; the model never does).
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    # only for the type checker (matplotlib is imported when a picture is drawn); the names are spelled out in
+    # full in the public signatures, so that the API reference links them without importing them
+    import collections.abc
+    import fractions
+    import pathlib
+    import typing
+
+    import matplotlib.axes
+    import matplotlib.colorbar
+    import matplotlib.figure
+    import numpy.typing
+
+    import triclast.state
+    from triclast.state import State, Tri
 
 __all__ = [
     "log_ticks",
@@ -21,7 +38,7 @@ __all__ = [
 ]
 
 
-def log_ticks(ax, axis="x"):
+def log_ticks(ax: matplotlib.axes.Axes, axis: str = "x") -> None:
     """Plain tick labels (1, 2, 5, 10, 20, ...) on a log axis, whatever its span (no 2x10^0 minor labels).
 
     >>> import matplotlib; matplotlib.use("Agg")
@@ -39,7 +56,7 @@ def log_ticks(ax, axis="x"):
     a.set_minor_formatter(NullFormatter())
 
 
-def axes(ax, figsize=(6, 6)):
+def axes(ax: matplotlib.axes.Axes | None, figsize: tuple[float, float] = (6, 6)) -> matplotlib.axes.Axes:
     """*ax*, or the axes of a new figure when None (what every drawing function starts with)."""
     if ax is None:
         import matplotlib.pyplot as plt
@@ -48,7 +65,7 @@ def axes(ax, figsize=(6, 6)):
     return ax
 
 
-def _polys(state, clip=True):
+def _polys(state: State, clip: bool = True) -> tuple[list[numpy.typing.NDArray[np.float64]], list[Tri]]:
     """Float vertex arrays of every triangle and the images that show in [0, W].
 
     Coordinates are rounded to float64 one by one (``n / 2**S``, correctly
@@ -58,7 +75,8 @@ def _polys(state, clip=True):
     """
     one = state.one
     w = state.W
-    out, tris = [], []
+    out: list[numpy.typing.NDArray[np.float64]] = []
+    tris: list[Tri] = []
     for t in state:
         c = t.c
         xy = np.array([[c[0] / one, c[1] / one], [c[2] / one, c[3] / one], [c[4] / one, c[5] / one]], dtype=float)
@@ -74,8 +92,11 @@ def _polys(state, clip=True):
 LENGTH = "d0"
 
 
-def draw_sample(state, ax=None, color_by="generation", cmap="viridis", edgecolor="k", linewidth=0.3,
-                frame=True, labels=False, highlight=(), title=None, colorbar=False, subsample=None, axis_labels=True):
+def draw_sample(state: triclast.state.State, ax: matplotlib.axes.Axes | None = None, color_by: str | None = "generation",
+                cmap: str = "viridis", edgecolor: str = "k", linewidth: float = 0.3, frame: bool = True, labels: bool = False,
+                highlight: collections.abc.Iterable[int] = (), title: str | None = None, colorbar: bool = False,
+                subsample: collections.abc.Iterable[fractions.Fraction | float] | None = None,
+                axis_labels: bool = True) -> matplotlib.axes.Axes:
     """Draw the sample in [0, W] x [0, H'] with the wrap-around images.
 
     Parameters
@@ -143,14 +164,16 @@ def draw_sample(state, ax=None, color_by="generation", cmap="viridis", edgecolor
     return ax
 
 
-def _generation_ticks(cb, vals):
+def _generation_ticks(cb: matplotlib.colorbar.Colorbar, vals: numpy.typing.NDArray[np.float64]) -> None:
     """Whole-number ticks on a colour bar of generations (every one up to 16 of them)."""
     lo, hi = int(vals.min()), int(vals.max())
     step = 1 + (hi - lo) // 16
     cb.set_ticks(range(lo, hi + 1, step))
 
 
-def mark_subsample(ax, width, height, subsample, color="tab:red", text=True):
+def mark_subsample(ax: matplotlib.axes.Axes, width: float, height: float,
+                   subsample: collections.abc.Iterable[fractions.Fraction | float], color: str = "tab:red",
+                   text: bool = True) -> matplotlib.axes.Axes:
     """Two dashed lines at lo H and hi H and, outside the frame, the label "sub-sample"."""
     lo, hi = (float(v) * height for v in subsample)
     for y in (lo, hi):
@@ -163,7 +186,7 @@ def mark_subsample(ax, width, height, subsample, color="tab:red", text=True):
     return ax
 
 
-def draw_directions(ax=None):
+def draw_directions(ax: matplotlib.axes.Axes | None = None) -> matplotlib.axes.Axes:
     """The three fall directions D, L, R of a triangle (the paper's figure 3)."""
     from matplotlib.patches import Polygon
 
@@ -181,7 +204,8 @@ def draw_directions(ax=None):
     return ax
 
 
-def draw_layer_profile(porosities, height, ax=None, label=None, **kw):
+def draw_layer_profile(porosities: collections.abc.Sequence[fractions.Fraction | float], height: float,
+                       ax: matplotlib.axes.Axes | None = None, label: str | None = None, **kw: typing.Any) -> matplotlib.axes.Axes:
     """Porosity of horizontal layers against height (the paper's figure 4)."""
     ax = axes(ax, (5, 5))
     n = len(porosities)
@@ -193,7 +217,8 @@ def draw_layer_profile(porosities, height, ax=None, label=None, **kw):
     return ax
 
 
-def draw_slices(porosities, width, ax=None, **kw):
+def draw_slices(porosities: collections.abc.Sequence[fractions.Fraction | float], width: float,
+                ax: matplotlib.axes.Axes | None = None, **kw: typing.Any) -> matplotlib.axes.Axes:
     """Porosity of vertical slices (the paper's figure 11), in percent void."""
     ax = axes(ax, (6, 3.5))
     n = len(porosities)
@@ -203,22 +228,28 @@ def draw_slices(porosities, width, ax=None, **kw):
     return ax
 
 
-def save(ax_or_fig, path, caption=None, dpi=130, close=True):
+def save(ax_or_fig: matplotlib.axes.Axes | matplotlib.figure.Figure, path: str | pathlib.Path, caption: str | None = None,
+         dpi: int = 130, close: bool = True) -> pathlib.Path:
     """Save a figure (PNG, or SVG by suffix) atomically, with an optional caption below.
 
     The figure is closed afterwards unless *close* is False.
     """
     from pathlib import Path
 
+    from matplotlib.figure import Figure
+
     fig = ax_or_fig.figure if hasattr(ax_or_fig, "figure") and not hasattr(ax_or_fig, "savefig") else ax_or_fig
+    assert isinstance(fig, Figure)  # an Axes' figure, or the figure itself (a sub-figure has no savefig)
     if caption:
         # just below everything already drawn (not below the figure's empty margin);
         # bbox_inches="tight" grows the canvas to hold it
+        bb = None
         try:
-            bb = fig.get_tightbbox(fig.canvas.get_renderer())
-            y = bb.y0 / fig.get_figheight() - 0.01
+            # Agg-based canvases have get_renderer (FigureCanvasBase does not declare it): others fall through
+            bb = fig.get_tightbbox(fig.canvas.get_renderer())  # type: ignore[attr-defined]
         except (AttributeError, ValueError):  # a backend without a renderer
-            y = -0.01
+            pass
+        y = -0.01 if bb is None else bb.y0 / fig.get_figheight() - 0.01
         fig.text(0.5, y, caption, ha="center", va="top", fontsize=8, wrap=True)
     from triclast.io import atomic_path
 
@@ -234,7 +265,9 @@ def save(ax_or_fig, path, caption=None, dpi=130, close=True):
     return path
 
 
-def draw_compression_curve(curve, ax=None, label=None, key="void_ratio", **kw):
+def draw_compression_curve(curve: collections.abc.Sequence[collections.abc.Mapping[str, typing.Any]],
+                           ax: matplotlib.axes.Axes | None = None, label: str | None = None, key: str = "void_ratio",
+                           **kw: typing.Any) -> matplotlib.axes.Axes:
     """Void ratio against log stress, one point per completed level (figures 7 and 9)."""
     ax = axes(ax, (6, 4))
     xs = [float(p["stress"]) for p in curve]
@@ -246,7 +279,8 @@ def draw_compression_curve(curve, ax=None, label=None, key="void_ratio", **kw):
     return ax
 
 
-def draw_grading(rows, ax=None, label=None, **kw):
+def draw_grading(rows: collections.abc.Sequence[collections.abc.Sequence[float]], ax: matplotlib.axes.Axes | None = None,
+                 label: str | None = None, **kw: typing.Any) -> matplotlib.axes.Axes:
     """Percentage by number finer than or equal to each size, log size axis (figure 10)."""
     ax = axes(ax, (6, 4))
     ds = [r[1] for r in rows]
@@ -258,7 +292,7 @@ def draw_grading(rows, ax=None, label=None, **kw):
     return ax
 
 
-def draw_weibull(ms=(1, 3, 5, 10), ax=None):
+def draw_weibull(ms: collections.abc.Iterable[float] = (1, 3, 5, 10), ax: matplotlib.axes.Axes | None = None) -> matplotlib.axes.Axes:
     """The Weibull survival probability exp(-(σ/σ0)^m) (figure 5)."""
     ax = axes(ax, (5, 4))
     s = np.linspace(0, 2.5, 400)
@@ -272,7 +306,10 @@ def draw_weibull(ms=(1, 3, 5, 10), ax=None):
     return ax
 
 
-def draw_triangles(triangles, width, height, ax=None, cmap="viridis", linewidth=0.2):
+def draw_triangles(triangles: collections.abc.Sequence[
+                       tuple[int, int, collections.abc.Iterable[tuple[fractions.Fraction, fractions.Fraction]]]],
+                   width: float, height: float, ax: matplotlib.axes.Axes | None = None, cmap: str = "viridis",
+                   linewidth: float = 0.2) -> matplotlib.axes.Axes:
     """Draw (id, r, vertices) triples shaded by generation (e.g. the implicit model, figure 6)."""
     from matplotlib.collections import PolyCollection
 
@@ -292,7 +329,8 @@ def draw_triangles(triangles, width, height, ax=None, cmap="viridis", linewidth=
     return ax
 
 
-def draw_layer_bands(state, n=20, ax=None, text=True):
+def draw_layer_bands(state: triclast.state.State, n: int = 20, ax: matplotlib.axes.Axes | None = None,
+                     text: bool = True) -> matplotlib.axes.Axes:
     """The sample with its *n* horizontal layers (R13) shaded by porosity, the value written at the side.
 
     The shades are drawn behind the triangles, so each void shows the
@@ -330,7 +368,8 @@ def draw_layer_bands(state, n=20, ax=None, text=True):
     return ax
 
 
-def draw_slice_bands(state, n=20, ax=None, text=True):
+def draw_slice_bands(state: triclast.state.State, n: int = 20, ax: matplotlib.axes.Axes | None = None,
+                     text: bool = True) -> matplotlib.axes.Axes:
     """The sub-sample (R13, 10 % to 60 % of H) and its *n* vertical slices shaded by porosity.
 
     Returns
