@@ -26,19 +26,28 @@ triangle 1 can fall: D blocked by 0; L falls 1 to the floor; R blocked by 0
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
+from typing import TYPE_CHECKING
 
 import numpy as np
+import numpy.typing as npt
 
 from triclast import plot
-
 from triclast.effects.coordination import Coordination
 from triclast.effects.falling import Falling
 from triclast.errors import NoSuchTriangle, SceneError
 from triclast.kernel.contact import EPS, contact_kind, margin, sqdist_ratio
 from triclast.kernel.sweep import DIRECTION_NAMES, DISPLACEMENT
-from triclast.state import FLOOR
+from triclast.simulation import Simulation
+from triclast.state import FLOOR, State, Tri
+
+if TYPE_CHECKING:
+    # matplotlib is imported when a picture is drawn; the pictures' signatures spell these out in full
+    import fractions
+
+    import matplotlib.axes
 
 __all__ = [
     "TriangleInfo",
@@ -62,15 +71,22 @@ __all__ = [
     "triangle_of",
     "draw_sweep",
     "draw_contacts",
+    "Point",
 ]
+
+#: an exact point (x, y) in real units
+Point = tuple[Fraction, Fraction]
+
+#: a point at a scale (integers over a power of two the caller knows)
+_IPoint = tuple[int, int]
 
 
 # ------------------------------------------------------------------ helpers
-def _state(obj):
-    return getattr(obj, "state", obj)
+def _state(obj: State | Simulation) -> State:
+    return obj if isinstance(obj, State) else obj.state
 
 
-def _eps(obj, eps):
+def _eps(obj: State | Simulation, eps: Fraction | int | str | None) -> Fraction:
     """The tolerance asked for, else the simulation's fracture eps, else R15's default."""
     if eps is not None:
         return Fraction(eps)
@@ -79,7 +95,7 @@ def _eps(obj, eps):
     return getattr(fr, "eps", EPS) if fr is not None else EPS
 
 
-def direction_index(d):
+def direction_index(d: str | int) -> int:
     """0, 1, 2 for "D", "L", "R" (or the number itself); SceneError for anything else.
 
     >>> direction_index("l"), direction_index(2)
@@ -93,7 +109,7 @@ def direction_index(d):
     raise SceneError(f"direction must be one of D, L, R (or 0, 1, 2), got {d!r}")
 
 
-def triangle_of(state, tid):
+def triangle_of(state: State, tid: int) -> Tri:
     """``state[tid]``, or NoSuchTriangle naming the id."""
     try:
         return state[tid]
@@ -101,11 +117,11 @@ def triangle_of(state, tid):
         raise NoSuchTriangle(f"there is no triangle {tid!r} in this state") from None
 
 
-def _fq(v):
+def _fq(v: Fraction) -> str:
     return str(v.numerator) if v.denominator == 1 else f"{v.numerator}/{v.denominator}"
 
 
-def fmt_point(p):
+def fmt_point(p: Sequence[Fraction | int]) -> str:
     """A point of exact Fractions as short text.
 
     Examples
@@ -116,15 +132,15 @@ def fmt_point(p):
     return f"({_fq(Fraction(p[0]))}, {_fq(Fraction(p[1]))})"
 
 
-def _who(b):
+def _who(b: int) -> str:
     return "the floor" if b == FLOOR else str(b)
 
 
-def _pts(c, ox=0, oy=0):
+def _pts(c: Sequence[int], ox: int = 0, oy: int = 0) -> list[_IPoint]:
     return [(c[0] + ox, c[1] + oy), (c[2] + ox, c[3] + oy), (c[4] + ox, c[5] + oy)]
 
 
-def _on_segment(p, a, b):
+def _on_segment(p: _IPoint, a: _IPoint, b: _IPoint) -> bool:
     cr = (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0])
     if cr:
         return False
@@ -132,14 +148,14 @@ def _on_segment(p, a, b):
     return 0 <= dot <= (b[0] - a[0]) ** 2 + (b[1] - a[1]) ** 2
 
 
-def _touching_set(p1, p2):
+def _touching_set(p1: Sequence[_IPoint], p2: Sequence[_IPoint]) -> tuple[_IPoint, ...]:
     """The common points of two closed triangles whose interiors are disjoint: () or 1 or 2 end points.
 
     Their intersection is convex, and a proper crossing of two edges would
     make the interiors overlap, so its end points are vertices of one lying
     on the boundary of the other.
     """
-    found = []
+    found: list[_IPoint] = []
     for pts, other in ((p1, p2), (p2, p1)):
         edges = ((other[0], other[1]), (other[1], other[2]), (other[2], other[0]))
         for p in pts:
@@ -152,7 +168,7 @@ def _touching_set(p1, p2):
     return (found[0], found[-1])
 
 
-def _frac_pts(points, den):
+def _frac_pts(points: Iterable[_IPoint], den: int) -> tuple[Point, ...]:
     return tuple((Fraction(x, den), Fraction(y, den)) for x, y in points)
 
 
@@ -183,13 +199,13 @@ class TriangleInfo:
     id: int
     r: int
     leg: float
-    vertices: tuple
+    vertices: tuple[Point, Point, Point]
     area: Fraction
-    constraints: dict | None
-    dependents: tuple
+    constraints: dict[str, int] | None
+    dependents: tuple[int, ...]
     unstable: bool
 
-    def __str__(self):
+    def __str__(self) -> str:
         p, q, r = (fmt_point(v) for v in self.vertices)
         cons = "not recorded" if self.constraints is None else ", ".join(
             f"{k} {_who(v)}" for k, v in self.constraints.items())
@@ -199,7 +215,7 @@ class TriangleInfo:
                 f"P={p} Q={q} R={r}; constraints: {cons}; recorded by: {deps}")
 
 
-def triangle(obj, tid):
+def triangle(obj: State | Simulation, tid: int) -> TriangleInfo:
     """Everything the state records about triangle *tid*.
 
     Parameters
@@ -217,8 +233,9 @@ def triangle(obj, tid):
     >>> from triclast.effects import Falling
     >>> from triclast.simulation import Simulation
     >>> sim = Simulation(State.solid(2, 2), effects=[Falling()]); sim.start()
-    >>> print(triangle(sim, 1))
-    triangle 1: generation 0, leg 1, area 1/2, P=(0, 1) Q=(0, 0) R=(1, 1); constraints: D the floor, L the floor, R the floor; recorded by: 4, 5, 6, 7
+    >>> print(triangle(sim, 1))  # doctest: +NORMALIZE_WHITESPACE
+    triangle 1: generation 0, leg 1, area 1/2, P=(0, 1) Q=(0, 0) R=(1, 1); constraints: D the floor, L the floor,
+    R the floor; recorded by: 4, 5, 6, 7
     """
     st = _state(obj)
     t = triangle_of(st, tid)
@@ -226,7 +243,7 @@ def triangle(obj, tid):
     return TriangleInfo(t.id, t.r, t.leg, t.vertices(), t.area, cons, dependents(st, tid), tid in st.queued)
 
 
-def constraints(obj, tid):
+def constraints(obj: State | Simulation, tid: int) -> dict[str, int] | None:
     """The recorded constraints of *tid* (R9): ``{"D": id, "L": id, "R": id}``, FLOOR = -1; None if not recorded.
 
     Examples
@@ -242,7 +259,7 @@ def constraints(obj, tid):
     return None if t.cons is None else dict(zip(DIRECTION_NAMES, t.cons))
 
 
-def dependents(obj, tid):
+def dependents(obj: State | Simulation, tid: int) -> tuple[int, ...]:
     """Ids (ascending) of the triangles that recorded *tid* as a constraint: those R10 vacates.
 
     Examples
@@ -278,7 +295,7 @@ class Neighbour:
     sqdist: Fraction
 
 
-def neighbours(obj, tid, within=0):
+def neighbours(obj: State | Simulation, tid: int, within: Fraction | int | str = 0) -> list[Neighbour]:
     """The triangles (and images) at distance <= *within* of *tid*, nearest first, exact.
 
     Parameters
@@ -311,7 +328,7 @@ def neighbours(obj, tid, within=0):
     g = -(-lim.numerator * one // lim.denominator) + 1
     s = t.s
     wsc = st.Wsc
-    out = []
+    out: list[Neighbour] = []
     lim2 = lim * lim * one * one
     for b, ox in st.neighbours((s[0] - g, s[2] - g, s[1] + g, s[3] + g)):
         if b is t:
@@ -354,16 +371,16 @@ class Sweep:
     direction: str
     drop: Fraction
     blocker: int
-    blockers: tuple
-    end: tuple
-    contacts: tuple
+    blockers: tuple[int, ...]
+    end: tuple[Point, ...]
+    contacts: tuple[tuple[int, int, tuple[Point, ...]], ...]
 
     @property
-    def blocked(self):
+    def blocked(self) -> bool:
         """True when the triangle cannot move at all in this direction (maxfall = 0)."""
         return self.drop == 0
 
-    def __str__(self):
+    def __str__(self) -> str:
         if self.blocker == FLOOR:
             pts = [pt for b, _, pt in self.contacts if b == FLOOR]
         else:
@@ -376,7 +393,7 @@ class Sweep:
         return f"{self.direction}: falls {_fq(self.drop)} to {_who(self.blocker)}{also}{where}"
 
 
-def sweep(obj, tid, direction):
+def sweep(obj: State | Simulation, tid: int, direction: str | int) -> Sweep:
     """maxfall of *tid* in one direction (R7), every obstacle that ends it and where they touch.
 
     The drop and the recorded blocker are those of
@@ -420,14 +437,14 @@ def sweep(obj, tid, direction):
     moved = (moved[0] + dx * drop2, moved[1] + dy * drop2, moved[2] + dx * drop2, moved[3] + dy * drop2,
              moved[4] + dx * drop2, moved[5] + dy * drop2)
     mp = _pts(moved)
-    found = []
+    found: list[tuple[int, int, tuple[Point, ...]]] = []
     if res.floor:
         ys = sorted(p for p in mp if p[1] == 0)
         found.append((FLOOR, 0, _frac_pts((ys[0], ys[-1]) if len(ys) > 1 else ys, den)))
     for bid, ox in res.blockers:
         bp = _pts(tuple(2 * v for v in st[bid].c), 2 * ox)
         found.append((bid, ox // st.Wsc, _frac_pts(_touching_set(mp, bp), den)))
-    ids = []
+    ids: list[int] = []
     for b, _, _ in found:
         if b not in ids:
             ids.append(b)
@@ -435,7 +452,7 @@ def sweep(obj, tid, direction):
     return Sweep(t.id, DIRECTION_NAMES[d], Fraction(drop2, den), res.blocker, tuple(ids), end, tuple(found))
 
 
-def sweeps(obj, tid):
+def sweeps(obj: State | Simulation, tid: int) -> tuple[Sweep, ...]:
     """The three sweeps of *tid*, in the order D, L, R (see :func:`sweep`).
 
     Examples
@@ -447,7 +464,7 @@ def sweeps(obj, tid):
     return tuple(sweep(obj, tid, d) for d in (0, 1, 2))
 
 
-def why_blocked(obj, tid):
+def why_blocked(obj: State | Simulation, tid: int) -> str:
     """A one-line explanation of whether *tid* can fall and what blocks it in each direction.
 
     A triangle rests (R11) when it is blocked in all three directions; the
@@ -465,7 +482,7 @@ def why_blocked(obj, tid):
     t = triangle_of(st, tid)
     if t.on_floor():
         return f"triangle {tid} rests: it touches the floor"
-    parts = []
+    parts: list[str] = []
     ok = True
     for s in sweeps(st, tid):
         ok = ok and s.blocked
@@ -502,13 +519,13 @@ class Contact:
     sqdist: Fraction
 
 
-def _contact_candidates(st, t, eps):
+def _contact_candidates(st: State, t: Tri, eps: Fraction) -> list[tuple[Tri, int]]:
     g = margin(t.r, st.scale, eps)
     s = t.s
     return st.neighbours((s[0] - g, s[2] - g, s[1] + g, s[3] + g))
 
 
-def contacts(obj, tid, eps=None):
+def contacts(obj: State | Simulation, tid: int, eps: Fraction | int | str | None = None) -> list[Contact]:
     """The contacts of *tid* that R15 counts, with their kind; the floor is not one.
 
     Parameters
@@ -526,13 +543,14 @@ def contacts(obj, tid, eps=None):
     Examples
     --------
     >>> from triclast.state import State
-    >>> [(c.id, c.kind) for c in contacts(State.solid(3, 2), 0)]
-    [(1, 'edge-edge'), (2, 'corner-corner'), (3, 'edge-edge'), (4, 'corner-corner'), (6, 'corner-corner'), (8, 'corner-corner'), (9, 'corner-corner')]
+    >>> [(c.id, c.kind) for c in contacts(State.solid(3, 2), 0)]  # doctest: +NORMALIZE_WHITESPACE
+    [(1, 'edge-edge'), (2, 'corner-corner'), (3, 'edge-edge'), (4, 'corner-corner'), (6, 'corner-corner'),
+     (8, 'corner-corner'), (9, 'corner-corner')]
     """
     st = _state(obj)
     t = triangle_of(st, tid)
     e = _eps(obj, eps)
-    out = []
+    out: list[Contact] = []
     sc = st.scale
     norm = st.one * st.one
     for b, ox in _contact_candidates(st, t, e):
@@ -546,7 +564,7 @@ def contacts(obj, tid, eps=None):
     return out
 
 
-def coordination(obj, tid, eps=None):
+def coordination(obj: State | Simulation, tid: int, eps: Fraction | int | str | None = None) -> int:
     """R15's coordination number C of *tid*: distinct other triangles in contact.
 
     Examples
@@ -558,7 +576,7 @@ def coordination(obj, tid, eps=None):
     return len({c.id for c in contacts(obj, tid, eps)})
 
 
-def coordination_numbers(obj, eps=None):
+def coordination_numbers(obj: State | Simulation, eps: Fraction | int | str | None = None) -> dict[int, int]:
     """{id: C} for every triangle (R15), computed afresh and exactly.
 
     This never touches a simulation's own contact cache (its
@@ -575,7 +593,7 @@ def coordination_numbers(obj, eps=None):
     return Coordination(st, _eps(obj, eps), incremental=False).update()
 
 
-def contact_graph(obj, eps=None):
+def contact_graph(obj: State | Simulation, eps: Fraction | int | str | None = None) -> list[tuple[int, int, int, str]]:
     """Every contact of R15 once: a list of (a, b, image, kind) with a < b.
 
     *image* is the k of the image ``b + k W`` in contact with a.
@@ -593,7 +611,7 @@ def contact_graph(obj, eps=None):
     st = _state(obj)
     e = _eps(obj, eps)
     sc = st.scale
-    out = []
+    out: list[tuple[int, int, int, str]] = []
     for t in st:
         for b, ox in _contact_candidates(st, t, e):
             if b.id <= t.id:
@@ -606,7 +624,7 @@ def contact_graph(obj, eps=None):
 
 
 # ------------------------------------------------------------------ summary
-def describe(obj, tid, eps=None):
+def describe(obj: State | Simulation, tid: int, eps: Fraction | int | str | None = None) -> str:
     """A printable report on *tid*: what is recorded, each sweep, each contact.
 
     Examples
@@ -636,12 +654,12 @@ _DIR_COLOURS = ("tab:blue", "tab:orange", "tab:green")
 _KIND_COLOURS = {"edge-edge": "tab:blue", "edge-corner": "tab:orange", "corner-corner": "tab:green"}
 
 
-def _window_polys(state, x0, y0, x1, y1):
+def _window_polys(state: State, x0: float, y0: float, x1: float, y1: float) -> list[tuple[Tri, npt.NDArray[np.float64]]]:
     """[(Tri, float vertices)] of every triangle image meeting the window (any x, images included)."""
     one = state.one
     inv = 1.0 / one
     box = (math.floor(x0 * one) - 1, math.floor(y0 * one) - 1, math.ceil(x1 * one) + 1, math.ceil(y1 * one) + 1)
-    out = []
+    out: list[tuple[Tri, npt.NDArray[np.float64]]] = []
     for t, ox in state.neighbours(box):
         c = t.c
         xy = np.array([[c[0] + ox, c[1]], [c[2] + ox, c[3]], [c[4] + ox, c[5]]], dtype=float) * inv
@@ -649,18 +667,18 @@ def _window_polys(state, x0, y0, x1, y1):
     return out
 
 
-def _frac_xy(points):
+def _frac_xy(points: Iterable[Sequence[Fraction]]) -> npt.NDArray[np.float64]:
     return np.array([[float(x), float(y)] for x, y in points])
 
 
-def _hull(points):
+def _hull(points: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
     """Convex hull (counter-clockwise) of a few float points: the region a straight sweep covers."""
     pts = sorted(set(map(tuple, points)))
     if len(pts) <= 2:
         return np.array(pts)
 
-    def half(seq):
-        h = []
+    def half(seq: Iterable[tuple[float, ...]]) -> list[tuple[float, ...]]:
+        h: list[tuple[float, ...]] = []
         for p in seq:
             while len(h) >= 2 and (h[-1][0] - h[-2][0]) * (p[1] - h[-2][1]) - (h[-1][1] - h[-2][1]) * (p[0] - h[-2][0]) <= 0:
                 h.pop()
@@ -671,7 +689,8 @@ def _hull(points):
     return np.array(lo[:-1] + hi[:-1])
 
 
-def draw_sweep(state, tid, direction=None, ax=None, zoom=True, labels=True):
+def draw_sweep(state: State | Simulation, tid: int, direction: str | int | None = None, ax: matplotlib.axes.Axes | None = None,
+               zoom: bool = True, labels: bool = True) -> matplotlib.axes.Axes:
     """One triangle's sweep in each direction (R7): the path, the end, every blocker, the contact points.
 
     For each direction the swept region is shaded, the end position drawn
@@ -706,8 +725,8 @@ def draw_sweep(state, tid, direction=None, ax=None, zoom=True, labels=True):
     from matplotlib.collections import PolyCollection
     from matplotlib.patches import Polygon
 
-    
-    state = getattr(state, "state", state)
+
+    state = _state(state)
     ax = plot.axes(ax)
     t = state[tid]
     found = sweeps(state, tid) if direction is None else (sweep(state, tid, direction),)
@@ -721,7 +740,8 @@ def draw_sweep(state, tid, direction=None, ax=None, zoom=True, labels=True):
     else:
         x0, x1, y0, y1 = 0.0, float(state.W), 0.0, max(state.H, state.top() / state.one)
     win = _window_polys(state, x0, y0, x1, y1)
-    ax.add_collection(PolyCollection([xy for b, xy in win if b is not t] or np.zeros((0, 3, 2)),
+    # an empty (0, 3, 2) array is an empty vertex set to matplotlib; its stubs want a Sequence
+    ax.add_collection(PolyCollection([xy for b, xy in win if b is not t] or np.zeros((0, 3, 2)),  # type: ignore[arg-type]
                                      facecolors="0.85", edgecolors="0.3", linewidths=0.5))
     w = state.W
     for s in found:
@@ -764,7 +784,9 @@ def draw_sweep(state, tid, direction=None, ax=None, zoom=True, labels=True):
     return ax
 
 
-def draw_contacts(state, ax=None, eps=None, show_sample=True, labels=False):
+def draw_contacts(state: State | Simulation, ax: matplotlib.axes.Axes | None = None,
+                  eps: fractions.Fraction | int | str | None = None, show_sample: bool = True,
+                  labels: bool = False) -> matplotlib.axes.Axes:
     """The contacts of R15 as a graph: a node per triangle, an edge per contact, coloured by kind.
 
     Nodes sit at the centroids and are shaded by the coordination number
@@ -794,9 +816,9 @@ def draw_contacts(state, ax=None, eps=None, show_sample=True, labels=False):
     """
     from matplotlib.collections import LineCollection
 
-    
+
     obj = state
-    state = getattr(state, "state", state)
+    state = _state(state)
     ax = plot.axes(ax)
     if show_sample:
         plot.draw_sample(state, ax=ax, color_by=None, edgecolor="0.6", linewidth=0.3, frame=False)
