@@ -10,6 +10,9 @@ from __future__ import annotations
 import argparse
 import importlib
 import sys
+from collections.abc import Sequence
+from types import ModuleType
+from typing import NoReturn
 
 from triclast.checkpoint import Interrupts
 from triclast.errors import TriclastError, output_error
@@ -21,11 +24,11 @@ COMMANDS = ("init", "paper", "golden", "check", "view", "export", "bench", "ense
 
 
 class _Parser(argparse.ArgumentParser):
-    def error(self, message):
+    def error(self, message: str) -> NoReturn:
         self.exit(2, f"triclast: error: {message}\n")
 
 
-def build_parser(only=None):
+def build_parser(only: str | None = None) -> tuple[argparse.ArgumentParser, dict[str, ModuleType]]:
     """The parser of every command, or of the command *only* alone (what a run of it needs).
 
     Each command's module is imported to build its parser; a run imports
@@ -38,7 +41,7 @@ def build_parser(only=None):
     p.add_argument("--version", action="version", version=f"triclast {VERSION} (model contract {CONTRACT_VERSION})")
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
-    mods = {}
+    mods: dict[str, ModuleType] = {}
     for name in COMMANDS if only is None else (only,):
         mod = importlib.import_module(f"triclast.commands.{name}")
         mod.add_parser(sub)
@@ -46,11 +49,11 @@ def build_parser(only=None):
     return p, mods
 
 
-def main(argv=None):
-    args = list(sys.argv[1:] if argv is None else argv)
+def main(argv: Sequence[str] | None = None) -> int:
+    words = list(sys.argv[1:] if argv is None else argv)
     # "triclast init ...": build that command's parser only (help and errors that list the
     # commands, "triclast --help" or an unknown name, still build them all)
-    parser, mods = build_parser(args[0] if args and args[0] in COMMANDS else None)
+    parser, mods = build_parser(words[0] if words and words[0] in COMMANDS else None)
     args = parser.parse_args(argv)
     args.argv = list(sys.argv[1:] if argv is None else argv)  # what run.json records
     try:

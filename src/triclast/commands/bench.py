@@ -29,6 +29,7 @@ def load(name):
     if not path.is_file():
         raise SceneError(f"bench/{name}.py is not here ({path}); the benchmarks run from a source checkout of triclast")
     spec = importlib.util.spec_from_file_location(f"triclast_bench_{name}", path)
+    assert spec is not None and spec.loader is not None  # a .py file that is there always has both
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
     return mod

@@ -10,10 +10,9 @@ docs/calibration.md.
 
 from __future__ import annotations
 
-
-from triclast.ensemble import calibrate as cal
 from triclast import ensemble as ens
 from triclast.commands.ensemble import add_ensemble_options, check_stop_rules, jobs_from_args
+from triclast.ensemble import calibrate as cal
 from triclast.ensemble.plots import plot_calibration, plot_shape
 from triclast.errors import SceneError
 from triclast.scene import load_scene
@@ -23,7 +22,8 @@ HELP = "the R18a study: which (m, a) and reading of 'iteration' give 2083 triang
 
 def add_parser(sub):
     p = sub.add_parser("calibrate", help=HELP, description=HELP)
-    p.add_argument("scene", nargs="?", default=None, metavar="SCENE.toml", help="base scene (default: the paper's 10 x 10, 1000 iterations)")
+    p.add_argument("scene", nargs="?", default=None, metavar="SCENE.toml",
+                   help="base scene (default: the paper's 10 x 10, 1000 iterations)")
     p.add_argument("--study", choices=("count", "shape"), default="count",
                    help="count: the triangle count after 1193 iterations (default); shape: the compression curve's shape, "
                         "under three readings of the sub-sample's void ratio")

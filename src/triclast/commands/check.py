@@ -8,20 +8,22 @@ import sys
 from pathlib import Path
 
 from triclast import golden
-from triclast.golden import check, ensemble_check
 from triclast.errors import SceneError
+from triclast.golden import check, ensemble_check
 from triclast.io import write_atomic
 
 HELP = "check a candidate engine's files against a golden set (or two ensembles, --ensemble)"
 
 
 def add_parser(sub):
-    p = sub.add_parser("check", help=HELP, description=HELP + ". Exit 0: agree, 1: diverge, 2: unreadable input, nothing to compare, or a candidate of another scene or seed. See docs/checking-an-engine.md.")
+    p = sub.add_parser("check", help=HELP, description=HELP + ". Exit 0: agree, 1: diverge, 2: unreadable input, nothing to compare, "
+                                                              "or a candidate of another scene or seed. See docs/checking-an-engine.md.")
     p.add_argument("golden", metavar="GOLDEN_DIR", help="golden set folder (with --ensemble: folder of reference run folders)")
     p.add_argument("candidate", metavar="CANDIDATE_DIR",
                    help="candidate folder: any of events.jsonl, tape.jsonl, state.json, snapshots/, curves.json (compared: what it gives)")
     p.add_argument("--tolerance", default=None, metavar="X",
-                   help="float engines: numbers may differ by up to X (drops, vertices, void ratios; stress relatively); decisions must agree")
+                   help="float engines: numbers may differ by up to X (drops, vertices, void ratios; stress relatively); "
+                        "decisions must agree")
     p.add_argument("--out", default=None, help="where to write report.json and divergence.png (default CANDIDATE_DIR/check)")
     p.add_argument("--no-picture", action="store_true", help="do not draw the neighbourhood of the divergence")
     p.add_argument("--ensemble", action="store_true", help="statistical check of two ensembles (Kolmogorov-Smirnov per quantity)")

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import sys
-
 from fractions import Fraction
 
 from triclast.errors import SceneError

@@ -8,7 +8,6 @@ headline numbers).  See docs/ensembles.md.
 
 from __future__ import annotations
 
-
 from triclast import ensemble as ens
 from triclast.ensemble.plots import plot_ensemble
 from triclast.errors import SceneError
@@ -21,7 +20,8 @@ def add_parser(sub):
     p = sub.add_parser("ensemble", help=HELP, description=HELP)
     add_ensemble_options(p)
     p.add_argument("scene", nargs="?", default=None, metavar="SCENE.toml", help="scene file (TOML); defaults otherwise")
-    p.add_argument("--seeds", default="0:8", help="seeds: START:STOP[:STEP] (STOP excluded; 0:N is N seeds), a list A,B,C, or one seed S (default 0:8)")
+    p.add_argument("--seeds", default="0:8",
+                   help="seeds: START:STOP[:STEP] (STOP excluded; 0:N is N seeds), a list A,B,C, or one seed S (default 0:8)")
     p.add_argument("--param", action="append", default=[], metavar="KEY=V1,V2,...",
                    help="vary a scene parameter (m, a, s0, iterations, nx, ny, passes, max_triangles, ...); repeat for a grid")
     p.add_argument("--no-plots", action="store_true", help="skip the ensemble plots")

@@ -5,10 +5,10 @@ from __future__ import annotations
 from pathlib import Path
 
 from triclast import golden
-from triclast.golden import suite
-from triclast.errors import SceneError
 from triclast.commands.common import add_size_option, check_size
 from triclast.ensemble.tasks import MAX_TASKS
+from triclast.errors import SceneError
+from triclast.golden import suite
 from triclast.runfolder import clear_output, output_path
 from triclast.scene import Scene
 
@@ -96,8 +96,8 @@ def run(args):
     steps = args.snapshot
     if steps:
         steps = [golden.step_label(*golden.parse_step(s)) for s in steps]
-    elif name in suite.SUITE and suite.SUITE[name].steps:
-        steps = list(suite.SUITE[name].steps)
+    elif name in suite.SUITE and (suite_steps := suite.SUITE[name].steps):
+        steps = list(suite_steps)
     if args.seeds:
         try:
             a, b = (int(v, 10) for v in args.seeds.split(":"))

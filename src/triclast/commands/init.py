@@ -5,12 +5,18 @@ from __future__ import annotations
 import time
 
 from triclast import measures
-from triclast.checkpoint import Interrupts, StopWhenAsked, Stopped
-from triclast.commands.common import (add_accuracy_options, add_scene_options, check_size, kernel_from_args, progress_bar,
-                                      scene_from_args)
+from triclast.checkpoint import Interrupts, Stopped, StopWhenAsked
+from triclast.commands.common import (
+    add_accuracy_options,
+    add_scene_options,
+    check_size,
+    kernel_from_args,
+    progress_bar,
+    scene_from_args,
+)
 from triclast.io import save_state, state_hash, write_atomic, write_json
-from triclast.runfolder import RunFolder
 from triclast.reporters import LayerProfile
+from triclast.runfolder import RunFolder
 
 HELP = "make a loose sample: removal, falling and replenishment (R12)"
 
@@ -53,7 +59,8 @@ def pictures(folder, solid, state, svg=False):
         ax = plot.draw_sample(solid, color_by=None, title="Solid array")
         plot.save(ax, folder.file(f"fig01_solid_array.{ext}"), caption=f"Fig. 1 - Solid array of {len(solid)} triangles.")
         ax = plot.draw_sample(state, color_by=None, title="Loose sample")
-        plot.save(ax, folder.file(f"fig02_loose_sample.{ext}"), caption=f"Fig. 2 - Generation of 'initial' sample ({len(state)} triangles).")
+        plot.save(ax, folder.file(f"fig02_loose_sample.{ext}"),
+                  caption=f"Fig. 2 - Generation of 'initial' sample ({len(state)} triangles).")
 
 
 def run(args):

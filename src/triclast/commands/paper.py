@@ -5,11 +5,21 @@ from __future__ import annotations
 import math
 import sys
 import time
+from typing import TYPE_CHECKING, Literal, Never
 
-from triclast.commands.common import (add_accuracy_options, add_scene_options, check_size, kernel_from_args, progress_bar,
-                                     scene_from_args)
+from triclast.commands.common import (
+    add_accuracy_options,
+    add_scene_options,
+    check_size,
+    kernel_from_args,
+    progress_bar,
+    scene_from_args,
+)
 from triclast.errors import SceneError
 from triclast.runfolder import RunFolder
+
+if TYPE_CHECKING:
+    from tqdm import tqdm
 
 HELP = "reproduce the paper: figures 1-11 and report.md from the default scene"
 
@@ -248,7 +258,7 @@ def run(args):
     every = _num("checkpoint-every", args.checkpoint_every)
     if not (every >= 0 and every != float("inf")):
         raise SceneError(f"--checkpoint-every must be a number of seconds >= 0, got {args.checkpoint_every!r}")
-    bars = {}
+    bars: dict[str, StopRuleBar | tqdm[Never] | Literal[False]] = {}
     t0 = time.perf_counter()
     log = None if args.quiet else (lambda msg: print(msg, flush=True))
     try:
