@@ -71,7 +71,6 @@ __all__ = [
     "triangle_of",
     "draw_sweep",
     "draw_contacts",
-    "Point",
 ]
 
 #: an exact point (x, y) in real units

@@ -36,7 +36,7 @@ from triclast.errors import PrecisionError, SceneError, StateFormatError
 from triclast.io import write_atomic
 from triclast.state import State
 
-__all__ = ["export", "states_of", "NO_CONSTRAINT", "Inexact", "VtpCounts", "VtpFile", "Export", "StateEntry"]
+__all__ = ["export", "states_of", "NO_CONSTRAINT", "Inexact", "VtpCounts", "VtpFile", "Export"]
 
 #: what :func:`export` does with a coordinate float64 cannot hold: refuse (PrecisionError) or flag it
 Inexact = Literal["refuse", "flag"]
@@ -49,7 +49,7 @@ NO_CONSTRAINT = -2
 
 
 class VtpCounts(TypedDict):
-    """What :func:`write_vtp` wrote: the triangles, and how many of them were rounded (``inexact="flag"``)."""
+    """What ``write_vtp`` wrote (one .vtp file): the triangles, and how many of them were rounded (``inexact="flag"``)."""
 
     triangles: int
     inexact: int

@@ -24,7 +24,9 @@ from triclast.golden.read import Golden
 from triclast.io import read_json
 from triclast.simulation import Simulation
 
-__all__ = ["RunData", "from_golden", "from_folder", "from_candidate", "from_simulation", "source", "JSONObject", "StartTriangle"]
+__all__ = ["RunData", "from_golden", "from_folder", "from_candidate", "from_simulation", "source"]
+
+# the type aliases below are not in __all__: autodoc cannot document a generic alias, and the signatures show them spelled out
 
 #: a JSON object as a file holds it (an event, a tape row, a state file): its values are whatever the JSON
 #: says (``json.loads`` types them Any), checked where they are used (:func:`check_events`)
