@@ -6,11 +6,56 @@ implicit one (:mod:`triclast.implicit`).
 
 from __future__ import annotations
 
+from collections.abc import Callable, Mapping, Sequence
 from fractions import Fraction
+from typing import NotRequired, TypedDict, cast
 
 from triclast.errors import SceneError
 
-__all__ = ["Ramp", "encode_point", "decode_point", "validate_stops"]
+__all__ = ["Ramp", "encode_point", "decode_point", "validate_stops", "PassSummary", "LevelMeasure", "LevelPoint",
+           "RampDict", "Measure"]
+
+#: the summary of one pass (:meth:`Ramp.end_pass`); ``coordination`` ({C: count}) only when a reporter needs it;
+#: the stress is None only for a first pass over no triangle (:func:`~triclast.effects.weibull.decide`)
+PassSummary = TypedDict("PassSummary", {
+    "pass": int, "level": int, "stress": float | None, "n": int, "fractures": int, "triangles": int,
+    "level_complete": bool, "first": bool, "coordination": NotRequired[dict[int, int]],
+})
+
+class LevelMeasure(TypedDict, total=False):
+    """What a measure adds to a completed level's point.
+
+    The void ratio (an exact Fraction for the explicit model, None for an
+    empty sub-sample; a float for the implicit one) and the implicit
+    model's ``de``.
+    """
+
+    void_ratio: Fraction | float | None
+    de: float
+
+
+#: a point of the compression curve: one completed level (:meth:`Ramp.end_pass`)
+LevelPoint = TypedDict("LevelPoint", {
+    "level": int, "pass": int, "stress": float,
+    "void_ratio": NotRequired[Fraction | float | None], "de": NotRequired[float],
+    "triangles": int, "fractures": int, "by_generation": dict[int, int], "passes": int,
+})
+
+#: ``measure(stress, by_generation)``: the extra fields of a completed level's point
+Measure = Callable[[float, dict[int, int]], LevelMeasure]
+
+
+class RampDict(TypedDict):
+    """What :meth:`Ramp.to_dict` writes (JSON-ready) and :meth:`Ramp.from_dict` reads."""
+
+    stress: float | None
+    passes: int
+    level: int
+    fractures: int
+    level_passes: int
+    level_fractures: int
+    level_by_generation: list[list[int]]
+    curve: list[dict[str, object]]
 
 
 class Ramp:
@@ -36,26 +81,27 @@ class Ramp:
     (3, {0: 2, 1: 1}, 2, True)
     """
 
-    def __init__(self, stress=None):
+    def __init__(self, stress: float | None = None) -> None:
         self.stress = stress
         self.passes = 0
         self.level = 0
         self.fractures = 0
-        self.curve = []
+        self.curve: list[LevelPoint] = []
         self._reset()
 
-    def _reset(self):
+    def _reset(self) -> None:
         self.level_passes = 0
         self.level_fractures = 0
-        self.level_by_generation = {}
+        self.level_by_generation: dict[int, int] = {}
 
-    def end_pass(self, stress, n, generations, triangles, first=False, measure=None):
+    def end_pass(self, stress: float | None, n: int, generations: Sequence[int], triangles: int, first: bool = False,
+                 measure: Measure | None = None) -> tuple[PassSummary, LevelPoint | None]:
         """Book a finished pass; returns (summary, point or None).
 
         Parameters
         ----------
-        stress : float
-            The stress the pass ran at.
+        stress : float or None
+            The stress the pass ran at (None: a first pass over no triangle).
         n : int
             Triangles present at the start of the pass.
         generations : sequence of int
@@ -75,7 +121,7 @@ class Ramp:
         for r in generations:
             by[r] = by.get(r, 0) + 1
         complete = 50 * b < n
-        summary = {
+        summary: PassSummary = {
             "pass": self.passes,
             "level": self.level,
             "stress": stress,
@@ -85,20 +131,21 @@ class Ramp:
             "level_complete": complete,
             "first": first,
         }
-        point = None
+        point: LevelPoint | None = None
         if complete:
+            # a pass that completes a level had triangles (50 B < n), so its stress is set
+            assert stress is not None
             by_gen = dict(sorted(by.items()))
-            point = {"level": self.level, "pass": self.passes, "stress": stress}
-            if measure is not None:
-                point.update(measure(stress, by_gen))
-            point.update(
-                {
-                    "triangles": triangles,
-                    "fractures": self.level_fractures,
-                    "by_generation": by_gen,
-                    "passes": self.level_passes,
-                }
-            )
+            # the measure's fields come between the stress and the counts (the order of the point's keys)
+            extra: LevelMeasure = measure(stress, by_gen) if measure is not None else {}
+            point = {
+                "level": self.level, "pass": self.passes, "stress": stress,
+                **extra,
+                "triangles": triangles,
+                "fractures": self.level_fractures,
+                "by_generation": by_gen,
+                "passes": self.level_passes,
+            }
             self.curve.append(point)
             self.level += 1
             self._reset()
@@ -107,7 +154,7 @@ class Ramp:
             self.stress = stress
         return summary, point
 
-    def to_dict(self):
+    def to_dict(self) -> RampDict:
         """The ramp's progress as JSON-ready data (exact: Fractions as 'num/den', floats round-trip).
 
         >>> rp = Ramp(2.0); _ = rp.end_pass(2.0, 102, [1], 103)
@@ -126,7 +173,7 @@ class Ramp:
         }
 
     @classmethod
-    def from_dict(cls, d):
+    def from_dict(cls, d: RampDict) -> Ramp:
         """The ramp :meth:`to_dict` wrote (``KeyError``/``TypeError``/``ValueError`` on a malformed one)."""
         stress = d["stress"]
         rp = cls(None if stress is None else float(stress))
@@ -136,10 +183,12 @@ class Ramp:
                 raise ValueError(f"ramp {k} must be a non-negative integer, got {v!r}")
             setattr(rp, k, v)
         rp.level_by_generation = {int(r): int(c) for r, c in d["level_by_generation"]}
-        rp.curve = [decode_point(p) for p in d["curve"]]
+        # a checkpoint's curve is what to_dict wrote of LevelPoints (the file's hash vouches for it)
+        rp.curve = [cast(LevelPoint, decode_point(p)) for p in d["curve"]]
         return rp
 
-    def stop_reason(self, n, max_passes=None, max_stress=None, max_triangles=None):
+    def stop_reason(self, n: int, max_passes: int | None = None, max_stress: float | None = None,
+                    max_triangles: int | None = None) -> str | None:
         """Why a run must stop before its next pass, or None.
 
         ``"passes"`` (max_passes passes done), ``"stress"`` (the stress of
@@ -157,9 +206,9 @@ class Ramp:
         return None
 
 
-def encode_point(p):
+def encode_point(p: Mapping[str, object]) -> dict[str, object]:
     """A compression-curve point (or pass summary) as JSON: Fractions 'num/den', {int: int} as pairs."""
-    out = {}
+    out: dict[str, object] = {}
     for k, v in p.items():
         if isinstance(v, Fraction):
             v = {"fraction": f"{v.numerator}/{v.denominator}"}
@@ -169,9 +218,9 @@ def encode_point(p):
     return out
 
 
-def decode_point(p):
+def decode_point(p: Mapping[str, object]) -> dict[str, object]:
     """The inverse of :func:`encode_point`."""
-    out = {}
+    out: dict[str, object] = {}
     for k, v in p.items():
         if isinstance(v, dict) and set(v) == {"fraction"}:
             v = Fraction(v["fraction"])
@@ -181,7 +230,8 @@ def decode_point(p):
     return out
 
 
-def validate_stops(max_passes, max_stress, max_triangles):
+def validate_stops(max_passes: int | None, max_stress: float | Fraction | None,
+                   max_triangles: int | None) -> tuple[int | None, float | None, int | None]:
     """Check the stop rules (SceneError on a bad one); returns them."""
     if max_passes is not None and (isinstance(max_passes, bool) or not isinstance(max_passes, int) or max_passes < 0):
         raise SceneError(f"max_passes must be a non-negative integer or None, got {max_passes!r}")

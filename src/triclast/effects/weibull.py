@@ -11,9 +11,14 @@ implicit one (:mod:`triclast.implicit`).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from fractions import Fraction
+from typing import TYPE_CHECKING
 
 from triclast.errors import SceneError
+
+if TYPE_CHECKING:
+    from triclast.rng import Stream
 
 __all__ = ["effective_c", "failure_probability", "first_stress", "decide", "validate_weibull"]
 
@@ -22,7 +27,7 @@ _expm1 = math.expm1
 _log1p = math.log1p
 
 
-def effective_c(c):
+def effective_c(c: int) -> int:
     """C_eff of R16: C when C >= 3, else 10 (a nearly free triangle rarely breaks).
 
     >>> [effective_c(c) for c in (0, 1, 2, 3, 7)]
@@ -31,7 +36,7 @@ def effective_c(c):
     return c if c >= 3 else 10
 
 
-def failure_probability(s, c, r, m, a, s0=1.0):
+def failure_probability(s: float, c: int, r: int, m: float, a: float, s0: float = 1.0) -> float:
     """Pf of R16 for a triangle of generation *r* with coordination *c* at stress *s*.
 
     Computed in float64 exactly as the contract writes it,
@@ -74,7 +79,7 @@ def failure_probability(s, c, r, m, a, s0=1.0):
     return -_expm1(-x)
 
 
-def _x_by_logs(s, ce, r, m, a, s0):
+def _x_by_logs(s: float, ce: int, r: int, m: float, a: float, s0: float) -> float:
     if s <= 0:
         return 0.0
     lx = m * math.log(s / s0) - a * math.log(ce - 2) - r * math.log(2.0)
@@ -84,7 +89,7 @@ def _x_by_logs(s, ce, r, m, a, s0):
         return math.inf
 
 
-def first_stress(u, c, r, m, a, s0=1.0):
+def first_stress(u: float, c: int, r: int, m: float, a: float, s0: float = 1.0) -> float:
     """The stress at which a triangle fractures with its draw *u* (R17's first pass).
 
     ``s = s0 * ((C_eff - 2) ** a * ldexp(-log1p(-u), r)) ** (1 / m)``: the
@@ -99,14 +104,16 @@ def first_stress(u, c, r, m, a, s0=1.0):
     """
     ce = c if c >= 3 else 10
     try:
-        return s0 * ((ce - 2) ** a * _ldexp(-_log1p(-u), r)) ** (1 / m)
+        # float ** float is typed Any (a negative base gives a complex); this base is >= 0
+        s: float = s0 * ((ce - 2) ** a * _ldexp(-_log1p(-u), r)) ** (1 / m)
+        return s
     except OverflowError:
         return math.inf
 
 
-def validate_weibull(m, a, s0):
+def validate_weibull(m: float | Fraction, a: float | Fraction, s0: float | Fraction) -> tuple[float, float, float]:
     """(m, a, s0) as floats, or SceneError with the reason (m > 0, a >= 0, s0 > 0, all finite)."""
-    out = []
+    out: list[float] = []
     for name, v, low, strict in (("m", m, 0.0, True), ("a", a, 0.0, False), ("s0", s0, 0.0, True)):
         if isinstance(v, bool) or not isinstance(v, (int, float, Fraction)):
             raise SceneError(f"fracture parameter {name} must be a number, got {v!r}")
@@ -115,11 +122,12 @@ def validate_weibull(m, a, s0):
             rel = ">" if strict else ">="
             raise SceneError(f"fracture parameter {name} must be finite and {rel} {low:g}, got {v!r}")
         out.append(f)
-    return tuple(out)
+    return out[0], out[1], out[2]
 
 
 # ------------------------------------------------------------------ pass R17
-def decide(stream, items, stress, m, a, s0=1.0):
+def decide(stream: Stream, items: Sequence[tuple[int, int, int]], stress: float | None, m: float, a: float,
+           s0: float = 1.0) -> tuple[float | None, list[int]]:
     """One pass's decisions: one draw per triangle, in the order of *items* (R17).
 
     Parameters
@@ -138,7 +146,8 @@ def decide(stream, items, stress, m, a, s0=1.0):
     Returns
     -------
     (stress, fractured)
-        The stress of the pass and the ids that fracture, ascending.
+        The stress of the pass and the ids that fracture, ascending (a
+        first pass over no triangle has no stress: None).
 
     Examples
     --------
@@ -155,9 +164,9 @@ def decide(stream, items, stress, m, a, s0=1.0):
     uniform = stream.uniform
     tape = stream.tape
     if stress is None:
-        best = None
-        bid = None
-        entries = []
+        best: float | None = None
+        bid: int | None = None
+        entries: list[tuple[list[object], int, dict[str, float]]] = []
         for tid, r, c in items:
             u = uniform("fracture", tid)
             s = first_stress(u, c, r, m, a, s0)
@@ -168,15 +177,15 @@ def decide(stream, items, stress, m, a, s0=1.0):
         for entry, tid, facts in entries:
             entry.append(tid == bid)
             entry.append(facts)
-        if bid is not None and not 0 < best < math.inf:
+        if best is not None and not 0 < best < math.inf:
             # 0 never rises under R18's ramp (0 * 1.01 = 0) and inf breaks every triangle: no compression
             # either way.  It takes an m whose 1/m power leaves float64's range (or a draw u = 0).
             raise SceneError(f"the first pass's stress comes out as {best!r} in float64 (fracture.m = {m:g}, "
                              f"a = {a:g}): the stress ramp of R18 cannot start from it; choose a larger m")
         return best, ([] if bid is None else [bid])
     note = stream.note
-    cache = {}
-    fractured = []
+    cache: dict[tuple[int, int], float] = {}
+    fractured: list[int] = []
     for tid, r, c in items:
         u = uniform("fracture", tid)
         key = (c if c >= 3 else 10, r)
