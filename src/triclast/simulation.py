@@ -14,11 +14,42 @@ Examples
 
 from __future__ import annotations
 
+from collections.abc import Callable, Iterable
+from fractions import Fraction
+from typing import TYPE_CHECKING, Literal, overload
+
 from triclast.effects.base import ORDER as _ORDER
+from triclast.effects.ramp import LevelPoint, PassSummary
 from triclast.errors import SceneError
 from triclast.rng import Stream
 
-__all__ = ["Simulation", "Reporter"]
+if TYPE_CHECKING:
+    from triclast.effects import Falling, Fracture, Removal, Replenishment
+    from triclast.effects.base import Effect
+    from triclast.state import State
+
+__all__ = ["Simulation", "Reporter", "Event", "MoveEvent", "RestEvent", "RemoveEvent", "AddEvent", "SplitEvent",
+           "IterationEvent", "PassEvent", "LevelEvent"]
+
+#: ``("move", id, direction, drop, scale)``: one move of R8, the drop in the state's numbers at that scale
+#: (an int over ``2**scale`` for a native kernel; a kernel's own number at scale 0 otherwise)
+MoveEvent = tuple[Literal["move"], int, int, int | Fraction | float, int]
+#: ``("rest", id, (D, L, R))``: the constraints recorded (R9)
+RestEvent = tuple[Literal["rest"], int, tuple[int, int, int]]
+#: ``("remove", id)``: the removal of R12 (or one by hand)
+RemoveEvent = tuple[Literal["remove"], int]
+#: ``("add", ids)``: a fresh row (R12)
+AddEvent = tuple[Literal["add"], list[int]]
+#: ``("split", id, a, b)``: a fracture's split into the children a and b (R4)
+SplitEvent = tuple[Literal["split"], int, int, int]
+#: ``("iteration", n)``: the end of initialisation iteration n
+IterationEvent = tuple[Literal["iteration"], int]
+#: ``("pass", summary)``: the end of a compression pass
+PassEvent = tuple[Literal["pass"], PassSummary]
+#: ``("level", point)``: a completed level
+LevelEvent = tuple[Literal["level"], LevelPoint]
+#: one entry of :attr:`Simulation.events` (its first item names its kind)
+Event = MoveEvent | RestEvent | RemoveEvent | AddEvent | SplitEvent | IterationEvent | PassEvent | LevelEvent
 
 
 class Reporter:
@@ -29,24 +60,24 @@ class Reporter:
     the simulation computes only those.
     """
 
-    needs: tuple = ()
+    needs: tuple[str, ...] = ()
 
-    def on_start(self, sim):
+    def on_start(self, sim: Simulation) -> None:
         pass
 
-    def on_iteration(self, sim):
+    def on_iteration(self, sim: Simulation) -> None:
         pass
 
-    def on_pass_start(self, sim):
+    def on_pass_start(self, sim: Simulation) -> None:
         pass
 
-    def on_pass(self, sim, summary):
+    def on_pass(self, sim: Simulation, summary: PassSummary) -> None:
         pass
 
-    def on_level(self, sim, point):
+    def on_level(self, sim: Simulation, point: LevelPoint) -> None:
         pass
 
-    def on_finish(self, sim):
+    def on_finish(self, sim: Simulation) -> None:
         pass
 
 
@@ -91,30 +122,32 @@ class Simulation:
         for each reporter: on_pass(sim, summary) [and on_level(sim, point)]
     """
 
-    def __init__(self, state, seed=0, *, stream=None, effects=(), reporters=(), events=False, tape=False):
+    def __init__(self, state: State, seed: int = 0, *, stream: Stream | None = None, effects: Iterable[Effect] = (),
+                 reporters: Iterable[Reporter] = (), events: bool = False, tape: bool = False) -> None:
         self.state = state
         self.stream = stream if stream is not None else Stream(seed, tape=tape)
-        self.events = [] if events else None
+        log: list[Event] = []
+        self.events: list[Event] | None = log if events else None
         #: the state the event log starts from (state-file dict), when events are kept
-        self.events_start = None
+        self.events_start: dict[str, object] | None = None
         #: for each draw, the number of events logged before it (events and tape kept)
-        self.draw_events = None
+        self.draw_events: list[int] | None = None
         if events:
             from triclast.io import state_to_dict
 
             self.events_start = state_to_dict(state.exact())
             if self.stream.tape is not None:
-                log, at = self.events, []
+                at: list[int] = []
                 self.draw_events = at
                 self.stream.listen(lambda index, b, purpose, subject: at.append(len(log)))
         self.iteration = 0
-        self._effects = {}
+        self._effects: dict[str, Effect] = {}
         self.reporters = list(reporters)
         self._started = False
         for e in sorted(effects, key=_rank):
             self.add(e)
 
-    def add(self, effect):
+    def add(self, effect: Effect) -> None:
         """Switch an effect on: attach it to this simulation (its loop runs effects in the contract's order).
 
         Examples
@@ -133,35 +166,46 @@ class Simulation:
         self._effects[name] = effect
         effect.attach(self)
 
-    def effect(self, name):
+    @overload
+    def effect(self, name: Literal["removal"]) -> Removal | None: ...
+    @overload
+    def effect(self, name: Literal["falling"]) -> Falling | None: ...
+    @overload
+    def effect(self, name: Literal["replenishment"]) -> Replenishment | None: ...
+    @overload
+    def effect(self, name: Literal["fracture"]) -> Fracture | None: ...
+    @overload
+    def effect(self, name: str) -> Effect | None: ...
+
+    def effect(self, name: str) -> Effect | None:
         """The effect called *name*, or None when it is switched off."""
         return self._effects.get(name)
 
     @property
-    def started(self):
+    def started(self) -> bool:
         """Whether the run has started (constraints recorded, see :meth:`start` and :meth:`resume`)."""
         return self._started
 
     @property
-    def effects(self):
+    def effects(self) -> list[Effect]:
         return [self._effects[n] for n in _ORDER if n in self._effects]
 
-    def needs(self, what):
+    def needs(self, what: str) -> bool:
         """True when some reporter asked for the measure *what*."""
         return any(what in r.needs for r in self.reporters)
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         from triclast.display import simulation_text
 
         return simulation_text(self)
 
-    def _repr_svg_(self):
+    def _repr_svg_(self) -> str:
         """Jupyter: the sample with a summary caption (see :func:`triclast.display.simulation_svg`)."""
         from triclast.display import simulation_svg
 
         return simulation_svg(self)
 
-    def _start(self):
+    def _start(self) -> None:
         if not self._started:
             self._started = True
             falling = self.effect("falling")
@@ -171,7 +215,7 @@ class Simulation:
             for r in self.reporters:
                 r.on_start(self)
 
-    def start(self):
+    def start(self) -> None:
         """Record the constraints of every triangle (ascending id) and settle anything loose.
 
         Triangles that hold constraints already (a state read from a file)
@@ -180,7 +224,7 @@ class Simulation:
         """
         self._start()
 
-    def resume(self, iteration=None):
+    def resume(self, iteration: int | None = None) -> None:
         """Continue a run from its state as it is: no constraints recorded, nothing settled first.
 
         A state read back mid-run (a checkpoint, a snapshot an engine
@@ -195,7 +239,7 @@ class Simulation:
             self.iteration = iteration
         self._started = True
 
-    def initialise(self, iterations, progress=None):
+    def initialise(self, iterations: int, progress: Callable[[Simulation], object] | None = None) -> None:
         """Run *iterations* initialisation iterations (R12)."""
         if not isinstance(iterations, int) or iterations < 0:
             raise SceneError(f"iterations must be a non-negative integer, got {iterations!r}")
@@ -219,7 +263,7 @@ class Simulation:
             if progress is not None:
                 progress(self)
 
-    def compress(self, passes=None, progress=None):
+    def compress(self, passes: int | None = None, progress: Callable[[Simulation], object] | None = None) -> str:
         """Run compression passes (R17-R18) until *passes* ran or a stop rule of the fracture effect holds.
 
         Parameters
@@ -285,7 +329,7 @@ class Simulation:
             if progress is not None:
                 progress(self)
 
-    def settle(self, strict=True):
+    def settle(self, strict: bool = True) -> None:
         """Settle the unstable list now (R11); without a falling effect an error, or nothing when not *strict*."""
         falling = self.effect("falling")
         if falling is None:
@@ -294,11 +338,11 @@ class Simulation:
             return
         falling.settle()
 
-    def finish(self):
+    def finish(self) -> None:
         for r in self.reporters:
             r.on_finish(self)
 
-    def check(self):
+    def check(self) -> None:
         """Check the invariants: no two interiors overlap, every triangle rests (R7, R11).
 
         Raises InvariantError naming the triangles.  Exact, O(n) queries.
@@ -308,6 +352,6 @@ class Simulation:
         check_state(self.state.exact(), resting=self.effect("falling") is not None)
 
 
-def _rank(effect):
+def _rank(effect: Effect) -> int:
     name = getattr(effect, "name", None)
     return _ORDER.index(name) if name in _ORDER else len(_ORDER)

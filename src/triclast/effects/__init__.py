@@ -20,6 +20,9 @@ Examples
 ['falling', 'fracture']
 """
 
+from collections.abc import Iterable, Mapping
+from typing import TypedDict, Unpack
+
 from triclast.effects.base import ORDER, Detached, Effect
 from triclast.effects.falling import MAX_MOVES, Falling
 from triclast.effects.fracture import Fracture
@@ -28,13 +31,22 @@ from triclast.effects.replenish import Replenishment
 from triclast.errors import SceneError
 
 __all__ = ["Falling", "Fracture", "Removal", "Replenishment", "Effect", "Detached", "ORDER", "EFFECTS",
-           "make_effect", "build_effects"]
+           "make_effect", "build_effects", "EffectParams"]
 
 #: the effect names, in the order a simulation runs them
 EFFECTS = ORDER
 
 
-def make_effect(name, *, pattern="/", fracture=None, max_moves=MAX_MOVES):
+class EffectParams(TypedDict, total=False):
+    """The parameters of :func:`make_effect` that :func:`build_effects` passes on."""
+
+    pattern: str
+    fracture: Mapping[str, object] | None
+    max_moves: int
+
+
+def make_effect(name: str, *, pattern: str = "/", fracture: Mapping[str, object] | None = None,
+                max_moves: int = MAX_MOVES) -> Removal | Falling | Replenishment | Fracture:
     """The effect called *name*, built from its parameters.
 
     Parameters
@@ -60,13 +72,13 @@ def make_effect(name, *, pattern="/", fracture=None, max_moves=MAX_MOVES):
         if missing:
             raise SceneError(f"the fracture effect needs {' and '.join(missing)} (no default: MODEL.md R18a)")
         try:
-            return Fracture(**kw)
+            return Fracture(**kw)  # type: ignore[arg-type]  # a user's parameters: Fracture validates each
         except TypeError as exc:
             raise SceneError(f"fracture parameters: {exc}") from None
     raise SceneError(f"unknown effect {name!r} (known effects: {', '.join(EFFECTS)})")
 
 
-def build_effects(names, **params):
+def build_effects(names: Iterable[str], **params: Unpack[EffectParams]) -> list[Removal | Falling | Replenishment | Fracture]:
     """The effects *names* switches on, in the simulation's order (see :func:`make_effect` for *params*)."""
     names = list(names)
     for n in names:

@@ -26,12 +26,39 @@ Examples
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Protocol
+from typing import TYPE_CHECKING, Protocol
 
-__all__ = ["Effect", "Detached", "ORDER"]
+if TYPE_CHECKING:
+    from triclast.rng import Stream
+    from triclast.simulation import Event, Simulation
+    from triclast.state import State
+
+__all__ = ["Effect", "Host", "Detached", "ORDER"]
 
 #: the effects a simulation can switch on, in the order its loop runs them
 ORDER = ("removal", "falling", "replenishment", "fracture")
+
+
+class Host(Protocol):
+    """What an effect may take from its host: a :class:`~triclast.simulation.Simulation` or a :class:`Detached` one.
+
+    An effect that runs detached (removal, falling) accepts any host in its
+    ``attach``; one that needs more of its simulation (replenishment
+    settles through it, fracture asks what its reporters need) takes a
+    :class:`~triclast.simulation.Simulation`.
+    """
+
+    @property
+    def state(self) -> State:
+        """The state the effect reads and writes."""
+
+    @property
+    def stream(self) -> Stream | None:
+        """The stream of R14 (None on a detached host: it draws nothing)."""
+
+    @property
+    def events(self) -> list[Event] | None:
+        """The event log (None when none is kept)."""
 
 
 class Effect(Protocol):
@@ -39,7 +66,7 @@ class Effect(Protocol):
 
     name: str
 
-    def attach(self, sim) -> None:
+    def attach(self, sim: Simulation) -> None:
         """Take the state, the stream and the event log from *sim* (called once)."""
 
 
@@ -55,9 +82,10 @@ class Detached:
     events : None
     """
 
-    state: object
-    stream: object = None
-    events: object = None
+    state: State
+    stream: None = None
+    events: None = None
 
-    def effect(self, name):
+    def effect(self, name: str) -> None:
+        """No effect is switched on in a detached host."""
         return None

@@ -3,8 +3,12 @@
 from __future__ import annotations
 
 from fractions import Fraction
+from typing import TYPE_CHECKING
 
 from triclast.kernel.contact import EPS
+
+if TYPE_CHECKING:
+    from triclast.state import State
 
 __all__ = ["Coordination"]
 
@@ -58,39 +62,43 @@ class Coordination:
     (6, 12, 11)
     """
 
-    def __init__(self, state, eps=EPS, incremental=True):
+    def __init__(self, state: State, eps: Fraction | int | str = EPS, incremental: bool = True) -> None:
         self.state = state
         self.eps = Fraction(eps)
         self.incremental = incremental
-        self.adj = None
+        self.adj: dict[int, set[int]] | None = None
         self.computed = 0
         self.saved = 0
         self.updates = 0
         if incremental:
             state.track_changes()
 
-    def invalidate(self):
+    def invalidate(self) -> None:
         """Forget everything: the next update recomputes every triangle."""
         self.adj = None
 
-    def numbers(self):
+    def numbers(self) -> dict[int, int]:
         """{id: C} from the current graph (call :meth:`update` first)."""
+        assert self.adj is not None, "call update() first"
         return {tid: len(s) for tid, s in self.adj.items()}
 
-    def update(self):
+    def update(self) -> dict[int, int]:
         """Bring the graph up to date with the state; returns {id: C}."""
         st = self.state
         tris = st.tris
         if not self.incremental:
             # a graph of its own: the state's change record belongs to the incremental consumer
-            adj = self.adj = {tid: set() for tid in tris}
+            adj: dict[int, set[int]] = {tid: set() for tid in tris}
+            self.adj = adj
             todo = list(tris)
         elif self.adj is None:
-            adj = self.adj = {tid: set() for tid in tris}
+            adj = {tid: set() for tid in tris}
+            self.adj = adj
             todo = list(tris)
             st.track_changes().clear()
         else:
             changed = st.changed
+            assert changed is not None  # incremental: __init__ asked the state to track its changes
             adj = self.adj
             for tid in changed:
                 old = adj.pop(tid, None)
@@ -113,9 +121,10 @@ class Coordination:
         self.saved += len(tris) - len(todo)
         return {tid: len(s) for tid, s in adj.items()}
 
-    def _compute(self, todo):
+    def _compute(self, todo: list[int]) -> None:
         st = self.state
         adj = self.adj
+        assert adj is not None  # update() made it
         # the kernel finds the contacts of the whole set (per triangle, or in one query)
         for tid, ids in st.kernel.contacts_of(st, todo, self.eps):
             mine = adj[tid]

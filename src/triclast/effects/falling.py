@@ -11,13 +11,35 @@ whose swept box stays inside the queried box.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from fractions import Fraction
+from typing import TYPE_CHECKING, NoReturn, Self
 
 from triclast.effects.base import Detached
 from triclast.errors import InvariantError, RunawayError, SceneError
-from triclast.kernel.sweep import D, DISPLACEMENT, L, R, Overlap
+from triclast.kernel.sweep import DISPLACEMENT, D, L, Overlap, R
 from triclast.state import FLOOR
 
-__all__ = ["Falling", "SweepResult", "MAX_MOVES"]
+if TYPE_CHECKING:
+    from triclast.effects.base import Host
+    from triclast.kernel.protocol import Kernel
+    from triclast.rng import Stream
+    from triclast.simulation import Event
+    from triclast.state import State, Tri
+
+__all__ = ["Falling", "SweepResult", "MAX_MOVES", "Drop2", "Box", "Sweeps", "Trace"]
+
+#: a (doubled) drop or a coordinate: an int at the state's scale for a native kernel, the kernel's own
+#: number (a Fraction, a float) at scale 0 otherwise
+Drop2 = int | Fraction | float
+
+#: a box (x0, y0, x1, y1) in the state's numbers
+Box = tuple[Drop2, Drop2, Drop2, Drop2]
+
+#: the sweeps done at a triangle's position: {direction: (doubled drop, blocker)}
+Sweeps = dict[int, tuple[Drop2, int]]
+
+#: what :meth:`Falling.apply_rule` appends for every move: (direction, drop, scale)
+Trace = list[tuple[int, Drop2, int]]
 
 #: guard on the moves of one application of the rule (R8)
 MAX_MOVES = 10**6
@@ -40,10 +62,10 @@ class SweepResult:
         (ox the image shift in state units).
     """
 
-    drop2: object
+    drop2: Drop2
     blocker: int
     floor: bool
-    blockers: tuple
+    blockers: tuple[tuple[int, int], ...]
 
 
 class Falling:
@@ -66,29 +88,31 @@ class Falling:
 
     name = "falling"
 
-    def __init__(self, max_moves=MAX_MOVES):
+    def __init__(self, max_moves: int = MAX_MOVES) -> None:
         if isinstance(max_moves, bool) or not isinstance(max_moves, int) or max_moves < 0:
             raise SceneError(f"max_moves must be a non-negative integer, got {max_moves!r}")
         self.max_moves = max_moves
-        self.kernel = None
-        self.state = None
-        self.stream = None
-        self.events = None
+        self.kernel: Kernel = None  # type: ignore[assignment]  # None until attach(), which every user calls at once
+        self.state: State = None  # type: ignore[assignment]  # as kernel
+        self.stream: Stream | None = None
+        self.events: list[Event] | None = None
         self.moves = 0
-        self._ct = None
-        self._cbox = None
-        self._cands = ()
+        # the candidate cache: its subject, the box queried, what the kernel prepared (opaque here), the
+        # state's epoch then, and the whole query when it is shared (see _adopt)
+        self._ct: Tri | None = None
+        self._cbox: Box = None  # type: ignore[assignment]  # read only while _ct is set, which sets it too
+        self._cands: object = ()
         self._cepoch = -1
-        self._call = None
+        self._call: list[tuple[Tri, int]] | None = None
 
-    def attach(self, sim):
+    def attach(self, sim: Host) -> None:
         self.state = sim.state
         self.kernel = sim.state.kernel
         self.stream = sim.stream
         self.events = sim.events
 
     @classmethod
-    def detached(cls, state, max_moves=MAX_MOVES):
+    def detached(cls, state: State, max_moves: int = MAX_MOVES) -> Self:
         """A falling effect on *state* alone (no stream, no event log), for tools.
 
         Its maxfall, sweeps and moves are the engine's; it keeps its own
@@ -99,7 +123,7 @@ class Falling:
         return f
 
     # -------------------------------------------------------- candidate cache
-    def _query(self, t, box, shared=False):
+    def _query(self, t: Tri, box: Box, shared: bool = False) -> None:
         st = self.state
         self._ct = t
         self._cbox = box
@@ -114,7 +138,7 @@ class Falling:
             pairs = st.neighbours(box, t, below=True)
         self._cands = self.kernel.candidates(st, t, pairs)
 
-    def _adopt(self, t):
+    def _adopt(self, t: Tri) -> None:
         """Take over the shared candidates (:meth:`_query` with *shared*) for *t*.
 
         They are every triangle whose box met the shared box when it was
@@ -128,7 +152,7 @@ class Falling:
             self._ct = t
             self._cands = self.kernel.candidates(self.state, t, [p for p in pairs if p[0] is not t])
 
-    def _covered(self, t, d):
+    def _covered(self, t: Tri, d: int) -> Drop2:
         """Doubled drop up to which the cached candidates are complete for *t*, d; -1 if none.
 
         Up to that drop *t*'s box stays inside the queried box.
@@ -155,13 +179,13 @@ class Falling:
                 dep = cx1 - x1
         return 2 * dep if dep >= 0 else -1
 
-    def invalidate(self):
+    def invalidate(self) -> None:
         """Forget cached candidates (after anything but the falling triangle moved)."""
         self._ct = None
         self._call = None
 
     # ------------------------------------------------------------- maxfall R7
-    def maxfall(self, t, d):
+    def maxfall(self, t: Tri, d: int) -> tuple[Drop2, int]:
         """Doubled maxfall of *t* in direction *d*, and the blocker (R7, R9).
 
         Returns
@@ -214,7 +238,7 @@ class Falling:
                 depth = min(max(4 * depth, cov // 2 + 1), -(-best // 2))
             self._ct = None
 
-    def _overlap(self, t):
+    def _overlap(self, t: Tri) -> NoReturn:
         st = self.state
         kernel = self.kernel
         for b, ox in st.neighbours((t.s[0], t.s[2], t.s[1], t.s[3])):
@@ -225,7 +249,7 @@ class Falling:
                     raise InvariantError(f"triangles {t.id} and {b.id} overlap: the state is not a valid packing") from None
         raise InvariantError(f"triangle {t.id} overlaps another triangle")
 
-    def sweep(self, t, d):
+    def sweep(self, t: Tri, d: int) -> SweepResult:
         """The full answer of a sweep of *t* in *d*: drop, recorded blocker, floor, every blocker (R7, R9).
 
         Examples
@@ -247,11 +271,11 @@ class Falling:
         hits = kernel.contacts_at(st, t, d, cands, drop2)
         return SweepResult(drop2, blocker, 2 * s[2] == drop2, tuple(hits))
 
-    def blocked(self, t):
+    def blocked(self, t: Tri) -> tuple[int, int, int] | None:
         """The constraints (D, L, R) if *t* is blocked in all three directions, else None."""
         return self._blocked(t)[0]
 
-    def _blocked(self, t, after=None):
+    def _blocked(self, t: Tri, after: Tri | None = None) -> tuple[tuple[int, int, int] | None, Sweeps | None]:
         """(constraints or None, the sweeps done: {direction: (drop2, blocker)}) at *t*'s position.
 
         *after*, the triangle whose resting check comes next, if known: when
@@ -270,7 +294,7 @@ class Falling:
             n = max(a[1] - a[0], a[3] - a[2])
             if -2 * m <= a[0] - s[0] <= 2 * m and -m <= a[2] - s[2] <= m and a[2] > 0:
                 self._query(t, (min(s[0], a[0]), min(s[2] - m, a[2] - n), max(s[1], a[1]), max(s[3], a[3])), shared=True)
-        known = {}
+        known: Sweeps = {}
         for d in (D, L, R):
             drop2, blocker = known[d] = self.maxfall(t, d)
             if drop2:
@@ -278,7 +302,7 @@ class Falling:
         return (known[D][1], known[L][1], known[R][1]), known
 
     # ------------------------------------------------------- kinematic rule R8
-    def move(self, t, d, drop2, trace=None):
+    def move(self, t: Tri, d: int, drop2: Drop2, trace: Trace | None = None) -> None:
         """Move *t* by the doubled drop *drop2* in direction *d* (one move of R8), normalised by R3.
 
         The drop is the kernel's (:meth:`~triclast.kernel.protocol.Kernel.halve`:
@@ -300,7 +324,7 @@ class Falling:
         if trace is not None:
             trace.append((d, drop, st.scale))
 
-    def apply_rule(self, t, trace=None, known=None):
+    def apply_rule(self, t: Tri, trace: Trace | None = None, known: Sweeps | None = None) -> tuple[int, int, int]:
         """Apply the kinematic rule (R8) to *t*; returns its constraints (D, L, R).
 
         *trace*, a list, receives ``(direction, drop, scale)`` for every move.
@@ -308,25 +332,26 @@ class Falling:
         ``{direction: (drop2, blocker)}`` (what :meth:`step`'s resting check
         found), so that they are not done twice.
         """
-        stream = self.stream
+        # None only on a detached host, where a draw raises AttributeError (effects.base.Detached)
+        stream: Stream = self.stream  # type: ignore[assignment]
         maxfall = self.maxfall
         moves = 0
         # A sweep's answer is reused only while nothing has moved since it was made, and after a
         # move by maxfall(d) the triangle touches what stopped it: maxfall(d) is then 0, with the
         # same smallest blocker (the candidates met at exactly that drop are the ones met at 0).
-        known = dict(known) if known else {}
+        sweeps: Sweeps = dict(known) if known else {}
 
-        def sweep(d):
-            r = known.get(d)
+        def sweep(d: int) -> tuple[Drop2, int]:
+            r = sweeps.get(d)
             if r is None:
-                r = known[d] = maxfall(t, d)
+                r = sweeps[d] = maxfall(t, d)
             return r
 
         while True:
             drop2, cd = sweep(D)
             if drop2:
                 self.move(t, D, drop2, trace)
-                known = {D: (0, cd)}
+                sweeps = {D: (0, cd)}
                 moves += 1
                 if moves > self.max_moves:
                     self._runaway(t)
@@ -339,13 +364,13 @@ class Falling:
             if drop2:
                 stream.note(first)
                 self.move(t, first, drop2, trace)
-                known = {first: (0, c1)}
+                sweeps = {first: (0, c1)}
             else:
                 drop2, c2 = sweep(other)
                 if drop2:
                     stream.note(other)
                     self.move(t, other, drop2, trace)
-                    known = {other: (0, c2)}
+                    sweeps = {other: (0, c2)}
                 else:
                     stream.note(None)
                     cons = (cd, c1, c2) if first == L else (cd, c2, c1)
@@ -359,12 +384,12 @@ class Falling:
         self.state.reindex(t)
         return cons
 
-    def _runaway(self, t):
+    def _runaway(self, t: Tri) -> NoReturn:
         self.state.reindex(t)
         raise RunawayError(f"triangle {t.id} made more than {self.max_moves} moves in one application of the rule (R8 guard)")
 
     # ------------------------------------------------------------ settling R11
-    def settle(self):
+    def settle(self) -> None:
         """Empty the unstable list (R11)."""
         st = self.state
         tris = st.tris
@@ -377,7 +402,7 @@ class Falling:
         finally:
             self.invalidate()  # what happens next (removals, splits, fresh rows) moves other triangles
 
-    def step(self, t, trace=None, after=None):
+    def step(self, t: Tri, trace: Trace | None = None, after: Tri | None = None) -> tuple[int, int, int]:
         """R11's step for *t*, taken off the unstable list: record its constraints if it is blocked
         in all three directions, else vacate it (R10) and apply the rule; returns the constraints.
 
@@ -394,7 +419,7 @@ class Falling:
             self.events.append(("rest", t.id, cons))
         return cons
 
-    def record_all(self):
+    def record_all(self) -> None:
         """Record constraints of every triangle in ascending id order (start of R12).
 
         Triangles that already hold constraints (a state read back from a

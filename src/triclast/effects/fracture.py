@@ -29,14 +29,38 @@ from __future__ import annotations
 
 import math
 from fractions import Fraction
+from typing import TYPE_CHECKING, TypedDict, cast
 
 from triclast.effects.coordination import Coordination
-from triclast.effects.ramp import Ramp, decode_point, encode_point, validate_stops
+from triclast.effects.ramp import (
+    LevelMeasure,
+    LevelPoint,
+    PassSummary,
+    Ramp,
+    RampDict,
+    decode_point,
+    encode_point,
+    validate_stops,
+)
 from triclast.effects.weibull import decide, validate_weibull
 from triclast.errors import SceneError
 from triclast.kernel.contact import EPS
 
-__all__ = ["Fracture"]
+if TYPE_CHECKING:
+    from triclast.rng import Stream
+    from triclast.simulation import Event, Simulation
+    from triclast.state import State
+
+__all__ = ["Fracture", "FractureProgress"]
+
+
+class FractureProgress(TypedDict):
+    """What :meth:`Fracture.progress` gives a checkpoint (JSON-ready) and :meth:`Fracture.restore` reads back."""
+
+    ramp: RampDict
+    history: list[dict[str, object]]
+    c_computed: int
+    c_saved: int
 
 
 class Fracture:
@@ -107,17 +131,17 @@ class Fracture:
 
     def __init__(
         self,
-        m,
-        a,
-        s0=1.0,
-        eps=EPS,
+        m: float,
+        a: float,
+        s0: float = 1.0,
+        eps: Fraction | int | str = EPS,
         *,
-        max_passes=None,
-        max_stress=None,
-        max_triangles=None,
-        stress=None,
-        incremental=True,
-    ):
+        max_passes: int | None = None,
+        max_stress: float | None = None,
+        max_triangles: int | None = None,
+        stress: float | None = None,
+        incremental: bool = True,
+    ) -> None:
         self.m, self.a, self.s0 = validate_weibull(m, a, s0)
         try:
             self.eps = Fraction(eps)
@@ -130,19 +154,19 @@ class Fracture:
         self._ramp = Ramp()
         if stress is not None:
             self.stress = stress
-        self.state = None
-        self.stream = None
-        self.events = None
-        self.sim = None
-        self.contacts = None
-        self.coordination = {}
-        self.history = []
-        self._pending = None
+        self.state: State = None  # type: ignore[assignment]  # None until attach(), which Simulation.add calls at once
+        self.stream: Stream = None  # type: ignore[assignment]  # as state
+        self.events: list[Event] | None = None
+        self.sim: Simulation | None = None
+        self.contacts: Coordination | None = None
+        self.coordination: dict[int, int] = {}
+        self.history: list[PassSummary] = []
+        self._pending: tuple[float | None, int, list[int], bool] | None = None
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return f"<Fracture m={self.m:g} a={self.a:g} s0={self.s0:g} eps={self.eps} passes={self.passes} stress={self.stress}>"
 
-    def attach(self, sim):
+    def attach(self, sim: Simulation) -> None:
         self.sim = sim
         self.state = sim.state
         self.stream = sim.stream
@@ -151,12 +175,12 @@ class Fracture:
 
     # ------------------------------------------------------------- progress
     @property
-    def stress(self):
+    def stress(self) -> float | None:
         """The stress of the next pass (None before the first pass)."""
         return self._ramp.stress
 
     @stress.setter
-    def stress(self, value):
+    def stress(self, value: float | None) -> None:
         if value is not None:
             if isinstance(value, bool) or not isinstance(value, (int, float, Fraction)):
                 raise SceneError(f"stress must be a number, got {value!r}")
@@ -166,43 +190,43 @@ class Fracture:
         self._ramp.stress = value
 
     @property
-    def passes(self):
+    def passes(self) -> int:
         """Passes run in this compression."""
         return self._ramp.passes
 
     @property
-    def level(self):
+    def level(self) -> int:
         """Completed levels (the index of the current one)."""
         return self._ramp.level
 
     @property
-    def curve(self):
+    def curve(self) -> list[LevelPoint]:
         return self._ramp.curve
 
     @property
-    def fractures(self):
+    def fractures(self) -> int:
         """Fractures in this compression."""
         return self._ramp.fractures
 
     @property
-    def c_computed(self):
+    def c_computed(self) -> int:
         """Coordination numbers computed (triangles whose contacts were tested)."""
         return self.contacts.computed if self.contacts else 0
 
     @property
-    def c_saved(self):
+    def c_saved(self) -> int:
         """Coordination numbers reused from the cache instead of computed."""
         return self.contacts.saved if self.contacts else 0
 
-    def stop_reason(self):
+    def stop_reason(self) -> str | None:
         """Why the compression must stop before another pass, or None (see :meth:`Ramp.stop_reason`)."""
         return self._ramp.stop_reason(len(self.state), self.max_passes, self.max_stress, self.max_triangles)
 
-    def has_stop_rule(self):
+    def has_stop_rule(self) -> bool:
         return self.max_passes is not None or self.max_stress is not None or self.max_triangles is not None
 
     # ------------------------------------------------------------ checkpoint
-    def progress(self):
+    def progress(self) -> FractureProgress:
         """What a checkpoint needs to continue this compression (between passes only).
 
         The coordination cache is not part of it: C is exact, so a resumed
@@ -219,21 +243,23 @@ class Fracture:
             "c_saved": self.c_saved,
         }
 
-    def restore(self, progress):
+    def restore(self, progress: FractureProgress) -> None:
         """Continue the compression :meth:`progress` described (call after attaching)."""
         self._ramp = Ramp.from_dict(progress["ramp"])
-        self.history = [decode_point(h) for h in progress["history"]]
+        # a checkpoint's history is what progress() wrote of PassSummaries (the file's hash vouches for it)
+        self.history = [cast(PassSummary, decode_point(h)) for h in progress["history"]]
         if self.contacts is not None:
             self.contacts.computed = int(progress["c_computed"])
             self.contacts.saved = int(progress["c_saved"])
 
     # ----------------------------------------------------------------- pass
-    def update_coordination(self):
+    def update_coordination(self) -> dict[int, int]:
         """C of every triangle from the current state (R15); returns {id: C}."""
+        assert self.contacts is not None  # attach() made it
         self.coordination = self.contacts.update()
         return self.coordination
 
-    def run_pass(self):
+    def run_pass(self) -> list[int]:
         """Decide and split one pass (R17); the caller settles, then calls :meth:`ramp`.
 
         Returns
@@ -257,12 +283,12 @@ class Fracture:
         self._pending = (stress, n, gens, first)
         return ids
 
-    def _split(self, tid):
+    def _split(self, tid: int) -> None:
         a, b = self.state.split(tid)
         if self.events is not None:
             self.events.append(("split", tid, a.id, b.id))
 
-    def ramp(self):
+    def ramp(self) -> tuple[PassSummary, LevelPoint | None]:
         """Book the pass after settling (R18); returns (summary, point or None).
 
         The summary holds ``pass`` (1, 2, ...), ``level``, ``stress``, ``n``
@@ -280,14 +306,14 @@ class Fracture:
         self._pending = None
         summary, point = self._ramp.end_pass(stress, n, gens, len(self.state), first, self._measure)
         if self.sim is not None and self.sim.needs("coordination"):
-            hist = {}
+            hist: dict[int, int] = {}
             for c in self.coordination.values():
                 hist[c] = hist.get(c, 0) + 1
             summary["coordination"] = dict(sorted(hist.items()))
         self.history.append(summary)
         return summary, point
 
-    def _measure(self, stress, by_generation):
+    def _measure(self, stress: float, by_generation: dict[int, int]) -> LevelMeasure:
         from triclast.measures import subsample_void_ratio
 
         return {"void_ratio": subsample_void_ratio(self.state.exact())}

@@ -2,6 +2,14 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from triclast.effects.base import Host
+    from triclast.rng import Stream
+    from triclast.simulation import Event
+    from triclast.state import State
+
 __all__ = ["Removal"]
 
 
@@ -14,27 +22,29 @@ class Removal:
 
     name = "removal"
 
-    def __init__(self):
-        self.state = None
-        self.stream = None
-        self.events = None
+    def __init__(self) -> None:
+        self.state: State = None  # type: ignore[assignment]  # None until attach(), which Simulation.add calls at once
+        self.stream: Stream | None = None
+        self.events: list[Event] | None = None
         self.removed = 0
 
-    def attach(self, sim):
+    def attach(self, sim: Host) -> None:
         self.state = sim.state
         self.stream = sim.stream
         self.events = sim.events
 
-    def apply(self):
+    def apply(self) -> int | None:
         """Remove one triangle; returns its id (None for an empty sample)."""
         st = self.state
         n = len(st)
         if n == 0:
             return None
-        b = self.stream.bits("remove", n)
+        # None only on a detached host, where a draw raises AttributeError (effects.base.Detached)
+        stream: Stream = self.stream  # type: ignore[assignment]
+        b = stream.bits("remove", n)
         k = (b * n) >> 53
         tid = st.nth_id(k)
-        self.stream.note(tid)
+        stream.note(tid)
         st.vacate(tid)
         st.remove(tid)
         self.removed += 1

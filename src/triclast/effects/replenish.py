@@ -2,8 +2,14 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from triclast.errors import RunawayError, SceneError
 from triclast.state import PATTERNS
+
+if TYPE_CHECKING:
+    from triclast.simulation import Event, Simulation
+    from triclast.state import State
 
 __all__ = ["Replenishment"]
 
@@ -19,21 +25,21 @@ class Replenishment:
 
     name = "replenishment"
 
-    def __init__(self, pattern="/"):
+    def __init__(self, pattern: str = "/") -> None:
         if pattern not in PATTERNS:
             raise SceneError(f"pattern must be '/' or '\\\\', not {pattern!r}")
         self.pattern = pattern
-        self.state = None
-        self.sim = None
-        self.events = None
+        self.state: State = None  # type: ignore[assignment]  # None until attach(), which Simulation.add calls at once
+        self.sim: Simulation = None  # type: ignore[assignment]  # as state
+        self.events: list[Event] | None = None
         self.rows = 0
 
-    def attach(self, sim):
+    def attach(self, sim: Simulation) -> None:
         self.sim = sim
         self.state = sim.state
         self.events = sim.events
 
-    def apply(self):
+    def apply(self) -> int:
         """Add rows until the top exceeds H - 1; returns the number of rows added."""
         st = self.state
         added = 0
