@@ -12,15 +12,98 @@ Examples
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Iterable, Iterator, Mapping, Sequence
 from fractions import Fraction
 from math import lcm
+from typing import TYPE_CHECKING, Literal, TypedDict, cast
 
-from triclast.effects.ramp import decode_point, encode_point
+from triclast.effects.ramp import PassSummary, decode_point, encode_point
 from triclast.kernel.area import band_areas, band_parts
 from triclast.simulation import Reporter
 
-__all__ = ["LayerProfile", "ProfileRow", "BandTracker"]
+if TYPE_CHECKING:
+    from triclast.simulation import Simulation
+    from triclast.state import State, Tri
+
+__all__ = ["LayerProfile", "ProfileRow", "BandTracker", "Subsample", "Coords", "FlowRow", "FlowStart", "FlowLevel",
+           "FlowKey", "Readings", "ReadingRow", "GradingRow", "RowsProgress", "FlowProgress"]
+
+#: the sub-sample's bounds (lo, hi) as fractions of the height (anything Fraction() reads)
+Subsample = Sequence[Fraction | int | str]
+
+#: a triangle's coordinates (px, py, qx, qy, rx, ry): integers at the state's scale
+Coords = tuple[int, int, int, int, int, int]
+
+#: a row of :class:`BoundaryFlow` (one pass; exact Fractions in real units)
+FlowRow = TypedDict("FlowRow", {
+    "pass": int, "level": int, "stress": float | None, "fractures": int, "level_complete": bool,
+    "in_top_whole": Fraction, "in_top_fragments": Fraction, "out_bottom_whole": Fraction,
+    "out_bottom_fragments": Fraction, "solid": Fraction, "void_ratio": Fraction | None,
+})
+
+#: a column of :attr:`BoundaryFlow.HEADER`
+FlowKey = Literal["pass", "level", "stress", "fractures", "level_complete", "in_top_whole", "in_top_fragments",
+                  "out_bottom_whole", "out_bottom_fragments", "solid", "void_ratio"]
+
+#: one of the four flows of :attr:`BoundaryFlow.KEYS`
+_Flow = Literal["in_top_whole", "in_top_fragments", "out_bottom_whole", "out_bottom_fragments"]
+
+#: the rows of :class:`BoundaryFlow` summed over a completed level (:meth:`BoundaryFlow.by_level`)
+FlowLevel = TypedDict("FlowLevel", {
+    "in_top_whole": Fraction, "in_top_fragments": Fraction, "out_bottom_whole": Fraction,
+    "out_bottom_fragments": Fraction, "passes": int,
+    "pass": int, "level": int, "stress": float | None, "solid": Fraction, "void_ratio": Fraction | None,
+})
+
+
+class FlowStart(TypedDict):
+    """The window before the first pass (:attr:`BoundaryFlow.start`)."""
+
+    solid: Fraction
+    void_ratio: Fraction | None
+
+
+class _Window(TypedDict):
+    # what BoundaryFlow measures of a state: the areas about the window, and the whole triangles
+    scale: int
+    lo: Fraction
+    hi: Fraction
+    below_lo: Fraction
+    window: Fraction
+    above_hi: Fraction
+    whole: dict[int, Coords]
+
+
+class Readings(TypedDict):
+    """The three readings of the void ratio of a state, and its top (:meth:`VoidRatioReadings.measure`)."""
+
+    top: Fraction
+    fixed: Fraction | None
+    moving: Fraction | None
+    whole: Fraction | None
+
+
+#: a row of :class:`VoidRatioReadings`
+ReadingRow = TypedDict("ReadingRow", {
+    "level": int | None, "pass": int, "stress": float | None,
+    "top": Fraction, "fixed": Fraction | None, "moving": Fraction | None, "whole": Fraction | None,
+})
+
+#: a row of :class:`GradingHistory`
+GradingRow = TypedDict("GradingRow", {"level": int | None, "pass": int, "stress": float | None,
+                                      "counts": dict[int, int]})
+
+
+class RowsProgress(TypedDict):
+    """What a reporter's ``progress()`` gives a checkpoint (JSON-ready rows) and its ``restore()`` reads back."""
+
+    rows: list[dict[str, object]]
+
+
+class FlowProgress(RowsProgress):
+    """:class:`RowsProgress` with :attr:`BoundaryFlow.start`."""
+
+    start: dict[str, object] | None
 
 
 class BandTracker:
@@ -57,18 +140,18 @@ class BandTracker:
     [Fraction(5, 8), Fraction(23, 8)]
     """
 
-    def __init__(self, state, bounds):
+    def __init__(self, state: State, bounds: Iterable[Fraction]) -> None:
         self.state = state
         self.bounds = [Fraction(b) for b in bounds]
         self._seen = state.watch()
         self.rebuilds = 0
         self._rebuild()
 
-    def close(self):
+    def close(self) -> None:
         """Stop following the state."""
         self.state.unwatch(self._seen)
 
-    def _rebuild(self):
+    def _rebuild(self) -> None:
         st = self.state
         one = st.one
         scaled = [b * one for b in self.bounds]
@@ -79,15 +162,15 @@ class BandTracker:
         self.big = big = [int(b * m) for b in scaled]
         self.widths = [2 * m * st.Wsc * (big[k + 1] - big[k]) for k in range(len(big) - 1)]
         self.totals = [0] * (len(big) - 1)
-        self.parts = {}
-        self._cache = {}
+        self.parts: dict[int, list[tuple[int, int]]] = {}
+        self._cache: dict[tuple[int, int, int, int, int], list[tuple[int, int]]] = {}
         self._seen.clear()
         for t in st:
             self._add(t)
         self.epoch = st.epoch
         self.rebuilds += 1
 
-    def _add(self, t):
+    def _add(self, t: Tri) -> None:
         c = t.c
         # the parts depend only on the three heights and the area: an initialisation's triangles
         # sit at a few heights, so most are looked up
@@ -103,7 +186,7 @@ class BandTracker:
                 totals[k] += v
             self.parts[t.id] = parts
 
-    def update(self):
+    def update(self) -> list[int]:
         """Bring the totals up to date with the state; returns them."""
         st = self.state
         if st.epoch != self.epoch:
@@ -125,14 +208,14 @@ class BandTracker:
             seen.clear()
         return self.totals
 
-    def areas(self):
+    def areas(self) -> list[Fraction]:
         """The covered area of each band as exact Fractions (real units)."""
         tot = self.update()
         den = 2 * self.m * self.m * self.state.one * self.state.one
         return [Fraction(a) / den for a in tot]
 
 
-class ProfileRow(Mapping):
+class ProfileRow(Mapping[str, int | Fraction | list[Fraction] | None]):
     """One row of a :class:`LayerProfile`: ``iteration``, ``triangles``, ``subsample_e``, ``layers``.
 
     A read-only mapping that holds integers and makes the exact Fractions
@@ -144,23 +227,26 @@ class ProfileRow(Mapping):
 
     _KEYS = ("iteration", "triangles", "subsample_e", "layers")
 
-    def __init__(self, iteration, triangles, layers, e, covered=None, areas=None):
+    def __init__(self, iteration: int, triangles: int, layers: list[tuple[int, int]] | None, e: tuple[int, int] | None,
+                 covered: list[int] | None = None, areas: list[int] | None = None) -> None:
         self.iteration = iteration
         self.triangles = triangles
         self._pairs = layers  # [(num, den)] of each layer's porosity, or None: made from covered and areas
         self._cov = covered  # covered area of each layer, integers in the unit of areas
         self._area = areas  # area of each layer
         self._e = e  # (num, den) of the sub-sample void ratio, or None
-        self._cache = None
+        self._cache: list[Fraction] | None = None
 
     @property
-    def _layers(self):
+    def _layers(self) -> list[tuple[int, int]]:
         if self._pairs is None:
+            # a row made without its layers' pairs has the covered areas and the layer areas instead
+            assert self._cov is not None and self._area is not None
             self._pairs = [(w - a, w) for a, w in zip(self._cov, self._area)]
             self._cov = self._area = None
         return self._pairs
 
-    def __getitem__(self, key):
+    def __getitem__(self, key: str) -> int | Fraction | list[Fraction] | None:
         if key == "iteration":
             return self.iteration
         if key == "triangles":
@@ -173,20 +259,20 @@ class ProfileRow(Mapping):
             return list(self._cache)
         raise KeyError(key)
 
-    def __iter__(self):
+    def __iter__(self) -> Iterator[str]:
         return iter(self._KEYS)
 
-    def __len__(self):
+    def __len__(self) -> int:
         return 4
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return f"ProfileRow({dict(self)!r})"
 
-    def layer_floats(self):
+    def layer_floats(self) -> list[float]:
         """Each layer's porosity as the float nearest to it."""
         return [n / d for n, d in self._layers]
 
-    def subsample_e_float(self):
+    def subsample_e_float(self) -> float:
         """The sub-sample void ratio as the float nearest to it (inf for an empty sub-sample)."""
         return float("inf") if self._e is None else self._e[0] / self._e[1]
 
@@ -203,20 +289,20 @@ class LayerProfile(Reporter):
 
     needs = ("layers", "subsample")
 
-    def __init__(self, n=20, subsample=(Fraction(1, 10), Fraction(6, 10)), every=1):
+    def __init__(self, n: int = 20, subsample: Subsample = (Fraction(1, 10), Fraction(6, 10)), every: int = 1) -> None:
         self.n = n
         self.subsample = subsample
         self.every = every
-        self.rows = []
-        self._tracker = None
+        self.rows: list[ProfileRow] = []
+        self._tracker: BandTracker | None = None
 
-    def close(self):
+    def close(self) -> None:
         """Stop following the simulation's state (when the profile is no longer wanted)."""
         if self._tracker is not None:
             self._tracker.close()
             self._tracker = None
 
-    def _bands(self, st):
+    def _bands(self, st: State) -> BandTracker:
         """The tracker of *st* and, per layer and for the sub-sample, the elementary bands it sums."""
         tr = self._tracker
         if tr is not None and tr.state is st:
@@ -234,13 +320,14 @@ class LayerProfile(Reporter):
         self._sub_bands = range(at[lo], at[hi]) if lo <= hi else None
         return tr
 
-    def _row(self, sim):
+    def _row(self, sim: Simulation) -> ProfileRow:
         st = sim.state
         if not st.kernel.native:
             return self._row_full(sim, st.exact())
         tr = self._bands(st)
         tot = tr.update()
         wid = tr.widths
+        layers: list[tuple[int, int]] | None
         if self._one_to_one:
             layers = None  # made when read, from a copy of the totals
         else:
@@ -257,7 +344,7 @@ class LayerProfile(Reporter):
         return ProfileRow(sim.iteration, len(st), layers, (region - sub, sub) if sub else None,
                           covered=tot[:] if layers is None else None, areas=wid)
 
-    def _row_full(self, sim, st):
+    def _row_full(self, sim: Simulation, st: State) -> ProfileRow:
         # the whole sample each time: states in a kernel's own numbers (the accuracy modes)
         h = st.H
         bounds = [Fraction(h * k, self.n) for k in range(self.n + 1)]
@@ -271,17 +358,17 @@ class LayerProfile(Reporter):
         return ProfileRow(sim.iteration, len(st), [(p.numerator, p.denominator) for p in ps],
                           None if e is None else (e.numerator, e.denominator))
 
-    def on_start(self, sim):
+    def on_start(self, sim: Simulation) -> None:
         self.rows.append(self._row(sim))
 
-    def on_iteration(self, sim):
+    def on_iteration(self, sim: Simulation) -> None:
         if sim.iteration % self.every == 0:
             self.rows.append(self._row(sim))
 
-    def _select(self, start, stop):
+    def _select(self, start: int, stop: int) -> list[ProfileRow]:
         return [r for r in self.rows if start < r.iteration <= stop]
 
-    def mean_profile(self, start, stop):
+    def mean_profile(self, start: int, stop: int) -> list[Fraction] | None:
         """Mean porosity of each layer over iterations start < i <= stop (the paper's figure 4), exact."""
         sel = self._select(start, stop)
         if not sel:
@@ -296,7 +383,7 @@ class LayerProfile(Reporter):
                 out.append(sum((Fraction(n, d) for n, d in col), Fraction(0)) / len(sel))
         return out
 
-    def subsample_porosity_sum(self, start, stop):
+    def subsample_porosity_sum(self, start: int, stop: int) -> Fraction:
         """The sum of the sub-sample porosity e / (1 + e) over iterations start < i <= stop, exact.
 
         (e = (R - s) / s, so e / (1 + e) = (R - s) / R; an empty sub-sample counts as porosity 1.)
@@ -306,15 +393,15 @@ class LayerProfile(Reporter):
             total += 1 if r._e is None else Fraction(r._e[0], r._e[0] + r._e[1])
         return total
 
-    def to_csv(self):
+    def to_csv(self) -> str:
         """The rows as CSV text: iteration, triangles, subsample_void_ratio, layer_01 ... (floats that round-trip)."""
         rows = self.rows
         n = len(rows[0]._layers) if rows else 0
         head = ["iteration", "triangles", "subsample_void_ratio"] + [f"layer_{k + 1:02d}" for k in range(n)]
         out = [",".join(head)]
-        text = {}  # (num, den) -> its float's text: a profile repeats few values, and repr is the cost
+        text: dict[tuple[int, int], str] = {}  # (num, den) -> its float's text: a profile repeats few values, and repr is the cost
 
-        def fmt(n, d):
+        def fmt(n: int, d: int) -> str:
             t = text.get((n, d))
             if t is None:
                 t = text[(n, d)] = repr(n / d)
@@ -327,14 +414,17 @@ class LayerProfile(Reporter):
         return "\n".join(out) + "\n"
 
 
-def _bands(st, bounds):
+def _bands(st: State, bounds: list[Fraction]) -> list[Fraction]:
     """Exact covered areas of full-width bands of *st* between *bounds* (real units), and the top bound used."""
     return band_areas([t.c for t in st], st.scale, bounds)
 
 
-def _at_scale(c, scale, target):
+def _at_scale(c: Coords, scale: int, target: int) -> Coords:
     """Coordinates *c* at *scale* rewritten at the finer or equal scale *target*."""
-    return c if scale == target else tuple(v << (target - scale) for v in c)
+    if scale == target:
+        return c
+    k = target - scale
+    return (c[0] << k, c[1] << k, c[2] << k, c[3] << k, c[4] << k, c[5] << k)
 
 
 class BoundaryFlow(Reporter):
@@ -377,16 +467,16 @@ class BoundaryFlow(Reporter):
 
     needs = ("flow",)
 
-    KEYS = ("in_top_whole", "in_top_fragments", "out_bottom_whole", "out_bottom_fragments")
+    KEYS: tuple[_Flow, ...] = ("in_top_whole", "in_top_fragments", "out_bottom_whole", "out_bottom_fragments")
 
-    def __init__(self, subsample=(Fraction(1, 10), Fraction(6, 10))):
+    def __init__(self, subsample: Subsample = (Fraction(1, 10), Fraction(6, 10))) -> None:
         self.subsample = tuple(Fraction(v) for v in subsample)
-        self.rows = []
+        self.rows: list[FlowRow] = []
         #: the window's state before the first pass this reporter saw
-        self.start = None
-        self._before = None
+        self.start: FlowStart | None = None
+        self._before: _Window | None = None
 
-    def _measure(self, st):
+    def _measure(self, st: State) -> _Window:
         lo, hi = (v * st.H for v in self.subsample)
         top = max(hi, Fraction(st.top(), st.one)) + 1
         below_lo, window, above_hi = _bands(st, [Fraction(0), lo, hi, top])
@@ -394,7 +484,7 @@ class BoundaryFlow(Reporter):
         return {"scale": st.scale, "lo": lo, "hi": hi, "below_lo": below_lo, "window": window,
                 "above_hi": above_hi, "whole": whole}
 
-    def on_pass_start(self, sim):
+    def on_pass_start(self, sim: Simulation) -> None:
         if self._before is None:  # the first pass, or the first after a resume (restore keeps the start)
             st = sim.state.exact()
             self._before = self._measure(st)
@@ -403,11 +493,12 @@ class BoundaryFlow(Reporter):
                 s = self._before["window"]
                 self.start = {"solid": s, "void_ratio": (w - s) / s if s else None}
 
-    def on_pass(self, sim, summary):
+    def on_pass(self, sim: Simulation, summary: PassSummary) -> None:
         from triclast.kernel.area import area_below
 
         st = sim.state.exact()
         b = self._before
+        assert b is not None  # on_pass_start measured it
         a = self._measure(st)
         in_top = b["above_hi"] - a["above_hi"]
         out_bottom = a["below_lo"] - b["below_lo"]
@@ -437,7 +528,7 @@ class BoundaryFlow(Reporter):
         })
         self._before = a
 
-    def progress(self):
+    def progress(self) -> FlowProgress:
         """The rows and the start as JSON-ready data, for a checkpoint (:meth:`restore` reads it back).
 
         The state at the end of the last pass is not kept: a resumed run
@@ -446,44 +537,53 @@ class BoundaryFlow(Reporter):
         return {"rows": [encode_point(r) for r in self.rows],
                 "start": encode_point(self.start) if self.start is not None else None}
 
-    def restore(self, progress):
+    def restore(self, progress: FlowProgress) -> None:
         """Continue from what :meth:`progress` wrote (a checkpoint)."""
-        self.rows = [decode_point(r) for r in progress["rows"]]
-        self.start = decode_point(progress["start"]) if progress["start"] is not None else None
+        # what progress() wrote of FlowRows and the FlowStart (the checkpoint's hash vouches for it)
+        self.rows = [cast(FlowRow, decode_point(r)) for r in progress["rows"]]
+        self.start = cast(FlowStart, decode_point(progress["start"])) if progress["start"] is not None else None
         self._before = None
 
-    def by_level(self):
+    def by_level(self) -> list[FlowLevel]:
         """The rows summed over each completed level (one dict per level, the flows and the last pass's numbers)."""
-        out, acc = [], None
+        out: list[FlowLevel] = []
+        acc: dict[_Flow, Fraction] | None = None
+        passes = 0
         for r in self.rows:
             if acc is None:
                 acc = {k: Fraction(0) for k in self.KEYS}
-                acc["passes"] = 0
+                passes = 0
             for k in self.KEYS:
                 acc[k] += r[k]
-            acc["passes"] += 1
+            passes += 1
             if r["level_complete"]:
-                acc.update({k: r[k] for k in ("pass", "level", "stress", "solid", "void_ratio")})
-                out.append(acc)
+                out.append({"in_top_whole": acc["in_top_whole"], "in_top_fragments": acc["in_top_fragments"],
+                            "out_bottom_whole": acc["out_bottom_whole"],
+                            "out_bottom_fragments": acc["out_bottom_fragments"], "passes": passes,
+                            "pass": r["pass"], "level": r["level"], "stress": r["stress"], "solid": r["solid"],
+                            "void_ratio": r["void_ratio"]})
                 acc = None
         return out
 
-    HEADER = ["pass", "level", "stress", "fractures", "level_complete"] + list(KEYS) + ["solid", "void_ratio"]
+    HEADER: list[FlowKey] = ["pass", "level", "stress", "fractures", "level_complete", *KEYS, "solid", "void_ratio"]
 
-    def to_csv(self):
+    def to_csv(self) -> str:
         """The rows as CSV text (areas in d0^2 as floats that round-trip; the exact sums stay in ``rows``)."""
         out = [",".join(self.HEADER)]
         for r in self.rows:
             cells = []
             for k in self.HEADER:
                 v = r[k]
+                cell: object
                 if isinstance(v, bool):
-                    v = "true" if v else "false"
+                    cell = "true" if v else "false"
                 elif isinstance(v, (Fraction, float)):
-                    v = repr(float(v))
+                    cell = repr(float(v))
                 elif v is None:
-                    v = ""
-                cells.append(str(v))
+                    cell = ""
+                else:
+                    cell = v
+                cells.append(str(cell))
             out.append(",".join(cells))
         return "\n".join(out) + "\n"
 
@@ -518,11 +618,11 @@ class VoidRatioReadings(Reporter):
 
     needs = ("readings",)
 
-    def __init__(self, subsample=(Fraction(1, 10), Fraction(6, 10))):
+    def __init__(self, subsample: Subsample = (Fraction(1, 10), Fraction(6, 10))) -> None:
         self.subsample = tuple(Fraction(v) for v in subsample)
-        self.rows = []
+        self.rows: list[ReadingRow] = []
 
-    def measure(self, st):
+    def measure(self, st: State) -> Readings:
         """{"top", "fixed", "moving", "whole"} of the state *st* (exact)."""
         st = st.exact()
         lo, hi = self.subsample
@@ -531,44 +631,50 @@ class VoidRatioReadings(Reporter):
         bounds = sorted({Fraction(0), lo * H, hi * H, lo * h, hi * h, h})
         areas = dict(zip(zip(bounds, bounds[1:]), _bands(st, bounds)))
 
-        def covered(y0, y1):
+        def covered(y0: Fraction, y1: Fraction) -> Fraction:
             return sum((v for (a, b), v in areas.items() if a >= y0 and b <= y1), Fraction(0))
 
-        def e(y0, y1):
+        def e(y0: Fraction, y1: Fraction) -> Fraction | None:
             cov = covered(y0, y1)
             return (W * (y1 - y0) - cov) / cov if cov else None
 
         return {"top": h, "fixed": e(lo * H, hi * H), "moving": e(lo * h, hi * h) if h > 0 else None,
                 "whole": e(Fraction(0), h) if h > 0 else None}
 
-    def on_pass_start(self, sim):
+    def on_pass_start(self, sim: Simulation) -> None:
         if not self.rows:
             self.rows.append({"level": None, "pass": 0, "stress": None, **self.measure(sim.state)})
 
-    def on_pass(self, sim, summary):
+    def on_pass(self, sim: Simulation, summary: PassSummary) -> None:
         # the state of a completed level's point (recorded here, not in on_level, so that a
         # checkpoint written after this pass holds it)
         if summary["level_complete"]:
             self.rows.append({"level": summary["level"], "pass": summary["pass"], "stress": summary["stress"],
                               **self.measure(sim.state)})
 
-    def progress(self):
+    def progress(self) -> RowsProgress:
         """The rows as JSON-ready data, for a checkpoint (:meth:`restore` reads it back)."""
         return {"rows": [encode_point(r) for r in self.rows]}
 
-    def restore(self, progress):
+    def restore(self, progress: RowsProgress) -> None:
         """Continue from what :meth:`progress` wrote (a checkpoint)."""
-        self.rows = [decode_point(r) for r in progress["rows"]]
+        # what progress() wrote of ReadingRows (the checkpoint's hash vouches for it)
+        self.rows = [cast(ReadingRow, decode_point(r)) for r in progress["rows"]]
 
-    HEADER = ["level", "pass", "stress", "top", "fixed", "moving", "whole"]
+    HEADER: list[Literal["level", "pass", "stress", "top", "fixed", "moving", "whole"]] = [
+        "level", "pass", "stress", "top", "fixed", "moving", "whole"]
 
-    def to_csv(self):
+    def to_csv(self) -> str:
         """The rows as CSV text (floats that round-trip; empty cells for None)."""
         out = [",".join(self.HEADER)]
         for r in self.rows:
-            out.append(",".join("" if r[k] is None else repr(float(r[k])) if isinstance(r[k], (Fraction, float)) else str(r[k])
-                                for k in self.HEADER))
+            out.append(",".join(_cell(r[k]) for k in self.HEADER))
         return "\n".join(out) + "\n"
+
+
+def _cell(v: object) -> str:
+    """A CSV cell of :meth:`VoidRatioReadings.to_csv`: a float that round-trips, empty for None."""
+    return "" if v is None else repr(float(v)) if isinstance(v, (Fraction, float)) else str(v)
 
 
 class GradingHistory(Reporter):
@@ -590,35 +696,36 @@ class GradingHistory(Reporter):
 
     needs = ("grading",)
 
-    def __init__(self, subsample=(Fraction(1, 10), Fraction(6, 10))):
+    def __init__(self, subsample: Subsample = (Fraction(1, 10), Fraction(6, 10))) -> None:
         self.subsample = tuple(Fraction(v) for v in subsample)
-        self.rows = []
+        self.rows: list[GradingRow] = []
 
-    def counts(self, st):
+    def counts(self, st: State) -> dict[int, int]:
         from triclast import measures
 
         st = st.exact()
         lo, hi = self.subsample
         return measures.generation_counts(st, measures.subsample(st, lo, hi))[0]
 
-    def on_pass_start(self, sim):
+    def on_pass_start(self, sim: Simulation) -> None:
         if not self.rows:
             self.rows.append({"level": None, "pass": 0, "stress": None, "counts": self.counts(sim.state)})
 
-    def on_pass(self, sim, summary):
+    def on_pass(self, sim: Simulation, summary: PassSummary) -> None:
         if summary["level_complete"]:
             self.rows.append({"level": summary["level"], "pass": summary["pass"], "stress": summary["stress"],
                               "counts": self.counts(sim.state)})
 
-    def progress(self):
+    def progress(self) -> RowsProgress:
         """The rows as JSON-ready data, for a checkpoint (:meth:`restore` reads it back)."""
         return {"rows": [encode_point(r) for r in self.rows]}
 
-    def restore(self, progress):
+    def restore(self, progress: RowsProgress) -> None:
         """Continue from what :meth:`progress` wrote (a checkpoint)."""
-        self.rows = [decode_point(r) for r in progress["rows"]]
+        # what progress() wrote of GradingRows (the checkpoint's hash vouches for it)
+        self.rows = [cast(GradingRow, decode_point(r)) for r in progress["rows"]]
 
-    def to_csv(self):
+    def to_csv(self) -> str:
         """CSV text: level, pass, stress, n_r0, n_r1, ... (the first row, pass 0, before the first pass)."""
         top = max((r for row in self.rows for r in row["counts"]), default=-1)
         head = ["level", "pass", "stress"] + [f"n_r{r}" for r in range(top + 1)]
