@@ -61,18 +61,45 @@ triclast.errors.SceneError: triangle 1: the legs PQ and PR differ in length (not
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
 from pathlib import Path
+from typing import TYPE_CHECKING, NotRequired, TypedDict, cast
 
-from triclast.effects import EFFECTS, build_effects
+from triclast.effects import EFFECTS, Falling, Fracture, Removal, Replenishment, build_effects
 from triclast.errors import SceneError
 from triclast.kernel import dyadic
 from triclast.kernel.sweep import overlaps
 from triclast.kernel.triangle import generation, shape_error
 from triclast.state import PATTERNS, State
 
-__all__ = ["Scene", "build_hand_made", "set_bookkeeping", "load_scene", "DEFAULT_M", "DEFAULT_A", "LIMITS", "size_problem"]
+if TYPE_CHECKING:
+    from triclast.kernel.protocol import Kernel
+    from triclast.rng import Stream
+    from triclast.simulation import Reporter, Simulation
+
+__all__ = ["Scene", "build_hand_made", "set_bookkeeping", "load_scene", "DEFAULT_M", "DEFAULT_A", "LIMITS", "size_problem",
+           "Coordinate", "Point", "TriangleTable", "HandTriangle"]
+
+#: one coordinate as a user writes it: an int, a Fraction, a dyadic decimal or a 'num/den' string (float: a dyadic one)
+Coordinate = int | Fraction | float | str
+
+#: a point [x, y]
+Point = Sequence[Coordinate]
+
+
+class TriangleTable(TypedDict):
+    """One hand-made triangle of a scene (``sample.triangles``): its vertices P, Q, R and optionally its id."""
+
+    p: Point
+    q: Point
+    r: Point
+    id: NotRequired[int]
+
+
+#: a hand-made triangle (P, Q, R), each a point [x, y] (every part checked by :func:`build_hand_made`)
+HandTriangle = Sequence[object]
 
 #: default Weibull modulus and coordination exponent (see docs/calibration.md)
 DEFAULT_M = 3.0
@@ -92,7 +119,7 @@ LIMITS = {
 }
 
 
-def size_problem(scene):
+def size_problem(scene: Scene) -> str | None:
     """None when *scene* is within :data:`LIMITS`, else the sentence that says which limit it passes.
 
     >>> size_problem(Scene(nx=10**6, ny=10))
@@ -121,7 +148,7 @@ _SECTIONS = {
 }
 
 
-def _int(key, v, lo=None):
+def _int(key: str, v: object, lo: int | None = None) -> int:
     if isinstance(v, bool) or not isinstance(v, int):
         raise SceneError(f"{key} must be an integer, got {v!r}")
     if lo is not None and v < lo:
@@ -129,21 +156,21 @@ def _int(key, v, lo=None):
     return v
 
 
-def _num(key, v, positive=True):
+def _num(key: str, v: object, positive: bool = True) -> float:
     if isinstance(v, bool) or not isinstance(v, (int, float)):
         raise SceneError(f"{key} must be a number, got {v!r}")
     try:
-        v = float(v)
-    except OverflowError:  # an integer too large for float64
-        raise SceneError(f"{key} must be finite, got an integer of {v.bit_length()} bits") from None
-    if v != v or v in (float("inf"), float("-inf")):
-        raise SceneError(f"{key} must be finite, got {v!r}")
-    if positive and v <= 0:
-        raise SceneError(f"{key} must be > 0, got {v}")
-    return v
+        f = float(v)
+    except OverflowError:  # an integer too large for float64 (a float converts always)
+        raise SceneError(f"{key} must be finite, got an integer of {int(v).bit_length()} bits") from None
+    if f != f or f in (float("inf"), float("-inf")):
+        raise SceneError(f"{key} must be finite, got {f!r}")
+    if positive and f <= 0:
+        raise SceneError(f"{key} must be > 0, got {f}")
+    return f
 
 
-def _frac(key, v):
+def _frac(key: str, v: Fraction | int | float | str) -> Fraction:
     try:
         if isinstance(v, float):
             return Fraction(repr(v))
@@ -161,7 +188,7 @@ class Scene:
     pattern: str = "/"
     width: int | None = None
     height: int | None = None
-    triangles: list | None = None
+    triangles: Sequence[TriangleTable] | None = None
     seed: int = 0
     iterations: int = 1000
     removal: bool = True
@@ -177,13 +204,13 @@ class Scene:
     max_triangles: int | None = None
     layers: int = 20
     slices: int = 20
-    subsample: tuple = (Fraction(1, 10), Fraction(6, 10))
+    subsample: tuple[Fraction, Fraction] = (Fraction(1, 10), Fraction(6, 10))
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         self.validate()
 
     # -------------------------------------------------------------- validation
-    def validate(self):
+    def validate(self) -> None:
         _int("sample.nx", self.nx, 2)
         _int("sample.ny", self.ny, 1)
         if self.pattern not in PATTERNS:
@@ -235,11 +262,11 @@ class Scene:
 
     # ---------------------------------------------------------------- reading
     @classmethod
-    def from_dict(cls, d, **overrides):
+    def from_dict(cls, d: Mapping[str, object], **overrides: object) -> Scene:
         """A scene from nested sections (as in the TOML file), then *overrides* (field=value)."""
         if not isinstance(d, dict):
             raise SceneError("a scene must be a table of sections")
-        kw = {}
+        kw: dict[str, object] = {}
         for sec, body in d.items():
             if sec not in _SECTIONS:
                 raise SceneError(f"unknown section [{sec}] (known sections: {', '.join(sorted(_SECTIONS))})")
@@ -260,10 +287,10 @@ class Scene:
             if not isinstance(v, (list, tuple)) or len(v) != 2:
                 raise SceneError("measures.subsample must be a list of two fractions [lo, hi]")
             kw["subsample"] = tuple(v)
-        return cls(**kw)
+        return cls(**kw)  # type: ignore[arg-type]  # a user's values: validate() checks every one
 
     @classmethod
-    def from_toml(cls, path, **overrides):
+    def from_toml(cls, path: str | Path, **overrides: object) -> Scene:
         """Read a TOML scene file."""
         import tomllib  # here: a run from defaults never needs it
 
@@ -278,7 +305,7 @@ class Scene:
             raise SceneError(f"scene file {path} is not valid TOML: {exc}") from None
         return cls.from_dict(raw, **overrides)
 
-    def to_dict(self):
+    def to_dict(self) -> dict[str, dict[str, object]]:
         """Nested sections, ready for TOML or JSON (fractions as 'num/den').
 
         A hand-made sample is written with its ``width`` and ``height`` and
@@ -291,16 +318,16 @@ class Scene:
         ['nx', 'ny', 'pattern']
         """
 
-        def enc(v):
+        def enc(v: object) -> object:
             if isinstance(v, Fraction):
                 return f"{v.numerator}/{v.denominator}"
             if isinstance(v, tuple):
                 return [enc(x) for x in v]
             return v
 
-        out = {}
+        out: dict[str, dict[str, object]] = {}
         for sec, keys in _SECTIONS.items():
-            body = {}
+            body: dict[str, object] = {}
             for k in sorted(keys):
                 v = getattr(self, k)
                 if v is not None:
@@ -316,23 +343,33 @@ class Scene:
             for k in ("nx", "ny"):
                 out["sample"].pop(k, None)
             out["sample"]["triangles"] = [
-                {kk: (enc_pt(vv) if kk in ("p", "q", "r") else vv) for kk, vv in t.items()} for t in self.triangles
+                # a TriangleTable's p, q and r are Points (its items() lose the types of its keys)
+                {kk: (enc_pt(cast(Point, vv)) if kk in ("p", "q", "r") else vv) for kk, vv in t.items()}
+                for t in self.triangles
             ]
         return out
 
-    def replace(self, **changes):
-        return dataclasses.replace(self, **changes)
+    def replace(self, **changes: object) -> Scene:
+        return dataclasses.replace(self, **changes)  # type: ignore[arg-type]  # validate() checks every value
 
     # --------------------------------------------------------------- building
     @property
-    def W(self):
-        return self.width if self.triangles is not None else self.nx
+    def W(self) -> int:
+        """The period W: the hand-made sample's width, or nx."""
+        if self.triangles is not None:
+            assert self.width is not None  # validate(): a hand-made sample has a width
+            return self.width
+        return self.nx
 
     @property
-    def H(self):
-        return self.height if self.triangles is not None else self.ny
+    def H(self) -> int:
+        """The height H: the hand-made sample's height, or ny."""
+        if self.triangles is not None:
+            assert self.height is not None  # validate(): a hand-made sample has a height
+            return self.height
+        return self.ny
 
-    def build_state(self, kernel=None):
+    def build_state(self, kernel: Kernel | None = None) -> State:
         """The starting state: the solid array (R5) or the hand-made triangles, validated.
 
         *kernel* (default the exact one) is the geometry the state's
@@ -340,35 +377,42 @@ class Scene:
         """
         if self.triangles is None:
             return State.solid(self.nx, self.ny, self.pattern, kernel=kernel)
-        pts, ids = [], []
+        pts: list[HandTriangle] = []
+        ids: list[int | None] = []
         for i, t in enumerate(self.triangles):
             if not isinstance(t, dict) or not {"p", "q", "r"} <= set(t) or set(t) - {"p", "q", "r", "id"}:
                 raise SceneError(f"sample.triangles[{i}] must be a table with keys p, q, r (and optionally id)")
             pts.append((t["p"], t["q"], t["r"]))
             ids.append(t.get("id"))
+        given: list[int] | None
         if all(i is None for i in ids):
-            ids = None
+            given = None
         elif any(i is None for i in ids):
             raise SceneError("sample.triangles: give an id to every triangle or to none")
-        state = build_hand_made(self.width, self.height, pts, ids=ids)
+        else:
+            given = [i for i in ids if i is not None]  # every one of them
+        assert self.width is not None and self.height is not None  # validate(): a hand-made sample has both
+        state = build_hand_made(self.width, self.height, pts, ids=given)
         return state if kernel is None else state.copy(kernel)
 
     @property
-    def effect_names(self):
+    def effect_names(self) -> list[str]:
         """The effects this scene switches on, in the simulation's order."""
         return [n for n in EFFECTS if getattr(self, n)]
 
-    def fracture_parameters(self):
+    def fracture_parameters(self) -> dict[str, object]:
         """The keyword arguments of :class:`~triclast.effects.fracture.Fracture` this scene gives."""
         return {"m": self.m, "a": self.a, "s0": self.s0, "eps": self.eps, "max_passes": self.passes,
                 "max_stress": self.max_stress, "max_triangles": self.max_triangles}
 
-    def build_effects(self, names=None):
+    def build_effects(self, names: Sequence[str] | None = None) -> list[Removal | Falling | Replenishment | Fracture]:
         """The effects this scene switches on (or those of *names*), built with its parameters."""
         return build_effects(self.effect_names if names is None else names, pattern=self.pattern,
                              fracture=self.fracture_parameters())
 
-    def build_simulation(self, *, events=False, tape=False, reporters=(), state=None, stream=None, kernel=None):
+    def build_simulation(self, *, events: bool = False, tape: bool = False, reporters: Sequence[Reporter] = (),
+                         state: State | None = None, stream: Stream | None = None,
+                         kernel: Kernel | None = None) -> Simulation:
         """A Simulation with the effects this scene switches on.
 
         *state* and *stream* (a state read back from a file and its stream)
@@ -383,18 +427,18 @@ class Scene:
                           events=events, tape=tape)
 
 
-def enc_pt(p):
+def enc_pt(p: Point) -> list[int | str]:
     return [f"{Fraction(v).numerator}/{Fraction(v).denominator}" if not isinstance(v, int) else v for v in p]
 
 
-def load_scene(path=None, **overrides):
+def load_scene(path: str | Path | None = None, **overrides: object) -> Scene:
     """A scene from a TOML file (or the defaults when *path* is None), with overrides."""
     if path is None:
         return Scene.from_dict({}, **overrides)
     return Scene.from_toml(path, **overrides)
 
 
-def _point(name, p):
+def _point(name: str, p: object) -> tuple[Fraction, Fraction]:
     if not isinstance(p, (list, tuple)) or len(p) != 2:
         raise SceneError(f"{name} must be a pair [x, y], got {p!r}")
     try:
@@ -403,12 +447,13 @@ def _point(name, p):
         raise SceneError(f"{name}: {exc}") from None
 
 
-def _is_id(v, lowest=0):
+def _is_id(v: object, lowest: int = 0) -> bool:
     # bool is an int in Python: True would silently stand for triangle 1
     return isinstance(v, int) and not isinstance(v, bool) and v >= lowest
 
 
-def set_bookkeeping(state, *, constraints=None, unstable=None, next_id=None):
+def set_bookkeeping(state: State, *, constraints: Mapping[int | str, Sequence[int]] | None = None,
+                    unstable: Sequence[int] | None = None, next_id: int | None = None) -> None:
     """Give a state the bookkeeping a run leaves: recorded constraints, the unstable list, the next id.
 
     Parameters
@@ -458,7 +503,8 @@ def set_bookkeeping(state, *, constraints=None, unstable=None, next_id=None):
             state.push(tid)
 
 
-def build_hand_made(width, height, triangles, ids=None, generations=None, validate=True):
+def build_hand_made(width: int, height: int, triangles: Sequence[HandTriangle], ids: Sequence[int] | None = None,
+                    generations: Sequence[int] | None = None, validate: bool = True) -> State:
     """A State from a list of triangles ((Px, Py), (Qx, Qy), (Rx, Ry)).
 
     Coordinates may be ints, 'num/den' strings, dyadic decimals or
