@@ -37,11 +37,25 @@ triangle 16 does not move; it rests on D 9, L 9, R 9
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
+from enum import Enum
 from fractions import Fraction
+from pathlib import Path
+from typing import TYPE_CHECKING, Final, Literal
 
 from triclast.errors import NoSuchTriangle, SceneError
 from triclast.kernel.sweep import DIRECTION_NAMES
+
+if TYPE_CHECKING:
+    from triclast.diagnostics import Sweep
+    from triclast.effects import Falling
+    from triclast.effects.base import Effect
+    from triclast.effects.falling import Trace
+    from triclast.effects.ramp import PassSummary
+    from triclast.scene import HandTriangle, Scene
+    from triclast.simulation import Reporter, Simulation
+    from triclast.state import State, Tri
 
 __all__ = [
     "solid",
@@ -58,15 +72,26 @@ __all__ = [
     "one_pass",
     "compress",
     "EFFECTS",
+    "ExactPoint",
+    "Unset",
 ]
 
 #: the effect names :func:`new_simulation` understands, in the order a simulation runs them
 EFFECTS = ("removal", "falling", "replenishment", "fracture")
 
-_UNSET = object()
+class Unset(Enum):
+    """The default of :func:`new_simulation`'s *seed*, *effects* and *fracture*: not given (None is a value)."""
+
+    UNSET = "unset"
 
 
-def solid(nx=10, ny=10, pattern="/"):
+_UNSET: Final = Unset.UNSET
+
+#: an exact point (x, y)
+ExactPoint = tuple[Fraction, Fraction]
+
+
+def solid(nx: int = 10, ny: int = 10, pattern: str = "/") -> State:
     """The solid array of R5: nx x ny unit squares, each split in two by *pattern*.
 
     Examples
@@ -80,7 +105,9 @@ def solid(nx=10, ny=10, pattern="/"):
     return State.solid(nx, ny, pattern)
 
 
-def hand_made(width, height, triangles, ids=None, *, constraints=None, unstable=None, next_id=None):
+def hand_made(width: int, height: int, triangles: Sequence[HandTriangle], ids: Sequence[int] | None = None, *,
+              constraints: Mapping[int | str, Sequence[int]] | None = None, unstable: Sequence[int] | None = None,
+              next_id: int | None = None) -> State:
     """A state from triangles given by hand, each ((Px, Py), (Qx, Qy), (Rx, Ry)).
 
     Coordinates may be ints, Fractions, dyadic decimals ("0.75") or
@@ -114,8 +141,12 @@ def hand_made(width, height, triangles, ids=None, *, constraints=None, unstable=
     return state
 
 
-def new_simulation(sample=None, *, seed=_UNSET, effects=_UNSET, fracture=_UNSET,
-                   pattern="/", draws=None, reporters=(), events=True, tape=False):
+def new_simulation(sample: State | Scene | str | Path | Mapping[str, object] | None = None, *,
+                   seed: int | Literal[Unset.UNSET] = _UNSET,
+                   effects: Sequence[str | Effect] | Literal[Unset.UNSET] = _UNSET,
+                   fracture: Mapping[str, object] | Literal[Unset.UNSET] | None = _UNSET, pattern: str = "/",
+                   draws: Iterable[float | int] | None = None, reporters: Sequence[Reporter] = (), events: bool = True,
+                   tape: bool = False) -> Simulation:
     """A simulation of a state or a scene, with the effects you switch on.
 
     Parameters
@@ -164,15 +195,11 @@ def new_simulation(sample=None, *, seed=_UNSET, effects=_UNSET, fracture=_UNSET,
     >>> sim.state[0].vertices()
     ((Fraction(2, 1), Fraction(0, 1)), (Fraction(2, 1), Fraction(1, 1)), (Fraction(1, 1), Fraction(0, 1)))
     """
-    from pathlib import Path
-
+    from triclast.effects import make_effect
     from triclast.rng import ReplayStream
-    from triclast.scene import Scene, load_scene
+    from triclast.scene import DEFAULT_A, DEFAULT_M, Scene, load_scene
     from triclast.simulation import Simulation
     from triclast.state import State
-
-    from triclast.effects import make_effect
-    from triclast.scene import DEFAULT_A, DEFAULT_M
 
     if sample is None:
         sample = State.solid(10, 10, pattern)
@@ -222,18 +249,18 @@ class Fall:
     """
 
     id: int
-    start: tuple
-    end: tuple
-    moves: list
-    constraints: tuple
+    start: tuple[ExactPoint, ExactPoint, ExactPoint]
+    end: tuple[ExactPoint, ExactPoint, ExactPoint]
+    moves: list[tuple[str, Fraction]]
+    constraints: tuple[int, int, int]
     draws: int
 
     @property
-    def drop(self):
+    def drop(self) -> Fraction:
         """Total vertical drop (a Fraction)."""
         return sum((s for _, s in self.moves), Fraction(0))
 
-    def __str__(self):
+    def __str__(self) -> str:
         from triclast.diagnostics import _who, fmt_point
 
         cons = ", ".join(f"{n} {_who(c)}" for n, c in zip(DIRECTION_NAMES, self.constraints))
@@ -244,14 +271,14 @@ class Fall:
                 f"it rests on {cons}")
 
 
-def _falling(sim):
+def _falling(sim: Simulation) -> Falling:
     f = sim.effect("falling")
     if f is None:
         raise SceneError("this simulation has no falling effect")
     return f
 
 
-def fall_one(sim, tid=None):
+def fall_one(sim: Simulation, tid: int | None = None) -> Fall | None:
     """Process one entry of the unstable list exactly as R11 does; or apply the rule to *tid* now.
 
     Parameters
@@ -297,18 +324,19 @@ def fall_one(sim, tid=None):
     t = _existing(sim, tid)
     start = t.vertices()
     drawn = sim.stream.drawn
-    trace = []
+    trace: Trace = []
     # a hand step may follow hand moves the effect's candidate cache has not seen
     falling.invalidate()
     try:
         cons = falling.step(t, trace)
     finally:
         falling.invalidate()
-    moves = [(DIRECTION_NAMES[d], Fraction(drop, 1 << scale)) for d, drop, scale in trace]
+    # a float drop (the float-eps kernel) raises TypeError here, as it always has
+    moves = [(DIRECTION_NAMES[d], Fraction(drop, 1 << scale)) for d, drop, scale in trace]  # type: ignore[arg-type]
     return Fall(tid, start, t.vertices(), moves, cons, sim.stream.drawn - drawn)
 
 
-def _begin(sim):
+def _begin(sim: Simulation) -> None:
     """Start a simulation that has not started (fresh state), or take a loaded state as it is (see the module docstring)."""
     if not sim.started:
         if any(t.cons is not None for t in sim.state):
@@ -317,13 +345,13 @@ def _begin(sim):
             sim.start()
 
 
-def _existing(sim, tid):
+def _existing(sim: Simulation, tid: object) -> Tri:
     if isinstance(tid, bool) or not isinstance(tid, int) or tid not in sim.state:
         raise NoSuchTriangle(f"there is no triangle {tid!r} in this state")
     return sim.state[tid]
 
 
-def _logged_falling(sim):
+def _logged_falling(sim: Simulation) -> Falling:
     """The simulation's falling effect, or a detached one (a hand move needs the engine's step either way)."""
     from triclast.effects.falling import Falling
 
@@ -331,7 +359,7 @@ def _logged_falling(sim):
     return f if f is not None else Falling.detached(sim.state)
 
 
-def move_one(sim, tid, direction):
+def move_one(sim: Simulation, tid: int, direction: str | int) -> Sweep:
     """Drop *tid* by its maxfall in one direction (one move of R8, by hand; no draw, nothing recorded).
 
     Walking the kinematic rule by hand, with :func:`triclast.diagnostics.sweep`
@@ -374,7 +402,7 @@ def move_one(sim, tid, direction):
     return sw
 
 
-def enqueue(sim, tid):
+def enqueue(sim: Simulation, tid: int) -> None:
     """Append *tid* to the unstable list (R11) unless it is on it already; nothing falls until you settle.
 
     Examples
@@ -388,7 +416,7 @@ def enqueue(sim, tid):
     sim.state.push(tid)
 
 
-def split_one(sim, tid):
+def split_one(sim: Simulation, tid: int) -> tuple[int, int]:
     """Split *tid* in two (R4) as a fracture does (R17): vacate it, add A then B, list them unstable.
 
     Nothing falls until you settle.  Like :func:`remove_one`, it starts a
@@ -418,7 +446,7 @@ def split_one(sim, tid):
     return a.id, b.id
 
 
-def remove_one(sim, tid=None):
+def remove_one(sim: Simulation, tid: int | None = None) -> int | None:
     """One removal: the random one of R12 (a draw), or triangle *tid* by hand (no draw).
 
     Either way the removed triangle is vacated first (R10): whatever
@@ -460,7 +488,7 @@ def remove_one(sim, tid=None):
     return tid
 
 
-def settle(sim):
+def settle(sim: Simulation) -> int:
     """Settle the unstable list (R11); returns the number of moves made.
 
     Examples
@@ -480,7 +508,7 @@ def settle(sim):
     return falling.moves - before
 
 
-def iterate(sim, n=1):
+def iterate(sim: Simulation, n: int = 1) -> Simulation:
     """Run *n* initialisation iterations (R12: removal, settle, replenishment); returns *sim*.
 
     Examples
@@ -492,7 +520,7 @@ def iterate(sim, n=1):
     return sim
 
 
-def one_pass(sim):
+def one_pass(sim: Simulation) -> PassSummary:
     """One fracture pass (R17), settled and booked (R18); returns its summary.
 
     The summary holds ``pass``, ``stress``, ``n``, ``fractures``,
@@ -505,10 +533,12 @@ def one_pass(sim):
     (1, True, 1, 19)
     """
     sim.compress(passes=1)
-    return sim.effect("fracture").history[-1]
+    fracture = sim.effect("fracture")
+    assert fracture is not None  # compress() raised without one
+    return fracture.history[-1]
 
 
-def compress(sim, passes=None):
+def compress(sim: Simulation, passes: int | None = None) -> str:
     """Run fracture passes until *passes* ran or a stop rule holds; returns why it stopped.
 
     Examples
