@@ -20,14 +20,24 @@ True
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Mapping, Sequence
 from fractions import Fraction
+from typing import TYPE_CHECKING, NotRequired, TypedDict
 
 from triclast.io import state_hash
 from triclast.kernel.modes import MODES, make_kernel
 from triclast.kernel.protocol import Kernel
 from triclast.state import State
 
+if TYPE_CHECKING:
+    from triclast.rng import Stream
+    from triclast.simulation import Event, Simulation
+
 __all__ = [
+    "NormalMoveEvent",
+    "Invariants",
+    "Comparison",
+    "KernelSummary",
     "MODES",
     "mode_hash",
     "mode_simulation",
@@ -42,14 +52,48 @@ __all__ = [
 ]
 
 
-def mode_hash(state):
+#: a move event with its drop as an exact real value (:func:`normal_event`)
+NormalMoveEvent = tuple[str, int, int, Fraction]
+
+
+class Invariants(TypedDict):
+    """Broken invariants left in a state (:func:`invariants`)."""
+
+    overlaps: int
+    unstable: int
+
+
+class Comparison(TypedDict):
+    """The divergence metrics of :func:`compare_runs` (``dc`` only when asked for)."""
+
+    first: int | None
+    events: int
+    same_hash: bool
+    de: float
+    overlaps: int
+    unstable: int
+    dc: NotRequired[float]
+
+
+class KernelSummary(TypedDict):
+    """What a run records of its kernel (:meth:`~triclast.kernel.protocol.Kernel.summary`)."""
+
+    mode: str
+    setting: dict[str, object]
+    decisions: NotRequired[dict[str, int]]
+    fallbacks: NotRequired[dict[str, int]]
+
+
+def mode_hash(state: State) -> str:
     """The canonical hash (R20) of a state in any mode (of :meth:`~triclast.state.State.exact`)."""
     return state_hash(state.exact())
 
 
 # ------------------------------------------------------------ simulations
-def mode_simulation(mode="exact", *, nx=10, ny=10, pattern="/", state=None, seed=0, stream=None,
-                    eps=None, h=None, fracture=None, events=False, tape=False, init=True):
+def mode_simulation(mode: str | Kernel = "exact", *, nx: int = 10, ny: int = 10, pattern: str = "/",
+                    state: State | None = None, seed: int = 0, stream: Stream | None = None, eps: float | None = None,
+                    h: float | None = None, fracture: Mapping[str, object] | None = None, events: bool = False,
+                    tape: bool = False, init: bool = True) -> Simulation:
     """A Simulation of the solid array (or of *state*) running in an accuracy mode.
 
     Parameters
@@ -88,7 +132,7 @@ def mode_simulation(mode="exact", *, nx=10, ny=10, pattern="/", state=None, seed
 
 
 # ------------------------------------------------------------- divergence
-def normal_event(ev):
+def normal_event(ev: Event) -> Event | NormalMoveEvent:
     """An event with its drop as an exact real value, comparable across modes.
 
     ``("move", id, dir, drop, scale)`` becomes ``("move", id, dir, drop / 2**scale)``
@@ -102,7 +146,7 @@ def normal_event(ev):
     return ev
 
 
-def first_divergence(ref, other):
+def first_divergence(ref: Sequence[Event], other: Sequence[Event]) -> int | None:
     """Index of the first event where *other* departs from *ref*; None when the logs are identical.
 
     When one log is a prefix of the other, the divergence is at the end of
@@ -124,7 +168,7 @@ def first_divergence(ref, other):
     return None if len(ref) == len(other) else n
 
 
-def share_diverged(firsts, n):
+def share_diverged(firsts: Iterable[int | None], n: int) -> float:
     """Share of runs whose first divergence (None = never) comes within the first *n* events.
 
     >>> share_diverged([None, 5, 120, 40], 100)
@@ -136,7 +180,7 @@ def share_diverged(firsts, n):
     return sum(1 for f in firsts if f is not None and f < n) / len(firsts)
 
 
-def invariants(state):
+def invariants(state: State) -> Invariants:
     """Broken invariants left in a state: ``{"overlaps": pairs, "unstable": triangles}``.
 
     Counted exactly on the exported state: pairs of overlapping interiors
@@ -152,14 +196,14 @@ def invariants(state):
     }
 
 
-def void_ratio_difference(state, ref):
+def void_ratio_difference(state: State, ref: State) -> float:
     """Sub-sample void ratio (R13) of *state* minus that of *ref* (a float; both exact before the subtraction)."""
     from triclast.measures import subsample_void_ratio
 
     return float(subsample_void_ratio(state.exact()) - subsample_void_ratio(ref.exact()))
 
 
-def mean_coordination(state, eps=None):
+def mean_coordination(state: State, eps: Fraction | int | str | None = None) -> float:
     """Mean exact coordination number (R15) of the exported state."""
     from triclast.effects.coordination import Coordination
 
@@ -169,7 +213,7 @@ def mean_coordination(state, eps=None):
     return sum(c.values()) / len(c) if c else 0.0
 
 
-def compare_runs(ref_sim, sim, coordination=False):
+def compare_runs(ref_sim: Simulation, sim: Simulation, coordination: bool = False) -> Comparison:
     """The divergence metrics of *sim* against the reference *ref_sim* (both run with ``events=True``).
 
     Returns
@@ -182,19 +226,21 @@ def compare_runs(ref_sim, sim, coordination=False):
         coordination number difference, both counted exactly by R15 on
         the exported states).
     """
-    out = {
-        "first": first_divergence(ref_sim.events, sim.events),
-        "events": len(sim.events),
-        "same_hash": mode_hash(sim.state) == mode_hash(ref_sim.state),
-        "de": void_ratio_difference(sim.state, ref_sim.state),
-    }
-    out.update(invariants(sim.state))
+    # both keep events (the caller ran them with events=True)
+    assert ref_sim.events is not None and sim.events is not None
+    first = first_divergence(ref_sim.events, sim.events)
+    events = len(sim.events)
+    same_hash = mode_hash(sim.state) == mode_hash(ref_sim.state)
+    de = void_ratio_difference(sim.state, ref_sim.state)
+    inv = invariants(sim.state)
+    out: Comparison = {"first": first, "events": events, "same_hash": same_hash, "de": de,
+                       "overlaps": inv["overlaps"], "unstable": inv["unstable"]}
     if coordination:
         out["dc"] = mean_coordination(sim.state) - mean_coordination(ref_sim.state)
     return out
 
 
-def describe_kernel(summary):
+def describe_kernel(summary: KernelSummary | None) -> str:
     """One line for a user on the kernel a run used, from :meth:`~triclast.kernel.protocol.Kernel.summary`.
 
     >>> describe_kernel({"mode": "exact", "setting": {}})
