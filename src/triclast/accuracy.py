@@ -22,7 +22,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Mapping, Sequence
 from fractions import Fraction
-from typing import TYPE_CHECKING, NotRequired, TypedDict
+from typing import TYPE_CHECKING, NotRequired, TypeAlias, TypedDict
 
 from triclast.io import state_hash
 from triclast.kernel.modes import MODES, make_kernel
@@ -53,7 +53,7 @@ __all__ = [
 
 
 #: a move event with its drop as an exact real value (:func:`normal_event`)
-NormalMoveEvent = tuple[str, int, int, Fraction]
+NormalMoveEvent: TypeAlias = "tuple[str, int, int, Fraction]"
 
 
 class Invariants(TypedDict):

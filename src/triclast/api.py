@@ -42,20 +42,23 @@ from dataclasses import dataclass
 from enum import Enum
 from fractions import Fraction
 from pathlib import Path
-from typing import TYPE_CHECKING, Final, Literal
+from typing import TYPE_CHECKING, Final, Literal, TypeAlias
 
+# imported by triclast before this module (no cycle); here for the signatures the API reference shows
+from triclast.effects.base import Effect
 from triclast.errors import NoSuchTriangle, SceneError
 from triclast.kernel.sweep import DIRECTION_NAMES
+from triclast.scene import Scene
+from triclast.simulation import Reporter, Simulation
+from triclast.state import State
 
 if TYPE_CHECKING:
     from triclast.diagnostics import Sweep
     from triclast.effects import Falling
-    from triclast.effects.base import Effect
     from triclast.effects.falling import Trace
     from triclast.effects.ramp import PassSummary
-    from triclast.scene import HandTriangle, Scene
-    from triclast.simulation import Reporter, Simulation
-    from triclast.state import State, Tri
+    from triclast.scene import HandTriangle
+    from triclast.state import Tri
 
 __all__ = [
     "solid",
@@ -88,7 +91,7 @@ class Unset(Enum):
 _UNSET: Final = Unset.UNSET
 
 #: an exact point (x, y)
-ExactPoint = tuple[Fraction, Fraction]
+ExactPoint: TypeAlias = "tuple[Fraction, Fraction]"
 
 
 def solid(nx: int = 10, ny: int = 10, pattern: str = "/") -> State:

@@ -15,15 +15,16 @@ from __future__ import annotations
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from fractions import Fraction
 from math import lcm
-from typing import TYPE_CHECKING, Literal, TypedDict, cast
+from typing import TYPE_CHECKING, Literal, TypeAlias, TypedDict, cast
 
 from triclast.effects.ramp import PassSummary, decode_point, encode_point
 from triclast.kernel.area import band_areas, band_parts
 from triclast.simulation import Reporter
+from triclast.state import State
 
 if TYPE_CHECKING:
     from triclast.simulation import Simulation
-    from triclast.state import State, Tri
+    from triclast.state import Tri
 
 __all__ = ["LayerProfile", "ProfileRow", "BandTracker", "Subsample", "Coords", "FlowRow", "FlowStart", "FlowLevel",
            "FlowKey", "Readings", "ReadingRow", "GradingRow", "RowsProgress", "FlowProgress"]
@@ -32,7 +33,7 @@ __all__ = ["LayerProfile", "ProfileRow", "BandTracker", "Subsample", "Coords", "
 Subsample = Sequence[Fraction | int | str]
 
 #: a triangle's coordinates (px, py, qx, qy, rx, ry): integers at the state's scale
-Coords = tuple[int, int, int, int, int, int]
+Coords: TypeAlias = "tuple[int, int, int, int, int, int]"
 
 #: a row of :class:`BoundaryFlow` (one pass; exact Fractions in real units)
 FlowRow = TypedDict("FlowRow", {
@@ -41,7 +42,7 @@ FlowRow = TypedDict("FlowRow", {
     "out_bottom_fragments": Fraction, "solid": Fraction, "void_ratio": Fraction | None,
 })
 
-#: a column of :attr:`BoundaryFlow.HEADER`
+#: a column of a :class:`BoundaryFlow` row (its ``HEADER``)
 FlowKey = Literal["pass", "level", "stress", "fractures", "level_complete", "in_top_whole", "in_top_fragments",
                   "out_bottom_whole", "out_bottom_fragments", "solid", "void_ratio"]
 

@@ -204,7 +204,9 @@ class Scene:
     max_triangles: int | None = None
     layers: int = 20
     slices: int = 20
-    subsample: tuple[Fraction, Fraction] = (Fraction(1, 10), Fraction(6, 10))
+    # (lo, hi) once validated; Sequence, not tuple[Fraction, Fraction]: the API reference's signature of this
+    # dataclass is parsed loosely (the <factory> default of eps), which a comma in an annotation breaks
+    subsample: Sequence[Fraction] = (Fraction(1, 10), Fraction(6, 10))
 
     def __post_init__(self) -> None:
         self.validate()

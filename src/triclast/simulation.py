@@ -16,7 +16,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable
 from fractions import Fraction
-from typing import TYPE_CHECKING, Literal, overload
+from typing import TYPE_CHECKING, Literal, TypeAlias, overload
 
 from triclast.effects.base import ORDER as _ORDER
 from triclast.effects.ramp import LevelPoint, PassSummary
@@ -33,23 +33,23 @@ __all__ = ["Simulation", "Reporter", "Event", "MoveEvent", "RestEvent", "RemoveE
 
 #: ``("move", id, direction, drop, scale)``: one move of R8, the drop in the state's numbers at that scale
 #: (an int over ``2**scale`` for a native kernel; a kernel's own number at scale 0 otherwise)
-MoveEvent = tuple[Literal["move"], int, int, int | Fraction | float, int]
+MoveEvent: TypeAlias = "tuple[Literal['move'], int, int, int | Fraction | float, int]"
 #: ``("rest", id, (D, L, R))``: the constraints recorded (R9)
-RestEvent = tuple[Literal["rest"], int, tuple[int, int, int]]
+RestEvent: TypeAlias = "tuple[Literal['rest'], int, tuple[int, int, int]]"
 #: ``("remove", id)``: the removal of R12 (or one by hand)
-RemoveEvent = tuple[Literal["remove"], int]
+RemoveEvent: TypeAlias = "tuple[Literal['remove'], int]"
 #: ``("add", ids)``: a fresh row (R12)
-AddEvent = tuple[Literal["add"], list[int]]
+AddEvent: TypeAlias = "tuple[Literal['add'], list[int]]"
 #: ``("split", id, a, b)``: a fracture's split into the children a and b (R4)
-SplitEvent = tuple[Literal["split"], int, int, int]
+SplitEvent: TypeAlias = "tuple[Literal['split'], int, int, int]"
 #: ``("iteration", n)``: the end of initialisation iteration n
-IterationEvent = tuple[Literal["iteration"], int]
+IterationEvent: TypeAlias = "tuple[Literal['iteration'], int]"
 #: ``("pass", summary)``: the end of a compression pass
-PassEvent = tuple[Literal["pass"], PassSummary]
+PassEvent: TypeAlias = "tuple[Literal['pass'], PassSummary]"
 #: ``("level", point)``: a completed level
-LevelEvent = tuple[Literal["level"], LevelPoint]
-#: one entry of :attr:`Simulation.events` (its first item names its kind)
-Event = MoveEvent | RestEvent | RemoveEvent | AddEvent | SplitEvent | IterationEvent | PassEvent | LevelEvent
+LevelEvent: TypeAlias = "tuple[Literal['level'], LevelPoint]"
+#: one entry of a simulation's ``events`` (its first item names its kind)
+Event: TypeAlias = "MoveEvent | RestEvent | RemoveEvent | AddEvent | SplitEvent | IterationEvent | PassEvent | LevelEvent"
 
 
 class Reporter:

@@ -3,12 +3,9 @@
 from __future__ import annotations
 
 from fractions import Fraction
-from typing import TYPE_CHECKING
 
 from triclast.kernel.contact import EPS
-
-if TYPE_CHECKING:
-    from triclast.state import State
+from triclast.state import State
 
 __all__ = ["Coordination"]
 

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import TYPE_CHECKING, NoReturn, Self
+from typing import TYPE_CHECKING, NoReturn, Self, TypeAlias
 
 from triclast.effects.base import Detached
 from triclast.errors import InvariantError, RunawayError, SceneError
@@ -33,13 +33,13 @@ __all__ = ["Falling", "SweepResult", "MAX_MOVES", "Drop2", "Box", "Sweeps", "Tra
 Drop2 = int | Fraction | float
 
 #: a box (x0, y0, x1, y1) in the state's numbers
-Box = tuple[Drop2, Drop2, Drop2, Drop2]
+Box: TypeAlias = "tuple[Drop2, Drop2, Drop2, Drop2]"
 
 #: the sweeps done at a triangle's position: {direction: (doubled drop, blocker)}
-Sweeps = dict[int, tuple[Drop2, int]]
+Sweeps: TypeAlias = "dict[int, tuple[Drop2, int]]"
 
 #: what :meth:`Falling.apply_rule` appends for every move: (direction, drop, scale)
-Trace = list[tuple[int, Drop2, int]]
+Trace: TypeAlias = "list[tuple[int, Drop2, int]]"
 
 #: guard on the moves of one application of the rule (R8)
 MAX_MOVES = 10**6
