@@ -37,17 +37,25 @@ from __future__ import annotations
 
 import math
 import sys
+from typing import TYPE_CHECKING, TypeAlias
 
 import rtree
 
-__all__ = ["SpatialIndex", "widen"]
+if TYPE_CHECKING:  # the state imports this module
+    from triclast.kernel.triangle import Supports
+    from triclast.state import Pair, State, Tri
+
+__all__ = ["SpatialIndex", "widen", "FloatBox"]
+
+#: A float64 box ``(x0, y0, x1, y1)`` in real units, as the R-tree holds it.
+FloatBox: TypeAlias = tuple[float, float, float, float]
 
 _inf = math.inf
 _next = math.nextafter
 _MAX = sys.float_info.max
 
 
-def _exact(n, one):
+def _exact(n: int, one: int) -> float | None:
     """n / one as a float when float64 holds it exactly, else None (n an integer, one a power of two)."""
     try:
         f = n / one
@@ -56,12 +64,12 @@ def _exact(n, one):
         return None
 
 
-def widen(x0, y0, x1, y1):
+def widen(x0: float, y0: float, x1: float, y1: float) -> FloatBox:
     """A float box that surely contains the exact box (one ulp outward)."""
     return (_next(x0, -_inf), _next(y0, -_inf), _next(x1, _inf), _next(y1, _inf))
 
 
-def _down(n, one):
+def _down(n: int, one: int) -> float:
     """A float <= n / one where float64 reaches, clamped to the finite floats (monotone in n)."""
     try:
         x = _next(n / one, -_inf)
@@ -70,7 +78,7 @@ def _down(n, one):
     return x if x > -_MAX else -_MAX
 
 
-def _up(n, one):
+def _up(n: int, one: int) -> float:
     """A float >= n / one where float64 reaches, clamped to the finite floats (monotone in n)."""
     try:
         x = _next(n / one, _inf)
@@ -94,7 +102,7 @@ class SpatialIndex:
     (the falling effect updates it once, when the triangle rests).
     """
 
-    def __init__(self, state):
+    def __init__(self, state: State) -> None:
         self._state = state
         self._native = state.kernel.native
         props = rtree.index.Property()
@@ -109,41 +117,41 @@ class SpatialIndex:
         props.index_capacity = 16
         props.near_minimum_overlap_factor = 8  # an R*-tree setting that libspatialindex checks against the capacities
         self._tree = rtree.index.Index(properties=props, interleaved=True)
-        self._boxes = {}  # id -> the float box inserted (what a delete must be given)
-        self._tris = {}  # id -> Tri
-        self._rounded = set()  # ids whose stored box is rounded outward (not exactly their triangle's box)
+        self._boxes: dict[int, FloatBox] = {}  # id -> the float box inserted (what a delete must be given)
+        self._tris: dict[int, Tri] = {}  # id -> Tri
+        self._rounded: set[int] = set()  # ids whose stored box is rounded outward (not exactly their triangle's box)
         # every stored box lies in [lo, hi] in x (the smallest x0 and largest x1 ever stored): the shifts to look at
         self._lo = _inf
         self._hi = -_inf
         self._w = float(state.W)
 
-    def __len__(self):
+    def __len__(self) -> int:
         return len(self._boxes)
 
-    def __contains__(self, tid):
+    def __contains__(self, tid: object) -> bool:
         return tid in self._boxes
 
     # ------------------------------------------------------------ numbers
-    def _fbox(self, x0, y0, x1, y1):
+    def _fbox(self, x0: int, y0: int, x1: int, y1: int) -> FloatBox:
         """The float box of exact bounds (the state's numbers), rounded outward (int / int rounds correctly at any size)."""
         one = self._state.one if self._native else 1
         return _down(x0, one), _down(y0, one), _up(x1, one), _up(y1, one)
 
-    def _stored(self, s):
+    def _stored(self, s: Supports) -> tuple[FloatBox, bool]:
         """The float box to store for supports *s*: exactly the triangle's box when float64 holds it, else rounded outward."""
         if self._native:
             one = self._state.one
             box = _exact(s[0], one), _exact(s[2], one), _exact(s[1], one), _exact(s[3], one)
             if None not in box:
-                return box, True
+                return box, True  # type: ignore[return-value]  # no None in box: every bound is a float
         return self._fbox(s[0], s[2], s[1], s[3]), False
 
-    def box(self, tid):
+    def box(self, tid: int) -> FloatBox:
         """The box inserted for *tid* (real units, float; rounded outward when float64 cannot hold it)."""
         return self._boxes[tid]
 
     # ------------------------------------------------------------ changes
-    def _add(self, tid, box, exact):
+    def _add(self, tid: int, box: FloatBox, exact: bool) -> None:
         self._tree.insert(tid, box)
         self._boxes[tid] = box
         if not exact:
@@ -153,11 +161,11 @@ class SpatialIndex:
         if box[2] > self._hi:
             self._hi = box[2]
 
-    def _drop(self, tid):
+    def _drop(self, tid: int) -> None:
         self._tree.delete(tid, self._boxes.pop(tid))
         self._rounded.discard(tid)
 
-    def insert(self, t):
+    def insert(self, t: Tri) -> None:
         """Insert triangle *t* by its current supports."""
         tid = t.id
         if tid in self._boxes:
@@ -166,12 +174,12 @@ class SpatialIndex:
         self._add(tid, box, exact)
         self._tris[tid] = t
 
-    def delete(self, tid):
+    def delete(self, tid: int) -> None:
         """Forget triangle *tid*."""
         self._drop(tid)
         del self._tris[tid]
 
-    def update(self, t):
+    def update(self, t: Tri) -> None:
         """Bring the entry of *t* up to date after it moved (nothing to do when its float box is the same)."""
         box, exact = self._stored(t.s)
         tid = t.id
@@ -180,7 +188,7 @@ class SpatialIndex:
             self._add(tid, box, exact)
 
     # ------------------------------------------------------------ queries
-    def shifts(self, x0, x1):
+    def shifts(self, x0: float, x1: float) -> range:
         """The shifts j for which [x0 - j W, x1 - j W] (real units, floats) can meet a stored box."""
         if not self._boxes:
             return range(0)
@@ -188,7 +196,7 @@ class SpatialIndex:
         # the float rounding of these bounds can only add a shift whose query then finds nothing
         return range(math.ceil((x0 - self._hi) / w), math.floor((x1 - self._lo) / w) + 1)
 
-    def query(self, x0, y0, x1, y1, exclude=None, below=False):
+    def query(self, x0: int, y0: int, x1: int, y1: int, exclude: Tri | None = None, below: bool = False) -> list[Pair]:
         """Every ``(Tri, ox)`` whose box, shifted by ox = j W, meets the closed box [x0, x1] x [y0, y1].
 
         The box is in the state's numbers.  With *below*, a box that starts
@@ -230,7 +238,7 @@ class SpatialIndex:
                     if j0 == j1 == 0:  # only the stored boxes themselves can meet it: one look-up
                         return [(tris[tid], 0) for tid in hits((fx0, fy0, fx1, fy1)) if tid != xid]
                     W = st.Wsc
-                    out = []
+                    out: list[Pair] = []
                     for j in range(j0, j1 + 1):
                         ox = j * W
                         qx0, qx1 = _exact(x0 - ox, one), _exact(x1 - ox, one)
@@ -245,14 +253,14 @@ class SpatialIndex:
             out += self._filtered(x0, y0, x1, y1, exclude, below, j)
         return out
 
-    def _filtered(self, x0, y0, x1, y1, exclude, below, j):
+    def _filtered(self, x0: int, y0: int, x1: int, y1: int, exclude: Tri | None, below: bool, j: int) -> list[Pair]:
         """The hits at shift *j* of the outward rounded query box, each tested exactly."""
         st = self._state
         W = st.Wsc if self._native else st.W
         ox = j * W
         qx0, qx1 = x0 - ox, x1 - ox
         tris = self._tris
-        out = []
+        out: list[Pair] = []
         add = out.append
         for tid in self._tree.intersection(self._fbox(qx0, y0, qx1, y1)):
             t = tris[tid]
@@ -262,7 +270,7 @@ class SpatialIndex:
                 add((t, ox))
         return out
 
-    def reaches_above(self, y):
+    def reaches_above(self, y: int) -> bool:
         """True when the top of some indexed triangle lies strictly above *y* (state numbers)."""
         if not self._boxes:
             return False

@@ -19,13 +19,17 @@ from __future__ import annotations
 import math
 from bisect import bisect_left
 from collections import deque
+from collections.abc import Iterator
 from fractions import Fraction
+from typing import TYPE_CHECKING, Self, TypeAlias, cast, overload
 
 from triclast.errors import InvariantError, PrecisionError, SceneError
 from triclast.index import SpatialIndex
 from triclast.kernel import dyadic
 from triclast.kernel.exact import EXACT
 from triclast.kernel.triangle import (
+    Coords,
+    Supports,
     area2,
     generation,
     scale_coords,
@@ -34,15 +38,27 @@ from triclast.kernel.triangle import (
     translate,
 )
 
-__all__ = ["State", "Tri", "FLOOR", "PATTERNS", "square_halves"]
+if TYPE_CHECKING:
+    from shapely.geometry import Polygon
+
+    from triclast.kernel.protocol import Kernel
+
+__all__ = ["State", "Tri", "FLOOR", "PATTERNS", "square_halves", "Pair", "Box", "Cons", "Vertices"]
 
 #: the constraint recorded for a triangle that touches the floor (R9)
 FLOOR = -1
 
 PATTERNS = ("/", "\\")
 
+#: A box ``(x0, y0, x1, y1)`` in the state's numbers (integers at its scale), as :meth:`State.neighbours` takes it.
+Box: TypeAlias = tuple[int, int, int, int]
+#: The constraints (D, L, R) recorded for a triangle (R9): each a triangle id or :data:`FLOOR`.
+Cons: TypeAlias = tuple[int, int, int]
+#: A triangle's vertices ``((Px, Py), (Qx, Qy), (Rx, Ry))`` as exact Fractions.
+Vertices: TypeAlias = tuple[tuple[Fraction, Fraction], tuple[Fraction, Fraction], tuple[Fraction, Fraction]]
 
-def square_halves(i, j, pattern, one=1):
+
+def square_halves(i: int, j: int, pattern: str, one: int = 1) -> tuple[Coords, Coords]:
     """The two triangles of square [i, i+1] x [j, j+1] (R5): (lower, upper) coordinates."""
     x0, y0, x1, y1 = i * one, j * one, (i + 1) * one, (j + 1) * one
     if pattern == "/":
@@ -70,7 +86,14 @@ class Tri:
 
     __slots__ = ("id", "r", "c", "s", "cons", "_state")
 
-    def __init__(self, tid, r, c, state):
+    id: int
+    r: int
+    c: Coords
+    s: Supports
+    cons: Cons | None
+    _state: State
+
+    def __init__(self, tid: int, r: int, c: Coords, state: State) -> None:
         self.id = tid
         self.r = r
         self.c = c
@@ -78,17 +101,17 @@ class Tri:
         self.cons = None
         self._state = state
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         p, q, r = self.vertices()
         return f"<Tri {self.id} r={self.r} P={_pt(p)} Q={_pt(q)} R={_pt(r)}>"
 
-    def _repr_svg_(self):
+    def _repr_svg_(self) -> str:
         """Jupyter: the triangle in its neighbourhood (see :func:`triclast.display.tri_svg`)."""
         from triclast.display import tri_svg
 
         return tri_svg(self)
 
-    def vertices(self):
+    def vertices(self) -> Vertices:
         """((Px, Py), (Qx, Qy), (Rx, Ry)) as exact Fractions."""
         sc = self._state.scale
         c = self.c
@@ -96,14 +119,14 @@ class Tri:
         return ((f(c[0], sc), f(c[1], sc)), (f(c[2], sc), f(c[3], sc)), (f(c[4], sc), f(c[5], sc)))
 
     @property
-    def polygon(self):
+    def polygon(self) -> Polygon:
         """The Shapely polygon (float64, exact or PrecisionError; see :mod:`triclast.kernel.shapely_`)."""
         from triclast.kernel.shapely_ import polygon
 
         return polygon(self)
 
     @property
-    def box(self):
+    def box(self) -> tuple[float, float, float, float]:
         """A float box (x0, y0, x1, y1) in real units that surely contains the triangle (rounded outward).
 
         For tools that hand triangles to a float library (the Shapely
@@ -123,34 +146,51 @@ class Tri:
             raise PrecisionError(f"triangle {self.id} lies beyond the float64 range (|x|, |y| < 2**1024)") from None
 
     @property
-    def area(self):
+    def area(self) -> Fraction:
         """Exact area (a Fraction)."""
         return Fraction(area2(self.c), 2 << (2 * self._state.scale))
 
     @property
-    def leg(self):
+    def leg(self) -> float:
         """Leg length d = 2**(-r/2) as a float (the Weibull size, R1)."""
-        return 2.0 ** (-self.r / 2)
+        leg: float = 2.0 ** (-self.r / 2)  # a positive base: a float (typeshed cannot say so)
+        return leg
 
     @property
-    def bottom(self):
+    def bottom(self) -> Fraction:
+        """The lowest y (exact)."""
         return dyadic.to_fraction(self.s[2], self._state.scale)
 
     @property
-    def top(self):
+    def top(self) -> Fraction:
+        """The highest y (exact)."""
         return dyadic.to_fraction(self.s[3], self._state.scale)
 
-    def on_floor(self):
+    def on_floor(self) -> bool:
+        """True when the triangle touches the floor (y = 0)."""
         return self.s[2] == 0
 
 
-def _generation(c):
+#: A triangle and the shift ``ox`` (in the state's numbers) of its image, as the index proposes it.
+Pair: TypeAlias = tuple[Tri, int]
+
+
+def _generation(c: Coords) -> int:
     """r of a triangle held in a non-native kernel's numbers (its squared leg is 2**-r exactly)."""
     leg2 = Fraction(c[2] - c[0]) ** 2 + Fraction(c[3] - c[1]) ** 2
     return leg2.denominator.bit_length() - leg2.numerator.bit_length()
 
 
-def _pt(p):
+@overload
+def _shr(v: Coords, bits: int) -> Coords: ...
+@overload
+def _shr(v: Supports, bits: int) -> Supports: ...
+def _shr(v: tuple[int, ...], bits: int) -> tuple[int, ...]:
+    """Coordinates (or supports) at a scale *bits* coarser (their trailing bits are zeros)."""
+    return tuple(x >> bits for x in v)
+
+
+def _pt(p: tuple[Fraction, Fraction]) -> str:
     return f"({p[0]},{p[1]})"
 
 
@@ -174,12 +214,12 @@ class State:
         Chosen once, here: effects attach to it, they never bring their own.
     """
 
-    def __init__(self, width, height, scale=0, kernel=None):
+    def __init__(self, width: int, height: int, scale: int = 0, kernel: Kernel | None = None) -> None:
         if not isinstance(width, int) or width < 2:
             raise SceneError(f"width W must be an integer >= 2 (R3), got {width!r}")
         if not isinstance(height, int) or height < 1:
             raise SceneError(f"height H must be an integer >= 1, got {height!r}")
-        self.kernel = EXACT if kernel is None else kernel
+        self.kernel: Kernel = EXACT if kernel is None else kernel
         if not self.kernel.native and scale:
             raise SceneError(f"a {self.kernel.name} state holds its own numbers at scale 0, not 2^-{scale}")
         self.W = width
@@ -189,28 +229,28 @@ class State:
         self.Wsc = width << scale
         self.tris: dict[int, Tri] = {}
         self.next_id = 0
-        self.dependents: dict[int, set] = {}
-        self.unstable = deque()
-        self.queued = set()
+        self.dependents: dict[int, set[int]] = {}
+        self.unstable: deque[int] = deque()
+        self.queued: set[int] = set()
         self.index = SpatialIndex(self)
         # ascending ids, kept up to date once something asked for the k-th (the removal of R12)
-        self._order = None
+        self._order: list[int] | None = None
         #: bumped by every rescale: integers held outside the state are stale
         self.epoch = 0
         #: ids added, removed or moved since a consumer last cleared it (cached contacts);
         #: None until a consumer asks for it (:meth:`track_changes`), so a run without one keeps nothing
-        self.changed = None
+        self.changed: set[int] | None = None
         #: every set that receives changed ids: :attr:`changed` and the sets handed out by :meth:`watch`
-        self._sinks = ()
+        self._sinks: tuple[set[int], ...] = ()
 
     # ------------------------------------------------------------------ access
-    def __len__(self):
+    def __len__(self) -> int:
         return len(self.tris)
 
-    def __iter__(self):
+    def __iter__(self) -> Iterator[Tri]:
         return iter(self.tris.values())
 
-    def __getitem__(self, tid):
+    def __getitem__(self, tid: int) -> Tri:
         try:
             return self.tris[tid]
         except (KeyError, TypeError):
@@ -218,18 +258,18 @@ class State:
 
             raise NoSuchTriangle(f"there is no triangle {tid!r} in this state") from None
 
-    def __contains__(self, tid):
+    def __contains__(self, tid: object) -> bool:
         return tid in self.tris
 
-    def ids(self):
+    def ids(self) -> list[int]:
         """Ids in ascending order (new ids are always the largest, so dict order is id order)."""
         return list(self.tris)
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         kind = f"scale=2^-{self.scale}" if self.kernel.native else self.kernel.label
         return f"<State W={self.W} H={self.H} triangles={len(self)} {kind} unstable={len(self.unstable)}>"
 
-    def _repr_svg_(self):
+    def _repr_svg_(self) -> str:
         """Jupyter: the sample as SVG, size-capped (see :func:`triclast.display.state_svg`)."""
         from triclast.display import state_svg
 
@@ -237,7 +277,7 @@ class State:
 
     # ---------------------------------------------------------------- building
     @classmethod
-    def solid(cls, nx=10, ny=10, pattern="/", kernel=None):
+    def solid(cls, nx: int = 10, ny: int = 10, pattern: str = "/", kernel: Kernel | None = None) -> Self:
         """The solid array of R5: nx x ny unit squares, each split by *pattern*."""
         if not isinstance(nx, int) or nx < 2:
             raise SceneError(f"nx must be an integer >= 2, got {nx!r}")
@@ -248,7 +288,7 @@ class State:
             st.add_row(j, pattern)
         return st
 
-    def add_row(self, j, pattern):
+    def add_row(self, j: int, pattern: str) -> list[int]:
         """Add the 2 W triangles of row [0, W] x [j, j+1] (R5 order); returns their ids."""
         ids = []
         for i in range(self.W):
@@ -256,7 +296,7 @@ class State:
                 ids.append(self.add(c, 0).id)
         return ids
 
-    def add(self, c, r=None, tid=None):
+    def add(self, c: Coords, r: int | None = None, tid: int | None = None) -> Tri:
         """Add a triangle with coordinates *c* at the current scale; returns it.
 
         It is normalised (R3), indexed, and takes the next free id unless
@@ -285,7 +325,7 @@ class State:
             w.add(tid)
         return t
 
-    def split(self, tid, enqueue=True):
+    def split(self, tid: int, enqueue: bool = True) -> tuple[Tri, Tri]:
         """Replace *tid* by its children as a fracture does (R4, R10, R17); returns (A, B).
 
         The parent is vacated and removed, the children A = (M, P, Q) and
@@ -306,7 +346,7 @@ class State:
             self.push(b.id)
         return a, b
 
-    def remove(self, tid):
+    def remove(self, tid: int) -> Tri:
         """Remove a triangle (the caller vacates it first, R10)."""
         t = self.tris.pop(tid)
         self.index.delete(tid)
@@ -320,11 +360,11 @@ class State:
         return t
 
     # ---------------------------------------------------------------- geometry
-    def reindex(self, t):
+    def reindex(self, t: Tri) -> None:
         """Bring the R-tree entry of *t* up to date after moves."""
         self.index.update(t)
 
-    def move(self, t, dx, dy):
+    def move(self, t: Tri, dx: int, dy: int) -> bool:
         """Translate *t* by (dx, dy) and normalise it (R3); True if it wrapped.
 
         The R-tree is not touched: call :meth:`reindex` when the triangle
@@ -341,7 +381,7 @@ class State:
             w.add(t.id)
         return k != 0
 
-    def replace(self, t, c):
+    def replace(self, t: Tri, c: Coords) -> None:
         """Give *t* new coordinates (normalised, re-indexed)."""
         k = c[0] // self.Wsc
         if k:
@@ -352,7 +392,7 @@ class State:
         for w in self._sinks:
             w.add(t.id)
 
-    def rescale(self, bits=1):
+    def rescale(self, bits: int = 1) -> None:
         """Refine the scale by *bits*: every integer is multiplied by 2**bits (exact)."""
         if not self.kernel.native:
             raise InvariantError(f"a {self.kernel.name} state has no scale to refine")
@@ -364,7 +404,7 @@ class State:
             t.s = scale_coords(t.s, bits)
         self.epoch += 1
 
-    def track_changes(self):
+    def track_changes(self) -> set[int]:
         """Start (or keep) recording in :attr:`changed` the ids added, removed or moved; returns the set.
 
         A consumer that caches per-triangle answers (the incremental
@@ -376,7 +416,7 @@ class State:
             self._sinks += (self.changed,)
         return self.changed
 
-    def watch(self):
+    def watch(self) -> set[int]:
         """A new set that receives, from now on, the ids added, removed or moved (the caller clears it).
 
         For a consumer of its own (the incremental layer profile), so that
@@ -388,22 +428,22 @@ class State:
         >>> sorted(seen), st.changed
         ([1, 2], None)
         """
-        w = set()
+        w: set[int] = set()
         self._sinks += (w,)
         return w
 
-    def unwatch(self, w):
+    def unwatch(self, w: set[int]) -> None:
         """Stop filling the set *w* handed out by :meth:`watch`."""
         self._sinks = tuple(x for x in self._sinks if x is not w)
 
-    def float64_exact(self):
+    def float64_exact(self) -> bool:
         """True when every coordinate is exactly a float64."""
         if not self.kernel.native:
             return self.exact().float64_exact()
         sc = self.scale
         return all(dyadic.float64_exact(v, sc) for t in self.tris.values() for v in t.c)
 
-    def bits_needed(self):
+    def bits_needed(self) -> int:
         """The number of fractional bits the coordinates really use (<= scale)."""
         acc = 0
         for t in self.tris.values():
@@ -414,7 +454,7 @@ class State:
         tz = (acc & -acc).bit_length() - 1
         return max(0, self.scale - tz)
 
-    def compact(self):
+    def compact(self) -> None:
         """Drop trailing zero bits common to all coordinates (scale as small as possible)."""
         if not self.kernel.native:
             return
@@ -424,15 +464,15 @@ class State:
             self.one >>= excess
             self.Wsc >>= excess
             for t in self.tris.values():
-                t.c = tuple(v >> excess for v in t.c)
-                t.s = tuple(v >> excess for v in t.s)
+                t.c = _shr(t.c, excess)
+                t.s = _shr(t.s, excess)
             self.epoch += 1
 
-    def top(self):
+    def top(self) -> int:
         """Highest point of all triangles (scaled integer; 0 for an empty sample)."""
         return max((t.s[3] for t in self.tris.values()), default=0)
 
-    def reaches_above(self, y):
+    def reaches_above(self, y: int) -> bool:
         """True when the highest point of some triangle lies strictly above *y* (scaled), i.e. ``top() > y``.
 
         Reads only the top rows of the index, so a check after every
@@ -444,7 +484,7 @@ class State:
         """
         return self.index.reaches_above(y)
 
-    def nth_id(self, k):
+    def nth_id(self, k: int) -> int:
         """The id at position *k* of the ascending-id list (R12's removal), without building the list each time.
 
         >>> st = State.solid(3, 2); _ = st.remove(1), st.remove(4)
@@ -456,7 +496,7 @@ class State:
             order = self._order = list(self.tris)
         return order[k]
 
-    def neighbours(self, box, exclude=None, below=False):
+    def neighbours(self, box: Box, exclude: Tri | None = None, below: bool = False) -> list[Pair]:
         """(Tri, ox) for every image whose box meets the closed box *box* (x0, y0, x1, y1), in the state's numbers.
 
         ox is the image's shift in scaled units; *exclude*, a triangle, is
@@ -468,7 +508,7 @@ class State:
         return self.index.query(box[0], box[1], box[2], box[3], exclude, below)
 
     # ------------------------------------------------------------- constraints
-    def record(self, t, cons):
+    def record(self, t: Tri, cons: Cons) -> None:
         """Record constraints (D, L, R) for *t* (R9), keeping the reverse map."""
         old = t.cons
         if old == cons:
@@ -491,7 +531,7 @@ class State:
                     s.add(tid)
         t.cons = cons
 
-    def _unrecord(self, t):
+    def _unrecord(self, t: Tri) -> None:
         if t.cons is not None:
             for c in set(t.cons):
                 if c != FLOOR:
@@ -500,7 +540,7 @@ class State:
                         s.discard(t.id)
             t.cons = None
 
-    def vacate(self, tid):
+    def vacate(self, tid: int) -> None:
         """R10: append every triangle that recorded *tid*, not already listed, in id order."""
         deps = self.dependents.get(tid)
         if not deps:
@@ -511,19 +551,20 @@ class State:
                 queued.add(d)
                 self.unstable.append(d)
 
-    def push(self, tid):
+    def push(self, tid: int) -> None:
         """Append *tid* to the unstable list unless it is already on it."""
         if tid not in self.queued:
             self.queued.add(tid)
             self.unstable.append(tid)
 
-    def pop(self):
+    def pop(self) -> int:
+        """Take the first id off the unstable list."""
         tid = self.unstable.popleft()
         self.queued.discard(tid)
         return tid
 
     # ------------------------------------------------------------------ export
-    def exact(self):
+    def exact(self) -> State:
         """This state in exact integers at a shared power of two (itself when its kernel is native).
 
         Every float64 and every dyadic Fraction is an integer over a power
@@ -539,7 +580,7 @@ class State:
         if self.kernel.native:
             return self
         fr = self.kernel.fraction
-        vals = {}
+        vals: dict[int, tuple[int, tuple[Fraction, ...]]] = {}
         bits = 0
         for t in self:
             c = tuple(fr(v) for v in t.c)
@@ -550,11 +591,12 @@ class State:
             vals[t.id] = (t.r, c)
         out = State(self.W, self.H, scale=bits)
         for tid, (r, c) in vals.items():
-            out.add(tuple(dyadic.to_scaled(v, bits) for v in c), r, tid=tid)
+            # six numbers in, six out (a length a type cannot follow through a generator)
+            out.add(cast(Coords, tuple(dyadic.to_scaled(v, bits) for v in c)), r, tid=tid)
         out.copy_bookkeeping(self)
         return out
 
-    def copy(self, kernel=None):
+    def copy(self, kernel: Kernel | None = None) -> State:
         """A copy of this state (constraints, unstable list and next id kept), in *kernel*'s numbers.
 
         Examples
@@ -574,11 +616,12 @@ class State:
             sc = src.scale
             num = kernel.number
             for t in src:
-                out.add(tuple(num(v, sc) for v in t.c), t.r, tid=t.id)
+                # six numbers in, six out, as in exact()
+                out.add(cast(Coords, tuple(num(v, sc) for v in t.c)), t.r, tid=t.id)
         out.copy_bookkeeping(src)
         return out
 
-    def copy_bookkeeping(self, src):
+    def copy_bookkeeping(self, src: State) -> None:
         """Take *src*'s next id, recorded constraints and unstable list (same ids)."""
         self.next_id = src.next_id
         for t in src:
@@ -587,6 +630,6 @@ class State:
         for tid in src.unstable:
             self.push(tid)
 
-    def exact_vertices(self):
+    def exact_vertices(self) -> dict[int, tuple[int, Vertices]]:
         """{id: (r, ((Px,Py),(Qx,Qy),(Rx,Ry)))} with exact Fractions."""
         return {t.id: (t.r, t.vertices()) for t in self}

@@ -44,10 +44,12 @@ Fraction(1, 2)
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from fractions import Fraction
 from math import isqrt
+from typing import TypeAlias
 
-from triclast.kernel.triangle import supports
+from triclast.kernel.triangle import Coords, Point, Supports, supports
 
 __all__ = [
     "EPS",
@@ -61,7 +63,11 @@ __all__ = [
     "contact_kind",
     "shares_edge",
     "KINDS",
+    "Tol",
 ]
+
+#: A tolerance of R15 as a user may give it: an exact rational (a Fraction, an int or its text, ``"1/1000000"``).
+Tol: TypeAlias = Fraction | int | str
 
 #: the default coordination tolerance of R15, as an exact rational
 EPS = Fraction(1, 10**6)
@@ -73,11 +79,11 @@ KINDS = ("edge-edge", "edge-corner", "corner-corner")
 _EDGES = ((0, 1), (1, 2), (2, 0))
 
 
-def _pts(c, ox=0, oy=0):
+def _pts(c: Coords, ox: int = 0, oy: int = 0) -> tuple[Point, Point, Point]:
     return ((c[0] + ox, c[1] + oy), (c[2] + ox, c[3] + oy), (c[4] + ox, c[5] + oy))
 
 
-def _point_segment(p, a, b):
+def _point_segment(p: Point, a: Point, b: Point) -> tuple[int, int, bool]:
     """(num, den, at_vertex): squared distance from p to segment ab, exactly.
 
     at_vertex is True when the closest point of the segment is one of its
@@ -96,7 +102,7 @@ def _point_segment(p, a, b):
     return cr * cr, l2, False
 
 
-def _closest(c1, c2, ox, oy):
+def _closest(c1: Coords, c2: Coords, ox: int, oy: int) -> Iterator[tuple[int, int, bool]]:
     """Yield (num, den, at_vertex) for the 18 vertex-to-edge pairs, both ways."""
     p1 = _pts(c1)
     p2 = _pts(c2, ox, oy)
@@ -107,7 +113,7 @@ def _closest(c1, c2, ox, oy):
                 yield _point_segment(p, a, b)
 
 
-def sqdist_ratio(c1, c2, ox=0, oy=0):
+def sqdist_ratio(c1: Coords, c2: Coords, ox: int = 0, oy: int = 0) -> tuple[int, int]:
     """The squared distance as a pair of integers (num, den), in scaled units squared.
 
     Parameters
@@ -127,16 +133,17 @@ def sqdist_ratio(c1, c2, ox=0, oy=0):
     >>> sqdist_ratio((1, 0, 1, 1, 0, 0), (1, 0, 1, 1, 0, 0), ox=3)   # 2 apart in x
     (4, 1)
     """
+    bn: int | None
     bn, bd = None, 1
     for num, den, _ in _closest(c1, c2, ox, oy):
         if bn is None or num * bd < bn * den:
             bn, bd = num, den
             if bn == 0:
                 break
-    return bn, bd
+    return bn, bd  # type: ignore[return-value]  # set by the first of the 18 vertex-to-edge pairs
 
 
-def sqdist(c1, c2, ox=0, oy=0):
+def sqdist(c1: Coords, c2: Coords, ox: int = 0, oy: int = 0) -> Fraction:
     """Exact squared distance between two triangles, as a Fraction in scaled units squared.
 
     Divide by ``4**scale`` for real units.  The interiors must not overlap
@@ -151,19 +158,19 @@ def sqdist(c1, c2, ox=0, oy=0):
     return Fraction(num, den)
 
 
-def _eps(eps):
-    eps = Fraction(eps)
-    if eps < 0:
-        raise ValueError(f"the tolerance eps must be >= 0, got {eps}")
-    return eps.numerator, eps.denominator
+def _eps(eps: Tol) -> tuple[int, int]:
+    e = Fraction(eps)
+    if e < 0:
+        raise ValueError(f"the tolerance eps must be >= 0, got {e}")
+    return e.numerator, e.denominator
 
 
-def _bound(r1, r2, scale, eps):
+def _bound(r1: int, r2: int, scale: int, eps: Tol) -> tuple[int, int]:
     """(lhs, rhs) multipliers: a squared distance num/den is within when num*lhs <= den*rhs."""
     return Tolerance(eps).bounds(max(r1, r2), scale)
 
 
-def within(c1, c2, ox, r1, r2, scale, eps=EPS):
+def within(c1: Coords, c2: Coords, ox: int, r1: int, r2: int, scale: int, eps: Tol = EPS) -> bool:
     """R15's exact contact test: squared distance <= eps**2 * min(d1, d2)**2.
 
     Parameters
@@ -201,7 +208,9 @@ def within(c1, c2, ox, r1, r2, scale, eps=EPS):
     return in_contact(c1, c2, ox, lhs, rhs)
 
 
-def in_contact(c1, c2, ox, lhs, rhs, s1=None, s2=None):
+def in_contact(
+    c1: Coords, c2: Coords, ox: int, lhs: int, rhs: int, s1: Supports | None = None, s2: Supports | None = None
+) -> bool:
     """The one exact pair test of R15, on precomputed bounds (see :func:`within` and :class:`Tolerance`).
 
     The supports decide nearly every pair (:func:`support_test`); the exact
@@ -237,14 +246,20 @@ class Tolerance:
 
     __slots__ = ("eps", "_p2", "_q2", "_bounds", "_margins")
 
-    def __init__(self, eps=EPS):
+    eps: Fraction
+    _p2: int
+    _q2: int
+    _bounds: dict[tuple[int, int], tuple[int, int]]
+    _margins: dict[tuple[int, int], int]
+
+    def __init__(self, eps: Tol = EPS) -> None:
         p, q = _eps(eps)
         self.eps = Fraction(p, q)
         self._p2, self._q2 = p * p, q * q
         self._bounds = {}
         self._margins = {}
 
-    def bounds(self, rmax, scale):
+    def bounds(self, rmax: int, scale: int) -> tuple[int, int]:
         """(lhs, rhs): a squared distance num/den (scaled units) is within when num * lhs <= den * rhs."""
         key = (rmax, scale)
         b = self._bounds.get(key)
@@ -257,7 +272,7 @@ class Tolerance:
             b = self._bounds[key] = (lhs, rhs)
         return b
 
-    def margin(self, r, scale):
+    def margin(self, r: int, scale: int) -> int:
         """:func:`margin` of a triangle of generation *r* at *scale*."""
         key = (r, scale)
         g = self._margins.get(key)
@@ -266,7 +281,7 @@ class Tolerance:
         return g
 
 
-def margin(r, scale, eps=EPS):
+def margin(r: int, scale: int, eps: Tol = EPS) -> int:
     """An integer g >= eps * d * 2**scale (d**2 = 2**-r): how far to grow a box, rounded outward.
 
     Examples
@@ -287,12 +302,14 @@ def margin(r, scale, eps=EPS):
     return max(g, 1)
 
 
-def _isqrt_ceil(n):
+def _isqrt_ceil(n: int) -> int:
     g = isqrt(n)
     return g if g * g == n else g + 1
 
 
-def support_test(c1, c2, ox, lhs, rhs, s1=None, s2=None):
+def support_test(
+    c1: Coords, c2: Coords, ox: int, lhs: int, rhs: int, s1: Supports | None = None, s2: Supports | None = None
+) -> bool | None:
     """Decide a contact from the supports alone, or None when the exact distance is needed.
 
     Returns True when no axis separates the triangles (the closed triangles
@@ -325,7 +342,7 @@ def support_test(c1, c2, ox, lhs, rhs, s1=None, s2=None):
     return None
 
 
-def _edge_overlap(a, b, c, d, lhs, rhs):
+def _edge_overlap(a: Point, b: Point, c: Point, d: Point, lhs: int, rhs: int) -> bool:
     """True when segments ab and cd are parallel, overlap over positive length and lie within tolerance."""
     dx, dy = b[0] - a[0], b[1] - a[1]
     ex, ey = d[0] - c[0], d[1] - c[1]
@@ -343,7 +360,7 @@ def _edge_overlap(a, b, c, d, lhs, rhs):
     return lo < hi
 
 
-def contact_kind(c1, c2, ox, r1, r2, scale, eps=EPS):
+def contact_kind(c1: Coords, c2: Coords, ox: int, r1: int, r2: int, scale: int, eps: Tol = EPS) -> str | None:
     """The kind of contact of R15 between two triangles, or None when they are not in contact.
 
     Returns
@@ -376,6 +393,7 @@ def contact_kind(c1, c2, ox, r1, r2, scale, eps=EPS):
         for k, m in _EDGES:
             if _edge_overlap(p1[i], p1[j], p2[k], p2[m], lhs, rhs):
                 return "edge-edge"
+    bn: int | None
     bn, bd, vertex_only = None, 1, True
     for num, den, at_vertex in _closest(c1, c2, ox, 0):
         if bn is None or num * bd < bn * den:
@@ -385,7 +403,7 @@ def contact_kind(c1, c2, ox, r1, r2, scale, eps=EPS):
     return "corner-corner" if vertex_only else "edge-corner"
 
 
-def shares_edge(c1, c2, ox=0, oy=0):
+def shares_edge(c1: Coords, c2: Coords, ox: int = 0, oy: int = 0) -> bool:
     """True when an edge of each triangle lies on the same line and they overlap over positive length.
 
     The exact (zero-tolerance) edge contact of the implicit-voids model

@@ -28,12 +28,19 @@ Examples
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from fractions import Fraction
+from typing import TYPE_CHECKING
 
 from triclast.kernel.contact import Tolerance, in_contact
 from triclast.kernel.protocol import Kernel
-from triclast.kernel.sweep import Overlap, enter2 as _enter2
+from triclast.kernel.sweep import Overlap
+from triclast.kernel.sweep import enter2 as _enter2
+from triclast.kernel.triangle import Coords, scale_coords
 from triclast.kernel.triangle import split as _split
+
+if TYPE_CHECKING:  # the kernel imports nothing of triclast above it at run time
+    from triclast.state import Pair, State, Tri
 
 __all__ = ["ExactKernel", "EXACT"]
 
@@ -49,11 +56,11 @@ class ExactKernel(Kernel):
     native = True
     enter2 = staticmethod(_enter2)
 
-    def __init__(self):
-        self._tolerances = {}
+    def __init__(self) -> None:
+        self._tolerances: dict[Fraction, Tolerance] = {}
 
     @staticmethod
-    def halve(state, drop2):
+    def halve(state: State, drop2: int) -> int:
         # an odd doubled drop is half a unit of the current scale: one more bit
         if drop2 & 1:
             state.rescale(1)
@@ -61,25 +68,30 @@ class ExactKernel(Kernel):
         return drop2 >> 1
 
     @staticmethod
-    def split(state, c):
+    def split(state: State, c: Coords) -> tuple[Coords, Coords]:
         kids = _split(c, state.scale)
         if kids is None:
             state.rescale(1)
-            kids = _split(tuple(v << 1 for v in c), state.scale)
+            kids = _split(scale_coords(c, 1), state.scale)
+            assert kids is not None  # every sum is even one bit finer
         return kids
 
     # ---------------------------------------------------------------- sweeps
     @staticmethod
-    def candidates(state, t, pairs):
+    def candidates(state: State, t: Tri, pairs: Sequence[Pair]) -> Sequence[Pair]:
         # the pairs as they come: the sweep reads each triangle's supports itself
         return pairs
 
     @staticmethod
-    def first_contact(state, t, d, cands):
+    def first_contact(  # type: ignore[override]  # cands: this kernel's own candidates(), the pairs
+        state: State, t: Tri, d: int, cands: Sequence[Pair]
+    ) -> tuple[int | None, int | None]:
         # enter2 (triclast.kernel.sweep) written out per direction; see the module docstring
         ax0, ax1, ay0, ay1, au0, au1, aw0, aw1 = t.s
+        best: int | None
+        bid: int | None
         best = bid = None
-        stop = _NEVER  # a candidate with 2 * top < stop cannot meet t before the drop found so far
+        stop: float = _NEVER  # a candidate with 2 * top < stop cannot meet t before the drop found so far
         if d == 0:
             for b, ox in cands:
                 s = b.s
@@ -117,7 +129,7 @@ class ExactKernel(Kernel):
                 if lo < 0:
                     raise Overlap()
                 lo += lo
-                if best is None or lo < best or (lo == best and b.id < bid):
+                if best is None or lo < best or (lo == best and b.id < bid):  # type: ignore[operator]  # bid is set with best
                     best, bid = lo, b.id
                     stop = 2 * ay0 - lo
         elif d == 1:
@@ -155,7 +167,7 @@ class ExactKernel(Kernel):
                     continue
                 if lo < 0:
                     raise Overlap()
-                if best is None or lo < best or (lo == best and b.id < bid):
+                if best is None or lo < best or (lo == best and b.id < bid):  # type: ignore[operator]  # bid is set with best
                     best, bid = lo, b.id
                     stop = 2 * ay0 - lo
         else:
@@ -193,39 +205,41 @@ class ExactKernel(Kernel):
                     continue
                 if lo < 0:
                     raise Overlap()
-                if best is None or lo < best or (lo == best and b.id < bid):
+                if best is None or lo < best or (lo == best and b.id < bid):  # type: ignore[operator]  # bid is set with best
                     best, bid = lo, b.id
                     stop = 2 * ay0 - lo
         return best, bid
 
     @staticmethod
-    def contacts_at(state, t, d, cands, drop2):
+    def contacts_at(  # type: ignore[override]  # cands: this kernel's own candidates(), the pairs
+        state: State, t: Tri, d: int, cands: Sequence[Pair], drop2: int
+    ) -> list[tuple[int, int]]:
         s = t.s
         return sorted((b.id, ox) for b, ox in cands if _enter2(s, b.s, ox, d) == drop2)
 
-    def number(self, n, scale):
+    def number(self, n: int, scale: int) -> int:
         if scale:
             raise ValueError("the exact kernel keeps integers at the state's scale")
         return n
 
-    def fraction(self, v):
+    def fraction(self, v: int) -> Fraction:
         return Fraction(v)
 
-    def tolerance(self, eps):
+    def tolerance(self, eps: Fraction) -> Tolerance:
         """The cached :class:`~triclast.kernel.contact.Tolerance` of *eps*."""
         tol = self._tolerances.get(eps)
         if tol is None:
             tol = self._tolerances[eps] = Tolerance(eps)
         return tol
 
-    def reach(self, state, r, eps):
+    def reach(self, state: State, r: int, eps: Fraction) -> int:
         return self.tolerance(eps).margin(r, state.scale)
 
-    def touching(self, state, t, pairs, eps):
+    def touching(self, state: State, t: Tri, pairs: Sequence[Pair], eps: Fraction) -> list[int]:
         bounds = self.tolerance(eps).bounds
         scale = state.scale
         c, s, r = t.c, t.s, t.r
-        out = []
+        out: list[int] = []
         for b, ox in pairs:
             br = b.r
             lhs, rhs = bounds(r if r > br else br, scale)

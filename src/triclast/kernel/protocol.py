@@ -66,9 +66,30 @@ exact kernel is that loop on integers:
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Sequence
 from fractions import Fraction
+from typing import TYPE_CHECKING, TypeAlias, cast
 
-__all__ = ["Kernel"]
+from triclast.kernel.triangle import Coords, Supports
+
+if TYPE_CHECKING:  # the kernel imports nothing of triclast above it at run time
+    from triclast.state import Pair, State, Tri
+
+__all__ = ["Kernel", "Candidates", "Contacts", "Setting"]
+
+#: What a kernel's :meth:`~Kernel.candidates` prepares and its :meth:`~Kernel.first_contact` and
+#: :meth:`~Kernel.contacts_at` read back: each kernel's own form (the ``(Tri, ox)`` pairs themselves for the
+#: exact kernel, ``(supports, id, ox)`` triples for the pairwise default, a
+#: :class:`~triclast.kernel.shapely_kernel.ShapelyCandidates` for the Shapely kernel), opaque to callers,
+#: who only hand it back to the kernel that made it.
+Candidates: TypeAlias = object
+#: The contacts of R15 of a set of triangles, as :meth:`Kernel.contacts_of` lists them:
+#: ``[(tid, [ids in contact]), ...]``.
+Contacts: TypeAlias = list[tuple[int, list[int]]]
+#: A mode's parameters, as :attr:`Kernel.setting` gives them (``{"eps": 1e-09}``, ``{"contacts": "triangle"}``; empty when it has none).
+Setting: TypeAlias = dict[str, float | str]
+# the candidates of the pairwise default (candidates() below)
+_Triples: TypeAlias = list[tuple[Supports, int, int]]
 
 
 class Kernel:
@@ -94,25 +115,25 @@ class Kernel:
         at scale 0.
     """
 
-    name = "?"
-    exact = False
-    native = False
+    name: str = "?"
+    exact: bool = False
+    native: bool = False
 
     # ------------------------------------------------------------ description
     @property
-    def label(self):
+    def label(self) -> str:
         """A short text naming the mode and its setting, e.g. ``float-eps eps=1e-06``."""
         return self.name
 
     @property
-    def setting(self):
+    def setting(self) -> Setting:
         """The mode's parameter as a dict (empty when it has none)."""
         return {}
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return f"<{type(self).__name__} {self.label}>"
 
-    def summary(self):
+    def summary(self) -> dict[str, object]:
         """What a run's summary records of its kernel: ``{"mode": name, "setting": {...}}`` (a kernel may add counts).
 
         >>> from triclast.kernel.exact import EXACT
@@ -122,28 +143,28 @@ class Kernel:
         return {"mode": self.name, "setting": self.setting}
 
     # ---------------------------------------------------------------- numbers
-    def number(self, n, scale):
+    def number(self, n: int, scale: int) -> int:
         """The exact dyadic ``n / 2**scale`` as a kernel number (ValueError when it cannot be held exactly)."""
         raise NotImplementedError
 
-    def fraction(self, v):
+    def fraction(self, v: int) -> Fraction:
         """The exact value of a kernel number (every float64 and int is a dyadic rational)."""
         return Fraction(v)
 
-    def coerce(self, c):
+    def coerce(self, c: Coords) -> Coords:
         """Coordinates entering a state (integers at its scale) as kernel numbers."""
         return c
 
     # ----------------------------------------------------------------- sweeps
-    def enter2(self, a, b, ox, d):
+    def enter2(self, a: Supports, b: Supports, ox: int, d: int) -> int | None:
         """Doubled drop at which supports *a* moving in *d* first overlap *b* (+ox); None; or raise Overlap."""
         raise NotImplementedError
 
-    def candidates(self, state, t, pairs):
+    def candidates(self, state: State, t: Tri, pairs: Sequence[Pair]) -> Candidates:
         """What :meth:`first_contact` sweeps against: ``[(supports, id, ox)]`` of the pairs."""
         return [(b.s, b.id, ox) for b, ox in pairs]
 
-    def first_contact(self, state, t, d, cands):
+    def first_contact(self, state: State, t: Tri, d: int, cands: Candidates) -> tuple[int | None, int | None]:
         """(doubled drop, smallest id at it) of the first candidate *t* meets moving in *d*; (None, None) if none.
 
         Raises :class:`~triclast.kernel.sweep.Overlap` when *t* overlaps a
@@ -151,42 +172,46 @@ class Kernel:
         """
         s = t.s
         enter2 = self.enter2
+        best: int | None
+        bid: int | None
         best = bid = None
-        for bs, cid, ox in cands:
+        # the default's own candidates (the type of Candidates cannot say which kernel made them)
+        for bs, cid, ox in cast(_Triples, cands):
             lo = enter2(s, bs, ox, d)
-            if lo is not None and (best is None or lo < best or (lo == best and cid < bid)):
+            if lo is not None and (best is None or lo < best or (lo == best and cid < bid)):  # type: ignore[operator]  # bid is set with best
                 best, bid = lo, cid
         return best, bid
 
-    def contacts_at(self, state, t, d, cands, drop2):
+    def contacts_at(self, state: State, t: Tri, d: int, cands: Candidates, drop2: int) -> list[tuple[int, int]]:
         """Every candidate ``(id, ox)`` that *t* meets at exactly the doubled drop *drop2*, ascending."""
         s = t.s
-        return sorted((cid, ox) for bs, cid, ox in cands if self.enter2(s, bs, ox, d) == drop2)
+        # the default's own candidates, as in first_contact
+        return sorted((cid, ox) for bs, cid, ox in cast(_Triples, cands) if self.enter2(s, bs, ox, d) == drop2)
 
-    def halve(self, state, drop2):
+    def halve(self, state: State, drop2: int) -> int:
         """The drop in the state's numbers from a doubled drop."""
         raise NotImplementedError
 
-    def split(self, state, c):
+    def split(self, state: State, c: Coords) -> tuple[Coords, Coords]:
         """The children (A, B) of R4 of coordinates *c*, unnormalised."""
         raise NotImplementedError
 
     # --------------------------------------------------------------- contacts
-    def reach(self, state, r, eps):
+    def reach(self, state: State, r: int, eps: Fraction) -> int:
         """How far to grow the box of a triangle of generation *r* to find every contact (state units)."""
         raise NotImplementedError
 
-    def contact(self, c1, c2, ox, r1, r2, eps):
+    def contact(self, c1: Coords, c2: Coords, ox: int, r1: int, r2: int, eps: Fraction) -> bool:
         """R15's pairwise test in this kernel's arithmetic: distance <= eps * min(d1, d2)."""
         raise NotImplementedError
 
-    def touching(self, state, t, pairs, eps):
+    def touching(self, state: State, t: Tri, pairs: Sequence[Pair], eps: Fraction) -> list[int]:
         """The ids among *pairs* (``(Tri, ox)``) in contact with *t* by R15."""
         contact = self.contact
         c, r = t.c, t.r
         return [b.id for b, ox in pairs if contact(c, b.c, ox, r, b.r, eps)]
 
-    def contacts_of(self, state, tids, eps):
+    def contacts_of(self, state: State, tids: Iterable[int], eps: Fraction) -> Contacts:
         """The contacts of R15 of the triangles *tids* (ascending ids): ``[(tid, [ids in contact]), ...]``.
 
         A pair of two triangles of *tids* is listed once, from the first
@@ -207,8 +232,8 @@ class Kernel:
         reach = self.reach
         touching = self.touching
         neighbours = state.neighbours
-        done = set()
-        out = []
+        done: set[int] = set()
+        out: Contacts = []
         for tid in tids:
             t = tris[tid]
             s = t.s

@@ -39,20 +39,22 @@ never meet, so it is not blocked.
 
 from __future__ import annotations
 
+from triclast.kernel.triangle import Supports
+
 __all__ = ["D", "L", "R", "DIRECTIONS", "DIRECTION_NAMES", "DISPLACEMENT", "Overlap", "enter2", "overlaps"]
 
 D, L, R = 0, 1, 2
-DIRECTIONS = (D, L, R)
-DIRECTION_NAMES = ("D", "L", "R")
+DIRECTIONS: tuple[int, int, int] = (D, L, R)
+DIRECTION_NAMES: tuple[str, str, str] = ("D", "L", "R")
 #: displacement (dx, dy) per unit of vertical drop
-DISPLACEMENT = ((0, -1), (-1, -1), (1, -1))
+DISPLACEMENT: tuple[tuple[int, int], tuple[int, int], tuple[int, int]] = ((0, -1), (-1, -1), (1, -1))
 
 
 class Overlap(Exception):
     """Two interiors already overlap: the state is not a valid packing."""
 
 
-def enter2(a, b, ox, d):
+def enter2(a: Supports, b: Supports, ox: int, d: int) -> int | None:
     """Doubled drop at which triangle *a*, moving in direction *d*, first meets *b*.
 
     Parameters
@@ -139,7 +141,7 @@ def enter2(a, b, ox, d):
     return lo
 
 
-def overlaps(a, b, ox=0):
+def overlaps(a: Supports, b: Supports, ox: int = 0) -> bool:
     """True when the interiors of *a* and *b* (shifted by *ox* in x) overlap.
 
     >>> from triclast.kernel.triangle import supports

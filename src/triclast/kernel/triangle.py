@@ -20,7 +20,12 @@ True
 
 from __future__ import annotations
 
+from typing import TypeAlias, overload
+
 __all__ = [
+    "Coords",
+    "Supports",
+    "Point",
     "supports",
     "shift_supports",
     "translate",
@@ -33,8 +38,18 @@ __all__ = [
     "vertices",
 ]
 
+#: A triangle's coordinates ``(px, py, qx, qy, rx, ry)``: integers at the state's scale (P the right angle,
+#: P, Q, R counter-clockwise, MODEL.md R2).  A state of a non-native kernel (an accuracy mode,
+#: :mod:`triclast.kernel.modes`) holds that kernel's own numbers in the same places.
+Coords: TypeAlias = tuple[int, int, int, int, int, int]
+#: A triangle's supports ``(x0, x1, y0, y1, u0, u1, w0, w1)``: the least and greatest of each projection,
+#: u = x + y, w = x - y (see :mod:`triclast.kernel.sweep`), in the numbers of its coordinates.
+Supports: TypeAlias = tuple[int, int, int, int, int, int, int, int]
+#: One vertex ``(x, y)``.
+Point: TypeAlias = tuple[int, int]
 
-def supports(c):
+
+def supports(c: Coords) -> Supports:
     """The eight projections (x0, x1, y0, y1, u0, u1, w0, w1), u = x + y, w = x - y."""
     px, py, qx, qy, rx, ry = c
     pu, qu, ru = px + py, qx + qy, rx + ry
@@ -51,28 +66,32 @@ def supports(c):
     )
 
 
-def shift_supports(s, dx, dy):
+def shift_supports(s: Supports, dx: int, dy: int) -> Supports:
     """Supports after a translation by (dx, dy)."""
     du, dw = dx + dy, dx - dy
     return (s[0] + dx, s[1] + dx, s[2] + dy, s[3] + dy, s[4] + du, s[5] + du, s[6] + dw, s[7] + dw)
 
 
-def translate(c, dx, dy):
+def translate(c: Coords, dx: int, dy: int) -> Coords:
     px, py, qx, qy, rx, ry = c
     return (px + dx, py + dy, qx + dx, qy + dy, rx + dx, ry + dy)
 
 
-def scale_coords(c, bits):
-    """Coordinates re-expressed at a scale *bits* finer (exact)."""
+@overload
+def scale_coords(c: Coords, bits: int) -> Coords: ...
+@overload
+def scale_coords(c: Supports, bits: int) -> Supports: ...
+def scale_coords(c: tuple[int, ...], bits: int) -> tuple[int, ...]:
+    """Coordinates (or supports) re-expressed at a scale *bits* finer (exact)."""
     return tuple(v << bits for v in c)
 
 
-def vertices(c):
+def vertices(c: Coords) -> tuple[Point, Point, Point]:
     """((px, py), (qx, qy), (rx, ry))."""
     return ((c[0], c[1]), (c[2], c[3]), (c[4], c[5]))
 
 
-def split(c, scale):
+def split(c: Coords, scale: int) -> tuple[Coords, Coords] | None:
     """The two children (A, B) of MODEL.md R4, or None if M needs one more bit.
 
     M = (Q + R) / 2 is the foot of the altitude from P; A = (M, P, Q) and
@@ -86,24 +105,24 @@ def split(c, scale):
     return (mx, my, px, py, qx, qy), (mx, my, rx, ry, px, py)
 
 
-def area2(c):
+def area2(c: Coords) -> int:
     """Twice the (signed, counter-clockwise positive) area."""
     px, py, qx, qy, rx, ry = c
     return (qx - px) * (ry - py) - (qy - py) * (rx - px)
 
 
-def leg2(c):
+def leg2(c: Coords) -> int:
     px, py, qx, qy = c[0], c[1], c[2], c[3]
     return (qx - px) ** 2 + (qy - py) ** 2
 
 
-def generation(c, scale):
+def generation(c: Coords, scale: int) -> int:
     """r such that the squared leg is 2**-r (MODEL.md R1), for a valid shape."""
     l2 = leg2(c)
     return 2 * scale - (l2.bit_length() - 1)
 
 
-def shape_error(c):
+def shape_error(c: Coords) -> str | None:
     """None for a valid model triangle, else the reason it is not one.
 
     Valid: right angle at P, equal legs, counter-clockwise, and a squared
