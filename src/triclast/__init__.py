@@ -7,21 +7,7 @@ fracture under a stress ramp.  Every coordinate is an exact dyadic
 rational; see docs/model.md for the contract (MODEL.md version 1).
 """
 
-from triclast.contract import CONTRACT_VERSION, VERSION as __version__
-from triclast.errors import (  # noqa: E402
-    InvariantError,
-    NoSuchTriangle,
-    OutputError,
-    PrecisionError,
-    RunawayError,
-    SceneError,
-    StateFormatError,
-    TriclastError,
-)
-from triclast.state import FLOOR, State, Tri  # noqa: E402
-from triclast.simulation import Reporter, Simulation  # noqa: E402
-from triclast.scene import Scene, load_scene  # noqa: E402
-from triclast.api import (  # noqa: E402
+from triclast.api import (
     compress,
     enqueue,
     fall_one,
@@ -35,6 +21,21 @@ from triclast.api import (  # noqa: E402
     solid,
     split_one,
 )
+from triclast.contract import CONTRACT_VERSION
+from triclast.contract import VERSION as __version__
+from triclast.errors import (
+    InvariantError,
+    NoSuchTriangle,
+    OutputError,
+    PrecisionError,
+    RunawayError,
+    SceneError,
+    StateFormatError,
+    TriclastError,
+)
+from triclast.scene import Scene, load_scene
+from triclast.simulation import Reporter, Simulation
+from triclast.state import FLOOR, State, Tri
 
 __all__ = [
     "__version__",
@@ -44,7 +45,6 @@ __all__ = [
     "FLOOR",
     "Simulation",
     "Reporter",
-    "enqueue",
     "TriclastError",
     "SceneError",
     "NoSuchTriangle",

@@ -5,6 +5,10 @@ range) is a :class:`TriclastError`; the command line prints its message as
 one line and exits with status 2.  Anything else is a bug in triclast.
 """
 
+from __future__ import annotations
+
+import os
+
 __all__ = [
     "TriclastError",
     "SceneError",
@@ -33,7 +37,7 @@ class StateFormatError(TriclastError, ValueError):
 class NoSuchTriangle(TriclastError, KeyError):
     """An id names no triangle of the state (a KeyError too, as a dict lookup would raise)."""
 
-    def __str__(self):
+    def __str__(self) -> str:
         # KeyError would quote the message
         return str(self.args[0]) if self.args else ""
 
@@ -59,7 +63,7 @@ class OutputError(TriclastError, OSError):
     """An output file or folder cannot be written (or replaced): the message names the path and the reason."""
 
 
-def output_error(exc, path=None, doing="write"):
+def output_error(exc: OSError, path: str | os.PathLike[str] | None = None, doing: str = "write") -> OutputError:
     """The :class:`OutputError` of an ``OSError`` *exc* met writing *path*: one line, path and reason.
 
     Examples

@@ -2,15 +2,20 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from triclast.errors import InvariantError
 from triclast.kernel.sweep import DIRECTION_NAMES, Overlap, enter2, overlaps
+
+if TYPE_CHECKING:
+    from triclast.state import State
 
 __all__ = ["overlapping_pairs", "unresting", "check_state"]
 
 
-def overlapping_pairs(state, limit=None):
+def overlapping_pairs(state: State, limit: int | None = None) -> list[tuple[int, int, int]]:
     """Pairs (a, b, ox) of triangles (a < b, or a == b with a nonzero image shift) whose interiors overlap."""
-    out = []
+    out: list[tuple[int, int, int]] = []
     for t in state:
         s = t.s
         for b, ox in state.neighbours((s[0], s[2], s[1], s[3])):
@@ -21,9 +26,9 @@ def overlapping_pairs(state, limit=None):
     return out
 
 
-def unresting(state):
+def unresting(state: State) -> list[tuple[int, str]]:
     """[(id, direction name)] of triangles that could still fall in some direction."""
-    out = []
+    out: list[tuple[int, str]] = []
     for t in state:
         s = t.s
         if s[2] == 0:
@@ -45,7 +50,8 @@ def unresting(state):
     return out
 
 
-def check_state(state, resting=True):
+def check_state(state: State, resting: bool = True) -> None:
+    """Raise :class:`~triclast.errors.InvariantError` when two interiors overlap or (with *resting*) a triangle could fall."""
     pairs = overlapping_pairs(state, limit=1)
     if pairs:
         a, b, ox = pairs[0]

@@ -24,6 +24,6 @@ is imported only when a Shapely mode is asked for).
 from triclast.kernel.exact import EXACT, ExactKernel
 from triclast.kernel.modes import MODES, make_kernel
 from triclast.kernel.protocol import Kernel
-from triclast.kernel.sweep import D, DIRECTION_NAMES, DIRECTIONS, L, R, Overlap
+from triclast.kernel.sweep import DIRECTION_NAMES, DIRECTIONS, D, L, Overlap, R
 
 __all__ = ["Kernel", "ExactKernel", "EXACT", "MODES", "make_kernel", "D", "L", "R", "DIRECTIONS", "DIRECTION_NAMES", "Overlap"]

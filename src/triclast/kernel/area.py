@@ -16,12 +16,21 @@ Fraction(3, 8)
 
 from __future__ import annotations
 
+from collections.abc import Callable, Iterable, Sequence
 from fractions import Fraction
+from typing import TypeAlias
 
-__all__ = ["area_below", "clip_area", "band_areas", "band_parts"]
+from triclast.kernel.triangle import Coords
+
+__all__ = ["area_below", "clip_area", "band_areas", "band_parts", "Rational"]
+
+#: An exact rational bound: a Fraction or an int (a region bound need not be dyadic).
+Rational: TypeAlias = Fraction | int
+# a vertex of a clipped polygon (exact)
+_Pt: TypeAlias = tuple[Rational, Rational]
 
 
-def area_below(c, y):
+def area_below(c: Coords, y: Rational) -> Fraction:
     """Area of the triangle *c* below the horizontal line at height *y*.
 
     Piecewise quadratic in y between the sorted vertex heights.
@@ -39,8 +48,8 @@ def area_below(c, y):
     return Fraction(a2, 2) * (1 - Fraction((yc - y) ** 2) / ((yc - ya) * (yc - yb)))
 
 
-def _clip(poly, inside, cross):
-    out = []
+def _clip(poly: list[_Pt], inside: Callable[[_Pt], bool], cross: Callable[[_Pt, _Pt], _Pt]) -> list[_Pt]:
+    out: list[_Pt] = []
     n = len(poly)
     for i in range(n):
         cur, prev = poly[i], poly[i - 1]
@@ -54,28 +63,28 @@ def _clip(poly, inside, cross):
     return out
 
 
-def _xcut(c):
-    def cross(p, q):
+def _xcut(c: Rational) -> Callable[[_Pt, _Pt], _Pt]:
+    def cross(p: _Pt, q: _Pt) -> _Pt:
         t = Fraction(c - p[0]) / (q[0] - p[0])
         return (c, p[1] + t * (q[1] - p[1]))
 
     return cross
 
 
-def _ycut(c):
-    def cross(p, q):
+def _ycut(c: Rational) -> Callable[[_Pt, _Pt], _Pt]:
+    def cross(p: _Pt, q: _Pt) -> _Pt:
         t = Fraction(c - p[1]) / (q[1] - p[1])
         return (p[0] + t * (q[0] - p[0]), c)
 
     return cross
 
 
-def clip_area(c, x0, y0, x1, y1):
+def clip_area(c: Coords, x0: Rational, y0: Rational, x1: Rational, y1: Rational) -> Fraction:
     """Area of triangle *c* inside the rectangle [x0, x1] x [y0, y1] (exact)."""
     px, py, qx, qy, rx, ry = c
     if max(px, qx, rx) <= x0 or min(px, qx, rx) >= x1 or max(py, qy, ry) <= y0 or min(py, qy, ry) >= y1:
         return Fraction(0)
-    poly = [(px, py), (qx, qy), (rx, ry)]
+    poly: list[_Pt] = [(px, py), (qx, qy), (rx, ry)]
     poly = _clip(poly, lambda p: p[0] >= x0, _xcut(x0))
     if poly:
         poly = _clip(poly, lambda p: p[0] <= x1, _xcut(x1))
@@ -85,14 +94,29 @@ def clip_area(c, x0, y0, x1, y1):
         poly = _clip(poly, lambda p: p[1] <= y1, _ycut(y1))
     if len(poly) < 3:
         return Fraction(0)
-    s = 0
+    s: Rational = 0
     for i in range(len(poly)):
         (ax, ay), (bx, by) = poly[i - 1], poly[i]
         s += ax * by - ay * bx
     return abs(Fraction(s)) / 2
 
 
-def band_areas(coords, scale, bounds):
+def _below(y: int, ya: int, yb: int, yc: int, a2: int, p1: int, p2: int, unit: int, m2u: int) -> int | Fraction:
+    """Area of a triangle (heights ya <= yb <= yc) below y in units of 1 / (2 m^2 2^k2) scaled^2 (band_areas)."""
+    if y <= ya:
+        return 0
+    if y >= yc:
+        return a2 * m2u
+    if y <= yb:
+        num = a2 * (y - ya) ** 2 * unit
+        q, rem = divmod(num, p1)
+        return q if not rem else Fraction(num, p1)
+    num = a2 * (yc - y) ** 2 * unit
+    q, rem = divmod(num, p2)
+    return a2 * m2u - (q if not rem else Fraction(num, p2))
+
+
+def band_areas(coords: Iterable[Coords], scale: int, bounds: Sequence[Rational]) -> list[Fraction]:
     """Exact areas of triangles inside horizontal bands spanning the whole period.
 
     A band [y_k, y_k+1] x [0, W] meets every triangle through exactly one
@@ -154,25 +178,10 @@ def band_areas(coords, scale, bounds):
         a2 = abs((c[2] - c[0]) * (c[5] - c[1]) - (c[3] - c[1]) * (c[4] - c[0]))
         p1 = (y3 - y1) * (y2 - y1)
         p2 = (y3 - y1) * (y3 - y2)
-
-        def below(y):
-            # area below y in units of 1 / (2 m^2 2^k2) scaled^2
-            if y <= ya:
-                return 0
-            if y >= yc:
-                return a2 * m2u
-            if y <= yb:
-                num = a2 * (y - ya) ** 2 * unit
-                q, rem = divmod(num, p1)
-                return q if not rem else Fraction(num, p1)
-            num = a2 * (yc - y) ** 2 * unit
-            q, rem = divmod(num, p2)
-            return a2 * m2u - (q if not rem else Fraction(num, p2))
-
         kk = max(k, 0)
-        prev = below(big[kk])
+        prev = _below(big[kk], ya, yb, yc, a2, p1, p2, unit, m2u)
         while kk < nb and big[kk] < yc:
-            cur = below(big[kk + 1])
+            cur = _below(big[kk + 1], ya, yb, yc, a2, p1, p2, unit, m2u)
             diff = cur - prev
             if isinstance(diff, Fraction):
                 odd[kk] += diff
@@ -184,7 +193,7 @@ def band_areas(coords, scale, bounds):
     return [Fraction(full[i] * m2u + part[i], den) + odd[i] / den for i in range(nb)]
 
 
-def band_parts(c, big, m=1):
+def band_parts(c: Coords, big: Sequence[int], m: int = 1) -> list[tuple[int, int | Fraction]]:
     """Twice the area of one triangle inside each band, exactly, in integers when it can.
 
     The bands are ``[big[k], big[k+1]]`` (increasing integers) on a grid
@@ -236,7 +245,7 @@ def band_parts(c, big, m=1):
     p1 = (y3 - y1) * (y2 - y1)
     p2 = (y3 - y1) * (y3 - y2)
 
-    def below(y):
+    def below(y: int) -> int | Fraction:
         # m**2 times twice the area below the fine height y: (y - ya)**2 a2 / p1, or from the top
         if y <= ya:
             return 0
@@ -250,7 +259,7 @@ def band_parts(c, big, m=1):
         q, rem = divmod(num, p2)
         return full - (q if not rem else Fraction(num, p2))
 
-    out = []
+    out: list[tuple[int, int | Fraction]] = []
     if k < 0:
         k = 0
     prev = below(big[k])

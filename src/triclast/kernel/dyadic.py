@@ -57,7 +57,7 @@ _MAX_EXPONENT = 2000
 _EXPONENT = re.compile(r"[eE]([+-]?\d+)\s*$")
 
 
-def _refuse_huge(value, text: str) -> None:
+def _refuse_huge(value: object, text: str) -> None:
     if len(text) > _MAX_TEXT:
         raise ValueError(f"a coordinate of {len(text)} characters is too long (at most {_MAX_TEXT})")
     match = _EXPONENT.search(text)
@@ -67,7 +67,7 @@ def _refuse_huge(value, text: str) -> None:
         )
 
 
-def parse(value) -> Fraction:
+def parse(value: object) -> Fraction:
     """Read one coordinate exactly, refusing anything that is not dyadic.
 
     Accepts an ``int``, a ``Fraction``, a string ``"num/den"`` or a decimal

@@ -60,10 +60,21 @@ from __future__ import annotations
 
 import math
 from fractions import Fraction
+from typing import TYPE_CHECKING, TypeAlias, TypeVar
 
 from triclast.kernel.exact import EXACT
-from triclast.kernel.protocol import Kernel
+from triclast.kernel.protocol import Kernel, Setting
 from triclast.kernel.sweep import DISPLACEMENT, Overlap
+
+if TYPE_CHECKING:  # the kernel imports nothing of triclast above it at run time
+    from triclast.state import State
+
+# A mode holds its own numbers (Fractions or floats, at scale 0) where the protocol's integers at the state's
+# scale stand: its overrides take and give those numbers (hence their ignore[override]), and the engine's
+# arithmetic on them is the same.
+_Real = TypeVar("_Real", Fraction, float)
+_Fractions: TypeAlias = tuple[Fraction, ...]
+_Floats: TypeAlias = tuple[float, ...]
 
 __all__ = [
     "RationalKernel",
@@ -90,7 +101,7 @@ _SHIFTS = (1, 0, 1, 1)
 _EDGES = ((0, 1), (1, 2), (2, 0))
 
 
-def _seg2(px, py, ax, ay, bx, by):
+def _seg2(px: _Real, py: _Real, ax: _Real, ay: _Real, bx: _Real, by: _Real) -> _Real:
     dx, dy = bx - ax, by - ay
     qx, qy = px - ax, py - ay
     t = qx * dx + qy * dy
@@ -104,7 +115,7 @@ def _seg2(px, py, ax, ay, bx, by):
     return cr * cr / l2
 
 
-def sqdist(c1, c2, ox=0):
+def sqdist(c1: tuple[_Real, ...], c2: tuple[_Real, ...], ox: _Real | int = 0) -> _Real:
     """Squared distance between two disjoint triangles in the numbers they hold (Fractions or floats).
 
     The smallest vertex-to-edge distance, both ways (the closest points of
@@ -116,7 +127,7 @@ def sqdist(c1, c2, ox=0):
     """
     p1 = ((c1[0], c1[1]), (c1[2], c1[3]), (c1[4], c1[5]))
     p2 = ((c2[0] + ox, c2[1]), (c2[2] + ox, c2[3]), (c2[4] + ox, c2[5]))
-    best = None
+    best: _Real | None = None
     for pts, other in ((p1, p2), (p2, p1)):
         for i, j in _EDGES:
             ax, ay = other[i]
@@ -127,10 +138,10 @@ def sqdist(c1, c2, ox=0):
                     best = v
                     if not best:
                         return best
-    return best
+    return best  # type: ignore[return-value]  # set by the first of the 18 vertex-to-edge pairs
 
 
-def _midpoint_split(c, half):
+def _midpoint_split(c: tuple[_Real, ...], half: _Real) -> tuple[tuple[_Real, ...], tuple[_Real, ...]]:
     px, py, qx, qy, rx, ry = c
     mx, my = (qx + rx) * half, (qy + ry) * half
     return (mx, my, px, py, qx, qy), (mx, my, rx, ry, px, py)
@@ -150,10 +161,14 @@ class RationalKernel(Kernel):
     exact = True
     _half = Fraction(1, 2)
 
-    def number(self, n, scale):
+    def number(self, n: int, scale: int) -> Fraction:  # type: ignore[override]  # the mode's own numbers
         return Fraction(n, 1 << scale)
 
-    def enter2(self, a, b, ox, d):
+    def enter2(  # type: ignore[override]  # the mode's own numbers
+        self, a: _Fractions, b: _Fractions, ox: Fraction | int, d: int
+    ) -> Fraction | None:
+        lo: Fraction | None
+        hi: Fraction | None
         lo = hi = None
         vel = _VEL[d]
         for k in range(4):
@@ -173,26 +188,32 @@ class RationalKernel(Kernel):
                 lo = t0
             if hi is None or t1 < hi:
                 hi = t1
+        assert lo is not None and hi is not None  # y moves in every direction: never None
         if lo >= hi or hi <= 0:
             return None
         if lo < 0:
             raise Overlap()
         return 2 * lo
 
-    def coerce(self, c):
+    def coerce(self, c: tuple[int | Fraction, ...]) -> _Fractions:  # type: ignore[override]  # the mode's own numbers
         return tuple(Fraction(v) for v in c)
 
-    def halve(self, state, drop2):
+    def halve(self, state: State, drop2: Fraction) -> Fraction:  # type: ignore[override]  # the mode's own numbers
         return drop2 * self._half
 
-    def split(self, state, c):
+    def split(  # type: ignore[override]  # the mode's own numbers
+        self, state: State, c: _Fractions
+    ) -> tuple[_Fractions, _Fractions]:
         return _midpoint_split(c, self._half)
 
-    def reach(self, state, r, eps):
+    def reach(self, state: State, r: int, eps: Fraction) -> float:  # type: ignore[override]  # the mode's own numbers
         # the box is only a candidate filter: grow it generously (the test itself is exact)
-        return 2 * float(eps) * 2.0 ** (-r / 2) + 1e-9
+        g: float = 2 * float(eps) * 2.0 ** (-r / 2) + 1e-9  # a positive base: a float
+        return g
 
-    def contact(self, c1, c2, ox, r1, r2, eps):
+    def contact(  # type: ignore[override]  # the mode's own numbers
+        self, c1: _Fractions, c2: _Fractions, ox: Fraction | int, r1: int, r2: int, eps: Fraction
+    ) -> bool:
         # squared distance <= eps**2 * min(d)**2 with d**2 = 2**-r, all exact
         rmax = max(r1, r2)
         tol = Fraction(eps) ** 2 * (Fraction(1, 1 << rmax) if rmax >= 0 else (1 << -rmax))
@@ -200,30 +221,31 @@ class RationalKernel(Kernel):
 
 
 class _FloatKernel(Kernel):
-    def coerce(self, c):
+    def coerce(self, c: tuple[int | float, ...]) -> _Floats:  # type: ignore[override]  # the mode's own numbers
         return tuple(float(v) for v in c)
 
-    def number(self, n, scale):
+    def number(self, n: int, scale: int) -> float:  # type: ignore[override]  # the mode's own numbers
         v = n / (1 << scale) if scale >= 0 else float(n << -scale)
         if Fraction(v) != Fraction(n, 1 << scale):
             raise ValueError(f"{n}/2**{scale} is not exactly a float64")
         return v
 
-    def halve(self, state, drop2):
+    def halve(self, state: State, drop2: float) -> float:  # type: ignore[override]  # the mode's own numbers
         return drop2 * 0.5
 
-    def split(self, state, c):
+    def split(self, state: State, c: _Floats) -> tuple[_Floats, _Floats]:  # type: ignore[override]  # the mode's own numbers
         return _midpoint_split(c, 0.5)
 
     #: added to the tolerance of R15 in the contact test
     contact_eps = 0.0
 
-    def reach(self, state, r, eps):
+    def reach(self, state: State, r: int, eps: Fraction) -> float:  # type: ignore[override]  # the mode's own numbers
         # the box is only a candidate filter: grow it generously
-        return 2 * (float(eps) * 2.0 ** (-r / 2) + self.contact_eps) + 1e-9
+        g: float = 2 * (float(eps) * 2.0 ** (-r / 2) + self.contact_eps) + 1e-9  # a positive base: a float
+        return g
 
-    def contact(self, c1, c2, ox, r1, r2, eps):
-        tol = float(eps) * 2.0 ** (-max(r1, r2) / 2) + self.contact_eps
+    def contact(self, c1: _Floats, c2: _Floats, ox: float, r1: int, r2: int, eps: Fraction) -> bool:
+        tol: float = float(eps) * 2.0 ** (-max(r1, r2) / 2) + self.contact_eps
         return sqdist(c1, c2, ox) <= tol * tol
 
 
@@ -240,7 +262,7 @@ class FloatEpsKernel(_FloatKernel):
 
     name = "float-eps"
 
-    def __init__(self, eps=1e-9):
+    def __init__(self, eps: float = 1e-9) -> None:
         eps = float(eps)
         if not (eps >= 0 and math.isfinite(eps)):
             raise ValueError(f"eps must be a finite number >= 0, got {eps!r}")
@@ -248,14 +270,16 @@ class FloatEpsKernel(_FloatKernel):
         self.contact_eps = eps
 
     @property
-    def label(self):
+    def label(self) -> str:
         return f"float-eps eps={self.eps:g}"
 
     @property
-    def setting(self):
+    def setting(self) -> Setting:
         return {"eps": self.eps}
 
-    def enter2(self, a, b, ox, d):
+    def enter2(  # type: ignore[override]  # the mode's own numbers
+        self, a: _Floats, b: _Floats, ox: float, d: int
+    ) -> float | None:
         # written out per direction like the exact sweep, so that the time
         # measured is the price of floats and eps, not of a generic loop;
         # drops are doubled here too, so the tolerance on them is 2 eps
@@ -344,23 +368,25 @@ class SteppingKernel(_FloatKernel):
 
     name = "stepping"
 
-    def __init__(self, h=1 / 16):
+    def __init__(self, h: float = 1 / 16) -> None:
         h = float(h)
         if not (h > 0 and math.isfinite(h)):
             raise ValueError(f"the step h must be a finite number > 0, got {h!r}")
         self.h = h
 
     @property
-    def label(self):
+    def label(self) -> str:
         f = Fraction(self.h)
         text = f"1/{f.denominator}" if f.numerator == 1 and f.denominator & (f.denominator - 1) == 0 else f"{self.h:g}"
         return f"stepping h={text}"
 
     @property
-    def setting(self):
+    def setting(self) -> Setting:
         return {"h": self.h}
 
-    def enter2(self, a, b, ox, d):
+    def enter2(  # type: ignore[override]  # the mode's own numbers
+        self, a: _Floats, b: _Floats, ox: float, d: int
+    ) -> float | None:
         ax0, ax1, ay0, ay1, au0, au1, aw0, aw1 = a
         bx0, bx1, by0, by1, bu0, bu1, bw0, bw1 = b
         bx0 += ox
@@ -381,7 +407,7 @@ class SteppingKernel(_FloatKernel):
             return None
         du, dw = dx - 1, dx + 1
 
-        def hit(s):
+        def hit(s: float) -> bool:
             x, u, w = dx * s, du * s, dw * s
             return (
                 ax0 + x < bx1 and bx0 < ax1 + x
@@ -404,7 +430,9 @@ class SteppingKernel(_FloatKernel):
             k += 1
 
 
-def make_kernel(mode="exact", *, eps=None, h=None, contacts=None):
+def make_kernel(
+    mode: str = "exact", *, eps: float | None = None, h: float | None = None, contacts: str | None = None
+) -> Kernel:
     """The kernel of an accuracy mode.
 
     Parameters

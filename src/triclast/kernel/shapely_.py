@@ -25,17 +25,24 @@ triclast.errors.PrecisionError: triangle 0: coordinate 1152921504606846977/11529
 
 from __future__ import annotations
 
+from collections.abc import Iterable
+from typing import TYPE_CHECKING
+
 import numpy as np
+import numpy.typing as npt
 import shapely
 from shapely.geometry import Polygon
 
 from triclast.errors import PrecisionError
 from triclast.kernel import dyadic
 
+if TYPE_CHECKING:  # the kernel imports nothing of triclast above it at run time
+    from triclast.state import State, Tri
+
 __all__ = ["polygon", "polygons", "images", "to_wkb", "overlapping_pairs", "contacts_within"]
 
 
-def _xy(t, shift=0):
+def _xy(t: Tri, shift: int = 0) -> list[tuple[float, float]]:
     st = t._state
     sc = st.scale
     out = []
@@ -48,43 +55,44 @@ def _xy(t, shift=0):
     return out
 
 
-def polygon(t, image=0):
+def polygon(t: Tri, image: int = 0) -> Polygon:
     """The Shapely polygon of triangle *t* (its image shifted by ``image * W``), exact or PrecisionError."""
     return Polygon(_xy(t, image * t._state.Wsc))
 
 
-def images(t, k=(-1, 0, 1)):
+def images(t: Tri, k: Iterable[int] = (-1, 0, 1)) -> list[Polygon]:
     """Polygons of the images of *t* shifted by each k W."""
     return [polygon(t, j) for j in k]
 
 
-def polygons(state, ids=None):
+def polygons(state: State, ids: Iterable[int] | None = None) -> shapely.MultiPolygon:
     """A MultiPolygon of the stored triangles (or of *ids*), exact or PrecisionError."""
     sel = state if ids is None else (state[i] for i in ids)
     return shapely.MultiPolygon([polygon(t) for t in sel])
 
 
-def to_wkb(state, hex=False):
+def to_wkb(state: State, hex: bool = False) -> bytes | str:
     """WKB of :func:`polygons` (exact: every coordinate is checked to be a float64)."""
     return shapely.to_wkb(polygons(state), hex=hex)
 
 
-def overlapping_pairs(state):
+def overlapping_pairs(state: State) -> list[tuple[int, int]]:
     """Pairs (a, b) whose interiors overlap, by Shapely predicates on all images.
 
     An independent check of the engine (it uses GEOS, not the kernel):
     ``overlaps`` or ``contains`` or ``within`` in the DE-9IM sense with an
     interior intersection (``relate_pattern 'T********'``).
     """
-    geoms, owners = [], []
+    polys: list[Polygon] = []
+    owners: list[int] = []
     for t in state:
         for k in (-1, 0, 1):
-            geoms.append(polygon(t, k))
+            polys.append(polygon(t, k))
             owners.append(t.id)
-    geoms = np.array(geoms, dtype=object)
+    geoms: npt.NDArray[np.object_] = np.array(polys, dtype=object)
     tree = shapely.STRtree(geoms)
     left, right = tree.query(geoms, predicate="intersects")
-    out = set()
+    out: set[tuple[int, int]] = set()
     for i, j in zip(left.tolist(), right.tolist()):
         a, b = owners[i], owners[j]
         if a < b and shapely.relate_pattern(geoms[i], geoms[j], "T********"):
@@ -92,19 +100,21 @@ def overlapping_pairs(state):
     return sorted(out)
 
 
-def contacts_within(state, eps=1e-6):
+def contacts_within(state: State, eps: float = 1e-6) -> dict[int, set[int]]:
     """{id: set of neighbour ids} at Shapely distance <= eps * min(d) (a float cross-check of R15)."""
-    geoms, owners, legs = [], [], []
+    polys: list[Polygon] = []
+    owners: list[int] = []
+    legs: list[float] = []
     for t in state:
         for k in (-1, 0, 1):
-            geoms.append(polygon(t, k))
+            polys.append(polygon(t, k))
             owners.append(t.id)
             legs.append(2.0 ** (-t.r / 2))
-    geoms = np.array(geoms, dtype=object)
+    geoms: npt.NDArray[np.object_] = np.array(polys, dtype=object)
     tree = shapely.STRtree(geoms)
     tol = eps * max(legs, default=1.0)
     left, right = tree.query(geoms, predicate="dwithin", distance=tol)
-    out = {t.id: set() for t in state}
+    out: dict[int, set[int]] = {t.id: set() for t in state}
     for i, j in zip(left.tolist(), right.tolist()):
         a, b = owners[i], owners[j]
         if a != b and shapely.distance(geoms[i], geoms[j]) <= eps * min(legs[i], legs[j]):
