@@ -66,7 +66,7 @@ exact kernel is that loop on integers:
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Sequence
 from fractions import Fraction
 from typing import TYPE_CHECKING, TypeAlias, cast
 
@@ -211,7 +211,7 @@ class Kernel:
         c, r = t.c, t.r
         return [b.id for b, ox in pairs if contact(c, b.c, ox, r, b.r, eps)]
 
-    def contacts_of(self, state: State, tids: Iterable[int], eps: Fraction) -> Contacts:
+    def contacts_of(self, state: State, tids: Sequence[int], eps: Fraction) -> Contacts:
         """The contacts of R15 of the triangles *tids* (ascending ids): ``[(tid, [ids in contact]), ...]``.
 
         A pair of two triangles of *tids* is listed once, from the first

@@ -106,15 +106,29 @@ import math
 import struct
 import weakref
 from collections import Counter
+from collections.abc import Sequence
+from fractions import Fraction
+from typing import TYPE_CHECKING, TypeAlias, cast, overload
 
 import numpy as np
+import numpy.typing as npt
 import shapely
 
 from triclast.kernel import dyadic
 from triclast.kernel.contact import in_contact
 from triclast.kernel.exact import EXACT
-from triclast.kernel.protocol import Kernel
+from triclast.kernel.protocol import Contacts, Kernel, Setting
 from triclast.kernel.sweep import DISPLACEMENT, Overlap, enter2
+from triclast.kernel.triangle import Coords, Supports
+
+if TYPE_CHECKING:  # the kernel imports nothing of triclast above it at run time
+    from shapely.geometry import Polygon
+
+    from triclast.state import Pair, State, Tri
+
+# what _prepare hands _scan: (exact answers (drop2, id, ox), (lower bound, index) in order, T's float
+# coordinates, the direction's dx, the sweep's length)
+_Prepared: TypeAlias = "tuple[list[tuple[int, int, int]], list[tuple[float, int]], tuple[float, ...], int, float]"
 
 __all__ = ["ShapelyKernel", "FALLBACK_KINDS", "SPAN_BITS", "RANGE_BITS", "DISTANCE_MARGIN"]
 
@@ -143,7 +157,7 @@ _INF = math.inf
 _SQRT_HALF = math.sqrt(0.5)
 
 
-def _lowbit(n):
+def _lowbit(n: int) -> int:
     """Index of the lowest set bit of n > 0 (a huge number for 0: it constrains nothing)."""
     return (n & -n).bit_length() - 1 if n else 1 << 30
 
@@ -153,7 +167,14 @@ class _Img:
 
     __slots__ = ("c", "xy", "box", "tz", "bl", "poly")
 
-    def __init__(self, c, scale):
+    c: Coords
+    xy: tuple[float, ...]
+    box: tuple[float, float, float, float]
+    tz: int
+    bl: int
+    poly: Polygon | None
+
+    def __init__(self, c: Coords, scale: int) -> None:
         self.c = c
         xy = self.xy = tuple(dyadic.to_float(v, scale) for v in c)
         self.box = (min(xy[0], xy[2], xy[4]), max(xy[0], xy[2], xy[4]), min(xy[1], xy[3], xy[5]), max(xy[1], xy[3], xy[5]))
@@ -168,11 +189,11 @@ class _Img:
         self.bl = top.bit_length()
         self.poly = None
 
-    def float64_exact(self, scale):
+    def float64_exact(self, scale: int) -> bool:
         return all(dyadic.float64_exact(v, scale) for v in self.c)
 
 
-def _geoms(imgs):
+def _geoms(imgs: Sequence[_Img]) -> npt.NDArray[np.object_]:
     """The polygons of *imgs* as a 1-d numpy object array (what Shapely's vectorised functions take)."""
     out = np.empty(len(imgs), dtype=object)
     out[:] = [im.poly for im in imgs]
@@ -182,7 +203,11 @@ def _geoms(imgs):
 class _Entry:
     __slots__ = ("c", "scale", "imgs")
 
-    def __init__(self, c, scale):
+    c: Coords
+    scale: int
+    imgs: dict[int, _Img]
+
+    def __init__(self, c: Coords, scale: int) -> None:
         self.c = c
         self.scale = scale
         self.imgs = {}
@@ -208,7 +233,19 @@ class ShapelyCandidates:
 
     __slots__ = ("pairs", "ids", "oxs", "sups", "imgs", "geoms", "box", "y0", "span", "tzmin", "blmax")
 
-    def __init__(self, pairs, imgs):
+    pairs: list[Pair]
+    ids: list[int]
+    oxs: list[int]
+    sups: list[Supports]
+    imgs: list[_Img]
+    geoms: npt.NDArray[np.object_]
+    box: tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]
+    y0: int
+    span: int
+    tzmin: int
+    blmax: int
+
+    def __init__(self, pairs: list[Pair], imgs: list[_Img]) -> None:
         self.pairs = pairs
         self.ids = [b.id for b, _ in pairs]
         self.oxs = [ox for _, ox in pairs]
@@ -225,19 +262,21 @@ class ShapelyCandidates:
         self.blmax = max(bl, default=0)
         self.y0 = min((s[2] for s in self.sups), default=0)
 
-    def __len__(self):
+    def __len__(self) -> int:
         return len(self.pairs)
 
     @property
-    def tz(self):
+    def tz(self) -> npt.NDArray[np.int64]:
+        """The lowest set bit of each candidate."""
         return np.array([im.tz for im in self.imgs], dtype=np.int64)
 
     @property
-    def bl(self):
+    def bl(self) -> npt.NDArray[np.int64]:
+        """The bit length of each candidate's largest integer."""
         return np.array([im.bl for im in self.imgs], dtype=np.int64)
 
 
-def entry_float(txy, bxy, dx, limit=_INF):
+def entry_float(txy: Sequence[float], bxy: Sequence[float], dx: float, limit: float = _INF) -> float:
     """First-contact drop (real units, float64) of T moving along (dx, -1) against B; inf: no contact below *limit*.
 
     ``txy`` and ``bxy`` are the six float coordinates of each.  The first
@@ -297,31 +336,31 @@ class ShapelyKernel(Kernel):
 
     native = True
 
-    def __init__(self, certify=True, contacts="pass"):
+    def __init__(self, certify: bool = True, contacts: str = "pass") -> None:
         if contacts not in ("pass", "triangle"):
             raise ValueError(f"contacts must be 'pass' or 'triangle', got {contacts!r}")
         self.certify = bool(certify)
         self.contacts = contacts
         self.name = "shapely" if self.certify else "shapely-float"
         self.exact = self.certify
-        self.decisions = Counter()
-        self.fallbacks = Counter()
-        self._caches = weakref.WeakKeyDictionary()
+        self.decisions: Counter[str] = Counter()
+        self.fallbacks: Counter[str] = Counter()
+        self._caches: weakref.WeakKeyDictionary[State, dict[int, _Entry]] = weakref.WeakKeyDictionary()
 
     # ------------------------------------------------------------ description
     @property
-    def label(self):
+    def label(self) -> str:
         return self.name if self.contacts == "pass" else f"{self.name} contacts=triangle"
 
     @property
-    def setting(self):
+    def setting(self) -> Setting:
         return {} if self.contacts == "pass" else {"contacts": self.contacts}
 
-    def counts(self):
+    def counts(self) -> dict[str, dict[str, int]]:
         """``{"decisions": {...}, "fallbacks": {...}}``: what the kernel decided and what it handed to exact."""
         return {"decisions": dict(sorted(self.decisions.items())), "fallbacks": dict(sorted(self.fallbacks.items()))}
 
-    def summary(self):
+    def summary(self) -> dict[str, object]:
         out = super().summary()
         out.update(self.counts())
         return out
@@ -332,17 +371,17 @@ class ShapelyKernel(Kernel):
     halve = staticmethod(EXACT.halve)
     split = staticmethod(EXACT.split)
 
-    def reach(self, state, r, eps):
+    def reach(self, state: State, r: int, eps: Fraction) -> int:
         return EXACT.reach(state, r, eps)
 
     # ----------------------------------------------------------------- cache
-    def _cache(self, state):
+    def _cache(self, state: State) -> dict[int, _Entry]:
         cache = self._caches.get(state)
         if cache is None:
             cache = self._caches[state] = {}
         return cache
 
-    def _image(self, cache, state, b, ox):
+    def _image(self, cache: dict[int, _Entry], state: State, b: Tri, ox: int) -> _Img:
         """The cached image of *b* shifted by *ox* (rebuilt when b's coordinates or the scale changed)."""
         c = b.c
         e = cache.get(b.id)
@@ -358,16 +397,17 @@ class ShapelyKernel(Kernel):
         return im
 
     @staticmethod
-    def _polygons(imgs):
+    def _polygons(imgs: Sequence[_Img]) -> None:
         """Build the missing polygons of *imgs* in one vectorised call."""
         todo = [im for im in imgs if im.poly is None]
         if todo:
             ring = np.array([im.xy for im in todo], dtype=np.float64).reshape(len(todo), 3, 2)
-            polys = shapely.polygons(ring)
+            # an array of rings gives an array of polygons (the stubs cannot tell it from one ring)
+            polys = cast("npt.NDArray[np.object_]", shapely.polygons(ring))
             for im, p in zip(todo, polys.tolist()):
                 im.poly = p
 
-    def polygon(self, state, t, ox=0):
+    def polygon(self, state: State, t: Tri, ox: int = 0) -> Polygon:
         """The kernel's (cached) polygon of *t* shifted by *ox* state units.
 
         >>> from triclast.state import State
@@ -377,13 +417,14 @@ class ShapelyKernel(Kernel):
         """
         im = self._image(self._cache(state), state, t, ox)
         self._polygons([im])
+        assert im.poly is not None  # built just now
         return im.poly
 
     # ----------------------------------------------------------------- sweeps
-    def candidates(self, state, t, pairs):
+    def candidates(self, state: State, t: Tri, pairs: Sequence[Pair]) -> ShapelyCandidates:
         cache = self._cache(state)
         scale = state.scale
-        imgs = []
+        imgs: list[_Img] = []
         for b, ox in pairs:
             # the common case inline: the image is cached and its triangle has not moved
             e = cache.get(b.id)
@@ -392,7 +433,7 @@ class ShapelyKernel(Kernel):
         self._polygons(imgs)
         return ShapelyCandidates(list(pairs), imgs)
 
-    def _swept(self, txy, dx, s):
+    def _swept(self, txy: Sequence[float], dx: int, s: float) -> shapely.Geometry:
         """The region T sweeps moving by s' (dx, -1) for s' in [0, s]: a convex polygon (float64).
 
         It is the Minkowski sum of T with the segment: walking T counter-
@@ -402,13 +443,13 @@ class ShapelyKernel(Kernel):
         """
         wx, wy = dx * s, -s
         p = ((txy[0], txy[1]), (txy[2], txy[3]), (txy[4], txy[5]))
-        front = []
+        front: list[bool] = []
         for i in range(3):
             ax, ay = p[i]
             bx, by = p[(i + 1) % 3]
             # outward normal of a counter-clockwise edge (ey, -ex), dotted with the motion
             front.append((by - ay) * wx - (bx - ax) * wy > 0)
-        out = []
+        out: list[tuple[float, float]] = []
         for i in range(3):
             fp, fn = front[i - 1], front[i]
             x, y = p[i]
@@ -427,7 +468,7 @@ class ShapelyKernel(Kernel):
         n = len(out) + 1
         return shapely.from_wkb(struct.pack(f"<BIII{2 * n}d", 1, 3, 1, n, *[v for p in out for v in p], *out[0]))
 
-    def _prepare(self, state, t, d, cands):
+    def _prepare(self, state: State, t: Tri, d: int, cands: ShapelyCandidates) -> _Prepared | None:
         """What a sweep needs: the exact answers of the uncertified candidates, and the others in order.
 
         Returns ``(exact, order, txy, dx, sf)``: *exact* the ``(doubled drop,
@@ -449,8 +490,8 @@ class ShapelyKernel(Kernel):
         self.decisions["sweep"] += n
         scale = state.scale
         dx = DISPLACEMENT[d][0]
-        exact = []
-        idx = None
+        exact: list[tuple[int, int, int]] = []
+        idx: npt.NDArray[np.intp] | None = None
         if self.certify:
             acc, top = su, 0
             for v in c:
@@ -463,9 +504,9 @@ class ShapelyKernel(Kernel):
             b = bl if bl > cands.blmax else cands.blmax
             if not (max(cands.span, cands.blmax - tz, bl - cands.tzmin, bl - tz) <= SPAN_BITS
                     and scale - g <= RANGE_BITS and b - scale <= RANGE_BITS):
-                g = np.minimum(cands.tz, tz)
-                b = np.maximum(cands.bl, bl)
-                ok = (b - g <= SPAN_BITS) & (scale - g <= RANGE_BITS) & (b - scale <= RANGE_BITS)
+                gs = np.minimum(cands.tz, tz)
+                bs = np.maximum(cands.bl, bl)
+                ok = (bs - gs <= SPAN_BITS) & (scale - gs <= RANGE_BITS) & (bs - scale <= RANGE_BITS)
                 texact = all(dyadic.float64_exact(v, scale) for v in c)
                 sups, ids, oxs = cands.sups, cands.ids, cands.oxs
                 for i in np.flatnonzero(~ok).tolist():
@@ -492,7 +533,14 @@ class ShapelyKernel(Kernel):
             lb = np.maximum(lb, bx0[idx] - tx1)
         return exact, sorted(zip(lb.tolist(), idx.tolist())), txy, dx, sf
 
-    def _scan(self, state, t, d, cands, pre, best, bid, target=None):
+    @overload
+    def _scan(self, state: State, t: Tri, d: int, cands: ShapelyCandidates, pre: _Prepared, best: int | None,
+              bid: int | None, target: None = None) -> tuple[int | None, int | None]: ...
+    @overload
+    def _scan(self, state: State, t: Tri, d: int, cands: ShapelyCandidates, pre: _Prepared, best: int | None,
+              bid: int | None, target: int) -> list[tuple[int, int]]: ...
+    def _scan(self, state: State, t: Tri, d: int, cands: ShapelyCandidates, pre: _Prepared, best: int | None,
+              bid: int | None, target: int | None = None) -> tuple[int | None, int | None] | list[tuple[int, int]]:
         """Ask GEOS about the candidates in ascending lower bound, a few at a time, while one can still count.
 
         Without *target*: the smallest doubled drop and id (starting from
@@ -503,10 +551,10 @@ class ShapelyKernel(Kernel):
         sh = state.scale + 1
         if target is not None:
             bound = math.nextafter(dyadic.to_float(target, sh), _INF)
-            found = []
+            found: list[tuple[int, int]] = []
         else:
             bound = _INF if best is None else math.nextafter(dyadic.to_float(best, sh), _INF)
-        sweep = None
+        sweep: shapely.Geometry | None = None
         geoms, ids = cands.geoms, cands.ids
         k, n = 0, len(order)
         while k < n and order[k][0] <= bound:
@@ -527,12 +575,13 @@ class ShapelyKernel(Kernel):
                         found.append((ids[i], cands.oxs[i]))
                     continue
                 cid = ids[i]
-                if best is None or lo < best or (lo == best and cid < bid):
+                if best is None or lo < best or (lo == best and cid < bid):  # type: ignore[operator]  # bid is set with best
                     best, bid = lo, cid
                     bound = math.nextafter(dyadic.to_float(best, sh), _INF)
         return found if target is not None else (best, bid)
 
-    def _entry(self, state, t, d, cands, i, txy, dx, limit):
+    def _entry(self, state: State, t: Tri, d: int, cands: ShapelyCandidates, i: int, txy: Sequence[float], dx: int,
+               limit: float) -> int | None:
         """The doubled drop at which *t* meets blocking candidate *i*, or None if not below *limit* (real units)."""
         s = entry_float(txy, cands.imgs[i].xy, dx, limit)
         if s >= limit:
@@ -554,24 +603,30 @@ class ShapelyKernel(Kernel):
             return enter2(t.s, cands.sups[i], cands.oxs[i], d)
         return q + (2 * rem >= den)  # shapely-float: the nearest point of the grid
 
-    def first_contact(self, state, t, d, cands):
+    def first_contact(  # type: ignore[override]  # cands: this kernel's own candidates()
+        self, state: State, t: Tri, d: int, cands: ShapelyCandidates
+    ) -> tuple[int | None, int | None]:
         pre = self._prepare(state, t, d, cands)
         if pre is None:
             return None, None
+        best: int | None
+        bid: int | None
         best = bid = None
         for lo, cid, _ in pre[0]:
-            if best is None or lo < best or (lo == best and cid < bid):
+            if best is None or lo < best or (lo == best and cid < bid):  # type: ignore[operator]  # bid is set with best
                 best, bid = lo, cid
         return self._scan(state, t, d, cands, pre, best, bid)
 
-    def contacts_at(self, state, t, d, cands, drop2):
+    def contacts_at(  # type: ignore[override]  # cands: this kernel's own candidates()
+        self, state: State, t: Tri, d: int, cands: ShapelyCandidates, drop2: int
+    ) -> list[tuple[int, int]]:
         pre = self._prepare(state, t, d, cands)
         if pre is None:
             return []
         out = [(cid, ox) for lo, cid, ox in pre[0] if lo == drop2]
         return sorted(out + self._scan(state, t, d, cands, pre, None, None, target=drop2))
 
-    def enter2_pair(self, state, t, b, ox, d):
+    def enter2_pair(self, state: State, t: Tri, b: Tri, ox: int, d: int) -> int | None:
         """The doubled drop at which *t* moving in *d* meets *b* (+ *ox*), or None, by this kernel (a tool, for checks).
 
         >>> from triclast.state import State
@@ -585,12 +640,14 @@ class ShapelyKernel(Kernel):
 
     # --------------------------------------------------------------- contacts
     @staticmethod
-    def _tolerance(eps, rmax):
+    def _tolerance(eps: Fraction, rmax: int) -> float:
         """eps * 2**(-rmax/2) in float64 (rounded: eps = 1/10**6 is no float)."""
         t = math.ldexp(float(eps), -(rmax >> 1))
         return t * _SQRT_HALF if rmax & 1 else t
 
-    def _decide(self, state, eps, left, right, rl, rr, oxs, tri_pairs, dist=None):
+    def _decide(self, state: State, eps: Fraction, left: Sequence[_Img], right: Sequence[_Img],
+                rl: npt.NDArray[np.int64], rr: npt.NDArray[np.int64], oxs: Sequence[int],
+                tri_pairs: Sequence[tuple[Tri, Tri]], dist: npt.NDArray[np.float64] | None = None) -> list[bool]:
         """Contact decisions of image pairs (float answers where certified, exact otherwise); a bool list.
 
         *left*, *right*: the _Img of each side; *rl*, *rr*: generations;
@@ -608,7 +665,8 @@ class ShapelyKernel(Kernel):
         rmax = np.maximum(rl, rr)
         tol = np.ldexp(float(eps), -(rmax >> 1)) * np.where(rmax & 1, _SQRT_HALF, 1.0)
         if not self.certify:
-            return (dist <= tol).tolist()
+            trusted: list[bool] = (dist <= tol).tolist()
+            return trusted
         yes = dist <= tol * (1 - DISTANCE_MARGIN)
         no = dist > tol * (1 + DISTANCE_MARGIN)
         scale = state.scale
@@ -616,7 +674,7 @@ class ShapelyKernel(Kernel):
         bl = np.maximum([im.bl for im in left], [im.bl for im in right])
         cert = (bl - tz <= SPAN_BITS) & (scale - tz <= RANGE_BITS) & (bl - scale <= RANGE_BITS)
         sure = cert & (yes | no)
-        out = yes.tolist()
+        out: list[bool] = yes.tolist()
         if not sure.all():
             bounds = EXACT.tolerance(eps).bounds
             for i in np.flatnonzero(~sure).tolist():
@@ -630,10 +688,10 @@ class ShapelyKernel(Kernel):
                 out[i] = in_contact(a.c, b.c, oxs[i], lhs, rhs, a.s, b.s)
         return out
 
-    def contact(self, c1, c2, ox, r1, r2, eps):
+    def contact(self, c1: Coords, c2: Coords, ox: int, r1: int, r2: int, eps: Fraction) -> bool:
         raise NotImplementedError("the Shapely kernel decides contacts on a state: use touching or contacts_of")
 
-    def touching(self, state, t, pairs, eps):
+    def touching(self, state: State, t: Tri, pairs: Sequence[Pair], eps: Fraction) -> list[int]:
         if not pairs:
             return []
         cache = self._cache(state)
@@ -644,7 +702,7 @@ class ShapelyKernel(Kernel):
                            [ox for _, ox in pairs], [(t, b) for b, _ in pairs])
         return [b.id for (b, _), yes in zip(pairs, got) if yes]
 
-    def contacts_of(self, state, tids, eps):
+    def contacts_of(self, state: State, tids: Sequence[int], eps: Fraction) -> Contacts:
         if self.contacts == "triangle":
             return super().contacts_of(state, tids, eps)
         tris = state.tris
@@ -662,7 +720,9 @@ class ShapelyKernel(Kernel):
         # so that the query cannot miss a pair the exact test would count
         big = max(state.W, dyadic.to_float(state.top(), state.scale)) + 2.0 ** max(0, (1 - rmin) // 2) + 2
         reach = self._tolerance(eps, rmin) * (1 + 2.0**-20) + 2.0**-40 * big
-        qimgs, qtri, qshift = [], [], []
+        qimgs: list[_Img] = []
+        qtri: list[Tri] = []
+        qshift: list[int] = []
         for tid in tids:
             a = tris[tid]
             x0, x1 = a.box[0] - reach, a.box[2] + reach
@@ -675,7 +735,12 @@ class ShapelyKernel(Kernel):
         qi, ti = tree.query(_geoms(qimgs), predicate="dwithin", distance=reach)
         recomputed = set(tids)
         order = {tid: k for k, tid in enumerate(tids)}
-        left, right, rl, rr, oxs, tp = [], [], [], [], [], []
+        left: list[_Img] = []
+        right: list[_Img] = []
+        rl: list[int] = []
+        rr: list[int] = []
+        oxs: list[int] = []
+        tp: list[tuple[Tri, Tri]] = []
         for q, i in zip(qi.tolist(), ti.tolist()):
             a, b = qtri[q], allt[i]
             if a is b:
@@ -689,7 +754,7 @@ class ShapelyKernel(Kernel):
             oxs.append(qshift[q])
             tp.append((a, b))
         got = self._decide(state, eps, left, right, np.array(rl, dtype=np.int64), np.array(rr, dtype=np.int64), oxs, tp)
-        found = {}
+        found: dict[int, list[int]] = {}
         for (a, b), yes in zip(tp, got):
             if yes:
                 found.setdefault(a.id, []).append(b.id)
