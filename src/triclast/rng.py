@@ -12,8 +12,6 @@ Examples
 >>> s = Stream(0)
 >>> u = s.uniform("diagonal", 7)
 >>> import numpy as np
-
-from triclast.errors import SceneError
 >>> u == np.random.Generator(np.random.PCG64(0)).random()
 True
 >>> Stream(0, tape=True).uniform("remove", None) == u
@@ -22,11 +20,14 @@ True
 
 from __future__ import annotations
 
+from collections.abc import Callable, Iterable, Mapping
+from typing import TypeAlias, TypedDict
+
 import numpy as np
 
 from triclast.errors import SceneError
 
-__all__ = ["Stream", "ReplayStream", "Draw", "PURPOSES"]
+__all__ = ["Stream", "ReplayStream", "Draw", "PURPOSES", "PCG64State", "Snapshot", "TapeRow", "Listener"]
 
 _BLOCK = 1024
 _SCALE = 2.0**-53
@@ -34,17 +35,56 @@ _SCALE = 2.0**-53
 #: the decisions a draw can feed
 PURPOSES = ("remove", "diagonal", "fracture")
 
+#: One entry of a stream's tape: ``[index, b, purpose, subject]``, then the decision the draw fed (appended by
+#: the engine: an id, a direction, True/False or None) and, for a fracture draw, a dict of what decided it.
+TapeRow: TypeAlias = list[object]
+#: A listener of :meth:`Stream.listen`: called as ``fn(index, b, purpose, subject)`` after every draw.
+Listener: TypeAlias = Callable[[int, int, str, "int | None"], object]
 
-class Draw(tuple):
+
+class PCG64State(TypedDict):
+    """The PCG64 state a run records: ``{"state": int, "inc": int}``."""
+
+    state: int
+    inc: int
+
+
+class Snapshot(TypedDict):
+    """What :meth:`Stream.snapshot` gives: the initial PCG64 state (None for a replayed stream) and the draws taken."""
+
+    pcg64: PCG64State | None
+    drawn: int
+
+
+class Draw(tuple[int, int, str, "int | None", object]):
     """One recorded draw: (index, b, purpose, subject, outcome)."""
 
     __slots__ = ()
 
-    index = property(lambda self: self[0])
-    bits = property(lambda self: self[1])
-    u = property(lambda self: self[1] * _SCALE)
-    purpose = property(lambda self: self[2])
-    subject = property(lambda self: self[3])
+    @property
+    def index(self) -> int:  # type: ignore[override]  # a record's field on purpose, shadowing tuple.index
+        """The draw's index in the stream."""
+        return self[0]
+
+    @property
+    def bits(self) -> int:
+        """The 53-bit integer b."""
+        return self[1]
+
+    @property
+    def u(self) -> float:
+        """The uniform double b / 2**53."""
+        return self[1] * _SCALE
+
+    @property
+    def purpose(self) -> str:
+        """What the draw decides (one of :data:`PURPOSES`)."""
+        return self[2]
+
+    @property
+    def subject(self) -> int | None:
+        """The id the draw decides about (None for a removal)."""
+        return self[3]
 
 
 class Stream:
@@ -64,7 +104,8 @@ class Stream:
         ``{"c", "r", "s"}`` on the first pass).
     """
 
-    def __init__(self, seed=0, *, state=None, drawn=0, tape=False):
+    def __init__(self, seed: int | np.integer | None = 0, *, state: Mapping[str, int] | None = None, drawn: int = 0,
+                 tape: bool = False) -> None:
         if seed is not None and (isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0):
             raise SceneError(f"seed must be a non-negative integer, got {seed!r}")
         self._bitgen = np.random.PCG64(seed)
@@ -74,19 +115,19 @@ class Stream:
             st["has_uint32"] = 0
             st["uinteger"] = 0
             self._bitgen.state = st
-        st = self._bitgen.state["state"]
-        self.initial_state = {"state": int(st["state"]), "inc": int(st["inc"])}
+        cur = self._bitgen.state["state"]
+        self.initial_state: PCG64State | None = {"state": int(cur["state"]), "inc": int(cur["inc"])}
         self.seed = seed
         self.drawn = 0
-        self._buf = []
+        self._buf: list[int] = []
         self._pos = 0
-        self.tape = [] if tape else None
-        self._listeners = []
+        self.tape: list[TapeRow] | None = [] if tape else None
+        self._listeners: list[Listener] = []
         if drawn:
             self._bitgen.advance(drawn)
             self.drawn = drawn
 
-    def _next_bits(self):
+    def _next_bits(self) -> int:
         if self._pos == len(self._buf):
             raw = self._bitgen.random_raw(_BLOCK)
             self._buf = (raw >> np.uint64(11)).tolist()
@@ -96,7 +137,7 @@ class Stream:
         self.drawn += 1
         return b
 
-    def bits(self, purpose, subject):
+    def bits(self, purpose: str, subject: int | None) -> int:
         """The next 53-bit integer b (u = b / 2**53), recorded on the tape and told to the listeners."""
         b = self._next_bits()
         if self.tape is not None:
@@ -106,7 +147,7 @@ class Stream:
                 fn(self.drawn - 1, b, purpose, subject)
         return b
 
-    def listen(self, fn):
+    def listen(self, fn: Listener) -> Listener:
         """Call ``fn(index, b, purpose, subject)`` after every draw; returns *fn*.
 
         The public hook for whoever needs to know when a draw happens (the
@@ -121,24 +162,25 @@ class Stream:
         self._listeners.append(fn)
         return fn
 
-    def unlisten(self, fn):
+    def unlisten(self, fn: Listener) -> None:
         """Stop calling *fn* (see :meth:`listen`)."""
         self._listeners.remove(fn)
 
-    def uniform(self, purpose, subject):
+    def uniform(self, purpose: str, subject: int | None) -> float:
         """The next u in [0, 1), recorded on the tape."""
         return self.bits(purpose, subject) * _SCALE
 
-    def note(self, outcome, facts=None):
+    def note(self, outcome: object, facts: dict[str, object] | None = None) -> None:
         """Attach the decision the last draw fed to its tape entry (and *facts*, a dict of what decided it)."""
         if self.tape is not None:
             self.tape[-1].append(outcome)
             if facts is not None:
                 self.tape[-1].append(facts)
 
-    def snapshot(self):
+    def snapshot(self) -> Snapshot:
         """What a saved state needs to resume the stream: initial state and draws taken."""
-        return {"pcg64": dict(self.initial_state), "drawn": self.drawn}
+        assert self.initial_state is not None  # set by __init__ (a ReplayStream has its own snapshot)
+        return {"pcg64": self.initial_state.copy(), "drawn": self.drawn}
 
 
 class ReplayStream(Stream):
@@ -153,13 +195,13 @@ class ReplayStream(Stream):
     (0.25, 0.75)
     """
 
-    def __init__(self, values, *, tape=False):
+    def __init__(self, values: Iterable[int | float | np.integer], *, tape: bool = False) -> None:
         self.initial_state = None
         self.seed = None
         self.drawn = 0
         self.tape = [] if tape else None
         self._listeners = []
-        bits = []
+        bits: list[int] = []
         for v in values:
             if isinstance(v, float):
                 b = v * 2.0**53
@@ -171,12 +213,12 @@ class ReplayStream(Stream):
             bits.append(int(v))
         self._values = bits
 
-    def _next_bits(self):
+    def _next_bits(self) -> int:
         if self.drawn >= len(self._values):
             raise SceneError(f"the scripted stream ran out: the run asked for draw {self.drawn + 1} of {len(self._values)}")
         b = self._values[self.drawn]
         self.drawn += 1
         return b
 
-    def snapshot(self):
+    def snapshot(self) -> Snapshot:
         return {"pcg64": None, "drawn": self.drawn}
