@@ -19,12 +19,16 @@ Fraction(1, 8)
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple, TypeAlias
 
 from triclast.errors import SceneError
 from triclast.kernel.area import band_areas, clip_area
+
+if TYPE_CHECKING:
+    from triclast.state import State, Tri
 
 __all__ = [
     "Region",
@@ -45,15 +49,25 @@ __all__ = [
     "FractalFit",
     "grading_points",
     "fractal_fit",
+    "Bound",
+    "SizeRow",
 ]
 
+#: A bound of a region as a caller may give it: any rational (a Fraction, an int, a float or a text such as
+#: ``"1/10"``); a :class:`Region` holds it as a Fraction.
+Bound: TypeAlias = Fraction | int | float | str
+#: One size of a grading as :func:`fractal_dimension`, :func:`grading_points` and :func:`fractal_fit` read it:
+#: ``(generation, size, count, ...)``, e.g. a :class:`GradingRow` or a triple ``(r, 2**(-r/2), n)``.
+SizeRow: TypeAlias = tuple[int, float, int, *tuple[object, ...]]
 
-@dataclass(frozen=True)
+
+@dataclass(frozen=True, init=False)
 class Region:
     """An axis-aligned rectangle [x0, x1] x [y0, y1] (real units, any rationals).
 
     x wraps with the period of the state; a region as wide as the period
-    (or wider) covers every x.
+    (or wider) covers every x.  The bounds may be given as any rationals
+    (:data:`Bound`); they are held as Fractions.
     """
 
     x0: Fraction
@@ -61,7 +75,15 @@ class Region:
     x1: Fraction
     y1: Fraction
 
-    def __post_init__(self):
+    def __init__(self, x0: Bound, y0: Bound, x1: Bound, y1: Bound) -> None:
+        # what the dataclass's own __init__ did, with parameters that say what they accept
+        object.__setattr__(self, "x0", x0)
+        object.__setattr__(self, "y0", y0)
+        object.__setattr__(self, "x1", x1)
+        object.__setattr__(self, "y1", y1)
+        self.__post_init__()
+
+    def __post_init__(self) -> None:
         for k in ("x0", "y0", "x1", "y1"):
             try:
                 object.__setattr__(self, k, Fraction(getattr(self, k)))
@@ -71,28 +93,29 @@ class Region:
             raise SceneError(f"region [{self.x0}, {self.x1}] x [{self.y0}, {self.y1}] is empty (need x0 < x1 and y0 < y1)")
 
     @property
-    def area(self):
+    def area(self) -> Fraction:
+        """The exact area (x1 - x0) (y1 - y0)."""
         return (self.x1 - self.x0) * (self.y1 - self.y0)
 
 
-def total_area(state):
+def total_area(state: State) -> Fraction:
     """Sum of the exact triangle areas."""
     return sum((t.area for t in state), Fraction(0))
 
 
-def _region(region):
+def _region(region: object) -> Region:
     if not isinstance(region, Region):
         raise SceneError(f"a region must be a triclast.measures.Region, got {type(region).__name__}")
     return region
 
 
-def _count(name, n):
+def _count(name: str, n: object) -> int:
     if isinstance(n, bool) or not isinstance(n, int) or n < 1:
         raise SceneError(f"{name} must be a positive integer, got {n!r}")
     return n
 
 
-def covered_area(state, region):
+def covered_area(state: State, region: Region) -> Fraction:
     """Exact area of the region covered by triangles (every image counted)."""
     region = _region(region)
     w = state.W
@@ -111,12 +134,12 @@ def covered_area(state, region):
     return acc / (one * one)
 
 
-def porosity(state, region):
+def porosity(state: State, region: Region) -> Fraction:
     """1 - covered / area of the region (R13)."""
     return 1 - covered_area(state, region) / region.area
 
 
-def void_ratio(state, region):
+def void_ratio(state: State, region: Region) -> Fraction | float:
     """Void area / covered area (R13); infinite (``math.inf``) for an empty region."""
     cov = covered_area(state, region)
     if cov == 0:
@@ -124,7 +147,7 @@ def void_ratio(state, region):
     return (region.area - cov) / cov
 
 
-def layer_porosities(state, n=20, height=None):
+def layer_porosities(state: State, n: int = 20, height: int | Fraction | None = None) -> list[Fraction]:
     """Porosity of *n* equal horizontal layers over [0, W] x [0, H] (R13)."""
     _count("the number of layers n", n)
     h = state.H if height is None else height
@@ -134,17 +157,17 @@ def layer_porosities(state, n=20, height=None):
     return [1 - a / layer for a in areas]
 
 
-def subsample(state, lo=Fraction(1, 10), hi=Fraction(6, 10)):
+def subsample(state: State, lo: Bound = Fraction(1, 10), hi: Bound = Fraction(6, 10)) -> Region:
     """The sub-sample region [0, W] x [lo H, hi H] (R13 default 10 % to 60 %)."""
     return Region(0, Fraction(lo) * state.H, state.W, Fraction(hi) * state.H)
 
 
-def subsample_void_ratio(state):
+def subsample_void_ratio(state: State) -> Fraction | float:
     """Void ratio of the default sub-sample."""
     return void_ratio(state, subsample(state))
 
 
-def vertical_slices(state, n=20, y0=None, y1=None):
+def vertical_slices(state: State, n: int = 20, y0: Bound | None = None, y1: Bound | None = None) -> list[Region]:
     """*n* equal vertical slices over [0, W] of the sub-sample's height (R13)."""
     _count("the number of slices n", n)
     sub = subsample(state)
@@ -153,14 +176,14 @@ def vertical_slices(state, n=20, y0=None, y1=None):
     return [Region(Fraction(state.W * k, n), y0, Fraction(state.W * (k + 1), n), y1) for k in range(n)]
 
 
-def slice_porosities(state, n=20):
+def slice_porosities(state: State, n: int = 20) -> list[Fraction]:
     """Porosity of the *n* vertical slices of :func:`vertical_slices`."""
     return [porosity(state, r) for r in vertical_slices(state, n)]
 
 
-def in_region_by_centroid(state, region):
+def in_region_by_centroid(state: State, region: Region) -> list[Tri]:
     """Triangles whose exact centroid lies in *region* (x taken modulo W); [0, x1) x [y0, y1)."""
-    out = []
+    out: list[Tri] = []
     one3 = 3 * state.one
     w = state.W
     for t in state:
@@ -173,7 +196,7 @@ def in_region_by_centroid(state, region):
     return out
 
 
-def generation_counts(state, region=None):
+def generation_counts(state: State, region: Region | None = None) -> tuple[dict[int, int], dict[int, int]]:
     """({r: triangles of generation r whose centroid lies in *region*}, {r: triangles of generation r in the sample}).
 
     The region rule is :func:`in_region_by_centroid`'s (default region: the
@@ -184,10 +207,10 @@ def generation_counts(state, region=None):
     ({0: 20}, {0: 40})
     """
     region = subsample(state) if region is None else region
-    every = {}
+    every: dict[int, int] = {}
     for t in state:
         every[t.r] = every.get(t.r, 0) + 1
-    inside = {}
+    inside: dict[int, int] = {}
     if region.x0 == 0 and region.x1 == state.W:
         # y0 <= (y_P + y_Q + y_R) / (3 one) < y1, multiplied out over the bounds' denominators
         one3 = 3 * state.one
@@ -212,14 +235,14 @@ class GradingRow(NamedTuple):
     #: the leg length d = 2**(-r/2)
     size: float
     #: triangles of this size whose centroid lies in the region
-    count: int
+    count: int  # type: ignore[assignment]  # the field's name on purpose, shadowing tuple.count
     #: percentage by number, among the region's triangles, of those of size <= d (figure 10); None for an empty region
     percent_finer: float | None
     #: triangles of this size in the whole sample
     count_sample: int
 
 
-def grading(state, region=None):
+def grading(state: State, region: Region | None = None) -> list[GradingRow]:
     """Grading by number: one :class:`GradingRow` per generation from 0 to the deepest in the sample.
 
     *percent_finer* is the percentage (by number) of triangles with size
@@ -238,7 +261,7 @@ def grading(state, region=None):
     if not counts:
         return []
     total = sum(inside.values())
-    rows = []
+    rows: list[GradingRow] = []
     finer = total
     for r in range(min(0, min(counts)), max(counts) + 1):
         rows.append(GradingRow(r, 2.0 ** (-r / 2), inside.get(r, 0), 100.0 * finer / total if total else None,
@@ -247,19 +270,21 @@ def grading(state, region=None):
     return rows
 
 
-def _lsq(x, y):
+def _lsq(xs: Sequence[float], ys: Sequence[float]) -> tuple[float, float, float]:
     """Least squares y = a + b x: (b, a, R^2) (R^2 = 1 for a perfect or a flat fit of two or more points)."""
     import numpy as np
 
-    x = np.asarray(x, dtype=float)
-    y = np.asarray(y, dtype=float)
+    x = np.asarray(xs, dtype=float)
+    y = np.asarray(ys, dtype=float)
     b, a = np.polyfit(x, y, 1)
     ss = float(np.sum((y - y.mean()) ** 2))
     res = float(np.sum((y - (a + b * x)) ** 2))
     return float(b), float(a), (1.0 - res / ss) if ss > 0 else 1.0
 
 
-def fractal_dimension(rows, min_count=1):
+def fractal_dimension(
+    rows: Iterable[SizeRow], min_count: int = 1
+) -> tuple[float | None, tuple[float, float] | None, list[tuple[float, int]]]:
     """Fit N(size >= d) ~ d**(-D) over the sizes present; returns (D, (d_small, d_large), points).
 
     *rows* from :func:`grading` (``(generation, size, count, ...)``).  The
@@ -272,13 +297,13 @@ def fractal_dimension(rows, min_count=1):
     power law there; :func:`fractal_fit` chooses the range by a stated rule
     and says how good the fit is (R^2).
     """
-    pts = []
+    every: list[tuple[float, int, int]] = []
     cum = 0
     present = [row for row in rows if row[2] > 0]
-    for r, d, n, *_ in sorted(present, key=lambda x: x[0]):
+    for _r, d, n, *_ in sorted(present, key=lambda x: x[0]):
         cum += n  # N(size >= d_r): every triangle of generation <= r
-        pts.append((d, cum, n))
-    pts = [(d, nge) for d, nge, n in pts[1:] if n >= min_count]
+        every.append((d, cum, n))
+    pts = [(d, nge) for d, nge, n in every[1:] if n >= min_count]
     if len(pts) < 3:
         return None, None, pts
     import numpy as np
@@ -304,7 +329,7 @@ class FractalFit(NamedTuple):
     #: whether the rule found a range with R^2 >= the threshold (else: the best range of the shortest length)
     power_law: bool
     #: every point of the form, (d, y), the largest size included (y = N(>= d), or the area fraction finer than d)
-    points: tuple
+    points: tuple[tuple[float, float], ...]
 
 
 #: the fit-range rule of :func:`fractal_fit`
@@ -312,7 +337,7 @@ FIT_MIN_SIZES = 4
 FIT_MIN_R2 = 0.99
 
 
-def grading_points(rows, form="number"):
+def grading_points(rows: Iterable[SizeRow], form: str = "number") -> tuple[tuple[float, float], ...]:
     """The points of a grading's log-log plot, largest size first: (d, N(>= d)) or (d, A(< d) / A).
 
     *rows*: ``(generation, size, count, ...)`` (e.g. :func:`grading` rows,
@@ -328,8 +353,9 @@ def grading_points(rows, form="number"):
     """
     present = sorted((row for row in rows if row[2] > 0), key=lambda x: x[0])
     if form == "number":
-        out, cum = [], 0
-        for r, d, n, *_ in present:
+        out: list[tuple[float, float]] = []
+        cum = 0
+        for _r, d, n, *_ in present:
             cum += n
             out.append((d, cum))
         return tuple(out)
@@ -338,13 +364,15 @@ def grading_points(rows, form="number"):
     area = {r: n * 2.0 ** (-r) for r, d, n, *_ in present}
     total = math.fsum(area.values())
     out = []
-    for r, d, n, *_ in present:
+    for r, d, _n, *_ in present:
         finer = math.fsum(v for q, v in area.items() if q > r)
         out.append((d, finer / total if total else 0.0))
     return tuple(out)
 
 
-def fractal_fit(rows, form="number", min_sizes=FIT_MIN_SIZES, min_r2=FIT_MIN_R2):
+def fractal_fit(
+    rows: Iterable[SizeRow], form: str = "number", min_sizes: int = FIT_MIN_SIZES, min_r2: float = FIT_MIN_R2
+) -> FractalFit | None:
     """The fractal dimension of a grading, fitted over a range chosen by a stated rule.
 
     The rule: leave out the largest size present (the unbroken originals,
@@ -376,7 +404,7 @@ def fractal_fit(rows, form="number", min_sizes=FIT_MIN_SIZES, min_r2=FIT_MIN_R2)
         return None
     x = [math.log(d) for d, _ in cand]
     y = [math.log(v) for _, v in cand]
-    best = None
+    best: tuple[tuple[bool, int, float], int, int, float, float] | None = None
     for i in range(len(cand)):
         for j in range(i + min_sizes, len(cand) + 1):
             b, _, r2 = _lsq(x[i:j], y[i:j])
@@ -386,6 +414,7 @@ def fractal_fit(rows, form="number", min_sizes=FIT_MIN_SIZES, min_r2=FIT_MIN_R2)
             key = (ok, j - i if ok else 0, r2)
             if best is None or key > best[0]:
                 best = (key, i, j, b, r2)
+    assert best is not None  # at least one run of min_sizes sizes was fitted
     (ok, _, _), i, j, b, r2 = best
     D = -b if form == "number" else 2.0 - b
     sizes = [d for d, _ in cand[i:j]]
