@@ -34,21 +34,33 @@ True
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
+from collections.abc import Callable, Mapping
+from typing import TYPE_CHECKING, NamedTuple, TypeAlias
 
-from triclast.errors import SceneError
 from triclast.effects.ramp import Ramp, validate_stops
 from triclast.effects.weibull import decide, validate_weibull
+from triclast.errors import SceneError
 from triclast.kernel import dyadic
 from triclast.kernel.contact import shares_edge
 from triclast.kernel.triangle import scale_coords, split
 from triclast.rng import Stream
 from triclast.state import PATTERNS, square_halves
 
-__all__ = ["ImplicitModel", "ImplicitResult", "work_equation_de"]
+if TYPE_CHECKING:
+    from triclast.kernel.triangle import Coords
+    from triclast.state import Vertices
+
+__all__ = ["ImplicitModel", "ImplicitResult", "work_equation_de", "Entry", "Cell"]
+
+#: The unit square ``(i, j)`` a triangle lies in.
+Cell: TypeAlias = tuple[int, int]
+#: One triangle of an :class:`ImplicitModel`: the list ``[r, coordinates, cell]`` (coordinates integers at the
+#: model's scale).  A list because a rescale replaces the coordinates in place; a type cannot follow its
+#: positions, so each read states what it takes from it.
+Entry: TypeAlias = "list[int | Coords | Cell]"
 
 
-def work_equation_de(stress, by_generation, K):
+def work_equation_de(stress: float, by_generation: Mapping[int, int], K: float) -> float:
     """The void-ratio drop of one level, ``(K / s) * sum_r B_r d_r`` with d_r = 2**(-r/2).
 
     Examples
@@ -65,9 +77,9 @@ class ImplicitResult(NamedTuple):
 
     #: one dict per completed level: level, pass, stress, void_ratio, de,
     #: triangles, fractures, by_generation, passes
-    curve: list
+    curve: list[dict[str, object]]
     #: (id, r, ((Px, Py), (Qx, Qy), (Rx, Ry))) with exact Fractions, ascending id
-    triangles: list
+    triangles: list[tuple[int, int, Vertices]]
 
 
 class ImplicitModel:
@@ -92,16 +104,20 @@ class ImplicitModel:
         Record every draw (``model.stream.tape``).
     """
 
-    def __init__(self, nx=10, ny=10, pattern="/", *, m, a, K, e0, s0=1.0, seed=0, stream=None, tape=False):
+    def __init__(self, nx: int = 10, ny: int = 10, pattern: str = "/", *, m: float, a: float, K: float, e0: float,
+                 s0: float = 1.0, seed: int = 0, stream: Stream | None = None, tape: bool = False) -> None:
         for name, v in (("nx", nx), ("ny", ny)):
             if isinstance(v, bool) or not isinstance(v, int) or v < 2:
                 raise SceneError(f"{name} must be an integer >= 2 (the array is periodic in x and y), got {v!r}")
         if pattern not in PATTERNS:
             raise SceneError(f"pattern must be '/' or '\\\\', not {pattern!r}")
+        self.m: float
+        self.a: float
+        self.s0: float
         self.m, self.a, self.s0 = validate_weibull(m, a, s0)
-        for name, v in (("K", K), ("e0", e0)):
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-                raise SceneError(f"{name} must be a finite number, got {v!r}")
+        for name, x in (("K", K), ("e0", e0)):
+            if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x):
+                raise SceneError(f"{name} must be a finite number, got {x!r}")
         if K <= 0:
             raise SceneError(f"K must be > 0, got {K!r}")
         self.nx, self.ny, self.pattern = nx, ny, pattern
@@ -111,29 +127,30 @@ class ImplicitModel:
         self.stream = stream if stream is not None else Stream(seed, tape=tape)
         self.scale = 0
         #: id -> [r, coordinates, (i, j) the unit square it lies in]
-        self.tris = {}
+        self.tris: dict[int, Entry] = {}
         self.next_id = 0
         self.ramp = Ramp()
-        self.history = []
+        self.history: list[dict[str, object]] = []
         for j in range(ny):
             for i in range(nx):
                 for c in square_halves(i, j, pattern):
                     self.tris[self.next_id] = [0, c, (i, j)]
                     self.next_id += 1
-        self.adj = {tid: set() for tid in self.tris}
+        self.adj: dict[int, set[int]] = {tid: set() for tid in self.tris}
         self._initial_contacts()
 
-    def __len__(self):
+    def __len__(self) -> int:
         return len(self.tris)
 
-    def __repr__(self):
-        return f"<ImplicitModel {self.nx}x{self.ny} triangles={len(self)} passes={self.ramp.passes} stress={self.ramp.stress} e={self.void_ratio:g}>"
+    def __repr__(self) -> str:
+        return (f"<ImplicitModel {self.nx}x{self.ny} triangles={len(self)} passes={self.ramp.passes} "
+                f"stress={self.ramp.stress} e={self.void_ratio:g}>")
 
     # ------------------------------------------------------------- contacts
-    def _images(self, ci, cj):
+    def _images(self, ci: Cell, cj: Cell) -> list[tuple[int, int]]:
         """(ox, oy) shifts that bring the square cj next to (or onto) the square ci."""
         one = 1 << self.scale
-        out = []
+        out: list[tuple[int, int]] = []
         for di in (-1, 0, 1):
             ii = ci[0] + di
             if ii % self.nx != cj[0]:
@@ -144,16 +161,22 @@ class ImplicitModel:
                     out.append(((ii - cj[0]) * one, (jj - cj[1]) * one))
         return out
 
-    def _touch(self, tid, bid):
-        _, c, ci = self.tris[tid]
-        _, cb, cj = self.tris[bid]
+    def _touch(self, tid: int, bid: int) -> bool:
+        c: Coords
+        ci: Cell
+        cb: Coords
+        cj: Cell
+        _, c, ci = self.tris[tid]  # type: ignore[assignment]  # [r, coordinates, cell] (see Entry)
+        _, cb, cj = self.tris[bid]  # type: ignore[assignment]  # as above
         return any(shares_edge(c, cb, ox, oy) for ox, oy in self._images(ci, cj))
 
-    def _initial_contacts(self):
-        cells = {}
+    def _initial_contacts(self) -> None:
+        cells: dict[int | Coords | Cell, list[int]] = {}
         for tid, (_, _, cell) in self.tris.items():
             cells.setdefault(cell, []).append(tid)
-        for tid, (_, _, (i, j)) in self.tris.items():
+        i: int
+        j: int
+        for tid, (_, _, (i, j)) in self.tris.items():  # type: ignore[misc]  # [r, coordinates, cell] (see Entry)
             for di in (-1, 0, 1):
                 for dj in (-1, 0, 1):
                     for bid in cells.get(((i + di) % self.nx, (j + dj) % self.ny), ()):
@@ -161,18 +184,22 @@ class ImplicitModel:
                             self.adj[tid].add(bid)
                             self.adj[bid].add(tid)
 
-    def coordination(self):
+    def coordination(self) -> dict[int, int]:
         """{id: C}, C the number of triangles sharing a piece of edge (R19)."""
         return {tid: len(s) for tid, s in self.adj.items()}
 
     # ---------------------------------------------------------------- split
-    def _split(self, tid):
-        r, c, cell = self.tris[tid]
+    def _split(self, tid: int) -> tuple[int, int]:
+        r: int
+        c: Coords
+        cell: Cell
+        r, c, cell = self.tris[tid]  # type: ignore[assignment]  # [r, coordinates, cell] (see Entry)
         kids = split(c, self.scale)
         if kids is None:
             self._rescale()
-            c = self.tris[tid][1]
+            c = self.tris[tid][1]  # type: ignore[assignment]  # as above
             kids = split(c, self.scale)
+            assert kids is not None  # every sum is even one bit finer
         old = self.adj.pop(tid)
         for nb in old:
             self.adj[nb].discard(tid)
@@ -191,13 +218,13 @@ class ImplicitModel:
                     self.adj[nb].add(kid)
         return a, b
 
-    def _rescale(self):
+    def _rescale(self) -> None:
         self.scale += 1
         for t in self.tris.values():
-            t[1] = scale_coords(t[1], 1)
+            t[1] = scale_coords(t[1], 1)  # type: ignore[arg-type]  # t[1]: the coordinates (see Entry)
 
     # ----------------------------------------------------------------- run
-    def run_pass(self):
+    def run_pass(self) -> tuple[dict[str, object], dict[str, object] | None]:
         """One pass (R17) and its booking (R18); returns (summary, point or None)."""
         adj = self.adj
         items = [(tid, t[0], len(adj[tid])) for tid, t in self.tris.items()]
@@ -210,12 +237,13 @@ class ImplicitModel:
         self.history.append(summary)
         return summary, point
 
-    def _measure(self, stress, by_generation):
+    def _measure(self, stress: float, by_generation: Mapping[int, int]) -> dict[str, float]:
         de = work_equation_de(stress, by_generation, self.K)
         self.void_ratio -= de
         return {"void_ratio": self.void_ratio, "de": de}
 
-    def run(self, passes=None, max_stress=None, max_triangles=None, progress=None):
+    def run(self, passes: int | None = None, max_stress: float | None = None, max_triangles: int | None = None,
+            progress: Callable[[ImplicitModel, dict[str, object]], object] | None = None) -> ImplicitResult:
         """Run passes until *passes* ran (in this call), or a stop rule holds.
 
         Parameters
@@ -249,14 +277,17 @@ class ImplicitModel:
         return ImplicitResult(self.ramp.curve, self.triangles())
 
     @property
-    def curve(self):
+    def curve(self) -> list[dict[str, object]]:
+        """The compression curve so far: one dict per completed level (see :class:`ImplicitResult`)."""
         return self.ramp.curve
 
-    def triangles(self):
+    def triangles(self) -> list[tuple[int, int, Vertices]]:
         """(id, r, vertices) of every triangle, ascending id, vertices as exact Fractions."""
         f = dyadic.to_fraction
         sc = self.scale
-        return [
-            (tid, r, ((f(c[0], sc), f(c[1], sc)), (f(c[2], sc), f(c[3], sc)), (f(c[4], sc), f(c[5], sc))))
-            for tid, (r, c, _) in self.tris.items()
-        ]
+        out: list[tuple[int, int, Vertices]] = []
+        r: int
+        c: Coords
+        for tid, (r, c, _) in self.tris.items():  # type: ignore[assignment]  # [r, coordinates, cell] (see Entry)
+            out.append((tid, r, ((f(c[0], sc), f(c[1], sc)), (f(c[2], sc), f(c[3], sc)), (f(c[4], sc), f(c[5], sc)))))
+        return out
