@@ -7,7 +7,7 @@ one line and exits with status 2.  Anything else is a bug in triclast.
 
 from __future__ import annotations
 
-import os
+from pathlib import Path
 
 __all__ = [
     "TriclastError",
@@ -63,7 +63,7 @@ class OutputError(TriclastError, OSError):
     """An output file or folder cannot be written (or replaced): the message names the path and the reason."""
 
 
-def output_error(exc: OSError, path: str | os.PathLike[str] | None = None, doing: str = "write") -> OutputError:
+def output_error(exc: OSError, path: str | Path | None = None, doing: str = "write") -> OutputError:
     """The :class:`OutputError` of an ``OSError`` *exc* met writing *path*: one line, path and reason.
 
     Examples

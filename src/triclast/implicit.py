@@ -35,22 +35,18 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Mapping
-from typing import TYPE_CHECKING, NamedTuple, TypeAlias
+from typing import NamedTuple, TypeAlias
 
 from triclast.effects.ramp import Ramp, validate_stops
 from triclast.effects.weibull import decide, validate_weibull
 from triclast.errors import SceneError
 from triclast.kernel import dyadic
 from triclast.kernel.contact import shares_edge
-from triclast.kernel.triangle import scale_coords, split
+from triclast.kernel.triangle import Coords, scale_coords, split
 from triclast.rng import Stream
-from triclast.state import PATTERNS, square_halves
+from triclast.state import PATTERNS, Vertices, square_halves
 
-if TYPE_CHECKING:
-    from triclast.kernel.triangle import Coords
-    from triclast.state import Vertices
-
-__all__ = ["ImplicitModel", "ImplicitResult", "work_equation_de", "Entry", "Cell"]
+__all__ = ["ImplicitModel", "ImplicitResult", "work_equation_de", "Entry"]
 
 #: The unit square ``(i, j)`` a triangle lies in.
 Cell: TypeAlias = tuple[int, int]

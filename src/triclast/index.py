@@ -45,7 +45,7 @@ if TYPE_CHECKING:  # the state imports this module
     from triclast.kernel.triangle import Supports
     from triclast.state import Pair, State, Tri
 
-__all__ = ["SpatialIndex", "widen", "FloatBox"]
+__all__ = ["SpatialIndex", "widen"]
 
 #: A float64 box ``(x0, y0, x1, y1)`` in real units, as the R-tree holds it.
 FloatBox: TypeAlias = tuple[float, float, float, float]

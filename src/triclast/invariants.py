@@ -2,13 +2,9 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from triclast.errors import InvariantError
 from triclast.kernel.sweep import DIRECTION_NAMES, Overlap, enter2, overlaps
-
-if TYPE_CHECKING:
-    from triclast.state import State
+from triclast.state import State
 
 __all__ = ["overlapping_pairs", "unresting", "check_state"]
 

@@ -22,13 +22,11 @@ import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import TYPE_CHECKING, NamedTuple, TypeAlias
+from typing import NamedTuple, TypeAlias
 
 from triclast.errors import SceneError
 from triclast.kernel.area import band_areas, clip_area
-
-if TYPE_CHECKING:
-    from triclast.state import State, Tri
+from triclast.state import State, Tri
 
 __all__ = [
     "Region",
@@ -50,7 +48,6 @@ __all__ = [
     "grading_points",
     "fractal_fit",
     "Bound",
-    "SizeRow",
 ]
 
 #: A bound of a region as a caller may give it: any rational (a Fraction, an int, a float or a text such as

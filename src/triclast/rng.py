@@ -27,7 +27,8 @@ import numpy as np
 
 from triclast.errors import SceneError
 
-__all__ = ["Stream", "ReplayStream", "Draw", "PURPOSES", "PCG64State", "Snapshot", "TapeRow", "Listener"]
+# TapeRow and Listener are not in __all__: a signature shows what they stand for
+__all__ = ["Stream", "ReplayStream", "Draw", "PURPOSES", "PCG64State", "Snapshot"]
 
 _BLOCK = 1024
 _SCALE = 2.0**-53

@@ -27,6 +27,7 @@ from triclast.errors import InvariantError, PrecisionError, SceneError
 from triclast.index import SpatialIndex
 from triclast.kernel import dyadic
 from triclast.kernel.exact import EXACT
+from triclast.kernel.protocol import Kernel
 from triclast.kernel.triangle import (
     Coords,
     Supports,
@@ -38,12 +39,11 @@ from triclast.kernel.triangle import (
     translate,
 )
 
-if TYPE_CHECKING:
-    from shapely.geometry import Polygon
+if TYPE_CHECKING:  # Shapely is imported only when a polygon is asked for
+    import shapely.geometry
 
-    from triclast.kernel.protocol import Kernel
-
-__all__ = ["State", "Tri", "FLOOR", "PATTERNS", "square_halves", "Pair", "Box", "Cons", "Vertices"]
+# the type aliases (Pair, Box, Cons, Vertices) are not in __all__: a signature shows what they stand for
+__all__ = ["State", "Tri", "FLOOR", "PATTERNS", "square_halves"]
 
 #: the constraint recorded for a triangle that touches the floor (R9)
 FLOOR = -1
@@ -119,7 +119,7 @@ class Tri:
         return ((f(c[0], sc), f(c[1], sc)), (f(c[2], sc), f(c[3], sc)), (f(c[4], sc), f(c[5], sc)))
 
     @property
-    def polygon(self) -> Polygon:
+    def polygon(self) -> shapely.geometry.Polygon:
         """The Shapely polygon (float64, exact or PrecisionError; see :mod:`triclast.kernel.shapely_`)."""
         from triclast.kernel.shapely_ import polygon
 

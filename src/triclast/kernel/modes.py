@@ -60,7 +60,7 @@ from __future__ import annotations
 
 import math
 from fractions import Fraction
-from typing import TYPE_CHECKING, TypeAlias, TypeVar
+from typing import TYPE_CHECKING, TypeAlias, TypeVar, overload
 
 from triclast.kernel.exact import EXACT
 from triclast.kernel.protocol import Kernel, Setting
@@ -115,6 +115,10 @@ def _seg2(px: _Real, py: _Real, ax: _Real, ay: _Real, bx: _Real, by: _Real) -> _
     return cr * cr / l2
 
 
+@overload
+def sqdist(c1: tuple[Fraction, ...], c2: tuple[Fraction, ...], ox: Fraction | int = 0) -> Fraction: ...
+@overload
+def sqdist(c1: tuple[float, ...], c2: tuple[float, ...], ox: float = 0) -> float: ...
 def sqdist(c1: tuple[_Real, ...], c2: tuple[_Real, ...], ox: _Real | int = 0) -> _Real:
     """Squared distance between two disjoint triangles in the numbers they hold (Fractions or floats).
 

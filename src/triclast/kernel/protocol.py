@@ -75,7 +75,8 @@ from triclast.kernel.triangle import Coords, Supports
 if TYPE_CHECKING:  # the kernel imports nothing of triclast above it at run time
     from triclast.state import Pair, State, Tri
 
-__all__ = ["Kernel", "Candidates", "Contacts", "Setting"]
+# Contacts and Setting are not in __all__: a signature shows what they stand for
+__all__ = ["Kernel", "Candidates"]
 
 #: What a kernel's :meth:`~Kernel.candidates` prepares and its :meth:`~Kernel.first_contact` and
 #: :meth:`~Kernel.contacts_at` read back: each kernel's own form (the ``(Tri, ox)`` pairs themselves for the

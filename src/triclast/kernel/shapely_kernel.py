@@ -113,6 +113,7 @@ from typing import TYPE_CHECKING, TypeAlias, cast, overload
 import numpy as np
 import numpy.typing as npt
 import shapely
+from shapely.geometry import Polygon
 
 from triclast.kernel import dyadic
 from triclast.kernel.contact import in_contact
@@ -122,15 +123,13 @@ from triclast.kernel.sweep import DISPLACEMENT, Overlap, enter2
 from triclast.kernel.triangle import Coords, Supports
 
 if TYPE_CHECKING:  # the kernel imports nothing of triclast above it at run time
-    from shapely.geometry import Polygon
-
     from triclast.state import Pair, State, Tri
 
 # what _prepare hands _scan: (exact answers (drop2, id, ox), (lower bound, index) in order, T's float
 # coordinates, the direction's dx, the sweep's length)
 _Prepared: TypeAlias = "tuple[list[tuple[int, int, int]], list[tuple[float, int]], tuple[float, ...], int, float]"
 
-__all__ = ["ShapelyKernel", "FALLBACK_KINDS", "SPAN_BITS", "RANGE_BITS", "DISTANCE_MARGIN"]
+__all__ = ["ShapelyKernel", "ShapelyCandidates", "FALLBACK_KINDS", "SPAN_BITS", "RANGE_BITS", "DISTANCE_MARGIN"]
 
 #: largest span (bit length of the largest integer minus the lowest set bit) a certified pair may have
 SPAN_BITS = 50

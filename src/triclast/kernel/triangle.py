@@ -22,10 +22,8 @@ from __future__ import annotations
 
 from typing import TypeAlias, overload
 
+# the type aliases below (Coords, Supports, Point) are not in __all__: a signature shows what they stand for
 __all__ = [
-    "Coords",
-    "Supports",
-    "Point",
     "supports",
     "shift_supports",
     "translate",
