@@ -16,10 +16,18 @@ Two things, both checked at build time (``nitpicky``, warnings are errors):
   names under ``triclast_xref_unlisted`` (the command line's argparse
   modules: the CLI page documents them).  On GitHub the pages show the same
   literals.
+- Names a module imports only for the type checker (``if TYPE_CHECKING:``,
+  to keep ``triclast.kernel`` below the modules it serves, or to break an
+  import cycle) are made importable in that module for the build, so that
+  autodoc evaluates the annotations of a signature and links every type in
+  it.  At build time every triclast module is loaded, so no cycle is left
+  to avoid; at run time nothing changes.
 """
 
+import ast
 import importlib
 import inspect
+import pkgutil
 import re
 
 from docutils import nodes
@@ -128,7 +136,38 @@ class LinkLiterals(SphinxTransform):
             ref += lit
 
 
+def _is_type_checking(test):
+    return (isinstance(test, ast.Name) and test.id == "TYPE_CHECKING") or (
+        isinstance(test, ast.Attribute) and test.attr == "TYPE_CHECKING")
+
+
+def load_type_checking_names(app=None):
+    """Execute every triclast module's top-level ``if TYPE_CHECKING:`` imports in that module's namespace.
+
+    Only imports are executed (names already bound are left alone), after
+    every module of the package has been imported.
+    """
+    import triclast
+
+    # not triclast.__main__: importing it runs the command line
+    mods = [triclast] + [importlib.import_module(m.name)
+                         for m in pkgutil.walk_packages(triclast.__path__, "triclast.") if m.name != "triclast.__main__"]
+    for mod in mods:
+        src = inspect.getsource(mod)
+        for node in ast.parse(src).body:
+            if not (isinstance(node, ast.If) and _is_type_checking(node.test)):
+                continue
+            for stmt in node.body:
+                if isinstance(stmt, (ast.Import, ast.ImportFrom)):
+                    scratch = {}
+                    exec(compile(ast.Module([stmt], []), mod.__file__, "exec"), scratch)
+                    for name, value in scratch.items():
+                        if name != "__builtins__":
+                            mod.__dict__.setdefault(name, value)
+
+
 def setup(app):
+    app.connect("builder-inited", load_type_checking_names)
     app.add_config_value("triclast_xref_unlisted", (), "env")
     app.connect("missing-reference", resolve_reexported)
     app.add_transform(LinkLiterals)
