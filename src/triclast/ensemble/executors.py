@@ -4,13 +4,26 @@ from __future__ import annotations
 
 import os
 import time
+from collections.abc import Callable, Iterable, Iterator
+from types import TracebackType
+from typing import TYPE_CHECKING, Literal, TypeAlias
 
+from triclast.ensemble.tasks import Row, Task
 from triclast.errors import SceneError
 
-__all__ = ["SerialExecutor", "LocalExecutor", "DaskExecutor", "make_executor", "default_jobs"]
+if TYPE_CHECKING:
+    from concurrent.futures import Future, ProcessPoolExecutor
+
+    from distributed import Client, LocalCluster
+    from distributed import Future as DaskFuture
+
+__all__ = ["SerialExecutor", "LocalExecutor", "DaskExecutor", "make_executor", "default_jobs", "Executor", "TaskFunction"]
+
+#: a task function: one task in, its row out (:func:`triclast.ensemble.run.run_task` and the like)
+TaskFunction: TypeAlias = Callable[[Task], Row]
 
 
-def default_jobs():
+def default_jobs() -> int:
     """The cores this process may use."""
     try:
         return len(os.sched_getaffinity(0))
@@ -23,13 +36,13 @@ class SerialExecutor:
 
     workers = 1
 
-    def __enter__(self):
+    def __enter__(self) -> SerialExecutor:
         return self
 
-    def __exit__(self, *exc):
+    def __exit__(self, *exc: object) -> Literal[False]:
         return False
 
-    def run(self, fn, tasks):
+    def run(self, fn: TaskFunction, tasks: Iterable[Task]) -> Iterator[tuple[Task, Row | BaseException]]:
         """Yield (task, row) as each finishes, or (task, exception) when the machinery failed."""
         for t in tasks:
             yield t, fn(t)
@@ -43,11 +56,11 @@ class LocalExecutor:
     and never inherit this process's threads (the progress bar has one).
     """
 
-    def __init__(self, jobs=None):
+    def __init__(self, jobs: int | None = None) -> None:
         self.workers = jobs or default_jobs()
-        self.pool = None
+        self.pool: ProcessPoolExecutor | None = None
 
-    def __enter__(self):
+    def __enter__(self) -> LocalExecutor:
         import multiprocessing
         from concurrent.futures import ProcessPoolExecutor
 
@@ -59,7 +72,9 @@ class LocalExecutor:
         self.pool = ProcessPoolExecutor(max_workers=self.workers, mp_context=ctx)
         return self
 
-    def __exit__(self, etype, exc, tb):
+    def __exit__(self, etype: type[BaseException] | None, exc: BaseException | None,
+                 tb: TracebackType | None) -> Literal[False]:
+        assert self.pool is not None  # entered
         if etype is None:
             self.pool.shutdown(wait=True)
             return False
@@ -76,10 +91,11 @@ class LocalExecutor:
             p.join(timeout=10)
         return False
 
-    def run(self, fn, tasks):
+    def run(self, fn: TaskFunction, tasks: Iterable[Task]) -> Iterator[tuple[Task, Row | BaseException]]:
         from concurrent.futures import as_completed
 
-        futures = {self.pool.submit(fn, t): t for t in tasks}
+        assert self.pool is not None  # entered
+        futures: dict[Future[Row], Task] = {self.pool.submit(fn, t): t for t in tasks}
         for fut in as_completed(futures):
             t = futures[fut]
             try:
@@ -102,14 +118,15 @@ class DaskExecutor:
     #: tasks send their folders back as bytes (see run_ensemble)
     ships_files = True
 
-    def __init__(self, address, jobs=None):
+    def __init__(self, address: str, jobs: int | None = None) -> None:
         self.address = address
         self.jobs = jobs
-        self.client = None
-        self.cluster = None
-        self.workers = None
+        self.client: Client | None = None
+        self.cluster: LocalCluster | None = None
+        #: the workers' threads, once entered
+        self.workers: int | None = None
 
-    def __enter__(self):
+    def __enter__(self) -> DaskExecutor:
         try:
             from dask.distributed import Client, LocalCluster
         except ImportError:
@@ -131,16 +148,18 @@ class DaskExecutor:
         self.workers = max(1, sum(w.get("nthreads", 1) for w in info.get("workers", {}).values()))
         return self
 
-    def __exit__(self, *exc):
+    def __exit__(self, *exc: object) -> Literal[False]:
+        assert self.client is not None  # entered
         self.client.close()
         if self.cluster is not None:
             self.cluster.close()
         return False
 
-    def run(self, fn, tasks):
+    def run(self, fn: TaskFunction, tasks: Iterable[Task]) -> Iterator[tuple[Task, Row | BaseException]]:
         from dask.distributed import as_completed
 
-        futures = {}
+        assert self.client is not None  # entered
+        futures: dict[DaskFuture[Row], Task] = {}
         for t in tasks:
             futures[self.client.submit(fn, t, pure=False, key=f"triclast-{t.name}-{t.key[:12]}-{time.time_ns()}")] = t
         for fut in as_completed(list(futures)):
@@ -153,7 +172,7 @@ class DaskExecutor:
                 fut.release()
 
 
-def make_executor(jobs=None, scheduler=None):
+def make_executor(jobs: int | None = None, scheduler: str | None = None) -> Executor:
     """Dask when *scheduler* is given, else local processes (serial for one job)."""
     if jobs is not None and (isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1):
         raise SceneError(f"--jobs must be a positive integer, got {jobs!r}")
@@ -168,3 +187,7 @@ def make_executor(jobs=None, scheduler=None):
         return DaskExecutor(addr, jobs)
     jobs = jobs or default_jobs()
     return SerialExecutor() if jobs == 1 else LocalExecutor(jobs)
+
+
+#: where an ensemble's tasks run: one of the executors above
+Executor: TypeAlias = SerialExecutor | LocalExecutor | DaskExecutor

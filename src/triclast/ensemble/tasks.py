@@ -4,15 +4,25 @@ from __future__ import annotations
 
 import hashlib
 import json
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
+from typing import Any, TypeAlias
 
 from triclast.errors import SceneError
 from triclast.scene import Scene
 
-__all__ = ["Task", "parse_seeds", "parse_param", "make_tasks", "fmt_value", "PARAM_TYPES", "MAX_TASKS"]
+__all__ = ["Task", "parse_seeds", "parse_param", "make_tasks", "fmt_value", "PARAM_TYPES", "MAX_TASKS", "Value", "Param", "Row"]
+
+#: the value of a parameter a --param varies (of the type ``PARAM_TYPES`` gives its field)
+Value: TypeAlias = int | float | str | bool
+#: a parameter with the values it takes, as :func:`parse_param` returns it: (key, [values])
+Param: TypeAlias = "tuple[str, list[Value]]"
+#: a row of an ensemble's table, or a record a task function returns or a data file gives back (a CSV row, a JSON
+#: object): column -> value; the values are numbers, text, booleans or None as the column says, known only per column
+Row: TypeAlias = "dict[str, Any]"
 
 # the scene fields a --param may vary, with the type of their values
-PARAM_TYPES = {
+PARAM_TYPES: dict[str, type[Value]] = {
     "nx": int,
     "ny": int,
     "pattern": str,
@@ -37,7 +47,7 @@ PARAM_TYPES = {
 MAX_TASKS = 100_000
 
 
-def parse_seeds(text):
+def parse_seeds(text: str) -> list[int]:
     """Seeds from ``START:STOP[:STEP]`` (STOP excluded, as in Python), a list ``A,B,C``, or one seed ``S``.
 
     A single number is one seed, not a count: ``0:N`` is N seeds.  At most
@@ -72,7 +82,7 @@ def parse_seeds(text):
     return seeds
 
 
-def _cast(key, kind, text):
+def _cast(key: str, kind: type[Value], text: str) -> Value:
     t = text.strip()
     try:
         if kind is bool:
@@ -90,15 +100,16 @@ def _cast(key, kind, text):
         raise SceneError(f"--param {key}: {text!r} is not a valid {kind.__name__}") from None
 
 
-def parse_param(text):
+def parse_param(text: str) -> Param:
     """``KEY=V1,V2,...`` -> (key, [values]); KEY is a scene field (m, a, s0, iterations, ...).
 
     >>> parse_param("m=1,2.5,3"), parse_param("fracture=false")
     (('m', [1.0, 2.5, 3.0]), ('fracture', [False]))
-    >>> parse_param("seed=1")
+    >>> parse_param("seed=1")  # doctest: +NORMALIZE_WHITESPACE
     Traceback (most recent call last):
     ...
-    triclast.errors.SceneError: --param seed: not a parameter that can vary (use --seeds for seeds); known: a, eps, falling, fracture, iterations, layers, m, max_stress, max_triangles, nx, ny, passes, pattern, removal, replenishment, s0, slices
+    triclast.errors.SceneError: --param seed: not a parameter that can vary (use --seeds for seeds); known: a, eps, falling,
+    fracture, iterations, layers, m, max_stress, max_triangles, nx, ny, passes, pattern, removal, replenishment, s0, slices
     """
     if "=" not in text:
         raise SceneError(f"--param must be KEY=V1,V2,..., got {text!r}")
@@ -115,7 +126,7 @@ def parse_param(text):
     return key, values
 
 
-def fmt_value(v):
+def fmt_value(v: object) -> str:
     """A parameter value as it appears in a task name (no slashes)."""
     if isinstance(v, bool):
         return "true" if v else "false"
@@ -151,12 +162,12 @@ class Task:
     name: str
     scene_dict: str
     seed: int
-    params: tuple = ()
-    extras: tuple = ()
+    params: tuple[tuple[str, Value], ...] = ()
+    extras: tuple[str, ...] = ()
     options: str = ""
 
     @property
-    def key(self):
+    def key(self) -> str:
         """SHA-256 of the scene JSON (and of the extras and options, when any): two tasks with the same key compute the same thing."""
         text = self.scene_dict
         if self.extras:
@@ -165,12 +176,13 @@ class Task:
             text += "\noptions " + self.options
         return hashlib.sha256(text.encode()).hexdigest()
 
-    def scene(self):
+    def scene(self) -> Scene:
         """The task's :class:`~triclast.scene.Scene`, rebuilt from ``scene_dict``."""
         return Scene.from_dict(json.loads(self.scene_dict))
 
 
-def make_tasks(base, seeds, params=(), extras=(), options=None):
+def make_tasks(base: Scene, seeds: Sequence[int], params: Sequence[tuple[str, Sequence[Value]]] = (), extras: Iterable[str] = (),
+               options: Mapping[str, Any] | None = None) -> list[Task]:
     """Every combination of *params* (a list of (key, values)) with every seed, as Tasks.
 
     The order is the grid's: the first parameter varies slowest, the seed
@@ -180,9 +192,9 @@ def make_tasks(base, seeds, params=(), extras=(), options=None):
     """
     from triclast.ensemble.run import EXTRAS
 
-    extras = tuple(extras)
+    extra_names = tuple(extras)
     opts = json.dumps(options, sort_keys=True) if options else ""
-    for x in extras:
+    for x in extra_names:
         if x not in EXTRAS:
             raise SceneError(f"unknown extra measure {x!r} (known: {', '.join(EXTRAS)})")
     keys = [k for k, _ in params]
@@ -193,7 +205,7 @@ def make_tasks(base, seeds, params=(), extras=(), options=None):
         n *= len(values)
     if n > MAX_TASKS:
         raise SceneError(f"the grid holds {n} tasks, more than {MAX_TASKS}; run it in parts")
-    combos = [()]
+    combos: list[tuple[tuple[str, Value], ...]] = [()]
     for key, values in params:
         combos = [c + ((key, v),) for c in combos for v in values]
     tasks = []
@@ -205,5 +217,5 @@ def make_tasks(base, seeds, params=(), extras=(), options=None):
                 where = ", ".join(f"{k}={fmt_value(v)}" for k, v in combo)
                 raise SceneError(f"{where}: {exc}") from None
             name = "_".join([f"{k}{fmt_value(v)}" for k, v in combo] + [f"seed{seed:04d}"])
-            tasks.append(Task(name, json.dumps(sc.to_dict(), sort_keys=True), seed, combo, extras, opts))
+            tasks.append(Task(name, json.dumps(sc.to_dict(), sort_keys=True), seed, combo, extra_names, opts))
     return tasks
