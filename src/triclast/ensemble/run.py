@@ -12,14 +12,33 @@ import sys
 import tempfile
 import time
 import traceback
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
 from pathlib import Path
+from typing import TYPE_CHECKING, Any, NoReturn, TypeAlias
 
-from triclast.ensemble.executors import make_executor
+import numpy as np
+import numpy.typing as npt
+
+from triclast.ensemble.executors import Executor, TaskFunction, make_executor
+from triclast.ensemble.tasks import Row, Task
 from triclast.errors import SceneError
 from triclast.io import make_folder, save_state, state_hash, write_atomic, write_json
 from triclast.runfolder import RunFolder, output_path, read_status
+
+if TYPE_CHECKING:
+    from tqdm import tqdm
+
+    from triclast.reporters import BoundaryFlow, GradingHistory, VoidRatioReadings
+    from triclast.scene import Scene
+    from triclast.simulation import Simulation
+
+    #: a reporter of one of the extra measures (:data:`EXTRAS`)
+    ExtraReporter: TypeAlias = VoidRatioReadings | BoundaryFlow | GradingHistory
+
+#: a place in the file system, as the functions here take it
+PathArg: TypeAlias = str | Path
 
 __all__ = [
     "COLUMNS",
@@ -35,6 +54,7 @@ __all__ = [
     "read_task_csv",
     "band",
     "csv_text",
+    "PathArg",
 ]
 
 #: the measures of a task's row, in table order (parameter columns come after ``seed``)
@@ -67,14 +87,14 @@ EXTRAS = {
 }
 
 
-def _extra_reporters(task, scene):
+def _extra_reporters(task: Task, scene: Scene) -> dict[str, ExtraReporter]:
     from triclast import reporters as rp
 
-    kinds = {"readings": rp.VoidRatioReadings, "flow": rp.BoundaryFlow, "grading": rp.GradingHistory}
+    kinds: dict[str, type[ExtraReporter]] = {"readings": rp.VoidRatioReadings, "flow": rp.BoundaryFlow, "grading": rp.GradingHistory}
     return {x: kinds[x](scene.subsample) for x in task.extras}
 
 
-def _f(v):
+def _f(v: Fraction | float | None) -> float | None:
     """A number for a table: exact Fractions as floats, None stays None."""
     if v is None:
         return None
@@ -83,11 +103,11 @@ def _f(v):
     return v
 
 
-def _frac_text(v):
+def _frac_text(v: Fraction | None) -> str | None:
     return None if v is None else f"{v.numerator}/{v.denominator}"
 
 
-def csv_text(header, rows):
+def csv_text(header: Sequence[str], rows: Iterable[Mapping[str, Any]]) -> str:
     """CSV text of dict rows under *header* (None as an empty cell, floats that round-trip)."""
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
@@ -97,7 +117,7 @@ def csv_text(header, rows):
     return buf.getvalue()
 
 
-def _cell(v):
+def _cell(v: object) -> str:
     if isinstance(v, bool):
         return "true" if v else "false"
     if isinstance(v, float):
@@ -107,7 +127,7 @@ def _cell(v):
     return str(v)
 
 
-def _compute(task):
+def _compute(task: Task) -> tuple[Simulation, Row, list[Row], list[Row], list[Row], dict[str, ExtraReporter]]:
     """Run the task's scene; returns (simulation, summary dict, curve rows, history rows, grading rows, {extra: reporter})."""
     from triclast import measures
 
@@ -119,12 +139,13 @@ def _compute(task):
     st = sim.state
     sub = measures.subsample(st, *scene.subsample)
     e0 = measures.void_ratio(st, sub)
-    row = {
+    row: Row = {
         "iterations": sim.iteration,
         "triangles_initial": len(st),
         "void_ratio_initial": e0,
     }
-    curve, history = [], []
+    curve: list[Row] = []
+    history: list[Row] = []
     fr = None
     if scene.fracture:
         fr = sim.effect("fracture")
@@ -149,18 +170,18 @@ def _compute(task):
     return sim, row, curve, history, grades, extra
 
 
-def _row_base(task):
-    row = {"task": task.name, "seed": task.seed}
+def _row_base(task: Task) -> Row:
+    row: Row = {"task": task.name, "seed": task.seed}
     for k, v in task.params:
         row[_param_column(k)] = v
     return row
 
 
-def _param_column(key):
+def _param_column(key: str) -> str:
     return f"param_{key}" if key in COLUMNS else key
 
 
-def run_task(task, root):
+def run_task(task: Task, root: PathArg) -> Row:
     """Run one task into ``root/tasks/<name>/`` and return its summary row (a dict).
 
     Never raises for a failure of the task itself: the row then has
@@ -196,7 +217,7 @@ def run_task(task, root):
     return _json_row(row)
 
 
-def _worker_directory():
+def _worker_directory() -> str | None:
     """A folder of this worker's own: a Dask worker's local_directory, else None (the system's temporary folder)."""
     try:
         from distributed import get_worker
@@ -208,7 +229,7 @@ def _worker_directory():
         return None
 
 
-def run_task_files(task):
+def run_task_files(task: Task) -> Row:
     """Run one task in a temporary folder of the worker's own; return its row and its files as bytes.
 
     For workers that share no file system with the client (a Dask cluster
@@ -224,7 +245,7 @@ def run_task_files(task):
     try:
         row = run_task(task, tmp)
         folder = Path(tmp) / "tasks" / task.name
-        files = {}
+        files: dict[str, bytes] = {}
         if folder.is_dir():
             for p in sorted(folder.rglob("*")):
                 if p.is_file():
@@ -234,7 +255,7 @@ def run_task_files(task):
         shutil.rmtree(tmp, ignore_errors=True)
 
 
-def receive_task_files(root, task, result):
+def receive_task_files(root: PathArg, task: Task, result: Mapping[str, Any]) -> Row:
     """Write the files a worker sent back (:func:`run_task_files`) as ``root/tasks/<name>/``; returns the row.
 
     The folder is assembled beside its place and renamed into it, so it
@@ -274,7 +295,8 @@ def receive_task_files(root, task, result):
     return row
 
 
-def _curves_json(row, curve, history, grades):
+def _curves_json(row: Mapping[str, Any], curve: Sequence[Mapping[str, Any]], history: Sequence[Mapping[str, Any]],
+                 grades: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
     """The curves in the layout of a golden set's curves.json, for ``triclast check --ensemble``."""
     pts = []
     for p in curve:
@@ -291,8 +313,8 @@ def _curves_json(row, curve, history, grades):
     }
 
 
-def _json_row(row):
-    out = {}
+def _json_row(row: Mapping[str, Any]) -> Row:
+    out: Row = {}
     for k, v in row.items():
         if isinstance(v, Fraction):
             v = float(v)
@@ -302,7 +324,7 @@ def _json_row(row):
     return out
 
 
-def completed_row(task, root):
+def completed_row(task: Task, root: PathArg) -> Row | None:
     """The row of a task whose folder is complete and holds this very task; else None."""
     folder = Path(root) / "tasks" / task.name
     if read_status(folder) != "complete":
@@ -315,29 +337,31 @@ def completed_row(task, root):
         raise SceneError(
             f"{folder} holds a different task (another scene or parameters); use another --out, or --force to rerun it"
         )
-    return summary["row"]
+    row: Row = summary["row"]
+    return row
 
 
 # ----------------------------------------------------------------- progress
 class _Progress:
     """One bar for the ensemble: done, failed, running (on a terminal only)."""
 
-    def __init__(self, total, workers, skipped, enabled=True, desc="ensemble"):
+    def __init__(self, total: int, workers: int, skipped: int, enabled: bool = True, desc: str = "ensemble") -> None:
         self.total, self.workers = total, workers
         self.done = skipped
         self.failed = 0
-        self.bar = None
+        self.bar: tqdm[NoReturn] | None = None
         if enabled and sys.stderr.isatty():
             from tqdm import tqdm
 
             self.bar = tqdm(total=total, initial=skipped, desc=desc, unit="task", dynamic_ncols=True)
             self._post()
 
-    def _post(self):
+    def _post(self) -> None:
+        assert self.bar is not None  # only a bar is posted to
         running = min(self.workers, self.total - self.done - self.failed)
         self.bar.set_postfix_str(f"done {self.done}, failed {self.failed}, running {running}", refresh=False)
 
-    def update(self, ok, message=None):
+    def update(self, ok: bool, message: str | None = None) -> None:
         if ok:
             self.done += 1
         else:
@@ -350,7 +374,7 @@ class _Progress:
         elif message:
             print(message, file=sys.stderr)
 
-    def close(self):
+    def close(self) -> None:
         if self.bar is not None:
             self.bar.close()
 
@@ -371,20 +395,21 @@ class EnsembleResult:
         The combined CSV table.
     """
 
-    rows: list
+    rows: list[Row]
     ran: int
     skipped: int
-    failed: list
+    failed: list[tuple[str, str | None]]
     table: Path
     seconds: float = 0.0
 
 
-def table_columns(tasks):
+def table_columns(tasks: Sequence[Task]) -> list[str]:
     cols = ["task", "seed"] + [_param_column(k) for k, _ in (tasks[0].params if tasks else ())]
     return cols + [c for c in COLUMNS if c not in ("task", "seed")]
 
 
-def run_ensemble(tasks, out, executor=None, *, force=False, progress=True, fn=None, info=None):
+def run_ensemble(tasks: Sequence[Task], out: PathArg, executor: Executor | None = None, *, force: bool = False,
+                 progress: bool = True, fn: TaskFunction | None = None, info: Mapping[str, Any] | None = None) -> EnsembleResult:
     """Run *tasks* into the folder *out*; returns an :class:`EnsembleResult`.
 
     Parameters
@@ -407,27 +432,28 @@ def run_ensemble(tasks, out, executor=None, *, force=False, progress=True, fn=No
     info : dict, optional
         Extra entries for ``ensemble.json`` (the command, the grid).
     """
-    out = output_path(out)
-    if out.exists() and not out.is_dir():
-        raise SceneError(f"output path {out} exists and is not a folder")
-    if out.is_dir() and any(p.name not in ("ensemble.json", "tasks") for p in out.iterdir()) and not (out / "ensemble.json").exists():
-        raise SceneError(f"output folder {out} is not empty and holds no ensemble; choose another --out")
+    folder: Path = output_path(out)
+    if folder.exists() and not folder.is_dir():
+        raise SceneError(f"output path {folder} exists and is not a folder")
+    if (folder.is_dir() and any(p.name not in ("ensemble.json", "tasks") for p in folder.iterdir())
+            and not (folder / "ensemble.json").exists()):
+        raise SceneError(f"output folder {folder} is not empty and holds no ensemble; choose another --out")
     names = [t.name for t in tasks]
     if len(set(names)) != len(names):
         raise SceneError("two tasks have the same name")
-    make_folder(out)
+    make_folder(folder)
     executor = executor if executor is not None else make_executor()
-    receive = None
+    receive: Callable[[Task, Row], Row] | None = None
     if fn is None:
         if getattr(executor, "ships_files", False):
             # workers that may share no disk with us: they send each task's folder back as bytes
-            fn, receive = run_task_files, functools.partial(receive_task_files, out)
+            fn, receive = run_task_files, functools.partial(receive_task_files, folder)
         else:
-            fn = functools.partial(run_task, root=str(out))
-    rows = {}
-    todo = []
+            fn = functools.partial(run_task, root=str(folder))
+    rows: dict[str, Row] = {}
+    todo: list[Task] = []
     for t in tasks:
-        row = None if force else completed_row(t, out)
+        row = None if force else completed_row(t, folder)
         if row is None:
             todo.append(t)
         else:
@@ -445,17 +471,18 @@ def run_ensemble(tasks, out, executor=None, *, force=False, progress=True, fn=No
     import os
     import socket
 
-    def status(s, failed=()):
-        write_json(out / "ensemble.json", {"status": s, **manifest, "skipped": skipped, "pid": os.getpid(),
+    def status(s: str, failed: Iterable[tuple[str, str | None]] = ()) -> None:
+        write_json(folder / "ensemble.json", {"status": s, **manifest, "skipped": skipped, "pid": os.getpid(),
                                            "host": socket.gethostname(),
                                            "seconds": round(time.perf_counter() - t0, 3),
                                            "failed": [{"task": n, "error": e} for n, e in failed]})
 
     status("running")
-    failed = []
-    bar = None
+    failed: list[tuple[str, str | None]] = []
+    bar: _Progress | None = None
     try:
         with executor as ex:
+            assert ex.workers is not None  # set when entered
             bar = _Progress(len(tasks), ex.workers, skipped, progress)
             for t, res in ex.run(fn, todo):
                 if isinstance(res, BaseException):
@@ -477,30 +504,30 @@ def run_ensemble(tasks, out, executor=None, *, force=False, progress=True, fn=No
         if bar is not None:
             bar.close()
     ordered = [rows[n] for n in names]
-    table = out / "ensemble.csv"
+    table = folder / "ensemble.csv"
     write_atomic(table, csv_text(table_columns(tasks), ordered))
     status("complete", failed)
     return EnsembleResult(ordered, len(todo), skipped, failed, table, round(time.perf_counter() - t0, 3))
 
 
 # ------------------------------------------------------------------ reading
-def read_table(path):
+def read_table(path: PathArg) -> list[dict[str, str]]:
     """The combined table as a list of dicts of strings (``csv.DictReader``)."""
     with open(path, newline="") as fh:
         return list(csv.DictReader(fh))
 
 
-def read_task_csv(root, name, which):
+def read_task_csv(root: PathArg, name: str, which: str) -> list[Row]:
     """A task's ``curve``, ``history`` or ``grading`` table as dicts of floats (None for empty cells)."""
     path = Path(root) / "tasks" / name / f"{which}.csv"
-    out = []
+    out: list[Row] = []
     with open(path, newline="") as fh:
         for r in csv.DictReader(fh):
             out.append({k: _num(v) for k, v in r.items()})
     return out
 
 
-def _num(v):
+def _num(v: str) -> int | float | bool | None:
     if v == "":
         return None
     if v in ("true", "false"):
@@ -511,7 +538,8 @@ def _num(v):
         return float(v)
 
 
-def band(curves, grid, lo=5, hi=95):
+def band(curves: Sequence[tuple[Sequence[float], Sequence[float]]], grid: npt.ArrayLike, lo: float = 5,
+         hi: float = 95) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     """Median and (lo, hi) percentiles over curves at the points of *grid*.
 
     Each curve is (xs, ys) with xs ascending: a step function that holds
@@ -524,20 +552,18 @@ def band(curves, grid, lo=5, hi=95):
     >>> med.tolist(), a.tolist()[0], b.tolist()[1]   # at 2.5 only the second curve is defined
     ([20.0, 30.0], 11.0, 30.0)
     """
-    import numpy as np
-
-    grid = np.asarray(grid, dtype=float)
-    vals = np.full((len(curves), len(grid)), np.nan)
-    for i, (xs, ys) in enumerate(curves):
-        xs = np.asarray(xs, dtype=float)
-        ys = np.asarray(ys, dtype=float)
+    at = np.asarray(grid, dtype=float)
+    vals = np.full((len(curves), len(at)), np.nan)
+    for i, (x_in, y_in) in enumerate(curves):
+        xs = np.asarray(x_in, dtype=float)
+        ys = np.asarray(y_in, dtype=float)
         if len(xs) == 0:
             continue
-        k = np.searchsorted(xs, grid, side="right") - 1
-        ok = (k >= 0) & (grid <= xs[-1])
+        k = np.searchsorted(xs, at, side="right") - 1
+        ok = (k >= 0) & (at <= xs[-1])
         vals[i, ok] = ys[k[ok]]
     enough = np.sum(~np.isnan(vals), axis=0) * 2 >= max(1, len(curves))
-    med = np.full(len(grid), np.nan)
+    med = np.full(len(at), np.nan)
     plo, phi = med.copy(), med.copy()
     if enough.any():
         sub = vals[:, enough]

@@ -11,15 +11,16 @@ from typing import Any, TypeAlias
 from triclast.errors import SceneError
 from triclast.scene import Scene
 
-__all__ = ["Task", "parse_seeds", "parse_param", "make_tasks", "fmt_value", "PARAM_TYPES", "MAX_TASKS", "Value", "Param", "Row"]
+__all__ = ["Task", "parse_seeds", "parse_param", "make_tasks", "fmt_value", "PARAM_TYPES", "MAX_TASKS", "Value"]
 
 #: the value of a parameter a --param varies (of the type ``PARAM_TYPES`` gives its field)
 Value: TypeAlias = int | float | str | bool
+# (not in __all__: autodoc cannot document a builtin generic alias; signatures show it spelled out)
 #: a parameter with the values it takes, as :func:`parse_param` returns it: (key, [values])
-Param: TypeAlias = "tuple[str, list[Value]]"
+Param: TypeAlias = tuple[str, list[Value]]
 #: a row of an ensemble's table, or a record a task function returns or a data file gives back (a CSV row, a JSON
 #: object): column -> value; the values are numbers, text, booleans or None as the column says, known only per column
-Row: TypeAlias = "dict[str, Any]"
+Row: TypeAlias = dict[str, Any]
 
 # the scene fields a --param may vary, with the type of their values
 PARAM_TYPES: dict[str, type[Value]] = {
