@@ -37,12 +37,17 @@ Examples
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
 
 from triclast import ensemble as ens
-from triclast.ensemble.run import csv_text
+from triclast.ensemble.run import PathArg, csv_text
+from triclast.ensemble.tasks import Row, Task
 from triclast.errors import SceneError
 from triclast.io import write_atomic
+from triclast.scene import Scene
 
 __all__ = [
     "TARGET_TRIANGLES",
@@ -70,7 +75,7 @@ TARGET_ITERATIONS = 1193
 READINGS = ("pass", "level", "init+pass", "init+level", "fracture")
 
 
-def iterations(history, init_iterations):
+def iterations(history: Iterable[Mapping[str, Any]], init_iterations: int) -> list[dict[str, int]]:
     """Per pass, the iteration count reached under every reading (a list of dicts)."""
     out = []
     fractures = 0
@@ -84,7 +89,7 @@ def iterations(history, init_iterations):
     return out
 
 
-def crossing(history, init_iterations, target):
+def crossing(history: Iterable[Mapping[str, Any]], init_iterations: int, target: int) -> dict[str, int] | None:
     """The iteration, under every reading, after which the count first reaches *target*; None if never."""
     for r in iterations(history, init_iterations):
         if r["triangles"] >= target:
@@ -92,10 +97,10 @@ def crossing(history, init_iterations, target):
     return None
 
 
-def count_at(history, init_iterations, target_iterations):
+def count_at(history: Iterable[Mapping[str, Any]], init_iterations: int, target_iterations: int) -> dict[str, int | None]:
     """Triangles after *target_iterations* iterations under every reading (None when the run stopped first)."""
     rows = iterations(history, init_iterations)
-    out = {}
+    out: dict[str, int | None] = {}
     for k in READINGS:
         hit = [r["triangles"] for r in rows if r[k] <= target_iterations]
         reached = rows and rows[-1][k] >= target_iterations
@@ -103,7 +108,7 @@ def count_at(history, init_iterations, target_iterations):
     return out
 
 
-def curve_shape(e0, s_first, curve):
+def curve_shape(e0: float, s_first: float, curve: Sequence[Mapping[str, Any]]) -> dict[str, float | None]:
     """Numbers for the shape of a compression curve (void ratio against log stress).
 
     Parameters
@@ -130,7 +135,7 @@ def curve_shape(e0, s_first, curve):
     >>> round(sh["fall1"], 12), round(sh["fall2"], 12), round(sh["early"], 12), sh["decades"]
     (0.1, 0.05, 0.666666666667, 2.0)
     """
-    none = {"e_end": None, "decades": None, "fall1": None, "fall2": None, "early": None}
+    none: dict[str, float | None] = {"e_end": None, "decades": None, "fall1": None, "fall2": None, "early": None}
     if not curve or not s_first > 0:
         return none
     s_end = curve[-1]["stress"]
@@ -147,7 +152,8 @@ def curve_shape(e0, s_first, curve):
             "early": fall1 / tot if tot > 0 else None}
 
 
-def calibration_tasks(base, seeds, ms, as_, target=TARGET_TRIANGLES, max_passes=5000):
+def calibration_tasks(base: Scene, seeds: Sequence[int], ms: Sequence[float], as_: Sequence[float], target: int = TARGET_TRIANGLES,
+                      max_passes: int = 5000) -> list[Task]:
     """The grid: every (m, a) with every seed, compressing until *target* triangles or *max_passes*."""
     if not ms or not as_:
         raise SceneError("the calibration needs at least one m and one a")
@@ -159,13 +165,14 @@ def calibration_tasks(base, seeds, ms, as_, target=TARGET_TRIANGLES, max_passes=
 class Study:
     """The per-task results (``runs``) and the per-(m, a, reading) table (``table``)."""
 
-    runs: list
-    table: list
+    runs: list[Row]
+    table: list[Row]
 
 
-def analyse(root, tasks, rows, target=TARGET_TRIANGLES, target_iterations=TARGET_ITERATIONS):
+def analyse(root: PathArg, tasks: Sequence[Task], rows: Sequence[Mapping[str, Any]], target: int = TARGET_TRIANGLES,
+            target_iterations: int = TARGET_ITERATIONS) -> list[Row]:
     """Per complete task: I under every reading, the count at 1193 iterations, the curve's shape."""
-    runs = []
+    runs: list[Row] = []
     for t, row in zip(tasks, rows):
         if row.get("status") != "complete":
             continue
@@ -177,8 +184,8 @@ def analyse(root, tasks, rows, target=TARGET_TRIANGLES, target_iterations=TARGET
         at = count_at(hist, init, target_iterations)
         p = dict(t.params)
         shape = curve_shape(row["void_ratio_initial"], hist[0]["stress"], curve) if hist else curve_shape(0, 0, [])
-        run = {"task": t.name, "m": p["m"], "a": p["a"], "seed": t.seed,
-               "triangles_initial": row["triangles_initial"], "stress_end": row["stress"], "censored": cross is None}
+        run: Row = {"task": t.name, "m": p["m"], "a": p["a"], "seed": t.seed,
+                    "triangles_initial": row["triangles_initial"], "stress_end": row["stress"], "censored": cross is None}
         for k in READINGS:
             run[f"I_{k}"] = cross[k] if cross else last[k]
             run[f"N_{k}"] = at[k]
@@ -188,20 +195,20 @@ def analyse(root, tasks, rows, target=TARGET_TRIANGLES, target_iterations=TARGET
     return runs
 
 
-def _median(vals):
+def _median(vals: Iterable[float | None]) -> float | None:
     import numpy as np
 
-    vals = [v for v in vals if v is not None]
-    return float(np.median(vals)) if vals else None
+    known = [v for v in vals if v is not None]
+    return float(np.median(known)) if known else None
 
 
-def _pct(vals, q):
+def _pct(vals: Sequence[float], q: float) -> float | None:
     import numpy as np
 
     return float(np.percentile(vals, q)) if vals else None
 
 
-def summarise(runs, target_iterations=TARGET_ITERATIONS):
+def summarise(runs: Sequence[Mapping[str, Any]], target_iterations: int = TARGET_ITERATIONS) -> list[Row]:
     """One row per (m, a, reading): median and 5-95 % of I over seeds, censoring, error, curve shape.
 
     ``error`` is ``|ln(median I / 1193)|`` (a factor, on a log scale: 0.1 is
@@ -210,7 +217,7 @@ def summarise(runs, target_iterations=TARGET_ITERATIONS):
     """
     import numpy as np
 
-    table = []
+    table: list[Row] = []
     keys = sorted({(r["m"], r["a"]) for r in runs})
     for m, a in keys:
         group = [r for r in runs if (r["m"], r["a"]) == (m, a)]
@@ -246,17 +253,15 @@ TABLE_COLUMNS = ["m", "a", "reading", "seeds", "censored", "I_median", "I_p5", "
                  "stress_end_median", "triangles_initial_median"]
 
 
-def write_tables(root, study):
+def write_tables(root: PathArg, study: Study) -> Path:
     """calibration_runs.csv (one row per task) and calibration.csv (one per m, a, reading)."""
-    from pathlib import Path
-
-    root = Path(root)
-    write_atomic(root / "calibration_runs.csv", csv_text(RUN_COLUMNS, study.runs))
-    write_atomic(root / "calibration.csv", csv_text(TABLE_COLUMNS, study.table))
-    return root / "calibration.csv"
+    folder = Path(root)
+    write_atomic(folder / "calibration_runs.csv", csv_text(RUN_COLUMNS, study.runs))
+    write_atomic(folder / "calibration.csv", csv_text(TABLE_COLUMNS, study.table))
+    return folder / "calibration.csv"
 
 
-def best(table, n=5, reading=None):
+def best(table: Sequence[Row], n: int = 5, reading: str | None = None) -> list[Row]:
     """The *n* rows closest to the paper (smallest error), not lower bounds; optionally one reading."""
     rows = [r for r in table if r["error"] is not None and not r["lower_bound"] and (reading is None or r["reading"] == reading)]
     return sorted(rows, key=lambda r: r["error"])[:n]
@@ -273,7 +278,8 @@ MIN_FALL = 0.02
 NO_FALL = 0.01
 
 
-def shape_tasks(base, seeds, ms=SHAPE_M, as_=SHAPE_A, target=TARGET_TRIANGLES, max_passes=5000):
+def shape_tasks(base: Scene, seeds: Sequence[int], ms: Sequence[float] = SHAPE_M, as_: Sequence[float] = SHAPE_A,
+                target: int = TARGET_TRIANGLES, max_passes: int = 5000) -> list[Task]:
     """The curve-shape grid: every (m, a) with every seed, to *target* triangles, recording the readings and the flow."""
     if not ms or not as_:
         raise SceneError("the shape study needs at least one m and one a")
@@ -281,7 +287,7 @@ def shape_tasks(base, seeds, ms=SHAPE_M, as_=SHAPE_A, target=TARGET_TRIANGLES, m
     return ens.make_tasks(sc, seeds, [("m", list(ms)), ("a", list(as_))], extras=("readings", "flow"))
 
 
-def flow_totals(flow, s_first=None, s_end=None):
+def flow_totals(flow: Sequence[Mapping[str, Any]], s_first: float | None = None, s_end: float | None = None) -> dict[str, float]:
     """Sums of a run's flow rows (areas in d0^2), over the run and over the first half of its log-stress range.
 
     >>> rows = [{"stress": 1.0, "in_top_whole": 0.0, "in_top_fragments": 0.5, "out_bottom_whole": 1.0,
@@ -306,9 +312,9 @@ def flow_totals(flow, s_first=None, s_end=None):
     return out
 
 
-def analyse_shape(root, tasks, rows):
+def analyse_shape(root: PathArg, tasks: Sequence[Task], rows: Sequence[Mapping[str, Any]]) -> list[Row]:
     """Per complete task and reading: e0, e_end, the total fall, fall1, fall2, early; and the run's flow totals."""
-    runs = []
+    runs: list[Row] = []
     for t, row in zip(tasks, rows):
         if row.get("status") != "complete":
             continue
@@ -324,7 +330,7 @@ def analyse_shape(root, tasks, rows):
             e0 = readings[0][k]
             pts = [{"stress": r["stress"], "void_ratio": r[k]} for r in readings[1:] if r[k] is not None]
             sh = curve_shape(e0, s_first, pts)
-            run = {"task": t.name, "m": p["m"], "a": p["a"], "seed": t.seed, "reading": k, "e0": e0,
+            run: Row = {"task": t.name, "m": p["m"], "a": p["a"], "seed": t.seed, "reading": k, "e0": e0,
                    "fall": (e0 - sh["e_end"]) if sh["e_end"] is not None else None,
                    "top_end": readings[-1]["top"], "triangles": row["triangles"], "passes": row["passes"], **sh}
             if k == "fixed":
@@ -333,7 +339,7 @@ def analyse_shape(root, tasks, rows):
     return runs
 
 
-def shape_verdict(early_median, fall_median, early_over_half):
+def shape_verdict(early_median: float | None, fall_median: float | None, early_over_half: float) -> str:
     """The verdict of a cell from the medians over its seeds and the share of seeds whose ``early`` exceeds 1/2.
 
     - ``steep, then level``: median early >= 2/3, median fall >= 0.02 and
@@ -359,15 +365,15 @@ def shape_verdict(early_median, fall_median, early_over_half):
     return "about straight"
 
 
-def summarise_shape(runs):
+def summarise_shape(runs: Sequence[Mapping[str, Any]]) -> list[Row]:
     """One row per (m, a, reading): medians and 5-95 % of the fall and of early over the seeds, the verdict."""
-    table = []
+    table: list[Row] = []
     for m, a, k in sorted({(r["m"], r["a"], r["reading"]) for r in runs}, key=lambda x: (x[0], x[1], SHAPE_READINGS.index(x[2]))):
         group = [r for r in runs if (r["m"], r["a"], r["reading"]) == (m, a, k)]
         falls = [r["fall"] for r in group if r["fall"] is not None]
         early = [r["early"] for r in group if r["early"] is not None]
         over = sum(1 for v in early if v > 0.5) / len(group) if group else 0.0
-        row = {"m": m, "a": a, "reading": k, "seeds": len(group),
+        row: Row = {"m": m, "a": a, "reading": k, "seeds": len(group),
                "e0_median": _median([r["e0"] for r in group]),
                "fall_median": _median(falls), "fall_p5": _pct(falls, 5), "fall_p95": _pct(falls, 95),
                "fall1_median": _median([r["fall1"] for r in group]), "fall2_median": _median([r["fall2"] for r in group]),
@@ -391,11 +397,9 @@ SHAPE_COLUMNS = ["m", "a", "reading", "seeds", "e0_median", "fall_median", "fall
                  "out_bottom_whole_median", "out_bottom_fragments_median", "out_bottom_first_half_median", "verdict"]
 
 
-def write_shape_tables(root, runs, table):
+def write_shape_tables(root: PathArg, runs: Sequence[Mapping[str, Any]], table: Sequence[Mapping[str, Any]]) -> Path:
     """shape_runs.csv (one row per run and reading) and shape.csv (one per m, a, reading)."""
-    from pathlib import Path
-
-    root = Path(root)
-    write_atomic(root / "shape_runs.csv", csv_text(SHAPE_RUN_COLUMNS, runs))
-    write_atomic(root / "shape.csv", csv_text(SHAPE_COLUMNS, table))
-    return root / "shape.csv"
+    folder = Path(root)
+    write_atomic(folder / "shape_runs.csv", csv_text(SHAPE_RUN_COLUMNS, runs))
+    write_atomic(folder / "shape.csv", csv_text(SHAPE_COLUMNS, table))
+    return folder / "shape.csv"
