@@ -8,11 +8,26 @@ Every drawing function takes the axes to draw on; :func:`plot_ensemble`,
 from __future__ import annotations
 
 import math
+import pathlib
+from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING, Any, TypeAlias
 
 from triclast.ensemble import calibrate as cal
-from triclast.ensemble.run import band, read_task_csv
-from triclast.ensemble.tasks import fmt_value
+from triclast.ensemble.run import PathArg, band, read_task_csv
+from triclast.ensemble.tasks import Row, Task, Value, fmt_value
+
+if TYPE_CHECKING:
+    # matplotlib is imported only when a picture is drawn; the signatures below that name its types spell every
+    # name out (the API reference cannot evaluate them, and shows them as written)
+    import matplotlib.axes
+    import matplotlib.figure
+    import matplotlib.image
+    import numpy
+    import numpy.typing
+
+#: step curves, one (xs, ys) a run (spelled out in the API reference: autodoc cannot document a builtin generic alias)
+Curves: TypeAlias = list[tuple[list[float], list[float]]]
 
 __all__ = [
     "groups",
@@ -33,27 +48,27 @@ __all__ = [
 ]
 
 
-def _fmt(v):
+def _fmt(v: float | None) -> str:
     return "-" if v is None else f"{v:.2f}"
 
 
-def groups(tasks, rows):
+def groups(tasks: Sequence[Task], rows: Sequence[Row]) -> dict[tuple[tuple[str, Value], ...], list[tuple[Task, Row]]]:
     """{params tuple: [(task, row), ...]} over the complete tasks, in grid order."""
-    out = {}
+    out: dict[tuple[tuple[str, Value], ...], list[tuple[Task, Row]]] = {}
     for t, r in zip(tasks, rows):
         if r.get("status") == "complete":
             out.setdefault(t.params, []).append((t, r))
     return out
 
 
-def label(params):
+def label(params: Iterable[tuple[str, Value]]) -> str:
     """A group's legend text: its parameters, or "all seeds"."""
     return ", ".join(f"{k}={fmt_value(v)}" for k, v in params) or "all seeds"
 
 
-def step_curves(root, members, key):
+def step_curves(root: PathArg, members: Iterable[tuple[Task, Mapping[str, Any]]], key: str) -> Curves:
     """(stress, y) step curves of the members, starting from the loose sample at the first stress."""
-    curves = []
+    curves: Curves = []
     for t, r in members:
         pts = read_task_csv(root, t.name, "curve")
         hist = read_task_csv(root, t.name, "history")
@@ -71,7 +86,8 @@ def step_curves(root, members, key):
     return curves
 
 
-def draw_band(curves, ax, *, log_x=True, color=None, label=None, npts=200):
+def draw_band(curves: Sequence[tuple[Sequence[float], Sequence[float]]], ax: matplotlib.axes.Axes, *, log_x: bool = True,
+              color: str | None = None, label: str | None = None, npts: int = 200) -> matplotlib.axes.Axes:
     """Median line and shaded 5-95 % band of step curves (see :func:`triclast.ensemble.band`)."""
     import numpy as np
 
@@ -88,7 +104,9 @@ def draw_band(curves, ax, *, log_x=True, color=None, label=None, npts=200):
     return ax
 
 
-def draw_compression_bands(root, grouped, ax, key="void_ratio"):
+def draw_compression_bands(root: str | pathlib.Path,
+                           grouped: Mapping[tuple[tuple[str, int | float | str | bool], ...], list[tuple[Task, dict[str, Any]]]],
+                           ax: matplotlib.axes.Axes, key: str = "void_ratio") -> matplotlib.axes.Axes:
     import matplotlib.pyplot as plt
 
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
@@ -100,7 +118,9 @@ def draw_compression_bands(root, grouped, ax, key="void_ratio"):
     return ax
 
 
-def draw_grading_bands(root, grouped, ax):
+def draw_grading_bands(root: str | pathlib.Path,
+                       grouped: Mapping[tuple[tuple[str, int | float | str | bool], ...], list[tuple[Task, dict[str, Any]]]],
+                       ax: matplotlib.axes.Axes) -> matplotlib.axes.Axes:
     import matplotlib.pyplot as plt
     import numpy as np
 
@@ -130,12 +150,14 @@ HEADLINE = (("triangles", "final triangles"), ("passes", "passes"), ("void_ratio
             ("fractal_dimension", "fractal dimension"))
 
 
-def draw_headline_spread(grouped, axes):
+def draw_headline_spread(grouped: Mapping[tuple[tuple[str, int | float | str | bool], ...], list[tuple[Task, dict[str, Any]]]],
+                         axes: Iterable[matplotlib.axes.Axes]) -> Iterable[matplotlib.axes.Axes]:
     for ax, (key, title) in zip(axes, HEADLINE):
-        data, names = [], []
+        data: list[list[float]] = []
+        names: list[str] = []
         for params, members in grouped.items():
-            vals = [r.get(key) for _, r in members]
-            vals = [v for v in vals if isinstance(v, (int, float)) and math.isfinite(v)]
+            got = [r.get(key) for _, r in members]
+            vals = [v for v in got if isinstance(v, (int, float)) and math.isfinite(v)]
             data.append(vals)
             names.append(label(params))
         if any(data):
@@ -148,7 +170,7 @@ def draw_headline_spread(grouped, axes):
     return axes
 
 
-def plot_ensemble(root, tasks, rows):
+def plot_ensemble(root: PathArg, tasks: Sequence[Task], rows: Sequence[Row]) -> list[Path]:
     """Write DIR/plots/{compression,triangles,grading,headline}.png; returns the paths."""
     import matplotlib
 
@@ -161,7 +183,7 @@ def plot_ensemble(root, tasks, rows):
     grouped = groups(tasks, rows)
     if not grouped:
         return []
-    paths = []
+    paths: list[Path] = []
     compress = any(r.get("passes") for _, ms in grouped.items() for _, r in ms)
     if compress:
         for key, name, cap in (("void_ratio", "compression", "Compression curve: sub-sample void ratio against stress"),
@@ -187,7 +209,8 @@ def plot_ensemble(root, tasks, rows):
     return paths
 
 
-def draw_reading_map(table, reading, ax, target_iterations=cal.TARGET_ITERATIONS):
+def draw_reading_map(table: Iterable[Mapping[str, Any]], reading: str, ax: matplotlib.axes.Axes,
+                     target_iterations: int = cal.TARGET_ITERATIONS) -> matplotlib.image.AxesImage:
     """log10(median I / target) over the (m, a) grid for one reading; cells annotated with I."""
     import numpy as np
 
@@ -213,9 +236,10 @@ def draw_reading_map(table, reading, ax, target_iterations=cal.TARGET_ITERATIONS
     return im
 
 
-def relative_curves(root, members):
+def relative_curves(root: PathArg, members: Iterable[tuple[Task, Mapping[str, Any]]]) -> tuple[Curves, Curves]:
     """Per run, (s / s_first, e - e0) and (triangles, e - e0) step curves from its level points."""
-    by_stress, by_count = [], []
+    by_stress: Curves = []
+    by_count: Curves = []
     for t, r in members:
         pts = read_task_csv(root, t.name, "curve")
         hist = read_task_csv(root, t.name, "history")
@@ -227,7 +251,8 @@ def relative_curves(root, members):
     return by_stress, by_count
 
 
-def plot_calibration(root, tasks, rows, study, target_iterations=cal.TARGET_ITERATIONS):
+def plot_calibration(root: PathArg, tasks: Sequence[Task], rows: Sequence[Row], study: cal.Study,
+                     target_iterations: int = cal.TARGET_ITERATIONS) -> list[Path]:
     """calibration.png (one map per reading) and calibration_curves.png (the closest combinations)."""
     import matplotlib
 
@@ -241,12 +266,13 @@ def plot_calibration(root, tasks, rows, study, target_iterations=cal.TARGET_ITER
     im = None
     for ax, k in zip(axes, cal.READINGS):
         im = draw_reading_map(study.table, k, ax, target_iterations)
+    assert im is not None  # one map a reading, and there are readings
     fig.colorbar(im, ax=axes, shrink=0.8, label=f"log10(median I / {target_iterations})")
     p1 = root / "plots" / "calibration.png"
     plot.save(fig, p1, caption=f"Median iteration I at which the count reaches the paper's triangles, per reading; "
                                f"white = {target_iterations} (the paper), red = later, blue = earlier; '>' = cut short by the pass cap.")
     grouped = groups(tasks, rows)
-    picks = []
+    picks: list[tuple[tuple[str, Value], ...]] = []
     for k in ("pass", "init+pass", "init+level"):
         for r in cal.best(study.table, 1, k):
             if (("m", r["m"]), ("a", r["a"])) not in picks:
@@ -274,9 +300,9 @@ def plot_calibration(root, tasks, rows, study, target_iterations=cal.TARGET_ITER
     return [p1, p2]
 
 
-def reading_curves(root, members, reading):
+def reading_curves(root: PathArg, members: Iterable[tuple[Task, Mapping[str, Any]]], reading: str) -> Curves:
     """Per run, the step curve (stress / stress of the first pass, e - e0) of one reading of the void ratio."""
-    out = []
+    out: Curves = []
     for t, _ in members:
         rows = read_task_csv(root, t.name, "readings")
         hist = read_task_csv(root, t.name, "history")
@@ -288,9 +314,9 @@ def reading_curves(root, members, reading):
     return out
 
 
-def normalised(curves):
+def normalised(curves: Iterable[tuple[Sequence[float], Sequence[float]]]) -> list[tuple[list[float], Sequence[float]]]:
     """The curves with x rescaled to the position in each run's own log-stress range (0 at its first pass, 1 at its end)."""
-    out = []
+    out: list[tuple[list[float], Sequence[float]]] = []
     for xs, ys in curves:
         if len(xs) < 2 or xs[-1] <= xs[0]:
             continue
@@ -299,9 +325,10 @@ def normalised(curves):
     return out
 
 
-def flow_curves(root, members):
+def flow_curves(root: PathArg, members: Iterable[tuple[Task, Mapping[str, Any]]]) -> tuple[Curves, Curves]:
     """Per run, cumulative solid area in at the top and out at the bottom (d0^2) against stress / first stress."""
-    ins, outs = [], []
+    ins: Curves = []
+    outs: Curves = []
     for t, _ in members:
         rows = read_task_csv(root, t.name, "flow")
         if not rows:
@@ -322,7 +349,8 @@ READING_LABELS = {"fixed": "window fixed at initialisation (R13: 10-60 % of H)",
                   "whole": "whole sample below its highest point"}
 
 
-def _grid_axes(ms, as_, title):
+def _grid_axes(ms: Sequence[float], as_: Sequence[float],
+               title: str) -> tuple[matplotlib.figure.Figure, numpy.typing.NDArray[numpy.object_]]:
     import matplotlib.pyplot as plt
 
     fig, axes = plt.subplots(len(ms), len(as_), figsize=(2.3 * len(as_) + 0.8, 1.9 * len(ms) + 0.9),
@@ -331,7 +359,7 @@ def _grid_axes(ms, as_, title):
     return fig, axes
 
 
-def plot_shape(root, tasks, rows, table):
+def plot_shape(root: PathArg, tasks: Sequence[Task], rows: Sequence[Row], table: Sequence[Mapping[str, Any]]) -> list[Path]:
     """plots/shape_map.png, plots/shape_curves_<reading>.png (one per reading) and plots/shape_flow.png."""
     import matplotlib
 
@@ -346,7 +374,7 @@ def plot_shape(root, tasks, rows, table):
     ms = sorted({r["m"] for r in table})
     as_ = sorted({r["a"] for r in table})
     cell = {(r["m"], r["a"], r["reading"]): r for r in table}
-    paths = []
+    paths: list[Path] = []
     colors = {"fixed": "tab:blue", "moving": "tab:orange", "whole": "tab:green"}
     for reading in cal.SHAPE_READINGS:
         fig, axes = _grid_axes(ms, as_, f"Change of the void ratio, {READING_LABELS[reading]}: median and 5-95 % band over seeds")
@@ -431,7 +459,8 @@ def plot_shape(root, tasks, rows, table):
     fig.tight_layout()
     p = root / "plots" / "shape_map.png"
     plot.save(fig, p, dpi=150, caption="Top: early = fall1 / (|fall1| + |fall2|), the share of the fall of e in the first half of "
-                                       "the log-stress range (1 = all early, 0.5 = straight, 0 = all late). Bottom: e0 - e at 2083 triangles.")
+                                       "the log-stress range (1 = all early, 0.5 = straight, 0 = all late). "
+                                       "Bottom: e0 - e at 2083 triangles.")
     paths.append(p)
     # the flow across the fixed window's bounds
     fig, axes = _grid_axes(ms, as_, "Solid area across the sub-sample's bounds (cumulative, d0²): in at the top, out at the bottom")
