@@ -2,21 +2,30 @@
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Mapping
+from typing import Any
+
 from triclast import measures
+from triclast.effects.fracture import Fracture
 from triclast.implicit import work_equation_de
 from triclast.paper.files import frac, write_csv, write_curve
+from triclast.paper.options import PaperOptions
+from triclast.reporters import BoundaryFlow, GradingHistory, VoidRatioReadings
+from triclast.runfolder import RunFolder
+from triclast.scene import Scene
+from triclast.state import State
 
 __all__ = ["tables", "fit_dict", "work_equation"]
 
 
-def fit_dict(fit):
+def fit_dict(fit: measures.FractalFit | None) -> dict[str, float] | None:
     """A :class:`~triclast.measures.FractalFit` as JSON-ready numbers (None stays None)."""
     if fit is None:
         return None
     return {"D": fit.D, "r2": fit.r2, "d_min": fit.d_min, "d_max": fit.d_max, "sizes": fit.sizes, "power_law": fit.power_law}
 
 
-def work_equation(curve, K):
+def work_equation(curve: Iterable[Mapping[str, Any]], K: float) -> list[dict[str, float]]:
     """The work equation (eq. 5, R19) applied to an explicit run's own fractures, level by level.
 
     Returns one dict per level point: stress, de = (K / σ) Σ_r B_r d_r of the
@@ -26,7 +35,8 @@ def work_equation(curve, K):
     >>> work_equation([{"stress": 2.0, "by_generation": {0: 2}}, {"stress": 4.0, "by_generation": {2: 4}}], 0.5)
     [{'stress': 2.0, 'de': 0.5, 'delta_e': -0.5}, {'stress': 4.0, 'de': 0.25, 'delta_e': -0.75}]
     """
-    out, total = [], 0.0
+    out: list[dict[str, float]] = []
+    total = 0.0
     for p in curve:
         de = work_equation_de(p["stress"], p["by_generation"], K)
         total += de
@@ -34,7 +44,9 @@ def work_equation(curve, K):
     return out
 
 
-def tables(scene, final, fracture, reps, folder, opt):
+def tables(scene: Scene, final: State, fracture: Fracture,
+           reps: Mapping[str, BoundaryFlow | VoidRatioReadings | GradingHistory], folder: RunFolder,
+           opt: PaperOptions) -> dict[str, Any]:
     """Write the compression's data files; returns the fits and slice porosities the summary needs.
 
     Files: compression.csv, grading.csv, slices.csv, layers_final.csv (as
@@ -63,7 +75,7 @@ def tables(scene, final, fracture, reps, folder, opt):
               [[p["level"], repr(p["stress"]), repr(w["de"]), repr(w["delta_e"]),
                 repr(float(p["void_ratio"] - reps["readings"].rows[0]["fixed"]))]
                for p, w in zip(curve, work_equation(curve, opt.K))] if reps["readings"].rows else [])
-    hist = []
+    hist: list[list[object]] = []
     for row in reps["grading"].rows:
         rows = [(r, 2.0 ** (-r / 2), n) for r, n in row["counts"].items()]
         fn, fm = measures.fractal_fit(rows, "number"), measures.fractal_fit(rows, "mass")

@@ -3,17 +3,31 @@
 from __future__ import annotations
 
 import time
+from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING, Any, Protocol
 
-from triclast.paper.files import fmt_g, write_csv
+from triclast.paper.files import FigureWriter, Progress, Say, fmt_g, write_csv
+from triclast.paper.options import PaperOptions
 from triclast.paper.report import shape_of_curve
+from triclast.runfolder import RunFolder
+from triclast.scene import Scene
 
-__all__ = ["stage", "FILES", "counts_by_level"]
+if TYPE_CHECKING:
+    import matplotlib.axes
+
+__all__ = ["stage", "FILES", "counts_by_level", "PlotModule"]
 
 #: the data files of this stage
 FILES = ("implicit_compression.csv", "implicit_grading.csv", "implicit_grading_history.csv")
 
 
-def counts_by_level(n0, curve):
+class PlotModule(Protocol):
+    """What :func:`stage` draws figure 5 with: the module :mod:`triclast.plot`, imported once matplotlib's backend is set."""
+
+    def draw_weibull(self) -> matplotlib.axes.Axes: ...
+
+
+def counts_by_level(n0: int, curve: Sequence[Mapping[str, Any]]) -> list[dict[int, int]]:
     """Triangles of each generation after every level of an implicit run, from its fractures alone.
 
     Every fracture of a generation-r triangle replaces it by two of
@@ -35,7 +49,8 @@ def counts_by_level(n0, curve):
     return out
 
 
-def stage(scene, opt, plot, fig, folder, progress, say):
+def stage(scene: Scene, opt: PaperOptions, plot: PlotModule, fig: FigureWriter, folder: RunFolder, progress: Progress | None,
+          say: Say) -> dict[str, Any]:
     """Figures 5-7: the Weibull function and the implicit-voids model (R19); returns the stage's results."""
     from triclast import measures
     from triclast.implicit import ImplicitModel
@@ -63,9 +78,9 @@ def stage(scene, opt, plot, fig, folder, progress, say):
             f"Compression curve using the work equation de = (K/σ) Σ B_r d_r (eq. 5; K = {opt.K:g}, e0 = {opt.e0:g}: "
             "the paper gives neither).")
     write_csv(folder.file("implicit_compression.csv"), ["level", "pass", "stress", "void_ratio", "de", "triangles", "fractures", "passes"],
-              [[p["level"], p["pass"], repr(p["stress"]), repr(float(p["void_ratio"])), repr(p["de"]), p["triangles"], p["fractures"], p["passes"]]
-               for p in icurve])
-    counts = {}
+              [[p["level"], p["pass"], repr(p["stress"]), repr(float(p["void_ratio"])), repr(p["de"]), p["triangles"], p["fractures"],
+                p["passes"]] for p in icurve])
+    counts: dict[int, int] = {}
     for _, r, _ in itriangles:
         counts[r] = counts.get(r, 0) + 1
     grading = [(r, 2.0 ** (-r / 2), counts.get(r, 0)) for r in range(max(counts) + 1)]

@@ -4,7 +4,11 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
+from typing import Any
+
+from triclast.kernel.protocol import Kernel
 
 __all__ = ["PaperOptions", "PAPER", "CHECKPOINT", "PAPER_ITERATIONS", "PAPER_TRIANGLES"]
 
@@ -16,7 +20,7 @@ PAPER_ITERATIONS = 1193
 PAPER_TRIANGLES = 2083
 
 #: what the paper says of each figure (quoted or closely paraphrased from the seed text)
-PAPER = {
+PAPER: dict[int, str] = {
     1: "A solid array of 200 triangles containing no voids is created.",
     2: "Particles are removed one at a time, the rest fall and slide by the kinematic rules, fresh blocks of triangles replenish the top; "
        "after enough iterations a region of the sample can be described as 'loose'.",
@@ -37,7 +41,13 @@ PAPER = {
 
 @dataclass
 class PaperOptions:
-    """What :func:`~triclast.paper.reproduce` runs besides the scene itself."""
+    """PaperOptions(fig4: bool = True, fig4_iterations: int = 10000, fig4_period: int = 1000, implicit_passes: int | None = None, \
+implicit_triangles: int | None = None, K: float = 0.0003, e0: float = 0.8, snapshots: tuple[int, ...] = (), svg: bool = False, \
+extra: dict[str, Any] = {}, figures: bool = True, seeds: tuple[int, ...] = (), parallel: bool = True, \
+accuracy: dict[str, Any] = {})
+
+    What :func:`~triclast.paper.reproduce` runs besides the scene itself.
+    """
 
     fig4: bool = True
     fig4_iterations: int = 10000
@@ -46,19 +56,19 @@ class PaperOptions:
     implicit_triangles: int | None = None
     K: float = 0.0003
     e0: float = 0.8
-    snapshots: tuple = ()
+    snapshots: tuple[int, ...] = ()
     svg: bool = False
-    extra: dict = field(default_factory=dict)
+    extra: dict[str, Any] = field(default_factory=dict)
     #: draw the figures and write report.md (False: the data files only, as a seed of ``--seeds`` does)
     figures: bool = True
     #: further seeds whose runs give figures 4, 9, 10 and 11 their bands (``--seeds A:B``: A+1 ... B-1)
-    seeds: tuple = ()
+    seeds: tuple[int, ...] = ()
     #: run figure 4's study in a second process, beside the other stages (when there is a second CPU)
     parallel: bool = True
     #: the accuracy mode's keyword arguments for :func:`triclast.kernel.modes.make_kernel` (empty: exact)
-    accuracy: dict = field(default_factory=dict)
+    accuracy: dict[str, Any] = field(default_factory=dict)
 
-    def kernel(self):
+    def kernel(self) -> Kernel | None:
         """The geometry kernel of the run (:mod:`triclast.kernel.modes`); None for the exact default."""
         if not self.accuracy:
             return None
@@ -66,10 +76,10 @@ class PaperOptions:
 
         return make_kernel(**self.accuracy)
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         self.validate()
 
-    def validate(self, passes=None):
+    def validate(self, passes: int | None = None) -> None:
         """SceneError naming the option that is wrong (before any work starts); *passes*: the scene's stop rule.
 
         >>> PaperOptions(e0=-3)
@@ -83,7 +93,7 @@ class PaperOptions:
         """
         from triclast.errors import SceneError
 
-        def number(name, v, ok, what):
+        def number(name: str, v: object, ok: Callable[[float], bool], what: str) -> None:
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or not ok(v):
                 raise SceneError(f"--{name} must be {what}, got {v!r}")
 
@@ -106,14 +116,14 @@ class PaperOptions:
         if len(set(self.snapshots)) != len(self.snapshots):
             raise SceneError("--snapshots names a pass twice")
 
-    def as_dict(self):
+    def as_dict(self) -> dict[str, Any]:
         d = dataclasses.asdict(self)
         d["snapshots"] = list(self.snapshots)
         d["seeds"] = list(self.seeds)
         return d
 
     @classmethod
-    def from_dict(cls, d):
+    def from_dict(cls, d: Mapping[str, Any]) -> PaperOptions:
         d = dict(d)
         d["snapshots"] = tuple(d.get("snapshots", ()))
         d["seeds"] = tuple(d.get("seeds", ()))

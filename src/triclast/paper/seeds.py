@@ -16,6 +16,14 @@ import functools
 import time
 import traceback
 from pathlib import Path
+from typing import Any
+
+from triclast.ensemble.executors import Executor
+from triclast.ensemble.tasks import Row, Task
+from triclast.paper.files import Say
+from triclast.paper.options import PaperOptions
+from triclast.runfolder import RunFolder
+from triclast.scene import Scene
 
 __all__ = ["run", "seed_task", "tasks_for", "SEEDS_DIR"]
 
@@ -23,33 +31,29 @@ __all__ = ["run", "seed_task", "tasks_for", "SEEDS_DIR"]
 SEEDS_DIR = "seeds"
 
 
-def _task_options(opt):
+def _task_options(opt: PaperOptions) -> dict[str, Any]:
     """The options of a seed's run: the main run's, data files only, no further seeds, no snapshots."""
-    from triclast.paper.options import PaperOptions
-
     d = opt.as_dict()
     # a seed is a task of its own on a worker: no second process of its own for figure 4
     d.update(figures=False, seeds=[], snapshots=[], svg=False, parallel=False)
     return PaperOptions.from_dict(d).as_dict()
 
 
-def tasks_for(scene, opt):
+def tasks_for(scene: Scene, opt: PaperOptions) -> list[Task]:
     from triclast import ensemble as ens
 
     return ens.make_tasks(scene, list(opt.seeds), options={"paper": _task_options(opt)})
 
 
-def seed_task(task, root):
+def seed_task(task: Task, root: str | Path) -> Row:
     """Run one seed's paper data into ``root/tasks/<name>/``; returns its ensemble row (never raises but for Ctrl-C)."""
     import json
 
     from triclast.io import write_json
-    from triclast.paper.options import PaperOptions
     from triclast.paper.run import reproduce
-    from triclast.runfolder import RunFolder
 
     folder = Path(root) / "tasks" / task.name
-    row = {"task": task.name, "seed": task.seed}
+    row: Row = {"task": task.name, "seed": task.seed}
     t0 = time.perf_counter()
     try:
         opt = PaperOptions.from_dict(json.loads(task.options)["paper"])
@@ -68,8 +72,9 @@ def seed_task(task, root):
     return row
 
 
-def run(scene, opt, folder, executor=None, say=None, progress=True):
-    """Run the further seeds into ``folder/seeds``; returns their data (one :func:`~triclast.paper.analysis.read_run` dict a complete seed)."""
+def run(scene: Scene, opt: PaperOptions, folder: RunFolder, executor: Executor | None = None, say: Say | None = None,
+        progress: bool = True) -> list[dict[str, Any]]:
+    """Run the further seeds into ``folder/seeds``; returns their data (a :func:`~triclast.paper.analysis.read_run` dict a seed)."""
     from triclast import ensemble as ens
     from triclast.errors import SceneError
     from triclast.paper.analysis import read_run
