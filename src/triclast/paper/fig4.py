@@ -8,16 +8,25 @@ figure, its CSV and the summary are byte for byte those of a serial run.
 
 from __future__ import annotations
 
+import subprocess
 import time
+from collections.abc import Callable, Mapping
 from fractions import Fraction
+from typing import Any
 
-from triclast.paper.files import write_csv
+from triclast.paper.files import FigureWriter, Progress, Say, write_csv
+from triclast.paper.options import PaperOptions
 from triclast.reporters import LayerProfile
+from triclast.runfolder import RunFolder
+from triclast.scene import Scene
+from triclast.simulation import Simulation
+from triclast.state import State
 
 __all__ = ["study", "compute", "child", "Background"]
 
 
-def study(scene, opt, solid, fig, folder, progress, say, background=None):
+def study(scene: Scene, opt: PaperOptions, solid: State, fig: FigureWriter, folder: RunFolder, progress: Progress | None, say: Say,
+          background: Background | None = None) -> dict[str, Any]:
     """Figure 4's study (the child's numbers, or computed here) and fig04_periods.csv; returns the stage's results.
 
     The figure is drawn from fig04_periods.csv at the end of the run
@@ -37,7 +46,8 @@ def study(scene, opt, solid, fig, folder, progress, say, background=None):
             "subsample_e_first_100": res["sub_series"][1:101]}
 
 
-def compute(scene, iterations, period, progress=None, accuracy=None):
+def compute(scene: Scene, iterations: int, period: int, progress: Callable[[Simulation], None] | None = None,
+            accuracy: Mapping[str, Any] | None = None) -> dict[str, Any]:
     """Figure 4's study, the computation: *iterations* of the scene's initialisation with the layers after every one.
 
     Returns what the figure, its CSV and the summary need: the seconds it
@@ -56,7 +66,7 @@ def compute(scene, iterations, period, progress=None, accuracy=None):
     ssim.initialise(iterations, progress=progress)
     seconds = time.perf_counter() - t0
     spans = [(k * period, (k + 1) * period) for k in range(iterations // period)]
-    sub_series = []
+    sub_series: list[float] = []
     for r in study.rows:
         if len(sub_series) > 100:
             break
@@ -68,7 +78,7 @@ def compute(scene, iterations, period, progress=None, accuracy=None):
     return res
 
 
-def child():
+def child() -> None:
     """The study in a child process (see :class:`Background`): the job on stdin, progress and the result on stdout."""
     import json
     import signal
@@ -81,7 +91,7 @@ def child():
     out = sys.stdout
     every = max(1, job["iterations"] // 200)
 
-    def progress(sim):
+    def progress(sim: Simulation) -> None:
         if sim.iteration % every == 0:
             out.write(f"P {sim.iteration}\n")
             out.flush()
@@ -103,12 +113,12 @@ class Background:
     runs in the parent as before.
     """
 
-    def __init__(self, proc, iterations):
+    def __init__(self, proc: subprocess.Popen[str], iterations: int) -> None:
         self.proc = proc
         self.iterations = iterations
 
     @classmethod
-    def start(cls, scene, opt):
+    def start(cls, scene: Scene, opt: PaperOptions) -> Background | None:
         import json
         import os
         import subprocess
@@ -127,6 +137,7 @@ class Background:
             proc = subprocess.Popen([sys.executable, "-c", "from triclast.paper.fig4 import child; child()"],
                                     stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, env=env,
                                     text=True)
+            assert proc.stdin is not None  # stdin=PIPE
             proc.stdin.write(json.dumps({"scene": scene.to_dict(), "iterations": opt.fig4_iterations, "period": opt.fig4_period,
                                          "accuracy": opt.accuracy}))
             proc.stdin.close()
@@ -134,16 +145,17 @@ class Background:
             return None
         return cls(proc, opt.fig4_iterations)
 
-    def finished(self):
+    def finished(self) -> bool:
         """True when the child has ended (its result is ready, or it failed)."""
         return self.proc.poll() is not None
 
-    def result(self, progress=None):
+    def result(self, progress: Progress | None = None) -> dict[str, Any] | None:
         """Wait for the child (advancing the "fig4" progress bar); its result, or None when it failed."""
         import json
 
+        assert self.proc.stdout is not None  # stdout=PIPE
         done = 0
-        res = None
+        res: dict[str, Any] | None = None
         try:
             for line in self.proc.stdout:
                 if line.startswith("P "):
@@ -166,7 +178,7 @@ class Background:
         res["porosity_sums"] = [Fraction(n, d) for n, d in res["porosity_sums"]]
         return res
 
-    def stop(self):
+    def stop(self) -> None:
         """End the child if it still runs (an interrupted or failed run)."""
         if self.proc.poll() is None:
             self.proc.kill()

@@ -2,17 +2,19 @@
 
 from __future__ import annotations
 
+import math
+from collections.abc import Mapping, Sequence
+from typing import Any
+
 from triclast.accuracy import describe_kernel
 from triclast.paper.files import fmt_g
-
-import math
-
-from triclast.paper.options import PAPER
+from triclast.paper.options import PAPER, PaperOptions
+from triclast.scene import Scene
 
 __all__ = ["report", "shape_of_curve"]
 
 
-def shape_of_curve(curve):
+def shape_of_curve(curve: Sequence[Mapping[str, Any]]) -> dict[str, float] | None:
     """Numbers that say whether a compression curve falls steeply, then levels out."""
     if len(curve) < 4:
         return None
@@ -23,7 +25,7 @@ def shape_of_curve(curve):
         return None
     third = (hi - lo) / 3
 
-    def e_at(x):
+    def e_at(x: float) -> float:
         best = min(range(len(ls)), key=lambda i: abs(ls[i] - x))
         return es[best]
 
@@ -33,25 +35,26 @@ def shape_of_curve(curve):
             "decades": hi - lo, "min_e": min(es)}
 
 
-def versions_line():
+def versions_line() -> str:
     from triclast.runfolder import versions
 
     v = versions()
-    return ", ".join(f"{k} {v[k]}" for k in ("triclast", "contract", "python", "numpy", "shapely", "geos", "rtree", "matplotlib") if v.get(k))
+    return ", ".join(f"{k} {v[k]}" for k in ("triclast", "contract", "python", "numpy", "shapely", "geos", "rtree", "matplotlib")
+                     if v.get(k))
 
 
-def _g(v, fmt=".3f"):
+def _g(v: float | None, fmt: str = ".3f") -> str:
     return "-" if v is None else format(v, fmt)
 
 
-def _sp(sp, fmt=".3f"):
+def _sp(sp: Mapping[str, float] | None, fmt: str = ".3f") -> str:
     """'median (5-95 %: p5-p95)' of a spread, or '-'."""
     if not sp:
         return "-"
     return f"{sp['median']:{fmt}} ({sp['p5']:{fmt}}-{sp['p95']:{fmt}})"
 
 
-def stop_rules(scene):
+def stop_rules(scene: Scene) -> str:
     """The stop rules that are set, in words ('after 1193 passes or at 2083 triangles')."""
     rules = []
     if scene.passes is not None:
@@ -63,7 +66,7 @@ def stop_rules(scene):
     return " or ".join(rules) if rules else "never (no stop rule)"
 
 
-def report(scene, opt, s):
+def report(scene: Scene, opt: PaperOptions, s: Mapping[str, Any]) -> str:
     """The text of report.md: parameters, versions, timings, and each figure against the paper, with the reasons it differs."""
     f = s["final"]
     lo = s["loose"]
@@ -88,7 +91,8 @@ def report(scene, opt, s):
         "",
         f"- sample: {scene.nx} x {scene.ny} solid array, pattern '{scene.pattern}' ({2 * scene.nx * scene.ny} triangles), "
         f"W = {W} d0, H = {H} d0",
-        f"- seed {scene.seed}; PCG64 initial state {s['pcg64_initial']['state']}, increment {s['pcg64_initial']['inc']}; {s['draws']} draws in all",
+        f"- seed {scene.seed}; PCG64 initial state {s['pcg64_initial']['state']}, increment {s['pcg64_initial']['inc']}; "
+        f"{s['draws']} draws in all",
         f"- initialisation: {scene.iterations} iterations; sub-sample {scene.subsample[0]}-{scene.subsample[1]} of H "
         f"(y = {ylo:g}-{yhi:g} d0)",
         f"- fracture: m = {scene.m:g}, a = {scene.a:g}, s0 = {scene.s0:g}, eps = {scene.eps}; stop {stop_rules(scene)}",
@@ -129,7 +133,7 @@ def report(scene, opt, s):
     lines += ["## Where this run differs from the paper, in short", ""] + [f"- {x}" for x in short] + [""]
     lines += ["## Figures: what the paper says, what this run shows, why they differ", ""]
 
-    def item(n, shows, why=None):
+    def item(n: int | str, shows: str, why: str | None = None) -> None:
         key = str(n)
         lines.extend([f"### Figure {n}: {s['figures'].get(key, '(not drawn)')}", ""])
         if n in PAPER:
@@ -150,7 +154,8 @@ def report(scene, opt, s):
         per = s["fig4"]["subsample_porosity_by_period"]
         item(4, f"{opt.fig4_iterations} iterations in {s['fig4']['seconds']:.1f} s. Mean sub-sample porosity per "
                 f"{opt.fig4_period}-iteration period: " + ", ".join(f"{p:.3f}" for p in per) +
-                (f". The spread between periods is {max(per) - min(per):.3f}: " + ("a stable level, as the paper says." if max(per) - min(per) < 0.05
+                (f". The spread between periods is {max(per) - min(per):.3f}: "
+                 + ("a stable level, as the paper says." if max(per) - min(per) < 0.05
                  else "not as stable as the paper describes.") if per else "")
                 + (" The band is the spread over the seeds of each seed's mean profile." if many else ""))
     else:
@@ -177,11 +182,13 @@ def report(scene, opt, s):
                    f"{w['delta_e_area']:+.4f} from areas (K = {_g(w['K_matching'], '.3g')} would give the same total). "
                    f"The share of the change in the first half of the log-stress range: work equation {_g(w['early_work'], '.2f')}, "
                    f"areas {_g(w['early_area'], '.2f')}"
-                   + (f" (over the seeds: {_sp(sp.get('early_work'), '.2f')} and {_sp(sp.get('early_area'), '.2f')})" if many else "") + ".",
+                   + (f" (over the seeds: {_sp(sp.get('early_work'), '.2f')} and {_sp(sp.get('early_area'), '.2f')})"
+                      if many else "") + ".",
              "this is the contrast the paper draws between figures 7 and 9: the work equation turns every fracture into a fall "
              "of e, so it falls wherever fractures happen, steepening as they multiply; the area-based e moves only when "
              "solid crosses the sub-sample's bounds (figure 9), which fractures in place do not make it do.")
-    item(8, f"{f['triangles']} triangles after {f['passes']} passes ({f['levels']} stress levels, final stress σ/σ0 = {fmt_g(f['stress'], '.4g')}), "
+    item(8, f"{f['triangles']} triangles after {f['passes']} passes ({f['levels']} stress levels, "
+            f"final stress σ/σ0 = {fmt_g(f['stress'], '.4g')}), "
             f"stopped by the {f['stopped_by']} rule; generations {f['generations'][0]}-{f['generations'][-1]}"
             + (f"; after {scene.iterations} + {k1193} = 1193 iterations (the 'initialisation + passes' reading, panel a) "
                f"{me['iteration_state_triangles']} triangles" if me.get("iteration_state_triangles") is not None else
@@ -198,7 +205,8 @@ def report(scene, opt, s):
                     f"sub-sample [{ylo:g}, {yhi:g}] d0 changes only when material crosses y = {yhi:g} d0 (in) or y = {ylo:g} d0 (out). "
                     f"The first {flow['fractures_before_flow']} fractures (to pass {flow['first_flow_pass']}, σ/σ0 = "
                     f"{_g(flow['first_flow_stress'], '.3g')}, {100 * (flow['first_flow_at'] or 0):.0f} % of the log-stress range) "
-                    f"moved no solid across either bound (every half settled on the side its parent was on): e did not move. Over the run {flow['in_top']:.3f} d0² came in at the top "
+                    f"moved no solid across either bound (every half settled on the side its parent was on): e did not move. "
+                    f"Over the run {flow['in_top']:.3f} d0² came in at the top "
                     f"({flow['in_top_fragments']:.3f} as fragments, {flow['in_top_whole']:.3f} as whole triangles) and "
                     f"{flow['out_bottom']:.3f} d0² left at the bottom ({flow['out_bottom_fragments']:.3f} fragments, "
                     f"{flow['out_bottom_whole']:.3f} whole), in {flow['passes_with_flow']} of {flow['passes']} passes: a net "
@@ -210,12 +218,14 @@ def report(scene, opt, s):
                     + " The paper's account (a fall, then larger triangles forming a structure the smaller ones "
                     "cannot pass) needs solid to migrate into the sub-sample early; here the net gain over the whole run is "
                     f"{100 * flow['net'] / flow['solid_start']:.2f} % of its solid, and {flow['net_first_half']:+.3f} d0² of it in the "
-                    "first half of the log-stress range. docs/calibration.md ('Curve shape') measures the grid of m and a, and the other readings of the "
+                    "first half of the log-stress range. docs/calibration.md ('Curve shape') measures the grid of m and a, "
+                    "and the other readings of the "
                     "sub-sample's void ratio (figure 9b), for the paper's shape.")
         rd = me.get("readings") or {}
         extra = ""
         if rd.get("moving"):
-            extra = (f" Other readings (figure 9b): the window at {float(scene.subsample[0]) * 100:g}-{float(scene.subsample[1]) * 100:g} % "
+            extra = (f" Other readings (figure 9b): the window at "
+                     f"{float(scene.subsample[0]) * 100:g}-{float(scene.subsample[1]) * 100:g} % "
                      f"of the current height (top {rd['top_start']:.3g} -> {rd['top_end']:.3g} d0) falls by "
                      f"{_g(rd['moving']['fall'], '.4f')}, the whole sample below its top by {_g(rd['whole']['fall'], '.4f')}.")
         item(9, f"e = {story['e0']:.4f} before the first pass; it stays exactly there for {story['flat_levels']} of "
@@ -226,7 +236,8 @@ def report(scene, opt, s):
                 f"{_g(story['early'], '.2f')}). The whole excursion is {story['range']:.4f}, {100 * story['range'] / story['e0']:.1f} % "
                 "of e0: panel (a) shows e from 0, panel (b) magnifies the change." + extra
                 + (f" Over the {len(seeds)} seeds: net change of e {_sp(sp.get('net'), '.4f')} (as a fall), early share "
-                   f"{_sp(sp.get('early'), '.2f')}, flat for the first {_sp(sp.get('flat_until'), '.2f')} of the log-stress range." if many else ""),
+                   f"{_sp(sp.get('early'), '.2f')}, flat for the first {_sp(sp.get('flat_until'), '.2f')} of the log-stress range."
+                   if many else ""),
              why9)
     else:
         item(9, "too few stress levels for a curve.")
@@ -234,12 +245,14 @@ def report(scene, opt, s):
     fn, fm, fa = fits.get("number"), fits.get("mass"), fits.get("all_sizes")
     fr = me.get("fractal") or {}
     if fn:
-        txt = (f"sizes from generation {f['generations'][0]} to {f['generations'][-1]} (legs 1 to {2 ** (-f['generations'][-1] / 2):.3g} d0). "
+        txt = (f"sizes from generation {f['generations'][0]} to {f['generations'][-1]} "
+               f"(legs 1 to {2 ** (-f['generations'][-1] / 2):.3g} d0). "
                f"The fit rule: leave out the largest size (the unbroken originals), then take the widest run of >= 4 consecutive "
                f"sizes whose log-log least-squares line has R² >= 0.99. Number form N(>= d) ~ d^-D: D = {fn['D']:.2f}, R² {fn['r2']:.3f}, "
                f"over d = {fn['d_min']:.3g}-{fn['d_max']:.3g} d0 ({fn['sizes']} sizes, {math.log10(fn['d_max'] / fn['d_min']):.2f} decade)")
         if fm:
-            txt += f"; mass (area) form A(< d)/A ~ d^(2-D): D = {fm['D']:.2f}, R² {fm['r2']:.3f}, over {fm['d_min']:.3g}-{fm['d_max']:.3g} d0"
+            txt += (f"; mass (area) form A(< d)/A ~ d^(2-D): D = {fm['D']:.2f}, R² {fm['r2']:.3f}, "
+                    f"over {fm['d_min']:.3g}-{fm['d_max']:.3g} d0")
         if fa:
             txt += f". A line through every size but the largest (the former title's value) gives D = {fa['D']:.2f}"
         if fr.get("implicit_number"):
@@ -258,7 +271,8 @@ def report(scene, opt, s):
              "a fractal grading is a straight line on log-log axes over a decade or more, with one D in the number and the mass "
              "forms (field practice: Turcotte 1986, Sammis et al. 1987). Here the local slope of N(>= d)"
              + (f" falls from {fr['slopes'][0]:.2f} at the coarse end to {fr['slopes'][-1]:.2f} at the fine end"
-                if fr.get("slopes") else " is not constant") + ": the finest sizes are still being produced (each generation comes from the one before), so the "
+                if fr.get("slopes") else " is not constant")
+             + ": the finest sizes are still being produced (each generation comes from the one before), so the "
              "grading is a front moving towards small sizes, not yet self-similar; its number and mass forms disagree.")
     else:
         item(10, "too few sizes for a fractal fit.")
@@ -294,10 +308,12 @@ def report(scene, opt, s):
         "## Exactness",
         "",
         f"The final state uses {f['bits_needed']} fractional bits (scale 2^-{f['scale_bits']}); every coordinate "
-        + ("is still exactly a float64." if f["float64_exact"] else "is NOT representable in float64 any more: triclast carried on exactly.")
+        + ("is still exactly a float64." if f["float64_exact"]
+           else "is NOT representable in float64 any more: triclast carried on exactly.")
         + f" Canonical hash (R20): `{f['sha256']}`.",
         "",
-        f"Coordination numbers computed: {f['coordination_computed']}, reused because nothing near a triangle changed: {f['coordination_saved']}.",
+        f"Coordination numbers computed: {f['coordination_computed']}, reused because nothing near a triangle changed: "
+        f"{f['coordination_saved']}.",
         "",
     ]
     return "\n".join(lines)
