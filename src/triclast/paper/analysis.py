@@ -12,12 +12,17 @@ from __future__ import annotations
 import csv
 import json
 import math
+from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
+from typing import Any, cast
+
+from triclast.paper.options import PaperOptions
+from triclast.scene import Scene
 
 __all__ = ["read_run", "analyse", "spread", "curve_story", "flow_story", "level_flow"]
 
 
-def _num(v):
+def _num(v: str) -> int | float | bool | str | None:
     if v == "":
         return None
     if v in ("true", "false"):
@@ -35,18 +40,18 @@ def _num(v):
         return v  # a label, such as figure 4's "1-1000"
 
 
-def _csv(path):
+def _csv(path: str | Path) -> list[dict[str, Any]] | None:
     if not Path(path).exists():
         return None
     with open(path, newline="") as fh:
         return [{k: _num(v) for k, v in r.items()} for r in csv.DictReader(fh)]
 
 
-def read_run(folder):
+def read_run(folder: str | Path) -> dict[str, Any]:
     """The data files of a paper run in *folder*, as plain numbers (None for a file the run did not write)."""
     folder = Path(folder)
     scene = json.loads((folder / "scene.json").read_text())
-    out = {"folder": str(folder), "seed": scene.get("run", {}).get("seed", 0)}
+    out: dict[str, Any] = {"folder": str(folder), "seed": scene.get("run", {}).get("seed", 0)}
     curve = _csv(folder / "compression.csv") or []
     for p in curve:
         p["by_generation"] = {int(k[len("fractures_r"):]): v for k, v in p.items() if k.startswith("fractures_r") and v}
@@ -67,7 +72,7 @@ def read_run(folder):
     return out
 
 
-def spread(values):
+def spread(values: Iterable[float | None]) -> dict[str, float] | None:
     """{"median", "p5", "p95", "n"} of the numbers in *values* that are not None (None when there are none).
 
     >>> spread([1, 2, 3, None])
@@ -82,12 +87,12 @@ def spread(values):
             "n": len(vals)}
 
 
-def _frac_pos(s, s1, s2):
+def _frac_pos(s: float, s1: float, s2: float) -> float:
     """Where stress *s* lies in [s1, s2] on a log scale (0 at s1, 1 at s2)."""
     return (math.log(s) - math.log(s1)) / (math.log(s2) - math.log(s1)) if s2 > s1 else 0.0
 
 
-def curve_story(e0, curve):
+def curve_story(e0: float, curve: Sequence[Mapping[str, Any]]) -> dict[str, float | None] | None:
     """The shape of an area-based compression curve in numbers (e from the loose sample's e0, one point per level).
 
     ``flat_until``: the share of the log-stress range (from the first
@@ -124,9 +129,10 @@ def curve_story(e0, curve):
 FLOW_KEYS = ("in_top_whole", "in_top_fragments", "out_bottom_whole", "out_bottom_fragments")
 
 
-def level_flow(flow):
+def level_flow(flow: Iterable[Mapping[str, Any]] | None) -> list[dict[str, float]]:
     """The flow rows summed over each completed level: one dict per level (stress, the four flows, solid after it)."""
-    out, acc = [], None
+    out: list[dict[str, float]] = []
+    acc: dict[str, float] | None = None
     for r in flow or ():
         if acc is None:
             acc = {k: 0.0 for k in FLOW_KEYS}
@@ -139,7 +145,8 @@ def level_flow(flow):
     return out
 
 
-def flow_story(flow, curve, e0, until=None):
+def flow_story(flow: Sequence[Mapping[str, Any]] | None, curve: Sequence[Mapping[str, Any]], e0: float,
+               until: float | None = None) -> dict[str, float | None] | None:
     """The flow across the sub-sample's bounds in numbers: totals by class, when it starts, what it does to e.
 
     *until*: a stress; ``in_until`` and ``out_until`` are the flows up to it
@@ -176,18 +183,19 @@ def flow_story(flow, curve, e0, until=None):
             "de_per_area": region / solid0 ** 2 if solid0 else None}
 
 
-def analyse(scene, opt, me, everyone, fig4=None):
+def analyse(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], everyone: Sequence[Mapping[str, Any]],
+            fig4: Mapping[str, Any] | None = None) -> dict[str, Any]:
     """The numbers of report.md: this run's (*me*) stories and, over *everyone* (this run first), their spread."""
     from triclast.ensemble.calibrate import curve_shape
     from triclast.measures import fractal_fit
     from triclast.paper.explicit import fit_dict
 
-    def one(run):
+    def one(run: Mapping[str, Any]) -> dict[str, Any]:
         rd = run["readings"] or []
         e0 = rd[0]["fixed"] if rd else None
         story = curve_story(e0, run["curve"]) if e0 is not None else None
         flow = flow_story(run["flow"], run["curve"], e0, story["e_max_stress"] if story else None) if e0 is not None else None
-        readings = {}
+        readings: dict[str, Any] = {}
         if rd:
             s1 = run["curve"][0]["stress"] if run["curve"] else None
             for k in ("fixed", "moving", "whole"):
@@ -200,9 +208,10 @@ def analyse(scene, opt, me, everyone, fig4=None):
             readings["top_min"] = min(r["top"] for r in rd)
         grading = [(g["generation"], g["size"], g["count"]) for g in run["grading"] or ()]
         igrading = [(g["generation"], g["size"], g["count"]) for g in run["implicit_grading"] or ()]
-        fits = {"number": fit_dict(fractal_fit(grading, "number")), "mass": fit_dict(fractal_fit(grading, "mass")),
-                "implicit_number": fit_dict(fractal_fit(igrading, "number")),
-                "implicit_mass": fit_dict(fractal_fit(igrading, "mass"))}
+        fits: dict[str, dict[str, float] | list[float] | None] = {
+            "number": fit_dict(fractal_fit(grading, "number")), "mass": fit_dict(fractal_fit(grading, "mass")),
+            "implicit_number": fit_dict(fractal_fit(igrading, "number")),
+            "implicit_mass": fit_dict(fractal_fit(igrading, "mass"))}
         from triclast.measures import grading_points
 
         pts = grading_points(grading)
@@ -232,7 +241,7 @@ def analyse(scene, opt, me, everyone, fig4=None):
         sl = [r["porosity"] for r in run["slices"] or ()]
         sf = [r["porosity"] for r in run["slices_full"] or ()]
 
-        def cv(v):
+        def cv(v: Sequence[float]) -> float | None:
             import numpy as np
 
             return float(np.std(v) / np.mean(v)) if v and np.mean(v) > 0 else None
@@ -248,15 +257,16 @@ def analyse(scene, opt, me, everyone, fig4=None):
 
     runs = [one(r) for r in everyone]
     mine = runs[0]
-    out = {"this": mine, "seeds": [r["seed"] for r in runs]}
+    out: dict[str, Any] = {"this": mine, "seeds": [r["seed"] for r in runs]}
     if len(runs) > 1:
-        def get(path):
+        def get(path: Sequence[str]) -> dict[str, float] | None:
             vals = []
             for r in runs:
-                v = r
+                v: object = r
                 for k in path:
                     v = v.get(k) if isinstance(v, dict) else None
-                vals.append(v)
+                # the leaves these paths name are numbers or None (the records one() builds)
+                vals.append(cast("float | None", v))
             return spread(vals)
 
         out["spread"] = {
