@@ -104,7 +104,10 @@ def child() -> None:
 
 
 class Background:
-    """Figure 4's study in a child process (``python -c ... _study_child()``), results as exact numbers on a pipe.
+    """Background(proc, iterations: int)
+
+    Figure 4's study in a child process (``python -c ... _study_child()``), results as exact numbers on a pipe.
+    *proc* is the child (a text-mode ``subprocess.Popen``; the API reference cannot name that type).
 
     The child computes exactly what :func:`compute` computes here (the same
     scene and seed give the same simulation), so the figure, its CSV and

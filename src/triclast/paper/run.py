@@ -4,18 +4,27 @@ from __future__ import annotations
 
 import contextlib
 import time
+from collections.abc import Callable, Iterable, Mapping
 from fractions import Fraction
+from typing import TYPE_CHECKING, Any
 
 from triclast import checkpoint as ckpt
 from triclast import measures
+from triclast.checkpoint import Interrupts
+from triclast.ensemble.executors import Executor
 from triclast.io import save_state, state_hash, write_atomic, write_json
 from triclast.paper import analysis, explicit, figures, implicit_voids
 from triclast.paper import fig4 as fig4_study
-from triclast.paper.files import fmt_g, frac, save_figure
+from triclast.paper.files import Progress, Say, fmt_g, frac, save_figure
 from triclast.paper.options import CHECKPOINT, PAPER_ITERATIONS, PaperOptions
 from triclast.paper.report import report, shape_of_curve
 from triclast.reporters import BoundaryFlow, GradingHistory, LayerProfile, VoidRatioReadings
-from triclast.simulation import Reporter
+from triclast.runfolder import RunFolder
+from triclast.scene import Scene
+from triclast.simulation import Reporter, Simulation
+
+if TYPE_CHECKING:
+    import matplotlib.axes
 
 __all__ = ["reproduce", "compression_reporters", "ITERATION_STATE"]
 
@@ -26,29 +35,38 @@ ITERATION_STATE = f"state_iteration{PAPER_ITERATIONS}.json"
 class _Snapshots(Reporter):
     """Save the state after chosen compression passes (file name: *name(pass)*)."""
 
-    def __init__(self, folder, passes, name=lambda k: f"snapshots/pass_{k:05d}.json"):
+    def __init__(self, folder: RunFolder, passes: Iterable[int],
+                 name: Callable[[int], str] = lambda k: f"snapshots/pass_{k:05d}.json") -> None:
         self.folder = folder
         self.passes = set(passes)
         self.name = name
 
-    def on_pass(self, sim, summary):
+    def on_pass(self, sim: Simulation, summary: Mapping[str, Any]) -> None:
         if summary["pass"] in self.passes:
             save_state(self.folder.file(self.name(summary["pass"])), sim.state, sim.stream)
 
 
-def compression_reporters(scene, progress=None):
+def compression_reporters(scene: Scene, progress: Mapping[str, Any] | None = None
+                          ) -> dict[str, BoundaryFlow | VoidRatioReadings | GradingHistory]:
     """The measures the paper's figures 9-11 need during the compression (restored from a checkpoint's *progress*)."""
-    reps = {"flow": BoundaryFlow(scene.subsample), "readings": VoidRatioReadings(scene.subsample),
-            "grading": GradingHistory(scene.subsample)}
+    reps: dict[str, BoundaryFlow | VoidRatioReadings | GradingHistory] = {
+        "flow": BoundaryFlow(scene.subsample), "readings": VoidRatioReadings(scene.subsample),
+        "grading": GradingHistory(scene.subsample)}
     for k, rep in reps.items():
         if progress and k in progress:
             rep.restore(progress[k])
     return reps
 
 
-def reproduce(scene, folder, options=None, progress=None, log=print, *, resume=None, checkpoint_every=60.0,
-              interrupts=None, executor=None):
-    """Run the paper reproduction of *scene* into the open RunFolder *folder*.
+def reproduce(scene: Scene, folder: RunFolder, options: PaperOptions | None = None, progress: Progress | None = None,
+              log: Say | None = print, *, resume: Mapping[str, Any] | None = None, checkpoint_every: float = 60.0,
+              interrupts: Interrupts | None = None, executor: Executor | None = None) -> dict[str, Any]:
+    """reproduce(scene: Scene, folder: RunFolder, options: PaperOptions | None = None, \
+progress: Callable[[str, object, object], None] | None = None, log: Callable[[str], None] | None = print, *, \
+resume: Mapping[str, Any] | None = None, checkpoint_every: float = 60.0, interrupts: Interrupts | None = None, \
+executor: SerialExecutor | LocalExecutor | DaskExecutor | None = None) -> dict[str, Any]
+
+    Run the paper reproduction of *scene* into the open RunFolder *folder*.
 
     Parameters
     ----------
@@ -88,7 +106,9 @@ def reproduce(scene, folder, options=None, progress=None, log=print, *, resume=N
             background.stop()
 
 
-def _reproduce(scene, folder, opt, progress, log, resume, checkpoint_every, interrupts, executor, background):
+def _reproduce(scene: Scene, folder: RunFolder, opt: PaperOptions, progress: Progress | None, log: Say | None,
+               resume: Mapping[str, Any] | None, checkpoint_every: float, interrupts: Interrupts | None, executor: Executor | None,
+               background: fig4_study.Background | None) -> dict[str, Any]:
     """The body of :func:`reproduce` (which starts and stops the background study around it)."""
     import matplotlib
 
@@ -96,28 +116,31 @@ def _reproduce(scene, folder, opt, progress, log, resume, checkpoint_every, inte
     from triclast import plot
 
     say = log or (lambda *a, **k: None)
-    times = {}
-    summary = {"scene": scene.to_dict(), "figures": {}}
-    done = dict(resume["stages"]) if resume else {}
+    times: dict[str, float | None] = {}
+    summary: dict[str, Any] = {"scene": scene.to_dict(), "figures": {}}
+    done: dict[str, Any] = dict(resume["stages"]) if resume else {}
     cp_path = folder.path / CHECKPOINT
     if resume is None:
         write_json(folder.file("scene.json"), scene.to_dict())
     else:
         folder.file("scene.json")
 
-    def fig(n, ax, name, caption, dpi=None):
+    def fig(n: int, ax: matplotlib.axes.Axes, name: str, caption: str, dpi: int | None = None) -> None:
         if opt.figures:
             save_figure(folder, ax, name, f"Fig. {n} - {caption}", opt.svg, dpi)
             summary["figures"][str(n)] = f"{name}.png"
         else:
             import matplotlib.pyplot as plt
+            from matplotlib.figure import Figure
 
-            plt.close(ax.figure)
+            figure = ax.figure
+            assert isinstance(figure, Figure)  # a stage's axes are on a figure of their own, never a subfigure
+            plt.close(figure)
 
-    def checkpoint(at):
+    def checkpoint(at: Simulation) -> None:
         ckpt.save(cp_path, at, command="paper", scene=scene, stages=done, options=opt.as_dict())
 
-    def skip(stage, *figs):
+    def skip(stage: str, *figs: tuple[int, str]) -> bool:
         if stage not in done:
             return False
         for n, name in figs if opt.figures else ():
@@ -197,21 +220,21 @@ def _reproduce(scene, folder, opt, progress, log, resume, checkpoint_every, inte
         fracture = sim.effect("fracture")
     reps = compression_reporters(scene, done.get("reporters"))
     sim.reporters.extend(reps.values())
-    keep = {}
+    keep: dict[int, str] = {}
     k1193 = PAPER_ITERATIONS - scene.iterations
     if k1193 > 0:
         keep[k1193] = ITERATION_STATE
     if opt.snapshots:
         keep.update({k: f"snapshots/pass_{k:05d}.json" for k in opt.snapshots if k not in keep})
     if keep:
-        sim.reporters.append(_Snapshots(folder, keep, name=keep.get))
+        sim.reporters.append(_Snapshots(folder, keep, name=keep.__getitem__))
         for k, name in keep.items():
             if k <= fracture.passes and (folder.path / name).exists():
                 folder.file(name)
     before = done.get("compression_seconds", 0.0)
     t0 = time.perf_counter()
 
-    def compression_checkpoint(at):
+    def compression_checkpoint(at: Simulation) -> None:
         done["compression_seconds"] = before + time.perf_counter() - t0
         done["reporters"] = {k: rep.progress() for k, rep in reps.items()}
         checkpoint(at)
@@ -262,7 +285,7 @@ def _reproduce(scene, folder, opt, progress, log, resume, checkpoint_every, inte
     })
 
     # further seeds --------------------------------------------------------
-    others = []
+    others: list[dict[str, Any]] = []
     if opt.seeds:
         from triclast.paper import seeds as seeds_stage
 
@@ -278,7 +301,11 @@ def _reproduce(scene, folder, opt, progress, log, resume, checkpoint_every, inte
         summary["analysis"] = analysis.analyse(scene, opt, me, everyone, done.get("fig4"))
         figures.draw_all(scene, opt, fig, folder, me, everyone, summary["analysis"])
         times["figures"] = time.perf_counter() - t1
-    summary["seconds"] = {k: round(v, 3) for k, v in times.items()}
+    seconds: dict[str, float] = {}
+    for what, took in times.items():
+        assert took is not None  # figure 4's place is filled once its study ran
+        seconds[what] = round(took, 3)
+    summary["seconds"] = seconds
     write_json(folder.file("summary.json"), summary)
     if opt.figures:
         write_atomic(folder.file("report.md"), report(scene, opt, summary))
