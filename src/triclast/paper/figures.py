@@ -9,7 +9,22 @@ the median of all seeds as a thick line and their 5-95 % band shaded.
 
 from __future__ import annotations
 
+import fractions
+import types
+from collections.abc import Iterable, Mapping, Sequence
+from typing import TYPE_CHECKING, Any
+
+from triclast.paper.files import FigureWriter
+from triclast.paper.options import PaperOptions
 from triclast.plot import LENGTH, log_ticks, mark_subsample
+from triclast.runfolder import RunFolder
+from triclast.scene import Scene
+from triclast.state import State
+
+if TYPE_CHECKING:
+    # matplotlib is imported only when a figure is drawn: the signatures that name its types spell every name out
+    # in full (the API reference cannot evaluate them, and shows them as written)
+    import matplotlib.axes
 
 __all__ = ["draw_all", "solid_array", "loose_sample", "implicit_fragments", "implicit_compression", "average_porosity"]
 
@@ -19,28 +34,29 @@ SEED_COLOR = "tab:blue"
 BAND_COLOR = "0.35"
 
 
-def _plt():
+def _plt() -> types.ModuleType:
     import matplotlib.pyplot as plt
 
     return plt
 
 
 # --------------------------------------------------------------- stages 1-7
-def solid_array(state, scene):
+def solid_array(state: State, scene: Scene) -> matplotlib.axes.Axes:
     from triclast import plot
 
     ax = plot.draw_sample(state, color_by=None, title=f"Solid array: {len(state)} triangles, no voids")
     return ax
 
 
-def loose_sample(state, scene):
+def loose_sample(state: State, scene: Scene) -> matplotlib.axes.Axes:
     from triclast import plot
 
     return plot.draw_sample(state, color_by=None, subsample=scene.subsample,
                             title=f"Loose sample after {scene.iterations} iterations ({len(state)} triangles)")
 
 
-def implicit_fragments(triangles, scene):
+def implicit_fragments(triangles: Sequence[tuple[int, int, tuple[tuple[fractions.Fraction, fractions.Fraction], ...]]],
+                       scene: Scene) -> matplotlib.axes.Axes:
     from triclast import plot
 
     ax = plot.axes(None, (6.5, 6))
@@ -49,7 +65,7 @@ def implicit_fragments(triangles, scene):
     return ax
 
 
-def implicit_compression(icurve, opt):
+def implicit_compression(icurve: Sequence[Mapping[str, Any]], opt: PaperOptions) -> matplotlib.axes.Axes:
     from triclast import plot
 
     ax = plot.draw_compression_curve(icurve, label="work equation (implicit voids)")
@@ -59,7 +75,7 @@ def implicit_compression(icurve, opt):
 
 
 # ------------------------------------------------------------------ helpers
-def _has_x(ax):
+def _has_x(ax: matplotlib.axes.Axes) -> bool:
     """True when some line or collection on *ax* has a positive x (a log axis can show it)."""
     import numpy as np
 
@@ -72,7 +88,7 @@ def _has_x(ax):
     return any(len(c.get_paths()) for c in ax.collections)
 
 
-def _log_x(ax, empty="no completed stress level: nothing to draw"):
+def _log_x(ax: matplotlib.axes.Axes, empty: str = "no completed stress level: nothing to draw") -> bool:
     """A log x axis with plain ticks, or, on an axis with no data, a note saying so."""
     if _has_x(ax):
         ax.set_xscale("log")
@@ -83,7 +99,9 @@ def _log_x(ax, empty="no completed stress level: nothing to draw"):
     return False
 
 
-def _band(ax, curves, color=BAND_COLOR, label=None, log_x=True, npts=300, hold_from=True):
+def _band(ax: matplotlib.axes.Axes, curves: Iterable[tuple[Sequence[float], Sequence[float]]], color: str = BAND_COLOR,
+          label: str | None = None,
+          log_x: bool = True, npts: int = 300, hold_from: bool = True) -> None:
     """Median and 5-95 % band of step curves (x ascending) over seeds; nothing for fewer than two curves.
 
     With *hold_from*, every curve starts at the smallest first x of them all
@@ -110,12 +128,12 @@ def _band(ax, curves, color=BAND_COLOR, label=None, log_x=True, npts=300, hold_f
     ax.plot(grid, med, color=color, lw=2.0, label=label or f"median of {len(curves)} seeds")
 
 
-def _seeds_text(everyone):
+def _seeds_text(everyone: Sequence[Mapping[str, Any]]) -> str:
     seeds = [r["seed"] for r in everyone]
     return f"seeds {seeds[0]}-{seeds[-1]}" if seeds == list(range(seeds[0], seeds[-1] + 1)) else "seeds " + ", ".join(map(str, seeds))
 
 
-def _e_curve(run, key="fixed", relative=False):
+def _e_curve(run: Mapping[str, Any], key: str = "fixed", relative: bool = False) -> tuple[list[float], list[float]]:
     """(stress, e) step curve of a run's reading *key*, from the loose sample at the first level's stress."""
     rd = run["readings"] or []
     if len(rd) < 2:
@@ -130,9 +148,10 @@ def _e_curve(run, key="fixed", relative=False):
 
 
 # ---------------------------------------------------------------- figure 4
-def average_porosity(scene, opt, me, everyone):
+def average_porosity(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], everyone: Sequence[Mapping[str, Any]]) -> matplotlib.axes.Axes:
     """Figure 4: the mean porosity of each layer over each period of the long initialisation (with a band over seeds)."""
     plt = _plt()
+    ax: matplotlib.axes.Axes
     fig, ax = plt.subplots(figsize=(6.2, 5.6))
     n = scene.layers
     mids = [(k + 0.5) * scene.H / n for k in range(n)]
@@ -161,8 +180,10 @@ def average_porosity(scene, opt, me, everyone):
 
 
 # ---------------------------------------------------------------- figure 7b
-def work_equation_figure(scene, opt, me, an):
+def work_equation_figure(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], an: Mapping[str, Any]) -> matplotlib.axes.Axes:
     plt = _plt()
+    a1: matplotlib.axes.Axes
+    a2: matplotlib.axes.Axes
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.3))
     we = me["work_equation"] or []
     ic = me["implicit_compression"] or []
@@ -193,7 +214,7 @@ def work_equation_figure(scene, opt, me, an):
 
 
 # ---------------------------------------------------------------- figure 8
-def compressed_sample(scene, folder, me, an):
+def compressed_sample(scene: Scene, folder: RunFolder, me: Mapping[str, Any], an: Mapping[str, Any]) -> matplotlib.axes.Axes:
     import numpy as np
 
     from triclast import plot
@@ -245,14 +266,19 @@ def compressed_sample(scene, folder, me, an):
             axes[2].axhline(y, color="tab:red", ls="--", lw=1.0)
     cb = fig.colorbar(coll, ax=axes, shrink=0.75, label="generation r (leg 2^(-r/2) d0)", pad=0.02)
     cb.set_ticks(range(0, gmax + 1, 1 + gmax // 16))
-    return axes[1]
+    shown: matplotlib.axes.Axes = axes[1]
+    return shown
 
 
 # ---------------------------------------------------------------- figure 9
-def compression_curve(scene, opt, me, everyone, an):
+def compression_curve(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], everyone: Sequence[Mapping[str, Any]],
+                      an: Mapping[str, Any]) -> matplotlib.axes.Axes:
     plt = _plt()
     many = len(everyone) > 1
     fig, axes = plt.subplots(3, 1, figsize=(7.2, 9.6), sharex=True, gridspec_kw={"height_ratios": [1.1, 1, 1.1]})
+    a: matplotlib.axes.Axes
+    b: matplotlib.axes.Axes
+    c: matplotlib.axes.Axes
     a, b, c = axes
     story = an["this"]["story"]
     xs, ys = _e_curve(me)
@@ -299,9 +325,9 @@ def compression_curve(scene, opt, me, everyone, an):
             ys_.append(net)
         c.step(s, ys_, where="post", color="k", lw=1.8, label="net gain of the sub-sample's solid")
         if many:
-            curves = []
-            for r in everyone:
-                q = level_flow(r["flow"])
+            curves: list[tuple[list[float], list[float]]] = []
+            for run in everyone:
+                q = level_flow(run["flow"])
                 if q:
                     acc, yy = 0.0, [0.0]
                     for p in q:
@@ -328,11 +354,13 @@ def compression_curve(scene, opt, me, everyone, an):
     return a
 
 
-def readings_figure(scene, opt, me, everyone, an):
+def readings_figure(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], everyone: Sequence[Mapping[str, Any]],
+                    an: Mapping[str, Any]) -> matplotlib.axes.Axes:
     plt = _plt()
     fig, axes = plt.subplots(1, 2, figsize=(11.5, 4.4))
     colors = {"fixed": "tab:blue", "moving": "tab:orange", "whole": "tab:green"}
-    labels = {"fixed": f"window fixed at initialisation, {float(scene.subsample[0]) * 100:g}-{float(scene.subsample[1]) * 100:g} % of H (R13)",
+    labels = {"fixed": f"window fixed at initialisation, "
+                       f"{float(scene.subsample[0]) * 100:g}-{float(scene.subsample[1]) * 100:g} % of H (R13)",
               "moving": f"window at {float(scene.subsample[0]) * 100:g}-{float(scene.subsample[1]) * 100:g} % of the current height",
               "whole": "whole sample below its highest point"}
     styles = {"fixed": ("-", 2.6), "moving": ("--", 1.4), "whole": (":", 1.8)}
@@ -351,10 +379,11 @@ def readings_figure(scene, opt, me, everyone, an):
     axes[1].axhline(0, color="0.6", lw=0.5)
     axes[1].set_ylabel("e - e0 (e0: the loose sample)")
     axes[1].set_title("(b) the change of each from the loose sample", fontsize=9)
+    from matplotlib.artist import Artist
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
 
-    handles = [Line2D([], [], color=colors[k], ls=styles[k][0], lw=1.5, label=k) for k in ("fixed", "moving", "whole")]
+    handles: list[Artist] = [Line2D([], [], color=colors[k], ls=styles[k][0], lw=1.5, label=k) for k in ("fixed", "moving", "whole")]
     if len(everyone) > 1:
         handles += [Line2D([], [], color="0.3", lw=1.0, label=f"thin: seed {me['seed']}"),
                     Line2D([], [], color="0.3", lw=2.0, label=f"thick: median of {len(everyone)} seeds"),
@@ -365,19 +394,23 @@ def readings_figure(scene, opt, me, everyone, an):
         _log_x(ax)
     rd = an["this"].get("readings") or {}
     if rd.get("top_start") is not None:
-        fig.suptitle(f"seed {me['seed']}: the sample's highest point {rd['top_start']:.4g} d0 before the compression, {rd['top_end']:.4g} d0 after"
+        fig.suptitle(f"seed {me['seed']}: the sample's highest point {rd['top_start']:.4g} d0 before the compression, "
+                     f"{rd['top_end']:.4g} d0 after"
                      + (" and never lower: the moving window is the fixed one" if rd["top_min"] == rd["top_start"] == scene.H else
                         f", {rd['top_min']:.4g} d0 at the lowest"),
                      fontsize=8, y=0.99)
     fig.tight_layout()
-    return axes[0]
+    shown: matplotlib.axes.Axes = axes[0]
+    return shown
 
 
 # ---------------------------------------------------------------- figure 10
-def grading_figure(scene, me, everyone, an):
+def grading_figure(scene: Scene, me: Mapping[str, Any], everyone: Sequence[Mapping[str, Any]],
+                   an: Mapping[str, Any]) -> matplotlib.axes.Axes:
     import numpy as np
 
     plt = _plt()
+    ax: matplotlib.axes.Axes
     fig, ax = plt.subplots(figsize=(6.4, 4.4))
     g = me["grading"] or []
     if len(everyone) > 1:
@@ -408,7 +441,8 @@ def grading_figure(scene, me, everyone, an):
     return ax
 
 
-def fractal_figure(scene, me, everyone, an):
+def fractal_figure(scene: Scene, me: Mapping[str, Any], everyone: Sequence[Mapping[str, Any]],
+                   an: Mapping[str, Any]) -> matplotlib.axes.Axes:
     from triclast.measures import fractal_fit, grading_points
 
     plt = _plt()
@@ -445,13 +479,16 @@ def fractal_figure(scene, me, everyone, an):
     axes[1].set_ylabel("A(< d) / A: area fraction of smaller triangles")
     axes[1].set_title("(b) mass (area) form: A(< d)/A ~ d^(2-D)" + (f"\nD over {d['n']} seeds: median {d['median']:.2f}, "
                                                                      f"5-95 % {d['p5']:.2f}-{d['p95']:.2f}" if d else ""), fontsize=9)
-    return axes[0]
+    shown: matplotlib.axes.Axes = axes[0]
+    return shown
 
 
-def fractal_vs_stress(scene, me, everyone, an):
+def fractal_vs_stress(scene: Scene, me: Mapping[str, Any], everyone: Sequence[Mapping[str, Any]],
+                      an: Mapping[str, Any]) -> matplotlib.axes.Axes:
     from triclast.measures import fractal_fit
 
     plt = _plt()
+    ax: matplotlib.axes.Axes
     fig, ax = plt.subplots(figsize=(7, 4.4))
     fh = [r for r in me["fractal_history"] or () if r["D_number"] is not None]
     if fh:
@@ -491,10 +528,12 @@ def fractal_vs_stress(scene, me, everyone, an):
 
 
 # ---------------------------------------------------------------- figure 11
-def slices_figure(scene, me, everyone, an):
+def slices_figure(scene: Scene, me: Mapping[str, Any], everyone: Sequence[Mapping[str, Any]],
+                  an: Mapping[str, Any]) -> matplotlib.axes.Axes:
     import numpy as np
 
     plt = _plt()
+    ax: matplotlib.axes.Axes
     fig, ax = plt.subplots(figsize=(7.5, 4.2))
     n = scene.slices
     w = scene.W / n
@@ -520,8 +559,10 @@ def slices_figure(scene, me, everyone, an):
     return ax
 
 
-def layers_figure(scene, me, everyone, an):
+def layers_figure(scene: Scene, me: Mapping[str, Any], everyone: Sequence[Mapping[str, Any]],
+                  an: Mapping[str, Any]) -> matplotlib.axes.Axes:
     plt = _plt()
+    ax: matplotlib.axes.Axes
     fig, ax = plt.subplots(figsize=(5.6, 5.6))
     n = scene.layers
     mids = [(k + 0.5) * scene.H / n for k in range(n)]
@@ -540,7 +581,9 @@ def layers_figure(scene, me, everyone, an):
 
 
 # ------------------------------------------------------------------- all
-def draw_all(scene, opt, fig, folder, me, everyone, an):
+def draw_all(scene: Scene, opt: PaperOptions, fig: FigureWriter, folder: RunFolder, me: Mapping[str, Any],
+             everyone: Sequence[Mapping[str, Any]],
+             an: Mapping[str, Any]) -> None:
     """Figures 4, 7b, 8-11 and their companions from the data (*me*: this run; *everyone*: every seed)."""
     this = an["this"]
     many = len(everyone) > 1
@@ -575,10 +618,11 @@ def draw_all(scene, opt, fig, folder, me, everyone, an):
         "The fractal dimension (number form, same fit rule) after every stress level." + band)
     fig(11, slices_figure(scene, me, everyone, an), "fig11_vertical_slices",
         "Porosity within vertical slices, two readings of the paper's 'through the entire sample space': over the "
-        "sub-sample's height (R13) and over the whole sample space [0, H]." + (" Bars: seed A; ticks: median and 5-95 % of the seeds." if many else ""))
+        "sub-sample's height (R13) and over the whole sample space [0, H]."
+        + (" Bars: seed A; ticks: median and 5-95 % of the seeds." if many else ""))
     fig("11b", layers_figure(scene, me, everyone, an), "fig11b_porosity_by_height",
         "Porosity of the horizontal layers by height before and after the compression (layers.csv, layers_final.csv).")
 
 
-def _g(v):
+def _g(v: float | None) -> str:
     return "-" if v is None else f"{v:.2f}"

@@ -26,7 +26,7 @@ Progress: TypeAlias = Callable[[str, object, object], None]
 class FigureWriter(Protocol):
     """How a stage hands over figure *n*: ``fig(n, ax, name, caption, dpi=None)`` (``name.png`` with the caption, or closed)."""
 
-    def __call__(self, n: int, ax: matplotlib.axes.Axes, name: str, caption: str, dpi: int | None = None) -> None: ...
+    def __call__(self, n: int | str, ax: matplotlib.axes.Axes, name: str, caption: str, dpi: int | None = None) -> None: ...
 
 
 def frac(f: Fraction | None) -> str | None:

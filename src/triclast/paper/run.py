@@ -125,7 +125,7 @@ def _reproduce(scene: Scene, folder: RunFolder, opt: PaperOptions, progress: Pro
     else:
         folder.file("scene.json")
 
-    def fig(n: int, ax: matplotlib.axes.Axes, name: str, caption: str, dpi: int | None = None) -> None:
+    def fig(n: int | str, ax: matplotlib.axes.Axes, name: str, caption: str, dpi: int | None = None) -> None:
         if opt.figures:
             save_figure(folder, ax, name, f"Fig. {n} - {caption}", opt.svg, dpi)
             summary["figures"][str(n)] = f"{name}.png"
