@@ -136,12 +136,12 @@ class DaskExecutor:
             import logging
 
             n = int(addr.split(":", 1)[1]) if ":" in addr else (self.jobs or default_jobs())
-            self.cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+            self.cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,  # type: ignore[no-untyped-call]  # distributed leaves this unannotated
                                         dashboard_address=None, silence_logs=logging.ERROR)
-            self.client = Client(self.cluster)
+            self.client = Client(self.cluster)  # type: ignore[no-untyped-call]  # distributed leaves this unannotated
         else:
             try:
-                self.client = Client(addr, timeout="20s")
+                self.client = Client(addr, timeout="20s")  # type: ignore[no-untyped-call]  # distributed leaves this unannotated
             except (OSError, TimeoutError) as exc:
                 raise SceneError(f"cannot reach the Dask scheduler at {addr}: {exc}") from None
         info = self.client.scheduler_info()
@@ -150,7 +150,7 @@ class DaskExecutor:
 
     def __exit__(self, *exc: object) -> Literal[False]:
         assert self.client is not None  # entered
-        self.client.close()
+        self.client.close()  # type: ignore[no-untyped-call]  # distributed leaves this unannotated
         if self.cluster is not None:
             self.cluster.close()
         return False
@@ -162,7 +162,7 @@ class DaskExecutor:
         futures: dict[DaskFuture[Row], Task] = {}
         for t in tasks:
             futures[self.client.submit(fn, t, pure=False, key=f"triclast-{t.name}-{t.key[:12]}-{time.time_ns()}")] = t
-        for fut in as_completed(list(futures)):
+        for fut in as_completed(list(futures)):  # type: ignore[no-untyped-call]  # distributed leaves this unannotated
             t = futures[fut]
             try:
                 yield t, fut.result()
