@@ -180,7 +180,9 @@ class BandTracker:
         if parts is None:
             if len(self._cache) > 65536:
                 self._cache.clear()
-            parts = self._cache[key] = band_parts(c, self.big, self.m)
+            # a state holds model triangles only (R2, checked when a scene is built), and band_parts gives
+            # their parts as integers; a Fraction is for triangles of any other shape
+            parts = self._cache[key] = cast(list[tuple[int, int]], band_parts(c, self.big, self.m))
         if parts:
             totals = self.totals
             for k, v in parts:

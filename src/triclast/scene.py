@@ -548,7 +548,8 @@ def build_hand_made(width: int, height: int, triangles: Sequence[HandTriangle], 
     order = sorted(range(len(exact)), key=lambda k: ids[k]) if ids is not None else range(len(exact))
     for k in order:
         name = f"triangle {ids[k] if ids is not None else k}"
-        c = tuple(dyadic.to_scaled(v, bits) for pt in exact[k] for v in pt)
+        (px, py), (qx, qy), (rx, ry) = ((dyadic.to_scaled(x, bits), dyadic.to_scaled(y, bits)) for x, y in exact[k])
+        c = (px, py, qx, qy, rx, ry)
         why = shape_error(c)
         if why:
             raise SceneError(f"{name}: {why}")

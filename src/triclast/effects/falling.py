@@ -11,8 +11,7 @@ whose swept box stays inside the queried box.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from fractions import Fraction
-from typing import TYPE_CHECKING, NoReturn, Self, TypeAlias
+from typing import TYPE_CHECKING, NoReturn, Self, TypeAlias, cast
 
 from triclast.effects.base import Detached
 from triclast.errors import InvariantError, RunawayError, SceneError
@@ -28,9 +27,10 @@ if TYPE_CHECKING:
 
 __all__ = ["Falling", "SweepResult", "MAX_MOVES", "Drop2", "Box", "Sweeps", "Trace"]
 
-#: a (doubled) drop or a coordinate: an int at the state's scale for a native kernel, the kernel's own
-#: number (a Fraction, a float) at scale 0 otherwise
-Drop2 = int | Fraction | float
+#: a (doubled) drop or a coordinate: an int at the state's scale.  Typed, like the kernel protocol
+#: (:mod:`triclast.kernel.protocol`), in the reference kernel's integers; an accuracy mode's kernel keeps its
+#: own numbers (Fractions, floats at scale 0) in the same places
+Drop2: TypeAlias = int
 
 #: a box (x0, y0, x1, y1) in the state's numbers
 Box: TypeAlias = "tuple[Drop2, Drop2, Drop2, Drop2]"
@@ -230,7 +230,7 @@ class Falling:
             if tbest is None or floor2 <= tbest:
                 best, blocker = floor2, FLOOR
             else:
-                best, blocker = tbest, tbid
+                best, blocker = tbest, tbid  # type: ignore[assignment]  # first_contact gives an id with every drop
             if best <= cov:
                 return best, blocker
             if own:
@@ -264,7 +264,11 @@ class Falling:
         s = t.s
         dx = DISPLACEMENT[d][0]
         # every triangle the fall can reach lies in the box swept down to drop2
-        reach = drop2 / 2 + 1 if not st.kernel.native else (drop2 + 1) // 2 + 1
+        if st.kernel.native:
+            reach = (drop2 + 1) // 2 + 1
+        else:
+            # a mode's own numbers (typed as the reference's integers, see Drop2) halve exactly
+            reach = cast(int, drop2 / 2 + 1)
         box = (s[0] - (reach if dx < 0 else 1), s[2] - reach, s[1] + (reach if dx > 0 else 1), s[3] + 1)
         kernel = self.kernel
         cands = kernel.candidates(st, t, [(b, ox) for b, ox in st.neighbours(box) if b is not t])
