@@ -35,9 +35,9 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Mapping
-from typing import NamedTuple, TypeAlias
+from typing import NamedTuple, TypeAlias, cast
 
-from triclast.effects.ramp import Ramp, validate_stops
+from triclast.effects.ramp import LevelMeasure, LevelPoint, PassSummary, Ramp, validate_stops
 from triclast.effects.weibull import decide, validate_weibull
 from triclast.errors import SceneError
 from triclast.kernel import dyadic
@@ -73,7 +73,7 @@ class ImplicitResult(NamedTuple):
 
     #: one dict per completed level: level, pass, stress, void_ratio, de,
     #: triangles, fractures, by_generation, passes
-    curve: list[dict[str, object]]
+    curve: list[LevelPoint]
     #: (id, r, ((Px, Py), (Qx, Qy), (Rx, Ry))) with exact Fractions, ascending id
     triangles: list[tuple[int, int, Vertices]]
 
@@ -126,7 +126,7 @@ class ImplicitModel:
         self.tris: dict[int, Entry] = {}
         self.next_id = 0
         self.ramp = Ramp()
-        self.history: list[dict[str, object]] = []
+        self.history: list[PassSummary] = []
         for j in range(ny):
             for i in range(nx):
                 for c in square_halves(i, j, pattern):
@@ -220,26 +220,26 @@ class ImplicitModel:
             t[1] = scale_coords(t[1], 1)  # type: ignore[arg-type]  # t[1]: the coordinates (see Entry)
 
     # ----------------------------------------------------------------- run
-    def run_pass(self) -> tuple[dict[str, object], dict[str, object] | None]:
+    def run_pass(self) -> tuple[PassSummary, LevelPoint | None]:
         """One pass (R17) and its booking (R18); returns (summary, point or None)."""
         adj = self.adj
-        items = [(tid, t[0], len(adj[tid])) for tid, t in self.tris.items()]
+        items = [(tid, cast(int, t[0]), len(adj[tid])) for tid, t in self.tris.items()]  # t[0]: r (see Entry)
         first = self.ramp.stress is None
         stress, ids = decide(self.stream, items, self.ramp.stress, self.m, self.a, self.s0)
-        gens = [self.tris[tid][0] for tid in ids]
+        gens = [cast(int, self.tris[tid][0]) for tid in ids]
         for tid in ids:
             self._split(tid)
         summary, point = self.ramp.end_pass(stress, len(items), gens, len(self.tris), first, self._measure)
         self.history.append(summary)
         return summary, point
 
-    def _measure(self, stress: float, by_generation: Mapping[int, int]) -> dict[str, float]:
+    def _measure(self, stress: float, by_generation: dict[int, int]) -> LevelMeasure:
         de = work_equation_de(stress, by_generation, self.K)
         self.void_ratio -= de
         return {"void_ratio": self.void_ratio, "de": de}
 
     def run(self, passes: int | None = None, max_stress: float | None = None, max_triangles: int | None = None,
-            progress: Callable[[ImplicitModel, dict[str, object]], object] | None = None) -> ImplicitResult:
+            progress: Callable[[ImplicitModel, PassSummary], object] | None = None) -> ImplicitResult:
         """Run passes until *passes* ran (in this call), or a stop rule holds.
 
         Parameters
@@ -273,7 +273,7 @@ class ImplicitModel:
         return ImplicitResult(self.ramp.curve, self.triangles())
 
     @property
-    def curve(self) -> list[dict[str, object]]:
+    def curve(self) -> list[LevelPoint]:
         """The compression curve so far: one dict per completed level (see :class:`ImplicitResult`)."""
         return self.ramp.curve
 

@@ -78,8 +78,9 @@ def stage(scene: Scene, opt: PaperOptions, plot: PlotModule, fig: FigureWriter, 
             f"Compression curve using the work equation de = (K/σ) Σ B_r d_r (eq. 5; K = {opt.K:g}, e0 = {opt.e0:g}: "
             "the paper gives neither).")
     write_csv(folder.file("implicit_compression.csv"), ["level", "pass", "stress", "void_ratio", "de", "triangles", "fractures", "passes"],
-              [[p["level"], p["pass"], repr(p["stress"]), repr(float(p["void_ratio"])), repr(p["de"]), p["triangles"], p["fractures"],
-                p["passes"]] for p in icurve])
+              # the implicit model's void ratio is a float at every level (ImplicitModel._measure), never None
+              [[p["level"], p["pass"], repr(p["stress"]), repr(float(p["void_ratio"])),  # type: ignore[arg-type]
+                repr(p["de"]), p["triangles"], p["fractures"], p["passes"]] for p in icurve])
     counts: dict[int, int] = {}
     for _, r, _ in itriangles:
         counts[r] = counts.get(r, 0) + 1
