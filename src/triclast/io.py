@@ -35,11 +35,21 @@ import contextlib
 import json
 import os
 import sys
+from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
+from typing import IO, TYPE_CHECKING, Literal, NotRequired, TypedDict, TypeVar, overload
 
 from triclast.contract import CONTRACT_VERSION
 from triclast.errors import OutputError, StateFormatError, TriclastError
 from triclast.kernel.dyadic import fmt
+
+# the state and the stream are in the signatures (the API reference links them); both modules are loaded with
+# the package, before this one, and neither imports it
+from triclast.rng import Stream
+from triclast.state import State, Tri
+
+if TYPE_CHECKING:
+    from hashlib import _Hash
 
 __all__ = [
     "STATE_FORMAT",
@@ -57,44 +67,85 @@ __all__ = [
     "read_text",
     "read_json",
     "parse_json",
-    "load_state",
-    "save_state",
     "stream_from_dict",
+    "StateDict",
+    "RngDict",
+    "Pcg64Dict",
 ]
 
 STATE_FORMAT = "triclast-state"
 STATE_VERSION = 1
 
+_T = TypeVar("_T")
 
-def _row(t, scale):
+
+class Pcg64Dict(TypedDict):
+    """The ``pcg64`` entry of a state file's ``rng``: the bit generator's initial 128-bit state and increment, decimal strings."""
+
+    state: str
+    inc: str
+
+
+class RngDict(TypedDict):
+    """A state file's ``rng`` entry: the stream's initial state and the number of draws taken (R14)."""
+
+    pcg64: Pcg64Dict
+    drawn: int
+
+
+class StateDict(TypedDict):
+    """A state file's body (``triclast-state``, version 1; docs/formats.md): what :func:`state_to_dict` returns.
+
+    The keys the format does not require (its JSON Schema) are not
+    required here either; :func:`state_to_dict` writes them all (``rng``
+    only with a stream).  A row of ``triangles`` is ``[id, r, Px, Py, Qx,
+    Qy, Rx, Ry]``: two ints, then six ``"num/den"`` strings.
+    """
+
+    format: str
+    version: int
+    contract: NotRequired[int]
+    width: int
+    height: int
+    next_id: NotRequired[int]
+    triangles: list[list[int | str]]
+    constraints: NotRequired[dict[str, list[int]]]
+    unstable: NotRequired[list[int]]
+    rng: NotRequired[RngDict]
+    sha256: NotRequired[str]
+
+
+def _row(t: Tri, scale: int) -> list[int | str]:
     c = t.c
     return [t.id, t.r] + [fmt(v, scale) for v in c]
 
 
-def canonical_text(state):
+def canonical_text(state: State) -> str:
     """The text whose SHA-256 is the canonical hash of a state (R20)."""
     sc = state.scale
     return "".join(" ".join(str(v) for v in _row(t, sc)) + "\n" for t in state)
 
 
-def _sha256():
+def _sha256() -> Callable[[bytes], _Hash]:
     # the built-in SHA-256, without loading OpenSSL through hashlib (a few ms of every command)
+    sha256: Callable[[bytes], _Hash]
     try:
-        from _sha256 import sha256
+        from _sha256 import sha256 as builtin  # type: ignore[import-not-found]  # CPython's private module has no stub
+        sha256 = builtin
     except ImportError:  # pragma: no cover - a Python built without it
         from hashlib import sha256
     return sha256
 
 
-def state_hash(state):
+def state_hash(state: State) -> str:
     """SHA-256 (hex) of :func:`canonical_text` (R20)."""
     return _sha256()(canonical_text(state).encode("ascii")).hexdigest()
 
 
-def state_to_dict(state, stream=None):
+def state_to_dict(state: State, stream: Stream | None = None) -> StateDict:
     """A JSON-ready dict of the state (exact)."""
     sc = state.scale
-    d = {
+    d: StateDict = {
         "format": STATE_FORMAT,
         "version": STATE_VERSION,
         "contract": CONTRACT_VERSION,
@@ -115,7 +166,7 @@ def state_to_dict(state, stream=None):
     return d
 
 
-def _need(d, key, kind, where="state file"):
+def _need(d: Mapping[str, object], key: str, kind: type[_T], where: str = "state file") -> _T:
     if key not in d:
         raise StateFormatError(f"{where}: missing key {key!r}")
     v = d[key]
@@ -124,7 +175,7 @@ def _need(d, key, kind, where="state file"):
     return v
 
 
-def state_from_dict(d, where="state file", validate=True):
+def state_from_dict(d: object, where: str = "state file", validate: bool = True) -> State:
     """Rebuild a State from :func:`state_to_dict` output, checking everything.
 
     Raises StateFormatError naming what is wrong.
@@ -155,7 +206,7 @@ def state_from_dict(d, where="state file", validate=True):
             raise StateFormatError(f"{where}: triangle {tid} has a bad generation {r!r}")
         tris.append({"id": tid, "r": r, "p": row[2:4], "q": row[4:6], "r_": row[6:8]})
     try:
-        state = build_hand_made(
+        state: State = build_hand_made(
             width,
             height,
             [(t["p"], t["q"], t["r_"]) for t in tris],
@@ -176,7 +227,7 @@ def state_from_dict(d, where="state file", validate=True):
     return state
 
 
-def _read_umask():
+def _read_umask() -> int:
     # os.umask can only be read by setting it; done once, at import, before any thread starts
     mask = os.umask(0o022)
     os.umask(mask)
@@ -188,7 +239,7 @@ UMASK = _read_umask()
 
 
 @contextlib.contextmanager
-def atomic_path(path):
+def atomic_path(path: str | Path) -> Iterator[Path]:
     """Yield a temporary path beside *path*; on success it is renamed to *path*, else removed.
 
     The one way triclast writes a file: the file is either complete or
@@ -242,7 +293,7 @@ def atomic_path(path):
                 pass
 
 
-def make_folder(path):
+def make_folder(path: str | Path) -> Path:
     """Create the folder *path* and its parents; OutputError (one line) when that cannot be done.
 
     >>> make_folder("/proc/version/sub")
@@ -266,7 +317,7 @@ def make_folder(path):
     return path
 
 
-def write_atomic(path, data, mode="w"):
+def write_atomic(path: str | Path, data: str | bytes | Callable[[IO[str]], object], mode: str = "w") -> None:
     """Write a file so that it is either complete or absent (see :func:`atomic_path`).
 
     *data* is text, bytes, or a function that writes into the open (text) file.
@@ -279,21 +330,21 @@ def write_atomic(path, data, mode="w"):
                 fh.write(data)
 
 
-def write_json(path, obj):
+def write_json(path: str | Path, obj: object) -> None:
     # streamed: the same text as json.dumps(obj, indent=1) + "\n", without holding it all (a large state's file)
-    def write(fh):
+    def write(fh: IO[str]) -> None:
         json.dump(obj, fh, indent=1)
         fh.write("\n")
 
     write_atomic(path, write)
 
 
-def save_state(path, state, stream=None):
+def save_state(path: str | Path, state: State, stream: Stream | None = None) -> None:
     """Write *state* (and the stream's position) as a version-1 state file."""
     write_json(path, state_to_dict(state, stream))
 
 
-def read_text(path, what="file", missing=None):
+def read_text(path: str | Path, what: str = "file", missing: str | None = None) -> str:
     """The text of *path*; StateFormatError naming the file (*missing*: the message when it does not exist)."""
     path = Path(path)
     try:
@@ -304,12 +355,12 @@ def read_text(path, what="file", missing=None):
         raise StateFormatError(f"{path}: cannot read ({exc})") from None
 
 
-def read_json(path, what="file", missing=None):
+def read_json(path: str | Path, what: str = "file", missing: str | None = None) -> object:
     """The JSON in *path*; StateFormatError naming the file (*missing*: the message when it does not exist)."""
     return parse_json(read_text(path, what, missing), path)
 
 
-def parse_json(text, path, line=None):
+def parse_json(text: str, path: str | Path, line: int | None = None) -> object:
     """``json.loads`` with every way it can fail turned into one StateFormatError line.
 
     Besides malformed JSON, Python refuses integers of more than 4300 digits
@@ -331,22 +382,29 @@ def parse_json(text, path, line=None):
         ) from None
 
 
-def load_state(path, with_stream=False):
+@overload
+def load_state(path: str | Path, with_stream: Literal[False] = False) -> State: ...
+@overload
+def load_state(path: str | Path, with_stream: Literal[True]) -> tuple[State, Stream]: ...
+@overload
+def load_state(path: str | Path, with_stream: bool) -> State | tuple[State, Stream]: ...
+def load_state(path: str | Path, with_stream: bool = False) -> State | tuple[State, Stream]:
     """Read a state file; with *with_stream*, also the Stream positioned where it was saved."""
     d = read_json(path, "state file")
     state = state_from_dict(d, where=str(path))
     if not with_stream:
         return state
+    assert isinstance(d, dict)  # state_from_dict refused anything else
     return state, stream_from_dict(d, where=path)
 
 
-def stream_from_dict(d, where="state file"):
+def stream_from_dict(d: Mapping[str, object], where: str | Path = "state file") -> Stream:
     """The Stream a state dict's ``rng`` entry describes, positioned where it was saved."""
-    from triclast.rng import Stream
-
     rng = d.get("rng")
     if rng is None:
         raise StateFormatError(f"{where}: holds no random stream position ('rng')")
+    if not isinstance(rng, dict):
+        raise StateFormatError(f"{where}: bad 'rng' entry")
     try:
         return Stream(state={"state": int(rng["pcg64"]["state"]), "inc": int(rng["pcg64"]["inc"])}, drawn=int(rng["drawn"]))
     except (KeyError, TypeError, ValueError):
