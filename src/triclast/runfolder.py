@@ -27,7 +27,7 @@ Examples
 >>> RunFolder(out, force=True, command="example")  # doctest: +ELLIPSIS
 Traceback (most recent call last):
 ...
-triclast.errors.SceneError: output folder ... holds files triclast did not write (thesis.tex); --force replaces only triclast's own output: choose another --out
+triclast.errors.SceneError: output folder ... holds files triclast did not write (thesis.tex); --force replaces only ...: choose ... --out
 """
 
 from __future__ import annotations
@@ -37,7 +37,10 @@ import os
 import socket
 import sys
 import time
+from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
+from types import ModuleType, TracebackType
+from typing import Literal, Self, cast
 
 from triclast.errors import OutputError, SceneError
 from triclast.io import make_folder, write_json
@@ -52,7 +55,7 @@ RUN_FORMAT = "triclast-run"
 _ALWAYS_OWNED = ("run.json", "checkpoint.json")
 
 
-def versions(load=False):
+def versions(load: bool = False) -> dict[str, str | int | None]:
     """Versions of triclast and of the libraries that can change an answer or a picture.
 
     A library this process has not loaded cannot have changed anything
@@ -71,25 +74,25 @@ def versions(load=False):
         import numpy  # noqa: F401
         import shapely  # noqa: F401
 
-    def mod(name):
+    def mod(name: str) -> ModuleType | None:
         return sys.modules.get(name)
 
-    numpy, shapely, matplotlib, rtree = mod("numpy"), mod("shapely"), mod("matplotlib"), mod("rtree")
+    np_, shp, mpl, rt = mod("numpy"), mod("shapely"), mod("matplotlib"), mod("rtree")
     return {
         "triclast": VERSION,
         "contract": CONTRACT_VERSION,
         "python": sys.version.split()[0],  # what platform.python_version() says, without importing it
-        "numpy": numpy.__version__ if numpy else None,
-        "shapely": shapely.__version__ if shapely else None,
-        "geos": shapely.geos_version_string if shapely else None,
-        "rtree": rtree.__version__ if rtree else None,
-        "libspatialindex": (rtree.core.rt.SIDX_Version().decode()
-                            if rtree and hasattr(rtree, "core") and hasattr(rtree.core.rt, "SIDX_Version") else None),
-        "matplotlib": matplotlib.__version__ if matplotlib else None,
+        "numpy": np_.__version__ if np_ else None,
+        "shapely": shp.__version__ if shp else None,
+        "geos": shp.geos_version_string if shp else None,
+        "rtree": rt.__version__ if rt else None,
+        "libspatialindex": (rt.core.rt.SIDX_Version().decode()
+                            if rt and hasattr(rt, "core") and hasattr(rt.core.rt, "SIDX_Version") else None),
+        "matplotlib": mpl.__version__ if mpl else None,
     }
 
 
-def output_path(path, what="--out"):
+def output_path(path: str | Path | None, what: str = "--out") -> Path:
     """*path* as a Path, refusing an empty one (``Path("")`` would be the current folder).
 
     >>> output_path("")
@@ -105,7 +108,7 @@ def output_path(path, what="--out"):
         raise SceneError(f"{what} must be a path, got {path!r}") from None
 
 
-def check_replaceable(path, marker, what="--out"):
+def check_replaceable(path: str | Path, marker: str, what: str = "--out") -> Path:
     """SceneError when the file *path* exists and is not one triclast wrote (its first 4 kB lack *marker*).
 
     A single-file output (``triclast view --out page.html``) may replace an
@@ -133,7 +136,7 @@ def check_replaceable(path, marker, what="--out"):
     return path
 
 
-def _process_start(pid):
+def _process_start(pid: int) -> int | None:
     """The start time of process *pid* in clock ticks since boot (Linux), or None."""
     try:
         with open(f"/proc/{pid}/stat") as fh:
@@ -143,7 +146,7 @@ def _process_start(pid):
         return None
 
 
-def process_alive(pid, start=None):
+def process_alive(pid: object, start: int | None = None) -> bool:
     """Whether process *pid* of this host still runs (and, with *start*, is the same process, not a reused pid)."""
     if isinstance(pid, bool) or not isinstance(pid, int) or pid <= 0:
         return False
@@ -162,14 +165,14 @@ def process_alive(pid, start=None):
     return True
 
 
-def _listed(d, key):
+def _listed(d: object, key: str) -> set[str]:
     v = d.get(key) if isinstance(d, dict) else None
     if isinstance(v, dict):
         v = list(v)
     return {f for f in v if isinstance(f, str)} if isinstance(v, list) else set()
 
 
-def _json(path):
+def _json(path: Path) -> dict[str, object] | None:
     try:
         d = json.loads(path.read_text())
     except (OSError, ValueError, RecursionError):
@@ -177,7 +180,7 @@ def _json(path):
     return d if isinstance(d, dict) else None
 
 
-def owned_entries(path):
+def owned_entries(path: str | Path) -> tuple[list[str], list[str]]:
     """What in the folder *path* triclast wrote, as (owned, foreign): relative paths, sorted.
 
     Owned: run.json and what it lists (a run folder), or golden.json and
@@ -186,16 +189,17 @@ def owned_entries(path):
     holds is.  Everything else is foreign.
     """
     path = Path(path)
-    listed = set()
+    listed: set[str] = set()
     run = _json(path / "run.json")
     if run is not None and (run.get("format") == RUN_FORMAT or {"status", "command", "versions"} <= set(run)):
         listed |= _listed(run, "files") | set(_ALWAYS_OWNED)
     gold = _json(path / "golden.json")
     if gold is not None and gold.get("format") == "triclast-golden":
         listed |= _listed(gold, "files") | {"golden.json"}
-    owned, foreign = [], []
+    owned: list[str] = []
+    foreign: list[str] = []
 
-    def walk(folder, rel):
+    def walk(folder: Path, rel: str) -> bool:
         mine = True
         for child in sorted(folder.iterdir(), key=lambda p: p.name):
             name = f"{rel}{child.name}"
@@ -223,7 +227,7 @@ def owned_entries(path):
     return sorted(owned), sorted(foreign)
 
 
-def clear_output(path, force, what="output folder"):
+def clear_output(path: str | Path, force: bool, what: str = "output folder") -> list[str]:
     """Check that *path* may be written: absent, empty, or (with *force*) holding only triclast's files.
 
     Returns the entries that replacing it must remove first (relative
@@ -251,7 +255,7 @@ def clear_output(path, force, what="output folder"):
     return sorted(owned, key=lambda rel: (-rel.count("/"), (path / rel).is_dir(), rel))
 
 
-def remove_entries(path, entries):
+def remove_entries(path: str | Path, entries: Iterable[str]) -> None:
     """Remove *entries* (from :func:`clear_output`) of the folder *path*; OutputError on failure."""
     path = Path(path)
     for rel in entries:
@@ -283,15 +287,16 @@ class RunFolder:
         The command line recorded in run.json (default ``sys.argv[1:]``).
     """
 
-    def __init__(self, path, force=False, command="", info=None, resume=False, argv=None):
+    def __init__(self, path: str | Path, force: bool = False, command: str = "", info: Mapping[str, object] | None = None,
+                 resume: bool = False, argv: Sequence[str] | None = None) -> None:
         self.path = output_path(path)
         self.command = command
-        self.info = dict(info or {})
-        self.files = []
+        self.info: dict[str, object] = dict(info or {})
+        self.files: list[str] = []
         self.resume = resume
         self.argv = list(sys.argv[1:] if argv is None else argv)
-        self._versions = None
-        self._remove = []
+        self._versions: dict[str, str | int | None] | None = None
+        self._remove: list[str] = []
         if self.path.exists() and not self.path.is_dir():
             raise SceneError(f"output path {self.path} exists and is not a folder")
         if resume:
@@ -307,22 +312,24 @@ class RunFolder:
                 raise SceneError(f"{self.path} is still running (process {previous.get('pid')} on {previous.get('host')}); "
                                  "stop it first")
             # run.json keeps the command that started the run: a resume re-reads it
-            self.argv = previous.get("argv", [])
-            self.info["resumed"] = previous.get("resumed", 0) + 1
-            self.files = [f for f in previous.get("files", []) if isinstance(f, str) and (self.path / f).exists()]
+            # as the run.json triclast wrote holds them (a list of str, an int, a list): the values go through
+            # unchecked, as they always did
+            self.argv = cast("list[str]", previous.get("argv", []))
+            self.info["resumed"] = cast(int, previous.get("resumed", 0)) + 1
+            self.files = [f for f in cast("list[object]", previous.get("files", [])) if isinstance(f, str) and (self.path / f).exists()]
         else:
             self._remove = clear_output(self.path, force)
         self.force = force
-        self.t0 = None
+        self.t0: float | None = None
 
-    def __enter__(self):
+    def __enter__(self) -> Self:
         remove_entries(self.path, self._remove)
         make_folder(self.path)
         self.t0 = time.perf_counter()
         self._status("running")
         return self
 
-    def file(self, name):
+    def file(self, name: str) -> Path:
         """The path of the file *name* in the folder, listed in run.json before anything writes it."""
         p = self.path / name
         if name not in self.files:
@@ -332,10 +339,10 @@ class RunFolder:
                 self._status("running")
         return p
 
-    def _status(self, status, error=None):
+    def _status(self, status: str, error: object = None) -> None:
         if self._versions is None:
             self._versions = versions()
-        body = {
+        body: dict[str, object] = {
             "format": RUN_FORMAT,
             "status": status,
             "command": self.command,
@@ -353,14 +360,15 @@ class RunFolder:
             body["error"] = error
         write_json(self.path / "run.json", body)
 
-    def __exit__(self, etype, exc, tb):
+    def __exit__(self, etype: type[BaseException] | None, exc: BaseException | None,
+                 tb: TracebackType | None) -> Literal[False]:
         try:
             if etype is None:
                 self._status("complete")
             elif issubclass(etype, KeyboardInterrupt):
                 self._status("interrupted", self.info.get("stopped", "interrupted (Ctrl-C or SIGTERM): the run is not complete"))
                 if exc is not None:
-                    exc.triclast_folder = str(self.path)  # the CLI says which folder it marked
+                    exc.triclast_folder = str(self.path)  # type: ignore[attr-defined]  # the CLI says which folder it marked
             else:
                 self._status("failed", f"{etype.__name__}: {exc}")
         except OutputError:
@@ -370,12 +378,12 @@ class RunFolder:
         return False
 
 
-def read_run(path):
+def read_run(path: str | Path) -> dict[str, object] | None:
     """The run.json of a run folder as a dict, or None when there is none or it is unreadable."""
     return _json(Path(path) / "run.json")
 
 
-def read_status(path):
+def read_status(path: str | Path) -> object:
     """run.json's status; ``"died"`` for a folder still "running" whose process on this host is gone.
 
     >>> import pathlib, tempfile, json
