@@ -52,20 +52,52 @@ import json
 import signal
 import threading
 import time
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from pathlib import Path
+from types import FrameType
+from typing import Literal, NotRequired, Self, TypedDict, cast
 
 from triclast.errors import StateFormatError
-from triclast.io import read_json, state_from_dict, state_to_dict, stream_from_dict, write_json
-from triclast.simulation import Reporter
+from triclast.io import StateDict, read_json, state_from_dict, state_to_dict, stream_from_dict, write_json
+from triclast.kernel.protocol import Kernel
+from triclast.scene import Scene
+from triclast.simulation import Reporter, Simulation
 
-__all__ = ["FORMAT", "VERSION", "Interrupts", "Stopped", "Checkpointer", "StopWhenAsked", "save", "load", "resume_simulation", "payload", "body_hash"]
+__all__ = ["FORMAT", "VERSION", "CheckpointDict", "Interrupts", "Stopped", "Checkpointer", "StopWhenAsked", "save", "load",
+           "resume_simulation", "payload", "body_hash"]
 
 FORMAT = "triclast-checkpoint"
 #: 2: the whole body is hashed (``sha256``); version 1 hashed only the state
 VERSION = 2
 
 
-def payload(sim, *, command, scene, stages=None, options=None):
+class CheckpointDict(TypedDict):
+    """A checkpoint's body (``triclast-checkpoint``, version 2; docs/formats.md).
+
+    ``sha256`` is there once written (:func:`save`); ``path``, the file it
+    was read from, only in what :func:`load` returns (it is not hashed).
+    """
+
+    format: str
+    version: int
+    command: str
+    scene: dict[str, object]
+    options: dict[str, object]
+    stages: dict[str, object]
+    iteration: int
+    state: StateDict
+    fracture: dict[str, object] | None
+    written: str
+    sha256: NotRequired[str]
+    path: NotRequired[str]
+
+
+#: a signal's handler as :func:`signal.signal` takes and returns it
+_Handler = Callable[[int, FrameType | None], object] | int | signal.Handlers | None
+
+
+def payload(sim: Simulation, *, command: str, scene: Scene, stages: dict[str, object] | None = None,
+            options: dict[str, object] | None = None) -> CheckpointDict:
     """The JSON-ready body of a checkpoint of *sim* (between passes or iterations)."""
     fracture = sim.effect("fracture")
     return {
@@ -82,7 +114,7 @@ def payload(sim, *, command, scene, stages=None, options=None):
     }
 
 
-def body_hash(d):
+def body_hash(d: Mapping[str, object]) -> str:
     """SHA-256 of a checkpoint body without its ``sha256`` entry, as JSON reads it back (sorted keys, no spaces).
 
     The whole checkpoint is covered, not only its state: a truncated
@@ -95,14 +127,15 @@ def body_hash(d):
     return hashlib.sha256(text.encode()).hexdigest()
 
 
-def save(path, sim, *, command, scene, stages=None, options=None):
+def save(path: str | Path, sim: Simulation, *, command: str, scene: Scene, stages: dict[str, object] | None = None,
+         options: dict[str, object] | None = None) -> None:
     """Write a checkpoint of *sim* to *path* atomically, with the hash of its whole body."""
     body = payload(sim, command=command, scene=scene, stages=stages, options=options)
     body["sha256"] = body_hash(body)
     write_json(path, body)
 
 
-def load(path):
+def load(path: str | Path) -> CheckpointDict:
     """Read a checkpoint file; StateFormatError (one line naming the file) when it is not one.
 
     The hash of the whole body must match: any edit or truncation is refused.
@@ -123,17 +156,19 @@ def load(path):
         if not isinstance(d.get(key), kind) or isinstance(d.get(key), bool):
             raise StateFormatError(f"{path}: checkpoint key {key!r} is missing or not a {kind.__name__}")
     d["path"] = str(path)
-    return d
+    # the keys a resume reads are checked above, and the whole body is what save() wrote (its hash matched)
+    return cast(CheckpointDict, d)
 
 
-def resume_simulation(checkpoint, scene, reporters=(), kernel=None):
+def resume_simulation(checkpoint: CheckpointDict, scene: Scene, reporters: Sequence[Reporter] = (),
+                      kernel: Kernel | None = None) -> Simulation:
     """The simulation a checkpoint describes, ready to go on (its effects from *scene*, its geometry *kernel*'s)."""
     where = checkpoint.get("path", "checkpoint")
     state = state_from_dict(checkpoint["state"], where=where)
     if kernel is not None:
         state = state.copy(kernel)
     stream = stream_from_dict(checkpoint["state"], where=where)
-    sim = scene.build_simulation(state=state, stream=stream, reporters=reporters)
+    sim: Simulation = scene.build_simulation(state=state, stream=stream, reporters=reporters)
     # Constraints and the unstable list come from the file; recording them
     # afresh (Simulation.start) could pick other blockers and change R10.
     sim.resume(iteration=checkpoint["iteration"])
@@ -170,15 +205,15 @@ class Interrupts:
     #: seconds a deferred stop may wait for the pass or iteration under way before the run stops at once
     GRACE = 5.0
 
-    def __init__(self, grace=None):
-        self.requested = None
-        self._old = {}
+    def __init__(self, grace: float | None = None) -> None:
+        self.requested: str | None = None
+        self._old: dict[int, _Handler] = {}
         self._defer = False
         self.grace = self.GRACE if grace is None else grace
-        self._timer = None
+        self._timer: threading.Timer | None = None
         self._active = False
 
-    def _handler(self, signum, frame):
+    def _handler(self, signum: int, frame: FrameType | None) -> None:
         name = signal.Signals(signum).name
         if not self._defer or self.requested is not None:
             # not deferring, or a second signal (Ctrl-C, SIGTERM or the grace timer): stop now
@@ -190,14 +225,14 @@ class Interrupts:
         self._timer.daemon = True
         self._timer.start()
 
-    def _fire(self):
+    def _fire(self) -> None:
         # only while this context is active: a timer that fires as the run ends must not
         # interrupt whatever the process does next
         if self._active:
             _thread.interrupt_main()
 
     @contextlib.contextmanager
-    def deferred(self):
+    def deferred(self) -> Iterator[Self]:
         """Within: a signal waits for the next checkpoint instead of stopping at once."""
         self._defer = True
         try:
@@ -205,7 +240,7 @@ class Interrupts:
         finally:
             self._defer = False
 
-    def __enter__(self):
+    def __enter__(self) -> Self:
         self._active = True
         if threading.current_thread() is threading.main_thread():
             for name in self.SIGNALS:
@@ -214,7 +249,7 @@ class Interrupts:
                     self._old[sig] = signal.signal(sig, self._handler)
         return self
 
-    def __exit__(self, *exc):
+    def __exit__(self, *exc: object) -> Literal[False]:
         self._active = False
         if self._timer is not None:
             self._timer.cancel()
@@ -245,19 +280,21 @@ class Checkpointer(Reporter):
 
     needs = ()
 
-    def __init__(self, write, every=60.0, interrupts=None, clock=time.monotonic):
+    def __init__(self, write: Callable[[Simulation], object], every: float = 60.0, interrupts: Interrupts | None = None,
+                 clock: Callable[[], float] = time.monotonic) -> None:
         self.write = write
         self.every = every
         self.interrupts = interrupts
         self.clock = clock
         self.last = clock()
 
-    def on_pass(self, sim, summary):
+    def on_pass(self, sim: Simulation, summary: Mapping[str, object]) -> None:
         stop = self.interrupts is not None and self.interrupts.requested is not None
         if stop or self.clock() - self.last >= self.every:
             self.write(sim)
             self.last = self.clock()
         if stop:
+            assert self.interrupts is not None  # stop says so
             raise Stopped(f"stopped by {self.interrupts.requested} after a checkpoint")
 
 
@@ -270,15 +307,15 @@ class StopWhenAsked(Reporter):
 
     needs = ()
 
-    def __init__(self, interrupts):
+    def __init__(self, interrupts: Interrupts) -> None:
         self.interrupts = interrupts
 
-    def _check(self):
+    def _check(self) -> None:
         if self.interrupts.requested is not None:
             raise Stopped(f"stopped by {self.interrupts.requested}")
 
-    def on_iteration(self, sim):
+    def on_iteration(self, sim: Simulation) -> None:
         self._check()
 
-    def on_pass(self, sim, summary):
+    def on_pass(self, sim: Simulation, summary: Mapping[str, object]) -> None:
         self._check()
