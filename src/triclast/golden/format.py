@@ -14,8 +14,10 @@ import hashlib
 import json
 import math
 import re
+from collections.abc import Iterable, Mapping, Sequence
 from fractions import Fraction
 from pathlib import Path
+from typing import Required, TypedDict, TypeGuard, cast, overload
 
 from triclast.errors import SceneError, StateFormatError
 from triclast.io import parse_json, read_text
@@ -48,6 +50,8 @@ __all__ = [
     "dumps_line",
     "sha256_text",
     "float_pair",
+    "Event",
+    "Draw",
 ]
 
 GOLDEN_FORMAT = "triclast-golden"
@@ -58,9 +62,95 @@ U_RULE = "u = (raw >> 11) * 2**-53 for the next 64-bit PCG64 output raw"
 
 _DIR = {name: d for d, name in enumerate(DIRECTION_NAMES)}
 
+# the event of the log (docs/formats.md, events.jsonl): ``k`` names the kind, the other keys are those of its row;
+# a candidate's event (``triclast check --tolerance``) may give drop, p and void_ratio as floats or decimals.
+# Also a row of curves.json's passes (a pass event) and compression (a level point with ``events``)
+Event = TypedDict("Event", {
+    "k": str,
+    "id": int,
+    "dir": str,
+    "drop": str | float,
+    "blocker": int,
+    "p": list[str | float],
+    "cons": list[int],
+    "ids": list[int],
+    "children": list[int],
+    "n": int,
+    "pass": int,
+    "level": int,
+    "stress": float | None,
+    "stress_hex": str | None,
+    "fractures": int,
+    "triangles": int,
+    "level_complete": bool,
+    "first": bool,
+    "void_ratio": str | float | None,
+    "by_generation": dict[str, int],
+    "passes": int,
+    "events": int,
+}, total=False)
+Event.__doc__ = """An event of the log (``events.jsonl``, docs/formats.md), as read and checked by :func:`check_events`.
+
+``k`` names the kind; every other key is optional here (a candidate's
+event gives any subset of its row; a golden set's holds :data:`EVENT_KEYS`).
+A candidate checked with a tolerance may write ``drop``, ``p`` and
+``void_ratio`` as floats or decimal strings.  The rows of ``curves.json``'s
+``passes`` and ``compression`` have this shape too (with ``events``).
+"""
+
+
+class Draw(TypedDict, total=False):
+    """A draw of the tape (``tape.jsonl``, docs/formats.md), as read and checked by :func:`check_draws`.
+
+    Only ``b`` is required (a candidate's draw); a golden set's draw also
+    holds :data:`DRAW_KEYS`, and ``c``, ``r``, ``pf``, ``s`` for fracture draws.
+    """
+
+    i: int
+    b: Required[int]
+    u: float
+    purpose: str
+    subject: int | None
+    outcome: int | str | bool | None
+    event: int
+    c: int
+    r: int
+    pf: float
+    s: float | None
+
+
+class _PassSummary(TypedDict):
+    # a pass summary of the ramp (triclast.effects.ramp.Ramp.end_pass), as the engine logs it
+    stress: float | None
+    level: int
+    n: int
+    fractures: int
+    triangles: int
+    level_complete: bool
+    first: bool
+
+
+_PassEntry = TypedDict("_PassEntry", {"pass": int})
+
+
+class _Summary(_PassSummary, _PassEntry):
+    pass
+
+
+_LevelPoint = TypedDict("_LevelPoint", {
+    "level": int, "pass": int, "stress": float | None, "void_ratio": object, "triangles": int, "fractures": int,
+    "by_generation": Mapping[int, int], "passes": int,
+})
+
 
 # --------------------------------------------------------------- encodings
-def frac(value):
+@overload
+def frac(value: None) -> None: ...
+@overload
+def frac(value: Fraction | int) -> str: ...
+@overload
+def frac(value: Fraction | int | None) -> str | None: ...
+def frac(value: Fraction | int | None) -> str | None:
     """An exact rational as ``"num/den"`` (denominator always written); None stays None.
 
     >>> frac(Fraction(-3, 4)), frac(2), frac(None)
@@ -72,12 +162,16 @@ def frac(value):
     return f"{value.numerator}/{value.denominator}"
 
 
-def frac_int(v):
+@overload
+def frac_int(v: None) -> None: ...
+@overload
+def frac_int(v: int) -> str: ...
+def frac_int(v: int | None) -> str | None:
     """A big integer as a decimal string (JSON readers may round big numbers); None stays None."""
     return None if v is None else str(int(v))
 
 
-def unfrac(text, where):
+def unfrac(text: object, where: str) -> Fraction | None:
     """Inverse of :func:`frac`, with StateFormatError naming *where* on bad input."""
     if text is None:
         return None
@@ -89,14 +183,14 @@ def unfrac(text, where):
         raise StateFormatError(f"{where}: {text!r} is not an exact number 'num/den'") from None
 
 
-def float_pair(x):
+def float_pair(x: float | None) -> tuple[float, str] | tuple[None, None]:
     """A float64 as (shortest round-trip decimal, hex); inf/nan as None."""
     if x is None or not math.isfinite(x):
         return None, None
     return x, float.hex(x)
 
 
-def step_label(kind, n):
+def step_label(kind: str, n: int) -> str:
     """The name of a snapshot step: ``i`` (after initialisation iteration n) or ``p`` (after pass n).
 
     >>> step_label("i", 10), step_label("p", 3)
@@ -105,7 +199,7 @@ def step_label(kind, n):
     return f"{kind}{n:04d}"
 
 
-def parse_step(text):
+def parse_step(text: object) -> tuple[str, int]:
     """``"i10"`` / ``"p0003"`` -> ("i", 10); SceneError otherwise.
 
     >>> parse_step("i10"), parse_step("p0003")
@@ -116,7 +210,7 @@ def parse_step(text):
     return text[0], int(text[1:])
 
 
-def default_steps(iterations, passes=None):
+def default_steps(iterations: int, passes: int | None = None) -> list[str]:
     """Iterations 0, 1, 2, 4, 8, ... and the last; passes 1, 2, 4, 8, ... (early divergences matter most).
 
     >>> default_steps(10, 5)
@@ -128,7 +222,7 @@ def default_steps(iterations, passes=None):
         its.add(k)
         k *= 2
     out = [step_label("i", n) for n in sorted(its)]
-    ps = set()
+    ps: set[int] = set()
     last = 4096 if passes is None else passes
     k = 1
     while k < last:
@@ -139,7 +233,7 @@ def default_steps(iterations, passes=None):
     return out + [step_label("p", n) for n in sorted(ps)]
 
 
-def encode_event(ev):
+def encode_event(ev: Sequence[object]) -> Event:
     """One engine event tuple (``sim.events``) as the JSON object of the event log.
 
     >>> encode_event(("move", 7, 1, 3, 1))
@@ -147,32 +241,36 @@ def encode_event(ev):
     >>> encode_event(("rest", 7, (-1, -1, -1)))
     {'k': 'rest', 'id': 7, 'cons': [-1, -1, -1]}
     """
+    # the engine's event tuples (simulation.py and the effects append them) hold, per kind, the values cast below
     kind = ev[0]
     if kind == "move":
-        _, tid, d, drop, scale = ev
+        _, tid, d, drop, scale = cast("tuple[str, int, int, int, int]", ev)
         return {"k": "move", "id": tid, "dir": DIRECTION_NAMES[d], "drop": frac(Fraction(drop, 1 << scale))}
     if kind == "rest":
-        return {"k": "rest", "id": ev[1], "cons": list(ev[2])}
+        return {"k": "rest", "id": cast(int, ev[1]), "cons": list(cast("Iterable[int]", ev[2]))}
     if kind == "remove":
-        return {"k": "remove", "id": ev[1]}
+        return {"k": "remove", "id": cast(int, ev[1])}
     if kind == "add":
-        return {"k": "add", "ids": list(ev[1])}
+        return {"k": "add", "ids": list(cast("Iterable[int]", ev[1]))}
     if kind == "split":
-        return {"k": "split", "id": ev[1], "children": [ev[2], ev[3]]}
+        return {"k": "split", "id": cast(int, ev[1]), "children": [cast(int, ev[2]), cast(int, ev[3])]}
     if kind == "iteration":
-        return {"k": "iteration", "n": ev[1]}
+        return {"k": "iteration", "n": cast(int, ev[1])}
     if kind == "pass":
-        s = ev[1]
+        s = cast(_Summary, ev[1])
         stress, hx = float_pair(s["stress"])
         return {"k": "pass", "pass": s["pass"], "level": s["level"], "stress": stress, "stress_hex": hx,
                 "n": s["n"], "fractures": s["fractures"], "triangles": s["triangles"],
                 "level_complete": s["level_complete"], "first": s["first"]}
     if kind == "level":
-        return {"k": "level", **encode_point(ev[1])}
+        return {"k": "level", **encode_point(cast("Mapping[str, object]", ev[1]))}
     raise ValueError(f"unknown event {ev!r}")
 
 
-def encode_point(p):
+def encode_point(p: Mapping[str, object]) -> Event:
+    """A compression-curve point (the ramp's level point) as the JSON object of a ``level`` event, without ``k``."""
+    # a level point of the ramp (triclast.effects.ramp): the keys and values of _LevelPoint
+    p = cast(_LevelPoint, p)
     stress, hx = float_pair(p["stress"])
     e = p.get("void_ratio")
     return {
@@ -188,27 +286,27 @@ def encode_point(p):
     }
 
 
-def dumps_line(obj):
+def dumps_line(obj: object) -> str:
     """One JSON Lines line (compact)."""
     return json.dumps(obj, separators=(",", ":"))
 
 
-def dumps(obj):
+def dumps(obj: object) -> str:
     """A JSON file's text, as triclast writes every one (indent 1, final newline)."""
     return json.dumps(obj, indent=1) + "\n"
 
 
-def sha256_text(data):
+def sha256_text(data: str) -> str:
     """SHA-256 (hex) of a text's UTF-8 bytes: the checksums a manifest lists."""
     return hashlib.sha256(data.encode("utf-8")).hexdigest()
 
 
-def read_jsonl(path, text=None, what="file"):
+def read_jsonl(path: str | Path, text: str | None = None, what: str = "file") -> list[dict[str, object]]:
     """The objects of a JSON Lines file, StateFormatError naming the bad line."""
     path = Path(path)
     if text is None:
         text = read_text(path, what, missing=f"missing {what}")
-    out = []
+    out: list[dict[str, object]] = []
     for n, line in enumerate(text.splitlines(), 1):
         if not line.strip():
             continue
@@ -258,15 +356,15 @@ _PURPOSES = ("remove", "diagonal", "fracture")
 _EXACT = re.compile(r"-?[0-9]+(?:/([0-9]+))?")
 
 
-def _is_int(v):
+def _is_int(v: object) -> TypeGuard[int]:
     return isinstance(v, int) and not isinstance(v, bool)
 
 
-def _is_number(v):
-    return _is_int(v) or isinstance(v, float) and math.isfinite(v)
+def _is_number(v: object) -> bool:
+    return _is_int(v) or (isinstance(v, float) and math.isfinite(v))
 
 
-def exact_value(v, where, lenient=False):
+def exact_value(v: object, where: str, lenient: bool = False) -> Fraction:
     """An exact number of a file as a Fraction: ``"num/den"`` or an integer; *lenient* also takes decimals and floats.
 
     >>> exact_value("3/4", "x"), exact_value(2, "x"), exact_value("0.5", "x", lenient=True)
@@ -295,7 +393,7 @@ def exact_value(v, where, lenient=False):
     raise StateFormatError(f"{where}: {v!r} is not a number 'num/den'")
 
 
-def _check_exact(v, where, lenient):
+def _check_exact(v: object, where: str, lenient: bool) -> None:
     """:func:`exact_value` without building the Fraction when *v* is plainly exact (reading a long log)."""
     if type(v) is str:
         m = _EXACT.fullmatch(v)
@@ -304,12 +402,12 @@ def _check_exact(v, where, lenient):
     exact_value(v, where, lenient)
 
 
-def _ints(v, n=None, lo=None):
+def _ints(v: object, n: int | None = None, lo: int | None = None) -> bool:
     return (isinstance(v, list) and (n is None or len(v) == n)
             and all(_is_int(x) and (lo is None or x >= lo) for x in v))
 
 
-def _value_error(key, v):
+def _value_error(key: str, v: object) -> str | None:
     """What is wrong with the value *v* of key *key* of a *kind* event (None when it is fine)."""
     if key in ("id", "n", "pass", "level", "fractures", "triangles", "passes"):
         return None if _is_int(v) and v >= 0 else "a non-negative integer"
@@ -330,9 +428,11 @@ def _value_error(key, v):
     if key == "stress_hex":
         if v is None:
             return None
+        if not isinstance(v, str):  # float.fromhex's TypeError
+            return "a float64 in float.hex form, e.g. '0x1.8p+0'"
         try:
             float.fromhex(v)
-        except (TypeError, ValueError):
+        except ValueError:
             return "a float64 in float.hex form, e.g. '0x1.8p+0'"
         return None
     if key == "by_generation":
@@ -341,7 +441,7 @@ def _value_error(key, v):
     return None  # drop, p, void_ratio: exact numbers, checked by the caller
 
 
-def check_event_values(kind, obj, where, lenient=False):
+def check_event_values(kind: str, obj: Mapping[str, object], where: str, lenient: bool = False) -> None:
     """Check the type of every key of a *kind* event that *obj* gives (StateFormatError naming *where*).
 
     The rows of a candidate's ``curves.json`` (``passes``, ``compression``)
@@ -369,7 +469,8 @@ def check_event_values(kind, obj, where, lenient=False):
                 raise StateFormatError(f"{where} ({kind}): {key} must be {bad}, got {v!r}")
 
 
-def check_events(events, path, lenient=False, candidate=False):
+def check_events(events: Sequence[Mapping[str, object]], path: str | Path, lenient: bool = False,
+                 candidate: bool = False) -> list[Event]:
     """Check every event: a known kind, its keys, and the type of every key it gives (StateFormatError naming the event).
 
     A golden set's event holds the keys of :data:`EVENT_KEYS`; a
@@ -396,10 +497,11 @@ def check_events(events, path, lenient=False, candidate=False):
             if key not in ev:
                 raise StateFormatError(f"{path}: event {n} ({kind}) is missing key {key!r}")
         check_event_values(kind, ev, f"{path}: event {n}", lenient)
-    return events
+    # every event checked above: a known kind, its keys, each value of its row's type
+    return cast("list[Event]", events)
 
 
-def check_draws(rows, path, candidate=False):
+def check_draws(rows: Sequence[Mapping[str, object]], path: str | Path, candidate: bool = False) -> list[Draw]:
     """Check every draw has its keys (all of :data:`DRAW_KEYS`; a *candidate*'s: ``b``) and sound values.
 
     ``i``, when given, must be the draw's place in the file (from 0): a tape
@@ -425,15 +527,16 @@ def check_draws(rows, path, candidate=False):
         out = r.get("outcome")
         if out is not None and not isinstance(out, (bool, int, str)):
             raise StateFormatError(f"{path}: draw {n}: outcome must be an id, a direction, true/false or null, got {out!r}")
-    return rows
+    # every draw checked above: its keys, each value of its type
+    return cast("list[Draw]", rows)
 
 
-def triangles_of(d, where):
+def triangles_of(d: Mapping[str, object], where: str) -> dict[int, tuple[int, tuple[Fraction | None, ...]]]:
     """{id: (r, 6 Fractions)} of a state-format dict, checking only the row shapes."""
     rows = d.get("triangles")
     if not isinstance(rows, list):
         raise StateFormatError(f"{where}: missing key 'triangles' (a list of [id, r, Px, Py, Qx, Qy, Rx, Ry])")
-    out = {}
+    out: dict[int, tuple[int, tuple[Fraction | None, ...]]] = {}
     for i, row in enumerate(rows):
         if not isinstance(row, list) or len(row) != 8 or not all(isinstance(v, int) and not isinstance(v, bool) for v in row[:2]):
             raise StateFormatError(f"{where}: triangles[{i}] must be [id, r, Px, Py, Qx, Qy, Rx, Ry]")
