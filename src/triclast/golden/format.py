@@ -17,7 +17,7 @@ import re
 from collections.abc import Iterable, Mapping, Sequence
 from fractions import Fraction
 from pathlib import Path
-from typing import Required, TypedDict, TypeGuard, cast, overload
+from typing import NotRequired, Required, TypedDict, TypeGuard, cast, overload
 
 from triclast.errors import SceneError, StateFormatError
 from triclast.io import parse_json, read_text
@@ -52,6 +52,10 @@ __all__ = [
     "float_pair",
     "Event",
     "Draw",
+    "Manifest",
+    "RunSummary",
+    "SnapshotEntry",
+    "Pcg64Start",
 ]
 
 GOLDEN_FORMAT = "triclast-golden"
@@ -117,6 +121,55 @@ class Draw(TypedDict, total=False):
     r: int
     pf: float
     s: float | None
+
+
+class Pcg64Start(TypedDict):
+    """golden.json's ``pcg64``: the bit generator's initial state and increment, decimal strings (null for a scripted stream)."""
+
+    state: str | None
+    inc: str | None
+
+
+class RunSummary(TypedDict):
+    """golden.json's ``run``: what the run did (docs/formats.md)."""
+
+    iterations: int
+    passes: int
+    stop: str | None
+    draws: int
+    events: int
+    triangles: int
+    max_generation: NotRequired[int]
+    scale: NotRequired[int]
+    float64_exact: NotRequired[bool]
+    sha256: str
+
+
+class SnapshotEntry(TypedDict):
+    """An entry of golden.json's ``snapshots``: the state after ``event`` events and ``draws`` draws."""
+
+    step: str
+    file: str
+    event: int
+    draws: int
+    sha256: str
+
+
+class Manifest(TypedDict):
+    """golden.json, a golden set's manifest (``triclast-golden``, version 1; docs/formats.md)."""
+
+    format: str
+    version: int
+    contract: int
+    name: NotRequired[str | None]
+    versions: dict[str, str | int | None]
+    scene: dict[str, object]
+    seed: int
+    pcg64: Pcg64Start
+    u_rule: str
+    run: RunSummary
+    snapshots: list[SnapshotEntry]
+    files: dict[str, str]
 
 
 class _PassSummary(TypedDict):
@@ -531,16 +584,24 @@ def check_draws(rows: Sequence[Mapping[str, object]], path: str | Path, candidat
     return cast("list[Draw]", rows)
 
 
-def triangles_of(d: Mapping[str, object], where: str) -> dict[int, tuple[int, tuple[Fraction | None, ...]]]:
+def _coordinate(v: object, where: str) -> Fraction:
+    # a coordinate is an exact number: null is none (unfrac lets None through)
+    f = unfrac(v, where)
+    if f is None:
+        raise StateFormatError(f"{where}: null is not an exact number 'num/den'")
+    return f
+
+
+def triangles_of(d: Mapping[str, object], where: str) -> dict[int, tuple[int, tuple[Fraction, ...]]]:
     """{id: (r, 6 Fractions)} of a state-format dict, checking only the row shapes."""
     rows = d.get("triangles")
     if not isinstance(rows, list):
         raise StateFormatError(f"{where}: missing key 'triangles' (a list of [id, r, Px, Py, Qx, Qy, Rx, Ry])")
-    out: dict[int, tuple[int, tuple[Fraction | None, ...]]] = {}
+    out: dict[int, tuple[int, tuple[Fraction, ...]]] = {}
     for i, row in enumerate(rows):
         if not isinstance(row, list) or len(row) != 8 or not all(isinstance(v, int) and not isinstance(v, bool) for v in row[:2]):
             raise StateFormatError(f"{where}: triangles[{i}] must be [id, r, Px, Py, Qx, Qy, Rx, Ry]")
-        out[row[0]] = (row[1], tuple(unfrac(v, f"{where}: triangle {row[0]}") for v in row[2:]))
+        out[row[0]] = (row[1], tuple(_coordinate(v, f"{where}: triangle {row[0]}") for v in row[2:]))
     return dict(sorted(out.items()))
 
 

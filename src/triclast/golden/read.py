@@ -4,23 +4,33 @@ from __future__ import annotations
 
 import bisect
 from dataclasses import dataclass, field
+from fractions import Fraction
 from pathlib import Path
+from typing import cast
 
 import numpy as np
+import numpy.typing as npt
 
 from triclast.contract import CONTRACT_VERSION
 from triclast.errors import StateFormatError, TriclastError
 from triclast.golden.format import (
     GOLDEN_FORMAT,
     GOLDEN_VERSION,
-    sha256_text,
+    Draw,
+    Event,
+    Manifest,
+    RunSummary,
     check_draws,
     check_events,
     read_jsonl,
+    sha256_text,
     triangles_of,
 )
 from triclast.golden.replay import Replayer
 from triclast.io import parse_json, read_text, state_from_dict
+from triclast.rng import ReplayStream, Stream
+from triclast.scene import Scene
+from triclast.state import State
 
 __all__ = ["Golden", "Draws", "Snapshot", "load"]
 
@@ -45,7 +55,7 @@ class Draws:
         The entries as read (including ``c``, ``r``, ``pf`` or ``s`` for fracture draws).
     """
 
-    def __init__(self, rows):
+    def __init__(self, rows: list[Draw]) -> None:
         self.rows = rows
         self.index = np.array([r["i"] for r in rows], dtype=np.int64)
         self.b = np.array([r["b"] for r in rows], dtype=np.uint64)
@@ -55,10 +65,10 @@ class Draws:
         self.event = np.array([r.get("event", -1) for r in rows], dtype=np.int64)
         self.outcome = np.array([r.get("outcome") for r in rows] + [None], dtype=object)[:-1]
 
-    def __len__(self):
+    def __len__(self) -> int:
         return len(self.rows)
 
-    def bits(self):
+    def bits(self) -> list[int]:
         """The b values as Python ints (for :class:`triclast.rng.ReplayStream`)."""
         return [r["b"] for r in self.rows]
 
@@ -74,32 +84,32 @@ class Snapshot:
     """
 
     step: str
-    data: dict
+    data: dict[str, object]
     event: int = -1
     draws: int = -1
-    triangles: dict = field(default_factory=dict)
+    triangles: dict[int, tuple[int, tuple[Fraction, ...]]] = field(default_factory=dict)
 
     @property
-    def ids(self):
+    def ids(self) -> npt.NDArray[np.int64]:
         return np.array(list(self.triangles), dtype=np.int64)
 
     @property
-    def r(self):
+    def r(self) -> npt.NDArray[np.int64]:
         return np.array([v[0] for v in self.triangles.values()], dtype=np.int64)
 
     @property
-    def coords(self):
+    def coords(self) -> npt.NDArray[np.float64]:
         return np.array([[float(x) for x in v[1]] for v in self.triangles.values()], dtype=np.float64).reshape(-1, 6)
 
     @property
-    def float64_exact(self):
+    def float64_exact(self) -> bool:
         return all(float(x) == x for v in self.triangles.values() for x in v[1])
 
     @property
-    def sha256(self):
+    def sha256(self) -> object:
         return self.data.get("sha256")
 
-    def state(self):
+    def state(self) -> State:
         """The snapshot as a validated :class:`~triclast.state.State`."""
         return state_from_dict(self.data, where=f"snapshot {self.step}")
 
@@ -129,53 +139,50 @@ class Golden:
     """
 
     path: Path
-    manifest: dict
-    scene: object
+    manifest: Manifest
+    scene: Scene
     draws: Draws
-    events: list
-    snapshots: dict
+    events: list[Event]
+    snapshots: dict[str, Snapshot]
     final: Snapshot
     start: Snapshot
-    curves: dict
+    curves: dict[str, object]
 
     @property
-    def seed(self):
+    def seed(self) -> int:
         return self.manifest["seed"]
 
     @property
-    def pcg64(self):
+    def pcg64(self) -> dict[str, int]:
         p = self.manifest["pcg64"]
-        return {"state": int(p["state"]), "inc": int(p["inc"])}
+        # null (a set recorded on a scripted stream) raises TypeError here, as it always did
+        return {"state": int(cast(str, p["state"])), "inc": int(cast(str, p["inc"]))}
 
     @property
-    def run(self):
+    def run(self) -> RunSummary:
         return self.manifest["run"]
 
     @property
-    def versions(self):
+    def versions(self) -> dict[str, str | int | None]:
         return self.manifest["versions"]
 
-    def stream(self):
+    def stream(self) -> Stream:
         """A :class:`triclast.rng.Stream` at the run's first draw."""
-        from triclast.rng import Stream
-
         return Stream(state=self.pcg64)
 
-    def replay_stream(self, tape=True):
+    def replay_stream(self, tape: bool = True) -> ReplayStream:
         """A :class:`triclast.rng.ReplayStream` that hands out the tape's draws in order."""
-        from triclast.rng import ReplayStream
-
         return ReplayStream(self.draws.bits(), tape=tape)
 
-    def replayer(self):
+    def replayer(self) -> Replayer:
         """A :class:`Replayer` at the start of the run (apply events to walk it forward)."""
         return Replayer(self.start.state(), self.scene.pattern)
 
-    def state_at(self, event):
+    def state_at(self, event: int) -> State:
         """The exact State just before event *event* (replayed from the start)."""
         return self.replayer().run(self.events, event).state
 
-    def pass_bounds(self):
+    def pass_bounds(self) -> list[tuple[int, int, int]]:
         """[(pass number, first event index, pass event index)] of the compression passes.
 
         A pass begins where its fracture draws are taken (their ``event``),
@@ -183,7 +190,8 @@ class Golden:
         settling of a hand-made start.
         """
         starts = sorted({r["event"] for r in self.draws.rows if r["purpose"] == "fracture" and "event" in r})
-        out, begin = [], None
+        out: list[tuple[int, int, int]] = []
+        begin = None
         for i, ev in enumerate(self.events):
             if ev["k"] in ("iteration", "level"):
                 begin = i + 1
@@ -197,7 +205,7 @@ class Golden:
         return out
 
 
-def load(path, verify=True):
+def load(path: str | Path, verify: bool = True) -> Golden:
     """Read a golden set folder (see the module docstring); StateFormatError on anything wrong.
 
     Parameters
@@ -207,8 +215,6 @@ def load(path, verify=True):
         Check the SHA-256 of every file against the manifest (a truncated
         or edited file is named).
     """
-    from triclast.scene import Scene
-
     path = Path(path)
     if not path.exists():
         raise StateFormatError(f"{path}: no such golden set folder")
@@ -221,13 +227,15 @@ def load(path, verify=True):
     if man.get("format") != GOLDEN_FORMAT:
         raise StateFormatError(f"{mpath}: not a golden set (format {man.get('format')!r}, expected {GOLDEN_FORMAT!r})")
     if man.get("version") != GOLDEN_VERSION:
-        raise StateFormatError(f"{mpath}: golden format version {man.get('version')!r} is not supported (this triclast reads version {GOLDEN_VERSION})")
+        raise StateFormatError(f"{mpath}: golden format version {man.get('version')!r} is not supported "
+                               f"(this triclast reads version {GOLDEN_VERSION})")
     if man.get("contract") != CONTRACT_VERSION:
-        raise StateFormatError(f"{mpath}: written for model contract {man.get('contract')!r}, this triclast implements contract {CONTRACT_VERSION}")
+        raise StateFormatError(f"{mpath}: written for model contract {man.get('contract')!r}, "
+                               f"this triclast implements contract {CONTRACT_VERSION}")
     for key in ("scene", "seed", "pcg64", "run", "snapshots", "files"):
         if key not in man:
             raise StateFormatError(f"{mpath}: missing key {key!r}")
-    texts = {}
+    texts: dict[str, str] = {}
     for rel, want in man["files"].items():
         p = path / rel
         texts[rel] = read_text(p, missing=f"missing file listed in {mpath.name}")
@@ -244,18 +252,21 @@ def load(path, verify=True):
     events = check_events(read_jsonl(path / "events.jsonl", texts["events.jsonl"]), path / "events.jsonl")
     curves = parse_json(texts["curves.json"], path / "curves.json")
 
-    def snap(rel, step, event=-1, draws=-1):
+    def snap(rel: str, step: str, event: int = -1, draws: int = -1) -> Snapshot:
         d = parse_json(texts[rel], path / rel)
         if not isinstance(d, dict):
             raise StateFormatError(f"{path / rel}: not a JSON object")
         return Snapshot(step, d, event, draws, triangles_of(d, str(path / rel)))
 
-    snaps = {}
+    snaps: dict[str, Snapshot] = {}
     for s in man["snapshots"]:
         snaps[s["step"]] = snap(s["file"], s["step"], s["event"], s["draws"])
     run = man["run"]
     final = snap("state.json", "final", run.get("events", len(events)), run.get("draws", len(draws)))
     start = snap("start.json", "start", 0, 0)
     if len(draws) != run.get("draws") or len(events) != run.get("events"):
-        raise StateFormatError(f"{mpath}: run says {run.get('draws')} draws and {run.get('events')} events, the files hold {len(draws)} and {len(events)}")
-    return Golden(path, man, scene, draws, events, snaps, final, start, curves)
+        raise StateFormatError(f"{mpath}: run says {run.get('draws')} draws and {run.get('events')} events, "
+                               f"the files hold {len(draws)} and {len(events)}")
+    # the manifest holds the keys checked above, as golden.json's format has them; curves.json is what the
+    # manifest's hash says (an object, as recorded)
+    return Golden(path, cast(Manifest, man), scene, draws, events, snaps, final, start, cast("dict[str, object]", curves))

@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from fractions import Fraction
+from typing import NoReturn, Self
 
 from triclast.effects.falling import Falling
 from triclast.errors import InvariantError
-from triclast.golden.format import frac
+from triclast.golden.format import Event, frac
 from triclast.kernel.sweep import DIRECTION_NAMES
+from triclast.state import State
 
 __all__ = ["Replayer"]
 
@@ -43,21 +46,21 @@ class Replayer:
     triclast.errors.InvariantError: event 1: triangle 0 moves D by 1/1 but its maxfall is 0/1
     """
 
-    def __init__(self, state, pattern="/"):
+    def __init__(self, state: State, pattern: str = "/") -> None:
         self.state = state
         self.pattern = pattern
         # the engine's own maxfall and move, on this state alone (no stream, no log)
         self.falling = Falling.detached(state)
         self.index = 0
 
-    def _fail(self, msg):
+    def _fail(self, msg: str) -> NoReturn:
         raise InvariantError(f"event {self.index}: {msg}")
 
-    def apply(self, ev):
+    def apply(self, ev: Event) -> Event:
         """Apply one decoded event; returns extra facts ({"blocker", "p"} for a move, else {})."""
         st = self.state
         kind = ev["k"]
-        info = {}
+        info: Event = {}
         try:
             if kind == "remove":
                 st.remove(ev["id"])
@@ -81,7 +84,7 @@ class Replayer:
         self.index += 1
         return info
 
-    def _move(self, ev):
+    def _move(self, ev: Event) -> Event:
         st = self.state
         t = st[ev["id"]]
         d = _DIR[ev["dir"]]
@@ -97,7 +100,7 @@ class Replayer:
         p = t.vertices()[0]
         return {"blocker": blocker, "p": [frac(p[0]), frac(p[1])]}
 
-    def run(self, events, stop=None):
+    def run(self, events: Sequence[Event], stop: int | None = None) -> Self:
         """Apply events[index:stop]; returns self."""
         stop = len(events) if stop is None else stop
         while self.index < stop:
