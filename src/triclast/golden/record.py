@@ -6,8 +6,10 @@ import json
 import os
 import shutil
 import tempfile
+from collections.abc import Iterable, Mapping, Sequence
 from fractions import Fraction
 from pathlib import Path
+from typing import cast
 
 from triclast.contract import CONTRACT_VERSION
 from triclast.errors import InvariantError, OutputError, SceneError
@@ -15,83 +17,99 @@ from triclast.golden.format import (
     GOLDEN_FORMAT,
     GOLDEN_VERSION,
     U_RULE,
+    Event,
+    Manifest,
+    SnapshotEntry,
+    default_steps,
     dumps,
     dumps_line,
-    float_pair,
-    sha256_text,
-    default_steps,
     encode_event,
     encode_point,
+    float_pair,
     frac,
     frac_int,
     parse_step,
+    sha256_text,
     step_label,
 )
 from triclast.golden.replay import Replayer
-from triclast.io import UMASK, state_from_dict, state_hash, state_to_dict
+from triclast.io import UMASK, StateDict, state_from_dict, state_hash, state_to_dict
 from triclast.kernel.sweep import DIRECTION_NAMES
 from triclast.measures import grading, subsample_void_ratio
-from triclast.simulation import Reporter
+from triclast.scene import Scene
+from triclast.simulation import Reporter, Simulation
 
 __all__ = ["build_files", "generate", "tape_rows"]
+
+
+def _logged(sim: Simulation) -> int:
+    """Events logged so far."""
+    assert sim.events is not None  # a recorded run logs its events (_run checks)
+    return len(sim.events)
 
 
 class _Recorder(Reporter):
     """Curves and snapshots, as the run goes (the simulation itself logs events and the facts of each draw)."""
 
-    def __init__(self, steps):
+    def __init__(self, steps: Iterable[str]) -> None:
         self.steps = set(steps)
-        self.snapshots = []
-        self.init_rows = []
-        self.passes = []
-        self.points = []
+        self.snapshots: list[tuple[str, int, int, StateDict]] = []
+        self.init_rows: list[dict[str, object]] = []
+        self.passes: list[Event] = []
+        self.points: list[Event] = []
 
-    def _snap(self, sim, kind, n):
+    def _snap(self, sim: Simulation, kind: str, n: int) -> None:
         label = step_label(kind, n)
         if label in self.steps:
             stream = sim.stream if sim.stream.initial_state is not None else None
-            self.snapshots.append((label, len(sim.events), sim.stream.drawn, state_to_dict(sim.state, stream)))
+            self.snapshots.append((label, _logged(sim), sim.stream.drawn, state_to_dict(sim.state, stream)))
 
-    def _curve_row(self, sim):
+    def _curve_row(self, sim: Simulation) -> None:
         e = subsample_void_ratio(sim.state.exact())
         self.init_rows.append({"iteration": sim.iteration, "triangles": len(sim.state), "draws": sim.stream.drawn,
-                               "events": len(sim.events), "void_ratio": frac(e) if isinstance(e, Fraction) else None})
+                               "events": _logged(sim), "void_ratio": frac(e) if isinstance(e, Fraction) else None})
 
-    def on_start(self, sim):
+    def on_start(self, sim: Simulation) -> None:
         self._curve_row(sim)
         self._snap(sim, "i", 0)
 
-    def on_iteration(self, sim):
+    def on_iteration(self, sim: Simulation) -> None:
         self._curve_row(sim)
         self._snap(sim, "i", sim.iteration)
 
-    def on_pass(self, sim, summary):
-        self.passes.append(encode_event(("pass", summary)))
-        self._snap(sim, "p", summary["pass"])
+    def on_pass(self, sim: Simulation, summary: Mapping[str, object]) -> None:
+        ev = encode_event(("pass", summary))
+        self.passes.append(ev)
+        self._snap(sim, "p", ev["pass"])  # summary["pass"]
 
-    def on_level(self, sim, point):
-        self.points.append({**encode_point(point), "events": len(sim.events)})
+    def on_level(self, sim: Simulation, point: Mapping[str, object]) -> None:
+        row: Event = {**encode_point(point), "events": _logged(sim)}
+        self.points.append(row)
 
 
-def tape_rows(tape, at):
+def tape_rows(tape: Iterable[Sequence[object]], at: Sequence[int]) -> list[dict[str, object]]:
     """The tape as the rows of tape.jsonl: each draw with its decision, the event it belongs to and its facts.
 
     *tape* is ``stream.tape``, *at* the simulation's ``draw_events``.
     """
-    rows = []
+    rows: list[dict[str, object]] = []
     for k, row in enumerate(tape):
-        idx, b, purpose, subject = row[:4]
+        # a row of the stream's tape (triclast.rng.Stream): [i, b, purpose, subject, outcome?, facts?]
+        idx, b, purpose, subject = cast("tuple[int, int, str, int | None]", row[:4])
         outcome = row[4] if len(row) > 4 else None
         if purpose == "diagonal" and outcome is not None:
-            outcome = DIRECTION_NAMES[outcome]
-        d = {"i": idx, "b": b, "u": b * 2.0**-53, "purpose": purpose, "subject": subject, "outcome": outcome, "event": at[k]}
+            outcome = DIRECTION_NAMES[cast(int, outcome)]  # the direction's number
+        d: dict[str, object] = {"i": idx, "b": b, "u": b * 2.0**-53, "purpose": purpose, "subject": subject, "outcome": outcome,
+                                "event": at[k]}
         if len(row) > 5:
-            d.update({key: (v if key in ("c", "r") else float_pair(v)[0]) for key, v in row[5].items()})
+            facts = cast("Mapping[str, float]", row[5])  # c, r (ints), pf, s (floats)
+            d.update({key: (v if key in ("c", "r") else float_pair(v)[0]) for key, v in facts.items()})
         rows.append(d)
     return rows
 
 
-def _run(scene, steps, sim=None):
+def _run(scene: Scene, steps: Iterable[str],
+         sim: Simulation | None = None) -> tuple[Simulation, _Recorder, str | None, object, list[int]]:
     """Run *scene* with events and tape on; returns (sim, recorder, stop reason, start state dict, draw events)."""
     rec = _Recorder(steps)
     if sim is None:
@@ -108,10 +126,12 @@ def _run(scene, steps, sim=None):
     if fr is not None and fr.has_stop_rule():
         reason = sim.compress()
     sim.finish()
+    assert sim.draw_events is not None  # events and tape are on
     return sim, rec, reason, sim.events_start, sim.draw_events
 
 
-def build_files(scene, name=None, steps=None, sim=None, verify=True):
+def build_files(scene: Scene, name: str | None = None, steps: Sequence[str] | None = None, sim: Simulation | None = None,
+                verify: bool = True) -> dict[str, str]:
     """Run *scene* and return the golden set as {relative path: text} (nothing written).
 
     Parameters
@@ -148,6 +168,7 @@ def build_files(scene, name=None, steps=None, sim=None, verify=True):
         parse_step(s)
     sim, rec, reason, start, at = _run(scene, steps, sim)
     st = sim.state
+    assert sim.events is not None and sim.stream.tape is not None  # _run checked
     events = [encode_event(e) for e in sim.events]
     if verify:
         # replay the log from the start: every move is checked against the exact
@@ -163,7 +184,7 @@ def build_files(scene, name=None, steps=None, sim=None, verify=True):
             ev.update(rp.apply(ev))
         if state_hash(rp.state) != state_hash(st):
             raise InvariantError("the replayed event log does not end in the final state")
-    files = {}
+    files: dict[str, str] = {}
     files["tape.jsonl"] = "".join(dumps_line(r) + "\n" for r in tape_rows(sim.stream.tape, at))
     files["events.jsonl"] = "".join(dumps_line(e) + "\n" for e in events)
     files["curves.json"] = dumps({
@@ -175,14 +196,14 @@ def build_files(scene, name=None, steps=None, sim=None, verify=True):
     stream = sim.stream if sim.stream.initial_state is not None else None
     files["state.json"] = dumps(state_to_dict(st, stream))
     files["start.json"] = dumps(start)
-    snap_list = []
+    snap_list: list[SnapshotEntry] = []
     for label, ev_i, drawn, d in sorted(rec.snapshots):
         path = f"snapshots/{label}.json"
         files[path] = dumps(d)
         snap_list.append({"step": label, "file": path, "event": ev_i, "draws": drawn, "sha256": d["sha256"]})
     fr = sim.effect("fracture")
     init = sim.stream.initial_state or {"state": None, "inc": None}
-    manifest = {
+    manifest: Manifest = {
         "format": GOLDEN_FORMAT,
         "version": GOLDEN_VERSION,
         "contract": CONTRACT_VERSION,
@@ -211,7 +232,8 @@ def build_files(scene, name=None, steps=None, sim=None, verify=True):
     return files
 
 
-def generate(scene, out, name=None, steps=None, force=False, sim=None, verify=True):
+def generate(scene: Scene, out: str | Path, name: str | None = None, steps: Sequence[str] | None = None, force: bool = False,
+             sim: Simulation | None = None, verify: bool = True) -> Manifest:
     """Run *scene* and write its golden set to the folder *out*; returns the manifest.
 
     The folder is written whole or not at all (a temporary sibling folder
@@ -249,6 +271,7 @@ def generate(scene, out, name=None, steps=None, force=False, sim=None, verify=Tr
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
-    return json.loads(files["golden.json"])
+    manifest: Manifest = json.loads(files["golden.json"])  # the manifest build_files made
+    return manifest
 
 
