@@ -8,16 +8,54 @@ fixed stresses, the grading), a two-sample Kolmogorov-Smirnov test each.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from fractions import Fraction
 from pathlib import Path
+from typing import TypedDict, cast
 
 from triclast.errors import StateFormatError
+from triclast.golden.format import Curves
 from triclast.io import read_json
 
-__all__ = ["ensemble_quantities", "ensemble_compare", "ensemble_text"]
+__all__ = ["ensemble_quantities", "ensemble_compare", "ensemble_text", "Quantity", "EnsembleResult"]
 
 
-def ensemble_quantities(curves, stresses=None, counts=None):
+class Quantity(TypedDict, total=False):
+    """One quantity's test in :func:`ensemble_compare`: the samples' sizes and means, KS D and p, Holm's p."""
+
+    name: str
+    n_ref: int
+    n_cand: int
+    mean_ref: float
+    mean_cand: float
+    ks: float
+    p: float
+    p_holm: float
+    differs: bool
+
+
+class EnsembleResult(TypedDict):
+    """What :func:`ensemble_compare` returns (``triclast check --ensemble`` writes it as ensemble.json)."""
+
+    alpha: float
+    test: str
+    n_ref: int
+    n_cand: int
+    stresses: list[float]
+    counts: list[int]
+    quantities: list[Quantity]
+    differ: list[str]
+
+
+def _float(v: float | str | None) -> float:
+    # float() of a number of curves.json; null raises TypeError, as float(None) does
+    if v is None:
+        raise TypeError("float() argument must be a string or a real number, not 'NoneType'")
+    return float(v)
+
+
+def ensemble_quantities(curves: Curves, stresses: Sequence[float] | None = None,
+                        counts: Sequence[int] | None = None) -> dict[str, float]:
     """Scalar quantities of one run's curves.json for the statistical check.
 
     ``first_stress`` (the stress of the first pass), ``initial_void_ratio``
@@ -28,25 +66,27 @@ def ensemble_quantities(curves, stresses=None, counts=None):
     *counts*) and ``grading_r`` (fraction of the final triangles of
     generation r).
     """
-    q = {}
+    q: dict[str, float] = {}
     init = curves.get("initialisation") or []
-    if init and init[-1].get("void_ratio") is not None:
-        q["initial_void_ratio"] = float(Fraction(init[-1]["void_ratio"]))
+    e0 = init[-1].get("void_ratio") if init else None
+    if e0 is not None:
+        q["initial_void_ratio"] = float(Fraction(e0))
     pts = curves.get("compression") or []
     passes = curves.get("passes") or []
     if passes:
-        q["first_stress"] = float(passes[0]["stress"])
+        q["first_stress"] = _float(passes[0]["stress"])
     for s in stresses or ():
-        sel = [p for p in pts if p["stress"] <= s]
+        sel = [p for p in pts if _float(p["stress"]) <= s]
         if sel:
             p = sel[-1]
-            if p.get("void_ratio") is not None:
-                q[f"void_ratio@{s:.4g}"] = float(Fraction(p["void_ratio"]))
+            e = p.get("void_ratio")
+            if e is not None:
+                q[f"void_ratio@{s:.4g}"] = float(Fraction(e))
             q[f"triangles@{s:.4g}"] = float(p["triangles"])
     for n in counts or ():
         sel = [p for p in pts if p["triangles"] >= n]
         if sel:
-            q[f"stress@{n}"] = float(sel[0]["stress"])
+            q[f"stress@{n}"] = _float(sel[0]["stress"])
     grading = curves.get("grading") or {}
     total = sum(grading.values())
     if total:
@@ -55,21 +95,22 @@ def ensemble_quantities(curves, stresses=None, counts=None):
     return q
 
 
-def _read_runs(path):
+def _read_runs(path: str | Path) -> list[Curves]:
     path = Path(path)
     if not path.is_dir():
         raise StateFormatError(f"{path}: no such ensemble folder")
-    runs = []
+    runs: list[Curves] = []
     for sub in sorted(p for p in path.iterdir() if p.is_dir()):
         f = sub / "curves.json"
         if f.exists():
-            runs.append(read_json(f))
+            runs.append(cast(Curves, read_json(f)))  # a run folder's curves.json, as triclast writes it
     if len(runs) < 2:
         raise StateFormatError(f"{path}: an ensemble needs at least 2 run folders holding curves.json, found {len(runs)}")
     return runs
 
 
-def ensemble_compare(reference, candidate, alpha=0.01, n_stresses=4):
+def ensemble_compare(reference: str | Path | list[Curves], candidate: str | Path | list[Curves], alpha: float = 0.01,
+                     n_stresses: int = 4) -> EnsembleResult:
     """Two-sample Kolmogorov-Smirnov test of each quantity, Holm-corrected at *alpha*.
 
     Parameters
@@ -92,15 +133,16 @@ def ensemble_compare(reference, candidate, alpha=0.01, n_stresses=4):
         ``{"alpha", "test", "quantities": [{name, n_ref, n_cand, mean_ref,
         mean_cand, ks, p, p_holm, differs}], "differ": [names]}``.
     """
-    from scipy import stats
+    from scipy import stats  # type: ignore[import-untyped]  # scipy ships no type hints (no scipy-stubs in the venv)
 
     ref = reference if isinstance(reference, list) else _read_runs(reference)
     cnd = candidate if isinstance(candidate, list) else _read_runs(candidate)
     import numpy as np
 
-    firsts = [r["passes"][0]["stress"] for r in ref if r.get("passes")]
-    lasts = [r["compression"][-1]["stress"] for r in ref if r.get("compression")]
-    stresses, counts = [], []
+    firsts = [_float(r["passes"][0]["stress"]) for r in ref if r.get("passes")]
+    lasts = [_float(r["compression"][-1]["stress"]) for r in ref if r.get("compression")]
+    stresses: list[float] = []
+    counts: list[int] = []
     if firsts and lasts:
         lo, hi = float(np.quantile(firsts, 0.75)), float(np.quantile(lasts, 0.25))
         if hi > lo:
@@ -114,7 +156,7 @@ def ensemble_compare(reference, candidate, alpha=0.01, n_stresses=4):
     qr = [ensemble_quantities(r, stresses, counts) for r in ref]
     qc = [ensemble_quantities(r, stresses, counts) for r in cnd]
     names = sorted({k for q in qr for k in q} & {k for q in qc for k in q})
-    rows = []
+    rows: list[Quantity] = []
     for name in names:
         a = [q[name] for q in qr if name in q]
         b = [q[name] for q in qc if name in q]
@@ -136,7 +178,8 @@ def ensemble_compare(reference, candidate, alpha=0.01, n_stresses=4):
             "differ": [r["name"] for r in rows if r["differs"]]}
 
 
-def ensemble_text(res):
+def ensemble_text(res: EnsembleResult) -> str:
+    """The result of :func:`ensemble_compare` as the lines ``triclast check --ensemble`` prints."""
     lines = [f"ensemble check: {res['test']} at alpha {res['alpha']:g}; {res['n_ref']} reference runs, {res['n_cand']} candidate runs"]
     lines.append(f"{'quantity':28s} {'mean ref':>12s} {'mean cand':>12s} {'KS D':>6s} {'p':>9s} {'p Holm':>9s}")
     for r in res["quantities"]:

@@ -56,6 +56,8 @@ __all__ = [
     "RunSummary",
     "SnapshotEntry",
     "Pcg64Start",
+    "Curves",
+    "InitRow",
 ]
 
 GOLDEN_FORMAT = "triclast-golden"
@@ -170,6 +172,25 @@ class Manifest(TypedDict):
     run: RunSummary
     snapshots: list[SnapshotEntry]
     files: dict[str, str]
+
+
+class InitRow(TypedDict, total=False):
+    """A row of curves.json's ``initialisation``: one per iteration from 0 (``void_ratio`` exact, or null)."""
+
+    iteration: int
+    triangles: int
+    draws: int
+    events: int
+    void_ratio: str | float | None
+
+
+class Curves(TypedDict, total=False):
+    """curves.json (docs/formats.md): the initialisation rows, the pass events, the level points, the final grading."""
+
+    initialisation: list[InitRow]
+    passes: list[Event]
+    compression: list[Event]
+    grading: dict[str, int]
 
 
 class _PassSummary(TypedDict):
