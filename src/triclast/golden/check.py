@@ -49,13 +49,21 @@ from __future__ import annotations
 
 import bisect
 import hashlib
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
 from pathlib import Path
+from typing import Literal, TypedDict, TypeGuard, cast
+
+import numpy as np
+import numpy.typing as npt
 
 from triclast.errors import SceneError, StateFormatError, TriclastError
 from triclast.golden.format import (
     EVENT_ALL_KEYS,
+    Curves,
+    Draw,
+    Event,
     check_draws,
     check_event_values,
     check_events,
@@ -65,9 +73,14 @@ from triclast.golden.format import (
     read_jsonl,
     step_label,
 )
-from triclast.io import parse_json
+from triclast.golden.read import Golden
+from triclast.io import StateDict, parse_json
+from triclast.state import State
 
 __all__ = [
+    "Book",
+    "BookRng",
+    "NearTie",
     "Candidate",
     "CandidateMismatch",
     "Divergence",
@@ -105,8 +118,34 @@ class CandidateMismatch(TriclastError, ValueError):
     """The candidate is a run of another scene or seed than the golden set: nothing to compare step by step."""
 
 
+#: triangles of a state, as compared: id -> (r, (Px, Py, Qx, Qy, Rx, Ry)) exact
+_Tris = dict[int, tuple[int, tuple[Fraction, ...]]]
+
+
+class BookRng(TypedDict, total=False):
+    """The ``rng`` of a candidate's state, as compared: draws taken, and the PCG64 start as ints."""
+
+    drawn: int
+    pcg64: dict[str, int]
+
+
+class Book(TypedDict, total=False):
+    """The bookkeeping a candidate's state gives besides its triangles (:data:`STATE_KEYS`), ids as ints."""
+
+    width: int
+    height: int
+    next_id: int
+    constraints: dict[int, list[int]]
+    unstable: list[int]
+    rng: BookRng
+
+
+NearTie = TypedDict("NearTie", {"pass": int, "draw": int, "triangle": int | None, "gap": float})
+NearTie.__doc__ = """The near-tie (R16) a first divergence falls in: the pass, the draw, its triangle and the gap (report.json)."""
+
+
 # ------------------------------------------------------------ candidates
-def hash_triangles(tris):
+def hash_triangles(tris: Mapping[int, tuple[int, Sequence[Fraction]]]) -> str:
     """The canonical hash (R20) of {id: (r, 6 Fractions)}.
 
     >>> from fractions import Fraction as F
@@ -117,52 +156,55 @@ def hash_triangles(tris):
     return hashlib.sha256(text.encode("ascii")).hexdigest()
 
 
-def _is_int(v, lo=None):
+def _is_int(v: object, lo: int | None = None) -> TypeGuard[int]:
     return isinstance(v, int) and not isinstance(v, bool) and (lo is None or v >= lo)
 
 
-def _book(d, path):
+def _book(d: Mapping[str, object], path: str | Path) -> Book:
     """The bookkeeping a candidate's state gives (of :data:`STATE_KEYS`), checked for type; ints for ids."""
-    book = {}
-    for key, lo in (("width", 2), ("height", 1), ("next_id", 0)):
+    book: Book = {}
+    bounds: tuple[tuple[Literal["width", "height", "next_id"], int], ...] = (("width", 2), ("height", 1), ("next_id", 0))
+    for key, lo in bounds:
         if key in d:
-            if not _is_int(d[key], lo):
-                raise StateFormatError(f"{path}: {key} must be an integer >= {lo}, got {d[key]!r}")
-            book[key] = d[key]
+            v = d[key]
+            if not _is_int(v, lo):
+                raise StateFormatError(f"{path}: {key} must be an integer >= {lo}, got {v!r}")
+            book[key] = v
     if "constraints" in d:
         cons = d["constraints"]
         if not isinstance(cons, dict):
             raise StateFormatError(f"{path}: constraints must be an object id -> [D, L, R]")
-        out = {}
+        out: dict[int, list[int]] = {}
         for k, v in cons.items():
             if not k.isdigit() or not isinstance(v, list) or len(v) != 3 or not all(_is_int(x, -1) for x in v):
                 raise StateFormatError(f"{path}: constraints[{k!r}] must be [D, L, R], ids or -1 for the floor, got {v!r}")
             out[int(k)] = list(v)
         book["constraints"] = out
     if "unstable" in d:
-        if not isinstance(d["unstable"], list) or not all(_is_int(x, 0) for x in d["unstable"]):
-            raise StateFormatError(f"{path}: unstable must be a list of ids, got {d['unstable']!r}")
-        book["unstable"] = list(d["unstable"])
+        unstable = d["unstable"]
+        if not isinstance(unstable, list) or not all(_is_int(x, 0) for x in unstable):
+            raise StateFormatError(f"{path}: unstable must be a list of ids, got {unstable!r}")
+        book["unstable"] = list(unstable)
     if "rng" in d:
         rng = d["rng"]
         if not isinstance(rng, dict):
             raise StateFormatError(f"{path}: rng must be an object {{pcg64, drawn}}")
-        out = {}
+        brng: BookRng = {}
         if "drawn" in rng:
             if not _is_int(rng["drawn"], 0):
                 raise StateFormatError(f"{path}: rng.drawn must be an integer >= 0, got {rng['drawn']!r}")
-            out["drawn"] = rng["drawn"]
+            brng["drawn"] = rng["drawn"]
         if rng.get("pcg64") is not None:
             pc = rng["pcg64"]
             try:
-                out["pcg64"] = {"state": int(pc["state"]), "inc": int(pc["inc"])}
+                brng["pcg64"] = {"state": int(pc["state"]), "inc": int(pc["inc"])}
             except (TypeError, KeyError, ValueError):
                 raise StateFormatError(f"{path}: rng.pcg64 must be {{\"state\": decimal string, \"inc\": decimal string}}") from None
-        book["rng"] = out
+        book["rng"] = brng
     return book
 
 
-def read_candidate_state(path, lenient=False):
+def read_candidate_state(path: str | Path, lenient: bool = False) -> tuple[_Tris, Book]:
     """({id: (r, 6 Fractions)}, bookkeeping) of a candidate's state file, checking only what a comparison needs.
 
     A candidate's state is not validated as a packing (an overlap is a
@@ -187,7 +229,7 @@ def read_candidate_state(path, lenient=False):
     rows = d.get("triangles")
     if not isinstance(rows, list):
         raise StateFormatError(f"{path}: missing key 'triangles' (a list of [id, r, Px, Py, Qx, Qy, Rx, Ry])")
-    tris = {}
+    tris: _Tris = {}
     for i, row in enumerate(rows):
         if not isinstance(row, list) or len(row) != 8:
             raise StateFormatError(f"{path}: triangles[{i}] must be [id, r, Px, Py, Qx, Qy, Rx, Ry]")
@@ -204,12 +246,12 @@ def read_candidate_state(path, lenient=False):
     return tris, _book(d, path)
 
 
-def read_state_triangles(path, lenient=False):
+def read_state_triangles(path: str | Path, lenient: bool = False) -> _Tris:
     """{id: (r, 6 Fractions)} of a candidate's state file (:func:`read_candidate_state` without the bookkeeping)."""
     return read_candidate_state(path, lenient)[0]
 
 
-def _check_curves(d, path, lenient):
+def _check_curves(d: object, path: Path, lenient: bool) -> Curves:
     """A candidate's curves.json: an object with at least one of :data:`CURVE_KEYS`, rows of sound types."""
     if not isinstance(d, dict):
         raise StateFormatError(f"{path}: not a JSON object")
@@ -235,7 +277,8 @@ def _check_curves(d, path, lenient):
         gr = d["grading"]
         if not isinstance(gr, dict) or not all(k.isdigit() and _is_int(v, 0) for k, v in gr.items()):
             raise StateFormatError(f"{path}: grading must be an object generation -> count")
-    return d
+    # every part it gives checked above: lists of objects whose keys have their row's types
+    return cast(Curves, d)
 
 
 @dataclass
@@ -249,25 +292,27 @@ class Candidate:
     """
 
     path: Path
-    events: list | None = None
-    draws: list | None = None
-    final: dict | None = None
-    snapshots: dict = field(default_factory=dict)
-    curves: dict | None = None
-    books: dict = field(default_factory=dict)
-    files: dict = field(default_factory=dict)
-    unread: list = field(default_factory=list)
+    events: list[Event] | None = None
+    draws: list[Draw] | None = None
+    final: dict[int, tuple[int, tuple[Fraction, ...]]] | None = None
+    snapshots: dict[str, dict[int, tuple[int, tuple[Fraction, ...]]]] = field(default_factory=dict)
+    curves: Curves | None = None
+    books: dict[str, Book] = field(default_factory=dict)
+    files: dict[str, Path] = field(default_factory=dict)
+    unread: list[str] = field(default_factory=list)
 
     @property
-    def provided(self):
-        out = [n for n, v in (("events", self.events), ("tape", self.draws), ("final state", self.final), ("curves", self.curves)) if v is not None]
+    def provided(self) -> list[str]:
+        parts: tuple[tuple[str, object], ...] = (("events", self.events), ("tape", self.draws), ("final state", self.final),
+                                                 ("curves", self.curves))
+        out = [n for n, v in parts if v is not None]
         return out + [f"snapshot {s}" for s in sorted(self.snapshots)]
 
 
 _CANDIDATE_FILES = "events.jsonl, tape.jsonl, state.json, snapshots/*.json, curves.json"
 
 
-def load_candidate(path, lenient=False):
+def load_candidate(path: str | Path, lenient: bool = False) -> Candidate:
     """Read whichever of the known files a candidate folder holds; StateFormatError if unreadable or empty.
 
     A file that is there but holds nothing to compare (an event log or
@@ -341,13 +386,13 @@ class Divergence:
     expected: object = None
     found: object = None
     decision: bool = True
-    context: dict = field(default_factory=dict)
+    context: dict[str, object] = field(default_factory=dict)
 
-    def to_dict(self):
+    def to_dict(self) -> dict[str, object]:
         return {k: _plain(v) for k, v in self.__dict__.items()}
 
 
-def _plain(v):
+def _plain(v: object) -> object:
     if isinstance(v, Fraction):
         return frac(v)
     if isinstance(v, dict):
@@ -369,19 +414,19 @@ class Report:
     """
 
     status: str
-    compared: list
+    compared: list[str]
     first: Divergence | None = None
-    divergences: list = field(default_factory=list)
-    deviations: dict = field(default_factory=dict)
+    divergences: list[Divergence] = field(default_factory=list)
+    deviations: dict[str, float] = field(default_factory=dict)
     tolerance: float | None = None
-    near_tie: dict | None = None
-    notes: list = field(default_factory=list)
+    near_tie: NearTie | None = None
+    notes: list[str] = field(default_factory=list)
 
     @property
-    def exit_code(self):
+    def exit_code(self) -> int:
         return 1 if self.status == "diverge" else 0
 
-    def to_dict(self):
+    def to_dict(self) -> dict[str, object]:
         return {
             "status": self.status,
             "tolerance": self.tolerance,
@@ -393,7 +438,7 @@ class Report:
             "notes": self.notes,
         }
 
-    def text(self):
+    def text(self) -> str:
         mode = "exact" if self.tolerance is None else f"tolerance {self.tolerance:g}"
         lines = [f"triclast check ({mode}): {self.status.upper()}; compared {', '.join(self.compared)}"]
         if self.first is not None:
@@ -409,11 +454,12 @@ class Report:
             for key in ("before", "blocker", "blocker_vertices", "deviation", "replay_error"):
                 if key in d.context:
                     lines.append(f"  {key.replace('_', ' ')}: {_show(d.context[key])}")
-            for ev in d.context.get("previous", []):
+            for ev in cast("list[object]", d.context.get("previous", [])):  # golden events (_add_context)
                 lines.append(f"    previous: {_show(ev)}")
         if self.near_tie:
             nt = self.near_tie
-            lines.append(f"near-tie: pass {nt['pass']}, draw {nt['draw']} (triangle {nt['triangle']}, |u - Pf| = {nt['gap']:.3g} < {NEAR_TIE:g});"
+            lines.append(f"near-tie: pass {nt['pass']}, draw {nt['draw']} (triangle {nt['triangle']}, "
+                         f"|u - Pf| = {nt['gap']:.3g} < {NEAR_TIE:g});"
                          " R16 functions are not correctly rounded everywhere, so the runs may part here; not a divergence")
         for d in self.divergences:
             if d is not self.first:
@@ -424,7 +470,7 @@ class Report:
         return "\n".join(lines)
 
 
-def _show(v):
+def _show(v: object) -> str:
     if isinstance(v, dict):
         return "{" + ", ".join(f"{k}: {_show(x)}" for k, x in v.items()) + "}"
     if isinstance(v, (list, tuple)):
@@ -435,35 +481,36 @@ def _show(v):
 
 
 # ---------------------------------------------------------- comparisons
-def _frac_or_float(v):
-    return v if isinstance(v, float) else Fraction(v)
+def _frac_or_float(v: object) -> Fraction | float:
+    # an exact number or a float of a file, its type checked when it was read (check_event_values, exact_value)
+    return v if isinstance(v, float) else Fraction(cast("str | int | Fraction", v))
 
 
 class _Dev:
     """Agreement of numbers (exact, or within the tolerance) and the largest deviation of each quantity."""
 
-    def __init__(self, tol, width):
+    def __init__(self, tol: float | None, width: int) -> None:
         self.tol = tol
         self.W = Fraction(width)
-        self.max = {}
+        self.max: dict[str, float] = {}
 
-    def _record(self, name, diff):
+    def _record(self, name: str, diff: float) -> None:
         self.max[name] = max(self.max.get(name, 0.0), diff)
 
-    def quantity(self, name, a, b):
+    def quantity(self, name: str, a: object, b: object) -> bool:
         """True when a and b agree (exactly, or within the tolerance); records the deviation."""
         if a is None or b is None:
             return a is None and b is None
-        a, b = _frac_or_float(a), _frac_or_float(b)
-        diff = abs(float(a) - float(b)) if isinstance(a, float) or isinstance(b, float) else abs(float(a - b))
+        x, y = _frac_or_float(a), _frac_or_float(b)
+        diff = abs(float(x) - float(y)) if isinstance(x, float) or isinstance(y, float) else abs(float(x - y))
         if name == "stress":
-            diff = diff / max(abs(float(a)), 1e-300)
+            diff = diff / max(abs(float(x)), 1e-300)
         self._record(name, diff)
         if self.tol is None:
-            return a == b
+            return x == y
         return diff <= self.tol
 
-    def offset(self, g, c):
+    def offset(self, g: Sequence[Fraction], c: Sequence[Fraction | float]) -> float:
         """Largest ``|difference|`` of two coordinate lists (x, y, x, y, ...), x taken modulo W (R3).
 
         The candidate's points are shifted together by the whole multiple
@@ -474,18 +521,19 @@ class _Dev:
         shift = k * self.W
         return max(abs(float(g[i] - c[i] - (shift if i % 2 == 0 else 0))) for i in range(len(g)))
 
-    def points(self, g, c):
+    def points(self, g: Sequence[Fraction], c: Sequence[Fraction | float]) -> bool:
         """True when the coordinate lists agree; records the deviation under "coordinates"."""
         worst = self.offset(g, c)
         self._record("coordinates", worst)
         return tuple(g) == tuple(c) if self.tol is None else worst <= self.tol
 
 
-def _event_diff(g, c, dev):
+def _event_diff(g: Mapping[str, object], c: Mapping[str, object], dev: _Dev) -> tuple[str, object, object, bool] | None:
     """None when the events agree on every key the candidate gives, else (key, expected, found, decision)."""
     if g["k"] != c["k"]:
         return "kind", g, c, True
-    for key in EVENT_ALL_KEYS[g["k"]]:
+    # the values below were checked when the files were read (check_events, check_event_values): of their key's type
+    for key in EVENT_ALL_KEYS[cast(str, g["k"])]:
         if key not in c or key not in g:
             continue
         a, b = g[key], c[key]
@@ -494,14 +542,15 @@ def _event_diff(g, c, dev):
                 return key, a, b, False
         elif key in ("stress", "stress_hex"):
             gs = g.get("stress")
-            cs = b if key == "stress" or b is None else float.fromhex(b)
-            if not dev.quantity("stress", gs, cs if cs is None else float(cs)):
+            cs = b if key == "stress" or b is None else float.fromhex(cast(str, b))
+            if not dev.quantity("stress", gs, cs if cs is None else float(cast(float, cs))):
                 return key, a, b, False
         elif key == "p":
-            if not dev.points([Fraction(x) for x in a], [_frac_or_float(x) for x in b]):
+            if not dev.points([Fraction(x) for x in cast("list[str]", a)], [_frac_or_float(x) for x in cast("list[object]", b)]):
                 return key, a, b, False
         elif key == "by_generation":
-            if {int(k): v for k, v in a.items()} != {int(k): v for k, v in b.items()}:
+            ga, cb = cast("dict[str, int]", a), cast("dict[str, int]", b)
+            if {int(k): v for k, v in ga.items()} != {int(k): v for k, v in cb.items()}:
                 return key, a, b, True
         elif a != b:
             return key, a, b, True
@@ -517,7 +566,7 @@ class _Phases:
     removal, a hand-made start settles (R11).
     """
 
-    def __init__(self, golden):
+    def __init__(self, golden: Golden) -> None:
         ev = golden.events
         rows = golden.draws.rows
         self.ev = ev
@@ -532,7 +581,7 @@ class _Phases:
         if self.init is None and self.its:
             self.init = 0
 
-    def end(self):
+    def end(self) -> str:
         p, n = self.run.get("passes") or 0, self.run.get("iterations") or 0
         if p:
             return f"the end of the run, after compression pass {p}"
@@ -540,7 +589,7 @@ class _Phases:
             return f"the end of the run, after initialisation iteration {n}"
         return "the end of the run"
 
-    def during(self, i):
+    def during(self, i: int) -> str:
         """What golden event *i* is part of."""
         if i >= len(self.ev):
             return f"after the last golden event: {self.end()}"
@@ -559,7 +608,7 @@ class _Phases:
         k = bisect.bisect_left(self.its, i)
         return f"initialisation iteration {self.ev[self.its[k - 1]]['n'] + 1 if k else 1}"
 
-    def after(self, step):
+    def after(self, step: str) -> str:
         """The moment of a state: a snapshot step (``i0004``, ``p0002``) or ``"final"``."""
         if step == "final":
             return self.end()
@@ -569,14 +618,14 @@ class _Phases:
         return f"after initialisation iteration {n}" if n else "after settling the start (iteration 0)"
 
 
-def _vertices(st, tid):
+def _vertices(st: State, tid: int | None) -> dict[str, list[str]] | None:
     if tid is None or tid < 0 or tid not in st:
         return None
     p, q, r = st[tid].vertices()
     return {"P": [frac(p[0]), frac(p[1])], "Q": [frac(q[0]), frac(q[1])], "R": [frac(r[0]), frac(r[1])]}
 
 
-def compare_events(golden, cev, dev):
+def compare_events(golden: Golden, cev: list[Event], dev: _Dev) -> Divergence | None:
     kinds = {e["k"] for e in cev}
     gsel = [(i, e) for i, e in enumerate(golden.events) if e["k"] in kinds]
     for j, (i, g) in enumerate(gsel):
@@ -587,9 +636,11 @@ def compare_events(golden, cev, dev):
         diff = _event_diff(g, c, dev)
         if diff is not None:
             key, a, b, decision = diff
-            what = f"{g['k']} of triangle {g.get('id')}: {key} differs" if key != "kind" else f"expected a {g['k']} event, found a {c['k']} event"
+            what = (f"{g['k']} of triangle {g.get('id')}: {key} differs" if key != "kind" else
+                    f"expected a {g['k']} event, found a {c['k']} event")
             if key != "kind" and "id" not in g:
-                what = f"{g['k']} {g[EVENT_ALL_KEYS[g['k']][0]]}: {key} differs"
+                gm: Mapping[str, object] = g
+                what = f"{g['k']} {gm[EVENT_ALL_KEYS[g['k']][0]]}: {key} differs"
             if j == 0:
                 what += "; the very first event: is the candidate a run of this golden set's scene and seed?"
             return Divergence("events", i, what, index=j, triangle=g.get("id", c.get("id")), expected=g, found=c, decision=decision)
@@ -600,20 +651,23 @@ def compare_events(golden, cev, dev):
     return None
 
 
-def compare_draws(golden, cdraws):
+def compare_draws(golden: Golden, cdraws: list[Draw]) -> Divergence | None:
     grows = golden.draws.rows
     for j, g in enumerate(grows):
         if j >= len(cdraws):
-            return Divergence("tape", g.get("event", 0), f"the candidate's tape ends after {j} draws", index=j, triangle=None, expected=_draw(g), found=None)
-        c = cdraws[j]
+            return Divergence("tape", g.get("event", 0), f"the candidate's tape ends after {j} draws", index=j, triangle=None,
+                              expected=_draw(g), found=None)
+        c: Mapping[str, object] = cdraws[j]
+        gm: Mapping[str, object] = g
         for key in DRAW_KEYS_COMPARED:
-            if key in c and c[key] != g.get(key):
-                tri = g["subject"] if g["purpose"] != "remove" else g.get("outcome")
+            if key in c and c[key] != gm.get(key):
+                tri = g["subject"] if g["purpose"] != "remove" else cast("int | None", g.get("outcome"))  # the removed id
                 what = f"draw {j} ({g['purpose']}): {key} differs"
                 if j == 0 and key == "b":
-                    what += "; the very first draw, so the stream itself differs (another seed, or not R14's PCG64 from golden.json's state)"
+                    what += ("; the very first draw, so the stream itself differs "
+                             "(another seed, or not R14's PCG64 from golden.json's state)")
                 elif j == 0 and key == "subject" and g["purpose"] == "remove":
-                    what += f"; the first removal is among {c[key]} triangles, golden's among {g[key]} (another scene?)"
+                    what += f"; the first removal is among {c[key]} triangles, golden's among {gm[key]} (another scene?)"
                 return Divergence("tape", g.get("event", 0), what, index=j, triangle=tri, expected=_draw(g), found=_draw(c))
     if len(cdraws) > len(grows):
         return Divergence("tape", len(golden.events), f"the candidate draws {len(cdraws) - len(grows)} more numbers than golden",
@@ -621,22 +675,25 @@ def compare_draws(golden, cdraws):
     return None
 
 
-def _draw(r):
+def _draw(r: Mapping[str, object]) -> dict[str, object]:
     return {k: r[k] for k in ("i", "b", "purpose", "subject", "outcome", "c", "r", "pf", "s") if k in r}
 
 
-def compare_triangles(where, event, gtris, ctris, dev):
+def compare_triangles(where: str, event: int, gtris: _Tris, ctris: _Tris, dev: _Dev) -> Divergence | None:
     """First differing triangle (smallest id) of two {id: (r, coords)} maps; x compared modulo W (R3)."""
     first = None
     for tid in sorted(set(gtris) | set(ctris)):
         if tid not in ctris:
-            d = Divergence(where, event, f"triangle {tid} is missing from the candidate", triangle=tid, expected=_tri(gtris[tid]), found=None)
+            d = Divergence(where, event, f"triangle {tid} is missing from the candidate", triangle=tid, expected=_tri(gtris[tid]),
+                           found=None)
         elif tid not in gtris:
-            d = Divergence(where, event, f"the candidate has triangle {tid}, golden has not", triangle=tid, expected=None, found=_tri(ctris[tid]))
+            d = Divergence(where, event, f"the candidate has triangle {tid}, golden has not", triangle=tid, expected=None,
+                           found=_tri(ctris[tid]))
         else:
             (gr, gc), (cr, cc) = gtris[tid], ctris[tid]
             if gr != cr:
-                d = Divergence(where, event, f"triangle {tid}: generation differs", triangle=tid, expected=_tri(gtris[tid]), found=_tri(ctris[tid]))
+                d = Divergence(where, event, f"triangle {tid}: generation differs", triangle=tid, expected=_tri(gtris[tid]),
+                               found=_tri(ctris[tid]))
             elif dev.points(gc, cc):
                 continue
             else:
@@ -653,7 +710,7 @@ def compare_triangles(where, event, gtris, ctris, dev):
     return first
 
 
-def compare_books(where, event, gdata, book):
+def compare_books(where: str, event: int, gdata: StateDict, book: Book) -> Divergence | None:
     """The bookkeeping of a state (R5 next id, R9 constraints, R11 unstable list, R14 draws taken), where the candidate gives it."""
     if "next_id" in book and "next_id" in gdata and book["next_id"] != gdata["next_id"]:
         return Divergence(where, event, "next_id differs (R5: a new triangle takes the largest id ever used + 1)",
@@ -667,28 +724,31 @@ def compare_books(where, event, gdata, book):
                         f"triangle {tid}: constraints recorded {'only by golden' if tid in gcons else 'only by the candidate'} (R9)")
                 return Divergence(where, event, what, triangle=tid, expected=gcons.get(tid), found=ccons.get(tid))
     if "unstable" in book and book["unstable"] != list(gdata.get("unstable") or []):
-        return Divergence(where, event, "the unstable list differs (R11)", expected=list(gdata.get("unstable") or []), found=book["unstable"])
-    grng = gdata.get("rng") or {}
-    crng = book.get("rng") or {}
+        return Divergence(where, event, "the unstable list differs (R11)", expected=list(gdata.get("unstable") or []),
+                          found=book["unstable"])
+    grng: Mapping[str, object] = gdata.get("rng") or {}
+    crng: Mapping[str, object] = book.get("rng") or {}
     if "drawn" in crng and "drawn" in grng and crng["drawn"] != grng["drawn"]:
         return Divergence(where, event, "the number of draws taken differs (rng.drawn, R14)", expected=grng["drawn"], found=crng["drawn"])
     return None
 
 
-def compare_state(where, event, gtris, gdata, ctris, book, dev):
+def compare_state(where: str, event: int, gtris: _Tris, gdata: StateDict, ctris: _Tris, book: Book,
+                  dev: _Dev) -> Divergence | None:
     return compare_triangles(where, event, gtris, ctris, dev) or compare_books(where, event, gdata, book)
 
 
-def _tri(v):
+def _tri(v: tuple[int, Sequence[Fraction]]) -> dict[str, object]:
     r, c = v
     return {"r": r, "P": [frac(c[0]), frac(c[1])], "Q": [frac(c[2]), frac(c[3])], "R": [frac(c[4]), frac(c[5])]}
 
 
-def compare_curves(golden, ccurves, dev, phases):
+def compare_curves(golden: Golden, ccurves: Curves, dev: _Dev, phases: _Phases) -> Divergence | None:
     """Each part of curves.json the candidate gives, whole: row by row, the keys each row gives."""
     g = golden.curves
 
-    def div(ev, what, during, index=None, expected=None, found=None, decision=True):
+    def div(ev: int, what: str, during: str, index: int | None = None, expected: object = None, found: object = None,
+            decision: bool = True) -> Divergence:
         return Divergence("curves", ev, what, index=index, expected=expected, found=found, decision=decision,
                           context={"during": during})
 
@@ -698,40 +758,43 @@ def compare_curves(golden, ccurves, dev, phases):
             ev = max(0, row.get("events", 1) - 1)
             during = phases.after(f"i{row['iteration']}")
             if j >= len(crows):
-                return div(ev, f"the candidate's initialisation curve ends after {j} rows; golden has {len(grows)} (one per iteration from 0)",
-                           during, j, row)
-            c = crows[j]
+                return div(ev, f"the candidate's initialisation curve ends after {j} rows; golden has {len(grows)} "
+                           "(one per iteration from 0)", during, j, row)
+            c: Mapping[str, object] = crows[j]
+            rm: Mapping[str, object] = row
             for key in _INIT_KEYS:
                 if key not in c:
                     continue
                 if key == "void_ratio":
                     if not dev.quantity("void_ratio", row["void_ratio"], c["void_ratio"]):
                         return div(ev, f"initialisation row {j}: void ratio differs", during, j, row, c, decision=False)
-                elif c[key] != row.get(key):
+                elif c[key] != rm.get(key):
                     return div(ev, f"initialisation row {j}: {key} differs", during, j, row, c)
         if len(crows) > len(grows):
             return div(len(golden.events), f"the candidate's initialisation curve has {len(crows) - len(grows)} more rows than golden",
                        phases.end(), len(grows), None, crows[len(grows)])
     pass_event = {e["pass"]: i for i, e in enumerate(golden.events) if e["k"] == "pass"}
-    for key, kind in (("passes", "pass"), ("compression", "level")):
+    parts: tuple[tuple[Literal["passes", "compression"], str], ...] = (("passes", "pass"), ("compression", "level"))
+    for key, kind in parts:
         if key not in ccurves:
             continue
-        grows, crows = g.get(key, []), ccurves[key]
-        for j, row in enumerate(grows):
+        lrows, lcrows = g.get(key, []), ccurves[key]
+        for j, lrow in enumerate(lrows):
             if kind == "pass":
-                ev, during = pass_event.get(row["pass"], len(golden.events)), f"the end of compression pass {row['pass']}"
+                ev, during = pass_event.get(lrow["pass"], len(golden.events)), f"the end of compression pass {lrow['pass']}"
             else:
-                ev, during = max(0, row.get("events", len(golden.events)) - 1), f"compression pass {row['pass']}, the end of level {row['level']}"
-            if j >= len(crows):
-                return div(ev, f"the candidate's {key} curve ends after {j} rows; golden has {len(grows)}", during, j, row)
-            diff = _event_diff({**row, "k": kind}, {**crows[j], "k": kind}, dev)
+                ev = max(0, lrow.get("events", len(golden.events)) - 1)
+                during = f"compression pass {lrow['pass']}, the end of level {lrow['level']}"
+            if j >= len(lcrows):
+                return div(ev, f"the candidate's {key} curve ends after {j} rows; golden has {len(lrows)}", during, j, lrow)
+            diff = _event_diff({**lrow, "k": kind}, {**lcrows[j], "k": kind}, dev)
             if diff is not None:
                 k, a, b, decision = diff
-                name = f"pass {row['pass']}" if kind == "pass" else f"level {row['level']}"
-                return div(ev, f"{key} row {j} ({name}): {k} differs", during, j, row, crows[j], decision)
-        if len(crows) > len(grows):
-            return div(len(golden.events), f"the candidate's {key} curve has {len(crows) - len(grows)} more rows than golden",
-                       phases.end(), len(grows), None, crows[len(grows)])
+                name = f"pass {lrow['pass']}" if kind == "pass" else f"level {lrow['level']}"
+                return div(ev, f"{key} row {j} ({name}): {k} differs", during, j, lrow, lcrows[j], decision)
+        if len(lcrows) > len(lrows):
+            return div(len(golden.events), f"the candidate's {key} curve has {len(lcrows) - len(lrows)} more rows than golden",
+                       phases.end(), len(lrows), None, lcrows[len(lrows)])
     if "grading" in ccurves:
         ggr = {int(k): v for k, v in (g.get("grading") or {}).items()}
         if {int(k): v for k, v in ccurves["grading"].items()} != ggr:
@@ -743,18 +806,18 @@ def compare_curves(golden, ccurves, dev, phases):
 _ORDER = {"events": 0, "tape": 1, "snapshot": 2, "final state": 3, "curves": 4}
 
 
-def _near_tie(golden, event):
+def _near_tie(golden: Golden, event: int) -> NearTie | None:
     """The near-tie draw of the pass that golden event *event* belongs to, or None."""
     for p, begin, end in golden.pass_bounds():
         if begin <= event <= end:
             rows = [r for r in golden.draws.rows if r["purpose"] == "fracture" and r.get("event") == begin]
             if rows and "s" in rows[0]:
-                ss = sorted((r["s"], r) for r in rows if r.get("s") is not None)
+                ss = sorted((s, r) for r in rows if (s := r.get("s")) is not None)
                 if len(ss) > 1 and abs(ss[1][0] - ss[0][0]) <= NEAR_TIE * abs(ss[0][0]):
                     r = ss[1][1]
                     return {"pass": p, "draw": r["i"], "triangle": r["subject"], "gap": abs(ss[1][0] - ss[0][0]) / abs(ss[0][0])}
                 return None
-            best = None
+            best: NearTie | None = None
             for r in rows:
                 if "pf" in r:
                     gap = abs(r["u"] - r["pf"])
@@ -764,10 +827,11 @@ def _near_tie(golden, event):
     return None
 
 
-def _same_run(golden, cand):
+def _same_run(golden: Golden, cand: Candidate) -> None:
     """CandidateMismatch when a candidate state says it is a run of another scene (W, H) or seed (the PCG64 start)."""
     W, H = golden.final.data["width"], golden.final.data["height"]
-    init = golden.manifest.get("pcg64") or {}
+    pcg: object = golden.manifest.get("pcg64")  # an object, as golden.json's schema has it; a null reads as none
+    init = cast("Mapping[str, object]", pcg or {})
     for part, book in sorted(cand.books.items()):
         f = cand.files["final state" if part == "final" else f"snapshot {part}"]
         cw, ch = book.get("width", W), book.get("height", H)
@@ -775,23 +839,25 @@ def _same_run(golden, cand):
             raise CandidateMismatch(f"{f}: the candidate's sample is {cw} x {ch} (width x height), the golden set {golden.path}'s "
                                     f"is {W} x {H}: a run of another scene; check it against the golden set of its own scene and seed")
         pc = (book.get("rng") or {}).get("pcg64")
-        if pc is not None and init.get("state") is not None and (pc["state"], pc["inc"]) != (int(init["state"]), int(init["inc"])):
+        # golden.json's pcg64 holds decimal strings (or nulls, tested first)
+        if pc is not None and init.get("state") is not None and (pc["state"], pc["inc"]) != (int(cast(str, init["state"])),
+                                                                                              int(cast(str, init["inc"]))):
             raise CandidateMismatch(f"{f}: the candidate's stream starts from another PCG64 state than {golden.path}/golden.json's "
                                     f"(rng.pcg64): a run of another seed; check it against the golden set of its own scene and seed")
 
 
-def _notes(golden, cand):
+def _notes(golden: Golden, cand: Candidate) -> list[str]:
     """What the candidate's event log leaves uncompared: kinds it does not log, keys none of its events give, unknown keys."""
     if cand.events is None:
         return []
-    notes = []
+    notes: list[str] = []
     gkinds = {e["k"] for e in golden.events}
     ckinds = {e["k"] for e in cand.events}
     missing = [k for k in EVENT_ALL_KEYS if k in gkinds and k not in ckinds]
     if missing:
         notes.append(f"note: events of kind {', '.join(missing)} are not compared (the candidate logs none)")
-    given = {}
-    unknown = set()
+    given: dict[str, set[str]] = {}
+    unknown: set[str] = set()
     for e in cand.events:
         known = EVENT_ALL_KEYS[e["k"]]
         for key in e:
@@ -812,7 +878,7 @@ def _notes(golden, cand):
     return notes
 
 
-def compare(golden, cand, tolerance=None):
+def compare(golden: Golden, cand: Candidate, tolerance: float | None = None) -> Report:
     """Compare a candidate (:func:`load_candidate`) with a golden set (:func:`triclast.golden.load`).
 
     Returns a :class:`Report`; its ``exit_code`` is 0 (agree or near-tie) or
@@ -822,8 +888,8 @@ def compare(golden, cand, tolerance=None):
     _same_run(golden, cand)
     dev = _Dev(tolerance, golden.final.data["width"])
     phases = _Phases(golden)
-    found = []
-    compared = []
+    found: list[Divergence] = []
+    compared: list[str] = []
     if cand.events is not None:
         compared.append("events")
         d = compare_events(golden, cand.events, dev)
@@ -841,7 +907,8 @@ def compare(golden, cand, tolerance=None):
             notes.append(f"note: the golden set has no snapshot {step}; not compared")
             continue
         compared.append(f"snapshot {step}")
-        d = compare_state(f"snapshot {step}", snap.event, snap.triangles, snap.data, cand.snapshots[step], cand.books.get(step, {}), dev)
+        d = compare_state(f"snapshot {step}", snap.event, snap.triangles, snap.data, cand.snapshots[step], cand.books.get(step, {}),
+                          dev)
         if d:
             d.context.setdefault("during", phases.after(step))
             found.append(d)
@@ -869,7 +936,7 @@ def compare(golden, cand, tolerance=None):
     return rep
 
 
-def _add_context(golden, d, phases):
+def _add_context(golden: Golden, d: Divergence, phases: _Phases) -> None:
     ctx = d.context
     ctx.setdefault("during", phases.during(d.event))
     if d.where == "events" or d.where == "tape":
@@ -877,7 +944,7 @@ def _add_context(golden, d, phases):
         ctx["previous"] = golden.events[max(0, i - 3):i]
         try:
             st = golden.state_at(i)
-        except Exception as exc:  # noqa: BLE001 - context is best effort; the divergence stands
+        except Exception as exc:  # context is best effort; the divergence stands
             ctx["replay_error"] = str(exc)
             return
         tid = d.triangle
@@ -890,22 +957,21 @@ def _add_context(golden, d, phases):
 
 
 # --------------------------------------------------------------- picture
-def _poly(c, shift=(0.0, 0.0)):
-    import numpy as np
-
+def _poly(c: Sequence[Fraction | float], shift: tuple[float, float] = (0.0, 0.0)) -> npt.NDArray[np.float64]:
     return np.array([[float(c[0]), float(c[1])], [float(c[2]), float(c[3])], [float(c[4]), float(c[5])]]) + shift
 
 
-def _moved(c, ev):
+def _moved(c: Sequence[Fraction], ev: Mapping[str, object]) -> npt.NDArray[np.float64]:
     from triclast.kernel.sweep import DISPLACEMENT
 
-    d = "DLR".index(ev["dir"])
-    s = float(Fraction(ev["drop"]))
+    # a move event of a log, checked when it was read: dir D, L or R, drop an exact number (or a float)
+    d = "DLR".index(cast(str, ev["dir"]))
+    s = float(Fraction(cast("str | float", ev["drop"])))
     dx, dy = DISPLACEMENT[d]
     return _poly(c, (dx * s, dy * s))
 
 
-def picture(golden, cand, report, path, radius=None):
+def picture(golden: Golden, cand: Candidate, report: Report, path: str | Path, radius: float | None = None) -> Path | None:
     """Draw the neighbourhood of the first divergence, golden and candidate overlaid; returns the path.
 
     Events: the golden state just before the event (grey), the triangle
@@ -927,7 +993,7 @@ def picture(golden, cand, report, path, radius=None):
     if d is None:
         return None
     fig, ax = plt.subplots(figsize=(7, 7))
-    center = None
+    center: npt.NDArray[np.float64] | None = None
     if d.where in ("events", "tape"):
         st = golden.state_at(min(d.event, len(golden.events)))
         g = d.expected if isinstance(d.expected, dict) else {}
@@ -941,7 +1007,8 @@ def picture(golden, cand, report, path, radius=None):
             rests = " (the candidate rests it here)" if c.get("k") == "rest" and c.get("id") == tid else ""
             ax.add_patch(Polygon(_poly(tc), closed=True, fc="gold", ec="k", label=f"triangle {tid} before{rests}"))
             if g.get("k") == "move":
-                ax.add_patch(Polygon(_moved(tc, g), closed=True, fill=False, ec="tab:blue", lw=2, label=f"golden: {g['dir']} by {g['drop']}"))
+                ax.add_patch(Polygon(_moved(tc, g), closed=True, fill=False, ec="tab:blue", lw=2,
+                                     label=f"golden: {g['dir']} by {g['drop']}"))
             if c.get("k") == "move" and c.get("id") == tid and "dir" in c and "drop" in c:
                 ax.add_patch(Polygon(_moved(tc, c), closed=True, fill=False, ec="tab:red", lw=2, ls="--",
                                      label=f"candidate: {c['dir']} by {c['drop']}"))
@@ -956,11 +1023,12 @@ def picture(golden, cand, report, path, radius=None):
         step = d.where.split(" ", 1)[1] if d.where.startswith("snapshot") else None
         snap = golden.snapshots[step] if step else golden.final
         ctris = cand.snapshots[step] if step else cand.final
+        assert ctris is not None  # the candidate gave the state that differs
         st = snap.state()
         plot.draw_sample(st, ax=ax, color_by=None, labels=True, highlight={d.triangle} if d.triangle in st else ())
-        for tid, (r, cc) in ctris.items():
+        for _tid, (_r, cc) in ctris.items():
             ax.add_patch(Polygon(_poly(cc), closed=True, fill=False, ec="tab:red", lw=1.2, ls="--"))
-        src = ctris.get(d.triangle) or snap.triangles.get(d.triangle)
+        src = (ctris.get(d.triangle) or snap.triangles.get(d.triangle)) if d.triangle is not None else None
         if src is not None:
             center = _poly(src[1]).mean(axis=0)
             leg = 2.0 ** (-src[0] / 2)
@@ -979,4 +1047,5 @@ def picture(golden, cand, report, path, radius=None):
     ax.set_xlabel("x (d0, the side of an initial square)")
     ax.set_ylabel("y (d0)")
     caption = "grey: golden state" if d.where == "curves" else "grey: golden state; red dashed: candidate"
-    return plot.save(ax, path, caption=caption)
+    saved: Path = plot.save(ax, path, caption=caption)
+    return saved

@@ -16,6 +16,7 @@ from triclast.errors import StateFormatError, TriclastError
 from triclast.golden.format import (
     GOLDEN_FORMAT,
     GOLDEN_VERSION,
+    Curves,
     Draw,
     Event,
     Manifest,
@@ -27,7 +28,7 @@ from triclast.golden.format import (
     triangles_of,
 )
 from triclast.golden.replay import Replayer
-from triclast.io import parse_json, read_text, state_from_dict
+from triclast.io import StateDict, parse_json, read_text, state_from_dict
 from triclast.rng import ReplayStream, Stream
 from triclast.scene import Scene
 from triclast.state import State
@@ -84,7 +85,7 @@ class Snapshot:
     """
 
     step: str
-    data: dict[str, object]
+    data: StateDict
     event: int = -1
     draws: int = -1
     triangles: dict[int, tuple[int, tuple[Fraction, ...]]] = field(default_factory=dict)
@@ -106,7 +107,7 @@ class Snapshot:
         return all(float(x) == x for v in self.triangles.values() for x in v[1])
 
     @property
-    def sha256(self) -> object:
+    def sha256(self) -> str | None:
         return self.data.get("sha256")
 
     def state(self) -> State:
@@ -146,7 +147,7 @@ class Golden:
     snapshots: dict[str, Snapshot]
     final: Snapshot
     start: Snapshot
-    curves: dict[str, object]
+    curves: Curves
 
     @property
     def seed(self) -> int:
@@ -256,7 +257,8 @@ def load(path: str | Path, verify: bool = True) -> Golden:
         d = parse_json(texts[rel], path / rel)
         if not isinstance(d, dict):
             raise StateFormatError(f"{path / rel}: not a JSON object")
-        return Snapshot(step, d, event, draws, triangles_of(d, str(path / rel)))
+        # a state file of the set (its hash is the manifest's): triangles_of checks its rows
+        return Snapshot(step, cast(StateDict, d), event, draws, triangles_of(d, str(path / rel)))
 
     snaps: dict[str, Snapshot] = {}
     for s in man["snapshots"]:
@@ -268,5 +270,5 @@ def load(path: str | Path, verify: bool = True) -> Golden:
         raise StateFormatError(f"{mpath}: run says {run.get('draws')} draws and {run.get('events')} events, "
                                f"the files hold {len(draws)} and {len(events)}")
     # the manifest holds the keys checked above, as golden.json's format has them; curves.json is what the
-    # manifest's hash says (an object, as recorded)
-    return Golden(path, cast(Manifest, man), scene, draws, events, snaps, final, start, cast("dict[str, object]", curves))
+    # manifest's hash says (as recorded)
+    return Golden(path, cast(Manifest, man), scene, draws, events, snaps, final, start, cast(Curves, curves))
