@@ -283,7 +283,9 @@ def _check_curves(d: object, path: Path, lenient: bool) -> Curves:
 
 @dataclass
 class Candidate:
-    """The files a candidate folder provides (None where absent).
+    """Candidate(path, events=None, draws=None, final=None, snapshots={}, curves=None, books={}, files={}, unread=[])
+
+    The files a candidate folder provides (None where absent).
 
     ``final`` and each of ``snapshots`` map id -> (r, 6 Fractions);
     ``books`` holds, for ``"final"`` and each snapshot step, what else
@@ -370,7 +372,9 @@ def load_candidate(path: str | Path, lenient: bool = False) -> Candidate:
 # ------------------------------------------------------------ the report
 @dataclass
 class Divergence:
-    """The first place one file of the candidate differs from the golden set.
+    """Divergence(where, event, what, index=None, triangle=None, expected=None, found=None, decision=True, context={})
+
+    The first place one file of the candidate differs from the golden set.
 
     ``event`` is the golden event index the difference belongs to (its
     position in the run); ``index`` the entry in that file (event line,
@@ -404,7 +408,9 @@ def _plain(v: object) -> object:
 
 @dataclass
 class Report:
-    """Result of :func:`compare`.
+    """Report(status, compared, first=None, divergences=[], deviations={}, tolerance=None, near_tie=None, notes=[])
+
+    Result of :func:`compare`.
 
     status is ``"agree"``, ``"diverge"`` or ``"near-tie"``; ``first`` the
     earliest divergence (None when they agree); ``divergences`` the first

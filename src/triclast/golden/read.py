@@ -76,7 +76,9 @@ class Draws:
 
 @dataclass
 class Snapshot:
-    """One state of a golden set: exact triangles plus numpy views.
+    """Snapshot(step, data, event=-1, draws=-1, triangles={})
+
+    One state of a golden set: exact triangles plus numpy views.
 
     ``triangles`` maps id -> (r, (Px, Py, Qx, Qy, Rx, Ry)) with exact
     Fractions; ``ids``, ``r`` and ``coords`` (float64, n x 6) are numpy
