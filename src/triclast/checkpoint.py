@@ -57,6 +57,7 @@ from pathlib import Path
 from types import FrameType
 from typing import Literal, NotRequired, Self, TypedDict, cast
 
+from triclast.effects.fracture import FractureProgress
 from triclast.errors import StateFormatError
 from triclast.io import StateDict, read_json, state_from_dict, state_to_dict, stream_from_dict, write_json
 from triclast.kernel.protocol import Kernel
@@ -81,12 +82,12 @@ class CheckpointDict(TypedDict):
     format: str
     version: int
     command: str
-    scene: dict[str, object]
+    scene: dict[str, dict[str, object]]
     options: dict[str, object]
     stages: dict[str, object]
     iteration: int
     state: StateDict
-    fracture: dict[str, object] | None
+    fracture: FractureProgress | None
     written: str
     sha256: NotRequired[str]
     path: NotRequired[str]

@@ -158,12 +158,23 @@ def state_to_dict(state: State, stream: Stream | None = None) -> StateDict:
     }
     if stream is not None:
         snap = stream.snapshot()
+        pcg = snap["pcg64"]
+        assert pcg is not None  # a stream with a PCG64 state: a scripted one (ReplayStream) has none to save
         d["rng"] = {
-            "pcg64": {"state": str(snap["pcg64"]["state"]), "inc": str(snap["pcg64"]["inc"])},
+            "pcg64": {"state": str(pcg["state"]), "inc": str(pcg["inc"])},
             "drawn": snap["drawn"],
         }
     d["sha256"] = state_hash(state)
     return d
+
+
+class _HandRow(TypedDict):
+    # a row of "triangles" for build_hand_made: its id and generation checked, its vertices as they are written
+    id: int
+    r: int
+    p: list[object]
+    q: list[object]
+    r_: list[object]
 
 
 def _need(d: Mapping[str, object], key: str, kind: type[_T], where: str = "state file") -> _T:
@@ -195,7 +206,7 @@ def state_from_dict(d: object, where: str = "state file", validate: bool = True)
     width = _need(d, "width", int, where)
     height = _need(d, "height", int, where)
     rows = _need(d, "triangles", list, where)
-    tris = []
+    tris: list[_HandRow] = []
     for i, row in enumerate(rows):
         if not isinstance(row, list) or len(row) != 8:
             raise StateFormatError(f"{where}: triangles[{i}] must be [id, r, Px, Py, Qx, Qy, Rx, Ry]")

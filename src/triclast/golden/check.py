@@ -1031,7 +1031,8 @@ def picture(golden: Golden, cand: Candidate, report: Report, path: str | Path, r
         ctris = cand.snapshots[step] if step else cand.final
         assert ctris is not None  # the candidate gave the state that differs
         st = snap.state()
-        plot.draw_sample(st, ax=ax, color_by=None, labels=True, highlight={d.triangle} if d.triangle in st else ())
+        plot.draw_sample(st, ax=ax, color_by=None, labels=True,
+                         highlight={d.triangle} if d.triangle is not None and d.triangle in st else ())
         for _tid, (_r, cc) in ctris.items():
             ax.add_patch(Polygon(_poly(cc), closed=True, fill=False, ec="tab:red", lw=1.2, ls="--"))
         src = (ctris.get(d.triangle) or snap.triangles.get(d.triangle)) if d.triangle is not None else None

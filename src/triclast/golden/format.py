@@ -165,7 +165,7 @@ class Manifest(TypedDict):
     contract: int
     name: NotRequired[str | None]
     versions: dict[str, str | int | None]
-    scene: dict[str, object]
+    scene: dict[str, dict[str, object]]
     seed: int
     pcg64: Pcg64Start
     u_rule: str

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from fractions import Fraction
-from typing import NoReturn, Self
+from typing import NoReturn, Self, cast
 
 from triclast.effects.falling import Falling
 from triclast.errors import InvariantError
@@ -77,7 +77,7 @@ class Replayer:
                     self._fail(f"triangle {tid} splits into {a.id}, {b.id}, the log says {ev['children']}")
             elif kind == "rest":
                 t = st[ev["id"]]
-                st.record(t, tuple(ev["cons"]))
+                st.record(t, cast("tuple[int, int, int]", tuple(ev["cons"])))  # [D, L, R]: three ints (check_events)
         except KeyError as exc:
             self._fail(f"{kind} of triangle {exc.args[0]}, which does not exist")
         self.falling.invalidate()
