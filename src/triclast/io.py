@@ -37,7 +37,7 @@ import os
 import sys
 from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
-from typing import IO, TYPE_CHECKING, Literal, NotRequired, TypedDict, TypeVar, overload
+from typing import IO, Literal, NotRequired, Protocol, TypedDict, TypeVar, overload
 
 from triclast.contract import CONTRACT_VERSION
 from triclast.errors import OutputError, StateFormatError, TriclastError
@@ -47,9 +47,6 @@ from triclast.kernel.dyadic import fmt
 # the package, before this one, and neither imports it
 from triclast.rng import Stream
 from triclast.state import State, Tri
-
-if TYPE_CHECKING:
-    from hashlib import _Hash
 
 __all__ = [
     "STATE_FORMAT",
@@ -126,9 +123,14 @@ def canonical_text(state: State) -> str:
     return "".join(" ".join(str(v) for v in _row(t, sc)) + "\n" for t in state)
 
 
-def _sha256() -> Callable[[bytes], _Hash]:
+class _Digest(Protocol):
+    # what state_hash asks of a SHA-256 object
+    def hexdigest(self) -> str: ...
+
+
+def _sha256() -> Callable[[bytes], _Digest]:
     # the built-in SHA-256, without loading OpenSSL through hashlib (a few ms of every command)
-    sha256: Callable[[bytes], _Hash]
+    sha256: Callable[[bytes], _Digest]
     try:
         from _sha256 import sha256 as builtin  # type: ignore[import-not-found]  # CPython's private module has no stub
         sha256 = builtin
