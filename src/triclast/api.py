@@ -335,7 +335,7 @@ def fall_one(sim: Simulation, tid: int | None = None) -> Fall | None:
     finally:
         falling.invalidate()
     # a float drop (the float-eps kernel) raises TypeError here, as it always has
-    moves = [(DIRECTION_NAMES[d], Fraction(drop, 1 << scale)) for d, drop, scale in trace]  # type: ignore[arg-type]
+    moves = [(DIRECTION_NAMES[d], Fraction(drop, 1 << scale)) for d, drop, scale in trace]
     return Fall(tid, start, t.vertices(), moves, cons, sim.stream.drawn - drawn)
 
 

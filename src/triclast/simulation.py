@@ -26,6 +26,7 @@ from triclast.rng import Stream
 if TYPE_CHECKING:
     from triclast.effects import Falling, Fracture, Removal, Replenishment
     from triclast.effects.base import Effect
+    from triclast.io import StateDict
     from triclast.state import State
 
 __all__ = ["Simulation", "Reporter", "Event", "MoveEvent", "RestEvent", "RemoveEvent", "AddEvent", "SplitEvent",
@@ -129,7 +130,7 @@ class Simulation:
         log: list[Event] = []
         self.events: list[Event] | None = log if events else None
         #: the state the event log starts from (state-file dict), when events are kept
-        self.events_start: dict[str, object] | None = None
+        self.events_start: StateDict | None = None
         #: for each draw, the number of events logged before it (events and tape kept)
         self.draw_events: list[int] | None = None
         if events:

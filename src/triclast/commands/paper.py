@@ -288,7 +288,7 @@ def _start(args, every, progress, log):
         passes=_num("passes", args.passes, int), max_triangles=_num("max-triangles", args.max_triangles, int),
         max_stress=_num("max-stress", args.max_stress), fracture=True,
     )
-    seeds = ()
+    seeds: list[int] = []
     if args.seeds is not None:
         from triclast import ensemble as ens
 

@@ -149,6 +149,7 @@ def _compute(task: Task) -> tuple[Simulation, Row, list[Row], list[Row], list[Ro
     fr = None
     if scene.fracture:
         fr = sim.effect("fracture")
+        assert fr is not None  # a scene with fracture on builds the effect
         row["stop"] = sim.compress()
         history = [dict(h) for h in fr.history]
         curve = [dict(p) for p in fr.curve]

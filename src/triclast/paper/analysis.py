@@ -214,9 +214,9 @@ def analyse(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], everyone: Se
             "implicit_mass": fit_dict(fractal_fit(igrading, "mass"))}
         from triclast.measures import grading_points
 
-        pts = grading_points(grading)
+        gpts = grading_points(grading)
         fits["slopes"] = [-(math.log(y2) - math.log(y1)) / (math.log(d2) - math.log(d1))
-                          for (d1, y1), (d2, y2) in zip(pts, pts[1:])]
+                          for (d1, y1), (d2, y2) in zip(gpts, gpts[1:])]
         we = run["work_equation"] or []
         work = None
         if we:

@@ -3,19 +3,28 @@
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
-from typing import Any
+from typing import Any, TypedDict
 
 from triclast import measures
 from triclast.effects.fracture import Fracture
+from triclast.golden.format import frac
 from triclast.implicit import work_equation_de
-from triclast.paper.files import frac, write_csv, write_curve
+from triclast.paper.files import write_csv, write_curve
 from triclast.paper.options import PaperOptions
 from triclast.reporters import BoundaryFlow, GradingHistory, VoidRatioReadings
 from triclast.runfolder import RunFolder
 from triclast.scene import Scene
 from triclast.state import State
 
-__all__ = ["tables", "fit_dict", "work_equation"]
+__all__ = ["tables", "fit_dict", "work_equation", "CompressionReporters"]
+
+
+class CompressionReporters(TypedDict):
+    """The reporters the paper's compression runs for figures 9-11 (:func:`triclast.paper.run.compression_reporters`)."""
+
+    flow: BoundaryFlow
+    readings: VoidRatioReadings
+    grading: GradingHistory
 
 
 def fit_dict(fit: measures.FractalFit | None) -> dict[str, float] | None:
@@ -45,7 +54,7 @@ def work_equation(curve: Iterable[Mapping[str, Any]], K: float) -> list[dict[str
 
 
 def tables(scene: Scene, final: State, fracture: Fracture,
-           reps: Mapping[str, BoundaryFlow | VoidRatioReadings | GradingHistory], folder: RunFolder,
+           reps: CompressionReporters, folder: RunFolder,
            opt: PaperOptions) -> dict[str, Any]:
     """Write the compression's data files; returns the fits and slice porosities the summary needs.
 
@@ -71,22 +80,29 @@ def tables(scene: Scene, final: State, fracture: Fracture,
 
     for name, rep in (("flow.csv", reps["flow"]), ("readings.csv", reps["readings"]), ("grading_history.csv", reps["grading"])):
         write_atomic(folder.file(name), rep.to_csv())
-    write_csv(folder.file("work_equation.csv"), ["level", "stress", "de", "delta_e_work", "delta_e_area"],
-              [[p["level"], repr(p["stress"]), repr(w["de"]), repr(w["delta_e"]),
-                repr(float(p["void_ratio"] - reps["readings"].rows[0]["fixed"]))]
-               for p, w in zip(curve, work_equation(curve, opt.K))] if reps["readings"].rows else [])
+    readings = reps["readings"].rows
+    work_rows: list[list[object]] = []
+    if readings:
+        e0 = readings[0]["fixed"]  # the sub-sample's void ratio at the start of the compression
+        for p, w in zip(curve, work_equation(curve, opt.K)):
+            e = p["void_ratio"]
+            # the explicit run's sub-sample holds triangles at every reading (an empty one stops the run)
+            assert e is not None and e0 is not None
+            work_rows.append([p["level"], repr(p["stress"]), repr(w["de"]), repr(w["delta_e"]), repr(float(e - e0))])
+    write_csv(folder.file("work_equation.csv"), ["level", "stress", "de", "delta_e_work", "delta_e_area"], work_rows)
     hist: list[list[object]] = []
     for row in reps["grading"].rows:
         rows = [(r, 2.0 ** (-r / 2), n) for r, n in row["counts"].items()]
         fn, fm = measures.fractal_fit(rows, "number"), measures.fractal_fit(rows, "mass")
-        hist.append([row["level"] if row["level"] is not None else "", row["pass"],
-                     repr(row["stress"]) if row["stress"] is not None else ""]
+        line: list[object] = [row["level"] if row["level"] is not None else "", row["pass"],
+                              repr(row["stress"]) if row["stress"] is not None else ""]
+        hist.append(line
                     + ([repr(fn.D), repr(fn.r2), repr(fn.d_min), repr(fn.d_max), fn.sizes, str(fn.power_law).lower()] if fn else [""] * 6)
                     + ([repr(fm.D), repr(fm.r2)] if fm else ["", ""]))
     write_csv(folder.file("fractal_history.csv"), ["level", "pass", "stress", "D_number", "r2_number", "d_min", "d_max",
                                                    "sizes", "power_law", "D_mass", "r2_mass"], hist)
-    all_sizes = measures.fractal_dimension(grading)
+    D, span, _ = measures.fractal_dimension(grading)
     fits = {"number": fit_dict(measures.fractal_fit(grading, "number")),
             "mass": fit_dict(measures.fractal_fit(grading, "mass")),
-            "all_sizes": {"D": all_sizes[0], "d_min": all_sizes[1][0], "d_max": all_sizes[1][1]} if all_sizes[0] else None}
+            "all_sizes": {"D": D, "d_min": span[0], "d_max": span[1]} if D and span else None}
     return {"fractal": fits, "slices": slices, "slices_full": full}

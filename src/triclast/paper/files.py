@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Mapping, Sequence
-from fractions import Fraction
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Protocol, TypeAlias
 
+from triclast.golden.format import frac
 from triclast.io import write_atomic
 from triclast.runfolder import RunFolder
 
@@ -14,7 +14,7 @@ if TYPE_CHECKING:
     # matplotlib is imported only when a figure is drawn: signatures that name its types spell them out in full
     import matplotlib.axes
 
-__all__ = ["frac", "write_csv", "save_figure", "write_curve", "FigureWriter", "Say", "Progress"]
+__all__ = ["write_csv", "save_figure", "write_curve", "FigureWriter", "Say", "Progress"]
 
 #: where a stage's one-line messages go (``print``, or nothing)
 Say: TypeAlias = Callable[[str], None]
@@ -27,11 +27,6 @@ class FigureWriter(Protocol):
     """How a stage hands over figure *n*: ``fig(n, ax, name, caption, dpi=None)`` (``name.png`` with the caption, or closed)."""
 
     def __call__(self, n: int | str, ax: matplotlib.axes.Axes, name: str, caption: str, dpi: int | None = None) -> None: ...
-
-
-def frac(f: Fraction | None) -> str | None:
-    """An exact Fraction as 'num/den' (None stays None)."""
-    return None if f is None else f"{f.numerator}/{f.denominator}"
 
 
 def write_csv(path: str | Path, header: Sequence[str], rows: Iterable[Sequence[object]]) -> None:
@@ -48,9 +43,9 @@ def save_figure(folder: RunFolder, ax: matplotlib.axes.Axes, name: str, caption:
 
     png_caption: str | None = caption
     if svg:
-        plot.save(ax.figure, folder.file(f"{name}.svg"), caption=caption, close=False)
+        plot.save(ax, folder.file(f"{name}.svg"), caption=caption, close=False)
         png_caption = None  # already on the figure
-    plot.save(ax.figure, folder.file(f"{name}.png"), caption=png_caption, dpi=dpi or 150)
+    plot.save(ax, folder.file(f"{name}.png"), caption=png_caption, dpi=dpi or 150)
 
 
 def write_curve(folder: RunFolder, curve: Sequence[Mapping[str, Any]]) -> None:

@@ -10,12 +10,13 @@ from typing import TYPE_CHECKING, Any
 
 from triclast import checkpoint as ckpt
 from triclast import measures
-from triclast.checkpoint import Interrupts
+from triclast.checkpoint import CheckpointDict, Interrupts
 from triclast.ensemble.executors import Executor
+from triclast.golden.format import frac
 from triclast.io import save_state, state_hash, write_atomic, write_json
 from triclast.paper import analysis, explicit, figures, implicit_voids
 from triclast.paper import fig4 as fig4_study
-from triclast.paper.files import Progress, Say, fmt_g, frac, save_figure
+from triclast.paper.files import Progress, Say, fmt_g, save_figure
 from triclast.paper.options import CHECKPOINT, PAPER_ITERATIONS, PaperOptions
 from triclast.paper.report import report, shape_of_curve
 from triclast.reporters import BoundaryFlow, GradingHistory, LayerProfile, VoidRatioReadings
@@ -46,24 +47,29 @@ class _Snapshots(Reporter):
             save_state(self.folder.file(self.name(summary["pass"])), sim.state, sim.stream)
 
 
+def _exact(e: Fraction | float) -> str:
+    """A sub-sample's void ratio as ``"num/den"``; ``inf`` when the sub-sample holds no triangle."""
+    return frac(e) if isinstance(e, Fraction) else repr(e)
+
+
 def compression_reporters(scene: Scene, progress: Mapping[str, Any] | None = None
-                          ) -> dict[str, BoundaryFlow | VoidRatioReadings | GradingHistory]:
+                          ) -> explicit.CompressionReporters:
     """The measures the paper's figures 9-11 need during the compression (restored from a checkpoint's *progress*)."""
-    reps: dict[str, BoundaryFlow | VoidRatioReadings | GradingHistory] = {
+    reps: explicit.CompressionReporters = {
         "flow": BoundaryFlow(scene.subsample), "readings": VoidRatioReadings(scene.subsample),
         "grading": GradingHistory(scene.subsample)}
-    for k, rep in reps.items():
+    for k, rep in (("flow", reps["flow"]), ("readings", reps["readings"]), ("grading", reps["grading"])):
         if progress and k in progress:
             rep.restore(progress[k])
     return reps
 
 
 def reproduce(scene: Scene, folder: RunFolder, options: PaperOptions | None = None, progress: Progress | None = None,
-              log: Say | None = print, *, resume: Mapping[str, Any] | None = None, checkpoint_every: float = 60.0,
+              log: Say | None = print, *, resume: CheckpointDict | None = None, checkpoint_every: float = 60.0,
               interrupts: Interrupts | None = None, executor: Executor | None = None) -> dict[str, Any]:
     """reproduce(scene: Scene, folder: RunFolder, options: PaperOptions | None = None, \
 progress: Callable[[str, object, object], None] | None = None, log: Callable[[str], None] | None = print, *, \
-resume: Mapping[str, Any] | None = None, checkpoint_every: float = 60.0, interrupts: Interrupts | None = None, \
+resume: CheckpointDict | None = None, checkpoint_every: float = 60.0, interrupts: Interrupts | None = None, \
 executor: SerialExecutor | LocalExecutor | DaskExecutor | None = None) -> dict[str, Any]
 
     Run the paper reproduction of *scene* into the open RunFolder *folder*.
@@ -97,7 +103,7 @@ executor: SerialExecutor | LocalExecutor | DaskExecutor | None = None) -> dict[s
     opt = options or PaperOptions()
     # figure 4's study is a simulation of its own: on a second core it runs while the other stages do
     # (started first, before matplotlib's import)
-    stages = (resume or {}).get("stages", {})
+    stages = resume["stages"] if resume is not None else {}
     background = fig4_study.Background.start(scene, opt) if opt.fig4 and opt.parallel and "fig4" not in stages else None
     try:
         return _reproduce(scene, folder, opt, progress, log, resume, checkpoint_every, interrupts, executor, background)
@@ -107,7 +113,7 @@ executor: SerialExecutor | LocalExecutor | DaskExecutor | None = None) -> dict[s
 
 
 def _reproduce(scene: Scene, folder: RunFolder, opt: PaperOptions, progress: Progress | None, log: Say | None,
-               resume: Mapping[str, Any] | None, checkpoint_every: float, interrupts: Interrupts | None, executor: Executor | None,
+               resume: CheckpointDict | None, checkpoint_every: float, interrupts: Interrupts | None, executor: Executor | None,
                background: fig4_study.Background | None) -> dict[str, Any]:
     """The body of :func:`reproduce` (which starts and stops the background study around it)."""
     import matplotlib
@@ -172,7 +178,7 @@ def _reproduce(scene: Scene, folder: RunFolder, opt: PaperOptions, progress: Pro
                 f"Generation of 'initial' sample: {len(loose)} triangles after {scene.iterations} iterations; "
                 f"sub-sample (dashed, {float(scene.subsample[0]) * 100:g}-{float(scene.subsample[1]) * 100:g} % of H) "
                 f"void ratio {float(e_loose):.3f}.")
-        done["init"] = {"triangles": len(loose), "subsample_void_ratio": frac(e_loose),
+        done["init"] = {"triangles": len(loose), "subsample_void_ratio": _exact(e_loose),
                         "seconds": time.perf_counter() - t0}
         say(f"initialisation: {scene.iterations} iterations, {len(loose)} triangles, e_sub = {float(e_loose):.4f} "
             f"({done['init']['seconds']:.1f} s)")
@@ -182,6 +188,7 @@ def _reproduce(scene: Scene, folder: RunFolder, opt: PaperOptions, progress: Pro
             fig(3, plot.draw_directions(), "fig03_directions", "Directions in which particles may fall.")
         checkpoint(sim)
     else:
+        assert resume is not None  # a finished "init" stage comes from a checkpoint
         sim = ckpt.resume_simulation(resume, scene, kernel=opt.kernel())
         folder.file("state_loose.json"), folder.file("layers.csv")
     times["initialisation"] = done["init"]["seconds"]
@@ -218,8 +225,9 @@ def _reproduce(scene: Scene, folder: RunFolder, opt: PaperOptions, progress: Pro
     if fracture is None:
         sim.add(scene.build_effects(["fracture"])[0])
         fracture = sim.effect("fracture")
+    assert fracture is not None  # the scene's, or added just above
     reps = compression_reporters(scene, done.get("reporters"))
-    sim.reporters.extend(reps.values())
+    sim.reporters.extend([reps["flow"], reps["readings"], reps["grading"]])
     keep: dict[int, str] = {}
     k1193 = PAPER_ITERATIONS - scene.iterations
     if k1193 > 0:
@@ -236,7 +244,8 @@ def _reproduce(scene: Scene, folder: RunFolder, opt: PaperOptions, progress: Pro
 
     def compression_checkpoint(at: Simulation) -> None:
         done["compression_seconds"] = before + time.perf_counter() - t0
-        done["reporters"] = {k: rep.progress() for k, rep in reps.items()}
+        done["reporters"] = {"flow": reps["flow"].progress(), "readings": reps["readings"].progress(),
+                             "grading": reps["grading"].progress()}
         checkpoint(at)
 
     sim.reporters.append(ckpt.Checkpointer(compression_checkpoint, every=checkpoint_every, interrupts=interrupts))
@@ -258,15 +267,17 @@ def _reproduce(scene: Scene, folder: RunFolder, opt: PaperOptions, progress: Pro
         times["fig4_study"] = fig4["seconds"]
 
     e_final = measures.subsample_void_ratio(final)
+    initial = sim.stream.initial_state
+    assert initial is not None  # a run's own stream (a ReplayStream has none)
     fits = tables["fractal"]
     summary.update({
         "seed": scene.seed,
-        "pcg64_initial": {k: str(v) for k, v in sim.stream.initial_state.items()},
+        "pcg64_initial": {k: str(v) for k, v in initial.items()},
         "draws": sim.stream.drawn,
         "loose": {"triangles": n_loose, "subsample_void_ratio": frac(e_loose), "float": float(e_loose)},
         "final": {
             "triangles": len(final), "passes": fracture.passes, "levels": fracture.level, "stress": fracture.stress,
-            "stopped_by": reason, "subsample_void_ratio": frac(e_final), "float": float(e_final),
+            "stopped_by": reason, "subsample_void_ratio": _exact(e_final), "float": float(e_final),
             "sha256": state_hash(final), "scale_bits": final.scale, "bits_needed": final.bits_needed(),
             "float64_exact": final.float64_exact(),
             "fractal_dimension": fits["number"]["D"] if fits.get("number") else None,

@@ -51,7 +51,7 @@ def divergence_of(gold: Golden | str | Path, candidate: str | Path) -> tuple[Rep
     if rep.first is None:
         return rep, None
     d = rep.first
-    div = {
+    div: dict[str, object] = {
         "event": d.event,
         "index": d.index,
         "triangle": d.triangle,

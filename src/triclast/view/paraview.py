@@ -26,7 +26,7 @@ I + P.  Written with VTK's own XML writer (``pip install triclast[vtk]``).
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from fractions import Fraction
 from pathlib import Path
 from typing import Any, Literal, TypedDict
@@ -42,7 +42,7 @@ __all__ = ["export", "states_of", "NO_CONSTRAINT", "Inexact", "VtpCounts", "VtpF
 Inexact = Literal["refuse", "flag"]
 
 #: one state of a run as :func:`states_of` lists it: (label, time in the .pvd, state-file dict)
-StateEntry = tuple[str, float, dict[str, Any]]
+StateEntry = tuple[str, float, Mapping[str, Any]]
 
 #: the constraint field's value where no constraint is recorded
 NO_CONSTRAINT = -2

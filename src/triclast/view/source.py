@@ -11,6 +11,7 @@ replays anything: the page does, in exact arithmetic.
 from __future__ import annotations
 
 import json
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
 from pathlib import Path
@@ -30,7 +31,7 @@ __all__ = ["RunData", "from_golden", "from_folder", "from_candidate", "from_simu
 
 #: a JSON object as a file holds it (an event, a tape row, a state file): its values are whatever the JSON
 #: says (``json.loads`` types them Any), checked where they are used (:func:`check_events`)
-JSONObject = dict[str, Any]
+JSONObject = Mapping[str, Any]
 
 #: a triangle of a start: (r, (Px, Py, Qx, Qy, Rx, Ry)) as exact Fractions
 StartTriangle = tuple[int, tuple[Fraction, ...]]
@@ -72,9 +73,9 @@ class RunData:
     height: int
     pattern: str
     start: dict[int, StartTriangle]
-    events: list[JSONObject]
-    draws: list[JSONObject] | None = None
-    checks: list[tuple[int, str, str]] = field(default_factory=list)
+    events: Sequence[JSONObject]
+    draws: Sequence[JSONObject] | None = None
+    checks: Sequence[tuple[int, str, str | None]] = field(default_factory=list)
     constraints: dict[int, list[int]] = field(default_factory=dict)
     path: str | None = None
     notes: list[str] = field(default_factory=list)
@@ -104,7 +105,7 @@ def _read_json(path: Path, what: str) -> Any:
     return read_json(path, missing=f"missing {what}")
 
 
-def check_events(events: list[JSONObject], where: str | Path) -> list[JSONObject]:
+def check_events(events: Sequence[JSONObject], where: str | Path) -> Sequence[JSONObject]:
     """Every event has a kind the page knows and the keys it needs; drops are dyadic (StateFormatError naming the event)."""
     for n, ev in enumerate(events):
         kind = ev.get("k")
@@ -135,7 +136,8 @@ def _tris_of_state_dict(d: JSONObject, where: str, validate: bool = True
 def from_golden(g: Golden, label: str = "golden") -> RunData:
     """A golden set (:class:`triclast.golden.Golden`) as RunData, checked against every snapshot and the final state."""
     start = g.start.data
-    checks = [(s.event, step, s.sha256) for step, s in sorted(g.snapshots.items(), key=lambda kv: kv[1].event) if s.sha256]
+    snapshots = sorted(g.snapshots.items(), key=lambda kv: kv[1].event)
+    checks: list[tuple[int, str, str | None]] = [(s.event, step, s.sha256) for step, s in snapshots if s.sha256]
     checks.append((len(g.events), "final state", g.final.sha256))
     return RunData(
         label=label,
@@ -243,7 +245,7 @@ def from_simulation(sim: Simulation, label: str = "simulation", name: str | None
     W, H, start, cons = _tris_of_state_dict(sim.events_start, "the simulation's start", validate=False)
     notes = []
     draws = None
-    if sim.stream.tape is not None:
+    if sim.stream.tape is not None and sim.draw_events is not None:
         draws = tape_rows(sim.stream.tape, sim.draw_events)
     else:
         notes.append("no tape (build the simulation with tape=True to see the draws)")
