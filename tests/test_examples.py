@@ -153,8 +153,8 @@ Commands: {commands}.
 # the rows of the scene-file table in docs/cli.md: key, default, meaning
 SCENE_KEYS = [
     ('`sample.nx`, `sample.ny`', '10, 10',
-     'the solid array of nx x ny unit squares (R5); nx >= 2, ny >= 1; W = nx, H = ny; no part of a '
-     'hand-made sample (not written for one)'),
+     'the solid array of nx x ny unit squares (R5); nx >= 2, ny >= 1; W = nx, H = ny; refused beside '
+     '`sample.triangles` (a hand-made sample is sized by width and height)'),
     ('`sample.pattern`', '`"/"`', 'how the squares are split: `"/"` or `"\\\\"` (R5)'),
     ('`sample.width`, `sample.height`', '',
      'W and H of a hand-made sample (needed with `sample.triangles`); a fresh row of replenishment (R12) '

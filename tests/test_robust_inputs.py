@@ -209,6 +209,27 @@ def test_regression_width_without_triangles_is_refused_not_ignored(key):
         Scene.from_dict({"sample": {key: 20}})
 
 
+@pytest.mark.parametrize("key", ["nx", "ny"])
+def test_regression_nx_beside_hand_made_triangles_is_refused_not_ignored(key, tmp_path, capsys):
+    # caught: sample.nx = 7 beside sample.triangles in a scene file was accepted and never used (W is sample.width)
+    from triclast.cli import main
+    from triclast.scene import load_scene
+
+    hand = "[sample]\nwidth = 4\nheight = 4\ntriangles = [{ p = [1, 0], q = [1, 1], r = [0, 0] }]\n"
+    bad = tmp_path / "bad.toml"
+    bad.write_text(hand + f"{key} = 7\n")
+    with pytest.raises(SceneError, match=rf"sample\.{key} sizes the solid array.*sample\.width and sample\.height"):
+        load_scene(bad)
+    # the command line's --nx / --ny override says which flag it was, in one line, exit 2
+    scene = tmp_path / "hand.toml"
+    scene.write_text(hand)
+    assert main(["init", str(scene), "--out", str(tmp_path / "o"), "--quiet", f"--{key}", "3"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith(f"triclast: error: --{key} sizes the solid array")
+    assert not (tmp_path / "o").exists()
+    assert load_scene(scene).W == 4  # without nx, ny the file reads as before
+
+
 @pytest.mark.parametrize("body", ['{"width": ' + "1" * 5000 + "}", "[" * 100000])
 def test_regression_json_python_refuses_is_a_state_format_error(tmp_path, body):
     # caught: an integer of 5000 digits raised ValueError (Python's digit limit) and deep nesting

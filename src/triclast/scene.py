@@ -305,6 +305,15 @@ class Scene:
             raise SceneError(f"cannot read scene file {path}: {exc}") from None
         except tomllib.TOMLDecodeError as exc:
             raise SceneError(f"scene file {path} is not valid TOML: {exc}") from None
+        sample = raw.get("sample")
+        if isinstance(sample, dict) and sample.get("triangles") is not None:
+            # nx, ny size the solid array only: in a file a user writes, taking one silently would run a sample
+            # they did not ask for.  (from_dict lets them pass: golden sets written before this check hold them.)
+            for key in ("nx", "ny"):
+                given = f"--{key}" if overrides.get(key) is not None else f"sample.{key}" if key in sample else None
+                if given:
+                    raise SceneError(f"{given} sizes the solid array, and {path} holds a hand-made sample "
+                                     "(sample.triangles): give its size as sample.width and sample.height")
         return cls.from_dict(raw, **overrides)
 
     def to_dict(self) -> dict[str, dict[str, object]]:
