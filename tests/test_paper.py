@@ -63,6 +63,22 @@ def test_paper_bad_option_exit_2(tmp_path, capsys):
     assert not (tmp_path / "x").exists()
 
 
+def test_paper_refuses_a_hand_made_scene_before_writing(tmp_path, capsys):
+    # figure 1 is the solid array and the implicit model divides its nx x ny squares: a hand-made sample has
+    # neither (the report said "10 x 10 solid array, 200 triangles" of a one-triangle sample)
+    scene = tmp_path / "hand.toml"
+    scene.write_text("[sample]\nwidth = 4\nheight = 4\ntriangles = [{ p = [1, 0], q = [1, 1], r = [0, 0] }]\n")
+    assert main(["paper", str(scene), "--out", str(tmp_path / "p"), "--quiet"]) == 2
+    assert "hand-made sample (sample.triangles) runs with triclast init" in capsys.readouterr().err
+    assert not (tmp_path / "p").exists()
+    from triclast import paper
+    from triclast.errors import SceneError
+    from triclast.scene import load_scene
+
+    with pytest.raises(SceneError, match="solid array"):
+        paper.run.check_scene(load_scene(scene))
+
+
 def test_grading_percent_finer_and_fractal_dimension():
     from triclast.state import State
 

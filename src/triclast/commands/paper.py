@@ -281,6 +281,7 @@ def run(args):
 def _start(args, every, progress, log):
     from triclast import checkpoint as ckpt
     from triclast.paper import PaperOptions, reproduce
+    from triclast.paper.run import check_scene
 
     # every option is checked here, before the folder is touched and before any work
     extra = dict(
@@ -299,6 +300,7 @@ def _start(args, every, progress, log):
     elif args.jobs is not None or args.scheduler is not None:
         raise SceneError("--jobs and --scheduler run the further seeds of --seeds A:B; add --seeds, or drop them")
     scene = scene_from_args(args, **extra)
+    check_scene(scene)
     if scene.passes is None and scene.max_triangles is None and scene.max_stress is None:
         scene = scene.replace(passes=PAPER_PASSES, max_triangles=PAPER_TRIANGLES)
     executor = _executor(args) if seeds else None

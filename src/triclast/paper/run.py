@@ -12,6 +12,7 @@ from triclast import checkpoint as ckpt
 from triclast import measures
 from triclast.checkpoint import CheckpointDict, Interrupts
 from triclast.ensemble.executors import Executor
+from triclast.errors import SceneError
 from triclast.golden.format import frac
 from triclast.io import save_state, state_hash, write_atomic, write_json
 from triclast.paper import analysis, explicit, figures, implicit_voids
@@ -27,7 +28,7 @@ from triclast.simulation import Reporter, Simulation
 if TYPE_CHECKING:
     import matplotlib.axes
 
-__all__ = ["reproduce", "compression_reporters", "ITERATION_STATE"]
+__all__ = ["reproduce", "compression_reporters", "check_scene", "ITERATION_STATE"]
 
 #: the state after the pass that makes 1193 iterations under the reading "initialisation + passes"
 ITERATION_STATE = f"state_iteration{PAPER_ITERATIONS}.json"
@@ -45,6 +46,17 @@ class _Snapshots(Reporter):
     def on_pass(self, sim: Simulation, summary: Mapping[str, Any]) -> None:
         if summary["pass"] in self.passes:
             save_state(self.folder.file(self.name(summary["pass"])), sim.state, sim.stream)
+
+
+def check_scene(scene: Scene) -> None:
+    """Raise SceneError unless *scene* can be the paper's: it starts from the solid array.
+
+    Figure 1 is the solid array, and the implicit model of figures 5-7
+    divides the same nx x ny squares; a hand-made sample has neither.
+    """
+    if scene.triangles is not None:
+        raise SceneError("triclast paper reproduces the paper from the solid array (sample.nx x sample.ny); "
+                         "a hand-made sample (sample.triangles) runs with triclast init or triclast golden")
 
 
 def _exact(e: Fraction | float) -> str:
@@ -100,6 +112,7 @@ executor: SerialExecutor | LocalExecutor | DaskExecutor | None = None) -> dict[s
     dict
         The summary written to summary.json.
     """
+    check_scene(scene)
     opt = options or PaperOptions()
     # figure 4's study is a simulation of its own: on a second core it runs while the other stages do
     # (started first, before matplotlib's import)
