@@ -309,11 +309,11 @@ class Scene:
         if isinstance(sample, dict) and sample.get("triangles") is not None:
             # nx, ny size the solid array only: in a file a user writes, taking one silently would run a sample
             # they did not ask for.  (from_dict lets them pass: golden sets written before this check hold them.)
-            for key in ("nx", "ny"):
-                given = f"--{key}" if overrides.get(key) is not None else f"sample.{key}" if key in sample else None
-                if given:
-                    raise SceneError(f"{given} sizes the solid array, and {path} holds a hand-made sample "
-                                     "(sample.triangles): give its size as sample.width and sample.height")
+            given = [f"--{k}" for k in ("nx", "ny") if overrides.get(k) is not None]
+            given += [f"sample.{k}" for k in ("nx", "ny") if k in sample]
+            if given:
+                raise SceneError(f"{given[0]} sizes the solid array, and {path} holds a hand-made sample "
+                                 "(sample.triangles): give its size as sample.width and sample.height")
         return cls.from_dict(raw, **overrides)
 
     def to_dict(self) -> dict[str, dict[str, object]]:
