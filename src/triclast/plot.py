@@ -228,35 +228,86 @@ def draw_slices(porosities: collections.abc.Sequence[fractions.Fraction | float]
     return ax
 
 
+#: the font size of a picture's caption, in points
+CAPTION_SIZE = 8
+
+
+def _wrap(text: str, renderer: typing.Any, width: float, size: float) -> str:
+    """*text* broken into lines no wider than *width* pixels, at word boundaries, greedily.
+
+    What matplotlib's ``wrap=True`` gives, with each word measured once:
+    matplotlib measures every candidate line again word by word, and a
+    long caption cost a tenth of a second that way.
+    """
+    from matplotlib.font_manager import FontProperties
+
+    prop = FontProperties(size=size)
+
+    def wide(s: str) -> float:
+        w: float = renderer.get_text_width_height_descent(s, prop, ismath=False)[0]
+        return w
+
+    space = wide("a b") - wide("ab")
+    out = []
+    for para in text.split("\n"):
+        line: list[str] = []
+        used = 0.0
+        for word in para.split():
+            w = wide(word)
+            if line and used + space + w > width:
+                out.append(" ".join(line))
+                line, used = [], 0.0
+            used += (space if line else 0.0) + w
+            line.append(word)
+        out.append(" ".join(line))
+    return "\n".join(out)
+
+
 def save(ax_or_fig: matplotlib.axes.Axes | matplotlib.figure.Figure, path: str | pathlib.Path, caption: str | None = None,
          dpi: int = 130, close: bool = True) -> pathlib.Path:
     """Save a figure (PNG, or SVG by suffix) atomically, with an optional caption below.
 
+    The picture is cropped to what is drawn (as ``bbox_inches="tight"``
+    would, with the same padding), the caption just below it.  The crop is
+    measured once, at the resolution of the file, and the figure drawn
+    once: matplotlib's ``"tight"`` draws the whole figure an extra time to
+    find it, which was a third of the cost of the paper's sixteen figures.
     The figure is closed afterwards unless *close* is False.
     """
     from pathlib import Path
 
+    from matplotlib import rcParams
     from matplotlib.figure import Figure
+    from matplotlib.transforms import Bbox
 
     fig = ax_or_fig.figure if hasattr(ax_or_fig, "figure") and not hasattr(ax_or_fig, "savefig") else ax_or_fig
     assert isinstance(fig, Figure)  # an Axes' figure, or the figure itself (a sub-figure has no savefig)
+    fmt = Path(path).suffix.lstrip(".") or "png"
+    bbox: Bbox | str = "tight"
+    fig.set_dpi(dpi)  # text is measured at the resolution it is drawn at
+    try:
+        # Agg-based canvases have get_renderer (FigureCanvasBase does not declare it): others fall back on "tight"
+        renderer = fig.canvas.get_renderer()  # type: ignore[attr-defined]
+        drawn = fig.get_tightbbox(renderer)  # inches
+    except (AttributeError, ValueError):
+        renderer, drawn = None, None
     if caption:
-        # just below everything already drawn (not below the figure's empty margin);
-        # bbox_inches="tight" grows the canvas to hold it
-        bb = None
-        try:
-            # Agg-based canvases have get_renderer (FigureCanvasBase does not declare it): others fall through
-            bb = fig.get_tightbbox(fig.canvas.get_renderer())  # type: ignore[attr-defined]
-        except (AttributeError, ValueError):  # a backend without a renderer
-            pass
-        y = -0.01 if bb is None else bb.y0 / fig.get_figheight() - 0.01
-        fig.text(0.5, y, caption, ha="center", va="top", fontsize=8, wrap=True)
+        # just below everything already drawn (not below the figure's empty margin)
+        y = -0.01 if drawn is None else drawn.y0 / fig.get_figheight() - 0.01
+        lines = caption if renderer is None else _wrap(caption, renderer, fig.bbox.width, CAPTION_SIZE)
+        text = fig.text(0.5, y, lines, ha="center", va="top", fontsize=CAPTION_SIZE, wrap=renderer is None)
+        if drawn is not None:
+            below = text.get_window_extent(renderer).transformed(fig.dpi_scale_trans.inverted())
+            drawn = Bbox.union([drawn, below])
+    if drawn is not None:
+        pad = rcParams["savefig.pad_inches"]
+        bbox = drawn.padded(pad, pad)
     from triclast.io import atomic_path
 
     path = Path(path)
     try:
         with atomic_path(path) as tmp:
-            fig.savefig(tmp, dpi=dpi, bbox_inches="tight", format=path.suffix.lstrip(".") or "png")
+            fig.savefig(tmp, dpi=dpi, bbox_inches=bbox, format=fmt)
     finally:
         if close:
             import matplotlib.pyplot as plt
