@@ -236,6 +236,21 @@ def run_cli(src, args, folder):
     return {"wall": wall, "cpu": cpu}
 
 
+def run_python(src, code):
+    """Wall and CPU time of ``python -c CODE`` (the tree on PYTHONPATH) as a whole process."""
+    import resource
+
+    def used():
+        r = resource.getrusage(resource.RUSAGE_CHILDREN)
+        return r.ru_utime + r.ru_stime
+
+    t0, c0 = time.perf_counter(), used()
+    p = subprocess.run([sys.executable, "-c", code], env=_env(src), capture_output=True, text=True)
+    if p.returncode:
+        raise RuntimeError(f"python -c {code!r} failed:\n{p.stderr}")
+    return {"wall": time.perf_counter() - t0, "cpu": used() - c0}
+
+
 def summary(xs):
     xs = sorted(xs)
     return {"median": statistics.median(xs), "min": xs[0], "max": xs[-1], "n": len(xs), "all": xs}
@@ -264,20 +279,32 @@ def side_by_side(trees, spec, repeats, log, key="wall"):
 
 def process_bench(src, repeats, log, iterations=1000):
     """``triclast init`` as a whole process (with and without pictures) against the same run in process."""
-    rows = {"engine": [], "process": [], "process_no_pictures": []}
+    rows = {"engine": [], "process": [], "process_no_pictures": [], "interpreter": [], "floor": []}
     with tempfile.TemporaryDirectory(prefix="triclast-speed-") as tmp:
         for _r in range(repeats):
             rows["engine"].append(run_child(src, {"task": "engine", "iterations": iterations}))
+            # what any process that runs the engine pays before its first iteration: the interpreter, and the two
+            # libraries the engine cannot run without (numpy for the R14 stream, rtree for the index)
+            rows["interpreter"].append(run_python(src, "pass"))
+            rows["floor"].append(run_python(src, "import numpy.random, rtree.index"))
             rows["process_no_pictures"].append(run_cli(src, ["init", "--quiet", "--no-pictures", "--iterations", str(iterations)],
                                                        Path(tmp) / "a"))
             rows["process"].append(run_cli(src, ["init", "--quiet", "--iterations", str(iterations)], Path(tmp) / "b"))
     out = {k: {"wall": summary([x["wall"] for x in v]), "cpu": summary([x["cpu"] for x in v])} for k, v in rows.items()}
+    # medians, and the fastest runs: on a shared machine the fastest of each is the least disturbed, and a ratio
+    # of medians swings with the load that happened to fall on the one or the other
     for k in ("process", "process_no_pictures"):
         out[k]["ratio_wall"] = out[k]["wall"]["median"] / out["engine"]["wall"]["median"]
+        out[k]["ratio_wall_min"] = out[k]["wall"]["min"] / out["engine"]["wall"]["min"]
         out[k]["ratio_cpu"] = out[k]["cpu"]["median"] / out["engine"]["cpu"]["median"]
+    # the smallest ratio a whole process could reach: that fixed cost and the engine, nothing else
+    out["floor"]["ratio_wall"] = (out["floor"]["wall"]["median"] + out["engine"]["wall"]["median"]) / out["engine"]["wall"]["median"]
+    out["floor"]["ratio_wall_min"] = (out["floor"]["wall"]["min"] + out["engine"]["wall"]["min"]) / out["engine"]["wall"]["min"]
     log(f"  in process {out['engine']['wall']['median']:.3f} s; whole process {out['process_no_pictures']['wall']['median']:.3f} s "
-        f"without pictures ({out['process_no_pictures']['ratio_wall']:.2f}x), {out['process']['wall']['median']:.3f} s with "
-        f"({out['process']['ratio_wall']:.2f}x)")
+        f"without pictures ({out['process_no_pictures']['ratio_wall']:.2f}x; fastest runs "
+        f"{out['process_no_pictures']['ratio_wall_min']:.2f}x), {out['process']['wall']['median']:.3f} s with "
+        f"({out['process']['ratio_wall']:.2f}x); interpreter and numpy + rtree alone {out['floor']['wall']['median']:.3f} s "
+        f"(a floor of {out['floor']['ratio_wall']:.2f}x; fastest runs {out['floor']['ratio_wall_min']:.2f}x)")
     return out
 
 
@@ -418,10 +445,14 @@ def section(res):
             f"`triclast init` as a whole process (default scene, 1000 iterations) against the same iterations in process "
             f"({p['engine']['wall']['median']:.3f} s, CPU {p['engine']['cpu']['median']:.3f} s): "
             f"{p['process_no_pictures']['wall']['median']:.3f} s with `--no-pictures` "
-            f"(**{p['process_no_pictures']['ratio_wall']:.2f}x**; CPU {p['process_no_pictures']['cpu']['median']:.3f} s, "
-            f"{p['process_no_pictures']['ratio_cpu']:.2f}x), "
+            f"(**{p['process_no_pictures']['ratio_wall']:.2f}x**, fastest runs {p['process_no_pictures']['ratio_wall_min']:.2f}x; "
+            f"CPU {p['process_no_pictures']['cpu']['median']:.3f} s, {p['process_no_pictures']['ratio_cpu']:.2f}x), "
             f"{p['process']['wall']['median']:.3f} s with its two pictures ({p['process']['ratio_wall']:.2f}x; matplotlib's "
-            "import and two figures).",
+            "import and two figures). "
+            f"The interpreter alone starts in {p['interpreter']['wall']['median']:.3f} s, and with numpy's random module and "
+            f"rtree's index imported (what the engine cannot run without) in {p['floor']['wall']['median']:.3f} s: "
+            f"no whole process can come nearer than **{p['floor']['ratio_wall']:.2f}x** (fastest runs "
+            f"{p['floor']['ratio_wall_min']:.2f}x).",
             "",
         ]
     pa = res.get("paper")

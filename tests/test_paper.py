@@ -221,11 +221,17 @@ def test_paper_figure4_study_in_a_second_process_gives_the_serial_bytes(tmp_path
     for name, extra in (("par", []), ("ser", ["--serial"])):
         outs[name] = tmp_path / name
         assert main(["paper", *SMALL, *extra, "--out", str(outs[name])]) == 0
-    for f in ("fig04_periods.csv", "layers.csv", "compression.csv", "state_final.json"):
+    names = sorted(p.name for p in outs["par"].iterdir())
+    assert names == sorted(p.name for p in outs["ser"].iterdir()) and "fig04_average_porosity.png" in names
+    # every data file and every picture the same bytes (figure 4 is drawn last either way); the timings aside
+    for f in set(names) - {"run.json", "summary.json", "report.md"}:
         assert (outs["par"] / f).read_bytes() == (outs["ser"] / f).read_bytes(), f
-    a, b = (json.loads((outs[k] / "summary.json").read_text())["fig4"] for k in ("par", "ser"))
-    a.pop("seconds"), b.pop("seconds")
-    assert a == b and a["periods"] == 2 and len(a["subsample_e_first_100"]) == 100
+    a, b = (json.loads((outs[k] / "summary.json").read_text()) for k in ("par", "ser"))
+    for s in (a, b):
+        s.pop("seconds"), s["fig4"].pop("seconds")
+    assert json.dumps(a) == json.dumps(b)  # the same keys in the same order
+    assert a["fig4"]["periods"] == 2 and len(a["fig4"]["subsample_e_first_100"]) == 100
+    assert list(a["figures"])[:5] == ["1", "2", "3", "4", "5"]  # the paper's order, whenever figure 4 was drawn
 
 
 def test_paper_background_study_is_stopped_when_the_run_is(tmp_path, monkeypatch):

@@ -19,7 +19,7 @@ from typing import Any, cast
 from triclast.paper.options import PaperOptions
 from triclast.scene import Scene
 
-__all__ = ["read_run", "analyse", "spread", "curve_story", "flow_story", "level_flow"]
+__all__ = ["read_run", "read_fig4", "analyse", "spread", "curve_story", "flow_story", "level_flow"]
 
 
 def _num(v: str) -> int | float | bool | str | None:
@@ -47,6 +47,12 @@ def _csv(path: str | Path) -> list[dict[str, Any]] | None:
         return [{k: _num(v) for k, v in r.items()} for r in csv.DictReader(fh)]
 
 
+def read_fig4(folder: str | Path) -> list[tuple[str, list[float]]] | None:
+    """fig04_periods.csv of a paper run in *folder*: ``(iterations, layer porosities)`` per period (None without the file)."""
+    rows = _csv(Path(folder) / "fig04_periods.csv")
+    return None if rows is None else [(r["iterations"], [v for k, v in r.items() if k.startswith("layer_")]) for r in rows]
+
+
 def read_run(folder: str | Path) -> dict[str, Any]:
     """The data files of a paper run in *folder*, as plain numbers (None for a file the run did not write)."""
     folder = Path(folder)
@@ -59,8 +65,7 @@ def read_run(folder: str | Path) -> dict[str, Any]:
     for name in ("readings", "flow", "grading", "grading_history", "fractal_history", "slices", "slices_full",
                  "layers_final", "work_equation", "implicit_compression", "implicit_grading", "implicit_grading_history"):
         out[name] = _csv(folder / f"{name}.csv")
-    rows = _csv(folder / "fig04_periods.csv")
-    out["fig4"] = None if rows is None else [(r["iterations"], [v for k, v in r.items() if k.startswith("layer_")]) for r in rows]
+    out["fig4"] = read_fig4(folder)
     layers = _csv(folder / "layers.csv")
     out["layers_loose"] = [v for k, v in layers[-1].items() if k.startswith("layer_")] if layers else None
     from triclast.paper.run import ITERATION_STATE
@@ -183,8 +188,7 @@ def flow_story(flow: Sequence[Mapping[str, Any]] | None, curve: Sequence[Mapping
             "de_per_area": region / solid0 ** 2 if solid0 else None}
 
 
-def analyse(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], everyone: Sequence[Mapping[str, Any]],
-            fig4: Mapping[str, Any] | None = None) -> dict[str, Any]:
+def analyse(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], everyone: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
     """The numbers of report.md: this run's (*me*) stories and, over *everyone* (this run first), their spread."""
     from triclast.ensemble.calibrate import curve_shape
     from triclast.measures import fractal_fit

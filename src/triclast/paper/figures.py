@@ -26,7 +26,7 @@ if TYPE_CHECKING:
     # in full (the API reference cannot evaluate them, and shows them as written)
     import matplotlib.axes
 
-__all__ = ["draw_all", "solid_array", "loose_sample", "implicit_fragments", "implicit_compression", "average_porosity"]
+__all__ = ["draw_all", "draw_fig4", "solid_array", "loose_sample", "implicit_fragments", "implicit_compression", "average_porosity"]
 
 SIGMA = "macroscopic stress σ/σ0 (log scale)"
 E_LABEL = "void ratio e (void area / solid area)"
@@ -581,17 +581,32 @@ def layers_figure(scene: Scene, me: Mapping[str, Any], everyone: Sequence[Mappin
 
 
 # ------------------------------------------------------------------- all
-def draw_all(scene: Scene, opt: PaperOptions, fig: FigureWriter, folder: RunFolder, me: Mapping[str, Any],
-             everyone: Sequence[Mapping[str, Any]],
-             an: Mapping[str, Any]) -> None:
-    """Figures 4, 7b, 8-11 and their companions from the data (*me*: this run; *everyone*: every seed)."""
-    this = an["this"]
-    many = len(everyone) > 1
-    band = f" Shaded: 5-95 % of {len(everyone)} seeds ({_seeds_text(everyone)}), thick line: their median." if many else ""
+def _band_caption(everyone: Sequence[Mapping[str, Any]]) -> str:
+    """The captions' sentence on the seeds' band (empty for one seed)."""
+    if len(everyone) < 2:
+        return ""
+    return f" Shaded: 5-95 % of {len(everyone)} seeds ({_seeds_text(everyone)}), thick line: their median."
+
+
+def draw_fig4(scene: Scene, opt: PaperOptions, fig: FigureWriter, me: Mapping[str, Any],
+              everyone: Sequence[Mapping[str, Any]]) -> None:
+    """Figure 4 from fig04_periods.csv (``me["fig4"]``; nothing when the study was switched off)."""
     if me["fig4"]:
         fig(4, average_porosity(scene, opt, me, everyone), "fig04_average_porosity",
             f"Average porosity of {scene.layers} layers over each {opt.fig4_period}-iteration period of a "
-            f"{opt.fig4_iterations}-iteration initialisation (seed {me['seed']}); dashed: the sub-sample." + band)
+            f"{opt.fig4_iterations}-iteration initialisation (seed {me['seed']}); dashed: the sub-sample." + _band_caption(everyone))
+
+
+def draw_all(scene: Scene, opt: PaperOptions, fig: FigureWriter, folder: RunFolder, me: Mapping[str, Any],
+             everyone: Sequence[Mapping[str, Any]],
+             an: Mapping[str, Any]) -> None:
+    """Figures 7b, 8-11 and their companions from the data (*me*: this run; *everyone*: every seed).
+
+    Figure 4 is :func:`draw_fig4`'s: its study may still be running in the
+    second process while these are drawn.
+    """
+    this = an["this"]
+    band = _band_caption(everyone)
     if me["work_equation"]:
         w = this["work"]
         fig("7b", work_equation_figure(scene, opt, me, an), "fig07b_work_equation",
@@ -619,7 +634,7 @@ def draw_all(scene: Scene, opt: PaperOptions, fig: FigureWriter, folder: RunFold
     fig(11, slices_figure(scene, me, everyone, an), "fig11_vertical_slices",
         "Porosity within vertical slices, two readings of the paper's 'through the entire sample space': over the "
         "sub-sample's height (R13) and over the whole sample space [0, H]."
-        + (" Bars: seed A; ticks: median and 5-95 % of the seeds." if many else ""))
+        + (" Bars: seed A; ticks: median and 5-95 % of the seeds." if len(everyone) > 1 else ""))
     fig("11b", layers_figure(scene, me, everyone, an), "fig11b_porosity_by_height",
         "Porosity of the horizontal layers by height before and after the compression (layers.csv, layers_final.csv).")
 

@@ -59,6 +59,12 @@ def check_scene(scene: Scene) -> None:
                          "a hand-made sample (sample.triangles) runs with triclast init or triclast golden")
 
 
+def _figure_order(n: str) -> tuple[int, str]:
+    """Figures in the paper's order: "4" before "7b" before "10"."""
+    digits = n[:len(n) - len(n.lstrip("0123456789"))]
+    return int(digits), n[len(digits):]
+
+
 def _exact(e: Fraction | float) -> str:
     """A sub-sample's void ratio as ``"num/den"``; ``inf`` when the sub-sample holds no triangle."""
     return frac(e) if isinstance(e, Fraction) else repr(e)
@@ -217,7 +223,7 @@ def _reproduce(scene: Scene, folder: RunFolder, opt: PaperOptions, progress: Pro
     elif not opt.fig4:
         fig4 = done["fig4"] = None
     elif background is not None and not background.finished():
-        fig4 = None  # the second process is still on it: taken after the compression, so that this one does not wait
+        fig4 = None  # the second process is still on it: taken after the other figures, so that this one does not wait
         times["fig4_study"] = None  # its place in the timings is kept
     else:
         fig4 = done["fig4"] = fig4_study.study(scene, opt, solid, fig, folder, progress, say, background)
@@ -275,10 +281,6 @@ def _reproduce(scene: Scene, folder: RunFolder, opt: PaperOptions, progress: Pro
     curve = fracture.curve
     say(f"compression: {fracture.passes} passes, {fracture.level} levels, {len(final)} triangles, stopped by {reason} "
         f"({times['compression']:.1f} s)")
-    if "fig4" not in done:  # left to the second process (see above)
-        fig4 = done["fig4"] = fig4_study.study(scene, opt, solid, fig, folder, progress, say, background)
-        times["fig4_study"] = fig4["seconds"]
-
     e_final = measures.subsample_void_ratio(final)
     initial = sim.stream.initial_state
     assert initial is not None  # a run's own stream (a ReplayStream has none)
@@ -318,13 +320,25 @@ def _reproduce(scene: Scene, folder: RunFolder, opt: PaperOptions, progress: Pro
         others = seeds_stage.run(scene, opt, folder, executor=executor, say=say, progress=progress is not None)
         times["seeds"] = time.perf_counter() - t1
 
+    drawing = 0.0
     if opt.figures:
         t1 = time.perf_counter()
         me = analysis.read_run(folder.path)
         everyone = [me] + others
-        summary["analysis"] = analysis.analyse(scene, opt, me, everyone, done.get("fig4"))
+        summary["analysis"] = analysis.analyse(scene, opt, me, everyone)
         figures.draw_all(scene, opt, fig, folder, me, everyone, summary["analysis"])
-        times["figures"] = time.perf_counter() - t1
+        drawing = time.perf_counter() - t1
+    if "fig4" not in done:
+        # left to the second process (see above), which has had the figures' time to finish
+        fig4 = summary["fig4"] = done["fig4"] = fig4_study.study(scene, opt, solid, fig, folder, progress, say, background)
+        times["fig4_study"] = fig4["seconds"]
+    if opt.figures:
+        t1 = time.perf_counter()
+        me["fig4"] = analysis.read_fig4(folder.path)
+        figures.draw_fig4(scene, opt, fig, me, everyone)
+        times["figures"] = drawing + time.perf_counter() - t1
+        # one order whichever process ran figure 4's study, and whenever its figure was drawn
+        summary["figures"] = dict(sorted(summary["figures"].items(), key=lambda kv: _figure_order(kv[0])))
     seconds: dict[str, float] = {}
     for what, took in times.items():
         assert took is not None  # figure 4's place is filled once its study ran
