@@ -120,8 +120,11 @@ whole body hashed: an edited checkpoint is refused) and, when interrupted
 during the compression, finishes the pass under way and writes one more;
 `triclast paper --out DIR --resume` continues from it and writes the same
 files the uninterrupted run would have written (a second Ctrl-C stops at
-once, losing only the passes since the last checkpoint).  `triclast check` exits 1
-when the candidate diverges.
+once, losing only the passes since the last checkpoint).  `triclast init`
+stopped at the end of an iteration writes its state, its layer profile
+and a checkpoint; `triclast init --out DIR --resume` continues it to the
+files of an uninterrupted run (the same state, profile, tape and
+pictures).  `triclast check` exits 1 when the candidate diverges.
 
 Output folders must be empty unless `--force`, and `--force` replaces only
 what triclast wrote there: the files its `run.json` (or a golden set's

@@ -89,6 +89,7 @@ class CheckpointDict(TypedDict):
     state: StateDict
     fracture: FractureProgress | None
     written: str
+    kernel: NotRequired[dict[str, object]]
     sha256: NotRequired[str]
     path: NotRequired[str]
 
@@ -112,6 +113,8 @@ def payload(sim: Simulation, *, command: str, scene: Scene, stages: dict[str, ob
         "state": state_to_dict(sim.state, sim.stream),
         "fracture": fracture.progress() if fracture is not None else None,
         "written": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
+        # the kernel's counts so far (a Shapely kernel's decisions and fallbacks), so that a resumed run counts the whole run
+        "kernel": sim.state.kernel.summary(),
     }
 
 
@@ -168,6 +171,14 @@ def resume_simulation(checkpoint: CheckpointDict, scene: Scene, reporters: Seque
     state = state_from_dict(checkpoint["state"], where=where)
     if kernel is not None:
         state = state.copy(kernel)
+    counts = checkpoint.get("kernel")
+    if counts is not None:
+        try:
+            if not isinstance(counts, Mapping):
+                raise ValueError(f"not a dict: {counts!r}")
+            state.kernel.add_counts(counts)
+        except ValueError as exc:
+            raise StateFormatError(f"{where}: the kernel's counts are malformed ({exc})") from None
     stream = stream_from_dict(checkpoint["state"], where=where)
     sim: Simulation = scene.build_simulation(state=state, stream=stream, reporters=reporters)
     # Constraints and the unstable list come from the file; recording them

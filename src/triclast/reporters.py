@@ -15,7 +15,7 @@ from __future__ import annotations
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from fractions import Fraction
 from math import lcm
-from typing import TYPE_CHECKING, Literal, TypeAlias, TypedDict, cast
+from typing import TYPE_CHECKING, Any, Literal, TypeAlias, TypedDict, cast
 
 from triclast.effects.ramp import PassSummary, decode_point, encode_point
 from triclast.kernel.area import band_areas, band_parts
@@ -360,6 +360,38 @@ class LayerProfile(Reporter):
         ps = [1 - a / layer for a in areas]
         return ProfileRow(sim.iteration, len(st), [(p.numerator, p.denominator) for p in ps],
                           None if e is None else (e.numerator, e.denominator))
+
+    def progress(self) -> list[list[object]]:
+        """The rows so far as JSON-ready integers (what a checkpoint keeps); :meth:`restore` reads them back.
+
+        Each row is ``[iteration, triangles, [num, den] or None, [[num, den], ...]]``:
+        the sub-sample void ratio and the layers' porosities exactly.
+
+        >>> from triclast.scene import Scene
+        >>> prof = LayerProfile(4)
+        >>> sim = Scene(nx=3, ny=2, iterations=2).build_simulation(reporters=[prof])
+        >>> sim.initialise(2)
+        >>> again = LayerProfile(4)
+        >>> again.restore(prof.progress())
+        >>> again.to_csv() == prof.to_csv() and [dict(r) for r in again.rows] == [dict(r) for r in prof.rows]
+        True
+        """
+        return [[r.iteration, r.triangles, None if r._e is None else list(r._e), [list(p) for p in r._layers]]
+                for r in self.rows]
+
+    def restore(self, rows: Iterable[Sequence[Any]]) -> None:
+        """Take the rows of :meth:`progress` (a resumed run's profile goes on from them); ValueError if malformed."""
+        out = []
+        try:
+            for it, n, e, layers in rows:
+                pairs = [(int(a), int(b)) for a, b in layers]
+                sub = None if e is None else (int(e[0]), int(e[1]))
+                if any(b <= 0 for _, b in pairs) or (sub is not None and sub[1] <= 0) or len(pairs) != self.n:
+                    raise ValueError("a denominator <= 0 or a row of the wrong width")
+                out.append(ProfileRow(int(it), int(n), pairs, sub))
+        except (TypeError, ValueError, IndexError) as exc:
+            raise ValueError(f"malformed layer profile rows ({exc})") from None
+        self.rows = out
 
     def on_start(self, sim: Simulation) -> None:
         self.rows.append(self._row(sim))

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import sys
 import time
+from typing import Any, cast
 
 from triclast import measures
 from triclast.checkpoint import Interrupts, Stopped, StopWhenAsked
@@ -14,6 +16,7 @@ from triclast.commands.common import (
     progress_bar,
     scene_from_args,
 )
+from triclast.errors import SceneError
 from triclast.io import save_state, state_hash, write_atomic, write_json
 from triclast.reporters import LayerProfile
 from triclast.runfolder import RunFolder
@@ -32,6 +35,10 @@ def add_parser(sub):
     p.add_argument("--no-pictures", action="store_true",
                    help="write no pictures (fig01, fig02): matplotlib is then never imported, which saves most of a short run's time")
     add_accuracy_options(p)
+    g = p.add_argument_group("interruption")
+    g.add_argument("--resume", action="store_true",
+                   help="continue the interrupted run in --out from its checkpoint.json (same scene and options): "
+                        "Ctrl-C or SIGTERM stops a run at the end of the iteration under way and writes one")
     return p
 
 
@@ -63,19 +70,88 @@ def pictures(folder, solid, state, svg=False):
                   caption=f"Fig. 2 - Generation of 'initial' sample ({len(state)} triangles).")
 
 
+#: what an interrupted run leaves for ``--resume`` (the same name as the paper's)
+CHECKPOINT = "checkpoint.json"
+
+#: options a resumed run takes from its checkpoint: only where to, and how loudly, may be given again
+_MAY_BE_GIVEN = ("out", "resume", "quiet", "command", "argv", "accuracy_eps_flag")
+
+
 def run(args):
+    if args.resume:
+        return _resume(args)
     scene = scene_from_args(args, fracture=False)
     kernel = kernel_from_args(args)
     check_size(scene, args, kernel)
-    sim_tape = bool(args.tape)
+    options = {"accuracy": args.accuracy, "accuracy_eps": args.accuracy_eps, "step": args.step, "tape": bool(args.tape),
+               "svg": bool(args.svg), "no_pictures": bool(args.no_pictures)}
     prof = LayerProfile(scene.layers, scene.subsample)
     # the scene's simulation, its geometry in the accuracy mode asked for (exact by default)
-    sim = scene.build_simulation(tape=sim_tape, reporters=[prof], kernel=kernel)
-    solid = scene.build_state() if not args.no_pictures else None
+    sim = scene.build_simulation(tape=options["tape"], reporters=[prof], kernel=kernel)
+    folder = RunFolder(args.out, force=args.force, command="init", info={"seed": scene.seed}, argv=getattr(args, "argv", None))
+    return _run(args, folder, scene, kernel, options, sim, prof, before=0.0)
+
+
+def _resume(args):
+    """``--resume``: go on from the checkpoint an interrupted ``triclast init`` left in --out."""
+    from argparse import Namespace
+
+    from triclast import checkpoint as ckpt
+    from triclast.cli import build_parser
+    from triclast.io import read_json
+    from triclast.scene import Scene
+
+    defaults = build_parser("init")[0].parse_args(["init", "--out", args.out])
+    given = [k for k, v in vars(defaults).items() if k not in _MAY_BE_GIVEN and getattr(args, k, v) != v]
+    if given:
+        flag = given[0] if given[0] == "scene" else "--" + given[0].replace("_", "-")
+        raise SceneError(f"--resume continues {args.out} with the scene and options it started with; drop {flag}")
+    folder = RunFolder(args.out, command="init", resume=True, argv=getattr(args, "argv", None))
+    path = folder.path / CHECKPOINT
+    if not path.exists():
+        raise SceneError(f"{folder.path} holds no {CHECKPOINT} (the run was stopped inside an iteration, before any "
+                         "checkpoint); start it again with the same command and --force")
+    cp = ckpt.load(path)
+    if cp["command"] != "init":
+        raise SceneError(f"{path} is the checkpoint of a '{cp['command']}' run, not of 'init'")
+    if cp["scene"] != read_json(folder.path / "scene.json", "scene file"):
+        raise SceneError(f"{path}: the checkpoint's scene is not the run folder's scene.json; start the run again with --force")
+    opts, stages = cp["options"], cp["stages"]
+    try:
+        scene = Scene.from_dict(cp["scene"])
+        options = {k: opts[k] for k in ("accuracy", "accuracy_eps", "step", "tape", "svg", "no_pictures")}
+        kernel = kernel_from_args(Namespace(accuracy=options["accuracy"], accuracy_eps=options["accuracy_eps"],
+                                            step=options["step"]))
+        prof = LayerProfile(scene.layers, scene.subsample)
+        prof.restore(cast("list[list[Any]]", stages["layers"]))
+        before = float(cast(float, stages["seconds"]))
+        tape = stages.get("tape") if options["tape"] else None
+        if options["tape"] and not isinstance(tape, list):
+            raise ValueError("no tape")
+        tape = cast("list[list[object]] | None", tape)  # rows as the stream wrote them (the body's hash matched)
+    except (KeyError, TypeError, ValueError) as exc:
+        raise SceneError(f"{path}: not a checkpoint this command can continue ({exc}); start the run again with --force") from None
+    sim = ckpt.resume_simulation(cp, scene, reporters=[prof], kernel=kernel)
+    if tape is not None:
+        sim.stream.tape = tape
+    folder.info["seed"] = scene.seed
+    return _run(args, folder, scene, kernel, options, sim, prof, before=before)
+
+
+def _run(args, folder, scene, kernel, options, sim, prof, before):
+    """The iterations still to run, then the files (a fresh run's or a resumed one's)."""
+    from triclast import checkpoint as ckpt
+
+    sim_tape = options["tape"]
+    solid = scene.build_state() if not options["no_pictures"] else None
     bar = progress_bar(scene.iterations, "init", args.quiet)
-    with RunFolder(args.out, force=args.force, command="init", info={"seed": scene.seed},
-                   argv=getattr(args, "argv", None)) as folder:
-        write_json(folder.file("scene.json"), scene.to_dict())
+    if bar and sim.iteration:
+        bar.update(sim.iteration)
+    with folder:
+        if folder.resume:
+            folder.file("scene.json")  # written when the run started
+        else:
+            write_json(folder.file("scene.json"), scene.to_dict())
         t0 = time.perf_counter()
 
         def keep(done):
@@ -91,23 +167,32 @@ def run(args):
             # a signal stops the run between two iterations, so the state saved is whole
             with Interrupts() as stops, stops.deferred():
                 sim.reporters.append(StopWhenAsked(stops))
-                sim.initialise(scene.iterations, progress=(lambda s: bar.update(1)) if bar else None)
+                sim.initialise(scene.iterations - sim.iteration, progress=(lambda s: bar.update(1)) if bar else None)
         except Stopped:
             keep(sim.iteration)
+            stages = {"layers": prof.progress(), "seconds": before + time.perf_counter() - t0}
+            if sim_tape:
+                stages["tape"] = sim.stream.tape
+            ckpt.save(folder.path / CHECKPOINT, sim, command="init", scene=scene, stages=stages, options=options)
             folder.info["stopped"] = (f"interrupted after iteration {sim.iteration} of {scene.iterations}: "
-                                      f"state.json and layers.csv hold the sample after {sim.iteration} iterations")
+                                      f"state.json and layers.csv hold the sample after {sim.iteration} iterations; "
+                                      f"continue with: triclast init --out {args.out} --resume")
+            print(f"triclast: {folder.path / CHECKPOINT} holds the run so far; continue it with: "
+                  f"triclast init --out {args.out} --resume", file=sys.stderr)
             raise
         except KeyboardInterrupt:
             # stopped inside an iteration: that state is no sample of the model; nothing is kept
             folder.info["iterations_done"] = sim.iteration
+            kept = ("; the checkpoint of an earlier interruption is kept for --resume"
+                    if (folder.path / CHECKPOINT).exists() else "")
             folder.info["stopped"] = (f"interrupted inside iteration {sim.iteration + 1} of {scene.iterations}; "
-                                      "no state was saved (it would be caught half-way through the iteration)")
+                                      f"no state was saved (it would be caught half-way through the iteration){kept}")
             raise
         finally:
             if bar:
                 bar.close()
         keep(sim.iteration)
-        seconds = time.perf_counter() - t0
+        seconds = before + time.perf_counter() - t0
         st = sim.state.exact()
         e = measures.subsample_void_ratio(st)
         write_json(folder.file("summary.json"), {
@@ -123,14 +208,18 @@ def run(args):
             "float64_exact": st.float64_exact(),
             "sha256": state_hash(st),
             "seconds": round(seconds, 3),
-            "accuracy": args.accuracy,
+            "accuracy": options["accuracy"],
             "kernel": kernel.summary(),
         })
-        if not args.no_pictures:
-            pictures(folder, solid, st, svg=args.svg)
+        if not options["no_pictures"]:
+            pictures(folder, solid, st, svg=options["svg"])
+        # complete: state.json and the files above hold everything
+        (folder.path / CHECKPOINT).unlink(missing_ok=True)
     if not args.quiet:
         shown = "undefined (no triangle in it)" if e is None else f"{float(e):.4f}"
-        print(f"{args.out}: {len(st)} triangles after {sim.iteration} iterations, sub-sample void ratio {shown} ({seconds:.2f} s)")
+        done = "resumed; " if folder.resume else ""
+        print(f"{args.out}: {done}{len(st)} triangles after {sim.iteration} iterations, sub-sample void ratio {shown} "
+              f"({seconds:.2f} s)")
         if kernel.name != "exact":
             from triclast.accuracy import describe_kernel
 

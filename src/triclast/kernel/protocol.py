@@ -66,7 +66,7 @@ exact kernel is that loop on integers:
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from fractions import Fraction
 from typing import TYPE_CHECKING, TypeAlias, cast
 
@@ -142,6 +142,16 @@ class Kernel:
         {'mode': 'exact', 'setting': {}}
         """
         return {"mode": self.name, "setting": self.setting}
+
+    def add_counts(self, summary: Mapping[str, object]) -> None:
+        """Add the counts of an earlier part of the run, as :meth:`summary` gave them (a checkpoint keeps them).
+
+        A resumed run's summary then counts the whole run, as an
+        uninterrupted one does.  A kernel that counts nothing ignores them.
+
+        >>> from triclast.kernel.exact import EXACT
+        >>> EXACT.add_counts({"mode": "exact", "setting": {}})
+        """
 
     # ---------------------------------------------------------------- numbers
     def number(self, n: int, scale: int) -> int:

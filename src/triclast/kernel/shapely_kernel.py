@@ -106,7 +106,7 @@ import math
 import struct
 import weakref
 from collections import Counter
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from fractions import Fraction
 from typing import TYPE_CHECKING, TypeAlias, cast, overload
 
@@ -358,6 +358,13 @@ class ShapelyKernel(Kernel):
     def counts(self) -> dict[str, dict[str, int]]:
         """``{"decisions": {...}, "fallbacks": {...}}``: what the kernel decided and what it handed to exact."""
         return {"decisions": dict(sorted(self.decisions.items())), "fallbacks": dict(sorted(self.fallbacks.items()))}
+
+    def add_counts(self, summary: Mapping[str, object]) -> None:
+        for name, counter in (("decisions", self.decisions), ("fallbacks", self.fallbacks)):
+            part = summary.get(name, {})
+            if not isinstance(part, Mapping) or not all(isinstance(v, int) and not isinstance(v, bool) for v in part.values()):
+                raise ValueError(f"kernel counts {name!r} must map kinds to integers, got {part!r}")
+            counter.update({str(k): v for k, v in part.items()})
 
     def summary(self) -> dict[str, object]:
         out = super().summary()
