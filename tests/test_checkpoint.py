@@ -99,9 +99,18 @@ def test_shapely_paper_interrupted_and_resumed_writes_the_exact_kernels_data(ref
     for name in DATA:
         assert (out / name).read_bytes() == (reference / name).read_bytes(), name
     got, want = _summary(out), _summary(reference)
-    assert got.pop("kernel")["mode"] == "shapely" and want.pop("kernel") == {"mode": "exact", "setting": {}}
+    kernel = got.pop("kernel")
+    assert kernel["mode"] == "shapely" and want.pop("kernel") == {"mode": "exact", "setting": {}}
     assert got == want
     assert "accuracy mode shapely" in (out / "report.md").read_text()
+    # the checkpoint carried the kernel's counts: the resumed run counts the falls of the whole run; its
+    # contact decisions are work, like c_computed (the coordination cache is rebuilt once after a resume)
+    full = tmp_path / "full"
+    assert main(["paper", "--out", str(full), "--accuracy", "shapely"] + SMALL) == 0
+    whole = json.loads((full / "summary.json").read_text())["kernel"]
+    assert kernel["decisions"]["sweep"] == whole["decisions"]["sweep"] > 0
+    assert kernel["decisions"]["contact"] >= whole["decisions"]["contact"] > 0
+    assert kernel["fallbacks"] == whole["fallbacks"]
 
 
 def test_sigterm_before_the_compression_stops_at_once_and_resume_skips_finished_stages(reference, tmp_path, monkeypatch):
