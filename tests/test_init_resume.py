@@ -44,15 +44,9 @@ def _same_files(ref, out, names):
         assert (out / name).read_bytes() == (ref / name).read_bytes(), name
     assert _summary(out) == _summary(ref)
     run = json.loads((out / "run.json").read_text())
-    assert run["status"] == "complete" and not (out / ckpt_name()).exists()
+    assert run["status"] == "complete" and not (out / ckpt.FILE).exists()
     assert set(run["files"]) == set(json.loads((ref / "run.json").read_text())["files"])
     return run
-
-
-def ckpt_name():
-    from triclast.commands.init import CHECKPOINT
-
-    return CHECKPOINT
 
 
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
@@ -66,7 +60,7 @@ def test_R12_init_stopped_by_a_signal_and_resumed_writes_the_uninterrupted_files
     assert f"triclast init --out {out} --resume" in err
     run = json.loads((out / "run.json").read_text())
     assert run["status"] == "interrupted" and run["iterations_done"] == 17 and "--resume" in run["error"]
-    assert (out / ckpt_name()).exists() and not (out / "summary.json").exists()
+    assert (out / ckpt.FILE).exists() and not (out / "summary.json").exists()
     monkeypatch.undo()
     assert main(["init", "--out", str(out), "--resume", "--quiet"]) == 0
     run = _same_files(ref, out, SAME + ["tape.csv"])
@@ -128,7 +122,7 @@ def test_resume_refuses_new_options_a_complete_run_and_a_run_without_checkpoint(
     monkeypatch.undo()
     capsys.readouterr()
     assert main(["init", "--out", str(other), "--resume"]) == 2
-    assert f"holds no {ckpt_name()}" in capsys.readouterr().err
+    assert f"holds no {ckpt.FILE}" in capsys.readouterr().err
 
 
 def test_resume_refuses_an_altered_checkpoint_and_another_commands_folder(tmp_path, monkeypatch, capsys):
@@ -136,7 +130,7 @@ def test_resume_refuses_an_altered_checkpoint_and_another_commands_folder(tmp_pa
     _signal_at(monkeypatch, [5])
     assert main(["init", *SMALL, "--no-pictures", "--quiet", "--out", str(out)]) == 130
     monkeypatch.undo()
-    cp = out / ckpt_name()
+    cp = out / ckpt.FILE
     body = json.loads(cp.read_text())
     body["iteration"] = 4
     cp.write_text(json.dumps(body))

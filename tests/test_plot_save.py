@@ -84,3 +84,12 @@ def test_a_caption_of_several_paragraphs_keeps_its_line_breaks():
     text = plot._wrap("first part\nsecond part", renderer, fig.bbox.width, plot.CAPTION_SIZE)
     plt.close(fig)
     assert text == "first part\nsecond part"
+
+
+def test_a_figure_kept_open_gets_its_resolution_back(tmp_path):
+    fig = _figure(legend=False)
+    fig.set_dpi(72)
+    plot.save(fig, tmp_path / "a.svg", caption="kept open", close=False)
+    assert fig.dpi == 72 and plt.fignum_exists(fig.number)
+    plot.save(fig, tmp_path / "a.png", dpi=150)
+    assert not plt.fignum_exists(fig.number)

@@ -64,9 +64,11 @@ from triclast.kernel.protocol import Kernel
 from triclast.scene import Scene
 from triclast.simulation import Reporter, Simulation
 
-__all__ = ["FORMAT", "VERSION", "CheckpointDict", "Interrupts", "Stopped", "Checkpointer", "StopWhenAsked", "save", "load",
+__all__ = ["FILE", "FORMAT", "VERSION", "CheckpointDict", "Interrupts", "Stopped", "Checkpointer", "StopWhenAsked", "save", "load",
            "resume_simulation", "payload", "body_hash"]
 
+#: the checkpoint's name in the output folder of an unfinished run (``paper`` and ``init``)
+FILE = "checkpoint.json"
 FORMAT = "triclast-checkpoint"
 #: 2: the whole body is hashed (``sha256``); version 1 hashed only the state
 VERSION = 2
@@ -174,10 +176,8 @@ def resume_simulation(checkpoint: CheckpointDict, scene: Scene, reporters: Seque
     counts = checkpoint.get("kernel")
     if counts is not None:
         try:
-            if not isinstance(counts, Mapping):
-                raise ValueError(f"not a dict: {counts!r}")
             state.kernel.add_counts(counts)
-        except ValueError as exc:
+        except (AttributeError, ValueError) as exc:
             raise StateFormatError(f"{where}: the kernel's counts are malformed ({exc})") from None
     stream = stream_from_dict(checkpoint["state"], where=where)
     sim: Simulation = scene.build_simulation(state=state, stream=stream, reporters=reporters)

@@ -272,7 +272,8 @@ def save(ax_or_fig: matplotlib.axes.Axes | matplotlib.figure.Figure, path: str |
     measured once, at the resolution of the file, and the figure drawn
     once: matplotlib's ``"tight"`` draws the whole figure an extra time to
     find it, which was a third of the cost of the paper's sixteen figures.
-    The figure is closed afterwards unless *close* is False.
+    The figure is closed afterwards unless *close* is False (its own
+    resolution is then given back).
     """
     from pathlib import Path
 
@@ -282,8 +283,8 @@ def save(ax_or_fig: matplotlib.axes.Axes | matplotlib.figure.Figure, path: str |
 
     fig = ax_or_fig.figure if hasattr(ax_or_fig, "figure") and not hasattr(ax_or_fig, "savefig") else ax_or_fig
     assert isinstance(fig, Figure)  # an Axes' figure, or the figure itself (a sub-figure has no savefig)
-    fmt = Path(path).suffix.lstrip(".") or "png"
-    bbox: Bbox | str = "tight"
+    path = Path(path)
+    own_dpi = fig.dpi
     fig.set_dpi(dpi)  # text is measured at the resolution it is drawn at
     try:
         # Agg-based canvases have get_renderer (FigureCanvasBase does not declare it): others fall back on "tight"
@@ -299,20 +300,20 @@ def save(ax_or_fig: matplotlib.axes.Axes | matplotlib.figure.Figure, path: str |
         if drawn is not None:
             below = text.get_window_extent(renderer).transformed(fig.dpi_scale_trans.inverted())
             drawn = Bbox.union([drawn, below])
-    if drawn is not None:
-        pad = rcParams["savefig.pad_inches"]
-        bbox = drawn.padded(pad, pad)
+    pad = rcParams["savefig.pad_inches"]
+    bbox = "tight" if drawn is None else drawn.padded(pad, pad)
     from triclast.io import atomic_path
 
-    path = Path(path)
     try:
         with atomic_path(path) as tmp:
-            fig.savefig(tmp, dpi=dpi, bbox_inches=bbox, format=fmt)
+            fig.savefig(tmp, dpi=dpi, bbox_inches=bbox, format=path.suffix.lstrip(".") or "png")
     finally:
         if close:
             import matplotlib.pyplot as plt
 
             plt.close(fig)
+        else:
+            fig.set_dpi(own_dpi)
     return path
 
 

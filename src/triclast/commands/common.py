@@ -10,7 +10,7 @@ from triclast.kernel.modes import MODES, make_kernel
 from triclast.scene import load_scene
 
 __all__ = ["add_scene_options", "scene_from_args", "progress_bar", "add_accuracy_options", "kernel_from_args",
-           "add_size_option", "check_size", "MIN_STEP", "MAX_EPS"]
+           "add_size_option", "check_size", "open_resume", "MIN_STEP", "MAX_EPS"]
 
 #: the smallest --step of --accuracy stepping: a fall of one unit takes 1/h tests per candidate
 MIN_STEP = 2.0**-16
@@ -128,3 +128,32 @@ def kernel_from_args(args):
         return make_kernel(args.accuracy, eps=args.accuracy_eps, h=h)
     except ValueError as exc:
         raise SceneError(str(exc)) from None
+
+
+def open_resume(args, command, fixed, missing):
+    """The run folder and the checkpoint ``COMMAND --out DIR --resume`` goes on from, every check made before any work.
+
+    *fixed*: the options (argparse names) a resumed run takes from its
+    checkpoint; giving one is refused.  *missing*: why a folder may hold
+    no checkpoint, for that error.
+    """
+    from triclast import checkpoint as ckpt
+    from triclast.cli import build_parser
+    from triclast.io import read_json
+    from triclast.runfolder import RunFolder
+
+    defaults = build_parser(command)[0].parse_args([command, "--out", args.out])
+    given = [k for k in fixed if getattr(args, k) != getattr(defaults, k)]
+    if given:
+        flag = given[0] if given[0] == "scene" else "--" + given[0].replace("_", "-")
+        raise SceneError(f"--resume continues {args.out} with the scene and options it started with; drop {flag}")
+    folder = RunFolder(args.out, command=command, resume=True, argv=getattr(args, "argv", None))
+    path = folder.path / ckpt.FILE
+    if not path.exists():
+        raise SceneError(f"{folder.path} holds no {ckpt.FILE} ({missing}); start it again with the same command and --force")
+    cp = ckpt.load(path)
+    if cp["scene"] != read_json(folder.path / "scene.json", "scene file"):
+        raise SceneError(f"{path}: the checkpoint's scene is not the run folder's scene.json; start the run again with --force")
+    if cp["command"] != command:
+        raise SceneError(f"{path} is the checkpoint of a '{cp['command']}' run, not of '{command}'")
+    return folder, cp

@@ -6,6 +6,7 @@ import sys
 import time
 from typing import Any, cast
 
+from triclast import checkpoint as ckpt
 from triclast import measures
 from triclast.checkpoint import Interrupts, Stopped, StopWhenAsked
 from triclast.commands.common import (
@@ -13,6 +14,7 @@ from triclast.commands.common import (
     add_scene_options,
     check_size,
     kernel_from_args,
+    open_resume,
     progress_bar,
     scene_from_args,
 )
@@ -70,9 +72,6 @@ def pictures(folder, solid, state, svg=False):
                   caption=f"Fig. 2 - Generation of 'initial' sample ({len(state)} triangles).")
 
 
-#: what an interrupted run leaves for ``--resume`` (the same name as the paper's)
-CHECKPOINT = "checkpoint.json"
-
 #: options a resumed run takes from its checkpoint: only where to, and how loudly, may be given again
 _MAY_BE_GIVEN = ("out", "resume", "quiet", "command", "argv", "accuracy_eps_flag")
 
@@ -96,26 +95,11 @@ def _resume(args):
     """``--resume``: go on from the checkpoint an interrupted ``triclast init`` left in --out."""
     from argparse import Namespace
 
-    from triclast import checkpoint as ckpt
-    from triclast.cli import build_parser
-    from triclast.io import read_json
     from triclast.scene import Scene
 
-    defaults = build_parser("init")[0].parse_args(["init", "--out", args.out])
-    given = [k for k, v in vars(defaults).items() if k not in _MAY_BE_GIVEN and getattr(args, k, v) != v]
-    if given:
-        flag = given[0] if given[0] == "scene" else "--" + given[0].replace("_", "-")
-        raise SceneError(f"--resume continues {args.out} with the scene and options it started with; drop {flag}")
-    folder = RunFolder(args.out, command="init", resume=True, argv=getattr(args, "argv", None))
-    path = folder.path / CHECKPOINT
-    if not path.exists():
-        raise SceneError(f"{folder.path} holds no {CHECKPOINT} (the run was stopped inside an iteration, before any "
-                         "checkpoint); start it again with the same command and --force")
-    cp = ckpt.load(path)
-    if cp["command"] != "init":
-        raise SceneError(f"{path} is the checkpoint of a '{cp['command']}' run, not of 'init'")
-    if cp["scene"] != read_json(folder.path / "scene.json", "scene file"):
-        raise SceneError(f"{path}: the checkpoint's scene is not the run folder's scene.json; start the run again with --force")
+    fixed = [k for k in vars(args) if k not in _MAY_BE_GIVEN]
+    folder, cp = open_resume(args, "init", fixed, "the run was stopped inside an iteration, before any checkpoint")
+    path = folder.path / ckpt.FILE
     opts, stages = cp["options"], cp["stages"]
     try:
         scene = Scene.from_dict(cp["scene"])
@@ -140,8 +124,6 @@ def _resume(args):
 
 def _run(args, folder, scene, kernel, options, sim, prof, before):
     """The iterations still to run, then the files (a fresh run's or a resumed one's)."""
-    from triclast import checkpoint as ckpt
-
     sim_tape = options["tape"]
     solid = scene.build_state() if not options["no_pictures"] else None
     bar = progress_bar(scene.iterations, "init", args.quiet)
@@ -173,18 +155,18 @@ def _run(args, folder, scene, kernel, options, sim, prof, before):
             stages = {"layers": prof.progress(), "seconds": before + time.perf_counter() - t0}
             if sim_tape:
                 stages["tape"] = sim.stream.tape
-            ckpt.save(folder.path / CHECKPOINT, sim, command="init", scene=scene, stages=stages, options=options)
+            ckpt.save(folder.path / ckpt.FILE, sim, command="init", scene=scene, stages=stages, options=options)
             folder.info["stopped"] = (f"interrupted after iteration {sim.iteration} of {scene.iterations}: "
                                       f"state.json and layers.csv hold the sample after {sim.iteration} iterations; "
                                       f"continue with: triclast init --out {args.out} --resume")
-            print(f"triclast: {folder.path / CHECKPOINT} holds the run so far; continue it with: "
+            print(f"triclast: {folder.path / ckpt.FILE} holds the run so far; continue it with: "
                   f"triclast init --out {args.out} --resume", file=sys.stderr)
             raise
         except KeyboardInterrupt:
             # stopped inside an iteration: that state is no sample of the model; nothing is kept
             folder.info["iterations_done"] = sim.iteration
             kept = ("; the checkpoint of an earlier interruption is kept for --resume"
-                    if (folder.path / CHECKPOINT).exists() else "")
+                    if (folder.path / ckpt.FILE).exists() else "")
             folder.info["stopped"] = (f"interrupted inside iteration {sim.iteration + 1} of {scene.iterations}; "
                                       f"no state was saved (it would be caught half-way through the iteration){kept}")
             raise
@@ -214,7 +196,7 @@ def _run(args, folder, scene, kernel, options, sim, prof, before):
         if not options["no_pictures"]:
             pictures(folder, solid, st, svg=options["svg"])
         # complete: state.json and the files above hold everything
-        (folder.path / CHECKPOINT).unlink(missing_ok=True)
+        (folder.path / ckpt.FILE).unlink(missing_ok=True)
     if not args.quiet:
         shown = "undefined (no triangle in it)" if e is None else f"{float(e):.4f}"
         done = "resumed; " if folder.resume else ""

@@ -12,6 +12,7 @@ from triclast.commands.common import (
     add_scene_options,
     check_size,
     kernel_from_args,
+    open_resume,
     progress_bar,
     scene_from_args,
 )
@@ -101,27 +102,10 @@ def _executor(args):
 
 def _resume(args, every, progress, log):
     from triclast import checkpoint as ckpt
-    from triclast.cli import build_parser
     from triclast.paper import CHECKPOINT, PaperOptions, reproduce
     from triclast.scene import Scene
 
-    defaults = build_parser()[0].parse_args(["paper", "--out", args.out])
-    given = [k for k in _FROM_CHECKPOINT if getattr(args, k) != getattr(defaults, k)]
-    if given:
-        flag = given[0] if given[0] == "scene" else "--" + given[0].replace("_", "-")
-        raise SceneError(f"--resume continues {args.out} with the scene and options it started with; drop {flag}")
-    folder = RunFolder(args.out, command="paper", resume=True, argv=getattr(args, "argv", None))
-    if not (folder.path / CHECKPOINT).exists():
-        raise SceneError(f"{folder.path} holds no {CHECKPOINT} (the run stopped before its initialisation ended); "
-                         "start it again with the same command and --force")
-    from triclast.io import read_json
-
-    cp = ckpt.load(folder.path / CHECKPOINT)
-    if cp["scene"] != read_json(folder.path / "scene.json", "scene file"):
-        raise SceneError(f"{folder.path / CHECKPOINT}: the checkpoint's scene is not the run folder's scene.json; "
-                         "start the run again with --force")
-    if cp["command"] != "paper":
-        raise SceneError(f"{folder.path / CHECKPOINT} is the checkpoint of a '{cp['command']}' run, not of 'paper'")
+    folder, cp = open_resume(args, "paper", _FROM_CHECKPOINT, "the run stopped before its initialisation ended")
     try:
         scene = Scene.from_dict(cp["scene"])
         opts = PaperOptions.from_dict(cp["options"])

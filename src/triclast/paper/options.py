@@ -8,12 +8,10 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
+from triclast.checkpoint import FILE as CHECKPOINT
 from triclast.kernel.protocol import Kernel
 
 __all__ = ["PaperOptions", "PAPER", "CHECKPOINT", "PAPER_ITERATIONS", "PAPER_TRIANGLES"]
-
-#: the checkpoint file of an unfinished paper run, in its output folder
-CHECKPOINT = "checkpoint.json"
 
 #: the paper's figure 8: "the sample after 1193 iterations", "containing 2083 triangles"
 PAPER_ITERATIONS = 1193
