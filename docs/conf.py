@@ -114,6 +114,7 @@ SITE_TOC = {
                        "Event viewer <debugging>"],
     "Studies": ["The paper reproduced <paper>", "Ensembles <ensembles>", "Calibration <calibration>",
                 "Robustness <robustness>", "Accuracy <accuracy>", "Performance <performance>"],
+    "Developers": ["Developing triclast <development>"],
     "Reference": ["API reference <reference/index>"],
 }
 

@@ -30,6 +30,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "log_ticks",
+    "subplots",
     "draw_sample",
     "draw_directions",
     "draw_layer_profile",
@@ -63,6 +64,41 @@ def axes(ax: matplotlib.axes.Axes | None, figsize: tuple[float, float] = (6, 6))
 
         _, ax = plt.subplots(figsize=figsize)
     return ax
+
+
+def subplots(nrows: int = 1, ncols: int = 1, **kw: typing.Any) -> tuple[matplotlib.figure.Figure, list[matplotlib.axes.Axes]]:
+    """A new figure and its grid of axes, as a flat list typed as what it holds.
+
+    ``matplotlib.pyplot.subplots`` returns its axes as an array typed ``Any``;
+    this is the one place the figures of the package make a grid, so that the
+    axes they draw on and return are typed.
+
+    Parameters
+    ----------
+    nrows, ncols : int
+        The grid's rows and columns.
+    **kw
+        Passed on to ``matplotlib.pyplot.subplots`` (``figsize``, ``sharex``,
+        ``gridspec_kw``, ...); ``squeeze`` is always False.
+
+    Returns
+    -------
+    tuple of (matplotlib.figure.Figure, list of matplotlib.axes.Axes)
+        The figure and its axes, row by row.
+
+    Examples
+    --------
+    >>> from triclast import plot
+    >>> fig, (left, right) = plot.subplots(1, 2, figsize=(6, 3))
+    >>> len(fig.axes), left is fig.axes[0]
+    (2, True)
+    >>> import matplotlib.pyplot as plt; plt.close(fig)
+    """
+    import matplotlib.pyplot as plt
+
+    fig, grid = plt.subplots(nrows, ncols, squeeze=False, **kw)
+    axes: list[matplotlib.axes.Axes] = [ax for row in grid for ax in row]
+    return fig, axes
 
 
 def _polys(state: State, clip: bool = True) -> tuple[list[numpy.typing.NDArray[np.float64]], list[Tri]]:

@@ -964,7 +964,8 @@ def _add_context(golden: Golden, d: Divergence, phases: _Phases) -> None:
 
 # --------------------------------------------------------------- picture
 def _poly(c: Sequence[Fraction | float], shift: tuple[float, float] = (0.0, 0.0)) -> npt.NDArray[np.float64]:
-    return np.array([[float(c[0]), float(c[1])], [float(c[2]), float(c[3])], [float(c[4]), float(c[5])]]) + shift
+    xy = np.array([[float(c[0]), float(c[1])], [float(c[2]), float(c[3])], [float(c[4]), float(c[5])]], dtype=np.float64)
+    return xy + np.array(shift, dtype=np.float64)
 
 
 def _moved(c: Sequence[Fraction], ev: Mapping[str, object]) -> npt.NDArray[np.float64]:

@@ -10,13 +10,12 @@ the median of all seeds as a thick line and their 5-95 % band shaded.
 from __future__ import annotations
 
 import fractions
-import types
 from collections.abc import Iterable, Mapping, Sequence
 from typing import TYPE_CHECKING, Any
 
 from triclast.paper.files import FigureWriter
 from triclast.paper.options import PaperOptions
-from triclast.plot import LENGTH, log_ticks, mark_subsample
+from triclast.plot import LENGTH, log_ticks, mark_subsample, subplots
 from triclast.runfolder import RunFolder
 from triclast.scene import Scene
 from triclast.state import State
@@ -32,12 +31,6 @@ SIGMA = "macroscopic stress σ/σ0 (log scale)"
 E_LABEL = "void ratio e (void area / solid area)"
 SEED_COLOR = "tab:blue"
 BAND_COLOR = "0.35"
-
-
-def _plt() -> types.ModuleType:
-    import matplotlib.pyplot as plt
-
-    return plt
 
 
 # --------------------------------------------------------------- stages 1-7
@@ -150,12 +143,12 @@ def _e_curve(run: Mapping[str, Any], key: str = "fixed", relative: bool = False)
 # ---------------------------------------------------------------- figure 4
 def average_porosity(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], everyone: Sequence[Mapping[str, Any]]) -> matplotlib.axes.Axes:
     """Figure 4: the mean porosity of each layer over each period of the long initialisation (with a band over seeds)."""
-    plt = _plt()
-    ax: matplotlib.axes.Axes
-    fig, ax = plt.subplots(figsize=(6.2, 5.6))
+    import matplotlib
+
+    fig, (ax,) = subplots(figsize=(6.2, 5.6))
     n = scene.layers
     mids = [(k + 0.5) * scene.H / n for k in range(n)]
-    cmap = plt.get_cmap("viridis")
+    cmap = matplotlib.colormaps["viridis"]
     periods = me["fig4"]
     for i, (label, prof) in enumerate(periods):
         ax.plot(prof, mids, marker="o", ms=2.5, lw=0.8, color=cmap(i / max(1, len(periods) - 1)), label=f"{label}")
@@ -181,10 +174,7 @@ def average_porosity(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], eve
 
 # ---------------------------------------------------------------- figure 7b
 def work_equation_figure(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], an: Mapping[str, Any]) -> matplotlib.axes.Axes:
-    plt = _plt()
-    a1: matplotlib.axes.Axes
-    a2: matplotlib.axes.Axes
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.3))
+    fig, (a1, a2) = subplots(1, 2, figsize=(11, 4.3))
     we = me["work_equation"] or []
     ic = me["implicit_compression"] or []
     if we:
@@ -222,11 +212,10 @@ def compressed_sample(scene: Scene, folder: RunFolder, me: Mapping[str, Any], an
     from triclast.paper.options import PAPER_ITERATIONS
     from triclast.paper.run import ITERATION_STATE
 
-    plt = _plt()
     final = load_state(folder.path / "state_final.json")
     early_path = folder.path / ITERATION_STATE
     early = load_state(early_path) if early_path.exists() else None
-    fig, axes = plt.subplots(1, 3, figsize=(17, 6.4), gridspec_kw={"width_ratios": [1, 1, 0.9], "wspace": 0.32})
+    fig, axes = subplots(1, 3, figsize=(17, 6.4), gridspec_kw={"width_ratios": [1, 1, 0.9], "wspace": 0.32})
     gmax = max(t.r for t in final)
     k = PAPER_ITERATIONS - scene.iterations
     curve = me["curve"]
@@ -266,19 +255,15 @@ def compressed_sample(scene: Scene, folder: RunFolder, me: Mapping[str, Any], an
             axes[2].axhline(y, color="tab:red", ls="--", lw=1.0)
     cb = fig.colorbar(coll, ax=axes, shrink=0.75, label="generation r (leg 2^(-r/2) d0)", pad=0.02)
     cb.set_ticks(range(0, gmax + 1, 1 + gmax // 16))
-    shown: matplotlib.axes.Axes = axes[1]
+    shown = axes[1]
     return shown
 
 
 # ---------------------------------------------------------------- figure 9
 def compression_curve(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], everyone: Sequence[Mapping[str, Any]],
                       an: Mapping[str, Any]) -> matplotlib.axes.Axes:
-    plt = _plt()
     many = len(everyone) > 1
-    fig, axes = plt.subplots(3, 1, figsize=(7.2, 9.6), sharex=True, gridspec_kw={"height_ratios": [1.1, 1, 1.1]})
-    a: matplotlib.axes.Axes
-    b: matplotlib.axes.Axes
-    c: matplotlib.axes.Axes
+    fig, axes = subplots(3, 1, figsize=(7.2, 9.6), sharex=True, gridspec_kw={"height_ratios": [1.1, 1, 1.1]})
     a, b, c = axes
     story = an["this"]["story"]
     xs, ys = _e_curve(me)
@@ -356,8 +341,7 @@ def compression_curve(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], ev
 
 def readings_figure(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], everyone: Sequence[Mapping[str, Any]],
                     an: Mapping[str, Any]) -> matplotlib.axes.Axes:
-    plt = _plt()
-    fig, axes = plt.subplots(1, 2, figsize=(11.5, 4.4))
+    fig, axes = subplots(1, 2, figsize=(11.5, 4.4))
     colors = {"fixed": "tab:blue", "moving": "tab:orange", "whole": "tab:green"}
     labels = {"fixed": f"window fixed at initialisation, "
                        f"{float(scene.subsample[0]) * 100:g}-{float(scene.subsample[1]) * 100:g} % of H (R13)",
@@ -400,7 +384,7 @@ def readings_figure(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], ever
                         f", {rd['top_min']:.4g} d0 at the lowest"),
                      fontsize=8, y=0.99)
     fig.tight_layout()
-    shown: matplotlib.axes.Axes = axes[0]
+    shown = axes[0]
     return shown
 
 
@@ -409,9 +393,7 @@ def grading_figure(scene: Scene, me: Mapping[str, Any], everyone: Sequence[Mappi
                    an: Mapping[str, Any]) -> matplotlib.axes.Axes:
     import numpy as np
 
-    plt = _plt()
-    ax: matplotlib.axes.Axes
-    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    fig, (ax,) = subplots(figsize=(6.4, 4.4))
     g = me["grading"] or []
     if len(everyone) > 1:
         depth = max(max((r["generation"] for r in run["grading"] or ()), default=0) for run in everyone) + 1
@@ -445,8 +427,7 @@ def fractal_figure(scene: Scene, me: Mapping[str, Any], everyone: Sequence[Mappi
                    an: Mapping[str, Any]) -> matplotlib.axes.Axes:
     from triclast.measures import fractal_fit, grading_points
 
-    plt = _plt()
-    fig, axes = plt.subplots(1, 2, figsize=(11.5, 4.6))
+    fig, axes = subplots(1, 2, figsize=(11.5, 4.6))
     grading = [(r["generation"], r["size"], r["count"]) for r in me["grading"] or ()]
     igrading = [(r["generation"], r["size"], r["count"]) for r in me["implicit_grading"] or ()]
     spr = an.get("spread", {})
@@ -479,7 +460,7 @@ def fractal_figure(scene: Scene, me: Mapping[str, Any], everyone: Sequence[Mappi
     axes[1].set_ylabel("A(< d) / A: area fraction of smaller triangles")
     axes[1].set_title("(b) mass (area) form: A(< d)/A ~ d^(2-D)" + (f"\nD over {d['n']} seeds: median {d['median']:.2f}, "
                                                                      f"5-95 % {d['p5']:.2f}-{d['p95']:.2f}" if d else ""), fontsize=9)
-    shown: matplotlib.axes.Axes = axes[0]
+    shown = axes[0]
     return shown
 
 
@@ -487,9 +468,7 @@ def fractal_vs_stress(scene: Scene, me: Mapping[str, Any], everyone: Sequence[Ma
                       an: Mapping[str, Any]) -> matplotlib.axes.Axes:
     from triclast.measures import fractal_fit
 
-    plt = _plt()
-    ax: matplotlib.axes.Axes
-    fig, ax = plt.subplots(figsize=(7, 4.4))
+    fig, (ax,) = subplots(figsize=(7, 4.4))
     fh = [r for r in me["fractal_history"] or () if r["D_number"] is not None]
     if fh:
         law = [r for r in fh if r["power_law"]]
@@ -532,9 +511,7 @@ def slices_figure(scene: Scene, me: Mapping[str, Any], everyone: Sequence[Mappin
                   an: Mapping[str, Any]) -> matplotlib.axes.Axes:
     import numpy as np
 
-    plt = _plt()
-    ax: matplotlib.axes.Axes
-    fig, ax = plt.subplots(figsize=(7.5, 4.2))
+    fig, (ax,) = subplots(figsize=(7.5, 4.2))
     n = scene.slices
     w = scene.W / n
     xs = np.array([(k + 0.5) * w for k in range(n)])
@@ -561,9 +538,7 @@ def slices_figure(scene: Scene, me: Mapping[str, Any], everyone: Sequence[Mappin
 
 def layers_figure(scene: Scene, me: Mapping[str, Any], everyone: Sequence[Mapping[str, Any]],
                   an: Mapping[str, Any]) -> matplotlib.axes.Axes:
-    plt = _plt()
-    ax: matplotlib.axes.Axes
-    fig, ax = plt.subplots(figsize=(5.6, 5.6))
+    fig, (ax,) = subplots(figsize=(5.6, 5.6))
     n = scene.layers
     mids = [(k + 0.5) * scene.H / n for k in range(n)]
     if me["layers_loose"]:
