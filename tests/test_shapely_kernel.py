@@ -64,12 +64,16 @@ def assert_no_inconsistency(kernel):
     assert kernel.fallbacks[SWEEP_EVENT] == 0 and kernel.fallbacks[SWEEP_GRID] == 0, kernel.fallbacks
 
 
+SWEEPS = ["filter", "geos"]
+
+
 # ------------------------------------------------------------ R7, R15: decision by decision
+@pytest.mark.parametrize("sweeps", SWEEPS)
 @given(sg.scenes(max_tris=8), st.sampled_from(EPSILONS), st.randoms(use_true_random=False))
-def test_r07_r15_every_decision_agrees_with_the_exact_kernel(scene, eps, rnd):
+def test_r07_r15_every_decision_agrees_with_the_exact_kernel(sweeps, scene, eps, rnd):
     width, tris = scene
     ex = build_hand_made(width, 8, [sg.to_points(t) for t in tris])
-    k = ShapelyKernel()
+    k = ShapelyKernel(sweeps=sweeps)
     sh = ex.copy(k)
     for t in sh:
         te = ex[t.id]
@@ -97,14 +101,15 @@ def test_r07_r15_every_decision_agrees_with_the_exact_kernel(scene, eps, rnd):
     assert_no_inconsistency(k)
 
 
+@pytest.mark.parametrize("sweeps", SWEEPS)
 @settings(max_examples=30)
 @given(sg.scenes(max_tris=8, nudge=False), st.sampled_from(EPSILONS[:3]))
-def test_shapely_float_is_right_where_nothing_needed_certifying(scene, eps):
+def test_shapely_float_is_right_where_nothing_needed_certifying(sweeps, scene, eps):
     # on a grid of 1/8 with eps far from every gap, every coordinate, difference and distance is
     # exact or far from the tolerance: the uncertified kernel gives the exact answers too
     width, tris = scene
     ex = build_hand_made(width, 8, [sg.to_points(t) for t in tris])
-    k = make_kernel("shapely-float")
+    k = make_kernel("shapely-float", sweeps=sweeps)
     fl = ex.copy(k)
     for t in fl:
         te = ex[t.id]
@@ -127,10 +132,11 @@ def one_gap(bits, kernel, at=0):
     return F(d2, 2 * st_.one), who
 
 
+@pytest.mark.parametrize("sweeps", SWEEPS)
 @pytest.mark.parametrize("bits, kind", [(20, None), (46, None), (50, SWEEP_BITS), (53, SWEEP_COORD), (60, SWEEP_COORD),
                                         (1100, SWEEP_COORD)])
-def test_r07_an_ulp_gap_falls_back_where_float64_cannot_be_trusted(bits, kind):
-    k = make_kernel("shapely")
+def test_r07_an_ulp_gap_falls_back_where_float64_cannot_be_trusted(bits, kind, sweeps):
+    k = make_kernel("shapely", sweeps=sweeps)
     assert one_gap(bits, k) == (F(1, 2**bits), 0)
     if kind is None:
         assert not k.fallbacks
@@ -138,18 +144,20 @@ def test_r07_an_ulp_gap_falls_back_where_float64_cannot_be_trusted(bits, kind):
         assert k.fallbacks[kind] >= 1 and set(k.fallbacks) == {kind}
 
 
-def test_r07_far_from_the_origin_the_span_decides_not_the_gap():
+@pytest.mark.parametrize("sweeps", SWEEPS)
+def test_r07_far_from_the_origin_the_span_decides_not_the_gap(sweeps):
     # 2**-40 above a flat top at x = 2**12: each coordinate is a float64, but together they span
     # 53 bits, so a difference could round: the decision goes to exact
-    k = make_kernel("shapely")
+    k = make_kernel("shapely", sweeps=sweeps)
     assert one_gap(40, k, at=2**12) == (F(1, 2**40), 0)
     assert k.fallbacks[SWEEP_BITS] >= 1 and not k.fallbacks[SWEEP_COORD]
 
 
+@pytest.mark.parametrize("sweeps", SWEEPS)
 @pytest.mark.parametrize("bits", [53, 60, 200])
-def test_shapely_float_takes_a_gap_below_float64_for_a_contact(bits):
+def test_shapely_float_takes_a_gap_below_float64_for_a_contact(bits, sweeps):
     # 1 + 2**-bits rounds to 1: the faller's polygon sits flush on the flat top and cannot fall
-    assert one_gap(bits, make_kernel("shapely-float")) == (0, 0)
+    assert one_gap(bits, make_kernel("shapely-float", sweeps=sweeps)) == (0, 0)
     assert one_gap(bits, make_kernel("exact")) == (F(1, 2**bits), 0)
 
 
@@ -187,21 +195,21 @@ def test_r15_contact_of_fragments_beyond_float64_is_decided_exactly():
 
 
 # ------------------------------------------------------------ whole runs: R20
-@pytest.mark.parametrize("seed", [0, 1, 2, 3])
-def test_r20_shapely_initialisation_hashes_like_exact(seed):
+@pytest.mark.parametrize("seed, sweeps", [(0, "filter"), (1, "filter"), (2, "geos"), (3, "geos")])
+def test_r20_shapely_initialisation_hashes_like_exact(seed, sweeps):
     ex = mode_simulation("exact", nx=5, ny=5, seed=seed, events=True)
-    sh = mode_simulation("shapely", nx=5, ny=5, seed=seed, events=True)
+    sh = mode_simulation(make_kernel("shapely", sweeps=sweeps), nx=5, ny=5, seed=seed, events=True)
     for s in (ex, sh):
         s.initialise(60)
     assert mode_hash(sh.state) == state_hash(ex.state) and sh.events == ex.events
     assert not sh.state.kernel.fallbacks
 
 
-@pytest.mark.parametrize("seed, contacts", [(4, "pass"), (5, "triangle")])
-def test_r20_shapely_compression_hashes_like_exact(seed, contacts):
+@pytest.mark.parametrize("seed, contacts, sweeps", [(4, "pass", "filter"), (5, "triangle", "filter"), (6, "pass", "geos")])
+def test_r20_shapely_compression_hashes_like_exact(seed, contacts, sweeps):
     out = {}
     for mode in ("exact", "shapely"):
-        kernel = make_kernel(mode, contacts=contacts) if mode == "shapely" else make_kernel(mode)
+        kernel = make_kernel(mode, contacts=contacts, sweeps=sweeps) if mode == "shapely" else make_kernel(mode)
         sim = mode_simulation(kernel, nx=4, ny=4, seed=seed, fracture=dict(m=3, a=3))
         sim.initialise(20)
         sim.compress(40)
@@ -210,11 +218,12 @@ def test_r20_shapely_compression_hashes_like_exact(seed, contacts):
     assert sim.state.scale > 0  # the splits left the integers
 
 
-def test_the_kernel_follows_the_state_through_moves_and_rescales():
+@pytest.mark.parametrize("sweeps", SWEEPS)
+def test_the_kernel_follows_the_state_through_moves_and_rescales(sweeps):
     # a "\\" faller meets a "\\" obstacle head-on after 3/2 moving L: the move refines the scale
-    # from 2**0 to 2**-1 (R2), and every cached polygon must follow, then the rule settles it
+    # from 2**0 to 2**-1 (R2), and every cached polygon and float support must follow, then the rule settles it
     tris = [((0, 1), (1, 1), (0, 2)), ((3, 3), (2, 3), (3, 2))]
-    k = make_kernel("shapely")
+    k = make_kernel("shapely", sweeps=sweeps)
     st_ = build_hand_made(6, 4, tris).copy(k)
     fall = Falling.detached(st_)
     d2, who = fall.maxfall(st_[1], L)
@@ -237,11 +246,17 @@ def test_modes_and_settings():
     assert {"shapely", "shapely-float"} <= set(MODES)
     assert make_kernel("shapely").label == "shapely" and make_kernel("shapely-float").label == "shapely-float"
     assert make_kernel("shapely", contacts="triangle").setting == {"contacts": "triangle"}
+    assert make_kernel("shapely", sweeps="geos").setting == {"sweeps": "geos"}
+    assert make_kernel("shapely", sweeps="geos", contacts="triangle").label == "shapely contacts=triangle sweeps=geos"
     assert make_kernel("shapely").native and make_kernel("shapely").exact and not make_kernel("shapely-float").exact
     with pytest.raises(ValueError):
         make_kernel("shapely", contacts="all")
     with pytest.raises(ValueError):
         make_kernel("exact", contacts="pass")
+    with pytest.raises(ValueError):
+        make_kernel("shapely", sweeps="numpy")
+    with pytest.raises(ValueError):
+        make_kernel("exact", sweeps="filter")
 
 
 def test_r07_blocked_by_the_floor_is_the_engines_not_the_kernels():

@@ -10,6 +10,7 @@ whose swept box stays inside the queried box.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, NoReturn, Self, TypeAlias, cast
 
@@ -103,7 +104,7 @@ class Falling:
         self._cbox: Box = None  # type: ignore[assignment]  # read only while _ct is set, which sets it too
         self._cands: object = ()
         self._cepoch = -1
-        self._call: list[tuple[Tri, int]] | None = None
+        self._call: tuple[tuple[Tri, int], ...] | None = None
 
     def attach(self, sim: Host) -> None:
         self.state = sim.state
@@ -129,10 +130,11 @@ class Falling:
         self._cbox = box
         self._cepoch = st.epoch
         # every direction moves down: a triangle starting at or above the box's top cannot meet one inside it
+        pairs: Sequence[tuple[Tri, int]]
         if shared:
-            # kept whole (t included) for the next resting checks (see _adopt)
-            pairs = self._call = st.neighbours(box, below=True)
-            pairs = [p for p in pairs if p[0] is not t]
+            # kept whole (t included: the kernel leaves it out) for the next resting checks (see _adopt); a tuple,
+            # so that a kernel may keep what it made of it for them
+            pairs = self._call = tuple(st.neighbours(box, below=True))
         else:
             self._call = None
             pairs = st.neighbours(box, t, below=True)
@@ -150,7 +152,7 @@ class Falling:
         pairs = self._call
         if pairs is not None and self._ct is not t and self._cepoch == self.state.epoch:
             self._ct = t
-            self._cands = self.kernel.candidates(self.state, t, [p for p in pairs if p[0] is not t])
+            self._cands = self.kernel.candidates(self.state, t, pairs)
 
     def _covered(self, t: Tri, d: int) -> Drop2:
         """Doubled drop up to which the cached candidates are complete for *t*, d; -1 if none.

@@ -28,21 +28,21 @@ Examples
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from fractions import Fraction
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Protocol
 
 from triclast.kernel.contact import Tolerance, in_contact
 from triclast.kernel.protocol import Kernel
 from triclast.kernel.sweep import Overlap
 from triclast.kernel.sweep import enter2 as _enter2
-from triclast.kernel.triangle import Coords, scale_coords
+from triclast.kernel.triangle import Coords, Supports, scale_coords
 from triclast.kernel.triangle import split as _split
 
 if TYPE_CHECKING:  # the kernel imports nothing of triclast above it at run time
     from triclast.state import Pair, State, Tri
 
-__all__ = ["ExactKernel", "EXACT"]
+__all__ = ["ExactKernel", "EXACT", "first_contact_of", "Swept"]
 
 
 class ExactKernel(Kernel):
@@ -79,136 +79,14 @@ class ExactKernel(Kernel):
     # ---------------------------------------------------------------- sweeps
     @staticmethod
     def candidates(state: State, t: Tri, pairs: Sequence[Pair]) -> Sequence[Pair]:
-        # the pairs as they come: the sweep reads each triangle's supports itself
-        return pairs
+        # the pairs as they come, t left out: the sweep reads each triangle's supports itself
+        return [p for p in pairs if p[0] is not t]
 
     @staticmethod
     def first_contact(  # type: ignore[override]  # cands: this kernel's own candidates(), the pairs
         state: State, t: Tri, d: int, cands: Sequence[Pair]
     ) -> tuple[int | None, int | None]:
-        # enter2 (triclast.kernel.sweep) written out per direction; see the module docstring
-        ax0, ax1, ay0, ay1, au0, au1, aw0, aw1 = t.s
-        best: int | None
-        bid: int | None
-        best = bid = None
-        stop: float = _NEVER  # a candidate with 2 * top < stop cannot meet t before the drop found so far
-        if d == 0:
-            for b, ox in cands:
-                s = b.s
-                if 2 * s[3] < stop:
-                    continue
-                bx0, bx1, by0, by1, bu0, bu1, bw0, bw1 = s
-                if ox:
-                    bx0 += ox
-                    bx1 += ox
-                    if bx1 <= ax0 or ax1 <= bx0:  # x does not move: must overlap already
-                        continue
-                    bu0 += ox
-                    bu1 += ox
-                    bw0 += ox
-                    bw1 += ox
-                elif bx1 <= ax0 or ax1 <= bx0:
-                    continue
-                # every axis moves by -s or +s: the halved interval, doubled at the end
-                lo = ay0 - by1
-                hi = ay1 - by0
-                v = au0 - bu1
-                if v > lo:
-                    lo = v
-                v = au1 - bu0
-                if v < hi:
-                    hi = v
-                v = bw0 - aw1
-                if v > lo:
-                    lo = v
-                v = bw1 - aw0
-                if v < hi:
-                    hi = v
-                if lo >= hi or hi <= 0:
-                    continue
-                if lo < 0:
-                    raise Overlap()
-                lo += lo
-                if best is None or lo < best or (lo == best and b.id < bid):  # type: ignore[operator]  # bid is set with best
-                    best, bid = lo, b.id
-                    stop = 2 * ay0 - lo
-        elif d == 1:
-            for b, ox in cands:
-                s = b.s
-                if 2 * s[3] < stop:
-                    continue
-                bx0, bx1, by0, by1, bu0, bu1, bw0, bw1 = s
-                if ox:
-                    bw0 += ox
-                    bw1 += ox
-                    if bw1 <= aw0 or aw1 <= bw0:  # w = x - y does not move
-                        continue
-                    bx0 += ox
-                    bx1 += ox
-                    bu0 += ox
-                    bu1 += ox
-                elif bw1 <= aw0 or aw1 <= bw0:
-                    continue
-                lo = 2 * (ay0 - by1)
-                hi = 2 * (ay1 - by0)
-                v = 2 * (ax0 - bx1)  # x moves by -s
-                if v > lo:
-                    lo = v
-                v = 2 * (ax1 - bx0)
-                if v < hi:
-                    hi = v
-                v = au0 - bu1  # u moves by -2s
-                if v > lo:
-                    lo = v
-                v = au1 - bu0
-                if v < hi:
-                    hi = v
-                if lo >= hi or hi <= 0:
-                    continue
-                if lo < 0:
-                    raise Overlap()
-                if best is None or lo < best or (lo == best and b.id < bid):  # type: ignore[operator]  # bid is set with best
-                    best, bid = lo, b.id
-                    stop = 2 * ay0 - lo
-        else:
-            for b, ox in cands:
-                s = b.s
-                if 2 * s[3] < stop:
-                    continue
-                bx0, bx1, by0, by1, bu0, bu1, bw0, bw1 = s
-                if ox:
-                    bu0 += ox
-                    bu1 += ox
-                    if bu1 <= au0 or au1 <= bu0:  # u = x + y does not move
-                        continue
-                    bx0 += ox
-                    bx1 += ox
-                    bw0 += ox
-                    bw1 += ox
-                elif bu1 <= au0 or au1 <= bu0:
-                    continue
-                lo = 2 * (ay0 - by1)
-                hi = 2 * (ay1 - by0)
-                v = 2 * (bx0 - ax1)  # x moves by +s
-                if v > lo:
-                    lo = v
-                v = 2 * (bx1 - ax0)
-                if v < hi:
-                    hi = v
-                v = bw0 - aw1  # w moves by +2s
-                if v > lo:
-                    lo = v
-                v = bw1 - aw0
-                if v < hi:
-                    hi = v
-                if lo >= hi or hi <= 0:
-                    continue
-                if lo < 0:
-                    raise Overlap()
-                if best is None or lo < best or (lo == best and b.id < bid):  # type: ignore[operator]  # bid is set with best
-                    best, bid = lo, b.id
-                    stop = 2 * ay0 - lo
-        return best, bid
+        return first_contact_of(t.s, d, cands)
 
     @staticmethod
     def contacts_at(  # type: ignore[override]  # cands: this kernel's own candidates(), the pairs
@@ -246,6 +124,156 @@ class ExactKernel(Kernel):
             if in_contact(c, b.c, ox, lhs, rhs, s, b.s):
                 out.append(b.id)
         return out
+
+
+class Swept(Protocol):
+    """What the sweep reads of a candidate: its supports and its id (a :class:`~triclast.state.Tri` has both)."""
+
+    @property
+    def s(self) -> Supports: ...
+    @property
+    def id(self) -> int: ...
+
+
+def first_contact_of(a: Supports, d: int, cands: Iterable[tuple[Swept, int]]) -> tuple[int | None, int | None]:
+    """(doubled drop, smallest id at it) of the first candidate that supports *a* meet moving in *d*; (None, None).
+
+    The exact kernel's sweep over a candidate set (see the module
+    docstring): *cands* are ``(b, ox)``, ``b`` with supports ``b.s`` and
+    an id ``b.id``, ``ox`` the image shift.  The arithmetic is additions,
+    subtractions, doublings and comparisons, so it is exact on integers
+    and on any numbers on which those are exact (the Shapely kernel runs
+    it on float64 supports it has certified).  Raises
+    :class:`~triclast.kernel.sweep.Overlap` when *a* overlaps a candidate.
+
+    >>> from triclast.state import State
+    >>> st = State.solid(2, 2)
+    >>> first_contact_of(st[5].s, 0, [(st[1], 0), (st[0], 0)])    # resting on 1; 0 lies below 1
+    (0, 1)
+    """
+    # enter2 (triclast.kernel.sweep) written out per direction; see the module docstring
+    ax0, ax1, ay0, ay1, au0, au1, aw0, aw1 = a
+    best: int | None
+    bid: int | None
+    best = bid = None
+    stop: float = _NEVER  # a candidate with 2 * top < stop cannot meet t before the drop found so far
+    if d == 0:
+        for b, ox in cands:
+            s = b.s
+            if 2 * s[3] < stop:
+                continue
+            bx0, bx1, by0, by1, bu0, bu1, bw0, bw1 = s
+            if ox:
+                bx0 += ox
+                bx1 += ox
+                if bx1 <= ax0 or ax1 <= bx0:  # x does not move: must overlap already
+                    continue
+                bu0 += ox
+                bu1 += ox
+                bw0 += ox
+                bw1 += ox
+            elif bx1 <= ax0 or ax1 <= bx0:
+                continue
+            # every axis moves by -s or +s: the halved interval, doubled at the end
+            lo = ay0 - by1
+            hi = ay1 - by0
+            v = au0 - bu1
+            if v > lo:
+                lo = v
+            v = au1 - bu0
+            if v < hi:
+                hi = v
+            v = bw0 - aw1
+            if v > lo:
+                lo = v
+            v = bw1 - aw0
+            if v < hi:
+                hi = v
+            if lo >= hi or hi <= 0:
+                continue
+            if lo < 0:
+                raise Overlap()
+            lo += lo
+            if best is None or lo < best or (lo == best and b.id < bid):  # type: ignore[operator]  # bid is set with best
+                best, bid = lo, b.id
+                stop = 2 * ay0 - lo
+    elif d == 1:
+        for b, ox in cands:
+            s = b.s
+            if 2 * s[3] < stop:
+                continue
+            bx0, bx1, by0, by1, bu0, bu1, bw0, bw1 = s
+            if ox:
+                bw0 += ox
+                bw1 += ox
+                if bw1 <= aw0 or aw1 <= bw0:  # w = x - y does not move
+                    continue
+                bx0 += ox
+                bx1 += ox
+                bu0 += ox
+                bu1 += ox
+            elif bw1 <= aw0 or aw1 <= bw0:
+                continue
+            lo = 2 * (ay0 - by1)
+            hi = 2 * (ay1 - by0)
+            v = 2 * (ax0 - bx1)  # x moves by -s
+            if v > lo:
+                lo = v
+            v = 2 * (ax1 - bx0)
+            if v < hi:
+                hi = v
+            v = au0 - bu1  # u moves by -2s
+            if v > lo:
+                lo = v
+            v = au1 - bu0
+            if v < hi:
+                hi = v
+            if lo >= hi or hi <= 0:
+                continue
+            if lo < 0:
+                raise Overlap()
+            if best is None or lo < best or (lo == best and b.id < bid):  # type: ignore[operator]  # bid is set with best
+                best, bid = lo, b.id
+                stop = 2 * ay0 - lo
+    else:
+        for b, ox in cands:
+            s = b.s
+            if 2 * s[3] < stop:
+                continue
+            bx0, bx1, by0, by1, bu0, bu1, bw0, bw1 = s
+            if ox:
+                bu0 += ox
+                bu1 += ox
+                if bu1 <= au0 or au1 <= bu0:  # u = x + y does not move
+                    continue
+                bx0 += ox
+                bx1 += ox
+                bw0 += ox
+                bw1 += ox
+            elif bu1 <= au0 or au1 <= bu0:
+                continue
+            lo = 2 * (ay0 - by1)
+            hi = 2 * (ay1 - by0)
+            v = 2 * (bx0 - ax1)  # x moves by +s
+            if v > lo:
+                lo = v
+            v = 2 * (bx1 - ax0)
+            if v < hi:
+                hi = v
+            v = bw0 - aw1  # w moves by +2s
+            if v > lo:
+                lo = v
+            v = bw1 - aw0
+            if v < hi:
+                hi = v
+            if lo >= hi or hi <= 0:
+                continue
+            if lo < 0:
+                raise Overlap()
+            if best is None or lo < best or (lo == best and b.id < bid):  # type: ignore[operator]  # bid is set with best
+                best, bid = lo, b.id
+                stop = 2 * ay0 - lo
+    return best, bid
 
 
 _NEVER = float("-inf")  # no candidate is skipped before a first contact is found

@@ -29,10 +29,10 @@ The modes
     exactly unless every gap is a multiple of h.
 ``shapely``
     the design card's engine (:mod:`triclast.kernel.shapely_kernel`):
-    Shapely polygons, GEOS predicates for the sweeps and GEOS distances
-    for the contacts, every float answer certified (a doubtful one goes
-    to the exact kernel and is counted), so it agrees with ``exact`` bit
-    for bit.
+    Shapely polygons, float64 sweeps on their supports (or GEOS
+    predicates, ``sweeps="geos"``) and GEOS distances for the contacts,
+    every float answer certified (a doubtful one goes to the exact kernel
+    and is counted), so it agrees with ``exact`` bit for bit.
 ``shapely-float``
     the same kernel trusting every float64 answer.
 
@@ -435,7 +435,8 @@ class SteppingKernel(_FloatKernel):
 
 
 def make_kernel(
-    mode: str = "exact", *, eps: float | None = None, h: float | None = None, contacts: str | None = None
+    mode: str = "exact", *, eps: float | None = None, h: float | None = None, contacts: str | None = None,
+    sweeps: str | None = None,
 ) -> Kernel:
     """The kernel of an accuracy mode.
 
@@ -450,6 +451,10 @@ def make_kernel(
         How ``shapely`` and ``shapely-float`` find the contacts of R15
         (default ``"pass"``: one vectorised query per update; see
         :class:`~triclast.kernel.shapely_kernel.ShapelyKernel`).
+    sweeps : {"filter", "geos"}, optional
+        How they sweep (R7): ``"filter"`` (default) the separating-axis
+        sweep on float64 supports, ``"geos"`` GEOS's ``relate_pattern`` on
+        the swept region.
 
     Examples
     --------
@@ -463,9 +468,11 @@ def make_kernel(
     if mode in ("shapely", "shapely-float"):
         from triclast.kernel.shapely_kernel import ShapelyKernel
 
-        return ShapelyKernel(certify=mode == "shapely", contacts="pass" if contacts is None else contacts)
-    if contacts is not None:
-        raise ValueError(f"contacts is a setting of the shapely modes, not of {mode!r}")
+        return ShapelyKernel(certify=mode == "shapely", contacts="pass" if contacts is None else contacts,
+                             sweeps="filter" if sweeps is None else sweeps)
+    if contacts is not None or sweeps is not None:
+        raise ValueError(f"{'contacts' if contacts is not None else 'sweeps'} is a setting of the shapely modes, "
+                         f"not of {mode!r}")
     if mode == "exact":
         return EXACT
     if mode == "rational":

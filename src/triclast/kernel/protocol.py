@@ -17,8 +17,11 @@ Numbers
     power of two (``number`` and ``coerce`` are the identity).
 Sweeps (R7)
     ``candidates(state, t, pairs)`` prepares what the R-tree proposed
-    (``pairs``: ``(Tri, ox)``, ``ox`` the image shift, *t* itself left out)
-    in whatever form the kernel sweeps fastest; ``first_contact(state, t,
+    (``pairs``: ``(Tri, ox)``, ``ox`` the image shift; *t* itself, if it
+    is among them, is left out) in whatever form the kernel sweeps
+    fastest (the falling effect hands one tuple to consecutive resting
+    checks that share a query, so a kernel may keep what it made of a
+    tuple for the next call with the same one); ``first_contact(state, t,
     d, cands)`` is the smallest doubled drop at which *t*, moving in
     direction *d*, starts to overlap a candidate, with the smallest id at
     that drop, or ``(None, None)``; it raises
@@ -56,7 +59,7 @@ exact kernel is that loop on integers:
 >>> from triclast.state import State
 >>> st = State.solid(2, 2)
 >>> t = st[5]                                  # upper row, resting on the lower one
->>> cands = EXACT.candidates(st, t, [(b, ox) for b, ox in st.neighbours((0, 0, 2, 2)) if b is not t])
+>>> cands = EXACT.candidates(st, t, st.neighbours((0, 0, 2, 2)))       # t itself is left out
 >>> EXACT.first_contact(st, t, 0, cands)      # blocked at once, by triangle 1
 (0, 1)
 >>> from triclast.kernel.contact import EPS
@@ -172,8 +175,8 @@ class Kernel:
         raise NotImplementedError
 
     def candidates(self, state: State, t: Tri, pairs: Sequence[Pair]) -> Candidates:
-        """What :meth:`first_contact` sweeps against: ``[(supports, id, ox)]`` of the pairs."""
-        return [(b.s, b.id, ox) for b, ox in pairs]
+        """What :meth:`first_contact` sweeps against: ``[(supports, id, ox)]`` of the pairs (*t* left out)."""
+        return [(b.s, b.id, ox) for b, ox in pairs if b is not t]
 
     def first_contact(self, state: State, t: Tri, d: int, cands: Candidates) -> tuple[int | None, int | None]:
         """(doubled drop, smallest id at it) of the first candidate *t* meets moving in *d*; (None, None) if none.

@@ -1,31 +1,43 @@
-"""The design card's engine: Shapely polygons, GEOS predicates and distances, certified against the exact kernel.
+"""The design card's engine: Shapely polygons and GEOS distances, float64 geometry certified against the exact kernel.
 
 Every triangle is held as a Shapely 2.x polygon (float64), cached per
 state and rebuilt when its coordinates change; the R-tree is the state's
 own (``State.index``, wrap-around images included).
 The kernel is *native*: the state keeps its exact integers at the shared
 ``2**S`` and moves, splits and scale refinements are the exact kernel's;
-only the geometric **decisions** come from Shapely:
+only the geometric **decisions** are made in float64:
 
-Sweeps (R7)
-    The region swept by the falling triangle (the convex hull of T and
-    T + S dir, S far enough to cover every overlap window) is tested
-    against the candidates' polygons with one vectorised GEOS call,
-    ``shapely.relate_pattern(swept, candidates, "T********")``: a candidate
-    blocks exactly when its interior meets the interior of the swept
-    region, so sliding along an edge and passing a corner (boundaries
-    only) do not block.  For each blocking candidate the entry drop is
-    computed in float64 from the polygons' coordinates: the first contact
-    of two convex polygons moving along a line is the smallest parameter
-    at which a vertex of one meets an edge of the other (both ways), and
-    for convex shapes whose interiors do meet that is where they start to
-    overlap.
+Sweeps (R7), ``sweeps="filter"`` (default)
+    The separating-axis sweep of :mod:`triclast.kernel.sweep` on each
+    triangle's float64 supports (the extents of its float64 polygon on
+    the axes x, y, x + y and x - y), run by the exact kernel's own loop
+    (:func:`~triclast.kernel.exact.first_contact_of`): additions,
+    subtractions, doublings and comparisons, which float64 does exactly
+    on every certified pair, so the float answer *is* the exact one
+    there.  The supports are kept per state and brought up to date from
+    the state's change notices, and one comparison of the state's bit
+    bounds certifies every pair of a sweep at once (:class:`_Floats`).
+    GEOS is not asked: it cannot decide a pair in the time the whole
+    float sweep of a candidate set takes (docs/accuracy.md measures both).
+Sweeps (R7), ``sweeps="geos"``
+    The design card's predicate: the region swept by the falling
+    triangle (the convex hull of T and T + S dir, S far enough to cover
+    every overlap window) is tested against the candidates' polygons with
+    one vectorised GEOS call, ``shapely.relate_pattern(swept, candidates,
+    "T********")``: a candidate blocks exactly when its interior meets
+    the interior of the swept region, so sliding along an edge and passing
+    a corner (boundaries only) do not block.  For each blocking candidate
+    the entry drop is computed in float64 from the polygons' coordinates:
+    the first contact of two convex polygons moving along a line is the
+    smallest parameter at which a vertex of one meets an edge of the other
+    (both ways), and for convex shapes whose interiors do meet that is
+    where they start to overlap.  Same answers, 3-4 times the cost.
 Contacts (R15)
     ``shapely.distance`` against the tolerance ``eps * min(d)``, either per
     triangle (:meth:`ShapelyKernel.touching`, vectorised over its R-tree
     candidates) or for a whole update at once
-    (:meth:`ShapelyKernel.contacts_of`: one ``STRtree`` query with the
-    ``dwithin`` predicate, then one vectorised distance call).
+    (:meth:`ShapelyKernel.contacts_of`: the R-tree's candidates of every
+    triangle the update recomputes, then one vectorised distance call).
 
 Certification
 -------------
@@ -39,23 +51,26 @@ float64 needed help.
 The certificate of a pair is a bound on the bits its coordinates span.
 Every coordinate is an integer n at the state's scale S; let g be the
 lowest set bit among all the integers of the pair (the two triangles, the
-image shift and, for a sweep, the swept region's far end) and b the bit
-length of the largest.  When ``b - g <= 50`` (and ``S - g``, ``b - S`` stay
-within +-500, far from float64's exponent limits):
+image shift and, for a GEOS sweep, the swept region's far end) and b the
+bit length of the largest.  When ``b - g <= 50`` (and ``S - g``, ``b - S``
+stay within +-500, far from float64's exponent limits):
 
-- every coordinate is a float64 exactly;
+- every coordinate, and every support (x + y and x - y included), is a
+  float64 exactly;
 - every coordinate difference, and every sum of up to four of them, is a
-  multiple of ``2**(g - S)`` below ``2**53`` of those units: exact;
+  multiple of ``2**(g - S)`` below ``2**53`` of those units: exact (the
+  filter's sweep adds and subtracts at most three supports, whose sum
+  stays below ``2**(b + 3)``);
 - every edge vector component of a model triangle is 0 or a power of two
   (legs and hypotenuses are horizontal, vertical or at 45 degrees, with
   dyadic lengths), so every product of a difference with an edge
   component is exact, and so is every division by a cross product of an
   edge with a direction (0, or plus or minus a power of two).
 
-Hence GEOS's orientation tests, which decide the DE-9IM pattern
-(a fast float filter, then double-double arithmetic), are exact on these
-inputs, the float64 entry drop is exact (its integrality at ``2**-(S+1)``
-is checked once more before use), and ``shapely.distance`` (GEOS's
+Hence the filter's sweep is exact, GEOS's orientation tests, which decide
+the DE-9IM pattern (a fast float filter, then double-double arithmetic),
+are exact on these inputs, the float64 entry drop is exact (its
+integrality at the state's grid is checked once more before use), and ``shapely.distance`` (GEOS's
 point-to-segment distances: an exact numerator, then a division by a power
 of two, a square root and a product) is the true distance within a few
 units in the last place, 0.0 exactly for touching shapes.  A contact is
@@ -71,15 +86,16 @@ float64); nearer, the exact integer test decides.  Fallback kinds:
 ``contact: distance within rounding of the tolerance``
     the float distance is too close to ``eps * min(d)`` to tell;
 ``sweep: entry off the grid``, ``sweep: no contact event``
-    defensive: the float entry was not a multiple of ``2**-(S+1)``, or
+    defensive: the float entry was not a multiple of the grid, or
     GEOS said "blocks" but no vertex meets an edge (never seen; would be
     counted, not trusted).
 
 With ``certify=False`` (``--accuracy shapely-float``) the same kernel
-trusts every float answer: coordinates are rounded to float64, GEOS
-decides on the rounded polygons, entry drops are rounded to the state's
-grid and contacts are ``distance <= tolerance`` in float64.  It shows
-where plain float64 Shapely geometry departs from the contract.
+trusts every float answer: coordinates and supports are rounded to
+float64, the sweep runs on the rounded numbers (or GEOS decides on the
+rounded polygons), entry drops are rounded to the state's grid and
+contacts are ``distance <= tolerance`` in float64.  It shows where plain
+float64 geometry departs from the contract.
 
 Examples
 --------
@@ -117,7 +133,7 @@ from shapely.geometry import Polygon
 
 from triclast.kernel import dyadic
 from triclast.kernel.contact import in_contact
-from triclast.kernel.exact import EXACT
+from triclast.kernel.exact import EXACT, first_contact_of
 from triclast.kernel.protocol import Contacts, Kernel, Setting
 from triclast.kernel.sweep import DISPLACEMENT, Overlap, enter2
 from triclast.kernel.triangle import Coords, Supports
@@ -156,40 +172,66 @@ _INF = math.inf
 _SQRT_HALF = math.sqrt(0.5)
 
 
+class _OffGrid(Exception):
+    """A certified float entry that is no multiple of the grid (defensive: never seen)."""
+
+
 def _lowbit(n: int) -> int:
     """Index of the lowest set bit of n > 0 (a huge number for 0: it constrains nothing)."""
     return (n & -n).bit_length() - 1 if n else 1 << 30
 
 
 class _Img:
-    """One image of a triangle: float coordinates, bit profile, and its polygon (built on demand)."""
+    """One image of a triangle: float coordinates, bit profile, and its polygon (built on demand).
 
-    __slots__ = ("c", "xy", "box", "tz", "bl", "poly")
+    The cache holds a triangle's own image (``ox = 0``), which keeps its
+    shifted images in *shifted* (they are rebuilt with it, when the
+    triangle's coordinates or the scale change).
+    """
+
+    __slots__ = ("c", "scale", "xy", "tz", "bl", "poly", "shifted")
 
     c: Coords
+    scale: int
     xy: tuple[float, ...]
-    box: tuple[float, float, float, float]
     tz: int
     bl: int
     poly: Polygon | None
+    shifted: dict[int, _Img] | None
 
     def __init__(self, c: Coords, scale: int) -> None:
         self.c = c
-        xy = self.xy = tuple(dyadic.to_float(v, scale) for v in c)
-        self.box = (min(xy[0], xy[2], xy[4]), max(xy[0], xy[2], xy[4]), min(xy[1], xy[3], xy[5]), max(xy[1], xy[3], xy[5]))
-        acc = 0
-        top = 0
-        for v in c:
-            a = -v if v < 0 else v
-            acc |= a
-            if a > top:
-                top = a
-        self.tz = _lowbit(acc)
-        self.bl = top.bit_length()
+        self.scale = scale
+        self.xy = _floats_of(c, scale)
+        self.tz, self.bl = _profile(c)
         self.poly = None
+        self.shifted = None
+
+    @property
+    def box(self) -> tuple[float, float, float, float]:
+        """(x0, x1, y0, y1) of the float vertices."""
+        xy = self.xy
+        return min(xy[0], xy[2], xy[4]), max(xy[0], xy[2], xy[4]), min(xy[1], xy[3], xy[5]), max(xy[1], xy[3], xy[5])
 
     def float64_exact(self, scale: int) -> bool:
         return all(dyadic.float64_exact(v, scale) for v in self.c)
+
+
+def _to_float(n: int, scale: int) -> float:
+    """``n / 2**scale`` rounded to float64, infinite beyond its range (such a pair is never certified)."""
+    try:
+        return dyadic.to_float(n, scale)
+    except OverflowError:
+        return _INF if n > 0 else -_INF
+
+
+def _floats_of(ns: Sequence[int], scale: int) -> tuple[float, ...]:
+    """:func:`_to_float` of every integer of *ns* (one division each: correctly rounded)."""
+    one = 1 << scale
+    try:
+        return tuple([n / one for n in ns])
+    except OverflowError:  # beyond float64's range (never certified)
+        return tuple([_to_float(n, scale) for n in ns])
 
 
 def _geoms(imgs: Sequence[_Img]) -> npt.NDArray[np.object_]:
@@ -199,17 +241,121 @@ def _geoms(imgs: Sequence[_Img]) -> npt.NDArray[np.object_]:
     return out
 
 
-class _Entry:
-    __slots__ = ("c", "scale", "imgs")
+def _profile(c: Sequence[int]) -> tuple[int, int]:
+    """(lowest set bit, bit length of the largest magnitude) of six integers *c* (the lowest of 0: 2**30)."""
+    # the lowest set bit of an OR is the lowest of any (two's complement keeps it for negative numbers)
+    acc = c[0] | c[1] | c[2] | c[3] | c[4] | c[5]
+    return ((acc & -acc).bit_length() - 1 if acc else 1 << 30), max(max(c), -min(c)).bit_length()
 
-    c: Coords
-    scale: int
-    imgs: dict[int, _Img]
 
-    def __init__(self, c: Coords, scale: int) -> None:
-        self.c = c
+class _Sup:
+    """A triangle as the float filter sweeps it: its float supports and its id (what the exact kernel's loop reads).
+
+    One object per triangle, updated in place when the triangle moves, so
+    that a list of them made for one sweep still holds for the next.
+    """
+
+    __slots__ = ("s", "id")
+
+    s: Supports  # float64 numbers, typed as the reference's (see first_contact_of)
+    id: int
+
+    def __init__(self, tid: int) -> None:
+        self.id = tid
+
+
+class _Shifts(dict[int, int]):
+    """Image shifts (state units) in real units, float64 (typed as the reference's, see first_contact_of).
+
+    Asking a new one widens the store's bounds.
+    """
+
+    def __init__(self, store: _Floats, scale: int) -> None:
+        super().__init__()
+        self.store = store
         self.scale = scale
-        self.imgs = {}
+
+    def __missing__(self, ox: int) -> int:
+        v = self[ox] = cast(int, _to_float(ox, self.scale))
+        self.store.widen(ox)
+        return v
+
+
+class _Floats:
+    """The float filter's view of one state: every triangle's float supports and bit profile, by id.
+
+    Kept up to date from the state's own change notices
+    (:meth:`~triclast.state.State.watch`: ids added, removed or moved),
+    and rebuilt whole when the scale changes (its epoch).  *tz* and *bl*
+    bound the bit profile of every triangle (and of every one that was
+    here since the rebuild) and of every image shift asked: when they are
+    narrow enough, *ok* says that every pair of every sweep is certified
+    (see the module docstring).  *last* is the last candidate list made,
+    with the R-tree's answer it was made from (see :meth:`ShapelyKernel.candidates`).
+    """
+
+    __slots__ = ("watch", "epoch", "scale", "sups", "tz", "bl", "stz", "sbl", "ok", "shifts", "last")
+
+    def __init__(self, state: State) -> None:
+        self.watch = state.watch()
+        self.epoch = -1
+        self.sups: dict[int, _Sup] = {}
+        self._rebuild(state.scale)
+
+    def _rebuild(self, scale: int) -> None:
+        self.scale = scale
+        self.tz, self.bl = 1 << 30, 0
+        self.stz, self.sbl = 1 << 30, -1  # the shifts' (sbl < 0: none)
+        self.ok = True
+        self.shifts = _Shifts(self, scale)
+        self.last: tuple[Sequence[Pair], list[tuple[_Sup, int]]] | None = None
+
+    def sync(self, state: State) -> None:
+        """Bring the triangles that changed up to date (the caller checks first that something did)."""
+        tris = state.tris
+        if self.epoch != state.epoch:
+            self.epoch = state.epoch
+            self.watch.clear()
+            self._rebuild(state.scale)
+            todo: Sequence[int] = list(tris)
+        else:
+            todo = list(self.watch)
+            self.watch.clear()
+        scale = state.scale
+        sups = self.sups
+        tzmin, blmax = self.tz, self.bl
+        for tid in todo:
+            t = tris.get(tid)
+            if t is None:
+                sups.pop(tid, None)
+                continue
+            sup = sups.get(tid)
+            if sup is None:
+                sup = sups[tid] = _Sup(tid)
+            # the exact supports, each rounded once (exact whenever the pair is certified)
+            sup.s = cast(Supports, _floats_of(t.s, scale))
+            tz, bl = _profile(t.c)
+            if tz < tzmin:
+                tzmin = tz
+            if bl > blmax:
+                blmax = bl
+        if tzmin != self.tz or blmax != self.bl:
+            self.tz, self.bl = tzmin, blmax
+            self._certify()
+
+    def widen(self, ox: int) -> None:
+        """Take the image shift *ox* into the bounds."""
+        m = -ox if ox < 0 else ox
+        self.stz = min(self.stz, _lowbit(m))
+        self.sbl = max(self.sbl, m.bit_length())
+        self._certify()
+
+    def _certify(self) -> None:
+        lowest, longest, scale = self.tz, self.bl, self.scale
+        if self.sbl >= 0:
+            lowest = min(lowest, self.stz)
+            longest = max(longest, self.sbl) + 1  # |c + ox| < 2 max(|c|, |ox|)
+        self.ok = longest - lowest <= SPAN_BITS and scale - lowest <= RANGE_BITS and longest - scale <= RANGE_BITS
 
 
 class ShapelyCandidates:
@@ -218,24 +364,34 @@ class ShapelyCandidates:
     Attributes
     ----------
     pairs : list of (Tri, int)
-        What the R-tree proposed: a triangle and its image shift.
+        What the R-tree proposed: a triangle and its image shift (the subject left out).
     ids, oxs : list of int
+    sups : list of tuple
+        The triangles' exact supports (unshifted), for the exact kernel.
+    floats : list of (_Sup, float)
+        ``sweeps="filter"``: each candidate's float supports and id, and
+        its image shift in float (0 when none), in the order of *pairs*
+        (typed as the reference kernel's integers, which the sweep takes).
     imgs : list
-        The cached images (float64 vertices ``xy``, bit profile, polygon).
+        ``sweeps="geos"``: the cached images (float64 vertices ``xy``, bit
+        profile, polygon).
     geoms : numpy array of shapely.Polygon
-        The candidates' polygons (images shifted).
+        ``sweeps="geos"``: the candidates' polygons (images shifted).
     box : tuple of 4 numpy arrays
-        Their boxes (x0, x1, y0, y1), from their float64 vertices.
+        ``sweeps="geos"``: their boxes (x0, x1, y0, y1), from their float64 vertices.
     tz, bl : numpy arrays of int
         Their bit profiles (lowest set bit, bit length of the largest integer).
     """
 
-    __slots__ = ("pairs", "ids", "oxs", "sups", "imgs", "geoms", "box", "y0", "span", "tzmin", "blmax")
+    __slots__ = ("source", "t", "_pairs", "floats", "_tz", "_bl", "imgs", "geoms", "box", "y0", "span", "tzmin",
+                 "blmax")
 
-    pairs: list[Pair]
-    ids: list[int]
-    oxs: list[int]
-    sups: list[Supports]
+    source: Sequence[Pair]
+    t: Tri
+    _pairs: list[Pair] | None
+    floats: list[tuple[_Sup, int]]
+    _tz: npt.NDArray[np.int64] | None
+    _bl: npt.NDArray[np.int64] | None
     imgs: list[_Img]
     geoms: npt.NDArray[np.object_]
     box: tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]
@@ -244,35 +400,98 @@ class ShapelyCandidates:
     tzmin: int
     blmax: int
 
-    def __init__(self, pairs: list[Pair], imgs: list[_Img]) -> None:
-        self.pairs = pairs
-        self.ids = [b.id for b, _ in pairs]
-        self.oxs = [ox for _, ox in pairs]
-        self.sups = [b.s for b, _ in pairs]
+    def __init__(self, t: Tri, source: Sequence[Pair], pairs: list[Pair] | None = None) -> None:
+        self.t = t
+        self.source = source
+        self._pairs = pairs
+        self._tz = self._bl = None
+
+    @classmethod
+    def filter(cls, t: Tri, pairs: Sequence[Pair], store: _Floats) -> ShapelyCandidates:
+        """The candidates as the float filter sweeps them: their float supports, *t* left out."""
+        self = cls(t, pairs)
+        last = store.last
+        if last is not None and last[0] is pairs:
+            # the answer the last check had (a shared query, a tuple): its objects follow the triangles' moves
+            me = store.sups[t.id]
+            self.floats = [f for f in last[1] if f[0] is not me]
+            return self
+        sups, shifts = store.sups, store.shifts
+        if isinstance(pairs, tuple):
+            # immutable: it may be handed again for the next check, with another subject left out
+            every = [(sups[b.id], ox and shifts[ox]) for b, ox in pairs]
+            store.last = (pairs, every)
+            mine = sups.get(t.id)
+            self.floats = [f for f in every if f[0] is not mine]
+        else:
+            self.floats = [(sups[b.id], ox and shifts[ox]) for b, ox in pairs if b is not t]
+        return self
+
+    @classmethod
+    def geos(cls, t: Tri, pairs: list[Pair], imgs: list[_Img]) -> ShapelyCandidates:
+        """The candidates as GEOS sweeps them: their cached images and polygons."""
+        self = cls(t, pairs, pairs)
         self.imgs = imgs
         self.geoms = _geoms(imgs)
         box = np.array([im.box for im in imgs], dtype=np.float64).reshape(len(imgs), 4)
         self.box = (box[:, 0], box[:, 1], box[:, 2], box[:, 3])    # x0, x1, y0, y1 of each polygon
+        self.y0 = min((s[2] for s in self.sups), default=0)
         tz = [im.tz for im in imgs]
         bl = [im.bl for im in imgs]
+        self._tz, self._bl = np.array(tz, dtype=np.int64), np.array(bl, dtype=np.int64)
         # the whole set's bit profile: certifies every pair at once when it is narrow enough
         self.span = max((y - x for x, y in zip(tz, bl)), default=0)
         self.tzmin = min(tz, default=0)
         self.blmax = max(bl, default=0)
-        self.y0 = min((s[2] for s in self.sups), default=0)
+        return self
+
+    @property
+    def pairs(self) -> list[Pair]:
+        """The candidates ``(Tri, ox)``, the subject left out."""
+        if self._pairs is None:
+            t = self.t
+            self._pairs = [p for p in self.source if p[0] is not t]
+        return self._pairs
+
+    @property
+    def ids(self) -> list[int]:
+        return [b.id for b, _ in self.pairs]
+
+    @property
+    def oxs(self) -> list[int]:
+        return [ox for _, ox in self.pairs]
+
+    @property
+    def sups(self) -> list[Supports]:
+        return [b.s for b, _ in self.pairs]
 
     def __len__(self) -> int:
-        return len(self.pairs)
+        return len(self.floats) if self._pairs is None else len(self._pairs)
 
     @property
     def tz(self) -> npt.NDArray[np.int64]:
-        """The lowest set bit of each candidate."""
-        return np.array([im.tz for im in self.imgs], dtype=np.int64)
+        """The lowest set bit of each candidate (image shift included)."""
+        if self._tz is None:
+            self._profiles()
+        assert self._tz is not None  # set by _profiles
+        return self._tz
 
     @property
     def bl(self) -> npt.NDArray[np.int64]:
-        """The bit length of each candidate's largest integer."""
-        return np.array([im.bl for im in self.imgs], dtype=np.int64)
+        """The bit length of each candidate's largest integer (image shift included)."""
+        if self._bl is None:
+            self._profiles()
+        assert self._bl is not None  # set by _profiles
+        return self._bl
+
+    def _profiles(self) -> None:
+        tz, bl = [], []
+        for b, ox in self.pairs:
+            c = b.c
+            p = _profile(c if not ox else (c[0] + ox, c[1], c[2] + ox, c[3], c[4] + ox, c[5]))
+            tz.append(p[0])
+            bl.append(p[1])
+        self._tz, self._bl = np.array(tz, dtype=np.int64), np.array(bl, dtype=np.int64)
 
 
 def entry_float(txy: Sequence[float], bxy: Sequence[float], dx: float, limit: float = _INF) -> float:
@@ -335,25 +554,35 @@ class ShapelyKernel(Kernel):
 
     native = True
 
-    def __init__(self, certify: bool = True, contacts: str = "pass") -> None:
+    def __init__(self, certify: bool = True, contacts: str = "pass", sweeps: str = "filter") -> None:
         if contacts not in ("pass", "triangle"):
             raise ValueError(f"contacts must be 'pass' or 'triangle', got {contacts!r}")
+        if sweeps not in ("filter", "geos"):
+            raise ValueError(f"sweeps must be 'filter' or 'geos', got {sweeps!r}")
         self.certify = bool(certify)
         self.contacts = contacts
+        self.sweeps = sweeps
         self.name = "shapely" if self.certify else "shapely-float"
         self.exact = self.certify
         self.decisions: Counter[str] = Counter()
         self.fallbacks: Counter[str] = Counter()
-        self._caches: weakref.WeakKeyDictionary[State, dict[int, _Entry]] = weakref.WeakKeyDictionary()
+        self._caches: weakref.WeakKeyDictionary[State, dict[int, _Img]] = weakref.WeakKeyDictionary()
+        self._stores: weakref.WeakKeyDictionary[State, _Floats] = weakref.WeakKeyDictionary()
+        self._hot: tuple[weakref.ref[State], _Floats] | None = None  # the state asked last, and its store
 
     # ------------------------------------------------------------ description
     @property
     def label(self) -> str:
-        return self.name if self.contacts == "pass" else f"{self.name} contacts=triangle"
+        return " ".join([self.name] + [f"{k}={v}" for k, v in self.setting.items()])
 
     @property
     def setting(self) -> Setting:
-        return {} if self.contacts == "pass" else {"contacts": self.contacts}
+        out: Setting = {}
+        if self.contacts != "pass":
+            out["contacts"] = self.contacts
+        if self.sweeps != "filter":
+            out["sweeps"] = self.sweeps
+        return out
 
     def counts(self) -> dict[str, dict[str, int]]:
         """``{"decisions": {...}, "fallbacks": {...}}``: what the kernel decided and what it handed to exact."""
@@ -381,32 +610,61 @@ class ShapelyKernel(Kernel):
         return EXACT.reach(state, r, eps)
 
     # ----------------------------------------------------------------- cache
-    def _cache(self, state: State) -> dict[int, _Entry]:
+    def _cache(self, state: State) -> dict[int, _Img]:
         cache = self._caches.get(state)
         if cache is None:
             cache = self._caches[state] = {}
         return cache
 
-    def _image(self, cache: dict[int, _Entry], state: State, b: Tri, ox: int) -> _Img:
+    def _floats(self, state: State) -> _Floats:
+        """The float filter's view of *state*, up to date."""
+        hot = self._hot
+        if hot is not None and hot[0]() is state:
+            store = hot[1]
+        else:
+            found = self._stores.get(state)
+            store = self._stores[state] = _Floats(state) if found is None else found
+            self._hot = (weakref.ref(state), store)
+        if store.watch or store.epoch != state.epoch:
+            store.sync(state)
+        return store
+
+    def _image(self, cache: dict[int, _Img], state: State, b: Tri, ox: int) -> _Img:
         """The cached image of *b* shifted by *ox* (rebuilt when b's coordinates or the scale changed)."""
         c = b.c
-        e = cache.get(b.id)
-        if e is None or e.c is not c or e.scale != state.scale:
+        im = cache.get(b.id)
+        if im is None or im.c is not c or im.scale != state.scale:
             if len(cache) > 2 * len(state.tris) + 64:
                 for tid in [tid for tid in cache if tid not in state.tris]:
                     del cache[tid]
-            e = cache[b.id] = _Entry(c, state.scale)
-        im = e.imgs.get(ox)
-        if im is None:
-            cc = c if not ox else (c[0] + ox, c[1], c[2] + ox, c[3], c[4] + ox, c[5])
-            im = e.imgs[ox] = _Img(cc, state.scale)
-        return im
+            im = cache[b.id] = _Img(c, state.scale)
+        if not ox:
+            return im
+        shifted = im.shifted
+        if shifted is None:
+            shifted = im.shifted = {}
+        img = shifted.get(ox)
+        if img is None:
+            img = shifted[ox] = _Img((c[0] + ox, c[1], c[2] + ox, c[3], c[4] + ox, c[5]), state.scale)
+        return img
+
+    def _images(self, cache: dict[int, _Img], state: State, pairs: Sequence[Pair]) -> list[_Img]:
+        """The cached images of *pairs* ``(Tri, ox)``, as :meth:`_image` gives them one by one."""
+        scale = state.scale
+        image = self._image
+        out: list[_Img] = []
+        for b, ox in pairs:
+            # the common case inline: the triangle's own image, cached, and the triangle has not moved
+            im = cache.get(b.id)
+            out.append(im if im is not None and not ox and im.c is b.c and im.scale == scale else image(cache, state, b, ox))
+        return out
 
     @staticmethod
     def _polygons(imgs: Sequence[_Img]) -> None:
         """Build the missing polygons of *imgs* in one vectorised call."""
         todo = [im for im in imgs if im.poly is None]
         if todo:
+            todo = list(dict.fromkeys(todo))  # an image may be listed more than once (one per pair)
             ring = np.array([im.xy for im in todo], dtype=np.float64).reshape(len(todo), 3, 2)
             # an array of rings gives an array of polygons (the stubs cannot tell it from one ring)
             polys = cast("npt.NDArray[np.object_]", shapely.polygons(ring))
@@ -428,16 +686,12 @@ class ShapelyKernel(Kernel):
 
     # ----------------------------------------------------------------- sweeps
     def candidates(self, state: State, t: Tri, pairs: Sequence[Pair]) -> ShapelyCandidates:
-        cache = self._cache(state)
-        scale = state.scale
-        imgs: list[_Img] = []
-        for b, ox in pairs:
-            # the common case inline: the image is cached and its triangle has not moved
-            e = cache.get(b.id)
-            im = e.imgs.get(ox) if e is not None and e.c is b.c and e.scale == scale else None
-            imgs.append(im if im is not None else self._image(cache, state, b, ox))
+        if self.sweeps == "filter":
+            return ShapelyCandidates.filter(t, pairs, self._floats(state))
+        pairs = [p for p in pairs if p[0] is not t]
+        imgs = self._images(self._cache(state), state, pairs)
         self._polygons(imgs)
-        return ShapelyCandidates(list(pairs), imgs)
+        return ShapelyCandidates.geos(t, pairs, imgs)
 
     def _swept(self, txy: Sequence[float], dx: int, s: float) -> shapely.Geometry:
         """The region T sweeps moving by s' (dx, -1) for s' in [0, s]: a convex polygon (float64).
@@ -609,9 +863,127 @@ class ShapelyKernel(Kernel):
             return enter2(t.s, cands.sups[i], cands.oxs[i], d)
         return q + (2 * rem >= den)  # shapely-float: the nearest point of the grid
 
+    # the float filter (sweeps="filter")
+    def _grid(self, state: State, v: float) -> int:
+        """A doubled drop *v* of the filter (real units, float64) as an integer at the state's scale.
+
+        Raises :class:`_OffGrid` when a certified drop is no multiple of the
+        grid (defensive: it never is); the uncertified kernel takes the
+        nearest point of the grid.
+        """
+        sc = state.scale
+        try:
+            w = math.ldexp(v, sc)
+        except OverflowError:
+            w = _INF
+        if w != _INF and w.is_integer():
+            return int(w)
+        if self.certify:
+            self.fallbacks[SWEEP_GRID] += 1
+            raise _OffGrid()
+        num, den = v.as_integer_ratio()
+        q, rem = divmod(num << sc, den)
+        return q + (2 * rem >= den)
+
+    def _split(self, state: State, t: Tri, d: int, cands: ShapelyCandidates) -> tuple[list[bool], list[tuple[int, int, int]]]:
+        """Which candidates the filter may decide, and ``(doubled drop, id, ox)`` of the exact kernel for the others.
+
+        Asked only when the state's bounds do not certify every pair at
+        once: each pair's own bit profile decides (see the module docstring).
+        """
+        scale = state.scale
+        tz, bl = _profile(t.c)
+        texact = all(dyadic.float64_exact(v, scale) for v in t.c)
+        sure: list[bool] = []
+        exact: list[tuple[int, int, int]] = []
+        for (b, ox), gz, gl in zip(cands.pairs, cands.tz.tolist(), cands.bl.tolist()):
+            g = min(tz, gz)
+            top = max(bl, gl)
+            ok = top - g <= SPAN_BITS and scale - g <= RANGE_BITS and top - scale <= RANGE_BITS
+            sure.append(ok)
+            if ok:
+                continue
+            c = b.c
+            bexact = all(dyadic.float64_exact(v, scale) for v in (c[0] + ox, c[1], c[2] + ox, c[3], c[4] + ox, c[5]))
+            self.fallbacks[SWEEP_COORD if not (texact and bexact) else SWEEP_BITS] += 1
+            lo = enter2(t.s, b.s, ox, d)
+            if lo is not None:
+                exact.append((lo, b.id, ox))
+        return sure, exact
+
     def first_contact(  # type: ignore[override]  # cands: this kernel's own candidates()
         self, state: State, t: Tri, d: int, cands: ShapelyCandidates
     ) -> tuple[int | None, int | None]:
+        if self.sweeps == "geos":
+            return self._first_contact_geos(state, t, d, cands) if len(cands) else (None, None)
+        floats = cands.floats
+        if not floats:
+            return None, None
+        self.decisions["sweep"] += len(floats)
+        # the store of the state asked last, up to date (what _floats does, written out: this is the hot loop)
+        hot = self._hot
+        store = hot[1] if hot is not None and hot[0]() is state else self._floats(state)
+        if store.watch or store.epoch != state.epoch:
+            store.sync(state)
+        exact: list[tuple[int, int, int]] = []
+        if store.ok:
+            # every pair certified: the drop is exact, a multiple of 2**-S in range
+            v, bid = first_contact_of(store.sups[t.id].s, d, floats)
+            if v is None:
+                return None, None
+            w = math.ldexp(v, state.scale)
+            if w.is_integer():
+                return int(w), bid
+        elif not self.certify:
+            v, bid = first_contact_of(store.sups[t.id].s, d, floats)
+        else:
+            sure, exact = self._split(state, t, d, cands)
+            v, bid = first_contact_of(store.sups[t.id].s, d, [f for f, ok in zip(floats, sure) if ok])
+        best: int | None = None
+        if v is not None:
+            try:
+                best = self._grid(state, v)
+            except _OffGrid:
+                return EXACT.first_contact(state, t, d, cands.pairs)
+        for lo, cid, _ in exact:
+            if best is None or lo < best or (lo == best and cid < bid):  # type: ignore[operator]  # bid is set with best
+                best, bid = lo, cid
+        return best, bid
+
+    def contacts_at(  # type: ignore[override]  # cands: this kernel's own candidates()
+        self, state: State, t: Tri, d: int, cands: ShapelyCandidates, drop2: int
+    ) -> list[tuple[int, int]]:
+        n = len(cands)
+        if not n:
+            return []
+        if self.sweeps == "geos":
+            return self._contacts_at_geos(state, t, d, cands, drop2)
+        self.decisions["sweep"] += n
+        store = self._floats(state)
+        me = store.sups[t.id]
+        scale = state.scale
+        out: list[tuple[int, int]] = []
+        if self.certify:
+            sure: list[bool] = [True] * n
+            exact: list[tuple[int, int, int]] = []
+            if not store.ok:
+                sure, exact = self._split(state, t, d, cands)
+            out = [(cid, ox) for _, cid, ox in exact if _ == drop2]
+            # a certified entry is exact, so it can equal drop2 only when float64 holds drop2
+            if dyadic.float64_exact(drop2, scale):
+                v = dyadic.to_float(drop2, scale)
+                out += [(f.id, ox) for (f, oxf), (_, ox), ok in zip(cands.floats, cands.pairs, sure)
+                        if ok and enter2(me.s, f.s, oxf, d) == v]
+        else:
+            for (f, oxf), (_, ox) in zip(cands.floats, cands.pairs):
+                lo = enter2(me.s, f.s, oxf, d)
+                if lo is not None and self._grid(state, lo) == drop2:
+                    out.append((f.id, ox))
+        return sorted(out)
+
+    # GEOS (sweeps="geos")
+    def _first_contact_geos(self, state: State, t: Tri, d: int, cands: ShapelyCandidates
+                            ) -> tuple[int | None, int | None]:
         pre = self._prepare(state, t, d, cands)
         if pre is None:
             return None, None
@@ -623,9 +995,8 @@ class ShapelyKernel(Kernel):
                 best, bid = lo, cid
         return self._scan(state, t, d, cands, pre, best, bid)
 
-    def contacts_at(  # type: ignore[override]  # cands: this kernel's own candidates()
-        self, state: State, t: Tri, d: int, cands: ShapelyCandidates, drop2: int
-    ) -> list[tuple[int, int]]:
+    def _contacts_at_geos(self, state: State, t: Tri, d: int, cands: ShapelyCandidates, drop2: int
+                          ) -> list[tuple[int, int]]:
         pre = self._prepare(state, t, d, cands)
         if pre is None:
             return []
@@ -702,7 +1073,7 @@ class ShapelyKernel(Kernel):
             return []
         cache = self._cache(state)
         me = self._image(cache, state, t, 0)
-        right = [self._image(cache, state, b, ox) for b, ox in pairs]
+        right = self._images(cache, state, pairs)
         left = [me] * len(right)
         got = self._decide(state, eps, left, right, np.full(len(right), t.r), np.array([b.r for b, _ in pairs]),
                            [ox for _, ox in pairs], [(t, b) for b, _ in pairs])
@@ -711,54 +1082,34 @@ class ShapelyKernel(Kernel):
     def contacts_of(self, state: State, tids: Sequence[int], eps: Fraction) -> Contacts:
         if self.contacts == "triangle":
             return super().contacts_of(state, tids, eps)
-        tris = state.tris
         if not tids:
             return []
+        # the protocol's candidates (the state's R-tree, each box grown by reach), decided in one vectorised call
+        tris = state.tris
         cache = self._cache(state)
-        allt = list(tris.values())
-        prim = [self._image(cache, state, b, 0) for b in allt]
-        self._polygons(prim)
-        tree = shapely.STRtree(_geoms(prim))
-        wsc = state.Wsc
-        index = state.index
-        rmin = min(b.r for b in allt)
-        # the largest tolerance, widened by far more than the rounding of any coordinate and distance,
-        # so that the query cannot miss a pair the exact test would count
-        big = max(state.W, dyadic.to_float(state.top(), state.scale)) + 2.0 ** max(0, (1 - rmin) // 2) + 2
-        reach = self._tolerance(eps, rmin) * (1 + 2.0**-20) + 2.0**-40 * big
-        qimgs: list[_Img] = []
-        qtri: list[Tri] = []
-        qshift: list[int] = []
+        neighbours = state.neighbours
+        done: set[int] = set()
+        left: list[_Img] = []
+        rl: list[int] = []
+        owner: list[Tri] = []
+        pairs: list[Pair] = []
         for tid in tids:
             a = tris[tid]
-            x0, x1 = a.box[0] - reach, a.box[2] + reach
-            for j in index.shifts(x0, x1):
-                # a shifted by -j W meets b exactly when b shifted by +j W meets a
-                qimgs.append(self._image(cache, state, a, -j * wsc))
-                qtri.append(a)
-                qshift.append(j * wsc)
-        self._polygons(qimgs)
-        qi, ti = tree.query(_geoms(qimgs), predicate="dwithin", distance=reach)
-        recomputed = set(tids)
-        order = {tid: k for k, tid in enumerate(tids)}
-        left: list[_Img] = []
-        right: list[_Img] = []
-        rl: list[int] = []
-        rr: list[int] = []
-        oxs: list[int] = []
-        tp: list[tuple[Tri, Tri]] = []
-        for q, i in zip(qi.tolist(), ti.tolist()):
-            a, b = qtri[q], allt[i]
-            if a is b:
-                continue
-            if b.id in recomputed and order[b.id] < order[a.id]:
-                continue  # decided from b (the first of the two)
-            left.append(qimgs[q])
-            right.append(prim[i])
-            rl.append(a.r)
-            rr.append(b.r)
-            oxs.append(qshift[q])
-            tp.append((a, b))
+            s, r = a.s, a.r
+            g = EXACT.reach(state, r, eps)
+            # a pair between two of tids was decided from the first of them
+            mine = [(b, ox) for b, ox in neighbours((s[0] - g, s[2] - g, s[1] + g, s[3] + g)) if b is not a and b.id not in done]
+            done.add(tid)
+            if mine:
+                k = len(mine)
+                left += [self._image(cache, state, a, 0)] * k
+                rl += [r] * k
+                owner += [a] * k
+                pairs += mine
+        right = self._images(cache, state, pairs)
+        rr = [b.r for b, _ in pairs]
+        oxs = [ox for _, ox in pairs]
+        tp = list(zip(owner, [b for b, _ in pairs]))
         got = self._decide(state, eps, left, right, np.array(rl, dtype=np.int64), np.array(rr, dtype=np.int64), oxs, tp)
         found: dict[int, list[int]] = {}
         for (a, b), yes in zip(tp, got):
