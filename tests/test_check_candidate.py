@@ -220,7 +220,8 @@ def test_a_candidate_of_another_scene_or_seed_says_so(tmp_path, paper20, capsys)
     events_only.mkdir()
     shutil.copy(seed / "events.jsonl", events_only)
     rep = check.compare(paper20, check.load_candidate(events_only))
-    assert rep.first.index == 0 and "the very first event: is the candidate a run of this golden set's scene and seed?" in rep.first.what
+    # an event log alone cannot say which seed it ran: the first removal differs, and the report says a seed could be why
+    assert rep.first.index == 0 and "a run of another seed does this too" in rep.first.context["hint"]
 
 
 def test_a_file_where_a_folder_belongs_says_what_it_is(tmp_path, paper20, capsys):

@@ -100,7 +100,7 @@ def test_r14_a_candidate_driven_by_the_tape_follows_the_run(tmp_path, cascade):
 def test_r07_epsilon_in_the_blocking_test_is_caught_at_the_first_wrong_event(tmp_path, wrap, capsys):
     sc, g = wrap
     sim = engine(sc, kernel=EpsilonKernel())
-    cand = candidate(tmp_path, sc, sim)
+    cand = candidate(tmp_path, sc, sim, keep=("events.jsonl", "state.json", "snapshots", "curves.json"))
     cevents = [json.loads(line) for line in (cand / "events.jsonl").read_text().splitlines()]
     want = first_difference(g.events, cevents)
     # the golden event there is a fall of at most 1/2, which the defect refuses
@@ -120,6 +120,19 @@ def test_r07_epsilon_in_the_blocking_test_is_caught_at_the_first_wrong_event(tmp
     assert f"golden event {want}" in out and "expected:" in out and "found:" in out
     png = tmp_path / "o" / "divergence.png"
     assert png.exists() and png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_the_draw_a_decision_takes_is_reported_before_the_event_it_decides(tmp_path, wrap):
+    """A draw with ``event`` E is taken before event E: when both differ at E, the draw is the first divergence."""
+    sc, g = wrap
+    cand = candidate(tmp_path, sc, engine(sc, kernel=EpsilonKernel()))
+    rep = check.compare(g, check.load_candidate(cand))
+    tape, events = (next(d for d in rep.divergences if d.where == w) for w in ("tape", "events"))
+    assert tape.event == events.event and rep.first is tape, rep.text()
+    # the refused fall is a diagonal one: golden's draw moved the triangle, the candidate's moved nothing
+    assert g.draws.rows[tape.index]["event"] == events.event and "outcome differs" in tape.what
+    text = rep.text()
+    assert text.index("first divergence: tape") < text.index(f"also: events differs at golden event {events.event}")
 
 
 def test_r07_defect_in_a_random_sample_found_from_the_final_state_alone(tmp_path, cascade):

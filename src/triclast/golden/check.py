@@ -87,6 +87,8 @@ __all__ = [
     "Report",
     "load_candidate",
     "compare",
+    "overlay",
+    "Overlay",
     "picture",
     "hash_triangles",
     "NEAR_TIE",
@@ -230,6 +232,7 @@ def read_candidate_state(path: str | Path, lenient: bool = False) -> tuple[_Tris
     if not isinstance(rows, list):
         raise StateFormatError(f"{path}: missing key 'triangles' (a list of [id, r, Px, Py, Qx, Qy, Rx, Ry])")
     tris: _Tris = {}
+    last = -1
     for i, row in enumerate(rows):
         if not isinstance(row, list) or len(row) != 8:
             raise StateFormatError(f"{path}: triangles[{i}] must be [id, r, Px, Py, Qx, Qy, Rx, Ry]")
@@ -238,8 +241,12 @@ def read_candidate_state(path: str | Path, lenient: bool = False) -> tuple[_Tris
             raise StateFormatError(f"{path}: triangles[{i}] must start with integer id and generation")
         if tid in tris:
             raise StateFormatError(f"{path}: triangle id {tid} appears twice")
+        if tid < last:
+            # the state format lists rows in ascending id, R20's order: a writer that does not would hash in its own
+            raise StateFormatError(f"{path}: triangles must be listed in ascending id (R20's order): triangles[{i}] is "
+                                   f"triangle {tid}, after triangle {last}")
+        last = tid
         tris[tid] = (r, tuple(exact_value(v, f"{path}: triangle {tid}", lenient) for v in row[2:]))
-    tris = dict(sorted(tris.items()))
     want = d.get("sha256")
     if want is not None and not lenient and want != hash_triangles(tris):
         raise StateFormatError(f"{path}: canonical hash does not match the triangles (file altered or truncated)")
@@ -408,7 +415,7 @@ def _plain(v: object) -> object:
 
 @dataclass
 class Report:
-    """Report(status, compared, first=None, divergences=[], deviations={}, tolerance=None, near_tie=None, notes=[])
+    """Report(status, compared, first=None, divergences=[], deviations={}, tolerance=None, near_tie=None, notes=[], not_compared=[])
 
     Result of :func:`compare`.
 
@@ -416,7 +423,10 @@ class Report:
     earliest divergence (None when they agree); ``divergences`` the first
     one of each file; ``deviations`` the largest ``|difference|`` of each
     quantity (tolerance mode; exact mode records them too, 0 when equal);
-    ``notes`` what was not compared and why.
+    ``not_compared`` what of the golden set the candidate leaves uncompared
+    (files, snapshot steps, event kinds, keys, bookkeeping, curve parts);
+    ``notes`` what the checker left out and why (unknown keys, unread
+    files, steps the golden set does not hold).
     """
 
     status: str
@@ -427,6 +437,7 @@ class Report:
     tolerance: float | None = None
     near_tie: NearTie | None = None
     notes: list[str] = field(default_factory=list)
+    not_compared: list[str] = field(default_factory=list)
 
     @property
     def exit_code(self) -> int:
@@ -441,6 +452,7 @@ class Report:
             "divergences": [d.to_dict() for d in self.divergences],
             "deviations": self.deviations,
             "near_tie": self.near_tie,
+            "not_compared": self.not_compared,
             "notes": self.notes,
         }
 
@@ -457,7 +469,7 @@ class Report:
                 lines.append(f"  triangle {d.triangle}")
             lines.append(f"  expected: {_show(d.expected)}")
             lines.append(f"  found:    {_show(d.found)}")
-            for key in ("before", "blocker", "blocker_vertices", "deviation", "replay_error"):
+            for key in ("order", "hint", "before", "blocker", "blocker_vertices", "deviation", "replay_error"):
                 if key in d.context:
                     lines.append(f"  {key.replace('_', ' ')}: {_show(d.context[key])}")
             for ev in cast("list[object]", d.context.get("previous", [])):  # golden events (_add_context)
@@ -472,6 +484,8 @@ class Report:
                 lines.append(f"also: {d.where} differs at golden event {d.event}: {d.what}")
         if self.deviations:
             lines.append("largest deviations: " + ", ".join(f"{k} {v:.3g}" for k, v in sorted(self.deviations.items())))
+        lines.append("not compared: " + ("; ".join(self.not_compared) if self.not_compared else
+                                         "nothing (the candidate gives every part and key of the golden set)"))
         lines.extend(self.notes)
         return "\n".join(lines)
 
@@ -631,25 +645,79 @@ def _vertices(st: State, tid: int | None) -> dict[str, list[str]] | None:
     return {"P": [frac(p[0]), frac(p[1])], "Q": [frac(q[0]), frac(q[1])], "R": [frac(r[0]), frac(r[1])]}
 
 
+def _a(word: str) -> str:
+    """*word* with its indefinite article: "a move", "an iteration"."""
+    return f"{'an' if word[:1] in 'aeiou' else 'a'} {word}"
+
+
+def _phase_end(events: Sequence[Mapping[str, object]], i: int) -> int:
+    """The index of the next iteration or pass marker after *i* (the end of the settling *i* is part of)."""
+    for k in range(i + 1, len(events)):
+        if events[k]["k"] in ("iteration", "pass"):
+            return k
+    return len(events)
+
+
+_ORDER_RULES = ("R10 appends what a removal or split vacates in ascending id, R11 takes the unstable list first in, "
+                "first out, R4 lists child A before B")
+_SPLIT_RULES = "R17 splits the fractured triangles in ascending id"
+
+
+def _event_order_hint(gsel: Sequence[tuple[int, Mapping[str, object]]], j: int, cev: Sequence[Mapping[str, object]]) -> str | None:
+    """When golden's *j*-th event and the candidate's are about other triangles, and each handles the other's a
+    little later (in golden, before the settling ends), the same events come in another order: say so."""
+    gid, cid = gsel[j][1].get("id"), cev[j].get("id")
+    if gid is None or cid is None or gid == cid:
+        return None
+    end = _phase_end([e for _, e in gsel], j)
+    later = next((k for k in range(j + 1, end) if gsel[k][1].get("id") == cid), None)
+    cl = next((k for k in range(j + 1, min(len(cev), j + 2 * (end - j) + 8)) if cev[k].get("id") == gid), None)
+    if later is None or cl is None:
+        return None
+    rules = _SPLIT_RULES if gsel[j][1]["k"] == "split" else _ORDER_RULES
+    return (f"the same triangles in another order: golden takes triangle {gid} here and {cid} later (golden event "
+            f"{gsel[later][0]}), the candidate {cid} first and {gid} at its entry {cl}; {rules}")
+
+
+def _draw_order_hint(grows: Sequence[Mapping[str, object]], j: int, cdraws: Sequence[Mapping[str, object]]) -> str | None:
+    """:func:`_event_order_hint` for the subjects of two draws of the same purpose (within 64 draws)."""
+    g, c = grows[j], cdraws[j]
+    gid, cid, purpose = g.get("subject"), c.get("subject"), g.get("purpose")
+    if gid is None or cid is None or gid == cid or c.get("purpose", purpose) != purpose:
+        return None
+    later = next((k for k in range(j + 1, min(len(grows), j + 64))
+                  if grows[k].get("purpose") == purpose and grows[k].get("subject") == cid), None)
+    cl = next((k for k in range(j + 1, min(len(cdraws), j + 64))
+               if cdraws[k].get("purpose", purpose) == purpose and cdraws[k].get("subject") == gid), None)
+    if later is None or cl is None:
+        return None
+    rules = _SPLIT_RULES if purpose == "fracture" else _ORDER_RULES
+    return (f"the same triangles in another order: golden draws for triangle {gid} here and for {cid} at draw {later}, "
+            f"the candidate for {cid} first and for {gid} at draw {cl}; {rules}")
+
+
 def compare_events(golden: Golden, cev: list[Event], dev: _Dev) -> Divergence | None:
     kinds = {e["k"] for e in cev}
     gsel = [(i, e) for i, e in enumerate(golden.events) if e["k"] in kinds]
     for j, (i, g) in enumerate(gsel):
         if j >= len(cev):
-            return Divergence("events", i, f"the candidate's event log ends after {j} events; golden has {g['k']} next",
+            return Divergence("events", i, f"the candidate's event log ends after {j} events; golden has {_a(g['k'])} next",
                               index=j, triangle=g.get("id"), expected=g, found=None)
         c = cev[j]
         diff = _event_diff(g, c, dev)
         if diff is not None:
             key, a, b, decision = diff
             what = (f"{g['k']} of triangle {g.get('id')}: {key} differs" if key != "kind" else
-                    f"expected a {g['k']} event, found a {c['k']} event")
+                    f"expected {_a(g['k'])} event, found {_a(c['k'])} event")
             if key != "kind" and "id" not in g:
                 gm: Mapping[str, object] = g
                 what = f"{g['k']} {gm[EVENT_ALL_KEYS[g['k']][0]]}: {key} differs"
-            if j == 0:
-                what += "; the very first event: is the candidate a run of this golden set's scene and seed?"
-            return Divergence("events", i, what, index=j, triangle=g.get("id", c.get("id")), expected=g, found=c, decision=decision)
+            d = Divergence("events", i, what, index=j, triangle=g.get("id", c.get("id")), expected=g, found=c, decision=decision)
+            if key in ("id", "kind"):
+                hint = _event_order_hint(gsel, j, cev)
+                if hint is not None:
+                    d.context["order"] = hint
+            return d
     if len(cev) > len(gsel):
         i = len(golden.events)
         return Divergence("events", i, f"the candidate logs {len(cev) - len(gsel)} more events than golden", index=len(gsel),
@@ -659,6 +727,8 @@ def compare_events(golden: Golden, cev: list[Event], dev: _Dev) -> Divergence | 
 
 def compare_draws(golden: Golden, cdraws: list[Draw]) -> Divergence | None:
     grows = golden.draws.rows
+    pcg: object = golden.manifest.get("pcg64")
+    scripted = not isinstance(pcg, dict) or pcg.get("state") is None
     for j, g in enumerate(grows):
         if j >= len(cdraws):
             return Divergence("tape", g.get("event", 0), f"the candidate's tape ends after {j} draws", index=j, triangle=None,
@@ -670,11 +740,18 @@ def compare_draws(golden: Golden, cdraws: list[Draw]) -> Divergence | None:
                 tri = g["subject"] if g["purpose"] != "remove" else cast("int | None", g.get("outcome"))  # the removed id
                 what = f"draw {j} ({g['purpose']}): {key} differs"
                 if j == 0 and key == "b":
-                    what += ("; the very first draw, so the stream itself differs "
+                    what += ("; the very first draw, so the stream itself differs: this golden set runs on a scripted "
+                             "stream (golden.json pcg64 is null), take its draws from tape.jsonl" if scripted else
+                             "; the very first draw, so the stream itself differs "
                              "(another seed, or not R14's PCG64 from golden.json's state)")
                 elif j == 0 and key == "subject" and g["purpose"] == "remove":
                     what += f"; the first removal is among {c[key]} triangles, golden's among {gm[key]} (another scene?)"
-                return Divergence("tape", g.get("event", 0), what, index=j, triangle=tri, expected=_draw(g), found=_draw(c))
+                d = Divergence("tape", g.get("event", 0), what, index=j, triangle=tri, expected=_draw(g), found=_draw(c))
+                if key == "subject" and g["purpose"] != "remove":
+                    hint = _draw_order_hint(grows, j, cdraws)
+                    if hint is not None:
+                        d.context["order"] = hint
+                return d
     if len(cdraws) > len(grows):
         return Divergence("tape", len(golden.events), f"the candidate draws {len(cdraws) - len(grows)} more numbers than golden",
                           index=len(grows), expected=None, found=_draw(cdraws[len(grows)]))
@@ -809,7 +886,7 @@ def compare_curves(golden: Golden, ccurves: Curves, dev: _Dev, phases: _Phases) 
     return None
 
 
-_ORDER = {"events": 0, "tape": 1, "snapshot": 2, "final state": 3, "curves": 4}
+_ORDER = {"snapshot": 0, "tape": 1, "events": 2, "curves": 3, "final state": 4}
 
 
 def _near_tie(golden: Golden, event: int) -> NearTie | None:
@@ -852,36 +929,77 @@ def _same_run(golden: Golden, cand: Candidate) -> None:
                                     f"(rng.pcg64): a run of another seed; check it against the golden set of its own scene and seed")
 
 
-def _notes(golden: Golden, cand: Candidate) -> list[str]:
-    """What the candidate's event log leaves uncompared: kinds it does not log, keys none of its events give, unknown keys."""
-    if cand.events is None:
-        return []
+#: a state's bookkeeping keys as :func:`compare_books` compares them, and where each is in the file
+_BOOK_KEYS = (("next_id", "next_id"), ("constraints", "constraints"), ("unstable", "unstable"), ("rng.drawn", "rng"))
+
+
+def _absent_books(book: Book) -> list[str]:
+    return [name for name, key in _BOOK_KEYS if key not in book or (key == "rng" and "drawn" not in book["rng"])]
+
+
+def _coverage(golden: Golden, cand: Candidate) -> tuple[list[str], list[str]]:
+    """(what of the golden set the candidate leaves uncompared, notes on what the checker left out of what it gives).
+
+    Uncompared: the files it does not give, golden's snapshot steps it does
+    not give, event kinds it does not log and keys none of its events give,
+    draw keys none of its draws give, the bookkeeping its states leave out,
+    the parts of curves.json it leaves out.  Notes: keys that are no key of
+    their kind (never compared), and what :func:`load_candidate` left unread.
+    """
+    out: list[str] = []
     notes: list[str] = []
-    gkinds = {e["k"] for e in golden.events}
-    ckinds = {e["k"] for e in cand.events}
-    missing = [k for k in EVENT_ALL_KEYS if k in gkinds and k not in ckinds]
-    if missing:
-        notes.append(f"note: events of kind {', '.join(missing)} are not compared (the candidate logs none)")
-    given: dict[str, set[str]] = {}
-    unknown: set[str] = set()
-    for e in cand.events:
-        known = EVENT_ALL_KEYS[e["k"]]
-        for key in e:
-            if key in known:
-                given.setdefault(e["k"], set()).add(key)
-            elif key != "k":
-                unknown.add(f"{e['k']}.{key}")
-    absent = []
-    for kind in EVENT_ALL_KEYS:
-        if kind in ckinds:
-            keys = [k for k in EVENT_ALL_KEYS[kind] if k not in given.get(kind, ())]
-            if keys:
-                absent.append(f"{kind} {', '.join(keys)}")
-    if absent:
-        notes.append(f"note: event keys not compared (no candidate event gives them): {'; '.join(absent)}")
-    if unknown:
-        notes.append(f"note: keys that are no key of their event kind, not compared: {', '.join(sorted(unknown))}")
-    return notes
+    files = (("events", "events.jsonl", cand.events), ("tape", "tape.jsonl", cand.draws), ("final state", "state.json", cand.final),
+             ("curves", "curves.json", cand.curves))
+    out += [f"{part} (no {name})" for part, name, given in files if given is None]
+    steps = [s for s in sorted(golden.snapshots) if s not in cand.snapshots]
+    if steps:
+        out.append("snapshots (no snapshots/)" if not cand.snapshots else f"snapshots {', '.join(steps)} (not given)")
+    if cand.events is not None:
+        gkinds = {e["k"] for e in golden.events}
+        ckinds = {e["k"] for e in cand.events}
+        missing = [k for k in EVENT_ALL_KEYS if k in gkinds and k not in ckinds]
+        if missing:
+            out.append(f"events of kind {', '.join(missing)} (the candidate logs none)")
+        given: dict[str, set[str]] = {}
+        unknown: set[str] = set()
+        for e in cand.events:
+            known = EVENT_ALL_KEYS[e["k"]]
+            for key in e:
+                if key in known:
+                    given.setdefault(e["k"], set()).add(key)
+                elif key != "k":
+                    unknown.add(f"{e['k']}.{key}")
+        absent = []
+        for kind in EVENT_ALL_KEYS:
+            if kind in ckinds:
+                keys = [k for k in EVENT_ALL_KEYS[kind] if k not in given.get(kind, ())]
+                if keys:
+                    absent.append(f"{kind} {', '.join(keys)}")
+        if absent:
+            out.append(f"event keys {'; '.join(absent)} (no candidate event gives them)")
+        if unknown:
+            notes.append(f"note: keys that are no key of their event kind, not compared: {', '.join(sorted(unknown))}")
+    if cand.draws is not None:
+        dgiven = {key for r in cand.draws for key in r}
+        fracture = any(r["purpose"] == "fracture" for r in golden.draws.rows)
+        keys = [k for k in DRAW_KEYS_COMPARED if k not in dgiven and (fracture or k not in ("c", "r"))]
+        if keys:
+            out.append(f"draw keys {', '.join(keys)} (no candidate draw gives them)")
+    if cand.final is not None:
+        keys = _absent_books(cand.books.get("final", {}))
+        if keys:
+            out.append(f"final state {', '.join(keys)} (not in state.json)")
+    if cand.snapshots:
+        keys = sorted({k for step in cand.snapshots for k in _absent_books(cand.books.get(step, {}))},
+                      key=[n for n, _ in _BOOK_KEYS].index)
+        if keys:
+            out.append(f"snapshot {', '.join(keys)} (not in every snapshot file)")
+    if cand.curves is not None:
+        g = golden.curves
+        parts = [k for k in CURVE_KEYS if k not in cand.curves and g.get(k)]
+        if parts:
+            out.append(f"curves {', '.join(parts)} (not in curves.json)")
+    return out, notes + list(cand.unread)
 
 
 def compare(golden: Golden, cand: Candidate, tolerance: float | None = None) -> Report:
@@ -906,7 +1024,7 @@ def compare(golden: Golden, cand: Candidate, tolerance: float | None = None) -> 
         d = compare_draws(golden, cand.draws)
         if d:
             found.append(d)
-    notes = _notes(golden, cand) + list(cand.unread)
+    not_compared, notes = _coverage(golden, cand)
     for step in sorted(cand.snapshots):
         snap = golden.snapshots.get(step)
         if snap is None:
@@ -930,16 +1048,33 @@ def compare(golden: Golden, cand: Candidate, tolerance: float | None = None) -> 
         d = compare_curves(golden, cand.curves, dev, phases)
         if d:
             found.append(d)
-    found.sort(key=lambda d: (d.event, _ORDER[d.where.split(" ")[0] if d.where.startswith("snapshot") else d.where]))
+    # run order: at one golden event E, a snapshot taken after E events comes first, then the draws taken
+    # before event E (they hold the decision the event carries out), then event E, then what is measured after it
+    found.sort(key=lambda d: (d.event, _ORDER[d.where.split(" ")[0] if d.where.startswith("snapshot") else d.where],
+                              d.index or 0))
     rep = Report("agree" if not found else "diverge", compared, found[0] if found else None, found,
-                 {k: v for k, v in dev.max.items()}, tolerance, notes=notes)
+                 {k: v for k, v in dev.max.items()}, tolerance, notes=notes, not_compared=not_compared)
     if rep.first is not None:
         _add_context(golden, rep.first, phases)
+        _stream_hint(golden, cand, rep.first)
         nt = _near_tie(golden, rep.first.event)
         if nt is not None:
             rep.status = "near-tie"
             rep.near_tie = nt
     return rep
+
+
+def _stream_hint(golden: Golden, cand: Candidate, d: Divergence) -> None:
+    """Say that the seed may differ only when nothing the candidate gives can tell: an event log whose first
+    decision taken on a draw already differs, with no tape and no state naming its PCG64 start."""
+    rows = golden.draws.rows
+    if d.where != "events" or not rows or cand.draws is not None or "hint" in d.context:
+        return
+    if any((b.get("rng") or {}).get("pcg64") is not None for b in cand.books.values()):
+        return  # _same_run found the candidate's PCG64 start to be golden's
+    if d.event == rows[0].get("event", -1):
+        d.context["hint"] = ("the first decision taken on a draw already differs, and the candidate gives no tape: a run of "
+                             "another seed does this too (its tape.jsonl would tell the stream from the engine)")
 
 
 def _add_context(golden: Golden, d: Divergence, phases: _Phases) -> None:
@@ -956,6 +1091,12 @@ def _add_context(golden: Golden, d: Divergence, phases: _Phases) -> None:
         tid = d.triangle
         if tid is not None and tid in st:
             ctx["before"] = _vertices(st, tid)
+        c = d.found if isinstance(d.found, dict) else {}
+        cid = c.get("id") if d.where == "events" else None
+        if isinstance(cid, int) and cid not in st and c.get("k") in ("remove", "move", "rest", "split"):
+            ctx["hint"] = (f"the candidate's {c['k']} is of triangle {cid}, which does not exist at this point of the golden run"
+                           + ("; at the very first event: the candidate's start has other triangles than golden's "
+                              "start.json (a run of another scene?)" if d.event == 0 else ""))
         g = d.expected if isinstance(d.expected, dict) else {}
         if g.get("k") == "move":
             ctx["blocker"] = "floor" if g.get("blocker") == -1 else g.get("blocker")
@@ -968,25 +1109,162 @@ def _poly(c: Sequence[Fraction | float], shift: tuple[float, float] = (0.0, 0.0)
     return xy + np.array(shift, dtype=np.float64)
 
 
-def _moved(c: Sequence[Fraction], ev: Mapping[str, object]) -> npt.NDArray[np.float64]:
+def _step(ev: Mapping[str, object]) -> tuple[float, float]:
+    """(dx, dy) of a move event: its direction times its drop (R6)."""
     from triclast.kernel.sweep import DISPLACEMENT
 
     # a move event of a log, checked when it was read: dir D, L or R, drop an exact number (or a float)
-    d = "DLR".index(cast(str, ev["dir"]))
+    dx, dy = DISPLACEMENT["DLR".index(cast(str, ev["dir"]))]
     s = float(Fraction(cast("str | float", ev["drop"])))
-    dx, dy = DISPLACEMENT[d]
-    return _poly(c, (dx * s, dy * s))
+    return dx * s, dy * s
+
+
+def _at_p(c: Sequence[Fraction], p: Sequence[object], near: float, width: int) -> npt.NDArray[np.float64]:
+    """The triangle of coordinates *c* translated so that its P is at *p* (a logged position, normalised by R3),
+    the copy of the period nearest to x = *near*."""
+    px, py = float(_frac_or_float(p[0])), float(_frac_or_float(p[1]))
+    dx = px - float(c[0])
+    dx -= width * round((dx - near) / width)
+    return _poly(c, (dx, py - float(c[1])))
+
+
+def _children(ev: Mapping[str, object]) -> list[npt.NDArray[np.float64]]:
+    """The children a split event gives (its ``vertices``), as polygons; none when it gives none."""
+    vs = ev.get("vertices")
+    if not isinstance(vs, list):
+        return []
+    return [_poly([_frac_or_float(x) for x in v]) for v in vs if isinstance(v, list) and len(v) == 6]
+
+
+#: how each kind of outline of a divergence picture is drawn (matplotlib patch keywords) and named in its caption
+_STYLE: dict[str, dict[str, object]] = {
+    "gold": {"fc": "gold", "ec": "k"},
+    "golden": {"fill": False, "ec": "tab:blue", "lw": 2},
+    "candidate": {"fill": False, "ec": "tab:red", "lw": 2, "ls": "--"},
+    "candidate-thin": {"fill": False, "ec": "tab:red", "lw": 1.2, "ls": "--"},
+}
+
+
+@dataclass
+class Overlay:
+    """Overlay(state, highlight, outlines, caption, title, center=None, leg=1.0)
+
+    What the picture of a divergence draws (:func:`overlay`): the golden
+    *state* in grey with ids, the ids in *highlight* filled red, then each
+    outline ``(style, 3 x 2 vertices, legend label or None)`` with a style of
+    :data:`_STYLE` (``"gold"``: the triangle before, ``"golden"``: golden's
+    result, blue; ``"candidate"``: the candidate's own, red dashed).  The
+    caption lists only what is drawn.
+    """
+
+    state: State
+    highlight: set[int]
+    outlines: list[tuple[str, npt.NDArray[np.float64], str | None]]
+    caption: str
+    title: str
+    center: npt.NDArray[np.float64] | None = None
+    leg: float = 1.0
+
+
+def overlay(golden: Golden, cand: Candidate, report: Report) -> Overlay | None:
+    """What :func:`picture` draws for the first divergence of *report* (None when there is none).
+
+    Events: the golden state just before the event, the triangle (gold),
+    where golden's event puts it (blue: the move, or a split's children)
+    and where the candidate's puts it (red, dashed), drawn from the
+    candidate's own logged position (a move's ``p``, a split's
+    ``vertices``; a move without ``p`` is drawn from golden's position
+    moved by the candidate's direction and drop, and its label says so),
+    the blocker of golden's move (filled red).  States: golden's
+    triangles grey, golden's differing triangle blue, the candidate's
+    triangles red, dashed.  Curves: the golden sample when the differing
+    number was measured.
+    """
+    d = report.first
+    if d is None:
+        return None
+    W = golden.final.data["width"]
+    drawn: list[str] = []
+    outlines: list[tuple[str, npt.NDArray[np.float64], str | None]] = []
+    center: npt.NDArray[np.float64] | None = None
+    leg = 1.0
+    hl: set[int] = set()
+    if d.where in ("events", "tape"):
+        st = golden.state_at(min(d.event, len(golden.events)))
+        g = d.expected if isinstance(d.expected, dict) else {}
+        c = d.found if isinstance(d.found, dict) else {}
+        blocker = g.get("blocker") if g.get("k") == "move" else None
+        drawn.append("grey: golden state just before the event, with ids")
+        if isinstance(blocker, int) and blocker in st:
+            hl = {blocker}
+            drawn.append(f"filled red: triangle {blocker}, which ends golden's move")
+        tid = d.triangle
+        if tid is not None and tid in st:
+            t = st[tid]
+            tc = [Fraction(v, st.one) for v in t.c]
+            rests = " (the candidate rests it here)" if c.get("k") == "rest" and c.get("id") == tid else ""
+            outlines.append(("gold", _poly(tc), f"triangle {tid} before{rests}"))
+            drawn.append(f"gold: triangle {tid} before the event")
+            gdx = 0.0
+            if g.get("k") == "move" and g.get("id") == tid:
+                gdx = _step(g)[0]
+                outlines.append(("golden", _poly(tc, _step(g)), f"golden: {g['dir']} by {g['drop']}"))
+                drawn.append("blue: where golden's move puts it")
+            elif g.get("k") == "split" and g.get("id") == tid and _children(g):
+                outlines += [("golden", kid, "golden's children A, B" if k == 0 else None) for k, kid in enumerate(_children(g))]
+                drawn.append("blue: golden's children")
+            if c.get("k") == "move" and c.get("id") == tid and "dir" in c:
+                if isinstance(c.get("p"), list) and len(c["p"]) == 2:
+                    outlines.append(("candidate", _at_p(tc, c["p"], gdx, W),
+                                     f"candidate: {c['dir']} by {_show(c.get('drop', '?'))}, at its logged P = "
+                                     f"({_show(c['p'][0])}, {_show(c['p'][1])})"))
+                    drawn.append("red dashed: where the candidate's move puts it (its logged p)")
+                elif "drop" in c:
+                    outlines.append(("candidate", _poly(tc, _step(c)),
+                                     f"candidate: {c['dir']} by {_show(c['drop'])} from golden's position (its log gives no p)"))
+                    drawn.append("red dashed: the candidate's move, from golden's position (its log gives no p)")
+            elif c.get("k") == "split" and c.get("id") == tid and _children(c):
+                outlines += [("candidate", kid, "the candidate's children A, B" if k == 0 else None) for k, kid in enumerate(_children(c))]
+                drawn.append("red dashed: the candidate's children")
+            center = _poly(tc).mean(axis=0)
+            leg = 2.0 ** (-t.r / 2)
+        title = f"{d.where}: {d.what}\n(golden event {d.event}, {d.context.get('during', '')})"
+    elif d.where == "curves":
+        # a measured number differs: the golden sample at that moment, for orientation
+        st = golden.state_at(min(d.event + 1, len(golden.events)))
+        drawn.append("grey: golden state when the number was measured, with ids (a curve gives no positions)")
+        title = f"{d.where}: {d.what}\n(golden event {d.event}, {d.context.get('during', '')})"
+    else:
+        step = d.where.split(" ", 1)[1] if d.where.startswith("snapshot") else None
+        snap = golden.snapshots[step] if step else golden.final
+        ctris = cand.snapshots[step] if step else cand.final
+        assert ctris is not None  # the candidate gave the state that differs
+        st = snap.state()
+        drawn.append("grey: golden state, with ids")
+        gsrc = snap.triangles.get(d.triangle) if d.triangle is not None else None
+        if gsrc is not None:
+            outlines.append(("golden", _poly(gsrc[1]), f"golden: triangle {d.triangle}"))
+            drawn.append(f"blue: golden's triangle {d.triangle}")
+        for tid2, (_r, cc) in ctris.items():
+            mine = tid2 == d.triangle
+            outlines.append(("candidate" if mine else "candidate-thin", _poly(cc), f"candidate: triangle {tid2}" if mine else None))
+        if ctris:
+            drawn.append("red dashed: the candidate's triangles" + (f" (thick: triangle {d.triangle})" if d.triangle in ctris else ""))
+        src = (ctris.get(d.triangle) or snap.triangles.get(d.triangle)) if d.triangle is not None else None
+        if src is not None:
+            center = _poly(src[1]).mean(axis=0)
+            leg = 2.0 ** (-src[0] / 2)
+        title = f"{d.where}: {d.what}"
+    drawn.append("dashed grey frame: the sample [0, W] x [0, H]")
+    return Overlay(st, hl, outlines, "; ".join(drawn), title, center, leg)
 
 
 def picture(golden: Golden, cand: Candidate, report: Report, path: str | Path, radius: float | None = None) -> Path | None:
     """Draw the neighbourhood of the first divergence, golden and candidate overlaid; returns the path.
 
-    Events: the golden state just before the event (grey), the triangle
-    (gold), where golden moves it (blue) and where the candidate does (red,
-    dashed), the blocker triclast found (hatched red).  States: golden
-    triangles grey, the candidate's outlined red.  Curves: the golden
-    sample when the differing number was measured.  *radius* (half the
-    window) defaults to six legs of the triangle, at least 1.
+    What is drawn is :func:`overlay`'s, the caption too (it names only what
+    is drawn).  *radius* (half the window) defaults to six legs of the
+    triangle, at least 1.
     """
     import matplotlib
 
@@ -996,64 +1274,27 @@ def picture(golden: Golden, cand: Candidate, report: Report, path: str | Path, r
 
     from triclast import plot
 
-    d = report.first
-    if d is None:
+    ov = overlay(golden, cand, report)
+    if ov is None:
         return None
     fig, ax = plt.subplots(figsize=(7, 7))
-    center: npt.NDArray[np.float64] | None = None
-    if d.where in ("events", "tape"):
-        st = golden.state_at(min(d.event, len(golden.events)))
-        g = d.expected if isinstance(d.expected, dict) else {}
-        c = d.found if isinstance(d.found, dict) else {}
-        blocker = g.get("blocker") if g.get("k") == "move" else None
-        plot.draw_sample(st, ax=ax, color_by=None, labels=True, highlight={blocker} if blocker is not None and blocker >= 0 else ())
-        tid = d.triangle
-        if tid is not None and tid in st:
-            t = st[tid]
-            tc = [Fraction(v, st.one) for v in t.c]
-            rests = " (the candidate rests it here)" if c.get("k") == "rest" and c.get("id") == tid else ""
-            ax.add_patch(Polygon(_poly(tc), closed=True, fc="gold", ec="k", label=f"triangle {tid} before{rests}"))
-            if g.get("k") == "move":
-                ax.add_patch(Polygon(_moved(tc, g), closed=True, fill=False, ec="tab:blue", lw=2,
-                                     label=f"golden: {g['dir']} by {g['drop']}"))
-            if c.get("k") == "move" and c.get("id") == tid and "dir" in c and "drop" in c:
-                ax.add_patch(Polygon(_moved(tc, c), closed=True, fill=False, ec="tab:red", lw=2, ls="--",
-                                     label=f"candidate: {c['dir']} by {c['drop']}"))
-            center = _poly(tc).mean(axis=0)
-            leg = 2.0 ** (-t.r / 2)
-        title = f"{d.where}: {d.what}\n(golden event {d.event}, {d.context.get('during', '')})"
-    elif d.where == "curves":
-        # a measured number differs: the golden sample at that moment, for orientation
-        plot.draw_sample(golden.state_at(min(d.event + 1, len(golden.events))), ax=ax, color_by=None, labels=True)
-        title = f"{d.where}: {d.what}\n(golden event {d.event}, {d.context.get('during', '')})"
-    else:
-        step = d.where.split(" ", 1)[1] if d.where.startswith("snapshot") else None
-        snap = golden.snapshots[step] if step else golden.final
-        ctris = cand.snapshots[step] if step else cand.final
-        assert ctris is not None  # the candidate gave the state that differs
-        st = snap.state()
-        plot.draw_sample(st, ax=ax, color_by=None, labels=True,
-                         highlight={d.triangle} if d.triangle is not None and d.triangle in st else ())
-        for _tid, (_r, cc) in ctris.items():
-            ax.add_patch(Polygon(_poly(cc), closed=True, fill=False, ec="tab:red", lw=1.2, ls="--"))
-        src = (ctris.get(d.triangle) or snap.triangles.get(d.triangle)) if d.triangle is not None else None
-        if src is not None:
-            center = _poly(src[1]).mean(axis=0)
-            leg = 2.0 ** (-src[0] / 2)
-        ax.plot([], [], color="tab:red", ls="--", label="candidate")
-        title = f"{d.where}: {d.what}"
-    if center is not None:
+    plot.draw_sample(ov.state, ax=ax, color_by=None, labels=True, highlight=ov.highlight)
+    for style, xy, label in ov.outlines:
+        kw = dict(_STYLE[style])
+        ax.add_patch(Polygon(xy, closed=True, label=label, **kw))
+    if any(style == "candidate-thin" for style, _, _ in ov.outlines):
+        ax.plot([], [], color="tab:red", ls="--", lw=1.2, label="candidate's triangles")
+    if ov.center is not None:
         if radius is None:
-            radius = max(1.0, 6 * leg)
-        ax.set_xlim(center[0] - radius, center[0] + radius)
-        ax.set_ylim(max(-0.2, center[1] - radius), center[1] + radius)
+            radius = max(1.0, 6 * ov.leg)
+        ax.set_xlim(ov.center[0] - radius, ov.center[0] + radius)
+        ax.set_ylim(max(-0.2, ov.center[1] - radius), ov.center[1] + radius)
     for txt in ax.texts:
         txt.set_clip_on(True)
-    ax.set_title(title, fontsize=8)
+    ax.set_title(ov.title, fontsize=8)
     if ax.get_legend_handles_labels()[0]:
         ax.legend(fontsize=7, loc="upper right")
     ax.set_xlabel("x (d0, the side of an initial square)")
     ax.set_ylabel("y (d0)")
-    caption = "grey: golden state" if d.where == "curves" else "grey: golden state; red dashed: candidate"
-    saved: Path = plot.save(ax, path, caption=caption)
+    saved: Path = plot.save(ax, path, caption=ov.caption)
     return saved

@@ -428,8 +428,8 @@ CANDIDATE_DRAW_KEYS = ("b",)
 
 _PURPOSES = ("remove", "diagonal", "fracture")
 
-#: an exact number as written: integer or "num/den" (group 1: the denominator)
-_EXACT = re.compile(r"-?[0-9]+(?:/([0-9]+))?")
+#: an exact number as written: integer or "num/den" (group 1: the numerator, group 2: the denominator)
+_EXACT = re.compile(r"(-?[0-9]+)(?:/([0-9]+))?")
 
 
 def _is_int(v: object) -> TypeGuard[int]:
@@ -443,12 +443,21 @@ def _is_number(v: object) -> bool:
 def exact_value(v: object, where: str, lenient: bool = False) -> Fraction:
     """An exact number of a file as a Fraction: ``"num/den"`` or an integer; *lenient* also takes decimals and floats.
 
+    A fraction must be written reduced, with its denominator (``"1/2"``, not
+    ``"2/4"``): the form of R20's canonical text, which an engine writing
+    ``"2/2"`` would also hash.  *lenient* (``--tolerance``) reads any
+    spelling of a number as its value.
+
     >>> exact_value("3/4", "x"), exact_value(2, "x"), exact_value("0.5", "x", lenient=True)
     (Fraction(3, 4), Fraction(2, 1), Fraction(1, 2))
     >>> exact_value(0.5, "event 3 drop")
     Traceback (most recent call last):
     ...
     triclast.errors.StateFormatError: event 3 drop: 0.5 is rounded; write exact numbers as 'num/den' (or check with --tolerance)
+    >>> exact_value("2/2", "triangle 4")
+    Traceback (most recent call last):
+    ...
+    triclast.errors.StateFormatError: triangle 4: '2/2' is not reduced; write '1/1' (exact numbers are reduced 'num/den', as in R20's text)
     """
     if _is_int(v):
         return Fraction(v)
@@ -463,18 +472,28 @@ def exact_value(v: object, where: str, lenient: bool = False) -> Fraction:
             f = Fraction(v)
         except (ValueError, ZeroDivisionError):
             raise StateFormatError(f"{where}: {v!r} is not a number 'num/den'") from None
-        if "/" not in v and not lenient and not v.strip().lstrip("+-").isdigit():
-            raise StateFormatError(f"{where}: {v!r} is rounded; write exact numbers as 'num/den' (or check with --tolerance)")
+        if not lenient:
+            if "/" not in v and not v.strip().lstrip("+-").isdigit():
+                raise StateFormatError(f"{where}: {v!r} is rounded; write exact numbers as 'num/den' (or check with --tolerance)")
+            if "/" in v and v != frac(f):
+                raise StateFormatError(f"{where}: {v!r} is not reduced; write {frac(f)!r} (exact numbers are reduced "
+                                       "'num/den', as in R20's text)")
         return f
     raise StateFormatError(f"{where}: {v!r} is not a number 'num/den'")
 
 
 def _check_exact(v: object, where: str, lenient: bool) -> None:
-    """:func:`exact_value` without building the Fraction when *v* is plainly exact (reading a long log)."""
+    """:func:`exact_value` without building the Fraction when *v* is plainly exact and reduced (reading a long log)."""
     if type(v) is str:
         m = _EXACT.fullmatch(v)
-        if m is not None and (m.group(1) is None or m.group(1).strip("0")):
-            return
+        if m is not None:
+            den = m.group(2)
+            if den is None:
+                return
+            num = m.group(1)
+            n, d = int(num), int(den)
+            if d and math.gcd(n, d) == 1 and str(n) == num and str(d) == den:
+                return
     exact_value(v, where, lenient)
 
 
