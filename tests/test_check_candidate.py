@@ -84,6 +84,8 @@ def _changed(key, v, W):
         return golden.frac(Fraction(v) + Fraction(1, 2))
     if key == "p":
         return [golden.frac((Fraction(v[0]) + Fraction(1, 4)) % W), v[1]]
+    if key == "vertices":
+        return [v[0], [v[1][0], golden.frac(Fraction(v[1][1]) + Fraction(1, 4))] + v[1][2:]]
     if key == "stress":
         return v * 2
     if key == "stress_hex":
@@ -112,7 +114,7 @@ def test_every_key_a_candidate_gives_is_compared(small):
             cand = check.Candidate(small.path, events=check.check_events(events, "log", candidate=True))
             rep = check.compare(small, cand)
             assert rep.status == "diverge" and rep.first.event == i and rep.first.index == j, (kind, key, rep.text())
-            assert f"{key} differs" in rep.first.what, (kind, key, rep.first.what)
+            assert f"{key} differs" in rep.first.what or f"{key} differ" in rep.first.what, (kind, key, rep.first.what)
             tried += 1
     assert tried == sum(len(k) for k in EVENT_ALL_KEYS.values())
 

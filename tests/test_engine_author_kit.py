@@ -5,8 +5,10 @@
 - the C reference client examples/engine-author/triclast_ref.c, compiled with
   the system compiler, reproduces the whole built-in golden suite from the
   files alone (stream R14, hashes R20, replay R3-R6, R9, R12) and the vectors;
-- it reports an edited drop or an edited draw as FAIL, and an unreadable folder
-  as one line with exit status 2.
+- it reports an edited drop, an edited draw or an edited split vertex as
+  FAIL (the vertex at the split), reads a version-1 set whose splits carry
+  no vertices, and reports an unreadable folder as one line with exit
+  status 2.
 
 Without a C compiler the C tests are skipped, unless the environment variable
 CI is set: then they fail.
@@ -154,6 +156,37 @@ def test_c_client_reports_an_edited_draw(client, suite, tmp_path):
     assert proc.returncode == 1, proc.stdout
     assert f"FAIL stream: 1 of 1920 draws differ; first draw {k}: PCG64 gives b = " in proc.stdout, proc.stdout
     assert "ok   events: 243 replayed" in proc.stdout  # the log itself is untouched
+
+
+def test_r04_c_client_reports_an_edited_split_vertex_at_the_split(client, suite, tmp_path):
+    def edit(lines):
+        k = next(i for i, line in enumerate(lines) if json.loads(line)["k"] == "split")
+        ev = json.loads(lines[k])
+        x = Fraction(ev["vertices"][1][0]) + Fraction(1, 2)
+        ev["vertices"][1][0] = f"{x.numerator}/{x.denominator}"
+        return k, json.dumps(ev, separators=(",", ":")) + "\n"
+
+    d, k = _copy_with(suite, tmp_path, "events.jsonl", edit)
+    proc = _run(client, d)
+    assert proc.returncode == 1, proc.stdout
+    assert f"FAIL events: 1 of 243 inconsistent; first event {k}: split into " in proc.stdout, proc.stdout
+    assert "child B has Px = " in proc.stdout
+    # the states are untouched: only the log's claim about the children is wrong
+    assert not any(line.startswith(("FAIL snapshot", "FAIL final")) for line in proc.stdout.splitlines()), proc.stdout
+
+
+def test_c_client_reads_a_version_1_set_whose_splits_carry_no_vertices(client, suite, tmp_path):
+    d = tmp_path / "v1"
+    shutil.copytree(suite / "paper-20", d)
+    text = "".join(json.dumps({k: v for k, v in json.loads(line).items() if k != "vertices"}, separators=(",", ":")) + "\n"
+                   for line in (d / "events.jsonl").read_text().splitlines())
+    (d / "events.jsonl").write_text(text)
+    man = json.loads((d / "golden.json").read_text())
+    man["version"] = 1
+    man["files"]["events.jsonl"] = hashlib.sha256(text.encode()).hexdigest()
+    (d / "golden.json").write_text(json.dumps(man, indent=1) + "\n")
+    proc = _run(client, d)
+    assert proc.returncode == 0 and "triclast-golden version 1, contract 1" in proc.stdout, proc.stdout
 
 
 def test_c_client_refuses_an_unreadable_folder_in_one_line(client, tmp_path):

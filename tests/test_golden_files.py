@@ -97,6 +97,74 @@ def test_replayer_refuses_a_falsified_drop(gdir):
         g.replayer().run(events)
 
 
+def test_r04_split_events_carry_the_children_as_they_are_made(gdir):
+    """Format version 2: a split's ``vertices`` are its children A, B (R4, normalised by R3), in the state's row form."""
+    g = golden.load(gdir)
+    assert g.version == golden.GOLDEN_VERSION == 2
+    rp = g.replayer()
+    splits = 0
+    for ev in g.events:
+        rp.apply(ev)
+        if ev["k"] == "split":
+            splits += 1
+            a, b = ev["children"]
+            for kid, v in zip((a, b), ev["vertices"]):
+                t = rp.state[kid]
+                assert [golden.frac(x) for p in t.vertices() for x in p] == v and 0 <= Fraction(v[0]) < g.scene.W
+                assert t.r == rp.state[a].r  # both of generation r + 1
+    assert splits
+
+
+def test_replayer_refuses_a_falsified_split_vertex(gdir):
+    g = golden.load(gdir)
+    events = [dict(e) for e in g.events]
+    i = next(k for k, e in enumerate(events) if e["k"] == "split")
+    kids = [list(v) for v in events[i]["vertices"]]
+    kids[0][1] = golden.frac(Fraction(kids[0][1]) + Fraction(1, 2**60))
+    events[i]["vertices"] = kids
+    with pytest.raises(InvariantError, match=f"event {i}: triangle {events[i]['id']} splits into A = "):
+        g.replayer().run(events)
+
+
+def test_a_version_1_set_is_still_read_and_checked(tmp_path, gdir, capsys):
+    """Version 1 (splits without vertices) reads as it always did, and checks against a version-2 candidate."""
+    old = _copy(gdir, tmp_path / "v1")
+    text = "".join(json.dumps({k: v for k, v in json.loads(line).items() if k != "vertices"}, separators=(",", ":")) + "\n"
+                   for line in (old / "events.jsonl").read_text().splitlines())
+    (old / "events.jsonl").write_text(text)
+    man = json.loads((old / "golden.json").read_text())
+    man["version"] = 1
+    man["files"]["events.jsonl"] = golden.format.sha256_text(text)
+    (old / "golden.json").write_text(json.dumps(man))
+    g1 = golden.load(old)
+    assert g1.version == 1 and all("vertices" not in e for e in g1.events if e["k"] == "split")
+    assert _cli("check", old, gdir, "--out", tmp_path / "o") == 0
+    out = capsys.readouterr().out
+    assert "AGREE" in out and "split vertices (this golden set is of format version 1, whose splits carry none)" in out
+    # a version-2 set still needs them
+    bad = _copy(gdir, tmp_path / "v2-without")
+    (bad / "events.jsonl").write_text(text)
+    man["version"] = 2
+    (bad / "golden.json").write_text(json.dumps(man))
+    assert _cli("check", bad, gdir, "--out", tmp_path / "o2") == 2
+    assert "(split) is missing key 'vertices'" in capsys.readouterr().err
+
+
+def test_r04_a_wrong_split_is_caught_at_the_split(tmp_path, gdir):
+    from triclast.golden import check
+
+    g = golden.load(gdir)
+    events = [dict(e) for e in g.events]
+    i = next(k for k, e in enumerate(events) if e["k"] == "split")
+    events[i]["vertices"] = events[i]["vertices"][::-1]  # A and B swapped
+    cand = tmp_path / "c"
+    cand.mkdir()
+    (cand / "events.jsonl").write_text("".join(json.dumps(e) + "\n" for e in events))
+    rep = check.compare(g, check.load_candidate(cand))
+    assert rep.first.event == i and rep.first.what == f"split of triangle {events[i]['id']}: vertices differ"
+    assert not rep.first.decision  # a number, like a move's p
+
+
 def test_r17_fracture_draws_carry_c_and_pf(gdir):
     g = golden.load(gdir)
     fr = [r for r in g.draws.rows if r["purpose"] == "fracture"]

@@ -71,7 +71,7 @@ def test_a_simulation_with_events_gives_the_golden_sets_page():
     sim.compress(2)
     rd = source.from_simulation(sim)
     gold = [json.loads(line) for line in files["events.jsonl"].splitlines()]
-    assert [{k: v for k, v in e.items() if k not in ("blocker", "p")} for e in gold] == rd.events
+    assert [{k: v for k, v in e.items() if k not in ("blocker", "p", "vertices")} for e in gold] == rd.events
     tape = [json.loads(line) for line in files["tape.jsonl"].splitlines()]
     assert [(t["b"], t["event"], t.get("c"), t.get("pf"), t.get("s")) for t in tape] == \
            [(d["b"], d["event"], d.get("c"), d.get("pf"), d.get("s")) for d in rd.draws]

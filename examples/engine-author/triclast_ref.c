@@ -1374,6 +1374,45 @@ static void first_difference(const State *a, const State *b, char *msg, size_t l
 /* Note an inconsistent event: the first one is kept for the report. */
 static long n_bad_events;
 static char first_bad[400];
+static void bad_event(long index, const char *fmt, ...);
+
+/* A split event's "vertices" [[Px, Py, Qx, Qy, Rx, Ry] of A, the same of B] against the children the
+ * replay made (R4, normalised by R3); nothing to check when the event has none (format version 1). */
+static void check_vertices(long index, const JV *v, const Tri *a, const Tri *b, const char *path, long line)
+{
+    const Tri *kids[2];
+    size_t h, k;
+    int differ = 0;
+    kids[0] = a;
+    kids[1] = b;
+    if (!v)
+        return;
+    if (v->t != J_ARR || v->n != 2)
+        die("%s line %ld: \"vertices\" is not [[6 coordinates of A], [6 of B]]", path, line);
+    for (h = 0; h < 2; h++) {
+        const JV *c = &v->items[h];
+        if (c->t != J_ARR || c->n != 6)
+            die("%s line %ld: \"vertices\" is not [[6 coordinates of A], [6 of B]]", path, line);
+        for (k = 0; k < 6; k++) {
+            Dy x;
+            const char *e;
+            dy_init(&x);
+            if (!jstr(&c->items[k]) || (e = dy_parse(&x, jstr(&c->items[k]))) != NULL)
+                die("%s line %ld: \"vertices\" holds %s, not \"num/den\"", path, line,
+                    jstr(&c->items[k]) ? jstr(&c->items[k]) : "a non-string");
+            if (!differ && !dy_eq(&x, &kids[h]->c[k])) {
+                Buf t = {NULL, 0, 0};
+                dy_text(&t, &kids[h]->c[k]);
+                bad_event(index, "split into %lld, %lld: child %c has %c%c = %s in the replay (R4), the event says %s",
+                          (long long)a->id, (long long)b->id, h ? 'B' : 'A', "PQR"[k / 2], "xy"[k % 2], t.s,
+                          jstr(&c->items[k]));
+                free(t.s);
+                differ = 1;
+            }
+            dy_free(&x);
+        }
+    }
+}
 
 static void bad_event(long index, const char *fmt, ...)
 {
@@ -1411,8 +1450,8 @@ static int check_golden(const char *dir)
     fmt = jstr(jget(&man, "format"));
     if (!fmt || strcmp(fmt, "triclast-golden") != 0 || !jint(jget(&man, "version"), &ver))
         die("%s: not a triclast-golden manifest", path);
-    if (ver != 1)
-        die("%s: golden format version %lld; this client reads version 1", path, (long long)ver);
+    if (ver != 1 && ver != 2)
+        die("%s: golden format version %lld; this client reads versions 1 and 2", path, (long long)ver);
     if (!jint(jget(&man, "contract"), &con) || con != 1)
         die("%s: follows a model contract other than 1", path);
     free(path);
@@ -1429,8 +1468,8 @@ static int check_golden(const char *dir)
             die("%s/golden.json: scene.sample.pattern \"%s\" is neither \"/\" nor \"\\\"", dir, pat);
         pattern = pat[0];
     }
-    report(1, "manifest: %s/golden.json: triclast-golden version 1, contract 1, %s",
-           dir, jstr(jget(&man, "name")) ? jstr(jget(&man, "name")) : "(no name)");
+    report(1, "manifest: %s/golden.json: triclast-golden version %lld, contract 1, %s", dir, (long long)ver,
+           jstr(jget(&man, "name")) ? jstr(jget(&man, "name")) : "(no name)");
 
     /* ---- the SHA-256 of every listed file */
     files = jget(&man, "files");
@@ -1524,8 +1563,10 @@ static int check_golden(const char *dir)
         if (run_draws >= 0 && (size_t)run_draws != n_draws && !bad++)
             snprintf(msg, sizeof msg, "the tape has %lu draws, golden.json run.draws says %lld", (unsigned long)n_draws,
                      (long long)run_draws);
-        if (!have)
-            report(0, "stream: golden.json records no PCG64 state (pcg64 is null): the stream cannot be reproduced");
+        if (!have && !bad)
+            /* a scripted stream (triclast.rng.ReplayStream): the tape is the stream; an engine takes its draws from it */
+            report(1, "stream: %lu draws of a scripted stream (pcg64 is null: the tape is the stream), each u = b * 2^-53",
+                   (unsigned long)n_draws);
         else if (bad)
             report(0, "stream: %ld of %lu draws differ; first %s", bad, (unsigned long)n_draws, msg);
         else
@@ -1774,6 +1815,8 @@ static int check_golden(const char *dir)
                 normalise(a, st.W);
                 normalise(b, st.W);
                 tri_free(&parent);
+                /* version 2: the event gives the children's vertices, which must be the split's */
+                check_vertices(index, jget(&line, "vertices"), a, b, jl.path, jl.line);
             }
         } else if (strcmp(kind, "iteration") && strcmp(kind, "pass") && strcmp(kind, "level")) {
             bad_event(index, "unknown event kind \"%s\"", kind);

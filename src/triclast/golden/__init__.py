@@ -1,6 +1,6 @@
 """Golden sets: a self-describing record of one triclast run, its reader, and the checks against it.
 
-A golden set is a folder (format ``triclast-golden``, version 1; see
+A golden set is a folder (format ``triclast-golden``, version 2; see
 docs/formats.md for every field and a JSON Schema)::
 
     golden.json           manifest: scene, contract, versions, PCG64 state,

@@ -568,6 +568,11 @@ def _event_diff(g: Mapping[str, object], c: Mapping[str, object], dev: _Dev) -> 
         elif key == "p":
             if not dev.points([Fraction(x) for x in cast("list[str]", a)], [_frac_or_float(x) for x in cast("list[object]", b)]):
                 return key, a, b, False
+        elif key == "vertices":
+            # each child (R4) as a triangle of a state: exact, or within the tolerance with x modulo W (R3)
+            for gkid, ckid in zip(cast("list[list[str]]", a), cast("list[list[object]]", b)):
+                if not dev.points([Fraction(x) for x in gkid], [_frac_or_float(x) for x in ckid]):
+                    return key, a, b, False
         elif key == "by_generation":
             ga, cb = cast("dict[str, int]", a), cast("dict[str, int]", b)
             if {int(k): v for k, v in ga.items()} != {int(k): v for k, v in cb.items()}:
@@ -645,6 +650,11 @@ def _vertices(st: State, tid: int | None) -> dict[str, list[str]] | None:
     return {"P": [frac(p[0]), frac(p[1])], "Q": [frac(q[0]), frac(q[1])], "R": [frac(r[0]), frac(r[1])]}
 
 
+def _differs(key: str) -> str:
+    """ "drop differs", "vertices differ": a key of a record and its verb."""
+    return f"{key} {'differ' if key in ('vertices', 'children', 'ids', 'cons') else 'differs'}"
+
+
 def _a(word: str) -> str:
     """*word* with its indefinite article: "a move", "an iteration"."""
     return f"{'an' if word[:1] in 'aeiou' else 'a'} {word}"
@@ -707,11 +717,11 @@ def compare_events(golden: Golden, cev: list[Event], dev: _Dev) -> Divergence | 
         diff = _event_diff(g, c, dev)
         if diff is not None:
             key, a, b, decision = diff
-            what = (f"{g['k']} of triangle {g.get('id')}: {key} differs" if key != "kind" else
+            what = (f"{g['k']} of triangle {g.get('id')}: {_differs(key)}" if key != "kind" else
                     f"expected {_a(g['k'])} event, found {_a(c['k'])} event")
             if key != "kind" and "id" not in g:
                 gm: Mapping[str, object] = g
-                what = f"{g['k']} {gm[EVENT_ALL_KEYS[g['k']][0]]}: {key} differs"
+                what = f"{g['k']} {gm[EVENT_ALL_KEYS[g['k']][0]]}: {_differs(key)}"
             d = Divergence("events", i, what, index=j, triangle=g.get("id", c.get("id")), expected=g, found=c, decision=decision)
             if key in ("id", "kind"):
                 hint = _event_order_hint(gsel, j, cev)
@@ -874,7 +884,7 @@ def compare_curves(golden: Golden, ccurves: Curves, dev: _Dev, phases: _Phases) 
             if diff is not None:
                 k, a, b, decision = diff
                 name = f"pass {lrow['pass']}" if kind == "pass" else f"level {lrow['level']}"
-                return div(ev, f"{key} row {j} ({name}): {k} differs", during, j, lrow, lcrows[j], decision)
+                return div(ev, f"{key} row {j} ({name}): {_differs(k)}", during, j, lrow, lcrows[j], decision)
         if len(lcrows) > len(lrows):
             return div(len(golden.events), f"the candidate's {key} curve has {len(lcrows) - len(lrows)} more rows than golden",
                        phases.end(), len(lrows), None, lcrows[len(lrows)])
@@ -979,6 +989,8 @@ def _coverage(golden: Golden, cand: Candidate) -> tuple[list[str], list[str]]:
             out.append(f"event keys {'; '.join(absent)} (no candidate event gives them)")
         if unknown:
             notes.append(f"note: keys that are no key of their event kind, not compared: {', '.join(sorted(unknown))}")
+        if golden.version == 1 and "vertices" in given.get("split", ()):
+            out.append("split vertices (this golden set is of format version 1, whose splits carry none)")
     if cand.draws is not None:
         dgiven = {key for r in cand.draws for key in r}
         fracture = any(r["purpose"] == "fracture" for r in golden.draws.rows)

@@ -1,4 +1,4 @@
-"""The golden-set format (``triclast-golden``, version 1): names, exact encodings, line checks.
+"""The golden-set format (``triclast-golden``, version 2): names, exact encodings, line checks.
 
 See docs/formats.md for every field and its JSON Schema.  Exact numbers
 are exact in the files: coordinates and drops are reduced fractions
@@ -26,6 +26,7 @@ from triclast.kernel.sweep import DIRECTION_NAMES
 __all__ = [
     "GOLDEN_FORMAT",
     "GOLDEN_VERSION",
+    "GOLDEN_VERSIONS",
     "U_RULE",
     "frac",
     "frac_int",
@@ -40,6 +41,8 @@ __all__ = [
     "check_draws",
     "triangles_of",
     "EVENT_KEYS",
+    "REPLAY_EVENT_KEYS",
+    "event_keys",
     "EVENT_ALL_KEYS",
     "CANDIDATE_EVENT_KEYS",
     "DRAW_KEYS",
@@ -61,7 +64,10 @@ __all__ = [
 ]
 
 GOLDEN_FORMAT = "triclast-golden"
-GOLDEN_VERSION = 1
+#: the version this triclast writes: 2 gives every split event its children's ``vertices``
+GOLDEN_VERSION = 2
+#: the versions it reads (a version-1 set's splits carry no vertices; everything else reads the same)
+GOLDEN_VERSIONS = (1, 2)
 
 #: the u rule of R14, written into every manifest
 U_RULE = "u = (raw >> 11) * 2**-53 for the next 64-bit PCG64 output raw"
@@ -81,6 +87,7 @@ Event = TypedDict("Event", {
     "cons": list[int],
     "ids": list[int],
     "children": list[int],
+    "vertices": list[list[str | float]],
     "n": int,
     "pass": int,
     "level": int,
@@ -158,7 +165,7 @@ class SnapshotEntry(TypedDict):
 
 
 class Manifest(TypedDict):
-    """golden.json, a golden set's manifest (``triclast-golden``, version 1; docs/formats.md)."""
+    """golden.json, a golden set's manifest (``triclast-golden``, version 1 or 2; docs/formats.md)."""
 
     format: str
     version: int
@@ -395,8 +402,8 @@ def read_jsonl(path: str | Path, text: str | None = None, what: str = "file") ->
     return out
 
 
-#: the keys a golden set's event log always holds, per kind (the golden reader requires them)
-EVENT_KEYS = {
+#: the keys every golden set's event holds, per kind, in every version: all a replay needs
+REPLAY_EVENT_KEYS = {
     "remove": ("id",),
     "move": ("id", "dir", "drop"),
     "rest": ("id", "cons"),
@@ -407,13 +414,28 @@ EVENT_KEYS = {
     "level": ("level", "stress", "triangles"),
 }
 
-#: every key of each kind, in the order of docs/formats.md (blocker and p of a move are written by the replay)
+#: the keys a golden set of this version (:data:`GOLDEN_VERSION`) always holds, per kind (the golden reader requires them)
+EVENT_KEYS = {**REPLAY_EVENT_KEYS, "split": ("id", "children", "vertices")}
+
+
+def event_keys(version: int) -> dict[str, tuple[str, ...]]:
+    """The keys a golden set of format *version* always holds, per kind (version 1: splits without vertices).
+
+    >>> event_keys(1)["split"], event_keys(2)["split"]
+    (('id', 'children'), ('id', 'children', 'vertices'))
+    """
+    return REPLAY_EVENT_KEYS if version == 1 else EVENT_KEYS
+
+
+#: every key of each kind, in the order of docs/formats.md (blocker and p of a move, the vertices of a split's
+#: children, are written by the replay).  A key added later goes at the end of its kind, optional in the
+#: golden reader (EVENT_KEYS) unless the format's version changes with it
 EVENT_ALL_KEYS = {
     "remove": ("id",),
     "move": ("id", "dir", "drop", "blocker", "p"),
     "rest": ("id", "cons"),
     "add": ("ids",),
-    "split": ("id", "children"),
+    "split": ("id", "children", "vertices"),
     "iteration": ("n",),
     "pass": ("pass", "level", "stress", "stress_hex", "n", "fractures", "triangles", "level_complete", "first"),
     "level": ("level", "pass", "stress", "stress_hex", "void_ratio", "triangles", "fractures", "by_generation", "passes"),
@@ -556,6 +578,13 @@ def check_event_values(kind: str, obj: Mapping[str, object], where: str, lenient
                 raise StateFormatError(f"{where} ({kind}): p must be [Px, Py], got {v!r}")
             for x in v:
                 _check_exact(x, f"{where} p", lenient)
+        elif key == "vertices":
+            if not isinstance(v, list) or len(v) != 2 or not all(isinstance(c, list) and len(c) == 6 for c in v):
+                raise StateFormatError(f"{where} ({kind}): vertices must be [[Px, Py, Qx, Qy, Rx, Ry] of A, the same of B], "
+                                       f"got {v!r}")
+            for c in v:
+                for x in c:
+                    _check_exact(x, f"{where} vertices", lenient)
         else:
             bad = _value_error(key, v)
             if bad is not None:
@@ -565,11 +594,12 @@ def check_event_values(kind: str, obj: Mapping[str, object], where: str, lenient
 
 
 def check_events(events: Sequence[Mapping[str, object]], path: str | Path, lenient: bool = False,
-                 candidate: bool = False) -> list[Event]:
+                 candidate: bool = False, version: int = GOLDEN_VERSION) -> list[Event]:
     """Check every event: a known kind, its keys, and the type of every key it gives (StateFormatError naming the event).
 
-    A golden set's event holds the keys of :data:`EVENT_KEYS`; a
-    candidate's (*candidate*) needs only the first key of its kind
+    A golden set's event holds the keys of :func:`event_keys` of its format
+    *version* (:data:`EVENT_KEYS` for this one); a candidate's
+    (*candidate*) needs only the first key of its kind
     (:data:`CANDIDATE_EVENT_KEYS`).  *lenient* accepts drops, positions and
     void ratios written as floats or decimals (a candidate checked with a
     tolerance).  Keys that are no key of the kind are left alone (the
@@ -582,7 +612,7 @@ def check_events(events: Sequence[Mapping[str, object]], path: str | Path, lenie
     ...
     triclast.errors.StateFormatError: log: event 0 (pass) is missing key 'stress'
     """
-    need = CANDIDATE_EVENT_KEYS if candidate else EVENT_KEYS
+    need = CANDIDATE_EVENT_KEYS if candidate else event_keys(version)
     path = str(path)
     for n, ev in enumerate(events):
         kind = ev.get("k")

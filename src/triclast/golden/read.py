@@ -15,7 +15,7 @@ from triclast.contract import CONTRACT_VERSION
 from triclast.errors import StateFormatError, TriclastError
 from triclast.golden.format import (
     GOLDEN_FORMAT,
-    GOLDEN_VERSION,
+    GOLDEN_VERSIONS,
     Curves,
     Draw,
     Event,
@@ -166,6 +166,11 @@ class Golden:
         return self.manifest["run"]
 
     @property
+    def version(self) -> int:
+        """The set's format version (1: its splits carry no vertices)."""
+        return self.manifest["version"]
+
+    @property
     def versions(self) -> dict[str, str | int | None]:
         return self.manifest["versions"]
 
@@ -229,9 +234,9 @@ def load(path: str | Path, verify: bool = True) -> Golden:
         raise StateFormatError(f"{mpath}: not a JSON object")
     if man.get("format") != GOLDEN_FORMAT:
         raise StateFormatError(f"{mpath}: not a golden set (format {man.get('format')!r}, expected {GOLDEN_FORMAT!r})")
-    if man.get("version") != GOLDEN_VERSION:
+    if man.get("version") not in GOLDEN_VERSIONS:
         raise StateFormatError(f"{mpath}: golden format version {man.get('version')!r} is not supported "
-                               f"(this triclast reads version {GOLDEN_VERSION})")
+                               f"(this triclast reads versions {', '.join(map(str, GOLDEN_VERSIONS))})")
     if man.get("contract") != CONTRACT_VERSION:
         raise StateFormatError(f"{mpath}: written for model contract {man.get('contract')!r}, "
                                f"this triclast implements contract {CONTRACT_VERSION}")
@@ -252,7 +257,8 @@ def load(path: str | Path, verify: bool = True) -> Golden:
     except TriclastError as exc:
         raise StateFormatError(f"{mpath}: bad scene ({exc})") from None
     draws = Draws(check_draws(read_jsonl(path / "tape.jsonl", texts["tape.jsonl"]), path / "tape.jsonl"))
-    events = check_events(read_jsonl(path / "events.jsonl", texts["events.jsonl"]), path / "events.jsonl")
+    events = check_events(read_jsonl(path / "events.jsonl", texts["events.jsonl"]), path / "events.jsonl",
+                          version=man["version"])
     curves = parse_json(texts["curves.json"], path / "curves.json")
 
     def snap(rel: str, step: str, event: int = -1, draws: int = -1) -> Snapshot:

@@ -23,8 +23,11 @@ class Replayer:
     Removals remove, moves translate by the logged exact drop, rows and
     splits add the logged ids.  Before each move the exact maxfall of the
     triangle in the logged direction is computed and must equal the logged
-    drop; it also names the blocker (R9's smallest id, -1 for the floor).
-    So a replayed log is checked against the geometry at every step.
+    drop; it also names the blocker (R9's smallest id, -1 for the floor;
+    the floor when it and a triangle end the fall at the same drop).  So a
+    replayed log is checked against the geometry at every step.  A split
+    gives the vertices of its children (R4, normalised by R3), and when the
+    event carries ``vertices`` they must be those.
 
     Parameters
     ----------
@@ -57,7 +60,7 @@ class Replayer:
         raise InvariantError(f"event {self.index}: {msg}")
 
     def apply(self, ev: Event) -> Event:
-        """Apply one decoded event; returns extra facts ({"blocker", "p"} for a move, else {})."""
+        """Apply one decoded event; returns extra facts ({"blocker", "p"} for a move, {"vertices"} for a split, else {})."""
         st = self.state
         kind = ev["k"]
         info: Event = {}
@@ -75,6 +78,10 @@ class Replayer:
                 a, b = st.split(tid, enqueue=False)
                 if [a.id, b.id] != list(ev["children"]):
                     self._fail(f"triangle {tid} splits into {a.id}, {b.id}, the log says {ev['children']}")
+                kids = [[frac(x) for p in t.vertices() for x in p] for t in (a, b)]
+                if "vertices" in ev and [[frac(Fraction(x)) for x in c] for c in ev["vertices"]] != kids:
+                    self._fail(f"triangle {tid} splits into A = {kids[0]}, B = {kids[1]}, the log says {ev['vertices']}")
+                info = {"vertices": cast("list[list[str | float]]", kids)}
             elif kind == "rest":
                 t = st[ev["id"]]
                 st.record(t, cast("tuple[int, int, int]", tuple(ev["cons"])))  # [D, L, R]: three ints (check_events)

@@ -20,7 +20,7 @@ from typing import Any
 from triclast.errors import SceneError, StateFormatError
 from triclast.golden.check import hash_triangles
 from triclast.golden.format import CANDIDATE_EVENT_KEYS, read_jsonl
-from triclast.golden.format import EVENT_KEYS as EVENT_KEYS_GOLDEN
+from triclast.golden.format import REPLAY_EVENT_KEYS as EVENT_KEYS_GOLDEN
 from triclast.golden.read import Golden
 from triclast.io import read_json
 from triclast.simulation import Simulation
@@ -37,7 +37,7 @@ JSONObject = Mapping[str, Any]
 StartTriangle = tuple[int, tuple[Fraction, ...]]
 
 #: event kinds and the keys the page needs to replay them: a change of the triangles needs every key a
-#: golden set's event always has (golden.format.EVENT_KEYS), a marker only the key that names it
+#: golden set's event always has, in every version (golden.format.REPLAY_EVENT_KEYS), a marker only the key that names it
 EVENT_KEYS = {kind: (EVENT_KEYS_GOLDEN[kind] if kind in ("remove", "move", "rest", "add", "split") else keys)
               for kind, keys in CANDIDATE_EVENT_KEYS.items()}
 
