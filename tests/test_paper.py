@@ -86,15 +86,16 @@ def test_grading_percent_finer_and_fractal_dimension():
     rows = grading(st)
     assert rows == [(0, 1.0, 40, 100.0, 80)]  # the sub-sample [1, 6] holds half of the 80
     assert (rows[0].count, rows[0].count_sample, rows[0].percent_finer) == (40, 80, 100.0)
-    # a synthetic fractal population: N(size >= d) = d**-2 exactly (sizes d_r = 2**(-r/2), N = 2**r)
-    n = {0: 1, **{r: 2**r - 2 ** (r - 1) for r in range(1, 12)}}
+    # a synthetic fractal population: N(size >= d) = d**-1.5 (sizes d_r = 2**(-r/2), N = 2**(0.75 r)), rounded
+    N = [round(1000 * 2 ** (0.75 * r)) for r in range(12)]
+    n = {r: N[r] - (N[r - 1] if r else 0) for r in range(12)}
     total = sum(n.values())
     finer, syn = total, []
     for r in range(12):
         syn.append((r, 2 ** (-r / 2), n[r], 100 * finer / total))
         finer -= n[r]
     D, (lo, hi), _ = fractal_dimension(syn)
-    assert D == pytest.approx(2.0, abs=1e-9)
+    assert D == pytest.approx(1.5, abs=1e-3)
     assert (lo, hi) == (2 ** (-11 / 2), 2 ** -0.5)  # the unbroken size is left out of the fit
 
 

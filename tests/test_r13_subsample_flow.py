@@ -93,17 +93,19 @@ def test_flow_by_level_sums_the_passes(run):
     assert sum(lv["in_top_fragments"] for lv in levels) <= sum(r["in_top_fragments"] for r in flow.rows)
 
 
-def test_R13_readings_fixed_is_the_curve_and_whole_follows_the_top(run):
+def test_R13_readings_fixed_is_the_curve_and_whole_lies_below_the_surface(run):
     sc, sim, loose, _, rd, _, _ = run
     curve = sim.effect("fracture").curve
     assert [r["fixed"] for r in rd.rows[1:]] == [p["void_ratio"] for p in curve]
     assert rd.rows[0]["fixed"] == measures.subsample_void_ratio(loose)
-    total = measures.total_area(sim.state)
-    last = rd.rows[-1]
-    assert last["whole"] == (sim.state.W * last["top"] - total) / total
+    first = rd.rows[0]
+    h = measures.surface_height(loose)
+    assert first["surface"] == h and first["whole"] == measures.void_ratio_below(loose, h)
     lo, hi = sc.subsample
-    win = measures.Region(0, lo * last["top"], sim.state.W, hi * last["top"])
-    assert last["moving"] == measures.void_ratio(sim.state, win)
+    win = measures.Region(0, lo * h, loose.W, hi * h)
+    assert first["moving"] == measures.void_ratio(loose, win)
+    # the surface lies below the highest point (one triangle can hold that up), above the centroid
+    assert measures.centroid_height(loose) < h <= first["top"]
 
 
 def test_grading_history_counts_the_subsample_by_centroid(run):

@@ -47,6 +47,15 @@ __all__ = [
     "FractalFit",
     "grading_points",
     "fractal_fit",
+    "fractal_bootstrap",
+    "FIT_MIN_DECADES",
+    "FIT_MIN_R2",
+    "centroid_height",
+    "surface_height",
+    "solid_below",
+    "void_ratio_below",
+    "YIELD_SHARES",
+    "yield_point",
     "Bound",
 ]
 
@@ -279,74 +288,79 @@ def _lsq(xs: Sequence[float], ys: Sequence[float]) -> tuple[float, float, float]
     return float(b), float(a), (1.0 - res / ss) if ss > 0 else 1.0
 
 
-def fractal_dimension(
-    rows: Iterable[SizeRow], min_count: int = 1
-) -> tuple[float | None, tuple[float, float] | None, list[tuple[float, int]]]:
-    """Fit N(size >= d) ~ d**(-D) over the sizes present; returns (D, (d_small, d_large), points).
+def fractal_dimension(rows: Iterable[SizeRow]) -> tuple[float | None, tuple[float, float] | None, list[tuple[float, int]]]:
+    """(D, (d_min, d_max), points) of the number form under :func:`fractal_fit`'s rule.
 
-    *rows* from :func:`grading` (``(generation, size, count, ...)``).  The
-    fit is least squares of log N(>= d) against log d over every size with
-    at least *min_count* triangles, excluding the largest size present (the
-    unbroken originals, which are not part of the fragment population).
-    None when fewer than three sizes remain.
+    (None, None, points) when the rule finds no power law; *points* are
+    ``(d, N(>= d))`` below the largest size.  Earlier versions fitted a
+    line through every size but the largest, which gives a number whether
+    or not the grading is a power law; this function now reports the
+    fit of :func:`fractal_fit` or none.
 
-    This is the fit over *every* size, whether or not the grading is a
-    power law there; :func:`fractal_fit` chooses the range by a stated rule
-    and says how good the fit is (R^2).
+    >>> N = [round(1000 * 2 ** (0.75 * r)) for r in range(12)]   # N(>= d) = 1000 d**-1.5
+    >>> D, span, pts = fractal_dimension([(r, 2 ** (-r / 2), b - a) for r, (a, b) in enumerate(zip([0] + N, N))])
+    >>> round(D, 4), len(pts)
+    (1.5, 11)
     """
-    every: list[tuple[float, int, int]] = []
-    cum = 0
-    present = [row for row in rows if row[2] > 0]
-    for _r, d, n, *_ in sorted(present, key=lambda x: x[0]):
-        cum += n  # N(size >= d_r): every triangle of generation <= r
-        every.append((d, cum, n))
-    pts = [(d, nge) for d, nge, n in every[1:] if n >= min_count]
-    if len(pts) < 3:
+    rows = list(rows)
+    pts = [(d, int(y)) for d, y in grading_points(rows, "number")[1:]]
+    fit = fractal_fit(rows, "number")
+    if fit is None or fit.D is None:
         return None, None, pts
-    import numpy as np
-
-    slope = np.polyfit(np.log([p[0] for p in pts]), np.log([p[1] for p in pts]), 1)[0]
-    return float(-slope), (min(p[0] for p in pts), max(p[0] for p in pts)), pts
+    return fit.D, (fit.d_min, fit.d_max), pts
 
 
 class FractalFit(NamedTuple):
-    """A power-law fit of a grading (see :func:`fractal_fit`)."""
+    """A power-law fit of a grading (see :func:`fractal_fit`); ``D`` is None when the grading is no power law."""
 
-    #: the fractal dimension: N(>= d) ~ d^-D (number form) or A(< d) / A ~ d^(2 - D) (mass form, 2D)
-    D: float
-    #: R^2 of the least-squares line in log-log
+    #: the fractal dimension, N(>= d) ~ d^-D (number form) or A_d / A ~ d^(2 - D) (mass form, 2D: the area per size class);
+    #: None unless the rule's range is a power law (``power_law``)
+    D: float | None
+    #: the slope of the least-squares line in log-log (number form: -D; mass form: 2 - D), whatever it is
+    slope: float
+    #: R^2 of the line
     r2: float
-    #: the fit range of sizes (leg lengths, d0)
+    #: the fit range of sizes (leg lengths, d0): from the largest size but one to the most numerous size
     d_min: float
     d_max: float
-    #: how many sizes the fit spans
+    #: how many sizes the range holds, and how many decades of size it spans (log10 d_max / d_min)
     sizes: int
+    decades: float
     #: "number" or "mass"
     form: str
-    #: whether the rule found a range with R^2 >= the threshold (else: the best range of the shortest length)
+    #: whether the range is a power law: at least FIT_MIN_DECADES decades, R^2 >= FIT_MIN_R2, 0 < D < 2
     power_law: bool
-    #: every point of the form, (d, y), the largest size included (y = N(>= d), or the area fraction finer than d)
+    #: why it is not a power law (empty when it is)
+    reason: str
+    #: every point of the form, (d, y), the largest size included (y = N(>= d), or the area share of the size class d)
     points: tuple[tuple[float, float], ...]
 
 
-#: the fit-range rule of :func:`fractal_fit`
-FIT_MIN_SIZES = 4
+#: the rule of :func:`fractal_fit`: a power law spans a decade of sizes at least, with R^2 >= 0.99 and 0 < D < 2
+FIT_MIN_DECADES = 1.0
 FIT_MIN_R2 = 0.99
+#: the dimension of a 2D grading lies strictly between these (a D outside is no fractal grading of a plane)
+D_RANGE = (0.0, 2.0)
 
 
 def grading_points(rows: Iterable[SizeRow], form: str = "number") -> tuple[tuple[float, float], ...]:
-    """The points of a grading's log-log plot, largest size first: (d, N(>= d)) or (d, A(< d) / A).
+    """The points of a grading's log-log plot, largest size first: (d, N(>= d)) or (d, A_d / A).
 
     *rows*: ``(generation, size, count, ...)`` (e.g. :func:`grading` rows,
     or ``(r, 2**(-r/2), n)`` triples); sizes with no triangle are left out.
-    In the mass form (areas in 2D: a triangle of generation r has area
-    2**-r / 2), A(< d) is the area of the sizes strictly smaller than d,
-    so the finest size present has the value 0.
+    Number form: N(>= d), the triangles at least as large as d.  Mass
+    form: A_d / A, the share of the area in the size class d (a triangle
+    of generation r has area 2**-r / 2); for a power law N(>= d) ~ d^-D
+    the classes' counts go as d^-D and their areas as d^(2 - D).  (The
+    cumulative A(< d) / A goes as d^(2 - D) only for a grading complete
+    down to d -> 0: with its fine end still being produced it falls short
+    at every size, and for D near 2, where the area is spread over all
+    sizes, by far: docs/paper.md.)
 
     >>> grading_points([(0, 1.0, 1), (1, 2 ** -0.5, 2), (2, 0.5, 4)])
     ((1.0, 1), (0.7071067811865476, 3), (0.5, 7))
     >>> grading_points([(0, 1.0, 1), (1, 2 ** -0.5, 2), (2, 0.5, 4)], "mass")
-    ((1.0, 0.6666666666666666), (0.7071067811865476, 0.3333333333333333), (0.5, 0.0))
+    ((1.0, 0.3333333333333333), (0.7071067811865476, 0.3333333333333333), (0.5, 0.3333333333333333))
     """
     present = sorted((row for row in rows if row[2] > 0), key=lambda x: x[0])
     if form == "number":
@@ -360,59 +374,289 @@ def grading_points(rows: Iterable[SizeRow], form: str = "number") -> tuple[tuple
         raise ValueError(f"form must be 'number' or 'mass', not {form!r}")
     area = {r: n * 2.0 ** (-r) for r, d, n, *_ in present}
     total = math.fsum(area.values())
-    out = []
-    for r, d, _n, *_ in present:
-        finer = math.fsum(v for q, v in area.items() if q > r)
-        out.append((d, finer / total if total else 0.0))
-    return tuple(out)
+    return tuple((d, area[r] / total) for r, d, _n, *_ in present)
 
 
-def fractal_fit(
-    rows: Iterable[SizeRow], form: str = "number", min_sizes: int = FIT_MIN_SIZES, min_r2: float = FIT_MIN_R2
-) -> FractalFit | None:
-    """The fractal dimension of a grading, fitted over a range chosen by a stated rule.
+def fit_range(rows: Iterable[SizeRow]) -> tuple[int, int] | None:
+    """The generations :func:`fractal_fit` fits over, (coarsest, finest), or None when fewer than two remain.
 
-    The rule: leave out the largest size present (the unbroken originals,
-    not part of the fragment population; in the mass form its point is
-    trivially the total) and every size at which the form's value is 0;
-    over the remaining sizes, take the widest run of consecutive sizes (at
-    least *min_sizes*) whose least-squares line in log-log has R^2 >=
-    *min_r2*; among runs equally wide, the one with the highest R^2.  When
-    no run qualifies, the best run of *min_sizes* sizes is returned with
-    ``power_law = False``.  None when fewer than *min_sizes* sizes remain.
+    The coarse end leaves out the largest size present (the unbroken
+    originals, not part of the fragment population).  The fine end is the
+    most numerous size of the rest (the coarsest of equals): finer sizes
+    are fewer, so they are still being produced (in a power law with
+    D > 0 each generation outnumbers the one before it, and a crushing
+    front leaves its finest generations short).
 
-    Number form: log N(>= d) = c - D log d.  Mass form (2D, area): log
-    A(< d) / A = c + (2 - D) log d.
+    >>> fit_range([(0, 1.0, 5), (1, 0.7, 3), (2, 0.5, 9), (3, 0.35, 12), (4, 0.25, 4)])
+    (1, 3)
+    """
+    present = sorted((int(row[0]), int(row[2])) for row in rows if row[2] > 0)[1:]
+    if len(present) < 2:
+        return None
+    most = max(n for _, n in present)
+    finest = next(r for r, n in present if n == most)
+    return present[0][0], finest
+
+
+def fractal_fit(rows: Iterable[SizeRow], form: str = "number") -> FractalFit | None:
+    """The fractal dimension of a grading over the range :func:`fit_range` states, or "no power law".
+
+    The line is least squares over every size of the range (number form:
+    log N(>= d) = c - D log d; mass form, 2D, the area of each size class
+    (:func:`grading_points`): log A_d / A = c + (2 - D) log d).  It is a power law, and ``D`` is given, only when
+    the range spans at least :data:`FIT_MIN_DECADES` decade of sizes, its
+    R^2 is at least :data:`FIT_MIN_R2` and 0 < D < 2 (a grading of a plane);
+    otherwise ``D`` is None and ``reason`` says which condition failed (the
+    slope is kept, as a slope).  None when the range holds fewer than three
+    sizes.
 
     Examples
     --------
-    A population with N(>= d) = d**-2 exactly is a power law over every size:
+    A population with N(>= d) = d**-1.5, and its finest two sizes depleted:
 
-    >>> n = {0: 1, **{r: 2**r - 2 ** (r - 1) for r in range(1, 12)}}
-    >>> fit = fractal_fit([(r, 2 ** (-r / 2), n[r]) for r in range(12)])
-    >>> round(fit.D, 9), fit.sizes, fit.power_law, fit.d_max == 2 ** -0.5
-    (2.0, 11, True, True)
-    >>> fractal_fit([(0, 1.0, 5), (1, 0.7, 3)]) is None
-    True
+    >>> n = [round(1000 * 2 ** (0.75 * r)) for r in range(14)]
+    >>> counts = [n[0]] + [b - a for a, b in zip(n, n[1:])][:11] + [40, 3]
+    >>> fit = fractal_fit([(r, 2 ** (-r / 2), c) for r, c in enumerate(counts)])
+    >>> round(fit.D, 2), fit.sizes, fit.power_law, round(fit.decades, 2)
+    (1.5, 11, True, 1.51)
+
+    Over less than a decade the same law is no power law:
+
+    >>> short = fractal_fit([(r, 2 ** (-r / 2), c) for r, c in enumerate(counts[:7])])
+    >>> short.D, short.power_law, short.reason
+    (None, False, 'spans 0.75 decade of sizes (< 1)')
     """
+    rows = list(rows)
+    span = fit_range(rows)
     pts = grading_points(rows, form)
-    cand = [(d, y) for d, y in pts[1:] if y > 0]
-    if len(cand) < min_sizes:
+    if span is None:
         return None
-    x = [math.log(d) for d, _ in cand]
-    y = [math.log(v) for _, v in cand]
-    best: tuple[tuple[bool, int, float], int, int, float, float] | None = None
-    for i in range(len(cand)):
-        for j in range(i + min_sizes, len(cand) + 1):
-            b, _, r2 = _lsq(x[i:j], y[i:j])
-            ok = r2 >= min_r2
-            if not ok and j - i > min_sizes:
-                continue  # without a qualifying run, only the shortest runs compete
-            key = (ok, j - i if ok else 0, r2)
-            if best is None or key > best[0]:
-                best = (key, i, j, b, r2)
-    assert best is not None  # at least one run of min_sizes sizes was fitted
-    (ok, _, _), i, j, b, r2 = best
+    gens = {int(row[0]): float(row[1]) for row in rows if row[2] > 0}
+    sizes = {gens[r] for r in range(span[0], span[1] + 1) if r in gens}
+    cand = [(d, y) for d, y in pts if d in sizes and y > 0]
+    if len(cand) < 3:
+        return None
+    b, _, r2 = _lsq([math.log(d) for d, _ in cand], [math.log(v) for _, v in cand])
     D = -b if form == "number" else 2.0 - b
-    sizes = [d for d, _ in cand[i:j]]
-    return FractalFit(float(D), float(r2), min(sizes), max(sizes), j - i, form, bool(ok), pts)
+    d_min, d_max = min(d for d, _ in cand), max(d for d, _ in cand)
+    decades = math.log10(d_max / d_min)
+    why = []
+    if decades < FIT_MIN_DECADES - 1e-9:
+        why.append(f"spans {decades:.2f} decade of sizes (< {FIT_MIN_DECADES:g})")
+    if r2 < FIT_MIN_R2:
+        why.append(f"R² {r2:.3f} < {FIT_MIN_R2:g}")
+    if not D_RANGE[0] < D < D_RANGE[1]:
+        why.append(f"D = {D:.2f} outside {D_RANGE[0]:g} < D < {D_RANGE[1]:g}")
+    ok = not why
+    return FractalFit(float(D) if ok else None, float(b), float(r2), d_min, d_max, len(cand), decades, form, ok,
+                      "; ".join(why), pts)
+
+
+def fractal_bootstrap(gradings: Sequence[Iterable[SizeRow]], form: str = "number", resamples: int = 2000,
+                      level: float = 0.95, seed: int = 0) -> dict[str, float | int | None]:
+    """D of the seeds' pooled grading, with a bootstrap confidence interval over the seeds.
+
+    The gradings of the seeds (one list of ``(generation, size, count)``
+    a seed) are summed generation by generation and fitted with
+    :func:`fractal_fit`; each of *resamples* resamples draws as many seeds
+    with replacement, pools them and fits again.  Returns ``D`` (of all
+    seeds pooled, None when it is no power law), ``lo`` and ``hi`` (the
+    percentile interval at *level* of the resamples' D, None unless every
+    resample is a power law), ``power_law_share`` (the share of resamples
+    that are), ``seeds`` and ``resamples``.  The resampling draws from a
+    numpy Generator seeded with *seed*, not from a run's stream.
+
+    >>> N = [round(1000 * 2 ** (0.75 * r)) for r in range(12)]   # N(>= d) = 1000 d**-1.5
+    >>> law = [(r, 2 ** (-r / 2), b - a) for r, (a, b) in enumerate(zip([0] + N, N))]
+    >>> b = fractal_bootstrap([law, law, law], resamples=50)
+    >>> round(b["D"], 1), b["power_law_share"], b["seeds"]
+    (1.5, 1.0, 3)
+    """
+    import numpy as np
+
+    seeds = [list(g) for g in gradings]
+    if not seeds:
+        return {"D": None, "lo": None, "hi": None, "power_law_share": None, "seeds": 0, "resamples": resamples}
+
+    def pooled(idx: Iterable[int]) -> list[tuple[int, float, int]]:
+        acc: dict[int, int] = {}
+        for i in idx:
+            for row in seeds[i]:
+                acc[int(row[0])] = acc.get(int(row[0]), 0) + int(row[2])
+        return [(r, 2.0 ** (-r / 2), n) for r, n in sorted(acc.items())]
+
+    whole = fractal_fit(pooled(range(len(seeds))), form)
+    rng = np.random.default_rng(seed)
+    ds: list[float] = []
+    for _ in range(resamples):
+        fit = fractal_fit(pooled(rng.integers(0, len(seeds), len(seeds)).tolist()), form)
+        if fit is not None and fit.D is not None:
+            ds.append(fit.D)
+    share = len(ds) / resamples if resamples else None
+    lo = hi = None
+    if ds and len(ds) == resamples:
+        q = (1 - level) / 2
+        lo, hi = float(np.quantile(ds, q)), float(np.quantile(ds, 1 - q))
+    return {"D": whole.D if whole is not None else None, "lo": lo, "hi": hi, "power_law_share": share,
+            "seeds": len(seeds), "resamples": resamples}
+
+
+# ------------------------------------------------------------- settlement
+def centroid_height(state: State) -> Fraction:
+    """Height of the centroid of all the solid, exactly: Σ area · centroid y / Σ area (0 for an empty sample).
+
+    Splitting conserves area and centroids (R4), so in a compression this
+    moves only when triangles fall: it is the solid's potential energy
+    per unit area and weight.
+
+    >>> from triclast.state import State
+    >>> centroid_height(State.solid(2, 3))
+    Fraction(3, 2)
+    """
+    st = state.exact()
+    num = den = 0
+    for t in st:
+        c = t.c
+        a2 = abs((c[2] - c[0]) * (c[5] - c[1]) - (c[3] - c[1]) * (c[4] - c[0]))
+        num += a2 * (c[1] + c[3] + c[5])
+        den += a2
+    return Fraction(num, 3 * den * st.one) if den else Fraction(0)
+
+
+def _top_envelope(coords: Sequence[Sequence[int]], w1: int, bound: int) -> tuple[list[int], list[int]]:
+    """Breakpoints X (0 = X[0] < ... < X[-1] = w1) and, per interval, twice the highest covered y (0 where empty).
+
+    Coordinates are integers of one scale, x periodic with period *w1*.
+    The triangles do not overlap, so between two consecutive vertex
+    abscissae a single triangle is highest (two upper edges crossing
+    there would overlap): the envelope is linear on each interval and its
+    value at the interval's midpoint, doubled to stay in integers, gives
+    its integral exactly.  Edges have slope 0 or ±1 (R1-R3: no rotation).
+    *bound* bounds every |coordinate|: beyond 2**58 the sums run on
+    Python integers instead of int64.
+    """
+    import numpy as np
+
+    big = 8 * (bound + w1) >= 1 << 62
+    dt = object if big else np.int64
+    C = np.array(coords, dtype=dt).reshape(-1, 6)
+    xs_all, ys_all = C[:, 0::2], C[:, 1::2]
+    images = []
+    for off in (-w1, 0, w1):
+        xs = xs_all + off
+        keep = (xs.max(axis=1) > 0) & (xs.min(axis=1) < w1)
+        images.append((xs[keep], ys_all[keep]))
+    X_ = np.concatenate([x.ravel() for x, _ in images] + [np.array([0, w1], dtype=dt)])
+    X = np.unique(np.clip(X_, 0, w1)) if not big else np.array(sorted({min(max(int(v), 0), w1) for v in X_}), dtype=object)
+    nint = len(X) - 1
+    top = np.zeros(nint, dtype=dt)
+    Xf = X.astype(float)
+    for xs, ys in images:
+        if not len(xs):
+            continue
+        lo = np.clip(xs.min(axis=1), 0, w1)
+        hi = np.clip(xs.max(axis=1), 0, w1)
+        i0 = np.searchsorted(Xf, lo.astype(float), "left")
+        i1 = np.searchsorted(Xf, hi.astype(float), "left")
+        cnt = i1 - i0
+        tri = np.repeat(np.arange(len(xs)), cnt)
+        k = np.repeat(i0, cnt) + (np.arange(cnt.sum()) - np.repeat(np.cumsum(cnt) - cnt, cnt))
+        m2 = X[k] + X[k + 1]
+        best = np.full(len(k), -1, dtype=dt)
+        for a, b in ((0, 1), (1, 2), (2, 0)):
+            x1, y1, x2, y2 = xs[tri, a], ys[tri, a], xs[tri, b], ys[tri, b]
+            dx, dy = x2 - x1, y2 - y1
+            span = (np.minimum(x1, x2) * 2 < m2) & (m2 < np.maximum(x1, x2) * 2)
+            if not span.any():
+                continue
+            s = dy[span] // dx[span]
+            if np.any(s * dx[span] != dy[span]) or np.any(abs(s) > 1):
+                raise ValueError("an edge of slope other than 0 or ±1: not a triangle of the model (R1-R3)")
+            v = 2 * y1[span] + s * (m2[span] - 2 * x1[span])
+            cur = best[span]
+            best[span] = np.where(v > cur, v, cur)
+        np.maximum.at(top, k, best) if not big else _max_at(top, k, best)
+    return [int(v) for v in X], [int(v) for v in top]
+
+
+def _max_at(top: object, k: object, vals: object) -> None:
+    """np.maximum.at for object arrays (Python integers)."""
+    for i, v in zip(k, vals):  # type: ignore[call-overload]
+        if v > top[i]:  # type: ignore[index]
+            top[i] = v  # type: ignore[index]
+
+
+def surface_height(state: State) -> Fraction:
+    """The sample's mean surface height h_s = (1/W) ∫ top(x) dx, exactly (d0).
+
+    top(x) is the highest covered point above x (0 over an empty column);
+    x wraps with the period W.  Unlike the highest point of all, which one
+    triangle sets, h_s moves with the whole surface: one triangle of area
+    A resting on the sample raises it by its area plus the void it covers,
+    over W, i.e. by A / W when it rests on a flat surface
+    (``tests/test_r13_settlement.py``).
+
+    >>> from triclast.state import State
+    >>> st = State.solid(4, 3)
+    >>> surface_height(st)
+    Fraction(3, 1)
+    >>> st.remove(max(st.ids())) and None       # one half-square off the top row
+    >>> surface_height(st)
+    Fraction(23, 8)
+    """
+    st = state.exact()
+    if not len(st):
+        return Fraction(0)
+    w1 = st.W * st.one
+    X, top = _top_envelope([t.c for t in st], w1, 2 * w1 + st.top())
+    acc = sum(w * t for w, t in zip((b - a for a, b in zip(X, X[1:])), top))
+    return Fraction(acc, 2 * w1 * st.one)
+
+
+def solid_below(state: State, y: Bound) -> Fraction:
+    """Exact solid area of [0, W] x [0, y]."""
+    st = state.exact()
+    y = Fraction(y)
+    if y <= 0:
+        return Fraction(0)
+    return band_areas((t.c for t in st), st.scale, [Fraction(0), y])[0]
+
+
+def void_ratio_below(state: State, y: Bound) -> Fraction | None:
+    """Void ratio of the whole sample below the height *y*: (W y - solid below y) / solid below y; None when no solid is."""
+    y = Fraction(y)
+    s = solid_below(state, y)
+    return (state.W * y - s) / s if s else None
+
+
+# ----------------------------------------------------------- yield stress
+#: the yield rules :func:`yield_point` is read with: cumulative fractures reaching 1, 5 and 25 % of the initial triangles
+YIELD_SHARES = (Fraction(1, 100), Fraction(5, 100), Fraction(25, 100))
+
+
+def yield_point(passes: Iterable[dict[str, object]] | Iterable[object], share: Bound = Fraction(5, 100),
+                n0: int | None = None) -> dict[str, int | float] | None:
+    """The compression's yield by a stated rule: the first pass after which the fractures so far reach *share* of n0.
+
+    *passes*: the compression's pass summaries in order (``Fracture.history``
+    or ``history.csv`` rows: ``pass``, ``stress``, ``fractures`` and ``n``,
+    the triangles at the pass's start); *n0*: the initial triangles
+    (default: ``n`` of the first pass, the loose sample's count).  The test
+    is exact (fractures >= share n0).  Returns ``{"pass", "stress",
+    "fractures"}`` of that pass, or None when the run never gets there.
+
+    >>> hist = [{"pass": 1, "stress": 1.0, "fractures": 1, "n": 100}, {"pass": 2, "stress": 1.01, "fractures": 3, "n": 101},
+    ...         {"pass": 3, "stress": 1.0201, "fractures": 2, "n": 104}]
+    >>> yield_point(hist, Fraction(1, 100)), yield_point(hist, Fraction(5, 100))["pass"], yield_point(hist, Fraction(1, 10))
+    ({'pass': 1, 'stress': 1.0, 'fractures': 1}, 3, None)
+    """
+    share = Fraction(share)
+    cum = 0
+    for h in passes:
+        row = h if isinstance(h, dict) else dict(h)  # type: ignore[call-overload]
+        if n0 is None:
+            n0 = int(row["n"])
+        cum += int(row["fractures"])
+        if cum >= share * n0:
+            return {"pass": int(row["pass"]), "stress": float(row["stress"]), "fractures": cum}
+    return None

@@ -27,7 +27,7 @@ if TYPE_CHECKING:
     from triclast.state import Tri
 
 __all__ = ["LayerProfile", "ProfileRow", "BandTracker", "Subsample", "Coords", "FlowRow", "FlowStart", "FlowLevel",
-           "FlowKey", "Readings", "ReadingRow", "GradingRow", "RowsProgress", "FlowProgress"]
+           "FlowKey", "Readings", "ReadingRow", "GradingRow", "RowsProgress", "FlowProgress", "FracturesProgress"]
 
 #: the sub-sample's bounds (lo, hi) as fractions of the height (anything Fraction() reads)
 Subsample = Sequence[Fraction | int | str]
@@ -76,9 +76,10 @@ class _Window(TypedDict):
 
 
 class Readings(TypedDict):
-    """The three readings of the void ratio of a state, and its top (:meth:`VoidRatioReadings.measure`)."""
+    """The three readings of the void ratio of a state, its top and its surface (:meth:`VoidRatioReadings.measure`)."""
 
     top: Fraction
+    surface: Fraction
     fixed: Fraction | None
     moving: Fraction | None
     whole: Fraction | None
@@ -87,8 +88,18 @@ class Readings(TypedDict):
 #: a row of :class:`VoidRatioReadings`
 ReadingRow = TypedDict("ReadingRow", {
     "level": int | None, "pass": int, "stress": float | None,
-    "top": Fraction, "fixed": Fraction | None, "moving": Fraction | None, "whole": Fraction | None,
+    "top": Fraction, "surface": Fraction, "fixed": Fraction | None, "moving": Fraction | None, "whole": Fraction | None,
 })
+
+#: a row of :class:`Settlement` (one pass; the first row, pass 0, before the first pass)
+SettlementRow = TypedDict("SettlementRow", {
+    "pass": int, "level": int | None, "stress": float | None, "level_complete": bool,
+    "top": Fraction, "surface": Fraction, "centroid": Fraction, "whole": Fraction | None,
+})
+
+#: a row of :class:`SubsampleFractures` (one completed level)
+FractureRow = TypedDict("FractureRow", {"level": int, "pass": int, "stress": float | None, "fractures": int,
+                                        "by_generation": dict[int, int]})
 
 #: a row of :class:`GradingHistory`
 GradingRow = TypedDict("GradingRow", {"level": int | None, "pass": int, "stress": float | None,
@@ -99,6 +110,12 @@ class RowsProgress(TypedDict):
     """What a reporter's ``progress()`` gives a checkpoint (JSON-ready rows) and its ``restore()`` reads back."""
 
     rows: list[dict[str, object]]
+
+
+class FracturesProgress(RowsProgress):
+    """:class:`RowsProgress` with the fractures of the level under way (:class:`SubsampleFractures`)."""
+
+    pending: list[list[int]]
 
 
 class FlowProgress(RowsProgress):
@@ -631,14 +648,15 @@ class VoidRatioReadings(Reporter):
         window fixed at initialisation: MODEL.md R13, the contract's
         measure and the compression curve's ``void_ratio``);
     ``moving``
-        [0, W] x [lo h, hi h], h the sample's current height (its highest
-        point);
+        [0, W] x [lo h, hi h], h the sample's surface
+        (:func:`triclast.measures.surface_height`, the mean over x of the
+        highest solid: one triangle on top barely moves it);
     ``whole``
-        [0, W] x [0, h]: the whole sample below its highest point.
+        [0, W] x [0, h]: the whole sample below its surface.
 
-    Rows: ``{"level", "pass", "stress", "top", "fixed", "moving", "whole"}``,
-    exact Fractions; the first row (level None, pass 0) is the state
-    before the first pass.
+    Rows: ``{"level", "pass", "stress", "top", "surface", "fixed", "moving",
+    "whole"}``, exact Fractions (``top`` the highest point of all); the
+    first row (level None, pass 0) is the state before the first pass.
 
     Examples
     --------
@@ -657,12 +675,15 @@ class VoidRatioReadings(Reporter):
         self.subsample = tuple(Fraction(v) for v in subsample)
         self.rows: list[ReadingRow] = []
 
-    def measure(self, st: State) -> Readings:
-        """{"top", "fixed", "moving", "whole"} of the state *st* (exact)."""
+    def measure(self, st: State, surface: Fraction | None = None) -> Readings:
+        """{"top", "surface", "fixed", "moving", "whole"} of the state *st* (exact; *surface*: its surface height, when known)."""
+        from triclast.measures import surface_height
+
         st = st.exact()
         lo, hi = self.subsample
         H, W = Fraction(st.H), st.W
-        h = Fraction(st.top(), st.one)
+        top = Fraction(st.top(), st.one)
+        h = surface_height(st) if surface is None else surface
         bounds = sorted({Fraction(0), lo * H, hi * H, lo * h, hi * h, h})
         areas = dict(zip(zip(bounds, bounds[1:]), _bands(st, bounds)))
 
@@ -673,19 +694,28 @@ class VoidRatioReadings(Reporter):
             cov = covered(y0, y1)
             return (W * (y1 - y0) - cov) / cov if cov else None
 
-        return {"top": h, "fixed": e(lo * H, hi * H), "moving": e(lo * h, hi * h) if h > 0 else None,
+        return {"top": top, "surface": h, "fixed": e(lo * H, hi * H), "moving": e(lo * h, hi * h) if h > 0 else None,
                 "whole": e(Fraction(0), h) if h > 0 else None}
+
+    @staticmethod
+    def _known_surface(sim: Simulation, pas: int) -> Fraction | None:
+        # a Settlement reporter ahead of this one has measured the same state's surface already
+        for r in sim.reporters:
+            if isinstance(r, Settlement) and r.rows and r.rows[-1]["pass"] == pas:
+                return r.rows[-1]["surface"]
+        return None
 
     def on_pass_start(self, sim: Simulation) -> None:
         if not self.rows:
-            self.rows.append({"level": None, "pass": 0, "stress": None, **self.measure(sim.state)})
+            self.rows.append({"level": None, "pass": 0, "stress": None,
+                              **self.measure(sim.state, self._known_surface(sim, 0))})
 
     def on_pass(self, sim: Simulation, summary: PassSummary) -> None:
         # the state of a completed level's point (recorded here, not in on_level, so that a
         # checkpoint written after this pass holds it)
         if summary["level_complete"]:
             self.rows.append({"level": summary["level"], "pass": summary["pass"], "stress": summary["stress"],
-                              **self.measure(sim.state)})
+                              **self.measure(sim.state, self._known_surface(sim, summary["pass"]))})
 
     def progress(self) -> RowsProgress:
         """The rows as JSON-ready data, for a checkpoint (:meth:`restore` reads it back)."""
@@ -696,8 +726,8 @@ class VoidRatioReadings(Reporter):
         # what progress() wrote of ReadingRows (the checkpoint's hash vouches for it)
         self.rows = [cast(ReadingRow, decode_point(r)) for r in progress["rows"]]
 
-    HEADER: list[Literal["level", "pass", "stress", "top", "fixed", "moving", "whole"]] = [
-        "level", "pass", "stress", "top", "fixed", "moving", "whole"]
+    HEADER: list[Literal["level", "pass", "stress", "top", "surface", "fixed", "moving", "whole"]] = [
+        "level", "pass", "stress", "top", "surface", "fixed", "moving", "whole"]
 
     def to_csv(self) -> str:
         """The rows as CSV text (floats that round-trip; empty cells for None)."""
@@ -772,4 +802,164 @@ class GradingHistory(Reporter):
         return "\n".join(out) + "\n"
 
 
-__all__ += ["BoundaryFlow", "VoidRatioReadings", "GradingHistory"]
+class Settlement(Reporter):
+    """The whole sample's settlement, before the first pass and after every pass (exact).
+
+    ``centroid``
+        the height of the centroid of all the solid
+        (:func:`triclast.measures.centroid_height`): splitting conserves it,
+        so it falls only as triangles fall (the solid's potential energy);
+    ``surface``
+        the mean surface height (:func:`triclast.measures.surface_height`),
+        which one stray triangle on top barely moves, unlike ``top``, the
+        highest point of all;
+    ``whole``
+        the void ratio of the whole sample below its surface, [0, W] x [0, surface].
+
+    Rows: ``{"pass", "level", "stress", "level_complete", "top", "surface",
+    "centroid", "whole"}``; the first (pass 0, level None) before the first pass.
+
+    Examples
+    --------
+    >>> from triclast.scene import Scene
+    >>> st = Settlement()
+    >>> sim = Scene(nx=4, ny=4, iterations=30, m=3, a=3, passes=12).build_simulation(reporters=[st])
+    >>> sim.initialise(30); sim.compress()
+    'passes'
+    >>> len(st.rows), st.rows[0]["pass"], st.rows[-1]["centroid"] <= st.rows[0]["centroid"]
+    (13, 0, True)
+    """
+
+    needs = ("settlement",)
+
+    def __init__(self) -> None:
+        self.rows: list[SettlementRow] = []
+
+    @staticmethod
+    def measure(st: State) -> dict[str, Fraction | None]:
+        """{"top", "surface", "centroid", "whole"} of the state *st* (exact)."""
+        from triclast.measures import centroid_height, surface_height, void_ratio_below
+
+        st = st.exact()
+        h = surface_height(st)
+        return {"top": Fraction(st.top(), st.one), "surface": h, "centroid": centroid_height(st),
+                "whole": void_ratio_below(st, h) if h > 0 else None}
+
+    def _row(self, st: State, pas: int, level: int | None, stress: float | None, complete: bool) -> SettlementRow:
+        m = self.measure(st)
+        top, surface, centroid = m["top"], m["surface"], m["centroid"]
+        assert top is not None and surface is not None and centroid is not None  # measure() gives numbers for these
+        return {"pass": pas, "level": level, "stress": stress, "level_complete": complete,
+                "top": top, "surface": surface, "centroid": centroid, "whole": m["whole"]}
+
+    def on_pass_start(self, sim: Simulation) -> None:
+        if not self.rows:
+            self.rows.append(self._row(sim.state, 0, None, None, False))
+
+    def on_pass(self, sim: Simulation, summary: PassSummary) -> None:
+        self.rows.append(self._row(sim.state, summary["pass"], summary["level"], summary["stress"],
+                                   summary["level_complete"]))
+
+    def progress(self) -> RowsProgress:
+        """The rows as JSON-ready data, for a checkpoint (:meth:`restore` reads it back)."""
+        return {"rows": [encode_point(r) for r in self.rows]}
+
+    def restore(self, progress: RowsProgress) -> None:
+        """Continue from what :meth:`progress` wrote (a checkpoint)."""
+        # what progress() wrote of SettlementRows (the checkpoint's hash vouches for it)
+        self.rows = [cast(SettlementRow, decode_point(r)) for r in progress["rows"]]
+
+    HEADER: list[Literal["pass", "level", "stress", "level_complete", "top", "surface", "centroid", "whole"]] = [
+        "pass", "level", "stress", "level_complete", "top", "surface", "centroid", "whole"]
+
+    def to_csv(self) -> str:
+        """The rows as CSV text (floats that round-trip; empty cells for None)."""
+        out = [",".join(self.HEADER)]
+        for r in self.rows:
+            out.append(",".join("true" if r[k] is True else "false" if r[k] is False else _cell(r[k]) for k in self.HEADER))
+        return "\n".join(out) + "\n"
+
+
+class SubsampleFractures(Reporter):
+    """Fractures of the sub-sample's own triangles, by generation, at every completed level.
+
+    A triangle belongs to the sub-sample when its centroid lies in
+    [lo H, hi H) at the start of the pass in which it breaks (the rule of
+    :func:`triclast.measures.generation_counts`); nothing is removed during
+    a compression (R17), so the triangles present at a pass's start and
+    gone at its end are exactly the pass's fractures.
+
+    Rows (one per completed level): ``{"level", "pass", "stress",
+    "fractures", "by_generation": {r: count}}``.
+
+    Examples
+    --------
+    >>> from triclast.scene import Scene
+    >>> sf = SubsampleFractures()
+    >>> sim = Scene(nx=4, ny=4, iterations=30, m=3, a=3, passes=20).build_simulation(reporters=[sf])
+    >>> sim.initialise(30); sim.compress()
+    'passes'
+    >>> curve = sim.effect("fracture").curve
+    >>> len(sf.rows) == len(curve), all(r["fractures"] <= p["fractures"] for r, p in zip(sf.rows, curve))
+    (True, True)
+    """
+
+    needs = ("subsample_fractures",)
+
+    def __init__(self, subsample: Subsample = (Fraction(1, 10), Fraction(6, 10))) -> None:
+        self.subsample = tuple(Fraction(v) for v in subsample)
+        self.rows: list[FractureRow] = []
+        self._pending: dict[int, int] = {}
+        self._inside: dict[int, int] | None = None
+
+    def on_pass_start(self, sim: Simulation) -> None:
+        st = sim.state.exact()
+        lo, hi = (v * st.H for v in self.subsample)
+        one3 = 3 * st.one
+        n0, d0 = lo.numerator * one3, lo.denominator
+        n1, d1 = hi.numerator * one3, hi.denominator
+        inside = {}
+        for t in st:
+            c = t.c
+            sy = c[1] + c[3] + c[5]
+            if n0 <= sy * d0 and sy * d1 < n1:
+                inside[t.id] = t.r
+        self._inside = inside
+
+    def on_pass(self, sim: Simulation, summary: PassSummary) -> None:
+        assert self._inside is not None  # on_pass_start recorded it
+        st = sim.state
+        for tid, r in self._inside.items():
+            if tid not in st:
+                self._pending[r] = self._pending.get(r, 0) + 1
+        self._inside = None
+        if summary["level_complete"]:
+            by = dict(sorted(self._pending.items()))
+            self.rows.append({"level": summary["level"], "pass": summary["pass"], "stress": summary["stress"],
+                              "fractures": sum(by.values()), "by_generation": by})
+            self._pending = {}
+
+    def progress(self) -> FracturesProgress:
+        """The rows and the level under way as JSON-ready data, for a checkpoint (:meth:`restore` reads it back)."""
+        return {"rows": [encode_point(r) for r in self.rows], "pending": [[r, n] for r, n in self._pending.items()]}
+
+    def restore(self, progress: FracturesProgress) -> None:
+        """Continue from what :meth:`progress` wrote (a checkpoint)."""
+        # what progress() wrote of FractureRows (the checkpoint's hash vouches for it)
+        self.rows = [cast(FractureRow, decode_point(r)) for r in progress["rows"]]
+        self._pending = {int(r): int(n) for r, n in progress["pending"]}
+
+    def to_csv(self) -> str:
+        """CSV text: level, pass, stress, fractures, f_r0, f_r1, ... (the sub-sample's fractures of each generation)."""
+        top = max((r for row in self.rows for r in row["by_generation"]), default=-1)
+        head = ["level", "pass", "stress", "fractures"] + [f"f_r{r}" for r in range(top + 1)]
+        out = [",".join(head)]
+        for row in self.rows:
+            cells = [str(row["level"]), str(row["pass"]), "" if row["stress"] is None else repr(float(row["stress"])),
+                     str(row["fractures"])]
+            out.append(",".join(cells + [str(row["by_generation"].get(r, 0)) for r in range(top + 1)]))
+        return "\n".join(out) + "\n"
+
+
+__all__ += ["BoundaryFlow", "VoidRatioReadings", "GradingHistory", "Settlement", "SubsampleFractures", "SettlementRow",
+            "FractureRow"]

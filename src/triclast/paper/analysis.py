@@ -235,13 +235,14 @@ def analyse(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], everyone: Se
             ish = curve_shape(opt.e0, ic[0]["stress"], ic)
             implicit = {"e_end": ic[-1]["void_ratio"], "fall": opt.e0 - ic[-1]["void_ratio"], "early": ish["early"],
                         "decades": ish["decades"], "triangles": ic[-1]["triangles"]}
-        fh = [r for r in run["fractal_history"] or () if r["D_number"] is not None]
+        fh = [r for r in run["fractal_history"] or () if r["r2_number"] is not None]
         dvs = None
         if fh:
             law = [r for r in fh if r["power_law"]]
             dvs = {"first_stress": fh[0]["stress"], "levels_with_fit": len(fh), "levels_power_law": len(law),
-                   "D_first": fh[0]["D_number"], "D_last": fh[-1]["D_number"],
-                   "D_min": min(r["D_number"] for r in fh), "D_max": max(r["D_number"] for r in fh)}
+                   "D_first": law[0]["D_number"] if law else None, "D_last": law[-1]["D_number"] if law else None,
+                   "first_power_law_stress": law[0]["stress"] if law else None,
+                   "decades_last": fh[-1]["decades"], "slope_last": fh[-1]["slope_number"]}
         sl = [r["porosity"] for r in run["slices"] or ()]
         sf = [r["porosity"] for r in run["slices_full"] or ()]
 
@@ -262,6 +263,11 @@ def analyse(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], everyone: Se
     runs = [one(r) for r in everyone]
     mine = runs[0]
     out: dict[str, Any] = {"this": mine, "seeds": [r["seed"] for r in runs]}
+    if len(runs) > 1:
+        from triclast.measures import fractal_bootstrap
+
+        gradings = [[(g["generation"], g["size"], g["count"]) for g in r["grading"] or ()] for r in everyone]
+        out["fractal_bootstrap"] = {form: fractal_bootstrap(gradings, form, resamples=1000) for form in ("number", "mass")}
     if len(runs) > 1:
         def get(path: Sequence[str]) -> dict[str, float] | None:
             vals = []

@@ -27,11 +27,12 @@ class CompressionReporters(TypedDict):
     grading: GradingHistory
 
 
-def fit_dict(fit: measures.FractalFit | None) -> dict[str, float] | None:
-    """A :class:`~triclast.measures.FractalFit` as JSON-ready numbers (None stays None)."""
+def fit_dict(fit: measures.FractalFit | None) -> dict[str, Any] | None:
+    """A :class:`~triclast.measures.FractalFit` as JSON-ready numbers (None stays None; ``D`` None: no power law)."""
     if fit is None:
         return None
-    return {"D": fit.D, "r2": fit.r2, "d_min": fit.d_min, "d_max": fit.d_max, "sizes": fit.sizes, "power_law": fit.power_law}
+    return {"D": fit.D, "slope": fit.slope, "r2": fit.r2, "d_min": fit.d_min, "d_max": fit.d_max, "sizes": fit.sizes,
+            "decades": fit.decades, "power_law": fit.power_law, "reason": fit.reason}
 
 
 def work_equation(curve: Iterable[Mapping[str, Any]], K: float) -> list[dict[str, float]]:
@@ -51,6 +52,15 @@ def work_equation(curve: Iterable[Mapping[str, Any]], K: float) -> list[dict[str
         total += de
         out.append({"stress": p["stress"], "de": de, "delta_e": -total})
     return out
+
+
+#: the columns of fractal_history.csv: the fit of the sub-sample's grading after every level (D empty: no power law)
+FRACTAL_HISTORY = ["level", "pass", "stress", "D_number", "slope_number", "r2_number", "d_min", "d_max", "sizes", "decades",
+                   "power_law", "D_mass", "slope_mass", "r2_mass", "power_law_mass"]
+
+
+def _r(v: float | None) -> str:
+    return "" if v is None else repr(v)
 
 
 def tables(scene: Scene, final: State, fracture: Fracture,
@@ -97,12 +107,10 @@ def tables(scene: Scene, final: State, fracture: Fracture,
         line: list[object] = [row["level"] if row["level"] is not None else "", row["pass"],
                               repr(row["stress"]) if row["stress"] is not None else ""]
         hist.append(line
-                    + ([repr(fn.D), repr(fn.r2), repr(fn.d_min), repr(fn.d_max), fn.sizes, str(fn.power_law).lower()] if fn else [""] * 6)
-                    + ([repr(fm.D), repr(fm.r2)] if fm else ["", ""]))
-    write_csv(folder.file("fractal_history.csv"), ["level", "pass", "stress", "D_number", "r2_number", "d_min", "d_max",
-                                                   "sizes", "power_law", "D_mass", "r2_mass"], hist)
-    D, span, _ = measures.fractal_dimension(grading)
+                    + ([_r(fn.D), repr(fn.slope), repr(fn.r2), repr(fn.d_min), repr(fn.d_max), fn.sizes, repr(fn.decades),
+                        str(fn.power_law).lower()] if fn else [""] * 8)
+                    + ([_r(fm.D), repr(fm.slope), repr(fm.r2), str(fm.power_law).lower()] if fm else [""] * 4))
+    write_csv(folder.file("fractal_history.csv"), FRACTAL_HISTORY, hist)
     fits = {"number": fit_dict(measures.fractal_fit(grading, "number")),
-            "mass": fit_dict(measures.fractal_fit(grading, "mass")),
-            "all_sizes": {"D": D, "d_min": span[0], "d_max": span[1]} if D and span else None}
+            "mass": fit_dict(measures.fractal_fit(grading, "mass"))}
     return {"fractal": fits, "slices": slices, "slices_full": full}

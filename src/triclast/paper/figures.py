@@ -423,14 +423,24 @@ def grading_figure(scene: Scene, me: Mapping[str, Any], everyone: Sequence[Mappi
     return ax
 
 
+def _fit_label(fit: Any) -> str:
+    """A legend entry for a :class:`~triclast.measures.FractalFit`: its D, or 'no power law' and why (never a D then)."""
+    where = f"d = {fit.d_min:.3g}-{fit.d_max:.3g} d0, {fit.decades:.2f} decade, R² {fit.r2:.3f}"
+    if fit.D is not None:
+        return f"  fit ({where}): D = {fit.D:.2f}"
+    return f"  range ({where}): no power law, {fit.reason}"
+
+
 def fractal_figure(scene: Scene, me: Mapping[str, Any], everyone: Sequence[Mapping[str, Any]],
                    an: Mapping[str, Any]) -> matplotlib.axes.Axes:
+    import numpy as np
+
     from triclast.measures import fractal_fit, grading_points
 
     fig, axes = subplots(1, 2, figsize=(11.5, 4.6))
     grading = [(r["generation"], r["size"], r["count"]) for r in me["grading"] or ()]
     igrading = [(r["generation"], r["size"], r["count"]) for r in me["implicit_grading"] or ()]
-    spr = an.get("spread", {})
+    boot = an.get("fractal_bootstrap") or {}
     for ax, form in zip(axes, ("number", "mass")):
         for rows, name, col, mk in ((grading, f"explicit, sub-sample (seed {me['seed']})", SEED_COLOR, "o"),
                                     (igrading, "implicit model, whole array", "tab:green", "s")):
@@ -442,41 +452,40 @@ def fractal_figure(scene: Scene, me: Mapping[str, Any], everyone: Sequence[Mappi
             if fit:
                 inside = [p for p in pts if fit.d_min <= p[0] <= fit.d_max]
                 ds = [fit.d_min, fit.d_max]
-                # the fitted line through the range's points (least squares in log-log)
-                import numpy as np
-
+                # the least-squares line over the rule's range: solid for a power law, dotted for none
                 b, a0 = np.polyfit(np.log([p[0] for p in inside]), np.log([p[1] for p in inside]), 1)
-                ax.loglog(ds, np.exp(a0 + b * np.log(ds)), "-", color=col, lw=2.2, alpha=0.8,
-                          label=f"  fit over d = {fit.d_min:.3g}-{fit.d_max:.3g} d0 ({fit.sizes} sizes): D = {fit.D:.2f}, "
-                                f"R² = {fit.r2:.3f}" + ("" if fit.power_law else " (no range reaches R² 0.99)"))
+                ax.loglog(ds, np.exp(a0 + b * np.log(ds)), "-" if fit.power_law else ":", color=col, lw=2.2, alpha=0.8,
+                          label=_fit_label(fit))
         ax.set_xlabel(f"size d / {LENGTH} (leg length)")
         if ax.get_legend_handles_labels()[0]:  # a run that broke nothing has no fragments to fit
             ax.legend(fontsize=6.5, loc="upper center", bbox_to_anchor=(0.5, -0.13), frameon=False)
-    d = spr.get("D_number")
+    from triclast.paper.report import boot_text
+
     axes[0].set_ylabel("N(size >= d): number of triangles at least as large")
-    axes[0].set_title("(a) number form: N(>= d) ~ d^-D" + (f"\nD over {d['n']} seeds: median {d['median']:.2f}, "
-                                                             f"5-95 % {d['p5']:.2f}-{d['p95']:.2f}" if d else ""), fontsize=9)
-    d = spr.get("D_mass")
-    axes[1].set_ylabel("A(< d) / A: area fraction of smaller triangles")
-    axes[1].set_title("(b) mass (area) form: A(< d)/A ~ d^(2-D)" + (f"\nD over {d['n']} seeds: median {d['median']:.2f}, "
-                                                                     f"5-95 % {d['p5']:.2f}-{d['p95']:.2f}" if d else ""), fontsize=9)
+    axes[0].set_title("(a) number form: N(>= d) ~ d^-D" + (f"\npooled seeds: {boot_text(boot.get('number'))}"
+                                                             if boot else ""), fontsize=8)
+    axes[1].set_ylabel("A_d / A: area share of the size class d")
+    axes[1].set_title("(b) mass form, area per size class: A_d/A ~ d^(2-D)"
+                      + (f"\npooled seeds: {boot_text(boot.get('mass'))}" if boot else ""), fontsize=8)
     shown = axes[0]
     return shown
 
 
 def fractal_vs_stress(scene: Scene, me: Mapping[str, Any], everyone: Sequence[Mapping[str, Any]],
                       an: Mapping[str, Any]) -> matplotlib.axes.Axes:
-    from triclast.measures import fractal_fit
+    from triclast.measures import FIT_MIN_DECADES, fractal_fit
 
-    fig, (ax,) = subplots(figsize=(7, 4.4))
-    fh = [r for r in me["fractal_history"] or () if r["D_number"] is not None]
+    fig, (ax, bx) = subplots(2, 1, figsize=(7, 7.2), sharex=True)
+    fh = [r for r in me["fractal_history"] or () if r["r2_number"] is not None]
     if fh:
         law = [r for r in fh if r["power_law"]]
         nolaw = [r for r in fh if not r["power_law"]]
         ax.semilogx([r["stress"] for r in law], [r["D_number"] for r in law], "o", ms=3, color=SEED_COLOR,
-                    label=f"explicit, sub-sample (seed {me['seed']}): a range with R² >= 0.99")
-        ax.semilogx([r["stress"] for r in nolaw], [r["D_number"] for r in nolaw], "o", ms=3, mfc="none", color=SEED_COLOR,
-                    label="  no range reaches R² 0.99 (best 4 sizes)")
+                    label=f"explicit, sub-sample (seed {me['seed']}): a power law, its D")
+        ax.semilogx([r["stress"] for r in nolaw], [-r["slope_number"] for r in nolaw], "o", ms=3, mfc="none", color=SEED_COLOR,
+                    label="  no power law: the fitted exponent (no D)")
+        bx.semilogx([r["stress"] for r in fh], [r["decades"] for r in fh], "-", color=SEED_COLOR, lw=1.2,
+                    label=f"explicit, sub-sample (seed {me['seed']})")
     ih = me["implicit_grading_history"] or []
     pts = []
     for row in ih:
@@ -485,24 +494,30 @@ def fractal_vs_stress(scene: Scene, me: Mapping[str, Any], everyone: Sequence[Ma
         rows = [(int(k[3:]), 2.0 ** (-int(k[3:]) / 2), v) for k, v in row.items() if k.startswith("n_r") and v]
         fit = fractal_fit(rows)
         if fit:
-            pts.append((row["stress"], fit.D, fit.power_law))
+            pts.append((row["stress"], -fit.slope, fit.power_law, fit.decades))
     if pts:
         ax.semilogx([p[0] for p in pts if p[2]], [p[1] for p in pts if p[2]], "s", ms=3, color="tab:green",
-                    label="implicit model, whole array: R² >= 0.99")
+                    label="implicit model, whole array: a power law")
         ax.semilogx([p[0] for p in pts if not p[2]], [p[1] for p in pts if not p[2]], "s", ms=3, mfc="none", color="tab:green",
-                    label="  no range reaches R² 0.99")
+                    label="  no power law")
+        bx.semilogx([p[0] for p in pts], [p[3] for p in pts], "--", color="tab:green", lw=1.2, label="implicit model")
     if len(everyone) > 1:
         curves = []
         for run in everyone:
-            q = [r for r in run["fractal_history"] or () if r["D_number"] is not None]
+            q = [r for r in run["fractal_history"] or () if r["r2_number"] is not None]
             if q:
-                curves.append(([r["stress"] for r in q], [r["D_number"] for r in q]))
-        _band(ax, curves, label=f"explicit: median of {len(curves)} seeds", hold_from=False)
-    ax.set_xlabel(SIGMA)
-    ax.set_ylabel("fractal dimension D (number form)")
-    if _log_x(ax, "no level has 4 sizes below the largest: no fit"):
-        ax.legend(fontsize=6.5)
-    ax.set_title("Fractal dimension of the grading against stress (fit rule: docs/paper.md)", fontsize=9)
+                curves.append(([r["stress"] for r in q], [r["decades"] for r in q]))
+        _band(bx, curves, label=f"explicit: median of {len(curves)} seeds", hold_from=False)
+    bx.axhline(FIT_MIN_DECADES, color="tab:red", lw=0.8, ls="--", label="a power law needs a decade")
+    bx.set_xlabel(SIGMA)
+    ax.set_ylabel("exponent of N(>= d) over the fit range")
+    bx.set_ylabel("sizes the fit range spans (decades)")
+    for a_ in (ax, bx):
+        if _log_x(a_, "no level has three sizes in the fit range: no fit"):
+            a_.legend(fontsize=6.5)
+    ax.set_title("(a) the grading's exponent after every level: a D only where filled (fit rule: docs/paper.md)", fontsize=8)
+    bx.set_title("(b) the fit range, largest size but one to the most numerous size", fontsize=8)
+    fig.tight_layout()
     return ax
 
 
@@ -603,9 +618,11 @@ def draw_all(scene: Scene, opt: PaperOptions, fig: FigureWriter, folder: RunFold
         "Distribution of particle sizes in the sub-sample (by number; triangles counted by their centroid)." + band)
     fig("10b", fractal_figure(scene, me, everyone, an), "fig10b_fractal",
         "Gradings on log-log axes, number and mass (area) forms, for the explicit run's sub-sample and the implicit model's "
-        "fragments (figure 6); the fit range is the widest run of >= 4 consecutive sizes, below the largest, with R² >= 0.99.")
+        "fragments (figure 6); the fit range runs from the largest size but one to the most numerous size, and is a power law "
+        "(a D) only over a decade or more with R² >= 0.99 and 0 < D < 2.")
     fig("10c", fractal_vs_stress(scene, me, everyone, an), "fig10c_fractal_vs_stress",
-        "The fractal dimension (number form, same fit rule) after every stress level." + band)
+        "The grading's exponent (number form, same fit rule) after every stress level, and how many decades of size the "
+        "fit range spans: a D only where the range is a power law." + band)
     fig(11, slices_figure(scene, me, everyone, an), "fig11_vertical_slices",
         "Porosity within vertical slices, two readings of the paper's 'through the entire sample space': over the "
         "sub-sample's height (R13) and over the whole sample space [0, H]."

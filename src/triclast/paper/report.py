@@ -11,7 +11,7 @@ from triclast.paper.files import fmt_g
 from triclast.paper.options import PAPER, PaperOptions
 from triclast.scene import Scene
 
-__all__ = ["report", "shape_of_curve"]
+__all__ = ["report", "shape_of_curve", "fit_text", "boot_text"]
 
 
 def shape_of_curve(curve: Sequence[Mapping[str, Any]]) -> dict[str, float] | None:
@@ -52,6 +52,29 @@ def _sp(sp: Mapping[str, float] | None, fmt: str = ".3f") -> str:
     if not sp:
         return "-"
     return f"{sp['median']:{fmt}} ({sp['p5']:{fmt}}-{sp['p95']:{fmt}})"
+
+
+def fit_text(fit: Mapping[str, Any] | None) -> str:
+    """A fit of :func:`~triclast.paper.explicit.fit_dict` in words: 'D = 1.23 (R² ..., over ...)' or 'no power law (why; ...)'."""
+    if not fit:
+        return "no fit (fewer than three sizes in the range)"
+    where = f"d = {fit['d_min']:.3g}-{fit['d_max']:.3g} d0, {fit['sizes']} sizes"
+    if fit["D"] is not None:
+        return f"D = {fit['D']:.2f} ({where}, {fit['decades']:.2f} decade, R² {fit['r2']:.3f})"
+    return f"no power law ({fit['reason']}; slope {fit['slope']:.2f} over {where})"
+
+
+def boot_text(b: Mapping[str, Any] | None) -> str:
+    """A bootstrap of :func:`triclast.measures.fractal_bootstrap` in words."""
+    if not b or b.get("seeds", 0) == 0:
+        return "-"
+    share = b["power_law_share"]
+    if b["D"] is None:
+        return f"no power law ({100 * share:.0f} % of {b['resamples']} resamples of the {b['seeds']} seeds are one)"
+    if b["lo"] is None:
+        return (f"D = {b['D']:.2f}, no confidence interval: only {100 * share:.0f} % of {b['resamples']} resamples of the "
+                f"{b['seeds']} seeds are a power law")
+    return f"D = {b['D']:.2f} (95 % bootstrap interval over the {b['seeds']} seeds {b['lo']:.2f}-{b['hi']:.2f})"
 
 
 def stop_rules(scene: Scene) -> str:
@@ -126,9 +149,8 @@ def report(scene: Scene, opt: PaperOptions, s: Mapping[str, Any]) -> str:
     fn = (f.get("fractal") or {}).get("number")
     if fn:
         fm = (f.get("fractal") or {}).get("mass")
-        short.append(f"Figure 10: no power law over a decade of sizes. The best range (rule below) gives D = {fn['D']:.2f} "
-                     f"(R² {fn['r2']:.3f}) over d = {fn['d_min']:.3g}-{fn['d_max']:.3g} d0 by number"
-                     + (f", D = {fm['D']:.2f} by area" if fm else "") + "; a fractal gives one D in both forms.")
+        short.append(f"Figure 10: by number {fit_text(fn)}" + (f"; by area {fit_text(fm)}" if fm else "")
+                     + ". The paper gives no D.")
     short.append("Figure 6: the paper's caption says 'explicit voids', its text the implicit model; the implicit model is drawn.")
     lines += ["## Where this run differs from the paper, in short", ""] + [f"- {x}" for x in short] + [""]
     lines += ["## Figures: what the paper says, what this run shows, why they differ", ""]
@@ -242,38 +264,37 @@ def report(scene: Scene, opt: PaperOptions, s: Mapping[str, Any]) -> str:
     else:
         item(9, "too few stress levels for a curve.")
     fits = f.get("fractal") or {}
-    fn, fm, fa = fits.get("number"), fits.get("mass"), fits.get("all_sizes")
+    fn, fm = fits.get("number"), fits.get("mass")
     fr = me.get("fractal") or {}
     if fn:
         txt = (f"sizes from generation {f['generations'][0]} to {f['generations'][-1]} "
-               f"(legs 1 to {2 ** (-f['generations'][-1] / 2):.3g} d0). "
-               f"The fit rule: leave out the largest size (the unbroken originals), then take the widest run of >= 4 consecutive "
-               f"sizes whose log-log least-squares line has R² >= 0.99. Number form N(>= d) ~ d^-D: D = {fn['D']:.2f}, R² {fn['r2']:.3f}, "
-               f"over d = {fn['d_min']:.3g}-{fn['d_max']:.3g} d0 ({fn['sizes']} sizes, {math.log10(fn['d_max'] / fn['d_min']):.2f} decade)")
+               f"(legs 1 to {2 ** (-f['generations'][-1] / 2):.3g} d0). The fit rule (docs/paper.md): from the largest size "
+               "but one (the largest are the unbroken originals) to the most numerous size (finer sizes are fewer: still being "
+               "produced); a power law needs a decade of sizes or more, R² >= 0.99 and 0 < D < 2 (a grading of a plane), "
+               f"else it is no power law and has no D. Number form N(>= d) ~ d^-D: {fit_text(fn)}")
         if fm:
-            txt += (f"; mass (area) form A(< d)/A ~ d^(2-D): D = {fm['D']:.2f}, R² {fm['r2']:.3f}, "
-                    f"over {fm['d_min']:.3g}-{fm['d_max']:.3g} d0")
-        if fa:
-            txt += f". A line through every size but the largest (the former title's value) gives D = {fa['D']:.2f}"
+            txt += f"; mass form (area per size class) A_d/A ~ d^(2-D): {fit_text(fm)}"
         if fr.get("implicit_number"):
             inum, imas = fr["implicit_number"], fr.get("implicit_mass")
-            txt += (f". The implicit model's fragments (figure 6): D = {inum['D']:.2f} by number (R² {inum['r2']:.3f}, "
-                    f"{inum['d_min']:.3g}-{inum['d_max']:.3g} d0)" + (f", {imas['D']:.2f} by area" if imas else ""))
+            txt += (f". The implicit model's fragments (figure 6): by number {fit_text(inum)}"
+                    + (f", by area {fit_text(imas)}" if imas else ""))
         dv = me.get("fractal_vs_stress")
         if dv:
-            txt += (f". Against stress (figure 10c): a fit exists from σ/σ0 = {dv['first_stress']:.3g}; D goes from "
-                    f"{dv['D_first']:.2f} to {dv['D_last']:.2f} (range {dv['D_min']:.2f}-{dv['D_max']:.2f}); "
-                    f"{dv['levels_power_law']} of {dv['levels_with_fit']} levels have a range with R² >= 0.99")
-        if many:
-            txt += (f". Over the seeds: D by number {_sp(sp.get('D_number'), '.2f')}, R² {_sp(sp.get('r2_number'), '.3f')}; by area "
-                    f"{_sp(sp.get('D_mass'), '.2f')}; implicit {_sp(sp.get('D_implicit'), '.2f')}")
+            txt += (f". Against stress (figure 10c): {dv['levels_power_law']} of {dv['levels_with_fit']} levels with a fit "
+                    "are a power law" + (f", D from {dv['D_first']:.2f} to {dv['D_last']:.2f}" if dv["D_first"] is not None else ""))
+        boot = an.get("fractal_bootstrap")
+        if many and boot:
+            txt += (f". Over the {boot['seeds']} seeds pooled: by number " + boot_text(boot["number"])
+                    + "; by area " + boot_text(boot["mass"]))
         item(10, txt + ".",
-             "a fractal grading is a straight line on log-log axes over a decade or more, with one D in the number and the mass "
-             "forms (field practice: Turcotte 1986, Sammis et al. 1987). Here the local slope of N(>= d)"
-             + (f" falls from {fr['slopes'][0]:.2f} at the coarse end to {fr['slopes'][-1]:.2f} at the fine end"
+             "the paper gives no D: it says only that in the hardening, crushing aggregate 'particle size distributions can "
+             "display some fractal properties' and that 'work is in hand relating the kinematics of broken fragments to "
+             "earlier observations of fractals'. A fractal grading is a straight line on log-log axes over a decade or more "
+             "(Turcotte 1986, Sammis et al. 1987). Here the local slope of N(>= d)"
+             + (f" runs from {fr['slopes'][0]:.2f} at the coarse end to {fr['slopes'][-1]:.2f} at the fine end"
                 if fr.get("slopes") else " is not constant")
-             + ": the finest sizes are still being produced (each generation comes from the one before), so the "
-             "grading is a front moving towards small sizes, not yet self-similar; its number and mass forms disagree.")
+             + ": each generation comes from the one before, so the finest sizes are still being produced and the grading "
+             "is a front moving towards small sizes; within 2083 triangles its regular part spans less than a decade.")
     else:
         item(10, "too few sizes for a fractal fit.")
     sl = me.get("slices") or {}

@@ -1,0 +1,172 @@
+"""R13 and R4 for the whole sample: its settlement (centroid height, a surface one stray triangle cannot hold up,
+the void ratio below that surface), the sub-sample's own fractures, and the stated yield rule."""
+
+from fractions import Fraction
+
+import pytest
+
+from triclast import measures
+from triclast.reporters import Settlement, SubsampleFractures, VoidRatioReadings
+from triclast.scene import Scene
+from triclast.simulation import Reporter
+from triclast.state import State, square_halves
+
+
+def stray(st, i, y):
+    """The lower half of square column i, lifted so that its base lies at height *y* (a scaled integer)."""
+    c, _ = square_halves(i, 0, "/", st.one)
+    return (c[0], c[1] + y, c[2], c[3] + y, c[4], c[5] + y)
+
+
+def test_R13_surface_of_a_solid_array_is_its_height_and_a_missing_half_square_lowers_it_by_its_area_over_W():
+    st = State.solid(6, 4)
+    assert measures.surface_height(st) == 4
+    st.remove(max(st.ids()))
+    assert measures.surface_height(st) == 4 - Fraction(1, 2) / 6
+
+
+def test_R13_one_triangle_resting_on_a_flat_top_raises_the_surface_by_its_area_over_W_the_top_by_its_leg():
+    st = State.solid(6, 4)
+    st.add(stray(st, 2, 4 * st.one))
+    assert Fraction(st.top(), st.one) == 5
+    assert measures.surface_height(st) == 4 + Fraction(1, 2) / 6
+
+
+def test_R13_one_stray_triangle_on_a_loose_sample_holds_up_the_top_not_the_surface():
+    sim = Scene(nx=10, ny=10, iterations=300, fracture=False).build_simulation()
+    sim.initialise(300)
+    st = sim.state
+    before_top, before = Fraction(st.top(), st.one), measures.surface_height(st)
+    highest = max(st, key=lambda t: t.top)
+    i = int(highest.c[0] // st.one) % st.W
+    st.add(stray(st, i, st.top()))  # on the highest point: nothing else reaches above it
+    assert Fraction(st.top(), st.one) - before_top == 1
+    # the raise is its area plus the void it roofs over, over W: well under a tenth of d0 on W = 10
+    rise = measures.surface_height(st) - before
+    assert 0 < rise <= Fraction(1, 10)
+
+
+def test_R13_surface_wraps_around_in_x():
+    st = State(4, 3)
+    st.add(square_halves(3, 0, "/", st.one)[0])
+    shifted = State(4, 3, scale=1)
+    # the same half-square moved half a leg to the right: it now sticks out across x = W
+    c2, _ = square_halves(3, 0, "/", shifted.one)
+    shifted.add((c2[0] + 1, c2[1], c2[2] + 1, c2[3], c2[4] + 1, c2[5]))
+    assert measures.surface_height(st) == measures.surface_height(shifted) == Fraction(1, 2) / 4
+
+
+def test_R4_a_split_keeps_the_centroid_height_and_the_surface():
+    st = State.solid(4, 3)
+    st.remove(max(st.ids()))
+    before = measures.centroid_height(st), measures.surface_height(st)
+    st.split(min(st.ids()))
+    st.split(max(st.ids()))
+    assert (measures.centroid_height(st), measures.surface_height(st)) == before
+    assert measures.centroid_height(State.solid(4, 3)) == Fraction(3, 2)
+
+
+def test_R13_void_ratio_below_a_height_counts_the_voids_under_it_only():
+    st = State.solid(4, 3)
+    assert measures.void_ratio_below(st, 3) == 0
+    assert measures.void_ratio_below(st, 4) == Fraction(4, 12)
+    st.remove(0)
+    assert measures.void_ratio_below(st, 3) == Fraction(1, 2) / Fraction(23, 2)
+    assert measures.void_ratio_below(State(4, 3), 2) is None
+
+
+class SplitLog(Reporter):
+    """The sub-sample's fractures by another path: the simulation's split events and the centroids at the pass start."""
+
+    def __init__(self, lo, hi):
+        self.lo, self.hi = lo, hi
+        self.levels, self.acc = [], {}
+
+    def on_pass_start(self, sim):
+        st = sim.state
+        self.mark = len(sim.events)
+        self.centroid_y = {t.id: (t.r, Fraction(t.c[1] + t.c[3] + t.c[5], 3 * st.one)) for t in st}
+
+    def on_pass(self, sim, summary):
+        H = sim.state.H
+        for ev in sim.events[self.mark:]:
+            if ev[0] == "split":
+                r, y = self.centroid_y[ev[1]]
+                if self.lo * H <= y < self.hi * H:
+                    self.acc[r] = self.acc.get(r, 0) + 1
+        if summary["level_complete"]:
+            self.levels.append(dict(sorted(self.acc.items())))
+            self.acc = {}
+
+
+@pytest.fixture(scope="module")
+def run():
+    sc = Scene(nx=5, ny=6, iterations=60, m=2, a=1, max_triangles=400)
+    settle, rd, sf = Settlement(), VoidRatioReadings(sc.subsample), SubsampleFractures(sc.subsample)
+    log = SplitLog(*sc.subsample)
+    sim = sc.build_simulation(reporters=[settle, rd, sf, log], events=True)
+    sim.initialise(sc.iterations)
+    sim.compress()
+    return sc, sim, settle, rd, sf, log
+
+
+def test_R6_R4_the_centroid_never_rises_in_a_compression(run):
+    _, sim, settle, *_ = run
+    cs = [r["centroid"] for r in settle.rows]
+    assert len(settle.rows) == sim.effect("fracture").passes + 1 and settle.rows[0]["pass"] == 0
+    assert all(b <= a for a, b in zip(cs, cs[1:])) and cs[-1] < cs[0]
+    last = settle.rows[-1]
+    assert last["surface"] == measures.surface_height(sim.state) and last["centroid"] == measures.centroid_height(sim.state)
+    assert last["whole"] == measures.void_ratio_below(sim.state, last["surface"])
+
+
+def test_R13_readings_moving_and_whole_follow_the_surface(run):
+    sc, sim, settle, rd, *_ = run
+    m = rd.measure(sim.state)
+    h = measures.surface_height(sim.state)
+    assert m["surface"] == h and m["whole"] == measures.void_ratio_below(sim.state, h)
+    lo, hi = sc.subsample
+    assert m["moving"] == measures.void_ratio(sim.state, measures.Region(0, lo * h, sim.state.W, hi * h))
+    assert m["top"] == Fraction(sim.state.top(), sim.state.one) and m["fixed"] == measures.subsample_void_ratio(sim.state)
+    # every level's reading is the state after that level's last pass, as the settlement recorded it
+    after = {r["pass"]: r for r in settle.rows}
+    assert len(rd.rows) > 3
+    for r in rd.rows:
+        assert (r["surface"], r["whole"]) == (after[r["pass"]]["surface"], after[r["pass"]]["whole"])
+
+
+def test_R17_subsample_fractures_are_the_splits_of_the_windows_triangles(run):
+    _, sim, _, _, sf, log = run
+    curve = sim.effect("fracture").curve
+    assert [r["by_generation"] for r in sf.rows] == log.levels
+    assert len(sf.rows) == len(curve)
+    assert all(r["fractures"] <= p["fractures"] for r, p in zip(sf.rows, curve))
+    assert 0 < sum(r["fractures"] for r in sf.rows) < sum(p["fractures"] for p in curve)
+
+
+def test_settlement_and_subsample_fractures_progress_round_trips(run):
+    _, _, settle, _, sf, _ = run
+    back = Settlement()
+    back.restore(settle.progress())
+    assert back.rows == settle.rows and back.to_csv() == settle.to_csv()
+    sf._pending = {3: 2}
+    back = SubsampleFractures()
+    back.restore(sf.progress())
+    assert back.rows == sf.rows and back._pending == {3: 2}
+    sf._pending = {}
+
+
+def test_yield_is_the_first_pass_at_which_the_fractures_reach_the_share_of_the_initial_triangles(run):
+    _, sim, *_ = run
+    hist = sim.effect("fracture").history
+    n0 = hist[0]["n"]
+    for share in measures.YIELD_SHARES:
+        y = measures.yield_point(hist, share)
+        k = y["pass"] - 1
+        total = sum(h["fractures"] for h in hist[:k + 1])
+        assert total == y["fractures"] and total >= share * n0 > total - hist[k]["fractures"]
+        assert y["stress"] == hist[k]["stress"]
+    ys = [measures.yield_point(hist, s)["stress"] for s in measures.YIELD_SHARES]
+    assert ys == sorted(ys)
+    assert measures.yield_point(hist, Fraction(1, 100)) != measures.yield_point(hist, Fraction(25, 100))
+    assert measures.yield_point(hist, 100) is None
