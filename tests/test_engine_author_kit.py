@@ -73,9 +73,7 @@ def client(tmp_path_factory):
 @pytest.fixture(scope="module")
 def suite(tmp_path_factory):
     out = tmp_path_factory.mktemp("goldens")
-    _triclast("golden", "--suite", str(out), "--quiet")
-    # and a hand-made scene whose coordinates need more than 64 bits
-    _triclast("golden", str(KIT / "deep-fractions.toml"), "--out", str(out / "deep-fractions"), "--quiet")
+    _triclast("golden", "--suite", str(out), "--quiet")  # deep-fractions among them: coordinates beyond 64 bits
     return out
 
 
@@ -86,7 +84,7 @@ def _run(client, *args):
 def test_c_client_reproduces_the_whole_suite(client, suite):
     listed = {line.split()[0] for line in _triclast("golden", "--list").stdout.splitlines() if line.strip()}
     folders = {p.name for p in suite.iterdir() if p.is_dir()}
-    assert listed and listed | {"deep-fractions"} == folders
+    assert listed and listed == folders and "deep-fractions" in folders
     for name in sorted(folders):
         proc = _run(client, suite / name)
         lines = proc.stdout.splitlines()
@@ -95,7 +93,10 @@ def test_c_client_reproduces_the_whole_suite(client, suite):
         assert lines and all(line.startswith("ok   ") for line in lines), f"{name}:\n{proc.stdout}"
         manifest = json.loads((suite / name / "golden.json").read_text())
         text = proc.stdout
-        assert f"stream: {manifest['run']['draws']} draws match" in text
+        if manifest["pcg64"]["state"] is None:  # a scripted stream: the tape is the stream
+            assert f"stream: {manifest['run']['draws']} draws of a scripted stream" in text
+        else:
+            assert f"stream: {manifest['run']['draws']} draws match" in text
         assert f"events: {manifest['run']['events']} replayed" in text
         for snap in manifest["snapshots"]:
             assert f"snapshot {snap['step']} at event {snap['event']}: replayed hash" in text

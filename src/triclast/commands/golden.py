@@ -76,8 +76,7 @@ def run(args):
         for name in suite.names():
             clear_output(out / name, args.force)  # refused before the first set is written
         for name in suite.names():
-            s = suite.SUITE[name]
-            man = golden.generate(s.scene(), out / name, name=name, steps=list(s.steps) if s.steps else None, force=args.force)
+            man = suite.generate(name, out / name, force=args.force)
             if not args.quiet:
                 print(_line(name, man))
         return 0
@@ -98,6 +97,8 @@ def run(args):
         steps = [golden.step_label(*golden.parse_step(s)) for s in steps]
     elif name in suite.SUITE and (suite_steps := suite.SUITE[name].steps):
         steps = list(suite_steps)
+    # a suite set on a scripted stream (rounding-removals) records that stream, from the seed it is given
+    scripted = suite.SUITE[name] if name in suite.SUITE and suite.SUITE[name].stream is not None and args.scene in suite.SUITE else None
     if args.seeds:
         try:
             a, b = (int(v, 10) for v in args.seeds.split(":"))
@@ -115,14 +116,16 @@ def run(args):
         for seed in range(a, b):
             clear_output(out / f"seed-{seed:04d}", args.force)
         for seed in range(a, b):
-            man = golden.generate(sc.replace(seed=seed), out / f"seed-{seed:04d}", name=name, steps=steps, force=args.force)
+            run = sc.replace(seed=seed)
+            man = golden.generate(run, out / f"seed-{seed:04d}", name=name, steps=steps, force=args.force,
+                                  sim=scripted.simulation(run) if scripted else None)
             if not args.quiet:
                 print(_line(f"{name} seed {seed}", man))
         return 0
     seed = _int("seed", args.seed)
     if seed is not None:
         sc = sc.replace(seed=seed)
-    man = golden.generate(sc, args.out, name=name, steps=steps, force=args.force)
+    man = golden.generate(sc, args.out, name=name, steps=steps, force=args.force, sim=scripted.simulation(sc) if scripted else None)
     if not args.quiet:
         print(_line(f"{args.out}", man))
     return 0

@@ -1,9 +1,15 @@
 """The built-in suite of named golden scenes (``triclast golden --list``).
 
 Hand-made hard cases (each exercises one rule an engine is likely to get
-wrong), the default paper scene at a few short lengths, and small random
-samples.  Every scene is small: the whole suite is generated and checked
-in a few seconds.
+wrong), the default paper scene at a few short lengths, small random
+samples, and sets built to catch the mistakes a suite of random samples
+lets through (the kill matrix of docs/checking-an-engine.md): diagonal
+choices with both sides free (R8), gaps just inside and just outside the
+contact tolerance (R15), coordinates and splits beyond float64 (R2, R4),
+removal draws where float64's ``u * n`` rounds up past R12's exact index
+(on a scripted stream), and a pass exactly at R18's 2 % limit.  Every
+scene is small: the whole suite is generated and checked in a few
+seconds.
 
 Examples
 --------
@@ -15,21 +21,30 @@ Examples
 >>> scene("nope")
 Traceback (most recent call last):
 ...
-triclast.errors.SceneError: no built-in scene 'nope' (known: slide-hypotenuse, corner-on-corner, wrap-around, ..., random-5x3-backslash)
+triclast.errors.SceneError: no built-in scene 'nope' (known: slide-hypotenuse, corner-on-corner, wrap-around, ..., ramp-boundary-backslash)
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
+from fractions import Fraction
+from pathlib import Path
+from typing import TYPE_CHECKING
 
 from triclast.errors import SceneError
+from triclast.rng import ReplayStream, Stream
 from triclast.scene import Scene
+
+if TYPE_CHECKING:
+    from triclast.golden.format import Manifest
+    from triclast.simulation import Simulation
 
 # a triangle of a scene file's sample.triangles: {"p": [x, y], "q": ..., "r": ...}, ints or "num/den" strings
 _Tri = dict[str, list[int | str]]
 
-__all__ = ["SuiteScene", "SUITE", "names", "scene", "describe", "markdown_table"]
+__all__ = ["SuiteScene", "SUITE", "names", "scene", "describe", "markdown_table", "generate", "RoundingRemovals",
+           "rounding_removal"]
 
 
 def _lower(i: int, j: int, pattern: str = "/") -> _Tri:
@@ -61,13 +76,30 @@ def _ramp(x0: int, height: int, pattern: str) -> list[_Tri]:
     return out
 
 
-def _moved(t: _Tri, dx: int | str, dy: int | str) -> _Tri:
-    from fractions import Fraction
-
+def _moved(t: _Tri, dx: int | str | Fraction, dy: int | str | Fraction) -> _Tri:
     def sh(p: list[int | str]) -> list[int | str]:
         return [str(Fraction(p[0]) + Fraction(dx)), str(Fraction(p[1]) + Fraction(dy))]
 
     return {k: sh(v) for k, v in t.items()}
+
+
+def _tri(p: tuple[Fraction, Fraction], q: tuple[Fraction, Fraction], r: tuple[Fraction, Fraction]) -> _Tri:
+    return {k: [str(v[0]), str(v[1])] for k, v in (("p", p), ("q", q), ("r", r))}
+
+
+def _facing(x: Fraction, gap: Fraction, left: Fraction = Fraction(1), right: Fraction = Fraction(1)) -> list[_Tri]:
+    """Two triangles on the floor, vertical legs facing across *gap*: a "/" lower half of side *left* at x, and
+    a "\\" lower half of side *right* after the gap (edge to edge at distance *gap*)."""
+    a = x + left
+    b = a + gap
+    return [_tri((a, Fraction(0)), (a, left), (x, Fraction(0))), _tri((b, Fraction(0)), (b + right, Fraction(0)), (b, right))]
+
+
+def _diagonal_pair(x: Fraction, offset: Fraction) -> list[_Tri]:
+    """A "/" lower unit half at [x, x+1] and a "/" upper one *offset* to its left: hypotenuses parallel, at distance
+    offset / sqrt(2) (R15 squares it: offset**2 / 2)."""
+    one, zero = Fraction(1), Fraction(0)
+    return [_tri((x + one, zero), (x + one, one), (x, zero)), _tri((x - offset, one), (x - offset, zero), (x + one - offset, one))]
 
 
 def _falling_only(width: int, height: int, triangles: list[_Tri], seed: int = 0) -> Scene:
@@ -109,6 +141,166 @@ def _wrap() -> Scene:
     return _falling_only(4, 4, tris, seed=2)
 
 
+def _towers(xs: Iterable[int], height: int, fallers: int, mirror: bool) -> list[_Tri]:
+    """Columns of full squares capped by a lower half whose apex is a corner (R5's "\\" half; "/" mirrored), and
+    fallers above each: a faller lands corner on apex, blocked below and free on both diagonals (R7, R8)."""
+    cap, fall = ("/", "\\") if mirror else ("\\", "/")
+    out: list[_Tri] = []
+    for i in xs:
+        for j in range(height):
+            out += [_lower(i, j), _upper(i, j)]
+        out.append(_lower(i, height, cap))
+    for k in range(fallers):
+        for i in xs:
+            out.append(_upper(i, height + 1 + 2 * k, fall))
+    return out
+
+
+def _hand_made(width: int, height: int, triangles: list[_Tri], seed: int, *, fracture: dict[str, object] | None = None,
+               iterations: int = 0, removal: bool = False, replenishment: bool = False) -> Scene:
+    d: dict[str, dict[str, object]] = {
+        "sample": {"width": width, "height": height, "triangles": triangles},
+        "run": {"seed": seed, "iterations": iterations},
+        "effects": {"removal": removal, "falling": True, "replenishment": replenishment, "fracture": fracture is not None},
+    }
+    if fracture is not None:
+        d["fracture"] = {"m": 3.0, "a": 3.0, **fracture}
+    scene: Scene = Scene.from_dict(d)
+    return scene
+
+
+def _both_sides(mirror: bool, seed: int) -> Callable[[], Scene]:
+    def make() -> Scene:
+        return _hand_made(16, 24, _towers((2, 10), 6, 8, mirror), seed)
+
+    return make
+
+
+# gaps against R15's tolerance eps * min(d) = 1/10**6 for unit triangles (d = 1), half of it for d = 1/2
+_BELOW = Fraction(1, 2**20)            # 9.54e-7: in contact
+_ABOVE = Fraction(17, 2**24)           # 1.013e-6: not in contact
+_TENFOLD = Fraction(1, 2**17)          # 7.63e-6: in contact only for a tolerance ten times too large
+_HALF_BELOW = Fraction(1, 2**21)       # 4.77e-7: in contact with a triangle of d = 1/2, not with eps d**2 = 2.5e-7
+_DIAG_BELOW = Fraction(23, 2**24)      # hypotenuses at 9.69e-7
+_DIAG_ABOVE = Fraction(24, 2**24)      # hypotenuses at 1.011e-6
+
+
+def _tolerance_gaps() -> Scene:
+    half = Fraction(1, 2)
+    tris: list[_Tri] = []
+    x = Fraction(2)
+    for gap, left, right in ((_BELOW, 1, 1), (_ABOVE, 1, 1), (_TENFOLD, 1, 1), (_HALF_BELOW, 1, half), (_BELOW, half, 1)):
+        tris += _facing(x, gap, Fraction(left), Fraction(right))
+        x += 4
+    for offset in (_DIAG_BELOW, _DIAG_ABOVE):
+        tris += _diagonal_pair(x + 1, offset)
+        x += 4
+    width = int(x) + 2
+    # across the seam: the corner of a "/" half just right of x = 0 meets the corner of a "\\" half ending at
+    # x = W only through its image one period over (R3, R15)
+    one, zero = Fraction(1), Fraction(0)
+    tris += [_tri((1 + _BELOW, zero), (1 + _BELOW, one), (_BELOW, zero)),
+             _tri((Fraction(width - 1), zero), (Fraction(width), zero), (Fraction(width - 1), one))]
+    return _hand_made(width, 3, tris, 0, fracture={"passes": 3})
+
+
+def _tolerance_blocks() -> Scene:
+    # blocks of two full squares on the floor, side by side at gaps below, above and ten times the tolerance:
+    # the facing triangles' C (and so C_eff, their stress and Pf) depends on which gaps are contacts
+    tris: list[_Tri] = []
+    shift = Fraction(0)
+    for x, gap in enumerate((Fraction(0), _BELOW, _ABOVE, _TENFOLD)):
+        shift += gap
+        tris += [_moved(h(2 * x + i, j), shift, 0) for j in range(2) for i in range(2) for h in (_lower, _upper)]
+    return _hand_made(9, 3, tris, 2, fracture={"passes": 6})
+
+
+_DEEP = Fraction(1, 2**60)
+
+
+def _deep_fracture() -> Scene:
+    # a part-solid block offset by 2**-60, two triangles above it offset further: every coordinate needs more than
+    # float64's 53 bits, and so does every split's midpoint and every fall
+    tris = [_moved(h(i, j), _DEEP, 0) for j in range(2) for i in range(4) if (i, j) != (1, 1) for h in (_lower, _upper)]
+    tris += [_moved(_upper(1, 3), 3 * _DEEP, 0), _moved(_lower(2, 3, "\\"), 5 * _DEEP, 0)]
+    return _hand_made(4, 4, tris, 7, fracture={"max_triangles": 60})
+
+
+def _deep_fracture_random() -> Scene:
+    # the solid 3 x 3 array offset by 3 * 2**-70, loosened and crushed: deep fragments fall among integer fresh rows
+    eps = Fraction(3, 2**70)
+    tris = [_moved(h(i, j), eps, 0) for j in range(3) for i in range(3) for h in (_lower, _upper)]
+    return _hand_made(3, 3, tris, 4, fracture={"max_triangles": 80}, iterations=6, removal=True, replenishment=True)
+
+
+def _deep_fractions() -> Scene:
+    # examples/engine-author/deep-fractions.toml (a test keeps the two equal)
+    big = 2**100
+    def f(n: int) -> str:
+        return f"{n}/{big}"
+
+    tris = [
+        {"p": ["1", "0"], "q": ["1", "1"], "r": ["0", "0"]},
+        {"p": [f(big // 2 + 1), "3"], "q": [f(big // 2 + 1), "7/2"], "r": [f(1), "3"]},
+        {"p": [f(5 * big // 2 + 1), "2"], "q": [f(5 * big // 2 + 1), "5/2"], "r": [f(2 * big + 1), "2"]},
+        {"p": [f(2 * big + 3), "3"], "q": [f(5 * big // 2 + 3), "3"], "r": [f(2 * big + 3), "7/2"]},
+        {"p": [f(7 * big // 2 + 5), "5"], "q": [f(9 * big // 2 + 5), "5"], "r": [f(7 * big // 2 + 5), "6"]},
+    ]
+    scene: Scene = Scene.from_dict({
+        "sample": {"width": 4, "height": 4, "triangles": tris},
+        "run": {"seed": 5, "iterations": 0},
+        "effects": {"removal": False, "replenishment": False, "fracture": False},
+    })
+    return scene
+
+
+def rounding_removal(b: int, n: int) -> int:
+    """A 53-bit draw near *b* whose removal index among *n* triangles is one that float64 gets wrong.
+
+    R12's index is ``k = (b n) >> 53``; ``floor(u * n)`` in float64 rounds
+    the product to 53 bits and, for some b, up to ``k + 1``.  The draw
+    returned is the largest b' with ``(b' n) >> 53 = k'`` for the k' nearest
+    to b's own index at which the float product rounds up (b itself when
+    there is none: n a power of two).
+
+    >>> b = rounding_removal(0, 3); b, (b * 3) >> 53, int(b * 2.0**-53 * 3)
+    (6004799503160661, 1, 2)
+    """
+    k0 = (b * n) >> 53
+    for dk in range(n):
+        for k in (k0 - dk, k0 + dk):
+            if 0 <= k < n:
+                c = (((k + 1) << 53) - 1) // n  # the largest draw whose exact index is k
+                if int(c * 2.0**-53 * n) != k:
+                    return c
+    return b
+
+
+class RoundingRemovals(ReplayStream):
+    """A scripted stream: PCG64's draws from *seed*, except that every removal draw is :func:`rounding_removal`'s.
+
+    The golden set it records runs on no PCG64 stream (golden.json's
+    ``pcg64`` is null): an engine takes its draws from the tape.  It is the
+    suite's way to hold removals where ``floor(u * n)`` in float64 is not
+    R12's index, which no seed gives (about one draw in 2**45).
+    """
+
+    def __init__(self, seed: int, *, tape: bool = False) -> None:
+        super().__init__((), tape=tape)
+        self._pcg = Stream(seed)
+
+    def bits(self, purpose: str, subject: int | None) -> int:
+        b = self._pcg.bits(purpose, subject)
+        if purpose == "remove" and subject:
+            b = rounding_removal(b, subject)
+        self.drawn += 1
+        if self.tape is not None:
+            self.tape.append([self.drawn - 1, b, purpose, subject])
+        for fn in self._listeners:
+            fn(self.drawn - 1, b, purpose, subject)
+        return b
+
+
 @dataclass(frozen=True)
 class SuiteScene:
     """One named scene of the suite: a description, the scene, its snapshot steps (None: defaults)."""
@@ -117,9 +309,22 @@ class SuiteScene:
     description: str
     make: Callable[[], Scene]
     steps: tuple[str, ...] | None = None
+    #: the stream of a set that does not run on the scene's PCG64 seed (a scripted one), from its scene
+    stream: Callable[[Scene], Stream] | None = None
 
     def scene(self) -> Scene:
         return self.make()
+
+    def simulation(self, scene: Scene | None = None) -> Simulation | None:
+        """The simulation its golden set records (of *scene*, default its own), or None: the scene's own, on PCG64."""
+        if self.stream is None:
+            return None
+        sc = self.scene() if scene is None else scene
+        return sc.build_simulation(events=True, tape=True, stream=self.stream(sc))
+
+
+def _rounding(scene: Scene) -> Stream:
+    return RoundingRemovals(scene.seed, tape=True)
 
 
 def _solid(nx: int, ny: int, iterations: int, passes: int | None = None, seed: int = 0, pattern: str = "/",
@@ -149,6 +354,36 @@ SUITE = {
         SuiteScene("random-4x4-s1", "a 4 x 4 random sample, seed 1: 30 iterations, 30 passes", _solid(4, 4, 30, passes=30, seed=1)),
         SuiteScene("random-5x3-backslash", "a 5 x 3 sample of the backslash pattern, seed 3: 25 iterations, 30 passes",
                    _solid(5, 3, 25, passes=30, seed=3, pattern="\\")),
+        SuiteScene("both-sides-free", "towers capped by an apex, fallers landing corner on apex, blocked below and free on both"
+                   " diagonals, so that R8's draw alone picks the side: 16 diagonal draws with both L and R free (R7, R8)",
+                   _both_sides(False, 0)),
+        SuiteScene("both-sides-free-mirror", "the mirror image of both-sides-free, seed 1: 16 diagonal draws with both L and R"
+                   " free (R7, R8)", _both_sides(True, 1)),
+        SuiteScene("tolerance-gaps", "pairs of triangles on the floor at gaps just inside and just outside R15's tolerance,"
+                   " at ten times it, between a unit triangle and a half one, along facing hypotenuses and across the seam"
+                   " x = W: C at every fracture draw (R15); 3 passes", _tolerance_gaps),
+        SuiteScene("tolerance-blocks", "blocks of full squares side by side at gaps just inside, just outside and at ten times"
+                   " R15's tolerance, so that C_eff, the stress and Pf of their facing triangles hang on it (R15-R17);"
+                   " 6 passes", _tolerance_blocks),
+        SuiteScene("deep-fractions", "examples/engine-author/deep-fractions.toml: coordinates with denominators beyond"
+                   " any machine integer, a fall that stops head-on against a hypotenuse, a triangle over the seam (R2, R3)",
+                   _deep_fractions),
+        SuiteScene("deep-fracture", "a block offset from the integers by less than float64 resolves, crushed until it holds"
+                   " 60 triangles or more (it stops at 61): every split's children and every fall need exact"
+                   " coordinates (R2, R4)", _deep_fracture),
+        SuiteScene("deep-fracture-random", "the solid 3 x 3 array offset by less than float64 resolves, loosened for 6"
+                   " iterations and crushed until it holds 80 triangles or more (it stops at 81): deep fragments falling"
+                   " among integer fresh rows (R2, R4, R12)", _deep_fracture_random),
+        SuiteScene("rounding-removals", "a 3 x 3 sample on a scripted stream (the tape is the stream) whose removal draws"
+                   " are, wherever n is no power of two, ones where floor(u n) in float64 is not R12's exact index:"
+                   " 8 iterations, 4 passes",
+                   _solid(3, 3, 8, passes=4, seed=6), stream=_rounding),
+        SuiteScene("rounding-removals-backslash", "the same on a 4 x 3 sample of the backslash pattern, seed 8:"
+                   " 12 iterations, 4 passes", _solid(4, 3, 12, passes=4, seed=8, pattern="\\"), stream=_rounding),
+        SuiteScene("ramp-boundary", "the solid 5 x 5 array, crushed from the start: its first pass breaks one triangle of"
+                   " 50, exactly R18's limit, so the level goes on (R17, R18); 6 passes", _solid(5, 5, 0, passes=6, seed=2)),
+        SuiteScene("ramp-boundary-backslash", "the same with the backslash pattern, seed 5: one of 50 triangles at R18's limit;"
+                   " 6 passes", _solid(5, 5, 0, passes=6, seed=5, pattern="\\")),
     )
 }
 
@@ -164,6 +399,16 @@ def scene(name: str) -> Scene:
     if s is None:
         raise SceneError(f"no built-in scene {name!r} (known: {', '.join(SUITE)})")
     return s.scene()
+
+
+def generate(name: str, out: str | Path, force: bool = False) -> Manifest:
+    """Write the suite set *name* to the folder *out* (its own snapshot steps and stream); returns the manifest."""
+    from triclast import golden
+
+    s = SUITE.get(name)
+    if s is None:
+        raise SceneError(f"no built-in scene {name!r} (known: {', '.join(SUITE)})")
+    return golden.generate(s.scene(), out, name=name, steps=list(s.steps) if s.steps else None, force=force, sim=s.simulation())
 
 
 def describe(name: str) -> str:
