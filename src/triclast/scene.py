@@ -34,6 +34,8 @@ Scene file (TOML), every key optional::
     passes = 1193      # stop rules: any that is set
     max_stress = 1e9
     max_triangles = 2083
+    stress = "fair-share"   # what a triangle feels (R21): or "load-paths" (R22-R27)
+    unit_weight = 0.0       # self-weight of the load paths (stress per d0), load-paths only
 
     [measures]
     layers = 20
@@ -68,6 +70,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, NotRequired, TypedDict, cast
 
 from triclast.effects import EFFECTS, Falling, Fracture, Removal, Replenishment, build_effects
+from triclast.effects.loads import FAIR_SHARE, validate_stress_rule
 from triclast.errors import SceneError
 from triclast.kernel import dyadic
 from triclast.kernel.sweep import overlaps
@@ -143,7 +146,7 @@ _SECTIONS = {
     "sample": {"nx", "ny", "pattern", "width", "height", "triangles"},
     "run": {"seed", "iterations"},
     "effects": {"removal", "falling", "replenishment", "fracture"},
-    "fracture": {"m", "a", "s0", "eps", "passes", "max_stress", "max_triangles"},
+    "fracture": {"m", "a", "s0", "eps", "passes", "max_stress", "max_triangles", "stress", "unit_weight"},
     "measures": {"layers", "slices", "subsample"},
 }
 
@@ -202,6 +205,9 @@ class Scene:
     passes: int | None = None
     max_stress: float | None = None
     max_triangles: int | None = None
+    # None: not given (the fair share, no weight), so that a scene that does not name them writes neither
+    stress: str | None = None
+    unit_weight: float | None = None
     layers: int = 20
     slices: int = 20
     # (lo, hi) once validated; Sequence, not tuple[Fraction, Fraction]: the API reference's signature of this
@@ -255,6 +261,10 @@ class Scene:
             self.max_stress = _num("fracture.max_stress", self.max_stress)
         if self.max_triangles is not None:
             _int("fracture.max_triangles", self.max_triangles, 1)
+        if self.unit_weight is not None:
+            self.unit_weight = _num("fracture.unit_weight", self.unit_weight, positive=False)
+        if self.stress is not None or self.unit_weight is not None:
+            validate_stress_rule(FAIR_SHARE if self.stress is None else self.stress, self.unit_weight or 0.0)
         _int("measures.layers", self.layers, 1)
         _int("measures.slices", self.slices, 1)
         lo, hi = (_frac("measures.subsample", v) for v in self.subsample)
@@ -413,8 +423,18 @@ class Scene:
 
     def fracture_parameters(self) -> dict[str, object]:
         """The keyword arguments of :class:`~triclast.effects.fracture.Fracture` this scene gives."""
-        return {"m": self.m, "a": self.a, "s0": self.s0, "eps": self.eps, "max_passes": self.passes,
-                "max_stress": self.max_stress, "max_triangles": self.max_triangles}
+        out: dict[str, object] = {"m": self.m, "a": self.a, "s0": self.s0, "eps": self.eps, "max_passes": self.passes,
+                                  "max_stress": self.max_stress, "max_triangles": self.max_triangles}
+        if self.stress is not None:
+            out["stress_rule"] = self.stress
+        if self.unit_weight is not None:
+            out["unit_weight"] = self.unit_weight
+        return out
+
+    @property
+    def stress_rule(self) -> str:
+        """The stress rule of R21 this scene asks for (``"fair-share"`` when it names none)."""
+        return FAIR_SHARE if self.stress is None else self.stress
 
     def build_effects(self, names: Sequence[str] | None = None) -> list[Removal | Falling | Replenishment | Fracture]:
         """The effects this scene switches on (or those of *names*), built with its parameters."""

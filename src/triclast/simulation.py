@@ -57,7 +57,8 @@ class Reporter:
     """Base class of reporters: a consumer that says what it needs.
 
     Subclasses override the hooks they use.  ``needs`` names the measures
-    a reporter asks for (``"layers"``, ``"subsample"``, ``"coordination"``);
+    a reporter asks for (``"layers"``, ``"subsample"``, ``"coordination"``,
+    ``"loads"``: the load paths of R22-R25, computed beside the fair share);
     the simulation computes only those.
     """
 

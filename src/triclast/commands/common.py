@@ -10,7 +10,7 @@ from triclast.kernel.modes import MODES, make_kernel
 from triclast.scene import load_scene
 
 __all__ = ["add_scene_options", "scene_from_args", "progress_bar", "add_accuracy_options", "kernel_from_args",
-           "add_size_option", "check_size", "open_resume", "MIN_STEP", "MAX_EPS"]
+           "add_size_option", "add_stress_option", "check_size", "open_resume", "MIN_STEP", "MAX_EPS"]
 
 #: the smallest --step of --accuracy stepping: a fall of one unit takes 1/h tests per candidate
 MIN_STEP = 2.0**-16
@@ -35,6 +35,15 @@ def add_scene_options(p, iterations_default=None):
     g.add_argument("--ny", type=str, default=None, help="solid array height in squares (default 10, >= 1)")
     g.add_argument("--pattern", choices=["/", "\\"], default=None, help='split pattern of the squares (default "/")')
     add_size_option(g)
+
+
+def add_stress_option(p, what="the compression"):
+    """``--stress fair-share|load-paths``: the stress rule of R21 (over the scene file's ``[fracture] stress``)."""
+    from triclast.effects.loads import STRESS_RULES
+
+    p.add_argument("--stress", choices=STRESS_RULES, default=None,
+                   help=f"what a triangle feels in {what} (R21): the macroscopic stress (fair-share, the default) or "
+                        "the load it carries down the load paths over its width (load-paths, docs/model.md R22-R27)")
 
 
 def add_size_option(p):
@@ -78,6 +87,7 @@ def scene_from_args(args, **extra):
         nx=_intarg("nx", args.nx),
         ny=_intarg("ny", args.ny),
         pattern=args.pattern,
+        stress=getattr(args, "stress", None),
     )
     over.update(extra)
     return load_scene(args.scene, **over)

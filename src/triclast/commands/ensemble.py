@@ -25,6 +25,9 @@ def add_parser(sub):
     p.add_argument("--param", action="append", default=[], metavar="KEY=V1,V2,...",
                    help="vary a scene parameter (m, a, s0, iterations, nx, ny, passes, max_triangles, ...); repeat for a grid")
     p.add_argument("--no-plots", action="store_true", help="skip the ensemble plots")
+    from triclast.commands.common import add_stress_option
+
+    add_stress_option(p, "every task's compression (--param stress=fair-share,load-paths runs both)")
     return p
 
 
@@ -71,7 +74,7 @@ def check_stop_rules(tasks, args=None):
 
 
 def run(args):
-    base = load_scene(args.scene)
+    base = load_scene(args.scene, stress=args.stress)
     seeds = ens.parse_seeds(args.seeds)
     params = [ens.parse_param(p) for p in args.param]
     tasks = ens.make_tasks(base, seeds, params)

@@ -12,6 +12,7 @@ from triclast.checkpoint import Interrupts, Stopped, StopWhenAsked
 from triclast.commands.common import (
     add_accuracy_options,
     add_scene_options,
+    add_stress_option,
     check_size,
     kernel_from_args,
     open_resume,
@@ -37,6 +38,7 @@ def add_parser(sub):
     p.add_argument("--no-pictures", action="store_true",
                    help="write no pictures (fig01, fig02): matplotlib is then never imported, which saves most of a short run's time")
     add_accuracy_options(p)
+    add_stress_option(p, "a later compression of this sample (recorded in scene.json; init itself fractures nothing)")
     g = p.add_argument_group("interruption")
     g.add_argument("--resume", action="store_true",
                    help="continue the interrupted run in --out from its checkpoint.json (same scene and options): "

@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING, Literal, Never
 from triclast.commands.common import (
     add_accuracy_options,
     add_scene_options,
+    add_stress_option,
     check_size,
     kernel_from_args,
     open_resume,
@@ -52,6 +53,7 @@ def add_parser(sub):
     g.add_argument("--passes", default=None, help=f"stop after this many passes (default {PAPER_PASSES})")
     g.add_argument("--max-triangles", default=None, help=f"stop at this many triangles (default {PAPER_TRIANGLES})")
     g.add_argument("--max-stress", default=None, help="stop when the stress would exceed this")
+    add_stress_option(g)
     g = p.add_argument_group("figures")
     g.add_argument("--no-fig4", action="store_true", help="skip figure 4's long initialisation study")
     g.add_argument("--fig4-iterations", default="10000", help="length of figure 4's study (default 10000)")
@@ -84,7 +86,7 @@ def add_parser(sub):
 
 
 #: options a resumed run takes from its checkpoint, not from the command line
-_FROM_CHECKPOINT = ("scene", "seed", "iterations", "nx", "ny", "pattern", "m", "a", "s0", "eps", "passes",
+_FROM_CHECKPOINT = ("scene", "seed", "iterations", "nx", "ny", "pattern", "m", "a", "s0", "eps", "passes", "stress",
                     "max_triangles", "max_stress", "no_fig4", "fig4_iterations", "fig4_period", "K", "e0",
                     "snapshots", "svg", "force", "seeds", "accuracy", "accuracy_eps", "step")
 

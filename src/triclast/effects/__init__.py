@@ -3,7 +3,8 @@
 - :mod:`.removal` (R12's random removal), :mod:`.falling` (R7-R11),
   :mod:`.replenish` (R12's fresh rows), :mod:`.fracture` (R15-R18), with
   the fracture's parts :mod:`.coordination` (R15), :mod:`.weibull`
-  (R16-R17) and :mod:`.ramp` (R18);
+  (R16-R17), :mod:`.ramp` (R18) and :mod:`.loads` (R21-R27, the
+  load-paths stress rule);
 - :mod:`.base`: what an effect is, and the detached host that lets a tool
   run an effect's own step without a simulation.
 

@@ -32,6 +32,7 @@ from fractions import Fraction
 from typing import TYPE_CHECKING, TypedDict, cast
 
 from triclast.effects.coordination import Coordination
+from triclast.effects.loads import FAIR_SHARE, LOAD_PATHS, LoadPaths, validate_stress_rule
 from triclast.effects.ramp import (
     LevelMeasure,
     LevelPoint,
@@ -89,6 +90,13 @@ class Fracture:
     incremental : bool
         Reuse the contacts of unchanged triangles (the default); False
         recomputes them all at every pass.
+    stress_rule : {"fair-share", "load-paths"}
+        What stress a triangle feels (R21): the macroscopic stress itself
+        (the default, R16 as written), or its local stress, the load it
+        carries down the load paths over its width (R22-R27,
+        :mod:`triclast.effects.loads`).
+    unit_weight : float
+        Self-weight per unit area of the load paths (default 0: none).
 
     Attributes
     ----------
@@ -100,6 +108,12 @@ class Fracture:
         C of every triangle at the start of the last pass.
     c_computed, c_saved : int
         Coordination numbers computed, and reused from the cache.
+    loads : LoadPaths or None
+        The load paths at the start of the last pass: made when the stress
+        rule is ``load-paths``, or when a reporter needs ``"loads"`` (then
+        computed beside the fair share, deciding nothing).
+    fractured : list of int
+        The ids that fractured in the last pass.
 
     Notes
     -----
@@ -141,8 +155,11 @@ class Fracture:
         max_triangles: int | None = None,
         stress: float | None = None,
         incremental: bool = True,
+        stress_rule: str = FAIR_SHARE,
+        unit_weight: float = 0.0,
     ) -> None:
         self.m, self.a, self.s0 = validate_weibull(m, a, s0)
+        self.stress_rule, self.unit_weight = validate_stress_rule(stress_rule, unit_weight)
         try:
             self.eps = Fraction(eps)
         except (TypeError, ValueError):
@@ -161,10 +178,14 @@ class Fracture:
         self.contacts: Coordination | None = None
         self.coordination: dict[int, int] = {}
         self.history: list[PassSummary] = []
+        self.loads: LoadPaths | None = None
+        self.fractured: list[int] = []
         self._pending: tuple[float | None, int, list[int], bool] | None = None
 
     def __repr__(self) -> str:
-        return f"<Fracture m={self.m:g} a={self.a:g} s0={self.s0:g} eps={self.eps} passes={self.passes} stress={self.stress}>"
+        rule = "" if self.stress_rule == FAIR_SHARE else f" {self.stress_rule}"
+        return (f"<Fracture m={self.m:g} a={self.a:g} s0={self.s0:g} eps={self.eps}{rule} passes={self.passes} "
+                f"stress={self.stress}>")
 
     def attach(self, sim: Simulation) -> None:
         self.sim = sim
@@ -172,6 +193,8 @@ class Fracture:
         self.stream = sim.stream
         self.events = sim.events
         self.contacts = Coordination(sim.state, self.eps, self.incremental)
+        if self.stress_rule == LOAD_PATHS:
+            self.loads = LoadPaths(sim.state, self.unit_weight, self.incremental, self.contacts)
 
     # ------------------------------------------------------------- progress
     @property
@@ -259,6 +282,15 @@ class Fracture:
         self.coordination = self.contacts.update()
         return self.coordination
 
+    def update_loads(self) -> LoadPaths | None:
+        """The load paths from the current state (R22-R26), when the rule or a reporter asks for them; else None."""
+        if self.loads is None:
+            if self.sim is None or not self.sim.needs("loads"):
+                return None
+            self.loads = LoadPaths(self.state, self.unit_weight, self.incremental, self.contacts)
+        self.loads.update()
+        return self.loads
+
     def run_pass(self) -> list[int]:
         """Decide and split one pass (R17); the caller settles, then calls :meth:`ramp`.
 
@@ -275,7 +307,13 @@ class Fracture:
         items = [(tid, t.r, coord[tid]) for tid, t in tris.items()]
         n = len(items)
         first = self.stress is None
-        stress, ids = decide(self.stream, items, self.stress, self.m, self.a, self.s0)
+        local: list[tuple[float, float]] | None = None
+        loads = self.update_loads()
+        if loads is not None and self.stress_rule == LOAD_PATHS:
+            factors, terms = loads.factors, loads.weight_terms
+            local = [(factors[tid], terms.get(tid, 0.0)) for tid in tris]
+        stress, ids = decide(self.stream, items, self.stress, self.m, self.a, self.s0, local)
+        self.fractured = ids
         self._ramp.stress = stress
         gens = [tris[tid].r for tid in ids]
         for tid in ids:

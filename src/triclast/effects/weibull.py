@@ -20,7 +20,8 @@ from triclast.errors import SceneError
 if TYPE_CHECKING:
     from triclast.rng import Stream
 
-__all__ = ["effective_c", "failure_probability", "first_stress", "decide", "validate_weibull"]
+__all__ = ["effective_c", "failure_probability", "first_stress", "decide", "decide_local", "local_stress",
+           "validate_weibull"]
 
 _ldexp = math.ldexp
 _expm1 = math.expm1
@@ -127,7 +128,7 @@ def validate_weibull(m: float | Fraction, a: float | Fraction, s0: float | Fract
 
 # ------------------------------------------------------------------ pass R17
 def decide(stream: Stream, items: Sequence[tuple[int, int, int]], stress: float | None, m: float, a: float,
-           s0: float = 1.0) -> tuple[float | None, list[int]]:
+           s0: float = 1.0, local: Sequence[tuple[float, float]] | None = None) -> tuple[float | None, list[int]]:
     """One pass's decisions: one draw per triangle, in the order of *items* (R17).
 
     Parameters
@@ -142,6 +143,11 @@ def decide(stream: Stream, items: Sequence[tuple[int, int, int]], stress: float 
         The stress of the pass; None on the first pass of a compression,
         which takes the smallest :func:`first_stress` over the triangles and
         fractures exactly that triangle (the lowest id on ties).
+    local : sequence of (float, float), optional
+        The ``load-paths`` rule (R26-R27): for each item, its stress factor
+        f_T and its weight term g_T, so that it feels the local stress
+        ``s * f_T + g_T`` instead of s (see :func:`decide_local`).  None
+        (the default) is the fair share of R16: every triangle feels s.
 
     Returns
     -------
@@ -161,6 +167,8 @@ def decide(stream: Stream, items: Sequence[tuple[int, int, int]], stress: float 
     >>> decide(Stream(0), items, 1.2, 3.0, 3.0)       # Pf = 0.82, 0.23, 0.82
     (1.2, [0, 2])
     """
+    if local is not None:
+        return decide_local(stream, items, stress, m, a, s0, local)
     uniform = stream.uniform
     tape = stream.tape
     if stress is None:
@@ -196,5 +204,90 @@ def decide(stream: Stream, items: Sequence[tuple[int, int, int]], stress: float 
         if tape is not None:
             note(f, {"c": c, "r": r, "pf": pf})
         if f:
+            fractured.append(tid)
+    return stress, fractured
+
+
+# ------------------------------------------------------------- load paths R26-R27
+def local_stress(s: float, f: float, g: float = 0.0) -> float:
+    """The local stress of R26 in float64: ``s * f`` (one product), and ``+ g`` (one sum) when there is self-weight.
+
+    *f* is the triangle's stress factor (its exact load over its width,
+    per unit macroscopic stress, rounded once to float64) and *g* its
+    weight term.  A factor of 1 gives s itself, bit for bit, and a factor
+    of 0 gives 0: a triangle that carries nothing never fractures.
+
+    >>> local_stress(1.25, 1.0), local_stress(1.25, 0.0), local_stress(2.0, 0.5, 0.25)
+    (1.25, 0.0, 1.25)
+    """
+    return s * f + g if g else s * f
+
+
+def decide_local(stream: Stream, items: Sequence[tuple[int, int, int]], stress: float | None, m: float, a: float,
+                 s0: float, local: Sequence[tuple[float, float]]) -> tuple[float | None, list[int]]:
+    """One pass's decisions under the ``load-paths`` rule (R26-R27): R17 with each triangle's local stress.
+
+    The same draws as :func:`decide`, in the same order.  A triangle of
+    factor f and weight term g fails with R16's probability at the local
+    stress :func:`local_stress` ``(s, f, g)``.  On the first pass a
+    triangle's stress is the macroscopic stress at which its local stress
+    reaches R17's ``first_stress``: ``(first_stress - g) / f`` in float64
+    (infinite when f = 0: it carries no load and cannot be the first to
+    break); the smallest wins, the lowest id on ties.
+
+    Examples
+    --------
+    Seed 0 draws 0.637, 0.270 and 0.041.  With the fair share (f = 1)
+    triangle 2 breaks first at s = 0.347.  When it carries nothing and
+    triangle 0 feels half of s (its own first stress is 1.004), triangle 1
+    breaks first, at its own first stress:
+
+    >>> from triclast.rng import Stream
+    >>> items = [(0, 0, 3), (1, 0, 4), (2, 0, 3)]
+    >>> decide_local(Stream(0), items, None, 3.0, 3.0, 1.0, [(1.0, 0.0)] * 3)
+    (0.347151288962625, [2])
+    >>> s, ids = decide_local(Stream(0), items, None, 3.0, 3.0, 1.0, [(0.5, 0.0), (1.0, 0.0), (0.0, 0.0)])
+    >>> st = Stream(0); u0, u1 = st.uniform("x", 0), st.uniform("x", 1)
+    >>> ids, s == first_stress(u1, 4, 0, 3.0, 3.0), round(s, 3)
+    ([1], True, 1.36)
+    """
+    uniform = stream.uniform
+    tape = stream.tape
+    if stress is None:
+        best: float | None = None
+        bid: int | None = None
+        entries: list[tuple[list[object], int, dict[str, float]]] = []
+        for (tid, r, c), (f, g) in zip(items, local, strict=True):
+            u = uniform("fracture", tid)
+            need = first_stress(u, c, r, m, a, s0)
+            s = (need - g) / f if f > 0 else math.inf
+            if tape is not None:
+                entries.append((tape[-1], tid, {"c": c, "r": r, "s": s, "f": f}))
+            if best is None or s < best:
+                best, bid = s, tid
+        for entry, tid, facts in entries:
+            entry.append(tid == bid)
+            entry.append(facts)
+        if best is not None and not 0 < best < math.inf:
+            if best <= 0:
+                raise SceneError(f"triangle {bid} breaks under the self-weight it carries alone (first stress "
+                                 f"{best!r}): the stress ramp of R18 cannot start; lower fracture.unit_weight")
+            raise SceneError(f"the first pass's stress comes out as {best!r} in float64 (fracture.m = {m:g}, "
+                             f"a = {a:g}): the stress ramp of R18 cannot start from it; choose a larger m")
+        return best, ([] if bid is None else [bid])
+    note = stream.note
+    cache: dict[tuple[int, int, float], float] = {}
+    fractured: list[int] = []
+    for (tid, r, c), (f, g) in zip(items, local, strict=True):
+        u = uniform("fracture", tid)
+        sl = stress * f + g if g else stress * f
+        key = (c if c >= 3 else 10, r, sl)
+        pf = cache.get(key)
+        if pf is None:
+            pf = cache[key] = failure_probability(sl, c, r, m, a, s0)
+        hit = u < pf
+        if tape is not None:
+            note(hit, {"c": c, "r": r, "pf": pf, "f": f})
+        if hit:
             fractured.append(tid)
     return stress, fractured

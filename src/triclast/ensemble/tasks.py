@@ -41,6 +41,8 @@ PARAM_TYPES: dict[str, type[Value]] = {
     "max_triangles": int,
     "layers": int,
     "slices": int,
+    "stress": str,
+    "unit_weight": float,
 }
 
 
@@ -110,7 +112,8 @@ def parse_param(text: str) -> Param:
     Traceback (most recent call last):
     ...
     triclast.errors.SceneError: --param seed: not a parameter that can vary (use --seeds for seeds); known: a, eps, falling,
-    fracture, iterations, layers, m, max_stress, max_triangles, nx, ny, passes, pattern, removal, replenishment, s0, slices
+    fracture, iterations, layers, m, max_stress, max_triangles, nx, ny, passes, pattern, removal, replenishment, s0, slices,
+    stress, unit_weight
     """
     if "=" not in text:
         raise SceneError(f"--param must be KEY=V1,V2,..., got {text!r}")

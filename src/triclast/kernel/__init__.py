@@ -5,7 +5,8 @@ every effect and measure asks it.  The modules here:
 
 - exact building blocks on plain integers at a shared ``2**S``:
   :mod:`.dyadic` (numbers), :mod:`.triangle` (the shape, R1-R4),
-  :mod:`.sweep` (R6-R7), :mod:`.contact` (R15, R19), :mod:`.area` (R13);
+  :mod:`.sweep` (R6-R7), :mod:`.contact` (R15, R19), :mod:`.area` (R13),
+  :mod:`.support` (R22-R24, the load paths);
 - :mod:`.protocol`, the interface a kernel implements;
 - :mod:`.exact`, the reference kernel (integers never round, so no epsilon
   and no rounding enters the kinematics, the splits or the areas);

@@ -40,8 +40,15 @@ Contacts (R15)
     asks ``touching`` per triangle; a vectorised kernel answers the whole
     set in one query).
 
+Loads (R22-R24, the ``load-paths`` stress rule)
+    ``supports(state, t, pairs)`` the candidates ``(id, ox, extent)``
+    among *pairs* that *t* rests on (each blocks *t* in D at drop 0), with
+    the x-extent of each contact in the kernel's numbers (0 for a corner);
+    ``above(state, t, b, ox)`` whether *b* (+ *ox*) lies above *t* over
+    their common x-range.  See :mod:`triclast.kernel.support`.
+
 The floor (y >= 0) is not asked: it is exact in every kernel, and the
-falling effect handles it itself.
+falling and load effects handle it themselves.
 
 Attributes a kernel carries: ``name`` (the accuracy mode), ``exact`` (its
 answers are the contract's: certified), ``native`` (it runs on the state's
@@ -70,6 +77,7 @@ from collections.abc import Mapping, Sequence
 from fractions import Fraction
 from typing import TYPE_CHECKING, TypeAlias, cast
 
+from triclast.kernel.support import contact_extent, lies_above
 from triclast.kernel.triangle import Coords, Supports
 
 if TYPE_CHECKING:  # the kernel imports nothing of triclast above it at run time
@@ -255,3 +263,39 @@ class Kernel:
             out.append((tid, touching(state, t, pairs, eps)))
             done.add(tid)
         return out
+
+    # ------------------------------------------------------------------ loads
+    def supports(self, state: State, t: Tri, pairs: Sequence[Pair]) -> list[tuple[int, int, int]]:
+        """What *t* rests on among *pairs* (R22): ``(id, ox, extent)``, ascending ``(id, ox)``.
+
+        A candidate bears *t* when it blocks *t* in direction D at drop 0
+        (:meth:`contacts_at` at drop 0: they touch and *t* cannot move down
+        at all); *extent* is the length of the contact's projection on x,
+        in this kernel's numbers (0 for a corner contact; see
+        :func:`triclast.kernel.support.contact_extent`).
+
+        >>> from triclast.kernel.exact import EXACT
+        >>> from triclast.state import State
+        >>> st = State.solid(2, 2)
+        >>> t = st[5]                              # upper half of square (0, 1)
+        >>> pairs = [(b, ox) for b, ox in st.neighbours((0, 1, 1, 2)) if b is not t]
+        >>> EXACT.supports(st, t, pairs)           # its diagonal on 4, its corner Q on 1's top edge
+        [(1, 0, 0), (4, 0, 1)]
+        """
+        by = {(b.id, ox): b for b, ox in pairs}
+        out: list[tuple[int, int, int]] = []
+        for bid, ox in self.contacts_at(state, t, 0, self.candidates(state, t, pairs), 0):
+            b = by[(bid, ox)]
+            out.append((bid, ox, contact_extent(t.c, t.s, b.c, b.s, ox)))
+        return out
+
+    def above(self, state: State, t: Tri, b: Tri, ox: int) -> bool:
+        """True when *b* shifted by *ox* lies above *t* over their common x-range (their open x-ranges overlap).
+
+        >>> from triclast.kernel.exact import EXACT
+        >>> from triclast.state import State
+        >>> st = State.solid(2, 2)
+        >>> EXACT.above(st, st[0], st[1], 0), EXACT.above(st, st[1], st[0], 0), EXACT.above(st, st[1], st[5], 0)
+        (True, False, True)
+        """
+        return lies_above(t.s, b.s, ox)

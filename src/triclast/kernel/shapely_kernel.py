@@ -119,6 +119,7 @@ from triclast.kernel import dyadic
 from triclast.kernel.contact import in_contact
 from triclast.kernel.exact import EXACT
 from triclast.kernel.protocol import Contacts, Kernel, Setting
+from triclast.kernel.support import contact_extent, lies_above
 from triclast.kernel.sweep import DISPLACEMENT, Overlap, enter2
 from triclast.kernel.triangle import Coords, Supports
 
@@ -129,7 +130,8 @@ if TYPE_CHECKING:  # the kernel imports nothing of triclast above it at run time
 # coordinates, the direction's dx, the sweep's length)
 _Prepared: TypeAlias = "tuple[list[tuple[int, int, int]], list[tuple[float, int]], tuple[float, ...], int, float]"
 
-__all__ = ["ShapelyKernel", "ShapelyCandidates", "FALLBACK_KINDS", "SPAN_BITS", "RANGE_BITS", "DISTANCE_MARGIN"]
+__all__ = ["ShapelyKernel", "ShapelyCandidates", "FALLBACK_KINDS", "LOAD_KINDS", "SPAN_BITS", "RANGE_BITS",
+           "DISTANCE_MARGIN"]
 
 #: largest span (bit length of the largest integer minus the lowest set bit) a certified pair may have
 SPAN_BITS = 50
@@ -146,8 +148,14 @@ CONTACT_COORD = "contact: coordinate beyond float64"
 CONTACT_BITS = "contact: float arithmetic not exact"
 CONTACT_TOL = "contact: distance within rounding of the tolerance"
 
+LOAD_COORD = "load: coordinate beyond float64"
+LOAD_BITS = "load: float arithmetic not exact"
+LOAD_VERTEX = "load: contact off the vertices"
+#: the fallback kinds of the load paths (R22-R24; :meth:`ShapelyKernel.supports`, :meth:`ShapelyKernel.above`)
+LOAD_KINDS = (LOAD_COORD, LOAD_BITS, LOAD_VERTEX)
+
 #: every fallback kind, in the order tables show them
-FALLBACK_KINDS = (SWEEP_COORD, SWEEP_BITS, SWEEP_GRID, SWEEP_EVENT, CONTACT_COORD, CONTACT_BITS, CONTACT_TOL)
+FALLBACK_KINDS = (SWEEP_COORD, SWEEP_BITS, SWEEP_GRID, SWEEP_EVENT, CONTACT_COORD, CONTACT_BITS, CONTACT_TOL, *LOAD_KINDS)
 
 _II = "T********"
 #: candidates GEOS is asked about per call (in ascending lower bound of their entry)
@@ -765,3 +773,111 @@ class ShapelyKernel(Kernel):
             if yes:
                 found.setdefault(a.id, []).append(b.id)
         return [(tid, found.get(tid, [])) for tid in tids]
+
+    # ------------------------------------------------------------------ loads
+    def _certified(self, state: State, imgs: Sequence[_Img], extra: int = 0) -> str | None:
+        """None when the pair's floats are exact and their arithmetic too (the sweep's certificate), else the fallback kind.
+
+        *extra* is a further integer the float computation uses (the
+        upward reach of :meth:`above`).
+        """
+        tz = min(min(im.tz for im in imgs), _lowbit(extra))
+        bl = max(max(im.bl for im in imgs), extra.bit_length()) + (1 if extra else 0)
+        scale = state.scale
+        if bl - tz <= SPAN_BITS and scale - tz <= RANGE_BITS and bl - scale <= RANGE_BITS:
+            return None
+        return LOAD_BITS if all(im.float64_exact(scale) for im in imgs) else LOAD_COORD
+
+    def supports(self, state: State, t: Tri, pairs: Sequence[Pair]) -> list[tuple[int, int, int]]:
+        """What *t* rests on among *pairs* (R22), decided by GEOS: ``(id, ox, extent)``.
+
+        The candidates that block *t* in D at drop 0 are this kernel's
+        :meth:`contacts_at` (certified sweeps).  The contact of each is
+        ``shapely.intersection`` of the two polygons (touching triangles
+        meet in a point or a segment), and its extent the x-extent of that
+        geometry.  Under the sweep's certificate every coordinate is a
+        float64 and every difference of two exact, and the intersection of
+        two touching triangles has vertices of the two for its ends (checked
+        exactly); otherwise the exact extent is taken, and counted.
+
+        >>> from triclast.state import State
+        >>> k = ShapelyKernel(); st = State.solid(2, 2, kernel=k)
+        >>> t = st[5]
+        >>> pairs = [(b, ox) for b, ox in st.neighbours((0, 1, 1, 2)) if b is not t]
+        >>> k.supports(st, t, pairs), k.decisions["load"], sum(k.fallbacks.values())
+        ([(1, 0, 0), (4, 0, 1)], 2, 0)
+        """
+        if not pairs:
+            return []
+        cands = self.candidates(state, t, pairs)
+        hits = self.contacts_at(state, t, 0, cands, 0)
+        if not hits:
+            return []
+        where = {(b.id, ox): i for i, (b, ox) in enumerate(cands.pairs)}
+        cache = self._cache(state)
+        me = self._image(cache, state, t, 0)
+        idx = [where[h] for h in hits]
+        imgs = [cands.imgs[i] for i in idx]
+        self._polygons([me])
+        got = shapely.intersection(me.poly, cands.geoms[idx]).tolist()
+        self.decisions["load"] += len(hits)
+        scale = state.scale
+        out: list[tuple[int, int, int]] = []
+        for (bid, ox), i, im, g in zip(hits, idx, imgs, got):
+            e = self._extent(state, me, im, g)
+            if e is None:
+                b = cands.pairs[i][0]
+                e = contact_extent(t.c, t.s, b.c, b.s, ox)
+            elif not self.certify:
+                e = round(math.ldexp(e, scale))
+            out.append((bid, ox, int(e)))
+        return out
+
+    def _extent(self, state: State, me: _Img, im: _Img, g: shapely.Geometry) -> float | int | None:
+        """The x-extent of the contact *g* of *me* and *im*, or None to fall back to the exact one.
+
+        An integer at the state's scale when certified, a float when trusted (``shapely-float``).
+        """
+        xy = shapely.get_coordinates(g).tolist()
+        if not self.certify:
+            return (max(p[0] for p in xy) - min(p[0] for p in xy)) if xy else 0.0
+        why = self._certified(state, (me, im))
+        if why is None:
+            verts = {(me.xy[j], me.xy[j + 1]) for j in (0, 2, 4)} | {(im.xy[j], im.xy[j + 1]) for j in (0, 2, 4)}
+            if xy and all((p[0], p[1]) in verts for p in xy):
+                ext = max(p[0] for p in xy) - min(p[0] for p in xy)   # a difference of two exact floats: exact
+                v = math.ldexp(ext, state.scale)
+                if v.is_integer():
+                    return int(v)
+            why = LOAD_VERTEX
+        self.fallbacks[why] += 1
+        return None
+
+    def above(self, state: State, t: Tri, b: Tri, ox: int) -> bool:
+        """True when *b* (+ *ox*) lies above *t*, decided by GEOS: *b*'s interior meets the region *t* sweeps moving up.
+
+        The region is *t* swept up past *b*'s top (:meth:`_swept` with an
+        upward motion); ``relate_pattern(region, b, "T********")`` is exact
+        under the sweep's certificate, and the exact comparison of
+        :func:`~triclast.kernel.support.lies_above` decides otherwise.
+
+        >>> from triclast.state import State
+        >>> k = ShapelyKernel(); st = State.solid(2, 2, kernel=k)
+        >>> k.above(st, st[0], st[1], 0), k.above(st, st[1], st[0], 0), k.above(st, st[1], st[5], 0)
+        (True, False, True)
+        """
+        self.decisions["load"] += 1
+        cache = self._cache(state)
+        me = self._image(cache, state, t, 0)
+        im = self._image(cache, state, b, ox)
+        reach = b.s[3] - t.s[2] + 1
+        if reach <= 0:
+            return False
+        if self.certify:
+            why = self._certified(state, (me, im), reach)
+            if why is not None:
+                self.fallbacks[why] += 1
+                return lies_above(t.s, b.s, ox)
+        self._polygons([im])
+        region = self._swept(me.xy, 0, -dyadic.to_float(reach, state.scale))
+        return bool(shapely.relate_pattern(region, im.poly, _II))

@@ -95,7 +95,9 @@ def report(scene: Scene, opt: PaperOptions, s: Mapping[str, Any]) -> str:
         f"{s['draws']} draws in all",
         f"- initialisation: {scene.iterations} iterations; sub-sample {scene.subsample[0]}-{scene.subsample[1]} of H "
         f"(y = {ylo:g}-{yhi:g} d0)",
-        f"- fracture: m = {scene.m:g}, a = {scene.a:g}, s0 = {scene.s0:g}, eps = {scene.eps}; stop {stop_rules(scene)}",
+        f"- fracture: m = {scene.m:g}, a = {scene.a:g}, s0 = {scene.s0:g}, eps = {scene.eps}; stop {stop_rules(scene)}"
+        + ("" if scene.stress is None else f"; stress rule {scene.stress_rule}"
+           + (f" (unit weight {scene.unit_weight:g})" if scene.unit_weight else "")),
         f"- implicit model: K = {opt.K:g}, e0 = {opt.e0:g}",
         f"- geometry: {describe_kernel(s.get('kernel'))}",
     ]
