@@ -856,7 +856,7 @@ class ShapelyKernel(Kernel):
     def above(self, state: State, t: Tri, b: Tri, ox: int) -> bool:
         """True when *b* (+ *ox*) lies above *t*, decided by GEOS: *b*'s interior meets the region *t* sweeps moving up.
 
-        The region is *t* swept up past *b*'s top (:meth:`_swept` with an
+        The region is *t* swept up past *b*'s top (``_swept`` with an
         upward motion); ``relate_pattern(region, b, "T********")`` is exact
         under the sweep's certificate, and the exact comparison of
         :func:`~triclast.kernel.support.lies_above` decides otherwise.
