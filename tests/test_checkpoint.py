@@ -25,7 +25,8 @@ SMALL = ["--nx", "4", "--ny", "4", "--iterations", "60", "--m", "3", "--a", "3",
 DATA = ["scene.json", "state_loose.json", "layers.csv", "fig04_periods.csv", "implicit_compression.csv",
         "compression.csv", "state_final.json", "grading.csv", "slices.csv", "layers_final.csv",
         "implicit_grading.csv", "implicit_grading_history.csv", "flow.csv", "readings.csv", "grading_history.csv",
-        "work_equation.csv", "fractal_history.csv", "slices_full.csv"]
+        "work_equation.csv", "fractal_history.csv", "slices_full.csv", "settlement.csv", "subsample_fractures.csv",
+        "slices_1d0.csv"]
 #: summary fields that measure the machine or the cache's work, not the run
 TIMING = ("seconds", "coordination_computed", "coordination_saved")
 

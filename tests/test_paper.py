@@ -23,11 +23,12 @@ def test_paper_writes_eleven_figures_and_report(small_run):
     names = {p.name for p in out.iterdir()}
     figs = sorted(n for n in names if n.startswith("fig") and n.endswith(".png"))
     assert sorted({f[:5] for f in figs}) == [f"fig{k:02d}" for k in range(1, 12)]
-    assert {"fig07b_work_equation.png", "fig09b_readings.png", "fig10b_fractal.png", "fig10c_fractal_vs_stress.png",
-            "fig11b_porosity_by_height.png"} <= set(figs)
+    assert {"fig07b_work_equation.png", "fig09b_readings.png", "fig09c_from_yield.png", "fig10b_fractal.png",
+            "fig10c_fractal_vs_stress.png", "fig11b_porosity_by_height.png"} <= set(figs)
     for f in ("report.md", "compression.csv", "grading.csv", "slices.csv", "summary.json", "state_final.json",
               "flow.csv", "readings.csv", "grading_history.csv", "work_equation.csv", "fractal_history.csv",
-              "slices_full.csv", "implicit_grading.csv", "implicit_grading_history.csv"):
+              "slices_full.csv", "slices_1d0.csv", "settlement.csv", "subsample_fractures.csv",
+              "implicit_grading.csv", "implicit_grading_history.csv"):
         assert f in names
     assert (out / "snapshots" / "pass_00005.json").exists()
     report = (out / "report.md").read_text()
@@ -104,7 +105,7 @@ def test_paper_svg_on_request(tmp_path):
     assert main(["paper", *SMALL, "--no-fig4", "--svg", "--out", str(out)]) == 0
     pngs = {p.stem for p in out.glob("fig*.png")}
     svgs = {p.stem for p in out.glob("fig*.svg")}
-    assert pngs == svgs and len(pngs) == 15  # figure 4's study switched off
+    assert pngs == svgs and len(pngs) == 16  # figure 4's study switched off
     assert "### Figure 4:" in (out / "report.md").read_text()
 
 
@@ -116,19 +117,36 @@ def test_report_explains_figure_9_by_the_flow_and_names_no_unset_stop_rule(small
     flow = summary["analysis"]["this"]["flow"]
     assert f"{flow['in_top']:.3f} d0² came in at the top" in report
     assert "- Why:" in report and "Figure 7b" in report
+    from triclast.paper.report import fit_text
+
     fit = summary["final"]["fractal"]["number"]
     if fit:
-        assert f"D = {fit['D']:.2f}, R² {fit['r2']:.3f}" in report
-    # the work equation on the explicit run is eq. 5 on its own fractures, level by level
-    from triclast.implicit import work_equation_de
+        assert fit_text(fit) in report
+    # every statement of the form "Paper: ..." is a quotation
+    assert all(line.startswith('- Paper: "') for line in report.splitlines() if line.startswith("- Paper:"))
+
+
+def test_the_work_equation_is_eq4_on_the_subsamples_own_fractures_with_K_fitted_to_the_area_total(small_run):
+    import math
+
     from triclast.paper.analysis import read_run
 
-    run = read_run(out)
-    total = 0.0
-    for p, w in zip(run["curve"], run["work_equation"]):
-        total += work_equation_de(p["stress"], p["by_generation"], 0.0003)
-        assert w["delta_e_work"] == pytest.approx(-total, rel=1e-12, abs=1e-15)
-        assert w["delta_e_area"] == pytest.approx(p["void_ratio"] - run["readings"][0]["fixed"], abs=1e-15)
+    run = read_run(small_run)
+    we, sf, curve = run["work_equation"], run["subsample_fractures"], run["curve"]
+    e0 = run["readings"][0]["fixed"]
+    assert len(we) == len(sf) == len(curve)
+    W = 0.0
+    for w, f, p in zip(we, sf, curve):
+        assert w["e_area"] == pytest.approx(p["void_ratio"], abs=1e-15)
+        assert w["fractures"] == f["fractures"] <= p["fractures"]  # the sub-sample's own, not the sample's
+        W += math.fsum(n * 2 ** (-r / 2) for r, n in f["by_generation"].items()) / p["stress"]
+    K = json.loads((small_run / "summary.json").read_text())["analysis"]["this"]["work"]["K"]
+    if we[-1]["e_area"] < e0:
+        # equation 4 integrated: ln((1 + e) / (1 + e0)) = -K W, and K makes the totals agree
+        assert K > 0 and we[-1]["e_work"] == pytest.approx(we[-1]["e_area"], abs=1e-12)
+        assert math.log((1 + we[-1]["e_work"]) / (1 + e0)) == pytest.approx(-K * W, rel=1e-9)
+    else:
+        assert K is None and all(w["e_work"] is None for w in we)
 
 
 def test_paper_seeds_bands_spread_and_a_resume_of_the_seeds(tmp_path, capsys, monkeypatch):
@@ -147,6 +165,13 @@ def test_paper_seeds_bands_spread_and_a_resume_of_the_seeds(tmp_path, capsys, mo
     assert summary["analysis"]["spread"]["triangles"]["n"] == 3
     report = (out / "report.md").read_text()
     assert "## Spread over the seeds" in report and "| triangles at the stop |" in report
+    # every spread says over how many seeds (the table's n column, and "(5-95 %: a to b, n seeds)" in the text)
+    import re
+
+    table = [line for line in report.splitlines() if line.startswith("| ") and not line.startswith("| measure")]
+    assert table and all(re.search(r"\| [1-3] \|$", line) for line in table)
+    spreads = re.findall(r"\(5-95 %: [^)]*\)", report)
+    assert spreads and all(re.search(r", [1-3] seeds\)$", sp) for sp in spreads)
     # the seeds' data are those of plain single-seed runs (data only: no pictures needed to compare)
     from triclast.paper import PaperOptions, reproduce
     from triclast.runfolder import RunFolder

@@ -170,3 +170,31 @@ def test_yield_is_the_first_pass_at_which_the_fractures_reach_the_share_of_the_i
     assert ys == sorted(ys)
     assert measures.yield_point(hist, Fraction(1, 100)) != measures.yield_point(hist, Fraction(25, 100))
     assert measures.yield_point(hist, 100) is None
+
+
+def brute_surface(st):
+    """(1/W) ∫ top(x) dx by the definition: at the midpoint of every interval between vertex abscissae, the highest
+    covered point over every image of every triangle (exact Fractions)."""
+    one, w = st.one, st.W
+    tris = [[(Fraction(c[i] + off * w * one, one), Fraction(c[i + 1], one)) for i in (0, 2, 4)]
+            for c in (t.c for t in st) for off in (-1, 0, 1)]
+    xs = sorted({Fraction(0), Fraction(w)} | {x for tri in tris for x, _ in tri if 0 < x < w})
+    total = Fraction(0)
+    for a, b in zip(xs, xs[1:]):
+        m = (a + b) / 2
+        best = Fraction(0)
+        for tri in tris:
+            for (x1, y1), (x2, y2) in zip(tri, tri[1:] + tri[:1]):
+                if min(x1, x2) < m < max(x1, x2):
+                    best = max(best, y1 + (y2 - y1) * (m - x1) / (x2 - x1))
+        total += (b - a) * best
+    return total / w
+
+
+def test_R13_surface_is_the_mean_of_the_highest_solid_by_its_definition(run):
+    # a compressed sample: fragments of many generations, triangles across x = W, a rough surface
+    _, sim, *_ = run
+    assert measures.surface_height(sim.state) == brute_surface(sim.state)
+    loose = Scene(nx=4, ny=5, iterations=40, fracture=False).build_simulation()
+    loose.initialise(40)
+    assert measures.surface_height(loose.state) == brute_surface(loose.state)

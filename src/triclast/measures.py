@@ -540,42 +540,49 @@ def _top_envelope(coords: Sequence[Sequence[int]], w1: int, bound: int) -> tuple
     big = 8 * (bound + w1) >= 1 << 62
     dt = object if big else np.int64
     C = np.array(coords, dtype=dt).reshape(-1, 6)
-    xs_all, ys_all = C[:, 0::2], C[:, 1::2]
-    images = []
-    for off in (-w1, 0, w1):
-        xs = xs_all + off
-        keep = (xs.max(axis=1) > 0) & (xs.min(axis=1) < w1)
-        images.append((xs[keep], ys_all[keep]))
-    X_ = np.concatenate([x.ravel() for x, _ in images] + [np.array([0, w1], dtype=dt)])
-    X = np.unique(np.clip(X_, 0, w1)) if not big else np.array(sorted({min(max(int(v), 0), w1) for v in X_}), dtype=object)
-    nint = len(X) - 1
-    top = np.zeros(nint, dtype=dt)
-    Xf = X.astype(float)
-    for xs, ys in images:
-        if not len(xs):
-            continue
-        lo = np.clip(xs.min(axis=1), 0, w1)
-        hi = np.clip(xs.max(axis=1), 0, w1)
-        i0 = np.searchsorted(Xf, lo.astype(float), "left")
-        i1 = np.searchsorted(Xf, hi.astype(float), "left")
-        cnt = i1 - i0
-        tri = np.repeat(np.arange(len(xs)), cnt)
-        k = np.repeat(i0, cnt) + (np.arange(cnt.sum()) - np.repeat(np.cumsum(cnt) - cnt, cnt))
-        m2 = X[k] + X[k + 1]
-        best = np.full(len(k), -1, dtype=dt)
-        for a, b in ((0, 1), (1, 2), (2, 0)):
-            x1, y1, x2, y2 = xs[tri, a], ys[tri, a], xs[tri, b], ys[tri, b]
-            dx, dy = x2 - x1, y2 - y1
-            span = (np.minimum(x1, x2) * 2 < m2) & (m2 < np.maximum(x1, x2) * 2)
-            if not span.any():
-                continue
-            s = dy[span] // dx[span]
-            if np.any(s * dx[span] != dy[span]) or np.any(abs(s) > 1):
-                raise ValueError("an edge of slope other than 0 or ±1: not a triangle of the model (R1-R3)")
-            v = 2 * y1[span] + s * (m2[span] - 2 * x1[span])
-            cur = best[span]
-            best[span] = np.where(v > cur, v, cur)
-        np.maximum.at(top, k, best) if not big else _max_at(top, k, best)
+    xs, ys = C[:, 0::2], C[:, 1::2]
+    # the images across x = 0 and x = W of the triangles that stick out of [0, W] (R3: x wraps)
+    right = xs.max(axis=1) > w1
+    left = xs.min(axis=1) < 0
+    xs = np.concatenate([xs, xs[right] - w1, xs[left] + w1])
+    ys = np.concatenate([ys, ys[right], ys[left]])
+    lo = np.clip(xs.min(axis=1), 0, w1)
+    hi = np.clip(xs.max(axis=1), 0, w1)
+    X_ = np.concatenate([np.clip(xs.ravel(), 0, w1), np.array([0, w1], dtype=dt)])
+    X = np.unique(X_) if not big else np.array(sorted({int(v) for v in X_}), dtype=object)
+    top = np.zeros(len(X) - 1, dtype=dt)
+    key = X if not big else X.astype(float)  # (object arrays are searched through floats, exact for sorting here)
+    i0 = np.searchsorted(key, lo if not big else lo.astype(float), "left")
+    i1 = np.searchsorted(key, hi if not big else hi.astype(float), "left")
+    # the highest triangles first: once every interval's top is at least as high as the next triangle's highest
+    # point, nothing below can change it (most of a sample lies under its surface layer)
+    ymax = ys.max(axis=1)
+    order = np.argsort(-ymax if not big else -ymax.astype(float), kind="stable")
+    start, size = 0, 64
+    while start < len(order):
+        chunk = order[start:start + size]
+        start += len(chunk)
+        size *= 2
+        cnt = i1[chunk] - i0[chunk]
+        tri = np.repeat(chunk, cnt)
+        k = np.repeat(i0[chunk], cnt) + (np.arange(int(cnt.sum())) - np.repeat(np.cumsum(cnt) - cnt, cnt))
+        m2 = (X[k] + X[k + 1])[:, None]
+        # the three edges of every (triangle, interval) pair at once: P->Q, Q->R, R->P
+        x1, y1 = xs[tri], ys[tri]
+        x2, y2 = np.roll(x1, -1, axis=1), np.roll(y1, -1, axis=1)
+        dx, dy = x2 - x1, y2 - y1
+        span = (np.minimum(x1, x2) * 2 < m2) & (m2 < np.maximum(x1, x2) * 2)
+        safe = np.where(span, dx, 1)
+        slope = dy // safe
+        if np.any(span & ((slope * safe != dy) | (abs(slope) > 1))):
+            raise ValueError("an edge of slope other than 0 or ±1: not a triangle of the model (R1-R3)")
+        best = np.where(span, 2 * y1 + slope * (m2 - 2 * x1), -1).max(axis=1)
+        if big:
+            _max_at(top, k, best)
+        else:
+            np.maximum.at(top, k, best)
+        if start < len(order) and bool(np.all(top >= 2 * ymax[order[start]])):
+            break
     return [int(v) for v in X], [int(v) for v in top]
 
 
@@ -614,12 +621,28 @@ def surface_height(state: State) -> Fraction:
 
 
 def solid_below(state: State, y: Bound) -> Fraction:
-    """Exact solid area of [0, W] x [0, y]."""
+    """Exact solid area of [0, W] x [0, y].
+
+    >>> from triclast.state import State
+    >>> solid_below(State.solid(2, 3), Fraction(5, 2)), solid_below(State.solid(2, 3), 9)
+    (Fraction(5, 1), Fraction(6, 1))
+    """
     st = state.exact()
     y = Fraction(y)
     if y <= 0:
         return Fraction(0)
-    return band_areas((t.c for t in st), st.scale, [Fraction(0), y])[0]
+    # all the solid less what lies above y: only the triangles reaching above y are cut (few, near a surface)
+    ys = y * st.one
+    total = 0
+    above = []
+    for t in st:
+        c = t.c
+        total += abs((c[2] - c[0]) * (c[5] - c[1]) - (c[3] - c[1]) * (c[4] - c[0]))
+        if max(c[1], c[3], c[5]) > ys:
+            above.append(c)
+    top = Fraction(max(max(c[1], c[3], c[5]) for c in above), st.one) if above else y
+    cut = band_areas(above, st.scale, [y, top])[0] if above and top > y else Fraction(0)
+    return Fraction(total, 2 * st.one * st.one) - cut
 
 
 def void_ratio_below(state: State, y: Bound) -> Fraction | None:

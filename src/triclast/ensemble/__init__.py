@@ -47,6 +47,7 @@ from triclast.ensemble.run import (
     EnsembleResult,
     band,
     completed_row,
+    defined,
     read_table,
     read_task_csv,
     run_ensemble,
@@ -75,5 +76,6 @@ __all__ = [
     "read_table",
     "read_task_csv",
     "band",
+    "defined",
     "default_jobs",
 ]

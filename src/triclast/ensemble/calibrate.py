@@ -56,6 +56,7 @@ __all__ = [
     "iterations",
     "crossing",
     "curve_shape",
+    "shape_from",
     "calibration_tasks",
     "analyse",
     "summarise",
@@ -150,6 +151,34 @@ def curve_shape(e0: float, s_first: float, curve: Sequence[Mapping[str, Any]]) -
     tot = abs(fall1) + abs(fall2)
     return {"e_end": e_end, "decades": decades, "fall1": fall1, "fall2": fall2,
             "early": fall1 / tot if tot > 0 else None}
+
+
+def shape_from(e0: float, s_from: float, curve: Sequence[Mapping[str, Any]]) -> dict[str, float | None]:
+    """:func:`curve_shape` of the part of a curve from the stress *s_from* on (e.g. a yield stress).
+
+    The curve then starts at *s_from* with ``e_from``, the void ratio of the
+    last point below it (e0 when none is): the points at or above
+    *s_from* are its points.  Adds ``e_from``, ``fall`` (e_from - e_end) and
+    ``fall_per_decade`` (the fall over the decades of stress from
+    *s_from*).
+
+    >>> pts = [{"stress": 1.0, "void_ratio": 0.3}, {"stress": 10.0, "void_ratio": 0.2}, {"stress": 100.0, "void_ratio": 0.19}]
+    >>> sh = shape_from(0.3, 10.0, pts)
+    >>> sh["e_from"], round(sh["fall"], 12), sh["decades"], round(sh["early"], 12)
+    (0.3, 0.11, 1.0, 0.909090909091)
+    """
+    e_from = e0
+    rest = []
+    for p in curve:
+        if p["stress"] < s_from:
+            e_from = p["void_ratio"]
+        else:
+            rest.append(p)
+    sh = curve_shape(e_from, s_from, rest)
+    fall = e_from - sh["e_end"] if sh["e_end"] is not None else None
+    dec = sh["decades"]
+    return {**sh, "e_from": e_from, "fall": fall,
+            "fall_per_decade": fall / dec if fall is not None and dec else None}
 
 
 def calibration_tasks(base: Scene, seeds: Sequence[int], ms: Sequence[float], as_: Sequence[float], target: int = TARGET_TRIANGLES,

@@ -53,6 +53,7 @@ __all__ = [
     "read_table",
     "read_task_csv",
     "band",
+    "defined",
     "csv_text",
     "PathArg",
 ]
@@ -537,6 +538,21 @@ def _num(v: str) -> int | float | bool | None:
         return int(v)
     except ValueError:
         return float(v)
+
+
+def defined(curves: Sequence[tuple[Sequence[float], Sequence[float]]], grid: npt.ArrayLike) -> npt.NDArray[np.int64]:
+    """How many of the step curves of :func:`band` are defined at each point of *grid* (from their first x to their last).
+
+    >>> defined([([1, 2], [10, 20]), ([1, 3], [30, 40])], [0.5, 1.0, 2.5, 4.0]).tolist()
+    [0, 2, 1, 0]
+    """
+    at = np.asarray(grid, dtype=float)
+    n = np.zeros(len(at), dtype=np.int64)
+    for x_in, _ in curves:
+        xs = np.asarray(x_in, dtype=float)
+        if len(xs):
+            n += (at >= xs[0]) & (at <= xs[-1])
+    return n
 
 
 def band(curves: Sequence[tuple[Sequence[float], Sequence[float]]], grid: npt.ArrayLike, lo: float = 5,

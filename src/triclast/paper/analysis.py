@@ -16,10 +16,15 @@ from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any, cast
 
-from triclast.paper.options import PaperOptions
+from triclast.paper.options import ITERATION_STATE, PaperOptions
 from triclast.scene import Scene
 
-__all__ = ["read_run", "read_fig4", "analyse", "spread", "curve_story", "flow_story", "level_flow"]
+__all__ = ["read_run", "read_fig4", "analyse", "spread", "curve_story", "flow_story", "level_flow", "yields",
+           "settlement_story", "YIELD_LABELS", "MAIN_YIELD"]
+
+#: the yield rules the report reads (the share of the initial triangles fractured), and the one it leads with
+YIELD_LABELS = {"1%": (1, 100), "5%": (5, 100), "25%": (25, 100)}
+MAIN_YIELD = "5%"
 
 
 def _num(v: str) -> int | float | bool | str | None:
@@ -62,13 +67,17 @@ def read_run(folder: str | Path) -> dict[str, Any]:
     for p in curve:
         p["by_generation"] = {int(k[len("fractures_r"):]): v for k, v in p.items() if k.startswith("fractures_r") and v}
     out["curve"] = curve
-    for name in ("readings", "flow", "grading", "grading_history", "fractal_history", "slices", "slices_full",
-                 "layers_final", "work_equation", "implicit_compression", "implicit_grading", "implicit_grading_history"):
+    for name in ("readings", "flow", "settlement", "grading", "grading_history", "fractal_history", "slices", "slices_full",
+                 "slices_1d0", "layers_final", "work_equation", "subsample_fractures", "implicit_compression",
+                 "implicit_grading", "implicit_grading_history"):
         out[name] = _csv(folder / f"{name}.csv")
+    for r in out["subsample_fractures"] or ():
+        r["by_generation"] = {int(k[len("f_r"):]): v for k, v in r.items() if k.startswith("f_r") and v}
+    st = folder / "state_loose.json"
+    out["loose_triangles"] = len(json.loads(st.read_text())["triangles"]) if st.exists() else None
     out["fig4"] = read_fig4(folder)
     layers = _csv(folder / "layers.csv")
     out["layers_loose"] = [v for k, v in layers[-1].items() if k.startswith("layer_")] if layers else None
-    from triclast.paper.run import ITERATION_STATE
 
     st = folder / ITERATION_STATE
     out["iteration_state_triangles"] = len(json.loads(st.read_text())["triangles"]) if st.exists() else None
@@ -188,18 +197,67 @@ def flow_story(flow: Sequence[Mapping[str, Any]] | None, curve: Sequence[Mapping
             "de_per_area": region / solid0 ** 2 if solid0 else None}
 
 
+def yields(flow: Sequence[Mapping[str, Any]] | None, n0: int | None) -> dict[str, dict[str, Any] | None]:
+    """The yield points of a run under each rule of :data:`YIELD_LABELS` (:func:`triclast.measures.yield_point` on flow.csv)."""
+    from fractions import Fraction
+
+    from triclast.measures import yield_point
+
+    if not flow or not n0:
+        return {k: None for k in YIELD_LABELS}
+    return {k: yield_point(flow, Fraction(*v), n0) for k, v in YIELD_LABELS.items()}
+
+
+def settlement_story(rows: Sequence[Mapping[str, Any]] | None, s_from: float | None = None) -> dict[str, Any] | None:
+    """The whole sample's settlement in numbers, from settlement.csv (the first row before the first pass).
+
+    ``centroid_drop``, ``surface_drop``: how far the solid's centroid and
+    the surface fell over the run (d0); ``whole_fall``: the fall of the void
+    ratio below the surface; ``top_drop``: of the highest point; the early
+    shares of the centroid's and the surface's fall, from the first pass and
+    from *s_from* (a yield stress), as :func:`triclast.ensemble.calibrate.curve_shape`.
+    """
+    from triclast.ensemble.calibrate import curve_shape, shape_from
+
+    if not rows or len(rows) < 2:
+        return None
+    first, last = rows[0], rows[-1]
+    pts = rows[1:]
+    s1 = pts[0]["stress"]
+    out: dict[str, Any] = {
+        "centroid_start": first["centroid"], "centroid_end": last["centroid"], "centroid_drop": first["centroid"] - last["centroid"],
+        "surface_start": first["surface"], "surface_end": last["surface"], "surface_drop": first["surface"] - last["surface"],
+        "top_start": first["top"], "top_end": last["top"], "top_drop": first["top"] - last["top"],
+        "whole_start": first["whole"], "whole_end": last["whole"],
+        "whole_fall": first["whole"] - last["whole"] if first["whole"] is not None and last["whole"] is not None else None,
+        "passes": len(pts)}
+    moved = next((r for r in pts if r["centroid"] != first["centroid"]), None)
+    out["centroid_first_drop_pass"] = moved["pass"] if moved else None
+    for key in ("centroid", "surface", "whole"):
+        curve = [{"stress": r["stress"], "void_ratio": r[key]} for r in pts if r[key] is not None]
+        out[f"early_{key}"] = curve_shape(first[key], s1, curve)["early"] if first[key] is not None and curve else None
+        if s_from is not None and first[key] is not None and curve:
+            out[f"early_{key}_yield"] = shape_from(first[key], s_from, curve)["early"]
+        else:
+            out[f"early_{key}_yield"] = None
+    return out
+
+
 def analyse(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], everyone: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
     """The numbers of report.md: this run's (*me*) stories and, over *everyone* (this run first), their spread."""
-    from triclast.ensemble.calibrate import curve_shape
+    from triclast.ensemble.calibrate import curve_shape, shape_from
     from triclast.measures import fractal_fit
-    from triclast.paper.explicit import fit_dict
+    from triclast.paper.explicit import fit_dict, work_equation_eq4
 
     def one(run: Mapping[str, Any]) -> dict[str, Any]:
         rd = run["readings"] or []
         e0 = rd[0]["fixed"] if rd else None
         story = curve_story(e0, run["curve"]) if e0 is not None else None
         flow = flow_story(run["flow"], run["curve"], e0, story["e_max_stress"] if story else None) if e0 is not None else None
+        ys = yields(run["flow"], run["loose_triangles"])
+        main_y = ys.get(MAIN_YIELD)
         readings: dict[str, Any] = {}
+        from_yield: dict[str, Any] = {}
         if rd:
             s1 = run["curve"][0]["stress"] if run["curve"] else None
             for k in ("fixed", "moving", "whole"):
@@ -208,11 +266,18 @@ def analyse(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], everyone: Se
                 readings[k] = {"e0": rd[0][k], "e_end": pts[-1]["void_ratio"] if pts else None,
                                "fall": rd[0][k] - pts[-1]["void_ratio"] if pts else None,
                                "early": sh["early"] if sh else None}
+                for label, y in ys.items():
+                    if y is not None and pts and rd[0][k] is not None:
+                        from_yield.setdefault(label, {"stress": y["stress"], "pass": y["pass"], "fractures": y["fractures"],
+                                                      "stress_ratio": y["stress"] / s1 if s1 else None})
+                        from_yield[label][k] = shape_from(rd[0][k], y["stress"], pts)
             readings["top_start"], readings["top_end"] = rd[0]["top"], rd[-1]["top"]
             readings["top_min"] = min(r["top"] for r in rd)
+            readings["surface_start"], readings["surface_end"] = rd[0]["surface"], rd[-1]["surface"]
+        settle = settlement_story(run["settlement"], main_y["stress"] if main_y else None)
         grading = [(g["generation"], g["size"], g["count"]) for g in run["grading"] or ()]
         igrading = [(g["generation"], g["size"], g["count"]) for g in run["implicit_grading"] or ()]
-        fits: dict[str, dict[str, float] | list[float] | None] = {
+        fits: dict[str, dict[str, Any] | list[float] | None] = {
             "number": fit_dict(fractal_fit(grading, "number")), "mass": fit_dict(fractal_fit(grading, "mass")),
             "implicit_number": fit_dict(fractal_fit(igrading, "number")),
             "implicit_mass": fit_dict(fractal_fit(igrading, "mass"))}
@@ -221,14 +286,26 @@ def analyse(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], everyone: Se
         gpts = grading_points(grading)
         fits["slopes"] = [-(math.log(y2) - math.log(y1)) / (math.log(d2) - math.log(d1))
                           for (d1, y1), (d2, y2) in zip(gpts, gpts[1:])]
-        we = run["work_equation"] or []
         work = None
-        if we:
-            wshape = curve_shape(0.0, we[0]["stress"], [{"stress": w["stress"], "void_ratio": w["delta_e_work"]} for w in we])
-            ashape = curve_shape(0.0, we[0]["stress"], [{"stress": w["stress"], "void_ratio": w["delta_e_area"]} for w in we])
-            work = {"delta_e_work": we[-1]["delta_e_work"], "delta_e_area": we[-1]["delta_e_area"],
-                    "early_work": wshape["early"], "early_area": ashape["early"],
-                    "K_matching": (opt.K * we[-1]["delta_e_area"] / we[-1]["delta_e_work"]) if we[-1]["delta_e_work"] else None}
+        sf = run["subsample_fractures"] or []
+        if sf and story and e0 is not None:
+            eq4 = work_equation_eq4(e0, sf, story["e_end"])
+            work = {"K": eq4["K"], "fractures_subsample": sum(r["fractures"] for r in eq4["rows"]),
+                    "fractures_all": sum(p["fractures"] for p in run["curve"]), "e_area_end": story["e_end"]}
+            area_pts = [{"stress": p["stress"], "void_ratio": p["void_ratio"]} for p in run["curve"]]
+            work["early_area"] = curve_shape(e0, area_pts[0]["stress"], area_pts)["early"]
+            if eq4["K"] is not None:
+                work_pts = [{"stress": r["stress"], "void_ratio": r["e_work"]} for r in eq4["rows"]]
+                work["early_work"] = curve_shape(e0, work_pts[0]["stress"], work_pts)["early"]
+                # where each has made half its change, as a share of the log-stress range
+                half_a = next((p["stress"] for p in area_pts if e0 - p["void_ratio"] >= (e0 - story["e_end"]) / 2), None)
+                half_w = next((p["stress"] for p in work_pts if e0 - p["void_ratio"] >= (e0 - story["e_end"]) / 2), None)
+                s1, s2 = area_pts[0]["stress"], area_pts[-1]["stress"]
+                work["half_area_at"] = _frac_pos(half_a, s1, s2) if half_a else None
+                work["half_work_at"] = _frac_pos(half_w, s1, s2) if half_w else None
+                if main_y:
+                    work["early_work_yield"] = shape_from(e0, main_y["stress"], work_pts)["early"]
+                    work["early_area_yield"] = shape_from(e0, main_y["stress"], area_pts)["early"]
         ic = run["implicit_compression"] or []
         implicit = None
         if ic:
@@ -244,7 +321,8 @@ def analyse(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], everyone: Se
                    "first_power_law_stress": law[0]["stress"] if law else None,
                    "decades_last": fh[-1]["decades"], "slope_last": fh[-1]["slope_number"]}
         sl = [r["porosity"] for r in run["slices"] or ()]
-        sf = [r["porosity"] for r in run["slices_full"] or ()]
+        sfull = [r["porosity"] for r in run["slices_full"] or ()]
+        s1d0 = [r["porosity"] for r in run["slices_1d0"] or ()]
 
         def cv(v: Sequence[float]) -> float | None:
             import numpy as np
@@ -253,9 +331,12 @@ def analyse(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], everyone: Se
 
         last = run["curve"][-1] if run["curve"] else {}
         return {"seed": run["seed"], "story": story, "flow": flow, "readings": readings, "fractal": fits,
+                "yields": ys, "from_yield": from_yield, "settlement": settle, "loose_triangles": run["loose_triangles"],
                 "fractal_vs_stress": dvs, "work": work, "implicit": implicit,
                 "slices": {"min": min(sl) if sl else None, "max": max(sl) if sl else None, "cv": cv(sl),
-                           "full_min": min(sf) if sf else None, "full_max": max(sf) if sf else None, "full_cv": cv(sf)},
+                           "full_min": min(sfull) if sfull else None, "full_max": max(sfull) if sfull else None,
+                           "full_cv": cv(sfull), "cv_1d0": cv(s1d0), "n_1d0": len(s1d0),
+                           "min_1d0": min(s1d0) if s1d0 else None, "max_1d0": max(s1d0) if s1d0 else None},
                 "triangles": run["final_triangles"], "levels": len(run["curve"]),
                 "passes": run["flow"][-1]["pass"] if run["flow"] else last.get("pass"),
                 "iteration_state_triangles": run["iteration_state_triangles"]}
@@ -279,19 +360,30 @@ def analyse(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], everyone: Se
                 vals.append(cast("float | None", v))
             return spread(vals)
 
+        y = MAIN_YIELD
         out["spread"] = {
             "e0": get(("story", "e0")), "e_end": get(("story", "e_end")), "net": get(("story", "net")),
             "early": get(("story", "early")), "flat_until": get(("story", "flat_until")), "range": get(("story", "range")),
+            "decades": get(("story", "decades")),
+            **{f"early_y{k[:-1]}": get(("from_yield", k, "fixed", "early")) for k in YIELD_LABELS},
+            **{f"stress_ratio_y{k[:-1]}": get(("from_yield", k, "stress_ratio")) for k in YIELD_LABELS},
+            "fall_y": get(("from_yield", y, "fixed", "fall")), "fall_per_decade_y": get(("from_yield", y, "fixed", "fall_per_decade")),
+            "decades_y": get(("from_yield", y, "fixed", "decades")),
+            "early_whole_y": get(("from_yield", y, "whole", "early")), "fall_whole_y": get(("from_yield", y, "whole", "fall")),
             "in_top": get(("flow", "in_top")), "out_bottom": get(("flow", "out_bottom")), "flow_net": get(("flow", "net")),
             "fall_moving": get(("readings", "moving", "fall")), "fall_whole": get(("readings", "whole", "fall")),
             "early_moving": get(("readings", "moving", "early")), "early_whole": get(("readings", "whole", "early")),
+            "centroid_drop": get(("settlement", "centroid_drop")), "surface_drop": get(("settlement", "surface_drop")),
+            "top_drop": get(("settlement", "top_drop")), "early_centroid_y": get(("settlement", "early_centroid_yield")),
             "triangles": get(("triangles",)), "passes": get(("passes",)), "levels": get(("levels",)),
             "iteration_state_triangles": get(("iteration_state_triangles",)),
-            "D_number": get(("fractal", "number", "D")), "r2_number": get(("fractal", "number", "r2")),
+            "D_number": get(("fractal", "number", "D")), "decades_number": get(("fractal", "number", "decades")),
             "D_mass": get(("fractal", "mass", "D")), "D_implicit": get(("fractal", "implicit_number", "D")),
-            "r2_implicit": get(("fractal", "implicit_number", "r2")),
-            "early_work": get(("work", "early_work")), "early_area": get(("work", "early_area")),
+            "K_work": get(("work", "K")), "early_work": get(("work", "early_work")), "early_area": get(("work", "early_area")),
+            "early_work_y": get(("work", "early_work_yield")), "early_area_y": get(("work", "early_area_yield")),
+            "half_work_at": get(("work", "half_work_at")), "half_area_at": get(("work", "half_area_at")),
             "slices_cv": get(("slices", "cv")), "slices_full_cv": get(("slices", "full_cv")),
+            "slices_1d0_cv": get(("slices", "cv_1d0")),
             "implicit_fall": get(("implicit", "fall")), "implicit_early": get(("implicit", "early")),
         }
         out["runs"] = runs

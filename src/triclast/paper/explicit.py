@@ -8,23 +8,24 @@ from typing import Any, TypedDict
 from triclast import measures
 from triclast.effects.fracture import Fracture
 from triclast.golden.format import frac
-from triclast.implicit import work_equation_de
 from triclast.paper.files import write_csv, write_curve
 from triclast.paper.options import PaperOptions
-from triclast.reporters import BoundaryFlow, GradingHistory, VoidRatioReadings
+from triclast.reporters import BoundaryFlow, GradingHistory, Settlement, SubsampleFractures, VoidRatioReadings
 from triclast.runfolder import RunFolder
 from triclast.scene import Scene
 from triclast.state import State
 
-__all__ = ["tables", "fit_dict", "work_equation", "CompressionReporters"]
+__all__ = ["tables", "fit_dict", "work_equation_eq4", "CompressionReporters", "FRACTAL_HISTORY"]
 
 
 class CompressionReporters(TypedDict):
     """The reporters the paper's compression runs for figures 9-11 (:func:`triclast.paper.run.compression_reporters`)."""
 
     flow: BoundaryFlow
+    settlement: Settlement
     readings: VoidRatioReadings
     grading: GradingHistory
+    fractures: SubsampleFractures
 
 
 def fit_dict(fit: measures.FractalFit | None) -> dict[str, Any] | None:
@@ -33,25 +34,6 @@ def fit_dict(fit: measures.FractalFit | None) -> dict[str, Any] | None:
         return None
     return {"D": fit.D, "slope": fit.slope, "r2": fit.r2, "d_min": fit.d_min, "d_max": fit.d_max, "sizes": fit.sizes,
             "decades": fit.decades, "power_law": fit.power_law, "reason": fit.reason}
-
-
-def work_equation(curve: Iterable[Mapping[str, Any]], K: float) -> list[dict[str, float]]:
-    """The work equation (eq. 5, R19) applied to an explicit run's own fractures, level by level.
-
-    Returns one dict per level point: stress, de = (K / σ) Σ_r B_r d_r of the
-    level's fractures, and the cumulative change ``delta_e`` (<= 0) from the
-    start of the compression.
-
-    >>> work_equation([{"stress": 2.0, "by_generation": {0: 2}}, {"stress": 4.0, "by_generation": {2: 4}}], 0.5)
-    [{'stress': 2.0, 'de': 0.5, 'delta_e': -0.5}, {'stress': 4.0, 'de': 0.25, 'delta_e': -0.75}]
-    """
-    out: list[dict[str, float]] = []
-    total = 0.0
-    for p in curve:
-        de = work_equation_de(p["stress"], p["by_generation"], K)
-        total += de
-        out.append({"stress": p["stress"], "de": de, "delta_e": -total})
-    return out
 
 
 #: the columns of fractal_history.csv: the fit of the sub-sample's grading after every level (D empty: no power law)
@@ -63,6 +45,40 @@ def _r(v: float | None) -> str:
     return "" if v is None else repr(v)
 
 
+def work_equation_eq4(e0: float, levels: Iterable[Mapping[str, Any]], e_end: float | None = None) -> dict[str, Any]:
+    """Equation 4's form applied to the sub-sample's own fractures, with K fitted to the area-based total.
+
+    The paper's eq. 4, de / (1 + e) ∝ (1 / σ) Σ_r B_r d_r, integrated level
+    by level with a constant K: ln((1 + e) / (1 + e0)) = -K Σ_levels
+    (1 / σ) Σ_r B_r d_r, B_r the fractures of the sub-sample's triangles of
+    size d_r = 2**(-r/2) (legs, d0) during the level, σ its stress (σ/σ0).
+    K is fitted so that the last level's e is *e_end* (the area-based e at
+    the end); None when the area-based e did not fall (no positive K gives a
+    rise) or nothing broke.
+
+    Returns ``{"K": K or None, "rows": [{"stress", "fractures", "sum_B_d", "W", "e_work"}, ...]}``,
+    W the cumulative Σ (1/σ) Σ B_r d_r and e_work None without a K.
+
+    >>> w = work_equation_eq4(0.25, [{"stress": 1.0, "by_generation": {0: 2}}, {"stress": 2.0, "by_generation": {0: 2}}], 0.2)
+    >>> round(w["K"], 6), [round(r["e_work"], 6) for r in w["rows"]]
+    (0.013607, [0.21644, 0.2])
+    """
+    import math
+
+    rows: list[dict[str, Any]] = []
+    W = 0.0
+    for p in levels:
+        bd = math.fsum(n * 2.0 ** (-r / 2) for r, n in p["by_generation"].items())
+        W += bd / p["stress"]
+        rows.append({"stress": p["stress"], "fractures": sum(p["by_generation"].values()), "sum_B_d": bd, "W": W})
+    K = None
+    if rows and W > 0 and e_end is not None and e_end < e0:
+        K = math.log((1 + e0) / (1 + e_end)) / W
+    for r in rows:
+        r["e_work"] = (1 + e0) * math.exp(-K * r["W"]) - 1 if K is not None else None
+    return {"K": K, "rows": rows}
+
+
 def tables(scene: Scene, final: State, fracture: Fracture,
            reps: CompressionReporters, folder: RunFolder,
            opt: PaperOptions) -> dict[str, Any]:
@@ -70,9 +86,12 @@ def tables(scene: Scene, final: State, fracture: Fracture,
 
     Files: compression.csv, grading.csv, slices.csv, layers_final.csv (as
     before), slices_full.csv (the slices through the whole sample space
-    [0, H]), flow.csv, readings.csv, grading_history.csv (the reporters),
-    work_equation.csv (eq. 5 on this run's fractures), fractal_history.csv
-    (the fractal fit of the sub-sample after every level).
+    [0, H]), slices_1d0.csv (W slices of 1 d0 over the sub-sample's
+    height), flow.csv, settlement.csv, readings.csv, grading_history.csv,
+    subsample_fractures.csv (the reporters), work_equation.csv (eq. 4's
+    form on the sub-sample's own fractures, K fitted to the area-based
+    total), fractal_history.csv (the fractal fit of the sub-sample after
+    every level).
     """
     curve = fracture.curve
     write_curve(folder, curve)
@@ -86,20 +105,29 @@ def tables(scene: Scene, final: State, fracture: Fracture,
     write_csv(folder.file("layers_final.csv"), ["layer", "porosity"], [[k + 1, frac(p)] for k, p in enumerate(layers)])
     full = [measures.porosity(final, r) for r in measures.vertical_slices(final, scene.slices, 0, final.H)]
     write_csv(folder.file("slices_full.csv"), ["slice", "porosity"], [[k + 1, frac(p)] for k, p in enumerate(full)])
+    wide = [measures.porosity(final, r) for r in measures.vertical_slices(final, final.W)]
+    write_csv(folder.file("slices_1d0.csv"), ["slice", "porosity"], [[k + 1, frac(p)] for k, p in enumerate(wide)])
     from triclast.io import write_atomic
 
-    for name, rep in (("flow.csv", reps["flow"]), ("readings.csv", reps["readings"]), ("grading_history.csv", reps["grading"])):
+    for name, rep in (("flow.csv", reps["flow"]), ("settlement.csv", reps["settlement"]), ("readings.csv", reps["readings"]),
+                      ("grading_history.csv", reps["grading"]), ("subsample_fractures.csv", reps["fractures"])):
         write_atomic(folder.file(name), rep.to_csv())
     readings = reps["readings"].rows
     work_rows: list[list[object]] = []
-    if readings:
+    K = None
+    if readings and curve:
         e0 = readings[0]["fixed"]  # the sub-sample's void ratio at the start of the compression
-        for p, w in zip(curve, work_equation(curve, opt.K)):
+        e_end = curve[-1]["void_ratio"]
+        # the explicit run's sub-sample holds triangles at every reading (an empty one stops the run)
+        assert e0 is not None and e_end is not None
+        eq4 = work_equation_eq4(float(e0), reps["fractures"].rows, float(e_end))
+        K = eq4["K"]
+        for p, w in zip(curve, eq4["rows"]):
             e = p["void_ratio"]
-            # the explicit run's sub-sample holds triangles at every reading (an empty one stops the run)
-            assert e is not None and e0 is not None
-            work_rows.append([p["level"], repr(p["stress"]), repr(w["de"]), repr(w["delta_e"]), repr(float(e - e0))])
-    write_csv(folder.file("work_equation.csv"), ["level", "stress", "de", "delta_e_work", "delta_e_area"], work_rows)
+            assert e is not None
+            work_rows.append([p["level"], repr(p["stress"]), w["fractures"], repr(w["sum_B_d"]), repr(float(e)),
+                              "" if w["e_work"] is None else repr(w["e_work"])])
+    write_csv(folder.file("work_equation.csv"), ["level", "stress", "fractures", "sum_B_d", "e_area", "e_work"], work_rows)
     hist: list[list[object]] = []
     for row in reps["grading"].rows:
         rows = [(r, 2.0 ** (-r / 2), n) for r, n in row["counts"].items()]
@@ -113,4 +141,4 @@ def tables(scene: Scene, final: State, fracture: Fracture,
     write_csv(folder.file("fractal_history.csv"), FRACTAL_HISTORY, hist)
     fits = {"number": fit_dict(measures.fractal_fit(grading, "number")),
             "mass": fit_dict(measures.fractal_fit(grading, "mass"))}
-    return {"fractal": fits, "slices": slices, "slices_full": full}
+    return {"fractal": fits, "slices": slices, "slices_full": full, "slices_1d0": wide, "work_K": K}

@@ -14,7 +14,7 @@ from collections.abc import Iterable, Mapping, Sequence
 from typing import TYPE_CHECKING, Any
 
 from triclast.paper.files import FigureWriter
-from triclast.paper.options import PaperOptions
+from triclast.paper.options import ITERATION_STATE, PaperOptions
 from triclast.plot import LENGTH, log_ticks, mark_subsample, subplots
 from triclast.runfolder import RunFolder
 from triclast.scene import Scene
@@ -99,13 +99,14 @@ def _band(ax: matplotlib.axes.Axes, curves: Iterable[tuple[Sequence[float], Sequ
 
     With *hold_from*, every curve starts at the smallest first x of them all
     with its own first value: below the stress of its first fracture a run
-    is still its loose sample.  After its last point a curve is undefined,
-    and the band is drawn only where at least half of the curves are
-    (:func:`triclast.ensemble.band`).
+    is still its loose sample.  After its last point a curve is undefined:
+    the median is solid while every seed is there, dashed where some have
+    stopped (a label at the end says how many remain), and the band stops
+    where fewer than half are left (:func:`triclast.ensemble.band`).
     """
     import numpy as np
 
-    from triclast.ensemble import band
+    from triclast.ensemble import band, defined
 
     curves = [c for c in curves if len(c[0])]
     if hold_from and curves:
@@ -117,8 +118,21 @@ def _band(ax: matplotlib.axes.Axes, curves: Iterable[tuple[Sequence[float], Sequ
     lo, hi = min(xs), max(xs)
     grid = np.geomspace(lo, hi, npts) if log_x and lo > 0 and hi > lo else np.linspace(lo, hi, npts)
     med, p5, p95 = band(curves, grid)
-    ax.fill_between(grid, p5, p95, color=color, alpha=0.22, lw=0, label=f"5-95 % of {len(curves)} seeds")
-    ax.plot(grid, med, color=color, lw=2.0, label=label or f"median of {len(curves)} seeds")
+    n = defined(curves, grid)
+    total = len(curves)
+    ax.fill_between(grid, p5, p95, color=color, alpha=0.22, lw=0, label=f"5-95 % of {total} seeds")
+    every = np.where(n == total, med, np.nan)
+    some = np.where((n < total) & ~np.isnan(med), med, np.nan)
+    # the dashed part starts where the solid one ends, so that the line is unbroken
+    k = int(np.argmax(n < total)) if np.any(n < total) else None
+    if k is not None and k > 0 and not np.isnan(med[k - 1]):
+        some[k - 1] = med[k - 1]
+    ax.plot(grid, every, color=color, lw=2.0, label=label or f"median of {total} seeds")
+    if np.any(~np.isnan(some)):
+        ax.plot(grid, some, color=color, lw=1.4, ls="--", label="  median where some seeds have stopped")
+        last = int(np.flatnonzero(~np.isnan(med))[-1])
+        ax.annotate(f"n = {n[last]} of {total}", (grid[last], med[last]), fontsize=6, color=color,
+                    xytext=(2, 2), textcoords="offset points")
 
 
 def _seeds_text(everyone: Sequence[Mapping[str, Any]]) -> str:
@@ -177,29 +191,37 @@ def work_equation_figure(scene: Scene, opt: PaperOptions, me: Mapping[str, Any],
     fig, (a1, a2) = subplots(1, 2, figsize=(11, 4.3))
     we = me["work_equation"] or []
     ic = me["implicit_compression"] or []
-    if we:
-        xs = [w["stress"] for w in we]
-        for ax, norm in ((a1, False), (a2, True)):
-            ya = [w["delta_e_area"] for w in we]
-            yw = [w["delta_e_work"] for w in we]
-            yi = [p["void_ratio"] - opt.e0 for p in ic]
-            if norm:
-                ya = [y / abs(ya[-1]) for y in ya] if ya[-1] else ya
-                yw = [y / abs(yw[-1]) for y in yw] if yw[-1] else yw
-                yi = [y / abs(yi[-1]) for y in yi] if yi and yi[-1] else yi
-            ax.semilogx(xs, ya, color=SEED_COLOR, lw=1.5, label="explicit run: from areas (figure 9)")
-            ax.semilogx(xs, yw, color="tab:red", lw=1.5, label=f"explicit run: work equation, K = {opt.K:g}")
-            if ic:
-                ax.semilogx([p["stress"] for p in ic], yi, color="tab:green", lw=1.2, ls="--",
-                            label="implicit model: work equation (figure 7)")
-            ax.axhline(0, color="0.6", lw=0.5)
+    rd = me["readings"] or []
+    w = an["this"].get("work") or {}
+    if we and rd:
+        e0 = rd[0]["fixed"]
+        xs = [we[0]["stress"]] + [r["stress"] for r in we]
+        ya = [e0] + [r["e_area"] for r in we]
+        yw = [e0] + [r["e_work"] for r in we] if w.get("K") is not None else None
+        a1.step(xs, ya, where="post", color=SEED_COLOR, lw=1.5, label="from areas (figure 9)")
+        if yw:
+            a1.step(xs, yw, where="post", color="tab:red", lw=1.5,
+                    label=f"eq. 4 form on the sub-sample's own fractures, K = {w['K']:.3g} (fitted to the total)")
+        total = ya[-1] - e0
+        if total:
+            a2.step(xs, [(y - e0) / total for y in ya], where="post", color=SEED_COLOR, lw=1.5, label="from areas")
+            if yw:
+                a2.step(xs, [(y - e0) / total for y in yw], where="post", color="tab:red", lw=1.5, label="eq. 4 form, same K")
+        if ic and ic[-1]["void_ratio"] != opt.e0:
+            itot = ic[-1]["void_ratio"] - opt.e0
+            a2.semilogx([p["stress"] for p in ic], [(p["void_ratio"] - opt.e0) / itot for p in ic], color="tab:green", lw=1.2,
+                        ls="--", label="implicit model, eq. 5 (figure 7)")
+        for ax in (a1, a2):
             ax.set_xlabel(SIGMA)
-            log_ticks(ax)
-        a1.set_ylabel("change of void ratio e - e(start)")
-        a2.set_ylabel("change of e / |its final change|")
-        a1.set_title("Each as the change from its start")
-        a2.set_title("Normalised: the shapes alone")
+            _log_x(ax)
+        a2.axhline(0, color="0.6", lw=0.5)
+        a2.axhline(1, color="0.6", lw=0.5)
+        a1.set_ylabel(E_LABEL)
+        a2.set_ylabel("(e - e0) / (its final change)")
+        a1.set_title(f"(a) the sub-sample (seed {me['seed']}): the same fractures, two ways to e", fontsize=9)
+        a2.set_title("(b) normalised: the shapes alone (0 at the start, 1 at the end)", fontsize=9)
         a1.legend(fontsize=7)
+        a2.legend(fontsize=7)
     return a1
 
 
@@ -210,7 +232,6 @@ def compressed_sample(scene: Scene, folder: RunFolder, me: Mapping[str, Any], an
     from triclast import plot
     from triclast.io import load_state
     from triclast.paper.options import PAPER_ITERATIONS
-    from triclast.paper.run import ITERATION_STATE
 
     final = load_state(folder.path / "state_final.json")
     early_path = folder.path / ITERATION_STATE
@@ -275,7 +296,7 @@ def compression_curve(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], ev
     top = max([y for _, e in ([_e_curve(r) for r in everyone]) for y in e] + [0.05])
     a.set_ylim(0, 1.2 * top)
     a.set_ylabel(E_LABEL)
-    a.set_title("(a) void ratio of the sub-sample, from areas (the paper's axis range: from 0)", fontsize=9)
+    a.set_title("(a) void ratio of the sub-sample, from areas (axis from e = 0)", fontsize=9)
     if a.get_legend_handles_labels()[0]:
         a.legend(fontsize=7, loc="lower left")
     dx, dy = _e_curve(me, relative=True)
@@ -341,51 +362,115 @@ def compression_curve(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], ev
 
 def readings_figure(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], everyone: Sequence[Mapping[str, Any]],
                     an: Mapping[str, Any]) -> matplotlib.axes.Axes:
-    fig, axes = subplots(1, 2, figsize=(11.5, 4.4))
+    fig, axes = subplots(1, 3, figsize=(16, 4.6))
+    many = len(everyone) > 1
     colors = {"fixed": "tab:blue", "moving": "tab:orange", "whole": "tab:green"}
-    labels = {"fixed": f"window fixed at initialisation, "
-                       f"{float(scene.subsample[0]) * 100:g}-{float(scene.subsample[1]) * 100:g} % of H (R13)",
-              "moving": f"window at {float(scene.subsample[0]) * 100:g}-{float(scene.subsample[1]) * 100:g} % of the current height",
-              "whole": "whole sample below its highest point"}
+    lo_, hi_ = (float(v) * 100 for v in scene.subsample)
+    labels = {"fixed": f"window fixed at initialisation, {lo_:g}-{hi_:g} % of H (R13)",
+              "moving": f"window at {lo_:g}-{hi_:g} % of the surface height",
+              "whole": "whole sample below its surface"}
     styles = {"fixed": ("-", 2.6), "moving": ("--", 1.4), "whole": (":", 1.8)}
     for k in ("fixed", "moving", "whole"):
         ls, lw = styles[k]
         xs, ys = _e_curve(me, k)
         axes[0].step(xs, ys, where="post", color=colors[k], ls=ls, lw=lw, label=labels[k])
         dx, dy = _e_curve(me, k, relative=True)
-        axes[1].step(dx, dy, where="post", color=colors[k], ls=ls, lw=1.0 if len(everyone) > 1 else lw, label=f"seed {me['seed']}")
-        if len(everyone) > 1:
-            _band(axes[1], [_e_curve(r, k, relative=True) for r in everyone], color=colors[k], label=f"median of {len(everyone)} seeds")
+        axes[1].step(dx, dy, where="post", color=colors[k], ls=ls, lw=1.0 if many else lw, label=f"seed {me['seed']}")
+        if many:
+            _band(axes[1], [_e_curve(r, k, relative=True) for r in everyone], color=colors[k],
+                  label=f"median of {len(everyone)} seeds")
     axes[0].set_ylabel(E_LABEL)
     axes[0].set_ylim(0, None)
     axes[0].legend(fontsize=7, loc="lower left")
     axes[0].set_title(f"(a) seed {me['seed']}: three readings of 'void ratio of the sub-sample'", fontsize=9)
     axes[1].axhline(0, color="0.6", lw=0.5)
     axes[1].set_ylabel("e - e0 (e0: the loose sample)")
-    axes[1].set_title("(b) the change of each from the loose sample", fontsize=9)
+    axes[1].set_title("(b) the change of each from the loose sample" + (f" (seed {me['seed']} and {len(everyone)} seeds)"
+                                                                         if many else ""), fontsize=9)
     from matplotlib.artist import Artist
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
 
     handles: list[Artist] = [Line2D([], [], color=colors[k], ls=styles[k][0], lw=1.5, label=k) for k in ("fixed", "moving", "whole")]
-    if len(everyone) > 1:
+    if many:
         handles += [Line2D([], [], color="0.3", lw=1.0, label=f"thin: seed {me['seed']}"),
                     Line2D([], [], color="0.3", lw=2.0, label=f"thick: median of {len(everyone)} seeds"),
+                    Line2D([], [], color="0.3", lw=1.4, ls="--", label="dashed: some seeds have stopped"),
                     Patch(color="0.3", alpha=0.22, label="shaded: 5-95 %")]
     axes[1].legend(handles=handles, fontsize=7, loc="lower left")
+    # (c): the whole sample's settlement, pass by pass
+    c = axes[2]
+    st = me["settlement"] or []
+    if len(st) > 1:
+        first = st[0]
+        xs = [st[1]["stress"]] + [r["stress"] for r in st[1:]]
+        for key, col, lab in (("centroid", "k", "centroid of the solid"), ("surface", "tab:green", "surface (mean top of solid)"),
+                              ("top", "tab:red", "highest point")):
+            c.step(xs, [0.0] + [r[key] - first[key] for r in st[1:]], where="post", color=col, lw=1.4 if key != "top" else 1.0,
+                   ls="-" if key != "top" else ":", label=f"{lab}, seed {me['seed']}")
+        if many:
+            curves = []
+            for run in everyone:
+                q = run["settlement"] or []
+                if len(q) > 1:
+                    curves.append(([q[1]["stress"]] + [r["stress"] for r in q[1:]],
+                                   [0.0] + [r["centroid"] - q[0]["centroid"] for r in q[1:]]))
+            _band(c, curves, label="centroid: median of the seeds")
+    c.axhline(0, color="0.6", lw=0.5)
+    c.set_ylabel(f"fall of the height / {LENGTH} (from the loose sample)")
+    c.set_title("(c) the whole sample's settlement, after every pass", fontsize=9)
+    if c.get_legend_handles_labels()[0]:
+        c.legend(fontsize=7, loc="lower left")
     for ax in axes:
         ax.set_xlabel(SIGMA)
         _log_x(ax)
-    rd = an["this"].get("readings") or {}
-    if rd.get("top_start") is not None:
-        fig.suptitle(f"seed {me['seed']}: the sample's highest point {rd['top_start']:.4g} d0 before the compression, "
-                     f"{rd['top_end']:.4g} d0 after"
-                     + (" and never lower: the moving window is the fixed one" if rd["top_min"] == rd["top_start"] == scene.H else
-                        f", {rd['top_min']:.4g} d0 at the lowest"),
-                     fontsize=8, y=0.99)
     fig.tight_layout()
     shown = axes[0]
     return shown
+
+
+def from_yield_figure(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], everyone: Sequence[Mapping[str, Any]],
+                      an: Mapping[str, Any]) -> matplotlib.axes.Axes:
+    """Figure 9c: the compression curve from yield, e - e(σ_y) against σ/σ_y, for the fixed window and the whole sample."""
+    from triclast.paper.analysis import MAIN_YIELD, YIELD_LABELS, yields
+
+    fig, axes = subplots(1, 2, figsize=(12, 4.6), sharex=True)
+    many = len(everyone) > 1
+
+    def curve(run: Mapping[str, Any], key: str, label: str = MAIN_YIELD) -> tuple[list[float], list[float]]:
+        y = yields(run["flow"], run["loose_triangles"]).get(label)
+        xs, ys = _e_curve(run, key)
+        if y is None or not xs:
+            return [], []
+        sy = y["stress"]
+        before = [e for x, e in zip(xs, ys) if x < sy]
+        e_y = before[-1] if before else ys[0]
+        pts = [(x / sy, e - e_y) for x, e in zip(xs, ys) if x >= sy]
+        return [1.0] + [p[0] for p in pts], [0.0] + [p[1] for p in pts]
+
+    for ax, key, name in ((axes[0], "fixed", "the sub-sample (fixed window, R13)"),
+                          (axes[1], "whole", "the whole sample below its surface")):
+        xs, ys = curve(me, key)
+        if xs:
+            ax.step(xs, ys, where="post", color=SEED_COLOR, lw=1.4, label=f"seed {me['seed']}, yield at {MAIN_YIELD}")
+        ymine = yields(me["flow"], me["loose_triangles"])
+        main = ymine.get(MAIN_YIELD)
+        for label, style in zip(YIELD_LABELS, (":", None, "-.")):
+            other = ymine.get(label)
+            if style is None or main is None or other is None:
+                continue
+            ax.axvline(other["stress"] / main["stress"], color="0.4", ls=style, lw=0.9,
+                       label=f"yield by the {label} rule (seed {me['seed']})")
+        if many:
+            _band(ax, [curve(r, key) for r in everyone], hold_from=False)
+        ax.axhline(0, color="0.6", lw=0.5)
+        ax.set_xlabel(f"stress from yield σ/σ_y (σ_y: {MAIN_YIELD} of the initial triangles broken; log scale)")
+        ax.set_ylabel("e - e(σ_y)")
+        ax.set_title(f"{'(a)' if key == 'fixed' else '(b)'} {name}", fontsize=9)
+        if _log_x(ax, "no run reaches the yield"):
+            ax.legend(fontsize=7, loc="lower left")
+    fig.tight_layout()
+    return axes[0]
 
 
 # ---------------------------------------------------------------- figure 10
@@ -480,10 +565,12 @@ def fractal_vs_stress(scene: Scene, me: Mapping[str, Any], everyone: Sequence[Ma
     if fh:
         law = [r for r in fh if r["power_law"]]
         nolaw = [r for r in fh if not r["power_law"]]
-        ax.semilogx([r["stress"] for r in law], [r["D_number"] for r in law], "o", ms=3, color=SEED_COLOR,
-                    label=f"explicit, sub-sample (seed {me['seed']}): a power law, its D")
-        ax.semilogx([r["stress"] for r in nolaw], [-r["slope_number"] for r in nolaw], "o", ms=3, mfc="none", color=SEED_COLOR,
-                    label="  no power law: the fitted exponent (no D)")
+        if law:
+            ax.semilogx([r["stress"] for r in law], [r["D_number"] for r in law], "o", ms=3, color=SEED_COLOR,
+                        label=f"explicit, sub-sample (seed {me['seed']}): a power law, its D")
+        if nolaw:
+            ax.semilogx([r["stress"] for r in nolaw], [-r["slope_number"] for r in nolaw], "o", ms=3, mfc="none",
+                        color=SEED_COLOR, label=f"explicit, sub-sample (seed {me['seed']}): no power law, the fitted exponent")
         bx.semilogx([r["stress"] for r in fh], [r["decades"] for r in fh], "-", color=SEED_COLOR, lw=1.2,
                     label=f"explicit, sub-sample (seed {me['seed']})")
     ih = me["implicit_grading_history"] or []
@@ -496,10 +583,11 @@ def fractal_vs_stress(scene: Scene, me: Mapping[str, Any], everyone: Sequence[Ma
         if fit:
             pts.append((row["stress"], -fit.slope, fit.power_law, fit.decades))
     if pts:
-        ax.semilogx([p[0] for p in pts if p[2]], [p[1] for p in pts if p[2]], "s", ms=3, color="tab:green",
-                    label="implicit model, whole array: a power law")
-        ax.semilogx([p[0] for p in pts if not p[2]], [p[1] for p in pts if not p[2]], "s", ms=3, mfc="none", color="tab:green",
-                    label="  no power law")
+        for law_, mfc, lab in ((True, "tab:green", "a power law, its D"), (False, "none", "no power law, the fitted exponent")):
+            sel = [p for p in pts if p[2] == law_]
+            if sel:
+                ax.semilogx([p[0] for p in sel], [p[1] for p in sel], "s", ms=3, mfc=mfc, color="tab:green",
+                            label=f"implicit model, whole array: {lab}")
         bx.semilogx([p[0] for p in pts], [p[3] for p in pts], "--", color="tab:green", lw=1.2, label="implicit model")
     if len(everyone) > 1:
         curves = []
@@ -535,6 +623,10 @@ def slices_figure(scene: Scene, me: Mapping[str, Any], everyone: Sequence[Mappin
     lo, hi = (float(v) * 100 for v in scene.subsample)
     ax.bar(xs - w * 0.2, sl, width=w * 0.4, color=SEED_COLOR, label=f"over the sub-sample's height ({lo:g}-{hi:g} % of H)")
     ax.bar(xs + w * 0.2, sf, width=w * 0.4, color="tab:orange", label=f"through the entire sample space (0-H, H = {scene.H} d0)")
+    wide = [100 * r["porosity"] for r in me["slices_1d0"] or ()]
+    if wide:
+        ax.bar([k + 0.5 for k in range(len(wide))], wide, width=1.0, fill=False, edgecolor="k", lw=1.0,
+               label="slices of 1 d0 over the sub-sample's height (the slice-width test)")
     if len(everyone) > 1:
         for key, dx, col in (("slices", -0.2, "k"), ("slices_full", 0.2, "k")):
             vals = np.array([[100 * r["porosity"] for r in run[key]] for run in everyone if run[key]])
@@ -547,7 +639,9 @@ def slices_figure(scene: Scene, me: Mapping[str, Any], everyone: Sequence[Mappin
     ax.set_ylabel("percentage void (%)")
     ax.set_xlim(0, scene.W)
     ax.legend(fontsize=7)
-    ax.set_title(f"Porosity within {n} vertical slices (seed {me['seed']})")
+    sl_ = an["this"].get("slices") or {}
+    ax.set_title(f"Porosity within {n} vertical slices (seed {me['seed']}): CV {_g(sl_.get('cv'))} ({w:g} d0 wide), "
+                 f"{_g(sl_.get('cv_1d0'))} (1 d0 wide)", fontsize=9)
     return ax
 
 
@@ -598,11 +692,12 @@ def draw_all(scene: Scene, opt: PaperOptions, fig: FigureWriter, folder: RunFold
     this = an["this"]
     band = _band_caption(everyone)
     if me["work_equation"]:
-        w = this["work"]
+        w = this["work"] or {}
         fig("7b", work_equation_figure(scene, opt, me, an), "fig07b_work_equation",
-            "The paper's contrast of figures 7 and 9: the work equation (eq. 5) applied to this explicit run's own fractures, "
-            f"level by level, beside the area-based void ratio and the implicit model's curve. Share of each change in the first "
-            f"half of the log-stress range (early): areas {_g(w['early_area'])}, work equation {_g(w['early_work'])}.")
+            "The work equation like for like: equation 4's form, de/(1+e) = -(K/σ) Σ B_r d_r, on the fractures of the "
+            "sub-sample's own triangles, K fitted so that its total change is the area-based one, beside the area-based void "
+            "ratio of the same sub-sample, and the implicit model's curve (figure 7) normalised. Share of each change in the "
+            f"first half of the log-stress range (early): areas {_g(w.get('early_area'))}, work equation {_g(w.get('early_work'))}.")
     fig(8, compressed_sample(scene, folder, me, an), "fig08_compressed_sample",
         "The compressed sample, shaded by generation; dashed: the sub-sample. The paper's 'after 1193 iterations' read as "
         "1000 initialisation iterations + 193 passes (docs/calibration.md) and the sample at the 2083-triangle stop.", dpi=300)
@@ -613,7 +708,13 @@ def draw_all(scene: Scene, opt: PaperOptions, fig: FigureWriter, folder: RunFold
         + (f" Seed {me['seed']}: e0 = {story['e0']:.4f}, final {story['e_end']:.4f}." if story else ""))
     fig("9b", readings_figure(scene, opt, me, everyone, an), "fig09b_readings",
         "Three readings of the paper's 'void ratio of the sub-sample': the window fixed at initialisation (the contract's, R13), "
-        "a window at the same fractions of the sample's current height, and the whole sample below its highest point." + band)
+        "a window at the same fractions of the sample's surface height, and the whole sample below its surface (the mean over "
+        "x of the highest solid); (c) the whole sample's settlement: the fall of the solid's centroid, of the surface and of "
+        "the highest point after every pass." + band)
+    fig("9c", from_yield_figure(scene, opt, me, everyone, an), "fig09c_from_yield",
+        "The compression curve from yield: e - e(σ_y) against σ/σ_y, σ_y the stress at which the fractures so far reach 5 % "
+        "of the initial triangles (dotted and dash-dotted: the 1 % and 25 % rules), for the sub-sample and for the whole "
+        "sample below its surface." + band)
     fig(10, grading_figure(scene, me, everyone, an), "fig10_grading",
         "Distribution of particle sizes in the sub-sample (by number; triangles counted by their centroid)." + band)
     fig("10b", fractal_figure(scene, me, everyone, an), "fig10b_fractal",

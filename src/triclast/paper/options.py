@@ -11,29 +11,41 @@ from typing import Any
 from triclast.checkpoint import FILE as CHECKPOINT
 from triclast.kernel.protocol import Kernel
 
-__all__ = ["PaperOptions", "PAPER", "CHECKPOINT", "PAPER_ITERATIONS", "PAPER_TRIANGLES"]
+__all__ = ["PaperOptions", "PAPER", "CHECKPOINT", "PAPER_ITERATIONS", "PAPER_TRIANGLES", "ITERATION_STATE"]
 
 #: the paper's figure 8: "the sample after 1193 iterations", "containing 2083 triangles"
 PAPER_ITERATIONS = 1193
 PAPER_TRIANGLES = 2083
+#: the state after the pass that makes 1193 iterations under the reading "initialisation + passes"
+ITERATION_STATE = f"state_iteration{PAPER_ITERATIONS}.json"
 
-#: what the paper says of each figure (quoted or closely paraphrased from the seed text)
+#: what the paper says of each figure, quoted from its text (its captions in brackets)
 PAPER: dict[int, str] = {
-    1: "A solid array of 200 triangles containing no voids is created.",
-    2: "Particles are removed one at a time, the rest fall and slide by the kinematic rules, fresh blocks of triangles replenish the top; "
-       "after enough iterations a region of the sample can be described as 'loose'.",
-    3: "Triangles do not rotate and fall in three directions: vertically, or downwards at 45 degrees.",
-    4: "The porosity of 20 horizontal layers averaged over periods of 1000 iterations within a 10,000-iteration initialisation; "
-       "from it the sub-sample from 10 % to 60 % of the height was chosen. 1000 iterations suffice; the sub-sample porosity "
-       "rises rapidly to a reasonably stable level long before.",
-    5: "The Weibull function: sigma_0 is the stress at which about 37 % of samples survive; m measures the variability.",
-    6: "Fractal geometry of the broken fragments after a significant increase in stress (implicit voids).",
-    7: "The compression curve from the work equation (implicit voids).",
-    8: "The sample after 1193 iterations, containing 2083 triangles.",
-    9: "The compression curve from areas: a significant fall during the first stages of fracturing, then larger triangles form "
-       "a stable structure through which the smaller ones cannot fall, and the curve begins to level out.",
-    10: "The grading curve of the sub-sample (percentage equal or smaller than, by number).",
-    11: "Porosity within 20 vertical slices through the sample space: the values within the sub-sample are reasonably consistent.",
+    1: '"As a first step, a solid array of 200 triangles containing no voids is created (e.g. Fig. 1)"',
+    2: '"Particles are next removed, one at a time, opening up voids within the sample. [...] Whenever a sufficient amount '
+       'of space becomes available at the top of the sample, a fresh block of 20 triangles is introduced and allowed to '
+       'fall [...] until a region has been formed within the sample in which the density of the triangles might acceptably '
+       'be described as "loose" (e.g. Fig. 2)."',
+    3: '"Triangles are not allowed to rotate and are permitted to fall in only three directions: vertically, or downwards '
+       'at an angle of 45 degrees (Fig. 3)."',
+    4: '"Fig. 4 shows the porosity of the 20 layers averaged out over periods of 1000 iterations within an initialisation '
+       'period of 10,000 iterations. [...] An initialisation period of 1,000 iterations was found to be sufficient [...] In '
+       'general, the porosity in the sub-sample rises rapidly to a reasonably stable level long before this."',
+    5: '"m, the Weibull modulus, is a measure of the variability in the strength of the material [...] and σ_0 is the value '
+       'of stress at which approximately 37% of the samples survive (Fig. 5)."',
+    6: '"McDowell, Bolton and Robertson did not explicitly represent voids in the model. Fig. 6 shows the fractal geometry '
+       'of the broken fragments after a significant increase in stress." (caption: "Fractal geometry for explicit voids.")',
+    7: '"Fig. 7 shows a simulated compression curve generated using this approach." (caption: "Compression curve using the '
+       'work equation.")',
+    8: '"Fig. 8 shows the sample after 1193 iterations" (caption: "Sample containing 2083 triangles.")',
+    9: '"The form of this curve differs from the curve generated using the work equation. During the first stages of '
+       'fracturing the sample has undergone significant compression, corresponding to the fall in the first part of the '
+       'compression curve. However, larger triangles with relatively large survival probabilities then begin to form a '
+       'stable structure through which the smaller particles are unable to fall. Although fracturing continues to occur, '
+       'the tendency is for the smaller particles to continue crushing and the curve begins to level out."',
+    10: '"The grading curve of the sub-sample, is shown in Fig. 10." (axis: "percentage equal or smaller than by numbers")',
+    11: '"Fig. 11 shows the porosity within 20 vertical slices through the entire sample space. This shows the values '
+        'within the chosen sub-sample to be reasonably consistent."',
 }
 
 

@@ -7,6 +7,7 @@ from collections.abc import Mapping, Sequence
 from typing import Any
 
 from triclast.accuracy import describe_kernel
+from triclast.paper.analysis import MAIN_YIELD as MAIN
 from triclast.paper.files import fmt_g
 from triclast.paper.options import PAPER, PaperOptions
 from triclast.scene import Scene
@@ -48,10 +49,14 @@ def _g(v: float | None, fmt: str = ".3f") -> str:
 
 
 def _sp(sp: Mapping[str, float] | None, fmt: str = ".3f") -> str:
-    """'median (5-95 %: p5-p95)' of a spread, or '-'."""
+    """'median (5-95 %: p5-p95, n seeds)' of a spread, or '-': every spread says over how many seeds."""
     if not sp:
         return "-"
-    return f"{sp['median']:{fmt}} ({sp['p5']:{fmt}}-{sp['p95']:{fmt}})"
+    return f"{sp['median']:{fmt}} (5-95 %: {sp['p5']:{fmt}} to {sp['p95']:{fmt}}, {sp['n']} seeds)"
+
+
+def _pct(v: float | None) -> str:
+    return "-" if v is None else f"{100 * v:.0f} %"
 
 
 def fit_text(fit: Mapping[str, Any] | None) -> str:
@@ -141,11 +146,14 @@ def report(scene: Scene, opt: PaperOptions, s: Mapping[str, Any]) -> str:
                      f"{f['passes']} passes (stopped by the {f['stopped_by']} rule) and {me['iteration_state_triangles']} after "
                      f"{scene.iterations} + {k1193} = 1193 iterations (passes counted on from the initialisation).")
     if story and flow:
-        short.append(f"Figure 9: not the paper's steep fall then levelling out. e stays at e0 = {story['e0']:.4f} for the first "
-                     f"{100 * story['flat_until']:.0f} % of the log-stress range, then moves between {story['e_min']:.4f} and "
-                     f"{story['e_max']:.4f}; net change {-story['net']:+.4f}. The sub-sample's e changes only by solid area "
-                     f"crossing its bounds: {flow['in_top']:.3f} d0² in at the top, {flow['out_bottom']:.3f} d0² out at the bottom, "
-                     f"against {flow['solid_start']:.2f} d0² of solid in it.")
+        fy = ((me.get("from_yield") or {}).get(MAIN) or {}).get("fixed") or {}
+        short.append("Figure 9: not the paper's \"significant compression\" in \"the first stages of fracturing\" followed by "
+                     f"a levelling out. e stays at e0 = {story['e0']:.4f} for the first {100 * story['flat_until']:.0f} % of the "
+                     f"log-stress range, then moves between {story['e_min']:.4f} and {story['e_max']:.4f}; net change "
+                     f"{-story['net']:+.4f}; early share {_g(story['early'], '.2f')} from the first fracture, "
+                     f"{_g(fy.get('early'), '.2f')} from yield ({MAIN} of the triangles broken). The sub-sample's e changes only by "
+                     f"solid area crossing its bounds: {flow['in_top']:.3f} d0² in at the top, {flow['out_bottom']:.3f} d0² out at "
+                     f"the bottom, against {flow['solid_start']:.2f} d0² of solid in it.")
     fn = (f.get("fractal") or {}).get("number")
     if fn:
         fm = (f.get("fractal") or {}).get("mass")
@@ -198,17 +206,32 @@ def report(scene: Scene, opt: PaperOptions, s: Mapping[str, Any]) -> str:
     else:
         item(7, "too few stress levels for a curve.")
     w = me.get("work")
-    if w:
-        item("7b", f"the work equation (eq. 5) applied to this explicit run's own fractures (the curve points' by_generation), "
-                   f"level by level, with the implicit model's K = {opt.K:g}: Δe = {w['delta_e_work']:.4f} over the run, against "
-                   f"{w['delta_e_area']:+.4f} from areas (K = {_g(w['K_matching'], '.3g')} would give the same total). "
-                   f"The share of the change in the first half of the log-stress range: work equation {_g(w['early_work'], '.2f')}, "
-                   f"areas {_g(w['early_area'], '.2f')}"
-                   + (f" (over the seeds: {_sp(sp.get('early_work'), '.2f')} and {_sp(sp.get('early_area'), '.2f')})"
-                      if many else "") + ".",
-             "this is the contrast the paper draws between figures 7 and 9: the work equation turns every fracture into a fall "
-             "of e, so it falls wherever fractures happen, steepening as they multiply; the area-based e moves only when "
-             "solid crosses the sub-sample's bounds (figure 9), which fractures in place do not make it do.")
+    if w and story:
+        if w["K"] is None:
+            shows7b = (f"equation 4's form, de/(1+e) = -(K/σ) Σ B_r d_r, on the {w['fractures_subsample']} fractures of the "
+                       f"sub-sample's own triangles (of {w['fractures_all']} in the sample): no K > 0 gives the area-based "
+                       f"change, since e from areas did not fall (e0 {story['e0']:.4f} -> {story['e_end']:.4f}).")
+        else:
+            shows7b = (f"equation 4's form, de/(1+e) = -(K/σ) Σ B_r d_r, integrated level by level over the "
+                       f"{w['fractures_subsample']} fractures of the sub-sample's own triangles (of {w['fractures_all']} in the "
+                       f"sample), with K = {w['K']:.3g} fitted so that its total change equals the area-based one "
+                       f"({-story['net']:+.4f}). Both start at e0 and end at the same e; they differ in when they fall: "
+                       f"half of the change is made at {_pct(w.get('half_work_at'))} of the log-stress range by the work "
+                       f"equation and at {_pct(w.get('half_area_at'))} by the areas; the early share (first half of the "
+                       f"range) is {_g(w.get('early_work'), '.2f')} against {_g(w.get('early_area'), '.2f')}, from yield "
+                       f"({MAIN} rule) {_g(w.get('early_work_yield'), '.2f')} against {_g(w.get('early_area_yield'), '.2f')}")
+            if many:
+                shows7b += (f". Over the seeds: K {_sp(sp.get('K_work'), '.3g')}; half of the change at "
+                            f"{_sp(sp.get('half_work_at'), '.2f')} (work equation) and {_sp(sp.get('half_area_at'), '.2f')} (areas) "
+                            "of the log-stress range")
+            shows7b += "."
+        item("7b", shows7b,
+             "the paper contrasts the two: figure 9's curve \"differs from the curve generated using the work equation. During "
+             "the first stages of fracturing the sample has undergone significant compression\", and then \"the curve begins to "
+             "level out\"; so in the paper the area-based curve falls first and levels, the work-equation curve does not. Here it "
+             "is the other way round: the work equation turns every fracture in the sub-sample into a fall of e at once, so it "
+             "falls from the first fractures on; the area-based e moves only when solid crosses the sub-sample's bounds "
+             "(figure 9c), so it lags the work equation.")
     item(8, f"{f['triangles']} triangles after {f['passes']} passes ({f['levels']} stress levels, "
             f"final stress σ/σ0 = {fmt_g(f['stress'], '.4g')}), "
             f"stopped by the {f['stopped_by']} rule; generations {f['generations'][0]}-{f['generations'][-1]}"
@@ -227,40 +250,80 @@ def report(scene: Scene, opt: PaperOptions, s: Mapping[str, Any]) -> str:
                     f"sub-sample [{ylo:g}, {yhi:g}] d0 changes only when material crosses y = {yhi:g} d0 (in) or y = {ylo:g} d0 (out). "
                     f"The first {flow['fractures_before_flow']} fractures (to pass {flow['first_flow_pass']}, σ/σ0 = "
                     f"{_g(flow['first_flow_stress'], '.3g')}, {100 * (flow['first_flow_at'] or 0):.0f} % of the log-stress range) "
-                    f"moved no solid across either bound (every half settled on the side its parent was on): e did not move. "
+                    f"moved no solid across either bound: e did not move. "
                     f"Over the run {flow['in_top']:.3f} d0² came in at the top "
                     f"({flow['in_top_fragments']:.3f} as fragments, {flow['in_top_whole']:.3f} as whole triangles) and "
                     f"{flow['out_bottom']:.3f} d0² left at the bottom ({flow['out_bottom_fragments']:.3f} fragments, "
                     f"{flow['out_bottom_whole']:.3f} whole), in {flow['passes_with_flow']} of {flow['passes']} passes: a net "
                     f"{flow['net']:+.3f} d0² on {flow['solid_start']:.2f} d0² of solid in {flow['region']:.0f} d0², i.e. "
-                    f"Δe ≈ -{_g(flow['de_per_area'], '.4f')} per d0² gained. Up to the highest e (σ/σ0 = {story['e_max_stress']:.3g}) "
-                    f"{flow['out_until']:.3f} d0² had left at the bottom and {flow['in_until']:.3f} d0² come in at the top"
-                    + (": fragments falling out of the window's floor into the voids below raise e before material from "
-                       "above lowers it." if flow["out_until"] > flow["in_until"] else ".")
-                    + " The paper's account (a fall, then larger triangles forming a structure the smaller ones "
-                    "cannot pass) needs solid to migrate into the sub-sample early; here the net gain over the whole run is "
-                    f"{100 * flow['net'] / flow['solid_start']:.2f} % of its solid, and {flow['net_first_half']:+.3f} d0² of it in the "
-                    "first half of the log-stress range. docs/calibration.md ('Curve shape') measures the grid of m and a, "
-                    "and the other readings of the "
-                    "sub-sample's void ratio (figure 9b), for the paper's shape.")
-        rd = me.get("readings") or {}
-        extra = ""
-        if rd.get("moving"):
-            extra = (f" Other readings (figure 9b): the window at "
-                     f"{float(scene.subsample[0]) * 100:g}-{float(scene.subsample[1]) * 100:g} % "
-                     f"of the current height (top {rd['top_start']:.3g} -> {rd['top_end']:.3g} d0) falls by "
-                     f"{_g(rd['moving']['fall'], '.4f')}, the whole sample below its top by {_g(rd['whole']['fall'], '.4f')}.")
+                    f"Δe ≈ -{_g(flow['de_per_area'], '.4f')} per d0² gained, {flow['net_first_half']:+.3f} d0² of it in the first "
+                    "half of the log-stress range. The paper's account (\"During the first stages of fracturing the sample has "
+                    "undergone significant compression\") needs solid to migrate into the sub-sample early; here it comes with "
+                    "the avalanche of fractures near the end. 'What figure 9 needs' in docs/paper.md measures each candidate "
+                    "cause (the stress axis's origin, the reading of e, sample size, looseness, m below 1, the stop rule).")
+        fy = (me.get("from_yield") or {}).get(MAIN) or {}
+        fix_y = fy.get("fixed") or {}
+        ytxt = ""
+        if fy:
+            ys = me.get("yields") or {}
+            ytxt = (" From yield (the stated rule: the stress at which the fractures so far reach a share of the "
+                    f"{me['loose_triangles']} initial triangles): σ_y/σ_first = "
+                    + ", ".join(f"{(ys[k]['stress'] / story['stress_first']):.3g} ({k})" if ys.get(k) else f"never ({k})"
+                                for k in ("1%", "5%", "25%"))
+                    + f"; from σ_y ({MAIN}) the curve spans {_g(fix_y.get('decades'), '.2f')} decades, e falls by "
+                    f"{_g(fix_y.get('fall'), '.4f')} ({_g(fix_y.get('fall_per_decade'), '.4f')} a decade), early share "
+                    + ", ".join(f"{_g(((me['from_yield'].get(k) or {}).get('fixed') or {}).get('early'), '.2f')} ({k})"
+                                for k in ("1%", "5%", "25%"))
+                    + f" against {_g(story['early'], '.2f')} from the first fracture (figure 9c).")
         item(9, f"e = {story['e0']:.4f} before the first pass; it stays exactly there for {story['flat_levels']} of "
-                f"{me['levels']} levels ({100 * story['flat_until']:.0f} % of the {story['decades']:.2f} decades of stress), reaches "
-                f"{story['e_max']:.4f} at {100 * story['e_max_at']:.0f} % and {story['e_min']:.4f} at {100 * story['e_min_at']:.0f} %, "
-                f"and ends at {story['e_end']:.4f}: a net change of {-story['net']:+.4f}, fall over the first half of the "
-                f"log-stress range {story['fall1']:.4f}, over the second {story['fall2']:.4f} (early share "
-                f"{_g(story['early'], '.2f')}). The whole excursion is {story['range']:.4f}, {100 * story['range'] / story['e0']:.1f} % "
-                "of e0: panel (a) shows e from 0, panel (b) magnifies the change." + extra
-                + (f" Over the {len(seeds)} seeds: net change of e {_sp(sp.get('net'), '.4f')} (as a fall), early share "
-                   f"{_sp(sp.get('early'), '.2f')}, flat for the first {_sp(sp.get('flat_until'), '.2f')} of the log-stress range."
+                f"{me['levels']} levels ({100 * story['flat_until']:.0f} % of the {story['decades']:.2f} decades of stress from the "
+                f"first fracture), reaches {story['e_max']:.4f} at {100 * story['e_max_at']:.0f} % and {story['e_min']:.4f} at "
+                f"{100 * story['e_min_at']:.0f} %, and ends at {story['e_end']:.4f}: a net change of {-story['net']:+.4f}, fall "
+                f"over the first half of the log-stress range {story['fall1']:.4f}, over the second {story['fall2']:.4f} (early "
+                f"share {_g(story['early'], '.2f')}). The whole excursion is {story['range']:.4f}, "
+                f"{100 * story['range'] / story['e0']:.1f} % of e0: panel (a) shows e, panel (b) magnifies the change."
+                + ytxt
+                + (f" Over the {len(seeds)} seeds: net change of e {_sp(sp.get('net'), '.4f')} (as a fall), early share from the "
+                   f"first fracture {_sp(sp.get('early'), '.2f')}, from yield ({MAIN}) {_sp(sp.get('early_y5'), '.2f')}; flat for "
+                   f"the first {_sp(sp.get('flat_until'), '.2f')} of the log-stress range. The band stops where fewer than half "
+                   "the seeds remain, and is dashed where some have stopped."
                    if many else ""),
              why9)
+        rd = me.get("readings") or {}
+        st9 = me.get("settlement")
+        if rd.get("moving") and st9:
+            item("9b", f"the whole sample settles: the solid's centroid falls by {st9['centroid_drop']:.4f} d0 "
+                       f"({st9['centroid_start']:.4f} -> {st9['centroid_end']:.4f}, first moving at pass "
+                       f"{st9['centroid_first_drop_pass']}), the surface (the mean over x of the highest solid) by "
+                       f"{st9['surface_drop']:.4f} d0 ({st9['surface_start']:.4f} -> {st9['surface_end']:.4f}), while the highest "
+                       f"point moves by {st9['top_drop']:.4g} d0 ({st9['top_start']:.4g} -> {st9['top_end']:.4g}). Below the "
+                       f"surface the void ratio falls by {_g(st9['whole_fall'], '.4f')} ({_g(st9['whole_start'], '.4f')} -> "
+                       f"{_g(st9['whole_end'], '.4f')}; early share {_g(rd['whole']['early'], '.2f')}, from yield "
+                       f"{_g(((me['from_yield'].get(MAIN) or {}).get('whole') or {}).get('early'), '.2f')}); the window at "
+                       f"{float(scene.subsample[0]) * 100:g}-{float(scene.subsample[1]) * 100:g} % of the surface height by "
+                       f"{_g(rd['moving']['fall'], '.4f')}; the share of the centroid's fall in the first half of the log-stress "
+                       f"range {_g(st9['early_centroid'], '.2f')}, from yield {_g(st9['early_centroid_yield'], '.2f')}"
+                       + (f". Over the {len(seeds)} seeds: centroid drop {_sp(sp.get('centroid_drop'), '.4f')} d0, surface drop "
+                          f"{_sp(sp.get('surface_drop'), '.4f')} d0, fall of e below the surface {_sp(sp.get('fall_whole'), '.4f')}"
+                          if many else "") + ".",
+                 "the earlier 'whole sample' reading took the sample's highest point as its top; one triangle can hold that "
+                 f"up (here it moved by {st9['top_drop']:.4g} d0), so that reading could not see the settlement. The surface "
+                 "height moves with the whole surface: one half-square resting on a flat top raises it by 0.5/W d0 "
+                 "(tests/test_r13_settlement.py).")
+        fyc = me.get("from_yield") or {}
+        if fyc.get(MAIN):
+            item("9c", f"from yield ({MAIN} rule: σ_y = {fyc[MAIN]['stress']:.4g}, pass {fyc[MAIN]['pass']}, "
+                       f"{fyc[MAIN]['fractures']} fractures) the sub-sample's e falls by {_g(fyc[MAIN]['fixed']['fall'], '.4f')} "
+                       f"over {_g(fyc[MAIN]['fixed']['decades'], '.2f')} decades, early share "
+                       f"{_g(fyc[MAIN]['fixed']['early'], '.2f')}; the whole sample below its surface by "
+                       f"{_g((fyc[MAIN].get('whole') or {}).get('fall'), '.4f')}, early share "
+                       f"{_g((fyc[MAIN].get('whole') or {}).get('early'), '.2f')}"
+                       + (f". Over the {len(seeds)} seeds: early share {_sp(sp.get('early_y5'), '.2f')} (sub-sample), "
+                          f"{_sp(sp.get('early_whole_y'), '.2f')} (whole sample); fall per decade "
+                          f"{_sp(sp.get('fall_per_decade_y'), '.4f')}" if many else "") + ".",
+                 "the early share measured from the first fracture depends on where the stress axis starts: the first "
+                 "fracture is the weakest grain's; a yield rule moves the origin to where breakage is under way. The paper "
+                 "gives no axis values for figure 9, so its origin is not known.")
     else:
         item(9, "too few stress levels for a curve.")
     fits = f.get("fractal") or {}
@@ -298,32 +361,56 @@ def report(scene: Scene, opt: PaperOptions, s: Mapping[str, Any]) -> str:
     else:
         item(10, "too few sizes for a fractal fit.")
     sl = me.get("slices") or {}
+    width = W / scene.slices
+    wider = sl.get("cv_1d0") is not None and sl.get("cv") is not None and sl["cv_1d0"] < sl["cv"]
     item(11, f"over the sub-sample's height (R13) the {scene.slices} slice porosities range from {s['slices']['min']:.3f} to "
              f"{s['slices']['max']:.3f} (coefficient of variation {_g(sl.get('cv'), '.2f')}); through the entire sample space "
-             f"[0, {H}] d0 from {s['slices']['full_min']:.3f} to {s['slices']['full_max']:.3f} (CV {_g(sl.get('full_cv'), '.2f')})"
-             + (f". Over the seeds: CV {_sp(sp.get('slices_cv'), '.2f')} and {_sp(sp.get('slices_full_cv'), '.2f')}" if many else "") + ".",
-         f"a slice is {W / scene.slices:g} d0 wide, narrower than an unbroken triangle (leg 1 d0), so whole triangles and the "
-         "half-square voids between them make single slices very full or very empty; the paper's 'reasonably consistent' "
-         "holds better for the taller reading, which averages over more of the sample.")
+             f"[0, {H}] d0 from {s['slices']['full_min']:.3f} to {s['slices']['full_max']:.3f} (CV {_g(sl.get('full_cv'), '.2f')}); "
+             f"{sl.get('n_1d0')} slices of 1 d0 over the sub-sample's height: {_g(sl.get('min_1d0'))} to {_g(sl.get('max_1d0'))} "
+             f"(CV {_g(sl.get('cv_1d0'), '.2f')})"
+             + (f". Over the {len(seeds)} seeds: CV {_sp(sp.get('slices_cv'), '.2f')} ({scene.slices} slices), "
+                f"{_sp(sp.get('slices_1d0_cv'), '.2f')} (slices of 1 d0), {_sp(sp.get('slices_full_cv'), '.2f')} (whole height)"
+                if many else "") + ".",
+         f"a slice is {width:g} d0 wide, narrower than an unbroken triangle (leg 1 d0), so whole triangles and the half-square "
+         "voids between them can make single slices very full or very empty. Tested with slices of 1 d0: "
+         + ("the coefficient of variation is lower, as that explanation predicts" if wider else
+            "the coefficient of variation is not lower, so the slice width does not explain the scatter")
+         + (f" ({_sp(sp.get('slices_1d0_cv'), '.2f')} against {_sp(sp.get('slices_cv'), '.2f')} over the seeds)" if many else "")
+         + ". The paper's 'reasonably consistent' gives no number to compare.")
     item("11b", "the porosity of the 20 layers by height after the compression beside the loose sample's "
                 "(layers_final.csv, layers.csv): where the compression moved the voids.")
     if many:
         lines += ["## Spread over the seeds", "",
-                  f"Median and 5-95 % over {len(seeds)} seeds ({seeds[0]}-{seeds[-1]}); seed {scene.seed} is this folder's run.", "",
-                  "| measure | median | 5 % | 95 % |", "|---|---|---|---|"]
-        names = {"e0": "loose sample's e0", "e_end": "final e", "net": "net fall of e", "early": "early share of the fall",
+                  f"Median and 5-95 % over the seeds ({seeds[0]}-{seeds[-1]}, {len(seeds)} in all; seed {scene.seed} is this "
+                  "folder's run); n is the number of seeds a measure exists for (a D only where a seed's grading is a power "
+                  "law, a yield only where a run gets there).", "",
+                  "| measure | median | 5 % | 95 % | n |", "|---|---|---|---|---|"]
+        names = {"e0": "loose sample's e0", "e_end": "final e", "net": "net fall of e",
+                 "early": "early share of the fall, from the first fracture",
+                 **{f"early_y{k[:-1]}": f"early share from yield ({k} rule)" for k in ("1%", "5%", "25%")},
+                 **{f"stress_ratio_y{k[:-1]}": f"σ_y / σ at the first fracture ({k} rule)" for k in ("1%", "5%", "25%")},
+                 "fall_y": f"fall of e from yield ({MAIN})", "fall_per_decade_y": f"fall of e per decade from yield ({MAIN})",
+                 "decades": "decades of stress from the first fracture", "decades_y": f"decades of stress from yield ({MAIN})",
                  "flat_until": "share of log stress with e flat", "in_top": "solid in at the top (d0²)",
-                 "out_bottom": "solid out at the bottom (d0²)", "fall_moving": "fall of e, window at 10-60 % of current height",
-                 "fall_whole": "fall of e, whole sample below its top", "triangles": "triangles at the stop", "passes": "passes",
-                 "levels": "levels", "iteration_state_triangles": "triangles after 1000 + 193 iterations",
-                 "D_number": "D (number form)", "r2_number": "R² of D (number)", "D_mass": "D (mass form)",
-                 "D_implicit": "D of the implicit model", "early_work": "early share, work equation on the explicit run",
-                 "implicit_fall": "fall of e, implicit model", "slices_cv": "CV of slice porosity (sub-sample height)",
-                 "slices_full_cv": "CV of slice porosity (whole height)"}
+                 "out_bottom": "solid out at the bottom (d0²)",
+                 "fall_moving": "fall of e, window at 10-60 % of the surface height",
+                 "fall_whole": "fall of e, whole sample below its surface", "early_whole": "early share, whole sample below its surface",
+                 "early_whole_y": f"early share from yield ({MAIN}), whole sample below its surface",
+                 "centroid_drop": "fall of the solid's centroid (d0)", "surface_drop": "fall of the surface (d0)",
+                 "top_drop": "fall of the highest point (d0)",
+                 "triangles": "triangles at the stop", "passes": "passes", "levels": "levels",
+                 "iteration_state_triangles": "triangles after 1000 + 193 iterations",
+                 "D_number": "D (number form), power-law seeds only", "decades_number": "decades of sizes in the fit range",
+                 "D_mass": "D (mass form), power-law seeds only", "D_implicit": "D of the implicit model",
+                 "K_work": "K fitted (eq. 4 on the sub-sample's fractures)",
+                 "half_work_at": "half the change made at (share of log stress): work equation",
+                 "half_area_at": "half the change made at (share of log stress): areas",
+                 "implicit_fall": "fall of e, implicit model", "slices_cv": f"CV of slice porosity ({scene.slices} slices)",
+                 "slices_1d0_cv": "CV of slice porosity (slices of 1 d0)", "slices_full_cv": "CV of slice porosity (whole height)"}
         for k, name in names.items():
             v = sp.get(k)
             if v:
-                lines.append(f"| {name} | {v['median']:.4g} | {v['p5']:.4g} | {v['p95']:.4g} |")
+                lines.append(f"| {name} | {v['median']:.4g} | {v['p5']:.4g} | {v['p95']:.4g} | {v['n']} |")
         lines.append("")
     lines += [
         "## Exactness",

@@ -18,9 +18,16 @@ from triclast.io import save_state, state_hash, write_atomic, write_json
 from triclast.paper import analysis, explicit, figures, implicit_voids
 from triclast.paper import fig4 as fig4_study
 from triclast.paper.files import Progress, Say, fmt_g, save_figure
-from triclast.paper.options import CHECKPOINT, PAPER_ITERATIONS, PaperOptions
+from triclast.paper.options import CHECKPOINT, ITERATION_STATE, PAPER_ITERATIONS, PaperOptions
 from triclast.paper.report import report, shape_of_curve
-from triclast.reporters import BoundaryFlow, GradingHistory, LayerProfile, VoidRatioReadings
+from triclast.reporters import (
+    BoundaryFlow,
+    GradingHistory,
+    LayerProfile,
+    Settlement,
+    SubsampleFractures,
+    VoidRatioReadings,
+)
 from triclast.runfolder import RunFolder
 from triclast.scene import Scene
 from triclast.simulation import Reporter, Simulation
@@ -28,10 +35,8 @@ from triclast.simulation import Reporter, Simulation
 if TYPE_CHECKING:
     import matplotlib.axes
 
-__all__ = ["reproduce", "compression_reporters", "check_scene", "ITERATION_STATE"]
+__all__ = ["reproduce", "compression_reporters", "reporter_list", "check_scene", "ITERATION_STATE"]
 
-#: the state after the pass that makes 1193 iterations under the reading "initialisation + passes"
-ITERATION_STATE = f"state_iteration{PAPER_ITERATIONS}.json"
 
 
 class _Snapshots(Reporter):
@@ -73,13 +78,26 @@ def _exact(e: Fraction | float) -> str:
 def compression_reporters(scene: Scene, progress: Mapping[str, Any] | None = None
                           ) -> explicit.CompressionReporters:
     """The measures the paper's figures 9-11 need during the compression (restored from a checkpoint's *progress*)."""
+    # the settlement first: the readings after it reuse its surface height of the same state
     reps: explicit.CompressionReporters = {
-        "flow": BoundaryFlow(scene.subsample), "readings": VoidRatioReadings(scene.subsample),
-        "grading": GradingHistory(scene.subsample)}
-    for k, rep in (("flow", reps["flow"]), ("readings", reps["readings"]), ("grading", reps["grading"])):
-        if progress and k in progress:
-            rep.restore(progress[k])
+        "flow": BoundaryFlow(scene.subsample), "settlement": Settlement(), "readings": VoidRatioReadings(scene.subsample),
+        "grading": GradingHistory(scene.subsample), "fractures": SubsampleFractures(scene.subsample)}
+    if progress:
+        # each restores what its own progress() wrote (a checkpoint written before a reporter existed lacks its key)
+        if "flow" in progress:
+            reps["flow"].restore(progress["flow"])
+        for rows in (reps["settlement"], reps["readings"], reps["grading"]):
+            key = {Settlement: "settlement", VoidRatioReadings: "readings", GradingHistory: "grading"}[type(rows)]
+            if key in progress:
+                rows.restore(progress[key])
+        if "fractures" in progress:
+            reps["fractures"].restore(progress["fractures"])
     return reps
+
+
+def reporter_list(reps: explicit.CompressionReporters) -> list[Reporter]:
+    """The compression's reporters in the order they run (the settlement before the readings that reuse it)."""
+    return [reps["flow"], reps["settlement"], reps["readings"], reps["grading"], reps["fractures"]]
 
 
 def reproduce(scene: Scene, folder: RunFolder, options: PaperOptions | None = None, progress: Progress | None = None,
@@ -246,7 +264,7 @@ def _reproduce(scene: Scene, folder: RunFolder, opt: PaperOptions, progress: Pro
         fracture = sim.effect("fracture")
     assert fracture is not None  # the scene's, or added just above
     reps = compression_reporters(scene, done.get("reporters"))
-    sim.reporters.extend([reps["flow"], reps["readings"], reps["grading"]])
+    sim.reporters.extend(reporter_list(reps))
     keep: dict[int, str] = {}
     k1193 = PAPER_ITERATIONS - scene.iterations
     if k1193 > 0:
@@ -263,8 +281,9 @@ def _reproduce(scene: Scene, folder: RunFolder, opt: PaperOptions, progress: Pro
 
     def compression_checkpoint(at: Simulation) -> None:
         done["compression_seconds"] = before + time.perf_counter() - t0
-        done["reporters"] = {"flow": reps["flow"].progress(), "readings": reps["readings"].progress(),
-                             "grading": reps["grading"].progress()}
+        done["reporters"] = {"flow": reps["flow"].progress(), "settlement": reps["settlement"].progress(),
+                             "readings": reps["readings"].progress(), "grading": reps["grading"].progress(),
+                             "fractures": reps["fractures"].progress()}
         checkpoint(at)
 
     sim.reporters.append(ckpt.Checkpointer(compression_checkpoint, every=checkpoint_every, interrupts=interrupts))
