@@ -48,6 +48,8 @@ __all__ = [
     "grading_points",
     "fractal_fit",
     "fractal_bootstrap",
+    "fit_range",
+    "D_RANGE",
     "FIT_MIN_DECADES",
     "FIT_MIN_R2",
     "centroid_height",
@@ -336,8 +338,9 @@ class FractalFit(NamedTuple):
     points: tuple[tuple[float, float], ...]
 
 
-#: the rule of :func:`fractal_fit`: a power law spans a decade of sizes at least, with R^2 >= 0.99 and 0 < D < 2
+#: the rule of :func:`fractal_fit`: a power law spans this many decades of sizes at least
 FIT_MIN_DECADES = 1.0
+#: the rule of :func:`fractal_fit`: a power law's line has at least this R^2
 FIT_MIN_R2 = 0.99
 #: the dimension of a 2D grading lies strictly between these (a D outside is no fractal grading of a plane)
 D_RANGE = (0.0, 2.0)
