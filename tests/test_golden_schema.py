@@ -98,7 +98,7 @@ def test_event_schemas_require_what_the_readers_require():
         assert golden_kinds[kind][1] == cand_kinds[kind][1] == set(EVENT_ALL_KEYS[kind]), kind
     assert tuple(sc["draw"]["required"]) == DRAW_KEYS
     assert tuple(sc["candidate-draw"]["required"]) == CANDIDATE_DRAW_KEYS
-    assert set(sc["candidate-draw"]["properties"]) == set(check.DRAW_KEYS_COMPARED) | {"i"}
+    assert set(sc["candidate-draw"]["properties"]) == set(check.DRAW_KEYS_COMPARED) | {"i", check.LOAD_KEY}
 
 
 def test_a_minimal_candidate_log_passes_schema_and_reader_and_a_golden_one_must_be_whole(gset):

@@ -163,18 +163,31 @@ def brute_exposure(state):
 def cave():
     """Two pillars of width 1/4 carry a unit block over a cave 1/2 wide; a fragment lies on the cave floor.
 
-    Ids: 0-7 the left pillar, 8-15 the right one (four squares of 1/4 each),
-    16-17 the block (bottom edge on both pillar tops), 18 the debris, on the
-    floor against the left pillar's vertical face, under the block.
+    Ids: 0-7 the left pillar ("/" squares of 1/4), 8-15 the right one ("\\"
+    squares, so that each pillar's upper halves would slide away from the
+    cave), 16-17 the block (its bottom edge on both pillar tops), 18 the
+    debris, on the floor against the left pillar's vertical face, under the
+    block, and 19-22 a wall of two unit squares over [1, 2] that holds the
+    pillars and the block in place across the seam (W = 2).  Everything
+    rests: the falling effect moves nothing.
     """
     q = F(1, 4)
     tris = []
-    for x in (0, 3 * q):
+    for x, pattern in ((0, "/"), (3 * q, "\\")):
         for j in range(4):
-            tris += square(x, j * q, q)
+            tris += square(x, j * q, q, pattern)
     tris += square(0, 1)
     tris += [((F(1, 2), 0), (F(1, 2), q), (q, 0))]
+    tris += square(1, 0) + square(1, 1)
     return tris
+
+
+def test_the_cave_is_at_rest():
+    st = build_hand_made(2, 3, cave())
+    sim = Simulation(st, seed=0, effects=[Falling()], events=True)
+    before = state_hash(st)
+    sim.initialise(0)
+    assert state_hash(sim.state) == before and not [e for e in sim.events if e[0] == "move"]
 
 
 def test_r23_r26_debris_in_a_cave_carries_nothing(kernel):
@@ -185,7 +198,8 @@ def test_r23_r26_debris_in_a_cave_carries_nothing(kernel):
     assert lp.rests_on[debris] == [(FLOOR, F(1, 4))]                 # it rests on the floor only: the face is vertical
     assert dict(lp.shares[block]) == {7: F(1, 2), 15: F(1, 2)}       # the block on the two pillar tops, 1/4 each
     assert lp.load[7] == lp.load[15] == F(1, 2)
-    assert lp.stress_factor(7) == 2                                  # a pillar of width 1/4 carrying half the block
+    assert all(lp.stress_factor(t) == 2 for t in range(16))         # pillars of width 1/4 carrying half the block each
+    assert all(lp.stress_factor(t) == 1 for t in (16, 17, 19, 20, 21, 22))
     check_balance(lp, st)
 
 
@@ -214,7 +228,7 @@ def test_r26_zero_load_draws_are_still_taken():
     sim = Simulation(st, seed=5, effects=[fr], tape=True)
     sim.compress(passes=1)
     rows = [r for r in sim.stream.tape if r[2] == "fracture"]
-    assert [r[3] for r in rows] == list(range(19))
+    assert [r[3] for r in rows] == list(range(23))
     assert rows[18][5]["f"] == 0.0 and rows[18][5]["s"] == float("inf")
 
 
@@ -278,6 +292,8 @@ def test_r25_conservation_and_incremental_equal_full_at_every_pass():
     mine = LoadPaths(sim.state)           # incremental, between passes, against a fresh one each time
     for k in range(40):
         sim.compress(passes=1)
+        # R26: what broke carried load at the pass start; a triangle carrying none never does
+        assert all(fr.loads.factors[t] > 0 for t in fr.fractured)
         mine.update()
         if k % 8 == 0:
             assert mine.exposed == brute_exposure(sim.state)

@@ -265,6 +265,9 @@ class Scene:
             self.unit_weight = _num("fracture.unit_weight", self.unit_weight, positive=False)
         if self.stress is not None or self.unit_weight is not None:
             validate_stress_rule(FAIR_SHARE if self.stress is None else self.stress, self.unit_weight or 0.0)
+            if self.stress == FAIR_SHARE:
+                # the default named is the default: the same files as a scene that does not name it
+                self.stress = None
         _int("measures.layers", self.layers, 1)
         _int("measures.slices", self.slices, 1)
         lo, hi = (_frac("measures.subsample", v) for v in self.subsample)

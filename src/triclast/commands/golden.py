@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from triclast import golden
-from triclast.commands.common import add_size_option, check_size
+from triclast.commands.common import add_size_option, add_stress_option, check_size
 from triclast.ensemble.tasks import MAX_TASKS
 from triclast.errors import SceneError
 from triclast.golden import suite
@@ -29,6 +29,8 @@ def add_parser(sub):
     p.add_argument("--list", action="store_true", help="list the built-in suite and exit")
     p.add_argument("--suite", default=None, metavar="DIR", help="write every built-in scene to DIR/<name>")
     p.add_argument("--quiet", action="store_true", help="print nothing on success")
+    add_stress_option(p, "the scene's compression (with --suite, every suite scene's; a load-paths set records every "
+                         "triangle's load at every pass in tape.jsonl)")
     add_size_option(p)
     return p
 
@@ -77,7 +79,8 @@ def run(args):
             clear_output(out / name, args.force)  # refused before the first set is written
         for name in suite.names():
             s = suite.SUITE[name]
-            man = golden.generate(s.scene(), out / name, name=name, steps=list(s.steps) if s.steps else None, force=args.force)
+            sc = s.scene() if args.stress is None else s.scene().replace(stress=args.stress)
+            man = golden.generate(sc, out / name, name=name, steps=list(s.steps) if s.steps else None, force=args.force)
             if not args.quiet:
                 print(_line(name, man))
         return 0
@@ -88,7 +91,7 @@ def run(args):
     if args.seed is not None and args.seeds is not None:
         raise SceneError("give --seed (one golden set) or --seeds A:B (one per seed), not both")
     sc, name = _scene(args.scene)
-    over = {"iterations": _int("iterations", args.iterations), "passes": _int("passes", args.passes)}
+    over = {"iterations": _int("iterations", args.iterations), "passes": _int("passes", args.passes), "stress": args.stress}
     if over["passes"] is not None:
         over["fracture"] = True
     sc = sc.replace(**{k: v for k, v in over.items() if v is not None})

@@ -307,11 +307,11 @@ class Fracture:
         items = [(tid, t.r, coord[tid]) for tid, t in tris.items()]
         n = len(items)
         first = self.stress is None
-        local: list[tuple[float, float]] | None = None
+        local: list[tuple[float, float, Fraction]] | None = None
         loads = self.update_loads()
         if loads is not None and self.stress_rule == LOAD_PATHS:
-            factors, terms = loads.factors, loads.weight_terms
-            local = [(factors[tid], terms.get(tid, 0.0)) for tid in tris]
+            factors, terms, lam = loads.factors, loads.weight_terms, loads.load
+            local = [(factors[tid], terms.get(tid, 0.0), lam[tid]) for tid in tris]
         stress, ids = decide(self.stream, items, self.stress, self.m, self.a, self.s0, local)
         self.fractured = ids
         self._ramp.stress = stress

@@ -128,7 +128,7 @@ def validate_weibull(m: float | Fraction, a: float | Fraction, s0: float | Fract
 
 # ------------------------------------------------------------------ pass R17
 def decide(stream: Stream, items: Sequence[tuple[int, int, int]], stress: float | None, m: float, a: float,
-           s0: float = 1.0, local: Sequence[tuple[float, float]] | None = None) -> tuple[float | None, list[int]]:
+           s0: float = 1.0, local: Sequence[tuple[float, float, Fraction]] | None = None) -> tuple[float | None, list[int]]:
     """One pass's decisions: one draw per triangle, in the order of *items* (R17).
 
     Parameters
@@ -143,11 +143,12 @@ def decide(stream: Stream, items: Sequence[tuple[int, int, int]], stress: float 
         The stress of the pass; None on the first pass of a compression,
         which takes the smallest :func:`first_stress` over the triangles and
         fractures exactly that triangle (the lowest id on ties).
-    local : sequence of (float, float), optional
+    local : sequence of (float, float, Fraction), optional
         The ``load-paths`` rule (R26-R27): for each item, its stress factor
-        f_T and its weight term g_T, so that it feels the local stress
-        ``s * f_T + g_T`` instead of s (see :func:`decide_local`).  None
-        (the default) is the fair share of R16: every triangle feels s.
+        f_T, its weight term g_T and its exact load lambda_T (for the
+        tape), so that it feels the local stress ``s * f_T + g_T`` instead
+        of s (see :func:`decide_local`).  None (the default) is the fair
+        share of R16: every triangle feels s.
 
     Returns
     -------
@@ -224,7 +225,7 @@ def local_stress(s: float, f: float, g: float = 0.0) -> float:
 
 
 def decide_local(stream: Stream, items: Sequence[tuple[int, int, int]], stress: float | None, m: float, a: float,
-                 s0: float, local: Sequence[tuple[float, float]]) -> tuple[float | None, list[int]]:
+                 s0: float, local: Sequence[tuple[float, float, Fraction]]) -> tuple[float | None, list[int]]:
     """One pass's decisions under the ``load-paths`` rule (R26-R27): R17 with each triangle's local stress.
 
     The same draws as :func:`decide`, in the same order.  A triangle of
@@ -233,7 +234,8 @@ def decide_local(stream: Stream, items: Sequence[tuple[int, int, int]], stress: 
     triangle's stress is the macroscopic stress at which its local stress
     reaches R17's ``first_stress``: ``(first_stress - g) / f`` in float64
     (infinite when f = 0: it carries no load and cannot be the first to
-    break); the smallest wins, the lowest id on ties.
+    break); the smallest wins, the lowest id on ties.  The tape notes each
+    fracture draw's factor ``f`` and exact load ``load`` beside C and r.
 
     Examples
     --------
@@ -244,9 +246,10 @@ def decide_local(stream: Stream, items: Sequence[tuple[int, int, int]], stress: 
 
     >>> from triclast.rng import Stream
     >>> items = [(0, 0, 3), (1, 0, 4), (2, 0, 3)]
-    >>> decide_local(Stream(0), items, None, 3.0, 3.0, 1.0, [(1.0, 0.0)] * 3)
+    >>> one, half, none = (1.0, 0.0, Fraction(1)), (0.5, 0.0, Fraction(1, 2)), (0.0, 0.0, Fraction(0))
+    >>> decide_local(Stream(0), items, None, 3.0, 3.0, 1.0, [one] * 3)
     (0.347151288962625, [2])
-    >>> s, ids = decide_local(Stream(0), items, None, 3.0, 3.0, 1.0, [(0.5, 0.0), (1.0, 0.0), (0.0, 0.0)])
+    >>> s, ids = decide_local(Stream(0), items, None, 3.0, 3.0, 1.0, [half, one, none])
     >>> st = Stream(0); u0, u1 = st.uniform("x", 0), st.uniform("x", 1)
     >>> ids, s == first_stress(u1, 4, 0, 3.0, 3.0), round(s, 3)
     ([1], True, 1.36)
@@ -256,13 +259,13 @@ def decide_local(stream: Stream, items: Sequence[tuple[int, int, int]], stress: 
     if stress is None:
         best: float | None = None
         bid: int | None = None
-        entries: list[tuple[list[object], int, dict[str, float]]] = []
-        for (tid, r, c), (f, g) in zip(items, local, strict=True):
+        entries: list[tuple[list[object], int, dict[str, object]]] = []
+        for (tid, r, c), (f, g, lam) in zip(items, local, strict=True):
             u = uniform("fracture", tid)
             need = first_stress(u, c, r, m, a, s0)
             s = (need - g) / f if f > 0 else math.inf
             if tape is not None:
-                entries.append((tape[-1], tid, {"c": c, "r": r, "s": s, "f": f}))
+                entries.append((tape[-1], tid, {"c": c, "r": r, "s": s, "f": f, "load": lam}))
             if best is None or s < best:
                 best, bid = s, tid
         for entry, tid, facts in entries:
@@ -278,7 +281,7 @@ def decide_local(stream: Stream, items: Sequence[tuple[int, int, int]], stress: 
     note = stream.note
     cache: dict[tuple[int, int, float], float] = {}
     fractured: list[int] = []
-    for (tid, r, c), (f, g) in zip(items, local, strict=True):
+    for (tid, r, c), (f, g, lam) in zip(items, local, strict=True):
         u = uniform("fracture", tid)
         sl = stress * f + g if g else stress * f
         key = (c if c >= 3 else 10, r, sl)
@@ -287,7 +290,7 @@ def decide_local(stream: Stream, items: Sequence[tuple[int, int, int]], stress: 
             pf = cache[key] = failure_probability(sl, c, r, m, a, s0)
         hit = u < pf
         if tape is not None:
-            note(hit, {"c": c, "r": r, "pf": pf, "f": f})
+            note(hit, {"c": c, "r": r, "pf": pf, "f": f, "load": lam})
         if hit:
             fractured.append(tid)
     return stress, fractured

@@ -94,6 +94,7 @@ __all__ = [
     "NEAR_TIE",
     "STATE_KEYS",
     "DRAW_KEYS_COMPARED",
+    "LOAD_KEY",
     "CURVE_KEYS",
 ]
 
@@ -108,6 +109,9 @@ STATE_KEYS = ("width", "height", "next_id", "constraints", "unstable", "rng")
 
 #: the keys of a candidate's draw that are compared (u is b * 2**-53; pf and s are float64 facts, R16)
 DRAW_KEYS_COMPARED = ("b", "purpose", "subject", "outcome", "c", "r")
+#: a load-paths golden set's fracture draws also hold the exact load (R25), compared exactly where both give it
+#: (f, its float64 factor, follows from it)
+LOAD_KEY = "load"
 
 #: the parts of curves.json; each one a candidate gives is compared whole
 CURVE_KEYS = ("initialisation", "passes", "compression", "grading")
@@ -745,7 +749,7 @@ def compare_draws(golden: Golden, cdraws: list[Draw]) -> Divergence | None:
                               expected=_draw(g), found=None)
         c: Mapping[str, object] = cdraws[j]
         gm: Mapping[str, object] = g
-        for key in DRAW_KEYS_COMPARED:
+        for key in DRAW_KEYS_COMPARED + ((LOAD_KEY,) if LOAD_KEY in gm else ()):
             if key in c and c[key] != gm.get(key):
                 tri = g["subject"] if g["purpose"] != "remove" else cast("int | None", g.get("outcome"))  # the removed id
                 what = f"draw {j} ({g['purpose']}): {key} differs"
@@ -769,7 +773,7 @@ def compare_draws(golden: Golden, cdraws: list[Draw]) -> Divergence | None:
 
 
 def _draw(r: Mapping[str, object]) -> dict[str, object]:
-    return {k: r[k] for k in ("i", "b", "purpose", "subject", "outcome", "c", "r", "pf", "s") if k in r}
+    return {k: r[k] for k in ("i", "b", "purpose", "subject", "outcome", "c", "r", "pf", "s", "f", "load") if k in r}
 
 
 def compare_triangles(where: str, event: int, gtris: _Tris, ctris: _Tris, dev: _Dev) -> Divergence | None:
@@ -994,7 +998,9 @@ def _coverage(golden: Golden, cand: Candidate) -> tuple[list[str], list[str]]:
     if cand.draws is not None:
         dgiven = {key for r in cand.draws for key in r}
         fracture = any(r["purpose"] == "fracture" for r in golden.draws.rows)
-        keys = [k for k in DRAW_KEYS_COMPARED if k not in dgiven and (fracture or k not in ("c", "r"))]
+        loads = any(LOAD_KEY in r for r in golden.draws.rows)
+        keys = [k for k in DRAW_KEYS_COMPARED + ((LOAD_KEY,) if loads else ())
+                if k not in dgiven and (fracture or k not in ("c", "r"))]
         if keys:
             out.append(f"draw keys {', '.join(keys)} (no candidate draw gives them)")
     if cand.final is not None:

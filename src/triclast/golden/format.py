@@ -116,7 +116,8 @@ class Draw(TypedDict, total=False):
     """A draw of the tape (``tape.jsonl``, docs/formats.md), as read and checked by :func:`check_draws`.
 
     Only ``b`` is required (a candidate's draw); a golden set's draw also
-    holds :data:`DRAW_KEYS`, and ``c``, ``r``, ``pf``, ``s`` for fracture draws.
+    holds :data:`DRAW_KEYS`, and ``c``, ``r``, ``pf``, ``s`` for fracture draws
+    (with ``f`` and ``load`` too in a run of the load-paths stress rule, R26).
     """
 
     i: int
@@ -130,6 +131,8 @@ class Draw(TypedDict, total=False):
     r: int
     pf: float
     s: float | None
+    f: float
+    load: str
 
 
 class Pcg64Start(TypedDict):
@@ -649,6 +652,15 @@ def check_draws(rows: Sequence[Mapping[str, object]], path: str | Path, candidat
             v = r.get(key)
             if v is not None and type(v) is not int:
                 raise StateFormatError(f"{path}: draw {n}: {key} must be an integer, got {v!r}")
+        if "load" in r:
+            # a load-paths run's exact load (R25): a reduced 'num/den', >= 0
+            load = r["load"]
+            try:
+                v = unfrac(load, "") if isinstance(load, str) else None
+            except StateFormatError:
+                v = None
+            if v is None or v < 0 or frac(v) != load:
+                raise StateFormatError(f"{path}: draw {n}: load must be a reduced non-negative 'num/den', got {load!r}")
         out = r.get("outcome")
         if out is not None and not isinstance(out, (bool, int, str)):
             raise StateFormatError(f"{path}: draw {n}: outcome must be an id, a direction, true/false or null, got {out!r}")

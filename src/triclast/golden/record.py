@@ -102,8 +102,9 @@ def tape_rows(tape: Iterable[Sequence[object]], at: Sequence[int]) -> list[dict[
         d: dict[str, object] = {"i": idx, "b": b, "u": b * 2.0**-53, "purpose": purpose, "subject": subject, "outcome": outcome,
                                 "event": at[k]}
         if len(row) > 5:
-            facts = cast("Mapping[str, float]", row[5])  # c, r (ints), pf, s (floats)
-            d.update({key: (v if key in ("c", "r") else float_pair(v)[0]) for key, v in facts.items()})
+            facts = cast("Mapping[str, float | Fraction]", row[5])  # c, r (ints), pf, s, f (floats), load (a Fraction)
+            d.update({key: (v if key in ("c", "r") else frac(v) if isinstance(v, Fraction) else float_pair(v)[0])
+                      for key, v in facts.items()})
         rows.append(d)
     return rows
 
