@@ -160,7 +160,16 @@ def test_statistical_check_reads_ensemble_folders(tmp_path):
     b = ens.run_ensemble(ens.make_tasks(base.replace(m=1.0, a=8.0), range(6, 12)), tmp_path / "b",
                          ens.SerialExecutor(), progress=False)
     assert not a.failed and not b.failed
+    # runs of two scenes are not two engines' runs of one: refused, naming the difference
+    with pytest.raises(SceneError, match=r"not all of one scene.*fracture\.a 3\.0 against 8\.0"):
+        ensemble_check.ensemble_compare(tmp_path / "a" / "tasks", tmp_path / "b" / "tasks", alpha=0.05)
+    # an engine that breaks as m = 1, a = 8 does while it claims the scene m = a = 3 is a wrong engine: told apart
+    for task in (tmp_path / "b" / "tasks").iterdir():
+        d = json.loads((task / "scene.json").read_text())
+        d["fracture"].update(m=3.0, a=3.0)
+        (task / "scene.json").write_text(json.dumps(d))
     res = ensemble_check.ensemble_compare(tmp_path / "a" / "tasks", tmp_path / "b" / "tasks", alpha=0.05)
+    assert res["scenes"].startswith("scenes: all 12 runs are of one scene")
     names = {q["name"] for q in res["quantities"]}
     assert {"initial_void_ratio", "first_stress"} <= names
     assert any(n.startswith("grading_") for n in names)

@@ -97,6 +97,8 @@ def _tree(root):
         rel = p.relative_to(root).as_posix()
         if p.is_symlink():
             out[rel] = ("link", os.readlink(p))
+        elif not p.is_dir() and not p.is_file():  # a FIFO (never opened: it would wait for a writer)
+            out[rel] = ("special", oct(p.lstat().st_mode))
         elif p.is_dir():
             out[rel] = ("dir", oct(p.stat().st_mode))
         else:
@@ -202,10 +204,34 @@ def box(tmp_path_factory):
     (root / "P_rehashed_scene" / "checkpoint.json").write_text(json.dumps(d))
     shutil.copytree(root / "P_int", root / "P_garbage")
     (root / "P_garbage" / "checkpoint.json").write_text('{"format": "triclast-checkpoint", "vers')
+    # issue 27's data-loss traps: a user's file where an export writes, links out of the folder, FIFOs, a user's report
+    (root / "elsewhere").mkdir()
+    (root / "elsewhere" / "precious").write_text("a file elsewhere\n")
+    (root / "vt" / "a_vtp").mkdir(parents=True)
+    (root / "vt" / "a_vtp" / "start.vtp").write_text("my own start.vtp\n")
+    (root / "vt" / "b_vtp").symlink_to(root / "elsewhere")
+    (root / "vt" / "c_vtp").mkdir()
+    (root / "vt" / "c_vtp" / "final.vtp").symlink_to(root / "elsewhere" / "precious")
+    os.mkfifo(root / "fifo.pvd")
+    os.mkfifo(root / "fifo.html")
+    for name in ("report.json", "divergence.png"):
+        (root / f"chk_{name}").mkdir()
+        (root / f"chk_{name}" / name).write_text("my own report\n")
+    (root / "glink").symlink_to(root / "G")
+    (root / "rlink").symlink_to(root / "mine")
+    shutil.copytree(root / "R_init", root / "R_draft")
+    (root / "R_draft" / ".draft.tmp").write_text("my draft\n")
+    (root / "C_fifo").mkdir()
+    os.mkfifo(root / "C_fifo" / "events.jsonl")
+    os.mkfifo(root / "scenes" / "fifo.toml")
     return root
 
 
 # ------------------------------------------------------------------ cases
+class Hang(BaseException):
+    """A case that did not end (raised by an alarm, past anything that catches Exception)."""
+
+
 @dataclass
 class Case:
     name: str
@@ -390,6 +416,25 @@ def _cli_cases():
         C("export vtk --out a user's .pvd", "export", "vtk", "{box}/G", "--out", "{box}/mine.pvd", needle="not written by triclast"),
         C("export vtk bad suffix", "export", "vtk", "{box}/G", "--out", "{box}/o.txt", out=["o.txt"]),
         C("export vtk a file", "export", "vtk", "{box}/afile", "--out", "{box}/o.pvd", out=["o.pvd", "o_vtp"]),
+        # issue 27, data loss 1-8: the export, check --out, golden through a link, temporary names, special files
+        C("export vtk a user's file in its vtp folder", "export", "vtk", "{box}/G", "--out", "{box}/vt/a.pvd", needle="did not write"),
+        C("export vtk vtp folder a link", "export", "vtk", "{box}/G", "--out", "{box}/vt/b.pvd", needle="symbolic link"),
+        C("export vtk a vtp file a link", "export", "vtk", "{box}/G", "--out", "{box}/vt/c.pvd", needle="did not write (final.vtp)"),
+        C("export vtk --out a FIFO", "export", "vtk", "{box}/G", "--out", "{box}/fifo.pvd", needle="FIFO"),
+        C("export vtk --out /dev/null", "export", "vtk", "{box}/G", "--out", "/dev/null"),
+        C("view --out a FIFO", "view", "{box}/G", "--out", "{box}/fifo.html", needle="FIFO"),
+        C("view --out /dev/null", "view", "{box}/G", "--out", "/dev/null", needle="device"),
+        C("view --out /dev/stdout", "view", "{box}/G", "--out", "/dev/stdout", needle="symbolic link"),
+        C("check --out a user's report.json", "check", "{box}/G", "{box}/G", "--out", "{box}/chk_report.json",
+          needle="not an earlier check"),
+        C("check --out a user's divergence.png", "check", "{box}/G", "{box}/G", "--out", "{box}/chk_divergence.png",
+          needle="not an earlier check"),
+        C("check --out a run folder", "check", "{box}/G", "{box}/G", "--out", "{box}/R_init", needle="not an earlier check"),
+        C("check a candidate's FIFO events", "check", "{box}/G", "{box}/C_fifo", "--out", "{box}/o", out=["o"], needle="FIFO"),
+        C("golden --out link --force", "golden", "wrap-around", "--out", "{box}/glink", "--force", "--quiet", needle="symbolic link"),
+        C("init --out link", *INIT, "--out", "{box}/rlink", needle="symbolic link"),
+        C("init --force keeps a user's .draft.tmp", *INIT, "--out", "{box}/R_draft", "--force", needle="did not write (.draft.tmp)"),
+        C("init a FIFO scene file", "init", "{box}/scenes/fifo.toml", "--out", o, out=["o"], needle="FIFO"),
         C("bench --out a user's folder", "bench", "speed", "--quick", "--out", "{box}/mine", needle="not empty"),
         C("bench --out a user's folder --force", "bench", "speed", "--quick", "--out", "{box}/mine", "--force",
           needle="did not write"),
@@ -491,10 +536,19 @@ def test_hostile_input_ends_cleanly_and_touches_nothing_else(case, box, capsys, 
         assert str(info.value).strip() and "\n" not in str(info.value)
     else:
         t0 = time.perf_counter()
+
+        def hang(signum, frame):
+            raise Hang(f"{case.name}: no answer after 60 s")
+
+        old = signal.signal(signal.SIGALRM, hang)
+        signal.alarm(60)  # a FIFO opened, a loop without end: the case fails instead of the suite hanging
         try:
             code = main(_fmt(case.argv, box))
         except SystemExit as exc:  # argparse's own errors
             code = exc.code
+        finally:
+            signal.alarm(0)
+            signal.signal(signal.SIGALRM, old)
         seconds = time.perf_counter() - t0
         err = capsys.readouterr().err
         assert code in case.codes, (code, err)
@@ -513,7 +567,9 @@ def test_hostile_input_ends_cleanly_and_touches_nothing_else(case, box, capsys, 
     for p in allowed:
         run = p / "run.json"
         if run.exists():
-            assert json.loads(run.read_text())["status"] != "complete"
+            d = json.loads(run.read_text())
+            # a check that reached its verdict is complete; its report (below) says what the verdict is
+            assert d["status"] != "complete" or d["command"] == "check"
         assert not (p / "golden.json").exists()
         rep = p / "report.json"
         if rep.exists():

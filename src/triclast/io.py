@@ -42,6 +42,7 @@ from typing import IO, Literal, NotRequired, Protocol, TypedDict, TypeVar, overl
 from triclast.contract import CONTRACT_VERSION
 from triclast.errors import OutputError, StateFormatError, TriclastError
 from triclast.kernel.dyadic import fmt
+from triclast.paths import check_target, regular_file, temp_name
 
 # the state and the stream are in the signatures (the API reference links them); both modules are loaded with
 # the package, before this one, and neither imports it
@@ -261,6 +262,9 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
     0600), and every ``OSError`` (a parent that is a file, a read-only
     folder, a name too long) becomes one
     :class:`~triclast.errors.OutputError` naming the path and the reason.
+    A symbolic link, a folder, a FIFO or a device at *path* is refused
+    (:func:`triclast.paths.check_target`), before anything is created and again just
+    before the rename.
 
     Examples
     --------
@@ -279,19 +283,21 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
     path = Path(path)
     if not path.name:
         raise OutputError(f"cannot write {str(path)!r}: not a file name")
+    check_target(path)
     tmp = None
     try:
         make_folder(path.parent)
         # a fresh name beside the file (what tempfile.mkstemp does, without importing tempfile and
         # random), created with the mode an ordinary open() gives: 0666 less the umask
         while True:
-            tmp = path.parent / f".{path.name[:200]}.{os.urandom(6).hex()}.tmp"
+            tmp = temp_name(path)
             try:
                 os.close(os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666))
                 break
             except FileExistsError:
                 continue
         yield tmp
+        check_target(path)  # what the write took time over may have been replaced meanwhile
         os.replace(tmp, path)
         tmp = None
     except OSError as exc:
@@ -359,7 +365,7 @@ def save_state(path: str | Path, state: State, stream: Stream | None = None) -> 
 
 def read_text(path: str | Path, what: str = "file", missing: str | None = None) -> str:
     """The text of *path*; StateFormatError naming the file (*missing*: the message when it does not exist)."""
-    path = Path(path)
+    path = regular_file(path, what)
     try:
         return path.read_text()
     except FileNotFoundError:

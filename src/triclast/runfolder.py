@@ -1,4 +1,22 @@
-"""Output folders: the one writer of a run's folder, which never looks finished when it is not.
+"""Outputs: the one writer of everything a command writes, and run folders that never look finished when they are not.
+
+Three shapes of output, one set of rules:
+
+- a run folder (:class:`RunFolder`: ``init``, ``paper``, ``golden``,
+  ``ensemble``, ``bench``, ``check --out``), its files listed in run.json;
+- a single file (``view --out page.html``, :func:`check_replaceable`),
+  recognised as triclast's by a marker in its first lines;
+- an index and the folder of files it names (:class:`FileSeries`:
+  ``export vtk --out a.pvd`` and ``a_vtp/``).
+
+Whatever the shape: only what triclast wrote is replaced; a symbolic link
+is never followed out of the folder (nor is the folder one); every file is
+written atomically (:func:`triclast.io.atomic_path`, a temporary name
+beside it renamed over it); everything is checked before anything is
+removed; only triclast's own temporary names (``.NAME.<12 hex>.tmp``) are
+claimed; a FIFO, a device or a socket is never replaced nor opened; an
+output is locked (:class:`FolderLock`) while a run writes it; and a series
+written again keeps no file of the earlier one.
 
 A run folder holds ``run.json`` whose ``status`` is ``"running"`` while the
 run goes on, ``"complete"`` only after every file was written, and
@@ -35,18 +53,21 @@ from __future__ import annotations
 import json
 import os
 import socket
+import stat
 import sys
 import time
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
 from types import ModuleType, TracebackType
 from typing import Literal, Self, cast
 
 from triclast.errors import OutputError, SceneError
 from triclast.io import make_folder, write_json
+from triclast.paths import check_target, is_temp_name
 
 __all__ = ["RunFolder", "RUN_FORMAT", "versions", "read_run", "read_status", "output_path", "owned_entries",
-           "clear_output", "remove_entries", "check_replaceable", "process_alive"]
+           "clear_output", "remove_entries", "check_replaceable", "check_inside", "process_alive", "FolderLock",
+           "FileSeries", "refuse_link"]
 
 #: the ``format`` of run.json
 RUN_FORMAT = "triclast-run"
@@ -112,7 +133,9 @@ def check_replaceable(path: str | Path, marker: str, what: str = "--out") -> Pat
     """SceneError when the file *path* exists and is not one triclast wrote (its first 4 kB lack *marker*).
 
     A single-file output (``triclast view --out page.html``) may replace an
-    earlier page, never a file of the user's that happens to have that name.
+    earlier page, never a file of the user's that happens to have that name;
+    a symbolic link, a FIFO or a device is never replaced (nor opened: a
+    FIFO would wait for a writer for ever).
 
     >>> import pathlib, tempfile
     >>> p = pathlib.Path(tempfile.mkdtemp()) / "thesis.tex"
@@ -123,9 +146,13 @@ def check_replaceable(path: str | Path, marker: str, what: str = "--out") -> Pat
     triclast.errors.SceneError: --out .../thesis.tex exists and was not written by triclast; choose another --out
     """
     path = output_path(path, what)
-    if path.is_dir():
+    if path.is_dir() and not path.is_symlink():
         raise SceneError(f"{what} {path} is a folder; give the file to write")
-    if path.exists() or path.is_symlink():
+    try:
+        check_target(path)
+    except OutputError as exc:
+        raise SceneError(f"{what} {str(exc).removeprefix('cannot write ')}") from None
+    if path.exists():
         try:
             with open(path, "rb") as fh:
                 head = fh.read(4096)
@@ -134,6 +161,27 @@ def check_replaceable(path: str | Path, marker: str, what: str = "--out") -> Pat
         if marker.encode() not in head:
             raise SceneError(f"{what} {path} exists and was not written by triclast; choose another --out")
     return path
+
+
+def check_inside(root: str | Path, rel: str, what: str = "output folder") -> Path:
+    """``root / rel``; SceneError when a folder on the way from *root* is a symbolic link (or not a folder).
+
+    A file of an output folder is written where the folder is, never
+    through a link the folder holds to somewhere else.
+    """
+    root = Path(root)
+    parts = Path(rel).parts
+    if not parts or Path(rel).is_absolute() or ".." in parts:
+        raise SceneError(f"{rel!r} is not a name inside the {what} {root}")
+    up = root
+    for part in parts[:-1]:
+        up = up / part
+        if up.is_symlink():
+            raise SceneError(f"{what} {root}: {up.relative_to(root)} is a symbolic link; triclast never writes through one "
+                             "(remove it or choose another --out)")
+        if up.exists() and not up.is_dir():
+            raise SceneError(f"{what} {root}: {up.relative_to(root)} is not a folder")
+    return root / rel
 
 
 def _process_start(pid: int) -> int | None:
@@ -180,16 +228,20 @@ def _json(path: Path) -> dict[str, object] | None:
     return d if isinstance(d, dict) else None
 
 
-def owned_entries(path: str | Path) -> tuple[list[str], list[str]]:
+def owned_entries(path: str | Path, also: Iterable[str] = ()) -> tuple[list[str], list[str]]:
     """What in the folder *path* triclast wrote, as (owned, foreign): relative paths, sorted.
 
     Owned: run.json and what it lists (a run folder), or golden.json and
     what it lists (a golden set), their checkpoint, and triclast's
-    temporary files (``.NAME.XXXX.tmp``); a sub-folder is owned when all it
-    holds is.  Everything else is foreign.
+    temporary files (``.NAME.<12 hex>.tmp``, :func:`triclast.io.is_temp_name`,
+    and no other dot-name); a sub-folder is owned when all it holds is.
+    Everything else is foreign, and so is whatever triclast never writes
+    even where a listed name is: a symbolic link (never followed), a FIFO,
+    a device or a socket.  *also* names files the caller knows triclast
+    wrote (an earlier version's output without a manifest).
     """
     path = Path(path)
-    listed: set[str] = set()
+    listed: set[str] = set(also)
     run = _json(path / "run.json")
     if run is not None and (run.get("format") == RUN_FORMAT or {"status", "command", "versions"} <= set(run)):
         listed |= _listed(run, "files") | set(_ALWAYS_OWNED)
@@ -203,7 +255,8 @@ def owned_entries(path: str | Path) -> tuple[list[str], list[str]]:
         mine = True
         for child in sorted(folder.iterdir(), key=lambda p: p.name):
             name = f"{rel}{child.name}"
-            if child.is_dir() and not child.is_symlink():
+            mode = child.lstat().st_mode
+            if stat.S_ISDIR(mode):
                 # a folder is triclast's when it holds only triclast's files, at least one
                 # (a user's empty folder is the user's), or when it is itself listed
                 if not walk(child, name + "/") or not (any(child.iterdir()) or name in listed):
@@ -211,7 +264,7 @@ def owned_entries(path: str | Path) -> tuple[list[str], list[str]]:
                         foreign.append(name)
                     mine = False
                 continue
-            if name in listed or (child.name.startswith(".") and child.name.endswith(".tmp") and listed):
+            if stat.S_ISREG(mode) and (name in listed or (listed and is_temp_name(child.name))):
                 owned.append(name)
             else:
                 foreign.append(name)
@@ -227,7 +280,17 @@ def owned_entries(path: str | Path) -> tuple[list[str], list[str]]:
     return sorted(owned), sorted(foreign)
 
 
-def clear_output(path: str | Path, force: bool, what: str = "output folder") -> list[str]:
+def refuse_link(path: Path, what: str = "output folder", fix: str = "give the folder it points to as --out") -> None:
+    """SceneError when *path* itself is a symbolic link: an output folder is written (and cleared) where it is."""
+    if path.is_symlink():
+        try:
+            target = f" (to {os.path.realpath(path)})"
+        except OSError:
+            target = ""
+        raise SceneError(f"{what} {path} is a symbolic link{target}; triclast never writes through one: {fix}")
+
+
+def clear_output(path: str | Path, force: bool, what: str = "output folder", also: Iterable[str] = ()) -> list[str]:
     """Check that *path* may be written: absent, empty, or (with *force*) holding only triclast's files.
 
     Returns the entries that replacing it must remove first (relative
@@ -236,6 +299,7 @@ def clear_output(path: str | Path, force: bool, what: str = "output folder") -> 
     triclast did not write (then nothing is removed, even with *force*).
     """
     path = Path(path)
+    refuse_link(path, what)
     if path.exists() and not path.is_dir():
         raise SceneError(f"output path {path} exists and is not a folder")
     try:
@@ -246,7 +310,7 @@ def clear_output(path: str | Path, force: bool, what: str = "output folder") -> 
         return []
     if not force:
         raise SceneError(f"{what} {path} is not empty; choose another --out or pass --force")
-    owned, foreign = owned_entries(path)
+    owned, foreign = owned_entries(path, also)
     if foreign:
         shown = ", ".join(foreign[:3]) + (f" and {len(foreign) - 3} more" if len(foreign) > 3 else "")
         raise SceneError(f"{what} {path} holds files triclast did not write ({shown}); "
@@ -269,6 +333,61 @@ def remove_entries(path: str | Path, entries: Iterable[str]) -> None:
             raise OutputError(f"cannot replace {p}: {exc.strerror or exc}") from None
 
 
+class FolderLock:
+    """An exclusive lock on a folder while one process writes it.
+
+    ``flock`` on the folder itself: no file is added to the folder, and the
+    lock goes with the process that holds it (a killed run leaves none
+    behind).  A second run on the same folder is refused in one line
+    instead of both writing it.  On a file system that has no locks the
+    folder is written unlocked, as before.
+
+    >>> import pathlib, tempfile
+    >>> d = pathlib.Path(tempfile.mkdtemp())
+    >>> first = FolderLock(d); first.acquire()
+    >>> FolderLock(d).acquire()  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    triclast.errors.SceneError: output folder ... is being written by another triclast process ...; wait for it to end or stop it
+    >>> first.release(); FolderLock(d).acquire()
+    """
+
+    def __init__(self, path: str | Path, what: str = "output folder") -> None:
+        self.path = Path(path)
+        self.what = what
+        self.fd: int | None = None
+
+    def acquire(self) -> None:
+        import fcntl
+
+        if self.fd is not None:
+            return
+        try:
+            fd = os.open(self.path, os.O_RDONLY | os.O_DIRECTORY)
+        except OSError as exc:
+            raise OutputError(f"cannot open the folder {self.path}: {exc.strerror or exc}") from None
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            os.close(fd)
+            run = read_run(self.path) or {}
+            who = f"(process {run.get('pid')} on {run.get('host')})" if "pid" in run else "(a run that has not started yet)"
+            raise SceneError(f"{self.what} {self.path} is being written by another triclast process {who}; "
+                             "wait for it to end or stop it") from None
+        except OSError:
+            pass  # no locks on this file system: written unlocked
+        self.fd = fd
+
+    def release(self) -> None:
+        if self.fd is not None:
+            os.close(self.fd)  # closing the last descriptor drops the lock
+            self.fd = None
+
+    def __del__(self) -> None:
+        # a folder checked but never written (a later option refused) does not stay locked
+        self.release()
+
+
 class RunFolder:
     """Context manager for a run's output folder (see the module docstring).
 
@@ -285,10 +404,14 @@ class RunFolder:
         run.json keeps the command line that started it).
     argv : list of str, optional
         The command line recorded in run.json (default ``sys.argv[1:]``).
+    also : iterable of str
+        Files of the folder that the caller knows triclast wrote although
+        no run.json lists them (an earlier version's output): *force*
+        replaces them too.
     """
 
     def __init__(self, path: str | Path, force: bool = False, command: str = "", info: Mapping[str, object] | None = None,
-                 resume: bool = False, argv: Sequence[str] | None = None) -> None:
+                 resume: bool = False, argv: Sequence[str] | None = None, also: Iterable[str] = ()) -> None:
         self.path = output_path(path)
         self.command = command
         self.info: dict[str, object] = dict(info or {})
@@ -297,41 +420,64 @@ class RunFolder:
         self.argv = list(sys.argv[1:] if argv is None else argv)
         self._versions: dict[str, str | int | None] | None = None
         self._remove: list[str] = []
+        self.also = list(also)
+        refuse_link(self.path)
         if self.path.exists() and not self.path.is_dir():
             raise SceneError(f"output path {self.path} exists and is not a folder")
-        if resume:
-            previous = read_run(self.path)
-            if previous is None:
-                raise SceneError(f"{self.path} holds no run to resume (no readable run.json)")
-            if previous.get("command") != command:
-                raise SceneError(f"{self.path} holds a '{previous.get('command')}' run, not a '{command}' run")
-            status = read_status(self.path)
-            if status == "complete":
-                raise SceneError(f"{self.path} is complete: nothing to resume")
-            if status == "running":
-                raise SceneError(f"{self.path} is still running (process {previous.get('pid')} on {previous.get('host')}); "
-                                 "stop it first")
-            # run.json keeps the command that started the run: a resume re-reads it
-            # as the run.json triclast wrote holds them (a list of str, an int, a list): the values go through
-            # unchecked, as they always did
-            self.argv = cast("list[str]", previous.get("argv", []))
-            self.info["resumed"] = cast(int, previous.get("resumed", 0)) + 1
-            self.files = [f for f in cast("list[object]", previous.get("files", [])) if isinstance(f, str) and (self.path / f).exists()]
-        else:
-            self._remove = clear_output(self.path, force)
+        # held from the checks below to the end of the run: a second run on the folder is refused, not interleaved
+        self.lock = FolderLock(self.path)
+        if self.path.is_dir():
+            self.lock.acquire()
+        try:
+            if resume:
+                previous = read_run(self.path)
+                if previous is None:
+                    raise SceneError(f"{self.path} holds no run to resume (no readable run.json)")
+                if previous.get("command") != command:
+                    raise SceneError(f"{self.path} holds a '{previous.get('command')}' run, not a '{command}' run")
+                status = read_status(self.path)
+                if status == "complete":
+                    raise SceneError(f"{self.path} is complete: nothing to resume")
+                if status == "running":
+                    raise SceneError(f"{self.path} is still running (process {previous.get('pid')} on {previous.get('host')}); "
+                                     "stop it first")
+                # run.json keeps the command that started the run: a resume re-reads it
+                # as the run.json triclast wrote holds them (a list of str, an int, a list): the values go through
+                # unchecked, as they always did
+                self.argv = cast("list[str]", previous.get("argv", []))
+                self.info["resumed"] = cast(int, previous.get("resumed", 0)) + 1
+                self.files = [f for f in cast("list[object]", previous.get("files", [])) if isinstance(f, str) and (self.path / f).exists()]
+            else:
+                self._remove = clear_output(self.path, force, also=self.also)
+        except BaseException:
+            self.lock.release()
+            raise
         self.force = force
         self.t0: float | None = None
 
     def __enter__(self) -> Self:
-        remove_entries(self.path, self._remove)
-        make_folder(self.path)
+        if self.lock.fd is None:
+            # a folder created now: locked once it exists, and checked again (another run may have filled it meanwhile)
+            make_folder(self.path)
+            self.lock.acquire()
+            if not self.resume:
+                self._remove = clear_output(self.path, self.force, also=self.also)
+        try:
+            remove_entries(self.path, self._remove)
+            make_folder(self.path)
+        except BaseException:
+            self.lock.release()
+            raise
         self.t0 = time.perf_counter()
         self._status("running")
         return self
 
     def file(self, name: str) -> Path:
-        """The path of the file *name* in the folder, listed in run.json before anything writes it."""
-        p = self.path / name
+        """The path of the file *name* in the folder, listed in run.json before anything writes it.
+
+        SceneError when a folder on its way is a symbolic link (:func:`check_inside`).
+        """
+        p = check_inside(self.path, name)
         if name not in self.files:
             self.files.append(name)
             if self.t0 is not None:
@@ -375,6 +521,183 @@ class RunFolder:
             if etype is None:
                 raise
             # the folder cannot be written any more: the error under way is the one to report
+        finally:
+            self.lock.release()
+        return False
+
+
+#: the line of a series' index that names every file of its folder the series wrote (see :class:`FileSeries`)
+_MANIFEST = "triclast-files:"
+
+
+class FileSeries:
+    """An index file and the folder of files it indexes (a .pvd and its .vtp files), written as one output.
+
+    The rules of a run folder, for an output that is one file and a folder
+    beside it (``triclast export vtk --out a.pvd`` writes ``a.pvd`` and
+    ``a_vtp/``):
+
+    - the index may replace only an index triclast wrote (*marker* in its
+      first 4 kB, :func:`check_replaceable`), and the folder may hold only
+      the files that index names (in its manifest line, or as ``file="..."``
+      attributes, as indexes written before the manifest did) and
+      triclast's temporary files; anything else (a user's file, a
+      sub-folder, a symbolic link, a FIFO) refuses the whole export before
+      anything is written;
+    - the folder itself is never a symbolic link, and it is locked
+      (:class:`FolderLock`) while the series is written;
+    - every file is listed in the index before it is written: the index
+      is first written "incomplete", naming the files of the earlier series
+      and each new one as :meth:`file` claims it, so an export stopped at
+      any point leaves an index that names everything in the folder;
+    - at the end, the files of the earlier series that this one did not
+      write are removed, then the complete index is written: no file of an
+      earlier run stays in the series.
+
+    Parameters
+    ----------
+    index : path
+        The index file.
+    folder : path
+        The folder of the files it indexes (beside *index*).
+    marker : str
+        Text that every index triclast writes holds in its first 4 kB.
+    render : callable
+        ``render(manifest, complete)``: the index's text, where *manifest*
+        is the line (an XML comment) to put in it that names the files, and
+        *complete* says whether the series is whole.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> root = pathlib.Path(tempfile.mkdtemp())
+    >>> page = lambda manifest, complete: f"<!-- my index -->\\n{manifest}\\n{'whole' if complete else 'incomplete'}\\n"
+    >>> with FileSeries(root / "a.idx", root / "a_files", "my index", page) as series:
+    ...     _ = series.file("one.txt").write_text("1")
+    >>> (root / "a.idx").read_text().splitlines()[1:]
+    ['<!-- triclast-files: ["a_files/one.txt"] -->', 'whole']
+    >>> with FileSeries(root / "a.idx", root / "a_files", "my index", page) as series:
+    ...     _ = series.file("two.txt").write_text("2")
+    >>> sorted(p.name for p in (root / "a_files").iterdir())  # the earlier series' file went
+    ['two.txt']
+    """
+
+    def __init__(self, index: str | Path, folder: str | Path, marker: str, render: Callable[[str, bool], str],
+                 what: str = "--out") -> None:
+        self.index = check_replaceable(index, marker, what)
+        self.folder = Path(folder)
+        self.render = render
+        self.what = what
+        refuse_link(self.folder, f"{what} {self.index}: the folder", "remove the link or choose another --out")
+        if self.folder.exists() and not self.folder.is_dir():
+            raise SceneError(f"{what} {self.index}: {self.folder} is in the way of its folder of files and is not a folder; "
+                             "choose another --out")
+        self.earlier = self._earlier_files()
+        self.claimed: list[str] = []
+        self.lock = FolderLock(self.folder, f"{what} {self.index}: the folder")
+        if self.folder.is_dir():
+            self.lock.acquire()
+        try:
+            self._old = self._check_folder()
+        except BaseException:
+            self.lock.release()
+            raise
+
+    def _rel(self, name: str) -> str:
+        return f"{self.folder.name}/{name}"
+
+    def _earlier_files(self) -> set[str]:
+        import re
+
+        if not self.index.exists():
+            return set()
+        try:
+            text = self.index.read_text(errors="replace")
+        except OSError as exc:
+            raise OutputError(f"cannot read {self.index}: {exc.strerror or exc}") from None
+        names: set[str] = set()
+        for line in text.splitlines():
+            line = line.strip()
+            if line.startswith(f"<!-- {_MANIFEST}") and line.endswith("-->"):
+                try:
+                    listed = json.loads(line[len(f"<!-- {_MANIFEST}"):-3])
+                except ValueError:
+                    listed = []
+                names |= {f for f in listed if isinstance(f, str)} if isinstance(listed, list) else set()
+        # an index written before the manifest line names its files only as its datasets do
+        names |= set(re.findall(r"""\bfile=["']([^"'<>]+)["']""", text))
+        return names
+
+    def _check_folder(self) -> list[str]:
+        """The names in the folder that the earlier series wrote (or triclast's temporary files); SceneError for anything else."""
+        if not self.folder.is_dir():
+            return []
+        owned: list[str] = []
+        foreign: list[str] = []
+        try:
+            for child in sorted(self.folder.iterdir(), key=lambda p: p.name):
+                mode = child.lstat().st_mode
+                if stat.S_ISREG(mode) and (self._rel(child.name) in self.earlier or is_temp_name(child.name)):
+                    owned.append(child.name)
+                else:
+                    foreign.append(child.name + ("/" if stat.S_ISDIR(mode) else ""))
+        except OSError as exc:
+            raise OutputError(f"cannot read the folder {self.folder}: {exc.strerror or exc}") from None
+        if foreign:
+            shown = ", ".join(foreign[:3]) + (f" and {len(foreign) - 3} more" if len(foreign) > 3 else "")
+            why = "" if self.index.exists() else f" (there is no {self.index.name} naming them)"
+            raise SceneError(f"{self.what} {self.index}: {self.folder} holds files triclast did not write ({shown}){why}; "
+                             "they are never replaced: choose another --out or move them away")
+        return owned
+
+    def _manifest(self, names: Iterable[str]) -> str:
+        # JSON inside an XML comment, which may not hold "--": every '-' is written as the JSON escape \u002d
+        listed = json.dumps(sorted(set(names))).replace("-", "\\u002d")
+        return f"<!-- {_MANIFEST} {listed} -->"
+
+    def _write_index(self, complete: bool) -> None:
+        names = [self._rel(n) for n in self.claimed]
+        if not complete:
+            names += [self._rel(n) for n in self._old]
+        from triclast.io import write_atomic
+
+        write_atomic(self.index, self.render(self._manifest(names), complete))
+
+    def __enter__(self) -> Self:
+        if self.lock.fd is None:
+            make_folder(self.folder)
+            self.lock.acquire()
+            self._old = self._check_folder()
+        try:
+            self._write_index(complete=False)
+        except BaseException:
+            self.lock.release()
+            raise
+        return self
+
+    def file(self, name: str) -> Path:
+        """The path of the file *name* in the folder, named by the index before anything writes it."""
+        if "/" in name or name in ("", ".", "..") or is_temp_name(name):
+            raise SceneError(f"{name!r} is not a file name for the folder {self.folder}")
+        if name not in self.claimed:
+            self.claimed.append(name)
+            self._write_index(complete=False)
+        return self.folder / name
+
+    def __exit__(self, etype: type[BaseException] | None, exc: BaseException | None,
+                 tb: TracebackType | None) -> Literal[False]:
+        try:
+            if etype is None:
+                for name in self._old:
+                    if name not in self.claimed:
+                        try:
+                            (self.folder / name).unlink(missing_ok=True)
+                        except OSError as err:
+                            raise OutputError(f"cannot remove {self.folder / name}: {err.strerror or err}") from None
+                self._old = []
+                self._write_index(complete=True)
+        finally:
+            self.lock.release()
         return False
 
 

@@ -68,10 +68,11 @@ from pathlib import Path
 from typing import TYPE_CHECKING, NotRequired, TypedDict, cast
 
 from triclast.effects import EFFECTS, Falling, Fracture, Removal, Replenishment, build_effects
-from triclast.errors import SceneError
+from triclast.errors import SceneError, StateFormatError
 from triclast.kernel import dyadic
 from triclast.kernel.sweep import overlaps
 from triclast.kernel.triangle import generation, shape_error
+from triclast.paths import regular_file
 from triclast.state import PATTERNS, State
 
 if TYPE_CHECKING:
@@ -296,7 +297,10 @@ class Scene:
         """Read a TOML scene file."""
         import tomllib  # here: a run from defaults never needs it
 
-        path = Path(path)
+        try:
+            path = regular_file(path, "scene file")
+        except StateFormatError as exc:
+            raise SceneError(str(exc)) from None
         try:
             raw = tomllib.loads(path.read_text())
         except FileNotFoundError:

@@ -11,6 +11,7 @@ from triclast import golden
 from triclast.errors import SceneError
 from triclast.golden import check, ensemble_check
 from triclast.io import write_atomic
+from triclast.runfolder import RunFolder, read_run
 
 HELP = "check a candidate engine's files against a golden set (or two ensembles, --ensemble)"
 
@@ -42,24 +43,84 @@ def _float(name, text):
     return v
 
 
+#: the files a check writes (report.json and its picture, or ensemble.json)
+_REPORTS = ("report.json", "divergence.png", "ensemble.json")
+
+
+def _earlier_check(out):
+    """Whether the folder *out* holds an earlier check's report (and nothing else), which a check may replace without --force.
+
+    A check writes a run folder of command "check" (its run.json lists
+    report.json and divergence.png, or ensemble.json); a check of an
+    earlier triclast wrote the reports alone, recognised by what
+    report.json (or ensemble.json) holds.
+    """
+    run = read_run(out)
+    if run is not None:
+        return run.get("command") == "check"
+    try:
+        names = {p.name for p in out.iterdir()}
+    except OSError:
+        return False
+    if not names or not names <= set(_REPORTS):
+        return False
+    keys = {"report.json": {"status", "compared", "divergences", "notes"}, "ensemble.json": {"differ", "alpha"}}
+    for name, need in keys.items():
+        p = out / name
+        if name in names:
+            if p.is_symlink() or not p.is_file():
+                return False
+            try:
+                d = json.loads(p.read_text())
+            except (OSError, ValueError, RecursionError):
+                return False
+            if not isinstance(d, dict) or not need <= set(d):
+                return False
+    return names & {"report.json", "ensemble.json"} != set()
+
+
+def _open(out):
+    """The check's output folder (a RunFolder): absent, empty, or an earlier check's, which is replaced.
+
+    A check is run again and again into the same folder (by default
+    CANDIDATE_DIR/check), so an earlier check's files are replaced without
+    --force; a folder that holds anything else (a user's report.json, a
+    run of another command) is refused, untouched.
+    """
+    from triclast.runfolder import output_path
+
+    out = output_path(out)
+    if out.is_dir() and not out.is_symlink() and any(out.iterdir()) and not _earlier_check(out):
+        raise SceneError(f"--out {out} holds files that are not an earlier check's report; choose another --out (an empty or new folder)")
+    # an earlier triclast's check wrote no run.json: its reports, the only files there, are replaced
+    legacy = _REPORTS if out.is_dir() and read_run(out) is None else ()
+    return RunFolder(out, force=True, command="check", also=legacy)
+
+
 def run(args):
     out = Path(args.out) if args.out else Path(args.candidate) / "check"
     if args.ensemble:
-        alpha = _float("alpha", args.alpha)
+        alpha = ensemble_check.check_alpha(args.alpha, "--alpha")
+        folder = _open(out)
         res = ensemble_check.ensemble_compare(args.golden, args.candidate, alpha=alpha)
+        if not res["power"]["detectable"]:
+            raise SceneError(res["power"]["note"])
         text = ensemble_check.ensemble_text(res)
-        write_atomic(out / "ensemble.json", json.dumps(res, indent=1) + "\n")
+        with folder:
+            write_atomic(folder.file("ensemble.json"), json.dumps(res, indent=1) + "\n")
         _say(text if not args.quiet else text.splitlines()[-1])
         return 1 if res["differ"] else 0
     tol = _float("tolerance", args.tolerance) if args.tolerance is not None else None
+    folder = _open(out)
     g = golden.load(args.golden)
     cand = check.load_candidate(args.candidate, lenient=tol is not None)
     rep = check.compare(g, cand, tolerance=tol)
-    write_atomic(out / "report.json", json.dumps(rep.to_dict(), indent=1) + "\n")
     text = rep.text()
-    if rep.first is not None and not args.no_picture:
-        path = check.picture(g, cand, rep, out / "divergence.png")
-        text += f"\npicture of the neighbourhood: {path}"
+    with folder:
+        write_atomic(folder.file("report.json"), json.dumps(rep.to_dict(), indent=1) + "\n")
+        if rep.first is not None and not args.no_picture:
+            path = check.picture(g, cand, rep, folder.file("divergence.png"))
+            text += f"\npicture of the neighbourhood: {path}"
     _say(text if not args.quiet else text.splitlines()[0])
     return rep.exit_code
 

@@ -35,6 +35,6 @@ def run(args):
     if not args.quiet:
         n = len(res["files"])
         flagged = sum(f["inexact"] for f in res["files"])
-        print(f"{res['pvd']}: {n} states as .vtp in {res['pvd'].parent / (res['pvd'].stem + '_vtp')}"
+        print(f"{res['pvd']}: {n} states as .vtp in {paraview.series_folder(res['pvd'])}"
               + (f"; {flagged} triangles rounded (cell field 'inexact')" if flagged else ""))
     return 0

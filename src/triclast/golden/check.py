@@ -74,7 +74,7 @@ from triclast.golden.format import (
     step_label,
 )
 from triclast.golden.read import Golden
-from triclast.io import StateDict, parse_json
+from triclast.io import StateDict, parse_json, read_text
 from triclast.state import State
 
 __all__ = [
@@ -213,10 +213,7 @@ def read_candidate_state(path: str | Path, lenient: bool = False) -> tuple[_Tris
     holds the keys of :data:`STATE_KEYS` the file gives.
     """
     path = Path(path)
-    try:
-        text = path.read_text()
-    except (OSError, UnicodeDecodeError) as exc:
-        raise StateFormatError(f"{path}: cannot read ({exc})") from None
+    text = read_text(path, "state file")
     d = parse_json(text, path)
     if not isinstance(d, dict):
         raise StateFormatError(f"{path}: not a JSON object")
@@ -358,10 +355,7 @@ def load_candidate(path: str | Path, lenient: bool = False) -> Candidate:
             cand.files[f"snapshot {step}"] = f
     p = path / "curves.json"
     if p.exists():
-        try:
-            text = p.read_text()
-        except (OSError, UnicodeDecodeError) as exc:
-            raise StateFormatError(f"{p}: cannot read ({exc})") from None
+        text = read_text(p, "curves file")
         cand.curves = _check_curves(parse_json(text, p), p, lenient)
         cand.files["curves"] = p
     if not cand.provided:

@@ -4,20 +4,30 @@ Where a candidate cannot agree draw for draw (another random stream, float
 geometry), its runs are compared with the reference's as distributions:
 scalar quantities of each run's curves (void ratio and triangle count at
 fixed stresses, the grading), a two-sample Kolmogorov-Smirnov test each.
+
+Two ensembles are compared only when they are runs of one scene (their
+scene.json, or a golden set's golden.json, seeds aside), and only when the
+test can see anything at all: a Kolmogorov-Smirnov test of n against m runs
+can give no p-value below its value at the largest distance, D = 1, so a
+few runs at a strict level can never fail.  :func:`power` says what the
+run counts allow; ``triclast check --ensemble`` refuses a comparison that
+cannot detect any difference instead of reporting "no quantity differs".
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import math
+from collections.abc import Mapping, Sequence
 from fractions import Fraction
 from pathlib import Path
-from typing import TypedDict, cast
+from typing import Any, NotRequired, TypedDict, cast
 
-from triclast.errors import StateFormatError
+from triclast.errors import SceneError, StateFormatError
 from triclast.golden.format import Curves
 from triclast.io import read_json
 
-__all__ = ["ensemble_quantities", "ensemble_compare", "ensemble_text", "Quantity", "EnsembleResult"]
+__all__ = ["ensemble_quantities", "ensemble_compare", "ensemble_text", "check_alpha", "power", "Quantity", "Power",
+           "EnsembleResult"]
 
 
 class Quantity(TypedDict, total=False):
@@ -34,6 +44,16 @@ class Quantity(TypedDict, total=False):
     differs: bool
 
 
+class Power(TypedDict):
+    """What the run counts allow (:func:`power`): the smallest p-value, whether any difference can be detected, and more."""
+
+    p_min: float
+    detectable: bool
+    d_min: float
+    runs_needed: int
+    note: str
+
+
 class EnsembleResult(TypedDict):
     """What :func:`ensemble_compare` returns (``triclast check --ensemble`` writes it as ensemble.json)."""
 
@@ -45,6 +65,70 @@ class EnsembleResult(TypedDict):
     counts: list[int]
     quantities: list[Quantity]
     differ: list[str]
+    power: NotRequired[Power]
+    scenes: NotRequired[str]
+
+
+def check_alpha(alpha: object, what: str = "alpha") -> float:
+    """*alpha* as a float in the open interval (0, 1); SceneError naming *what* otherwise.
+
+    At 0 no test can fail, at 1 every one does: neither is a significance level.
+
+    >>> check_alpha("0.05")
+    0.05
+    >>> check_alpha(0)
+    Traceback (most recent call last):
+    ...
+    triclast.errors.SceneError: alpha must be a significance level strictly between 0 and 1 (0.01 is usual), got 0
+    """
+    if isinstance(alpha, bool) or not isinstance(alpha, (int, float, str)):
+        raise SceneError(f"{what} must be a number strictly between 0 and 1, got {type(alpha).__name__}")
+    try:
+        v = float(alpha)
+    except ValueError:
+        raise SceneError(f"{what} must be a number, got {alpha!r}") from None
+    if not 0 < v < 1:
+        raise SceneError(f"{what} must be a significance level strictly between 0 and 1 (0.01 is usual), got {alpha}")
+    return v
+
+
+def _p_min(n: int, m: int) -> float:
+    # the two-sided exact KS p-value at D = 1: of the C(n + m, n) orders of the pooled runs, two put one sample wholly below the other
+    return min(1.0, 2 / math.comb(n + m, n))
+
+
+def power(n_ref: int, n_cand: int, quantities: int, alpha: float) -> Power:
+    """What a Kolmogorov-Smirnov test of *n_ref* against *n_cand* runs can detect, Holm-corrected over *quantities* at *alpha*.
+
+    ``p_min`` is the smallest p-value the test can give (at KS distance
+    D = 1); unless ``p_min * quantities < alpha`` (Holm's first step) no
+    quantity can ever be found to differ (``detectable`` False).
+    ``d_min`` is about the smallest KS distance that can be detected
+    (the asymptotic critical value, at most 1), and ``runs_needed`` the
+    number of runs each side at which any difference at all becomes
+    detectable.
+
+    >>> power(3, 5, 10, 0.01)["detectable"], power(20, 20, 10, 0.01)["detectable"]
+    (False, True)
+    """
+    k = max(1, quantities)
+    p_min = _p_min(n_ref, n_cand)
+    level = alpha / k
+    d_min = 1.0 if min(n_ref, n_cand) < 1 else min(1.0, math.sqrt(-math.log(level / 2) / 2)
+                                                    * math.sqrt((n_ref + n_cand) / (n_ref * n_cand)))
+    need = 2
+    while _p_min(need, need) * k >= alpha and need < 10**4:
+        need += 1
+    detectable = p_min * k < alpha
+    if not detectable:
+        note = (f"with {n_ref} reference and {n_cand} candidate runs no difference can be detected at alpha {alpha:g} over "
+                f"{k} quantities (the smallest p-value a KS test of these counts gives is {p_min:.3g}); give at least "
+                f"{need} runs each")
+    else:
+        note = (f"with {n_ref} reference and {n_cand} candidate runs only a KS distance above about {d_min:.2f} can be detected"
+                + (" (the ensembles differ in size: the smaller one bounds the power)" if n_ref != n_cand else "")
+                + "; more runs detect smaller differences")
+    return {"p_min": p_min, "detectable": detectable, "d_min": d_min, "runs_needed": need, "note": note}
 
 
 def _float(v: float | str | None) -> float:
@@ -95,18 +179,68 @@ def ensemble_quantities(curves: Curves, stresses: Sequence[float] | None = None,
     return q
 
 
-def _read_runs(path: str | Path) -> list[Curves]:
+def _scene_of(run: Path) -> dict[str, Any] | None:
+    """The scene a run folder (scene.json) or golden set (golden.json) was run with, seed aside; None when it names none."""
+    d: object = None
+    if (run / "scene.json").exists():
+        d = read_json(run / "scene.json", "scene file")
+    elif (run / "golden.json").exists():
+        g = read_json(run / "golden.json", "golden manifest")
+        d = g.get("scene") if isinstance(g, dict) else None
+    if not isinstance(d, dict):
+        return None
+    out = {k: dict(v) if isinstance(v, dict) else v for k, v in d.items()}
+    if isinstance(out.get("run"), dict):
+        out["run"].pop("seed", None)
+    return out
+
+
+def _read_runs(path: str | Path) -> tuple[list[Curves], list[dict[str, Any] | None]]:
     path = Path(path)
     if not path.is_dir():
         raise StateFormatError(f"{path}: no such ensemble folder")
     runs: list[Curves] = []
-    for sub in sorted(p for p in path.iterdir() if p.is_dir()):
+    scenes: list[dict[str, Any] | None] = []
+    for sub in sorted(p for p in path.iterdir() if p.is_dir() and not p.is_symlink()):
         f = sub / "curves.json"
         if f.exists():
             runs.append(cast(Curves, read_json(f)))  # a run folder's curves.json, as triclast writes it
+            scenes.append(_scene_of(sub))
     if len(runs) < 2:
         raise StateFormatError(f"{path}: an ensemble needs at least 2 run folders holding curves.json, found {len(runs)}")
-    return runs
+    return runs, scenes
+
+
+def _diff(a: Mapping[str, Any], b: Mapping[str, Any]) -> str:
+    for sec in sorted(set(a) | set(b)):
+        x, y = a.get(sec), b.get(sec)
+        if isinstance(x, dict) and isinstance(y, dict):
+            for k in sorted(set(x) | set(y)):
+                if x.get(k) != y.get(k):
+                    return f"{sec}.{k} {x.get(k)!r} against {y.get(k)!r}"
+        elif x != y:
+            return f"{sec} {x!r} against {y!r}"
+    return "?"
+
+
+def scene_check(reference: Sequence[Mapping[str, Any] | None], candidate: Sequence[Mapping[str, Any] | None],
+                where: tuple[object, object] = ("reference", "candidate")) -> str:
+    """SceneError when the runs are not all of one scene (seeds aside); else a line saying what was checked.
+
+    Runs that name no scene (a candidate engine's curves.json alone) cannot
+    be checked; the line says how many.
+    """
+    known = [(where[0], s) for s in reference if s is not None] + [(where[1], s) for s in candidate if s is not None]
+    for side, s in known[1:]:
+        if s != known[0][1]:
+            raise SceneError(f"the runs are not all of one scene: {known[0][0]} and {side} differ in {_diff(known[0][1], s)}; "
+                             "an ensemble check compares runs of one scene (seeds aside)")
+    unknown = len(reference) + len(candidate) - len(known)
+    if not known:
+        return "scenes not checked: no run holds a scene.json"
+    if unknown:
+        return f"scenes: the {len(known)} runs that hold a scene.json are of one scene; {unknown} hold none (not checked)"
+    return f"scenes: all {len(known)} runs are of one scene (seeds aside)"
 
 
 def ensemble_compare(reference: str | Path | list[Curves], candidate: str | Path | list[Curves], alpha: float = 0.01,
@@ -133,10 +267,15 @@ def ensemble_compare(reference: str | Path | list[Curves], candidate: str | Path
         ``{"alpha", "test", "quantities": [{name, n_ref, n_cand, mean_ref,
         mean_cand, ks, p, p_holm, differs}], "differ": [names]}``.
     """
-    from scipy import stats  # type: ignore[import-untyped]  # scipy ships no type hints (no scipy-stubs in the venv)
+    alpha = check_alpha(alpha)
+    try:
+        from scipy import stats  # type: ignore[import-untyped]  # scipy ships no type hints (no scipy-stubs in the venv)
+    except ImportError:
+        raise SceneError("the statistical check needs scipy: pip install 'triclast[stats]' (or pip install scipy)") from None
 
-    ref = reference if isinstance(reference, list) else _read_runs(reference)
-    cnd = candidate if isinstance(candidate, list) else _read_runs(candidate)
+    ref, ref_scenes = (reference, []) if isinstance(reference, list) else _read_runs(reference)
+    cnd, cnd_scenes = (candidate, []) if isinstance(candidate, list) else _read_runs(candidate)
+    scenes = scene_check(ref_scenes, cnd_scenes, (reference, candidate)) if ref_scenes or cnd_scenes else None
     import numpy as np
 
     firsts = [_float(r["passes"][0]["stress"]) for r in ref if r.get("passes")]
@@ -173,9 +312,14 @@ def ensemble_compare(reference: str | Path | list[Curves], candidate: str | Path
         running = max(running, min(1.0, rows[i]["p"] * (m - k)))
         rows[i]["p_holm"] = running
         rows[i]["differs"] = running < alpha
-    return {"alpha": alpha, "test": "two-sample Kolmogorov-Smirnov per quantity, Holm-Bonferroni over quantities",
-            "n_ref": len(ref), "n_cand": len(cnd), "stresses": stresses, "counts": counts, "quantities": rows,
-            "differ": [r["name"] for r in rows if r["differs"]]}
+    out: EnsembleResult = {
+        "alpha": alpha, "test": "two-sample Kolmogorov-Smirnov per quantity, Holm-Bonferroni over quantities",
+        "n_ref": len(ref), "n_cand": len(cnd), "stresses": stresses, "counts": counts, "quantities": rows,
+        "differ": [r["name"] for r in rows if r["differs"]],
+        "power": power(len(ref), len(cnd), m, alpha)}
+    if scenes is not None:
+        out["scenes"] = scenes
+    return out
 
 
 def ensemble_text(res: EnsembleResult) -> str:
@@ -185,5 +329,9 @@ def ensemble_text(res: EnsembleResult) -> str:
     for r in res["quantities"]:
         lines.append(f"{r['name']:28s} {r['mean_ref']:12.6g} {r['mean_cand']:12.6g} {r['ks']:6.3f} {r['p']:9.3g} {r['p_holm']:9.3g}"
                      + ("  DIFFERS" if r["differs"] else ""))
+    if "scenes" in res:
+        lines.append(res["scenes"])
+    if "power" in res:
+        lines.append(f"power: {res['power']['note']}")
     lines.append("DIFFER: " + ", ".join(res["differ"]) if res["differ"] else "no quantity differs")
     return "\n".join(lines)

@@ -32,11 +32,11 @@ from pathlib import Path
 from typing import Any, Literal, TypedDict
 from xml.sax.saxutils import quoteattr
 
-from triclast.errors import PrecisionError, SceneError, StateFormatError
-from triclast.io import write_atomic
+from triclast.errors import OutputError, PrecisionError, SceneError, StateFormatError
 from triclast.state import State
 
-__all__ = ["export", "states_of", "NO_CONSTRAINT", "Inexact", "VtpCounts", "VtpFile", "Export"]
+__all__ = ["export", "states_of", "write_vtp", "pvd_text", "series_folder", "PVD_MARKER", "NO_CONSTRAINT", "Inexact", "VtpCounts",
+           "VtpFile", "Export"]
 
 #: what :func:`export` does with a coordinate float64 cannot hold: refuse (PrecisionError) or flag it
 Inexact = Literal["refuse", "flag"]
@@ -95,7 +95,7 @@ def states_of(path: str | Path) -> tuple[list[StateEntry], Fraction]:
     folder its ``start.json`` (if any), ``snapshots/*.json`` and ``state.json``.
     """
     from triclast import golden
-    from triclast.io import parse_json
+    from triclast.io import parse_json, read_text
 
     path = Path(path)
     if not path.is_dir():
@@ -112,10 +112,7 @@ def states_of(path: str | Path) -> tuple[list[StateEntry], Fraction]:
         return out, g.scene.eps
 
     def read(p: Path) -> Any:
-        try:
-            return parse_json(p.read_text(), p)
-        except (OSError, UnicodeDecodeError) as exc:
-            raise StateFormatError(f"{p}: cannot read ({exc})") from None
+        return parse_json(read_text(p, "state file"), p)
 
     eps = Fraction(1, 10**6)
     if (path / "scene.json").exists():
@@ -196,49 +193,72 @@ def write_vtp(st: State, path: str | Path, label: str, eps: Fraction, inexact: I
     w.SetInputData(poly)
     w.SetDataModeToBinary()
     if not w.Write():
-        raise SceneError(f"{path}: VTK could not write the file")
+        raise OutputError(f"cannot write {path}: VTK could not write the file")
     return {"triangles": n, "inexact": int(flag.sum())}
+
+
+#: what every .pvd file triclast writes holds in its first lines (an earlier export may be replaced, nothing else)
+PVD_MARKER = "triclast export vtk"
+
+
+def series_folder(out: str | Path) -> Path:
+    """The folder of the .vtp files of the .pvd file *out*: ``<stem>_vtp/`` beside it."""
+    out = Path(out)
+    return out.parent / f"{out.stem}_vtp"
+
+
+def pvd_text(datasets: list[VtpFile], manifest: str, complete: bool = True) -> str:
+    """The .pvd time series of *datasets*: one dataset per time, the later state of a time winning (the final state over the last snapshot).
+
+    *manifest* is the line naming every file of the series' folder
+    (:class:`triclast.runfolder.FileSeries`); an incomplete series (an
+    export under way or stopped) lists no dataset.
+    """
+    by_time: dict[float, VtpFile] = {}
+    for w in datasets if complete else []:
+        by_time[w["time"]] = w
+    lines = ['<?xml version="1.0"?>',
+             f"<!-- {PVD_MARKER}: start at time -1, snapshot i<n> at n, p<n> at I + n, final at I + P (I iterations, P passes) -->",
+             manifest]
+    if not complete:
+        lines.append(f"<!-- {PVD_MARKER}: incomplete (the export did not finish); export again to write it whole -->")
+    lines += ['<VTKFile type="Collection" version="0.1" byte_order="LittleEndian">', "  <Collection>"]
+    for t in sorted(by_time):
+        w = by_time[t]
+        lines.append(f'    <DataSet timestep={quoteattr(repr(t))} group="" part="0" file={quoteattr(w["file"])} '
+                     f'name={quoteattr(w["label"])}/>')
+    lines += ["  </Collection>", "</VTKFile>", ""]
+    return "\n".join(lines)
 
 
 def export(run: str | Path, out: str | Path, inexact: Inexact = "refuse") -> Export:
     """Write every state of *run* (a golden set or run folder) as .vtp files beside the .pvd file *out*.
 
     Returns a dict: ``pvd`` (Path), ``files`` ([{"label", "time", "file", "triangles", "inexact"}]).
-    The .vtp files go into ``<out stem>_vtp/`` next to *out*.
+    The .vtp files go into ``<out stem>_vtp/`` next to *out*, written as a
+    :class:`triclast.runfolder.FileSeries`: an earlier export there is
+    replaced whole (none of its files stays), anything else in the way
+    (a user's file, a symbolic link, a FIFO) is refused before anything is
+    written, and each file is written under a temporary name and renamed.
     """
-    from triclast.io import state_from_dict
+    from triclast.io import atomic_path, state_from_dict
+    from triclast.runfolder import FileSeries, output_path
 
     if inexact not in ("refuse", "flag"):
         raise SceneError(f"inexact must be 'refuse' or 'flag', not {inexact!r}")
     _vtk()
-    from triclast.runfolder import check_replaceable
-
-    out = Path(out)
+    out = output_path(out)
     if out.suffix != ".pvd":
         raise SceneError(f"--out {out}: the time series file must end in .pvd")
-    check_replaceable(out, "triclast export vtk")
-    states, eps = states_of(run)
-    folder = out.parent / f"{out.stem}_vtp"
-    from triclast.io import make_folder
-
-    make_folder(folder)
     written: list[VtpFile] = []
-    for label, time, d in states:
-        st = state_from_dict(d, where=f"{run}: {label}", validate=False)
-        name = f"{label}.vtp"
-        info = write_vtp(st, folder / name, f"{run}: {label}", eps, inexact=inexact)
-        written.append({"label": label, "time": time, "file": f"{folder.name}/{name}", **info})
-    # one dataset per time: the later state of a time wins (the final state over the last snapshot)
-    by_time: dict[float, VtpFile] = {}
-    for w in written:
-        by_time[w["time"]] = w
-    lines = ['<?xml version="1.0"?>',
-             "<!-- triclast export vtk: start at time -1, snapshot i<n> at n, p<n> at I + n, final at I + P (I iterations, P passes) -->",
-             '<VTKFile type="Collection" version="0.1" byte_order="LittleEndian">', "  <Collection>"]
-    for t in sorted(by_time):
-        w = by_time[t]
-        lines.append(f'    <DataSet timestep={quoteattr(repr(t))} group="" part="0" file={quoteattr(w["file"])} '
-                     f'name={quoteattr(w["label"])}/>')
-    lines += ["  </Collection>", "</VTKFile>", ""]
-    write_atomic(out, "\n".join(lines))
+    series = FileSeries(out, series_folder(out), PVD_MARKER, lambda manifest, complete: pvd_text(written, manifest, complete))
+    states, eps = states_of(run)
+    # every state is read before the first file is written: a run that cannot be read leaves the earlier export whole
+    parsed = [(label, time, state_from_dict(d, where=f"{run}: {label}", validate=False)) for label, time, d in states]
+    with series:
+        for label, time, st in parsed:
+            name = f"{label}.vtp"
+            with atomic_path(series.file(name)) as tmp:
+                info = write_vtp(st, tmp, f"{run}: {label}", eps, inexact=inexact)
+            written.append({"label": label, "time": time, "file": f"{series.folder.name}/{name}", **info})
     return {"pvd": out, "files": written}
