@@ -84,6 +84,8 @@ def _changed(key, v, W):
         return golden.frac(Fraction(v) + Fraction(1, 2))
     if key == "p":
         return [golden.frac((Fraction(v[0]) + Fraction(1, 4)) % W), v[1]]
+    if key == "vertices":
+        return [v[0], [v[1][0], golden.frac(Fraction(v[1][1]) + Fraction(1, 4))] + v[1][2:]]
     if key == "stress":
         return v * 2
     if key == "stress_hex":
@@ -112,7 +114,7 @@ def test_every_key_a_candidate_gives_is_compared(small):
             cand = check.Candidate(small.path, events=check.check_events(events, "log", candidate=True))
             rep = check.compare(small, cand)
             assert rep.status == "diverge" and rep.first.event == i and rep.first.index == j, (kind, key, rep.text())
-            assert f"{key} differs" in rep.first.what, (kind, key, rep.first.what)
+            assert f"{key} differs" in rep.first.what or f"{key} differ" in rep.first.what, (kind, key, rep.first.what)
             tried += 1
     assert tried == sum(len(k) for k in EVENT_ALL_KEYS.values())
 
@@ -220,7 +222,8 @@ def test_a_candidate_of_another_scene_or_seed_says_so(tmp_path, paper20, capsys)
     events_only.mkdir()
     shutil.copy(seed / "events.jsonl", events_only)
     rep = check.compare(paper20, check.load_candidate(events_only))
-    assert rep.first.index == 0 and "the very first event: is the candidate a run of this golden set's scene and seed?" in rep.first.what
+    # an event log alone cannot say which seed it ran: the first removal differs, and the report says a seed could be why
+    assert rep.first.index == 0 and "a run of another seed does this too" in rep.first.context["hint"]
 
 
 def test_a_file_where_a_folder_belongs_says_what_it_is(tmp_path, paper20, capsys):
