@@ -401,14 +401,19 @@ def scene(name: str) -> Scene:
     return s.scene()
 
 
-def generate(name: str, out: str | Path, force: bool = False) -> Manifest:
-    """Write the suite set *name* to the folder *out* (its own snapshot steps and stream); returns the manifest."""
+def generate(name: str, out: str | Path, force: bool = False, scene: Scene | None = None) -> Manifest:
+    """Write the suite set *name* to the folder *out* (its own snapshot steps and stream); returns the manifest.
+
+    *scene* replaces the set's scene (an override of its own, e.g. another
+    stress rule); the set's stream and steps stay.
+    """
     from triclast import golden
 
     s = SUITE.get(name)
     if s is None:
         raise SceneError(f"no built-in scene {name!r} (known: {', '.join(SUITE)})")
-    return golden.generate(s.scene(), out, name=name, steps=list(s.steps) if s.steps else None, force=force, sim=s.simulation())
+    sc = s.scene() if scene is None else scene
+    return golden.generate(sc, out, name=name, steps=list(s.steps) if s.steps else None, force=force, sim=s.simulation(sc))
 
 
 def describe(name: str) -> str:
