@@ -55,7 +55,8 @@ def claims(text):
     for pattern, key in [(r"(\d+) iterations", "iterations"), (r"(\d+) passes", "passes"),
                          (r"stops at (\d+)", "triangles"), (r"generations down to (\d+)", "max_generation"),
                          (r"holds (\d+) triangles or more", "at_least"),
-                         (r"(\d+) diagonal draws with both L and R free", "both_free"), (r"one (?:triangle )?of (\d+)", "first_n")]:
+                         (r"(\d+) diagonal draws with both L and R free", "both_free"), (r"one (?:triangle )?of (\d+)", "first_n"),
+                         (r"(\d+) fresh rows in its first iteration", "rows_first")]:
         m = re.search(pattern, text)
         if m:
             found[key] = int(m.group(1))
@@ -92,6 +93,10 @@ def test_every_number_in_a_description_is_what_the_run_does(sets):
             checked += 1
         if "both_free" in c:
             assert both_sides_free(g) == c["both_free"], name
+            checked += 1
+        if "rows_first" in c:
+            end = next(i for i, e in enumerate(g.events) if e["k"] == "iteration")
+            assert sum(e["k"] == "add" for e in g.events[:end]) == c["rows_first"], name
             checked += 1
         if "first_n" in c:
             first = next(e for e in g.events if e["k"] == "pass")

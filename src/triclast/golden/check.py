@@ -515,10 +515,18 @@ class _Dev:
     def _record(self, name: str, diff: float) -> None:
         self.max[name] = max(self.max.get(name, 0.0), diff)
 
+    def same(self, name: str) -> None:
+        """Record a quantity that agrees exactly (its deviation 0)."""
+        if name not in self.max:
+            self.max[name] = 0.0
+
     def quantity(self, name: str, a: object, b: object) -> bool:
         """True when a and b agree (exactly, or within the tolerance); records the deviation."""
         if a is None or b is None:
             return a is None and b is None
+        if a == b and type(a) is type(b):  # the same number written the same way (exact mode: both reduced)
+            self._record(name, 0.0)
+            return True
         x, y = _frac_or_float(a), _frac_or_float(b)
         diff = abs(float(x) - float(y)) if isinstance(x, float) or isinstance(y, float) else abs(float(x - y))
         if name == "stress":
@@ -563,13 +571,14 @@ def _event_diff(g: Mapping[str, object], c: Mapping[str, object], dev: _Dev) -> 
             cs = b if key == "stress" or b is None else float.fromhex(cast(str, b))
             if not dev.quantity("stress", gs, cs if cs is None else float(cast(float, cs))):
                 return key, a, b, False
-        elif key == "p":
-            if not dev.points([Fraction(x) for x in cast("list[str]", a)], [_frac_or_float(x) for x in cast("list[object]", b)]):
-                return key, a, b, False
-        elif key == "vertices":
-            # each child (R4) as a triangle of a state: exact, or within the tolerance with x modulo W (R3)
-            for gkid, ckid in zip(cast("list[list[str]]", a), cast("list[list[object]]", b)):
-                if not dev.points([Fraction(x) for x in gkid], [_frac_or_float(x) for x in ckid]):
+        elif key in ("p", "vertices"):
+            if a == b:  # the same reduced "num/den" strings: equal, and no deviation (a long log's usual case)
+                dev.same("coordinates")
+                continue
+            # a vertex list, or each child of a split (R4) as a triangle of a state; x modulo W (R3)
+            pairs = [(a, b)] if key == "p" else list(zip(cast("list[list[str]]", a), cast("list[list[object]]", b)))
+            for gl, cl in pairs:
+                if not dev.points([Fraction(x) for x in cast("list[str]", gl)], [_frac_or_float(x) for x in cast("list[object]", cl)]):
                     return key, a, b, False
         elif key == "by_generation":
             ga, cb = cast("dict[str, int]", a), cast("dict[str, int]", b)

@@ -392,6 +392,17 @@ def read_jsonl(path: str | Path, text: str | None = None, what: str = "file") ->
     path = Path(path)
     if text is None:
         text = read_text(path, what, missing=f"missing {what}")
+    if text and not text.endswith("\n"):
+        raise StateFormatError(f"{path}: the last line has no newline; the file is truncated")
+    lines = [line for line in text.splitlines() if line.strip()]
+    # one parse of the whole file as an array (a long log reads several times faster); when that fails or does
+    # not give one object per line, the line-by-line parse below names the line at fault
+    try:
+        whole = json.loads("[" + ",".join(lines) + "]")
+    except (ValueError, RecursionError):
+        whole = None
+    if isinstance(whole, list) and len(whole) == len(lines) and all(isinstance(obj, dict) for obj in whole):
+        return whole
     out: list[dict[str, object]] = []
     for n, line in enumerate(text.splitlines(), 1):
         if not line.strip():
@@ -400,8 +411,6 @@ def read_jsonl(path: str | Path, text: str | None = None, what: str = "file") ->
         if not isinstance(obj, dict):
             raise StateFormatError(f"{path}: line {n} is not a JSON object")
         out.append(obj)
-    if text and not text.endswith("\n"):
-        raise StateFormatError(f"{path}: the last line has no newline; the file is truncated")
     return out
 
 

@@ -187,8 +187,20 @@ class Golden:
         return Replayer(self.start.state(), self.scene.pattern)
 
     def state_at(self, event: int) -> State:
-        """The exact State just before event *event* (replayed from the start)."""
-        return self.replayer().run(self.events, event).state
+        """The exact State just before event *event*, replayed from the latest snapshot at or before it.
+
+        Its triangles are those of a replay from the start; its constraints
+        include those recorded at the start of the run, which a snapshot
+        holds and no event shows.
+        """
+        snaps = [s for s in self.snapshots.values() if 0 <= s.event <= event]
+        if not snaps:
+            return self.replayer().run(self.events, event).state
+        snap = max(snaps, key=lambda s: s.event)
+        # the set's own snapshot, its hash checked when the set was read: no packing test again
+        rp = Replayer(state_from_dict(snap.data, where=f"snapshot {snap.step}", validate=False), self.scene.pattern)
+        rp.index = snap.event
+        return rp.run(self.events, event).state
 
     def pass_bounds(self) -> list[tuple[int, int, int]]:
         """[(pass number, first event index, pass event index)] of the compression passes.

@@ -254,6 +254,14 @@ def _deep_fractions() -> Scene:
     return scene
 
 
+def _refill(width: int, height: int, triangles: list[_Tri], seed: int, pattern: str) -> Callable[[], Scene]:
+    def make() -> Scene:
+        sc = _hand_made(width, height, triangles, seed, iterations=4, removal=True, replenishment=True)
+        return sc.replace(pattern=pattern)
+
+    return make
+
+
 def rounding_removal(b: int, n: int) -> int:
     """A 53-bit draw near *b* whose removal index among *n* triangles is one that float64 gets wrong.
 
@@ -380,6 +388,12 @@ SUITE = {
                    _solid(3, 3, 8, passes=4, seed=6), stream=_rounding),
         SuiteScene("rounding-removals-backslash", "the same on a 4 x 3 sample of the backslash pattern, seed 8:"
                    " 12 iterations, 4 passes", _solid(4, 3, 12, passes=4, seed=8, pattern="\\"), stream=_rounding),
+        SuiteScene("refill", "a 3 x 4 sample of two triangles: the first removal leaves one, and fresh rows fall to the floor,"
+                   " each settled before the next test of the top: 3 fresh rows in its first iteration (R12);"
+                   " 4 iterations", _refill(3, 4, [_lower(0, 0), _upper(2, 0)], 0, "/")),
+        SuiteScene("refill-backslash", "the same from one triangle of a 4 x 5 sample of the backslash pattern, seed 3:"
+                   " 5 fresh rows in its first iteration (R5, R12); 4 iterations",
+                   _refill(4, 5, [_lower(1, 0, "\\")], 3, "\\")),
         SuiteScene("ramp-boundary", "the solid 5 x 5 array, crushed from the start: its first pass breaks one triangle of"
                    " 50, exactly R18's limit, so the level goes on (R17, R18); 6 passes", _solid(5, 5, 0, passes=6, seed=2)),
         SuiteScene("ramp-boundary-backslash", "the same with the backslash pattern, seed 5: one of 50 triangles at R18's limit;"

@@ -1,0 +1,85 @@
+"""The golden suite catches every mistake of the catalogue, at its true first divergence (issue 25).
+
+tests/mutants.py holds the engine-author mistakes as mutant engines, each
+named after the rule it breaks.  Every mutant writes its candidate for
+every suite set; here:
+
+- the tests' faithful engine (the same harness, nothing broken) writes every
+  golden set's own files and the checker agrees with them;
+- on every set, ``triclast check`` reports the mutant's true first
+  divergence (found by plain comparison, record by record) as the first,
+  or AGREE when the mutant's files are the golden set's: no false alarm, no
+  misplaced verdict;
+- every mutant is caught by at least two suite sets;
+- the catalogue holds at least 25 mistakes, each named by its rule, and a
+  crash of a mutant engine is one of triclast's own errors (never a bug of
+  the harness);
+- docs/checking-an-engine.md shows the kill matrix the catalogue gives.
+
+The goldens are generated once and every mutant's run shares them (and,
+for a mistake of only one phase, the golden run's other phase).
+"""
+
+import re
+from pathlib import Path
+
+import pytest
+
+import mutants
+import triclast.errors
+
+DOC = Path(__file__).resolve().parents[1] / "docs" / "checking-an-engine.md"
+
+
+@pytest.fixture(scope="module")
+def matrix(tmp_path_factory):
+    root = tmp_path_factory.mktemp("mutants")
+    return mutants.kill_matrix(mutants._goldens(root / "goldens"), root / "candidates")
+
+
+def test_the_catalogue_names_each_mistake_by_its_rule():
+    names = [m.name for m in mutants.MUTANTS]
+    assert len(names) >= 25 and len(set(names)) == len(names)
+    for m in mutants.MUTANTS:
+        assert re.fullmatch(r"R\d+", m.rule) and m.name.startswith(m.rule + "-"), m.name
+        assert m.mistake and m.phase in ("run", "compression", "initialisation"), m.name
+
+
+def test_the_faithful_engine_writes_every_golden_set(matrix):
+    row = matrix.cells[mutants.FAITHFUL.name]
+    assert set(row) == set(matrix.sets)
+    for name, cell in row.items():
+        assert cell.truth is None and cell.status == "agree" and not cell.crash, (name, cell)
+
+
+def test_the_checker_reports_every_true_first_divergence_and_no_false_one(matrix):
+    wrong = []
+    for mutant, row in matrix.cells.items():
+        for name, cell in row.items():
+            if cell.truth is None:
+                if cell.status != "agree":
+                    wrong.append((mutant, name, "false alarm", cell.status, cell.first, cell.what))
+            elif not cell.caught:
+                wrong.append((mutant, name, "truth", cell.truth, "reported", cell.status, cell.first, cell.what))
+    assert not wrong, "\n".join(map(str, wrong))
+
+
+def test_every_mutant_is_caught_by_at_least_two_suite_sets(matrix):
+    for m in mutants.MUTANTS:
+        caught = [name for name, cell in matrix.cells[m.name].items() if cell.caught]
+        assert len(caught) >= 2, (m.name, caught)
+
+
+def test_a_mutant_engine_crashes_only_with_triclasts_own_errors(matrix):
+    known = {c.__name__ for c in vars(triclast.errors).values() if isinstance(c, type) and issubclass(c, Exception)}
+    for mutant, row in matrix.cells.items():
+        for name, cell in row.items():
+            assert not cell.crash or cell.crash.split(":")[0] in known, (mutant, name, cell.crash)
+            assert cell.status != "nothing written", (mutant, name, cell.crash)
+
+
+def test_the_documented_kill_matrix_is_the_catalogues(matrix):
+    page = DOC.read_text()
+    a = page.index(mutants.MARK_BEGIN) + len(mutants.MARK_BEGIN)
+    b = page.index(mutants.MARK_END)
+    assert page[a:b] == mutants.matrix_markdown(matrix), "docs/checking-an-engine.md: run python tests/mutants.py --docs"
