@@ -58,7 +58,9 @@ nitpick_ignore_regex = [
 ]
 # autodoc shows an attribute's annotation as written, unevaluated: a type alias (which cannot have an entry of
 # its own, see docs/api.md) or a private class named there has nothing to link to
-nitpick_ignore = [("py:class", "Vertices"), ("py:class", "triclast.kernel.shapely_kernel._Img")]
+nitpick_ignore = [("py:class", "Vertices"), ("py:class", "triclast.kernel.shapely_kernel._Img"),
+                  # tqdm's bar class, named as tqdm exports it (progress.bar_for's return)
+                  ("py:class", "tqdm")]
 # `triclast.cli` and `triclast.commands...` in a page stay literals: argparse only, documented by cli.md
 triclast_xref_unlisted = ("triclast.cli", "triclast.commands")
 # a schematic JSON example ("...") is highlighted in Sphinx's relaxed mode: that is no broken page

@@ -1,4 +1,5 @@
 import os as _os
+from pathlib import Path as _Path
 
 import pytest
 from hypothesis import HealthCheck as _HealthCheck
@@ -65,3 +66,36 @@ _settings.register_profile(
     suppress_health_check=[_HealthCheck.too_slow, _HealthCheck.filter_too_much, _HealthCheck.data_too_large],
 )
 _settings.load_profile(_os.environ.get("HYPOTHESIS_PROFILE", "ci"))
+
+
+# --- the quick subset: `python3 -m pytest -m quick` -----------------------------
+# Every rule family (R1-R20, a file each or a few tests of one), the kernels, the hard cases, the inputs, the files
+# and the commands' checks, and the doctests; well under 2 minutes on a free 2-core machine (README).  The whole
+# suite adds the long studies of each family: hypothesis at full size, the differential and metamorphic sweeps,
+# the paper, the ensembles, the checkpoints and the browser.  A file named here is quick whole; FILE::TEST names
+# one test (with all its parameters).
+QUICK = (
+    "test_r01_r05_geometry.py", "test_r06_r07_maxfall.py", "test_r08_r11_rule_and_settling.py",
+    "test_r12_initialisation.py", "test_r13_r14_measures_and_stream.py", "test_r13_subsample_flow.py",
+    "test_r15_coordination.py", "test_r16_weibull.py", "test_r17_passes.py", "test_r17_r18_compression_invariants.py",
+    "test_r18_ramp.py", "test_r19_implicit.py",
+    "test_robust_metamorphic.py::test_r20_determinism_same_scene_same_draws_same_hash",
+    "test_robust_metamorphic.py::test_r04_split_children_tile_the_parent_exactly",
+    "test_robust_cases.py", "test_robust_precision.py", "test_robust_inputs.py", "test_shapely_kernel.py",
+    "test_geometry_adapter.py", "test_accuracy_metrics.py", "test_accuracy_modes.py", "test_index.py",
+    "test_api_engine_author.py", "test_fractal_fit.py", "test_diagnostics.py", "test_display.py",
+    "test_golden_files.py", "test_golden_schema.py", "test_golden_suite.py", "test_check_candidate.py",
+    "test_check_divergence.py", "test_view_page.py", "test_view_vtk.py", "test_cli_init.py", "test_run_versions.py",
+    "test_progress.py::test_a_bar_in_a_log_prints_a_line_every_period_while_its_count_does_not_move",
+    "test_progress.py::test_init_in_a_log_prints_its_iterations_as_it_goes_and_nothing_when_quiet",
+    "test_quick_subset.py",
+)
+_SRC = _Path(__file__).resolve().parents[1] / "src"
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        name = item.path.name
+        if (name in QUICK or f"{name}::{getattr(item, 'originalname', '')}" in QUICK
+                or item.path.is_relative_to(_SRC)):  # the doctests
+            item.add_marker(pytest.mark.quick)

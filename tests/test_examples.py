@@ -29,7 +29,7 @@ def test_example_runs(path, tmp_path):
 
 # ------------------------------------------------------------------ the docs
 DOCS = ROOT / "docs"
-REGEN = "regenerate it with `python3 tests/test_examples.py`"
+REGEN = "regenerate it with `python3 tests/test_examples.py` (docs/cli.md and the tutorial's picture)"
 
 
 def test_docs_api_names_exist():
@@ -78,15 +78,33 @@ def test_docs_links_between_pages_resolve():
             assert (DOCS / target).exists(), f"{page} links to a missing {target}"
 
 
-def test_tutorial_runs_and_prints_what_it_says(tmp_path):
+TUTORIAL_PICTURE = DOCS / "img" / "tutorial_compression.png"
+# after the tutorial's own code: the legend it draws, and every level where the curve's void ratio changes
+TUTORIAL_CHECKS = """
+print("legend:", [t.get_text() for t in ax.get_legend().get_texts()])
+e_was = None
+for p in curve:
+    if float(p["void_ratio"]) != e_was:
+        print("step:", p["level"], f"{p['stress']:.3g}", f"{float(p['void_ratio']):.4f}", p["triangles"])
+        e_was = float(p["void_ratio"])
+"""
+
+
+def run_tutorial(folder):
+    """The tutorial's compress.toml and Python code run in *folder*; the process (its stdout holds what it printed)."""
     import re
 
     text = (DOCS / "tutorial.md").read_text()
     toml = re.search(r"Save this as `compress.toml`:\n\n```toml\n(.*?)```", text, re.S).group(1)
-    (tmp_path / "compress.toml").write_text(toml)
+    (folder / "compress.toml").write_text(toml)
     code = "import matplotlib\nmatplotlib.use('Agg')\n" + "\n".join(re.findall(r"```python\n(.*?)```", text, re.S))
     env = dict(os.environ, MPLBACKEND="Agg", PYTHONPATH=str(ROOT / "src") + os.pathsep + os.environ.get("PYTHONPATH", ""))
-    proc = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env=env, capture_output=True, text=True, timeout=120)
+    return subprocess.run([sys.executable, "-c", code + TUTORIAL_CHECKS], cwd=folder, env=env, capture_output=True,
+                          text=True, timeout=120)
+
+
+def test_tutorial_runs_and_prints_what_it_says(tmp_path):
+    proc = run_tutorial(tmp_path)
     assert proc.returncode == 0, proc.stderr[-3000:]
     out = proc.stdout
     # the numbers the tutorial quotes in its comments
@@ -95,6 +113,43 @@ def test_tutorial_runs_and_prints_what_it_says(tmp_path):
     assert "\n0.16279" in out and "\n0 0.33159" in out and "\n1 0.33490" in out
     assert "\n202 2.47469" in out and " 0.17085" in out and " 985 37 2\n" in out
     assert (tmp_path / "compression.png").exists() and (tmp_path / "compressed.json").exists()
+    # section 5: the curve is named in its legend, and the steps its text and picture describe are the run's
+    assert "legend: ['seed 1, to 1000 triangles']" in out
+    steps = [line.split()[1:] for line in out.splitlines() if line.startswith("step:")]
+    assert steps == [["0", "0.332", "0.1628", "141"], ["164", "1.7", "0.1662", "310"], ["198", "2.38", "0.1657", "531"],
+                     ["199", "2.4", "0.1705", "921"], ["201", "2.45", "0.1709", "948"]]
+    text = (DOCS / "tutorial.md").read_text()
+    for quoted in ("0.1628 (7/43) from σ/σ0 = 0.33 to 1.7", "steps up to 0.166 there and to\n0.170 at 2.4",
+                   "ends at 0.171", "140 become 310 by σ/σ0 = 1.7", "σ/σ0 = 2.40", "531 triangles become 921"):
+        assert quoted in text, quoted
+    assert "](img/tutorial_compression.png)" in text and TUTORIAL_PICTURE.exists(), REGEN
+
+
+def test_tutorial_commands_run_in_folders_of_their_own(tmp_path):
+    # the tutorial runs after the README's quick start (and again): its folders are not the README's
+    import re
+
+    def outs(page):
+        return set(re.findall(r"--out (\S+)", (ROOT / page).read_text()))
+
+    tutorial, readme = outs("docs/tutorial.md"), outs("README.md")
+    assert tutorial and all(o.startswith("out/tutorial/") for o in tutorial), tutorial
+    assert not tutorial & readme
+    # its command lines, but the paper's (section 8, a minute), as written: the one-line error and `init`
+    text = (DOCS / "tutorial.md").read_text()
+    toml = re.search(r"Save this as `compress.toml`:\n\n```toml\n(.*?)```", text, re.S).group(1)
+    (tmp_path / "compress.toml").write_text(toml)
+    env = dict(os.environ, MPLBACKEND="Agg", PYTHONPATH=str(ROOT / "src") + os.pathsep + os.environ.get("PYTHONPATH", ""))
+    bad = re.search(r"\n\$ (printf .*bad.toml .*)\n(triclast: error: .*)\n", text)
+    proc = subprocess.run(bad.group(1).replace("python3", sys.executable), shell=True, cwd=tmp_path, env=env,
+                          capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 2 and proc.stderr.strip() == bad.group(2)
+    line = re.search(r"\n(python3 -m triclast init compress.toml --out \S+)\n", text).group(1)
+    proc = subprocess.run([sys.executable, *line.split()[1:]], cwd=tmp_path, env=env, capture_output=True, text=True,
+                          timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    summary = (tmp_path / "out/tutorial/loose/summary.json").read_text()
+    assert '"triangles": 140' in summary and '"subsample_void_ratio": "7/43"' in summary
 
 
 
@@ -125,6 +180,14 @@ stopped at the end of an iteration writes its state, its layer profile
 and a checkpoint; `triclast init --out DIR --resume` continues it to the
 files of an uninterrupted run (the same state, profile, tape and
 pictures).  `triclast check` exits 1 when the candidate diverges.
+
+Progress goes to stderr: a bar on a terminal and, when stderr is not a
+terminal (a CI log, a batch job's file, a pipe), a line every 5 s while
+a stage runs (`init: 420/1000 it (42 %), 3 s`), so that a long stage is
+never silent for longer; between stages `triclast paper` says what it
+is doing (`paper: the compression done; drawing the figures, 40 s`).
+The environment variable `TRICLAST_PROGRESS_SECONDS` sets the seconds
+between two lines.  `--quiet` prints neither.
 
 Output folders must be empty unless `--force`, and `--force` replaces only
 what triclast wrote there: the files its `run.json` (or a golden set's
@@ -239,3 +302,13 @@ if __name__ == "__main__":
     sys.path.insert(0, str(ROOT / "src"))
     (DOCS / "cli.md").write_text(cli_markdown())
     print("wrote", DOCS / "cli.md")
+    # and the tutorial's picture of its compression curve (section 5), drawn by the tutorial's own code
+    import shutil
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as tmp:
+        proc = run_tutorial(Path(tmp))
+        if proc.returncode:
+            sys.exit(proc.stderr)
+        shutil.copyfile(Path(tmp) / "compression.png", TUTORIAL_PICTURE)
+    print("wrote", TUTORIAL_PICTURE)

@@ -364,6 +364,8 @@ def draw_compression_curve(curve: collections.abc.Sequence[collections.abc.Mappi
     ax.set_xlabel("macroscopic stress σ/σ0 (log scale)")
     ax.set_ylabel("void ratio e (void area / solid area)")
     log_ticks(ax)
+    if label is not None:
+        ax.legend(fontsize=8)  # a labelled curve is named on the axes (every labelled line drawn on them so far)
     return ax
 
 
@@ -377,6 +379,8 @@ def draw_grading(rows: collections.abc.Sequence[collections.abc.Sequence[float]]
     ax.set_xlabel(f"size d / {LENGTH} (leg length, log scale)")
     ax.set_ylabel("percentage equal or smaller than (by number)")
     ax.set_ylim(0, 105)
+    if label is not None:
+        ax.legend(fontsize=8)
     return ax
 
 

@@ -295,7 +295,6 @@ class RunFolder:
         self.files: list[str] = []
         self.resume = resume
         self.argv = list(sys.argv[1:] if argv is None else argv)
-        self._versions: dict[str, str | int | None] | None = None
         self._remove: list[str] = []
         if self.path.exists() and not self.path.is_dir():
             raise SceneError(f"output path {self.path} exists and is not a folder")
@@ -340,8 +339,6 @@ class RunFolder:
         return p
 
     def _status(self, status: str, error: object = None) -> None:
-        if self._versions is None:
-            self._versions = versions()
         body: dict[str, object] = {
             "format": RUN_FORMAT,
             "status": status,
@@ -353,7 +350,9 @@ class RunFolder:
             "pid": os.getpid(),
             "pid_start": _process_start(os.getpid()),
             "host": socket.gethostname(),
-            "versions": self._versions,
+            # named at every write: the libraries loaded by then (matplotlib once the run draws), so that the
+            # last run.json names every one the run used
+            "versions": versions(),
         }
         body.update(self.info)
         if error:

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import sys
 from fractions import Fraction
 
 from triclast.errors import SceneError
@@ -84,12 +83,10 @@ def scene_from_args(args, **extra):
 
 
 def progress_bar(total, desc, quiet=False, unit="it"):
-    """A tqdm bar on a terminal; None (no output) when quiet or not a terminal."""
-    if quiet or not sys.stderr.isatty():
-        return None
-    from tqdm import tqdm
+    """A tqdm bar on a terminal, a line every few seconds in a log (:mod:`triclast.progress`); None when quiet."""
+    from triclast.progress import bar_for
 
-    return tqdm(total=total, desc=desc, unit=unit, dynamic_ncols=True, leave=True)
+    return bar_for(total, desc, quiet, unit=unit)
 
 
 def add_accuracy_options(p, eps_flag="--eps"):

@@ -17,6 +17,7 @@ from triclast.commands.common import (
     scene_from_args,
 )
 from triclast.errors import SceneError
+from triclast.progress import Lines
 from triclast.runfolder import RunFolder
 
 if TYPE_CHECKING:
@@ -201,13 +202,23 @@ class StopRuleBar:
 
 def _progress(args, bars):
     def make(scene, opts):
+        if args.quiet:
+            return None  # no bars, nor the further seeds' ensemble bar
+
         def progress(stage, obj, info):
             if stage == "compress-done":
                 if bars.get("compress"):
                     bars["compress"].finish()
+                if bars.get("paper"):
+                    bars["paper"].set_postfix_str("the compression done; " + ("the further seeds, then the figures"
+                                                                              if opts.seeds else "drawing the figures"))
                 return
             bar = bars.get(stage)
             if bar is None:
+                # the stages run one after the other: a new one's bar ends the bars of those before it
+                for name, old in bars.items():
+                    if name != "paper" and old:
+                        (old.bar if isinstance(old, StopRuleBar) else old).close()
                 if stage in ("compress", "implicit"):
                     tq = progress_bar(None, stage, args.quiet, unit="pass")
                     if stage == "compress":
@@ -242,7 +253,10 @@ def run(args):
     every = _num("checkpoint-every", args.checkpoint_every)
     if not (every >= 0 and every != float("inf")):
         raise SceneError(f"--checkpoint-every must be a number of seconds >= 0, got {args.checkpoint_every!r}")
-    bars: dict[str, StopRuleBar | tqdm[Never] | Literal[False]] = {}
+    bars: dict[str, StopRuleBar | tqdm[Never] | Lines | Literal[False]] = {}
+    if not args.quiet and not sys.stderr.isatty():
+        # in a log, a line every few seconds between the stages' own too (the figures, a checkpoint)
+        bars["paper"] = Lines(None, "paper", unit="")
     t0 = time.perf_counter()
     log = None if args.quiet else (lambda msg: print(msg, flush=True))
     try:

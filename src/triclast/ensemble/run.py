@@ -16,7 +16,7 @@ from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, NoReturn, TypeAlias
+from typing import TYPE_CHECKING, Any, TypeAlias
 
 import numpy as np
 import numpy.typing as npt
@@ -25,6 +25,7 @@ from triclast.ensemble.executors import Executor, TaskFunction, make_executor
 from triclast.ensemble.tasks import Row, Task
 from triclast.errors import SceneError
 from triclast.io import make_folder, save_state, state_hash, write_atomic, write_json
+from triclast.progress import Lines, bar_for
 from triclast.runfolder import RunFolder, output_path, read_status
 
 if TYPE_CHECKING:
@@ -344,17 +345,15 @@ def completed_row(task: Task, root: PathArg) -> Row | None:
 
 # ----------------------------------------------------------------- progress
 class _Progress:
-    """One bar for the ensemble: done, failed, running (on a terminal only)."""
+    """One bar for the ensemble: done, failed, running (a tqdm bar on a terminal, a line every few seconds in a log)."""
 
     def __init__(self, total: int, workers: int, skipped: int, enabled: bool = True, desc: str = "ensemble") -> None:
         self.total, self.workers = total, workers
         self.done = skipped
         self.failed = 0
-        self.bar: tqdm[NoReturn] | None = None
-        if enabled and sys.stderr.isatty():
-            from tqdm import tqdm
-
-            self.bar = tqdm(total=total, initial=skipped, desc=desc, unit="task", dynamic_ncols=True)
+        self.bar: tqdm[Any] | Lines | None = None
+        if enabled:
+            self.bar = bar_for(total, desc, unit="task", initial=skipped)
             self._post()
 
     def _post(self) -> None:
