@@ -1,4 +1,4 @@
-"""The quick subset (`python3 -m pytest -m quick`, README) holds a test of every rule family R1-R20."""
+"""The quick subset (`python3 -m pytest -m quick`, README) holds a test of every rule family (R1-R20 and after)."""
 
 import re
 from pathlib import Path
@@ -22,6 +22,13 @@ def _rules(entry):
 def test_every_rule_family_has_a_quick_test():
     covered = set().union(*map(_rules, QUICK))
     assert covered >= set(range(1, 21)), f"no quick test of R{sorted(set(range(1, 21)) - covered)}"
+
+
+def test_every_rule_file_has_a_quick_test():
+    # a family added later (test_r21_r27_load_paths.py) joins the subset with its file
+    quick_files = {entry.split("::")[0] for entry in QUICK}
+    rule_files = {p.name for p in (ROOT / "tests").glob("test_r[0-9][0-9]_*.py")}
+    assert rule_files <= quick_files, f"no quick test of {sorted(rule_files - quick_files)}"
 
 
 def test_every_quick_entry_exists():

@@ -1164,7 +1164,7 @@ class Overlay:
     What the picture of a divergence draws (:func:`overlay`): the golden
     *state* in grey with ids, the ids in *highlight* filled red, then each
     outline ``(style, 3 x 2 vertices, legend label or None)`` with a style of
-    :data:`_STYLE` (``"gold"``: the triangle before, ``"golden"``: golden's
+    ``_STYLE`` (``"gold"``: the triangle before, ``"golden"``: golden's
     result, blue; ``"candidate"``: the candidate's own, red dashed).  The
     caption lists only what is drawn.
     """
