@@ -71,10 +71,11 @@ from typing import TYPE_CHECKING, NotRequired, TypedDict, cast
 
 from triclast.effects import EFFECTS, Falling, Fracture, Removal, Replenishment, build_effects
 from triclast.effects.loads import FAIR_SHARE, validate_stress_rule
-from triclast.errors import SceneError
+from triclast.errors import SceneError, StateFormatError
 from triclast.kernel import dyadic
 from triclast.kernel.sweep import overlaps
 from triclast.kernel.triangle import generation, shape_error
+from triclast.paths import regular_file
 from triclast.state import PATTERNS, State
 
 if TYPE_CHECKING:
@@ -265,6 +266,9 @@ class Scene:
             self.unit_weight = _num("fracture.unit_weight", self.unit_weight, positive=False)
         if self.stress is not None or self.unit_weight is not None:
             validate_stress_rule(FAIR_SHARE if self.stress is None else self.stress, self.unit_weight or 0.0)
+            if self.stress == FAIR_SHARE:
+                # the default named is the default: the same files as a scene that does not name it
+                self.stress = None
         _int("measures.layers", self.layers, 1)
         _int("measures.slices", self.slices, 1)
         lo, hi = (_frac("measures.subsample", v) for v in self.subsample)
@@ -306,7 +310,10 @@ class Scene:
         """Read a TOML scene file."""
         import tomllib  # here: a run from defaults never needs it
 
-        path = Path(path)
+        try:
+            path = regular_file(path, "scene file")
+        except StateFormatError as exc:
+            raise SceneError(str(exc)) from None
         try:
             raw = tomllib.loads(path.read_text())
         except FileNotFoundError:
