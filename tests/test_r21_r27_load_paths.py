@@ -399,3 +399,21 @@ def test_falling_keeps_everything_resting_so_nothing_hangs():
     sim = Simulation(st, seed=2, effects=[Falling(), fr])
     sim.compress()
     assert fr.loads.hanging == 0 and fr.loads.balance() == 0
+
+
+def test_load_shares_reporter_sees_the_paradox_under_the_fair_share_only():
+    # the measure of docs/paper.md's "The paradox": fractures in triangles that carry nothing at the pass start
+    from triclast.reporters import LoadShares
+
+    got = {}
+    for rule in ("fair-share", "load-paths"):
+        rep = LoadShares()
+        sc = Scene.from_dict({"run": {"seed": 2}, "fracture": {"stress": rule, "max_triangles": 900}})
+        sim = sc.build_simulation(reporters=[rep])
+        sim.initialise(sc.iterations)
+        sim.compress()
+        assert len(rep.rows) == sim.effect("fracture").passes
+        assert all(r["fractures"] >= r["fractures_zero_load"] + r["fractures_little_load"] for r in rep.rows)
+        got[rule] = sum(r["fractures_zero_load"] for r in rep.rows)
+        assert rep.to_csv().splitlines()[0].startswith("pass,level,stress,triangles,fractures,zero_load")
+    assert got["load-paths"] == 0 < got["fair-share"]

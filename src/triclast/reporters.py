@@ -963,3 +963,83 @@ class SubsampleFractures(Reporter):
 
 __all__ += ["BoundaryFlow", "VoidRatioReadings", "GradingHistory", "Settlement", "SubsampleFractures", "SettlementRow",
             "FractureRow"]
+
+
+class LoadShares(Reporter):
+    """The load each fractured triangle carried (R22-R26), pass by pass, under either stress rule.
+
+    Rows (one per pass): ``pass``, ``level``, ``stress``; ``triangles`` at
+    the pass start and the pass's ``fractures``; ``zero_load`` and
+    ``little_load``, the triangles that carried nothing and a little
+    (stress factor f of R26 below :data:`LITTLE`) at the pass start;
+    ``fractures_zero_load`` and ``fractures_little_load``, the pass's
+    fractures among them; ``mean_factor_fractured`` (None when nothing
+    broke) and ``max_factor``.
+
+    Asks for the load paths (``needs = ("loads",)``): under the fair share
+    they are computed beside the rule, deciding nothing, so that a run
+    can say how many of its fractures happened in triangles that carry
+    little or no load, the debris on the floor of the paper's caves; under
+    load paths they are the rule's own.
+
+    Examples
+    --------
+    >>> from triclast.scene import Scene
+    >>> rep = LoadShares()
+    >>> sim = Scene(nx=4, ny=4, iterations=30, m=3, a=3, passes=20).build_simulation(reporters=[rep])
+    >>> sim.initialise(30); sim.compress()
+    'passes'
+    >>> len(rep.rows), rep.rows[0]["fractures"], rep.rows[0]["zero_load"]   # the loose sample: every one loaded
+    (20, 1, 0)
+    >>> sum(r["fractures"] for r in rep.rows) >= sum(r["fractures_zero_load"] for r in rep.rows)
+    True
+    """
+
+    needs = ("loads",)
+    #: "little load": a stress factor below a quarter of the fair share
+    LITTLE = 0.25
+    HEADER = ("pass", "level", "stress", "triangles", "fractures", "zero_load", "little_load", "fractures_zero_load",
+              "fractures_little_load", "mean_factor_fractured", "max_factor")
+
+    def __init__(self) -> None:
+        self.rows: list[dict[str, object]] = []
+
+    def on_pass(self, sim: Simulation, summary: PassSummary) -> None:
+        fr = sim.effect("fracture")
+        if fr is None or fr.loads is None:
+            return
+        f = fr.loads.factors              # from the pass start: the loads the pass's decisions saw
+        little = self.LITTLE
+        zero = sum(1 for v in f.values() if v == 0)
+        small = sum(1 for v in f.values() if 0 < v < little)
+        broke = [f[t] for t in fr.fractured]
+        self.rows.append({
+            "pass": summary["pass"], "level": summary["level"], "stress": summary["stress"], "triangles": len(f),
+            "fractures": len(broke), "zero_load": zero, "little_load": small,
+            "fractures_zero_load": sum(1 for v in broke if v == 0),
+            "fractures_little_load": sum(1 for v in broke if 0 < v < little),
+            "mean_factor_fractured": sum(broke) / len(broke) if broke else None,
+            "max_factor": max(f.values(), default=0.0),
+        })
+
+    def progress(self) -> RowsProgress:
+        """The rows as JSON-ready data, for a checkpoint (:meth:`restore` reads it back)."""
+        return {"rows": [encode_point(r) for r in self.rows]}
+
+    def restore(self, progress: RowsProgress) -> None:
+        """Continue from what :meth:`progress` wrote (a checkpoint)."""
+        self.rows = [dict(decode_point(r)) for r in progress["rows"]]
+
+    def to_csv(self) -> str:
+        """CSV text, one row per pass (:data:`HEADER`)."""
+        out = [",".join(self.HEADER)]
+        for r in self.rows:
+            cells = []
+            for k in self.HEADER:
+                v = r[k]
+                cells.append("" if v is None else repr(v) if isinstance(v, float) else str(v))
+            out.append(",".join(cells))
+        return "\n".join(out) + "\n"
+
+
+__all__ += ["LoadShares"]

@@ -119,11 +119,12 @@ class LoadPaths:
         default); False asks about every triangle at every update (for
         checks and benchmarks).
     contacts : Coordination, optional
-        The contact graph of R15 of the same state, brought up to date
-        before each :meth:`update` (the fracture effect's): every triangle
-        a triangle rests on touches it, so its contacts are the candidates,
-        and no R-tree query is needed.  Without it the state's R-tree
-        proposes them.
+        The incremental contact graph of R15 of the same state (the
+        fracture effect's, brought up to date at the start of each pass):
+        every triangle a triangle rests on touches it, so its contacts are
+        the candidates, and no R-tree query is needed.  Whenever the graph
+        is not current (the state changed since its last update), and
+        without it, the state's R-tree proposes them.
 
     Attributes
     ----------
@@ -155,6 +156,10 @@ class LoadPaths:
         ``gamma * float(weight_load[T] / width_T)`` (R26; empty when gamma = 0).
     computed, saved : int
         Triangles whose supports were asked of the kernel, and those reused.
+    recomputed : int
+        Loads computed again, summed over the updates (an incremental
+        update takes only the triangles below what changed: everything
+        that rests, directly or not, on nothing that changed keeps its load).
     """
 
     def __init__(self, state: State, unit_weight: float = 0.0, incremental: bool = True,
@@ -170,15 +175,18 @@ class LoadPaths:
         self.floor_exposed = _ZERO
         self.load: dict[int, Fraction] = {}
         self.weight_load: dict[int, Fraction] | None = None
-        self.to_floor = self.hanging = _ZERO
-        self.weight_to_floor = self.weight_hanging = _ZERO
         self.factors: dict[int, float] = {}
         self.weight_terms: dict[int, float] = {}
         self.computed = 0
         self.saved = 0
+        self.recomputed = 0
         self.updates = 0
         # ids added, removed or moved since the last update (None until the first: nothing accumulates before)
         self._changed: set[int] | None = None
+        # triangles whose load may have changed since the last update (None: every one)
+        self._seeds: set[int] | None = None
+        # the triangles resting on nothing (they keep what reaches them)
+        self._hangs: set[int] = set()
 
     def __repr__(self) -> str:
         return f"<LoadPaths {len(self.load)} triangles, to floor {float(self.to_floor):g}, updates {self.updates}>"
@@ -197,6 +205,40 @@ class LoadPaths:
         t = self.state[tid]
         return self.load[tid] / self._width(t)
 
+    @property
+    def to_floor(self) -> Fraction:
+        """What the floor receives from the triangles resting on it, per unit stress (d0)."""
+        return self._into(FLOOR, self.load)
+
+    @property
+    def hanging(self) -> Fraction:
+        """What the triangles resting on nothing keep, per unit stress (d0)."""
+        return sum((self.load[t] for t in self._hangs), _ZERO)
+
+    @property
+    def weight_to_floor(self) -> Fraction:
+        """The weight the floor receives, per unit gamma (d0 squared; 0 without self-weight)."""
+        return _ZERO if self.weight_load is None else self._into(FLOOR, self.weight_load)
+
+    @property
+    def weight_hanging(self) -> Fraction:
+        """The weight the triangles resting on nothing keep, per unit gamma (d0 squared)."""
+        mu = self.weight_load
+        return _ZERO if mu is None else sum((mu[t] for t in self._hangs), _ZERO)
+
+    def _into(self, tid: int, values: dict[int, Fraction]) -> Fraction:
+        """What the triangles resting on *tid* (or FLOOR) pass to it of *values*."""
+        total = _ZERO
+        shares = self.shares
+        for sid in self.carried.get(tid, ()):
+            for bid, q in shares[sid]:
+                if bid == tid:
+                    v = values[sid]
+                    if v:
+                        total += v if q == 1 else v * q
+                    break
+        return total
+
     def _width(self, t: Tri) -> Fraction:
         st = self.state
         fr = st.kernel.fraction
@@ -213,38 +255,95 @@ class LoadPaths:
             self.rests_on = {}
             self.shares = {}
             self.carried = {tid: set() for tid in tris}
+            self.carried[FLOOR] = set()
+            self._hangs = set()
+            self._seeds = None
             todo = list(tris)
         else:
-            dirty: set[int] = set()
+            self._seeds = set()
+            own: set[int] = set()
+            fixes: dict[int, set[int]] = {}
             for cid in changed:
-                # what rested on cid's old place, and what may rest on its new one (or it on them)
-                dirty.update(self.carried.get(cid, ()))
+                # what rested on cid's old place, and what may rest on its new one, are asked about cid alone
+                for x in self.carried.get(cid, ()):
+                    fixes.setdefault(x, set()).add(cid)
                 t = tris.get(cid)
                 if t is None:
                     self._forget(cid)
                     continue
-                dirty.add(cid)
+                own.add(cid)
                 top = t.s[3]
-                # only a triangle whose bottom lies below cid's top can rest on it
-                dirty.update(b.id for b, _ in self._touching(t) if b.s[2] < top)
+                # only a triangle whose bottom lies no higher than cid's top can rest on it
+                for b, _ in self._touching(t):
+                    if b.s[2] <= top:
+                        fixes.setdefault(b.id, set()).add(cid)
             changed.clear()
-            todo = sorted(tid for tid in dirty if tid in tris)
+            for tid in sorted(own):
+                self._ask(tris[tid])
+            fixed = 0
+            for tid in sorted(fixes):
+                if tid not in own and tid in tris:
+                    self._fix(tris[tid], fixes[tid])
+                    fixed += 1
+            self.computed += len(own) + fixed
+            self.saved += len(tris) - len(own) - fixed
+            return
         for tid in todo:
             self._ask(tris[tid])
         self.computed += len(todo)
         self.saved += len(tris) - len(todo)
 
+    def _fix(self, x: Tri, cids: set[int]) -> None:
+        """Ask again only whether *x* rests on each of *cids* (triangles that changed); its other supports stand."""
+        st = self.state
+        kern = st.kernel
+        fr = kern.fraction
+        one = st.one
+        wsc = st.Wsc
+        tid = x.id
+        carried = self.carried
+        seeds = self._seeds
+        assert seeds is not None  # an incremental update
+        rests = dict(self.rests_on.get(tid, ()))
+        seeds.update(rests)         # every supporter's share changes with the total
+        seeds.add(tid)
+        xs = x.s
+        for c in cids:
+            if rests.pop(c, None) is not None:
+                cc = carried.get(c)
+                if cc is not None:
+                    cc.discard(tid)
+            b = st.tris.get(c)
+            if b is None or b.s[2] >= xs[3]:
+                continue
+            bs = b.s
+            pairs = [(b, ox) for ox in (0, -wsc, wsc) if bs[0] + ox <= xs[1] and bs[1] + ox >= xs[0]]
+            hits = kern.supports(st, x, pairs)
+            if hits:
+                rests[c] = sum((fr(e) for _, _, e in hits), _ZERO) / one
+                carried.setdefault(c, set()).add(tid)
+                seeds.add(c)
+        ordered = sorted(rests.items())
+        self.rests_on[tid] = ordered
+        sh = self.shares[tid] = _shares(ordered)
+        if sh:
+            self._hangs.discard(tid)
+        else:
+            self._hangs.add(tid)
+
     def _touching(self, t: Tri, below: bool = False) -> list[Pair]:
         """Candidates that may touch *t*: its R15 contacts (each at the image shifts that reach it), or the R-tree's."""
         st = self.state
         s = t.s
-        if self.contacts is None or self.contacts.adj is None:
+        co = self.contacts
+        # the contact graph serves only while it is current: nothing changed since its last update
+        if co is None or co.adj is None or not co.incremental or st.changed:
             return st.neighbours((s[0], s[2], s[1], s[3]), exclude=t, below=below)
         tris = st.tris
         wsc = st.Wsc
         x0, x1, top = s[0], s[1], s[3]
         out: list[Pair] = []
-        for bid in self.contacts.adj.get(t.id, ()):
+        for bid in co.adj.get(t.id, ()):
             b = tris[bid]
             bs = b.s
             if below and bs[2] >= top:
@@ -256,12 +355,20 @@ class LoadPaths:
         return out
 
     def _forget(self, tid: int) -> None:
+        seeds = self._seeds
         for bid, _ in self.rests_on.pop(tid, ()):
             c = self.carried.get(bid)
             if c is not None:
                 c.discard(tid)
+            if seeds is not None:
+                seeds.add(bid)     # it no longer receives what tid carried
         self.shares.pop(tid, None)
         self.carried.pop(tid, None)
+        self._hangs.discard(tid)
+        for d in (self.load, self.factors, self.weight_terms, self.exposed):
+            d.pop(tid, None)
+        if self.weight_load is not None:
+            self.weight_load.pop(tid, None)
 
     def _ask(self, t: Tri) -> None:
         st = self.state
@@ -270,10 +377,15 @@ class LoadPaths:
         one = st.one
         tid = t.id
         carried = self.carried
+        seeds = self._seeds
         for bid, _ in self.rests_on.get(tid, ()):
             c = carried.get(bid)
             if c is not None:
                 c.discard(tid)
+            if seeds is not None:
+                seeds.add(bid)
+        if seeds is not None:
+            seeds.add(tid)
         s = t.s
         ext: dict[int, int] = {}
         # a supporter touches t's box from below: a box starting at or above t's top cannot
@@ -286,14 +398,19 @@ class LoadPaths:
         self.rests_on[tid] = [(bid, fr(e) / one) for bid, e in rests] if not kern.native else [
             (bid, Fraction(e, one)) for bid, e in rests]
         for bid, _ in rests:
-            if bid != FLOOR:
-                c = carried.get(bid)
-                if c is None:
-                    carried[bid] = {tid}
-                else:
-                    c.add(tid)
+            c = carried.get(bid)
+            if c is None:
+                carried[bid] = {tid}
+            else:
+                c.add(tid)
+            if seeds is not None:
+                seeds.add(bid)
         carried.setdefault(tid, set())
-        self.shares[tid] = _shares(rests) if kern.native else _shares([(bid, fr(e)) for bid, e in rests])
+        sh = self.shares[tid] = _shares(rests) if kern.native else _shares([(bid, fr(e)) for bid, e in rests])
+        if sh:
+            self._hangs.discard(tid)
+        else:
+            self._hangs.add(tid)
 
     # ----------------------------------------------------------------- exposure
     def _expose(self) -> None:
@@ -313,8 +430,14 @@ class LoadPaths:
         # the envelope: breakpoints xs[0] = 0 < ... and, for the piece [xs[k], xs[k+1]), its holder (Tri, ox) or None
         xs: list[int] = [0]
         held: list[tuple[Tri, int] | None] = [None]
+        bare = wsc                  # the length no triangle holds yet
+        low: int | None = None      # the lowest bottom of any triangle that has held a piece (a bound on the holders')
+
+        def lies_above(lower: Tri, upper: Tri, rel: int) -> bool:
+            return above(st, lower, upper, rel)
+
         for t in sorted(st.tris.values(), key=_top, reverse=True):
-            if _complete(held, t.s[3]):
+            if not bare and low is not None and t.s[3] <= low:
                 break
             x0, x1 = t.s[0], t.s[1]
             # every image whose open x-range meets (0, W): x1 + k W > 0 and x0 + k W < W
@@ -324,86 +447,117 @@ class LoadPaths:
                 a = x0 + ox if x0 + ox > 0 else 0
                 b = x1 + ox if x1 + ox < wsc else wsc
                 if b > a:
-                    _insert(xs, held, a, b, wsc, t, ox, lambda lower, upper, rel: above(st, lower, upper, rel))
+                    took, bare_taken = _insert(xs, held, a, b, wsc, t, ox, lies_above)
+                    bare -= bare_taken
+                    if took and (low is None or t.s[2] < low):
+                        low = t.s[2]
                 k += 1
         fr = kern.fraction
         one = st.one
         exposed: dict[int, Fraction] = {}
-        bare = _ZERO
+        floor_bare = _ZERO
         ends = xs[1:] + [wsc]
         for x, e, h in zip(xs, ends, held):
             w = fr(e - x) / one
             if h is None:
-                bare += w
+                floor_bare += w
             else:
                 tid = h[0].id
                 exposed[tid] = exposed.get(tid, _ZERO) + w
+        seeds = self._seeds
+        if seeds is not None:
+            old = self.exposed
+            seeds.update(tid for tid in old.keys() ^ exposed.keys())
+            seeds.update(tid for tid, e in exposed.items() if old.get(tid) != e)
         self.exposed = exposed
-        self.floor_exposed = bare
+        self.floor_exposed = floor_bare
 
     # -------------------------------------------------------------- propagation
     def _propagate(self) -> None:
-        """lambda (and mu) of every triangle, each after all that rest on it (R25); the factors of R26."""
+        """lambda (and mu) of the triangles whose load may have changed, each after all that rest on it (R25).
+
+        A full update takes every triangle; an incremental one the seeds
+        (triangles that changed, whose exposure changed, or that gained or
+        lost something resting on them) and everything below them along
+        the shares: nothing else can change.  Each load is pulled from
+        what rests on it, in Kahn's order over those triangles.
+        """
         st = self.state
         tris = st.tris
         shares = self.shares
+        carried = self.carried
+        exposed = self.exposed
         weighted = self.unit_weight > 0
-        load = {tid: _ZERO for tid in tris}
-        for tid, e in self.exposed.items():
-            load[tid] = e
-        mu: dict[int, Fraction] = {}
+        load = self.load
+        mu = self.weight_load if weighted and self.weight_load is not None else {}
+        seeds = self._seeds
+        if seeds is None:
+            todo: set[int] | dict[int, Tri] = tris
+            load = self.load = {}
+            mu = {}
+            self.factors, self.weight_terms = {}, {}
+        else:
+            # the seeds and everything below them
+            todo = {tid for tid in seeds if tid in tris}
+            stack = list(todo)
+            while stack:
+                for bid, _ in shares[stack.pop()]:
+                    if bid != FLOOR and bid not in todo:
+                        todo.add(bid)
+                        stack.append(bid)
+        waiting = dict.fromkeys(todo, 0)
+        for tid in todo:
+            for bid, _ in shares[tid]:
+                if bid in waiting:
+                    waiting[bid] += 1
+        queue = [tid for tid, n in waiting.items() if n == 0]
+        area = None
         if weighted:
             fr = st.kernel.fraction
             one2 = 2 * st.one * st.one
-            mu = {tid: fr(area2(t.c)) / one2 for tid, t in tris.items()}
-        waiting = {tid: 0 for tid in tris}
-        for tid in tris:
-            for bid, _ in shares[tid]:
-                if bid != FLOOR:
-                    waiting[bid] += 1
-        queue = [tid for tid, n in waiting.items() if n == 0]
-        to_floor = hanging = w_floor = w_hanging = _ZERO
+
+            def area(t: Tri) -> Fraction:
+                return fr(area2(t.c)) / one2
+
         i = 0
         while i < len(queue):
             tid = queue[i]
             i += 1
-            lam = load[tid]
-            m = mu.get(tid, _ZERO)
-            sh = shares[tid]
-            if not sh:
-                hanging += lam
-                w_hanging += m
-                continue
-            for bid, q in sh:
-                part = lam if q == 1 else (lam * q if lam else _ZERO)
-                wpart = (m if q == 1 else m * q) if weighted else _ZERO
-                if bid == FLOOR:
-                    to_floor += part
-                    w_floor += wpart
-                    continue
-                if part:
-                    load[bid] += part
-                if weighted:
-                    mu[bid] += wpart
-                n = waiting[bid] - 1
-                waiting[bid] = n
-                if n == 0:
-                    queue.append(bid)
-        if len(queue) != len(tris):
+            lam = exposed.get(tid, _ZERO)
+            m = area(tris[tid]) if area is not None else _ZERO
+            for sid in carried.get(tid, ()):
+                for bid, q in shares[sid]:
+                    if bid == tid:
+                        v = load[sid]
+                        if v:
+                            lam += v if q == 1 else v * q
+                        if area is not None:
+                            w = mu[sid]
+                            m += w if q == 1 else w * q
+                        break
+            load[tid] = lam
+            if area is not None:
+                mu[tid] = m
+            for bid, _ in shares[tid]:
+                n = waiting.get(bid)
+                if n is not None:
+                    n -= 1
+                    waiting[bid] = n
+                    if n == 0:
+                        queue.append(bid)
+        if len(queue) != len(waiting):
             # R25's proof says this cannot happen (docs/model.md); say so loudly if it ever does
             stuck = sorted(tid for tid, n in waiting.items() if n > 0)
             raise InvariantError(f"load paths: triangles {stuck[:10]} rest on one another in a cycle")
-        self.load = load
-        self.to_floor, self.hanging = to_floor, hanging
+        self.recomputed += len(queue)
         self.weight_load = mu if weighted else None
-        self.weight_to_floor, self.weight_hanging = w_floor, w_hanging
-        factors: dict[int, float] = {}
-        terms: dict[int, float] = {}
+        factors = self.factors
+        terms = self.weight_terms
         gamma = self.unit_weight
-        fr = st.kernel.fraction
         one = st.one
         native = st.kernel.native
-        for tid, t in tris.items():
+        for tid in queue:
+            t = tris[tid]
             lam = load[tid]
             # lambda / width, correctly rounded: an integer division when the kernel holds integers
             if not lam:
@@ -414,8 +568,6 @@ class LoadPaths:
                 factors[tid] = float(lam / self._width(t))
             if weighted:
                 terms[tid] = gamma * float(mu[tid] / self._width(t))
-        self.factors = factors
-        self.weight_terms = terms
 
     # ------------------------------------------------------------------ checks
     def balance(self) -> Fraction:
@@ -438,21 +590,12 @@ def _first_image(x1: int, wsc: int) -> int:
     return -(x1 // wsc) if x1 % wsc else 1 - x1 // wsc
 
 
-def _complete(held: list[tuple[Tri, int] | None], top: int) -> bool:
-    """True when every piece is held and *top* is no higher than the lowest holder's bottom."""
-    low = None
-    for h in held:
-        if h is None:
-            return False
-        y0 = h[0].s[2]
-        if low is None or y0 < low:
-            low = y0
-    return low is not None and top <= low
-
-
 def _insert(xs: list[int], held: list[tuple[Tri, int] | None], a: int, b: int, wsc: int, t: Tri, ox: int,
-            above: Callable[[Tri, Tri, int], bool]) -> None:
-    """Let the image *t* + *ox* take the pieces of [a, b) where it lies above the holder, or that nothing holds."""
+            above: Callable[[Tri, Tri, int], bool]) -> tuple[bool, int]:
+    """Let the image *t* + *ox* take the pieces of [a, b) where it lies above the holder, or that nothing holds.
+
+    Returns (whether it took any piece, the length it took that nothing held).
+    """
     # split the envelope at a and b, so that [a, b) is a run of whole pieces
     for x in (a, b):
         if 0 < x < wsc:
@@ -462,10 +605,17 @@ def _insert(xs: list[int], held: list[tuple[Tri, int] | None], a: int, b: int, w
                 held.insert(k + 1, held[k])
     lo = bisect_right(xs, a) - 1
     hi = bisect_right(xs, b) - 1 if b < wsc else len(xs)
+    took = False
+    bare = 0
     for k in range(lo, hi):
         h = held[k]
-        if h is None or (h[0] is not t and above(h[0], t, ox - h[1])):
+        if h is None:
+            bare += (xs[k + 1] if k + 1 < len(xs) else wsc) - xs[k]
             held[k] = (t, ox)
+            took = True
+        elif h[0] is not t and above(h[0], t, ox - h[1]):
+            held[k] = (t, ox)
+            took = True
     # merge neighbours with the same holder, so that the envelope stays as short as the surface
     k = max(lo, 1)
     end = min(hi + 1, len(xs))
@@ -476,6 +626,7 @@ def _insert(xs: list[int], held: list[tuple[Tri, int] | None], a: int, b: int, w
             end -= 1
         else:
             k += 1
+    return took, bare
 
 
 def _shares(rests: list[tuple[int, int]] | list[tuple[int, Fraction]]) -> list[tuple[int, Fraction]]:
