@@ -233,7 +233,7 @@ def owned_entries(path: str | Path, also: Iterable[str] = ()) -> tuple[list[str]
 
     Owned: run.json and what it lists (a run folder), or golden.json and
     what it lists (a golden set), their checkpoint, and triclast's
-    temporary files (``.NAME.<12 hex>.tmp``, :func:`triclast.io.is_temp_name`,
+    temporary files (``.NAME.<12 hex>.tmp``, :func:`triclast.paths.is_temp_name`,
     and no other dot-name); a sub-folder is owned when all it holds is.
     Everything else is foreign, and so is whatever triclast never writes
     even where a listed name is: a symbolic link (never followed), a FIFO,
