@@ -63,11 +63,18 @@ nitpick_ignore = [("py:class", "Vertices"), ("py:class", "triclast.kernel.shapel
                   ("py:class", "tqdm")]
 # `triclast.cli` and `triclast.commands...` in a page stay literals: argparse only, documented by cli.md
 triclast_xref_unlisted = ("triclast.cli", "triclast.commands")
+# what the pages call an instance: `sim.compress()` links Simulation.compress (docs/_ext/triclast_xref.py)
+triclast_xref_instances = {
+    "sim": "triclast.Simulation", "ssim": "triclast.Simulation", "scene": "triclast.Scene", "state": "triclast.State",
+    "st": "triclast.State", "stream": "triclast.rng.Stream", "fracture": "triclast.effects.Fracture",
+    "falling": "triclast.effects.Falling", "kernel": "triclast.kernel.Kernel", "folder": "triclast.runfolder.RunFolder",
+}
 # a schematic JSON example ("...") is highlighted in Sphinx's relaxed mode: that is no broken page
 suppress_warnings = ["misc.highlighting_failure"]
 
 # -------------------------------------------------------------- MyST pages
-myst_enable_extensions = ["colon_fence", "dollarmath"]
+# $...$ and $$...$$ maths (as GitHub renders them too), and amsmath environments (align, cases) at top level
+myst_enable_extensions = ["colon_fence", "dollarmath", "amsmath"]
 # GitHub's anchors (`cli.md#triclast-paper`): the pages link to headings that way
 myst_heading_anchors = 4
 # a fence without a language (commands, --help texts) is shown as it is, not guessed to be Python
@@ -126,7 +133,134 @@ autodoc_typehints = "signature"
 numpydoc_show_class_members = False  # autodoc's :members: lists them once
 numpydoc_class_members_toctree = False
 numpydoc_xref_param_type = False
-numpydoc_validation_checks = set()
+# every public function, class and method has a docstring (GL08) with its Parameters (PR01: none left out, PR02:
+# none that it does not take), Returns (RT01) and an example (EX01), or the build fails (-W).  autodoc does not
+# show what has no docstring, so numpydoc never sees it: docs/_ext/triclast_xref.py warns of every public
+# function, class, method, property and constant of the reference's modules that has none
+numpydoc_validation_checks = {"GL08", "PR01", "PR02", "RT01", "EX01"}
+
+
+def _not_validated():
+    """``^name$`` of what numpydoc's checks are not for (functions, classes and methods are).
+
+    - A name a triclast module holds that is defined elsewhere (an import, a re-export): numpydoc sees its
+      docstring where autodoc looks at it and then skips it.  It is validated where it is defined
+      (``triclast.State`` as ``triclast.state.State``), and an import from another library
+      (``collections.abc.Mapping`` in a package) is not triclast's to document.
+    - Constants, attributes and properties: a value has no Parameters, Returns or example; that each one has
+      its doc comment or docstring is checked by docs/_ext/triclast_xref.py (``triclast_documented``).
+    """
+    import importlib
+    import inspect
+    import pkgutil
+    import re
+
+    def name(*parts):
+        return "^" + re.escape(".".join(parts)) + "$"
+
+    out = set()
+    names = ["triclast"] + [m.name for m in pkgutil.walk_packages(triclast.__path__, "triclast.") if m.name != "triclast.__main__"]
+    for modname in names:
+        mod = importlib.import_module(modname)
+        for attr, obj in vars(mod).items():
+            if inspect.isclass(obj) or inspect.isfunction(obj) or inspect.ismodule(obj):
+                if getattr(obj, "__module__", None) != modname:
+                    out.add(name(modname, attr))
+                elif inspect.isclass(obj):
+                    members = dict(vars(obj))
+                    members.update({k: None for k in getattr(obj, "__annotations__", {}) if k not in members})
+                    for k, v in members.items():
+                        if not (inspect.isfunction(v) or isinstance(v, (staticmethod, classmethod))):
+                            out.add(name(modname, attr, k))
+            else:
+                out.add(name(modname, attr))
+    return out
+
+
+# Modules whose docstrings are being completed (issue 26): numpydoc's checks and the check for undocumented
+# objects skip them until they leave this list, one module at a time
+REFERENCE_TO_DO = (
+    "triclast.accuracy",
+    "triclast.api",
+    "triclast.checkpoint",
+    "triclast.diagnostics",
+    "triclast.display",
+    "triclast.effects",
+    "triclast.effects.base",
+    "triclast.effects.coordination",
+    "triclast.effects.falling",
+    "triclast.effects.fracture",
+    "triclast.effects.loads",
+    "triclast.effects.ramp",
+    "triclast.effects.removal",
+    "triclast.effects.replenish",
+    "triclast.effects.weibull",
+    "triclast.ensemble.calibrate",
+    "triclast.ensemble.executors",
+    "triclast.ensemble.plots",
+    "triclast.ensemble.run",
+    "triclast.ensemble.tasks",
+    "triclast.golden.check",
+    "triclast.golden.ensemble_check",
+    "triclast.golden.format",
+    "triclast.golden.read",
+    "triclast.golden.record",
+    "triclast.golden.replay",
+    "triclast.golden.suite",
+    "triclast.implicit",
+    "triclast.index",
+    "triclast.invariants",
+    "triclast.io",
+    "triclast.kernel.area",
+    "triclast.kernel.contact",
+    "triclast.kernel.dyadic",
+    "triclast.kernel.exact",
+    "triclast.kernel.modes",
+    "triclast.kernel.protocol",
+    "triclast.kernel.shapely_",
+    "triclast.kernel.shapely_kernel",
+    "triclast.kernel.support",
+    "triclast.kernel.sweep",
+    "triclast.kernel.triangle",
+    "triclast.measures",
+    "triclast.paper.analysis",
+    "triclast.paper.explicit",
+    "triclast.paper.fig4",
+    "triclast.paper.figures",
+    "triclast.paper.files",
+    "triclast.paper.implicit_voids",
+    "triclast.paper.options",
+    "triclast.paper.report",
+    "triclast.paper.run",
+    "triclast.paper.seeds",
+    "triclast.paths",
+    "triclast.plot",
+    "triclast.reporters",
+    "triclast.rng",
+    "triclast.runfolder",
+    "triclast.scene",
+    "triclast.simulation",
+    "triclast.state",
+    "triclast.view",
+    "triclast.view.encode",
+    "triclast.view.paraview",
+    "triclast.view.source",
+)
+
+
+def _to_do():
+    import importlib
+    import re
+
+    out = set()
+    for modname in REFERENCE_TO_DO:
+        for attr in vars(importlib.import_module(modname)):
+            out.add("^" + re.escape(f"{modname}.{attr}") + r"(\..*)?$")
+    return out
+
+
+numpydoc_validation_exclude = _not_validated() | _to_do()
+triclast_reference_to_do = REFERENCE_TO_DO
 
 # -------------------------------------------------------------- HTML
 html_theme = "pydata_sphinx_theme"

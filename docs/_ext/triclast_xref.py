@@ -16,6 +16,20 @@ Two things, both checked at build time (``nitpicky``, warnings are errors):
   names under ``triclast_xref_unlisted`` (the command line's argparse
   modules: the CLI page documents them).  On GitHub the pages show the same
   literals.
+- A short name is linked too, as a reader takes it: ```Simulation```,
+  ```Scene.from_dict```, ```plot.draw_sample``` (under ``triclast``),
+  ```sim.compress()``` and ```state.copy(kernel)``` (an instance named as
+  ``triclast_xref_instances`` says), ```protocol``` in the row or paragraph
+  of ```triclast.kernel``` and ```maxfall(t, d)``` in that of
+  ```triclast.effects.Falling``` (the triclast names before it in the same
+  paragraph, list item or table row), ```make_effect``` (a name with a
+  capital or an underscore that only one module defines).  A short literal
+  that names nothing documented (a parameter, a file, a value) stays a
+  literal, silently.
+- A link to another page whose text is the page's file name
+  (``[model.md](model.md)``, ``[cli.md](cli.md#scene-files)``: what reads
+  well on GitHub) shows the page's title on the site, and the section's
+  title after it for a link to a section ("The command line: Scene files").
 - Names a module imports only for the type checker (``if TYPE_CHECKING:``,
   to keep ``triclast.kernel`` below the modules it serves, or to break an
   import cycle) are made importable in that module for the build, so that
@@ -28,6 +42,7 @@ import ast
 import importlib
 import inspect
 import pkgutil
+import posixpath
 import re
 
 from docutils import nodes
@@ -70,13 +85,27 @@ def canonical(dotted):
     module, qualname = getattr(obj, "__module__", None), getattr(obj, "__qualname__", None)
     if (inspect.isclass(obj) or inspect.isfunction(obj)) and module and qualname and "<" not in qualname:
         return f"{module}.{qualname}"
-    # a property, a constant or an attribute: its owner's canonical name and its own
+    # a property, a constant or an attribute: its owner's canonical name and its own (a constant a package
+    # re-exports: the module that assigns it)
     owner = canonical(".".join(parts[:-1])) if len(parts) > 1 else None
+    if owner is not None and inspect.ismodule(lookup(owner)):
+        home = _data_home(parts[-1], obj)
+        if home is not None:
+            return home
     return f"{owner}.{parts[-1]}" if owner else None
 
 
 def resolve_reexported(app, env, node, contnode):
     """missing-reference: resolve ``triclast.X`` through the name it is defined under."""
+    candidates = node.get("triclast_candidates")
+    if candidates:
+        # a short name (LinkLiterals): the first reading of it that has an entry, else the literal as it was
+        for target in candidates:
+            node["reftarget"] = target
+            found = _resolve(app, env, node, contnode) or _resolve_as_is(env, app, node, contnode, target)
+            if found is not None:
+                return found
+        return contnode
     found = _resolve(app, env, node, contnode)
     if found is None and node.get("triclast_literal"):
         name = node["reftarget"]
@@ -111,29 +140,177 @@ def _resolve(app, env, node, contnode):
     return py.resolve_xref(env, node["refdoc"], app.builder, "obj", name, node, contnode)
 
 
+def _resolve_as_is(env, app, node, contnode, target):
+    py = env.get_domain("py")
+    if not py.find_obj(env, None, None, target, None, 0):
+        return None
+    return py.resolve_xref(env, node["refdoc"], app.builder, "obj", target, node, contnode)
+
+
+SHORT = re.compile(r"^([A-Za-z_][A-Za-z0-9_]*(?:\.[A-Za-z_][A-Za-z0-9_]*)*)(?:\(.*\))?$", re.S)
+_DEFINED = {}
+
+
+def defined_names():
+    """{name: {canonical names}} of every public function, class and constant a triclast module defines."""
+    if not _DEFINED:
+        import triclast
+
+        mods = [triclast] + [importlib.import_module(m.name) for m in
+                             pkgutil.walk_packages(triclast.__path__, "triclast.") if m.name != "triclast.__main__"]
+        for mod in mods:
+            for name in getattr(mod, "__all__", ()):
+                where = canonical(f"{mod.__name__}.{name}")
+                if where is not None and not inspect.ismodule(lookup(where)):
+                    _DEFINED.setdefault(name, set()).add(where)
+    return _DEFINED
+
+
+def _documentable(obj):
+    return obj is not None
+
+
+def short_candidates(name, contexts, instances):
+    """The triclast names a short literal *name* may mean, the likeliest first (see the module's docstring)."""
+    out = []
+    head, _, rest = name.partition(".")
+    if head in instances:
+        out.append(instances[head] + ("." + rest if rest else ""))
+    for ctx in reversed(contexts):
+        out.append(f"{ctx}.{name}")
+        parent = ctx.rpartition(".")[0]
+        if parent and parent != "triclast":
+            out.append(f"{parent}.{name}")
+    top = f"triclast.{name}"
+    if "." in name or not inspect.ismodule(lookup(top)):
+        out.append(top)
+    if "." not in name and ("_" in name.strip("_") or name[:1].isupper()):
+        where = defined_names().get(name, set())
+        if len(where) == 1:
+            out.extend(where)
+    elif head[:1].isupper():  # Ramp.to_dict(): a class only one module defines, and its member
+        where = defined_names().get(head, set())
+        if len(where) == 1:
+            out.append(f"{next(iter(where))}.{rest}")
+    seen, keep = set(), []
+    for c in out:
+        if c not in seen and c.startswith("triclast.") and _documentable(lookup(c)):
+            seen.add(c)
+            keep.append(c)
+    return keep
+
+
+def _block(node):
+    """The table row, list item or paragraph a literal sits in (the scope of its context): the row of a cell."""
+    near = None
+    while node is not None and not isinstance(node, (nodes.section, nodes.document)):
+        if isinstance(node, (nodes.row, nodes.list_item)):
+            return node
+        if near is None and isinstance(node, (nodes.paragraph, nodes.term, nodes.title)):
+            near = node
+        node = node.parent
+    return near if near is not None else node
+
+
+_HOMES = {}
+
+
+def _data_home(name, value):
+    """The module that assigns the constant *name* (a package re-exports it under its own name too)."""
+    key = (name, id(value))
+    if key not in _HOMES:
+        _HOMES[key] = _find_data_home(name, value)
+    return _HOMES[key]
+
+
+def _find_data_home(name, value):
+    import triclast
+
+    for m in pkgutil.walk_packages(triclast.__path__, "triclast."):
+        if m.name == "triclast.__main__":
+            continue
+        mod = importlib.import_module(m.name)
+        if name in getattr(mod, "__all__", ()) and vars(mod).get(name) is value:
+            if re.search(rf"^{re.escape(name)}\s*(:[^=\n]*)?=", inspect.getsource(mod), re.M):
+                return f"{m.name}.{name}"
+    return None
+
+
 class LinkLiterals(SphinxTransform):
-    """In the markdown pages, `triclast.x.y` literals become references to the API reference."""
+    """In the markdown pages, literals that name triclast objects become references to the API reference."""
 
     default_priority = 400
 
     def apply(self):
         if str(self.env.doc2path(self.env.docname)).endswith(".rst"):
             return  # the API reference itself: its references are explicit
+        instances = self.config.triclast_xref_instances
+        contexts = {}  # block -> the triclast names met in it so far, in order
         for lit in list(self.document.findall(nodes.literal)):
             if isinstance(lit.parent, (nodes.reference, addnodes.pending_xref, nodes.literal_block)):
                 continue
-            m = NAME.match(lit.astext())
-            if not m:
-                continue
-            name = m.group(1)
-            if lookup(name) is None:
-                logger.warning("the page names %s, which triclast does not have (renamed or removed?)", name,
-                               location=lit, type="triclast", subtype="name")
-                continue
-            ref = addnodes.pending_xref("", refdomain="py", reftype="obj", reftarget=name, refexplicit=True,
-                                        refwarn=False, refdoc=self.env.docname, triclast_literal=True)
+            text = lit.astext()
+            block = _block(lit)
+            ctx = contexts.setdefault(id(block), [])
+            m = NAME.match(text)
+            if m:
+                name = m.group(1)
+                if lookup(name) is None:
+                    logger.warning("the page names %s, which triclast does not have (renamed or removed?)", name,
+                                   location=lit, type="triclast", subtype="name")
+                    continue
+                ctx.append(name)
+                ref = addnodes.pending_xref("", refdomain="py", reftype="obj", reftarget=name, refexplicit=True,
+                                            refwarn=False, refdoc=self.env.docname, triclast_literal=True)
+            else:
+                m = SHORT.match(text)
+                if not m:
+                    continue
+                candidates = short_candidates(m.group(1), ctx, instances)
+                if not candidates:
+                    continue
+                ctx.append(candidates[0])
+                ref = addnodes.pending_xref("", refdomain="py", reftype="obj", reftarget=candidates[0],
+                                            refexplicit=True, refwarn=False, refdoc=self.env.docname,
+                                            triclast_candidates=candidates)
             lit.replace_self(ref)
             ref += lit
+
+
+_PAGE_FILE = re.compile(r"(?:docs/)?((?:[\w-]+/)*[\w-]+)\.md")
+
+
+def page_titles(app, doctree, docname):
+    """doctree-resolved: a link whose text is a page's file name shows the page's title (and its section's)."""
+    env = app.env
+    sections = {}
+
+    def section_title(target, anchor):
+        if target not in sections:
+            found = {}
+            for sec in env.get_doctree(target).findall(nodes.section):
+                title = sec[0].astext() if len(sec) and isinstance(sec[0], nodes.title) else None
+                for key in list(sec["ids"]) + [sec.get("slug")]:
+                    if key and title:
+                        found.setdefault(key, title)
+            sections[target] = found
+        return sections[target].get(anchor)
+
+    here = posixpath.dirname(docname)
+    for ref in list(doctree.findall(nodes.reference)):
+        m = _PAGE_FILE.fullmatch(ref.astext())
+        if not m or "://" in ref.get("refuri", "://"):
+            continue
+        target = m.group(1) if ref.astext().startswith("docs/") else posixpath.normpath(posixpath.join(here, m.group(1)))
+        if target not in env.titles:
+            continue
+        title = env.titles[target].astext()
+        anchor = ref.get("refuri", "").partition("#")[2]
+        sub = section_title(target, anchor) if anchor else None
+        text = f"{title}: {sub}" if sub and sub != title else title
+        for t in list(ref.findall(nodes.Text)):
+            t.parent.replace(t, nodes.Text(text))
+            break
 
 
 def _is_type_checking(test):
@@ -166,9 +343,124 @@ def load_type_checking_names(app=None):
                             mod.__dict__.setdefault(name, value)
 
 
+#: a class's attributes (dataclass, NamedTuple and TypedDict fields) are not checked yet: many are the keys of a
+#: file format that docs/formats.md documents
+CHECK_ATTRIBUTES = False
+
+
+def reference_modules(srcdir):
+    """{module: ignores __all__} of the ``automodule`` directives of the API reference (``reference/*.rst``)."""
+    import pathlib
+
+    out = {}
+    for rst in sorted(pathlib.Path(srcdir, "reference").glob("*.rst")):
+        for m in re.finditer(r"^\.\. automodule:: (\S+)\n((?:   :\S+:.*\n)*)", rst.read_text(), re.M):
+            out[m.group(1)] = "ignore-module-all" in m.group(2)
+    return out
+
+
+def _attribute_names(doc):
+    """The names an ``Attributes`` or ``Parameters`` section of a numpydoc docstring documents."""
+    from numpydoc.docscrape import NumpyDocString
+
+    try:
+        parsed = NumpyDocString(doc or "")
+    except Exception:  # a docstring numpydoc cannot read: numpydoc's own check says so
+        return set()
+    names = set()
+    for section in ("Attributes", "Parameters", "Other Parameters"):
+        for item in parsed[section]:
+            names.update(n.strip().lstrip("*") for n in item.name.split(","))
+    return names
+
+
+def undocumented(modules):
+    """(name, what) of every public object of *modules* (see :func:`reference_modules`) without documentation.
+
+    Functions, classes, methods and properties need a docstring; a module's
+    constants a doc comment (``#:``) or a docstring after them; a class's
+    attributes (dataclass and NamedTuple fields, annotated or assigned class
+    attributes) a doc comment or an entry in the class's ``Attributes`` (or
+    ``Parameters``) section.  Names autodoc leaves out (private ones, and
+    what a module imports) are left out here too.
+    """
+    from sphinx.pycode import ModuleAnalyzer
+
+    out = []
+    for modname, ignore_all in modules.items():
+        mod = importlib.import_module(modname)
+        try:
+            attr_docs = ModuleAnalyzer.for_module(modname).find_attr_docs()
+        except Exception:
+            attr_docs = {}
+        public = getattr(mod, "__all__", None)
+        if public is None or ignore_all:
+            public = [n for n in vars(mod) if not n.startswith("_")]
+        for name in public:
+            obj = getattr(mod, name, None)
+            if inspect.ismodule(obj):
+                continue
+            if inspect.isclass(obj) or inspect.isfunction(obj):
+                if obj.__module__ != modname:
+                    continue  # documented where it is defined
+                if not inspect.getdoc(obj) or (inspect.isclass(obj) and obj.__doc__ is None):
+                    out.append((f"{modname}.{name}", "class" if inspect.isclass(obj) else "function"))
+                if inspect.isclass(obj):
+                    out.extend(_undocumented_members(modname, name, obj, attr_docs))
+            elif ("", name) not in attr_docs and re.search(rf"^{re.escape(name)}\s*(:[^=\n]*)?=",
+                                                           inspect.getsource(mod), re.M):
+                out.append((f"{modname}.{name}", "constant"))  # assigned here (a re-export is checked at home)
+    return out
+
+
+def _undocumented_members(modname, clsname, cls, attr_docs):
+    fields = _attribute_names(cls.__doc__)
+    members = {k: v for k, v in vars(cls).items() if not k.startswith("_")}
+    for k in getattr(cls, "__annotations__", {}):
+        if not k.startswith("_"):
+            members.setdefault(k, None)
+    for k in getattr(cls, "_fields", ()):  # a NamedTuple's fields
+        members.setdefault(k, None)
+    for k, v in members.items():
+        name = f"{modname}.{clsname}.{k}"
+        if isinstance(v, (staticmethod, classmethod)):
+            v = v.__func__
+        if inspect.isfunction(v) or isinstance(v, property):
+            # inherited docstrings count, as autodoc shows them (a subclass's override of a documented method)
+            if not (v.__doc__ or "").strip() and not _inherited_doc(cls, k):
+                yield name, "property" if isinstance(v, property) else "method"
+        elif inspect.isclass(v) or not CHECK_ATTRIBUTES:
+            continue
+        elif k not in fields and (clsname, k) not in attr_docs:
+            yield name, "attribute"
+
+
+def _inherited_doc(cls, name):
+    for base in cls.__mro__[1:]:
+        v = vars(base).get(name)
+        if v is not None:
+            if isinstance(v, (staticmethod, classmethod)):
+                v = v.__func__
+            return bool((getattr(v, "__doc__", None) or "").strip())
+    return False
+
+
+def check_documented(app, env):
+    """env-check-consistency: a warning for every undocumented public object of the reference's modules."""
+    modules = {m: v for m, v in reference_modules(app.srcdir).items() if m not in app.config.triclast_reference_to_do}
+    for name, what in undocumented(modules):
+        logger.warning("the API reference has no documentation for the %s %s (give it a docstring, a doc comment "
+                       "'#:', or an entry in its class's Attributes section)", what, name,
+                       type="triclast", subtype="undocumented")
+
+
 def setup(app):
     app.connect("builder-inited", load_type_checking_names)
     app.add_config_value("triclast_xref_unlisted", (), "env")
+    app.add_config_value("triclast_xref_instances", {}, "env")
+    app.add_config_value("triclast_reference_to_do", (), "env")
     app.connect("missing-reference", resolve_reexported)
     app.add_transform(LinkLiterals)
+    app.connect("doctree-resolved", page_titles)
+    app.connect("env-check-consistency", check_documented)
     return {"parallel_read_safe": True, "parallel_write_safe": True}

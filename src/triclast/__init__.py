@@ -21,8 +21,7 @@ from triclast.api import (
     solid,
     split_one,
 )
-from triclast.contract import CONTRACT_VERSION
-from triclast.contract import VERSION as __version__
+from triclast.contract import CONTRACT_VERSION, VERSION
 from triclast.errors import (
     InvariantError,
     NoSuchTriangle,
@@ -36,6 +35,9 @@ from triclast.errors import (
 from triclast.scene import Scene, load_scene
 from triclast.simulation import Reporter, Simulation
 from triclast.state import FLOOR, State, Tri
+
+#: the version of triclast (:data:`triclast.contract.VERSION`), as pip and ``triclast --version`` name it
+__version__ = VERSION
 
 __all__ = [
     "__version__",

@@ -23,19 +23,62 @@ __all__ = [
 
 
 class TriclastError(Exception):
-    """Base class of the errors a user can cause and fix."""
+    """Base class of the errors a user can cause and fix.
+
+    Examples
+    --------
+    >>> import triclast
+    >>> try:
+    ...     triclast.load_scene(None, nx=1)
+    ... except triclast.TriclastError as exc:   # any of them: a bad scene, file, value or output
+    ...     print(type(exc).__name__, exc)
+    SceneError sample.nx must be >= 2, got 1
+    """
 
 
 class SceneError(TriclastError, ValueError):
-    """A scene or option is invalid: unknown key, value out of range, bad triangle."""
+    """A scene or option is invalid: unknown key, value out of range, bad triangle.
+
+    Examples
+    --------
+    >>> import triclast
+    >>> try:
+    ...     triclast.hand_made(4, 4, [((1, 0), (1, 1), (0, 0)), ((1, 0), (1, 1), (0, 0))])
+    ... except triclast.SceneError as exc:
+    ...     print(exc)
+    triangles 0 and 1 overlap (their interiors intersect)
+    """
 
 
 class StateFormatError(TriclastError, ValueError):
-    """A state, golden or scene file cannot be read: wrong version, missing keys, bad values."""
+    """A state, golden or scene file cannot be read: wrong version, missing keys, bad values.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> from triclast.io import load_state
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "state.json"
+    >>> _ = path.write_text('{"format": "triclast-state", "version": 99}')
+    >>> try:
+    ...     load_state(path)
+    ... except StateFormatError as exc:
+    ...     print(str(exc).split(": ", 1)[1])
+    state format version 99 is not supported (this triclast reads version 1)
+    """
 
 
 class NoSuchTriangle(TriclastError, KeyError):
-    """An id names no triangle of the state (a KeyError too, as a dict lookup would raise)."""
+    """An id names no triangle of the state (a KeyError too, as a dict lookup would raise).
+
+    Examples
+    --------
+    >>> import triclast
+    >>> try:
+    ...     triclast.solid(2, 1)[7]
+    ... except KeyError as exc:
+    ...     print(exc)
+    there is no triangle 7 in this state
+    """
 
     def __str__(self) -> str:
         # KeyError would quote the message
@@ -48,23 +91,93 @@ class PrecisionError(TriclastError, ArithmeticError):
     triclast's own kinematics never needs float64 (it is exact on integers);
     this is raised by adapters that hand coordinates to float libraries
     (Shapely predicates, float-based accuracy modes) instead of rounding.
+
+    Examples
+    --------
+    >>> from fractions import Fraction
+    >>> import triclast
+    >>> from triclast.kernel.shapely_ import polygon
+    >>> y = 2 + Fraction(1, 2**60)          # 61 significant bits: no float64 holds it
+    >>> st = triclast.hand_made(4, 4, [((1, y), (1, y + 1), (0, y))])
+    >>> try:
+    ...     polygon(st[0])
+    ... except triclast.PrecisionError as exc:
+    ...     print(exc)
+    triangle 0: coordinate 2305843009213693953/1152921504606846976 is not exactly a float64
     """
 
 
 class InvariantError(RuntimeError):
-    """The engine found a broken invariant (interiors overlapping): a bug, please report it."""
+    """The engine found a broken invariant (interiors overlapping): a bug, please report it.
+
+    Examples
+    --------
+    A state built without the checks of a hand-made scene, then checked:
+
+    >>> from triclast.invariants import check_state
+    >>> from triclast.scene import build_hand_made
+    >>> twice = [((1, 0), (1, 1), (0, 0))] * 2
+    >>> try:
+    ...     check_state(build_hand_made(4, 4, twice, validate=False))
+    ... except InvariantError as exc:
+    ...     print(exc)
+    interiors of triangles 0 and 1 overlap
+    """
 
 
 class RunawayError(TriclastError, RuntimeError):
-    """The kinematic rule exceeded its move guard (MODEL.md R8)."""
+    """The kinematic rule exceeded its move guard (MODEL.md R8).
+
+    Examples
+    --------
+    A triangle that lands on a corner and slides on needs two moves; a guard of one stops it:
+
+    >>> import triclast
+    >>> from triclast.effects import Falling
+    >>> st = triclast.hand_made(4, 8, [((1, 0), (1, 1), (0, 0)), ((1, 5), (1, 6), (0, 5))])
+    >>> sim = triclast.new_simulation(st, effects=[Falling(max_moves=1)], draws=[0] * 4)
+    >>> try:
+    ...     sim.start()
+    ... except triclast.RunawayError as exc:
+    ...     print(exc)
+    triangle 1 made more than 1 moves in one application of the rule (R8 guard)
+    """
 
 
 class OutputError(TriclastError, OSError):
-    """An output file or folder cannot be written (or replaced): the message names the path and the reason."""
+    """An output file or folder cannot be written (or replaced): the message names the path and the reason.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> import triclast
+    >>> from triclast.io import save_state
+    >>> notes = pathlib.Path(tempfile.mkdtemp()) / "notes.txt"
+    >>> _ = notes.write_text("a file, not a folder")
+    >>> try:
+    ...     save_state(notes / "state.json", triclast.solid(2, 1))
+    ... except triclast.OutputError as exc:
+    ...     print(str(exc).replace(str(notes), "notes.txt"))
+    cannot create the folder notes.txt: a file of that name exists
+    """
 
 
 def output_error(exc: OSError, path: str | Path | None = None, doing: str = "write") -> OutputError:
     """The :class:`OutputError` of an ``OSError`` *exc* met writing *path*: one line, path and reason.
+
+    Parameters
+    ----------
+    exc : OSError
+        What the operating system said.
+    path : str or pathlib.Path, optional
+        The path written, when *exc* names none.
+    doing : str
+        What was being done to it (``"write"``, ``"replace"``, ...).
+
+    Returns
+    -------
+    OutputError
+        To raise (``from None``: the message says all a user needs).
 
     Examples
     --------

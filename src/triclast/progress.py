@@ -115,30 +115,121 @@ class Lines:
 
     # tqdm's interface, as the commands use it
     def update(self, n: int = 1) -> None:
-        """Count *n* more."""
+        """Count *n* more.
+
+        Parameters
+        ----------
+        n : int
+            How many more.
+
+        Examples
+        --------
+        >>> bar = Lines(10, "init", every=60)
+        >>> bar.update(), bar.update(2), bar.n
+        (None, None, 3)
+        >>> bar.close()
+        """
         self.n += n
 
     def set_description_str(self, desc: str) -> None:
-        """The stage's name (tqdm's ``set_description_str``)."""
+        """Name the stage anew (tqdm's ``set_description_str``).
+
+        Parameters
+        ----------
+        desc : str
+            The name that starts each line from now on.
+
+        Examples
+        --------
+        >>> bar = Lines(2083, "compress", unit="tri", every=60)
+        >>> bar.set_description_str("compress (to 2083 triangles)")
+        >>> bar.line()
+        'compress (to 2083 triangles): 0/2083 tri (0 %), 0 s'
+        >>> bar.close()
+        """
         self.desc = desc
 
     def set_postfix(self, refresh: bool = True, **values: object) -> None:
-        """``key=value`` pairs after the count (tqdm's ``set_postfix``; *refresh* is tqdm's and changes nothing here)."""
+        """``key=value`` pairs after the count (tqdm's ``set_postfix``).
+
+        Parameters
+        ----------
+        refresh : bool
+            tqdm's; nothing here (the lines come at their own pace).
+        **values
+            The pairs, in their order.
+
+        Examples
+        --------
+        >>> bar = Lines(None, "compress", unit="pass", every=60)
+        >>> bar.set_postfix(passes=3, stress="0.91", refresh=False)
+        >>> bar.line()
+        'compress: 0 pass, passes=3, stress=0.91, 0 s'
+        >>> bar.close()
+        """
         self.postfix = ", ".join(f"{k}={v}" for k, v in values.items())
 
     def set_postfix_str(self, text: str, refresh: bool = True) -> None:
-        """A text after the count (tqdm's ``set_postfix_str``)."""
+        """A text after the count (tqdm's ``set_postfix_str``).
+
+        Parameters
+        ----------
+        text : str
+            The text.
+        refresh : bool
+            tqdm's; nothing here.
+
+        Examples
+        --------
+        >>> bar = Lines(None, "paper", unit="", every=60)
+        >>> bar.set_postfix_str("drawing the figures")
+        >>> bar.line()
+        'paper: drawing the figures, 0 s'
+        >>> bar.close()
+        """
         self.postfix = text
 
     def refresh(self) -> None:
-        """Nothing: the lines come at their own pace (a log is not redrawn)."""
+        """Nothing: the lines come at their own pace (a log is not redrawn).
+
+        Examples
+        --------
+        >>> bar = Lines(1, "init", every=60)
+        >>> bar.refresh()
+        >>> bar.close()
+        """
 
     def write(self, text: str, file: TextIO | None = None) -> None:
-        """Print *text* as a line of its own (tqdm's ``write``)."""
+        """Print *text* as a line of its own (tqdm's ``write``).
+
+        Parameters
+        ----------
+        text : str
+            The line.
+        file : file-like, optional
+            Where it goes (default: where the bar's lines go).
+
+        Examples
+        --------
+        >>> import io
+        >>> log = io.StringIO()
+        >>> bar = Lines(8, "ensemble", unit="task", stream=log, every=60)
+        >>> bar.write("task seed-3 failed: ...")
+        >>> log.getvalue()
+        'task seed-3 failed: ...\\n'
+        >>> bar.close()
+        """
         print(text, file=file or self._stream(), flush=True)
 
     def close(self) -> None:
-        """End the bar: no more lines from it."""
+        """End the bar: no more lines from it (closing it again does nothing).
+
+        Examples
+        --------
+        >>> bar = Lines(1, "init", every=60)
+        >>> bar.close(), bar.close(), bar.closed
+        (None, None, True)
+        """
         if not self.closed:
             self.closed = True
             _PRINTER.close(self)
@@ -151,6 +242,14 @@ class Lines:
         str
             ``desc: n/total unit (pct %), postfix, seconds`` (without the
             parts that are not known).
+
+        Examples
+        --------
+        >>> bar = Lines(1000, "init", every=60)
+        >>> bar.update(420)
+        >>> bar.line()
+        'init: 420/1000 it (42 %), 0 s'
+        >>> bar.close()
         """
         parts = []
         if self.unit:  # a bar with no unit counts nothing: it says what is under way (its postfix) and for how long
