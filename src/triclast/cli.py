@@ -20,7 +20,7 @@ from triclast.errors import TriclastError, output_error
 __all__ = ["main"]
 
 #: subcommand modules under triclast.commands, in the order of ``--help``
-COMMANDS = ("init", "paper", "golden", "check", "view", "export", "bench", "ensemble", "calibrate")
+COMMANDS = ("init", "paper", "golden", "check", "view", "export", "bench", "ensemble", "calibrate", "study")
 
 
 class _Parser(argparse.ArgumentParser):

@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING, Any, TypeAlias
 
 from triclast.ensemble import calibrate as cal
 from triclast.ensemble.run import PathArg, band, read_task_csv
+from triclast.ensemble.study import MEASURES
 from triclast.ensemble.tasks import Row, Task, Value, fmt_value
 
 if TYPE_CHECKING:
@@ -45,6 +46,8 @@ __all__ = [
     "normalised",
     "flow_curves",
     "plot_shape",
+    "yield_curves",
+    "plot_study",
 ]
 
 
@@ -484,3 +487,143 @@ def plot_shape(root: PathArg, tasks: Sequence[Task], rows: Sequence[Row], table:
                                        "this flow (splitting conserves area). Median and 5-95 % band over seeds.")
     paths.append(p)
     return paths
+
+
+# ------------------------------------------------------- figure-9 studies
+def yield_curves(root: PathArg, members: Iterable[tuple[Task, Mapping[str, Any]]], reading: str = "fixed",
+                 share: int = 5) -> Curves:
+    """Per complete run, e - e(σ_y) against σ/σ_y (σ_y: *share* % of the initial triangles broken) of *reading*."""
+    from fractions import Fraction
+
+    from triclast.measures import yield_point
+
+    out: Curves = []
+    for t, row in members:
+        if row.get("status") != "complete":
+            continue
+        rd = read_task_csv(root, t.name, "readings")
+        y = yield_point(read_task_csv(root, t.name, "history"), Fraction(share, 100))
+        if y is None or len(rd) < 2 or rd[0][reading] is None:
+            continue
+        sy = y["stress"]
+        pts = [r for r in rd[1:] if r[reading] is not None]
+        before = [r[reading] for r in pts if r["stress"] < sy]
+        e_y = before[-1] if before else rd[0][reading]
+        after = [r for r in pts if r["stress"] >= sy]
+        out.append(([1.0] + [r["stress"] / sy for r in after], [0.0] + [r[reading] - e_y for r in after]))
+    return out
+
+
+#: the studies' measures drawn against the study's axis, with their labels
+STUDY_PANELS = (("early_y5", "early share from yield (5 %)"), ("early", "early share from the first fracture"),
+                ("flat_until", "share of log stress with e flat"), ("net_fall", "net fall of e"),
+                ("fall_per_decade_y5", "fall of e per decade from yield"), ("flow_net_share", "net solid gained / solid"),
+                ("centroid_drop_share", "fall of the solid's centroid / H"), ("fit_decades", "decades of sizes in the fit range"))
+
+
+def plot_study(root: PathArg, name: str, tasks: Sequence[Task], rows: Sequence[Row], runs: Sequence[Mapping[str, Any]],
+               table: Sequence[Mapping[str, Any]], by: str, axis_label: str,
+               correlations: Sequence[Mapping[str, Any]] = ()) -> list[Path]:
+    """plots/<name>_curves.png, plots/<name>_measures.png and plots/<name>_e0.png of a size or looseness study.
+
+    *by*: the column the study varies (``nx`` or ``iterations``); runs that
+    differ in further parameters are drawn as further groups.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.colors
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    from triclast import plot
+
+    root = Path(root)
+    grouped = groups(tasks, rows)
+    keys = list(grouped)
+    cmap = plt.get_cmap("tab10")
+
+    def colors(i: int) -> str:
+        return matplotlib.colors.to_hex(cmap(i))
+    paths: list[Path] = []
+
+    def name_of(key: tuple[tuple[str, Value], ...]) -> str:
+        return label(key) or "all"
+
+    # curves from yield, one band per group
+    fig, axes = plot.subplots(1, 2, figsize=(12, 4.6), sharex=True)
+    for i, key in enumerate(keys):
+        for ax, reading in zip(axes, ("fixed", "whole")):
+            curves = yield_curves(root, grouped[key], reading)
+            if curves:
+                draw_band(curves, ax, color=colors(i % 10), label=name_of(key))
+    for ax, title in zip(axes, ("(a) the sub-sample (fixed window, R13)", "(b) the whole sample below its surface")):
+        ax.axhline(0, color="0.6", lw=0.5)
+        ax.set_xlabel("stress from yield σ/σ_y (σ_y: 5 % of the initial triangles broken; log scale)")
+        ax.set_ylabel("e - e(σ_y)")
+        ax.set_title(title + ": median and 5-95 % of the seeds (n each)", fontsize=9)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=7)
+            plot.log_ticks(ax)
+    p = root / "plots" / f"{name}_curves.png"
+    plot.save(fig, p, dpi=150, caption="Each band is drawn where at least half of its seeds have not stopped (the stop rule is a "
+                                       "triangle count).")
+    paths.append(p)
+    # the measures against the study's axis: every run, the median and its 95 % interval
+    fig, axs = plot.subplots(2, 4, figsize=(16, 7.5))
+    order = sorted({r[by] for r in runs if r.get(by) is not None})
+    others = sorted({tuple((k, v) for k, v in r.items() if k not in ("task", "seed", by, *_measure_names())) for r in runs},
+                    key=str)
+    rng = np.random.default_rng(0)  # the jitter of the dots only
+    for ax, (m, lab) in zip(axs, STUDY_PANELS):
+        for j, other in enumerate(others):
+            shift = (j - (len(others) - 1) / 2) * 0.12
+            for k, v in enumerate(order):
+                vals = [float(r[m]) for r in runs if r.get(by) == v and r.get(m) is not None
+                        and tuple((a, b) for a, b in r.items() if a not in ("task", "seed", by, *_measure_names())) == other]
+                if not vals:
+                    continue
+                ax.plot(k + shift + rng.uniform(-0.05, 0.05, len(vals)), vals, "o", ms=3, alpha=0.5, color=colors(j % 10))
+                cell = next((r for r in table if r.get(by) == v and r["measure"] == m and r.get("median") is not None
+                             and all(r.get(a) == b for a, b in other)), None)
+                if cell:
+                    ax.errorbar([k + shift], [cell["median"]], yerr=[[cell["median"] - cell["ci_lo"]], [cell["ci_hi"] - cell["median"]]],
+                                fmt="s", color="k", ms=5, capsize=3, lw=1.2)
+                    ax.annotate(f"n={cell['n']}", (k + shift, cell["median"]), fontsize=6, xytext=(4, 2), textcoords="offset points")
+        if m.startswith("early"):
+            ax.axhline(cal.STEEP_EARLY, color="tab:red", lw=0.8, ls="--")
+        if m == "fit_decades":
+            ax.axhline(1.0, color="tab:red", lw=0.8, ls="--")
+        ax.set_xticks(range(len(order)), [fmt_value(v) for v in order])
+        ax.set_xlabel(axis_label)
+        ax.set_title(lab, fontsize=8)
+        ax.tick_params(labelsize=7)
+    fig.tight_layout()
+    p = root / "plots" / f"{name}_measures.png"
+    plot.save(fig, p, dpi=150, caption="Dots: the runs (one a seed); squares and bars: the median and its 95 % bootstrap interval "
+                                       "over the seeds, n seeds. Dashed: early share 2/3 (the paper's 'steep, then level'), one "
+                                       "decade of sizes (a power law needs it).")
+    paths.append(p)
+    # looseness: e0 against the shape measures, with Spearman's rho
+    fig, axs = plot.subplots(1, 3, figsize=(14, 4.2))
+    rho = {c["y"]: c for c in correlations}
+    for ax, m in zip(axs, ("early_y5", "net_fall", "flat_until")):
+        for k, v in enumerate(order):
+            pts = [(float(r["e0"]), float(r[m])) for r in runs if r.get(by) == v and r.get(m) is not None and r.get("e0") is not None]
+            if pts:
+                ax.plot([p_[0] for p_ in pts], [p_[1] for p_ in pts], "o", ms=4, alpha=0.7, color=colors(k % 10),
+                        label=f"{axis_label} {fmt_value(v)} ({len(pts)} runs)")
+        c = rho.get(m)
+        ax.set_title(dict(STUDY_PANELS).get(m, m) + (f": Spearman ρ = {c['rho']:.2f} (p = {c['p']:.2g}, n = {c['n']})"
+                                                    if c and c["rho"] is not None else ""), fontsize=8)
+        ax.set_xlabel("e0 of the sub-sample (the loose sample)")
+        ax.legend(fontsize=6)
+    fig.tight_layout()
+    p = root / "plots" / f"{name}_e0.png"
+    plot.save(fig, p, dpi=150, caption="Every run's loose void ratio e0 against its curve's shape; ρ over all the runs drawn.")
+    paths.append(p)
+    return paths
+
+
+def _measure_names() -> tuple[str, ...]:
+    return MEASURES

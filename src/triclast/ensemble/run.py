@@ -30,12 +30,12 @@ from triclast.runfolder import RunFolder, output_path, read_status
 if TYPE_CHECKING:
     from tqdm import tqdm
 
-    from triclast.reporters import BoundaryFlow, GradingHistory, VoidRatioReadings
+    from triclast.reporters import BoundaryFlow, GradingHistory, Settlement, SubsampleFractures, VoidRatioReadings
     from triclast.scene import Scene
     from triclast.simulation import Simulation
 
     #: a reporter of one of the extra measures (:data:`EXTRAS`)
-    ExtraReporter: TypeAlias = VoidRatioReadings | BoundaryFlow | GradingHistory
+    ExtraReporter: TypeAlias = VoidRatioReadings | BoundaryFlow | GradingHistory | Settlement | SubsampleFractures
 
 #: a place in the file system, as the functions here take it
 PathArg: TypeAlias = str | Path
@@ -85,14 +85,25 @@ EXTRAS = {
     "readings": "readings.csv",   # the sub-sample's void ratio under three readings, per level (VoidRatioReadings)
     "flow": "flow.csv",           # solid area across the sub-sample's bounds, per pass (BoundaryFlow)
     "grading": "grading_history.csv",  # sub-sample triangles by generation, per level (GradingHistory)
+    "settlement": "settlement.csv",  # the whole sample's centroid, surface and void ratio below it, per pass (Settlement)
+    "fractures": "subsample_fractures.csv",  # the sub-sample's own fractures by generation, per level (SubsampleFractures)
 }
 
 
 def _extra_reporters(task: Task, scene: Scene) -> dict[str, ExtraReporter]:
     from triclast import reporters as rp
 
-    kinds: dict[str, type[ExtraReporter]] = {"readings": rp.VoidRatioReadings, "flow": rp.BoundaryFlow, "grading": rp.GradingHistory}
-    return {x: kinds[x](scene.subsample) for x in task.extras}
+    def make(x: str) -> ExtraReporter:
+        if x == "settlement":
+            return rp.Settlement()
+        if x == "fractures":
+            return rp.SubsampleFractures(scene.subsample)
+        kinds: dict[str, type[VoidRatioReadings | BoundaryFlow | GradingHistory]] = {
+            "readings": rp.VoidRatioReadings, "flow": rp.BoundaryFlow, "grading": rp.GradingHistory}
+        return kinds[x](scene.subsample)
+
+    # the settlement before the readings, which reuse its surface height of the same state
+    return {x: make(x) for x in sorted(task.extras, key=lambda x: x != "settlement")}
 
 
 def _f(v: Fraction | float | None) -> float | None:

@@ -20,7 +20,7 @@ from triclast.paper.options import ITERATION_STATE, PaperOptions
 from triclast.scene import Scene
 
 __all__ = ["read_run", "read_fig4", "analyse", "spread", "curve_story", "flow_story", "level_flow", "yields",
-           "settlement_story", "YIELD_LABELS", "MAIN_YIELD"]
+           "settlement_story", "work_story", "YIELD_LABELS", "MAIN_YIELD"]
 
 #: the yield rules the report reads (the share of the initial triangles fractured), and the one it leads with
 YIELD_LABELS = {"1%": (1, 100), "5%": (5, 100), "25%": (25, 100)}
@@ -243,11 +243,50 @@ def settlement_story(rows: Sequence[Mapping[str, Any]] | None, s_from: float | N
     return out
 
 
+def work_story(e0: float, curve: Sequence[Mapping[str, Any]], fractures: Sequence[Mapping[str, Any]] | None,
+               s_yield: float | None = None) -> dict[str, Any] | None:
+    """Equation 4's form on the sub-sample's own fractures beside the area-based e, in numbers.
+
+    *curve*: the level points (``stress``, ``void_ratio``, ``fractures``);
+    *fractures*: the sub-sample's fractures per level (``by_generation``,
+    subsample_fractures.csv).  ``K`` is fitted to the area-based total
+    (:func:`triclast.paper.explicit.work_equation_eq4`); ``half_work_at``
+    and ``half_area_at`` are where each has made half its change, as a
+    share of the log-stress range; ``early_*`` as :func:`curve_shape`,
+    ``early_*_yield`` from *s_yield*.
+    """
+    from triclast.ensemble.calibrate import curve_shape, shape_from
+    from triclast.paper.explicit import work_equation_eq4
+
+    if not fractures or not curve:
+        return None
+    e_end = curve[-1]["void_ratio"]
+    eq4 = work_equation_eq4(e0, fractures, e_end)
+    out: dict[str, Any] = {"K": eq4["K"], "fractures_subsample": sum(r["fractures"] for r in eq4["rows"]),
+                           "fractures_all": sum(p["fractures"] for p in curve), "e_area_end": e_end,
+                           "early_work": None, "early_area": None, "half_area_at": None, "half_work_at": None,
+                           "early_work_yield": None, "early_area_yield": None}
+    area_pts = [{"stress": p["stress"], "void_ratio": p["void_ratio"]} for p in curve]
+    out["early_area"] = curve_shape(e0, area_pts[0]["stress"], area_pts)["early"]
+    if eq4["K"] is None:
+        return out
+    work_pts = [{"stress": r["stress"], "void_ratio": r["e_work"]} for r in eq4["rows"]]
+    out["early_work"] = curve_shape(e0, work_pts[0]["stress"], work_pts)["early"]
+    s1, s2 = area_pts[0]["stress"], area_pts[-1]["stress"]
+    for key, pts in (("half_area_at", area_pts), ("half_work_at", work_pts)):
+        half = next((p["stress"] for p in pts if e0 - p["void_ratio"] >= (e0 - e_end) / 2), None)
+        out[key] = _frac_pos(half, s1, s2) if half else None
+    if s_yield is not None:
+        out["early_work_yield"] = shape_from(e0, s_yield, work_pts)["early"]
+        out["early_area_yield"] = shape_from(e0, s_yield, area_pts)["early"]
+    return out
+
+
 def analyse(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], everyone: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
     """The numbers of report.md: this run's (*me*) stories and, over *everyone* (this run first), their spread."""
     from triclast.ensemble.calibrate import curve_shape, shape_from
     from triclast.measures import fractal_fit
-    from triclast.paper.explicit import fit_dict, work_equation_eq4
+    from triclast.paper.explicit import fit_dict
 
     def one(run: Mapping[str, Any]) -> dict[str, Any]:
         rd = run["readings"] or []
@@ -286,26 +325,8 @@ def analyse(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], everyone: Se
         gpts = grading_points(grading)
         fits["slopes"] = [-(math.log(y2) - math.log(y1)) / (math.log(d2) - math.log(d1))
                           for (d1, y1), (d2, y2) in zip(gpts, gpts[1:])]
-        work = None
-        sf = run["subsample_fractures"] or []
-        if sf and story and e0 is not None:
-            eq4 = work_equation_eq4(e0, sf, story["e_end"])
-            work = {"K": eq4["K"], "fractures_subsample": sum(r["fractures"] for r in eq4["rows"]),
-                    "fractures_all": sum(p["fractures"] for p in run["curve"]), "e_area_end": story["e_end"]}
-            area_pts = [{"stress": p["stress"], "void_ratio": p["void_ratio"]} for p in run["curve"]]
-            work["early_area"] = curve_shape(e0, area_pts[0]["stress"], area_pts)["early"]
-            if eq4["K"] is not None:
-                work_pts = [{"stress": r["stress"], "void_ratio": r["e_work"]} for r in eq4["rows"]]
-                work["early_work"] = curve_shape(e0, work_pts[0]["stress"], work_pts)["early"]
-                # where each has made half its change, as a share of the log-stress range
-                half_a = next((p["stress"] for p in area_pts if e0 - p["void_ratio"] >= (e0 - story["e_end"]) / 2), None)
-                half_w = next((p["stress"] for p in work_pts if e0 - p["void_ratio"] >= (e0 - story["e_end"]) / 2), None)
-                s1, s2 = area_pts[0]["stress"], area_pts[-1]["stress"]
-                work["half_area_at"] = _frac_pos(half_a, s1, s2) if half_a else None
-                work["half_work_at"] = _frac_pos(half_w, s1, s2) if half_w else None
-                if main_y:
-                    work["early_work_yield"] = shape_from(e0, main_y["stress"], work_pts)["early"]
-                    work["early_area_yield"] = shape_from(e0, main_y["stress"], area_pts)["early"]
+        work = work_story(e0, run["curve"], run["subsample_fractures"], main_y["stress"] if main_y else None) \
+            if story and e0 is not None else None
         ic = run["implicit_compression"] or []
         implicit = None
         if ic:
