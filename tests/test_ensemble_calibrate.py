@@ -1,6 +1,7 @@
 """The calibration study (R18a) on the ensemble mechanism."""
 
 import importlib.util
+import math
 
 import pytest
 
@@ -87,6 +88,16 @@ def test_shape_study_readings_verdicts_and_plots_R13(tmp_path):
     curve = sim.effect("fracture").curve
     (row,) = [r for r in runs if r["task"] == "m2_a3_seed0001" and r["reading"] == "fixed"]
     assert float(row["fall"]) == float(e0 - curve[-1]["void_ratio"])
+    # from yield: the curve from the stress at which 5 % of the initial triangles have broken (triclast.measures.yield_point)
+    from fractions import Fraction
+
+    y = measures.yield_point(sim.effect("fracture").history, Fraction(5, 100))
+    pts = [{"stress": p["stress"], "void_ratio": float(p["void_ratio"])} for p in curve]
+    assert float(row["stress_yield"]) == y["stress"]
+    early = cal.shape_from(float(e0), y["stress"], pts)["early"]
+    assert (row["early_yield"] == "") if early is None else float(row["early_yield"]) == pytest.approx(early)
+    assert {r["verdict_yield"] for r in table} <= {"steep, then level", "no compression", "dilates", "steepening",
+                                                    "about straight"}
     # the flow totals explain the fall: in - out is the solid the window gained
     flow = ens.read_task_csv(out, "m2_a3_seed0001", "flow")
     assert float(row["in_top"]) - float(row["out_bottom"]) == pytest.approx(flow[-1]["solid"] - flow[0]["solid"]
@@ -103,6 +114,15 @@ def test_task_key_covers_extras_and_options():
     assert plain.key == ens.make_tasks(base, [0])[0].key  # a plain task's key is what it always was
     with pytest.raises(Exception, match="unknown extra measure"):
         ens.make_tasks(base, [0], extras=("volume",))
+
+
+def test_the_compression_error_is_on_the_passes_the_reading_leaves_for_the_compression():
+    run = {"I_pass": 230, "I_init+pass": 1230}
+    # 1000 + 230 is 3 % off 1193, but 230 passes are 19 % more than the 193 the reading leaves
+    assert abs(math.log(1230 / 1193)) < 0.04
+    assert cal.compression_error(1230.0, "init+pass", run) == pytest.approx(math.log(230 / 193))
+    assert cal.compression_error(1150.0, "init+level", run) == pytest.approx(abs(math.log(150 / 193)))
+    assert cal.compression_error(600.0, "pass", run) == pytest.approx(abs(math.log(600 / 1193)))
 
 
 def test_shape_verdict_thresholds():

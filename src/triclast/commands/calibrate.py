@@ -28,7 +28,7 @@ def add_parser(sub):
                    help="count: the triangle count after 1193 iterations (default); shape: the compression curve's shape, "
                         "under three readings of the sub-sample's void ratio")
     p.add_argument("--seeds", default=None, help="seeds, START:STOP or A,B,C (default 0:6 for count, 0:8 for shape)")
-    p.add_argument("--m", default=None, help="Weibull moduli (default 0.5,1,1.5,2,3,5 for count, 1,2,3,5 for shape)")
+    p.add_argument("--m", default=None, help="Weibull moduli (default 0.5,1,1.5,2,3,5 for count, 0.5,0.75,1,2,3,5 for shape)")
     p.add_argument("--a", default=None, help="coordination exponents (default 0,3,5,8,12 for count, 0,0.5,1,1.5,2,3 for shape)")
     p.add_argument("--target-triangles", type=int, default=cal.TARGET_TRIANGLES, help="the paper's count (2083)")
     p.add_argument("--target-iterations", type=int, default=cal.TARGET_ITERATIONS, help="the paper's iterations (1193)")
@@ -48,7 +48,7 @@ def _floats(name, text):
 
 
 #: the grid of each study when --seeds, --m or --a are not given
-DEFAULTS = {"count": ("0:6", "0.5,1,1.5,2,3,5", "0,3,5,8,12"), "shape": ("0:8", "1,2,3,5", "0,0.5,1,1.5,2,3")}
+DEFAULTS = {"count": ("0:6", "0.5,1,1.5,2,3,5", "0,3,5,8,12"), "shape": ("0:8", "0.5,0.75,1,2,3,5", "0,0.5,1,1.5,2,3")}
 
 
 def run(args):
@@ -102,5 +102,6 @@ def run_shape(args, base, seeds, ms, as_):
         for r in table:
             if r["reading"] == "fixed":
                 print(f"  m={r['m']:g} a={r['a']:g}: fall of e {_g(r['fall_median'])} (5-95 %: {_g(r['fall_p5'])}-{_g(r['fall_p95'])}), "
-                      f"early {_g(r['early_median'])}: {r['verdict']}")
+                      f"early {_g(r['early_median'])}: {r['verdict']}; from yield early {_g(r['early_yield_median'])}: "
+                      f"{r['verdict_yield']}")
     return 1 if res.failed else 0

@@ -57,6 +57,7 @@ __all__ = [
     "crossing",
     "curve_shape",
     "shape_from",
+    "compression_error",
     "calibration_tasks",
     "analyse",
     "summarise",
@@ -237,12 +238,34 @@ def _pct(vals: Sequence[float], q: float) -> float | None:
     return float(np.percentile(vals, q)) if vals else None
 
 
+def compression_error(I_median: float, reading: str, run: Mapping[str, Any], target_iterations: int = TARGET_ITERATIONS
+                      ) -> float | None:
+    """The error of a reading on the compression's own count: ``|ln((I - init) / (1193 - init))|``.
+
+    Under the ``init+`` readings I counts the initialisation's iterations
+    too, and an error on I (1000 + passes) against 1193 is diluted by them:
+    150-310 passes all fall within 10 % of 1193.  This is the error on the
+    passes (or levels) against the 193 the reading leaves for the
+    compression; for the other readings it is the error on I.
+
+    >>> round(compression_error(1230.0, "init+pass", {"I_pass": 230, "I_init+pass": 1230}), 4)  # 230 passes against 193
+    0.1754
+    """
+    if not reading.startswith("init+"):
+        return abs(math.log(I_median / target_iterations)) if I_median > 0 else None
+    init = run["I_init+pass"] - run["I_pass"]
+    done, target = I_median - init, target_iterations - init
+    return abs(math.log(done / target)) if done > 0 and target > 0 else None
+
+
 def summarise(runs: Sequence[Mapping[str, Any]], target_iterations: int = TARGET_ITERATIONS) -> list[Row]:
     """One row per (m, a, reading): median and 5-95 % of I over seeds, censoring, error, curve shape.
 
     ``error`` is ``|ln(median I / 1193)|`` (a factor, on a log scale: 0.1 is
-    about 10 % off); with censored runs the median is a lower bound when
-    at least half the seeds are censored, and the row says so.
+    about 10 % off), ``error_compression`` the same on the compression's
+    own passes or levels (:func:`compression_error`); with censored runs
+    the median is a lower bound when at least half the seeds are censored,
+    and the row says so.
     """
     import numpy as np
 
@@ -261,6 +284,7 @@ def summarise(runs: Sequence[Mapping[str, Any]], target_iterations: int = TARGET
                 "I_median": med, "I_p5": _pct(vals, 5), "I_p95": _pct(vals, 95),
                 "lower_bound": cens * 2 >= len(group),
                 "error": abs(math.log(med / target_iterations)) if med > 0 else None,
+                "error_compression": compression_error(med, k, group[0], target_iterations),
                 "N_at_target_median": float(np.median(ns)) if len(ns) * 2 >= len(group) and ns else None,
                 "e0_median": _median([r["e0"] for r in group]),
                 "e_end_median": _median([r["e_end"] for r in group]),
@@ -277,7 +301,7 @@ def summarise(runs: Sequence[Mapping[str, Any]], target_iterations: int = TARGET
 
 RUN_COLUMNS = ["task", "m", "a", "seed", "triangles_initial", "stress_end", "censored"] + \
     [f"I_{k}" for k in READINGS] + [f"N_{k}" for k in READINGS] + ["e0", "e_end", "fall1", "fall2", "early", "decades"]
-TABLE_COLUMNS = ["m", "a", "reading", "seeds", "censored", "I_median", "I_p5", "I_p95", "lower_bound", "error",
+TABLE_COLUMNS = ["m", "a", "reading", "seeds", "censored", "I_median", "I_p5", "I_p95", "lower_bound", "error", "error_compression",
                  "N_at_target_median", "e0_median", "e_end_median", "fall1_median", "fall2_median", "early_median", "decades_median",
                  "stress_end_median", "triangles_initial_median"]
 
@@ -291,9 +315,10 @@ def write_tables(root: PathArg, study: Study) -> Path:
 
 
 def best(table: Sequence[Row], n: int = 5, reading: str | None = None) -> list[Row]:
-    """The *n* rows closest to the paper (smallest error), not lower bounds; optionally one reading."""
-    rows = [r for r in table if r["error"] is not None and not r["lower_bound"] and (reading is None or r["reading"] == reading)]
-    return sorted(rows, key=lambda r: r["error"])[:n]
+    """The *n* rows closest to the paper (smallest error on the compression's own count), not lower bounds; optionally one reading."""
+    rows = [r for r in table if r["error_compression"] is not None and not r["lower_bound"]
+            and (reading is None or r["reading"] == reading)]
+    return sorted(rows, key=lambda r: r["error_compression"])[:n]
 
 
 # ------------------------------------------------------------ curve shape
@@ -301,6 +326,8 @@ def best(table: Sequence[Row], n: int = 5, reading: str | None = None) -> list[R
 SHAPE_READINGS = ("fixed", "moving", "whole")
 SHAPE_M = (1.0, 2.0, 3.0, 5.0)
 SHAPE_A = (0.0, 0.5, 1.0, 1.5, 2.0, 3.0)
+#: the yield rule the shape study measures from (5 % of the initial triangles broken: triclast.measures.yield_point)
+YIELD_SHARE = 5
 #: thresholds of :func:`shape_verdict`
 STEEP_EARLY = 2 / 3
 MIN_FALL = 0.02
@@ -355,13 +382,21 @@ def analyse_shape(root: PathArg, tasks: Sequence[Task], rows: Sequence[Mapping[s
         p = dict(t.params)
         s_first = hist[0]["stress"]
         fl = flow_totals(flow, s_first, readings[-1]["stress"] if len(readings) > 1 else None)
+        from fractions import Fraction
+
+        from triclast.measures import yield_point
+
+        y5 = yield_point(hist, Fraction(YIELD_SHARE, 100))
         for k in SHAPE_READINGS:
             e0 = readings[0][k]
             pts = [{"stress": r["stress"], "void_ratio": r[k]} for r in readings[1:] if r[k] is not None]
             sh = curve_shape(e0, s_first, pts)
+            fy = shape_from(e0, y5["stress"], pts) if y5 is not None and e0 is not None else None
             run: Row = {"task": t.name, "m": p["m"], "a": p["a"], "seed": t.seed, "reading": k, "e0": e0,
                    "fall": (e0 - sh["e_end"]) if sh["e_end"] is not None else None,
-                   "top_end": readings[-1]["top"], "triangles": row["triangles"], "passes": row["passes"], **sh}
+                   "top_end": readings[-1]["top"], "triangles": row["triangles"], "passes": row["passes"], **sh,
+                   "stress_yield": y5["stress"] if y5 else None, "early_yield": fy["early"] if fy else None,
+                   "fall_yield": fy["fall"] if fy else None, "decades_yield": fy["decades"] if fy else None}
             if k == "fixed":
                 run.update(fl)
             runs.append(run)
@@ -413,17 +448,28 @@ def summarise_shape(runs: Sequence[Mapping[str, Any]]) -> list[Row]:
             vals = [r[f] for r in group if r.get(f) is not None]
             row[f + "_median"] = _median(vals) if vals else None
         row["verdict"] = shape_verdict(row["early_median"], row["fall_median"], over)
+        ey = [r["early_yield"] for r in group if r.get("early_yield") is not None]
+        fy = [r["fall_yield"] for r in group if r.get("fall_yield") is not None]
+        over_y = sum(1 for v in ey if v > 0.5) / len(group) if group else 0.0
+        row.update({"early_yield_median": _median(ey), "early_yield_p5": _pct(ey, 5), "early_yield_p95": _pct(ey, 95),
+                    "early_yield_over_half": over_y, "fall_yield_median": _median(fy),
+                    "decades_yield_median": _median([r.get("decades_yield") for r in group]),
+                    "yield_seeds": len(ey)})
+        row["verdict_yield"] = shape_verdict(row["early_yield_median"], row["fall_yield_median"], over_y)
         table.append(row)
     return table
 
 
 SHAPE_RUN_COLUMNS = ["task", "m", "a", "seed", "reading", "e0", "e_end", "fall", "fall1", "fall2", "early", "decades",
                      "top_end", "triangles", "passes", "in_top_whole", "in_top_fragments", "out_bottom_whole",
-                     "out_bottom_fragments", "in_top", "out_bottom", "in_top_first_half", "out_bottom_first_half"]
+                     "out_bottom_fragments", "in_top", "out_bottom", "in_top_first_half", "out_bottom_first_half",
+                     "stress_yield", "early_yield", "fall_yield", "decades_yield"]
 SHAPE_COLUMNS = ["m", "a", "reading", "seeds", "e0_median", "fall_median", "fall_p5", "fall_p95", "fall1_median",
                  "fall2_median", "early_median", "early_p5", "early_p95", "early_over_half", "decades_median",
                  "passes_median", "in_top_median", "out_bottom_median", "in_top_fragments_median",
-                 "out_bottom_whole_median", "out_bottom_fragments_median", "out_bottom_first_half_median", "verdict"]
+                 "out_bottom_whole_median", "out_bottom_fragments_median", "out_bottom_first_half_median", "verdict",
+                 "yield_seeds", "early_yield_median", "early_yield_p5", "early_yield_p95", "early_yield_over_half",
+                 "fall_yield_median", "decades_yield_median", "verdict_yield"]
 
 
 def write_shape_tables(root: PathArg, runs: Sequence[Mapping[str, Any]], table: Sequence[Mapping[str, Any]]) -> Path:
