@@ -96,7 +96,8 @@ def run(args):
     groups = [by] + [k for k, _ in params]
     table = st.summarise(runs, groups)
     corr = st.rank_correlations(runs)
-    path = st.write_tables(args.out, args.study, runs, table, groups, corr)
+    fractal = st.fractal_by_count(args.out, tasks, res.rows, groups)
+    path = st.write_tables(args.out, args.study, runs, table, groups, corr, fractal)
     if runs:
         from triclast.ensemble.plots import plot_study
 
@@ -111,4 +112,11 @@ def run(args):
         for c in corr:
             if c["rho"] is not None:
                 print(f"  Spearman rho(e0, {c['y']}) = {c['rho']:+.2f} (p = {c['p']:.2g}, {c['n']} runs)")
+        for f in fractal:
+            if f["seeds"]:
+                where = ", ".join(f"{k} {f[k]}" for k in groups)
+                d = "no power law" if f["D"] is None else f"D = {f['D']:.2f}" + (
+                    f" ({f['lo']:.2f}-{f['hi']:.2f})" if f["lo"] is not None else " (no interval)")
+                print(f"  {where}, {f['per_initial']:.1f} triangles per initial one ({f['seeds']} seeds): {d}, "
+                      f"fit range {f['decades_median']:.2f} decade (median)")
     return 1 if res.failed else 0

@@ -45,7 +45,7 @@ from triclast.scene import Scene
 
 __all__ = ["EXTRAS", "SIZES", "ITERATIONS", "TRIANGLES_PER_INITIAL", "ITERATIONS_PER_INITIAL", "MEASURES",
            "size_scene", "size_tasks", "looseness_tasks", "run_measures", "analyse", "summarise", "median_ci",
-           "size_verdict", "rank_correlations", "write_tables"]
+           "size_verdict", "rank_correlations", "fractal_by_count", "COUNTS_PER_INITIAL", "write_tables"]
 
 #: what every task of a study records besides the standard files (triclast.ensemble.EXTRAS)
 EXTRAS = ("readings", "flow", "grading", "settlement", "fractures")
@@ -273,13 +273,71 @@ def rank_correlations(runs: Sequence[Mapping[str, Any]], x: str = "e0",
     return out
 
 
+#: the counts at which :func:`fractal_by_count` fits the seeds' pooled gradings, in triangles per initial triangle
+#: (2083/200 is the paper's stop; 6000/200 and 12000/200 run on)
+COUNTS_PER_INITIAL = (Fraction(2083, 200), Fraction(4000, 200), Fraction(6000, 200), Fraction(12000, 200))
+
+
+def fractal_by_count(root: PathArg, tasks: Sequence[Task], rows: Sequence[Mapping[str, Any]], by: Sequence[str] = (),
+                     counts: Sequence[Fraction] = COUNTS_PER_INITIAL, resamples: int = 1000) -> list[Row]:
+    """Does D level off?  The pooled sub-sample grading of each group's seeds as the sample grows.
+
+    For every group (the task parameters *by*) and count c (triangles per
+    initial triangle), each run's sub-sample grading at its first level with
+    at least c times its initial triangles (grading_history.csv), pooled over
+    the seeds that get there and fitted with a bootstrap interval over them
+    (:func:`triclast.measures.fractal_bootstrap`).  A run that stops earlier
+    is left out of that count (``seeds`` says how many got there).
+    """
+    from triclast.measures import fractal_bootstrap, fractal_fit
+
+    groups: dict[tuple[Any, ...], list[tuple[Task, Mapping[str, Any]]]] = {}
+    for t, r in zip(tasks, rows):
+        if r.get("status") == "complete":
+            p = dict(t.params)
+            groups.setdefault(tuple(p.get(k) for k in by), []).append((t, r))
+    out: list[Row] = []
+    for key, members in groups.items():
+        per_run = []
+        for t, r in members:
+            curve = ens.read_task_csv(root, t.name, "curve")
+            hist = ens.read_task_csv(root, t.name, "grading_history")
+            per_run.append((r["triangles_initial"], {row["pass"]: row for row in hist}, curve))
+        for c in counts:
+            gradings = []
+            for n0, by_pass, curve in per_run:
+                level = next((p for p in curve if p["triangles"] >= c * n0), None)
+                g = by_pass.get(level["pass"]) if level else None
+                if g is not None:
+                    gradings.append([(int(k[3:]), 2.0 ** (-int(k[3:]) / 2), int(v)) for k, v in g.items()
+                                     if k.startswith("n_r") and v])
+            row: Row = dict(zip(by, key))
+            row.update(per_initial=float(c), seeds=len(gradings), D=None, lo=None, hi=None, power_law_share=None,
+                       decades_median=None, seeds_power_law=None)
+            if gradings:
+                b = fractal_bootstrap(gradings, "number", resamples=resamples)
+                fits = [fractal_fit(g, "number") for g in gradings]
+                import numpy as np
+
+                row.update(D=b["D"], lo=b["lo"], hi=b["hi"], power_law_share=b["power_law_share"],
+                           decades_median=float(np.median([f.decades for f in fits if f is not None])) if any(fits) else None,
+                           seeds_power_law=sum(1 for f in fits if f is not None and f.power_law))
+            out.append(row)
+    return out
+
+
 def write_tables(root: PathArg, name: str, runs: Sequence[Mapping[str, Any]], table: Sequence[Mapping[str, Any]],
-                 by: Sequence[str], correlations: Sequence[Mapping[str, Any]] = ()) -> Path:
-    """``<name>_runs.csv`` (one row per run), ``<name>.csv`` (per group and measure), ``<name>_correlations.csv``."""
+                 by: Sequence[str], correlations: Sequence[Mapping[str, Any]] = (),
+                 fractal: Sequence[Mapping[str, Any]] = ()) -> Path:
+    """``<name>_runs.csv`` (one row per run), ``<name>.csv`` (per group and measure), ``<name>_correlations.csv``,
+    ``<name>_fractal.csv`` (:func:`fractal_by_count`)."""
     folder = Path(root)
     params = [k for k in (runs[0] if runs else {}) if k not in ("task", "seed", *MEASURES)]
     write_atomic(folder / f"{name}_runs.csv", csv_text(["task", "seed", *params, *MEASURES], runs))
     write_atomic(folder / f"{name}.csv", csv_text([*by, "measure", "seeds", "n", "median", "p5", "p95", "ci_lo", "ci_hi"], table))
     if correlations:
         write_atomic(folder / f"{name}_correlations.csv", csv_text(["x", "y", "n", "rho", "p"], correlations))
+    if fractal:
+        write_atomic(folder / f"{name}_fractal.csv", csv_text([*by, "per_initial", "seeds", "D", "lo", "hi", "power_law_share",
+                                                                "seeds_power_law", "decades_median"], fractal))
     return folder / f"{name}.csv"
