@@ -22,10 +22,11 @@ import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import NamedTuple, TypeAlias
+from typing import Any, NamedTuple, TypeAlias, cast
 
 from triclast.errors import SceneError
 from triclast.kernel.area import band_areas, clip_area
+from triclast.kernel.triangle import Coords
 from triclast.state import State, Tri
 
 __all__ = [
@@ -54,7 +55,9 @@ __all__ = [
     "FIT_MIN_R2",
     "centroid_height",
     "surface_height",
+    "settlement",
     "solid_below",
+    "solid_below_each",
     "void_ratio_below",
     "YIELD_SHARES",
     "yield_point",
@@ -517,16 +520,43 @@ def centroid_height(state: State) -> Fraction:
     Fraction(3, 2)
     """
     st = state.exact()
-    num = den = 0
-    for t in st:
-        c = t.c
-        a2 = abs((c[2] - c[0]) * (c[5] - c[1]) - (c[3] - c[1]) * (c[4] - c[0]))
-        num += a2 * (c[1] + c[3] + c[5])
-        den += a2
+    return _centroid(st, _coords(st)) if len(st) else Fraction(0)
+
+
+def _centroid(st: State, C: Any) -> Fraction:
+    """:func:`centroid_height` of an exact state from its :func:`_coords` (None: Python integers)."""
+    if C is None:
+        num = den = 0
+        for t in st:
+            c = t.c
+            a2 = abs((c[2] - c[0]) * (c[5] - c[1]) - (c[3] - c[1]) * (c[4] - c[0]))
+            num += a2 * (c[1] + c[3] + c[5])
+            den += a2
+    else:
+        a2 = _twice_areas(C)
+        # the sums as Python integers: a sum of many int64 products could overflow
+        num = sum(map(int, (a2 * (C[:, 1] + C[:, 3] + C[:, 5])).tolist()))
+        den = sum(map(int, a2.tolist()))
     return Fraction(num, 3 * den * st.one) if den else Fraction(0)
 
 
-def _top_envelope(coords: Sequence[Sequence[int]], w1: int, bound: int) -> tuple[list[int], list[int]]:
+def _coords(st: State) -> Any:
+    """The triangles' coordinates as an (n, 6) int64 array, or None when they are too large for products in int64."""
+    import numpy as np
+
+    if not len(st) or (3 * st.W * st.one + st.top()) >= 1 << 30:
+        return None
+    return np.array([t.c for t in st], dtype=np.int64)
+
+
+def _twice_areas(C: Any) -> Any:
+    """Twice each triangle's area, in the coordinates' integers (int64 rows of :func:`_coords`)."""
+    import numpy as np
+
+    return np.abs((C[:, 2] - C[:, 0]) * (C[:, 5] - C[:, 1]) - (C[:, 3] - C[:, 1]) * (C[:, 4] - C[:, 0]))
+
+
+def _top_envelope(coords: Any, w1: int, bound: int) -> tuple[list[int], list[int]]:
     """Breakpoints X (0 = X[0] < ... < X[-1] = w1) and, per interval, twice the highest covered y (0 where empty).
 
     Coordinates are integers of one scale, x periodic with period *w1*.
@@ -535,14 +565,15 @@ def _top_envelope(coords: Sequence[Sequence[int]], w1: int, bound: int) -> tuple
     there would overlap): the envelope is linear on each interval and its
     value at the interval's midpoint, doubled to stay in integers, gives
     its integral exactly.  Edges have slope 0 or ±1 (R1-R3: no rotation).
-    *bound* bounds every |coordinate|: beyond 2**58 the sums run on
-    Python integers instead of int64.
+    *coords*: a sequence of 6-tuples, or an (n, 6) int64 array.  *bound*
+    bounds every |coordinate|: beyond 2**58 the sums run on Python integers
+    instead of int64.
     """
     import numpy as np
 
     big = 8 * (bound + w1) >= 1 << 62
     dt = object if big else np.int64
-    C = np.array(coords, dtype=dt).reshape(-1, 6)
+    C = coords if isinstance(coords, np.ndarray) and not big else np.array(coords, dtype=dt).reshape(-1, 6)
     xs, ys = C[:, 0::2], C[:, 1::2]
     # the images across x = 0 and x = W of the triangles that stick out of [0, W] (R3: x wraps)
     right = xs.max(axis=1) > w1
@@ -617,10 +648,36 @@ def surface_height(state: State) -> Fraction:
     st = state.exact()
     if not len(st):
         return Fraction(0)
+    return _surface(st, _coords(st))
+
+
+def _surface(st: State, C: Any) -> Fraction:
+    """:func:`surface_height` of a non-empty exact state, from its :func:`_coords` (None: Python integers)."""
     w1 = st.W * st.one
-    X, top = _top_envelope([t.c for t in st], w1, 2 * w1 + st.top())
+    X, top = _top_envelope(C if C is not None else [t.c for t in st], w1, 2 * w1 + st.top())
     acc = sum(w * t for w, t in zip((b - a for a, b in zip(X, X[1:])), top))
     return Fraction(acc, 2 * w1 * st.one)
+
+
+def settlement(state: State) -> dict[str, Fraction | None]:
+    """{"top", "surface", "centroid", "whole"} of a state in one pass over its triangles (exact).
+
+    The highest point, :func:`surface_height`, :func:`centroid_height` and
+    :func:`void_ratio_below` the surface, as :class:`triclast.reporters.Settlement`
+    records them after every pass.
+
+    >>> from triclast.state import State
+    >>> settlement(State.solid(2, 3))
+    {'top': Fraction(3, 1), 'surface': Fraction(3, 1), 'centroid': Fraction(3, 2), 'whole': Fraction(0, 1)}
+    """
+    st = state.exact()
+    if not len(st):
+        return {"top": Fraction(0), "surface": Fraction(0), "centroid": Fraction(0), "whole": None}
+    C = _coords(st)
+    h = _surface(st, C)
+    s = _solid_below(st, C, [h])[0] if h > 0 else Fraction(0)
+    return {"top": Fraction(st.top(), st.one), "surface": h, "centroid": _centroid(st, C),
+            "whole": (st.W * h - s) / s if s else None}
 
 
 def solid_below(state: State, y: Bound) -> Fraction:
@@ -630,22 +687,53 @@ def solid_below(state: State, y: Bound) -> Fraction:
     >>> solid_below(State.solid(2, 3), Fraction(5, 2)), solid_below(State.solid(2, 3), 9)
     (Fraction(5, 1), Fraction(6, 1))
     """
+    return solid_below_each(state, [y])[0]
+
+
+def solid_below_each(state: State, heights: Sequence[Bound]) -> list[Fraction]:
+    """Exact solid area of [0, W] x [0, y] for every y of *heights* (any rationals), in one pass over the triangles.
+
+    Only the triangles that a height cuts are clipped (:func:`~triclast.kernel.area.band_areas`);
+    those wholly below it count whole.
+
+    >>> from triclast.state import State
+    >>> solid_below_each(State.solid(2, 3), [0, Fraction(1, 10), 3])
+    [Fraction(0, 1), Fraction(1, 5), Fraction(6, 1)]
+    """
     st = state.exact()
-    y = Fraction(y)
-    if y <= 0:
-        return Fraction(0)
-    # all the solid less what lies above y: only the triangles reaching above y are cut (few, near a surface)
-    ys = y * st.one
-    total = 0
-    above = []
-    for t in st:
-        c = t.c
-        total += abs((c[2] - c[0]) * (c[5] - c[1]) - (c[3] - c[1]) * (c[4] - c[0]))
-        if max(c[1], c[3], c[5]) > ys:
-            above.append(c)
-    top = Fraction(max(max(c[1], c[3], c[5]) for c in above), st.one) if above else y
-    cut = band_areas(above, st.scale, [y, top])[0] if above and top > y else Fraction(0)
-    return Fraction(total, 2 * st.one * st.one) - cut
+    ys = [Fraction(y) for y in heights]
+    if not len(st):
+        return [Fraction(0) for _ in ys]
+    return _solid_below(st, _coords(st), ys)
+
+
+def _solid_below(st: State, C: Any, ys: Sequence[Fraction]) -> list[Fraction]:
+    """:func:`solid_below_each` of a non-empty exact state from its :func:`_coords` (None: Python integers)."""
+    one2 = 2 * st.one * st.one
+    out: list[Fraction] = []
+    if C is None:
+        tris = [t.c for t in st]
+        for y in ys:
+            s1 = y * st.one
+            whole = sum(abs((c[2] - c[0]) * (c[5] - c[1]) - (c[3] - c[1]) * (c[4] - c[0])) for c in tris
+                        if max(c[1], c[3], c[5]) <= s1)
+            cut = [c for c in tris if min(c[1], c[3], c[5]) < s1 < max(c[1], c[3], c[5])]
+            out.append(Fraction(whole, one2) + (band_areas(cut, st.scale, [Fraction(0), y])[0] if cut and y > 0 else 0))
+        return out
+    a2 = _twice_areas(C)
+    ymin, ymax = C[:, 1::2].min(axis=1), C[:, 1::2].max(axis=1)
+    for y in ys:
+        if y <= 0:
+            out.append(Fraction(0))
+            continue
+        s1 = y * st.one
+        # integers against a rational: v <= s1 exactly when v <= floor(s1), v < s1 when v < ceil(s1)
+        below = ymax <= math.floor(s1)
+        cut = ~below & (ymin < math.ceil(s1))
+        whole = sum(map(int, a2[below].tolist()))
+        rows = [cast(Coords, tuple(int(v) for v in row)) for row in C[cut]]
+        out.append(Fraction(whole, one2) + (band_areas(rows, st.scale, [Fraction(0), y])[0] if rows else 0))
+    return out
 
 
 def void_ratio_below(state: State, y: Bound) -> Fraction | None:

@@ -677,21 +677,19 @@ class VoidRatioReadings(Reporter):
 
     def measure(self, st: State, surface: Fraction | None = None) -> Readings:
         """{"top", "surface", "fixed", "moving", "whole"} of the state *st* (exact; *surface*: its surface height, when known)."""
-        from triclast.measures import surface_height
+        from triclast.measures import solid_below_each, surface_height
 
         st = st.exact()
         lo, hi = self.subsample
         H, W = Fraction(st.H), st.W
         top = Fraction(st.top(), st.one)
         h = surface_height(st) if surface is None else surface
-        bounds = sorted({Fraction(0), lo * H, hi * H, lo * h, hi * h, h})
-        areas = dict(zip(zip(bounds, bounds[1:]), _bands(st, bounds)))
-
-        def covered(y0: Fraction, y1: Fraction) -> Fraction:
-            return sum((v for (a, b), v in areas.items() if a >= y0 and b <= y1), Fraction(0))
+        heights = sorted({lo * H, hi * H, lo * h, hi * h, h})
+        below = dict(zip(heights, solid_below_each(st, heights)))
+        below[Fraction(0)] = Fraction(0)
 
         def e(y0: Fraction, y1: Fraction) -> Fraction | None:
-            cov = covered(y0, y1)
+            cov = below[y1] - below[y0]
             return (W * (y1 - y0) - cov) / cov if cov else None
 
         return {"top": top, "surface": h, "fixed": e(lo * H, hi * H), "moving": e(lo * h, hi * h) if h > 0 else None,
@@ -837,13 +835,10 @@ class Settlement(Reporter):
 
     @staticmethod
     def measure(st: State) -> dict[str, Fraction | None]:
-        """{"top", "surface", "centroid", "whole"} of the state *st* (exact)."""
-        from triclast.measures import centroid_height, surface_height, void_ratio_below
+        """{"top", "surface", "centroid", "whole"} of the state *st* (exact: :func:`triclast.measures.settlement`)."""
+        from triclast.measures import settlement
 
-        st = st.exact()
-        h = surface_height(st)
-        return {"top": Fraction(st.top(), st.one), "surface": h, "centroid": centroid_height(st),
-                "whole": void_ratio_below(st, h) if h > 0 else None}
+        return settlement(st)
 
     def _row(self, st: State, pas: int, level: int | None, stress: float | None, complete: bool) -> SettlementRow:
         m = self.measure(st)
