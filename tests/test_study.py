@@ -102,3 +102,18 @@ def test_rank_correlations_are_spearmans():
     got = {c["y"]: c for c in st.rank_correlations(runs, ys=("early", "net_fall", "flat_until"))}
     assert got["early"]["rho"] == pytest.approx(1.0) and got["net_fall"]["rho"] == pytest.approx(-1.0)
     assert got["flat_until"]["n"] == 0 and got["flat_until"]["rho"] is None
+
+
+def test_the_stress_rule_runs_through_the_study_as_a_further_axis(tmp_path):
+    # issue 24's comparison: fair-share against load-paths, every table split by the rule
+    out = tmp_path / "rules"
+    assert main(["study", "size", "--sizes", "3", "--seeds", "0:2", "--param", "stress=fair-share,load-paths",
+                 "--jobs", "1", "--quiet", "--out", str(out)]) == 0
+    with open(out / "size.csv") as fh:
+        rows = [r for r in csv.DictReader(fh) if r["measure"] == "net_fall"]
+    assert sorted(r["stress"] for r in rows) == ["fair-share", "load-paths"] and all(r["seeds"] == "2" for r in rows)
+    from triclast import ensemble as ens
+
+    scenes = {t.name: t.scene() for t in st.size_tasks(Scene(), [3], {3: [0, 1]}, [("stress", ["fair-share", "load-paths"])])}
+    assert {sc.stress_rule for sc in scenes.values()} == {"fair-share", "load-paths"}
+    assert {r["task"] for r in ens.read_table(out / "ensemble.csv")} == set(scenes)

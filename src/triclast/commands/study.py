@@ -7,10 +7,11 @@ interval of the median per group and measure),
 DIR/<study>_correlations.csv (Spearman's rank correlation of e0 with the
 shape measures) and DIR/plots/<study>_*.png, and prints the verdict.
 
-Every option of the scene file reaches every run; ``--param KEY=V1,V2``
-adds grid axes, and the tables group by them (a scene option added
-later, such as a stress model, runs through unchanged:
-``--param stress=fair-share,load-paths``).
+Every option of the scene file reaches every run (and ``--stress``, the
+stress rule of R21); ``--param KEY=V1,V2`` adds grid axes, and the tables
+group by them: ``--param stress=fair-share,load-paths`` runs the study
+under both stress rules side by side, with every table and plot split by
+the rule.
 """
 
 from __future__ import annotations
@@ -43,6 +44,9 @@ def add_parser(sub):
     p.add_argument("--param", action="append", default=[], metavar="KEY=V1,V2,...",
                    help="a further grid axis over a scene parameter (repeat for more); the tables group by it")
     p.add_argument("--max-passes", type=int, default=5000, help="pass cap of each run (default 5000)")
+    from triclast.commands.common import add_stress_option
+
+    add_stress_option(p, "every run of the study (--param stress=fair-share,load-paths runs both, side by side)")
     add_ensemble_options(p)
     return p
 
@@ -60,7 +64,7 @@ def _ints(name, text):
 
 
 def run(args):
-    base = load_scene(args.scene)
+    base = load_scene(args.scene, stress=args.stress)
     seeds = ens.parse_seeds(args.seeds)
     params = [ens.parse_param(p) for p in args.param]
     for key, _ in params:
