@@ -138,8 +138,11 @@ def test_cli_ensemble_writes_table_folders_and_plots(tmp_path, capsys):
     rows = ens.read_table(out / "ensemble.csv")
     assert [r["task"] for r in rows] == ["a3_seed0000", "a3_seed0001", "a5_seed0000", "a5_seed0001"]
     assert all(int(r["triangles"]) >= 80 and int(r["passes"]) > 0 for r in rows)
+    page = (out / "plots" / "ensemble.md").read_text()
     for name in ("compression", "triangles", "grading", "headline"):
         assert (out / "plots" / f"{name}.png").stat().st_size > 0
+        assert (out / "plots" / f"{name}.pdf").read_bytes().startswith(b"%PDF")
+        assert f"]({name}.png)" in page and f"[PDF]({name}.pdf)" in page  # each picture with its caption beside it
     curve = ens.read_task_csv(out, "a3_seed0000", "history")
     assert len(curve) == int(rows[0]["passes"])
 

@@ -59,8 +59,11 @@ def test_cli_calibrate_writes_tables_and_plots(tmp_path):
     rows = ens.read_table(out / "calibration.csv")
     assert len(rows) == 2 * len(cal.READINGS)
     assert len(ens.read_table(out / "calibration_runs.csv")) == 4
-    assert (out / "plots" / "calibration.png").stat().st_size > 0
-    assert (out / "plots" / "calibration_curves.png").stat().st_size > 0
+    page = (out / "plots" / "calibration.md").read_text()
+    for name in ("calibration", "calibration_curves"):
+        assert (out / "plots" / f"{name}.png").stat().st_size > 0
+        assert (out / "plots" / f"{name}.pdf").read_bytes().startswith(b"%PDF")
+        assert f"]({name}.png)" in page and f"[PDF]({name}.pdf)" in page
 
 
 def test_shape_study_readings_verdicts_and_plots_R13(tmp_path):
@@ -75,8 +78,10 @@ def test_shape_study_readings_verdicts_and_plots_R13(tmp_path):
     assert {r["verdict"] for r in table} <= {"steep, then level", "no compression", "dilates", "steepening", "about straight"}
     runs = ens.read_table(out / "shape_runs.csv")
     assert len(runs) == 4 * len(cal.SHAPE_READINGS)
+    page = (out / "plots" / "shape.md").read_text()
     for name in ("shape_map", "shape_curves_fixed", "shape_curves_moving", "shape_curves_whole", "shape_flow"):
-        assert (out / "plots" / f"{name}.png").exists()
+        assert (out / "plots" / f"{name}.png").exists() and (out / "plots" / f"{name}.pdf").exists()
+        assert f"]({name}.png)" in page
     # the fixed reading's fall is the plain run's change of the sub-sample's void ratio (R13)
     sc = Scene.from_toml(scene).replace(seed=1, m=2.0, a=3.0, fracture=True, max_triangles=150, passes=5000)
     sim = sc.build_simulation()

@@ -100,13 +100,59 @@ def test_grading_percent_finer_and_fractal_dimension():
     assert (lo, hi) == (2 ** (-11 / 2), 2 ** -0.5)  # the unbroken size is left out of the fit
 
 
-def test_paper_svg_on_request(tmp_path):
+def test_every_figure_is_a_pdf_beside_a_300_dpi_png_without_its_caption(small_run):
+    from PIL import Image
+
+    pngs = {p.stem for p in small_run.glob("fig*.png")}
+    assert pngs == {p.stem for p in small_run.glob("fig*.pdf")} and len(pngs) == 17
+    assert not list(small_run.glob("fig*.svg"))  # on request only
+    for stem in pngs:
+        assert (small_run / f"{stem}.pdf").read_bytes().startswith(b"%PDF")
+        assert Image.open(small_run / f"{stem}.png").info["dpi"] == pytest.approx((300, 300), abs=0.01)
+    # figure 3 is the same drawing whatever the scene: the captioned run's (below) is taller by its caption
+    run = json.loads((small_run / "run.json").read_text())
+    assert {f"{stem}.pdf" for stem in pngs} <= set(run["files"])  # listed, so that --force may replace them
+
+
+def test_report_embeds_every_figure_with_its_caption_and_links_the_docs(small_run):
+    from triclast.paper.report import docs_folder, link_docs
+
+    report = (small_run / "report.md").read_text()
+    summary = json.loads((small_run / "summary.json").read_text())
+    docs = docs_folder(small_run)
+    assert docs is not None  # the tests run from a checkout
+    assert list(summary["captions"]) == list(summary["figures"]) and len(summary["figures"]) == 17
+    for n, png in summary["figures"].items():
+        stem = png[:-4]
+        caption = summary["captions"][n]
+        assert "](" + png + ")" in report and report.count(f"![Fig. {n}. ") == 1  # the picture, with alternative text
+        assert f"*Fig. {n}.* " in report and f"([PDF]({stem}.pdf))" in report
+        assert link_docs(caption, docs) in report  # whole, a page of the docs it cites as a link
+    assert "$P_s = \\exp(-(\\sigma/\\sigma_0)^m)$" in report  # formulas as maths, not ASCII
+    assert "MODEL.md" not in report and "exp(-(σ/σ0)^m)" not in report
+    # the docs it cites are links that resolve from the run folder (this checkout's docs)
+    import re
+
+    links = re.findall(r"\]\(([^)]*docs/[\w-]+\.md)\)", report)
+    assert any(link.endswith("docs/model.md") for link in links) and any(link.endswith("calibration.md") for link in links)
+    for link in links:
+        assert (small_run / link).resolve().is_file(), link
+
+
+def test_paper_svg_and_captions_on_request(tmp_path, small_run):
+    from PIL import Image
+
     out = tmp_path / "svg"
-    assert main(["paper", *SMALL, "--no-fig4", "--svg", "--out", str(out)]) == 0
+    assert main(["paper", *SMALL, "--no-fig4", "--svg", "--png-captions", "--out", str(out)]) == 0
     pngs = {p.stem for p in out.glob("fig*.png")}
     svgs = {p.stem for p in out.glob("fig*.svg")}
-    assert pngs == svgs and len(pngs) == 16  # figure 4's study switched off
-    assert "### Figure 4:" in (out / "report.md").read_text()
+    assert pngs == svgs == {p.stem for p in out.glob("fig*.pdf")} and len(pngs) == 16  # figure 4's study switched off
+    report = (out / "report.md").read_text()
+    assert "### Figure 4:" in report and "[SVG](fig03_directions.svg)" in report
+    # the caption burnt into the PNG only: the same drawing, taller by its caption; the PDF without it
+    bare, captioned = (Image.open(d / "fig03_directions.png").size for d in (small_run, out))
+    assert captioned[0] == bare[0] and captioned[1] > bare[1] + 2 * 8 / 72 * 300
+    assert (out / "fig03_directions.pdf").read_bytes() == (small_run / "fig03_directions.pdf").read_bytes()
 
 
 def test_report_explains_figure_9_by_the_flow_and_names_no_unset_stop_rule(small_run):

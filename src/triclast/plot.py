@@ -16,12 +16,15 @@ if TYPE_CHECKING:
     # only for the type checker (matplotlib is imported when a picture is drawn); the names are spelled out in
     # full in the public signatures, so that the API reference links them without importing them
     import collections.abc
+    import contextlib
     import fractions
     import pathlib
     import typing
 
     import matplotlib.axes
+    import matplotlib.cm
     import matplotlib.colorbar
+    import matplotlib.colors
     import matplotlib.figure
     import numpy.typing
 
@@ -31,30 +34,203 @@ if TYPE_CHECKING:
 __all__ = [
     "log_ticks",
     "subplots",
+    "style",
+    "generation_colors",
+    "generation_colorbar",
     "draw_sample",
     "draw_directions",
     "draw_layer_profile",
     "draw_slices",
     "save",
+    "save_all",
 ]
+
+# ------------------------------------------------------------------ notation
+# One symbol per quantity, in every picture (docs/paper.md, "Conventions of the figures"), as matplotlib mathtext:
+# lengths in d0 (R1), stress as σ/σ0, e the void ratio and n the porosity (R13), r the generation, d the leg.
+
+#: the unit of every length: the leg of an initial triangle (the side of an initial square), R1
+LENGTH = r"$d_0$"
+#: the horizontal coordinate, in d0
+X_LABEL = r"$x/d_0$"
+#: the height, in d0
+Y_LABEL = r"$y/d_0$"
+#: the macroscopic stress, in units of the Weibull law's σ0 (R16)
+STRESS_LABEL = r"macroscopic stress $\sigma/\sigma_0$"
+#: the void ratio (R13)
+VOID_RATIO_LABEL = r"void ratio $e$ (void area / solid area)"
+#: the porosity of a region (R13)
+POROSITY_LABEL = r"porosity $n$ (void area / region area)"
+#: a triangle's size: its leg (R1)
+SIZE_LABEL = r"size $d/d_0$ (leg length)"
+#: a triangle's generation and the leg it gives (R1)
+GENERATION_LABEL = r"generation $r$ (leg $d = 2^{-r/2}\,d_0$)"
+
+#: rcParams of the pictures triclast writes (:func:`style`): print sizes (8-point text on figures at most
+#: 7.2 inches wide, a journal's double column) and mathtext in the text's font.  PDF fonts are left to the
+#: user's matplotlibrc: matplotlib's default embeds them as Type 3; ``pdf.fonttype: 42`` (TrueType, which a
+#: few journals' checkers ask for) costs a third of a second a figure, in subsetting the fonts.
+STYLE: dict[str, typing.Any] = {
+    "font.size": 8,
+    "axes.titlesize": 8,
+    "axes.labelsize": 8,
+    "xtick.labelsize": 7.5,
+    "ytick.labelsize": 7.5,
+    "legend.fontsize": 7,
+    "legend.title_fontsize": 7,
+    "figure.titlesize": 8.5,
+    "axes.linewidth": 0.6,
+    "xtick.major.width": 0.6,
+    "ytick.major.width": 0.6,
+    "xtick.minor.width": 0.4,
+    "ytick.minor.width": 0.4,
+    "lines.linewidth": 1.2,
+    "lines.markersize": 3.5,
+    "legend.framealpha": 0.9,
+    "mathtext.fontset": "dejavusans",
+    "savefig.dpi": 300,
+}
+
+
+def style() -> contextlib.AbstractContextManager[None]:
+    """The pictures' style (:data:`STYLE`) for the drawing done inside the ``with`` block.
+
+    triclast's commands draw inside it; the drawing functions of this
+    module keep the caller's own style when called outside it.
+
+    Returns
+    -------
+    context manager
+        ``matplotlib.rc_context(STYLE)``.
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> with style():
+    ...     matplotlib.rcParams["font.size"]
+    8.0
+    """
+    import matplotlib
+
+    return matplotlib.rc_context(STYLE)  # type: ignore[arg-type]  # its stub asks for a dict of literal keys
+
+
+#: the colour of generation 0, the unbroken initial triangles (a neutral grey: the fragments stand out)
+GENERATION_0 = "0.84"
+
+
+def generation_colors(top: int, cmap: str | None = None) -> tuple[matplotlib.colors.ListedColormap,
+                                                                   matplotlib.colors.BoundaryNorm]:
+    """One discrete colour for each generation 0 ... *top* (an integer quantity: no colour between two).
+
+    Generation 0 is grey, generations 1 ... *top* are steps of
+    ``viridis`` reversed (light to dark: the finer, the darker, so the
+    smallest fragments show against the white voids).
+
+    Parameters
+    ----------
+    top : int
+        The highest generation to colour (>= 0).
+    cmap : str, optional
+        A matplotlib colormap to take every generation's colour from
+        instead (sampled at ``top + 1`` evenly spaced steps).
+
+    Returns
+    -------
+    tuple of (matplotlib.colors.ListedColormap, matplotlib.colors.BoundaryNorm)
+        The colours and the norm that sends generation r to the r-th.
+
+    Examples
+    --------
+    >>> cmap, norm = generation_colors(3)
+    >>> cmap.N, [int(norm(r)) for r in (0, 1, 2, 3)]
+    (4, [0, 1, 2, 3])
+    """
+    import matplotlib
+    from matplotlib.colors import BoundaryNorm, ListedColormap, to_rgba
+
+    top = max(int(top), 0)
+    if cmap is not None:
+        cols = [matplotlib.colormaps[cmap](x) for x in np.linspace(0, 1, top + 1)]
+    else:
+        steps = matplotlib.colormaps["viridis_r"](np.linspace(0.0, 1.0, top)) if top else np.zeros((0, 4))
+        cols = [to_rgba(GENERATION_0)] + [tuple(c) for c in steps]
+    return ListedColormap(cols, name="triclast_generations"), BoundaryNorm(np.arange(-0.5, top + 1), top + 1)
+
+
+def generation_colorbar(mappable: matplotlib.cm.ScalarMappable, ax: typing.Any, top: int,
+                        **kw: typing.Any) -> matplotlib.colorbar.Colorbar:
+    """A colour bar of whole generations 0 ... *top*: one block each, its number at its middle.
+
+    Parameters
+    ----------
+    mappable : matplotlib.cm.ScalarMappable
+        What was drawn with :func:`generation_colors`.
+    ax : matplotlib Axes or list of Axes
+        The axes the bar takes its room from.
+    top : int
+        The highest generation.
+    **kw
+        Passed on to ``Figure.colorbar`` (``shrink``, ``pad``, ...).
+
+    Returns
+    -------
+    matplotlib.colorbar.Colorbar
+
+    Examples
+    --------
+    >>> import matplotlib; matplotlib.use("Agg")
+    >>> from triclast.state import State
+    >>> ax = draw_sample(State.solid(2, 2), colorbar=True)
+    >>> ax.figure.axes[-1].get_ylabel() == GENERATION_LABEL
+    True
+    """
+    first = ax[0] if isinstance(ax, (list, tuple)) else ax
+    kw.setdefault("label", GENERATION_LABEL)
+    cb: matplotlib.colorbar.Colorbar = first.figure.colorbar(mappable, ax=ax, **kw)
+    step = 1 + top // 16
+    cb.set_ticks(range(0, top + 1, step))
+    cb.ax.minorticks_off()
+    return cb
 
 
 def log_ticks(ax: matplotlib.axes.Axes, axis: str = "x") -> None:
-    """Plain tick labels (1, 2, 5, 10, 20, ...) on a log axis, whatever its span (no 2x10^0 minor labels).
+    """Plain tick labels on a log axis (0.2, 0.5, 1, 2, ...), as many as its span needs (no 2x10^0 minor labels).
+
+    Call it after drawing: the labelled steps follow the axis' span (1, 2,
+    5 in each decade over 1.5 to three decades; 1, 2, 3, 5, 7 over less;
+    every digit over less than half a decade, evenly spaced round numbers
+    over less than 0.3 of one; the powers of ten alone over more than
+    three), so that a short axis still has several labels.
 
     >>> import matplotlib; matplotlib.use("Agg")
     >>> import matplotlib.pyplot as plt
     >>> _, ax = plt.subplots(); _ = ax.semilogx([1, 3], [0, 1]); log_ticks(ax)
     >>> ax.figure.canvas.draw(); [t.get_text() for t in ax.get_xticklabels() if 1 <= t.get_position()[0] <= 3]
-    ['1', '2']
+    ['1', '2', '3']
     >>> plt.close(ax.figure)
     """
-    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+    from matplotlib.ticker import FuncFormatter, LogLocator, MaxNLocator, NullFormatter
 
     a = ax.xaxis if axis == "x" else ax.yaxis
-    a.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
+    lo, hi = ax.get_xlim() if axis == "x" else ax.get_ylim()
+    span = math.log10(hi / lo) if lo > 0 and hi > lo else 1.0
     a.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
     a.set_minor_formatter(NullFormatter())
+    if span < 0.3:
+        # a log axis this short is nearly linear: evenly spaced round numbers
+        a.set_major_locator(MaxNLocator(nbins=5, steps=[1, 2, 2.5, 5, 10]))
+        return
+    subs: tuple[float, ...]
+    if span > 3:
+        subs = (1.0,)
+    elif span >= 1.5:
+        subs = (1.0, 2.0, 5.0)
+    elif span >= 0.5:
+        subs = (1.0, 2.0, 3.0, 5.0, 7.0)
+    else:
+        subs = (1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0)
+    a.set_major_locator(LogLocator(base=10, subs=subs))
 
 
 def axes(ax: matplotlib.axes.Axes | None, figsize: tuple[float, float] = (6, 6)) -> matplotlib.axes.Axes:
@@ -124,21 +300,21 @@ def _polys(state: State, clip: bool = True) -> tuple[list[numpy.typing.NDArray[n
     return out, tris
 
 
-#: the unit of every length: the leg of an initial triangle (the side of an initial square), R1
-LENGTH = "d0"
-
-
 def draw_sample(state: triclast.state.State, ax: matplotlib.axes.Axes | None = None, color_by: str | None = "generation",
-                cmap: str = "viridis", edgecolor: str = "k", linewidth: float = 0.3, frame: bool = True, labels: bool = False,
+                cmap: str | None = None, edgecolor: str = "k", linewidth: float = 0.3, frame: bool = True, labels: bool = False,
                 highlight: collections.abc.Iterable[int] = (), title: str | None = None, colorbar: bool = False,
                 subsample: collections.abc.Iterable[fractions.Fraction | float] | None = None,
-                axis_labels: bool = True) -> matplotlib.axes.Axes:
+                axis_labels: bool = True, top_generation: int | None = None) -> matplotlib.axes.Axes:
     """Draw the sample in [0, W] x [0, H'] with the wrap-around images.
 
     Parameters
     ----------
     color_by : {"generation", "size", None}
-        Shade by generation r (or leg size d); None draws plain grey.
+        Shade by generation r, one colour each (:func:`generation_colors`),
+        or by leg size d (a log colour scale); None draws plain grey.
+    cmap : str, optional
+        The colormap (default: :func:`generation_colors`' for generations,
+        ``viridis`` for sizes).
     labels : bool
         Write each triangle's id at its centroid (small samples).
     highlight : iterable of int
@@ -147,19 +323,38 @@ def draw_sample(state: triclast.state.State, ax: matplotlib.axes.Axes | None = N
         Mark the sub-sample [lo H, hi H] (fractions of H, R13) by two dashed
         lines and a label at the side.
     axis_labels : bool
-        Label the axes x / d0 and y / d0 (lengths in units of d0, R1).
+        Label the axes x/d0 and y/d0 (lengths in units of d0, R1).
+    top_generation : int, optional
+        The highest generation the colours cover (default: the sample's
+        own): panels of one figure given the same share one colour scale.
+
+    Returns
+    -------
+    matplotlib Axes
+
+    Examples
+    --------
+    >>> import matplotlib; matplotlib.use("Agg")
+    >>> from triclast.state import State
+    >>> ax = draw_sample(State.solid(2, 2), top_generation=4)
+    >>> ax.collections[0].norm.boundaries.tolist()
+    [-0.5, 0.5, 1.5, 2.5, 3.5, 4.5]
     """
     from matplotlib.collections import PolyCollection
 
     ax = axes(ax)
     polys, tris = _polys(state)
-    if color_by in ("generation", "size"):
-        vals = np.array([t.r for t in tris], dtype=float)
-        if color_by == "size":
-            vals = 2.0 ** (-vals / 2)
-        coll = PolyCollection(polys, array=vals, cmap=cmap, edgecolors=edgecolor, linewidths=linewidth)
-        if len(vals):
-            coll.set_clim(vals.min(), max(vals.max(), vals.min() + 1))
+    gtop = max((t.r for t in tris), default=0) if top_generation is None else top_generation
+    if color_by == "generation":
+        gens = np.array([t.r for t in tris], dtype=float)
+        gcmap, norm = generation_colors(gtop, cmap)
+        coll = PolyCollection(polys, array=gens, cmap=gcmap, norm=norm, edgecolors=edgecolor, linewidths=linewidth)
+    elif color_by == "size":
+        from matplotlib.colors import LogNorm
+
+        sizes = 2.0 ** (-np.array([t.r for t in tris], dtype=float) / 2)
+        coll = PolyCollection(polys, array=sizes, cmap=cmap or "viridis", norm=LogNorm(2.0 ** (-gtop / 2) / 1.5, 1.0),
+                              edgecolors=edgecolor, linewidths=linewidth)
     else:
         coll = PolyCollection(polys, facecolors="0.75", edgecolors=edgecolor, linewidths=linewidth)
     ax.add_collection(coll)
@@ -185,26 +380,18 @@ def draw_sample(state: triclast.state.State, ax: matplotlib.axes.Axes | None = N
     ax.set_aspect("equal")
     if frame:
         ax.plot([0, state.W, state.W, 0, 0], [0, 0, state.H, state.H, 0], color="0.4", lw=0.6, ls="--")
-    if colorbar and color_by in ("generation", "size"):
-        cb = ax.figure.colorbar(coll, ax=ax, label="generation r" if color_by == "generation" else f"size d / {LENGTH}",
-                                shrink=0.7)
-        if color_by == "generation" and len(vals):
-            _generation_ticks(cb, vals)
+    if colorbar and color_by == "generation":
+        generation_colorbar(coll, ax, gtop, shrink=0.7)
+    elif colorbar and color_by == "size":
+        ax.figure.colorbar(coll, ax=ax, label=SIZE_LABEL, shrink=0.7)
     if subsample is not None:
         mark_subsample(ax, state.W, state.H, subsample)
     if axis_labels:
-        ax.set_xlabel(f"x / {LENGTH}")
-        ax.set_ylabel(f"y / {LENGTH}")
+        ax.set_xlabel(X_LABEL)
+        ax.set_ylabel(Y_LABEL)
     if title:
         ax.set_title(title)
     return ax
-
-
-def _generation_ticks(cb: matplotlib.colorbar.Colorbar, vals: numpy.typing.NDArray[np.float64]) -> None:
-    """Whole-number ticks on a colour bar of generations (every one up to 16 of them)."""
-    lo, hi = int(vals.min()), int(vals.max())
-    step = 1 + (hi - lo) // 16
-    cb.set_ticks(range(lo, hi + 1, step))
 
 
 def mark_subsample(ax: matplotlib.axes.Axes, width: float, height: float,
@@ -223,18 +410,30 @@ def mark_subsample(ax: matplotlib.axes.Axes, width: float, height: float,
 
 
 def draw_directions(ax: matplotlib.axes.Axes | None = None) -> matplotlib.axes.Axes:
-    """The three fall directions D, L, R of a triangle (the paper's figure 3)."""
+    """The three fall directions D, L, R of a triangle (the paper's figure 3), the axes fitted to the drawing.
+
+    Returns
+    -------
+    matplotlib Axes
+
+    Examples
+    --------
+    >>> import matplotlib; matplotlib.use("Agg")
+    >>> sorted(t.get_text() for t in draw_directions().texts if t.get_text())  # the arrows are annotations too
+    ['D (vertical)', 'L (45° left)', 'R (45° right)']
+    """
     from matplotlib.patches import Polygon
 
-    ax = axes(ax, (4, 4))
+    ax = axes(ax, (3.0, 1.9))
     tri = np.array([[1.0, 2.0], [1.0, 3.0], [0.0, 2.0]]) + [0.5, 0]
-    ax.add_patch(Polygon(tri, closed=True, fc="0.8", ec="k"))
+    ax.add_patch(Polygon(tri, closed=True, fc="0.8", ec="k", lw=0.8))
     c = tri.mean(axis=0)
     for (dx, dy), name in (((0, -1), "D (vertical)"), ((-1, -1), "L (45° left)"), ((1, -1), "R (45° right)")):
-        ax.annotate("", xy=(c[0] + dx * 1.3, c[1] + dy * 1.3), xytext=c, arrowprops=dict(arrowstyle="->", lw=1.5))
-        ax.text(c[0] + dx * 1.45, c[1] + dy * 1.45, name, ha="center", va="top", fontsize=8)
-    ax.set_xlim(-1.5, 3.5)
-    ax.set_ylim(-0.2, 3.3)
+        ax.annotate("", xy=(c[0] + dx * 1.3, c[1] + dy * 1.3), xytext=c, arrowprops=dict(arrowstyle="->", lw=1.2))
+        ax.text(c[0] + dx * 1.45, c[1] + dy * 1.45, name, ha="center", va="top")
+    # the drawing's own extent: the labels below the arrows' tips, the triangle's top
+    ax.set_xlim(c[0] - 2.25, c[0] + 2.25)
+    ax.set_ylim(c[1] - 1.75, 3.05)
     ax.set_aspect("equal")
     ax.set_axis_off()
     return ax
@@ -247,8 +446,8 @@ def draw_layer_profile(porosities: collections.abc.Sequence[fractions.Fraction |
     n = len(porosities)
     mids = [(k + 0.5) * height / n for k in range(n)]
     ax.plot([float(p) for p in porosities], mids, marker="o", ms=3, label=label, **kw)
-    ax.set_xlabel("porosity (void area / layer area)")
-    ax.set_ylabel(f"height y / {LENGTH} (layer mid-height)")
+    ax.set_xlabel(POROSITY_LABEL)
+    ax.set_ylabel(r"height $y/d_0$ (layer mid-height)")
     ax.set_ylim(0, height)
     return ax
 
@@ -259,8 +458,8 @@ def draw_slices(porosities: collections.abc.Sequence[fractions.Fraction | float]
     ax = axes(ax, (6, 3.5))
     n = len(porosities)
     ax.bar([(k + 0.5) * width / n for k in range(n)], [100 * float(p) for p in porosities], width=width / n * 0.9, **kw)
-    ax.set_xlabel(f"slice position x / {LENGTH}")
-    ax.set_ylabel("percentage void (%)")
+    ax.set_xlabel(r"slice position $x/d_0$")
+    ax.set_ylabel(r"porosity $n$ (% void)")
     return ax
 
 
@@ -273,14 +472,18 @@ def _wrap(text: str, renderer: typing.Any, width: float, size: float) -> str:
 
     What matplotlib's ``wrap=True`` gives, with each word measured once:
     matplotlib measures every candidate line again word by word, and a
-    long caption cost a tenth of a second that way.
+    long caption cost a tenth of a second that way.  A formula
+    (``$...$``, mathtext) is never broken: it is one word, measured as
+    mathtext.
     """
+    import re
+
     from matplotlib.font_manager import FontProperties
 
     prop = FontProperties(size=size)
 
     def wide(s: str) -> float:
-        w: float = renderer.get_text_width_height_descent(s, prop, ismath=False)[0]
+        w: float = renderer.get_text_width_height_descent(s, prop, ismath="$" in s)[0]
         return w
 
     space = wide("a b") - wide("ab")
@@ -288,7 +491,7 @@ def _wrap(text: str, renderer: typing.Any, width: float, size: float) -> str:
     for para in text.split("\n"):
         line: list[str] = []
         used = 0.0
-        for word in para.split():
+        for word in re.findall(r"(?:\$[^$]*\$|[^\s$])+", para):
             w = wide(word)
             if line and used + space + w > width:
                 out.append(" ".join(line))
@@ -299,9 +502,25 @@ def _wrap(text: str, renderer: typing.Any, width: float, size: float) -> str:
     return "\n".join(out)
 
 
+#: what a vector file records of its making: no date, so that the same run gives the same bytes
+#: (matplotlib writes the time of writing unless told not to)
+_METADATA = {"pdf": {"CreationDate": None}, "svg": {"Date": None}}
+#: the salt of SVG element ids (random by default): the same figure gives the same bytes
+_SVG_SALT = "triclast"
+#: zlib's level for PNGs: 3 writes a 300 dpi figure in half the time of the default 6, in files a fifth larger
+PNG_COMPRESSION = 3
+
+
 def save(ax_or_fig: matplotlib.axes.Axes | matplotlib.figure.Figure, path: str | pathlib.Path, caption: str | None = None,
-         dpi: int = 130, close: bool = True) -> pathlib.Path:
-    """Save a figure (PNG, or SVG by suffix) atomically, with an optional caption below.
+         dpi: int = 300, close: bool = True) -> pathlib.Path:
+    """Save a figure atomically (PNG, PDF or SVG by the suffix), with an optional caption below.
+
+    A PNG at *dpi* (300 by default, what journals ask of a raster);
+    PDF and SVG are vector files (fonts embedded in PDF, text drawn as
+    paths in SVG), with no date inside: the same figure gives the same
+    bytes.  A caption is burnt into the picture only when given
+    (the paper's go to report.md instead).  :func:`save_all` writes
+    several formats of one figure.
 
     The picture is cropped to what is drawn (as ``bbox_inches="tight"``
     would, with the same padding), the caption just below it.  The crop is
@@ -310,16 +529,92 @@ def save(ax_or_fig: matplotlib.axes.Axes | matplotlib.figure.Figure, path: str |
     find it, which was a third of the cost of the paper's sixteen figures.
     The figure is closed afterwards unless *close* is False (its own
     resolution is then given back).
+
+    Parameters
+    ----------
+    ax_or_fig : matplotlib Axes or Figure
+        The figure (or one of its axes).
+    path : str or pathlib.Path
+        The file; its suffix (``.png``, ``.pdf``, ``.svg``) is its format.
+    caption : str, optional
+        Text set under the picture, wrapped to its width (mathtext kept whole).
+    dpi : int
+        The resolution of a PNG (and of the crop's measurement).
+    close : bool
+        Close the figure afterwards.
+
+    Returns
+    -------
+    pathlib.Path
+        *path*.
+
+    Examples
+    --------
+    >>> import matplotlib; matplotlib.use("Agg")
+    >>> import pathlib, tempfile
+    >>> ax = draw_weibull()
+    >>> save(ax, pathlib.Path(tempfile.mkdtemp()) / "weibull.pdf").suffix
+    '.pdf'
     """
     from pathlib import Path
 
-    from matplotlib import rcParams
+    return save_all(ax_or_fig, [Path(path)], caption=caption, caption_in=None, dpi=dpi, close=close)[0]
+
+
+def save_all(ax_or_fig: matplotlib.axes.Axes | matplotlib.figure.Figure,
+             paths: collections.abc.Sequence[str | pathlib.Path], caption: str | None = None,
+             caption_in: collections.abc.Collection[str] | None = ("png",), dpi: int = 300,
+             close: bool = True) -> list[pathlib.Path]:
+    """Save one figure in several files (``fig.pdf``, ``fig.png``, ...), its crop measured once, as :func:`save` saves one.
+
+    Parameters
+    ----------
+    ax_or_fig : matplotlib Axes or Figure
+        The figure (or one of its axes).
+    paths : sequence of str or pathlib.Path
+        The files, each in the format of its suffix.
+    caption : str, optional
+        Text set under the picture in the files of the formats *caption_in*.
+    caption_in : collection of str, optional
+        The formats (suffixes without the dot) that get the caption; None:
+        every file.  By default the PNG alone: a vector figure goes to a
+        journal, which sets its own caption.
+    dpi : int
+        The resolution of a PNG (and of the crop's measurement).
+    close : bool
+        Close the figure afterwards (else its own resolution is given back).
+
+    Returns
+    -------
+    list of pathlib.Path
+        *paths*, in their order.
+
+    Examples
+    --------
+    >>> import matplotlib; matplotlib.use("Agg")
+    >>> import pathlib, tempfile
+    >>> d = pathlib.Path(tempfile.mkdtemp())
+    >>> [p.name for p in save_all(draw_weibull(), [d / "w.pdf", d / "w.png"], caption="The Weibull function.")]
+    ['w.pdf', 'w.png']
+    """
+    from pathlib import Path
+
+    from matplotlib import rc_context, rcParams
     from matplotlib.figure import Figure
     from matplotlib.transforms import Bbox
 
+    from triclast.io import atomic_path
+
     fig = ax_or_fig.figure if hasattr(ax_or_fig, "figure") and not hasattr(ax_or_fig, "savefig") else ax_or_fig
     assert isinstance(fig, Figure)  # an Axes' figure, or the figure itself (a sub-figure has no savefig)
-    path = Path(path)
+    files = [Path(p) for p in paths]
+
+    def fmt(p: Path) -> str:
+        return p.suffix.lstrip(".").lower() or "png"
+
+    def captioned(p: Path) -> bool:
+        return bool(caption) and (caption_in is None or fmt(p) in caption_in)
+
     own_dpi = fig.dpi
     fig.set_dpi(dpi)  # text is measured at the resolution it is drawn at
     try:
@@ -328,21 +623,28 @@ def save(ax_or_fig: matplotlib.axes.Axes | matplotlib.figure.Figure, path: str |
         drawn = fig.get_tightbbox(renderer)  # inches
     except (AttributeError, ValueError):
         renderer, drawn = None, None
-    if caption:
-        # just below everything already drawn (not below the figure's empty margin)
-        y = -0.01 if drawn is None else drawn.y0 / fig.get_figheight() - 0.01
-        lines = caption if renderer is None else _wrap(caption, renderer, fig.bbox.width, CAPTION_SIZE)
-        text = fig.text(0.5, y, lines, ha="center", va="top", fontsize=CAPTION_SIZE, wrap=renderer is None)
-        if drawn is not None:
-            below = text.get_window_extent(renderer).transformed(fig.dpi_scale_trans.inverted())
-            drawn = Bbox.union([drawn, below])
     pad = rcParams["savefig.pad_inches"]
-    bbox = "tight" if drawn is None else drawn.padded(pad, pad)
-    from triclast.io import atomic_path
-
+    text = None
     try:
-        with atomic_path(path) as tmp:
-            fig.savefig(tmp, dpi=dpi, bbox_inches=bbox, format=path.suffix.lstrip(".") or "png")
+        # the files without the caption first: once set, it stays on the figure until the end
+        for path in sorted(files, key=captioned):
+            if captioned(path) and text is None:
+                assert caption is not None  # captioned() says so
+                # just below everything already drawn (not below the figure's empty margin)
+                # as wide as the drawing, centred under it
+                y = -0.01 if drawn is None else drawn.y0 / fig.get_figheight() - 0.01
+                x = 0.5 if drawn is None else (drawn.x0 + drawn.x1) / 2 / fig.get_figwidth()
+                wide = fig.bbox.width if drawn is None else min(fig.bbox.width, drawn.width * fig.dpi)
+                lines = caption if renderer is None else _wrap(caption, renderer, wide, CAPTION_SIZE)
+                text = fig.text(x, y, lines, ha="center", va="top", fontsize=CAPTION_SIZE, wrap=renderer is None)
+                if drawn is not None:
+                    below = text.get_window_extent(renderer).transformed(fig.dpi_scale_trans.inverted())
+                    drawn = Bbox.union([drawn, below])
+            bbox = "tight" if drawn is None else drawn.padded(pad, pad)
+            f = fmt(path)
+            extra: dict[str, typing.Any] = {"pil_kwargs": {"compress_level": PNG_COMPRESSION}} if f == "png" else {}
+            with atomic_path(path) as tmp, rc_context({"svg.hashsalt": _SVG_SALT}):
+                fig.savefig(tmp, dpi=dpi, bbox_inches=bbox, format=f, metadata=_METADATA.get(f), **extra)
     finally:
         if close:
             import matplotlib.pyplot as plt
@@ -350,7 +652,9 @@ def save(ax_or_fig: matplotlib.axes.Axes | matplotlib.figure.Figure, path: str |
             plt.close(fig)
         else:
             fig.set_dpi(own_dpi)
-    return path
+            if text is not None:
+                text.remove()  # the figure as it was given
+    return files
 
 
 def draw_compression_curve(curve: collections.abc.Sequence[collections.abc.Mapping[str, typing.Any]],
@@ -361,8 +665,8 @@ def draw_compression_curve(curve: collections.abc.Sequence[collections.abc.Mappi
     xs = [float(p["stress"]) for p in curve]
     ys = [float(p[key]) for p in curve]
     ax.semilogx(xs, ys, marker=".", ms=3, lw=1, label=label, **kw)
-    ax.set_xlabel("macroscopic stress σ/σ0 (log scale)")
-    ax.set_ylabel("void ratio e (void area / solid area)")
+    ax.set_xlabel(STRESS_LABEL)
+    ax.set_ylabel(VOID_RATIO_LABEL)
     log_ticks(ax)
     if label is not None:
         ax.legend(fontsize=8)  # a labelled curve is named on the axes (every labelled line drawn on them so far)
@@ -376,8 +680,8 @@ def draw_grading(rows: collections.abc.Sequence[collections.abc.Sequence[float]]
     ds = [r[1] for r in rows]
     ps = [r[3] for r in rows]
     ax.semilogx(ds, ps, marker="o", ms=4, label=label, **kw)
-    ax.set_xlabel(f"size d / {LENGTH} (leg length, log scale)")
-    ax.set_ylabel("percentage equal or smaller than (by number)")
+    ax.set_xlabel(SIZE_LABEL)
+    ax.set_ylabel(r"finer by number: triangles of size $\leq d$ (%)")
     ax.set_ylim(0, 105)
     if label is not None:
         ax.legend(fontsize=8)
@@ -385,39 +689,41 @@ def draw_grading(rows: collections.abc.Sequence[collections.abc.Sequence[float]]
 
 
 def draw_weibull(ms: collections.abc.Iterable[float] = (1, 3, 5, 10), ax: matplotlib.axes.Axes | None = None) -> matplotlib.axes.Axes:
-    """The Weibull survival probability exp(-(σ/σ0)^m) (figure 5)."""
-    ax = axes(ax, (5, 4))
+    r"""The Weibull survival probability :math:`P_s = \exp(-(\sigma/\sigma_0)^m)` (figure 5)."""
+    ax = axes(ax, (4.2, 3.1))
     s = np.linspace(0, 2.5, 400)
     for m in ms:
-        ax.plot(s, np.exp(-(s**m)), label=f"m = {m:g}")
+        ax.plot(s, np.exp(-(s**m)), label=f"$m = {m:g}$")
     ax.axhline(math.exp(-1), color="0.5", lw=0.7, ls=":")
-    ax.text(2.45, math.exp(-1) + 0.02, "37 %", ha="right", fontsize=8, color="0.3")
-    ax.set_xlabel("stress σ/σ0")
-    ax.set_ylabel("survival probability Ps")
-    ax.legend(fontsize=8)
+    ax.text(2.45, math.exp(-1) + 0.02, r"$e^{-1} \approx 37\,\%$", ha="right", va="bottom", color="0.3")
+    ax.set_xlabel(r"stress $\sigma/\sigma_0$")
+    ax.set_ylabel(r"survival probability $P_s = \exp(-(\sigma/\sigma_0)^m)$")
+    ax.set_xlim(0, 2.5)
+    ax.set_ylim(0, 1.02)
+    ax.legend()
     return ax
 
 
 def draw_triangles(triangles: collections.abc.Sequence[
                        tuple[int, int, collections.abc.Iterable[tuple[fractions.Fraction, fractions.Fraction]]]],
-                   width: float, height: float, ax: matplotlib.axes.Axes | None = None, cmap: str = "viridis",
+                   width: float, height: float, ax: matplotlib.axes.Axes | None = None, cmap: str | None = None,
                    linewidth: float = 0.2) -> matplotlib.axes.Axes:
-    """Draw (id, r, vertices) triples shaded by generation (e.g. the implicit model, figure 6)."""
+    """Draw (id, r, vertices) triples, one colour a generation (:func:`generation_colors`; the implicit model, figure 6)."""
     from matplotlib.collections import PolyCollection
 
     ax = axes(ax)
     polys = [np.array([[float(x), float(y)] for x, y in v]) for _, _, v in triangles]
     vals = np.array([r for _, r, _ in triangles], dtype=float)
-    coll = PolyCollection(polys, array=vals, cmap=cmap, edgecolors="k", linewidths=linewidth)
+    top = int(vals.max()) if len(vals) else 0
+    gcmap, norm = generation_colors(top, cmap)
+    coll = PolyCollection(polys, array=vals, cmap=gcmap, norm=norm, edgecolors="k", linewidths=linewidth)
     ax.add_collection(coll)
     ax.set_xlim(0, width)
     ax.set_ylim(0, height)
     ax.set_aspect("equal")
-    cb = ax.figure.colorbar(coll, ax=ax, label="generation r", shrink=0.7)
-    if len(vals):
-        _generation_ticks(cb, vals)
-    ax.set_xlabel(f"x / {LENGTH}")
-    ax.set_ylabel(f"y / {LENGTH}")
+    generation_colorbar(coll, ax, top, shrink=0.7)
+    ax.set_xlabel(X_LABEL)
+    ax.set_ylabel(Y_LABEL)
     return ax
 
 
@@ -499,7 +805,8 @@ def draw_slice_bands(state: triclast.state.State, n: int = 20, ax: matplotlib.ax
     return ax
 
 
-__all__ += ["draw_layer_bands", "draw_slice_bands", "mark_subsample", "LENGTH"]
+__all__ += ["draw_layer_bands", "draw_slice_bands", "mark_subsample", "LENGTH", "X_LABEL", "Y_LABEL", "STRESS_LABEL",
+            "VOID_RATIO_LABEL", "POROSITY_LABEL", "SIZE_LABEL", "GENERATION_LABEL", "STYLE", "GENERATION_0"]
 
 # drawn by the paper and named in docs/api.md (Drawing)
 __all__ += ["draw_compression_curve", "draw_grading", "draw_weibull"]

@@ -62,7 +62,10 @@ def add_parser(sub):
     g.add_argument("--K", default=None, help="work-equation constant of the implicit model (default 0.0003)")
     g.add_argument("--e0", default=None, help="initial void ratio of the implicit model (default 0.8)")
     g.add_argument("--snapshots", default="", help="comma-separated passes after which to save the state (snapshots/)")
-    g.add_argument("--svg", action="store_true", help="also write SVG pictures")
+    g.add_argument("--svg", action="store_true", help="also write SVG pictures (PDF and 300 dpi PNG are always written)")
+    g.add_argument("--png-captions", action="store_true",
+                   help="burn each figure's caption into its PNG, for pictures that must stand alone "
+                        "(report.md holds every caption beside its figure)")
     g.add_argument("--serial", action="store_true",
                    help="run figure 4's study in this process (by default it runs in a second one, beside the other stages, "
                         "when there is a second CPU; the results are the same)")
@@ -89,7 +92,7 @@ def add_parser(sub):
 #: options a resumed run takes from its checkpoint, not from the command line
 _FROM_CHECKPOINT = ("scene", "seed", "iterations", "nx", "ny", "pattern", "m", "a", "s0", "eps", "passes", "stress",
                     "max_triangles", "max_stress", "no_fig4", "fig4_iterations", "fig4_period", "K", "e0",
-                    "snapshots", "svg", "force", "seeds", "accuracy", "accuracy_eps", "step")
+                    "snapshots", "svg", "png_captions", "force", "seeds", "accuracy", "accuracy_eps", "step")
 
 
 def _executor(args):
@@ -313,6 +316,7 @@ def _start(args, every, progress, log):
     accuracy = {} if kernel.name == "exact" else {"mode": kernel.name, **kernel.setting}
     opts = PaperOptions(fig4=not args.no_fig4, fig4_iterations=_num("fig4-iterations", args.fig4_iterations, int),
                         fig4_period=_num("fig4-period", args.fig4_period, int), snapshots=snaps, svg=args.svg,
+                        png_captions=args.png_captions,
                         seeds=tuple(seeds[1:]), parallel=not args.serial, accuracy=accuracy,
                         **{k: _num(k, getattr(args, k)) for k in ("K", "e0") if getattr(args, k) is not None})
     opts.validate(passes=scene.passes)

@@ -1,8 +1,12 @@
 """Pictures of ensembles: median and 5-95 % bands over seeds, spreads, the calibration maps, the curve-shape study.
 
 Every drawing function takes the axes to draw on; :func:`plot_ensemble`,
-:func:`plot_calibration` and :func:`plot_shape` write the PNGs of
-``triclast ensemble`` and ``triclast calibrate`` into ``DIR/plots``.
+:func:`plot_calibration` and :func:`plot_shape` write the figures of
+``triclast ensemble`` and ``triclast calibrate`` into ``DIR/plots``: each
+as a PDF beside a 300 dpi PNG, in :func:`triclast.plot.style`, its caption
+not in the picture but in a Markdown page beside them that shows every
+figure with its caption (``ensemble.md``, ``calibration.md``,
+``shape.md``).
 """
 
 from __future__ import annotations
@@ -49,6 +53,30 @@ __all__ = [
     "yield_curves",
     "plot_study",
 ]
+
+
+def _save(fig: matplotlib.figure.Figure, root: Path, name: str, caption: str, captions: list[tuple[str, str]]) -> Path:
+    """``plots/name.pdf`` and ``plots/name.png`` (returned); the caption kept for the page of captions."""
+    from triclast import plot
+
+    _, png = plot.save_all(fig, [root / "plots" / f"{name}.pdf", root / "plots" / f"{name}.png"])
+    captions.append((name, caption))
+    return png
+
+
+def _captions_page(root: Path, page: str, title: str, captions: Sequence[tuple[str, str]]) -> Path:
+    """``plots/page.md``: every figure (its PNG, a link to its PDF) with its caption."""
+    import re
+
+    from triclast.io import write_atomic
+
+    lines = [f"# {title}", ""]
+    for name, caption in captions:
+        alt = re.sub(r"[\[\]$\\{}^]", "", re.split(r"(?<=[.:;])\s", caption, maxsplit=1)[0]).rstrip(".:;")
+        lines += [f"![{alt}]({name}.png)", "", f"*{name}*: {caption} ([PDF]({name}.pdf))", ""]
+    path = root / "plots" / f"{page}.md"
+    write_atomic(path, "\n".join(lines))
+    return path
 
 
 def _fmt(v: float | None) -> str:
@@ -115,8 +143,10 @@ def draw_compression_bands(root: str | pathlib.Path,
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for i, (params, members) in enumerate(grouped.items()):
         draw_band(step_curves(root, members, key), ax, color=colors[i % len(colors)], label=label(params))
-    ax.set_xlabel("macroscopic stress σ/σ0 (log scale)")
-    ax.set_ylabel("sub-sample void ratio e (void area / solid area)" if key == "void_ratio" else "triangles")
+    from triclast import plot
+
+    ax.set_xlabel(plot.STRESS_LABEL)
+    ax.set_ylabel("sub-sample " + plot.VOID_RATIO_LABEL if key == "void_ratio" else "triangles")
     ax.legend(fontsize=7)
     return ax
 
@@ -142,9 +172,11 @@ def draw_grading_bands(root: str | pathlib.Path,
         c = colors[i % len(colors)]
         ax.plot(sizes, np.median(vals, axis=0), color=c, marker=".", label=f"{label(params)} (n={len(rows)})")
         ax.fill_between(sizes, np.percentile(vals, 5, axis=0), np.percentile(vals, 95, axis=0), color=c, alpha=0.2, lw=0)
+    from triclast import plot
+
     ax.set_xscale("log")
-    ax.set_xlabel("size d / d0 (leg length, log scale)")
-    ax.set_ylabel("% of sub-sample triangles with size <= d (by number)")
+    ax.set_xlabel(plot.SIZE_LABEL)
+    ax.set_ylabel(r"sub-sample, finer by number: triangles of size $\leq d$ (%)")
     ax.legend(fontsize=7)
     return ax
 
@@ -174,41 +206,41 @@ def draw_headline_spread(grouped: Mapping[tuple[tuple[str, int | float | str | b
 
 
 def plot_ensemble(root: PathArg, tasks: Sequence[Task], rows: Sequence[Row]) -> list[Path]:
-    """Write DIR/plots/{compression,triangles,grading,headline}.png; returns the paths."""
+    """Write DIR/plots/{compression,triangles,grading,headline}.{pdf,png} and ensemble.md; returns the PNGs' paths."""
     import matplotlib
 
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     from triclast import plot
 
     root = Path(root)
     grouped = groups(tasks, rows)
     if not grouped:
         return []
+    with plot.style():
+        return _plot_ensemble(root, grouped)
+
+
+def _plot_ensemble(root: Path,
+                   grouped: Mapping[tuple[tuple[str, Value], ...], list[tuple[Task, dict[str, Any]]]]) -> list[Path]:
+    import matplotlib.pyplot as plt
+
     paths: list[Path] = []
+    captions: list[tuple[str, str]] = []
     compress = any(r.get("passes") for _, ms in grouped.items() for _, r in ms)
     if compress:
         for key, name, cap in (("void_ratio", "compression", "Compression curve: sub-sample void ratio against stress"),
                                ("triangles", "triangles", "Triangle count against stress")):
-            fig, ax = plt.subplots(figsize=(6.5, 4.5))
+            fig, ax = plt.subplots(figsize=(5.0, 3.6))
             draw_compression_bands(root, grouped, ax, key)
-            fig.subplots_adjust(bottom=0.16)
-            p = root / "plots" / f"{name}.png"
-            plot.save(fig, p, caption=f"{cap}: median and 5-95 % band over seeds.")
-            paths.append(p)
-    fig, ax = plt.subplots(figsize=(6.5, 4.5))
+            paths.append(_save(fig, root, name, f"{cap}: median and 5-95 % band over seeds.", captions))
+    fig, ax = plt.subplots(figsize=(5.0, 3.6))
     draw_grading_bands(root, grouped, ax)
-    fig.subplots_adjust(bottom=0.16)
-    p = root / "plots" / "grading.png"
-    plot.save(fig, p, caption="Final grading of the sub-sample: median and 5-95 % band over seeds.")
-    paths.append(p)
-    fig, axes = plt.subplots(1, len(HEADLINE), figsize=(3 * len(HEADLINE), 3.8))
+    paths.append(_save(fig, root, "grading", "Final grading of the sub-sample: median and 5-95 % band over seeds.", captions))
+    fig, axes = plt.subplots(1, len(HEADLINE), figsize=(1.8 * len(HEADLINE), 2.8))
     draw_headline_spread(grouped, axes)
-    fig.tight_layout(rect=(0, 0.05, 1, 1))
-    p = root / "plots" / "headline.png"
-    plot.save(fig, p, caption="Spread across seeds (box: quartiles, whiskers 5-95 %, dots: runs).")
-    paths.append(p)
+    fig.tight_layout()
+    paths.append(_save(fig, root, "headline", "Spread across seeds (box: quartiles, whiskers 5-95 %, dots: runs).", captions))
+    _captions_page(root, "ensemble", "Ensemble: figures and captions", captions)
     return paths
 
 
@@ -233,8 +265,8 @@ def draw_reading_map(table: Iterable[Mapping[str, Any]], reading: str, ax: matpl
     ax.set_xticklabels([f"{v:g}" for v in ms])
     ax.set_yticks(range(len(as_)))
     ax.set_yticklabels([f"{v:g}" for v in as_])
-    ax.set_xlabel("m")
-    ax.set_ylabel("a")
+    ax.set_xlabel("Weibull modulus $m$")
+    ax.set_ylabel("coordination exponent $a$")
     ax.set_title(f"iteration = {reading}", fontsize=9)
     return im
 
@@ -256,24 +288,37 @@ def relative_curves(root: PathArg, members: Iterable[tuple[Task, Mapping[str, An
 
 def plot_calibration(root: PathArg, tasks: Sequence[Task], rows: Sequence[Row], study: cal.Study,
                      target_iterations: int = cal.TARGET_ITERATIONS) -> list[Path]:
-    """calibration.png (one map per reading) and calibration_curves.png (the closest combinations)."""
+    """calibration (one map per reading) and calibration_curves (the closest combinations), PDF and PNG; calibration.md.
+
+    Returns the PNGs' paths.
+    """
     import matplotlib
 
     matplotlib.use("Agg")
+    from triclast import plot
+
+    with plot.style():
+        return _plot_calibration(Path(root), tasks, rows, study, target_iterations)
+
+
+def _plot_calibration(root: Path, tasks: Sequence[Task], rows: Sequence[Row], study: cal.Study,
+                      target_iterations: int) -> list[Path]:
     import matplotlib.pyplot as plt
 
     from triclast import plot
 
-    root = Path(root)
-    fig, axes = plt.subplots(1, len(cal.READINGS), figsize=(3.6 * len(cal.READINGS), 3.6))
+    captions: list[tuple[str, str]] = []
+    fig, axes = plt.subplots(1, len(cal.READINGS), figsize=(2.2 * len(cal.READINGS) + 1, 2.8), sharey=True)
     im = None
     for ax, k in zip(axes, cal.READINGS):
         im = draw_reading_map(study.table, k, ax, target_iterations)
+    for ax in axes[1:]:
+        ax.set_ylabel("")  # one row of maps, one y axis
     assert im is not None  # one map a reading, and there are readings
-    fig.colorbar(im, ax=axes, shrink=0.8, label=f"log10(median I / {target_iterations})")
-    p1 = root / "plots" / "calibration.png"
-    plot.save(fig, p1, caption=f"Median iteration I at which the count reaches the paper's triangles, per reading; "
-                               f"white = {target_iterations} (the paper), red = later, blue = earlier; '>' = cut short by the pass cap.")
+    fig.colorbar(im, ax=axes, shrink=0.8, label=f"$\\log_{{10}}$(median $I$ / {target_iterations})")
+    p1 = _save(fig, root, "calibration",
+               f"Median iteration $I$ at which the count reaches the paper's triangles, per reading; white = "
+               f"{target_iterations} (the paper), red = later, blue = earlier; '>' = cut short by the pass cap.", captions)
     grouped = groups(tasks, rows)
     picks: list[tuple[tuple[str, Value], ...]] = []
     for k in ("pass", "init+pass", "init+level"):
@@ -283,23 +328,25 @@ def plot_calibration(root: PathArg, tasks: Sequence[Task], rows: Sequence[Row], 
     for extra in ((("m", 3.0), ("a", 3.0)), (("m", 2.0), ("a", 0.0))):
         if extra in grouped and extra not in picks:
             picks.append(extra)
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    fig, axes = plt.subplots(1, 2, figsize=(7.2, 3.2), sharey=True)
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for i, params in enumerate(picks):
-        lab = ", ".join(f"{k}={v:g}" for k, v in params)
+        lab = ", ".join(f"${k}$ = {v:g}" for k, v in params)
         by_stress, by_count = relative_curves(root, grouped.get(params, []))
         draw_band(by_stress, axes[0], color=colors[i % len(colors)], label=lab)
         draw_band(by_count, axes[1], log_x=True, color=colors[i % len(colors)], label=lab)
-    axes[0].set_xlabel("σ / σ of the first pass (log scale)")
-    axes[1].set_xlabel("triangles (log scale)")
+    axes[0].set_xlabel(FIRST_PASS)
+    axes[1].set_xlabel("triangles")
     plot.log_ticks(axes[0])
+    plot.log_ticks(axes[1])
+    axes[0].set_ylabel(r"$e - e_0$ ($e_0$: the loose sub-sample)")
     for ax in axes:
-        ax.set_ylabel("e - e0 (sub-sample void ratio minus the loose sample's)")
-        ax.legend(fontsize=7)
-    fig.subplots_adjust(bottom=0.17)
-    p2 = root / "plots" / "calibration_curves.png"
-    plot.save(fig, p2, caption="Change of the sub-sample void ratio from the loose sample (median, 5-95 % band over seeds) "
-                               "for the closest (m, a) of three readings, m = a = 3 and m = 2, a = 0.")
+        ax.legend(loc="best")
+    fig.tight_layout()
+    p2 = _save(fig, root, "calibration_curves",
+               "Change of the sub-sample void ratio from the loose sample (median, 5-95 % band over seeds) for the closest "
+               "$(m, a)$ of three readings, $m = a = 3$ and $m = 2$, $a = 0$.", captions)
+    _captions_page(root, "calibration", "Calibration: figures and captions", captions)
     return [p1, p2]
 
 
@@ -347,7 +394,10 @@ def flow_curves(root: PathArg, members: Iterable[tuple[Task, Mapping[str, Any]]]
     return ins, outs
 
 
-READING_LABELS = {"fixed": "window fixed at initialisation (R13: 10-60 % of H)",
+#: the stress of a run relative to its first pass's
+FIRST_PASS = r"$\sigma/\sigma_1$ ($\sigma_1$: the first pass)"
+
+READING_LABELS = {"fixed": "window fixed at initialisation (R13: 10-60 % of $H$)",
                   "moving": "window at 10-60 % of the current height",
                   "whole": "whole sample below its highest point"}
 
@@ -363,16 +413,26 @@ def _grid_axes(ms: Sequence[float], as_: Sequence[float],
 
 
 def plot_shape(root: PathArg, tasks: Sequence[Task], rows: Sequence[Row], table: Sequence[Mapping[str, Any]]) -> list[Path]:
-    """plots/shape_map.png, plots/shape_curves_<reading>.png (one per reading) and plots/shape_flow.png."""
+    """plots/shape_map, plots/shape_curves_<reading> (one per reading) and plots/shape_flow, PDF and PNG; shape.md.
+
+    Returns the PNGs' paths.
+    """
     import matplotlib
 
     matplotlib.use("Agg")
+    from triclast import plot
+
+    with plot.style():
+        return _plot_shape(Path(root), tasks, rows, table)
+
+
+def _plot_shape(root: Path, tasks: Sequence[Task], rows: Sequence[Row], table: Sequence[Mapping[str, Any]]) -> list[Path]:
     import matplotlib.pyplot as plt
     import numpy as np
 
     from triclast import plot
 
-    root = Path(root)
+    captions: list[tuple[str, str]] = []
     grouped = groups(tasks, rows)
     ms = sorted({r["m"] for r in table})
     as_ = sorted({r["a"] for r in table})
@@ -390,18 +450,17 @@ def plot_shape(root: PathArg, tasks: Sequence[Task], rows: Sequence[Row], table:
                 plot.log_ticks(ax)
                 r = cell.get((m, a, reading))
                 if r:
-                    ax.set_title(f"m={m:g}, a={a:g}: fall {_fmt(r['fall_median'])}, early {_fmt(r['early_median'])}\n{r['verdict']}",
-                                 fontsize=6.5)
+                    ax.set_title(f"$m$ = {m:g}, $a$ = {a:g}: fall {_fmt(r['fall_median'])}, "
+                                 f"early {_fmt(r['early_median'])}\n{r['verdict']}", fontsize=6.5)
                 if i == len(ms) - 1:
-                    ax.set_xlabel("σ / σ of the first pass", fontsize=7)
+                    ax.set_xlabel(FIRST_PASS, fontsize=7)
                 if j == 0:
-                    ax.set_ylabel("e - e0", fontsize=7)
+                    ax.set_ylabel("$e - e_0$", fontsize=7)
                 ax.tick_params(labelsize=6)
         fig.tight_layout(rect=(0, 0.03, 1, 0.96))
-        p = root / "plots" / f"shape_curves_{reading}.png"
-        plot.save(fig, p, dpi=150, caption=f"Rows: m; columns: a. {len(next(iter(grouped.values()), []))} seeds a cell, each run "
-                                           "compressed to 2083 triangles; x is the stress relative to each run's first pass.")
-        paths.append(p)
+        paths.append(_save(fig, root, f"shape_curves_{reading}",
+                           f"Rows: $m$; columns: $a$. {len(next(iter(grouped.values()), []))} seeds a cell, each run compressed "
+                           "to 2083 triangles; $x$ is the stress relative to each run's first pass.", captions))
     # the same, each run's log-stress range rescaled to [0, 1]: every run is defined over the whole axis,
     # and the value at 1/2 is the fall of its first half (the 'early' share's numerator)
     fig, axes = _grid_axes(ms, as_, "Change of the void ratio against the position in each run's log-stress range: "
@@ -422,18 +481,18 @@ def plot_shape(root: PathArg, tasks: Sequence[Task], rows: Sequence[Row], table:
             ax.axvline(0.5, color="0.8", lw=0.5)
             r = cell.get((m, a, "fixed"))
             if r:
-                ax.set_title(f"m={m:g}, a={a:g}: {r['verdict']}", fontsize=7)
+                ax.set_title(f"$m$ = {m:g}, $a$ = {a:g}: {r['verdict']}", fontsize=7)
             if i == len(ms) - 1:
-                ax.set_xlabel("position in the run's log σ range", fontsize=7)
+                ax.set_xlabel(r"position in the run's $\log\sigma$ range", fontsize=7)
             if j == 0:
-                ax.set_ylabel("e - e0", fontsize=7)
+                ax.set_ylabel("$e - e_0$", fontsize=7)
             ax.tick_params(labelsize=6)
     axes[0][0].legend(fontsize=5.5, loc="lower left")
     fig.tight_layout(rect=(0, 0.03, 1, 0.96))
-    p = root / "plots" / "shape_normalised.png"
-    plot.save(fig, p, dpi=150, caption="x = log(σ/σ1) / log(σ_end/σ1) for each run (σ1: its first pass; σ_end: its last level). "
-                                       "A 'steep, then level' curve falls left of the grey line at 1/2 and is flat right of it.")
-    paths.append(p)
+    paths.append(_save(fig, root, "shape_normalised",
+                       r"$x = \log(\sigma/\sigma_1) / \log(\sigma_\mathrm{end}/\sigma_1)$ for each run ($\sigma_1$: its first "
+                       r"pass; $\sigma_\mathrm{end}$: its last level). A 'steep, then level' curve falls left of the grey line "
+                       "at 1/2 and is flat right of it.", captions))
     # maps of early and fall for each reading
     fig, axes = plt.subplots(2, len(cal.SHAPE_READINGS), figsize=(4.2 * len(cal.SHAPE_READINGS), 6.6), squeeze=False)
     for j, reading in enumerate(cal.SHAPE_READINGS):
@@ -455,18 +514,17 @@ def plot_shape(root: PathArg, tasks: Sequence[Task], rows: Sequence[Row], table:
             ax.set_xticklabels([f"{v:g}" for v in ms])
             ax.set_yticks(range(len(as_)))
             ax.set_yticklabels([f"{v:g}" for v in as_])
-            ax.set_xlabel("Weibull modulus m")
-            ax.set_ylabel("coordination exponent a")
+            ax.set_xlabel("Weibull modulus $m$")
+            ax.set_ylabel("coordination exponent $a$")
             ax.set_title(f"{lab}\n{reading}: {READING_LABELS[reading]}", fontsize=7.5)
             fig.colorbar(im, ax=ax, shrink=0.8, label=lab.replace(" (median)", ""))
     fig.tight_layout()
-    p = root / "plots" / "shape_map.png"
-    plot.save(fig, p, dpi=150, caption="Top: early = fall1 / (|fall1| + |fall2|), the share of the fall of e in the first half of "
-                                       "the log-stress range (1 = all early, 0.5 = straight, 0 = all late). "
-                                       "Bottom: e0 - e at 2083 triangles.")
-    paths.append(p)
+    paths.append(_save(fig, root, "shape_map",
+                       r"Top: early $= f_1 / (|f_1| + |f_2|)$, the share of the fall of $e$ in the first half of the "
+                       r"log-stress range ($f_1$, $f_2$: the falls over each half; 1 = all early, 0.5 = straight, 0 = all late). "
+                       r"Bottom: $e_0 - e$ at 2083 triangles.", captions))
     # the flow across the fixed window's bounds
-    fig, axes = _grid_axes(ms, as_, "Solid area across the sub-sample's bounds (cumulative, d0²): in at the top, out at the bottom")
+    fig, axes = _grid_axes(ms, as_, "Solid area across the sub-sample's bounds (cumulative, $d_0^2$): in at the top, out at the bottom")
     for i, m in enumerate(ms):
         for j, a in enumerate(as_):
             ax = axes[i][j]
@@ -474,18 +532,18 @@ def plot_shape(root: PathArg, tasks: Sequence[Task], rows: Sequence[Row], table:
             draw_band(ins, ax, color="tab:red", label="in at the top" if (i, j) == (0, 0) else None)
             draw_band(outs, ax, color="tab:purple", label="out at the bottom" if (i, j) == (0, 0) else None)
             plot.log_ticks(ax)
-            ax.set_title(f"m={m:g}, a={a:g}", fontsize=7)
+            ax.set_title(f"$m$ = {m:g}, $a$ = {a:g}", fontsize=7)
             if i == len(ms) - 1:
-                ax.set_xlabel("σ / σ of the first pass", fontsize=7)
+                ax.set_xlabel(FIRST_PASS, fontsize=7)
             if j == 0:
-                ax.set_ylabel("area (d0²)", fontsize=7)
+                ax.set_ylabel("area / $d_0^2$", fontsize=7)
             ax.tick_params(labelsize=6)
     axes[0][0].legend(fontsize=6)
     fig.tight_layout(rect=(0, 0.03, 1, 0.96))
-    p = root / "plots" / "shape_flow.png"
-    plot.save(fig, p, dpi=150, caption="The sub-sample window (R13) changes its void ratio only by "
-                                       "this flow (splitting conserves area). Median and 5-95 % band over seeds.")
-    paths.append(p)
+    paths.append(_save(fig, root, "shape_flow",
+                       "The sub-sample window (R13) changes its void ratio only by this flow (splitting conserves area). "
+                       "Median and 5-95 % band over seeds.", captions))
+    _captions_page(root, "shape", "Curve shape: figures and captions", captions)
     return paths
 
 
@@ -524,21 +582,31 @@ STUDY_PANELS = (("early_y5", "early share from yield (5 %)"), ("early", "early s
 def plot_study(root: PathArg, name: str, tasks: Sequence[Task], rows: Sequence[Row], runs: Sequence[Mapping[str, Any]],
                table: Sequence[Mapping[str, Any]], by: str, axis_label: str,
                correlations: Sequence[Mapping[str, Any]] = ()) -> list[Path]:
-    """plots/<name>_curves.png, plots/<name>_measures.png and plots/<name>_e0.png of a size or looseness study.
+    """plots/<name>_curves, plots/<name>_measures and plots/<name>_e0 (PDF and PNG) of a size or looseness study; <name>.md.
 
     *by*: the column the study varies (``nx`` or ``iterations``); runs that
-    differ in further parameters are drawn as further groups.
+    differ in further parameters are drawn as further groups.  Returns the
+    PNGs' paths.
     """
     import matplotlib
 
     matplotlib.use("Agg")
+    from triclast import plot
+
+    with plot.style():
+        return _plot_study(Path(root), name, tasks, rows, runs, table, by, axis_label, correlations)
+
+
+def _plot_study(root: Path, name: str, tasks: Sequence[Task], rows: Sequence[Row], runs: Sequence[Mapping[str, Any]],
+                table: Sequence[Mapping[str, Any]], by: str, axis_label: str,
+                correlations: Sequence[Mapping[str, Any]]) -> list[Path]:
     import matplotlib.colors
     import matplotlib.pyplot as plt
     import numpy as np
 
     from triclast import plot
 
-    root = Path(root)
+    captions: list[tuple[str, str]] = []
     grouped = groups(tasks, rows)
     keys = list(grouped)
     cmap = plt.get_cmap("tab10")
@@ -559,16 +627,14 @@ def plot_study(root: PathArg, name: str, tasks: Sequence[Task], rows: Sequence[R
                 draw_band(curves, ax, color=colors(i % 10), label=name_of(key))
     for ax, title in zip(axes, ("(a) the sub-sample (fixed window, R13)", "(b) the whole sample below its surface")):
         ax.axhline(0, color="0.6", lw=0.5)
-        ax.set_xlabel("stress from yield σ/σ_y (σ_y: 5 % of the initial triangles broken; log scale)")
-        ax.set_ylabel("e - e(σ_y)")
-        ax.set_title(title + ": median and 5-95 % of the seeds (n each)", fontsize=9)
+        ax.set_xlabel(r"stress from yield $\sigma/\sigma_y$ ($\sigma_y$: 5 % of the initial triangles broken)")
+        ax.set_ylabel(r"$e - e(\sigma_y)$")
+        ax.set_title(title + ": median and 5-95 % of the seeds (n each)")
         if ax.get_legend_handles_labels()[0]:
-            ax.legend(fontsize=7)
+            ax.legend(loc="best")
             plot.log_ticks(ax)
-    p = root / "plots" / f"{name}_curves.png"
-    plot.save(fig, p, dpi=150, caption="Each band is drawn where at least half of its seeds have not stopped (the stop rule is a "
-                                       "triangle count).")
-    paths.append(p)
+    paths.append(_save(fig, root, f"{name}_curves", "Each band is drawn where at least half of its seeds have not stopped "
+                                                    "(the stop rule is a triangle count).", captions))
     # the measures against the study's axis: every run, the median and its 95 % interval
     fig, axs = plot.subplots(2, 4, figsize=(16, 7.5))
     order = sorted({r[by] for r in runs if r.get(by) is not None})
@@ -589,21 +655,20 @@ def plot_study(root: PathArg, name: str, tasks: Sequence[Task], rows: Sequence[R
                 if cell:
                     ax.errorbar([k + shift], [cell["median"]], yerr=[[cell["median"] - cell["ci_lo"]], [cell["ci_hi"] - cell["median"]]],
                                 fmt="s", color="k", ms=5, capsize=3, lw=1.2)
-                    ax.annotate(f"n={cell['n']}", (k + shift, cell["median"]), fontsize=6, xytext=(4, 2), textcoords="offset points")
+                    ax.annotate(f"n={cell['n']}", (k + shift, cell["median"]), fontsize=6.5, xytext=(4, 2),
+                                textcoords="offset points")
         if m.startswith("early"):
             ax.axhline(cal.STEEP_EARLY, color="tab:red", lw=0.8, ls="--")
         if m == "fit_decades":
             ax.axhline(1.0, color="tab:red", lw=0.8, ls="--")
         ax.set_xticks(range(len(order)), [fmt_value(v) for v in order])
         ax.set_xlabel(axis_label)
-        ax.set_title(lab, fontsize=8)
-        ax.tick_params(labelsize=7)
+        ax.set_title(lab)
     fig.tight_layout()
-    p = root / "plots" / f"{name}_measures.png"
-    plot.save(fig, p, dpi=150, caption="Dots: the runs (one a seed); squares and bars: the median and its 95 % bootstrap interval "
-                                       "over the seeds, n seeds. Dashed: early share 2/3 (the paper's 'steep, then level'), one "
-                                       "decade of sizes (a power law needs it).")
-    paths.append(p)
+    paths.append(_save(fig, root, f"{name}_measures",
+                       "Dots: the runs (one a seed); squares and bars: the median and its 95 % bootstrap interval over the "
+                       "seeds, n seeds. Dashed: early share 2/3 (the paper's 'steep, then level'), one decade of sizes (a "
+                       "power law needs it).", captions))
     # looseness: e0 against the shape measures, with Spearman's rho
     fig, axs = plot.subplots(1, 3, figsize=(14, 4.2))
     rho = {c["y"]: c for c in correlations}
@@ -614,14 +679,14 @@ def plot_study(root: PathArg, name: str, tasks: Sequence[Task], rows: Sequence[R
                 ax.plot([p_[0] for p_ in pts], [p_[1] for p_ in pts], "o", ms=4, alpha=0.7, color=colors(k % 10),
                         label=f"{axis_label} {fmt_value(v)} ({len(pts)} runs)")
         c = rho.get(m)
-        ax.set_title(dict(STUDY_PANELS).get(m, m) + (f": Spearman ρ = {c['rho']:.2f} (p = {c['p']:.2g}, n = {c['n']})"
-                                                    if c and c["rho"] is not None else ""), fontsize=8)
-        ax.set_xlabel("e0 of the sub-sample (the loose sample)")
-        ax.legend(fontsize=6)
+        ax.set_title(dict(STUDY_PANELS).get(m, m) + (f": Spearman $\\rho$ = {c['rho']:.2f} (p = {c['p']:.2g}, n = {c['n']})"
+                                                    if c and c["rho"] is not None else ""))
+        ax.set_xlabel(r"$e_0$ of the sub-sample (the loose sample)")
+        ax.legend(loc="best", fontsize=6.5)
     fig.tight_layout()
-    p = root / "plots" / f"{name}_e0.png"
-    plot.save(fig, p, dpi=150, caption="Every run's loose void ratio e0 against its curve's shape; ρ over all the runs drawn.")
-    paths.append(p)
+    paths.append(_save(fig, root, f"{name}_e0", "Every run's loose void ratio $e_0$ against its curve's shape; Spearman's "
+                                                "$\\rho$ over all the runs drawn.", captions))
+    _captions_page(root, name, f"Study {name}: figures and captions", captions)
     return paths
 
 

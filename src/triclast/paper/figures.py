@@ -2,9 +2,15 @@
 
 Conventions (docs/paper.md): lengths in d0, the leg of an initial
 triangle (R1: the side of an initial square); stress as σ/σ0; void ratio
-e = void area / solid area (R13); the sub-sample marked by dashed lines;
+e = void area / solid area, porosity n = void area / region area (R13);
+generation r, one colour each; the sub-sample marked by dashed lines;
 with several seeds, seed A (the run of this folder) is drawn as a line,
 the median of all seeds as a thick line and their 5-95 % band shaded.
+Formulas are matplotlib mathtext; the labels of the quantities are
+:mod:`triclast.plot`'s (``STRESS_LABEL``, ...).  Sizes are print sizes
+(at most 7.2 inches wide, 8-point text, :data:`triclast.plot.STYLE`);
+a single-panel figure has no title (its caption, in report.md, is it),
+a figure of several panels names them (a), (b), ...
 """
 
 from __future__ import annotations
@@ -14,8 +20,16 @@ from collections.abc import Iterable, Mapping, Sequence
 from typing import TYPE_CHECKING, Any
 
 from triclast.paper.files import FigureWriter
-from triclast.paper.options import ITERATION_STATE, PaperOptions
-from triclast.plot import LENGTH, log_ticks, mark_subsample, subplots
+from triclast.paper.options import ITERATION_STATE, PAPER_ITERATIONS, PaperOptions
+from triclast.plot import (
+    POROSITY_LABEL,
+    SIZE_LABEL,
+    STRESS_LABEL,
+    VOID_RATIO_LABEL,
+    log_ticks,
+    mark_subsample,
+    subplots,
+)
 from triclast.runfolder import RunFolder
 from triclast.scene import Scene
 from triclast.state import State
@@ -27,8 +41,14 @@ if TYPE_CHECKING:
 
 __all__ = ["draw_all", "draw_fig4", "solid_array", "loose_sample", "implicit_fragments", "implicit_compression", "average_porosity"]
 
-SIGMA = "macroscopic stress σ/σ0 (log scale)"
-E_LABEL = "void ratio e (void area / solid area)"
+SIGMA = STRESS_LABEL
+E_LABEL = VOID_RATIO_LABEL
+#: the change of the void ratio from the loose sample's
+DE_LABEL = r"$e - e_0$ ($e_0$: the loose sample)"
+#: height of a layer's middle
+HEIGHT_LABEL = r"height $y/d_0$ (layer mid-height)"
+#: the full width of a page, in inches (a journal's double column)
+FULL = 7.2
 SEED_COLOR = "tab:blue"
 BAND_COLOR = "0.35"
 
@@ -37,33 +57,31 @@ BAND_COLOR = "0.35"
 def solid_array(state: State, scene: Scene) -> matplotlib.axes.Axes:
     from triclast import plot
 
-    ax = plot.draw_sample(state, color_by=None, title=f"Solid array: {len(state)} triangles, no voids")
-    return ax
+    return plot.draw_sample(state, ax=plot.axes(None, (4.2, 4.2)), color_by=None)
 
 
 def loose_sample(state: State, scene: Scene) -> matplotlib.axes.Axes:
     from triclast import plot
 
-    return plot.draw_sample(state, color_by=None, subsample=scene.subsample,
-                            title=f"Loose sample after {scene.iterations} iterations ({len(state)} triangles)")
+    return plot.draw_sample(state, ax=plot.axes(None, (4.4, 4.2)), color_by=None, subsample=scene.subsample)
 
 
 def implicit_fragments(triangles: Sequence[tuple[int, int, tuple[tuple[fractions.Fraction, fractions.Fraction], ...]]],
                        scene: Scene) -> matplotlib.axes.Axes:
     from triclast import plot
 
-    ax = plot.axes(None, (6.5, 6))
+    ax = plot.axes(None, (4.8, 4.2))
     plot.draw_triangles(triangles, scene.nx, scene.ny, ax=ax, linewidth=0.05)
-    ax.set_title(f"Implicit-voids model: {len(triangles)} triangles in place")
     return ax
 
 
 def implicit_compression(icurve: Sequence[Mapping[str, Any]], opt: PaperOptions) -> matplotlib.axes.Axes:
     from triclast import plot
 
-    ax = plot.draw_compression_curve(icurve, label="work equation (implicit voids)")
-    ax.set_title("Compression curve from the work equation (implicit voids)")
-    ax.legend(fontsize=8)
+    ax = plot.draw_compression_curve(icurve, ax=plot.axes(None, (4.6, 3.2)),
+                                     label=r"work equation $de = (K/\sigma)\,\sum_r B_r d_r$ (implicit voids)")
+    log_ticks(ax)  # again: the span is known now
+    ax.legend()
     return ax
 
 
@@ -131,7 +149,7 @@ def _band(ax: matplotlib.axes.Axes, curves: Iterable[tuple[Sequence[float], Sequ
     if np.any(~np.isnan(some)):
         ax.plot(grid, some, color=color, lw=1.4, ls="--", label="  median where some seeds have stopped")
         last = int(np.flatnonzero(~np.isnan(med))[-1])
-        ax.annotate(f"n = {n[last]} of {total}", (grid[last], med[last]), fontsize=6, color=color,
+        ax.annotate(f"n = {n[last]} of {total}", (grid[last], med[last]), fontsize=6.5, color=color,
                     xytext=(2, 2), textcoords="offset points")
 
 
@@ -156,39 +174,48 @@ def _e_curve(run: Mapping[str, Any], key: str = "fixed", relative: bool = False)
 
 # ---------------------------------------------------------------- figure 4
 def average_porosity(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], everyone: Sequence[Mapping[str, Any]]) -> matplotlib.axes.Axes:
-    """Figure 4: the mean porosity of each layer over each period of the long initialisation (with a band over seeds)."""
-    import matplotlib
+    """Figure 4: the mean porosity of each layer over each period of the long initialisation (with a band over seeds).
 
-    fig, (ax,) = subplots(figsize=(6.2, 5.6))
-    n = scene.layers
-    mids = [(k + 0.5) * scene.H / n for k in range(n)]
-    cmap = matplotlib.colormaps["viridis"]
-    periods = me["fig4"]
-    for i, (label, prof) in enumerate(periods):
-        ax.plot(prof, mids, marker="o", ms=2.5, lw=0.8, color=cmap(i / max(1, len(periods) - 1)), label=f"{label}")
+    Ten profiles that nearly coincide cannot be told apart by colour: the
+    first period and the last are drawn in colours of their own, the
+    periods between as thin grey lines, their spread shaded and their mean
+    as a thick line; the periods' spread is the figure's point.
+    """
     import numpy as np
 
+    fig, (ax,) = subplots(figsize=(4.8, 4.4))
+    n = scene.layers
+    mids = [(k + 0.5) * scene.H / n for k in range(n)]
+    periods = me["fig4"]
+    profs = np.array([prof for _, prof in periods], dtype=float)
     others = [r["fig4"] for r in everyone if r["fig4"]]
     if len(others) > 1:
         means = np.array([np.mean([p for _, p in f], axis=0) for f in others])
         ax.fill_betweenx(mids, np.percentile(means, 5, axis=0), np.percentile(means, 95, axis=0), color=BAND_COLOR,
-                         alpha=0.25, lw=0, label=f"5-95 % of {len(others)} seeds\n(mean of all periods)")
-        ax.plot(np.median(means, axis=0), mids, color="k", lw=2, label="median of the seeds")
-    mark_subsample(ax, 1.0, scene.H, scene.subsample, text=False)
-    ax.text(0.01, float(scene.subsample[1]) * scene.H, " sub-sample (below)", color="tab:red", ha="left", va="bottom",
-            fontsize=7, transform=ax.get_yaxis_transform())
+                         alpha=0.25, lw=0, label=f"5-95 % of {len(others)} seeds (mean of all periods)")
+        ax.plot(np.median(means, axis=0), mids, color=BAND_COLOR, lw=2.2, label="median of the seeds")
+    if len(periods) > 2:
+        ax.fill_betweenx(mids, profs.min(axis=0), profs.max(axis=0), color="tab:blue", alpha=0.12, lw=0,
+                         label=f"range of the {len(periods)} periods")
+        for i, (_, prof) in enumerate(periods[1:-1]):
+            ax.plot(prof, mids, color="0.55", lw=0.5, label=f"periods {periods[1][0]} to {periods[-2][0]}" if i == 0 else None)
+    first, last = periods[0], periods[-1]
+    ax.plot(first[1], mids, "o-", ms=2.5, lw=0.9, color="tab:orange", label=f"first period: {first[0]}")
+    if len(periods) > 1:
+        ax.plot(last[1], mids, "s-", ms=2.5, lw=0.9, color="tab:purple", label=f"last period: {last[0]}")
+    ax.plot(profs.mean(axis=0), mids, color="k", lw=1.8, label=f"mean of the {len(periods)} periods")
+    mark_subsample(ax, 1.0, scene.H, scene.subsample)  # the label outside the frame, away from the data
     ax.set_xlim(0, 1)
     ax.set_ylim(0, scene.H)
-    ax.set_xlabel("porosity (void area / layer area)")
-    ax.set_ylabel(f"height y / {LENGTH} (layer mid-height)")
-    ax.legend(fontsize=6, title=f"iterations (seed {me['seed']})", title_fontsize=7, loc="center right")
-    ax.set_title(f"Average porosity of {n} layers" + (f", {_seeds_text(everyone)}" if len(others) > 1 else ""))
+    ax.set_xlabel(POROSITY_LABEL)
+    ax.set_ylabel(HEIGHT_LABEL)
+    ax.legend(title=f"iterations (seed {me['seed']})", loc="center right")
     return ax
 
 
 # ---------------------------------------------------------------- figure 7b
 def work_equation_figure(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], an: Mapping[str, Any]) -> matplotlib.axes.Axes:
-    fig, (a1, a2) = subplots(1, 2, figsize=(11, 4.3))
+    fig, (a1, a2) = subplots(2, 1, figsize=(5.4, 6.2))  # stacked: the legends need the width
     we = me["work_equation"] or []
     ic = me["implicit_compression"] or []
     rd = me["readings"] or []
@@ -201,7 +228,7 @@ def work_equation_figure(scene: Scene, opt: PaperOptions, me: Mapping[str, Any],
         a1.step(xs, ya, where="post", color=SEED_COLOR, lw=1.5, label="from areas (figure 9)")
         if yw:
             a1.step(xs, yw, where="post", color="tab:red", lw=1.5,
-                    label=f"eq. 4 form on the sub-sample's own fractures, K = {w['K']:.3g} (fitted to the total)")
+                    label=f"eq. 4 form on the sub-sample's own fractures, $K$ = {w['K']:.3g} (fitted to the total)")
         total = ya[-1] - e0
         if total:
             a2.step(xs, [(y - e0) / total for y in ya], where="post", color=SEED_COLOR, lw=1.5, label="from areas")
@@ -217,11 +244,12 @@ def work_equation_figure(scene: Scene, opt: PaperOptions, me: Mapping[str, Any],
         a2.axhline(0, color="0.6", lw=0.5)
         a2.axhline(1, color="0.6", lw=0.5)
         a1.set_ylabel(E_LABEL)
-        a2.set_ylabel("(e - e0) / (its final change)")
-        a1.set_title(f"(a) the sub-sample (seed {me['seed']}): the same fractures, two ways to e", fontsize=9)
-        a2.set_title("(b) normalised: the shapes alone (0 at the start, 1 at the end)", fontsize=9)
-        a1.legend(fontsize=7)
-        a2.legend(fontsize=7)
+        a2.set_ylabel(r"$(e - e_0)$ / its final change")
+        a1.set_title(f"(a) the sub-sample (seed {me['seed']}): the same fractures, two ways to $e$")
+        a2.set_title("(b) normalised: the shapes alone (0 at the start, 1 at the end)")
+        a1.legend(loc="upper center", bbox_to_anchor=(0.5, -0.17), frameon=False, borderaxespad=0)  # the curves fill (a)
+        a2.legend(loc="best")
+    fig.tight_layout()
     return a1
 
 
@@ -231,29 +259,29 @@ def compressed_sample(scene: Scene, folder: RunFolder, me: Mapping[str, Any], an
 
     from triclast import plot
     from triclast.io import load_state
-    from triclast.paper.options import PAPER_ITERATIONS
 
     final = load_state(folder.path / "state_final.json")
     early_path = folder.path / ITERATION_STATE
     early = load_state(early_path) if early_path.exists() else None
-    fig, axes = subplots(1, 3, figsize=(17, 6.4), gridspec_kw={"width_ratios": [1, 1, 0.9], "wspace": 0.32})
+    fig, axes = subplots(1, 3, figsize=(FULL, 2.75), gridspec_kw={"wspace": 0.38})
     gmax = max(t.r for t in final)
     k = PAPER_ITERATIONS - scene.iterations
     curve = me["curve"]
     passes = curve[-1]["pass"] if curve else 0
+    # one colour a generation, the same in the three panels (the finest of the final state)
+    lw = 0.05
     if early is not None:
-        plot.draw_sample(early, ax=axes[0], color_by="generation", linewidth=0.05, subsample=scene.subsample)
-        axes[0].collections[0].set_clim(0, gmax)
-        axes[0].set_title(f"(a) after {k} passes = {scene.iterations} + {k} = {PAPER_ITERATIONS} iterations\n"
-                          f"(reading 'initialisation + passes'): {len(early)} triangles", fontsize=9)
+        plot.draw_sample(early, ax=axes[0], color_by="generation", linewidth=lw, top_generation=gmax)
+        mark_subsample(axes[0], early.W, early.H, scene.subsample, text=False)  # no room for the label between panels
+        axes[0].set_title(f"(a) {scene.iterations} + {k} = {PAPER_ITERATIONS} iterations\n{len(early)} triangles")
     else:
         axes[0].text(0.5, 0.5, f"the run stopped before pass {k}\n({scene.iterations} + {k} = {PAPER_ITERATIONS} iterations)",
                      ha="center", va="center", transform=axes[0].transAxes)
         axes[0].set_axis_off()
-    plot.draw_sample(final, ax=axes[1], color_by="generation", linewidth=0.05, subsample=scene.subsample)
+    plot.draw_sample(final, ax=axes[1], color_by="generation", linewidth=lw, top_generation=gmax)
+    mark_subsample(axes[1], final.W, final.H, scene.subsample, text=False)
     coll = axes[1].collections[0]
-    coll.set_clim(0, gmax)
-    axes[1].set_title(f"(b) after {passes} passes (the stop rule): {len(final)} triangles\n(the paper: 2083)", fontsize=9)
+    axes[1].set_title(f"(b) at the stop, {passes} passes\n{len(final)} triangles (the paper: 2083)")
     # (c): a close-up around the finest fragments
     finest = [t for t in final if t.r == gmax]
     inv = 1.0 / final.one
@@ -262,20 +290,30 @@ def compressed_sample(scene: Scene, folder: RunFolder, me: Mapping[str, Any], an
     half = 1.0
     x0 = min(max(cx - half, 0), final.W - 2 * half)
     y0 = max(cy - half, 0)
-    plot.draw_sample(final, ax=axes[2], color_by="generation", linewidth=0.15, frame=False)
-    axes[2].collections[0].set_clim(0, gmax)
+    from matplotlib.collections import PolyCollection
+    from matplotlib.transforms import Bbox
+
+    plot.draw_sample(final, ax=axes[2], color_by="generation", linewidth=0.15, frame=False, top_generation=gmax)
+    # only the triangles in the close-up's window: a vector file writes every path, seen or not
+    close = axes[2].collections[0]
+    assert isinstance(close, PolyCollection)  # draw_sample's first collection: the triangles
+    paths, gens = close.get_paths(), np.asarray(close.get_array())
+    seen = [i for i, pth in enumerate(paths) if pth.get_extents().overlaps(Bbox.from_extents(x0, y0, x0 + 2 * half, y0 + 2 * half))]
+    close.set_verts([paths[i].vertices for i in seen])
+    close.set_array(gens[seen])
     axes[2].set_xlim(x0, x0 + 2 * half)
     axes[2].set_ylim(y0, y0 + 2 * half)
-    axes[2].set_title(f"(c) close-up of (b): 2 d0 x 2 d0 around the\nfinest fragments (generation {gmax}, "
-                      f"leg {2 ** (-gmax / 2):.3f} d0)", fontsize=9)
+    axes[2].set_title(f"(c) close-up of (b)\nfinest: $r = {gmax}$, $d = {2 ** (-gmax / 2):.3f}\\,d_0$")
     from matplotlib.patches import Rectangle
 
-    axes[1].add_patch(Rectangle((x0, y0), 2 * half, 2 * half, fc="none", ec="tab:orange", lw=1.2))
+    axes[1].add_patch(Rectangle((x0, y0), 2 * half, 2 * half, fc="none", ec="tab:orange", lw=1.0, zorder=6))
+    for spine in axes[2].spines.values():  # the close-up framed in the colour of its square in (b)
+        spine.set_edgecolor("tab:orange")
+        spine.set_linewidth(1.2)
     for y in (float(scene.subsample[0]) * scene.H, float(scene.subsample[1]) * scene.H):
         if y0 < y < y0 + 2 * half:
             axes[2].axhline(y, color="tab:red", ls="--", lw=1.0)
-    cb = fig.colorbar(coll, ax=axes, shrink=0.75, label="generation r (leg 2^(-r/2) d0)", pad=0.02)
-    cb.set_ticks(range(0, gmax + 1, 1 + gmax // 16))
+    plot.generation_colorbar(coll, axes, gmax, shrink=0.9, pad=0.02, fraction=0.03)
     shown = axes[1]
     return shown
 
@@ -284,7 +322,7 @@ def compressed_sample(scene: Scene, folder: RunFolder, me: Mapping[str, Any], an
 def compression_curve(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], everyone: Sequence[Mapping[str, Any]],
                       an: Mapping[str, Any]) -> matplotlib.axes.Axes:
     many = len(everyone) > 1
-    fig, axes = subplots(3, 1, figsize=(7.2, 9.6), sharex=True, gridspec_kw={"height_ratios": [1.1, 1, 1.1]})
+    fig, axes = subplots(3, 1, figsize=(5.2, 7.0), sharex=True, gridspec_kw={"height_ratios": [1.1, 1, 1.1]})
     a, b, c = axes
     story = an["this"]["story"]
     xs, ys = _e_curve(me)
@@ -296,18 +334,18 @@ def compression_curve(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], ev
     top = max([y for _, e in ([_e_curve(r) for r in everyone]) for y in e] + [0.05])
     a.set_ylim(0, 1.2 * top)
     a.set_ylabel(E_LABEL)
-    a.set_title("(a) void ratio of the sub-sample, from areas (axis from e = 0)", fontsize=9)
+    a.set_title("(a) void ratio of the sub-sample, from areas (axis from $e$ = 0)")
     if a.get_legend_handles_labels()[0]:
-        a.legend(fontsize=7, loc="lower left")
+        a.legend(loc="lower left")
     dx, dy = _e_curve(me, relative=True)
     b.step(dx, dy, where="post", color=SEED_COLOR, lw=1.4, label=f"seed {me['seed']}")
     b.axhline(0, color="0.6", lw=0.5)
-    b.set_ylabel("e - e0 (e0: the loose sample)")
+    b.set_ylabel(DE_LABEL)
     if story:
-        b.set_title(f"(b) its change, magnified: flat for the first {100 * story['flat_until']:.0f} % of the log-stress range, "
-                    f"net {-story['net']:+.4f}", fontsize=9)
+        b.set_title(f"(b) its change, magnified: flat over the first {100 * story['flat_until']:.0f} % of $\\log\\sigma$, "
+                    f"net {-story['net']:+.4f}")
     if b.get_legend_handles_labels()[0]:
-        b.legend(fontsize=7, loc="lower left")
+        b.legend(loc="lower left")
     # (c): cumulative flow of solid area across the window's bounds
     from triclast.paper.analysis import FLOW_KEYS, level_flow
 
@@ -342,10 +380,10 @@ def compression_curve(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], ev
                     curves.append(([q[0]["stress"]] + [p["stress"] for p in q], yy))
             _band(c, curves, label="net gain: median of the seeds")
     c.axhline(0, color="0.6", lw=0.5)
-    c.set_ylabel(f"solid area / {LENGTH}² (cumulative)")
-    c.set_title("(c) what moves e: solid area crossing the sub-sample's top (+) and bottom (-)", fontsize=9)
+    c.set_ylabel(r"solid area / $d_0^2$ (cumulative)")
+    c.set_title("(c) what moves $e$: solid crossing the sub-sample's top (+) and bottom (−)")
     if c.get_legend_handles_labels()[0]:
-        c.legend(fontsize=6.5, loc="upper left", ncol=2)
+        c.legend(loc="best")  # where no curve runs (the early, flat part of a run, mostly)
     c.set_xlabel(SIGMA)
     # the three panels share x: one decision for all
     if any(_has_x(ax) for ax in (a, b, c)):
@@ -362,11 +400,11 @@ def compression_curve(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], ev
 
 def readings_figure(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], everyone: Sequence[Mapping[str, Any]],
                     an: Mapping[str, Any]) -> matplotlib.axes.Axes:
-    fig, axes = subplots(1, 3, figsize=(16, 4.6))
+    fig, axes = subplots(3, 1, figsize=(5.4, 7.6), sharex=True)  # three stacked panels: their legends need the width
     many = len(everyone) > 1
     colors = {"fixed": "tab:blue", "moving": "tab:orange", "whole": "tab:green"}
     lo_, hi_ = (float(v) * 100 for v in scene.subsample)
-    labels = {"fixed": f"window fixed at initialisation, {lo_:g}-{hi_:g} % of H (R13)",
+    labels = {"fixed": f"window fixed at initialisation, {lo_:g}-{hi_:g} % of $H$ (R13)",
               "moving": f"window at {lo_:g}-{hi_:g} % of the surface height",
               "whole": "whole sample below its surface"}
     styles = {"fixed": ("-", 2.6), "moving": ("--", 1.4), "whole": (":", 1.8)}
@@ -381,12 +419,12 @@ def readings_figure(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], ever
                   label=f"median of {len(everyone)} seeds")
     axes[0].set_ylabel(E_LABEL)
     axes[0].set_ylim(0, None)
-    axes[0].legend(fontsize=7, loc="lower left")
-    axes[0].set_title(f"(a) seed {me['seed']}: three readings of 'void ratio of the sub-sample'", fontsize=9)
+    axes[0].legend(loc="best")
+    axes[0].set_title(f"(a) seed {me['seed']}: three readings of $e$ of the sub-sample")
     axes[1].axhline(0, color="0.6", lw=0.5)
-    axes[1].set_ylabel("e - e0 (e0: the loose sample)")
+    axes[1].set_ylabel(DE_LABEL)
     axes[1].set_title("(b) the change of each from the loose sample" + (f" (seed {me['seed']} and {len(everyone)} seeds)"
-                                                                         if many else ""), fontsize=9)
+                                                                         if many else ""))
     from matplotlib.artist import Artist
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
@@ -397,7 +435,7 @@ def readings_figure(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], ever
                     Line2D([], [], color="0.3", lw=2.0, label=f"thick: median of {len(everyone)} seeds"),
                     Line2D([], [], color="0.3", lw=1.4, ls="--", label="dashed: some seeds have stopped"),
                     Patch(color="0.3", alpha=0.22, label="shaded: 5-95 %")]
-    axes[1].legend(handles=handles, fontsize=7, loc="lower left")
+    axes[1].legend(handles=handles, loc="best")
     # (c): the whole sample's settlement, pass by pass
     c = axes[2]
     st = me["settlement"] or []
@@ -417,13 +455,14 @@ def readings_figure(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], ever
                                    [0.0] + [r["centroid"] - q[0]["centroid"] for r in q[1:]]))
             _band(c, curves, label="centroid: median of the seeds")
     c.axhline(0, color="0.6", lw=0.5)
-    c.set_ylabel(f"fall of the height / {LENGTH} (from the loose sample)")
-    c.set_title("(c) the whole sample's settlement, after every pass", fontsize=9)
+    c.set_ylabel(r"fall / $d_0$ (from the loose sample)")
+    c.set_title("(c) the whole sample's settlement, after every pass")
     if c.get_legend_handles_labels()[0]:
-        c.legend(fontsize=7, loc="lower left")
+        c.legend(loc="best")
     for ax in axes:
-        ax.set_xlabel(SIGMA)
         _log_x(ax)
+    c.set_xlabel(SIGMA)
+    fig.align_ylabels(axes)
     fig.tight_layout()
     shown = axes[0]
     return shown
@@ -434,7 +473,7 @@ def from_yield_figure(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], ev
     """Figure 9c: the compression curve from yield, e - e(σ_y) against σ/σ_y, for the fixed window and the whole sample."""
     from triclast.paper.analysis import MAIN_YIELD, YIELD_LABELS, yields
 
-    fig, axes = subplots(1, 2, figsize=(12, 4.6), sharex=True)
+    fig, axes = subplots(1, 2, figsize=(FULL, 3.2), sharex=True)
     many = len(everyone) > 1
 
     def curve(run: Mapping[str, Any], key: str, label: str = MAIN_YIELD) -> tuple[list[float], list[float]]:
@@ -464,11 +503,11 @@ def from_yield_figure(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], ev
         if many:
             _band(ax, [curve(r, key) for r in everyone], hold_from=False)
         ax.axhline(0, color="0.6", lw=0.5)
-        ax.set_xlabel(f"stress from yield σ/σ_y (σ_y: {MAIN_YIELD} of the initial triangles broken; log scale)")
-        ax.set_ylabel("e - e(σ_y)")
-        ax.set_title(f"{'(a)' if key == 'fixed' else '(b)'} {name}", fontsize=9)
+        ax.set_xlabel(f"stress from yield $\\sigma/\\sigma_y$ ($\\sigma_y$: {MAIN_YIELD} of the initial triangles broken)")
+        ax.set_ylabel(r"$e - e(\sigma_y)$")
+        ax.set_title(f"{'(a)' if key == 'fixed' else '(b)'} {name}")
         if _log_x(ax, "no run reaches the yield"):
-            ax.legend(fontsize=7, loc="lower left")
+            ax.legend(loc="best")
     fig.tight_layout()
     return axes[0]
 
@@ -478,7 +517,7 @@ def grading_figure(scene: Scene, me: Mapping[str, Any], everyone: Sequence[Mappi
                    an: Mapping[str, Any]) -> matplotlib.axes.Axes:
     import numpy as np
 
-    fig, (ax,) = subplots(figsize=(6.4, 4.4))
+    fig, (ax,) = subplots(figsize=(4.8, 3.4))
     g = me["grading"] or []
     if len(everyone) > 1:
         depth = max(max((r["generation"] for r in run["grading"] or ()), default=0) for run in everyone) + 1
@@ -499,21 +538,20 @@ def grading_figure(scene: Scene, me: Mapping[str, Any], everyone: Sequence[Mappi
         ax.plot(sizes, np.median(vals, axis=0), color=BAND_COLOR, lw=2, label=f"median of {len(everyone)} seeds")
     ax.semilogx([r["size"] for r in g], [r["percent_finer"] for r in g], marker="o", ms=4, color=SEED_COLOR,
                 label=f"seed {me['seed']}")
-    ax.set_xlabel(f"size d / {LENGTH} (leg length, log scale)")
-    ax.set_ylabel("percentage equal or smaller than, by number (%)")
+    ax.set_xlabel(SIZE_LABEL)
+    ax.set_ylabel(r"finer by number: triangles of size $\leq d$ (%)")
     ax.set_ylim(0, 105)
     if _log_x(ax, "no triangle in the sub-sample"):
-        ax.legend(fontsize=7)
-    ax.set_title("Grading of the sub-sample (by number)")
+        ax.legend()
     return ax
 
 
 def _fit_label(fit: Any) -> str:
     """A legend entry for a :class:`~triclast.measures.FractalFit`: its D, or 'no power law' and why (never a D then)."""
-    where = f"d = {fit.d_min:.3g}-{fit.d_max:.3g} d0, {fit.decades:.2f} decade, R² {fit.r2:.3f}"
+    where = f"$d$ = {fit.d_min:.3g}-{fit.d_max:.3g} $d_0$, {fit.decades:.2f} decade, $R^2$ = {fit.r2:.3f}"
     if fit.D is not None:
-        return f"  fit ({where}): D = {fit.D:.2f}"
-    return f"  range ({where}): no power law, {fit.reason}"
+        return f"fit over {where}:\n$D$ = {fit.D:.2f}"
+    return f"range {where}:\nno power law, {fit.reason}"
 
 
 def fractal_figure(scene: Scene, me: Mapping[str, Any], everyone: Sequence[Mapping[str, Any]],
@@ -522,7 +560,7 @@ def fractal_figure(scene: Scene, me: Mapping[str, Any], everyone: Sequence[Mappi
 
     from triclast.measures import fractal_fit, grading_points
 
-    fig, axes = subplots(1, 2, figsize=(11.5, 4.6))
+    fig, axes = subplots(1, 2, figsize=(FULL, 3.4), gridspec_kw={"wspace": 0.34})
     grading = [(r["generation"], r["size"], r["count"]) for r in me["grading"] or ()]
     igrading = [(r["generation"], r["size"], r["count"]) for r in me["implicit_grading"] or ()]
     boot = an.get("fractal_bootstrap") or {}
@@ -541,17 +579,18 @@ def fractal_figure(scene: Scene, me: Mapping[str, Any], everyone: Sequence[Mappi
                 b, a0 = np.polyfit(np.log([p[0] for p in inside]), np.log([p[1] for p in inside]), 1)
                 ax.loglog(ds, np.exp(a0 + b * np.log(ds)), "-" if fit.power_law else ":", color=col, lw=2.2, alpha=0.8,
                           label=_fit_label(fit))
-        ax.set_xlabel(f"size d / {LENGTH} (leg length)")
+        ax.set_xlabel(SIZE_LABEL)
         if ax.get_legend_handles_labels()[0]:  # a run that broke nothing has no fragments to fit
-            ax.legend(fontsize=6.5, loc="upper center", bbox_to_anchor=(0.5, -0.13), frameon=False)
+            log_ticks(ax)
+            ax.legend(loc="upper left", bbox_to_anchor=(-0.02, -0.15), frameon=False, fontsize=6.5, borderaxespad=0)
     from triclast.paper.report import boot_text
 
-    axes[0].set_ylabel("N(size >= d): number of triangles at least as large")
-    axes[0].set_title("(a) number form: N(>= d) ~ d^-D" + (f"\npooled seeds: {boot_text(boot.get('number'))}"
-                                                             if boot else ""), fontsize=8)
-    axes[1].set_ylabel("A_d / A: area share of the size class d")
-    axes[1].set_title("(b) mass form, area per size class: A_d/A ~ d^(2-D)"
-                      + (f"\npooled seeds: {boot_text(boot.get('mass'))}" if boot else ""), fontsize=8)
+    axes[0].set_ylabel(r"$N(\geq d)$: triangles at least as large as $d$")
+    axes[0].set_title(r"(a) number form: $N(\geq d) \propto d^{-D}$" + (f"\npooled seeds: {boot_text(boot.get('number'))}"
+                                                                        if boot else ""))
+    axes[1].set_ylabel(r"$A_d/A$: area share of the size class $d$")
+    axes[1].set_title(r"(b) mass form, area per size class: $A_d/A \propto d^{\,2-D}$"
+                      + (f"\npooled seeds: {boot_text(boot.get('mass'))}" if boot else ""))
     shown = axes[0]
     return shown
 
@@ -560,14 +599,14 @@ def fractal_vs_stress(scene: Scene, me: Mapping[str, Any], everyone: Sequence[Ma
                       an: Mapping[str, Any]) -> matplotlib.axes.Axes:
     from triclast.measures import FIT_MIN_DECADES, fractal_fit
 
-    fig, (ax, bx) = subplots(2, 1, figsize=(7, 7.2), sharex=True)
+    fig, (ax, bx) = subplots(2, 1, figsize=(5.2, 5.4), sharex=True)
     fh = [r for r in me["fractal_history"] or () if r["r2_number"] is not None]
     if fh:
         law = [r for r in fh if r["power_law"]]
         nolaw = [r for r in fh if not r["power_law"]]
         if law:
             ax.semilogx([r["stress"] for r in law], [r["D_number"] for r in law], "o", ms=3, color=SEED_COLOR,
-                        label=f"explicit, sub-sample (seed {me['seed']}): a power law, its D")
+                        label=f"explicit, sub-sample (seed {me['seed']}): a power law, its $D$")
         if nolaw:
             ax.semilogx([r["stress"] for r in nolaw], [-r["slope_number"] for r in nolaw], "o", ms=3, mfc="none",
                         color=SEED_COLOR, label=f"explicit, sub-sample (seed {me['seed']}): no power law, the fitted exponent")
@@ -583,7 +622,7 @@ def fractal_vs_stress(scene: Scene, me: Mapping[str, Any], everyone: Sequence[Ma
         if fit:
             pts.append((row["stress"], -fit.slope, fit.power_law, fit.decades))
     if pts:
-        for law_, mfc, lab in ((True, "tab:green", "a power law, its D"), (False, "none", "no power law, the fitted exponent")):
+        for law_, mfc, lab in ((True, "tab:green", "a power law, its $D$"), (False, "none", "no power law, the fitted exponent")):
             sel = [p for p in pts if p[2] == law_]
             if sel:
                 ax.semilogx([p[0] for p in sel], [p[1] for p in sel], "s", ms=3, mfc=mfc, color="tab:green",
@@ -598,13 +637,13 @@ def fractal_vs_stress(scene: Scene, me: Mapping[str, Any], everyone: Sequence[Ma
         _band(bx, curves, label=f"explicit: median of {len(curves)} seeds", hold_from=False)
     bx.axhline(FIT_MIN_DECADES, color="tab:red", lw=0.8, ls="--", label="a power law needs a decade")
     bx.set_xlabel(SIGMA)
-    ax.set_ylabel("exponent of N(>= d) over the fit range")
+    ax.set_ylabel(r"exponent of $N(\geq d)$ over the fit range")
     bx.set_ylabel("sizes the fit range spans (decades)")
     for a_ in (ax, bx):
         if _log_x(a_, "no level has three sizes in the fit range: no fit"):
-            a_.legend(fontsize=6.5)
-    ax.set_title("(a) the grading's exponent after every level: a D only where filled (fit rule: docs/paper.md)", fontsize=8)
-    bx.set_title("(b) the fit range, largest size but one to the most numerous size", fontsize=8)
+            a_.legend(loc="best", fontsize=6.5)
+    ax.set_title("(a) the grading's exponent after every level: a $D$ only where filled")
+    bx.set_title("(b) the fit range, largest size but one to the most numerous size")
     fig.tight_layout()
     return ax
 
@@ -614,19 +653,28 @@ def slices_figure(scene: Scene, me: Mapping[str, Any], everyone: Sequence[Mappin
                   an: Mapping[str, Any]) -> matplotlib.axes.Axes:
     import numpy as np
 
-    fig, (ax,) = subplots(figsize=(7.5, 4.2))
+    fig, (ax,) = subplots(figsize=(5.6, 3.6))
     n = scene.slices
     w = scene.W / n
     xs = np.array([(k + 0.5) * w for k in range(n)])
     sl = [100 * r["porosity"] for r in me["slices"] or ()]
     sf = [100 * r["porosity"] for r in me["slices_full"] or ()]
     lo, hi = (float(v) * 100 for v in scene.subsample)
-    ax.bar(xs - w * 0.2, sl, width=w * 0.4, color=SEED_COLOR, label=f"over the sub-sample's height ({lo:g}-{hi:g} % of H)")
-    ax.bar(xs + w * 0.2, sf, width=w * 0.4, color="tab:orange", label=f"through the entire sample space (0-H, H = {scene.H} d0)")
+    bars = ((xs - w * 0.2, sl, SEED_COLOR, f"over the sub-sample's height ({lo:g}-{hi:g} % of $H$)"),
+            (xs + w * 0.2, sf, "tab:orange", f"through the entire sample space ($0$ to $H$ = {scene.H:g} $d_0$)"))
+    for x, ys, col, lab in bars:
+        ax.bar(x, ys, width=w * 0.4, color=col, label=lab)
+    top = max(sl + sf + [1.0])
+    for x, ys, col, _ in bars:
+        # a slice with no void has a bar of height 0: its value written where the bar would be
+        for xi, yi in zip(x, ys):
+            if yi == 0:
+                ax.text(xi, 0.01 * top, "0", color=col, ha="center", va="bottom", fontsize=6.5, fontweight="bold")
     wide = [100 * r["porosity"] for r in me["slices_1d0"] or ()]
     if wide:
         ax.bar([k + 0.5 for k in range(len(wide))], wide, width=1.0, fill=False, edgecolor="k", lw=1.0,
-               label="slices of 1 d0 over the sub-sample's height (the slice-width test)")
+               label="slices of 1 $d_0$ over the sub-sample's height (the slice-width test)")
+        top = max([top] + wide)
     if len(everyone) > 1:
         for key, dx, col in (("slices", -0.2, "k"), ("slices_full", 0.2, "k")):
             vals = np.array([[100 * r["porosity"] for r in run[key]] for run in everyone if run[key]])
@@ -635,32 +683,33 @@ def slices_figure(scene: Scene, me: Mapping[str, Any], everyone: Sequence[Mappin
                 ax.errorbar(xs + w * dx, med, yerr=[med - np.percentile(vals, 5, axis=0), np.percentile(vals, 95, axis=0) - med],
                             fmt="_", color=col, ms=6, lw=0.8, capsize=1.5,
                             label=f"median and 5-95 % of {len(vals)} seeds" if key == "slices" else None)
-    ax.set_xlabel(f"slice position x / {LENGTH} ({n} slices of width {w:g} d0)")
-    ax.set_ylabel("percentage void (%)")
+                top = max(top, float(np.percentile(vals, 95, axis=0).max()))
+    ax.set_xlabel(f"slice position $x/d_0$ ({n} slices of width {w:g} $d_0$)")
+    ax.set_ylabel(r"porosity $n$ (% void)")
     ax.set_xlim(0, scene.W)
-    ax.legend(fontsize=7)
+    ax.set_ylim(0, 1.05 * top)
     sl_ = an["this"].get("slices") or {}
-    ax.set_title(f"Porosity within {n} vertical slices (seed {me['seed']}): CV {_g(sl_.get('cv'))} ({w:g} d0 wide), "
-                 f"{_g(sl_.get('cv_1d0'))} (1 d0 wide)", fontsize=9)
+    # above the bars, never over them; the coefficients of variation as its title
+    ax.legend(loc="lower left", bbox_to_anchor=(0, 1.01), ncol=1, frameon=False, borderaxespad=0, alignment="left",
+              title=f"seed {me['seed']}: CV {_g(sl_.get('cv'))} ({w:g} $d_0$ wide), {_g(sl_.get('cv_1d0'))} (1 $d_0$ wide)")
     return ax
 
 
 def layers_figure(scene: Scene, me: Mapping[str, Any], everyone: Sequence[Mapping[str, Any]],
                   an: Mapping[str, Any]) -> matplotlib.axes.Axes:
-    fig, (ax,) = subplots(figsize=(5.6, 5.6))
+    fig, (ax,) = subplots(figsize=(4.4, 4.2))
     n = scene.layers
     mids = [(k + 0.5) * scene.H / n for k in range(n)]
     if me["layers_loose"]:
         ax.plot(me["layers_loose"], mids, "o-", ms=3, color="0.5", label=f"loose sample (after {scene.iterations} iterations)")
     if me["layers_final"]:
         ax.plot([r["porosity"] for r in me["layers_final"]], mids, "o-", ms=3, color=SEED_COLOR, label="after the compression")
-    mark_subsample(ax, 1.0, scene.H, scene.subsample, text=False)
+    mark_subsample(ax, 1.0, scene.H, scene.subsample)
     ax.set_xlim(0, 1)
     ax.set_ylim(0, scene.H)
-    ax.set_xlabel("porosity (void area / layer area)")
-    ax.set_ylabel(f"height y / {LENGTH} (layer mid-height)")
-    ax.legend(fontsize=7, loc="center right")
-    ax.set_title(f"Porosity of {n} layers by height (seed {me['seed']}); dashed: the sub-sample", fontsize=9)
+    ax.set_xlabel(POROSITY_LABEL)
+    ax.set_ylabel(HEIGHT_LABEL)
+    ax.legend(loc="center right")
     return ax
 
 
@@ -678,7 +727,8 @@ def draw_fig4(scene: Scene, opt: PaperOptions, fig: FigureWriter, me: Mapping[st
     if me["fig4"]:
         fig(4, average_porosity(scene, opt, me, everyone), "fig04_average_porosity",
             f"Average porosity of {scene.layers} layers over each {opt.fig4_period}-iteration period of a "
-            f"{opt.fig4_iterations}-iteration initialisation (seed {me['seed']}); dashed: the sub-sample." + _band_caption(everyone))
+            f"{opt.fig4_iterations}-iteration initialisation (seed {me['seed']}): the first and the last period, the periods "
+            "between (grey), their range (shaded blue) and their mean; dashed: the sub-sample." + _band_caption(everyone))
 
 
 def draw_all(scene: Scene, opt: PaperOptions, fig: FigureWriter, folder: RunFolder, me: Mapping[str, Any],
@@ -694,42 +744,48 @@ def draw_all(scene: Scene, opt: PaperOptions, fig: FigureWriter, folder: RunFold
     if me["work_equation"]:
         w = this["work"] or {}
         fig("7b", work_equation_figure(scene, opt, me, an), "fig07b_work_equation",
-            "The work equation like for like: equation 4's form, de/(1+e) = -(K/σ) Σ B_r d_r, on the fractures of the "
-            "sub-sample's own triangles, K fitted so that its total change is the area-based one, beside the area-based void "
+            "The work equation like for like: equation 4's form, $de/(1+e) = -(K/\\sigma)\\,\\sum_r B_r d_r$, on the fractures "
+            "of the sub-sample's own triangles, $K$ fitted so that its total change is the area-based one, beside the area-based void "
             "ratio of the same sub-sample, and the implicit model's curve (figure 7) normalised. Share of each change in the "
             f"first half of the log-stress range (early): areas {_g(w.get('early_area'))}, work equation {_g(w.get('early_work'))}.")
     fig(8, compressed_sample(scene, folder, me, an), "fig08_compressed_sample",
-        "The compressed sample, shaded by generation; dashed: the sub-sample. The paper's 'after 1193 iterations' read as "
-        "1000 initialisation iterations + 193 passes (docs/calibration.md) and the sample at the 2083-triangle stop.", dpi=300)
+        "The compressed sample, one colour a generation $r$ (leg $2^{-r/2}\\,d_0$; grey: the unbroken initial triangles); "
+        f"dashed: the sub-sample. (a) The paper's 'after 1193 iterations' read as {scene.iterations} initialisation "
+        f"iterations + {PAPER_ITERATIONS - scene.iterations} passes (docs/calibration.md), (b) the sample at the stop, "
+        "(c) a close-up of the finest fragments, $2\\,d_0 \\times 2\\,d_0$ (the orange square in b).")
     story = this["story"]
     fig(9, compression_curve(scene, opt, me, everyone, an), "fig09_compression_curve",
         "Compression curve calculated from area (sub-sample void ratio against log stress), its change magnified, and the "
         "flow of solid area across the sub-sample's bounds that alone changes it (splitting conserves area)." + band
-        + (f" Seed {me['seed']}: e0 = {story['e0']:.4f}, final {story['e_end']:.4f}." if story else ""))
+        + (f" Seed {me['seed']}: $e_0$ = {story['e0']:.4f}, final {story['e_end']:.4f}." if story else ""))
     fig("9b", readings_figure(scene, opt, me, everyone, an), "fig09b_readings",
         "Three readings of the paper's 'void ratio of the sub-sample': the window fixed at initialisation (the contract's, R13), "
         "a window at the same fractions of the sample's surface height, and the whole sample below its surface (the mean over "
         "x of the highest solid); (c) the whole sample's settlement: the fall of the solid's centroid, of the surface and of "
         "the highest point after every pass." + band)
     fig("9c", from_yield_figure(scene, opt, me, everyone, an), "fig09c_from_yield",
-        "The compression curve from yield: e - e(σ_y) against σ/σ_y, σ_y the stress at which the fractures so far reach 5 % "
+        "The compression curve from yield: $e - e(\\sigma_y)$ against $\\sigma/\\sigma_y$, $\\sigma_y$ the stress at which "
+        "the fractures so far reach 5 % "
         "of the initial triangles (dotted and dash-dotted: the 1 % and 25 % rules), for the sub-sample and for the whole "
         "sample below its surface." + band)
     fig(10, grading_figure(scene, me, everyone, an), "fig10_grading",
-        "Distribution of particle sizes in the sub-sample (by number; triangles counted by their centroid)." + band)
+        "Distribution of particle sizes in the sub-sample: the percentage by number of triangles of size $\\leq d$ "
+        "(triangles counted by their centroid)." + band)
     fig("10b", fractal_figure(scene, me, everyone, an), "fig10b_fractal",
         "Gradings on log-log axes, number and mass (area) forms, for the explicit run's sub-sample and the implicit model's "
         "fragments (figure 6); the fit range runs from the largest size but one to the most numerous size, and is a power law "
-        "(a D) only over a decade or more with R² >= 0.99 and 0 < D < 2.")
+        "(a $D$) only over a decade or more with $R^2 \\geq 0.99$ and $0 < D < 2$ (docs/paper.md, 'The fractal fit').")
     fig("10c", fractal_vs_stress(scene, me, everyone, an), "fig10c_fractal_vs_stress",
-        "The grading's exponent (number form, same fit rule) after every stress level, and how many decades of size the "
-        "fit range spans: a D only where the range is a power law." + band)
+        "The grading's exponent (number form, $N(\\geq d) \\propto d^{-D}$, the fit rule of figure 10b) after every stress "
+        "level, and how many decades of size the fit range spans: a $D$ only where the range is a power law." + band)
     fig(11, slices_figure(scene, me, everyone, an), "fig11_vertical_slices",
-        "Porosity within vertical slices, two readings of the paper's 'through the entire sample space': over the "
-        "sub-sample's height (R13) and over the whole sample space [0, H]."
+        f"Porosity within {scene.slices} vertical slices (seed {me['seed']}), two readings of the paper's 'through the entire "
+        "sample space': over the sub-sample's height (R13) and over the whole sample space $[0, H]$; a 0 marks a slice "
+        "with no void."
         + (" Bars: seed A; ticks: median and 5-95 % of the seeds." if len(everyone) > 1 else ""))
     fig("11b", layers_figure(scene, me, everyone, an), "fig11b_porosity_by_height",
-        "Porosity of the horizontal layers by height before and after the compression (layers.csv, layers_final.csv).")
+        f"Porosity of the {scene.layers} horizontal layers by height before and after the compression (seed {me['seed']}; "
+        "layers.csv, layers_final.csv); dashed: the sub-sample.")
 
 
 def _g(v: float | None) -> str:

@@ -14,7 +14,7 @@ if TYPE_CHECKING:
     # matplotlib is imported only when a figure is drawn: signatures that name its types spell them out in full
     import matplotlib.axes
 
-__all__ = ["write_csv", "save_figure", "write_curve", "FigureWriter", "Say", "Progress"]
+__all__ = ["write_csv", "save_figure", "figure_files", "write_curve", "FigureWriter", "Say", "Progress", "DPI"]
 
 #: where a stage's one-line messages go (``print``, or nothing)
 Say: TypeAlias = Callable[[str], None]
@@ -24,28 +24,44 @@ Progress: TypeAlias = Callable[[str, object, object], None]
 
 
 class FigureWriter(Protocol):
-    """How a stage hands over figure *n*: ``fig(n, ax, name, caption, dpi=None)`` (``name.png`` with the caption, or closed)."""
+    """How a stage hands over figure *n*: ``fig(n, ax, name, caption, dpi=None)`` (``name.png`` and ``name.pdf``, or closed).
+
+    The caption goes to report.md, beside the picture (in it only with
+    ``--png-captions``).
+    """
 
     def __call__(self, n: int | str, ax: matplotlib.axes.Axes, name: str, caption: str, dpi: int | None = None) -> None: ...
+
+
+#: the PNGs' resolution: what journals ask of a raster figure
+DPI = 300
+
+
+def figure_files(name: str, svg: bool) -> list[str]:
+    """The files of figure *name*: ``name.pdf`` (vector), ``name.png`` and, with *svg*, ``name.svg``.
+
+    >>> figure_files("fig03_directions", svg=True)
+    ['fig03_directions.pdf', 'fig03_directions.svg', 'fig03_directions.png']
+    """
+    return [f"{name}.pdf"] + ([f"{name}.svg"] if svg else []) + [f"{name}.png"]
 
 
 def write_csv(path: str | Path, header: Sequence[str], rows: Iterable[Sequence[object]]) -> None:
     write_atomic(path, "\n".join([",".join(header)] + [",".join(str(v) for v in r) for r in rows]) + "\n")
 
 
-def save_figure(folder: RunFolder, ax: matplotlib.axes.Axes, name: str, caption: str, svg: bool, dpi: int | None = None) -> None:
-    """``name.png`` in *folder* (and ``name.svg`` with *svg*), the caption under the picture.
+def save_figure(folder: RunFolder, ax: matplotlib.axes.Axes, name: str, caption: str, svg: bool, dpi: int | None = None,
+                png_caption: bool = False) -> None:
+    """Figure *name* in *folder*: ``name.pdf`` (and ``name.svg`` with *svg*) beside ``name.png`` at 300 dpi.
 
-    *dpi*: the PNG's resolution (default 150; figure 8, whose smallest
-    fragments have legs of a few hundredths of d0, asks for 300).
+    *caption* is burnt into the PNG only with *png_caption* (a picture
+    that must stand alone): report.md holds every caption, and a journal
+    sets its own under a vector figure.
     """
     from triclast import plot
 
-    png_caption: str | None = caption
-    if svg:
-        plot.save(ax, folder.file(f"{name}.svg"), caption=caption, close=False)
-        png_caption = None  # already on the figure
-    plot.save(ax, folder.file(f"{name}.png"), caption=png_caption, dpi=dpi or 150)
+    plot.save_all(ax, [folder.file(f) for f in figure_files(name, svg)], caption=caption if png_caption else None,
+                  dpi=dpi or DPI)
 
 
 def write_curve(folder: RunFolder, curve: Sequence[Mapping[str, Any]]) -> None:

@@ -56,7 +56,9 @@ def stage(scene: Scene, opt: PaperOptions, plot: PlotModule, fig: FigureWriter, 
     from triclast.implicit import ImplicitModel
     from triclast.paper import figures
 
-    fig(5, plot.draw_weibull(), "fig05_weibull", "The Weibull function Ps = exp(-(σ/σ0)^m).")
+    fig(5, plot.draw_weibull(), "fig05_weibull",
+        r"The Weibull function $P_s = \exp(-(\sigma/\sigma_0)^m)$: the survival probability of a specimen under the stress "
+        r"$\sigma$, for four moduli $m$.")
     t0 = time.perf_counter()
     model = ImplicitModel(scene.nx, scene.ny, scene.pattern, m=scene.m, a=scene.a, s0=scene.s0,
                           K=opt.K, e0=opt.e0, seed=scene.seed)
@@ -71,12 +73,12 @@ def stage(scene: Scene, opt: PaperOptions, plot: PlotModule, fig: FigureWriter, 
     if opt.figures:
         fig(6, figures.implicit_fragments(itriangles, scene), "fig06_implicit_fractal",
             f"Fractal geometry of the implicit-voids model (McDowell, Bolton & Robertson 1996: nothing moves, no voids in the "
-            f"geometry) after {model.ramp.passes} passes (stress σ/σ0 = {fmt_g(model.ramp.stress, '.3g')}): {len(itriangles)} triangles, "
-            f"generations {gens[0]}-{gens[-1]}. The paper's caption reads 'for explicit voids'; its text says this figure is the "
-            "earlier, implicit model, which is what is drawn.")
+            f"geometry) after {model.ramp.passes} passes (stress $\\sigma/\\sigma_0$ = {fmt_g(model.ramp.stress, '.3g')}): "
+            f"{len(itriangles)} triangles in place, one colour a generation ({gens[0]}-{gens[-1]}). The paper's caption reads "
+            "'for explicit voids'; its text says this figure is the earlier, implicit model, which is what is drawn.")
         fig(7, figures.implicit_compression(icurve, opt), "fig07_implicit_compression",
-            f"Compression curve using the work equation de = (K/σ) Σ B_r d_r (eq. 5; K = {opt.K:g}, e0 = {opt.e0:g}: "
-            "the paper gives neither).")
+            "Compression curve using the work equation $de = (K/\\sigma)\\,\\sum_r B_r d_r$ (eq. 5; $B_r$ the fractures of "
+            f"size $d_r$ during a level; $K$ = {opt.K:g}, $e_0$ = {opt.e0:g}: the paper gives neither).")
     write_csv(folder.file("implicit_compression.csv"), ["level", "pass", "stress", "void_ratio", "de", "triangles", "fractures", "passes"],
               # the implicit model's void ratio is a float at every level (ImplicitModel._measure), never None
               [[p["level"], p["pass"], repr(p["stress"]), repr(float(p["void_ratio"])),  # type: ignore[arg-type]

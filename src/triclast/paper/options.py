@@ -53,7 +53,7 @@ PAPER: dict[int, str] = {
 class PaperOptions:
     """PaperOptions(fig4: bool = True, fig4_iterations: int = 10000, fig4_period: int = 1000, implicit_passes: int | None = None, \
 implicit_triangles: int | None = None, K: float = 0.0003, e0: float = 0.8, snapshots: tuple[int, ...] = (), svg: bool = False, \
-extra: dict[str, Any] = {}, figures: bool = True, seeds: tuple[int, ...] = (), parallel: bool = True, \
+png_captions: bool = False, extra: dict[str, Any] = {}, figures: bool = True, seeds: tuple[int, ...] = (), parallel: bool = True, \
 accuracy: dict[str, Any] = {})
 
     What :func:`~triclast.paper.reproduce` runs besides the scene itself.
@@ -67,7 +67,10 @@ accuracy: dict[str, Any] = {})
     K: float = 0.0003
     e0: float = 0.8
     snapshots: tuple[int, ...] = ()
+    #: also write every figure as SVG (PDF and a 300 dpi PNG are always written)
     svg: bool = False
+    #: burn each figure's caption into its PNG (pictures that must stand alone; report.md holds every caption)
+    png_captions: bool = False
     extra: dict[str, Any] = field(default_factory=dict)
     #: draw the figures and write report.md (False: the data files only, as a seed of ``--seeds`` does)
     figures: bool = True

@@ -3,7 +3,10 @@
 from __future__ import annotations
 
 import math
+import os
+import re
 from collections.abc import Mapping, Sequence
+from pathlib import Path
 from typing import Any
 
 from triclast.accuracy import describe_kernel
@@ -12,7 +15,54 @@ from triclast.paper.files import fmt_g
 from triclast.paper.options import PAPER, PaperOptions
 from triclast.scene import Scene
 
-__all__ = ["report", "shape_of_curve", "fit_text", "boot_text"]
+__all__ = ["report", "shape_of_curve", "fit_text", "boot_text", "docs_folder", "link_docs"]
+
+
+def docs_folder(folder: str | Path) -> str | None:
+    """The docs of the triclast checkout this process runs from, as a path relative to the run *folder*.
+
+    report.md links the pages it cites (``docs/calibration.md``, ...)
+    by that path, so that the links work where the folder is read: in the
+    repository (the README's ``out/paper`` gives ``../../docs``) and in a
+    docs site built from it.  None when triclast runs from an installed
+    package, which carries no docs.
+    """
+    import triclast
+
+    root = Path(triclast.__file__).resolve().parents[2]
+    docs = root / "docs"
+    if not ((docs / "model.md").is_file() and (root / "pyproject.toml").is_file()):
+        return None
+    return Path(os.path.relpath(docs, Path(folder).resolve())).as_posix()
+
+
+_DOCS_PAGE = re.compile(r"(?<![\w/.])docs/([a-z][\w-]*\.md)")
+
+
+def link_docs(text: str, docs: str | None) -> str:
+    """Every ``docs/PAGE.md`` in *text* as a Markdown link through *docs* (:func:`docs_folder`), or as code without it.
+
+    >>> link_docs("see docs/model.md, R18a", "../../docs")
+    'see [docs/model.md](../../docs/model.md), R18a'
+    >>> link_docs("see docs/model.md", None)
+    'see `docs/model.md`'
+    >>> link_docs("(docs/paper.md, 'The fractal fit')", "docs")
+    "([docs/paper.md](docs/paper.md), 'The fractal fit')"
+    """
+    if docs is None:
+        return _DOCS_PAGE.sub(lambda m: f"`docs/{m.group(1)}`", text)
+    return _DOCS_PAGE.sub(lambda m: f"[docs/{m.group(1)}]({docs}/{m.group(1)})", text)
+
+
+def _title(png: str) -> str:
+    """'fig04_average_porosity.png' -> 'average porosity'."""
+    return Path(png).stem.split("_", 1)[-1].replace("_", " ")
+
+
+def _alt(caption: str) -> str:
+    """A caption's first sentence as an image's alternative text, in plain words (no formula marks, no brackets)."""
+    first = re.split(r"(?<=[.:;])\s", caption, maxsplit=1)[0]
+    return re.sub(r"[\[\]$\\{}]", "", first).rstrip(".:;")
 
 
 def shape_of_curve(curve: Sequence[Mapping[str, Any]]) -> dict[str, float] | None:
@@ -94,8 +144,13 @@ def stop_rules(scene: Scene) -> str:
     return " or ".join(rules) if rules else "never (no stop rule)"
 
 
-def report(scene: Scene, opt: PaperOptions, s: Mapping[str, Any]) -> str:
-    """The text of report.md: parameters, versions, timings, and each figure against the paper, with the reasons it differs."""
+def report(scene: Scene, opt: PaperOptions, s: Mapping[str, Any], docs: str | None = None) -> str:
+    """The text of report.md: parameters, versions, timings, and each figure against the paper, with the reasons it differs.
+
+    Each figure is embedded (its PNG, a link to its PDF) with its caption
+    (``s["captions"]``); the docs pages it cites are links through *docs*
+    (:func:`docs_folder`).
+    """
     f = s["final"]
     lo = s["loose"]
     an = s.get("analysis") or {}
@@ -136,8 +191,8 @@ def report(scene: Scene, opt: PaperOptions, s: Mapping[str, Any]) -> str:
         f"- versions: {versions_line()}",
         "- run time: " + ", ".join(f"{k} {v:.1f} s" for k, v in s["seconds"].items()),
         "",
-        "The paper gives neither m nor a (MODEL.md R18a): docs/calibration.md measures which (m, a) match its triangle "
-        "count and which give its curve shape.",
+        "The paper gives neither m nor a (the model contract, docs/model.md, R18a): docs/calibration.md measures which "
+        "(m, a) match its triangle count and which give its curve shape.",
         "",
     ]
     # --------------------------------------------------------- in short
@@ -165,15 +220,31 @@ def report(scene: Scene, opt: PaperOptions, s: Mapping[str, Any]) -> str:
     lines += ["## Where this run differs from the paper, in short", ""] + [f"- {x}" for x in short] + [""]
     lines += ["## Figures: what the paper says, what this run shows, why they differ", ""]
 
+    captions = s.get("captions") or {}
+
+    embedded: dict[str, int] = {}  # figure -> the end of its block in lines
+
+    def embed(key: str) -> list[str]:
+        """Figure *key*'s picture, its caption and its vector files (nothing for a figure not drawn)."""
+        png = s["figures"].get(key)
+        if not png:
+            return []
+        cap = captions.get(key, "")
+        stem = Path(png).stem
+        files = f"[PDF]({stem}.pdf)" + (f", [SVG]({stem}.svg)" if opt.svg else "")
+        return [f"![Fig. {key}. {_alt(cap)}]({png})", "", f"*Fig. {key}.* {cap} ({files})", ""]
+
     def item(n: int | str, shows: str, why: str | None = None) -> None:
         key = str(n)
-        lines.extend([f"### Figure {n}: {s['figures'].get(key, '(not drawn)')}", ""])
+        png = s["figures"].get(key)
+        lines.extend([f"### Figure {n}: {_title(png) if png else '(not drawn)'}", ""] + embed(key))
         if n in PAPER:
             lines.append(f"- Paper: {PAPER[n]}")
         lines.append(f"- This run: {shows}")
         if why:
             lines.append(f"- Why: {why}")
         lines.append("")
+        embedded[key] = len(lines)
 
     item(1, f"the solid array of {2 * scene.nx * scene.ny} triangles, no voids (void ratio 0).")
     item(2, f"after {scene.iterations} iterations the sample holds {lo['triangles']} triangles; the sub-sample void ratio is "
@@ -203,7 +274,8 @@ def report(scene: Scene, opt: PaperOptions, s: Mapping[str, Any]) -> str:
                 f"(first third of the log-stress range: {ish['drop_first_third']:.3f}, last third: {ish['drop_last_third']:.3f}"
                 + (f"; share of the fall in the first half, early = {_g(imp['early'], '.2f')}" if imp else "") + "). "
                 "The work equation's curve depends on K and e0, which the paper does not give; ours are chosen for a visible curve.",
-             "the paper's figure 7 cannot be compared point by point (no K, e0, m or a); its form is: de = (K/σ) Σ B_r d_r grows "
+             "the paper's figure 7 cannot be compared point by point (no K, e0, m or a); its form is: "
+             "$de = (K/\\sigma) \\sum_r B_r d_r$ grows "
              "with the breakage, which grows with the stress, so the curve steepens on log σ.")
     else:
         item(7, "too few stress levels for a curve.")
@@ -336,9 +408,9 @@ def report(scene: Scene, opt: PaperOptions, s: Mapping[str, Any]) -> str:
                f"(legs 1 to {2 ** (-f['generations'][-1] / 2):.3g} d0). The fit rule (docs/paper.md): from the largest size "
                "but one (the largest are the unbroken originals) to the most numerous size (finer sizes are fewer: still being "
                "produced); a power law needs a decade of sizes or more, R² >= 0.99 and 0 < D < 2 (a grading of a plane), "
-               f"else it is no power law and has no D. Number form N(>= d) ~ d^-D: {fit_text(fn)}")
+               f"else it is no power law and has no D. Number form $N(\\geq d) \\propto d^{{-D}}$: {fit_text(fn)}")
         if fm:
-            txt += f"; mass form (area per size class) A_d/A ~ d^(2-D): {fit_text(fm)}"
+            txt += f"; mass form (area per size class) $A_d/A \\propto d^{{\\,2-D}}$: {fit_text(fm)}"
         if fr.get("implicit_number"):
             inum, imas = fr["implicit_number"], fr.get("implicit_mass")
             txt += (f". The implicit model's fragments (figure 6): by number {fit_text(inum)}"
@@ -355,7 +427,7 @@ def report(scene: Scene, opt: PaperOptions, s: Mapping[str, Any]) -> str:
              "the paper gives no D: it says only that in the hardening, crushing aggregate 'particle size distributions can "
              "display some fractal properties' and that 'work is in hand relating the kinematics of broken fragments to "
              "earlier observations of fractals'. A fractal grading is a straight line on log-log axes over a decade or more "
-             "(Turcotte 1986, Sammis et al. 1987). Here the local slope of N(>= d)"
+             "(Turcotte 1986, Sammis et al. 1987). Here the local slope of $N(\\geq d)$"
              + (f" runs from {fr['slopes'][0]:.2f} at the coarse end to {fr['slopes'][-1]:.2f} at the fine end"
                 if fr.get("slopes") else " is not constant")
              + ": each generation comes from the one before, so the finest sizes are still being produced and the grading "
@@ -381,6 +453,12 @@ def report(scene: Scene, opt: PaperOptions, s: Mapping[str, Any]) -> str:
          + ". The paper's 'reasonably consistent' gives no number to compare.")
     item("11b", "the porosity of the 20 layers by height after the compression beside the loose sample's "
                 "(layers_final.csv, layers.csv): where the compression moved the voids.")
+    # a figure drawn with no statement of its own (9b beside 9, 10b beside 10, ...) goes under its paper figure's
+    for key in reversed(list(s["figures"])):
+        parent = key.rstrip("abcdefghijklmnopqrstuvwxyz")
+        if key not in embedded and parent in embedded:
+            at = embedded[parent]
+            lines[at:at] = embed(key)
     if many:
         lines += ["## Spread over the seeds", "",
                   f"Median and 5-95 % over the seeds ({seeds[0]}-{seeds[-1]}, {len(seeds)} in all; seed {scene.seed} is this "
@@ -426,4 +504,4 @@ def report(scene: Scene, opt: PaperOptions, s: Mapping[str, Any]) -> str:
         f"{f['coordination_saved']}.",
         "",
     ]
-    return "\n".join(lines)
+    return link_docs("\n".join(lines), docs)

@@ -17,9 +17,9 @@ from triclast.golden.format import frac
 from triclast.io import save_state, state_hash, write_atomic, write_json
 from triclast.paper import analysis, explicit, figures, implicit_voids
 from triclast.paper import fig4 as fig4_study
-from triclast.paper.files import Progress, Say, fmt_g, save_figure
+from triclast.paper.files import Progress, Say, figure_files, fmt_g, save_figure
 from triclast.paper.options import CHECKPOINT, ITERATION_STATE, PAPER_ITERATIONS, PaperOptions
-from triclast.paper.report import report, shape_of_curve
+from triclast.paper.report import docs_folder, report, shape_of_curve
 from triclast.reporters import (
     BoundaryFlow,
     GradingHistory,
@@ -158,6 +158,16 @@ def _reproduce(scene: Scene, folder: RunFolder, opt: PaperOptions, progress: Pro
     matplotlib.use("Agg")
     from triclast import plot
 
+    with plot.style():  # the figures' print sizes and fonts, for this run only (a notebook keeps its own)
+        return _stages(scene, folder, opt, progress, log, resume, checkpoint_every, interrupts, executor, background)
+
+
+def _stages(scene: Scene, folder: RunFolder, opt: PaperOptions, progress: Progress | None, log: Say | None,
+            resume: CheckpointDict | None, checkpoint_every: float, interrupts: Interrupts | None, executor: Executor | None,
+            background: fig4_study.Background | None) -> dict[str, Any]:
+    """The stages in order (:func:`reproduce`'s pseudocode), in the figures' style."""
+    from triclast import plot
+
     say = log or (lambda *a, **k: None)
     times: dict[str, float | None] = {}
     summary: dict[str, Any] = {"scene": scene.to_dict(), "figures": {}}
@@ -168,10 +178,17 @@ def _reproduce(scene: Scene, folder: RunFolder, opt: PaperOptions, progress: Pro
     else:
         folder.file("scene.json")
 
+    # each figure's caption, for report.md; kept in the checkpoint with the stage that drew it
+    # each figure's caption, for report.md; a stage keeps its figures' in the checkpoint (a resumed run skips it)
+    captions: dict[str, str] = {}
+    for stage in ("init", "implicit"):
+        captions.update((done.get(stage) or {}).get("captions", {}))
+
     def fig(n: int | str, ax: matplotlib.axes.Axes, name: str, caption: str, dpi: int | None = None) -> None:
         if opt.figures:
-            save_figure(folder, ax, name, f"Fig. {n} - {caption}", opt.svg, dpi)
+            save_figure(folder, ax, name, f"Fig. {n}. {caption}", opt.svg, dpi, png_caption=opt.png_captions)
             summary["figures"][str(n)] = f"{name}.png"
+            captions[str(n)] = caption
         else:
             import matplotlib.pyplot as plt
             from matplotlib.figure import Figure
@@ -188,7 +205,8 @@ def _reproduce(scene: Scene, folder: RunFolder, opt: PaperOptions, progress: Pro
             return False
         for n, name in figs if opt.figures else ():
             summary["figures"][str(n)] = f"{name}.png"
-            folder.file(f"{name}.png")
+            for f in figure_files(name, opt.svg):
+                folder.file(f)
         return True
 
     solid = scene.build_state()
@@ -197,7 +215,8 @@ def _reproduce(scene: Scene, folder: RunFolder, opt: PaperOptions, progress: Pro
         # 1 ------------------------------------------------------------ solid
         if opt.figures:
             fig(1, figures.solid_array(solid, scene), "fig01_solid_array",
-                f"Solid array of {len(solid)} triangles (pattern '{scene.pattern}'), {scene.nx} x {scene.ny} squares of side d0.")
+                f"Solid array of {len(solid)} triangles (pattern '{scene.pattern}'), {scene.nx} × {scene.ny} squares of side $d_0$; "
+                "no voids.")
 
         # 2 -------------------------------------------------- initialisation
         t0 = time.perf_counter()
@@ -213,8 +232,8 @@ def _reproduce(scene: Scene, folder: RunFolder, opt: PaperOptions, progress: Pro
         if opt.figures:
             fig(2, figures.loose_sample(loose, scene), "fig02_loose_sample",
                 f"Generation of 'initial' sample: {len(loose)} triangles after {scene.iterations} iterations; "
-                f"sub-sample (dashed, {float(scene.subsample[0]) * 100:g}-{float(scene.subsample[1]) * 100:g} % of H) "
-                f"void ratio {float(e_loose):.3f}.")
+                f"sub-sample (dashed, {float(scene.subsample[0]) * 100:g}-{float(scene.subsample[1]) * 100:g} % of $H$) "
+                f"void ratio $e$ = {float(e_loose):.3f}.")
         done["init"] = {"triangles": len(loose), "subsample_void_ratio": _exact(e_loose),
                         "seconds": time.perf_counter() - t0}
         say(f"initialisation: {scene.iterations} iterations, {len(loose)} triangles, e_sub = {float(e_loose):.4f} "
@@ -222,7 +241,10 @@ def _reproduce(scene: Scene, folder: RunFolder, opt: PaperOptions, progress: Pro
 
         # 3 ------------------------------------------------------- directions
         if opt.figures:
-            fig(3, plot.draw_directions(), "fig03_directions", "Directions in which particles may fall.")
+            fig(3, plot.draw_directions(), "fig03_directions",
+                "Directions in which particles may fall: D vertically, L and R at 45° to the left and the right; a triangle "
+                "never rotates.")
+        done["init"]["captions"] = {n: captions[n] for n in ("1", "2", "3") if n in captions}
         checkpoint(sim)
     else:
         assert resume is not None  # a finished "init" stage comes from a checkpoint
@@ -250,6 +272,7 @@ def _reproduce(scene: Scene, folder: RunFolder, opt: PaperOptions, progress: Pro
 
     if not skip("implicit", (5, "fig05_weibull"), (6, "fig06_implicit_fractal"), (7, "fig07_implicit_compression")):
         done["implicit"] = implicit_voids.stage(scene, opt, plot, fig, folder, progress, say)
+        done["implicit"]["captions"] = {n: captions[n] for n in ("5", "6", "7") if n in captions}
         checkpoint(sim)
     else:
         for name in implicit_voids.FILES:
@@ -320,7 +343,7 @@ def _reproduce(scene: Scene, folder: RunFolder, opt: PaperOptions, progress: Pro
             "generations": sorted({t.r for t in final}),
             "coordination_computed": fracture.c_computed, "coordination_saved": fracture.c_saved,
         },
-        "implicit": {k: v for k, v in implicit.items() if k not in ("shape", "seconds")},
+        "implicit": {k: v for k, v in implicit.items() if k not in ("shape", "seconds", "captions")},
         "fig4": fig4,
         "shape": shape_of_curve(curve),
         "implicit_shape": implicit["shape"],
@@ -358,6 +381,7 @@ def _reproduce(scene: Scene, folder: RunFolder, opt: PaperOptions, progress: Pro
         times["figures"] = drawing + time.perf_counter() - t1
         # one order whichever process ran figure 4's study, and whenever its figure was drawn
         summary["figures"] = dict(sorted(summary["figures"].items(), key=lambda kv: _figure_order(kv[0])))
+        summary["captions"] = {n: captions[n] for n in summary["figures"] if n in captions}
     seconds: dict[str, float] = {}
     for what, took in times.items():
         assert took is not None  # figure 4's place is filled once its study ran
@@ -365,6 +389,6 @@ def _reproduce(scene: Scene, folder: RunFolder, opt: PaperOptions, progress: Pro
     summary["seconds"] = seconds
     write_json(folder.file("summary.json"), summary)
     if opt.figures:
-        write_atomic(folder.file("report.md"), report(scene, opt, summary))
+        write_atomic(folder.file("report.md"), report(scene, opt, summary, docs=docs_folder(folder.path)))
     cp_path.unlink(missing_ok=True)  # complete: state_final.json and the data files hold everything
     return summary
