@@ -126,6 +126,8 @@ def encode_tape(draws: Sequence[JSONObject] | None) -> JSONObject | None:
     r: list[object] = []
     f: list[int | float | None] = []
     fk: list[str] = []
+    # a load-paths run's fracture draws carry each triangle's exact load at the pass start (R25): as floats, to colour
+    ld: list[float | None] | None = [] if any("load" in row for row in draws) else None
     last = 0
     for row in draws:
         purpose = row["purpose"]
@@ -147,6 +149,9 @@ def encode_tape(draws: Sequence[JSONObject] | None) -> JSONObject | None:
             o.append(1 if out else 0)
             c.append(row.get("c"))
             r.append(row.get("r"))
+            if ld is not None:
+                v = row.get("load")
+                ld.append(None if v is None else float(Fraction(str(v))))
             if row.get("pf") is not None:
                 fk.append("p")
                 f.append(_finite(row["pf"]))
@@ -156,8 +161,11 @@ def encode_tape(draws: Sequence[JSONObject] | None) -> JSONObject | None:
         else:
             p.append("?")
             o.append(-1)
-    return {"b": b, "p": "".join(p), "s": s, "o": o, "e": e, "c": c, "r": r, "f": f, "fk": "".join(fk),
-            "i0": int(draws[0].get("i", 0))}
+    cols: dict[str, object] = {"b": b, "p": "".join(p), "s": s, "o": o, "e": e, "c": c, "r": r, "f": f, "fk": "".join(fk),
+                               "i0": int(draws[0].get("i", 0))}
+    if ld is not None:
+        cols["ld"] = ld
+    return cols
 
 
 def encode_run(rd: RunData) -> JSONObject:

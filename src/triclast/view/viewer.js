@@ -118,7 +118,45 @@
       const fx = new Int32Array(n).fill(-1);
       let m = 0;
       for (let j = 0; j < n; j++) if (t.p[j] === "f") fx[j] = m++;
-      return { b: t.b, p: t.p, s: t.s, o: t.o, ev: ev, fx: fx, c: t.c, r: t.r, f: t.f, fk: t.fk, i0: t.i0 || 0, n: n };
+      return { b: t.b, p: t.p, s: t.s, o: t.o, ev: ev, fx: fx, c: t.c, r: t.r, f: t.f, fk: t.fk, i0: t.i0 || 0, n: n,
+        ld: t.ld || null };
+    }
+
+    // a load-paths run (docs/model.md R25): the loads at the start of each pass, as the pass's fracture draws give them.
+    // passes: [[event of the pass's draws, first fracture draw, end]]; range: [smallest load > 0, largest]
+    loadIndex() {
+      if (this._loads !== undefined) return this._loads;
+      const t = this.tape;
+      if (!t || !t.ld) { this._loads = null; return null; }
+      const passes = [];
+      let lo = Infinity, hi = 0;
+      for (let j = 0; j < t.n; j++) {
+        if (t.p[j] !== "f") continue;
+        const last = passes.length ? passes[passes.length - 1] : null;
+        if (last && last[0] === t.ev[j] && last[2] === j) last[2] = j + 1;
+        else passes.push([t.ev[j], j, j + 1]);
+        const v = t.ld[t.fx[j]];
+        if (v !== null && v > 0) { lo = Math.min(lo, v); hi = Math.max(hi, v); }
+      }
+      this._loads = { passes: passes, range: [lo === Infinity ? 1 : lo, hi || 1], cache: null };
+      return this._loads;
+    }
+
+    // {id: load} of the triangles present at the start of the pass under way at frame i (null: no pass yet)
+    loadsAt(i) {
+      const L = this.loadIndex();
+      if (!L) return null;
+      const ps = L.passes;
+      let lo = 0, hi = ps.length;
+      while (lo < hi) { const m = (lo + hi) >> 1; if (ps[m][0] <= i) lo = m + 1; else hi = m; }
+      if (lo === 0) return null;
+      const [e, a, b] = ps[lo - 1];
+      if (L.cache && L.cache[0] === e) return L.cache[1];
+      const t = this.tape;
+      const m = new Map();
+      for (let j = a; j < b; j++) m.set(t.s[j], t.ld[t.fx[j]]);
+      L.cache = [e, m];
+      return m;
     }
 
     copy(s) { return { S: s.S, tris: new Map(s.tris), cons: new Map(s.cons) }; }
@@ -337,7 +375,7 @@
     candIndex[G.N] = n;
   }
   const ui = {
-    i: 0, sel: null, view: null, images: true, labels: true, ids: null,
+    i: 0, sel: null, view: null, images: true, labels: true, ids: null, load: true,
   };
 
   function frameOf(run, i) {
@@ -413,6 +451,19 @@
     return out;
   }
 
+  // the load colour scale: viridis, log10 of the load per unit stress over the run's range
+  const VIRIDIS = [[68, 1, 84], [59, 82, 139], [33, 145, 140], [94, 201, 98], [253, 231, 37]];
+  function viridis(u) {
+    u = Math.max(0, Math.min(1, u)) * (VIRIDIS.length - 1);
+    const k = Math.min(Math.floor(u), VIRIDIS.length - 2), a = u - k;
+    const c = VIRIDIS[k].map((v, q) => Math.round(v + a * (VIRIDIS[k + 1][q] - v)));
+    return "rgb(" + c.join(",") + ")";
+  }
+  function loadScale(range) {
+    const l0 = Math.log10(range[0]), l1 = Math.log10(range[1]);
+    return (v) => viridis(l1 > l0 ? (Math.log10(v) - l0) / (l1 - l0) : 1);
+  }
+  const NO_LOAD = "#f4f4f4";
   const GEN_COLORS = ["#dfe6ef", "#c9d9ea", "#b3cde3", "#9dc0dc", "#c7e3c0", "#aad6a3", "#f3e1b4", "#ecd08e", "#f2c1a8", "#e9a98a", "#d8b4dc", "#c69bcc"];
   function genColor(r) { return GEN_COLORS[Math.min(Math.max(r, 0), GEN_COLORS.length - 1)]; }
 
@@ -455,12 +506,28 @@
     parts.push('<rect x="0" y="0" width="' + w + '" height="' + h + '" fill="#fff"/>');
     const drawLabels = ui.labels;
     let nl = 0;
+    // colour by load once a pass has computed loads (before, during initialisation, by generation)
+    const loads = ui.load && run.loadIndex() ? run.loadsAt(fi) : null;
+    const LI = loads ? run.loadIndex() : null;
+    const lcol = LI ? loadScale(LI.range) : null;
+    if (LI) {
+      parts.push('<defs><pattern id="tv-new" width="6" height="6" patternUnits="userSpaceOnUse" patternTransform="rotate(-45)">' +
+        '<rect width="6" height="6" fill="#fff"/><line x1="0" y1="0" x2="0" y2="6" stroke="#999" stroke-width="1.5"/></pattern>' +
+        '<linearGradient id="tv-lgrad">' + VIRIDIS.map((c, q) => '<stop offset="' + (q / (VIRIDIS.length - 1)) + '" stop-color="rgb(' + c.join(",") + ')"/>').join("") +
+        "</linearGradient></defs>");
+    }
     for (const t of st.tris.values()) {
       const f = floats(t);
       const legPx = Math.pow(2, -t.r / 2) * v.z;
       const lab = drawLabels && legPx > 26 && nl < 600 ? t.id : null;
       if (lab !== null) nl++;
-      shape(f, "tri", "fill:" + genColor(t.r), lab, "", undefined);
+      let fill = genColor(t.r);
+      if (LI) {
+        const ld = loads ? loads.get(t.id) : undefined;
+        // a triangle made during the pass has no load until the next pass starts
+        fill = ld === undefined || ld === null ? "url(#tv-new)" : ld === 0 ? NO_LOAD : lcol(ld);
+      }
+      shape(f, "tri", "fill:" + fill, lab, "", undefined);
     }
     // floor and seam
     parts.push('<line class="floor" x1="0" x2="' + w + '" y1="' + Y(0).toFixed(2) + '" y2="' + Y(0).toFixed(2) + '"/>');
@@ -541,6 +608,26 @@
     const bar = Math.pow(2, Math.floor(Math.log2(w / 5 / v.z)));
     parts.push('<line x1="10" x2="' + (10 + bar * v.z).toFixed(1) + '" y1="' + (h - 10) + '" y2="' + (h - 10) + '" stroke="#000" stroke-width="2"/>');
     parts.push('<text class="legend" x="10" y="' + (h - 15) + '">' + esc(bar >= 1 ? String(bar) : "2^" + Math.log2(bar)) + "</text>");
+    if (LI) {
+      // the colour bar: log scale of the load per unit stress, decades marked
+      const x0 = 10, y0 = 8, bw = 180;
+      const l0 = Math.log10(LI.range[0]), l1 = Math.log10(LI.range[1]);
+      parts.push('<rect x="' + x0 + '" y="' + (y0 + 14) + '" width="' + bw + '" height="9" fill="url(#tv-lgrad)" stroke="#555" stroke-width="0.5"/>');
+      parts.push('<text class="legend" x="' + x0 + '" y="' + (y0 + 10) + '">load per unit stress L/\u03c3 (d\u2080), log scale</text>');
+      // the range's ends, where no decade falls inside it
+      if (Math.floor(l1) - Math.ceil(l0) < 1) {
+        parts.push('<text class="legend" x="' + x0 + '" y="' + (y0 + 37) + '">' + esc(LI.range[0].toPrecision(2)) + "</text>" +
+          '<text class="legend" x="' + (x0 + bw - 24) + '" y="' + (y0 + 37) + '">' + esc(LI.range[1].toPrecision(2)) + "</text>");
+      } else for (let d = Math.ceil(l0); d <= Math.floor(l1); d++) {
+        const x = x0 + (l1 > l0 ? (d - l0) / (l1 - l0) : 1) * bw;
+        parts.push('<line x1="' + x.toFixed(1) + '" x2="' + x.toFixed(1) + '" y1="' + (y0 + 23) + '" y2="' + (y0 + 27) + '" stroke="#333"/>' +
+          '<text class="legend" x="' + (x - 8).toFixed(1) + '" y="' + (y0 + 37) + '">10^' + d + "</text>");
+      }
+      parts.push('<rect x="' + x0 + '" y="' + (y0 + 42) + '" width="12" height="8" fill="' + NO_LOAD + '" stroke="#999" stroke-width="0.5"/>' +
+        '<text class="legend" x="' + (x0 + 16) + '" y="' + (y0 + 50) + '">no load</text>' +
+        '<rect x="' + (x0 + 70) + '" y="' + (y0 + 42) + '" width="12" height="8" fill="url(#tv-new)" stroke="#999" stroke-width="0.5"/>' +
+        '<text class="legend" x="' + (x0 + 86) + '" y="' + (y0 + 50) + '">made during this pass</text>');
+    }
     info.forEach(([col, text], q) => {
       parts.push('<rect x="' + (w - 190) + '" y="' + (8 + 16 * q) + '" width="14" height="4" fill="' + col + '"/><text class="legend" x="' + (w - 172) + '" y="' + (13 + 16 * q) + '">' + esc(text) + "</text>");
     });
@@ -690,7 +777,10 @@
         : (want || [r.subject(fi), ui.sel].filter((x) => x !== null));
       const tris = {}, missing = [];
       for (const id of ids) { const e = r.exactOf(st, id); if (e === null) missing.push(id); else tris[id] = e; }
-      out.runs.push({ label: r.label, event: fi, scale: st.S, triangles: tris, missing: missing, broken: r.broken });
+      const row = { label: r.label, event: fi, scale: st.S, triangles: tris, missing: missing, broken: r.broken };
+      const lm = r.loadsAt(fi);
+      if (lm) { row.loads = {}; for (const id of ids) if (lm.has(id)) row.loads[id] = lm.get(id); }
+      out.runs.push(row);
     }
     return out;
   }
@@ -867,6 +957,10 @@
     $("#b-div").onclick = () => openDivergence();
     $("#c-images").onchange = (e) => { ui.images = e.target.checked; redraw(); };
     $("#c-labels").onchange = (e) => { ui.labels = e.target.checked; redraw(); };
+    if (runs.some((r) => r.loadIndex())) {
+      $("#c-load-box").hidden = false;
+      $("#c-load").onchange = (e) => { ui.load = e.target.checked; redraw(); };
+    }
     $("#help-toggle").onclick = () => { $("#help").hidden = !$("#help").hidden; };
     $("#search").addEventListener("change", (e) => {
       const v = e.target.value.trim();
