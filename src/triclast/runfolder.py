@@ -233,7 +233,7 @@ def owned_entries(path: str | Path, also: Iterable[str] = ()) -> tuple[list[str]
 
     Owned: run.json and what it lists (a run folder), or golden.json and
     what it lists (a golden set), their checkpoint, and triclast's
-    temporary files (``.NAME.<12 hex>.tmp``, :func:`triclast.io.is_temp_name`,
+    temporary files (``.NAME.<12 hex>.tmp``, :func:`triclast.paths.is_temp_name`,
     and no other dot-name); a sub-folder is owned when all it holds is.
     Everything else is foreign, and so is whatever triclast never writes
     even where a listed name is: a symbolic link (never followed), a FIFO,
@@ -418,7 +418,6 @@ class RunFolder:
         self.files: list[str] = []
         self.resume = resume
         self.argv = list(sys.argv[1:] if argv is None else argv)
-        self._versions: dict[str, str | int | None] | None = None
         self._remove: list[str] = []
         self.also = list(also)
         refuse_link(self.path)
@@ -486,8 +485,6 @@ class RunFolder:
         return p
 
     def _status(self, status: str, error: object = None) -> None:
-        if self._versions is None:
-            self._versions = versions()
         body: dict[str, object] = {
             "format": RUN_FORMAT,
             "status": status,
@@ -499,7 +496,9 @@ class RunFolder:
             "pid": os.getpid(),
             "pid_start": _process_start(os.getpid()),
             "host": socket.gethostname(),
-            "versions": self._versions,
+            # named at every write: the libraries loaded by then (matplotlib once the run draws), so that the
+            # last run.json names every one the run used
+            "versions": versions(),
         }
         body.update(self.info)
         if error:
