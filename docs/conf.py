@@ -53,7 +53,7 @@ exclude_patterns = ["_build", "_ext", "conf.py", "vectors", "Thumbs.db", ".DS_St
 # these packages is taken as it is (today: fractions.Fraction and pathlib.Path, in signatures)
 nitpicky = True
 nitpick_ignore_regex = [
-    (r"py:.*", r"(fractions|pathlib|collections|typing|argparse|concurrent|numpy|matplotlib|shapely|rtree|dask"
+    (r"py:.*", r"(fractions|pathlib|collections|contextlib|typing|argparse|concurrent|numpy|matplotlib|shapely|rtree|dask"
                r"|distributed|vtk)\..+"),
 ]
 # autodoc shows an attribute's annotation as written, unevaluated: a type alias (which cannot have an entry of

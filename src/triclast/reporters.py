@@ -1026,7 +1026,7 @@ class LoadShares(Reporter):
         self.rows = [dict(decode_point(r)) for r in progress["rows"]]
 
     def to_csv(self) -> str:
-        """CSV text, one row per pass (:data:`HEADER`)."""
+        """CSV text, one row per pass (``HEADER``)."""
         out = [",".join(self.HEADER)]
         for r in self.rows:
             cells = []

@@ -252,7 +252,7 @@ def work_story(e0: float, curve: Sequence[Mapping[str, Any]], fractures: Sequenc
     subsample_fractures.csv).  ``K`` is fitted to the area-based total
     (:func:`triclast.paper.explicit.work_equation_eq4`); ``half_work_at``
     and ``half_area_at`` are where each has made half its change, as a
-    share of the log-stress range; ``early_*`` as :func:`curve_shape`,
+    share of the log-stress range; ``early_*`` as :func:`triclast.ensemble.calibrate.curve_shape`,
     ``early_*_yield`` from *s_yield*.
     """
     from triclast.ensemble.calibrate import curve_shape, shape_from
