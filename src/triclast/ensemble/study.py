@@ -101,7 +101,7 @@ def looseness_tasks(base: Scene, iterations: Sequence[int], seeds: Sequence[int]
 
 # ------------------------------------------------------------- one run
 #: the shape measures of a run, in table order (docs/paper.md, "What figure 9 needs")
-MEASURES = ("e0", "e_end", "net_fall", "early", "early_y1", "early_y5", "early_y25", "fall_y5", "fall_per_decade_y5",
+MEASURES = ("e0", "vacancies", "sites", "e_end", "net_fall", "early", "early_y1", "early_y5", "early_y25", "fall_y5", "fall_per_decade_y5",
             "decades", "decades_y5", "stress_ratio_y5", "flat_until", "flow_net_share", "first_flow_at",
             "whole_e0", "whole_fall", "early_whole", "early_whole_y5", "centroid_drop", "centroid_drop_share",
             "surface_drop", "early_centroid_y5", "D_number", "fit_decades", "K_work", "half_work_at", "half_area_at",
@@ -116,7 +116,8 @@ def run_measures(root: PathArg, task: Task, row: Mapping[str, Any]) -> Row:
     yield stress of the 1, 5, 25 % rule (:func:`triclast.measures.yield_point`);
     ``fall_y5`` and ``fall_per_decade_y5`` the fall of e from that yield;
     ``flow_net_share`` the net solid gained by the sub-sample over its solid
-    at the start; ``centroid_drop_share`` the solid's centroid's fall over
+    at the start; ``vacancies`` and ``sites``: the loose sub-sample's empty
+    half-squares and all its half-squares (e0 = vacancies / (sites - vacancies)); ``centroid_drop_share`` the solid's centroid's fall over
     H; ``D_number`` None unless the final grading is a power law.
     """
     from triclast.ensemble.calibrate import shape_from
@@ -157,6 +158,10 @@ def run_measures(root: PathArg, task: Task, row: Mapping[str, Any]) -> Row:
     fl = flow_story(flow, pts, e0)
     if fl and fl["solid_start"] and fl["net"] is not None:
         out.update(flow_net_share=fl["net"] / fl["solid_start"], first_flow_at=fl["first_flow_at"])
+        # the loose sample is all generation 0 on the unit grid (R12): its voids are whole half-squares of area 1/2
+        region = fl["region"]
+        if region is not None:
+            out.update(vacancies=round(2 * (region - fl["solid_start"])), sites=round(2 * region))
     whole = [{"stress": r["stress"], "void_ratio": r["whole"]} for r in readings[1:] if r["whole"] is not None]
     if whole and readings[0]["whole"] is not None:
         w0 = readings[0]["whole"]

@@ -242,9 +242,10 @@ def report(scene: Scene, opt: PaperOptions, s: Mapping[str, Any]) -> str:
                f"; the run ended before pass {k1193} (1193 iterations counted on from the initialisation)")
             + (f". Over the seeds: {_sp(sp.get('triangles'), '.0f')} triangles at the stop, "
                f"{_sp(sp.get('iteration_state_triangles'), '.0f')} after 1193 iterations" if many else "") + ".",
-         "the paper's count of 'iterations' is not defined; docs/calibration.md finds that counting the compression's passes "
-         "on from the 1000 initialisation iterations is the reading that m and a near 3 match, and the stop at 2083 "
-         "triangles is the other half of the paper's caption.")
+         "the paper does not define its 'iterations'; docs/calibration.md reads them as the compression's passes (or "
+         "levels) counted on from the 1000 initialisation iterations, which leaves 193 for the compression: m = a = 3 "
+         "takes 230 passes (+19 %) or 185 levels (-4 %), medians of 6 seeds. The stop at 2083 triangles is the paper's "
+         "caption, \"Sample containing 2083 triangles.\"")
     if story:
         why9 = ""
         if flow:

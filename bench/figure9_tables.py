@@ -1,0 +1,194 @@
+"""The tables of docs/paper.md's "What figure 9 needs", from finished study folders, and their files copied under docs/.
+
+    PYTHONPATH=src nice -n 10 python -m triclast study size --jobs 1 --out out/size             # the studies (long)
+    PYTHONPATH=src nice -n 10 python -m triclast study looseness --jobs 1 --out out/looseness
+    PYTHONPATH=src nice -n 10 python -m triclast study looseness --iterations 1000 --target-triangles 12000 \\
+        --jobs 1 --out out/long
+    PYTHONPATH=src nice -n 10 python -m triclast calibrate --study shape --jobs 1 --out out/shape
+    PYTHONPATH=src python bench/figure9_tables.py --size out/size --looseness out/looseness --long out/long \\
+        --shape out/shape [--docs docs]                                                            # these tables
+
+Prints the markdown tables (median, 5-95 % and n over the seeds, with the
+95 % bootstrap interval of the median where the verdict rests on it) and,
+with --docs, copies each study's tables (CSV) to docs/figure9/ and its
+pictures to docs/img/figure9_*.png.  Every folder is optional: a table
+whose study is missing is left out.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import shutil
+from pathlib import Path
+
+
+def rows(path: Path) -> list[dict[str, str]]:
+    with open(path, newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
+def cell(table: list[dict[str, str]], measure: str, ci: bool = False, fmt: str = ".3f", **where: str) -> str:
+    """'median (p5 to p95, n)' of one group and measure of a study table ('-' when absent)."""
+    for r in table:
+        if r["measure"] == measure and all(r.get(k) == v for k, v in where.items()):
+            if not r["median"]:
+                return f"- (n = {r['n']})"
+            text = f"{float(r['median']):{fmt}} ({float(r['p5']):{fmt}} to {float(r['p95']):{fmt}}, n = {r['n']})"
+            if ci:
+                text += f" [{float(r['ci_lo']):{fmt}}, {float(r['ci_hi']):{fmt}}]"
+            return text
+    return "-"
+
+
+def study_time(folder: Path) -> str:
+    """The ensemble's wall time and its tasks' time, from ensemble.json and the task rows."""
+    info = json.loads((folder / "ensemble.json").read_text())
+    secs = [float(r["seconds"]) for r in rows(folder / "ensemble.csv") if r.get("seconds")]
+    return (f"{info['tasks']} runs, {info['seconds'] / 60:.0f} min of wall time, {sum(secs) / 60:.0f} min of task time "
+            f"(median {sorted(secs)[len(secs) // 2]:.0f} s a run, longest {max(secs):.0f} s)")
+
+
+def size_tables(folder: Path) -> None:
+    t = rows(folder / "size.csv")
+    sizes = sorted({r["nx"] for r in t}, key=int)
+    print(f"\n### Size ({study_time(folder)})\n")
+    print("| measure | " + " | ".join(f"{n} x {n}" for n in sizes) + " |")
+    print("|---|" + "---|" * len(sizes))
+    for m, name, ci, fmt in (("e0", "e0 (loose sub-sample)", False, ".3f"),
+                             ("early_y5", "early share from yield (5 %)", True, ".2f"),
+                             ("early", "early share from the first fracture", True, ".2f"),
+                             ("early_y1", "early share from yield (1 %)", False, ".2f"),
+                             ("early_y25", "early share from yield (25 %)", False, ".2f"),
+                             ("flat_until", "share of log stress with e flat", True, ".2f"),
+                             ("net_fall", "net fall of e", True, ".4f"),
+                             ("fall_per_decade_y5", "fall of e per decade from yield", False, ".4f"),
+                             ("decades_y5", "decades of stress from yield", False, ".2f"),
+                             ("flow_net_share", "net solid gained / solid at the start", False, ".4f"),
+                             ("first_flow_at", "first flow across a bound (share of log stress)", False, ".2f"),
+                             ("whole_fall", "fall of e below the surface", False, ".4f"),
+                             ("early_whole_y5", "early share from yield, below the surface", False, ".2f"),
+                             ("centroid_drop_share", "fall of the centroid / H", False, ".4f"),
+                             ("fit_decades", "decades of sizes in the fit range", False, ".2f"),
+                             ("half_work_at", "half the change by: eq. 4 (share of log stress)", False, ".2f"),
+                             ("half_area_at", "half the change by: areas", False, ".2f")):
+        print(f"| {name} | " + " | ".join(cell(t, m, ci, fmt, nx=n) for n in sizes) + " |")
+    fr = rows(folder / "size_fractal.csv") if (folder / "size_fractal.csv").exists() else []
+    if fr:
+        print("\nD of the pooled sub-sample grading (number form) at c triangles per initial triangle:\n")
+        print("| size | c | seeds | D (95 % interval over the seeds) | resamples a power law | median fit range (decades) |")
+        print("|---|---|---|---|---|---|")
+        for r in fr:
+            if r["seeds"] != "0":
+                d = "no power law" if not r["D"] else f"{float(r['D']):.2f}" + (
+                    f" ({float(r['lo']):.2f}-{float(r['hi']):.2f})" if r["lo"] else " (no interval)")
+                print(f"| {r['nx']} | {float(r['per_initial']):.1f} | {r['seeds']} | {d} | "
+                      f"{100 * float(r['power_law_share']):.0f} % | {float(r['decades_median']):.2f} |")
+    corr = rows(folder / "size_correlations.csv") if (folder / "size_correlations.csv").exists() else []
+    if corr:
+        print("\nSpearman's rank correlation of e0 with the shape measures, over every run of the size study:\n")
+        print("| measure | rho | p | runs |")
+        print("|---|---|---|---|")
+        for c in corr:
+            if c["rho"]:
+                print(f"| {c['y']} | {float(c['rho']):+.2f} | {float(c['p']):.2g} | {c['n']} |")
+
+
+def looseness_tables(folder: Path, title: str) -> None:
+    t = rows(folder / "looseness.csv")
+    its = sorted({r["iterations"] for r in t}, key=int)
+    print(f"\n### {title} ({study_time(folder)})\n")
+    print("| measure | " + " | ".join(f"{i} iterations" for i in its) + " |")
+    print("|---|" + "---|" * len(its))
+    for m, name, ci, fmt in (("e0", "e0 (loose sub-sample)", False, ".3f"), ("triangles_initial", "loose triangles", False, ".0f"),
+                             ("early_y5", "early share from yield (5 %)", True, ".2f"),
+                             ("early", "early share from the first fracture", True, ".2f"),
+                             ("flat_until", "share of log stress with e flat", False, ".2f"),
+                             ("net_fall", "net fall of e", True, ".4f"),
+                             ("fall_per_decade_y5", "fall of e per decade from yield", False, ".4f"),
+                             ("decades", "decades of stress from the first fracture", False, ".2f"),
+                             ("whole_fall", "fall of e below the surface", False, ".4f"),
+                             ("fit_decades", "decades of sizes in the fit range", False, ".2f"),
+                             ("triangles", "triangles at the stop", False, ".0f")):
+        print(f"| {name} | " + " | ".join(cell(t, m, ci, fmt, iterations=i) for i in its) + " |")
+    corr = rows(folder / "looseness_correlations.csv") if (folder / "looseness_correlations.csv").exists() else []
+    if corr:
+        print("\nSpearman's rank correlation of e0 with the shape measures, over every run of this study:\n")
+        print("| measure | rho | p | runs |")
+        print("|---|---|---|---|")
+        for c in corr:
+            if c["rho"]:
+                print(f"| {c['y']} | {float(c['rho']):+.2f} | {float(c['p']):.2g} | {c['n']} |")
+    fr = rows(folder / "looseness_fractal.csv") if (folder / "looseness_fractal.csv").exists() else []
+    if fr:
+        print("\nD of the pooled sub-sample grading (number form) at c triangles per initial triangle:\n")
+        print("| iterations | c | seeds | D (95 % interval over the seeds) | resamples a power law | median fit range (decades) |")
+        print("|---|---|---|---|---|---|")
+        for r in fr:
+            if r["seeds"] != "0":
+                d = "no power law" if not r["D"] else f"{float(r['D']):.2f}" + (
+                    f" ({float(r['lo']):.2f}-{float(r['hi']):.2f})" if r["lo"] else " (no interval)")
+                print(f"| {r['iterations']} | {float(r['per_initial']):.1f} | {r['seeds']} | {d} | "
+                      f"{100 * float(r['power_law_share']):.0f} % | {float(r['decades_median']):.2f} |")
+
+
+def shape_tables(folder: Path) -> None:
+    t = [r for r in rows(folder / "shape.csv") if r["reading"] == "fixed"]
+    info = json.loads((folder / "ensemble.json").read_text())
+    print(f"\n### The (m, a) grid from yield ({info['tasks']} runs, {info['seconds'] / 60:.0f} min of wall time)\n")
+    as_ = sorted({r["a"] for r in t}, key=float)
+    print("Median early share from the first fracture / from yield (5 %), median fall of e from yield, and the verdict "
+          "from yield, over the seeds (fixed window):\n")
+    print("| m \\ a | " + " | ".join(f"{float(a):g}" for a in as_) + " |")
+    print("|---|" + "---|" * len(as_))
+    for m in sorted({r["m"] for r in t}, key=float):
+        out = []
+        for a in as_:
+            r = next((x for x in t if x["m"] == m and x["a"] == a), None)
+            if r is None:
+                out.append("-")
+                continue
+
+            def g(k: str, r: dict[str, str] = r) -> str:
+                return "-" if not r[k] else f"{float(r[k]):.2f}"
+
+            out.append(f"{g('early_median')} / {g('early_yield_median')} / "
+                       f"{'-' if not r['fall_yield_median'] else format(float(r['fall_yield_median']), '.3f')}: "
+                       f"{r['verdict_yield']}")
+        print(f"| **{float(m):g}** | " + " | ".join(out) + " |")
+
+
+def copy(folder: Path | None, docs: Path, name: str) -> None:
+    if folder is None:
+        return
+    (docs / "figure9").mkdir(exist_ok=True)
+    (docs / "img").mkdir(exist_ok=True)
+    for p in folder.glob("*.csv"):
+        if p.name != "ensemble.csv":
+            shutil.copy(p, docs / "figure9" / f"{name}_{p.name}" if not p.name.startswith(name) else docs / "figure9" / p.name)
+    for p in (folder / "plots").glob("*.png"):
+        shutil.copy(p, docs / "img" / f"figure9_{name}_{p.stem.removeprefix(name + '_')}.png")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    for k in ("size", "looseness", "long", "shape"):
+        ap.add_argument(f"--{k}", type=Path, default=None)
+    ap.add_argument("--docs", type=Path, default=None, help="copy the tables and pictures under this docs folder")
+    args = ap.parse_args()
+    if args.size:
+        size_tables(args.size)
+    if args.looseness:
+        looseness_tables(args.looseness, "Looseness: longer initialisations")
+    if args.long:
+        looseness_tables(args.long, "The stop rule: on to 12000 triangles")
+    if args.shape:
+        shape_tables(args.shape)
+    if args.docs:
+        for k in ("size", "looseness", "long", "shape"):
+            copy(getattr(args, k), args.docs, k)
+
+
+if __name__ == "__main__":
+    main()
