@@ -417,3 +417,27 @@ def test_load_shares_reporter_sees_the_paradox_under_the_fair_share_only():
         got[rule] = sum(r["fractures_zero_load"] for r in rep.rows)
         assert rep.to_csv().splitlines()[0].startswith("pass,level,stress,triangles,fractures,zero_load")
     assert got["load-paths"] == 0 < got["fair-share"]
+
+
+def test_a_study_of_the_stress_rule_records_the_loads_and_tables_the_paradox(tmp_path):
+    # triclast study with --param stress=...: every run records load_shares.csv, the measures and the pass-by-pass table
+    import csv
+
+    from triclast.cli import main
+    from triclast.ensemble import study as st
+
+    out = tmp_path / "size"
+    assert main(["study", "size", "--sizes", "4", "--seeds", "0:2", "--seeds-for", "4=0:2", "--param",
+                 "stress=fair-share,load-paths", "--jobs", "1", "--quiet", "--out", str(out)]) == 0
+    tasks = st.size_tasks(Scene(), [4], {4: [0, 1]}, [("stress", ["fair-share", "load-paths"])])
+    assert all("loads" in t.extras for t in tasks) and not any("loads" in t.extras for t in st.size_tasks(Scene(), [4], {4: [0]}))
+    assert all((out / "tasks" / t.name / "load_shares.csv").exists() for t in tasks)
+    with open(out / "size_runs.csv") as fh:
+        runs = list(csv.DictReader(fh))
+    by = {r["stress"]: r for r in runs}
+    assert float(by["load-paths"]["zero_load_fractures"]) == 0.0            # R26: what carries nothing never breaks
+    with open(out / "size_loads.csv") as fh:
+        rows = list(csv.DictReader(fh))
+    assert {r["stress"] for r in rows} == {"fair-share", "load-paths"}
+    assert all(float(r["zero_load_share"]) == 0 for r in rows if r["stress"] == "load-paths" and r["zero_load_share"])
+    assert sum(int(r["fractures"]) for r in rows) > 0

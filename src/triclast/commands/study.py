@@ -101,7 +101,8 @@ def run(args):
     table = st.summarise(runs, groups)
     corr = st.rank_correlations(runs)
     fractal = st.fractal_by_count(args.out, tasks, res.rows, groups)
-    path = st.write_tables(args.out, args.study, runs, table, groups, corr, fractal)
+    loads = st.loads_by_stress(args.out, tasks, res.rows, groups)
+    path = st.write_tables(args.out, args.study, runs, table, groups, corr, fractal, loads)
     if runs:
         from triclast.ensemble.plots import plot_study
 

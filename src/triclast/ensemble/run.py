@@ -31,12 +31,19 @@ from triclast.runfolder import RunFolder, output_path, read_status
 if TYPE_CHECKING:
     from tqdm import tqdm
 
-    from triclast.reporters import BoundaryFlow, GradingHistory, Settlement, SubsampleFractures, VoidRatioReadings
+    from triclast.reporters import (
+        BoundaryFlow,
+        GradingHistory,
+        LoadShares,
+        Settlement,
+        SubsampleFractures,
+        VoidRatioReadings,
+    )
     from triclast.scene import Scene
     from triclast.simulation import Simulation
 
     #: a reporter of one of the extra measures (:data:`EXTRAS`)
-    ExtraReporter: TypeAlias = VoidRatioReadings | BoundaryFlow | GradingHistory | Settlement | SubsampleFractures
+    ExtraReporter: TypeAlias = VoidRatioReadings | BoundaryFlow | GradingHistory | Settlement | SubsampleFractures | LoadShares
 
 #: a place in the file system, as the functions here take it
 PathArg: TypeAlias = str | Path
@@ -88,6 +95,7 @@ EXTRAS = {
     "grading": "grading_history.csv",  # sub-sample triangles by generation, per level (GradingHistory)
     "settlement": "settlement.csv",  # the whole sample's centroid, surface and void ratio below it, per pass (Settlement)
     "fractures": "subsample_fractures.csv",  # the sub-sample's own fractures by generation, per level (SubsampleFractures)
+    "loads": "load_shares.csv",   # the load each pass's fractured triangles carried, under either stress rule (LoadShares)
 }
 
 
@@ -99,6 +107,8 @@ def _extra_reporters(task: Task, scene: Scene) -> dict[str, ExtraReporter]:
             return rp.Settlement()
         if x == "fractures":
             return rp.SubsampleFractures(scene.subsample)
+        if x == "loads":
+            return rp.LoadShares()
         kinds: dict[str, type[VoidRatioReadings | BoundaryFlow | GradingHistory]] = {
             "readings": rp.VoidRatioReadings, "flow": rp.BoundaryFlow, "grading": rp.GradingHistory}
         return kinds[x](scene.subsample)

@@ -45,10 +45,18 @@ from triclast.scene import Scene
 
 __all__ = ["EXTRAS", "SIZES", "ITERATIONS", "TRIANGLES_PER_INITIAL", "ITERATIONS_PER_INITIAL", "MEASURES",
            "size_scene", "size_tasks", "looseness_tasks", "run_measures", "analyse", "summarise", "median_ci",
-           "size_verdict", "rank_correlations", "fractal_by_count", "COUNTS_PER_INITIAL", "write_tables"]
+           "size_verdict", "rank_correlations", "fractal_by_count", "COUNTS_PER_INITIAL", "write_tables", "LOAD_EXTRAS",
+           "LOAD_BINS", "loads_by_stress"]
 
 #: what every task of a study records besides the standard files (triclast.ensemble.EXTRAS)
 EXTRAS = ("readings", "flow", "grading", "settlement", "fractures")
+#: and what a study of the stress rule records too (the loads of the fractured triangles, docs/paper.md "The paradox")
+LOAD_EXTRAS = ("loads",)
+
+
+def _extras(base: Scene, params: Sequence[tuple[str, Sequence[Value]]]) -> tuple[str, ...]:
+    """EXTRAS, and the loads when the study is about the stress rule (load paths in the scene or on a grid axis)."""
+    return EXTRAS + LOAD_EXTRAS if base.stress_rule != "fair-share" or any(k == "stress" for k, _ in params) else EXTRAS
 #: the default sizes (squares a side) and initialisations of the studies
 SIZES = (10, 20, 40)
 ITERATIONS = (1000, 3000, 10000)
@@ -84,7 +92,7 @@ def size_tasks(base: Scene, sizes: Sequence[int], seeds: Mapping[int, Sequence[i
     for n in sizes:
         sc = size_scene(base.replace(fracture=True, passes=max_passes, max_stress=None), n, scale_iterations)
         # the size as the grid's first axis (it is already the scene's): the tables group by it
-        tasks += ens.make_tasks(sc, list(seeds[n]), [("nx", [n]), *params], extras=EXTRAS)
+        tasks += ens.make_tasks(sc, list(seeds[n]), [("nx", [n]), *params], extras=_extras(base, params))
     return tasks
 
 
@@ -96,7 +104,7 @@ def looseness_tasks(base: Scene, iterations: Sequence[int], seeds: Sequence[int]
         raise SceneError("the looseness study needs at least one initialisation length")
     sc = base.replace(fracture=True, passes=max_passes, max_stress=None,
                       max_triangles=target if target is not None else round(TRIANGLES_PER_INITIAL * 2 * base.nx * base.ny))
-    return ens.make_tasks(sc, list(seeds), [("iterations", list(iterations)), *params], extras=EXTRAS)
+    return ens.make_tasks(sc, list(seeds), [("iterations", list(iterations)), *params], extras=_extras(base, params))
 
 
 # ------------------------------------------------------------- one run
@@ -105,7 +113,8 @@ MEASURES = ("e0", "e_end", "net_fall", "early", "early_y1", "early_y5", "early_y
             "decades", "decades_y5", "stress_ratio_y5", "flat_until", "flow_net_share", "first_flow_at",
             "whole_e0", "whole_fall", "early_whole", "early_whole_y5", "centroid_drop", "centroid_drop_share",
             "surface_drop", "early_centroid_y5", "D_number", "fit_decades", "K_work", "half_work_at", "half_area_at",
-            "triangles_initial", "triangles", "passes", "levels", "seconds")
+            "triangles_initial", "triangles", "passes", "levels", "seconds",
+            "zero_load_fractures", "little_load_fractures", "zero_load_fractures_y5", "max_generation")
 
 
 def run_measures(root: PathArg, task: Task, row: Mapping[str, Any]) -> Row:
@@ -118,6 +127,13 @@ def run_measures(root: PathArg, task: Task, row: Mapping[str, Any]) -> Row:
     ``flow_net_share`` the net solid gained by the sub-sample over its solid
     at the start; ``centroid_drop_share`` the solid's centroid's fall over
     H; ``D_number`` None unless the final grading is a power law.
+    ``zero_load_fractures`` and ``little_load_fractures``: the shares of
+    all the run's fractures that broke triangles carrying no load, and less
+    than a quarter of the fair share (R26's factor below
+    :data:`~triclast.reporters.LoadShares.LITTLE`, zero included), at their
+    pass's start; ``zero_load_fractures_y5`` the first from the 5 % yield
+    on (None without the loads extra); ``max_generation`` the deepest
+    generation of the final grading.
     """
     from triclast.ensemble.calibrate import shape_from
     from triclast.measures import fractal_fit, yield_point
@@ -172,6 +188,19 @@ def run_measures(root: PathArg, task: Task, row: Mapping[str, Any]) -> Row:
     fit = fractal_fit([(g["generation"], g["size"], g["count_subsample"]) for g in grading], "number")
     if fit is not None:
         out.update(D_number=fit.D, fit_decades=fit.decades)
+    gens = [g["generation"] for g in grading if g["count"]]
+    out["max_generation"] = max(gens) if gens else None
+    if "loads" in task.extras:
+        loads = ens.read_task_csv(root, name, "load_shares")
+        total = sum(r["fractures"] for r in loads)
+        if total:
+            out.update(zero_load_fractures=sum(r["fractures_zero_load"] for r in loads) / total,
+                       little_load_fractures=sum(r["fractures_zero_load"] + r["fractures_little_load"] for r in loads) / total)
+        if y5 is not None:
+            after = [r for r in loads if r["stress"] is not None and r["stress"] >= y5["stress"]]
+            n5 = sum(r["fractures"] for r in after)
+            if n5:
+                out["zero_load_fractures_y5"] = sum(r["fractures_zero_load"] for r in after) / n5
     curve = [{"stress": r["stress"], "void_ratio": r["fixed"], "fractures": 0} for r in readings[1:]]
     wk = work_story(e0, curve, frac_rows, y5["stress"] if y5 else None)
     if wk:
@@ -326,11 +355,64 @@ def fractal_by_count(root: PathArg, tasks: Sequence[Task], rows: Sequence[Mappin
     return out
 
 
+#: the bins of stress over the 5 % yield stress in which :func:`loads_by_stress` pools the fractures
+LOAD_BINS = (0.0, 1.0, 1.05, 1.1, 1.2, 1.5, 2.0, 4.0, math.inf)
+
+
+def loads_by_stress(root: PathArg, tasks: Sequence[Task], rows: Sequence[Mapping[str, Any]],
+                    by: Sequence[str] = ()) -> list[Row]:
+    """The paradox pass by pass: the share of fractures in triangles carrying no (and little) load, by stress from yield.
+
+    For every group (the task parameters *by*) and bin of sigma / sigma_y
+    (:data:`LOAD_BINS`, sigma_y each run's 5 % yield stress,
+    :func:`triclast.measures.yield_point`), the fractures of every pass of
+    the group's runs whose stress falls in the bin, pooled, and how many of
+    them broke a triangle that carried nothing, or less than a quarter of
+    the fair share, at the pass start (the tasks' load_shares.csv); also
+    the mean share of the triangles present that carried nothing.  Tasks
+    without the loads extra are left out.
+    """
+    from triclast.measures import yield_point
+
+    acc: dict[tuple[Any, ...], dict[int, list[float]]] = {}
+    seeds: dict[tuple[Any, ...], set[int]] = {}
+    for t, r in zip(tasks, rows):
+        if r.get("status") != "complete" or "loads" not in t.extras:
+            continue
+        hist = ens.read_task_csv(root, t.name, "history")
+        y = yield_point(hist, Fraction(5, 100))
+        if y is None:
+            continue
+        p = dict(t.params)
+        key = tuple(p.get(k) for k in by)
+        seeds.setdefault(key, set()).add(t.seed)
+        bins = acc.setdefault(key, {})
+        for row in ens.read_task_csv(root, t.name, "load_shares"):
+            if row["stress"] is None:
+                continue
+            x = row["stress"] / y["stress"]
+            k = next(i for i in range(len(LOAD_BINS) - 1) if LOAD_BINS[i] <= x < LOAD_BINS[i + 1])
+            b = bins.setdefault(k, [0, 0, 0, 0.0, 0])
+            b[0] += row["fractures"]
+            b[1] += row["fractures_zero_load"]
+            b[2] += row["fractures_zero_load"] + row["fractures_little_load"]
+            b[3] += row["zero_load"] / row["triangles"] if row["triangles"] else 0.0
+            b[4] += 1
+    out: list[Row] = []
+    for key, bins in acc.items():
+        for k in sorted(bins):
+            n, zero, little, zshare, passes = bins[k]
+            out.append({**dict(zip(by, key)), "from": LOAD_BINS[k], "to": LOAD_BINS[k + 1], "seeds": len(seeds[key]),
+                        "passes": passes, "fractures": n, "zero_load_share": zero / n if n else None,
+                        "little_load_share": little / n if n else None, "zero_load_triangles": zshare / passes})
+    return out
+
+
 def write_tables(root: PathArg, name: str, runs: Sequence[Mapping[str, Any]], table: Sequence[Mapping[str, Any]],
                  by: Sequence[str], correlations: Sequence[Mapping[str, Any]] = (),
-                 fractal: Sequence[Mapping[str, Any]] = ()) -> Path:
+                 fractal: Sequence[Mapping[str, Any]] = (), loads: Sequence[Mapping[str, Any]] = ()) -> Path:
     """``<name>_runs.csv`` (one row per run), ``<name>.csv`` (per group and measure), ``<name>_correlations.csv``,
-    ``<name>_fractal.csv`` (:func:`fractal_by_count`)."""
+    ``<name>_fractal.csv`` (:func:`fractal_by_count`), ``<name>_loads.csv`` (:func:`loads_by_stress`)."""
     folder = Path(root)
     params = [k for k in (runs[0] if runs else {}) if k not in ("task", "seed", *MEASURES)]
     write_atomic(folder / f"{name}_runs.csv", csv_text(["task", "seed", *params, *MEASURES], runs))
@@ -340,4 +422,7 @@ def write_tables(root: PathArg, name: str, runs: Sequence[Mapping[str, Any]], ta
     if fractal:
         write_atomic(folder / f"{name}_fractal.csv", csv_text([*by, "per_initial", "seeds", "D", "lo", "hi", "power_law_share",
                                                                 "seeds_power_law", "decades_median"], fractal))
+    if loads:
+        write_atomic(folder / f"{name}_loads.csv", csv_text([*by, "from", "to", "seeds", "passes", "fractures", "zero_load_share",
+                                                              "little_load_share", "zero_load_triangles"], loads))
     return folder / f"{name}.csv"
