@@ -16,7 +16,7 @@ from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, NoReturn, TypeAlias
+from typing import TYPE_CHECKING, Any, TypeAlias
 
 import numpy as np
 import numpy.typing as npt
@@ -25,17 +25,25 @@ from triclast.ensemble.executors import Executor, TaskFunction, make_executor
 from triclast.ensemble.tasks import Row, Task
 from triclast.errors import SceneError
 from triclast.io import make_folder, save_state, state_hash, write_atomic, write_json
+from triclast.progress import Lines, bar_for
 from triclast.runfolder import RunFolder, output_path, read_status
 
 if TYPE_CHECKING:
     from tqdm import tqdm
 
-    from triclast.reporters import BoundaryFlow, GradingHistory, VoidRatioReadings
+    from triclast.reporters import (
+        BoundaryFlow,
+        GradingHistory,
+        LoadShares,
+        Settlement,
+        SubsampleFractures,
+        VoidRatioReadings,
+    )
     from triclast.scene import Scene
     from triclast.simulation import Simulation
 
     #: a reporter of one of the extra measures (:data:`EXTRAS`)
-    ExtraReporter: TypeAlias = VoidRatioReadings | BoundaryFlow | GradingHistory
+    ExtraReporter: TypeAlias = VoidRatioReadings | BoundaryFlow | GradingHistory | Settlement | SubsampleFractures | LoadShares
 
 #: a place in the file system, as the functions here take it
 PathArg: TypeAlias = str | Path
@@ -85,14 +93,28 @@ EXTRAS = {
     "readings": "readings.csv",   # the sub-sample's void ratio under three readings, per level (VoidRatioReadings)
     "flow": "flow.csv",           # solid area across the sub-sample's bounds, per pass (BoundaryFlow)
     "grading": "grading_history.csv",  # sub-sample triangles by generation, per level (GradingHistory)
+    "settlement": "settlement.csv",  # the whole sample's centroid, surface and void ratio below it, per pass (Settlement)
+    "fractures": "subsample_fractures.csv",  # the sub-sample's own fractures by generation, per level (SubsampleFractures)
+    "loads": "load_shares.csv",   # the load each pass's fractured triangles carried, under either stress rule (LoadShares)
 }
 
 
 def _extra_reporters(task: Task, scene: Scene) -> dict[str, ExtraReporter]:
     from triclast import reporters as rp
 
-    kinds: dict[str, type[ExtraReporter]] = {"readings": rp.VoidRatioReadings, "flow": rp.BoundaryFlow, "grading": rp.GradingHistory}
-    return {x: kinds[x](scene.subsample) for x in task.extras}
+    def make(x: str) -> ExtraReporter:
+        if x == "settlement":
+            return rp.Settlement()
+        if x == "fractures":
+            return rp.SubsampleFractures(scene.subsample)
+        if x == "loads":
+            return rp.LoadShares()
+        kinds: dict[str, type[VoidRatioReadings | BoundaryFlow | GradingHistory]] = {
+            "readings": rp.VoidRatioReadings, "flow": rp.BoundaryFlow, "grading": rp.GradingHistory}
+        return kinds[x](scene.subsample)
+
+    # the settlement before the readings, which reuse its surface height of the same state
+    return {x: make(x) for x in sorted(task.extras, key=lambda x: x != "settlement")}
 
 
 def _f(v: Fraction | float | None) -> float | None:
@@ -345,17 +367,15 @@ def completed_row(task: Task, root: PathArg) -> Row | None:
 
 # ----------------------------------------------------------------- progress
 class _Progress:
-    """One bar for the ensemble: done, failed, running (on a terminal only)."""
+    """One bar for the ensemble: done, failed, running (a tqdm bar on a terminal, a line every few seconds in a log)."""
 
     def __init__(self, total: int, workers: int, skipped: int, enabled: bool = True, desc: str = "ensemble") -> None:
         self.total, self.workers = total, workers
         self.done = skipped
         self.failed = 0
-        self.bar: tqdm[NoReturn] | None = None
-        if enabled and sys.stderr.isatty():
-            from tqdm import tqdm
-
-            self.bar = tqdm(total=total, initial=skipped, desc=desc, unit="task", dynamic_ncols=True)
+        self.bar: tqdm[Any] | Lines | None = None
+        if enabled:
+            self.bar = bar_for(total, desc, unit="task", initial=skipped)
             self._post()
 
     def _post(self) -> None:
