@@ -441,3 +441,22 @@ def test_a_study_of_the_stress_rule_records_the_loads_and_tables_the_paradox(tmp
     assert {r["stress"] for r in rows} == {"fair-share", "load-paths"}
     assert all(float(r["zero_load_share"]) == 0 for r in rows if r["stress"] == "load-paths" and r["zero_load_share"])
     assert sum(int(r["fractures"]) for r in rows) > 0
+
+
+def test_figure_8b_colours_the_sample_by_load(tmp_path):
+    # the paper's figure 8b: a log colour scale of the loads, the triangles carrying none masked (drawn pale grey)
+    import types
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from triclast.io import save_state
+    from triclast.paper.figures import load_figure
+    from triclast.plot import LOAD_LABEL
+
+    st = build_hand_made(2, 3, cave())
+    save_state(tmp_path / "state_final.json", st)
+    ax = load_figure(Scene.from_dict({"fracture": {"stress": "load-paths"}}), types.SimpleNamespace(path=tmp_path), {})
+    arr = ax.collections[0].get_array()
+    assert arr.mask.sum() >= 1 and float(arr.max()) == 1.0                 # the debris masked; the block carries 1 d0
+    assert ax.figure.axes[-1].get_xlabel() == LOAD_LABEL and "1 (4 %) carry no load" in ax.get_title()

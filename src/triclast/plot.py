@@ -65,6 +65,10 @@ POROSITY_LABEL = r"porosity $n$ (void area / region area)"
 SIZE_LABEL = r"size $d/d_0$ (leg length)"
 #: a triangle's generation and the leg it gives (R1)
 GENERATION_LABEL = r"generation $r$ (leg $d = 2^{-r/2}\,d_0$)"
+#: the load a triangle carries per unit macroscopic stress (the load paths, docs/model.md R25)
+LOAD_LABEL = r"load per unit stress $L/\sigma$ ($d_0$)"
+#: the face colour of a triangle that carries no load
+NO_LOAD_COLOR = "0.93"
 
 #: rcParams of the pictures triclast writes (:func:`style`): print sizes (8-point text on figures at most
 #: 7.2 inches wide, a journal's double column) and mathtext in the text's font.  PDF fonts are left to the
@@ -304,14 +308,24 @@ def draw_sample(state: triclast.state.State, ax: matplotlib.axes.Axes | None = N
                 cmap: str | None = None, edgecolor: str = "k", linewidth: float = 0.3, frame: bool = True, labels: bool = False,
                 highlight: collections.abc.Iterable[int] = (), title: str | None = None, colorbar: bool = False,
                 subsample: collections.abc.Iterable[fractions.Fraction | float] | None = None,
-                axis_labels: bool = True, top_generation: int | None = None) -> matplotlib.axes.Axes:
+                axis_labels: bool = True, top_generation: int | None = None,
+                loads: collections.abc.Mapping[int, fractions.Fraction | float] | None = None,
+                load_range: tuple[float, float] | None = None) -> matplotlib.axes.Axes:
     """Draw the sample in [0, W] x [0, H'] with the wrap-around images.
 
     Parameters
     ----------
-    color_by : {"generation", "size", None}
+    color_by : {"generation", "size", "load", None}
         Shade by generation r, one colour each (:func:`generation_colors`),
-        or by leg size d (a log colour scale); None draws plain grey.
+        by leg size d (a log colour scale), or by the load each triangle
+        carries (*loads*, a log colour scale; the triangles carrying none
+        in pale grey, :data:`NO_LOAD_COLOR`); None draws plain grey.
+    loads : dict id -> number, optional
+        With ``color_by="load"``: the load of every triangle per unit
+        macroscopic stress (``LoadPaths.load``, in d0).
+    load_range : (float, float), optional
+        The colour scale's range of loads (default: the smallest positive
+        and the largest of *loads*): panels given the same share one scale.
     cmap : str, optional
         The colormap (default: :func:`generation_colors`' for generations,
         ``viridis`` for sizes).
@@ -339,6 +353,15 @@ def draw_sample(state: triclast.state.State, ax: matplotlib.axes.Axes | None = N
     >>> ax = draw_sample(State.solid(2, 2), top_generation=4)
     >>> ax.collections[0].norm.boundaries.tolist()
     [-0.5, 0.5, 1.5, 2.5, 3.5, 4.5]
+
+    Coloured by load (the load paths of R25; a log scale, 0 in pale grey):
+
+    >>> from triclast.effects.loads import LoadPaths
+    >>> st = State.solid(2, 2); lp = LoadPaths(st); _ = lp.update()
+    >>> lp.load[0] = 0                                  # as if nothing rested on triangle 0
+    >>> ax = draw_sample(st, color_by="load", loads=lp.load, colorbar=True)
+    >>> ax.collections[0].get_array().mask.tolist()[:2], ax.figure.axes[-1].get_ylabel() == LOAD_LABEL
+    ([True, False], True)
     """
     from matplotlib.collections import PolyCollection
 
@@ -354,6 +377,19 @@ def draw_sample(state: triclast.state.State, ax: matplotlib.axes.Axes | None = N
 
         sizes = 2.0 ** (-np.array([t.r for t in tris], dtype=float) / 2)
         coll = PolyCollection(polys, array=sizes, cmap=cmap or "viridis", norm=LogNorm(2.0 ** (-gtop / 2) / 1.5, 1.0),
+                              edgecolors=edgecolor, linewidths=linewidth)
+    elif color_by == "load":
+        import matplotlib
+        from matplotlib.colors import LogNorm
+
+        if loads is None:
+            raise ValueError("color_by='load' needs loads (a dict id -> load per unit stress)")
+        vals = np.array([float(loads.get(t.id, 0)) for t in tris], dtype=float)
+        lo, hi = load_range if load_range is not None else (
+            float(vals[vals > 0].min()) if (vals > 0).any() else 1.0, float(vals.max()) if (vals > 0).any() else 1.0)
+        shown = np.ma.masked_less_equal(vals, 0)
+        lcmap = matplotlib.colormaps[cmap or "viridis"].with_extremes(bad=NO_LOAD_COLOR)
+        coll = PolyCollection(polys, array=shown, cmap=lcmap, norm=LogNorm(lo, hi if hi > lo else lo * 10),
                               edgecolors=edgecolor, linewidths=linewidth)
     else:
         coll = PolyCollection(polys, facecolors="0.75", edgecolors=edgecolor, linewidths=linewidth)
@@ -384,6 +420,8 @@ def draw_sample(state: triclast.state.State, ax: matplotlib.axes.Axes | None = N
         generation_colorbar(coll, ax, gtop, shrink=0.7)
     elif colorbar and color_by == "size":
         ax.figure.colorbar(coll, ax=ax, label=SIZE_LABEL, shrink=0.7)
+    elif colorbar and color_by == "load":
+        ax.figure.colorbar(coll, ax=ax, label=LOAD_LABEL, shrink=0.7)
     if subsample is not None:
         mark_subsample(ax, state.W, state.H, subsample)
     if axis_labels:

@@ -318,6 +318,53 @@ def compressed_sample(scene: Scene, folder: RunFolder, me: Mapping[str, Any], an
     return shown
 
 
+def load_figure(scene: Scene, folder: RunFolder, me: Mapping[str, Any]) -> matplotlib.axes.Axes:
+    """Figure 8b: the compressed sample coloured by the load each triangle carries, and how the loads are spread.
+
+    The load paths of docs/model.md R22-R25 on the final state: under
+    the ``load-paths`` rule the loads the next pass would decide by; under
+    the fair share the loads the triangles would carry, which decide
+    nothing there and show where the load goes.  (b) the distribution of
+    the stress factors f = load / width of the loaded triangles, P(F >= f)
+    on a log scale against f, beside an exponential of the same mean (the
+    tail of the q-model's forces).
+    """
+    import numpy as np
+
+    from triclast import plot
+    from triclast.effects.loads import LoadPaths
+    from triclast.io import load_state
+
+    final = load_state(folder.path / "state_final.json")
+    lp = LoadPaths(final)
+    lp.update()
+    fig, axes = subplots(1, 2, figsize=(FULL, 3.6), gridspec_kw={"wspace": 0.3, "width_ratios": [1, 1]})
+    plot.draw_sample(final, ax=axes[0], color_by="load", loads=lp.load, linewidth=0.05)
+    fig.colorbar(axes[0].collections[0], ax=axes[0], orientation="horizontal", label=plot.LOAD_LABEL, shrink=0.85,
+                 pad=0.2, aspect=30)
+    mark_subsample(axes[0], final.W, final.H, scene.subsample, text=False)
+    zero = sum(1 for v in lp.load.values() if v == 0)
+    rule = scene.stress_rule
+    axes[0].set_title(f"(a) {len(final)} triangles, {rule}: {zero} ({100 * zero / max(1, len(final)):.0f} %) carry no load",
+                      fontsize=8)
+    f = np.sort(np.array([v for v in lp.factors.values() if v > 0]))
+    ax = axes[1]
+    if len(f):
+        ccdf = 1.0 - np.arange(len(f)) / len(f)
+        ax.step(f, ccdf, where="post", color=SEED_COLOR, label=f"the {len(f)} loaded triangles")
+        x = np.geomspace(f[0], f[-1], 200)
+        ax.plot(x, np.exp(-x / f.mean()), color=BAND_COLOR, ls="--", lw=1.0, label=f"exponential of the same mean ({f.mean():.3g})")
+        ax.axvline(1.0, color="0.6", lw=0.8, ls=":")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_ylim(0.5 / len(f), 1.5)
+        ax.legend(fontsize=7, loc="lower left")
+    ax.set_xlabel(r"stress factor $f$: local stress / $\sigma$ (dotted: the fair share, 1)")
+    ax.set_ylabel(r"share of loaded triangles with $F \geq f$")
+    ax.set_title("(b) the spread of the local stress", fontsize=8)
+    return axes[0]
+
+
 # ---------------------------------------------------------------- figure 9
 def compression_curve(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], everyone: Sequence[Mapping[str, Any]],
                       an: Mapping[str, Any]) -> matplotlib.axes.Axes:
@@ -753,6 +800,17 @@ def draw_all(scene: Scene, opt: PaperOptions, fig: FigureWriter, folder: RunFold
         f"dashed: the sub-sample. (a) The paper's 'after 1193 iterations' read as {scene.iterations} initialisation "
         f"iterations + {PAPER_ITERATIONS - scene.iterations} passes (docs/calibration.md), (b) the sample at the stop, "
         "(c) a close-up of the finest fragments, $2\\,d_0 \\times 2\\,d_0$ (the orange square in b).")
+    fig("8b", load_figure(scene, folder, me), "fig08b_loads",
+        "The compressed sample coloured by the load each triangle carries per unit macroscopic stress, $L/\\sigma$ in "
+        "$d_0$ on a log colour scale, by the load paths of docs/model.md R22-R25 (the load $\\sigma W$ enters over the "
+        "free surface and each triangle passes what it carries to what it rests on, in proportion to the horizontal "
+        "extent of each contact): the force chains, and in pale grey the triangles that carry nothing, the debris in the "
+        "voids' shadows. "
+        + ("Under this run's load-paths rule they are the loads its next pass would decide by. " if scene.stress_rule
+           == "load-paths" else "Under this run's fair share they decide nothing: every triangle felt $\\sigma$. ")
+        + "(b) The spread of the local stress $f$ (a triangle's load over its width, per unit $\\sigma$) over the "
+        "loaded triangles, against an exponential of the same mean (the tail of the q-model's forces, Coppersmith et al. "
+        "1996).")
     story = this["story"]
     fig(9, compression_curve(scene, opt, me, everyone, an), "fig09_compression_curve",
         "Compression curve calculated from area (sub-sample void ratio against log stress), its change magnified, and the "
