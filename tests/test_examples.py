@@ -238,6 +238,12 @@ SCENE_KEYS = [
     ('`fracture.eps`', '`"1/1000000"`', 'contact tolerance of R15, an exact rational in [0, 1)'),
     ('`fracture.passes`, `fracture.max_stress`, `fracture.max_triangles`', 'none',
      'stop rules of the compression: it stops at the first that holds'),
+    ('`fracture.stress`', '`"fair-share"`',
+     'what stress a triangle feels (R21): the macroscopic stress (`"fair-share"`, R16 as written), or its local stress, '
+     'the load it carries down the load paths over its width (`"load-paths"`, R22-R27 in '
+     '[model.md](model.md#load-paths-local-stress-r21-r27)); `--stress` on init, paper, golden, ensemble and study'),
+    ('`fracture.unit_weight`', '0', 'self-weight per unit area of the load paths (stress per d0, R25); only with '
+     '`stress = "load-paths"`'),
     ('`measures.layers`, `measures.slices`', '20, 20', 'numbers of horizontal layers and vertical slices (R13)'),
     ('`measures.subsample`', '`["1/10", "6/10"]`', "the sub-sample's bottom and top as fractions of H (R13)"),
 ]
