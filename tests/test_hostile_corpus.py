@@ -207,11 +207,11 @@ def box(tmp_path_factory):
     # issue 27's data-loss traps: a user's file where an export writes, links out of the folder, FIFOs, a user's report
     (root / "elsewhere").mkdir()
     (root / "elsewhere" / "precious").write_text("a file elsewhere\n")
-    (root / "vt" / "a_vtp").mkdir(parents=True)
-    (root / "vt" / "a_vtp" / "start.vtp").write_text("my own start.vtp\n")
-    (root / "vt" / "b_vtp").symlink_to(root / "elsewhere")
-    (root / "vt" / "c_vtp").mkdir()
-    (root / "vt" / "c_vtp" / "final.vtp").symlink_to(root / "elsewhere" / "precious")
+    (root / "vt" / "a_vtk").mkdir(parents=True)
+    (root / "vt" / "a_vtk" / "start.vtu").write_text("my own start.vtu\n")
+    (root / "vt" / "b_vtk").symlink_to(root / "elsewhere")
+    (root / "vt" / "c_vtk").mkdir()
+    (root / "vt" / "c_vtk" / "final.vtu").symlink_to(root / "elsewhere" / "precious")
     os.mkfifo(root / "fifo.pvd")
     os.mkfifo(root / "fifo.html")
     for name in ("report.json", "divergence.png"):
@@ -415,11 +415,11 @@ def _cli_cases():
         C("view --out a folder", "view", "{box}/G", "--out", "{box}/mine"),
         C("export vtk --out a user's .pvd", "export", "vtk", "{box}/G", "--out", "{box}/mine.pvd", needle="not written by triclast"),
         C("export vtk bad suffix", "export", "vtk", "{box}/G", "--out", "{box}/o.txt", out=["o.txt"]),
-        C("export vtk a file", "export", "vtk", "{box}/afile", "--out", "{box}/o.pvd", out=["o.pvd", "o_vtp"]),
+        C("export vtk a file", "export", "vtk", "{box}/afile", "--out", "{box}/o.pvd", out=["o.pvd", "o_vtk"]),
         # issue 27, data loss 1-8: the export, check --out, golden through a link, temporary names, special files
         C("export vtk a user's file in its vtp folder", "export", "vtk", "{box}/G", "--out", "{box}/vt/a.pvd", needle="did not write"),
         C("export vtk vtp folder a link", "export", "vtk", "{box}/G", "--out", "{box}/vt/b.pvd", needle="symbolic link"),
-        C("export vtk a vtp file a link", "export", "vtk", "{box}/G", "--out", "{box}/vt/c.pvd", needle="did not write (final.vtp)"),
+        C("export vtk a vtp file a link", "export", "vtk", "{box}/G", "--out", "{box}/vt/c.pvd", needle="did not write (final.vtu)"),
         C("export vtk --out a FIFO", "export", "vtk", "{box}/G", "--out", "{box}/fifo.pvd", needle="FIFO"),
         C("export vtk --out /dev/null", "export", "vtk", "{box}/G", "--out", "/dev/null"),
         C("view --out a FIFO", "view", "{box}/G", "--out", "{box}/fifo.html", needle="FIFO"),

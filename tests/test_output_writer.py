@@ -57,37 +57,37 @@ def needs_vtk():
     pytest.importorskip("vtkmodules")
 
 
-def test_1_export_refuses_a_users_file_in_its_vtp_folder(gold, tmp_path, capsys):
+def test_1_export_refuses_a_users_file_in_its_vtk_folder(gold, tmp_path, capsys):
     needs_vtk()
-    (tmp_path / "a_vtp").mkdir()
-    (tmp_path / "a_vtp" / "start.vtp").write_text("mine")
+    (tmp_path / "a_vtk").mkdir()
+    (tmp_path / "a_vtk" / "start.vtu").write_text("mine")
     assert main(["export", "vtk", str(gold), "--out", str(tmp_path / "a.pvd"), "--quiet"]) == 2
-    assert "did not write (start.vtp)" in _err(capsys)
-    assert (tmp_path / "a_vtp" / "start.vtp").read_text() == "mine"
+    assert "did not write (start.vtu)" in _err(capsys)
+    assert (tmp_path / "a_vtk" / "start.vtu").read_text() == "mine"
     assert not (tmp_path / "a.pvd").exists()
 
 
-def test_2_export_never_follows_a_linked_vtp_folder(gold, tmp_path, capsys):
+def test_2_export_never_follows_a_linked_vtk_folder(gold, tmp_path, capsys):
     needs_vtk()
     elsewhere = tmp_path / "elsewhere"
     elsewhere.mkdir()
-    (elsewhere / "start.vtp").write_text("mine")
-    (tmp_path / "b_vtp").symlink_to(elsewhere)
+    (elsewhere / "start.vtu").write_text("mine")
+    (tmp_path / "b_vtk").symlink_to(elsewhere)
     assert main(["export", "vtk", str(gold), "--out", str(tmp_path / "b.pvd"), "--quiet"]) == 2
     assert "symbolic link" in _err(capsys)
-    assert sorted(p.name for p in elsewhere.iterdir()) == ["start.vtp"] and (elsewhere / "start.vtp").read_text() == "mine"
+    assert sorted(p.name for p in elsewhere.iterdir()) == ["start.vtu"] and (elsewhere / "start.vtu").read_text() == "mine"
 
 
-def test_3_export_never_writes_through_a_linked_vtp_file(gold, tmp_path, capsys):
+def test_3_export_never_writes_through_a_linked_vtk_file(gold, tmp_path, capsys):
     needs_vtk()
     assert main(["export", "vtk", str(gold), "--out", str(tmp_path / "c.pvd"), "--quiet"]) == 0
     target = tmp_path / "precious"
     target.write_text("mine")
-    final = tmp_path / "c_vtp" / "final.vtp"
+    final = tmp_path / "c_vtk" / "final.vtu"
     final.unlink()
     final.symlink_to(target)  # a file the earlier export wrote, now a link to a user's file
     assert main(["export", "vtk", str(gold), "--out", str(tmp_path / "c.pvd"), "--quiet"]) == 2
-    assert "did not write (final.vtp)" in _err(capsys)
+    assert "did not write (final.vtu)" in _err(capsys)
     assert target.read_text() == "mine" and final.is_symlink()
 
 
@@ -95,26 +95,26 @@ def test_3_vtk_writes_under_a_temporary_name_and_renames(gold, tmp_path):
     needs_vtk()
     out = tmp_path / "d.pvd"
     assert main(["export", "vtk", str(gold), "--out", str(out), "--quiet"]) == 0
-    start = tmp_path / "d_vtp" / "start.vtp"
+    start = tmp_path / "d_vtk" / "start.vtu"
     os.link(start, tmp_path / "hard-link")  # a write in place would change both names
     before = (tmp_path / "hard-link").read_bytes()
     start.write_bytes(b"damaged")  # the earlier series' file, changed: the new export replaces it whole
     assert main(["export", "vtk", str(gold), "--out", str(out), "--quiet"]) == 0
     assert (tmp_path / "hard-link").read_bytes() == b"damaged" and start.read_bytes() == before
-    assert not [p for p in (tmp_path / "d_vtp").iterdir() if p.name.startswith(".")]
+    assert not [p for p in (tmp_path / "d_vtk").iterdir() if p.name.startswith(".")]
 
 
 def test_8_a_second_export_to_one_pvd_keeps_no_file_of_the_first(gold, tmp_path):
     needs_vtk()
     out = tmp_path / "s.pvd"
     assert main(["export", "vtk", str(gold), "--out", str(out), "--quiet"]) == 0
-    first = {p.name for p in (tmp_path / "s_vtp").iterdir()}
+    first = {p.name for p in (tmp_path / "s_vtk").iterdir()}
     run = tmp_path / "run"
     assert main(["init", "--nx", "3", "--ny", "3", "--iterations", "2", "--out", str(run), "--quiet", "--no-pictures"]) == 0
     assert main(["export", "vtk", str(run), "--out", str(out), "--quiet"]) == 0
-    assert len(first) > 1 and {p.name for p in (tmp_path / "s_vtp").iterdir()} == {"final.vtp"}
+    assert len(first) > 1 and {p.name for p in (tmp_path / "s_vtk").iterdir()} == {"final.vtu"}
     text = out.read_text()
-    assert 'file="s_vtp/final.vtp"' in text and "incomplete" not in text
+    assert 'file="s_vtk/final.vtu"' in text and "incomplete" not in text
 
 
 def test_an_export_stopped_half_way_leaves_an_index_naming_every_file(gold, tmp_path, monkeypatch):
@@ -125,7 +125,7 @@ def test_an_export_stopped_half_way_leaves_an_index_naming_every_file(gold, tmp_
     run = tmp_path / "run"
     assert main(["init", "--nx", "3", "--ny", "3", "--iterations", "2", "--out", str(run), "--quiet", "--no-pictures"]) == 0
     assert main(["export", "vtk", str(run), "--out", str(out), "--quiet"]) == 0
-    original, calls = paraview.write_vtp, []
+    original, calls = paraview.write_state, []
 
     def dies_on_the_third(*a, **kw):
         calls.append(1)
@@ -133,19 +133,19 @@ def test_an_export_stopped_half_way_leaves_an_index_naming_every_file(gold, tmp_
             raise KeyboardInterrupt
         return original(*a, **kw)
 
-    monkeypatch.setattr(paraview, "write_vtp", dies_on_the_third)
+    monkeypatch.setattr(paraview, "write_state", dies_on_the_third)
     with pytest.raises(KeyboardInterrupt):
         paraview.export(gold, out)
     monkeypatch.undo()
     text = out.read_text()
     assert "incomplete" in text and "<DataSet" not in text
-    names = {p.name for p in (tmp_path / "h_vtp").iterdir()}
-    assert len(names) == 3, names  # the run's final.vtp, and the two files written before the third failed
+    names = {p.name for p in (tmp_path / "h_vtk").iterdir()}
+    assert len(names) == 3, names  # the run's final.vtu, and the two files written before the third failed
     for n in names:  # every file in the folder is named by the index: the next export may replace it
-        assert f"h_vtp/{n}" in text.replace("\\u002d", "-")
+        assert f"h_vtk/{n}" in text.replace("\\u002d", "-")
     # the export run again completes, and only its own files remain
     assert main(["export", "vtk", str(gold), "--out", str(out), "--quiet"]) == 0
-    assert {p.name for p in (tmp_path / "h_vtp").iterdir()} == {Path(f["file"]).name for f in paraview.export(gold, out)["files"]}
+    assert {p.name for p in (tmp_path / "h_vtk").iterdir()} == {Path(f["file"]).name for f in paraview.export(gold, out)["files"]}
 
 
 def test_export_refuses_a_fifo_as_out_without_blocking(gold, tmp_path, capsys):

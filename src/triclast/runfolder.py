@@ -7,7 +7,7 @@ Three shapes of output, one set of rules:
 - a single file (``view --out page.html``, :func:`check_replaceable`),
   recognised as triclast's by a marker in its first lines;
 - an index and the folder of files it names (:class:`FileSeries`:
-  ``export vtk --out a.pvd`` and ``a_vtp/``).
+  ``export vtk --out a.pvd`` and ``a_vtk/``).
 
 Whatever the shape: only what triclast wrote is replaced; a symbolic link
 is never followed out of the folder (nor is the folder one); every file is
@@ -530,11 +530,11 @@ _MANIFEST = "triclast-files:"
 
 
 class FileSeries:
-    """An index file and the folder of files it indexes (a .pvd and its .vtp files), written as one output.
+    """An index file and the folder of files it indexes (a .pvd and its .vtu files), written as one output.
 
     The rules of a run folder, for an output that is one file and a folder
     beside it (``triclast export vtk --out a.pvd`` writes ``a.pvd`` and
-    ``a_vtp/``):
+    ``a_vtk/``):
 
     - the index may replace only an index triclast wrote (*marker* in its
       first 4 kB, :func:`check_replaceable`), and the folder may hold only
