@@ -16,7 +16,6 @@ if TYPE_CHECKING:
     # only for the type checker (matplotlib is imported when a picture is drawn); the names are spelled out in
     # full in the public signatures, so that the API reference links them without importing them
     import collections.abc
-    import contextlib
     import fractions
     import pathlib
     import typing
@@ -92,7 +91,7 @@ STYLE: dict[str, typing.Any] = {
 }
 
 
-def style() -> contextlib.AbstractContextManager[None]:
+def style() -> typing.ContextManager[None]:
     """The pictures' style (:data:`STYLE`) for the drawing done inside the ``with`` block.
 
     triclast's commands draw inside it; the drawing functions of this

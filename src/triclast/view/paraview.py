@@ -52,6 +52,7 @@ and adds the cell field ``inexact``.  Written with VTK's own XML writers
 
 from __future__ import annotations
 
+import fractions
 import math
 from collections.abc import Mapping
 from fractions import Fraction
@@ -96,7 +97,7 @@ class RunStates(NamedTuple):
 
     steps: list[Step]
     #: the contact tolerance of R15 (the scene's)
-    eps: Fraction
+    eps: fractions.Fraction
     #: the scene's stress rule (``fair-share`` or ``load-paths``) and its self-weight
     stress_rule: str
     unit_weight: float
@@ -163,7 +164,7 @@ def _clip(poly: list[Point], x: Fraction, keep_right: bool) -> list[Point]:
     return out
 
 
-def pieces(st: State, seam: Seam = "clip") -> list[tuple[Tri, int, list[Point]]]:
+def pieces(st: State, seam: Seam = "clip") -> list[tuple[Tri, int, list[tuple[fractions.Fraction, fractions.Fraction]]]]:
     """The polygons that draw *st*: (triangle, image k, vertices), the image shifted by k W.
 
     *seam*: ``"none"`` every triangle as stored (P in [0, W), R3, so a leg
@@ -345,8 +346,9 @@ def _fan(poly: list[Point]) -> list[list[Point]]:
     return [[pts[0], pts[k], pts[k + 1]] for k in range(1, len(pts) - 1) if _area2([pts[0], pts[k], pts[k + 1]]) > 0]
 
 
-def write_state(st: State, path: str | Path, label: str, eps: Fraction, step: Step | None = None, fmt: Format = "vtu",
-                seam: Seam = "clip", inexact: Inexact = "refuse", loads: Mapping[int, Fraction] | None = None) -> VtkCounts:
+def write_state(st: State, path: str | Path, label: str, eps: fractions.Fraction, step: Step | None = None, fmt: Format = "vtu",
+                seam: Seam = "clip", inexact: Inexact = "refuse",
+                loads: Mapping[int, fractions.Fraction] | None = None) -> VtkCounts:
     """Write one State as a VTK XML file (``.vtu`` or ``.vtp``); returns {"triangles", "cells", "inexact"}.
 
     Parameters
