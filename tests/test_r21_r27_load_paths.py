@@ -417,3 +417,46 @@ def test_load_shares_reporter_sees_the_paradox_under_the_fair_share_only():
         got[rule] = sum(r["fractures_zero_load"] for r in rep.rows)
         assert rep.to_csv().splitlines()[0].startswith("pass,level,stress,triangles,fractures,zero_load")
     assert got["load-paths"] == 0 < got["fair-share"]
+
+
+def test_a_study_of_the_stress_rule_records_the_loads_and_tables_the_paradox(tmp_path):
+    # triclast study with --param stress=...: every run records load_shares.csv, the measures and the pass-by-pass table
+    import csv
+
+    from triclast.cli import main
+    from triclast.ensemble import study as st
+
+    out = tmp_path / "size"
+    assert main(["study", "size", "--sizes", "4", "--seeds", "0:2", "--seeds-for", "4=0:2", "--param",
+                 "stress=fair-share,load-paths", "--jobs", "1", "--quiet", "--out", str(out)]) == 0
+    tasks = st.size_tasks(Scene(), [4], {4: [0, 1]}, [("stress", ["fair-share", "load-paths"])])
+    assert all("loads" in t.extras for t in tasks) and not any("loads" in t.extras for t in st.size_tasks(Scene(), [4], {4: [0]}))
+    assert all((out / "tasks" / t.name / "load_shares.csv").exists() for t in tasks)
+    with open(out / "size_runs.csv") as fh:
+        runs = list(csv.DictReader(fh))
+    by = {r["stress"]: r for r in runs}
+    assert float(by["load-paths"]["zero_load_fractures"]) == 0.0            # R26: what carries nothing never breaks
+    with open(out / "size_loads.csv") as fh:
+        rows = list(csv.DictReader(fh))
+    assert {r["stress"] for r in rows} == {"fair-share", "load-paths"}
+    assert all(float(r["zero_load_share"]) == 0 for r in rows if r["stress"] == "load-paths" and r["zero_load_share"])
+    assert sum(int(r["fractures"]) for r in rows) > 0
+
+
+def test_figure_8b_colours_the_sample_by_load(tmp_path):
+    # the paper's figure 8b: a log colour scale of the loads, the triangles carrying none masked (drawn pale grey)
+    import types
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from triclast.io import save_state
+    from triclast.paper.figures import load_figure
+    from triclast.plot import LOAD_LABEL
+
+    st = build_hand_made(2, 3, cave())
+    save_state(tmp_path / "state_final.json", st)
+    ax = load_figure(Scene.from_dict({"fracture": {"stress": "load-paths"}}), types.SimpleNamespace(path=tmp_path), {})
+    arr = ax.collections[0].get_array()
+    assert arr.mask.sum() >= 1 and float(arr.max()) == 1.0                 # the debris masked; the block carries 1 d0
+    assert ax.figure.axes[-1].get_xlabel() == LOAD_LABEL and "1 (4 %) carry no load" in ax.get_title()
