@@ -104,7 +104,7 @@ def test_every_figure_is_a_pdf_beside_a_300_dpi_png_without_its_caption(small_ru
     from PIL import Image
 
     pngs = {p.stem for p in small_run.glob("fig*.png")}
-    assert pngs == {p.stem for p in small_run.glob("fig*.pdf")} and len(pngs) == 17
+    assert pngs == {p.stem for p in small_run.glob("fig*.pdf")} and len(pngs) == 18
     assert not list(small_run.glob("fig*.svg"))  # on request only
     for stem in pngs:
         assert (small_run / f"{stem}.pdf").read_bytes().startswith(b"%PDF")
@@ -121,7 +121,7 @@ def test_report_embeds_every_figure_with_its_caption_and_links_the_docs(small_ru
     summary = json.loads((small_run / "summary.json").read_text())
     docs = docs_folder(small_run)
     assert docs is not None  # the tests run from a checkout
-    assert list(summary["captions"]) == list(summary["figures"]) and len(summary["figures"]) == 17
+    assert list(summary["captions"]) == list(summary["figures"]) and len(summary["figures"]) == 18
     for n, png in summary["figures"].items():
         stem = png[:-4]
         caption = summary["captions"][n]
@@ -146,7 +146,7 @@ def test_paper_svg_and_captions_on_request(tmp_path, small_run):
     assert main(["paper", *SMALL, "--no-fig4", "--svg", "--png-captions", "--out", str(out)]) == 0
     pngs = {p.stem for p in out.glob("fig*.png")}
     svgs = {p.stem for p in out.glob("fig*.svg")}
-    assert pngs == svgs == {p.stem for p in out.glob("fig*.pdf")} and len(pngs) == 16  # figure 4's study switched off
+    assert pngs == svgs == {p.stem for p in out.glob("fig*.pdf")} and len(pngs) == 17  # figure 4's study switched off
     report = (out / "report.md").read_text()
     assert "### Figure 4:" in report and "[SVG](fig03_directions.svg)" in report
     # the caption burnt into the PNG only: the same drawing, taller by its caption; the PDF without it
