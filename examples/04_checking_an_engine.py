@@ -93,13 +93,17 @@ golden.generate(scene, work / "candidate", sim=buggy, verify=False)
 #
 # `compare` walks each file the candidate provides and reports the first
 # divergence in run order, with its context: the phase of the run, the
-# events just before, the triangle and what each side did.
+# events just before, the triangle and what each side did.  Here the same
+# triangles come in another order, and the `order:` line names the rules
+# that fix it; the `not compared:` line says what of the golden set the
+# candidate's files leave out (a log recorded with `verify=False` gives no
+# move positions `p` and no split `vertices`).
 
 # %%
 cand = check.load_candidate(work / "candidate")
 report = check.compare(g, cand)
 print(report.text())
-assert report.status == "diverge"
+assert report.status == "diverge" and "R10" in report.first.context["order"]
 
 # %% [markdown]
 # The neighbourhood at that moment, both versions overlaid.
@@ -116,6 +120,58 @@ if Image is not None:
 # %%
 honest = golden.generate(scene, work / "honest", sim=scene.build_simulation(events=True, tape=True))
 print(check.compare(g, check.load_candidate(work / "honest")).text().splitlines()[0])
+
+# %% [markdown]
+# ## A set built to catch one mistake
+#
+# Some mistakes never show in a random sample.  R12's removal index is
+# `k = (b n) >> 53`, and `floor(u * n)` in float64 differs from it only
+# where the product rounds up to the next integer: about one draw in 2^45,
+# which no seed gives.  The suite set `rounding-removals` runs on a scripted
+# stream whose removal draws are all such draws (its `golden.json` has
+# `pcg64` null: an engine takes the draws from the tape).  An engine that
+# computes the index in float parts at the very first draw.
+
+# %%
+from triclast.effects import Falling, Removal, Replenishment
+from triclast.effects.fracture import Fracture
+from triclast.golden import suite
+from triclast.rng import ReplayStream
+from triclast.simulation import Simulation
+
+
+class FloatFloor(Removal):
+    """R12 broken: k = floor(u * n) computed in float64."""
+
+    def apply(self):
+        st = self.state
+        n = len(st)
+        u = self.stream.uniform("remove", n)
+        tid = st.nth_id(int(u * n))
+        self.stream.note(tid)
+        st.vacate(tid)
+        st.remove(tid)
+        self.events.append(("remove", tid))
+        return tid
+
+
+suite.generate("rounding-removals", work / "rounding")
+g2 = golden.load(work / "rounding")
+sc = g2.scene
+effects = [FloatFloor(), Falling(), Replenishment(sc.pattern), Fracture(**sc.fracture_parameters())]
+# the tape's draws (twice over: a run that parts may ask for more than the golden run took)
+sim = Simulation(sc.build_state(), stream=ReplayStream(g2.draws.bits() * 2, tape=True), effects=effects,
+                 events=True, tape=True)
+golden.generate(sc, work / "float-floor", sim=sim, verify=False)
+report2 = check.compare(g2, check.load_candidate(work / "float-floor"))
+print(report2.text().splitlines()[1])
+assert report2.first.where == "tape" and report2.first.index == 0
+
+# %% [markdown]
+# tests/mutants.py holds 41 such mistakes as mutant engines; the kill
+# matrix of docs/checking-an-engine.md (section 9) shows which suite sets
+# catch each one, and a test keeps every mutant caught by at least two sets
+# at its true first divergence.
 
 # %% [markdown]
 # ## Step through the divergence

@@ -190,6 +190,33 @@ def test_c_client_reads_a_version_1_set_whose_splits_carry_no_vertices(client, s
     assert proc.returncode == 0 and "triclast-golden version 1, contract 1" in proc.stdout, proc.stdout
 
 
+def test_the_kit_works_from_a_copy_of_its_folder(tmp_path):
+    """make, make vectors and make suite in a copy of examples/engine-author, outside the checkout (issue 25)."""
+    make = shutil.which("make")
+    cc = shutil.which("cc") or shutil.which("gcc")
+    if make is None or cc is None:
+        if os.environ.get("CI"):
+            pytest.fail("no make or C compiler on a CI machine: the engine author's kit is untested")
+        pytest.skip("no make or C compiler")
+    kit = tmp_path / "my-engine"
+    shutil.copytree(KIT, kit, ignore=shutil.ignore_patterns("triclast-ref", "goldens", "*.o"))
+    # the defaults, as documented: triclast on the PATH, the vectors written here (no checkout beside the copy)
+    dry = subprocess.run([make, "-n", "suite", "vectors"], cwd=kit, capture_output=True, text=True, check=True).stdout
+    assert "triclast golden --suite goldens --force --quiet" in dry
+    assert "make_vectors.py --out triclast-vectors.json" in dry and "--vectors triclast-vectors.json" in dry
+    env = _env()
+    python = [f"PYTHON={sys.executable}", f"TRICLAST={sys.executable} -m triclast", f"CC={cc}"]
+    for target in ("triclast-ref", "vectors"):
+        proc = subprocess.run([make, target, *python], cwd=kit, capture_output=True, text=True, env=env, timeout=600)
+        assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert json.loads((kit / "triclast-vectors.json").read_text()) == json.loads(VECTORS.read_text())
+    assert "ok   pcg64 seed" in proc.stdout
+    proc = subprocess.run([make, "suite", *python, f"SUITE={tmp_path / 'goldens'}"], cwd=kit, capture_output=True, text=True,
+                          env=env, timeout=600)
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr
+    assert proc.stdout.count("checks passed") == len(list((tmp_path / "goldens").iterdir())) > 20
+
+
 def test_c_client_refuses_an_unreadable_folder_in_one_line(client, tmp_path):
     proc = _run(client, tmp_path / "nowhere")
     assert proc.returncode == 2

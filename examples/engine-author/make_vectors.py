@@ -2,6 +2,7 @@
 
     python examples/engine-author/make_vectors.py            # rewrite the file
     python examples/engine-author/make_vectors.py --check    # exit 1 if it is stale
+    python make_vectors.py --out triclast-vectors.json       # write it elsewhere (a copy of this folder)
 
 The vectors are made with triclast's own public functions
 (``triclast.rng.Stream``, ``triclast.scene.build_hand_made``,
@@ -201,16 +202,23 @@ def _dump(obj, indent=0):
 
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
+    out = OUT
+    if "--out" in argv:
+        k = argv.index("--out")
+        if k + 1 >= len(argv):
+            print("--out needs a file name", file=sys.stderr)
+            return 2
+        out = Path(argv[k + 1])
     text = build()
     if "--check" in argv:
-        if not OUT.exists() or OUT.read_text() != text:
-            print(f"{OUT} is stale: run python {Path(__file__).name}", file=sys.stderr)
+        if not out.exists() or out.read_text() != text:
+            print(f"{out} is stale: run python {Path(__file__).name}", file=sys.stderr)
             return 1
-        print(f"{OUT} is up to date")
+        print(f"{out} is up to date")
         return 0
-    OUT.parent.mkdir(parents=True, exist_ok=True)
-    OUT.write_text(text)
-    print(f"wrote {OUT}")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(text)
+    print(f"wrote {out}")
     return 0
 
 
