@@ -64,8 +64,9 @@ def _line(name, man):
 
 def run(args):
     if args.list:
+        width = max(map(len, suite.names()))
         for name in suite.names():
-            print(f"{name:22s} {suite.describe(name)}")
+            print(f"{name:{width}s} {suite.describe(name)}")
         return 0
     if args.suite:
         if args.scene:
