@@ -318,7 +318,7 @@ def draw_sample(state: triclast.state.State, ax: matplotlib.axes.Axes | None = N
         Shade by generation r, one colour each (:func:`generation_colors`),
         by leg size d (a log colour scale), or by the load each triangle
         carries (*loads*, a log colour scale; the triangles carrying none
-        in pale grey, :data:`NO_LOAD_COLOR`); None draws plain grey.
+        in pale grey, ``NO_LOAD_COLOR``); None draws plain grey.
     loads : dict id -> number, optional
         With ``color_by="load"``: the load of every triangle per unit
         macroscopic stress (``LoadPaths.load``, in d0).
