@@ -260,3 +260,11 @@ def test_python_m_triclast_golden_list():
     assert out.returncode == 0
     assert {"slide-hypotenuse", "corner-on-corner", "wrap-around", "fragment-cascade", "paper-20"} <= {
         line.split()[0] for line in out.stdout.splitlines()}
+
+
+def test_golden_list_descriptions_start_in_one_column(capsys):
+    # The longest suite name (27 characters) is wider than a fixed column; the descriptions must still align.
+    assert _cli("golden", "--list") == 0
+    lines = [line for line in capsys.readouterr().out.splitlines() if line.strip()]
+    starts = {len(line) - len(line.split(maxsplit=1)[1]) for line in lines}
+    assert len(starts) == 1, starts
