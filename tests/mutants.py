@@ -1096,6 +1096,8 @@ class Cell:
     what: str = ""
     #: the exception that ended the mutant's run early, if one did ("TypeError: ..."), else ""
     crash: str = ""
+    #: the verdict's order hint (the same triangles in another order), "" when it gives none
+    order: str = ""
 
     @property
     def caught(self) -> bool:
@@ -1129,7 +1131,8 @@ def kill_matrix(goldens: dict[str, Golden], root: Path, mutants: Sequence[Mutant
             truth = first_divergence(g, ev, dr, final)
             rep = check.compare(g, check.load_candidate(folder))
             first = (rep.first.where, rep.first.event, rep.first.index) if rep.first else None
-            row[name] = Cell(truth, rep.status, first, rep.first.what if rep.first else "", crash)
+            row[name] = Cell(truth, rep.status, first, rep.first.what if rep.first else "", crash,
+                             str(rep.first.context.get("order", "")) if rep.first else "")
     return m
 
 

@@ -121,6 +121,26 @@ def test_r11_draws_for_triangles_in_another_order_get_an_order_hint(tmp_path, pa
     assert "subject differs" in rep.first.what
 
 
+def test_r11_a_draw_for_another_triangle_takes_the_order_its_event_log_shows(tmp_path, paper20):
+    # the candidate settles the triangles in another order and its later draws follow its own geometry (no draw for
+    # golden's triangle soon after): its event log shows the same triangles in another order, and the draw says so
+    g = paper20
+    rows, ev = tape_of(g), events_of(g)
+    j = next(j for j, r in enumerate(rows) if r["purpose"] == "diagonal")
+    e = rows[j]["event"]
+    gid = ev[e]["id"]
+    k = next(k for k in range(e + 1, len(ev)) if ev[k].get("id") not in (None, gid))
+    cid = ev[k]["id"]
+    assert all(x["k"] in ("move", "rest") for x in ev[e:k + 1]), "one settling"
+    ev[e], ev[k] = ev[k], ev[e]
+    rows[j]["subject"] = cid
+    rep = compare(g, folder(tmp_path, "c", {"events.jsonl": lines(ev), "tape.jsonl": lines(rows[:j + 1])}))
+    assert rep.first.where == "tape" and rep.first.index == j and "subject differs" in rep.first.what
+    order = rep.first.context["order"]
+    assert order.startswith("in the candidate's event log, the same triangles in another order")
+    assert f"golden takes triangle {gid} here and {cid} later" in order and "R11" in order and order in rep.text()
+
+
 # ------------------------------------------------------------- the words
 def test_an_event_kind_takes_its_article(tmp_path, paper20):
     ev = events_of(paper20)

@@ -11,6 +11,9 @@ every suite set; here:
   or AGREE when the mutant's files are the golden set's: no false alarm, no
   misplaced verdict;
 - every mutant is caught by at least two suite sets;
+- a mistake of order alone (children listed B first, vacating in descending
+  id, a stack for the unstable list, splits in descending id) gets an order
+  hint naming the rules that fix the order wherever it is caught;
 - the catalogue holds at least 25 mistakes, each named by its rule, and a
   crash of a mutant engine is one of triclast's own errors (never a bug of
   the harness);
@@ -68,6 +71,20 @@ def test_every_mutant_is_caught_by_at_least_two_suite_sets(matrix):
     for m in mutants.MUTANTS:
         caught = [name for name, cell in matrix.cells[m.name].items() if cell.caught]
         assert len(caught) >= 2, (m.name, caught)
+
+
+#: the mistakes of order alone: the same triangles taken in another order
+ORDER_MISTAKES = ("R4-children-queued-B-first", "R10-descending-vacate", "R11-last-in-first-out", "R17-descending-splits")
+
+
+def test_a_mistake_of_order_gets_an_order_hint_wherever_it_is_caught(matrix):
+    for name in ORDER_MISTAKES:
+        caught = {s: cell for s, cell in matrix.cells[name].items() if cell.caught}
+        assert caught, name
+        for s, cell in caught.items():
+            assert cell.order.startswith(("the same triangles in another order",
+                                          "in the candidate's event log, the same triangles")), (name, s, cell.what)
+            assert ("R17" in cell.order) == (name == "R17-descending-splits"), (name, s, cell.order)
 
 
 def test_a_mutant_engine_crashes_only_with_triclasts_own_errors(matrix):

@@ -1078,11 +1078,24 @@ def compare(golden: Golden, cand: Candidate, tolerance: float | None = None) -> 
     if rep.first is not None:
         _add_context(golden, rep.first, phases)
         _stream_hint(golden, cand, rep.first)
+        _order_from_events(rep)
         nt = _near_tie(golden, rep.first.event)
         if nt is not None:
             rep.status = "near-tie"
             rep.near_tie = nt
     return rep
+
+
+def _order_from_events(rep: Report) -> None:
+    """A draw for another triangle than golden's, with no order hint of its own (the candidate's later draws
+    follow its own geometry, so golden's triangle need not get one soon): when the candidate's event log parts at
+    the same golden event and shows the same triangles in another order, the draw takes that hint."""
+    d = rep.first
+    if d is None or d.where != "tape" or "order" in d.context or not d.what.endswith("subject differs"):
+        return
+    ev = next((x for x in rep.divergences if x.where == "events" and x.event == d.event), None)
+    if ev is not None and "order" in ev.context:
+        d.context["order"] = "in the candidate's event log, " + str(ev.context["order"])
 
 
 def _stream_hint(golden: Golden, cand: Candidate, d: Divergence) -> None:
