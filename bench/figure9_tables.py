@@ -70,6 +70,8 @@ def size_tables(folder: Path) -> None:
                              ("whole_fall", "fall of e below the surface", False, ".4f"),
                              ("early_whole_y5", "early share from yield, below the surface", False, ".2f"),
                              ("centroid_drop_share", "fall of the centroid / H", False, ".4f"),
+                             ("centroid_drop", "fall of the centroid (d0)", False, ".3f"),
+                             ("surface_drop", "fall of the surface (d0)", False, ".3f"),
                              ("fit_decades", "decades of sizes in the fit range", False, ".2f"),
                              ("half_work_at", "half the change by: eq. 4 (share of log stress)", False, ".2f"),
                              ("half_area_at", "half the change by: areas", False, ".2f")):
@@ -87,12 +89,12 @@ def size_tables(folder: Path) -> None:
                       f"{100 * float(r['power_law_share']):.0f} % | {float(r['decades_median']):.2f} |")
     corr = rows(folder / "size_correlations.csv") if (folder / "size_correlations.csv").exists() else []
     if corr:
-        print("\nSpearman's rank correlation of e0 with the shape measures, over every run of the size study:\n")
-        print("| measure | rho | p | runs |")
-        print("|---|---|---|---|")
+        print("\nSpearman's rank correlation of e0 with the shape measures, within each size and over every run:\n")
+        print("| group | measure | rho | p | runs |")
+        print("|---|---|---|---|---|")
         for c in corr:
             if c["rho"]:
-                print(f"| {c['y']} | {float(c['rho']):+.2f} | {float(c['p']):.2g} | {c['n']} |")
+                print(f"| {c['group']} | {c['y']} | {float(c['rho']):+.2f} | {float(c['p']):.2g} | {c['n']} |")
 
 
 def looseness_tables(folder: Path, title: str) -> None:
@@ -114,12 +116,12 @@ def looseness_tables(folder: Path, title: str) -> None:
         print(f"| {name} | " + " | ".join(cell(t, m, ci, fmt, iterations=i) for i in its) + " |")
     corr = rows(folder / "looseness_correlations.csv") if (folder / "looseness_correlations.csv").exists() else []
     if corr:
-        print("\nSpearman's rank correlation of e0 with the shape measures, over every run of this study:\n")
-        print("| measure | rho | p | runs |")
-        print("|---|---|---|---|")
+        print("\nSpearman's rank correlation of e0 with the shape measures, within each initialisation and over every run:\n")
+        print("| group | measure | rho | p | runs |")
+        print("|---|---|---|---|---|")
         for c in corr:
             if c["rho"]:
-                print(f"| {c['y']} | {float(c['rho']):+.2f} | {float(c['p']):.2g} | {c['n']} |")
+                print(f"| {c['group']} | {c['y']} | {float(c['rho']):+.2f} | {float(c['p']):.2g} | {c['n']} |")
     fr = rows(folder / "looseness_fractal.csv") if (folder / "looseness_fractal.csv").exists() else []
     if fr:
         print("\nD of the pooled sub-sample grading (number form) at c triangles per initial triangle:\n")

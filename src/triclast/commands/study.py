@@ -99,7 +99,7 @@ def run(args):
     runs = st.analyse(args.out, tasks, res.rows)
     groups = [by] + [k for k, _ in params]
     table = st.summarise(runs, groups)
-    corr = st.rank_correlations(runs)
+    corr = st.rank_correlations(runs, by=groups)
     fractal = st.fractal_by_count(args.out, tasks, res.rows, groups)
     loads = st.loads_by_stress(args.out, tasks, res.rows, groups)
     path = st.write_tables(args.out, args.study, runs, table, groups, corr, fractal, loads)
@@ -116,7 +116,7 @@ def run(args):
             print(f"  {m}: {cells} -> {v['verdict'] if args.study == 'size' else ('changes' if v['changes'] else 'no change')}")
         for c in corr:
             if c["rho"] is not None:
-                print(f"  Spearman rho(e0, {c['y']}) = {c['rho']:+.2f} (p = {c['p']:.2g}, {c['n']} runs)")
+                print(f"  {c['group']}: Spearman rho(e0, {c['y']}) = {c['rho']:+.2f} (p = {c['p']:.2g}, {c['n']} runs)")
         for f in fractal:
             if f["seeds"]:
                 where = ", ".join(f"{k} {f[k]}" for k in groups)

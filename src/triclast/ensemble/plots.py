@@ -671,7 +671,7 @@ def _plot_study(root: Path, name: str, tasks: Sequence[Task], rows: Sequence[Row
                        "power law needs it).", captions))
     # looseness: e0 against the shape measures, with Spearman's rho
     fig, axs = plot.subplots(1, 3, figsize=(14, 4.2))
-    rho = {c["y"]: c for c in correlations}
+    rho = {c["y"]: c for c in correlations if c.get("group", "all") == "all"}
     for ax, m in zip(axs, ("early_y5", "net_fall", "flat_until")):
         for k, v in enumerate(order):
             pts = [(float(r["e0"]), float(r[m])) for r in runs if r.get(by) == v and r.get(m) is not None and r.get("e0") is not None]

@@ -289,21 +289,34 @@ def size_verdict(table: Sequence[Mapping[str, Any]], measure: str = "early_y5", 
 
 
 def rank_correlations(runs: Sequence[Mapping[str, Any]], x: str = "e0",
-                      ys: Sequence[str] = ("early", "early_y5", "net_fall", "fall_per_decade_y5", "flat_until",
-                                           "flow_net_share", "centroid_drop_share")) -> list[Row]:
-    """Spearman's rank correlation of *x* with each of *ys* over *runs* (scipy.stats.spearmanr): rho, p, n."""
+                      ys: Sequence[str] = ("early", "early_y5", "early_y25", "net_fall", "fall_per_decade_y5", "flat_until",
+                                           "flow_net_share", "centroid_drop_share"),
+                      by: Sequence[str] = ()) -> list[Row]:
+    """Spearman's rank correlation of *x* with each of *ys* (scipy.stats.spearmanr): rho, p, n.
+
+    Over all *runs* (``group`` "all") and, with *by*, within every group of
+    the columns *by* as well (a study's axis moves e0 and the measures
+    together: the size study's e0 falls with the size, and so does the fall
+    of e, so only a correlation within a size speaks of looseness).
+    """
     try:
         from scipy import stats  # type: ignore[import-untyped]  # scipy ships no type hints (no scipy-stubs in the venv)
     except ImportError:
         raise SceneError("the rank correlations need scipy: pip install 'triclast[stats]'") from None
+    groups: list[tuple[str, list[Mapping[str, Any]]]] = [("all", list(runs))]
+    if by:
+        keys = sorted({tuple(r.get(k) for k in by) for r in runs}, key=str)
+        groups += [(", ".join(f"{k} {v}" for k, v in zip(by, key)), [r for r in runs if tuple(r.get(k) for k in by) == key])
+                   for key in keys]
     out: list[Row] = []
-    for y in ys:
-        pairs = [(float(r[x]), float(r[y])) for r in runs if r.get(x) is not None and r.get(y) is not None]
-        row: Row = {"x": x, "y": y, "n": len(pairs), "rho": None, "p": None}
-        if len(pairs) >= 3 and len({p[0] for p in pairs}) > 1 and len({p[1] for p in pairs}) > 1:
-            res = stats.spearmanr([p[0] for p in pairs], [p[1] for p in pairs])
-            row.update(rho=float(res.statistic), p=float(res.pvalue))
-        out.append(row)
+    for name, members in groups:
+        for y in ys:
+            pairs = [(float(r[x]), float(r[y])) for r in members if r.get(x) is not None and r.get(y) is not None]
+            row: Row = {"group": name, "x": x, "y": y, "n": len(pairs), "rho": None, "p": None}
+            if len(pairs) >= 3 and len({p[0] for p in pairs}) > 1 and len({p[1] for p in pairs}) > 1:
+                res = stats.spearmanr([p[0] for p in pairs], [p[1] for p in pairs])
+                row.update(rho=float(res.statistic), p=float(res.pvalue))
+            out.append(row)
     return out
 
 
@@ -423,7 +436,7 @@ def write_tables(root: PathArg, name: str, runs: Sequence[Mapping[str, Any]], ta
     write_atomic(folder / f"{name}_runs.csv", csv_text(["task", "seed", *params, *MEASURES], runs))
     write_atomic(folder / f"{name}.csv", csv_text([*by, "measure", "seeds", "n", "median", "p5", "p95", "ci_lo", "ci_hi"], table))
     if correlations:
-        write_atomic(folder / f"{name}_correlations.csv", csv_text(["x", "y", "n", "rho", "p"], correlations))
+        write_atomic(folder / f"{name}_correlations.csv", csv_text(["group", "x", "y", "n", "rho", "p"], correlations))
     if fractal:
         write_atomic(folder / f"{name}_fractal.csv", csv_text([*by, "per_initial", "seeds", "D", "lo", "hi", "power_law_share",
                                                                 "seeds_power_law", "decades_median"], fractal))
