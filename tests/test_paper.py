@@ -195,6 +195,30 @@ def test_the_work_equation_is_eq4_on_the_subsamples_own_fractures_with_K_fitted_
         assert K is None and all(w["e_work"] is None for w in we)
 
 
+def test_figure_7b_why_says_which_curve_makes_half_its_change_first_here_not_a_fixed_story(small_run):
+    from triclast.paper.report import work_equation_why
+
+    later = work_equation_why({"half_area_at": 0.85, "half_work_at": 0.82})
+    assert "the area-based curve makes half its change later than the work equation's (85 % against 82 %" in later
+    assert "Both make half their change in the second half" in later
+    seeds = [{"half_area_at": 0.6, "half_work_at": 0.7}, {"half_area_at": 0.4, "half_work_at": 0.6},
+             {"half_area_at": 0.9, "half_work_at": 0.8}, {"half_area_at": None, "half_work_at": None}]
+    earlier = work_equation_why(seeds[1], seeds)
+    assert "earlier than the work equation's (40 % against 60 %" in earlier
+    assert "earlier in 2 of the 3 seeds with a K (1 without)" in earlier and "second half" not in earlier
+    assert "no K" in work_equation_why(seeds[3])
+    # the report's own figure 7b says what this run's curves do
+    work = json.loads((small_run / "summary.json").read_text())["analysis"]["this"]["work"]
+    report = (small_run / "report.md").read_text()
+    section = report[report.index("### Figure 7b"):report.index("### Figure 8")]
+    if work["K"] is None:
+        assert "no K" in section
+    else:
+        order = "earlier than" if work["half_area_at"] < work["half_work_at"] else "later than" \
+            if work["half_area_at"] > work["half_work_at"] else "at the same point as"
+        assert f"makes half its change {order} the work equation's" in section
+
+
 def test_paper_seeds_bands_spread_and_a_resume_of_the_seeds(tmp_path, capsys, monkeypatch):
     out = tmp_path / "s"
     args = ["paper", *SMALL, "--no-fig4", "--seeds", "3:6", "--out", str(out)]

@@ -144,6 +144,42 @@ def stop_rules(scene: Scene) -> str:
     return " or ".join(rules) if rules else "never (no stop rule)"
 
 
+def work_equation_why(mine: Mapping[str, Any], runs: Sequence[Mapping[str, Any] | None] = ()) -> str:
+    """Figure 7b's 'why': the paper's contrast, and which curve makes half its change first here (this run, and over *runs*).
+
+    *mine* and each of *runs* are the ``work`` records of
+    :func:`triclast.paper.analysis.analyse` (``half_area_at``,
+    ``half_work_at``: where the area-based curve and eq. 4's have made half
+    their change, as a share of the log-stress range).
+
+    >>> why = work_equation_why({"half_area_at": 0.6, "half_work_at": 0.8},
+    ...                         [{"half_area_at": 0.6, "half_work_at": 0.8}, {"half_area_at": 0.9, "half_work_at": 0.8}])
+    >>> "earlier than the work equation's (60 % against 80 %" in why, "earlier in 1 of the 2 seeds" in why
+    (True, True)
+    """
+    text = ("the paper contrasts the two: figure 9's curve \"differs from the curve generated using the work equation. "
+            "During the first stages of fracturing the sample has undergone significant compression\", and then \"the "
+            "curve begins to level out\"; so in the paper the area-based curve falls first and levels, the work-equation "
+            "curve does not.")
+    ha, hw = mine.get("half_area_at"), mine.get("half_work_at")
+    if ha is None or hw is None:
+        return text + " Here there is no K (e did not fall), so no comparison of the shapes."
+    order = "earlier than" if ha < hw else "later than" if ha > hw else "at the same point as"
+    text += (f" Here the area-based curve makes half its change {order} the work equation's ({_pct(ha)} against "
+             f"{_pct(hw)} of the log-stress range)")
+    pairs = [(r["half_area_at"], r["half_work_at"]) for r in runs
+             if r and r.get("half_area_at") is not None and r.get("half_work_at") is not None]
+    if len(pairs) > 1:
+        text += f"; over the seeds it is earlier in {sum(a < b for a, b in pairs)} of the {len(pairs)} seeds"
+        if len(runs) > len(pairs):
+            text += f" with a K ({len(runs) - len(pairs)} without)"
+    if min(ha, hw) >= 0.5:
+        text += (". Both make half their change in the second half of the range: eq. 4 turns every fracture of the "
+                 "sub-sample into a fall of e at once, and the fractures multiply as the stress rises; the area-based e "
+                 "moves only when solid crosses the sub-sample's bounds (figure 9c)")
+    return text + " (docs/paper.md, 'What figure 9 needs')."
+
+
 def report(scene: Scene, opt: PaperOptions, s: Mapping[str, Any], docs: str | None = None) -> str:
     """The text of report.md: parameters, versions, timings, and each figure against the paper, with the reasons it differs.
 
@@ -299,13 +335,7 @@ def report(scene: Scene, opt: PaperOptions, s: Mapping[str, Any], docs: str | No
                             f"{_sp(sp.get('half_work_at'), '.2f')} (work equation) and {_sp(sp.get('half_area_at'), '.2f')} (areas) "
                             "of the log-stress range")
             shows7b += "."
-        item("7b", shows7b,
-             "the paper contrasts the two: figure 9's curve \"differs from the curve generated using the work equation. During "
-             "the first stages of fracturing the sample has undergone significant compression\", and then \"the curve begins to "
-             "level out\"; so in the paper the area-based curve falls first and levels, the work-equation curve does not. Here it "
-             "is the other way round: the work equation turns every fracture in the sub-sample into a fall of e at once, so it "
-             "falls from the first fractures on; the area-based e moves only when solid crosses the sub-sample's bounds "
-             "(figure 9c), so it lags the work equation.")
+        item("7b", shows7b, work_equation_why(w, [r.get("work") for r in an.get("runs") or ()]))
     item(8, f"{f['triangles']} triangles after {f['passes']} passes ({f['levels']} stress levels, "
             f"final stress σ/σ0 = {fmt_g(f['stress'], '.4g')}), "
             f"stopped by the {f['stopped_by']} rule; generations {f['generations'][0]}-{f['generations'][-1]}"
