@@ -29,6 +29,12 @@ sys.path.insert(0, str(HERE / "_ext"))
 os.environ["PYTHONPATH"] = str(SRC) + os.pathsep + os.environ.get("PYTHONPATH", "")
 # the notebook kernels draw inline; an Agg backend inherited from a test environment would hide every figure
 os.environ.pop("MPLBACKEND", None)
+# the kernels' IPython profile: one of the build's own, whose kernel config (_ext/ipython_kernel_config.py) keeps
+# ipykernel's notice of an unencrypted localhost TCP connection out of the build's output
+_profile = HERE / "_build" / "ipython" / "profile_default"
+_profile.mkdir(parents=True, exist_ok=True)
+shutil.copyfile(HERE / "_ext" / "ipython_kernel_config.py", _profile / "ipython_kernel_config.py")
+os.environ["IPYTHONDIR"] = str(_profile.parent)
 
 import triclast  # noqa: E402  (after the path above)
 
@@ -42,6 +48,7 @@ extensions = [
     "numpydoc",
     "myst_nb",  # MyST markdown pages and the executed notebooks
     "triclast_xref",  # docs/_ext: re-exported names resolve; `triclast.x.y` in a page links to the reference
+    "triclast_a11y",  # docs/_ext: every picture has alt text
 ]
 
 root_doc = "index"
@@ -285,5 +292,18 @@ def _site_toc(app, docname, source):
     source[0] += "\n" + toc
 
 
+class _NoConfigDump:
+    """A logging filter: myst-parser and myst-nb print their whole configuration at every build; the build's output
+    is for what needs reading (what it executed, what is wrong)."""
+
+    @staticmethod
+    def filter(record):
+        return "ParserConfig(" not in record.getMessage()
+
+
 def setup(app):
+    import logging
+
+    for name in ("sphinx.myst_parser.sphinx_ext.main", "sphinx.myst_nb.sphinx_ext"):
+        logging.getLogger(name).addFilter(_NoConfigDump())
     app.connect("source-read", _site_toc)

@@ -41,7 +41,7 @@ except ImportError:  # a plain script: print the text form instead
 # In a notebook a state shows itself as a picture (hover a triangle to see its
 # id and vertices).
 
-# %%
+# %% mystnb={"image": {"alt": "The solid array of R5: 10 x 10 unit squares, each split along its / diagonal into two right-isosceles triangles, 200 triangles of generation 0 filling the sample from the floor to y = 10"}}
 solid = triclast.solid(10, 10)
 display(solid)
 print(solid)
@@ -86,10 +86,12 @@ print(diagnostics.describe(sim, tid))
 # `iterate` runs whole initialisation iterations: one removal, settle, and
 # fresh rows at the top while the sample is lower than H - 1.
 
-# %%
+# %% mystnb={"image": {"alt": "The sample after 300 initialisation iterations, as a simulation shows itself in a notebook: the remaining triangles shaded by generation, the voids the removals and falls left between them, and a caption giving the triangles, the iteration and the draws"}}
 triclast.iterate(sim, 300)
 print(sim)
 display(sim)
+
+# %% mystnb={"image": {"alt": "The same loose sample drawn by plot.draw_sample in grey, with its axes in d0: x from 0 to the width W = 10, y from the floor up, the voids white"}}
 ax = plot.draw_sample(sim.state, color_by=None, title=f"loose sample after {sim.iteration} iterations")
 
 # %% [markdown]
@@ -98,7 +100,7 @@ ax = plot.draw_sample(sim.state, color_by=None, title=f"loose sample after {sim.
 # Exact porosity of 20 horizontal layers now, and the mean profile over the
 # last 100 iterations recorded by the `LayerProfile` reporter.
 
-# %%
+# %% mystnb={"image": {"alt": "Left: the porosity of each of the 20 horizontal layers against its height, now and averaged over the last 100 iterations; both are highest in the top layers, where fresh rows are added and removed. Right: the sample with each layer shaded by its porosity, the value of each written at the right"}}
 now = measures.layer_porosities(sim.state, 20)
 mean = profile.mean_profile(sim.iteration - 100, sim.iteration)
 fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 5))

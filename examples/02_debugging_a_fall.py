@@ -40,7 +40,7 @@ except ImportError:
 # (R2).  Coordinates may be fractions with a power of two below: the small
 # triangle 5 has legs 1/2 (generation 2).  Ids follow the order of the list.
 
-# %%
+# %% mystnb={"image": {"alt": "The hand-made scene: two unit squares on the floor, a slope triangle on the right one, a small triangle of leg 1/2 at its foot, and triangle 6 higher up, the one that falls"}}
 SCENE = [
     ((3, 0), (3, 1), (2, 0)),                       # 0, 1: the square [2, 3] x [0, 1]
     ((2, 1), (2, 0), (3, 1)),
@@ -70,12 +70,12 @@ display(st)
 # s, exact), what ends the fall (R9's blocker is the smallest id) and where the
 # two touch.
 
-# %%
+# %% mystnb={"image": {"alt": "diagnostics.draw_sweep of triangle 6 in its three directions: straight down it falls 1 onto triangle 4 (red, touching at (3, 2)); to the left and to the right it would fall 3 to the floor; each swept path shaded and each end dashed"}}
 sim = triclast.new_simulation(scene(), effects=["falling"])
 print(diagnostics.describe(sim, FALLING))
 ax = diagnostics.draw_sweep(sim, FALLING)
 
-# %%
+# %% mystnb={"image": {"alt": "After the drop: triangle 6 on the top corner of the slope, triangle 4; blocked by 4 straight down and to the right, free to fall 1/2 to the left, where its lower edge meets the top corner of the small triangle 5 at (7/4, 3/2)"}}
 print(triclast.move_one(sim, FALLING, "D"))
 ax = diagnostics.draw_sweep(sim, FALLING)
 
@@ -97,7 +97,7 @@ print(triclast.move_one(sim, FALLING, "L"))
 # Straight down two triangles stop it, the slope (its corner P sits on the
 # slope's hypotenuse) and the small one; R9 records the smaller id, 4.
 
-# %%
+# %% mystnb={"image": {"alt": "Triangle 6 at rest, one panel per direction: straight down blocked by 4 (and 5), to the left by 5, to the right by 4 (and 5), the contact points marked"}}
 print(diagnostics.why_blocked(sim, FALLING))
 print(diagnostics.describe(sim, FALLING))
 fig, axes = plt.subplots(1, 3, figsize=(14, 4.5))
@@ -108,8 +108,8 @@ by_hand = sim.state[FALLING].vertices()
 # %% [markdown]
 # ## What the engine does
 #
-# The engine draws one u before each diagonal choice (R8 step 3: L first when
-# u < 0.5).  We script the draws: 0.25 (L first) after the first drop, and
+# The engine draws one $u$ before each diagonal choice (R8 step 3: L first when
+# $u < 0.5$).  We script the draws: 0.25 (L first) after the first drop, and
 # 0.75 after the slide (both diagonals are blocked then, so it does not
 # matter).  `fall_one` applies R11's step to the first entry of the unstable
 # list.
@@ -130,6 +130,6 @@ print("the engine agrees with the walk by hand:", by_hand)
 # The whole state is checked too: no two interiors overlap and every triangle
 # is blocked in all three directions.
 
-# %%
+# %% mystnb={"image": {"alt": "Triangle 6 where the engine left it, in its neighbourhood, with the triangles it rests on in red"}}
 engine.check()
 display(engine.state[FALLING])

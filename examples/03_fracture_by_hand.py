@@ -34,11 +34,12 @@ except ImportError:
 # %% [markdown]
 # ## A scene with every kind of contact
 #
-# Two gaps are far below what a picture shows: g = 2^-21 (about 4.8e-7, less
-# than eps = 1e-6, so it counts as a contact) and h = 2^-19 (a distance of
-# h / sqrt(2), about 1.3e-6: no contact).  Both are exact.
+# Two gaps are far below what a picture shows: $g = 2^{-21}$ (about
+# $4.8 \times 10^{-7}$, less than $\varepsilon = 10^{-6}$, so it counts as a
+# contact) and $h = 2^{-19}$ (a distance of $h / \sqrt{2}$, about
+# $1.3 \times 10^{-6}$: no contact).  Both are exact.
 
-# %%
+# %% mystnb={"image": {"alt": "The scene as a state shows itself: a unit square on the floor with a triangle on its top, a square further right and a small triangle whose corners touch two others, and two triangles at tiny gaps to the right"}}
 g, h = Fraction(1, 2**21), Fraction(1, 2**19)
 SCENE = [
     ((1, 0), (1, 1), (0, 0)),                                     # 0, 1: the unit square [0, 1]^2
@@ -52,6 +53,8 @@ SCENE = [
 ]
 st = triclast.hand_made(6, 3, SCENE)
 display(st)
+
+# %% mystnb={"image": {"alt": "The scene drawn by plot.draw_sample with each triangle's id, axes in d0"}}
 ax = plot.draw_sample(st, labels=True, title="the scene")
 
 # %% [markdown]
@@ -59,7 +62,7 @@ ax = plot.draw_sample(st, labels=True, title="the scene")
 # length), edge-corner (a corner on the inside of an edge), corner-corner.
 # The floor is not a contact.  C counts distinct triangles.
 
-# %%
+# %% mystnb={"image": {"alt": "The contacts of R15 as a graph over the scene: a line between the centres of two triangles in contact, coloured by its kind (edge-edge, edge-corner, corner-corner), each triangle a dot coloured by its coordination number C on the colour bar at the right"}}
 for t in st:
     cs = diagnostics.contacts(st, t.id)
     kinds = ", ".join(f"{c.id} {c.kind}" + (f" (gap^2 = {c.sqdist})" if c.sqdist else "") for c in cs)
@@ -83,7 +86,7 @@ print("C with eps = 1e-5:", diagnostics.coordination_numbers(st, eps=Fraction(1,
 # rests only on a corner and on B's leg, along which it can slide down and to
 # the right; B lies flat on triangle 1.
 
-# %%
+# %% mystnb={"image": {"alt": "Child A (triangle 8) of the split of triangle 2, with its sweeps: blocked straight down by 0 and to the left by 1 (at the corner (1, 1)), free to fall 1 down and to the right, to the floor"}}
 sim = triclast.new_simulation(st, effects=["falling"], draws=[0.75], tape=True)
 a, b = triclast.split_one(sim, 2)
 print(f"children {a} (A) and {b} (B); unstable list {list(sim.state.unstable)}")
@@ -94,24 +97,28 @@ ax = diagnostics.draw_sweep(sim, a)
 # Settling, one entry at a time.  A is blocked straight down, so the rule
 # draws u (0.75: R first) and A slides 1 down B's leg to the floor.
 
-# %%
+# %% mystnb={"image": {"alt": "The scene after the split and the settling as a simulation shows itself in a notebook, shaded by generation, with its caption"}}
 while (step := triclast.fall_one(sim)) is not None:
     print(step)
 sim.check()
 display(sim)
+
+# %% mystnb={"image": {"alt": "The scene after the split and the settling, with ids: B (triangle 9) lies on triangle 1, A (triangle 8) has fallen down and to the right to the floor"}}
 ax = plot.draw_sample(sim.state, labels=True, title="after the split")
 
 # %% [markdown]
 # ## One pass by hand (R16, R17)
 #
-# At stress s every triangle fractures when its draw u is below
-# Pf = 1 - exp(-(d/d0)^2 (s/s0)^m / (C_eff - 2)^a), with C_eff = C when
-# C >= 3 and 10 otherwise.  We run one pass of the fracture effect at s = 2
+# At stress $s$ every triangle fractures when its draw $u$ is below
+#
+# $$P_f = 1 - \exp\left(-\left(\frac{d}{d_0}\right)^2 \frac{(s/s_0)^m}{(C_\mathrm{eff} - 2)^a}\right),$$
+#
+# with $C_\mathrm{eff} = C$ when $C \ge 3$ and 10 otherwise.  We run one pass of the fracture effect at s = 2
 # (given, so this is not a first pass) and check each decision against the
 # formula, from the tape of draws (each fracture draw also carries the C, r
 # and Pf the engine decided with).
 
-# %%
+# %% mystnb={"image": {"alt": "The scene after one fracture pass at stress 2 as a simulation shows itself, shaded by generation"}}
 m, a_exp, stress = 3.0, 3.0, 2.0
 state = sim.state
 cs = diagnostics.coordination_numbers(state)
@@ -132,6 +139,8 @@ for row in run.stream.tape:
           f"Pf = {pf:.4f}, u = {u:.4f} -> {'fractures' if outcome else 'survives'}")
     assert outcome == (u < pf)
 display(run)
+
+# %% mystnb={"image": {"alt": "Left: the scene after the pass, shaded by generation. Right: its contact graph, edges coloured by kind, triangles labelled with C"}}
 fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 3.5))
 plot.draw_sample(run.state, ax=a1, title="after the pass (generation)")
 diagnostics.draw_contacts(run, ax=a2)

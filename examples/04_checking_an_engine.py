@@ -19,7 +19,7 @@
 # numbers.  Here we write a golden set, read it, record a deliberately wrong
 # engine in the same formats, and read the divergence report.  The command
 # line does the same with `triclast golden` and `triclast check`
-# (docs/cli.md).
+# ([the command line](../cli.md)).
 
 # %%
 import tempfile
@@ -35,9 +35,9 @@ try:
 except ImportError:
     Image, display = None, print
 
-# a fresh folder in the system's temporary folder: running the notebook leaves nothing beside it
-work = Path(tempfile.mkdtemp(prefix="triclast-check-"))
-print(work)
+# the files go into a temporary folder, removed at the end (and when the kernel stops, if it stops first)
+folder = tempfile.TemporaryDirectory(prefix="triclast-check-")
+work = Path(folder.name)
 
 # %% [markdown]
 # ## A golden set
@@ -86,7 +86,8 @@ class DescendingState(State):
 
 
 buggy = scene.build_simulation(state=DescendingState.solid(scene.nx, scene.ny, scene.pattern), events=True, tape=True)
-golden.generate(scene, work / "candidate", sim=buggy, verify=False)
+recorded = golden.generate(scene, work / "candidate", sim=buggy, verify=False)
+print(f"the candidate recorded {recorded['run']['events']} events and {recorded['run']['draws']} draws")
 
 # %% [markdown]
 # ## The report
@@ -104,11 +105,11 @@ assert report.status == "diverge"
 # %% [markdown]
 # The neighbourhood at that moment, both versions overlaid.
 
-# %%
+# %% mystnb={"image": {"alt": "The 5 x 5 sample at the first divergence, with every triangle's id: golden event 1, the rest of triangle 14 (highlighted) in the first initialisation iteration, where the candidate rests another triangle first; the removed triangle's place is empty"}}
 pic = check.picture(g, cand, report, work / "divergence.png")
-print("picture:", pic)
-if Image is not None:
-    display(Image(filename=str(work / "divergence.png")))
+print("picture:", pic.name if pic is not None else "none (nothing to draw)")
+if Image is not None and pic is not None:
+    display(Image(filename=str(pic)))
 
 # %% [markdown]
 # An engine that follows the contract agrees with the golden set file by file.
@@ -134,5 +135,13 @@ from triclast import view
 
 viewer = view.Viewer(work / "golden", candidate=work / "candidate")
 page = viewer.save(work / "divergence.html")
-print(f"{page}: {page.stat().st_size / 1e3:.0f} kB, opens at golden event {report.first.event}")
+print(f"{page.name}: {page.stat().st_size / 1e3:.0f} kB, opens at golden event {report.first.event}")
 display(viewer)
+
+# %% [markdown]
+# The page holds everything it shows (the runs and the script), so the
+# folder can go: nothing of this notebook stays on the disk.
+
+# %%
+folder.cleanup()
+print("temporary folder removed:", not work.exists())

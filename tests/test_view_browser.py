@@ -39,10 +39,14 @@ def browser():
     return BROWSER
 
 
-def open_page(browser, page, fragment, tmp_path, budget=True):
-    """Load *page* at #fragment; returns (exact JSON, status attributes, seconds the browser took)."""
+def open_page(browser, page, fragment, tmp_path, budget=True, size=None, with_dom=False):
+    """Load *page* at #fragment; returns (exact JSON, status attributes, seconds the browser took[, the DOM]).
+
+    *size*: the window's "width,height" (default 1280,800); *with_dom*: also return the page's DOM as text.
+    """
     prof = tmp_path / f"profile-{time.monotonic_ns()}"
-    args = [browser, *FLAGS, f"--user-data-dir={prof}"]
+    flags = [f for f in FLAGS if not (size and f.startswith("--window-size="))] + ([f"--window-size={size}"] if size else [])
+    args = [browser, *flags, f"--user-data-dir={prof}"]
     if budget:
         args.append("--virtual-time-budget=20000")  # let the page's async hash check finish
     args += ["--dump-dom", f"file://{page}#{fragment}"]
@@ -56,7 +60,7 @@ def open_page(browser, page, fragment, tmp_path, budget=True):
     exact = json.loads(html.unescape(m.group(1)))
     s = re.search(r'<div id="status"([^>]*)>', dom).group(1)
     status = {k: html.unescape(v) for k, v in re.findall(r'data-([a-z-]+)="([^"]*)"', s)}
-    return exact, status, seconds
+    return (exact, status, seconds, dom) if with_dom else (exact, status, seconds)
 
 
 def engine_rows(state):
@@ -85,6 +89,7 @@ def test_page_replays_exactly_what_the_engine_did(browser, sets, name, tmp_path)
     at = sorted({0, 1, n // 3, n // 2, n - 1, n, *kinds.values()})
     exact, status, _ = open_page(browser, page, f"events={','.join(map(str, at))}&ids=all", tmp_path)
     assert status["verify"] == "ok" and int(status["verified"]) == len(g.snapshots) + 1, status
+    assert status["inconsistent"] == ""
     rp = g.replayer()
     for frame, i in zip(exact, at):
         rp.run(g.events, i)
@@ -178,6 +183,8 @@ def test_run_folder_and_recorded_simulation(browser, sets, tmp_path):
     page = view.write(run, tmp_path / "run.html")
     exact, st, _ = open_page(browser, page, f"event={len(g.events)}&ids=all", tmp_path)
     assert st["verify"] == "ok" and st["verified"] == "1"
+    # a run folder's log is any engine's: the page checks every move's p and split's vertices, and they agree
+    assert st["inconsistent"] == "" and re.search(r'"p": ?\[\[', page.read_text())
     assert exact["runs"][0]["triangles"] == {str(k): [r] + [golden.frac(x) for x in c] for k, (r, c) in g.final.triangles.items()}
     # a simulation with its event log, through the notebook function
     sc = Scene(nx=4, ny=4, seed=3, iterations=12, passes=3)
@@ -212,3 +219,79 @@ def test_a_long_run_stays_small_and_loads_fast(browser, tmp_path):
     print(f"\nlong run: {last} events, {len(g.draws)} draws, page {size / 1e6:.2f} MB, in-page replay and first frame "
           f"{st['init-ms']} ms, browser start to DOM dump {seconds:.2f} s")
     assert int(st["init-ms"]) < 5000 and seconds < 20
+
+
+def tampered_copy(g, tmp_path, k, **changes):
+    """A candidate folder: the golden log with event *k*'s keys changed (everything else the golden set's)."""
+    events = [dict(ev) for ev in g.events]
+    events[k].update(changes)
+    cand = tmp_path / f"cand-{k}"
+    cand.mkdir()
+    (cand / "events.jsonl").write_text("".join(json.dumps(e) + "\n" for e in events))
+    return cand
+
+
+def test_an_event_that_disagrees_with_itself_is_flagged_at_that_event(browser, sets, tmp_path):
+    # a move whose p is not where its own drop takes P: replayed by its drop, flagged at that move (not only by the
+    # hash banner, later)
+    g = sets["fragment-cascade"]
+    k = next(i for i, ev in enumerate(g.events) if ev["k"] == "move" and i > 20)
+    px, py = (Fraction(x) for x in g.events[k]["p"])
+    cand = tampered_copy(g, tmp_path, k, p=[golden.frac(px), golden.frac(py + Fraction(1, 2))])
+    out = view.write(g.path, tmp_path / "p.html", candidate=cand)
+    exact, st, _, dom = open_page(browser, out, f"events={k - 1},{k},{k + 1}", tmp_path, with_dom=True)
+    assert st["inconsistent"] == f"candidate:{k}" and st["verify"] == "bad"
+    assert f"candidate event {k} is not consistent with itself" in st["problems"]
+    before, at, after = (frame["runs"][1]["inconsistent"] for frame in exact)
+    assert before is None and after is None
+    assert at.startswith(f"its p is ({golden.frac(px)}, {golden.frac(py + Fraction(1, 2))}), but its drop ")
+    assert f"takes P to ({golden.frac(px)}, {golden.frac(py)})" in at
+    assert all(frame["runs"][0]["inconsistent"] is None for frame in exact)  # the golden run agrees with itself
+    # the banner says so as the page opens, and the event list marks the event
+    banner = html.unescape(re.search(r'<div id="divergence"[^>]*>(.*?)</div>', dom, re.S).group(1))
+    assert f"candidate event {k} (move {g.events[k]['id']} " in banner and "is not consistent with itself: its p is" in banner
+    # a split whose children are not R4's: its vertices swapped, A for B
+    j = next(i for i, ev in enumerate(g.events) if ev["k"] == "split")
+    a, b = g.events[j]["vertices"]
+    cand = tampered_copy(g, tmp_path, j, vertices=[b, a])
+    out = view.write(g.path, tmp_path / "v.html", candidate=cand)
+    exact, st, _ = open_page(browser, out, f"events={j}", tmp_path)
+    assert st["inconsistent"] == f"candidate:{j}"
+    assert exact[0]["runs"][1]["inconsistent"].startswith(f"its child A ({g.events[j]['children'][0]}) has the vertices ")
+
+
+@pytest.mark.parametrize("name", ["paper-20", "fragment-cascade"])
+def test_titles_labels_and_the_generation_legend_read_whole(browser, sets, name, tmp_path):
+    g = sets[name]
+    page = view.write(g.path, tmp_path / "view.html")
+    # the events that draw tags: moves with a blocker, rests with their constraints, splits with their children;
+    # the whole sample, and zoomed on each event's triangle
+    tagged = [i for i, ev in enumerate(g.events) if (ev["k"] == "move" and ev.get("blocker", -1) >= 0)
+              or ev["k"] in ("rest", "split")]
+    tagged = tagged[:30] + tagged[-30:]
+    for focus in ("", "&focus=1"):
+        exact, st, _ = open_page(browser, page, f"events={','.join(map(str, tagged))}{focus}", tmp_path)
+        assert len(exact) == len(tagged)
+        for i, frame in zip(tagged, exact):
+            assert frame["layout"]["titleCut"] == 0, f"event {i}: the panel's title is cut"
+            assert frame["layout"]["overlaps"] == 0, f"event {i}{focus}: an id label lies under a tag: {frame['layout']['under']}"
+    if name != "paper-20":
+        return
+    # the colours of the generations present, named
+    gens = max(r for r, _ in g.final.triangles.values())
+    assert gens >= 2 and exact[-1]["layout"]["legend"] == "generation r: " + " ".join(str(r) for r in range(gens + 1))
+    # a generation-0 triangle's leg is 1, not 2^(-0/2)
+    _, _, _, dom = open_page(browser, page, "event=0&sel=0", tmp_path, with_dom=True)
+    sel = html.unescape(re.search(r'<div id="sel-info">(.*?)</div>', dom, re.S).group(1))
+    assert "(generation 0, leg 1)" in sel and "2^(-0/2)" not in sel
+
+
+def test_the_inline_viewer_keeps_its_panels_wide_in_a_notebook_column(browser, sets, tmp_path):
+    # a notebook column is about 700 px: the side panel goes under the drawing, the two panels share the width
+    g = sets["fragment-cascade"]
+    cand, k = defective_copy(g, tmp_path)
+    out = view.write(g.path, tmp_path / "cand.html", candidate=cand)
+    _, st, _ = open_page(browser, out, "", tmp_path, size="700,760")
+    assert int(st["panel-width"]) >= 300 and st["title-cut"] == "0", st
+    _, st, _ = open_page(browser, out, "", tmp_path, size="1280,800")
+    assert int(st["panel-width"]) >= 400 and st["title-cut"] == "0", st

@@ -63,6 +63,27 @@ def test_big_numbers_and_script_text_are_safe():
         source.check_events([{"k": "jump", "id": 1}], "log")
 
 
+def test_what_an_event_says_it_made_goes_to_the_page_to_be_checked(cascade, tmp_path):
+    # a move's p and a split's vertices, exactly, for the page to check against its replay of the drop and the parent
+    events = [{"k": "move", "id": 1, "dir": "L", "drop": "1/2", "p": [0.75, "1/4"]},
+              {"k": "move", "id": 1, "dir": "D", "drop": "1"},                     # no claim
+              {"k": "move", "id": 2, "dir": "R", "drop": "1", "p": ["x", 1]},        # unreadable: not claimed
+              {"k": "split", "id": 3, "children": [4, 5], "vertices": [[0, 0, 1, 0, 0, 1], ["1/2", 0, 1, 1, 0, 0]]}]
+    enc = pagemod.encode_events(events)
+    assert enc["p"] == [["3/4", "1/4"], None, None]
+    assert enc["vertices"] == [["0/1", "0/1", "1/1", "0/1", "0/1", "1/1", "1/2", "0/1", "1/1", "1/1", "0/1", "0/1"]]
+    assert "p" not in pagemod.encode_events(events, claims=False)
+    # a golden set's claims were checked by the replay that wrote it: its page carries none; a candidate's does
+    assert "p" not in page_data(view.page(cascade.path))["runs"][0]["events"]
+    cand = tmp_path / "cand"
+    cand.mkdir()
+    (cand / "events.jsonl").write_text("".join(json.dumps(e) + "\n" for e in cascade.events))
+    runs = page_data(view.page(cascade.path, candidate=cand))["runs"]
+    moves = [e for e in cascade.events if e["k"] == "move"]
+    assert "p" not in runs[0]["events"] and runs[1]["events"]["p"] == [[golden.frac(x) for x in e["p"]] for e in moves]
+    assert len(runs[1]["events"]["vertices"]) == sum(e["k"] == "split" for e in cascade.events)
+
+
 def test_a_simulation_with_events_gives_the_golden_sets_page():
     sc = Scene(nx=3, ny=3, seed=1, iterations=6, passes=2)
     files = golden.build_files(sc)

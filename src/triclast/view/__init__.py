@@ -114,7 +114,7 @@ def write(obj: Golden | Simulation | RunData | str | Path, out: str | Path, cand
 
 
 def html(obj: Golden | Simulation | RunData | str | Path, candidate: str | Path | None = None, event: int | None = None,
-         select: int | None = None, height: int = 620) -> str:
+         select: int | None = None, height: int = 760) -> str:
     """The viewer as an ``<iframe srcdoc=...>`` for a notebook cell (Jupyter: ``IPython.display.HTML(html(g))``).
 
     The iframe keeps the page's script and style apart from the notebook's.
@@ -131,7 +131,7 @@ class Viewer:
     """
 
     def __init__(self, obj: Golden | Simulation | RunData | str | Path, candidate: str | Path | None = None,
-                 event: int | None = None, select: int | None = None, height: int = 620) -> None:
+                 event: int | None = None, select: int | None = None, height: int = 760) -> None:
         self.obj = obj
         self.candidate = candidate
         self.event = event

@@ -41,6 +41,22 @@ def _frac(f: Fraction | int | str) -> str:
     return f"{f.numerator}/{f.denominator}"
 
 
+def _numbers(v: object, n: int) -> list[str] | None:
+    """*n* exact numbers as "num/den" (floats and decimal strings as the fractions they are), or None.
+
+    For the event's own claims the page checks against its replay (a move's
+    ``p``, a split's ``vertices``): what cannot be read is not claimed (the
+    checker reports an unreadable value).
+    """
+    if not isinstance(v, (list, tuple)) or len(v) != n or any(
+            isinstance(x, bool) or not isinstance(x, (int, float, str)) for x in v):
+        return None
+    try:
+        return [_frac(Fraction(x)) for x in v]
+    except (ValueError, ZeroDivisionError, OverflowError):
+        return None
+
+
 def _plain(v: object) -> object:
     if isinstance(v, Fraction):
         return _frac(v)
@@ -65,7 +81,7 @@ def encode_start(start: Mapping[int, StartTriangle], constraints: Mapping[int, I
     return {"scale": scale, "triangles": rows, "constraints": {str(k): list(v) for k, v in constraints.items()}}
 
 
-def encode_events(events: Iterable[JSONObject]) -> JSONObject:
+def encode_events(events: Iterable[JSONObject], claims: bool = True) -> JSONObject:
     k: list[str] = []
     ids: list[int] = []
     drops: list[str] = []
@@ -74,6 +90,10 @@ def encode_events(events: Iterable[JSONObject]) -> JSONObject:
     kids: list[int] = []
     adds: list[list[int]] = []
     info: dict[str, object] = {}
+    # what an event says of its own result (P after a move, a split's children): the page checks it against
+    # what its drop or its parent gives, so that an event inconsistent with itself is flagged where it is
+    ps: list[list[str] | None] = []
+    verts: list[list[str] | None] = []
     any_blocker = False
     for i, ev in enumerate(events):
         kind = ev["k"]
@@ -84,6 +104,7 @@ def encode_events(events: Iterable[JSONObject]) -> JSONObject:
             b = ev.get("blocker")
             blockers.append(b)
             any_blocker |= b is not None
+            ps.append(_numbers(ev.get("p"), 2))
         elif kind in ("remove", "rest", "split"):
             k.append(_CODE[kind])
             ids.append(ev["id"])
@@ -91,6 +112,10 @@ def encode_events(events: Iterable[JSONObject]) -> JSONObject:
                 cons.extend(int(c) for c in ev["cons"])
             elif kind == "split":
                 kids.extend(int(c) for c in ev["children"])
+                vs = ev.get("vertices")
+                a = _numbers(vs[0], 6) if isinstance(vs, (list, tuple)) and len(vs) == 2 else None
+                b2 = _numbers(vs[1], 6) if isinstance(vs, (list, tuple)) and len(vs) == 2 else None
+                verts.append(a + b2 if a is not None and b2 is not None else None)
         elif kind == "add":
             k.append("a")
             ids.append(ev["ids"][0] if ev["ids"] else -1)
@@ -108,6 +133,10 @@ def encode_events(events: Iterable[JSONObject]) -> JSONObject:
     out = {"k": "".join(k), "id": ids, "drop": drops, "cons": cons, "kids": kids, "add": adds, "info": info}
     if any_blocker:
         out["blocker"] = blockers
+    if claims and any(x is not None for x in ps):
+        out["p"] = ps
+    if claims and any(x is not None for x in verts):
+        out["vertices"] = verts
     return out
 
 
@@ -177,7 +206,7 @@ def encode_run(rd: RunData) -> JSONObject:
         "height": rd.height,
         "pattern": rd.pattern,
         "start": encode_start(rd.start, rd.constraints),
-        "events": encode_events(rd.events),
+        "events": encode_events(rd.events, claims=not rd.claims_checked),
         "tape": encode_tape(rd.draws),
         "checks": [[int(ev), label, sha] for ev, label, sha in rd.checks],
         "notes": list(rd.notes),

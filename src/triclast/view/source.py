@@ -65,6 +65,18 @@ class RunData:
         Tape rows with at least ``b``, ``purpose``, ``subject``, ``outcome``, ``event``.
     checks : list of (event, label, sha256)
         Canonical hashes (R20) of recorded states: the page compares its replay with them.
+    constraints : dict
+        id -> [D, L, R] recorded at the start.
+    path : str or None
+        The folder it was read from.
+    notes : list of str
+        What the page says of the run as it opens (a missing start, a missing tape).
+    claims_checked : bool
+        The log's own claims (a move's ``p``, a split's ``vertices``) were
+        checked when it was written (a golden set: by the exact replay that
+        wrote it; a simulation: the engine made them).  Otherwise (a
+        candidate, a run folder of any engine) the page checks each event
+        against what its drop or its parent gives.
     """
 
     label: str
@@ -79,6 +91,7 @@ class RunData:
     constraints: dict[int, list[int]] = field(default_factory=dict)
     path: str | None = None
     notes: list[str] = field(default_factory=list)
+    claims_checked: bool = False
 
 
 # ------------------------------------------------------------------ helpers
@@ -151,6 +164,7 @@ def from_golden(g: Golden, label: str = "golden") -> RunData:
         draws=g.draws.rows,
         checks=checks,
         path=str(g.path),
+        claims_checked=True,
     )
 
 
@@ -253,7 +267,7 @@ def from_simulation(sim: Simulation, label: str = "simulation", name: str | None
     pattern = rep.pattern if rep is not None else "/"
     return RunData(label=label, name=name or "", width=W, height=H, pattern=pattern, start=start, constraints=cons,
                    events=events, draws=draws, checks=[(len(events), "current state", state_hash(sim.state.exact()))],
-                   notes=notes)
+                   notes=notes, claims_checked=True)
 
 
 def source(obj: Golden | Simulation | RunData | str | Path, label: str | None = None) -> RunData:

@@ -43,6 +43,19 @@
     if (d <= 0n || (1n << BigInt(e)) !== d) throw new Error("drop " + text + " is not dyadic");
     return [n, e];
   }
+  function parseFrac(text) { // "num/den" (any den > 0) -> [BigInt num, BigInt den]
+    const parts = String(text).split("/");
+    return [BigInt(parts[0]), parts.length > 1 ? BigInt(parts[1]) : 1n];
+  }
+  function sameY(q, v, S) { return q[0] << BigInt(S) === v * q[1]; } // q = v / 2**S exactly
+  function sameX(q, v, S, W) { // q = v / 2**S modulo W (R3 normalises x by multiples of W)
+    const one = 1n << BigInt(S);
+    return (q[0] * one - v * q[1]) % (BigInt(W) * q[1] * one) === 0n;
+  }
+  function legText(r) { // d = 2^(-r/2): exact for an even r, the power and its value for an odd one
+    if (r % 2 === 0) return r === 0 ? "1" : "1/" + Math.pow(2, r / 2);
+    return "2^(-" + r + "/2) \u2248 " + Math.pow(2, -r / 2).toPrecision(4);
+  }
   function mk(id, r, c, S) { return { id: id, r: r, c: c, S: S, f: null }; }
   function floats(t) {
     if (t.f === null) t.f = t.c.map((v) => toFloat(v, t.S));
@@ -75,6 +88,9 @@
       this.drops = ev.drop.map(parseDrop);
       this.dropText = ev.drop;
       this.blk = ev.blocker || null;
+      // what the log says each event made (P after a move, a split's children), checked against the replay
+      this.pLog = ev.p ? ev.p.map((q) => q ? q.map(parseFrac) : null) : null;
+      this.vLog = ev.vertices ? ev.vertices.map((q) => q ? q.map(parseFrac) : null) : null;
       this.consArr = ev.cons;
       this.kids = ev.kids;
       this.adds = ev.add;
@@ -241,6 +257,7 @@
       this.byTri = new Map();
       this.verifyTexts = [];
       this.broken = null;
+      this.inconsistent = new Map(); // event -> why it disagrees with itself
       this.maxGen = 0;
       const touch = (id, i) => { let a = this.byTri.get(id); if (a === undefined) { a = []; this.byTri.set(id, a); } a.push(i); };
       const st = this.copy(this.start);
@@ -260,10 +277,38 @@
           break;
         }
         if (k === "b") this.maxGen = Math.max(this.maxGen, st.tris.get(this.kids[2 * this.aux[i]]).r);
+        const why = this.selfCheck(st, i);
+        if (why !== null) this.inconsistent.set(i, why);
       }
       this.last = this.broken ? this.broken.event : N; // the last frame that can be shown
       this.final = st;
       this.cur = null; this.curI = -1;
+    }
+
+    // an event's own claims (a move's p, a split's vertices) against the state its drop or its parent made
+    // (st, just after event i); null when they agree or the log makes none
+    selfCheck(st, i) {
+      const k = this.k[i];
+      if (this.pLog && KIND[k] === "move") {
+        const q = this.pLog[this.aux[i]];
+        const t = st.tris.get(this.id[i]);
+        if (q && t && !(sameX(q[0], t.c[0], st.S, this.W) && sameY(q[1], t.c[1], st.S))) {
+          return "its p is (" + q.map((x) => x[0] + "/" + x[1]).join(", ") + "), but its drop " + this.dropText[this.aux[i]] +
+            " takes P to (" + fracText(t.c[0], st.S) + ", " + fracText(t.c[1], st.S) + ")";
+        }
+      } else if (this.vLog && k === "b") {
+        const q = this.vLog[this.aux[i]];
+        const a = 2 * this.aux[i];
+        for (let c = 0; q && c < 2; c++) {
+          const t = st.tris.get(this.kids[a + c]);
+          const w = q.slice(6 * c, 6 * c + 6);
+          if (t && !w.every((x, j) => j % 2 === 0 ? sameX(x, t.c[j], st.S, this.W) : sameY(x, t.c[j], st.S))) {
+            return "its child " + "AB"[c] + " (" + this.kids[a + c] + ") has the vertices " + w.map((x) => x[0] + "/" + x[1]).join(" ") +
+              ", but R4 splits the parent into " + t.c.map((v) => fracText(v, st.S)).join(" ");
+          }
+        }
+      }
+      return null;
     }
 
     stateAt(i) {
@@ -307,6 +352,11 @@
 
     // ---------------------------------------------------------- describing
     describe(i) {
+      const text = this.describeEvent(i);
+      return this.inconsistent.has(i) ? "\u26a0 " + text : text;
+    }
+
+    describeEvent(i) {
       if (i >= this.N) return "end of the log: the final state";
       const k = this.k[i], id = this.id[i];
       const kind = KIND[k];
@@ -597,12 +647,28 @@
         info.push(["#1f4fb4", "golden after the event"], ["#d62728", "candidate after the event"]);
       }
     }
-    // labels on top
-    for (const [x, y, text, tag, tid] of labels) {
-      if (tag === "" && typeof text === "number" && tagged.has(text)) continue;
-      const sx = X(x), sy = Y(y);
-      if (sx < -20 || sx > w + 20 || sy < -20 || sy > h + 20) continue;
-      parts.push('<text class="' + (tag === "tag" ? "tag" : "lbl" + (tag === "big" ? " big" : "")) + '" x="' + sx.toFixed(1) + '" y="' + sy.toFixed(1) + '">' + esc(text) + "</text>");
+    // labels on top, placed so that none hides another: the event's triangle's id first, then its tags ("blocker
+    // 1080", "DL 17", "A 21"; a tag is wider than its triangle's id: one that would cover a placed label moves just
+    // above or below it), then the plain ids that nothing placed covers
+    const placed = [];
+    const textBox = (sx, sy, text, big) => { const cw = big ? 7.0 : 6.2, half = String(text).length * cw / 2 + 2; return [sx - half, sy - 8, sx + half, sy + 8]; };
+    const free = (b) => !placed.some((g) => b[0] < g[2] && g[0] < b[2] && b[1] < g[3] && g[1] < b[3]);
+    for (const pass of ["big", "tag", ""]) {
+      for (const [x, y, text, tag] of labels) {
+        if (tag !== pass) continue;
+        if (tag === "" && typeof text === "number" && tagged.has(text)) continue;
+        let sx = X(x), sy = Y(y);
+        if (sx < -20 || sx > w + 20 || sy < -20 || sy > h + 20) continue;
+        let b = textBox(sx, sy, text, tag !== "");
+        if (tag === "tag" && !free(b)) {
+          const dx = b[2] - b[0];
+          const moves = [[0, -17], [0, 17], [0, -34], [0, 34], [-dx, 0], [dx, 0], [-dx, -17], [dx, -17], [-dx, 17], [dx, 17]];
+          const spot = moves.map(([mx, my]) => [mx, my, textBox(sx + mx, sy + my, text, true)]).find(([, , c]) => free(c));
+          if (spot) { sx += spot[0]; sy += spot[1]; b = spot[2]; }
+        } else if (tag === "" && !free(b)) continue;
+        placed.push(b);
+        parts.push('<text class="' + (tag === "tag" ? "tag" : "lbl" + (tag === "big" ? " big" : "")) + '" x="' + sx.toFixed(1) + '" y="' + sy.toFixed(1) + '">' + esc(text) + "</text>");
+      }
     }
     // scale bar and legend
     const bar = Math.pow(2, Math.floor(Math.log2(w / 5 / v.z)));
@@ -628,13 +694,49 @@
         '<rect x="' + (x0 + 70) + '" y="' + (y0 + 42) + '" width="12" height="8" fill="url(#tv-new)" stroke="#999" stroke-width="0.5"/>' +
         '<text class="legend" x="' + (x0 + 86) + '" y="' + (y0 + 50) + '">made during this pass</text>');
     }
+    if (!LI) parts.push(genLegend(run, w, h));
     info.forEach(([col, text], q) => {
       parts.push('<rect x="' + (w - 190) + '" y="' + (8 + 16 * q) + '" width="14" height="4" fill="' + col + '"/><text class="legend" x="' + (w - 172) + '" y="' + (13 + 16 * q) + '">' + esc(text) + "</text>");
     });
     p.svg.setAttribute("viewBox", "0 0 " + w + " " + h);
     p.svg.innerHTML = parts.join("");
     const where = run === G ? "" : " (golden event " + ui.i + ")";
-    p.title.textContent = run.label + (run.name && run.name !== run.label ? " " + run.name : "") + ": event " + fi + " / " + run.N + where + ", " + st.tris.size + " triangles, scale 2^-" + st.S + (run.broken ? " \u2014 replay stops at event " + run.broken.event + ": " + run.broken.message : "");
+    // the title wraps rather than being cut: its parts are spans that break between them
+    const bits = [run.label + (run.name && run.name !== run.label ? " " + run.name : "") + ": event " + fi + " / " + run.N + where,
+      st.tris.size + " triangles", "scale 2^-" + st.S];
+    if (run.broken) bits.push("replay stops at event " + run.broken.event + ": " + run.broken.message);
+    if (run.inconsistent.has(fi)) bits.push("\u26a0 this event is not consistent with itself");
+    p.title.innerHTML = bits.map((b, q) => '<span class="' + (q < 3 ? "nb" : q === 3 && run.broken ? "err" : "") + '">' + esc(b) + (q < bits.length - 1 ? "," : "") + "</span>").join(" ");
+    p.title.title = bits.join(", ");
+  }
+
+  // the colours of the generations present in the run, bottom right (wrapping upwards in a narrow panel)
+  function genLegend(run, w, h) {
+    const n = Math.min(run.maxGen, GEN_COLORS.length - 1);
+    const items = [];
+    for (let r = 0; r <= n; r++) items.push([genColor(r), r === GEN_COLORS.length - 1 && run.maxGen > r ? r + "+" : String(r)]);
+    const cell = (t) => 18 + 6.2 * t.length;
+    const right = w - 8, left = Math.max(90, w * 0.35);
+    const rows = [[]];
+    let x = right;
+    for (const it of items.slice().reverse()) {
+      if (x - cell(it[1]) < left && rows[rows.length - 1].length) { rows.push([]); x = right; }
+      rows[rows.length - 1].push([x - cell(it[1]), it]);
+      x -= cell(it[1]);
+    }
+    const x0 = Math.min(...rows[rows.length - 1].map((c) => c[0]));
+    const out = ['<g class="gen-legend"><text class="legend" text-anchor="end" x="' + (x0 - 5).toFixed(1) + '" y="' +
+      (h - 12 - 14 * (rows.length - 1)) + '">generation r:</text>'];
+    // in the order read: the last row (top) first, each from the left
+    for (let q = rows.length - 1; q >= 0; q--) {
+      const y = h - 12 - 14 * q;
+      for (const [xa, [col, text]] of rows[q].slice().reverse()) {
+        out.push('<rect x="' + xa.toFixed(1) + '" y="' + (y - 9) + '" width="12" height="10" fill="' + col + '" stroke="#555" stroke-width="0.6"/>' +
+          '<text class="legend" x="' + (xa + 15).toFixed(1) + '" y="' + y + '">' + esc(text) + "</text>");
+      }
+    }
+    out.push("</g>");
+    return out.join("");
   }
 
   // ----------------------------------------------------------- side panel
@@ -684,6 +786,10 @@
       parts.push("<div>" + (run.bounds.length ? "belongs to the phase that starts at event " + pb : "") + "</div>");
       void k;
     }
+    for (const r of runs) {
+      const j = frameOf(r, ui.i);
+      if (r.inconsistent.has(j)) parts.push("<div class='err'>" + esc((runs.length > 1 ? r.label + " " : "") + "event " + j + " is not consistent with itself: " + r.inconsistent.get(j)) + "</div>");
+    }
     $("#event-info").innerHTML = parts.join("");
     // draws
     const dparts = [];
@@ -718,7 +824,7 @@
         const pre = runs.length > 1 ? r.label + " " : "";
         if (!t) { rows.push([pre + "triangle " + s, "does not exist at this event"]); continue; }
         const x = t.c.map((v) => fracText(v, st.S));
-        rows.push([pre + "triangle", s + " (generation " + t.r + ", leg 2^(-" + t.r + "/2))"]);
+        rows.push([pre + "triangle", s + " (generation " + t.r + ", leg " + legText(t.r) + ")"]);
         rows.push(["P", esc("(" + x[0] + ", " + x[1] + ")")], ["Q", esc("(" + x[2] + ", " + x[3] + ")")], ["R", esc("(" + x[4] + ", " + x[5] + ")")]);
         const cons = st.cons.get(s);
         rows.push(["constraints", cons ? "[" + cons.map(consName).join(", ") + "] (D, L, R)" : "none recorded"]);
@@ -730,7 +836,10 @@
     // list around
     const lo = Math.max(0, i - 6), hi = Math.min(run.N, i + 9);
     const lines = [];
-    for (let q = lo; q <= hi; q++) lines.push('<div data-i="' + q + '"' + (q === i ? ' class="cur"' : "") + ">#" + q + " " + esc(run.describe(q)) + "</div>");
+    for (let q = lo; q <= hi; q++) {
+      const cls = [q === i ? "cur" : "", run.inconsistent.has(q) ? "bad" : ""].filter((x) => x).join(" ");
+      lines.push('<div data-i="' + q + '"' + (cls ? ' class="' + cls + '"' : "") + ">#" + q + " " + esc(run.describe(q)) + "</div>");
+    }
     $("#event-list").innerHTML = lines.join("");
   }
 
@@ -769,7 +878,7 @@
   // ----------------------------------------------------------- test hooks
   function exactDump() {
     const want = ui.ids;
-    const out = { event: ui.i, runs: [] };
+    const out = { event: ui.i, runs: [], layout: layout() };
     for (const r of runs) {
       const fi = frameOf(r, ui.i);
       const st = r.stateAt(fi);
@@ -777,7 +886,8 @@
         : (want || [r.subject(fi), ui.sel].filter((x) => x !== null));
       const tris = {}, missing = [];
       for (const id of ids) { const e = r.exactOf(st, id); if (e === null) missing.push(id); else tris[id] = e; }
-      const row = { label: r.label, event: fi, scale: st.S, triangles: tris, missing: missing, broken: r.broken };
+      const row = { label: r.label, event: fi, scale: st.S, triangles: tris, missing: missing, broken: r.broken,
+        inconsistent: r.inconsistent.has(fi) ? r.inconsistent.get(fi) : null };
       const lm = r.loadsAt(fi);
       if (lm) { row.loads = {}; for (const id of ids) if (lm.has(id)) row.loads[id] = lm.get(id); }
       out.runs.push(row);
@@ -795,6 +905,34 @@
     if (C) s.dataset.candEvent = String(frameOf(C, ui.i));
     s.dataset.sel = ui.sel === null ? "" : String(ui.sel);
     s.dataset.loadMs = String(Math.round(LOAD_MS));
+    s.dataset.inconsistent = runs.map((r) => Array.from(r.inconsistent.keys()).map((i) => r.label + ":" + i).join(",")).filter((x) => x).join(",");
+    const lay = layout();
+    s.dataset.titleCut = String(lay.titleCut);
+    s.dataset.labelOverlaps = String(lay.overlaps);
+    s.dataset.panelWidth = String(lay.panelWidth);
+    s.dataset.legend = lay.legend;
+  }
+
+  // what the eye sees (for the tests): titles cut short, an id label under a tag, the narrowest panel, the legend
+  function layout() {
+    let titleCut = 0, overlaps = 0, panelWidth = Infinity;
+    const legend = [], under = [];
+    for (const p of panels) {
+      const t = p.title;
+      if (t.scrollWidth > t.clientWidth + 1 || t.scrollHeight > t.clientHeight + 1) titleCut++;
+      panelWidth = Math.min(panelWidth, Math.round(p.div.getBoundingClientRect().width));
+      const box = (e) => { try { return e.getBBox(); } catch (err) { return null; } };
+      const tags = Array.from(p.svg.querySelectorAll("text.tag")).map((e) => [e.textContent, box(e)]).filter(([, b]) => b && b.width);
+      for (const e of p.svg.querySelectorAll("text.lbl")) {
+        const b = box(e);
+        const g = b && tags.find(([, g]) => b.x < g.x + g.width && g.x < b.x + b.width && b.y < g.y + g.height && g.y < b.y + b.height);
+        if (g) { overlaps++; under.push(e.textContent + " under " + g[0]); }
+      }
+      const lg = p.svg.querySelector("g.gen-legend");
+      if (lg) legend.push(Array.from(lg.querySelectorAll("text")).map((e) => e.textContent).join(" "));
+    }
+    return { titleCut: titleCut, overlaps: overlaps, under: under.join("; "), panelWidth: panelWidth === Infinity ? 0 : panelWidth,
+      legend: legend.join(" | ") };
   }
 
   // ----------------------------------------------------------- state changes
@@ -872,7 +1010,7 @@
   }
 
   // #event=N (open there), ids=1,2|all (what #exact lists), sel=ID, focus=1;
-  // for tests: events=a,b,c (#exact lists the frames of several events),
+  // for tests: events=a,b,c (#exact lists the frames of several events; with focus=1 each zoomed on its triangle),
   // keys=ArrowRight,Shift+ArrowLeft,n (pressed in order), search=ID (typed in the search box)
   function readHash() {
     const h = new URLSearchParams(location.hash.replace(/^#/, ""));
@@ -890,7 +1028,7 @@
     }
     if (h.has("events")) {
       const frames = [];
-      for (const e of h.get("events").split(",").filter((x) => x !== "")) { setEvent(Number(e)); frames.push(exactDump()); }
+      for (const e of h.get("events").split(",").filter((x) => x !== "")) { setEvent(Number(e), { focus: h.has("focus") }); frames.push(exactDump()); }
       multi = frames;
       moved = true;
     }
@@ -905,6 +1043,10 @@
     const problems = [];
     let n = 0;
     for (const r of runs) {
+      if (r.inconsistent.size) {
+        const first = r.inconsistent.keys().next().value;
+        problems.push(r.label + " event " + first + " is not consistent with itself" + (r.inconsistent.size > 1 ? " (and " + (r.inconsistent.size - 1) + " more)" : ""));
+      }
       if (r.broken) problems.push(r.label + ": the log cannot be replayed at event " + r.broken.event + " (" + r.broken.message + ")");
     }
     const subtle = window.crypto && window.crypto.subtle;
@@ -936,7 +1078,7 @@
     $("#slider").max = String(G.N);
     $("#event-input").max = String(G.N);
     $("#event-count").textContent = "of " + G.N + (G.tape ? ", " + G.tape.n + " draws" : "");
-    const notes = [].concat(...runs.map((r) => r.notes.map((x) => r.label + ": " + x)));
+    const notes = [].concat(...runs.map((r) => r.notes.map((x) => r.label + ": " + x)), selfNotes());
     if (DIV) {
       const box = $("#divergence");
       box.hidden = false;
@@ -1010,6 +1152,19 @@
     $("#status").dataset.sinceNavMs = String(Math.round(performance.now()));
     publish();
     verify();
+  }
+
+  // every run's events that disagree with themselves, the first few of each in words
+  function selfNotes() {
+    const out = [];
+    for (const r of runs) {
+      let n = 0;
+      for (const [i, why] of r.inconsistent) {
+        if (n++ < 3) out.push(r.label + " event " + i + " (" + r.describeEvent(i) + ") is not consistent with itself: " + why);
+      }
+      if (n > 3) out.push(r.label + ": " + (n - 3) + " more events not consistent with themselves (\u26a0 in the list)");
+    }
+    return out;
   }
 
   function openDivergence() {
