@@ -31,9 +31,12 @@ from triclast.scene import Scene
 from triclast.state import State
 
 try:
+    from IPython import get_ipython
     from IPython.display import Image, display
-except ImportError:
-    Image, display = None, print
+except ImportError:  # run as a plain script without IPython: the files are the pictures
+    get_ipython = None
+# in Jupyter the pictures and the viewer show inline; run as a script, the files written are them
+in_jupyter = get_ipython is not None and get_ipython() is not None
 
 # the files go into a temporary folder, removed at the end (and when the kernel stops, if it stops first)
 folder = tempfile.TemporaryDirectory(prefix="triclast-check-")
@@ -112,7 +115,7 @@ assert report.status == "diverge" and "R10" in report.first.context["order"]
 # %% mystnb={"image": {"alt": "The 5 x 5 sample at the first divergence, with every triangle's id: golden event 1, the rest of triangle 14 (highlighted) in the first initialisation iteration, where the candidate rests another triangle first; the removed triangle's place is empty"}}
 pic = check.picture(g, cand, report, work / "divergence.png")
 print("picture:", pic.name if pic is not None else "none (nothing to draw)")
-if Image is not None and pic is not None:
+if in_jupyter and pic is not None:
     display(Image(filename=str(pic)))
 
 # %% [markdown]
@@ -192,7 +195,8 @@ from triclast import view
 viewer = view.Viewer(work / "golden", candidate=work / "candidate")
 page = viewer.save(work / "divergence.html")
 print(f"{page.name}: {page.stat().st_size / 1e3:.0f} kB, opens at golden event {report.first.event}")
-display(viewer)
+if in_jupyter:
+    display(viewer)
 
 # %% [markdown]
 # The page holds everything it shows (the runs and the script), so the

@@ -27,6 +27,36 @@ def test_example_runs(path, tmp_path):
     assert "#       format_name: percent" in head, "keep the jupytext py:percent header"
 
 
+def test_notebook_04_leaves_nothing_and_prints_no_path(tmp_path):
+    # its golden sets go into a temporary folder it removes; what it prints names files, not the machine's folders
+    env = dict(os.environ, MPLBACKEND="Agg", TMPDIR=str(tmp_path),
+               PYTHONPATH=str(ROOT / "src") + os.pathsep + os.environ.get("PYTHONPATH", ""))
+    run = tmp_path / "run"
+    run.mkdir()
+    proc = subprocess.run([sys.executable, str(ROOT / "examples" / "04_checking_an_engine.py")], cwd=run, env=env,
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    assert str(tmp_path) not in proc.stdout and "temporary folder removed: True" in proc.stdout
+    assert [p.name for p in tmp_path.iterdir()] == ["run"] and not any(run.iterdir())
+    assert len(proc.stdout.splitlines()) < 60, "a cell prints a whole manifest"
+
+
+def test_every_picture_a_notebook_draws_has_alt_text():
+    # a cell that draws (display, plot., diagnostics.draw_, plt.subplots) says what its picture shows; the docs build
+    # checks the rendered images too (docs/_ext/triclast_a11y.py)
+    import re
+
+    for path in EXAMPLES:
+        for cell in re.split(r"\n(?=# %%)", path.read_text()):
+            head, _, body = cell.partition("\n")
+            if head.startswith("# %% [markdown]") or not head.startswith("# %%"):
+                continue
+            # (the inline viewer is an iframe with a title, no picture)
+            draws = re.search(r"^(display\((?!viewer\))|ax = |plot\.draw_|diagnostics\.draw_|fig, )", body, re.M)
+            if draws:
+                assert '"alt":' in head, f"{path.name}: a cell that draws has no alt text:\n{cell[:300]}"
+
+
 # ------------------------------------------------------------------ the docs
 DOCS = ROOT / "docs"
 REGEN = "regenerate it with `python3 tests/test_examples.py` (docs/cli.md and the tutorial's picture)"
