@@ -5,8 +5,10 @@
 - the C reference client examples/engine-author/triclast_ref.c, compiled with
   the system compiler, reproduces the whole built-in golden suite from the
   files alone (stream R14, hashes R20, replay R3-R6, R9, R12) and the vectors;
-- it reports an edited drop or an edited draw as FAIL, and an unreadable folder
-  as one line with exit status 2.
+- it reports an edited drop, an edited draw or an edited split vertex as
+  FAIL (the vertex at the split), reads a version-1 set whose splits carry
+  no vertices, and reports an unreadable folder as one line with exit
+  status 2.
 
 Without a C compiler the C tests are skipped, unless the environment variable
 CI is set: then they fail.
@@ -71,9 +73,7 @@ def client(tmp_path_factory):
 @pytest.fixture(scope="module")
 def suite(tmp_path_factory):
     out = tmp_path_factory.mktemp("goldens")
-    _triclast("golden", "--suite", str(out), "--quiet")
-    # and a hand-made scene whose coordinates need more than 64 bits
-    _triclast("golden", str(KIT / "deep-fractions.toml"), "--out", str(out / "deep-fractions"), "--quiet")
+    _triclast("golden", "--suite", str(out), "--quiet")  # deep-fractions among them: coordinates beyond 64 bits
     return out
 
 
@@ -84,7 +84,7 @@ def _run(client, *args):
 def test_c_client_reproduces_the_whole_suite(client, suite):
     listed = {line.split()[0] for line in _triclast("golden", "--list").stdout.splitlines() if line.strip()}
     folders = {p.name for p in suite.iterdir() if p.is_dir()}
-    assert listed and listed | {"deep-fractions"} == folders
+    assert listed and listed == folders and "deep-fractions" in folders
     for name in sorted(folders):
         proc = _run(client, suite / name)
         lines = proc.stdout.splitlines()
@@ -93,7 +93,10 @@ def test_c_client_reproduces_the_whole_suite(client, suite):
         assert lines and all(line.startswith("ok   ") for line in lines), f"{name}:\n{proc.stdout}"
         manifest = json.loads((suite / name / "golden.json").read_text())
         text = proc.stdout
-        assert f"stream: {manifest['run']['draws']} draws match" in text
+        if manifest["pcg64"]["state"] is None:  # a scripted stream: the tape is the stream
+            assert f"stream: {manifest['run']['draws']} draws of a scripted stream" in text
+        else:
+            assert f"stream: {manifest['run']['draws']} draws match" in text
         assert f"events: {manifest['run']['events']} replayed" in text
         for snap in manifest["snapshots"]:
             assert f"snapshot {snap['step']} at event {snap['event']}: replayed hash" in text
@@ -154,6 +157,64 @@ def test_c_client_reports_an_edited_draw(client, suite, tmp_path):
     assert proc.returncode == 1, proc.stdout
     assert f"FAIL stream: 1 of 1920 draws differ; first draw {k}: PCG64 gives b = " in proc.stdout, proc.stdout
     assert "ok   events: 243 replayed" in proc.stdout  # the log itself is untouched
+
+
+def test_r04_c_client_reports_an_edited_split_vertex_at_the_split(client, suite, tmp_path):
+    def edit(lines):
+        k = next(i for i, line in enumerate(lines) if json.loads(line)["k"] == "split")
+        ev = json.loads(lines[k])
+        x = Fraction(ev["vertices"][1][0]) + Fraction(1, 2)
+        ev["vertices"][1][0] = f"{x.numerator}/{x.denominator}"
+        return k, json.dumps(ev, separators=(",", ":")) + "\n"
+
+    d, k = _copy_with(suite, tmp_path, "events.jsonl", edit)
+    proc = _run(client, d)
+    assert proc.returncode == 1, proc.stdout
+    assert f"FAIL events: 1 of 243 inconsistent; first event {k}: split into " in proc.stdout, proc.stdout
+    assert "child B has Px = " in proc.stdout
+    # the states are untouched: only the log's claim about the children is wrong
+    assert not any(line.startswith(("FAIL snapshot", "FAIL final")) for line in proc.stdout.splitlines()), proc.stdout
+
+
+def test_c_client_reads_a_version_1_set_whose_splits_carry_no_vertices(client, suite, tmp_path):
+    d = tmp_path / "v1"
+    shutil.copytree(suite / "paper-20", d)
+    text = "".join(json.dumps({k: v for k, v in json.loads(line).items() if k != "vertices"}, separators=(",", ":")) + "\n"
+                   for line in (d / "events.jsonl").read_text().splitlines())
+    (d / "events.jsonl").write_text(text)
+    man = json.loads((d / "golden.json").read_text())
+    man["version"] = 1
+    man["files"]["events.jsonl"] = hashlib.sha256(text.encode()).hexdigest()
+    (d / "golden.json").write_text(json.dumps(man, indent=1) + "\n")
+    proc = _run(client, d)
+    assert proc.returncode == 0 and "triclast-golden version 1, contract 1" in proc.stdout, proc.stdout
+
+
+def test_the_kit_works_from_a_copy_of_its_folder(tmp_path):
+    """make, make vectors and make suite in a copy of examples/engine-author, outside the checkout (issue 25)."""
+    make = shutil.which("make")
+    cc = shutil.which("cc") or shutil.which("gcc")
+    if make is None or cc is None:
+        if os.environ.get("CI"):
+            pytest.fail("no make or C compiler on a CI machine: the engine author's kit is untested")
+        pytest.skip("no make or C compiler")
+    kit = tmp_path / "my-engine"
+    shutil.copytree(KIT, kit, ignore=shutil.ignore_patterns("triclast-ref", "goldens", "*.o"))
+    # the defaults, as documented: triclast on the PATH, the vectors written here (no checkout beside the copy)
+    dry = subprocess.run([make, "-n", "suite", "vectors"], cwd=kit, capture_output=True, text=True, check=True).stdout
+    assert "triclast golden --suite goldens --force --quiet" in dry
+    assert "make_vectors.py --out triclast-vectors.json" in dry and "--vectors triclast-vectors.json" in dry
+    env = _env()
+    python = [f"PYTHON={sys.executable}", f"TRICLAST={sys.executable} -m triclast", f"CC={cc}"]
+    for target in ("triclast-ref", "vectors"):
+        proc = subprocess.run([make, target, *python], cwd=kit, capture_output=True, text=True, env=env, timeout=600)
+        assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert json.loads((kit / "triclast-vectors.json").read_text()) == json.loads(VECTORS.read_text())
+    assert "ok   pcg64 seed" in proc.stdout
+    proc = subprocess.run([make, "suite", *python, f"SUITE={tmp_path / 'goldens'}"], cwd=kit, capture_output=True, text=True,
+                          env=env, timeout=600)
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr
+    assert proc.stdout.count("checks passed") == len(list((tmp_path / "goldens").iterdir())) > 20
 
 
 def test_c_client_refuses_an_unreadable_folder_in_one_line(client, tmp_path):

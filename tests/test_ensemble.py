@@ -138,8 +138,11 @@ def test_cli_ensemble_writes_table_folders_and_plots(tmp_path, capsys):
     rows = ens.read_table(out / "ensemble.csv")
     assert [r["task"] for r in rows] == ["a3_seed0000", "a3_seed0001", "a5_seed0000", "a5_seed0001"]
     assert all(int(r["triangles"]) >= 80 and int(r["passes"]) > 0 for r in rows)
+    page = (out / "plots" / "ensemble.md").read_text()
     for name in ("compression", "triangles", "grading", "headline"):
         assert (out / "plots" / f"{name}.png").stat().st_size > 0
+        assert (out / "plots" / f"{name}.pdf").read_bytes().startswith(b"%PDF")
+        assert f"]({name}.png)" in page and f"[PDF]({name}.pdf)" in page  # each picture with its caption beside it
     curve = ens.read_task_csv(out, "a3_seed0000", "history")
     assert len(curve) == int(rows[0]["passes"])
 
@@ -160,7 +163,16 @@ def test_statistical_check_reads_ensemble_folders(tmp_path):
     b = ens.run_ensemble(ens.make_tasks(base.replace(m=1.0, a=8.0), range(6, 12)), tmp_path / "b",
                          ens.SerialExecutor(), progress=False)
     assert not a.failed and not b.failed
+    # runs of two scenes are not two engines' runs of one: refused, naming the difference
+    with pytest.raises(SceneError, match=r"not all of one scene.*fracture\.a 3\.0 against 8\.0"):
+        ensemble_check.ensemble_compare(tmp_path / "a" / "tasks", tmp_path / "b" / "tasks", alpha=0.05)
+    # an engine that breaks as m = 1, a = 8 does while it claims the scene m = a = 3 is a wrong engine: told apart
+    for task in (tmp_path / "b" / "tasks").iterdir():
+        d = json.loads((task / "scene.json").read_text())
+        d["fracture"].update(m=3.0, a=3.0)
+        (task / "scene.json").write_text(json.dumps(d))
     res = ensemble_check.ensemble_compare(tmp_path / "a" / "tasks", tmp_path / "b" / "tasks", alpha=0.05)
+    assert res["scenes"].startswith("scenes: all 12 runs are of one scene")
     names = {q["name"] for q in res["quantities"]}
     assert {"initial_void_ratio", "first_stress"} <= names
     assert any(n.startswith("grading_") for n in names)

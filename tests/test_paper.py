@@ -23,11 +23,12 @@ def test_paper_writes_eleven_figures_and_report(small_run):
     names = {p.name for p in out.iterdir()}
     figs = sorted(n for n in names if n.startswith("fig") and n.endswith(".png"))
     assert sorted({f[:5] for f in figs}) == [f"fig{k:02d}" for k in range(1, 12)]
-    assert {"fig07b_work_equation.png", "fig09b_readings.png", "fig10b_fractal.png", "fig10c_fractal_vs_stress.png",
-            "fig11b_porosity_by_height.png"} <= set(figs)
+    assert {"fig07b_work_equation.png", "fig09b_readings.png", "fig09c_from_yield.png", "fig10b_fractal.png",
+            "fig10c_fractal_vs_stress.png", "fig11b_porosity_by_height.png"} <= set(figs)
     for f in ("report.md", "compression.csv", "grading.csv", "slices.csv", "summary.json", "state_final.json",
               "flow.csv", "readings.csv", "grading_history.csv", "work_equation.csv", "fractal_history.csv",
-              "slices_full.csv", "implicit_grading.csv", "implicit_grading_history.csv"):
+              "slices_full.csv", "slices_1d0.csv", "settlement.csv", "subsample_fractures.csv",
+              "implicit_grading.csv", "implicit_grading_history.csv"):
         assert f in names
     assert (out / "snapshots" / "pass_00005.json").exists()
     report = (out / "report.md").read_text()
@@ -86,25 +87,72 @@ def test_grading_percent_finer_and_fractal_dimension():
     rows = grading(st)
     assert rows == [(0, 1.0, 40, 100.0, 80)]  # the sub-sample [1, 6] holds half of the 80
     assert (rows[0].count, rows[0].count_sample, rows[0].percent_finer) == (40, 80, 100.0)
-    # a synthetic fractal population: N(size >= d) = d**-2 exactly (sizes d_r = 2**(-r/2), N = 2**r)
-    n = {0: 1, **{r: 2**r - 2 ** (r - 1) for r in range(1, 12)}}
+    # a synthetic fractal population: N(size >= d) = d**-1.5 (sizes d_r = 2**(-r/2), N = 2**(0.75 r)), rounded
+    N = [round(1000 * 2 ** (0.75 * r)) for r in range(12)]
+    n = {r: N[r] - (N[r - 1] if r else 0) for r in range(12)}
     total = sum(n.values())
     finer, syn = total, []
     for r in range(12):
         syn.append((r, 2 ** (-r / 2), n[r], 100 * finer / total))
         finer -= n[r]
     D, (lo, hi), _ = fractal_dimension(syn)
-    assert D == pytest.approx(2.0, abs=1e-9)
+    assert D == pytest.approx(1.5, abs=1e-3)
     assert (lo, hi) == (2 ** (-11 / 2), 2 ** -0.5)  # the unbroken size is left out of the fit
 
 
-def test_paper_svg_on_request(tmp_path):
+def test_every_figure_is_a_pdf_beside_a_300_dpi_png_without_its_caption(small_run):
+    from PIL import Image
+
+    pngs = {p.stem for p in small_run.glob("fig*.png")}
+    assert pngs == {p.stem for p in small_run.glob("fig*.pdf")} and len(pngs) == 18
+    assert not list(small_run.glob("fig*.svg"))  # on request only
+    for stem in pngs:
+        assert (small_run / f"{stem}.pdf").read_bytes().startswith(b"%PDF")
+        assert Image.open(small_run / f"{stem}.png").info["dpi"] == pytest.approx((300, 300), abs=0.01)
+    # figure 3 is the same drawing whatever the scene: the captioned run's (below) is taller by its caption
+    run = json.loads((small_run / "run.json").read_text())
+    assert {f"{stem}.pdf" for stem in pngs} <= set(run["files"])  # listed, so that --force may replace them
+
+
+def test_report_embeds_every_figure_with_its_caption_and_links_the_docs(small_run):
+    from triclast.paper.report import docs_folder, link_docs
+
+    report = (small_run / "report.md").read_text()
+    summary = json.loads((small_run / "summary.json").read_text())
+    docs = docs_folder(small_run)
+    assert docs is not None  # the tests run from a checkout
+    assert list(summary["captions"]) == list(summary["figures"]) and len(summary["figures"]) == 18
+    for n, png in summary["figures"].items():
+        stem = png[:-4]
+        caption = summary["captions"][n]
+        assert "](" + png + ")" in report and report.count(f"![Fig. {n}. ") == 1  # the picture, with alternative text
+        assert f"*Fig. {n}.* " in report and f"([PDF]({stem}.pdf))" in report
+        assert link_docs(caption, docs) in report  # whole, a page of the docs it cites as a link
+    assert "$P_s = \\exp(-(\\sigma/\\sigma_0)^m)$" in report  # formulas as maths, not ASCII
+    assert "MODEL.md" not in report and "exp(-(σ/σ0)^m)" not in report
+    # the docs it cites are links that resolve from the run folder (this checkout's docs)
+    import re
+
+    links = re.findall(r"\]\(([^)]*docs/[\w-]+\.md)\)", report)
+    assert any(link.endswith("docs/model.md") for link in links) and any(link.endswith("calibration.md") for link in links)
+    for link in links:
+        assert (small_run / link).resolve().is_file(), link
+
+
+def test_paper_svg_and_captions_on_request(tmp_path, small_run):
+    from PIL import Image
+
     out = tmp_path / "svg"
-    assert main(["paper", *SMALL, "--no-fig4", "--svg", "--out", str(out)]) == 0
+    assert main(["paper", *SMALL, "--no-fig4", "--svg", "--png-captions", "--out", str(out)]) == 0
     pngs = {p.stem for p in out.glob("fig*.png")}
     svgs = {p.stem for p in out.glob("fig*.svg")}
-    assert pngs == svgs and len(pngs) == 15  # figure 4's study switched off
-    assert "### Figure 4:" in (out / "report.md").read_text()
+    assert pngs == svgs == {p.stem for p in out.glob("fig*.pdf")} and len(pngs) == 17  # figure 4's study switched off
+    report = (out / "report.md").read_text()
+    assert "### Figure 4:" in report and "[SVG](fig03_directions.svg)" in report
+    # the caption burnt into the PNG only: the same drawing, taller by its caption; the PDF without it
+    bare, captioned = (Image.open(d / "fig03_directions.png").size for d in (small_run, out))
+    assert captioned[0] == bare[0] and captioned[1] > bare[1] + 2 * 8 / 72 * 300
+    assert (out / "fig03_directions.pdf").read_bytes() == (small_run / "fig03_directions.pdf").read_bytes()
 
 
 def test_report_explains_figure_9_by_the_flow_and_names_no_unset_stop_rule(small_run):
@@ -115,19 +163,60 @@ def test_report_explains_figure_9_by_the_flow_and_names_no_unset_stop_rule(small
     flow = summary["analysis"]["this"]["flow"]
     assert f"{flow['in_top']:.3f} d0² came in at the top" in report
     assert "- Why:" in report and "Figure 7b" in report
+    from triclast.paper.report import fit_text
+
     fit = summary["final"]["fractal"]["number"]
     if fit:
-        assert f"D = {fit['D']:.2f}, R² {fit['r2']:.3f}" in report
-    # the work equation on the explicit run is eq. 5 on its own fractures, level by level
-    from triclast.implicit import work_equation_de
+        assert fit_text(fit) in report
+    # every statement of the form "Paper: ..." is a quotation
+    assert all(line.startswith('- Paper: "') for line in report.splitlines() if line.startswith("- Paper:"))
+
+
+def test_the_work_equation_is_eq4_on_the_subsamples_own_fractures_with_K_fitted_to_the_area_total(small_run):
+    import math
+
     from triclast.paper.analysis import read_run
 
-    run = read_run(out)
-    total = 0.0
-    for p, w in zip(run["curve"], run["work_equation"]):
-        total += work_equation_de(p["stress"], p["by_generation"], 0.0003)
-        assert w["delta_e_work"] == pytest.approx(-total, rel=1e-12, abs=1e-15)
-        assert w["delta_e_area"] == pytest.approx(p["void_ratio"] - run["readings"][0]["fixed"], abs=1e-15)
+    run = read_run(small_run)
+    we, sf, curve = run["work_equation"], run["subsample_fractures"], run["curve"]
+    e0 = run["readings"][0]["fixed"]
+    assert len(we) == len(sf) == len(curve)
+    W = 0.0
+    for w, f, p in zip(we, sf, curve):
+        assert w["e_area"] == pytest.approx(p["void_ratio"], abs=1e-15)
+        assert w["fractures"] == f["fractures"] <= p["fractures"]  # the sub-sample's own, not the sample's
+        W += math.fsum(n * 2 ** (-r / 2) for r, n in f["by_generation"].items()) / p["stress"]
+    K = json.loads((small_run / "summary.json").read_text())["analysis"]["this"]["work"]["K"]
+    if we[-1]["e_area"] < e0:
+        # equation 4 integrated: ln((1 + e) / (1 + e0)) = -K W, and K makes the totals agree
+        assert K > 0 and we[-1]["e_work"] == pytest.approx(we[-1]["e_area"], abs=1e-12)
+        assert math.log((1 + we[-1]["e_work"]) / (1 + e0)) == pytest.approx(-K * W, rel=1e-9)
+    else:
+        assert K is None and all(w["e_work"] is None for w in we)
+
+
+def test_figure_7b_why_says_which_curve_makes_half_its_change_first_here_not_a_fixed_story(small_run):
+    from triclast.paper.report import work_equation_why
+
+    later = work_equation_why({"half_area_at": 0.85, "half_work_at": 0.82})
+    assert "the area-based curve makes half its change later than the work equation's (85 % against 82 %" in later
+    assert "Both make half their change in the second half" in later
+    seeds = [{"half_area_at": 0.6, "half_work_at": 0.7}, {"half_area_at": 0.4, "half_work_at": 0.6},
+             {"half_area_at": 0.9, "half_work_at": 0.8}, {"half_area_at": None, "half_work_at": None}]
+    earlier = work_equation_why(seeds[1], seeds)
+    assert "earlier than the work equation's (40 % against 60 %" in earlier
+    assert "earlier in 2 of the 3 seeds with a K (1 without)" in earlier and "second half" not in earlier
+    assert "no K" in work_equation_why(seeds[3])
+    # the report's own figure 7b says what this run's curves do
+    work = json.loads((small_run / "summary.json").read_text())["analysis"]["this"]["work"]
+    report = (small_run / "report.md").read_text()
+    section = report[report.index("### Figure 7b"):report.index("### Figure 8")]
+    if work["K"] is None:
+        assert "no K" in section
+    else:
+        order = "earlier than" if work["half_area_at"] < work["half_work_at"] else "later than" \
+            if work["half_area_at"] > work["half_work_at"] else "at the same point as"
+        assert f"makes half its change {order} the work equation's" in section
 
 
 def test_paper_seeds_bands_spread_and_a_resume_of_the_seeds(tmp_path, capsys, monkeypatch):
@@ -146,6 +235,13 @@ def test_paper_seeds_bands_spread_and_a_resume_of_the_seeds(tmp_path, capsys, mo
     assert summary["analysis"]["spread"]["triangles"]["n"] == 3
     report = (out / "report.md").read_text()
     assert "## Spread over the seeds" in report and "| triangles at the stop |" in report
+    # every spread says over how many seeds (the table's n column, and "(5-95 %: a to b, n seeds)" in the text)
+    import re
+
+    table = [line for line in report.splitlines() if line.startswith("| ") and not line.startswith("| measure")]
+    assert table and all(re.search(r"\| [1-3] \|$", line) for line in table)
+    spreads = re.findall(r"\(5-95 %: [^)]*\)", report)
+    assert spreads and all(re.search(r", [1-3] seeds\)$", sp) for sp in spreads)
     # the seeds' data are those of plain single-seed runs (data only: no pictures needed to compare)
     from triclast.paper import PaperOptions, reproduce
     from triclast.runfolder import RunFolder

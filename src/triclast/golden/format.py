@@ -1,4 +1,4 @@
-"""The golden-set format (``triclast-golden``, version 1): names, exact encodings, line checks.
+"""The golden-set format (``triclast-golden``, version 2): names, exact encodings, line checks.
 
 See docs/formats.md for every field and its JSON Schema.  Exact numbers
 are exact in the files: coordinates and drops are reduced fractions
@@ -26,6 +26,7 @@ from triclast.kernel.sweep import DIRECTION_NAMES
 __all__ = [
     "GOLDEN_FORMAT",
     "GOLDEN_VERSION",
+    "GOLDEN_VERSIONS",
     "U_RULE",
     "frac",
     "frac_int",
@@ -40,6 +41,8 @@ __all__ = [
     "check_draws",
     "triangles_of",
     "EVENT_KEYS",
+    "REPLAY_EVENT_KEYS",
+    "event_keys",
     "EVENT_ALL_KEYS",
     "CANDIDATE_EVENT_KEYS",
     "DRAW_KEYS",
@@ -61,7 +64,10 @@ __all__ = [
 ]
 
 GOLDEN_FORMAT = "triclast-golden"
-GOLDEN_VERSION = 1
+#: the version this triclast writes: 2 gives every split event its children's ``vertices``
+GOLDEN_VERSION = 2
+#: the versions it reads (a version-1 set's splits carry no vertices; everything else reads the same)
+GOLDEN_VERSIONS = (1, 2)
 
 #: the u rule of R14, written into every manifest
 U_RULE = "u = (raw >> 11) * 2**-53 for the next 64-bit PCG64 output raw"
@@ -81,6 +87,7 @@ Event = TypedDict("Event", {
     "cons": list[int],
     "ids": list[int],
     "children": list[int],
+    "vertices": list[list[str | float]],
     "n": int,
     "pass": int,
     "level": int,
@@ -109,7 +116,8 @@ class Draw(TypedDict, total=False):
     """A draw of the tape (``tape.jsonl``, docs/formats.md), as read and checked by :func:`check_draws`.
 
     Only ``b`` is required (a candidate's draw); a golden set's draw also
-    holds :data:`DRAW_KEYS`, and ``c``, ``r``, ``pf``, ``s`` for fracture draws.
+    holds :data:`DRAW_KEYS`, and ``c``, ``r``, ``pf``, ``s`` for fracture draws
+    (with ``f`` and ``load`` too in a run of the load-paths stress rule, R26).
     """
 
     i: int
@@ -123,6 +131,8 @@ class Draw(TypedDict, total=False):
     r: int
     pf: float
     s: float | None
+    f: float
+    load: str
 
 
 class Pcg64Start(TypedDict):
@@ -158,7 +168,7 @@ class SnapshotEntry(TypedDict):
 
 
 class Manifest(TypedDict):
-    """golden.json, a golden set's manifest (``triclast-golden``, version 1; docs/formats.md)."""
+    """golden.json, a golden set's manifest (``triclast-golden``, version 1 or 2; docs/formats.md)."""
 
     format: str
     version: int
@@ -382,6 +392,17 @@ def read_jsonl(path: str | Path, text: str | None = None, what: str = "file") ->
     path = Path(path)
     if text is None:
         text = read_text(path, what, missing=f"missing {what}")
+    if text and not text.endswith("\n"):
+        raise StateFormatError(f"{path}: the last line has no newline; the file is truncated")
+    lines = [line for line in text.splitlines() if line.strip()]
+    # one parse of the whole file as an array (a long log reads several times faster); when that fails or does
+    # not give one object per line, the line-by-line parse below names the line at fault
+    try:
+        whole = json.loads("[" + ",".join(lines) + "]")
+    except (ValueError, RecursionError):
+        whole = None
+    if isinstance(whole, list) and len(whole) == len(lines) and all(isinstance(obj, dict) for obj in whole):
+        return whole
     out: list[dict[str, object]] = []
     for n, line in enumerate(text.splitlines(), 1):
         if not line.strip():
@@ -390,13 +411,11 @@ def read_jsonl(path: str | Path, text: str | None = None, what: str = "file") ->
         if not isinstance(obj, dict):
             raise StateFormatError(f"{path}: line {n} is not a JSON object")
         out.append(obj)
-    if text and not text.endswith("\n"):
-        raise StateFormatError(f"{path}: the last line has no newline; the file is truncated")
     return out
 
 
-#: the keys a golden set's event log always holds, per kind (the golden reader requires them)
-EVENT_KEYS = {
+#: the keys every golden set's event holds, per kind, in every version: all a replay needs
+REPLAY_EVENT_KEYS = {
     "remove": ("id",),
     "move": ("id", "dir", "drop"),
     "rest": ("id", "cons"),
@@ -407,13 +426,28 @@ EVENT_KEYS = {
     "level": ("level", "stress", "triangles"),
 }
 
-#: every key of each kind, in the order of docs/formats.md (blocker and p of a move are written by the replay)
+#: the keys a golden set of this version (:data:`GOLDEN_VERSION`) always holds, per kind (the golden reader requires them)
+EVENT_KEYS = {**REPLAY_EVENT_KEYS, "split": ("id", "children", "vertices")}
+
+
+def event_keys(version: int) -> dict[str, tuple[str, ...]]:
+    """The keys a golden set of format *version* always holds, per kind (version 1: splits without vertices).
+
+    >>> event_keys(1)["split"], event_keys(2)["split"]
+    (('id', 'children'), ('id', 'children', 'vertices'))
+    """
+    return REPLAY_EVENT_KEYS if version == 1 else EVENT_KEYS
+
+
+#: every key of each kind, in the order of docs/formats.md (blocker and p of a move, the vertices of a split's
+#: children, are written by the replay).  A key added later goes at the end of its kind, optional in the
+#: golden reader (EVENT_KEYS) unless the format's version changes with it
 EVENT_ALL_KEYS = {
     "remove": ("id",),
     "move": ("id", "dir", "drop", "blocker", "p"),
     "rest": ("id", "cons"),
     "add": ("ids",),
-    "split": ("id", "children"),
+    "split": ("id", "children", "vertices"),
     "iteration": ("n",),
     "pass": ("pass", "level", "stress", "stress_hex", "n", "fractures", "triangles", "level_complete", "first"),
     "level": ("level", "pass", "stress", "stress_hex", "void_ratio", "triangles", "fractures", "by_generation", "passes"),
@@ -428,8 +462,8 @@ CANDIDATE_DRAW_KEYS = ("b",)
 
 _PURPOSES = ("remove", "diagonal", "fracture")
 
-#: an exact number as written: integer or "num/den" (group 1: the denominator)
-_EXACT = re.compile(r"-?[0-9]+(?:/([0-9]+))?")
+#: an exact number as written: integer or "num/den" (group 1: the numerator, group 2: the denominator)
+_EXACT = re.compile(r"(-?[0-9]+)(?:/([0-9]+))?")
 
 
 def _is_int(v: object) -> TypeGuard[int]:
@@ -443,12 +477,21 @@ def _is_number(v: object) -> bool:
 def exact_value(v: object, where: str, lenient: bool = False) -> Fraction:
     """An exact number of a file as a Fraction: ``"num/den"`` or an integer; *lenient* also takes decimals and floats.
 
+    A fraction must be written reduced, with its denominator (``"1/2"``, not
+    ``"2/4"``): the form of R20's canonical text, which an engine writing
+    ``"2/2"`` would also hash.  *lenient* (``--tolerance``) reads any
+    spelling of a number as its value.
+
     >>> exact_value("3/4", "x"), exact_value(2, "x"), exact_value("0.5", "x", lenient=True)
     (Fraction(3, 4), Fraction(2, 1), Fraction(1, 2))
     >>> exact_value(0.5, "event 3 drop")
     Traceback (most recent call last):
     ...
     triclast.errors.StateFormatError: event 3 drop: 0.5 is rounded; write exact numbers as 'num/den' (or check with --tolerance)
+    >>> exact_value("2/2", "triangle 4")
+    Traceback (most recent call last):
+    ...
+    triclast.errors.StateFormatError: triangle 4: '2/2' is not reduced; write '1/1' (exact numbers are reduced 'num/den', as in R20's text)
     """
     if _is_int(v):
         return Fraction(v)
@@ -463,18 +506,28 @@ def exact_value(v: object, where: str, lenient: bool = False) -> Fraction:
             f = Fraction(v)
         except (ValueError, ZeroDivisionError):
             raise StateFormatError(f"{where}: {v!r} is not a number 'num/den'") from None
-        if "/" not in v and not lenient and not v.strip().lstrip("+-").isdigit():
-            raise StateFormatError(f"{where}: {v!r} is rounded; write exact numbers as 'num/den' (or check with --tolerance)")
+        if not lenient:
+            if "/" not in v and not v.strip().lstrip("+-").isdigit():
+                raise StateFormatError(f"{where}: {v!r} is rounded; write exact numbers as 'num/den' (or check with --tolerance)")
+            if "/" in v and v != frac(f):
+                raise StateFormatError(f"{where}: {v!r} is not reduced; write {frac(f)!r} (exact numbers are reduced "
+                                       "'num/den', as in R20's text)")
         return f
     raise StateFormatError(f"{where}: {v!r} is not a number 'num/den'")
 
 
 def _check_exact(v: object, where: str, lenient: bool) -> None:
-    """:func:`exact_value` without building the Fraction when *v* is plainly exact (reading a long log)."""
+    """:func:`exact_value` without building the Fraction when *v* is plainly exact and reduced (reading a long log)."""
     if type(v) is str:
         m = _EXACT.fullmatch(v)
-        if m is not None and (m.group(1) is None or m.group(1).strip("0")):
-            return
+        if m is not None:
+            den = m.group(2)
+            if den is None:
+                return
+            num = m.group(1)
+            n, d = int(num), int(den)
+            if d and math.gcd(n, d) == 1 and str(n) == num and str(d) == den:
+                return
     exact_value(v, where, lenient)
 
 
@@ -537,6 +590,13 @@ def check_event_values(kind: str, obj: Mapping[str, object], where: str, lenient
                 raise StateFormatError(f"{where} ({kind}): p must be [Px, Py], got {v!r}")
             for x in v:
                 _check_exact(x, f"{where} p", lenient)
+        elif key == "vertices":
+            if not isinstance(v, list) or len(v) != 2 or not all(isinstance(c, list) and len(c) == 6 for c in v):
+                raise StateFormatError(f"{where} ({kind}): vertices must be [[Px, Py, Qx, Qy, Rx, Ry] of A, the same of B], "
+                                       f"got {v!r}")
+            for c in v:
+                for x in c:
+                    _check_exact(x, f"{where} vertices", lenient)
         else:
             bad = _value_error(key, v)
             if bad is not None:
@@ -546,11 +606,12 @@ def check_event_values(kind: str, obj: Mapping[str, object], where: str, lenient
 
 
 def check_events(events: Sequence[Mapping[str, object]], path: str | Path, lenient: bool = False,
-                 candidate: bool = False) -> list[Event]:
+                 candidate: bool = False, version: int = GOLDEN_VERSION) -> list[Event]:
     """Check every event: a known kind, its keys, and the type of every key it gives (StateFormatError naming the event).
 
-    A golden set's event holds the keys of :data:`EVENT_KEYS`; a
-    candidate's (*candidate*) needs only the first key of its kind
+    A golden set's event holds the keys of :func:`event_keys` of its format
+    *version* (:data:`EVENT_KEYS` for this one); a candidate's
+    (*candidate*) needs only the first key of its kind
     (:data:`CANDIDATE_EVENT_KEYS`).  *lenient* accepts drops, positions and
     void ratios written as floats or decimals (a candidate checked with a
     tolerance).  Keys that are no key of the kind are left alone (the
@@ -563,7 +624,7 @@ def check_events(events: Sequence[Mapping[str, object]], path: str | Path, lenie
     ...
     triclast.errors.StateFormatError: log: event 0 (pass) is missing key 'stress'
     """
-    need = CANDIDATE_EVENT_KEYS if candidate else EVENT_KEYS
+    need = CANDIDATE_EVENT_KEYS if candidate else event_keys(version)
     path = str(path)
     for n, ev in enumerate(events):
         kind = ev.get("k")
@@ -600,6 +661,15 @@ def check_draws(rows: Sequence[Mapping[str, object]], path: str | Path, candidat
             v = r.get(key)
             if v is not None and type(v) is not int:
                 raise StateFormatError(f"{path}: draw {n}: {key} must be an integer, got {v!r}")
+        if "load" in r:
+            # a load-paths run's exact load (R25): a reduced 'num/den', >= 0
+            load = r["load"]
+            try:
+                v = unfrac(load, "") if isinstance(load, str) else None
+            except StateFormatError:
+                v = None
+            if v is None or v < 0 or frac(v) != load:
+                raise StateFormatError(f"{path}: draw {n}: load must be a reduced non-negative 'num/den', got {load!r}")
         out = r.get("outcome")
         if out is not None and not isinstance(out, (bool, int, str)):
             raise StateFormatError(f"{path}: draw {n}: outcome must be an id, a direction, true/false or null, got {out!r}")

@@ -43,6 +43,19 @@
     if (d <= 0n || (1n << BigInt(e)) !== d) throw new Error("drop " + text + " is not dyadic");
     return [n, e];
   }
+  function parseFrac(text) { // "num/den" (any den > 0) -> [BigInt num, BigInt den]
+    const parts = String(text).split("/");
+    return [BigInt(parts[0]), parts.length > 1 ? BigInt(parts[1]) : 1n];
+  }
+  function sameY(q, v, S) { return q[0] << BigInt(S) === v * q[1]; } // q = v / 2**S exactly
+  function sameX(q, v, S, W) { // q = v / 2**S modulo W (R3 normalises x by multiples of W)
+    const one = 1n << BigInt(S);
+    return (q[0] * one - v * q[1]) % (BigInt(W) * q[1] * one) === 0n;
+  }
+  function legText(r) { // d = 2^(-r/2): exact for an even r, the power and its value for an odd one
+    if (r % 2 === 0) return r === 0 ? "1" : "1/" + Math.pow(2, r / 2);
+    return "2^(-" + r + "/2) \u2248 " + Math.pow(2, -r / 2).toPrecision(4);
+  }
   function mk(id, r, c, S) { return { id: id, r: r, c: c, S: S, f: null }; }
   function floats(t) {
     if (t.f === null) t.f = t.c.map((v) => toFloat(v, t.S));
@@ -75,6 +88,9 @@
       this.drops = ev.drop.map(parseDrop);
       this.dropText = ev.drop;
       this.blk = ev.blocker || null;
+      // what the log says each event made (P after a move, a split's children), checked against the replay
+      this.pLog = ev.p ? ev.p.map((q) => q ? q.map(parseFrac) : null) : null;
+      this.vLog = ev.vertices ? ev.vertices.map((q) => q ? q.map(parseFrac) : null) : null;
       this.consArr = ev.cons;
       this.kids = ev.kids;
       this.adds = ev.add;
@@ -118,7 +134,45 @@
       const fx = new Int32Array(n).fill(-1);
       let m = 0;
       for (let j = 0; j < n; j++) if (t.p[j] === "f") fx[j] = m++;
-      return { b: t.b, p: t.p, s: t.s, o: t.o, ev: ev, fx: fx, c: t.c, r: t.r, f: t.f, fk: t.fk, i0: t.i0 || 0, n: n };
+      return { b: t.b, p: t.p, s: t.s, o: t.o, ev: ev, fx: fx, c: t.c, r: t.r, f: t.f, fk: t.fk, i0: t.i0 || 0, n: n,
+        ld: t.ld || null };
+    }
+
+    // a load-paths run (docs/model.md R25): the loads at the start of each pass, as the pass's fracture draws give them.
+    // passes: [[event of the pass's draws, first fracture draw, end]]; range: [smallest load > 0, largest]
+    loadIndex() {
+      if (this._loads !== undefined) return this._loads;
+      const t = this.tape;
+      if (!t || !t.ld) { this._loads = null; return null; }
+      const passes = [];
+      let lo = Infinity, hi = 0;
+      for (let j = 0; j < t.n; j++) {
+        if (t.p[j] !== "f") continue;
+        const last = passes.length ? passes[passes.length - 1] : null;
+        if (last && last[0] === t.ev[j] && last[2] === j) last[2] = j + 1;
+        else passes.push([t.ev[j], j, j + 1]);
+        const v = t.ld[t.fx[j]];
+        if (v !== null && v > 0) { lo = Math.min(lo, v); hi = Math.max(hi, v); }
+      }
+      this._loads = { passes: passes, range: [lo === Infinity ? 1 : lo, hi || 1], cache: null };
+      return this._loads;
+    }
+
+    // {id: load} of the triangles present at the start of the pass under way at frame i (null: no pass yet)
+    loadsAt(i) {
+      const L = this.loadIndex();
+      if (!L) return null;
+      const ps = L.passes;
+      let lo = 0, hi = ps.length;
+      while (lo < hi) { const m = (lo + hi) >> 1; if (ps[m][0] <= i) lo = m + 1; else hi = m; }
+      if (lo === 0) return null;
+      const [e, a, b] = ps[lo - 1];
+      if (L.cache && L.cache[0] === e) return L.cache[1];
+      const t = this.tape;
+      const m = new Map();
+      for (let j = a; j < b; j++) m.set(t.s[j], t.ld[t.fx[j]]);
+      L.cache = [e, m];
+      return m;
     }
 
     copy(s) { return { S: s.S, tris: new Map(s.tris), cons: new Map(s.cons) }; }
@@ -203,6 +257,7 @@
       this.byTri = new Map();
       this.verifyTexts = [];
       this.broken = null;
+      this.inconsistent = new Map(); // event -> why it disagrees with itself
       this.maxGen = 0;
       const touch = (id, i) => { let a = this.byTri.get(id); if (a === undefined) { a = []; this.byTri.set(id, a); } a.push(i); };
       const st = this.copy(this.start);
@@ -222,10 +277,38 @@
           break;
         }
         if (k === "b") this.maxGen = Math.max(this.maxGen, st.tris.get(this.kids[2 * this.aux[i]]).r);
+        const why = this.selfCheck(st, i);
+        if (why !== null) this.inconsistent.set(i, why);
       }
       this.last = this.broken ? this.broken.event : N; // the last frame that can be shown
       this.final = st;
       this.cur = null; this.curI = -1;
+    }
+
+    // an event's own claims (a move's p, a split's vertices) against the state its drop or its parent made
+    // (st, just after event i); null when they agree or the log makes none
+    selfCheck(st, i) {
+      const k = this.k[i];
+      if (this.pLog && KIND[k] === "move") {
+        const q = this.pLog[this.aux[i]];
+        const t = st.tris.get(this.id[i]);
+        if (q && t && !(sameX(q[0], t.c[0], st.S, this.W) && sameY(q[1], t.c[1], st.S))) {
+          return "its p is (" + q.map((x) => x[0] + "/" + x[1]).join(", ") + "), but its drop " + this.dropText[this.aux[i]] +
+            " takes P to (" + fracText(t.c[0], st.S) + ", " + fracText(t.c[1], st.S) + ")";
+        }
+      } else if (this.vLog && k === "b") {
+        const q = this.vLog[this.aux[i]];
+        const a = 2 * this.aux[i];
+        for (let c = 0; q && c < 2; c++) {
+          const t = st.tris.get(this.kids[a + c]);
+          const w = q.slice(6 * c, 6 * c + 6);
+          if (t && !w.every((x, j) => j % 2 === 0 ? sameX(x, t.c[j], st.S, this.W) : sameY(x, t.c[j], st.S))) {
+            return "its child " + "AB"[c] + " (" + this.kids[a + c] + ") has the vertices " + w.map((x) => x[0] + "/" + x[1]).join(" ") +
+              ", but R4 splits the parent into " + t.c.map((v) => fracText(v, st.S)).join(" ");
+          }
+        }
+      }
+      return null;
     }
 
     stateAt(i) {
@@ -269,6 +352,11 @@
 
     // ---------------------------------------------------------- describing
     describe(i) {
+      const text = this.describeEvent(i);
+      return this.inconsistent.has(i) ? "\u26a0 " + text : text;
+    }
+
+    describeEvent(i) {
       if (i >= this.N) return "end of the log: the final state";
       const k = this.k[i], id = this.id[i];
       const kind = KIND[k];
@@ -337,7 +425,7 @@
     candIndex[G.N] = n;
   }
   const ui = {
-    i: 0, sel: null, view: null, images: true, labels: true, ids: null,
+    i: 0, sel: null, view: null, images: true, labels: true, ids: null, load: true,
   };
 
   function frameOf(run, i) {
@@ -413,6 +501,19 @@
     return out;
   }
 
+  // the load colour scale: viridis, log10 of the load per unit stress over the run's range
+  const VIRIDIS = [[68, 1, 84], [59, 82, 139], [33, 145, 140], [94, 201, 98], [253, 231, 37]];
+  function viridis(u) {
+    u = Math.max(0, Math.min(1, u)) * (VIRIDIS.length - 1);
+    const k = Math.min(Math.floor(u), VIRIDIS.length - 2), a = u - k;
+    const c = VIRIDIS[k].map((v, q) => Math.round(v + a * (VIRIDIS[k + 1][q] - v)));
+    return "rgb(" + c.join(",") + ")";
+  }
+  function loadScale(range) {
+    const l0 = Math.log10(range[0]), l1 = Math.log10(range[1]);
+    return (v) => viridis(l1 > l0 ? (Math.log10(v) - l0) / (l1 - l0) : 1);
+  }
+  const NO_LOAD = "#f4f4f4";
   const GEN_COLORS = ["#dfe6ef", "#c9d9ea", "#b3cde3", "#9dc0dc", "#c7e3c0", "#aad6a3", "#f3e1b4", "#ecd08e", "#f2c1a8", "#e9a98a", "#d8b4dc", "#c69bcc"];
   function genColor(r) { return GEN_COLORS[Math.min(Math.max(r, 0), GEN_COLORS.length - 1)]; }
 
@@ -455,12 +556,28 @@
     parts.push('<rect x="0" y="0" width="' + w + '" height="' + h + '" fill="#fff"/>');
     const drawLabels = ui.labels;
     let nl = 0;
+    // colour by load once a pass has computed loads (before, during initialisation, by generation)
+    const loads = ui.load && run.loadIndex() ? run.loadsAt(fi) : null;
+    const LI = loads ? run.loadIndex() : null;
+    const lcol = LI ? loadScale(LI.range) : null;
+    if (LI) {
+      parts.push('<defs><pattern id="tv-new" width="6" height="6" patternUnits="userSpaceOnUse" patternTransform="rotate(-45)">' +
+        '<rect width="6" height="6" fill="#fff"/><line x1="0" y1="0" x2="0" y2="6" stroke="#999" stroke-width="1.5"/></pattern>' +
+        '<linearGradient id="tv-lgrad">' + VIRIDIS.map((c, q) => '<stop offset="' + (q / (VIRIDIS.length - 1)) + '" stop-color="rgb(' + c.join(",") + ')"/>').join("") +
+        "</linearGradient></defs>");
+    }
     for (const t of st.tris.values()) {
       const f = floats(t);
       const legPx = Math.pow(2, -t.r / 2) * v.z;
       const lab = drawLabels && legPx > 26 && nl < 600 ? t.id : null;
       if (lab !== null) nl++;
-      shape(f, "tri", "fill:" + genColor(t.r), lab, "", undefined);
+      let fill = genColor(t.r);
+      if (LI) {
+        const ld = loads ? loads.get(t.id) : undefined;
+        // a triangle made during the pass has no load until the next pass starts
+        fill = ld === undefined || ld === null ? "url(#tv-new)" : ld === 0 ? NO_LOAD : lcol(ld);
+      }
+      shape(f, "tri", "fill:" + fill, lab, "", undefined);
     }
     // floor and seam
     parts.push('<line class="floor" x1="0" x2="' + w + '" y1="' + Y(0).toFixed(2) + '" y2="' + Y(0).toFixed(2) + '"/>');
@@ -530,24 +647,96 @@
         info.push(["#1f4fb4", "golden after the event"], ["#d62728", "candidate after the event"]);
       }
     }
-    // labels on top
-    for (const [x, y, text, tag, tid] of labels) {
-      if (tag === "" && typeof text === "number" && tagged.has(text)) continue;
-      const sx = X(x), sy = Y(y);
-      if (sx < -20 || sx > w + 20 || sy < -20 || sy > h + 20) continue;
-      parts.push('<text class="' + (tag === "tag" ? "tag" : "lbl" + (tag === "big" ? " big" : "")) + '" x="' + sx.toFixed(1) + '" y="' + sy.toFixed(1) + '">' + esc(text) + "</text>");
+    // labels on top, placed so that none hides another: the event's triangle's id first, then its tags ("blocker
+    // 1080", "DL 17", "A 21"; a tag is wider than its triangle's id: one that would cover a placed label moves just
+    // above or below it), then the plain ids that nothing placed covers
+    const placed = [];
+    const textBox = (sx, sy, text, big) => { const cw = big ? 7.0 : 6.2, half = String(text).length * cw / 2 + 2; return [sx - half, sy - 8, sx + half, sy + 8]; };
+    const free = (b) => !placed.some((g) => b[0] < g[2] && g[0] < b[2] && b[1] < g[3] && g[1] < b[3]);
+    for (const pass of ["big", "tag", ""]) {
+      for (const [x, y, text, tag] of labels) {
+        if (tag !== pass) continue;
+        if (tag === "" && typeof text === "number" && tagged.has(text)) continue;
+        let sx = X(x), sy = Y(y);
+        if (sx < -20 || sx > w + 20 || sy < -20 || sy > h + 20) continue;
+        let b = textBox(sx, sy, text, tag !== "");
+        if (tag === "tag" && !free(b)) {
+          const dx = b[2] - b[0];
+          const moves = [[0, -17], [0, 17], [0, -34], [0, 34], [-dx, 0], [dx, 0], [-dx, -17], [dx, -17], [-dx, 17], [dx, 17]];
+          const spot = moves.map(([mx, my]) => [mx, my, textBox(sx + mx, sy + my, text, true)]).find(([, , c]) => free(c));
+          if (spot) { sx += spot[0]; sy += spot[1]; b = spot[2]; }
+        } else if (tag === "" && !free(b)) continue;
+        placed.push(b);
+        parts.push('<text class="' + (tag === "tag" ? "tag" : "lbl" + (tag === "big" ? " big" : "")) + '" x="' + sx.toFixed(1) + '" y="' + sy.toFixed(1) + '">' + esc(text) + "</text>");
+      }
     }
     // scale bar and legend
     const bar = Math.pow(2, Math.floor(Math.log2(w / 5 / v.z)));
     parts.push('<line x1="10" x2="' + (10 + bar * v.z).toFixed(1) + '" y1="' + (h - 10) + '" y2="' + (h - 10) + '" stroke="#000" stroke-width="2"/>');
     parts.push('<text class="legend" x="10" y="' + (h - 15) + '">' + esc(bar >= 1 ? String(bar) : "2^" + Math.log2(bar)) + "</text>");
+    if (LI) {
+      // the colour bar: log scale of the load per unit stress, decades marked
+      const x0 = 10, y0 = 8, bw = 180;
+      const l0 = Math.log10(LI.range[0]), l1 = Math.log10(LI.range[1]);
+      parts.push('<rect x="' + x0 + '" y="' + (y0 + 14) + '" width="' + bw + '" height="9" fill="url(#tv-lgrad)" stroke="#555" stroke-width="0.5"/>');
+      parts.push('<text class="legend" x="' + x0 + '" y="' + (y0 + 10) + '">load per unit stress L/\u03c3 (d\u2080), log scale</text>');
+      // the range's ends, where no decade falls inside it
+      if (Math.floor(l1) - Math.ceil(l0) < 1) {
+        parts.push('<text class="legend" x="' + x0 + '" y="' + (y0 + 37) + '">' + esc(LI.range[0].toPrecision(2)) + "</text>" +
+          '<text class="legend" x="' + (x0 + bw - 24) + '" y="' + (y0 + 37) + '">' + esc(LI.range[1].toPrecision(2)) + "</text>");
+      } else for (let d = Math.ceil(l0); d <= Math.floor(l1); d++) {
+        const x = x0 + (l1 > l0 ? (d - l0) / (l1 - l0) : 1) * bw;
+        parts.push('<line x1="' + x.toFixed(1) + '" x2="' + x.toFixed(1) + '" y1="' + (y0 + 23) + '" y2="' + (y0 + 27) + '" stroke="#333"/>' +
+          '<text class="legend" x="' + (x - 8).toFixed(1) + '" y="' + (y0 + 37) + '">10^' + d + "</text>");
+      }
+      parts.push('<rect x="' + x0 + '" y="' + (y0 + 42) + '" width="12" height="8" fill="' + NO_LOAD + '" stroke="#999" stroke-width="0.5"/>' +
+        '<text class="legend" x="' + (x0 + 16) + '" y="' + (y0 + 50) + '">no load</text>' +
+        '<rect x="' + (x0 + 70) + '" y="' + (y0 + 42) + '" width="12" height="8" fill="url(#tv-new)" stroke="#999" stroke-width="0.5"/>' +
+        '<text class="legend" x="' + (x0 + 86) + '" y="' + (y0 + 50) + '">made during this pass</text>');
+    }
+    if (!LI) parts.push(genLegend(run, w, h));
     info.forEach(([col, text], q) => {
       parts.push('<rect x="' + (w - 190) + '" y="' + (8 + 16 * q) + '" width="14" height="4" fill="' + col + '"/><text class="legend" x="' + (w - 172) + '" y="' + (13 + 16 * q) + '">' + esc(text) + "</text>");
     });
     p.svg.setAttribute("viewBox", "0 0 " + w + " " + h);
     p.svg.innerHTML = parts.join("");
     const where = run === G ? "" : " (golden event " + ui.i + ")";
-    p.title.textContent = run.label + (run.name && run.name !== run.label ? " " + run.name : "") + ": event " + fi + " / " + run.N + where + ", " + st.tris.size + " triangles, scale 2^-" + st.S + (run.broken ? " \u2014 replay stops at event " + run.broken.event + ": " + run.broken.message : "");
+    // the title wraps rather than being cut: its parts are spans that break between them
+    const bits = [run.label + (run.name && run.name !== run.label ? " " + run.name : "") + ": event " + fi + " / " + run.N + where,
+      st.tris.size + " triangles", "scale 2^-" + st.S];
+    if (run.broken) bits.push("replay stops at event " + run.broken.event + ": " + run.broken.message);
+    if (run.inconsistent.has(fi)) bits.push("\u26a0 this event is not consistent with itself");
+    p.title.innerHTML = bits.map((b, q) => '<span class="' + (q < 3 ? "nb" : q === 3 && run.broken ? "err" : "") + '">' + esc(b) + (q < bits.length - 1 ? "," : "") + "</span>").join(" ");
+    p.title.title = bits.join(", ");
+  }
+
+  // the colours of the generations present in the run, bottom right (wrapping upwards in a narrow panel)
+  function genLegend(run, w, h) {
+    const n = Math.min(run.maxGen, GEN_COLORS.length - 1);
+    const items = [];
+    for (let r = 0; r <= n; r++) items.push([genColor(r), r === GEN_COLORS.length - 1 && run.maxGen > r ? r + "+" : String(r)]);
+    const cell = (t) => 18 + 6.2 * t.length;
+    const right = w - 8, left = Math.max(90, w * 0.35);
+    const rows = [[]];
+    let x = right;
+    for (const it of items.slice().reverse()) {
+      if (x - cell(it[1]) < left && rows[rows.length - 1].length) { rows.push([]); x = right; }
+      rows[rows.length - 1].push([x - cell(it[1]), it]);
+      x -= cell(it[1]);
+    }
+    const x0 = Math.min(...rows[rows.length - 1].map((c) => c[0]));
+    const out = ['<g class="gen-legend"><text class="legend" text-anchor="end" x="' + (x0 - 5).toFixed(1) + '" y="' +
+      (h - 12 - 14 * (rows.length - 1)) + '">generation r:</text>'];
+    // in the order read: the last row (top) first, each from the left
+    for (let q = rows.length - 1; q >= 0; q--) {
+      const y = h - 12 - 14 * q;
+      for (const [xa, [col, text]] of rows[q].slice().reverse()) {
+        out.push('<rect x="' + xa.toFixed(1) + '" y="' + (y - 9) + '" width="12" height="10" fill="' + col + '" stroke="#555" stroke-width="0.6"/>' +
+          '<text class="legend" x="' + (xa + 15).toFixed(1) + '" y="' + y + '">' + esc(text) + "</text>");
+      }
+    }
+    out.push("</g>");
+    return out.join("");
   }
 
   // ----------------------------------------------------------- side panel
@@ -597,6 +786,10 @@
       parts.push("<div>" + (run.bounds.length ? "belongs to the phase that starts at event " + pb : "") + "</div>");
       void k;
     }
+    for (const r of runs) {
+      const j = frameOf(r, ui.i);
+      if (r.inconsistent.has(j)) parts.push("<div class='err'>" + esc((runs.length > 1 ? r.label + " " : "") + "event " + j + " is not consistent with itself: " + r.inconsistent.get(j)) + "</div>");
+    }
     $("#event-info").innerHTML = parts.join("");
     // draws
     const dparts = [];
@@ -631,7 +824,7 @@
         const pre = runs.length > 1 ? r.label + " " : "";
         if (!t) { rows.push([pre + "triangle " + s, "does not exist at this event"]); continue; }
         const x = t.c.map((v) => fracText(v, st.S));
-        rows.push([pre + "triangle", s + " (generation " + t.r + ", leg 2^(-" + t.r + "/2))"]);
+        rows.push([pre + "triangle", s + " (generation " + t.r + ", leg " + legText(t.r) + ")"]);
         rows.push(["P", esc("(" + x[0] + ", " + x[1] + ")")], ["Q", esc("(" + x[2] + ", " + x[3] + ")")], ["R", esc("(" + x[4] + ", " + x[5] + ")")]);
         const cons = st.cons.get(s);
         rows.push(["constraints", cons ? "[" + cons.map(consName).join(", ") + "] (D, L, R)" : "none recorded"]);
@@ -643,7 +836,10 @@
     // list around
     const lo = Math.max(0, i - 6), hi = Math.min(run.N, i + 9);
     const lines = [];
-    for (let q = lo; q <= hi; q++) lines.push('<div data-i="' + q + '"' + (q === i ? ' class="cur"' : "") + ">#" + q + " " + esc(run.describe(q)) + "</div>");
+    for (let q = lo; q <= hi; q++) {
+      const cls = [q === i ? "cur" : "", run.inconsistent.has(q) ? "bad" : ""].filter((x) => x).join(" ");
+      lines.push('<div data-i="' + q + '"' + (cls ? ' class="' + cls + '"' : "") + ">#" + q + " " + esc(run.describe(q)) + "</div>");
+    }
     $("#event-list").innerHTML = lines.join("");
   }
 
@@ -682,7 +878,7 @@
   // ----------------------------------------------------------- test hooks
   function exactDump() {
     const want = ui.ids;
-    const out = { event: ui.i, runs: [] };
+    const out = { event: ui.i, runs: [], layout: layout() };
     for (const r of runs) {
       const fi = frameOf(r, ui.i);
       const st = r.stateAt(fi);
@@ -690,7 +886,11 @@
         : (want || [r.subject(fi), ui.sel].filter((x) => x !== null));
       const tris = {}, missing = [];
       for (const id of ids) { const e = r.exactOf(st, id); if (e === null) missing.push(id); else tris[id] = e; }
-      out.runs.push({ label: r.label, event: fi, scale: st.S, triangles: tris, missing: missing, broken: r.broken });
+      const row = { label: r.label, event: fi, scale: st.S, triangles: tris, missing: missing, broken: r.broken,
+        inconsistent: r.inconsistent.has(fi) ? r.inconsistent.get(fi) : null };
+      const lm = r.loadsAt(fi);
+      if (lm) { row.loads = {}; for (const id of ids) if (lm.has(id)) row.loads[id] = lm.get(id); }
+      out.runs.push(row);
     }
     return out;
   }
@@ -705,6 +905,34 @@
     if (C) s.dataset.candEvent = String(frameOf(C, ui.i));
     s.dataset.sel = ui.sel === null ? "" : String(ui.sel);
     s.dataset.loadMs = String(Math.round(LOAD_MS));
+    s.dataset.inconsistent = runs.map((r) => Array.from(r.inconsistent.keys()).map((i) => r.label + ":" + i).join(",")).filter((x) => x).join(",");
+    const lay = layout();
+    s.dataset.titleCut = String(lay.titleCut);
+    s.dataset.labelOverlaps = String(lay.overlaps);
+    s.dataset.panelWidth = String(lay.panelWidth);
+    s.dataset.legend = lay.legend;
+  }
+
+  // what the eye sees (for the tests): titles cut short, an id label under a tag, the narrowest panel, the legend
+  function layout() {
+    let titleCut = 0, overlaps = 0, panelWidth = Infinity;
+    const legend = [], under = [];
+    for (const p of panels) {
+      const t = p.title;
+      if (t.scrollWidth > t.clientWidth + 1 || t.scrollHeight > t.clientHeight + 1) titleCut++;
+      panelWidth = Math.min(panelWidth, Math.round(p.div.getBoundingClientRect().width));
+      const box = (e) => { try { return e.getBBox(); } catch (err) { return null; } };
+      const tags = Array.from(p.svg.querySelectorAll("text.tag")).map((e) => [e.textContent, box(e)]).filter(([, b]) => b && b.width);
+      for (const e of p.svg.querySelectorAll("text.lbl")) {
+        const b = box(e);
+        const g = b && tags.find(([, g]) => b.x < g.x + g.width && g.x < b.x + b.width && b.y < g.y + g.height && g.y < b.y + b.height);
+        if (g) { overlaps++; under.push(e.textContent + " under " + g[0]); }
+      }
+      const lg = p.svg.querySelector("g.gen-legend");
+      if (lg) legend.push(Array.from(lg.querySelectorAll("text")).map((e) => e.textContent).join(" "));
+    }
+    return { titleCut: titleCut, overlaps: overlaps, under: under.join("; "), panelWidth: panelWidth === Infinity ? 0 : panelWidth,
+      legend: legend.join(" | ") };
   }
 
   // ----------------------------------------------------------- state changes
@@ -782,7 +1010,7 @@
   }
 
   // #event=N (open there), ids=1,2|all (what #exact lists), sel=ID, focus=1;
-  // for tests: events=a,b,c (#exact lists the frames of several events),
+  // for tests: events=a,b,c (#exact lists the frames of several events; with focus=1 each zoomed on its triangle),
   // keys=ArrowRight,Shift+ArrowLeft,n (pressed in order), search=ID (typed in the search box)
   function readHash() {
     const h = new URLSearchParams(location.hash.replace(/^#/, ""));
@@ -800,7 +1028,7 @@
     }
     if (h.has("events")) {
       const frames = [];
-      for (const e of h.get("events").split(",").filter((x) => x !== "")) { setEvent(Number(e)); frames.push(exactDump()); }
+      for (const e of h.get("events").split(",").filter((x) => x !== "")) { setEvent(Number(e), { focus: h.has("focus") }); frames.push(exactDump()); }
       multi = frames;
       moved = true;
     }
@@ -815,6 +1043,10 @@
     const problems = [];
     let n = 0;
     for (const r of runs) {
+      if (r.inconsistent.size) {
+        const first = r.inconsistent.keys().next().value;
+        problems.push(r.label + " event " + first + " is not consistent with itself" + (r.inconsistent.size > 1 ? " (and " + (r.inconsistent.size - 1) + " more)" : ""));
+      }
       if (r.broken) problems.push(r.label + ": the log cannot be replayed at event " + r.broken.event + " (" + r.broken.message + ")");
     }
     const subtle = window.crypto && window.crypto.subtle;
@@ -846,7 +1078,7 @@
     $("#slider").max = String(G.N);
     $("#event-input").max = String(G.N);
     $("#event-count").textContent = "of " + G.N + (G.tape ? ", " + G.tape.n + " draws" : "");
-    const notes = [].concat(...runs.map((r) => r.notes.map((x) => r.label + ": " + x)));
+    const notes = [].concat(...runs.map((r) => r.notes.map((x) => r.label + ": " + x)), selfNotes());
     if (DIV) {
       const box = $("#divergence");
       box.hidden = false;
@@ -867,6 +1099,10 @@
     $("#b-div").onclick = () => openDivergence();
     $("#c-images").onchange = (e) => { ui.images = e.target.checked; redraw(); };
     $("#c-labels").onchange = (e) => { ui.labels = e.target.checked; redraw(); };
+    if (runs.some((r) => r.loadIndex())) {
+      $("#c-load-box").hidden = false;
+      $("#c-load").onchange = (e) => { ui.load = e.target.checked; redraw(); };
+    }
     $("#help-toggle").onclick = () => { $("#help").hidden = !$("#help").hidden; };
     $("#search").addEventListener("change", (e) => {
       const v = e.target.value.trim();
@@ -916,6 +1152,19 @@
     $("#status").dataset.sinceNavMs = String(Math.round(performance.now()));
     publish();
     verify();
+  }
+
+  // every run's events that disagree with themselves, the first few of each in words
+  function selfNotes() {
+    const out = [];
+    for (const r of runs) {
+      let n = 0;
+      for (const [i, why] of r.inconsistent) {
+        if (n++ < 3) out.push(r.label + " event " + i + " (" + r.describeEvent(i) + ") is not consistent with itself: " + why);
+      }
+      if (n > 3) out.push(r.label + ": " + (n - 3) + " more events not consistent with themselves (\u26a0 in the list)");
+    }
+    return out;
   }
 
   function openDivergence() {
