@@ -288,7 +288,8 @@ class NoImageSweeps(ExactKernel):
     """Falls ignore the images across the seam (only ox = 0 candidates)."""
 
     def candidates(self, state, t, pairs):
-        return [(b, ox) for b, ox in pairs if ox == 0]
+        # the protocol's candidates() leaves t out itself (the pairs may hold it)
+        return [(b, ox) for b, ox in pairs if ox == 0 and b is not t]
 
 
 class TouchingBlocks(ExactKernel):

@@ -1164,20 +1164,19 @@ class ShapelyKernel(Kernel):
         hits = self.contacts_at(state, t, 0, cands, 0)
         if not hits:
             return []
-        where = {(b.id, ox): i for i, (b, ox) in enumerate(cands.pairs)}
+        where = {(b.id, ox): b for b, ox in cands.pairs}
         cache = self._cache(state)
         me = self._image(cache, state, t, 0)
-        idx = [where[h] for h in hits]
-        imgs = [cands.imgs[i] for i in idx]
-        self._polygons([me])
-        got = shapely.intersection(me.poly, cands.geoms[idx]).tolist()
+        met = [(where[h], h[1]) for h in hits]
+        imgs = self._images(cache, state, met)
+        self._polygons([me, *imgs])
+        got = shapely.intersection(me.poly, _geoms(imgs)).tolist()
         self.decisions["load"] += len(hits)
         scale = state.scale
         out: list[tuple[int, int, int]] = []
-        for (bid, ox), i, im, g in zip(hits, idx, imgs, got):
+        for (bid, ox), (b, _), im, g in zip(hits, met, imgs, got):
             e = self._extent(state, me, im, g)
             if e is None:
-                b = cands.pairs[i][0]
                 e = contact_extent(t.c, t.s, b.c, b.s, ox)
             elif not self.certify:
                 e = round(math.ldexp(e, scale))
