@@ -233,6 +233,27 @@ def test_the_picture_draws_the_candidate_where_its_own_log_puts_it(tmp_path, pap
     assert tuple(xy[0]) == (float(before[0]), float(before[1] - Fraction(ev[k]["drop"])))
 
 
+def test_r04_the_picture_draws_the_candidates_children_where_its_split_puts_them(tmp_path, paper20):
+    g = paper20
+    ev = events_of(g)
+    k = next(i for i, e in enumerate(ev) if e["k"] == "split")
+    # the candidate's midpoint M off by 1/64 in x: both children carry it (their first vertex)
+    vs = [list(v) for v in ev[k]["vertices"]]
+    for v in vs:
+        v[0] = golden.frac(Fraction(v[0]) + Fraction(1, 64))
+    ev[k]["vertices"] = vs
+    cand = check.load_candidate(folder(tmp_path, "c", {"events.jsonl": lines(ev)}))
+    rep = check.compare(g, cand)
+    assert rep.first.event == k and "vertices differ" in rep.first.what
+    ov = check.overlay(g, cand, rep)
+    mine = [xy for style, xy, _ in ov.outlines if style == "candidate"]
+    gold = [xy for style, xy, _ in ov.outlines if style == "golden"]
+    assert [[tuple(p) for p in xy] for xy in mine] == [[(float(Fraction(v[n])), float(Fraction(v[n + 1]))) for n in (0, 2, 4)]
+                                                       for v in vs]
+    assert len(gold) == 2 and mine[0][0][0] - gold[0][0][0] == 1 / 64
+    assert "blue: golden's children" in ov.caption and "red dashed: the candidate's children" in ov.caption
+
+
 def test_the_caption_names_only_what_is_drawn(tmp_path, paper20):
     g = paper20
     # a rest where golden moves: no candidate outline, no red dashes in the caption

@@ -11,6 +11,10 @@ every suite set; here:
   or AGREE when the mutant's files are the golden set's: no false alarm, no
   misplaced verdict;
 - every mutant is caught by at least two suite sets;
+- the planted bugs the issue names (R before L, R15's tolerance tenfold, a
+  float64 midpoint, float64 coordinates after a fall, a float floor(u n))
+  are caught at the record that holds the mistake: the diagonal draw, the
+  fracture draw, the split, the move, the removal draw;
 - a mistake of order alone (children listed B first, vacating in descending
   id, a stack for the unstable list, splits in descending id) gets an order
   hint naming the rules that fix the order wherever it is caught;
@@ -71,6 +75,24 @@ def test_every_mutant_is_caught_by_at_least_two_suite_sets(matrix):
     for m in mutants.MUTANTS:
         caught = [name for name, cell in matrix.cells[m.name].items() if cell.caught]
         assert len(caught) >= 2, (m.name, caught)
+
+
+#: the planted bugs issue 25 names and the record that holds each mistake, where the suite must catch it
+AT_THE_CAUSE = {
+    "R8-right-before-left": r"draw \d+ \(diagonal\): outcome differs",
+    "R15-tolerance-tenfold": r"draw \d+ \(fracture\): (c|outcome) differs",
+    "R4-midpoint-float64": r"split of triangle \d+: vertices differ",
+    "R2-float64-after-fall": r"move of triangle \d+: p differs",
+    "R12-float-floor": r"draw \d+ \(remove\): outcome differs",
+}
+
+
+def test_the_issues_planted_bugs_are_caught_at_the_record_that_holds_the_mistake(matrix):
+    for name, what in AT_THE_CAUSE.items():
+        caught = {s: cell.what for s, cell in matrix.cells[name].items() if cell.caught}
+        assert len(caught) >= 2, (name, caught)
+        for s, w in caught.items():
+            assert re.fullmatch(what, w), (name, s, w)
 
 
 #: the mistakes of order alone: the same triangles taken in another order
