@@ -1,16 +1,31 @@
 """The figures and tables of docs/paper.md's "The paradox" (issue 24), from a ``triclast study`` of both stress rules.
 
-Usage::
+Usage (the 10 x 10 study of docs/paper.md, 16 seeds of each rule)::
+
+    nice -n 10 triclast study size --sizes 10 --seeds 0:16 --param stress=fair-share,load-paths \\
+        --jobs 1 --out out/paradox10
+    PYTHONPATH=src python bench/paradox_figures.py out/paradox10 --docs docs
+
+and with the 20 x 20 sample too (8 seeds)::
 
     nice -n 10 triclast study size --sizes 10,20 --seeds 0:16 --seeds-for 20=0:8 \\
         --param stress=fair-share,load-paths --jobs 1 --out out/paradox
     PYTHONPATH=src python bench/paradox_figures.py out/paradox --docs docs
 
+It prints the table of docs/paper.md's "The paradox" (:func:`summary_table`;
+tests/test_r21_r27_load_paths.py keeps the page equal to the tables it
+copies).
+
 It reads only what the study wrote (``size_loads.csv``, ``size.csv``,
 ``size_runs.csv``, ``size_fractal.csv`` and each task's ``grading.csv``,
-``state.json`` and ``load_shares.csv``), copies the tables to
+``history.csv``, ``readings.csv`` and ``state.json``), copies the tables to
 ``docs/paradox/`` and draws, in the style of the paper's figures,
 
+- ``docs/img/paradox_curves.png``: the compression curves of figure 9 from
+  yield, every reading of the sub-sample's void ratio (fixed, moving,
+  whole sample), e - e(sigma_y) against sigma / sigma_y, the median and
+  5-95 % of the seeds per rule and size (where at least half the seeds
+  still run), and ``docs/paradox/curves_from_yield.csv`` its numbers;
 - ``docs/img/paradox_zero_load.png``: the share of a pass's fractures that
   broke a triangle carrying no load at the pass start, against the stress
   from yield, per rule and size (pooled over the seeds);
@@ -40,16 +55,85 @@ def _f(v):
     return None if v in ("", None) else float(v)
 
 
+#: the table of docs/paper.md's "The paradox": (measure of size.csv, its heading, digits)
+SUMMARY = (("zero_load_fractures", "fractures at zero load", 3), ("zero_load_fractures_y5", "the same from yield", 3),
+           ("little_load_fractures", "fractures at < 1/4 of the fair share", 3), ("net_fall", "fall of e", 3),
+           ("early", "early share", 2),
+           ("early_y5", "early share from yield", 2),
+           ("fall_y5", "fall of e from yield", 3), ("decades_y5", "decades of stress from yield", 2),
+           ("max_generation", "deepest generation", 0), ("e0", "e0", 3))
+
+
+def _num(v, digits):
+    return "-" if v in ("", None) else f"{float(v):.{digits}f}"
+
+
+def summary_table(folder):
+    """docs/paper.md's table of the paradox, from the study's tables copied to *folder* (docs/paradox).
+
+    One row per stress rule and size: the seeds, and for each measure of
+    :data:`SUMMARY` the median over the seeds with its 95 % bootstrap
+    interval in brackets; then the fractal dimension of the pooled grading
+    at the stop with its 95 % interval (``size_fractal.csv``), and the
+    shape verdict of docs/calibration.md
+    (:func:`triclast.ensemble.calibrate.shape_verdict`) of the curve from
+    the first pass (the net fall from e0) and from yield.
+    """
+    folder = Path(folder)
+    rows = _rows(folder / "size.csv")
+    fractal = {(r["stress"], r["nx"]): r for r in _rows(folder / "size_fractal.csv")
+               if abs(float(r["per_initial"]) - 10.415) < 1e-9}
+    groups = sorted({(r["stress"], int(r["nx"])) for r in rows}, key=lambda k: (k[1], k[0]))
+    from triclast.ensemble.calibrate import shape_verdict
+
+    runs = _rows(folder / "size_runs.csv")
+    head = ("| rule | size | seeds | " + " | ".join(h for _, h, _ in SUMMARY)
+            + " | D at the stop | shape (figure 9's verdict) | from yield |")
+    out = [head, "|---|---|---|" + "---|" * len(SUMMARY) + "---|---|---|"]
+    for rule, n in groups:
+        by = {r["measure"]: r for r in rows if (r["stress"], int(r["nx"])) == (rule, n)}
+        cells = []
+        for m, _, d in SUMMARY:
+            r = by.get(m)
+            if r is None or r["median"] in ("", None):
+                cells.append("-")
+            elif r["ci_lo"] in ("", None):
+                cells.append(_num(r["median"], d))
+            else:
+                cells.append(f"{_num(r['median'], d)} [{_num(r['ci_lo'], d)}, {_num(r['ci_hi'], d)}]")
+        f = fractal.get((rule, str(n)))
+        if f is None or f["D"] in ("", None):
+            dcell = "no power law" + (f" ({float(f['power_law_share']):.0%} of resamples)" if f and f["power_law_share"] else "")
+        else:
+            dcell = f"{float(f['D']):.2f} [{_num(f['lo'], 2)}, {_num(f['hi'], 2)}]"
+        seeds = by["e0"]["n"] if "e0" in by else "?"
+        mine = [r for r in runs if (r["stress"], int(r["nx"])) == (rule, n)]
+        verdicts = []
+        for early, fall in (("early", "net_fall"), ("early_y5", "fall_y5")):
+            got = [float(r[early]) for r in mine if r[early] not in ("", None)]
+            verdicts.append(shape_verdict(_f(by[early]["median"]) if early in by else None,
+                                          _f(by[fall]["median"]) if fall in by else None,
+                                          sum(1 for v in got if v > 0.5) / len(got) if got else 0.0))
+        out.append(f"| {rule} | {n} x {n} | {seeds} | " + " | ".join(cells) + f" | {dcell} | " + " | ".join(verdicts) + " |")
+    return "\n".join(out) + "\n"
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("study", help="the study folder (triclast study size ... --out DIR)")
     ap.add_argument("--docs", default="docs", help="the docs folder to write into")
     ap.add_argument("--seed", type=int, default=0, help="the seed of the sample pictures")
+    ap.add_argument("--size", type=int, default=10, help="the sample size (squares a side) of the sample pictures")
     args = ap.parse_args(argv)
     import matplotlib
 
     matplotlib.use("Agg")
+    import warnings
+
     import numpy as np
+
+    # a grid stress no seed reaches gives an all-nan column: drawn as a gap, not worth a warning
+    warnings.filterwarnings("ignore", "All-NaN slice encountered", RuntimeWarning)
 
     from triclast import plot
     from triclast.effects.loads import LoadPaths
@@ -62,6 +146,75 @@ def main(argv=None):
         shutil.copyfile(root / name, docs / "paradox" / name)
     colors = {"fair-share": "tab:blue", "load-paths": "tab:orange"}
     styles = {10: "-", 20: "--", 40: ":"}
+
+    # the compression curves from yield, every reading (figure 9's, and the two other readings of e)
+    from fractions import Fraction
+
+    from triclast.measures import yield_point
+
+    runs = _rows(root / "size_runs.csv")
+    readings = ("fixed", "moving", "whole")
+    grid = np.logspace(0.0, 2.0, 81)
+    fig, axes = plot.subplots(1, 3, figsize=(7.2, 2.8), gridspec_kw={"wspace": 0.38})
+    table = []
+    for key in sorted({(r["stress"], int(r["nx"])) for r in runs}):
+        rule, n = key
+        curves: dict[str, list[np.ndarray]] = {k: [] for k in readings}
+        for r in runs:
+            if (r["stress"], int(r["nx"])) != key:
+                continue
+            hist = [{"pass": int(h["pass"]), "stress": float(h["stress"]), "fractures": int(h["fractures"]),
+                     "n": int(h["n"])} for h in _rows(root / "tasks" / r["task"] / "history.csv")]
+            y = yield_point(hist, Fraction(5, 100))
+            if y is None:
+                continue
+            rd = _rows(root / "tasks" / r["task"] / "readings.csv")
+            pts = [(float(p["stress"]) / y["stress"], p) for p in rd[1:] if p["stress"]]
+            for k in readings:
+                e_from = float(rd[0][k])
+                for x, p in pts:
+                    if x < 1.0:
+                        e_from = float(p[k])
+                xs = np.array([x for x, _ in pts if x >= 1.0])
+                es = np.array([float(p[k]) for x, p in pts if x >= 1.0]) - e_from
+                # e at each grid stress: the last level at or below it (nan beyond the run's last level)
+                idx = np.searchsorted(xs, grid, side="right") - 1
+                v = np.where(idx >= 0, es[np.clip(idx, 0, None)] if len(es) else 0.0, 0.0)
+                v = np.where(grid <= (xs[-1] if len(xs) else 1.0), v, np.nan)
+                curves[k].append(v)
+        for ax, k in zip(axes, readings):
+            arr = np.array(curves[k])
+            alive = np.sum(~np.isnan(arr), axis=0)
+            ok = alive >= max(1, (len(arr) + 1) // 2)
+            med = np.where(ok, np.nanmedian(np.where(np.isnan(arr), np.nan, arr), axis=0), np.nan)
+            lo = np.where(ok, np.nanpercentile(arr, 5, axis=0), np.nan)
+            hi = np.where(ok, np.nanpercentile(arr, 95, axis=0), np.nan)
+            ax.fill_between(grid, lo, hi, step="post", color=colors[rule], alpha=0.12, lw=0)
+            ax.step(grid, med, styles.get(n, "-"), where="post", color=colors[rule], lw=1,
+                    label=f"{rule}, {n} x {n} ({len(arr)})")
+            for x, m, a, b, na in zip(grid, med, lo, hi, alive):
+                table.append({"stress": rule, "nx": n, "reading": k, "sigma_over_sigma_y": f"{x:.6g}",
+                              "seeds": int(na), "median": "" if np.isnan(m) else f"{m:.6g}",
+                              "p5": "" if np.isnan(a) else f"{a:.6g}", "p95": "" if np.isnan(b) else f"{b:.6g}"})
+    titles = {"fixed": "(a) sub-sample, fixed window (figure 9)", "moving": "(b) sub-sample, moving window",
+              "whole": "(c) whole sample below the surface"}
+    for ax, k in zip(axes, readings):
+        ax.set_xscale("log")
+        plot.log_ticks(ax, "x")
+        ax.set_xlabel(r"$\sigma/\sigma_y$ (log scale)")
+        ax.set_title(titles[k], fontsize=7)
+    axes[0].set_ylabel(r"$e - e(\sigma_y)$")
+    axes[0].legend(fontsize=6, loc="lower left")
+    with open(docs / "paradox" / "curves_from_yield.csv", "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(table[0]))
+        w.writeheader()
+        w.writerows(table)
+    plot.save(axes[0], docs / "img" / "paradox_curves.png",
+              caption="The compression curves from yield under both stress rules: the void ratio of (a) the sub-sample "
+                      "(10-60 % of H, the paper's figure 9), (b) the sub-sample between 10 % and 60 % of the surface "
+                      "height, (c) the whole sample below the surface, less its value at the 5 % yield stress sigma_y, "
+                      "against sigma/sigma_y; the median (line) and 5-95 % (band) of the seeds, drawn where at least "
+                      "half of them still run. The number of seeds in brackets.")
 
     # the share of fractures at zero load, pass by pass (binned by stress from yield)
     loads = _rows(root / "size_loads.csv")
@@ -125,7 +278,7 @@ def main(argv=None):
     fig, axes = plot.subplots(1, 2, figsize=(7.2, 3.9), gridspec_kw={"wspace": 0.15})
     states = {}
     for rule in ("fair-share", "load-paths"):
-        t = f"nx10_stress{rule}_seed{args.seed:04d}"
+        t = f"nx{args.size}_stress{rule}_seed{args.seed:04d}"
         st = load_state(root / "tasks" / t / "state.json")
         lp = LoadPaths(st)
         lp.update()
@@ -140,10 +293,12 @@ def main(argv=None):
     fig.colorbar(axes[0].collections[0], ax=list(axes), orientation="horizontal", label=plot.LOAD_LABEL, shrink=0.6,
                  pad=0.22, aspect=40)
     plot.save(axes[0], docs / "img" / "paradox_loads.png",
-              caption=f"Seed {args.seed}, 10 x 10, at the stop: the sample coloured by the load each triangle carries per unit "
+              caption=f"Seed {args.seed}, {args.size} x {args.size}, at the stop: the sample coloured by the load each triangle "
+                      "carries per unit "
                       "stress (the load paths of R22-R25, log scale; pale grey: none). Under the fair share (left) the loads "
                       "decided nothing; under load paths (right) they decided every fracture.")
-    print("wrote", docs / "img" / "paradox_zero_load.png", docs / "img" / "paradox_grading.png",
+    print(summary_table(docs / "paradox"))
+    print("wrote", docs / "img" / "paradox_curves.png", docs / "img" / "paradox_zero_load.png", docs / "img" / "paradox_grading.png",
           docs / "img" / "paradox_loads.png", "and", docs / "paradox")
 
 

@@ -441,6 +441,41 @@ def test_a_study_of_the_stress_rule_records_the_loads_and_tables_the_paradox(tmp
     assert {r["stress"] for r in rows} == {"fair-share", "load-paths"}
     assert all(float(r["zero_load_share"]) == 0 for r in rows if r["stress"] == "load-paths" and r["zero_load_share"])
     assert sum(int(r["fractures"]) for r in rows) > 0
+    # and docs/paper.md's "The paradox" is drawn and tabled from such a study by bench/paradox_figures.py
+    from triclast.commands.bench import load
+
+    pf = load("paradox_figures")
+    docs = tmp_path / "docs"
+    pf.main([str(out), "--docs", str(docs), "--size", "4"])
+    for name in ("curves", "zero_load", "grading", "loads"):
+        assert (docs / "img" / f"paradox_{name}.png").stat().st_size > 0
+    with open(docs / "paradox" / "curves_from_yield.csv") as fh:
+        curves = list(csv.DictReader(fh))
+    assert {(r["stress"], r["reading"]) for r in curves} == {(s, k) for s in ("fair-share", "load-paths")
+                                                            for k in ("fixed", "moving", "whole")}
+    # every run that yields is on its curve at sigma_y, and the curve ends where fewer than half of them still run
+    at_yield = [r for r in curves if float(r["sigma_over_sigma_y"]) == 1.0]
+    assert len(at_yield) == 6 and all(1 <= int(r["seeds"]) <= 2 and r["median"] for r in at_yield)
+    assert all(not r["median"] for r in curves if int(r["seeds"]) * 2 < int(at_yield[0]["seeds"]))
+    table = pf.summary_table(docs / "paradox").splitlines()
+    lp = next(line for line in table if line.startswith("| load-paths | 4 x 4 |"))
+    assert lp.split(" | ")[3].startswith("0.000 ")                     # R26 again, as the table says it
+
+
+def test_the_paradox_table_in_the_docs_is_the_studys():
+    # docs/paper.md's numbers are those of the study tables committed beside it (docs/paradox/, from bench/paradox_figures.py)
+    from pathlib import Path
+
+    from triclast.commands.bench import load
+
+    docs = Path(__file__).resolve().parents[1] / "docs"
+    text = (docs / "paper.md").read_text()
+    section = text[text.index("## The paradox"):]
+    section = section[:section.find("\n## ", 3)] if "\n## " in section[3:] else section
+    assert load("paradox_figures").summary_table(docs / "paradox") in section, (
+        "docs/paper.md 'The paradox': paste the table bench/paradox_figures.py prints")
+    for name in ("curves", "zero_load", "grading", "loads"):
+        assert f"img/paradox_{name}.png" in section and (docs / "img" / f"paradox_{name}.png").is_file()
 
 
 def test_figure_8b_colours_the_sample_by_load(tmp_path):
