@@ -43,11 +43,39 @@ def cell(table: list[dict[str, str]], measure: str, ci: bool = False, fmt: str =
 
 
 def study_time(folder: Path) -> str:
-    """The ensemble's wall time and its tasks' time, from ensemble.json and the task rows."""
+    """The tasks' time from the task rows, and the ensemble's wall time when its last invocation ran every task.
+
+    A resumed study's ensemble.json times only the last invocation (the
+    complete tasks it skipped cost it nothing), so its wall time is left
+    out then: docs/paper.md gives the time of each invocation.
+    """
     info = json.loads((folder / "ensemble.json").read_text())
     secs = [float(r["seconds"]) for r in rows(folder / "ensemble.csv") if r.get("seconds")]
-    return (f"{info['tasks']} runs, {info['seconds'] / 60:.0f} min of wall time, {sum(secs) / 60:.0f} min of task time "
+    wall = f"{info['seconds'] / 60:.0f} min of wall time, " if not info.get("skipped") else ""
+    return (f"{info['tasks']} runs, {wall}{sum(secs) / 60:.0f} min of task time "
             f"(median {sorted(secs)[len(secs) // 2]:.0f} s a run, longest {max(secs):.0f} s)")
+
+
+def void_rise(folder: Path, study: str, key: str) -> dict[str, list[float]]:
+    """Per group of *key*: the solid's centroid fall over the whole sample's e0, in d0, run by run.
+
+    The solid and the voids fill the sample space, so the solid's moment
+    falls by as much as the voids' rises: S * (centroid fall) is the voids'
+    area times the mean height they rose, and over the void area below the
+    surface at the start (whole_e0 * S) it is the mean rise of those voids.
+    """
+    out: dict[str, list[float]] = {}
+    for r in rows(folder / f"{study}_runs.csv"):
+        if r["centroid_drop"] and r["whole_e0"] and float(r["whole_e0"]) > 0:
+            out.setdefault(r[key], []).append(float(r["centroid_drop"]) / float(r["whole_e0"]))
+    return out
+
+
+def spread_text(v: list[float], fmt: str = ".2f") -> str:
+    """'median (min to max, n = ...)' of a list of run values."""
+    v = sorted(v)
+    mid = v[len(v) // 2] if len(v) % 2 else (v[len(v) // 2 - 1] + v[len(v) // 2]) / 2
+    return f"{mid:{fmt}} ({v[0]:{fmt}} to {v[-1]:{fmt}}, n = {len(v)})"
 
 
 def size_tables(folder: Path) -> None:
@@ -76,6 +104,10 @@ def size_tables(folder: Path) -> None:
                              ("half_work_at", "half the change by: eq. 4 (share of log stress)", False, ".2f"),
                              ("half_area_at", "half the change by: areas", False, ".2f")):
         print(f"| {name} | " + " | ".join(cell(t, m, ci, fmt, nx=n) for n in sizes) + " |")
+    rise = void_rise(folder, "size", "nx")
+    print("| mean rise of the voids (centroid fall / whole e0, d0; min to max) | "
+          + " | ".join(spread_text(rise[n]) if n in rise else "-" for n in sizes) + " |")
+    print("| the sub-sample's height (d0) | " + " | ".join(f"{0.5 * int(n):g}" for n in sizes) + " |")
     fr = rows(folder / "size_fractal.csv") if (folder / "size_fractal.csv").exists() else []
     if fr:
         print("\nD of the pooled sub-sample grading (number form) at c triangles per initial triangle:\n")

@@ -110,3 +110,40 @@ def test_r12_resume_from_saved_state_matches_uninterrupted(tmp_path):
     second.initialise(35)
     assert state_hash(second.state) == state_hash(whole.state)
     assert second.stream.drawn == whole.stream.drawn
+
+
+def _site_shape(vertices):
+    """A triangle's vertices relative to the corner of its unit square, or None when it is not half of one."""
+    xs, ys = [v[0] for v in vertices], [v[1] for v in vertices]
+    x0, y0 = min(xs), min(ys)
+    if any(F(c).denominator != 1 for c in xs + ys) or max(xs) - x0 != 1 or max(ys) - y0 != 1:
+        return None
+    return (x0, y0), frozenset((x - x0, y - y0) for x, y in vertices)
+
+
+@pytest.mark.parametrize("pattern", ["/", "\\"])
+def test_r12_the_loose_sample_is_the_solid_array_with_vacancies(pattern):
+    """Removal and falls of whole triangles leave every triangle on a site of the solid array: every void is an
+    empty half-square, and the sub-sample's e0 is its vacant sites over its occupied ones (docs/paper.md, 'What
+    figure 9 needs')."""
+    from triclast.measures import subsample, subsample_void_ratio
+
+    solid_shapes = {_site_shape(t.vertices())[1] for t in State.solid(10, 10, pattern)}
+    assert len(solid_shapes) == 2  # the two halves of a square the pattern cuts
+    for seed in range(3):
+        sim = init_sim(10, 10, seed=seed, pattern=pattern)
+        sim.initialise(1000)
+        st = sim.state
+        sites = set()
+        for t in st:
+            site = _site_shape(t.vertices())
+            assert site is not None and site[1] in solid_shapes, (seed, t.id, t.vertices())
+            (x0, y0), shape = site
+            sites.add((x0 % st.W, y0, shape))
+        assert len(sites) == len(st)  # no two on one site
+        sub = subsample(st)
+        assert sub.y0.denominator == sub.y1.denominator == 1  # the 10 x 10 window's bounds are whole rows
+        inside = 2 * st.W * (sub.y1 - sub.y0)
+        occupied = sum(1 for _x, y, _s in sites if sub.y0 <= y < sub.y1)
+        assert 0 < inside - occupied < inside
+        assert subsample_void_ratio(st) == F(inside - occupied, occupied)

@@ -147,11 +147,24 @@ def stop_rules(scene: Scene) -> str:
 def work_equation_why(mine: Mapping[str, Any], runs: Sequence[Mapping[str, Any] | None] = ()) -> str:
     """Figure 7b's 'why': the paper's contrast, and which curve makes half its change first here (this run, and over *runs*).
 
-    *mine* and each of *runs* are the ``work`` records of
-    :func:`triclast.paper.analysis.analyse` (``half_area_at``,
-    ``half_work_at``: where the area-based curve and eq. 4's have made half
-    their change, as a share of the log-stress range).
+    Parameters
+    ----------
+    mine : Mapping
+        This run's ``work`` record of :func:`triclast.paper.analysis.analyse`:
+        ``half_area_at`` and ``half_work_at``, where the area-based curve and
+        eq. 4's have made half their change, as a share of the log-stress
+        range (None without a K).
+    runs : Sequence of Mapping or None
+        Every seed's ``work`` record (empty for one seed).
 
+    Returns
+    -------
+    str
+        The paper's words, which curve is the earlier here and in how many
+        of the seeds with a K.
+
+    Examples
+    --------
     >>> why = work_equation_why({"half_area_at": 0.6, "half_work_at": 0.8},
     ...                         [{"half_area_at": 0.6, "half_work_at": 0.8}, {"half_area_at": 0.9, "half_work_at": 0.8}])
     >>> "earlier than the work equation's (60 % against 80 %" in why, "earlier in 1 of the 2 seeds" in why
