@@ -231,9 +231,9 @@ def test_paper_seeds_bands_spread_and_a_resume_of_the_seeds(tmp_path, capsys, mo
         assert (out / "seeds" / "tasks" / "seed0004" / f).read_bytes() == (one / f).read_bytes(), f
     # Ctrl-C in the seeds' stage: resumed from the checkpoint written when seed 3's compression ended,
     # the complete seed is not run again and the files are those of the uninterrupted run
-    import triclast.paper.seeds as seeds_stage
+    import triclast.paper.run as paper_run
 
-    real, calls = seeds_stage.seed_task, []
+    real, calls = paper_run.seed_task, []
 
     def stop_at_the_second(task, root):
         calls.append(task.name)
@@ -241,11 +241,11 @@ def test_paper_seeds_bands_spread_and_a_resume_of_the_seeds(tmp_path, capsys, mo
             raise KeyboardInterrupt
         return real(task, root)
 
-    monkeypatch.setattr(seeds_stage, "seed_task", stop_at_the_second)
+    monkeypatch.setattr(paper_run, "seed_task", stop_at_the_second)
     cut = tmp_path / "cut"
     assert main(["paper", *SMALL, "--no-fig4", "--seeds", "3:6", "--out", str(cut)]) == 130
     assert (cut / "checkpoint.json").exists() and json.loads((cut / "run.json").read_text())["status"] == "interrupted"
-    monkeypatch.setattr(seeds_stage, "seed_task", lambda task, root: calls.append(task.name) or real(task, root))
+    monkeypatch.setattr(paper_run, "seed_task", lambda task, root: calls.append(task.name) or real(task, root))
     assert main(["paper", "--out", str(cut), "--resume", "--quiet"]) == 0
     assert calls == ["seed0004", "seed0005", "seed0005"]
     for f in ("compression.csv", "flow.csv", "seeds/tasks/seed0004/flow.csv", "seeds/tasks/seed0005/state_final.json"):

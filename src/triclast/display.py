@@ -151,24 +151,44 @@ def _svg_open(cv: _Canvas, below: float = 0) -> str:
             f'viewBox="0 0 {cv.w:.2f} {cv.h + below:.2f}" font-family="sans-serif">')
 
 
-def _raster(state: State, width: int, color_by: str | None, highlight: collections.abc.Collection[int]) -> bytes:
-    """PNG bytes of the whole sample drawn by matplotlib (Agg), for big samples.
+def _fill(t: Tri, highlight: collections.abc.Collection[int], color_by: str | None, rmax: int) -> tuple[str, float]:
+    """A triangle's fill colour and opacity, the same in the vector and the rasterised picture."""
+    if t.id in highlight:
+        return "#d62728", 1.0
+    if color_by == "generation":
+        return generation_colour(t.r, rmax if rmax >= len(_PALETTE) else None), 0.6
+    return "#bfbfbf", 1.0
 
-    A bare Figure on an Agg canvas: pyplot and the notebook's backend are left alone.
+
+def _raster(state: State, width: int, color_by: str | None, highlight: collections.abc.Collection[int]) -> bytes:
+    """PNG bytes of the whole sample, drawn as the vector picture is (same fills, same images), for big samples.
+
+    A bare Figure on an Agg canvas and one PolyCollection: pyplot and the notebook's backend are left alone.
     """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.collections import PolyCollection
+    from matplotlib.colors import to_rgba
     from matplotlib.figure import Figure
-
-    from triclast import plot
 
     top = max(state.H, state.top() / state.one)
     dpi = 100
     fig = Figure(figsize=(width / dpi, max(0.5, width / dpi * top / state.W)), dpi=dpi)
     FigureCanvasAgg(fig)
     ax = fig.add_axes((0, 0, 1, 1))
-    plot.draw_sample(state, ax=ax, color_by=color_by, linewidth=0.0 if len(state) > 20000 else 0.1,
-                     highlight=highlight, frame=True)
+    ax.set_xlim(0, state.W)
+    ax.set_ylim(0, top)
     ax.set_axis_off()
+    inv = _Per(state.one)
+    rmax = max((t.r for t in state), default=0)
+    polys: list[_XY] = []
+    faces: list[tuple[float, float, float, float]] = []
+    for t in state:
+        face = to_rgba(*_fill(t, highlight, color_by, rmax))
+        for xy in _images(state, t, inv, 0.0, float(state.W)):
+            polys.append(xy)
+            faces.append(face)
+    ax.add_collection(PolyCollection(polys, facecolors=faces, edgecolors="k",
+                                     linewidths=0.0 if len(state) > 20000 else 0.1))
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=dpi)
     return buf.getvalue()
@@ -231,12 +251,8 @@ def state_svg(state: triclast.state.State, width: int = WIDTH, highlight: collec
         show = (n <= 80) if labels is None else labels
         texts = []
         for t in state:
-            if t.id in hl:
-                fill = 'fill="#d62728"'
-            elif color_by == "generation":
-                fill = f'fill="{generation_colour(t.r, rmax if rmax >= len(_PALETTE) else None)}" fill-opacity="0.6"'
-            else:
-                fill = 'fill="#bfbfbf"'
+            colour, opacity = _fill(t, hl, color_by, rmax)
+            fill = f'fill="{colour}"' + (f' fill-opacity="{opacity}"' if opacity < 1 else "")
             tip = _tip(t)
             for xy in _images(state, t, inv, 0.0, float(state.W)):
                 out.append(cv.poly(xy, fill, tip))

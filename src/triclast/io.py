@@ -39,6 +39,7 @@ from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
 from typing import IO, Literal, NotRequired, Protocol, TypedDict, TypeVar, overload
 
+from triclast.build import build_hand_made, set_bookkeeping
 from triclast.contract import CONTRACT_VERSION
 from triclast.errors import OutputError, StateFormatError, TriclastError
 from triclast.kernel.dyadic import fmt
@@ -194,8 +195,6 @@ def state_from_dict(d: object, where: str = "state file", validate: bool = True)
 
     Raises StateFormatError naming what is wrong.
     """
-    from triclast.scene import build_hand_made, set_bookkeeping
-
     if not isinstance(d, dict):
         raise StateFormatError(f"{where}: not a JSON object")
     if d.get("format") != STATE_FORMAT:

@@ -23,7 +23,8 @@ from collections.abc import Iterator
 from fractions import Fraction
 from typing import TYPE_CHECKING, Self, TypeAlias, cast, overload
 
-from triclast.errors import InvariantError, PrecisionError, SceneError
+from triclast.display import state_svg, tri_svg
+from triclast.errors import InvariantError, NoSuchTriangle, PrecisionError, SceneError
 from triclast.index import SpatialIndex
 from triclast.kernel import dyadic
 from triclast.kernel.exact import EXACT
@@ -107,8 +108,6 @@ class Tri:
 
     def _repr_svg_(self) -> str:
         """Jupyter: the triangle in its neighbourhood (see :func:`triclast.display.tri_svg`)."""
-        from triclast.display import tri_svg
-
         return tri_svg(self)
 
     def vertices(self) -> Vertices:
@@ -254,8 +253,6 @@ class State:
         try:
             return self.tris[tid]
         except (KeyError, TypeError):
-            from triclast.errors import NoSuchTriangle
-
             raise NoSuchTriangle(f"there is no triangle {tid!r} in this state") from None
 
     def __contains__(self, tid: object) -> bool:
@@ -271,8 +268,6 @@ class State:
 
     def _repr_svg_(self) -> str:
         """Jupyter: the sample as SVG, size-capped (see :func:`triclast.display.state_svg`)."""
-        from triclast.display import state_svg
-
         return state_svg(self)
 
     # ---------------------------------------------------------------- building

@@ -22,7 +22,7 @@ import numpy as np
 import numpy.typing as npt
 
 from triclast.ensemble.executors import Executor, TaskFunction, make_executor
-from triclast.ensemble.tasks import Row, Task
+from triclast.ensemble.tasks import EXTRAS, Row, Task
 from triclast.errors import SceneError
 from triclast.io import make_folder, save_state, state_hash, write_atomic, write_json
 from triclast.progress import Lines, bar_for
@@ -86,17 +86,6 @@ COLUMNS = (
     "seconds",
     "error",
 )
-
-
-#: measures a task may record besides the standard ones, and the file each writes into its folder
-EXTRAS = {
-    "readings": "readings.csv",   # the sub-sample's void ratio under three readings, per level (VoidRatioReadings)
-    "flow": "flow.csv",           # solid area across the sub-sample's bounds, per pass (BoundaryFlow)
-    "grading": "grading_history.csv",  # sub-sample triangles by generation, per level (GradingHistory)
-    "settlement": "settlement.csv",  # the whole sample's centroid, surface and void ratio below it, per pass (Settlement)
-    "fractures": "subsample_fractures.csv",  # the sub-sample's own fractures by generation, per level (SubsampleFractures)
-    "loads": "load_shares.csv",   # the load each pass's fractured triangles carried, under either stress rule (LoadShares)
-}
 
 
 def _extra_reporters(task: Task, scene: Scene) -> dict[str, ExtraReporter]:

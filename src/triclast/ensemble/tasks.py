@@ -11,7 +11,7 @@ from typing import Any, TypeAlias
 from triclast.errors import SceneError
 from triclast.scene import Scene
 
-__all__ = ["Task", "parse_seeds", "parse_param", "make_tasks", "fmt_value", "PARAM_TYPES", "MAX_TASKS", "Value"]
+__all__ = ["EXTRAS", "Task", "parse_seeds", "parse_param", "make_tasks", "fmt_value", "PARAM_TYPES", "MAX_TASKS", "Value"]
 
 #: the value of a parameter a --param varies (of the type ``PARAM_TYPES`` gives its field)
 Value: TypeAlias = int | float | str | bool
@@ -43,6 +43,17 @@ PARAM_TYPES: dict[str, type[Value]] = {
     "slices": int,
     "stress": str,
     "unit_weight": float,
+}
+
+
+#: measures a task may record besides the standard ones, and the file each writes into its folder
+EXTRAS = {
+    "readings": "readings.csv",   # the sub-sample's void ratio under three readings, per level (VoidRatioReadings)
+    "flow": "flow.csv",           # solid area across the sub-sample's bounds, per pass (BoundaryFlow)
+    "grading": "grading_history.csv",  # sub-sample triangles by generation, per level (GradingHistory)
+    "settlement": "settlement.csv",  # the whole sample's centroid, surface and void ratio below it, per pass (Settlement)
+    "fractures": "subsample_fractures.csv",  # the sub-sample's own fractures by generation, per level (SubsampleFractures)
+    "loads": "load_shares.csv",   # the load each pass's fractured triangles carried, under either stress rule (LoadShares)
 }
 
 
@@ -155,7 +166,7 @@ class Task:
         The parameters this task varies, in the grid's order.
     extras : tuple of str
         Measures the task records besides the standard ones (see
-        :data:`triclast.ensemble.run.EXTRAS`): ``"readings"``, ``"flow"``,
+        :data:`EXTRAS`): ``"readings"``, ``"flow"``,
         ``"grading"``.
     options : str
         Canonical JSON of the options of a task function other than
@@ -194,8 +205,6 @@ def make_tasks(base: Scene, seeds: Sequence[int], params: Sequence[tuple[str, Se
     *extras* names measures every task records besides the standard ones;
     *options* (a JSON-ready dict) are the options of the task function.
     """
-    from triclast.ensemble.run import EXTRAS
-
     extra_names = tuple(extras)
     opts = json.dumps(options, sort_keys=True) if options else ""
     for x in extra_names:

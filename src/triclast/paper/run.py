@@ -3,20 +3,25 @@
 from __future__ import annotations
 
 import contextlib
+import json
 import time
+import traceback
 from collections.abc import Callable, Iterable, Mapping
 from fractions import Fraction
+from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from triclast import checkpoint as ckpt
 from triclast import measures
 from triclast.checkpoint import CheckpointDict, Interrupts
 from triclast.ensemble.executors import Executor
+from triclast.ensemble.tasks import Row, Task
 from triclast.errors import SceneError
 from triclast.golden.format import frac
 from triclast.io import save_state, state_hash, write_atomic, write_json
 from triclast.paper import analysis, explicit, figures, implicit_voids
 from triclast.paper import fig4 as fig4_study
+from triclast.paper import seeds as seeds_stage
 from triclast.paper.files import Progress, Say, figure_files, fmt_g, save_figure
 from triclast.paper.options import CHECKPOINT, ITERATION_STATE, PAPER_ITERATIONS, PaperOptions
 from triclast.paper.report import docs_folder, report, shape_of_curve
@@ -35,7 +40,7 @@ from triclast.simulation import Reporter, Simulation
 if TYPE_CHECKING:
     import matplotlib.axes
 
-__all__ = ["reproduce", "compression_reporters", "reporter_list", "check_scene", "ITERATION_STATE"]
+__all__ = ["reproduce", "seed_task", "compression_reporters", "reporter_list", "check_scene", "ITERATION_STATE"]
 
 
 
@@ -355,11 +360,9 @@ def _stages(scene: Scene, folder: RunFolder, opt: PaperOptions, progress: Progre
     # further seeds --------------------------------------------------------
     others: list[dict[str, Any]] = []
     if opt.seeds:
-        from triclast.paper import seeds as seeds_stage
-
         compression_checkpoint(sim)  # a stop in the seeds' stage resumes here, not in the compression
         t1 = time.perf_counter()
-        others = seeds_stage.run(scene, opt, folder, executor=executor, say=say, progress=progress is not None)
+        others = seeds_stage.run(scene, opt, folder, seed_task, executor=executor, say=say, progress=progress is not None)
         times["seeds"] = time.perf_counter() - t1
 
     drawing = 0.0
@@ -392,3 +395,25 @@ def _stages(scene: Scene, folder: RunFolder, opt: PaperOptions, progress: Progre
         write_atomic(folder.file("report.md"), report(scene, opt, summary, docs=docs_folder(folder.path)))
     cp_path.unlink(missing_ok=True)  # complete: state_final.json and the data files hold everything
     return summary
+
+
+def seed_task(task: Task, root: str | Path) -> Row:
+    """Run one seed's paper data into ``root/tasks/<name>/``; returns its ensemble row (never raises but for Ctrl-C)."""
+    folder = Path(root) / "tasks" / task.name
+    row: Row = {"task": task.name, "seed": task.seed}
+    t0 = time.perf_counter()
+    try:
+        opt = PaperOptions.from_dict(json.loads(task.options)["paper"])
+        with RunFolder(folder, force=True, command="paper seed", info={"task": task.name, "key": task.key},
+                       argv=["paper", "--seed", str(task.seed)]) as rf:
+            s = reproduce(task.scene(), rf, opt, log=None)
+            f = s["final"]
+            row.update(status="complete", triangles=f["triangles"], passes=f["passes"], levels=f["levels"],
+                       stress=f["stress"], stop=f["stopped_by"], void_ratio_initial=s["loose"]["float"],
+                       void_ratio=f["float"], fractal_dimension=f["fractal_dimension"], generations=max(f["generations"]),
+                       sha256=f["sha256"], seconds=round(time.perf_counter() - t0, 3))
+            s.update({"key": task.key, "row": row})
+            write_json(rf.file("summary.json"), s)
+    except Exception as exc:  # a failed seed is a row, not the end of the run
+        row.update(status="failed", error=f"{type(exc).__name__}: {exc}", traceback=traceback.format_exc())
+    return row

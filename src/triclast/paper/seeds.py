@@ -13,10 +13,7 @@ the run of DIR itself; :func:`run` returns the other seeds' data
 from __future__ import annotations
 
 import functools
-import time
-import traceback
-from pathlib import Path
-from typing import Any
+from typing import Any, Protocol
 
 from triclast.ensemble.executors import Executor
 from triclast.ensemble.tasks import Row, Task
@@ -25,10 +22,20 @@ from triclast.paper.options import PaperOptions
 from triclast.runfolder import RunFolder
 from triclast.scene import Scene
 
-__all__ = ["run", "seed_task", "tasks_for", "SEEDS_DIR"]
+__all__ = ["run", "tasks_for", "SeedTask", "SEEDS_DIR"]
 
 #: the seeds' ensemble folder inside a paper run's folder
 SEEDS_DIR = "seeds"
+
+
+
+class SeedTask(Protocol):
+    """What runs one seed: writes ``root/tasks/<name>/`` and returns the seed's row, never raising but for Ctrl-C.
+
+    :func:`triclast.paper.run.seed_task` is the one; the driver hands it in, so that this stage never imports the driver.
+    """
+
+    def __call__(self, task: Task, root: str) -> Row: ...
 
 
 def _task_options(opt: PaperOptions) -> dict[str, Any]:
@@ -45,36 +52,12 @@ def tasks_for(scene: Scene, opt: PaperOptions) -> list[Task]:
     return ens.make_tasks(scene, list(opt.seeds), options={"paper": _task_options(opt)})
 
 
-def seed_task(task: Task, root: str | Path) -> Row:
-    """Run one seed's paper data into ``root/tasks/<name>/``; returns its ensemble row (never raises but for Ctrl-C)."""
-    import json
+def run(scene: Scene, opt: PaperOptions, folder: RunFolder, seed_task: SeedTask, executor: Executor | None = None,
+        say: Say | None = None, progress: bool = True) -> list[dict[str, Any]]:
+    """Run the further seeds into ``folder/seeds``, each by *seed_task*.
 
-    from triclast.io import write_json
-    from triclast.paper.run import reproduce
-
-    folder = Path(root) / "tasks" / task.name
-    row: Row = {"task": task.name, "seed": task.seed}
-    t0 = time.perf_counter()
-    try:
-        opt = PaperOptions.from_dict(json.loads(task.options)["paper"])
-        with RunFolder(folder, force=True, command="paper seed", info={"task": task.name, "key": task.key},
-                       argv=["paper", "--seed", str(task.seed)]) as rf:
-            s = reproduce(task.scene(), rf, opt, log=None)
-            f = s["final"]
-            row.update(status="complete", triangles=f["triangles"], passes=f["passes"], levels=f["levels"],
-                       stress=f["stress"], stop=f["stopped_by"], void_ratio_initial=s["loose"]["float"],
-                       void_ratio=f["float"], fractal_dimension=f["fractal_dimension"], generations=max(f["generations"]),
-                       sha256=f["sha256"], seconds=round(time.perf_counter() - t0, 3))
-            s.update({"key": task.key, "row": row})
-            write_json(rf.file("summary.json"), s)
-    except Exception as exc:  # a failed seed is a row, not the end of the run
-        row.update(status="failed", error=f"{type(exc).__name__}: {exc}", traceback=traceback.format_exc())
-    return row
-
-
-def run(scene: Scene, opt: PaperOptions, folder: RunFolder, executor: Executor | None = None, say: Say | None = None,
-        progress: bool = True) -> list[dict[str, Any]]:
-    """Run the further seeds into ``folder/seeds``; returns their data (a :func:`~triclast.paper.analysis.read_run` dict a seed)."""
+    Returns their data, a :func:`~triclast.paper.analysis.read_run` dict a seed.
+    """
     from triclast import ensemble as ens
     from triclast.errors import SceneError
     from triclast.paper.analysis import read_run
