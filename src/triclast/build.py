@@ -57,6 +57,8 @@ def set_bookkeeping(state: State, *, constraints: Mapping[int | str, Sequence[in
 
     Parameters
     ----------
+    state : State
+        Changed in place.
     constraints : dict id -> (D, L, R), optional
         Ids may be ints or their decimal strings (as in a state file);
         each constraint is FLOOR (-1) or an id below the next id (R9).
@@ -65,7 +67,10 @@ def set_bookkeeping(state: State, *, constraints: Mapping[int | str, Sequence[in
     next_id : int, optional
         At least one above every id in use (ids are never reused, R5).
 
-    Raises SceneError naming what is wrong.
+    Raises
+    ------
+    SceneError
+        Naming what is wrong.
 
     Examples
     --------
@@ -112,6 +117,42 @@ def build_hand_made(width: int, height: int, triangles: Sequence[HandTriangle], 
     y >= 0) and so is every pair (no overlapping interiors, images across
     the wrap-around included); an error names the triangle or the pair.
     The right-angle vertex is normalised into [0, W) (R3).
+
+    Parameters
+    ----------
+    width, height : int
+        The sample's W (at least 2) and H (at least 1), in d0.
+    triangles : sequence of (P, Q, R)
+        Each point a pair [x, y]; P is the right-angle vertex.
+    ids : sequence of int, optional
+        The triangles' ids (distinct, >= 0); default 0, 1, 2, ... in the
+        order given.
+    generations : sequence of int, optional
+        Each triangle's generation r, checked against its leg.
+    validate : bool
+        Check every pair for overlapping interiors (a state file written by
+        triclast skips it only when it was checked already).
+
+    Returns
+    -------
+    State
+        At the scale of the finest coordinate given, no bookkeeping (see
+        :func:`set_bookkeeping`).
+
+    Raises
+    ------
+    SceneError
+        Naming the triangle or pair that is wrong, and how.
+
+    Examples
+    --------
+    >>> st = build_hand_made(4, 2, [((1, 0), (1, 1), (0, 0)), ("3/2", 0, "3/2", "1/2", 1, 0)])
+    Traceback (most recent call last):
+      ...
+    triclast.errors.SceneError: triangle 1 must be three points (P, Q, R)
+    >>> st = build_hand_made(4, 2, [((1, 0), (1, 1), (0, 0)), (("3/2", 0), ("3/2", "1/2"), (1, 0))])
+    >>> [(t.id, t.r) for t in st], st.scale
+    ([(0, 0), (1, 2)], 1)
     """
     if isinstance(width, bool) or not isinstance(width, int) or width < 2:
         raise SceneError(f"width must be an integer >= 2 (R3), got {width!r}")
