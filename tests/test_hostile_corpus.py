@@ -29,17 +29,21 @@ import subprocess
 import sys
 import time
 from dataclasses import dataclass, field
+from fractions import Fraction
 from pathlib import Path
 
 import pytest
 
 import triclast
+import triclast.diagnostics
+import triclast.plot
 from triclast import checkpoint as ckpt
 from triclast import golden, measures
 from triclast.cli import main
 from triclast.errors import TriclastError
 from triclast.scene import Scene, load_scene
 from triclast.simulation import Simulation
+from triclast.state import State
 
 SRC = str(Path(triclast.__file__).resolve().parents[1])
 LONG = "n" * 300  # a file name over 255 bytes
@@ -85,6 +89,16 @@ SCENES = {  # name -> TOML text; every one is refused
     "subsample_reversed": '[measures]\nsubsample = ["6/10", "1/10"]\n',
     "subsample_one": '[measures]\nsubsample = ["1/10"]\n',
     "huge_decimal": '[sample]\nwidth = 4\nheight = 4\ntriangles = [{p = ["1e2000000", 0], q = [1, 1], r = [0, 0]}]\n',
+    # issue 27: what init let through although golden refused it, sizes and coordinates out of range
+    "fracture_yes": '[sample]\nnx = 3\nny = 3\n[effects]\nfracture = "yes"\n',
+    "width_huge": "[sample]\nwidth = 1000000000\nheight = 4\ntriangles = [{p = [1, 0], q = [1, 1], r = [0, 0]}]\n",
+    "width_60000": "[sample]\nwidth = 60000\nheight = 1\ntriangles = [{p = [1, 0], q = [1, 1], r = [0, 0]}]\n",
+    "height_huge": "[sample]\nwidth = 4\nheight = 1000000000\ntriangles = [{p = [1, 0], q = [1, 1], r = [0, 0]}]\n",
+    "y_2_1100": f"[sample]\nwidth = 4\nheight = 4\ntriangles = [{{p = [1, {2**1100}], q = [1, 1], r = [0, 0]}}]\n",
+    "y_2_1100_text": f'[sample]\nwidth = 4\nheight = 4\ntriangles = [{{p = [1, "{2**1100}"], q = [1, 1], r = [0, 0]}}]\n',
+    "id_2_70": f"[sample]\nwidth = 4\nheight = 4\ntriangles = [{{p = [1, 0], q = [1, 1], r = [0, 0], id = {2**70}}}]\n",
+    "deep_nesting": "[sample]\nnx = " + "[" * 20000 + "]" * 20000 + "\n",
+    "pattern_20mb": '[sample]\npattern = "' + "x" * 2_000_000 + '"\n',
     "not_utf8": b"\xff\xfe[\x00s\x00",
     "binary": bytes(range(256)),
 }
@@ -202,6 +216,18 @@ def box(tmp_path_factory):
     d["scene"]["fracture"]["m"] = 5.0
     d["sha256"] = ckpt.body_hash(d)
     (root / "P_rehashed_scene" / "checkpoint.json").write_text(json.dumps(d))
+    # edited and rehashed (issue 27): refused by what the checkpoint means
+    rehashed = {
+        "P_nan_stress_rehashed": lambda d: d["fracture"]["ramp"].update(stress=float("nan")),
+        "P_drawn_rehashed": lambda d: d["state"]["rng"].update(drawn=10**18),
+        "P_history_cut_rehashed": lambda d: d["fracture"]["history"].pop(),
+    }
+    for name, edit in rehashed.items():
+        shutil.copytree(root / "P_int", root / name)
+        d = json.loads(json.dumps(cp))
+        edit(d)
+        d["sha256"] = ckpt.body_hash(d)
+        (root / name / "checkpoint.json").write_text(json.dumps(d))
     shutil.copytree(root / "P_int", root / "P_garbage")
     (root / "P_garbage" / "checkpoint.json").write_text('{"format": "triclast-checkpoint", "vers')
     # issue 27's data-loss traps: a user's file where an export writes, links out of the folder, FIFOs, a user's report
@@ -224,6 +250,15 @@ def box(tmp_path_factory):
     (root / "C_fifo").mkdir()
     os.mkfifo(root / "C_fifo" / "events.jsonl")
     os.mkfifo(root / "scenes" / "fifo.toml")
+    (root / "scenes" / "iterations_float.toml").write_text("[sample]\nnx = 3\nny = 3\n[run]\niterations = 1.5\n")
+    # ensembles for check --ensemble: 3 runs against 5 (no test can fail), and runs of another scene
+    curves = (root / "G" / "curves.json").read_text()
+    for name, n in (("E3", 3), ("E5", 5), ("E8", 8), ("E8_other", 8)):
+        for k in range(n):
+            (root / name / f"run-{k}").mkdir(parents=True)
+            (root / name / f"run-{k}" / "curves.json").write_text(curves)
+            sc = Scene(nx=3, ny=3, iterations=6, seed=k, passes=3, m=3.0 if name != "E8_other" else 5.0, a=3.0)
+            (root / name / f"run-{k}" / "scene.json").write_text(json.dumps(sc.to_dict()))
     return root
 
 
@@ -325,7 +360,7 @@ def _cli_cases():
         C("paper --resume a file", "paper", "--out", "{box}/afile", "--resume"),
     ]
     for name in ("P_truncated_curve", "P_edited_scene", "P_edited_state", "P_no_hash", "P_version", "P_iteration",
-                 "P_rehashed_scene", "P_garbage"):
+                 "P_rehashed_scene", "P_garbage", "P_nan_stress_rehashed", "P_drawn_rehashed", "P_history_cut_rehashed"):
         cases.append(C(f"paper --resume {name}", "paper", "--out", f"{{box}}/{name}", "--resume", "--quiet"))
     # --- golden
     cases += [
@@ -435,6 +470,36 @@ def _cli_cases():
         C("init --out link", *INIT, "--out", "{box}/rlink", needle="symbolic link"),
         C("init --force keeps a user's .draft.tmp", *INIT, "--out", "{box}/R_draft", "--force", needle="did not write (.draft.tmp)"),
         C("init a FIFO scene file", "init", "{box}/scenes/fifo.toml", "--out", o, out=["o"], needle="FIFO"),
+        # issue 27: accepted although wrong, tracebacks, hangs
+        C("init --iterations over a file's iterations = 1.5", "init", "{box}/scenes/iterations_float.toml", "--iterations", "2",
+          "--out", o, "--quiet", out=["o"], needle="run.iterations must be an integer"),
+        C("golden a file's iterations = 1.5", "golden", "{box}/scenes/iterations_float.toml", "--out", o, "--quiet", out=["o"],
+          needle="run.iterations must be an integer"),
+        C("calibrate --a ''", "calibrate", "--a", "", "--out", o, "--quiet", out=["o"], needle="--a: no values"),
+        C("calibrate --m '' --a ''", "calibrate", "--m", "", "--a", "", "--out", o, "--quiet", out=["o"], needle="no values"),
+        C("calibrate --m 1,,2", "calibrate", "--m", "1,,2", "--out", o, "--quiet", out=["o"], needle="an empty value"),
+        C("ensemble --param m=1,,2", "ensemble", "--param", "m=1,,2", "--param", "passes=1", "--seeds", "0:2", "--out", o,
+          "--quiet", out=["o"], needle="an empty value"),
+        C("paper --snapshots 1,,2", *PAPER, "--snapshots", "1,,2", "--out", o, out=["o"], needle="an empty value"),
+        C("paper --seeds huge", *PAPER, "--seeds", "0:99999999999999999999999", "--out", o, out=["o"], needle="more than"),
+        C("ensemble --seeds huger", "ensemble", "--seeds", "0:99999999999999999999999", "--out", o, "--quiet", out=["o"],
+          needle="more than"),
+        C("calibrate --seeds huge", "calibrate", "--seeds", "0:99999999999999999999999", "--out", o, "--quiet", out=["o"],
+          needle="more than"),
+        C("paper --accuracy-eps 0.5", *PAPER, "--accuracy", "float-eps", "--accuracy-eps", "0.5", "--out", o, out=["o"],
+          needle="--no-size-limit"),
+        C("paper --resume --jobs without seeds", "paper", "--out", "{box}/P_int", "--resume", "--jobs", "2", "--quiet",
+          needle="without --seeds"),
+        C("check --ensemble --alpha 0", "check", "--ensemble", "{box}/E8", "{box}/E8", "--alpha", "0", "--out", o, out=["o"],
+          needle="strictly between 0 and 1"),
+        C("check --ensemble --alpha 1", "check", "--ensemble", "{box}/E8", "{box}/E8", "--alpha", "1", "--out", o, out=["o"],
+          needle="strictly between 0 and 1"),
+        C("check --ensemble --alpha 2", "check", "--ensemble", "{box}/E8", "{box}/E8", "--alpha", "2", "--out", o, out=["o"],
+          needle="strictly between 0 and 1"),
+        C("check --ensemble 3 runs against 5", "check", "--ensemble", "{box}/E3", "{box}/E5", "--out", o, out=["o"],
+          needle="no difference can be detected"),
+        C("check --ensemble of another scene", "check", "--ensemble", "{box}/E8", "{box}/E8_other", "--out", o, out=["o"],
+          needle="not all of one scene"),
         C("bench --out a user's folder", "bench", "speed", "--quick", "--out", "{box}/mine", needle="not empty"),
         C("bench --out a user's folder --force", "bench", "speed", "--quick", "--out", "{box}/mine", "--force",
           needle="did not write"),
@@ -494,10 +559,29 @@ def _api_cases():
         "hand_made constraint id never used": lambda: triclast.hand_made(4, 4, [((1, 0), (1, 1), (0, 0))], constraints={0: (5, 5, 5)}),
         "state[unknown]": lambda: triclast.solid(3, 3)[99999],
         "Scene m tiny": lambda: Scene(m=1e-300),
+        "new_simulation fracture m=-1 without the effect": lambda: triclast.new_simulation(
+            triclast.solid(), effects=["falling"], fracture={"m": -1}),
+        "new_simulation fracture key without the effect": lambda: triclast.new_simulation(
+            triclast.solid(), effects=["falling"], fracture={"zz": 1}),
+        "draw_sample color_by bogus": lambda: triclast.plot.draw_sample(triclast.solid(3, 3), color_by="bogus"),
+        "State.add degenerate": lambda: State(4, 4).add((1, 1, 1, 1, 1, 1)),
+        "State.add legs of 2": lambda: State(4, 4).add((2, 0, 2, 2, 0, 0)),
+        "State scale -3": lambda: State(4, 4, scale=-3),
+        "contacts eps=-1": lambda: triclast.diagnostics.contacts(triclast.solid(3, 3), 0, eps=-1),
+        "plot.save x.bogus": lambda: triclast.plot.save(triclast.plot.draw_sample(triclast.solid(3, 3)), "x.bogus"),
+        "ensemble_compare alpha 0": lambda: __import__("triclast.golden.ensemble_check", fromlist=["x"]).ensemble_compare(
+            [], [], alpha=0),
         "load_state a bad hash": None,  # filled in by the test (needs the sandbox)
         "checkpoint.load garbage": None,
     }
-    return [Case(f"api {k}", call=v) for k, v in calls.items()]
+    type_errors = {  # a wrong type at the public function: TypeError naming the argument
+        "State.add Fraction coordinates": lambda: State(4, 4).add((Fraction(1), 0, 1, 1, 0, 0)),
+        "State.add float coordinates": lambda: State(4, 4).add((1.0, 0, 1, 1, 0, 0)),
+        "load_scene 123": lambda: load_scene(123),
+        "load_state None": lambda: triclast.io.load_state(None),
+    }
+    return ([Case(f"api {k}", call=v) for k, v in calls.items()]
+            + [Case(f"api {k}", call=v, extra={"error": TypeError}) for k, v in type_errors.items()])
 
 
 CASES = _cli_cases() + _api_cases()
@@ -531,7 +615,7 @@ def test_hostile_input_ends_cleanly_and_touches_nothing_else(case, box, capsys, 
             fn = lambda: load_state(box / "states" / "hash.json")  # noqa: E731
         elif case.name == "api checkpoint.load garbage":
             fn = lambda: ckpt.load(box / "P_garbage" / "checkpoint.json")  # noqa: E731
-        with pytest.raises(TriclastError) as info:
+        with pytest.raises(case.extra.get("error", TriclastError)) as info:
             fn()
         assert str(info.value).strip() and "\n" not in str(info.value)
     else:

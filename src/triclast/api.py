@@ -228,6 +228,10 @@ def new_simulation(sample: State | Scene | str | Path | Mapping[str, object] | N
         raise SceneError(f"fracture must be a dict of Fracture's keyword arguments, got {fracture!r}")
     if draws is not None and (isinstance(draws, (str, bytes)) or not hasattr(draws, "__iter__")):
         raise SceneError(f"draws must be a list of floats u or 53-bit integers, got {draws!r}")
+    if fracture and not any(e == "fracture" or getattr(e, "name", None) == "fracture" for e in effects):
+        # parameters of an effect that is not there would be ignored: a user who set m = -1 would never hear of it
+        raise SceneError(f"fracture= sets the parameters of the fracture effect, which is not among effects {list(effects)!r}: "
+                         "add 'fracture' to effects or drop fracture=")
     kw = {"m": DEFAULT_M, "a": DEFAULT_A, **fracture}
     objs = [e if not isinstance(e, str) else make_effect(e, pattern=pattern, fracture=kw) for e in effects]
     stream = ReplayStream(list(draws), tape=tape) if draws is not None else None

@@ -49,18 +49,20 @@ import _thread
 import contextlib
 import hashlib
 import json
+import math
 import signal
 import threading
 import time
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from pathlib import Path
 from types import FrameType
-from typing import Literal, NotRequired, Self, TypedDict, cast
+from typing import Any, Literal, NotRequired, Self, TypedDict, cast
 
 from triclast.effects.fracture import FractureProgress
 from triclast.errors import StateFormatError
 from triclast.io import StateDict, read_json, state_from_dict, state_to_dict, stream_from_dict, write_json
 from triclast.kernel.protocol import Kernel
+from triclast.rng import Stream
 from triclast.scene import Scene
 from triclast.simulation import Reporter, Simulation
 
@@ -92,6 +94,7 @@ class CheckpointDict(TypedDict):
     fracture: FractureProgress | None
     written: str
     kernel: NotRequired[dict[str, object]]
+    next_draw: NotRequired[int | None]
     sha256: NotRequired[str]
     path: NotRequired[str]
 
@@ -112,12 +115,23 @@ def payload(sim: Simulation, *, command: str, scene: Scene, stages: dict[str, ob
         "options": options or {},
         "stages": stages or {},
         "iteration": sim.iteration,
-        "state": state_to_dict(sim.state, sim.stream),
+        "state": state_to_dict(sim.state.exact(), sim.stream),
         "fracture": fracture.progress() if fracture is not None else None,
         "written": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
         # the kernel's counts so far (a Shapely kernel's decisions and fallbacks), so that a resumed run counts the whole run
         "kernel": sim.state.kernel.summary(),
+        # the draw the stream gives next: ties rng.drawn to the stream itself (see check_meaning)
+        "next_draw": _next_draw(sim.stream),
     }
+
+
+def _next_draw(stream: Stream) -> int | None:
+    """The 53-bit value *stream* would draw next, without drawing it (None for a scripted stream)."""
+    snap = stream.snapshot()
+    pcg = snap["pcg64"]
+    if pcg is None:
+        return None
+    return Stream(state={"state": pcg["state"], "inc": pcg["inc"]}, drawn=snap["drawn"]).bits("checkpoint", None)
 
 
 def body_hash(d: Mapping[str, object]) -> str:
@@ -163,7 +177,71 @@ def load(path: str | Path) -> CheckpointDict:
             raise StateFormatError(f"{path}: checkpoint key {key!r} is missing or not a {kind.__name__}")
     d["path"] = str(path)
     # the keys a resume reads are checked above, and the whole body is what save() wrote (its hash matched)
-    return cast(CheckpointDict, d)
+    cp = cast(CheckpointDict, d)
+    check_meaning(cp, path)
+    return cp
+
+
+def _finite(v: object) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) and v > 0
+
+
+def check_meaning(cp: CheckpointDict, where: str | Path = "checkpoint") -> None:
+    """StateFormatError unless the checkpoint's parts agree with one another, as a run writes them.
+
+    Its hash says it is the file save() wrote; a body edited and rehashed
+    would still resume into a run reported complete with wrong results.
+    So what it holds is checked by its meaning: the stream's position
+    gives the draw recorded beside it (``next_draw``), the iteration lies
+    in the scene's initialisation, and the compression's progress holds
+    together: one summary per pass, one curve point per completed level,
+    each point its pass's stress and count, the stresses positive, finite
+    and rising, and the last count the state's.
+    """
+    def bad(what: str) -> StateFormatError:
+        return StateFormatError(f"{where}: {what}; the checkpoint was altered (start the run again with --force)")
+
+    state = cp["state"]
+    stream = stream_from_dict(state, where=where) if state.get("rng") is not None else None
+    if stream is not None and "next_draw" in cp and cp["next_draw"] is not None and _next_draw(stream) != cp["next_draw"]:
+        raise bad(f"rng.drawn = {stream.drawn} is not where the stream stood (its next draw is not the one recorded)")
+    run = cp["scene"].get("run", {}) if isinstance(cp["scene"], dict) else {}
+    iterations = run.get("iterations") if isinstance(run, dict) else None
+    if cp["iteration"] < 0 or (isinstance(iterations, int) and cp["iteration"] > iterations):
+        raise bad(f"iteration {cp['iteration']} is not one of the scene's {iterations} iterations")
+    progress = cp.get("fracture")
+    if progress is None:
+        return
+    try:
+        # JSON as a hand may have edited it: every key and type is checked below (a KeyError or TypeError is "malformed")
+        ramp = cast("dict[str, Any]", progress["ramp"])
+        history = cast("list[dict[str, Any]]", progress["history"])
+        curve = cast("list[dict[str, Any]]", ramp["curve"])
+        if ramp["stress"] is not None and not _finite(ramp["stress"]):
+            raise bad(f"the stress ramp stands at {ramp['stress']!r}, not a stress > 0")
+        if ramp["passes"] != len(history):
+            raise bad(f"the ramp counts {ramp['passes']} passes and the history holds {len(history)}")
+        done = [h for h in history if h["level_complete"]]
+        if not ramp["level"] == len(curve) == len(done):
+            raise bad(f"the ramp counts {ramp['level']} levels, the curve holds {len(curve)} points and the history "
+                      f"{len(done)} completed levels")
+        last = 0.0
+        for k, h in enumerate(history, 1):
+            if h["pass"] != k:
+                raise bad(f"pass {k} of the history is numbered {h['pass']!r}")
+            st = h["stress"]
+            if st is not None and (not _finite(st) or st < last):
+                raise bad(f"pass {k} ran at the stress {st!r}, not a finite stress at or above the one before")
+            last = st if st is not None else last
+        for p, h in zip(curve, done):
+            if p["pass"] != h["pass"] or p["stress"] != h["stress"] or p["triangles"] != h["triangles"]:
+                raise bad(f"curve point {p.get('level')!r} is not the level its pass {h['pass']} completed")
+        if history and history[-1]["triangles"] != len(state["triangles"]):
+            raise bad(f"the last pass left {history[-1]['triangles']} triangles and the state holds {len(state['triangles'])}")
+        if ramp["fractures"] != sum(h["fractures"] for h in history):
+            raise bad("the ramp's fractures are not the sum of the passes'")
+    except (KeyError, TypeError, IndexError, AttributeError):
+        raise bad("the compression's progress is malformed") from None
 
 
 def resume_simulation(checkpoint: CheckpointDict, scene: Scene, reporters: Sequence[Reporter] = (),

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 from collections.abc import Sequence
 from types import ModuleType
@@ -64,15 +65,32 @@ def main(argv: Sequence[str] | None = None) -> int:
     except TriclastError as exc:
         print(f"triclast: error: {exc}", file=sys.stderr)
         return 2
+    except BrokenPipeError:
+        # the reader of stdout stopped (``triclast golden --list | head``): not an error of the command's; the
+        # interpreter's last flush must not fail again, so stdout goes to devnull, and the status is a shell's for SIGPIPE
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+        return 141
     except OSError as exc:
         # every writer turns its OSErrors into OutputError; this is the net under a reader or library that does not
         print(f"triclast: error: {output_error(exc, doing='use')}", file=sys.stderr)
         return 2
     except KeyboardInterrupt as exc:
-        folder = getattr(exc, "triclast_folder", None)
-        where = f"; {folder} is marked 'interrupted' in its run.json" if folder else "; nothing was left half-written"
-        print(f"triclast: interrupted{where}", file=sys.stderr)
-        return 130
+        return _interrupted(exc)
+    except Exception as exc:
+        # Ctrl-C or SIGTERM that lands while a library converts a ctypes call's arguments (rtree) comes back as a
+        # ctypes.ArgumentError naming the KeyboardInterrupt: it is the interruption, not a failure
+        if type(exc).__name__ == "ArgumentError" and "KeyboardInterrupt" in str(exc):
+            return _interrupted(exc)
+        raise
+
+
+def _interrupted(exc: BaseException) -> int:
+    folder = getattr(exc, "triclast_folder", None)
+    where = f"; {folder} is marked 'interrupted' in its run.json" if folder else "; nothing was left half-written"
+    print(f"triclast: interrupted{where}", file=sys.stderr)
+    return 130
 
 
 if __name__ == "__main__":  # pragma: no cover

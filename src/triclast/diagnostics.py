@@ -86,9 +86,17 @@ def _state(obj: State | Simulation) -> State:
 
 
 def _eps(obj: State | Simulation, eps: Fraction | int | str | None) -> Fraction:
-    """The tolerance asked for, else the simulation's fracture eps, else R15's default."""
+    """The tolerance asked for (checked: a number in [0, 1)), else the simulation's fracture eps, else R15's default."""
     if eps is not None:
-        return Fraction(eps)
+        if isinstance(eps, bool) or not isinstance(eps, (Fraction, int, str, float)):
+            raise TypeError(f"eps must be a Fraction, an int or a 'num/den' string, not {type(eps).__name__}")
+        try:
+            e = Fraction(repr(eps)) if isinstance(eps, float) else Fraction(eps)
+        except (ValueError, ZeroDivisionError):
+            raise SceneError(f"eps must be a number or 'num/den', got {eps!r}"[:200]) from None
+        if not 0 <= e < 1:
+            raise SceneError(f"eps is R15's relative contact tolerance, a number in [0, 1), got {eps!r}")
+        return e
     effect = getattr(obj, "effect", None)
     fr = effect("fracture") if effect is not None else None
     return getattr(fr, "eps", EPS) if fr is not None else EPS

@@ -408,7 +408,15 @@ def load_state(path: str | Path, with_stream: Literal[True]) -> tuple[State, Str
 @overload
 def load_state(path: str | Path, with_stream: bool) -> State | tuple[State, Stream]: ...
 def load_state(path: str | Path, with_stream: bool = False) -> State | tuple[State, Stream]:
-    """Read a state file; with *with_stream*, also the Stream positioned where it was saved."""
+    """Read a state file; with *with_stream*, also the Stream positioned where it was saved.
+
+    >>> load_state(None)
+    Traceback (most recent call last):
+    ...
+    TypeError: load_state(path): path must be a state file's path (str or Path), not NoneType
+    """
+    if not isinstance(path, (str, Path)):
+        raise TypeError(f"load_state(path): path must be a state file's path (str or Path), not {type(path).__name__}")
     d = read_json(path, "state file")
     state = state_from_dict(d, where=str(path))
     if not with_stream:
@@ -425,6 +433,12 @@ def stream_from_dict(d: Mapping[str, object], where: str | Path = "state file") 
     if not isinstance(rng, dict):
         raise StateFormatError(f"{where}: bad 'rng' entry")
     try:
-        return Stream(state={"state": int(rng["pcg64"]["state"]), "inc": int(rng["pcg64"]["inc"])}, drawn=int(rng["drawn"]))
+        state, inc, drawn = int(rng["pcg64"]["state"]), int(rng["pcg64"]["inc"]), rng["drawn"]
     except (KeyError, TypeError, ValueError):
         raise StateFormatError(f"{where}: bad 'rng' entry") from None
+    # PCG64's state and increment are 128-bit numbers, the increment odd; a count of draws is an integer >= 0
+    if not 0 <= state < 2**128 or not 0 < inc < 2**128 or inc % 2 == 0:
+        raise StateFormatError(f"{where}: rng.pcg64 is not a PCG64 state (128-bit state, odd 128-bit increment)")
+    if isinstance(drawn, bool) or not isinstance(drawn, int) or not 0 <= drawn < 2**64:
+        raise StateFormatError(f"{where}: rng.drawn must be the number of draws taken, an integer >= 0, got {drawn!r}"[:300])
+    return Stream(state={"state": state, "inc": inc}, drawn=drawn)

@@ -12,6 +12,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from triclast.errors import SceneError
+
 if TYPE_CHECKING:
     # only for the type checker (matplotlib is imported when a picture is drawn); the names are spelled out in
     # full in the public signatures, so that the API reference links them without importing them
@@ -151,6 +153,8 @@ def draw_sample(state: triclast.state.State, ax: matplotlib.axes.Axes | None = N
     """
     from matplotlib.collections import PolyCollection
 
+    if color_by not in ("generation", "size", None):
+        raise SceneError(f"draw_sample(color_by=...): color_by must be 'generation', 'size' or None, got {color_by!r}"[:200])
     ax = axes(ax)
     polys, tris = _polys(state)
     if color_by in ("generation", "size"):
@@ -318,8 +322,16 @@ def save(ax_or_fig: matplotlib.axes.Axes | matplotlib.figure.Figure, path: str |
     from matplotlib.transforms import Bbox
 
     fig = ax_or_fig.figure if hasattr(ax_or_fig, "figure") and not hasattr(ax_or_fig, "savefig") else ax_or_fig
-    assert isinstance(fig, Figure)  # an Axes' figure, or the figure itself (a sub-figure has no savefig)
+    if not isinstance(fig, Figure):  # an Axes' figure, or the figure itself (a sub-figure has no savefig)
+        raise TypeError(f"save(ax_or_fig, ...): give a matplotlib Axes or Figure, not {type(ax_or_fig).__name__}")
+    if not isinstance(path, (str, Path)):
+        raise TypeError(f"save(..., path): path must be a str or Path, not {type(path).__name__}")
     path = Path(path)
+    kind = path.suffix.lstrip(".").lower() or "png"
+    formats = fig.canvas.get_supported_filetypes()
+    if kind not in formats:
+        raise SceneError(f"save(..., path): {path.name} has the suffix .{kind}, which matplotlib cannot write; "
+                         f"use one of {', '.join('.' + k for k in sorted(formats))} (.png, or .svg for vector output)")
     own_dpi = fig.dpi
     fig.set_dpi(dpi)  # text is measured at the resolution it is drawn at
     try:
@@ -342,7 +354,7 @@ def save(ax_or_fig: matplotlib.axes.Axes | matplotlib.figure.Figure, path: str |
 
     try:
         with atomic_path(path) as tmp:
-            fig.savefig(tmp, dpi=dpi, bbox_inches=bbox, format=path.suffix.lstrip(".") or "png")
+            fig.savefig(tmp, dpi=dpi, bbox_inches=bbox, format=kind)
     finally:
         if close:
             import matplotlib.pyplot as plt

@@ -76,7 +76,7 @@ from triclast.kernel import dyadic
 from triclast.kernel.sweep import overlaps
 from triclast.kernel.triangle import generation, shape_error
 from triclast.paths import regular_file
-from triclast.state import PATTERNS, State
+from triclast.state import MAX_ID, PATTERNS, State
 
 if TYPE_CHECKING:
     from triclast.kernel.protocol import Kernel
@@ -105,6 +105,9 @@ class TriangleTable(TypedDict):
 #: a hand-made triangle (P, Q, R), each a point [x, y] (every part checked by :func:`build_hand_made`)
 HandTriangle = Sequence[object]
 
+#: the size no hand-made coordinate reaches: pictures, Shapely and VTK draw in float64
+FLOAT64_RANGE = 2**1024
+
 #: default Weibull modulus and coordination exponent (see docs/calibration.md)
 DEFAULT_M = 3.0
 DEFAULT_A = 3.0
@@ -130,12 +133,29 @@ def size_problem(scene: Scene) -> str | None:
     'the solid array of 1000000 x 10 squares holds 20000000 triangles, more than the 50000 this machine handles in reasonable time'
     >>> size_problem(Scene()) is None
     True
+
+    A hand-made sample is held to the same limit: by its triangles, and,
+    when replenishment refills it (rows of W squares up to the height H,
+    R12), by the W x H solid array it grows into.
+
+    >>> tri = {"p": [1, 0], "q": [1, 1], "r": [0, 0]}
+    >>> size_problem(Scene(width=60000, height=1, triangles=[tri]))  # doctest: +ELLIPSIS
+    'the hand-made sample of width 60000 and height 1, refilled by replenishment, grows to 120000 triangles, more than ...'
     """
-    n = 2 * scene.nx * scene.ny if scene.triangles is None else len(scene.triangles)
-    if n > LIMITS["triangles"]:
-        what = (f"the solid array of {scene.nx} x {scene.ny} squares holds" if scene.triangles is None
-                else "the hand-made sample holds")
-        return f"{what} {n} triangles, more than the {LIMITS['triangles']} this machine handles in reasonable time"
+    limit = LIMITS["triangles"]
+    if scene.triangles is None:
+        n = 2 * scene.nx * scene.ny
+        if n > limit:
+            return (f"the solid array of {scene.nx} x {scene.ny} squares holds {n} triangles, more than the {limit} "
+                    "this machine handles in reasonable time")
+    else:
+        n = len(scene.triangles)
+        if n > limit:
+            return f"the hand-made sample holds {n} triangles, more than the {limit} this machine handles in reasonable time"
+        grown = 2 * scene.W * scene.H
+        if scene.replenishment and grown > limit:
+            return (f"the hand-made sample of width {scene.W} and height {scene.H}, refilled by replenishment, grows to "
+                    f"{grown} triangles, more than the {limit} this machine handles in reasonable time")
     for key in ("layers", "slices"):
         v = getattr(scene, key)
         if v > LIMITS[key]:
@@ -152,9 +172,24 @@ _SECTIONS = {
 }
 
 
+def shown(v: object, limit: int = 60) -> str:
+    """``repr(v)``, cut to about *limit* characters: an error line names a value, it does not echo 20 MB of it.
+
+    >>> shown("x" * 10**7)[:12], len(shown("x" * 10**7)) < 100
+    ("'xxxxxxxxxxx", True)
+    """
+    try:
+        text = repr(v)
+    except ValueError:  # an integer past the int-to-str limit
+        return f"an integer of {int(v).bit_length()} bits" if isinstance(v, int) else type(v).__name__
+    if len(text) <= limit:
+        return text
+    return f"{text[:limit]}... ({len(text)} characters)"
+
+
 def _int(key: str, v: object, lo: int | None = None) -> int:
     if isinstance(v, bool) or not isinstance(v, int):
-        raise SceneError(f"{key} must be an integer, got {v!r}")
+        raise SceneError(f"{key} must be an integer, got {shown(v)}")
     if lo is not None and v < lo:
         raise SceneError(f"{key} must be >= {lo}, got {v}")
     return v
@@ -162,7 +197,7 @@ def _int(key: str, v: object, lo: int | None = None) -> int:
 
 def _num(key: str, v: object, positive: bool = True) -> float:
     if isinstance(v, bool) or not isinstance(v, (int, float)):
-        raise SceneError(f"{key} must be a number, got {v!r}")
+        raise SceneError(f"{key} must be a number, got {shown(v)}")
     try:
         f = float(v)
     except OverflowError:  # an integer too large for float64 (a float converts always)
@@ -180,7 +215,7 @@ def _frac(key: str, v: Fraction | int | float | str) -> Fraction:
             return Fraction(repr(v))
         return Fraction(v)
     except (TypeError, ValueError, ZeroDivisionError):
-        raise SceneError(f"{key} must be a number or 'num/den', got {v!r}") from None
+        raise SceneError(f"{key} must be a number or 'num/den', got {shown(v)}") from None
 
 
 @dataclass
@@ -223,7 +258,7 @@ class Scene:
         _int("sample.nx", self.nx, 2)
         _int("sample.ny", self.ny, 1)
         if self.pattern not in PATTERNS:
-            raise SceneError(f"sample.pattern must be '/' or '\\\\', got {self.pattern!r}")
+            raise SceneError(f"sample.pattern must be '/' or '\\\\', got {shown(self.pattern)}")
         if self.triangles is not None:
             if not isinstance(self.triangles, (list, tuple)):
                 raise SceneError(f"sample.triangles must be a list of tables, got {type(self.triangles).__name__}")
@@ -243,7 +278,7 @@ class Scene:
         _int("run.iterations", self.iterations, 0)
         for k in ("removal", "falling", "replenishment", "fracture"):
             if not isinstance(getattr(self, k), bool):
-                raise SceneError(f"effects.{k} must be true or false, got {getattr(self, k)!r}")
+                raise SceneError(f"effects.{k} must be true or false, got {shown(getattr(self, k))}")
         self.m = _num("fracture.m", self.m)
         if self.m < MIN_M:
             # R17's first stress is s0 * (...)**(1/m): for m this small it is 0 or inf for nearly every draw
@@ -270,7 +305,7 @@ class Scene:
         _int("measures.slices", self.slices, 1)
         lo, hi = (_frac("measures.subsample", v) for v in self.subsample)
         if not 0 <= lo < hi <= 1:
-            raise SceneError(f"measures.subsample must be two fractions 0 <= lo < hi <= 1, got {self.subsample!r}")
+            raise SceneError(f"measures.subsample must be two fractions 0 <= lo < hi <= 1, got {shown(self.subsample)}")
         self.subsample = (lo, hi)
 
     # ---------------------------------------------------------------- reading
@@ -290,17 +325,23 @@ class Scene:
                     raise SceneError(f"unknown key '{sec}.{key}' (known keys: {', '.join(sorted(_SECTIONS[sec]))})")
                 kw[key] = val
         fields = {f.name for f in dataclasses.fields(cls)}
+        given: dict[str, object] = {}
         for k, v in overrides.items():
             if k not in fields:
-                raise SceneError(f"unknown scene setting {k!r} (known: {', '.join(sorted(fields))})")
+                raise SceneError(f"unknown scene setting {shown(k)} (known: {', '.join(sorted(fields))})")
             if v is not None:
-                kw[k] = v
+                given[k] = v
         if "subsample" in kw:
             v = kw["subsample"]
             if not isinstance(v, (list, tuple)) or len(v) != 2:
                 raise SceneError("measures.subsample must be a list of two fractions [lo, hi]")
             kw["subsample"] = tuple(v)
-        return cls(**kw)  # type: ignore[arg-type]  # a user's values: validate() checks every one
+        if given and kw:
+            # the file's own values are checked as they are written, before an option replaces one: a file that
+            # one command refuses is refused by every command (init overrides effects.fracture, --iterations
+            # overrides run.iterations)
+            cls(**kw)  # type: ignore[arg-type]  # a user's values: validate() checks every one
+        return cls(**{**kw, **given})  # type: ignore[arg-type]  # a user's values: validate() checks every one
 
     @classmethod
     def from_toml(cls, path: str | Path, **overrides: object) -> Scene:
@@ -319,6 +360,8 @@ class Scene:
             raise SceneError(f"cannot read scene file {path}: {exc}") from None
         except tomllib.TOMLDecodeError as exc:
             raise SceneError(f"scene file {path} is not valid TOML: {exc}") from None
+        except RecursionError:
+            raise SceneError(f"scene file {path} nests arrays or tables too deeply to be a scene") from None
         sample = raw.get("sample")
         if isinstance(sample, dict) and sample.get("triangles") is not None:
             # nx, ny size the solid array only: in a file a user writes, taking one silently would run a sample
@@ -467,15 +510,23 @@ def enc_pt(p: Point) -> list[int | str]:
 
 
 def load_scene(path: str | Path | None = None, **overrides: object) -> Scene:
-    """A scene from a TOML file (or the defaults when *path* is None), with overrides."""
+    """A scene from a TOML file (or the defaults when *path* is None), with overrides.
+
+    >>> load_scene(123)
+    Traceback (most recent call last):
+    ...
+    TypeError: load_scene(path): path must be a scene file's path (str or Path) or None, not int
+    """
     if path is None:
         return Scene.from_dict({}, **overrides)
+    if not isinstance(path, (str, Path)):
+        raise TypeError(f"load_scene(path): path must be a scene file's path (str or Path) or None, not {type(path).__name__}")
     return Scene.from_toml(path, **overrides)
 
 
 def _point(name: str, p: object) -> tuple[Fraction, Fraction]:
     if not isinstance(p, (list, tuple)) or len(p) != 2:
-        raise SceneError(f"{name} must be a pair [x, y], got {p!r}")
+        raise SceneError(f"{name} must be a pair [x, y], got {shown(p)}")
     try:
         return dyadic.parse(p[0]), dyadic.parse(p[1])
     except ValueError as exc:
@@ -497,7 +548,9 @@ def set_bookkeeping(state: State, *, constraints: Mapping[int | str, Sequence[in
         Ids may be ints or their decimal strings (as in a state file);
         each constraint is FLOOR (-1) or an id below the next id (R9).
     unstable : list of int, optional
-        First to be taken first (R11); ids need not exist (R11 skips them).
+        First to be taken first (R11); an id need not exist any more (a
+        triangle removed or split: R11 skips it), but it must have been
+        used (below the next id).
     next_id : int, optional
         At least one above every id in use (ids are never reused, R5).
 
@@ -512,7 +565,9 @@ def set_bookkeeping(state: State, *, constraints: Mapping[int | str, Sequence[in
     """
     if next_id is not None:
         if not _is_id(next_id) or next_id < state.next_id:
-            raise SceneError(f"next_id {next_id!r} is below an id in use (it must be at least {state.next_id})")
+            raise SceneError(f"next_id {shown(next_id)} is below an id in use (it must be at least {state.next_id})")
+        if next_id > MAX_ID:
+            raise SceneError(f"next_id {shown(next_id)} is too large: ids must be below 2**62")
         state.next_id = next_id
     if constraints is not None:
         if not isinstance(constraints, dict):
@@ -534,7 +589,11 @@ def set_bookkeeping(state: State, *, constraints: Mapping[int | str, Sequence[in
             raise SceneError("unstable must be a list of ids")
         for tid in unstable:
             if not _is_id(tid):
-                raise SceneError(f"the unstable list holds {tid!r}, not an id")
+                raise SceneError(f"the unstable list holds {shown(tid)}, not an id")
+            if tid >= state.next_id:
+                # an id of a triangle removed or split is skipped (R11); one never used would be taken by a
+                # triangle added later, which would then be moved out of the contract's order
+                raise SceneError(f"the unstable list names triangle {tid}, an id never used (ids so far are below {state.next_id})")
             state.push(tid)
 
 
@@ -550,9 +609,9 @@ def build_hand_made(width: int, height: int, triangles: Sequence[HandTriangle], 
     The right-angle vertex is normalised into [0, W) (R3).
     """
     if isinstance(width, bool) or not isinstance(width, int) or width < 2:
-        raise SceneError(f"width must be an integer >= 2 (R3), got {width!r}")
+        raise SceneError(f"width must be an integer >= 2 (R3), got {shown(width)}")
     if isinstance(height, bool) or not isinstance(height, int) or height < 1:
-        raise SceneError(f"height must be an integer >= 1, got {height!r}")
+        raise SceneError(f"height must be an integer >= 1, got {shown(height)}")
     if not isinstance(triangles, (list, tuple)):
         raise SceneError(f"triangles must be a list of (P, Q, R), got {type(triangles).__name__}")
     if ids is not None:
@@ -563,7 +622,9 @@ def build_hand_made(width: int, height: int, triangles: Sequence[HandTriangle], 
         seen = set()
         for i in ids:
             if isinstance(i, bool) or not isinstance(i, int) or i < 0:
-                raise SceneError(f"triangle id {i!r} is not a non-negative integer")
+                raise SceneError(f"triangle id {shown(i)} is not a non-negative integer")
+            if i >= MAX_ID:
+                raise SceneError(f"triangle id {shown(i)} is too large: ids must be below 2**62 (the index holds them as 64-bit integers)")
             if i in seen:
                 raise SceneError(f"triangle id {i} appears twice")
             seen.add(i)
@@ -572,7 +633,15 @@ def build_hand_made(width: int, height: int, triangles: Sequence[HandTriangle], 
         name = f"triangle {ids[k] if ids is not None else k}"
         if not isinstance(tri, (list, tuple)) or len(tri) != 3:
             raise SceneError(f"{name} must be three points (P, Q, R)")
-        exact.append([_point(f"{name} {v}", p) for v, p in zip("PQR", tri)])
+        pts = [_point(f"{name} {v}", p) for v, p in zip("PQR", tri)]
+        for v, (x, y) in zip("PQR", pts):
+            for axis, coord in (("x", x), ("y", y)):
+                if abs(coord) >= FLOAT64_RANGE:
+                    # exact arithmetic would run it, but no picture, Shapely polygon or VTK file could hold it
+                    raise SceneError(f"{name} {v}: {axis} = {'an integer' if coord.denominator == 1 else 'a number'} of "
+                                     f"{abs(coord.numerator // coord.denominator).bit_length()} bits lies beyond float64's range; "
+                                     "hand-made coordinates must be below 2**1024 in size")
+        exact.append(pts)
     bits = 0
     for pts in exact:
         for x, y in pts:

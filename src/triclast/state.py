@@ -34,6 +34,7 @@ from triclast.kernel.triangle import (
     area2,
     generation,
     scale_coords,
+    shape_error,
     shift_supports,
     supports,
     translate,
@@ -43,12 +44,15 @@ if TYPE_CHECKING:  # Shapely is imported only when a polygon is asked for
     import shapely.geometry
 
 # the type aliases (Pair, Box, Cons, Vertices) are not in __all__: a signature shows what they stand for
-__all__ = ["State", "Tri", "FLOOR", "PATTERNS", "square_halves"]
+__all__ = ["State", "Tri", "FLOOR", "PATTERNS", "MAX_ID", "square_halves"]
 
 #: the constraint recorded for a triangle that touches the floor (R9)
 FLOOR = -1
 
 PATTERNS = ("/", "\\")
+
+#: ids are below this: the index holds them as 64-bit integers, and a state adds ids from there on
+MAX_ID = 2**62
 
 #: A box ``(x0, y0, x1, y1)`` in the state's numbers (integers at its scale), as :meth:`State.neighbours` takes it.
 Box: TypeAlias = tuple[int, int, int, int]
@@ -215,10 +219,12 @@ class State:
     """
 
     def __init__(self, width: int, height: int, scale: int = 0, kernel: Kernel | None = None) -> None:
-        if not isinstance(width, int) or width < 2:
-            raise SceneError(f"width W must be an integer >= 2 (R3), got {width!r}")
-        if not isinstance(height, int) or height < 1:
-            raise SceneError(f"height H must be an integer >= 1, got {height!r}")
+        if isinstance(width, bool) or not isinstance(width, int) or width < 2:
+            raise SceneError(f"width W must be an integer >= 2 (R3), got {width!r}"[:200])
+        if isinstance(height, bool) or not isinstance(height, int) or height < 1:
+            raise SceneError(f"height H must be an integer >= 1, got {height!r}"[:200])
+        if isinstance(scale, bool) or not isinstance(scale, int) or scale < 0:
+            raise SceneError(f"scale must be an integer >= 0 (coordinates are integers over 2**scale), got {scale!r}"[:200])
         self.kernel: Kernel = EXACT if kernel is None else kernel
         if not self.kernel.native and scale:
             raise SceneError(f"a {self.kernel.name} state holds its own numbers at scale 0, not 2^-{scale}")
@@ -302,8 +308,22 @@ class State:
         It is normalised (R3), indexed, and takes the next free id unless
         *tid* is given (which must be >= every id used so far).  Integer
         coordinates enter a non-native kernel's state as its own numbers.
+
+        Without *r* (the way to build a state by hand) the coordinates are
+        checked first: six integers (``n / 2**scale``: for fractions, use
+        :func:`triclast.hand_made`), a triangle of the model (right
+        isosceles, counter-clockwise, a leg of 2**(-r/2)) above the floor;
+        TypeError or SceneError otherwise.  With *r* the caller (a split, a
+        replenishment row) vouches for them.
+
+        >>> State(4, 4).add((1, 1, 1, 1, 1, 1))
+        Traceback (most recent call last):
+        ...
+        triclast.errors.SceneError: State.add: it has a zero-length leg
         """
         kernel = self.kernel
+        if r is None:
+            self._check_new(c, tid)
         if not kernel.native:
             c = kernel.coerce(c)
         if tid is None:
@@ -324,6 +344,25 @@ class State:
         for w in self._sinks:
             w.add(tid)
         return t
+
+    def _check_new(self, c: object, tid: object) -> None:
+        """What :meth:`add` checks of a triangle given by hand (no generation)."""
+        if not isinstance(c, (tuple, list)) or len(c) != 6:
+            raise TypeError(f"State.add: c must be six integer coordinates (Px, Py, Qx, Qy, Rx, Ry), got {c!r}"[:300])
+        bad = [v for v in c if isinstance(v, bool) or not isinstance(v, int)]
+        if bad:
+            raise TypeError(f"State.add: coordinates are integers n (the point n / 2**scale), got {type(bad[0]).__name__} "
+                            f"{bad[0]!r}; for fractions build the state with triclast.hand_made"[:300])
+        if tid is not None and (isinstance(tid, bool) or not isinstance(tid, int) or not 0 <= tid < MAX_ID):
+            raise SceneError(f"State.add: tid must be an integer id in [0, 2**62), got {tid!r}"[:300])
+        if self.kernel.native:
+            why = shape_error(cast(Coords, tuple(c)))
+            if why:
+                raise SceneError(f"State.add: {why}")
+            if min(c[1], c[3], c[5]) < 0:
+                raise SceneError("State.add: it reaches below the floor y = 0")
+            if generation(cast(Coords, tuple(c)), self.scale) < 0:
+                raise SceneError("State.add: its legs are longer than 1; the model's triangles have r >= 0 (R1)")
 
     def split(self, tid: int, enqueue: bool = True) -> tuple[Tri, Tri]:
         """Replace *tid* by its children as a fracture does (R4, R10, R17); returns (A, B).

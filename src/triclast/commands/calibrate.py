@@ -15,7 +15,7 @@ from triclast.commands.ensemble import add_ensemble_options, check_stop_rules, j
 from triclast.ensemble import calibrate as cal
 from triclast.ensemble.plots import plot_calibration, plot_shape
 from triclast.errors import SceneError
-from triclast.scene import load_scene
+from triclast.scene import load_scene, shown
 
 HELP = "the R18a study: which (m, a) and reading of 'iteration' give 2083 triangles after 1193 iterations"
 
@@ -38,13 +38,11 @@ def add_parser(sub):
 
 
 def _floats(name, text):
+    items = ens.split_values(text, f"--{name}")
     try:
-        vals = [float(v) for v in text.split(",") if v.strip()]
+        return [float(v) for v in items]
     except ValueError:
-        raise SceneError(f"--{name} must be numbers separated by commas, got {text!r}") from None
-    if not vals:
-        raise SceneError(f"--{name}: no values")
-    return vals
+        raise SceneError(f"--{name} must be numbers separated by commas, got {shown(text)}") from None
 
 
 #: the grid of each study when --seeds, --m or --a are not given
@@ -54,8 +52,9 @@ DEFAULTS = {"count": ("0:6", "0.5,1,1.5,2,3,5", "0,3,5,8,12"), "shape": ("0:8", 
 def run(args):
     base = load_scene(args.scene)
     d_seeds, d_m, d_a = DEFAULTS[args.study]
-    seeds = ens.parse_seeds(args.seeds or d_seeds)
-    ms, as_ = _floats("m", args.m or d_m), _floats("a", args.a or d_a)
+    seeds = ens.parse_seeds(d_seeds if args.seeds is None else args.seeds)
+    # an empty --m '' is no values, not the default grid
+    ms, as_ = _floats("m", d_m if args.m is None else args.m), _floats("a", d_a if args.a is None else args.a)
     if args.target_triangles < 1 or args.target_iterations < 1 or args.max_passes < 1:
         raise SceneError("--target-triangles, --target-iterations and --max-passes must be positive")
     if args.study == "shape":

@@ -65,7 +65,8 @@ def check_size(scene, args, kernel=None):
         if h is not None and h < MIN_STEP:
             why = f"--step {h:g} takes {1 / h:.3g} tests per unit of fall; the smallest step is 1/{int(1 / MIN_STEP)}"
         elif eps is not None and eps > MAX_EPS:
-            why = (f"--eps {eps:g} is a tolerance close to a triangle's size (it lets triangles pass through each other); "
+            flag = getattr(args, "accuracy_eps_flag", "--eps")
+            why = (f"{flag} {eps:g} is a tolerance close to a triangle's size (it lets triangles pass through each other); "
                    f"the largest is {MAX_EPS:g}")
     if why:
         raise SceneError(f"{why}; pass --no-size-limit to run it anyway")

@@ -114,6 +114,9 @@ def _resume(args, every, progress, log):
         opts.parallel = not args.serial  # how to run, not what: a resumed run may choose again
     except (TypeError, ValueError) as exc:
         raise SceneError(f"{folder.path / CHECKPOINT}: bad options ({exc})") from None
+    if not opts.seeds and (args.jobs is not None or args.scheduler is not None):
+        raise SceneError(f"--jobs and --scheduler run the further seeds of --seeds A:B, and {args.out} was started without "
+                         "--seeds; drop them")
     executor = _executor(args)
     with folder, ckpt.Interrupts() as stops:
         reproduce(scene, folder, opts, progress=progress(scene, opts), log=log, resume=cp,
@@ -289,13 +292,17 @@ def _start(args, every, progress, log):
     check_scene(scene)
     if scene.passes is None and scene.max_triangles is None and scene.max_stress is None:
         scene = scene.replace(passes=PAPER_PASSES, max_triangles=PAPER_TRIANGLES)
+    kernel = kernel_from_args(args)  # validated before anything is written
     executor = _executor(args) if seeds else None
-    check_size(scene, args)
+    check_size(scene, args, kernel)  # --step and the float-eps tolerance held to init's limits too
     try:
-        snaps = tuple(int(x, 10) for x in args.snapshots.split(",") if x.strip())
+        from triclast.ensemble.tasks import split_values
+
+        snaps = tuple(int(x, 10) for x in split_values(args.snapshots, "--snapshots")) if args.snapshots.strip() else ()
+    except SceneError:
+        raise
     except ValueError:
         raise SceneError(f"--snapshots must be comma-separated pass numbers, got {args.snapshots!r}") from None
-    kernel = kernel_from_args(args)  # validated before anything is written
     accuracy = {} if kernel.name == "exact" else {"mode": kernel.name, **kernel.setting}
     opts = PaperOptions(fig4=not args.no_fig4, fig4_iterations=_num("fig4-iterations", args.fig4_iterations, int),
                         fig4_period=_num("fig4-period", args.fig4_period, int), snapshots=snaps, svg=args.svg,

@@ -54,13 +54,14 @@ from triclast.ensemble.run import (
     run_task,
     table_columns,
 )
-from triclast.ensemble.tasks import Task, fmt_value, make_tasks, parse_param, parse_seeds
+from triclast.ensemble.tasks import Task, fmt_value, make_tasks, parse_param, parse_seeds, split_values
 
 __all__ = [
     "Task",
     "COLUMNS",
     "EXTRAS",
     "parse_seeds",
+    "split_values",
     "parse_param",
     "make_tasks",
     "fmt_value",

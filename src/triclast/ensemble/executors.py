@@ -184,6 +184,11 @@ def make_executor(jobs: int | None = None, scheduler: str | None = None) -> Exec
             n = addr.split(":", 1)[1]
             if not n.isdigit() or int(n) < 1:
                 raise SceneError(f"--scheduler local:N needs N >= 1 workers, got {scheduler!r}")
+        import importlib.util
+
+        # said now, before a first run (paper's seed A) takes its minutes, not when the executor is entered
+        if importlib.util.find_spec("dask") is None or importlib.util.find_spec("distributed") is None:
+            raise SceneError("--scheduler needs dask.distributed: pip install 'triclast[dask]'")
         return DaskExecutor(addr, jobs)
     jobs = jobs or default_jobs()
     return SerialExecutor() if jobs == 1 else LocalExecutor(jobs)

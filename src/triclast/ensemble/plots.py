@@ -97,6 +97,9 @@ def draw_band(curves: Sequence[tuple[Sequence[float], Sequence[float]]], ax: mat
     lo, hi = min(xs), max(xs)
     grid = np.geomspace(lo, hi, npts) if log_x and hi > lo else np.linspace(lo, hi, npts)
     med, p5, p95 = band(curves, grid)
+    if not np.isfinite(med).any():
+        # curves of one point each (a single pass) have no band: nothing to draw, and a log axis without data cannot be drawn
+        return ax
     line, = ax.plot(grid, med, color=color, label=f"{label} (n={len(curves)})" if label else None, lw=1.5)
     ax.fill_between(grid, p5, p95, color=line.get_color(), alpha=0.2, lw=0)
     if log_x:
@@ -112,9 +115,13 @@ def draw_compression_bands(root: str | pathlib.Path,
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for i, (params, members) in enumerate(grouped.items()):
         draw_band(step_curves(root, members, key), ax, color=colors[i % len(colors)], label=label(params))
+    if not ax.lines:
+        ax.text(0.5, 0.5, "no compression curve to draw: every run's curve is a single point", ha="center", va="center",
+                transform=ax.transAxes, fontsize=8)
     ax.set_xlabel("macroscopic stress σ/σ0 (log scale)")
     ax.set_ylabel("sub-sample void ratio e (void area / solid area)" if key == "void_ratio" else "triangles")
-    ax.legend(fontsize=7)
+    if ax.lines:
+        ax.legend(fontsize=7)
     return ax
 
 

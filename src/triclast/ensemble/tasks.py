@@ -9,9 +9,9 @@ from dataclasses import dataclass
 from typing import Any, TypeAlias
 
 from triclast.errors import SceneError
-from triclast.scene import Scene
+from triclast.scene import Scene, shown
 
-__all__ = ["Task", "parse_seeds", "parse_param", "make_tasks", "fmt_value", "PARAM_TYPES", "MAX_TASKS", "Value"]
+__all__ = ["Task", "split_values", "parse_seeds", "parse_param", "make_tasks", "fmt_value", "PARAM_TYPES", "MAX_TASKS", "Value"]
 
 #: the value of a parameter a --param varies (of the type ``PARAM_TYPES`` gives its field)
 Value: TypeAlias = int | float | str | bool
@@ -50,6 +50,31 @@ PARAM_TYPES: dict[str, type[Value]] = {
 MAX_TASKS = 100_000
 
 
+def split_values(text: str, what: str) -> list[str]:
+    """The items of a comma-separated list a user typed, stripped; SceneError for an empty item or no item.
+
+    ``1,,2`` is a typing mistake, not the list 1, 2: dropping the empty
+    item would run what the user did not ask for.
+
+    >>> split_values(" 1, 2.5 ,3", "--m")
+    ['1', '2.5', '3']
+    >>> split_values("1,,2", "--m")
+    Traceback (most recent call last):
+    ...
+    triclast.errors.SceneError: --m: an empty value in '1,,2' (two commas in a row, or one at an end)
+    >>> split_values(" ", "--a")
+    Traceback (most recent call last):
+    ...
+    triclast.errors.SceneError: --a: no values
+    """
+    if not text.strip():
+        raise SceneError(f"{what}: no values")
+    items = [v.strip() for v in text.split(",")]
+    if any(not v for v in items):
+        raise SceneError(f"{what}: an empty value in {shown(text)} (two commas in a row, or one at an end)")
+    return items
+
+
 def parse_seeds(text: str) -> list[int]:
     """Seeds from ``START:STOP[:STEP]`` (STOP excluded, as in Python), a list ``A,B,C``, or one seed ``S``.
 
@@ -69,13 +94,18 @@ def parse_seeds(text: str) -> list[int]:
             parts = [int(p, 10) for p in s.split(":")]
             if len(parts) not in (2, 3) or (len(parts) == 3 and parts[2] <= 0):
                 raise ValueError
-            if len(range(*parts)) > MAX_TASKS:
-                raise SceneError(f"--seeds {text} names {len(range(*parts))} seeds, more than {MAX_TASKS}")
-            seeds = list(range(*parts))
+            start, stop, step = (*parts, 1)[:3]
+            # counted in Python integers: len(range(...)) of a range past 2**63 raises OverflowError
+            count = max(0, -(-(stop - start) // step))
+            if count > MAX_TASKS:
+                raise SceneError(f"--seeds {shown(text)} names {count} seeds, more than {MAX_TASKS}")
+            seeds = list(range(start, stop, step))
         else:
-            seeds = [int(p, 10) for p in s.split(",")]
+            seeds = [int(p, 10) for p in split_values(s, "--seeds")]
+    except SceneError:
+        raise
     except ValueError:
-        raise SceneError(f"--seeds must be START:STOP[:STEP], A,B,C or one seed S (non-negative integers), got {text!r}") from None
+        raise SceneError(f"--seeds must be START:STOP[:STEP], A,B,C or one seed S (non-negative integers), got {shown(text)}") from None
     if not seeds:
         raise SceneError(f"--seeds {text} is empty (START:STOP excludes STOP)")
     if min(seeds) < 0:
@@ -122,9 +152,7 @@ def parse_param(text: str) -> Param:
     if key not in PARAM_TYPES:
         hint = " (use --seeds for seeds)" if key == "seed" else ""
         raise SceneError(f"--param {key}: not a parameter that can vary{hint}; known: {', '.join(sorted(PARAM_TYPES))}")
-    values = [_cast(key, PARAM_TYPES[key], v) for v in vals.split(",") if v.strip()]
-    if not values:
-        raise SceneError(f"--param {key}: no values")
+    values = [_cast(key, PARAM_TYPES[key], v) for v in split_values(vals, f"--param {key}")]
     if len(set(map(repr, values))) != len(values):
         raise SceneError(f"--param {key}: a value appears twice")
     return key, values

@@ -50,7 +50,7 @@ class _Snapshots(Reporter):
 
     def on_pass(self, sim: Simulation, summary: Mapping[str, Any]) -> None:
         if summary["pass"] in self.passes:
-            save_state(self.folder.file(self.name(summary["pass"])), sim.state, sim.stream)
+            save_state(self.folder.file(self.name(summary["pass"])), sim.state.exact(), sim.stream)
 
 
 def check_scene(scene: Scene) -> None:
@@ -204,7 +204,7 @@ def _reproduce(scene: Scene, folder: RunFolder, opt: PaperOptions, progress: Pro
         prof = LayerProfile(scene.layers, scene.subsample)
         sim = scene.build_simulation(reporters=[prof], kernel=opt.kernel())
         sim.initialise(scene.iterations, progress=(lambda s: progress("init", s, None)) if progress else None)
-        loose = sim.state
+        loose = sim.state.exact()  # the measures and files are exact whatever the kernel (an accuracy mode's own numbers)
         e_loose = measures.subsample_void_ratio(loose)
         save_state(folder.file("state_loose.json"), loose, sim.stream)
 
@@ -294,7 +294,7 @@ def _reproduce(scene: Scene, folder: RunFolder, opt: PaperOptions, progress: Pro
     if progress:
         progress("compress-done", sim, fracture)
     times["compression"] = before + time.perf_counter() - t0
-    final = sim.state
+    final = sim.state.exact()
     save_state(folder.file("state_final.json"), final, sim.stream)
     tables = explicit.tables(scene, final, fracture, reps, folder, opt)
     curve = fracture.curve
