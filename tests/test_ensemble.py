@@ -206,7 +206,9 @@ def test_a_signal_stops_local_workers_cleanly_and_a_rerun_finishes(tmp_path, sig
         pytest.skip("the ensemble finished before the signal arrived")
     assert child.returncode == 130 and "Traceback" not in err, err
     assert json.loads((out / "ensemble.json").read_text())["status"] == "interrupted"
-    assert main(["ensemble", str(scene), "--seeds", "0:60", "--out", str(out), "--jobs", "2"]) == 0
+    code = main(["ensemble", str(scene), "--seeds", "0:60", "--out", str(out), "--jobs", "2"])
+    failed = [(r["task"], r.get("error")) for r in ens.read_table(out / "ensemble.csv") if r.get("status") != "complete"]
+    assert code == 0, failed[:3]
     assert json.loads((out / "ensemble.json").read_text())["status"] == "complete"
     assert len(ens.read_table(out / "ensemble.csv")) == 60
 

@@ -138,11 +138,56 @@ file is written atomically with the permissions your umask gives, and the
 same scene and seed give byte-identical results (the recorded times in
 `run.json` and summaries aside).
 
+Every output of every command follows the same rules
+(`triclast.runfolder`), whether it is a run folder (`init`, `paper`,
+`golden`, `ensemble`, `calibrate`, `bench`, `check --out`), a single file
+(`view --out page.html`) or a series (`export vtk --out a.pvd` and its
+folder `a_vtp/`):
+
+- only what triclast wrote is replaced: a file of yours in the way refuses
+  the whole command before anything is removed (`check --out DIR` replaces
+  an earlier check's report there without `--force`, since a check is run
+  again and again, but never a `report.json` of yours; `export vtk`
+  replaces only the files its earlier `.pvd` names, and leaves none of
+  them behind when the new series is shorter);
+- a symbolic link is never written through nor followed out of the folder:
+  an `--out` that is a link, a link inside the folder where a file goes, a
+  `_vtp` folder that is a link: all refused (give the real folder);
+- a FIFO, a device or a socket is never replaced nor opened
+  (`--out /dev/null` is refused rather than replaced by a file; a FIFO as
+  an input or output is refused at once instead of waiting for a writer);
+- temporary files are named `.NAME.<12 hex digits>.tmp`; `--force` removes
+  those and no other dot-file (your `.draft.tmp` is yours);
+- a run folder is locked while a run writes it: a second run on the same
+  folder (two `--resume` at once, a `--force` into a running folder) is
+  refused in one line naming the process that holds it.
+
+Every value is checked where it enters, the same way in every command: a
+scene file's own values before an option replaces one (`iterations = 1.5`
+is refused even with `--iterations 20`), a list with an empty item
+(`--param m=1,,2`, `--a ''`), a hand-made sample whose refilled size
+(width x height, with replenishment) passes the solid array's limit, a
+coordinate beyond float64's range, a triangle id from 2^62, a checkpoint
+whose parts disagree (its stream position, stresses, passes, curve and
+state are checked against one another, not only its hash).
+
 Sizes beyond what one machine does in reasonable time are refused up front,
 naming the limit: a solid array of more than 50000 triangles, more than
 10000 layers or slices, `--accuracy stepping` with a step below 1/65536,
 `--accuracy float-eps` with an eps above 2^-10 (it lets triangles pass
-through each other).  `--no-size-limit` runs them anyway.
+through each other), the same for `init` and `paper`.  `--no-size-limit` runs them anyway.
+
+`triclast check --out` is a run folder of its own (`run.json` of command `check`,
+`report.json`, `divergence.png`, or `ensemble.json`); an earlier check's
+folder is replaced, anything else refused.  `--ensemble` compares runs of
+one scene only (each run's `scene.json`, or a golden set's `golden.json`,
+seeds aside; runs that name none are said to be unchecked), takes `--alpha`
+strictly between 0 and 1, and says what the run counts allow: the smallest
+p-value a Kolmogorov-Smirnov test of n against m runs can give is
+2 / C(n + m, n), so with too few runs (3 against 5 at 0.01: 0.036) no
+difference can be detected at all, and the check refuses (exit 2, naming
+how many runs each side it needs) instead of reporting "no quantity
+differs".  It needs scipy (`pip install 'triclast[stats]'`).
 
 Commands: {commands}.
 

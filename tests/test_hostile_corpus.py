@@ -94,8 +94,11 @@ SCENES = {  # name -> TOML text; every one is refused
     "width_huge": "[sample]\nwidth = 1000000000\nheight = 4\ntriangles = [{p = [1, 0], q = [1, 1], r = [0, 0]}]\n",
     "width_60000": "[sample]\nwidth = 60000\nheight = 1\ntriangles = [{p = [1, 0], q = [1, 1], r = [0, 0]}]\n",
     "height_huge": "[sample]\nwidth = 4\nheight = 1000000000\ntriangles = [{p = [1, 0], q = [1, 1], r = [0, 0]}]\n",
-    "y_2_1100": f"[sample]\nwidth = 4\nheight = 4\ntriangles = [{{p = [1, {2**1100}], q = [1, 1], r = [0, 0]}}]\n",
-    "y_2_1100_text": f'[sample]\nwidth = 4\nheight = 4\ntriangles = [{{p = [1, "{2**1100}"], q = [1, 1], r = [0, 0]}}]\n',
+    # (init draws its pictures: refused before the run, which without --no-pictures would end in fig01)
+    "y_2_1100": (f"[sample]\nwidth = 4\nheight = 4\ntriangles = [{{p = [1, {2**1100}], q = [1, {2**1100 + 1}], "
+                 f"r = [0, {2**1100}]}}]\n"),
+    "y_2_1100_text": (f'[sample]\nwidth = 4\nheight = 4\ntriangles = [{{p = [1, "{2**1100}"], q = [1, "{2**1100 + 1}"], '
+                      f'r = [0, "{2**1100}"]}}]\n'),
     "id_2_70": f"[sample]\nwidth = 4\nheight = 4\ntriangles = [{{p = [1, 0], q = [1, 1], r = [0, 0], id = {2**70}}}]\n",
     "deep_nesting": "[sample]\nnx = " + "[" * 20000 + "]" * 20000 + "\n",
     "pattern_20mb": '[sample]\npattern = "' + "x" * 2_000_000 + '"\n',

@@ -244,12 +244,27 @@ def test_1_paper_holds_the_float_eps_tolerance_and_step_to_inits_limits(tmp_path
 
 
 # ------------------------------------------------------------ tracebacks 2, 6: hand-made triangles out of range
-@pytest.mark.parametrize("y", [str(2**1100), f'"{2**1100}"', f'"{2**1024}/1"'])
-def test_2_a_coordinate_beyond_float64_is_refused_before_the_run(tmp_path, capsys, y):
-    text = f"[sample]\nwidth = 4\nheight = 4\ntriangles = [{{p = [1, {y}], q = [1, 1], r = [0, 0]}}]\n[run]\niterations = 2\n"
-    assert main(["init", _scene(tmp_path, "s", text), "--out", str(tmp_path / "o"), "--quiet"]) == 2
-    _refused(capsys, "beyond float64's range")
+@pytest.mark.parametrize("y", [2**1100, 2**1024])
+def test_2_a_coordinate_beyond_float64_is_refused_before_the_run_that_would_draw_it(tmp_path, capsys, y):
+    text = (f"[sample]\nwidth = 4\nheight = 4\ntriangles = [{{p = [1, {y}], q = [1, {y + 1}], r = [0, {y}]}}]\n"
+            "[run]\niterations = 2\n[effects]\nreplenishment = false\nremoval = false\n")
+    scene = _scene(tmp_path, "s", text)
+    assert main(["init", scene, "--out", str(tmp_path / "o"), "--quiet"]) == 2
+    _refused(capsys, "beyond float64's range", "--no-pictures")
     assert not (tmp_path / "o").exists()
+    # the engine holds it exactly: without pictures it falls to the floor
+    assert main(["init", scene, "--out", str(tmp_path / "o"), "--quiet", "--no-pictures"]) == 0
+    st = io.load_state(tmp_path / "o" / "state.json")
+    assert st[0].vertices()[0] == (1, 0)
+
+
+def test_2_drawing_or_exporting_a_triangle_beyond_float64_is_a_precision_error():
+    from triclast.errors import PrecisionError
+    from triclast.scene import build_hand_made
+
+    st = build_hand_made(4, 4, [((1, 2**1100), (1, 2**1100 + 1), (0, 2**1100))])
+    with pytest.raises(PrecisionError, match="cannot be drawn"):
+        plot.draw_sample(st)
 
 
 def test_6_an_id_too_large_for_the_index_is_refused(tmp_path, capsys):

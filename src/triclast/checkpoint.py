@@ -50,23 +50,25 @@ import contextlib
 import hashlib
 import json
 import math
+import os
 import signal
 import threading
 import time
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from pathlib import Path
 from types import FrameType
-from typing import Any, Literal, NotRequired, Self, TypedDict, cast
+from typing import IO, Any, Literal, NotRequired, Self, TypedDict, cast
 
 from triclast.effects.fracture import FractureProgress
-from triclast.errors import StateFormatError
+from triclast.errors import OutputError, StateFormatError
 from triclast.io import StateDict, read_json, state_from_dict, state_to_dict, stream_from_dict, write_json
 from triclast.kernel.protocol import Kernel
 from triclast.rng import Stream
 from triclast.scene import Scene
 from triclast.simulation import Reporter, Simulation
 
-__all__ = ["FILE", "FORMAT", "VERSION", "CheckpointDict", "Interrupts", "Stopped", "Checkpointer", "StopWhenAsked", "save", "load",
+__all__ = ["FILE", "FORMAT", "VERSION", "CheckpointDict", "Interrupts", "Stopped", "Checkpointer", "StopWhenAsked", "Journal",
+           "JournalPosition", "save", "load",
            "resume_simulation", "payload", "body_hash"]
 
 #: the checkpoint's name in the output folder of an unfinished run (``paper`` and ``init``)
@@ -270,6 +272,184 @@ def resume_simulation(checkpoint: CheckpointDict, scene: Scene, reporters: Seque
         except (KeyError, TypeError, ValueError) as exc:
             raise StateFormatError(f"{where}: the fracture progress is malformed ({exc})") from None
     return sim
+
+
+class JournalPosition(TypedDict):
+    """How much of a :class:`Journal` a checkpoint covers: its length in bytes and the SHA-256 of those bytes."""
+
+    bytes: int
+    sha256: str
+
+
+class Journal:
+    """A text file written as the run goes, so that a checkpoint names its length instead of holding its lines.
+
+    A run's history (a layer profile's row per iteration, a tape's row per
+    draw) grows without bound; a checkpoint that held it would take longer
+    to write the longer the run, and a stop asked for by SIGTERM must not
+    (it is written within a grace period).  So the history goes to a
+    journal: lines are appended to a file of the run folder (``NAME.part``)
+    as they are made, handed to the operating system every *every* seconds
+    and whenever the journal is asked where it stands (:meth:`position`:
+    its length and the SHA-256 of its bytes so far, kept up to date as it
+    grows: O(1) at a stop).  A resumed run reopens it at that position
+    (:meth:`reopen`: the bytes must hash as recorded; anything written
+    after the checkpoint is cut off) and appends on; a run that completes
+    renames it to its final name (:meth:`finish`), whole, in one step.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> d = pathlib.Path(tempfile.mkdtemp())
+    >>> j = Journal.create(d / "rows.csv.part", "a,b\\n")
+    >>> j.write("1,2\\n"); at = j.position()
+    >>> j.write("3,4\\n"); j.close()            # a stop after the checkpoint: the line is cut off again
+    >>> j = Journal.reopen(d / "rows.csv.part", at); j.write("5,6\\n"); j.finish(d / "rows.csv")
+    >>> (d / "rows.csv").read_text()
+    'a,b\\n1,2\\n5,6\\n'
+    """
+
+    def __init__(self, path: Path, fh: IO[bytes], digest: Any, size: int, every: float = 1.0,
+                 clock: Callable[[], float] = time.monotonic) -> None:
+        self.path = path
+        self._fh = fh
+        self._digest = digest
+        self.bytes = size
+        self._buf: list[str] = []
+        self.every = every
+        self.clock = clock
+        self._last = clock()
+
+    @classmethod
+    def create(cls, path: str | Path, head: str = "", every: float = 1.0) -> Journal:
+        """A new journal at *path* (replacing one there), starting with *head*."""
+        from triclast.paths import check_target
+
+        path = check_target(path)
+        try:
+            fh = open(path, "wb")
+        except OSError as exc:
+            raise OutputError(f"cannot write {path}: {exc.strerror or exc}") from None
+        j = cls(path, fh, hashlib.sha256(), 0, every)
+        if head:
+            j.write(head)
+            j.flush()
+        return j
+
+    @classmethod
+    def reopen(cls, path: str | Path, at: JournalPosition, every: float = 1.0) -> Journal:
+        """The journal at *path* as it stood at *at* (what :meth:`position` gave); StateFormatError if it does not."""
+        from triclast.paths import check_target, regular_file
+
+        path = regular_file(check_target(path), "journal")
+        n, want = at.get("bytes"), at.get("sha256")
+        if isinstance(n, bool) or not isinstance(n, int) or n < 0 or not isinstance(want, str):
+            raise StateFormatError(f"{path}: the checkpoint's journal position is malformed")
+        digest = hashlib.sha256()
+        try:
+            fh = open(path, "r+b")
+        except FileNotFoundError:
+            raise StateFormatError(f"{path}: missing (the checkpoint's journal); start the run again with --force") from None
+        except OSError as exc:
+            raise OutputError(f"cannot open {path}: {exc.strerror or exc}") from None
+        left = n
+        while left:
+            chunk = fh.read(min(left, 1 << 20))
+            if not chunk:
+                break
+            digest.update(chunk)
+            left -= len(chunk)
+        if left or digest.hexdigest() != want:
+            fh.close()
+            raise StateFormatError(f"{path}: does not hold what the checkpoint recorded of it (altered or cut short); "
+                                   "start the run again with --force")
+        fh.truncate(n)  # lines a run wrote after its last checkpoint: the resumed run writes them again
+        fh.seek(n)
+        return cls(path, fh, digest, n, every)
+
+    @staticmethod
+    def detach_snapshot(path: str | Path, final: str | Path) -> None:
+        """Make *final* a file of its own when it is a :meth:`snapshot` link to the journal *path*.
+
+        A resumed run appends to the journal; *final* must keep what the stop
+        left (it goes with the stop's state.json) until the run completes.
+        Done once, when a run resumes: a copy, written under a temporary name.
+        """
+        import shutil
+
+        from triclast.io import atomic_path
+
+        try:
+            if not os.path.samefile(path, final):
+                return
+        except FileNotFoundError:
+            return
+        except OSError as exc:
+            raise OutputError(f"cannot read {final}: {exc.strerror or exc}") from None
+        with atomic_path(final) as tmp:
+            shutil.copyfile(path, tmp)
+
+    def write(self, text: str) -> None:
+        """Append *text*; handed to the file system every :attr:`every` seconds."""
+        self._buf.append(text)
+        if self.clock() - self._last >= self.every:
+            self.flush()
+
+    def flush(self) -> None:
+        if self._buf:
+            data = "".join(self._buf).encode()
+            self._buf = []
+            try:
+                self._fh.write(data)
+                self._fh.flush()
+            except OSError as exc:
+                raise OutputError(f"cannot write {self.path}: {exc.strerror or exc}") from None
+            self._digest.update(data)
+            self.bytes += len(data)
+        self._last = self.clock()
+
+    def position(self) -> JournalPosition:
+        """Where the journal stands, everything written so far flushed: what a checkpoint records."""
+        self.flush()
+        return {"bytes": self.bytes, "sha256": self._digest.hexdigest()}
+
+    def close(self) -> None:
+        if not self._fh.closed:
+            self.flush()
+            self._fh.close()
+
+    def snapshot(self, final: str | Path) -> Path:
+        """The journal as it stands, also at *final*: a hard link (a copy where the file system has none), in O(1).
+
+        Written as every file is: under a temporary name beside *final*,
+        renamed over it.  :meth:`reopen` by a resumed run unlinks a *final*
+        that is this file, so that nothing appended later changes it in place.
+        """
+        import shutil
+
+        from triclast.io import atomic_path
+
+        self.flush()
+        final = Path(final)
+        with atomic_path(final) as tmp:
+            tmp.unlink()
+            try:
+                os.link(self.path, tmp)
+            except OSError:
+                shutil.copyfile(self.path, tmp)
+        return final
+
+    def finish(self, final: str | Path) -> Path:
+        """Close the journal and rename it to *final* (a regular file or nothing there): the whole file appears at once."""
+        from triclast.paths import check_target
+
+        self.close()
+        final = check_target(final)
+        try:
+            os.replace(self.path, final)
+        except OSError as exc:
+            raise OutputError(f"cannot write {final}: {exc.strerror or exc}") from None
+        return final
 
 
 class Interrupts:

@@ -117,7 +117,13 @@ def _polys(state: State, clip: bool = True) -> tuple[list[numpy.typing.NDArray[n
     tris: list[Tri] = []
     for t in state:
         c = t.c
-        xy = np.array([[c[0] / one, c[1] / one], [c[2] / one, c[3] / one], [c[4] / one, c[5] / one]], dtype=float)
+        try:
+            xy = np.array([[c[0] / one, c[1] / one], [c[2] / one, c[3] / one], [c[4] / one, c[5] / one]], dtype=float)
+        except OverflowError:
+            from triclast.errors import PrecisionError
+
+            raise PrecisionError(f"triangle {t.id} lies beyond float64's range (a coordinate of 2**1024 or more): "
+                                 "it cannot be drawn") from None
         for k in (-1, 0, 1):
             shifted = xy + [k * w, 0.0]
             if k == 0 or (shifted[:, 0].max() > 0 and shifted[:, 0].min() < w):

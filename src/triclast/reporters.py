@@ -315,6 +315,7 @@ class LayerProfile(Reporter):
         self.every = every
         self.rows: list[ProfileRow] = []
         self._tracker: BandTracker | None = None
+        self._text: dict[tuple[int, int], str] = {}
 
     def close(self) -> None:
         """Stop following the simulation's state (when the profile is no longer wanted)."""
@@ -445,13 +446,18 @@ class LayerProfile(Reporter):
             total += 1 if r._e is None else Fraction(r._e[0], r._e[0] + r._e[1])
         return total
 
-    def to_csv(self) -> str:
-        """The rows as CSV text: iteration, triangles, subsample_void_ratio, layer_01 ... (floats that round-trip)."""
-        rows = self.rows
-        n = len(rows[0]._layers) if rows else 0
-        head = ["iteration", "triangles", "subsample_void_ratio"] + [f"layer_{k + 1:02d}" for k in range(n)]
-        out = [",".join(head)]
-        text: dict[tuple[int, int], str] = {}  # (num, den) -> its float's text: a profile repeats few values, and repr is the cost
+    def csv_head(self) -> str:
+        """The CSV header line of :meth:`to_csv`: iteration, triangles, subsample_void_ratio, layer_01 ..."""
+        n = len(self.rows[0]._layers) if self.rows else self.n
+        return ",".join(["iteration", "triangles", "subsample_void_ratio"] + [f"layer_{k + 1:02d}" for k in range(n)])
+
+    def csv_lines(self, start: int = 0) -> list[str]:
+        """The CSV lines of the rows from *start* on (floats that round-trip), as :meth:`to_csv` writes them.
+
+        A run that writes its profile as it goes (``triclast init``) appends
+        these, so that its file is :meth:`to_csv`'s, byte for byte.
+        """
+        text = self._text  # (num, den) -> its float's text: a profile repeats few values, and repr is the cost
 
         def fmt(n: int, d: int) -> str:
             t = text.get((n, d))
@@ -459,11 +465,16 @@ class LayerProfile(Reporter):
                 t = text[(n, d)] = repr(n / d)
             return t
 
-        for r in rows:
+        out = []
+        for r in self.rows[start:]:
             e = r._e
             out.append(",".join([str(r.iteration), str(r.triangles), "inf" if e is None else fmt(*e)]
                                 + [fmt(n, d) for n, d in r._layers]))
-        return "\n".join(out) + "\n"
+        return out
+
+    def to_csv(self) -> str:
+        """The rows as CSV text: iteration, triangles, subsample_void_ratio, layer_01 ... (floats that round-trip)."""
+        return "\n".join([self.csv_head(), *self.csv_lines()]) + "\n"
 
 
 def _bands(st: State, bounds: list[Fraction]) -> list[Fraction]:

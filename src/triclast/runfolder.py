@@ -416,6 +416,7 @@ class RunFolder:
         self.command = command
         self.info: dict[str, object] = dict(info or {})
         self.files: list[str] = []
+        self._gone: set[str] = set()
         self.resume = resume
         self.argv = list(sys.argv[1:] if argv is None else argv)
         self._versions: dict[str, str | int | None] | None = None
@@ -485,6 +486,17 @@ class RunFolder:
                 self._status("running")
         return p
 
+    def finished(self, part: str, name: str) -> Path:
+        """The path *name*, listed in run.json, and *part* (a journal that becomes *name*) unlisted once it is gone.
+
+        The caller renames *part* to the returned path; until the run ends
+        run.json lists both (whichever exists is the run's), and from then
+        on only *name*.
+        """
+        p = self.file(name)
+        self._gone.add(part)
+        return p
+
     def _status(self, status: str, error: object = None) -> None:
         if self._versions is None:
             self._versions = versions()
@@ -495,7 +507,7 @@ class RunFolder:
             "argv": self.argv,
             "started": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
             "seconds": round(time.perf_counter() - self.t0, 3) if self.t0 else 0.0,
-            "files": sorted(set(self.files)),
+            "files": sorted({f for f in self.files if f not in self._gone or (self.path / f).exists()}),
             "pid": os.getpid(),
             "pid_start": _process_start(os.getpid()),
             "host": socket.gethostname(),

@@ -84,6 +84,7 @@ if TYPE_CHECKING:
     from triclast.simulation import Reporter, Simulation
 
 __all__ = ["Scene", "build_hand_made", "set_bookkeeping", "load_scene", "DEFAULT_M", "DEFAULT_A", "LIMITS", "size_problem",
+           "float64_problem", "FLOAT64_RANGE",
            "Coordinate", "Point", "TriangleTable", "HandTriangle"]
 
 #: one coordinate as a user writes it: an int, a Fraction, a dyadic decimal or a 'num/den' string (float: a dyadic one)
@@ -105,7 +106,7 @@ class TriangleTable(TypedDict):
 #: a hand-made triangle (P, Q, R), each a point [x, y] (every part checked by :func:`build_hand_made`)
 HandTriangle = Sequence[object]
 
-#: the size no hand-made coordinate reaches: pictures, Shapely and VTK draw in float64
+#: the end of float64's range: a picture, a Shapely polygon or a VTK file cannot hold a coordinate this large
 FLOAT64_RANGE = 2**1024
 
 #: default Weibull modulus and coordination exponent (see docs/calibration.md)
@@ -124,6 +125,32 @@ LIMITS = {
     "layers": 10_000,
     "slices": 10_000,
 }
+
+
+def float64_problem(scene: Scene) -> str | None:
+    """None when every hand-made coordinate of *scene* lies within float64's range, else the sentence naming the first that does not.
+
+    The engine holds any coordinate exactly; a picture, a Shapely polygon
+    or a VTK file needs float64, whose range ends at 2**1024.
+
+    >>> float64_problem(Scene(width=4, height=4, triangles=[{"p": [1, 2**1100], "q": [1, 2**1100 + 1], "r": [0, 2**1100]}]))
+    "triangle 0 P: y is an integer of 1101 bits, beyond float64's range (2**1024)"
+    """
+    for k, t in enumerate(scene.triangles or ()):
+        for v in "pqr":
+            pt = t.get(v)
+            if not isinstance(pt, (list, tuple)) or len(pt) != 2:
+                continue
+            for axis, raw in zip("xy", pt):
+                try:
+                    c = dyadic.parse(raw)
+                except (ValueError, TypeError):
+                    continue  # build_state names what is wrong with it
+                if abs(c) >= FLOAT64_RANGE:
+                    what = "an integer" if c.denominator == 1 else "a number"
+                    return (f"triangle {t.get('id', k)} {v.upper()}: {axis} is {what} of {abs(c.numerator // c.denominator).bit_length()}"
+                            " bits, beyond float64's range (2**1024)")
+    return None
 
 
 def size_problem(scene: Scene) -> str | None:
@@ -636,15 +663,7 @@ def build_hand_made(width: int, height: int, triangles: Sequence[HandTriangle], 
         name = f"triangle {ids[k] if ids is not None else k}"
         if not isinstance(tri, (list, tuple)) or len(tri) != 3:
             raise SceneError(f"{name} must be three points (P, Q, R)")
-        pts = [_point(f"{name} {v}", p) for v, p in zip("PQR", tri)]
-        for v, (x, y) in zip("PQR", pts):
-            for axis, coord in (("x", x), ("y", y)):
-                if abs(coord) >= FLOAT64_RANGE:
-                    # exact arithmetic would run it, but no picture, Shapely polygon or VTK file could hold it
-                    raise SceneError(f"{name} {v}: {axis} = {'an integer' if coord.denominator == 1 else 'a number'} of "
-                                     f"{abs(coord.numerator // coord.denominator).bit_length()} bits lies beyond float64's range; "
-                                     "hand-made coordinates must be below 2**1024 in size")
-        exact.append(pts)
+        exact.append([_point(f"{name} {v}", p) for v, p in zip("PQR", tri)])
     bits = 0
     for pts in exact:
         for x, y in pts:

@@ -23,6 +23,7 @@ from triclast.errors import SceneError
 from triclast.io import save_state, state_hash, write_atomic, write_json
 from triclast.reporters import LayerProfile
 from triclast.runfolder import RunFolder
+from triclast.simulation import Reporter
 
 HELP = "make a loose sample: removal, falling and replenishment (R12)"
 
@@ -50,13 +51,92 @@ def fmt_fraction(f):
     return None if f is None else f"{f.numerator}/{f.denominator}"
 
 
+#: the header of tape.csv
+TAPE_HEAD = "index,b,u,purpose,subject,outcome"
+
+
+def tape_line(row):
+    """One draw of the tape as a line of tape.csv."""
+    idx, b, purpose, subject = row[:4]
+    outcome = row[4] if len(row) > 4 else ""
+    return f"{idx},{b},{b * 2.0**-53!r},{purpose},{'' if subject is None else subject},{'' if outcome is None else outcome}"
+
+
 def write_tape(path, tape):
-    lines = ["index,b,u,purpose,subject,outcome"]
-    for row in tape:
-        idx, b, purpose, subject = row[:4]
-        outcome = row[4] if len(row) > 4 else ""
-        lines.append(f"{idx},{b},{b * 2.0**-53!r},{purpose},{'' if subject is None else subject},{'' if outcome is None else outcome}")
-    write_atomic(path, "\n".join(lines) + "\n")
+    write_atomic(path, "\n".join([TAPE_HEAD, *map(tape_line, tape)]) + "\n")
+
+
+class Journals(Reporter):
+    """The layer profile and the tape written to the run folder as they grow (:class:`triclast.checkpoint.Journal`).
+
+    After every iteration the new rows of the profile (and the new draws of
+    the tape) are appended to ``layers.csv.part`` (``tape.csv.part``); a
+    stop then writes a checkpoint that names how far they go instead of
+    holding them, so it takes as long after a million iterations as after
+    ten; and the rows written are let go, so the run's memory does not grow
+    with its history either.  A completed run renames them to layers.csv
+    and tape.csv, the bytes :meth:`LayerProfile.to_csv` and
+    :func:`write_tape` would write.
+    """
+
+    needs = ()
+
+    def __init__(self, folder, prof, stream=None, at=None):
+        self.folder, self.prof, self.stream = folder, prof, stream
+        if at is None:
+            self.layers = ckpt.Journal.create(folder.file("layers.csv.part"), prof.csv_head() + "\n")
+            self.tape = None if stream is None else ckpt.Journal.create(folder.file("tape.csv.part"), TAPE_HEAD + "\n")
+        else:
+            # what the stop left as layers.csv (tape.csv) is the journal itself, linked: not to be changed by appending
+            names = [("layers.csv", True), ("tape.csv", stream is not None)]
+            for name, used in names:
+                if used:
+                    ckpt.Journal.detach_snapshot(folder.path / f"{name}.part", folder.path / name)
+            self.layers = ckpt.Journal.reopen(folder.file("layers.csv.part"), at["layers.csv"])
+            self.tape = None if stream is None else ckpt.Journal.reopen(folder.file("tape.csv.part"), at["tape.csv"])
+        self.catch_up()
+
+    def catch_up(self):
+        # what is written is let go: the run's memory, like its checkpoint, does not grow with its history
+        if self.prof.rows:
+            self.layers.write("\n".join(self.prof.csv_lines()) + "\n")
+            self.prof.rows.clear()
+        if self.tape is not None and self.stream.tape:
+            # every draw of a finished iteration has its outcome (the engine appends it when it decides)
+            self.tape.write("\n".join(map(tape_line, self.stream.tape)) + "\n")
+            self.stream.tape.clear()
+
+    def on_start(self, sim):
+        self.catch_up()
+
+    def on_iteration(self, sim):
+        self.catch_up()
+
+    def positions(self):
+        """How far each journal goes: what the checkpoint records (everything so far flushed)."""
+        self.catch_up()
+        out = {"layers.csv": self.layers.position()}
+        if self.tape is not None:
+            out["tape.csv"] = self.tape.position()
+        return out
+
+    def keep(self):
+        """layers.csv (and tape.csv) as they stand, at a stop: links to the journals, whatever the run's length."""
+        self.catch_up()
+        self.layers.snapshot(self.folder.file("layers.csv"))
+        if self.tape is not None:
+            self.tape.snapshot(self.folder.file("tape.csv"))
+
+    def close(self):
+        self.layers.close()
+        if self.tape is not None:
+            self.tape.close()
+
+    def finish(self):
+        self.catch_up()
+        self.layers.finish(self.folder.finished("layers.csv.part", "layers.csv"))
+        if self.tape is not None:
+            self.tape.finish(self.folder.finished("tape.csv.part", "tape.csv"))
 
 
 def pictures(folder, solid, state, svg=False):
@@ -84,6 +164,13 @@ def run(args):
     scene = scene_from_args(args, fracture=False)
     kernel = kernel_from_args(args)
     check_size(scene, args, kernel)
+    if not args.no_pictures:
+        from triclast.scene import float64_problem
+
+        why = float64_problem(scene)
+        if why:
+            # said now, not after the run when fig01 is drawn
+            raise SceneError(f"{why}: the pictures cannot draw it; run with --no-pictures (the engine holds it exactly)")
     options = {"accuracy": args.accuracy, "accuracy_eps": args.accuracy_eps, "step": args.step, "tape": bool(args.tape),
                "svg": bool(args.svg), "no_pictures": bool(args.no_pictures)}
     prof = LayerProfile(scene.layers, scene.subsample)
@@ -109,23 +196,33 @@ def _resume(args):
         kernel = kernel_from_args(Namespace(accuracy=options["accuracy"], accuracy_eps=options["accuracy_eps"],
                                             step=options["step"]))
         prof = LayerProfile(scene.layers, scene.subsample)
-        prof.restore(cast("list[list[Any]]", stages["layers"]))
         before = float(cast(float, stages["seconds"]))
-        tape = stages.get("tape") if options["tape"] else None
-        if options["tape"] and not isinstance(tape, list):
-            raise ValueError("no tape")
-        tape = cast("list[list[object]] | None", tape)  # rows as the stream wrote them (the body's hash matched)
+        at = stages.get("journals")
+        tape: list[list[object]] | None = [] if options["tape"] else None
+        if at is None:
+            # a checkpoint of an earlier triclast holds the rows themselves: they start the journals again
+            prof.restore(cast("list[list[Any]]", stages["layers"]))
+            if options["tape"]:
+                tape = stages.get("tape")  # rows as the stream wrote them (the body's hash matched)
+                if not isinstance(tape, list):
+                    raise ValueError("no tape")
+        elif not isinstance(at, dict) or "layers.csv" not in at or (options["tape"] and "tape.csv" not in at):
+            raise ValueError("the journals' positions are missing")
+        if at is None and len(prof.rows) != cp["iteration"] + 1:
+            raise ValueError(f"{len(prof.rows)} profile rows for {cp['iteration']} iterations")
     except (KeyError, TypeError, ValueError) as exc:
         raise SceneError(f"{path}: not a checkpoint this command can continue ({exc}); start the run again with --force") from None
     sim = ckpt.resume_simulation(cp, scene, reporters=[prof], kernel=kernel)
     if tape is not None:
         sim.stream.tape = tape
+    # the journals, checked against the checkpoint (and cut back to it) before the run goes on
+    journals = Journals(folder, prof, sim.stream if options["tape"] else None, at)
     folder.info["seed"] = scene.seed
-    return _run(args, folder, scene, kernel, options, sim, prof, before=before)
+    return _run(args, folder, scene, kernel, options, sim, prof, before=before, journals=journals)
 
 
-def _run(args, folder, scene, kernel, options, sim, prof, before):
-    """The iterations still to run, then the files (a fresh run's or a resumed one's)."""
+def _run(args, folder, scene, kernel, options, sim, prof, before, journals=None):
+    """The iterations still to run, then the files (a fresh run's or a resumed one's, whose *journals* are open)."""
     sim_tape = options["tape"]
     solid = scene.build_state() if not options["no_pictures"] else None
     bar = progress_bar(scene.iterations, "init", args.quiet)
@@ -137,14 +234,14 @@ def _run(args, folder, scene, kernel, options, sim, prof, before):
         else:
             write_json(folder.file("scene.json"), scene.to_dict())
         t0 = time.perf_counter()
+        # the profile and the tape go to the folder as they grow: a stop writes what is new, not the run's history
+        if journals is None:
+            journals = Journals(folder, prof, sim.stream if sim_tape else None)
+        sim.reporters.insert(sim.reporters.index(prof) + 1, journals)
 
         def keep(done):
-            # the state and the profile after *done* whole iterations
+            # the state after *done* whole iterations
             save_state(folder.file("state.json"), sim.state.exact(), sim.stream)
-            if prof.rows:
-                write_atomic(folder.file("layers.csv"), prof.to_csv())
-            if sim_tape:
-                write_tape(folder.file("tape.csv"), sim.stream.tape)
             folder.info["iterations_done"] = done
 
         try:
@@ -154,10 +251,10 @@ def _run(args, folder, scene, kernel, options, sim, prof, before):
                 sim.initialise(scene.iterations - sim.iteration, progress=(lambda s: bar.update(1)) if bar else None)
         except Stopped:
             keep(sim.iteration)
-            stages = {"layers": prof.progress(), "seconds": before + time.perf_counter() - t0}
-            if sim_tape:
-                stages["tape"] = sim.stream.tape
+            stages = {"journals": journals.positions(), "seconds": before + time.perf_counter() - t0}
+            journals.keep()
             ckpt.save(folder.path / ckpt.FILE, sim, command="init", scene=scene, stages=stages, options=options)
+            journals.close()
             folder.info["stopped"] = (f"interrupted after iteration {sim.iteration} of {scene.iterations}: "
                                       f"state.json and layers.csv hold the sample after {sim.iteration} iterations; "
                                       f"continue with: triclast init --out {args.out} --resume")
@@ -166,6 +263,7 @@ def _run(args, folder, scene, kernel, options, sim, prof, before):
             raise
         except KeyboardInterrupt:
             # stopped inside an iteration: that state is no sample of the model; nothing is kept
+            journals.close()
             folder.info["iterations_done"] = sim.iteration
             kept = ("; the checkpoint of an earlier interruption is kept for --resume"
                     if (folder.path / ckpt.FILE).exists() else "")
@@ -176,6 +274,7 @@ def _run(args, folder, scene, kernel, options, sim, prof, before):
             if bar:
                 bar.close()
         keep(sim.iteration)
+        journals.finish()
         seconds = before + time.perf_counter() - t0
         st = sim.state.exact()
         e = measures.subsample_void_ratio(st)

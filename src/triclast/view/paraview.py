@@ -135,7 +135,12 @@ def states_of(path: str | Path) -> tuple[list[StateEntry], Fraction]:
 
 
 def _exact_float(x: Fraction, tid: int, label: str, inexact: Inexact) -> tuple[float, bool]:
-    f = float(x)
+    try:
+        f = float(x)
+    except OverflowError:
+        # no rounding brings it into range: flagged or not, it cannot be written
+        raise PrecisionError(f"{label}: triangle {tid} has a coordinate of 2**1024 or more, beyond float64's range; "
+                             "VTK files hold float64 coordinates, so it cannot be exported") from None
     if Fraction(f) != x:
         if inexact == "flag":
             return f, True
