@@ -7,7 +7,7 @@ Three shapes of output, one set of rules:
 - a single file (``view --out page.html``, :func:`check_replaceable`),
   recognised as triclast's by a marker in its first lines;
 - an index and the folder of files it names (:class:`FileSeries`:
-  ``export vtk --out a.pvd`` and ``a_vtp/``).
+  ``export vtk --out a.pvd`` and ``a_vtk/``).
 
 Whatever the shape: only what triclast wrote is replaced; a symbolic link
 is never followed out of the folder (nor is the folder one); every file is
@@ -233,7 +233,7 @@ def owned_entries(path: str | Path, also: Iterable[str] = ()) -> tuple[list[str]
 
     Owned: run.json and what it lists (a run folder), or golden.json and
     what it lists (a golden set), their checkpoint, and triclast's
-    temporary files (``.NAME.<12 hex>.tmp``, :func:`triclast.io.is_temp_name`,
+    temporary files (``.NAME.<12 hex>.tmp``, :func:`triclast.paths.is_temp_name`,
     and no other dot-name); a sub-folder is owned when all it holds is.
     Everything else is foreign, and so is whatever triclast never writes
     even where a listed name is: a symbolic link (never followed), a FIFO,
@@ -419,7 +419,6 @@ class RunFolder:
         self._gone: set[str] = set()
         self.resume = resume
         self.argv = list(sys.argv[1:] if argv is None else argv)
-        self._versions: dict[str, str | int | None] | None = None
         self._remove: list[str] = []
         self.also = list(also)
         refuse_link(self.path)
@@ -498,8 +497,6 @@ class RunFolder:
         return p
 
     def _status(self, status: str, error: object = None) -> None:
-        if self._versions is None:
-            self._versions = versions()
         body: dict[str, object] = {
             "format": RUN_FORMAT,
             "status": status,
@@ -511,7 +508,9 @@ class RunFolder:
             "pid": os.getpid(),
             "pid_start": _process_start(os.getpid()),
             "host": socket.gethostname(),
-            "versions": self._versions,
+            # named at every write: the libraries loaded by then (matplotlib once the run draws), so that the
+            # last run.json names every one the run used
+            "versions": versions(),
         }
         body.update(self.info)
         if error:
@@ -543,11 +542,11 @@ _MANIFEST = "triclast-files:"
 
 
 class FileSeries:
-    """An index file and the folder of files it indexes (a .pvd and its .vtp files), written as one output.
+    """An index file and the folder of files it indexes (a .pvd and its .vtu files), written as one output.
 
     The rules of a run folder, for an output that is one file and a folder
     beside it (``triclast export vtk --out a.pvd`` writes ``a.pvd`` and
-    ``a_vtp/``):
+    ``a_vtk/``):
 
     - the index may replace only an index triclast wrote (*marker* in its
       first 4 kB, :func:`check_replaceable`), and the folder may hold only
