@@ -169,7 +169,7 @@ def test_7_fracture_parameters_without_the_fracture_effect_are_refused():
 
 
 def test_7_draw_sample_refuses_an_unknown_colouring():
-    with pytest.raises(SceneError, match="color_by must be 'generation', 'size' or None"):
+    with pytest.raises(SceneError, match="color_by must be one of 'generation', 'size', 'load', None"):
         plot.draw_sample(triclast.solid(3, 3), color_by="bogus")
 
 

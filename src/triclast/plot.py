@@ -311,6 +311,10 @@ def _polys(state: State, clip: bool = True) -> tuple[list[numpy.typing.NDArray[n
     return out, tris
 
 
+#: what :func:`draw_sample` can shade the triangles by (None: plain grey)
+COLOR_BY = ("generation", "size", "load", None)
+
+
 def draw_sample(state: triclast.state.State, ax: matplotlib.axes.Axes | None = None, color_by: str | None = "generation",
                 cmap: str | None = None, edgecolor: str = "k", linewidth: float = 0.3, frame: bool = True, labels: bool = False,
                 highlight: collections.abc.Iterable[int] = (), title: str | None = None, colorbar: bool = False,
@@ -372,8 +376,8 @@ def draw_sample(state: triclast.state.State, ax: matplotlib.axes.Axes | None = N
     """
     from matplotlib.collections import PolyCollection
 
-    if color_by not in ("generation", "size", None):
-        raise SceneError(f"draw_sample(color_by=...): color_by must be 'generation', 'size' or None, got {color_by!r}"[:200])
+    if color_by not in COLOR_BY:
+        raise SceneError(f"draw_sample(color_by=...): color_by must be one of {', '.join(map(repr, COLOR_BY))}, got {color_by!r}"[:200])
     ax = axes(ax)
     polys, tris = _polys(state)
     gtop = max((t.r for t in tris), default=0) if top_generation is None else top_generation
@@ -392,7 +396,7 @@ def draw_sample(state: triclast.state.State, ax: matplotlib.axes.Axes | None = N
         from matplotlib.colors import LogNorm
 
         if loads is None:
-            raise ValueError("color_by='load' needs loads (a dict id -> load per unit stress)")
+            raise SceneError("draw_sample(color_by='load') needs loads= (a dict id -> load per unit stress)")
         vals = np.array([float(loads.get(t.id, 0)) for t in tris], dtype=float)
         lo, hi = load_range if load_range is not None else (
             float(vals[vals > 0].min()) if (vals > 0).any() else 1.0, float(vals.max()) if (vals > 0).any() else 1.0)
@@ -864,7 +868,7 @@ def draw_slice_bands(state: triclast.state.State, n: int = 20, ax: matplotlib.ax
     return ax
 
 
-__all__ += ["draw_layer_bands", "draw_slice_bands", "mark_subsample", "LENGTH", "X_LABEL", "Y_LABEL", "STRESS_LABEL",
+__all__ += ["COLOR_BY", "draw_layer_bands", "draw_slice_bands", "mark_subsample", "LENGTH", "X_LABEL", "Y_LABEL", "STRESS_LABEL",
             "VOID_RATIO_LABEL", "POROSITY_LABEL", "SIZE_LABEL", "GENERATION_LABEL", "STYLE", "GENERATION_0"]
 
 # drawn by the paper and named in docs/api.md (Drawing)
