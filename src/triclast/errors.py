@@ -19,6 +19,7 @@ __all__ = [
     "NoSuchTriangle",
     "OutputError",
     "output_error",
+    "shown",
 ]
 
 
@@ -187,3 +188,33 @@ def output_error(exc: OSError, path: str | Path | None = None, doing: str = "wri
     where = exc.filename if getattr(exc, "filename", None) else path
     reason = exc.strerror or str(exc) or type(exc).__name__
     return OutputError(f"cannot {doing} {where}: {reason}")
+
+
+def shown(v: object, limit: int = 60) -> str:
+    """``repr(v)``, cut to about *limit* characters: an error line names a value, it does not echo 20 MB of it.
+
+    Parameters
+    ----------
+    v : object
+        The value an error line names.
+    limit : int, optional
+        About how many characters of its ``repr`` to keep.
+
+    Returns
+    -------
+    str
+        The ``repr``, or its first *limit* characters and its length; an
+        integer too long for ``repr`` is named by its bit length.
+
+    Examples
+    --------
+    >>> shown("x" * 10**7)[:12], len(shown("x" * 10**7)) < 100
+    ("'xxxxxxxxxxx", True)
+    """
+    try:
+        text = repr(v)
+    except ValueError:  # an integer past the int-to-str limit
+        return f"an integer of {int(v).bit_length()} bits" if isinstance(v, int) else type(v).__name__
+    if len(text) <= limit:
+        return text
+    return f"{text[:limit]}... ({len(text)} characters)"

@@ -14,8 +14,8 @@ from triclast import ensemble as ens
 from triclast.commands.ensemble import add_ensemble_options, check_stop_rules, jobs_from_args
 from triclast.ensemble import calibrate as cal
 from triclast.ensemble.plots import plot_calibration, plot_shape
-from triclast.errors import SceneError
-from triclast.scene import load_scene, shown
+from triclast.errors import SceneError, shown
+from triclast.scene import load_scene
 
 HELP = "the R18a study: which (m, a) and reading of 'iteration' give 2083 triangles after 1193 iterations"
 
