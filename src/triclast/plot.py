@@ -12,6 +12,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from triclast.errors import SceneError
+
 if TYPE_CHECKING:
     # only for the type checker (matplotlib is imported when a picture is drawn); the names are spelled out in
     # full in the public signatures, so that the API reference links them without importing them
@@ -294,13 +296,23 @@ def _polys(state: State, clip: bool = True) -> tuple[list[numpy.typing.NDArray[n
     tris: list[Tri] = []
     for t in state:
         c = t.c
-        xy = np.array([[c[0] / one, c[1] / one], [c[2] / one, c[3] / one], [c[4] / one, c[5] / one]], dtype=float)
+        try:
+            xy = np.array([[c[0] / one, c[1] / one], [c[2] / one, c[3] / one], [c[4] / one, c[5] / one]], dtype=float)
+        except OverflowError:
+            from triclast.errors import PrecisionError
+
+            raise PrecisionError(f"triangle {t.id} lies beyond float64's range (a coordinate of 2**1024 or more): "
+                                 "it cannot be drawn") from None
         for k in (-1, 0, 1):
             shifted = xy + [k * w, 0.0]
             if k == 0 or (shifted[:, 0].max() > 0 and shifted[:, 0].min() < w):
                 out.append(shifted)
                 tris.append(t)
     return out, tris
+
+
+#: what :func:`draw_sample` can shade the triangles by (None: plain grey)
+COLOR_BY = ("generation", "size", "load", None)
 
 
 def draw_sample(state: triclast.state.State, ax: matplotlib.axes.Axes | None = None, color_by: str | None = "generation",
@@ -364,6 +376,8 @@ def draw_sample(state: triclast.state.State, ax: matplotlib.axes.Axes | None = N
     """
     from matplotlib.collections import PolyCollection
 
+    if color_by not in COLOR_BY:
+        raise SceneError(f"draw_sample(color_by=...): color_by must be one of {', '.join(map(repr, COLOR_BY))}, got {color_by!r}"[:200])
     ax = axes(ax)
     polys, tris = _polys(state)
     gtop = max((t.r for t in tris), default=0) if top_generation is None else top_generation
@@ -382,7 +396,7 @@ def draw_sample(state: triclast.state.State, ax: matplotlib.axes.Axes | None = N
         from matplotlib.colors import LogNorm
 
         if loads is None:
-            raise ValueError("color_by='load' needs loads (a dict id -> load per unit stress)")
+            raise SceneError("draw_sample(color_by='load') needs loads= (a dict id -> load per unit stress)")
         vals = np.array([float(loads.get(t.id, 0)) for t in tris], dtype=float)
         lo, hi = load_range if load_range is not None else (
             float(vals[vals > 0].min()) if (vals > 0).any() else 1.0, float(vals.max()) if (vals > 0).any() else 1.0)
@@ -595,6 +609,8 @@ def save(ax_or_fig: matplotlib.axes.Axes | matplotlib.figure.Figure, path: str |
     """
     from pathlib import Path
 
+    if not isinstance(path, (str, Path)):
+        raise TypeError(f"save(..., path): path must be a str or Path, not {type(path).__name__}")
     return save_all(ax_or_fig, [Path(path)], caption=caption, caption_in=None, dpi=dpi, close=close)[0]
 
 
@@ -643,7 +659,10 @@ def save_all(ax_or_fig: matplotlib.axes.Axes | matplotlib.figure.Figure,
     from triclast.io import atomic_path
 
     fig = ax_or_fig.figure if hasattr(ax_or_fig, "figure") and not hasattr(ax_or_fig, "savefig") else ax_or_fig
-    assert isinstance(fig, Figure)  # an Axes' figure, or the figure itself (a sub-figure has no savefig)
+    if not isinstance(fig, Figure):  # an Axes' figure, or the figure itself (a sub-figure has no savefig)
+        raise TypeError(f"save(ax_or_fig, ...): give a matplotlib Axes or Figure, not {type(ax_or_fig).__name__}")
+    if isinstance(paths, (str, Path)) or any(not isinstance(p, (str, Path)) for p in paths):
+        raise TypeError(f"save_all(..., paths): paths must be a list of str or Path, got {paths!r}"[:200])
     files = [Path(p) for p in paths]
 
     def fmt(p: Path) -> str:
@@ -651,6 +670,13 @@ def save_all(ax_or_fig: matplotlib.axes.Axes | matplotlib.figure.Figure,
 
     def captioned(p: Path) -> bool:
         return bool(caption) and (caption_in is None or fmt(p) in caption_in)
+
+    formats = fig.canvas.get_supported_filetypes()
+    for p in files:
+        if fmt(p) not in formats:
+            # refused before any file is written, not by savefig half-way through the list
+            raise SceneError(f"save(..., path): {p.name} has the suffix .{fmt(p)}, which matplotlib cannot write; "
+                             f"use one of {', '.join('.' + k for k in sorted(formats))} (.png, .pdf or .svg)")
 
     own_dpi = fig.dpi
     fig.set_dpi(dpi)  # text is measured at the resolution it is drawn at
@@ -842,7 +868,7 @@ def draw_slice_bands(state: triclast.state.State, n: int = 20, ax: matplotlib.ax
     return ax
 
 
-__all__ += ["draw_layer_bands", "draw_slice_bands", "mark_subsample", "LENGTH", "X_LABEL", "Y_LABEL", "STRESS_LABEL",
+__all__ += ["COLOR_BY", "draw_layer_bands", "draw_slice_bands", "mark_subsample", "LENGTH", "X_LABEL", "Y_LABEL", "STRESS_LABEL",
             "VOID_RATIO_LABEL", "POROSITY_LABEL", "SIZE_LABEL", "GENERATION_LABEL", "STYLE", "GENERATION_0"]
 
 # drawn by the paper and named in docs/api.md (Drawing)
