@@ -153,6 +153,12 @@ def test_tutorial_runs_and_prints_what_it_says(tmp_path):
                    "ends at 0.171", "140 become 310 by σ/σ0 = 1.7", "σ/σ0 = 2.40", "531 triangles become 921"):
         assert quoted in text, quoted
     assert "](img/tutorial_compression.png)" in text and TUTORIAL_PICTURE.exists(), REGEN
+    # the committed picture is the one the tutorial's code draws, pixel for pixel
+    import matplotlib.image
+    import numpy as np
+
+    drawn, committed = (matplotlib.image.imread(p) for p in (tmp_path / "compression.png", TUTORIAL_PICTURE))
+    assert drawn.shape == committed.shape and np.array_equal(drawn, committed), f"docs/img/tutorial_compression.png: {REGEN}"
 
 
 def test_tutorial_commands_run_in_folders_of_their_own(tmp_path):
@@ -310,6 +316,11 @@ fracture = false
 '''
 
 
+def test_docs_cli_is_what_its_generator_writes():
+    # docs/cli.md is generated (every --help, the scene keys): the committed page is what the generator writes now
+    assert cli_markdown() == (DOCS / "cli.md").read_text(), f"docs/cli.md is not what its generator writes: {REGEN}"
+
+
 def _helptext(*args):
     env = dict(os.environ, COLUMNS="88")
     env["PYTHONPATH"] = str(ROOT / "src") + os.pathsep + env.get("PYTHONPATH", "")
@@ -335,16 +346,25 @@ def cli_markdown():
 
 if __name__ == "__main__":
     # python3 tests/test_examples.py: regenerate docs/cli.md after a command or a flag changed
+    # (each file written only when it changed: a regeneration with nothing new leaves the checkout clean)
     sys.path.insert(0, str(ROOT / "src"))
-    (DOCS / "cli.md").write_text(cli_markdown())
-    print("wrote", DOCS / "cli.md")
+    page = DOCS / "cli.md"
+    text = cli_markdown()
+    if page.read_text() != text:
+        page.write_text(text)
+        print("wrote", page)
+    else:
+        print("unchanged", page)
     # and the tutorial's picture of its compression curve (section 5), drawn by the tutorial's own code
-    import shutil
     import tempfile
 
     with tempfile.TemporaryDirectory() as tmp:
         proc = run_tutorial(Path(tmp))
         if proc.returncode:
             sys.exit(proc.stderr)
-        shutil.copyfile(Path(tmp) / "compression.png", TUTORIAL_PICTURE)
-    print("wrote", TUTORIAL_PICTURE)
+        png = (Path(tmp) / "compression.png").read_bytes()
+    if TUTORIAL_PICTURE.read_bytes() != png:
+        TUTORIAL_PICTURE.write_bytes(png)
+        print("wrote", TUTORIAL_PICTURE)
+    else:
+        print("unchanged", TUTORIAL_PICTURE)

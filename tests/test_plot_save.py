@@ -171,3 +171,14 @@ def test_a_log_axis_has_several_labelled_ticks_whatever_its_span(lo, hi, least):
     plt.close(fig)
     assert len(labels) >= least, labels
     assert all("$" not in t and "10^" not in t for t in labels)  # plain numbers: 0.2, 0.5, 1, ...
+
+
+def test_a_log_axis_over_many_decades_labels_powers_of_ten_never_1e_plus_06():
+    fig, ax = plt.subplots(figsize=(4.5, 3))
+    ax.semilogx([1, 2e6], [0, 1])
+    plot.log_ticks(ax)
+    fig.canvas.draw()
+    a, b = ax.get_xlim()
+    labels = [t.get_text() for t in ax.get_xticklabels() if a <= t.get_position()[0] <= b and t.get_text()]
+    plt.close(fig)
+    assert labels == [f"$10^{{{k}}}$" for k in range(7)], labels

@@ -204,7 +204,9 @@ def log_ticks(ax: matplotlib.axes.Axes, axis: str = "x") -> None:
     5 in each decade over 1.5 to three decades; 1, 2, 3, 5, 7 over less;
     every digit over less than half a decade, evenly spaced round numbers
     over less than 0.3 of one; the powers of ten alone over more than
-    three), so that a short axis still has several labels.
+    three), so that a short axis still has several labels.  Over more
+    than five decades the labels are powers of ten in maths ($10^{6}$),
+    never Python's ``1e+06``.
 
     >>> import matplotlib; matplotlib.use("Agg")
     >>> import matplotlib.pyplot as plt
@@ -218,7 +220,16 @@ def log_ticks(ax: matplotlib.axes.Axes, axis: str = "x") -> None:
     a = ax.xaxis if axis == "x" else ax.yaxis
     lo, hi = ax.get_xlim() if axis == "x" else ax.get_ylim()
     span = math.log10(hi / lo) if lo > 0 and hi > lo else 1.0
-    a.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+    def label(v: float, _: object = None) -> str:
+        # plain numbers, but never Python's "1e+06": over more than five decades every tick a power of ten in maths
+        text = f"{v:g}"
+        if v > 0 and (span > 5 or "e" in text):
+            k = math.floor(math.log10(v) + 1e-9)
+            mant = v / 10 ** k
+            return f"$10^{{{k}}}$" if abs(mant - 1) < 1e-9 else f"${mant:g} \\times 10^{{{k}}}$"
+        return text
+
+    a.set_major_formatter(FuncFormatter(label))
     a.set_minor_formatter(NullFormatter())
     if span < 0.3:
         # a log axis this short is nearly linear: evenly spaced round numbers

@@ -260,7 +260,10 @@ def draw_reading_map(table: Iterable[Mapping[str, Any]], reading: str, ax: matpl
     im = ax.imshow(z, origin="lower", cmap="RdBu_r", vmin=-lim, vmax=lim, aspect="auto")
     for r in rows:
         i, j = as_.index(r["a"]), ms.index(r["m"])
-        ax.text(j, i, f"{'>' if r['lower_bound'] else ''}{r['I_median']:.0f}", ha="center", va="center", fontsize=6)
+        # white on the darkest cells, black elsewhere: every number readable
+        dark = bool(np.isfinite(z[i, j]) and abs(z[i, j]) > 0.6 * lim)
+        ax.text(j, i, f"{'>' if r['lower_bound'] else ''}{r['I_median']:.0f}", ha="center", va="center", fontsize=6.5,
+                color="w" if dark else "k")
     ax.set_xticks(range(len(ms)))
     ax.set_xticklabels([f"{v:g}" for v in ms])
     ax.set_yticks(range(len(as_)))
@@ -287,9 +290,12 @@ def relative_curves(root: PathArg, members: Iterable[tuple[Task, Mapping[str, An
 
 
 def plot_calibration(root: PathArg, tasks: Sequence[Task], rows: Sequence[Row], study: cal.Study,
-                     target_iterations: int = cal.TARGET_ITERATIONS) -> list[Path]:
+                     target_iterations: int = cal.TARGET_ITERATIONS,
+                     picks: Sequence[tuple[float, float]] | None = None) -> list[Path]:
     """calibration (one map per reading) and calibration_curves (the closest combinations), PDF and PNG; calibration.md.
 
+    *picks*: the (m, a) of the curves (default: the closest of the readings
+    pass, init+pass and init+level, then m = a = 3 and m = 2, a = 0).
     Returns the PNGs' paths.
     """
     import matplotlib
@@ -298,36 +304,52 @@ def plot_calibration(root: PathArg, tasks: Sequence[Task], rows: Sequence[Row], 
     from triclast import plot
 
     with plot.style():
-        return _plot_calibration(Path(root), tasks, rows, study, target_iterations)
+        return _plot_calibration(Path(root), tasks, rows, study, target_iterations, picks)
 
 
 def _plot_calibration(root: Path, tasks: Sequence[Task], rows: Sequence[Row], study: cal.Study,
-                      target_iterations: int) -> list[Path]:
+                      target_iterations: int, chosen: Sequence[tuple[float, float]] | None) -> list[Path]:
     import matplotlib.pyplot as plt
 
     from triclast import plot
 
     captions: list[tuple[str, str]] = []
-    fig, axes = plt.subplots(1, len(cal.READINGS), figsize=(2.2 * len(cal.READINGS) + 1, 2.8), sharey=True)
+    # two maps a row on a page's width, each cell wide enough for its four-digit I; the colour bar in a spare place
+    cols = 2
+    nrows = -(-(len(cal.READINGS) + 1) // cols)
+    fig, grid = plt.subplots(nrows, cols, figsize=(7.2, 2.5 * nrows), sharex=True, sharey=True, squeeze=False)
+    cells = [ax for row in grid for ax in row]
     im = None
-    for ax, k in zip(axes, cal.READINGS):
+    for i, (ax, k) in enumerate(zip(cells, cal.READINGS)):
         im = draw_reading_map(study.table, k, ax, target_iterations)
-    for ax in axes[1:]:
-        ax.set_ylabel("")  # one row of maps, one y axis
+        if i % cols:
+            ax.set_ylabel("")  # one y axis a row
+        # one x axis a column, under its lowest map
+        ax.tick_params(labelbottom=i + cols >= len(cal.READINGS))
+        if i + cols < len(cal.READINGS):
+            ax.set_xlabel("")
+    for ax in cells[len(cal.READINGS):]:
+        ax.set_visible(False)
     assert im is not None  # one map a reading, and there are readings
-    fig.colorbar(im, ax=axes, shrink=0.8, label=f"$\\log_{{10}}$(median $I$ / {target_iterations})")
+    fig.tight_layout()
+    spare = cells[-1].get_position()
+    cax = fig.add_axes((spare.x0 + 0.1 * spare.width, spare.y0 + 0.5 * spare.height, 0.8 * spare.width, 0.07 * spare.height))
+    fig.colorbar(im, cax=cax, orientation="horizontal", label=f"$\\log_{{10}}$(median $I$ / {target_iterations})")
     p1 = _save(fig, root, "calibration",
                f"Median iteration $I$ at which the count reaches the paper's triangles, per reading; white = "
                f"{target_iterations} (the paper), red = later, blue = earlier; '>' = cut short by the pass cap.", captions)
     grouped = groups(tasks, rows)
     picks: list[tuple[tuple[str, Value], ...]] = []
-    for k in ("pass", "init+pass", "init+level"):
-        for r in cal.best(study.table, 1, k):
-            if (("m", r["m"]), ("a", r["a"])) not in picks:
-                picks.append((("m", r["m"]), ("a", r["a"])))
-    for extra in ((("m", 3.0), ("a", 3.0)), (("m", 2.0), ("a", 0.0))):
-        if extra in grouped and extra not in picks:
-            picks.append(extra)
+    if chosen is not None:
+        picks = [(("m", float(m)), ("a", float(a))) for m, a in chosen]
+    else:
+        for k in ("pass", "init+pass", "init+level"):
+            for r in cal.best(study.table, 1, k):
+                if (("m", r["m"]), ("a", r["a"])) not in picks:
+                    picks.append((("m", r["m"]), ("a", r["a"])))
+        for extra in ((("m", 3.0), ("a", 3.0)), (("m", 2.0), ("a", 0.0))):
+            if extra in grouped and extra not in picks:
+                picks.append(extra)
     fig, axes = plt.subplots(1, 2, figsize=(7.2, 3.2), sharey=True)
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for i, params in enumerate(picks):
@@ -343,9 +365,11 @@ def _plot_calibration(root: Path, tasks: Sequence[Task], rows: Sequence[Row], st
     for ax in axes:
         ax.legend(loc="best")
     fig.tight_layout()
+    which = ("the closest $(m, a)$ of three readings, $m = a = 3$ and $m = 2$, $a = 0$" if chosen is None else
+             "$(m, a)$ = " + ", ".join(f"({dict(p)['m']:g}, {dict(p)['a']:g})" for p in picks))
     p2 = _save(fig, root, "calibration_curves",
-               "Change of the sub-sample void ratio from the loose sample (median, 5-95 % band over seeds) for the closest "
-               "$(m, a)$ of three readings, $m = a = 3$ and $m = 2$, $a = 0$.", captions)
+               f"Change of the sub-sample void ratio from the loose sample (median, 5-95 % band over seeds) for {which}.",
+               captions)
     _captions_page(root, "calibration", "Calibration: figures and captions", captions)
     return [p1, p2]
 

@@ -38,6 +38,9 @@ if TYPE_CHECKING:
     # matplotlib is imported only when a figure is drawn: the signatures that name its types spell every name out
     # in full (the API reference cannot evaluate them, and shows them as written)
     import matplotlib.axes
+    import matplotlib.legend
+    import numpy
+    import numpy.typing
 
 __all__ = ["draw_all", "draw_fig4", "solid_array", "loose_sample", "implicit_fragments", "implicit_compression", "average_porosity"]
 
@@ -329,7 +332,6 @@ def load_figure(scene: Scene, folder: RunFolder, me: Mapping[str, Any]) -> matpl
     on a log scale against f, beside an exponential of the same mean (the
     tail of the q-model's forces).
     """
-    import numpy as np
 
     from triclast import plot
     from triclast.effects.loads import LoadPaths
@@ -347,22 +349,69 @@ def load_figure(scene: Scene, folder: RunFolder, me: Mapping[str, Any]) -> matpl
     rule = scene.stress_rule
     axes[0].set_title(f"(a) {len(final)} triangles, {rule}: {zero} ({100 * zero / max(1, len(final)):.0f} %) carry no load",
                       fontsize=8)
-    f = np.sort(np.array([v for v in lp.factors.values() if v > 0]))
-    ax = axes[1]
+    draw_stress_factors([v for v in lp.factors.values() if v > 0], axes[1])
+    axes[1].set_title("(b) the spread of the local stress", fontsize=8)
+    return axes[0]
+
+
+def draw_stress_factors(factors: Sequence[float], ax: matplotlib.axes.Axes) -> None:
+    """Figure 8b (b): P(F >= f) of the loaded triangles' stress factors, beside an exponential of the same mean.
+
+    The legend goes in the first corner where it covers neither curve
+    (both fall to the right, so the lower left is usually free), else
+    beside the axes.
+    """
+    import numpy as np
+
+    f = np.sort(np.asarray(factors, dtype=float))
     if len(f):
         ccdf = 1.0 - np.arange(len(f)) / len(f)
-        ax.step(f, ccdf, where="post", color=SEED_COLOR, label=f"the {len(f)} loaded triangles")
+        ax.step(f, ccdf, where="post", color=SEED_COLOR, label=f"{len(f)} loaded triangles")
         x = np.geomspace(f[0], f[-1], 200)
-        ax.plot(x, np.exp(-x / f.mean()), color=BAND_COLOR, ls="--", lw=1.0, label=f"exponential of the same mean ({f.mean():.3g})")
+        ax.plot(x, np.exp(-x / f.mean()), color=BAND_COLOR, ls="--", lw=1.0, label=f"exponential, mean {f.mean():.3g}")
         ax.axvline(1.0, color="0.6", lw=0.8, ls=":")
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_ylim(0.5 / len(f), 1.5)
-        ax.legend(fontsize=7, loc="lower left")
+        legend_clear_of_lines(ax, fontsize=7)
     ax.set_xlabel(r"stress factor $f$: local stress / $\sigma$ (dotted: the fair share, 1)")
     ax.set_ylabel(r"share of loaded triangles with $F \geq f$")
-    ax.set_title("(b) the spread of the local stress", fontsize=8)
-    return axes[0]
+
+
+def line_points(ax: matplotlib.axes.Axes, per_segment: int = 20) -> numpy.typing.NDArray[numpy.float64]:
+    """The display coordinates of every labelled line of *ax* as drawn (steps with their corners), densely sampled."""
+    import numpy as np
+
+    out = [np.empty((0, 2))]
+    for line in ax.get_lines():
+        if str(line.get_label()).startswith("_"):
+            continue
+        x, y = (np.asarray(v, dtype=float) for v in line.get_data())
+        if line.get_drawstyle() == "steps-post" and len(x) > 1:
+            x, y = np.repeat(x, 2)[1:], np.repeat(y, 2)[:-1]
+        xy = ax.transData.transform(np.column_stack([x, y]))
+        t = np.linspace(0.0, 1.0, per_segment, endpoint=False)[:, None, None]
+        out.append((xy[:-1] + t * (xy[1:] - xy[:-1])).reshape(-1, 2))
+        out.append(xy[-1:])
+    return np.concatenate(out)
+
+
+def legend_clear_of_lines(ax: matplotlib.axes.Axes, **kw: Any) -> matplotlib.legend.Legend:
+    """A legend in the first corner of *ax* where it covers no labelled line, else beside the axes, on the right."""
+    import matplotlib.figure
+
+    fig = ax.get_figure(root=True)
+    assert isinstance(fig, matplotlib.figure.Figure)
+    fig.draw_without_rendering()  # the limits autoscaling gives, and the layout, before anything is measured
+    renderer = fig.canvas.get_renderer()  # type: ignore[attr-defined]
+    points = line_points(ax)
+    for loc in ("lower left", "upper right", "lower right", "upper left"):
+        leg = ax.legend(loc=loc, **kw)
+        box = leg.get_window_extent(renderer)
+        if not ((points[:, 0] >= box.x0) & (points[:, 0] <= box.x1) & (points[:, 1] >= box.y0)
+                & (points[:, 1] <= box.y1)).any():
+            return leg
+    return ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), **kw)
 
 
 # ---------------------------------------------------------------- figure 9
