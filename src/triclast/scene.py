@@ -69,12 +69,11 @@ from fractions import Fraction
 from pathlib import Path
 from typing import TYPE_CHECKING, NotRequired, TypedDict, cast
 
+from triclast.build import Coordinate, HandTriangle, Point, build_hand_made, set_bookkeeping
 from triclast.effects import EFFECTS, Falling, Fracture, Removal, Replenishment, build_effects
 from triclast.effects.loads import FAIR_SHARE, validate_stress_rule
-from triclast.errors import SceneError, StateFormatError
+from triclast.errors import SceneError, StateFormatError, shown
 from triclast.kernel import dyadic
-from triclast.kernel.sweep import overlaps
-from triclast.kernel.triangle import generation, shape_error
 from triclast.paths import regular_file
 from triclast.state import PATTERNS, State
 
@@ -84,13 +83,8 @@ if TYPE_CHECKING:
     from triclast.simulation import Reporter, Simulation
 
 __all__ = ["Scene", "build_hand_made", "set_bookkeeping", "load_scene", "DEFAULT_M", "DEFAULT_A", "LIMITS", "size_problem",
+           "float64_problem", "FLOAT64_RANGE",
            "Coordinate", "Point", "TriangleTable", "HandTriangle"]
-
-#: one coordinate as a user writes it: an int, a Fraction, a dyadic decimal or a 'num/den' string (float: a dyadic one)
-Coordinate = int | Fraction | float | str
-
-#: a point [x, y]
-Point = Sequence[Coordinate]
 
 
 class TriangleTable(TypedDict):
@@ -102,8 +96,8 @@ class TriangleTable(TypedDict):
     id: NotRequired[int]
 
 
-#: a hand-made triangle (P, Q, R), each a point [x, y] (every part checked by :func:`build_hand_made`)
-HandTriangle = Sequence[object]
+#: the end of float64's range: a picture, a Shapely polygon or a VTK file cannot hold a coordinate this large
+FLOAT64_RANGE = 2**1024
 
 #: default Weibull modulus and coordination exponent (see docs/calibration.md)
 DEFAULT_M = 3.0
@@ -123,6 +117,32 @@ LIMITS = {
 }
 
 
+def float64_problem(scene: Scene) -> str | None:
+    """None when every hand-made coordinate of *scene* lies within float64's range, else the sentence naming the first that does not.
+
+    The engine holds any coordinate exactly; a picture, a Shapely polygon
+    or a VTK file needs float64, whose range ends at 2**1024.
+
+    >>> float64_problem(Scene(width=4, height=4, triangles=[{"p": [1, 2**1100], "q": [1, 2**1100 + 1], "r": [0, 2**1100]}]))
+    "triangle 0 P: y is an integer of 1101 bits, beyond float64's range (2**1024)"
+    """
+    for k, t in enumerate(scene.triangles or ()):
+        for v in "pqr":
+            pt = t.get(v)
+            if not isinstance(pt, (list, tuple)) or len(pt) != 2:
+                continue
+            for axis, raw in zip("xy", pt):
+                try:
+                    c = dyadic.parse(raw)
+                except (ValueError, TypeError):
+                    continue  # build_state names what is wrong with it
+                if abs(c) >= FLOAT64_RANGE:
+                    what = "an integer" if c.denominator == 1 else "a number"
+                    return (f"triangle {t.get('id', k)} {v.upper()}: {axis} is {what} of {abs(c.numerator // c.denominator).bit_length()}"
+                            " bits, beyond float64's range (2**1024)")
+    return None
+
+
 def size_problem(scene: Scene) -> str | None:
     """None when *scene* is within :data:`LIMITS`, else the sentence that says which limit it passes.
 
@@ -130,12 +150,29 @@ def size_problem(scene: Scene) -> str | None:
     'the solid array of 1000000 x 10 squares holds 20000000 triangles, more than the 50000 this machine handles in reasonable time'
     >>> size_problem(Scene()) is None
     True
+
+    A hand-made sample is held to the same limit: by its triangles, and,
+    when replenishment refills it (rows of W squares up to the height H,
+    R12), by the W x H solid array it grows into.
+
+    >>> tri = {"p": [1, 0], "q": [1, 1], "r": [0, 0]}
+    >>> size_problem(Scene(width=60000, height=1, triangles=[tri]))  # doctest: +ELLIPSIS
+    'the hand-made sample of width 60000 and height 1, refilled by replenishment, grows to 120000 triangles, more than ...'
     """
-    n = 2 * scene.nx * scene.ny if scene.triangles is None else len(scene.triangles)
-    if n > LIMITS["triangles"]:
-        what = (f"the solid array of {scene.nx} x {scene.ny} squares holds" if scene.triangles is None
-                else "the hand-made sample holds")
-        return f"{what} {n} triangles, more than the {LIMITS['triangles']} this machine handles in reasonable time"
+    limit = LIMITS["triangles"]
+    if scene.triangles is None:
+        n = 2 * scene.nx * scene.ny
+        if n > limit:
+            return (f"the solid array of {scene.nx} x {scene.ny} squares holds {n} triangles, more than the {limit} "
+                    "this machine handles in reasonable time")
+    else:
+        n = len(scene.triangles)
+        if n > limit:
+            return f"the hand-made sample holds {n} triangles, more than the {limit} this machine handles in reasonable time"
+        grown = 2 * scene.W * scene.H
+        if scene.replenishment and grown > limit:
+            return (f"the hand-made sample of width {scene.W} and height {scene.H}, refilled by replenishment, grows to "
+                    f"{grown} triangles, more than the {limit} this machine handles in reasonable time")
     for key in ("layers", "slices"):
         v = getattr(scene, key)
         if v > LIMITS[key]:
@@ -154,7 +191,7 @@ _SECTIONS = {
 
 def _int(key: str, v: object, lo: int | None = None) -> int:
     if isinstance(v, bool) or not isinstance(v, int):
-        raise SceneError(f"{key} must be an integer, got {v!r}")
+        raise SceneError(f"{key} must be an integer, got {shown(v)}")
     if lo is not None and v < lo:
         raise SceneError(f"{key} must be >= {lo}, got {v}")
     return v
@@ -162,7 +199,7 @@ def _int(key: str, v: object, lo: int | None = None) -> int:
 
 def _num(key: str, v: object, positive: bool = True) -> float:
     if isinstance(v, bool) or not isinstance(v, (int, float)):
-        raise SceneError(f"{key} must be a number, got {v!r}")
+        raise SceneError(f"{key} must be a number, got {shown(v)}")
     try:
         f = float(v)
     except OverflowError:  # an integer too large for float64 (a float converts always)
@@ -180,7 +217,7 @@ def _frac(key: str, v: Fraction | int | float | str) -> Fraction:
             return Fraction(repr(v))
         return Fraction(v)
     except (TypeError, ValueError, ZeroDivisionError):
-        raise SceneError(f"{key} must be a number or 'num/den', got {v!r}") from None
+        raise SceneError(f"{key} must be a number or 'num/den', got {shown(v)}") from None
 
 
 @dataclass
@@ -223,7 +260,7 @@ class Scene:
         _int("sample.nx", self.nx, 2)
         _int("sample.ny", self.ny, 1)
         if self.pattern not in PATTERNS:
-            raise SceneError(f"sample.pattern must be '/' or '\\\\', got {self.pattern!r}")
+            raise SceneError(f"sample.pattern must be '/' or '\\\\', got {shown(self.pattern)}")
         if self.triangles is not None:
             if not isinstance(self.triangles, (list, tuple)):
                 raise SceneError(f"sample.triangles must be a list of tables, got {type(self.triangles).__name__}")
@@ -243,7 +280,7 @@ class Scene:
         _int("run.iterations", self.iterations, 0)
         for k in ("removal", "falling", "replenishment", "fracture"):
             if not isinstance(getattr(self, k), bool):
-                raise SceneError(f"effects.{k} must be true or false, got {getattr(self, k)!r}")
+                raise SceneError(f"effects.{k} must be true or false, got {shown(getattr(self, k))}")
         self.m = _num("fracture.m", self.m)
         if self.m < MIN_M:
             # R17's first stress is s0 * (...)**(1/m): for m this small it is 0 or inf for nearly every draw
@@ -273,7 +310,7 @@ class Scene:
         _int("measures.slices", self.slices, 1)
         lo, hi = (_frac("measures.subsample", v) for v in self.subsample)
         if not 0 <= lo < hi <= 1:
-            raise SceneError(f"measures.subsample must be two fractions 0 <= lo < hi <= 1, got {self.subsample!r}")
+            raise SceneError(f"measures.subsample must be two fractions 0 <= lo < hi <= 1, got {shown(self.subsample)}")
         self.subsample = (lo, hi)
 
     # ---------------------------------------------------------------- reading
@@ -293,17 +330,23 @@ class Scene:
                     raise SceneError(f"unknown key '{sec}.{key}' (known keys: {', '.join(sorted(_SECTIONS[sec]))})")
                 kw[key] = val
         fields = {f.name for f in dataclasses.fields(cls)}
+        given: dict[str, object] = {}
         for k, v in overrides.items():
             if k not in fields:
-                raise SceneError(f"unknown scene setting {k!r} (known: {', '.join(sorted(fields))})")
+                raise SceneError(f"unknown scene setting {shown(k)} (known: {', '.join(sorted(fields))})")
             if v is not None:
-                kw[k] = v
+                given[k] = v
         if "subsample" in kw:
             v = kw["subsample"]
             if not isinstance(v, (list, tuple)) or len(v) != 2:
                 raise SceneError("measures.subsample must be a list of two fractions [lo, hi]")
             kw["subsample"] = tuple(v)
-        return cls(**kw)  # type: ignore[arg-type]  # a user's values: validate() checks every one
+        if given and kw:
+            # the file's own values are checked as they are written, before an option replaces one: a file that
+            # one command refuses is refused by every command (init overrides effects.fracture, --iterations
+            # overrides run.iterations)
+            cls(**kw)  # type: ignore[arg-type]  # a user's values: validate() checks every one
+        return cls(**{**kw, **given})  # type: ignore[arg-type]  # a user's values: validate() checks every one
 
     @classmethod
     def from_toml(cls, path: str | Path, **overrides: object) -> Scene:
@@ -322,6 +365,8 @@ class Scene:
             raise SceneError(f"cannot read scene file {path}: {exc}") from None
         except tomllib.TOMLDecodeError as exc:
             raise SceneError(f"scene file {path} is not valid TOML: {exc}") from None
+        except RecursionError:
+            raise SceneError(f"scene file {path} nests arrays or tables too deeply to be a scene") from None
         sample = raw.get("sample")
         if isinstance(sample, dict) and sample.get("triangles") is not None:
             # nx, ny size the solid array only: in a file a user writes, taking one silently would run a sample
@@ -470,141 +515,15 @@ def enc_pt(p: Point) -> list[int | str]:
 
 
 def load_scene(path: str | Path | None = None, **overrides: object) -> Scene:
-    """A scene from a TOML file (or the defaults when *path* is None), with overrides."""
+    """A scene from a TOML file (or the defaults when *path* is None), with overrides.
+
+    >>> load_scene(123)
+    Traceback (most recent call last):
+    ...
+    TypeError: load_scene(path): path must be a scene file's path (str or Path) or None, not int
+    """
     if path is None:
         return Scene.from_dict({}, **overrides)
+    if not isinstance(path, (str, Path)):
+        raise TypeError(f"load_scene(path): path must be a scene file's path (str or Path) or None, not {type(path).__name__}")
     return Scene.from_toml(path, **overrides)
-
-
-def _point(name: str, p: object) -> tuple[Fraction, Fraction]:
-    if not isinstance(p, (list, tuple)) or len(p) != 2:
-        raise SceneError(f"{name} must be a pair [x, y], got {p!r}")
-    try:
-        return dyadic.parse(p[0]), dyadic.parse(p[1])
-    except ValueError as exc:
-        raise SceneError(f"{name}: {exc}") from None
-
-
-def _is_id(v: object, lowest: int = 0) -> bool:
-    # bool is an int in Python: True would silently stand for triangle 1
-    return isinstance(v, int) and not isinstance(v, bool) and v >= lowest
-
-
-def set_bookkeeping(state: State, *, constraints: Mapping[int | str, Sequence[int]] | None = None,
-                    unstable: Sequence[int] | None = None, next_id: int | None = None) -> None:
-    """Give a state the bookkeeping a run leaves: recorded constraints, the unstable list, the next id.
-
-    Parameters
-    ----------
-    constraints : dict id -> (D, L, R), optional
-        Ids may be ints or their decimal strings (as in a state file);
-        each constraint is FLOOR (-1) or an id below the next id (R9).
-    unstable : list of int, optional
-        First to be taken first (R11); ids need not exist (R11 skips them).
-    next_id : int, optional
-        At least one above every id in use (ids are never reused, R5).
-
-    Raises SceneError naming what is wrong.
-
-    Examples
-    --------
-    >>> st = build_hand_made(4, 2, [((1, 0), (1, 1), (0, 0))])
-    >>> set_bookkeeping(st, constraints={"0": [-1, -1, -1]}, unstable=[0], next_id=3)
-    >>> st[0].cons, list(st.unstable), st.next_id
-    ((-1, -1, -1), [0], 3)
-    """
-    if next_id is not None:
-        if not _is_id(next_id) or next_id < state.next_id:
-            raise SceneError(f"next_id {next_id!r} is below an id in use (it must be at least {state.next_id})")
-        state.next_id = next_id
-    if constraints is not None:
-        if not isinstance(constraints, dict):
-            raise SceneError("constraints must be a mapping id -> [D, L, R]")
-        for key, val in constraints.items():
-            try:
-                tid = int(key)
-            except (TypeError, ValueError):
-                raise SceneError(f"constraint key {key!r} is not an id") from None
-            if tid not in state:
-                raise SceneError(f"constraints name triangle {key}, which is not in the state")
-            if not isinstance(val, (list, tuple)) or len(val) != 3 or not all(_is_id(v, -1) for v in val):
-                raise SceneError(f"bad constraints for triangle {key}: {val!r} (three ids, -1 for the floor)")
-            if any(v >= state.next_id for v in val):
-                raise SceneError(f"constraints of triangle {key} name an id never used ({list(val)})")
-            state.record(state[tid], tuple(val))
-    if unstable is not None:
-        if not isinstance(unstable, (list, tuple)):
-            raise SceneError("unstable must be a list of ids")
-        for tid in unstable:
-            if not _is_id(tid):
-                raise SceneError(f"the unstable list holds {tid!r}, not an id")
-            state.push(tid)
-
-
-def build_hand_made(width: int, height: int, triangles: Sequence[HandTriangle], ids: Sequence[int] | None = None,
-                    generations: Sequence[int] | None = None, validate: bool = True) -> State:
-    """A State from a list of triangles ((Px, Py), (Qx, Qy), (Rx, Ry)).
-
-    Coordinates may be ints, 'num/den' strings, dyadic decimals or
-    Fractions.  Each triangle is checked (right isosceles with the right
-    angle at P, counter-clockwise, a generation of the model, dyadic,
-    y >= 0) and so is every pair (no overlapping interiors, images across
-    the wrap-around included); an error names the triangle or the pair.
-    The right-angle vertex is normalised into [0, W) (R3).
-    """
-    if isinstance(width, bool) or not isinstance(width, int) or width < 2:
-        raise SceneError(f"width must be an integer >= 2 (R3), got {width!r}")
-    if isinstance(height, bool) or not isinstance(height, int) or height < 1:
-        raise SceneError(f"height must be an integer >= 1, got {height!r}")
-    if not isinstance(triangles, (list, tuple)):
-        raise SceneError(f"triangles must be a list of (P, Q, R), got {type(triangles).__name__}")
-    if ids is not None:
-        if not isinstance(ids, (list, tuple)):
-            raise SceneError(f"ids must be a list of integers, got {type(ids).__name__}")
-        if len(ids) != len(triangles):
-            raise SceneError("ids and triangles differ in number")
-        seen = set()
-        for i in ids:
-            if isinstance(i, bool) or not isinstance(i, int) or i < 0:
-                raise SceneError(f"triangle id {i!r} is not a non-negative integer")
-            if i in seen:
-                raise SceneError(f"triangle id {i} appears twice")
-            seen.add(i)
-    exact = []
-    for k, tri in enumerate(triangles):
-        name = f"triangle {ids[k] if ids is not None else k}"
-        if not isinstance(tri, (list, tuple)) or len(tri) != 3:
-            raise SceneError(f"{name} must be three points (P, Q, R)")
-        exact.append([_point(f"{name} {v}", p) for v, p in zip("PQR", tri)])
-    bits = 0
-    for pts in exact:
-        for x, y in pts:
-            bits = max(bits, dyadic.denominator_bits(x), dyadic.denominator_bits(y))
-    state = State(width, height, scale=bits)
-    order = sorted(range(len(exact)), key=lambda k: ids[k]) if ids is not None else range(len(exact))
-    for k in order:
-        name = f"triangle {ids[k] if ids is not None else k}"
-        (px, py), (qx, qy), (rx, ry) = ((dyadic.to_scaled(x, bits), dyadic.to_scaled(y, bits)) for x, y in exact[k])
-        c = (px, py, qx, qy, rx, ry)
-        why = shape_error(c)
-        if why:
-            raise SceneError(f"{name}: {why}")
-        if min(c[1], c[3], c[5]) < 0:
-            raise SceneError(f"{name}: it reaches below the floor y = 0")
-        r = generation(c, bits)
-        if r < 0:
-            # R1: legs are 2**(-r/2) <= 1; the R-tree's wrap-around images rely on it too
-            raise SceneError(f"{name}: its legs are longer than 1 (generation {r}); the model's triangles have r >= 0 (R1)")
-        if generations is not None and generations[k] != r:
-            raise SceneError(f"{name}: generation {generations[k]} does not match its leg (generation {r})")
-        state.add(c, r, tid=ids[k] if ids is not None else None)
-    if validate:
-        for t in state:
-            s = t.s
-            for b, ox in state.neighbours((s[0], s[2], s[1], s[3])):
-                if (b.id > t.id or (b is t and ox > 0)) and overlaps(s, b.s, ox):
-                    if b is t:
-                        raise SceneError(f"triangle {t.id} overlaps its own wrap-around image (W is too small)")
-                    raise SceneError(f"triangles {t.id} and {b.id} overlap (their interiors intersect)")
-    state.compact()
-    return state
