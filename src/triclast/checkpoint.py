@@ -390,7 +390,7 @@ class Journal:
             shutil.copyfile(path, tmp)
 
     def write(self, text: str) -> None:
-        """Append *text*; handed to the file system every :attr:`every` seconds."""
+        """Append *text*; handed to the file system every ``every`` seconds."""
         self._buf.append(text)
         if self.clock() - self._last >= self.every:
             self.flush()
