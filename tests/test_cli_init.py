@@ -132,3 +132,26 @@ def test_init_accuracy_modes_write_exact_states(tmp_path):
         hashes[mode] = summary["sha256"]
     # initialisation never leaves the integers, so no mode has anything to round
     assert len(set(hashes.values())) == 1
+
+
+def test_init_pictures_never_import_pyplot_and_give_the_same_bytes(tmp_path):
+    # figures 1 and 2 are drawn on a bare Figure with the Agg canvas (sample_pictures): pyplot, its figure
+    # manager and its import are no part of a run; the PNGs are the same bytes run after run
+    small = ["--seed", "2", "--iterations", "30", "--nx", "4", "--ny", "4", "--quiet", "--svg"]
+    code = ("import sys; from triclast.cli import main; rc = main(sys.argv[1:]); "
+            "print(rc, 'matplotlib.pyplot' in sys.modules, 'matplotlib.figure' in sys.modules)")
+    import os
+    from pathlib import Path
+
+    import triclast
+
+    env = dict(os.environ, PYTHONPATH=str(Path(triclast.__file__).resolve().parents[1]))
+    for run in ("a", "b"):
+        p = subprocess.run([sys.executable, "-c", code, "init", *small, "--out", str(tmp_path / run)],
+                           capture_output=True, text=True, env=env)
+        assert p.stdout.split() == ["0", "False", "True"], p.stderr
+    for name in ("fig01_solid_array.png", "fig02_loose_sample.png"):
+        assert (tmp_path / "a" / name).read_bytes() == (tmp_path / "b" / name).read_bytes(), name
+    for name in ("fig01_solid_array.svg", "fig02_loose_sample.svg"):  # drawn with its PNG, in the same figure
+        assert (tmp_path / "a" / name).read_text().rstrip().endswith("</svg>")
+    assert {"fig01_solid_array.svg", "fig02_loose_sample.svg"} <= set(json.loads((tmp_path / "a" / "run.json").read_text())["files"])

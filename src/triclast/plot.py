@@ -721,9 +721,14 @@ def save_all(ax_or_fig: matplotlib.axes.Axes | matplotlib.figure.Figure,
                 fig.savefig(tmp, dpi=dpi, bbox_inches=bbox, format=f, metadata=_METADATA.get(f), **extra)
     finally:
         if close:
-            import matplotlib.pyplot as plt
+            import sys
 
-            plt.close(fig)
+            # only pyplot holds figures open; a figure made without it (pyplot never imported) has nothing to close,
+            # and importing pyplot to say so would cost more than drawing a small figure
+            if "matplotlib.pyplot" in sys.modules:
+                import matplotlib.pyplot as plt
+
+                plt.close(fig)
         else:
             fig.set_dpi(own_dpi)
             if text is not None:

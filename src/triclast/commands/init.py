@@ -7,7 +7,7 @@ import time
 from typing import Any, cast
 
 from triclast import checkpoint as ckpt
-from triclast import measures
+from triclast import measures, sample_pictures
 from triclast.checkpoint import Interrupts, Stopped, StopWhenAsked
 from triclast.commands.common import (
     add_accuracy_options,
@@ -140,18 +140,9 @@ class Journals(Reporter):
 
 
 def pictures(folder, solid, state, svg=False):
-    import matplotlib
-
-    matplotlib.use("Agg")
-    from triclast import plot
-
     exts = ["png", "svg"] if svg else ["png"]
-    for ext in exts:
-        ax = plot.draw_sample(solid, color_by=None, title="Solid array")
-        plot.save(ax, folder.file(f"fig01_solid_array.{ext}"), caption=f"Fig. 1 - Solid array of {len(solid)} triangles.")
-        ax = plot.draw_sample(state, color_by=None, title="Loose sample")
-        plot.save(ax, folder.file(f"fig02_loose_sample.{ext}"),
-                  caption=f"Fig. 2 - Generation of 'initial' sample ({len(state)} triangles).")
+    sample_pictures.draw(solid, state, [folder.file(f"fig01_solid_array.{x}") for x in exts],
+                         [folder.file(f"fig02_loose_sample.{x}") for x in exts])
 
 
 #: options a resumed run takes from its checkpoint: only where to, and how loudly, may be given again
