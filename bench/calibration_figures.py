@@ -13,7 +13,11 @@ core) gives the very runs of the full study.  The folder ``--out`` is an
 ensemble folder (resumable).  Written, as ``triclast calibrate`` writes
 them (PDF beside a 300 dpi PNG, captions in ``plots/calibration.md``, not in
 the pictures): ``docs/img/calibration_map.{pdf,png}`` and
-``docs/img/calibration_curves.{pdf,png}``.
+``docs/img/calibration_curves.{pdf,png}``; and, from
+``docs/shape_table.csv`` alone, the maps of the shape study
+(``docs/img/shape_map.{pdf,png}``, as ``triclast calibrate --study shape``
+draws them).  The shape study's curves need its 192 runs (and the 6000
+triangles' its 48 longer ones): they are not redrawn here.
 """
 
 from __future__ import annotations
@@ -42,6 +46,22 @@ def _cell(v: str) -> object:
         return v
 
 
+def _table(path: Path) -> list[dict[str, object]]:
+    with open(path, newline="") as fh:
+        return [{k: _cell(v) for k, v in r.items()} for r in csv.DictReader(fh)]
+
+
+def shape_maps(docs: Path) -> None:
+    """docs/img/shape_map.{pdf,png} from docs/shape_table.csv."""
+    from triclast import plot
+    from triclast.ensemble.plots import draw_shape_maps
+
+    with plot.style():
+        fig = draw_shape_maps(_table(docs / "shape_table.csv"))
+        for p in plot.save_all(fig, [docs / "img" / "shape_map.pdf", docs / "img" / "shape_map.png"]):
+            print("wrote", p)
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--out", type=Path, default=Path("out/calibration-curves"))
@@ -49,13 +69,16 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--jobs", type=int, default=1)
     args = ap.parse_args(argv)
 
+    import matplotlib
+
     from triclast import ensemble as ens
     from triclast.ensemble import calibrate as cal
     from triclast.ensemble.plots import plot_calibration
     from triclast.scene import load_scene
 
-    with open(args.docs / "calibration_table.csv", newline="") as fh:
-        table = [{k: _cell(v) for k, v in r.items()} for r in csv.DictReader(fh)]
+    matplotlib.use("Agg")
+    shape_maps(args.docs)
+    table = _table(args.docs / "calibration_table.csv")
     base = load_scene(None)
     tasks = [t for m, a in PICKS for t in cal.calibration_tasks(base, list(SEEDS), [m], [a])]
     res = ens.run_ensemble(tasks, args.out, ens.make_executor(args.jobs), info={"command": "bench/calibration_figures.py"})

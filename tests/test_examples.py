@@ -108,6 +108,17 @@ def test_docs_links_between_pages_resolve():
             assert (DOCS / target).exists(), f"{page} links to a missing {target}"
 
 
+def test_links_between_pages_read_as_titles_not_file_names():
+    # "see [File formats](formats.md)", never "see [formats.md](formats.md)": on the site and in the repository
+    import re
+
+    pages = sorted(DOCS.glob("*.md")) + EXAMPLES
+    named = [(p.name, m) for p in pages for m in re.findall(r"\[([^\]]*)\]\([^)#:]*\.md(?:#[^)]*)?\)", p.read_text())]
+    assert len(named) > 50
+    bad = [(page, text) for page, text in named if re.fullmatch(r"[\w./-]+\.md", text.strip("`"))]
+    assert not bad, f"links whose text is a file name (use the page's title): {bad}"
+
+
 TUTORIAL_PICTURE = DOCS / "img" / "tutorial_compression.png"
 # after the tutorial's own code: the legend it draws, and every level where the curve's void ratio changes
 TUTORIAL_CHECKS = """
@@ -194,7 +205,7 @@ CLI_HEAD = """# The command line
 
 `triclast COMMAND ...` (or `python3 -m triclast COMMAND ...`).  Every
 command parses and validates its options, then calls the same Python API a
-notebook calls ([api.md](api.md)).  This page is generated from each
+notebook calls ([Python API](api.md)).  This page is generated from each
 command's `--help`; the scene file keys are at the end.
 
 Exit status: 0 on success; 2 for a mistake the user can fix (a bad option,
@@ -328,8 +339,8 @@ SCENE_KEYS = [
      'stop rules of the compression: it stops at the first that holds'),
     ('`fracture.stress`', '`"fair-share"`',
      'what stress a triangle feels (R21): the macroscopic stress (`"fair-share"`, R16 as written), or its local stress, '
-     'the load it carries down the load paths over its width (`"load-paths"`, R22-R27 in '
-     '[model.md](model.md#load-paths-local-stress-r21-r27)); `--stress` on init, paper, golden, ensemble and study'),
+     'the load it carries down the load paths over its width (`"load-paths"`, '
+     '[R22-R27 of the model](model.md#load-paths-local-stress-r21-r27)); `--stress` on init, paper, golden, ensemble and study'),
     ('`fracture.unit_weight`', '0', 'self-weight per unit area of the load paths (stress per d0, R25); only with '
      '`stress = "load-paths"`'),
     ('`measures.layers`, `measures.slices`', '20, 20', 'numbers of horizontal layers and vertical slices (R13)'),

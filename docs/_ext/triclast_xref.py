@@ -77,7 +77,10 @@ def canonical(dotted):
     parts = dotted.split(".")
     obj = lookup(dotted)
     if obj is None:
-        return None
+        # an instance attribute (set in __init__, documented by a doc comment there): its class's canonical name and
+        # its own; whether it has an entry is the Python domain's to say
+        owner = canonical(".".join(parts[:-1])) if len(parts) > 1 and inspect.isclass(lookup(".".join(parts[:-1]))) else None
+        return f"{owner}.{parts[-1]}" if owner else None
     if inspect.ismodule(obj):
         return obj.__name__
     if isinstance(obj, (staticmethod, classmethod)):
@@ -166,8 +169,12 @@ def defined_names():
     return _DEFINED
 
 
-def _documentable(obj):
-    return obj is not None
+def _documentable(name):
+    """A name that may have an entry: it imports, or it is an attribute of a class (an instance attribute)."""
+    if lookup(name) is not None:
+        return True
+    owner = name.rpartition(".")[0]
+    return bool(owner) and inspect.isclass(lookup(owner))
 
 
 def short_candidates(name, contexts, instances):
@@ -194,7 +201,7 @@ def short_candidates(name, contexts, instances):
             out.append(f"{next(iter(where))}.{rest}")
     seen, keep = set(), []
     for c in out:
-        if c not in seen and c.startswith("triclast.") and _documentable(lookup(c)):
+        if c not in seen and c.startswith("triclast.") and _documentable(c):
             seen.add(c)
             keep.append(c)
     return keep
@@ -210,6 +217,20 @@ def _block(node):
             near = node
         node = node.parent
     return near if near is not None else node
+
+
+def _before_table(block):
+    """The paragraph just before the table a row belongs to, or None."""
+    if not isinstance(block, nodes.row):
+        return None
+    table = block
+    while table is not None and not isinstance(table, nodes.table):
+        table = table.parent
+    if table is None or table.parent is None:
+        return None
+    at = table.parent.index(table)
+    prev = table.parent[at - 1] if at > 0 else None
+    return prev if isinstance(prev, nodes.paragraph) else None
 
 
 _HOMES = {}
@@ -251,7 +272,11 @@ class LinkLiterals(SphinxTransform):
                 continue
             text = lit.astext()
             block = _block(lit)
-            ctx = contexts.setdefault(id(block), [])
+            if id(block) not in contexts:
+                # a table's rows start from what the paragraph just before the table names ("the interface
+                # `triclast.kernel.protocol.Kernel`:" over a table of its methods)
+                contexts[id(block)] = list(contexts.get(id(_before_table(block)), []))
+            ctx = contexts[id(block)]
             m = NAME.match(text)
             if m:
                 name = m.group(1)

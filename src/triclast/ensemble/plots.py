@@ -49,6 +49,7 @@ __all__ = [
     "reading_curves",
     "normalised",
     "flow_curves",
+    "draw_shape_maps",
     "plot_shape",
     "yield_curves",
     "plot_study",
@@ -443,6 +444,51 @@ def _grid_axes(ms: Sequence[float], as_: Sequence[float],
     return fig, axes
 
 
+def draw_shape_maps(table: Sequence[Mapping[str, Any]]) -> matplotlib.figure.Figure:
+    """The maps of the shape study: the early share (top) and the fall of e (bottom) over (m, a), one column a reading.
+
+    *table* is the study's table (``shape.csv``: one row per m, a and
+    reading, with ``early_median`` and ``fall_median``); a page's width
+    (7.2 in), each cell annotated with its value.
+    """
+    import textwrap
+
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    ms = sorted({r["m"] for r in table})
+    as_ = sorted({r["a"] for r in table})
+    fig, axes = plt.subplots(2, len(cal.SHAPE_READINGS), figsize=(7.2, 5.8), sharex=True, sharey=True, squeeze=False)
+    for j, reading in enumerate(cal.SHAPE_READINGS):
+        for i, (key, lab, cmap, lim) in enumerate((("early_median", "early share (median)", "RdBu_r", (0, 1)),
+                                                   ("fall_median", "fall of $e$ (median)", "viridis", None))):
+            z = np.full((len(as_), len(ms)), np.nan)
+            for r in table:
+                if r["reading"] == reading and r[key] is not None:
+                    z[as_.index(r["a"]), ms.index(r["m"])] = r[key]
+            ax = axes[i][j]
+            im = ax.imshow(z, origin="lower", aspect="auto", cmap=cmap,
+                           vmin=lim[0] if lim else None, vmax=lim[1] if lim else None)
+            for r in table:
+                if r["reading"] == reading and r[key] is not None:
+                    ax.text(ms.index(r["m"]), as_.index(r["a"]), f"{r[key]:.2f}" if key == "early_median" else f"{r[key]:.3f}",
+                            ha="center", va="center", fontsize=6,
+                            bbox=dict(boxstyle="round,pad=0.15", fc="w", ec="none", alpha=0.7))
+            ax.set_xticks(range(len(ms)))
+            ax.set_xticklabels([f"{v:g}" for v in ms])
+            ax.set_yticks(range(len(as_)))
+            ax.set_yticklabels([f"{v:g}" for v in as_])
+            ax.tick_params(labelbottom=i == 1, labelleft=j == 0)
+            if i == 1:
+                ax.set_xlabel("Weibull modulus $m$")
+            if j == 0:
+                ax.set_ylabel("coordination exponent $a$")
+            ax.set_title(lab + "\n" + textwrap.fill(f"{reading}: {READING_LABELS[reading]}", 40), fontsize=6.5)
+            fig.colorbar(im, ax=ax, shrink=0.85, pad=0.03)
+    fig.tight_layout()
+    return fig
+
+
 def plot_shape(root: PathArg, tasks: Sequence[Task], rows: Sequence[Row], table: Sequence[Mapping[str, Any]]) -> list[Path]:
     """plots/shape_map, plots/shape_curves_<reading> (one per reading) and plots/shape_flow, PDF and PNG; shape.md.
 
@@ -458,7 +504,6 @@ def plot_shape(root: PathArg, tasks: Sequence[Task], rows: Sequence[Row], table:
 
 
 def _plot_shape(root: Path, tasks: Sequence[Task], rows: Sequence[Row], table: Sequence[Mapping[str, Any]]) -> list[Path]:
-    import matplotlib.pyplot as plt
     import numpy as np
 
     from triclast import plot
@@ -525,31 +570,7 @@ def _plot_shape(root: Path, tasks: Sequence[Task], rows: Sequence[Row], table: S
                        r"pass; $\sigma_\mathrm{end}$: its last level). A 'steep, then level' curve falls left of the grey line "
                        "at 1/2 and is flat right of it.", captions))
     # maps of early and fall for each reading
-    fig, axes = plt.subplots(2, len(cal.SHAPE_READINGS), figsize=(4.2 * len(cal.SHAPE_READINGS), 6.6), squeeze=False)
-    for j, reading in enumerate(cal.SHAPE_READINGS):
-        for i, (key, lab, cmap, lim) in enumerate((("early_median", "early share (median)", "RdBu_r", (0, 1)),
-                                                   ("fall_median", "fall of e (median)", "viridis", None))):
-            z = np.full((len(as_), len(ms)), np.nan)
-            for r in table:
-                if r["reading"] == reading and r[key] is not None:
-                    z[as_.index(r["a"]), ms.index(r["m"])] = r[key]
-            ax = axes[i][j]
-            im = ax.imshow(z, origin="lower", aspect="auto", cmap=cmap,
-                           vmin=lim[0] if lim else None, vmax=lim[1] if lim else None)
-            for r in table:
-                if r["reading"] == reading and r[key] is not None:
-                    ax.text(ms.index(r["m"]), as_.index(r["a"]), f"{r[key]:.2f}" if key == "early_median" else f"{r[key]:.3f}",
-                            ha="center", va="center", fontsize=6.5,
-                            bbox=dict(boxstyle="round,pad=0.15", fc="w", ec="none", alpha=0.7))
-            ax.set_xticks(range(len(ms)))
-            ax.set_xticklabels([f"{v:g}" for v in ms])
-            ax.set_yticks(range(len(as_)))
-            ax.set_yticklabels([f"{v:g}" for v in as_])
-            ax.set_xlabel("Weibull modulus $m$")
-            ax.set_ylabel("coordination exponent $a$")
-            ax.set_title(f"{lab}\n{reading}: {READING_LABELS[reading]}", fontsize=7.5)
-            fig.colorbar(im, ax=ax, shrink=0.8, label=lab.replace(" (median)", ""))
-    fig.tight_layout()
+    fig = draw_shape_maps(table)
     paths.append(_save(fig, root, "shape_map",
                        r"Top: early $= f_1 / (|f_1| + |f_2|)$, the share of the fall of $e$ in the first half of the "
                        r"log-stress range ($f_1$, $f_2$: the falls over each half; 1 = all early, 0.5 = straight, 0 = all late). "
