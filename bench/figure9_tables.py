@@ -10,8 +10,8 @@
 
 Prints the markdown tables (median, 5-95 % and n over the seeds, with the
 95 % bootstrap interval of the median where the verdict rests on it) and,
-with --docs, copies each study's tables (CSV) to docs/figure9/ and its
-pictures to docs/img/figure9_*.png.  Every folder is optional: a table
+with --docs, copies each study's tables (CSV) to docs/figure9/ and the
+pictures the page shows (PICTURES) to docs/img/figure9_*.png.  Every folder is optional: a table
 whose study is missing is left out.
 """
 
@@ -71,6 +71,20 @@ def void_rise(folder: Path, study: str, key: str) -> dict[str, list[float]]:
     return out
 
 
+def net_flow(folder: Path, study: str, key: str) -> dict[str, list[float]]:
+    """Per group of *key*: the net solid the sub-sample gained, in d0², run by run (the share times its solid at the start).
+
+    The sub-sample of an n x n sample is n d0 wide and n / 2 tall; its solid
+    at the start is its area over 1 + e0.
+    """
+    out: dict[str, list[float]] = {}
+    for r in rows(folder / f"{study}_runs.csv"):
+        if r["flow_net_share"] and r["e0"]:
+            n = int(r["nx"]) if "nx" in r and r["nx"] else 10
+            out.setdefault(r[key], []).append(float(r["flow_net_share"]) * n * n / 2 / (1 + float(r["e0"])))
+    return out
+
+
 def spread_text(v: list[float], fmt: str = ".2f") -> str:
     """'median (min to max, n = ...)' of a list of run values."""
     v = sorted(v)
@@ -107,6 +121,9 @@ def size_tables(folder: Path) -> None:
     rise = void_rise(folder, "size", "nx")
     print("| mean rise of the voids (centroid fall / whole e0, d0; min to max) | "
           + " | ".join(spread_text(rise[n]) if n in rise else "-" for n in sizes) + " |")
+    flow = net_flow(folder, "size", "nx")
+    print("| net solid gained by the sub-sample (d0²; min to max) | "
+          + " | ".join(spread_text(flow[n]) if n in flow else "-" for n in sizes) + " |")
     print("| the sub-sample's height (d0) | " + " | ".join(f"{0.5 * int(n):g}" for n in sizes) + " |")
     fr = rows(folder / "size_fractal.csv") if (folder / "size_fractal.csv").exists() else []
     if fr:
@@ -193,6 +210,11 @@ def shape_tables(folder: Path) -> None:
         print(f"| **{float(m):g}** | " + " | ".join(out) + " |")
 
 
+#: the pictures docs/paper.md shows, per study (the others stay in the study's plots/ folder)
+PICTURES = {"size": ("size_curves", "size_measures"), "looseness": ("looseness_e0",), "long": (),
+            "shape": ("shape_normalised",)}
+
+
 def copy(folder: Path | None, docs: Path, name: str) -> None:
     if folder is None:
         return
@@ -201,8 +223,10 @@ def copy(folder: Path | None, docs: Path, name: str) -> None:
     for p in folder.glob("*.csv"):
         if p.name != "ensemble.csv":
             shutil.copy(p, docs / "figure9" / f"{name}_{p.name}" if not p.name.startswith(name) else docs / "figure9" / p.name)
-    for p in (folder / "plots").glob("*.png"):
-        shutil.copy(p, docs / "img" / f"figure9_{name}_{p.stem.removeprefix(name + '_')}.png")
+    for stem in PICTURES[name]:
+        p = folder / "plots" / f"{stem}.png"
+        if p.exists():
+            shutil.copy(p, docs / "img" / f"figure9_{name}_{p.stem.removeprefix(name + '_')}.png")
 
 
 def main() -> None:
