@@ -26,6 +26,9 @@ It reads only what the study wrote (``size_loads.csv``, ``size.csv``,
   whole sample), e - e(sigma_y) against sigma / sigma_y, the median and
   5-95 % of the seeds per rule and size (where at least half the seeds
   still run), and ``docs/paradox/curves_from_yield.csv`` its numbers;
+- ``docs/paradox/debris_at_stop.csv``: the triangles at the stop carrying
+  no load and some, their mean coordination number and median generation
+  (:func:`debris_at_stop`);
 - ``docs/img/paradox_zero_load.png``: the share of a pass's fractures that
   broke a triangle carrying no load at the pass start, against the stress
   from yield, per rule and size (pooled over the seeds);
@@ -116,6 +119,42 @@ def summary_table(folder):
                                           sum(1 for v in got if v > 0.5) / len(got) if got else 0.0))
         out.append(f"| {rule} | {n} x {n} | {seeds} | " + " | ".join(cells) + f" | {dcell} | " + " | ".join(verdicts) + " |")
     return "\n".join(out) + "\n"
+
+
+def debris_at_stop(root, size=10):
+    """Rows per stress rule: the triangles at the stop carrying no load and those carrying some, pooled over the seeds.
+
+    For each group, the count, the mean coordination number C of R15 and
+    the median generation, from every complete task's final state of the
+    sample *size* (the load paths of R22-R25 computed on it, under either
+    rule).
+    """
+    import statistics
+
+    from triclast.effects.coordination import Coordination
+    from triclast.effects.loads import LoadPaths
+    from triclast.io import load_state
+
+    root = Path(root)
+    out = []
+    runs = _rows(root / "size_runs.csv")
+    for rule in sorted({r["stress"] for r in runs}):
+        acc = {"none": ([], []), "some": ([], [])}
+        tasks = [r["task"] for r in runs if r["stress"] == rule and int(r["nx"]) == size]
+        for t in tasks:
+            st = load_state(root / "tasks" / t / "state.json")
+            lp = LoadPaths(st)
+            lp.update()
+            c = Coordination(st).update()
+            for tid, tri in st.tris.items():
+                cs, gs = acc["none" if lp.load[tid] == 0 else "some"]
+                cs.append(c[tid])
+                gs.append(tri.r)
+        for k, (cs, gs) in acc.items():
+            out.append({"stress": rule, "nx": size, "seeds": len(tasks), "load": k, "triangles": len(cs),
+                        "mean_C": f"{statistics.mean(cs):.2f}" if cs else "",
+                        "median_generation": statistics.median(gs) if gs else ""})
+    return out
 
 
 def main(argv=None):
@@ -297,6 +336,11 @@ def main(argv=None):
                       "carries per unit "
                       "stress (the load paths of R22-R25, log scale; pale grey: none). Under the fair share (left) the loads "
                       "decided nothing; under load paths (right) they decided every fracture.")
+    debris = debris_at_stop(root, args.size)
+    with open(docs / "paradox" / "debris_at_stop.csv", "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(debris[0]))
+        w.writeheader()
+        w.writerows(debris)
     print(summary_table(docs / "paradox"))
     print("wrote", docs / "img" / "paradox_curves.png", docs / "img" / "paradox_zero_load.png", docs / "img" / "paradox_grading.png",
           docs / "img" / "paradox_loads.png", "and", docs / "paradox")
