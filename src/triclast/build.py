@@ -19,11 +19,11 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from fractions import Fraction
 
-from triclast.errors import SceneError
+from triclast.errors import SceneError, shown
 from triclast.kernel import dyadic
 from triclast.kernel.sweep import overlaps
 from triclast.kernel.triangle import generation, shape_error
-from triclast.state import State
+from triclast.state import MAX_ID, State
 
 __all__ = ["build_hand_made", "set_bookkeeping", "Coordinate", "Point", "HandTriangle"]
 
@@ -39,7 +39,7 @@ HandTriangle = Sequence[object]
 
 def _point(name: str, p: object) -> tuple[Fraction, Fraction]:
     if not isinstance(p, (list, tuple)) or len(p) != 2:
-        raise SceneError(f"{name} must be a pair [x, y], got {p!r}")
+        raise SceneError(f"{name} must be a pair [x, y], got {shown(p)}")
     try:
         return dyadic.parse(p[0]), dyadic.parse(p[1])
     except ValueError as exc:
@@ -63,7 +63,9 @@ def set_bookkeeping(state: State, *, constraints: Mapping[int | str, Sequence[in
         Ids may be ints or their decimal strings (as in a state file);
         each constraint is FLOOR (-1) or an id below the next id (R9).
     unstable : list of int, optional
-        First to be taken first (R11); ids need not exist (R11 skips them).
+        First to be taken first (R11); an id need not exist any more (a
+        triangle removed or split: R11 skips it), but it must have been
+        used (below the next id).
     next_id : int, optional
         At least one above every id in use (ids are never reused, R5).
 
@@ -81,7 +83,9 @@ def set_bookkeeping(state: State, *, constraints: Mapping[int | str, Sequence[in
     """
     if next_id is not None:
         if not _is_id(next_id) or next_id < state.next_id:
-            raise SceneError(f"next_id {next_id!r} is below an id in use (it must be at least {state.next_id})")
+            raise SceneError(f"next_id {shown(next_id)} is below an id in use (it must be at least {state.next_id})")
+        if next_id > MAX_ID:
+            raise SceneError(f"next_id {shown(next_id)} is too large: ids must be below 2**62")
         state.next_id = next_id
     if constraints is not None:
         if not isinstance(constraints, dict):
@@ -103,7 +107,11 @@ def set_bookkeeping(state: State, *, constraints: Mapping[int | str, Sequence[in
             raise SceneError("unstable must be a list of ids")
         for tid in unstable:
             if not _is_id(tid):
-                raise SceneError(f"the unstable list holds {tid!r}, not an id")
+                raise SceneError(f"the unstable list holds {shown(tid)}, not an id")
+            if tid >= state.next_id:
+                # an id of a triangle removed or split is skipped (R11); one never used would be taken by a
+                # triangle added later, which would then be moved out of the contract's order
+                raise SceneError(f"the unstable list names triangle {tid}, an id never used (ids so far are below {state.next_id})")
             state.push(tid)
 
 
@@ -155,9 +163,9 @@ def build_hand_made(width: int, height: int, triangles: Sequence[HandTriangle], 
     ([(0, 0), (1, 2)], 1)
     """
     if isinstance(width, bool) or not isinstance(width, int) or width < 2:
-        raise SceneError(f"width must be an integer >= 2 (R3), got {width!r}")
+        raise SceneError(f"width must be an integer >= 2 (R3), got {shown(width)}")
     if isinstance(height, bool) or not isinstance(height, int) or height < 1:
-        raise SceneError(f"height must be an integer >= 1, got {height!r}")
+        raise SceneError(f"height must be an integer >= 1, got {shown(height)}")
     if not isinstance(triangles, (list, tuple)):
         raise SceneError(f"triangles must be a list of (P, Q, R), got {type(triangles).__name__}")
     if ids is not None:
@@ -168,7 +176,9 @@ def build_hand_made(width: int, height: int, triangles: Sequence[HandTriangle], 
         seen = set()
         for i in ids:
             if isinstance(i, bool) or not isinstance(i, int) or i < 0:
-                raise SceneError(f"triangle id {i!r} is not a non-negative integer")
+                raise SceneError(f"triangle id {shown(i)} is not a non-negative integer")
+            if i >= MAX_ID:
+                raise SceneError(f"triangle id {shown(i)} is too large: ids must be below 2**62 (the index holds them as 64-bit integers)")
             if i in seen:
                 raise SceneError(f"triangle id {i} appears twice")
             seen.add(i)
