@@ -66,6 +66,7 @@ nitpick_ignore_regex = [
 # autodoc shows an attribute's annotation as written, unevaluated: a type alias (which cannot have an entry of
 # its own, see docs/api.md) or a private class named there has nothing to link to
 nitpick_ignore = [("py:class", "Vertices"), ("py:class", "triclast.kernel.shapely_kernel._Img"),
+                  ("py:class", "triclast.kernel.shapely_kernel._Floats"),
                   # tqdm's bar class, named as tqdm exports it (progress.bar_for's return)
                   ("py:class", "tqdm")]
 # `triclast.cli` and `triclast.commands...` in a page stay literals: argparse only, documented by cli.md

@@ -16,7 +16,7 @@ Sweeps (R7), ``sweeps="filter"`` (default)
     on every certified pair, so the float answer *is* the exact one
     there.  The supports are kept per state and brought up to date from
     the state's change notices, and one comparison of the state's bit
-    bounds certifies every pair of a sweep at once (:class:`_Floats`).
+    bounds certifies every pair of a sweep at once (the kernel's ``_Floats``).
     GEOS is not asked: it cannot decide a pair in the time the whole
     float sweep of a candidate set takes (docs/accuracy.md measures both).
 Sweeps (R7), ``sweeps="geos"``
