@@ -61,12 +61,19 @@ BASE = "5a4b90c"
 # ----------------------------------------------------------------- child side
 
 
-def _sim(nx, ny, seed=0, pattern="/"):
+def _sim(nx, ny, seed=0, pattern="/", mode="exact"):
     from triclast.effects import Falling, Removal, Replenishment
     from triclast.simulation import Simulation
     from triclast.state import State
 
-    return Simulation(State.solid(nx, ny, pattern), seed=seed, effects=[Removal(), Falling(), Replenishment(pattern)])
+    # the exact kernel is the state's default: a base tree older than the kernel modes runs it unchanged
+    kernel = None
+    if mode != "exact":
+        from triclast.kernel.modes import make_kernel
+
+        kernel = make_kernel(mode)
+    return Simulation(State.solid(nx, ny, pattern, kernel=kernel) if kernel else State.solid(nx, ny, pattern), seed=seed,
+                      effects=[Removal(), Falling(), Replenishment(pattern)])
 
 
 def _rss_mb():
@@ -81,7 +88,7 @@ def child(spec):
 
     task = spec["task"]
     if task == "init":
-        sim = _sim(spec["nx"], spec["ny"], spec.get("seed", 0))
+        sim = _sim(spec["nx"], spec["ny"], spec.get("seed", 0), mode=spec.get("mode", "exact"))
         sim.start()
         t0, c0 = time.perf_counter(), time.process_time()
         sim.initialise(spec["iterations"])
@@ -101,7 +108,7 @@ def child(spec):
         from triclast.effects.fracture import Fracture
         from triclast.simulation import Simulation
 
-        sim = _sim(10, 10)
+        sim = _sim(10, 10, mode=spec.get("mode", "exact"))
         sim.initialise(spec.get("iterations", 1000))
         comp = Simulation(sim.state, stream=sim.stream,
                           effects=[Falling(), Fracture(m=3, a=3, max_triangles=spec["max_triangles"])])
@@ -308,6 +315,26 @@ def process_bench(src, repeats, log, iterations=1000):
     return out
 
 
+def kernels_bench(src, runs, repeats, log, modes=("exact", "shapely")):
+    """The same runs on each kernel of this tree (``--accuracy`` modes), interleaved; CPU time, hashes equal."""
+    out = {}
+    for name, spec in runs.items():
+        rows = {m: [] for m in modes}
+        for _r in range(repeats):
+            for m in modes:
+                rows[m].append(run_child(src, {**spec, "mode": m}))
+        hs = {m: {x["hash"] for x in v} for m, v in rows.items()}
+        if len({h for v in hs.values() for h in v}) != 1:
+            raise RuntimeError(f"{name}: the kernels end in different states: {hs}")
+        keys = [k for k in ("cpu", "cpu_all") if k in rows[modes[0]][0]]
+        out[name] = {m: {k: summary([x[k] for x in v]) for k in keys} for m, v in rows.items()}
+        if "cpu_all" in keys:
+            out[name]["triangles"], out[name]["passes"] = rows[modes[0]][0]["triangles"], rows[modes[0]][0]["passes"]
+        log(f"  {name}: " + "; ".join(f"{m} CPU {out[name][m]['cpu']['median']:.3f} s" for m in modes)
+            + f" ({out[name][modes[1]]['cpu']['median'] / out[name][modes[0]]['cpu']['median']:.2f}x)")
+    return out
+
+
 def paper_bench(trees, repeats, log):
     res = {lab: [] for lab in trees}
     with tempfile.TemporaryDirectory(prefix="triclast-speed-") as tmp:
@@ -426,10 +453,24 @@ def section(res):
                   "3x9 with pattern \\, 13x4, 100x100, 200x100) end in the same state (R20 hash), with the same draws "
                   "and moves, in every tree compared.", ""]
     if res.get("compare"):
-        lines += ["| run | base s | this tree s | ratio |", "|---|---|---|---|"]
+        lines += ["| run | base s | this tree s | ratio | base CPU s | this tree CPU s | CPU ratio |",
+                  "|---|---|---|---|---|---|---|"]
         for name, r in res["compare"].items():
             b, a = r[base], r["this"]
-            lines.append(f"| {name} | {_row(base, b)} | {_row('this', a)} | **{b['wall']['median'] / a['wall']['median']:.2f}x** |")
+            lines.append(f"| {name} | {_row(base, b)} | {_row('this', a)} | {b['wall']['median'] / a['wall']['median']:.2f}x "
+                         f"| {_row(base, b, 'cpu')} | {_row('this', a, 'cpu')} | **{b['cpu']['median'] / a['cpu']['median']:.2f}x** |")
+        lines += [""]
+    k = res.get("kernels")
+    if k:
+        lines += ["The exact kernel and the certified Shapely kernel (`--accuracy shapely`) on the same runs, this tree, "
+                  "interleaved, CPU seconds (medians, min-max in brackets); every run of both ended in the same state "
+                  "(R20 hash):", "", "| run | exact CPU s | shapely CPU s | shapely / exact |", "|---|---|---|---|"]
+        for name, r in k.items():
+            for key, label in (("cpu", name), ("cpu_all", f"compression to {r.get('triangles')} triangles ({r.get('passes')} passes)")):
+                if key in r["exact"]:
+                    e, sh = r["exact"][key], r["shapely"][key]
+                    lines.append(f"| {label} | {_row('exact', {key: e}, key)} | {_row('shapely', {key: sh}, key)} "
+                                 f"| **{sh['median'] / e['median']:.2f}x** |")
         lines += [""]
     if res.get("also"):
         for rev, table in res["also"].items():
@@ -507,10 +548,10 @@ def write_docs(res, docs):
     md.write_text(text)
 
 
-def run(out, quick=False, docs=None, log=print, base=BASE, also=(), repeats=None, paper=False, parts=None):
+def run(out, quick=False, docs=None, log=print, base=BASE, also=(), repeats=None, paper=False, parts=None, sizes=(10, 40, 100)):
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    parts = set(parts or ("hashes", "compare", "process", "growth", "profile"))
+    parts = set(parts or ("hashes", "compare", "kernels", "process", "growth", "profile"))
     repeats = repeats or (5 if not quick else 2)
     res = {"machine": machine(), "base": base, "repeats": repeats}
     with tempfile.TemporaryDirectory(prefix="triclast-bench-") as tmp:
@@ -528,6 +569,8 @@ def run(out, quick=False, docs=None, log=print, base=BASE, also=(), repeats=None
                 trees[rev] = worktree(rev, tmp) / "src"
             init_runs = {}
             for n, it in ((10, 1000 if not quick else 200), (40, 1000 if not quick else 100), (100, 1000 if not quick else 50)):
+                if n not in sizes:
+                    continue
                 init_runs[f"init {n}x{n}, {it} iterations"] = {"task": "init", "nx": n, "ny": n, "iterations": it}
             passes = 200 if not quick else 20
             comp_runs = {f"compression, {passes} passes": {"task": "compress", "passes": passes,
@@ -553,6 +596,10 @@ def run(out, quick=False, docs=None, log=print, base=BASE, also=(), repeats=None
                         if spec["task"] == "compress":
                             res["also"][rev][f"compression to {r[base]['triangles']} triangles ({r[base]['passes']} passes)"] = {
                                 lab: {"wall": v["wall_all"], "cpu": v["cpu_all"]} for lab, v in r.items()}
+            if "kernels" in parts:
+                log("the exact and Shapely kernels, this tree")
+                res["kernels"] = kernels_bench(this, {**{k: v for k, v in init_runs.items() if v["nx"] <= 40}, **comp_runs},
+                                               repeats, log)
             if paper:
                 log("triclast paper: base against this tree")
                 res["paper"] = paper_bench({base: trees[base], "this": this}, max(2, repeats // 2), log)
@@ -587,7 +634,9 @@ def main(argv=None):
     p.add_argument("--also", nargs="*", default=[], help="more commits, each compared with --base")
     p.add_argument("--repeats", type=int, default=None)
     p.add_argument("--paper", action="store_true", help="also time `triclast paper` (slow)")
-    p.add_argument("--parts", nargs="*", choices=["hashes", "compare", "process", "growth", "profile"], default=None)
+    p.add_argument("--sizes", nargs="*", type=int, choices=[10, 40, 100], default=[10, 40, 100],
+                   help="the initialisations timed (nx = ny; default all three)")
+    p.add_argument("--parts", nargs="*", choices=["hashes", "compare", "kernels", "process", "growth", "profile"], default=None)
     args = p.parse_args(argv)
     if args.child:
         print(json.dumps(child(json.loads(args.child))))
@@ -595,7 +644,7 @@ def main(argv=None):
     if not args.out:
         p.error("--out is required")
     run(args.out, quick=args.quick, docs=args.docs, log=lambda s: print(s, flush=True), base=args.base, also=args.also,
-        repeats=args.repeats, paper=args.paper, parts=args.parts)
+        repeats=args.repeats, paper=args.paper, parts=args.parts, sizes=tuple(args.sizes))
     return 0
 
 
