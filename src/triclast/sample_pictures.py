@@ -27,6 +27,16 @@ __all__ = ["draw", "solid_array", "loose_sample", "new_axes"]
 def new_axes(figsize: tuple[float, float] = (6, 6)) -> matplotlib.axes.Axes:
     """The one axes of a new figure on the Agg canvas, without pyplot (nothing to close afterwards).
 
+    Parameters
+    ----------
+    figsize : (float, float)
+        The figure's width and height, inches.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        Its axes, on a :class:`matplotlib.figure.Figure` with a ``FigureCanvasAgg``.
+
     Examples
     --------
     >>> type(new_axes().figure.canvas).__name__
@@ -43,6 +53,17 @@ def new_axes(figsize: tuple[float, float] = (6, 6)) -> matplotlib.axes.Axes:
 def solid_array(solid: State, paths: Sequence[Path]) -> None:
     """Figure 1, the solid array, into *paths* (PNG or SVG by suffix), drawn once.
 
+    Parameters
+    ----------
+    solid : State
+        The solid array (R5).
+    paths : sequence of pathlib.Path
+        The files, each in the format of its suffix; none, nothing is drawn.
+
+    Returns
+    -------
+    None
+
     Examples
     --------
     >>> import tempfile
@@ -57,6 +78,17 @@ def solid_array(solid: State, paths: Sequence[Path]) -> None:
 
 def loose_sample(state: State, paths: Sequence[Path]) -> None:
     """Figure 2, the loose sample after the initialisation, into *paths*, drawn once.
+
+    Parameters
+    ----------
+    state : State
+        The sample after the initialisation (R12).
+    paths : sequence of pathlib.Path
+        The files, each in the format of its suffix; none, nothing is drawn.
+
+    Returns
+    -------
+    None
 
     Examples
     --------
@@ -81,6 +113,17 @@ def _picture(state: State, paths: Sequence[Path], title: str, caption: str) -> N
 
 def draw(solid: State, state: State, fig01: Sequence[Path], fig02: Sequence[Path]) -> None:
     """Both pictures of a run: figure 1 of *solid* into *fig01*, figure 2 of *state* into *fig02*.
+
+    Parameters
+    ----------
+    solid, state : State
+        The solid array and the loose sample.
+    fig01, fig02 : sequence of pathlib.Path
+        The files of each picture (PNG, SVG by suffix).
+
+    Returns
+    -------
+    None
 
     Examples
     --------
