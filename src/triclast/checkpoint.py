@@ -52,6 +52,7 @@ import json
 import math
 import os
 import signal
+import sys
 import threading
 import time
 from collections.abc import Callable, Iterator, Mapping, Sequence
@@ -304,7 +305,7 @@ class Journal:
     >>> j = Journal.create(d / "rows.csv.part", "a,b\\n")
     >>> j.write("1,2\\n"); at = j.position()
     >>> j.write("3,4\\n"); j.close()            # a stop after the checkpoint: the line is cut off again
-    >>> j = Journal.reopen(d / "rows.csv.part", at); j.write("5,6\\n"); j.finish(d / "rows.csv")
+    >>> j = Journal.reopen(d / "rows.csv.part", at); j.write("5,6\\n"); _ = j.finish(d / "rows.csv")
     >>> (d / "rows.csv").read_text()
     'a,b\\n1,2\\n5,6\\n'
     """
@@ -461,8 +462,10 @@ class Interrupts:
     signal only sets ``requested``; a :class:`Checkpointer` then writes
     the checkpoint after the pass under way and stops the run.  A second
     signal (SIGINT or SIGTERM) stops at once, and so does the end of a grace
-    period (:attr:`GRACE` seconds) the pass or iteration under way did not meet.  Outside the main thread, where handlers cannot
-    be installed, it does nothing.
+    period (:attr:`GRACE` seconds) the pass or iteration under way did not meet.  A stop that lands in a
+    finalizer (a weakref callback or ``__del__`` the garbage collector runs), where Python would print and
+    drop it, is delivered again once the finalizer has returned.  Outside the main thread, where handlers
+    cannot be installed, it does nothing.
 
     Attributes
     ----------
@@ -482,9 +485,12 @@ class Interrupts:
         self.grace = self.GRACE if grace is None else grace
         self._timer: threading.Timer | None = None
         self._active = False
+        self._lost: str | None = None
+        self._old_unraisable = sys.unraisablehook
 
     def _handler(self, signum: int, frame: FrameType | None) -> None:
-        name = signal.Signals(signum).name
+        name = self._lost or signal.Signals(signum).name
+        self._lost = None
         if not self._defer or self.requested is not None:
             # not deferring, or a second signal (Ctrl-C, SIGTERM or the grace timer): stop now
             raise KeyboardInterrupt(name)
@@ -494,6 +500,21 @@ class Interrupts:
         self._timer = threading.Timer(self.grace, self._fire)
         self._timer.daemon = True
         self._timer.start()
+
+    def _unraisable(self, info: Any) -> None:
+        # a handler runs between two bytecodes of whatever the main thread executes: inside a weakref callback
+        # or a __del__ (the garbage collector's), its KeyboardInterrupt is printed as "Exception ignored" and
+        # dropped, and the run would go on to the end as if never asked to stop; deliver it again, from another
+        # thread so that it lands once the finalizer has returned (should it land in one again, so does this)
+        if self._active and isinstance(info.exc_value, KeyboardInterrupt):
+            self._lost = str(info.exc_value) or "SIGINT"
+            _thread.start_new_thread(self._fire_soon, ())  # threading's start() would wait for it, here
+            return
+        self._old_unraisable(info)
+
+    def _fire_soon(self) -> None:
+        time.sleep(0.01)
+        self._fire()
 
     def _fire(self) -> None:
         # only while this context is active: a timer that fires as the run ends must not
@@ -517,6 +538,8 @@ class Interrupts:
                 sig = getattr(signal, name, None)
                 if sig is not None:
                     self._old[sig] = signal.signal(sig, self._handler)
+            self._old_unraisable = sys.unraisablehook
+            sys.unraisablehook = self._unraisable
         return self
 
     def __exit__(self, *exc: object) -> Literal[False]:
@@ -524,6 +547,8 @@ class Interrupts:
         if self._timer is not None:
             self._timer.cancel()
             self._timer = None
+        if self._old:
+            sys.unraisablehook = self._old_unraisable
         for sig, old in self._old.items():
             signal.signal(sig, old)
         self._old = {}
