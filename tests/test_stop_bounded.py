@@ -165,3 +165,33 @@ def test_sigterm_to_a_long_init_stops_and_resumes(tmp_path):
     assert len((out / "layers.csv").read_text().splitlines()) == 1 + done + 1
     cp = ckpt.load(out / ckpt.FILE)
     assert cp["iteration"] == done and cp["stages"]["journals"]["tape.csv"]["bytes"] == (out / "tape.csv").stat().st_size
+
+
+def test_a_signal_that_lands_in_a_finalizer_still_stops_the_run():
+    # a handler runs between any two bytecodes of the main thread, the garbage collector's weakref callbacks
+    # and __del__ methods included, where Python prints its KeyboardInterrupt as "Exception ignored" and
+    # drops it: the run then went on to the end (seen with SIGTERM to a paper --seeds --jobs 2's process group)
+    import weakref
+
+    class Held:
+        pass
+
+    def callback(ref):
+        os.kill(os.getpid(), signal.SIGTERM)  # the handler runs here, inside the callback
+
+    seen: list[object] = []
+    hook = sys.unraisablehook
+    sys.unraisablehook = seen.append
+    try:
+        with pytest.raises(KeyboardInterrupt, match="SIGTERM"):
+            with ckpt.Interrupts():
+                held = Held()
+                ref = weakref.ref(held, callback)
+                del held  # the callback runs
+                end = time.monotonic() + 10
+                while time.monotonic() < end:  # the run going on: the stop lands within it
+                    pass
+                pytest.fail(f"the stop was dropped ({ref})")
+    finally:
+        sys.unraisablehook = hook
+    assert seen == []  # nothing printed as "Exception ignored"
