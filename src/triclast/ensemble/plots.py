@@ -49,6 +49,7 @@ __all__ = [
     "reading_curves",
     "normalised",
     "flow_curves",
+    "draw_shape_maps",
     "plot_shape",
     "yield_curves",
     "plot_study",
@@ -267,7 +268,10 @@ def draw_reading_map(table: Iterable[Mapping[str, Any]], reading: str, ax: matpl
     im = ax.imshow(z, origin="lower", cmap="RdBu_r", vmin=-lim, vmax=lim, aspect="auto")
     for r in rows:
         i, j = as_.index(r["a"]), ms.index(r["m"])
-        ax.text(j, i, f"{'>' if r['lower_bound'] else ''}{r['I_median']:.0f}", ha="center", va="center", fontsize=6)
+        # white on the darkest cells, black elsewhere: every number readable
+        dark = bool(np.isfinite(z[i, j]) and abs(z[i, j]) > 0.6 * lim)
+        ax.text(j, i, f"{'>' if r['lower_bound'] else ''}{r['I_median']:.0f}", ha="center", va="center", fontsize=6.5,
+                color="w" if dark else "k")
     ax.set_xticks(range(len(ms)))
     ax.set_xticklabels([f"{v:g}" for v in ms])
     ax.set_yticks(range(len(as_)))
@@ -294,9 +298,12 @@ def relative_curves(root: PathArg, members: Iterable[tuple[Task, Mapping[str, An
 
 
 def plot_calibration(root: PathArg, tasks: Sequence[Task], rows: Sequence[Row], study: cal.Study,
-                     target_iterations: int = cal.TARGET_ITERATIONS) -> list[Path]:
+                     target_iterations: int = cal.TARGET_ITERATIONS,
+                     picks: Sequence[tuple[float, float]] | None = None) -> list[Path]:
     """calibration (one map per reading) and calibration_curves (the closest combinations), PDF and PNG; calibration.md.
 
+    *picks*: the (m, a) of the curves (default: the closest of the readings
+    pass, init+pass and init+level, then m = a = 3 and m = 2, a = 0).
     Returns the PNGs' paths.
     """
     import matplotlib
@@ -305,36 +312,52 @@ def plot_calibration(root: PathArg, tasks: Sequence[Task], rows: Sequence[Row], 
     from triclast import plot
 
     with plot.style():
-        return _plot_calibration(Path(root), tasks, rows, study, target_iterations)
+        return _plot_calibration(Path(root), tasks, rows, study, target_iterations, picks)
 
 
 def _plot_calibration(root: Path, tasks: Sequence[Task], rows: Sequence[Row], study: cal.Study,
-                      target_iterations: int) -> list[Path]:
+                      target_iterations: int, chosen: Sequence[tuple[float, float]] | None) -> list[Path]:
     import matplotlib.pyplot as plt
 
     from triclast import plot
 
     captions: list[tuple[str, str]] = []
-    fig, axes = plt.subplots(1, len(cal.READINGS), figsize=(2.2 * len(cal.READINGS) + 1, 2.8), sharey=True)
+    # two maps a row on a page's width, each cell wide enough for its four-digit I; the colour bar in a spare place
+    cols = 2
+    nrows = -(-(len(cal.READINGS) + 1) // cols)
+    fig, grid = plt.subplots(nrows, cols, figsize=(7.2, 2.5 * nrows), sharex=True, sharey=True, squeeze=False)
+    cells = [ax for row in grid for ax in row]
     im = None
-    for ax, k in zip(axes, cal.READINGS):
+    for i, (ax, k) in enumerate(zip(cells, cal.READINGS)):
         im = draw_reading_map(study.table, k, ax, target_iterations)
-    for ax in axes[1:]:
-        ax.set_ylabel("")  # one row of maps, one y axis
+        if i % cols:
+            ax.set_ylabel("")  # one y axis a row
+        # one x axis a column, under its lowest map
+        ax.tick_params(labelbottom=i + cols >= len(cal.READINGS))
+        if i + cols < len(cal.READINGS):
+            ax.set_xlabel("")
+    for ax in cells[len(cal.READINGS):]:
+        ax.set_visible(False)
     assert im is not None  # one map a reading, and there are readings
-    fig.colorbar(im, ax=axes, shrink=0.8, label=f"$\\log_{{10}}$(median $I$ / {target_iterations})")
+    fig.tight_layout()
+    spare = cells[-1].get_position()
+    cax = fig.add_axes((spare.x0 + 0.1 * spare.width, spare.y0 + 0.5 * spare.height, 0.8 * spare.width, 0.07 * spare.height))
+    fig.colorbar(im, cax=cax, orientation="horizontal", label=f"$\\log_{{10}}$(median $I$ / {target_iterations})")
     p1 = _save(fig, root, "calibration",
                f"Median iteration $I$ at which the count reaches the paper's triangles, per reading; white = "
                f"{target_iterations} (the paper), red = later, blue = earlier; '>' = cut short by the pass cap.", captions)
     grouped = groups(tasks, rows)
     picks: list[tuple[tuple[str, Value], ...]] = []
-    for k in ("pass", "init+pass", "init+level"):
-        for r in cal.best(study.table, 1, k):
-            if (("m", r["m"]), ("a", r["a"])) not in picks:
-                picks.append((("m", r["m"]), ("a", r["a"])))
-    for extra in ((("m", 3.0), ("a", 3.0)), (("m", 2.0), ("a", 0.0))):
-        if extra in grouped and extra not in picks:
-            picks.append(extra)
+    if chosen is not None:
+        picks = [(("m", float(m)), ("a", float(a))) for m, a in chosen]
+    else:
+        for k in ("pass", "init+pass", "init+level"):
+            for r in cal.best(study.table, 1, k):
+                if (("m", r["m"]), ("a", r["a"])) not in picks:
+                    picks.append((("m", r["m"]), ("a", r["a"])))
+        for extra in ((("m", 3.0), ("a", 3.0)), (("m", 2.0), ("a", 0.0))):
+            if extra in grouped and extra not in picks:
+                picks.append(extra)
     fig, axes = plt.subplots(1, 2, figsize=(7.2, 3.2), sharey=True)
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for i, params in enumerate(picks):
@@ -350,9 +373,11 @@ def _plot_calibration(root: Path, tasks: Sequence[Task], rows: Sequence[Row], st
     for ax in axes:
         ax.legend(loc="best")
     fig.tight_layout()
+    which = ("the closest $(m, a)$ of three readings, $m = a = 3$ and $m = 2$, $a = 0$" if chosen is None else
+             "$(m, a)$ = " + ", ".join(f"({dict(p)['m']:g}, {dict(p)['a']:g})" for p in picks))
     p2 = _save(fig, root, "calibration_curves",
-               "Change of the sub-sample void ratio from the loose sample (median, 5-95 % band over seeds) for the closest "
-               "$(m, a)$ of three readings, $m = a = 3$ and $m = 2$, $a = 0$.", captions)
+               f"Change of the sub-sample void ratio from the loose sample (median, 5-95 % band over seeds) for {which}.",
+               captions)
     _captions_page(root, "calibration", "Calibration: figures and captions", captions)
     return [p1, p2]
 
@@ -419,6 +444,51 @@ def _grid_axes(ms: Sequence[float], as_: Sequence[float],
     return fig, axes
 
 
+def draw_shape_maps(table: Sequence[Mapping[str, Any]]) -> matplotlib.figure.Figure:
+    """The maps of the shape study: the early share (top) and the fall of e (bottom) over (m, a), one column a reading.
+
+    *table* is the study's table (``shape.csv``: one row per m, a and
+    reading, with ``early_median`` and ``fall_median``); a page's width
+    (7.2 in), each cell annotated with its value.
+    """
+    import textwrap
+
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    ms = sorted({r["m"] for r in table})
+    as_ = sorted({r["a"] for r in table})
+    fig, axes = plt.subplots(2, len(cal.SHAPE_READINGS), figsize=(7.2, 5.8), sharex=True, sharey=True, squeeze=False)
+    for j, reading in enumerate(cal.SHAPE_READINGS):
+        for i, (key, lab, cmap, lim) in enumerate((("early_median", "early share (median)", "RdBu_r", (0, 1)),
+                                                   ("fall_median", "fall of $e$ (median)", "viridis", None))):
+            z = np.full((len(as_), len(ms)), np.nan)
+            for r in table:
+                if r["reading"] == reading and r[key] is not None:
+                    z[as_.index(r["a"]), ms.index(r["m"])] = r[key]
+            ax = axes[i][j]
+            im = ax.imshow(z, origin="lower", aspect="auto", cmap=cmap,
+                           vmin=lim[0] if lim else None, vmax=lim[1] if lim else None)
+            for r in table:
+                if r["reading"] == reading and r[key] is not None:
+                    ax.text(ms.index(r["m"]), as_.index(r["a"]), f"{r[key]:.2f}" if key == "early_median" else f"{r[key]:.3f}",
+                            ha="center", va="center", fontsize=6,
+                            bbox=dict(boxstyle="round,pad=0.15", fc="w", ec="none", alpha=0.7))
+            ax.set_xticks(range(len(ms)))
+            ax.set_xticklabels([f"{v:g}" for v in ms])
+            ax.set_yticks(range(len(as_)))
+            ax.set_yticklabels([f"{v:g}" for v in as_])
+            ax.tick_params(labelbottom=i == 1, labelleft=j == 0)
+            if i == 1:
+                ax.set_xlabel("Weibull modulus $m$")
+            if j == 0:
+                ax.set_ylabel("coordination exponent $a$")
+            ax.set_title(lab + "\n" + textwrap.fill(f"{reading}: {READING_LABELS[reading]}", 40), fontsize=6.5)
+            fig.colorbar(im, ax=ax, shrink=0.85, pad=0.03)
+    fig.tight_layout()
+    return fig
+
+
 def plot_shape(root: PathArg, tasks: Sequence[Task], rows: Sequence[Row], table: Sequence[Mapping[str, Any]]) -> list[Path]:
     """plots/shape_map, plots/shape_curves_<reading> (one per reading) and plots/shape_flow, PDF and PNG; shape.md.
 
@@ -434,7 +504,6 @@ def plot_shape(root: PathArg, tasks: Sequence[Task], rows: Sequence[Row], table:
 
 
 def _plot_shape(root: Path, tasks: Sequence[Task], rows: Sequence[Row], table: Sequence[Mapping[str, Any]]) -> list[Path]:
-    import matplotlib.pyplot as plt
     import numpy as np
 
     from triclast import plot
@@ -501,31 +570,7 @@ def _plot_shape(root: Path, tasks: Sequence[Task], rows: Sequence[Row], table: S
                        r"pass; $\sigma_\mathrm{end}$: its last level). A 'steep, then level' curve falls left of the grey line "
                        "at 1/2 and is flat right of it.", captions))
     # maps of early and fall for each reading
-    fig, axes = plt.subplots(2, len(cal.SHAPE_READINGS), figsize=(4.2 * len(cal.SHAPE_READINGS), 6.6), squeeze=False)
-    for j, reading in enumerate(cal.SHAPE_READINGS):
-        for i, (key, lab, cmap, lim) in enumerate((("early_median", "early share (median)", "RdBu_r", (0, 1)),
-                                                   ("fall_median", "fall of e (median)", "viridis", None))):
-            z = np.full((len(as_), len(ms)), np.nan)
-            for r in table:
-                if r["reading"] == reading and r[key] is not None:
-                    z[as_.index(r["a"]), ms.index(r["m"])] = r[key]
-            ax = axes[i][j]
-            im = ax.imshow(z, origin="lower", aspect="auto", cmap=cmap,
-                           vmin=lim[0] if lim else None, vmax=lim[1] if lim else None)
-            for r in table:
-                if r["reading"] == reading and r[key] is not None:
-                    ax.text(ms.index(r["m"]), as_.index(r["a"]), f"{r[key]:.2f}" if key == "early_median" else f"{r[key]:.3f}",
-                            ha="center", va="center", fontsize=6.5,
-                            bbox=dict(boxstyle="round,pad=0.15", fc="w", ec="none", alpha=0.7))
-            ax.set_xticks(range(len(ms)))
-            ax.set_xticklabels([f"{v:g}" for v in ms])
-            ax.set_yticks(range(len(as_)))
-            ax.set_yticklabels([f"{v:g}" for v in as_])
-            ax.set_xlabel("Weibull modulus $m$")
-            ax.set_ylabel("coordination exponent $a$")
-            ax.set_title(f"{lab}\n{reading}: {READING_LABELS[reading]}", fontsize=7.5)
-            fig.colorbar(im, ax=ax, shrink=0.8, label=lab.replace(" (median)", ""))
-    fig.tight_layout()
+    fig = draw_shape_maps(table)
     paths.append(_save(fig, root, "shape_map",
                        r"Top: early $= f_1 / (|f_1| + |f_2|)$, the share of the fall of $e$ in the first half of the "
                        r"log-stress range ($f_1$, $f_2$: the falls over each half; 1 = all early, 0.5 = straight, 0 = all late). "
