@@ -1024,12 +1024,6 @@ class ShapelyKernel(Kernel):
         return self.first_contact(state, t, d, self.candidates(state, t, [(b, ox)]))[0]
 
     # --------------------------------------------------------------- contacts
-    @staticmethod
-    def _tolerance(eps: Fraction, rmax: int) -> float:
-        """eps * 2**(-rmax/2) in float64 (rounded: eps = 1/10**6 is no float)."""
-        t = math.ldexp(float(eps), -(rmax >> 1))
-        return t * _SQRT_HALF if rmax & 1 else t
-
     def _decide(self, state: State, eps: Fraction, left: Sequence[_Img], right: Sequence[_Img],
                 rl: npt.NDArray[np.int64], rr: npt.NDArray[np.int64], oxs: Sequence[int],
                 tri_pairs: Sequence[tuple[Tri, Tri]], dist: npt.NDArray[np.float64] | None = None) -> list[bool]:
@@ -1058,6 +1052,7 @@ class ShapelyKernel(Kernel):
         tz = np.minimum([im.tz for im in left], [im.tz for im in right])
         bl = np.maximum([im.bl for im in left], [im.bl for im in right])
         cert = (bl - tz <= SPAN_BITS) & (scale - tz <= RANGE_BITS) & (bl - scale <= RANGE_BITS)
+        # a NaN distance (GEOS on fragments finer than about 2**-536) is neither yes nor no: the exact test decides it
         sure = cert & (yes | no)
         out: list[bool] = yes.tolist()
         if not sure.all():

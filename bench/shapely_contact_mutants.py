@@ -1,0 +1,127 @@
+"""Mutation run on the contact side of kernel/shapely_kernel.py: does tests/test_shapely_contacts.py kill each mutant?
+
+Each mutant is one textual change to a copy of the package (the wrong
+answers issue 27 lists, written against the kernel as it now is, and the
+documented numbers' neighbours); the test file runs against each copy and a
+mutant is *killed* when a test fails.  The script prints one line per mutant
+and the totals, and exits 1 if any mutant that is not marked equivalent
+survives.  A mutant whose text no longer occurs in the kernel is reported
+as such (the kernel changed: update the mutant).
+
+Usage::
+
+    nice -n 10 python3 bench/shapely_contact_mutants.py [--tests tests/test_shapely_contacts.py ...]
+
+About a second of CPU per mutant; the whole run is well under a minute.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+KERNEL = Path("triclast/kernel/shapely_kernel.py")
+
+# (name, what it breaks, text in the kernel, its replacement, equivalent?)
+MUTANTS = [
+    ("reach-finer", "the query's reach of the next generation's tolerance (too short)",
+     "g = EXACT.reach(state, r, eps)", "g = EXACT.reach(state, r + 1, eps)", False),
+    ("reach-largest-generation", "the query's reach at the state's largest generation, not the triangle's own",
+     "g = EXACT.reach(state, r, eps)", "g = EXACT.reach(state, max(x.r for x in tris.values()), eps)", False),
+    ("reach-none", "the query's boxes not grown at all",
+     "g = EXACT.reach(state, r, eps)", "g = 0", False),
+    ("tolerance-no-sqrt-half", "odd generations' sqrt(1/2) dropped from the tolerance",
+     "np.where(rmax & 1, _SQRT_HALF, 1.0)", "1.0", False),
+    ("tolerance-half-bit", "the tolerance's power of two off by one",
+     "tol = np.ldexp(float(eps), -(rmax >> 1))", "tol = np.ldexp(float(eps), -((rmax + 1) >> 1))", False),
+    ("tolerance-coarser-generation", "the tolerance of the pair's coarser triangle (np.minimum)",
+     "rmax = np.maximum(rl, rr)", "rmax = np.minimum(rl, rr)", False),
+    ("margin-inverted-yes", "the 2**-40 margin inverted on the 'in contact' side",
+     "yes = dist <= tol * (1 - DISTANCE_MARGIN)", "yes = dist <= tol * (1 + DISTANCE_MARGIN)", False),
+    ("margin-inverted-no", "the 2**-40 margin inverted on the 'no contact' side",
+     "no = dist > tol * (1 + DISTANCE_MARGIN)", "no = dist > tol * (1 - DISTANCE_MARGIN)", False),
+    ("margin-none", "no margin: every certified distance trusted",
+     "sure = cert & (yes | no)", "sure = cert", False),
+    ("span-looser", "the 50-bit span one bit looser",
+     "cert = (bl - tz <= SPAN_BITS) &", "cert = (bl - tz <= SPAN_BITS + 1) &", False),
+    ("range-10x-looser", "the 500-bit range guard ten times looser",
+     "(scale - tz <= RANGE_BITS) & (bl - scale <= RANGE_BITS)", "(scale - tz <= 10 * RANGE_BITS) & (bl - scale <= RANGE_BITS)", False),
+    ("range-one-looser", "the 500-bit range guard one bit looser",
+     "(scale - tz <= RANGE_BITS) & (bl - scale <= RANGE_BITS)", "(scale - tz <= RANGE_BITS + 1) & (bl - scale <= RANGE_BITS)", False),
+    ("fallback-no-image-shift", "the exact fallback across the seam drops the image shift",
+     "out[i] = in_contact(a.c, b.c, oxs[i], lhs, rhs, a.s, b.s)", "out[i] = in_contact(a.c, b.c, 0, lhs, rhs, a.s, b.s)", False),
+    ("fallback-coarser-bounds", "the exact fallback with the coarser triangle's bounds",
+     "lhs, rhs = bounds(max(a.r, b.r), scale)", "lhs, rhs = bounds(min(a.r, b.r), scale)", False),
+    ("fallback-kinds-swapped", "'beyond float64' and 'arithmetic not exact' counted the wrong way round",
+     "self.fallbacks[CONTACT_BITS if fe else CONTACT_COORD] += 1", "self.fallbacks[CONTACT_COORD if fe else CONTACT_BITS] += 1", False),
+    ("fallback-tolerance-uncounted", "the near-tolerance fallback not counted",
+     "self.fallbacks[CONTACT_TOL] += 1", "pass", False),
+    ("decisions-per-call", "contact decisions counted per call, not per pair",
+     'self.decisions["contact"] += n', 'self.decisions["contact"] += 1', False),
+    ("pairs-twice", "a pair between two updated triangles decided from both sides",
+     "if b is not a and b.id not in done]", "if b is not a]", False),
+    ("polygon-ignores-ox", "polygon(state, t, ox) ignores ox",
+     "im = self._image(self._cache(state), state, t, ox)\n        self._polygons([im])",
+     "im = self._image(self._cache(state), state, t, 0)\n        self._polygons([im])", False),
+    ("overlap-clamped", "a GEOS sweep's overlap clamped to drop 0 instead of raising Overlap",
+     "        if s < 0:\n            raise Overlap()", "        if s < 0:\n            s = 0.0", False),
+    # a NaN distance is neither <= nor > a tolerance, so it never is 'sure'; inside the certified range GEOS
+    # gives none, so treating it as 'no' there changes nothing (the range guard is what sends NaNs on)
+    ("nan-as-no", "a NaN distance taken as 'no contact' where certified",
+     "no = dist > tol * (1 + DISTANCE_MARGIN)", "no = ~(dist <= tol * (1 + DISTANCE_MARGIN))", True),
+]
+
+
+def run(tests: list[str]) -> int:
+    failures = 0
+    t0 = time.process_time()
+    counts = {"killed": 0, "survived": 0, "equivalent": 0, "stale": 0}
+    original = (ROOT / "src" / KERNEL).read_text()
+    with tempfile.TemporaryDirectory(prefix="triclast-mutants-") as tmp:
+        src = Path(tmp) / "src"
+        shutil.copytree(ROOT / "src", src, ignore=shutil.ignore_patterns("__pycache__"))
+        tdir = Path(tmp) / "tests"
+        tdir.mkdir()
+        for t in tests:
+            shutil.copy(ROOT / t, tdir)
+        env = dict(os.environ, PYTHONPATH=str(src), PYTHONDONTWRITEBYTECODE="1")
+        argv = [sys.executable, "-m", "pytest", "-q", "-x", "-p", "no:cacheprovider", "-c", os.devnull, "--rootdir", tmp,
+                "-W", "ignore::RuntimeWarning", *[str(tdir / Path(t).name) for t in tests]]
+        # the unmutated copy must pass, or no kill means anything
+        if subprocess.run(argv, env=env, capture_output=True).returncode != 0:
+            print("the tests fail on the unmutated kernel: fix them first")
+            return 2
+        for name, what, old, new, equivalent in MUTANTS:
+            if original.count(old) != 1:
+                print(f"{name:32s} STALE      ({original.count(old)} occurrences of its text): {what}")
+                counts["stale"] += 1
+                failures += 1
+                continue
+            (src / KERNEL).write_text(original.replace(old, new))
+            killed = subprocess.run(argv, env=env, capture_output=True).returncode != 0
+            verdict = "killed" if killed else ("equivalent" if equivalent else "SURVIVED")
+            counts["killed" if killed else ("equivalent" if equivalent else "survived")] += 1
+            failures += not killed and not equivalent
+            print(f"{name:32s} {verdict:10s} {what}")
+        (src / KERNEL).write_text(original)
+    load = os.getloadavg()[0]
+    print(f"{len(MUTANTS)} mutants: {counts['killed']} killed, {counts['survived']} survived, {counts['equivalent']} equivalent, "
+          f"{counts['stale']} stale; {time.process_time() - t0:.1f} s CPU in this process (load {load:.1f})")
+    return 1 if failures else 0
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--tests", nargs="+", default=["tests/test_shapely_contacts.py"])
+    return run(ap.parse_args().tests)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
