@@ -182,6 +182,32 @@ def looseness_tables(folder: Path, title: str) -> None:
                     f" ({float(r['lo']):.2f}-{float(r['hi']):.2f})" if r["lo"] else " (no interval)")
                 print(f"| {r['iterations']} | {float(r['per_initial']):.1f} | {r['seeds']} | {d} | "
                       f"{100 * float(r['power_law_share']):.0f} % | {float(r['decades_median']):.2f} |")
+    print(f"\nThe final gradings' fit: {pooled_final_fit(folder)}")
+
+
+def pooled_final_fit(folder: Path) -> str:
+    """The number-form fit of the runs' final sub-sample gradings pooled generation by generation, and each run's."""
+    from collections import Counter
+
+    from triclast.measures import fractal_fit
+
+    pool: Counter[int] = Counter()
+    size: dict[int, float] = {}
+    each = []
+    for g in sorted((folder / "tasks").glob("*/grading.csv")):
+        grading = [(int(r["generation"]), float(r["size"]), int(r["count_subsample"])) for r in rows(g)]
+        f = fractal_fit(grading, "number")
+        if f is not None:
+            each.append(f"{f.slope:.2f} (R² {f.r2:.3f}{', D' if f.power_law else ''})")
+        for gen, d, n in grading:
+            pool[gen] += n
+            size[gen] = d
+    f = fractal_fit([(gen, size[gen], pool[gen]) for gen in sorted(pool)], "number")
+    if f is None:
+        return "no fit"
+    return (f"pooled over {len(each)} runs: slope {f.slope:.2f}, R² {f.r2:.3f}, {f.sizes} sizes, {f.decades:.2f} decades, "
+            f"d = {f.d_min:.3g}-{f.d_max:.3g} d0, " + (f"D = {f.D:.2f}" if f.power_law else f"no power law ({f.reason})")
+            + "; each run: " + ", ".join(each))
 
 
 def shape_tables(folder: Path) -> None:
