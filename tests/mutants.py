@@ -118,10 +118,12 @@ class Recording(State):
         return State.move(self, t, dx, dy)
 
     def split(self, tid, enqueue=True):
+        if enqueue and self.after_split is not None:
+            # what the previous split vacated settles now, after the fracture effect logged that split (the
+            # pass's own settling follows its last split): the log keeps an engine's order, split then its settling
+            self.after_split()
         a, b = self.divide(tid, enqueue)
         self.kids[tid] = [self._exact(a), self._exact(b)]
-        if enqueue and self.after_split is not None:
-            self.after_split()
         return a, b
 
     def divide(self, tid, enqueue):
@@ -1098,6 +1100,8 @@ class Cell:
     crash: str = ""
     #: the verdict's order hint (the same triangles in another order), "" when it gives none
     order: str = ""
+    #: the verdict's hint (what else the divergence says), "" when it gives none
+    hint: str = ""
 
     @property
     def caught(self) -> bool:
@@ -1132,7 +1136,8 @@ def kill_matrix(goldens: dict[str, Golden], root: Path, mutants: Sequence[Mutant
             rep = check.compare(g, check.load_candidate(folder))
             first = (rep.first.where, rep.first.event, rep.first.index) if rep.first else None
             row[name] = Cell(truth, rep.status, first, rep.first.what if rep.first else "", crash,
-                             str(rep.first.context.get("order", "")) if rep.first else "")
+                             str(rep.first.context.get("order", "")) if rep.first else "",
+                             str(rep.first.context.get("hint", "")) if rep.first else "")
     return m
 
 

@@ -141,6 +141,35 @@ def test_r11_a_draw_for_another_triangle_takes_the_order_its_event_log_shows(tmp
     assert f"golden takes triangle {gid} here and {cid} later" in order and "R11" in order and order in rep.text()
 
 
+def test_r11_r12_a_triangle_blocked_at_the_start_logged_by_the_candidate_gets_a_start_hint(tmp_path, paper20):
+    # paper-20 starts from the solid array: every triangle is blocked at first, recorded without an event (R11, R12)
+    ev = [{"k": "rest", "id": 0, "cons": [-1, -1, -1]}, *events_of(paper20)]
+    rep = compare(paper20, folder(tmp_path, "c", {"events.jsonl": lines(ev)}))
+    assert rep.first.event == 0 and rep.first.what == "expected a remove event, found a rest event"
+    hint = rep.first.context["hint"]
+    assert hint.startswith("golden logs no event of triangle 0 while it settles the start") and "R11" in hint
+    assert hint.endswith("the candidate's rest says it was listed")
+    # a move of it: the candidate found a way out where golden found none
+    ev[0] = {"k": "move", "id": 0, "dir": "D", "drop": "1/1", "blocker": -1, "p": ["0/1", "0/1"]}
+    rep = compare(paper20, folder(tmp_path, "moved", {"events.jsonl": lines(ev)}))
+    assert rep.first.context["hint"].endswith("its blocking test finds a way out where golden's finds none (R7, R3)")
+    assert "hint: golden logs no event of triangle 0" in rep.text()
+    # a rest golden logs too, later in the run, is no start's: no such hint
+    k = next(i for i, e in enumerate(paper20.events) if e["k"] == "rest")
+    ev = events_of(paper20)
+    ev.insert(k, dict(ev[k], id=next(e["id"] for e in ev[k + 1:] if e["k"] == "rest" and e["id"] != ev[k]["id"])))
+    rep = compare(paper20, folder(tmp_path, "later", {"events.jsonl": lines(ev)}))
+    assert rep.first.event == k and "settles the start" not in rep.first.context.get("hint", "")
+
+
+def test_a_move_that_ends_on_the_floor_names_the_floor_and_no_vertices(tmp_path, paper20):
+    ev = events_of(paper20)
+    k = next(i for i, e in enumerate(ev) if e["k"] == "move" and e["blocker"] == -1)
+    ev[k]["drop"] = golden.frac(Fraction(ev[k]["drop"]) / 2)
+    text = compare(paper20, folder(tmp_path, "c", {"events.jsonl": lines(ev)})).text()
+    assert "  blocker: floor" in text and "blocker vertices" not in text
+
+
 # ------------------------------------------------------------- the words
 def test_an_event_kind_takes_its_article(tmp_path, paper20):
     ev = events_of(paper20)

@@ -16,8 +16,11 @@ every suite set; here:
   are caught at the record that holds the mistake: the diagonal draw, the
   fracture draw, the split, the move, the removal draw;
 - a mistake of order alone (children listed B first, vacating in descending
-  id, a stack for the unstable list, splits in descending id) gets an order
-  hint naming the rules that fix the order wherever it is caught;
+  id, a stack for the unstable list, splits in descending id, settling after
+  each split) gets an order hint naming the rule it breaks wherever it is
+  caught;
+- a triangle blocked at the start and listed anyway gets a hint that golden
+  records it without an event, and no other mistake gets that hint;
 - the catalogue holds at least 25 mistakes, each named by its rule, and a
   crash of a mutant engine is one of triclast's own errors (never a bug of
   the harness);
@@ -95,18 +98,34 @@ def test_the_issues_planted_bugs_are_caught_at_the_record_that_holds_the_mistake
             assert re.fullmatch(what, w), (name, s, w)
 
 
-#: the mistakes of order alone: the same triangles taken in another order
-ORDER_MISTAKES = ("R4-children-queued-B-first", "R10-descending-vacate", "R11-last-in-first-out", "R17-descending-splits")
+#: the mistakes of order alone (the same triangles taken in another order) and the rule the order hint names
+ORDER_MISTAKES = {
+    "R4-children-queued-B-first": "R4 lists child A before B",
+    "R10-descending-vacate": "R10 appends what a removal or split vacates in ascending id",
+    "R11-last-in-first-out": "R11 takes the unstable list first in, first out",
+    "R17-descending-splits": "R17 splits the fractured triangles in ascending id",
+    "R17-settle-each-split": "R17 splits every fractured triangle of the pass, and only then does the sample settle",
+}
 
 
-def test_a_mistake_of_order_gets_an_order_hint_wherever_it_is_caught(matrix):
-    for name in ORDER_MISTAKES:
+def test_a_mistake_of_order_gets_an_order_hint_naming_its_rule_wherever_it_is_caught(matrix):
+    for name, rule in ORDER_MISTAKES.items():
         caught = {s: cell for s, cell in matrix.cells[name].items() if cell.caught}
-        assert caught, name
+        assert len(caught) >= 2, name
         for s, cell in caught.items():
             assert cell.order.startswith(("the same triangles in another order",
                                           "in the candidate's event log, the same triangles")), (name, s, cell.what)
-            assert ("R17" in cell.order) == (name == "R17-descending-splits"), (name, s, cell.order)
+            assert rule in cell.order, (name, s, cell.order)
+
+
+def test_a_triangle_blocked_at_the_start_and_listed_gets_the_start_hint_and_only_it(matrix):
+    listed = "and the candidate's rest says it was listed"
+    for name, row in matrix.cells.items():
+        for s, cell in row.items():
+            if name == "R11-blocked-listed-at-start" and cell.caught:
+                assert cell.hint.startswith("golden logs no event of triangle") and cell.hint.endswith(listed), (s, cell)
+            else:
+                assert listed not in cell.hint, (name, s, cell.what, cell.hint)
 
 
 def test_a_mutant_engine_crashes_only_with_triclasts_own_errors(matrix):

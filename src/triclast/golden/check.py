@@ -468,7 +468,7 @@ class Report:
             lines.append(f"  expected: {_show(d.expected)}")
             lines.append(f"  found:    {_show(d.found)}")
             for key in ("order", "hint", "before", "blocker", "blocker_vertices", "deviation", "replay_error"):
-                if key in d.context:
+                if d.context.get(key) is not None:  # a floor has no vertices
                     lines.append(f"  {key.replace('_', ' ')}: {_show(d.context[key])}")
             for ev in cast("list[object]", d.context.get("previous", [])):  # golden events (_add_context)
                 lines.append(f"    previous: {_show(ev)}")
@@ -678,6 +678,7 @@ def _phase_end(events: Sequence[Mapping[str, object]], i: int) -> int:
 _ORDER_RULES = ("R10 appends what a removal or split vacates in ascending id, R11 takes the unstable list first in, "
                 "first out, R4 lists child A before B")
 _SPLIT_RULES = "R17 splits the fractured triangles in ascending id"
+_SETTLE_RULES = "R17 splits every fractured triangle of the pass, and only then does the sample settle, once"
 
 
 def _event_order_hint(gsel: Sequence[tuple[int, Mapping[str, object]]], j: int, cev: Sequence[Mapping[str, object]]) -> str | None:
@@ -691,7 +692,8 @@ def _event_order_hint(gsel: Sequence[tuple[int, Mapping[str, object]]], j: int, 
     cl = next((k for k in range(j + 1, min(len(cev), j + 2 * (end - j) + 8)) if cev[k].get("id") == gid), None)
     if later is None or cl is None:
         return None
-    rules = _SPLIT_RULES if gsel[j][1]["k"] == "split" else _ORDER_RULES
+    splits = (gsel[j][1]["k"] == "split", cev[j].get("k") == "split")
+    rules = _SPLIT_RULES if all(splits) else _SETTLE_RULES if any(splits) else _ORDER_RULES
     return (f"the same triangles in another order: golden takes triangle {gid} here and {cid} later (golden event "
             f"{gsel[later][0]}), the candidate {cid} first and {gid} at its entry {cl}; {rules}")
 
@@ -1131,10 +1133,36 @@ def _add_context(golden: Golden, d: Divergence, phases: _Phases) -> None:
             ctx["hint"] = (f"the candidate's {c['k']} is of triangle {cid}, which does not exist at this point of the golden run"
                            + ("; at the very first event: the candidate's start has other triangles than golden's "
                               "start.json (a run of another scene?)" if d.event == 0 else ""))
+        elif d.where == "events" and isinstance(cid, int) and c.get("k") in ("move", "rest"):
+            start = _blocked_at_start_hint(golden, d, cid)
+            if start is not None:
+                ctx["hint"] = start
         g = d.expected if isinstance(d.expected, dict) else {}
         if g.get("k") == "move":
             ctx["blocker"] = "floor" if g.get("blocker") == -1 else g.get("blocker")
             ctx["blocker_vertices"] = _vertices(st, g.get("blocker"))
+
+
+def _settling_end(events: Sequence[Mapping[str, object]]) -> int:
+    """The number of events that settle the start (the moves and rests before the first other event)."""
+    return next((k for k, e in enumerate(events) if e["k"] not in ("move", "rest")), len(events))
+
+
+def _blocked_at_start_hint(golden: Golden, d: Divergence, cid: int) -> str | None:
+    """When the candidate, still settling its start, logs a move or rest of a triangle of golden's start that golden
+    logs no event of while it settles the start (blocked in all three directions at first): say what golden does,
+    and what the candidate's event says it did instead."""
+    end = _settling_end(golden.events)
+    if d.event > end or cid not in golden.start.triangles or d.index is None:
+        return None
+    if any(e.get("id") == cid for e in golden.events[:end]):
+        return None
+    head = (f"golden logs no event of triangle {cid} while it settles the start: blocked in all three directions at "
+            "first, its constraints are recorded at once, without an event (R11, R12)")
+    if isinstance(d.found, dict) and d.found.get("k") == "rest":
+        return head + ("; only the triangles not blocked at first go on the unstable list, and the candidate's rest "
+                       "says it was listed")
+    return head + "; the candidate moves it, so its blocking test finds a way out where golden's finds none (R7, R3)"
 
 
 # --------------------------------------------------------------- picture
