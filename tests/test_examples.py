@@ -108,6 +108,17 @@ def test_docs_links_between_pages_resolve():
             assert (DOCS / target).exists(), f"{page} links to a missing {target}"
 
 
+def test_links_between_pages_read_as_titles_not_file_names():
+    # "see [File formats](formats.md)", never "see [formats.md](formats.md)": on the site and in the repository
+    import re
+
+    pages = sorted(DOCS.glob("*.md")) + EXAMPLES
+    named = [(p.name, m) for p in pages for m in re.findall(r"\[([^\]]*)\]\([^)#:]*\.md(?:#[^)]*)?\)", p.read_text())]
+    assert len(named) > 50
+    bad = [(page, text) for page, text in named if re.fullmatch(r"[\w./-]+\.md", text.strip("`"))]
+    assert not bad, f"links whose text is a file name (use the page's title): {bad}"
+
+
 TUTORIAL_PICTURE = DOCS / "img" / "tutorial_compression.png"
 # after the tutorial's own code: the legend it draws, and every level where the curve's void ratio changes
 TUTORIAL_CHECKS = """
@@ -153,6 +164,12 @@ def test_tutorial_runs_and_prints_what_it_says(tmp_path):
                    "ends at 0.171", "140 become 310 by σ/σ0 = 1.7", "σ/σ0 = 2.40", "531 triangles become 921"):
         assert quoted in text, quoted
     assert "](img/tutorial_compression.png)" in text and TUTORIAL_PICTURE.exists(), REGEN
+    # the committed picture is the one the tutorial's code draws, pixel for pixel
+    import matplotlib.image
+    import numpy as np
+
+    drawn, committed = (matplotlib.image.imread(p) for p in (tmp_path / "compression.png", TUTORIAL_PICTURE))
+    assert drawn.shape == committed.shape and np.array_equal(drawn, committed), f"docs/img/tutorial_compression.png: {REGEN}"
 
 
 def test_tutorial_commands_run_in_folders_of_their_own(tmp_path):
@@ -188,7 +205,7 @@ CLI_HEAD = """# The command line
 
 `triclast COMMAND ...` (or `python3 -m triclast COMMAND ...`).  Every
 command parses and validates its options, then calls the same Python API a
-notebook calls ([api.md](api.md)).  This page is generated from each
+notebook calls ([Python API](api.md)).  This page is generated from each
 command's `--help`; the scene file keys are at the end.
 
 Exit status: 0 on success; 2 for a mistake the user can fix (a bad option,
@@ -322,8 +339,8 @@ SCENE_KEYS = [
      'stop rules of the compression: it stops at the first that holds'),
     ('`fracture.stress`', '`"fair-share"`',
      'what stress a triangle feels (R21): the macroscopic stress (`"fair-share"`, R16 as written), or its local stress, '
-     'the load it carries down the load paths over its width (`"load-paths"`, R22-R27 in '
-     '[model.md](model.md#load-paths-local-stress-r21-r27)); `--stress` on init, paper, golden, ensemble and study'),
+     'the load it carries down the load paths over its width (`"load-paths"`, '
+     '[R22-R27 of the model](model.md#load-paths-local-stress-r21-r27)); `--stress` on init, paper, golden, ensemble and study'),
     ('`fracture.unit_weight`', '0', 'self-weight per unit area of the load paths (stress per d0, R25); only with '
      '`stress = "load-paths"`'),
     ('`measures.layers`, `measures.slices`', '20, 20', 'numbers of horizontal layers and vertical slices (R13)'),
@@ -362,6 +379,11 @@ fracture = false
 '''
 
 
+def test_docs_cli_is_what_its_generator_writes():
+    # docs/cli.md is generated (every --help, the scene keys): the committed page is what the generator writes now
+    assert cli_markdown() == (DOCS / "cli.md").read_text(), f"docs/cli.md is not what its generator writes: {REGEN}"
+
+
 def _helptext(*args):
     env = dict(os.environ, COLUMNS="88")
     env["PYTHONPATH"] = str(ROOT / "src") + os.pathsep + env.get("PYTHONPATH", "")
@@ -387,16 +409,25 @@ def cli_markdown():
 
 if __name__ == "__main__":
     # python3 tests/test_examples.py: regenerate docs/cli.md after a command or a flag changed
+    # (each file written only when it changed: a regeneration with nothing new leaves the checkout clean)
     sys.path.insert(0, str(ROOT / "src"))
-    (DOCS / "cli.md").write_text(cli_markdown())
-    print("wrote", DOCS / "cli.md")
+    page = DOCS / "cli.md"
+    text = cli_markdown()
+    if page.read_text() != text:
+        page.write_text(text)
+        print("wrote", page)
+    else:
+        print("unchanged", page)
     # and the tutorial's picture of its compression curve (section 5), drawn by the tutorial's own code
-    import shutil
     import tempfile
 
     with tempfile.TemporaryDirectory() as tmp:
         proc = run_tutorial(Path(tmp))
         if proc.returncode:
             sys.exit(proc.stderr)
-        shutil.copyfile(Path(tmp) / "compression.png", TUTORIAL_PICTURE)
-    print("wrote", TUTORIAL_PICTURE)
+        png = (Path(tmp) / "compression.png").read_bytes()
+    if TUTORIAL_PICTURE.read_bytes() != png:
+        TUTORIAL_PICTURE.write_bytes(png)
+        print("wrote", TUTORIAL_PICTURE)
+    else:
+        print("unchanged", TUTORIAL_PICTURE)
