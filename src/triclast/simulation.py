@@ -65,22 +65,62 @@ class Reporter:
     needs: tuple[str, ...] = ()
 
     def on_start(self, sim: Simulation) -> None:
-        pass
+        """Called once, when the simulation starts (after the start's settling, before the first iteration).
+
+        Parameters
+        ----------
+        sim : Simulation
+            The simulation that reports.
+        """
 
     def on_iteration(self, sim: Simulation) -> None:
-        pass
+        """Called at the end of every initialisation iteration (R12), after its removal, settling and rows.
+
+        Parameters
+        ----------
+        sim : Simulation
+            The simulation that reports (``sim.iteration`` is the iteration just ended).
+        """
 
     def on_pass_start(self, sim: Simulation) -> None:
-        pass
+        """Called at the start of every compression pass, before its fracture draws.
+
+        Parameters
+        ----------
+        sim : Simulation
+            The simulation that reports.
+        """
 
     def on_pass(self, sim: Simulation, summary: PassSummary) -> None:
-        pass
+        """Called at the end of every compression pass (R17), after its settling and the ramp's step.
+
+        Parameters
+        ----------
+        sim : Simulation
+            The simulation that reports.
+        summary : PassSummary
+            What the pass did (its stress, fractures, triangles).
+        """
 
     def on_level(self, sim: Simulation, point: LevelPoint) -> None:
-        pass
+        """Called after :meth:`on_pass` when the pass completed a stress level (R18).
+
+        Parameters
+        ----------
+        sim : Simulation
+            The simulation that reports.
+        point : LevelPoint
+            The compression curve's point of that level.
+        """
 
     def on_finish(self, sim: Simulation) -> None:
-        pass
+        """Called once by ``Simulation.finish()``, when the run is over.
+
+        Parameters
+        ----------
+        sim : Simulation
+            The simulation that reports.
+        """
 
 
 class Simulation:
@@ -126,9 +166,12 @@ class Simulation:
 
     def __init__(self, state: State, seed: int = 0, *, stream: Stream | None = None, effects: Iterable[Effect] = (),
                  reporters: Iterable[Reporter] = (), events: bool = False, tape: bool = False) -> None:
+        #: the state the effects change
         self.state = state
+        #: the PCG64 stream every draw comes from (R14), with its tape when *tape*
         self.stream = stream if stream is not None else Stream(seed, tape=tape)
         log: list[Event] = []
+        #: the event log (``("move", id, dir, drop, scale)``, ...), when *events*; None otherwise
         self.events: list[Event] | None = log if events else None
         #: the state the event log starts from (state-file dict), when events are kept
         self.events_start: StateDict | None = None
@@ -142,8 +185,10 @@ class Simulation:
                 at: list[int] = []
                 self.draw_events = at
                 self.stream.listen(lambda index, b, purpose, subject: at.append(len(log)))
+        #: initialisation iterations done (R12)
         self.iteration = 0
         self._effects: dict[str, Effect] = {}
+        #: the reporters, called in this order at each hook
         self.reporters = list(reporters)
         self._started = False
         for e in sorted(effects, key=_rank):
