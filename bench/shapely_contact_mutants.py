@@ -72,6 +72,13 @@ MUTANTS = [
      "im = self._image(self._cache(state), state, t, 0)\n        self._polygons([im])", False),
     ("overlap-clamped", "a GEOS sweep's overlap clamped to drop 0 instead of raising Overlap",
      "        if s < 0:\n            raise Overlap()", "        if s < 0:\n            s = 0.0", False),
+    ("event-uncounted", "a GEOS hit without a contact event not counted",
+     "self.fallbacks[SWEEP_EVENT] += 1", "pass", False),
+    ("event-trusts-geos", "a GEOS hit without a contact event taken as a drop of 0",
+     "            self.fallbacks[SWEEP_EVENT] += 1\n            return enter2(t.s, cands.sups[i], cands.oxs[i], d)",
+     "            self.fallbacks[SWEEP_EVENT] += 1\n            return 0", False),
+    ("grid-trusted", "a certified drop off the grid rounded instead of handed to the exact sweep",
+     "raise _OffGrid()", "return round(w)", False),
     # a NaN distance is neither <= nor > a tolerance, so it never is 'sure'; inside the certified range GEOS
     # gives none, so treating it as 'no' there changes nothing (the range guard is what sends NaNs on)
     ("nan-as-no", "a NaN distance taken as 'no contact' where certified",

@@ -224,3 +224,32 @@ def test_r7_an_overlapping_pair_raises_overlap_not_a_drop_of_0(sweeps, d):
         EXACT.first_contact(st, t, d, EXACT.candidates(st, t, [(b, 0)]))
     with pytest.raises(Overlap):
         k.first_contact(st, t, d, k.candidates(st, t, [(b, 0)]))
+
+
+# ------------------------------------------------------------------------------ the defensive fallbacks
+def test_a_geos_hit_without_a_contact_event_goes_to_the_exact_sweep_and_is_counted():
+    # never seen in a run (GEOS and the vertex-edge events agree on certified inputs), so asked directly:
+    # a candidate beside the fall, not in its way, handed to the entry computation as if GEOS had said "blocks"
+    import math
+
+    from triclast.kernel.shapely_kernel import SWEEP_EVENT
+
+    k = ShapelyKernel(sweeps="geos")
+    st = build_hand_made(8, 2, [_leg_left(F(1), F(1)), _leg_left(F(4), F(1))]).copy(kernel=k)
+    t, b = st[0], st[1]
+    cands = k.candidates(st, t, [(b, 0)])
+    txy = k._image(k._cache(st), st, t, 0).xy
+    assert k._entry(st, t, 0, cands, 0, txy, 0, math.inf) is None  # the exact sweep's answer: b never blocks a fall D
+    assert k.fallbacks[SWEEP_EVENT] == 1 and sum(k.fallbacks.values()) == 1
+
+
+def test_an_entry_off_the_grid_is_never_trusted_when_certified():
+    from triclast.kernel.shapely_kernel import SWEEP_GRID, _OffGrid
+
+    st = build_hand_made(8, 2, [_leg_left(F(1), F(1))])
+    k = ShapelyKernel()
+    with pytest.raises(_OffGrid):
+        k._grid(st, 2.0 ** -(st.scale + 2))
+    assert k.fallbacks[SWEEP_GRID] == 1
+    assert k._grid(st, 2.0 ** -st.scale) == 1 and k.fallbacks[SWEEP_GRID] == 1  # on the grid: taken as it is
+    assert ShapelyKernel(certify=False)._grid(st, 3 * 2.0 ** -(st.scale + 2)) == 1  # uncertified: the nearest point
