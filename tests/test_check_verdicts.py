@@ -109,6 +109,27 @@ def test_r11_triangles_taken_in_another_order_get_an_order_hint(tmp_path, paper2
     assert rep.first.event == i and "order" not in rep.first.context
 
 
+def test_r04_children_in_another_order_get_an_order_hint(tmp_path, paper20):
+    ev = events_of(paper20)
+    k = next(i for i, e in enumerate(ev) if e["k"] == "split")
+    a, b = ev[k]["vertices"]
+    rule = "R4 gives A = (M, P, Q) the next free id, then B = (M, R, P), the right angle M first"
+    # B written first: the first id's triangle is golden's B
+    ev[k]["vertices"] = [b, a]
+    rep = compare(paper20, folder(tmp_path, "swapped", {"events.jsonl": lines(ev)}))
+    assert rep.first.event == k and "vertices differ" in rep.first.what
+    assert rep.first.context["order"] == ("the same children in another order: the candidate's first child is golden's "
+                                          f"B, its second golden's A; {rule}")
+    # A with its vertices from Q: the same triangle, not R4's order
+    ev[k]["vertices"] = [a[4:] + a[:4], b]
+    rep = compare(paper20, folder(tmp_path, "turned", {"events.jsonl": lines(ev)}))
+    assert rep.first.context["order"] == f"the same children, their vertices in another order; {rule}"
+    # another midpoint: other triangles, no order hint
+    ev[k]["vertices"] = [[golden.frac(Fraction(a[0]) + Fraction(1, 64)), *a[1:]], b]
+    rep = compare(paper20, folder(tmp_path, "moved", {"events.jsonl": lines(ev)}))
+    assert rep.first.event == k and "order" not in rep.first.context
+
+
 def test_r11_draws_for_triangles_in_another_order_get_an_order_hint(tmp_path, paper20):
     rows = tape_of(paper20)
     j = next(j for j in range(len(rows) - 1) if rows[j]["purpose"] == rows[j + 1]["purpose"] == "diagonal"

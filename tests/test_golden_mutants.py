@@ -15,7 +15,7 @@ every suite set; here:
   float64 midpoint, float64 coordinates after a fall, a float floor(u n))
   are caught at the record that holds the mistake: the diagonal draw, the
   fracture draw, the split, the move, the removal draw;
-- a mistake of order alone (children listed B first, vacating in descending
+- a mistake of order alone (children listed B first or swapped, vacating in descending
   id, a stack for the unstable list, splits in descending id, settling after
   each split) gets an order hint naming the rule it breaks wherever it is
   caught;
@@ -101,6 +101,7 @@ def test_the_issues_planted_bugs_are_caught_at_the_record_that_holds_the_mistake
 #: the mistakes of order alone (the same triangles taken in another order) and the rule the order hint names
 ORDER_MISTAKES = {
     "R4-children-queued-B-first": "R4 lists child A before B",
+    "R4-children-swapped": "R4 gives A = (M, P, Q) the next free id, then B = (M, R, P)",
     "R10-descending-vacate": "R10 appends what a removal or split vacates in ascending id",
     "R11-last-in-first-out": "R11 takes the unstable list first in, first out",
     "R17-descending-splits": "R17 splits the fractured triangles in ascending id",
@@ -114,7 +115,8 @@ def test_a_mistake_of_order_gets_an_order_hint_naming_its_rule_wherever_it_is_ca
         assert len(caught) >= 2, name
         for s, cell in caught.items():
             assert cell.order.startswith(("the same triangles in another order",
-                                          "in the candidate's event log, the same triangles")), (name, s, cell.what)
+                                          "in the candidate's event log, the same triangles",
+                                          "the same children in another order")), (name, s, cell.what)
             assert rule in cell.order, (name, s, cell.order)
 
 

@@ -715,6 +715,26 @@ def _draw_order_hint(grows: Sequence[Mapping[str, object]], j: int, cdraws: Sequ
             f"the candidate for {cid} first and for {gid} at draw {cl}; {rules}")
 
 
+def _children_order_hint(g: Mapping[str, object], c: Mapping[str, object], width: int) -> str | None:
+    """When a split's children are golden's triangles, listed the other way round or with their vertices in another
+    order, say so: R4 fixes both orders."""
+    def points(v: object) -> list[tuple[Fraction | float, Fraction | float]]:
+        xs = [_frac_or_float(x) for x in cast("list[object]", v)]
+        return [(xs[n] % width, xs[n + 1]) for n in (0, 2, 4)]  # x modulo W (R3)
+
+    gv, cv = g.get("vertices"), c.get("vertices")
+    if not (isinstance(gv, list) and isinstance(cv, list) and len(gv) == len(cv) == 2):
+        return None
+    (ga, gb), (ca, cb) = map(points, gv), map(points, cv)
+    rule = "R4 gives A = (M, P, Q) the next free id, then B = (M, R, P), the right angle M first"
+    if set(ga) == set(cb) and set(gb) == set(ca):
+        again = "" if (ga, gb) == (cb, ca) else ", and their vertices in another order too"
+        return f"the same children in another order: the candidate's first child is golden's B, its second golden's A{again}; {rule}"
+    if set(ga) == set(ca) and set(gb) == set(cb):
+        return f"the same children, their vertices in another order; {rule}"
+    return None
+
+
 def compare_events(golden: Golden, cev: list[Event], dev: _Dev) -> Divergence | None:
     kinds = {e["k"] for e in cev}
     gsel = [(i, e) for i, e in enumerate(golden.events) if e["k"] in kinds]
@@ -732,10 +752,10 @@ def compare_events(golden: Golden, cev: list[Event], dev: _Dev) -> Divergence | 
                 gm: Mapping[str, object] = g
                 what = f"{g['k']} {gm[EVENT_ALL_KEYS[g['k']][0]]}: {_differs(key)}"
             d = Divergence("events", i, what, index=j, triangle=g.get("id", c.get("id")), expected=g, found=c, decision=decision)
-            if key in ("id", "kind"):
-                hint = _event_order_hint(gsel, j, cev)
-                if hint is not None:
-                    d.context["order"] = hint
+            hint = (_event_order_hint(gsel, j, cev) if key in ("id", "kind") else
+                    _children_order_hint(g, c, int(golden.final.data["width"])) if key == "vertices" and g["k"] == "split" else None)
+            if hint is not None:
+                d.context["order"] = hint
             return d
     if len(cev) > len(gsel):
         i = len(golden.events)
