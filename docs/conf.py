@@ -241,7 +241,6 @@ REFERENCE_TO_DO = (
     "triclast.paper.report",
     "triclast.paper.run",
     "triclast.paper.seeds",
-    "triclast.paths",
     "triclast.plot",
     "triclast.reporters",
     "triclast.rng",

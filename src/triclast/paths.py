@@ -30,6 +30,19 @@ def temp_name(path: str | Path) -> Path:
     Only names of this form are triclast's temporary files (:func:`is_temp_name`):
     a user's ``.draft.tmp`` is not one, and ``--force`` leaves it alone.
 
+    Parameters
+    ----------
+    path : str or Path
+        The file to be written.
+
+    Returns
+    -------
+    Path
+        The temporary file's path, in *path*'s folder (the name cut to 200
+        characters of *path*'s, so that a long name still fits).
+
+    Examples
+    --------
     >>> name = temp_name("/data/run/state.json").name
     >>> name.startswith(".state.json.") and is_temp_name(name) and not is_temp_name(".draft.tmp")
     True
@@ -39,7 +52,23 @@ def temp_name(path: str | Path) -> Path:
 
 
 def is_temp_name(name: str) -> bool:
-    """Whether *name* (a file name, no folder) is one :func:`temp_name` makes."""
+    """Whether *name* (a file name, no folder) is one :func:`temp_name` makes.
+
+    Parameters
+    ----------
+    name : str
+        A file name, without its folder.
+
+    Returns
+    -------
+    bool
+        True for ``.NAME.<12 hex digits>.tmp``, False for anything else.
+
+    Examples
+    --------
+    >>> is_temp_name(".state.json.0123456789ab.tmp"), is_temp_name(".draft.tmp")
+    (True, False)
+    """
     return _TEMP.fullmatch(name) is not None
 
 
@@ -65,6 +94,23 @@ def check_target(path: str | Path) -> Path:
     put a regular file where the device was.  All of these are refused,
     before anything is created.
 
+    Parameters
+    ----------
+    path : str or Path
+        The file triclast is about to write (it may not exist yet).
+
+    Returns
+    -------
+    Path
+        *path*, when it is missing or a regular file.
+
+    Raises
+    ------
+    OutputError
+        When *path* is a symbolic link, a FIFO, a device, a socket or a folder.
+
+    Examples
+    --------
     >>> check_target("/dev/null")  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
@@ -92,6 +138,26 @@ def regular_file(path: str | Path, what: str = "file") -> Path:
     Opening a FIFO to read waits for a writer for ever, and a device is no
     file triclast wrote; a symbolic link to a regular file is read.
 
+    Parameters
+    ----------
+    path : str or Path
+        The file triclast is about to read.
+    what : str
+        What the file is, for the message (``"state file"``).
+
+    Returns
+    -------
+    Path
+        *path*, when it is a regular file (or a link to one), or missing or
+        unreadable (the read then says which).
+
+    Raises
+    ------
+    StateFormatError
+        When *path* is a FIFO, a device, a socket or a folder.
+
+    Examples
+    --------
     >>> regular_file("/dev/null", "state file")
     Traceback (most recent call last):
     ...
