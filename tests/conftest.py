@@ -79,6 +79,7 @@ QUICK = (
     "test_r12_initialisation.py", "test_r13_r14_measures_and_stream.py", "test_r13_subsample_flow.py",
     "test_r15_coordination.py", "test_r16_weibull.py", "test_r17_passes.py", "test_r17_r18_compression_invariants.py",
     "test_r18_ramp.py", "test_r19_implicit.py", "test_r13_settlement.py", "test_r21_r27_load_paths.py",
+    "test_r21_fair_share_suite_unchanged.py",
     "test_robust_metamorphic.py::test_r20_determinism_same_scene_same_draws_same_hash",
     "test_robust_metamorphic.py::test_r04_split_children_tile_the_parent_exactly",
     "test_robust_cases.py", "test_robust_precision.py", "test_robust_inputs.py", "test_shapely_kernel.py",

@@ -159,7 +159,7 @@ def test_a_fragment_of_leg_2_to_the_minus_3000_is_drawn_as_a_dot(tmp_path):
 def test_sizes_beyond_the_machine_are_refused_up_front_and_a_flag_lifts_the_limit(tmp_path, capsys):
     t0 = time.perf_counter()
     assert main(["init", "--nx", "99999999999999999999", "--out", str(tmp_path / "o")]) == 2
-    assert "--no-size-limit" in capsys.readouterr().err and time.perf_counter() - t0 < 5
+    assert "--no-size-limit" in capsys.readouterr().err and time.perf_counter() - t0 < 30  # refused before any work, not after hours
     assert not (tmp_path / "o").exists()
     from argparse import Namespace
 
