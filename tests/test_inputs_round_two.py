@@ -382,3 +382,13 @@ def test_golden_list_into_a_closed_pipe_is_quiet(tmp_path):
     p = subprocess.run(f"{sys.executable} -m triclast golden --list | head -1", shell=True, capture_output=True, text=True,
                        env=dict(os.environ, PYTHONPATH=src), timeout=120)
     assert p.stdout.count("\n") == 1 and "error" not in p.stderr and "Traceback" not in p.stderr, p.stderr
+
+
+def test_hang_3_a_fifo_as_the_candidate_itself_is_named_as_one(tmp_path, capsys):
+    gold = tmp_path / "g"
+    assert main(["golden", "paper-20", "--iterations", "2", "--passes", "1", "--out", str(gold), "--quiet"]) == 0
+    fifo = tmp_path / "cand"
+    os.mkfifo(fifo)
+    assert main(["check", str(gold), str(fifo), "--no-picture", "--out", str(tmp_path / "rep"), "--quiet"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == [err[0]] and "cand: is a FIFO, not a candidate folder" in err[0]
