@@ -248,7 +248,6 @@ REFERENCE_TO_DO = (
     "triclast.scene",
     "triclast.simulation",
     "triclast.state",
-    "triclast.view",
     "triclast.view.encode",
     "triclast.view.paraview",
     "triclast.view.source",

@@ -42,7 +42,33 @@ __all__ = ["page", "write", "html", "Viewer", "RunData", "divergence_of"]
 
 
 def divergence_of(gold: Golden | str | Path, candidate: str | Path) -> tuple[Report, dict[str, object] | None]:
-    """(report, divergence dict for the page) of ``triclast check`` on a golden set and a candidate folder."""
+    """(report, divergence dict for the page) of ``triclast check`` on a golden set and a candidate folder.
+
+    Parameters
+    ----------
+    gold : Golden or path
+        The golden set.
+    candidate : path
+        The candidate folder (``triclast check`` format).
+
+    Returns
+    -------
+    tuple of (Report, dict or None)
+        The report of :func:`triclast.golden.check.compare`, and the first
+        divergence as the page shows it (event, index, triangle, where,
+        what, status, text), or None when the runs agree.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> from triclast import golden
+    >>> from triclast.scene import Scene
+    >>> out = pathlib.Path(tempfile.mkdtemp()) / "g"
+    >>> _ = golden.generate(Scene(nx=3, ny=3, iterations=2, seed=1, fracture=False), out)
+    >>> report, div = divergence_of(out, out)  # a golden set is a candidate that agrees with itself
+    >>> report.first is None, div
+    (True, None)
+    """
     from triclast import golden
     from triclast.golden import check
 
@@ -82,6 +108,21 @@ def page(obj: Golden | Simulation | RunData | str | Path, candidate: str | Path 
         The event to open at (default 0, or the divergence).
     select : int, optional
         A triangle id to select.
+    title : str, optional
+        The page's title (default: the run's name).
+
+    Returns
+    -------
+    str
+        The HTML document.
+
+    Examples
+    --------
+    >>> import triclast
+    >>> sim = triclast.new_simulation(triclast.solid(3, 3), events=True, tape=True)
+    >>> _ = triclast.iterate(sim, 2)
+    >>> page(sim).startswith("<!DOCTYPE html>")
+    True
     """
     from triclast import golden
 
@@ -103,7 +144,32 @@ def page(obj: Golden | Simulation | RunData | str | Path, candidate: str | Path 
 
 def write(obj: Golden | Simulation | RunData | str | Path, out: str | Path, candidate: str | Path | None = None,
           event: int | None = None, select: int | None = None, title: str | None = None) -> Path:
-    """Write the page of *obj* (see :func:`page`) to the file *out*; returns its Path."""
+    """Write the page of *obj* (see :func:`page`) to the file *out*; returns its Path.
+
+    Parameters
+    ----------
+    obj : path, Golden, Simulation or RunData
+        What to show, as for :func:`page`.
+    out : str or Path
+        The HTML file; an earlier page of triclast's there is replaced,
+        any other file refused (:class:`~triclast.errors.OutputError`).
+    candidate, event, select, title
+        As for :func:`page`.
+
+    Returns
+    -------
+    Path
+        The file written.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> import triclast
+    >>> sim = triclast.new_simulation(triclast.solid(3, 3), events=True, tape=True)
+    >>> _ = triclast.iterate(sim, 2)
+    >>> write(sim, pathlib.Path(tempfile.mkdtemp()) / "run.html").name
+    'run.html'
+    """
     from triclast.io import write_atomic
     from triclast.runfolder import check_replaceable
 
@@ -118,6 +184,26 @@ def html(obj: Golden | Simulation | RunData | str | Path, candidate: str | Path 
     """The viewer as an ``<iframe srcdoc=...>`` for a notebook cell (Jupyter: ``IPython.display.HTML(html(g))``).
 
     The iframe keeps the page's script and style apart from the notebook's.
+
+    Parameters
+    ----------
+    obj, candidate, event, select
+        As for :func:`page`.
+    height : int
+        The iframe's height in pixels.
+
+    Returns
+    -------
+    str
+        The ``<iframe>`` element, the page in its ``srcdoc``.
+
+    Examples
+    --------
+    >>> import triclast
+    >>> sim = triclast.new_simulation(triclast.solid(3, 3), events=True, tape=True)
+    >>> _ = triclast.iterate(sim, 2)
+    >>> html(sim, height=500).startswith("<iframe srcdoc=")
+    True
     """
     text = page(obj, candidate=candidate, event=event, select=select)
     return (f'<iframe srcdoc="{_html.escape(text, quote=True)}" style="width:100%;height:{int(height)}px;border:1px solid #ccd" '
@@ -127,7 +213,26 @@ def html(obj: Golden | Simulation | RunData | str | Path, candidate: str | Path 
 class Viewer:
     """A run to step through in a notebook: ``Viewer(golden_dir)`` as a cell's last line shows it.
 
-    Parameters as :func:`page`; ``height`` is the iframe's height in pixels.
+    Parameters
+    ----------
+    obj : path, Golden, Simulation or RunData
+        What to show, as for :func:`page`.
+    candidate : path, optional
+        A candidate folder shown beside a golden set, as for :func:`page`.
+    event : int, optional
+        The event to open at.
+    select : int, optional
+        A triangle id to select.
+    height : int
+        The inline iframe's height in pixels.
+
+    Examples
+    --------
+    >>> import triclast
+    >>> sim = triclast.new_simulation(triclast.solid(3, 3), events=True, tape=True)
+    >>> _ = triclast.iterate(sim, 2)
+    >>> Viewer(sim)._repr_html_().startswith("<iframe")  # what Jupyter shows
+    True
     """
 
     def __init__(self, obj: Golden | Simulation | RunData | str | Path, candidate: str | Path | None = None,
@@ -139,10 +244,41 @@ class Viewer:
         self.height = height
 
     def page(self) -> str:
+        """The standalone page, as text (see :func:`triclast.view.page`).
+
+        Returns
+        -------
+        str
+            The HTML document.
+
+        Examples
+        --------
+        >>> import triclast
+        >>> Viewer(triclast.new_simulation(triclast.solid(3, 3), events=True)).page().startswith("<!DOCTYPE html>")
+        True
+        """
         return page(self.obj, candidate=self.candidate, event=self.event, select=self.select)
 
     def save(self, out: str | Path) -> Path:
-        """Write the standalone page to *out*; returns its Path."""
+        """Write the standalone page to *out*; returns its Path.
+
+        Parameters
+        ----------
+        out : str or Path
+            The HTML file (as for :func:`write`).
+
+        Returns
+        -------
+        Path
+            The file written.
+
+        Examples
+        --------
+        >>> import tempfile, pathlib, triclast
+        >>> sim = triclast.new_simulation(triclast.solid(3, 3), events=True)
+        >>> Viewer(sim).save(pathlib.Path(tempfile.mkdtemp()) / "v.html").name
+        'v.html'
+        """
         return write(self.obj, out, candidate=self.candidate, event=self.event, select=self.select)
 
     def _repr_html_(self) -> str:
