@@ -191,6 +191,46 @@ def test_a_move_that_ends_on_the_floor_names_the_floor_and_no_vertices(tmp_path,
     assert "  blocker: floor" in text and "blocker vertices" not in text
 
 
+@pytest.fixture(scope="module")
+def rounding(tmp_path_factory):
+    out = tmp_path_factory.mktemp("g") / "rounding-removals"
+    suite.generate("rounding-removals", out)
+    return golden.load(out)
+
+
+def test_r12_a_removal_at_the_float64_index_says_floor_u_n_rounded(tmp_path, rounding):
+    g = rounding
+    rows = tape_of(g)
+    # the set is made of draws where float64 rounds u n up to the next integer
+    j, r = next((j, r) for j, r in enumerate(rows) if r["purpose"] == "remove" and r["subject"] & (r["subject"] - 1))
+    b, n = r["b"], r["subject"]
+    k, fk = (b * n) >> 53, int(b * 2.0**-53 * n)
+    assert fk == k + 1
+    ids = sorted(t.id for t in g.state_at(r["event"]))
+    rows[j]["outcome"] = ids[fk]
+    rep = compare(g, folder(tmp_path, "float", {"tape.jsonl": lines(rows[: j + 1])}))
+    assert rep.first.where == "tape" and rep.first.index == j and "outcome differs" in rep.first.what
+    assert rep.first.context["hint"] == (
+        f"the candidate removes the triangle at k = {fk}, floor(u n) computed in float64, where u n rounds up; "
+        f"R12's k = (b n) >> 53 = {k}, exact, is triangle {ids[k]} (the k-th of the {n} ascending ids)")
+
+
+def test_r12_a_removal_of_the_id_k_says_the_kth_of_the_ascending_ids(tmp_path, paper20):
+    g = paper20
+    rows = tape_of(g)
+    def at(r):  # R12's k and the ascending ids it counts in
+        return (r["b"] * r["subject"]) >> 53, sorted(t.id for t in g.state_at(r["event"]))
+
+    j = next(j for j, r in enumerate(rows) if r["purpose"] == "remove" and (k := at(r)[0]) != at(r)[1][k] and k in at(r)[1])
+    r = rows[j]
+    k, ids = at(r)
+    rows[j]["outcome"] = k
+    rep = compare(g, folder(tmp_path, "byid", {"tape.jsonl": lines(rows[: j + 1])}))
+    assert rep.first.index == j and rep.first.context["hint"] == (
+        f"the candidate removes triangle {k}, the id k = {k}; R12 removes the k-th of the {r['subject']} ascending ids, "
+        f"triangle {ids[k]}")
+
+
 # ------------------------------------------------------------- the words
 def test_an_event_kind_takes_its_article(tmp_path, paper20):
     ev = events_of(paper20)

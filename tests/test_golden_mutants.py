@@ -19,8 +19,9 @@ every suite set; here:
   id, a stack for the unstable list, splits in descending id, settling after
   each split) gets an order hint naming the rule it breaks wherever it is
   caught;
-- a triangle blocked at the start and listed anyway gets a hint that golden
-  records it without an event, and no other mistake gets that hint;
+- a triangle blocked at the start and listed anyway, a float64 floor(u n),
+  a removal of the id k get hints that name the cause wherever they are
+  caught, and no other mistake gets those hints;
 - the catalogue holds at least 25 mistakes, each named by its rule, and a
   crash of a mutant engine is one of triclast's own errors (never a bug of
   the harness);
@@ -120,14 +121,22 @@ def test_a_mistake_of_order_gets_an_order_hint_naming_its_rule_wherever_it_is_ca
             assert rule in cell.order, (name, s, cell.order)
 
 
-def test_a_triangle_blocked_at_the_start_and_listed_gets_the_start_hint_and_only_it(matrix):
-    listed = "and the candidate's rest says it was listed"
+#: mistakes whose cause the verdict's hint names, by what the hint says
+CAUSE_HINTS = {
+    "R11-blocked-listed-at-start": "and the candidate's rest says it was listed",
+    "R12-float-floor": "floor(u n) computed in float64, where u n rounds up",
+    "R12-remove-by-id": "R12 removes the k-th of the",
+}
+
+
+def test_a_mistake_whose_cause_a_hint_names_gets_it_wherever_it_is_caught_and_no_other_does(matrix):
     for name, row in matrix.cells.items():
         for s, cell in row.items():
-            if name == "R11-blocked-listed-at-start" and cell.caught:
-                assert cell.hint.startswith("golden logs no event of triangle") and cell.hint.endswith(listed), (s, cell)
-            else:
-                assert listed not in cell.hint, (name, s, cell.what, cell.hint)
+            for mistake, words in CAUSE_HINTS.items():
+                if name == mistake and cell.caught:
+                    assert words in cell.hint, (name, s, cell.what, cell.hint)
+                else:
+                    assert words not in cell.hint, (name, s, cell.what, cell.hint)
 
 
 def test_a_mutant_engine_crashes_only_with_triclasts_own_errors(matrix):

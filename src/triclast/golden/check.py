@@ -1157,10 +1157,32 @@ def _add_context(golden: Golden, d: Divergence, phases: _Phases) -> None:
             start = _blocked_at_start_hint(golden, d, cid)
             if start is not None:
                 ctx["hint"] = start
+        elif d.where == "tape" and d.what.endswith("outcome differs"):
+            removal = _removal_hint(d, sorted(t.id for t in st))
+            if removal is not None:
+                ctx["hint"] = removal
         g = d.expected if isinstance(d.expected, dict) else {}
         if g.get("k") == "move":
             ctx["blocker"] = "floor" if g.get("blocker") == -1 else g.get("blocker")
             ctx["blocker_vertices"] = _vertices(st, g.get("blocker"))
+
+
+def _removal_hint(d: Divergence, ids: Sequence[int]) -> str | None:
+    """A removal draw whose candidate removed another triangle: when it is the one of two likely mistakes of R12's
+    index, say which (k = floor(u n) in float64, where u n rounds up; the triangle of id k, not the k-th)."""
+    g = d.expected if isinstance(d.expected, dict) else {}
+    c = d.found if isinstance(d.found, dict) else {}
+    b, n, got = g.get("b"), g.get("subject"), c.get("outcome")
+    if g.get("purpose") != "remove" or not isinstance(b, int) or not isinstance(got, int) or n != len(ids):
+        return None
+    k = (b * n) >> 53
+    fk = int(b * 2.0**-53 * n)
+    if fk != k and fk < n and got == ids[fk]:
+        return (f"the candidate removes the triangle at k = {fk}, floor(u n) computed in float64, where u n rounds up; "
+                f"R12's k = (b n) >> 53 = {k}, exact, is triangle {ids[k]} (the k-th of the {n} ascending ids)")
+    if got == k != ids[k] and k in ids:
+        return f"the candidate removes triangle {k}, the id k = {k}; R12 removes the k-th of the {n} ascending ids, triangle {ids[k]}"
+    return None
 
 
 def _settling_end(events: Sequence[Mapping[str, object]]) -> int:
