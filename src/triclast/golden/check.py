@@ -49,6 +49,7 @@ from __future__ import annotations
 
 import bisect
 import hashlib
+import stat
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
@@ -333,7 +334,9 @@ def load_candidate(path: str | Path, lenient: bool = False) -> Candidate:
     if not path.exists():
         raise StateFormatError(f"{path}: no such candidate folder")
     if not path.is_dir():
-        raise StateFormatError(f"{path}: is a file, not a candidate folder; a candidate is a folder holding any of "
+        mode = path.stat().st_mode
+        kind = "a file" if stat.S_ISREG(mode) else "a FIFO" if stat.S_ISFIFO(mode) else "a device or a socket"
+        raise StateFormatError(f"{path}: is {kind}, not a candidate folder; a candidate is a folder holding any of "
                                f"{_CANDIDATE_FILES} (a single final state goes in as CANDIDATE/state.json)")
     cand = Candidate(path)
     p = path / "events.jsonl"
