@@ -15,9 +15,13 @@ every suite set; here:
   float64 midpoint, float64 coordinates after a fall, a float floor(u n))
   are caught at the record that holds the mistake: the diagonal draw, the
   fracture draw, the split, the move, the removal draw;
-- a mistake of order alone (children listed B first, vacating in descending
-  id, a stack for the unstable list, splits in descending id) gets an order
-  hint naming the rules that fix the order wherever it is caught;
+- a mistake of order alone (children listed B first or swapped, vacating in descending
+  id, a stack for the unstable list, splits in descending id, settling after
+  each split) gets an order hint naming the rule it breaks wherever it is
+  caught;
+- a triangle blocked at the start and listed anyway, a float64 floor(u n),
+  a removal of the id k get hints that name the cause wherever they are
+  caught, and no other mistake gets those hints;
 - the catalogue holds at least 25 mistakes, each named by its rule, and a
   crash of a mutant engine is one of triclast's own errors (never a bug of
   the harness);
@@ -95,18 +99,44 @@ def test_the_issues_planted_bugs_are_caught_at_the_record_that_holds_the_mistake
             assert re.fullmatch(what, w), (name, s, w)
 
 
-#: the mistakes of order alone: the same triangles taken in another order
-ORDER_MISTAKES = ("R4-children-queued-B-first", "R10-descending-vacate", "R11-last-in-first-out", "R17-descending-splits")
+#: the mistakes of order alone (the same triangles taken in another order) and the rule the order hint names
+ORDER_MISTAKES = {
+    "R4-children-queued-B-first": "R4 lists child A before B",
+    "R4-children-swapped": "R4 gives A = (M, P, Q) the next free id, then B = (M, R, P)",
+    "R10-descending-vacate": "R10 appends what a removal or split vacates in ascending id",
+    "R11-last-in-first-out": "R11 takes the unstable list first in, first out",
+    "R17-descending-splits": "R17 splits the fractured triangles in ascending id",
+    "R17-settle-each-split": "R17 splits every fractured triangle of the pass, and only then does the sample settle",
+}
 
 
-def test_a_mistake_of_order_gets_an_order_hint_wherever_it_is_caught(matrix):
-    for name in ORDER_MISTAKES:
+def test_a_mistake_of_order_gets_an_order_hint_naming_its_rule_wherever_it_is_caught(matrix):
+    for name, rule in ORDER_MISTAKES.items():
         caught = {s: cell for s, cell in matrix.cells[name].items() if cell.caught}
-        assert caught, name
+        assert len(caught) >= 2, name
         for s, cell in caught.items():
             assert cell.order.startswith(("the same triangles in another order",
-                                          "in the candidate's event log, the same triangles")), (name, s, cell.what)
-            assert ("R17" in cell.order) == (name == "R17-descending-splits"), (name, s, cell.order)
+                                          "in the candidate's event log, the same triangles",
+                                          "the same children in another order")), (name, s, cell.what)
+            assert rule in cell.order, (name, s, cell.order)
+
+
+#: mistakes whose cause the verdict's hint names, by what the hint says
+CAUSE_HINTS = {
+    "R11-blocked-listed-at-start": "and the candidate's rest says it was listed",
+    "R12-float-floor": "floor(u n) computed in float64, where u n rounds up",
+    "R12-remove-by-id": "R12 removes the k-th of the",
+}
+
+
+def test_a_mistake_whose_cause_a_hint_names_gets_it_wherever_it_is_caught_and_no_other_does(matrix):
+    for name, row in matrix.cells.items():
+        for s, cell in row.items():
+            for mistake, words in CAUSE_HINTS.items():
+                if name == mistake and cell.caught:
+                    assert words in cell.hint, (name, s, cell.what, cell.hint)
+                else:
+                    assert words not in cell.hint, (name, s, cell.what, cell.hint)
 
 
 def test_a_mutant_engine_crashes_only_with_triclasts_own_errors(matrix):

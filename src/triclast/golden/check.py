@@ -49,6 +49,7 @@ from __future__ import annotations
 
 import bisect
 import hashlib
+import stat
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
@@ -333,7 +334,9 @@ def load_candidate(path: str | Path, lenient: bool = False) -> Candidate:
     if not path.exists():
         raise StateFormatError(f"{path}: no such candidate folder")
     if not path.is_dir():
-        raise StateFormatError(f"{path}: is a file, not a candidate folder; a candidate is a folder holding any of "
+        mode = path.stat().st_mode
+        kind = "a file" if stat.S_ISREG(mode) else "a FIFO" if stat.S_ISFIFO(mode) else "a device or a socket"
+        raise StateFormatError(f"{path}: is {kind}, not a candidate folder; a candidate is a folder holding any of "
                                f"{_CANDIDATE_FILES} (a single final state goes in as CANDIDATE/state.json)")
     cand = Candidate(path)
     p = path / "events.jsonl"
@@ -468,7 +471,7 @@ class Report:
             lines.append(f"  expected: {_show(d.expected)}")
             lines.append(f"  found:    {_show(d.found)}")
             for key in ("order", "hint", "before", "blocker", "blocker_vertices", "deviation", "replay_error"):
-                if key in d.context:
+                if d.context.get(key) is not None:  # a floor has no vertices
                     lines.append(f"  {key.replace('_', ' ')}: {_show(d.context[key])}")
             for ev in cast("list[object]", d.context.get("previous", [])):  # golden events (_add_context)
                 lines.append(f"    previous: {_show(ev)}")
@@ -678,6 +681,7 @@ def _phase_end(events: Sequence[Mapping[str, object]], i: int) -> int:
 _ORDER_RULES = ("R10 appends what a removal or split vacates in ascending id, R11 takes the unstable list first in, "
                 "first out, R4 lists child A before B")
 _SPLIT_RULES = "R17 splits the fractured triangles in ascending id"
+_SETTLE_RULES = "R17 splits every fractured triangle of the pass, and only then does the sample settle, once"
 
 
 def _event_order_hint(gsel: Sequence[tuple[int, Mapping[str, object]]], j: int, cev: Sequence[Mapping[str, object]]) -> str | None:
@@ -691,7 +695,8 @@ def _event_order_hint(gsel: Sequence[tuple[int, Mapping[str, object]]], j: int, 
     cl = next((k for k in range(j + 1, min(len(cev), j + 2 * (end - j) + 8)) if cev[k].get("id") == gid), None)
     if later is None or cl is None:
         return None
-    rules = _SPLIT_RULES if gsel[j][1]["k"] == "split" else _ORDER_RULES
+    splits = (gsel[j][1]["k"] == "split", cev[j].get("k") == "split")
+    rules = _SPLIT_RULES if all(splits) else _SETTLE_RULES if any(splits) else _ORDER_RULES
     return (f"the same triangles in another order: golden takes triangle {gid} here and {cid} later (golden event "
             f"{gsel[later][0]}), the candidate {cid} first and {gid} at its entry {cl}; {rules}")
 
@@ -713,6 +718,26 @@ def _draw_order_hint(grows: Sequence[Mapping[str, object]], j: int, cdraws: Sequ
             f"the candidate for {cid} first and for {gid} at draw {cl}; {rules}")
 
 
+def _children_order_hint(g: Mapping[str, object], c: Mapping[str, object], width: int) -> str | None:
+    """When a split's children are golden's triangles, listed the other way round or with their vertices in another
+    order, say so: R4 fixes both orders."""
+    def points(v: object) -> list[tuple[Fraction | float, Fraction | float]]:
+        xs = [_frac_or_float(x) for x in cast("list[object]", v)]
+        return [(xs[n] % width, xs[n + 1]) for n in (0, 2, 4)]  # x modulo W (R3)
+
+    gv, cv = g.get("vertices"), c.get("vertices")
+    if not (isinstance(gv, list) and isinstance(cv, list) and len(gv) == len(cv) == 2):
+        return None
+    (ga, gb), (ca, cb) = map(points, gv), map(points, cv)
+    rule = "R4 gives A = (M, P, Q) the next free id, then B = (M, R, P), the right angle M first"
+    if set(ga) == set(cb) and set(gb) == set(ca):
+        again = "" if (ga, gb) == (cb, ca) else ", and their vertices in another order too"
+        return f"the same children in another order: the candidate's first child is golden's B, its second golden's A{again}; {rule}"
+    if set(ga) == set(ca) and set(gb) == set(cb):
+        return f"the same children, their vertices in another order; {rule}"
+    return None
+
+
 def compare_events(golden: Golden, cev: list[Event], dev: _Dev) -> Divergence | None:
     kinds = {e["k"] for e in cev}
     gsel = [(i, e) for i, e in enumerate(golden.events) if e["k"] in kinds]
@@ -730,10 +755,10 @@ def compare_events(golden: Golden, cev: list[Event], dev: _Dev) -> Divergence | 
                 gm: Mapping[str, object] = g
                 what = f"{g['k']} {gm[EVENT_ALL_KEYS[g['k']][0]]}: {_differs(key)}"
             d = Divergence("events", i, what, index=j, triangle=g.get("id", c.get("id")), expected=g, found=c, decision=decision)
-            if key in ("id", "kind"):
-                hint = _event_order_hint(gsel, j, cev)
-                if hint is not None:
-                    d.context["order"] = hint
+            hint = (_event_order_hint(gsel, j, cev) if key in ("id", "kind") else
+                    _children_order_hint(g, c, int(golden.final.data["width"])) if key == "vertices" and g["k"] == "split" else None)
+            if hint is not None:
+                d.context["order"] = hint
             return d
     if len(cev) > len(gsel):
         i = len(golden.events)
@@ -1131,10 +1156,58 @@ def _add_context(golden: Golden, d: Divergence, phases: _Phases) -> None:
             ctx["hint"] = (f"the candidate's {c['k']} is of triangle {cid}, which does not exist at this point of the golden run"
                            + ("; at the very first event: the candidate's start has other triangles than golden's "
                               "start.json (a run of another scene?)" if d.event == 0 else ""))
+        elif d.where == "events" and isinstance(cid, int) and c.get("k") in ("move", "rest"):
+            start = _blocked_at_start_hint(golden, d, cid)
+            if start is not None:
+                ctx["hint"] = start
+        elif d.where == "tape" and d.what.endswith("outcome differs"):
+            removal = _removal_hint(d, sorted(t.id for t in st))
+            if removal is not None:
+                ctx["hint"] = removal
         g = d.expected if isinstance(d.expected, dict) else {}
         if g.get("k") == "move":
             ctx["blocker"] = "floor" if g.get("blocker") == -1 else g.get("blocker")
             ctx["blocker_vertices"] = _vertices(st, g.get("blocker"))
+
+
+def _removal_hint(d: Divergence, ids: Sequence[int]) -> str | None:
+    """A removal draw whose candidate removed another triangle: when it is the one of two likely mistakes of R12's
+    index, say which (k = floor(u n) in float64, where u n rounds up; the triangle of id k, not the k-th)."""
+    g = d.expected if isinstance(d.expected, dict) else {}
+    c = d.found if isinstance(d.found, dict) else {}
+    b, n, got = g.get("b"), g.get("subject"), c.get("outcome")
+    if g.get("purpose") != "remove" or not isinstance(b, int) or not isinstance(got, int) or n != len(ids):
+        return None
+    k = (b * n) >> 53
+    fk = int(b * 2.0**-53 * n)
+    if fk != k and fk < n and got == ids[fk]:
+        return (f"the candidate removes the triangle at k = {fk}, floor(u n) computed in float64, where u n rounds up; "
+                f"R12's k = (b n) >> 53 = {k}, exact, is triangle {ids[k]} (the k-th of the {n} ascending ids)")
+    if got == k != ids[k] and k in ids:
+        return f"the candidate removes triangle {k}, the id k = {k}; R12 removes the k-th of the {n} ascending ids, triangle {ids[k]}"
+    return None
+
+
+def _settling_end(events: Sequence[Mapping[str, object]]) -> int:
+    """The number of events that settle the start (the moves and rests before the first other event)."""
+    return next((k for k, e in enumerate(events) if e["k"] not in ("move", "rest")), len(events))
+
+
+def _blocked_at_start_hint(golden: Golden, d: Divergence, cid: int) -> str | None:
+    """When the candidate, still settling its start, logs a move or rest of a triangle of golden's start that golden
+    logs no event of while it settles the start (blocked in all three directions at first): say what golden does,
+    and what the candidate's event says it did instead."""
+    end = _settling_end(golden.events)
+    if d.event > end or cid not in golden.start.triangles or d.index is None:
+        return None
+    if any(e.get("id") == cid for e in golden.events[:end]):
+        return None
+    head = (f"golden logs no event of triangle {cid} while it settles the start: blocked in all three directions at "
+            "first, its constraints are recorded at once, without an event (R11, R12)")
+    if isinstance(d.found, dict) and d.found.get("k") == "rest":
+        return head + ("; only the triangles not blocked at first go on the unstable list, and the candidate's rest "
+                       "says it was listed")
+    return head + "; the candidate moves it, so its blocking test finds a way out where golden's finds none (R7, R3)"
 
 
 # --------------------------------------------------------------- picture
