@@ -9,6 +9,7 @@ import os
 import signal
 import socket
 import time
+import warnings
 from fractions import Fraction
 from pathlib import Path
 
@@ -120,7 +121,12 @@ def test_golden_suite_into_a_file_is_one_line(tmp_path, capsys):
 @pytest.mark.parametrize("stop", [["--passes", "0"], ["--max-triangles", "1"]])
 def test_paper_that_never_reaches_a_stress_writes_its_report(tmp_path, stop):
     out = tmp_path / "p"
-    assert main(["paper", "--no-fig4", "--nx", "4", "--ny", "4", "--iterations", "50", *stop, "--out", str(out), "--quiet"]) == 0
+    with warnings.catch_warnings(record=True) as seen:
+        warnings.simplefilter("always")
+        assert main(["paper", "--no-fig4", "--nx", "4", "--ny", "4", "--iterations", "50", *stop, "--out", str(out),
+                     "--quiet"]) == 0
+    # a figure with nothing to label draws no empty legend (matplotlib warned of one)
+    assert not [w for w in seen if "legend" in str(w.message)], [str(w.message) for w in seen]
     assert "not reached (no pass ran)" in (out / "report.md").read_text() or stop[0] == "--max-triangles"
     assert read_status(out) == "complete"
 

@@ -602,7 +602,7 @@ def from_yield_figure(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], ev
         ax.set_xlabel(f"stress from yield $\\sigma/\\sigma_y$ ($\\sigma_y$: {MAIN_YIELD} of the initial triangles broken)")
         ax.set_ylabel(r"$e - e(\sigma_y)$")
         ax.set_title(f"{'(a)' if key == 'fixed' else '(b)'} {name}")
-        if _log_x(ax, "no run reaches the yield"):
+        if _log_x(ax, "no run reaches the yield") and ax.get_legend_handles_labels()[1]:
             ax.legend(loc="best")
     fig.tight_layout()
     return axes[0]
