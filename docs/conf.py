@@ -210,7 +210,6 @@ REFERENCE_TO_DO = (
     "triclast.ensemble.tasks",
     "triclast.golden.check",
     "triclast.golden.ensemble_check",
-    "triclast.golden.format",
     "triclast.golden.read",
     "triclast.golden.record",
     "triclast.golden.replay",

@@ -109,6 +109,12 @@ event gives any subset of its row; a golden set's holds :data:`EVENT_KEYS`).
 A candidate checked with a tolerance may write ``drop``, ``p`` and
 ``void_ratio`` as floats or decimal strings.  The rows of ``curves.json``'s
 ``passes`` and ``compression`` have this shape too (with ``events``).
+
+Examples
+--------
+>>> ev: Event = encode_event(("move", 7, 1, 3, 1))
+>>> ev["k"], ev["dir"], ev["drop"]
+('move', 'L', '3/2')
 """
 
 
@@ -118,6 +124,12 @@ class Draw(TypedDict, total=False):
     Only ``b`` is required (a candidate's draw); a golden set's draw also
     holds :data:`DRAW_KEYS`, and ``c``, ``r``, ``pf``, ``s`` for fracture draws
     (with ``f`` and ``load`` too in a run of the load-paths stress rule, R26).
+
+    Examples
+    --------
+    >>> d = Draw(i=0, b=2**52, purpose="remove", subject=None, outcome=4)
+    >>> check_draws([d], "tape.jsonl")[0]["b"] / 2**53   # R14: u = b / 2**53
+    0.5
     """
 
     i: int
@@ -136,14 +148,33 @@ class Draw(TypedDict, total=False):
 
 
 class Pcg64Start(TypedDict):
-    """golden.json's ``pcg64``: the bit generator's initial state and increment, decimal strings (null for a scripted stream)."""
+    """golden.json's ``pcg64``: the bit generator's initial state and increment, decimal strings (null for a scripted stream).
+
+    Decimal strings, because a JSON reader may round a 128-bit number (:func:`frac_int`).
+
+    Examples
+    --------
+    >>> start = Pcg64Start(state=frac_int(2**100), inc=frac_int(1))
+    >>> int(start["state"]) == 2**100
+    True
+    """
 
     state: str | None
     inc: str | None
 
 
 class RunSummary(TypedDict):
-    """golden.json's ``run``: what the run did (docs/formats.md)."""
+    """golden.json's ``run``: what the run did (docs/formats.md).
+
+    ``sha256`` is the R20 hash of the final state; ``stop`` names why the
+    compression stopped (None: it did not run).
+
+    Examples
+    --------
+    >>> run = RunSummary(iterations=4, passes=0, stop=None, draws=5, events=9, triangles=13, sha256="0" * 64)
+    >>> sorted(run)[:3]
+    ['draws', 'events', 'iterations']
+    """
 
     iterations: int
     passes: int
@@ -158,7 +189,14 @@ class RunSummary(TypedDict):
 
 
 class SnapshotEntry(TypedDict):
-    """An entry of golden.json's ``snapshots``: the state after ``event`` events and ``draws`` draws."""
+    """An entry of golden.json's ``snapshots``: the state after ``event`` events and ``draws`` draws.
+
+    Examples
+    --------
+    >>> e = SnapshotEntry(step=step_label("i", 2), file="snapshots/i0002.json", event=6, draws=2, sha256="0" * 64)
+    >>> parse_step(e["step"])
+    ('i', 2)
+    """
 
     step: str
     file: str
@@ -168,7 +206,23 @@ class SnapshotEntry(TypedDict):
 
 
 class Manifest(TypedDict):
-    """golden.json, a golden set's manifest (``triclast-golden``, version 1 or 2; docs/formats.md)."""
+    """golden.json, a golden set's manifest (``triclast-golden``, version 1 or 2; docs/formats.md).
+
+    ``files`` maps every other file of the set to the SHA-256 of its text
+    (:func:`sha256_text`); ``u_rule`` is :data:`U_RULE`.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> from triclast.golden import generate
+    >>> from triclast.scene import Scene
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     man: Manifest = generate(Scene(nx=2, ny=2, iterations=1, seed=1, fracture=False), Path(d) / "g")
+    ...     ok = man["files"]["tape.jsonl"] == sha256_text((Path(d) / "g" / "tape.jsonl").read_text())
+    >>> man["format"], man["version"] == GOLDEN_VERSION, man["u_rule"] == U_RULE, ok
+    ('triclast-golden', True, True, True)
+    """
 
     format: str
     version: int
@@ -185,7 +239,14 @@ class Manifest(TypedDict):
 
 
 class InitRow(TypedDict, total=False):
-    """A row of curves.json's ``initialisation``: one per iteration from 0 (``void_ratio`` exact, or null)."""
+    """A row of curves.json's ``initialisation``: one per iteration from 0 (``void_ratio`` exact, or null).
+
+    Examples
+    --------
+    >>> row = InitRow(iteration=0, triangles=8, draws=0, events=0, void_ratio=frac(Fraction(0)))
+    >>> exact_value(row["void_ratio"], "initialisation 0")
+    Fraction(0, 1)
+    """
 
     iteration: int
     triangles: int
@@ -195,7 +256,17 @@ class InitRow(TypedDict, total=False):
 
 
 class Curves(TypedDict, total=False):
-    """curves.json (docs/formats.md): the initialisation rows, the pass events, the level points, the final grading."""
+    """curves.json (docs/formats.md): the initialisation rows, the pass events, the level points, the final grading.
+
+    ``compression`` holds the level points of R18's compression curve;
+    ``grading`` counts the triangles of each generation at the end.
+
+    Examples
+    --------
+    >>> c = Curves(initialisation=[InitRow(iteration=0, triangles=8)], passes=[], compression=[], grading={"0": 8})
+    >>> dumps_line(c)
+    '{"initialisation":[{"iteration":0,"triangles":8}],"passes":[],"compression":[],"grading":{"0":8}}'
+    """
 
     initialisation: list[InitRow]
     passes: list[Event]
@@ -237,6 +308,18 @@ def frac(value: Fraction | int | None) -> str | None: ...
 def frac(value: Fraction | int | None) -> str | None:
     """An exact rational as ``"num/den"`` (denominator always written); None stays None.
 
+    Parameters
+    ----------
+    value : fractions.Fraction or int or None
+        The number.
+
+    Returns
+    -------
+    str or None
+        ``"num/den"`` in lowest terms, the denominator positive (``"2/1"`` for 2); None for None.
+
+    Examples
+    --------
     >>> frac(Fraction(-3, 4)), frac(2), frac(None)
     ('-3/4', '2/1', None)
     """
@@ -253,12 +336,55 @@ def frac_int(v: int) -> str: ...
 @overload
 def frac_int(v: int | None) -> str | None: ...
 def frac_int(v: int | None) -> str | None:
-    """A big integer as a decimal string (JSON readers may round big numbers); None stays None."""
+    """A big integer as a decimal string (JSON readers may round big numbers); None stays None.
+
+    Parameters
+    ----------
+    v : int or None
+        The integer (a 128-bit PCG64 state, say).
+
+    Returns
+    -------
+    str or None
+        Its decimal digits; None for None.
+
+    Examples
+    --------
+    >>> frac_int(2**64), frac_int(None)
+    ('18446744073709551616', None)
+    """
     return None if v is None else str(int(v))
 
 
 def unfrac(text: object, where: str) -> Fraction | None:
-    """Inverse of :func:`frac`, with StateFormatError naming *where* on bad input."""
+    """Inverse of :func:`frac`, with StateFormatError naming *where* on bad input.
+
+    Parameters
+    ----------
+    text : object
+        A value read from a file: ``"num/den"``, an integer (or its string), or None.
+    where : str
+        What the value is, for the error message (``"triangle 4"``).
+
+    Returns
+    -------
+    fractions.Fraction or None
+        The number; None for None.
+
+    Raises
+    ------
+    triclast.errors.StateFormatError
+        *text* is no exact number (a float, a bool, a malformed string, a zero denominator).
+
+    Examples
+    --------
+    >>> unfrac("-3/4", "x"), unfrac(5, "x"), unfrac(None, "x")
+    (Fraction(-3, 4), Fraction(5, 1), None)
+    >>> unfrac(0.5, "triangle 4")
+    Traceback (most recent call last):
+    ...
+    triclast.errors.StateFormatError: triangle 4: 0.5 is not an exact number 'num/den'
+    """
     if text is None:
         return None
     if isinstance(text, bool) or not isinstance(text, (str, int)):
@@ -270,7 +396,24 @@ def unfrac(text: object, where: str) -> Fraction | None:
 
 
 def float_pair(x: float | None) -> tuple[float, str] | tuple[None, None]:
-    """A float64 as (shortest round-trip decimal, hex); inf/nan as None."""
+    """A float64 as (shortest round-trip decimal, hex); inf/nan as None.
+
+    Parameters
+    ----------
+    x : float or None
+        The float64 (a stress).
+
+    Returns
+    -------
+    (float, str) or (None, None)
+        *x* itself (JSON writes it as its shortest round-trip decimal) and
+        ``float.hex(x)``; ``(None, None)`` for None, an infinity or a NaN.
+
+    Examples
+    --------
+    >>> float_pair(1.5), float_pair(float("inf"))
+    ((1.5, '0x1.8000000000000p+0'), (None, None))
+    """
     if x is None or not math.isfinite(x):
         return None, None
     return x, float.hex(x)
@@ -279,6 +422,20 @@ def float_pair(x: float | None) -> tuple[float, str] | tuple[None, None]:
 def step_label(kind: str, n: int) -> str:
     """The name of a snapshot step: ``i`` (after initialisation iteration n) or ``p`` (after pass n).
 
+    Parameters
+    ----------
+    kind : {"i", "p"}
+        ``"i"``: after an initialisation iteration; ``"p"``: after a compression pass.
+    n : int
+        The iteration or the pass.
+
+    Returns
+    -------
+    str
+        *kind* and *n* in four digits at least (the snapshot file's stem).
+
+    Examples
+    --------
     >>> step_label("i", 10), step_label("p", 3)
     ('i0010', 'p0003')
     """
@@ -288,6 +445,23 @@ def step_label(kind: str, n: int) -> str:
 def parse_step(text: object) -> tuple[str, int]:
     """``"i10"`` / ``"p0003"`` -> ("i", 10); SceneError otherwise.
 
+    Parameters
+    ----------
+    text : object
+        A step as a user writes it (``--snapshot``) or a set names it: ``i`` or ``p`` and digits.
+
+    Returns
+    -------
+    (str, int)
+        The kind (``"i"`` or ``"p"``) and the number.
+
+    Raises
+    ------
+    triclast.errors.SceneError
+        *text* is not ``i<iteration>`` or ``p<pass>``.
+
+    Examples
+    --------
     >>> parse_step("i10"), parse_step("p0003")
     (('i', 10), ('p', 3))
     """
@@ -299,6 +473,20 @@ def parse_step(text: object) -> tuple[str, int]:
 def default_steps(iterations: int, passes: int | None = None) -> list[str]:
     """Iterations 0, 1, 2, 4, 8, ... and the last; passes 1, 2, 4, 8, ... (early divergences matter most).
 
+    Parameters
+    ----------
+    iterations : int
+        The scene's initialisation iterations (R9).
+    passes : int or None
+        The compression's last pass; None: not known yet (powers of two up to 4096, the last one 4096).
+
+    Returns
+    -------
+    list of str
+        The snapshot steps (:func:`step_label`), iterations first, each list in order.
+
+    Examples
+    --------
     >>> default_steps(10, 5)
     ['i0000', 'i0001', 'i0002', 'i0004', 'i0008', 'i0010', 'p0001', 'p0002', 'p0004', 'p0005']
     """
@@ -322,6 +510,26 @@ def default_steps(iterations: int, passes: int | None = None) -> list[str]:
 def encode_event(ev: Sequence[object]) -> Event:
     """One engine event tuple (``sim.events``) as the JSON object of the event log.
 
+    Parameters
+    ----------
+    ev : sequence
+        The engine's tuple: its kind, then the values of that kind (a move's
+        id, direction index, drop numerator and scale exponent; a rest's id
+        and contacts, ...).
+
+    Returns
+    -------
+    Event
+        The event's row of ``events.jsonl``: exact numbers as :func:`frac`,
+        directions as ``D``/``L``/``R``.
+
+    Raises
+    ------
+    ValueError
+        *ev* is of no known kind.
+
+    Examples
+    --------
     >>> encode_event(("move", 7, 1, 3, 1))
     {'k': 'move', 'id': 7, 'dir': 'L', 'drop': '3/2'}
     >>> encode_event(("rest", 7, (-1, -1, -1)))
@@ -354,7 +562,29 @@ def encode_event(ev: Sequence[object]) -> Event:
 
 
 def encode_point(p: Mapping[str, object]) -> Event:
-    """A compression-curve point (the ramp's level point) as the JSON object of a ``level`` event, without ``k``."""
+    """A compression-curve point (the ramp's level point) as the JSON object of a ``level`` event, without ``k``.
+
+    Parameters
+    ----------
+    p : mapping
+        The ramp's level point (R18): ``level``, ``pass``, ``stress``,
+        ``void_ratio`` (exact, or None), ``triangles``, ``fractures``,
+        ``by_generation`` and ``passes``.
+
+    Returns
+    -------
+    Event
+        The row: the stress with its hex (:func:`float_pair`), the void
+        ratio as :func:`frac`, the generation counts keyed by strings.
+
+    Examples
+    --------
+    >>> pt = {"level": 1, "pass": 3, "stress": 0.5, "void_ratio": Fraction(1, 3), "triangles": 9,
+    ...       "fractures": 1, "by_generation": {0: 7, 1: 2}, "passes": 2}
+    >>> row = encode_point(pt)
+    >>> row["void_ratio"], row["stress_hex"], row["by_generation"]
+    ('1/3', '0x1.0000000000000p-1', {'0': 7, '1': 2})
+    """
     # a level point of the ramp (triclast.effects.ramp): the keys and values of _LevelPoint
     p = cast(_LevelPoint, p)
     stress, hx = float_pair(p["stress"])
@@ -373,22 +603,104 @@ def encode_point(p: Mapping[str, object]) -> Event:
 
 
 def dumps_line(obj: object) -> str:
-    """One JSON Lines line (compact)."""
+    """One JSON Lines line (compact).
+
+    Parameters
+    ----------
+    obj : object
+        A JSON value.
+
+    Returns
+    -------
+    str
+        Its JSON text without spaces and without a newline.
+
+    Examples
+    --------
+    >>> dumps_line({"k": "remove", "id": 3})
+    '{"k":"remove","id":3}'
+    """
     return json.dumps(obj, separators=(",", ":"))
 
 
 def dumps(obj: object) -> str:
-    """A JSON file's text, as triclast writes every one (indent 1, final newline)."""
+    """A JSON file's text, as triclast writes every one (indent 1, final newline).
+
+    Parameters
+    ----------
+    obj : object
+        A JSON value.
+
+    Returns
+    -------
+    str
+        Its JSON text, indented by one space a level, ending in a newline.
+
+    Examples
+    --------
+    >>> print(dumps({"seed": 1}), end="")
+    {
+     "seed": 1
+    }
+    """
     return json.dumps(obj, indent=1) + "\n"
 
 
 def sha256_text(data: str) -> str:
-    """SHA-256 (hex) of a text's UTF-8 bytes: the checksums a manifest lists."""
+    """SHA-256 (hex) of a text's UTF-8 bytes: the checksums a manifest lists.
+
+    Parameters
+    ----------
+    data : str
+        The text of a file.
+
+    Returns
+    -------
+    str
+        64 lowercase hex digits.
+
+    Examples
+    --------
+    >>> sha256_text("")
+    'e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855'
+    """
     return hashlib.sha256(data.encode("utf-8")).hexdigest()
 
 
 def read_jsonl(path: str | Path, text: str | None = None, what: str = "file") -> list[dict[str, object]]:
-    """The objects of a JSON Lines file, StateFormatError naming the bad line."""
+    r"""The objects of a JSON Lines file, StateFormatError naming the bad line.
+
+    Blank lines are skipped; a file whose last line has no newline is
+    taken as truncated.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file (named in the errors).
+    text : str or None
+        Its text when already read; None reads *path*.
+    what : str
+        What the file is, for the message when it is missing.
+
+    Returns
+    -------
+    list of dict
+        One object a line, in order.
+
+    Raises
+    ------
+    triclast.errors.StateFormatError
+        The file is missing, truncated, or a line is no JSON object.
+
+    Examples
+    --------
+    >>> read_jsonl("tape.jsonl", '{"b": 1}\n\n{"b": 2}\n')
+    [{'b': 1}, {'b': 2}]
+    >>> read_jsonl("tape.jsonl", '{"b": 1}\n[2]\n')
+    Traceback (most recent call last):
+    ...
+    triclast.errors.StateFormatError: tape.jsonl: line 2 is not a JSON object
+    """
     path = Path(path)
     if text is None:
         text = read_text(path, what, missing=f"missing {what}")
@@ -433,6 +745,18 @@ EVENT_KEYS = {**REPLAY_EVENT_KEYS, "split": ("id", "children", "vertices")}
 def event_keys(version: int) -> dict[str, tuple[str, ...]]:
     """The keys a golden set of format *version* always holds, per kind (version 1: splits without vertices).
 
+    Parameters
+    ----------
+    version : int
+        The set's format version (one of :data:`GOLDEN_VERSIONS`).
+
+    Returns
+    -------
+    dict of str to tuple of str
+        The keys of each event kind: :data:`REPLAY_EVENT_KEYS` for version 1, :data:`EVENT_KEYS` otherwise.
+
+    Examples
+    --------
     >>> event_keys(1)["split"], event_keys(2)["split"]
     (('id', 'children'), ('id', 'children', 'vertices'))
     """
@@ -482,6 +806,27 @@ def exact_value(v: object, where: str, lenient: bool = False) -> Fraction:
     ``"2/2"`` would also hash.  *lenient* (``--tolerance``) reads any
     spelling of a number as its value.
 
+    Parameters
+    ----------
+    v : object
+        The value as read from JSON.
+    where : str
+        What the value is, for the error message.
+    lenient : bool
+        Also take floats and decimal strings (a candidate checked with a tolerance).
+
+    Returns
+    -------
+    fractions.Fraction
+        The number.
+
+    Raises
+    ------
+    triclast.errors.StateFormatError
+        *v* is no number, not finite, rounded (unless *lenient*) or an unreduced fraction.
+
+    Examples
+    --------
     >>> exact_value("3/4", "x"), exact_value(2, "x"), exact_value("0.5", "x", lenient=True)
     (Fraction(3, 4), Fraction(2, 1), Fraction(1, 2))
     >>> exact_value(0.5, "event 3 drop")
@@ -574,7 +919,36 @@ def check_event_values(kind: str, obj: Mapping[str, object], where: str, lenient
     """Check the type of every key of a *kind* event that *obj* gives (StateFormatError naming *where*).
 
     The rows of a candidate's ``curves.json`` (``passes``, ``compression``)
-    are checked with it too.
+    are checked with it too.  Keys *obj* does not give are not required here
+    (:func:`check_events` requires them).
+
+    Parameters
+    ----------
+    kind : str
+        The event's kind, a key of :data:`EVENT_ALL_KEYS`.
+    obj : mapping
+        The event's row.
+    where : str
+        What the row is (``"events.jsonl: event 3"``), for the error message.
+    lenient : bool
+        Accept drops, positions, vertices and void ratios as floats or decimals.
+
+    Returns
+    -------
+    None
+
+    Raises
+    ------
+    triclast.errors.StateFormatError
+        A value is not of its key's type.
+
+    Examples
+    --------
+    >>> check_event_values("move", {"id": 3, "dir": "L", "drop": "1/2"}, "event 0")
+    >>> check_event_values("move", {"id": 3, "dir": "up"}, "event 0")
+    Traceback (most recent call last):
+    ...
+    triclast.errors.StateFormatError: event 0: direction 'up' is not D, L or R
     """
     for key in EVENT_ALL_KEYS[kind]:
         if key not in obj:
@@ -617,6 +991,31 @@ def check_events(events: Sequence[Mapping[str, object]], path: str | Path, lenie
     tolerance).  Keys that are no key of the kind are left alone (the
     checker names them).
 
+    Parameters
+    ----------
+    events : sequence of mapping
+        The rows of an event log, in order.
+    path : str or pathlib.Path
+        The file they come from, named in the errors.
+    lenient : bool
+        Accept floats and decimals for the exact numbers (:func:`exact_value`).
+    candidate : bool
+        The events of a candidate engine: only :data:`CANDIDATE_EVENT_KEYS` are required.
+    version : int
+        The golden set's format version (which keys are required).
+
+    Returns
+    -------
+    list of Event
+        *events* themselves, checked.
+
+    Raises
+    ------
+    triclast.errors.StateFormatError
+        An event of unknown kind, missing a required key, or with a value of the wrong type.
+
+    Examples
+    --------
     >>> check_events([{"k": "pass", "pass": 3}], "log", candidate=True)
     [{'k': 'pass', 'pass': 3}]
     >>> check_events([{"k": "pass", "pass": 3}], "log")
@@ -642,7 +1041,36 @@ def check_draws(rows: Sequence[Mapping[str, object]], path: str | Path, candidat
     """Check every draw has its keys (all of :data:`DRAW_KEYS`; a *candidate*'s: ``b``) and sound values.
 
     ``i``, when given, must be the draw's place in the file (from 0): a tape
-    lists the draws in the order they are taken.
+    lists the draws in the order they are taken (R14).
+
+    Parameters
+    ----------
+    rows : sequence of mapping
+        The rows of a tape, in order.
+    path : str or pathlib.Path
+        The file they come from, named in the errors.
+    candidate : bool
+        The tape of a candidate engine: only ``b`` is required.
+
+    Returns
+    -------
+    list of Draw
+        *rows* themselves, checked.
+
+    Raises
+    ------
+    triclast.errors.StateFormatError
+        A draw misses a key, its ``b`` is not a 53-bit integer, it is out of
+        order, or a purpose, subject, load or outcome is of the wrong type.
+
+    Examples
+    --------
+    >>> check_draws([{"b": 5}, {"b": 7}], "tape.jsonl", candidate=True)
+    [{'b': 5}, {'b': 7}]
+    >>> check_draws([{"b": 2**53}], "tape.jsonl", candidate=True)
+    Traceback (most recent call last):
+    ...
+    triclast.errors.StateFormatError: tape.jsonl: draw 0: b must be an integer in [0, 2**53), got 9007199254740992
     """
     need = CANDIDATE_DRAW_KEYS if candidate else DRAW_KEYS
     path = str(path)
@@ -686,7 +1114,30 @@ def _coordinate(v: object, where: str) -> Fraction:
 
 
 def triangles_of(d: Mapping[str, object], where: str) -> dict[int, tuple[int, tuple[Fraction, ...]]]:
-    """{id: (r, 6 Fractions)} of a state-format dict, checking only the row shapes."""
+    """{id: (r, 6 Fractions)} of a state-format dict, checking only the row shapes.
+
+    Parameters
+    ----------
+    d : mapping
+        A state file's object (state format v1, :mod:`triclast.io`), with ``triangles``.
+    where : str
+        What the state is, for the error message.
+
+    Returns
+    -------
+    dict of int to (int, tuple of fractions.Fraction)
+        Each triangle's generation and its vertices ``Px, Py, Qx, Qy, Rx, Ry``, by id in order.
+
+    Raises
+    ------
+    triclast.errors.StateFormatError
+        ``triangles`` is missing, a row is not ``[id, r, 6 numbers]``, or a coordinate is not exact.
+
+    Examples
+    --------
+    >>> triangles_of({"triangles": [[4, 1, "0/1", "0/1", "1/2", "0/1", "0/1", "1/2"]]}, "state.json")[4][1][2]
+    Fraction(1, 2)
+    """
     rows = d.get("triangles")
     if not isinstance(rows, list):
         raise StateFormatError(f"{where}: missing key 'triangles' (a list of [id, r, Px, Py, Qx, Qy, Rx, Ry])")
