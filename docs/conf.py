@@ -208,7 +208,6 @@ REFERENCE_TO_DO = (
     "triclast.ensemble.plots",
     "triclast.ensemble.run",
     "triclast.ensemble.tasks",
-    "triclast.golden.check",
     "triclast.golden.ensemble_check",
     "triclast.golden.read",
     "triclast.golden.record",

@@ -122,7 +122,40 @@ _INIT_KEYS = ("iteration", "triangles", "draws", "void_ratio")
 
 
 class CandidateMismatch(TriclastError, ValueError):
-    """The candidate is a run of another scene or seed than the golden set: nothing to compare step by step."""
+    """The candidate is a run of another scene or seed than the golden set: nothing to compare step by step.
+
+    Raised by :func:`compare` when a candidate's state has another width,
+    height or PCG64 start than the golden set's; ``triclast check`` exits 2.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     g, _ = _example(Path(d))
+    ...     (Path(d) / "other").mkdir()
+    ...     _ = (Path(d) / "other" / "state.json").write_text('{"width": 8, "triangles": []}')
+    ...     compare(g, load_candidate(Path(d) / "other"))  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    triclast.golden.check.CandidateMismatch: ...: the candidate's sample is 8 x 3 (width x height), ...: a run of another scene; ...
+    """
+
+
+def _example(folder: Path) -> tuple[Golden, Candidate]:
+    """The examples' golden set (3 x 3, 5 iterations, seed 1) and a candidate whose first move goes the wrong way, in *folder*."""
+    from triclast.golden.format import dumps_line
+    from triclast.golden.read import load
+    from triclast.golden.record import generate
+    from triclast.scene import Scene
+
+    generate(Scene(nx=3, ny=3, iterations=5, seed=1, fracture=False), folder / "golden")
+    golden = load(folder / "golden")
+    events = [dict(e) for e in golden.events]
+    move = next(e for e in events if e["k"] == "move")
+    move["dir"] = "R" if move["dir"] == "L" else "L"
+    (folder / "candidate").mkdir()
+    (folder / "candidate" / "events.jsonl").write_text("".join(dumps_line(e) + "\n" for e in events))
+    return golden, load_candidate(folder / "candidate")
 
 
 #: triangles of a state, as compared: id -> (r, (Px, Py, Qx, Qy, Rx, Ry)) exact
@@ -130,14 +163,39 @@ _Tris = dict[int, tuple[int, tuple[Fraction, ...]]]
 
 
 class BookRng(TypedDict, total=False):
-    """The ``rng`` of a candidate's state, as compared: draws taken, and the PCG64 start as ints."""
+    """The ``rng`` of a candidate's state, as compared: draws taken, and the PCG64 start as ints.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     p = Path(d) / "state.json"
+    ...     _ = p.write_text('{"triangles": [], "rng": {"drawn": 3, "pcg64": {"state": "12", "inc": "5"}}}')
+    ...     rng: BookRng = read_candidate_state(p)[1]["rng"]
+    >>> rng
+    {'drawn': 3, 'pcg64': {'state': 12, 'inc': 5}}
+    """
 
     drawn: int
     pcg64: dict[str, int]
 
 
 class Book(TypedDict, total=False):
-    """The bookkeeping a candidate's state gives besides its triangles (:data:`STATE_KEYS`), ids as ints."""
+    """The bookkeeping a candidate's state gives besides its triangles (:data:`STATE_KEYS`), ids as ints.
+
+    ``constraints`` is R9's record (``[D, L, R]``, -1 for the floor),
+    ``unstable`` R11's list, ``next_id`` R5's next id.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     p = Path(d) / "state.json"
+    ...     _ = p.write_text('{"triangles": [], "next_id": 9, "constraints": {"4": [-1, -1, 2]}, "unstable": [7]}')
+    ...     book: Book = read_candidate_state(p)[1]
+    >>> book
+    {'next_id': 9, 'constraints': {4: [-1, -1, 2]}, 'unstable': [7]}
+    """
 
     width: int
     height: int
@@ -148,13 +206,36 @@ class Book(TypedDict, total=False):
 
 
 NearTie = TypedDict("NearTie", {"pass": int, "draw": int, "triangle": int | None, "gap": float})
-NearTie.__doc__ = """The near-tie (R16) a first divergence falls in: the pass, the draw, its triangle and the gap (report.json)."""
+NearTie.__doc__ = """The near-tie (R16) a first divergence falls in: the pass, the draw, its triangle and the gap (report.json).
+
+``gap`` is ``|u - Pf|`` of the draw, below :data:`NEAR_TIE`; :attr:`Report.near_tie`
+holds one when the report's status is ``"near-tie"``.
+
+Examples
+--------
+>>> nt = NearTie({"pass": 2, "draw": 40, "triangle": 7, "gap": 3e-13})
+>>> nt["gap"] < NEAR_TIE
+True
+"""
 
 
 # ------------------------------------------------------------ candidates
 def hash_triangles(tris: Mapping[int, tuple[int, Sequence[Fraction]]]) -> str:
     """The canonical hash (R20) of {id: (r, 6 Fractions)}.
 
+    Parameters
+    ----------
+    tris : mapping of int to (int, sequence of fractions.Fraction)
+        Each triangle's generation and vertices ``Px, Py, Qx, Qy, Rx, Ry``, by id.
+
+    Returns
+    -------
+    str
+        The SHA-256 (hex) of R20's canonical text: one line ``id r Px Py Qx
+        Qy Rx Ry`` a triangle in ascending id, every number ``num/den``.
+
+    Examples
+    --------
     >>> from fractions import Fraction as F
     >>> hash_triangles({0: (0, (F(1), F(0), F(1), F(1), F(0), F(0)))})[:16]
     '7a6c0dc88505ebd3'
@@ -218,6 +299,35 @@ def read_candidate_state(path: str | Path, lenient: bool = False) -> tuple[_Tris
     divergence to report, not an unreadable file).  The ``sha256`` field,
     when present, must match the triangles (exact mode).  The bookkeeping
     holds the keys of :data:`STATE_KEYS` the file gives.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The state file (state format v1, or any subset of its keys with ``triangles``).
+    lenient : bool
+        Read coordinates written as floats or decimals (``--tolerance``); the hash is then not checked.
+
+    Returns
+    -------
+    tuple of (dict, Book)
+        ``{id: (r, 6 Fractions)}`` in ascending id, and the bookkeeping.
+
+    Raises
+    ------
+    triclast.errors.StateFormatError
+        The file is unreadable, of another format, version or contract, a
+        row is malformed, the ids are repeated or out of order, or the
+        hash does not match.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     p = Path(d) / "state.json"
+    ...     _ = p.write_text('{"triangles": [[0, 0, "0/1", "0/1", "1/1", "0/1", "0/1", "1/1"]], "next_id": 1}')
+    ...     tris, book = read_candidate_state(p)
+    >>> tris[0][1][2], book
+    (Fraction(1, 1), {'next_id': 1})
     """
     path = Path(path)
     text = read_text(path, "state file")
@@ -256,7 +366,29 @@ def read_candidate_state(path: str | Path, lenient: bool = False) -> tuple[_Tris
 
 
 def read_state_triangles(path: str | Path, lenient: bool = False) -> _Tris:
-    """{id: (r, 6 Fractions)} of a candidate's state file (:func:`read_candidate_state` without the bookkeeping)."""
+    """{id: (r, 6 Fractions)} of a candidate's state file (:func:`read_candidate_state` without the bookkeeping).
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The state file.
+    lenient : bool
+        Read coordinates written as floats or decimals.
+
+    Returns
+    -------
+    dict of int to (int, tuple of fractions.Fraction)
+        Each triangle's generation and vertices, in ascending id.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     p = Path(d) / "state.json"
+    ...     _ = p.write_text('{"triangles": [[3, 1, 0.0, 0.0, 0.5, 0.0, 0.0, 0.5]]}')
+    ...     read_state_triangles(p, lenient=True)[3][1][2]
+    Fraction(1, 2)
+    """
     return read_candidate_state(path, lenient)[0]
 
 
@@ -294,12 +426,37 @@ def _check_curves(d: object, path: Path, lenient: bool) -> Curves:
 class Candidate:
     """Candidate(path, events=None, draws=None, final=None, snapshots={}, curves=None, books={}, files={}, unread=[])
 
-    The files a candidate folder provides (None where absent).
+    The files a candidate folder provides (None where absent), as :func:`load_candidate` reads them.
 
-    ``final`` and each of ``snapshots`` map id -> (r, 6 Fractions);
-    ``books`` holds, for ``"final"`` and each snapshot step, what else
-    the state file gives (:data:`STATE_KEYS`); ``files`` names the file
-    behind each part (for messages); ``unread`` notes the files left out.
+    Parameters
+    ----------
+    path : pathlib.Path
+        The candidate folder.
+    events : list of Event or None
+        ``events.jsonl``.
+    draws : list of Draw or None
+        ``tape.jsonl``.
+    final : dict or None
+        ``state.json``'s triangles, id -> (r, 6 Fractions).
+    snapshots : dict of str to dict
+        ``snapshots/<step>.json``'s triangles, by step (``i0004``).
+    curves : Curves or None
+        ``curves.json``.
+    books : dict of str to Book
+        For ``"final"`` and each snapshot step, what else the state file
+        gives (:data:`STATE_KEYS`).
+    files : dict of str to pathlib.Path
+        The file behind each part (for messages).
+    unread : list of str
+        Notes on the files left out.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     _, cand = _example(Path(d))
+    >>> cand.provided, len(cand.events) > 0, cand.final
+    (['events'], True, None)
     """
 
     path: Path
@@ -314,6 +471,7 @@ class Candidate:
 
     @property
     def provided(self) -> list[str]:
+        """The parts the candidate gives, in run order: ``events``, ``tape``, ``final state``, ``curves``, ``snapshot <step>``."""
         parts: tuple[tuple[str, object], ...] = (("events", self.events), ("tape", self.draws), ("final state", self.final),
                                                  ("curves", self.curves))
         out = [n for n, v in parts if v is not None]
@@ -324,11 +482,42 @@ _CANDIDATE_FILES = "events.jsonl, tape.jsonl, state.json, snapshots/*.json, curv
 
 
 def load_candidate(path: str | Path, lenient: bool = False) -> Candidate:
-    """Read whichever of the known files a candidate folder holds; StateFormatError if unreadable or empty.
+    r"""Read whichever of the known files a candidate folder holds; StateFormatError if unreadable or empty.
 
     A file that is there but holds nothing to compare (an event log or
     tape without a line, a curves.json without any of :data:`CURVE_KEYS`)
     is an error: an empty file must not read as an agreement.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The candidate folder: any of ``events.jsonl``, ``tape.jsonl``,
+        ``state.json``, ``snapshots/<step>.json``, ``curves.json``.
+    lenient : bool
+        Read exact numbers written as floats or decimals (a check with a tolerance).
+
+    Returns
+    -------
+    Candidate
+        What the folder gives; a snapshot file not named after a step is left out with a note.
+
+    Raises
+    ------
+    triclast.errors.StateFormatError
+        The folder is missing or a file, holds none of the files, or a file is unreadable or empty.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     _ = (Path(d) / "events.jsonl").write_text('{"k": "remove", "id": 3}\n')
+    ...     load_candidate(d).events
+    [{'k': 'remove', 'id': 3}]
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     load_candidate(d)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    triclast.errors.StateFormatError: ...: holds none of events.jsonl, tape.jsonl, state.json, snapshots/*.json, curves.json
     """
     path = Path(path)
     if not path.exists():
@@ -388,6 +577,34 @@ class Divergence:
     position in the run); ``index`` the entry in that file (event line,
     draw index, curve row); ``decision`` False for a number beyond the
     tolerance.
+
+    Parameters
+    ----------
+    where : str
+        The part that differs: ``events``, ``tape``, ``curves``, ``final state`` or ``snapshot <step>``.
+    event : int
+        The golden event it belongs to.
+    what : str
+        What differs, in words.
+    index : int or None
+        The entry of the candidate's file.
+    triangle : int or None
+        The triangle concerned.
+    expected, found : object
+        Golden's entry and the candidate's (None where one is missing).
+    decision : bool
+        True for a decision (which triangle, direction, outcome), False for a number beyond the tolerance.
+    context : dict
+        What :func:`compare` adds: the phase (``during``), the previous
+        events, the triangle before, the blocker, hints.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     first = compare(*_example(Path(d))).first
+    >>> first.where, first.what, first.expected["dir"] != first.found["dir"]
+    ('events', 'move of triangle 10: dir differs', True)
     """
 
     where: str
@@ -401,6 +618,18 @@ class Divergence:
     context: dict[str, object] = field(default_factory=dict)
 
     def to_dict(self) -> dict[str, object]:
+        """The divergence as JSON values (report.json's ``first``).
+
+        Returns
+        -------
+        dict
+            Every field by name; exact numbers as ``"num/den"``, keys as strings.
+
+        Examples
+        --------
+        >>> Divergence("tape", 4, "draw 2 (remove): b differs", index=2, expected=Fraction(1, 2)).to_dict()["expected"]
+        '1/2'
+        """
         return {k: _plain(v) for k, v in self.__dict__.items()}
 
 
@@ -428,6 +657,35 @@ class Report:
     (files, snapshot steps, event kinds, keys, bookkeeping, curve parts);
     ``notes`` what the checker left out and why (unknown keys, unread
     files, steps the golden set does not hold).
+
+    Parameters
+    ----------
+    status : {"agree", "diverge", "near-tie"}
+        The verdict.
+    compared : list of str
+        The parts compared (:attr:`Candidate.provided` that the golden set holds).
+    first : Divergence or None
+        The earliest divergence in run order.
+    divergences : list of Divergence
+        The first divergence of each part, in run order.
+    deviations : dict of str to float
+        The largest ``|difference|`` of each quantity (relative for the stress).
+    tolerance : float or None
+        The tolerance; None: exact mode.
+    near_tie : NearTie or None
+        The near-tie (R16) the first divergence falls in.
+    notes : list of str
+        What was left out, and why.
+    not_compared : list of str
+        What of the golden set the candidate leaves uncompared.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     rep = compare(*_example(Path(d)))
+    >>> rep.status, rep.compared, rep.exit_code, rep.first.event
+    ('diverge', ['events'], 1, 14)
     """
 
     status: str
@@ -442,9 +700,26 @@ class Report:
 
     @property
     def exit_code(self) -> int:
+        """``triclast check``'s exit status: 1 when the candidate diverges, 0 when it agrees or meets a near-tie."""
         return 1 if self.status == "diverge" else 0
 
     def to_dict(self) -> dict[str, object]:
+        """The report as JSON values (``triclast check --json``, report.json).
+
+        Returns
+        -------
+        dict
+            ``status``, ``tolerance``, ``compared``, ``first``, ``divergences``,
+            ``deviations``, ``near_tie``, ``not_compared``, ``notes``.
+
+        Examples
+        --------
+        >>> import tempfile, json
+        >>> with tempfile.TemporaryDirectory() as d:
+        ...     doc = compare(*_example(Path(d))).to_dict()
+        >>> doc["status"], doc["first"]["triangle"], json.loads(json.dumps(doc)) == doc
+        ('diverge', 10, True)
+        """
         return {
             "status": self.status,
             "tolerance": self.tolerance,
@@ -458,6 +733,25 @@ class Report:
         }
 
     def text(self) -> str:
+        r"""The report as ``triclast check`` prints it.
+
+        Returns
+        -------
+        str
+            The verdict, the first divergence with its context, the other
+            parts' divergences, the largest deviations, what was not
+            compared and the notes, one a line.
+
+        Examples
+        --------
+        >>> import tempfile
+        >>> with tempfile.TemporaryDirectory() as d:
+        ...     lines = compare(*_example(Path(d))).text().splitlines()
+        >>> print("\n".join(lines[:3]))
+        triclast check (exact): DIVERGE; compared events
+        first divergence: events, move of triangle 10: dir differs
+          at golden event 14 (initialisation iteration 5)
+        """
         mode = "exact" if self.tolerance is None else f"tolerance {self.tolerance:g}"
         lines = [f"triclast check ({mode}): {self.status.upper()}; compared {', '.join(self.compared)}"]
         if self.first is not None:
@@ -738,7 +1032,7 @@ def _children_order_hint(g: Mapping[str, object], c: Mapping[str, object], width
     return None
 
 
-def compare_events(golden: Golden, cev: list[Event], dev: _Dev) -> Divergence | None:
+def _compare_events(golden: Golden, cev: list[Event], dev: _Dev) -> Divergence | None:
     kinds = {e["k"] for e in cev}
     gsel = [(i, e) for i, e in enumerate(golden.events) if e["k"] in kinds]
     for j, (i, g) in enumerate(gsel):
@@ -767,7 +1061,7 @@ def compare_events(golden: Golden, cev: list[Event], dev: _Dev) -> Divergence | 
     return None
 
 
-def compare_draws(golden: Golden, cdraws: list[Draw]) -> Divergence | None:
+def _compare_draws(golden: Golden, cdraws: list[Draw]) -> Divergence | None:
     grows = golden.draws.rows
     pcg: object = golden.manifest.get("pcg64")
     scripted = not isinstance(pcg, dict) or pcg.get("state") is None
@@ -804,7 +1098,7 @@ def _draw(r: Mapping[str, object]) -> dict[str, object]:
     return {k: r[k] for k in ("i", "b", "purpose", "subject", "outcome", "c", "r", "pf", "s", "f", "load") if k in r}
 
 
-def compare_triangles(where: str, event: int, gtris: _Tris, ctris: _Tris, dev: _Dev) -> Divergence | None:
+def _compare_triangles(where: str, event: int, gtris: _Tris, ctris: _Tris, dev: _Dev) -> Divergence | None:
     """First differing triangle (smallest id) of two {id: (r, coords)} maps; x compared modulo W (R3)."""
     first = None
     for tid in sorted(set(gtris) | set(ctris)):
@@ -835,7 +1129,7 @@ def compare_triangles(where: str, event: int, gtris: _Tris, ctris: _Tris, dev: _
     return first
 
 
-def compare_books(where: str, event: int, gdata: StateDict, book: Book) -> Divergence | None:
+def _compare_books(where: str, event: int, gdata: StateDict, book: Book) -> Divergence | None:
     """The bookkeeping of a state (R5 next id, R9 constraints, R11 unstable list, R14 draws taken), where the candidate gives it."""
     if "next_id" in book and "next_id" in gdata and book["next_id"] != gdata["next_id"]:
         return Divergence(where, event, "next_id differs (R5: a new triangle takes the largest id ever used + 1)",
@@ -858,9 +1152,9 @@ def compare_books(where: str, event: int, gdata: StateDict, book: Book) -> Diver
     return None
 
 
-def compare_state(where: str, event: int, gtris: _Tris, gdata: StateDict, ctris: _Tris, book: Book,
+def _compare_state(where: str, event: int, gtris: _Tris, gdata: StateDict, ctris: _Tris, book: Book,
                   dev: _Dev) -> Divergence | None:
-    return compare_triangles(where, event, gtris, ctris, dev) or compare_books(where, event, gdata, book)
+    return _compare_triangles(where, event, gtris, ctris, dev) or _compare_books(where, event, gdata, book)
 
 
 def _tri(v: tuple[int, Sequence[Fraction]]) -> dict[str, object]:
@@ -868,7 +1162,7 @@ def _tri(v: tuple[int, Sequence[Fraction]]) -> dict[str, object]:
     return {"r": r, "P": [frac(c[0]), frac(c[1])], "Q": [frac(c[2]), frac(c[3])], "R": [frac(c[4]), frac(c[5])]}
 
 
-def compare_curves(golden: Golden, ccurves: Curves, dev: _Dev, phases: _Phases) -> Divergence | None:
+def _compare_curves(golden: Golden, ccurves: Curves, dev: _Dev, phases: _Phases) -> Divergence | None:
     """Each part of curves.json the candidate gives, whole: row by row, the keys each row gives."""
     g = golden.curves
 
@@ -971,7 +1265,7 @@ def _same_run(golden: Golden, cand: Candidate) -> None:
                                     f"(rng.pcg64): a run of another seed; check it against the golden set of its own scene and seed")
 
 
-#: a state's bookkeeping keys as :func:`compare_books` compares them, and where each is in the file
+#: a state's bookkeeping keys as :func:`_compare_books` compares them, and where each is in the file
 _BOOK_KEYS = (("next_id", "next_id"), ("constraints", "constraints"), ("unstable", "unstable"), ("rng.drawn", "rng"))
 
 
@@ -1051,9 +1345,40 @@ def _coverage(golden: Golden, cand: Candidate) -> tuple[list[str], list[str]]:
 def compare(golden: Golden, cand: Candidate, tolerance: float | None = None) -> Report:
     """Compare a candidate (:func:`load_candidate`) with a golden set (:func:`triclast.golden.load`).
 
-    Returns a :class:`Report`; its ``exit_code`` is 0 (agree or near-tie) or
-    1 (diverge).  Raises :class:`CandidateMismatch` when a candidate state
-    is a run of another scene or seed.
+    Each part the candidate gives is walked against the golden set (see
+    the module docstring); the divergences are sorted into run order and
+    the first one gets its context.
+
+    Parameters
+    ----------
+    golden : triclast.golden.Golden
+        The golden set.
+    cand : Candidate
+        The candidate's files.
+    tolerance : float or None
+        None: exact mode (same decisions, same exact numbers).  A number:
+        the decisions must agree, drops, coordinates, void ratios and
+        (relative) stresses may differ by up to it.
+
+    Returns
+    -------
+    Report
+        The verdict; its ``exit_code`` is 0 (agree or near-tie) or 1 (diverge).
+
+    Raises
+    ------
+    CandidateMismatch
+        A candidate state is a run of another scene or seed.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     g, cand = _example(Path(d))
+    ...     same = load_candidate(g.path)   # the golden set's own files agree with it
+    ...     verdicts = compare(g, same).status, compare(g, cand).status
+    >>> verdicts
+    ('agree', 'diverge')
     """
     _same_run(golden, cand)
     dev = _Dev(tolerance, golden.final.data["width"])
@@ -1062,12 +1387,12 @@ def compare(golden: Golden, cand: Candidate, tolerance: float | None = None) -> 
     compared: list[str] = []
     if cand.events is not None:
         compared.append("events")
-        d = compare_events(golden, cand.events, dev)
+        d = _compare_events(golden, cand.events, dev)
         if d:
             found.append(d)
     if cand.draws is not None:
         compared.append("tape")
-        d = compare_draws(golden, cand.draws)
+        d = _compare_draws(golden, cand.draws)
         if d:
             found.append(d)
     not_compared, notes = _coverage(golden, cand)
@@ -1077,21 +1402,21 @@ def compare(golden: Golden, cand: Candidate, tolerance: float | None = None) -> 
             notes.append(f"note: the golden set has no snapshot {step}; not compared")
             continue
         compared.append(f"snapshot {step}")
-        d = compare_state(f"snapshot {step}", snap.event, snap.triangles, snap.data, cand.snapshots[step], cand.books.get(step, {}),
+        d = _compare_state(f"snapshot {step}", snap.event, snap.triangles, snap.data, cand.snapshots[step], cand.books.get(step, {}),
                           dev)
         if d:
             d.context.setdefault("during", phases.after(step))
             found.append(d)
     if cand.final is not None:
         compared.append("final state")
-        d = compare_state("final state", len(golden.events), golden.final.triangles, golden.final.data, cand.final,
+        d = _compare_state("final state", len(golden.events), golden.final.triangles, golden.final.data, cand.final,
                           cand.books.get("final", {}), dev)
         if d:
             d.context.setdefault("during", phases.after("final"))
             found.append(d)
     if cand.curves is not None:
         compared.append("curves")
-        d = compare_curves(golden, cand.curves, dev, phases)
+        d = _compare_curves(golden, cand.curves, dev, phases)
         if d:
             found.append(d)
     # run order: at one golden event E, a snapshot taken after E events comes first, then the draws taken
@@ -1262,6 +1587,32 @@ class Overlay:
     ``_STYLE`` (``"gold"``: the triangle before, ``"golden"``: golden's
     result, blue; ``"candidate"``: the candidate's own, red dashed).  The
     caption lists only what is drawn.
+
+    Parameters
+    ----------
+    state : triclast.state.State
+        The golden state drawn in grey.
+    highlight : set of int
+        Ids filled red (the blocker of golden's move).
+    outlines : list of (str, numpy.ndarray, str or None)
+        The outlines drawn over it: style, 3 x 2 vertices, legend label.
+    caption : str
+        What is drawn, in words.
+    title : str
+        The divergence, in words.
+    center : numpy.ndarray or None
+        The point the picture centres on; None: the whole sample.
+    leg : float
+        The leg of the triangle concerned (the window's scale).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     g, cand = _example(Path(d))
+    ...     ov = overlay(g, cand, compare(g, cand))
+    >>> [style for style, _, _ in ov.outlines], ov.leg
+    (['gold', 'golden', 'candidate'], 1.0)
     """
 
     state: State
@@ -1286,6 +1637,30 @@ def overlay(golden: Golden, cand: Candidate, report: Report) -> Overlay | None:
     triangles grey, golden's differing triangle blue, the candidate's
     triangles red, dashed.  Curves: the golden sample when the differing
     number was measured.
+
+    Parameters
+    ----------
+    golden : triclast.golden.Golden
+        The golden set.
+    cand : Candidate
+        The candidate compared with it.
+    report : Report
+        :func:`compare`'s report of the two.
+
+    Returns
+    -------
+    Overlay or None
+        What to draw; None when the report has no divergence.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     g, cand = _example(Path(d))
+    ...     ov = overlay(g, cand, compare(g, cand))
+    ...     agree = overlay(g, cand, compare(g, load_candidate(g.path)))
+    >>> ov.caption.split("; ")[:2], agree
+    (['grey: golden state just before the event, with ids', 'gold: triangle 10 before the event'], None)
     """
     d = report.first
     if d is None:
@@ -1372,6 +1747,33 @@ def picture(golden: Golden, cand: Candidate, report: Report, path: str | Path, r
     What is drawn is :func:`overlay`'s, the caption too (it names only what
     is drawn).  *radius* (half the window) defaults to six legs of the
     triangle, at least 1.
+
+    Parameters
+    ----------
+    golden : triclast.golden.Golden
+        The golden set.
+    cand : Candidate
+        The candidate compared with it.
+    report : Report
+        :func:`compare`'s report of the two.
+    path : str or pathlib.Path
+        The picture file (PNG or SVG by suffix).
+    radius : float or None
+        Half the window's side, d0; None: six legs of the triangle concerned, at least 1.
+
+    Returns
+    -------
+    pathlib.Path or None
+        The file written; None (nothing written) when the report has no divergence.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     g, cand = _example(Path(d))
+    ...     out = picture(g, cand, compare(g, cand), Path(d) / "divergence.png")
+    ...     out.name, out.stat().st_size > 0
+    ('divergence.png', True)
     """
     import matplotlib
 
