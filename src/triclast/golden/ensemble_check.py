@@ -30,8 +30,21 @@ __all__ = ["ensemble_quantities", "ensemble_compare", "ensemble_text", "check_al
            "EnsembleResult"]
 
 
+def _example_runs(e0: int, n: int = 10) -> list[Curves]:
+    """The examples' ensemble: *n* runs' curves whose void ratios after initialisation are e0/100, (e0 + 1)/100, ..."""
+    return [{"initialisation": [{"iteration": 0, "triangles": 9, "void_ratio": f"{k}/100"}], "grading": {"0": 9}}
+            for k in range(e0, e0 + n)]
+
+
 class Quantity(TypedDict, total=False):
-    """One quantity's test in :func:`ensemble_compare`: the samples' sizes and means, KS D and p, Holm's p."""
+    """One quantity's test in :func:`ensemble_compare`: the samples' sizes and means, KS D and p, Holm's p.
+
+    Examples
+    --------
+    >>> q: Quantity = ensemble_compare(_example_runs(40), _example_runs(60))["quantities"][1]
+    >>> q["name"], q["n_ref"], q["mean_ref"], q["ks"], q["differs"]
+    ('initial_void_ratio', 10, 0.445, 1.0, True)
+    """
 
     name: str
     n_ref: int
@@ -45,7 +58,14 @@ class Quantity(TypedDict, total=False):
 
 
 class Power(TypedDict):
-    """What the run counts allow (:func:`power`): the smallest p-value, whether any difference can be detected, and more."""
+    """What the run counts allow (:func:`power`): the smallest p-value, whether any difference can be detected, and more.
+
+    Examples
+    --------
+    >>> p: Power = power(3, 3, 1, 0.01)
+    >>> p["p_min"], p["detectable"], p["runs_needed"]
+    (0.1, False, 5)
+    """
 
     p_min: float
     detectable: bool
@@ -55,7 +75,14 @@ class Power(TypedDict):
 
 
 class EnsembleResult(TypedDict):
-    """What :func:`ensemble_compare` returns (``triclast check --ensemble`` writes it as ensemble.json)."""
+    """What :func:`ensemble_compare` returns (``triclast check --ensemble`` writes it as ensemble.json).
+
+    Examples
+    --------
+    >>> res: EnsembleResult = ensemble_compare(_example_runs(40), _example_runs(40))
+    >>> res["n_ref"], res["n_cand"], res["differ"], [q["name"] for q in res["quantities"]]
+    (10, 10, [], ['grading_0', 'initial_void_ratio'])
+    """
 
     alpha: float
     test: str
@@ -74,6 +101,25 @@ def check_alpha(alpha: object, what: str = "alpha") -> float:
 
     At 0 no test can fail, at 1 every one does: neither is a significance level.
 
+    Parameters
+    ----------
+    alpha : object
+        The level as given (a number or its string).
+    what : str
+        Its name, for the error message (an option's name).
+
+    Returns
+    -------
+    float
+        The level.
+
+    Raises
+    ------
+    triclast.errors.SceneError
+        *alpha* is no number or not strictly between 0 and 1.
+
+    Examples
+    --------
     >>> check_alpha("0.05")
     0.05
     >>> check_alpha(0)
@@ -108,6 +154,22 @@ def power(n_ref: int, n_cand: int, quantities: int, alpha: float) -> Power:
     number of runs each side at which any difference at all becomes
     detectable.
 
+    Parameters
+    ----------
+    n_ref, n_cand : int
+        The reference's and the candidate's runs.
+    quantities : int
+        The quantities tested (Holm's correction over them).
+    alpha : float
+        The family-wise level.
+
+    Returns
+    -------
+    Power
+        ``p_min``, ``detectable``, ``d_min``, ``runs_needed`` and a ``note`` saying it in words.
+
+    Examples
+    --------
     >>> power(3, 5, 10, 0.01)["detectable"], power(20, 20, 10, 0.01)["detectable"]
     (False, True)
     """
@@ -149,6 +211,30 @@ def ensemble_quantities(curves: Curves, stresses: Sequence[float] | None = None,
     first completed level with at least N triangles, for each N of
     *counts*) and ``grading_r`` (fraction of the final triangles of
     generation r).
+
+    Parameters
+    ----------
+    curves : Curves
+        One run's curves.json.
+    stresses : sequence of float or None
+        The stresses s of ``void_ratio@s`` and ``triangles@s``.
+    counts : sequence of int or None
+        The triangle counts N of ``stress@N``.
+
+    Returns
+    -------
+    dict of str to float
+        The quantities the run gives, by name.
+
+    Examples
+    --------
+    >>> c = {"initialisation": [{"iteration": 0, "void_ratio": "1/2"}],
+    ...      "passes": [{"pass": 1, "stress": 0.25}],
+    ...      "compression": [{"level": 1, "pass": 1, "stress": 0.5, "void_ratio": "1/4", "triangles": 12},
+    ...                      {"level": 2, "pass": 2, "stress": 1.0, "void_ratio": "1/8", "triangles": 20}],
+    ...      "grading": {"0": 6, "1": 2}}
+    >>> ensemble_quantities(c, stresses=[0.7], counts=[15])
+    {'initial_void_ratio': 0.5, 'first_stress': 0.25, 'void_ratio@0.7': 0.25, 'triangles@0.7': 12.0, 'stress@15': 1.0, 'grading_0': 0.75, 'grading_1': 0.25}
     """
     q: dict[str, float] = {}
     init = curves.get("initialisation") or []
@@ -229,6 +315,33 @@ def scene_check(reference: Sequence[Mapping[str, Any] | None], candidate: Sequen
 
     Runs that name no scene (a candidate engine's curves.json alone) cannot
     be checked; the line says how many.
+
+    Parameters
+    ----------
+    reference, candidate : sequence of mapping or None
+        Each run's scene (its scene.json or golden.json's, seed aside); None for a run that names none.
+    where : (object, object)
+        The two ensembles' names (their folders), for the messages.
+
+    Returns
+    -------
+    str
+        What was checked, one line.
+
+    Raises
+    ------
+    triclast.errors.SceneError
+        Two runs are of different scenes; the message names the first key that differs.
+
+    Examples
+    --------
+    >>> a = {"sample": {"nx": 4}, "run": {"iterations": 30}}
+    >>> scene_check([a, a], [a, None])
+    'scenes: the 3 runs that hold a scene.json are of one scene; 1 hold none (not checked)'
+    >>> scene_check([a], [{"sample": {"nx": 5}, "run": {"iterations": 30}}])
+    Traceback (most recent call last):
+    ...
+    triclast.errors.SceneError: the runs are not all of one scene: reference and candidate differ in sample.nx 4 against 5; an ensemble check compares runs of one scene (seeds aside)
     """
     known = [(where[0], s) for s in reference if s is not None] + [(where[1], s) for s in candidate if s is not None]
     for side, s in known[1:]:
@@ -263,9 +376,24 @@ def ensemble_compare(reference: str | Path | list[Curves], candidate: str | Path
 
     Returns
     -------
-    dict
+    EnsembleResult
         ``{"alpha", "test", "quantities": [{name, n_ref, n_cand, mean_ref,
-        mean_cand, ks, p, p_holm, differs}], "differ": [names]}``.
+        mean_cand, ks, p, p_holm, differs}], "differ": [names]}``, with
+        the stresses and counts chosen, the :func:`power` of the run
+        counts, and the scene check's line when the runs name their scenes.
+
+    Raises
+    ------
+    triclast.errors.SceneError
+        *alpha* is no level, the runs are of different scenes, or scipy is not installed.
+    triclast.errors.StateFormatError
+        A folder is missing or holds fewer than 2 runs with curves.json.
+
+    Examples
+    --------
+    >>> res = ensemble_compare(_example_runs(40), _example_runs(60))
+    >>> res["differ"], res["power"]["detectable"], res["stresses"]
+    (['initial_void_ratio'], True, [])
     """
     alpha = check_alpha(alpha)
     try:
@@ -323,7 +451,24 @@ def ensemble_compare(reference: str | Path | list[Curves], candidate: str | Path
 
 
 def ensemble_text(res: EnsembleResult) -> str:
-    """The result of :func:`ensemble_compare` as the lines ``triclast check --ensemble`` prints."""
+    """The result of :func:`ensemble_compare` as the lines ``triclast check --ensemble`` prints.
+
+    Parameters
+    ----------
+    res : EnsembleResult
+        :func:`ensemble_compare`'s result.
+
+    Returns
+    -------
+    str
+        The test, a table of the quantities (means, KS D, p, Holm's p), the
+        scene check, the power and the verdict, one a line.
+
+    Examples
+    --------
+    >>> print(ensemble_text(ensemble_compare(_example_runs(40), _example_runs(60))).splitlines()[-1])
+    DIFFER: initial_void_ratio
+    """
     lines = [f"ensemble check: {res['test']} at alpha {res['alpha']:g}; {res['n_ref']} reference runs, {res['n_cand']} candidate runs"]
     lines.append(f"{'quantity':28s} {'mean ref':>12s} {'mean cand':>12s} {'KS D':>6s} {'p':>9s} {'p Holm':>9s}")
     for r in res["quantities"]:

@@ -63,6 +63,7 @@ __all__ = [
     "InitRow",
 ]
 
+#: the ``format`` of every golden.json
 GOLDEN_FORMAT = "triclast-golden"
 #: the version this triclast writes: 2 gives every split event its children's ``vertices``
 GOLDEN_VERSION = 2
@@ -782,6 +783,7 @@ CANDIDATE_EVENT_KEYS = {kind: keys[:1] for kind, keys in EVENT_ALL_KEYS.items()}
 
 #: the keys a golden set's draw always holds; a candidate's draw needs only ``b``
 DRAW_KEYS = ("i", "b", "purpose", "subject", "outcome")
+#: the keys a candidate's draw must give: only the 53-bit integer ``b`` (R14)
 CANDIDATE_DRAW_KEYS = ("b",)
 
 _PURPOSES = ("remove", "diagonal", "fracture")

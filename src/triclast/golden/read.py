@@ -36,6 +36,14 @@ from triclast.state import State
 __all__ = ["Golden", "Draws", "Snapshot", "load"]
 
 
+def _example(folder: Path) -> Golden:
+    """The examples' golden set (3 x 3, 5 iterations, seed 1, no fracture), written into *folder* and read back."""
+    from triclast.golden.record import generate
+
+    generate(Scene(nx=3, ny=3, iterations=5, seed=1, fracture=False), folder / "golden")
+    return load(folder / "golden")
+
+
 class Draws:
     """The draw tape as numpy columns (one entry per draw, in contract order).
 
@@ -54,6 +62,18 @@ class Draws:
         Removed id, "L"/"R"/None, or True/False.
     rows : list of dict
         The entries as read (including ``c``, ``r``, ``pf`` or ``s`` for fracture draws).
+
+    Parameters
+    ----------
+    rows : list of Draw
+        The tape's rows, checked (:func:`triclast.golden.format.check_draws`), each with ``i``, ``b`` and ``purpose``.
+
+    Examples
+    --------
+    >>> tape = Draws([{"i": 0, "b": 2**52, "purpose": "remove", "subject": 9, "outcome": 4, "event": 0},
+    ...               {"i": 1, "b": 3 * 2**51, "purpose": "diagonal", "subject": 7, "outcome": "L", "event": 2}])
+    >>> len(tape), tape.u.tolist(), tape.purpose.tolist(), tape.outcome.tolist()
+    (2, [0.5, 0.75], ['remove', 'diagonal'], [4, 'L'])
     """
 
     def __init__(self, rows: list[Draw]) -> None:
@@ -70,7 +90,18 @@ class Draws:
         return len(self.rows)
 
     def bits(self) -> list[int]:
-        """The b values as Python ints (for :class:`triclast.rng.ReplayStream`)."""
+        """The b values as Python ints (for :class:`triclast.rng.ReplayStream`).
+
+        Returns
+        -------
+        list of int
+            Each draw's 53-bit integer, in tape order.
+
+        Examples
+        --------
+        >>> Draws([{"i": 0, "b": 2**53 - 1, "purpose": "remove"}]).bits() == [2**53 - 1]
+        True
+        """
         return [r["b"] for r in self.rows]
 
 
@@ -84,6 +115,27 @@ class Snapshot:
     Fractions; ``ids``, ``r`` and ``coords`` (float64, n x 6) are numpy
     arrays in ascending id order (``coords`` rounds only when
     ``float64_exact`` is False).
+
+    Parameters
+    ----------
+    step : str
+        The snapshot step (``i0004``, ``p0002``), or ``"final"``, ``"start"``.
+    data : StateDict
+        The state file's object as read (state format v1).
+    event : int
+        Events logged before it (-1: not known).
+    draws : int
+        Draws taken before it (-1: not known).
+    triangles : dict of int to (int, tuple of fractions.Fraction)
+        Its triangles, exact, in ascending id.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     snap = _example(Path(d)).snapshots["i0004"]
+    >>> snap.event, snap.draws, snap.coords.shape == (len(snap.ids), 6), snap.float64_exact
+    (12, 4, True, True)
     """
 
     step: str
@@ -94,26 +146,45 @@ class Snapshot:
 
     @property
     def ids(self) -> npt.NDArray[np.int64]:
+        """The ids, ascending (int64)."""
         return np.array(list(self.triangles), dtype=np.int64)
 
     @property
     def r(self) -> npt.NDArray[np.int64]:
+        """The generations (R1), in the order of :attr:`ids` (int64)."""
         return np.array([v[0] for v in self.triangles.values()], dtype=np.int64)
 
     @property
     def coords(self) -> npt.NDArray[np.float64]:
+        """The vertices ``Px, Py, Qx, Qy, Rx, Ry`` as float64, one row a triangle in the order of :attr:`ids`."""
         return np.array([[float(x) for x in v[1]] for v in self.triangles.values()], dtype=np.float64).reshape(-1, 6)
 
     @property
     def float64_exact(self) -> bool:
+        """Whether every coordinate is a float64 exactly (then :attr:`coords` does not round)."""
         return all(float(x) == x for v in self.triangles.values() for x in v[1])
 
     @property
     def sha256(self) -> str | None:
+        """The state's canonical hash (R20) as its file gives it, or None."""
         return self.data.get("sha256")
 
     def state(self) -> State:
-        """The snapshot as a validated :class:`~triclast.state.State`."""
+        """The snapshot as a validated :class:`~triclast.state.State`.
+
+        Returns
+        -------
+        triclast.state.State
+            Its triangles and bookkeeping, checked as a packing (:func:`triclast.io.state_from_dict`).
+
+        Examples
+        --------
+        >>> import tempfile
+        >>> with tempfile.TemporaryDirectory() as d:
+        ...     g = _example(Path(d))
+        >>> len(g.final.state()) == len(g.final.triangles) == g.run["triangles"]
+        True
+        """
         return state_from_dict(self.data, where=f"snapshot {self.step}")
 
 
@@ -139,6 +210,35 @@ class Golden:
     start : Snapshot
         The state before the first event (``start.json``).
     curves : dict
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The set's folder.
+    manifest : Manifest
+        golden.json as read.
+    scene : triclast.scene.Scene
+        The scene recorded.
+    draws : Draws
+        The tape.
+    events : list of Event
+        The event log.
+    snapshots : dict of str to Snapshot
+        The snapshots by step.
+    final : Snapshot
+        ``state.json``.
+    start : Snapshot
+        ``start.json``.
+    curves : Curves
+        ``curves.json``.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     g = _example(Path(d))
+    >>> g.seed, g.version, len(g.events) == g.run["events"], g.final.sha256 == g.run["sha256"]
+    (1, 2, True, True)
     """
 
     path: Path
@@ -153,16 +253,19 @@ class Golden:
 
     @property
     def seed(self) -> int:
+        """The scene's seed (R14)."""
         return self.manifest["seed"]
 
     @property
     def pcg64(self) -> dict[str, int]:
+        """``{"state": int, "inc": int}``, the bit generator's initial state (TypeError for a scripted stream's set)."""
         p = self.manifest["pcg64"]
         # null (a set recorded on a scripted stream) raises TypeError here, as it always did
         return {"state": int(cast(str, p["state"])), "inc": int(cast(str, p["inc"]))}
 
     @property
     def run(self) -> RunSummary:
+        """golden.json's ``run``: iterations, passes, draws, events, triangles, the final hash."""
         return self.manifest["run"]
 
     @property
@@ -172,18 +275,67 @@ class Golden:
 
     @property
     def versions(self) -> dict[str, str | int | None]:
+        """The versions of triclast and its libraries that recorded the set (golden.json's ``versions``)."""
         return self.manifest["versions"]
 
     def stream(self) -> Stream:
-        """A :class:`triclast.rng.Stream` at the run's first draw."""
+        """A :class:`triclast.rng.Stream` at the run's first draw.
+
+        Returns
+        -------
+        triclast.rng.Stream
+            R14's PCG64 stream from the manifest's initial state.
+
+        Examples
+        --------
+        >>> import tempfile
+        >>> with tempfile.TemporaryDirectory() as d:
+        ...     g = _example(Path(d))
+        >>> g.stream().bits("remove", None) == int(g.draws.b[0])
+        True
+        """
         return Stream(state=self.pcg64)
 
     def replay_stream(self, tape: bool = True) -> ReplayStream:
-        """A :class:`triclast.rng.ReplayStream` that hands out the tape's draws in order."""
+        """A :class:`triclast.rng.ReplayStream` that hands out the tape's draws in order.
+
+        Parameters
+        ----------
+        tape : bool
+            Record the draws as they are handed out (the stream's own tape).
+
+        Returns
+        -------
+        triclast.rng.ReplayStream
+            The stream of the tape's ``b`` values.
+
+        Examples
+        --------
+        >>> import tempfile
+        >>> with tempfile.TemporaryDirectory() as d:
+        ...     g = _example(Path(d))
+        >>> g.replay_stream().bits("remove", None) == int(g.draws.b[0])
+        True
+        """
         return ReplayStream(self.draws.bits(), tape=tape)
 
     def replayer(self) -> Replayer:
-        """A :class:`Replayer` at the start of the run (apply events to walk it forward)."""
+        """A :class:`Replayer` at the start of the run (apply events to walk it forward).
+
+        Returns
+        -------
+        triclast.golden.replay.Replayer
+            A replayer of ``start.json``'s state, at event 0.
+
+        Examples
+        --------
+        >>> import tempfile
+        >>> with tempfile.TemporaryDirectory() as d:
+        ...     g = _example(Path(d))
+        >>> from triclast.io import state_hash
+        >>> state_hash(g.replayer().run(g.events).state) == g.run["sha256"]
+        True
+        """
         return Replayer(self.start.state(), self.scene.pattern)
 
     def state_at(self, event: int) -> State:
@@ -192,6 +344,27 @@ class Golden:
         Its triangles are those of a replay from the start; its constraints
         include those recorded at the start of the run, which a snapshot
         holds and no event shows.
+
+        Parameters
+        ----------
+        event : int
+            An event index, 0 to ``len(events)`` (the final state).
+
+        Returns
+        -------
+        triclast.state.State
+            The state after events ``0 .. event - 1``.
+
+        Examples
+        --------
+        >>> import tempfile
+        >>> with tempfile.TemporaryDirectory() as d:
+        ...     g = _example(Path(d))
+        >>> from triclast.io import state_hash
+        >>> state_hash(g.state_at(len(g.events))) == g.run["sha256"]
+        True
+        >>> g.events[0], len(g.state_at(0)) - len(g.state_at(1))   # the first event removes a triangle
+        ({'k': 'remove', 'id': 9}, 1)
         """
         snaps = [s for s in self.snapshots.values() if 0 <= s.event <= event]
         if not snaps:
@@ -208,6 +381,19 @@ class Golden:
         A pass begins where its fracture draws are taken (their ``event``),
         so the first pass of a run without iterations does not take in the
         settling of a hand-made start.
+
+        Returns
+        -------
+        list of (int, int, int)
+            One entry a compression pass (R17), in order; empty for a run without compression.
+
+        Examples
+        --------
+        >>> import tempfile
+        >>> with tempfile.TemporaryDirectory() as d:
+        ...     g = _example(Path(d))
+        >>> g.pass_bounds()
+        []
         """
         starts = sorted({r["event"] for r in self.draws.rows if r["purpose"] == "fracture" and "event" in r})
         out: list[tuple[int, int, int]] = []
@@ -230,10 +416,36 @@ def load(path: str | Path, verify: bool = True) -> Golden:
 
     Parameters
     ----------
-    path : path-like
+    path : str or pathlib.Path
+        The set's folder (holding golden.json).
     verify : bool
         Check the SHA-256 of every file against the manifest (a truncated
         or edited file is named).
+
+    Returns
+    -------
+    Golden
+        The set, every file read and checked.
+
+    Raises
+    ------
+    triclast.errors.StateFormatError
+        The folder, a file or a key is missing, the format, version or
+        contract is not this triclast's, a file's hash differs, or the run's
+        counts do not match the files.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     g = _example(Path(d))
+    ...     _ = (Path(d) / "golden" / "tape.jsonl").write_text("")
+    ...     load(Path(d) / "golden")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    triclast.errors.StateFormatError: .../tape.jsonl: SHA-256 differs from the manifest (file truncated or edited)
+    >>> g.scene.nx, len(g.draws)
+    (3, 8)
     """
     path = Path(path)
     if not path.exists():

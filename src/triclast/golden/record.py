@@ -91,6 +91,26 @@ def tape_rows(tape: Iterable[Sequence[object]], at: Sequence[int]) -> list[dict[
     """The tape as the rows of tape.jsonl: each draw with its decision, the event it belongs to and its facts.
 
     *tape* is ``stream.tape``, *at* the simulation's ``draw_events``.
+
+    Parameters
+    ----------
+    tape : iterable of sequence
+        The stream's tape: ``[i, b, purpose, subject, outcome?, facts?]`` a draw (R14).
+    at : sequence of int
+        For each draw, the events logged before it.
+
+    Returns
+    -------
+    list of dict
+        The rows of ``tape.jsonl``: ``i``, ``b``, ``u``, ``purpose``,
+        ``subject``, ``outcome`` (a diagonal's as ``L``/``R``), ``event``,
+        and a fracture draw's facts (``c``, ``r``, ``pf``, ``s``; ``f`` and
+        the exact ``load`` under the load-paths rule).
+
+    Examples
+    --------
+    >>> tape_rows([[0, 2**52, "remove", 9, 4], [1, 0, "diagonal", 7, 2]], [0, 3])
+    [{'i': 0, 'b': 4503599627370496, 'u': 0.5, 'purpose': 'remove', 'subject': 9, 'outcome': 4, 'event': 0}, {'i': 1, 'b': 0, 'u': 0.0, 'purpose': 'diagonal', 'subject': 7, 'outcome': 'R', 'event': 3}]
     """
     rows: list[dict[str, object]] = []
     for k, row in enumerate(tape):
@@ -150,6 +170,29 @@ def build_files(scene: Scene, name: str | None = None, steps: Sequence[str] | No
         Replay the event log against the exact geometry (every move's drop
         must equal its maxfall) and annotate moves with blocker and
         position.  A golden set always is; a defective candidate cannot be.
+
+    Returns
+    -------
+    dict of str to str
+        Every file of the set by its path in the folder (``golden.json``,
+        ``tape.jsonl``, ``events.jsonl``, ``curves.json``, ``state.json``,
+        ``start.json``, ``snapshots/<step>.json``), the manifest listing the
+        SHA-256 of every other one.
+
+    Raises
+    ------
+    triclast.errors.SceneError
+        A snapshot step the run never reaches, or a *sim* that has run or records no events or tape.
+
+    Examples
+    --------
+    >>> from triclast.golden.format import sha256_text
+    >>> from triclast.scene import Scene
+    >>> files = build_files(Scene(nx=2, ny=2, iterations=2, seed=3, fracture=False))
+    >>> sorted(files)
+    ['curves.json', 'events.jsonl', 'golden.json', 'snapshots/i0000.json', 'snapshots/i0001.json', 'snapshots/i0002.json', 'start.json', 'state.json', 'tape.jsonl']
+    >>> json.loads(files["golden.json"])["files"]["state.json"] == sha256_text(files["state.json"])
+    True
     """
     from triclast.runfolder import versions
 
@@ -241,6 +284,45 @@ def generate(scene: Scene, out: str | Path, name: str | None = None, steps: Sequ
     renamed at the end).  An existing non-empty *out* is an error unless
     *force*.  Same scene and seed give byte-identical files.  *sim* and
     *verify* as in :func:`build_files`.
+
+    Parameters
+    ----------
+    scene : triclast.scene.Scene
+        The scene to run.
+    out : str or pathlib.Path
+        The set's folder.
+    name : str or None
+        The set's name (a suite name or a scene file's stem).
+    steps : sequence of str or None
+        Snapshot steps; None: :func:`default_steps`.
+    force : bool
+        Replace what an earlier golden set or run wrote in *out* (nothing else).
+    sim : triclast.simulation.Simulation or None
+        Record this simulation instead of the scene's own.
+    verify : bool
+        Replay and check the event log (:func:`build_files`).
+
+    Returns
+    -------
+    Manifest
+        The set's golden.json.
+
+    Raises
+    ------
+    triclast.errors.OutputError
+        *out* holds files triclast did not write, or cannot be written.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from triclast.scene import Scene
+    >>> sc = Scene(nx=2, ny=2, iterations=2, seed=3, fracture=False)
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     man = generate(sc, Path(d) / "g")
+    ...     again = generate(sc, Path(d) / "g", force=True)   # the same scene and seed: the same files
+    ...     names = sorted(p.name for p in (Path(d) / "g").iterdir())
+    >>> man == again, names[:3]
+    (True, ['curves.json', 'events.jsonl', 'golden.json'])
     """
     from triclast.io import atomic_path, make_folder
     from triclast.runfolder import clear_output, output_path, remove_entries

@@ -60,7 +60,37 @@ class Replayer:
         raise InvariantError(f"event {self.index}: {msg}")
 
     def apply(self, ev: Event) -> Event:
-        """Apply one decoded event; returns extra facts ({"blocker", "p"} for a move, {"vertices"} for a split, else {})."""
+        """Apply one decoded event; returns extra facts ({"blocker", "p"} for a move, {"vertices"} for a split, else {}).
+
+        Parameters
+        ----------
+        ev : Event
+            The next event of the log (its keys checked, :func:`triclast.golden.format.check_events`).
+
+        Returns
+        -------
+        Event
+            A move's ``blocker`` (R9's smallest id, -1 the floor) and ``p``
+            (its P after the move), a split's children's ``vertices``; else empty.
+
+        Raises
+        ------
+        triclast.errors.InvariantError
+            The event does not fit the state: a triangle that does not
+            exist, a drop that is not the maxfall (R7), ids or vertices that
+            are not the ones the rules give (R4, R5).
+
+        Examples
+        --------
+        >>> from triclast.scene import build_hand_made
+        >>> rp = Replayer(build_hand_made(4, 4, [((2, 3), (2, 4), (1, 3))]))
+        >>> rp.apply({"k": "split", "id": 0, "children": [1, 2]})["vertices"][0]   # A: P at the hypotenuse midpoint (R4)
+        ['3/2', '7/2', '2/1', '3/1', '2/1', '4/1']
+        >>> rp.apply({"k": "remove", "id": 0})
+        Traceback (most recent call last):
+        ...
+        triclast.errors.InvariantError: event 1: remove of triangle 0, which does not exist
+        """
         st = self.state
         kind = ev["k"]
         info: Event = {}
@@ -108,7 +138,28 @@ class Replayer:
         return {"blocker": blocker, "p": [frac(p[0]), frac(p[1])]}
 
     def run(self, events: Sequence[Event], stop: int | None = None) -> Self:
-        """Apply events[index:stop]; returns self."""
+        """Apply events[index:stop]; returns self.
+
+        Parameters
+        ----------
+        events : sequence of Event
+            The whole event log; replay goes on from :attr:`index`.
+        stop : int or None
+            The event to stop before; None: the end of the log.
+
+        Returns
+        -------
+        Replayer
+            Itself, at event *stop* (its :attr:`state` the state just before it).
+
+        Examples
+        --------
+        >>> from triclast.scene import build_hand_made
+        >>> log = [{"k": "move", "id": 0, "dir": "D", "drop": "3/1"}, {"k": "remove", "id": 0}]
+        >>> rp = Replayer(build_hand_made(4, 4, [((2, 3), (2, 4), (1, 3))])).run(log, 1)
+        >>> rp.index, rp.state[0].vertices()[0], len(rp.run(log).state)
+        (1, (Fraction(2, 1), Fraction(0, 1)), 0)
+        """
         stop = len(events) if stop is None else stop
         while self.index < stop:
             self.apply(events[self.index])

@@ -271,6 +271,20 @@ def rounding_removal(b: int, n: int) -> int:
     to b's own index at which the float product rounds up (b itself when
     there is none: n a power of two).
 
+    Parameters
+    ----------
+    b : int
+        A 53-bit draw (R14).
+    n : int
+        The triangles present, among which the draw picks one to remove (R12).
+
+    Returns
+    -------
+    int
+        A 53-bit draw whose exact index ``(b' n) >> 53`` is not ``floor(u n)`` in float64.
+
+    Examples
+    --------
     >>> b = rounding_removal(0, 3); b, (b * 3) >> 53, int(b * 2.0**-53 * 3)
     (6004799503160661, 1, 2)
     """
@@ -291,6 +305,20 @@ class RoundingRemovals(ReplayStream):
     ``pcg64`` is null): an engine takes its draws from the tape.  It is the
     suite's way to hold removals where ``floor(u * n)`` in float64 is not
     R12's index, which no seed gives (about one draw in 2**45).
+
+    Parameters
+    ----------
+    seed : int
+        The PCG64 seed of every other draw (R14).
+    tape : bool
+        Record every draw handed out (the golden set's tape).
+
+    Examples
+    --------
+    >>> s = RoundingRemovals(6, tape=True)
+    >>> b = s.bits("remove", 3)
+    >>> (b * 3) >> 53 != int(b * 2.0**-53 * 3), s.drawn, s.tape[0][2:]
+    (True, 1, ['remove', 3])
     """
 
     def __init__(self, seed: int, *, tape: bool = False) -> None:
@@ -298,6 +326,26 @@ class RoundingRemovals(ReplayStream):
         self._pcg = Stream(seed)
 
     def bits(self, purpose: str, subject: int | None) -> int:
+        """The next draw: PCG64's, or for a removal among *subject* triangles :func:`rounding_removal`'s near it.
+
+        Parameters
+        ----------
+        purpose : str
+            What the draw is for (``remove``, ``diagonal``, ``fracture``; R14).
+        subject : int or None
+            For a removal, the triangles present; else the triangle's id.
+
+        Returns
+        -------
+        int
+            A 53-bit draw, recorded on the tape and told to the listeners.
+
+        Examples
+        --------
+        >>> s = RoundingRemovals(6)
+        >>> s.bits("diagonal", 4) == Stream(6).bits("diagonal", 4)   # only removals are scripted
+        True
+        """
         b = self._pcg.bits(purpose, subject)
         if purpose == "remove" and subject:
             b = rounding_removal(b, subject)
@@ -311,7 +359,28 @@ class RoundingRemovals(ReplayStream):
 
 @dataclass(frozen=True)
 class SuiteScene:
-    """One named scene of the suite: a description, the scene, its snapshot steps (None: defaults)."""
+    """One named scene of the suite: a description, the scene, its snapshot steps (None: defaults).
+
+    Parameters
+    ----------
+    name : str
+        The set's name (``triclast golden --suite NAME``).
+    description : str
+        What it tests, one line (``triclast golden --list``).
+    make : callable
+        Builds the scene, with no argument.
+    steps : tuple of str or None
+        Its snapshot steps; None: :func:`triclast.golden.format.default_steps`.
+    stream : callable or None
+        The stream of a set that does not run on the scene's PCG64 seed
+        (a scripted one), from its scene; None: PCG64.
+
+    Examples
+    --------
+    >>> s = SUITE["rounding-removals"]
+    >>> s.scene().nx, type(s.simulation().stream).__name__, SUITE["wrap-around"].simulation()
+    (3, 'RoundingRemovals', None)
+    """
 
     name: str
     description: str
@@ -321,10 +390,39 @@ class SuiteScene:
     stream: Callable[[Scene], Stream] | None = None
 
     def scene(self) -> Scene:
+        """A new Scene of this set.
+
+        Returns
+        -------
+        triclast.scene.Scene
+            ``make()``'s scene.
+
+        Examples
+        --------
+        >>> SUITE["paper-20"].scene().iterations
+        20
+        """
         return self.make()
 
     def simulation(self, scene: Scene | None = None) -> Simulation | None:
-        """The simulation its golden set records (of *scene*, default its own), or None: the scene's own, on PCG64."""
+        """The simulation its golden set records (of *scene*, default its own), or None: the scene's own, on PCG64.
+
+        Parameters
+        ----------
+        scene : triclast.scene.Scene or None
+            The scene to run on the set's stream; None: its own.
+
+        Returns
+        -------
+        triclast.simulation.Simulation or None
+            The scene's simulation on the set's scripted stream, events and tape on; None when the set runs on PCG64.
+
+        Examples
+        --------
+        >>> sim = SUITE["rounding-removals"].simulation()
+        >>> len(sim.state), SUITE["paper-20"].simulation() is None
+        (18, True)
+        """
         if self.stream is None:
             return None
         sc = self.scene() if scene is None else scene
@@ -344,6 +442,7 @@ def _solid(nx: int, ny: int, iterations: int, passes: int | None = None, seed: i
     return make
 
 
+#: the built-in suite, name -> :class:`SuiteScene`, in listing order (``triclast golden --list``)
 SUITE = {
     s.name: s
     for s in (
@@ -403,12 +502,45 @@ SUITE = {
 
 
 def names() -> list[str]:
-    """The suite's scene names, in listing order."""
+    """The suite's scene names, in listing order.
+
+    Returns
+    -------
+    list of str
+        The keys of :data:`SUITE`.
+
+    Examples
+    --------
+    >>> names()[:2], len(names()) == len(SUITE)
+    (['slide-hypotenuse', 'corner-on-corner'], True)
+    """
     return list(SUITE)
 
 
 def scene(name: str) -> Scene:
-    """The Scene called *name*; SceneError naming the known ones otherwise."""
+    """The Scene called *name*; SceneError naming the known ones otherwise.
+
+    Parameters
+    ----------
+    name : str
+        A name of :func:`names`.
+
+    Returns
+    -------
+    triclast.scene.Scene
+        Its scene, new.
+
+    Raises
+    ------
+    triclast.errors.SceneError
+        No scene of the suite is called *name*.
+
+    Examples
+    --------
+    >>> sc = scene("wrap-around")
+    >>> sc.removal, sc.fracture
+    (False, False)
+    """
     s = SUITE.get(name)
     if s is None:
         raise SceneError(f"no built-in scene {name!r} (known: {', '.join(SUITE)})")
@@ -420,6 +552,35 @@ def generate(name: str, out: str | Path, force: bool = False, scene: Scene | Non
 
     *scene* replaces the set's scene (an override of its own, e.g. another
     stress rule); the set's stream and steps stay.
+
+    Parameters
+    ----------
+    name : str
+        A name of :func:`names`.
+    out : str or pathlib.Path
+        The set's folder.
+    force : bool
+        Replace a golden set already there (only what triclast wrote).
+    scene : triclast.scene.Scene or None
+        The scene to record instead of the set's own.
+
+    Returns
+    -------
+    Manifest
+        The set's golden.json.
+
+    Raises
+    ------
+    triclast.errors.SceneError
+        No scene of the suite is called *name*.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     man = generate("corner-on-corner", Path(d) / "g")
+    >>> man["name"], man["run"]["iterations"], man["pcg64"]["state"] is not None
+    ('corner-on-corner', 0, True)
     """
     from triclast import golden
 
@@ -431,13 +592,36 @@ def generate(name: str, out: str | Path, force: bool = False, scene: Scene | Non
 
 
 def describe(name: str) -> str:
-    """The one-line description of the scene *name* (what it tests; ``triclast golden --list``)."""
+    """The one-line description of the scene *name* (what it tests; ``triclast golden --list``).
+
+    Parameters
+    ----------
+    name : str
+        A name of :func:`names`.
+
+    Returns
+    -------
+    str
+        Its description.
+
+    Examples
+    --------
+    >>> describe("paper-20")
+    "the paper's 10 x 10 sample: 20 iterations, 10 passes"
+    """
     return SUITE[name].description
 
 
 def markdown_table() -> str:
     """The suite as the Markdown table of docs/checking-an-engine.md (a test keeps the page equal to it).
 
+    Returns
+    -------
+    str
+        A header, a rule and one row ``| `name` | description |`` a scene, with a final newline.
+
+    Examples
+    --------
     >>> print(markdown_table().splitlines()[2])  # doctest: +ELLIPSIS
     | `slide-hypotenuse` | unit triangles land on 45-degree slopes and slide ... (touching is not blocking, R7, R8) |
     """
