@@ -208,7 +208,7 @@ class Book(TypedDict, total=False):
 NearTie = TypedDict("NearTie", {"pass": int, "draw": int, "triangle": int | None, "gap": float})
 NearTie.__doc__ = """The near-tie (R16) a first divergence falls in: the pass, the draw, its triangle and the gap (report.json).
 
-``gap`` is ``|u - Pf|`` of the draw, below :data:`NEAR_TIE`; :attr:`Report.near_tie`
+``gap`` is ``|u - Pf|`` of the draw, below :data:`NEAR_TIE`; a :class:`Report`'s ``near_tie``
 holds one when the report's status is ``"near-tie"``.
 
 Examples

@@ -143,14 +143,14 @@ class Replayer:
         Parameters
         ----------
         events : sequence of Event
-            The whole event log; replay goes on from :attr:`index`.
+            The whole event log; replay goes on from ``index``.
         stop : int or None
             The event to stop before; None: the end of the log.
 
         Returns
         -------
         Replayer
-            Itself, at event *stop* (its :attr:`state` the state just before it).
+            Itself, at event *stop* (its ``state`` the state just before it).
 
         Examples
         --------

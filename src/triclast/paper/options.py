@@ -13,8 +13,9 @@ from triclast.kernel.protocol import Kernel
 
 __all__ = ["PaperOptions", "PAPER", "CHECKPOINT", "PAPER_ITERATIONS", "PAPER_TRIANGLES", "ITERATION_STATE"]
 
-#: the paper's figure 8: "the sample after 1193 iterations", "containing 2083 triangles"
+#: the paper's figure 8: "the sample after 1193 iterations"
 PAPER_ITERATIONS = 1193
+#: the paper's figure 8: "Sample containing 2083 triangles."
 PAPER_TRIANGLES = 2083
 #: the state after the pass that makes 1193 iterations under the reading "initialisation + passes"
 ITERATION_STATE = f"state_iteration{PAPER_ITERATIONS}.json"
@@ -57,6 +58,43 @@ png_captions: bool = False, extra: dict[str, Any] = {}, figures: bool = True, se
 accuracy: dict[str, Any] = {})
 
     What :func:`~triclast.paper.reproduce` runs besides the scene itself.
+
+    Parameters
+    ----------
+    fig4 : bool
+        Run figure 4's study (a long initialisation, the layers' porosity averaged over periods).
+    fig4_iterations : int
+        The study's initialisation length (the paper's 10,000).
+    fig4_period : int
+        The period its porosities are averaged over (the paper's 1000).
+    implicit_passes, implicit_triangles : int or None
+        The implicit-voids model's stop rule (R19, figures 6 and 7); None: the scene's.
+    K : float
+        The work equation's constant of figure 7 (R19).
+    e0 : float
+        The implicit model's initial void ratio.
+    snapshots : tuple of int
+        Passes after which the compressed sample is drawn.
+    svg : bool
+        Also write every figure as SVG.
+    png_captions : bool
+        Burn each figure's caption into its PNG.
+    extra : dict
+        Further settings recorded with the run.
+    figures : bool
+        Draw the figures and write report.md.
+    seeds : tuple of int
+        Further seeds whose runs give figures 4, 9, 10 and 11 their bands.
+    parallel : bool
+        Run figure 4's study in a second process.
+    accuracy : dict
+        The accuracy mode (:func:`triclast.kernel.modes.make_kernel`'s keywords); empty: exact.
+
+    Examples
+    --------
+    >>> opt = PaperOptions(fig4=False, seeds=(3, 4))
+    >>> PaperOptions.from_dict(opt.as_dict()) == opt, opt.kernel() is None
+    (True, True)
     """
 
     fig4: bool = True
@@ -82,7 +120,20 @@ accuracy: dict[str, Any] = {})
     accuracy: dict[str, Any] = field(default_factory=dict)
 
     def kernel(self) -> Kernel | None:
-        """The geometry kernel of the run (:mod:`triclast.kernel.modes`); None for the exact default."""
+        """The geometry kernel of the run (:mod:`triclast.kernel.modes`); None for the exact default.
+
+        Returns
+        -------
+        triclast.kernel.protocol.Kernel or None
+            :func:`triclast.kernel.modes.make_kernel` of :attr:`accuracy`; None when it is empty.
+
+        Examples
+        --------
+        >>> PaperOptions().kernel() is None
+        True
+        >>> type(PaperOptions(accuracy={"mode": "shapely"}).kernel()).__name__
+        'ShapelyKernel'
+        """
         if not self.accuracy:
             return None
         from triclast.kernel.modes import make_kernel
@@ -95,6 +146,22 @@ accuracy: dict[str, Any] = {})
     def validate(self, passes: int | None = None) -> None:
         """SceneError naming the option that is wrong (before any work starts); *passes*: the scene's stop rule.
 
+        Parameters
+        ----------
+        passes : int or None
+            The scene's last pass (a snapshot after it is an error); None: not known.
+
+        Returns
+        -------
+        None
+
+        Raises
+        ------
+        triclast.errors.SceneError
+            An option is out of range; the message names it as its command-line option.
+
+        Examples
+        --------
         >>> PaperOptions(e0=-3)
         Traceback (most recent call last):
         ...
@@ -130,6 +197,18 @@ accuracy: dict[str, Any] = {})
             raise SceneError("--snapshots names a pass twice")
 
     def as_dict(self) -> dict[str, Any]:
+        """The options as JSON values (summary.json, the checkpoint).
+
+        Returns
+        -------
+        dict
+            Every field by name, the tuples as lists.
+
+        Examples
+        --------
+        >>> PaperOptions(snapshots=(5,)).as_dict()["snapshots"]
+        [5]
+        """
         d = dataclasses.asdict(self)
         d["snapshots"] = list(self.snapshots)
         d["seeds"] = list(self.seeds)
@@ -137,6 +216,23 @@ accuracy: dict[str, Any] = {})
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> PaperOptions:
+        """The options :meth:`as_dict` wrote, validated.
+
+        Parameters
+        ----------
+        d : mapping
+            Fields by name (those left out take their defaults).
+
+        Returns
+        -------
+        PaperOptions
+            The options.
+
+        Examples
+        --------
+        >>> PaperOptions.from_dict({"fig4": False, "snapshots": [2, 4]}).snapshots
+        (2, 4)
+        """
         d = dict(d)
         d["snapshots"] = tuple(d.get("snapshots", ()))
         d["seeds"] = tuple(d.get("seeds", ()))
