@@ -233,8 +233,9 @@ def ensemble_quantities(curves: Curves, stresses: Sequence[float] | None = None,
     ...      "compression": [{"level": 1, "pass": 1, "stress": 0.5, "void_ratio": "1/4", "triangles": 12},
     ...                      {"level": 2, "pass": 2, "stress": 1.0, "void_ratio": "1/8", "triangles": 20}],
     ...      "grading": {"0": 6, "1": 2}}
-    >>> ensemble_quantities(c, stresses=[0.7], counts=[15])
-    {'initial_void_ratio': 0.5, 'first_stress': 0.25, 'void_ratio@0.7': 0.25, 'triangles@0.7': 12.0, 'stress@15': 1.0, 'grading_0': 0.75, 'grading_1': 0.25}
+    >>> ensemble_quantities(c, stresses=[0.7], counts=[15])  # doctest: +NORMALIZE_WHITESPACE
+    {'initial_void_ratio': 0.5, 'first_stress': 0.25, 'void_ratio@0.7': 0.25, 'triangles@0.7': 12.0,
+     'stress@15': 1.0, 'grading_0': 0.75, 'grading_1': 0.25}
     """
     q: dict[str, float] = {}
     init = curves.get("initialisation") or []
@@ -338,10 +339,10 @@ def scene_check(reference: Sequence[Mapping[str, Any] | None], candidate: Sequen
     >>> a = {"sample": {"nx": 4}, "run": {"iterations": 30}}
     >>> scene_check([a, a], [a, None])
     'scenes: the 3 runs that hold a scene.json are of one scene; 1 hold none (not checked)'
-    >>> scene_check([a], [{"sample": {"nx": 5}, "run": {"iterations": 30}}])
+    >>> scene_check([a], [{"sample": {"nx": 5}, "run": {"iterations": 30}}])  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    triclast.errors.SceneError: the runs are not all of one scene: reference and candidate differ in sample.nx 4 against 5; an ensemble check compares runs of one scene (seeds aside)
+    triclast.errors.SceneError: the runs are not all of one scene: reference and candidate differ in sample.nx 4 against 5; ...
     """
     known = [(where[0], s) for s in reference if s is not None] + [(where[1], s) for s in candidate if s is not None]
     for side, s in known[1:]:

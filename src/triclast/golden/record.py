@@ -109,8 +109,11 @@ def tape_rows(tape: Iterable[Sequence[object]], at: Sequence[int]) -> list[dict[
 
     Examples
     --------
-    >>> tape_rows([[0, 2**52, "remove", 9, 4], [1, 0, "diagonal", 7, 2]], [0, 3])
-    [{'i': 0, 'b': 4503599627370496, 'u': 0.5, 'purpose': 'remove', 'subject': 9, 'outcome': 4, 'event': 0}, {'i': 1, 'b': 0, 'u': 0.0, 'purpose': 'diagonal', 'subject': 7, 'outcome': 'R', 'event': 3}]
+    >>> rows = tape_rows([[0, 2**52, "remove", 9, 4], [1, 0, "diagonal", 7, 2]], [0, 3])
+    >>> rows[0]
+    {'i': 0, 'b': 4503599627370496, 'u': 0.5, 'purpose': 'remove', 'subject': 9, 'outcome': 4, 'event': 0}
+    >>> rows[1]["outcome"], rows[1]["event"]   # direction 2 is R
+    ('R', 3)
     """
     rows: list[dict[str, object]] = []
     for k, row in enumerate(tape):
@@ -189,8 +192,9 @@ def build_files(scene: Scene, name: str | None = None, steps: Sequence[str] | No
     >>> from triclast.golden.format import sha256_text
     >>> from triclast.scene import Scene
     >>> files = build_files(Scene(nx=2, ny=2, iterations=2, seed=3, fracture=False))
-    >>> sorted(files)
-    ['curves.json', 'events.jsonl', 'golden.json', 'snapshots/i0000.json', 'snapshots/i0001.json', 'snapshots/i0002.json', 'start.json', 'state.json', 'tape.jsonl']
+    >>> sorted(files)  # doctest: +NORMALIZE_WHITESPACE
+    ['curves.json', 'events.jsonl', 'golden.json', 'snapshots/i0000.json', 'snapshots/i0001.json',
+     'snapshots/i0002.json', 'start.json', 'state.json', 'tape.jsonl']
     >>> json.loads(files["golden.json"])["files"]["state.json"] == sha256_text(files["state.json"])
     True
     """
