@@ -66,3 +66,36 @@ def test_figure_8b_legend_covers_neither_curve(name):
         assert covered(ax2.get_legend().get_window_extent(), drawn_points(ax2)) > 0
         plt.close(fig2)
     plt.close(fig)
+
+
+def test_figure_7b_a_sub_sample_whose_e_never_changes_draws_no_empty_legend(tmp_path):
+    """A run whose one completed level leaves the sub-sample's e as it was: panel (b) has nothing to normalise.
+
+    It says so, and draws no legend without entries (matplotlib warned of one).
+    """
+    import warnings
+
+    from triclast.paper import PaperOptions, reproduce
+    from triclast.paper.analysis import analyse, read_run
+    from triclast.paper.figures import draw_all
+    from triclast.runfolder import RunFolder
+    from triclast.scene import Scene
+
+    scene, opt = Scene(nx=2, ny=2, iterations=2, passes=2, seed=1), PaperOptions(fig4=False, figures=False, implicit_passes=2)
+    with RunFolder(tmp_path / "p", command="paper") as rf:
+        reproduce(scene, rf, opt, log=None)
+        me = read_run(tmp_path / "p")
+        assert len(me["curve"]) == 1 and me["work_equation"][-1]["e_area"] == me["readings"][0]["fixed"]
+        drawn = {}
+        with warnings.catch_warnings(record=True) as seen:
+            warnings.simplefilter("always")
+            draw_all(scene, opt, lambda n, ax, name, caption, dpi=None: drawn.setdefault(name, ax.figure), rf, me, [me],
+                     analyse(scene, opt, me, [me]))
+    try:
+        assert not [w for w in seen if "legend" in str(w.message)], [str(w.message) for w in seen]
+        panel_b = drawn["fig07b_work_equation"].axes[1]
+        assert panel_b.get_legend() is None
+        assert [t.get_text() for t in panel_b.texts] == ["e does not change: no shape to normalise"]
+    finally:
+        for f in drawn.values():
+            plt.close(f)

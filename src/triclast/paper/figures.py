@@ -243,7 +243,9 @@ def work_equation_figure(scene: Scene, opt: PaperOptions, me: Mapping[str, Any],
                         ls="--", label="implicit model, eq. 5 (figure 7)")
         for ax in (a1, a2):
             ax.set_xlabel(SIGMA)
-            _log_x(ax)
+        _log_x(a1)
+        # a sub-sample whose e never changes has no shape to normalise (only the implicit model's, when drawn)
+        _log_x(a2, "no completed stress level: nothing to draw" if total else "e does not change: no shape to normalise")
         a2.axhline(0, color="0.6", lw=0.5)
         a2.axhline(1, color="0.6", lw=0.5)
         a1.set_ylabel(E_LABEL)
@@ -251,7 +253,8 @@ def work_equation_figure(scene: Scene, opt: PaperOptions, me: Mapping[str, Any],
         a1.set_title(f"(a) the sub-sample (seed {me['seed']}): the same fractures, two ways to $e$")
         a2.set_title("(b) normalised: the shapes alone (0 at the start, 1 at the end)")
         a1.legend(loc="upper center", bbox_to_anchor=(0.5, -0.17), frameon=False, borderaxespad=0)  # the curves fill (a)
-        a2.legend(loc="best")
+        if a2.get_legend_handles_labels()[1]:
+            a2.legend(loc="best")
     fig.tight_layout()
     return a1
 
