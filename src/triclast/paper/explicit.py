@@ -19,7 +19,16 @@ __all__ = ["tables", "fit_dict", "work_equation_eq4", "CompressionReporters", "F
 
 
 class CompressionReporters(TypedDict):
-    """The reporters the paper's compression runs for figures 9-11 (:func:`triclast.paper.run.compression_reporters`)."""
+    """The reporters the paper's compression runs for figures 9-11 (:func:`triclast.paper.run.compression_reporters`).
+
+    Examples
+    --------
+    >>> reps = CompressionReporters(flow=BoundaryFlow(Scene().subsample), settlement=Settlement(),
+    ...                             readings=VoidRatioReadings(Scene().subsample), grading=GradingHistory(Scene().subsample),
+    ...                             fractures=SubsampleFractures(Scene().subsample))
+    >>> sorted(reps)
+    ['flow', 'fractures', 'grading', 'readings', 'settlement']
+    """
 
     flow: BoundaryFlow
     settlement: Settlement
@@ -29,7 +38,26 @@ class CompressionReporters(TypedDict):
 
 
 def fit_dict(fit: measures.FractalFit | None) -> dict[str, Any] | None:
-    """A :class:`~triclast.measures.FractalFit` as JSON-ready numbers (None stays None; ``D`` None: no power law)."""
+    """A :class:`~triclast.measures.FractalFit` as JSON-ready numbers (None stays None; ``D`` None: no power law).
+
+    Parameters
+    ----------
+    fit : triclast.measures.FractalFit or None
+        A fit of a grading (:func:`triclast.measures.fractal_fit`).
+
+    Returns
+    -------
+    dict or None
+        Its fields by name; None for None.
+
+    Examples
+    --------
+    >>> n = [round(1000 * 2 ** (0.75 * r)) for r in range(14)]
+    >>> counts = [n[0]] + [b - a for a, b in zip(n, n[1:])][:11] + [40, 3]
+    >>> d = fit_dict(measures.fractal_fit([(r, 2 ** (-r / 2), c) for r, c in enumerate(counts)]))
+    >>> round(d["D"], 2), d["sizes"], d["power_law"], fit_dict(None)
+    (1.5, 11, True, None)
+    """
     if fit is None:
         return None
     return {"D": fit.D, "slope": fit.slope, "r2": fit.r2, "d_min": fit.d_min, "d_max": fit.d_max, "sizes": fit.sizes,
@@ -56,9 +84,23 @@ def work_equation_eq4(e0: float, levels: Iterable[Mapping[str, Any]], e_end: flo
     the end); None when the area-based e did not fall (no positive K gives a
     rise) or nothing broke.
 
-    Returns ``{"K": K or None, "rows": [{"stress", "fractures", "sum_B_d", "W", "e_work"}, ...]}``,
-    W the cumulative Σ (1/σ) Σ B_r d_r and e_work None without a K.
+    Parameters
+    ----------
+    e0 : float
+        The sub-sample's void ratio at the start of the compression.
+    levels : iterable of mapping
+        Each level's ``stress`` and ``by_generation`` (the sub-sample's fractures, :class:`~triclast.reporters.SubsampleFractures`).
+    e_end : float or None
+        The area-based void ratio at the end (R13); None: no K is fitted.
 
+    Returns
+    -------
+    dict
+        ``{"K": K or None, "rows": [{"stress", "fractures", "sum_B_d", "W", "e_work"}, ...]}``,
+        W the cumulative Σ (1/σ) Σ B_r d_r and e_work None without a K.
+
+    Examples
+    --------
     >>> w = work_equation_eq4(0.25, [{"stress": 1.0, "by_generation": {0: 2}}, {"stress": 2.0, "by_generation": {0: 2}}], 0.2)
     >>> round(w["K"], 6), [round(r["e_work"], 6) for r in w["rows"]]
     (0.013607, [0.21644, 0.2])
@@ -92,6 +134,46 @@ def tables(scene: Scene, final: State, fracture: Fracture,
     form on the sub-sample's own fractures, K fitted to the area-based
     total), fractal_history.csv (the fractal fit of the sub-sample after
     every level).
+
+    Parameters
+    ----------
+    scene : triclast.scene.Scene
+        The run's scene (its slices and layers).
+    final : triclast.state.State
+        The final state.
+    fracture : triclast.effects.fracture.Fracture
+        The compression's fracture effect (its curve, R18).
+    reps : CompressionReporters
+        The compression's reporters.
+    folder : triclast.runfolder.RunFolder
+        The open run folder.
+    opt : PaperOptions
+        The run's options.
+
+    Returns
+    -------
+    dict
+        ``fractal`` (the number and mass fits of the final grading, :func:`fit_dict`),
+        ``slices``, ``slices_full``, ``slices_1d0`` (exact porosities) and ``work_K``.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> from triclast.paper.run import compression_reporters, reporter_list
+    >>> scene = Scene(nx=2, ny=2, iterations=2, passes=2, seed=1)
+    >>> sim = scene.build_simulation()
+    >>> reps = compression_reporters(scene)
+    >>> sim.reporters.extend(reporter_list(reps))
+    >>> sim.initialise(scene.iterations)
+    >>> sim.compress()
+    'passes'
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     with RunFolder(Path(d) / "run", command="paper") as rf:
+    ...         out = tables(scene, sim.state, sim.effect("fracture"), reps, rf, PaperOptions(fig4=False))
+    ...     written = sorted(p.name for p in rf.path.iterdir())
+    >>> len(out["slices"]) == scene.slices, written[:4]
+    (True, ['compression.csv', 'flow.csv', 'fractal_history.csv', 'grading.csv'])
     """
     curve = fracture.curve
     write_curve(folder, curve)

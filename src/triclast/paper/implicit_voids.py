@@ -22,9 +22,41 @@ FILES = ("implicit_compression.csv", "implicit_grading.csv", "implicit_grading_h
 
 
 class PlotModule(Protocol):
-    """What :func:`stage` draws figure 5 with: the module :mod:`triclast.plot`, imported once matplotlib's backend is set."""
+    """What :func:`stage` draws figure 5 with: the module :mod:`triclast.plot`, imported once matplotlib's backend is set.
 
-    def draw_weibull(self) -> matplotlib.axes.Axes: ...
+    A structural type (:class:`typing.Protocol`): the driver hands in the module itself.
+
+    Parameters
+    ----------
+    *args, **kwargs
+        Not taken: a protocol is not instantiated.
+
+    Examples
+    --------
+    >>> from triclast import plot
+    >>> module: PlotModule = plot
+    >>> callable(module.draw_weibull)
+    True
+    """
+
+    def draw_weibull(self) -> matplotlib.axes.Axes:
+        """Figure 5: the Weibull survival probability against the stress, for a few moduli (R16).
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+            The figure's axes.
+
+        Examples
+        --------
+        >>> import matplotlib.pyplot as plt
+        >>> from triclast import plot
+        >>> ax = plot.draw_weibull()
+        >>> bool(ax.get_xlabel()), bool(ax.get_ylabel())
+        (True, True)
+        >>> plt.close(ax.figure)
+        """
+        ...
 
 
 def counts_by_level(n0: int, curve: Sequence[Mapping[str, Any]]) -> list[dict[int, int]]:
@@ -35,6 +67,20 @@ def counts_by_level(n0: int, curve: Sequence[Mapping[str, Any]]) -> list[dict[in
     ``by_generation``; returns one ``{r: n}`` per point, the first (before
     any level) ``{0: n0}``.
 
+    Parameters
+    ----------
+    n0 : int
+        The triangles of generation 0 at the start (the solid array's ``2 nx ny``).
+    curve : sequence of mapping
+        The implicit run's level points, each with ``by_generation`` (the fractures of each generation during it).
+
+    Returns
+    -------
+    list of dict of int to int
+        The counts before the first level and after each one, generations with none left out.
+
+    Examples
+    --------
     >>> counts_by_level(4, [{"by_generation": {0: 1}}, {"by_generation": {0: 1, 1: 1}}])
     [{0: 4}, {0: 3, 1: 2}, {0: 2, 1: 3, 2: 2}]
     """
@@ -51,7 +97,54 @@ def counts_by_level(n0: int, curve: Sequence[Mapping[str, Any]]) -> list[dict[in
 
 def stage(scene: Scene, opt: PaperOptions, plot: PlotModule, fig: FigureWriter, folder: RunFolder, progress: Progress | None,
           say: Say) -> dict[str, Any]:
-    """Figures 5-7: the Weibull function and the implicit-voids model (R19); returns the stage's results."""
+    """Figures 5-7: the Weibull function and the implicit-voids model (R19); returns the stage's results.
+
+    Writes implicit_compression.csv, implicit_grading.csv and
+    implicit_grading_history.csv (:data:`FILES`); figures 6 and 7 only
+    with ``opt.figures``.
+
+    Parameters
+    ----------
+    scene : triclast.scene.Scene
+        The run's scene (the solid array's size, the Weibull parameters, the seed).
+    opt : PaperOptions
+        The run's options: the work equation's K and e0, the implicit model's stop rule.
+    plot : PlotModule
+        :mod:`triclast.plot`, imported once matplotlib's backend is set.
+    fig : FigureWriter
+        Where the figures go.
+    folder : triclast.runfolder.RunFolder
+        The open run folder.
+    progress : callable or None
+        The progress hook (its stage ``"implicit"``).
+    say : callable
+        Where the stage's one-line message goes.
+
+    Returns
+    -------
+    dict
+        ``passes``, ``triangles``, ``K``, ``e0``, ``final_void_ratio``,
+        ``stress``, ``fractal_dimension``, ``shape`` (the curve's shape,
+        :func:`triclast.paper.report.shape_of_curve`) and ``seconds``.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> import matplotlib.pyplot as plt
+    >>> from triclast import plot
+    >>> drawn = []
+    >>> def collect(n, ax, name, caption, dpi=None):
+    ...     drawn.append(n)
+    ...     plt.close(ax.figure)
+    >>> scene, opt = Scene(nx=2, ny=2, seed=1), PaperOptions(fig4=False, implicit_passes=3)
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     with RunFolder(Path(d) / "run", command="paper") as rf:
+    ...         res = stage(scene, opt, plot, collect, rf, None, lambda line: None)
+    ...     written = sorted(p.name for p in rf.path.iterdir())
+    >>> drawn, res["passes"], written == sorted(FILES + ("run.json",))
+    ([5, 6, 7], 3, True)
+    """
     from triclast import measures
     from triclast.implicit import ImplicitModel
     from triclast.paper import figures

@@ -63,6 +63,28 @@ def check_scene(scene: Scene) -> None:
 
     Figure 1 is the solid array, and the implicit model of figures 5-7
     divides the same nx x ny squares; a hand-made sample has neither.
+
+    Parameters
+    ----------
+    scene : triclast.scene.Scene
+        The scene to reproduce the paper with.
+
+    Returns
+    -------
+    None
+
+    Raises
+    ------
+    triclast.errors.SceneError
+        *scene* is a hand-made sample (``sample.triangles``).
+
+    Examples
+    --------
+    >>> check_scene(Scene(nx=2, ny=2))
+    >>> check_scene(Scene(width=2, height=2, triangles=[{"p": [0, 0], "q": [1, 0], "r": [0, 1]}]))  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    triclast.errors.SceneError: triclast paper reproduces the paper from the solid array (sample.nx x sample.ny); ...
     """
     if scene.triangles is not None:
         raise SceneError("triclast paper reproduces the paper from the solid array (sample.nx x sample.ny); "
@@ -82,7 +104,25 @@ def _exact(e: Fraction | float) -> str:
 
 def compression_reporters(scene: Scene, progress: Mapping[str, Any] | None = None
                           ) -> explicit.CompressionReporters:
-    """The measures the paper's figures 9-11 need during the compression (restored from a checkpoint's *progress*)."""
+    """The measures the paper's figures 9-11 need during the compression (restored from a checkpoint's *progress*).
+
+    Parameters
+    ----------
+    scene : triclast.scene.Scene
+        The run's scene (its sub-sample, R13).
+    progress : mapping or None
+        A checkpoint's reporters' progress; each reporter restores its own key.  None: new reporters.
+
+    Returns
+    -------
+    CompressionReporters
+        The boundary flow, the settlement, the void ratio readings, the grading history and the sub-sample's fractures.
+
+    Examples
+    --------
+    >>> sorted(compression_reporters(Scene(nx=2, ny=2)))
+    ['flow', 'fractures', 'grading', 'readings', 'settlement']
+    """
     # the settlement first: the readings after it reuse its surface height of the same state
     reps: explicit.CompressionReporters = {
         "flow": BoundaryFlow(scene.subsample), "settlement": Settlement(), "readings": VoidRatioReadings(scene.subsample),
@@ -101,7 +141,23 @@ def compression_reporters(scene: Scene, progress: Mapping[str, Any] | None = Non
 
 
 def reporter_list(reps: explicit.CompressionReporters) -> list[Reporter]:
-    """The compression's reporters in the order they run (the settlement before the readings that reuse it)."""
+    """The compression's reporters in the order they run (the settlement before the readings that reuse it).
+
+    Parameters
+    ----------
+    reps : CompressionReporters
+        :func:`compression_reporters`'s.
+
+    Returns
+    -------
+    list of triclast.reporters.Reporter
+        Flow, settlement, readings, grading, fractures.
+
+    Examples
+    --------
+    >>> [type(r).__name__ for r in reporter_list(compression_reporters(Scene(nx=2, ny=2)))]
+    ['BoundaryFlow', 'Settlement', 'VoidRatioReadings', 'GradingHistory', 'SubsampleFractures']
+    """
     return [reps["flow"], reps["settlement"], reps["readings"], reps["grading"], reps["fractures"]]
 
 
@@ -140,6 +196,18 @@ executor: SerialExecutor | LocalExecutor | DaskExecutor | None = None) -> dict[s
     -------
     dict
         The summary written to summary.json.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> scene = Scene(nx=2, ny=2, iterations=2, passes=2, seed=1)
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     with RunFolder(Path(d) / "paper", command="paper") as rf:
+    ...         s = reproduce(scene, rf, PaperOptions(fig4=False, figures=False), log=None)
+    ...     written = {p.name for p in rf.path.iterdir()}
+    >>> s["final"]["passes"], {"compression.csv", "state_final.json", "summary.json"} <= written
+    (2, True)
     """
     check_scene(scene)
     opt = options or PaperOptions()
@@ -398,7 +466,31 @@ def _stages(scene: Scene, folder: RunFolder, opt: PaperOptions, progress: Progre
 
 
 def seed_task(task: Task, root: str | Path) -> Row:
-    """Run one seed's paper data into ``root/tasks/<name>/``; returns its ensemble row (never raises but for Ctrl-C)."""
+    """Run one seed's paper data into ``root/tasks/<name>/``; returns its ensemble row (never raises but for Ctrl-C).
+
+    Parameters
+    ----------
+    task : triclast.ensemble.tasks.Task
+        The seed's task (:func:`triclast.paper.seeds.tasks_for`): its scene, seed and paper options.
+    root : str or pathlib.Path
+        The seeds' ensemble folder.
+
+    Returns
+    -------
+    Row
+        ``status`` ``"complete"`` with the run's final numbers, or ``"failed"`` with the error and its traceback.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from triclast.paper.seeds import tasks_for
+    >>> task, = tasks_for(Scene(nx=2, ny=2, iterations=2, passes=2), PaperOptions(fig4=False, seeds=(5,)))
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     row = seed_task(task, d)
+    ...     wrote = (Path(d) / "tasks" / "seed0005" / "summary.json").exists()
+    >>> row["status"], row["seed"], row["passes"], wrote
+    ('complete', 5, 2, True)
+    """
     folder = Path(root) / "tasks" / task.name
     row: Row = {"task": task.name, "seed": task.seed}
     t0 = time.perf_counter()

@@ -33,6 +33,19 @@ class SeedTask(Protocol):
     """What runs one seed: writes ``root/tasks/<name>/`` and returns the seed's row, never raising but for Ctrl-C.
 
     :func:`triclast.paper.run.seed_task` is the one; the driver hands it in, so that this stage never imports the driver.
+    A structural type (:class:`typing.Protocol`).
+
+    Parameters
+    ----------
+    *args, **kwargs
+        Not taken: a protocol is not instantiated.
+
+    Examples
+    --------
+    >>> from triclast.paper.run import seed_task
+    >>> runs_one_seed: SeedTask = seed_task
+    >>> callable(runs_one_seed)
+    True
     """
 
     def __call__(self, task: Task, root: str) -> Row: ...
@@ -47,6 +60,27 @@ def _task_options(opt: PaperOptions) -> dict[str, Any]:
 
 
 def tasks_for(scene: Scene, opt: PaperOptions) -> list[Task]:
+    """The ensemble tasks of the further seeds: *scene* at each seed of ``opt.seeds``, data files only.
+
+    Parameters
+    ----------
+    scene : triclast.scene.Scene
+        The main run's scene (seed A's).
+    opt : PaperOptions
+        The main run's options; each task runs them without figures, further seeds or snapshots.
+
+    Returns
+    -------
+    list of triclast.ensemble.tasks.Task
+        One task a seed, named ``seedNNNN``, in the order of ``opt.seeds``.
+
+    Examples
+    --------
+    >>> import json
+    >>> ts = tasks_for(Scene(nx=2, ny=2, iterations=2, passes=2), PaperOptions(fig4=False, seeds=(3, 4)))
+    >>> [(t.name, t.seed) for t in ts], json.loads(ts[0].options)["paper"]["figures"]
+    ([('seed0003', 3), ('seed0004', 4)], False)
+    """
     from triclast import ensemble as ens
 
     return ens.make_tasks(scene, list(opt.seeds), options={"paper": _task_options(opt)})
@@ -56,7 +90,48 @@ def run(scene: Scene, opt: PaperOptions, folder: RunFolder, seed_task: SeedTask,
         say: Say | None = None, progress: bool = True) -> list[dict[str, Any]]:
     """Run the further seeds into ``folder/seeds``, each by *seed_task*.
 
-    Returns their data, a :func:`~triclast.paper.analysis.read_run` dict a seed.
+    Complete seeds of an earlier, stopped run are not run again
+    (:func:`triclast.ensemble.run_ensemble`).
+
+    Parameters
+    ----------
+    scene : triclast.scene.Scene
+        The main run's scene.
+    opt : PaperOptions
+        The main run's options (``opt.seeds`` the further seeds).
+    folder : triclast.runfolder.RunFolder
+        The main run's open folder; the seeds go in its ``seeds/``.
+    seed_task : SeedTask
+        What runs one seed.
+    executor : triclast.ensemble.executors.Executor or None
+        Where the seeds run; None: this process, one after the other.
+    say : callable or None
+        Where the stage's one-line message goes; None: nowhere.
+    progress : bool
+        Show the ensemble's progress bar.
+
+    Returns
+    -------
+    list of dict
+        The seeds' data, a :func:`~triclast.paper.analysis.read_run` dict a seed, in the order of ``opt.seeds``.
+
+    Raises
+    ------
+    triclast.errors.SceneError
+        A seed failed (the message names the first and its error).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> from triclast.paper.run import seed_task
+    >>> scene, opt = Scene(nx=2, ny=2, iterations=2, passes=2), PaperOptions(fig4=False, seeds=(3, 4))
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     with RunFolder(Path(d) / "paper", command="paper") as rf:
+    ...         data = run(scene, opt, rf, seed_task, say=print, progress=False)  # doctest: +ELLIPSIS
+    seeds: 2 further seeds (2 run now, 0 already complete) in ... s
+    >>> [(d["seed"], d["final_triangles"] > 0) for d in data]
+    [(3, True), (4, True)]
     """
     from triclast import ensemble as ens
     from triclast.errors import SceneError
