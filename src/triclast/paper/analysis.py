@@ -22,8 +22,9 @@ from triclast.scene import Scene
 __all__ = ["read_run", "read_fig4", "analyse", "spread", "curve_story", "flow_story", "level_flow", "yields",
            "settlement_story", "work_story", "YIELD_LABELS", "MAIN_YIELD"]
 
-#: the yield rules the report reads (the share of the initial triangles fractured), and the one it leads with
+#: the yield rules the report reads (the share of the initial triangles fractured)
 YIELD_LABELS = {"1%": (1, 100), "5%": (5, 100), "25%": (25, 100)}
+#: the yield rule the report leads with
 MAIN_YIELD = "5%"
 
 
@@ -53,13 +54,62 @@ def _csv(path: str | Path) -> list[dict[str, Any]] | None:
 
 
 def read_fig4(folder: str | Path) -> list[tuple[str, list[float]]] | None:
-    """fig04_periods.csv of a paper run in *folder*: ``(iterations, layer porosities)`` per period (None without the file)."""
+    r"""fig04_periods.csv of a paper run in *folder*: ``(iterations, layer porosities)`` per period (None without the file).
+
+    Parameters
+    ----------
+    folder : str or pathlib.Path
+        The run's folder.
+
+    Returns
+    -------
+    list of (str, list of float) or None
+        Each period's label (``"1-1000"``) and its layers' porosities, bottom layer first.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     _ = (Path(d) / "fig04_periods.csv").write_text("iterations,layer_1,layer_2\n1-1000,1/2,0.25\n")
+    ...     read_fig4(d), read_fig4(Path(d) / "elsewhere")
+    ([('1-1000', [0.5, 0.25])], None)
+    """
     rows = _csv(Path(folder) / "fig04_periods.csv")
     return None if rows is None else [(r["iterations"], [v for k, v in r.items() if k.startswith("layer_")]) for r in rows]
 
 
 def read_run(folder: str | Path) -> dict[str, Any]:
-    """The data files of a paper run in *folder*, as plain numbers (None for a file the run did not write)."""
+    """The data files of a paper run in *folder*, as plain numbers (None for a file the run did not write).
+
+    Parameters
+    ----------
+    folder : str or pathlib.Path
+        The run's folder (a paper run, or one seed's of ``--seeds``).
+
+    Returns
+    -------
+    dict
+        ``folder``, ``seed``, ``curve`` (compression.csv's rows, with
+        ``by_generation``), each other CSV's rows by its stem (``flow``,
+        ``readings``, ``grading``, ...), ``fig4``, ``layers_loose``, and the
+        triangle counts of the loose, the 1193-iteration and the final
+        states.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from triclast.paper.run import reproduce
+    >>> from triclast.runfolder import RunFolder
+    >>> scene = Scene(nx=4, ny=4, iterations=10, passes=12, seed=1, m=3, a=3)
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     with RunFolder(Path(d) / "paper", command="paper") as rf:
+    ...         s = reproduce(scene, rf, PaperOptions(fig4=False, figures=False), log=None)
+    ...     me = read_run(rf.path)
+    >>> me["seed"], len(me["curve"]) == s["final"]["levels"], me["final_triangles"] == s["final"]["triangles"]
+    (1, True, True)
+    >>> me["curve"][0]["by_generation"], me["fig4"]
+    ({0: 3, 1: 1}, None)
+    """
     folder = Path(folder)
     scene = json.loads((folder / "scene.json").read_text())
     out: dict[str, Any] = {"folder": str(folder), "seed": scene.get("run", {}).get("seed", 0)}
@@ -89,6 +139,18 @@ def read_run(folder: str | Path) -> dict[str, Any]:
 def spread(values: Iterable[float | None]) -> dict[str, float] | None:
     """{"median", "p5", "p95", "n"} of the numbers in *values* that are not None (None when there are none).
 
+    Parameters
+    ----------
+    values : iterable of float or None
+        One number a seed; None (and NaN) for a seed that has none.
+
+    Returns
+    -------
+    dict or None
+        The median, the 5th and 95th percentiles (linear interpolation) and how many numbers; None when there are none.
+
+    Examples
+    --------
     >>> spread([1, 2, 3, None])
     {'median': 2.0, 'p5': 1.1, 'p95': 2.9, 'n': 3}
     """
@@ -114,6 +176,20 @@ def curve_story(e0: float, curve: Sequence[Mapping[str, Any]]) -> dict[str, floa
     ``e_min`` with where they occur (the same share); ``net`` = e0 - e_end;
     ``fall1``, ``fall2``, ``early`` as :func:`triclast.ensemble.calibrate.curve_shape`.
 
+    Parameters
+    ----------
+    e0 : float
+        The loose sample's void ratio (the sub-sample's, R13).
+    curve : sequence of mapping
+        The level points: ``stress`` and ``void_ratio``.
+
+    Returns
+    -------
+    dict or None
+        The numbers above, with the stresses they occur at; None for an empty curve.
+
+    Examples
+    --------
     >>> st = curve_story(0.2, [{"stress": 1.0, "void_ratio": 0.2}, {"stress": 10.0, "void_ratio": 0.2},
     ...                        {"stress": 100.0, "void_ratio": 0.19}])
     >>> st["flat_until"], st["net"] == 0.2 - 0.19, st["early"]
@@ -140,11 +216,39 @@ def curve_story(e0: float, curve: Sequence[Mapping[str, Any]]) -> dict[str, floa
             "range": max(es + [e0]) - min(es + [e0])}
 
 
+#: the flows of a row of flow.csv (:class:`triclast.reporters.BoundaryFlow`): solid area into and out of the sub-sample, d0^2
 FLOW_KEYS = ("in_top_whole", "in_top_fragments", "out_bottom_whole", "out_bottom_fragments")
 
 
+def _example_flow() -> list[dict[str, Any]]:
+    """The examples' flow.csv: three passes, two levels; half a unit of fragments in at pass 2, a whole unit out at pass 3."""
+    zero = dict.fromkeys(FLOW_KEYS, 0.0)
+    return [{"pass": 1, "level": 0, "stress": 1.0, "fractures": 2, "level_complete": False, **zero, "solid": 10.0},
+            {"pass": 2, "level": 0, "stress": 1.0, "fractures": 1, "level_complete": True, **zero, "in_top_fragments": 0.5,
+             "solid": 10.5},
+            {"pass": 3, "level": 1, "stress": 2.0, "fractures": 3, "level_complete": True, **zero, "out_bottom_whole": 1.0,
+             "solid": 9.5}]
+
+
 def level_flow(flow: Iterable[Mapping[str, Any]] | None) -> list[dict[str, float]]:
-    """The flow rows summed over each completed level: one dict per level (stress, the four flows, solid after it)."""
+    """The flow rows summed over each completed level: one dict per level (stress, the four flows, solid after it).
+
+    Parameters
+    ----------
+    flow : iterable of mapping or None
+        flow.csv's rows, one a pass.
+
+    Returns
+    -------
+    list of dict
+        One a completed level: its ``level``, ``pass`` (the last), ``stress``,
+        the four :data:`FLOW_KEYS` summed over its passes, and ``solid`` after it.
+
+    Examples
+    --------
+    >>> [(r["level"], r["in_top_fragments"], r["out_bottom_whole"], r["solid"]) for r in level_flow(_example_flow())]
+    [(0, 0.5, 0.0, 10.5), (1, 0.0, 1.0, 9.5)]
+    """
     out: list[dict[str, float]] = []
     acc: dict[str, float] | None = None
     for r in flow or ():
@@ -165,6 +269,33 @@ def flow_story(flow: Sequence[Mapping[str, Any]] | None, curve: Sequence[Mapping
 
     *until*: a stress; ``in_until`` and ``out_until`` are the flows up to it
     (e.g. to the curve's highest e).
+
+    Parameters
+    ----------
+    flow : sequence of mapping or None
+        flow.csv's rows, one a pass.
+    curve : sequence of mapping
+        The level points (``stress``).
+    e0 : float
+        The sub-sample's void ratio at the start.
+    until : float or None
+        A stress; None: ``in_until`` and ``out_until`` are 0.
+
+    Returns
+    -------
+    dict or None
+        The totals of each flow, in and out, the net, the solid area at
+        the start and the end, the first pass with any flow (and its
+        stress, and the fractures before it), the net flow of the first
+        half of the log-stress range, and ``de_per_area``; None without flow or curve.
+
+    Examples
+    --------
+    >>> st = flow_story(_example_flow(), [{"stress": 1.0}, {"stress": 2.0}], 0.25, until=1.0)
+    >>> st["in_top"], st["out_bottom"], st["net"], st["solid_start"], st["solid_end"]
+    (0.5, 1.0, -0.5, 10.0, 9.5)
+    >>> st["first_flow_pass"], st["fractures_before_flow"], st["in_until"], st["out_until"], st["region"]
+    (2, 2, 0.5, 0.0, 12.5)
     """
     if not flow or not curve:
         return None
@@ -198,7 +329,27 @@ def flow_story(flow: Sequence[Mapping[str, Any]] | None, curve: Sequence[Mapping
 
 
 def yields(flow: Sequence[Mapping[str, Any]] | None, n0: int | None) -> dict[str, dict[str, Any] | None]:
-    """The yield points of a run under each rule of :data:`YIELD_LABELS` (:func:`triclast.measures.yield_point` on flow.csv)."""
+    """The yield points of a run under each rule of :data:`YIELD_LABELS` (:func:`triclast.measures.yield_point` on flow.csv).
+
+    Parameters
+    ----------
+    flow : sequence of mapping or None
+        flow.csv's rows (their ``fractures``).
+    n0 : int or None
+        The loose sample's triangles.
+
+    Returns
+    -------
+    dict of str to dict or None
+        For each rule, the first pass by which that share of the *n0*
+        triangles has broken (its ``pass``, ``stress``, ``fractures``), or None.
+
+    Examples
+    --------
+    >>> ys = yields(_example_flow(), 100)
+    >>> ys["1%"]["pass"], ys["5%"]["pass"], ys["25%"]
+    (1, 3, None)
+    """
     from fractions import Fraction
 
     from triclast.measures import yield_point
@@ -216,6 +367,30 @@ def settlement_story(rows: Sequence[Mapping[str, Any]] | None, s_from: float | N
     ratio below the surface; ``top_drop``: of the highest point; the early
     shares of the centroid's and the surface's fall, from the first pass and
     from *s_from* (a yield stress), as :func:`triclast.ensemble.calibrate.curve_shape`.
+
+    Parameters
+    ----------
+    rows : sequence of mapping or None
+        settlement.csv's rows (:class:`triclast.reporters.Settlement`): ``pass``,
+        ``stress``, ``top``, ``surface``, ``centroid``, ``whole``.
+    s_from : float or None
+        A stress (the yield's) the ``early_*_yield`` shares count from.
+
+    Returns
+    -------
+    dict or None
+        The starts, ends and drops of the centroid, the surface and the top,
+        the whole sample's void ratio's fall, the first pass the centroid
+        moves, the early shares; None with fewer than two rows.
+
+    Examples
+    --------
+    >>> rows = [{"pass": 0, "stress": None, "top": 4.0, "surface": 3.5, "centroid": 1.75, "whole": 0.25},
+    ...         {"pass": 1, "stress": 1.0, "top": 4.0, "surface": 3.5, "centroid": 1.75, "whole": 0.25},
+    ...         {"pass": 2, "stress": 2.0, "top": 3.5, "surface": 3.0, "centroid": 1.5, "whole": 0.125}]
+    >>> st = settlement_story(rows)
+    >>> st["centroid_drop"], st["surface_drop"], st["whole_fall"], st["centroid_first_drop_pass"], st["passes"]
+    (0.25, 0.5, 0.125, 2, 2)
     """
     from triclast.ensemble.calibrate import curve_shape, shape_from
 
@@ -254,6 +429,32 @@ def work_story(e0: float, curve: Sequence[Mapping[str, Any]], fractures: Sequenc
     and ``half_area_at`` are where each has made half its change, as a
     share of the log-stress range; ``early_*`` as :func:`triclast.ensemble.calibrate.curve_shape`,
     ``early_*_yield`` from *s_yield*.
+
+    Parameters
+    ----------
+    e0 : float
+        The sub-sample's void ratio at the start.
+    curve : sequence of mapping
+        The level points.
+    fractures : sequence of mapping or None
+        subsample_fractures.csv's rows, one a level.
+    s_yield : float or None
+        The yield stress the ``early_*_yield`` shares count from.
+
+    Returns
+    -------
+    dict or None
+        ``K``, the fractures in the sub-sample and in all, the area-based e
+        at the end, the early shares and the half-change points; None
+        without fractures or curve.
+
+    Examples
+    --------
+    >>> curve = [{"stress": 1.0, "void_ratio": 0.225, "fractures": 3}, {"stress": 2.0, "void_ratio": 0.2, "fractures": 3}]
+    >>> fr = [{"stress": 1.0, "by_generation": {0: 2}}, {"stress": 2.0, "by_generation": {0: 2}}]
+    >>> w = work_story(0.25, curve, fr)
+    >>> round(w["K"], 6), w["fractures_subsample"], w["fractures_all"], w["half_area_at"]
+    (0.013607, 4, 6, 0.0)
     """
     from triclast.ensemble.calibrate import curve_shape, shape_from
     from triclast.paper.explicit import work_equation_eq4
@@ -283,7 +484,42 @@ def work_story(e0: float, curve: Sequence[Mapping[str, Any]], fractures: Sequenc
 
 
 def analyse(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], everyone: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
-    """The numbers of report.md: this run's (*me*) stories and, over *everyone* (this run first), their spread."""
+    """The numbers of report.md: this run's (*me*) stories and, over *everyone* (this run first), their spread.
+
+    Parameters
+    ----------
+    scene : triclast.scene.Scene
+        The run's scene.
+    opt : PaperOptions
+        The run's options (the implicit model's e0).
+    me : mapping
+        This run's data (:func:`read_run`).
+    everyone : sequence of mapping
+        Every seed's data, this run's first.
+
+    Returns
+    -------
+    dict
+        ``this`` (this run's stories: the curve, the flow, the readings,
+        the fractal fits, the yields, the settlement, the work equation,
+        the implicit model, the slices), ``seeds``; with several seeds also
+        ``spread`` (:func:`spread` of each number), ``fractal_bootstrap``
+        and ``runs``.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from triclast.paper.run import reproduce
+    >>> from triclast.runfolder import RunFolder
+    >>> scene, opt = Scene(nx=4, ny=4, iterations=10, passes=12, seed=1, m=3, a=3), PaperOptions(fig4=False, figures=False)
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     with RunFolder(Path(d) / "paper", command="paper") as rf:
+    ...         _ = reproduce(scene, rf, opt, log=None)
+    ...     me = read_run(rf.path)
+    >>> an = analyse(scene, opt, me, [me])
+    >>> an["seeds"], an["this"]["levels"], an["this"]["story"]["e0"] == me["readings"][0]["fixed"], "spread" in an
+    ([1], 2, True, False)
+    """
     from triclast.ensemble.calibrate import curve_shape, shape_from
     from triclast.measures import fractal_fit
     from triclast.paper.explicit import fit_dict

@@ -32,6 +32,44 @@ def study(scene: Scene, opt: PaperOptions, solid: State, fig: FigureWriter, fold
     The figure is drawn from fig04_periods.csv at the end of the run
     (:func:`triclast.paper.figures.average_porosity`), with the other seeds'
     band when there are any.
+
+    Parameters
+    ----------
+    scene : triclast.scene.Scene
+        The run's scene (its layers, sub-sample, seed).
+    opt : PaperOptions
+        The run's options: the study's iterations and period, the accuracy mode.
+    solid : triclast.state.State
+        The solid array (the study starts from the scene itself; kept for the stage's signature).
+    fig : FigureWriter
+        Where figures go (none is drawn here).
+    folder : triclast.runfolder.RunFolder
+        The open run folder.
+    progress : callable or None
+        The progress hook (its stage ``"fig4"``).
+    say : callable
+        Where the stage's one-line message goes.
+    background : Background or None
+        The child running the study, when one was started.
+
+    Returns
+    -------
+    dict
+        ``seconds``, ``periods`` (how many), ``subsample_porosity_by_period``
+        (each period's mean sub-sample porosity) and ``subsample_e_first_100``.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> scene, opt = Scene(nx=2, ny=2, seed=1), PaperOptions(fig4_iterations=4, fig4_period=2)
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     with RunFolder(Path(d) / "run", command="paper") as rf:
+    ...         res = study(scene, opt, scene.build_state(), None, rf, None, print)  # doctest: +ELLIPSIS
+    ...     rows = (rf.path / "fig04_periods.csv").read_text().splitlines()
+    figure 4 study: 4 iterations (... s)
+    >>> res["periods"], res["subsample_porosity_by_period"], [r.split(",")[0] for r in rows]
+    (2, [0.095, 0.305], ['iterations', '1-2', '3-4'])
     """
     res = background.result(progress) if background is not None else None
     if res is None:  # no second process, or it failed: the study runs here
@@ -54,6 +92,32 @@ def compute(scene: Scene, iterations: int, period: int, progress: Callable[[Simu
     took, the periods ``(lo, hi)``, each period's exact mean layer
     porosities, each period's exact sum of sub-sample porosities, and the
     first 101 sub-sample void ratios as floats.
+
+    Parameters
+    ----------
+    scene : triclast.scene.Scene
+        The scene (its initialisation, R12; fracture is off here).
+    iterations : int
+        The study's length.
+    period : int
+        The period the layers' porosities are averaged over.
+    progress : callable or None
+        Called with the simulation after every iteration.
+    accuracy : mapping or None
+        The accuracy mode (:func:`triclast.kernel.modes.make_kernel`'s keywords); None: exact.
+
+    Returns
+    -------
+    dict
+        ``seconds``, ``periods`` (``(lo, hi)`` a period), ``means`` (each
+        period's layer porosities, exact), ``porosity_sums`` (exact) and
+        ``sub_series`` (floats).
+
+    Examples
+    --------
+    >>> res = compute(Scene(nx=2, ny=2, seed=1), 4, 2)
+    >>> res["periods"], res["porosity_sums"], len(res["means"][0])
+    ([(0, 2), (2, 4)], [Fraction(19, 100), Fraction(61, 100)], 20)
     """
     t0 = time.perf_counter()
     study = LayerProfile(scene.layers, scene.subsample)
@@ -79,7 +143,27 @@ def compute(scene: Scene, iterations: int, period: int, progress: Callable[[Simu
 
 
 def child() -> None:
-    """The study in a child process (see :class:`Background`): the job on stdin, progress and the result on stdout."""
+    """The study in a child process (see :class:`Background`): the job on stdin, progress and the result on stdout.
+
+    The job is JSON: ``scene`` (:meth:`triclast.scene.Scene.to_dict`),
+    ``iterations``, ``period``, ``accuracy``.  The child writes ``P <k>``
+    as iterations pass and, at the end, ``R <json>``: :func:`compute`'s
+    result with every fraction as ``[numerator, denominator]``.  It ignores
+    Ctrl-C (the parent stops it).
+
+    Returns
+    -------
+    None
+
+    Examples
+    --------
+    >>> import json, subprocess, sys
+    >>> job = {"scene": Scene(nx=2, ny=2, seed=1).to_dict(), "iterations": 4, "period": 2}
+    >>> out = subprocess.run([sys.executable, "-c", "from triclast.paper.fig4 import child; child()"],
+    ...                      input=json.dumps(job), capture_output=True, text=True, check=True).stdout.splitlines()
+    >>> out[0], json.loads(out[-1][2:])["porosity_sums"] == [[19, 100], [61, 100]]   # compute()'s exact numbers
+    ('P 1', True)
+    """
     import json
     import signal
     import sys
@@ -114,6 +198,25 @@ class Background:
     the summary are byte for byte those of a serial run.  When no child
     can be started, or it fails, :meth:`result` returns None and the study
     runs in the parent as before.
+
+    Parameters
+    ----------
+    proc : subprocess.Popen
+        The child, its stdout a text pipe.
+    iterations : int
+        The study's length (to finish the progress bar).
+
+    Examples
+    --------
+    A child that writes a result line, as :func:`child` does:
+
+    >>> import subprocess, sys
+    >>> line = 'R {"seconds": 0.5, "periods": [[0, 2]], "means": [[[1, 4]]], "porosity_sums": [[1, 2]], "sub_series": []}'
+    >>> bg = Background(subprocess.Popen([sys.executable, "-c", f"print({line!r})"], stdout=subprocess.PIPE, text=True), 2)
+    >>> res = bg.result()
+    >>> res["periods"], res["means"], res["porosity_sums"], bg.finished()
+    ([(0, 2)], [[Fraction(1, 4)]], [Fraction(1, 2)], True)
+    >>> bg.stop()
     """
 
     def __init__(self, proc: subprocess.Popen[str], iterations: int) -> None:
@@ -122,6 +225,30 @@ class Background:
 
     @classmethod
     def start(cls, scene: Scene, opt: PaperOptions) -> Background | None:
+        """Start figure 4's study in a child process, when there is a second CPU.
+
+        Parameters
+        ----------
+        scene : triclast.scene.Scene
+            The run's scene.
+        opt : PaperOptions
+            The run's options (the study's iterations and period, the accuracy mode).
+
+        Returns
+        -------
+        Background or None
+            The running child; None on one CPU or when no child can be started.
+
+        Examples
+        --------
+        >>> scene, opt = Scene(nx=2, ny=2, seed=1), PaperOptions(fig4_iterations=4, fig4_period=2)
+        >>> bg = Background.start(scene, opt)
+        >>> res = bg.result() if bg is not None else compute(scene, 4, 2)   # the same numbers either way
+        >>> res["porosity_sums"] == compute(scene, 4, 2)["porosity_sums"]
+        True
+        >>> if bg is not None:
+        ...     bg.stop()
+        """
         import json
         import os
         import subprocess
@@ -149,11 +276,48 @@ class Background:
         return cls(proc, opt.fig4_iterations)
 
     def finished(self) -> bool:
-        """True when the child has ended (its result is ready, or it failed)."""
+        """True when the child has ended (its result is ready, or it failed).
+
+        Returns
+        -------
+        bool
+            Whether the child's process has exited.
+
+        Examples
+        --------
+        >>> import subprocess, sys
+        >>> bg = Background(subprocess.Popen([sys.executable, "-c", "pass"], stdout=subprocess.PIPE, text=True), 1)
+        >>> bg.result(), bg.finished()   # a child that writes no result failed
+        (None, True)
+        >>> bg.stop()
+        """
         return self.proc.poll() is not None
 
     def result(self, progress: Progress | None = None) -> dict[str, Any] | None:
-        """Wait for the child (advancing the "fig4" progress bar); its result, or None when it failed."""
+        """Wait for the child (advancing the "fig4" progress bar); its result, or None when it failed.
+
+        Parameters
+        ----------
+        progress : callable or None
+            The progress hook, called ``progress("fig4", None, None)`` once an iteration.
+
+        Returns
+        -------
+        dict or None
+            :func:`compute`'s result, its fractions exact again; None when the
+            child failed or wrote no result.
+
+        Examples
+        --------
+        >>> import subprocess, sys
+        >>> line = 'R {"seconds": 0, "periods": [[0, 3]], "means": [], "porosity_sums": [], "sub_series": []}'
+        >>> bg = Background(subprocess.Popen([sys.executable, "-c", f"print('P 1'); print({line!r})"],
+        ...                                  stdout=subprocess.PIPE, text=True), 3)
+        >>> ticks = []
+        >>> bg.result(lambda *a: ticks.append(a[0]))["periods"], ticks   # the bar ends at the study's length
+        ([(0, 3)], ['fig4', 'fig4', 'fig4'])
+        >>> bg.stop()
+        """
         import json
 
         assert self.proc.stdout is not None  # stdout=PIPE
@@ -182,7 +346,21 @@ class Background:
         return res
 
     def stop(self) -> None:
-        """End the child if it still runs (an interrupted or failed run)."""
+        """End the child if it still runs (an interrupted or failed run).
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> import subprocess, sys
+        >>> bg = Background(subprocess.Popen([sys.executable, "-c", "import time; time.sleep(60)"],
+        ...                                  stdout=subprocess.PIPE, text=True), 1)
+        >>> bg.stop()
+        >>> bg.finished(), bg.proc.returncode != 0
+        (True, True)
+        """
         if self.proc.poll() is None:
             self.proc.kill()
             self.proc.wait()

@@ -26,6 +26,23 @@ def docs_folder(folder: str | Path) -> str | None:
     repository (the README's ``out/paper`` gives ``../../docs``) and in a
     docs site built from it.  None when triclast runs from an installed
     package, which carries no docs.
+
+    Parameters
+    ----------
+    folder : str or pathlib.Path
+        The run's folder.
+
+    Returns
+    -------
+    str or None
+        The relative path, POSIX style; None without a checkout's docs.
+
+    Examples
+    --------
+    >>> import triclast
+    >>> root = Path(triclast.__file__).resolve().parents[2]
+    >>> docs_folder(root / "out" / "paper") in ("../../docs", None)   # None from an installed package
+    True
     """
     import triclast
 
@@ -42,6 +59,20 @@ _DOCS_PAGE = re.compile(r"(?<![\w/.])docs/([a-z][\w-]*\.md)")
 def link_docs(text: str, docs: str | None) -> str:
     """Every ``docs/PAGE.md`` in *text* as a Markdown link through *docs* (:func:`docs_folder`), or as code without it.
 
+    Parameters
+    ----------
+    text : str
+        Markdown.
+    docs : str or None
+        The docs folder relative to the report; None: no links.
+
+    Returns
+    -------
+    str
+        *text* with each page named as a link (or as code).
+
+    Examples
+    --------
     >>> link_docs("see docs/model.md, R18a", "../../docs")
     'see [docs/model.md](../../docs/model.md), R18a'
     >>> link_docs("see docs/model.md", None)
@@ -66,7 +97,28 @@ def _alt(caption: str) -> str:
 
 
 def shape_of_curve(curve: Sequence[Mapping[str, Any]]) -> dict[str, float] | None:
-    """Numbers that say whether a compression curve falls steeply, then levels out."""
+    """Numbers that say whether a compression curve falls steeply, then levels out.
+
+    Parameters
+    ----------
+    curve : sequence of mapping
+        The level points (``stress``, ``void_ratio``), stress ascending.
+
+    Returns
+    -------
+    dict or None
+        ``e_start``, ``e_end``, ``drop_first_third`` and ``drop_last_third``
+        (the fall of e over the first and the last third of the log-stress
+        range), ``decades``, ``min_e``; None for fewer than 4 points or no
+        range of stress.
+
+    Examples
+    --------
+    >>> curve = [{"stress": 10.0 ** k, "void_ratio": e} for k, e in enumerate([0.5, 0.3, 0.25, 0.24])]
+    >>> sh = shape_of_curve(curve)
+    >>> sh["drop_first_third"], round(sh["drop_last_third"], 6), sh["decades"]
+    (0.2, 0.01, 3.0)
+    """
     if len(curve) < 4:
         return None
     ls = [math.log10(p["stress"]) for p in curve]
@@ -87,6 +139,18 @@ def shape_of_curve(curve: Sequence[Mapping[str, Any]]) -> dict[str, float] | Non
 
 
 def versions_line() -> str:
+    """The versions of triclast and the libraries it rests on, one line (report.md's parameters).
+
+    Returns
+    -------
+    str
+        ``"triclast X, contract N, python ..., numpy ..., shapely ..., ..."``, each that is known.
+
+    Examples
+    --------
+    >>> versions_line().split(", ")[1]
+    'contract 1'
+    """
     from triclast.runfolder import versions
 
     v = versions()
@@ -110,7 +174,25 @@ def _pct(v: float | None) -> str:
 
 
 def fit_text(fit: Mapping[str, Any] | None) -> str:
-    """A fit of :func:`~triclast.paper.explicit.fit_dict` in words: 'D = 1.23 (R² ..., over ...)' or 'no power law (why; ...)'."""
+    """A fit of :func:`~triclast.paper.explicit.fit_dict` in words: 'D = 1.23 (R² ..., over ...)' or 'no power law (why; ...)'.
+
+    Parameters
+    ----------
+    fit : mapping or None
+        The fit's numbers; None: no fit.
+
+    Returns
+    -------
+    str
+        The fit in words.
+
+    Examples
+    --------
+    >>> fit_text({"D": 1.5, "d_min": 0.0156, "d_max": 1.0, "sizes": 11, "decades": 1.51, "r2": 0.999})
+    'D = 1.50 (d = 0.0156-1 d0, 11 sizes, 1.51 decade, R² 0.999)'
+    >>> fit_text(None)
+    'no fit (fewer than three sizes in the range)'
+    """
     if not fit:
         return "no fit (fewer than three sizes in the range)"
     where = f"d = {fit['d_min']:.3g}-{fit['d_max']:.3g} d0, {fit['sizes']} sizes"
@@ -120,7 +202,25 @@ def fit_text(fit: Mapping[str, Any] | None) -> str:
 
 
 def boot_text(b: Mapping[str, Any] | None) -> str:
-    """A bootstrap of :func:`triclast.measures.fractal_bootstrap` in words."""
+    """A bootstrap of :func:`triclast.measures.fractal_bootstrap` in words.
+
+    Parameters
+    ----------
+    b : mapping or None
+        The bootstrap's numbers (``D``, ``lo``, ``hi``, ``power_law_share``, ``resamples``, ``seeds``).
+
+    Returns
+    -------
+    str
+        D with its confidence interval, or why there is none; ``"-"`` without seeds.
+
+    Examples
+    --------
+    >>> boot_text({"D": None, "power_law_share": 0.25, "resamples": 1000, "seeds": 3})
+    'no power law (25 % of 1000 resamples of the 3 seeds are one)'
+    >>> boot_text(None)
+    '-'
+    """
     if not b or b.get("seeds", 0) == 0:
         return "-"
     share = b["power_law_share"]
@@ -133,7 +233,25 @@ def boot_text(b: Mapping[str, Any] | None) -> str:
 
 
 def stop_rules(scene: Scene) -> str:
-    """The stop rules that are set, in words ('after 1193 passes or at 2083 triangles')."""
+    """The stop rules that are set, in words ('after 1193 passes or at 2083 triangles').
+
+    Parameters
+    ----------
+    scene : triclast.scene.Scene
+        The run's scene (R17's stop rules: passes, triangles, stress).
+
+    Returns
+    -------
+    str
+        The rules joined by "or"; ``"never (no stop rule)"`` when none is set.
+
+    Examples
+    --------
+    >>> stop_rules(Scene(passes=1193, max_triangles=2083))
+    'after 1193 passes or at 2083 triangles'
+    >>> stop_rules(Scene())
+    'never (no stop rule)'
+    """
     rules = []
     if scene.passes is not None:
         rules.append(f"after {scene.passes} passes")
@@ -199,6 +317,37 @@ def report(scene: Scene, opt: PaperOptions, s: Mapping[str, Any], docs: str | No
     Each figure is embedded (its PNG, a link to its PDF) with its caption
     (``s["captions"]``); the docs pages it cites are links through *docs*
     (:func:`docs_folder`).
+
+    Parameters
+    ----------
+    scene : triclast.scene.Scene
+        The run's scene.
+    opt : PaperOptions
+        The run's options.
+    s : mapping
+        The run's summary (:func:`triclast.paper.reproduce`'s, summary.json), with its analysis.
+    docs : str or None
+        The docs folder relative to the run's folder; None: the pages are named, not linked.
+
+    Returns
+    -------
+    str
+        report.md's Markdown.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from triclast.paper.run import reproduce
+    >>> from triclast.runfolder import RunFolder
+    >>> scene, opt = Scene(nx=4, ny=4, iterations=10, passes=12, seed=1, m=3, a=3), PaperOptions(fig4=False, figures=False)
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     with RunFolder(Path(d) / "paper", command="paper") as rf:
+    ...         s = reproduce(scene, rf, opt, log=None)
+    >>> text = report(scene, opt, s)
+    >>> [line for line in text.splitlines() if line.startswith("## ")][:2]
+    ['## Parameters', '## Where this run differs from the paper, in short']
+    >>> "### Figure 9: (not drawn)" in text   # a run of data files only draws no figure
+    True
     """
     f = s["final"]
     lo = s["loose"]
