@@ -224,7 +224,6 @@ REFERENCE_TO_DO = (
     "triclast.kernel.sweep",
     "triclast.kernel.triangle",
     "triclast.measures",
-    "triclast.paper.figures",
     "triclast.plot",
     "triclast.reporters",
     "triclast.rng",

@@ -58,12 +58,59 @@ BAND_COLOR = "0.35"
 
 # --------------------------------------------------------------- stages 1-7
 def solid_array(state: State, scene: Scene) -> matplotlib.axes.Axes:
+    """Figure 1: the solid array (R5), every triangle outlined in one colour.
+
+    Parameters
+    ----------
+    state : triclast.state.State
+        The solid array.
+    scene : triclast.scene.Scene
+        The run's scene.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The figure's axes (a pyplot figure: the caller saves and closes it).
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> ax = solid_array(State.solid(2, 2), Scene(nx=2, ny=2))
+    >>> len(ax.collections[0].get_paths()), [float(x) for x in ax.get_xlim()], ax.get_xlabel()   # 2 images across x = W (R3)
+    (10, [0.0, 2.0], '$x/d_0$')
+    >>> plt.close(ax.figure)
+    """
     from triclast import plot
 
     return plot.draw_sample(state, ax=plot.axes(None, (4.2, 4.2)), color_by=None)
 
 
 def loose_sample(state: State, scene: Scene) -> matplotlib.axes.Axes:
+    """Figure 2: the loose sample after the initialisation (R12), the sub-sample marked (R13).
+
+    Parameters
+    ----------
+    state : triclast.state.State
+        The loose sample.
+    scene : triclast.scene.Scene
+        The run's scene (its sub-sample).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The figure's axes.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> scene = Scene(nx=2, ny=2, iterations=2, seed=1, fracture=False)
+    >>> sim = scene.build_simulation()
+    >>> sim.initialise(scene.iterations)
+    >>> ax = loose_sample(sim.state, scene)
+    >>> [line.get_ydata() for line in ax.get_lines()[1:]]   # the sub-sample's bounds, 0.1 H and 0.6 H (R13)
+    [[0.2, 0.2], [1.2, 1.2]]
+    >>> plt.close(ax.figure)
+    """
     from triclast import plot
 
     return plot.draw_sample(state, ax=plot.axes(None, (4.4, 4.2)), color_by=None, subsample=scene.subsample)
@@ -71,6 +118,30 @@ def loose_sample(state: State, scene: Scene) -> matplotlib.axes.Axes:
 
 def implicit_fragments(triangles: Sequence[tuple[int, int, tuple[tuple[fractions.Fraction, fractions.Fraction], ...]]],
                        scene: Scene) -> matplotlib.axes.Axes:
+    """Figure 6: the implicit-voids model's fragments in place (R19), one colour a generation.
+
+    Parameters
+    ----------
+    triangles : sequence of (int, int, tuple of points)
+        The fragments: id, generation, exact vertices.
+    scene : triclast.scene.Scene
+        The run's scene (the solid array's size).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The figure's axes.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from triclast.implicit import ImplicitModel
+    >>> _, fragments = ImplicitModel(2, 2, m=3.0, a=3.0, K=3e-4, e0=0.8, seed=1).run(passes=3)
+    >>> ax = implicit_fragments(fragments, Scene(nx=2, ny=2))
+    >>> len(ax.collections[0].get_paths()) == len(fragments)
+    True
+    >>> plt.close(ax.figure)
+    """
     from triclast import plot
 
     ax = plot.axes(None, (4.8, 4.2))
@@ -79,6 +150,30 @@ def implicit_fragments(triangles: Sequence[tuple[int, int, tuple[tuple[fractions
 
 
 def implicit_compression(icurve: Sequence[Mapping[str, Any]], opt: PaperOptions) -> matplotlib.axes.Axes:
+    """Figure 7: the implicit model's compression curve by the work equation (R19, the paper's eq. 5).
+
+    Parameters
+    ----------
+    icurve : sequence of mapping
+        The implicit model's level points (``stress``, ``void_ratio``).
+    opt : PaperOptions
+        The run's options (the work equation's K and e0).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The figure's axes, stress on a log scale.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from triclast.implicit import ImplicitModel
+    >>> curve, _ = ImplicitModel(2, 2, m=3.0, a=3.0, K=3e-4, e0=0.8, seed=1).run(passes=3)
+    >>> ax = implicit_compression(curve, PaperOptions(fig4=False))
+    >>> ax.get_xscale(), len(ax.get_lines()[0].get_xdata()) == len(curve)
+    ('log', True)
+    >>> plt.close(ax.figure)
+    """
     from triclast import plot
 
     ax = plot.draw_compression_curve(icurve, ax=plot.axes(None, (4.6, 3.2)),
@@ -183,6 +278,31 @@ def average_porosity(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], eve
     first period and the last are drawn in colours of their own, the
     periods between as thin grey lines, their spread shaded and their mean
     as a thick line; the periods' spread is the figure's point.
+
+    Parameters
+    ----------
+    scene : triclast.scene.Scene
+        The run's scene (its layers and sub-sample).
+    opt : PaperOptions
+        The run's options.
+    me : mapping
+        This run's data: ``fig4`` (:func:`triclast.paper.analysis.read_fig4`) and ``seed``.
+    everyone : sequence of mapping
+        Every seed's data (the band, with two or more that ran the study).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The figure's axes: porosity against height.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> me = {"seed": 1, "fig4": [("1-2", [0.5] * 20), ("3-4", [0.25] * 20), ("5-6", [0.125] * 20)]}
+    >>> ax = average_porosity(Scene(nx=2, ny=2), PaperOptions(), me, [me])
+    >>> [t.get_text() for t in ax.get_legend().get_texts()][-3:]
+    ['first period: 1-2', 'last period: 5-6', 'mean of the 3 periods']
+    >>> plt.close(ax.figure)
     """
     import numpy as np
 
@@ -217,7 +337,7 @@ def average_porosity(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], eve
 
 
 # ---------------------------------------------------------------- figure 7b
-def work_equation_figure(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], an: Mapping[str, Any]) -> matplotlib.axes.Axes:
+def _work_equation_figure(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], an: Mapping[str, Any]) -> matplotlib.axes.Axes:
     fig, (a1, a2) = subplots(2, 1, figsize=(5.4, 6.2))  # stacked: the legends need the width
     we = me["work_equation"] or []
     ic = me["implicit_compression"] or []
@@ -260,7 +380,7 @@ def work_equation_figure(scene: Scene, opt: PaperOptions, me: Mapping[str, Any],
 
 
 # ---------------------------------------------------------------- figure 8
-def compressed_sample(scene: Scene, folder: RunFolder, me: Mapping[str, Any], an: Mapping[str, Any]) -> matplotlib.axes.Axes:
+def _compressed_sample(scene: Scene, folder: RunFolder, me: Mapping[str, Any], an: Mapping[str, Any]) -> matplotlib.axes.Axes:
     import numpy as np
 
     from triclast import plot
@@ -334,6 +454,34 @@ def load_figure(scene: Scene, folder: RunFolder, me: Mapping[str, Any]) -> matpl
     the stress factors f = load / width of the loaded triangles, P(F >= f)
     on a log scale against f, beside an exponential of the same mean (the
     tail of the q-model's forces).
+
+    Parameters
+    ----------
+    scene : triclast.scene.Scene
+        The run's scene (its stress rule and sub-sample).
+    folder : triclast.runfolder.RunFolder
+        The run's folder, holding ``state_final.json``.
+    me : mapping
+        This run's data (not read here).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        Panel (a)'s axes.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> import matplotlib.pyplot as plt
+    >>> from triclast.io import save_state
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     with RunFolder(Path(d) / "run", command="paper") as rf:
+    ...         save_state(rf.file("state_final.json"), State.solid(2, 2))
+    ...         ax = load_figure(Scene(nx=2, ny=2), rf, {})
+    >>> ax.get_title()
+    '(a) 8 triangles, fair-share: 0 (0 %) carry no load'
+    >>> plt.close(ax.figure)
     """
 
     from triclast import plot
@@ -363,6 +511,26 @@ def draw_stress_factors(factors: Sequence[float], ax: matplotlib.axes.Axes) -> N
     The legend goes in the first corner where it covers neither curve
     (both fall to the right, so the lower left is usually free), else
     beside the axes.
+
+    Parameters
+    ----------
+    factors : sequence of float
+        The loaded triangles' stress factors f (local stress / σ, R25); none: only the axis labels.
+    ax : matplotlib.axes.Axes
+        The panel to draw on.
+
+    Returns
+    -------
+    None
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> fig, ax = plt.subplots()
+    >>> draw_stress_factors([0.5, 1.0, 1.0, 2.0], ax)
+    >>> [t.get_text() for t in ax.get_legend().get_texts()], ax.get_xscale()
+    (['4 loaded triangles', 'exponential, mean 1.12'], 'log')
+    >>> plt.close(fig)
     """
     import numpy as np
 
@@ -376,12 +544,12 @@ def draw_stress_factors(factors: Sequence[float], ax: matplotlib.axes.Axes) -> N
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_ylim(0.5 / len(f), 1.5)
-        legend_clear_of_lines(ax, fontsize=7)
+        _legend_clear_of_lines(ax, fontsize=7)
     ax.set_xlabel(r"stress factor $f$: local stress / $\sigma$ (dotted: the fair share, 1)")
     ax.set_ylabel(r"share of loaded triangles with $F \geq f$")
 
 
-def line_points(ax: matplotlib.axes.Axes, per_segment: int = 20) -> numpy.typing.NDArray[numpy.float64]:
+def _line_points(ax: matplotlib.axes.Axes, per_segment: int = 20) -> numpy.typing.NDArray[numpy.float64]:
     """The display coordinates of every labelled line of *ax* as drawn (steps with their corners), densely sampled."""
     import numpy as np
 
@@ -399,7 +567,7 @@ def line_points(ax: matplotlib.axes.Axes, per_segment: int = 20) -> numpy.typing
     return np.concatenate(out)
 
 
-def legend_clear_of_lines(ax: matplotlib.axes.Axes, **kw: Any) -> matplotlib.legend.Legend:
+def _legend_clear_of_lines(ax: matplotlib.axes.Axes, **kw: Any) -> matplotlib.legend.Legend:
     """A legend in the first corner of *ax* where it covers no labelled line, else beside the axes, on the right."""
     import matplotlib.figure
 
@@ -407,7 +575,7 @@ def legend_clear_of_lines(ax: matplotlib.axes.Axes, **kw: Any) -> matplotlib.leg
     assert isinstance(fig, matplotlib.figure.Figure)
     fig.draw_without_rendering()  # the limits autoscaling gives, and the layout, before anything is measured
     renderer = fig.canvas.get_renderer()  # type: ignore[attr-defined]
-    points = line_points(ax)
+    points = _line_points(ax)
     for loc in ("lower left", "upper right", "lower right", "upper left"):
         leg = ax.legend(loc=loc, **kw)
         box = leg.get_window_extent(renderer)
@@ -418,7 +586,7 @@ def legend_clear_of_lines(ax: matplotlib.axes.Axes, **kw: Any) -> matplotlib.leg
 
 
 # ---------------------------------------------------------------- figure 9
-def compression_curve(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], everyone: Sequence[Mapping[str, Any]],
+def _compression_curve(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], everyone: Sequence[Mapping[str, Any]],
                       an: Mapping[str, Any]) -> matplotlib.axes.Axes:
     many = len(everyone) > 1
     fig, axes = subplots(3, 1, figsize=(5.2, 7.0), sharex=True, gridspec_kw={"height_ratios": [1.1, 1, 1.1]})
@@ -497,7 +665,7 @@ def compression_curve(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], ev
     return a
 
 
-def readings_figure(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], everyone: Sequence[Mapping[str, Any]],
+def _readings_figure(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], everyone: Sequence[Mapping[str, Any]],
                     an: Mapping[str, Any]) -> matplotlib.axes.Axes:
     fig, axes = subplots(3, 1, figsize=(5.4, 7.6), sharex=True)  # three stacked panels: their legends need the width
     many = len(everyone) > 1
@@ -567,7 +735,7 @@ def readings_figure(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], ever
     return shown
 
 
-def from_yield_figure(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], everyone: Sequence[Mapping[str, Any]],
+def _from_yield_figure(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], everyone: Sequence[Mapping[str, Any]],
                       an: Mapping[str, Any]) -> matplotlib.axes.Axes:
     """Figure 9c: the compression curve from yield, e - e(σ_y) against σ/σ_y, for the fixed window and the whole sample."""
     from triclast.paper.analysis import MAIN_YIELD, YIELD_LABELS, yields
@@ -612,7 +780,7 @@ def from_yield_figure(scene: Scene, opt: PaperOptions, me: Mapping[str, Any], ev
 
 
 # ---------------------------------------------------------------- figure 10
-def grading_figure(scene: Scene, me: Mapping[str, Any], everyone: Sequence[Mapping[str, Any]],
+def _grading_figure(scene: Scene, me: Mapping[str, Any], everyone: Sequence[Mapping[str, Any]],
                    an: Mapping[str, Any]) -> matplotlib.axes.Axes:
     import numpy as np
 
@@ -653,7 +821,7 @@ def _fit_label(fit: Any) -> str:
     return f"range {where}:\nno power law, {fit.reason}"
 
 
-def fractal_figure(scene: Scene, me: Mapping[str, Any], everyone: Sequence[Mapping[str, Any]],
+def _fractal_figure(scene: Scene, me: Mapping[str, Any], everyone: Sequence[Mapping[str, Any]],
                    an: Mapping[str, Any]) -> matplotlib.axes.Axes:
     import numpy as np
 
@@ -694,7 +862,7 @@ def fractal_figure(scene: Scene, me: Mapping[str, Any], everyone: Sequence[Mappi
     return shown
 
 
-def fractal_vs_stress(scene: Scene, me: Mapping[str, Any], everyone: Sequence[Mapping[str, Any]],
+def _fractal_vs_stress(scene: Scene, me: Mapping[str, Any], everyone: Sequence[Mapping[str, Any]],
                       an: Mapping[str, Any]) -> matplotlib.axes.Axes:
     from triclast.measures import FIT_MIN_DECADES, fractal_fit
 
@@ -748,7 +916,7 @@ def fractal_vs_stress(scene: Scene, me: Mapping[str, Any], everyone: Sequence[Ma
 
 
 # ---------------------------------------------------------------- figure 11
-def slices_figure(scene: Scene, me: Mapping[str, Any], everyone: Sequence[Mapping[str, Any]],
+def _slices_figure(scene: Scene, me: Mapping[str, Any], everyone: Sequence[Mapping[str, Any]],
                   an: Mapping[str, Any]) -> matplotlib.axes.Axes:
     import numpy as np
 
@@ -794,7 +962,7 @@ def slices_figure(scene: Scene, me: Mapping[str, Any], everyone: Sequence[Mappin
     return ax
 
 
-def layers_figure(scene: Scene, me: Mapping[str, Any], everyone: Sequence[Mapping[str, Any]],
+def _layers_figure(scene: Scene, me: Mapping[str, Any], everyone: Sequence[Mapping[str, Any]],
                   an: Mapping[str, Any]) -> matplotlib.axes.Axes:
     fig, (ax,) = subplots(figsize=(4.4, 4.2))
     n = scene.layers
@@ -822,7 +990,38 @@ def _band_caption(everyone: Sequence[Mapping[str, Any]]) -> str:
 
 def draw_fig4(scene: Scene, opt: PaperOptions, fig: FigureWriter, me: Mapping[str, Any],
               everyone: Sequence[Mapping[str, Any]]) -> None:
-    """Figure 4 from fig04_periods.csv (``me["fig4"]``; nothing when the study was switched off)."""
+    """Figure 4 from fig04_periods.csv (``me["fig4"]``; nothing when the study was switched off).
+
+    Parameters
+    ----------
+    scene : triclast.scene.Scene
+        The run's scene.
+    opt : PaperOptions
+        The run's options (the study's length and period, for the caption).
+    fig : FigureWriter
+        Where the figure goes.
+    me : mapping
+        This run's data (``fig4``, ``seed``).
+    everyone : sequence of mapping
+        Every seed's data.
+
+    Returns
+    -------
+    None
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> drawn = {}
+    >>> def collect(n, ax, name, caption, dpi=None):
+    ...     drawn[n] = name
+    ...     plt.close(ax.figure)
+    >>> me = {"seed": 1, "fig4": [("1-2", [0.5] * 20), ("3-4", [0.25] * 20)]}
+    >>> draw_fig4(Scene(nx=2, ny=2), PaperOptions(), collect, me, [me])
+    >>> draw_fig4(Scene(nx=2, ny=2), PaperOptions(), collect, {"seed": 2, "fig4": None}, [])   # no study, no figure
+    >>> drawn
+    {4: 'fig04_average_porosity'}
+    """
     if me["fig4"]:
         fig(4, average_porosity(scene, opt, me, everyone), "fig04_average_porosity",
             f"Average porosity of {scene.layers} layers over each {opt.fig4_period}-iteration period of a "
@@ -837,17 +1036,58 @@ def draw_all(scene: Scene, opt: PaperOptions, fig: FigureWriter, folder: RunFold
 
     Figure 4 is :func:`draw_fig4`'s: its study may still be running in the
     second process while these are drawn.
+
+    Parameters
+    ----------
+    scene : triclast.scene.Scene
+        The run's scene.
+    opt : PaperOptions
+        The run's options.
+    fig : FigureWriter
+        Where each figure goes, with its caption.
+    folder : triclast.runfolder.RunFolder
+        The run's folder (the states figures 8 and 8b draw).
+    me : mapping
+        This run's data (:func:`triclast.paper.analysis.read_run`).
+    everyone : sequence of mapping
+        Every seed's data, this run's first.
+    an : mapping
+        :func:`triclast.paper.analysis.analyse`'s numbers.
+
+    Returns
+    -------
+    None
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> import matplotlib.pyplot as plt
+    >>> from triclast.paper.analysis import analyse, read_run
+    >>> from triclast.paper.run import reproduce
+    >>> drawn = []
+    >>> def collect(n, ax, name, caption, dpi=None):
+    ...     drawn.append(n)
+    ...     plt.close(ax.figure)
+    >>> scene, opt = Scene(nx=4, ny=4, iterations=10, passes=12, seed=1, m=3, a=3), PaperOptions(fig4=False, figures=False)
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     with RunFolder(Path(d) / "paper", command="paper") as rf:
+    ...         _ = reproduce(scene, rf, opt, log=None)
+    ...         me = read_run(rf.path)
+    ...         draw_all(scene, opt, collect, rf, me, [me], analyse(scene, opt, me, [me]))
+    >>> drawn
+    ['7b', 8, '8b', 9, '9b', '9c', 10, '10b', '10c', 11, '11b']
     """
     this = an["this"]
     band = _band_caption(everyone)
     if me["work_equation"]:
         w = this["work"] or {}
-        fig("7b", work_equation_figure(scene, opt, me, an), "fig07b_work_equation",
+        fig("7b", _work_equation_figure(scene, opt, me, an), "fig07b_work_equation",
             "The work equation like for like: equation 4's form, $de/(1+e) = -(K/\\sigma)\\,\\sum_r B_r d_r$, on the fractures "
             "of the sub-sample's own triangles, $K$ fitted so that its total change is the area-based one, beside the area-based void "
             "ratio of the same sub-sample, and the implicit model's curve (figure 7) normalised. Share of each change in the "
             f"first half of the log-stress range (early): areas {_g(w.get('early_area'))}, work equation {_g(w.get('early_work'))}.")
-    fig(8, compressed_sample(scene, folder, me, an), "fig08_compressed_sample",
+    fig(8, _compressed_sample(scene, folder, me, an), "fig08_compressed_sample",
         "The compressed sample, one colour a generation $r$ (leg $2^{-r/2}\\,d_0$; grey: the unbroken initial triangles); "
         f"dashed: the sub-sample. (a) The paper's 'after 1193 iterations' read as {scene.iterations} initialisation "
         f"iterations + {PAPER_ITERATIONS - scene.iterations} passes (docs/calibration.md), (b) the sample at the stop, "
@@ -864,36 +1104,36 @@ def draw_all(scene: Scene, opt: PaperOptions, fig: FigureWriter, folder: RunFold
         "loaded triangles, against an exponential of the same mean (the tail of the q-model's forces, Coppersmith et al. "
         "1996).")
     story = this["story"]
-    fig(9, compression_curve(scene, opt, me, everyone, an), "fig09_compression_curve",
+    fig(9, _compression_curve(scene, opt, me, everyone, an), "fig09_compression_curve",
         "Compression curve calculated from area (sub-sample void ratio against log stress), its change magnified, and the "
         "flow of solid area across the sub-sample's bounds that alone changes it (splitting conserves area)." + band
         + (f" Seed {me['seed']}: $e_0$ = {story['e0']:.4f}, final {story['e_end']:.4f}." if story else ""))
-    fig("9b", readings_figure(scene, opt, me, everyone, an), "fig09b_readings",
+    fig("9b", _readings_figure(scene, opt, me, everyone, an), "fig09b_readings",
         "Three readings of the paper's 'void ratio of the sub-sample': the window fixed at initialisation (the contract's, R13), "
         "a window at the same fractions of the sample's surface height, and the whole sample below its surface (the mean over "
         "x of the highest solid); (c) the whole sample's settlement: the fall of the solid's centroid, of the surface and of "
         "the highest point after every pass." + band)
-    fig("9c", from_yield_figure(scene, opt, me, everyone, an), "fig09c_from_yield",
+    fig("9c", _from_yield_figure(scene, opt, me, everyone, an), "fig09c_from_yield",
         "The compression curve from yield: $e - e(\\sigma_y)$ against $\\sigma/\\sigma_y$, $\\sigma_y$ the stress at which "
         "the fractures so far reach 5 % "
         "of the initial triangles (dotted and dash-dotted: the 1 % and 25 % rules), for the sub-sample and for the whole "
         "sample below its surface." + band)
-    fig(10, grading_figure(scene, me, everyone, an), "fig10_grading",
+    fig(10, _grading_figure(scene, me, everyone, an), "fig10_grading",
         "Distribution of particle sizes in the sub-sample: the percentage by number of triangles of size $\\leq d$ "
         "(triangles counted by their centroid)." + band)
-    fig("10b", fractal_figure(scene, me, everyone, an), "fig10b_fractal",
+    fig("10b", _fractal_figure(scene, me, everyone, an), "fig10b_fractal",
         "Gradings on log-log axes, number and mass (area) forms, for the explicit run's sub-sample and the implicit model's "
         "fragments (figure 6); the fit range runs from the largest size but one to the most numerous size, and is a power law "
         "(a $D$) only over a decade or more with $R^2 \\geq 0.99$ and $0 < D < 2$ (docs/paper.md, 'The fractal fit').")
-    fig("10c", fractal_vs_stress(scene, me, everyone, an), "fig10c_fractal_vs_stress",
+    fig("10c", _fractal_vs_stress(scene, me, everyone, an), "fig10c_fractal_vs_stress",
         "The grading's exponent (number form, $N(\\geq d) \\propto d^{-D}$, the fit rule of figure 10b) after every stress "
         "level, and how many decades of size the fit range spans: a $D$ only where the range is a power law." + band)
-    fig(11, slices_figure(scene, me, everyone, an), "fig11_vertical_slices",
+    fig(11, _slices_figure(scene, me, everyone, an), "fig11_vertical_slices",
         f"Porosity within {scene.slices} vertical slices (seed {me['seed']}), two readings of the paper's 'through the entire "
         "sample space': over the sub-sample's height (R13) and over the whole sample space $[0, H]$; a 0 marks a slice "
         "with no void."
         + (" Bars: seed A; ticks: median and 5-95 % of the seeds." if len(everyone) > 1 else ""))
-    fig("11b", layers_figure(scene, me, everyone, an), "fig11b_porosity_by_height",
+    fig("11b", _layers_figure(scene, me, everyone, an), "fig11b_porosity_by_height",
         f"Porosity of the {scene.layers} horizontal layers by height before and after the compression (seed {me['seed']}; "
         "layers.csv, layers_final.csv); dashed: the sub-sample.")
 
