@@ -24,7 +24,18 @@ TaskFunction: TypeAlias = Callable[[Task], Row]
 
 
 def default_jobs() -> int:
-    """The cores this process may use."""
+    """The cores this process may use.
+
+    Returns
+    -------
+    int
+        The CPUs of this process's affinity mask (the machine's count where there is none).
+
+    Examples
+    --------
+    >>> default_jobs() >= 1
+    True
+    """
     try:
         return len(os.sched_getaffinity(0))
     except AttributeError:  # pragma: no cover - not Linux
@@ -32,8 +43,19 @@ def default_jobs() -> int:
 
 
 class SerialExecutor:
-    """Run the tasks one after the other in this process (``--jobs 1``)."""
+    """Run the tasks one after the other in this process (``--jobs 1``).
 
+    Examples
+    --------
+    >>> from triclast.ensemble.tasks import make_tasks
+    >>> from triclast.scene import Scene
+    >>> with SerialExecutor() as ex:
+    ...     done = [(t.name, row["seed"]) for t, row in ex.run(vars, make_tasks(Scene(nx=2, ny=2), [3, 4]))]
+    >>> done, ex.workers
+    ([('seed0003', 3), ('seed0004', 4)], 1)
+    """
+
+    #: one worker: this process
     workers = 1
 
     def __enter__(self) -> SerialExecutor:
@@ -43,7 +65,28 @@ class SerialExecutor:
         return False
 
     def run(self, fn: TaskFunction, tasks: Iterable[Task]) -> Iterator[tuple[Task, Row | BaseException]]:
-        """Yield (task, row) as each finishes, or (task, exception) when the machinery failed."""
+        """Yield (task, row) as each finishes, or (task, exception) when the machinery failed.
+
+        Parameters
+        ----------
+        fn : TaskFunction
+            The task function.
+        tasks : iterable of Task
+            The tasks, run in order.
+
+        Yields
+        ------
+        (Task, Row)
+            Each task with *fn*'s row; an exception of *fn* propagates (here the machinery is this process).
+
+        Examples
+        --------
+        >>> from triclast.ensemble.tasks import make_tasks
+        >>> from triclast.scene import Scene
+        >>> runs = SerialExecutor().run(lambda t: {"task": t.name, "n": t.scene().nx}, make_tasks(Scene(nx=3, ny=2), [0]))
+        >>> next(runs)[1]
+        {'task': 'seed0000', 'n': 3}
+        """
         for t in tasks:
             yield t, fn(t)
 
@@ -54,6 +97,24 @@ class LocalExecutor:
     Workers are forked from a clean server process that already imported
     triclast (the ``forkserver`` start method on POSIX), so they start fast
     and never inherit this process's threads (the progress bar has one).
+    Leaving the ``with`` block on an error or Ctrl-C cancels the queued tasks
+    and ends the running workers at once.
+
+    Parameters
+    ----------
+    jobs : int or None
+        The worker processes; None: :func:`default_jobs`.
+
+    Examples
+    --------
+    The task function must be picklable (a module's function, here the builtin ``vars``):
+
+    >>> from triclast.ensemble.tasks import make_tasks
+    >>> from triclast.scene import Scene
+    >>> with LocalExecutor(1) as ex:
+    ...     done = sorted((t.name, row["seed"]) for t, row in ex.run(vars, make_tasks(Scene(nx=2, ny=2), [3, 4])))
+    >>> done, ex.workers
+    ([('seed0003', 3), ('seed0004', 4)], 1)
     """
 
     def __init__(self, jobs: int | None = None) -> None:
@@ -92,6 +153,30 @@ class LocalExecutor:
         return False
 
     def run(self, fn: TaskFunction, tasks: Iterable[Task]) -> Iterator[tuple[Task, Row | BaseException]]:
+        """Submit every task to the pool; yield (task, row) as each finishes, (task, exception) when a worker failed.
+
+        Parameters
+        ----------
+        fn : TaskFunction
+            The task function, picklable.
+        tasks : iterable of Task
+            The tasks.
+
+        Yields
+        ------
+        (Task, Row or BaseException)
+            In the order they finish; the exception of a worker that died
+            (``BrokenProcessPool``) or of *fn*.
+
+        Examples
+        --------
+        >>> from triclast.ensemble.tasks import make_tasks
+        >>> from triclast.scene import Scene
+        >>> with LocalExecutor(1) as ex:
+        ...     (task, res), = ex.run(int, make_tasks(Scene(nx=2, ny=2), [5]))   # int(task) fails in the worker
+        >>> task.name, type(res).__name__
+        ('seed0005', 'TypeError')
+        """
         from concurrent.futures import as_completed
 
         assert self.pool is not None  # entered
@@ -113,6 +198,27 @@ class DaskExecutor:
     scheduler as the task's result (:func:`triclast.ensemble.run.run_task_files`);
     this process writes them into the ensemble folder.  So a cluster of
     machines that share no disk works.
+
+    Parameters
+    ----------
+    address : str
+        The scheduler's address (``tcp://host:port``), or ``"local"`` /
+        ``"local:N"``: a LocalCluster of N worker processes (default *jobs*).
+    jobs : int or None
+        The LocalCluster's workers for ``"local"``; None: :func:`default_jobs`.
+
+    Examples
+    --------
+    A scheduler of this process (no worker processes to start) at its address:
+
+    >>> from distributed import LocalCluster
+    >>> from triclast.ensemble.tasks import make_tasks
+    >>> from triclast.scene import Scene
+    >>> with LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None) as cluster:
+    ...     with DaskExecutor(cluster.scheduler_address) as ex:
+    ...         done = sorted((t.name, row["seed"]) for t, row in ex.run(vars, make_tasks(Scene(nx=2, ny=2), [3, 4])))
+    >>> done, ex.workers
+    ([('seed0003', 3), ('seed0004', 4)], 1)
     """
 
     #: tasks send their folders back as bytes (see run_ensemble)
@@ -156,6 +262,32 @@ class DaskExecutor:
         return False
 
     def run(self, fn: TaskFunction, tasks: Iterable[Task]) -> Iterator[tuple[Task, Row | BaseException]]:
+        """Submit every task to the cluster (never cached: each submission is new); yield (task, row) as each finishes.
+
+        Parameters
+        ----------
+        fn : TaskFunction
+            The task function (Dask pickles it for the workers).
+        tasks : iterable of Task
+            The tasks.
+
+        Yields
+        ------
+        (Task, Row or BaseException)
+            In the order they finish; the exception of a task whose worker
+            or scheduler was lost, or of *fn*.
+
+        Examples
+        --------
+        >>> from distributed import LocalCluster
+        >>> from triclast.ensemble.tasks import make_tasks
+        >>> from triclast.scene import Scene
+        >>> with LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None) as cluster:
+        ...     with DaskExecutor(cluster.scheduler_address) as ex:
+        ...         (task, res), = ex.run(int, make_tasks(Scene(nx=2, ny=2), [5]))
+        >>> task.name, type(res).__name__
+        ('seed0005', 'TypeError')
+        """
         from dask.distributed import as_completed
 
         assert self.client is not None  # entered
@@ -173,7 +305,36 @@ class DaskExecutor:
 
 
 def make_executor(jobs: int | None = None, scheduler: str | None = None) -> Executor:
-    """Dask when *scheduler* is given, else local processes (serial for one job)."""
+    """Dask when *scheduler* is given, else local processes (serial for one job).
+
+    Every option is checked here, before any work starts (dask's presence too).
+
+    Parameters
+    ----------
+    jobs : int or None
+        ``--jobs``: worker processes; None: :func:`default_jobs`.
+    scheduler : str or None
+        ``--scheduler``: a Dask scheduler's address, ``local`` or ``local:N``.
+
+    Returns
+    -------
+    Executor
+        A :class:`DaskExecutor`, a :class:`LocalExecutor`, or a :class:`SerialExecutor` for one job.
+
+    Raises
+    ------
+    triclast.errors.SceneError
+        *jobs* is not a positive integer, *scheduler* is empty or ``local:N`` without N >= 1, or dask is missing.
+
+    Examples
+    --------
+    >>> [type(make_executor(j)).__name__ for j in (1, 2)], type(make_executor(scheduler="local:2")).__name__
+    (['SerialExecutor', 'LocalExecutor'], 'DaskExecutor')
+    >>> make_executor(0)
+    Traceback (most recent call last):
+    ...
+    triclast.errors.SceneError: --jobs must be a positive integer, got 0
+    """
     if jobs is not None and (isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1):
         raise SceneError(f"--jobs must be a positive integer, got {jobs!r}")
     if scheduler is not None:

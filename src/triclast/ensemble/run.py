@@ -66,6 +66,14 @@ __all__ = [
     "PathArg",
 ]
 
+
+def _example_tasks(seeds: Sequence[int] = (1, 2)) -> list[Task]:
+    """The examples' tasks: a 2 x 2 sample, 2 iterations and 2 passes, at each of *seeds*."""
+    from triclast.ensemble.tasks import make_tasks
+    from triclast.scene import Scene
+
+    return make_tasks(Scene(nx=2, ny=2, iterations=2, passes=2), list(seeds))
+
 #: the measures of a task's row, in table order (parameter columns come after ``seed``)
 COLUMNS = (
     "task",
@@ -120,7 +128,27 @@ def _frac_text(v: Fraction | None) -> str | None:
 
 
 def csv_text(header: Sequence[str], rows: Iterable[Mapping[str, Any]]) -> str:
-    """CSV text of dict rows under *header* (None as an empty cell, floats that round-trip)."""
+    """CSV text of dict rows under *header* (None as an empty cell, floats that round-trip).
+
+    Parameters
+    ----------
+    header : sequence of str
+        The columns.
+    rows : iterable of mapping
+        The rows; a column a row lacks is an empty cell.
+
+    Returns
+    -------
+    str
+        The CSV, one line a row; booleans as ``true``/``false``, floats and Fractions by ``repr`` of the float.
+
+    Examples
+    --------
+    >>> print(csv_text(["level", "stress", "done"], [{"level": 1, "stress": 0.1, "done": True}, {"level": 2}]), end="")
+    level,stress,done
+    1,0.1,true
+    2,,
+    """
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
     w.writerow(header)
@@ -200,6 +228,26 @@ def run_task(task: Task, root: PathArg) -> Row:
     Never raises for a failure of the task itself: the row then has
     ``status = "failed"`` and ``error`` (the folder's run.json says the
     same).  Only an interrupt (Ctrl-C) propagates.
+
+    Parameters
+    ----------
+    task : Task
+        The task.
+    root : str or pathlib.Path
+        The ensemble folder.
+
+    Returns
+    -------
+    Row
+        The task's row: :data:`COLUMNS` and its parameters.
+
+    Examples
+    --------
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     row = run_task(_example_tasks()[0], d)
+    ...     files = sorted(p.name for p in (Path(d) / "tasks" / "seed0001").iterdir())
+    >>> row["status"], row["passes"], files[:4]
+    ('complete', 2, ['curve.csv', 'curves.json', 'grading.csv', 'history.csv'])
     """
     folder = Path(root) / "tasks" / task.name
     row = _row_base(task)
@@ -249,8 +297,23 @@ def run_task_files(task: Task) -> Row:
     of separate machines): the task's folder is made exactly as
     :func:`run_task` makes it, but under the worker's local directory, read
     back, and removed; the client writes it into the ensemble folder with
-    :func:`receive_task_files`.  Returns ``{"row": row, "files": {name:
-    bytes}, "ran_in": the temporary folder}``.
+    :func:`receive_task_files`.
+
+    Parameters
+    ----------
+    task : Task
+        The task.
+
+    Returns
+    -------
+    dict
+        ``{"row": row, "files": {name: bytes}, "ran_in": the temporary folder}`` (removed by then).
+
+    Examples
+    --------
+    >>> res = run_task_files(_example_tasks()[0])
+    >>> res["row"]["status"], "state.json" in res["files"], Path(res["ran_in"]).exists()
+    ('complete', True, False)
     """
     import shutil
 
@@ -276,6 +339,29 @@ def receive_task_files(root: PathArg, task: Task, result: Mapping[str, Any]) -> 
     failed, or complete and rerun with --force) is replaced at once.  A
     folder that cannot be written makes the row a failure, as it would
     have been on the worker.
+
+    Parameters
+    ----------
+    root : str or pathlib.Path
+        The ensemble folder.
+    task : Task
+        The task the files are of.
+    result : mapping
+        :func:`run_task_files`'s result.
+
+    Returns
+    -------
+    Row
+        The task's row; ``status`` ``"failed"`` when the folder cannot be written.
+
+    Examples
+    --------
+    >>> task = _example_tasks()[0]
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     row = receive_task_files(d, task, run_task_files(task))
+    ...     again = completed_row(task, d)   # the folder is the task's, complete
+    >>> row["status"], again == row
+    ('complete', True)
     """
     import shutil
 
@@ -338,7 +424,35 @@ def _json_row(row: Mapping[str, Any]) -> Row:
 
 
 def completed_row(task: Task, root: PathArg) -> Row | None:
-    """The row of a task whose folder is complete and holds this very task; else None."""
+    """The row of a task whose folder is complete and holds this very task; else None.
+
+    Parameters
+    ----------
+    task : Task
+        The task.
+    root : str or pathlib.Path
+        The ensemble folder.
+
+    Returns
+    -------
+    Row or None
+        The row its summary.json holds; None when the folder is missing or not complete.
+
+    Raises
+    ------
+    triclast.errors.SceneError
+        The folder holds another task (its key differs).
+
+    Examples
+    --------
+    >>> one, two = _example_tasks()
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     before = completed_row(one, d)
+    ...     row = run_task(one, d)
+    ...     after = completed_row(one, d)
+    >>> before, after == row
+    (None, True)
+    """
     folder = Path(root) / "tasks" / task.name
     if read_status(folder) != "complete":
         return None
@@ -404,6 +518,32 @@ class EnsembleResult:
     failed : list of (task name, error)
     table : Path
         The combined CSV table.
+    seconds : float
+        The ensemble's wall time.
+
+    Parameters
+    ----------
+    rows : list of Row
+        One a task.
+    ran : int
+        Tasks computed now.
+    skipped : int
+        Tasks found complete.
+    failed : list of (str, str or None)
+        The failed tasks and their errors.
+    table : pathlib.Path
+        ensemble.csv.
+    seconds : float
+        The run's wall time.
+
+    Examples
+    --------
+    >>> from triclast.ensemble.executors import SerialExecutor
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     res = run_ensemble(_example_tasks(), d, SerialExecutor(), progress=False)
+    ...     table = res.table.name
+    >>> res.ran, res.skipped, res.failed, table, [r["seed"] for r in res.rows]
+    (2, 0, [], 'ensemble.csv', [1, 2])
     """
 
     rows: list[Row]
@@ -415,6 +555,25 @@ class EnsembleResult:
 
 
 def table_columns(tasks: Sequence[Task]) -> list[str]:
+    """The columns of ensemble.csv: task, seed, the grid's parameters, then the measures of :data:`COLUMNS`.
+
+    Parameters
+    ----------
+    tasks : sequence of Task
+        The ensemble's tasks (the first one's parameters name the columns).
+
+    Returns
+    -------
+    list of str
+        The columns; a parameter named like a measure is ``param_<name>``.
+
+    Examples
+    --------
+    >>> from triclast.ensemble.tasks import make_tasks
+    >>> from triclast.scene import Scene
+    >>> table_columns(make_tasks(Scene(nx=2, ny=2), [0], [("m", [3.0]), ("passes", [2])]))[:5]
+    ['task', 'seed', 'm', 'param_passes', 'status']
+    """
     cols = ["task", "seed"] + [_param_column(k) for k, _ in (tasks[0].params if tasks else ())]
     return cols + [c for c in COLUMNS if c not in ("task", "seed")]
 
@@ -442,6 +601,28 @@ def run_ensemble(tasks: Sequence[Task], out: PathArg, executor: Executor | None 
         sends back into *out*); it must be picklable for processes and Dask.
     info : dict, optional
         Extra entries for ``ensemble.json`` (the command, the grid).
+
+    Returns
+    -------
+    EnsembleResult
+        The rows in grid order, what ran, what was skipped and what failed, the table.
+
+    Raises
+    ------
+    triclast.errors.SceneError
+        *out* is a file or a folder of something else, two tasks share a
+        name, or a task's folder holds another task.
+
+    Examples
+    --------
+    A second call resumes: the complete tasks are not run again.
+
+    >>> from triclast.ensemble.executors import SerialExecutor
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     first = run_ensemble(_example_tasks([1]), d, SerialExecutor(), progress=False)
+    ...     second = run_ensemble(_example_tasks([1, 2]), d, SerialExecutor(), progress=False)
+    >>> (first.ran, first.skipped), (second.ran, second.skipped), second.rows[0] == first.rows[0]
+    ((1, 0), (1, 1), True)
     """
     folder: Path = output_path(out)
     if folder.exists() and not folder.is_dir():
@@ -523,13 +704,56 @@ def run_ensemble(tasks: Sequence[Task], out: PathArg, executor: Executor | None 
 
 # ------------------------------------------------------------------ reading
 def read_table(path: PathArg) -> list[dict[str, str]]:
-    """The combined table as a list of dicts of strings (``csv.DictReader``)."""
+    """The combined table as a list of dicts of strings (``csv.DictReader``).
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        ensemble.csv.
+
+    Returns
+    -------
+    list of dict of str to str
+        One a row.
+
+    Examples
+    --------
+    >>> from triclast.ensemble.executors import SerialExecutor
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     res = run_ensemble(_example_tasks(), d, SerialExecutor(), progress=False)
+    ...     rows = read_table(res.table)
+    >>> [(r["task"], r["status"]) for r in rows]
+    [('seed0001', 'complete'), ('seed0002', 'complete')]
+    """
     with open(path, newline="") as fh:
         return list(csv.DictReader(fh))
 
 
 def read_task_csv(root: PathArg, name: str, which: str) -> list[Row]:
-    """A task's ``curve``, ``history`` or ``grading`` table as dicts of floats (None for empty cells)."""
+    """A task's ``curve``, ``history`` or ``grading`` table as dicts of floats (None for empty cells).
+
+    Parameters
+    ----------
+    root : str or pathlib.Path
+        The ensemble folder.
+    name : str
+        The task's name.
+    which : {"curve", "history", "grading"}
+        The table.
+
+    Returns
+    -------
+    list of Row
+        Its rows, numbers as ints or floats, ``true``/``false`` as booleans.
+
+    Examples
+    --------
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     row = run_task(_example_tasks()[0], d)
+    ...     history = read_task_csv(d, "seed0001", "history")
+    >>> [h["pass"] for h in history], history[-1]["triangles"] == row["triangles"]
+    ([1, 2], True)
+    """
     path = Path(root) / "tasks" / name / f"{which}.csv"
     out: list[Row] = []
     with open(path, newline="") as fh:
@@ -552,6 +776,20 @@ def _num(v: str) -> int | float | bool | None:
 def defined(curves: Sequence[tuple[Sequence[float], Sequence[float]]], grid: npt.ArrayLike) -> npt.NDArray[np.int64]:
     """How many of the step curves of :func:`band` are defined at each point of *grid* (from their first x to their last).
 
+    Parameters
+    ----------
+    curves : sequence of (sequence of float, sequence of float)
+        The curves, (xs, ys), xs ascending.
+    grid : array_like
+        The points.
+
+    Returns
+    -------
+    numpy.ndarray of int64
+        The count at each point.
+
+    Examples
+    --------
     >>> defined([([1, 2], [10, 20]), ([1, 3], [30, 40])], [0.5, 1.0, 2.5, 4.0]).tolist()
     [0, 2, 1, 0]
     """
@@ -573,6 +811,22 @@ def band(curves: Sequence[tuple[Sequence[float], Sequence[float]]], grid: npt.Ar
     its last.  Points where fewer than half of the curves are defined are
     NaN (a band of a few survivors would mislead).
 
+    Parameters
+    ----------
+    curves : sequence of (sequence of float, sequence of float)
+        The curves, (xs, ys), xs ascending.
+    grid : array_like
+        The points.
+    lo, hi : float
+        The percentiles of the band.
+
+    Returns
+    -------
+    (numpy.ndarray, numpy.ndarray, numpy.ndarray)
+        The median, the *lo* and the *hi* percentile at each point (float64, NaN where too few curves are defined).
+
+    Examples
+    --------
     >>> import numpy as np
     >>> med, a, b = band([([1, 2], [10, 20]), ([1, 3], [30, 40])], np.array([1.0, 2.5]))
     >>> med.tolist(), a.tolist()[0], b.tolist()[1]   # at 2.5 only the second curve is defined

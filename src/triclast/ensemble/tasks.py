@@ -23,7 +23,7 @@ Param: TypeAlias = tuple[str, list[Value]]
 #: object): column -> value; the values are numbers, text, booleans or None as the column says, known only per column
 Row: TypeAlias = dict[str, Any]
 
-# the scene fields a --param may vary, with the type of their values
+#: the scene fields a --param may vary, with the type of their values
 PARAM_TYPES: dict[str, type[Value]] = {
     "nx": int,
     "ny": int,
@@ -68,6 +68,25 @@ def split_values(text: str, what: str) -> list[str]:
     ``1,,2`` is a typing mistake, not the list 1, 2: dropping the empty
     item would run what the user did not ask for.
 
+    Parameters
+    ----------
+    text : str
+        The list as typed.
+    what : str
+        The option it was given to, for the messages (``--m``).
+
+    Returns
+    -------
+    list of str
+        The items, in order.
+
+    Raises
+    ------
+    triclast.errors.SceneError
+        No item, or an empty one.
+
+    Examples
+    --------
     >>> split_values(" 1, 2.5 ,3", "--m")
     ['1', '2.5', '3']
     >>> split_values("1,,2", "--m")
@@ -93,6 +112,23 @@ def parse_seeds(text: str) -> list[int]:
     A single number is one seed, not a count: ``0:N`` is N seeds.  At most
     :data:`MAX_TASKS` seeds.
 
+    Parameters
+    ----------
+    text : str
+        The ``--seeds`` value as typed.
+
+    Returns
+    -------
+    list of int
+        The seeds, in order, each once.
+
+    Raises
+    ------
+    triclast.errors.SceneError
+        Not one of the three forms, empty, negative, repeated, or more than :data:`MAX_TASKS`.
+
+    Examples
+    --------
     >>> parse_seeds("0:4"), parse_seeds("7"), parse_seeds("3,1,2"), parse_seeds("0:10:4")
     ([0, 1, 2, 3], [7], [3, 1, 2], [0, 4, 8])
     >>> parse_seeds("4:2")
@@ -148,6 +184,23 @@ def _cast(key: str, kind: type[Value], text: str) -> Value:
 def parse_param(text: str) -> Param:
     """``KEY=V1,V2,...`` -> (key, [values]); KEY is a scene field (m, a, s0, iterations, ...).
 
+    Parameters
+    ----------
+    text : str
+        The ``--param`` value as typed.
+
+    Returns
+    -------
+    (str, list of Value)
+        The key and its values, each of the type :data:`PARAM_TYPES` gives the key.
+
+    Raises
+    ------
+    triclast.errors.SceneError
+        No ``=``, a key that cannot vary, a value of the wrong type, or a value twice.
+
+    Examples
+    --------
     >>> parse_param("m=1,2.5,3"), parse_param("fracture=false")
     (('m', [1.0, 2.5, 3.0]), ('fracture', [False]))
     >>> parse_param("seed=1")  # doctest: +NORMALIZE_WHITESPACE
@@ -171,7 +224,23 @@ def parse_param(text: str) -> Param:
 
 
 def fmt_value(v: object) -> str:
-    """A parameter value as it appears in a task name (no slashes)."""
+    """A parameter value as it appears in a task name (no slashes).
+
+    Parameters
+    ----------
+    v : object
+        A parameter's value.
+
+    Returns
+    -------
+    str
+        Booleans as ``true``/``false``, whole floats without ``.0``, ``/`` as ``over`` and ``\\`` as ``bs``.
+
+    Examples
+    --------
+    >>> fmt_value(3.0), fmt_value(2.5), fmt_value(True), fmt_value("/"), fmt_value("1/100000")
+    ('3', '2.5', 'true', 'over', '1over100000')
+    """
     if isinstance(v, bool):
         return "true" if v else "false"
     if isinstance(v, float):
@@ -201,6 +270,27 @@ class Task:
         Canonical JSON of the options of a task function other than
         :func:`~triclast.ensemble.run_task` (e.g. ``triclast paper
         --seeds``), empty for none; part of the key.
+
+    Parameters
+    ----------
+    name : str
+        The result folder's name.
+    scene_dict : str
+        The scene as canonical JSON.
+    seed : int
+        Its seed.
+    params : tuple of (str, Value)
+        The parameters it varies.
+    extras : tuple of str
+        The extra measures it records.
+    options : str
+        The task function's options as canonical JSON, or empty.
+
+    Examples
+    --------
+    >>> t = make_tasks(Scene(nx=2, ny=2), [5], [("m", [3.0])])[0]
+    >>> t.name, t.seed, t.params, t.scene().m, len(t.key)
+    ('m3_seed0005', 5, (('m', 3.0),), 3.0, 64)
     """
 
     name: str
@@ -221,7 +311,19 @@ class Task:
         return hashlib.sha256(text.encode()).hexdigest()
 
     def scene(self) -> Scene:
-        """The task's :class:`~triclast.scene.Scene`, rebuilt from ``scene_dict``."""
+        """The task's :class:`~triclast.scene.Scene`, rebuilt from ``scene_dict``.
+
+        Returns
+        -------
+        triclast.scene.Scene
+            The scene, validated.
+
+        Examples
+        --------
+        >>> t = make_tasks(Scene(nx=2, ny=3), [1])[0]
+        >>> t.scene() == Scene(nx=2, ny=3, seed=1)
+        True
+        """
         return Scene.from_dict(json.loads(self.scene_dict))
 
 
@@ -233,6 +335,38 @@ def make_tasks(base: Scene, seeds: Sequence[int], params: Sequence[tuple[str, Se
     fastest.  Every scene is validated here, before anything runs.
     *extras* names measures every task records besides the standard ones;
     *options* (a JSON-ready dict) are the options of the task function.
+
+    Parameters
+    ----------
+    base : triclast.scene.Scene
+        The scene every task starts from.
+    seeds : sequence of int
+        The seeds.
+    params : sequence of (str, sequence of Value)
+        The parameters to vary, each with its values (:func:`parse_param`).
+    extras : iterable of str
+        Keys of :data:`EXTRAS`.
+    options : mapping or None
+        The task function's options.
+
+    Returns
+    -------
+    list of Task
+        One task a combination, the first parameter slowest, the seed fastest.
+
+    Raises
+    ------
+    triclast.errors.SceneError
+        An unknown extra, a key twice, more than :data:`MAX_TASKS` tasks, or a combination that is no valid scene (named).
+
+    Examples
+    --------
+    >>> [t.name for t in make_tasks(Scene(nx=2, ny=2), [0, 1], [("m", [2.0, 3.0])])]
+    ['m2_seed0000', 'm2_seed0001', 'm3_seed0000', 'm3_seed0001']
+    >>> make_tasks(Scene(nx=2, ny=2), [0], [("nx", [1])])
+    Traceback (most recent call last):
+    ...
+    triclast.errors.SceneError: nx=1: sample.nx must be >= 2, got 1
     """
     extra_names = tuple(extras)
     opts = json.dumps(options, sort_keys=True) if options else ""
