@@ -230,7 +230,6 @@ REFERENCE_TO_DO = (
     "triclast.kernel.support",
     "triclast.kernel.sweep",
     "triclast.kernel.triangle",
-    "triclast.measures",
     "triclast.paper.analysis",
     "triclast.paper.explicit",
     "triclast.paper.fig4",

@@ -79,6 +79,24 @@ class Region:
     x wraps with the period of the state; a region as wide as the period
     (or wider) covers every x.  The bounds may be given as any rationals
     (:data:`Bound`); they are held as Fractions.
+
+    Parameters
+    ----------
+    x0, y0 : Bound
+        The lower left corner (d0).
+    x1, y1 : Bound
+        The upper right corner (d0); x1 > x0 and y1 > y0.
+
+    Raises
+    ------
+    triclast.errors.SceneError
+        A bound that is no number, or an empty rectangle.
+
+    Examples
+    --------
+    >>> r = Region(0, "1/10", 2, 0.5)
+    >>> r.y0, r.area
+    (Fraction(1, 10), Fraction(4, 5))
     """
 
     x0: Fraction
@@ -110,7 +128,24 @@ class Region:
 
 
 def total_area(state: State) -> Fraction:
-    """Sum of the exact triangle areas."""
+    """Sum of the exact triangle areas.
+
+    Parameters
+    ----------
+    state : State
+        The sample.
+
+    Returns
+    -------
+    fractions.Fraction
+        The solid area, d0².
+
+    Examples
+    --------
+    >>> from triclast.state import State
+    >>> total_area(State.solid(2, 3))
+    Fraction(6, 1)
+    """
     return sum((t.area for t in state), Fraction(0))
 
 
@@ -127,7 +162,31 @@ def _count(name: str, n: object) -> int:
 
 
 def covered_area(state: State, region: Region) -> Fraction:
-    """Exact area of the region covered by triangles (every image counted)."""
+    """Exact area of the region covered by triangles (every image counted).
+
+    Parameters
+    ----------
+    state : State
+        The sample.
+    region : Region
+        The rectangle; x wraps with the period W.
+
+    Returns
+    -------
+    fractions.Fraction
+        The solid area inside *region*, d0².
+
+    Raises
+    ------
+    triclast.errors.SceneError
+        *region* is no :class:`Region`.
+
+    Examples
+    --------
+    >>> from triclast.state import State
+    >>> covered_area(State.solid(2, 2), Region("1/2", 0, 3, 1))   # x wraps: [1/2, 2] and [0, 1]
+    Fraction(5, 2)
+    """
     region = _region(region)
     w = state.W
     if region.x1 - region.x0 >= w and region.x0 == 0 and region.x1 == w:
@@ -146,12 +205,54 @@ def covered_area(state: State, region: Region) -> Fraction:
 
 
 def porosity(state: State, region: Region) -> Fraction:
-    """1 - covered / area of the region (R13)."""
+    """1 - covered / area of the region (R13).
+
+    Parameters
+    ----------
+    state : State
+        The sample.
+    region : Region
+        The rectangle measured.
+
+    Returns
+    -------
+    fractions.Fraction
+        The porosity, 0 for a region full of solid, 1 for an empty one.
+
+    Examples
+    --------
+    >>> from triclast.state import State
+    >>> st = State.solid(2, 2)
+    >>> st.remove(0) and None
+    >>> porosity(st, Region(0, 0, 2, 2))
+    Fraction(1, 8)
+    """
     return 1 - covered_area(state, region) / region.area
 
 
 def void_ratio(state: State, region: Region) -> Fraction | float:
-    """Void area / covered area (R13); infinite (``math.inf``) for an empty region."""
+    """Void area / covered area (R13); infinite (``math.inf``) for an empty region.
+
+    Parameters
+    ----------
+    state : State
+        The sample.
+    region : Region
+        The rectangle measured.
+
+    Returns
+    -------
+    fractions.Fraction or float
+        The exact void ratio, or ``math.inf`` when no solid covers *region*.
+
+    Examples
+    --------
+    >>> from triclast.state import State
+    >>> st = State.solid(2, 2)
+    >>> st.remove(0) and None
+    >>> void_ratio(st, Region(0, 0, 2, 2)), void_ratio(st, Region(0, 5, 2, 6))
+    (Fraction(1, 7), inf)
+    """
     cov = covered_area(state, region)
     if cov == 0:
         return math.inf
@@ -159,7 +260,35 @@ def void_ratio(state: State, region: Region) -> Fraction | float:
 
 
 def layer_porosities(state: State, n: int = 20, height: int | Fraction | None = None) -> list[Fraction]:
-    """Porosity of *n* equal horizontal layers over [0, W] x [0, H] (R13)."""
+    """Porosity of *n* equal horizontal layers over [0, W] x [0, H] (R13).
+
+    Parameters
+    ----------
+    state : State
+        The sample.
+    n : int
+        How many layers (positive).
+    height : int or fractions.Fraction, optional
+        The height the layers divide; default the sample's height H.
+
+    Returns
+    -------
+    list of fractions.Fraction
+        The layers' porosities, the lowest first.
+
+    Raises
+    ------
+    triclast.errors.SceneError
+        *n* is no positive integer.
+
+    Examples
+    --------
+    >>> from triclast.state import State
+    >>> st = State.solid(2, 2)
+    >>> st.remove(0) and None
+    >>> [str(p) for p in layer_porosities(st, 2)], [str(p) for p in layer_porosities(st, 1, 4)]
+    (['1/4', '0'], ['9/16'])
+    """
     _count("the number of layers n", n)
     h = state.H if height is None else height
     bounds = [Fraction(h * k, n) for k in range(n + 1)]
@@ -169,17 +298,84 @@ def layer_porosities(state: State, n: int = 20, height: int | Fraction | None = 
 
 
 def subsample(state: State, lo: Bound = Fraction(1, 10), hi: Bound = Fraction(6, 10)) -> Region:
-    """The sub-sample region [0, W] x [lo H, hi H] (R13 default 10 % to 60 %)."""
+    """The sub-sample region [0, W] x [lo H, hi H] (R13 default 10 % to 60 %).
+
+    Parameters
+    ----------
+    state : State
+        The sample (its width W and height H).
+    lo, hi : Bound
+        The region's bottom and top as shares of H.
+
+    Returns
+    -------
+    Region
+        The sub-sample.
+
+    Examples
+    --------
+    >>> from triclast.state import State
+    >>> r = subsample(State.solid(2, 10))
+    >>> r.x0, r.y0, r.x1, r.y1
+    (Fraction(0, 1), Fraction(1, 1), Fraction(2, 1), Fraction(6, 1))
+    """
     return Region(0, Fraction(lo) * state.H, state.W, Fraction(hi) * state.H)
 
 
 def subsample_void_ratio(state: State) -> Fraction | float:
-    """Void ratio of the default sub-sample."""
+    """Void ratio of the default sub-sample (:func:`subsample`, R13).
+
+    Parameters
+    ----------
+    state : State
+        The sample.
+
+    Returns
+    -------
+    fractions.Fraction or float
+        :func:`void_ratio` of the sub-sample (``math.inf`` when it holds no solid).
+
+    Examples
+    --------
+    >>> from triclast.state import State
+    >>> st = State.solid(2, 10)
+    >>> subsample_void_ratio(st)
+    Fraction(0, 1)
+    >>> st.remove(8) and None          # half of the square [0, 1] x [2, 3]
+    >>> subsample_void_ratio(st)
+    Fraction(1, 19)
+    """
     return void_ratio(state, subsample(state))
 
 
 def vertical_slices(state: State, n: int = 20, y0: Bound | None = None, y1: Bound | None = None) -> list[Region]:
-    """*n* equal vertical slices over [0, W] of the sub-sample's height (R13)."""
+    """*n* equal vertical slices over [0, W] of the sub-sample's height (R13).
+
+    Parameters
+    ----------
+    state : State
+        The sample.
+    n : int
+        How many slices (positive).
+    y0, y1 : Bound, optional
+        The slices' bottom and top; default the sub-sample's (:func:`subsample`).
+
+    Returns
+    -------
+    list of Region
+        The slices, from x = 0 on.
+
+    Raises
+    ------
+    triclast.errors.SceneError
+        *n* is no positive integer.
+
+    Examples
+    --------
+    >>> from triclast.state import State
+    >>> [(s.x0, s.x1) for s in vertical_slices(State.solid(2, 10), 2, 0, 1)]
+    [(Fraction(0, 1), Fraction(1, 1)), (Fraction(1, 1), Fraction(2, 1))]
+    """
     _count("the number of slices n", n)
     sub = subsample(state)
     y0 = sub.y0 if y0 is None else Fraction(y0)
@@ -188,12 +384,53 @@ def vertical_slices(state: State, n: int = 20, y0: Bound | None = None, y1: Boun
 
 
 def slice_porosities(state: State, n: int = 20) -> list[Fraction]:
-    """Porosity of the *n* vertical slices of :func:`vertical_slices`."""
+    """Porosity of the *n* vertical slices of :func:`vertical_slices` (R13).
+
+    Parameters
+    ----------
+    state : State
+        The sample.
+    n : int
+        How many slices.
+
+    Returns
+    -------
+    list of fractions.Fraction
+        The slices' porosities, from x = 0 on.
+
+    Examples
+    --------
+    >>> from triclast.state import State
+    >>> st = State.solid(2, 10)
+    >>> st.remove(4) and None          # the lower half of the square [0, 1] x [1, 2]
+    >>> [str(p) for p in slice_porosities(st, 2)]
+    ['1/10', '0']
+    """
     return [porosity(state, r) for r in vertical_slices(state, n)]
 
 
 def in_region_by_centroid(state: State, region: Region) -> list[Tri]:
-    """Triangles whose exact centroid lies in *region* (x taken modulo W); [0, x1) x [y0, y1)."""
+    """Triangles whose exact centroid lies in *region* (x taken modulo W); [0, x1) x [y0, y1).
+
+    Parameters
+    ----------
+    state : State
+        The sample.
+    region : Region
+        The region, half-open: [x0, x1) x [y0, y1).
+
+    Returns
+    -------
+    list of Tri
+        The triangles, in the state's order.
+
+    Examples
+    --------
+    >>> from triclast.state import State
+    >>> st = State.solid(2, 2)
+    >>> [t.id for t in in_region_by_centroid(st, Region(1, 0, 2, 1))]
+    [2, 3]
+    """
     out: list[Tri] = []
     one3 = 3 * state.one
     w = state.W
@@ -213,6 +450,20 @@ def generation_counts(state: State, region: Region | None = None) -> tuple[dict[
     The region rule is :func:`in_region_by_centroid`'s (default region: the
     sub-sample); a region spanning the whole period is decided in integers.
 
+    Parameters
+    ----------
+    state : State
+        The sample.
+    region : Region, optional
+        The region; default :func:`subsample`.
+
+    Returns
+    -------
+    (dict of int to int, dict of int to int)
+        The counts by generation r (R1) inside *region* and in the sample, by increasing r.
+
+    Examples
+    --------
     >>> from triclast.state import State
     >>> generation_counts(State.solid(2, 10))
     ({0: 20}, {0: 40})
@@ -239,7 +490,27 @@ def generation_counts(state: State, region: Region | None = None) -> tuple[dict[
 
 
 class GradingRow(NamedTuple):
-    """One size of a grading (see :func:`grading`)."""
+    """One size of a grading (see :func:`grading`).
+
+    Parameters
+    ----------
+    generation : int
+        r: the leg is 2**(-r/2) (R1).
+    size : float
+        The leg length d = 2**(-r/2).
+    count : int
+        Triangles of this size whose centroid lies in the region.
+    percent_finer : float or None
+        Percentage by number, among the region's triangles, of those of size <= d; None for an empty region.
+    count_sample : int
+        Triangles of this size in the whole sample.
+
+    Examples
+    --------
+    >>> row = GradingRow(1, 2 ** -0.5, 3, 50.0, 4)
+    >>> row.count, round(row.size, 3)
+    (3, 0.707)
+    """
 
     #: r: the leg is 2**(-r/2) (R1)
     generation: int
@@ -260,6 +531,18 @@ def grading(state: State, region: Region | None = None) -> list[GradingRow]:
     <= d among those whose centroid lies in *region* (default: the
     sub-sample; x taken modulo W, the region half-open [x0, x1) x [y0, y1)).
     Sizes are legs d = 2**(-r/2).
+
+    Parameters
+    ----------
+    state : State
+        The sample.
+    region : Region, optional
+        The region; default :func:`subsample`.
+
+    Returns
+    -------
+    list of GradingRow
+        One row per generation, the coarsest first; empty for an empty sample.
 
     Examples
     --------
@@ -302,6 +585,22 @@ def fractal_dimension(rows: Iterable[SizeRow]) -> tuple[float | None, tuple[floa
     or not the grading is a power law; this function now reports the
     fit of :func:`fractal_fit` or none.
 
+    Parameters
+    ----------
+    rows : iterable of SizeRow
+        ``(generation, size, count, ...)`` per size (e.g. :func:`grading` rows).
+
+    Returns
+    -------
+    D : float or None
+        The fractal dimension, or None when no power law.
+    span : (float, float) or None
+        The fit range of sizes (d_min, d_max), or None.
+    points : list of (float, int)
+        ``(d, N(>= d))`` below the largest size.
+
+    Examples
+    --------
     >>> N = [round(1000 * 2 ** (0.75 * r)) for r in range(12)]   # N(>= d) = 1000 d**-1.5
     >>> D, span, pts = fractal_dimension([(r, 2 ** (-r / 2), b - a) for r, (a, b) in enumerate(zip([0] + N, N))])
     >>> round(D, 4), len(pts)
@@ -316,7 +615,37 @@ def fractal_dimension(rows: Iterable[SizeRow]) -> tuple[float | None, tuple[floa
 
 
 class FractalFit(NamedTuple):
-    """A power-law fit of a grading (see :func:`fractal_fit`); ``D`` is None when the grading is no power law."""
+    """A power-law fit of a grading (see :func:`fractal_fit`); ``D`` is None when the grading is no power law.
+
+    Parameters
+    ----------
+    D : float or None
+        The fractal dimension, or None unless *power_law*.
+    slope : float
+        The least-squares slope in log-log (number form: -D; mass form: 2 - D).
+    r2 : float
+        R^2 of the line.
+    d_min, d_max : float
+        The fit range of sizes (leg lengths, d0).
+    sizes : int
+        How many sizes the range holds.
+    decades : float
+        How many decades of size it spans, log10(d_max / d_min).
+    form : str
+        ``"number"`` or ``"mass"``.
+    power_law : bool
+        Whether the range is a power law by the rule of :func:`fractal_fit`.
+    reason : str
+        Why it is not (empty when it is).
+    points : tuple of (float, float)
+        Every point of the form, the largest size included.
+
+    Examples
+    --------
+    >>> fit = fractal_fit([(0, 1.0, 1), (1, 2 ** -0.5, 2), (2, 0.5, 4), (3, 2 ** -1.5, 8)])
+    >>> fit.sizes, fit.power_law, fit.reason
+    (3, False, 'spans 0.30 decade of sizes (< 1); D = 2.32 outside 0 < D < 2')
+    """
 
     #: the fractal dimension, N(>= d) ~ d^-D (number form) or A_d / A ~ d^(2 - D) (mass form, 2D: the area per size class);
     #: None unless the rule's range is a power law (``power_law``)
@@ -363,6 +692,25 @@ def grading_points(rows: Iterable[SizeRow], form: str = "number") -> tuple[tuple
     at every size, and for D near 2, where the area is spread over all
     sizes, by far: docs/paper.md.)
 
+    Parameters
+    ----------
+    rows : iterable of SizeRow
+        ``(generation, size, count, ...)`` per size.
+    form : {"number", "mass"}
+        Which form.
+
+    Returns
+    -------
+    tuple of (float, float)
+        ``(d, y)``, the largest size first.
+
+    Raises
+    ------
+    ValueError
+        *form* is neither.
+
+    Examples
+    --------
     >>> grading_points([(0, 1.0, 1), (1, 2 ** -0.5, 2), (2, 0.5, 4)])
     ((1.0, 1), (0.7071067811865476, 3), (0.5, 7))
     >>> grading_points([(0, 1.0, 1), (1, 2 ** -0.5, 2), (2, 0.5, 4)], "mass")
@@ -393,8 +741,22 @@ def fit_range(rows: Iterable[SizeRow]) -> tuple[int, int] | None:
     D > 0 each generation outnumbers the one before it, and a crushing
     front leaves its finest generations short).
 
+    Parameters
+    ----------
+    rows : iterable of SizeRow
+        ``(generation, size, count, ...)`` per size.
+
+    Returns
+    -------
+    (int, int) or None
+        The coarsest and finest generation of the range.
+
+    Examples
+    --------
     >>> fit_range([(0, 1.0, 5), (1, 0.7, 3), (2, 0.5, 9), (3, 0.35, 12), (4, 0.25, 4)])
     (1, 3)
+    >>> fit_range([(0, 1.0, 5), (1, 0.7, 3)]) is None
+    True
     """
     present = sorted((int(row[0]), int(row[2])) for row in rows if row[2] > 0)[1:]
     if len(present) < 2:
@@ -415,6 +777,18 @@ def fractal_fit(rows: Iterable[SizeRow], form: str = "number") -> FractalFit | N
     otherwise ``D`` is None and ``reason`` says which condition failed (the
     slope is kept, as a slope).  None when the range holds fewer than three
     sizes.
+
+    Parameters
+    ----------
+    rows : iterable of SizeRow
+        ``(generation, size, count, ...)`` per size (e.g. :func:`grading` rows).
+    form : {"number", "mass"}
+        The form fitted (:func:`grading_points`).
+
+    Returns
+    -------
+    FractalFit or None
+        The fit, or None when the range holds fewer than three sizes.
 
     Examples
     --------
@@ -465,13 +839,32 @@ def fractal_bootstrap(gradings: Sequence[Iterable[SizeRow]], form: str = "number
     The gradings of the seeds (one list of ``(generation, size, count)``
     a seed) are summed generation by generation and fitted with
     :func:`fractal_fit`; each of *resamples* resamples draws as many seeds
-    with replacement, pools them and fits again.  Returns ``D`` (of all
-    seeds pooled, None when it is no power law), ``lo`` and ``hi`` (the
-    percentile interval at *level* of the resamples' D, None unless every
-    resample is a power law), ``power_law_share`` (the share of resamples
-    that are), ``seeds`` and ``resamples``.  The resampling draws from a
+    with replacement, pools them and fits again.  The resampling draws from a
     numpy Generator seeded with *seed*, not from a run's stream.
 
+    Parameters
+    ----------
+    gradings : sequence of iterable of SizeRow
+        One grading per seed.
+    form : {"number", "mass"}
+        The form fitted.
+    resamples : int
+        How many bootstrap resamples.
+    level : float
+        The confidence level of the interval.
+    seed : int
+        The seed of the resampling's generator.
+
+    Returns
+    -------
+    dict
+        ``D`` (of all seeds pooled, None when it is no power law), ``lo`` and
+        ``hi`` (the percentile interval at *level* of the resamples' D, None
+        unless every resample is a power law), ``power_law_share`` (the share
+        of resamples that are), ``seeds`` and ``resamples``.
+
+    Examples
+    --------
     >>> N = [round(1000 * 2 ** (0.75 * r)) for r in range(12)]   # N(>= d) = 1000 d**-1.5
     >>> law = [(r, 2 ** (-r / 2), b - a) for r, (a, b) in enumerate(zip([0] + N, N))]
     >>> b = fractal_bootstrap([law, law, law], resamples=50)
@@ -515,6 +908,18 @@ def centroid_height(state: State) -> Fraction:
     moves only when triangles fall: it is the solid's potential energy
     per unit area and weight.
 
+    Parameters
+    ----------
+    state : State
+        The sample.
+
+    Returns
+    -------
+    fractions.Fraction
+        The centroid's height, d0.
+
+    Examples
+    --------
     >>> from triclast.state import State
     >>> centroid_height(State.solid(2, 3))
     Fraction(3, 2)
@@ -637,6 +1042,23 @@ def surface_height(state: State) -> Fraction:
     over W, i.e. by A / W when it rests on a flat surface
     (``tests/test_r13_settlement.py``).
 
+    Parameters
+    ----------
+    state : State
+        The sample.
+
+    Returns
+    -------
+    fractions.Fraction
+        h_s, d0 (0 for an empty sample).
+
+    Raises
+    ------
+    ValueError
+        A triangle with an edge of slope other than 0 or ±1 (not of the model, R1-R3).
+
+    Examples
+    --------
     >>> from triclast.state import State
     >>> st = State.solid(4, 3)
     >>> surface_height(st)
@@ -666,6 +1088,19 @@ def settlement(state: State) -> dict[str, Fraction | None]:
     :func:`void_ratio_below` the surface, as :class:`triclast.reporters.Settlement`
     records them after every pass.
 
+    Parameters
+    ----------
+    state : State
+        The sample.
+
+    Returns
+    -------
+    dict of str to fractions.Fraction or None
+        ``top`` (d0), ``surface`` (d0), ``centroid`` (d0) and ``whole``, the
+        void ratio below the surface (None when no solid lies below it).
+
+    Examples
+    --------
     >>> from triclast.state import State
     >>> settlement(State.solid(2, 3))
     {'top': Fraction(3, 1), 'surface': Fraction(3, 1), 'centroid': Fraction(3, 2), 'whole': Fraction(0, 1)}
@@ -683,6 +1118,20 @@ def settlement(state: State) -> dict[str, Fraction | None]:
 def solid_below(state: State, y: Bound) -> Fraction:
     """Exact solid area of [0, W] x [0, y].
 
+    Parameters
+    ----------
+    state : State
+        The sample.
+    y : Bound
+        The height (d0).
+
+    Returns
+    -------
+    fractions.Fraction
+        The solid area below *y*, d0².
+
+    Examples
+    --------
     >>> from triclast.state import State
     >>> solid_below(State.solid(2, 3), Fraction(5, 2)), solid_below(State.solid(2, 3), 9)
     (Fraction(5, 1), Fraction(6, 1))
@@ -696,6 +1145,20 @@ def solid_below_each(state: State, heights: Sequence[Bound]) -> list[Fraction]:
     Only the triangles that a height cuts are clipped (:func:`~triclast.kernel.area.band_areas`);
     those wholly below it count whole.
 
+    Parameters
+    ----------
+    state : State
+        The sample.
+    heights : sequence of Bound
+        The heights (d0).
+
+    Returns
+    -------
+    list of fractions.Fraction
+        The solid area below each height, d0², in the order of *heights*.
+
+    Examples
+    --------
     >>> from triclast.state import State
     >>> solid_below_each(State.solid(2, 3), [0, Fraction(1, 10), 3])
     [Fraction(0, 1), Fraction(1, 5), Fraction(6, 1)]
@@ -737,7 +1200,28 @@ def _solid_below(st: State, C: Any, ys: Sequence[Fraction]) -> list[Fraction]:
 
 
 def void_ratio_below(state: State, y: Bound) -> Fraction | None:
-    """Void ratio of the whole sample below the height *y*: (W y - solid below y) / solid below y; None when no solid is."""
+    """Void ratio of the whole sample below the height *y*: (W y - solid below y) / solid below y.
+
+    Parameters
+    ----------
+    state : State
+        The sample.
+    y : Bound
+        The height (d0).
+
+    Returns
+    -------
+    fractions.Fraction or None
+        The void ratio, or None when no solid lies below *y*.
+
+    Examples
+    --------
+    >>> from triclast.state import State
+    >>> st = State.solid(2, 2)
+    >>> st.remove(0) and None
+    >>> void_ratio_below(st, 1), void_ratio_below(st, 0)
+    (Fraction(1, 3), None)
+    """
     y = Fraction(y)
     s = solid_below(state, y)
     return (state.W * y - s) / s if s else None
@@ -752,13 +1236,27 @@ def yield_point(passes: Iterable[dict[str, object]] | Iterable[object], share: B
                 n0: int | None = None) -> dict[str, int | float] | None:
     """The compression's yield by a stated rule: the first pass after which the fractures so far reach *share* of n0.
 
-    *passes*: the compression's pass summaries in order (``Fracture.history``
-    or ``history.csv`` rows: ``pass``, ``stress``, ``fractures`` and ``n``,
-    the triangles at the pass's start); *n0*: the initial triangles
-    (default: ``n`` of the first pass, the loose sample's count).  The test
-    is exact (fractures >= share n0).  Returns ``{"pass", "stress",
-    "fractures"}`` of that pass, or None when the run never gets there.
+    The test is exact (fractures >= share n0).
 
+    Parameters
+    ----------
+    passes : iterable of dict
+        The compression's pass summaries in order (``Fracture.history`` or
+        ``history.csv`` rows: ``pass``, ``stress``, ``fractures`` and ``n``,
+        the triangles at the pass's start).
+    share : Bound
+        The share of n0 the cumulative fractures must reach (:data:`YIELD_SHARES`).
+    n0 : int, optional
+        The initial triangles; default ``n`` of the first pass, the loose sample's count.
+
+    Returns
+    -------
+    dict or None
+        ``{"pass", "stress", "fractures"}`` of that pass (fractures cumulative),
+        or None when the run never gets there.
+
+    Examples
+    --------
     >>> hist = [{"pass": 1, "stress": 1.0, "fractures": 1, "n": 100}, {"pass": 2, "stress": 1.01, "fractures": 3, "n": 101},
     ...         {"pass": 3, "stress": 1.0201, "fractures": 2, "n": 104}]
     >>> yield_point(hist, Fraction(1, 100)), yield_point(hist, Fraction(5, 100))["pass"], yield_point(hist, Fraction(1, 10))
