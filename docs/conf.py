@@ -224,7 +224,6 @@ REFERENCE_TO_DO = (
     "triclast.kernel.dyadic",
     "triclast.kernel.exact",
     "triclast.kernel.modes",
-    "triclast.kernel.protocol",
     "triclast.kernel.shapely_",
     "triclast.kernel.shapely_kernel",
     "triclast.kernel.support",

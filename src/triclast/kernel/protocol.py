@@ -112,7 +112,8 @@ class Kernel:
     the loops over candidates are written once, here, so that every kernel
     runs the same decisions in the same order.  A kernel whose natural unit
     is a whole candidate set (a vectorised kernel) overrides
-    ``candidates``/``first_contact``/``touching`` instead.
+    ``candidates``/``first_contact``/``touching`` instead.  A kernel takes
+    no parameters here: its subclasses say what they are set with.
 
     Attributes
     ----------
@@ -125,6 +126,16 @@ class Kernel:
         True when the kernel runs on the state's integers at its shared
         power of two; False when the state holds the kernel's own numbers
         at scale 0.
+
+    Examples
+    --------
+    >>> from triclast.kernel.exact import EXACT
+    >>> from triclast.kernel.modes import make_kernel
+    >>> isinstance(EXACT, Kernel), (EXACT.name, EXACT.exact, EXACT.native)
+    (True, ('exact', True, True))
+    >>> k = make_kernel("float-eps", eps=1e-6)
+    >>> k.exact, k.native, k.label
+    (False, False, 'float-eps eps=1e-06')
     """
 
     name: str = "?"
@@ -148,6 +159,13 @@ class Kernel:
     def summary(self) -> dict[str, object]:
         """What a run's summary records of its kernel: ``{"mode": name, "setting": {...}}`` (a kernel may add counts).
 
+        Returns
+        -------
+        dict of str to object
+            ``mode`` (:attr:`name`), ``setting`` (:attr:`setting`) and whatever counts the kernel keeps.
+
+        Examples
+        --------
         >>> from triclast.kernel.exact import EXACT
         >>> EXACT.summary()
         {'mode': 'exact', 'setting': {}}
@@ -160,37 +178,184 @@ class Kernel:
         A resumed run's summary then counts the whole run, as an
         uninterrupted one does.  A kernel that counts nothing ignores them.
 
+        Parameters
+        ----------
+        summary : mapping of str to object
+            An earlier :meth:`summary` of a kernel of the same mode.
+
+        Examples
+        --------
         >>> from triclast.kernel.exact import EXACT
         >>> EXACT.add_counts({"mode": "exact", "setting": {}})
+        >>> EXACT.summary()                                # the exact kernel counts nothing
+        {'mode': 'exact', 'setting': {}}
         """
 
     # ---------------------------------------------------------------- numbers
     def number(self, n: int, scale: int) -> int:
-        """The exact dyadic ``n / 2**scale`` as a kernel number (ValueError when it cannot be held exactly)."""
+        """The exact dyadic ``n / 2**scale`` as a kernel number.
+
+        Parameters
+        ----------
+        n : int
+            The numerator.
+        scale : int
+            The power of two it is divided by.
+
+        Returns
+        -------
+        int or kernel number
+            The value in the kernel's numbers (a native kernel: the integer at the state's scale).
+
+        Raises
+        ------
+        ValueError
+            The kernel cannot hold the value exactly.
+
+        Examples
+        --------
+        >>> from triclast.kernel.exact import EXACT
+        >>> from triclast.kernel.modes import make_kernel
+        >>> EXACT.number(3, 0), make_kernel("rational").number(3, 2), make_kernel("float-eps").number(3, 2)
+        (3, Fraction(3, 4), 0.75)
+        """
         raise NotImplementedError
 
     def fraction(self, v: int) -> Fraction:
-        """The exact value of a kernel number (every float64 and int is a dyadic rational)."""
+        """The exact value of a kernel number (every float64 and int is a dyadic rational).
+
+        Parameters
+        ----------
+        v : int or kernel number
+            A number of this kernel.
+
+        Returns
+        -------
+        fractions.Fraction
+            Its exact value.
+
+        Examples
+        --------
+        >>> from triclast.kernel.modes import make_kernel
+        >>> make_kernel("float-eps").fraction(0.1)
+        Fraction(3602879701896397, 36028797018963968)
+        """
         return Fraction(v)
 
     def coerce(self, c: Coords) -> Coords:
-        """Coordinates entering a state (integers at its scale) as kernel numbers."""
+        """Coordinates entering a state (integers at its scale) as kernel numbers.
+
+        Parameters
+        ----------
+        c : Coords
+            A triangle's coordinates.
+
+        Returns
+        -------
+        Coords
+            The same coordinates in the kernel's numbers (a native kernel: unchanged).
+
+        Examples
+        --------
+        >>> from triclast.kernel.exact import EXACT
+        >>> from triclast.kernel.modes import make_kernel
+        >>> EXACT.coerce((1, 0, 1, 1, 0, 0)), make_kernel("float-eps").coerce((1, 0, 1, 1, 0, 0))
+        ((1, 0, 1, 1, 0, 0), (1.0, 0.0, 1.0, 1.0, 0.0, 0.0))
+        """
         return c
 
     # ----------------------------------------------------------------- sweeps
     def enter2(self, a: Supports, b: Supports, ox: int, d: int) -> int | None:
-        """Doubled drop at which supports *a* moving in *d* first overlap *b* (+ox); None; or raise Overlap."""
+        """Doubled drop at which supports *a* moving in *d* first overlap *b* (+ox) (R7).
+
+        Parameters
+        ----------
+        a, b : Supports
+            The supports of the moving and of the fixed triangle, in the kernel's numbers.
+        ox : int
+            The image shift added to *b*'s x.
+        d : {0, 1, 2}
+            The direction (:data:`~triclast.kernel.sweep.D`, ``L``, ``R``).
+
+        Returns
+        -------
+        int or kernel number or None
+            The doubled drop ``2 s``, or None when they never meet.
+
+        Raises
+        ------
+        triclast.kernel.sweep.Overlap
+            The interiors overlap already.
+
+        Examples
+        --------
+        >>> from triclast.kernel.exact import EXACT
+        >>> from triclast.kernel.triangle import supports
+        >>> above, below = supports((1, 2, 1, 3, 0, 2)), supports((1, 0, 1, 1, 0, 0))
+        >>> EXACT.enter2(above, below, 0, 0)               # falls 1 (doubled: 2)
+        2
+        """
         raise NotImplementedError
 
     def candidates(self, state: State, t: Tri, pairs: Sequence[Pair]) -> Candidates:
-        """What :meth:`first_contact` sweeps against: ``[(supports, id, ox)]`` of the pairs (*t* left out)."""
+        """What :meth:`first_contact` sweeps against: ``[(supports, id, ox)]`` of the pairs (*t* left out).
+
+        Parameters
+        ----------
+        state : State
+            The state *t* belongs to.
+        t : Tri
+            The moving triangle.
+        pairs : sequence of Pair
+            ``(Tri, ox)`` as the R-tree proposed them.
+
+        Returns
+        -------
+        Candidates
+            The kernel's own form of them, to hand back to :meth:`first_contact` or :meth:`contacts_at`.
+
+        Examples
+        --------
+        >>> from triclast.kernel.exact import EXACT
+        >>> from triclast.state import State
+        >>> st = State.solid(2, 2)
+        >>> Kernel.candidates(EXACT, st, st[5], [(st[1], 0), (st[5], 0)])     # the default's triples
+        [((0, 1, 0, 1, 0, 2, -1, 0), 1, 0)]
+        """
         return [(b.s, b.id, ox) for b, ox in pairs if b is not t]
 
     def first_contact(self, state: State, t: Tri, d: int, cands: Candidates) -> tuple[int | None, int | None]:
-        """(doubled drop, smallest id at it) of the first candidate *t* meets moving in *d*; (None, None) if none.
+        """(doubled drop, smallest id at it) of the first candidate *t* meets moving in *d*; (None, None) if none (R7).
 
-        Raises :class:`~triclast.kernel.sweep.Overlap` when *t* overlaps a
-        candidate already.
+        Parameters
+        ----------
+        state : State
+            The state *t* belongs to.
+        t : Tri
+            The moving triangle.
+        d : {0, 1, 2}
+            The direction (D, L, R).
+        cands : Candidates
+            What :meth:`candidates` made of the proposed pairs.
+
+        Returns
+        -------
+        (int or None, int or None)
+            The doubled drop and the smallest id blocking at it.
+
+        Raises
+        ------
+        triclast.kernel.sweep.Overlap
+            *t* overlaps a candidate already.
+
+        Examples
+        --------
+        >>> from triclast.kernel.exact import EXACT
+        >>> from triclast.state import State
+        >>> st = State.solid(2, 2)
+        >>> t = st[5]                                      # upper row, resting on the lower one
+        >>> EXACT.first_contact(st, t, 0, EXACT.candidates(st, t, [(st[1], 0), (st[4], 0)]))
+        (0, 1)
         """
         s = t.s
         enter2 = self.enter2
@@ -205,30 +370,181 @@ class Kernel:
         return best, bid
 
     def contacts_at(self, state: State, t: Tri, d: int, cands: Candidates, drop2: int) -> list[tuple[int, int]]:
-        """Every candidate ``(id, ox)`` that *t* meets at exactly the doubled drop *drop2*, ascending."""
+        """Every candidate ``(id, ox)`` that *t* meets at exactly the doubled drop *drop2*, ascending.
+
+        Parameters
+        ----------
+        state : State
+            The state *t* belongs to.
+        t : Tri
+            The moving triangle.
+        d : {0, 1, 2}
+            The direction (D, L, R).
+        cands : Candidates
+            What :meth:`candidates` made of the proposed pairs.
+        drop2 : int or kernel number
+            The doubled drop.
+
+        Returns
+        -------
+        list of (int, int)
+            ``(id, ox)`` of the candidates met there.
+
+        Examples
+        --------
+        >>> from triclast.kernel.exact import EXACT
+        >>> from triclast.state import State
+        >>> st = State.solid(2, 2)
+        >>> t = st[5]
+        >>> EXACT.contacts_at(st, t, 0, EXACT.candidates(st, t, st.neighbours((0, 0, 2, 2))), 0)
+        [(1, 0), (4, 0)]
+        """
         s = t.s
         # the default's own candidates, as in first_contact
         return sorted((cid, ox) for bs, cid, ox in cast(_Triples, cands) if self.enter2(s, bs, ox, d) == drop2)
 
     def halve(self, state: State, drop2: int) -> int:
-        """The drop in the state's numbers from a doubled drop."""
+        """The drop in the state's numbers from a doubled drop (R8).
+
+        A native kernel refines the state's scale by one bit when *drop2* is odd.
+
+        Parameters
+        ----------
+        state : State
+            The state the drop applies to.
+        drop2 : int or kernel number
+            The doubled drop.
+
+        Returns
+        -------
+        int or kernel number
+            The drop, at the state's (possibly refined) scale.
+
+        Examples
+        --------
+        >>> from triclast.kernel.exact import EXACT
+        >>> from triclast.state import State
+        >>> st = State.solid(2, 2)
+        >>> EXACT.halve(st, 4), st.scale
+        (2, 0)
+        >>> EXACT.halve(st, 3), st.scale                  # 3/2: one more bit
+        (3, 1)
+        """
         raise NotImplementedError
 
     def split(self, state: State, c: Coords) -> tuple[Coords, Coords]:
-        """The children (A, B) of R4 of coordinates *c*, unnormalised."""
+        """The children (A, B) of R4 of coordinates *c*, unnormalised.
+
+        A native kernel refines the state's scale by one bit when the midpoint needs it.
+
+        Parameters
+        ----------
+        state : State
+            The state the triangle belongs to.
+        c : Coords
+            The triangle's coordinates.
+
+        Returns
+        -------
+        (Coords, Coords)
+            A = (M, P, Q) and B = (M, R, P), M the midpoint of QR.
+
+        Examples
+        --------
+        >>> from triclast.kernel.exact import EXACT
+        >>> from triclast.state import State
+        >>> st = State.solid(2, 2)
+        >>> EXACT.split(st, (1, 0, 1, 1, 0, 0)), st.scale
+        (((1, 1, 2, 0, 2, 2), (1, 1, 0, 0, 2, 0)), 1)
+        """
         raise NotImplementedError
 
     # --------------------------------------------------------------- contacts
     def reach(self, state: State, r: int, eps: Fraction) -> int:
-        """How far to grow the box of a triangle of generation *r* to find every contact (state units)."""
+        """How far to grow the box of a triangle of generation *r* to find every contact (state units, R15).
+
+        Parameters
+        ----------
+        state : State
+            The state (its scale).
+        r : int
+            The triangle's generation.
+        eps : fractions.Fraction
+            The contact tolerance.
+
+        Returns
+        -------
+        int or float
+            The margin, in the state's units (never less than the tolerance's reach).
+
+        Examples
+        --------
+        >>> from triclast.kernel.contact import EPS
+        >>> from triclast.kernel.exact import EXACT
+        >>> from triclast.state import State
+        >>> EXACT.reach(State.solid(2, 2), 0, EPS)
+        1
+        """
         raise NotImplementedError
 
     def contact(self, c1: Coords, c2: Coords, ox: int, r1: int, r2: int, eps: Fraction) -> bool:
-        """R15's pairwise test in this kernel's arithmetic: distance <= eps * min(d1, d2)."""
+        """R15's pairwise test in this kernel's arithmetic: distance <= eps * min(d1, d2).
+
+        Parameters
+        ----------
+        c1, c2 : Coords
+            The two triangles' coordinates in the kernel's numbers.
+        ox : int
+            The image shift added to *c2*'s x.
+        r1, r2 : int
+            Their generations (d = 2**(-r/2)).
+        eps : fractions.Fraction
+            The tolerance.
+
+        Returns
+        -------
+        bool
+            Whether they are in contact.
+
+        Examples
+        --------
+        >>> from triclast.kernel.contact import EPS
+        >>> from triclast.kernel.modes import make_kernel
+        >>> k = make_kernel("rational")
+        >>> lower, far = k.coerce((1, 0, 1, 1, 0, 0)), k.coerce((3, 0, 3, 1, 2, 0))
+        >>> k.contact(lower, far, 0, 0, 0, EPS), k.contact(lower, far, -1, 0, 0, EPS)
+        (False, True)
+        """
         raise NotImplementedError
 
     def touching(self, state: State, t: Tri, pairs: Sequence[Pair], eps: Fraction) -> list[int]:
-        """The ids among *pairs* (``(Tri, ox)``) in contact with *t* by R15."""
+        """The ids among *pairs* (``(Tri, ox)``) in contact with *t* by R15.
+
+        Parameters
+        ----------
+        state : State
+            The state *t* belongs to.
+        t : Tri
+            The triangle.
+        pairs : sequence of Pair
+            ``(Tri, ox)`` candidates (from a box grown by :meth:`reach`).
+        eps : fractions.Fraction
+            The tolerance.
+
+        Returns
+        -------
+        list of int
+            The ids in contact, in the order of *pairs*.
+
+        Examples
+        --------
+        >>> from triclast.kernel.contact import EPS
+        >>> from triclast.kernel.exact import EXACT
+        >>> from triclast.state import State
+        >>> st = State.solid(2, 2)
+        >>> EXACT.touching(st, st[5], [(st[1], 0), (st[7], 0), (st[0], 0)], EPS)
+        [1, 7]
+        """
         contact = self.contact
         c, r = t.c, t.r
         return [b.id for b, ox in pairs if contact(c, b.c, ox, r, b.r, eps)]
@@ -243,6 +559,22 @@ class Kernel:
         decides a whole update at once (one vectorised query) overrides
         this.
 
+        Parameters
+        ----------
+        state : State
+            The state.
+        tids : sequence of int
+            The triangles, ascending ids.
+        eps : fractions.Fraction
+            The tolerance.
+
+        Returns
+        -------
+        Contacts
+            One ``(tid, ids)`` per triangle of *tids*.
+
+        Examples
+        --------
         >>> from triclast.kernel.exact import EXACT
         >>> from triclast.kernel.contact import EPS
         >>> from triclast.state import State
@@ -277,6 +609,22 @@ class Kernel:
         in this kernel's numbers (0 for a corner contact; see
         :func:`triclast.kernel.support.contact_extent`).
 
+        Parameters
+        ----------
+        state : State
+            The state *t* belongs to.
+        t : Tri
+            The triangle borne.
+        pairs : sequence of Pair
+            ``(Tri, ox)`` candidates, *t* left out.
+
+        Returns
+        -------
+        list of (int, int, int)
+            ``(id, ox, extent)`` of each bearer.
+
+        Examples
+        --------
         >>> from triclast.kernel.exact import EXACT
         >>> from triclast.state import State
         >>> st = State.solid(2, 2)
@@ -295,6 +643,22 @@ class Kernel:
     def above(self, state: State, t: Tri, b: Tri, ox: int) -> bool:
         """True when *b* shifted by *ox* lies above *t* over their common x-range (their open x-ranges overlap).
 
+        Parameters
+        ----------
+        state : State
+            The state both belong to.
+        t, b : Tri
+            The lower and the upper triangle.
+        ox : int
+            The image shift added to *b*'s x.
+
+        Returns
+        -------
+        bool
+            Whether *b* (+ *ox*) lies above *t* (R22-R24's order of loads).
+
+        Examples
+        --------
         >>> from triclast.kernel.exact import EXACT
         >>> from triclast.state import State
         >>> st = State.solid(2, 2)
