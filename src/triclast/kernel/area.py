@@ -34,6 +34,24 @@ def area_below(c: Coords, y: Rational) -> Fraction:
     """Area of the triangle *c* below the horizontal line at height *y*.
 
     Piecewise quadratic in y between the sorted vertex heights.
+
+    Parameters
+    ----------
+    c : Coords
+        The triangle's coordinates (any one scale).
+    y : Rational
+        The height, in the same units.
+
+    Returns
+    -------
+    fractions.Fraction
+        The area below *y*, in squared units of the coordinates.
+
+    Examples
+    --------
+    >>> c = (1, 0, 1, 1, 0, 0)               # area 1/2, y from 0 to 1
+    >>> area_below(c, Fraction(1, 2)), area_below(c, 0), area_below(c, 5)
+    (Fraction(3, 8), Fraction(0, 1), Fraction(1, 2))
     """
     ya, yb, yc = sorted((c[1], c[3], c[5]))
     px, py, qx, qy, rx, ry = c
@@ -80,7 +98,26 @@ def _ycut(c: Rational) -> Callable[[_Pt, _Pt], _Pt]:
 
 
 def clip_area(c: Coords, x0: Rational, y0: Rational, x1: Rational, y1: Rational) -> Fraction:
-    """Area of triangle *c* inside the rectangle [x0, x1] x [y0, y1] (exact)."""
+    """Area of triangle *c* inside the rectangle [x0, x1] x [y0, y1] (exact).
+
+    Parameters
+    ----------
+    c : Coords
+        The triangle's coordinates (any one scale).
+    x0, y0, x1, y1 : Rational
+        The rectangle, in the same units.
+
+    Returns
+    -------
+    fractions.Fraction
+        The area of the intersection, in squared units of the coordinates.
+
+    Examples
+    --------
+    >>> c = (1, 0, 1, 1, 0, 0)               # the lower right half of the unit square
+    >>> clip_area(c, 0, 0, 1, 1), clip_area(c, Fraction(1, 2), 0, 1, 1), clip_area(c, 2, 0, 3, 1)
+    (Fraction(1, 2), Fraction(3, 8), Fraction(0, 1))
+    """
     px, py, qx, qy, rx, ry = c
     if max(px, qx, rx) <= x0 or min(px, qx, rx) >= x1 or max(py, qy, ry) <= y0 or min(py, qy, ry) >= y1:
         return Fraction(0)

@@ -149,10 +149,24 @@ def sqdist(c1: Coords, c2: Coords, ox: int = 0, oy: int = 0) -> Fraction:
     Divide by ``4**scale`` for real units.  The interiors must not overlap
     (they never do in a valid state); touching triangles are at distance 0.
 
+    Parameters
+    ----------
+    c1, c2 : Coords
+        Coordinates at the same scale.
+    ox, oy : int
+        Shift added to *c2* (an image of it).
+
+    Returns
+    -------
+    fractions.Fraction
+        The squared distance (:func:`sqdist_ratio` reduced).
+
     Examples
     --------
     >>> sqdist((1, 0, 1, 1, 0, 0), (3, 1, 3, 2, 2, 1))   # corner (1,1) to corner (2,1)
     Fraction(1, 1)
+    >>> sqdist((1, 0, 1, 1, 0, 0), (3, 1, 3, 2, 2, 1), ox=-1)   # touching
+    Fraction(0, 1)
     """
     num, den = sqdist_ratio(c1, c2, ox, oy)
     return Fraction(num, den)
@@ -215,12 +229,30 @@ def in_contact(
 
     The supports decide nearly every pair (:func:`support_test`); the exact
     vertex-to-edge distance decides the rest: ``num * lhs <= den * rhs``.
-    *s1*, *s2* may pass precomputed supports (*s2* unshifted).
+
+    Parameters
+    ----------
+    c1, c2 : Coords
+        Coordinates at the same scale; *c2* is shifted by *ox* in x.
+    ox : int
+        Image shift of *c2*.
+    lhs, rhs : int
+        The bounds of :meth:`Tolerance.bounds`: a squared distance num/den is within when ``num * lhs <= den * rhs``.
+    s1, s2 : Supports, optional
+        Precomputed supports of *c1* and *c2* (*s2* unshifted).
+
+    Returns
+    -------
+    bool
+        Whether the two are in contact.
 
     Examples
     --------
     >>> in_contact((1, 0, 1, 1, 0, 0), (0, 1, 0, 0, 1, 1), 0, 1, 0)    # a shared edge, zero tolerance
     True
+    >>> lhs, rhs = Tolerance(1).bounds(0, 0)                           # tolerance: one leg
+    >>> in_contact((1, 0, 1, 1, 0, 0), (1, 0, 1, 1, 0, 0), 2, lhs, rhs), in_contact((1, 0, 1, 1, 0, 0), (1, 0, 1, 1, 0, 0), 3, lhs, rhs)
+    (True, False)
     """
     hit = support_test(c1, c2, ox, lhs, rhs, s1, s2)
     if hit is None:
@@ -260,7 +292,26 @@ class Tolerance:
         self._margins = {}
 
     def bounds(self, rmax: int, scale: int) -> tuple[int, int]:
-        """(lhs, rhs): a squared distance num/den (scaled units) is within when num * lhs <= den * rhs."""
+        """(lhs, rhs): a squared distance num/den (scaled units) is within when num * lhs <= den * rhs.
+
+        Parameters
+        ----------
+        rmax : int
+            The larger generation of the pair (the smaller triangle: min(d1, d2), R15).
+        scale : int
+            The coordinates' scale S.
+
+        Returns
+        -------
+        (int, int)
+            ``q**2 * 2**rmax`` and ``p**2 * 4**S`` for eps = p/q (the factor of
+            2 moves to *rhs* for a negative *rmax*), cached.
+
+        Examples
+        --------
+        >>> Tolerance(Fraction(1, 2)).bounds(1, 2), Tolerance(Fraction(1, 2)).bounds(-1, 0)
+        ((8, 16), (4, 2))
+        """
         key = (rmax, scale)
         b = self._bounds.get(key)
         if b is None:
@@ -273,7 +324,25 @@ class Tolerance:
         return b
 
     def margin(self, r: int, scale: int) -> int:
-        """:func:`margin` of a triangle of generation *r* at *scale*."""
+        """:func:`margin` of a triangle of generation *r* at *scale*, cached.
+
+        Parameters
+        ----------
+        r : int
+            The triangle's generation.
+        scale : int
+            The coordinates' scale S.
+
+        Returns
+        -------
+        int
+            How far to grow the triangle's box, in scaled units.
+
+        Examples
+        --------
+        >>> Tolerance().margin(0, 30) == margin(0, 30) == 1074
+        True
+        """
         key = (r, scale)
         g = self._margins.get(key)
         if g is None:
@@ -283,6 +352,25 @@ class Tolerance:
 
 def margin(r: int, scale: int, eps: Tol = EPS) -> int:
     """An integer g >= eps * d * 2**scale (d**2 = 2**-r): how far to grow a box, rounded outward.
+
+    Parameters
+    ----------
+    r : int
+        The triangle's generation (R1).
+    scale : int
+        The coordinates' scale S.
+    eps : Tol
+        The tolerance of R15.
+
+    Returns
+    -------
+    int
+        The margin in scaled units, at least 1.
+
+    Raises
+    ------
+    ValueError
+        A negative *eps*.
 
     Examples
     --------
@@ -312,10 +400,23 @@ def support_test(
 ) -> bool | None:
     """Decide a contact from the supports alone, or None when the exact distance is needed.
 
-    Returns True when no axis separates the triangles (the closed triangles
-    meet: distance 0), False when an axis gap alone exceeds the tolerance
-    ``num * lhs <= den * rhs`` (see :func:`within`), None otherwise.
-    *s1*, *s2* may pass precomputed supports (``s2`` unshifted).
+    Parameters
+    ----------
+    c1, c2 : Coords
+        Coordinates at the same scale; *c2* is shifted by *ox* in x.
+    ox : int
+        Image shift of *c2*.
+    lhs, rhs : int
+        The tolerance's bounds (see :func:`in_contact`).
+    s1, s2 : Supports, optional
+        Precomputed supports (``s2`` unshifted).
+
+    Returns
+    -------
+    bool or None
+        True when no axis separates the triangles (the closed triangles
+        meet: distance 0), False when an axis gap alone exceeds the tolerance
+        ``num * lhs <= den * rhs`` (see :func:`within`), None otherwise.
 
     Examples
     --------
@@ -323,6 +424,8 @@ def support_test(
     True
     >>> support_test((1, 0, 1, 1, 0, 0), (1, 0, 1, 1, 0, 0), 5, 1, 1)   # 4 apart, tolerance 1
     False
+    >>> support_test((1, 0, 1, 1, 0, 0), (1, 0, 1, 1, 0, 0), 2, 1, 1) is None   # 1 apart: the distance decides
+    True
     """
     a = s1 if s1 is not None else supports(c1)
     b = s2 if s2 is not None else supports(c2)
@@ -362,6 +465,19 @@ def _edge_overlap(a: Point, b: Point, c: Point, d: Point, lhs: int, rhs: int) ->
 
 def contact_kind(c1: Coords, c2: Coords, ox: int, r1: int, r2: int, scale: int, eps: Tol = EPS) -> str | None:
     """The kind of contact of R15 between two triangles, or None when they are not in contact.
+
+    Parameters
+    ----------
+    c1, c2 : Coords
+        Coordinates at the same *scale*; *c2* is shifted by *ox* in x.
+    ox : int
+        Image shift of *c2*.
+    r1, r2 : int
+        Their generations.
+    scale : int
+        The coordinates' scale S.
+    eps : Tol
+        The tolerance of R15.
 
     Returns
     -------
@@ -407,7 +523,19 @@ def shares_edge(c1: Coords, c2: Coords, ox: int = 0, oy: int = 0) -> bool:
     """True when an edge of each triangle lies on the same line and they overlap over positive length.
 
     The exact (zero-tolerance) edge contact of the implicit-voids model
-    (R19); *c2* is shifted by (*ox*, *oy*).
+    (R19).
+
+    Parameters
+    ----------
+    c1, c2 : Coords
+        Coordinates at the same scale.
+    ox, oy : int
+        Shift added to *c2*.
+
+    Returns
+    -------
+    bool
+        Whether they share a piece of edge of positive length.
 
     Examples
     --------
@@ -415,6 +543,8 @@ def shares_edge(c1: Coords, c2: Coords, ox: int = 0, oy: int = 0) -> bool:
     True
     >>> shares_edge((1, 0, 1, 1, 0, 0), (2, 1, 2, 2, 1, 1))   # only a corner
     False
+    >>> shares_edge((1, 0, 1, 1, 0, 0), (1, 1, 1, 0, 2, 1))   # P=(1,1) Q=(1,0): the leg x = 1
+    True
     """
     p1 = _pts(c1)
     p2 = _pts(c2, ox, oy)

@@ -37,13 +37,45 @@ __all__ = [
 
 
 def is_dyadic(value: Fraction) -> bool:
-    """True when the reduced denominator of *value* is a power of two."""
+    """True when the reduced denominator of *value* is a power of two.
+
+    Parameters
+    ----------
+    value : fractions.Fraction
+        A rational.
+
+    Returns
+    -------
+    bool
+        Whether *value* is n / 2**k for integers n and k >= 0.
+
+    Examples
+    --------
+    >>> is_dyadic(Fraction(3, 8)), is_dyadic(Fraction(1, 10))
+    (True, False)
+    """
     den = value.denominator
     return den & (den - 1) == 0
 
 
 def denominator_bits(value: Fraction) -> int:
-    """The k in ``value = n / 2**k`` (reduced); *value* must be dyadic."""
+    """The k in ``value = n / 2**k`` (reduced); *value* must be dyadic.
+
+    Parameters
+    ----------
+    value : fractions.Fraction
+        A dyadic rational (:func:`is_dyadic`).
+
+    Returns
+    -------
+    int
+        The bits its reduced denominator needs.
+
+    Examples
+    --------
+    >>> denominator_bits(Fraction(3, 8)), denominator_bits(Fraction(6, 8)), denominator_bits(Fraction(5))
+    (3, 2, 0)
+    """
     return value.denominator.bit_length() - 1
 
 
@@ -70,10 +102,32 @@ def _refuse_huge(value: object, text: str) -> None:
 def parse(value: object) -> Fraction:
     """Read one coordinate exactly, refusing anything that is not dyadic.
 
-    Accepts an ``int``, a ``Fraction``, a string ``"num/den"`` or a decimal
-    string (``"0.75"``), or a finite float whose shortest decimal form is a
-    dyadic rational (so ``0.5`` is accepted and ``0.1``, which a user means
-    as one tenth, is refused).  Raises ``ValueError`` with the reason.
+    Parameters
+    ----------
+    value : int, fractions.Fraction, str or float
+        An ``int``, a ``Fraction``, a string ``"num/den"`` or a decimal
+        string (``"0.75"``), or a finite float whose shortest decimal form is a
+        dyadic rational (so ``0.5`` is accepted and ``0.1``, which a user means
+        as one tenth, is refused).
+
+    Returns
+    -------
+    fractions.Fraction
+        The exact value.
+
+    Raises
+    ------
+    ValueError
+        With the reason: not a number, not finite, not dyadic, a boolean, or a text too long.
+
+    Examples
+    --------
+    >>> parse("3/4"), parse(0.5), parse("-2")
+    (Fraction(3, 4), Fraction(1, 2), Fraction(-2, 1))
+    >>> parse(0.1)
+    Traceback (most recent call last):
+    ...
+    ValueError: 0.1 is not a dyadic rational (its denominator 10 is not a power of two)
     """
     if isinstance(value, bool):
         raise ValueError(f"{value!r} is a boolean, not a coordinate")
@@ -104,7 +158,30 @@ def parse(value: object) -> Fraction:
 
 
 def to_scaled(value: Fraction, scale: int) -> int:
-    """The integer numerator of *value* over ``2**scale`` (must divide exactly)."""
+    """The integer numerator of *value* over ``2**scale`` (must divide exactly).
+
+    Parameters
+    ----------
+    value : fractions.Fraction
+        A dyadic rational.
+    scale : int
+        The scale S.
+
+    Returns
+    -------
+    int
+        n with value = n / 2**S.
+
+    Raises
+    ------
+    ValueError
+        *value* needs more than *scale* fractional bits.
+
+    Examples
+    --------
+    >>> to_scaled(Fraction(3, 4), 2), to_scaled(Fraction(3, 4), 4)
+    (3, 12)
+    """
     num = value.numerator << scale
     q, rem = divmod(num, value.denominator)
     if rem:
@@ -113,12 +190,48 @@ def to_scaled(value: Fraction, scale: int) -> int:
 
 
 def to_fraction(n: int, scale: int) -> Fraction:
-    """``n / 2**scale`` as a reduced Fraction."""
+    """``n / 2**scale`` as a reduced Fraction.
+
+    Parameters
+    ----------
+    n : int
+        The integer at the scale.
+    scale : int
+        The scale S (non-negative).
+
+    Returns
+    -------
+    fractions.Fraction
+        n / 2**S.
+
+    Examples
+    --------
+    >>> to_fraction(12, 4)
+    Fraction(3, 4)
+    """
     return Fraction(n, 1 << scale)
 
 
 def fmt(n: int, scale: int) -> str:
-    """``n / 2**scale`` as the reduced text ``num/den`` (denominator always written)."""
+    """``n / 2**scale`` as the reduced text ``num/den`` (denominator always written).
+
+    Parameters
+    ----------
+    n : int
+        The integer at the scale.
+    scale : int
+        The scale S (non-negative).
+
+    Returns
+    -------
+    str
+        ``"num/den"``, reduced; the form :func:`parse` reads back.
+
+    Examples
+    --------
+    >>> fmt(3, 2), fmt(4, 2), fmt(-6, 3), fmt(0, 5)
+    ('3/4', '1/1', '-3/4', '0/1')
+    """
     if n == 0:
         return "0/1"
     tz = (n & -n).bit_length() - 1
@@ -127,7 +240,25 @@ def fmt(n: int, scale: int) -> str:
 
 
 def float64_exact(n: int, scale: int) -> bool:
-    """True when ``n / 2**scale`` is exactly a float64 (53-bit significand, in range)."""
+    """True when ``n / 2**scale`` is exactly a float64 (53-bit significand, in range).
+
+    Parameters
+    ----------
+    n : int
+        The integer at the scale.
+    scale : int
+        The scale S.
+
+    Returns
+    -------
+    bool
+        Whether a float64 holds the value without rounding.
+
+    Examples
+    --------
+    >>> float64_exact(3, 2), float64_exact((1 << 60) + 1, 0), float64_exact(1, 1075)
+    (True, False, False)
+    """
     if n == 0:
         return True
     m = abs(n)
@@ -141,5 +272,23 @@ def float64_exact(n: int, scale: int) -> bool:
 
 
 def to_float(n: int, scale: int) -> float:
-    """``n / 2**scale`` correctly rounded to float64 (exact when :func:`float64_exact`)."""
+    """``n / 2**scale`` correctly rounded to float64 (exact when :func:`float64_exact`).
+
+    Parameters
+    ----------
+    n : int
+        The integer at the scale.
+    scale : int
+        The scale S.
+
+    Returns
+    -------
+    float
+        The nearest float64.
+
+    Examples
+    --------
+    >>> to_float(3, 2), to_float(3, -2), to_float((1 << 60) + 1, 0) == 2.0 ** 60
+    (0.75, 12.0, True)
+    """
     return n / (1 << scale) if scale >= 0 else float(n << -scale)

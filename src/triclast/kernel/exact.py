@@ -48,7 +48,20 @@ __all__ = ["ExactKernel", "EXACT", "first_contact_of", "Swept"]
 class ExactKernel(Kernel):
     """Integers over the state's shared power of two (the reference engine).
 
-    Candidates are the ``(Tri, ox)`` pairs themselves.
+    Candidates are the ``(Tri, ox)`` pairs themselves.  It takes no
+    parameters: one instance, :data:`EXACT`, serves every state (it caches
+    a :class:`~triclast.kernel.contact.Tolerance` per tolerance).  Its methods
+    are the :class:`~triclast.kernel.protocol.Kernel` protocol's, answered in
+    integers.
+
+    Examples
+    --------
+    >>> from triclast.state import State
+    >>> st = State.solid(2, 2)
+    >>> st.kernel is EXACT, EXACT.label
+    (True, 'exact')
+    >>> EXACT.halve(st, 3), st.scale                   # an odd doubled drop refines the scale by a bit
+    (3, 1)
     """
 
     name = "exact"
@@ -104,7 +117,25 @@ class ExactKernel(Kernel):
         return Fraction(v)
 
     def tolerance(self, eps: Fraction) -> Tolerance:
-        """The cached :class:`~triclast.kernel.contact.Tolerance` of *eps*."""
+        """The cached :class:`~triclast.kernel.contact.Tolerance` of *eps*.
+
+        Parameters
+        ----------
+        eps : fractions.Fraction
+            The contact tolerance (R15).
+
+        Returns
+        -------
+        triclast.kernel.contact.Tolerance
+            The same object for the same *eps*, made once.
+
+        Examples
+        --------
+        >>> from triclast.kernel.contact import EPS
+        >>> tol = EXACT.tolerance(EPS)
+        >>> tol is EXACT.tolerance(EPS), tol.margin(0, 0)
+        (True, 1)
+        """
         tol = self._tolerances.get(eps)
         if tol is None:
             tol = self._tolerances[eps] = Tolerance(eps)
@@ -127,29 +158,71 @@ class ExactKernel(Kernel):
 
 
 class Swept(Protocol):
-    """What the sweep reads of a candidate: its supports and its id (a :class:`~triclast.state.Tri` has both)."""
+    """What the sweep reads of a candidate: its supports and its id (a :class:`~triclast.state.Tri` has both).
+
+    A structural type (:class:`typing.Protocol`): any object with the two
+    attributes is one, nothing is made of it.
+
+    Parameters
+    ----------
+    *args, **kwargs
+        Not taken: a protocol is not instantiated.
+
+    Examples
+    --------
+    >>> from types import SimpleNamespace
+    >>> from triclast.kernel.triangle import supports
+    >>> below = SimpleNamespace(s=supports((1, 0, 1, 1, 0, 0)), id=7)     # a Swept
+    >>> first_contact_of(supports((1, 2, 1, 3, 0, 2)), 0, [(below, 0)])
+    (2, 7)
+    """
 
     @property
-    def s(self) -> Supports: ...
+    def s(self) -> Supports:
+        """The candidate's supports (:data:`~triclast.kernel.triangle.Supports`)."""
+
     @property
-    def id(self) -> int: ...
+    def id(self) -> int:
+        """The candidate's id: the smallest at a drop is reported."""
 
 
 def first_contact_of(a: Supports, d: int, cands: Iterable[tuple[Swept, int]]) -> tuple[int | None, int | None]:
     """(doubled drop, smallest id at it) of the first candidate that supports *a* meet moving in *d*; (None, None).
 
-    The exact kernel's sweep over a candidate set (see the module
-    docstring): *cands* are ``(b, ox)``, ``b`` with supports ``b.s`` and
-    an id ``b.id``, ``ox`` the image shift.  The arithmetic is additions,
+    The exact kernel's sweep over a candidate set (R7; see the module
+    docstring).  The arithmetic is additions,
     subtractions, doublings and comparisons, so it is exact on integers
     and on any numbers on which those are exact (the Shapely kernel runs
-    it on float64 supports it has certified).  Raises
-    :class:`~triclast.kernel.sweep.Overlap` when *a* overlaps a candidate.
+    it on float64 supports it has certified).
 
+    Parameters
+    ----------
+    a : Supports
+        The moving triangle's supports.
+    d : {0, 1, 2}
+        The direction (D, L, R; R6).
+    cands : iterable of (Swept, int)
+        ``(b, ox)``: ``b`` with supports ``b.s`` and an id ``b.id``, ``ox`` the image shift.
+
+    Returns
+    -------
+    (int or None, int or None)
+        The doubled drop ``2 s`` of the first contact and the smallest id met at it,
+        or ``(None, None)`` when no candidate is met.
+
+    Raises
+    ------
+    triclast.kernel.sweep.Overlap
+        *a* overlaps a candidate already.
+
+    Examples
+    --------
     >>> from triclast.state import State
     >>> st = State.solid(2, 2)
     >>> first_contact_of(st[5].s, 0, [(st[1], 0), (st[0], 0)])    # resting on 1; 0 lies below 1
     (0, 1)
+    >>> first_contact_of(st[5].s, 1, [(st[1], 0)])                # sliding down 1's hypotenuse
+    (None, None)
     """
     # enter2 (triclast.kernel.sweep) written out per direction; see the module docstring
     ax0, ax1, ay0, ay1, au0, au1, aw0, aw1 = a

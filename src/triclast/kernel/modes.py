@@ -123,11 +123,28 @@ def sqdist(c1: tuple[_Real, ...], c2: tuple[_Real, ...], ox: _Real | int = 0) ->
     """Squared distance between two disjoint triangles in the numbers they hold (Fractions or floats).
 
     The smallest vertex-to-edge distance, both ways (the closest points of
-    two convex polygons with disjoint interiors include a vertex); *c2* is
-    shifted by *ox* in x.  Exact for Fractions, rounded for floats.
+    two convex polygons with disjoint interiors include a vertex).  Exact
+    for Fractions, rounded for floats.
 
+    Parameters
+    ----------
+    c1, c2 : tuple of 6 Fraction or tuple of 6 float
+        The two triangles' coordinates, in real units.
+    ox : Fraction, int or float
+        Shift added to *c2*'s x.
+
+    Returns
+    -------
+    Fraction or float
+        The squared distance, in the numbers of the coordinates.
+
+    Examples
+    --------
     >>> sqdist((1.0, 0.0, 1.0, 1.0, 0.0, 0.0), (3.0, 1.0, 3.0, 2.0, 2.0, 1.0))
     1.0
+    >>> c1, c2 = RationalKernel().coerce((1, 0, 1, 1, 0, 0)), RationalKernel().coerce((3, 1, 3, 2, 2, 1))
+    >>> sqdist(c1, c2, Fraction(-1, 2))                # corner (1, 1) to corner (3/2, 1)
+    Fraction(1, 4)
     """
     p1 = ((c1[0], c1[1]), (c1[2], c1[3]), (c1[4], c1[5]))
     p2 = ((c2[0] + ox, c2[1]), (c2[2] + ox, c2[3]), (c2[4] + ox, c2[5]))
@@ -158,7 +175,18 @@ class RationalKernel(Kernel):
     for each of the four axes it takes the open interval of the drop s in
     which the projections of the moving and the fixed triangle overlap,
     ``((b0 - a1) / v, (b1 - a0) / v)`` for a velocity v != 0 (swapped when
-    v < 0), and the interiors overlap on the intersection of the four.
+    v < 0), and the interiors overlap on the intersection of the four.  It
+    takes no parameters; its methods are the
+    :class:`~triclast.kernel.protocol.Kernel` protocol's, on Fractions.
+
+    Examples
+    --------
+    >>> from triclast.state import State
+    >>> st = State.solid(2, 2, kernel=RationalKernel())
+    >>> st[0].c[:2], st.scale                         # the state holds Fractions at scale 0
+    ((Fraction(1, 1), Fraction(0, 1)), 0)
+    >>> st.kernel.halve(st, Fraction(3)), st.kernel.split(st, st[0].c)[0][:2]
+    (Fraction(3, 2), (Fraction(1, 2), Fraction(1, 2)))
     """
 
     name = "rational"
@@ -262,6 +290,24 @@ class FloatEpsKernel(_FloatKernel):
         Gaps below eps count as contact, overlaps below eps are forgiven,
         and an overlap window shorter than eps counts as a slide.  In the
         contact test of R15 the tolerance is ``eps_R15 * min(d) + eps``.
+
+    Raises
+    ------
+    ValueError
+        *eps* is negative or not finite.
+
+    Examples
+    --------
+    >>> from triclast.kernel.triangle import supports
+    >>> k = FloatEpsKernel(1e-9)
+    >>> below = tuple(map(float, supports((1, 0, 1, 1, 0, 0))))
+    >>> resting = tuple(map(float, supports((1, 1, 1, 2, 0, 1))))
+    >>> gap = tuple(v + 1e-12 if i in (2, 3) else v for i, v in enumerate(resting))     # 1e-12 above
+    >>> sunk = tuple(v - 1e-12 if i in (2, 3) else v for i, v in enumerate(resting))    # 1e-12 into it
+    >>> k.enter2(gap, below, 0.0, 0), k.enter2(sunk, below, 0.0, 0)                     # both: resting
+    (0.0, 0.0)
+    >>> k.setting
+    {'eps': 1e-09}
     """
 
     name = "float-eps"
@@ -368,6 +414,21 @@ class SteppingKernel(_FloatKernel):
     ----------
     h : float
         The step, a vertical drop (> 0).
+
+    Raises
+    ------
+    ValueError
+        *h* is not a finite positive number.
+
+    Examples
+    --------
+    >>> from triclast.kernel.triangle import supports
+    >>> above = tuple(map(float, supports((1, 2, 1, 3, 0, 2))))
+    >>> below = tuple(map(float, supports((1, 0, 1, 1, 0, 0))))
+    >>> SteppingKernel(0.25).enter2(above, below, 0.0, 0), SteppingKernel(0.3).enter2(above, below, 0.0, 0)
+    (2.0, 1.7999999999999998)
+    >>> SteppingKernel(1 / 64).label, SteppingKernel(0.3).label
+    ('stepping h=1/64', 'stepping h=0.3')
     """
 
     name = "stepping"
@@ -443,6 +504,7 @@ def make_kernel(
     Parameters
     ----------
     mode : {"exact", "rational", "float-eps", "stepping", "shapely", "shapely-float"}
+        The accuracy mode (:data:`MODES`).
     eps : float, optional
         The tolerance of ``float-eps`` (default 1e-9).
     h : float, optional
@@ -456,6 +518,16 @@ def make_kernel(
         sweep on float64 supports, ``"geos"`` GEOS's ``relate_pattern`` on
         the swept region.
 
+    Returns
+    -------
+    Kernel
+        The mode's kernel (:data:`~triclast.kernel.exact.EXACT` itself for ``exact``, a new one otherwise).
+
+    Raises
+    ------
+    ValueError
+        An unknown mode, or a setting of another mode.
+
     Examples
     --------
     >>> make_kernel("float-eps", eps=1e-6).label, make_kernel("stepping", h=1/64).label
@@ -464,6 +536,10 @@ def make_kernel(
     True
     >>> make_kernel("shapely").exact, make_kernel("shapely-float").exact
     (True, False)
+    >>> make_kernel("exact", sweeps="geos")
+    Traceback (most recent call last):
+    ...
+    ValueError: sweeps is a setting of the shapely modes, not of 'exact'
     """
     if mode in ("shapely", "shapely-float"):
         from triclast.kernel.shapely_kernel import ShapelyKernel

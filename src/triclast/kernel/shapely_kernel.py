@@ -369,11 +369,24 @@ class _Floats:
 class ShapelyCandidates:
     """The candidates of one sweep as the Shapely kernel holds them (see :meth:`ShapelyKernel.candidates`).
 
+    Made by :meth:`filter` or :meth:`geos` (the kernel's two ways of sweeping),
+    never by a caller, who only hands them back to the kernel.
+
+    Parameters
+    ----------
+    t : Tri
+        The moving triangle (the subject).
+    source : sequence of Pair
+        What the R-tree proposed, ``(Tri, ox)``, perhaps with *t* among them.
+    pairs : list of Pair, optional
+        The same with *t* left out, when the maker has it already.
+
     Attributes
     ----------
     pairs : list of (Tri, int)
         What the R-tree proposed: a triangle and its image shift (the subject left out).
     ids, oxs : list of int
+        Their ids and image shifts.
     sups : list of tuple
         The triangles' exact supports (unshifted), for the exact kernel.
     floats : list of (_Sup, float)
@@ -389,6 +402,14 @@ class ShapelyCandidates:
         ``sweeps="geos"``: their boxes (x0, x1, y0, y1), from their float64 vertices.
     tz, bl : numpy arrays of int
         Their bit profiles (lowest set bit, bit length of the largest integer).
+
+    Examples
+    --------
+    >>> from triclast.state import State
+    >>> k = ShapelyKernel(); st = State.solid(2, 2, kernel=k)
+    >>> cands = k.candidates(st, st[5], [(st[1], 0), (st[4], 0), (st[5], 0)])
+    >>> type(cands).__name__, len(cands), cands.ids, cands.oxs
+    ('ShapelyCandidates', 2, [1, 4], [0, 0])
     """
 
     __slots__ = ("source", "t", "_pairs", "floats", "_tz", "_bl", "imgs", "geoms", "box", "y0", "span", "tzmin",
@@ -416,7 +437,31 @@ class ShapelyCandidates:
 
     @classmethod
     def filter(cls, t: Tri, pairs: Sequence[Pair], store: _Floats) -> ShapelyCandidates:
-        """The candidates as the float filter sweeps them: their float supports, *t* left out."""
+        """The candidates as the float filter sweeps them: their float supports, *t* left out.
+
+        Parameters
+        ----------
+        t : Tri
+            The moving triangle.
+        pairs : sequence of Pair
+            ``(Tri, ox)`` as the R-tree proposed them; a tuple may be handed again
+            for the next check with another subject, and its float supports are reused.
+        store : _Floats
+            The kernel's float supports of the state, up to date.
+
+        Returns
+        -------
+        ShapelyCandidates
+            With :attr:`floats` set.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> k = ShapelyKernel(); st = State.solid(2, 2, kernel=k)           # sweeps="filter"
+        >>> cands = k.candidates(st, st[5], [(st[1], 0), (st[5], 0)])       # made by filter
+        >>> len(cands.floats), k.first_contact(st, st[5], 0, cands)
+        (1, (0, 1))
+        """
         self = cls(t, pairs)
         last = store.last
         if last is not None and last[0] is pairs:
@@ -437,7 +482,30 @@ class ShapelyCandidates:
 
     @classmethod
     def geos(cls, t: Tri, pairs: list[Pair], imgs: list[_Img]) -> ShapelyCandidates:
-        """The candidates as GEOS sweeps them: their cached images and polygons."""
+        """The candidates as GEOS sweeps them: their cached images and polygons.
+
+        Parameters
+        ----------
+        t : Tri
+            The moving triangle.
+        pairs : list of Pair
+            ``(Tri, ox)``, *t* left out.
+        imgs : list of _Img
+            The kernel's cached images of *pairs*, in their order, polygons built.
+
+        Returns
+        -------
+        ShapelyCandidates
+            With :attr:`imgs`, :attr:`geoms`, :attr:`box` and the bit profiles set.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> k = ShapelyKernel(sweeps="geos"); st = State.solid(2, 2, kernel=k)
+        >>> cands = k.candidates(st, st[5], [(st[1], 0), (st[4], 0)])      # made by geos
+        >>> [g.geom_type for g in cands.geoms], k.first_contact(st, st[5], 0, cands)
+        (['Polygon', 'Polygon'], (0, 1))
+        """
         self = cls(t, pairs, pairs)
         self.imgs = imgs
         self.geoms = _geoms(imgs)
@@ -463,14 +531,17 @@ class ShapelyCandidates:
 
     @property
     def ids(self) -> list[int]:
+        """The candidates' ids, in the order of :attr:`pairs`."""
         return [b.id for b, _ in self.pairs]
 
     @property
     def oxs(self) -> list[int]:
+        """The candidates' image shifts, in the order of :attr:`pairs`."""
         return [ox for _, ox in self.pairs]
 
     @property
     def sups(self) -> list[Supports]:
+        """The candidates' exact supports (unshifted), in the order of :attr:`pairs`."""
         return [b.s for b, _ in self.pairs]
 
     def __len__(self) -> int:
@@ -503,7 +574,7 @@ class ShapelyCandidates:
 
 
 def entry_float(txy: Sequence[float], bxy: Sequence[float], dx: float, limit: float = _INF) -> float:
-    """First-contact drop (real units, float64) of T moving along (dx, -1) against B; inf: no contact below *limit*.
+    """First-contact drop (real units, float64) of T moving along (dx, -1) against B, or *limit* when none is below it.
 
     ``txy`` and ``bxy`` are the six float coordinates of each.  The first
     contact of two convex polygons moving along a line is the smallest s
@@ -514,8 +585,25 @@ def entry_float(txy: Sequence[float], bxy: Sequence[float], dx: float, limit: fl
     parallel to v are skipped: their end points are end points of edges
     that are not.  Events at or beyond *limit* are not looked at.
 
-    >>> entry_float((1.0, 2.0, 1.0, 3.0, 0.0, 2.0), (1.0, 0.0, 1.0, 1.0, 0.0, 0.0), 0)   # falls 1
-    1.0
+    Parameters
+    ----------
+    txy, bxy : sequence of float
+        The six coordinates ``(px, py, qx, qy, rx, ry)`` of the moving T and the fixed B.
+    dx : float
+        The motion's x per unit of drop: 0 (D), -1 (L) or 1 (R) (R6).
+    limit : float
+        Events at or beyond it are not looked at.
+
+    Returns
+    -------
+    float
+        The drop s of the first contact, or *limit* (``inf`` by default) when there is none below it.
+
+    Examples
+    --------
+    >>> T, B = (1.0, 2.0, 1.0, 3.0, 0.0, 2.0), (1.0, 0.0, 1.0, 1.0, 0.0, 0.0)
+    >>> entry_float(T, B, 0), entry_float(T, B, 0, limit=0.5), entry_float(T, B, -1)   # falls 1; none moving left
+    (1.0, 0.5, inf)
     """
     best = limit
     for pts, edg, vx, vy in ((txy, bxy, dx, -1), (bxy, txy, -dx, 1)):
@@ -551,13 +639,31 @@ class ShapelyKernel(Kernel):
         ``STRtree`` ``dwithin`` query and one vectorised distance call for
         every triangle the update recomputes; ``"triangle"`` one
         vectorised distance call per triangle, on the R-tree's candidates.
+    sweeps : {"filter", "geos"}
+        How it sweeps (R7): ``"filter"`` (default) the separating-axis sweep
+        on float64 supports, ``"geos"`` GEOS's ``relate_pattern`` on the
+        swept region (see the module docstring).
 
     Attributes
     ----------
     decisions : collections.Counter
-        Pairs decided, by kind (``"sweep"``, ``"contact"``).
+        Pairs decided, by kind (``"sweep"``, ``"contact"``, ``"load"``).
     fallbacks : collections.Counter
         Decisions handed to the exact kernel, by reason (see the module docstring).
+
+    Raises
+    ------
+    ValueError
+        *contacts* or *sweeps* is none of its values.
+
+    Examples
+    --------
+    >>> ShapelyKernel().label, ShapelyKernel(certify=False).label, ShapelyKernel(sweeps="geos").setting
+    ('shapely', 'shapely-float', {'sweeps': 'geos'})
+    >>> ShapelyKernel(contacts="all")
+    Traceback (most recent call last):
+    ...
+    ValueError: contacts must be 'pass' or 'triangle', got 'all'
     """
 
     native = True
@@ -593,10 +699,44 @@ class ShapelyKernel(Kernel):
         return out
 
     def counts(self) -> dict[str, dict[str, int]]:
-        """``{"decisions": {...}, "fallbacks": {...}}``: what the kernel decided and what it handed to exact."""
+        """``{"decisions": {...}, "fallbacks": {...}}``: what the kernel decided and what it handed to exact.
+
+        Returns
+        -------
+        dict of str to dict of str to int
+            :attr:`decisions` and :attr:`fallbacks` as plain dicts, sorted by kind.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> k = ShapelyKernel(); st = State.solid(2, 2, kernel=k)
+        >>> k.enter2_pair(st, st[5], st[1], 0, 0)
+        0
+        >>> k.counts()
+        {'decisions': {'sweep': 1}, 'fallbacks': {}}
+        """
         return {"decisions": dict(sorted(self.decisions.items())), "fallbacks": dict(sorted(self.fallbacks.items()))}
 
     def add_counts(self, summary: Mapping[str, object]) -> None:
+        """Add the counts of an earlier part of the run, as :meth:`summary` gave them (a checkpoint keeps them).
+
+        Parameters
+        ----------
+        summary : mapping of str to object
+            An earlier :meth:`summary`: its ``decisions`` and ``fallbacks`` map kinds to integers.
+
+        Raises
+        ------
+        ValueError
+            A part that maps a kind to something else than an integer.
+
+        Examples
+        --------
+        >>> k = ShapelyKernel()
+        >>> k.add_counts({"mode": "shapely", "decisions": {"sweep": 5}, "fallbacks": {"sweep: float arithmetic not exact": 1}})
+        >>> k.counts()
+        {'decisions': {'sweep': 5}, 'fallbacks': {'sweep: float arithmetic not exact': 1}}
+        """
         for name, counter in (("decisions", self.decisions), ("fallbacks", self.fallbacks)):
             part = summary.get(name, {})
             if not isinstance(part, Mapping) or not all(isinstance(v, int) and not isinstance(v, bool) for v in part.values()):
@@ -604,6 +744,18 @@ class ShapelyKernel(Kernel):
             counter.update({str(k): v for k, v in part.items()})
 
     def summary(self) -> dict[str, object]:
+        """What a run's summary records of its kernel: the mode, its setting and :meth:`counts`.
+
+        Returns
+        -------
+        dict of str to object
+            ``mode``, ``setting``, ``decisions`` and ``fallbacks``.
+
+        Examples
+        --------
+        >>> ShapelyKernel(contacts="triangle").summary()
+        {'mode': 'shapely', 'setting': {'contacts': 'triangle'}, 'decisions': {}, 'fallbacks': {}}
+        """
         out = super().summary()
         out.update(self.counts())
         return out
@@ -615,6 +767,31 @@ class ShapelyKernel(Kernel):
     split = staticmethod(EXACT.split)
 
     def reach(self, state: State, r: int, eps: Fraction) -> int:
+        """How far to grow a triangle's box to find every contact: the exact kernel's margin (R15).
+
+        Parameters
+        ----------
+        state : State
+            The state (its scale).
+        r : int
+            The triangle's generation.
+        eps : fractions.Fraction
+            The contact tolerance.
+
+        Returns
+        -------
+        int
+            The margin, in the state's integers.
+
+        Examples
+        --------
+        >>> from triclast.kernel.contact import EPS
+        >>> from triclast.kernel.exact import EXACT
+        >>> from triclast.state import State
+        >>> st = State.solid(2, 2)
+        >>> ShapelyKernel().reach(st, 0, EPS) == EXACT.reach(st, 0, EPS) == 1
+        True
+        """
         return EXACT.reach(state, r, eps)
 
     # ----------------------------------------------------------------- cache
@@ -682,10 +859,28 @@ class ShapelyKernel(Kernel):
     def polygon(self, state: State, t: Tri, ox: int = 0) -> Polygon:
         """The kernel's (cached) polygon of *t* shifted by *ox* state units.
 
+        Parameters
+        ----------
+        state : State
+            The state *t* belongs to.
+        t : Tri
+            The triangle.
+        ox : int
+            The image shift, state units.
+
+        Returns
+        -------
+        shapely.Polygon
+            Its float64 polygon, in real units.
+
+        Examples
+        --------
         >>> from triclast.state import State
         >>> k = ShapelyKernel(); st = State.solid(2, 1, kernel=k)
         >>> k.polygon(st, st[2]).wkt                       # stored across the seam (R3)
         'POLYGON ((0 0, 0 1, -1 0, 0 0))'
+        >>> k.polygon(st, st[2], 2).wkt
+        'POLYGON ((2 0, 2 1, 1 0, 2 0))'
         """
         im = self._image(self._cache(state), state, t, ox)
         self._polygons([im])
@@ -694,6 +889,29 @@ class ShapelyKernel(Kernel):
 
     # ----------------------------------------------------------------- sweeps
     def candidates(self, state: State, t: Tri, pairs: Sequence[Pair]) -> ShapelyCandidates:
+        """The candidates of a sweep of *t*, in the form this kernel's *sweeps* setting sweeps (R7).
+
+        Parameters
+        ----------
+        state : State
+            The state *t* belongs to.
+        t : Tri
+            The moving triangle.
+        pairs : sequence of Pair
+            ``(Tri, ox)`` as the R-tree proposed them (*t* is left out).
+
+        Returns
+        -------
+        ShapelyCandidates
+            By :meth:`ShapelyCandidates.filter` (``sweeps="filter"``) or :meth:`ShapelyCandidates.geos`.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> k = ShapelyKernel(); st = State.solid(2, 2, kernel=k)
+        >>> k.candidates(st, st[5], [(st[1], 0), (st[4], 0), (st[5], 0)]).ids
+        [1, 4]
+        """
         if self.sweeps == "filter":
             return ShapelyCandidates.filter(t, pairs, self._floats(state))
         pairs = [p for p in pairs if p[0] is not t]
@@ -922,6 +1140,42 @@ class ShapelyKernel(Kernel):
     def first_contact(  # type: ignore[override]  # cands: this kernel's own candidates()
         self, state: State, t: Tri, d: int, cands: ShapelyCandidates
     ) -> tuple[int | None, int | None]:
+        """(doubled drop, smallest id at it) of the first candidate *t* meets moving in *d*; (None, None) if none (R7).
+
+        Certified (``certify=True``), a pair whose floats cannot decide exactly
+        goes to the exact kernel and is counted in :attr:`fallbacks`.
+
+        Parameters
+        ----------
+        state : State
+            The state *t* belongs to.
+        t : Tri
+            The moving triangle.
+        d : {0, 1, 2}
+            The direction (D, L, R).
+        cands : ShapelyCandidates
+            What :meth:`candidates` made.
+
+        Returns
+        -------
+        (int or None, int or None)
+            The doubled drop, in the state's integers, and the smallest id blocking at it.
+
+        Raises
+        ------
+        triclast.kernel.sweep.Overlap
+            *t* overlaps a candidate already.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> k = ShapelyKernel(); st = State.solid(2, 2, kernel=k)
+        >>> t = st[5]
+        >>> k.first_contact(st, t, 0, k.candidates(st, t, [(st[0], 0), (st[1], 0)]))     # resting on 1
+        (0, 1)
+        >>> k.first_contact(st, t, 0, k.candidates(st, t, [(st[0], 0)]))                 # 0 lies a unit lower
+        (2, 0)
+        """
         if self.sweeps == "geos":
             return self._first_contact_geos(state, t, d, cands) if len(cands) else (None, None)
         floats = cands.floats
@@ -961,6 +1215,34 @@ class ShapelyKernel(Kernel):
     def contacts_at(  # type: ignore[override]  # cands: this kernel's own candidates()
         self, state: State, t: Tri, d: int, cands: ShapelyCandidates, drop2: int
     ) -> list[tuple[int, int]]:
+        """Every candidate ``(id, ox)`` that *t* meets at exactly the doubled drop *drop2*, ascending.
+
+        Parameters
+        ----------
+        state : State
+            The state *t* belongs to.
+        t : Tri
+            The moving triangle.
+        d : {0, 1, 2}
+            The direction (D, L, R).
+        cands : ShapelyCandidates
+            What :meth:`candidates` made.
+        drop2 : int
+            The doubled drop, in the state's integers.
+
+        Returns
+        -------
+        list of (int, int)
+            ``(id, ox)`` of the candidates met there.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> k = ShapelyKernel(); st = State.solid(2, 2, kernel=k)
+        >>> t = st[5]
+        >>> k.contacts_at(st, t, 0, k.candidates(st, t, [(st[0], 0), (st[1], 0), (st[4], 0)]), 0)
+        [(1, 0), (4, 0)]
+        """
         n = len(cands)
         if not n:
             return []
@@ -1014,6 +1296,24 @@ class ShapelyKernel(Kernel):
     def enter2_pair(self, state: State, t: Tri, b: Tri, ox: int, d: int) -> int | None:
         """The doubled drop at which *t* moving in *d* meets *b* (+ *ox*), or None, by this kernel (a tool, for checks).
 
+        Parameters
+        ----------
+        state : State
+            The state both belong to.
+        t, b : Tri
+            The moving and the fixed triangle.
+        ox : int
+            The image shift added to *b*'s x.
+        d : {0, 1, 2}
+            The direction (D, L, R).
+
+        Returns
+        -------
+        int or None
+            The doubled drop, or None when they never meet.
+
+        Examples
+        --------
         >>> from triclast.state import State
         >>> k = ShapelyKernel(); st = State.solid(2, 2, kernel=k)
         >>> k.enter2_pair(st, st[5], st[1], 0, 0), k.enter2_pair(st, st[5], st[0], 0, 0)   # resting; 1 below that
@@ -1069,9 +1369,65 @@ class ShapelyKernel(Kernel):
         return out
 
     def contact(self, c1: Coords, c2: Coords, ox: int, r1: int, r2: int, eps: Fraction) -> bool:
+        """Not answered pair by pair: the Shapely kernel decides contacts on a state.
+
+        Parameters
+        ----------
+        c1, c2 : Coords
+            Two triangles' coordinates.
+        ox : int
+            The image shift added to *c2*'s x.
+        r1, r2 : int
+            Their generations.
+        eps : fractions.Fraction
+            The tolerance.
+
+        Raises
+        ------
+        NotImplementedError
+            Always: use :meth:`touching` or :meth:`contacts_of`.
+
+        Examples
+        --------
+        >>> from triclast.kernel.contact import EPS
+        >>> ShapelyKernel().contact((1, 0, 1, 1, 0, 0), (0, 1, 0, 0, 1, 1), 0, 0, 0, EPS)
+        Traceback (most recent call last):
+        ...
+        NotImplementedError: the Shapely kernel decides contacts on a state: use touching or contacts_of
+        """
         raise NotImplementedError("the Shapely kernel decides contacts on a state: use touching or contacts_of")
 
     def touching(self, state: State, t: Tri, pairs: Sequence[Pair], eps: Fraction) -> list[int]:
+        """The ids among *pairs* (``(Tri, ox)``) in contact with *t* by R15, by ``shapely.distance``.
+
+        One vectorised distance call; certified, a distance within rounding of
+        the tolerance (or of coordinates float64 cannot hold) is decided by the
+        exact test and counted.
+
+        Parameters
+        ----------
+        state : State
+            The state *t* belongs to.
+        t : Tri
+            The triangle.
+        pairs : sequence of Pair
+            ``(Tri, ox)`` candidates.
+        eps : fractions.Fraction
+            The tolerance.
+
+        Returns
+        -------
+        list of int
+            The ids in contact, in the order of *pairs*.
+
+        Examples
+        --------
+        >>> from triclast.kernel.contact import EPS
+        >>> from triclast.state import State
+        >>> k = ShapelyKernel(); st = State.solid(2, 2, kernel=k)
+        >>> k.touching(st, st[5], [(st[1], 0), (st[7], 0), (st[0], 0)], EPS), k.decisions["contact"]
+        ([1, 7], 3)
+        """
         if not pairs:
             return []
         cache = self._cache(state)
@@ -1083,6 +1439,36 @@ class ShapelyKernel(Kernel):
         return [b.id for (b, _), yes in zip(pairs, got) if yes]
 
     def contacts_of(self, state: State, tids: Sequence[int], eps: Fraction) -> Contacts:
+        """The contacts of R15 of the triangles *tids* (ascending ids): ``[(tid, [ids in contact]), ...]``.
+
+        ``contacts="pass"``: the R-tree's candidates of every triangle (boxes
+        grown by :meth:`reach`), decided in one vectorised call; a pair of two
+        triangles of *tids* is listed once, from the first of them.
+        ``contacts="triangle"``: the protocol's loop over :meth:`touching`.
+
+        Parameters
+        ----------
+        state : State
+            The state.
+        tids : sequence of int
+            The triangles, ascending ids.
+        eps : fractions.Fraction
+            The tolerance.
+
+        Returns
+        -------
+        Contacts
+            One ``(tid, ids)`` per triangle of *tids* (an id may repeat: two images in contact).
+
+        Examples
+        --------
+        >>> from triclast.kernel.contact import EPS
+        >>> from triclast.kernel.exact import EXACT
+        >>> from triclast.state import State
+        >>> k = ShapelyKernel(); st = State.solid(3, 1, kernel=k)
+        >>> k.contacts_of(st, [0, 1], EPS) == EXACT.contacts_of(st, [0, 1], EPS)
+        True
+        """
         if self.contacts == "triangle":
             return super().contacts_of(state, tids, eps)
         if not tids:
@@ -1146,6 +1532,22 @@ class ShapelyKernel(Kernel):
         two touching triangles has vertices of the two for its ends (checked
         exactly); otherwise the exact extent is taken, and counted.
 
+        Parameters
+        ----------
+        state : State
+            The state *t* belongs to.
+        t : Tri
+            The triangle borne.
+        pairs : sequence of Pair
+            ``(Tri, ox)`` candidates, *t* left out.
+
+        Returns
+        -------
+        list of (int, int, int)
+            ``(id, ox, extent)`` of each bearer, extents in the state's integers.
+
+        Examples
+        --------
         >>> from triclast.state import State
         >>> k = ShapelyKernel(); st = State.solid(2, 2, kernel=k)
         >>> t = st[5]
@@ -1206,6 +1608,22 @@ class ShapelyKernel(Kernel):
         under the sweep's certificate, and the exact comparison of
         :func:`~triclast.kernel.support.lies_above` decides otherwise.
 
+        Parameters
+        ----------
+        state : State
+            The state both belong to.
+        t, b : Tri
+            The lower and the upper triangle.
+        ox : int
+            The image shift added to *b*'s x.
+
+        Returns
+        -------
+        bool
+            Whether *b* (+ *ox*) lies above *t*.
+
+        Examples
+        --------
         >>> from triclast.state import State
         >>> k = ShapelyKernel(); st = State.solid(2, 2, kernel=k)
         >>> k.above(st, st[0], st[1], 0), k.above(st, st[1], st[0], 0), k.above(st, st[1], st[5], 0)

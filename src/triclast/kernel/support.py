@@ -49,15 +49,33 @@ __all__ = ["contact_extent", "floor_extent", "lies_above", "face_x"]
 def face_x(c: Coords, axis: int, level: int, ox: int = 0) -> tuple[int, int] | None:
     """The x-range of the points of triangle *c* (shifted by *ox*) on the line ``axis == level``.
 
-    *axis* is 1 (y), 2 (u = x + y) or 3 (w = x - y).  The points of a
-    triangle on one of its supporting lines are a vertex or an edge: their
-    x-range is that of the vertices on the line.  None when no vertex is
-    on it.
+    The points of a triangle on one of its supporting lines are a vertex or
+    an edge: their x-range is that of the vertices on the line.
 
+    Parameters
+    ----------
+    c : Coords
+        The triangle's coordinates.
+    axis : {1, 2, 3}
+        The line's axis: 1 (y), 2 (u = x + y) or 3 (w = x - y).
+    level : int
+        The line's value on that axis.
+    ox : int
+        Shift added to *c*'s x.
+
+    Returns
+    -------
+    (int, int) or None
+        The least and greatest x of the vertices on the line; None when no vertex is on it.
+
+    Examples
+    --------
     >>> face_x((1, 0, 1, 1, 0, 0), 1, 0)        # the bottom edge of the lower half-square
     (0, 1)
     >>> face_x((1, 0, 1, 1, 0, 0), 3, 1)        # its corner P = (1, 0) at w = 1
     (1, 1)
+    >>> face_x((1, 0, 1, 1, 0, 0), 1, 0, 2), face_x((1, 0, 1, 1, 0, 0), 1, 5)
+    ((2, 3), None)
     """
     lo = hi = None
     for i in (0, 2, 4):
@@ -89,6 +107,22 @@ def contact_extent(tc: Coords, ts: Supports, bc: Coords, bs: Supports, ox: int) 
     is a single point and every face overlap is a point too, so taking the
     largest is exact.
 
+    Parameters
+    ----------
+    tc, ts : Coords, Supports
+        The coordinates and supports of the triangle borne, *t*.
+    bc, bs : Coords, Supports
+        The coordinates and supports of the bearer, *b*.
+    ox : int
+        Shift added to *b*'s x.
+
+    Returns
+    -------
+    int
+        The length of the contact's projection on x, in the coordinates' units.
+
+    Examples
+    --------
     In units of 1/2: a quarter-size piece resting on the lower half of
     the unit half-square's diagonal bears on it along 1 unit of x.
 
@@ -117,8 +151,24 @@ def contact_extent(tc: Coords, ts: Supports, bc: Coords, bs: Supports, ox: int) 
 def floor_extent(c: Coords, s: Supports) -> int | None:
     """The x-extent of the contact of triangle *c* with the floor y = 0 (0 for a corner), or None if it does not touch it.
 
-    >>> floor_extent((1, 0, 1, 1, 0, 0), (0, 1, 0, 1, 1, 2, -1, 1))
-    1
+    Parameters
+    ----------
+    c : Coords
+        The triangle's coordinates.
+    s : Supports
+        Its supports.
+
+    Returns
+    -------
+    int or None
+        The length of its face on y = 0, or None when its lowest point is above the floor.
+
+    Examples
+    --------
+    >>> from triclast.kernel.triangle import supports
+    >>> lower, upper, high = (1, 0, 1, 1, 0, 0), (0, 1, 0, 0, 1, 1), (1, 1, 1, 2, 0, 1)
+    >>> floor_extent(lower, supports(lower)), floor_extent(upper, supports(upper)), floor_extent(high, supports(high))
+    (1, 0, None)
     """
     if s[2] != 0:
         return None
@@ -136,6 +186,20 @@ def lies_above(ts: Supports, bs: Supports, ox: int) -> bool:
     upper side says which: ``b.y0 >= t.y1``, ``b.u0 >= t.u1`` or
     ``b.w1 <= t.w0``.
 
+    Parameters
+    ----------
+    ts, bs : Supports
+        The supports of *t* and of *b*.
+    ox : int
+        Shift added to *b*'s x.
+
+    Returns
+    -------
+    bool
+        Whether *b* (+ *ox*) lies above *t*.
+
+    Examples
+    --------
     >>> from triclast.kernel.triangle import supports
     >>> lower, upper = supports((1, 0, 1, 1, 0, 0)), supports((0, 1, 0, 0, 1, 1))
     >>> lies_above(lower, upper, 0), lies_above(upper, lower, 0)

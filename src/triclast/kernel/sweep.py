@@ -44,18 +44,31 @@ from triclast.kernel.triangle import Supports
 __all__ = ["D", "L", "R", "DIRECTIONS", "DIRECTION_NAMES", "DISPLACEMENT", "Overlap", "enter2", "overlaps"]
 
 D, L, R = 0, 1, 2
+#: the three directions of R6 in the order the kinematic rule tries them: down, then left-down, then right-down
 DIRECTIONS: tuple[int, int, int] = (D, L, R)
+#: the directions' names, by index (``DIRECTION_NAMES[L] == "L"``)
 DIRECTION_NAMES: tuple[str, str, str] = ("D", "L", "R")
 #: displacement (dx, dy) per unit of vertical drop
 DISPLACEMENT: tuple[tuple[int, int], tuple[int, int], tuple[int, int]] = ((0, -1), (-1, -1), (1, -1))
 
 
 class Overlap(Exception):
-    """Two interiors already overlap: the state is not a valid packing."""
+    """Two interiors already overlap: the state is not a valid packing.
+
+    Examples
+    --------
+    >>> from triclast.kernel.triangle import supports
+    >>> lower = supports((1, 0, 1, 1, 0, 0))
+    >>> try:
+    ...     enter2(lower, lower, 0, D)
+    ... except Overlap:
+    ...     print("overlap")
+    overlap
+    """
 
 
 def enter2(a: Supports, b: Supports, ox: int, d: int) -> int | None:
-    """Doubled drop at which triangle *a*, moving in direction *d*, first meets *b*.
+    """Doubled drop at which triangle *a*, moving in direction *d*, first meets *b* (R7).
 
     Parameters
     ----------
@@ -64,6 +77,7 @@ def enter2(a: Supports, b: Supports, ox: int, d: int) -> int | None:
     ox : int
         Shift added to *b*'s x (an image of b, ``k * W``).
     d : {D, L, R}
+        The direction (R6).
 
     Returns
     -------
@@ -76,6 +90,17 @@ def enter2(a: Supports, b: Supports, ox: int, d: int) -> int | None:
     ------
     Overlap
         If the interiors overlap already at ``s = 0``.
+
+    Examples
+    --------
+    >>> from triclast.kernel.triangle import supports
+    >>> below = supports((1, 0, 1, 1, 0, 0))
+    >>> enter2(supports((1, 2, 1, 3, 0, 2)), below, 0, D)          # two units above: falls 1
+    2
+    >>> enter2(supports((3, 2, 3, 3, 2, 2)), below, 0, L), enter2(supports((3, 2, 3, 3, 2, 2)), below, 0, R)
+    (2, None)
+    >>> enter2(supports((2, 2, 2, 3, 1, 2)), below, -1, L)          # b's image one unit to the left
+    2
     """
     ax0, ax1, ay0, ay1, au0, au1, aw0, aw1 = a
     bx0, bx1, by0, by1, bu0, bu1, bw0, bw1 = b
@@ -144,10 +169,24 @@ def enter2(a: Supports, b: Supports, ox: int, d: int) -> int | None:
 def overlaps(a: Supports, b: Supports, ox: int = 0) -> bool:
     """True when the interiors of *a* and *b* (shifted by *ox* in x) overlap.
 
+    Parameters
+    ----------
+    a, b : Supports
+        The two triangles' supports.
+    ox : int
+        Shift added to *b*'s x.
+
+    Returns
+    -------
+    bool
+        Whether their open projections overlap on all four axes (separating-axis theorem).
+
+    Examples
+    --------
     >>> from triclast.kernel.triangle import supports
     >>> lower = supports((1, 0, 1, 1, 0, 0)); upper = supports((0, 1, 0, 0, 1, 1))
-    >>> overlaps(lower, upper), overlaps(lower, lower)
-    (False, True)
+    >>> overlaps(lower, upper), overlaps(lower, lower), overlaps(lower, lower, 1)
+    (False, True, False)
     """
     return (
         a[0] < b[1] + ox

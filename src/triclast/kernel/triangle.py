@@ -48,7 +48,23 @@ Point: TypeAlias = tuple[int, int]
 
 
 def supports(c: Coords) -> Supports:
-    """The eight projections (x0, x1, y0, y1, u0, u1, w0, w1), u = x + y, w = x - y."""
+    """The eight projections (x0, x1, y0, y1, u0, u1, w0, w1), u = x + y, w = x - y.
+
+    Parameters
+    ----------
+    c : Coords
+        A triangle's coordinates.
+
+    Returns
+    -------
+    Supports
+        The least and greatest of each projection (see :mod:`triclast.kernel.sweep`).
+
+    Examples
+    --------
+    >>> supports((1, 0, 1, 1, 0, 0))
+    (0, 1, 0, 1, 0, 2, 0, 1)
+    """
     px, py, qx, qy, rx, ry = c
     pu, qu, ru = px + py, qx + qy, rx + ry
     pw, qw, rw = px - py, qx - qy, rx - ry
@@ -65,12 +81,50 @@ def supports(c: Coords) -> Supports:
 
 
 def shift_supports(s: Supports, dx: int, dy: int) -> Supports:
-    """Supports after a translation by (dx, dy)."""
+    """Supports after a translation by (dx, dy).
+
+    Parameters
+    ----------
+    s : Supports
+        A triangle's supports.
+    dx, dy : int
+        The translation.
+
+    Returns
+    -------
+    Supports
+        The translated triangle's supports (u moves by dx + dy, w by dx - dy).
+
+    Examples
+    --------
+    >>> c = (1, 0, 1, 1, 0, 0)
+    >>> shift_supports(supports(c), 1, 2) == supports(translate(c, 1, 2))
+    True
+    """
     du, dw = dx + dy, dx - dy
     return (s[0] + dx, s[1] + dx, s[2] + dy, s[3] + dy, s[4] + du, s[5] + du, s[6] + dw, s[7] + dw)
 
 
 def translate(c: Coords, dx: int, dy: int) -> Coords:
+    """Coordinates after a translation by (dx, dy).
+
+    Parameters
+    ----------
+    c : Coords
+        A triangle's coordinates.
+    dx, dy : int
+        The translation.
+
+    Returns
+    -------
+    Coords
+        Every vertex moved by (dx, dy).
+
+    Examples
+    --------
+    >>> translate((1, 0, 1, 1, 0, 0), 1, 2)
+    (2, 2, 2, 3, 1, 2)
+    """
     px, py, qx, qy, rx, ry = c
     return (px + dx, py + dy, qx + dx, qy + dy, rx + dx, ry + dy)
 
@@ -80,12 +134,46 @@ def scale_coords(c: Coords, bits: int) -> Coords: ...
 @overload
 def scale_coords(c: Supports, bits: int) -> Supports: ...
 def scale_coords(c: tuple[int, ...], bits: int) -> tuple[int, ...]:
-    """Coordinates (or supports) re-expressed at a scale *bits* finer (exact)."""
+    """Coordinates (or supports) re-expressed at a scale *bits* finer (exact).
+
+    Parameters
+    ----------
+    c : Coords or Supports
+        Integers at a scale S.
+    bits : int
+        How many bits finer (non-negative).
+
+    Returns
+    -------
+    Coords or Supports
+        The same values as integers at the scale S + *bits*.
+
+    Examples
+    --------
+    >>> scale_coords((1, 0, 1, 1, 0, 0), 2)
+    (4, 0, 4, 4, 0, 0)
+    """
     return tuple(v << bits for v in c)
 
 
 def vertices(c: Coords) -> tuple[Point, Point, Point]:
-    """((px, py), (qx, qy), (rx, ry))."""
+    """((px, py), (qx, qy), (rx, ry)).
+
+    Parameters
+    ----------
+    c : Coords
+        A triangle's coordinates.
+
+    Returns
+    -------
+    (Point, Point, Point)
+        P (the right angle), Q and R.
+
+    Examples
+    --------
+    >>> vertices((1, 0, 1, 1, 0, 0))
+    ((1, 0), (1, 1), (0, 0))
+    """
     return ((c[0], c[1]), (c[2], c[3]), (c[4], c[5]))
 
 
@@ -94,6 +182,25 @@ def split(c: Coords, scale: int) -> tuple[Coords, Coords] | None:
 
     M = (Q + R) / 2 is the foot of the altitude from P; A = (M, P, Q) and
     B = (M, R, P).  Neither child is normalised for wrap-around here.
+
+    Parameters
+    ----------
+    c : Coords
+        The parent's coordinates.
+    scale : int
+        The scale of *c* (unused by the arithmetic, kept for the signature of the kernels).
+
+    Returns
+    -------
+    (Coords, Coords) or None
+        A and B at the same scale, or None when Q + R is odd.
+
+    Examples
+    --------
+    >>> split((1, 0, 1, 1, 0, 0), 0) is None
+    True
+    >>> split((2, 0, 2, 2, 0, 0), 1)
+    ((1, 1, 2, 0, 2, 2), (1, 1, 0, 0, 2, 0))
     """
     px, py, qx, qy, rx, ry = c
     sx, sy = qx + rx, qy + ry
@@ -104,18 +211,69 @@ def split(c: Coords, scale: int) -> tuple[Coords, Coords] | None:
 
 
 def area2(c: Coords) -> int:
-    """Twice the (signed, counter-clockwise positive) area."""
+    """Twice the (signed, counter-clockwise positive) area.
+
+    Parameters
+    ----------
+    c : Coords
+        A triangle's coordinates.
+
+    Returns
+    -------
+    int
+        2 x the area, in squared units of the coordinates' scale; negative when P, Q, R run clockwise.
+
+    Examples
+    --------
+    >>> area2((1, 0, 1, 1, 0, 0)), area2((1, 0, 0, 0, 1, 1))
+    (1, -1)
+    """
     px, py, qx, qy, rx, ry = c
     return (qx - px) * (ry - py) - (qy - py) * (rx - px)
 
 
 def leg2(c: Coords) -> int:
+    """The squared length of the leg PQ.
+
+    Parameters
+    ----------
+    c : Coords
+        A triangle's coordinates.
+
+    Returns
+    -------
+    int
+        |PQ|², in squared units of the coordinates' scale.
+
+    Examples
+    --------
+    >>> leg2((1, 0, 1, 1, 0, 0)), leg2((0, 0, 2, 2, -2, 2))
+    (1, 8)
+    """
     px, py, qx, qy = c[0], c[1], c[2], c[3]
     return (qx - px) ** 2 + (qy - py) ** 2
 
 
 def generation(c: Coords, scale: int) -> int:
-    """r such that the squared leg is 2**-r (MODEL.md R1), for a valid shape."""
+    """r such that the squared leg is 2**-r (MODEL.md R1), for a valid shape.
+
+    Parameters
+    ----------
+    c : Coords
+        A valid triangle's coordinates (:func:`shape_error` is None).
+    scale : int
+        Their scale S (the coordinates are integers n / 2**S).
+
+    Returns
+    -------
+    int
+        The generation r (negative for a triangle larger than the unit one).
+
+    Examples
+    --------
+    >>> generation((1, 0, 1, 1, 0, 0), 0), generation((1, 1, 2, 0, 2, 2), 1), generation((0, 0, 1, 1, -1, 1), 0)
+    (0, 1, -1)
+    """
     l2 = leg2(c)
     return 2 * scale - (l2.bit_length() - 1)
 
@@ -126,6 +284,23 @@ def shape_error(c: Coords) -> str | None:
     Valid: right angle at P, equal legs, counter-clockwise, and a squared
     leg that is a power of two (which, for dyadic coordinates, forces every
     edge to be horizontal, vertical or at 45 degrees).
+
+    Parameters
+    ----------
+    c : Coords
+        Coordinates to check.
+
+    Returns
+    -------
+    str or None
+        The reason, a phrase that completes "the triangle is not valid: ...".
+
+    Examples
+    --------
+    >>> shape_error((1, 0, 1, 1, 0, 0)) is None
+    True
+    >>> shape_error((1, 0, 0, 0, 1, 1))
+    'P, Q, R run clockwise (they must run counter-clockwise)'
     """
     px, py, qx, qy, rx, ry = c
     ax, ay, bx, by = qx - px, qy - py, rx - px, ry - py
