@@ -229,7 +229,6 @@ REFERENCE_TO_DO = (
     "triclast.paper.report",
     "triclast.paper.run",
     "triclast.paper.seeds",
-    "triclast.plot",
     "triclast.reporters",
     "triclast.rng",
     "triclast.runfolder",

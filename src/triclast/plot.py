@@ -210,12 +210,21 @@ def log_ticks(ax: matplotlib.axes.Axes, axis: str = "x") -> None:
     than five decades the labels are powers of ten in maths ($10^{6}$),
     never Python's ``1e+06``.
 
-    >>> import matplotlib; matplotlib.use("Agg")
-    >>> import matplotlib.pyplot as plt
-    >>> _, ax = plt.subplots(); _ = ax.semilogx([1, 3], [0, 1]); log_ticks(ax)
-    >>> ax.figure.canvas.draw(); [t.get_text() for t in ax.get_xticklabels() if 1 <= t.get_position()[0] <= 3]
-    ['1', '2', '3']
-    >>> plt.close(ax.figure)
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        The axes, drawn on (their limits set).
+    axis : {"x", "y"}
+        Which axis.
+
+    Examples
+    --------
+    >>> from matplotlib.figure import Figure
+    >>> ax = Figure().add_subplot(); _ = ax.semilogx([1, 3], [0, 1]); log_ticks(ax)
+    >>> ax.xaxis.get_major_locator().tick_values(1, 3).tolist()[5:8]      # 1, 2, 3 over half a decade
+    [1.0, 2.0, 3.0]
+    >>> ax.xaxis.get_major_formatter()(2.0), ax.xaxis.get_major_formatter()(1e6)
+    ('2', '$10^{6}$')
     """
     from matplotlib.ticker import FuncFormatter, LogLocator, MaxNLocator, NullFormatter
 
@@ -250,7 +259,30 @@ def log_ticks(ax: matplotlib.axes.Axes, axis: str = "x") -> None:
 
 
 def axes(ax: matplotlib.axes.Axes | None, figsize: tuple[float, float] = (6, 6)) -> matplotlib.axes.Axes:
-    """*ax*, or the axes of a new figure when None (what every drawing function starts with)."""
+    """*ax*, or the axes of a new figure when None (what every drawing function starts with).
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes or None
+        Axes to draw on.
+    figsize : (float, float)
+        The new figure's size, inches (when *ax* is None).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        *ax* itself, or the one axes of a new :mod:`matplotlib.pyplot` figure.
+
+    Examples
+    --------
+    >>> from matplotlib.figure import Figure
+    >>> ax = Figure().add_subplot()
+    >>> axes(ax) is ax
+    True
+    >>> new = axes(None, (3, 2)); new.figure.get_size_inches().tolist()
+    [3.0, 2.0]
+    >>> import matplotlib.pyplot as plt; plt.close(new.figure)
+    """
     if ax is None:
         import matplotlib.pyplot as plt
 
@@ -337,24 +369,32 @@ def draw_sample(state: triclast.state.State, ax: matplotlib.axes.Axes | None = N
 
     Parameters
     ----------
+    state : State
+        The sample.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (default: a new figure's).
     color_by : {"generation", "size", "load", None}
         Shade by generation r, one colour each (:func:`generation_colors`),
         by leg size d (a log colour scale), or by the load each triangle
         carries (*loads*, a log colour scale; the triangles carrying none
         in pale grey, ``NO_LOAD_COLOR``); None draws plain grey.
-    loads : dict id -> number, optional
-        With ``color_by="load"``: the load of every triangle per unit
-        macroscopic stress (``LoadPaths.load``, in d0).
-    load_range : (float, float), optional
-        The colour scale's range of loads (default: the smallest positive
-        and the largest of *loads*): panels given the same share one scale.
     cmap : str, optional
         The colormap (default: :func:`generation_colors`' for generations,
         ``viridis`` for sizes).
+    edgecolor : str
+        The triangles' edge colour.
+    linewidth : float
+        Their edges' width, points.
+    frame : bool
+        Draw the domain [0, W] x [0, H] as a dashed frame.
     labels : bool
         Write each triangle's id at its centroid (small samples).
     highlight : iterable of int
         Ids drawn in red on top.
+    title : str, optional
+        The axes' title.
+    colorbar : bool
+        Add a colour bar for *color_by* (generation, size or load).
     subsample : (lo, hi), optional
         Mark the sub-sample [lo H, hi H] (fractions of H, R13) by two dashed
         lines and a label at the side.
@@ -363,10 +403,22 @@ def draw_sample(state: triclast.state.State, ax: matplotlib.axes.Axes | None = N
     top_generation : int, optional
         The highest generation the colours cover (default: the sample's
         own): panels of one figure given the same share one colour scale.
+    loads : dict id -> number, optional
+        With ``color_by="load"``: the load of every triangle per unit
+        macroscopic stress (``LoadPaths.load``, in d0).
+    load_range : (float, float), optional
+        The colour scale's range of loads (default: the smallest positive
+        and the largest of *loads*): panels given the same share one scale.
 
     Returns
     -------
-    matplotlib Axes
+    matplotlib.axes.Axes
+        The axes drawn on.
+
+    Raises
+    ------
+    triclast.errors.SceneError
+        An unknown *color_by*, or ``"load"`` without *loads*.
 
     Examples
     --------
@@ -375,6 +427,13 @@ def draw_sample(state: triclast.state.State, ax: matplotlib.axes.Axes | None = N
     >>> ax = draw_sample(State.solid(2, 2), top_generation=4)
     >>> ax.collections[0].norm.boundaries.tolist()
     [-0.5, 0.5, 1.5, 2.5, 3.5, 4.5]
+
+    Plain grey, the ids written, one triangle highlighted, on a figure of one's own:
+
+    >>> from matplotlib.figure import Figure
+    >>> ax = draw_sample(State.solid(2, 1), ax=Figure().add_subplot(), color_by=None, labels=True, highlight=[0])
+    >>> len(ax.collections), sorted(t.get_text() for t in ax.texts)
+    (2, ['0', '1', '2', '3'])
 
     Coloured by load (the load paths of R25; a log scale, 0 in pale grey):
 
@@ -459,7 +518,33 @@ def draw_sample(state: triclast.state.State, ax: matplotlib.axes.Axes | None = N
 def mark_subsample(ax: matplotlib.axes.Axes, width: float, height: float,
                    subsample: collections.abc.Iterable[fractions.Fraction | float], color: str = "tab:red",
                    text: bool = True) -> matplotlib.axes.Axes:
-    """Two dashed lines at lo H and hi H and, outside the frame, the label "sub-sample"."""
+    """Two dashed lines at lo H and hi H and, outside the frame, the label "sub-sample".
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        Axes a sample is drawn on.
+    width, height : float
+        The sample's W and H, d0.
+    subsample : (lo, hi)
+        The sub-sample's bottom and top as shares of H (R13).
+    color : str
+        The marks' colour.
+    text : bool
+        Add the double arrow and the label at the right of the frame.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        *ax*.
+
+    Examples
+    --------
+    >>> from matplotlib.figure import Figure
+    >>> ax = mark_subsample(Figure().add_subplot(), 2, 10, (0.1, 0.6))
+    >>> [line.get_ydata()[0] for line in ax.lines], [t.get_text() for t in ax.texts if t.get_text()]
+    ([1.0, 6.0], ['sub-sample'])
+    """
     lo, hi = (float(v) * height for v in subsample)
     for y in (lo, hi):
         ax.axhline(y, color=color, lw=1.0, ls="--", zorder=5)
@@ -474,14 +559,20 @@ def mark_subsample(ax: matplotlib.axes.Axes, width: float, height: float,
 def draw_directions(ax: matplotlib.axes.Axes | None = None) -> matplotlib.axes.Axes:
     """The three fall directions D, L, R of a triangle (the paper's figure 3), the axes fitted to the drawing.
 
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (default: a new figure's, 3 x 1.9 inches).
+
     Returns
     -------
-    matplotlib Axes
+    matplotlib.axes.Axes
+        The axes drawn on, their frame off.
 
     Examples
     --------
-    >>> import matplotlib; matplotlib.use("Agg")
-    >>> sorted(t.get_text() for t in draw_directions().texts if t.get_text())  # the arrows are annotations too
+    >>> from matplotlib.figure import Figure
+    >>> sorted(t.get_text() for t in draw_directions(Figure().add_subplot()).texts if t.get_text())
     ['D (vertical)', 'L (45° left)', 'R (45° right)']
     """
     from matplotlib.patches import Polygon
@@ -503,7 +594,33 @@ def draw_directions(ax: matplotlib.axes.Axes | None = None) -> matplotlib.axes.A
 
 def draw_layer_profile(porosities: collections.abc.Sequence[fractions.Fraction | float], height: float,
                        ax: matplotlib.axes.Axes | None = None, label: str | None = None, **kw: typing.Any) -> matplotlib.axes.Axes:
-    """Porosity of horizontal layers against height (the paper's figure 4)."""
+    """Porosity of horizontal layers against height (the paper's figure 4).
+
+    Parameters
+    ----------
+    porosities : sequence of fractions.Fraction or float
+        The layers' porosities, the lowest first (:func:`triclast.measures.layer_porosities`).
+    height : float
+        The height they divide, d0.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (default: a new figure's).
+    label : str, optional
+        The line's legend label.
+    **kw
+        Passed on to :meth:`matplotlib.axes.Axes.plot`.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on: one line, each point at its layer's mid-height.
+
+    Examples
+    --------
+    >>> from matplotlib.figure import Figure
+    >>> ax = draw_layer_profile([0, 0.25], 2, ax=Figure().add_subplot())
+    >>> ax.lines[0].get_xydata().tolist()
+    [[0.0, 0.5], [0.25, 1.5]]
+    """
     ax = axes(ax, (5, 5))
     n = len(porosities)
     mids = [(k + 0.5) * height / n for k in range(n)]
@@ -516,7 +633,32 @@ def draw_layer_profile(porosities: collections.abc.Sequence[fractions.Fraction |
 
 def draw_slices(porosities: collections.abc.Sequence[fractions.Fraction | float], width: float,
                 ax: matplotlib.axes.Axes | None = None, **kw: typing.Any) -> matplotlib.axes.Axes:
-    """Porosity of vertical slices (the paper's figure 11), in percent void."""
+    """Porosity of vertical slices (the paper's figure 11), in percent void.
+
+    Parameters
+    ----------
+    porosities : sequence of fractions.Fraction or float
+        The slices' porosities, from x = 0 on (:func:`triclast.measures.slice_porosities`).
+    width : float
+        The sample's width W, d0.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (default: a new figure's).
+    **kw
+        Passed on to :meth:`matplotlib.axes.Axes.bar`.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on: one bar per slice.
+
+    Examples
+    --------
+    >>> from fractions import Fraction
+    >>> from matplotlib.figure import Figure
+    >>> ax = draw_slices([Fraction(1, 10), 0], 2, ax=Figure().add_subplot())
+    >>> [float(bar.get_height()) for bar in ax.patches]
+    [10.0, 0.0]
+    """
     ax = axes(ax, (6, 3.5))
     n = len(porosities)
     ax.bar([(k + 0.5) * width / n for k in range(n)], [100 * float(p) for p in porosities], width=width / n * 0.9, **kw)
@@ -739,7 +881,34 @@ def save_all(ax_or_fig: matplotlib.axes.Axes | matplotlib.figure.Figure,
 def draw_compression_curve(curve: collections.abc.Sequence[collections.abc.Mapping[str, typing.Any]],
                            ax: matplotlib.axes.Axes | None = None, label: str | None = None, key: str = "void_ratio",
                            **kw: typing.Any) -> matplotlib.axes.Axes:
-    """Void ratio against log stress, one point per completed level (figures 7 and 9)."""
+    """Void ratio against log stress, one point per completed level (figures 7 and 9).
+
+    Parameters
+    ----------
+    curve : sequence of mapping
+        The levels, each with ``stress`` and *key* (a compression's curve rows).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (default: a new figure's).
+    label : str, optional
+        The curve's legend label; given, the axes get a legend.
+    key : str
+        The column drawn against stress (``void_ratio`` by default).
+    **kw
+        Passed on to :meth:`matplotlib.axes.Axes.semilogx`.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+
+    Examples
+    --------
+    >>> from matplotlib.figure import Figure
+    >>> curve = [{"stress": 1, "void_ratio": 0.5}, {"stress": 2, "void_ratio": 0.4}]
+    >>> ax = draw_compression_curve(curve, ax=Figure().add_subplot(), label="seed 1")
+    >>> ax.lines[0].get_ydata().tolist(), ax.get_legend().texts[0].get_text(), ax.get_xscale()
+    ([0.5, 0.4], 'seed 1', 'log')
+    """
     ax = axes(ax, (6, 4))
     xs = [float(p["stress"]) for p in curve]
     ys = [float(p[key]) for p in curve]
@@ -754,7 +923,33 @@ def draw_compression_curve(curve: collections.abc.Sequence[collections.abc.Mappi
 
 def draw_grading(rows: collections.abc.Sequence[collections.abc.Sequence[float]], ax: matplotlib.axes.Axes | None = None,
                  label: str | None = None, **kw: typing.Any) -> matplotlib.axes.Axes:
-    """Percentage by number finer than or equal to each size, log size axis (figure 10)."""
+    """Percentage by number finer than or equal to each size, log size axis (figure 10).
+
+    Parameters
+    ----------
+    rows : sequence of sequence of float
+        Grading rows: size at index 1, percentage finer at index 3 (:class:`triclast.measures.GradingRow`).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (default: a new figure's).
+    label : str, optional
+        The curve's legend label; given, the axes get a legend.
+    **kw
+        Passed on to :meth:`matplotlib.axes.Axes.semilogx`.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+
+    Examples
+    --------
+    >>> from matplotlib.figure import Figure
+    >>> from triclast.measures import grading
+    >>> from triclast.state import State
+    >>> ax = draw_grading(grading(State.solid(2, 10)), ax=Figure().add_subplot())
+    >>> ax.lines[0].get_xydata().tolist()
+    [[1.0, 100.0]]
+    """
     ax = axes(ax, (6, 4))
     ds = [r[1] for r in rows]
     ps = [r[3] for r in rows]
@@ -768,7 +963,27 @@ def draw_grading(rows: collections.abc.Sequence[collections.abc.Sequence[float]]
 
 
 def draw_weibull(ms: collections.abc.Iterable[float] = (1, 3, 5, 10), ax: matplotlib.axes.Axes | None = None) -> matplotlib.axes.Axes:
-    r"""The Weibull survival probability :math:`P_s = \exp(-(\sigma/\sigma_0)^m)` (figure 5)."""
+    r"""The Weibull survival probability :math:`P_s = \exp(-(\sigma/\sigma_0)^m)` (figure 5).
+
+    Parameters
+    ----------
+    ms : iterable of float
+        The Weibull moduli m, one curve each.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (default: a new figure's).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on, with a legend.
+
+    Examples
+    --------
+    >>> from matplotlib.figure import Figure
+    >>> ax = draw_weibull((1, 3), ax=Figure().add_subplot())
+    >>> [t.get_text() for t in ax.get_legend().texts]
+    ['$m = 1$', '$m = 3$']
+    """
     ax = axes(ax, (4.2, 3.1))
     s = np.linspace(0, 2.5, 400)
     for m in ms:
@@ -787,7 +1002,35 @@ def draw_triangles(triangles: collections.abc.Sequence[
                        tuple[int, int, collections.abc.Iterable[tuple[fractions.Fraction, fractions.Fraction]]]],
                    width: float, height: float, ax: matplotlib.axes.Axes | None = None, cmap: str | None = None,
                    linewidth: float = 0.2) -> matplotlib.axes.Axes:
-    """Draw (id, r, vertices) triples, one colour a generation (:func:`generation_colors`; the implicit model, figure 6)."""
+    """Draw (id, r, vertices) triples, one colour a generation (:func:`generation_colors`; the implicit model, figure 6).
+
+    Parameters
+    ----------
+    triangles : sequence of (int, int, iterable of (Fraction, Fraction))
+        The triangles: id, generation r and vertices.
+    width, height : float
+        The axes' limits, d0.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (default: a new figure's).
+    cmap : str, optional
+        The colormap (default: :func:`generation_colors`').
+    linewidth : float
+        The edges' width, points.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on, with a generation colour bar.
+
+    Examples
+    --------
+    >>> from fractions import Fraction as F
+    >>> from matplotlib.figure import Figure
+    >>> tris = [(0, 0, [(1, 0), (1, 1), (0, 0)]), (1, 1, [(F(1, 2), F(1, 2)), (1, 1), (0, 1)])]
+    >>> ax = draw_triangles(tris, 1, 1, ax=Figure().add_subplot())
+    >>> len(ax.collections[0].get_paths()), len(ax.figure.axes)                # two triangles, and the colour bar
+    (2, 2)
+    """
     from matplotlib.collections import PolyCollection
 
     ax = axes(ax)
@@ -813,16 +1056,28 @@ def draw_layer_bands(state: triclast.state.State, n: int = 20, ax: matplotlib.ax
     The shades are drawn behind the triangles, so each void shows the
     porosity of its layer.
 
+    Parameters
+    ----------
+    state : State
+        The sample (or anything with a ``state``, a Simulation).
+    n : int
+        How many layers.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (default: a new figure's).
+    text : bool
+        Write each layer's porosity at the right of the frame.
+
     Returns
     -------
-    matplotlib Axes
+    matplotlib.axes.Axes
+        The axes drawn on.
 
     Examples
     --------
-    >>> import matplotlib; matplotlib.use("Agg")
+    >>> from matplotlib.figure import Figure
     >>> from triclast.state import State
     >>> st = State.solid(2, 2); _ = st.remove(5)
-    >>> ax = draw_layer_bands(st, n=2)
+    >>> ax = draw_layer_bands(st, n=2, ax=Figure().add_subplot())
     >>> [t.get_text() for t in ax.texts]
     ['0.0 %', '25.0 %']
     """
@@ -849,16 +1104,28 @@ def draw_slice_bands(state: triclast.state.State, n: int = 20, ax: matplotlib.ax
                      text: bool = True) -> matplotlib.axes.Axes:
     """The sub-sample (R13, 10 % to 60 % of H) and its *n* vertical slices shaded by porosity.
 
+    Parameters
+    ----------
+    state : State
+        The sample (or anything with a ``state``, a Simulation).
+    n : int
+        How many slices.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (default: a new figure's).
+    text : bool
+        Write each slice's percentage void above it.
+
     Returns
     -------
-    matplotlib Axes
+    matplotlib.axes.Axes
+        The axes drawn on.
 
     Examples
     --------
-    >>> import matplotlib; matplotlib.use("Agg")
+    >>> from matplotlib.figure import Figure
     >>> from triclast.state import State
     >>> st = State.solid(2, 10); _ = st.remove(8)      # half a unit square out of a 1 x 5 slice
-    >>> ax = draw_slice_bands(st, n=2)
+    >>> ax = draw_slice_bands(st, n=2, ax=Figure().add_subplot())
     >>> [t.get_text() for t in ax.texts]
     ['10', '0']
     """

@@ -75,6 +75,29 @@ class ExactKernel(Kernel):
     @staticmethod
     def halve(state: State, drop2: int) -> int:
         # an odd doubled drop is half a unit of the current scale: one more bit
+        """The drop from a doubled drop: half of it, or *drop2* itself at a scale one bit finer when it is odd (R8).
+
+        Parameters
+        ----------
+        state : State
+            The state the drop applies to (refined in place when *drop2* is odd).
+        drop2 : int
+            The doubled drop, in the state's integers.
+
+        Returns
+        -------
+        int
+            The drop, at the state's (possibly refined) scale.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> st = State.solid(2, 2)
+        >>> EXACT.halve(st, 4), st.scale
+        (2, 0)
+        >>> EXACT.halve(st, 3), st.scale
+        (3, 1)
+        """
         if drop2 & 1:
             state.rescale(1)
             return drop2
@@ -82,6 +105,27 @@ class ExactKernel(Kernel):
 
     @staticmethod
     def split(state: State, c: Coords) -> tuple[Coords, Coords]:
+        """The children (A, B) of R4, the state's scale refined by one bit when the midpoint of QR needs it.
+
+        Parameters
+        ----------
+        state : State
+            The state the triangle belongs to.
+        c : Coords
+            The triangle's coordinates at the state's scale.
+
+        Returns
+        -------
+        (Coords, Coords)
+            A = (M, P, Q) and B = (M, R, P), at the state's (possibly refined) scale.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> st = State.solid(2, 2)
+        >>> EXACT.split(st, (1, 0, 1, 1, 0, 0)), st.scale
+        (((1, 1, 2, 0, 2, 2), (1, 1, 0, 0, 2, 0)), 1)
+        """
         kids = _split(c, state.scale)
         if kids is None:
             state.rescale(1)
@@ -93,27 +137,152 @@ class ExactKernel(Kernel):
     @staticmethod
     def candidates(state: State, t: Tri, pairs: Sequence[Pair]) -> Sequence[Pair]:
         # the pairs as they come, t left out: the sweep reads each triangle's supports itself
+        """The pairs themselves, *t* left out: the sweep reads each triangle's supports itself.
+
+        Parameters
+        ----------
+        state : State
+            The state *t* belongs to.
+        t : Tri
+            The moving triangle.
+        pairs : sequence of Pair
+            ``(Tri, ox)`` as the R-tree proposed them.
+
+        Returns
+        -------
+        sequence of Pair
+            The pairs but *t*'s own.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> st = State.solid(2, 2)
+        >>> [(b.id, ox) for b, ox in EXACT.candidates(st, st[5], [(st[1], 0), (st[5], 0), (st[4], 2)])]
+        [(1, 0), (4, 2)]
+        """
         return [p for p in pairs if p[0] is not t]
 
     @staticmethod
     def first_contact(  # type: ignore[override]  # cands: this kernel's own candidates(), the pairs
         state: State, t: Tri, d: int, cands: Sequence[Pair]
     ) -> tuple[int | None, int | None]:
+        """(doubled drop, smallest id at it) of the first candidate *t* meets moving in *d*: :func:`first_contact_of` (R7).
+
+        Parameters
+        ----------
+        state : State
+            The state *t* belongs to.
+        t : Tri
+            The moving triangle.
+        d : {0, 1, 2}
+            The direction (D, L, R).
+        cands : sequence of Pair
+            What :meth:`candidates` gave.
+
+        Returns
+        -------
+        (int or None, int or None)
+            The doubled drop and the smallest id blocking at it, or ``(None, None)``.
+
+        Raises
+        ------
+        triclast.kernel.sweep.Overlap
+            *t* overlaps a candidate already.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> st = State.solid(2, 2)
+        >>> EXACT.first_contact(st, st[5], 0, [(st[0], 0), (st[1], 0)]), EXACT.first_contact(st, st[5], 0, [(st[0], 0)])
+        ((0, 1), (2, 0))
+        """
         return first_contact_of(t.s, d, cands)
 
     @staticmethod
     def contacts_at(  # type: ignore[override]  # cands: this kernel's own candidates(), the pairs
         state: State, t: Tri, d: int, cands: Sequence[Pair], drop2: int
     ) -> list[tuple[int, int]]:
+        """Every candidate ``(id, ox)`` that *t* meets at exactly the doubled drop *drop2*, ascending.
+
+        Parameters
+        ----------
+        state : State
+            The state *t* belongs to.
+        t : Tri
+            The moving triangle.
+        d : {0, 1, 2}
+            The direction (D, L, R).
+        cands : sequence of Pair
+            What :meth:`candidates` gave.
+        drop2 : int
+            The doubled drop.
+
+        Returns
+        -------
+        list of (int, int)
+            ``(id, ox)`` of the candidates met there.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> st = State.solid(2, 2)
+        >>> EXACT.contacts_at(st, st[5], 0, [(st[4], 0), (st[0], 0), (st[1], 0)], 0)
+        [(1, 0), (4, 0)]
+        """
         s = t.s
         return sorted((b.id, ox) for b, ox in cands if _enter2(s, b.s, ox, d) == drop2)
 
     def number(self, n: int, scale: int) -> int:
+        """The integer *n* itself: the exact kernel keeps the state's integers (only *scale* 0 is asked of it).
+
+        Parameters
+        ----------
+        n : int
+            The numerator.
+        scale : int
+            Must be 0.
+
+        Returns
+        -------
+        int
+            *n*.
+
+        Raises
+        ------
+        ValueError
+            A non-zero *scale*.
+
+        Examples
+        --------
+        >>> EXACT.number(3, 0)
+        3
+        >>> EXACT.number(3, 1)
+        Traceback (most recent call last):
+        ...
+        ValueError: the exact kernel keeps integers at the state's scale
+        """
         if scale:
             raise ValueError("the exact kernel keeps integers at the state's scale")
         return n
 
     def fraction(self, v: int) -> Fraction:
+        """The exact value of an integer, as a Fraction.
+
+        Parameters
+        ----------
+        v : int
+            A number of this kernel.
+
+        Returns
+        -------
+        fractions.Fraction
+            ``Fraction(v)``.
+
+        Examples
+        --------
+        >>> EXACT.fraction(3)
+        Fraction(3, 1)
+        """
         return Fraction(v)
 
     def tolerance(self, eps: Fraction) -> Tolerance:
@@ -142,9 +311,59 @@ class ExactKernel(Kernel):
         return tol
 
     def reach(self, state: State, r: int, eps: Fraction) -> int:
+        """How far to grow a triangle's box to find every contact (R15): :meth:`~triclast.kernel.contact.Tolerance.margin`.
+
+        Parameters
+        ----------
+        state : State
+            The state (its scale).
+        r : int
+            The triangle's generation.
+        eps : fractions.Fraction
+            The contact tolerance.
+
+        Returns
+        -------
+        int
+            The margin, in the state's integers (at least 1).
+
+        Examples
+        --------
+        >>> from triclast.kernel.contact import EPS
+        >>> from triclast.state import State
+        >>> st = State.solid(2, 2)
+        >>> EXACT.reach(st, 0, EPS), st.rescale(30) or EXACT.reach(st, 0, EPS)
+        (1, 1074)
+        """
         return self.tolerance(eps).margin(r, state.scale)
 
     def touching(self, state: State, t: Tri, pairs: Sequence[Pair], eps: Fraction) -> list[int]:
+        """The ids among *pairs* in contact with *t* by R15: :func:`~triclast.kernel.contact.in_contact` on cached bounds.
+
+        Parameters
+        ----------
+        state : State
+            The state *t* belongs to.
+        t : Tri
+            The triangle.
+        pairs : sequence of Pair
+            ``(Tri, ox)`` candidates.
+        eps : fractions.Fraction
+            The tolerance.
+
+        Returns
+        -------
+        list of int
+            The ids in contact, in the order of *pairs*.
+
+        Examples
+        --------
+        >>> from triclast.kernel.contact import EPS
+        >>> from triclast.state import State
+        >>> st = State.solid(2, 2)
+        >>> EXACT.touching(st, st[5], [(st[1], 0), (st[7], 0), (st[0], 0)], EPS)
+        [1, 7]
+        """
         bounds = self.tolerance(eps).bounds
         scale = state.scale
         c, s, r = t.c, t.s, t.r
@@ -179,7 +398,7 @@ class Swept(Protocol):
 
     @property
     def s(self) -> Supports:
-        """The candidate's supports (:data:`~triclast.kernel.triangle.Supports`)."""
+        """The candidate's supports ``(x0, x1, y0, y1, u0, u1, w0, w1)``."""
 
     @property
     def id(self) -> int:

@@ -194,11 +194,58 @@ class RationalKernel(Kernel):
     _half = Fraction(1, 2)
 
     def number(self, n: int, scale: int) -> Fraction:  # type: ignore[override]  # the mode's own numbers
+        """The exact dyadic ``n / 2**scale`` as a Fraction.
+
+        Parameters
+        ----------
+        n : int
+            The numerator.
+        scale : int
+            The power of two it is divided by.
+
+        Returns
+        -------
+        fractions.Fraction
+            ``n / 2**scale``.
+
+        Examples
+        --------
+        >>> RationalKernel().number(3, 2)
+        Fraction(3, 4)
+        """
         return Fraction(n, 1 << scale)
 
     def enter2(  # type: ignore[override]  # the mode's own numbers
         self, a: _Fractions, b: _Fractions, ox: Fraction | int, d: int
     ) -> Fraction | None:
+        """Doubled drop at which supports *a* moving in *d* first overlap *b* (+ *ox*), on Fractions, axis by axis (R7).
+
+        Parameters
+        ----------
+        a, b : tuple of 8 Fraction
+            The supports of the moving and of the fixed triangle.
+        ox : Fraction or int
+            Shift added to *b*'s x.
+        d : {0, 1, 2}
+            The direction (D, L, R).
+
+        Returns
+        -------
+        fractions.Fraction or None
+            The doubled drop, or None when they never meet.
+
+        Raises
+        ------
+        triclast.kernel.sweep.Overlap
+            The interiors overlap already.
+
+        Examples
+        --------
+        >>> from triclast.kernel.triangle import supports
+        >>> k = RationalKernel()
+        >>> k.enter2(k.coerce(supports((1, 2, 1, 3, 0, 2))), k.coerce(supports((1, 0, 1, 1, 0, 0))), 0, 0)
+        Fraction(2, 1)
+        """
         lo: Fraction | None
         hi: Fraction | None
         lo = hi = None
@@ -228,18 +275,102 @@ class RationalKernel(Kernel):
         return 2 * lo
 
     def coerce(self, c: tuple[int | Fraction, ...]) -> _Fractions:  # type: ignore[override]  # the mode's own numbers
+        """Coordinates entering a state as Fractions.
+
+        Parameters
+        ----------
+        c : tuple of int or Fraction
+            Coordinates (or supports).
+
+        Returns
+        -------
+        tuple of Fraction
+            The same values as Fractions.
+
+        Examples
+        --------
+        >>> RationalKernel().coerce((1, 0))
+        (Fraction(1, 1), Fraction(0, 1))
+        """
         return tuple(Fraction(v) for v in c)
 
     def halve(self, state: State, drop2: Fraction) -> Fraction:  # type: ignore[override]  # the mode's own numbers
+        """The drop from a doubled drop: half of it, exactly.
+
+        Parameters
+        ----------
+        state : State
+            The state (its numbers are Fractions at scale 0; it is not changed).
+        drop2 : fractions.Fraction
+            The doubled drop.
+
+        Returns
+        -------
+        fractions.Fraction
+            *drop2* / 2.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> k = RationalKernel()
+        >>> k.halve(State.solid(2, 2, kernel=k), Fraction(3))
+        Fraction(3, 2)
+        """
         return drop2 * self._half
 
     def split(  # type: ignore[override]  # the mode's own numbers
         self, state: State, c: _Fractions
     ) -> tuple[_Fractions, _Fractions]:
+        """The children (A, B) of R4 in Fractions: M = (Q + R) / 2, A = (M, P, Q), B = (M, R, P).
+
+        Parameters
+        ----------
+        state : State
+            The state (not changed: Fractions need no finer scale).
+        c : tuple of 6 Fraction
+            The parent's coordinates.
+
+        Returns
+        -------
+        (tuple of 6 Fraction, tuple of 6 Fraction)
+            A and B, unnormalised.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> k = RationalKernel()
+        >>> a, b = k.split(State.solid(2, 2, kernel=k), k.coerce((1, 0, 1, 1, 0, 0)))
+        >>> [str(v) for v in a], [str(v) for v in b]
+        (['1/2', '1/2', '1', '0', '1', '1'], ['1/2', '1/2', '0', '0', '1', '0'])
+        """
         return _midpoint_split(c, self._half)
 
     def reach(self, state: State, r: int, eps: Fraction) -> float:  # type: ignore[override]  # the mode's own numbers
         # the box is only a candidate filter: grow it generously (the test itself is exact)
+        """How far to grow a triangle's box to find every contact: generously (the test itself is exact).
+
+        Parameters
+        ----------
+        state : State
+            The state.
+        r : int
+            The triangle's generation.
+        eps : fractions.Fraction
+            The contact tolerance.
+
+        Returns
+        -------
+        float
+            ``2 eps d + 1e-9``, d = 2**(-r/2), real units.
+
+        Examples
+        --------
+        >>> from triclast.kernel.contact import EPS
+        >>> from triclast.state import State
+        >>> k = RationalKernel()
+        >>> k.reach(State.solid(2, 2, kernel=k), 0, EPS)
+        2.001e-06
+        """
         g: float = 2 * float(eps) * 2.0 ** (-r / 2) + 1e-9  # a positive base: a float
         return g
 
@@ -247,6 +378,32 @@ class RationalKernel(Kernel):
         self, c1: _Fractions, c2: _Fractions, ox: Fraction | int, r1: int, r2: int, eps: Fraction
     ) -> bool:
         # squared distance <= eps**2 * min(d)**2 with d**2 = 2**-r, all exact
+        """R15's test in Fractions: squared distance <= eps**2 * min(d1, d2)**2, exactly.
+
+        Parameters
+        ----------
+        c1, c2 : tuple of 6 Fraction
+            The two triangles' coordinates.
+        ox : Fraction or int
+            Shift added to *c2*'s x.
+        r1, r2 : int
+            Their generations.
+        eps : fractions.Fraction
+            The tolerance.
+
+        Returns
+        -------
+        bool
+            Whether they are in contact.
+
+        Examples
+        --------
+        >>> from triclast.kernel.contact import EPS
+        >>> k = RationalKernel()
+        >>> lower, far = k.coerce((1, 0, 1, 1, 0, 0)), k.coerce((3, 0, 3, 1, 2, 0))
+        >>> k.contact(lower, far, 0, 0, 0, EPS), k.contact(lower, far, -1, 0, 0, EPS)
+        (False, True)
+        """
         rmax = max(r1, r2)
         tol = Fraction(eps) ** 2 * (Fraction(1, 1 << rmax) if rmax >= 0 else (1 << -rmax))
         return sqdist(c1, c2, ox) <= tol
@@ -330,6 +487,38 @@ class FloatEpsKernel(_FloatKernel):
     def enter2(  # type: ignore[override]  # the mode's own numbers
         self, a: _Floats, b: _Floats, ox: float, d: int
     ) -> float | None:
+        """Doubled drop at which supports *a* moving in *d* first overlap *b* (+ *ox*), in float64 with the tolerance *eps*.
+
+        Gaps below eps count as contact, overlaps below eps are forgiven, and
+        an overlap window shorter than eps counts as a slide (drops are doubled,
+        so the tolerance on them is 2 eps).
+
+        Parameters
+        ----------
+        a, b : tuple of 8 float
+            The supports of the moving and of the fixed triangle.
+        ox : float
+            Shift added to *b*'s x.
+        d : {0, 1, 2}
+            The direction (D, L, R).
+
+        Returns
+        -------
+        float or None
+            The doubled drop, or None when they never meet.
+
+        Raises
+        ------
+        triclast.kernel.sweep.Overlap
+            The interiors overlap by more than eps.
+
+        Examples
+        --------
+        >>> from triclast.kernel.triangle import supports
+        >>> above, below = (tuple(map(float, supports(c))) for c in ((1, 2, 1, 3, 0, 2), (1, 0, 1, 1, 0, 0)))
+        >>> FloatEpsKernel(1e-9).enter2(above, below, 0.0, 0)
+        2.0
+        """
         # written out per direction like the exact sweep, so that the time
         # measured is the price of floats and eps, not of a generic loop;
         # drops are doubled here too, so the tolerance on them is 2 eps
@@ -452,6 +641,34 @@ class SteppingKernel(_FloatKernel):
     def enter2(  # type: ignore[override]  # the mode's own numbers
         self, a: _Floats, b: _Floats, ox: float, d: int
     ) -> float | None:
+        """Doubled drop of the last step before *a* moving in *d* overlaps *b* (+ *ox*), in steps of *h*.
+
+        Parameters
+        ----------
+        a, b : tuple of 8 float
+            The supports of the moving and of the fixed triangle.
+        ox : float
+            Shift added to *b*'s x.
+        d : {0, 1, 2}
+            The direction (D, L, R).
+
+        Returns
+        -------
+        float or None
+            Twice the drop of the last free step, or None when no step overlaps.
+
+        Raises
+        ------
+        triclast.kernel.sweep.Overlap
+            The interiors overlap already.
+
+        Examples
+        --------
+        >>> from triclast.kernel.triangle import supports
+        >>> above, below = (tuple(map(float, supports(c))) for c in ((1, 2, 1, 3, 0, 2), (1, 0, 1, 1, 0, 0)))
+        >>> SteppingKernel(0.25).enter2(above, below, 0.0, 0), SteppingKernel(0.3).enter2(above, below, 0.0, 0)
+        (2.0, 1.7999999999999998)
+        """
         ax0, ax1, ay0, ay1, au0, au1, aw0, aw1 = a
         bx0, bx1, by0, by1, bu0, bu1, bw0, bw1 = b
         bx0 += ox

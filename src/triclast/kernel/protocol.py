@@ -162,7 +162,7 @@ class Kernel:
         Returns
         -------
         dict of str to object
-            ``mode`` (:attr:`name`), ``setting`` (:attr:`setting`) and whatever counts the kernel keeps.
+            ``mode`` (``name``), ``setting`` (:attr:`setting`) and whatever counts the kernel keeps.
 
         Examples
         --------
@@ -275,7 +275,7 @@ class Kernel:
         ox : int
             The image shift added to *b*'s x.
         d : {0, 1, 2}
-            The direction (:data:`~triclast.kernel.sweep.D`, ``L``, ``R``).
+            The direction (``D``, ``L``, ``R`` of :mod:`triclast.kernel.sweep`).
 
         Returns
         -------

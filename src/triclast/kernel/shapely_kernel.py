@@ -452,7 +452,7 @@ class ShapelyCandidates:
         Returns
         -------
         ShapelyCandidates
-            With :attr:`floats` set.
+            With ``floats`` set.
 
         Examples
         --------
@@ -496,7 +496,7 @@ class ShapelyCandidates:
         Returns
         -------
         ShapelyCandidates
-            With :attr:`imgs`, :attr:`geoms`, :attr:`box` and the bit profiles set.
+            With ``imgs``, ``geoms``, ``box`` and the bit profiles set.
 
         Examples
         --------
@@ -704,7 +704,7 @@ class ShapelyKernel(Kernel):
         Returns
         -------
         dict of str to dict of str to int
-            :attr:`decisions` and :attr:`fallbacks` as plain dicts, sorted by kind.
+            ``decisions`` and ``fallbacks`` as plain dicts, sorted by kind.
 
         Examples
         --------
@@ -1143,7 +1143,7 @@ class ShapelyKernel(Kernel):
         """(doubled drop, smallest id at it) of the first candidate *t* meets moving in *d*; (None, None) if none (R7).
 
         Certified (``certify=True``), a pair whose floats cannot decide exactly
-        goes to the exact kernel and is counted in :attr:`fallbacks`.
+        goes to the exact kernel and is counted in ``fallbacks``.
 
         Parameters
         ----------

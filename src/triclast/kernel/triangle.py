@@ -243,7 +243,7 @@ def leg2(c: Coords) -> int:
     Returns
     -------
     int
-        |PQ|², in squared units of the coordinates' scale.
+        PQ², in squared units of the coordinates' scale.
 
     Examples
     --------
