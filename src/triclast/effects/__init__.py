@@ -39,7 +39,23 @@ EFFECTS = ORDER
 
 
 class EffectParams(TypedDict, total=False):
-    """The parameters of :func:`make_effect` that :func:`build_effects` passes on."""
+    """The parameters of :func:`make_effect` that :func:`build_effects` passes on (a :class:`typing.TypedDict`).
+
+    Attributes
+    ----------
+    pattern : str
+        The split pattern of replenishment rows.
+    fracture : mapping, optional
+        The fracture effect's keyword arguments.
+    max_moves : int
+        The falling effect's R8 guard.
+
+    Examples
+    --------
+    >>> params: EffectParams = {"fracture": {"m": 3, "a": 3}}
+    >>> [e.name for e in build_effects(["fracture"], **params)]
+    ['fracture']
+    """
 
     pattern: str
     fracture: Mapping[str, object] | None
@@ -48,18 +64,38 @@ class EffectParams(TypedDict, total=False):
 
 def make_effect(name: str, *, pattern: str = "/", fracture: Mapping[str, object] | None = None,
                 max_moves: int = MAX_MOVES) -> Removal | Falling | Replenishment | Fracture:
-    """The effect called *name*, built from its parameters.
+    r"""The effect called *name*, built from its parameters.
 
     Parameters
     ----------
     name : {"removal", "falling", "replenishment", "fracture"}
-    pattern : {"/", "\\\\"}
+        The effect (:data:`EFFECTS`).
+    pattern : {"/", "\\"}
         The split pattern of replenishment rows (the sample's, R5).
     fracture : dict, optional
         Keyword arguments of :class:`~triclast.effects.fracture.Fracture`
         (m and a are required: the calibration is open, MODEL.md R18a).
     max_moves : int
         The R8 guard of the falling effect.
+
+    Returns
+    -------
+    Removal or Falling or Replenishment or Fracture
+        The effect, not yet attached.
+
+    Raises
+    ------
+    triclast.errors.SceneError
+        An unknown name, a fracture without m or a, or a parameter the fracture effect does not take.
+
+    Examples
+    --------
+    >>> make_effect("falling", max_moves=10).max_moves
+    10
+    >>> make_effect("fracture", fracture={"m": 3})
+    Traceback (most recent call last):
+    ...
+    triclast.errors.SceneError: the fracture effect needs a (no default: MODEL.md R18a)
     """
     if name == "removal":
         return Removal()
@@ -80,7 +116,34 @@ def make_effect(name: str, *, pattern: str = "/", fracture: Mapping[str, object]
 
 
 def build_effects(names: Iterable[str], **params: Unpack[EffectParams]) -> list[Removal | Falling | Replenishment | Fracture]:
-    """The effects *names* switches on, in the simulation's order (see :func:`make_effect` for *params*)."""
+    """The effects *names* switches on, in the simulation's order (:data:`EFFECTS`).
+
+    Parameters
+    ----------
+    names : iterable of str
+        The effects' names, in any order, each once.
+    **params
+        Passed on to :func:`make_effect` (:class:`EffectParams`).
+
+    Returns
+    -------
+    list of Removal, Falling, Replenishment or Fracture
+        One effect per name, in the order a simulation runs them.
+
+    Raises
+    ------
+    triclast.errors.SceneError
+        A name that is no string, named twice, or unknown.
+
+    Examples
+    --------
+    >>> [e.name for e in build_effects(["fracture", "falling"], fracture={"m": 3, "a": 3})]
+    ['falling', 'fracture']
+    >>> build_effects(["falling", "falling"])
+    Traceback (most recent call last):
+    ...
+    triclast.errors.SceneError: an effect is named twice in ['falling', 'falling']
+    """
     names = list(names)
     for n in names:
         if not isinstance(n, str):

@@ -45,7 +45,21 @@ class Host(Protocol):
     An effect that runs detached (removal, falling) accepts any host in its
     ``attach``; one that needs more of its simulation (replenishment
     settles through it, fracture asks what its reporters need) takes a
-    :class:`~triclast.simulation.Simulation`.
+    :class:`~triclast.simulation.Simulation`.  A structural type
+    (:class:`typing.Protocol`): nothing is made of it.
+
+    Parameters
+    ----------
+    *args, **kwargs
+        Not taken: a protocol is not instantiated.
+
+    Examples
+    --------
+    >>> from triclast.simulation import Simulation
+    >>> from triclast.state import State
+    >>> hosts = [Simulation(State.solid(2, 2), seed=1), Detached(State.solid(2, 2))]
+    >>> [(len(h.state), h.stream is None) for h in hosts]
+    [(8, False), (8, True)]
     """
 
     @property
@@ -62,24 +76,63 @@ class Host(Protocol):
 
 
 class Effect(Protocol):
-    """The protocol of an effect: a name and an attach hook."""
+    """The protocol of an effect: a name and an attach hook.
+
+    A structural type (:class:`typing.Protocol`): the effects of
+    :mod:`triclast.effects` are Effects without deriving from it.
+
+    Parameters
+    ----------
+    *args, **kwargs
+        Not taken: a protocol is not instantiated.
+
+    Examples
+    --------
+    >>> from triclast.effects import build_effects
+    >>> [(e.name, callable(e.attach)) for e in build_effects(["removal", "falling"])]
+    [('removal', True), ('falling', True)]
+    """
 
     name: str
 
     def attach(self, sim: Simulation) -> None:
-        """Take the state, the stream and the event log from *sim* (called once)."""
+        """Take the state, the stream and the event log from *sim* (called once).
+
+        Parameters
+        ----------
+        sim : Simulation
+            The host (a :class:`Detached` one for the effects that run without a simulation).
+
+        Examples
+        --------
+        >>> from triclast.effects.falling import Falling
+        >>> from triclast.state import State
+        >>> f = Falling(); host = Detached(State.solid(2, 2))
+        >>> f.attach(host); f.state is host.state
+        True
+        """
 
 
 @dataclass
 class Detached:
     """A host for an effect outside a simulation: a state, no stream, no event log.
 
-    Attributes
+    Parameters
     ----------
     state : State
+        The state the effect reads and writes.
     stream : None
         A detached effect draws nothing (a draw raises AttributeError).
     events : None
+        No event log is kept.
+
+    Examples
+    --------
+    >>> from triclast.effects.falling import Falling
+    >>> from triclast.state import State
+    >>> host = Detached(State.solid(2, 2)); f = Falling(); f.attach(host)
+    >>> f.maxfall(host.state[5], 0), host.events
+    ((0, 1), None)
     """
 
     state: State
@@ -87,5 +140,22 @@ class Detached:
     events: None = None
 
     def effect(self, name: str) -> None:
-        """No effect is switched on in a detached host."""
+        """No effect is switched on in a detached host.
+
+        Parameters
+        ----------
+        name : str
+            An effect's name.
+
+        Returns
+        -------
+        None
+            Always.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> Detached(State.solid(2, 2)).effect("fracture") is None
+        True
+        """
         return None

@@ -71,16 +71,58 @@ class Coordination:
             state.track_changes()
 
     def invalidate(self) -> None:
-        """Forget everything: the next update recomputes every triangle."""
+        """Forget everything: the next update recomputes every triangle.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> co = Coordination(State.solid(3, 2)); _ = co.update()
+        >>> co.invalidate(); co.adj is None
+        True
+        >>> co.update()[0], co.computed                    # every triangle twice
+        (7, 24)
+        """
         self.adj = None
 
     def numbers(self) -> dict[int, int]:
-        """{id: C} from the current graph (call :meth:`update` first)."""
+        """{id: C} from the current graph (call :meth:`update` first).
+
+        Returns
+        -------
+        dict of int to int
+            The coordination number C of R15 of every triangle.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> co = Coordination(State.solid(3, 2)); _ = co.update()
+        >>> co.numbers()[0], co.numbers()[1]
+        (7, 9)
+        """
         assert self.adj is not None, "call update() first"
         return {tid: len(s) for tid, s in self.adj.items()}
 
     def update(self) -> dict[int, int]:
-        """Bring the graph up to date with the state; returns {id: C}."""
+        """Bring the graph up to date with the state; returns {id: C}.
+
+        Only the triangles the state lists as changed are decided again
+        (all of them on the first update, or when not *incremental*).
+
+        Returns
+        -------
+        dict of int to int
+            The coordination number C of R15 of every triangle.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> st = State.solid(3, 2); co = Coordination(st)
+        >>> co.update()[0], co.computed
+        (7, 12)
+        >>> st.remove(1) and None
+        >>> co.update()[0], co.computed, co.saved            # one triangle decided again
+        (6, 12, 11)
+        """
         st = self.state
         tris = st.tris
         if not self.incremental:

@@ -50,7 +50,7 @@ MAX_MOVES = 10**6
 class SweepResult:
     """The full answer of one sweep (R7, R9): what :meth:`Falling.sweep` returns.
 
-    Attributes
+    Parameters
     ----------
     drop2 : int or kernel number
         Twice maxfall, in the state's units.
@@ -61,6 +61,14 @@ class SweepResult:
     blockers : tuple of (int, int)
         Every triangle image ``(id, ox)`` met at exactly that drop, ascending
         (ox the image shift in state units).
+
+    Examples
+    --------
+    >>> from triclast.state import State
+    >>> st = State.solid(2, 2); _ = st.remove(0); _ = st.remove(1)
+    >>> r = Falling.detached(st).sweep(st[4], 0)          # falls a unit onto the floor
+    >>> r.drop2, r.blocker == FLOOR, r.floor, r.blockers
+    (2, True, True, ())
     """
 
     drop2: Drop2
@@ -81,10 +89,28 @@ class Falling:
     max_moves : int
         Guard on the moves of one application of the kinematic rule.
 
+    Raises
+    ------
+    triclast.errors.SceneError
+        *max_moves* is no non-negative integer.
+
     Notes
     -----
     Drops are handled doubled (``2 s``, see :mod:`triclast.kernel.sweep`);
     an odd doubled drop refines the state's scale by one bit first.
+
+    Examples
+    --------
+    With the square under it removed, triangle 4 falls a unit to the floor,
+    and triangle 5, put on the unstable list, comes to rest in its place:
+
+    >>> from triclast.simulation import Simulation
+    >>> from triclast.state import State
+    >>> st = State.solid(2, 2); _ = st.remove(0); _ = st.remove(1)
+    >>> sim = Simulation(st, seed=1, effects=[Falling()])
+    >>> st.push(4); st.push(5); sim.effect("falling").settle()
+    >>> st[4], st[5]
+    (<Tri 4 r=0 P=(1,0) Q=(1,1) R=(0,0)>, <Tri 5 r=0 P=(0,1) Q=(0,0) R=(1,1)>)
     """
 
     name = "falling"
@@ -107,6 +133,21 @@ class Falling:
         self._call: tuple[tuple[Tri, int], ...] | None = None
 
     def attach(self, sim: Host) -> None:
+        """Take the state, its kernel, the stream and the event log from the host (called once).
+
+        Parameters
+        ----------
+        sim : Host
+            A :class:`~triclast.simulation.Simulation` or a :class:`~triclast.effects.base.Detached` host.
+
+        Examples
+        --------
+        >>> from triclast.effects.base import Detached
+        >>> from triclast.state import State
+        >>> f = Falling(); f.attach(Detached(State.solid(2, 2)))
+        >>> f.kernel.name, f.stream is None
+        ('exact', True)
+        """
         self.state = sim.state
         self.kernel = sim.state.kernel
         self.stream = sim.stream
@@ -117,7 +158,27 @@ class Falling:
         """A falling effect on *state* alone (no stream, no event log), for tools.
 
         Its maxfall, sweeps and moves are the engine's; it keeps its own
-        candidate cache, so a simulation's effect is left undisturbed.
+        candidate cache, so a simulation's effect is left undisturbed.  It draws
+        nothing: :meth:`apply_rule` needs a simulation's stream.
+
+        Parameters
+        ----------
+        state : State
+            The state.
+        max_moves : int
+            The R8 guard.
+
+        Returns
+        -------
+        Falling
+            Attached to a :class:`~triclast.effects.base.Detached` host.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> f = Falling.detached(State.solid(2, 2))
+        >>> f.maxfall(f.state[5], 0), f.events is None
+        ((0, 1), True)
         """
         f = cls(max_moves)
         f.attach(Detached(state))
@@ -182,13 +243,30 @@ class Falling:
         return 2 * dep if dep >= 0 else -1
 
     def invalidate(self) -> None:
-        """Forget cached candidates (after anything but the falling triangle moved)."""
+        """Forget cached candidates (after anything but the falling triangle moved).
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> f = Falling.detached(State.solid(2, 2))
+        >>> f.maxfall(f.state[5], 0)
+        (0, 1)
+        >>> f.invalidate(); f.maxfall(f.state[5], 0)        # the same answer, from a fresh query
+        (0, 1)
+        """
         self._ct = None
         self._call = None
 
     # ------------------------------------------------------------- maxfall R7
     def maxfall(self, t: Tri, d: int) -> tuple[Drop2, int]:
         """Doubled maxfall of *t* in direction *d*, and the blocker (R7, R9).
+
+        Parameters
+        ----------
+        t : Tri
+            A triangle of the effect's state.
+        d : {D, L, R}
+            The direction (R6).
 
         Returns
         -------
@@ -197,6 +275,19 @@ class Falling:
         blocker : int
             FLOOR if the floor ends the fall, else the smallest id among the
             triangles that stop it (they block it once it has fallen).
+
+        Raises
+        ------
+        triclast.errors.InvariantError
+            *t* overlaps another triangle (the state is no valid packing).
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> st = State.solid(2, 2); _ = st.remove(0); _ = st.remove(1)
+        >>> f = Falling.detached(st)
+        >>> f.maxfall(st[4], D), f.maxfall(st[5], D), f.maxfall(st[3], L)
+        ((2, -1), (0, 4), (0, -1))
         """
         s = t.s
         floor2 = 2 * s[2]
@@ -254,6 +345,19 @@ class Falling:
     def sweep(self, t: Tri, d: int) -> SweepResult:
         """The full answer of a sweep of *t* in *d*: drop, recorded blocker, floor, every blocker (R7, R9).
 
+        Parameters
+        ----------
+        t : Tri
+            A triangle of the effect's state.
+        d : {D, L, R}
+            The direction (R6).
+
+        Returns
+        -------
+        SweepResult
+            :meth:`maxfall`'s drop and blocker, whether the floor ends the fall,
+            and every triangle image met at that drop.
+
         Examples
         --------
         >>> from triclast.state import State
@@ -278,7 +382,27 @@ class Falling:
         return SweepResult(drop2, blocker, 2 * s[2] == drop2, tuple(hits))
 
     def blocked(self, t: Tri) -> tuple[int, int, int] | None:
-        """The constraints (D, L, R) if *t* is blocked in all three directions, else None."""
+        """The constraints (D, L, R) if *t* is blocked in all three directions, else None.
+
+        Parameters
+        ----------
+        t : Tri
+            A triangle of the effect's state.
+
+        Returns
+        -------
+        (int, int, int) or None
+            The blockers of R9 in the three directions (FLOOR for a triangle on
+            the floor), or None when *t* can move in one of them.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> st = State.solid(2, 2); _ = st.remove(0); _ = st.remove(1)
+        >>> f = Falling.detached(st)
+        >>> f.blocked(st[4]) is None, f.blocked(st[5]), f.blocked(st[2]) == (FLOOR, FLOOR, FLOOR)
+        (True, (4, 3, 4), True)
+        """
         return self._blocked(t)[0]
 
     def _blocked(self, t: Tri, after: Tri | None = None) -> tuple[tuple[int, int, int] | None, Sweeps | None]:
@@ -316,6 +440,26 @@ class Falling:
         move is logged when the host keeps an event log; the R-tree entry
         is brought up to date by :meth:`~triclast.state.State.reindex` (the rule does it once,
         when the triangle rests).
+
+        Parameters
+        ----------
+        t : Tri
+            The triangle moved.
+        d : {D, L, R}
+            The direction (R6).
+        drop2 : int or kernel number
+            The doubled drop.
+        trace : list, optional
+            Receives ``(direction, drop, scale)``.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> st = State.solid(2, 2); _ = st.remove(0); _ = st.remove(1)
+        >>> f = Falling.detached(st); trace = []
+        >>> f.move(st[4], D, 2, trace); st.reindex(st[4])
+        >>> st[4], trace, f.moves
+        (<Tri 4 r=0 P=(1,0) Q=(1,1) R=(0,0)>, [(0, 1, 0)], 1)
         """
         st = self.state
         drop = self.kernel.halve(st, drop2)
@@ -333,10 +477,38 @@ class Falling:
     def apply_rule(self, t: Tri, trace: Trace | None = None, known: Sweeps | None = None) -> tuple[int, int, int]:
         """Apply the kinematic rule (R8) to *t*; returns its constraints (D, L, R).
 
-        *trace*, a list, receives ``(direction, drop, scale)`` for every move.
-        *known* holds sweeps already done at *t*'s position,
-        ``{direction: (drop2, blocker)}`` (what :meth:`step`'s resting check
-        found), so that they are not done twice.
+        Down as far as it goes, then 45 degrees left or right (the first tried
+        drawn from the stream, R14), until blocked in all three directions or on
+        the floor; the triangle's R-tree entry is brought up to date at the end.
+
+        Parameters
+        ----------
+        t : Tri
+            The triangle, vacated (R10).
+        trace : list, optional
+            Receives ``(direction, drop, scale)`` for every move.
+        known : Sweeps, optional
+            Sweeps already done at *t*'s position, ``{direction: (drop2, blocker)}``
+            (what :meth:`step`'s resting check found), so that they are not done twice.
+
+        Returns
+        -------
+        (int, int, int)
+            The constraints of R9 where it rests.
+
+        Raises
+        ------
+        triclast.errors.RunawayError
+            More than ``max_moves`` moves (R8 guard).
+
+        Examples
+        --------
+        >>> from triclast.simulation import Simulation
+        >>> from triclast.state import State
+        >>> st = State.solid(2, 2); _ = st.remove(0); _ = st.remove(1)
+        >>> f = Simulation(st, seed=1, effects=[Falling()]).effect("falling"); trace = []
+        >>> f.apply_rule(st[4], trace) == (FLOOR, FLOOR, FLOOR), trace
+        (True, [(0, 1, 0)])
         """
         # None only on a detached host, where a draw raises AttributeError (effects.base.Detached)
         stream: Stream = self.stream  # type: ignore[assignment]
@@ -396,7 +568,18 @@ class Falling:
 
     # ------------------------------------------------------------ settling R11
     def settle(self) -> None:
-        """Empty the unstable list (R11)."""
+        """Empty the unstable list (R11): :meth:`step` for each triangle taken off it, first in first out.
+
+        Examples
+        --------
+        >>> from triclast.simulation import Simulation
+        >>> from triclast.state import State
+        >>> st = State.solid(2, 2); _ = st.remove(0); _ = st.remove(1)
+        >>> f = Simulation(st, seed=1, effects=[Falling()]).effect("falling")
+        >>> st.push(4); st.push(5); f.settle()            # 4 falls a unit, then 5 onto it
+        >>> list(st.unstable), st[5], f.moves
+        ([], <Tri 5 r=0 P=(0,1) Q=(0,0) R=(1,1)>, 2)
+        """
         st = self.state
         tris = st.tris
         unstable = st.unstable
@@ -409,11 +592,33 @@ class Falling:
             self.invalidate()  # what happens next (removals, splits, fresh rows) moves other triangles
 
     def step(self, t: Tri, trace: Trace | None = None, after: Tri | None = None) -> tuple[int, int, int]:
-        """R11's step for *t*, taken off the unstable list: record its constraints if it is blocked
-        in all three directions, else vacate it (R10) and apply the rule; returns the constraints.
+        """R11's step for *t*, taken off the unstable list.
 
-        *trace* as in :meth:`apply_rule`; *after*, the triangle next on the
-        unstable list (its resting check may share this one's query).
+        Record its constraints if it is blocked in all three directions, else
+        vacate it (R10) and apply the rule (:meth:`apply_rule`).
+
+        Parameters
+        ----------
+        t : Tri
+            The triangle taken off the unstable list.
+        trace : list, optional
+            As in :meth:`apply_rule`.
+        after : Tri, optional
+            The triangle next on the unstable list (its resting check may share this one's query).
+
+        Returns
+        -------
+        (int, int, int)
+            The constraints recorded.
+
+        Examples
+        --------
+        >>> from triclast.simulation import Simulation
+        >>> from triclast.state import State
+        >>> st = State.solid(2, 2); _ = st.remove(0); _ = st.remove(1)
+        >>> sim = Simulation(st, seed=1, effects=[Falling()], events=True)
+        >>> sim.effect("falling").step(st[4]) == (FLOOR, FLOOR, FLOOR), sim.events
+        (True, [('move', 4, 0, 1, 0), ('rest', 4, (-1, -1, -1))])
         """
         st = self.state
         cons, known = self._blocked(t, after)
@@ -428,9 +633,19 @@ class Falling:
     def record_all(self) -> None:
         """Record constraints of every triangle in ascending id order (start of R12).
 
-        Triangles that already hold constraints (a state read back from a
-        file) or wait on the unstable list keep what they have, so that a
-        resumed run vacates exactly as the uninterrupted one would.
+        A triangle blocked in all three directions gets its constraints; any
+        other goes on the unstable list.  Triangles that already hold
+        constraints (a state read back from a file) or wait on the unstable
+        list keep what they have, so that a resumed run vacates exactly as the
+        uninterrupted one would.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> st = State.solid(2, 2); _ = st.remove(0); _ = st.remove(1)
+        >>> Falling.detached(st).record_all()
+        >>> list(st.unstable), st[5].cons
+        ([4], (4, 3, 4))
         """
         st = self.state
         for t in list(st):

@@ -18,6 +18,16 @@ class Removal:
 
     The index is ``k = (b n) >> 53`` for the draw's 53-bit integer b, which
     is ``floor(u n)`` computed exactly (the float product can round up).
+    It takes no parameters; ``removed`` counts the triangles it removed.
+
+    Examples
+    --------
+    >>> from triclast.simulation import Simulation
+    >>> from triclast.state import State
+    >>> st = State.solid(2, 2)
+    >>> removal = Simulation(st, seed=1, effects=[Removal()]).effect("removal")
+    >>> removal.apply(), len(st), removal.removed
+    (4, 7, 1)
     """
 
     name = "removal"
@@ -29,12 +39,45 @@ class Removal:
         self.removed = 0
 
     def attach(self, sim: Host) -> None:
+        """Take the state, the stream and the event log from the host (called once).
+
+        Parameters
+        ----------
+        sim : Host
+            A :class:`~triclast.simulation.Simulation` (a detached host has no stream to draw from).
+
+        Examples
+        --------
+        >>> from triclast.simulation import Simulation
+        >>> from triclast.state import State
+        >>> sim = Simulation(State.solid(2, 2), seed=1)
+        >>> r = Removal(); r.attach(sim); r.stream is sim.stream
+        True
+        """
         self.state = sim.state
         self.stream = sim.stream
         self.events = sim.events
 
     def apply(self) -> int | None:
-        """Remove one triangle; returns its id (None for an empty sample)."""
+        """Remove one triangle; returns its id (None for an empty sample).
+
+        The removed triangle is vacated first (R10): what rested on it goes on the unstable list.
+
+        Returns
+        -------
+        int or None
+            The id removed.
+
+        Examples
+        --------
+        >>> from triclast.simulation import Simulation
+        >>> from triclast.state import State
+        >>> from triclast.effects.falling import Falling
+        >>> st = State.solid(2, 2); Falling.detached(st).record_all()     # every triangle's constraints (R9)
+        >>> removal = Simulation(st, seed=3, effects=[Removal()], events=True).effect("removal")
+        >>> removal.apply(), removal.events, list(st.unstable)            # 4 and 6 were blocked by 0
+        (0, [('remove', 0)], [4, 6])
+        """
         st = self.state
         n = len(st)
         if n == 0:

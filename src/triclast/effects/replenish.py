@@ -15,12 +15,29 @@ __all__ = ["Replenishment"]
 
 
 class Replenishment:
-    """While the highest point is <= H - 1, add a row in [0, W] x [H - 1, H] and settle.
+    r"""While the highest point is <= H - 1, add a row in [0, W] x [H - 1, H] and settle.
 
     Parameters
     ----------
-    pattern : {"/", "\\\\"}
+    pattern : {"/", "\\"}
         How the fresh squares are split (the sample's pattern, R5).
+
+    Raises
+    ------
+    triclast.errors.SceneError
+        An unknown pattern.
+
+    Examples
+    --------
+    >>> from triclast.effects.falling import Falling
+    >>> from triclast.simulation import Simulation
+    >>> from triclast.state import State
+    >>> st = State.solid(2, 2)
+    >>> for tid in (4, 5, 6, 7):                       # the top row gone: the top is at H - 1
+    ...     _ = st.remove(tid)
+    >>> rep = Simulation(st, seed=1, effects=[Falling(), Replenishment()]).effect("replenishment")
+    >>> rep.apply(), len(st), st.top() // st.one
+    (1, 8, 2)
     """
 
     name = "replenishment"
@@ -35,12 +52,50 @@ class Replenishment:
         self.rows = 0
 
     def attach(self, sim: Simulation) -> None:
+        r"""Take the simulation (it settles the fresh rows through it), its state and its event log (called once).
+
+        Parameters
+        ----------
+        sim : Simulation
+            The simulation.
+
+        Examples
+        --------
+        >>> from triclast.simulation import Simulation
+        >>> from triclast.state import State
+        >>> sim = Simulation(State.solid(2, 2), seed=1)
+        >>> rep = Replenishment("\\"); rep.attach(sim); rep.state is sim.state
+        True
+        """
         self.sim = sim
         self.state = sim.state
         self.events = sim.events
 
     def apply(self) -> int:
-        """Add rows until the top exceeds H - 1; returns the number of rows added."""
+        """Add rows until the top exceeds H - 1; returns the number of rows added.
+
+        Each row's triangles go on the unstable list and settle (R11) before
+        the top is tested again (R12).
+
+        Returns
+        -------
+        int
+            Rows added (0 when the top is already above H - 1).
+
+        Raises
+        ------
+        triclast.errors.RunawayError
+            More than H rows in one call: the kernel lets triangles pass through each other.
+
+        Examples
+        --------
+        >>> from triclast.effects.falling import Falling
+        >>> from triclast.simulation import Simulation
+        >>> from triclast.state import State
+        >>> sim = Simulation(State.solid(2, 2), seed=1, effects=[Falling(), Replenishment()])
+        >>> sim.effect("replenishment").apply()            # the solid array reaches H already
+        0
+        """
         st = self.state
         added = 0
         while not st.reaches_above((st.H - 1) * st.one):  # top() <= H - 1, read from the index's top rows

@@ -31,6 +31,18 @@ _log1p = math.log1p
 def effective_c(c: int) -> int:
     """C_eff of R16: C when C >= 3, else 10 (a nearly free triangle rarely breaks).
 
+    Parameters
+    ----------
+    c : int
+        The coordination number C (R15).
+
+    Returns
+    -------
+    int
+        C_eff.
+
+    Examples
+    --------
     >>> [effective_c(c) for c in (0, 1, 2, 3, 7)]
     [10, 10, 10, 3, 7]
     """
@@ -97,6 +109,22 @@ def first_stress(u: float, c: int, r: int, m: float, a: float, s0: float = 1.0) 
     inverse of :func:`failure_probability` in *s* (``u < Pf(s)`` for every
     larger stress, up to float rounding).
 
+    Parameters
+    ----------
+    u : float
+        The triangle's draw, in [0, 1).
+    c : int
+        Its coordination number C (R15).
+    r : int
+        Its generation.
+    m, a, s0 : float
+        Weibull modulus, coordination exponent, reference stress.
+
+    Returns
+    -------
+    float
+        The stress, ``inf`` where it overflows float64.
+
     Examples
     --------
     >>> s = first_stress(0.5, 4, 2, 3.0, 3.0)
@@ -113,7 +141,36 @@ def first_stress(u: float, c: int, r: int, m: float, a: float, s0: float = 1.0) 
 
 
 def validate_weibull(m: float | Fraction, a: float | Fraction, s0: float | Fraction) -> tuple[float, float, float]:
-    """(m, a, s0) as floats, or SceneError with the reason (m > 0, a >= 0, s0 > 0, all finite)."""
+    """(m, a, s0) as floats, or SceneError with the reason (m > 0, a >= 0, s0 > 0, all finite).
+
+    Parameters
+    ----------
+    m : float or Fraction
+        The Weibull modulus (> 0).
+    a : float or Fraction
+        The coordination exponent (>= 0).
+    s0 : float or Fraction
+        The reference stress (> 0).
+
+    Returns
+    -------
+    (float, float, float)
+        m, a and s0.
+
+    Raises
+    ------
+    triclast.errors.SceneError
+        A parameter that is no number, not finite or out of range.
+
+    Examples
+    --------
+    >>> validate_weibull(3, Fraction(1, 2), 1.0)
+    (3.0, 0.5, 1.0)
+    >>> validate_weibull(0, 3, 1)
+    Traceback (most recent call last):
+    ...
+    triclast.errors.SceneError: fracture parameter m must be finite and > 0, got 0
+    """
     out: list[float] = []
     for name, v, low, strict in (("m", m, 0.0, True), ("a", a, 0.0, False), ("s0", s0, 0.0, True)):
         if isinstance(v, bool) or not isinstance(v, (int, float, Fraction)):
@@ -143,6 +200,8 @@ def decide(stream: Stream, items: Sequence[tuple[int, int, int]], stress: float 
         The stress of the pass; None on the first pass of a compression,
         which takes the smallest :func:`first_stress` over the triangles and
         fractures exactly that triangle (the lowest id on ties).
+    m, a, s0 : float
+        Weibull modulus, coordination exponent, reference stress (R16).
     local : sequence of (float, float, Fraction), optional
         The ``load-paths`` rule (R26-R27): for each item, its stress factor
         f_T, its weight term g_T and its exact load lambda_T (for the
@@ -156,12 +215,16 @@ def decide(stream: Stream, items: Sequence[tuple[int, int, int]], stress: float 
         The stress of the pass and the ids that fracture, ascending (a
         first pass over no triangle has no stress: None).
 
+    Raises
+    ------
+    triclast.errors.SceneError
+        A first pass whose stress comes out as 0 or infinite in float64.
+
     Examples
     --------
     The first three draws of seed 0 are 0.637, 0.270 and 0.041:
 
     >>> from triclast.rng import Stream
-
     >>> items = [(0, 0, 3), (1, 0, 4), (2, 0, 3)]
     >>> decide(Stream(0), items, None, 3.0, 3.0)      # first pass: triangle 2 at s = 0.347
     (0.347151288962625, [2])
@@ -213,11 +276,26 @@ def decide(stream: Stream, items: Sequence[tuple[int, int, int]], stress: float 
 def local_stress(s: float, f: float, g: float = 0.0) -> float:
     """The local stress of R26 in float64: ``s * f`` (one product), and ``+ g`` (one sum) when there is self-weight.
 
-    *f* is the triangle's stress factor (its exact load over its width,
-    per unit macroscopic stress, rounded once to float64) and *g* its
-    weight term.  A factor of 1 gives s itself, bit for bit, and a factor
-    of 0 gives 0: a triangle that carries nothing never fractures.
+    A factor of 1 gives s itself, bit for bit, and a factor of 0 gives 0: a
+    triangle that carries nothing never fractures.
 
+    Parameters
+    ----------
+    s : float
+        The macroscopic stress.
+    f : float
+        The triangle's stress factor (its exact load over its width, per
+        unit macroscopic stress, rounded once to float64).
+    g : float
+        Its weight term (0 without self-weight).
+
+    Returns
+    -------
+    float
+        The stress the triangle feels.
+
+    Examples
+    --------
     >>> local_stress(1.25, 1.0), local_stress(1.25, 0.0), local_stress(2.0, 0.5, 0.25)
     (1.25, 0.0, 1.25)
     """
@@ -236,6 +314,30 @@ def decide_local(stream: Stream, items: Sequence[tuple[int, int, int]], stress: 
     (infinite when f = 0: it carries no load and cannot be the first to
     break); the smallest wins, the lowest id on ties.  The tape notes each
     fracture draw's factor ``f`` and exact load ``load`` beside C and r.
+
+    Parameters
+    ----------
+    stream : triclast.rng.Stream
+        The stream the draws come from.
+    items : sequence of (id, r, C)
+        As in :func:`decide`.
+    stress : float or None
+        The pass's macroscopic stress; None on a compression's first pass.
+    m, a, s0 : float
+        Weibull modulus, coordination exponent, reference stress (R16).
+    local : sequence of (float, float, Fraction)
+        ``(f, g, load)`` of each item, in the order of *items*.
+
+    Returns
+    -------
+    (stress, fractured)
+        The stress of the pass and the ids that fracture, ascending.
+
+    Raises
+    ------
+    triclast.errors.SceneError
+        A first pass that cannot start the ramp (a triangle broken by its
+        self-weight alone, or a stress out of float64's range).
 
     Examples
     --------
