@@ -223,14 +223,15 @@ class DaskExecutor:
 
     #: tasks send their folders back as bytes (see run_ensemble)
     ships_files = True
+    #: the workers' threads, once entered
+    workers: int | None
 
     def __init__(self, address: str, jobs: int | None = None) -> None:
         self.address = address
         self.jobs = jobs
         self.client: Client | None = None
         self.cluster: LocalCluster | None = None
-        #: the workers' threads, once entered
-        self.workers: int | None = None
+        self.workers = None
 
     def __enter__(self) -> DaskExecutor:
         try:

@@ -242,7 +242,7 @@ def level_flow(flow: Iterable[Mapping[str, Any]] | None) -> list[dict[str, float
     -------
     list of dict
         One a completed level: its ``level``, ``pass`` (the last), ``stress``,
-        the four :data:`FLOW_KEYS` summed over its passes, and ``solid`` after it.
+        the four ``FLOW_KEYS`` summed over its passes, and ``solid`` after it.
 
     Examples
     --------
