@@ -195,7 +195,6 @@ REFERENCE_TO_DO = (
     "triclast.display",
     "triclast.effects.fracture",
     "triclast.effects.loads",
-    "triclast.ensemble.calibrate",
     "triclast.ensemble.plots",
     "triclast.implicit",
     "triclast.index",

@@ -73,12 +73,46 @@ __all__ = [
 
 #: the paper's figure 8: 2083 triangles after 1193 iterations
 TARGET_TRIANGLES = 2083
+#: the paper's figure 8: the iterations at which the sample holds :data:`TARGET_TRIANGLES`
 TARGET_ITERATIONS = 1193
+#: the readings of the paper's word "iteration" (see the module docstring)
 READINGS = ("pass", "level", "init+pass", "init+level", "fracture")
 
 
+def _example_ensemble(folder: Path, shape: bool = False) -> tuple[list[Task], list[Row]]:
+    """The examples' study in *folder*: 3 x 3 samples, seeds 1 and 2, m = 3 and a in (1, 3), to 24 triangles or 40 passes.
+
+    With *shape*, the curve-shape study's tasks (a = 1 only), which also record the readings and the flow.
+    """
+    base = Scene(nx=3, ny=3, iterations=3)
+    tasks = (shape_tasks(base, [1, 2], [3.0], [1.0], target=24, max_passes=40) if shape else
+             calibration_tasks(base, [1, 2], [3.0], [1.0, 3.0], target=24, max_passes=40))
+    return tasks, ens.run_ensemble(tasks, folder, ens.SerialExecutor(), progress=False).rows
+
+
 def iterations(history: Iterable[Mapping[str, Any]], init_iterations: int) -> list[dict[str, int]]:
-    """Per pass, the iteration count reached under every reading (a list of dicts)."""
+    """Per pass, the iteration count reached under every reading (a list of dicts).
+
+    Parameters
+    ----------
+    history : iterable of mapping
+        A task's history.csv rows, one a pass: ``pass``, ``level``,
+        ``level_complete``, ``fractures``, ``triangles``.
+    init_iterations : int
+        The initialisation's iterations (the ``init+`` readings count on from them).
+
+    Returns
+    -------
+    list of dict of str to int
+        Per pass, each of :data:`READINGS` and ``triangles`` after it.
+
+    Examples
+    --------
+    >>> hist = [{"pass": 1, "level": 0, "fractures": 1, "triangles": 11, "level_complete": True},
+    ...         {"pass": 2, "level": 1, "fractures": 4, "triangles": 15, "level_complete": False}]
+    >>> iterations(hist, 100)[1]
+    {'pass': 2, 'level': 1, 'init+pass': 102, 'init+level': 101, 'fracture': 5, 'triangles': 15}
+    """
     out = []
     fractures = 0
     for h in history:
@@ -92,7 +126,29 @@ def iterations(history: Iterable[Mapping[str, Any]], init_iterations: int) -> li
 
 
 def crossing(history: Iterable[Mapping[str, Any]], init_iterations: int, target: int) -> dict[str, int] | None:
-    """The iteration, under every reading, after which the count first reaches *target*; None if never."""
+    """The iteration, under every reading, after which the count first reaches *target*; None if never.
+
+    Parameters
+    ----------
+    history : iterable of mapping
+        A task's history.csv rows.
+    init_iterations : int
+        The initialisation's iterations.
+    target : int
+        The triangle count (the paper's 2083).
+
+    Returns
+    -------
+    dict of str to int or None
+        I under each of :data:`READINGS`; None when the count never reaches *target* (a censored run).
+
+    Examples
+    --------
+    >>> hist = [{"pass": 1, "level": 0, "fractures": 1, "triangles": 11, "level_complete": True},
+    ...         {"pass": 2, "level": 1, "fractures": 4, "triangles": 15, "level_complete": False}]
+    >>> crossing(hist, 100, 12), crossing(hist, 100, 16)
+    ({'pass': 2, 'level': 1, 'init+pass': 102, 'init+level': 101, 'fracture': 5}, None)
+    """
     for r in iterations(history, init_iterations):
         if r["triangles"] >= target:
             return {k: r[k] for k in READINGS}
@@ -100,7 +156,29 @@ def crossing(history: Iterable[Mapping[str, Any]], init_iterations: int, target:
 
 
 def count_at(history: Iterable[Mapping[str, Any]], init_iterations: int, target_iterations: int) -> dict[str, int | None]:
-    """Triangles after *target_iterations* iterations under every reading (None when the run stopped first)."""
+    """Triangles after *target_iterations* iterations under every reading (None when the run stopped first).
+
+    Parameters
+    ----------
+    history : iterable of mapping
+        A task's history.csv rows.
+    init_iterations : int
+        The initialisation's iterations.
+    target_iterations : int
+        The iterations (the paper's 1193).
+
+    Returns
+    -------
+    dict of str to int or None
+        The count after the last pass at or before *target_iterations*, under each of :data:`READINGS`.
+
+    Examples
+    --------
+    >>> hist = [{"pass": p, "level": p // 2, "fractures": 1, "triangles": 10 + p, "level_complete": p % 2 == 1}
+    ...         for p in range(1, 5)]
+    >>> count_at(hist, 0, 3)
+    {'pass': 13, 'level': None, 'init+pass': 13, 'init+level': None, 'fracture': 13}
+    """
     rows = iterations(history, init_iterations)
     out: dict[str, int | None] = {}
     for k in READINGS:
@@ -132,6 +210,8 @@ def curve_shape(e0: float, s_first: float, curve: Sequence[Mapping[str, Any]]) -
         steeply and then levels out (the paper's figure 9), 1/2 for a
         straight line, below for a curve that steepens.
 
+    Examples
+    --------
     >>> pts = [{"stress": 10.0, "void_ratio": 0.2}, {"stress": 100.0, "void_ratio": 0.15}]
     >>> sh = curve_shape(0.3, 1.0, pts)
     >>> round(sh["fall1"], 12), round(sh["fall2"], 12), round(sh["early"], 12), sh["decades"]
@@ -163,6 +243,22 @@ def shape_from(e0: float, s_from: float, curve: Sequence[Mapping[str, Any]]) -> 
     ``fall_per_decade`` (the fall over the decades of stress from
     *s_from*).
 
+    Parameters
+    ----------
+    e0 : float
+        The loose sample's void ratio.
+    s_from : float
+        The stress the part starts at.
+    curve : sequence of mapping
+        The level points (``stress``, ``void_ratio``).
+
+    Returns
+    -------
+    dict
+        :func:`curve_shape`'s numbers with ``e_from``, ``fall`` and ``fall_per_decade``.
+
+    Examples
+    --------
     >>> pts = [{"stress": 1.0, "void_ratio": 0.3}, {"stress": 10.0, "void_ratio": 0.2}, {"stress": 100.0, "void_ratio": 0.19}]
     >>> sh = shape_from(0.3, 10.0, pts)
     >>> sh["e_from"], round(sh["fall"], 12), sh["decades"], round(sh["early"], 12)
@@ -184,7 +280,37 @@ def shape_from(e0: float, s_from: float, curve: Sequence[Mapping[str, Any]]) -> 
 
 def calibration_tasks(base: Scene, seeds: Sequence[int], ms: Sequence[float], as_: Sequence[float], target: int = TARGET_TRIANGLES,
                       max_passes: int = 5000) -> list[Task]:
-    """The grid: every (m, a) with every seed, compressing until *target* triangles or *max_passes*."""
+    """The grid: every (m, a) with every seed, compressing until *target* triangles or *max_passes*.
+
+    Parameters
+    ----------
+    base : triclast.scene.Scene
+        The scene every task starts from (its fracture on, its stop rules replaced).
+    seeds : sequence of int
+        The seeds.
+    ms, as_ : sequence of float
+        The Weibull moduli m and the size exponents a (R16).
+    target : int
+        The triangle count a task compresses to.
+    max_passes : int
+        The pass cap (a run that reaches it is censored).
+
+    Returns
+    -------
+    list of triclast.ensemble.tasks.Task
+        One task a (m, a, seed), m slowest.
+
+    Raises
+    ------
+    triclast.errors.SceneError
+        No m or no a.
+
+    Examples
+    --------
+    >>> ts = calibration_tasks(Scene(nx=3, ny=3), [1], [3.0], [1.0, 3.0], target=24, max_passes=40)
+    >>> [t.name for t in ts], ts[0].scene().max_triangles, ts[0].scene().passes
+    (['m3_a1_seed0001', 'm3_a3_seed0001'], 24, 40)
+    """
     if not ms or not as_:
         raise SceneError("the calibration needs at least one m and one a")
     sc = base.replace(fracture=True, max_triangles=target, passes=max_passes, max_stress=None)
@@ -193,7 +319,26 @@ def calibration_tasks(base: Scene, seeds: Sequence[int], ms: Sequence[float], as
 
 @dataclass
 class Study:
-    """The per-task results (``runs``) and the per-(m, a, reading) table (``table``)."""
+    """The per-task results (``runs``) and the per-(m, a, reading) table (``table``).
+
+    Parameters
+    ----------
+    runs : list of Row
+        :func:`analyse`'s rows.
+    table : list of Row
+        :func:`summarise`'s rows.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     tasks, rows = _example_ensemble(Path(d))
+    ...     runs = analyse(d, tasks, rows, target=24, target_iterations=10)
+    ...     study = Study(runs, summarise(runs, target_iterations=10))
+    ...     written = write_tables(d, study).name
+    >>> len(study.runs), len(study.table), written
+    (4, 10, 'calibration.csv')
+    """
 
     runs: list[Row]
     table: list[Row]
@@ -201,7 +346,37 @@ class Study:
 
 def analyse(root: PathArg, tasks: Sequence[Task], rows: Sequence[Mapping[str, Any]], target: int = TARGET_TRIANGLES,
             target_iterations: int = TARGET_ITERATIONS) -> list[Row]:
-    """Per complete task: I under every reading, the count at 1193 iterations, the curve's shape."""
+    """Per complete task: I under every reading, the count at 1193 iterations, the curve's shape.
+
+    Parameters
+    ----------
+    root : str or pathlib.Path
+        The ensemble folder.
+    tasks : sequence of Task
+        Its tasks (:func:`calibration_tasks`).
+    rows : sequence of mapping
+        Their rows (:func:`triclast.ensemble.run_ensemble`), in the same order.
+    target : int
+        The triangle count.
+    target_iterations : int
+        The iterations the count is read at.
+
+    Returns
+    -------
+    list of Row
+        One a complete task: m, a, seed, ``censored``, ``I_<reading>``
+        (the last iteration reached when censored), ``N_<reading>``, e0 and
+        :func:`curve_shape`'s numbers.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     tasks, rows = _example_ensemble(Path(d))
+    ...     runs = analyse(d, tasks, rows, target=24, target_iterations=10)
+    >>> [(r["task"], r["censored"], r["I_pass"], r["I_fracture"]) for r in runs][:2]
+    [('m3_a1_seed0001', False, 11, 9), ('m3_a1_seed0002', False, 11, 9)]
+    """
     runs: list[Row] = []
     for t, row in zip(tasks, rows):
         if row.get("status") != "complete":
@@ -248,6 +423,24 @@ def compression_error(I_median: float, reading: str, run: Mapping[str, Any], tar
     passes (or levels) against the 193 the reading leaves for the
     compression; for the other readings it is the error on I.
 
+    Parameters
+    ----------
+    I_median : float
+        The median I of a cell.
+    reading : str
+        One of :data:`READINGS`.
+    run : mapping
+        A run of the cell (its ``I_pass`` and ``I_init+pass`` give the initialisation's length).
+    target_iterations : int
+        The paper's 1193.
+
+    Returns
+    -------
+    float or None
+        The error; None when the compression's own count is not positive.
+
+    Examples
+    --------
     >>> round(compression_error(1230.0, "init+pass", {"I_pass": 230, "I_init+pass": 1230}), 4)  # 230 passes against 193
     0.1754
     """
@@ -266,6 +459,29 @@ def summarise(runs: Sequence[Mapping[str, Any]], target_iterations: int = TARGET
     own passes or levels (:func:`compression_error`); with censored runs
     the median is a lower bound when at least half the seeds are censored,
     and the row says so.
+
+    Parameters
+    ----------
+    runs : sequence of mapping
+        :func:`analyse`'s rows.
+    target_iterations : int
+        The paper's 1193.
+
+    Returns
+    -------
+    list of Row
+        One a (m, a, reading), m and a ascending, the readings in the order of :data:`READINGS`.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     tasks, rows = _example_ensemble(Path(d))
+    ...     table = summarise(analyse(d, tasks, rows, target=24), target_iterations=10)
+    >>> [(r["a"], r["reading"], r["I_median"], r["lower_bound"]) for r in table][:2]
+    [(1.0, 'pass', 11.0, False), (1.0, 'level', 5.0, False)]
+    >>> round(table[0]["error"], 4)   # |ln(11 / 10)|
+    0.0953
     """
     import numpy as np
 
@@ -307,7 +523,29 @@ TABLE_COLUMNS = ["m", "a", "reading", "seeds", "censored", "I_median", "I_p5", "
 
 
 def write_tables(root: PathArg, study: Study) -> Path:
-    """calibration_runs.csv (one row per task) and calibration.csv (one per m, a, reading)."""
+    """calibration_runs.csv (one row per task) and calibration.csv (one per m, a, reading).
+
+    Parameters
+    ----------
+    root : str or pathlib.Path
+        The folder.
+    study : Study
+        The study.
+
+    Returns
+    -------
+    pathlib.Path
+        calibration.csv.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     path = write_tables(d, Study([], []))
+    ...     header = path.read_text().splitlines()[0]
+    >>> path.name, header.split(",")[:4]
+    ('calibration.csv', ['m', 'a', 'reading', 'seeds'])
+    """
     folder = Path(root)
     write_atomic(folder / "calibration_runs.csv", csv_text(RUN_COLUMNS, study.runs))
     write_atomic(folder / "calibration.csv", csv_text(TABLE_COLUMNS, study.table))
@@ -315,7 +553,30 @@ def write_tables(root: PathArg, study: Study) -> Path:
 
 
 def best(table: Sequence[Row], n: int = 5, reading: str | None = None) -> list[Row]:
-    """The *n* rows closest to the paper (smallest error on the compression's own count), not lower bounds; optionally one reading."""
+    """The *n* rows closest to the paper (smallest error on the compression's own count), not lower bounds; optionally one reading.
+
+    Parameters
+    ----------
+    table : sequence of Row
+        :func:`summarise`'s rows.
+    n : int
+        How many.
+    reading : str or None
+        Only the rows of this reading; None: all.
+
+    Returns
+    -------
+    list of Row
+        The rows, the smallest ``error_compression`` first.
+
+    Examples
+    --------
+    >>> table = [{"reading": "pass", "error_compression": 0.3, "lower_bound": False},
+    ...          {"reading": "level", "error_compression": 0.1, "lower_bound": False},
+    ...          {"reading": "pass", "error_compression": 0.05, "lower_bound": True}]
+    >>> [r["error_compression"] for r in best(table, 2)], best(table, 5, "pass")[0]["error_compression"]
+    ([0.1, 0.3], 0.3)
+    """
     rows = [r for r in table if r["error_compression"] is not None and not r["lower_bound"]
             and (reading is None or r["reading"] == reading)]
     return sorted(rows, key=lambda r: r["error_compression"])[:n]
@@ -336,7 +597,37 @@ NO_FALL = 0.01
 
 def shape_tasks(base: Scene, seeds: Sequence[int], ms: Sequence[float] = SHAPE_M, as_: Sequence[float] = SHAPE_A,
                 target: int = TARGET_TRIANGLES, max_passes: int = 5000) -> list[Task]:
-    """The curve-shape grid: every (m, a) with every seed, to *target* triangles, recording the readings and the flow."""
+    """The curve-shape grid: every (m, a) with every seed, to *target* triangles, recording the readings and the flow.
+
+    Parameters
+    ----------
+    base : triclast.scene.Scene
+        The scene every task starts from.
+    seeds : sequence of int
+        The seeds.
+    ms, as_ : sequence of float
+        The Weibull moduli and size exponents (default the study's grid).
+    target : int
+        The triangle count a task compresses to.
+    max_passes : int
+        The pass cap.
+
+    Returns
+    -------
+    list of triclast.ensemble.tasks.Task
+        One a (m, a, seed), each recording the ``readings`` and ``flow`` extras.
+
+    Raises
+    ------
+    triclast.errors.SceneError
+        No m or no a.
+
+    Examples
+    --------
+    >>> ts = shape_tasks(Scene(nx=3, ny=3), [1, 2], [3.0], [1.0])
+    >>> [t.name for t in ts], ts[0].extras
+    (['m3_a1_seed0001', 'm3_a1_seed0002'], ('readings', 'flow'))
+    """
     if not ms or not as_:
         raise SceneError("the shape study needs at least one m and one a")
     sc = base.replace(fracture=True, max_triangles=target, passes=max_passes, max_stress=None)
@@ -346,6 +637,20 @@ def shape_tasks(base: Scene, seeds: Sequence[int], ms: Sequence[float] = SHAPE_M
 def flow_totals(flow: Sequence[Mapping[str, Any]], s_first: float | None = None, s_end: float | None = None) -> dict[str, float]:
     """Sums of a run's flow rows (areas in d0^2), over the run and over the first half of its log-stress range.
 
+    Parameters
+    ----------
+    flow : sequence of mapping
+        flow.csv's rows (:class:`triclast.reporters.BoundaryFlow`).
+    s_first, s_end : float or None
+        The log-stress range; None: the first and the last row's stress.
+
+    Returns
+    -------
+    dict of str to float
+        Each flow's total, ``in_top``, ``out_bottom``, and both over the range's first half.
+
+    Examples
+    --------
     >>> rows = [{"stress": 1.0, "in_top_whole": 0.0, "in_top_fragments": 0.5, "out_bottom_whole": 1.0,
     ...          "out_bottom_fragments": 0.25}, {"stress": 100.0, "in_top_whole": 0.0, "in_top_fragments": 0.5,
     ...          "out_bottom_whole": 0.0, "out_bottom_fragments": 0.25}]
@@ -369,7 +674,33 @@ def flow_totals(flow: Sequence[Mapping[str, Any]], s_first: float | None = None,
 
 
 def analyse_shape(root: PathArg, tasks: Sequence[Task], rows: Sequence[Mapping[str, Any]]) -> list[Row]:
-    """Per complete task and reading: e0, e_end, the total fall, fall1, fall2, early; and the run's flow totals."""
+    """Per complete task and reading: e0, e_end, the total fall, fall1, fall2, early; and the run's flow totals.
+
+    Parameters
+    ----------
+    root : str or pathlib.Path
+        The ensemble folder.
+    tasks : sequence of Task
+        Its tasks (:func:`shape_tasks`).
+    rows : sequence of mapping
+        Their rows, in the same order.
+
+    Returns
+    -------
+    list of Row
+        One a complete task and reading of :data:`SHAPE_READINGS`: the
+        curve's shape, from the first pass and from the yield (5 % broken),
+        with the flow totals on the ``fixed`` reading's row.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     tasks, rows = _example_ensemble(Path(d), shape=True)
+    ...     runs = analyse_shape(d, tasks, rows)
+    >>> [(r["seed"], r["reading"]) for r in runs][:3], "in_top" in runs[0], "in_top" in runs[1]
+    ([(1, 'fixed'), (1, 'moving'), (1, 'whole')], True, False)
+    """
     runs: list[Row] = []
     for t, row in zip(tasks, rows):
         if row.get("status") != "complete":
@@ -413,6 +744,22 @@ def shape_verdict(early_median: float | None, fall_median: float | None, early_o
     - ``steepening``: median early < 1/3 (the fall comes late);
     - ``about straight``: the rest (a fall spread over the log-stress range).
 
+    Parameters
+    ----------
+    early_median : float or None
+        The median of the seeds' ``early``.
+    fall_median : float or None
+        The median of their total fall of e.
+    early_over_half : float
+        The share of the seeds whose ``early`` exceeds 1/2.
+
+    Returns
+    -------
+    str
+        One of the five verdicts above.
+
+    Examples
+    --------
     >>> shape_verdict(0.8, 0.05, 1.0), shape_verdict(0.8, 0.005, 1.0), shape_verdict(0.2, 0.05, 0.0)
     ('steep, then level', 'no compression', 'steepening')
     >>> shape_verdict(0.55, 0.05, 0.6)
@@ -430,7 +777,27 @@ def shape_verdict(early_median: float | None, fall_median: float | None, early_o
 
 
 def summarise_shape(runs: Sequence[Mapping[str, Any]]) -> list[Row]:
-    """One row per (m, a, reading): medians and 5-95 % of the fall and of early over the seeds, the verdict."""
+    """One row per (m, a, reading): medians and 5-95 % of the fall and of early over the seeds, the verdict.
+
+    Parameters
+    ----------
+    runs : sequence of mapping
+        :func:`analyse_shape`'s rows.
+
+    Returns
+    -------
+    list of Row
+        One a (m, a, reading), with :func:`shape_verdict`'s ``verdict`` from
+        the first pass and ``verdict_yield`` from the yield.
+
+    Examples
+    --------
+    >>> runs = [{"m": 3.0, "a": 1.0, "reading": "fixed", "seed": s, "e0": 0.3, "fall": fall, "fall1": fall * 0.8,
+    ...          "fall2": fall * 0.2, "early": 0.8, "decades": 2.0, "passes": 50} for s, fall in ((1, 0.05), (2, 0.07))]
+    >>> row, = summarise_shape(runs)
+    >>> row["seeds"], round(row["fall_median"], 6), row["verdict"], row["verdict_yield"]
+    (2, 0.06, 'steep, then level', 'no compression')
+    """
     table: list[Row] = []
     for m, a, k in sorted({(r["m"], r["a"], r["reading"]) for r in runs}, key=lambda x: (x[0], x[1], SHAPE_READINGS.index(x[2]))):
         group = [r for r in runs if (r["m"], r["a"], r["reading"]) == (m, a, k)]
@@ -473,7 +840,33 @@ SHAPE_COLUMNS = ["m", "a", "reading", "seeds", "e0_median", "fall_median", "fall
 
 
 def write_shape_tables(root: PathArg, runs: Sequence[Mapping[str, Any]], table: Sequence[Mapping[str, Any]]) -> Path:
-    """shape_runs.csv (one row per run and reading) and shape.csv (one per m, a, reading)."""
+    """shape_runs.csv (one row per run and reading) and shape.csv (one per m, a, reading).
+
+    Parameters
+    ----------
+    root : str or pathlib.Path
+        The folder.
+    runs : sequence of mapping
+        :func:`analyse_shape`'s rows.
+    table : sequence of mapping
+        :func:`summarise_shape`'s rows.
+
+    Returns
+    -------
+    pathlib.Path
+        shape.csv.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     tasks, rows = _example_ensemble(Path(d), shape=True)
+    ...     runs = analyse_shape(d, tasks, rows)
+    ...     path = write_shape_tables(d, runs, summarise_shape(runs))
+    ...     lines = path.read_text().splitlines()
+    >>> path.name, len(lines), lines[1].split(",")[:3]
+    ('shape.csv', 4, ['3.0', '1.0', 'fixed'])
+    """
     folder = Path(root)
     write_atomic(folder / "shape_runs.csv", csv_text(SHAPE_RUN_COLUMNS, runs))
     write_atomic(folder / "shape.csv", csv_text(SHAPE_COLUMNS, table))
