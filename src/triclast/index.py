@@ -35,11 +35,14 @@ Examples
 
 from __future__ import annotations
 
+import ctypes
 import math
 import sys
+from itertools import repeat
 from typing import TYPE_CHECKING, TypeAlias
 
 import rtree
+import rtree.core
 
 if TYPE_CHECKING:  # the state imports this module
     from triclast.kernel.triangle import Supports
@@ -87,6 +90,72 @@ def _up(n: int, one: int) -> float:
     return x if x < _MAX else _MAX
 
 
+_Ids = ctypes.POINTER(ctypes.c_int64)
+_Void = ctypes.POINTER(ctypes.c_void_p)
+
+
+class _Tree:
+    """A 2D ``rtree.index.Index`` asked through rtree's own C binding (``rtree.core.rt``), ids only.
+
+    ``Index.insert``, ``delete`` and ``intersection`` build two fresh
+    ctypes arrays per call, read the index's type and dimension back from
+    libspatialindex (a C call each) and hand the hits out one by one
+    through a generator; on the small boxes of a settling sample that is
+    about 40 % of a query's cost (measured on a 3200-box tree: 23 us
+    against 14 us a query of 18 hits, 13 us against 10 a delete and
+    insert).  Here two coordinate arrays are kept and filled in place, and
+    the hits are read in one slice.  The C functions and their error
+    checks are rtree's (``rtree.core``); the answers are the Index's
+    (tests/test_index.py compares them).
+    """
+
+    __slots__ = ("index", "_h", "_mins", "_maxs", "_n", "_ids", "_idsv", "_ins", "_del", "_hits", "_count", "_free",
+                 "_byref")
+
+    def __init__(self, props: rtree.index.Property) -> None:
+        self.index = rtree.index.Index(properties=props, interleaved=True)
+        self._h = self.index.handle
+        self._mins = (ctypes.c_double * 2)()
+        self._maxs = (ctypes.c_double * 2)()
+        self._n = ctypes.c_uint64(0)
+        self._ids = _Ids()  # where libspatialindex leaves the address of the hits it allocated
+        self._idsv = _Void.from_buffer(self._ids)  # the same address, typed as Index_Free takes it
+        rt = rtree.core.rt
+        self._ins, self._del, self._free = rt.Index_InsertData, rt.Index_DeleteData, rt.Index_Free
+        self._hits, self._count = rt.Index_Intersects_id, rt.Index_Intersects_count
+        self._byref = ctypes.byref
+
+    def _box(self, box: FloatBox) -> None:
+        mins, maxs = self._mins, self._maxs
+        mins[0], mins[1], maxs[0], maxs[1] = box
+
+    def insert(self, tid: int, box: FloatBox) -> None:
+        self._box(box)
+        self._ins(self._h, tid, self._mins, self._maxs, 2, None, 0)
+
+    def delete(self, tid: int, box: FloatBox) -> None:
+        self._box(box)
+        self._del(self._h, tid, self._mins, self._maxs, 2)
+
+    def intersection(self, box: FloatBox) -> list[int]:
+        """The ids of the stored boxes that meet the closed *box* (x0, y0, x1, y1)."""
+        mins, maxs = self._mins, self._maxs
+        mins[0], mins[1], maxs[0], maxs[1] = box
+        ids, n, byref = self._ids, self._n, self._byref
+        self._hits(self._h, mins, maxs, 2, byref(ids), byref(n))
+        try:
+            return ids[: n.value]
+        finally:
+            self._free(self._idsv)
+
+    def count(self, box: FloatBox) -> int:
+        """How many stored boxes meet the closed *box*."""
+        self._box(box)
+        n = self._n
+        self._count(self._h, self._mins, self._maxs, 2, self._byref(n))
+        return n.value
+
+
 class SpatialIndex:
     """The wrap-around aware R-tree of one state's triangles (see the module docstring).
 
@@ -116,7 +185,7 @@ class SpatialIndex:
         props.leaf_capacity = 16
         props.index_capacity = 16
         props.near_minimum_overlap_factor = 8  # an R*-tree setting that libspatialindex checks against the capacities
-        self._tree = rtree.index.Index(properties=props, interleaved=True)
+        self._tree = _Tree(props)
         self._boxes: dict[int, FloatBox] = {}  # id -> the float box inserted (what a delete must be given)
         self._tris: dict[int, Tri] = {}  # id -> Tri
         self._rounded: set[int] = set()  # ids whose stored box is rounded outward (not exactly their triangle's box)
@@ -235,8 +304,12 @@ class SpatialIndex:
                     w = self._w
                     j0 = math.ceil((fx0 - self._hi) / w)
                     j1 = math.floor((fx1 - self._lo) / w)
+                    pick = tris.__getitem__
                     if j0 == j1 == 0:  # only the stored boxes themselves can meet it: one look-up
-                        return [(tris[tid], 0) for tid in hits((fx0, fy0, fx1, fy1)) if tid != xid]
+                        ids = hits((fx0, fy0, fx1, fy1))
+                        if xid is not None and xid in ids:  # each id is stored once
+                            ids.remove(xid)
+                        return list(zip(map(pick, ids), repeat(0)))
                     W = st.Wsc
                     out: list[Pair] = []
                     for j in range(j0, j1 + 1):
@@ -245,7 +318,10 @@ class SpatialIndex:
                         if qx0 is None or qx1 is None:
                             out += self._filtered(x0, y0, x1, y1, exclude, below, j)
                         else:
-                            out += [(tris[tid], ox) for tid in hits((qx0, fy0, qx1, fy1)) if tid != xid]
+                            ids = hits((qx0, fy0, qx1, fy1))
+                            if xid is not None and xid in ids:
+                                ids.remove(xid)
+                            out += zip(map(pick, ids), repeat(ox))
                     return out
         fx0, _, fx1, _ = self._fbox(x0, y0, x1, y1)
         out = []

@@ -552,7 +552,7 @@ class State:
         # a constraint named twice is discarded or added twice: sets make that harmless
         if old is not None:
             for c in old:
-                if c != FLOOR:
+                if c != FLOOR and c not in cons:  # one named again is added back just below
                     s = deps.get(c)
                     if s is not None:
                         s.discard(tid)

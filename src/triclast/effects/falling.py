@@ -202,16 +202,12 @@ class Falling:
         floor2 = 2 * s[2]
         if floor2 == 0:
             return 0, FLOOR
-        margin = max(s[1] - s[0], s[3] - s[2])
-        depth = margin
-        # depth at least quadruples per widening until it covers the floor: log4(floor2) + 2
-        # widenings always suffice; the bound only trips on a bug (or a mutant) that stops it growing
-        widenings = int(floor2).bit_length() + 8
+        depth = s[1] - s[0]  # the margin: the larger side of t's box
+        if s[3] - s[2] > depth:
+            depth = s[3] - s[2]
+        tries = 0  # the passes that did not settle it
         own = False  # whether the cached candidates come from a query of this call
         while True:
-            widenings -= 1
-            if widenings < 0:
-                raise InvariantError(f"maxfall of triangle {t.id} did not converge (candidate box stopped growing)")
             cov = self._covered(t, d)
             if cov < 0:
                 # the box swept by a fall of up to depth in d: no margin on a side the fall does not move to
@@ -239,6 +235,13 @@ class Falling:
                 # ceil(best / 2), written so that it also holds for a kernel whose drops are not integers
                 depth = min(max(4 * depth, cov // 2 + 1), -(-best // 2))
             self._ct = None
+            tries += 1
+            if tries == 1:
+                # depth at least quadruples per widening until it covers the floor: log4(floor2) + 2
+                # widenings always suffice; the bound only trips on a bug (or a mutant) that stops it growing
+                passes = int(floor2).bit_length() + 8
+            if tries >= passes:
+                raise InvariantError(f"maxfall of triangle {t.id} did not converge (candidate box stopped growing)")
 
     def _overlap(self, t: Tri) -> NoReturn:
         st = self.state

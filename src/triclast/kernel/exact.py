@@ -30,6 +30,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
 from fractions import Fraction
+from operator import itemgetter
 from typing import TYPE_CHECKING, Protocol
 
 from triclast.kernel.contact import Tolerance, in_contact
@@ -79,8 +80,11 @@ class ExactKernel(Kernel):
     # ---------------------------------------------------------------- sweeps
     @staticmethod
     def candidates(state: State, t: Tri, pairs: Sequence[Pair]) -> Sequence[Pair]:
-        # the pairs as they come, t left out: the sweep reads each triangle's supports itself
-        return [p for p in pairs if p[0] is not t]
+        # the pairs as they come, t left out: the sweep reads each triangle's supports itself (a Tri compares
+        # by identity, so the search runs in C; most pair lists come without t, and are taken as they are)
+        if t in map(_first, pairs):
+            return [p for p in pairs if p[0] is not t]
+        return pairs
 
     @staticmethod
     def first_contact(  # type: ignore[override]  # cands: this kernel's own candidates(), the pairs
@@ -160,20 +164,18 @@ def first_contact_of(a: Supports, d: int, cands: Iterable[tuple[Swept, int]]) ->
     if d == 0:
         for b, ox in cands:
             s = b.s
-            if 2 * s[3] < stop:
-                continue
-            bx0, bx1, by0, by1, bu0, bu1, bw0, bw1 = s
             if ox:
-                bx0 += ox
-                bx1 += ox
-                if bx1 <= ax0 or ax1 <= bx0:  # x does not move: must overlap already
+                if s[1] + ox <= ax0 or ax1 <= s[0] + ox or 2 * s[3] < stop:  # x does not move: must overlap already
                     continue
+                bx0, bx1, by0, by1, bu0, bu1, bw0, bw1 = s
                 bu0 += ox
                 bu1 += ox
                 bw0 += ox
                 bw1 += ox
-            elif bx1 <= ax0 or ax1 <= bx0:
-                continue
+            else:
+                if s[1] <= ax0 or ax1 <= s[0] or 2 * s[3] < stop:
+                    continue
+                bx0, bx1, by0, by1, bu0, bu1, bw0, bw1 = s
             # every axis moves by -s or +s: the halved interval, doubled at the end
             lo = ay0 - by1
             hi = ay1 - by0
@@ -200,20 +202,18 @@ def first_contact_of(a: Supports, d: int, cands: Iterable[tuple[Swept, int]]) ->
     elif d == 1:
         for b, ox in cands:
             s = b.s
-            if 2 * s[3] < stop:
-                continue
-            bx0, bx1, by0, by1, bu0, bu1, bw0, bw1 = s
             if ox:
-                bw0 += ox
-                bw1 += ox
-                if bw1 <= aw0 or aw1 <= bw0:  # w = x - y does not move
+                if s[7] + ox <= aw0 or aw1 <= s[6] + ox or 2 * s[3] < stop:  # w = x - y does not move
                     continue
+                bx0, bx1, by0, by1, bu0, bu1, bw0, bw1 = s
                 bx0 += ox
                 bx1 += ox
                 bu0 += ox
                 bu1 += ox
-            elif bw1 <= aw0 or aw1 <= bw0:
-                continue
+            else:
+                if s[7] <= aw0 or aw1 <= s[6] or 2 * s[3] < stop:
+                    continue
+                bx0, bx1, by0, by1, bu0, bu1, bw0, bw1 = s
             lo = 2 * (ay0 - by1)
             hi = 2 * (ay1 - by0)
             v = 2 * (ax0 - bx1)  # x moves by -s
@@ -238,20 +238,18 @@ def first_contact_of(a: Supports, d: int, cands: Iterable[tuple[Swept, int]]) ->
     else:
         for b, ox in cands:
             s = b.s
-            if 2 * s[3] < stop:
-                continue
-            bx0, bx1, by0, by1, bu0, bu1, bw0, bw1 = s
             if ox:
-                bu0 += ox
-                bu1 += ox
-                if bu1 <= au0 or au1 <= bu0:  # u = x + y does not move
+                if s[5] + ox <= au0 or au1 <= s[4] + ox or 2 * s[3] < stop:  # u = x + y does not move
                     continue
+                bx0, bx1, by0, by1, bu0, bu1, bw0, bw1 = s
                 bx0 += ox
                 bx1 += ox
                 bw0 += ox
                 bw1 += ox
-            elif bu1 <= au0 or au1 <= bu0:
-                continue
+            else:
+                if s[5] <= au0 or au1 <= s[4] or 2 * s[3] < stop:
+                    continue
+                bx0, bx1, by0, by1, bu0, bu1, bw0, bw1 = s
             lo = 2 * (ay0 - by1)
             hi = 2 * (ay1 - by0)
             v = 2 * (bx0 - ax1)  # x moves by +s
@@ -276,6 +274,7 @@ def first_contact_of(a: Supports, d: int, cands: Iterable[tuple[Swept, int]]) ->
     return best, bid
 
 
+_first = itemgetter(0)
 _NEVER = float("-inf")  # no candidate is skipped before a first contact is found
 
 #: the reference kernel (one instance serves every state)
