@@ -196,3 +196,37 @@ def test_r07_index_goes_back_to_the_floats_answer_when_the_rounded_boxes_leave()
     for box in qs:
         assert got(st, box, below=True) == brute(st, box, below=True)
         assert got(st, box) == brute(st, box)
+
+
+def test_r07_the_tree_through_rtrees_c_binding_answers_as_rtrees_index():
+    """The index asks libspatialindex through rtree's own C binding: the same hits, counts and deletions as rtree's Index."""
+    import rtree
+
+    from triclast.index import _Tree
+
+    props = rtree.index.Property()
+    props.dimension = 2
+    props.leaf_capacity = 16
+    props.index_capacity = 16
+    props.near_minimum_overlap_factor = 8
+    ours, theirs = _Tree(props), rtree.index.Index(properties=props, interleaved=True)
+    rnd = random.Random(7)
+    stored = {}
+    for step in range(3000):
+        if stored and rnd.random() < 0.4:  # delete one, by the very box inserted
+            tid = rnd.choice(sorted(stored))
+            ours.delete(tid, stored[tid])
+            theirs.delete(tid, stored.pop(tid))
+        else:
+            x, y = rnd.randrange(-50, 50) / 4, rnd.randrange(0, 80) / 4
+            box = (x, y, x + rnd.choice([0.5, 1.0, 2.0]), y + rnd.choice([0.0, 0.5, 1.0]))
+            ours.insert(step, box)
+            theirs.insert(step, box)
+            stored[step] = box
+        x, y = rnd.uniform(-15, 15), rnd.uniform(-2, 22)
+        q = (x, y, x + rnd.choice([0.0, 0.5, 3.0, 40.0]), y + rnd.choice([0.0, 1.0, 30.0]))
+        hits = ours.intersection(q)
+        assert sorted(hits) == sorted(theirs.intersection(q))
+        assert ours.count(q) == theirs.count(q) == len(hits)
+        assert ours.count((-1e300, -1e300, 1e300, 1e300)) == len(stored)
+    assert ours.intersection((1e6, 1e6, 2e6, 2e6)) == []
