@@ -284,8 +284,104 @@ def side_by_side(trees, spec, repeats, log, key="wall"):
     return out
 
 
+#: ``python -c`` code that runs ``triclast init`` (argv) and writes, to the file $TRICLAST_BENCH_PROBE, the process's own
+#: CPU and its children's, and the moments (each process's CPU clock) the picture painter passes: the fork, figure 1
+#: done (the child's clock, which starts at the fork), the state handed over, figure 2 begun and done, the wait
+_INIT_PROBE = r"""
+import json, os, resource, sys, time
+
+probe = {"parent": {}, "child": {}}
+path = os.environ["TRICLAST_BENCH_PROBE"]
+
+
+def mark(side, key):
+    probe[side][key] = time.process_time()
+
+
+import triclast.sample_pictures as sp
+
+if hasattr(sp, "Painter"):
+    def around(cls_or_mod, name, side, before, after, flush=False):
+        real = getattr(cls_or_mod, name)
+
+        def wrapped(*a, **k):
+            mark(side, before)
+            try:
+                return real(*a, **k)
+            finally:
+                mark(side, after)
+                if flush:  # the child's marks, written by the child itself (it ends with os._exit)
+                    with open(path + ".child", "w") as fh:
+                        json.dump(probe["child"], fh)
+        setattr(cls_or_mod, name, wrapped)
+
+    around(sp.Painter, "_start", "parent", "fork", "forked")
+    around(sp.Painter, "send", "parent", "send", "sent")
+    around(sp.Painter, "files", "parent", "wait", "waited")
+    around(sp, "solid_array_files", "child", "fig01", "fig01_done")
+    around(sp, "loose_sample_files", "child", "fig02", "fig02_done", flush=True)
+from triclast.cli import main
+
+rc = main(sys.argv[1:])
+mark("parent", "end")
+me, kids = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+probe["self"], probe["children"] = me.ru_utime + me.ru_stime, kids.ru_utime + kids.ru_stime
+with open(path, "w") as fh:
+    json.dump(probe, fh)
+sys.exit(rc)
+"""
+
+
+def run_init_probed(src, args, folder):
+    """``triclast init ARGS --out folder`` as a whole process: wall, CPU (all processes), the run's own CPU, the
+    painter's, and the critical path their CPU clocks give on two free cores (``idle_wall``, see process_bench)."""
+    import resource
+
+    def used():
+        r = resource.getrusage(resource.RUSAGE_CHILDREN)  # every process reaped, the painter included
+        return r.ru_utime + r.ru_stime
+
+    probe_file = Path(str(folder) + ".probe.json")
+    for f in (probe_file, Path(str(probe_file) + ".child")):
+        f.unlink(missing_ok=True)
+    env = dict(_env(src), TRICLAST_BENCH_PROBE=str(probe_file))
+    t0, c0 = time.perf_counter(), used()
+    p = subprocess.run([sys.executable, "-c", _INIT_PROBE, *args, "--out", str(folder), "--force"], env=env,
+                       capture_output=True, text=True)
+    wall, cpu = time.perf_counter() - t0, used() - c0
+    if p.returncode:
+        raise RuntimeError(f"triclast {' '.join(args)} on {src} failed:\n{p.stderr}")
+    probe = json.loads(probe_file.read_text())
+    child_file = Path(str(probe_file) + ".child")
+    kid = json.loads(child_file.read_text()) if child_file.exists() else {}
+    par = probe["parent"]
+    out = {"wall": wall, "cpu": cpu, "cpu_run": probe["self"], "cpu_painter": probe["children"]}
+    if "fork" in par and kid:
+        # on two free cores each process runs at its CPU clock's pace: the child starts figure 2 once both it has drawn
+        # figure 1 and the state is handed over; the run waits for it after its own last files (state.json, summary)
+        fig2_start = max(par["sent"], par["forked"] + kid["fig01_done"])
+        ready = fig2_start + (kid["fig02_done"] - kid["fig02"])
+        out["idle_wall"] = max(par["wait"], ready) + (probe["self"] - par["wait"])
+        out["painter_fig01"] = kid["fig01_done"]
+        out["painter_fig02"] = kid["fig02_done"] - kid["fig02"]
+        out["run_tail"] = par["wait"] - par["sent"]
+        out["run_at_send"] = par["sent"]
+    else:
+        out["idle_wall"] = probe["self"] + probe["children"]  # one process (or a child that ran after it): serial
+    return out
+
+
 def process_bench(src, repeats, log, iterations=1000):
-    """``triclast init`` as a whole process (with and without pictures) against the same run in process."""
+    """``triclast init`` as a whole process (with and without pictures) against the same run in process.
+
+    Wall and CPU of every run (CPU counts every process: the run and the
+    picture painter it forks, sample_pictures.Painter), the run's own CPU
+    apart, and ``idle_wall``: the critical path the processes' CPU clocks
+    give, what the wall clock is on a machine with two free cores (the
+    painter's figure 1 beside the iterations, figure 2 beside the run's last
+    files).  On a shared machine the measured wall swings with the load;
+    the CPU clocks much less.
+    """
     rows = {"engine": [], "process": [], "process_no_pictures": [], "interpreter": [], "floor": []}
     with tempfile.TemporaryDirectory(prefix="triclast-speed-") as tmp:
         for _r in range(repeats):
@@ -294,16 +390,25 @@ def process_bench(src, repeats, log, iterations=1000):
             # libraries the engine cannot run without (numpy for the R14 stream, rtree for the index)
             rows["interpreter"].append(run_python(src, "pass"))
             rows["floor"].append(run_python(src, "import numpy.random, rtree.index"))
-            rows["process_no_pictures"].append(run_cli(src, ["init", "--quiet", "--no-pictures", "--iterations", str(iterations)],
-                                                       Path(tmp) / "a"))
-            rows["process"].append(run_cli(src, ["init", "--quiet", "--iterations", str(iterations)], Path(tmp) / "b"))
-    out = {k: {"wall": summary([x["wall"] for x in v]), "cpu": summary([x["cpu"] for x in v])} for k, v in rows.items()}
+            rows["process_no_pictures"].append(run_init_probed(
+                src, ["init", "--quiet", "--no-pictures", "--iterations", str(iterations)], Path(tmp) / "a"))
+            rows["process"].append(run_init_probed(src, ["init", "--quiet", "--iterations", str(iterations)], Path(tmp) / "b"))
+    out = {k: {key: summary([x[key] for x in v]) for key in v[0] if isinstance(v[0][key], float)} for k, v in rows.items()}
     # medians, and the fastest runs: on a shared machine the fastest of each is the least disturbed, and a ratio
     # of medians swings with the load that happened to fall on the one or the other
     for k in ("process", "process_no_pictures"):
         out[k]["ratio_wall"] = out[k]["wall"]["median"] / out["engine"]["wall"]["median"]
         out[k]["ratio_wall_min"] = out[k]["wall"]["min"] / out["engine"]["wall"]["min"]
         out[k]["ratio_cpu"] = out[k]["cpu"]["median"] / out["engine"]["cpu"]["median"]
+    # the pictures' price: with them against without, on the wall (measured, and on two free cores) and in CPU
+    pic, bare = out["process"], out["process_no_pictures"]
+    out["pictures"] = {
+        "wall": pic["wall"]["median"] / bare["wall"]["median"],
+        "idle_wall": pic["idle_wall"]["median"] / bare["idle_wall"]["median"],
+        "cpu": pic["cpu"]["median"] / bare["cpu"]["median"],
+        "cpu_run": pic["cpu_run"]["median"] / bare["cpu_run"]["median"],
+        "load": os.getloadavg()[0],
+    }
     # the smallest ratio a whole process could reach: that fixed cost and the engine, nothing else
     out["floor"]["ratio_wall"] = (out["floor"]["wall"]["median"] + out["engine"]["wall"]["median"]) / out["engine"]["wall"]["median"]
     out["floor"]["ratio_wall_min"] = (out["floor"]["wall"]["min"] + out["engine"]["wall"]["min"]) / out["engine"]["wall"]["min"]
@@ -312,6 +417,14 @@ def process_bench(src, repeats, log, iterations=1000):
         f"{out['process_no_pictures']['ratio_wall_min']:.2f}x), {out['process']['wall']['median']:.3f} s with "
         f"({out['process']['ratio_wall']:.2f}x); interpreter and numpy + rtree alone {out['floor']['wall']['median']:.3f} s "
         f"(a floor of {out['floor']['ratio_wall']:.2f}x; fastest runs {out['floor']['ratio_wall_min']:.2f}x)")
+    q = out["pictures"]
+    extra = "".join(f"; {k} {pic[k]['median']:.3f} s" for k in ("painter_fig01", "painter_fig02", "run_tail", "run_at_send")
+                    if k in pic)
+    log(f"  pictures: wall {pic['wall']['median']:.3f} against {bare['wall']['median']:.3f} s ({q['wall']:.2f}x measured); "
+        f"on two free cores {pic['idle_wall']['median']:.3f} against {bare['idle_wall']['median']:.3f} s ({q['idle_wall']:.2f}x); "
+        f"CPU {pic['cpu']['median']:.3f} against {bare['cpu']['median']:.3f} s ({q['cpu']:.2f}x), the run's own "
+        f"{pic['cpu_run']['median']:.3f} s ({q['cpu_run']:.2f}x), the painter's {pic['cpu_painter']['median']:.3f} s"
+        f"{extra}; load {q['load']:.1f}")
     return out
 
 
@@ -564,7 +677,8 @@ def run(out, quick=False, docs=None, log=print, base=BASE, also=(), repeats=None
         res["this"] = _describe(ROOT)
         trees = {}
         try:
-            for rev in (base, *also):
+            # only the parts that compare trees need the base's
+            for rev in (base, *also) if parts & {"hashes", "compare"} or paper else ():
                 log(f"worktree of {rev}")
                 trees[rev] = worktree(rev, tmp) / "src"
             init_runs = {}

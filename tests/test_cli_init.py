@@ -134,9 +134,10 @@ def test_init_accuracy_modes_write_exact_states(tmp_path):
     assert len(set(hashes.values())) == 1
 
 
-def test_init_pictures_never_import_pyplot_and_give_the_same_bytes(tmp_path):
-    # figures 1 and 2 are drawn on a bare Figure with the Agg canvas (sample_pictures): pyplot, its figure
-    # manager and its import are no part of a run; the PNGs are the same bytes run after run
+def test_init_pictures_never_import_matplotlib_in_the_run_and_give_the_same_bytes(tmp_path):
+    # figures 1 and 2 are drawn on a bare Figure with the Agg canvas (sample_pictures), in a child forked as the run
+    # starts (sample_pictures.Painter): the run's own process never imports matplotlib, pyplot is no part of either;
+    # the PNGs are the same bytes run after run
     small = ["--seed", "2", "--iterations", "30", "--nx", "4", "--ny", "4", "--quiet", "--svg"]
     code = ("import sys; from triclast.cli import main; rc = main(sys.argv[1:]); "
             "print(rc, 'matplotlib.pyplot' in sys.modules, 'matplotlib.figure' in sys.modules)")
@@ -149,7 +150,7 @@ def test_init_pictures_never_import_pyplot_and_give_the_same_bytes(tmp_path):
     for run in ("a", "b"):
         p = subprocess.run([sys.executable, "-c", code, "init", *small, "--out", str(tmp_path / run)],
                            capture_output=True, text=True, env=env)
-        assert p.stdout.split() == ["0", "False", "True"], p.stderr
+        assert p.stdout.split() == ["0", "False", "False"], p.stderr
     for name in ("fig01_solid_array.png", "fig02_loose_sample.png"):
         assert (tmp_path / "a" / name).read_bytes() == (tmp_path / "b" / name).read_bytes(), name
     for name in ("fig01_solid_array.svg", "fig02_loose_sample.svg"):  # drawn with its PNG, in the same figure

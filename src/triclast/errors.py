@@ -18,6 +18,7 @@ __all__ = [
     "RunawayError",
     "NoSuchTriangle",
     "OutputError",
+    "PictureError",
     "output_error",
     "shown",
 ]
@@ -160,6 +161,24 @@ class OutputError(TriclastError, OSError):
     ... except triclast.OutputError as exc:
     ...     print(str(exc).replace(str(notes), "notes.txt"))
     cannot create the folder notes.txt: a file of that name exists
+    """
+
+
+class PictureError(TriclastError, RuntimeError):
+    """A picture of a run could not be drawn: the message names it and why; the run's other files are whole.
+
+    ``triclast init`` draws its two pictures in a process of its own
+    (:class:`triclast.sample_pictures.Painter`): whatever stops that
+    process (an error while drawing, a signal, memory) comes back as this
+    one error, and no picture file is written.
+
+    Examples
+    --------
+    >>> import triclast.errors
+    >>> raise triclast.errors.PictureError("fig02_loose_sample.png: the picture process was killed by signal 9")
+    Traceback (most recent call last):
+    ...
+    triclast.errors.PictureError: fig02_loose_sample.png: the picture process was killed by signal 9
     """
 
 

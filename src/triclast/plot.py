@@ -631,6 +631,10 @@ def save_all(ax_or_fig: matplotlib.axes.Axes | matplotlib.figure.Figure,
              close: bool = True) -> list[pathlib.Path]:
     """Save one figure in several files (``fig.pdf``, ``fig.png``, ...), its crop measured once, as :func:`save` saves one.
 
+    The files are drawn first (:func:`render_all`), then each written
+    atomically (:func:`triclast.io.write_atomic`): a figure that fails to
+    draw writes none of them.
+
     Parameters
     ----------
     ax_or_fig : matplotlib Axes or Figure
@@ -663,31 +667,83 @@ def save_all(ax_or_fig: matplotlib.axes.Axes | matplotlib.figure.Figure,
     """
     from pathlib import Path
 
+    from triclast.io import write_atomic
+
+    if isinstance(paths, (str, Path)) or any(not isinstance(p, (str, Path)) for p in paths):
+        raise TypeError(f"save_all(..., paths): paths must be a list of str or Path, got {paths!r}"[:200])
+    files = [Path(p) for p in paths]
+    data = render_all(ax_or_fig, [file_format(p) for p in files], caption=caption, caption_in=caption_in, dpi=dpi,
+                      close=close, names=[p.name for p in files])
+    for path, body in zip(files, data):
+        write_atomic(path, body)
+    return files
+
+
+def file_format(path: str | pathlib.Path) -> str:
+    """The format of a picture file: its suffix, lower case, without the dot (``png`` when it has none).
+
+    >>> file_format("fig01.PNG"), file_format("fig01")
+    ('png', 'png')
+    """
+    from pathlib import Path
+
+    return Path(path).suffix.lstrip(".").lower() or "png"
+
+
+def render_all(ax_or_fig: matplotlib.axes.Axes | matplotlib.figure.Figure, formats: collections.abc.Sequence[str],
+               caption: str | None = None, caption_in: collections.abc.Collection[str] | None = ("png",),
+               dpi: int = 300, close: bool = True,
+               names: collections.abc.Sequence[str] | None = None) -> list[bytes]:
+    """One figure drawn in each of *formats*, as the bytes of its file: what :func:`save_all` writes.
+
+    The crop is measured once, at *dpi*, and the figure drawn once per
+    format (matplotlib's ``bbox_inches="tight"`` would draw it twice).
+
+    Parameters
+    ----------
+    ax_or_fig : matplotlib Axes or Figure
+        The figure (or one of its axes).
+    formats : sequence of str
+        ``"png"``, ``"pdf"``, ``"svg"`` (any format the canvas writes), one per file.
+    caption, caption_in, dpi, close
+        As :func:`save_all` takes them.
+    names : sequence of str, optional
+        The file names, one per format, for the message that refuses a
+        format (default: the formats themselves).
+
+    Returns
+    -------
+    list of bytes
+        The files' contents, in the order of *formats*.
+
+    Examples
+    --------
+    >>> import matplotlib; matplotlib.use("Agg")
+    >>> png, = render_all(draw_weibull(), ["png"], caption="The Weibull function.")
+    >>> png[:8]
+    b'\\x89PNG\\r\\n\\x1a\\n'
+    """
+    import io
+
     from matplotlib import rc_context, rcParams
     from matplotlib.figure import Figure
     from matplotlib.transforms import Bbox
 
-    from triclast.io import atomic_path
-
     fig = ax_or_fig.figure if hasattr(ax_or_fig, "figure") and not hasattr(ax_or_fig, "savefig") else ax_or_fig
     if not isinstance(fig, Figure):  # an Axes' figure, or the figure itself (a sub-figure has no savefig)
         raise TypeError(f"save(ax_or_fig, ...): give a matplotlib Axes or Figure, not {type(ax_or_fig).__name__}")
-    if isinstance(paths, (str, Path)) or any(not isinstance(p, (str, Path)) for p in paths):
-        raise TypeError(f"save_all(..., paths): paths must be a list of str or Path, got {paths!r}"[:200])
-    files = [Path(p) for p in paths]
+    fmts = [f.lower() for f in formats]
+    shown = list(names) if names is not None else [f"a .{f} file" for f in fmts]
 
-    def fmt(p: Path) -> str:
-        return p.suffix.lstrip(".").lower() or "png"
+    def captioned(k: int) -> bool:
+        return bool(caption) and (caption_in is None or fmts[k] in caption_in)
 
-    def captioned(p: Path) -> bool:
-        return bool(caption) and (caption_in is None or fmt(p) in caption_in)
-
-    formats = fig.canvas.get_supported_filetypes()
-    for p in files:
-        if fmt(p) not in formats:
-            # refused before any file is written, not by savefig half-way through the list
-            raise SceneError(f"save(..., path): {p.name} has the suffix .{fmt(p)}, which matplotlib cannot write; "
-                             f"use one of {', '.join('.' + k for k in sorted(formats))} (.png, .pdf or .svg)")
+    supported = fig.canvas.get_supported_filetypes()
+    for f, name in zip(fmts, shown):
+        if f not in supported:
+            # refused before anything is drawn
+            raise SceneError(f"save(..., path): {name} has the suffix .{f}, which matplotlib cannot write; "
+                             f"use one of {', '.join('.' + k for k in sorted(supported))} (.png, .pdf or .svg)")
 
     own_dpi = fig.dpi
     fig.set_dpi(dpi)  # text is measured at the resolution it is drawn at
@@ -699,10 +755,11 @@ def save_all(ax_or_fig: matplotlib.axes.Axes | matplotlib.figure.Figure,
         renderer, drawn = None, None
     pad = rcParams["savefig.pad_inches"]
     text = None
+    out: list[bytes] = [b""] * len(fmts)
     try:
         # the files without the caption first: once set, it stays on the figure until the end
-        for path in sorted(files, key=captioned):
-            if captioned(path) and text is None:
+        for k in sorted(range(len(fmts)), key=captioned):
+            if captioned(k) and text is None:
                 assert caption is not None  # captioned() says so
                 # just below everything already drawn (not below the figure's empty margin)
                 # as wide as the drawing, centred under it
@@ -715,10 +772,12 @@ def save_all(ax_or_fig: matplotlib.axes.Axes | matplotlib.figure.Figure,
                     below = text.get_window_extent(renderer).transformed(fig.dpi_scale_trans.inverted())
                     drawn = Bbox.union([drawn, below])
             bbox = "tight" if drawn is None else drawn.padded(pad, pad)
-            f = fmt(path)
+            f = fmts[k]
             extra: dict[str, typing.Any] = {"pil_kwargs": {"compress_level": PNG_COMPRESSION}} if f == "png" else {}
-            with atomic_path(path) as tmp, rc_context({"svg.hashsalt": _SVG_SALT}):
-                fig.savefig(tmp, dpi=dpi, bbox_inches=bbox, format=f, metadata=_METADATA.get(f), **extra)
+            buf = io.BytesIO()
+            with rc_context({"svg.hashsalt": _SVG_SALT}):
+                fig.savefig(buf, dpi=dpi, bbox_inches=bbox, format=f, metadata=_METADATA.get(f), **extra)
+            out[k] = buf.getvalue()
     finally:
         if close:
             import sys
@@ -733,7 +792,7 @@ def save_all(ax_or_fig: matplotlib.axes.Axes | matplotlib.figure.Figure,
             fig.set_dpi(own_dpi)
             if text is not None:
                 text.remove()  # the figure as it was given
-    return files
+    return out
 
 
 def draw_compression_curve(curve: collections.abc.Sequence[collections.abc.Mapping[str, typing.Any]],

@@ -56,6 +56,7 @@ import socket
 import stat
 import sys
 import time
+import weakref
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
 from types import ModuleType, TracebackType
@@ -338,7 +339,9 @@ class FolderLock:
 
     ``flock`` on the folder itself: no file is added to the folder, and the
     lock goes with the process that holds it (a killed run leaves none
-    behind).  A second run on the same folder is refused in one line
+    behind; a child forked while it is held, such as ``triclast init``'s
+    picture process, drops its copy at once, so the folder is never kept
+    locked by anything but its writer).  A second run on the same folder is refused in one line
     instead of both writing it.  On a file system that has no locks the
     folder is written unlocked, as before.
 
@@ -377,6 +380,7 @@ class FolderLock:
         except OSError:
             pass  # no locks on this file system: written unlocked
         self.fd = fd
+        _HELD.add(self)
 
     def release(self) -> None:
         if self.fd is not None:
@@ -386,6 +390,24 @@ class FolderLock:
     def __del__(self) -> None:
         # a folder checked but never written (a later option refused) does not stay locked
         self.release()
+
+
+#: the locks this process holds (a forked child closes its copies of them)
+_HELD: weakref.WeakSet[FolderLock] = weakref.WeakSet()
+
+
+def _drop_locks_in_child() -> None:
+    # the child's descriptors share the parent's lock: were one kept open, the folder would stay locked after the
+    # parent released it, for as long as the child lives
+    for lock in list(_HELD):
+        if lock.fd is not None:
+            os.close(lock.fd)
+            lock.fd = None
+    _HELD.clear()
+
+
+if hasattr(os, "register_at_fork"):
+    os.register_at_fork(after_in_child=_drop_locks_in_child)
 
 
 class RunFolder:

@@ -2,26 +2,50 @@
 
 They are drawn on a :class:`matplotlib.figure.Figure` with the Agg
 canvas, never through :mod:`matplotlib.pyplot`: pyplot's figure manager
-is of no use to a file, and a short run's pictures are most of its cost
-(importing matplotlib's figure machinery alone is about as long as the
-default scene's 1000 iterations; docs/performance.md).  Each picture is one
+is of no use to a file.  Each picture is one
 :class:`~matplotlib.collections.PolyCollection` (:func:`triclast.plot.draw_sample`),
-drawn once for all its files, its crop measured once (:func:`triclast.plot.save_all`).
+drawn once for all its files, its crop measured once (:func:`triclast.plot.render_all`).
 The same state gives the same PNG bytes.
+
+A short run's pictures cost more than its iterations: importing
+matplotlib's figure machinery alone is about half the default scene's
+whole process (docs/performance.md).  :class:`Painter` takes that off
+the run's way: a child forked as the run starts imports matplotlib and
+draws figure 1 while the parent iterates, then draws figure 2 of the
+state the parent hands it at the end, and gives both back as bytes; the
+parent writes them, through the same writer as every other file.
+
+The painter's run loop (the child's side)::
+
+    ignore SIGINT (Ctrl-C reaches the whole process group: the parent decides)
+    import matplotlib; draw figure 1 of the solid array, every format, into memory
+    read the final state from the parent (end of file: the run ended without one; exit)
+    draw figure 2 of it, every format, into memory
+    send ("ok", files) or ("error", one line) to the parent; exit
 """
 
 from __future__ import annotations
 
+import os
+import pickle
+import signal
 from collections.abc import Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING
+from types import TracebackType
+from typing import TYPE_CHECKING, Literal, cast
+
+from triclast.errors import PictureError, TriclastError
 
 if TYPE_CHECKING:
     import matplotlib.axes
 
     from triclast.state import State
 
-__all__ = ["draw", "solid_array", "loose_sample", "new_axes"]
+__all__ = ["draw", "solid_array", "loose_sample", "solid_array_files", "loose_sample_files", "new_axes", "Painter",
+           "NAMES"]
+
+#: the two pictures' file names, without the suffix
+NAMES = ("fig01_solid_array", "fig02_loose_sample")
 
 
 def new_axes(figsize: tuple[float, float] = (6, 6)) -> matplotlib.axes.Axes:
@@ -50,6 +74,76 @@ def new_axes(figsize: tuple[float, float] = (6, 6)) -> matplotlib.axes.Axes:
     return fig.add_subplot()
 
 
+def solid_array_files(solid: State, formats: Sequence[str]) -> list[bytes]:
+    """Figure 1, the solid array, drawn once, as the bytes of one file per format.
+
+    Parameters
+    ----------
+    solid : State
+        The solid array (R5).
+    formats : sequence of str
+        ``"png"``, ``"svg"``: the files' formats.
+
+    Returns
+    -------
+    list of bytes
+        One file's contents per format, in their order.
+
+    Examples
+    --------
+    >>> from triclast.state import State
+    >>> png, = solid_array_files(State.solid(2, 2), ["png"])
+    >>> png[1:4]
+    b'PNG'
+    """
+    return _picture(solid, formats, "Solid array", f"Fig. 1 - Solid array of {len(solid)} triangles.")
+
+
+def loose_sample_files(state: State, formats: Sequence[str]) -> list[bytes]:
+    """Figure 2, the loose sample after the initialisation, drawn once, as the bytes of one file per format.
+
+    Parameters
+    ----------
+    state : State
+        The sample after the initialisation (R12).
+    formats : sequence of str
+        ``"png"``, ``"svg"``: the files' formats.
+
+    Returns
+    -------
+    list of bytes
+        One file's contents per format, in their order.
+
+    Examples
+    --------
+    >>> from triclast.state import State
+    >>> png, svg = loose_sample_files(State.solid(2, 2), ["png", "svg"])
+    >>> svg.rstrip().endswith(b"</svg>")
+    True
+    """
+    return _picture(state, formats, "Loose sample", f"Fig. 2 - Generation of 'initial' sample ({len(state)} triangles).")
+
+
+def _picture(state: State, formats: Sequence[str], title: str, caption: str) -> list[bytes]:
+    if not formats:
+        return []
+    from triclast import plot
+
+    ax = plot.draw_sample(state, ax=new_axes(), color_by=None, title=title)
+    return plot.render_all(ax, list(formats), caption=caption, caption_in=None)
+
+
+def _write(paths: Sequence[Path], data: Sequence[bytes]) -> None:
+    from triclast.io import write_atomic
+
+    for path, body in zip(paths, data):
+        write_atomic(path, body)
+
+
+def _formats(paths: Sequence[Path]) -> list[str]:
+    return [Path(p).suffix.lstrip(".").lower() or "png" for p in paths]
+
+
 def solid_array(solid: State, paths: Sequence[Path]) -> None:
     """Figure 1, the solid array, into *paths* (PNG or SVG by suffix), drawn once.
 
@@ -73,7 +167,7 @@ def solid_array(solid: State, paths: Sequence[Path]) -> None:
     >>> sorted(p.name for p in d.iterdir())
     ['fig01.png', 'fig01.svg']
     """
-    _picture(solid, paths, "Solid array", f"Fig. 1 - Solid array of {len(solid)} triangles.")
+    _write(paths, solid_array_files(solid, _formats(paths)))
 
 
 def loose_sample(state: State, paths: Sequence[Path]) -> None:
@@ -99,16 +193,7 @@ def loose_sample(state: State, paths: Sequence[Path]) -> None:
     >>> [p.name for p in d.iterdir()]
     ['fig02.png']
     """
-    _picture(state, paths, "Loose sample", f"Fig. 2 - Generation of 'initial' sample ({len(state)} triangles).")
-
-
-def _picture(state: State, paths: Sequence[Path], title: str, caption: str) -> None:
-    if not paths:
-        return
-    from triclast import plot
-
-    ax = plot.draw_sample(state, ax=new_axes(), color_by=None, title=title)
-    plot.save_all(ax, list(paths), caption=caption, caption_in=None)
+    _write(paths, loose_sample_files(state, _formats(paths)))
 
 
 def draw(solid: State, state: State, fig01: Sequence[Path], fig02: Sequence[Path]) -> None:
@@ -136,3 +221,231 @@ def draw(solid: State, state: State, fig01: Sequence[Path], fig02: Sequence[Path
     """
     solid_array(solid, fig01)
     loose_sample(state, fig02)
+
+
+def _can_fork() -> bool:
+    """True where a fork is safe: ``os.fork`` exists and this process runs no other Python thread.
+
+    A thread's locks (a logging handler's, a buffered file's) would be held
+    for ever in the child; a library's native threads that register fork
+    handlers (OpenBLAS stops its own before a fork) are theirs to look after.
+    """
+    import threading
+
+    return hasattr(os, "fork") and threading.active_count() == 1
+
+
+def _read_all(fd: int) -> bytes:
+    chunks: list[bytes] = []
+    while True:
+        chunk = os.read(fd, 1 << 20)
+        if not chunk:
+            return b"".join(chunks)
+        chunks.append(chunk)
+
+
+def _write_all(fd: int, data: bytes) -> None:
+    view = memoryview(data)
+    while view:
+        view = view[os.write(fd, view):]
+
+
+def _state_rows(state: State) -> tuple[int, int, int, list[tuple[int, int, tuple[int, ...]]]]:
+    # what figure 2 draws of a state: its size, its scale, and every triangle (id, generation, integer corners)
+    # in the state's own order (which is the order of their ids: an id is never reused)
+    return state.W, state.H, state.scale, [(t.id, t.r, tuple(t.c)) for t in state]
+
+
+def _state_from_rows(rows: tuple[int, int, int, list[tuple[int, int, tuple[int, ...]]]]) -> State:
+    from triclast.kernel.triangle import Coords
+    from triclast.state import State
+
+    width, height, scale, tris = rows
+    state = State(width, height, scale=scale)
+    for tid, r, c in tris:
+        state.add(cast(Coords, c), r, tid=tid)  # what State.exact() does: the generation known, ids ascending
+    return state
+
+
+def _one_line(exc: BaseException) -> str:
+    if isinstance(exc, TriclastError):
+        return str(exc)
+    if isinstance(exc, MemoryError):
+        return "out of memory"
+    text = " ".join(str(exc).split())[:300]
+    return f"{type(exc).__name__}: {text} (a bug in triclast or matplotlib: please report it)"
+
+
+class Painter:
+    """Painter(solid, formats, fork=None)
+
+    The two pictures of a run, drawn beside it: a context manager.
+
+    On entry, where a fork is possible (``os.fork`` exists and this
+    process runs one thread) it forks a child that imports matplotlib and
+    draws figure 1 of *solid* while the caller runs; :meth:`send` hands it
+    the final state, and :meth:`files` waits for both pictures' bytes.  No
+    fork (or ``fork=False``): :meth:`files` draws both here.  The files are
+    the same bytes either way.  The child writes nothing: every file is
+    written by the caller, so a painter stopped at any moment leaves no
+    file behind; leaving the context (an error, Ctrl-C, SIGTERM) kills a
+    child still drawing and waits for it.
+
+    Parameters
+    ----------
+    solid : State
+        The solid array (figure 1).
+    formats : sequence of str
+        ``"png"``, ``"svg"``: the formats of each picture's files.
+    fork : bool, optional
+        Draw in a forked child (default: when a fork is possible).
+
+    Examples
+    --------
+    >>> from triclast.state import State
+    >>> with Painter(State.solid(2, 2), ["png"]) as painter:
+    ...     painter.send(State.solid(2, 2))        # the run's state, once it has one
+    ...     [name for name, _ in painter.files()]
+    ['fig01_solid_array.png', 'fig02_loose_sample.png']
+    """
+
+    def __init__(self, solid: State, formats: Sequence[str], fork: bool | None = None) -> None:
+        self.solid = solid
+        self.formats = list(formats)
+        self.fork = _can_fork() if fork is None else fork
+        #: the child's process id while it runs
+        self.pid: int | None = None
+        self._to_child: int | None = None
+        self._from_child: int | None = None
+        self._state: State | None = None
+
+    @property
+    def names(self) -> list[str]:
+        """The files' names, figure 1's first."""
+        return [f"{name}.{f}" for name in NAMES for f in self.formats]
+
+    def __enter__(self) -> Painter:
+        if self.fork:
+            self._start()
+        return self
+
+    def __exit__(self, etype: type[BaseException] | None, exc: BaseException | None,
+                 tb: TracebackType | None) -> Literal[False]:
+        self.stop()
+        return False
+
+    def _start(self) -> None:
+        to_child_r, to_child_w = os.pipe()
+        from_child_r, from_child_w = os.pipe()
+        try:
+            pid = os.fork()
+        except OSError:
+            # no process to be had (a limit on processes, memory): the pictures are drawn here at the end
+            for fd in (to_child_r, to_child_w, from_child_r, from_child_w):
+                os.close(fd)
+            self.fork = False
+            return
+        if pid == 0:  # pragma: no cover - the child's side (coverage sees the parent only)
+            try:
+                os.close(to_child_w)
+                os.close(from_child_r)
+                self._child(to_child_r, from_child_w)
+            finally:
+                os._exit(1)  # never back into the caller's code: that is the parent's
+        os.close(to_child_r)
+        os.close(from_child_w)
+        self.pid, self._to_child, self._from_child = pid, to_child_w, from_child_r
+
+    def _child(self, inbox: int, outbox: int) -> None:  # pragma: no cover - runs in the forked child
+        try:
+            # Ctrl-C reaches the whole foreground process group: the parent decides what it stops, and ends this
+            # process itself; SIGTERM sent to this process alone ends it at once (it holds nothing but memory)
+            signal.signal(signal.SIGINT, signal.SIG_IGN)
+            signal.signal(signal.SIGTERM, signal.SIG_DFL)
+            first = solid_array_files(self.solid, self.formats)
+            rows = _read_all(inbox)
+            if not rows:
+                os._exit(0)  # the run ended without a sample: nothing more to draw
+            second = loose_sample_files(_state_from_rows(pickle.loads(rows)), self.formats)
+            answer = pickle.dumps(("ok", first + second), protocol=pickle.HIGHEST_PROTOCOL)
+        except BaseException as exc:  # whatever it is, the parent reports it in one line
+            answer = pickle.dumps(("error", _one_line(exc)))
+        try:
+            _write_all(outbox, answer)
+        finally:
+            os._exit(0)
+
+    def send(self, state: State) -> None:
+        """Hand over the run's final state (exact integers), figure 2's: the child starts drawing it at once.
+
+        Parameters
+        ----------
+        state : State
+            The loose sample, exact (:meth:`triclast.state.State.exact`).
+        """
+        if self._to_child is None:
+            self._state = state
+            return
+        fd, self._to_child = self._to_child, None
+        try:
+            _write_all(fd, pickle.dumps(_state_rows(state), protocol=pickle.HIGHEST_PROTOCOL))
+        except BrokenPipeError:
+            pass  # the child has ended: files() reads why
+        finally:
+            os.close(fd)
+
+    def files(self) -> list[tuple[str, bytes]]:
+        """Both pictures, every format: (file name, bytes), figure 1's first; waits for the child.
+
+        Returns
+        -------
+        list of (str, bytes)
+
+        Raises
+        ------
+        PictureError
+            The child failed or was killed: one line saying why.
+        """
+        if self.pid is None:
+            if self._state is None:
+                raise PictureError("the pictures were asked for before the run's state was given (Painter.send)")
+            data = solid_array_files(self.solid, self.formats) + loose_sample_files(self._state, self.formats)
+            return list(zip(self.names, data))
+        assert self._from_child is not None  # open while the child runs
+        answer = _read_all(self._from_child)
+        status = self._reap()
+        what = " and ".join(self.names)
+        if not answer:
+            how = (f"was killed by signal {-status}" if status < 0 else f"ended with status {status}")
+            raise PictureError(f"{what} could not be drawn: the picture process {how}; "
+                               "run again, or with --no-pictures")
+        kind, body = pickle.loads(answer)
+        if kind != "ok":
+            raise PictureError(f"{what} could not be drawn: {body}; run again with --no-pictures to skip them")
+        return list(zip(self.names, body))
+
+    def _reap(self) -> int:
+        # the child's exit status (negative: the signal that killed it), its pipes closed; the pid is forgotten
+        # only once the child is reaped, so that a Ctrl-C landing in the wait still has stop() kill it
+        for name in ("_from_child", "_to_child"):
+            fd = getattr(self, name)
+            if fd is not None:
+                setattr(self, name, None)
+                os.close(fd)
+        if self.pid is None:
+            return 0
+        try:
+            _, status = os.waitpid(self.pid, 0)
+        except ChildProcessError:  # reaped by someone else (a SIGCHLD handler of the caller's)
+            status = 0
+        self.pid = None
+        return os.waitstatus_to_exitcode(status)
+
+    def stop(self) -> None:
+        """End a child still drawing (an interrupted or failed run) and wait for it; nothing if none runs."""
+        if self.pid is not None:
+            try:
+                os.kill(self.pid, signal.SIGKILL)  # it writes nothing: there is nothing for it to finish
+            except ProcessLookupError:
+                pass
+            self._reap()

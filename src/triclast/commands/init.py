@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import sys
 import time
 from typing import Any, cast
@@ -139,10 +140,9 @@ class Journals(Reporter):
             self.tape.finish(self.folder.finished("tape.csv.part", "tape.csv"))
 
 
-def pictures(folder, solid, state, svg=False):
-    exts = ["png", "svg"] if svg else ["png"]
-    sample_pictures.draw(solid, state, [folder.file(f"fig01_solid_array.{x}") for x in exts],
-                         [folder.file(f"fig02_loose_sample.{x}") for x in exts])
+def painter(scene, svg=False):
+    """The run's two pictures, drawn beside it (:class:`triclast.sample_pictures.Painter`)."""
+    return sample_pictures.Painter(scene.build_state(), ["png", "svg"] if svg else ["png"])
 
 
 #: options a resumed run takes from its checkpoint: only where to, and how loudly, may be given again
@@ -215,11 +215,13 @@ def _resume(args):
 def _run(args, folder, scene, kernel, options, sim, prof, before, journals=None):
     """The iterations still to run, then the files (a fresh run's or a resumed one's, whose *journals* are open)."""
     sim_tape = options["tape"]
-    solid = scene.build_state() if not options["no_pictures"] else None
+    # forked (when it can be) before the progress bar's thread exists: it imports matplotlib and draws figure 1
+    # while the iterations run
+    pictures = contextlib.nullcontext(None) if options["no_pictures"] else painter(scene, svg=options["svg"])
     bar = progress_bar(scene.iterations, "init", args.quiet)
     if bar and sim.iteration:
         bar.update(sim.iteration)
-    with folder:
+    with folder, pictures as paint:
         if folder.resume:
             folder.file("scene.json")  # written when the run started
         else:
@@ -264,10 +266,12 @@ def _run(args, folder, scene, kernel, options, sim, prof, before, journals=None)
         finally:
             if bar:
                 bar.close()
+        st = sim.state.exact()
+        if paint is not None:
+            paint.send(st)  # figure 2 is drawn while the files below are written
         keep(sim.iteration)
         journals.finish()
         seconds = before + time.perf_counter() - t0
-        st = sim.state.exact()
         e = measures.subsample_void_ratio(st)
         write_json(folder.file("summary.json"), {
             "iterations": sim.iteration,
@@ -285,8 +289,9 @@ def _run(args, folder, scene, kernel, options, sim, prof, before, journals=None)
             "accuracy": options["accuracy"],
             "kernel": kernel.summary(),
         })
-        if not options["no_pictures"]:
-            pictures(folder, solid, st, svg=options["svg"])
+        if paint is not None:
+            for name, data in paint.files():
+                write_atomic(folder.file(name), data)
         # complete: state.json and the files above hold everything
         (folder.path / ckpt.FILE).unlink(missing_ok=True)
     if not args.quiet:

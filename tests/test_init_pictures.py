@@ -1,0 +1,163 @@
+"""`triclast init`'s pictures drawn beside the run (sample_pictures.Painter): the files, failures, interruptions.
+
+The forked painter is exercised in child processes (``python -c``): a test
+process with other threads (pytest-xdist's) draws in process instead,
+which is the fallback these tests compare against.
+"""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+import triclast
+from triclast import sample_pictures
+from triclast.io import load_state
+from triclast.scene import Scene
+
+SMALL = ["--seed", "2", "--iterations", "30", "--nx", "4", "--ny", "4", "--quiet"]
+PICTURES = ["fig01_solid_array.png", "fig02_loose_sample.png"]
+
+pytestmark = pytest.mark.skipif(not hasattr(os, "fork"), reason="the painter forks where os.fork exists")
+
+
+def _env():
+    return dict(os.environ, PYTHONPATH=str(Path(triclast.__file__).resolve().parents[1]))
+
+
+def run_init(out, *extra, before=""):
+    """`triclast init` in a fresh one-thread process (the painter forks there); *before* runs first (a fault)."""
+    code = f"import sys\n{before}\nfrom triclast.cli import main\nsys.exit(main(sys.argv[1:]))"
+    return subprocess.run([sys.executable, "-c", code, "init", *SMALL, *extra, "--out", str(out)],
+                          capture_output=True, text=True, env=_env(), timeout=300)
+
+
+def no_temporary_files(out):
+    return [p.name for p in out.iterdir() if p.name.startswith(".")] == []
+
+
+def test_the_forked_pictures_are_the_bytes_drawn_in_process(tmp_path):
+    out = tmp_path / "run"
+    r = run_init(out, "--svg")
+    assert r.returncode == 0, r.stderr
+    solid = Scene.from_dict(json.loads((out / "scene.json").read_text())).build_state()
+    state = load_state(out / "state.json")
+    with sample_pictures.Painter(solid, ["png", "svg"], fork=False) as painter:
+        painter.send(state)
+        here = dict(painter.files())
+    assert sorted(here) == sorted(PICTURES + ["fig01_solid_array.svg", "fig02_loose_sample.svg"])
+    for name, data in here.items():
+        assert (out / name).read_bytes() == data, name
+    run = json.loads((out / "run.json").read_text())
+    assert run["status"] == "complete" and set(here) <= set(run["files"])
+    assert no_temporary_files(out)
+
+
+@pytest.mark.parametrize("fault, said", [
+    ("raise ValueError('boom')", "ValueError: boom (a bug in triclast or matplotlib: please report it)"),
+    ("os.kill(os.getpid(), signal.SIGKILL)", "the picture process was killed by signal 9"),
+])
+def test_a_failure_in_the_painter_is_one_line_a_non_zero_exit_and_no_picture(tmp_path, fault, said):
+    # figure 2 fails in the child (an error, or the child killed): the run says so in one line, exits 2, and
+    # writes no picture at all (the child writes nothing; the parent writes only what it was given whole)
+    before = ("import os, signal\nimport triclast.sample_pictures as sp\n"
+              f"def failing(state, formats):\n    {fault}\nsp.loose_sample_files = failing")
+    out = tmp_path / "run"
+    r = run_init(out, before=before)
+    assert r.returncode == 2
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("triclast: error: ") and said in lines[0], r.stderr
+    assert "Traceback" not in r.stderr
+    names = {p.name for p in out.iterdir()}
+    assert not names & set(PICTURES) and no_temporary_files(out)
+    assert json.loads((out / "run.json").read_text())["status"] == "failed"
+    assert {"state.json", "summary.json", "layers.csv"} <= names  # the run itself is whole
+
+
+def _alive_with(marker):
+    # processes whose command line names *marker* (the run's own --out: nothing else on the machine does)
+    found = []
+    for pid in os.listdir("/proc"):
+        if pid.isdigit():
+            try:
+                cmd = Path(f"/proc/{pid}/cmdline").read_bytes()
+                state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+            except OSError:
+                continue
+            if marker.encode() in cmd and state != "Z":
+                found.append(int(pid))
+    return found
+
+
+@pytest.mark.skipif(not Path("/proc/self/cmdline").exists(), reason="reads /proc")
+@pytest.mark.parametrize("how", ["SIGTERM to the run", "Ctrl-C to the process group"])
+def test_a_stop_during_the_run_ends_the_painter_and_keeps_what_robustness_promises(tmp_path, how):
+    # docs/robustness.md: SIGTERM or Ctrl-C stops init at the end of the iteration under way, with a checkpoint,
+    # state.json and layers.csv; the painter (drawing figure 1 meanwhile; Ctrl-C reaches it too) ends with the run,
+    # and no picture is written
+    out = tmp_path / "run"
+    code = "import sys\nfrom triclast.cli import main\nsys.exit(main(sys.argv[1:]))"
+    p = subprocess.Popen([sys.executable, "-c", code, "init", "--iterations", "1000000", "--quiet", "--out", str(out)],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=_env(), start_new_session=True)
+    try:
+        while not (out / "layers.csv.part").exists() and p.poll() is None:
+            time.sleep(0.05)
+        assert len(_alive_with(str(out))) == 2  # the run and its painter
+        if how.startswith("SIGTERM"):
+            p.send_signal(signal.SIGTERM)
+        else:
+            os.killpg(p.pid, signal.SIGINT)  # what a terminal's Ctrl-C does: the whole foreground group
+        _, err = p.communicate(timeout=120)
+    finally:
+        if p.poll() is None:
+            p.kill()
+            p.wait()
+    assert p.returncode == 130, err
+    run = json.loads((out / "run.json").read_text())
+    assert run["status"] == "interrupted"
+    names = {p.name for p in out.iterdir()}
+    assert {"checkpoint.json", "state.json", "layers.csv"} <= names
+    assert not names & set(PICTURES) and no_temporary_files(out)
+    assert _alive_with(str(out)) == []
+
+
+def test_a_forked_child_does_not_hold_the_folder_lock(tmp_path):
+    # the painter inherits the run folder's locked descriptor at the fork: it drops it, so that the folder is free
+    # as soon as the run releases it, whatever the child is doing
+    code = f"""
+import os, sys
+from triclast.runfolder import FolderLock
+lock = FolderLock({str(tmp_path)!r}); lock.acquire()
+r, w = os.pipe()
+up_r, up_w = os.pipe()
+pid = os.fork()
+if pid == 0:
+    ok = False
+    try:
+        os.close(w); ok = lock.fd is None
+        os.write(up_w, b"1")  # the child runs (its fork handlers have run): it is still alive, reading r
+        os.read(r, 1)
+    finally:
+        os._exit(0 if ok else 3)
+os.read(up_r, 1)
+lock.release()
+again = FolderLock({str(tmp_path)!r}); again.acquire()   # refused if the child still held the lock
+os.close(w)
+print(os.waitstatus_to_exitcode(os.waitpid(pid, 0)[1]))
+"""
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=_env(), timeout=60)
+    assert r.returncode == 0 and r.stdout.split() == ["0"], r.stderr
+
+
+def test_the_in_process_painter_needs_the_state_first():
+    from triclast.errors import PictureError
+    from triclast.state import State
+
+    with sample_pictures.Painter(State.solid(2, 2), ["png"], fork=False) as painter:
+        with pytest.raises(PictureError, match="before the run's state was given"):
+            painter.files()
