@@ -242,7 +242,6 @@ REFERENCE_TO_DO = (
     "triclast.paper.run",
     "triclast.paper.seeds",
     "triclast.plot",
-    "triclast.reporters",
     "triclast.rng",
     "triclast.runfolder",
     "triclast.scene",

@@ -35,12 +35,18 @@ Subsample = Sequence[Fraction | int | str]
 #: a triangle's coordinates (px, py, qx, qy, rx, ry): integers at the state's scale
 Coords: TypeAlias = "tuple[int, int, int, int, int, int]"
 
-#: a row of :class:`BoundaryFlow` (one pass; exact Fractions in real units)
 FlowRow = TypedDict("FlowRow", {
     "pass": int, "level": int, "stress": float | None, "fractures": int, "level_complete": bool,
     "in_top_whole": Fraction, "in_top_fragments": Fraction, "out_bottom_whole": Fraction,
     "out_bottom_fragments": Fraction, "solid": Fraction, "void_ratio": Fraction | None,
 })
+FlowRow.__doc__ = """A row of :class:`BoundaryFlow`: one pass, exact Fractions in real units (d0**2).
+
+Examples
+--------
+>>> list(FlowRow.__annotations__) == BoundaryFlow.HEADER
+True
+"""
 
 #: a column of a :class:`BoundaryFlow` row (its ``HEADER``)
 FlowKey = Literal["pass", "level", "stress", "fractures", "level_complete", "in_top_whole", "in_top_fragments",
@@ -49,16 +55,31 @@ FlowKey = Literal["pass", "level", "stress", "fractures", "level_complete", "in_
 #: one of the four flows of :attr:`BoundaryFlow.KEYS`
 _Flow = Literal["in_top_whole", "in_top_fragments", "out_bottom_whole", "out_bottom_fragments"]
 
-#: the rows of :class:`BoundaryFlow` summed over a completed level (:meth:`BoundaryFlow.by_level`)
 FlowLevel = TypedDict("FlowLevel", {
     "in_top_whole": Fraction, "in_top_fragments": Fraction, "out_bottom_whole": Fraction,
     "out_bottom_fragments": Fraction, "passes": int,
     "pass": int, "level": int, "stress": float | None, "solid": Fraction, "void_ratio": Fraction | None,
 })
+FlowLevel.__doc__ = """The rows of :class:`BoundaryFlow` summed over a completed level (:meth:`BoundaryFlow.by_level`).
+
+Examples
+--------
+>>> set(BoundaryFlow.KEYS) < set(FlowLevel.__annotations__)
+True
+"""
 
 
 class FlowStart(TypedDict):
-    """The window before the first pass (:attr:`BoundaryFlow.start`)."""
+    """The window before the first pass (:attr:`BoundaryFlow.start`): its solid area and void ratio (None when empty).
+
+    Examples
+    --------
+    >>> from triclast.scene import Scene
+    >>> flow = BoundaryFlow()
+    >>> flow.on_pass_start(Scene(nx=2, ny=2).build_simulation())
+    >>> flow.start == FlowStart(solid=Fraction(2), void_ratio=Fraction(0))
+    True
+    """
 
     solid: Fraction
     void_ratio: Fraction | None
@@ -76,7 +97,14 @@ class _Window(TypedDict):
 
 
 class Readings(TypedDict):
-    """The three readings of the void ratio of a state, its top and its surface (:meth:`VoidRatioReadings.measure`)."""
+    """The three readings of the void ratio of a state, its top and its surface (:meth:`VoidRatioReadings.measure`).
+
+    Examples
+    --------
+    >>> from triclast.state import State
+    >>> list(VoidRatioReadings().measure(State.solid(2, 2))) == list(Readings.__annotations__)
+    True
+    """
 
     top: Fraction
     surface: Fraction
@@ -85,41 +113,89 @@ class Readings(TypedDict):
     whole: Fraction | None
 
 
-#: a row of :class:`VoidRatioReadings`
 ReadingRow = TypedDict("ReadingRow", {
     "level": int | None, "pass": int, "stress": float | None,
     "top": Fraction, "surface": Fraction, "fixed": Fraction | None, "moving": Fraction | None, "whole": Fraction | None,
 })
+ReadingRow.__doc__ = """A row of :class:`VoidRatioReadings`: the :class:`Readings` of a level's state, with its level, pass and stress.
 
-#: a row of :class:`Settlement` (one pass; the first row, pass 0, before the first pass)
+Examples
+--------
+>>> list(ReadingRow.__annotations__) == VoidRatioReadings.HEADER
+True
+"""
+
 SettlementRow = TypedDict("SettlementRow", {
     "pass": int, "level": int | None, "stress": float | None, "level_complete": bool,
     "top": Fraction, "surface": Fraction, "centroid": Fraction, "whole": Fraction | None,
 })
+SettlementRow.__doc__ = """A row of :class:`Settlement`: one pass (the first row, pass 0, before the first pass).
 
-#: a row of :class:`SubsampleFractures` (one completed level)
+Examples
+--------
+>>> list(SettlementRow.__annotations__) == Settlement.HEADER
+True
+"""
+
 FractureRow = TypedDict("FractureRow", {"level": int, "pass": int, "stress": float | None, "fractures": int,
                                         "by_generation": dict[int, int]})
+FractureRow.__doc__ = """A row of :class:`SubsampleFractures`: one completed level.
 
-#: a row of :class:`GradingHistory`
+Examples
+--------
+>>> sorted(FractureRow.__annotations__)
+['by_generation', 'fractures', 'level', 'pass', 'stress']
+"""
+
 GradingRow = TypedDict("GradingRow", {"level": int | None, "pass": int, "stress": float | None,
                                       "counts": dict[int, int]})
+GradingRow.__doc__ = """A row of :class:`GradingHistory`: the sub-sample's count of each generation at a level.
+
+Examples
+--------
+>>> sorted(GradingRow.__annotations__)
+['counts', 'level', 'pass', 'stress']
+"""
 
 
 class RowsProgress(TypedDict):
-    """What a reporter's ``progress()`` gives a checkpoint (JSON-ready rows) and its ``restore()`` reads back."""
+    """What a reporter's ``progress()`` gives a checkpoint (JSON-ready rows) and its ``restore()`` reads back.
+
+    Examples
+    --------
+    >>> rep = Settlement()
+    >>> rep.restore(RowsProgress(rows=[]))
+    >>> rep.progress() == RowsProgress(rows=[])
+    True
+    """
 
     rows: list[dict[str, object]]
 
 
 class FracturesProgress(RowsProgress):
-    """:class:`RowsProgress` with the fractures of the level under way (:class:`SubsampleFractures`)."""
+    """:class:`RowsProgress` with the fractures of the level under way (:class:`SubsampleFractures`).
+
+    Examples
+    --------
+    >>> sf = SubsampleFractures()
+    >>> sf.restore(FracturesProgress(rows=[], pending=[[1, 2]]))
+    >>> sf.progress()["pending"]
+    [[1, 2]]
+    """
 
     pending: list[list[int]]
 
 
 class FlowProgress(RowsProgress):
-    """:class:`RowsProgress` with :attr:`BoundaryFlow.start`."""
+    """:class:`RowsProgress` with :attr:`BoundaryFlow.start`.
+
+    Examples
+    --------
+    >>> flow = BoundaryFlow()
+    >>> flow.restore(FlowProgress(rows=[], start={"solid": {"fraction": "3/2"}, "void_ratio": None}))
+    >>> flow.start
+    {'solid': Fraction(3, 2), 'void_ratio': None}
+    """
 
     start: dict[str, object] | None
 
@@ -166,7 +242,21 @@ class BandTracker:
         self._rebuild()
 
     def close(self) -> None:
-        """Stop following the state."""
+        """Stop following the state: its later changes no longer reach this tracker.
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> st = State.solid(2, 2)
+        >>> bt = BandTracker(st, [Fraction(0), Fraction(2)])
+        >>> bt.close(); _ = st.remove(0)
+        >>> bt.totals == bt.widths           # still the solid array's: the removal was not seen
+        True
+        """
         self.state.unwatch(self._seen)
 
     def _rebuild(self) -> None:
@@ -207,7 +297,27 @@ class BandTracker:
             self.parts[t.id] = parts
 
     def update(self) -> list[int]:
-        """Bring the totals up to date with the state; returns them."""
+        """Bring the totals up to date with the state: recompute the triangles it changed since the last call.
+
+        Only the triangles the state reports as added, removed or moved are
+        recomputed; a change of the state's scale (its epoch) rebuilds all.
+
+        Returns
+        -------
+        list of int
+            :attr:`totals`, the covered area of each band in units of
+            ``1 / (2 m**2 4**S)`` (the same list object, updated in place).
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> st = State.solid(2, 2)
+        >>> bt = BandTracker(st, [Fraction(0), Fraction(1), Fraction(2)])
+        >>> bt.update() == bt.widths                     # the solid array covers both bands
+        True
+        >>> _ = st.remove(0); [w - a for a, w in zip(bt.update(), bt.widths)]   # half a unit square gone below y = 1
+        [1, 0]
+        """
         st = self.state
         if st.epoch != self.epoch:
             self._rebuild()
@@ -229,7 +339,20 @@ class BandTracker:
         return self.totals
 
     def areas(self) -> list[Fraction]:
-        """The covered area of each band as exact Fractions (real units)."""
+        """The covered area of each band, exact (after :meth:`update`).
+
+        Returns
+        -------
+        list of fractions.Fraction
+            Covered area of each band between consecutive bounds, in d0**2.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> st = State.solid(3, 2)
+        >>> BandTracker(st, [Fraction(0), Fraction(1, 2), Fraction(2)]).areas()
+        [Fraction(3, 2), Fraction(9, 2)]
+        """
         tot = self.update()
         den = 2 * self.m * self.m * self.state.one * self.state.one
         return [Fraction(a) / den for a in tot]
@@ -241,6 +364,32 @@ class ProfileRow(Mapping[str, int | Fraction | list[Fraction] | None]):
     A read-only mapping that holds integers and makes the exact Fractions
     (porosity of each layer, the sub-sample void ratio, or None for an
     empty sub-sample) only when they are read.
+
+    Parameters
+    ----------
+    iteration : int
+        The initialisation iteration of the row (0: before the first).
+    triangles : int
+        The number of triangles then.
+    layers : list of (int, int) or None
+        Each layer's porosity as ``(numerator, denominator)``; None when
+        *covered* and *areas* are given instead.
+    e : (int, int) or None
+        The sub-sample void ratio as ``(numerator, denominator)``; None for
+        an empty sub-sample.
+    covered : list of int, optional
+        Covered area of each layer, in the unit of *areas* (with *areas*,
+        when *layers* is None).
+    areas : list of int, optional
+        The area of each layer.
+
+    Examples
+    --------
+    >>> row = ProfileRow(3, 10, None, (1, 2), covered=[3, 4], areas=[4, 4])
+    >>> row["layers"], row["subsample_e"], dict(row)["triangles"]
+    ([Fraction(1, 4), Fraction(0, 1)], Fraction(1, 2), 10)
+    >>> ProfileRow(0, 0, [(1, 1)], None)["subsample_e"] is None
+    True
     """
 
     __slots__ = ("iteration", "triangles", "_cov", "_area", "_pairs", "_e", "_cache")
@@ -289,11 +438,35 @@ class ProfileRow(Mapping[str, int | Fraction | list[Fraction] | None]):
         return f"ProfileRow({dict(self)!r})"
 
     def layer_floats(self) -> list[float]:
-        """Each layer's porosity as the float nearest to it."""
+        """Each layer's porosity as the float nearest to it (no Fraction made).
+
+        Returns
+        -------
+        list of float
+            The porosity of each layer, bottom first.
+
+        Examples
+        --------
+        >>> ProfileRow(1, 4, [(1, 4), (3, 4)], (1, 3)).layer_floats()
+        [0.25, 0.75]
+        """
         return [n / d for n, d in self._layers]
 
     def subsample_e_float(self) -> float:
-        """The sub-sample void ratio as the float nearest to it (inf for an empty sub-sample)."""
+        """The sub-sample void ratio as the float nearest to it.
+
+        Returns
+        -------
+        float
+            The void ratio; ``inf`` for an empty sub-sample (nothing covered).
+
+        Examples
+        --------
+        >>> ProfileRow(1, 4, [(1, 4)], (1, 3)).subsample_e_float() == 1 / 3
+        True
+        >>> ProfileRow(1, 0, [(1, 1)], None).subsample_e_float()
+        inf
+        """
         return float("inf") if self._e is None else self._e[0] / self._e[1]
 
 
@@ -305,6 +478,29 @@ class LayerProfile(Reporter):
     iteration 0 is the state before the first iteration.  On an exact
     state the areas are kept up to date incrementally in integers
     (:class:`BandTracker`), so a row costs what the iteration moved.
+
+    Parameters
+    ----------
+    n : int
+        The number of layers of equal height over [0, W] x [0, H] (R13: 20).
+    subsample : sequence of Fraction
+        The sub-sample's bounds (lo, hi) as fractions of H (R13: 1/10, 6/10).
+    every : int
+        A row every *every* iterations (and always the start's).
+
+    Attributes
+    ----------
+    rows : list of ProfileRow
+        The rows so far, in iteration order.
+
+    Examples
+    --------
+    >>> from triclast.scene import Scene
+    >>> prof = LayerProfile(n=3, every=2)
+    >>> sim = Scene(nx=3, ny=3, iterations=4).build_simulation(reporters=[prof])
+    >>> sim.initialise(4)
+    >>> [r["iteration"] for r in prof.rows], prof.rows[0]["layers"]
+    ([0, 2, 4], [Fraction(0, 1), Fraction(0, 1), Fraction(0, 1)])
     """
 
     needs = ("layers", "subsample")
@@ -318,7 +514,21 @@ class LayerProfile(Reporter):
         self._text: dict[tuple[int, int], str] = {}
 
     def close(self) -> None:
-        """Stop following the simulation's state (when the profile is no longer wanted)."""
+        """Stop following the simulation's state (when the profile is no longer wanted); the rows stay.
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> from triclast.scene import Scene
+        >>> prof = LayerProfile(n=2)
+        >>> sim = Scene(nx=3, ny=3, iterations=2).build_simulation(reporters=[prof])
+        >>> sim.initialise(2); prof.close()
+        >>> len(prof.rows), prof.rows[-1]["iteration"]
+        (3, 2)
+        """
         if self._tracker is not None:
             self._tracker.close()
             self._tracker = None
@@ -382,13 +592,20 @@ class LayerProfile(Reporter):
     def progress(self) -> list[list[object]]:
         """The rows so far as JSON-ready integers (what a checkpoint keeps); :meth:`restore` reads them back.
 
-        Each row is ``[iteration, triangles, [num, den] or None, [[num, den], ...]]``:
-        the sub-sample void ratio and the layers' porosities exactly.
+        Returns
+        -------
+        list of list
+            One ``[iteration, triangles, [num, den] or None, [[num, den], ...]]``
+            per row: the sub-sample void ratio and the layers' porosities exactly.
 
+        Examples
+        --------
         >>> from triclast.scene import Scene
         >>> prof = LayerProfile(4)
         >>> sim = Scene(nx=3, ny=2, iterations=2).build_simulation(reporters=[prof])
         >>> sim.initialise(2)
+        >>> prof.progress()[0]                     # not reduced: the areas' own integers
+        [0, 12, [0, 600], [[0, 300], [0, 300], [0, 300], [0, 300]]]
         >>> again = LayerProfile(4)
         >>> again.restore(prof.progress())
         >>> again.to_csv() == prof.to_csv() and [dict(r) for r in again.rows] == [dict(r) for r in prof.rows]
@@ -398,7 +615,34 @@ class LayerProfile(Reporter):
                 for r in self.rows]
 
     def restore(self, rows: Iterable[Sequence[Any]]) -> None:
-        """Take the rows of :meth:`progress` (a resumed run's profile goes on from them); ValueError if malformed."""
+        """Take the rows of :meth:`progress`: a resumed run's profile goes on from them.
+
+        Parameters
+        ----------
+        rows : iterable of sequence
+            What :meth:`progress` gave (read back from a checkpoint's JSON).
+
+        Returns
+        -------
+        None
+
+        Raises
+        ------
+        ValueError
+            When a row is malformed: not four items, a denominator <= 0, or not
+            :attr:`n` layers.
+
+        Examples
+        --------
+        >>> prof = LayerProfile(n=2)
+        >>> prof.restore([[0, 12, [0, 1], [[0, 1], [1, 4]]]])
+        >>> prof.rows[0]["layers"]
+        [Fraction(0, 1), Fraction(1, 4)]
+        >>> prof.restore([[0, 12, None, [[0, 1]]]])
+        Traceback (most recent call last):
+            ...
+        ValueError: malformed layer profile rows (a denominator <= 0 or a row of the wrong width)
+        """
         out = []
         try:
             for it, n, e, layers in rows:
@@ -412,9 +656,49 @@ class LayerProfile(Reporter):
         self.rows = out
 
     def on_start(self, sim: Simulation) -> None:
+        """Record the row of iteration 0: the state before the first iteration.
+
+        Parameters
+        ----------
+        sim : Simulation
+            The simulation that reports.
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> from triclast.scene import Scene
+        >>> prof = LayerProfile(n=2)
+        >>> sim = Scene(nx=3, ny=3).build_simulation(reporters=[prof])
+        >>> sim.start()                              # calls on_start
+        >>> len(prof.rows), prof.rows[0]["iteration"], prof.rows[0]["triangles"]
+        (1, 0, 18)
+        """
         self.rows.append(self._row(sim))
 
     def on_iteration(self, sim: Simulation) -> None:
+        """Record a row after the iteration when its number is a multiple of :attr:`every`.
+
+        Parameters
+        ----------
+        sim : Simulation
+            The simulation that reports (``sim.iteration`` the iteration just ended).
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> from triclast.scene import Scene
+        >>> prof = LayerProfile(n=2, every=3)
+        >>> sim = Scene(nx=3, ny=3, iterations=7).build_simulation(reporters=[prof])
+        >>> sim.initialise(7)
+        >>> [r["iteration"] for r in prof.rows]
+        [0, 3, 6]
+        """
         if sim.iteration % self.every == 0:
             self.rows.append(self._row(sim))
 
@@ -422,7 +706,31 @@ class LayerProfile(Reporter):
         return [r for r in self.rows if start < r.iteration <= stop]
 
     def mean_profile(self, start: int, stop: int) -> list[Fraction] | None:
-        """Mean porosity of each layer over iterations start < i <= stop (the paper's figure 4), exact."""
+        """Mean porosity of each layer over iterations start < i <= stop (the paper's figure 4), exact.
+
+        Parameters
+        ----------
+        start : int
+            The iteration after which the mean begins (excluded).
+        stop : int
+            The last iteration of the mean (included).
+
+        Returns
+        -------
+        list of fractions.Fraction or None
+            Each layer's mean porosity, bottom first; None when no row falls in
+            the range.
+
+        Examples
+        --------
+        >>> prof = LayerProfile(n=2)
+        >>> prof.restore([[0, 8, [0, 1], [[0, 1], [0, 1]]], [1, 7, [1, 7], [[0, 1], [1, 8]]],
+        ...               [2, 6, [2, 6], [[1, 8], [3, 8]]]])
+        >>> prof.mean_profile(0, 2)
+        [Fraction(1, 16), Fraction(1, 4)]
+        >>> prof.mean_profile(2, 5) is None
+        True
+        """
         sel = self._select(start, stop)
         if not sel:
             return None
@@ -439,7 +747,27 @@ class LayerProfile(Reporter):
     def subsample_porosity_sum(self, start: int, stop: int) -> Fraction:
         """The sum of the sub-sample porosity e / (1 + e) over iterations start < i <= stop, exact.
 
-        (e = (R - s) / s, so e / (1 + e) = (R - s) / R; an empty sub-sample counts as porosity 1.)
+        With e = (R - s) / s (R the sub-sample's area, s its covered area),
+        e / (1 + e) = (R - s) / R; an empty sub-sample counts as porosity 1.
+
+        Parameters
+        ----------
+        start : int
+            The iteration after which the sum begins (excluded).
+        stop : int
+            The last iteration of the sum (included).
+
+        Returns
+        -------
+        fractions.Fraction
+            The sum (0 when no row falls in the range).
+
+        Examples
+        --------
+        >>> prof = LayerProfile(n=1)
+        >>> prof.restore([[0, 8, [0, 1], [[0, 1]]], [1, 7, [1, 3], [[1, 4]]], [2, 0, None, [[1, 1]]]])
+        >>> prof.subsample_porosity_sum(0, 2)                # 1/4 (e = 1/3) + 1 (empty)
+        Fraction(5, 4)
         """
         total = Fraction(0)
         for r in self._select(start, stop):
@@ -447,7 +775,19 @@ class LayerProfile(Reporter):
         return total
 
     def csv_head(self) -> str:
-        """The CSV header line of :meth:`to_csv`: iteration, triangles, subsample_void_ratio, layer_01 ..."""
+        """The CSV header line of :meth:`to_csv`.
+
+        Returns
+        -------
+        str
+            ``iteration,triangles,subsample_void_ratio,layer_01,...``, one column
+            per layer (no newline).
+
+        Examples
+        --------
+        >>> LayerProfile(n=2).csv_head()
+        'iteration,triangles,subsample_void_ratio,layer_01,layer_02'
+        """
         n = len(self.rows[0]._layers) if self.rows else self.n
         return ",".join(["iteration", "triangles", "subsample_void_ratio"] + [f"layer_{k + 1:02d}" for k in range(n)])
 
@@ -456,6 +796,24 @@ class LayerProfile(Reporter):
 
         A run that writes its profile as it goes (``triclast init``) appends
         these, so that its file is :meth:`to_csv`'s, byte for byte.
+
+        Parameters
+        ----------
+        start : int
+            The index in :attr:`rows` of the first row to write.
+
+        Returns
+        -------
+        list of str
+            One line per row (no newlines); an empty sub-sample's void ratio is
+            ``inf``.
+
+        Examples
+        --------
+        >>> prof = LayerProfile(n=2)
+        >>> prof.restore([[0, 8, [0, 1], [[0, 1], [0, 1]]], [1, 0, None, [[1, 1], [1, 4]]]])
+        >>> prof.csv_lines(1)
+        ['1,0,inf,1.0,0.25']
         """
         text = self._text  # (num, den) -> its float's text: a profile repeats few values, and repr is the cost
 
@@ -473,7 +831,21 @@ class LayerProfile(Reporter):
         return out
 
     def to_csv(self) -> str:
-        """The rows as CSV text: iteration, triangles, subsample_void_ratio, layer_01 ... (floats that round-trip)."""
+        """The rows as CSV text: iteration, triangles, subsample_void_ratio, layer_01 ... (floats that round-trip).
+
+        Returns
+        -------
+        str
+            :meth:`csv_head` and :meth:`csv_lines`, each line ended by a newline.
+
+        Examples
+        --------
+        >>> prof = LayerProfile(n=1)
+        >>> prof.restore([[0, 8, [1, 2], [[1, 8]]]])
+        >>> print(prof.to_csv(), end="")
+        iteration,triangles,subsample_void_ratio,layer_01
+        0,8,0.5,0.125
+        """
         return "\n".join([self.csv_head(), *self.csv_lines()]) + "\n"
 
 
@@ -508,10 +880,15 @@ class BoundaryFlow(Reporter):
     fragments that moved, and the children of the pass's splits, which
     start where their parent was).
 
-    Rows (one per pass, exact Fractions in real units):
+    Rows (:class:`FlowRow`, one per pass, exact Fractions in real units):
     ``{"pass", "level", "stress", "fractures", "in_top_whole", "in_top_fragments",
     "out_bottom_whole", "out_bottom_fragments", "solid", "void_ratio", "level_complete"}``,
     ``solid`` the window's covered area after the pass.
+
+    Parameters
+    ----------
+    subsample : sequence of Fraction
+        The window's bounds (lo, hi) as fractions of H (R13: 1/10, 6/10).
 
     Examples
     --------
@@ -548,6 +925,29 @@ class BoundaryFlow(Reporter):
                 "above_hi": above_hi, "whole": whole}
 
     def on_pass_start(self, sim: Simulation) -> None:
+        """Measure the window before the pass (the first pass after a start or a resume; later ones reuse the last pass's end).
+
+        The first time, :attr:`start` is set too: the window's solid area and
+        void ratio before the first pass.
+
+        Parameters
+        ----------
+        sim : Simulation
+            The simulation that reports.
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> from triclast.scene import Scene
+        >>> flow = BoundaryFlow()
+        >>> sim = Scene(nx=3, ny=3).build_simulation()
+        >>> flow.on_pass_start(sim)
+        >>> flow.start["solid"], flow.start["void_ratio"]          # the solid array fills [0.3, 1.8] x [0, 3]
+        (Fraction(9, 2), Fraction(0, 1))
+        """
         if self._before is None:  # the first pass, or the first after a resume (restore keeps the start)
             st = sim.state.exact()
             self._before = self._measure(st)
@@ -557,6 +957,30 @@ class BoundaryFlow(Reporter):
                 self.start = {"solid": s, "void_ratio": (w - s) / s if s else None}
 
     def on_pass(self, sim: Simulation, summary: PassSummary) -> None:
+        """Add the pass's row: the flows through both bounds, split into whole triangles and fragments.
+
+        Parameters
+        ----------
+        sim : Simulation
+            The simulation that reports; its state is measured after the pass.
+        summary : PassSummary
+            The pass's number, level, stress, fractures and whether it completed
+            its level (R18).
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> from triclast.scene import Scene
+        >>> flow = BoundaryFlow()
+        >>> sim = Scene(nx=3, ny=3, iterations=6, m=3, a=3).build_simulation(reporters=[flow])
+        >>> sim.initialise(6); sim.compress(2)
+        'passes'
+        >>> [(r["pass"], r["fractures"], r["level_complete"]) for r in flow.rows]
+        [(1, 1, False), (2, 0, True)]
+        """
         from triclast.kernel.area import area_below
 
         st = sim.state.exact()
@@ -596,19 +1020,75 @@ class BoundaryFlow(Reporter):
 
         The state at the end of the last pass is not kept: a resumed run
         measures it again from the state it continues from.
+
+        Returns
+        -------
+        FlowProgress
+            ``{"rows": [...], "start": {...} or None}``, Fractions encoded as
+            :func:`triclast.effects.ramp.encode_point` writes them.
+
+        Examples
+        --------
+        >>> import json
+        >>> from triclast.scene import Scene
+        >>> flow = BoundaryFlow()
+        >>> sim = Scene(nx=3, ny=3, iterations=6, m=3, a=3).build_simulation(reporters=[flow])
+        >>> sim.initialise(6); sim.compress(2)
+        'passes'
+        >>> again = BoundaryFlow()
+        >>> again.restore(json.loads(json.dumps(flow.progress())))
+        >>> again.rows == flow.rows and again.start == flow.start
+        True
         """
         return {"rows": [encode_point(r) for r in self.rows],
                 "start": encode_point(self.start) if self.start is not None else None}
 
     def restore(self, progress: FlowProgress) -> None:
-        """Continue from what :meth:`progress` wrote (a checkpoint)."""
+        """Continue from what :meth:`progress` wrote (a checkpoint).
+
+        Parameters
+        ----------
+        progress : FlowProgress
+            What :meth:`progress` gave, read back.
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> flow = BoundaryFlow()
+        >>> flow.restore({"rows": [], "start": None})
+        >>> flow.rows, flow.start
+        ([], None)
+        """
         # what progress() wrote of FlowRows and the FlowStart (the checkpoint's hash vouches for it)
         self.rows = [cast(FlowRow, decode_point(r)) for r in progress["rows"]]
         self.start = cast(FlowStart, decode_point(progress["start"])) if progress["start"] is not None else None
         self._before = None
 
     def by_level(self) -> list[FlowLevel]:
-        """The rows summed over each completed level (one dict per level, the flows and the last pass's numbers)."""
+        """The rows summed over each completed level (R18): the flows, and the last pass's numbers.
+
+        Passes after the last completed level (a level under way) are left out.
+
+        Returns
+        -------
+        list of FlowLevel
+            One dict per completed level: the four flows summed over its
+            passes, ``passes``, and ``pass``, ``level``, ``stress``, ``solid``,
+            ``void_ratio`` of its last pass.
+
+        Examples
+        --------
+        >>> from triclast.scene import Scene
+        >>> flow = BoundaryFlow()
+        >>> sim = Scene(nx=3, ny=3, iterations=6, m=3, a=3).build_simulation(reporters=[flow])
+        >>> sim.initialise(6); sim.compress(3)
+        'passes'
+        >>> [(lv["level"], lv["pass"], lv["passes"]) for lv in flow.by_level()]
+        [(0, 2, 2), (1, 3, 1)]
+        """
         out: list[FlowLevel] = []
         acc: dict[_Flow, Fraction] | None = None
         passes = 0
@@ -631,7 +1111,25 @@ class BoundaryFlow(Reporter):
     HEADER: list[FlowKey] = ["pass", "level", "stress", "fractures", "level_complete", *KEYS, "solid", "void_ratio"]
 
     def to_csv(self) -> str:
-        """The rows as CSV text (areas in d0^2 as floats that round-trip; the exact sums stay in ``rows``)."""
+        """The rows as CSV text (areas in d0^2 as floats that round-trip; the exact sums stay in ``rows``).
+
+        Returns
+        -------
+        str
+            A header line (:attr:`HEADER`) and one line per pass; booleans
+            ``true``/``false``, an empty cell for None.
+
+        Examples
+        --------
+        >>> from triclast.scene import Scene
+        >>> flow = BoundaryFlow()
+        >>> sim = Scene(nx=3, ny=3, iterations=6, m=3, a=3).build_simulation(reporters=[flow])
+        >>> sim.initialise(6); sim.compress(2)
+        'passes'
+        >>> lines = flow.to_csv().splitlines()
+        >>> lines[0].split(",")[:5], lines[2].split(",")[:5]
+        (['pass', 'level', 'stress', 'fractures', 'level_complete'], ['2', '0', '0.41991103837834776', '0', 'true'])
+        """
         out = [",".join(self.HEADER)]
         for r in self.rows:
             cells = []
@@ -665,9 +1163,15 @@ class VoidRatioReadings(Reporter):
     ``whole``
         [0, W] x [0, h]: the whole sample below its surface.
 
-    Rows: ``{"level", "pass", "stress", "top", "surface", "fixed", "moving",
-    "whole"}``, exact Fractions (``top`` the highest point of all); the
-    first row (level None, pass 0) is the state before the first pass.
+    Rows (:class:`ReadingRow`): ``{"level", "pass", "stress", "top", "surface",
+    "fixed", "moving", "whole"}``, exact Fractions (``top`` the highest point
+    of all); the first row (level None, pass 0) is the state before the
+    first pass.
+
+    Parameters
+    ----------
+    subsample : sequence of Fraction
+        The bounds (lo, hi) as fractions of the height (R13: 1/10, 6/10).
 
     Examples
     --------
@@ -687,7 +1191,29 @@ class VoidRatioReadings(Reporter):
         self.rows: list[ReadingRow] = []
 
     def measure(self, st: State, surface: Fraction | None = None) -> Readings:
-        """{"top", "surface", "fixed", "moving", "whole"} of the state *st* (exact; *surface*: its surface height, when known)."""
+        """The three readings of the state *st*, its highest point and its surface, exact.
+
+        Parameters
+        ----------
+        st : State
+            The state to measure (an exact copy is measured when its kernel's
+            numbers are not exact).
+        surface : fractions.Fraction, optional
+            Its surface height when known already (a :class:`Settlement`
+            measured it); None measures it.
+
+        Returns
+        -------
+        Readings
+            ``{"top", "surface", "fixed", "moving", "whole"}``; a reading whose
+            region holds no solid is None.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> VoidRatioReadings().measure(State.solid(3, 2))
+        {'top': Fraction(2, 1), 'surface': Fraction(2, 1), 'fixed': Fraction(0, 1), 'moving': Fraction(0, 1), 'whole': Fraction(0, 1)}
+        """
         from triclast.measures import solid_below_each, surface_height
 
         st = st.exact()
@@ -715,6 +1241,26 @@ class VoidRatioReadings(Reporter):
         return None
 
     def on_pass_start(self, sim: Simulation) -> None:
+        """Record the first row (level None, pass 0) before the first pass; later passes record nothing here.
+
+        Parameters
+        ----------
+        sim : Simulation
+            The simulation that reports.
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> from triclast.scene import Scene
+        >>> rd = VoidRatioReadings()
+        >>> sim = Scene(nx=3, ny=3).build_simulation()
+        >>> rd.on_pass_start(sim); rd.on_pass_start(sim)
+        >>> len(rd.rows), rd.rows[0]["level"], rd.rows[0]["fixed"]
+        (1, None, Fraction(0, 1))
+        """
         if not self.rows:
             self.rows.append({"level": None, "pass": 0, "stress": None,
                               **self.measure(sim.state, self._known_surface(sim, 0))})
@@ -722,16 +1268,77 @@ class VoidRatioReadings(Reporter):
     def on_pass(self, sim: Simulation, summary: PassSummary) -> None:
         # the state of a completed level's point (recorded here, not in on_level, so that a
         # checkpoint written after this pass holds it)
+        """Record a row when the pass completed a level (R18), from the state after it.
+
+        Parameters
+        ----------
+        sim : Simulation
+            The simulation that reports.
+        summary : PassSummary
+            The pass's number, level, stress and whether it completed its level.
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> from triclast.scene import Scene
+        >>> rd = VoidRatioReadings()
+        >>> sim = Scene(nx=3, ny=3, iterations=6, m=3, a=3).build_simulation(reporters=[rd])
+        >>> sim.initialise(6); sim.compress(3)
+        'passes'
+        >>> [(r["level"], r["pass"]) for r in rd.rows]       # pass 1 completed no level
+        [(None, 0), (0, 2), (1, 3)]
+        """
         if summary["level_complete"]:
             self.rows.append({"level": summary["level"], "pass": summary["pass"], "stress": summary["stress"],
                               **self.measure(sim.state, self._known_surface(sim, summary["pass"]))})
 
     def progress(self) -> RowsProgress:
-        """The rows as JSON-ready data, for a checkpoint (:meth:`restore` reads it back)."""
+        """The rows as JSON-ready data, for a checkpoint (:meth:`restore` reads it back).
+
+        Returns
+        -------
+        RowsProgress
+            ``{"rows": [...]}``, Fractions encoded by :func:`triclast.effects.ramp.encode_point`.
+
+        Examples
+        --------
+        >>> import json
+        >>> from triclast.scene import Scene
+        >>> rd = VoidRatioReadings()
+        >>> sim = Scene(nx=3, ny=3, iterations=6, m=3, a=3).build_simulation(reporters=[rd])
+        >>> sim.initialise(6); sim.compress(2)
+        'passes'
+        >>> again = VoidRatioReadings()
+        >>> again.restore(json.loads(json.dumps(rd.progress())))
+        >>> again.rows == rd.rows
+        True
+        """
         return {"rows": [encode_point(r) for r in self.rows]}
 
     def restore(self, progress: RowsProgress) -> None:
-        """Continue from what :meth:`progress` wrote (a checkpoint)."""
+        """Continue from what :meth:`progress` wrote (a checkpoint).
+
+        Parameters
+        ----------
+        progress : RowsProgress
+            What :meth:`progress` gave, read back.
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> rd = VoidRatioReadings()
+        >>> row = {"level": None, "pass": 0, "stress": None, **rd.measure(State.solid(3, 2))}
+        >>> rd.restore({"rows": [encode_point(row)]})
+        >>> rd.rows == [row]
+        True
+        """
         # what progress() wrote of ReadingRows (the checkpoint's hash vouches for it)
         self.rows = [cast(ReadingRow, decode_point(r)) for r in progress["rows"]]
 
@@ -739,7 +1346,22 @@ class VoidRatioReadings(Reporter):
         "level", "pass", "stress", "top", "surface", "fixed", "moving", "whole"]
 
     def to_csv(self) -> str:
-        """The rows as CSV text (floats that round-trip; empty cells for None)."""
+        """The rows as CSV text (floats that round-trip; empty cells for None).
+
+        Returns
+        -------
+        str
+            A header line (:attr:`HEADER`) and one line per row.
+
+        Examples
+        --------
+        >>> from triclast.scene import Scene
+        >>> rd = VoidRatioReadings()
+        >>> rd.on_pass_start(Scene(nx=3, ny=3).build_simulation())
+        >>> print(rd.to_csv(), end="")
+        level,pass,stress,top,surface,fixed,moving,whole
+        ,0,,3.0,3.0,0.0,0.0,0.0
+        """
         out = [",".join(self.HEADER)]
         for r in self.rows:
             out.append(",".join(_cell(r[k]) for k in self.HEADER))
@@ -754,8 +1376,13 @@ def _cell(v: object) -> str:
 class GradingHistory(Reporter):
     """Triangles of each generation in the sub-sample (by centroid, as :func:`triclast.measures.grading`) at every level.
 
-    Rows: ``{"level", "pass", "stress", "counts": {r: n}}``; the first row
-    (pass 0) is the state before the first pass.
+    Rows (:class:`GradingRow`): ``{"level", "pass", "stress", "counts": {r: n}}``;
+    the first row (pass 0) is the state before the first pass.
+
+    Parameters
+    ----------
+    subsample : sequence of Fraction
+        The sub-sample's bounds (lo, hi) as fractions of H (R13: 1/10, 6/10).
 
     Examples
     --------
@@ -775,6 +1402,24 @@ class GradingHistory(Reporter):
         self.rows: list[GradingRow] = []
 
     def counts(self, st: State) -> dict[int, int]:
+        """The sub-sample's triangles of each generation in the state *st* (:func:`triclast.measures.generation_counts`).
+
+        Parameters
+        ----------
+        st : State
+            The state (an exact copy is counted when its kernel's numbers are not exact).
+
+        Returns
+        -------
+        dict of int to int
+            Generation r -> number of triangles whose centroid lies in the sub-sample.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> GradingHistory().counts(State.solid(2, 10))           # rows 1 to 5 of 10: 5 x 2 x 2
+        {0: 20}
+        """
         from triclast import measures
 
         st = st.exact()
@@ -782,25 +1427,121 @@ class GradingHistory(Reporter):
         return measures.generation_counts(st, measures.subsample(st, lo, hi))[0]
 
     def on_pass_start(self, sim: Simulation) -> None:
+        """Record the first row (pass 0) before the first pass; later passes record nothing here.
+
+        Parameters
+        ----------
+        sim : Simulation
+            The simulation that reports.
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> from triclast.scene import Scene
+        >>> gh = GradingHistory()
+        >>> gh.on_pass_start(Scene(nx=3, ny=10).build_simulation())
+        >>> gh.rows
+        [{'level': None, 'pass': 0, 'stress': None, 'counts': {0: 30}}]
+        """
         if not self.rows:
             self.rows.append({"level": None, "pass": 0, "stress": None, "counts": self.counts(sim.state)})
 
     def on_pass(self, sim: Simulation, summary: PassSummary) -> None:
+        """Record a row when the pass completed a level (R18), from the state after it.
+
+        Parameters
+        ----------
+        sim : Simulation
+            The simulation that reports.
+        summary : PassSummary
+            The pass's number, level, stress and whether it completed its level.
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> from triclast.scene import Scene
+        >>> gh = GradingHistory()
+        >>> sim = Scene(nx=3, ny=3, iterations=6, m=3, a=3).build_simulation(reporters=[gh])
+        >>> sim.initialise(6); sim.compress(2)
+        'passes'
+        >>> [(r["pass"], r["counts"]) for r in gh.rows]    # the first fracture made two fragments
+        [(0, {0: 9}), (2, {0: 8, 1: 1})]
+        """
         if summary["level_complete"]:
             self.rows.append({"level": summary["level"], "pass": summary["pass"], "stress": summary["stress"],
                               "counts": self.counts(sim.state)})
 
     def progress(self) -> RowsProgress:
-        """The rows as JSON-ready data, for a checkpoint (:meth:`restore` reads it back)."""
+        """The rows as JSON-ready data, for a checkpoint (:meth:`restore` reads it back).
+
+        Returns
+        -------
+        RowsProgress
+            ``{"rows": [...]}``, encoded by :func:`triclast.effects.ramp.encode_point`.
+
+        Examples
+        --------
+        >>> import json
+        >>> from triclast.scene import Scene
+        >>> gh = GradingHistory()
+        >>> sim = Scene(nx=3, ny=3, iterations=6, m=3, a=3).build_simulation(reporters=[gh])
+        >>> sim.initialise(6); sim.compress(2)
+        'passes'
+        >>> again = GradingHistory()
+        >>> again.restore(json.loads(json.dumps(gh.progress())))
+        >>> again.rows == gh.rows
+        True
+        """
         return {"rows": [encode_point(r) for r in self.rows]}
 
     def restore(self, progress: RowsProgress) -> None:
-        """Continue from what :meth:`progress` wrote (a checkpoint)."""
+        """Continue from what :meth:`progress` wrote (a checkpoint).
+
+        Parameters
+        ----------
+        progress : RowsProgress
+            What :meth:`progress` gave, read back.
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> gh = GradingHistory()
+        >>> row = {"level": 0, "pass": 2, "stress": 0.5, "counts": {0: 8, 1: 2}}
+        >>> gh.restore({"rows": [encode_point(row)]})
+        >>> gh.rows == [row]
+        True
+        """
         # what progress() wrote of GradingRows (the checkpoint's hash vouches for it)
         self.rows = [cast(GradingRow, decode_point(r)) for r in progress["rows"]]
 
     def to_csv(self) -> str:
-        """CSV text: level, pass, stress, n_r0, n_r1, ... (the first row, pass 0, before the first pass)."""
+        """CSV text: level, pass, stress, n_r0, n_r1, ... (the first row, pass 0, before the first pass).
+
+        Returns
+        -------
+        str
+            A header line with one ``n_r`` column per generation up to the
+            highest seen, and one line per row (0 for a generation absent).
+
+        Examples
+        --------
+        >>> gh = GradingHistory()
+        >>> gh.restore({"rows": [encode_point({"level": None, "pass": 0, "stress": None, "counts": {0: 9}}),
+        ...                      encode_point({"level": 0, "pass": 2, "stress": 0.5, "counts": {0: 8, 1: 2}})]})
+        >>> print(gh.to_csv(), end="")
+        level,pass,stress,n_r0,n_r1
+        ,0,,9,0
+        0,2,0.5,8,2
+        """
         top = max((r for row in self.rows for r in row["counts"]), default=-1)
         head = ["level", "pass", "stress"] + [f"n_r{r}" for r in range(top + 1)]
         out = [",".join(head)]
@@ -846,7 +1587,27 @@ class Settlement(Reporter):
 
     @staticmethod
     def measure(st: State) -> dict[str, Fraction | None]:
-        """{"top", "surface", "centroid", "whole"} of the state *st* (exact: :func:`triclast.measures.settlement`)."""
+        """The settlement measures of the state *st*, exact (:func:`triclast.measures.settlement`).
+
+        Parameters
+        ----------
+        st : State
+            The state to measure.
+
+        Returns
+        -------
+        dict of str to Fraction or None
+            ``{"top", "surface", "centroid", "whole"}``: the highest point, the
+            mean surface height, the height of the solid's centroid, and the
+            void ratio below the surface (None for an empty sample).
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> m = Settlement.measure(State.solid(3, 2))
+        >>> m["top"], m["surface"], m["centroid"], m["whole"]
+        (Fraction(2, 1), Fraction(2, 1), Fraction(1, 1), Fraction(0, 1))
+        """
         from triclast.measures import settlement
 
         return settlement(st)
@@ -859,19 +1620,98 @@ class Settlement(Reporter):
                 "top": top, "surface": surface, "centroid": centroid, "whole": m["whole"]}
 
     def on_pass_start(self, sim: Simulation) -> None:
+        """Record the first row (pass 0, level None) before the first pass; later passes record nothing here.
+
+        Parameters
+        ----------
+        sim : Simulation
+            The simulation that reports.
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> from triclast.scene import Scene
+        >>> rep = Settlement()
+        >>> sim = Scene(nx=3, ny=3).build_simulation()
+        >>> rep.on_pass_start(sim); rep.on_pass_start(sim)
+        >>> len(rep.rows), rep.rows[0]["centroid"]
+        (1, Fraction(3, 2))
+        """
         if not self.rows:
             self.rows.append(self._row(sim.state, 0, None, None, False))
 
     def on_pass(self, sim: Simulation, summary: PassSummary) -> None:
+        """Record the pass's row, from the state after it.
+
+        Parameters
+        ----------
+        sim : Simulation
+            The simulation that reports.
+        summary : PassSummary
+            The pass's number, level, stress and whether it completed its level.
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> from triclast.scene import Scene
+        >>> rep = Settlement()
+        >>> sim = Scene(nx=3, ny=3, iterations=6, m=3, a=3).build_simulation(reporters=[rep])
+        >>> sim.initialise(6); sim.compress(2)
+        'passes'
+        >>> [(r["pass"], r["level_complete"]) for r in rep.rows]
+        [(0, False), (1, False), (2, True)]
+        """
         self.rows.append(self._row(sim.state, summary["pass"], summary["level"], summary["stress"],
                                    summary["level_complete"]))
 
     def progress(self) -> RowsProgress:
-        """The rows as JSON-ready data, for a checkpoint (:meth:`restore` reads it back)."""
+        """The rows as JSON-ready data, for a checkpoint (:meth:`restore` reads it back).
+
+        Returns
+        -------
+        RowsProgress
+            ``{"rows": [...]}``, encoded by :func:`triclast.effects.ramp.encode_point`.
+
+        Examples
+        --------
+        >>> import json
+        >>> from triclast.scene import Scene
+        >>> rep = Settlement()
+        >>> sim = Scene(nx=3, ny=3, iterations=6, m=3, a=3).build_simulation(reporters=[rep])
+        >>> sim.initialise(6); sim.compress(2)
+        'passes'
+        >>> again = Settlement()
+        >>> again.restore(json.loads(json.dumps(rep.progress())))
+        >>> again.rows == rep.rows
+        True
+        """
         return {"rows": [encode_point(r) for r in self.rows]}
 
     def restore(self, progress: RowsProgress) -> None:
-        """Continue from what :meth:`progress` wrote (a checkpoint)."""
+        """Continue from what :meth:`progress` wrote (a checkpoint).
+
+        Parameters
+        ----------
+        progress : RowsProgress
+            What :meth:`progress` gave, read back.
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> rep = Settlement()
+        >>> rep.restore({"rows": []})
+        >>> rep.rows
+        []
+        """
         # what progress() wrote of SettlementRows (the checkpoint's hash vouches for it)
         self.rows = [cast(SettlementRow, decode_point(r)) for r in progress["rows"]]
 
@@ -879,7 +1719,22 @@ class Settlement(Reporter):
         "pass", "level", "stress", "level_complete", "top", "surface", "centroid", "whole"]
 
     def to_csv(self) -> str:
-        """The rows as CSV text (floats that round-trip; empty cells for None)."""
+        """The rows as CSV text (floats that round-trip; empty cells for None).
+
+        Returns
+        -------
+        str
+            A header line (:attr:`HEADER`) and one line per row.
+
+        Examples
+        --------
+        >>> from triclast.scene import Scene
+        >>> rep = Settlement()
+        >>> rep.on_pass_start(Scene(nx=3, ny=3).build_simulation())
+        >>> print(rep.to_csv(), end="")
+        pass,level,stress,level_complete,top,surface,centroid,whole
+        0,,,false,3.0,3.0,1.5,0.0
+        """
         out = [",".join(self.HEADER)]
         for r in self.rows:
             out.append(",".join("true" if r[k] is True else "false" if r[k] is False else _cell(r[k]) for k in self.HEADER))
@@ -895,8 +1750,13 @@ class SubsampleFractures(Reporter):
     a compression (R17), so the triangles present at a pass's start and
     gone at its end are exactly the pass's fractures.
 
-    Rows (one per completed level): ``{"level", "pass", "stress",
-    "fractures", "by_generation": {r: count}}``.
+    Rows (:class:`FractureRow`, one per completed level): ``{"level", "pass",
+    "stress", "fractures", "by_generation": {r: count}}``.
+
+    Parameters
+    ----------
+    subsample : sequence of Fraction
+        The sub-sample's bounds (lo, hi) as fractions of H (R13: 1/10, 6/10).
 
     Examples
     --------
@@ -919,6 +1779,28 @@ class SubsampleFractures(Reporter):
         self._inside: dict[int, int] | None = None
 
     def on_pass_start(self, sim: Simulation) -> None:
+        """Note the sub-sample's triangles (id and generation) at the pass start.
+
+        Parameters
+        ----------
+        sim : Simulation
+            The simulation that reports.
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> from triclast.scene import Scene
+        >>> sf = SubsampleFractures()
+        >>> sim = Scene(nx=3, ny=10).build_simulation()
+        >>> sf.on_pass_start(sim)
+        >>> sf.on_pass(sim, {"pass": 1, "level": 0, "stress": 1.0, "fractures": 0, "triangles": 60,
+        ...                  "level_complete": True})                # nothing broke
+        >>> sf.rows[0]["fractures"], sf.rows[0]["by_generation"]
+        (0, {})
+        """
         st = sim.state.exact()
         lo, hi = (v * st.H for v in self.subsample)
         one3 = 3 * st.one
@@ -933,6 +1815,29 @@ class SubsampleFractures(Reporter):
         self._inside = inside
 
     def on_pass(self, sim: Simulation, summary: PassSummary) -> None:
+        """Count the pass's fractures among the triangles noted at its start; a row when the pass completed a level (R18).
+
+        Parameters
+        ----------
+        sim : Simulation
+            The simulation that reports.
+        summary : PassSummary
+            The pass's number, level, stress and whether it completed its level.
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> from triclast.scene import Scene
+        >>> sf = SubsampleFractures()
+        >>> sim = Scene(nx=3, ny=3, iterations=6, m=3, a=3).build_simulation(reporters=[sf])
+        >>> sim.initialise(6); sim.compress(2)
+        'passes'
+        >>> sf.rows                           # the first pass's fracture, counted at the level's end
+        [{'level': 0, 'pass': 2, 'stress': 0.41991103837834776, 'fractures': 1, 'by_generation': {0: 1}}]
+        """
         assert self._inside is not None  # on_pass_start recorded it
         st = sim.state
         for tid, r in self._inside.items():
@@ -946,17 +1851,68 @@ class SubsampleFractures(Reporter):
             self._pending = {}
 
     def progress(self) -> FracturesProgress:
-        """The rows and the level under way as JSON-ready data, for a checkpoint (:meth:`restore` reads it back)."""
+        """The rows and the level under way as JSON-ready data, for a checkpoint (:meth:`restore` reads it back).
+
+        Returns
+        -------
+        FracturesProgress
+            ``{"rows": [...], "pending": [[r, count], ...]}``: the fractures of
+            the level under way by generation.
+
+        Examples
+        --------
+        >>> import json
+        >>> from triclast.scene import Scene
+        >>> sf = SubsampleFractures()
+        >>> sim = Scene(nx=3, ny=3, iterations=6, m=3, a=3).build_simulation(reporters=[sf])
+        >>> sim.initialise(6); sim.compress(1)
+        'passes'
+        >>> sf.progress()                     # the level is under way: its fracture is pending
+        {'rows': [], 'pending': [[0, 1]]}
+        """
         return {"rows": [encode_point(r) for r in self.rows], "pending": [[r, n] for r, n in self._pending.items()]}
 
     def restore(self, progress: FracturesProgress) -> None:
-        """Continue from what :meth:`progress` wrote (a checkpoint)."""
+        """Continue from what :meth:`progress` wrote (a checkpoint).
+
+        Parameters
+        ----------
+        progress : FracturesProgress
+            What :meth:`progress` gave, read back.
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> sf = SubsampleFractures()
+        >>> sf.restore({"rows": [], "pending": [[0, 1]]})
+        >>> sf.progress()
+        {'rows': [], 'pending': [[0, 1]]}
+        """
         # what progress() wrote of FractureRows (the checkpoint's hash vouches for it)
         self.rows = [cast(FractureRow, decode_point(r)) for r in progress["rows"]]
         self._pending = {int(r): int(n) for r, n in progress["pending"]}
 
     def to_csv(self) -> str:
-        """CSV text: level, pass, stress, fractures, f_r0, f_r1, ... (the sub-sample's fractures of each generation)."""
+        """CSV text: level, pass, stress, fractures, f_r0, f_r1, ... (the sub-sample's fractures of each generation).
+
+        Returns
+        -------
+        str
+            A header line with one ``f_r`` column per generation up to the
+            highest seen, and one line per completed level.
+
+        Examples
+        --------
+        >>> sf = SubsampleFractures()
+        >>> sf.restore({"rows": [encode_point({"level": 0, "pass": 2, "stress": 0.5, "fractures": 3,
+        ...                                    "by_generation": {0: 1, 2: 2}})], "pending": []})
+        >>> print(sf.to_csv(), end="")
+        level,pass,stress,fractures,f_r0,f_r1,f_r2
+        0,2,0.5,3,1,0,2
+        """
         top = max((r for row in self.rows for r in row["by_generation"]), default=-1)
         head = ["level", "pass", "stress", "fractures"] + [f"f_r{r}" for r in range(top + 1)]
         out = [",".join(head)]
@@ -1011,6 +1967,32 @@ class LoadShares(Reporter):
         self.rows: list[dict[str, object]] = []
 
     def on_pass(self, sim: Simulation, summary: PassSummary) -> None:
+        """Record the pass's row from the fracture effect's load paths (R22-R26) at the pass start.
+
+        Nothing is recorded when the simulation has no fracture effect or it
+        kept no load paths.
+
+        Parameters
+        ----------
+        sim : Simulation
+            The simulation that reports.
+        summary : PassSummary
+            The pass's number, level and stress.
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> from triclast.scene import Scene
+        >>> rep = LoadShares()
+        >>> sim = Scene(nx=3, ny=3, iterations=6, m=3, a=3).build_simulation(reporters=[rep])
+        >>> sim.initialise(6); sim.compress(2)
+        'passes'
+        >>> [(r["pass"], r["triangles"], r["fractures"]) for r in rep.rows]
+        [(1, 12, 1), (2, 13, 0)]
+        """
         fr = sim.effect("fracture")
         if fr is None or fr.loads is None:
             return
@@ -1029,15 +2011,68 @@ class LoadShares(Reporter):
         })
 
     def progress(self) -> RowsProgress:
-        """The rows as JSON-ready data, for a checkpoint (:meth:`restore` reads it back)."""
+        """The rows as JSON-ready data, for a checkpoint (:meth:`restore` reads it back).
+
+        Returns
+        -------
+        RowsProgress
+            ``{"rows": [...]}``, encoded by :func:`triclast.effects.ramp.encode_point`.
+
+        Examples
+        --------
+        >>> import json
+        >>> from triclast.scene import Scene
+        >>> rep = LoadShares()
+        >>> sim = Scene(nx=3, ny=3, iterations=6, m=3, a=3).build_simulation(reporters=[rep])
+        >>> sim.initialise(6); sim.compress(2)
+        'passes'
+        >>> again = LoadShares()
+        >>> again.restore(json.loads(json.dumps(rep.progress())))
+        >>> again.rows == rep.rows
+        True
+        """
         return {"rows": [encode_point(r) for r in self.rows]}
 
     def restore(self, progress: RowsProgress) -> None:
-        """Continue from what :meth:`progress` wrote (a checkpoint)."""
+        """Continue from what :meth:`progress` wrote (a checkpoint).
+
+        Parameters
+        ----------
+        progress : RowsProgress
+            What :meth:`progress` gave, read back.
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> rep = LoadShares()
+        >>> rep.restore({"rows": [{"pass": 1, "fractures": 0}]})
+        >>> rep.rows
+        [{'pass': 1, 'fractures': 0}]
+        """
         self.rows = [dict(decode_point(r)) for r in progress["rows"]]
 
     def to_csv(self) -> str:
-        """CSV text, one row per pass (``HEADER``)."""
+        """CSV text, one row per pass (:attr:`HEADER`).
+
+        Returns
+        -------
+        str
+            A header line and one line per pass; floats that round-trip, an
+            empty cell for None.
+
+        Examples
+        --------
+        >>> from triclast.scene import Scene
+        >>> rep = LoadShares()
+        >>> sim = Scene(nx=3, ny=3, iterations=6, m=3, a=3).build_simulation(reporters=[rep])
+        >>> sim.initialise(6); sim.compress(1)
+        'passes'
+        >>> rep.to_csv().splitlines()[0] == ",".join(LoadShares.HEADER), len(rep.to_csv().splitlines())
+        (True, 2)
+        """
         out = [",".join(self.HEADER)]
         for r in self.rows:
             cells = []
