@@ -246,7 +246,6 @@ REFERENCE_TO_DO = (
     "triclast.runfolder",
     "triclast.scene",
     "triclast.simulation",
-    "triclast.state",
     "triclast.view.encode",
     "triclast.view.paraview",
     "triclast.view.source",

@@ -50,6 +50,7 @@ __all__ = ["State", "Tri", "FLOOR", "PATTERNS", "MAX_ID", "square_halves"]
 #: the constraint recorded for a triangle that touches the floor (R9)
 FLOOR = -1
 
+#: the two diagonals that split the solid array's squares (R5)
 PATTERNS = ("/", "\\")
 
 #: ids are below this: the index holds them as 64-bit integers, and a state adds ids from there on
@@ -64,7 +65,35 @@ Vertices: TypeAlias = tuple[tuple[Fraction, Fraction], tuple[Fraction, Fraction]
 
 
 def square_halves(i: int, j: int, pattern: str, one: int = 1) -> tuple[Coords, Coords]:
-    """The two triangles of square [i, i+1] x [j, j+1] (R5): (lower, upper) coordinates."""
+    r"""The two triangles of square [i, i+1] x [j, j+1] split by *pattern* (R5): (lower, upper).
+
+    Parameters
+    ----------
+    i, j : int
+        The square's column and row.
+    pattern : {"/", "\\"}
+        The diagonal that splits it.
+    one : int
+        The state's unit, ``2**scale``: the coordinates come at that scale.
+
+    Returns
+    -------
+    (tuple of 6 int, tuple of 6 int)
+        The lower and upper triangles' (Px, Py, Qx, Qy, Rx, Ry), P the right
+        angle, counter-clockwise (R2); not yet normalised by R3.
+
+    Raises
+    ------
+    SceneError
+        For a pattern other than "/" and "\\".
+
+    Examples
+    --------
+    >>> square_halves(0, 0, "/")
+    ((1, 0, 1, 1, 0, 0), (0, 1, 0, 0, 1, 1))
+    >>> square_halves(1, 2, "\\", one=2)
+    ((2, 4, 4, 4, 2, 6), (4, 6, 2, 6, 4, 4))
+    """
     x0, y0, x1, y1 = i * one, j * one, (i + 1) * one, (j + 1) * one
     if pattern == "/":
         return (x1, y0, x1, y1, x0, y0), (x0, y1, x0, y0, x1, y1)
@@ -76,9 +105,23 @@ def square_halves(i: int, j: int, pattern: str, one: int = 1) -> tuple[Coords, C
 class Tri:
     """One triangle of a state.
 
+    Made by :meth:`State.add` (never by hand: the state indexes it).
+
+    Parameters
+    ----------
+    tid : int
+        Its id.
+    r : int
+        Its generation (R1).
+    c : tuple of 6 int
+        (px, py, qx, qy, rx, ry) at the state's scale.
+    state : State
+        The state that holds it.
+
     Attributes
     ----------
     id : int
+        Its id (R5: never reused).
     r : int
         Generation (R1): the leg is 2**(-r/2).
     c : tuple of 6 int
@@ -87,6 +130,12 @@ class Tri:
         Supports (see :mod:`triclast.kernel.sweep`).
     cons : tuple of 3 int or None
         Recorded constraints (D, L, R): a triangle id or FLOOR (R9).
+
+    Examples
+    --------
+    >>> t = State.solid(2, 1)[0]
+    >>> t.id, t.r, t.c, t.area, t.cons
+    (0, 0, (1, 0, 1, 1, 0, 0), Fraction(1, 2), None)
     """
 
     __slots__ = ("id", "r", "c", "s", "cons", "_state")
@@ -115,7 +164,19 @@ class Tri:
         return tri_svg(self)
 
     def vertices(self) -> Vertices:
-        """((Px, Py), (Qx, Qy), (Rx, Ry)) as exact Fractions."""
+        """The vertices P (the right angle), Q, R, counter-clockwise (R2), exact.
+
+        Returns
+        -------
+        tuple of 3 (Fraction, Fraction)
+            ``((Px, Py), (Qx, Qy), (Rx, Ry))`` in d0.
+
+        Examples
+        --------
+        >>> st = State.solid(2, 1); st.rescale(1)
+        >>> st[2].vertices()                       # R3: stored with 0 <= Px < W
+        ((Fraction(0, 1), Fraction(0, 1)), (Fraction(0, 1), Fraction(1, 1)), (Fraction(-1, 1), Fraction(0, 1)))
+        """
         sc = self._state.scale
         c = self.c
         f = dyadic.to_fraction
@@ -170,7 +231,19 @@ class Tri:
         return dyadic.to_fraction(self.s[3], self._state.scale)
 
     def on_floor(self) -> bool:
-        """True when the triangle touches the floor (y = 0)."""
+        """Whether the triangle touches the floor y = 0 (R7: then it is blocked in all three directions).
+
+        Returns
+        -------
+        bool
+            True when its lowest point is at y = 0.
+
+        Examples
+        --------
+        >>> st = State.solid(2, 2)
+        >>> st[0].on_floor(), st[4].on_floor()
+        (True, False)
+        """
         return self.s[2] == 0
 
 
@@ -215,6 +288,13 @@ class State:
     ----------
     kernel : Kernel
         Chosen once, here: effects attach to it, they never bring their own.
+
+    Examples
+    --------
+    >>> st = State(4, 3, scale=1)
+    >>> t = st.add((2, 0, 2, 2, 0, 0))            # P = (1, 0), Q = (1, 1), R = (0, 0) at scale 2**-1
+    >>> len(st), t.id, t.r, t.area, st
+    (1, 0, 0, Fraction(1, 2), <State W=4 H=3 triangles=1 scale=2^-1 unstable=0>)
     """
 
     def __init__(self, width: int, height: int, scale: int = 0, kernel: Kernel | None = None) -> None:
@@ -265,7 +345,19 @@ class State:
         return tid in self.tris
 
     def ids(self) -> list[int]:
-        """Ids in ascending order (new ids are always the largest, so dict order is id order)."""
+        """The ids in ascending order (new ids are always the largest, so dict order is id order).
+
+        Returns
+        -------
+        list of int
+            Every triangle's id.
+
+        Examples
+        --------
+        >>> st = State.solid(2, 1); _ = st.split(1)
+        >>> st.ids()
+        [0, 2, 3, 4, 5]
+        """
         return list(self.tris)
 
     def __repr__(self) -> str:
@@ -279,7 +371,28 @@ class State:
     # ---------------------------------------------------------------- building
     @classmethod
     def solid(cls, nx: int = 10, ny: int = 10, pattern: str = "/", kernel: Kernel | None = None) -> Self:
-        """The solid array of R5: nx x ny unit squares, each split by *pattern*."""
+        r"""The solid array of R5: nx x ny unit squares, each split by *pattern*; ids row by row from the bottom.
+
+        Parameters
+        ----------
+        nx, ny : int
+            Squares across (W = nx, >= 2) and up (H = ny, >= 1).
+        pattern : {"/", "\\"}
+            The diagonal of every square (R5).
+        kernel : triclast.kernel.protocol.Kernel, optional
+            The kernel of the state (default exact).
+
+        Returns
+        -------
+        State
+            ``2 nx ny`` triangles of generation 0, no constraints recorded.
+
+        Examples
+        --------
+        >>> st = State.solid(3, 2, "\\")
+        >>> len(st), st.W, st.H, st[0].c, st[1].c
+        (12, 3, 2, (0, 0, 1, 0, 0, 1), (1, 1, 0, 1, 1, 0))
+        """
         if not isinstance(nx, int) or nx < 2:
             raise SceneError(f"nx must be an integer >= 2, got {nx!r}")
         if not isinstance(ny, int) or ny < 1:
@@ -290,7 +403,26 @@ class State:
         return st
 
     def add_row(self, j: int, pattern: str) -> list[int]:
-        """Add the 2 W triangles of row [0, W] x [j, j+1] (R5 order); returns their ids."""
+        r"""Add the 2 W triangles of row [0, W] x [j, j+1] (R5's order, R12's replenishment).
+
+        Parameters
+        ----------
+        j : int
+            The row (its bottom at y = j).
+        pattern : {"/", "\\"}
+            The diagonal of its squares.
+
+        Returns
+        -------
+        list of int
+            The new triangles' ids, in order.
+
+        Examples
+        --------
+        >>> st = State.solid(2, 1)
+        >>> st.add_row(1, "/"), st.top()
+        ([4, 5, 6, 7], 2)
+        """
         ids = []
         for i in range(self.W):
             for c in square_halves(i, j, pattern, self.one):
@@ -311,7 +443,34 @@ class State:
         TypeError or SceneError otherwise.  With *r* the caller (a split, a
         replenishment row) vouches for them.
 
-        >>> State(4, 4).add((1, 1, 1, 1, 1, 1))
+        Parameters
+        ----------
+        c : tuple of 6 int
+            (Px, Py, Qx, Qy, Rx, Ry) at the state's scale, P the right angle,
+            counter-clockwise (R2).
+        r : int, optional
+            Its generation, when the caller vouches for *c*; None checks *c*
+            and computes it.
+        tid : int, optional
+            Its id (a state read from a file); None takes the next free one.
+
+        Returns
+        -------
+        Tri
+            The new triangle.
+
+        Raises
+        ------
+        TypeError, SceneError
+            For coordinates that are not a triangle of the model, or an id
+            below one used already.
+
+        Examples
+        --------
+        >>> st = State(4, 4)
+        >>> st.add((5, 0, 5, 1, 4, 0)).c                      # R3: shifted by -W
+        (1, 0, 1, 1, 0, 0)
+        >>> st.add((1, 1, 1, 1, 1, 1))
         Traceback (most recent call last):
         ...
         triclast.errors.SceneError: State.add: it has a zero-length leg
@@ -365,8 +524,27 @@ class State:
         The parent is vacated and removed, the children A = (M, P, Q) and
         B = (M, R, P) take the next two ids and are appended to the
         unstable list in that order.  The scale is refined first when the
-        midpoint M needs one more bit.  With ``enqueue=False`` (a replay of
-        a logged split) nothing is vacated or listed: only the triangles change.
+        midpoint M needs one more bit.
+
+        Parameters
+        ----------
+        tid : int
+            The triangle to split.
+        enqueue : bool
+            False for a replay of a logged split: nothing is vacated or listed,
+            only the triangles change.
+
+        Returns
+        -------
+        (Tri, Tri)
+            The children A and B, of generation r + 1.
+
+        Examples
+        --------
+        >>> st = State.solid(2, 1)
+        >>> a, b = st.split(0)
+        >>> (a.id, b.id, a.r), a.area + b.area, list(st.unstable), st.scale
+        ((4, 5, 1), Fraction(1, 2), [4, 5], 1)
         """
         t = self.tris[tid]
         kids = self.kernel.split(self, t.c)
@@ -381,7 +559,24 @@ class State:
         return a, b
 
     def remove(self, tid: int) -> Tri:
-        """Remove a triangle (the caller vacates it first, R10)."""
+        """Remove a triangle (the caller vacates it first, R10).
+
+        Parameters
+        ----------
+        tid : int
+            Its id.
+
+        Returns
+        -------
+        Tri
+            The removed triangle.
+
+        Examples
+        --------
+        >>> st = State.solid(2, 1)
+        >>> st.remove(1).id, st.ids(), 1 in st
+        (1, [0, 2, 3], False)
+        """
         t = self.tris.pop(tid)
         self.index.delete(tid)
         order = self._order
@@ -395,14 +590,49 @@ class State:
 
     # ---------------------------------------------------------------- geometry
     def reindex(self, t: Tri) -> None:
-        """Bring the R-tree entry of *t* up to date after moves."""
+        """Bring the R-tree entry of *t* up to date after moves.
+
+        Parameters
+        ----------
+        t : Tri
+            A triangle of this state that :meth:`move` moved.
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> st = State(4, 4); t = st.add((1, 2, 1, 3, 0, 2))
+        >>> _ = st.move(t, 0, -2); st.reindex(t)
+        >>> [u.id for u, ox in st.neighbours((0, 0, 1, 1))]
+        [0]
+        """
         self.index.update(t)
 
     def move(self, t: Tri, dx: int, dy: int) -> bool:
-        """Translate *t* by (dx, dy) and normalise it (R3); True if it wrapped.
+        """Translate *t* by (dx, dy) and normalise it (R3).
 
         The R-tree is not touched: call :meth:`reindex` when the triangle
         has finished moving.
+
+        Parameters
+        ----------
+        t : Tri
+            A triangle of this state.
+        dx, dy : int
+            The displacement, at the state's scale.
+
+        Returns
+        -------
+        bool
+            True if the move wrapped it around x (R3's shift by a multiple of W).
+
+        Examples
+        --------
+        >>> st = State(4, 4); t = st.add((1, 2, 1, 3, 0, 2))
+        >>> st.move(t, -2, -2), t.c
+        (True, (3, 0, 3, 1, 2, 0))
         """
         c = translate(t.c, dx, dy)
         k = c[0] // self.Wsc
@@ -416,7 +646,25 @@ class State:
         return k != 0
 
     def replace(self, t: Tri, c: Coords) -> None:
-        """Give *t* new coordinates (normalised, re-indexed)."""
+        """Give *t* new coordinates (normalised by R3, re-indexed).
+
+        Parameters
+        ----------
+        t : Tri
+            A triangle of this state.
+        c : tuple of 6 int
+            Its new coordinates at the state's scale (the caller vouches for them).
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> st = State(4, 4); t = st.add((1, 0, 1, 1, 0, 0))
+        >>> st.replace(t, (6, 1, 6, 2, 5, 1)); t.c, st.top()
+        ((2, 1, 2, 2, 1, 1), 2)
+        """
         k = c[0] // self.Wsc
         if k:
             c = translate(c, -k * self.Wsc, 0)
@@ -427,7 +675,28 @@ class State:
             w.add(t.id)
 
     def rescale(self, bits: int = 1) -> None:
-        """Refine the scale by *bits*: every integer is multiplied by 2**bits (exact)."""
+        """Refine the scale by *bits*: every integer is multiplied by 2**bits (exact; :attr:`epoch` is bumped).
+
+        Parameters
+        ----------
+        bits : int
+            The fractional bits to add.
+
+        Returns
+        -------
+        None
+
+        Raises
+        ------
+        InvariantError
+            For a state in a non-native kernel's numbers (it has no scale).
+
+        Examples
+        --------
+        >>> st = State.solid(2, 1); st.rescale(2)
+        >>> st.scale, st[0].c, st[0].area, st.epoch
+        (2, (4, 0, 4, 4, 0, 0), Fraction(1, 2), 1)
+        """
         if not self.kernel.native:
             raise InvariantError(f"a {self.kernel.name} state has no scale to refine")
         self.scale += bits
@@ -444,6 +713,18 @@ class State:
         A consumer that caches per-triangle answers (the incremental
         contact graph of R15) reads and clears it; nothing is recorded
         while no consumer asked.
+
+        Returns
+        -------
+        set of int
+            :attr:`changed` (the same set at every call).
+
+        Examples
+        --------
+        >>> st = State.solid(2, 1)
+        >>> changed = st.track_changes(); _ = st.remove(3)
+        >>> changed, st.track_changes() is changed
+        ({3}, True)
         """
         if self.changed is None:
             self.changed = set()
@@ -456,6 +737,13 @@ class State:
         For a consumer of its own (the incremental layer profile), so that
         it does not share :attr:`changed` with the contact graph.
 
+        Returns
+        -------
+        set of int
+            The set, empty now.
+
+        Examples
+        --------
         >>> st = State.solid(2, 1); seen = st.watch()
         >>> _ = st.remove(1); st.move(st[2], 0, 1)
         False
@@ -467,18 +755,64 @@ class State:
         return w
 
     def unwatch(self, w: set[int]) -> None:
-        """Stop filling the set *w* handed out by :meth:`watch`."""
+        """Stop filling the set *w* handed out by :meth:`watch`.
+
+        Parameters
+        ----------
+        w : set of int
+            The set :meth:`watch` returned.
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> st = State.solid(2, 1); seen = st.watch()
+        >>> st.unwatch(seen); _ = st.remove(0)
+        >>> seen
+        set()
+        """
         self._sinks = tuple(x for x in self._sinks if x is not w)
 
     def float64_exact(self) -> bool:
-        """True when every coordinate is exactly a float64."""
+        """Whether every coordinate is exactly a float64 (what a float library can be handed without rounding).
+
+        Returns
+        -------
+        bool
+            True when each coordinate's integer over 2**scale fits float64's
+            53-bit significand and its exponent range.
+
+        Examples
+        --------
+        >>> st = State(2, 1, scale=60)
+        >>> _ = st.add((1 << 60, 0, 1 << 60, 1 << 60, 0, 0)); st.float64_exact()
+        True
+        >>> _ = st.add(((1 << 60) + 1, 1 << 60, (1 << 60) + 1, 1 << 61, 1, 1 << 60)); st.float64_exact()
+        False
+        """
         if not self.kernel.native:
             return self.exact().float64_exact()
         sc = self.scale
         return all(dyadic.float64_exact(v, sc) for t in self.tris.values() for v in t.c)
 
     def bits_needed(self) -> int:
-        """The number of fractional bits the coordinates really use (<= scale)."""
+        """The number of fractional bits the coordinates really use (<= :attr:`scale`).
+
+        Returns
+        -------
+        int
+            The smallest scale that holds every coordinate as an integer.
+
+        Examples
+        --------
+        >>> st = State.solid(2, 1); st.rescale(3)
+        >>> st.scale, st.bits_needed()
+        (3, 0)
+        >>> _ = st.split(0); st.bits_needed()
+        1
+        """
         acc = 0
         for t in self.tris.values():
             for v in t.c:
@@ -489,7 +823,20 @@ class State:
         return max(0, self.scale - tz)
 
     def compact(self) -> None:
-        """Drop trailing zero bits common to all coordinates (scale as small as possible)."""
+        """Drop trailing zero bits common to all coordinates (the scale as small as possible; :attr:`epoch` bumped).
+
+        Nothing changes for a state in a non-native kernel's numbers.
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> st = State.solid(2, 1); st.rescale(3); st.compact()
+        >>> st.scale, st[0].c
+        (0, (1, 0, 1, 1, 0, 0))
+        """
         if not self.kernel.native:
             return
         excess = self.scale - self.bits_needed()
@@ -503,15 +850,38 @@ class State:
             self.epoch += 1
 
     def top(self) -> int:
-        """Highest point of all triangles (scaled integer; 0 for an empty sample)."""
+        """The highest point of all triangles (R12's replenishment asks it).
+
+        Returns
+        -------
+        int
+            Its y at the state's scale; 0 for an empty sample.
+
+        Examples
+        --------
+        >>> State.solid(2, 3).top(), State(2, 3).top()
+        (3, 0)
+        """
         return max((t.s[3] for t in self.tris.values()), default=0)
 
     def reaches_above(self, y: int) -> bool:
-        """True when the highest point of some triangle lies strictly above *y* (scaled), i.e. ``top() > y``.
+        """Whether the highest point of some triangle lies strictly above *y*, i.e. ``top() > y``.
 
         Reads only the top rows of the index, so a check after every
         iteration (R12's replenishment) does not cost O(n).
 
+        Parameters
+        ----------
+        y : int
+            The height, at the state's scale.
+
+        Returns
+        -------
+        bool
+            True when some triangle reaches above *y*.
+
+        Examples
+        --------
         >>> st = State.solid(3, 2)
         >>> st.reaches_above(1), st.reaches_above(2), st.top()
         (True, False, 2)
@@ -521,6 +891,18 @@ class State:
     def nth_id(self, k: int) -> int:
         """The id at position *k* of the ascending-id list (R12's removal), without building the list each time.
 
+        Parameters
+        ----------
+        k : int
+            The position, 0 <= k < len(state).
+
+        Returns
+        -------
+        int
+            The id.
+
+        Examples
+        --------
         >>> st = State.solid(3, 2); _ = st.remove(1), st.remove(4)
         >>> st.nth_id(0), st.nth_id(1), st.nth_id(3), st.ids()[3]
         (0, 2, 5, 5)
@@ -531,19 +913,57 @@ class State:
         return order[k]
 
     def neighbours(self, box: Box, exclude: Tri | None = None, below: bool = False) -> list[Pair]:
-        """(Tri, ox) for every image whose box meets the closed box *box* (x0, y0, x1, y1), in the state's numbers.
+        """(Tri, ox) for every image whose box meets the closed box *box*, in the state's numbers.
 
-        ox is the image's shift in scaled units; *exclude*, a triangle, is
-        left out (all its images); with *below*, so are the boxes that start
-        at or above the top of *box* (nothing there can meet a triangle
-        inside *box* that falls).  The index proposes; exact tests decide
-        (see :mod:`triclast.index`).
+        The index proposes; exact tests decide (see :mod:`triclast.index`).
+
+        Parameters
+        ----------
+        box : (int, int, int, int)
+            (x0, y0, x1, y1) at the state's scale.
+        exclude : Tri, optional
+            A triangle left out (all its images).
+        below : bool
+            Leave out the boxes that start at or above the top of *box* (nothing
+            there can meet a triangle inside *box* that falls).
+
+        Returns
+        -------
+        list of (Tri, int)
+            Each candidate with ox, its image's shift in x at the state's scale.
+
+        Examples
+        --------
+        >>> st = State.solid(2, 2)
+        >>> sorted((t.id, ox) for t, ox in st.neighbours((0, 0, 1, 1), exclude=st[0], below=True))
+        [(1, 0), (2, 0), (2, 2), (3, -2), (3, 0)]
+        >>> len(st.neighbours((0, 0, 1, 1), exclude=st[0]))          # the second row's boxes touch y = 1
+        11
         """
         return self.index.query(box[0], box[1], box[2], box[3], exclude, below)
 
     # ------------------------------------------------------------- constraints
     def record(self, t: Tri, cons: Cons) -> None:
-        """Record constraints (D, L, R) for *t* (R9), keeping the reverse map."""
+        """Record the constraints (D, L, R) of *t* (R9), keeping the reverse map that vacating reads (R10).
+
+        Parameters
+        ----------
+        t : Tri
+            A triangle of this state.
+        cons : (int, int, int)
+            Its blocker in each direction: a triangle id or :data:`FLOOR`.
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> st = State.solid(2, 2)
+        >>> st.record(st[4], (0, 1, FLOOR))
+        >>> st[4].cons, st.dependents[0], st.dependents[1]
+        ((0, 1, -1), {4}, {4})
+        """
         old = t.cons
         if old == cons:
             return
@@ -575,7 +995,24 @@ class State:
             t.cons = None
 
     def vacate(self, tid: int) -> None:
-        """R10: append every triangle that recorded *tid*, not already listed, in id order."""
+        """R10: append every triangle that recorded *tid*, not already listed, to the unstable list in ascending id order.
+
+        Parameters
+        ----------
+        tid : int
+            The triangle removed, split or about to move.
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> st = State.solid(2, 2)
+        >>> st.record(st[6], (0, 0, 0)); st.record(st[5], (0, 1, 1))
+        >>> st.vacate(0); st.vacate(0); list(st.unstable)
+        [5, 6]
+        """
         deps = self.dependents.get(tid)
         if not deps:
             return
@@ -586,13 +1023,41 @@ class State:
                 self.unstable.append(d)
 
     def push(self, tid: int) -> None:
-        """Append *tid* to the unstable list unless it is already on it."""
+        """Append *tid* to the unstable list (R11) unless it is already on it.
+
+        Parameters
+        ----------
+        tid : int
+            The triangle.
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> st = State.solid(2, 1)
+        >>> st.push(3); st.push(1); st.push(3); list(st.unstable)
+        [3, 1]
+        """
         if tid not in self.queued:
             self.queued.add(tid)
             self.unstable.append(tid)
 
     def pop(self) -> int:
-        """Take the first id off the unstable list."""
+        """Take the first id off the unstable list (R11: first in, first out).
+
+        Returns
+        -------
+        int
+            The id.
+
+        Examples
+        --------
+        >>> st = State.solid(2, 1); st.push(3); st.push(1)
+        >>> st.pop(), list(st.unstable)
+        (3, [1])
+        """
         tid = self.unstable.popleft()
         self.queued.discard(tid)
         return tid
@@ -606,10 +1071,25 @@ class State:
         computed, ready for the canonical hash, the exact measures and the
         invariant checks.  Constraints, the unstable list and next id are kept.
 
+        Returns
+        -------
+        State
+            A state in the exact kernel (this one when its kernel is native).
+
         Raises
         ------
         InvariantError
             If a coordinate is not dyadic (no model state can hold it).
+
+        Examples
+        --------
+        >>> from triclast.kernel.modes import RationalKernel
+        >>> st = State.solid(2, 1)
+        >>> st.exact() is st
+        True
+        >>> half = st.copy(RationalKernel()); _ = half.split(0)
+        >>> ex = half.exact(); ex.scale, ex.kernel.native, ex[4].c
+        (1, True, (1, 1, 2, 0, 2, 2))
         """
         if self.kernel.native:
             return self
@@ -632,6 +1112,16 @@ class State:
 
     def copy(self, kernel: Kernel | None = None) -> State:
         """A copy of this state (constraints, unstable list and next id kept), in *kernel*'s numbers.
+
+        Parameters
+        ----------
+        kernel : triclast.kernel.protocol.Kernel, optional
+            The copy's kernel; None keeps this state's.
+
+        Returns
+        -------
+        State
+            The copy: changing it leaves this state as it is.
 
         Examples
         --------
@@ -656,7 +1146,26 @@ class State:
         return out
 
     def copy_bookkeeping(self, src: State) -> None:
-        """Take *src*'s next id, recorded constraints and unstable list (same ids)."""
+        """Take *src*'s next id, recorded constraints and unstable list (the same ids).
+
+        Parameters
+        ----------
+        src : State
+            A state holding the same triangle ids.
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> src = State.solid(2, 1); src.record(src[1], (0, 0, 0)); src.push(3)
+        >>> dst = State(2, 1)
+        >>> for t in src:
+        ...     _ = dst.add(t.c, t.r, tid=t.id)
+        >>> dst.copy_bookkeeping(src); dst[1].cons, list(dst.unstable), dst.next_id
+        ((0, 0, 0), [3], 4)
+        """
         self.next_id = src.next_id
         for t in src:
             if t.cons is not None:
@@ -665,5 +1174,16 @@ class State:
             self.push(tid)
 
     def exact_vertices(self) -> dict[int, tuple[int, Vertices]]:
-        """{id: (r, ((Px,Py),(Qx,Qy),(Rx,Ry)))} with exact Fractions."""
+        """Every triangle's generation and exact vertices, by id.
+
+        Returns
+        -------
+        dict of int to (int, tuple)
+            ``{id: (r, ((Px, Py), (Qx, Qy), (Rx, Ry)))}`` with exact Fractions.
+
+        Examples
+        --------
+        >>> State.solid(2, 1).exact_vertices()[0]
+        (0, ((Fraction(1, 1), Fraction(0, 1)), (Fraction(1, 1), Fraction(1, 1)), (Fraction(0, 1), Fraction(0, 1))))
+        """
         return {t.id: (t.r, t.vertices()) for t in self}
