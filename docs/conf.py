@@ -243,7 +243,6 @@ REFERENCE_TO_DO = (
     "triclast.paper.seeds",
     "triclast.plot",
     "triclast.rng",
-    "triclast.runfolder",
     "triclast.scene",
     "triclast.simulation",
     "triclast.view.encode",

@@ -36,7 +36,7 @@ way; an empty path is never taken for the current folder.
 Examples
 --------
 >>> import pathlib, tempfile
->>> out = pathlib.Path(tempfile.mkdtemp()) / "run"
+>>> tmp = tempfile.TemporaryDirectory(); out = pathlib.Path(tmp.name) / "run"
 >>> with RunFolder(out, command="example", argv=[]) as folder:
 ...     _ = folder.file("a.txt").write_text("result")
 >>> read_status(out), sorted(p.name for p in out.iterdir())
@@ -46,6 +46,7 @@ Examples
 Traceback (most recent call last):
 ...
 triclast.errors.SceneError: output folder ... holds files triclast did not write (thesis.tex); --force replaces only ...: choose ... --out
+>>> tmp.cleanup()
 """
 
 from __future__ import annotations
@@ -77,14 +78,34 @@ _ALWAYS_OWNED = ("run.json", "checkpoint.json")
 
 
 def versions(load: bool = False) -> dict[str, str | int | None]:
-    """Versions of triclast and of the libraries that can change an answer or a picture.
+    """Versions of triclast and of the libraries that can change an answer or a picture (what run.json records).
 
     A library this process has not loaded cannot have changed anything
     in it: by default it is left out (its key holds None) rather than
     imported just to be named, which would cost a run like ``triclast
     init`` more than its iterations (matplotlib and shapely take a few
-    tenths of a second to import).  *load* imports them all (a golden
-    file names every one).
+    tenths of a second to import).
+
+    Parameters
+    ----------
+    load : bool
+        Import numpy, shapely and matplotlib first, so that every key holds
+        a version (a golden file names every one).
+
+    Returns
+    -------
+    dict of str to str or int or None
+        ``triclast``, ``contract`` (:data:`triclast.contract.CONTRACT_VERSION`),
+        ``python``, ``numpy``, ``shapely``, ``geos``, ``rtree``,
+        ``libspatialindex``, ``matplotlib``.
+
+    Examples
+    --------
+    >>> import platform
+    >>> from triclast.contract import CONTRACT_VERSION
+    >>> v = versions()                       # triclast's own index has loaded rtree
+    >>> v["contract"] == CONTRACT_VERSION, v["python"] == platform.python_version(), v["rtree"] is not None
+    (True, True, True)
     """
     import sys
 
@@ -116,6 +137,27 @@ def versions(load: bool = False) -> dict[str, str | int | None]:
 def output_path(path: str | Path | None, what: str = "--out") -> Path:
     """*path* as a Path, refusing an empty one (``Path("")`` would be the current folder).
 
+    Parameters
+    ----------
+    path : str or pathlib.Path or None
+        What the user gave.
+    what : str
+        The option's name, for the message.
+
+    Returns
+    -------
+    pathlib.Path
+        The path.
+
+    Raises
+    ------
+    SceneError
+        For None, an empty or blank string, or something that is not a path.
+
+    Examples
+    --------
+    >>> output_path("out/run")
+    PosixPath('out/run')
     >>> output_path("")
     Traceback (most recent call last):
     ...
@@ -130,20 +172,46 @@ def output_path(path: str | Path | None, what: str = "--out") -> Path:
 
 
 def check_replaceable(path: str | Path, marker: str, what: str = "--out") -> Path:
-    """SceneError when the file *path* exists and is not one triclast wrote (its first 4 kB lack *marker*).
+    """Check that the single-file output *path* may be written: absent, or a file triclast wrote (*marker* in its first 4 kB).
 
     A single-file output (``triclast view --out page.html``) may replace an
     earlier page, never a file of the user's that happens to have that name;
     a symbolic link, a FIFO or a device is never replaced (nor opened: a
     FIFO would wait for a writer for ever).
 
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file to write.
+    marker : str
+        Text every such file triclast writes holds in its first 4 kB.
+    what : str
+        The option's name, for the messages.
+
+    Returns
+    -------
+    pathlib.Path
+        *path*, ready to be written.
+
+    Raises
+    ------
+    SceneError
+        When *path* is a folder, a link, a FIFO or a device, or a file
+        without *marker*.
+
+    Examples
+    --------
     >>> import pathlib, tempfile
-    >>> p = pathlib.Path(tempfile.mkdtemp()) / "thesis.tex"
-    >>> _ = p.write_text("my thesis")
-    >>> check_replaceable(p, "triclast view")  # doctest: +ELLIPSIS
+    >>> tmp = tempfile.TemporaryDirectory(); d = pathlib.Path(tmp.name)
+    >>> _ = (d / "page.html").write_text("<!-- triclast view -->")
+    >>> check_replaceable(d / "page.html", "triclast view").name
+    'page.html'
+    >>> _ = (d / "thesis.tex").write_text("my thesis")
+    >>> check_replaceable(d / "thesis.tex", "triclast view")  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
     triclast.errors.SceneError: --out .../thesis.tex exists and was not written by triclast; choose another --out
+    >>> tmp.cleanup()
     """
     path = output_path(path, what)
     if path.is_dir() and not path.is_symlink():
@@ -164,10 +232,47 @@ def check_replaceable(path: str | Path, marker: str, what: str = "--out") -> Pat
 
 
 def check_inside(root: str | Path, rel: str, what: str = "output folder") -> Path:
-    """``root / rel``; SceneError when a folder on the way from *root* is a symbolic link (or not a folder).
+    """``root / rel``, refusing a way from *root* through a symbolic link (or through something not a folder).
 
     A file of an output folder is written where the folder is, never
     through a link the folder holds to somewhere else.
+
+    Parameters
+    ----------
+    root : str or pathlib.Path
+        The output folder.
+    rel : str
+        A relative path inside it (no ``..``).
+    what : str
+        What *root* is, for the messages.
+
+    Returns
+    -------
+    pathlib.Path
+        ``root / rel``.
+
+    Raises
+    ------
+    SceneError
+        When *rel* is not inside *root*, or a folder on its way is a link or
+        not a folder.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> tmp = tempfile.TemporaryDirectory(); d = pathlib.Path(tmp.name)
+    >>> check_inside(d, "states/s1.json") == d / "states" / "s1.json"
+    True
+    >>> (d / "states").symlink_to(d.parent)
+    >>> check_inside(d, "states/s1.json")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    triclast.errors.SceneError: output folder ...: states is a symbolic link; triclast never writes through one (remove it ...)
+    >>> check_inside(d, "../x")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    triclast.errors.SceneError: '../x' is not a name inside the output folder ...
+    >>> tmp.cleanup()
     """
     root = Path(root)
     parts = Path(rel).parts
@@ -195,7 +300,27 @@ def _process_start(pid: int) -> int | None:
 
 
 def process_alive(pid: object, start: int | None = None) -> bool:
-    """Whether process *pid* of this host still runs (and, with *start*, is the same process, not a reused pid)."""
+    """Whether process *pid* of this host still runs (and, with *start*, is the same process, not a reused pid).
+
+    Parameters
+    ----------
+    pid : object
+        The process id (anything else, or a pid <= 0, is not alive).
+    start : int, optional
+        Its start time in clock ticks since boot, as run.json records it
+        (Linux); another start means the pid was reused.
+
+    Returns
+    -------
+    bool
+        True when it runs.
+
+    Examples
+    --------
+    >>> import os
+    >>> process_alive(os.getpid()), process_alive("1"), process_alive(-5)
+    (True, False, False)
+    """
     if isinstance(pid, bool) or not isinstance(pid, int) or pid <= 0:
         return False
     try:
@@ -237,8 +362,36 @@ def owned_entries(path: str | Path, also: Iterable[str] = ()) -> tuple[list[str]
     and no other dot-name); a sub-folder is owned when all it holds is.
     Everything else is foreign, and so is whatever triclast never writes
     even where a listed name is: a symbolic link (never followed), a FIFO,
-    a device or a socket.  *also* names files the caller knows triclast
-    wrote (an earlier version's output without a manifest).
+    a device or a socket.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The folder.
+    also : iterable of str
+        Files the caller knows triclast wrote (an earlier version's output
+        without a manifest).
+
+    Returns
+    -------
+    (list of str, list of str)
+        The owned and the foreign entries.
+
+    Raises
+    ------
+    OutputError
+        When the folder cannot be read.
+
+    Examples
+    --------
+    >>> import json, pathlib, tempfile
+    >>> tmp = tempfile.TemporaryDirectory(); d = pathlib.Path(tmp.name)
+    >>> _ = (d / "run.json").write_text(json.dumps({"format": RUN_FORMAT, "files": ["a.csv", "pics/b.png"]}))
+    >>> (d / "pics").mkdir(); _ = (d / "pics" / "b.png").write_text("png"); _ = (d / "a.csv").write_text("1")
+    >>> _ = (d / "notes.txt").write_text("mine")
+    >>> owned_entries(d)
+    (['a.csv', 'pics', 'pics/b.png', 'run.json'], ['notes.txt'])
+    >>> tmp.cleanup()
     """
     path = Path(path)
     listed: set[str] = set(also)
@@ -281,7 +434,38 @@ def owned_entries(path: str | Path, also: Iterable[str] = ()) -> tuple[list[str]
 
 
 def refuse_link(path: Path, what: str = "output folder", fix: str = "give the folder it points to as --out") -> None:
-    """SceneError when *path* itself is a symbolic link: an output folder is written (and cleared) where it is."""
+    """Refuse *path* when it is itself a symbolic link: an output folder is written (and cleared) where it is.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The output folder.
+    what : str
+        What it is, for the message.
+    fix : str
+        What the user should do instead, for the message.
+
+    Returns
+    -------
+    None
+
+    Raises
+    ------
+    SceneError
+        When *path* is a symbolic link.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> tmp = tempfile.TemporaryDirectory(); d = pathlib.Path(tmp.name)
+    >>> refuse_link(d)                                 # a folder: nothing to say
+    >>> (d / "out").symlink_to(d)
+    >>> refuse_link(d / "out")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    triclast.errors.SceneError: output folder .../out is a symbolic link (to ...); triclast never writes through one: ... --out
+    >>> tmp.cleanup()
+    """
     if path.is_symlink():
         try:
             target = f" (to {os.path.realpath(path)})"
@@ -293,10 +477,48 @@ def refuse_link(path: Path, what: str = "output folder", fix: str = "give the fo
 def clear_output(path: str | Path, force: bool, what: str = "output folder", also: Iterable[str] = ()) -> list[str]:
     """Check that *path* may be written: absent, empty, or (with *force*) holding only triclast's files.
 
-    Returns the entries that replacing it must remove first (relative
-    paths, files before their folders).  Raises SceneError when the
-    folder is not empty and *force* is off, or when it holds anything
-    triclast did not write (then nothing is removed, even with *force*).
+    Nothing is removed here: the caller removes the entries returned
+    (:func:`remove_entries`) once every other check passed.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The output folder.
+    force : bool
+        Whether a folder of triclast's own files may be replaced.
+    what : str
+        What the folder is, for the messages.
+    also : iterable of str
+        Files the caller knows triclast wrote (see :func:`owned_entries`).
+
+    Returns
+    -------
+    list of str
+        The entries that replacing it must remove first (relative paths,
+        files before their folders); empty for an absent or empty folder.
+
+    Raises
+    ------
+    SceneError
+        When the folder is a link or not a folder, is not empty and *force*
+        is off, or holds anything triclast did not write (then nothing is
+        removed, even with *force*).
+
+    Examples
+    --------
+    >>> import json, pathlib, tempfile
+    >>> tmp = tempfile.TemporaryDirectory(); d = pathlib.Path(tmp.name)
+    >>> clear_output(d / "new", force=False)
+    []
+    >>> _ = (d / "run.json").write_text(json.dumps({"format": RUN_FORMAT, "files": ["a.csv"]}))
+    >>> _ = (d / "a.csv").write_text("1")
+    >>> clear_output(d, force=True)
+    ['a.csv', 'run.json']
+    >>> clear_output(d, force=False)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    triclast.errors.SceneError: output folder ... is not empty; choose another --out or pass --force
+    >>> tmp.cleanup()
     """
     path = Path(path)
     refuse_link(path, what)
@@ -320,7 +542,35 @@ def clear_output(path: str | Path, force: bool, what: str = "output folder", als
 
 
 def remove_entries(path: str | Path, entries: Iterable[str]) -> None:
-    """Remove *entries* (from :func:`clear_output`) of the folder *path*; OutputError on failure."""
+    """Remove *entries* (from :func:`clear_output`) of the folder *path*, files before their folders.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The folder.
+    entries : iterable of str
+        Relative paths, in the order :func:`clear_output` gives them (a
+        folder after what it holds).
+
+    Returns
+    -------
+    None
+
+    Raises
+    ------
+    OutputError
+        When one cannot be removed.
+
+    Examples
+    --------
+    >>> import json, pathlib, tempfile
+    >>> tmp = tempfile.TemporaryDirectory(); d = pathlib.Path(tmp.name)
+    >>> _ = (d / "run.json").write_text(json.dumps({"format": RUN_FORMAT, "files": ["sub/a.csv"]}))
+    >>> (d / "sub").mkdir(); _ = (d / "sub" / "a.csv").write_text("1")
+    >>> remove_entries(d, clear_output(d, force=True)); list(d.iterdir())
+    []
+    >>> tmp.cleanup()
+    """
     path = Path(path)
     for rel in entries:
         p = path / rel
@@ -342,14 +592,24 @@ class FolderLock:
     instead of both writing it.  On a file system that has no locks the
     folder is written unlocked, as before.
 
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The folder (it must exist when :meth:`acquire` is called).
+    what : str
+        What the folder is, for the messages.
+
+    Examples
+    --------
     >>> import pathlib, tempfile
-    >>> d = pathlib.Path(tempfile.mkdtemp())
+    >>> tmp = tempfile.TemporaryDirectory(); d = pathlib.Path(tmp.name)
     >>> first = FolderLock(d); first.acquire()
     >>> FolderLock(d).acquire()  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
     triclast.errors.SceneError: output folder ... is being written by another triclast process ...; wait for it to end or stop it
     >>> first.release(); FolderLock(d).acquire()
+    >>> tmp.cleanup()
     """
 
     def __init__(self, path: str | Path, what: str = "output folder") -> None:
@@ -358,6 +618,29 @@ class FolderLock:
         self.fd: int | None = None
 
     def acquire(self) -> None:
+        """Take the lock (nothing when this object holds it already).
+
+        Returns
+        -------
+        None
+
+        Raises
+        ------
+        SceneError
+            When another process (or another lock object) holds it: the message
+            names the process run.json records.
+        OutputError
+            When the folder cannot be opened.
+
+        Examples
+        --------
+        >>> import pathlib, tempfile
+        >>> tmp = tempfile.TemporaryDirectory()
+        >>> lock = FolderLock(tmp.name); lock.acquire(); lock.acquire()
+        >>> lock.fd is not None
+        True
+        >>> lock.release(); tmp.cleanup()
+        """
         import fcntl
 
         if self.fd is not None:
@@ -379,6 +662,21 @@ class FolderLock:
         self.fd = fd
 
     def release(self) -> None:
+        """Drop the lock (nothing when it is not held).
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> import pathlib, tempfile
+        >>> tmp = tempfile.TemporaryDirectory()
+        >>> lock = FolderLock(tmp.name); lock.acquire(); lock.release()
+        >>> lock.fd is None
+        True
+        >>> again = FolderLock(tmp.name); again.acquire(); again.release(); tmp.cleanup()
+        """
         if self.fd is not None:
             os.close(self.fd)  # closing the last descriptor drops the lock
             self.fd = None
@@ -391,14 +689,22 @@ class FolderLock:
 class RunFolder:
     """Context manager for a run's output folder (see the module docstring).
 
+    Every check (the folder's contents, a resume's run.json) is made when
+    it is built, before anything is written; entering it removes what
+    *force* replaces and writes run.json "running"; leaving it writes
+    "complete", "interrupted" or "failed".
+
     Parameters
     ----------
     path : path-like
+        The output folder (created when absent).
     force : bool
         Replace the files of an earlier triclast run in *path* (only
         those: a folder holding anything else is refused).
     command : str
         What is running, recorded in run.json.
+    info : mapping, optional
+        More keys for run.json (the scene, the seed).
     resume : bool
         Continue the unfinished run in *path* (its files are kept, its
         run.json keeps the command line that started it).
@@ -408,6 +714,21 @@ class RunFolder:
         Files of the folder that the caller knows triclast wrote although
         no run.json lists them (an earlier version's output): *force*
         replaces them too.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> tmp = tempfile.TemporaryDirectory(); out = pathlib.Path(tmp.name) / "run"
+    >>> with RunFolder(out, command="example", argv=["init"], info={"seed": 1}) as folder:
+    ...     _ = folder.file("a.txt").write_text("result")
+    >>> run = read_run(out)
+    >>> run["status"], run["command"], run["argv"], run["files"], run["seed"]
+    ('complete', 'example', ['init'], ['a.txt'], 1)
+    >>> RunFolder(out, command="example")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    triclast.errors.SceneError: output folder ... is not empty; choose another --out or pass --force
+    >>> tmp.cleanup()
     """
 
     def __init__(self, path: str | Path, force: bool = False, command: str = "", info: Mapping[str, object] | None = None,
@@ -475,7 +796,30 @@ class RunFolder:
     def file(self, name: str) -> Path:
         """The path of the file *name* in the folder, listed in run.json before anything writes it.
 
-        SceneError when a folder on its way is a symbolic link (:func:`check_inside`).
+        Parameters
+        ----------
+        name : str
+            A relative path inside the folder.
+
+        Returns
+        -------
+        pathlib.Path
+            Where to write it (atomically: :func:`triclast.io.atomic_path`).
+
+        Raises
+        ------
+        SceneError
+            When a folder on its way is a symbolic link (:func:`check_inside`).
+
+        Examples
+        --------
+        >>> import pathlib, tempfile
+        >>> tmp = tempfile.TemporaryDirectory(); out = pathlib.Path(tmp.name) / "run"
+        >>> with RunFolder(out, command="example", argv=[]) as folder:
+        ...     p = folder.file("pics/fig.png")
+        ...     read_run(out)["status"], read_run(out)["files"], p.exists()
+        ('running', ['pics/fig.png'], False)
+        >>> tmp.cleanup()
         """
         p = check_inside(self.path, name)
         if name not in self.files:
@@ -486,11 +830,34 @@ class RunFolder:
         return p
 
     def finished(self, part: str, name: str) -> Path:
-        """The path *name*, listed in run.json, and *part* (a journal that becomes *name*) unlisted once it is gone.
+        r"""The path *name*, listed in run.json, and *part* (a journal that becomes *name*) unlisted once it is gone.
 
         The caller renames *part* to the returned path; until the run ends
         run.json lists both (whichever exists is the run's), and from then
         on only *name*.
+
+        Parameters
+        ----------
+        part : str
+            The journal's name (listed earlier with :meth:`file`).
+        name : str
+            The finished file's name.
+
+        Returns
+        -------
+        pathlib.Path
+            The path of *name*.
+
+        Examples
+        --------
+        >>> import pathlib, tempfile
+        >>> tmp = tempfile.TemporaryDirectory(); out = pathlib.Path(tmp.name) / "run"
+        >>> with RunFolder(out, command="example", argv=[]) as folder:
+        ...     _ = folder.file("rows.part").write_text("1\n")
+        ...     _ = (out / "rows.part").rename(folder.finished("rows.part", "rows.csv"))
+        >>> read_run(out)["files"]
+        ['rows.csv']
+        >>> tmp.cleanup()
         """
         p = self.file(name)
         self._gone.add(part)
@@ -577,11 +944,13 @@ class FileSeries:
         ``render(manifest, complete)``: the index's text, where *manifest*
         is the line (an XML comment) to put in it that names the files, and
         *complete* says whether the series is whole.
+    what : str
+        The option that named the index, for the messages.
 
     Examples
     --------
     >>> import pathlib, tempfile
-    >>> root = pathlib.Path(tempfile.mkdtemp())
+    >>> tmp = tempfile.TemporaryDirectory(); root = pathlib.Path(tmp.name)
     >>> page = lambda manifest, complete: f"<!-- my index -->\\n{manifest}\\n{'whole' if complete else 'incomplete'}\\n"
     >>> with FileSeries(root / "a.idx", root / "a_files", "my index", page) as series:
     ...     _ = series.file("one.txt").write_text("1")
@@ -591,6 +960,7 @@ class FileSeries:
     ...     _ = series.file("two.txt").write_text("2")
     >>> sorted(p.name for p in (root / "a_files").iterdir())  # the earlier series' file went
     ['two.txt']
+    >>> tmp.cleanup()
     """
 
     def __init__(self, index: str | Path, folder: str | Path, marker: str, render: Callable[[str, bool], str],
@@ -687,7 +1057,34 @@ class FileSeries:
         return self
 
     def file(self, name: str) -> Path:
-        """The path of the file *name* in the folder, named by the index before anything writes it."""
+        r"""The path of the file *name* in the folder, named by the index before anything writes it.
+
+        Parameters
+        ----------
+        name : str
+            A plain file name (no ``/``, not a temporary name of triclast's).
+
+        Returns
+        -------
+        pathlib.Path
+            ``folder / name``.
+
+        Raises
+        ------
+        SceneError
+            For a name that is not a plain file name.
+
+        Examples
+        --------
+        >>> import pathlib, tempfile
+        >>> tmp = tempfile.TemporaryDirectory(); root = pathlib.Path(tmp.name)
+        >>> page = lambda manifest, complete: f"<!-- my index -->\n{manifest}\n"
+        >>> with FileSeries(root / "a.idx", root / "a_files", "my index", page) as series:
+        ...     p = series.file("one.txt")
+        ...     p == root / "a_files" / "one.txt", "one.txt" in (root / "a.idx").read_text()
+        (True, True)
+        >>> tmp.cleanup()
+        """
         if "/" in name or name in ("", ".", "..") or is_temp_name(name):
             raise SceneError(f"{name!r} is not a file name for the folder {self.folder}")
         if name not in self.claimed:
@@ -713,18 +1110,55 @@ class FileSeries:
 
 
 def read_run(path: str | Path) -> dict[str, object] | None:
-    """The run.json of a run folder as a dict, or None when there is none or it is unreadable."""
+    """The run.json of a run folder.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The run folder.
+
+    Returns
+    -------
+    dict or None
+        run.json as a dict; None when there is none, or it is unreadable or
+        not a JSON object.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> tmp = tempfile.TemporaryDirectory(); d = pathlib.Path(tmp.name)
+    >>> read_run(d) is None
+    True
+    >>> _ = (d / "run.json").write_text('{"status": "complete"}'); read_run(d)
+    {'status': 'complete'}
+    >>> tmp.cleanup()
+    """
     return _json(Path(path) / "run.json")
 
 
 def read_status(path: str | Path) -> object:
     """run.json's status; ``"died"`` for a folder still "running" whose process on this host is gone.
 
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The run folder.
+
+    Returns
+    -------
+    object
+        ``"running"``, ``"complete"``, ``"interrupted"``, ``"failed"`` or
+        ``"died"`` (what run.json holds, unchecked, otherwise); None without
+        a readable run.json.
+
+    Examples
+    --------
     >>> import pathlib, tempfile, json
-    >>> out = pathlib.Path(tempfile.mkdtemp())
+    >>> tmp = tempfile.TemporaryDirectory(); out = pathlib.Path(tmp.name)
     >>> _ = (out / "run.json").write_text(json.dumps({"status": "running", "pid": 2**22 + 1, "host": socket.gethostname()}))
     >>> read_status(out)
     'died'
+    >>> tmp.cleanup()
     """
     d = read_run(path)
     if d is None:
