@@ -34,13 +34,14 @@ Examples
 >>> scene = Scene.from_dict({"sample": {"nx": 3, "ny": 3}, "run": {"iterations": 20},
 ...                          "effects": {"fracture": True}, "fracture": {"m": 3, "a": 3, "max_triangles": 40}})
 >>> sim = scene.build_simulation(); sim.initialise(20); _ = sim.compress(passes=3)
->>> path = pathlib.Path(tempfile.mkdtemp()) / "checkpoint.json"
+>>> tmp = tempfile.TemporaryDirectory(); path = pathlib.Path(tmp.name) / "checkpoint.json"
 >>> save(path, sim, command="example", scene=scene)
 >>> back = resume_simulation(load(path), scene)
 >>> back.effect("fracture").passes, len(back.state) == len(sim.state)
 (3, True)
 >>> sim.compress() == back.compress(), sim.state.tris.keys() == back.state.tris.keys()
 (True, True)
+>>> tmp.cleanup()
 """
 
 from __future__ import annotations
@@ -73,7 +74,9 @@ __all__ = ["FILE", "FORMAT", "VERSION", "CheckpointDict", "Interrupts", "Stopped
            "resume_simulation", "payload", "body_hash"]
 
 #: the checkpoint's name in the output folder of an unfinished run (``paper`` and ``init``)
+#: the checkpoint's name in a run folder
 FILE = "checkpoint.json"
+#: the ``format`` of a checkpoint file
 FORMAT = "triclast-checkpoint"
 #: 2: the whole body is hashed (``sha256``); version 1 hashed only the state
 VERSION = 2
@@ -84,6 +87,15 @@ class CheckpointDict(TypedDict):
 
     ``sha256`` is there once written (:func:`save`); ``path``, the file it
     was read from, only in what :func:`load` returns (it is not hashed).
+
+    Examples
+    --------
+    >>> from triclast.scene import Scene
+    >>> scene = Scene(nx=3, ny=3, iterations=2)
+    >>> sim = scene.build_simulation(); sim.initialise(2)
+    >>> body = payload(sim, command="init", scene=scene)
+    >>> set(body) <= set(CheckpointDict.__annotations__), body["iteration"], body["fracture"]["ramp"]["passes"]
+    (True, 2, 0)
     """
 
     format: str
@@ -108,7 +120,37 @@ _Handler = Callable[[int, FrameType | None], object] | int | signal.Handlers | N
 
 def payload(sim: Simulation, *, command: str, scene: Scene, stages: dict[str, object] | None = None,
             options: dict[str, object] | None = None) -> CheckpointDict:
-    """The JSON-ready body of a checkpoint of *sim* (between passes or iterations)."""
+    """The JSON-ready body of a checkpoint of *sim* (between passes or iterations), without its hash.
+
+    Parameters
+    ----------
+    sim : Simulation
+        The run, between two iterations or passes.
+    command : str
+        The command that runs (a resume must be the same command).
+    scene : Scene
+        The run's scene (recorded whole: a resume rebuilds its effects).
+    stages : dict, optional
+        Results of the stages already finished (``triclast paper``'s).
+    options : dict, optional
+        The command's options that a resume must keep.
+
+    Returns
+    -------
+    CheckpointDict
+        The body: the exact state and the stream's position (a state file's
+        body), the fracture effect's progress, the kernel's counts and the
+        stream's next draw (:func:`check_meaning` checks it).
+
+    Examples
+    --------
+    >>> from triclast.scene import Scene
+    >>> scene = Scene(nx=3, ny=3, iterations=6, m=3, a=3)
+    >>> sim = scene.build_simulation(); sim.initialise(6); _ = sim.compress(2)
+    >>> body = payload(sim, command="example", scene=scene, stages={"init": "done"})
+    >>> body["format"], body["version"], body["fracture"]["ramp"]["passes"], body["stages"]
+    ('triclast-checkpoint', 2, 2, {'init': 'done'})
+    """
     fracture = sim.effect("fracture")
     return {
         "format": FORMAT,
@@ -138,11 +180,27 @@ def _next_draw(stream: Stream) -> int | None:
 
 
 def body_hash(d: Mapping[str, object]) -> str:
-    """SHA-256 of a checkpoint body without its ``sha256`` entry, as JSON reads it back (sorted keys, no spaces).
+    """SHA-256 of a checkpoint body without its ``sha256`` and ``path`` entries, as JSON reads it back (sorted keys, no spaces).
 
     The whole checkpoint is covered, not only its state: a truncated
     compression curve, an edited scene or option would otherwise resume
     into a run reported complete with wrong results.
+
+    Parameters
+    ----------
+    d : mapping
+        The body (what :func:`payload` gives, or a file read back).
+
+    Returns
+    -------
+    str
+        64 hexadecimal digits.
+
+    Examples
+    --------
+    >>> h = body_hash({"a": 1, "b": [1.5]})
+    >>> h == body_hash({"b": [1.5], "a": 1, "sha256": h, "path": "x"}), h == body_hash({"a": 2, "b": [1.5]}), len(h)
+    (True, False, 64)
     """
     body = {k: v for k, v in d.items() if k not in ("sha256", "path")}
     # through JSON and back, so that the hash of what is saved equals the hash of what is read
@@ -152,7 +210,39 @@ def body_hash(d: Mapping[str, object]) -> str:
 
 def save(path: str | Path, sim: Simulation, *, command: str, scene: Scene, stages: dict[str, object] | None = None,
          options: dict[str, object] | None = None) -> None:
-    """Write a checkpoint of *sim* to *path* atomically, with the hash of its whole body."""
+    """Write a checkpoint of *sim* to *path* atomically, with the hash of its whole body.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file (in a run folder: :data:`FILE`).
+    sim : Simulation
+        The run, between two iterations or passes.
+    command : str
+        The command that runs.
+    scene : Scene
+        The run's scene.
+    stages : dict, optional
+        Results of the stages already finished.
+    options : dict, optional
+        The command's options that a resume must keep.
+
+    Returns
+    -------
+    None
+
+    Examples
+    --------
+    >>> import json, pathlib, tempfile
+    >>> from triclast.scene import Scene
+    >>> scene = Scene(nx=3, ny=3, iterations=2)
+    >>> sim = scene.build_simulation(); sim.initialise(2)
+    >>> tmp = tempfile.TemporaryDirectory(); path = pathlib.Path(tmp.name) / FILE
+    >>> save(path, sim, command="init", scene=scene)
+    >>> body = json.loads(path.read_text()); body["sha256"] == body_hash(body)
+    True
+    >>> tmp.cleanup()
+    """
     body = payload(sim, command=command, scene=scene, stages=stages, options=options)
     body["sha256"] = body_hash(body)
     write_json(path, body)
@@ -161,7 +251,41 @@ def save(path: str | Path, sim: Simulation, *, command: str, scene: Scene, stage
 def load(path: str | Path) -> CheckpointDict:
     """Read a checkpoint file; StateFormatError (one line naming the file) when it is not one.
 
-    The hash of the whole body must match: any edit or truncation is refused.
+    The hash of the whole body must match: any edit or truncation is
+    refused; then what it holds must make sense (:func:`check_meaning`).
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file.
+
+    Returns
+    -------
+    CheckpointDict
+        Its body, with ``path`` added.
+
+    Raises
+    ------
+    StateFormatError
+        When the file is missing, is not a checkpoint of this version, or
+        its contents do not match their hash or one another.
+
+    Examples
+    --------
+    >>> import json, pathlib, tempfile
+    >>> from triclast.scene import Scene
+    >>> scene = Scene(nx=3, ny=3, iterations=2)
+    >>> sim = scene.build_simulation(); sim.initialise(2)
+    >>> tmp = tempfile.TemporaryDirectory(); path = pathlib.Path(tmp.name) / FILE
+    >>> save(path, sim, command="init", scene=scene)
+    >>> load(path)["iteration"]
+    2
+    >>> _ = path.write_text(path.read_text().replace('"iteration": 2', '"iteration": 1'))
+    >>> load(path)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    triclast.errors.StateFormatError: ...: the checkpoint's contents do not match its sha256 (file altered or truncated); ...
+    >>> tmp.cleanup()
     """
     path = Path(path)
     d = read_json(path, missing="no checkpoint here (the run finished, or stopped before writing one)")
@@ -200,6 +324,35 @@ def check_meaning(cp: CheckpointDict, where: str | Path = "checkpoint") -> None:
     together: one summary per pass, one curve point per completed level,
     each point its pass's stress and count, the stresses positive, finite
     and rising, and the last count the state's.
+
+    Parameters
+    ----------
+    cp : CheckpointDict
+        The body.
+    where : str or pathlib.Path
+        Its file, for the message.
+
+    Returns
+    -------
+    None
+
+    Raises
+    ------
+    StateFormatError
+        Naming the first part that disagrees.
+
+    Examples
+    --------
+    >>> from triclast.scene import Scene
+    >>> scene = Scene(nx=3, ny=3, iterations=6, m=3, a=3)
+    >>> sim = scene.build_simulation(); sim.initialise(6); _ = sim.compress(2)
+    >>> body = payload(sim, command="example", scene=scene)
+    >>> check_meaning(body)
+    >>> body["iteration"] = 7
+    >>> check_meaning(body)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    triclast.errors.StateFormatError: checkpoint: iteration 7 is not one of the scene's 6 iterations; the checkpoint was altered (...)
     """
     def bad(what: str) -> StateFormatError:
         return StateFormatError(f"{where}: {what}; the checkpoint was altered (start the run again with --force)")
@@ -249,7 +402,45 @@ def check_meaning(cp: CheckpointDict, where: str | Path = "checkpoint") -> None:
 
 def resume_simulation(checkpoint: CheckpointDict, scene: Scene, reporters: Sequence[Reporter] = (),
                       kernel: Kernel | None = None) -> Simulation:
-    """The simulation a checkpoint describes, ready to go on (its effects from *scene*, its geometry *kernel*'s)."""
+    """The simulation a checkpoint describes, ready to go on.
+
+    The state keeps its recorded constraints and unstable list
+    (:meth:`triclast.simulation.Simulation.resume`: recording them afresh
+    could pick other blockers and change what R10 vacates), the stream
+    goes on from its position (R14), and the fracture effect from its
+    progress.
+
+    Parameters
+    ----------
+    checkpoint : CheckpointDict
+        What :func:`load` read.
+    scene : Scene
+        The run's scene: its effects are built from it.
+    reporters : sequence of Reporter
+        The resumed run's reporters (their own ``restore`` is the caller's).
+    kernel : triclast.kernel.protocol.Kernel, optional
+        The geometry of the resumed run (default the exact kernel).
+
+    Returns
+    -------
+    Simulation
+        The run as it stood when the checkpoint was written.
+
+    Raises
+    ------
+    StateFormatError
+        When the fracture progress or the kernel's counts are malformed.
+
+    Examples
+    --------
+    >>> from triclast.scene import Scene
+    >>> scene = Scene(nx=3, ny=3, iterations=6, m=3, a=3)
+    >>> sim = scene.build_simulation(); sim.initialise(6); _ = sim.compress(2)
+    >>> back = resume_simulation(payload(sim, command="example", scene=scene), scene)
+    >>> _ = sim.compress(3), back.compress(3)
+    >>> back.effect("fracture").passes, back.state.tris.keys() == sim.state.tris.keys()
+    (5, True)
+    """
     where = checkpoint.get("path", "checkpoint")
     state = state_from_dict(checkpoint["state"], where=where)
     if kernel is not None:
@@ -276,14 +467,24 @@ def resume_simulation(checkpoint: CheckpointDict, scene: Scene, reporters: Seque
 
 
 class JournalPosition(TypedDict):
-    """How much of a :class:`Journal` a checkpoint covers: its length in bytes and the SHA-256 of those bytes."""
+    r"""How much of a :class:`Journal` a checkpoint covers: its length in bytes and the SHA-256 of those bytes.
+
+    Examples
+    --------
+    >>> import hashlib, pathlib, tempfile
+    >>> tmp = tempfile.TemporaryDirectory()
+    >>> j = Journal.create(pathlib.Path(tmp.name) / "rows.part", "a,b\n")
+    >>> j.position() == JournalPosition(bytes=4, sha256=hashlib.sha256(b"a,b\n").hexdigest())
+    True
+    >>> j.close(); tmp.cleanup()
+    """
 
     bytes: int
     sha256: str
 
 
 class Journal:
-    """A text file written as the run goes, so that a checkpoint names its length instead of holding its lines.
+    r"""A text file written as the run goes, so that a checkpoint names its length instead of holding its lines.
 
     A run's history (a layer profile's row per iteration, a tape's row per
     draw) grows without bound; a checkpoint that held it would take longer
@@ -298,16 +499,34 @@ class Journal:
     after the checkpoint is cut off) and appends on; a run that completes
     renames it to its final name (:meth:`finish`), whole, in one step.
 
+    Made by :meth:`create` or :meth:`reopen`, not directly.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The journal's file.
+    fh : binary file
+        It, open for writing at its end.
+    digest : hashlib hash object
+        The SHA-256 of its bytes so far.
+    size : int
+        Its length so far, in bytes.
+    every : float
+        Seconds between two hand-overs to the operating system.
+    clock : callable
+        The clock those seconds are read from.
+
     Examples
     --------
     >>> import pathlib, tempfile
-    >>> d = pathlib.Path(tempfile.mkdtemp())
-    >>> j = Journal.create(d / "rows.csv.part", "a,b\\n")
-    >>> j.write("1,2\\n"); at = j.position()
-    >>> j.write("3,4\\n"); j.close()            # a stop after the checkpoint: the line is cut off again
-    >>> j = Journal.reopen(d / "rows.csv.part", at); j.write("5,6\\n"); _ = j.finish(d / "rows.csv")
+    >>> tmp = tempfile.TemporaryDirectory(); d = pathlib.Path(tmp.name)
+    >>> j = Journal.create(d / "rows.csv.part", "a,b\n")
+    >>> j.write("1,2\n"); at = j.position()
+    >>> j.write("3,4\n"); j.close()            # a stop after the checkpoint: the line is cut off again
+    >>> j = Journal.reopen(d / "rows.csv.part", at); j.write("5,6\n"); _ = j.finish(d / "rows.csv")
     >>> (d / "rows.csv").read_text()
-    'a,b\\n1,2\\n5,6\\n'
+    'a,b\n1,2\n5,6\n'
+    >>> tmp.cleanup()
     """
 
     def __init__(self, path: Path, fh: IO[bytes], digest: Any, size: int, every: float = 1.0,
@@ -323,7 +542,37 @@ class Journal:
 
     @classmethod
     def create(cls, path: str | Path, head: str = "", every: float = 1.0) -> Journal:
-        """A new journal at *path* (replacing one there), starting with *head*."""
+        r"""A new journal at *path* (replacing one there), starting with *head*.
+
+        Parameters
+        ----------
+        path : str or pathlib.Path
+            Its file (a regular file or nothing: :func:`triclast.paths.check_target`).
+        head : str
+            Its first text (a CSV header), handed to the file system at once.
+        every : float
+            Seconds between two hand-overs to the operating system.
+
+        Returns
+        -------
+        Journal
+            The journal, open at its end.
+
+        Raises
+        ------
+        OutputError
+            When the file cannot be written.
+
+        Examples
+        --------
+        >>> import pathlib, tempfile
+        >>> tmp = tempfile.TemporaryDirectory(); p = pathlib.Path(tmp.name) / "rows.part"
+        >>> j = Journal.create(p, "a,b\n", every=3600)
+        >>> j.write("1,2\n"); p.read_text(), j.bytes            # the row waits for the next flush
+        ('a,b\n', 4)
+        >>> j.close(); p.read_text(); tmp.cleanup()
+        'a,b\n1,2\n'
+        """
         from triclast.paths import check_target
 
         path = check_target(path)
@@ -339,7 +588,44 @@ class Journal:
 
     @classmethod
     def reopen(cls, path: str | Path, at: JournalPosition, every: float = 1.0) -> Journal:
-        """The journal at *path* as it stood at *at* (what :meth:`position` gave); StateFormatError if it does not."""
+        r"""The journal at *path* as it stood at *at* (what :meth:`position` gave): a resumed run appends from there.
+
+        Anything written after *at* (the lines of a run after its last
+        checkpoint) is cut off: the resumed run writes them again.
+
+        Parameters
+        ----------
+        path : str or pathlib.Path
+            Its file.
+        at : JournalPosition
+            Where the checkpoint recorded it stood.
+        every : float
+            Seconds between two hand-overs to the operating system.
+
+        Returns
+        -------
+        Journal
+            The journal, open at *at*.
+
+        Raises
+        ------
+        StateFormatError
+            When the file is missing, shorter, or its first ``at["bytes"]``
+            bytes do not hash as recorded.
+
+        Examples
+        --------
+        >>> import pathlib, tempfile
+        >>> tmp = tempfile.TemporaryDirectory(); p = pathlib.Path(tmp.name) / "rows.part"
+        >>> j = Journal.create(p, "a\n"); at = j.position(); j.write("b\n"); j.close()
+        >>> j = Journal.reopen(p, at); j.close(); p.read_text()
+        'a\n'
+        >>> Journal.reopen(p, {"bytes": 2, "sha256": "0" * 64})  # doctest: +ELLIPSIS
+        Traceback (most recent call last):
+        ...
+        triclast.errors.StateFormatError: ...rows.part: does not hold what the checkpoint recorded of it (altered or cut short); ...
+        >>> tmp.cleanup()
+        """
         from triclast.paths import check_target, regular_file
 
         path = regular_file(check_target(path), "journal")
@@ -370,11 +656,34 @@ class Journal:
 
     @staticmethod
     def detach_snapshot(path: str | Path, final: str | Path) -> None:
-        """Make *final* a file of its own when it is a :meth:`snapshot` link to the journal *path*.
+        r"""Make *final* a file of its own when it is a :meth:`snapshot` link to the journal *path*.
 
         A resumed run appends to the journal; *final* must keep what the stop
         left (it goes with the stop's state.json) until the run completes.
         Done once, when a run resumes: a copy, written under a temporary name.
+
+        Parameters
+        ----------
+        path : str or pathlib.Path
+            The journal's file.
+        final : str or pathlib.Path
+            The snapshot (nothing is done when it is another file or absent).
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> import os, pathlib, tempfile
+        >>> tmp = tempfile.TemporaryDirectory(); d = pathlib.Path(tmp.name)
+        >>> j = Journal.create(d / "rows.part", "a\n"); _ = j.snapshot(d / "rows.csv"); j.close()
+        >>> os.path.samefile(d / "rows.part", d / "rows.csv")
+        True
+        >>> Journal.detach_snapshot(d / "rows.part", d / "rows.csv")
+        >>> os.path.samefile(d / "rows.part", d / "rows.csv"), (d / "rows.csv").read_text()
+        (False, 'a\n')
+        >>> tmp.cleanup()
         """
         import shutil
 
@@ -391,12 +700,56 @@ class Journal:
             shutil.copyfile(path, tmp)
 
     def write(self, text: str) -> None:
-        """Append *text*; handed to the file system every ``every`` seconds."""
+        r"""Append *text*; handed to the file system every ``every`` seconds.
+
+        Parameters
+        ----------
+        text : str
+            Whole lines, as the history makes them.
+
+        Returns
+        -------
+        None
+
+        Raises
+        ------
+        OutputError
+            When a hand-over to the file system fails.
+
+        Examples
+        --------
+        >>> import pathlib, tempfile
+        >>> tmp = tempfile.TemporaryDirectory(); p = pathlib.Path(tmp.name) / "rows.part"
+        >>> j = Journal.create(p, every=0)                         # every write handed over at once
+        >>> j.write("1\n"); p.read_text()
+        '1\n'
+        >>> j.close(); tmp.cleanup()
+        """
         self._buf.append(text)
         if self.clock() - self._last >= self.every:
             self.flush()
 
     def flush(self) -> None:
+        r"""Hand what was written so far to the file system (and to the running SHA-256).
+
+        Returns
+        -------
+        None
+
+        Raises
+        ------
+        OutputError
+            When the file cannot be written.
+
+        Examples
+        --------
+        >>> import pathlib, tempfile
+        >>> tmp = tempfile.TemporaryDirectory(); p = pathlib.Path(tmp.name) / "rows.part"
+        >>> j = Journal.create(p, every=3600); j.write("1\n")
+        >>> j.flush(); p.read_text(), j.bytes
+        ('1\n', 2)
+        >>> j.close(); tmp.cleanup()
+        """
         if self._buf:
             data = "".join(self._buf).encode()
             self._buf = []
@@ -410,21 +763,70 @@ class Journal:
         self._last = self.clock()
 
     def position(self) -> JournalPosition:
-        """Where the journal stands, everything written so far flushed: what a checkpoint records."""
+        r"""Where the journal stands, everything written so far flushed: what a checkpoint records.
+
+        Returns
+        -------
+        JournalPosition
+            Its length and the SHA-256 of its bytes.
+
+        Examples
+        --------
+        >>> import hashlib, pathlib, tempfile
+        >>> tmp = tempfile.TemporaryDirectory()
+        >>> j = Journal.create(pathlib.Path(tmp.name) / "rows.part", every=3600); j.write("1\n")
+        >>> j.position() == {"bytes": 2, "sha256": hashlib.sha256(b"1\n").hexdigest()}
+        True
+        >>> j.close(); tmp.cleanup()
+        """
         self.flush()
         return {"bytes": self.bytes, "sha256": self._digest.hexdigest()}
 
     def close(self) -> None:
+        r"""Flush and close the file (nothing when it is closed already).
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> import pathlib, tempfile
+        >>> tmp = tempfile.TemporaryDirectory(); p = pathlib.Path(tmp.name) / "rows.part"
+        >>> j = Journal.create(p, every=3600); j.write("1\n"); j.close(); j.close()
+        >>> p.read_text()
+        '1\n'
+        >>> tmp.cleanup()
+        """
         if not self._fh.closed:
             self.flush()
             self._fh.close()
 
     def snapshot(self, final: str | Path) -> Path:
-        """The journal as it stands, also at *final*: a hard link (a copy where the file system has none), in O(1).
+        r"""The journal as it stands, also at *final*: a hard link (a copy where the file system has none), in O(1).
 
         Written as every file is: under a temporary name beside *final*,
-        renamed over it.  :meth:`reopen` by a resumed run unlinks a *final*
-        that is this file, so that nothing appended later changes it in place.
+        renamed over it.  A resumed run calls :meth:`detach_snapshot`, so that
+        nothing appended later changes it in place.
+
+        Parameters
+        ----------
+        final : str or pathlib.Path
+            Where the snapshot goes.
+
+        Returns
+        -------
+        pathlib.Path
+            *final*.
+
+        Examples
+        --------
+        >>> import pathlib, tempfile
+        >>> tmp = tempfile.TemporaryDirectory(); d = pathlib.Path(tmp.name)
+        >>> j = Journal.create(d / "rows.part", every=3600); j.write("1\n")
+        >>> j.snapshot(d / "rows.csv").read_text()
+        '1\n'
+        >>> j.close(); tmp.cleanup()
         """
         import shutil
 
@@ -441,7 +843,32 @@ class Journal:
         return final
 
     def finish(self, final: str | Path) -> Path:
-        """Close the journal and rename it to *final* (a regular file or nothing there): the whole file appears at once."""
+        r"""Close the journal and rename it to *final* (a regular file or nothing there): the whole file appears at once.
+
+        Parameters
+        ----------
+        final : str or pathlib.Path
+            The finished file's path.
+
+        Returns
+        -------
+        pathlib.Path
+            *final*.
+
+        Raises
+        ------
+        OutputError
+            When the rename fails.
+
+        Examples
+        --------
+        >>> import pathlib, tempfile
+        >>> tmp = tempfile.TemporaryDirectory(); d = pathlib.Path(tmp.name)
+        >>> j = Journal.create(d / "rows.part", "a\n")
+        >>> j.finish(d / "rows.csv").read_text(), (d / "rows.part").exists()
+        ('a\n', False)
+        >>> tmp.cleanup()
+        """
         from triclast.paths import check_target
 
         self.close()
@@ -467,10 +894,27 @@ class Interrupts:
     drop it, is delivered again once the finalizer has returned.  Outside the main thread, where handlers
     cannot be installed, it does nothing.
 
+    Parameters
+    ----------
+    grace : float, optional
+        Seconds a deferred stop waits (default :attr:`GRACE`).
+
     Attributes
     ----------
     requested : str or None
         The name of the signal that asked for a stop.
+
+    Examples
+    --------
+    >>> import signal
+    >>> with Interrupts() as stops:
+    ...     try:
+    ...         signal.raise_signal(signal.SIGTERM)
+    ...     except KeyboardInterrupt as exc:
+    ...         print("stopped at once by", exc)
+    stopped at once by SIGTERM
+    >>> signal.getsignal(signal.SIGTERM) is signal.SIG_DFL        # the handlers are put back
+    True
     """
 
     SIGNALS = ("SIGINT", "SIGTERM")
@@ -524,7 +968,21 @@ class Interrupts:
 
     @contextlib.contextmanager
     def deferred(self) -> Iterator[Self]:
-        """Within: a signal waits for the next checkpoint instead of stopping at once."""
+        """Within: a signal waits for the next checkpoint instead of stopping at once.
+
+        Yields
+        ------
+        Interrupts
+            This object.
+
+        Examples
+        --------
+        >>> import signal
+        >>> with Interrupts() as stops, stops.deferred():
+        ...     signal.raise_signal(signal.SIGTERM)
+        ...     stops.requested
+        'SIGTERM'
+        """
         self._defer = True
         try:
             yield self
@@ -556,7 +1014,15 @@ class Interrupts:
 
 
 class Stopped(KeyboardInterrupt):
-    """A run stopped on request between two iterations or passes: its state is whole (not caught mid-move)."""
+    """A run stopped on request between two iterations or passes: its state is whole (not caught mid-move).
+
+    A ``KeyboardInterrupt``, so that whatever stops on Ctrl-C stops on it too.
+
+    Examples
+    --------
+    >>> issubclass(Stopped, KeyboardInterrupt), str(Stopped("stopped by SIGTERM"))
+    (True, 'stopped by SIGTERM')
+    """
 
 
 class Checkpointer(Reporter):
@@ -571,6 +1037,19 @@ class Checkpointer(Reporter):
     interrupts : Interrupts, optional
         When it holds a request, the checkpoint is written after the pass
         and ``KeyboardInterrupt`` stops the run.
+    clock : callable
+        The clock the seconds are read from.
+
+    Examples
+    --------
+    >>> from triclast.scene import Scene
+    >>> written = []
+    >>> cp = Checkpointer(lambda sim: written.append(sim.effect("fracture").passes), every=0)
+    >>> sim = Scene(nx=3, ny=3, iterations=6, m=3, a=3).build_simulation(reporters=[cp])
+    >>> sim.initialise(6); sim.compress(3)
+    'passes'
+    >>> written
+    [1, 2, 3]
     """
 
     needs = ()
@@ -584,6 +1063,42 @@ class Checkpointer(Reporter):
         self.last = clock()
 
     def on_pass(self, sim: Simulation, summary: Mapping[str, object]) -> None:
+        """Write a checkpoint when *every* seconds have passed since the last, or a stop was asked for; then stop if asked.
+
+        Parameters
+        ----------
+        sim : Simulation
+            The simulation that reports (between two passes: a state a run
+            can continue from).
+        summary : mapping
+            The pass's summary (not read).
+
+        Returns
+        -------
+        None
+
+        Raises
+        ------
+        Stopped
+            After the checkpoint, when :attr:`interrupts` holds a request.
+
+        Examples
+        --------
+        >>> import signal
+        >>> from triclast.scene import Scene
+        >>> written = []
+        >>> with Interrupts() as stops, stops.deferred():
+        ...     cp = Checkpointer(lambda sim: written.append(sim.effect("fracture").passes), every=3600, interrupts=stops)
+        ...     sim = Scene(nx=3, ny=3, iterations=6, m=3, a=3).build_simulation(reporters=[cp])
+        ...     sim.initialise(6); _ = sim.compress(1); signal.raise_signal(signal.SIGTERM)
+        ...     try:
+        ...         sim.compress(5)
+        ...     except Stopped as exc:
+        ...         print(exc)
+        stopped by SIGTERM after a checkpoint
+        >>> written                                    # one pass after the request, and only then
+        [2]
+        """
         stop = self.interrupts is not None and self.interrupts.requested is not None
         if stop or self.clock() - self.last >= self.every:
             self.write(sim)
@@ -598,6 +1113,24 @@ class StopWhenAsked(Reporter):
 
     What a command saves after ``KeyboardInterrupt`` is then a state between
     two iterations, never one caught half-way through a move.
+
+    Parameters
+    ----------
+    interrupts : Interrupts
+        The context whose request stops the run.
+
+    Examples
+    --------
+    >>> import signal
+    >>> from triclast.scene import Scene
+    >>> with Interrupts() as stops, stops.deferred():
+    ...     sim = Scene(nx=3, ny=3, iterations=6).build_simulation(reporters=[StopWhenAsked(stops)])
+    ...     sim.initialise(2); signal.raise_signal(signal.SIGTERM)
+    ...     try:
+    ...         sim.initialise(4)
+    ...     except Stopped:
+    ...         print("stopped after iteration", sim.iteration)
+    stopped after iteration 3
     """
 
     needs = ()
@@ -610,7 +1143,63 @@ class StopWhenAsked(Reporter):
             raise Stopped(f"stopped by {self.interrupts.requested}")
 
     def on_iteration(self, sim: Simulation) -> None:
+        """Stop after the iteration when a stop was asked for.
+
+        Parameters
+        ----------
+        sim : Simulation
+            The simulation that reports.
+
+        Returns
+        -------
+        None
+
+        Raises
+        ------
+        Stopped
+            When :attr:`interrupts` holds a request.
+
+        Examples
+        --------
+        >>> from triclast.scene import Scene
+        >>> with Interrupts() as stops:
+        ...     sim = Scene(nx=3, ny=3).build_simulation()
+        ...     StopWhenAsked(stops).on_iteration(sim)           # nothing asked: nothing happens
+        ...     stops.requested is None
+        True
+        """
         self._check()
 
     def on_pass(self, sim: Simulation, summary: Mapping[str, object]) -> None:
+        """Stop after the pass when a stop was asked for.
+
+        Parameters
+        ----------
+        sim : Simulation
+            The simulation that reports.
+        summary : mapping
+            The pass's summary (not read).
+
+        Returns
+        -------
+        None
+
+        Raises
+        ------
+        Stopped
+            When :attr:`interrupts` holds a request.
+
+        Examples
+        --------
+        >>> import signal
+        >>> from triclast.scene import Scene
+        >>> with Interrupts() as stops, stops.deferred():
+        ...     sim = Scene(nx=3, ny=3, iterations=6, m=3, a=3).build_simulation(reporters=[StopWhenAsked(stops)])
+        ...     sim.initialise(6); signal.raise_signal(signal.SIGTERM)
+        ...     try:
+        ...         sim.compress(4)
+        ...     except Stopped as exc:
+        ...         print(exc, "after pass", sim.effect("fracture").passes)
+        stopped by SIGTERM after pass 1
+        """
         self._check()
