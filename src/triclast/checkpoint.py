@@ -907,13 +907,14 @@ class Interrupts:
     Examples
     --------
     >>> import signal
+    >>> before = signal.getsignal(signal.SIGTERM)
     >>> with Interrupts() as stops:
     ...     try:
     ...         signal.raise_signal(signal.SIGTERM)
     ...     except KeyboardInterrupt as exc:
     ...         print("stopped at once by", exc)
     stopped at once by SIGTERM
-    >>> signal.getsignal(signal.SIGTERM) is signal.SIG_DFL        # the handlers are put back
+    >>> signal.getsignal(signal.SIGTERM) is before                # the handlers are put back
     True
     """
 
