@@ -190,7 +190,6 @@ def _not_validated():
 REFERENCE_TO_DO = (
     "triclast.accuracy",
     "triclast.api",
-    "triclast.diagnostics",
     "triclast.display",
     "triclast.effects",
     "triclast.effects.base",

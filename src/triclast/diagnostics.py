@@ -103,8 +103,25 @@ def _eps(obj: State | Simulation, eps: Fraction | int | str | None) -> Fraction:
 
 
 def direction_index(d: str | int) -> int:
-    """0, 1, 2 for "D", "L", "R" (or the number itself); SceneError for anything else.
+    """The index of a direction of R6: 0, 1, 2 for "D", "L", "R" (any case), or the number itself.
 
+    Parameters
+    ----------
+    d : str or int
+        "D", "L", "R" (any case), or 0, 1, 2.
+
+    Returns
+    -------
+    int
+        0, 1 or 2.
+
+    Raises
+    ------
+    SceneError
+        For anything else.
+
+    Examples
+    --------
     >>> direction_index("l"), direction_index(2)
     (1, 2)
     """
@@ -117,7 +134,35 @@ def direction_index(d: str | int) -> int:
 
 
 def triangle_of(state: State, tid: int) -> Tri:
-    """``state[tid]``, or NoSuchTriangle naming the id."""
+    """``state[tid]``, or NoSuchTriangle naming the id.
+
+    Parameters
+    ----------
+    state : State
+        The state.
+    tid : int
+        The triangle's id.
+
+    Returns
+    -------
+    Tri
+        The triangle.
+
+    Raises
+    ------
+    NoSuchTriangle
+        When the state holds no triangle *tid*.
+
+    Examples
+    --------
+    >>> from triclast.state import State
+    >>> triangle_of(State.solid(2, 1), 3).c
+    (1, 1, 1, 0, 2, 1)
+    >>> triangle_of(State.solid(2, 1), 9)
+    Traceback (most recent call last):
+    ...
+    triclast.errors.NoSuchTriangle: there is no triangle 9 in this state
+    """
     try:
         return state[tid]
     except (KeyError, TypeError):
@@ -129,7 +174,17 @@ def _fq(v: Fraction) -> str:
 
 
 def fmt_point(p: Sequence[Fraction | int]) -> str:
-    """A point of exact Fractions as short text.
+    """A point of exact Fractions as short text (integers without a denominator).
+
+    Parameters
+    ----------
+    p : sequence of Fraction or int
+        (x, y).
+
+    Returns
+    -------
+    str
+        ``"(x, y)"``, each coordinate as ``num/den`` or an integer.
 
     Examples
     --------
@@ -182,9 +237,9 @@ def _frac_pts(points: Iterable[_IPoint], den: int) -> tuple[Point, ...]:
 # ------------------------------------------------------------ one triangle
 @dataclass(frozen=True)
 class TriangleInfo:
-    """What a state knows about one triangle.
+    """What a state knows about one triangle (:func:`triangle` makes it).
 
-    Attributes
+    Parameters
     ----------
     id, r : int
         Id and generation (R1).
@@ -193,6 +248,7 @@ class TriangleInfo:
     vertices : tuple of 3 points
         P, Q, R as exact Fractions (R2, normalised by R3).
     area : Fraction
+        Its exact area.
     constraints : dict or None
         ``{"D": id, "L": id, "R": id}`` as recorded (R9), FLOOR (-1) for the
         floor; None while the triangle has not rested yet.
@@ -201,6 +257,13 @@ class TriangleInfo:
         the unstable list when it leaves (R10).
     unstable : bool
         Whether it waits on the unstable list (R11).
+
+    Examples
+    --------
+    >>> from triclast.state import State
+    >>> info = triangle(State.solid(2, 1), 0)
+    >>> info.id, info.area, info.constraints, info.unstable
+    (0, Fraction(1, 2), None, False)
     """
 
     id: int
@@ -251,7 +314,20 @@ def triangle(obj: State | Simulation, tid: int) -> TriangleInfo:
 
 
 def constraints(obj: State | Simulation, tid: int) -> dict[str, int] | None:
-    """The recorded constraints of *tid* (R9): ``{"D": id, "L": id, "R": id}``, FLOOR = -1; None if not recorded.
+    """The recorded constraints of *tid* (R9).
+
+    Parameters
+    ----------
+    obj : State or Simulation
+        The state, or the simulation whose state is read.
+    tid : int
+        The triangle.
+
+    Returns
+    -------
+    dict of str to int, or None
+        ``{"D": id, "L": id, "R": id}``, FLOOR (-1) for the floor; None while
+        nothing is recorded.
 
     Examples
     --------
@@ -268,6 +344,18 @@ def constraints(obj: State | Simulation, tid: int) -> dict[str, int] | None:
 
 def dependents(obj: State | Simulation, tid: int) -> tuple[int, ...]:
     """Ids (ascending) of the triangles that recorded *tid* as a constraint: those R10 vacates.
+
+    Parameters
+    ----------
+    obj : State or Simulation
+        The state, or the simulation whose state is read.
+    tid : int
+        The triangle.
+
+    Returns
+    -------
+    tuple of int
+        The dependents, ascending.
 
     Examples
     --------
@@ -286,15 +374,22 @@ def dependents(obj: State | Simulation, tid: int) -> tuple[int, ...]:
 # --------------------------------------------------------------- neighbours
 @dataclass(frozen=True)
 class Neighbour:
-    """Another triangle (or one of its images) near a triangle.
+    """Another triangle (or one of its images) near a triangle (:func:`neighbours`).
 
-    Attributes
+    Parameters
     ----------
     id : int
+        The other triangle.
     image : int
         k of the image ``B + k W`` that is near (0 for the stored position).
     sqdist : Fraction
         Exact squared distance in real units.
+
+    Examples
+    --------
+    >>> from triclast.state import State
+    >>> neighbours(State.solid(2, 2), 0, within=1)[-1]       # the farthest: an image shifted by W
+    Neighbour(id=5, image=1, sqdist=Fraction(1, 1))
     """
 
     id: int
@@ -307,6 +402,10 @@ def neighbours(obj: State | Simulation, tid: int, within: Fraction | int | str =
 
     Parameters
     ----------
+    obj : State or Simulation
+        The state, or the simulation whose state is read.
+    tid : int
+        The triangle.
     within : number
         A distance in real units (exact: ints, Fractions or 'num/den');
         the default 0 lists the triangles that touch *tid*.
@@ -315,6 +414,11 @@ def neighbours(obj: State | Simulation, tid: int, within: Fraction | int | str =
     -------
     list of Neighbour
         Sorted by squared distance, then id, then image.
+
+    Raises
+    ------
+    ValueError
+        For a negative *within*.
 
     Examples
     --------
@@ -350,9 +454,9 @@ def neighbours(obj: State | Simulation, tid: int, within: Fraction | int | str =
 # ------------------------------------------------------------------- sweeps
 @dataclass(frozen=True)
 class Sweep:
-    """One direction of R7 for one triangle: how far it can fall and what stops it.
+    """One direction of R7 for one triangle: how far it can fall and what stops it (:func:`sweep`).
 
-    Attributes
+    Parameters
     ----------
     id : int
         The falling triangle.
@@ -372,6 +476,13 @@ class Sweep:
         For each obstacle: (id or FLOOR, image k, the common points of the
         two closed shapes at the end of the fall, as 1 point or the 2 ends
         of a segment).
+
+    Examples
+    --------
+    >>> from triclast.state import State
+    >>> s = sweep(State.solid(2, 2), 4, "D")
+    >>> s.drop, s.blocked, s.blocker, str(s)
+    (Fraction(0, 1), True, 0, 'D: blocked by 0 (also 1) at (1, 1)')
     """
 
     id: int
@@ -462,6 +573,18 @@ def sweep(obj: State | Simulation, tid: int, direction: str | int) -> Sweep:
 def sweeps(obj: State | Simulation, tid: int) -> tuple[Sweep, ...]:
     """The three sweeps of *tid*, in the order D, L, R (see :func:`sweep`).
 
+    Parameters
+    ----------
+    obj : State or Simulation
+        The state, or the simulation whose state is read.
+    tid : int
+        The triangle.
+
+    Returns
+    -------
+    tuple of 3 Sweep
+        D, L and R.
+
     Examples
     --------
     >>> from triclast.state import State
@@ -476,6 +599,19 @@ def why_blocked(obj: State | Simulation, tid: int) -> str:
 
     A triangle rests (R11) when it is blocked in all three directions; the
     line then lists the constraints R9 records.
+
+    Parameters
+    ----------
+    obj : State or Simulation
+        The state, or the simulation whose state is read.
+    tid : int
+        The triangle.
+
+    Returns
+    -------
+    str
+        "triangle N rests: ..." or "triangle N can fall: ...", a clause per
+        direction (or "it touches the floor", R7).
 
     Examples
     --------
@@ -505,9 +641,9 @@ def why_blocked(obj: State | Simulation, tid: int) -> str:
 # ----------------------------------------------------------------- contacts
 @dataclass(frozen=True)
 class Contact:
-    """One coordination contact of R15.
+    """One coordination contact of R15 (:func:`contacts`).
 
-    Attributes
+    Parameters
     ----------
     id : int
         The other triangle.
@@ -518,6 +654,12 @@ class Contact:
         (:func:`triclast.kernel.contact.contact_kind`).
     sqdist : Fraction
         Exact squared distance in real units (0 when they touch).
+
+    Examples
+    --------
+    >>> from triclast.state import State
+    >>> contacts(State.solid(2, 1), 0)[0]
+    Contact(id=1, image=0, kind='edge-edge', sqdist=Fraction(0, 1))
     """
 
     id: int
@@ -537,6 +679,10 @@ def contacts(obj: State | Simulation, tid: int, eps: Fraction | int | str | None
 
     Parameters
     ----------
+    obj : State or Simulation
+        The state, or the simulation whose state (and fracture eps) is read.
+    tid : int
+        The triangle.
     eps : Fraction, int or str, optional
         The relative tolerance; default the simulation's fracture eps, or
         R15's 1/10**6.
@@ -574,6 +720,20 @@ def contacts(obj: State | Simulation, tid: int, eps: Fraction | int | str | None
 def coordination(obj: State | Simulation, tid: int, eps: Fraction | int | str | None = None) -> int:
     """R15's coordination number C of *tid*: distinct other triangles in contact.
 
+    Parameters
+    ----------
+    obj : State or Simulation
+        The state, or the simulation whose state (and fracture eps) is read.
+    tid : int
+        The triangle.
+    eps : Fraction, int or str, optional
+        The relative tolerance (see :func:`contacts`).
+
+    Returns
+    -------
+    int
+        C (R16 uses C_eff = C if C >= 3, else 10).
+
     Examples
     --------
     >>> from triclast.state import State
@@ -589,6 +749,18 @@ def coordination_numbers(obj: State | Simulation, eps: Fraction | int | str | No
     This never touches a simulation's own contact cache (its
     ``state.changed`` bookkeeping), so it is safe to call between passes.
 
+    Parameters
+    ----------
+    obj : State or Simulation
+        The state, or the simulation whose state (and fracture eps) is read.
+    eps : Fraction, int or str, optional
+        The relative tolerance (see :func:`contacts`).
+
+    Returns
+    -------
+    dict of int to int
+        C of every triangle, by id.
+
     Examples
     --------
     >>> from triclast.state import State
@@ -603,7 +775,17 @@ def coordination_numbers(obj: State | Simulation, eps: Fraction | int | str | No
 def contact_graph(obj: State | Simulation, eps: Fraction | int | str | None = None) -> list[tuple[int, int, int, str]]:
     """Every contact of R15 once: a list of (a, b, image, kind) with a < b.
 
-    *image* is the k of the image ``b + k W`` in contact with a.
+    Parameters
+    ----------
+    obj : State or Simulation
+        The state, or the simulation whose state (and fracture eps) is read.
+    eps : Fraction, int or str, optional
+        The relative tolerance (see :func:`contacts`).
+
+    Returns
+    -------
+    list of (int, int, int, str)
+        Sorted; *image* is the k of the image ``b + k W`` in contact with a.
 
     Examples
     --------
@@ -633,6 +815,20 @@ def contact_graph(obj: State | Simulation, eps: Fraction | int | str | None = No
 # ------------------------------------------------------------------ summary
 def describe(obj: State | Simulation, tid: int, eps: Fraction | int | str | None = None) -> str:
     """A printable report on *tid*: what is recorded, each sweep, each contact.
+
+    Parameters
+    ----------
+    obj : State or Simulation
+        The state, or the simulation whose state is read.
+    tid : int
+        The triangle.
+    eps : Fraction, int or str, optional
+        The relative tolerance of the contacts (see :func:`contacts`).
+
+    Returns
+    -------
+    str
+        Several lines: :class:`TriangleInfo`, the three sweeps, the contacts.
 
     Examples
     --------
@@ -708,9 +904,13 @@ def draw_sweep(state: State | Simulation, tid: int, direction: str | int | None 
     Parameters
     ----------
     state : State or Simulation
+        The state, or the simulation whose state is drawn.
     tid : int
+        The triangle.
     direction : {"D", "L", "R"}, optional
         One direction only; default all three.
+    ax : matplotlib.axes.Axes, optional
+        The axes to draw on; default a new figure's.
     zoom : bool
         Frame the triangle's neighbourhood (the whole sample otherwise).
     labels : bool
@@ -718,7 +918,8 @@ def draw_sweep(state: State | Simulation, tid: int, direction: str | int | None 
 
     Returns
     -------
-    matplotlib Axes
+    matplotlib.axes.Axes
+        The axes drawn on.
 
     Examples
     --------
@@ -802,6 +1003,9 @@ def draw_contacts(state: State | Simulation, ax: matplotlib.axes.Axes | None = N
     Parameters
     ----------
     state : State or Simulation
+        The state, or the simulation whose state (and fracture eps) is drawn.
+    ax : matplotlib.axes.Axes, optional
+        The axes to draw on; default a new figure's.
     eps : Fraction, optional
         The tolerance (default the simulation's, or 1/10**6).
     show_sample : bool
@@ -811,7 +1015,8 @@ def draw_contacts(state: State | Simulation, ax: matplotlib.axes.Axes | None = N
 
     Returns
     -------
-    matplotlib Axes
+    matplotlib.axes.Axes
+        The axes drawn on.
 
     Examples
     --------
