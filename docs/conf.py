@@ -216,7 +216,6 @@ REFERENCE_TO_DO = (
     "triclast.implicit",
     "triclast.index",
     "triclast.invariants",
-    "triclast.io",
     "triclast.kernel.area",
     "triclast.kernel.contact",
     "triclast.kernel.dyadic",

@@ -72,21 +72,39 @@ __all__ = [
     "Pcg64Dict",
 ]
 
+#: the ``format`` of a state file
 STATE_FORMAT = "triclast-state"
+#: the version of the state format this triclast writes and reads
 STATE_VERSION = 1
 
 _T = TypeVar("_T")
 
 
 class Pcg64Dict(TypedDict):
-    """The ``pcg64`` entry of a state file's ``rng``: the bit generator's initial 128-bit state and increment, decimal strings."""
+    """The ``pcg64`` entry of a state file's ``rng``: the bit generator's initial 128-bit state and increment, decimal strings.
+
+    Decimal strings, so that no JSON reader rounds them (R14).
+
+    Examples
+    --------
+    >>> d = state_to_dict(State.solid(2, 1), Stream(7))["rng"]["pcg64"]
+    >>> sorted(d) == sorted(Pcg64Dict.__annotations__), int(d["inc"]) % 2
+    (True, 1)
+    """
 
     state: str
     inc: str
 
 
 class RngDict(TypedDict):
-    """A state file's ``rng`` entry: the stream's initial state and the number of draws taken (R14)."""
+    """A state file's ``rng`` entry: the stream's initial state and the number of draws taken (R14).
+
+    Examples
+    --------
+    >>> s = Stream(7); _ = s.uniform("remove", None)
+    >>> state_to_dict(State.solid(2, 1), s)["rng"]["drawn"]
+    1
+    """
 
     pcg64: Pcg64Dict
     drawn: int
@@ -99,6 +117,12 @@ class StateDict(TypedDict):
     required here either; :func:`state_to_dict` writes them all (``rng``
     only with a stream).  A row of ``triangles`` is ``[id, r, Px, Py, Qx,
     Qy, Rx, Ry]``: two ints, then six ``"num/den"`` strings.
+
+    Examples
+    --------
+    >>> d: StateDict = state_to_dict(State.solid(2, 1))
+    >>> d["format"], d["version"], d["triangles"][0]
+    ('triclast-state', 1, [0, 0, '1/1', '0/1', '1/1', '1/1', '0/1', '0/1'])
     """
 
     format: str
@@ -120,7 +144,31 @@ def _row(t: Tri, scale: int) -> list[int | str]:
 
 
 def canonical_text(state: State) -> str:
-    """The text whose SHA-256 is the canonical hash of a state (R20)."""
+    r"""The text whose SHA-256 is the canonical hash of a state (R20).
+
+    One line per triangle in ascending id order, ``<id> <r> Px Py Qx Qy Rx Ry``,
+    each coordinate a reduced fraction with its denominator written.
+
+    Parameters
+    ----------
+    state : State
+        A state in the exact kernel's integers (:meth:`triclast.state.State.exact`).
+
+    Returns
+    -------
+    str
+        The text, every line ended by ``\n``.
+
+    Examples
+    --------
+    >>> st = State.solid(2, 1); _ = st.split(0)
+    >>> print(canonical_text(st), end="")
+    1 0 0/1 1/1 0/1 0/1 1/1 1/1
+    2 0 0/1 0/1 0/1 1/1 -1/1 0/1
+    3 0 1/1 1/1 1/1 0/1 2/1 1/1
+    4 1 1/2 1/2 1/1 0/1 1/1 1/1
+    5 1 1/2 1/2 0/1 0/1 1/1 0/1
+    """
     sc = state.scale
     return "".join(" ".join(str(v) for v in _row(t, sc)) + "\n" for t in state)
 
@@ -142,12 +190,55 @@ def _sha256() -> Callable[[bytes], _Digest]:
 
 
 def state_hash(state: State) -> str:
-    """SHA-256 (hex) of :func:`canonical_text` (R20)."""
+    r"""The canonical hash of a state (R20): SHA-256 (hex) of :func:`canonical_text`.
+
+    Two engines agree on a state exactly when the hashes agree.
+
+    Parameters
+    ----------
+    state : State
+        A state in the exact kernel's integers.
+
+    Returns
+    -------
+    str
+        64 hexadecimal digits.
+
+    Examples
+    --------
+    >>> import hashlib
+    >>> st = State(2, 1); _ = st.add((1, 0, 1, 1, 0, 0))      # R20's example
+    >>> state_hash(st) == hashlib.sha256(b"0 0 1/1 0/1 1/1 1/1 0/1 0/1\n").hexdigest()
+    True
+    """
     return _sha256()(canonical_text(state).encode("ascii")).hexdigest()
 
 
 def state_to_dict(state: State, stream: Stream | None = None) -> StateDict:
-    """A JSON-ready dict of the state (exact)."""
+    """A JSON-ready dict of the state (exact): the body of a version-1 state file.
+
+    Parameters
+    ----------
+    state : State
+        A state in the exact kernel's integers.
+    stream : Stream, optional
+        The random stream; its initial state and the draws taken are
+        recorded as ``rng`` (a scripted :class:`triclast.rng.ReplayStream`
+        has none to record).
+
+    Returns
+    -------
+    StateDict
+        Triangles, constraints, unstable list, next id, ``rng`` with a
+        stream, and ``sha256`` (:func:`state_hash`).
+
+    Examples
+    --------
+    >>> st = State.solid(2, 1); st.record(st[0], (-1, -1, -1)); st.push(3)
+    >>> d = state_to_dict(st)
+    >>> d["constraints"], d["unstable"], d["next_id"], d["sha256"] == state_hash(st), "rng" in d
+    ({'0': [-1, -1, -1]}, [3], 4, True, False)
+    """
     sc = state.scale
     d: StateDict = {
         "format": STATE_FORMAT,
@@ -193,7 +284,38 @@ def _need(d: Mapping[str, object], key: str, kind: type[_T], where: str = "state
 def state_from_dict(d: object, where: str = "state file", validate: bool = True) -> State:
     """Rebuild a State from :func:`state_to_dict` output, checking everything.
 
-    Raises StateFormatError naming what is wrong.
+    Parameters
+    ----------
+    d : object
+        The parsed JSON of a state file.
+    where : str
+        The file's name, for the messages.
+    validate : bool
+        Check that the triangles are the model's (R2) and that no two
+        interiors overlap (R7); False only for data triclast itself wrote
+        and vouches for.
+
+    Returns
+    -------
+    State
+        The state, with its constraints, unstable list and next id.
+
+    Raises
+    ------
+    StateFormatError
+        Naming what is wrong: the format or version, a key, a row, a
+        triangle, or a hash that does not match the triangles.
+
+    Examples
+    --------
+    >>> d = state_to_dict(State.solid(2, 1))
+    >>> state_hash(state_from_dict(d)) == d["sha256"]
+    True
+    >>> d["triangles"][0][2] = "1/2"
+    >>> state_from_dict(d, where="s.json")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    triclast.errors.StateFormatError: s.json: ...
     """
     if not isinstance(d, dict):
         raise StateFormatError(f"{where}: not a JSON object")
@@ -265,10 +387,25 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
     (:func:`triclast.paths.check_target`), before anything is created and again just
     before the rename.
 
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file to write (its folder is created when absent).
+
+    Yields
+    ------
+    pathlib.Path
+        The temporary file (created empty) to write into.
+
+    Raises
+    ------
+    OutputError
+        When the file cannot be written where *path* says.
+
     Examples
     --------
     >>> import tempfile, pathlib
-    >>> target = pathlib.Path(tempfile.mkdtemp()) / "out" / "a.txt"
+    >>> tmpdir = tempfile.TemporaryDirectory(); target = pathlib.Path(tmpdir.name) / "out" / "a.txt"
     >>> with atomic_path(target) as tmp:
     ...     _ = tmp.write_text("whole")
     >>> target.read_text(), sorted(p.name for p in target.parent.iterdir())
@@ -278,6 +415,7 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
     Traceback (most recent call last):
     ...
     triclast.errors.OutputError: cannot create the folder .../a.txt: a file of that name exists
+    >>> tmpdir.cleanup()
     """
     path = Path(path)
     if not path.name:
@@ -314,10 +452,32 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
 def make_folder(path: str | Path) -> Path:
     """Create the folder *path* and its parents; OutputError (one line) when that cannot be done.
 
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The folder.
+
+    Returns
+    -------
+    pathlib.Path
+        *path* (an existing folder is left as it is).
+
+    Raises
+    ------
+    OutputError
+        When a file is in the way or the folder cannot be created.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> tmp = tempfile.TemporaryDirectory()
+    >>> make_folder(pathlib.Path(tmp.name) / "a" / "b").is_dir()
+    True
     >>> make_folder("/proc/version/sub")
     Traceback (most recent call last):
     ...
     triclast.errors.OutputError: cannot create the folder /proc/version/sub: /proc/version is a file, not a folder
+    >>> tmp.cleanup()
     """
     path = Path(path)
     if path.is_dir():
@@ -336,9 +496,36 @@ def make_folder(path: str | Path) -> Path:
 
 
 def write_atomic(path: str | Path, data: str | bytes | Callable[[IO[str]], object], mode: str = "w") -> None:
-    """Write a file so that it is either complete or absent (see :func:`atomic_path`).
+    r"""Write a file so that it is either complete or absent (see :func:`atomic_path`).
 
-    *data* is text, bytes, or a function that writes into the open (text) file.
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file.
+    data : str, bytes or callable
+        Text, bytes, or a function that writes into the open (text) file.
+    mode : str
+        The mode the temporary file is opened in, ``"w"`` (``"b"`` is added
+        for bytes).
+
+    Returns
+    -------
+    None
+
+    Raises
+    ------
+    OutputError
+        When the file cannot be written.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> tmp = tempfile.TemporaryDirectory(); p = pathlib.Path(tmp.name) / "a.txt"
+    >>> write_atomic(p, "one\n"); write_atomic(p, lambda fh: fh.write("two\n")); p.read_text()
+    'two\n'
+    >>> write_atomic(p, b"\x00"); p.read_bytes()
+    b'\x00'
+    >>> tmp.cleanup()
     """
     with atomic_path(path) as tmp:
         with open(tmp, mode + ("b" if isinstance(data, bytes) else "")) as fh:
@@ -350,6 +537,36 @@ def write_atomic(path: str | Path, data: str | bytes | Callable[[IO[str]], objec
 
 def write_json(path: str | Path, obj: object) -> None:
     # streamed: the same text as json.dumps(obj, indent=1) + "\n", without holding it all (a large state's file)
+    r"""Write *obj* as JSON (``indent=1``, a final newline), atomically (:func:`write_atomic`).
+
+    The text is streamed into the file: the same text as
+    ``json.dumps(obj, indent=1) + "\n"``, without holding it all (a large
+    state's file).
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file.
+    obj : object
+        Anything :func:`json.dump` writes.
+
+    Returns
+    -------
+    None
+
+    Raises
+    ------
+    OutputError
+        When the file cannot be written.
+
+    Examples
+    --------
+    >>> import json, pathlib, tempfile
+    >>> tmp = tempfile.TemporaryDirectory(); p = pathlib.Path(tmp.name) / "a.json"
+    >>> write_json(p, {"a": [1, 2]}); p.read_text() == json.dumps({"a": [1, 2]}, indent=1) + "\n"
+    True
+    >>> tmp.cleanup()
+    """
     def write(fh: IO[str]) -> None:
         json.dump(obj, fh, indent=1)
         fh.write("\n")
@@ -358,12 +575,74 @@ def write_json(path: str | Path, obj: object) -> None:
 
 
 def save_state(path: str | Path, state: State, stream: Stream | None = None) -> None:
-    """Write *state* (and the stream's position) as a version-1 state file."""
+    """Write *state* (and the stream's position) as a version-1 state file, atomically.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file.
+    state : State
+        A state in the exact kernel's integers.
+    stream : Stream, optional
+        The random stream, so that a run can go on from the file (R14).
+
+    Returns
+    -------
+    None
+
+    Raises
+    ------
+    OutputError
+        When the file cannot be written.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> tmp = tempfile.TemporaryDirectory(); p = pathlib.Path(tmp.name) / "state.json"
+    >>> st = State.solid(2, 1); s = Stream(3); _ = s.uniform("remove", None)
+    >>> save_state(p, st, s)
+    >>> back, stream = load_state(p, with_stream=True)
+    >>> state_hash(back) == state_hash(st), stream.drawn, stream.uniform("remove", None) == s.uniform("remove", None)
+    (True, 1, True)
+    >>> tmp.cleanup()
+    """
     write_json(path, state_to_dict(state, stream))
 
 
 def read_text(path: str | Path, what: str = "file", missing: str | None = None) -> str:
-    """The text of *path*; StateFormatError naming the file (*missing*: the message when it does not exist)."""
+    r"""The text of the file *path*; StateFormatError naming the file when it cannot be read.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file (a regular file: a FIFO or a device is refused, never opened).
+    what : str
+        What the file is, for the messages.
+    missing : str, optional
+        The message when it does not exist (default ``"no such <what>"``).
+
+    Returns
+    -------
+    str
+        Its text.
+
+    Raises
+    ------
+    StateFormatError
+        When it is missing, not a regular file, or cannot be read as text.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> tmp = tempfile.TemporaryDirectory(); p = pathlib.Path(tmp.name) / "scene.toml"
+    >>> read_text(p, "scene")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    triclast.errors.StateFormatError: .../scene.toml: no such scene
+    >>> _ = p.write_text("[sample]\n"); read_text(p, "scene")
+    '[sample]\n'
+    >>> tmp.cleanup()
+    """
     path = regular_file(path, what)
     try:
         return path.read_text()
@@ -374,7 +653,35 @@ def read_text(path: str | Path, what: str = "file", missing: str | None = None) 
 
 
 def read_json(path: str | Path, what: str = "file", missing: str | None = None) -> object:
-    """The JSON in *path*; StateFormatError naming the file (*missing*: the message when it does not exist)."""
+    """The JSON in the file *path*; StateFormatError naming the file when it cannot be read or parsed.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file.
+    what : str
+        What the file is, for the messages.
+    missing : str, optional
+        The message when it does not exist.
+
+    Returns
+    -------
+    object
+        The parsed JSON.
+
+    Raises
+    ------
+    StateFormatError
+        When it is missing or unreadable, or not JSON (:func:`parse_json`).
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> tmp = tempfile.TemporaryDirectory(); p = pathlib.Path(tmp.name) / "a.json"
+    >>> _ = p.write_text('{"a": 1}'); read_json(p)
+    {'a': 1}
+    >>> tmp.cleanup()
+    """
     return parse_json(read_text(path, what, missing), path)
 
 
@@ -385,6 +692,38 @@ def parse_json(text: str, path: str | Path, line: int | None = None) -> object:
     (``ValueError``) and nesting deeper than its recursion limit
     (``RecursionError``); neither is a file triclast writes, and both must
     read as "this file is wrong", not as a traceback.
+
+    Parameters
+    ----------
+    text : str
+        The JSON text.
+    path : str or pathlib.Path
+        Where it came from, for the message.
+    line : int, optional
+        Its line in that file (a JSON-lines file); None for a whole file.
+
+    Returns
+    -------
+    object
+        The parsed JSON.
+
+    Raises
+    ------
+    StateFormatError
+        When *text* is not JSON triclast could have written.
+
+    Examples
+    --------
+    >>> parse_json("[1, 2]", "a.json")
+    [1, 2]
+    >>> parse_json('{"a": ', "a.json")
+    Traceback (most recent call last):
+    ...
+    triclast.errors.StateFormatError: a.json: not valid JSON (Expecting value at line 1); truncated?
+    >>> parse_json("[" * 100000, "deep.json", line=3)
+    Traceback (most recent call last):
+    ...
+    triclast.errors.StateFormatError: deep.json: line 3 JSON nested too deeply to be a triclast file
     """
     where = f"{path}: line {line}" if line is not None else f"{path}:"
     try:
@@ -409,10 +748,42 @@ def load_state(path: str | Path, with_stream: bool) -> State | tuple[State, Stre
 def load_state(path: str | Path, with_stream: bool = False) -> State | tuple[State, Stream]:
     """Read a state file; with *with_stream*, also the Stream positioned where it was saved.
 
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The state file (:func:`save_state` writes them).
+    with_stream : bool
+        Also return the random stream of its ``rng`` entry.
+
+    Returns
+    -------
+    State or (State, Stream)
+        The state; with *with_stream*, the state and the stream.
+
+    Raises
+    ------
+    StateFormatError
+        When the file is missing, not JSON, not a state file of this version,
+        or (with *with_stream*) holds no stream.
+    TypeError
+        When *path* is not a path.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> tmp = tempfile.TemporaryDirectory(); p = pathlib.Path(tmp.name) / "state.json"
+    >>> save_state(p, State.solid(3, 2))
+    >>> len(load_state(p)), load_state(p).W
+    (12, 3)
+    >>> load_state(p, with_stream=True)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    triclast.errors.StateFormatError: .../state.json: holds no random stream position ('rng')
     >>> load_state(None)
     Traceback (most recent call last):
     ...
     TypeError: load_state(path): path must be a state file's path (str or Path), not NoneType
+    >>> tmp.cleanup()
     """
     if not isinstance(path, (str, Path)):
         raise TypeError(f"load_state(path): path must be a state file's path (str or Path), not {type(path).__name__}")
@@ -425,7 +796,33 @@ def load_state(path: str | Path, with_stream: bool = False) -> State | tuple[Sta
 
 
 def stream_from_dict(d: Mapping[str, object], where: str | Path = "state file") -> Stream:
-    """The Stream a state dict's ``rng`` entry describes, positioned where it was saved."""
+    """The Stream a state dict's ``rng`` entry describes, positioned where it was saved.
+
+    Parameters
+    ----------
+    d : mapping
+        A state file's body (or a checkpoint's ``state``).
+    where : str or pathlib.Path
+        Its file, for the messages.
+
+    Returns
+    -------
+    Stream
+        A PCG64 stream with ``drawn`` draws already taken: its next draw is
+        the one the saved run would have taken next (R14).
+
+    Raises
+    ------
+    StateFormatError
+        When there is no ``rng`` entry or it is not a PCG64 state.
+
+    Examples
+    --------
+    >>> s = Stream(11); _ = [s.uniform("remove", None) for _ in range(5)]
+    >>> back = stream_from_dict(state_to_dict(State.solid(2, 1), s))
+    >>> back.drawn, back.uniform("remove", None) == s.uniform("remove", None)
+    (5, True)
+    """
     rng = d.get("rng")
     if rng is None:
         raise StateFormatError(f"{where}: holds no random stream position ('rng')")
