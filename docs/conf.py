@@ -156,12 +156,15 @@ def _not_validated():
       (``triclast.State`` as ``triclast.state.State``), and an import from another library
       (``collections.abc.Mapping`` in a package) is not triclast's to document.
     - Constants, attributes and properties: a value has no Parameters, Returns or example; that each one has
-      its doc comment or docstring is checked by docs/_ext/triclast_xref.py (``triclast_documented``).
+      its doc comment or docstring is checked by docs/_ext/triclast_xref.py (``triclast_documented``).  An
+      instance attribute with a doc comment (``#:`` above ``self.x = ...`` in ``__init__``) is one too.
     """
     import importlib
     import inspect
     import pkgutil
     import re
+
+    from sphinx.pycode import ModuleAnalyzer
 
     def name(*parts):
         return "^" + re.escape(".".join(parts)) + "$"
@@ -182,6 +185,11 @@ def _not_validated():
                             out.add(name(modname, attr, k))
             else:
                 out.add(name(modname, attr))
+        try:
+            attr_docs = ModuleAnalyzer.for_module(modname).find_attr_docs()
+        except Exception:  # a module without source: nothing documented by comments
+            attr_docs = {}
+        out.update(name(modname, cls, attr) for cls, attr in attr_docs if cls)
     return out
 
 

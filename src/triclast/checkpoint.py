@@ -71,7 +71,7 @@ from triclast.simulation import Reporter, Simulation
 
 __all__ = ["FILE", "FORMAT", "VERSION", "CheckpointDict", "Interrupts", "Stopped", "Checkpointer", "StopWhenAsked", "Journal",
            "JournalPosition", "save", "load",
-           "resume_simulation", "payload", "body_hash"]
+           "resume_simulation", "payload", "body_hash", "check_meaning"]
 
 #: the checkpoint's name in the output folder of an unfinished run (``paper`` and ``init``)
 #: the checkpoint's name in a run folder
@@ -1081,7 +1081,7 @@ class Checkpointer(Reporter):
         Raises
         ------
         Stopped
-            After the checkpoint, when :attr:`interrupts` holds a request.
+            After the checkpoint, when ``interrupts`` holds a request.
 
         Examples
         --------
@@ -1158,7 +1158,7 @@ class StopWhenAsked(Reporter):
         Raises
         ------
         Stopped
-            When :attr:`interrupts` holds a request.
+            When ``interrupts`` holds a request.
 
         Examples
         --------
@@ -1188,7 +1188,7 @@ class StopWhenAsked(Reporter):
         Raises
         ------
         Stopped
-            When :attr:`interrupts` holds a request.
+            When ``interrupts`` holds a request.
 
         Examples
         --------

@@ -548,7 +548,7 @@ def write_json(path: str | Path, obj: object) -> None:
     path : str or pathlib.Path
         The file.
     obj : object
-        Anything :func:`json.dump` writes.
+        Anything ``json.dump`` writes.
 
     Returns
     -------

@@ -305,7 +305,7 @@ class BandTracker:
         Returns
         -------
         list of int
-            :attr:`totals`, the covered area of each band in units of
+            ``totals``, the covered area of each band in units of
             ``1 / (2 m**2 4**S)`` (the same list object, updated in place).
 
         Examples
@@ -630,7 +630,7 @@ class LayerProfile(Reporter):
         ------
         ValueError
             When a row is malformed: not four items, a denominator <= 0, or not
-            :attr:`n` layers.
+            ``n`` layers.
 
         Examples
         --------
@@ -679,7 +679,7 @@ class LayerProfile(Reporter):
         self.rows.append(self._row(sim))
 
     def on_iteration(self, sim: Simulation) -> None:
-        """Record a row after the iteration when its number is a multiple of :attr:`every`.
+        """Record a row after the iteration when its number is a multiple of ``every``.
 
         Parameters
         ----------
@@ -800,7 +800,7 @@ class LayerProfile(Reporter):
         Parameters
         ----------
         start : int
-            The index in :attr:`rows` of the first row to write.
+            The index in ``rows`` of the first row to write.
 
         Returns
         -------
@@ -1116,7 +1116,7 @@ class BoundaryFlow(Reporter):
         Returns
         -------
         str
-            A header line (:attr:`HEADER`) and one line per pass; booleans
+            A header line (``HEADER``) and one line per pass; booleans
             ``true``/``false``, an empty cell for None.
 
         Examples
@@ -1351,7 +1351,7 @@ class VoidRatioReadings(Reporter):
         Returns
         -------
         str
-            A header line (:attr:`HEADER`) and one line per row.
+            A header line (``HEADER``) and one line per row.
 
         Examples
         --------
@@ -1724,7 +1724,7 @@ class Settlement(Reporter):
         Returns
         -------
         str
-            A header line (:attr:`HEADER`) and one line per row.
+            A header line (``HEADER``) and one line per row.
 
         Examples
         --------
@@ -2055,7 +2055,7 @@ class LoadShares(Reporter):
         self.rows = [dict(decode_point(r)) for r in progress["rows"]]
 
     def to_csv(self) -> str:
-        """CSV text, one row per pass (:attr:`HEADER`).
+        """CSV text, one row per pass (``HEADER``).
 
         Returns
         -------

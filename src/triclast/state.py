@@ -798,7 +798,7 @@ class State:
         return all(dyadic.float64_exact(v, sc) for t in self.tris.values() for v in t.c)
 
     def bits_needed(self) -> int:
-        """The number of fractional bits the coordinates really use (<= :attr:`scale`).
+        """The number of fractional bits the coordinates really use (<= ``scale``).
 
         Returns
         -------
