@@ -49,7 +49,20 @@ __all__ = ["ExactKernel", "EXACT", "first_contact_of", "Swept"]
 class ExactKernel(Kernel):
     """Integers over the state's shared power of two (the reference engine).
 
-    Candidates are the ``(Tri, ox)`` pairs themselves.
+    Candidates are the ``(Tri, ox)`` pairs themselves.  It takes no
+    parameters: one instance, :data:`EXACT`, serves every state (it caches
+    a :class:`~triclast.kernel.contact.Tolerance` per tolerance).  Its methods
+    are the :class:`~triclast.kernel.protocol.Kernel` protocol's, answered in
+    integers.
+
+    Examples
+    --------
+    >>> from triclast.state import State
+    >>> st = State.solid(2, 2)
+    >>> st.kernel is EXACT, EXACT.label
+    (True, 'exact')
+    >>> EXACT.halve(st, 3), st.scale                   # an odd doubled drop refines the scale by a bit
+    (3, 1)
     """
 
     name = "exact"
@@ -63,6 +76,29 @@ class ExactKernel(Kernel):
     @staticmethod
     def halve(state: State, drop2: int) -> int:
         # an odd doubled drop is half a unit of the current scale: one more bit
+        """The drop from a doubled drop: half of it, or *drop2* itself at a scale one bit finer when it is odd (R8).
+
+        Parameters
+        ----------
+        state : State
+            The state the drop applies to (refined in place when *drop2* is odd).
+        drop2 : int
+            The doubled drop, in the state's integers.
+
+        Returns
+        -------
+        int
+            The drop, at the state's (possibly refined) scale.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> st = State.solid(2, 2)
+        >>> EXACT.halve(st, 4), st.scale
+        (2, 0)
+        >>> EXACT.halve(st, 3), st.scale
+        (3, 1)
+        """
         if drop2 & 1:
             state.rescale(1)
             return drop2
@@ -70,6 +106,27 @@ class ExactKernel(Kernel):
 
     @staticmethod
     def split(state: State, c: Coords) -> tuple[Coords, Coords]:
+        """The children (A, B) of R4, the state's scale refined by one bit when the midpoint of QR needs it.
+
+        Parameters
+        ----------
+        state : State
+            The state the triangle belongs to.
+        c : Coords
+            The triangle's coordinates at the state's scale.
+
+        Returns
+        -------
+        (Coords, Coords)
+            A = (M, P, Q) and B = (M, R, P), at the state's (possibly refined) scale.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> st = State.solid(2, 2)
+        >>> EXACT.split(st, (1, 0, 1, 1, 0, 0)), st.scale
+        (((1, 1, 2, 0, 2, 2), (1, 1, 0, 0, 2, 0)), 1)
+        """
         kids = _split(c, state.scale)
         if kids is None:
             state.rescale(1)
@@ -80,6 +137,29 @@ class ExactKernel(Kernel):
     # ---------------------------------------------------------------- sweeps
     @staticmethod
     def candidates(state: State, t: Tri, pairs: Sequence[Pair]) -> Sequence[Pair]:
+        """The pairs themselves, *t* left out: the sweep reads each triangle's supports itself.
+
+        Parameters
+        ----------
+        state : State
+            The state *t* belongs to.
+        t : Tri
+            The moving triangle.
+        pairs : sequence of Pair
+            ``(Tri, ox)`` as the R-tree proposed them.
+
+        Returns
+        -------
+        sequence of Pair
+            The pairs but *t*'s own.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> st = State.solid(2, 2)
+        >>> [(b.id, ox) for b, ox in EXACT.candidates(st, st[5], [(st[1], 0), (st[5], 0), (st[4], 2)])]
+        [(1, 0), (4, 2)]
+        """
         # the pairs as they come, t left out: the sweep reads each triangle's supports itself (a Tri compares
         # by identity, so the search runs in C; most pair lists come without t, and are taken as they are)
         if t in map(_first, pairs):
@@ -90,34 +170,204 @@ class ExactKernel(Kernel):
     def first_contact(  # type: ignore[override]  # cands: this kernel's own candidates(), the pairs
         state: State, t: Tri, d: int, cands: Sequence[Pair]
     ) -> tuple[int | None, int | None]:
+        """(doubled drop, smallest id at it) of the first candidate *t* meets moving in *d*: :func:`first_contact_of` (R7).
+
+        Parameters
+        ----------
+        state : State
+            The state *t* belongs to.
+        t : Tri
+            The moving triangle.
+        d : {0, 1, 2}
+            The direction (D, L, R).
+        cands : sequence of Pair
+            What :meth:`candidates` gave.
+
+        Returns
+        -------
+        (int or None, int or None)
+            The doubled drop and the smallest id blocking at it, or ``(None, None)``.
+
+        Raises
+        ------
+        triclast.kernel.sweep.Overlap
+            *t* overlaps a candidate already.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> st = State.solid(2, 2)
+        >>> EXACT.first_contact(st, st[5], 0, [(st[0], 0), (st[1], 0)]), EXACT.first_contact(st, st[5], 0, [(st[0], 0)])
+        ((0, 1), (2, 0))
+        """
         return first_contact_of(t.s, d, cands)
 
     @staticmethod
     def contacts_at(  # type: ignore[override]  # cands: this kernel's own candidates(), the pairs
         state: State, t: Tri, d: int, cands: Sequence[Pair], drop2: int
     ) -> list[tuple[int, int]]:
+        """Every candidate ``(id, ox)`` that *t* meets at exactly the doubled drop *drop2*, ascending.
+
+        Parameters
+        ----------
+        state : State
+            The state *t* belongs to.
+        t : Tri
+            The moving triangle.
+        d : {0, 1, 2}
+            The direction (D, L, R).
+        cands : sequence of Pair
+            What :meth:`candidates` gave.
+        drop2 : int
+            The doubled drop.
+
+        Returns
+        -------
+        list of (int, int)
+            ``(id, ox)`` of the candidates met there.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> st = State.solid(2, 2)
+        >>> EXACT.contacts_at(st, st[5], 0, [(st[4], 0), (st[0], 0), (st[1], 0)], 0)
+        [(1, 0), (4, 0)]
+        """
         s = t.s
         return sorted((b.id, ox) for b, ox in cands if _enter2(s, b.s, ox, d) == drop2)
 
     def number(self, n: int, scale: int) -> int:
+        """The integer *n* itself: the exact kernel keeps the state's integers (only *scale* 0 is asked of it).
+
+        Parameters
+        ----------
+        n : int
+            The numerator.
+        scale : int
+            Must be 0.
+
+        Returns
+        -------
+        int
+            *n*.
+
+        Raises
+        ------
+        ValueError
+            A non-zero *scale*.
+
+        Examples
+        --------
+        >>> EXACT.number(3, 0)
+        3
+        >>> EXACT.number(3, 1)
+        Traceback (most recent call last):
+        ...
+        ValueError: the exact kernel keeps integers at the state's scale
+        """
         if scale:
             raise ValueError("the exact kernel keeps integers at the state's scale")
         return n
 
     def fraction(self, v: int) -> Fraction:
+        """The exact value of an integer, as a Fraction.
+
+        Parameters
+        ----------
+        v : int
+            A number of this kernel.
+
+        Returns
+        -------
+        fractions.Fraction
+            ``Fraction(v)``.
+
+        Examples
+        --------
+        >>> EXACT.fraction(3)
+        Fraction(3, 1)
+        """
         return Fraction(v)
 
     def tolerance(self, eps: Fraction) -> Tolerance:
-        """The cached :class:`~triclast.kernel.contact.Tolerance` of *eps*."""
+        """The cached :class:`~triclast.kernel.contact.Tolerance` of *eps*.
+
+        Parameters
+        ----------
+        eps : fractions.Fraction
+            The contact tolerance (R15).
+
+        Returns
+        -------
+        triclast.kernel.contact.Tolerance
+            The same object for the same *eps*, made once.
+
+        Examples
+        --------
+        >>> from triclast.kernel.contact import EPS
+        >>> tol = EXACT.tolerance(EPS)
+        >>> tol is EXACT.tolerance(EPS), tol.margin(0, 0)
+        (True, 1)
+        """
         tol = self._tolerances.get(eps)
         if tol is None:
             tol = self._tolerances[eps] = Tolerance(eps)
         return tol
 
     def reach(self, state: State, r: int, eps: Fraction) -> int:
+        """How far to grow a triangle's box to find every contact (R15): :meth:`~triclast.kernel.contact.Tolerance.margin`.
+
+        Parameters
+        ----------
+        state : State
+            The state (its scale).
+        r : int
+            The triangle's generation.
+        eps : fractions.Fraction
+            The contact tolerance.
+
+        Returns
+        -------
+        int
+            The margin, in the state's integers (at least 1).
+
+        Examples
+        --------
+        >>> from triclast.kernel.contact import EPS
+        >>> from triclast.state import State
+        >>> st = State.solid(2, 2)
+        >>> EXACT.reach(st, 0, EPS), st.rescale(30) or EXACT.reach(st, 0, EPS)
+        (1, 1074)
+        """
         return self.tolerance(eps).margin(r, state.scale)
 
     def touching(self, state: State, t: Tri, pairs: Sequence[Pair], eps: Fraction) -> list[int]:
+        """The ids among *pairs* in contact with *t* by R15: :func:`~triclast.kernel.contact.in_contact` on cached bounds.
+
+        Parameters
+        ----------
+        state : State
+            The state *t* belongs to.
+        t : Tri
+            The triangle.
+        pairs : sequence of Pair
+            ``(Tri, ox)`` candidates.
+        eps : fractions.Fraction
+            The tolerance.
+
+        Returns
+        -------
+        list of int
+            The ids in contact, in the order of *pairs*.
+
+        Examples
+        --------
+        >>> from triclast.kernel.contact import EPS
+        >>> from triclast.state import State
+        >>> st = State.solid(2, 2)
+        >>> EXACT.touching(st, st[5], [(st[1], 0), (st[7], 0), (st[0], 0)], EPS)
+        [1, 7]
+        """
         bounds = self.tolerance(eps).bounds
         scale = state.scale
         c, s, r = t.c, t.s, t.r
@@ -131,29 +381,71 @@ class ExactKernel(Kernel):
 
 
 class Swept(Protocol):
-    """What the sweep reads of a candidate: its supports and its id (a :class:`~triclast.state.Tri` has both)."""
+    """What the sweep reads of a candidate: its supports and its id (a :class:`~triclast.state.Tri` has both).
+
+    A structural type (:class:`typing.Protocol`): any object with the two
+    attributes is one, nothing is made of it.
+
+    Parameters
+    ----------
+    *args, **kwargs
+        Not taken: a protocol is not instantiated.
+
+    Examples
+    --------
+    >>> from types import SimpleNamespace
+    >>> from triclast.kernel.triangle import supports
+    >>> below = SimpleNamespace(s=supports((1, 0, 1, 1, 0, 0)), id=7)     # a Swept
+    >>> first_contact_of(supports((1, 2, 1, 3, 0, 2)), 0, [(below, 0)])
+    (2, 7)
+    """
 
     @property
-    def s(self) -> Supports: ...
+    def s(self) -> Supports:
+        """The candidate's supports ``(x0, x1, y0, y1, u0, u1, w0, w1)``."""
+
     @property
-    def id(self) -> int: ...
+    def id(self) -> int:
+        """The candidate's id: the smallest at a drop is reported."""
 
 
 def first_contact_of(a: Supports, d: int, cands: Iterable[tuple[Swept, int]]) -> tuple[int | None, int | None]:
     """(doubled drop, smallest id at it) of the first candidate that supports *a* meet moving in *d*; (None, None).
 
-    The exact kernel's sweep over a candidate set (see the module
-    docstring): *cands* are ``(b, ox)``, ``b`` with supports ``b.s`` and
-    an id ``b.id``, ``ox`` the image shift.  The arithmetic is additions,
+    The exact kernel's sweep over a candidate set (R7; see the module
+    docstring).  The arithmetic is additions,
     subtractions, doublings and comparisons, so it is exact on integers
     and on any numbers on which those are exact (the Shapely kernel runs
-    it on float64 supports it has certified).  Raises
-    :class:`~triclast.kernel.sweep.Overlap` when *a* overlaps a candidate.
+    it on float64 supports it has certified).
 
+    Parameters
+    ----------
+    a : Supports
+        The moving triangle's supports.
+    d : {0, 1, 2}
+        The direction (D, L, R; R6).
+    cands : iterable of (Swept, int)
+        ``(b, ox)``: ``b`` with supports ``b.s`` and an id ``b.id``, ``ox`` the image shift.
+
+    Returns
+    -------
+    (int or None, int or None)
+        The doubled drop ``2 s`` of the first contact and the smallest id met at it,
+        or ``(None, None)`` when no candidate is met.
+
+    Raises
+    ------
+    triclast.kernel.sweep.Overlap
+        *a* overlaps a candidate already.
+
+    Examples
+    --------
     >>> from triclast.state import State
     >>> st = State.solid(2, 2)
     >>> first_contact_of(st[5].s, 0, [(st[1], 0), (st[0], 0)])    # resting on 1; 0 lies below 1
     (0, 1)
+    >>> first_contact_of(st[5].s, 1, [(st[1], 0)])                # sliding down 1's hypotenuse
+    (None, None)
     """
     # enter2 (triclast.kernel.sweep) written out per direction; see the module docstring
     ax0, ax1, ay0, ay1, au0, au1, aw0, aw1 = a
