@@ -219,7 +219,6 @@ REFERENCE_TO_DO = (
     "triclast.paper.run",
     "triclast.paper.seeds",
     "triclast.rng",
-    "triclast.scene",
     "triclast.simulation",
     "triclast.view.encode",
     "triclast.view.paraview",

@@ -88,7 +88,17 @@ __all__ = ["Scene", "build_hand_made", "set_bookkeeping", "load_scene", "DEFAULT
 
 
 class TriangleTable(TypedDict):
-    """One hand-made triangle of a scene (``sample.triangles``): its vertices P, Q, R and optionally its id."""
+    """One hand-made triangle of a scene (``sample.triangles``): its vertices P, Q, R and optionally its id.
+
+    Each coordinate is an integer, a float that is a dyadic rational, or a
+    ``"num/den"`` string (R2: every coordinate is dyadic).
+
+    Examples
+    --------
+    >>> tri: TriangleTable = {"p": [1, 0], "q": [1, 1], "r": [0, 0]}
+    >>> Scene(width=4, height=2, triangles=[tri]).build_state()[0].c
+    (1, 0, 1, 1, 0, 0)
+    """
 
     p: Point
     q: Point
@@ -99,8 +109,9 @@ class TriangleTable(TypedDict):
 #: the end of float64's range: a picture, a Shapely polygon or a VTK file cannot hold a coordinate this large
 FLOAT64_RANGE = 2**1024
 
-#: default Weibull modulus and coordination exponent (see docs/calibration.md)
+#: default Weibull modulus (see docs/calibration.md)
 DEFAULT_M = 3.0
+#: default coordination exponent (see docs/calibration.md)
 DEFAULT_A = 3.0
 
 #: below this Weibull modulus, (C_eff - 2)**a * ldexp(-log1p(-u), r) ** (1/m) overflows or underflows
@@ -123,8 +134,22 @@ def float64_problem(scene: Scene) -> str | None:
     The engine holds any coordinate exactly; a picture, a Shapely polygon
     or a VTK file needs float64, whose range ends at 2**1024.
 
+    Parameters
+    ----------
+    scene : Scene
+        The scene (a solid array has no such coordinate).
+
+    Returns
+    -------
+    str or None
+        The sentence, or None.
+
+    Examples
+    --------
     >>> float64_problem(Scene(width=4, height=4, triangles=[{"p": [1, 2**1100], "q": [1, 2**1100 + 1], "r": [0, 2**1100]}]))
     "triangle 0 P: y is an integer of 1101 bits, beyond float64's range (2**1024)"
+    >>> float64_problem(Scene()) is None
+    True
     """
     for k, t in enumerate(scene.triangles or ()):
         for v in "pqr":
@@ -146,15 +171,26 @@ def float64_problem(scene: Scene) -> str | None:
 def size_problem(scene: Scene) -> str | None:
     """None when *scene* is within :data:`LIMITS`, else the sentence that says which limit it passes.
 
-    >>> size_problem(Scene(nx=10**6, ny=10))
-    'the solid array of 1000000 x 10 squares holds 20000000 triangles, more than the 50000 this machine handles in reasonable time'
-    >>> size_problem(Scene()) is None
-    True
-
     A hand-made sample is held to the same limit: by its triangles, and,
     when replenishment refills it (rows of W squares up to the height H,
     R12), by the W x H solid array it grows into.
 
+    Parameters
+    ----------
+    scene : Scene
+        The scene.
+
+    Returns
+    -------
+    str or None
+        The sentence, or None.
+
+    Examples
+    --------
+    >>> size_problem(Scene(nx=10**6, ny=10))
+    'the solid array of 1000000 x 10 squares holds 20000000 triangles, more than the 50000 this machine handles in reasonable time'
+    >>> size_problem(Scene()) is None
+    True
     >>> tri = {"p": [1, 0], "q": [1, 1], "r": [0, 0]}
     >>> size_problem(Scene(width=60000, height=1, triangles=[tri]))  # doctest: +ELLIPSIS
     'the hand-made sample of width 60000 and height 1, refilled by replenishment, grows to 120000 triangles, more than ...'
@@ -222,7 +258,58 @@ def _frac(key: str, v: Fraction | int | float | str) -> Fraction:
 
 @dataclass
 class Scene:
-    """A validated scene (see the module docstring for the file keys)."""
+    r"""A validated scene (see the module docstring for the file keys); SceneError names the first bad value.
+
+    Parameters
+    ----------
+    nx, ny : int
+        The solid array: nx x ny unit squares (R5), nx >= 2, ny >= 1.
+    pattern : {"/", "\\"}
+        The squares' diagonal (R5), and the replenishment rows' (R12).
+    width, height : int, optional
+        W and H of a hand-made sample (both required with *triangles*).
+    triangles : sequence of TriangleTable, optional
+        A hand-made sample instead of the solid array.
+    seed : int
+        Seed of the PCG64 stream (R14).
+    iterations : int
+        Initialisation iterations (R12).
+    removal, falling, replenishment, fracture : bool
+        Which effects are switched on.
+    m : float
+        The Weibull modulus of R16 (>= ``MIN_M``).
+    a : float
+        The coordination exponent of R16 (>= 0).
+    s0 : float
+        The reference stress of R16.
+    eps : Fraction
+        R15's relative contact tolerance, in [0, 1).
+    passes : int, optional
+        Stop the compression after this many passes (R18).
+    max_stress : float, optional
+        Stop it at this stress.
+    max_triangles : int, optional
+        Stop it at this triangle count.
+    stress : str, optional
+        What a triangle feels (R21): ``"fair-share"`` (None: the default)
+        or ``"load-paths"`` (R22-R27).
+    unit_weight : float, optional
+        The load paths' self-weight, stress per d0 (load paths only).
+    layers, slices : int
+        The layers and vertical slices of R13's measures.
+    subsample : sequence of Fraction
+        The sub-sample's bounds (lo, hi) as fractions of H (R13).
+
+    Examples
+    --------
+    >>> sc = Scene(nx=4, ny=3, seed=2, m=5, passes=10)
+    >>> sc.W, sc.H, sc.effect_names, sc.fracture_parameters()["max_passes"]
+    (4, 3, ['removal', 'falling', 'replenishment', 'fracture'], 10)
+    >>> Scene(fracture="yes")
+    Traceback (most recent call last):
+    ...
+    triclast.errors.SceneError: effects.fracture must be true or false, got 'yes'
+    """
 
     nx: int = 10
     ny: int = 10
@@ -257,6 +344,29 @@ class Scene:
 
     # -------------------------------------------------------------- validation
     def validate(self) -> None:
+        """Check every value (and normalise a few: numbers to float, eps and the sub-sample to Fractions).
+
+        Called when a scene is made (and by :meth:`replace`); a user's values
+        reach here unchecked.
+
+        Returns
+        -------
+        None
+
+        Raises
+        ------
+        SceneError
+            Naming the first key out of range or of the wrong type.
+
+        Examples
+        --------
+        >>> sc = Scene(subsample=("1/5", 0.5)); sc.validate(); sc.subsample
+        (Fraction(1, 5), Fraction(1, 2))
+        >>> sc.layers = 0; sc.validate()
+        Traceback (most recent call last):
+        ...
+        triclast.errors.SceneError: measures.layers must be >= 1, got 0
+        """
         _int("sample.nx", self.nx, 2)
         _int("sample.ny", self.ny, 1)
         if self.pattern not in PATTERNS:
@@ -316,7 +426,39 @@ class Scene:
     # ---------------------------------------------------------------- reading
     @classmethod
     def from_dict(cls, d: Mapping[str, object], **overrides: object) -> Scene:
-        """A scene from nested sections (as in the TOML file), then *overrides* (field=value)."""
+        """A scene from nested sections (as in the TOML file), then *overrides* (field=value).
+
+        The sections' own values are checked as written, before an override
+        replaces one: a file that one command refuses is refused by every command.
+
+        Parameters
+        ----------
+        d : mapping
+            ``{section: {key: value}}`` (the module docstring lists them).
+        **overrides
+            Scene fields (``nx=4``, ``iterations=10``); a None is ignored (an
+            option not given).
+
+        Returns
+        -------
+        Scene
+            The validated scene.
+
+        Raises
+        ------
+        SceneError
+            For an unknown section, key or field, or a bad value.
+
+        Examples
+        --------
+        >>> sc = Scene.from_dict({"sample": {"nx": 4}, "fracture": {"eps": "1/1000"}}, iterations=5, seed=None)
+        >>> sc.nx, sc.eps, sc.iterations, sc.seed
+        (4, Fraction(1, 1000), 5, 0)
+        >>> Scene.from_dict({"samples": {}})
+        Traceback (most recent call last):
+        ...
+        triclast.errors.SceneError: unknown section [samples] (known sections: effects, fracture, measures, run, sample)
+        """
         if not isinstance(d, dict):
             raise SceneError("a scene must be a table of sections")
         kw: dict[str, object] = {}
@@ -350,7 +492,39 @@ class Scene:
 
     @classmethod
     def from_toml(cls, path: str | Path, **overrides: object) -> Scene:
-        """Read a TOML scene file."""
+        r"""Read a TOML scene file, then *overrides* (see :meth:`from_dict`).
+
+        Parameters
+        ----------
+        path : str or pathlib.Path
+            The scene file.
+        **overrides
+            Scene fields that replace the file's.
+
+        Returns
+        -------
+        Scene
+            The validated scene.
+
+        Raises
+        ------
+        SceneError
+            When the file is missing, unreadable or not TOML, or a value is bad.
+
+        Examples
+        --------
+        >>> import pathlib, tempfile
+        >>> tmp = tempfile.TemporaryDirectory(); p = pathlib.Path(tmp.name) / "scene.toml"
+        >>> _ = p.write_text('[sample]\nnx = 4\n[run]\niterations = 7\n')
+        >>> sc = Scene.from_toml(p, seed=3); sc.nx, sc.iterations, sc.seed
+        (4, 7, 3)
+        >>> _ = p.write_text('[sample]\nnx = \n')
+        >>> Scene.from_toml(p)  # doctest: +ELLIPSIS
+        Traceback (most recent call last):
+        ...
+        triclast.errors.SceneError: scene file .../scene.toml is not valid TOML: ...
+        >>> tmp.cleanup()
+        """
         import tomllib  # here: a run from defaults never needs it
 
         try:
@@ -379,16 +553,25 @@ class Scene:
         return cls.from_dict(raw, **overrides)
 
     def to_dict(self) -> dict[str, dict[str, object]]:
-        """Nested sections, ready for TOML or JSON (fractions as 'num/den').
+        """Nested sections, ready for TOML or JSON (fractions as 'num/den'); :meth:`from_dict` reads them back.
 
         A hand-made sample is written with its ``width`` and ``height`` and
-        without ``nx``, ``ny`` (they size the solid array only):
+        without ``nx``, ``ny`` (they size the solid array only).
 
+        Returns
+        -------
+        dict of str to dict
+            ``{section: {key: value}}``; a key whose value is None is left out.
+
+        Examples
+        --------
         >>> tri = {"p": [1, 0], "q": [1, 1], "r": [0, 0]}
         >>> sorted(Scene.from_dict({"sample": {"width": 4, "height": 2, "triangles": [tri]}}).to_dict()["sample"])
         ['height', 'pattern', 'triangles', 'width']
         >>> sorted(Scene(nx=4, ny=3).to_dict()["sample"])
         ['nx', 'ny', 'pattern']
+        >>> sc = Scene(nx=4, eps="1/1000"); sc.to_dict()["fracture"]["eps"], Scene.from_dict(sc.to_dict()) == sc
+        ('1/1000', True)
         """
 
         def enc(v: object) -> object:
@@ -417,12 +600,35 @@ class Scene:
                 out["sample"].pop(k, None)
             out["sample"]["triangles"] = [
                 # a TriangleTable's p, q and r are Points (its items() lose the types of its keys)
-                {kk: (enc_pt(cast(Point, vv)) if kk in ("p", "q", "r") else vv) for kk, vv in t.items()}
+                {kk: (_enc_pt(cast(Point, vv)) if kk in ("p", "q", "r") else vv) for kk, vv in t.items()}
                 for t in self.triangles
             ]
         return out
 
     def replace(self, **changes: object) -> Scene:
+        """A copy with some fields changed, validated again.
+
+        Parameters
+        ----------
+        **changes
+            Scene fields and their new values.
+
+        Returns
+        -------
+        Scene
+            The new scene (this one is unchanged).
+
+        Raises
+        ------
+        SceneError
+            For a bad value.
+
+        Examples
+        --------
+        >>> sc = Scene(nx=4)
+        >>> sc.replace(seed=9).seed, sc.seed
+        (9, 0)
+        """
         return dataclasses.replace(self, **changes)  # type: ignore[arg-type]  # validate() checks every value
 
     # --------------------------------------------------------------- building
@@ -445,8 +651,31 @@ class Scene:
     def build_state(self, kernel: Kernel | None = None) -> State:
         """The starting state: the solid array (R5) or the hand-made triangles, validated.
 
-        *kernel* (default the exact one) is the geometry the state's
-        effects will ask (:mod:`triclast.kernel.protocol`).
+        Parameters
+        ----------
+        kernel : triclast.kernel.protocol.Kernel, optional
+            The geometry the state's effects will ask (default the exact one,
+            :mod:`triclast.kernel.protocol`).
+
+        Returns
+        -------
+        State
+            The state (no constraints recorded yet).
+
+        Raises
+        ------
+        SceneError
+            For hand-made triangles that are not the model's or that overlap.
+
+        Examples
+        --------
+        >>> len(Scene(nx=3, ny=2).build_state())
+        12
+        >>> tri = {"p": [1, 0], "q": [1, 1], "r": [0, 0]}
+        >>> Scene(width=4, height=2, triangles=[tri, tri]).build_state()  # doctest: +ELLIPSIS
+        Traceback (most recent call last):
+        ...
+        triclast.errors.SceneError: ...overlap...
         """
         if self.triangles is None:
             return State.solid(self.nx, self.ny, self.pattern, kernel=kernel)
@@ -474,7 +703,19 @@ class Scene:
         return [n for n in EFFECTS if getattr(self, n)]
 
     def fracture_parameters(self) -> dict[str, object]:
-        """The keyword arguments of :class:`~triclast.effects.fracture.Fracture` this scene gives."""
+        """The keyword arguments of :class:`~triclast.effects.fracture.Fracture` this scene gives.
+
+        Returns
+        -------
+        dict of str to object
+            m, a, s0, eps and the stop rules (``max_passes`` from ``passes``),
+            and the stress rule and unit weight when the scene names them.
+
+        Examples
+        --------
+        >>> Scene(m=5, max_triangles=100).fracture_parameters()
+        {'m': 5.0, 'a': 3.0, 's0': 1.0, 'eps': Fraction(1, 1000000), 'max_passes': None, 'max_stress': None, 'max_triangles': 100}
+        """
         out: dict[str, object] = {"m": self.m, "a": self.a, "s0": self.s0, "eps": self.eps, "max_passes": self.passes,
                                   "max_stress": self.max_stress, "max_triangles": self.max_triangles}
         if self.stress is not None:
@@ -489,7 +730,26 @@ class Scene:
         return FAIR_SHARE if self.stress is None else self.stress
 
     def build_effects(self, names: Sequence[str] | None = None) -> list[Removal | Falling | Replenishment | Fracture]:
-        """The effects this scene switches on (or those of *names*), built with its parameters."""
+        """The effects this scene switches on (or those of *names*), built with its parameters.
+
+        Parameters
+        ----------
+        names : sequence of str, optional
+            Effect names (``"removal"``, ``"falling"``, ``"replenishment"``,
+            ``"fracture"``); None: :attr:`effect_names`.
+
+        Returns
+        -------
+        list
+            The effect objects, in the simulation's order.
+
+        Examples
+        --------
+        >>> [e.name for e in Scene(fracture=False).build_effects()]
+        ['removal', 'falling', 'replenishment']
+        >>> Scene(m=4).build_effects(["fracture"])[0].m
+        4.0
+        """
         return build_effects(self.effect_names if names is None else names, pattern=self.pattern,
                              fracture=self.fracture_parameters())
 
@@ -499,8 +759,33 @@ class Scene:
         """A Simulation with the effects this scene switches on.
 
         *state* and *stream* (a state read back from a file and its stream)
-        continue a run instead of starting one from :meth:`build_state`
-        (with *kernel*, default the exact one).
+        continue a run instead of starting one from :meth:`build_state`.
+
+        Parameters
+        ----------
+        events, tape : bool
+            Keep the event log and the tape of draws
+            (:class:`~triclast.simulation.Simulation`).
+        reporters : sequence of Reporter
+            The run's reporters.
+        state : State, optional
+            The state to run on (default :meth:`build_state`).
+        stream : Stream, optional
+            The stream to draw from (default one seeded with :attr:`seed`).
+        kernel : triclast.kernel.protocol.Kernel, optional
+            The geometry of a state built here (default the exact kernel).
+
+        Returns
+        -------
+        Simulation
+            Ready to :meth:`~triclast.simulation.Simulation.initialise` and
+            :meth:`~triclast.simulation.Simulation.compress`.
+
+        Examples
+        --------
+        >>> sim = Scene(nx=3, ny=3, seed=1, iterations=5).build_simulation(events=True)
+        >>> sim.initialise(5); sim.iteration, sim.events[-1]
+        (5, ('iteration', 5))
         """
         from triclast.simulation import Simulation
 
@@ -510,13 +795,36 @@ class Scene:
                           events=events, tape=tape)
 
 
-def enc_pt(p: Point) -> list[int | str]:
+def _enc_pt(p: Point) -> list[int | str]:
     return [f"{Fraction(v).numerator}/{Fraction(v).denominator}" if not isinstance(v, int) else v for v in p]
 
 
 def load_scene(path: str | Path | None = None, **overrides: object) -> Scene:
     """A scene from a TOML file (or the defaults when *path* is None), with overrides.
 
+    Parameters
+    ----------
+    path : str or pathlib.Path, optional
+        The scene file (:meth:`Scene.from_toml`); None: the defaults.
+    **overrides
+        Scene fields that replace the file's (a None is ignored).
+
+    Returns
+    -------
+    Scene
+        The validated scene.
+
+    Raises
+    ------
+    SceneError
+        For a bad file or value.
+    TypeError
+        When *path* is neither a path nor None.
+
+    Examples
+    --------
+    >>> load_scene(nx=4).nx, load_scene().iterations
+    (4, 1000)
     >>> load_scene(123)
     Traceback (most recent call last):
     ...
