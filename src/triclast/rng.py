@@ -44,21 +44,48 @@ Listener: TypeAlias = Callable[[int, int, str, "int | None"], object]
 
 
 class PCG64State(TypedDict):
-    """The PCG64 state a run records: ``{"state": int, "inc": int}``."""
+    """The PCG64 state a run records: ``{"state": int, "inc": int}`` (128-bit integers; the increment odd).
+
+    Examples
+    --------
+    >>> st = Stream(0).initial_state
+    >>> sorted(st) == sorted(PCG64State.__annotations__), st["inc"] % 2
+    (True, 1)
+    """
 
     state: int
     inc: int
 
 
 class Snapshot(TypedDict):
-    """What :meth:`Stream.snapshot` gives: the initial PCG64 state (None for a replayed stream) and the draws taken."""
+    """What :meth:`Stream.snapshot` gives: the initial PCG64 state (None for a replayed stream) and the draws taken.
+
+    Examples
+    --------
+    >>> ReplayStream([0.5]).snapshot() == Snapshot(pcg64=None, drawn=0)
+    True
+    """
 
     pcg64: PCG64State | None
     drawn: int
 
 
 class Draw(tuple[int, int, str, "int | None", object]):
-    """One recorded draw: (index, b, purpose, subject, outcome)."""
+    """One recorded draw: (index, b, purpose, subject, outcome), with a name for each field.
+
+    Parameters
+    ----------
+    iterable : iterable
+        The five fields: the draw's index in the stream, the 53-bit integer
+        b, its purpose (one of :data:`PURPOSES`), its subject (an id, or
+        None), the decision it fed.
+
+    Examples
+    --------
+    >>> d = Draw((4, 2**52, "diagonal", 7, "L"))
+    >>> d.index, d.u, d.purpose, d.subject, d == (4, 2**52, "diagonal", 7, "L")
+    (4, 0.5, 'diagonal', 7, True)
+    """
 
     __slots__ = ()
 
@@ -89,7 +116,7 @@ class Draw(tuple[int, int, str, "int | None", object]):
 
 
 class Stream:
-    """The single stream of uniform doubles of a run.
+    """The single stream of uniform doubles of a run (R14).
 
     Parameters
     ----------
@@ -97,12 +124,22 @@ class Stream:
         Seed for ``numpy.random.PCG64`` (through its SeedSequence).
     state : dict, optional
         Start instead from a PCG64 state ``{"state": int, "inc": int}``
-        (as recorded in a run's files), with ``drawn`` draws already taken.
+        (as recorded in a run's files).
+    drawn : int
+        The draws already taken from that state: the stream starts after
+        them (PCG64's ``advance``).
     tape : bool
         Record every draw as ``[index, b, purpose, subject]`` in
         ``tape``; the decision it fed is appended by the engine, and
         for a fracture draw what decided it (``{"c", "r", "pf"}``, or
         ``{"c", "r", "s"}`` on the first pass).
+
+    Examples
+    --------
+    >>> a = Stream(5); us = [a.uniform("remove", None) for _ in range(3)]
+    >>> b = Stream(state=Stream(5).initial_state, drawn=2)
+    >>> b.uniform("remove", None) == us[2], b.drawn
+    (True, 3)
     """
 
     def __init__(self, seed: int | np.integer | None = 0, *, state: Mapping[str, int] | None = None, drawn: int = 0,
@@ -139,7 +176,27 @@ class Stream:
         return b
 
     def bits(self, purpose: str, subject: int | None) -> int:
-        """The next 53-bit integer b (u = b / 2**53), recorded on the tape and told to the listeners."""
+        """The next 53-bit integer b (u = b / 2**53), recorded on the tape and told to the listeners.
+
+        Parameters
+        ----------
+        purpose : str
+            What the draw decides (one of :data:`PURPOSES`).
+        subject : int or None
+            The id it decides about (None for a removal).
+
+        Returns
+        -------
+        int
+            b, ``raw >> 11`` of the next 64-bit PCG64 output.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> s = Stream(0, tape=True)
+        >>> s.bits("remove", None) == int(np.random.PCG64(0).random_raw()) >> 11, s.tape[0][2:]
+        (True, ['remove', None])
+        """
         b = self._next_bits()
         if self.tape is not None:
             self.tape.append([self.drawn - 1, b, purpose, subject])
@@ -155,6 +212,18 @@ class Stream:
         golden recorder stamps each draw with the event it belongs to):
         nothing patches the stream.
 
+        Parameters
+        ----------
+        fn : callable
+            The listener.
+
+        Returns
+        -------
+        callable
+            *fn* (to hand to :meth:`unlisten`).
+
+        Examples
+        --------
         >>> s = Stream(0); seen = []
         >>> _ = s.listen(lambda i, b, purpose, subject: seen.append((i, purpose)))
         >>> _ = s.uniform("diagonal", 3); seen
@@ -164,22 +233,92 @@ class Stream:
         return fn
 
     def unlisten(self, fn: Listener) -> None:
-        """Stop calling *fn* (see :meth:`listen`)."""
+        """Stop calling *fn* (see :meth:`listen`).
+
+        Parameters
+        ----------
+        fn : callable
+            A listener :meth:`listen` took.
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> s = Stream(0); seen = []
+        >>> fn = s.listen(lambda *draw: seen.append(draw[0]))
+        >>> _ = s.uniform("remove", None); s.unlisten(fn); _ = s.uniform("remove", None); seen
+        [0]
+        """
         self._listeners.remove(fn)
 
     def uniform(self, purpose: str, subject: int | None) -> float:
-        """The next u in [0, 1), recorded on the tape."""
+        """The next u in [0, 1), recorded on the tape: what ``numpy.random.Generator.random`` returns (R14).
+
+        Parameters
+        ----------
+        purpose : str
+            What the draw decides (one of :data:`PURPOSES`).
+        subject : int or None
+            The id it decides about (None for a removal).
+
+        Returns
+        -------
+        float
+            u = b * 2**-53.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> s, g = Stream(3), np.random.Generator(np.random.PCG64(3))
+        >>> [s.uniform("fracture", k) for k in range(3)] == [g.random() for _ in range(3)]
+        True
+        """
         return self.bits(purpose, subject) * _SCALE
 
     def note(self, outcome: object, facts: dict[str, object] | None = None) -> None:
-        """Attach the decision the last draw fed to its tape entry (and *facts*, a dict of what decided it)."""
+        """Attach the decision the last draw fed to its tape entry (and *facts*, what decided it); nothing without a tape.
+
+        Parameters
+        ----------
+        outcome : object
+            The decision (an id, a direction, True/False or None).
+        facts : dict, optional
+            What decided it (a fracture draw's ``{"c", "r", "pf"}``).
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> s = Stream(0, tape=True); _ = s.uniform("fracture", 4)
+        >>> s.note(True, {"c": 3, "r": 0, "pf": 0.5}); s.tape[0][2:]
+        ['fracture', 4, True, {'c': 3, 'r': 0, 'pf': 0.5}]
+        """
         if self.tape is not None:
             self.tape[-1].append(outcome)
             if facts is not None:
                 self.tape[-1].append(facts)
 
     def snapshot(self) -> Snapshot:
-        """What a saved state needs to resume the stream: initial state and draws taken."""
+        """What a saved state needs to resume the stream: initial state and draws taken.
+
+        Returns
+        -------
+        Snapshot
+            ``{"pcg64": {"state", "inc"}, "drawn": n}``; ``Stream(state=...,
+            drawn=n)`` goes on from there.
+
+        Examples
+        --------
+        >>> s = Stream(1); _ = s.uniform("remove", None)
+        >>> snap = s.snapshot(); snap["drawn"]
+        1
+        >>> Stream(state=snap["pcg64"], drawn=snap["drawn"]).uniform("remove", None) == s.uniform("remove", None)
+        True
+        """
         assert self.initial_state is not None  # set by __init__ (a ReplayStream has its own snapshot)
         return {"pcg64": self.initial_state.copy(), "drawn": self.drawn}
 
@@ -187,13 +326,26 @@ class Stream:
 class ReplayStream(Stream):
     """A stream that replays given draws instead of generating them.
 
-    *values* are 53-bit integers b (or floats u in [0, 1) that are exact
-    multiples of 2**-53).  Used to replay a golden tape and, in tests, to
-    script decisions.  Running out of values raises SceneError.
+    Used to replay a golden tape and, in tests, to script decisions.
+    Running out of values raises SceneError.
 
+    Parameters
+    ----------
+    values : iterable of int or float
+        53-bit integers b, or floats u in [0, 1) that are exact multiples of
+        2**-53.
+    tape : bool
+        Record the draws on a tape, as :class:`Stream` does.
+
+    Examples
+    --------
     >>> s = ReplayStream([0.25, 0.75])
     >>> s.uniform("diagonal", 1), s.uniform("diagonal", 1)
     (0.25, 0.75)
+    >>> s.uniform("diagonal", 1)
+    Traceback (most recent call last):
+    ...
+    triclast.errors.SceneError: the scripted stream ran out: the run asked for draw 3 of 2
     """
 
     def __init__(self, values: Iterable[int | float | np.integer], *, tape: bool = False) -> None:
@@ -222,4 +374,17 @@ class ReplayStream(Stream):
         return b
 
     def snapshot(self) -> Snapshot:
+        """The draws taken; a replayed stream has no PCG64 state to record.
+
+        Returns
+        -------
+        Snapshot
+            ``{"pcg64": None, "drawn": n}``.
+
+        Examples
+        --------
+        >>> s = ReplayStream([0.5, 0.25]); _ = s.uniform("remove", None)
+        >>> s.snapshot()
+        {'pcg64': None, 'drawn': 1}
+        """
         return {"pcg64": None, "drawn": self.drawn}
