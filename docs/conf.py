@@ -218,7 +218,6 @@ REFERENCE_TO_DO = (
     "triclast.paper.report",
     "triclast.paper.run",
     "triclast.paper.seeds",
-    "triclast.simulation",
     "triclast.view.encode",
     "triclast.view.paraview",
     "triclast.view.source",

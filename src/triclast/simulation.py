@@ -60,6 +60,22 @@ class Reporter:
     a reporter asks for (``"layers"``, ``"subsample"``, ``"coordination"``,
     ``"loads"``: the load paths of R22-R25, computed beside the fair share);
     the simulation computes only those.
+
+    Examples
+    --------
+    >>> from triclast.scene import Scene
+    >>> class Count(Reporter):
+    ...     needs = ("layers",)
+    ...     def __init__(self):
+    ...         self.calls = []
+    ...     def on_start(self, sim):
+    ...         self.calls.append("start")
+    ...     def on_iteration(self, sim):
+    ...         self.calls.append(sim.iteration)
+    >>> rep = Count()
+    >>> sim = Scene(nx=3, ny=3).build_simulation(reporters=[rep]); sim.initialise(2)
+    >>> rep.calls, sim.needs("layers"), sim.needs("loads")
+    (['start', 1, 2], True, False)
     """
 
     needs: tuple[str, ...] = ()
@@ -71,6 +87,20 @@ class Reporter:
         ----------
         sim : Simulation
             The simulation that reports.
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> from triclast.scene import Scene
+        >>> class Start(Reporter):
+        ...     def on_start(self, sim):
+        ...         print("start:", len(sim.state), "triangles")
+        >>> sim = Scene(nx=3, ny=3).build_simulation(reporters=[Start()])
+        >>> sim.initialise(1); sim.initialise(1)        # the run starts once
+        start: 18 triangles
         """
 
     def on_iteration(self, sim: Simulation) -> None:
@@ -80,6 +110,20 @@ class Reporter:
         ----------
         sim : Simulation
             The simulation that reports (``sim.iteration`` is the iteration just ended).
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> from triclast.scene import Scene
+        >>> class Each(Reporter):
+        ...     def on_iteration(self, sim):
+        ...         print("iteration", sim.iteration)
+        >>> Scene(nx=3, ny=3).build_simulation(reporters=[Each()]).initialise(2)
+        iteration 1
+        iteration 2
         """
 
     def on_pass_start(self, sim: Simulation) -> None:
@@ -89,6 +133,22 @@ class Reporter:
         ----------
         sim : Simulation
             The simulation that reports.
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> from triclast.scene import Scene
+        >>> class Before(Reporter):
+        ...     def on_pass_start(self, sim):
+        ...         print("pass", sim.effect("fracture").passes + 1, "starts with", len(sim.state))
+        >>> sim = Scene(nx=3, ny=3, m=3, a=3).build_simulation(reporters=[Before()])
+        >>> sim.compress(2)
+        pass 1 starts with 18
+        pass 2 starts with 19
+        'passes'
         """
 
     def on_pass(self, sim: Simulation, summary: PassSummary) -> None:
@@ -100,6 +160,21 @@ class Reporter:
             The simulation that reports.
         summary : PassSummary
             What the pass did (its stress, fractures, triangles).
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> from triclast.scene import Scene
+        >>> class After(Reporter):
+        ...     def on_pass(self, sim, summary):
+        ...         print(summary["pass"], summary["fractures"], summary["level_complete"])
+        >>> Scene(nx=3, ny=3, m=3, a=3).build_simulation(reporters=[After()]).compress(2)
+        1 1 False
+        2 0 True
+        'passes'
         """
 
     def on_level(self, sim: Simulation, point: LevelPoint) -> None:
@@ -111,15 +186,43 @@ class Reporter:
             The simulation that reports.
         point : LevelPoint
             The compression curve's point of that level.
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> from triclast.scene import Scene
+        >>> class Levels(Reporter):
+        ...     def on_level(self, sim, point):
+        ...         print("level", point["level"], "after pass", point["pass"], point["triangles"], "triangles")
+        >>> Scene(nx=3, ny=3, m=3, a=3).build_simulation(reporters=[Levels()]).compress(3)
+        level 0 after pass 2 19 triangles
+        level 1 after pass 3 19 triangles
+        'passes'
         """
 
     def on_finish(self, sim: Simulation) -> None:
-        """Called once by ``Simulation.finish()``, when the run is over.
+        """Called once by :meth:`Simulation.finish`, when the run is over.
 
         Parameters
         ----------
         sim : Simulation
             The simulation that reports.
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> from triclast.scene import Scene
+        >>> class End(Reporter):
+        ...     def on_finish(self, sim):
+        ...         print("done after", sim.iteration, "iterations")
+        >>> sim = Scene(nx=3, ny=3).build_simulation(reporters=[End()]); sim.initialise(3); sim.finish()
+        done after 3 iterations
         """
 
 
@@ -162,6 +265,17 @@ class Simulation:
         falling.settle()           # if on
         fracture.ramp()            # level complete when 50 B < n: record, s *= 1.01
         for each reporter: on_pass(sim, summary) [and on_level(sim, point)]
+
+    Examples
+    --------
+    >>> from triclast.state import State
+    >>> from triclast.effects import Falling, Fracture, Removal, Replenishment
+    >>> sim = Simulation(State.solid(3, 3), seed=2, events=True,
+    ...                  effects=[Fracture(m=3, a=3), Replenishment("/"), Falling(), Removal()])
+    >>> [e.name for e in sim.effects]                          # the contract's order, whatever the order given
+    ['removal', 'falling', 'replenishment', 'fracture']
+    >>> sim.initialise(4); sim.compress(2), sim.iteration, sim.events[-1][0]
+    ('passes', 4, 'level')
     """
 
     def __init__(self, state: State, seed: int = 0, *, stream: Stream | None = None, effects: Iterable[Effect] = (),
@@ -197,6 +311,20 @@ class Simulation:
     def add(self, effect: Effect) -> None:
         """Switch an effect on: attach it to this simulation (its loop runs effects in the contract's order).
 
+        Parameters
+        ----------
+        effect : Effect
+            A removal, falling, replenishment or fracture effect (one of each).
+
+        Returns
+        -------
+        None
+
+        Raises
+        ------
+        SceneError
+            For an object that is not an effect, or a second effect of a kind.
+
         Examples
         --------
         >>> from triclast.state import State
@@ -204,6 +332,10 @@ class Simulation:
         >>> sim = Simulation(State.solid(3, 3), effects=[Falling()])
         >>> sim.add(Fracture(m=3, a=3, max_passes=1)); sim.compress()
         'passes'
+        >>> sim.add(Falling())
+        Traceback (most recent call last):
+        ...
+        triclast.errors.SceneError: effect 'falling' added twice
         """
         name = getattr(effect, "name", None)
         if name not in _ORDER:
@@ -225,7 +357,26 @@ class Simulation:
     def effect(self, name: str) -> Effect | None: ...
 
     def effect(self, name: str) -> Effect | None:
-        """The effect called *name*, or None when it is switched off."""
+        """The effect called *name*, or None when it is switched off.
+
+        Parameters
+        ----------
+        name : str
+            ``"removal"``, ``"falling"``, ``"replenishment"`` or ``"fracture"``.
+
+        Returns
+        -------
+        Effect or None
+            The effect.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> from triclast.effects import Falling
+        >>> sim = Simulation(State.solid(3, 3), effects=[Falling()])
+        >>> sim.effect("falling").name, sim.effect("fracture")
+        ('falling', None)
+        """
         return self._effects.get(name)
 
     @property
@@ -235,10 +386,30 @@ class Simulation:
 
     @property
     def effects(self) -> list[Effect]:
+        """The effects switched on, in the contract's order (removal, falling, replenishment, fracture)."""
         return [self._effects[n] for n in _ORDER if n in self._effects]
 
     def needs(self, what: str) -> bool:
-        """True when some reporter asked for the measure *what*."""
+        """True when some reporter asked for the measure *what* (what the effects compute only then).
+
+        Parameters
+        ----------
+        what : str
+            A measure's name (``"layers"``, ``"loads"``, ...).
+
+        Returns
+        -------
+        bool
+            Whether a reporter's ``needs`` names it.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> from triclast.reporters import LoadShares
+        >>> sim = Simulation(State.solid(3, 3), reporters=[LoadShares()])
+        >>> sim.needs("loads"), sim.needs("layers")
+        (True, False)
+        """
         return any(what in r.needs for r in self.reporters)
 
     def __repr__(self) -> str:
@@ -263,11 +434,23 @@ class Simulation:
                 r.on_start(self)
 
     def start(self) -> None:
-        """Record the constraints of every triangle (ascending id) and settle anything loose.
+        """Record the constraints of every triangle (ascending id, R12) and settle anything loose.
 
         Triangles that hold constraints already (a state read from a file)
         keep them.  :meth:`initialise` and :meth:`compress` start a run that
-        has not started.
+        has not started.  Reporters get ``on_start``.
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> from triclast.effects import Falling
+        >>> sim = Simulation(State.solid(2, 2), effects=[Falling()])
+        >>> sim.start(); sim.started, sim.state[4].cons
+        (True, (0, 1, 0))
         """
         self._start()
 
@@ -277,8 +460,29 @@ class Simulation:
         A state read back mid-run (a checkpoint, a snapshot an engine
         author wants to step from) carries its recorded constraints and
         unstable list; recording afresh could pick other blockers and change
-        what R10 vacates.  *iteration* sets the initialisation iterations
-        already done.  Reporters get no ``on_start``.
+        what R10 vacates.  Reporters get no ``on_start``.
+
+        Parameters
+        ----------
+        iteration : int, optional
+            The initialisation iterations already done (None keeps the count).
+
+        Returns
+        -------
+        None
+
+        Raises
+        ------
+        SceneError
+            For an iteration that is not an integer >= 0.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> from triclast.effects import Falling
+        >>> sim = Simulation(State.solid(2, 2), effects=[Falling()])
+        >>> sim.resume(iteration=40); sim.started, sim.iteration, sim.state[4].cons
+        (True, 40, None)
         """
         if iteration is not None:
             if isinstance(iteration, bool) or not isinstance(iteration, int) or iteration < 0:
@@ -287,7 +491,33 @@ class Simulation:
         self._started = True
 
     def initialise(self, iterations: int, progress: Callable[[Simulation], object] | None = None) -> None:
-        """Run *iterations* initialisation iterations (R12)."""
+        """Run *iterations* initialisation iterations (R12): removal, settling, replenishment, reporters.
+
+        Parameters
+        ----------
+        iterations : int
+            How many (>= 0).
+        progress : callable, optional
+            Called as ``progress(sim)`` after every iteration.
+
+        Returns
+        -------
+        None
+
+        Raises
+        ------
+        SceneError
+            For a count that is not an integer >= 0.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> from triclast.effects import Falling, Removal, Replenishment
+        >>> sim = Simulation(State.solid(3, 3), seed=1, effects=[Removal(), Falling(), Replenishment("/")])
+        >>> seen = []; sim.initialise(3, progress=lambda s: seen.append(len(s.state)))
+        >>> sim.iteration, seen
+        (3, [17, 16, 15])
+        """
         if not isinstance(iterations, int) or iterations < 0:
             raise SceneError(f"iterations must be a non-negative integer, got {iterations!r}")
         self._start()
@@ -377,7 +607,35 @@ class Simulation:
                 progress(self)
 
     def settle(self, strict: bool = True) -> None:
-        """Settle the unstable list now (R11); without a falling effect an error, or nothing when not *strict*."""
+        """Settle the unstable list now (R11).
+
+        Parameters
+        ----------
+        strict : bool
+            Without a falling effect: an error when True, nothing when False.
+
+        Returns
+        -------
+        None
+
+        Raises
+        ------
+        SceneError
+            When *strict* and there is no falling effect.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> from triclast.effects import Falling
+        >>> sim = Simulation(State.solid(2, 2), effects=[Falling()]); sim.start()
+        >>> _ = sim.state.remove(0); sim.state.vacate(0); sim.settle()
+        >>> sim.state.unstable, sim.check()
+        (deque([]), None)
+        >>> Simulation(State.solid(2, 2)).settle()
+        Traceback (most recent call last):
+        ...
+        triclast.errors.SceneError: this simulation has no falling effect to settle with
+        """
         falling = self.effect("falling")
         if falling is None:
             if strict:
@@ -386,13 +644,49 @@ class Simulation:
         falling.settle()
 
     def finish(self) -> None:
+        """End the run: every reporter's ``on_finish``.
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> class End(Reporter):
+        ...     def on_finish(self, sim):
+        ...         print("finished")
+        >>> Simulation(State.solid(2, 2), reporters=[End()]).finish()
+        finished
+        """
         for r in self.reporters:
             r.on_finish(self)
 
     def check(self) -> None:
         """Check the invariants: no two interiors overlap, every triangle rests (R7, R11).
 
-        Raises InvariantError naming the triangles.  Exact, O(n) queries.
+        Exact, O(n) queries; resting is checked only with a falling effect.
+
+        Returns
+        -------
+        None
+
+        Raises
+        ------
+        InvariantError
+            Naming the triangles.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> from triclast.effects import Falling
+        >>> Simulation(State.solid(2, 2), effects=[Falling()]).check()
+        >>> st = State(4, 4); _ = st.add((1, 2, 1, 3, 0, 2))           # in the air
+        >>> Simulation(st).check()                                      # no falling effect: resting is not asked
+        >>> Simulation(st, effects=[Falling()]).check()
+        Traceback (most recent call last):
+        ...
+        triclast.errors.InvariantError: triangle 0 is not blocked in direction D after settling
         """
         from triclast.invariants import check_state
 
