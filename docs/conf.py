@@ -206,7 +206,6 @@ REFERENCE_TO_DO = (
     "triclast.ensemble.run",
     "triclast.ensemble.tasks",
     "triclast.implicit",
-    "triclast.index",
     "triclast.invariants",
     "triclast.paper.analysis",
     "triclast.paper.explicit",

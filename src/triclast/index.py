@@ -65,7 +65,24 @@ def _exact(n: int, one: int) -> float | None:
 
 
 def widen(x0: float, y0: float, x1: float, y1: float) -> FloatBox:
-    """A float box that surely contains the exact box (one ulp outward)."""
+    """A float box that surely contains the exact box: each bound one ulp outward.
+
+    Parameters
+    ----------
+    x0, y0, x1, y1 : float
+        The box, each bound the float nearest to an exact bound.
+
+    Returns
+    -------
+    tuple of 4 float
+        ``(x0, y0, x1, y1)`` widened.
+
+    Examples
+    --------
+    >>> x0, y0, x1, y1 = widen(0.0, 1.0, 2.0, 3.0)
+    >>> x0 < 0.0 < 2.0 < x1, y0 == math.nextafter(1.0, 0), y1 == math.nextafter(3.0, 4)
+    (True, True, True)
+    """
     return (_next(x0, -_inf), _next(y0, -_inf), _next(x1, _inf), _next(y1, _inf))
 
 
@@ -90,6 +107,9 @@ def _up(n: int, one: int) -> float:
 class SpatialIndex:
     """The wrap-around aware R-tree of one state's triangles (see the module docstring).
 
+    Every state makes its own (:attr:`triclast.state.State.index`); it
+    proposes, exact tests decide.
+
     Parameters
     ----------
     state : triclast.state.State
@@ -100,6 +120,14 @@ class SpatialIndex:
     ``insert``/``update`` read the triangle's current supports; between
     two updates of a moving triangle its entry still holds the old box
     (the falling effect updates it once, when the triangle rests).
+
+    Examples
+    --------
+    >>> from triclast.state import State
+    >>> st = State.solid(3, 1)
+    >>> idx = st.index
+    >>> len(idx), 5 in idx, idx.box(0)
+    (6, True, (0.0, 0.0, 1.0, 1.0))
     """
 
     def __init__(self, state: State) -> None:
@@ -147,7 +175,28 @@ class SpatialIndex:
         return self._fbox(s[0], s[2], s[1], s[3]), False
 
     def box(self, tid: int) -> FloatBox:
-        """The box inserted for *tid* (real units, float; rounded outward when float64 cannot hold it)."""
+        """The box inserted for *tid*.
+
+        Parameters
+        ----------
+        tid : int
+            An indexed triangle.
+
+        Returns
+        -------
+        tuple of 4 float
+            ``(x0, y0, x1, y1)`` in real units: exactly the triangle's box when
+            float64 holds it, else rounded outward.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> st = State(2, 1, scale=60)
+        >>> _ = st.add((1 << 60, 0, 1 << 60, 1 << 60, 0, 0))
+        >>> _ = st.add(((1 << 60) + 1, 1 << 60, (1 << 60) + 1, 1 << 61, 1, 1 << 60))
+        >>> st.index.box(0), st.index.box(1)[0] < 2**-60          # the second rounded outward
+        ((0.0, 0.0, 1.0, 1.0), True)
+        """
         return self._boxes[tid]
 
     # ------------------------------------------------------------ changes
@@ -166,7 +215,31 @@ class SpatialIndex:
         self._rounded.discard(tid)
 
     def insert(self, t: Tri) -> None:
-        """Insert triangle *t* by its current supports."""
+        """Insert triangle *t* by its current supports (:meth:`triclast.state.State.add` does).
+
+        Parameters
+        ----------
+        t : Tri
+            A triangle of the index's state, not yet indexed.
+
+        Returns
+        -------
+        None
+
+        Raises
+        ------
+        KeyError
+            When it is indexed already.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> st = State.solid(2, 1)
+        >>> st.index.insert(st[0])
+        Traceback (most recent call last):
+        ...
+        KeyError: 'triangle 0 is already indexed'
+        """
         tid = t.id
         if tid in self._boxes:
             raise KeyError(f"triangle {tid} is already indexed")
@@ -175,12 +248,48 @@ class SpatialIndex:
         self._tris[tid] = t
 
     def delete(self, tid: int) -> None:
-        """Forget triangle *tid*."""
+        """Forget triangle *tid* (:meth:`triclast.state.State.remove` does).
+
+        Parameters
+        ----------
+        tid : int
+            An indexed triangle.
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> st = State.solid(2, 1)
+        >>> st.index.delete(3); 3 in st.index, len(st.index)
+        (False, 3)
+        """
         self._drop(tid)
         del self._tris[tid]
 
     def update(self, t: Tri) -> None:
-        """Bring the entry of *t* up to date after it moved (nothing to do when its float box is the same)."""
+        """Bring the entry of *t* up to date after it moved (nothing to do when its float box is the same).
+
+        Parameters
+        ----------
+        t : Tri
+            An indexed triangle.
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> st = State(4, 4); t = st.add((1, 2, 1, 3, 0, 2))
+        >>> _ = st.move(t, 0, -2); st.index.box(t.id)               # not yet
+        (0.0, 2.0, 1.0, 3.0)
+        >>> st.index.update(t); st.index.box(t.id)
+        (0.0, 0.0, 1.0, 1.0)
+        """
         box, exact = self._stored(t.s)
         tid = t.id
         if box != self._boxes[tid]:
@@ -189,7 +298,25 @@ class SpatialIndex:
 
     # ------------------------------------------------------------ queries
     def shifts(self, x0: float, x1: float) -> range:
-        """The shifts j for which [x0 - j W, x1 - j W] (real units, floats) can meet a stored box."""
+        """The shifts j for which [x0 - j W, x1 - j W] can meet a stored box.
+
+        Parameters
+        ----------
+        x0, x1 : float
+            The x bounds of a query box, real units.
+
+        Returns
+        -------
+        range
+            The j to look at (empty for an empty index).
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> st = State.solid(2, 1)                     # stored boxes span x in [-1, 2], W = 2
+        >>> list(st.index.shifts(0.0, 1.0)), list(st.index.shifts(3.5, 4.0))
+        ([-1, 0, 1], [1, 2])
+        """
         if not self._boxes:
             return range(0)
         w = self._w
@@ -199,17 +326,37 @@ class SpatialIndex:
     def query(self, x0: int, y0: int, x1: int, y1: int, exclude: Tri | None = None, below: bool = False) -> list[Pair]:
         """Every ``(Tri, ox)`` whose box, shifted by ox = j W, meets the closed box [x0, x1] x [y0, y1].
 
-        The box is in the state's numbers.  With *below*, a box that starts
-        at or above y1 (touching the query box's top edge from above) is left
-        out: it cannot meet anything inside the box that moves downwards.
-        *exclude*, a triangle, is left out.
-
         When every stored box is exactly its triangle's box and float64
         holds the query's bounds exactly, the R-tree's closed-box test is
         the exact test (with *below*, the top bound is the float just
         under y1: a box starting below y1 starts at or below it), so its
         hits are taken as they are; otherwise every hit of the outward
         rounded boxes is tested exactly.
+
+        Parameters
+        ----------
+        x0, y0, x1, y1 : int
+            The query box, in the state's numbers.
+        exclude : Tri, optional
+            A triangle left out.
+        below : bool
+            Leave out a box that starts at or above y1 (touching the query
+            box's top edge from above): it cannot meet anything inside the box
+            that moves downwards.
+
+        Returns
+        -------
+        list of (Tri, int)
+            Each hit with ox, the shift of its image in the state's numbers.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> st = State.solid(2, 2)
+        >>> sorted((t.id, ox) for t, ox in st.index.query(2, 0, 2, 0))     # boxes that hold the point (2, 0)
+        [(0, 2), (1, 2), (2, 2), (3, 0)]
+        >>> sorted({t.id for t, ox in st.index.query(0, 0, 1, 1, below=True)})       # not the row above
+        [0, 1, 2, 3]
         """
         if not self._boxes:
             return []
@@ -271,7 +418,25 @@ class SpatialIndex:
         return out
 
     def reaches_above(self, y: int) -> bool:
-        """True when the top of some indexed triangle lies strictly above *y* (state numbers)."""
+        """Whether the top of some indexed triangle lies strictly above *y*.
+
+        Parameters
+        ----------
+        y : int
+            The height, in the state's numbers.
+
+        Returns
+        -------
+        bool
+            True when some triangle reaches above *y*.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> idx = State.solid(2, 3).index
+        >>> idx.reaches_above(2), idx.reaches_above(3)
+        (True, False)
+        """
         if not self._boxes:
             return False
         if self._native and not self._rounded:
