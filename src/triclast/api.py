@@ -82,8 +82,18 @@ __all__ = [
 #: the effect names :func:`new_simulation` understands, in the order a simulation runs them
 EFFECTS = ("removal", "falling", "replenishment", "fracture")
 
-class Unset(Enum):
-    """The default of :func:`new_simulation`'s *seed*, *effects* and *fracture*: not given (None is a value)."""
+# the parameters numpydoc reads off an Enum's signature are every Enum's (a member's lookup), not this class's
+class Unset(Enum):  # numpydoc ignore=PR01
+    """The default of :func:`new_simulation`'s *seed*, *effects* and *fracture*: not given (None is a value).
+
+    Its one member is ``Unset.UNSET``; the parameters numpydoc would ask
+    for are those of every ``Enum`` (a member's lookup), not this class's.
+
+    Examples
+    --------
+    >>> Unset("unset") is Unset.UNSET, new_simulation(solid(2, 2), seed=Unset.UNSET).stream.seed
+    (True, 0)
+    """
 
     UNSET = "unset"
 
@@ -95,7 +105,19 @@ ExactPoint: TypeAlias = "tuple[Fraction, Fraction]"
 
 
 def solid(nx: int = 10, ny: int = 10, pattern: str = "/") -> State:
-    """The solid array of R5: nx x ny unit squares, each split in two by *pattern*.
+    r"""The solid array of R5: nx x ny unit squares, each split in two by *pattern*.
+
+    Parameters
+    ----------
+    nx, ny : int
+        Squares across (W, >= 2) and up (H, >= 1).
+    pattern : {"/", "\\"}
+        The squares' diagonal.
+
+    Returns
+    -------
+    State
+        ``2 nx ny`` triangles, ids row by row from the bottom.
 
     Examples
     --------
@@ -119,6 +141,12 @@ def hand_made(width: int, height: int, triangles: Sequence[HandTriangle], ids: S
 
     Parameters
     ----------
+    width, height : int
+        W (the period in x, >= 2) and H (the sample height).
+    triangles : sequence of ((x, y), (x, y), (x, y))
+        P (the right angle), Q, R of each, counter-clockwise (R2).
+    ids : sequence of int, optional
+        Their ids (default 0, 1, 2, ... in the order given).
     constraints : dict id -> (D, L, R), optional
         Recorded constraints (R9; FLOOR = -1), as a run would have left
         them: a simulation then takes the state as it is (see the module
@@ -127,6 +155,17 @@ def hand_made(width: int, height: int, triangles: Sequence[HandTriangle], ids: S
         The unstable list, first to be taken first (R11).
     next_id : int, optional
         The id the next new triangle takes (default one above the largest).
+
+    Returns
+    -------
+    State
+        The state, at the scale its coordinates need.
+
+    Raises
+    ------
+    SceneError
+        For a triangle that is not the model's, two that overlap, or
+        bookkeeping that names no triangle.
 
     Examples
     --------
@@ -242,9 +281,10 @@ def new_simulation(sample: State | Scene | str | Path | Mapping[str, object] | N
 class Fall:
     """What one application of the kinematic rule did (see :func:`fall_one`).
 
-    Attributes
+    Parameters
     ----------
     id : int
+        The triangle.
     start, end : tuple of 3 points
         P, Q, R before and after, exact Fractions.
     moves : list of (str, Fraction)
@@ -253,6 +293,13 @@ class Fall:
         What was recorded (D, L, R), FLOOR = -1 (R9).
     draws : int
         Random draws the rule took (one per diagonal decision, R8).
+
+    Examples
+    --------
+    >>> f = Fall(1, ((1, 2), (1, 3), (0, 2)), ((0, 0), (0, 1), (-1, 0)),
+    ...          [("D", Fraction(1)), ("L", Fraction(1))], (-1, -1, -1), 1)
+    >>> f.drop
+    Fraction(2, 1)
     """
 
     id: int
@@ -412,6 +459,22 @@ def move_one(sim: Simulation, tid: int, direction: str | int) -> Sweep:
 def enqueue(sim: Simulation, tid: int) -> None:
     """Append *tid* to the unstable list (R11) unless it is on it already; nothing falls until you settle.
 
+    Parameters
+    ----------
+    sim : Simulation
+        The simulation (started first if it has not started).
+    tid : int
+        The triangle.
+
+    Returns
+    -------
+    None
+
+    Raises
+    ------
+    NoSuchTriangle
+        When the state holds no triangle *tid*.
+
     Examples
     --------
     >>> sim = new_simulation(hand_made(4, 4, [((2, 2), (2, 3), (1, 2))]), effects=["falling"], draws=[0.75])
@@ -429,10 +492,22 @@ def split_one(sim: Simulation, tid: int) -> tuple[int, int]:
     Nothing falls until you settle.  Like :func:`remove_one`, it starts a
     simulation whose state holds no recorded constraints yet.
 
+    Parameters
+    ----------
+    sim : Simulation
+        The simulation.
+    tid : int
+        The triangle.
+
     Returns
     -------
     (int, int)
         The ids of the children A = (M, P, Q) and B = (M, R, P).
+
+    Raises
+    ------
+    NoSuchTriangle
+        When the state holds no triangle *tid*.
 
     Examples
     --------
@@ -462,10 +537,24 @@ def remove_one(sim: Simulation, tid: int | None = None) -> int | None:
     first (as R12 does: the constraints of every triangle are recorded and
     anything loose settles); a loaded state is taken as it is.
 
+    Parameters
+    ----------
+    sim : Simulation
+        The simulation (a random removal needs its removal effect).
+    tid : int, optional
+        The triangle to remove; None draws one as R12 does.
+
     Returns
     -------
     int or None
         The id removed (None for an empty sample).
+
+    Raises
+    ------
+    SceneError
+        For a random removal without a removal effect.
+    NoSuchTriangle
+        When the state holds no triangle *tid*.
 
     Examples
     --------
@@ -498,6 +587,21 @@ def remove_one(sim: Simulation, tid: int | None = None) -> int | None:
 def settle(sim: Simulation) -> int:
     """Settle the unstable list (R11); returns the number of moves made.
 
+    Parameters
+    ----------
+    sim : Simulation
+        The simulation (it needs the falling effect).
+
+    Returns
+    -------
+    int
+        The moves of R8 made.
+
+    Raises
+    ------
+    SceneError
+        Without a falling effect.
+
     Examples
     --------
     A triangle held above another's hypotenuse: D onto its corner, then
@@ -518,6 +622,18 @@ def settle(sim: Simulation) -> int:
 def iterate(sim: Simulation, n: int = 1) -> Simulation:
     """Run *n* initialisation iterations (R12: removal, settle, replenishment); returns *sim*.
 
+    Parameters
+    ----------
+    sim : Simulation
+        The simulation.
+    n : int
+        How many.
+
+    Returns
+    -------
+    Simulation
+        *sim*, to chain.
+
     Examples
     --------
     >>> iterate(new_simulation(solid(4, 4), seed=1), 10).iteration
@@ -530,8 +646,16 @@ def iterate(sim: Simulation, n: int = 1) -> Simulation:
 def one_pass(sim: Simulation) -> PassSummary:
     """One fracture pass (R17), settled and booked (R18); returns its summary.
 
-    The summary holds ``pass``, ``stress``, ``n``, ``fractures``,
-    ``triangles``, ``level_complete`` and ``first``.
+    Parameters
+    ----------
+    sim : Simulation
+        The simulation (it needs the fracture effect).
+
+    Returns
+    -------
+    PassSummary
+        ``pass``, ``stress``, ``n``, ``fractures``, ``triangles``,
+        ``level_complete`` and ``first``.
 
     Examples
     --------
@@ -547,6 +671,20 @@ def one_pass(sim: Simulation) -> PassSummary:
 
 def compress(sim: Simulation, passes: int | None = None) -> str:
     """Run fracture passes until *passes* ran or a stop rule holds; returns why it stopped.
+
+    Parameters
+    ----------
+    sim : Simulation
+        The simulation (it needs the fracture effect).
+    passes : int, optional
+        The most passes to run; None runs until a stop rule of the fracture
+        effect holds.
+
+    Returns
+    -------
+    str
+        ``"passes"``, ``"stress"``, ``"triangles"`` or ``"empty"``
+        (:meth:`triclast.simulation.Simulation.compress`).
 
     Examples
     --------
