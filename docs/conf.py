@@ -205,7 +205,6 @@ REFERENCE_TO_DO = (
     "triclast.ensemble.run",
     "triclast.ensemble.tasks",
     "triclast.implicit",
-    "triclast.invariants",
     "triclast.paper.analysis",
     "triclast.paper.explicit",
     "triclast.paper.fig4",

@@ -10,7 +10,32 @@ __all__ = ["overlapping_pairs", "unresting", "check_state"]
 
 
 def overlapping_pairs(state: State, limit: int | None = None) -> list[tuple[int, int, int]]:
-    """Pairs (a, b, ox) of triangles (a < b, or a == b with a nonzero image shift) whose interiors overlap."""
+    """Pairs (a, b, ox) of triangles (a < b, or a == b with a nonzero image shift) whose interiors overlap (R7 forbids any).
+
+    Exact: the index proposes, the supports decide.
+
+    Parameters
+    ----------
+    state : State
+        A state in the exact kernel's integers.
+    limit : int, optional
+        Stop after this many pairs (None: all).
+
+    Returns
+    -------
+    list of (int, int, int)
+        Each pair with ox, the shift (state's numbers) of b's image that
+        overlaps a.
+
+    Examples
+    --------
+    >>> st = State.solid(2, 1)
+    >>> overlapping_pairs(st)
+    []
+    >>> _ = st.add((1, 0, 1, 1, 0, 0), r=0)          # a copy of triangle 0 on top of it
+    >>> overlapping_pairs(st)
+    [(0, 4, 0)]
+    """
     out: list[tuple[int, int, int]] = []
     for t in state:
         s = t.s
@@ -23,7 +48,26 @@ def overlapping_pairs(state: State, limit: int | None = None) -> list[tuple[int,
 
 
 def unresting(state: State) -> list[tuple[int, str]]:
-    """[(id, direction name)] of triangles that could still fall in some direction."""
+    """The triangles that could still fall: each with a direction it is not blocked in (R7, R11).
+
+    Parameters
+    ----------
+    state : State
+        A state in the exact kernel's integers.
+
+    Returns
+    -------
+    list of (int, str)
+        ``(id, "D" | "L" | "R")``, one entry per free direction.
+
+    Examples
+    --------
+    >>> unresting(State.solid(2, 2))
+    []
+    >>> st = State(4, 4); _ = st.add((1, 0, 1, 1, 0, 0)); _ = st.add((3, 2, 3, 3, 2, 2))   # the second in the air
+    >>> unresting(st)
+    [(1, 'D'), (1, 'L'), (1, 'R')]
+    """
     out: list[tuple[int, str]] = []
     for t in state:
         s = t.s
@@ -47,7 +91,33 @@ def unresting(state: State) -> list[tuple[int, str]]:
 
 
 def check_state(state: State, resting: bool = True) -> None:
-    """Raise :class:`~triclast.errors.InvariantError` when two interiors overlap or (with *resting*) a triangle could fall."""
+    """Raise :class:`~triclast.errors.InvariantError` when two interiors overlap or (with *resting*) a triangle could fall.
+
+    Parameters
+    ----------
+    state : State
+        A state in the exact kernel's integers.
+    resting : bool
+        Also check that every triangle rests (R11: after settling).
+
+    Returns
+    -------
+    None
+
+    Raises
+    ------
+    InvariantError
+        Naming the first two triangles that overlap, or the first that can fall.
+
+    Examples
+    --------
+    >>> st = State(4, 4); _ = st.add((1, 0, 1, 1, 0, 0)); _ = st.add((3, 2, 3, 3, 2, 2))   # the second in the air
+    >>> check_state(st, resting=False)
+    >>> check_state(st)
+    Traceback (most recent call last):
+    ...
+    triclast.errors.InvariantError: triangle 1 is not blocked in direction D after settling
+    """
     pairs = overlapping_pairs(state, limit=1)
     if pairs:
         a, b, ox = pairs[0]
