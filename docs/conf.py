@@ -204,7 +204,6 @@ REFERENCE_TO_DO = (
     "triclast.ensemble.plots",
     "triclast.ensemble.run",
     "triclast.ensemble.tasks",
-    "triclast.implicit",
     "triclast.paper.analysis",
     "triclast.paper.explicit",
     "triclast.paper.fig4",

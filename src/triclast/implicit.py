@@ -57,7 +57,21 @@ Entry: TypeAlias = "list[int | Coords | Cell]"
 
 
 def work_equation_de(stress: float, by_generation: Mapping[int, int], K: float) -> float:
-    """The void-ratio drop of one level, ``(K / s) * sum_r B_r d_r`` with d_r = 2**(-r/2).
+    """The void-ratio drop of one level (R19), ``(K / s) * sum_r B_r d_r`` with d_r = 2**(-r/2).
+
+    Parameters
+    ----------
+    stress : float
+        The level's stress s.
+    by_generation : mapping of int to int
+        B_r, the level's fractures of each generation r.
+    K : float
+        The work equation's constant.
+
+    Returns
+    -------
+    float
+        de (the sum taken with ``math.fsum``).
 
     Examples
     --------
@@ -69,7 +83,23 @@ def work_equation_de(stress: float, by_generation: Mapping[int, int], K: float) 
 
 
 class ImplicitResult(NamedTuple):
-    """What :meth:`ImplicitModel.run` returns."""
+    """What :meth:`ImplicitModel.run` returns.
+
+    Parameters
+    ----------
+    curve : list of LevelPoint
+        One dict per completed level: level, pass, stress, void_ratio, de,
+        triangles, fractures, by_generation, passes.
+    triangles : list of (int, int, tuple)
+        (id, r, ((Px, Py), (Qx, Qy), (Rx, Ry))) with exact Fractions, ascending id.
+
+    Examples
+    --------
+    >>> res = ImplicitModel(2, 2, m=3, a=3, K=0.1, e0=1.0).run(passes=3)
+    >>> curve, triangles = res
+    >>> res.curve is curve, len(triangles) == curve[-1]["triangles"]
+    (True, True)
+    """
 
     #: one dict per completed level: level, pass, stress, void_ratio, de,
     #: triangles, fractures, by_generation, passes
@@ -79,25 +109,34 @@ class ImplicitResult(NamedTuple):
 
 
 class ImplicitModel:
-    """The solid array under a stress ramp with implicit voids (R19).
+    r"""The solid array under a stress ramp with implicit voids (R19).
 
     Parameters
     ----------
     nx, ny : int
         Squares across and up (>= 2 each: the array is periodic both ways).
-    pattern : {"/", "\\\\"}
+    pattern : {"/", "\\"}
         How each square is split (R5); ids follow R5.
-    m, a, s0 : float
-        Weibull modulus, coordination exponent, reference stress (R16).
+    m, a : float
+        Weibull modulus and coordination exponent (R16).
     K : float
         The constant of the work equation (> 0).
     e0 : float
         The initial void ratio.
+    s0 : float
+        The reference stress (R16).
     seed : int
         Seed of the contract stream (R14), unless *stream* is given.
     stream : triclast.rng.Stream, optional
+        The stream to draw from.
     tape : bool
         Record every draw (``model.stream.tape``).
+
+    Examples
+    --------
+    >>> model = ImplicitModel(2, 2, m=3, a=3, K=0.1, e0=1.0)
+    >>> len(model), model.void_ratio, sorted(set(model.coordination().values()))
+    (8, 1.0, [3])
     """
 
     def __init__(self, nx: int = 10, ny: int = 10, pattern: str = "/", *, m: float, a: float, K: float, e0: float,
@@ -181,7 +220,20 @@ class ImplicitModel:
                             self.adj[bid].add(tid)
 
     def coordination(self) -> dict[int, int]:
-        """{id: C}, C the number of triangles sharing a piece of edge (R19)."""
+        """{id: C}, C the number of triangles sharing a piece of edge of positive length (R19).
+
+        Returns
+        -------
+        dict of int to int
+            C of every triangle (>= 3: the array has no gaps).
+
+        Examples
+        --------
+        >>> model = ImplicitModel(2, 2, m=3, a=3, K=0.1, e0=1.0)
+        >>> _ = model.run_pass(); c = model.coordination()
+        >>> len(c), min(c.values()) >= 3
+        (9, True)
+        """
         return {tid: len(s) for tid, s in self.adj.items()}
 
     # ---------------------------------------------------------------- split
@@ -221,7 +273,21 @@ class ImplicitModel:
 
     # ----------------------------------------------------------------- run
     def run_pass(self) -> tuple[PassSummary, LevelPoint | None]:
-        """One pass (R17) and its booking (R18); returns (summary, point or None)."""
+        """One pass (R17) and its booking (R18): every triangle draws, the fractured split in place.
+
+        Returns
+        -------
+        (PassSummary, LevelPoint or None)
+            The pass's summary, and the curve point when it completed a level
+            (the void ratio dropped by :func:`work_equation_de`).
+
+        Examples
+        --------
+        >>> model = ImplicitModel(2, 2, m=3, a=3, K=0.1, e0=1.0)
+        >>> summary, point = model.run_pass()
+        >>> summary["pass"], summary["first"], summary["fractures"], len(model)    # R17: one fracture on the first pass
+        (1, True, 1, 9)
+        """
         adj = self.adj
         items = [(tid, cast(int, t[0]), len(adj[tid])) for tid, t in self.tris.items()]  # t[0]: r (see Entry)
         first = self.ramp.stress is None
@@ -258,6 +324,18 @@ class ImplicitModel:
         ImplicitResult
             ``(curve, triangles)``: the compression curve so far and the
             final triangles (exact).
+
+        Raises
+        ------
+        SceneError
+            Without any stop rule, or for a bad one.
+
+        Examples
+        --------
+        >>> model = ImplicitModel(2, 2, m=3, a=3, K=0.1, e0=1.0)
+        >>> seen = []; curve, _ = model.run(max_triangles=12, progress=lambda mdl, s: seen.append(s["triangles"]))
+        >>> seen[-1] >= 12 > seen[-2], curve[-1]["void_ratio"] < 1.0
+        (True, True)
         """
         passes, max_stress, max_triangles = validate_stops(passes, max_stress, max_triangles)
         if passes is None and max_stress is None and max_triangles is None:
@@ -278,7 +356,18 @@ class ImplicitModel:
         return self.ramp.curve
 
     def triangles(self) -> list[tuple[int, int, Vertices]]:
-        """(id, r, vertices) of every triangle, ascending id, vertices as exact Fractions."""
+        """(id, r, vertices) of every triangle, ascending id, vertices as exact Fractions.
+
+        Returns
+        -------
+        list of (int, int, tuple)
+            ``(id, r, ((Px, Py), (Qx, Qy), (Rx, Ry)))``, inside [0, nx] x [0, ny].
+
+        Examples
+        --------
+        >>> ImplicitModel(2, 2, m=3, a=3, K=0.1, e0=1.0).triangles()[0]
+        (0, 0, ((Fraction(1, 1), Fraction(0, 1)), (Fraction(1, 1), Fraction(1, 1)), (Fraction(0, 1), Fraction(0, 1))))
+        """
         f = dyadic.to_fraction
         sc = self.scale
         out: list[tuple[int, int, Vertices]] = []
