@@ -63,6 +63,19 @@ _PALETTE = ("#440154", "#482878", "#3e4989", "#31688e", "#26828e", "#1f9e89", "#
 def generation_colour(r: int, rmax: int | None = None) -> str:
     """The fill colour of generation *r* (viridis), spread over 0..*rmax* when given.
 
+    Parameters
+    ----------
+    r : int
+        The generation (R1).
+    rmax : int, optional
+        The highest generation shown: the ten colours then span 0..rmax;
+        None gives generation r the r-th colour (the last for r >= 9).
+
+    Returns
+    -------
+    str
+        A ``#rrggbb`` colour.
+
     Examples
     --------
     >>> generation_colour(0), generation_colour(9), generation_colour(50)
@@ -281,6 +294,20 @@ def tri_svg(tri: triclast.state.Tri, width: int = 280, margin: float | None = No
     at least 1/2) on every side; a caption gives the id, the generation,
     the exact vertices and the recorded constraints (R9).
 
+    Parameters
+    ----------
+    tri : Tri
+        The triangle (its state is read for the neighbourhood).
+    width : int
+        The picture's width in pixels.
+    margin : float, optional
+        The window's margin around the triangle, in d0.
+
+    Returns
+    -------
+    str
+        An SVG document.
+
     Examples
     --------
     >>> from triclast.state import State
@@ -353,6 +380,16 @@ def _fracture_text(sim: triclast.simulation.Simulation) -> str:
 def simulation_text(sim: triclast.simulation.Simulation) -> str:
     """A short text summary: triangles, iteration, pass and stress when fracturing, draws, effects.
 
+    Parameters
+    ----------
+    sim : Simulation
+        The simulation.
+
+    Returns
+    -------
+    str
+        One line, ``<Simulation ...>`` (the simulation's ``repr``).
+
     Examples
     --------
     >>> from triclast.state import State
@@ -368,6 +405,21 @@ def simulation_text(sim: triclast.simulation.Simulation) -> str:
 
 def simulation_svg(sim: triclast.simulation.Simulation, width: int = WIDTH, max_vector: int = MAX_VECTOR) -> str:
     """The simulation's sample (:func:`state_svg`) with its summary as the caption.
+
+    Parameters
+    ----------
+    sim : Simulation
+        The simulation.
+    width : int
+        The picture's width in pixels.
+    max_vector : int
+        Above this many triangles the picture is rasterised (see the module
+        docstring).
+
+    Returns
+    -------
+    str
+        An SVG document.
 
     Examples
     --------
