@@ -107,7 +107,7 @@ def _up(n: int, one: int) -> float:
 class SpatialIndex:
     """The wrap-around aware R-tree of one state's triangles (see the module docstring).
 
-    Every state makes its own (:attr:`triclast.state.State.index`); it
+    Every state makes its own (``State.index``); it
     proposes, exact tests decide.
 
     Parameters

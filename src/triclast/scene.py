@@ -771,7 +771,7 @@ class Scene:
         state : State, optional
             The state to run on (default :meth:`build_state`).
         stream : Stream, optional
-            The stream to draw from (default one seeded with :attr:`seed`).
+            The stream to draw from (default one seeded with ``seed``).
         kernel : triclast.kernel.protocol.Kernel, optional
             The geometry of a state built here (default the exact kernel).
 
