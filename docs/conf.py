@@ -193,8 +193,6 @@ REFERENCE_TO_DO = (
     "triclast.checkpoint",
     "triclast.diagnostics",
     "triclast.display",
-    "triclast.effects.fracture",
-    "triclast.effects.loads",
     "triclast.ensemble.calibrate",
     "triclast.ensemble.executors",
     "triclast.ensemble.plots",
@@ -220,9 +218,6 @@ REFERENCE_TO_DO = (
     "triclast.scene",
     "triclast.simulation",
     "triclast.state",
-    "triclast.view.encode",
-    "triclast.view.paraview",
-    "triclast.view.source",
 )
 
 

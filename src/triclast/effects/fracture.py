@@ -56,7 +56,27 @@ __all__ = ["Fracture", "FractureProgress"]
 
 
 class FractureProgress(TypedDict):
-    """What :meth:`Fracture.progress` gives a checkpoint (JSON-ready) and :meth:`Fracture.restore` reads back."""
+    """What :meth:`Fracture.progress` gives a checkpoint (JSON-ready) and :meth:`Fracture.restore` reads back (a :class:`typing.TypedDict`).
+
+    Attributes
+    ----------
+    ramp : RampDict
+        The ramp's progress (:meth:`~triclast.effects.ramp.Ramp.to_dict`).
+    history : list of dict
+        Every pass summary so far, :func:`~triclast.effects.ramp.encode_point` of each.
+    c_computed, c_saved : int
+        The coordination numbers computed and reused so far.
+
+    Examples
+    --------
+    >>> from triclast.simulation import Simulation
+    >>> from triclast.state import State
+    >>> fr = Fracture(m=3, a=3); sim = Simulation(State.solid(4, 2), seed=0, effects=[fr])
+    >>> _ = fr.run_pass(); _ = fr.ramp()
+    >>> p: FractureProgress = fr.progress()
+    >>> sorted(p), p["ramp"]["passes"], p["c_computed"]
+    (['c_computed', 'c_saved', 'history', 'ramp'], 1, 16)
+    """
 
     ramp: RampDict
     history: list[dict[str, object]]
@@ -188,6 +208,22 @@ class Fracture:
                 f"stress={self.stress}>")
 
     def attach(self, sim: Simulation) -> None:
+        """Take the simulation, its state, stream and event log; make the contact graph (and the load paths under ``load-paths``).
+
+        Parameters
+        ----------
+        sim : Simulation
+            The simulation (called once, when the effect is added).
+
+        Examples
+        --------
+        >>> from triclast.simulation import Simulation
+        >>> from triclast.state import State
+        >>> fr = Fracture(m=3, a=3, stress_rule="load-paths")
+        >>> sim = Simulation(State.solid(4, 2), seed=0, effects=[fr])      # add() attaches it
+        >>> fr.state is sim.state, fr.contacts is not None, fr.loads is not None
+        (True, True, True)
+        """
         self.sim = sim
         self.state = sim.state
         self.stream = sim.stream
@@ -224,6 +260,7 @@ class Fracture:
 
     @property
     def curve(self) -> list[LevelPoint]:
+        """The compression curve: one point per completed level (R18)."""
         return self._ramp.curve
 
     @property
@@ -242,10 +279,37 @@ class Fracture:
         return self.contacts.saved if self.contacts else 0
 
     def stop_reason(self) -> str | None:
-        """Why the compression must stop before another pass, or None (see :meth:`Ramp.stop_reason`)."""
+        """Why the compression must stop before another pass, or None (:meth:`~triclast.effects.ramp.Ramp.stop_reason`).
+
+        Returns
+        -------
+        {"passes", "stress", "triangles", "empty"} or None
+            The stop rule that holds.
+
+        Examples
+        --------
+        >>> from triclast.simulation import Simulation
+        >>> from triclast.state import State
+        >>> fr = Fracture(m=3, a=3, max_passes=1); sim = Simulation(State.solid(4, 2), seed=0, effects=[fr])
+        >>> fr.stop_reason()
+        >>> _ = fr.run_pass(); _ = fr.ramp(); fr.stop_reason()
+        'passes'
+        """
         return self._ramp.stop_reason(len(self.state), self.max_passes, self.max_stress, self.max_triangles)
 
     def has_stop_rule(self) -> bool:
+        """Whether any of the three stop rules (passes, stress, triangles) is set.
+
+        Returns
+        -------
+        bool
+            False when only an empty sample would stop the compression.
+
+        Examples
+        --------
+        >>> Fracture(m=3, a=3).has_stop_rule(), Fracture(m=3, a=3, max_stress=2.0).has_stop_rule()
+        (False, True)
+        """
         return self.max_passes is not None or self.max_stress is not None or self.max_triangles is not None
 
     # ------------------------------------------------------------ checkpoint
@@ -256,6 +320,25 @@ class Fracture:
         run recomputes every C once at its first pass and finds the same
         numbers (only :attr:`c_computed` and :attr:`c_saved`, counts of
         work done, differ from an uninterrupted run).
+
+        Returns
+        -------
+        FractureProgress
+            The ramp, the pass history and the counts, JSON-ready.
+
+        Raises
+        ------
+        triclast.errors.SceneError
+            A pass is half done (:meth:`run_pass` without :meth:`ramp`).
+
+        Examples
+        --------
+        >>> from triclast.simulation import Simulation
+        >>> from triclast.state import State
+        >>> fr = Fracture(m=3, a=3); sim = Simulation(State.solid(4, 2), seed=0, effects=[fr])
+        >>> _ = fr.run_pass(); _ = fr.ramp()
+        >>> p = fr.progress(); p["ramp"]["passes"], p["history"][0]["fractures"]
+        (1, 1)
         """
         if self._pending is not None:
             raise SceneError("a pass is half done (run_pass without ramp); checkpoint between passes")
@@ -267,7 +350,24 @@ class Fracture:
         }
 
     def restore(self, progress: FractureProgress) -> None:
-        """Continue the compression :meth:`progress` described (call after attaching)."""
+        """Continue the compression :meth:`progress` described (call after attaching).
+
+        Parameters
+        ----------
+        progress : FractureProgress
+            What :meth:`progress` gave (read back from a checkpoint).
+
+        Examples
+        --------
+        >>> from triclast.simulation import Simulation
+        >>> from triclast.state import State
+        >>> fr = Fracture(m=3, a=3); _ = Simulation(State.solid(4, 2), seed=0, effects=[fr])
+        >>> _ = fr.run_pass(); _ = fr.ramp()
+        >>> again = Fracture(m=3, a=3); _ = Simulation(State.solid(4, 2), seed=0, effects=[again])
+        >>> again.restore(fr.progress())
+        >>> again.passes, again.stress == fr.stress, again.history == fr.history
+        (1, True, True)
+        """
         self._ramp = Ramp.from_dict(progress["ramp"])
         # a checkpoint's history is what progress() wrote of PassSummaries (the file's hash vouches for it)
         self.history = [cast(PassSummary, decode_point(h)) for h in progress["history"]]
@@ -277,13 +377,42 @@ class Fracture:
 
     # ----------------------------------------------------------------- pass
     def update_coordination(self) -> dict[int, int]:
-        """C of every triangle from the current state (R15); returns {id: C}."""
+        """C of every triangle from the current state (R15); returns {id: C}.
+
+        Returns
+        -------
+        dict of int to int
+            The coordination numbers, also kept as :attr:`coordination`.
+
+        Examples
+        --------
+        >>> from triclast.simulation import Simulation
+        >>> from triclast.state import State
+        >>> fr = Fracture(m=3, a=3); _ = Simulation(State.solid(4, 2), seed=0, effects=[fr])
+        >>> c = fr.update_coordination(); c[0], len(c)
+        (7, 16)
+        """
         assert self.contacts is not None  # attach() made it
         self.coordination = self.contacts.update()
         return self.coordination
 
     def update_loads(self) -> LoadPaths | None:
-        """The load paths from the current state (R22-R26), when the rule or a reporter asks for them; else None."""
+        """The load paths from the current state (R22-R26), when the rule or a reporter asks for them; else None.
+
+        Returns
+        -------
+        LoadPaths or None
+            The load paths, brought up to date.
+
+        Examples
+        --------
+        >>> from triclast.simulation import Simulation
+        >>> from triclast.state import State
+        >>> fair = Fracture(m=3, a=3); _ = Simulation(State.solid(4, 2), seed=0, effects=[fair])
+        >>> paths = Fracture(m=3, a=3, stress_rule="load-paths"); _ = Simulation(State.solid(4, 2), seed=0, effects=[paths])
+        >>> fair.update_loads(), paths.update_loads()
+        (None, <LoadPaths 16 triangles, to floor 4, updates 1>)
+        """
         if self.loads is None:
             if self.sim is None or not self.sim.needs("loads"):
                 return None
@@ -298,6 +427,19 @@ class Fracture:
         -------
         list of int
             The ids that fractured, ascending.
+
+        Raises
+        ------
+        triclast.errors.SceneError
+            The previous pass has not been booked.
+
+        Examples
+        --------
+        >>> from triclast.simulation import Simulation
+        >>> from triclast.state import State
+        >>> fr = Fracture(m=3, a=3); sim = Simulation(State.solid(4, 2), seed=0, effects=[fr])
+        >>> fr.run_pass(), len(sim.state)                  # the first pass breaks the weakest triangle (R17)
+        ([11], 17)
         """
         if self._pending is not None:
             raise SceneError("the previous pass has not been booked: call ramp() after settling")
@@ -337,6 +479,27 @@ class Fracture:
         ``void_ratio`` (exact Fraction, the sub-sample after the pass),
         ``triangles``, ``fractures``, ``by_generation`` ({r: count},
         r the generation that broke) and ``passes`` (in the level).
+
+        Returns
+        -------
+        summary : PassSummary
+            The pass's summary, also appended to :attr:`history`.
+        point : LevelPoint or None
+            The compression curve's point when the pass completes a level.
+
+        Raises
+        ------
+        triclast.errors.SceneError
+            No pass to book (:meth:`run_pass` first).
+
+        Examples
+        --------
+        >>> from triclast.simulation import Simulation
+        >>> from triclast.state import State
+        >>> fr = Fracture(m=3, a=3); sim = Simulation(State.solid(4, 2), seed=0, effects=[fr])
+        >>> _ = fr.run_pass(); summary, point = fr.ramp()
+        >>> summary["fractures"], summary["first"], summary["level_complete"], point
+        (1, True, False, None)
         """
         if self._pending is None:
             raise SceneError("no pass to book: call run_pass() first")

@@ -72,7 +72,9 @@ if TYPE_CHECKING:
 
 __all__ = ["LoadPaths", "STRESS_RULES", "FAIR_SHARE", "LOAD_PATHS", "validate_stress_rule"]
 
+#: the stress rule of R16 as written: every triangle feels the macroscopic stress
 FAIR_SHARE = "fair-share"
+#: the stress rule of R21-R27: every triangle feels its local stress, its load over its width
 LOAD_PATHS = "load-paths"
 #: the stress rules of R21, the default first
 STRESS_RULES = (FAIR_SHARE, LOAD_PATHS)
@@ -84,6 +86,25 @@ _ONE = Fraction(1)
 def validate_stress_rule(rule: object, unit_weight: object = 0.0) -> tuple[str, float]:
     """(rule, unit weight) checked: a rule of :data:`STRESS_RULES`, a finite weight >= 0 (load paths only).
 
+    Parameters
+    ----------
+    rule : object
+        The stress rule of R21, ``"fair-share"`` or ``"load-paths"``.
+    unit_weight : object
+        The self-weight per unit area (a number >= 0; non-zero only with ``"load-paths"``).
+
+    Returns
+    -------
+    (str, float)
+        The rule and the weight as a float.
+
+    Raises
+    ------
+    triclast.errors.SceneError
+        An unknown rule, a weight that is no finite number >= 0, or a weight under the fair share.
+
+    Examples
+    --------
     >>> validate_stress_rule("load-paths", 0.5)
     ('load-paths', 0.5)
     >>> validate_stress_rule("fair", 0)
@@ -160,6 +181,13 @@ class LoadPaths:
         Loads computed again, summed over the updates (an incremental
         update takes only the triangles below what changed: everything
         that rests, directly or not, on nothing that changed keeps its load).
+
+    Examples
+    --------
+    >>> from triclast.state import State
+    >>> lp = LoadPaths(State.solid(2, 1), unit_weight=0.5)
+    >>> lp.update(), lp.to_floor, lp.weight_to_floor               # two unit squares on the floor
+    ({1: 1.0, 3: 1.0, 0: 1.0, 2: 1.0}, Fraction(2, 1), Fraction(2, 1))
     """
 
     def __init__(self, state: State, unit_weight: float = 0.0, incremental: bool = True,
@@ -193,7 +221,23 @@ class LoadPaths:
 
     # ------------------------------------------------------------------ update
     def update(self) -> dict[int, float]:
-        """Bring supports, exposure and loads up to date with the state; returns the factors {id: f_T} (R26)."""
+        """Bring supports, exposure and loads up to date with the state; returns the factors {id: f_T} (R26).
+
+        Returns
+        -------
+        dict of int to float
+            The stress factor of every triangle (:attr:`factors`).
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> st = State.solid(2, 2); lp = LoadPaths(st)
+        >>> lp.update()[0], lp.computed
+        (1.0, 8)
+        >>> _ = st.remove(7); f = lp.update()          # the load now enters through 6, exposed
+        >>> 7 in f, lp.exposed[6], lp.saved                       # the supports of 7 triangles reused
+        (False, Fraction(1, 1), 7)
+        """
         self._refresh_supports()
         self._expose()
         self._propagate()
@@ -201,7 +245,27 @@ class LoadPaths:
         return self.factors
 
     def stress_factor(self, tid: int) -> Fraction:
-        """lambda_T / width_T, exact: the local stress of *tid* per unit macroscopic stress (R26)."""
+        """lambda_T / width_T, exact: the local stress of *tid* per unit macroscopic stress (R26).
+
+        Parameters
+        ----------
+        tid : int
+            A triangle's id.
+
+        Returns
+        -------
+        fractions.Fraction
+            Its exact stress factor (:attr:`factors` holds it rounded to float64).
+
+        Examples
+        --------
+        >>> from triclast.scene import build_hand_made
+        >>> roof = (("1/2", "1/2"), (0, 0), (1, 0))                 # a small roof on the floor
+        >>> block = ((1, "1/2"), (1, "3/2"), (0, "1/2"))             # a unit triangle on its apex
+        >>> lp = LoadPaths(build_hand_made(4, 2, [roof, block])); _ = lp.update()
+        >>> lp.stress_factor(0), lp.stress_factor(1)
+        (Fraction(1, 1), Fraction(1, 1))
+        """
         t = self.state[tid]
         return self.load[tid] / self._width(t)
 
@@ -573,6 +637,13 @@ class LoadPaths:
     def balance(self) -> Fraction:
         """What entered at the top minus what reached the floor or hangs, per unit stress (0 exactly: conservation).
 
+        Returns
+        -------
+        fractions.Fraction
+            0 for a correct update.
+
+        Examples
+        --------
         >>> from triclast.state import State
         >>> lp = LoadPaths(State.solid(4, 3)); _ = lp.update(); lp.balance()
         Fraction(0, 1)
