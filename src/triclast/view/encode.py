@@ -19,7 +19,9 @@ from triclast.view.source import JSONObject, RunData, StartTriangle
 
 __all__ = ["encode_run", "build", "VIEW_FORMAT", "VIEW_VERSION"]
 
+#: the ``format`` of the page's data (the JSON inside it)
 VIEW_FORMAT = "triclast-view"
+#: the version of that data's layout
 VIEW_VERSION = 1
 
 _CODE = {"remove": "r", "rest": "s", "add": "a", "split": "b", "iteration": "i", "pass": "p", "level": "l"}
@@ -68,7 +70,28 @@ def _plain(v: object) -> object:
 
 
 def encode_start(start: Mapping[int, StartTriangle], constraints: Mapping[int, Iterable[int]]) -> JSONObject:
-    """{"scale", "triangles": [[id, r, px, py, qx, qy, rx, ry] as integers over 2**scale], "constraints"}."""
+    """{"scale", "triangles": [[id, r, px, py, qx, qy, rx, ry] as integers over 2**scale], "constraints"}.
+
+    Parameters
+    ----------
+    start : mapping of int to StartTriangle
+        id -> (r, (Px, Py, Qx, Qy, Rx, Ry)) exact Fractions.
+    constraints : mapping of int to iterable of int
+        id -> (D, L, R) recorded at the start (may be empty).
+
+    Returns
+    -------
+    JSONObject
+        The start at the one scale that holds every coordinate exactly (an
+        integer beyond 2**53 written as a decimal string, for BigInt).
+
+    Examples
+    --------
+    >>> from fractions import Fraction as F
+    >>> start = {0: (0, (F(1), F(0), F(1), F(1), F(0), F(0))), 1: (1, (F(1, 2), F(1, 2), F(0), F(0), F(1), F(0)))}
+    >>> encode_start(start, {0: [-1, -1, -1]})
+    {'scale': 1, 'triangles': [[0, 0, 2, 0, 2, 2, 0, 0], [1, 1, 1, 1, 0, 0, 2, 0]], 'constraints': {'0': [-1, -1, -1]}}
+    """
     scale = 0
     for _r, c in start.values():
         for x in c:
@@ -82,6 +105,32 @@ def encode_start(start: Mapping[int, StartTriangle], constraints: Mapping[int, I
 
 
 def encode_events(events: Iterable[JSONObject], claims: bool = True) -> JSONObject:
+    """The event log as columns: one character per event (``k``) and the arrays each kind needs.
+
+    Parameters
+    ----------
+    events : iterable of JSONObject
+        The events (docs/formats.md), checked by :func:`~triclast.view.source.check_events`.
+    claims : bool
+        Keep what the events say of their own results (a move's ``p``, a
+        split's ``vertices``) for the page to check; False for a log whose
+        claims were checked when it was written.
+
+    Returns
+    -------
+    JSONObject
+        ``k`` (D, L, R for moves; r, s, a, b, i, p, l for remove, rest, add,
+        split, iteration, pass, level), ``id``, ``drop`` (the moves' drops,
+        "num/den"), ``cons``, ``kids``, ``add``, ``info`` (markers' facts by
+        event index), and ``blocker``, ``p``, ``vertices`` when any event has one.
+
+    Examples
+    --------
+    >>> ev = [{"k": "remove", "id": 1}, {"k": "move", "id": 0, "dir": "D", "drop": "1/2", "blocker": -1},
+    ...       {"k": "rest", "id": 0, "cons": [-1, -1, -1]}, {"k": "iteration", "n": 1}]
+    >>> cols = encode_events(ev); cols["k"], cols["id"], cols["drop"], cols["blocker"]
+    ('rDsi', [1, 0, 0, 1], ['1/2'], [-1])
+    """
     k: list[str] = []
     ids: list[int] = []
     drops: list[str] = []
@@ -141,7 +190,27 @@ def encode_events(events: Iterable[JSONObject], claims: bool = True) -> JSONObje
 
 
 def encode_tape(draws: Sequence[JSONObject] | None) -> JSONObject | None:
-    """Columns of the draws; None when they do not say which event they belong to."""
+    """Columns of the draws; None when they do not say which event they belong to.
+
+    Parameters
+    ----------
+    draws : sequence of JSONObject or None
+        Tape rows with ``b``, ``purpose``, ``subject``, ``outcome`` and ``event``
+        (and a fracture draw's ``c``, ``r``, ``pf`` or ``s``, ``load``).
+
+    Returns
+    -------
+    JSONObject or None
+        ``b``, ``p`` (r, d, f by purpose), ``s``, ``o``, ``e`` (event
+        increments), the fracture draws' ``c``, ``r``, ``f``, ``fk``, and ``i0``.
+
+    Examples
+    --------
+    >>> encode_tape([{"b": 5, "purpose": "remove", "subject": None, "outcome": 1, "event": 0}])["p"]
+    'r'
+    >>> encode_tape([{"b": 5, "purpose": "remove"}]) is None           # no event: the page cannot place it
+    True
+    """
     if not draws:
         return None
     if any("event" not in r or r.get("event") is None for r in draws):
@@ -198,7 +267,26 @@ def encode_tape(draws: Sequence[JSONObject] | None) -> JSONObject | None:
 
 
 def encode_run(rd: RunData) -> JSONObject:
-    """The JSON-ready description of one run (RunData) for the page."""
+    """The JSON-ready description of one run (RunData) for the page.
+
+    Parameters
+    ----------
+    rd : RunData
+        The run.
+
+    Returns
+    -------
+    JSONObject
+        Its label, name, size, pattern, and :func:`encode_start`,
+        :func:`encode_events` and :func:`encode_tape` of it, its checks and notes.
+
+    Examples
+    --------
+    >>> from fractions import Fraction as F
+    >>> rd = RunData("run", "tiny", 2, 1, "/", {0: (0, (F(1), F(0), F(1), F(1), F(0), F(0)))}, [{"k": "remove", "id": 0}])
+    >>> e = encode_run(rd); e["events"]["k"], e["start"]["scale"], e["tape"]
+    ('r', 0, None)
+    """
     return {
         "label": rd.label,
         "name": rd.name,
@@ -226,9 +314,36 @@ def build(runs: Sequence[RunData], divergence: Mapping[str, object] | None = Non
           select: int | None = None, title: str | None = None) -> str:
     """The HTML text of the page for *runs* (RunData; golden first, candidate second).
 
-    *divergence*: the first divergence of a check (``{"event", "index",
-    "triangle", "text", ...}``), opened at load.  *open_event*: the event
-    the page opens at otherwise.  *select*: a triangle id selected at load.
+    Parameters
+    ----------
+    runs : sequence of RunData
+        The runs shown side by side: the golden set first, a candidate second.
+    divergence : mapping, optional
+        The first divergence of a check (``{"event", "index", "triangle",
+        "text", ...}``), opened at load.
+    open_event : int, optional
+        The event the page opens at otherwise.
+    select : int, optional
+        A triangle id selected at load.
+    title : str, optional
+        The page's title (default: the runs' labels and names).
+
+    Returns
+    -------
+    str
+        One self-contained HTML document (script, style and data inline).
+
+    Raises
+    ------
+    triclast.errors.SceneError
+        *open_event* is no event of the first run.
+
+    Examples
+    --------
+    >>> from fractions import Fraction as F
+    >>> rd = RunData("run", "tiny", 2, 1, "/", {0: (0, (F(1), F(0), F(1), F(1), F(0), F(0)))}, [{"k": "remove", "id": 0}])
+    >>> page = build([rd]); page.startswith("<!DOCTYPE html>"), "<title>triclast view: run tiny</title>" in page
+    (True, True)
     """
     if open_event is not None and runs and not 0 <= open_event <= len(runs[0].events):
         from triclast.errors import SceneError

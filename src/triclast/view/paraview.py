@@ -71,6 +71,7 @@ Inexact = Literal["refuse", "flag"]
 
 #: the VTK XML file of each state: an unstructured grid (meshio and ParaView read it) or polydata
 Format = Literal["vtu", "vtp"]
+#: the formats :func:`export` writes, the default first
 FORMATS: tuple[str, ...] = ("vtu", "vtp")
 
 #: the constraint field's value where no constraint is recorded
@@ -78,7 +79,27 @@ NO_CONSTRAINT = -2
 
 
 class Step(NamedTuple):
-    """One state of a run, as :func:`states_of` lists them."""
+    """One state of a run, as :func:`states_of` lists them.
+
+    Parameters
+    ----------
+    label : str
+        The state's name: ``start``, ``loose``, ``i<n>``, ``p<n>``, ``pass_<n>``, ``iteration<n>``, ``final``.
+    iteration : int
+        Initialisation iterations done.
+    passes : int
+        Compression passes done.
+    stress : float or None
+        The macroscopic stress σ/σ0 of the last pass (None before the first).
+    data : mapping
+        The state file's dict.
+
+    Examples
+    --------
+    >>> s = Step("p3", 10, 3, 1.25, {})
+    >>> s.label, s.passes, s.stress
+    ('p3', 3, 1.25)
+    """
 
     #: the state's name: ``start``, ``loose``, ``i<n>``, ``p<n>``, ``pass_<n>``, ``iteration<n>``, ``final``
     label: str
@@ -93,7 +114,25 @@ class Step(NamedTuple):
 
 
 class RunStates(NamedTuple):
-    """What :func:`states_of` finds in a folder: its states in run order and what their fields need."""
+    """What :func:`states_of` finds in a folder: its states in run order and what their fields need.
+
+    Parameters
+    ----------
+    steps : list of Step
+        The states, in run order.
+    eps : fractions.Fraction
+        The contact tolerance of R15 (the scene's).
+    stress_rule : str
+        The scene's stress rule (``fair-share`` or ``load-paths``).
+    unit_weight : float
+        Its self-weight.
+
+    Examples
+    --------
+    >>> rs = RunStates([Step("final", 0, 0, None, {})], Fraction(1, 10**6), "fair-share", 0.0)
+    >>> [s.label for s in rs.steps], rs.eps
+    (['final'], Fraction(1, 1000000))
+    """
 
     steps: list[Step]
     #: the contact tolerance of R15 (the scene's)
@@ -104,7 +143,26 @@ class RunStates(NamedTuple):
 
 
 class VtkCounts(TypedDict):
-    """What :func:`write_state` wrote: the triangles, the cells that draw them, and how many were rounded."""
+    """What :func:`write_state` wrote: the triangles, the cells that draw them, and how many were rounded (a :class:`typing.TypedDict`).
+
+    Attributes
+    ----------
+    triangles : int
+        Triangles of the state.
+    cells : int
+        Triangle cells written (a clipped piece may take several).
+    inexact : int
+        Triangles with a vertex rounded to float64 (``inexact="flag"``).
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> from triclast.state import State
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     counts: VtkCounts = write_state(State.solid(2, 1), pathlib.Path(d) / "s.vtu", "solid", Fraction(1, 10**6))
+    >>> counts
+    {'triangles': 4, 'cells': 4, 'inexact': 0}
+    """
 
     triangles: int
     cells: int
@@ -112,7 +170,23 @@ class VtkCounts(TypedDict):
 
 
 class VtkFile(VtkCounts):
-    """One file :func:`export` wrote: its state's label, its time in the .pvd and its path beside the .pvd."""
+    """One file :func:`export` wrote: its state's label, its time in the .pvd and its path beside the .pvd (a :class:`typing.TypedDict`).
+
+    Attributes
+    ----------
+    label : str
+        The state's label (:class:`Step`).
+    time : float
+        Its time in the .pvd: its place in the run.
+    file : str
+        Its path, relative to the .pvd's folder.
+
+    Examples
+    --------
+    >>> f: VtkFile = {"label": "final", "time": 0.0, "file": "out_vtk/final.vtu", "triangles": 4, "cells": 4, "inexact": 0}
+    >>> 'name="final"' in pvd_text([f], "<!-- files -->")
+    True
+    """
 
     label: str
     time: float
@@ -120,7 +194,26 @@ class VtkFile(VtkCounts):
 
 
 class Export(TypedDict):
-    """What :func:`export` returns: the .pvd file and every state's file, in run order."""
+    """What :func:`export` returns: the .pvd file and every state's file, in run order (a :class:`typing.TypedDict`).
+
+    Attributes
+    ----------
+    pvd : pathlib.Path
+        The .pvd file.
+    files : list of VtkFile
+        Every state's file, in run order.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> from triclast.io import save_state
+    >>> from triclast.state import State
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     save_state(pathlib.Path(d, "state.json"), State.solid(2, 1))
+    ...     res: Export = export(d, pathlib.Path(d, "out.pvd"))
+    >>> res["pvd"].name, [f["file"] for f in res["files"]]
+    ('out.pvd', ['out_vtk/final.vtu'])
+    """
 
     pvd: Path
     files: list[VtkFile]
@@ -144,6 +237,7 @@ def _vtk() -> dict[str, Any]:
 # --------------------------------------------------------------- the seam
 #: what the seam option does with a triangle that crosses x = 0 or x = W (R3: P in [0, W), Q or R may stick out)
 Seam = Literal["clip", "images", "none"]
+#: the seam options, the default first
 SEAMS: tuple[str, ...] = ("clip", "images", "none")
 
 Point = tuple[Fraction, Fraction]
@@ -167,12 +261,24 @@ def _clip(poly: list[Point], x: Fraction, keep_right: bool) -> list[Point]:
 def pieces(st: State, seam: Seam = "clip") -> list[tuple[Tri, int, list[tuple[fractions.Fraction, fractions.Fraction]]]]:
     """The polygons that draw *st*: (triangle, image k, vertices), the image shifted by k W.
 
-    *seam*: ``"none"`` every triangle as stored (P in [0, W), R3, so a leg
-    may stick out past either side); ``"images"`` also each image shifted
-    by -W or +W that reaches into [0, W]; ``"clip"`` the stored triangle
-    and those images cut to [0, W], so that the sample fills exactly one
-    period.  Clipping is exact: a cut falls on a vertical line x = 0 or
-    x = W, so its vertices are dyadic rationals as the triangle's are.
+    Clipping is exact: a cut falls on a vertical line x = 0 or x = W, so its
+    vertices are dyadic rationals as the triangle's are.
+
+    Parameters
+    ----------
+    st : State
+        The state.
+    seam : {"clip", "images", "none"}
+        ``"none"`` every triangle as stored (P in [0, W), R3, so a leg
+        may stick out past either side); ``"images"`` also each image shifted
+        by -W or +W that reaches into [0, W]; ``"clip"`` the stored triangle
+        and those images cut to [0, W], so that the sample fills exactly one
+        period.
+
+    Returns
+    -------
+    list of (Tri, int, list of (Fraction, Fraction))
+        Each polygon's triangle, image k and vertices (counter-clockwise).
 
     Examples
     --------
@@ -180,6 +286,8 @@ def pieces(st: State, seam: Seam = "clip") -> list[tuple[Tri, int, list[tuple[fr
     >>> st = build_hand_made(4, 2, [((0, 0), (0, 1), (-1, 0))])      # P at x = 0, R at x = -1
     >>> [(k, len(v)) for _, k, v in pieces(st, "none")], [(k, len(v)) for _, k, v in pieces(st, "clip")]
     ([(0, 3)], [(1, 3)])
+    >>> [k for _, k, _ in pieces(st, "images")]
+    [0, 1]
     """
     w = Fraction(st.W)
     out: list[tuple[Tri, int, list[Point]]] = []
@@ -266,7 +374,32 @@ def states_of(path: str | Path) -> RunStates:
       after iteration n, ``p<n>`` after pass n) and ``state.json``, the
       stresses from ``history.csv`` where there is one.
 
-    Raises StateFormatError for a folder that holds no state.
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The run folder.
+
+    Returns
+    -------
+    RunStates
+        Its states and the scene's tolerance and stress rule (the defaults without a ``scene.json``).
+
+    Raises
+    ------
+    triclast.errors.StateFormatError
+        No such folder, a folder that holds no state, or a file that does not read.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> from triclast.io import save_state
+    >>> from triclast.state import State
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     save_state(pathlib.Path(d, "start.json"), State.solid(2, 1))
+    ...     save_state(pathlib.Path(d, "state.json"), State.solid(2, 1))
+    ...     rs = states_of(d)
+    >>> [(s.label, s.iteration, s.passes, s.stress) for s in rs.steps], rs.stress_rule
+    ([('start', 0, 0, None), ('final', 0, 0, None)], 'fair-share')
     """
     from triclast import golden
 
@@ -390,8 +523,8 @@ def write_state(st: State, path: str | Path, label: str, eps: fractions.Fraction
     --------
     >>> import tempfile, pathlib
     >>> from triclast.state import State
-    >>> f = pathlib.Path(tempfile.mkdtemp()) / "solid.vtu"
-    >>> write_state(State.solid(2, 1), f, "solid", Fraction(1, 10**6))
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     write_state(State.solid(2, 1), pathlib.Path(d) / "solid.vtu", "solid", Fraction(1, 10**6))
     {'triangles': 4, 'cells': 4, 'inexact': 0}
     """
     import numpy as np
@@ -487,7 +620,23 @@ PVD_MARKER = "triclast export vtk"
 
 
 def series_folder(out: str | Path) -> Path:
-    """The folder of the state files of the .pvd file *out*: ``<stem>_vtk/`` beside it."""
+    """The folder of the state files of the .pvd file *out*: ``<stem>_vtk/`` beside it.
+
+    Parameters
+    ----------
+    out : str or pathlib.Path
+        The .pvd file.
+
+    Returns
+    -------
+    pathlib.Path
+        The folder.
+
+    Examples
+    --------
+    >>> series_folder("runs/out.pvd").as_posix()
+    'runs/out_vtk'
+    """
     out = Path(out)
     return out.parent / f"{out.stem}_vtk"
 
@@ -495,9 +644,29 @@ def series_folder(out: str | Path) -> Path:
 def pvd_text(datasets: list[VtkFile], manifest: str, complete: bool = True) -> str:
     """The .pvd time series of *datasets*, one dataset a state in run order (time 0, 1, 2, ...), named by its label.
 
-    *manifest* is the line naming every file of the series' folder
-    (:class:`triclast.runfolder.FileSeries`); an incomplete series (an
-    export under way or stopped) lists no dataset.
+    Parameters
+    ----------
+    datasets : list of VtkFile
+        The state files, in run order.
+    manifest : str
+        The line naming every file of the series' folder
+        (:class:`triclast.runfolder.FileSeries`).
+    complete : bool
+        False for an incomplete series (an export under way or stopped):
+        it lists no dataset, and says so.
+
+    Returns
+    -------
+    str
+        The .pvd XML text.
+
+    Examples
+    --------
+    >>> f = {"label": "final", "time": 0.0, "file": "out_vtk/final.vtu", "triangles": 4, "cells": 4, "inexact": 0}
+    >>> [line.strip() for line in pvd_text([f], "<!-- files -->").splitlines() if "DataSet" in line]
+    ['<DataSet timestep="0.0" group="" part="0" file="out_vtk/final.vtu" name="final"/>']
+    >>> "DataSet" in pvd_text([f], "<!-- files -->", complete=False)
+    False
     """
     lines = ['<?xml version="1.0"?>',
              f"<!-- {PVD_MARKER}: one dataset a state, in run order (time 0, 1, 2, ...); each file holds its state's "
@@ -553,9 +722,10 @@ def export(run: str | Path, out: str | Path, inexact: Inexact = "refuse", fmt: F
     >>> import tempfile, pathlib
     >>> from triclast.io import save_state
     >>> from triclast.state import State
-    >>> run = pathlib.Path(tempfile.mkdtemp())
-    >>> save_state(run / "state.json", State.solid(2, 1))
-    >>> res = export(run, run / "out.pvd")
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     run = pathlib.Path(d)
+    ...     save_state(run / "state.json", State.solid(2, 1))
+    ...     res = export(run, run / "out.pvd")
     >>> [(f["label"], f["file"], f["cells"]) for f in res["files"]]
     [('final', 'out_vtk/final.vtu', 4)]
     """

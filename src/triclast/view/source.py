@@ -46,19 +46,18 @@ EVENT_KEYS = {kind: (EVENT_KEYS_GOLDEN[kind] if kind in ("remove", "move", "rest
 class RunData:
     """One run as the page needs it.
 
-    Attributes
+    Parameters
     ----------
     label : str
         "golden", "run", "candidate" or "simulation" (the panel's title).
     name : str
+        The run's name (a folder's name; may be empty).
     width, height : int
         W and H.
     pattern : str
         The split pattern of rows added by replenishment (R5, R12).
     start : dict
         id -> (r, (Px, Py, Qx, Qy, Rx, Ry)) exact Fractions: the state before the first event.
-    constraints : dict
-        id -> [D, L, R] recorded in the start (may be empty).
     events : list of dict
         The event log (docs/formats.md).
     draws : list of dict or None
@@ -66,7 +65,7 @@ class RunData:
     checks : list of (event, label, sha256)
         Canonical hashes (R20) of recorded states: the page compares its replay with them.
     constraints : dict
-        id -> [D, L, R] recorded at the start.
+        id -> [D, L, R] recorded at the start (may be empty).
     path : str or None
         The folder it was read from.
     notes : list of str
@@ -77,6 +76,12 @@ class RunData:
         wrote it; a simulation: the engine made them).  Otherwise (a
         candidate, a run folder of any engine) the page checks each event
         against what its drop or its parent gives.
+
+    Examples
+    --------
+    >>> rd = RunData("run", "tiny", 2, 1, "/", {0: (0, (Fraction(1), 0, 1, 1, 0, 0))}, [{"k": "remove", "id": 0}])
+    >>> rd.draws, rd.checks, rd.claims_checked
+    (None, [], False)
     """
 
     label: str
@@ -119,7 +124,35 @@ def _read_json(path: Path, what: str) -> Any:
 
 
 def check_events(events: Sequence[JSONObject], where: str | Path) -> Sequence[JSONObject]:
-    """Every event has a kind the page knows and the keys it needs; drops are dyadic (StateFormatError naming the event)."""
+    """Every event has a kind the page knows and the keys it needs; drops are dyadic.
+
+    Parameters
+    ----------
+    events : sequence of JSONObject
+        The event log as read.
+    where : str or pathlib.Path
+        The file, for the messages.
+
+    Returns
+    -------
+    sequence of JSONObject
+        *events* itself.
+
+    Raises
+    ------
+    triclast.errors.StateFormatError
+        Naming the event: an unknown kind, a missing key, a direction other
+        than D, L, R, a drop that is no dyadic rational.
+
+    Examples
+    --------
+    >>> check_events([{"k": "move", "id": 0, "dir": "D", "drop": "1/2"}], "events.jsonl")
+    [{'k': 'move', 'id': 0, 'dir': 'D', 'drop': '1/2'}]
+    >>> check_events([{"k": "move", "id": 0, "dir": "D", "drop": "1/3"}], "events.jsonl")
+    Traceback (most recent call last):
+    ...
+    triclast.errors.StateFormatError: events.jsonl: event 0 drop: '1/3' is not a dyadic rational (its denominator is not a power of two)
+    """
     for n, ev in enumerate(events):
         kind = ev.get("k")
         if kind not in EVENT_KEYS:
@@ -147,7 +180,32 @@ def _tris_of_state_dict(d: JSONObject, where: str, validate: bool = True
 
 # ------------------------------------------------------------------ sources
 def from_golden(g: Golden, label: str = "golden") -> RunData:
-    """A golden set (:class:`triclast.golden.Golden`) as RunData, checked against every snapshot and the final state."""
+    """A golden set (:class:`triclast.golden.Golden`) as RunData, checked against every snapshot and the final state.
+
+    Parameters
+    ----------
+    g : Golden
+        The golden set (:func:`triclast.golden.load`).
+    label : str
+        The panel's title.
+
+    Returns
+    -------
+    RunData
+        Its start, events and draws, the hashes of its snapshots and final
+        state as checks, its claims checked.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> from triclast import golden
+    >>> from triclast.scene import Scene
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     _ = golden.generate(Scene(nx=2, ny=2, iterations=2, seed=1, fracture=False), pathlib.Path(d) / "g")
+    ...     rd = from_golden(golden.load(pathlib.Path(d) / "g"))
+    >>> rd.label, rd.name, (rd.width, rd.height), len(rd.events), rd.checks[-1][:2], rd.claims_checked
+    ('golden', 'g', (2, 2), 4, (4, 'final state'), True)
+    """
     start = g.start.data
     snapshots = sorted(g.snapshots.items(), key=lambda kv: kv[1].event)
     checks: list[tuple[int, str, str | None]] = [(s.event, step, s.sha256) for step, s in snapshots if s.sha256]
@@ -178,7 +236,38 @@ def _pattern_of(folder: str | Path) -> tuple[str, str | None]:
 
 
 def from_folder(path: str | Path, label: str | None = None) -> RunData:
-    """A golden set folder, or a run folder with ``start.json`` and ``events.jsonl``."""
+    r"""A golden set folder, or a run folder with ``start.json`` and ``events.jsonl``.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The folder.
+    label : str, optional
+        The panel's title (default "golden" or "run").
+
+    Returns
+    -------
+    RunData
+        The run; a run folder's ``tape.jsonl``, ``scene.json`` (its pattern)
+        and ``state.json`` (its hash, a check) are read when present.
+
+    Raises
+    ------
+    triclast.errors.StateFormatError
+        No such folder, no event log, no start state, or a file that does not read.
+
+    Examples
+    --------
+    >>> import json, pathlib, tempfile
+    >>> from triclast.io import save_state
+    >>> from triclast.state import State
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     save_state(pathlib.Path(d, "start.json"), State.solid(2, 1))
+    ...     _ = pathlib.Path(d, "events.jsonl").write_text(json.dumps({"k": "remove", "id": 3}) + "\n")
+    ...     rd = from_folder(d, label="tiny")
+    >>> rd.label, len(rd.start), rd.events, rd.notes[0][:14]
+    ('tiny', 4, [{'k': 'remove', 'id': 3}], 'no scene.json:')
+    """
     from triclast import golden
 
     path = Path(path)
@@ -208,10 +297,39 @@ def from_folder(path: str | Path, label: str | None = None) -> RunData:
 
 
 def from_candidate(path: str | Path, gold: RunData) -> RunData:
-    """A candidate folder (``triclast check`` format) as RunData, replayed from its own start.json or the golden start.
+    r"""A candidate folder (``triclast check`` format) as RunData, replayed from its own start.json or the golden start.
 
-    *gold* is the golden set's RunData.  The candidate's final ``state.json``,
-    when present, is the hash its replay is checked against.
+    The candidate's final ``state.json``, when present, is the hash its
+    replay is checked against.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The candidate folder.
+    gold : RunData
+        The golden set's RunData.
+
+    Returns
+    -------
+    RunData
+        Labelled "candidate", its claims to be checked by the page.
+
+    Raises
+    ------
+    triclast.errors.StateFormatError
+        No event log, or one that leaves out the events that change the triangles.
+
+    Examples
+    --------
+    >>> import json, pathlib, tempfile
+    >>> from triclast.io import save_state
+    >>> from triclast.state import State
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     save_state(pathlib.Path(d, "start.json"), State.solid(2, 1))
+    ...     _ = pathlib.Path(d, "events.jsonl").write_text(json.dumps({"k": "remove", "id": 3}) + "\n")
+    ...     cand = from_candidate(d, from_folder(d))
+    >>> cand.label, cand.events, cand.claims_checked
+    ('candidate', [{'k': 'remove', 'id': 3}], False)
     """
     from triclast.golden import check
 
@@ -247,6 +365,34 @@ def from_simulation(sim: Simulation, label: str = "simulation", name: str | None
     (:attr:`~triclast.simulation.Simulation.events_start`) and, with a tape,
     the event each draw belongs to and the facts of each fracture draw, so
     its page is the page of the golden set of the same run.
+
+    Parameters
+    ----------
+    sim : Simulation
+        The simulation.
+    label : str
+        The panel's title.
+    name : str, optional
+        The run's name.
+
+    Returns
+    -------
+    RunData
+        Its start, events and draws, the current state's hash as a check.
+
+    Raises
+    ------
+    triclast.errors.SceneError
+        The simulation kept no event log.
+
+    Examples
+    --------
+    >>> import triclast
+    >>> sim = triclast.new_simulation(triclast.solid(2, 2), events=True, tape=True)
+    >>> _ = triclast.iterate(sim, 2)
+    >>> rd = from_simulation(sim, name="two")
+    >>> rd.name, len(rd.events), rd.checks[-1][1], len(rd.draws)
+    ('two', 7, 'current state', 2)
     """
     from triclast.golden import encode_event
     from triclast.golden.record import tape_rows
@@ -271,7 +417,32 @@ def from_simulation(sim: Simulation, label: str = "simulation", name: str | None
 
 
 def source(obj: Golden | Simulation | RunData | str | Path, label: str | None = None) -> RunData:
-    """RunData of a golden set, a folder path, a Simulation or a RunData."""
+    """RunData of a golden set, a folder path, a Simulation or a RunData.
+
+    Parameters
+    ----------
+    obj : Golden, Simulation, RunData, str or pathlib.Path
+        What to view (a RunData is returned as it is).
+    label : str, optional
+        The panel's title.
+
+    Returns
+    -------
+    RunData
+        :func:`from_golden`, :func:`from_simulation` or :func:`from_folder` of it.
+
+    Raises
+    ------
+    triclast.errors.SceneError
+        Anything else.
+
+    Examples
+    --------
+    >>> import triclast
+    >>> sim = triclast.new_simulation(triclast.solid(2, 2), events=True)
+    >>> rd = source(sim); rd.label, rd.notes, source(rd) is rd
+    ('simulation', ['no tape (build the simulation with tape=True to see the draws)'], True)
+    """
     from triclast import golden
     from triclast.simulation import Simulation
 
@@ -288,4 +459,21 @@ def source(obj: Golden | Simulation | RunData | str | Path, label: str | None = 
 
 
 def dumps(obj: object) -> str:
+    """Compact JSON text: no spaces after separators.
+
+    Parameters
+    ----------
+    obj : object
+        JSON-ready data.
+
+    Returns
+    -------
+    str
+        Its JSON.
+
+    Examples
+    --------
+    >>> dumps({"k": "remove", "id": [1, 2]})
+    '{"k":"remove","id":[1,2]}'
+    """
     return json.dumps(obj, separators=(",", ":"))
