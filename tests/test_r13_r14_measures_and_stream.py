@@ -9,7 +9,16 @@ import pytest
 from conftest import init_sim
 from triclast.errors import StateFormatError
 from triclast.io import canonical_text, load_state, save_state, state_from_dict, state_hash, state_to_dict
-from triclast.measures import Region, covered_area, layer_porosities, porosity, slice_porosities, void_ratio
+from triclast.measures import (
+    Region,
+    covered_area,
+    generation_counts,
+    in_region_by_centroid,
+    layer_porosities,
+    porosity,
+    slice_porosities,
+    void_ratio,
+)
 from triclast.rng import Stream
 from triclast.scene import build_hand_made
 from triclast.state import State
@@ -31,6 +40,16 @@ def test_r13_region_across_the_seam_counts_images():
     # region x in [5/2, 3]: the lower "/" covered y <= x - 2 there: area 3/8 of the 1/2
     assert covered_area(st, seam) == F(1, 2) - F(3, 8)
     assert void_ratio(st, seam) == F(3, 8) / F(1, 8)
+
+
+def test_r13_centroid_region_wraps_with_the_period():
+    # x wraps (R3): a region by centroid across the seam, or a whole period starting anywhere, counts as it covers
+    st = State.solid(2, 2)
+    ids = lambda x0, x1: [t.id for t in in_region_by_centroid(st, Region(x0, 0, x1, 1))]  # noqa: E731
+    assert ids(0, 2) == ids(F(1, 2), F(5, 2)) == ids(-1, 1) == ids(0, 5) == [0, 1, 2, 3]
+    assert ids(-1, 0) == ids(1, 2) == [2, 3]  # [-1, 0) is [1, 2) one period to the left
+    assert ids(F(-1, 2), F(1, 2)) == [1, 2]  # centroid x 1/3 (triangle 1), and -1/3 (triangle 2, stored across x = 0)
+    assert generation_counts(st, Region(F(1, 2), 0, F(5, 2), 1))[0] == {0: 4}
 
 
 def test_r13_subsample_and_slices_exact():

@@ -410,7 +410,11 @@ def slice_porosities(state: State, n: int = 20) -> list[Fraction]:
 
 
 def in_region_by_centroid(state: State, region: Region) -> list[Tri]:
-    """Triangles whose exact centroid lies in *region* (x taken modulo W); [0, x1) x [y0, y1).
+    """Triangles whose exact centroid lies in *region*, half-open: [x0, x1) x [y0, y1), x taken modulo W.
+
+    A region across the seam (x0 < 0 or x1 > W) holds the centroids of its
+    part on either side; one as wide as the period holds every centroid
+    between its heights, each triangle once.
 
     Parameters
     ----------
@@ -430,16 +434,23 @@ def in_region_by_centroid(state: State, region: Region) -> list[Tri]:
     >>> st = State.solid(2, 2)
     >>> [t.id for t in in_region_by_centroid(st, Region(1, 0, 2, 1))]
     [2, 3]
+    >>> [t.id for t in in_region_by_centroid(st, Region(-1, 0, 0, 1))]       # the same, one period to the left
+    [2, 3]
     """
     out: list[Tri] = []
     one3 = 3 * state.one
     w = state.W
+    x0, x1 = region.x0, region.x1
+    every_x = x1 - x0 >= w
     for t in state:
         c = t.c
-        cx = Fraction(c[0] + c[2] + c[4], one3)
         cy = Fraction(c[1] + c[3] + c[5], one3)
-        cx = cx - w * math.floor(cx / w)
-        if region.y0 <= cy < region.y1 and region.x0 <= cx < region.x1:
+        if not region.y0 <= cy < region.y1:
+            continue
+        # x wraps (R3): the centroid's image in [x0, x0 + W) decides, so that a region across the seam (x0 < 0 or
+        # x1 > W) counts as it covers
+        cx = Fraction(c[0] + c[2] + c[4], one3)
+        if every_x or x0 + (cx - x0) % w < x1:
             out.append(t)
     return out
 
