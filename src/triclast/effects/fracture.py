@@ -382,7 +382,7 @@ class Fracture:
         Returns
         -------
         dict of int to int
-            The coordination numbers, also kept as :attr:`coordination`.
+            The coordination numbers, also kept as ``coordination``.
 
         Examples
         --------
@@ -483,7 +483,7 @@ class Fracture:
         Returns
         -------
         summary : PassSummary
-            The pass's summary, also appended to :attr:`history`.
+            The pass's summary, also appended to ``history``.
         point : LevelPoint or None
             The compression curve's point when the pass completes a level.
 

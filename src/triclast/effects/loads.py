@@ -226,7 +226,7 @@ class LoadPaths:
         Returns
         -------
         dict of int to float
-            The stress factor of every triangle (:attr:`factors`).
+            The stress factor of every triangle (``factors``).
 
         Examples
         --------
@@ -255,7 +255,7 @@ class LoadPaths:
         Returns
         -------
         fractions.Fraction
-            Its exact stress factor (:attr:`factors` holds it rounded to float64).
+            Its exact stress factor (``factors`` holds it rounded to float64).
 
         Examples
         --------

@@ -277,8 +277,8 @@ def encode_run(rd: RunData) -> JSONObject:
     Returns
     -------
     JSONObject
-        Its label, name, size, pattern, and :func:`encode_start`,
-        :func:`encode_events` and :func:`encode_tape` of it, its checks and notes.
+        Its label, name, size, pattern, and ``encode_start``,
+        ``encode_events`` and ``encode_tape`` of it, its checks and notes.
 
     Examples
     --------
