@@ -46,6 +46,25 @@ def test_the_crop_is_matplotlibs_tight_crop(tmp_path, dpi):
     assert abs(w1 - w2) <= 2 and abs(h1 - h2) <= 2, ((w1, h1), (w2, h2))
 
 
+@pytest.mark.parametrize("layout", ["constrained", "tight"])
+def test_a_figure_with_a_layout_engine_is_cropped_as_it_is_drawn(tmp_path, layout):
+    # the engine places the axes only when the figure is drawn: a crop measured before would cut them off
+    def grid():
+        fig, axes = plt.subplots(2, 6, figsize=(7.2, 3.6), layout=layout)
+        for ax in axes.flat:
+            ax.plot([0, 1], [0, 1], label="a line")
+        fig.supxlabel("position in the run's range")
+        fig.legend(*axes[0][0].get_legend_handles_labels(), loc="outside upper center" if layout == "constrained" else "upper center")
+        return fig
+
+    ours = plot.save(grid(), tmp_path / "ours.png", dpi=100)
+    fig = grid()
+    fig.savefig(tmp_path / "tight.png", dpi=100, bbox_inches="tight")
+    plt.close(fig)
+    (w1, h1), (w2, h2) = Image.open(ours).size, Image.open(tmp_path / "tight.png").size
+    assert abs(w1 - w2) <= 2 and abs(h1 - h2) <= 2, ((w1, h1), (w2, h2))
+
+
 def test_the_caption_is_below_the_plot_inside_the_picture_and_no_wider_than_the_figure(tmp_path):
     bare = plot.save(_figure(), tmp_path / "bare.png", dpi=150)
     cap = plot.save(_figure(), tmp_path / "cap.png", caption=CAPTION, dpi=150)

@@ -694,6 +694,10 @@ def save_all(ax_or_fig: matplotlib.axes.Axes | matplotlib.figure.Figure,
     try:
         # Agg-based canvases have get_renderer (FigureCanvasBase does not declare it): others fall back on "tight"
         renderer = fig.canvas.get_renderer()  # type: ignore[attr-defined]
+        engine = fig.get_layout_engine()
+        if engine is not None:
+            # a constrained (or tight) layout places the axes when the figure is drawn: place them before measuring
+            engine.execute(fig)
         drawn = fig.get_tightbbox(renderer)  # inches
     except (AttributeError, ValueError):
         renderer, drawn = None, None

@@ -434,14 +434,73 @@ READING_LABELS = {"fixed": "window fixed at initialisation (R13: 10-60 % of $H$)
                   "whole": "whole sample below its highest point"}
 
 
-def _grid_axes(ms: Sequence[float], as_: Sequence[float],
-               title: str) -> tuple[matplotlib.figure.Figure, numpy.typing.NDArray[numpy.object_]]:
+#: the readings' colours and line styles in every figure of the shape study
+READING_STYLE = {"fixed": ("tab:blue", "-"), "moving": ("tab:orange", "--"), "whole": ("tab:green", ":")}
+
+#: the readings' names in the legends
+READING_NAMES = {"fixed": "fixed window (R13)", "moving": "moving window", "whole": "whole sample"}
+
+#: the x of the normalised curves: each run's own log-stress range rescaled to [0, 1]
+LOG_RANGE = (r"position in the run's $\log\sigma$ range, "
+             r"$\log(\sigma/\sigma_1)\,/\,\log(\sigma_\mathrm{end}/\sigma_1)$")
+
+#: the change of the void ratio from the loose sample, the y of the shape study's curves
+E_CHANGE = r"$e - e_0$ ($e_0$: the loose sample)"
+
+
+def _grid_axes(ms: Sequence[float], as_: Sequence[float], xlabel: str,
+               ylabel: str) -> tuple[matplotlib.figure.Figure, numpy.typing.NDArray[numpy.object_]]:
+    """A page-wide (7.2 in) grid of panels, rows m and columns a, one x and one y label for the grid, no title.
+
+    The caption goes beside the picture, not into it; the legend, drawn
+    by the caller with :func:`_grid_legend`, goes above the panels.
+    """
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(len(ms), len(as_), figsize=(2.3 * len(as_) + 0.8, 1.9 * len(ms) + 0.9),
-                             sharex=True, sharey=True, squeeze=False)
-    fig.suptitle(title, fontsize=10)
+    width = 7.2
+    row = max(1.3, 0.62 * width / len(as_))
+    fig, axes = plt.subplots(len(ms), len(as_), figsize=(width, row * len(ms) + 1.0), sharex=True, sharey=True,
+                             squeeze=False, layout="constrained")
+    for i, m in enumerate(ms):
+        for j, a in enumerate(as_):
+            axes[i][j].set_title(f"$m$ = {m:g}, $a$ = {a:g}", fontsize=7)
+            axes[i][j].tick_params(labelsize=6.5)
+    fig.supxlabel(xlabel, fontsize=8)
+    fig.supylabel(ylabel, fontsize=8)
     return fig, axes
+
+
+def _grid_log_ticks(axes: numpy.typing.NDArray[numpy.object_]) -> None:
+    """Plain labels on the grid's shared log x axis (:func:`triclast.plot.log_ticks`), only the decades where a panel is narrow."""
+    from matplotlib.ticker import LogLocator
+
+    from triclast import plot
+
+    ax = axes[0][0]
+    plot.log_ticks(ax)
+    lo, hi = ax.get_xlim()
+    narrow = ax.get_position().width * ax.get_figure(root=True).get_figwidth() < 1.6
+    if narrow and lo > 0 and math.log10(hi / lo) >= 1:
+        # 1, 2, 5, 10, 20, 50 run into one another in a panel a sixth of a page wide
+        ax.xaxis.set_major_locator(LogLocator(base=10, subs=(1.0,)))
+
+
+def _grid_legend(fig: matplotlib.figure.Figure, handles: Sequence[Any]) -> None:
+    """The grid's one legend, above its panels (outside every one of them: it crosses no curve)."""
+    # filled a column at a time: a median above its band
+    fig.legend(handles=list(handles), loc="outside upper center", ncols=-(-len(handles) // 2), fontsize=7, frameon=False)
+
+
+def _seeds_of(grouped: Mapping[tuple[tuple[str, Value], ...], Sequence[object]]) -> str:
+    """'8 seeds' (or '6-8 seeds' where cells have lost runs)."""
+    ns = sorted({len(v) for v in grouped.values()}) or [0]
+    return f"{ns[0]} seeds" if len(ns) == 1 else f"{ns[0]}-{ns[-1]} seeds"
+
+
+def _target(tasks: Sequence[Task]) -> int | None:
+    """The triangle count the runs stop at (None: not one count)."""
+    counts = {t.scene().max_triangles for t in tasks}
+    return counts.pop() if len(counts) == 1 else None
 
 
 def draw_shape_maps(table: Sequence[Mapping[str, Any]]) -> matplotlib.figure.Figure:
@@ -504,9 +563,10 @@ def plot_shape(root: PathArg, tasks: Sequence[Task], rows: Sequence[Row], table:
 
 
 def _plot_shape(root: Path, tasks: Sequence[Task], rows: Sequence[Row], table: Sequence[Mapping[str, Any]]) -> list[Path]:
+    import matplotlib.lines
+    import matplotlib.patches
     import numpy as np
 
-    from triclast import plot
 
     captions: list[tuple[str, str]] = []
     grouped = groups(tasks, rows)
@@ -514,87 +574,98 @@ def _plot_shape(root: Path, tasks: Sequence[Task], rows: Sequence[Row], table: S
     as_ = sorted({r["a"] for r in table})
     cell = {(r["m"], r["a"], r["reading"]): r for r in table}
     paths: list[Path] = []
-    colors = {"fixed": "tab:blue", "moving": "tab:orange", "whole": "tab:green"}
+    seeds = _seeds_of(grouped)
+    target = _target(tasks)
+    runs_to = f"each run compressed to {target} triangles" if target else "each run compressed to its stop rule"
+
+    def members(m: float, a: float) -> list[tuple[Task, Row]]:
+        return grouped.get((("m", m), ("a", a)), [])
+
+    def verdict(ax: matplotlib.axes.Axes, m: float, a: float, reading: str) -> None:
+        r = cell.get((m, a, reading))
+        if r:
+            ax.set_title(f"$m$ = {m:g}, $a$ = {a:g}\n{r['verdict']}", fontsize=7)
+
+    zero = matplotlib.lines.Line2D([], [], color="0.6", lw=0.5, label="$e = e_0$")
     for reading in cal.SHAPE_READINGS:
-        fig, axes = _grid_axes(ms, as_, f"Change of the void ratio, {READING_LABELS[reading]}: median and 5-95 % band over seeds")
+        color, ls = READING_STYLE[reading]
+        fig, axes = _grid_axes(ms, as_, FIRST_PASS, E_CHANGE)
         for i, m in enumerate(ms):
             for j, a in enumerate(as_):
                 ax = axes[i][j]
-                members = grouped.get((("m", m), ("a", a)), [])
-                draw_band(reading_curves(root, members, reading), ax, color=colors[reading])
+                draw_band(reading_curves(root, members(m, a), reading), ax, color=color)
                 ax.axhline(0, color="0.6", lw=0.5)
-                plot.log_ticks(ax)
-                r = cell.get((m, a, reading))
-                if r:
-                    ax.set_title(f"$m$ = {m:g}, $a$ = {a:g}: fall {_fmt(r['fall_median'])}, "
-                                 f"early {_fmt(r['early_median'])}\n{r['verdict']}", fontsize=6.5)
-                if i == len(ms) - 1:
-                    ax.set_xlabel(FIRST_PASS, fontsize=7)
-                if j == 0:
-                    ax.set_ylabel("$e - e_0$", fontsize=7)
-                ax.tick_params(labelsize=6)
-        fig.tight_layout(rect=(0, 0.03, 1, 0.96))
+                verdict(ax, m, a, reading)
+        _grid_log_ticks(axes)
+        _grid_legend(fig, [matplotlib.lines.Line2D([], [], color=color, lw=1.5, label=f"{READING_NAMES[reading]}: median"),
+                           matplotlib.patches.Patch(color=color, alpha=0.2, lw=0, label=f"5-95 % of the {seeds}"), zero])
         paths.append(_save(fig, root, f"shape_curves_{reading}",
-                           f"Rows: $m$; columns: $a$. {len(next(iter(grouped.values()), []))} seeds a cell, each run compressed "
-                           "to 2083 triangles; $x$ is the stress relative to each run's first pass.", captions))
+                           f"Change of the void ratio of the {READING_NAMES[reading]} against the stress, in each cell of "
+                           f"$(m, a)$: $e - e_0$ against $\\sigma/\\sigma_1$ ($\\sigma_1$: the stress of each run's first "
+                           f"pass), median and 5-95 % band over {seeds} a cell, {runs_to}; rows $m$, columns $a$, each "
+                           f"panel titled with the verdict of its cell. The reading: the {READING_LABELS[reading]}. A band "
+                           "ends where half of its seeds have ended.", captions))
     # the same, each run's log-stress range rescaled to [0, 1]: every run is defined over the whole axis,
     # and the value at 1/2 is the fall of its first half (the 'early' share's numerator)
-    fig, axes = _grid_axes(ms, as_, "Change of the void ratio against the position in each run's log-stress range: "
-                                    "median of the seeds, band 5-95 % (fixed window)")
+    fig, axes = _grid_axes(ms, as_, LOG_RANGE, E_CHANGE)
+    grid = np.linspace(0, 1, 200)
     for i, m in enumerate(ms):
         for j, a in enumerate(as_):
             ax = axes[i][j]
-            members = grouped.get((("m", m), ("a", a)), [])
             for reading in cal.SHAPE_READINGS:
-                curves = normalised(reading_curves(root, members, reading))
+                color, ls = READING_STYLE[reading]
+                curves = normalised(reading_curves(root, members(m, a), reading))
                 if reading == "fixed":
-                    draw_band(curves, ax, log_x=False, color=colors[reading], label=reading if (i, j) == (0, 0) else None)
+                    draw_band(curves, ax, log_x=False, color=color)
                 elif curves:
-                    med, _, _ = band(curves, np.linspace(0, 1, 200))
-                    ax.plot(np.linspace(0, 1, 200), med, color=colors[reading], lw=1, ls="--" if reading == "moving" else ":",
-                            label=f"{reading} (median)" if (i, j) == (0, 0) else None)
+                    ax.plot(grid, band(curves, grid)[0], color=color, lw=1, ls=ls)
             ax.axhline(0, color="0.6", lw=0.5)
             ax.axvline(0.5, color="0.8", lw=0.5)
-            r = cell.get((m, a, "fixed"))
-            if r:
-                ax.set_title(f"$m$ = {m:g}, $a$ = {a:g}: {r['verdict']}", fontsize=7)
-            if i == len(ms) - 1:
-                ax.set_xlabel(r"position in the run's $\log\sigma$ range", fontsize=7)
-            if j == 0:
-                ax.set_ylabel("$e - e_0$", fontsize=7)
-            ax.tick_params(labelsize=6)
-    axes[0][0].legend(fontsize=5.5, loc="lower left")
-    fig.tight_layout(rect=(0, 0.03, 1, 0.96))
+            verdict(ax, m, a, "fixed")
+            ax.set_xticks([0, 0.5, 1], ["0", "0.5", "1"])
+    fixed_color = READING_STYLE["fixed"][0]
+    _grid_legend(fig, [matplotlib.lines.Line2D([], [], color=fixed_color, lw=1.5, label=f"{READING_NAMES['fixed']}: median"),
+                       matplotlib.patches.Patch(color=fixed_color, alpha=0.2, lw=0,
+                                                label=f"{READING_NAMES['fixed']}: 5-95 % of the {seeds}"),
+                       *(matplotlib.lines.Line2D([], [], color=READING_STYLE[k][0], ls=READING_STYLE[k][1], lw=1,
+                                                 label=f"{READING_NAMES[k]}: median") for k in ("moving", "whole")),
+                       zero, matplotlib.lines.Line2D([], [], color="0.8", lw=0.5, label="half of the range")])
     paths.append(_save(fig, root, "shape_normalised",
-                       r"$x = \log(\sigma/\sigma_1) / \log(\sigma_\mathrm{end}/\sigma_1)$ for each run ($\sigma_1$: its first "
-                       r"pass; $\sigma_\mathrm{end}$: its last level). A 'steep, then level' curve falls left of the grey line "
-                       "at 1/2 and is flat right of it.", captions))
+                       "Change of the void ratio against the position in each run's own log-stress range, in each cell "
+                       "of $(m, a)$: $e - e_0$ against "
+                       r"$\log(\sigma/\sigma_1) / \log(\sigma_\mathrm{end}/\sigma_1)$ ($\sigma_1$: "
+                       r"the run's first pass; $\sigma_\mathrm{end}$: its last level), so that every run covers the whole "
+                       f"axis; the fixed window's median and 5-95 % band over {seeds} a cell and the medians of the moving "
+                       f"window and of the whole sample; {runs_to}; rows $m$, columns $a$, each panel titled with the "
+                       "fixed window's verdict. A 'steep, then level' curve falls left of the grey line at 1/2 and is "
+                       "flat right of it.", captions))
     # maps of early and fall for each reading
     fig = draw_shape_maps(table)
+    at = f"at {target} triangles" if target else "at the end of each run"
     paths.append(_save(fig, root, "shape_map",
+                       "Maps of the early share and of the fall of the void ratio over $(m, a)$, one column a reading "
+                       "(medians over the seeds). "
                        r"Top: early $= f_1 / (|f_1| + |f_2|)$, the share of the fall of $e$ in the first half of the "
                        r"log-stress range ($f_1$, $f_2$: the falls over each half; 1 = all early, 0.5 = straight, 0 = all late). "
-                       r"Bottom: $e_0 - e$ at 2083 triangles.", captions))
+                       f"Bottom: $e_0 - e$ {at}.", captions))
     # the flow across the fixed window's bounds
-    fig, axes = _grid_axes(ms, as_, "Solid area across the sub-sample's bounds (cumulative, $d_0^2$): in at the top, out at the bottom")
+    fig, axes = _grid_axes(ms, as_, FIRST_PASS, r"cumulative solid area $A/d_0^2$")
+    flows = (("tab:red", "in at the top (0.6 $H$)"), ("tab:purple", "out at the bottom (0.1 $H$)"))
     for i, m in enumerate(ms):
         for j, a in enumerate(as_):
-            ax = axes[i][j]
-            ins, outs = flow_curves(root, grouped.get((("m", m), ("a", a)), []))
-            draw_band(ins, ax, color="tab:red", label="in at the top" if (i, j) == (0, 0) else None)
-            draw_band(outs, ax, color="tab:purple", label="out at the bottom" if (i, j) == (0, 0) else None)
-            plot.log_ticks(ax)
-            ax.set_title(f"$m$ = {m:g}, $a$ = {a:g}", fontsize=7)
-            if i == len(ms) - 1:
-                ax.set_xlabel(FIRST_PASS, fontsize=7)
-            if j == 0:
-                ax.set_ylabel("area / $d_0^2$", fontsize=7)
-            ax.tick_params(labelsize=6)
-    axes[0][0].legend(fontsize=6)
-    fig.tight_layout(rect=(0, 0.03, 1, 0.96))
+            for flow, (color, _) in zip(flow_curves(root, members(m, a)), flows):
+                draw_band(flow, axes[i][j], color=color)
+    _grid_log_ticks(axes)
+    _grid_legend(fig, [h for color, lab in flows for h in
+                       (matplotlib.lines.Line2D([], [], color=color, lw=1.5, label=f"{lab}: median"),
+                        matplotlib.patches.Patch(color=color, alpha=0.2, lw=0, label=f"5-95 % of the {seeds}"))])
     paths.append(_save(fig, root, "shape_flow",
-                       "The sub-sample window (R13) changes its void ratio only by this flow (splitting conserves area). "
-                       "Median and 5-95 % band over seeds.", captions))
+                       "Solid area crossing the bounds of the fixed window (R13) since the first pass, in each cell of "
+                       "$(m, a)$: the cumulative area in at its top and out at its bottom, in $d_0^2$, against "
+                       f"$\\sigma/\\sigma_1$; median and 5-95 % band over {seeds} a cell, {runs_to}; rows $m$, columns "
+                       "$a$. The window changes its void ratio only by this flow (a split conserves area). A band is "
+                       "drawn where at least half of its seeds still run, so its median may fall when a seed ends.",
+                       captions))
     _captions_page(root, "shape", "Curve shape: figures and captions", captions)
     return paths
 
