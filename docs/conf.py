@@ -156,12 +156,15 @@ def _not_validated():
       (``triclast.State`` as ``triclast.state.State``), and an import from another library
       (``collections.abc.Mapping`` in a package) is not triclast's to document.
     - Constants, attributes and properties: a value has no Parameters, Returns or example; that each one has
-      its doc comment or docstring is checked by docs/_ext/triclast_xref.py (``triclast_documented``).
+      its doc comment or docstring is checked by docs/_ext/triclast_xref.py (``triclast_documented``).  An
+      instance attribute with a doc comment (``#:`` above ``self.x = ...`` in ``__init__``) is one too.
     """
     import importlib
     import inspect
     import pkgutil
     import re
+
+    from sphinx.pycode import ModuleAnalyzer
 
     def name(*parts):
         return "^" + re.escape(".".join(parts)) + "$"
@@ -182,55 +185,24 @@ def _not_validated():
                             out.add(name(modname, attr, k))
             else:
                 out.add(name(modname, attr))
+        try:
+            attr_docs = ModuleAnalyzer.for_module(modname).find_attr_docs()
+        except Exception:  # a module without source: nothing documented by comments
+            attr_docs = {}
+        out.update(name(modname, cls, attr) for cls, attr in attr_docs if cls)
     return out
 
 
 # Modules whose docstrings are being completed (issue 26): numpydoc's checks and the check for undocumented
 # objects skip them until they leave this list, one module at a time
 REFERENCE_TO_DO = (
-    "triclast.accuracy",
-    "triclast.api",
-    "triclast.checkpoint",
-    "triclast.diagnostics",
-    "triclast.display",
-    "triclast.effects",
-    "triclast.effects.base",
-    "triclast.effects.coordination",
-    "triclast.effects.falling",
     "triclast.effects.fracture",
     "triclast.effects.loads",
-    "triclast.effects.ramp",
-    "triclast.effects.removal",
-    "triclast.effects.replenish",
-    "triclast.effects.weibull",
     "triclast.ensemble.calibrate",
     "triclast.ensemble.executors",
     "triclast.ensemble.plots",
     "triclast.ensemble.run",
     "triclast.ensemble.tasks",
-    "triclast.golden.check",
-    "triclast.golden.ensemble_check",
-    "triclast.golden.format",
-    "triclast.golden.read",
-    "triclast.golden.record",
-    "triclast.golden.replay",
-    "triclast.golden.suite",
-    "triclast.implicit",
-    "triclast.index",
-    "triclast.invariants",
-    "triclast.io",
-    "triclast.kernel.area",
-    "triclast.kernel.contact",
-    "triclast.kernel.dyadic",
-    "triclast.kernel.exact",
-    "triclast.kernel.modes",
-    "triclast.kernel.protocol",
-    "triclast.kernel.shapely_",
-    "triclast.kernel.shapely_kernel",
-    "triclast.kernel.support",
-    "triclast.kernel.sweep",
-    "triclast.kernel.triangle",
-    "triclast.measures",
     "triclast.paper.analysis",
     "triclast.paper.explicit",
     "triclast.paper.fig4",
@@ -241,13 +213,6 @@ REFERENCE_TO_DO = (
     "triclast.paper.report",
     "triclast.paper.run",
     "triclast.paper.seeds",
-    "triclast.plot",
-    "triclast.reporters",
-    "triclast.rng",
-    "triclast.runfolder",
-    "triclast.scene",
-    "triclast.simulation",
-    "triclast.state",
     "triclast.view.encode",
     "triclast.view.paraview",
     "triclast.view.source",

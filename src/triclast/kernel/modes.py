@@ -123,11 +123,28 @@ def sqdist(c1: tuple[_Real, ...], c2: tuple[_Real, ...], ox: _Real | int = 0) ->
     """Squared distance between two disjoint triangles in the numbers they hold (Fractions or floats).
 
     The smallest vertex-to-edge distance, both ways (the closest points of
-    two convex polygons with disjoint interiors include a vertex); *c2* is
-    shifted by *ox* in x.  Exact for Fractions, rounded for floats.
+    two convex polygons with disjoint interiors include a vertex).  Exact
+    for Fractions, rounded for floats.
 
+    Parameters
+    ----------
+    c1, c2 : tuple of 6 Fraction or tuple of 6 float
+        The two triangles' coordinates, in real units.
+    ox : Fraction, int or float
+        Shift added to *c2*'s x.
+
+    Returns
+    -------
+    Fraction or float
+        The squared distance, in the numbers of the coordinates.
+
+    Examples
+    --------
     >>> sqdist((1.0, 0.0, 1.0, 1.0, 0.0, 0.0), (3.0, 1.0, 3.0, 2.0, 2.0, 1.0))
     1.0
+    >>> c1, c2 = RationalKernel().coerce((1, 0, 1, 1, 0, 0)), RationalKernel().coerce((3, 1, 3, 2, 2, 1))
+    >>> sqdist(c1, c2, Fraction(-1, 2))                # corner (1, 1) to corner (3/2, 1)
+    Fraction(1, 4)
     """
     p1 = ((c1[0], c1[1]), (c1[2], c1[3]), (c1[4], c1[5]))
     p2 = ((c2[0] + ox, c2[1]), (c2[2] + ox, c2[3]), (c2[4] + ox, c2[5]))
@@ -158,7 +175,18 @@ class RationalKernel(Kernel):
     for each of the four axes it takes the open interval of the drop s in
     which the projections of the moving and the fixed triangle overlap,
     ``((b0 - a1) / v, (b1 - a0) / v)`` for a velocity v != 0 (swapped when
-    v < 0), and the interiors overlap on the intersection of the four.
+    v < 0), and the interiors overlap on the intersection of the four.  It
+    takes no parameters; its methods are the
+    :class:`~triclast.kernel.protocol.Kernel` protocol's, on Fractions.
+
+    Examples
+    --------
+    >>> from triclast.state import State
+    >>> st = State.solid(2, 2, kernel=RationalKernel())
+    >>> st[0].c[:2], st.scale                         # the state holds Fractions at scale 0
+    ((Fraction(1, 1), Fraction(0, 1)), 0)
+    >>> st.kernel.halve(st, Fraction(3)), st.kernel.split(st, st[0].c)[0][:2]
+    (Fraction(3, 2), (Fraction(1, 2), Fraction(1, 2)))
     """
 
     name = "rational"
@@ -166,11 +194,58 @@ class RationalKernel(Kernel):
     _half = Fraction(1, 2)
 
     def number(self, n: int, scale: int) -> Fraction:  # type: ignore[override]  # the mode's own numbers
+        """The exact dyadic ``n / 2**scale`` as a Fraction.
+
+        Parameters
+        ----------
+        n : int
+            The numerator.
+        scale : int
+            The power of two it is divided by.
+
+        Returns
+        -------
+        fractions.Fraction
+            ``n / 2**scale``.
+
+        Examples
+        --------
+        >>> RationalKernel().number(3, 2)
+        Fraction(3, 4)
+        """
         return Fraction(n, 1 << scale)
 
     def enter2(  # type: ignore[override]  # the mode's own numbers
         self, a: _Fractions, b: _Fractions, ox: Fraction | int, d: int
     ) -> Fraction | None:
+        """Doubled drop at which supports *a* moving in *d* first overlap *b* (+ *ox*), on Fractions, axis by axis (R7).
+
+        Parameters
+        ----------
+        a, b : tuple of 8 Fraction
+            The supports of the moving and of the fixed triangle.
+        ox : Fraction or int
+            Shift added to *b*'s x.
+        d : {0, 1, 2}
+            The direction (D, L, R).
+
+        Returns
+        -------
+        fractions.Fraction or None
+            The doubled drop, or None when they never meet.
+
+        Raises
+        ------
+        triclast.kernel.sweep.Overlap
+            The interiors overlap already.
+
+        Examples
+        --------
+        >>> from triclast.kernel.triangle import supports
+        >>> k = RationalKernel()
+        >>> k.enter2(k.coerce(supports((1, 2, 1, 3, 0, 2))), k.coerce(supports((1, 0, 1, 1, 0, 0))), 0, 0)
+        Fraction(2, 1)
+        """
         lo: Fraction | None
         hi: Fraction | None
         lo = hi = None
@@ -200,18 +275,102 @@ class RationalKernel(Kernel):
         return 2 * lo
 
     def coerce(self, c: tuple[int | Fraction, ...]) -> _Fractions:  # type: ignore[override]  # the mode's own numbers
+        """Coordinates entering a state as Fractions.
+
+        Parameters
+        ----------
+        c : tuple of int or Fraction
+            Coordinates (or supports).
+
+        Returns
+        -------
+        tuple of Fraction
+            The same values as Fractions.
+
+        Examples
+        --------
+        >>> RationalKernel().coerce((1, 0))
+        (Fraction(1, 1), Fraction(0, 1))
+        """
         return tuple(Fraction(v) for v in c)
 
     def halve(self, state: State, drop2: Fraction) -> Fraction:  # type: ignore[override]  # the mode's own numbers
+        """The drop from a doubled drop: half of it, exactly.
+
+        Parameters
+        ----------
+        state : State
+            The state (its numbers are Fractions at scale 0; it is not changed).
+        drop2 : fractions.Fraction
+            The doubled drop.
+
+        Returns
+        -------
+        fractions.Fraction
+            *drop2* / 2.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> k = RationalKernel()
+        >>> k.halve(State.solid(2, 2, kernel=k), Fraction(3))
+        Fraction(3, 2)
+        """
         return drop2 * self._half
 
     def split(  # type: ignore[override]  # the mode's own numbers
         self, state: State, c: _Fractions
     ) -> tuple[_Fractions, _Fractions]:
+        """The children (A, B) of R4 in Fractions: M = (Q + R) / 2, A = (M, P, Q), B = (M, R, P).
+
+        Parameters
+        ----------
+        state : State
+            The state (not changed: Fractions need no finer scale).
+        c : tuple of 6 Fraction
+            The parent's coordinates.
+
+        Returns
+        -------
+        (tuple of 6 Fraction, tuple of 6 Fraction)
+            A and B, unnormalised.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> k = RationalKernel()
+        >>> a, b = k.split(State.solid(2, 2, kernel=k), k.coerce((1, 0, 1, 1, 0, 0)))
+        >>> [str(v) for v in a], [str(v) for v in b]
+        (['1/2', '1/2', '1', '0', '1', '1'], ['1/2', '1/2', '0', '0', '1', '0'])
+        """
         return _midpoint_split(c, self._half)
 
     def reach(self, state: State, r: int, eps: Fraction) -> float:  # type: ignore[override]  # the mode's own numbers
         # the box is only a candidate filter: grow it generously (the test itself is exact)
+        """How far to grow a triangle's box to find every contact: generously (the test itself is exact).
+
+        Parameters
+        ----------
+        state : State
+            The state.
+        r : int
+            The triangle's generation.
+        eps : fractions.Fraction
+            The contact tolerance.
+
+        Returns
+        -------
+        float
+            ``2 eps d + 1e-9``, d = 2**(-r/2), real units.
+
+        Examples
+        --------
+        >>> from triclast.kernel.contact import EPS
+        >>> from triclast.state import State
+        >>> k = RationalKernel()
+        >>> k.reach(State.solid(2, 2, kernel=k), 0, EPS)
+        2.001e-06
+        """
         g: float = 2 * float(eps) * 2.0 ** (-r / 2) + 1e-9  # a positive base: a float
         return g
 
@@ -219,6 +378,32 @@ class RationalKernel(Kernel):
         self, c1: _Fractions, c2: _Fractions, ox: Fraction | int, r1: int, r2: int, eps: Fraction
     ) -> bool:
         # squared distance <= eps**2 * min(d)**2 with d**2 = 2**-r, all exact
+        """R15's test in Fractions: squared distance <= eps**2 * min(d1, d2)**2, exactly.
+
+        Parameters
+        ----------
+        c1, c2 : tuple of 6 Fraction
+            The two triangles' coordinates.
+        ox : Fraction or int
+            Shift added to *c2*'s x.
+        r1, r2 : int
+            Their generations.
+        eps : fractions.Fraction
+            The tolerance.
+
+        Returns
+        -------
+        bool
+            Whether they are in contact.
+
+        Examples
+        --------
+        >>> from triclast.kernel.contact import EPS
+        >>> k = RationalKernel()
+        >>> lower, far = k.coerce((1, 0, 1, 1, 0, 0)), k.coerce((3, 0, 3, 1, 2, 0))
+        >>> k.contact(lower, far, 0, 0, 0, EPS), k.contact(lower, far, -1, 0, 0, EPS)
+        (False, True)
+        """
         rmax = max(r1, r2)
         tol = Fraction(eps) ** 2 * (Fraction(1, 1 << rmax) if rmax >= 0 else (1 << -rmax))
         return sqdist(c1, c2, ox) <= tol
@@ -262,6 +447,24 @@ class FloatEpsKernel(_FloatKernel):
         Gaps below eps count as contact, overlaps below eps are forgiven,
         and an overlap window shorter than eps counts as a slide.  In the
         contact test of R15 the tolerance is ``eps_R15 * min(d) + eps``.
+
+    Raises
+    ------
+    ValueError
+        *eps* is negative or not finite.
+
+    Examples
+    --------
+    >>> from triclast.kernel.triangle import supports
+    >>> k = FloatEpsKernel(1e-9)
+    >>> below = tuple(map(float, supports((1, 0, 1, 1, 0, 0))))
+    >>> resting = tuple(map(float, supports((1, 1, 1, 2, 0, 1))))
+    >>> gap = tuple(v + 1e-12 if i in (2, 3) else v for i, v in enumerate(resting))     # 1e-12 above
+    >>> sunk = tuple(v - 1e-12 if i in (2, 3) else v for i, v in enumerate(resting))    # 1e-12 into it
+    >>> k.enter2(gap, below, 0.0, 0), k.enter2(sunk, below, 0.0, 0)                     # both: resting
+    (0.0, 0.0)
+    >>> k.setting
+    {'eps': 1e-09}
     """
 
     name = "float-eps"
@@ -284,6 +487,38 @@ class FloatEpsKernel(_FloatKernel):
     def enter2(  # type: ignore[override]  # the mode's own numbers
         self, a: _Floats, b: _Floats, ox: float, d: int
     ) -> float | None:
+        """Doubled drop at which supports *a* moving in *d* first overlap *b* (+ *ox*), in float64 with the tolerance *eps*.
+
+        Gaps below eps count as contact, overlaps below eps are forgiven, and
+        an overlap window shorter than eps counts as a slide (drops are doubled,
+        so the tolerance on them is 2 eps).
+
+        Parameters
+        ----------
+        a, b : tuple of 8 float
+            The supports of the moving and of the fixed triangle.
+        ox : float
+            Shift added to *b*'s x.
+        d : {0, 1, 2}
+            The direction (D, L, R).
+
+        Returns
+        -------
+        float or None
+            The doubled drop, or None when they never meet.
+
+        Raises
+        ------
+        triclast.kernel.sweep.Overlap
+            The interiors overlap by more than eps.
+
+        Examples
+        --------
+        >>> from triclast.kernel.triangle import supports
+        >>> above, below = (tuple(map(float, supports(c))) for c in ((1, 2, 1, 3, 0, 2), (1, 0, 1, 1, 0, 0)))
+        >>> FloatEpsKernel(1e-9).enter2(above, below, 0.0, 0)
+        2.0
+        """
         # written out per direction like the exact sweep, so that the time
         # measured is the price of floats and eps, not of a generic loop;
         # drops are doubled here too, so the tolerance on them is 2 eps
@@ -368,6 +603,21 @@ class SteppingKernel(_FloatKernel):
     ----------
     h : float
         The step, a vertical drop (> 0).
+
+    Raises
+    ------
+    ValueError
+        *h* is not a finite positive number.
+
+    Examples
+    --------
+    >>> from triclast.kernel.triangle import supports
+    >>> above = tuple(map(float, supports((1, 2, 1, 3, 0, 2))))
+    >>> below = tuple(map(float, supports((1, 0, 1, 1, 0, 0))))
+    >>> SteppingKernel(0.25).enter2(above, below, 0.0, 0), SteppingKernel(0.3).enter2(above, below, 0.0, 0)
+    (2.0, 1.7999999999999998)
+    >>> SteppingKernel(1 / 64).label, SteppingKernel(0.3).label
+    ('stepping h=1/64', 'stepping h=0.3')
     """
 
     name = "stepping"
@@ -391,6 +641,34 @@ class SteppingKernel(_FloatKernel):
     def enter2(  # type: ignore[override]  # the mode's own numbers
         self, a: _Floats, b: _Floats, ox: float, d: int
     ) -> float | None:
+        """Doubled drop of the last step before *a* moving in *d* overlaps *b* (+ *ox*), in steps of *h*.
+
+        Parameters
+        ----------
+        a, b : tuple of 8 float
+            The supports of the moving and of the fixed triangle.
+        ox : float
+            Shift added to *b*'s x.
+        d : {0, 1, 2}
+            The direction (D, L, R).
+
+        Returns
+        -------
+        float or None
+            Twice the drop of the last free step, or None when no step overlaps.
+
+        Raises
+        ------
+        triclast.kernel.sweep.Overlap
+            The interiors overlap already.
+
+        Examples
+        --------
+        >>> from triclast.kernel.triangle import supports
+        >>> above, below = (tuple(map(float, supports(c))) for c in ((1, 2, 1, 3, 0, 2), (1, 0, 1, 1, 0, 0)))
+        >>> SteppingKernel(0.25).enter2(above, below, 0.0, 0), SteppingKernel(0.3).enter2(above, below, 0.0, 0)
+        (2.0, 1.7999999999999998)
+        """
         ax0, ax1, ay0, ay1, au0, au1, aw0, aw1 = a
         bx0, bx1, by0, by1, bu0, bu1, bw0, bw1 = b
         bx0 += ox
@@ -443,6 +721,7 @@ def make_kernel(
     Parameters
     ----------
     mode : {"exact", "rational", "float-eps", "stepping", "shapely", "shapely-float"}
+        The accuracy mode (:data:`MODES`).
     eps : float, optional
         The tolerance of ``float-eps`` (default 1e-9).
     h : float, optional
@@ -456,6 +735,16 @@ def make_kernel(
         sweep on float64 supports, ``"geos"`` GEOS's ``relate_pattern`` on
         the swept region.
 
+    Returns
+    -------
+    Kernel
+        The mode's kernel (:data:`~triclast.kernel.exact.EXACT` itself for ``exact``, a new one otherwise).
+
+    Raises
+    ------
+    ValueError
+        An unknown mode, or a setting of another mode.
+
     Examples
     --------
     >>> make_kernel("float-eps", eps=1e-6).label, make_kernel("stepping", h=1/64).label
@@ -464,6 +753,10 @@ def make_kernel(
     True
     >>> make_kernel("shapely").exact, make_kernel("shapely-float").exact
     (True, False)
+    >>> make_kernel("exact", sweeps="geos")
+    Traceback (most recent call last):
+    ...
+    ValueError: sweeps is a setting of the shapely modes, not of 'exact'
     """
     if mode in ("shapely", "shapely-float"):
         from triclast.kernel.shapely_kernel import ShapelyKernel
