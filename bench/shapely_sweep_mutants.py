@@ -1,0 +1,291 @@
+"""Mutation run on the sweep side of kernel/shapely_kernel.py (``sweeps="filter"``): do the tests kill each mutant?
+
+The float filter decides a fall's distance by the exact kernel's own loop
+(``first_contact_of``) on float64 supports, trusted only where the state's
+bit bounds (or, failing them, the pair's own) certify that float64 does
+that arithmetic exactly; every other pair goes to the exact sweep, counted.
+Each mutant here is one textual change to a copy of the package that
+breaks one piece of that certificate: the span and range bounds and their
+comparison direction, the image shift's carry bit and its place in the
+bounds, the bounds' upkeep as the state moves and rescales, the fallback
+trigger and the fallback's own sweep, the choice between a float and an
+exact candidate at equal drops, and the contacts at a drop.
+
+A mutant is run against four stages in turn, each only if the ones before
+did not kill it:
+
+1. ``tests``: the Shapely kernel's tests (tests/test_shapely_kernel.py,
+   test_shapely_contacts.py) and the hard-case corpus in the Shapely
+   kernel (tests/test_robust_cases.py ``-k shapely``);
+2. ``golden``: every built-in golden suite scene run in the mutated
+   Shapely kernel, its R20 hash and event log against the exact kernel's;
+3. ``oracle``: the differential and metamorphic tests in the Shapely
+   kernel (tests/test_robust_differential.py, test_robust_metamorphic.py);
+4. ``sweeps``: tests/test_shapely_sweeps.py, written against the mutants
+   the first three stages let through (so a kill here is one no earlier
+   test made).
+
+The script prints one line per mutant (the stage that killed it) and the
+totals, and exits 1 if a mutant not marked equivalent survives.  A mutant
+whose text no longer occurs exactly once in the kernel is reported STALE
+(the kernel changed: update the mutant).  Equivalent mutants carry the
+reason in the table (docs/robustness.md classifies them).
+
+Usage::
+
+    nice -n 10 python3 bench/shapely_sweep_mutants.py [--only NAME ...]
+
+About 15 to 40 s of CPU a mutant (a survivor runs every stage).
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import json
+import os
+import resource
+import shutil
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+KERNEL = Path("triclast/kernel/shapely_kernel.py")
+
+TESTS = ["tests/test_shapely_contacts.py", "tests/test_shapely_kernel.py", "tests/test_robust_cases.py"]
+#: the tests written against this run's survivors (their own stage, last: a kill there is one nothing before made)
+SWEEPS = ["tests/test_shapely_sweeps.py"]
+# why some mutants change nothing a run can observe (answers, fallback counts, decision counts)
+_PAIRS_WITHIN = ("when the state's bounds refuse a sweep, _split certifies each pair on its own profile, which lies"
+                 " within the state's bounds (the pair's integers are the state's, its image's carry is the +1 the"
+                 " bounds add): a sweep of span exactly 50 gets every pair certified there, so the same answers and"
+                 " counts, only slower")
+_LOWEST_AT_MOST_S = ("implied by the span guard: every model triangle has two coordinates an axis extent 2**-j <= 1"
+                     " apart, so its lowest set bit is at most the scale S; with b - g <= 50 and g <= S, b - S <= 50")
+ORACLE = ["tests/test_robust_differential.py", "tests/test_robust_metamorphic.py"]
+
+TIE = ("        for lo, cid, _ in exact:\n"
+       "            if best is None or lo < best or (lo == best and cid < bid):")
+
+# (name, what it breaks, text in the kernel, its replacement, why it is equivalent or None)
+MUTANTS: list[tuple[str, str, str, str, str | None]] = [
+    # --- the state's bounds (_Floats._certify): one comparison certifies a whole sweep
+    ("store-span-looser", "the state's 50-bit span one bit looser",
+     "self.ok = longest - lowest <= SPAN_BITS and", "self.ok = longest - lowest <= SPAN_BITS + 1 and", None),
+    ("store-span-no-slack", "the state's span without its 3 bits of slack (53: sums of supports may round)",
+     "self.ok = longest - lowest <= SPAN_BITS and", "self.ok = longest - lowest <= SPAN_BITS + 3 and", None),
+    ("store-span-strict", "the state's span compared with < (one bit stricter)",
+     "self.ok = longest - lowest <= SPAN_BITS and", "self.ok = longest - lowest < SPAN_BITS and", _PAIRS_WITHIN),
+    ("store-range-fine-looser", "the state's 500-bit range guard on the finest unit one bit looser",
+     "and scale - lowest <= RANGE_BITS and longest", "and scale - lowest <= RANGE_BITS + 1 and longest", None),
+    ("store-range-large-looser", "the state's 500-bit range guard on the largest magnitude one bit looser",
+     "and longest - scale <= RANGE_BITS", "and longest - scale <= RANGE_BITS + 1", _LOWEST_AT_MOST_S),
+    ("store-range-none", "the state's range guard dropped",
+     "and scale - lowest <= RANGE_BITS and longest - scale <= RANGE_BITS", "", None),
+    # --- the seam: image shifts in the bounds
+    ("store-shift-no-carry", "the carry bit of c + ox dropped from the state's bounds",
+     "longest = max(longest, self.sbl) + 1", "longest = max(longest, self.sbl)", None),
+    ("store-shifts-ignored", "the image shifts left out of the state's bounds",
+     "if self.sbl >= 0:", "if False:", None),
+    ("store-shift-lowbit-ignored", "the shifts' lowest bit left out of the state's bounds",
+     "lowest = min(lowest, self.stz)", "lowest = lowest",
+     "an image shift is a multiple of the integer W, so its lowest set bit is at least S, and the state's lowest bit"
+     " is at most S already (see store-range-large-looser): the min is always the triangles'"),
+    ("widen-not-recertified", "a new image shift widens the bounds but does not recertify",
+     "self.sbl = max(self.sbl, m.bit_length())\n        self._certify()", "self.sbl = max(self.sbl, m.bit_length())", None),
+    ("shift-not-widened", "a new image shift never reaches the bounds",
+     "self.store.widen(ox)", "pass", None),
+    # --- the bounds' upkeep
+    ("sync-forgets-rest", "the bounds recomputed from the triangles that changed only",
+     "tzmin, blmax = self.tz, self.bl", "tzmin, blmax = 1 << 30, 0", None),
+    ("sync-tz-direction", "the lowest bit's bound updated the wrong way (max, not min)",
+     "            if tz < tzmin:\n                tzmin = tz", "            if tz > tzmin:\n                tzmin = tz", None),
+    ("sync-stale-supports", "a moved triangle's float supports not refreshed",
+     "            # the exact supports, each rounded once (exact whenever the pair is certified)\n"
+     "            sup.s = cast(Supports, _floats_of(t.s, scale))",
+     "                sup.s = cast(Supports, _floats_of(t.s, scale))", None),
+    ("rescale-not-rebuilt", "a rescale (new epoch) does not rebuild the bounds",
+     "if self.epoch != state.epoch:", "if self.epoch < 0:", None),
+    # --- the fallback trigger (first_contact) and the per-pair certificate (_split)
+    ("filter-no-fallback", "every sweep trusted in float, certified or not",
+     "        if store.ok:", "        if True:", None),
+    ("split-trusts-uncertified", "uncertified pairs swept in float too (beside their exact answer)",
+     "[f for f, ok in zip(floats, sure) if ok]", "floats", None),
+    ("split-span-looser", "the pair's 50-bit span one bit looser",
+     "ok = top - g <= SPAN_BITS and", "ok = top - g <= SPAN_BITS + 1 and", None),
+    ("split-span-strict", "the pair's span compared with <",
+     "ok = top - g <= SPAN_BITS and", "ok = top - g < SPAN_BITS and", None),
+    ("split-range-fine-looser", "the pair's range guard on the finest unit one bit looser",
+     "SPAN_BITS and scale - g <= RANGE_BITS and top", "SPAN_BITS and scale - g <= RANGE_BITS + 1 and top", None),
+    ("split-range-large-looser", "the pair's range guard on the largest magnitude one bit looser",
+     "and top - scale <= RANGE_BITS", "and top - scale <= RANGE_BITS + 1", _LOWEST_AT_MOST_S),
+    ("split-candidate-lowbit-ignored", "the pair's lowest bit taken from the faller alone",
+     "g = min(tz, gz)", "g = tz", None),
+    ("split-candidate-length-ignored", "the pair's largest magnitude taken from the faller alone",
+     "top = max(bl, gl)", "top = bl", None),
+    ("split-kinds-swapped", "'beyond float64' and 'arithmetic not exact' counted the wrong way round",
+     "SWEEP_COORD if not (texact and bexact) else SWEEP_BITS", "SWEEP_BITS if not (texact and bexact) else SWEEP_COORD",
+     None),
+    ("split-kind-unshifted", "the fallback kind judged on the candidate's stored coordinates, not its image",
+     "for v in (c[0] + ox, c[1], c[2] + ox, c[3], c[4] + ox, c[5]))", "for v in c)", None),
+    ("split-fallback-no-shift", "the exact fallback of a pair across the seam drops the image shift",
+     "lo = enter2(t.s, b.s, ox, d)", "lo = enter2(t.s, b.s, 0, d)", None),
+    ("profile-unshifted", "a candidate's bit profile taken without its image shift",
+     "p = _profile(c if not ox else (c[0] + ox, c[1], c[2] + ox, c[3], c[4] + ox, c[5]))", "p = _profile(c)", None),
+    # --- the candidates' float view
+    ("filter-shift-dropped", "the float sweep's candidates without their image shift (a fresh query)",
+     "self.floats = [(sups[b.id], ox and shifts[ox]) for b, ox in pairs if b is not t]",
+     "self.floats = [(sups[b.id], 0) for b, ox in pairs if b is not t]", None),
+    ("filter-shift-dropped-shared", "the same for a shared (tuple) query",
+     "every = [(sups[b.id], ox and shifts[ox]) for b, ox in pairs]", "every = [(sups[b.id], 0) for b, ox in pairs]", None),
+    ("filter-reuses-any-list", "the last candidate list reused for another query",
+     "if last is not None and last[0] is pairs:", "if last is not None:", None),
+    # --- the grid
+    ("ok-grid-unchecked", "a drop of a certified sweep taken without its grid check",
+     "            if w.is_integer():\n                return int(w), bid", "            return int(w), bid",
+     "a certified drop is twice a difference of two supports, each a multiple of 2**-S held exactly, so "
+     "v * 2**S is always an integer: the check never fails there"),
+    ("offgrid-gives-up", "a certified drop off the grid taken as no contact (not the exact sweep)",
+     "            except _OffGrid:\n                return EXACT.first_contact(state, t, d, cands.pairs)",
+     "            except _OffGrid:\n                return None, None",
+     "reached only when _grid raises, which needs a certified float drop off the grid: none exists (see "
+     "ok-grid-unchecked), and a drop of an uncertified pair never reaches _grid in the certified kernel"),
+    # --- the choice between equal candidates (float against exact)
+    ("tie-float-first", "at equal drops the float candidate kept, whatever the ids",
+     TIE, "        for lo, cid, _ in exact:\n            if best is None or lo < best:", None),
+    ("tie-exact-first", "at equal drops the exact candidate taken, whatever the ids",
+     TIE, "        for lo, cid, _ in exact:\n            if best is None or lo <= best:", None),
+    ("tie-largest-id", "at equal drops the larger id taken",
+     TIE, "        for lo, cid, _ in exact:\n            if best is None or lo < best or (lo == best and cid > bid):", None),
+    # --- the contacts at a drop (contacts_at)
+    ("at-no-fallback", "contacts at a drop: uncertified pairs never handed to the exact sweep",
+     "            if not store.ok:\n                sure, exact = self._split(state, t, d, cands)",
+     "            if False:\n                sure, exact = self._split(state, t, d, cands)", None),
+    ("at-exact-dropped", "contacts at a drop: the exact fallbacks' contacts dropped",
+     "out = [(cid, ox) for _, cid, ox in exact if _ == drop2]", "out = []", None),
+    ("at-uncertified-trusted", "contacts at a drop: float answers of uncertified pairs kept",
+     "if ok and enter2(me.s, f.s, oxf, d) == v]", "if enter2(me.s, f.s, oxf, d) == v]", None),
+    ("at-rounded-drop", "contacts at a drop compared with a drop float64 cannot hold (rounded)",
+     "if dyadic.float64_exact(drop2, scale):", "if True:", None),
+    # --- the counts
+    ("sweep-decisions-per-call", "sweep decisions counted per call, not per pair",
+     'self.decisions["sweep"] += len(floats)', 'self.decisions["sweep"] += 1', None),
+]
+
+
+def _golden_child(out: str) -> int:
+    """Run every built-in golden suite scene in the (mutated) Shapely kernel and the exact one; write what differs."""
+    from triclast.accuracy import mode_hash
+    from triclast.golden import suite
+    from triclast.io import state_hash
+    from triclast.kernel.modes import make_kernel
+
+    def run(name: str, mode: str) -> tuple[str, str]:
+        s = suite.SUITE[name]
+        sc = s.scene()
+        sim = sc.build_simulation(events=True, tape=True, stream=s.stream(sc) if s.stream else None,
+                                  kernel=make_kernel(mode))
+        sim.initialise(sc.iterations)
+        fr = sim.effect("fracture")
+        if fr is not None and fr.has_stop_rule():
+            sim.compress()
+        sim.finish()
+        h = state_hash(sim.state) if mode == "exact" else mode_hash(sim.state)
+        return h, hashlib.sha256(repr(sim.events).encode()).hexdigest()
+
+    bad = []
+    for name in suite.names():
+        try:
+            if run(name, "shapely") != run(name, "exact"):
+                bad.append(name)
+        except Exception as e:  # a mutant may crash a run: that is a kill too
+            bad.append(f"{name} ({type(e).__name__})")
+    Path(out).write_text(json.dumps(bad))
+    return 0
+
+
+def cpu() -> float:
+    """CPU seconds of this process and of its finished children."""
+    me, kids = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+    return me.ru_utime + me.ru_stime + kids.ru_utime + kids.ru_stime
+
+
+def run(only: list[str] | None) -> int:
+    failures = 0
+    t0 = cpu()
+    counts = {"killed": 0, "survived": 0, "equivalent": 0, "stale": 0, "equivalent but killed": 0}
+    original = (ROOT / "src" / KERNEL).read_text()
+    mutants = [m for m in MUTANTS if not only or m[0] in only]
+    with tempfile.TemporaryDirectory(prefix="triclast-sweep-mutants-") as tmp:
+        src = Path(tmp) / "src"
+        shutil.copytree(ROOT / "src", src, ignore=shutil.ignore_patterns("__pycache__"))
+        shutil.copytree(ROOT / "tests", Path(tmp) / "tests", ignore=shutil.ignore_patterns("__pycache__"))
+        env = dict(os.environ, PYTHONPATH=str(src), PYTHONDONTWRITEBYTECODE="1")
+        probe = subprocess.run([sys.executable, "-c", "import triclast; print(triclast.__file__)"], env=env,
+                               capture_output=True, text=True).stdout.strip()
+        if not probe.startswith(str(src)):
+            print(f"the child imports {probe}, not the copy: the run would test nothing")
+            return 2
+
+        def pytest(files: list[str], k: str | None) -> bool:
+            argv = [sys.executable, "-m", "pytest", "-q", "-x", "-p", "no:cacheprovider", "-p", "no:xdist", "-c",
+                    os.devnull, "--rootdir", tmp, "-W", "ignore::RuntimeWarning", *(["-k", k] if k else []),
+                    *[str(Path(tmp) / f) for f in files]]
+            return subprocess.run(argv, env=env, capture_output=True, cwd=tmp).returncode == 0
+
+        def golden() -> bool:
+            out = Path(tmp) / "golden.json"
+            subprocess.run([sys.executable, __file__, "--golden-child", str(out)], env=env, capture_output=True, cwd=tmp)
+            return out.exists() and json.loads(out.read_text()) == []
+
+        shapely_files = [t for t in TESTS if "test_shapely_" in t]
+        corpus = [t for t in TESTS if t not in shapely_files]
+        stages = [("tests", lambda: pytest(shapely_files, None) and pytest(corpus, "shapely")), ("golden", golden),
+                  ("oracle", lambda: pytest(ORACLE, "shapely")), ("sweeps", lambda: pytest(SWEEPS, None))]
+        # the unmutated copy must pass every stage, or no kill means anything
+        for stage, ok in stages:
+            if not ok():
+                print(f"stage {stage} fails on the unmutated kernel: fix it first")
+                return 2
+        for name, what, old, new, equivalent in mutants:
+            if original.count(old) != 1:
+                print(f"{name:32s} STALE      ({original.count(old)} occurrences of its text): {what}")
+                counts["stale"] += 1
+                failures += 1
+                continue
+            (src / KERNEL).write_text(original.replace(old, new))
+            killer = next((stage for stage, ok in stages if not ok()), None)
+            if killer is not None:
+                verdict = f"killed:{killer}"
+                counts["killed" if equivalent is None else "equivalent but killed"] += 1
+                failures += equivalent is not None  # an 'equivalent' mutant that a test kills is not equivalent
+            elif equivalent is not None:
+                verdict = "equivalent"
+                counts["equivalent"] += 1
+            else:
+                verdict = "SURVIVED"
+                counts["survived"] += 1
+                failures += 1
+            print(f"{name:32s} {verdict:14s} {what}", flush=True)
+        (src / KERNEL).write_text(original)
+    load = os.getloadavg()[0]
+    print(f"{len(mutants)} mutants: {counts['killed']} killed, {counts['survived']} survived, "
+          f"{counts['equivalent']} equivalent, {counts['stale']} stale, {counts['equivalent but killed']} marked equivalent"
+          f" but killed; {cpu() - t0:.0f} s CPU with the child processes (load {load:.1f})")
+    return 1 if failures else 0
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--only", nargs="+", help="run only these mutants (by name)")
+    ap.add_argument("--golden-child", help=argparse.SUPPRESS)
+    a = ap.parse_args()
+    if a.golden_child:
+        return _golden_child(a.golden_child)
+    return run(a.only)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
