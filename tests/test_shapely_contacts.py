@@ -13,10 +13,12 @@ mutant (docs/robustness.md).
 
 from __future__ import annotations
 
+import warnings
 from fractions import Fraction as F
 
 import pytest
 
+from triclast.accuracy import mode_simulation
 from triclast.build import build_hand_made
 from triclast.kernel.contact import EPS
 from triclast.kernel.exact import EXACT
@@ -83,6 +85,25 @@ def test_r15_fragments_finer_than_2_to_the_minus_536_are_decided_exactly(e, step
     assert _pair(found) is touching
     # beyond the 500-bit range: never a float answer; coordinates below 2**-1074 (with their gaps) are no float64 at all
     assert fallbacks[CONTACT_COORD if e > 1000 else CONTACT_BITS] == 1 and sum(fallbacks.values()) == 1
+
+
+def test_r15_geos_nan_distances_of_tiny_fragments_warn_no_user():
+    # GEOS gives NaN distances for fragments finer than about 2**-536 (numpy: "invalid value encountered in
+    # distance"); the certified kernel never uses one (outside the 500-bit range the exact test decides), so a
+    # compression pass through them, or their contacts asked at eps 1/2, must warn nobody.  shapely-float does
+    # take the NaN (as "no contact") and still says so
+    u = F(1, 2**600)
+    x = u + u / 4
+    tris = [((0, 0), (u, 0), (0, u)), ((x, x), (x - u, x), (x, x - u)), _leg_left(F(2), F(1))]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        sim = mode_simulation(ShapelyKernel(), state=build_hand_made(8, 2, tris), init=False, fracture=dict(m=3, a=3))
+        sim.compress(1)
+        assert sim.state.kernel.fallbacks[CONTACT_BITS] > 0  # GEOS was asked about the pair, then the exact test
+        found, _ = _agree(tris[:2], F(1, 2))
+        assert _pair(found)
+    with pytest.warns(RuntimeWarning, match="invalid value encountered in distance"):
+        _contacts(tris[:2], F(1, 2), kernel=ShapelyKernel(certify=False))
 
 
 # ------------------------------------------------------------------------------ the query's reach

@@ -1040,7 +1040,14 @@ class ShapelyKernel(Kernel):
         if dist is None:
             self._polygons(left)
             self._polygons(right)
-            dist = shapely.distance(_geoms(left), _geoms(right))
+            if self.certify:
+                # GEOS gives NaN (numpy: "invalid value encountered in distance") where squared differences
+                # underflow, for fragments finer than about 2**-536: outside the 500-bit range, so never
+                # certified, and a NaN is neither yes nor no below: no NaN is ever used, so no warning is due
+                with np.errstate(invalid="ignore"):
+                    dist = shapely.distance(_geoms(left), _geoms(right))
+            else:
+                dist = shapely.distance(_geoms(left), _geoms(right))  # shapely-float uses every value: it may warn
         rmax = np.maximum(rl, rr)
         tol = np.ldexp(float(eps), -(rmax >> 1)) * np.where(rmax & 1, _SQRT_HALF, 1.0)
         if not self.certify:
