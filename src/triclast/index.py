@@ -35,11 +35,14 @@ Examples
 
 from __future__ import annotations
 
+import ctypes
 import math
 import sys
+from itertools import repeat
 from typing import TYPE_CHECKING, TypeAlias
 
 import rtree
+import rtree.core
 
 if TYPE_CHECKING:  # the state imports this module
     from triclast.kernel.triangle import Supports
@@ -65,7 +68,24 @@ def _exact(n: int, one: int) -> float | None:
 
 
 def widen(x0: float, y0: float, x1: float, y1: float) -> FloatBox:
-    """A float box that surely contains the exact box (one ulp outward)."""
+    """A float box that surely contains the exact box: each bound one ulp outward.
+
+    Parameters
+    ----------
+    x0, y0, x1, y1 : float
+        The box, each bound the float nearest to an exact bound.
+
+    Returns
+    -------
+    tuple of 4 float
+        ``(x0, y0, x1, y1)`` widened.
+
+    Examples
+    --------
+    >>> x0, y0, x1, y1 = widen(0.0, 1.0, 2.0, 3.0)
+    >>> x0 < 0.0 < 2.0 < x1, y0 == math.nextafter(1.0, 0), y1 == math.nextafter(3.0, 4)
+    (True, True, True)
+    """
     return (_next(x0, -_inf), _next(y0, -_inf), _next(x1, _inf), _next(y1, _inf))
 
 
@@ -87,8 +107,77 @@ def _up(n: int, one: int) -> float:
     return x if x < _MAX else _MAX
 
 
+_Ids = ctypes.POINTER(ctypes.c_int64)
+_Void = ctypes.POINTER(ctypes.c_void_p)
+
+
+class _Tree:
+    """A 2D ``rtree.index.Index`` asked through rtree's own C binding (``rtree.core.rt``), ids only.
+
+    ``Index.insert``, ``delete`` and ``intersection`` build two fresh
+    ctypes arrays per call, read the index's type and dimension back from
+    libspatialindex (a C call each) and hand the hits out one by one
+    through a generator; on the small boxes of a settling sample that is
+    about 40 % of a query's cost (measured on a 3200-box tree: 23 us
+    against 14 us a query of 18 hits, 13 us against 10 a delete and
+    insert).  Here two coordinate arrays are kept and filled in place, and
+    the hits are read in one slice.  The C functions and their error
+    checks are rtree's (``rtree.core``); the answers are the Index's
+    (tests/test_index.py compares them).
+    """
+
+    __slots__ = ("index", "_h", "_mins", "_maxs", "_n", "_ids", "_idsv", "_ins", "_del", "_hits", "_count", "_free",
+                 "_byref")
+
+    def __init__(self, props: rtree.index.Property) -> None:
+        self.index = rtree.index.Index(properties=props, interleaved=True)
+        self._h = self.index.handle
+        self._mins = (ctypes.c_double * 2)()
+        self._maxs = (ctypes.c_double * 2)()
+        self._n = ctypes.c_uint64(0)
+        self._ids = _Ids()  # where libspatialindex leaves the address of the hits it allocated
+        self._idsv = _Void.from_buffer(self._ids)  # the same address, typed as Index_Free takes it
+        rt = rtree.core.rt
+        self._ins, self._del, self._free = rt.Index_InsertData, rt.Index_DeleteData, rt.Index_Free
+        self._hits, self._count = rt.Index_Intersects_id, rt.Index_Intersects_count
+        self._byref = ctypes.byref
+
+    def _box(self, box: FloatBox) -> None:
+        mins, maxs = self._mins, self._maxs
+        mins[0], mins[1], maxs[0], maxs[1] = box
+
+    def insert(self, tid: int, box: FloatBox) -> None:
+        self._box(box)
+        self._ins(self._h, tid, self._mins, self._maxs, 2, None, 0)
+
+    def delete(self, tid: int, box: FloatBox) -> None:
+        self._box(box)
+        self._del(self._h, tid, self._mins, self._maxs, 2)
+
+    def intersection(self, box: FloatBox) -> list[int]:
+        """The ids of the stored boxes that meet the closed *box* (x0, y0, x1, y1)."""
+        mins, maxs = self._mins, self._maxs
+        mins[0], mins[1], maxs[0], maxs[1] = box
+        ids, n, byref = self._ids, self._n, self._byref
+        self._hits(self._h, mins, maxs, 2, byref(ids), byref(n))
+        try:
+            return ids[: n.value]
+        finally:
+            self._free(self._idsv)
+
+    def count(self, box: FloatBox) -> int:
+        """How many stored boxes meet the closed *box*."""
+        self._box(box)
+        n = self._n
+        self._count(self._h, self._mins, self._maxs, 2, self._byref(n))
+        return n.value
+
+
 class SpatialIndex:
     """The wrap-around aware R-tree of one state's triangles (see the module docstring).
+
+    Every state makes its own (``State.index``); it
+    proposes, exact tests decide.
 
     Parameters
     ----------
@@ -100,6 +189,14 @@ class SpatialIndex:
     ``insert``/``update`` read the triangle's current supports; between
     two updates of a moving triangle its entry still holds the old box
     (the falling effect updates it once, when the triangle rests).
+
+    Examples
+    --------
+    >>> from triclast.state import State
+    >>> st = State.solid(3, 1)
+    >>> idx = st.index
+    >>> len(idx), 5 in idx, idx.box(0)
+    (6, True, (0.0, 0.0, 1.0, 1.0))
     """
 
     def __init__(self, state: State) -> None:
@@ -116,7 +213,7 @@ class SpatialIndex:
         props.leaf_capacity = 16
         props.index_capacity = 16
         props.near_minimum_overlap_factor = 8  # an R*-tree setting that libspatialindex checks against the capacities
-        self._tree = rtree.index.Index(properties=props, interleaved=True)
+        self._tree = _Tree(props)
         self._boxes: dict[int, FloatBox] = {}  # id -> the float box inserted (what a delete must be given)
         self._tris: dict[int, Tri] = {}  # id -> Tri
         self._rounded: set[int] = set()  # ids whose stored box is rounded outward (not exactly their triangle's box)
@@ -147,7 +244,28 @@ class SpatialIndex:
         return self._fbox(s[0], s[2], s[1], s[3]), False
 
     def box(self, tid: int) -> FloatBox:
-        """The box inserted for *tid* (real units, float; rounded outward when float64 cannot hold it)."""
+        """The box inserted for *tid*.
+
+        Parameters
+        ----------
+        tid : int
+            An indexed triangle.
+
+        Returns
+        -------
+        tuple of 4 float
+            ``(x0, y0, x1, y1)`` in real units: exactly the triangle's box when
+            float64 holds it, else rounded outward.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> st = State(2, 1, scale=60)
+        >>> _ = st.add((1 << 60, 0, 1 << 60, 1 << 60, 0, 0))
+        >>> _ = st.add(((1 << 60) + 1, 1 << 60, (1 << 60) + 1, 1 << 61, 1, 1 << 60))
+        >>> st.index.box(0), st.index.box(1)[0] < 2**-60          # the second rounded outward
+        ((0.0, 0.0, 1.0, 1.0), True)
+        """
         return self._boxes[tid]
 
     # ------------------------------------------------------------ changes
@@ -166,7 +284,31 @@ class SpatialIndex:
         self._rounded.discard(tid)
 
     def insert(self, t: Tri) -> None:
-        """Insert triangle *t* by its current supports."""
+        """Insert triangle *t* by its current supports (:meth:`triclast.state.State.add` does).
+
+        Parameters
+        ----------
+        t : Tri
+            A triangle of the index's state, not yet indexed.
+
+        Returns
+        -------
+        None
+
+        Raises
+        ------
+        KeyError
+            When it is indexed already.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> st = State.solid(2, 1)
+        >>> st.index.insert(st[0])
+        Traceback (most recent call last):
+        ...
+        KeyError: 'triangle 0 is already indexed'
+        """
         tid = t.id
         if tid in self._boxes:
             raise KeyError(f"triangle {tid} is already indexed")
@@ -175,12 +317,48 @@ class SpatialIndex:
         self._tris[tid] = t
 
     def delete(self, tid: int) -> None:
-        """Forget triangle *tid*."""
+        """Forget triangle *tid* (:meth:`triclast.state.State.remove` does).
+
+        Parameters
+        ----------
+        tid : int
+            An indexed triangle.
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> st = State.solid(2, 1)
+        >>> st.index.delete(3); 3 in st.index, len(st.index)
+        (False, 3)
+        """
         self._drop(tid)
         del self._tris[tid]
 
     def update(self, t: Tri) -> None:
-        """Bring the entry of *t* up to date after it moved (nothing to do when its float box is the same)."""
+        """Bring the entry of *t* up to date after it moved (nothing to do when its float box is the same).
+
+        Parameters
+        ----------
+        t : Tri
+            An indexed triangle.
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> st = State(4, 4); t = st.add((1, 2, 1, 3, 0, 2))
+        >>> _ = st.move(t, 0, -2); st.index.box(t.id)               # not yet
+        (0.0, 2.0, 1.0, 3.0)
+        >>> st.index.update(t); st.index.box(t.id)
+        (0.0, 0.0, 1.0, 1.0)
+        """
         box, exact = self._stored(t.s)
         tid = t.id
         if box != self._boxes[tid]:
@@ -189,7 +367,25 @@ class SpatialIndex:
 
     # ------------------------------------------------------------ queries
     def shifts(self, x0: float, x1: float) -> range:
-        """The shifts j for which [x0 - j W, x1 - j W] (real units, floats) can meet a stored box."""
+        """The shifts j for which [x0 - j W, x1 - j W] can meet a stored box.
+
+        Parameters
+        ----------
+        x0, x1 : float
+            The x bounds of a query box, real units.
+
+        Returns
+        -------
+        range
+            The j to look at (empty for an empty index).
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> st = State.solid(2, 1)                     # stored boxes span x in [-1, 2], W = 2
+        >>> list(st.index.shifts(0.0, 1.0)), list(st.index.shifts(3.5, 4.0))
+        ([-1, 0, 1], [1, 2])
+        """
         if not self._boxes:
             return range(0)
         w = self._w
@@ -199,17 +395,37 @@ class SpatialIndex:
     def query(self, x0: int, y0: int, x1: int, y1: int, exclude: Tri | None = None, below: bool = False) -> list[Pair]:
         """Every ``(Tri, ox)`` whose box, shifted by ox = j W, meets the closed box [x0, x1] x [y0, y1].
 
-        The box is in the state's numbers.  With *below*, a box that starts
-        at or above y1 (touching the query box's top edge from above) is left
-        out: it cannot meet anything inside the box that moves downwards.
-        *exclude*, a triangle, is left out.
-
         When every stored box is exactly its triangle's box and float64
         holds the query's bounds exactly, the R-tree's closed-box test is
         the exact test (with *below*, the top bound is the float just
         under y1: a box starting below y1 starts at or below it), so its
         hits are taken as they are; otherwise every hit of the outward
         rounded boxes is tested exactly.
+
+        Parameters
+        ----------
+        x0, y0, x1, y1 : int
+            The query box, in the state's numbers.
+        exclude : Tri, optional
+            A triangle left out.
+        below : bool
+            Leave out a box that starts at or above y1 (touching the query
+            box's top edge from above): it cannot meet anything inside the box
+            that moves downwards.
+
+        Returns
+        -------
+        list of (Tri, int)
+            Each hit with ox, the shift of its image in the state's numbers.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> st = State.solid(2, 2)
+        >>> sorted((t.id, ox) for t, ox in st.index.query(2, 0, 2, 0))     # boxes that hold the point (2, 0)
+        [(0, 2), (1, 2), (2, 2), (3, 0)]
+        >>> sorted({t.id for t, ox in st.index.query(0, 0, 1, 1, below=True)})       # not the row above
+        [0, 1, 2, 3]
         """
         if not self._boxes:
             return []
@@ -235,8 +451,12 @@ class SpatialIndex:
                     w = self._w
                     j0 = math.ceil((fx0 - self._hi) / w)
                     j1 = math.floor((fx1 - self._lo) / w)
+                    pick = tris.__getitem__
                     if j0 == j1 == 0:  # only the stored boxes themselves can meet it: one look-up
-                        return [(tris[tid], 0) for tid in hits((fx0, fy0, fx1, fy1)) if tid != xid]
+                        ids = hits((fx0, fy0, fx1, fy1))
+                        if xid is not None and xid in ids:  # each id is stored once
+                            ids.remove(xid)
+                        return list(zip(map(pick, ids), repeat(0)))
                     W = st.Wsc
                     out: list[Pair] = []
                     for j in range(j0, j1 + 1):
@@ -245,7 +465,10 @@ class SpatialIndex:
                         if qx0 is None or qx1 is None:
                             out += self._filtered(x0, y0, x1, y1, exclude, below, j)
                         else:
-                            out += [(tris[tid], ox) for tid in hits((qx0, fy0, qx1, fy1)) if tid != xid]
+                            ids = hits((qx0, fy0, qx1, fy1))
+                            if xid is not None and xid in ids:
+                                ids.remove(xid)
+                            out += zip(map(pick, ids), repeat(ox))
                     return out
         fx0, _, fx1, _ = self._fbox(x0, y0, x1, y1)
         out = []
@@ -271,7 +494,25 @@ class SpatialIndex:
         return out
 
     def reaches_above(self, y: int) -> bool:
-        """True when the top of some indexed triangle lies strictly above *y* (state numbers)."""
+        """Whether the top of some indexed triangle lies strictly above *y*.
+
+        Parameters
+        ----------
+        y : int
+            The height, in the state's numbers.
+
+        Returns
+        -------
+        bool
+            True when some triangle reaches above *y*.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> idx = State.solid(2, 3).index
+        >>> idx.reaches_above(2), idx.reaches_above(3)
+        (True, False)
+        """
         if not self._boxes:
             return False
         if self._native and not self._rounded:
