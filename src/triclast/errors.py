@@ -59,13 +59,14 @@ class StateFormatError(TriclastError, ValueError):
     --------
     >>> import pathlib, tempfile
     >>> from triclast.io import load_state
-    >>> path = pathlib.Path(tempfile.mkdtemp()) / "state.json"
+    >>> tmp = tempfile.TemporaryDirectory(); path = pathlib.Path(tmp.name) / "state.json"
     >>> _ = path.write_text('{"format": "triclast-state", "version": 99}')
     >>> try:
     ...     load_state(path)
     ... except StateFormatError as exc:
     ...     print(str(exc).split(": ", 1)[1])
     state format version 99 is not supported (this triclast reads version 1)
+    >>> tmp.cleanup()
     """
 
 
@@ -154,13 +155,14 @@ class OutputError(TriclastError, OSError):
     >>> import pathlib, tempfile
     >>> import triclast
     >>> from triclast.io import save_state
-    >>> notes = pathlib.Path(tempfile.mkdtemp()) / "notes.txt"
+    >>> tmp = tempfile.TemporaryDirectory(); notes = pathlib.Path(tmp.name) / "notes.txt"
     >>> _ = notes.write_text("a file, not a folder")
     >>> try:
     ...     save_state(notes / "state.json", triclast.solid(2, 1))
     ... except triclast.OutputError as exc:
     ...     print(str(exc).replace(str(notes), "notes.txt"))
     cannot create the folder notes.txt: a file of that name exists
+    >>> tmp.cleanup()
     """
 
 
