@@ -42,6 +42,13 @@ FlowRow = TypedDict("FlowRow", {
 })
 FlowRow.__doc__ = """A row of :class:`BoundaryFlow`: one pass, exact Fractions in real units (d0**2).
 
+Keys: the pass's ``pass``, ``level``, ``stress``, ``fractures`` and
+``level_complete`` (R18); the four flows ``in_top_whole``,
+``in_top_fragments``, ``out_bottom_whole``, ``out_bottom_fragments``
+(areas that crossed the window's top and bottom bounds); ``solid``, the
+window's covered area after the pass, and its ``void_ratio`` (None when
+empty).
+
 Examples
 --------
 >>> list(FlowRow.__annotations__) == BoundaryFlow.HEADER
@@ -61,6 +68,10 @@ FlowLevel = TypedDict("FlowLevel", {
     "pass": int, "level": int, "stress": float | None, "solid": Fraction, "void_ratio": Fraction | None,
 })
 FlowLevel.__doc__ = """The rows of :class:`BoundaryFlow` summed over a completed level (:meth:`BoundaryFlow.by_level`).
+
+Keys: the four flows summed over the level's passes, ``passes`` (their
+number), and ``pass``, ``level``, ``stress``, ``solid`` and
+``void_ratio`` of its last pass.
 
 Examples
 --------
@@ -119,6 +130,10 @@ ReadingRow = TypedDict("ReadingRow", {
 })
 ReadingRow.__doc__ = """A row of :class:`VoidRatioReadings`: the :class:`Readings` of a level's state, with its level, pass and stress.
 
+Keys: ``level`` (None for the state before the first pass), ``pass``,
+``stress``, then ``top``, ``surface``, ``fixed``, ``moving``, ``whole``
+(exact Fractions; a reading of an empty region None).
+
 Examples
 --------
 >>> list(ReadingRow.__annotations__) == VoidRatioReadings.HEADER
@@ -131,6 +146,10 @@ SettlementRow = TypedDict("SettlementRow", {
 })
 SettlementRow.__doc__ = """A row of :class:`Settlement`: one pass (the first row, pass 0, before the first pass).
 
+Keys: ``pass``, ``level``, ``stress``, ``level_complete``, then ``top``,
+``surface``, ``centroid`` (heights, exact) and ``whole`` (the void ratio
+below the surface).
+
 Examples
 --------
 >>> list(SettlementRow.__annotations__) == Settlement.HEADER
@@ -141,6 +160,10 @@ FractureRow = TypedDict("FractureRow", {"level": int, "pass": int, "stress": flo
                                         "by_generation": dict[int, int]})
 FractureRow.__doc__ = """A row of :class:`SubsampleFractures`: one completed level.
 
+Keys: ``level``, ``pass`` (its last), ``stress``, ``fractures`` (of the
+sub-sample's triangles during the level) and ``by_generation``
+(generation r -> fractures).
+
 Examples
 --------
 >>> sorted(FractureRow.__annotations__)
@@ -150,6 +173,9 @@ Examples
 GradingRow = TypedDict("GradingRow", {"level": int | None, "pass": int, "stress": float | None,
                                       "counts": dict[int, int]})
 GradingRow.__doc__ = """A row of :class:`GradingHistory`: the sub-sample's count of each generation at a level.
+
+Keys: ``level`` (None before the first pass), ``pass``, ``stress`` and
+``counts`` (generation r -> triangles whose centroid lies in the sub-sample).
 
 Examples
 --------
