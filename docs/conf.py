@@ -196,12 +196,7 @@ def _not_validated():
 # Modules whose docstrings are being completed (issue 26): numpydoc's checks and the check for undocumented
 # objects skip them until they leave this list, one module at a time
 REFERENCE_TO_DO = (
-    "triclast.effects.fracture",
-    "triclast.effects.loads",
     "triclast.ensemble.plots",
-    "triclast.view.encode",
-    "triclast.view.paraview",
-    "triclast.view.source",
 )
 
 
