@@ -291,9 +291,9 @@ def state_from_dict(d: object, where: str = "state file", validate: bool = True)
     where : str
         The file's name, for the messages.
     validate : bool
-        Check that the triangles are the model's (R2) and that no two
-        interiors overlap (R7); False only for data triclast itself wrote
-        and vouches for.
+        Check every pair for overlapping interiors (R7); each triangle's
+        shape (R1, R2) is checked either way.  False only for a state whose
+        pairs were checked already.
 
     Returns
     -------

@@ -331,8 +331,8 @@ class BandTracker:
         Returns
         -------
         list of int
-            ``totals``, the covered area of each band in units of
-            ``1 / (2 m**2 4**S)`` (the same list object, updated in place).
+            ``totals`` itself (not a copy), the covered area of each band in
+            units of ``1 / (2 m**2 4**S)``.
 
         Examples
         --------
