@@ -95,6 +95,7 @@ class Unset(Enum):  # numpydoc ignore=PR01
     (True, 0)
     """
 
+    #: not given
     UNSET = "unset"
 
 

@@ -918,6 +918,7 @@ class Interrupts:
     True
     """
 
+    #: the signals that ask a run to stop
     SIGNALS = ("SIGINT", "SIGTERM")
 
     #: seconds a deferred stop may wait for the pass or iteration under way before the run stops at once
@@ -1053,6 +1054,7 @@ class Checkpointer(Reporter):
     [1, 2, 3]
     """
 
+    #: nothing: it writes what the caller's ``write`` takes from the simulation
     needs = ()
 
     def __init__(self, write: Callable[[Simulation], object], every: float = 60.0, interrupts: Interrupts | None = None,
@@ -1134,6 +1136,7 @@ class StopWhenAsked(Reporter):
     stopped after iteration 3
     """
 
+    #: nothing: it only reads its interrupts' request
     needs = ()
 
     def __init__(self, interrupts: Interrupts) -> None:

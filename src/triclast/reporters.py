@@ -529,6 +529,7 @@ class LayerProfile(Reporter):
     ([0, 2, 4], [Fraction(0, 1), Fraction(0, 1), Fraction(0, 1)])
     """
 
+    #: the measures this reporter asks the simulation for (:attr:`triclast.simulation.Reporter.needs`)
     needs = ("layers", "subsample")
 
     def __init__(self, n: int = 20, subsample: Subsample = (Fraction(1, 10), Fraction(6, 10)), every: int = 1) -> None:
@@ -931,8 +932,10 @@ class BoundaryFlow(Reporter):
     True
     """
 
+    #: the measures this reporter asks the simulation for (:attr:`triclast.simulation.Reporter.needs`)
     needs = ("flow",)
 
+    #: the four flows of a row, in :attr:`HEADER`'s order
     KEYS: tuple[_Flow, ...] = ("in_top_whole", "in_top_fragments", "out_bottom_whole", "out_bottom_fragments")
 
     def __init__(self, subsample: Subsample = (Fraction(1, 10), Fraction(6, 10))) -> None:
@@ -1134,6 +1137,7 @@ class BoundaryFlow(Reporter):
                 acc = None
         return out
 
+    #: the columns of :meth:`to_csv`, in order
     HEADER: list[FlowKey] = ["pass", "level", "stress", "fractures", "level_complete", *KEYS, "solid", "void_ratio"]
 
     def to_csv(self) -> str:
@@ -1142,7 +1146,7 @@ class BoundaryFlow(Reporter):
         Returns
         -------
         str
-            A header line (``HEADER``) and one line per pass; booleans
+            A header line (:attr:`HEADER`) and one line per pass; booleans
             ``true``/``false``, an empty cell for None.
 
         Examples
@@ -1210,6 +1214,7 @@ class VoidRatioReadings(Reporter):
     (0, True)
     """
 
+    #: the measures this reporter asks the simulation for (:attr:`triclast.simulation.Reporter.needs`)
     needs = ("readings",)
 
     def __init__(self, subsample: Subsample = (Fraction(1, 10), Fraction(6, 10))) -> None:
@@ -1368,6 +1373,7 @@ class VoidRatioReadings(Reporter):
         # what progress() wrote of ReadingRows (the checkpoint's hash vouches for it)
         self.rows = [cast(ReadingRow, decode_point(r)) for r in progress["rows"]]
 
+    #: the columns of :meth:`to_csv`, in order
     HEADER: list[Literal["level", "pass", "stress", "top", "surface", "fixed", "moving", "whole"]] = [
         "level", "pass", "stress", "top", "surface", "fixed", "moving", "whole"]
 
@@ -1377,7 +1383,7 @@ class VoidRatioReadings(Reporter):
         Returns
         -------
         str
-            A header line (``HEADER``) and one line per row.
+            A header line (:attr:`HEADER`) and one line per row.
 
         Examples
         --------
@@ -1421,6 +1427,7 @@ class GradingHistory(Reporter):
     ({0: 12}, True)
     """
 
+    #: the measures this reporter asks the simulation for (:attr:`triclast.simulation.Reporter.needs`)
     needs = ("grading",)
 
     def __init__(self, subsample: Subsample = (Fraction(1, 10), Fraction(6, 10))) -> None:
@@ -1606,6 +1613,7 @@ class Settlement(Reporter):
     (13, 0, True)
     """
 
+    #: the measures this reporter asks the simulation for (:attr:`triclast.simulation.Reporter.needs`)
     needs = ("settlement",)
 
     def __init__(self) -> None:
@@ -1741,6 +1749,7 @@ class Settlement(Reporter):
         # what progress() wrote of SettlementRows (the checkpoint's hash vouches for it)
         self.rows = [cast(SettlementRow, decode_point(r)) for r in progress["rows"]]
 
+    #: the columns of :meth:`to_csv`, in order
     HEADER: list[Literal["pass", "level", "stress", "level_complete", "top", "surface", "centroid", "whole"]] = [
         "pass", "level", "stress", "level_complete", "top", "surface", "centroid", "whole"]
 
@@ -1750,7 +1759,7 @@ class Settlement(Reporter):
         Returns
         -------
         str
-            A header line (``HEADER``) and one line per row.
+            A header line (:attr:`HEADER`) and one line per row.
 
         Examples
         --------
@@ -1796,6 +1805,7 @@ class SubsampleFractures(Reporter):
     (True, True)
     """
 
+    #: the measures this reporter asks the simulation for (:attr:`triclast.simulation.Reporter.needs`)
     needs = ("subsample_fractures",)
 
     def __init__(self, subsample: Subsample = (Fraction(1, 10), Fraction(6, 10))) -> None:
@@ -1983,9 +1993,11 @@ class LoadShares(Reporter):
     True
     """
 
+    #: the measures this reporter asks the simulation for (:attr:`triclast.simulation.Reporter.needs`)
     needs = ("loads",)
     #: "little load": a stress factor below a quarter of the fair share
     LITTLE = 0.25
+    #: the columns of a row and of :meth:`to_csv`, in order
     HEADER = ("pass", "level", "stress", "triangles", "fractures", "zero_load", "little_load", "fractures_zero_load",
               "fractures_little_load", "mean_factor_fractured", "max_factor")
 
@@ -2081,7 +2093,7 @@ class LoadShares(Reporter):
         self.rows = [dict(decode_point(r)) for r in progress["rows"]]
 
     def to_csv(self) -> str:
-        """CSV text, one row per pass (``HEADER``).
+        """CSV text, one row per pass (:attr:`HEADER`).
 
         Returns
         -------

@@ -78,6 +78,7 @@ class Reporter:
     (['start', 1, 2], True, False)
     """
 
+    #: the measures a reporter asks for ("layers", "subsample", "coordination", "loads", ...)
     needs: tuple[str, ...] = ()
 
     def on_start(self, sim: Simulation) -> None:
