@@ -196,7 +196,6 @@ def _not_validated():
 # Modules whose docstrings are being completed (issue 26): numpydoc's checks and the check for undocumented
 # objects skip them until they leave this list, one module at a time
 REFERENCE_TO_DO = (
-    "triclast.ensemble.plots",
 )
 
 

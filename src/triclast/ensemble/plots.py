@@ -84,8 +84,40 @@ def _fmt(v: float | None) -> str:
     return "-" if v is None else f"{v:.2f}"
 
 
+def _example_ensemble(folder: Path) -> tuple[list[Task], list[Row]]:
+    """The examples' ensemble in *folder*: the shape study's tasks on 3 x 3 samples, seeds 1 and 2, m = 3, a = 1, to 24 triangles."""
+    from triclast.ensemble.executors import SerialExecutor
+    from triclast.ensemble.run import run_ensemble
+    from triclast.scene import Scene
+
+    tasks = cal.shape_tasks(Scene(nx=3, ny=3, iterations=3), [1, 2], [3.0], [1.0], target=24, max_passes=40)
+    return tasks, run_ensemble(tasks, folder, SerialExecutor(), progress=False).rows
+
+
 def groups(tasks: Sequence[Task], rows: Sequence[Row]) -> dict[tuple[tuple[str, Value], ...], list[tuple[Task, Row]]]:
-    """{params tuple: [(task, row), ...]} over the complete tasks, in grid order."""
+    """{params tuple: [(task, row), ...]} over the complete tasks, in grid order.
+
+    Parameters
+    ----------
+    tasks : sequence of Task
+        The ensemble's tasks.
+    rows : sequence of Row
+        Their rows, in the same order.
+
+    Returns
+    -------
+    dict
+        The complete tasks with their rows, grouped by the parameters they vary (the seeds of one grid cell).
+
+    Examples
+    --------
+    >>> from triclast.ensemble.tasks import make_tasks
+    >>> from triclast.scene import Scene
+    >>> tasks = make_tasks(Scene(nx=2, ny=2), [0, 1], [("m", [2.0, 3.0])])
+    >>> g = groups(tasks, [{"status": "complete"}, {"status": "failed"}, {"status": "complete"}, {"status": "complete"}])
+    >>> {label(k): [t.seed for t, _ in v] for k, v in g.items()}
+    {'m=2': [0], 'm=3': [0, 1]}
+    """
     out: dict[tuple[tuple[str, Value], ...], list[tuple[Task, Row]]] = {}
     for t, r in zip(tasks, rows):
         if r.get("status") == "complete":
@@ -94,12 +126,54 @@ def groups(tasks: Sequence[Task], rows: Sequence[Row]) -> dict[tuple[tuple[str, 
 
 
 def label(params: Iterable[tuple[str, Value]]) -> str:
-    """A group's legend text: its parameters, or "all seeds"."""
+    """A group's legend text: its parameters, or "all seeds".
+
+    Parameters
+    ----------
+    params : iterable of (str, Value)
+        The group's parameters.
+
+    Returns
+    -------
+    str
+        ``key=value`` pairs, comma-separated (values as in task names).
+
+    Examples
+    --------
+    >>> label([("m", 3.0), ("a", 1.5)]), label([])
+    ('m=3, a=1.5', 'all seeds')
+    """
     return ", ".join(f"{k}={fmt_value(v)}" for k, v in params) or "all seeds"
 
 
 def step_curves(root: PathArg, members: Iterable[tuple[Task, Mapping[str, Any]]], key: str) -> Curves:
-    """(stress, y) step curves of the members, starting from the loose sample at the first stress."""
+    """(stress, y) step curves of the members, starting from the loose sample at the first stress.
+
+    Parameters
+    ----------
+    root : str or pathlib.Path
+        The ensemble folder.
+    members : iterable of (Task, mapping)
+        A group's tasks with their rows.
+    key : {"void_ratio", "triangles"}
+        The curve's y.
+
+    Returns
+    -------
+    Curves
+        One (stresses, values) a run with a compression: the loose sample
+        at the first pass's stress, each level point, and the last pass's
+        state when it ends no level.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     tasks, rows = _example_ensemble(Path(d))
+    ...     curves = step_curves(d, zip(tasks, rows), "triangles")
+    >>> [(ys[0], ys[-1]) for _, ys in curves], all(xs == sorted(xs) for xs, _ in curves)
+    ([(15, 24), (15, 24)], True)
+    """
     curves: Curves = []
     for t, r in members:
         pts = read_task_csv(root, t.name, "curve")
@@ -120,7 +194,37 @@ def step_curves(root: PathArg, members: Iterable[tuple[Task, Mapping[str, Any]]]
 
 def draw_band(curves: Sequence[tuple[Sequence[float], Sequence[float]]], ax: matplotlib.axes.Axes, *, log_x: bool = True,
               color: str | None = None, label: str | None = None, npts: int = 200) -> matplotlib.axes.Axes:
-    """Median line and shaded 5-95 % band of step curves (see :func:`triclast.ensemble.band`)."""
+    """Median line and shaded 5-95 % band of step curves (see :func:`triclast.ensemble.band`).
+
+    Parameters
+    ----------
+    curves : sequence of (sequence of float, sequence of float)
+        The step curves, (xs, ys), xs ascending.
+    ax : matplotlib.axes.Axes
+        Where to draw.
+    log_x : bool
+        A log x axis (and a geometric grid).
+    color : str or None
+        The colour; None: the axes' next.
+    label : str or None
+        The legend text (the run count is added); None: no legend entry.
+    npts : int
+        The grid's points.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        *ax*; nothing drawn when no curve has a positive x or none has a band (one point each).
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> fig, ax = plt.subplots()
+    >>> _ = draw_band([([1, 10], [0.3, 0.2]), ([1, 20], [0.3, 0.25])], ax, color="k", label="m=3")
+    >>> ax.get_lines()[0].get_label(), ax.get_xscale(), len(ax.collections)
+    ('m=3 (n=2)', 'log', 1)
+    >>> plt.close(fig)
+    """
     import numpy as np
 
     xs = [x for c in curves for x in c[0] if x is not None and x > 0]
@@ -142,6 +246,36 @@ def draw_band(curves: Sequence[tuple[Sequence[float], Sequence[float]]], ax: mat
 def draw_compression_bands(root: str | pathlib.Path,
                            grouped: Mapping[tuple[tuple[str, int | float | str | bool], ...], list[tuple[Task, dict[str, Any]]]],
                            ax: matplotlib.axes.Axes, key: str = "void_ratio") -> matplotlib.axes.Axes:
+    """The compression curves of each group, median and 5-95 % band over its seeds (:func:`draw_band`).
+
+    Parameters
+    ----------
+    root : str or pathlib.Path
+        The ensemble folder.
+    grouped : mapping
+        :func:`groups`'s groups.
+    ax : matplotlib.axes.Axes
+        Where to draw.
+    key : {"void_ratio", "triangles"}
+        The curve's y: the sub-sample's void ratio (R13) or the triangle count.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        *ax*, labelled, with a legend (a note instead when no run has a curve).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> import matplotlib.pyplot as plt
+    >>> fig, ax = plt.subplots()
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     tasks, rows = _example_ensemble(Path(d))
+    ...     _ = draw_compression_bands(d, groups(tasks, rows), ax, "triangles")
+    >>> [t.get_text() for t in ax.get_legend().get_texts()], ax.get_ylabel()
+    (['m=3, a=1 (n=2)'], 'triangles')
+    >>> plt.close(fig)
+    """
     import matplotlib.pyplot as plt
 
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
@@ -162,6 +296,35 @@ def draw_compression_bands(root: str | pathlib.Path,
 def draw_grading_bands(root: str | pathlib.Path,
                        grouped: Mapping[tuple[tuple[str, int | float | str | bool], ...], list[tuple[Task, dict[str, Any]]]],
                        ax: matplotlib.axes.Axes) -> matplotlib.axes.Axes:
+    """The final grading of the sub-sample of each group: percent finer by number against size, median and 5-95 % band.
+
+    Parameters
+    ----------
+    root : str or pathlib.Path
+        The ensemble folder.
+    grouped : mapping
+        :func:`groups`'s groups.
+    ax : matplotlib.axes.Axes
+        Where to draw.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        *ax*, sizes (d0) on a log scale.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> import matplotlib.pyplot as plt
+    >>> fig, ax = plt.subplots()
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     tasks, rows = _example_ensemble(Path(d))
+    ...     _ = draw_grading_bands(d, groups(tasks, rows), ax)
+    >>> line = ax.get_lines()[0]
+    >>> float(line.get_xdata()[0]), float(line.get_ydata()[0])   # every triangle is of size <= d0
+    (1.0, 100.0)
+    >>> plt.close(fig)
+    """
     import matplotlib.pyplot as plt
     import numpy as np
 
@@ -189,12 +352,41 @@ def draw_grading_bands(root: str | pathlib.Path,
     return ax
 
 
+#: the measures of the headline spread, with their panels' titles
 HEADLINE = (("triangles", "final triangles"), ("passes", "passes"), ("void_ratio", "final void ratio"),
             ("fractal_dimension", "fractal dimension"))
 
 
 def draw_headline_spread(grouped: Mapping[tuple[tuple[str, int | float | str | bool], ...], list[tuple[Task, dict[str, Any]]]],
                          axes: Iterable[matplotlib.axes.Axes]) -> Iterable[matplotlib.axes.Axes]:
+    """The spread over seeds of each headline measure (``HEADLINE``), one box a group, one panel a measure.
+
+    Parameters
+    ----------
+    grouped : mapping
+        :func:`groups`'s groups.
+    axes : iterable of matplotlib.axes.Axes
+        One a measure: final triangles, passes, final void ratio, fractal dimension.
+
+    Returns
+    -------
+    iterable of matplotlib.axes.Axes
+        *axes*: a box (quartiles, whiskers 5-95 %) and the runs as dots.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from triclast.ensemble.tasks import make_tasks
+    >>> from triclast.scene import Scene
+    >>> tasks = make_tasks(Scene(nx=2, ny=2), [0, 1])
+    >>> rows = [{"status": "complete", "triangles": n, "passes": 9, "void_ratio": 0.2, "fractal_dimension": None}
+    ...         for n in (20, 24)]
+    >>> fig, axes = plt.subplots(1, 4)
+    >>> panels = draw_headline_spread(groups(tasks, rows), axes)
+    >>> [ax.get_title() for ax in panels], [t.get_text() for t in axes[0].get_xticklabels()]
+    (['final triangles', 'passes', 'final void ratio', 'fractal dimension'], ['all seeds'])
+    >>> plt.close(fig)
+    """
     for ax, (key, title) in zip(axes, HEADLINE):
         data: list[list[float]] = []
         names: list[str] = []
@@ -213,8 +405,27 @@ def draw_headline_spread(grouped: Mapping[tuple[tuple[str, int | float | str | b
     return axes
 
 
-def plot_ensemble(root: PathArg, tasks: Sequence[Task], rows: Sequence[Row]) -> list[Path]:
-    """Write DIR/plots/{compression,triangles,grading,headline}.{pdf,png} and ensemble.md; returns the PNGs' paths."""
+def plot_ensemble(root: PathArg, tasks: Sequence[Task], rows: Sequence[Row]) -> list[Path]:  # numpydoc ignore=EX01
+    """Write DIR/plots/{compression,triangles,grading,headline}.{pdf,png} and ensemble.md; returns the PNGs' paths.
+
+    The compression and triangle figures only when some run compressed.
+    (No example: its four figures at print quality take seconds;
+    tests/test_ensemble.py draws them through ``triclast ensemble``.)
+
+    Parameters
+    ----------
+    root : str or pathlib.Path
+        The ensemble folder (the figures go in its ``plots``).
+    tasks : sequence of Task
+        The ensemble's tasks.
+    rows : sequence of Row
+        Their rows.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The PNGs written; empty when no task is complete.
+    """
     import matplotlib
 
     matplotlib.use("Agg")
@@ -254,7 +465,35 @@ def _plot_ensemble(root: Path,
 
 def draw_reading_map(table: Iterable[Mapping[str, Any]], reading: str, ax: matplotlib.axes.Axes,
                      target_iterations: int = cal.TARGET_ITERATIONS) -> matplotlib.image.AxesImage:
-    """log10(median I / target) over the (m, a) grid for one reading; cells annotated with I."""
+    """log10(median I / target) over the (m, a) grid for one reading; cells annotated with I.
+
+    Parameters
+    ----------
+    table : iterable of mapping
+        The calibration's table (:func:`triclast.ensemble.calibrate.summarise`).
+    reading : str
+        One of :data:`triclast.ensemble.calibrate.READINGS`.
+    ax : matplotlib.axes.Axes
+        Where to draw.
+    target_iterations : int
+        The paper's 1193 (white on the map).
+
+    Returns
+    -------
+    matplotlib.image.AxesImage
+        The map (for a colour bar); a ``>`` marks a lower bound.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> table = [{"m": m, "a": 1.0, "reading": "pass", "I_median": i, "lower_bound": lb}
+    ...          for m, i, lb in ((2.0, 1193.0, False), (3.0, 2386.0, True))]
+    >>> fig, ax = plt.subplots()
+    >>> im = draw_reading_map(table, "pass", ax)
+    >>> [t.get_text() for t in ax.texts], [round(float(v), 3) for v in im.get_array().ravel()]
+    (['1193', '>2386'], [0.0, 0.301])
+    >>> plt.close(fig)
+    """
     import numpy as np
 
     rows = [r for r in table if r["reading"] == reading]
@@ -283,7 +522,29 @@ def draw_reading_map(table: Iterable[Mapping[str, Any]], reading: str, ax: matpl
 
 
 def relative_curves(root: PathArg, members: Iterable[tuple[Task, Mapping[str, Any]]]) -> tuple[Curves, Curves]:
-    """Per run, (s / s_first, e - e0) and (triangles, e - e0) step curves from its level points."""
+    """Per run, (s / s_first, e - e0) and (triangles, e - e0) step curves from its level points.
+
+    Parameters
+    ----------
+    root : str or pathlib.Path
+        The ensemble folder.
+    members : iterable of (Task, mapping)
+        A group's tasks with their rows.
+
+    Returns
+    -------
+    (Curves, Curves)
+        Against the stress relative to the first pass's, and against the triangle count; each from (1 or the initial count, 0).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     tasks, rows = _example_ensemble(Path(d))
+    ...     by_stress, by_count = relative_curves(d, zip(tasks, rows))
+    >>> [(xs[0], ys[0]) for xs, ys in by_stress], [xs[0] for xs, _ in by_count]
+    ([(1.0, 0.0), (1.0, 0.0)], [15, 15])
+    """
     by_stress: Curves = []
     by_count: Curves = []
     for t, r in members:
@@ -299,12 +560,33 @@ def relative_curves(root: PathArg, members: Iterable[tuple[Task, Mapping[str, An
 
 def plot_calibration(root: PathArg, tasks: Sequence[Task], rows: Sequence[Row], study: cal.Study,
                      target_iterations: int = cal.TARGET_ITERATIONS,
-                     picks: Sequence[tuple[float, float]] | None = None) -> list[Path]:
+                     picks: Sequence[tuple[float, float]] | None = None) -> list[Path]:  # numpydoc ignore=EX01
     """calibration (one map per reading) and calibration_curves (the closest combinations), PDF and PNG; calibration.md.
 
     *picks*: the (m, a) of the curves (default: the closest of the readings
     pass, init+pass and init+level, then m = a = 3 and m = 2, a = 0).
-    Returns the PNGs' paths.
+    (No example: its figures at print quality take seconds;
+    tests/test_ensemble_calibrate.py draws them through ``triclast calibrate``.)
+
+    Parameters
+    ----------
+    root : str or pathlib.Path
+        The study's folder.
+    tasks : sequence of Task
+        Its tasks.
+    rows : sequence of Row
+        Their rows.
+    study : triclast.ensemble.calibrate.Study
+        The study's runs and table.
+    target_iterations : int
+        The paper's 1193.
+    picks : sequence of (float, float) or None
+        The (m, a) whose curves are drawn.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The two PNGs.
     """
     import matplotlib
 
@@ -383,7 +665,31 @@ def _plot_calibration(root: Path, tasks: Sequence[Task], rows: Sequence[Row], st
 
 
 def reading_curves(root: PathArg, members: Iterable[tuple[Task, Mapping[str, Any]]], reading: str) -> Curves:
-    """Per run, the step curve (stress / stress of the first pass, e - e0) of one reading of the void ratio."""
+    """Per run, the step curve (stress / stress of the first pass, e - e0) of one reading of the void ratio.
+
+    Parameters
+    ----------
+    root : str or pathlib.Path
+        The ensemble folder (its tasks recorded the ``readings``).
+    members : iterable of (Task, mapping)
+        A group's tasks with their rows.
+    reading : str
+        One of :data:`triclast.ensemble.calibrate.SHAPE_READINGS`.
+
+    Returns
+    -------
+    Curves
+        One a run, from (1, 0).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     tasks, rows = _example_ensemble(Path(d))
+    ...     curves = reading_curves(d, zip(tasks, rows), "whole")
+    >>> len(curves), [(xs[0], ys[0]) for xs, ys in curves]
+    (2, [(1.0, 0.0), (1.0, 0.0)])
+    """
     out: Curves = []
     for t, _ in members:
         rows = read_task_csv(root, t.name, "readings")
@@ -397,7 +703,23 @@ def reading_curves(root: PathArg, members: Iterable[tuple[Task, Mapping[str, Any
 
 
 def normalised(curves: Iterable[tuple[Sequence[float], Sequence[float]]]) -> list[tuple[list[float], Sequence[float]]]:
-    """The curves with x rescaled to the position in each run's own log-stress range (0 at its first pass, 1 at its end)."""
+    """The curves with x rescaled to the position in each run's own log-stress range (0 at its first pass, 1 at its end).
+
+    Parameters
+    ----------
+    curves : iterable of (sequence of float, sequence of float)
+        Step curves with positive, ascending xs.
+
+    Returns
+    -------
+    list of (list of float, sequence of float)
+        The curves with a range, their ys unchanged; a curve of one point or no range is left out.
+
+    Examples
+    --------
+    >>> normalised([([1.0, 10.0, 100.0], [0, -1, -2]), ([2.0], [0])])
+    [([0.0, 0.5, 1.0], [0, -1, -2])]
+    """
     out: list[tuple[list[float], Sequence[float]]] = []
     for xs, ys in curves:
         if len(xs) < 2 or xs[-1] <= xs[0]:
@@ -408,7 +730,29 @@ def normalised(curves: Iterable[tuple[Sequence[float], Sequence[float]]]) -> lis
 
 
 def flow_curves(root: PathArg, members: Iterable[tuple[Task, Mapping[str, Any]]]) -> tuple[Curves, Curves]:
-    """Per run, cumulative solid area in at the top and out at the bottom (d0^2) against stress / first stress."""
+    """Per run, cumulative solid area in at the top and out at the bottom (d0^2) against stress / first stress.
+
+    Parameters
+    ----------
+    root : str or pathlib.Path
+        The ensemble folder (its tasks recorded the ``flow``).
+    members : iterable of (Task, mapping)
+        A group's tasks with their rows.
+
+    Returns
+    -------
+    (Curves, Curves)
+        The inflow and the outflow, each from (1, 0), never falling.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     tasks, rows = _example_ensemble(Path(d))
+    ...     ins, outs = flow_curves(d, zip(tasks, rows))
+    >>> len(ins), all(ys == sorted(ys) for _, ys in ins + outs)
+    (2, True)
+    """
     ins: Curves = []
     outs: Curves = []
     for t, _ in members:
@@ -509,6 +853,26 @@ def draw_shape_maps(table: Sequence[Mapping[str, Any]]) -> matplotlib.figure.Fig
     *table* is the study's table (``shape.csv``: one row per m, a and
     reading, with ``early_median`` and ``fall_median``); a page's width
     (7.2 in), each cell annotated with its value.
+
+    Parameters
+    ----------
+    table : sequence of mapping
+        The shape study's table (:func:`triclast.ensemble.calibrate.summarise_shape`).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two rows of maps (early share, fall), one column a reading, each with its colour bar.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> table = [{"m": 3.0, "a": a, "reading": k, "early_median": 0.75, "fall_median": 0.02}
+    ...          for a in (1.0, 3.0) for k in cal.SHAPE_READINGS]
+    >>> fig = draw_shape_maps(table)
+    >>> len(fig.axes), fig.axes[0].texts[0].get_text()   # six maps, six colour bars
+    (12, '0.75')
+    >>> plt.close(fig)
     """
     import textwrap
 
@@ -548,10 +912,28 @@ def draw_shape_maps(table: Sequence[Mapping[str, Any]]) -> matplotlib.figure.Fig
     return fig
 
 
-def plot_shape(root: PathArg, tasks: Sequence[Task], rows: Sequence[Row], table: Sequence[Mapping[str, Any]]) -> list[Path]:
+def plot_shape(root: PathArg, tasks: Sequence[Task], rows: Sequence[Row],  # numpydoc ignore=EX01
+               table: Sequence[Mapping[str, Any]]) -> list[Path]:
     """plots/shape_map, plots/shape_curves_<reading> (one per reading) and plots/shape_flow, PDF and PNG; shape.md.
 
-    Returns the PNGs' paths.
+    (No example: its six figures at print quality take seconds;
+    tests/test_shape_figures.py draws them through ``triclast calibrate --study shape`` on a 2 x 2 study.)
+
+    Parameters
+    ----------
+    root : str or pathlib.Path
+        The study's folder.
+    tasks : sequence of Task
+        Its tasks (:func:`triclast.ensemble.calibrate.shape_tasks`).
+    rows : sequence of Row
+        Their rows.
+    table : sequence of mapping
+        The study's table (:func:`triclast.ensemble.calibrate.summarise_shape`).
+
+    Returns
+    -------
+    list of pathlib.Path
+        The PNGs' paths.
     """
     import matplotlib
 
@@ -673,7 +1055,33 @@ def _plot_shape(root: Path, tasks: Sequence[Task], rows: Sequence[Row], table: S
 # ------------------------------------------------------- figure-9 studies
 def yield_curves(root: PathArg, members: Iterable[tuple[Task, Mapping[str, Any]]], reading: str = "fixed",
                  share: int = 5) -> Curves:
-    """Per complete run, e - e(σ_y) against σ/σ_y (σ_y: *share* % of the initial triangles broken) of *reading*."""
+    """Per complete run, e - e(σ_y) against σ/σ_y (σ_y: *share* % of the initial triangles broken) of *reading*.
+
+    Parameters
+    ----------
+    root : str or pathlib.Path
+        The ensemble folder (its tasks recorded the ``readings``).
+    members : iterable of (Task, mapping)
+        Tasks with their rows.
+    reading : str
+        One of :data:`triclast.ensemble.calibrate.SHAPE_READINGS`.
+    share : int
+        The yield rule, percent of the initial triangles broken (:func:`triclast.measures.yield_point`).
+
+    Returns
+    -------
+    Curves
+        One a run that reaches the yield, from (1, 0).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     tasks, rows = _example_ensemble(Path(d))
+    ...     curves = yield_curves(d, zip(tasks, rows))
+    >>> [(xs[0], ys[0]) for xs, ys in curves]
+    [(1.0, 0.0), (1.0, 0.0)]
+    """
     from fractions import Fraction
 
     from triclast.measures import yield_point
@@ -704,12 +1112,39 @@ STUDY_PANELS = (("early_y5", "early share from yield (5 %)"), ("early", "early s
 
 def plot_study(root: PathArg, name: str, tasks: Sequence[Task], rows: Sequence[Row], runs: Sequence[Mapping[str, Any]],
                table: Sequence[Mapping[str, Any]], by: str, axis_label: str,
-               correlations: Sequence[Mapping[str, Any]] = ()) -> list[Path]:
+               correlations: Sequence[Mapping[str, Any]] = ()) -> list[Path]:  # numpydoc ignore=EX01
     """plots/<name>_curves, plots/<name>_measures and plots/<name>_e0 (PDF and PNG) of a size or looseness study; <name>.md.
 
     *by*: the column the study varies (``nx`` or ``iterations``); runs that
-    differ in further parameters are drawn as further groups.  Returns the
-    PNGs' paths.
+    differ in further parameters are drawn as further groups.
+    (No example: its figures at print quality take seconds;
+    tests/test_study.py draws them through ``triclast study``.)
+
+    Parameters
+    ----------
+    root : str or pathlib.Path
+        The study's folder.
+    name : str
+        The study (``size``, ``looseness``): the files' prefix.
+    tasks : sequence of Task
+        Its tasks.
+    rows : sequence of Row
+        Their rows.
+    runs : sequence of mapping
+        The runs' measures (:func:`triclast.ensemble.study.analyse`).
+    table : sequence of mapping
+        The study's table (:func:`triclast.ensemble.study.summarise`).
+    by : str
+        The column the study varies.
+    axis_label : str
+        Its axis label.
+    correlations : sequence of mapping
+        Rank correlations to print beside the measures (:func:`triclast.ensemble.study.rank_correlations`).
+
+    Returns
+    -------
+    list of pathlib.Path
+        The PNGs' paths.
     """
     import matplotlib
 
