@@ -4,7 +4,7 @@ They are drawn on a :class:`matplotlib.figure.Figure` with the Agg
 canvas, never through :mod:`matplotlib.pyplot`: pyplot's figure manager
 is of no use to a file.  Each picture is one
 :class:`~matplotlib.collections.PolyCollection` (:func:`triclast.plot.draw_sample`),
-drawn once for all its files, its crop measured once (:func:`triclast.plot.render_all`).
+drawn once for all its files, its crop measured once (``triclast.plot.render_all``).
 The same state gives the same PNG bytes.
 
 A short run's pictures cost more than its iterations: importing
@@ -382,6 +382,14 @@ class Painter:
         ----------
         state : State
             The loose sample, exact (:meth:`triclast.state.State.exact`).
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> with Painter(State.solid(2, 2), [], fork=False) as painter:   # no format: nothing to draw, at once
+        ...     painter.send(State.solid(2, 1))
+        ...     painter.files()                                          # without send, a PictureError
+        []
         """
         if self._to_child is None:
             self._state = state
@@ -400,11 +408,21 @@ class Painter:
         Returns
         -------
         list of (str, bytes)
+            Each file's name (:attr:`names`) and bytes.
 
         Raises
         ------
         PictureError
-            The child failed or was killed: one line saying why.
+            The child failed or was killed, or no state was sent: one line saying why.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> with Painter(State.solid(2, 2), ["png"], fork=False) as painter:
+        ...     painter.files()
+        Traceback (most recent call last):
+        ...
+        triclast.errors.PictureError: the pictures were asked for before the run's state was given (Painter.send)
         """
         if self.pid is None:
             if self._state is None:
@@ -442,7 +460,15 @@ class Painter:
         return os.waitstatus_to_exitcode(status)
 
     def stop(self) -> None:
-        """End a child still drawing (an interrupted or failed run) and wait for it; nothing if none runs."""
+        """End a child still drawing (an interrupted or failed run) and wait for it; nothing if none runs.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> painter = Painter(State.solid(2, 2), ["png"], fork=False)
+        >>> painter.stop(); painter.pid is None
+        True
+        """
         if self.pid is not None:
             try:
                 os.kill(self.pid, signal.SIGKILL)  # it writes nothing: there is nothing for it to finish
