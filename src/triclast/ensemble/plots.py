@@ -1131,15 +1131,15 @@ def plot_study(root: PathArg, name: str, tasks: Sequence[Task], rows: Sequence[R
     rows : sequence of Row
         Their rows.
     runs : sequence of mapping
-        The runs' measures (:func:`triclast.ensemble.study.analyse`).
+        The runs' measures (``triclast.ensemble.study.analyse``).
     table : sequence of mapping
-        The study's table (:func:`triclast.ensemble.study.summarise`).
+        The study's table (``triclast.ensemble.study.summarise``).
     by : str
         The column the study varies.
     axis_label : str
         Its axis label.
     correlations : sequence of mapping
-        Rank correlations to print beside the measures (:func:`triclast.ensemble.study.rank_correlations`).
+        Rank correlations to print beside the measures (``triclast.ensemble.study.rank_correlations``).
 
     Returns
     -------
