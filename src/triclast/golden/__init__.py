@@ -32,10 +32,10 @@ Examples
 --------
 >>> import tempfile, pathlib
 >>> from triclast.scene import Scene
->>> out = pathlib.Path(tempfile.mkdtemp()) / "g"
 >>> sc = Scene(nx=3, ny=3, iterations=4, seed=2, fracture=False)
->>> man = generate(sc, out)
->>> g = load(out)
+>>> with tempfile.TemporaryDirectory() as d:
+...     man = generate(sc, pathlib.Path(d) / "g")
+...     g = load(pathlib.Path(d) / "g")
 >>> g.scene.nx, g.seed, len(g.draws) == g.run["draws"], g.events[0]["k"]
 (3, 2, True, 'remove')
 >>> int(g.draws.b[0]) == g.stream().bits("remove", None)   # the PCG64 state replays the tape

@@ -37,10 +37,11 @@ Examples
 >>> from triclast.scene import Scene
 >>> from triclast import golden
 >>> from triclast.golden.check import compare, load_candidate
->>> tmp = pathlib.Path(tempfile.mkdtemp())
->>> _ = golden.generate(Scene(nx=3, ny=3, iterations=5, seed=1, fracture=False), tmp / "g")
->>> (tmp / "c").mkdir(); _ = shutil.copy(tmp / "g" / "events.jsonl", tmp / "c")
->>> rep = compare(golden.load(tmp / "g"), load_candidate(tmp / "c"))
+>>> with tempfile.TemporaryDirectory() as d:
+...     tmp = pathlib.Path(d)
+...     _ = golden.generate(Scene(nx=3, ny=3, iterations=5, seed=1, fracture=False), tmp / "g")
+...     (tmp / "c").mkdir(); _ = shutil.copy(tmp / "g" / "events.jsonl", tmp / "c")
+...     rep = compare(golden.load(tmp / "g"), load_candidate(tmp / "c"))
 >>> rep.status, rep.compared
 ('agree', ['events'])
 """
