@@ -145,8 +145,8 @@ MUTANTS: list[tuple[str, str, str, str, str | None]] = [
     # --- the grid
     ("ok-grid-unchecked", "a drop of a certified sweep taken without its grid check",
      "            if w.is_integer():\n                return int(w), bid", "            return int(w), bid",
-     "a certified drop is twice a difference of two supports, each a multiple of 2**-S held exactly, so "
-     "v * 2**S is always an integer: the check never fails there"),
+     "a certified drop is a difference of two supports (one of them shifted by the image's ox), doubled or not,"
+     " each a multiple of 2**-S held exactly, so v * 2**S is always an integer: the check never fails there"),
     ("offgrid-gives-up", "a certified drop off the grid taken as no contact (not the exact sweep)",
      "            except _OffGrid:\n                return EXACT.first_contact(state, t, d, cands.pairs)",
      "            except _OffGrid:\n                return None, None",
