@@ -72,6 +72,8 @@ SHOWN = 4
         def for_module(name):
             return Analyzer()
 
+        annotations: dict = {}
+
         def find_attr_docs(self):
             return {("", "SHOWN"): ["documented by its doc comment"]}
 
@@ -81,6 +83,63 @@ SHOWN = 4
     found = set(xref.undocumented({"triclast_fake": False}))
     assert found == {("triclast_fake.bare", "function"), ("triclast_fake.Thing.method", "method"),
                      ("triclast_fake.Thing.size", "property"), ("triclast_fake.LIMIT", "constant")}
+
+
+def test_a_field_is_documented_by_its_class_attributes_section_or_a_doc_comment(monkeypatch):
+    mod = types.ModuleType("triclast_fake")
+    exec('''
+from typing import NamedTuple, TypedDict
+
+__all__ = ["Row", "Pair"]
+
+class Row(TypedDict):
+    """A row.
+
+    Attributes
+    ----------
+    width, height : int
+        Documented together.
+    """
+
+    width: int
+    height: int
+    depth: int
+    shown: int
+
+class Pair(NamedTuple):
+    """A pair.
+
+    Parameters
+    ----------
+    first : int
+        A constructor's parameter.
+    """
+
+    first: int
+    second: int
+''', mod.__dict__)
+    mod.__file__ = "triclast_fake.py"
+    monkeypatch.setitem(sys.modules, "triclast_fake", mod)
+    monkeypatch.setattr(xref.inspect, "getsource", lambda m: "")
+
+    class Analyzer:
+        @staticmethod
+        def for_module(name):
+            return Analyzer()
+
+        annotations = {("Pair", "total"): "int"}  # self.total: int = ... in a method: an instance attribute
+
+        def find_attr_docs(self):
+            return {("Row", "shown"): ["documented by its doc comment"]}
+
+    import sphinx.pycode
+
+    monkeypatch.setattr(sphinx.pycode, "ModuleAnalyzer", Analyzer)
+    assert set(xref.undocumented({"triclast_fake": False})) == {
+        ("triclast_fake.Row.depth", "attribute"), ("triclast_fake.Pair.second", "attribute"),
+        ("triclast_fake.Pair.total", "attribute")}
+    monkeypatch.setattr(xref, "ATTRIBUTES_TO_DO", ("triclast_fake",))  # a module whose fields are not checked yet
+    assert xref.undocumented({"triclast_fake": False}) == []
 
 
 def test_the_reference_lists_its_modules():

@@ -368,9 +368,14 @@ def load_type_checking_names(app=None):
                             mod.__dict__.setdefault(name, value)
 
 
-#: a class's attributes (dataclass, NamedTuple and TypedDict fields) are not checked yet: many are the keys of a
-#: file format that docs/formats.md documents
-CHECK_ATTRIBUTES = False
+#: modules whose classes' attributes (dataclass, NamedTuple and TypedDict fields) are not checked yet (issue 26:
+#: their fields are being documented); every other module's are
+ATTRIBUTES_TO_DO = (
+    "triclast.effects.base", "triclast.effects.falling", "triclast.effects.fracture", "triclast.effects.loads",
+    "triclast.effects.ramp", "triclast.effects.removal", "triclast.effects.replenish", "triclast.golden.check",
+    "triclast.golden.ensemble_check", "triclast.golden.format", "triclast.kernel.exact", "triclast.kernel.modes",
+    "triclast.kernel.shapely_kernel", "triclast.paper.explicit", "triclast.view.paraview",
+)
 
 
 def reference_modules(srcdir):
@@ -404,9 +409,10 @@ def undocumented(modules):
 
     Functions, classes, methods and properties need a docstring; a module's
     constants a doc comment (``#:``) or a docstring after them; a class's
-    attributes (dataclass and NamedTuple fields, annotated or assigned class
-    attributes) a doc comment or an entry in the class's ``Attributes`` (or
-    ``Parameters``) section.  Names autodoc leaves out (private ones, and
+    attributes (dataclass, NamedTuple and TypedDict fields, annotated or
+    assigned class attributes, instance attributes annotated in its methods)
+    a doc comment or an entry in the class's ``Attributes`` (or
+    ``Parameters``) section, except in the modules of :data:`ATTRIBUTES_TO_DO`.  Names autodoc leaves out (private ones, and
     what a module imports) are left out here too.
     """
     from sphinx.pycode import ModuleAnalyzer
@@ -415,9 +421,11 @@ def undocumented(modules):
     for modname, ignore_all in modules.items():
         mod = importlib.import_module(modname)
         try:
-            attr_docs = ModuleAnalyzer.for_module(modname).find_attr_docs()
+            analyzer = ModuleAnalyzer.for_module(modname)
+            attr_docs = analyzer.find_attr_docs()
+            annotated = set(analyzer.annotations)
         except Exception:
-            attr_docs = {}
+            attr_docs, annotated = {}, set()
         public = getattr(mod, "__all__", None)
         if public is None or ignore_all:
             public = [n for n in vars(mod) if not n.startswith("_")]
@@ -431,17 +439,20 @@ def undocumented(modules):
                 if not inspect.getdoc(obj) or (inspect.isclass(obj) and obj.__doc__ is None):
                     out.append((f"{modname}.{name}", "class" if inspect.isclass(obj) else "function"))
                 if inspect.isclass(obj):
-                    out.extend(_undocumented_members(modname, name, obj, attr_docs))
+                    instance = [k for c, k in annotated if c == name]
+                    out.extend(_undocumented_members(modname, name, obj, attr_docs, instance))
             elif ("", name) not in attr_docs and re.search(rf"^{re.escape(name)}\s*(:[^=\n]*)?=",
                                                            inspect.getsource(mod), re.M):
                 out.append((f"{modname}.{name}", "constant"))  # assigned here (a re-export is checked at home)
     return out
 
 
-def _undocumented_members(modname, clsname, cls, attr_docs):
+def _undocumented_members(modname, clsname, cls, attr_docs, instance=()):
     fields = _attribute_names(cls.__doc__)
     members = {k: v for k, v in vars(cls).items() if not k.startswith("_")}
-    for k in getattr(cls, "__annotations__", {}):
+    # the instance attributes annotated in its methods (``self.rows: list[Row] = []``) too: autodoc adds them to
+    # the class's __annotations__ as it documents the module, so the answer must not depend on the build's order
+    for k in [*getattr(cls, "__annotations__", {}), *instance]:
         if not k.startswith("_"):
             members.setdefault(k, None)
     for k in getattr(cls, "_fields", ()):  # a NamedTuple's fields
@@ -454,7 +465,7 @@ def _undocumented_members(modname, clsname, cls, attr_docs):
             # inherited docstrings count, as autodoc shows them (a subclass's override of a documented method)
             if not (v.__doc__ or "").strip() and not _inherited_doc(cls, k):
                 yield name, "property" if isinstance(v, property) else "method"
-        elif inspect.isclass(v) or not CHECK_ATTRIBUTES:
+        elif inspect.isclass(v) or modname in ATTRIBUTES_TO_DO:
             continue
         elif k not in fields and (clsname, k) not in attr_docs:
             yield name, "attribute"

@@ -59,6 +59,14 @@ NormalMoveEvent: TypeAlias = "tuple[str, int, int, Fraction]"
 class Invariants(TypedDict):
     """Broken invariants left in a state (:func:`invariants`): overlapping pairs and triangles that could still fall.
 
+    Attributes
+    ----------
+    overlaps : int
+        The pairs of triangles whose interiors overlap (periodic images
+        included), counted exactly.
+    unstable : int
+        The triangles that could still fall in some direction (R7, R11).
+
     Examples
     --------
     >>> invariants(State.solid(2, 2)) == Invariants(overlaps=0, unstable=0)
@@ -71,6 +79,24 @@ class Invariants(TypedDict):
 
 class Comparison(TypedDict):
     """The divergence metrics of :func:`compare_runs` (``dc`` only when asked for).
+
+    Attributes
+    ----------
+    first : int or None
+        The index of the first event where the run departs from the
+        reference (:func:`first_divergence`); None when the logs are identical.
+    events : int
+        The number of events in the run's log.
+    same_hash : bool
+        Whether the two final states have the same canonical hash (R20).
+    de : float
+        The run's sub-sample void ratio (R13) minus the reference's
+        (:func:`void_ratio_difference`).
+    overlaps, unstable : int
+        The broken invariants left in the run's final state (:class:`Invariants`).
+    dc : float, optional
+        The run's mean coordination number (R15) minus the reference's, both
+        counted exactly on the exported states; only with ``coordination=True``.
 
     Examples
     --------
@@ -91,6 +117,17 @@ class Comparison(TypedDict):
 
 class KernelSummary(TypedDict):
     """What a run records of its kernel (:meth:`~triclast.kernel.protocol.Kernel.summary`).
+
+    Attributes
+    ----------
+    mode : str
+        The accuracy mode's name (``"exact"``, ``"shapely"``, ...).
+    setting : dict
+        The mode's parameters (empty when it has none).
+    decisions, fallbacks : dict of str to int, optional
+        The Shapely kernel's counts by kind: the decisions it made, and those
+        it handed to exact arithmetic because float64 could not decide them
+        (:meth:`~triclast.kernel.shapely_kernel.ShapelyKernel.counts`).
 
     Examples
     --------

@@ -87,6 +87,41 @@ class CheckpointDict(TypedDict):
 
     ``sha256`` is there once written (:func:`save`); ``path``, the file it
     was read from, only in what :func:`load` returns (it is not hashed).
+    Every other key is the checkpoint file's key of that name:
+    :doc:`/formats` ("Checkpoints") says what each holds.
+
+    Attributes
+    ----------
+    format : str
+        :data:`FORMAT`, ``"triclast-checkpoint"``.
+    version : int
+        :data:`VERSION`, the checkpoint format's version.
+    command : str
+        The command that wrote it, ``"paper"`` or ``"init"``.
+    scene : dict
+        The run's scene, :meth:`~triclast.scene.Scene.to_dict`.
+    options : dict
+        The command's own options.
+    stages : dict
+        The results of the run's finished stages.
+    iteration : int
+        The initialisation iterations done.
+    state : StateDict
+        The state between two passes, with its stream's position.
+    fracture : FractureProgress or None
+        The compression's progress; None without a fracture effect.
+    written : str
+        When it was written, local time, ``%Y-%m-%dT%H:%M:%S%z``.
+    kernel : dict, optional
+        The geometry kernel's summary so far
+        (:meth:`~triclast.kernel.protocol.Kernel.summary`).
+    next_draw : int or None, optional
+        The 53-bit value the stream draws next (None for a scripted stream):
+        :func:`check_meaning` checks it against the state's ``rng``.
+    sha256 : str, optional
+        SHA-256 of the body without ``sha256`` and ``path`` (:func:`body_hash`).
+    path : str, optional
+        The file it was read from, in what :func:`load` returns only.
 
     Examples
     --------
@@ -468,6 +503,13 @@ def resume_simulation(checkpoint: CheckpointDict, scene: Scene, reporters: Seque
 
 class JournalPosition(TypedDict):
     r"""How much of a :class:`Journal` a checkpoint covers: its length in bytes and the SHA-256 of those bytes.
+
+    Attributes
+    ----------
+    bytes : int
+        The journal's length so far, in bytes.
+    sha256 : str
+        The SHA-256 of those bytes, lowercase hex.
 
     Examples
     --------

@@ -165,12 +165,14 @@ class ImplicitModel:
         self.tris: dict[int, Entry] = {}
         self.next_id = 0
         self.ramp = Ramp()
+        #: the summary of every pass so far, in order (:meth:`run_pass`)
         self.history: list[PassSummary] = []
         for j in range(ny):
             for i in range(nx):
                 for c in square_halves(i, j, pattern):
                     self.tris[self.next_id] = [0, c, (i, j)]
                     self.next_id += 1
+        #: id -> the ids of the triangles it shares a piece of edge of positive length with (R19): C is its size
         self.adj: dict[int, set[int]] = {tid: set() for tid in self.tris}
         self._initial_contacts()
 

@@ -83,7 +83,16 @@ _T = TypeVar("_T")
 class Pcg64Dict(TypedDict):
     """The ``pcg64`` entry of a state file's ``rng``: the bit generator's initial 128-bit state and increment, decimal strings.
 
-    Decimal strings, so that no JSON reader rounds them (R14).
+    Decimal strings, so that no JSON reader rounds them (R14).  Keys of a
+    state file's ``rng`` entry (:doc:`/formats`, "The random stream").
+
+    Attributes
+    ----------
+    state : str
+        The PCG64 state before the stream's first draw, a 128-bit integer in
+        decimal.
+    inc : str
+        The PCG64 increment, an odd 128-bit integer in decimal.
 
     Examples
     --------
@@ -98,6 +107,16 @@ class Pcg64Dict(TypedDict):
 
 class RngDict(TypedDict):
     """A state file's ``rng`` entry: the stream's initial state and the number of draws taken (R14).
+
+    Keys of a state file (:doc:`/formats`, "State files").
+
+    Attributes
+    ----------
+    pcg64 : Pcg64Dict
+        The bit generator's initial state and increment.
+    drawn : int
+        The number of draws the stream has taken since that state; a reader
+        skips that many outputs to resume.
 
     Examples
     --------
@@ -116,7 +135,36 @@ class StateDict(TypedDict):
     The keys the format does not require (its JSON Schema) are not
     required here either; :func:`state_to_dict` writes them all (``rng``
     only with a stream).  A row of ``triangles`` is ``[id, r, Px, Py, Qx,
-    Qy, Rx, Ry]``: two ints, then six ``"num/den"`` strings.
+    Qy, Rx, Ry]``: two ints, then six ``"num/den"`` strings.  Each key is
+    the state file's key of that name: :doc:`/formats` ("State files") says
+    what it holds and what a reader refuses.
+
+    Attributes
+    ----------
+    format : str
+        :data:`STATE_FORMAT`, ``"triclast-state"``.
+    version : int
+        :data:`STATE_VERSION`, the version of the state format.
+    contract : int, optional
+        :data:`~triclast.contract.CONTRACT_VERSION`, the model contract the
+        state was made under.
+    width, height : int
+        W, the period in x, and H, the sample height, in d0.
+    next_id : int, optional
+        The id the next new triangle takes (ids are never reused, R5).
+    triangles : list of list
+        One row per triangle in ascending id, ``[id, r, Px, Py, Qx, Qy, Rx,
+        Ry]``: r the generation (R1), the vertices' coordinates in d0 (R2).
+    constraints : dict of str to list of int, optional
+        Id (as a string) to the triangle's recorded ``[D, L, R]`` constraints
+        (R9), for the triangles that have them.
+    unstable : list of int, optional
+        The unstable list, the first to be taken first (R11).
+    rng : RngDict, optional
+        The stream's position (R14), when the state is saved with a stream.
+    sha256 : str, optional
+        The state's canonical hash (R20, :func:`state_hash`), lowercase hex;
+        checked on reading.
 
     Examples
     --------

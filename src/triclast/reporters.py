@@ -42,12 +42,31 @@ FlowRow = TypedDict("FlowRow", {
 })
 FlowRow.__doc__ = """A row of :class:`BoundaryFlow`: one pass, exact Fractions in real units (d0**2).
 
-Keys: the pass's ``pass``, ``level``, ``stress``, ``fractures`` and
-``level_complete`` (R18); the four flows ``in_top_whole``,
-``in_top_fragments``, ``out_bottom_whole``, ``out_bottom_fragments``
-(areas that crossed the window's top and bottom bounds); ``solid``, the
-window's covered area after the pass, and its ``void_ratio`` (None when
-empty).
+The window is the sub-sample [lo H, hi H] of R13 over the whole width.
+
+Attributes
+----------
+pass, level : int
+    The pass's number (from 1) and its level's (from 0).
+stress : float or None
+    The stress the pass ran at, in the scene's units (those of ``s0``);
+    None only for a first pass over no triangle.
+fractures : int
+    The triangles the pass fractured (in the whole sample).
+level_complete : bool
+    Whether the pass completed its level (R18).
+in_top_whole, in_top_fragments : Fraction
+    The solid area, in d0**2, that crossed the window's top bound hi H
+    downwards during the pass: of generation-0 triangles that moved whole,
+    and of everything else (fragments that moved, and the children of the
+    pass's splits).
+out_bottom_whole, out_bottom_fragments : Fraction
+    The same for the area that left through its bottom bound lo H.
+solid : Fraction
+    The window's solid area after the pass, in d0**2.
+void_ratio : Fraction or None
+    The window's void ratio after the pass (R13); None when it holds no
+    solid.
 
 Examples
 --------
@@ -69,9 +88,20 @@ FlowLevel = TypedDict("FlowLevel", {
 })
 FlowLevel.__doc__ = """The rows of :class:`BoundaryFlow` summed over a completed level (:meth:`BoundaryFlow.by_level`).
 
-Keys: the four flows summed over the level's passes, ``passes`` (their
-number), and ``pass``, ``level``, ``stress``, ``solid`` and
-``void_ratio`` of its last pass.
+Attributes
+----------
+in_top_whole, in_top_fragments, out_bottom_whole, out_bottom_fragments : Fraction
+    The four flows of :class:`FlowRow`, in d0**2, summed over the level's
+    passes.
+passes : int
+    The number of the level's passes.
+pass, level : int
+    The number of the level's last pass, and the level's (from 0).
+stress : float or None
+    The level's stress (that of its last pass), in the scene's units.
+solid, void_ratio : Fraction or None
+    The window's solid area (d0**2) and void ratio after the level's last
+    pass, as in :class:`FlowRow`.
 
 Examples
 --------
@@ -82,6 +112,13 @@ True
 
 class FlowStart(TypedDict):
     """The window before the first pass (:attr:`BoundaryFlow.start`): its solid area and void ratio (None when empty).
+
+    Attributes
+    ----------
+    solid : Fraction
+        The window's solid area, in d0**2.
+    void_ratio : Fraction or None
+        Its void ratio (R13); None when it holds no solid.
 
     Examples
     --------
@@ -110,6 +147,25 @@ class _Window(TypedDict):
 class Readings(TypedDict):
     """The three readings of the void ratio of a state, its top and its surface (:meth:`VoidRatioReadings.measure`).
 
+    Each reading is exact, and None when its region holds no solid.
+
+    Attributes
+    ----------
+    top : Fraction
+        The sample's highest point, in d0.
+    surface : Fraction
+        Its surface height h in d0, the mean over x of the highest solid
+        (:func:`triclast.measures.surface_height`).
+    fixed : Fraction or None
+        The void ratio of [0, W] x [lo H, hi H], the window fixed at
+        initialisation (R13: the compression curve's ``void_ratio``).
+    moving : Fraction or None
+        The void ratio of [0, W] x [lo h, hi h], the window that follows the
+        surface; None for an empty sample.
+    whole : Fraction or None
+        The void ratio of [0, W] x [0, h], the whole sample below its
+        surface; None for an empty sample.
+
     Examples
     --------
     >>> from triclast.state import State
@@ -130,9 +186,17 @@ ReadingRow = TypedDict("ReadingRow", {
 })
 ReadingRow.__doc__ = """A row of :class:`VoidRatioReadings`: the :class:`Readings` of a level's state, with its level, pass and stress.
 
-Keys: ``level`` (None for the state before the first pass), ``pass``,
-``stress``, then ``top``, ``surface``, ``fixed``, ``moving``, ``whole``
-(exact Fractions; a reading of an empty region None).
+Attributes
+----------
+level : int or None
+    The completed level (from 0); None for the state before the first pass.
+pass : int
+    The level's last pass; 0 for the state before the first pass.
+stress : float or None
+    The level's stress, in the scene's units; None before the first pass.
+top, surface, fixed, moving, whole : Fraction or None
+    The state's :class:`Readings` after that pass: heights in d0 and exact
+    void ratios (a reading of an empty region None).
 
 Examples
 --------
@@ -146,9 +210,25 @@ SettlementRow = TypedDict("SettlementRow", {
 })
 SettlementRow.__doc__ = """A row of :class:`Settlement`: one pass (the first row, pass 0, before the first pass).
 
-Keys: ``pass``, ``level``, ``stress``, ``level_complete``, then ``top``,
-``surface``, ``centroid`` (heights, exact) and ``whole`` (the void ratio
-below the surface).
+Attributes
+----------
+pass : int
+    The pass's number (from 1); 0 for the state before the first pass.
+level : int or None
+    Its level (from 0); None before the first pass.
+stress : float or None
+    The stress it ran at, in the scene's units; None before the first pass.
+level_complete : bool
+    Whether it completed its level (R18); False before the first pass.
+top : Fraction
+    The sample's highest point after the pass, in d0.
+surface : Fraction
+    Its mean surface height, in d0 (:func:`triclast.measures.surface_height`).
+centroid : Fraction
+    The height of the centroid of all the solid, in d0
+    (:func:`triclast.measures.centroid_height`).
+whole : Fraction or None
+    The void ratio of [0, W] x [0, surface]; None for an empty sample.
 
 Examples
 --------
@@ -160,9 +240,20 @@ FractureRow = TypedDict("FractureRow", {"level": int, "pass": int, "stress": flo
                                         "by_generation": dict[int, int]})
 FractureRow.__doc__ = """A row of :class:`SubsampleFractures`: one completed level.
 
-Keys: ``level``, ``pass`` (its last), ``stress``, ``fractures`` (of the
-sub-sample's triangles during the level) and ``by_generation``
-(generation r -> fractures).
+Attributes
+----------
+level : int
+    The completed level (from 0).
+pass : int
+    Its last pass.
+stress : float or None
+    The level's stress, in the scene's units.
+fractures : int
+    The fractures of the sub-sample's triangles during the level (a
+    triangle belongs to it when its centroid lies in [lo H, hi H) at the
+    start of the pass in which it breaks).
+by_generation : dict of int to int
+    Those fractures by the broken triangle's generation r (R1).
 
 Examples
 --------
@@ -174,8 +265,17 @@ GradingRow = TypedDict("GradingRow", {"level": int | None, "pass": int, "stress"
                                       "counts": dict[int, int]})
 GradingRow.__doc__ = """A row of :class:`GradingHistory`: the sub-sample's count of each generation at a level.
 
-Keys: ``level`` (None before the first pass), ``pass``, ``stress`` and
-``counts`` (generation r -> triangles whose centroid lies in the sub-sample).
+Attributes
+----------
+level : int or None
+    The completed level (from 0); None for the state before the first pass.
+pass : int
+    The level's last pass; 0 before the first pass.
+stress : float or None
+    The level's stress, in the scene's units; None before the first pass.
+counts : dict of int to int
+    Generation r (R1) to the number of triangles of that generation whose
+    centroid lies in the sub-sample [lo H, hi H) (R13).
 
 Examples
 --------
@@ -186,6 +286,14 @@ Examples
 
 class RowsProgress(TypedDict):
     """What a reporter's ``progress()`` gives a checkpoint (JSON-ready rows) and its ``restore()`` reads back.
+
+    Kept in a checkpoint's ``stages.reporters`` (:doc:`/formats`, "Checkpoints").
+
+    Attributes
+    ----------
+    rows : list of dict
+        The reporter's rows so far, exact fractions and ``{int: int}`` maps
+        encoded as :func:`triclast.effects.ramp.encode_point` writes them.
 
     Examples
     --------
@@ -201,6 +309,14 @@ class RowsProgress(TypedDict):
 class FracturesProgress(RowsProgress):
     """:class:`RowsProgress` with the fractures of the level under way (:class:`SubsampleFractures`).
 
+    Attributes
+    ----------
+    rows : list of dict
+        As in :class:`RowsProgress`.
+    pending : list of [int, int]
+        The sub-sample's fractures of the level under way so far, by
+        generation: ``[r, count]`` pairs.
+
     Examples
     --------
     >>> sf = SubsampleFractures()
@@ -214,6 +330,14 @@ class FracturesProgress(RowsProgress):
 
 class FlowProgress(RowsProgress):
     """:class:`RowsProgress` with :attr:`BoundaryFlow.start`.
+
+    Attributes
+    ----------
+    rows : list of dict
+        As in :class:`RowsProgress`.
+    start : dict or None
+        :attr:`BoundaryFlow.start` (a :class:`FlowStart`), encoded the same
+        way; None before the first pass.
 
     Examples
     --------
@@ -940,6 +1064,7 @@ class BoundaryFlow(Reporter):
 
     def __init__(self, subsample: Subsample = (Fraction(1, 10), Fraction(6, 10))) -> None:
         self.subsample = tuple(Fraction(v) for v in subsample)
+        #: one row per pass (:class:`FlowRow`), in order
         self.rows: list[FlowRow] = []
         #: the window's state before the first pass this reporter saw
         self.start: FlowStart | None = None
@@ -1219,6 +1344,7 @@ class VoidRatioReadings(Reporter):
 
     def __init__(self, subsample: Subsample = (Fraction(1, 10), Fraction(6, 10))) -> None:
         self.subsample = tuple(Fraction(v) for v in subsample)
+        #: the state before the first pass, then one row per completed level (:class:`ReadingRow`)
         self.rows: list[ReadingRow] = []
 
     def measure(self, st: State, surface: Fraction | None = None) -> Readings:
@@ -1432,6 +1558,7 @@ class GradingHistory(Reporter):
 
     def __init__(self, subsample: Subsample = (Fraction(1, 10), Fraction(6, 10))) -> None:
         self.subsample = tuple(Fraction(v) for v in subsample)
+        #: the state before the first pass, then one row per completed level (:class:`GradingRow`)
         self.rows: list[GradingRow] = []
 
     def counts(self, st: State) -> dict[int, int]:
@@ -1617,6 +1744,7 @@ class Settlement(Reporter):
     needs = ("settlement",)
 
     def __init__(self) -> None:
+        #: the state before the first pass, then one row per pass (:class:`SettlementRow`)
         self.rows: list[SettlementRow] = []
 
     @staticmethod
@@ -1810,6 +1938,7 @@ class SubsampleFractures(Reporter):
 
     def __init__(self, subsample: Subsample = (Fraction(1, 10), Fraction(6, 10))) -> None:
         self.subsample = tuple(Fraction(v) for v in subsample)
+        #: one row per completed level (:class:`FractureRow`)
         self.rows: list[FractureRow] = []
         self._pending: dict[int, int] = {}
         self._inside: dict[int, int] | None = None
@@ -2002,6 +2131,7 @@ class LoadShares(Reporter):
               "fractures_little_load", "mean_factor_fractured", "max_factor")
 
     def __init__(self) -> None:
+        #: one row per pass, its keys :attr:`HEADER` (see the class's docstring)
         self.rows: list[dict[str, object]] = []
 
     def on_pass(self, sim: Simulation, summary: PassSummary) -> None:

@@ -46,6 +46,13 @@ Listener: TypeAlias = Callable[[int, int, str, "int | None"], object]
 class PCG64State(TypedDict):
     """The PCG64 state a run records: ``{"state": int, "inc": int}`` (128-bit integers; the increment odd).
 
+    Attributes
+    ----------
+    state : int
+        The bit generator's 128-bit state.
+    inc : int
+        Its increment, an odd 128-bit integer.
+
     Examples
     --------
     >>> st = Stream(0).initial_state
@@ -59,6 +66,14 @@ class PCG64State(TypedDict):
 
 class Snapshot(TypedDict):
     """What :meth:`Stream.snapshot` gives: the initial PCG64 state (None for a replayed stream) and the draws taken.
+
+    Attributes
+    ----------
+    pcg64 : PCG64State or None
+        The stream's state before its first draw; None for a
+        :class:`ReplayStream`, which has none.
+    drawn : int
+        The number of draws taken so far (R14).
 
     Examples
     --------
@@ -154,6 +169,7 @@ class Stream:
             st["uinteger"] = 0
             self._bitgen.state = st
         cur = self._bitgen.state["state"]
+        #: the PCG64 state before the stream's first draw (what a file records, R14); None for a ReplayStream
         self.initial_state: PCG64State | None = {"state": int(cur["state"]), "inc": int(cur["inc"])}
         self.seed = seed
         self.drawn = 0

@@ -618,6 +618,7 @@ class FolderLock:
     def __init__(self, path: str | Path, what: str = "output folder") -> None:
         self.path = Path(path)
         self.what = what
+        #: the descriptor of the open lock file while the lock is held, None otherwise
         self.fd: int | None = None
 
     def acquire(self) -> None:
@@ -758,6 +759,7 @@ class RunFolder:
         self.path = output_path(path)
         self.command = command
         self.info: dict[str, object] = dict(info or {})
+        #: the files the run wrote (or is writing), paths relative to the folder: run.json's ``files``
         self.files: list[str] = []
         self._gone: set[str] = set()
         self.resume = resume
@@ -796,6 +798,7 @@ class RunFolder:
             self.lock.release()
             raise
         self.force = force
+        #: :func:`time.perf_counter` when the run started (entering the folder), for run.json's ``seconds``; None before
         self.t0: float | None = None
 
     def __enter__(self) -> Self:
@@ -996,6 +999,7 @@ class FileSeries:
             raise SceneError(f"{what} {self.index}: {self.folder} is in the way of its folder of files and is not a folder; "
                              "choose another --out")
         self.earlier = self._earlier_files()
+        #: the names of the files of the folder this series has handed out (:meth:`file`), in order
         self.claimed: list[str] = []
         self.lock = FolderLock(self.folder, f"{what} {self.index}: the folder")
         if self.folder.is_dir():

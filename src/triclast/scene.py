@@ -91,7 +91,18 @@ class TriangleTable(TypedDict):
     """One hand-made triangle of a scene (``sample.triangles``): its vertices P, Q, R and optionally its id.
 
     Each coordinate is an integer, a float that is a dyadic rational, or a
-    ``"num/den"`` string (R2: every coordinate is dyadic).
+    ``"num/den"`` string (R2: every coordinate is dyadic).  The keys of a
+    row of a scene file's ``sample.triangles`` (:doc:`/cli`, "Scene files").
+
+    Attributes
+    ----------
+    p : pair of coordinates
+        P, the right-angle vertex, ``[x, y]`` in d0.
+    q, r : pair of coordinates
+        Q and R, the other two vertices in d0, counter-clockwise from P (R2).
+    id : int, optional
+        The triangle's id (>= 0), given to every triangle of the scene or to
+        none; without them the triangles take 0, 1, 2, ... in their order.
 
     Examples
     --------

@@ -288,6 +288,17 @@ class State:
     ----------
     kernel : Kernel
         Chosen once, here: effects attach to it, they never bring their own.
+    tris : dict of int to Tri
+        The triangles by id, in the order they were added (iterating the
+        state goes through them).
+    dependents : dict of int to set of int
+        The reverse of the recorded constraints (R9): a triangle's id to the
+        ids of the triangles that recorded it as a blocker, what
+        :meth:`vacate` reads (R10).
+    unstable : collections.deque of int
+        The unstable list of R11, the first to be taken first (:meth:`pop`).
+    queued : set of int
+        The ids on the unstable list, so that none is listed twice.
 
     Examples
     --------

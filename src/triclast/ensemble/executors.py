@@ -119,6 +119,7 @@ class LocalExecutor:
 
     def __init__(self, jobs: int | None = None) -> None:
         self.workers = jobs or default_jobs()
+        #: the process pool the tasks run in, once entered (None before)
         self.pool: ProcessPoolExecutor | None = None
 
     def __enter__(self) -> LocalExecutor:
@@ -229,7 +230,9 @@ class DaskExecutor:
     def __init__(self, address: str, jobs: int | None = None) -> None:
         self.address = address
         self.jobs = jobs
+        #: the Dask client the tasks are submitted through, once entered (None before)
         self.client: Client | None = None
+        #: the local cluster started for ``local`` or ``local:N``, None with a scheduler's address (or before entering)
         self.cluster: LocalCluster | None = None
         self.workers = None
 
