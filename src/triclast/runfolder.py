@@ -798,7 +798,7 @@ class RunFolder:
             self.lock.release()
             raise
         self.force = force
-        #: :func:`time.perf_counter` when the run started (entering the folder), for run.json's ``seconds``; None before
+        #: ``time.perf_counter()`` when the run started (entering the folder), for run.json's ``seconds``; None before
         self.t0: float | None = None
 
     def __enter__(self) -> Self:
