@@ -20,8 +20,9 @@ every suite set; here:
   each split) gets an order hint naming the rule it breaks wherever it is
   caught;
 - a triangle blocked at the start and listed anyway, a float64 floor(u n),
-  a removal of the id k get hints that name the cause wherever they are
-  caught, and no other mistake gets those hints;
+  a removal of the id k, a blocker or constraint that is not the smallest
+  id (R9) get hints that name the cause wherever they are caught, and no
+  other mistake gets those hints;
 - the catalogue holds at least 25 mistakes, each named by its rule, and a
   crash of a mutant engine is one of triclast's own errors (never a bug of
   the harness);
@@ -126,6 +127,7 @@ CAUSE_HINTS = {
     "R11-blocked-listed-at-start": "and the candidate's rest says it was listed",
     "R12-float-floor": "floor(u n) computed in float64, where u n rounds up",
     "R12-remove-by-id": "R12 removes the k-th of the",
+    "R9-largest-blocker": "R9 records the smallest id among the triangles that block it",
 }
 
 

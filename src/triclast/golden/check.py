@@ -59,6 +59,7 @@ from typing import Literal, TypedDict, TypeGuard, cast
 import numpy as np
 import numpy.typing as npt
 
+from triclast.effects.falling import Falling
 from triclast.errors import SceneError, StateFormatError, TriclastError
 from triclast.golden.format import (
     EVENT_ALL_KEYS,
@@ -1489,6 +1490,10 @@ def _add_context(golden: Golden, d: Divergence, phases: _Phases) -> None:
             removal = _removal_hint(d, sorted(t.id for t in st))
             if removal is not None:
                 ctx["hint"] = removal
+        if "hint" not in ctx and d.where == "events":
+            smallest = _smallest_blocker_hint(golden, st, d)
+            if smallest is not None:
+                ctx["hint"] = smallest
         g = d.expected if isinstance(d.expected, dict) else {}
         if g.get("k") == "move":
             ctx["blocker"] = "floor" if g.get("blocker") == -1 else g.get("blocker")
@@ -1511,6 +1516,68 @@ def _removal_hint(d: Divergence, ids: Sequence[int]) -> str | None:
     if got == k != ids[k] and k in ids:
         return f"the candidate removes triangle {k}, the id k = {k}; R12 removes the k-th of the {n} ascending ids, triangle {ids[k]}"
     return None
+
+
+def _smallest_blocker_hint(golden: Golden, st: State, d: Divergence) -> str | None:
+    """A constraint or a move's blocker that is another of the triangles stopping the triangle, not the one of
+    smallest id: say so, with every triangle that stops it there (R9; a move's blocker is chosen the same way).
+
+    Two ways it shows: the candidate's rest or move names a larger id than golden's, or, just after a removal or a
+    split of X, the candidate settles a triangle golden does not, one that X blocks without being its smallest
+    blocker (the candidate recorded X, so it vacates it: R10).  *st* is golden's state just before the event.  The
+    hint is given only when the candidate's id (or X) is one of the triangles the sweep meets there, so it names the
+    cause and nothing else."""
+    g = d.expected if isinstance(d.expected, dict) else {}
+    c = d.found if isinstance(d.found, dict) else {}
+    tid, cid, kind = g.get("id"), c.get("id"), g.get("k")
+    if kind in ("move", "rest") and c.get("k") == kind and cid == tid and isinstance(tid, int) and tid in st:
+        if kind == "move" and d.what.endswith("blocker differs") and g.get("dir") in ("D", "L", "R"):
+            pairs = [("DLR".index(cast(str, g["dir"])), g.get("blocker"), c.get("blocker"))]
+        elif kind == "rest" and d.what.endswith("cons differ"):
+            gc, cc = g.get("cons"), c.get("cons")
+            if not (isinstance(gc, list) and isinstance(cc, list) and len(gc) == len(cc) == 3):
+                return None
+            pairs = [(k, gc[k], cc[k]) for k in range(3) if gc[k] != cc[k]]
+        else:
+            return None
+        falling = Falling.detached(st)
+        said = []
+        for k, gb, cb in pairs:
+            if not (_is_id(cb) and _is_id(gb)):
+                return None  # the floor on either side is another mistake (R7, R9: the floor comes first)
+            ids = sorted({b for b, _ in falling.sweep(st[tid], k).blockers})
+            if cb not in ids or ids[0] != gb:
+                return None
+            said.append(f"{'DLR'[k]}: the candidate's {cb}, golden's {gb} (the triangles there: {', '.join(map(str, ids))})")
+        what = "as the blocker of this move" if kind == "move" else f"as a constraint of triangle {tid}"
+        return (f"the candidate records {what} another of the triangles that stop it, not the smallest id; "
+                f"{'; '.join(said)}; {_R9_SMALLEST}")
+    prev = golden.events[d.event - 1] if 0 < d.event <= len(golden.events) else {}
+    x = prev.get("id")
+    if c.get("k") not in ("move", "rest") or cid == tid or not _is_id(cid) or prev.get("k") not in ("remove", "split"):
+        return None
+    before = golden.state_at(d.event - 1)
+    if not _is_id(x) or x not in before or cid not in before or cid in before.dependents.get(x, ()):
+        return None
+    falling = Falling.detached(before)
+    for k in range(3):
+        sw = falling.sweep(before[cid], k)
+        ids = sorted({b for b, _ in sw.blockers})
+        if sw.drop2 == 0 and x in ids and ids[0] != x:
+            return (f"the candidate settles triangle {cid} after the {prev['k']} of {x}, which golden's {cid} does not "
+                    f"depend on: {x} blocks it in {'DLR'[k]}, but golden's constraint there is {ids[0]} (the triangles "
+                    f"there: {', '.join(map(str, ids))}); a candidate that recorded {x} vacates {cid} here (R10); "
+                    f"{_R9_SMALLEST}")
+    return None
+
+
+_R9_SMALLEST = ("R9 records the smallest id among the triangles that block it in that direction (a move's blocker: "
+                "among those that block it afterwards)")
+
+
+def _is_id(v: object) -> TypeGuard[int]:
+    """A triangle id of a record (not the floor's -1, not a bool)."""
+    return isinstance(v, int) and not isinstance(v, bool) and v >= 0
 
 
 def _settling_end(events: Sequence[Mapping[str, object]]) -> int:
