@@ -21,7 +21,7 @@ every suite set; here:
   caught;
 - a triangle blocked at the start and listed anyway, a float64 floor(u n),
   a removal of the id k, a blocker or constraint that is not the smallest
-  id (R9) get hints that name the cause wherever they are caught, and no
+  id (R9), a triangle listed twice (R10) get hints that name the cause wherever they are caught, and no
   other mistake gets those hints;
 - the catalogue holds at least 25 mistakes, each named by its rule, and a
   crash of a mutant engine is one of triclast's own errors (never a bug of
@@ -128,6 +128,7 @@ CAUSE_HINTS = {
     "R12-float-floor": "floor(u n) computed in float64, where u n rounds up",
     "R12-remove-by-id": "R12 removes the k-th of the",
     "R9-largest-blocker": "R9 records the smallest id among the triangles that block it",
+    "R10-duplicates-listed": "a triangle on the unstable list twice is settled twice",
 }
 
 

@@ -1491,9 +1491,9 @@ def _add_context(golden: Golden, d: Divergence, phases: _Phases) -> None:
             if removal is not None:
                 ctx["hint"] = removal
         if "hint" not in ctx and d.where == "events":
-            smallest = _smallest_blocker_hint(golden, st, d)
-            if smallest is not None:
-                ctx["hint"] = smallest
+            again = _smallest_blocker_hint(golden, st, d) or _settled_again_hint(golden, d)
+            if again is not None:
+                ctx["hint"] = again
         g = d.expected if isinstance(d.expected, dict) else {}
         if g.get("k") == "move":
             ctx["blocker"] = "floor" if g.get("blocker") == -1 else g.get("blocker")
@@ -1569,6 +1569,26 @@ def _smallest_blocker_hint(golden: Golden, st: State, d: Divergence) -> str | No
                     f"there: {', '.join(map(str, ids))}); a candidate that recorded {x} vacates {cid} here (R10); "
                     f"{_R9_SMALLEST}")
     return None
+
+
+def _settled_again_hint(golden: Golden, d: Divergence) -> str | None:
+    """The candidate settles a triangle that already rested in this settling and that golden does not settle again
+    before the settling ends: say that a triangle listed twice is settled twice (R10 lists it once)."""
+    c = d.found if isinstance(d.found, dict) else {}
+    cid = c.get("id")
+    if "order" in d.context or c.get("k") not in ("move", "rest") or not _is_id(cid) or d.event > len(golden.events):
+        return None
+    events = golden.events
+    begin = next((k + 1 for k in range(d.event - 1, -1, -1) if events[k]["k"] not in ("move", "rest")), 0)
+    end = _phase_end(events, d.event - 1) if d.event else len(events)
+    rested = [k for k in range(begin, d.event) if events[k]["k"] == "rest" and events[k].get("id") == cid]
+    if not rested or any(events[k].get("id") == cid for k in range(d.event, end)):
+        return None
+    return (f"the candidate settles triangle {cid} again: it rested at golden event {rested[-1]} of this settling, and "
+            f"golden does not settle it again before the settling ends (event {end}): the candidate listed it again where "
+            "golden does not; a triangle on the unstable list twice is settled twice (R10 appends a vacated triangle "
+            "only when it is not already on the list), and one vacated for a triangle it does not rest on is listed "
+            "once too often (R10: only those that recorded it)")
 
 
 _R9_SMALLEST = ("R9 records the smallest id among the triangles that block it in that direction (a move's blocker: "
