@@ -773,7 +773,7 @@ def save_all(ax_or_fig: matplotlib.axes.Axes | matplotlib.figure.Figure,
              close: bool = True) -> list[pathlib.Path]:
     """Save one figure in several files (``fig.pdf``, ``fig.png``, ...), its crop measured once, as :func:`save` saves one.
 
-    The files are drawn first (:func:`render_all`), then each written
+    The files are drawn first (``render_all``), then each written
     atomically (:func:`triclast.io.write_atomic`): a figure that fails to
     draw writes none of them.
 
