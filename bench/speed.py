@@ -319,6 +319,8 @@ if hasattr(sp, "Painter"):
     around(sp.Painter, "send", "parent", "send", "sent")
     around(sp.Painter, "files", "parent", "wait", "waited")
     around(sp, "solid_array_files", "child", "fig01", "fig01_done")
+    if hasattr(sp, "loose_sample_sheet"):
+        around(sp, "loose_sample_sheet", "child", "sheet", "sheet_done")
     around(sp, "loose_sample_files", "child", "fig02", "fig02_done", flush=True)
 from triclast.cli import main
 
@@ -359,10 +361,13 @@ def run_init_probed(src, args, folder):
     if "fork" in par and kid:
         # on two free cores each process runs at its CPU clock's pace: the child starts figure 2 once both it has drawn
         # figure 1 and the state is handed over; the run waits for it after its own last files (state.json, summary)
-        fig2_start = max(par["sent"], par["forked"] + kid["fig01_done"])
+        ready_at = kid.get("sheet_done", kid["fig01_done"])  # figure 1 drawn and figure 2 made ready
+        fig2_start = max(par["sent"], par["forked"] + ready_at)
         ready = fig2_start + (kid["fig02_done"] - kid["fig02"])
         out["idle_wall"] = max(par["wait"], ready) + (probe["self"] - par["wait"])
         out["painter_fig01"] = kid["fig01_done"]
+        out["painter_ready"] = ready_at
+        out["run_at_fork"] = par["forked"]
         out["painter_fig02"] = kid["fig02_done"] - kid["fig02"]
         out["run_tail"] = par["wait"] - par["sent"]
         out["run_at_send"] = par["sent"]
@@ -418,8 +423,8 @@ def process_bench(src, repeats, log, iterations=1000):
         f"({out['process']['ratio_wall']:.2f}x); interpreter and numpy + rtree alone {out['floor']['wall']['median']:.3f} s "
         f"(a floor of {out['floor']['ratio_wall']:.2f}x; fastest runs {out['floor']['ratio_wall_min']:.2f}x)")
     q = out["pictures"]
-    extra = "".join(f"; {k} {pic[k]['median']:.3f} s" for k in ("painter_fig01", "painter_fig02", "run_tail", "run_at_send")
-                    if k in pic)
+    phases = ("run_at_fork", "painter_fig01", "painter_ready", "painter_fig02", "run_tail", "run_at_send")
+    extra = "".join(f"; {k} {pic[k]['median']:.3f} s" for k in phases if k in pic)
     log(f"  pictures: wall {pic['wall']['median']:.3f} against {bare['wall']['median']:.3f} s ({q['wall']:.2f}x measured); "
         f"on two free cores {pic['idle_wall']['median']:.3f} against {bare['idle_wall']['median']:.3f} s ({q['idle_wall']:.2f}x); "
         f"CPU {pic['cpu']['median']:.3f} against {bare['cpu']['median']:.3f} s ({q['cpu']:.2f}x), the run's own "

@@ -66,7 +66,7 @@ def test_a_failure_in_the_painter_is_one_line_a_non_zero_exit_and_no_picture(tmp
     # figure 2 fails in the child (an error, or the child killed): the run says so in one line, exits 2, and
     # writes no picture at all (the child writes nothing; the parent writes only what it was given whole)
     before = ("import os, signal\nimport triclast.sample_pictures as sp\n"
-              f"def failing(state, formats):\n    {fault}\nsp.loose_sample_files = failing")
+              f"def failing(state, formats, sheet=None):\n    {fault}\nsp.loose_sample_files = failing")
     out = tmp_path / "run"
     r = run_init(out, before=before)
     assert r.returncode == 2
@@ -161,3 +161,64 @@ def test_the_in_process_painter_needs_the_state_first():
     with sample_pictures.Painter(State.solid(2, 2), ["png"], fork=False) as painter:
         with pytest.raises(PictureError, match="before the run's state was given"):
             painter.files()
+
+
+def _figure(canvas, colour):
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(2, 2))
+    canvas(fig)
+    ax = fig.add_subplot()
+    ax.plot([0, 1], [0, 1], color=colour)
+    ax.set_xlabel(r"$x/d_0$")
+    return fig
+
+
+@pytest.mark.parametrize("colour", ["0.3", "tab:red"])
+def test_the_grey_canvas_keeps_every_pixel_and_a_coloured_picture_byte_for_byte(colour):
+    # a grey picture is stored as 8-bit greyscale, the same pixels as matplotlib's RGBA; one coloured pixel and the
+    # file is matplotlib's own PNG, the same bytes
+    import io
+
+    import numpy as np
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from PIL import Image
+
+    from triclast import plot
+
+    files = []
+    for canvas in (FigureCanvasAgg, plot.grey_canvas):
+        buf = io.BytesIO()
+        _figure(canvas, colour).savefig(buf, format="png", dpi=150)
+        files.append(buf.getvalue())
+    theirs, ours = (Image.open(io.BytesIO(b)) for b in files)
+    assert np.array_equal(np.asarray(theirs.convert("RGBA")), np.asarray(ours.convert("RGBA")))
+    assert ours.info == theirs.info  # the same text chunks and resolution
+    if colour == "tab:red":
+        assert files[0] == files[1]
+    else:
+        assert (theirs.mode, ours.mode) == ("RGBA", "L") and len(files[1]) < len(files[0])
+
+
+def test_figure_2_made_ready_before_the_run_ends_is_the_picture_drawn_from_scratch(tmp_path):
+    # the painter prepares figure 2 (axes, labels, title, crop) while the run goes on and only puts the triangles in
+    # at the end: the files are the bytes drawn from scratch
+    r = run_init(tmp_path / "run")
+    assert r.returncode == 0, r.stderr
+    state = load_state(tmp_path / "run" / "state.json")
+    sheet = sample_pictures.loose_sample_sheet(state.W, state.H)
+    ready = sample_pictures.loose_sample_files(state, ["png", "svg"], sheet=sheet)
+    assert sheet.filled
+    assert ready == sample_pictures.loose_sample_files(state, ["png", "svg"])
+
+
+def test_a_sheet_refuses_what_draw_sample_draws_differently():
+    from triclast import plot
+    from triclast.state import State
+
+    taller = State.solid(2, 2)
+    taller.add((0, 2, 1, 2, 0, 3))  # a triangle above H: the picture is taller than the sheet made ready
+    assert not plot.SampleSheet(2, 2).fill(taller)
+    assert not plot.SampleSheet(3, 2).fill(State.solid(2, 2))  # another width
+    sheet = plot.SampleSheet(2, 2)
+    assert sheet.fill(State.solid(2, 2)) and not sheet.fill(State.solid(2, 2))  # one state per sheet

@@ -7,6 +7,7 @@ drawing (a picture may round; the model never does).
 
 from __future__ import annotations
 
+import functools
 import math
 from typing import TYPE_CHECKING
 
@@ -27,6 +28,7 @@ if TYPE_CHECKING:
     import matplotlib.colorbar
     import matplotlib.colors
     import matplotlib.figure
+    import matplotlib.transforms
     import numpy.typing
 
     import triclast.state
@@ -354,6 +356,11 @@ def _polys(state: State, clip: bool = True) -> tuple[list[numpy.typing.NDArray[n
     return out, tris
 
 
+def _flat(polys: list[numpy.typing.NDArray[np.float64]]) -> list[numpy.typing.NDArray[np.float64]]:
+    # the triangles of no area in float64 where they lie (draw_sample shows them as dots)
+    return [p for p in polys if abs((p[1, 0] - p[0, 0]) * (p[2, 1] - p[0, 1]) - (p[1, 1] - p[0, 1]) * (p[2, 0] - p[0, 0])) == 0]
+
+
 #: what :func:`draw_sample` can shade the triangles by (None: plain grey)
 COLOR_BY = ("generation", "size", "load", None)
 
@@ -478,7 +485,7 @@ def draw_sample(state: triclast.state.State, ax: matplotlib.axes.Axes | None = N
         coll = PolyCollection(polys, facecolors="0.75", edgecolors=edgecolor, linewidths=linewidth)
     ax.add_collection(coll)
     # fragments below float64's resolution where they lie have no area in the picture: dots, and say so
-    flat = [p for p in polys if abs((p[1, 0] - p[0, 0]) * (p[2, 1] - p[0, 1]) - (p[1, 1] - p[0, 1]) * (p[2, 0] - p[0, 0])) == 0]
+    flat = _flat(polys)
     if flat:
         pts = np.array([p.mean(axis=0) for p in flat])
         ax.plot(pts[:, 0], pts[:, 1], ".", color="tab:red", ms=4,
@@ -513,6 +520,102 @@ def draw_sample(state: triclast.state.State, ax: matplotlib.axes.Axes | None = N
     if title:
         ax.set_title(title)
     return ax
+
+
+class SampleSheet:
+    """SampleSheet(width, height, ax=None, title=None, dpi=300)
+
+    A plain grey picture of a sample (:func:`draw_sample` with
+    ``color_by=None``) made ready before its triangles are known: its axes,
+    limits, frame, labels and title, and the crop of its files measured at
+    *dpi*.  :meth:`fill` then puts a state's triangles in, and
+    :meth:`render` draws the files: the same bytes as ``draw_sample`` and
+    :func:`render_all` give from scratch, in about two thirds of the time
+    (``triclast init``'s painter makes figure 2 ready while the run goes on).
+
+    Parameters
+    ----------
+    width, height : int
+        W and H of the sample (R3, R12).
+    ax : matplotlib Axes, optional
+        The axes to draw on (default: a new figure's).
+    title : str, optional
+        The picture's title.
+    dpi : int
+        The resolution of its PNGs (and of the crop's measurement).
+
+    Examples
+    --------
+    >>> import matplotlib; matplotlib.use("Agg")
+    >>> from triclast.state import State
+    >>> sheet = SampleSheet(2, 2, title="Loose sample")
+    >>> sheet.fill(State.solid(2, 2))
+    True
+    >>> sheet.render(["png"], caption="Fig. 2")[0][1:4]
+    b'PNG'
+    """
+
+    def __init__(self, width: int, height: int, ax: matplotlib.axes.Axes | None = None, title: str | None = None,
+                 dpi: int = 300) -> None:
+        from triclast.state import State
+
+        self.width, self.height, self.dpi = width, height, dpi
+        self.ax = draw_sample(State(width, height), ax=ax, color_by=None, title=title)
+        fig = self.ax.figure
+        fig.set_dpi(dpi)  # measured as render_all measures it; the figure stays at that resolution
+        # Agg-based canvases have get_renderer (FigureCanvasBase does not declare it)
+        self.extent = fig.get_tightbbox(fig.canvas.get_renderer())  # type: ignore[attr-defined]
+        self.filled = False
+
+    def fill(self, state: triclast.state.State) -> bool:
+        """Put the triangles of *state* in; False (nothing done) when :func:`draw_sample` would draw more than them.
+
+        That is a state of another size, one reaching above H (its picture
+        is taller), or one with a triangle too small for float64 where it
+        lies (drawn as a dot, with a legend): draw those with
+        :func:`draw_sample`.
+
+        Parameters
+        ----------
+        state : State
+            The sample.
+
+        Returns
+        -------
+        bool
+            Whether the sheet now holds its triangles.
+        """
+        if self.filled or (state.W, state.H) != (self.width, self.height):
+            return False
+        if max(state.H, max((t.s[3] for t in state), default=0) / state.one) != self.height:
+            return False
+        from matplotlib.collections import PolyCollection
+
+        polys, _ = _polys(state)
+        if _flat(polys):
+            return False
+        # the one collection draw_sample made, its paths now the triangles': nothing else of the picture changes
+        coll = self.ax.collections[0]
+        assert isinstance(coll, PolyCollection)  # draw_sample's only collection
+        coll.set_verts(polys)
+        self.filled = True
+        return True
+
+    def render(self, formats: collections.abc.Sequence[str], caption: str | None = None) -> list[bytes]:
+        """The picture's files, one per format (:func:`render_all`, the caption in each; the crop measured before).
+
+        Parameters
+        ----------
+        formats : sequence of str
+            ``"png"``, ``"svg"``, ``"pdf"``.
+        caption : str, optional
+            Text set under the picture.
+
+        Returns
+        -------
+        list of bytes
+        """
+        return render_all(self.ax, list(formats), caption=caption, caption_in=None, dpi=self.dpi, extent=self.extent)
 
 
 def mark_subsample(ax: matplotlib.axes.Axes, width: float, height: float,
@@ -767,6 +870,81 @@ def save(ax_or_fig: matplotlib.axes.Axes | matplotlib.figure.Figure, path: str |
     return save_all(ax_or_fig, [Path(path)], caption=caption, caption_in=None, dpi=dpi, close=close)[0]
 
 
+def grey_canvas(fig: matplotlib.figure.Figure) -> typing.Any:
+    """Give *fig* an Agg canvas whose PNGs are 8-bit greyscale when every pixel is an opaque grey (RGBA otherwise).
+
+    A grey picture (the sample pictures of ``triclast init``: grey
+    triangles, black edges and text on white) stored as RGBA carries
+    every value four times: greyscale holds the same pixels exactly, in a
+    third of the bytes, and encodes in a quarter of the time (Pillow's
+    filter and zlib see a quarter of the data).  The check is exact: one
+    pixel that is not grey, or not opaque, and the file is matplotlib's
+    RGBA PNG, byte for byte.  Every other format is the Agg canvas's own.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure (pyplot's figures keep their own canvas: use this on a bare ``Figure``).
+
+    Returns
+    -------
+    matplotlib.backends.backend_agg.FigureCanvasAgg
+        Its new canvas.
+
+    Examples
+    --------
+    >>> import io
+    >>> from matplotlib.figure import Figure
+    >>> from PIL import Image
+    >>> fig = Figure(figsize=(1, 1)); _ = grey_canvas(fig)
+    >>> _ = fig.add_subplot().plot([0, 1], [0, 1], color="0.3")
+    >>> buf = io.BytesIO(); fig.savefig(buf, format="png"); Image.open(buf).mode
+    'L'
+    >>> _ = fig.axes[0].plot([0, 1], [1, 0], color="tab:red")
+    >>> buf = io.BytesIO(); fig.savefig(buf, format="png"); Image.open(buf).mode
+    'RGBA'
+    """
+    return _grey_canvas_class()(fig)
+
+
+@functools.cache
+def _grey_canvas_class() -> type:
+    # defined on first use: matplotlib is imported only when a picture is drawn
+    import matplotlib
+    import matplotlib.image
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    class GreyPNGCanvas(FigureCanvasAgg):
+        """The Agg canvas, its PNGs greyscale when that holds every pixel exactly (:func:`grey_canvas`)."""
+
+        def print_png(self, filename_or_obj: typing.Any, *, metadata: dict[str, str] | None = None,
+                      pil_kwargs: dict[str, typing.Any] | None = None, **applied: typing.Any) -> None:
+            # *applied*: what print_figure hands a canvas outside matplotlib (dpi, facecolor, edgecolor, orientation,
+            # bbox_inches_restore), already set on the figure for the time of the print, as Agg's own print_png takes them
+            FigureCanvasAgg.draw(self)  # type: ignore[no-untyped-call]  # matplotlib leaves the Agg canvas unannotated
+            buffer = self.buffer_rgba()  # type: ignore[no-untyped-call]  # (the same)
+            rgba = np.asarray(buffer)
+            grey = rgba[..., 0]
+            dpi = self.figure.dpi
+            if not ((rgba[..., 3] == 255).all() and (rgba[..., 1] == grey).all() and (rgba[..., 2] == grey).all()):
+                # what FigureCanvasAgg.print_png writes
+                matplotlib.image.imsave(filename_or_obj, buffer, format="png", origin="upper", dpi=dpi,
+                                        metadata=metadata, pil_kwargs=pil_kwargs)
+                return
+            from PIL import Image, PngImagePlugin
+
+            # the text chunks and resolution matplotlib.image.imsave gives a PNG
+            info = PngImagePlugin.PngInfo()
+            for k, v in {"Software": f"Matplotlib version{matplotlib.__version__}, https://matplotlib.org/",
+                         **(metadata or {})}.items():
+                if v is not None:
+                    info.add_text(k, v)
+            kw = {"format": "png", "dpi": (dpi, dpi), "pnginfo": info, **(pil_kwargs or {})}
+            Image.fromarray(np.ascontiguousarray(grey)).save(filename_or_obj, **kw)
+
+    return GreyPNGCanvas
+
+
 def save_all(ax_or_fig: matplotlib.axes.Axes | matplotlib.figure.Figure,
              paths: collections.abc.Sequence[str | pathlib.Path], caption: str | None = None,
              caption_in: collections.abc.Collection[str] | None = ("png",), dpi: int = 300,
@@ -834,8 +1012,8 @@ def file_format(path: str | pathlib.Path) -> str:
 
 def render_all(ax_or_fig: matplotlib.axes.Axes | matplotlib.figure.Figure, formats: collections.abc.Sequence[str],
                caption: str | None = None, caption_in: collections.abc.Collection[str] | None = ("png",),
-               dpi: int = 300, close: bool = True,
-               names: collections.abc.Sequence[str] | None = None) -> list[bytes]:
+               dpi: int = 300, close: bool = True, names: collections.abc.Sequence[str] | None = None,
+               extent: matplotlib.transforms.Bbox | None = None) -> list[bytes]:
     """One figure drawn in each of *formats*, as the bytes of its file: what :func:`save_all` writes.
 
     The crop is measured once, at *dpi*, and the figure drawn once per
@@ -852,6 +1030,10 @@ def render_all(ax_or_fig: matplotlib.axes.Axes | matplotlib.figure.Figure, forma
     names : sequence of str, optional
         The file names, one per format, for the message that refuses a
         format (default: the formats themselves).
+    extent : matplotlib.transforms.Bbox, optional
+        What the figure draws, inches, as :func:`drawn_extent` measured it
+        before at *dpi*: given, it is not measured again (nothing added since
+        may reach outside what it covers).
 
     Returns
     -------
@@ -892,7 +1074,7 @@ def render_all(ax_or_fig: matplotlib.axes.Axes | matplotlib.figure.Figure, forma
     try:
         # Agg-based canvases have get_renderer (FigureCanvasBase does not declare it): others fall back on "tight"
         renderer = fig.canvas.get_renderer()  # type: ignore[attr-defined]
-        drawn = fig.get_tightbbox(renderer)  # inches
+        drawn = fig.get_tightbbox(renderer) if extent is None else extent  # inches
     except (AttributeError, ValueError):
         renderer, drawn = None, None
     pad = rcParams["savefig.pad_inches"]

@@ -19,6 +19,7 @@ The painter's run loop (the child's side)::
 
     ignore SIGINT (Ctrl-C reaches the whole process group: the parent decides)
     import matplotlib; draw figure 1 of the solid array, every format, into memory
+    make figure 2 ready: its axes, labels, title and crop (plot.SampleSheet)
     read the final state from the parent (end of file: the run ended without one; exit)
     draw figure 2 of it, every format, into memory
     send ("ok", files) or ("error", one line) to the parent; exit
@@ -39,17 +40,20 @@ from triclast.errors import PictureError, TriclastError
 if TYPE_CHECKING:
     import matplotlib.axes
 
+    from triclast import plot
     from triclast.state import State
 
-__all__ = ["draw", "solid_array", "loose_sample", "solid_array_files", "loose_sample_files", "new_axes", "Painter",
-           "NAMES"]
+__all__ = ["draw", "solid_array", "loose_sample", "solid_array_files", "loose_sample_files", "loose_sample_sheet",
+           "new_axes", "Painter", "NAMES", "LOOSE_TITLE"]
 
 #: the two pictures' file names, without the suffix
 NAMES = ("fig01_solid_array", "fig02_loose_sample")
+#: figure 2's title
+LOOSE_TITLE = "Loose sample"
 
 
 def new_axes(figsize: tuple[float, float] = (6, 6)) -> matplotlib.axes.Axes:
-    """The one axes of a new figure on the Agg canvas, without pyplot (nothing to close afterwards).
+    """The one axes of a new figure on an Agg canvas, without pyplot (nothing to close afterwards).
 
     Parameters
     ----------
@@ -59,18 +63,20 @@ def new_axes(figsize: tuple[float, float] = (6, 6)) -> matplotlib.axes.Axes:
     Returns
     -------
     matplotlib.axes.Axes
-        Its axes, on a :class:`matplotlib.figure.Figure` with a ``FigureCanvasAgg``.
+        Its axes, on a :class:`matplotlib.figure.Figure` with an Agg canvas
+        whose PNGs are greyscale when every pixel is grey (:func:`triclast.plot.grey_canvas`).
 
     Examples
     --------
     >>> type(new_axes().figure.canvas).__name__
-    'FigureCanvasAgg'
+    'GreyPNGCanvas'
     """
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
+    from triclast import plot
+
     fig = Figure(figsize=figsize)
-    FigureCanvasAgg(fig)
+    plot.grey_canvas(fig)  # the pictures are grey: 8-bit greyscale PNGs, the same pixels as RGBA in a third of the bytes
     return fig.add_subplot()
 
 
@@ -99,7 +105,31 @@ def solid_array_files(solid: State, formats: Sequence[str]) -> list[bytes]:
     return _picture(solid, formats, "Solid array", f"Fig. 1 - Solid array of {len(solid)} triangles.")
 
 
-def loose_sample_files(state: State, formats: Sequence[str]) -> list[bytes]:
+def loose_sample_sheet(width: int, height: int) -> plot.SampleSheet:
+    """Figure 2 made ready before the sample is known: a :class:`triclast.plot.SampleSheet` of W x H.
+
+    Parameters
+    ----------
+    width, height : int
+        W and H of the scene.
+
+    Returns
+    -------
+    triclast.plot.SampleSheet
+        For :func:`loose_sample_files`.
+
+    Examples
+    --------
+    >>> sheet = loose_sample_sheet(4, 3)
+    >>> sheet.ax.get_title(), [float(x) for x in sheet.ax.get_xlim()]
+    ('Loose sample', [0.0, 4.0])
+    """
+    from triclast import plot
+
+    return plot.SampleSheet(width, height, ax=new_axes(), title=LOOSE_TITLE)
+
+
+def loose_sample_files(state: State, formats: Sequence[str], sheet: plot.SampleSheet | None = None) -> list[bytes]:
     """Figure 2, the loose sample after the initialisation, drawn once, as the bytes of one file per format.
 
     Parameters
@@ -108,6 +138,9 @@ def loose_sample_files(state: State, formats: Sequence[str]) -> list[bytes]:
         The sample after the initialisation (R12).
     formats : sequence of str
         ``"png"``, ``"svg"``: the files' formats.
+    sheet : triclast.plot.SampleSheet, optional
+        The picture made ready before (:func:`loose_sample_sheet`): the
+        same bytes, sooner; a state the sheet cannot hold is drawn afresh.
 
     Returns
     -------
@@ -121,7 +154,10 @@ def loose_sample_files(state: State, formats: Sequence[str]) -> list[bytes]:
     >>> svg.rstrip().endswith(b"</svg>")
     True
     """
-    return _picture(state, formats, "Loose sample", f"Fig. 2 - Generation of 'initial' sample ({len(state)} triangles).")
+    caption = f"Fig. 2 - Generation of 'initial' sample ({len(state)} triangles)."
+    if formats and sheet is not None and sheet.fill(state):
+        return sheet.render(formats, caption)
+    return _picture(state, formats, LOOSE_TITLE, caption)
 
 
 def _picture(state: State, formats: Sequence[str], title: str, caption: str) -> list[bytes]:
@@ -363,10 +399,11 @@ class Painter:
             signal.signal(signal.SIGINT, signal.SIG_IGN)
             signal.signal(signal.SIGTERM, signal.SIG_DFL)
             first = solid_array_files(self.solid, self.formats)
+            sheet = loose_sample_sheet(self.solid.W, self.solid.H) if self.formats else None
             rows = _read_all(inbox)
             if not rows:
                 os._exit(0)  # the run ended without a sample: nothing more to draw
-            second = loose_sample_files(_state_from_rows(pickle.loads(rows)), self.formats)
+            second = loose_sample_files(_state_from_rows(pickle.loads(rows)), self.formats, sheet=sheet)
             answer = pickle.dumps(("ok", first + second), protocol=pickle.HIGHEST_PROTOCOL)
         except BaseException as exc:  # whatever it is, the parent reports it in one line
             answer = pickle.dumps(("error", _one_line(exc)))
