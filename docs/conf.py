@@ -196,19 +196,11 @@ def _not_validated():
 # Modules whose docstrings are being completed (issue 26): numpydoc's checks and the check for undocumented
 # objects skip them until they leave this list, one module at a time
 REFERENCE_TO_DO = (
-    "triclast.accuracy",
-    "triclast.api",
-    "triclast.display",
-    "triclast.effects.fracture",
-    "triclast.effects.loads",
     "triclast.ensemble.calibrate",
     "triclast.ensemble.executors",
     "triclast.ensemble.plots",
     "triclast.ensemble.run",
     "triclast.ensemble.tasks",
-    "triclast.implicit",
-    "triclast.index",
-    "triclast.invariants",
     "triclast.paper.analysis",
     "triclast.paper.explicit",
     "triclast.paper.fig4",
@@ -219,12 +211,6 @@ REFERENCE_TO_DO = (
     "triclast.paper.report",
     "triclast.paper.run",
     "triclast.paper.seeds",
-    "triclast.rng",
-    "triclast.scene",
-    "triclast.simulation",
-    "triclast.view.encode",
-    "triclast.view.paraview",
-    "triclast.view.source",
 )
 
 

@@ -42,6 +42,13 @@ FlowRow = TypedDict("FlowRow", {
 })
 FlowRow.__doc__ = """A row of :class:`BoundaryFlow`: one pass, exact Fractions in real units (d0**2).
 
+Keys: the pass's ``pass``, ``level``, ``stress``, ``fractures`` and
+``level_complete`` (R18); the four flows ``in_top_whole``,
+``in_top_fragments``, ``out_bottom_whole``, ``out_bottom_fragments``
+(areas that crossed the window's top and bottom bounds); ``solid``, the
+window's covered area after the pass, and its ``void_ratio`` (None when
+empty).
+
 Examples
 --------
 >>> list(FlowRow.__annotations__) == BoundaryFlow.HEADER
@@ -61,6 +68,10 @@ FlowLevel = TypedDict("FlowLevel", {
     "pass": int, "level": int, "stress": float | None, "solid": Fraction, "void_ratio": Fraction | None,
 })
 FlowLevel.__doc__ = """The rows of :class:`BoundaryFlow` summed over a completed level (:meth:`BoundaryFlow.by_level`).
+
+Keys: the four flows summed over the level's passes, ``passes`` (their
+number), and ``pass``, ``level``, ``stress``, ``solid`` and
+``void_ratio`` of its last pass.
 
 Examples
 --------
@@ -119,6 +130,10 @@ ReadingRow = TypedDict("ReadingRow", {
 })
 ReadingRow.__doc__ = """A row of :class:`VoidRatioReadings`: the :class:`Readings` of a level's state, with its level, pass and stress.
 
+Keys: ``level`` (None for the state before the first pass), ``pass``,
+``stress``, then ``top``, ``surface``, ``fixed``, ``moving``, ``whole``
+(exact Fractions; a reading of an empty region None).
+
 Examples
 --------
 >>> list(ReadingRow.__annotations__) == VoidRatioReadings.HEADER
@@ -131,6 +146,10 @@ SettlementRow = TypedDict("SettlementRow", {
 })
 SettlementRow.__doc__ = """A row of :class:`Settlement`: one pass (the first row, pass 0, before the first pass).
 
+Keys: ``pass``, ``level``, ``stress``, ``level_complete``, then ``top``,
+``surface``, ``centroid`` (heights, exact) and ``whole`` (the void ratio
+below the surface).
+
 Examples
 --------
 >>> list(SettlementRow.__annotations__) == Settlement.HEADER
@@ -141,6 +160,10 @@ FractureRow = TypedDict("FractureRow", {"level": int, "pass": int, "stress": flo
                                         "by_generation": dict[int, int]})
 FractureRow.__doc__ = """A row of :class:`SubsampleFractures`: one completed level.
 
+Keys: ``level``, ``pass`` (its last), ``stress``, ``fractures`` (of the
+sub-sample's triangles during the level) and ``by_generation``
+(generation r -> fractures).
+
 Examples
 --------
 >>> sorted(FractureRow.__annotations__)
@@ -150,6 +173,9 @@ Examples
 GradingRow = TypedDict("GradingRow", {"level": int | None, "pass": int, "stress": float | None,
                                       "counts": dict[int, int]})
 GradingRow.__doc__ = """A row of :class:`GradingHistory`: the sub-sample's count of each generation at a level.
+
+Keys: ``level`` (None before the first pass), ``pass``, ``stress`` and
+``counts`` (generation r -> triangles whose centroid lies in the sub-sample).
 
 Examples
 --------
@@ -305,8 +331,8 @@ class BandTracker:
         Returns
         -------
         list of int
-            ``totals``, the covered area of each band in units of
-            ``1 / (2 m**2 4**S)`` (the same list object, updated in place).
+            ``totals`` itself (not a copy), the covered area of each band in
+            units of ``1 / (2 m**2 4**S)``.
 
         Examples
         --------
@@ -503,6 +529,7 @@ class LayerProfile(Reporter):
     ([0, 2, 4], [Fraction(0, 1), Fraction(0, 1), Fraction(0, 1)])
     """
 
+    #: the measures this reporter asks the simulation for (:attr:`triclast.simulation.Reporter.needs`)
     needs = ("layers", "subsample")
 
     def __init__(self, n: int = 20, subsample: Subsample = (Fraction(1, 10), Fraction(6, 10)), every: int = 1) -> None:
@@ -905,8 +932,10 @@ class BoundaryFlow(Reporter):
     True
     """
 
+    #: the measures this reporter asks the simulation for (:attr:`triclast.simulation.Reporter.needs`)
     needs = ("flow",)
 
+    #: the four flows of a row, in :attr:`HEADER`'s order
     KEYS: tuple[_Flow, ...] = ("in_top_whole", "in_top_fragments", "out_bottom_whole", "out_bottom_fragments")
 
     def __init__(self, subsample: Subsample = (Fraction(1, 10), Fraction(6, 10))) -> None:
@@ -1108,6 +1137,7 @@ class BoundaryFlow(Reporter):
                 acc = None
         return out
 
+    #: the columns of :meth:`to_csv`, in order
     HEADER: list[FlowKey] = ["pass", "level", "stress", "fractures", "level_complete", *KEYS, "solid", "void_ratio"]
 
     def to_csv(self) -> str:
@@ -1116,7 +1146,7 @@ class BoundaryFlow(Reporter):
         Returns
         -------
         str
-            A header line (``HEADER``) and one line per pass; booleans
+            A header line (:attr:`HEADER`) and one line per pass; booleans
             ``true``/``false``, an empty cell for None.
 
         Examples
@@ -1184,6 +1214,7 @@ class VoidRatioReadings(Reporter):
     (0, True)
     """
 
+    #: the measures this reporter asks the simulation for (:attr:`triclast.simulation.Reporter.needs`)
     needs = ("readings",)
 
     def __init__(self, subsample: Subsample = (Fraction(1, 10), Fraction(6, 10))) -> None:
@@ -1342,6 +1373,7 @@ class VoidRatioReadings(Reporter):
         # what progress() wrote of ReadingRows (the checkpoint's hash vouches for it)
         self.rows = [cast(ReadingRow, decode_point(r)) for r in progress["rows"]]
 
+    #: the columns of :meth:`to_csv`, in order
     HEADER: list[Literal["level", "pass", "stress", "top", "surface", "fixed", "moving", "whole"]] = [
         "level", "pass", "stress", "top", "surface", "fixed", "moving", "whole"]
 
@@ -1351,7 +1383,7 @@ class VoidRatioReadings(Reporter):
         Returns
         -------
         str
-            A header line (``HEADER``) and one line per row.
+            A header line (:attr:`HEADER`) and one line per row.
 
         Examples
         --------
@@ -1395,6 +1427,7 @@ class GradingHistory(Reporter):
     ({0: 12}, True)
     """
 
+    #: the measures this reporter asks the simulation for (:attr:`triclast.simulation.Reporter.needs`)
     needs = ("grading",)
 
     def __init__(self, subsample: Subsample = (Fraction(1, 10), Fraction(6, 10))) -> None:
@@ -1580,6 +1613,7 @@ class Settlement(Reporter):
     (13, 0, True)
     """
 
+    #: the measures this reporter asks the simulation for (:attr:`triclast.simulation.Reporter.needs`)
     needs = ("settlement",)
 
     def __init__(self) -> None:
@@ -1715,6 +1749,7 @@ class Settlement(Reporter):
         # what progress() wrote of SettlementRows (the checkpoint's hash vouches for it)
         self.rows = [cast(SettlementRow, decode_point(r)) for r in progress["rows"]]
 
+    #: the columns of :meth:`to_csv`, in order
     HEADER: list[Literal["pass", "level", "stress", "level_complete", "top", "surface", "centroid", "whole"]] = [
         "pass", "level", "stress", "level_complete", "top", "surface", "centroid", "whole"]
 
@@ -1724,7 +1759,7 @@ class Settlement(Reporter):
         Returns
         -------
         str
-            A header line (``HEADER``) and one line per row.
+            A header line (:attr:`HEADER`) and one line per row.
 
         Examples
         --------
@@ -1770,6 +1805,7 @@ class SubsampleFractures(Reporter):
     (True, True)
     """
 
+    #: the measures this reporter asks the simulation for (:attr:`triclast.simulation.Reporter.needs`)
     needs = ("subsample_fractures",)
 
     def __init__(self, subsample: Subsample = (Fraction(1, 10), Fraction(6, 10))) -> None:
@@ -1957,9 +1993,11 @@ class LoadShares(Reporter):
     True
     """
 
+    #: the measures this reporter asks the simulation for (:attr:`triclast.simulation.Reporter.needs`)
     needs = ("loads",)
     #: "little load": a stress factor below a quarter of the fair share
     LITTLE = 0.25
+    #: the columns of a row and of :meth:`to_csv`, in order
     HEADER = ("pass", "level", "stress", "triangles", "fractures", "zero_load", "little_load", "fractures_zero_load",
               "fractures_little_load", "mean_factor_fractured", "max_factor")
 
@@ -2055,7 +2093,7 @@ class LoadShares(Reporter):
         self.rows = [dict(decode_point(r)) for r in progress["rows"]]
 
     def to_csv(self) -> str:
-        """CSV text, one row per pass (``HEADER``).
+        """CSV text, one row per pass (:attr:`HEADER`).
 
         Returns
         -------
