@@ -46,6 +46,10 @@ __all__ = [
     "draw_slices",
     "save",
     "save_all",
+    "render_all",
+    "file_format",
+    "grey_canvas",
+    "SampleSheet",
 ]
 
 # ------------------------------------------------------------------ notation
@@ -584,6 +588,13 @@ class SampleSheet:
         -------
         bool
             Whether the sheet now holds its triangles.
+
+        Examples
+        --------
+        >>> import matplotlib; matplotlib.use("Agg")
+        >>> from triclast.state import State
+        >>> SampleSheet(2, 2).fill(State.solid(2, 2)), SampleSheet(2, 3).fill(State.solid(2, 2))
+        (True, False)
         """
         if self.filled or (state.W, state.H) != (self.width, self.height):
             return False
@@ -614,6 +625,15 @@ class SampleSheet:
         Returns
         -------
         list of bytes
+            One file's contents per format, in their order.
+
+        Examples
+        --------
+        >>> import matplotlib; matplotlib.use("Agg")
+        >>> from triclast.state import State
+        >>> sheet = SampleSheet(2, 2); _ = sheet.fill(State.solid(2, 2))
+        >>> [data[:5] for data in sheet.render(["png", "svg"], caption="Fig. 2")]
+        [b'\\x89PNG\\r', b'<?xml']
         """
         return render_all(self.ax, list(formats), caption=caption, caption_in=None, dpi=self.dpi, extent=self.extent)
 
@@ -1002,6 +1022,18 @@ def save_all(ax_or_fig: matplotlib.axes.Axes | matplotlib.figure.Figure,
 def file_format(path: str | pathlib.Path) -> str:
     """The format of a picture file: its suffix, lower case, without the dot (``png`` when it has none).
 
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file.
+
+    Returns
+    -------
+    str
+        ``"png"``, ``"svg"``, ``"pdf"``, ...
+
+    Examples
+    --------
     >>> file_format("fig01.PNG"), file_format("fig01")
     ('png', 'png')
     """
@@ -1031,9 +1063,9 @@ def render_all(ax_or_fig: matplotlib.axes.Axes | matplotlib.figure.Figure, forma
         The file names, one per format, for the message that refuses a
         format (default: the formats themselves).
     extent : matplotlib.transforms.Bbox, optional
-        What the figure draws, inches, as :func:`drawn_extent` measured it
-        before at *dpi*: given, it is not measured again (nothing added since
-        may reach outside what it covers).
+        What the figure draws, inches, measured before at *dpi* (as
+        :class:`SampleSheet` measures it): given, it is not measured again
+        (nothing added since may reach outside what it covers).
 
     Returns
     -------

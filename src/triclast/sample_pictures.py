@@ -357,7 +357,14 @@ class Painter:
 
     @property
     def names(self) -> list[str]:
-        """The files' names, figure 1's first."""
+        """The files' names, figure 1's first.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> Painter(State.solid(2, 2), ["png", "svg"], fork=False).names
+        ['fig01_solid_array.png', 'fig01_solid_array.svg', 'fig02_loose_sample.png', 'fig02_loose_sample.svg']
+        """
         return [f"{name}.{f}" for name in NAMES for f in self.formats]
 
     def __enter__(self) -> Painter:

@@ -38,7 +38,7 @@ def add_parser(sub):
     p.add_argument("--tape", action="store_true", help="record every random draw with its purpose (tape.csv)")
     p.add_argument("--svg", action="store_true", help="also write the pictures as SVG")
     p.add_argument("--no-pictures", action="store_true",
-                   help="write no pictures (fig01, fig02): matplotlib is then never imported, which saves most of a short run's time")
+                   help="write no pictures (fig01, fig02): no picture process and no matplotlib, half a short run's CPU")
     add_accuracy_options(p)
     add_stress_option(p, "a later compression of this sample (recorded in scene.json; init itself fractures nothing)")
     g = p.add_argument_group("interruption")
