@@ -138,8 +138,6 @@ class Pair(NamedTuple):
     assert set(xref.undocumented({"triclast_fake": False})) == {
         ("triclast_fake.Row.depth", "attribute"), ("triclast_fake.Pair.second", "attribute"),
         ("triclast_fake.Pair.total", "attribute")}
-    monkeypatch.setattr(xref, "ATTRIBUTES_TO_DO", ("triclast_fake",))  # a module whose fields are not checked yet
-    assert xref.undocumented({"triclast_fake": False}) == []
 
 
 def test_the_reference_lists_its_modules():

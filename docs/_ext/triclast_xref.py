@@ -368,16 +368,6 @@ def load_type_checking_names(app=None):
                             mod.__dict__.setdefault(name, value)
 
 
-#: modules whose classes' attributes (dataclass, NamedTuple and TypedDict fields) are not checked yet (issue 26:
-#: their fields are being documented); every other module's are
-ATTRIBUTES_TO_DO = (
-    "triclast.effects.base", "triclast.effects.falling", "triclast.effects.fracture", "triclast.effects.loads",
-    "triclast.effects.ramp", "triclast.effects.removal", "triclast.effects.replenish", "triclast.golden.check",
-    "triclast.golden.ensemble_check", "triclast.golden.format", "triclast.kernel.exact", "triclast.kernel.modes",
-    "triclast.kernel.shapely_kernel", "triclast.paper.explicit", "triclast.view.paraview",
-)
-
-
 def reference_modules(srcdir):
     """{module: ignores __all__} of the ``automodule`` directives of the API reference (``reference/*.rst``)."""
     import pathlib
@@ -412,7 +402,7 @@ def undocumented(modules):
     attributes (dataclass, NamedTuple and TypedDict fields, annotated or
     assigned class attributes, instance attributes annotated in its methods)
     a doc comment or an entry in the class's ``Attributes`` (or
-    ``Parameters``) section, except in the modules of :data:`ATTRIBUTES_TO_DO`.  Names autodoc leaves out (private ones, and
+    ``Parameters``) section.  Names autodoc leaves out (private ones, and
     what a module imports) are left out here too.
     """
     from sphinx.pycode import ModuleAnalyzer
@@ -465,7 +455,7 @@ def _undocumented_members(modname, clsname, cls, attr_docs, instance=()):
             # inherited docstrings count, as autodoc shows them (a subclass's override of a documented method)
             if not (v.__doc__ or "").strip() and not _inherited_doc(cls, k):
                 yield name, "property" if isinstance(v, property) else "method"
-        elif inspect.isclass(v) or modname in ATTRIBUTES_TO_DO:
+        elif inspect.isclass(v):
             continue
         elif k not in fields and (clsname, k) not in attr_docs:
             yield name, "attribute"

@@ -86,6 +86,13 @@ class Effect(Protocol):
     *args, **kwargs
         Not taken: a protocol is not instantiated.
 
+    Attributes
+    ----------
+    name : str
+        The effect's name, in a scene and in
+        :meth:`~triclast.simulation.Simulation.effect`: ``"removal"``,
+        ``"falling"``, ``"replenishment"``, ``"fracture"``.
+
     Examples
     --------
     >>> from triclast.effects import build_effects

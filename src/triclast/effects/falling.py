@@ -113,15 +113,20 @@ class Falling:
     (<Tri 4 r=0 P=(1,0) Q=(1,1) R=(0,0)>, <Tri 5 r=0 P=(0,1) Q=(0,0) R=(1,1)>)
     """
 
+    #: the effect's name, in a scene and in :meth:`~triclast.simulation.Simulation.effect` (:attr:`~triclast.effects.base.Effect.name`)
     name = "falling"
 
     def __init__(self, max_moves: int = MAX_MOVES) -> None:
         if isinstance(max_moves, bool) or not isinstance(max_moves, int) or max_moves < 0:
             raise SceneError(f"max_moves must be a non-negative integer, got {max_moves!r}")
         self.max_moves = max_moves
+        #: the state's kernel, which decides every sweep (None until :meth:`attach`)
         self.kernel: Kernel = None  # type: ignore[assignment]  # None until attach(), which every user calls at once
+        #: the state whose triangles it moves (None until :meth:`attach`)
         self.state: State = None  # type: ignore[assignment]  # as kernel
+        #: the stream it draws from (R14): which diagonal it tries first (R8); None until :meth:`attach`, or on a detached host
         self.stream: Stream | None = None
+        #: the event log it appends to (None when none is kept)
         self.events: list[Event] | None = None
         self.moves = 0
         # the candidate cache: its subject, the box queried, what the kernel prepared (opaque here), the

@@ -161,6 +161,7 @@ class Fracture:
     (1, 2, True)
     """
 
+    #: the effect's name, in a scene and in :meth:`~triclast.simulation.Simulation.effect` (:attr:`~triclast.effects.base.Effect.name`)
     name = "fracture"
 
     def __init__(
@@ -191,10 +192,15 @@ class Fracture:
         self._ramp = Ramp()
         if stress is not None:
             self.stress = stress
+        #: the state whose triangles it fractures (None until :meth:`attach`)
         self.state: State = None  # type: ignore[assignment]  # None until attach(), which Simulation.add calls at once
+        #: the stream of R14 it draws its fracture stresses from (None until :meth:`attach`)
         self.stream: Stream = None  # type: ignore[assignment]  # as state
+        #: the event log it appends to (None when none is kept)
         self.events: list[Event] | None = None
+        #: the simulation it is attached to (None until :meth:`attach`)
         self.sim: Simulation | None = None
+        #: the coordination numbers of R15 it reads, cached between passes (None until :meth:`attach`)
         self.contacts: Coordination | None = None
         self.coordination: dict[int, int] = {}
         self.history: list[PassSummary] = []

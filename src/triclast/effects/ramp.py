@@ -162,6 +162,7 @@ class Ramp:
         self.passes = 0
         self.level = 0
         self.fractures = 0
+        #: the completed levels' points (R18), in order: the compression curve
         self.curve: list[LevelPoint] = []
         self._reset()
 

@@ -30,11 +30,15 @@ class Removal:
     (4, 7, 1)
     """
 
+    #: the effect's name, in a scene and in :meth:`~triclast.simulation.Simulation.effect` (:attr:`~triclast.effects.base.Effect.name`)
     name = "removal"
 
     def __init__(self) -> None:
+        #: the state it removes from (None until :meth:`attach`)
         self.state: State = None  # type: ignore[assignment]  # None until attach(), which Simulation.add calls at once
+        #: the stream of R14 it draws from (None until :meth:`attach`)
         self.stream: Stream | None = None
+        #: the event log it appends to (None when none is kept)
         self.events: list[Event] | None = None
         self.removed = 0
 

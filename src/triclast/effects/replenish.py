@@ -40,14 +40,18 @@ class Replenishment:
     (1, 8, 2)
     """
 
+    #: the effect's name, in a scene and in :meth:`~triclast.simulation.Simulation.effect` (:attr:`~triclast.effects.base.Effect.name`)
     name = "replenishment"
 
     def __init__(self, pattern: str = "/") -> None:
         if pattern not in PATTERNS:
             raise SceneError(f"pattern must be '/' or '\\\\', not {pattern!r}")
         self.pattern = pattern
+        #: the state it adds rows to (None until :meth:`attach`)
         self.state: State = None  # type: ignore[assignment]  # None until attach(), which Simulation.add calls at once
+        #: the simulation it is attached to (None until :meth:`attach`)
         self.sim: Simulation = None  # type: ignore[assignment]  # as state
+        #: the event log it appends to (None when none is kept)
         self.events: list[Event] | None = None
         self.rows = 0
 

@@ -166,6 +166,16 @@ _Tris = dict[int, tuple[int, tuple[Fraction, ...]]]
 class BookRng(TypedDict, total=False):
     """The ``rng`` of a candidate's state, as compared: draws taken, and the PCG64 start as ints.
 
+    A state file's ``rng`` (:doc:`/formats`, "State files").
+
+    Attributes
+    ----------
+    drawn : int
+        The draws the stream has taken (R14).
+    pcg64 : dict of str to int
+        ``{"state", "inc"}``: the PCG64 state before the first draw and its
+        increment.
+
     Examples
     --------
     >>> import tempfile
@@ -185,7 +195,21 @@ class Book(TypedDict, total=False):
     """The bookkeeping a candidate's state gives besides its triangles (:data:`STATE_KEYS`), ids as ints.
 
     ``constraints`` is R9's record (``[D, L, R]``, -1 for the floor),
-    ``unstable`` R11's list, ``next_id`` R5's next id.
+    ``unstable`` R11's list, ``next_id`` R5's next id.  Each key is a state
+    file's key of that name (:doc:`/formats`, "State files").
+
+    Attributes
+    ----------
+    width, height : int
+        W and H, in d0.
+    next_id : int
+        The id the next new triangle takes (R5).
+    constraints : dict of int to list of int
+        Id to its recorded ``[D, L, R]`` (R9), -1 for the floor.
+    unstable : list of int
+        The unstable list, the first to be taken first (R11).
+    rng : BookRng
+        The stream's position.
 
     Examples
     --------
@@ -211,6 +235,18 @@ NearTie.__doc__ = """The near-tie (R16) a first divergence falls in: the pass, t
 
 ``gap`` is ``|u - Pf|`` of the draw, below :data:`NEAR_TIE`; a :class:`Report`'s ``near_tie``
 holds one when the report's status is ``"near-tie"``.
+
+Attributes
+----------
+pass : int
+    The compression pass the divergence falls in.
+draw : int
+    The index of the near-tie draw on the tape.
+triangle : int or None
+    The draw's triangle (its ``subject``).
+gap : float
+    ``|u - Pf|`` of the draw; in a compression's first pass, the relative
+    gap between the two smallest stresses at which a triangle breaks (R17).
 
 Examples
 --------

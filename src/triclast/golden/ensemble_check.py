@@ -39,6 +39,23 @@ def _example_runs(e0: int, n: int = 10) -> list[Curves]:
 class Quantity(TypedDict, total=False):
     """One quantity's test in :func:`ensemble_compare`: the samples' sizes and means, KS D and p, Holm's p.
 
+    Attributes
+    ----------
+    name : str
+        The quantity (:func:`ensemble_quantities`).
+    n_ref, n_cand : int
+        The reference's and the candidate's runs that give it.
+    mean_ref, mean_cand : float
+        Its mean over each.
+    ks : float
+        The two-sample Kolmogorov-Smirnov distance D.
+    p : float
+        The test's p-value.
+    p_holm : float
+        The p-value Holm-corrected over all the quantities.
+    differs : bool
+        Whether ``p_holm`` is below the level alpha.
+
     Examples
     --------
     >>> q: Quantity = ensemble_compare(_example_runs(40), _example_runs(60))["quantities"][1]
@@ -60,6 +77,21 @@ class Quantity(TypedDict, total=False):
 class Power(TypedDict):
     """What the run counts allow (:func:`power`): the smallest p-value, whether any difference can be detected, and more.
 
+    Attributes
+    ----------
+    p_min : float
+        The smallest p-value the test can give (at KS distance D = 1).
+    detectable : bool
+        Whether any quantity can be found to differ (Holm's first step:
+        ``p_min`` times the quantities below alpha).
+    d_min : float
+        About the smallest KS distance that can be detected (the asymptotic
+        critical value, at most 1).
+    runs_needed : int
+        The runs each side at which any difference becomes detectable.
+    note : str
+        The same in words.
+
     Examples
     --------
     >>> p: Power = power(3, 3, 1, 0.01)
@@ -76,6 +108,28 @@ class Power(TypedDict):
 
 class EnsembleResult(TypedDict):
     """What :func:`ensemble_compare` returns (``triclast check --ensemble`` writes it as ensemble.json).
+
+    Attributes
+    ----------
+    alpha : float
+        The family-wise level.
+    test : str
+        The test, in words.
+    n_ref, n_cand : int
+        The reference's and the candidate's runs.
+    stresses : list of float
+        The stresses (in the scene's units) at which the void ratio and the
+        triangle count are compared.
+    counts : list of int
+        The triangle counts N at which the stress is compared.
+    quantities : list of Quantity
+        Every quantity's test.
+    differ : list of str
+        The names of the quantities that differ.
+    power : Power, optional
+        What the run counts allow (:func:`power`).
+    scenes : str, optional
+        The scene check's line, when the runs name their scenes.
 
     Examples
     --------

@@ -110,6 +110,60 @@ event gives any subset of its row; a golden set's holds :data:`EVENT_KEYS`).
 A candidate checked with a tolerance may write ``drop``, ``p`` and
 ``void_ratio`` as floats or decimal strings.  The rows of ``curves.json``'s
 ``passes`` and ``compression`` have this shape too (with ``events``).
+Each key is the key of that name of an ``events.jsonl`` row:
+:doc:`/formats` ("events.jsonl: the event log") says which kinds have it.
+Exact values (``drop``, ``p``, ``vertices``, ``void_ratio``) are reduced
+``"num/den"`` strings, lengths in d0.
+
+Attributes
+----------
+k : str
+    The kind: ``remove``, ``move``, ``rest``, ``add``, ``split``,
+    ``iteration``, ``pass`` or ``level``.
+id : int
+    The triangle removed (R12), moved, recorded at rest or split.
+dir : str
+    A move's direction, ``"D"``, ``"L"`` or ``"R"`` (R6).
+drop : str or float
+    A move's exact vertical drop s > 0, in d0 (R6).
+blocker : int
+    What ends a move: the smallest id that blocks it afterwards, -1 the floor.
+p : list of str or float
+    P after a move, normalised by R3, in d0.
+cons : list of int
+    A rest's recorded constraints ``[D, L, R]`` (R9).
+ids : list of int
+    The ids of a fresh row's triangles (R12).
+children : list of int
+    A split's children ``[A, B]`` (R4).
+vertices : list of list
+    A split's children as they are made, ``[Px, Py, Qx, Qy, Rx, Ry]`` of A
+    and of B, exact, in d0 (version 2).
+n : int
+    An iteration's number; for a pass, the triangles at its start.
+pass, level : int
+    A pass's number (from 1) and its level (from 0); for a level, the level
+    completed and the pass that completed it.
+stress : float or None
+    The stress of a pass or a level, in the scene's units.
+stress_hex : str or None
+    The same float64, written by :meth:`float.hex`.
+fractures : int
+    The triangles that broke in the pass, or in all the level's passes.
+triangles : int
+    The triangles after the pass's settling, or after the level's last pass.
+level_complete : bool
+    Whether the pass completed its level (50 B < n, R18).
+first : bool
+    Whether it is the compression's first pass (R17).
+void_ratio : str, float or None
+    A level's exact sub-sample void ratio after its last pass (R13).
+by_generation : dict of str to int
+    A level's fractures by the generation r of the triangle that broke.
+passes : int
+    The level's passes.
+events : int
+    In ``curves.json``'s ``compression``: the events logged so far.
 
 Examples
 --------
@@ -125,6 +179,40 @@ class Draw(TypedDict, total=False):
     Only ``b`` is required (a candidate's draw); a golden set's draw also
     holds :data:`DRAW_KEYS`, and ``c``, ``r``, ``pf``, ``s`` for fracture draws
     (with ``f`` and ``load`` too in a run of the load-paths stress rule, R26).
+    Each key is the key of that name of a ``tape.jsonl`` row: :doc:`/formats`
+    ("tape.jsonl: the draws") says what it holds.
+
+    Attributes
+    ----------
+    i : int
+        The draw's index, from 0.
+    b : int
+        The 53-bit integer ``raw >> 11``; ``u = b / 2**53`` exactly (R14).
+    u : float
+        The double ``b * 2**-53``.
+    purpose : str
+        ``"remove"``, ``"diagonal"`` or ``"fracture"``.
+    subject : int or None
+        A removal's number of triangles present; a diagonal or fracture
+        draw's triangle id.
+    outcome : int, str, bool or None
+        The removed id; the diagonal that moved (None when neither did);
+        whether the triangle broke.
+    event : int
+        The events logged before this draw.
+    c, r : int
+        A fracture draw's coordination number C at the pass start (R15) and
+        the triangle's generation.
+    pf : float
+        Pf of R16 (fracture draws after the first pass): it breaks when ``u < pf``.
+    s : float or None
+        The stress at which the triangle would break (a first pass's
+        fracture draws, R17), in the scene's units.
+    f : float
+        The stress factor a_T of R26 (load paths).
+    load : str
+        lambda_T of R25, the load carried per unit stress, in d0, exact
+        ``"num/den"`` (load paths).
 
     Examples
     --------
@@ -151,7 +239,16 @@ class Draw(TypedDict, total=False):
 class Pcg64Start(TypedDict):
     """golden.json's ``pcg64``: the bit generator's initial state and increment, decimal strings (null for a scripted stream).
 
-    Decimal strings, because a JSON reader may round a 128-bit number (:func:`frac_int`).
+    Decimal strings, because a JSON reader may round a 128-bit number
+    (:func:`frac_int`).  Keys of golden.json's ``pcg64`` (:doc:`/formats`,
+    "golden.json").
+
+    Attributes
+    ----------
+    state : str or None
+        The PCG64 state before the first draw, a 128-bit integer in decimal.
+    inc : str or None
+        The PCG64 increment, odd, as numpy stores it.
 
     Examples
     --------
@@ -168,7 +265,28 @@ class RunSummary(TypedDict):
     """golden.json's ``run``: what the run did (docs/formats.md).
 
     ``sha256`` is the R20 hash of the final state; ``stop`` names why the
-    compression stopped (None: it did not run).
+    compression stopped (None: it did not run).  Keys of golden.json's
+    ``run`` (:doc:`/formats`, "golden.json").
+
+    Attributes
+    ----------
+    iterations, passes : int
+        The initialisation iterations and the compression passes run.
+    stop : str or None
+        Why the compression ended: ``"passes"``, ``"stress"``,
+        ``"triangles"``, ``"empty"``; None when it did not run.
+    draws, events : int
+        The draws taken and the events logged.
+    triangles : int
+        The triangles of the final state.
+    max_generation : int, optional
+        Its highest generation r.
+    scale : int, optional
+        The fractional bits its coordinates use.
+    float64_exact : bool, optional
+        Whether every coordinate of it is a float64 exactly.
+    sha256 : str
+        Its canonical hash (R20).
 
     Examples
     --------
@@ -192,6 +310,17 @@ class RunSummary(TypedDict):
 class SnapshotEntry(TypedDict):
     """An entry of golden.json's ``snapshots``: the state after ``event`` events and ``draws`` draws.
 
+    Attributes
+    ----------
+    step : str
+        Its step label (:func:`step_label`, :func:`parse_step`).
+    file : str
+        The state file, relative to the set's folder.
+    event, draws : int
+        The events logged and the draws taken before it.
+    sha256 : str
+        The state's canonical hash (R20).
+
     Examples
     --------
     >>> e = SnapshotEntry(step=step_label("i", 2), file="snapshots/i0002.json", event=6, draws=2, sha256="0" * 64)
@@ -210,7 +339,33 @@ class Manifest(TypedDict):
     """golden.json, a golden set's manifest (``triclast-golden``, version 1 or 2; docs/formats.md).
 
     ``files`` maps every other file of the set to the SHA-256 of its text
-    (:func:`sha256_text`); ``u_rule`` is :data:`U_RULE`.
+    (:func:`sha256_text`); ``u_rule`` is :data:`U_RULE`.  Each key is the
+    key of that name of golden.json: :doc:`/formats` ("golden.json") says
+    what it holds.
+
+    Attributes
+    ----------
+    format, version, contract : str, int, int
+        ``"triclast-golden"``, :data:`GOLDEN_VERSION` (or 1, read as it
+        always was), the model contract's version.
+    name : str or None, optional
+        The suite name or the scene file's stem.
+    versions : dict
+        The versions of triclast, the contract, Python and the libraries.
+    scene : dict
+        The scene, in the sections of a scene file.
+    seed : int
+        The seed given to PCG64.
+    pcg64 : Pcg64Start
+        The bit generator's initial state and increment.
+    u_rule : str
+        :data:`U_RULE`, how a draw u is made (R14).
+    run : RunSummary
+        What the run did.
+    snapshots : list of SnapshotEntry
+        The states the set holds.
+    files : dict of str to str
+        Every other file of the set to the SHA-256 of its text.
 
     Examples
     --------
@@ -242,6 +397,20 @@ class Manifest(TypedDict):
 class InitRow(TypedDict, total=False):
     """A row of curves.json's ``initialisation``: one per iteration from 0 (``void_ratio`` exact, or null).
 
+    Keys of curves.json (:doc:`/formats`, "curves.json").
+
+    Attributes
+    ----------
+    iteration : int
+        The iteration, from 0 (the settled start).
+    triangles : int
+        The triangles after it.
+    draws, events : int
+        The draws taken and the events logged so far.
+    void_ratio : str, float or None
+        The sub-sample's exact void ratio (R13), ``"num/den"``; None when
+        the sub-sample is empty.
+
     Examples
     --------
     >>> row = InitRow(iteration=0, triangles=8, draws=0, events=0, void_ratio=frac(Fraction(0)))
@@ -260,7 +429,19 @@ class Curves(TypedDict, total=False):
     """curves.json (docs/formats.md): the initialisation rows, the pass events, the level points, the final grading.
 
     ``compression`` holds the level points of R18's compression curve;
-    ``grading`` counts the triangles of each generation at the end.
+    ``grading`` counts the triangles of each generation at the end.  Keys
+    of curves.json (:doc:`/formats`, "curves.json").
+
+    Attributes
+    ----------
+    initialisation : list of InitRow
+        One row per iteration from 0.
+    passes : list of Event
+        One ``pass`` event per compression pass, as in the log.
+    compression : list of Event
+        One ``level`` point per completed level (R18), with ``events``.
+    grading : dict of str to int
+        The final triangle count by generation, ``{"r": count}``.
 
     Examples
     --------

@@ -65,8 +65,11 @@ class ExactKernel(Kernel):
     (3, 1)
     """
 
+    #: the accuracy mode (:attr:`~triclast.kernel.protocol.Kernel.name`)
     name = "exact"
+    #: True: every answer is the contract's (:attr:`~triclast.kernel.protocol.Kernel.exact`)
     exact = True
+    #: True: it runs on the state's integers at its shared power of two (:attr:`~triclast.kernel.protocol.Kernel.native`)
     native = True
     enter2 = staticmethod(_enter2)
 

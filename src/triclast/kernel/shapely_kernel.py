@@ -402,6 +402,13 @@ class ShapelyCandidates:
         ``sweeps="geos"``: their boxes (x0, x1, y0, y1), from their float64 vertices.
     tz, bl : numpy arrays of int
         Their bit profiles (lowest set bit, bit length of the largest integer).
+    y0 : int
+        ``sweeps="geos"``: the lowest bottom of the candidates, the state's
+        integer at its scale.
+    span, tzmin, blmax : int
+        ``sweeps="geos"``: the whole set's bit profile: the widest ``bl - tz``
+        of a candidate, the lowest ``tz`` and the highest ``bl``; when they are
+        narrow enough every pair is certified at once.
 
     Examples
     --------
@@ -666,6 +673,7 @@ class ShapelyKernel(Kernel):
     ValueError: contacts must be 'pass' or 'triangle', got 'all'
     """
 
+    #: True: it runs on the state's exact integers at its shared power of two (:attr:`~triclast.kernel.protocol.Kernel.native`)
     native = True
 
     def __init__(self, certify: bool = True, contacts: str = "pass", sweeps: str = "filter") -> None:
@@ -761,7 +769,9 @@ class ShapelyKernel(Kernel):
         return out
 
     # ---------------------------------------------------------------- numbers
+    #: the exact kernel's :meth:`~triclast.kernel.exact.ExactKernel.number`: the state's numbers are its integers
     number = EXACT.number
+    #: the exact kernel's :meth:`~triclast.kernel.exact.ExactKernel.fraction`
     fraction = EXACT.fraction
     halve = staticmethod(EXACT.halve)
     split = staticmethod(EXACT.split)

@@ -21,6 +21,19 @@ __all__ = ["tables", "fit_dict", "work_equation_eq4", "CompressionReporters", "F
 class CompressionReporters(TypedDict):
     """The reporters the paper's compression runs for figures 9-11 (:func:`triclast.paper.run.compression_reporters`).
 
+    Attributes
+    ----------
+    flow : BoundaryFlow
+        The solid area through the sub-sample's bounds, pass by pass.
+    settlement : Settlement
+        The whole sample's settlement, pass by pass.
+    readings : VoidRatioReadings
+        The sub-sample's void ratio under three readings, level by level.
+    grading : GradingHistory
+        The sub-sample's triangles of each generation, level by level.
+    fractures : SubsampleFractures
+        The sub-sample's own fractures by generation, level by level.
+
     Examples
     --------
     >>> reps = CompressionReporters(flow=BoundaryFlow(Scene().subsample), settlement=Settlement(),

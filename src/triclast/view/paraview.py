@@ -180,6 +180,8 @@ class VtkFile(VtkCounts):
         Its time in the .pvd: its place in the run.
     file : str
         Its path, relative to the .pvd's folder.
+    triangles, cells, inexact : int
+        What :func:`write_state` wrote in it (:class:`VtkCounts`).
 
     Examples
     --------
