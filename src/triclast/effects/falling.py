@@ -113,7 +113,7 @@ class Falling:
     (<Tri 4 r=0 P=(1,0) Q=(1,1) R=(0,0)>, <Tri 5 r=0 P=(0,1) Q=(0,0) R=(1,1)>)
     """
 
-    #: the effect's name, in a scene and in :meth:`~triclast.simulation.Simulation.effect` (:attr:`~triclast.effects.base.Effect.name`)
+    #: the effect's name, in a scene and in :meth:`~triclast.simulation.Simulation.effect` (:class:`~triclast.effects.base.Effect`)
     name = "falling"
 
     def __init__(self, max_moves: int = MAX_MOVES) -> None:

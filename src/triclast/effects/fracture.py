@@ -161,7 +161,7 @@ class Fracture:
     (1, 2, True)
     """
 
-    #: the effect's name, in a scene and in :meth:`~triclast.simulation.Simulation.effect` (:attr:`~triclast.effects.base.Effect.name`)
+    #: the effect's name, in a scene and in :meth:`~triclast.simulation.Simulation.effect` (:class:`~triclast.effects.base.Effect`)
     name = "fracture"
 
     def __init__(

@@ -198,7 +198,7 @@ class LoadPaths:
         self.incremental = bool(incremental)
         self.rests_on: dict[int, list[tuple[int, Fraction]]] = {}
         self.shares: dict[int, list[tuple[int, Fraction]]] = {}
-        #: id (or FLOOR) -> the ids of the triangles that rest on it (R22): the reverse of :attr:`rests_on`
+        #: id (or FLOOR) -> the ids of the triangles that rest on it (R22): the reverse of ``rests_on``
         self.carried: dict[int, set[int]] = {}
         self.exposed: dict[int, Fraction] = {}
         self.floor_exposed = _ZERO

@@ -30,7 +30,7 @@ class Removal:
     (4, 7, 1)
     """
 
-    #: the effect's name, in a scene and in :meth:`~triclast.simulation.Simulation.effect` (:attr:`~triclast.effects.base.Effect.name`)
+    #: the effect's name, in a scene and in :meth:`~triclast.simulation.Simulation.effect` (:class:`~triclast.effects.base.Effect`)
     name = "removal"
 
     def __init__(self) -> None:

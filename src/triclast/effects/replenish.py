@@ -40,7 +40,7 @@ class Replenishment:
     (1, 8, 2)
     """
 
-    #: the effect's name, in a scene and in :meth:`~triclast.simulation.Simulation.effect` (:attr:`~triclast.effects.base.Effect.name`)
+    #: the effect's name, in a scene and in :meth:`~triclast.simulation.Simulation.effect` (:class:`~triclast.effects.base.Effect`)
     name = "replenishment"
 
     def __init__(self, pattern: str = "/") -> None:

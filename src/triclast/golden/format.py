@@ -147,7 +147,7 @@ pass, level : int
 stress : float or None
     The stress of a pass or a level, in the scene's units.
 stress_hex : str or None
-    The same float64, written by :meth:`float.hex`.
+    The same float64, written by ``float.hex``.
 fractures : int
     The triangles that broke in the pass, or in all the level's passes.
 triangles : int

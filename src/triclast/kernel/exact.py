@@ -65,11 +65,11 @@ class ExactKernel(Kernel):
     (3, 1)
     """
 
-    #: the accuracy mode (:attr:`~triclast.kernel.protocol.Kernel.name`)
+    #: the accuracy mode (:class:`~triclast.kernel.protocol.Kernel`)
     name = "exact"
-    #: True: every answer is the contract's (:attr:`~triclast.kernel.protocol.Kernel.exact`)
+    #: True: every answer is the contract's (:class:`~triclast.kernel.protocol.Kernel`)
     exact = True
-    #: True: it runs on the state's integers at its shared power of two (:attr:`~triclast.kernel.protocol.Kernel.native`)
+    #: True: it runs on the state's integers at its shared power of two (:class:`~triclast.kernel.protocol.Kernel`)
     native = True
     enter2 = staticmethod(_enter2)
 

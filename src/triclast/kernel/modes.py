@@ -189,9 +189,9 @@ class RationalKernel(Kernel):
     (Fraction(3, 2), (Fraction(1, 2), Fraction(1, 2)))
     """
 
-    #: the accuracy mode (:attr:`~triclast.kernel.protocol.Kernel.name`)
+    #: the accuracy mode (:class:`~triclast.kernel.protocol.Kernel`)
     name = "rational"
-    #: True: Fractions give the contract's answers (:attr:`~triclast.kernel.protocol.Kernel.exact`)
+    #: True: Fractions give the contract's answers (:class:`~triclast.kernel.protocol.Kernel`)
     exact = True
     _half = Fraction(1, 2)
 
@@ -469,7 +469,7 @@ class FloatEpsKernel(_FloatKernel):
     {'eps': 1e-09}
     """
 
-    #: the accuracy mode (:attr:`~triclast.kernel.protocol.Kernel.name`)
+    #: the accuracy mode (:class:`~triclast.kernel.protocol.Kernel`)
     name = "float-eps"
 
     def __init__(self, eps: float = 1e-9) -> None:
@@ -623,7 +623,7 @@ class SteppingKernel(_FloatKernel):
     ('stepping h=1/64', 'stepping h=0.3')
     """
 
-    #: the accuracy mode (:attr:`~triclast.kernel.protocol.Kernel.name`)
+    #: the accuracy mode (:class:`~triclast.kernel.protocol.Kernel`)
     name = "stepping"
 
     def __init__(self, h: float = 1 / 16) -> None:

@@ -673,7 +673,7 @@ class ShapelyKernel(Kernel):
     ValueError: contacts must be 'pass' or 'triangle', got 'all'
     """
 
-    #: True: it runs on the state's exact integers at its shared power of two (:attr:`~triclast.kernel.protocol.Kernel.native`)
+    #: True: it runs on the state's exact integers at its shared power of two (:class:`~triclast.kernel.protocol.Kernel`)
     native = True
 
     def __init__(self, certify: bool = True, contacts: str = "pass", sweeps: str = "filter") -> None:
