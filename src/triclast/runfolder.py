@@ -761,6 +761,9 @@ class RunFolder:
         self.info: dict[str, object] = dict(info or {})
         #: the files the run wrote (or is writing), paths relative to the folder: run.json's ``files``
         self.files: list[str] = []
+        #: versions of libraries that a process of the run other than this one loaded (the picture painter's
+        #: matplotlib): run.json's ``versions`` names them beside this process's own (:func:`versions`)
+        self.child_versions: dict[str, str] = {}
         self._gone: set[str] = set()
         self.resume = resume
         self.argv = list(sys.argv[1:] if argv is None else argv)
@@ -902,7 +905,7 @@ class RunFolder:
             "host": socket.gethostname(),
             # named at every write: the libraries loaded by then (matplotlib once the run draws), so that the
             # last run.json names every one the run used
-            "versions": versions(),
+            "versions": {**versions(), **self.child_versions},
         }
         body.update(self.info)
         if error:

@@ -354,6 +354,9 @@ class Painter:
         self._to_child: int | None = None
         self._from_child: int | None = None
         self._state: State | None = None
+        #: the versions of the libraries that drew the pictures in the child, once :meth:`files` has them
+        #: (``{"matplotlib": ...}``): run.json names them, though this process never loads matplotlib
+        self.versions: dict[str, str] = {}
 
     @property
     def names(self) -> list[str]:
@@ -411,7 +414,9 @@ class Painter:
             if not rows:
                 os._exit(0)  # the run ended without a sample: nothing more to draw
             second = loose_sample_files(_state_from_rows(pickle.loads(rows)), self.formats, sheet=sheet)
-            answer = pickle.dumps(("ok", first + second), protocol=pickle.HIGHEST_PROTOCOL)
+            import matplotlib
+
+            answer = pickle.dumps(("ok", (first + second, matplotlib.__version__)), protocol=pickle.HIGHEST_PROTOCOL)
         except BaseException as exc:  # whatever it is, the parent reports it in one line
             answer = pickle.dumps(("error", _one_line(exc)))
         try:
@@ -484,7 +489,8 @@ class Painter:
         kind, body = pickle.loads(answer)
         if kind != "ok":
             raise PictureError(f"{what} could not be drawn: {body}; run again with --no-pictures to skip them")
-        return list(zip(self.names, body))
+        data, self.versions["matplotlib"] = body
+        return list(zip(self.names, data))
 
     def _reap(self) -> int:
         # the child's exit status (negative: the signal that killed it), its pipes closed; the pid is forgotten

@@ -292,6 +292,7 @@ def _run(args, folder, scene, kernel, options, sim, prof, before, journals=None)
         if paint is not None:
             for name, data in paint.files():
                 write_atomic(folder.file(name), data)
+            folder.child_versions.update(paint.versions)
         # complete: state.json and the files above hold everything
         (folder.path / ckpt.FILE).unlink(missing_ok=True)
     if not args.quiet:
