@@ -32,8 +32,8 @@ to ``docs/img/shape_normalised``, ``shape_curves_fixed`` and
 ``shape_flow`` (and ``shape6000_normalised``), each a PDF beside a 300 dpi
 PNG.  The runs are deterministic: the table each folder gives is compared,
 cell for cell, with ``docs/shape_table.csv`` (``shape6000_table.csv``) and
-every difference printed; ``--tables`` writes the folder's table there
-instead.  With ``--shape`` or ``--shape6000`` only the shape study's
+every difference printed; ``--tables`` then writes the folder's table
+there (after a change of the measures; the maps are redrawn from it).  With ``--shape`` or ``--shape6000`` only the shape study's
 figures are drawn (the count study's 24 runs are not rerun).
 """
 
@@ -175,8 +175,8 @@ def main(argv: list[str] | None = None) -> int:
             folder = getattr(args, which)
             if folder is not None:
                 rc |= shape_figures(folder, args.docs, which, args.tables)
-        if rc == 0 and args.tables:
-            shape_maps(args.docs)
+        if rc == 0 and args.shape:
+            shape_maps(args.docs)  # from the table just compared (or written)
         return rc
 
     import matplotlib

@@ -430,8 +430,8 @@ def flow_curves(root: PathArg, members: Iterable[tuple[Task, Mapping[str, Any]]]
 FIRST_PASS = r"$\sigma/\sigma_1$ ($\sigma_1$: the first pass)"
 
 READING_LABELS = {"fixed": "window fixed at initialisation (R13: 10-60 % of $H$)",
-                  "moving": "window at 10-60 % of the current height",
-                  "whole": "whole sample below its highest point"}
+                  "moving": "window at 10-60 % of the surface height",
+                  "whole": "whole sample below its surface"}
 
 
 #: the readings' colours and line styles in every figure of the shape study
