@@ -39,7 +39,7 @@ import ctypes
 import math
 import sys
 from itertools import repeat
-from typing import TYPE_CHECKING, TypeAlias
+from typing import TYPE_CHECKING, Any, NoReturn, TypeAlias
 
 import rtree
 import rtree.core
@@ -108,11 +108,24 @@ def _up(n: int, one: int) -> float:
 
 
 _Ids = ctypes.POINTER(ctypes.c_int64)
-_Void = ctypes.POINTER(ctypes.c_void_p)
+_P = ctypes.c_void_p
+
+
+def _proto(name: str, *argtypes: type) -> Any:
+    """A function of rtree's libspatialindex (``rtree.core.rt``), prototyped with plain addresses.
+
+    ``rt[name]`` is a fresh function pointer into the library rtree
+    loaded, so rtree's own (``rt.name``, prototyped with typed pointers and
+    a Python error check) stays as rtree made it.
+    """
+    f = rtree.core.rt[name]
+    f.argtypes = argtypes
+    f.restype = ctypes.c_int
+    return f
 
 
 class _Tree:
-    """A 2D ``rtree.index.Index`` asked through rtree's own C binding (``rtree.core.rt``), ids only.
+    """A 2D ``rtree.index.Index`` asked through its C library (rtree's ``rtree.core.rt``), ids only.
 
     ``Index.insert``, ``delete`` and ``intersection`` build two fresh
     ctypes arrays per call, read the index's type and dimension back from
@@ -120,57 +133,75 @@ class _Tree:
     through a generator; on the small boxes of a settling sample that is
     about 40 % of a query's cost (measured on a 3200-box tree: 23 us
     against 14 us a query of 18 hits, 13 us against 10 a delete and
-    insert).  Here two coordinate arrays are kept and filled in place, and
-    the hits are read in one slice.  The C functions and their error
-    checks are rtree's (``rtree.core``); the answers are the Index's
-    (tests/test_index.py compares them).
+    insert).  Here two coordinate arrays are kept and filled in place, the
+    functions take their addresses as plain integers (no conversion of
+    typed pointers per call), a non-zero return is turned into rtree's
+    own error by rtree's own check (``rtree.core.check_return``), and the
+    hits are read in one slice: a further 15 % of a query (about 9 us
+    against 11).  The answers are the Index's (tests/test_index.py compares
+    them).
     """
 
-    __slots__ = ("index", "_h", "_mins", "_maxs", "_n", "_ids", "_idsv", "_ins", "_del", "_hits", "_count", "_free",
-                 "_byref")
+    __slots__ = ("index", "_h", "_mins", "_maxs", "_am", "_aM", "_n", "_an", "_ids", "_aids", "_idsv", "_ins", "_del",
+                 "_hits", "_count", "_free")
 
     def __init__(self, props: rtree.index.Property) -> None:
         self.index = rtree.index.Index(properties=props, interleaved=True)
-        self._h = self.index.handle
+        self._h = self.index.handle._as_parameter_  # the index's address (ctypes' protocol for a handle)
         self._mins = (ctypes.c_double * 2)()
         self._maxs = (ctypes.c_double * 2)()
+        self._am, self._aM = ctypes.addressof(self._mins), ctypes.addressof(self._maxs)
         self._n = ctypes.c_uint64(0)
+        self._an = ctypes.addressof(self._n)
         self._ids = _Ids()  # where libspatialindex leaves the address of the hits it allocated
-        self._idsv = _Void.from_buffer(self._ids)  # the same address, typed as Index_Free takes it
-        rt = rtree.core.rt
-        self._ins, self._del, self._free = rt.Index_InsertData, rt.Index_DeleteData, rt.Index_Free
-        self._hits, self._count = rt.Index_Intersects_id, rt.Index_Intersects_count
-        self._byref = ctypes.byref
+        self._aids = ctypes.addressof(self._ids)
+        self._idsv = _P.from_buffer(self._ids)  # the same address, as Index_Free takes it
+        u32, i64 = ctypes.c_uint32, ctypes.c_int64
+        self._ins = _proto("Index_InsertData", _P, i64, _P, _P, u32, _P, u32)
+        self._del = _proto("Index_DeleteData", _P, i64, _P, _P, u32)
+        self._hits = _proto("Index_Intersects_id", _P, _P, _P, u32, _P, _P)
+        self._count = _proto("Index_Intersects_count", _P, _P, _P, u32, _P)
+        self._free = _proto("Index_Free", _P)
+        self._free.restype = None
 
     def _box(self, box: FloatBox) -> None:
         mins, maxs = self._mins, self._maxs
         mins[0], mins[1], maxs[0], maxs[1] = box
 
+    @staticmethod
+    def _failed(rc: int, f: Any, args: tuple[object, ...]) -> NoReturn:
+        rtree.core.check_return(rc, f, args)  # type: ignore[no-untyped-call]  # raises rtree's RTreeError with libspatialindex's message
+        raise AssertionError("unreachable: a non-zero return raises")
+
     def insert(self, tid: int, box: FloatBox) -> None:
         self._box(box)
-        self._ins(self._h, tid, self._mins, self._maxs, 2, None, 0)
+        rc = self._ins(self._h, tid, self._am, self._aM, 2, None, 0)
+        if rc:
+            self._failed(rc, self._ins, (tid, box))
 
     def delete(self, tid: int, box: FloatBox) -> None:
         self._box(box)
-        self._del(self._h, tid, self._mins, self._maxs, 2)
+        rc = self._del(self._h, tid, self._am, self._aM, 2)
+        if rc:
+            self._failed(rc, self._del, (tid, box))
 
     def intersection(self, box: FloatBox) -> list[int]:
         """The ids of the stored boxes that meet the closed *box* (x0, y0, x1, y1)."""
         mins, maxs = self._mins, self._maxs
         mins[0], mins[1], maxs[0], maxs[1] = box
-        ids, n, byref = self._ids, self._n, self._byref
-        self._hits(self._h, mins, maxs, 2, byref(ids), byref(n))
+        rc = self._hits(self._h, self._am, self._aM, 2, self._aids, self._an)
+        if rc:
+            self._failed(rc, self._hits, (box,))
         try:
-            return ids[: n.value]
+            return self._ids[: self._n.value]
         finally:
             self._free(self._idsv)
 
     def count(self, box: FloatBox) -> int:
         """How many stored boxes meet the closed *box*."""
         self._box(box)
-        n = self._n
-        self._count(self._h, self._mins, self._maxs, 2, self._byref(n))
-        return n.value
+        self._count(self._h, self._am, self._aM, 2, self._an)
+        return self._n.value
 
 
 class SpatialIndex:

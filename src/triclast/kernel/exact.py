@@ -30,7 +30,6 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
 from fractions import Fraction
-from operator import itemgetter
 from typing import TYPE_CHECKING, Protocol
 
 from triclast.kernel.contact import Tolerance, in_contact
@@ -137,7 +136,7 @@ class ExactKernel(Kernel):
     # ---------------------------------------------------------------- sweeps
     @staticmethod
     def candidates(state: State, t: Tri, pairs: Sequence[Pair]) -> Sequence[Pair]:
-        """The pairs themselves, *t* left out: the sweep reads each triangle's supports itself.
+        """The pairs themselves, *t* among them if proposed: the sweeps pass it by, reading each triangle's supports.
 
         Parameters
         ----------
@@ -151,19 +150,18 @@ class ExactKernel(Kernel):
         Returns
         -------
         sequence of Pair
-            The pairs but *t*'s own.
+            The pairs, the very sequence given.
 
         Examples
         --------
         >>> from triclast.state import State
         >>> st = State.solid(2, 2)
-        >>> [(b.id, ox) for b, ox in EXACT.candidates(st, st[5], [(st[1], 0), (st[5], 0), (st[4], 2)])]
-        [(1, 0), (4, 2)]
+        >>> pairs = [(st[1], 0), (st[5], 0), (st[4], 2)]
+        >>> EXACT.candidates(st, st[5], pairs) is pairs
+        True
         """
-        # the pairs as they come, t left out: the sweep reads each triangle's supports itself (a Tri compares
-        # by identity, so the search runs in C; most pair lists come without t, and are taken as they are)
-        if t in map(_first, pairs):
-            return [p for p in pairs if p[0] is not t]
+        # no copy without t: first_contact_of passes t by where it would overlap itself (and its images where
+        # they are tested), a test that the sweep's common paths never reach
         return pairs
 
     @staticmethod
@@ -200,7 +198,7 @@ class ExactKernel(Kernel):
         >>> EXACT.first_contact(st, st[5], 0, [(st[0], 0), (st[1], 0)]), EXACT.first_contact(st, st[5], 0, [(st[0], 0)])
         ((0, 1), (2, 0))
         """
-        return first_contact_of(t.s, d, cands)
+        return first_contact_of(t.s, d, cands, t)
 
     @staticmethod
     def contacts_at(  # type: ignore[override]  # cands: this kernel's own candidates(), the pairs
@@ -234,7 +232,7 @@ class ExactKernel(Kernel):
         [(1, 0), (4, 0)]
         """
         s = t.s
-        return sorted((b.id, ox) for b, ox in cands if _enter2(s, b.s, ox, d) == drop2)
+        return sorted((b.id, ox) for b, ox in cands if b is not t and _enter2(s, b.s, ox, d) == drop2)
 
     def number(self, n: int, scale: int) -> int:
         """The integer *n* itself: the exact kernel keeps the state's integers (only *scale* 0 is asked of it).
@@ -409,7 +407,9 @@ class Swept(Protocol):
         """The candidate's id: the smallest at a drop is reported."""
 
 
-def first_contact_of(a: Supports, d: int, cands: Iterable[tuple[Swept, int]]) -> tuple[int | None, int | None]:
+def first_contact_of(
+    a: Supports, d: int, cands: Iterable[tuple[Swept, int]], me: Swept | None = None
+) -> tuple[int | None, int | None]:
     """(doubled drop, smallest id at it) of the first candidate that supports *a* meet moving in *d*; (None, None).
 
     The exact kernel's sweep over a candidate set (R7; see the module
@@ -426,6 +426,8 @@ def first_contact_of(a: Supports, d: int, cands: Iterable[tuple[Swept, int]]) ->
         The direction (D, L, R; R6).
     cands : iterable of (Swept, int)
         ``(b, ox)``: ``b`` with supports ``b.s`` and an id ``b.id``, ``ox`` the image shift.
+    me : Swept, optional
+        The moving triangle itself, if *cands* may hold it (or its images): passed by.
 
     Returns
     -------
@@ -457,7 +459,7 @@ def first_contact_of(a: Supports, d: int, cands: Iterable[tuple[Swept, int]]) ->
         for b, ox in cands:
             s = b.s
             if ox:
-                if s[1] + ox <= ax0 or ax1 <= s[0] + ox or 2 * s[3] < stop:  # x does not move: must overlap already
+                if b is me or s[1] + ox <= ax0 or ax1 <= s[0] + ox or 2 * s[3] < stop:  # x does not move: must overlap already
                     continue
                 bx0, bx1, by0, by1, bu0, bu1, bw0, bw1 = s
                 bu0 += ox
@@ -486,6 +488,8 @@ def first_contact_of(a: Supports, d: int, cands: Iterable[tuple[Swept, int]]) ->
             if lo >= hi or hi <= 0:
                 continue
             if lo < 0:
+                if b is me:  # t itself: it overlaps only itself
+                    continue
                 raise Overlap()
             lo += lo
             if best is None or lo < best or (lo == best and b.id < bid):  # type: ignore[operator]  # bid is set with best
@@ -495,7 +499,7 @@ def first_contact_of(a: Supports, d: int, cands: Iterable[tuple[Swept, int]]) ->
         for b, ox in cands:
             s = b.s
             if ox:
-                if s[7] + ox <= aw0 or aw1 <= s[6] + ox or 2 * s[3] < stop:  # w = x - y does not move
+                if b is me or s[7] + ox <= aw0 or aw1 <= s[6] + ox or 2 * s[3] < stop:  # w = x - y does not move
                     continue
                 bx0, bx1, by0, by1, bu0, bu1, bw0, bw1 = s
                 bx0 += ox
@@ -523,6 +527,8 @@ def first_contact_of(a: Supports, d: int, cands: Iterable[tuple[Swept, int]]) ->
             if lo >= hi or hi <= 0:
                 continue
             if lo < 0:
+                if b is me:  # t itself: it overlaps only itself
+                    continue
                 raise Overlap()
             if best is None or lo < best or (lo == best and b.id < bid):  # type: ignore[operator]  # bid is set with best
                 best, bid = lo, b.id
@@ -531,7 +537,7 @@ def first_contact_of(a: Supports, d: int, cands: Iterable[tuple[Swept, int]]) ->
         for b, ox in cands:
             s = b.s
             if ox:
-                if s[5] + ox <= au0 or au1 <= s[4] + ox or 2 * s[3] < stop:  # u = x + y does not move
+                if b is me or s[5] + ox <= au0 or au1 <= s[4] + ox or 2 * s[3] < stop:  # u = x + y does not move
                     continue
                 bx0, bx1, by0, by1, bu0, bu1, bw0, bw1 = s
                 bx0 += ox
@@ -559,6 +565,8 @@ def first_contact_of(a: Supports, d: int, cands: Iterable[tuple[Swept, int]]) ->
             if lo >= hi or hi <= 0:
                 continue
             if lo < 0:
+                if b is me:  # t itself: it overlaps only itself
+                    continue
                 raise Overlap()
             if best is None or lo < best or (lo == best and b.id < bid):  # type: ignore[operator]  # bid is set with best
                 best, bid = lo, b.id
@@ -566,7 +574,6 @@ def first_contact_of(a: Supports, d: int, cands: Iterable[tuple[Swept, int]]) ->
     return best, bid
 
 
-_first = itemgetter(0)
 _NEVER = float("-inf")  # no candidate is skipped before a first contact is found
 
 #: the reference kernel (one instance serves every state)
