@@ -196,26 +196,6 @@ def _not_validated():
 # Modules whose docstrings are being completed (issue 26): numpydoc's checks and the check for undocumented
 # objects skip them until they leave this list, one module at a time
 REFERENCE_TO_DO = (
-    "triclast.effects.fracture",
-    "triclast.effects.loads",
-    "triclast.ensemble.calibrate",
-    "triclast.ensemble.executors",
-    "triclast.ensemble.plots",
-    "triclast.ensemble.run",
-    "triclast.ensemble.tasks",
-    "triclast.paper.analysis",
-    "triclast.paper.explicit",
-    "triclast.paper.fig4",
-    "triclast.paper.figures",
-    "triclast.paper.files",
-    "triclast.paper.implicit_voids",
-    "triclast.paper.options",
-    "triclast.paper.report",
-    "triclast.paper.run",
-    "triclast.paper.seeds",
-    "triclast.view.encode",
-    "triclast.view.paraview",
-    "triclast.view.source",
 )
 
 

@@ -42,6 +42,32 @@ FlowRow = TypedDict("FlowRow", {
 })
 FlowRow.__doc__ = """A row of :class:`BoundaryFlow`: one pass, exact Fractions in real units (d0**2).
 
+The window is the sub-sample [lo H, hi H] of R13 over the whole width.
+
+Attributes
+----------
+pass, level : int
+    The pass's number (from 1) and its level's (from 0).
+stress : float or None
+    The stress the pass ran at, in the scene's units (those of ``s0``);
+    None only for a first pass over no triangle.
+fractures : int
+    The triangles the pass fractured (in the whole sample).
+level_complete : bool
+    Whether the pass completed its level (R18).
+in_top_whole, in_top_fragments : Fraction
+    The solid area, in d0**2, that crossed the window's top bound hi H
+    downwards during the pass: of generation-0 triangles that moved whole,
+    and of everything else (fragments that moved, and the children of the
+    pass's splits).
+out_bottom_whole, out_bottom_fragments : Fraction
+    The same for the area that left through its bottom bound lo H.
+solid : Fraction
+    The window's solid area after the pass, in d0**2.
+void_ratio : Fraction or None
+    The window's void ratio after the pass (R13); None when it holds no
+    solid.
+
 Examples
 --------
 >>> list(FlowRow.__annotations__) == BoundaryFlow.HEADER
@@ -62,6 +88,21 @@ FlowLevel = TypedDict("FlowLevel", {
 })
 FlowLevel.__doc__ = """The rows of :class:`BoundaryFlow` summed over a completed level (:meth:`BoundaryFlow.by_level`).
 
+Attributes
+----------
+in_top_whole, in_top_fragments, out_bottom_whole, out_bottom_fragments : Fraction
+    The four flows of :class:`FlowRow`, in d0**2, summed over the level's
+    passes.
+passes : int
+    The number of the level's passes.
+pass, level : int
+    The number of the level's last pass, and the level's (from 0).
+stress : float or None
+    The level's stress (that of its last pass), in the scene's units.
+solid, void_ratio : Fraction or None
+    The window's solid area (d0**2) and void ratio after the level's last
+    pass, as in :class:`FlowRow`.
+
 Examples
 --------
 >>> set(BoundaryFlow.KEYS) < set(FlowLevel.__annotations__)
@@ -71,6 +112,13 @@ True
 
 class FlowStart(TypedDict):
     """The window before the first pass (:attr:`BoundaryFlow.start`): its solid area and void ratio (None when empty).
+
+    Attributes
+    ----------
+    solid : Fraction
+        The window's solid area, in d0**2.
+    void_ratio : Fraction or None
+        Its void ratio (R13); None when it holds no solid.
 
     Examples
     --------
@@ -99,6 +147,25 @@ class _Window(TypedDict):
 class Readings(TypedDict):
     """The three readings of the void ratio of a state, its top and its surface (:meth:`VoidRatioReadings.measure`).
 
+    Each reading is exact, and None when its region holds no solid.
+
+    Attributes
+    ----------
+    top : Fraction
+        The sample's highest point, in d0.
+    surface : Fraction
+        Its surface height h in d0, the mean over x of the highest solid
+        (:func:`triclast.measures.surface_height`).
+    fixed : Fraction or None
+        The void ratio of [0, W] x [lo H, hi H], the window fixed at
+        initialisation (R13: the compression curve's ``void_ratio``).
+    moving : Fraction or None
+        The void ratio of [0, W] x [lo h, hi h], the window that follows the
+        surface; None for an empty sample.
+    whole : Fraction or None
+        The void ratio of [0, W] x [0, h], the whole sample below its
+        surface; None for an empty sample.
+
     Examples
     --------
     >>> from triclast.state import State
@@ -119,6 +186,18 @@ ReadingRow = TypedDict("ReadingRow", {
 })
 ReadingRow.__doc__ = """A row of :class:`VoidRatioReadings`: the :class:`Readings` of a level's state, with its level, pass and stress.
 
+Attributes
+----------
+level : int or None
+    The completed level (from 0); None for the state before the first pass.
+pass : int
+    The level's last pass; 0 for the state before the first pass.
+stress : float or None
+    The level's stress, in the scene's units; None before the first pass.
+top, surface, fixed, moving, whole : Fraction or None
+    The state's :class:`Readings` after that pass: heights in d0 and exact
+    void ratios (a reading of an empty region None).
+
 Examples
 --------
 >>> list(ReadingRow.__annotations__) == VoidRatioReadings.HEADER
@@ -131,6 +210,26 @@ SettlementRow = TypedDict("SettlementRow", {
 })
 SettlementRow.__doc__ = """A row of :class:`Settlement`: one pass (the first row, pass 0, before the first pass).
 
+Attributes
+----------
+pass : int
+    The pass's number (from 1); 0 for the state before the first pass.
+level : int or None
+    Its level (from 0); None before the first pass.
+stress : float or None
+    The stress it ran at, in the scene's units; None before the first pass.
+level_complete : bool
+    Whether it completed its level (R18); False before the first pass.
+top : Fraction
+    The sample's highest point after the pass, in d0.
+surface : Fraction
+    Its mean surface height, in d0 (:func:`triclast.measures.surface_height`).
+centroid : Fraction
+    The height of the centroid of all the solid, in d0
+    (:func:`triclast.measures.centroid_height`).
+whole : Fraction or None
+    The void ratio of [0, W] x [0, surface]; None for an empty sample.
+
 Examples
 --------
 >>> list(SettlementRow.__annotations__) == Settlement.HEADER
@@ -140,6 +239,21 @@ True
 FractureRow = TypedDict("FractureRow", {"level": int, "pass": int, "stress": float | None, "fractures": int,
                                         "by_generation": dict[int, int]})
 FractureRow.__doc__ = """A row of :class:`SubsampleFractures`: one completed level.
+
+Attributes
+----------
+level : int
+    The completed level (from 0).
+pass : int
+    Its last pass.
+stress : float or None
+    The level's stress, in the scene's units.
+fractures : int
+    The fractures of the sub-sample's triangles during the level (a
+    triangle belongs to it when its centroid lies in [lo H, hi H) at the
+    start of the pass in which it breaks).
+by_generation : dict of int to int
+    Those fractures by the broken triangle's generation r (R1).
 
 Examples
 --------
@@ -151,6 +265,18 @@ GradingRow = TypedDict("GradingRow", {"level": int | None, "pass": int, "stress"
                                       "counts": dict[int, int]})
 GradingRow.__doc__ = """A row of :class:`GradingHistory`: the sub-sample's count of each generation at a level.
 
+Attributes
+----------
+level : int or None
+    The completed level (from 0); None for the state before the first pass.
+pass : int
+    The level's last pass; 0 before the first pass.
+stress : float or None
+    The level's stress, in the scene's units; None before the first pass.
+counts : dict of int to int
+    Generation r (R1) to the number of triangles of that generation whose
+    centroid lies in the sub-sample [lo H, hi H) (R13).
+
 Examples
 --------
 >>> sorted(GradingRow.__annotations__)
@@ -160,6 +286,14 @@ Examples
 
 class RowsProgress(TypedDict):
     """What a reporter's ``progress()`` gives a checkpoint (JSON-ready rows) and its ``restore()`` reads back.
+
+    Kept in a checkpoint's ``stages.reporters`` (:doc:`/formats`, "Checkpoints").
+
+    Attributes
+    ----------
+    rows : list of dict
+        The reporter's rows so far, exact fractions and ``{int: int}`` maps
+        encoded as :func:`triclast.effects.ramp.encode_point` writes them.
 
     Examples
     --------
@@ -175,6 +309,14 @@ class RowsProgress(TypedDict):
 class FracturesProgress(RowsProgress):
     """:class:`RowsProgress` with the fractures of the level under way (:class:`SubsampleFractures`).
 
+    Attributes
+    ----------
+    rows : list of dict
+        As in :class:`RowsProgress`.
+    pending : list of [int, int]
+        The sub-sample's fractures of the level under way so far, by
+        generation: ``[r, count]`` pairs.
+
     Examples
     --------
     >>> sf = SubsampleFractures()
@@ -188,6 +330,14 @@ class FracturesProgress(RowsProgress):
 
 class FlowProgress(RowsProgress):
     """:class:`RowsProgress` with :attr:`BoundaryFlow.start`.
+
+    Attributes
+    ----------
+    rows : list of dict
+        As in :class:`RowsProgress`.
+    start : dict or None
+        :attr:`BoundaryFlow.start` (a :class:`FlowStart`), encoded the same
+        way; None before the first pass.
 
     Examples
     --------
@@ -305,8 +455,8 @@ class BandTracker:
         Returns
         -------
         list of int
-            ``totals``, the covered area of each band in units of
-            ``1 / (2 m**2 4**S)`` (the same list object, updated in place).
+            ``totals`` itself (not a copy), the covered area of each band in
+            units of ``1 / (2 m**2 4**S)``.
 
         Examples
         --------
@@ -503,6 +653,7 @@ class LayerProfile(Reporter):
     ([0, 2, 4], [Fraction(0, 1), Fraction(0, 1), Fraction(0, 1)])
     """
 
+    #: the measures this reporter asks the simulation for (:attr:`triclast.simulation.Reporter.needs`)
     needs = ("layers", "subsample")
 
     def __init__(self, n: int = 20, subsample: Subsample = (Fraction(1, 10), Fraction(6, 10)), every: int = 1) -> None:
@@ -905,12 +1056,15 @@ class BoundaryFlow(Reporter):
     True
     """
 
+    #: the measures this reporter asks the simulation for (:attr:`triclast.simulation.Reporter.needs`)
     needs = ("flow",)
 
+    #: the four flows of a row, in :attr:`HEADER`'s order
     KEYS: tuple[_Flow, ...] = ("in_top_whole", "in_top_fragments", "out_bottom_whole", "out_bottom_fragments")
 
     def __init__(self, subsample: Subsample = (Fraction(1, 10), Fraction(6, 10))) -> None:
         self.subsample = tuple(Fraction(v) for v in subsample)
+        #: one row per pass (:class:`FlowRow`), in order
         self.rows: list[FlowRow] = []
         #: the window's state before the first pass this reporter saw
         self.start: FlowStart | None = None
@@ -1108,6 +1262,7 @@ class BoundaryFlow(Reporter):
                 acc = None
         return out
 
+    #: the columns of :meth:`to_csv`, in order
     HEADER: list[FlowKey] = ["pass", "level", "stress", "fractures", "level_complete", *KEYS, "solid", "void_ratio"]
 
     def to_csv(self) -> str:
@@ -1116,7 +1271,7 @@ class BoundaryFlow(Reporter):
         Returns
         -------
         str
-            A header line (``HEADER``) and one line per pass; booleans
+            A header line (:attr:`HEADER`) and one line per pass; booleans
             ``true``/``false``, an empty cell for None.
 
         Examples
@@ -1184,10 +1339,12 @@ class VoidRatioReadings(Reporter):
     (0, True)
     """
 
+    #: the measures this reporter asks the simulation for (:attr:`triclast.simulation.Reporter.needs`)
     needs = ("readings",)
 
     def __init__(self, subsample: Subsample = (Fraction(1, 10), Fraction(6, 10))) -> None:
         self.subsample = tuple(Fraction(v) for v in subsample)
+        #: the state before the first pass, then one row per completed level (:class:`ReadingRow`)
         self.rows: list[ReadingRow] = []
 
     def measure(self, st: State, surface: Fraction | None = None) -> Readings:
@@ -1342,6 +1499,7 @@ class VoidRatioReadings(Reporter):
         # what progress() wrote of ReadingRows (the checkpoint's hash vouches for it)
         self.rows = [cast(ReadingRow, decode_point(r)) for r in progress["rows"]]
 
+    #: the columns of :meth:`to_csv`, in order
     HEADER: list[Literal["level", "pass", "stress", "top", "surface", "fixed", "moving", "whole"]] = [
         "level", "pass", "stress", "top", "surface", "fixed", "moving", "whole"]
 
@@ -1351,7 +1509,7 @@ class VoidRatioReadings(Reporter):
         Returns
         -------
         str
-            A header line (``HEADER``) and one line per row.
+            A header line (:attr:`HEADER`) and one line per row.
 
         Examples
         --------
@@ -1395,10 +1553,12 @@ class GradingHistory(Reporter):
     ({0: 12}, True)
     """
 
+    #: the measures this reporter asks the simulation for (:attr:`triclast.simulation.Reporter.needs`)
     needs = ("grading",)
 
     def __init__(self, subsample: Subsample = (Fraction(1, 10), Fraction(6, 10))) -> None:
         self.subsample = tuple(Fraction(v) for v in subsample)
+        #: the state before the first pass, then one row per completed level (:class:`GradingRow`)
         self.rows: list[GradingRow] = []
 
     def counts(self, st: State) -> dict[int, int]:
@@ -1580,9 +1740,11 @@ class Settlement(Reporter):
     (13, 0, True)
     """
 
+    #: the measures this reporter asks the simulation for (:attr:`triclast.simulation.Reporter.needs`)
     needs = ("settlement",)
 
     def __init__(self) -> None:
+        #: the state before the first pass, then one row per pass (:class:`SettlementRow`)
         self.rows: list[SettlementRow] = []
 
     @staticmethod
@@ -1715,6 +1877,7 @@ class Settlement(Reporter):
         # what progress() wrote of SettlementRows (the checkpoint's hash vouches for it)
         self.rows = [cast(SettlementRow, decode_point(r)) for r in progress["rows"]]
 
+    #: the columns of :meth:`to_csv`, in order
     HEADER: list[Literal["pass", "level", "stress", "level_complete", "top", "surface", "centroid", "whole"]] = [
         "pass", "level", "stress", "level_complete", "top", "surface", "centroid", "whole"]
 
@@ -1724,7 +1887,7 @@ class Settlement(Reporter):
         Returns
         -------
         str
-            A header line (``HEADER``) and one line per row.
+            A header line (:attr:`HEADER`) and one line per row.
 
         Examples
         --------
@@ -1770,10 +1933,12 @@ class SubsampleFractures(Reporter):
     (True, True)
     """
 
+    #: the measures this reporter asks the simulation for (:attr:`triclast.simulation.Reporter.needs`)
     needs = ("subsample_fractures",)
 
     def __init__(self, subsample: Subsample = (Fraction(1, 10), Fraction(6, 10))) -> None:
         self.subsample = tuple(Fraction(v) for v in subsample)
+        #: one row per completed level (:class:`FractureRow`)
         self.rows: list[FractureRow] = []
         self._pending: dict[int, int] = {}
         self._inside: dict[int, int] | None = None
@@ -1957,13 +2122,16 @@ class LoadShares(Reporter):
     True
     """
 
+    #: the measures this reporter asks the simulation for (:attr:`triclast.simulation.Reporter.needs`)
     needs = ("loads",)
     #: "little load": a stress factor below a quarter of the fair share
     LITTLE = 0.25
+    #: the columns of a row and of :meth:`to_csv`, in order
     HEADER = ("pass", "level", "stress", "triangles", "fractures", "zero_load", "little_load", "fractures_zero_load",
               "fractures_little_load", "mean_factor_fractured", "max_factor")
 
     def __init__(self) -> None:
+        #: one row per pass, its keys :attr:`HEADER` (see the class's docstring)
         self.rows: list[dict[str, object]] = []
 
     def on_pass(self, sim: Simulation, summary: PassSummary) -> None:
@@ -2055,7 +2223,7 @@ class LoadShares(Reporter):
         self.rows = [dict(decode_point(r)) for r in progress["rows"]]
 
     def to_csv(self) -> str:
-        """CSV text, one row per pass (``HEADER``).
+        """CSV text, one row per pass (:attr:`HEADER`).
 
         Returns
         -------
