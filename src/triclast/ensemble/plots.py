@@ -405,12 +405,10 @@ def draw_headline_spread(grouped: Mapping[tuple[tuple[str, int | float | str | b
     return axes
 
 
-def plot_ensemble(root: PathArg, tasks: Sequence[Task], rows: Sequence[Row]) -> list[Path]:  # numpydoc ignore=EX01
+def plot_ensemble(root: PathArg, tasks: Sequence[Task], rows: Sequence[Row]) -> list[Path]:
     """Write DIR/plots/{compression,triangles,grading,headline}.{pdf,png} and ensemble.md; returns the PNGs' paths.
 
     The compression and triangle figures only when some run compressed.
-    (No example: its four figures at print quality take seconds;
-    tests/test_ensemble.py draws them through ``triclast ensemble``.)
 
     Parameters
     ----------
@@ -425,6 +423,15 @@ def plot_ensemble(root: PathArg, tasks: Sequence[Task], rows: Sequence[Row]) -> 
     -------
     list of pathlib.Path
         The PNGs written; empty when no task is complete.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     tasks, rows = _example_ensemble(Path(d))
+    ...     pngs = plot_ensemble(d, tasks, rows)
+    ...     [p.name for p in pngs], sorted(p.name for p in (Path(d) / "plots").iterdir())[:3]
+    (['compression.png', 'triangles.png', 'grading.png', 'headline.png'], ['compression.pdf', 'compression.png', 'ensemble.md'])
     """
     import matplotlib
 
@@ -912,12 +919,11 @@ def draw_shape_maps(table: Sequence[Mapping[str, Any]]) -> matplotlib.figure.Fig
     return fig
 
 
-def plot_shape(root: PathArg, tasks: Sequence[Task], rows: Sequence[Row],  # numpydoc ignore=EX01
+def plot_shape(root: PathArg, tasks: Sequence[Task], rows: Sequence[Row],
                table: Sequence[Mapping[str, Any]]) -> list[Path]:
     """plots/shape_map, plots/shape_curves_<reading> (one per reading) and plots/shape_flow, PDF and PNG; shape.md.
 
-    (No example: its six figures at print quality take seconds;
-    tests/test_shape_figures.py draws them through ``triclast calibrate --study shape`` on a 2 x 2 study.)
+    tests/test_shape_figures.py checks the figures' notation and legends on a 2 x 2 study.
 
     Parameters
     ----------
@@ -934,6 +940,16 @@ def plot_shape(root: PathArg, tasks: Sequence[Task], rows: Sequence[Row],  # num
     -------
     list of pathlib.Path
         The PNGs' paths.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     tasks, rows = _example_ensemble(Path(d))
+    ...     table = cal.summarise_shape(cal.analyse_shape(d, tasks, rows))
+    ...     sorted(p.name for p in plot_shape(d, tasks, rows, table))   # doctest: +NORMALIZE_WHITESPACE
+    ['shape_curves_fixed.png', 'shape_curves_moving.png', 'shape_curves_whole.png',
+     'shape_flow.png', 'shape_map.png', 'shape_normalised.png']
     """
     import matplotlib
 
