@@ -567,13 +567,12 @@ def relative_curves(root: PathArg, members: Iterable[tuple[Task, Mapping[str, An
 
 def plot_calibration(root: PathArg, tasks: Sequence[Task], rows: Sequence[Row], study: cal.Study,
                      target_iterations: int = cal.TARGET_ITERATIONS,
-                     picks: Sequence[tuple[float, float]] | None = None) -> list[Path]:  # numpydoc ignore=EX01
+                     picks: Sequence[tuple[float, float]] | None = None) -> list[Path]:
     """calibration (one map per reading) and calibration_curves (the closest combinations), PDF and PNG; calibration.md.
 
     *picks*: the (m, a) of the curves (default: the closest of the readings
     pass, init+pass and init+level, then m = a = 3 and m = 2, a = 0).
-    (No example: its figures at print quality take seconds;
-    tests/test_ensemble_calibrate.py draws them through ``triclast calibrate``.)
+    When none of their runs compressed, the curves' panels say so.
 
     Parameters
     ----------
@@ -594,6 +593,20 @@ def plot_calibration(root: PathArg, tasks: Sequence[Task], rows: Sequence[Row], 
     -------
     list of pathlib.Path
         The two PNGs.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from triclast.ensemble.executors import SerialExecutor
+    >>> from triclast.ensemble.run import run_ensemble
+    >>> from triclast.scene import Scene
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     tasks = cal.calibration_tasks(Scene(nx=3, ny=3), [1, 2], [3.0], [1.0], 24, 40)
+    ...     rows = run_ensemble(tasks, d, SerialExecutor(), progress=False).rows
+    ...     runs = cal.analyse(d, tasks, rows, 24, 10)
+    ...     study = cal.Study(runs, cal.summarise(runs, 10))
+    ...     [p.name for p in plot_calibration(d, tasks, rows, study, 10)]
+    ['calibration.png', 'calibration_curves.png']
     """
     import matplotlib
 
@@ -649,18 +662,24 @@ def _plot_calibration(root: Path, tasks: Sequence[Task], rows: Sequence[Row], st
                 picks.append(extra)
     fig, axes = plt.subplots(1, 2, figsize=(7.2, 3.2), sharey=True)
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    drawn = False
     for i, params in enumerate(picks):
         lab = ", ".join(f"${k}$ = {v:g}" for k, v in params)
         by_stress, by_count = relative_curves(root, grouped.get(params, []))
+        drawn = drawn or bool(by_stress)
         draw_band(by_stress, axes[0], color=colors[i % len(colors)], label=lab)
         draw_band(by_count, axes[1], log_x=True, color=colors[i % len(colors)], label=lab)
     axes[0].set_xlabel(FIRST_PASS)
     axes[1].set_xlabel("triangles")
-    plot.log_ticks(axes[0])
-    plot.log_ticks(axes[1])
     axes[0].set_ylabel(r"$e - e_0$ ($e_0$: the loose sub-sample)")
-    for ax in axes:
-        ax.legend(loc="best")
+    if drawn:
+        plot.log_ticks(axes[0])
+        plot.log_ticks(axes[1])
+        for ax in axes:
+            ax.legend(loc="best")
+    else:  # no run of the picked (m, a) compressed: an empty log axis cannot be drawn, and there is nothing to label
+        for ax in axes:
+            ax.text(0.5, 0.5, "no run of these $(m, a)$ compressed", transform=ax.transAxes, ha="center", va="center")
     fig.tight_layout()
     which = ("the closest $(m, a)$ of three readings, $m = a = 3$ and $m = 2$, $a = 0$" if chosen is None else
              "$(m, a)$ = " + ", ".join(f"({dict(p)['m']:g}, {dict(p)['a']:g})" for p in picks))
