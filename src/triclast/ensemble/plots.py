@@ -1147,13 +1147,12 @@ STUDY_PANELS = (("early_y5", "early share from yield (5 %)"), ("early", "early s
 
 def plot_study(root: PathArg, name: str, tasks: Sequence[Task], rows: Sequence[Row], runs: Sequence[Mapping[str, Any]],
                table: Sequence[Mapping[str, Any]], by: str, axis_label: str,
-               correlations: Sequence[Mapping[str, Any]] = ()) -> list[Path]:  # numpydoc ignore=EX01
+               correlations: Sequence[Mapping[str, Any]] = ()) -> list[Path]:
     """plots/<name>_curves, plots/<name>_measures and plots/<name>_e0 (PDF and PNG) of a size or looseness study; <name>.md.
 
     *by*: the column the study varies (``nx`` or ``iterations``); runs that
-    differ in further parameters are drawn as further groups.
-    (No example: its figures at print quality take seconds;
-    tests/test_study.py draws them through ``triclast study``.)
+    differ in further parameters are drawn as further groups.  A panel of
+    the e0 figure whose measure no run has says so.
 
     Parameters
     ----------
@@ -1180,6 +1179,21 @@ def plot_study(root: PathArg, name: str, tasks: Sequence[Task], rows: Sequence[R
     -------
     list of pathlib.Path
         The PNGs' paths.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from triclast.ensemble import study as st
+    >>> from triclast.ensemble.executors import SerialExecutor
+    >>> from triclast.ensemble.run import run_ensemble
+    >>> from triclast.scene import Scene
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     tasks = st.looseness_tasks(Scene(nx=3, ny=3, m=3.0, a=1.0), [2, 4], [1, 2], max_passes=40, target=24)
+    ...     rows = run_ensemble(tasks, d, SerialExecutor(), progress=False).rows
+    ...     runs = st.analyse(d, tasks, rows)
+    ...     table = st.summarise(runs, ["iterations"])
+    ...     [p.name for p in plot_study(d, "looseness", tasks, rows, runs, table, "iterations", "iterations")]
+    ['looseness_curves.png', 'looseness_measures.png', 'looseness_e0.png']
     """
     import matplotlib
 
@@ -1275,7 +1289,10 @@ def _plot_study(root: Path, name: str, tasks: Sequence[Task], rows: Sequence[Row
         ax.set_title(dict(STUDY_PANELS).get(m, m) + (f": Spearman $\\rho$ = {c['rho']:.2f} (p = {c['p']:.2g}, n = {c['n']})"
                                                     if c and c["rho"] is not None else ""))
         ax.set_xlabel(r"$e_0$ of the sub-sample (the loose sample)")
-        ax.legend(loc="best", fontsize=6.5)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(loc="best", fontsize=6.5)
+        else:  # no run has this measure (none compressed far enough): say so rather than draw an empty legend
+            ax.text(0.5, 0.5, "no run has this measure", transform=ax.transAxes, ha="center", va="center")
     fig.tight_layout()
     paths.append(_save(fig, root, f"{name}_e0", "Every run's loose void ratio $e_0$ against its curve's shape; Spearman's "
                                                 "$\\rho$ over all the runs drawn.", captions))
