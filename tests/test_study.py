@@ -117,3 +117,21 @@ def test_the_stress_rule_runs_through_the_study_as_a_further_axis(tmp_path):
     scenes = {t.name: t.scene() for t in st.size_tasks(Scene(), [3], {3: [0, 1]}, [("stress", ["fair-share", "load-paths"])])}
     assert {sc.stress_rule for sc in scenes.values()} == {"fair-share", "load-paths"}
     assert {r["task"] for r in ens.read_table(out / "ensemble.csv")} == set(scenes)
+
+
+def test_a_study_panel_whose_measure_no_run_has_says_so_without_an_empty_legend(tmp_path):
+    # a tiny looseness study whose runs stop before any fracture: the e0 figure's panels have no points
+    import warnings
+
+    from triclast.ensemble.executors import SerialExecutor
+    from triclast.ensemble.plots import plot_study
+    from triclast.ensemble.run import run_ensemble
+
+    tasks = st.looseness_tasks(Scene(nx=3, ny=3, m=3.0, a=1.0), [2, 4], [1, 2], max_passes=40, target=24)
+    rows = run_ensemble(tasks, tmp_path, SerialExecutor(), progress=False).rows
+    runs = st.analyse(tmp_path, tasks, rows)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # matplotlib warns when a legend has nothing to show
+        pngs = plot_study(tmp_path, "looseness", tasks, rows, runs, st.summarise(runs, ["iterations"]), "iterations",
+                          "iterations")
+    assert [p.name for p in pngs] == ["looseness_curves.png", "looseness_measures.png", "looseness_e0.png"]
