@@ -8,14 +8,16 @@ an odd midpoint refines the state's scale by one bit
 
 The sweep over a candidate set is the hot loop of the whole engine, so
 this kernel writes it out once per direction instead of calling
-``enter2`` for each candidate: :meth:`ExactKernel.candidates` shifts each
-image once and sorts the set by the candidates' tops, highest first, and
-:meth:`ExactKernel.first_contact` runs ``enter2``'s integer arithmetic
-inline and stops as soon as no remaining candidate can stop the fall
-earlier (a candidate whose top lies lower than the drop found so far
-cannot).  Every candidate whose top lies above the triangle's bottom is
-still swept, so an overlap is still detected.  The answers are
-``enter2``'s, pair for pair (tests/test_r06_r07_maxfall.py checks them
+``enter2`` for each candidate (:func:`first_contact_of`): the candidates
+are the pairs as the R-tree gave them (:meth:`ExactKernel.candidates`),
+and a candidate is passed by on comparisons alone, before any of its
+interval is computed, when it cannot change the answer: its overlap
+window ends at a drop <= 0 (it lies behind the motion), or, once a drop
+has been found, it is met later (one of its lower bounds lies beyond
+that drop) or at that drop with a larger id.  A candidate that overlaps
+the triangle already is never passed by, so an overlap is still
+detected.  The answers are ``enter2``'s, pair for pair, in any order of
+the candidates (tests/test_r07_sweep_over_candidates.py checks them
 against the pairwise loop).
 
 Examples
@@ -452,17 +454,25 @@ def first_contact_of(
     >>> first_contact_of(st[5].s, 1, [(st[1], 0)])                # sliding down 1's hypotenuse
     (None, None)
     """
-    # enter2 (triclast.kernel.sweep) written out per direction; see the module docstring
+    # enter2 (triclast.kernel.sweep) written out per direction; see the module docstring.  Two tests of
+    # comparisons alone (no arithmetic: a subtraction makes a fresh int) pass a candidate by before its
+    # interval is computed: its window ends at s <= 0 (hi <= 0: it lies wholly behind the motion on one axis),
+    # or, once a drop `best` is found, one of its lower bounds lies beyond best (it is met later), or on best
+    # while its id is larger (met at best, but not the smallest id).  Each bound is tested as the candidate's
+    # support against a threshold set when best changes, so the tests are exact on integers and on certified
+    # float64 supports alike (a sum of at most three supports).
     ax0, ax1, ay0, ay1, au0, au1, aw0, aw1 = a
     best: int | None
     bid: int | None
     best = bid = None
-    stop: float = _NEVER  # a candidate with 2 * top < stop cannot meet t before the drop found so far
     if d == 0:
+        # every axis moves by -s or +s: the halved interval lo < s < hi, doubled at the end; the thresholds of
+        # its lower bounds on y, u and w against half the drop found
+        ys = us = ws = 0
         for b, ox in cands:
             s = b.s
             if ox:
-                if b is me or s[1] + ox <= ax0 or ax1 <= s[0] + ox or 2 * s[3] < stop:  # x does not move: must overlap already
+                if b is me or s[1] + ox <= ax0 or ax1 <= s[0] + ox:  # x does not move: must overlap already
                     continue
                 bx0, bx1, by0, by1, bu0, bu1, bw0, bw1 = s
                 bu0 += ox
@@ -470,10 +480,14 @@ def first_contact_of(
                 bw0 += ox
                 bw1 += ox
             else:
-                if s[1] <= ax0 or ax1 <= s[0] or 2 * s[3] < stop:
+                if s[1] <= ax0 or ax1 <= s[0]:
                     continue
                 bx0, bx1, by0, by1, bu0, bu1, bw0, bw1 = s
-            # every axis moves by -s or +s: the halved interval, doubled at the end
+            if ay1 <= by0 or au1 <= bu0 or bw1 <= aw0:  # hi <= 0
+                continue
+            if best is not None and (by1 < ys or bu1 < us or ws < bw0 or (
+                    (by1 == ys or bu1 == us or ws == bw0) and b.id > bid)):  # type: ignore[operator]  # bid is set with best
+                continue
             lo = ay0 - by1
             hi = ay1 - by0
             v = au0 - bu1
@@ -488,21 +502,23 @@ def first_contact_of(
             v = bw1 - aw0
             if v < hi:
                 hi = v
-            if lo >= hi or hi <= 0:
+            if lo >= hi:
                 continue
             if lo < 0:
                 if b is me:  # t itself: it overlaps only itself
                     continue
                 raise Overlap()
-            lo += lo
-            if best is None or lo < best or (lo == best and b.id < bid):  # type: ignore[operator]  # bid is set with best
-                best, bid = lo, b.id
-                stop = 2 * ay0 - lo
+            v = lo + lo
+            if best is None or v < best or (v == best and b.id < bid):  # type: ignore[operator]  # bid is set with best
+                best, bid = v, b.id
+                ys, us, ws = ay0 - lo, au0 - lo, aw1 + lo
     elif d == 1:
+        # y and x move by -s, u by -2s: the doubled interval; thresholds of the bounds on u, 2 y and 2 x
+        us = ys2 = xs2 = 0
         for b, ox in cands:
             s = b.s
             if ox:
-                if b is me or s[7] + ox <= aw0 or aw1 <= s[6] + ox or 2 * s[3] < stop:  # w = x - y does not move
+                if b is me or s[7] + ox <= aw0 or aw1 <= s[6] + ox:  # w = x - y does not move
                     continue
                 bx0, bx1, by0, by1, bu0, bu1, bw0, bw1 = s
                 bx0 += ox
@@ -510,24 +526,33 @@ def first_contact_of(
                 bu0 += ox
                 bu1 += ox
             else:
-                if s[7] <= aw0 or aw1 <= s[6] or 2 * s[3] < stop:
+                if s[7] <= aw0 or aw1 <= s[6]:
                     continue
                 bx0, bx1, by0, by1, bu0, bu1, bw0, bw1 = s
-            lo = 2 * (ay0 - by1)
-            hi = 2 * (ay1 - by0)
-            v = 2 * (ax0 - bx1)  # x moves by -s
+            if ay1 <= by0 or ax1 <= bx0 or au1 <= bu0:  # hi <= 0
+                continue
+            if best is not None:
+                y2 = by1 + by1
+                x2 = bx1 + bx1
+                if bu1 < us or y2 < ys2 or x2 < xs2 or ((bu1 == us or y2 == ys2 or x2 == xs2) and b.id > bid):  # type: ignore[operator]  # bid is set with best
+                    continue
+            lo = ay0 - by1  # the bounds on y and x halved, doubled once
+            v = ax0 - bx1
             if v > lo:
                 lo = v
-            v = 2 * (ax1 - bx0)
+            hi = ay1 - by0
+            v = ax1 - bx0
             if v < hi:
                 hi = v
-            v = au0 - bu1  # u moves by -2s
+            lo += lo
+            hi += hi
+            v = au0 - bu1
             if v > lo:
                 lo = v
             v = au1 - bu0
             if v < hi:
                 hi = v
-            if lo >= hi or hi <= 0:
+            if lo >= hi:
                 continue
             if lo < 0:
                 if b is me:  # t itself: it overlaps only itself
@@ -535,12 +560,14 @@ def first_contact_of(
                 raise Overlap()
             if best is None or lo < best or (lo == best and b.id < bid):  # type: ignore[operator]  # bid is set with best
                 best, bid = lo, b.id
-                stop = 2 * ay0 - lo
+                us, ys2, xs2 = au0 - lo, 2 * ay0 - lo, 2 * ax0 - lo
     else:
+        # y moves by -s, x by +s, w by +2s: the doubled interval; thresholds of the bounds on w, 2 y and 2 x
+        ws = ys2 = xs2 = 0
         for b, ox in cands:
             s = b.s
             if ox:
-                if b is me or s[5] + ox <= au0 or au1 <= s[4] + ox or 2 * s[3] < stop:  # u = x + y does not move
+                if b is me or s[5] + ox <= au0 or au1 <= s[4] + ox:  # u = x + y does not move
                     continue
                 bx0, bx1, by0, by1, bu0, bu1, bw0, bw1 = s
                 bx0 += ox
@@ -548,24 +575,33 @@ def first_contact_of(
                 bw0 += ox
                 bw1 += ox
             else:
-                if s[5] <= au0 or au1 <= s[4] or 2 * s[3] < stop:
+                if s[5] <= au0 or au1 <= s[4]:
                     continue
                 bx0, bx1, by0, by1, bu0, bu1, bw0, bw1 = s
-            lo = 2 * (ay0 - by1)
-            hi = 2 * (ay1 - by0)
-            v = 2 * (bx0 - ax1)  # x moves by +s
+            if ay1 <= by0 or bx1 <= ax0 or bw1 <= aw0:  # hi <= 0
+                continue
+            if best is not None:
+                y2 = by1 + by1
+                x2 = bx0 + bx0
+                if ws < bw0 or y2 < ys2 or xs2 < x2 or ((ws == bw0 or y2 == ys2 or xs2 == x2) and b.id > bid):  # type: ignore[operator]  # bid is set with best
+                    continue
+            lo = ay0 - by1
+            v = bx0 - ax1
             if v > lo:
                 lo = v
-            v = 2 * (bx1 - ax0)
+            hi = ay1 - by0
+            v = bx1 - ax0
             if v < hi:
                 hi = v
-            v = bw0 - aw1  # w moves by +2s
+            lo += lo
+            hi += hi
+            v = bw0 - aw1
             if v > lo:
                 lo = v
             v = bw1 - aw0
             if v < hi:
                 hi = v
-            if lo >= hi or hi <= 0:
+            if lo >= hi:
                 continue
             if lo < 0:
                 if b is me:  # t itself: it overlaps only itself
@@ -573,11 +609,9 @@ def first_contact_of(
                 raise Overlap()
             if best is None or lo < best or (lo == best and b.id < bid):  # type: ignore[operator]  # bid is set with best
                 best, bid = lo, b.id
-                stop = 2 * ay0 - lo
+                ws, ys2, xs2 = aw1 + lo, 2 * ay0 - lo, 2 * ax1 + lo
     return best, bid
 
-
-_NEVER = float("-inf")  # no candidate is skipped before a first contact is found
 
 #: the reference kernel (one instance serves every state)
 EXACT = ExactKernel()
