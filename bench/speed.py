@@ -316,6 +316,20 @@ if hasattr(sp, "Painter"):
         setattr(cls_or_mod, name, wrapped)
 
     around(sp.Painter, "_start", "parent", "fork", "forked")
+    if hasattr(sp.Painter, "begin"):  # a painter forked before the solid array is known (triclast init's)
+        around(sp.Painter, "begin", "parent", "begin", "begun")
+    if hasattr(sp, "_receive"):  # the child's wait for the solid array (its first message), if it had to wait
+        real_receive = sp._receive
+
+        def receive(fd):
+            if "solid_wait" in probe["child"]:
+                return real_receive(fd)
+            mark("child", "solid_wait")
+            try:
+                return real_receive(fd)
+            finally:
+                mark("child", "solid_got")
+        sp._receive = receive
     around(sp.Painter, "send", "parent", "send", "sent")
     around(sp.Painter, "files", "parent", "wait", "waited")
     around(sp, "solid_array_files", "child", "fig01", "fig01_done")
@@ -362,7 +376,14 @@ def run_init_probed(src, args, folder):
         # on two free cores each process runs at its CPU clock's pace: the child starts figure 2 once both it has drawn
         # figure 1 and the state is handed over; the run waits for it after its own last files (state.json, summary)
         ready_at = kid.get("sheet_done", kid["fig01_done"])  # figure 1 drawn and figure 2 made ready
-        fig2_start = max(par["sent"], par["forked"] + ready_at)
+        ready_wall = par["forked"] + ready_at
+        if "solid_got" in kid and "begun" in par:
+            # the child imports, then waits for the solid array the parent hands it once the options are valid
+            ready_wall = max(par["forked"] + kid["solid_wait"], par["begun"]) + (ready_at - kid["solid_got"])
+            out_extra = {"painter_imports": kid["solid_wait"], "run_at_begin": par["begun"]}
+        else:
+            out_extra = {}
+        fig2_start = max(par["sent"], ready_wall)
         ready = fig2_start + (kid["fig02_done"] - kid["fig02"])
         out["idle_wall"] = max(par["wait"], ready) + (probe["self"] - par["wait"])
         out["painter_fig01"] = kid["fig01_done"]
@@ -371,6 +392,8 @@ def run_init_probed(src, args, folder):
         out["painter_fig02"] = kid["fig02_done"] - kid["fig02"]
         out["run_tail"] = par["wait"] - par["sent"]
         out["run_at_send"] = par["sent"]
+        out["painter_ready_wall"] = ready_wall
+        out.update(out_extra)
     else:
         out["idle_wall"] = probe["self"] + probe["children"]  # one process (or a child that ran after it): serial
     return out
@@ -423,13 +446,53 @@ def process_bench(src, repeats, log, iterations=1000):
         f"({out['process']['ratio_wall']:.2f}x); interpreter and numpy + rtree alone {out['floor']['wall']['median']:.3f} s "
         f"(a floor of {out['floor']['ratio_wall']:.2f}x; fastest runs {out['floor']['ratio_wall_min']:.2f}x)")
     q = out["pictures"]
-    phases = ("run_at_fork", "painter_fig01", "painter_ready", "painter_fig02", "run_tail", "run_at_send")
+    phases = ("run_at_fork", "painter_imports", "run_at_begin", "painter_fig01", "painter_ready", "painter_ready_wall",
+              "painter_fig02", "run_tail", "run_at_send")
     extra = "".join(f"; {k} {pic[k]['median']:.3f} s" for k in phases if k in pic)
     log(f"  pictures: wall {pic['wall']['median']:.3f} against {bare['wall']['median']:.3f} s ({q['wall']:.2f}x measured); "
         f"on two free cores {pic['idle_wall']['median']:.3f} against {bare['idle_wall']['median']:.3f} s ({q['idle_wall']:.2f}x); "
         f"CPU {pic['cpu']['median']:.3f} against {bare['cpu']['median']:.3f} s ({q['cpu']:.2f}x), the run's own "
         f"{pic['cpu_run']['median']:.3f} s ({q['cpu_run']:.2f}x), the painter's {pic['cpu_painter']['median']:.3f} s"
         f"{extra}; load {q['load']:.1f}")
+    return out
+
+
+def pictures_bench(trees, repeats, log, iterations=1000):
+    """``triclast init`` (default scene) with its pictures and with ``--no-pictures``, in each tree, interleaved.
+
+    Every round runs each tree's two commands once, one after the other, so
+    that the machine's load falls alike on all of them.  Per tree: the
+    medians of the measured wall, the CPU of all processes, the run's own
+    CPU and ``idle_wall`` (the critical path the processes' CPU clocks give
+    on two free cores, :func:`run_init_probed`), each with its pictures
+    against without; the load average (1 min) beside each run.
+    """
+    rows = {lab: {"pictures": [], "no_pictures": []} for lab in trees}
+    loads = []
+    with tempfile.TemporaryDirectory(prefix="triclast-pictures-") as tmp:
+        for r in range(repeats):
+            for lab, src in trees.items():
+                for kind, extra in (("no_pictures", ["--no-pictures"]), ("pictures", [])):
+                    row = run_init_probed(src, ["init", "--quiet", *extra, "--iterations", str(iterations)],
+                                          Path(tmp) / f"{lab}-{kind}")
+                    row["load"] = os.getloadavg()[0]
+                    loads.append(row["load"])
+                    rows[lab][kind].append(row)
+            log(f"  round {r + 1} of {repeats}: load {loads[-1]:.1f}")
+    out = {"load": summary(loads)}
+    for lab, kinds in rows.items():
+        res = {kind: {k: summary([x[k] for x in v]) for k in v[0] if isinstance(v[0][k], float)} for kind, v in kinds.items()}
+        pic, bare = res["pictures"], res["no_pictures"]
+        res["ratio"] = {k: pic[k]["median"] / bare[k]["median"] for k in ("wall", "cpu", "cpu_run", "idle_wall")}
+        out[lab] = res
+        extra = "".join(f"; {k} {pic[k]['median']:.3f}" for k in ("run_at_fork", "painter_imports", "run_at_begin",
+                                                                    "painter_ready_wall", "painter_fig02", "run_at_send")
+                        if k in pic)
+        log(f"  {lab}: on two free cores {pic['idle_wall']['median']:.3f} against {bare['idle_wall']['median']:.3f} s "
+            f"({res['ratio']['idle_wall']:.2f}x); wall {pic['wall']['median']:.3f} against {bare['wall']['median']:.3f} s "
+            f"({res['ratio']['wall']:.2f}x); CPU {pic['cpu']['median']:.3f} against {bare['cpu']['median']:.3f} s "
+            f"({res['ratio']['cpu']:.2f}x){extra}")
+    log(f"  load {out['load']['median']:.1f} ({out['load']['min']:.1f}-{out['load']['max']:.1f})")
     return out
 
 
@@ -683,7 +746,7 @@ def run(out, quick=False, docs=None, log=print, base=BASE, also=(), repeats=None
         trees = {}
         try:
             # only the parts that compare trees need the base's
-            for rev in (base, *also) if parts & {"hashes", "compare"} or paper else ():
+            for rev in (base, *also) if parts & {"hashes", "compare", "pictures"} or paper else ():
                 log(f"worktree of {rev}")
                 trees[rev] = worktree(rev, tmp) / "src"
             init_runs = {}
@@ -715,6 +778,9 @@ def run(out, quick=False, docs=None, log=print, base=BASE, also=(), repeats=None
                         if spec["task"] == "compress":
                             res["also"][rev][f"compression to {r[base]['triangles']} triangles ({r[base]['passes']} passes)"] = {
                                 lab: {"wall": v["wall_all"], "cpu": v["cpu_all"]} for lab, v in r.items()}
+            if "pictures" in parts:
+                log(f"triclast init with and without its pictures: {base} and this tree, interleaved")
+                res["pictures"] = pictures_bench({base: trees[base], "this": this}, repeats, log)
             if "kernels" in parts:
                 log("the exact and Shapely kernels, this tree")
                 res["kernels"] = kernels_bench(this, {**{k: v for k, v in init_runs.items() if v["nx"] <= 40}, **comp_runs},
@@ -755,7 +821,8 @@ def main(argv=None):
     p.add_argument("--paper", action="store_true", help="also time `triclast paper` (slow)")
     p.add_argument("--sizes", nargs="*", type=int, choices=[10, 40, 100], default=[10, 40, 100],
                    help="the initialisations timed (nx = ny; default all three)")
-    p.add_argument("--parts", nargs="*", choices=["hashes", "compare", "kernels", "process", "growth", "profile"], default=None)
+    p.add_argument("--parts", nargs="*", choices=["hashes", "compare", "kernels", "process", "pictures", "growth", "profile"],
+                   default=None)
     args = p.parse_args(argv)
     if args.child:
         print(json.dumps(child(json.loads(args.child))))

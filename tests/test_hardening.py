@@ -20,6 +20,7 @@ from triclast import checkpoint as ckpt
 from triclast import golden
 from triclast.cli import main
 from triclast.errors import OutputError, RunawayError, SceneError, StateFormatError
+from triclast.interrupts import Interrupts
 from triclast.io import UMASK, write_atomic
 from triclast.runfolder import RunFolder, owned_entries, read_status
 from triclast.scene import Scene
@@ -197,7 +198,7 @@ def test_a_kernel_that_lets_triangles_pass_through_each_other_stops_with_an_erro
 
 
 def test_a_second_signal_stops_a_deferred_run_at_once():
-    with ckpt.Interrupts() as stops, stops.deferred():
+    with Interrupts() as stops, stops.deferred():
         signal.raise_signal(signal.SIGTERM)
         assert stops.requested == "SIGTERM"
         with pytest.raises(KeyboardInterrupt):
@@ -207,7 +208,7 @@ def test_a_second_signal_stops_a_deferred_run_at_once():
 def test_a_deferred_stop_that_the_run_never_reaches_fires_after_the_grace_period():
     t0 = time.monotonic()
     with pytest.raises(KeyboardInterrupt):
-        with ckpt.Interrupts(grace=0.2) as stops, stops.deferred():
+        with Interrupts(grace=0.2) as stops, stops.deferred():
             signal.raise_signal(signal.SIGTERM)
             while time.monotonic() - t0 < 10:  # an iteration that never ends
                 sum(range(1000))

@@ -222,3 +222,93 @@ def test_a_sheet_refuses_what_draw_sample_draws_differently():
     assert not plot.SampleSheet(3, 2).fill(State.solid(2, 2))  # another width
     sheet = plot.SampleSheet(2, 2)
     assert sheet.fill(State.solid(2, 2)) and not sheet.fill(State.solid(2, 2))  # one state per sheet
+
+
+#: code run before `triclast init` that records every fork: the child's pid, and which of numpy, the state, the
+#: engine (the simulation, the effects, scenes) and matplotlib were imported in the parent at that moment; after the
+#: run, whether any child is left (running or unreaped) to be waited for
+_RECORD_FORKS = """
+import atexit, json, os, sys
+_forks = []
+_real_fork = os.fork
+def _fork():
+    loaded = {m: m in sys.modules for m in ("numpy", "triclast.state", "triclast.simulation", "triclast.effects",
+                                            "triclast.scene", "matplotlib")}
+    pid = _real_fork()
+    if pid:
+        _forks.append({"pid": pid, "loaded": loaded})
+    return pid
+os.fork = _fork
+def _left():
+    try:
+        left = os.waitpid(-1, os.WNOHANG)[0]   # 0: a child still running; its pid: one not reaped
+    except ChildProcessError:
+        left = None                           # no child at all
+    with open(%r, "w") as fh:
+        json.dump({"forks": _forks, "left": left}, fh)
+atexit.register(_left)
+"""
+
+
+def run_recorded(tmp_path, out, *extra):
+    record = tmp_path / "forks.json"
+    r = run_init(out, *extra, before=_RECORD_FORKS % str(record))
+    return r, json.loads(record.read_text())
+
+
+def test_the_painter_is_forked_before_the_engine_and_matplotlib_are_imported(tmp_path):
+    # issue 28: the painter imports matplotlib while the run imports the engine, so it forks before the engine; what
+    # both need (numpy, the state) is imported once, before the fork
+    r, seen = run_recorded(tmp_path, tmp_path / "run")
+    assert r.returncode == 0, r.stderr
+    assert [f["loaded"] for f in seen["forks"]] == [{"numpy": True, "triclast.state": True, "triclast.simulation": False,
+                                                     "triclast.effects": False, "triclast.scene": False,
+                                                     "matplotlib": False}]
+    assert seen["left"] is None
+    assert set(PICTURES) <= {p.name for p in (tmp_path / "run").iterdir()}
+
+
+def test_no_pictures_forks_nothing(tmp_path):
+    r, seen = run_recorded(tmp_path, tmp_path / "run", "--no-pictures")
+    assert r.returncode == 0, r.stderr
+    assert seen["forks"] == [] and not set(PICTURES) & {p.name for p in (tmp_path / "run").iterdir()}
+
+
+@pytest.mark.parametrize("extra, said", [
+    (["--iterations", "-1"], "run.iterations must be >= 0"),           # refused before the painter has its array
+    (["--accuracy", "float-eps", "--eps", "0.5"], "--no-size-limit"),  # (the same, by another check)
+    ([], "not empty"),                                                 # refused after: the folder holds a file
+])
+def test_an_option_refused_after_the_fork_ends_the_painter_and_writes_nothing(tmp_path, extra, said):
+    # every option is still validated before any work: a refusal is one line and exit 2, the painter forked for the
+    # run is gone (killed and reaped: no child left), and nothing is written (the painter never writes)
+    out = tmp_path / "run"
+    if not extra:
+        out.mkdir()
+        (out / "mine.txt").write_text("a user's file\n")
+    r, seen = run_recorded(tmp_path, out, *extra)
+    assert r.returncode == 2
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("triclast: error: ") and said in lines[0], r.stderr
+    assert len(seen["forks"]) == 1 and seen["left"] is None
+    with pytest.raises(ProcessLookupError):
+        os.kill(seen["forks"][0]["pid"], 0)
+    if extra:
+        assert sorted(p.name for p in tmp_path.iterdir()) == ["forks.json"]
+    else:
+        assert [p.name for p in out.iterdir()] == ["mine.txt"]
+
+
+def test_a_painter_started_without_its_solid_array_draws_the_same_bytes():
+    from triclast.state import State
+
+    solid, state = State.solid(3, 2), State.solid(3, 1)
+    with sample_pictures.Painter(solid, ["png"], fork=False) as painter:
+        painter.send(state)
+        given = painter.files()
+    with sample_pictures.Painter(None, ["png"], fork=False) as painter:
+        painter.begin(solid)
+        with pytest.raises(ValueError, match="solid array already"):
+            painter.begin(solid)
+        painter.send(state)
+        assert painter.files() == given

@@ -26,6 +26,7 @@ import triclast
 from triclast import checkpoint as ckpt
 from triclast.cli import main
 from triclast.errors import StateFormatError
+from triclast.interrupts import Interrupts
 
 SRC = str(Path(triclast.__file__).resolve().parents[1])
 ARGS = ["--nx", "4", "--ny", "4", "--iterations", "400", "--seed", "3", "--tape", "--no-pictures", "--quiet"]
@@ -128,7 +129,7 @@ def test_journal_reopen_checks_and_cuts_back(tmp_path):
 
 def test_the_run_lets_go_of_what_it_wrote(tmp_path):
     # the profile's rows and the tape's draws are written, then dropped: memory bounded as the checkpoint is
-    from triclast.commands.init import Journals
+    from triclast.commands.init_run import Journals
     from triclast.reporters import LayerProfile
     from triclast.runfolder import RunFolder
     from triclast.scene import Scene
@@ -184,7 +185,7 @@ def test_a_signal_that_lands_in_a_finalizer_still_stops_the_run():
     sys.unraisablehook = seen.append
     try:
         with pytest.raises(KeyboardInterrupt, match="SIGTERM"):
-            with ckpt.Interrupts():
+            with Interrupts():
                 held = Held()
                 ref = weakref.ref(held, callback)
                 del held  # the callback runs

@@ -15,8 +15,8 @@ from collections.abc import Sequence
 from types import ModuleType
 from typing import NoReturn
 
-from triclast.checkpoint import Interrupts
 from triclast.errors import TriclastError, output_error
+from triclast.interrupts import Interrupts
 
 __all__ = ["main"]
 

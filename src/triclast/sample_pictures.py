@@ -10,15 +10,19 @@ The same state gives the same PNG bytes.
 A short run's pictures cost more than its iterations: importing
 matplotlib's figure machinery alone is about half the default scene's
 whole process (docs/performance.md).  :class:`Painter` takes that off
-the run's way: a child forked as the run starts imports matplotlib and
-draws figure 1 while the parent iterates, then draws figure 2 of the
-state the parent hands it at the end, and gives both back as bytes; the
-parent writes them, through the same writer as every other file.
+the run's way: a child forked as the run starts (``triclast init`` forks
+it before it imports the engine) imports matplotlib, draws figure 1 of
+the solid array the parent hands it while the parent iterates, then
+draws figure 2 of the state the parent hands it at the end, and gives
+both back as bytes; the parent writes them, through the same writer as
+every other file.
 
 The painter's run loop (the child's side)::
 
     ignore SIGINT (Ctrl-C reaches the whole process group: the parent decides)
-    import matplotlib; draw figure 1 of the solid array, every format, into memory
+    import matplotlib and the picture code
+    read the solid array from the parent (end of file: the run ended before it; exit)
+    draw figure 1 of it, every format, into memory
     make figure 2 ready: its axes, labels, title and crop (plot.SampleSheet)
     read the final state from the parent (end of file: the run ended without one; exit)
     draw figure 2 of it, every format, into memory
@@ -27,9 +31,11 @@ The painter's run loop (the child's side)::
 
 from __future__ import annotations
 
+import importlib
 import os
 import pickle
 import signal
+import struct
 from collections.abc import Sequence
 from pathlib import Path
 from types import TracebackType
@@ -44,7 +50,7 @@ if TYPE_CHECKING:
     from triclast.state import State
 
 __all__ = ["draw", "solid_array", "loose_sample", "solid_array_files", "loose_sample_files", "loose_sample_sheet",
-           "new_axes", "Painter", "NAMES", "LOOSE_TITLE"]
+           "new_axes", "file_formats", "Painter", "NAMES", "LOOSE_TITLE"]
 
 #: the two pictures' file names, without the suffix
 NAMES = ("fig01_solid_array", "fig02_loose_sample")
@@ -176,6 +182,27 @@ def _write(paths: Sequence[Path], data: Sequence[bytes]) -> None:
         write_atomic(path, body)
 
 
+def file_formats(svg: bool = False) -> list[str]:
+    """The formats of each of ``triclast init``'s pictures: PNG, and SVG too with ``--svg``.
+
+    Parameters
+    ----------
+    svg : bool
+        Whether SVG files are asked for.
+
+    Returns
+    -------
+    list of str
+        The formats, PNG first.
+
+    Examples
+    --------
+    >>> file_formats(), file_formats(svg=True)
+    (['png'], ['png', 'svg'])
+    """
+    return ["png", "svg"] if svg else ["png"]
+
+
 def _formats(paths: Sequence[Path]) -> list[str]:
     return [Path(p).suffix.lstrip(".").lower() or "png" for p in paths]
 
@@ -271,6 +298,42 @@ def _can_fork() -> bool:
     return hasattr(os, "fork") and threading.active_count() == 1
 
 
+#: what the painter needs that the run needs too (numpy, the state's modules): imported once, before the fork; a
+#: painter forked before them would import them again beside the run, which makes it no sooner ready
+_SHARED = ("numpy", "triclast.state")
+#: what drawing the pictures imports beside: the painter imports it first, while the run imports the engine
+_DRAWING = ("matplotlib.figure", "matplotlib.backends.backend_agg", "matplotlib.collections", "triclast.plot")
+
+#: the length of a message between the parent and the painter (``_send``): 8 bytes, big-endian
+_LENGTH = struct.Struct(">Q")
+
+
+def _send(fd: int, obj: object) -> None:
+    # one message: its length, then its pickle
+    data = pickle.dumps(obj, protocol=pickle.HIGHEST_PROTOCOL)
+    _write_all(fd, _LENGTH.pack(len(data)) + data)
+
+
+def _read_exactly(fd: int, n: int) -> bytes | None:
+    chunks: list[bytes] = []
+    while n:
+        chunk = os.read(fd, min(n, 1 << 20))
+        if not chunk:
+            return None
+        chunks.append(chunk)
+        n -= len(chunk)
+    return b"".join(chunks)
+
+
+def _receive(fd: int) -> object | None:
+    # the next message; None at the end of the pipe (the sender closed it, or ended, before a whole message)
+    head = _read_exactly(fd, _LENGTH.size)
+    if head is None:
+        return None
+    body = _read_exactly(fd, _LENGTH.unpack(head)[0])
+    return None if body is None else pickle.loads(body)
+
+
 def _read_all(fd: int) -> bytes:
     chunks: list[bytes] = []
     while True:
@@ -286,13 +349,17 @@ def _write_all(fd: int, data: bytes) -> None:
         view = view[os.write(fd, view):]
 
 
-def _state_rows(state: State) -> tuple[int, int, int, list[tuple[int, int, tuple[int, ...]]]]:
+#: a state as it goes through the pipe: W, H, the scale and every triangle (id, generation, integer corners)
+_Rows = tuple[int, int, int, list[tuple[int, int, tuple[int, ...]]]]
+
+
+def _state_rows(state: State) -> _Rows:
     # what figure 2 draws of a state: its size, its scale, and every triangle (id, generation, integer corners)
     # in the state's own order (which is the order of their ids: an id is never reused)
     return state.W, state.H, state.scale, [(t.id, t.r, tuple(t.c)) for t in state]
 
 
-def _state_from_rows(rows: tuple[int, int, int, list[tuple[int, int, tuple[int, ...]]]]) -> State:
+def _state_from_rows(rows: _Rows) -> State:
     from triclast.kernel.triangle import Coords
     from triclast.state import State
 
@@ -327,10 +394,15 @@ class Painter:
     file behind; leaving the context (an error, Ctrl-C, SIGTERM) kills a
     child still drawing and waits for it.
 
+    A painter may be started before the solid array is known
+    (``solid=None``, what ``triclast init`` does before it imports the
+    engine): the child imports matplotlib meanwhile, and :meth:`begin`
+    hands it the solid array later.
+
     Parameters
     ----------
-    solid : State
-        The solid array (figure 1).
+    solid : State or None
+        The solid array (figure 1); None: given later by :meth:`begin`.
     formats : sequence of str
         ``"png"``, ``"svg"``: the formats of each picture's files.
     fork : bool, optional
@@ -343,9 +415,17 @@ class Painter:
     ...     painter.send(State.solid(2, 2))        # the run's state, once it has one
     ...     [name for name, _ in painter.files()]
     ['fig01_solid_array.png', 'fig02_loose_sample.png']
+
+    Started first, the solid array given once it is known:
+
+    >>> with Painter(None, ["png"]) as painter:
+    ...     painter.begin(State.solid(2, 2))
+    ...     painter.send(State.solid(2, 2))
+    ...     len(painter.files())
+    2
     """
 
-    def __init__(self, solid: State, formats: Sequence[str], fork: bool | None = None) -> None:
+    def __init__(self, solid: State | None, formats: Sequence[str], fork: bool | None = None) -> None:
         self.solid = solid
         self.formats = list(formats)
         self.fork = _can_fork() if fork is None else fork
@@ -381,6 +461,8 @@ class Painter:
         return False
 
     def _start(self) -> None:
+        for module in _SHARED:
+            importlib.import_module(module)
         to_child_r, to_child_w = os.pipe()
         from_child_r, from_child_w = os.pipe()
         try:
@@ -401,6 +483,43 @@ class Painter:
         os.close(to_child_r)
         os.close(from_child_w)
         self.pid, self._to_child, self._from_child = pid, to_child_w, from_child_r
+        if self.solid is not None:
+            self._hand(self.solid)
+
+    def _hand(self, state: State) -> None:
+        # one state to the child (the solid array, then the run's last); a child that has ended reads none
+        assert self._to_child is not None  # open until the last state is handed over
+        try:
+            _send(self._to_child, _state_rows(state))
+        except BrokenPipeError:
+            pass  # the child has ended: files() reads why
+
+    def begin(self, solid: State) -> None:
+        """Hand over the solid array (figure 1's) to a painter started without it: the child draws it at once.
+
+        Parameters
+        ----------
+        solid : State
+            The solid array (R5).
+
+        Raises
+        ------
+        ValueError
+            The painter has its solid array already.
+
+        Examples
+        --------
+        >>> from triclast.state import State
+        >>> with Painter(None, ["png"], fork=False) as painter:
+        ...     painter.begin(State.solid(2, 2)); painter.send(State.solid(2, 2))
+        ...     [name for name, _ in painter.files()][0]
+        'fig01_solid_array.png'
+        """
+        if self.solid is not None:
+            raise ValueError("Painter.begin: the painter has its solid array already")
+        self.solid = solid
+        if self._to_child is not None:
+            self._hand(solid)
 
     def _child(self, inbox: int, outbox: int) -> None:  # pragma: no cover - runs in the forked child
         try:
@@ -408,12 +527,18 @@ class Painter:
             # process itself; SIGTERM sent to this process alone ends it at once (it holds nothing but memory)
             signal.signal(signal.SIGINT, signal.SIG_IGN)
             signal.signal(signal.SIGTERM, signal.SIG_DFL)
-            first = solid_array_files(self.solid, self.formats)
-            sheet = loose_sample_sheet(self.solid.W, self.solid.H) if self.formats else None
-            rows = _read_all(inbox)
-            if not rows:
+            # the imports first: they run while the parent imports the engine and validates the options
+            for module in _DRAWING:
+                importlib.import_module(module)
+            solid = _receive(inbox)
+            if solid is None:
+                os._exit(0)  # the run ended before it had a solid array (an option refused): nothing to draw
+            first = solid_array_files(_state_from_rows(cast(_Rows, solid)), self.formats)
+            sheet = loose_sample_sheet(*cast(_Rows, solid)[:2]) if self.formats else None
+            rows = _receive(inbox)
+            if rows is None:
                 os._exit(0)  # the run ended without a sample: nothing more to draw
-            second = loose_sample_files(_state_from_rows(pickle.loads(rows)), self.formats, sheet=sheet)
+            second = loose_sample_files(_state_from_rows(cast(_Rows, rows)), self.formats, sheet=sheet)
             import matplotlib
 
             answer = pickle.dumps(("ok", (first + second, matplotlib.__version__)), protocol=pickle.HIGHEST_PROTOCOL)
@@ -443,12 +568,10 @@ class Painter:
         if self._to_child is None:
             self._state = state
             return
-        fd, self._to_child = self._to_child, None
         try:
-            _write_all(fd, pickle.dumps(_state_rows(state), protocol=pickle.HIGHEST_PROTOCOL))
-        except BrokenPipeError:
-            pass  # the child has ended: files() reads why
+            self._hand(state)
         finally:
+            fd, self._to_child = self._to_child, None
             os.close(fd)
 
     def files(self) -> list[tuple[str, bytes]]:
@@ -474,7 +597,7 @@ class Painter:
         triclast.errors.PictureError: the pictures were asked for before the run's state was given (Painter.send)
         """
         if self.pid is None:
-            if self._state is None:
+            if self._state is None or self.solid is None:
                 raise PictureError("the pictures were asked for before the run's state was given (Painter.send)")
             data = solid_array_files(self.solid, self.formats) + loose_sample_files(self._state, self.formats)
             return list(zip(self.names, data))

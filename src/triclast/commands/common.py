@@ -1,12 +1,16 @@
-"""Options shared by several subcommands."""
+"""Options shared by several subcommands.
+
+Building a parser imports nothing of the engine (the choices come from
+:mod:`triclast.choices`): ``triclast init`` parses its options before
+numpy and the kernel are loaded, to start its picture painter first.
+"""
 
 from __future__ import annotations
 
 from fractions import Fraction
 
+from triclast.choices import MODES, STRESS_RULES
 from triclast.errors import SceneError
-from triclast.kernel.modes import MODES, make_kernel
-from triclast.scene import load_scene
 
 __all__ = ["add_scene_options", "scene_from_args", "progress_bar", "add_accuracy_options", "kernel_from_args",
            "add_size_option", "add_stress_option", "check_size", "open_resume", "MIN_STEP", "MAX_EPS"]
@@ -38,8 +42,6 @@ def add_scene_options(p, iterations_default=None):
 
 def add_stress_option(p, what="the compression"):
     """``--stress fair-share|load-paths``: the stress rule of R21 (over the scene file's ``[fracture] stress``)."""
-    from triclast.effects.loads import STRESS_RULES
-
     p.add_argument("--stress", choices=STRESS_RULES, default=None,
                    help=f"what a triangle feels in {what} (R21): the macroscopic stress (fair-share, the default) or "
                         "the load it carries down the load paths over its width (load-paths, docs/model.md R22-R27)")
@@ -90,6 +92,8 @@ def scene_from_args(args, **extra):
         stress=getattr(args, "stress", None),
     )
     over.update(extra)
+    from triclast.scene import load_scene
+
     return load_scene(args.scene, **over)
 
 
@@ -133,6 +137,8 @@ def kernel_from_args(args):
         except (ValueError, ZeroDivisionError, OverflowError):
             raise SceneError(f"--step must be a number such as 1/64, got {args.step!r}") from None
     try:
+        from triclast.kernel.modes import make_kernel
+
         return make_kernel(args.accuracy, eps=args.accuracy_eps, h=h)
     except ValueError as exc:
         raise SceneError(str(exc)) from None

@@ -18,6 +18,7 @@ from triclast.commands.common import (
     scene_from_args,
 )
 from triclast.errors import SceneError
+from triclast.interrupts import Interrupts
 from triclast.progress import Lines
 from triclast.runfolder import RunFolder
 
@@ -107,7 +108,6 @@ def _executor(args):
 
 
 def _resume(args, every, progress, log):
-    from triclast import checkpoint as ckpt
     from triclast.paper import CHECKPOINT, PaperOptions, reproduce
     from triclast.scene import Scene
 
@@ -122,7 +122,7 @@ def _resume(args, every, progress, log):
         raise SceneError(f"--jobs and --scheduler run the further seeds of --seeds A:B, and {args.out} was started without "
                          "--seeds; drop them")
     executor = _executor(args)
-    with folder, ckpt.Interrupts() as stops:
+    with folder, Interrupts() as stops:
         reproduce(scene, folder, opts, progress=progress(scene, opts), log=log, resume=cp,
                   checkpoint_every=every, interrupts=stops, executor=executor)
 
@@ -285,7 +285,6 @@ def run(args):
 
 
 def _start(args, every, progress, log):
-    from triclast import checkpoint as ckpt
     from triclast.paper import PaperOptions, reproduce
     from triclast.paper.run import check_scene
 
@@ -328,6 +327,6 @@ def _start(args, every, progress, log):
                         **{k: _num(k, getattr(args, k)) for k in ("K", "e0") if getattr(args, k) is not None})
     opts.validate(passes=scene.passes)
     with RunFolder(args.out, force=args.force, command="paper", info={"seed": scene.seed},
-                   argv=getattr(args, "argv", None)) as folder, ckpt.Interrupts() as stops:
+                   argv=getattr(args, "argv", None)) as folder, Interrupts() as stops:
         reproduce(scene, folder, opts, progress=progress(scene, opts), log=log, checkpoint_every=every, interrupts=stops,
                   executor=executor)

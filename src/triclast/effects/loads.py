@@ -61,6 +61,7 @@ from collections.abc import Callable
 from fractions import Fraction
 from typing import TYPE_CHECKING
 
+from triclast.choices import FAIR_SHARE, LOAD_PATHS, STRESS_RULES
 from triclast.errors import InvariantError, SceneError
 from triclast.kernel.support import floor_extent
 from triclast.kernel.triangle import area2
@@ -72,12 +73,6 @@ if TYPE_CHECKING:
 
 __all__ = ["LoadPaths", "STRESS_RULES", "FAIR_SHARE", "LOAD_PATHS", "validate_stress_rule"]
 
-#: the stress rule of R16 as written: every triangle feels the macroscopic stress
-FAIR_SHARE = "fair-share"
-#: the stress rule of R21-R27: every triangle feels its local stress, its load over its width
-LOAD_PATHS = "load-paths"
-#: the stress rules of R21, the default first
-STRESS_RULES = (FAIR_SHARE, LOAD_PATHS)
 
 _ZERO = Fraction(0)
 _ONE = Fraction(1)

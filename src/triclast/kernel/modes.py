@@ -62,6 +62,7 @@ import math
 from fractions import Fraction
 from typing import TYPE_CHECKING, TypeAlias, TypeVar, overload
 
+from triclast.choices import MODES
 from triclast.kernel.exact import EXACT
 from triclast.kernel.protocol import Kernel, Setting
 from triclast.kernel.sweep import DISPLACEMENT, Overlap
@@ -85,8 +86,6 @@ __all__ = [
     "sqdist",
 ]
 
-#: the accuracy modes, in order of the benchmark's tables
-MODES = ("exact", "rational", "float-eps", "stepping", "shapely", "shapely-float")
 
 # axis normals (x, y, u = x + y, w = x - y): the velocity of a projection
 # per unit of vertical drop in direction d is the normal dotted with the

@@ -13,11 +13,12 @@ from typing import TYPE_CHECKING, Any
 
 from triclast import checkpoint as ckpt
 from triclast import measures
-from triclast.checkpoint import CheckpointDict, Interrupts
+from triclast.checkpoint import CheckpointDict
 from triclast.ensemble.executors import Executor
 from triclast.ensemble.tasks import Row, Task
 from triclast.errors import SceneError
 from triclast.golden.format import frac
+from triclast.interrupts import Interrupts
 from triclast.io import save_state, state_hash, write_atomic, write_json
 from triclast.paper import analysis, explicit, figures, implicit_voids
 from triclast.paper import fig4 as fig4_study
@@ -185,7 +186,7 @@ executor: SerialExecutor | LocalExecutor | DaskExecutor | None = None) -> dict[s
         folder: finished stages are skipped, the compression continues.
     checkpoint_every : float
         Seconds of compression between checkpoints.
-    interrupts : triclast.checkpoint.Interrupts, optional
+    interrupts : triclast.interrupts.Interrupts, optional
         Stop requests (SIGINT, SIGTERM) honoured after the pass under way,
         once its checkpoint is written.
     executor : optional
