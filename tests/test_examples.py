@@ -120,6 +120,7 @@ def test_links_between_pages_read_as_titles_not_file_names():
 
 
 TUTORIAL_PICTURE = DOCS / "img" / "tutorial_compression.png"
+TUTORIAL_PDF = DOCS / "img" / "tutorial_compression.pdf"
 # after the tutorial's own code: the legend it draws, and every level where the curve's void ratio changes
 TUTORIAL_CHECKS = """
 print("legend:", [t.get_text() for t in ax.get_legend().get_texts()])
@@ -170,6 +171,12 @@ def test_tutorial_runs_and_prints_what_it_says(tmp_path):
 
     drawn, committed = (matplotlib.image.imread(p) for p in (tmp_path / "compression.png", TUTORIAL_PICTURE))
     assert drawn.shape == committed.shape and np.array_equal(drawn, committed), f"docs/img/tutorial_compression.png: {REGEN}"
+    # a journal's picture: a 300 dpi PNG and the vector PDF beside it (linked from the page), both what the code draws
+    from PIL import Image
+
+    assert Image.open(TUTORIAL_PICTURE).info["dpi"] == pytest.approx((300, 300), abs=0.01)
+    assert "](img/tutorial_compression.pdf)" in text
+    assert (tmp_path / "compression.pdf").read_bytes() == TUTORIAL_PDF.read_bytes(), f"docs/img/tutorial_compression.pdf: {REGEN}"
 
 
 def test_tutorial_commands_run_in_folders_of_their_own(tmp_path):
@@ -425,9 +432,10 @@ if __name__ == "__main__":
         proc = run_tutorial(Path(tmp))
         if proc.returncode:
             sys.exit(proc.stderr)
-        png = (Path(tmp) / "compression.png").read_bytes()
-    if TUTORIAL_PICTURE.read_bytes() != png:
-        TUTORIAL_PICTURE.write_bytes(png)
-        print("wrote", TUTORIAL_PICTURE)
-    else:
-        print("unchanged", TUTORIAL_PICTURE)
+        drawn = {p: (Path(tmp) / f"compression{p.suffix}").read_bytes() for p in (TUTORIAL_PICTURE, TUTORIAL_PDF)}
+    for path, body in drawn.items():
+        if not path.exists() or path.read_bytes() != body:
+            path.write_bytes(body)
+            print("wrote", path)
+        else:
+            print("unchanged", path)
