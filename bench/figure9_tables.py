@@ -11,7 +11,7 @@
 Prints the markdown tables (median, 5-95 % and n over the seeds, with the
 95 % bootstrap interval of the median where the verdict rests on it) and,
 with --docs, copies each study's tables (CSV) to docs/figure9/ and the
-pictures the page shows (PICTURES) to docs/img/figure9_*.png.  Every folder is optional: a table
+pictures the page shows (PICTURES, PDF and PNG) to docs/img/figure9_*.  Every folder is optional: a table
 whose study is missing is left out.
 """
 
@@ -250,9 +250,10 @@ def copy(folder: Path | None, docs: Path, name: str) -> None:
         if p.name != "ensemble.csv":
             shutil.copy(p, docs / "figure9" / f"{name}_{p.name}" if not p.name.startswith(name) else docs / "figure9" / p.name)
     for stem in PICTURES[name]:
-        p = folder / "plots" / f"{stem}.png"
-        if p.exists():
-            shutil.copy(p, docs / "img" / f"figure9_{name}_{p.stem.removeprefix(name + '_')}.png")
+        for suffix in (".pdf", ".png"):  # the vector figure and its 300 dpi PNG, as the study drew them
+            p = folder / "plots" / f"{stem}{suffix}"
+            if p.exists():
+                shutil.copy(p, docs / "img" / f"figure9_{name}_{p.stem.removeprefix(name + '_')}{suffix}")
 
 
 def main() -> None:

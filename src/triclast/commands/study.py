@@ -85,7 +85,7 @@ def run(args):
             elif args.seeds_for is not None:
                 raise SceneError(f"--seeds-for {n}: {n} is not one of --sizes {args.sizes}")
         tasks = st.size_tasks(base, sizes, per, params, not args.no_scale_iterations, args.max_passes)
-        by, axis = "nx", "size n (an n x n sample)"
+        by, axis = "nx", r"sample size $n_x$ (an $n_x \times n_x$ sample)"
     else:
         iterations = _ints("iterations", args.iterations)
         tasks = st.looseness_tasks(base, iterations, seeds, params, args.max_passes, args.target_triangles)

@@ -52,6 +52,7 @@ __all__ = [
     "draw_shape_maps",
     "plot_shape",
     "yield_curves",
+    "study_label",
     "plot_study",
 ]
 
@@ -1139,10 +1140,37 @@ def yield_curves(root: PathArg, members: Iterable[tuple[Task, Mapping[str, Any]]
 
 
 #: the studies' measures drawn against the study's axis, with their labels
+#: the measures of a study's figures, each with its axis label (every one a ratio or a count: none has a unit)
 STUDY_PANELS = (("early_y5", "early share from yield (5 %)"), ("early", "early share from the first fracture"),
-                ("flat_until", "share of log stress with e flat"), ("net_fall", "net fall of e"),
-                ("fall_per_decade_y5", "fall of e per decade from yield"), ("flow_net_share", "net solid gained / solid"),
-                ("centroid_drop_share", "fall of the solid's centroid / H"), ("fit_decades", "decades of sizes in the fit range"))
+                ("flat_until", "share of the log-stress range with $e$ flat"), ("net_fall", "net fall of $e$"),
+                ("fall_per_decade_y5", "fall of $e$ per decade of $\\sigma$ from yield"),
+                ("flow_net_share", "net solid area gained / solid area"),
+                ("centroid_drop_share", "fall of the solid's centroid / $H$"),
+                ("fit_decades", "decades of $d/d_0$ in the fit range"))
+
+#: a study parameter as its figures write it (mathtext where the docs write a symbol)
+STUDY_SYMBOLS = {"nx": "$n_x$", "m": "$m$", "a": "$a$", "iterations": "initialisation iterations", "stress": "stress rule"}
+
+
+def study_label(params: Iterable[tuple[str, Value]]) -> str:
+    """A study group's legend text, in the docs' notation: ``$n_x$ = 10``, ``$m$ = 3, $a$ = 1.5``.
+
+    Parameters
+    ----------
+    params : iterable of (str, Value)
+        The group's parameters.
+
+    Returns
+    -------
+    str
+        ``symbol = value`` pairs, comma-separated; "all seeds" for none.
+
+    Examples
+    --------
+    >>> study_label([("nx", 10), ("stress", "load-paths")]), study_label([])
+    ('$n_x$ = 10, stress rule = load-paths', 'all seeds')
+    """
+    return ", ".join(f"{STUDY_SYMBOLS.get(k, k)} = {fmt_value(v)}" for k, v in params) or "all seeds"
 
 
 def plot_study(root: PathArg, name: str, tasks: Sequence[Task], rows: Sequence[Row], runs: Sequence[Mapping[str, Any]],
@@ -1223,7 +1251,7 @@ def _plot_study(root: Path, name: str, tasks: Sequence[Task], rows: Sequence[Row
     paths: list[Path] = []
 
     def name_of(key: tuple[tuple[str, Value], ...]) -> str:
-        return label(key) or "all"
+        return study_label(key)
 
     # curves from yield, one band per group
     fig, axes = plot.subplots(1, 2, figsize=(12, 4.6), sharex=True)
@@ -1236,18 +1264,21 @@ def _plot_study(root: Path, name: str, tasks: Sequence[Task], rows: Sequence[Row
         ax.axhline(0, color="0.6", lw=0.5)
         ax.set_xlabel(r"stress from yield $\sigma/\sigma_y$ ($\sigma_y$: 5 % of the initial triangles broken)")
         ax.set_ylabel(r"$e - e(\sigma_y)$")
-        ax.set_title(title + ": median and 5-95 % of the seeds (n each)")
+        ax.set_title(title)
         if ax.get_legend_handles_labels()[0]:
             ax.legend(loc="best")
             plot.log_ticks(ax)
-    paths.append(_save(fig, root, f"{name}_curves", "Each band is drawn where at least half of its seeds have not stopped "
-                                                    "(the stop rule is a triangle count).", captions))
+    paths.append(_save(fig, root, f"{name}_curves",
+                       "The change of the void ratio from yield, $e - e(\\sigma_y)$, against $\\sigma/\\sigma_y$: the "
+                       "median (line) and 5-95 % (band) of the n seeds of each group. Each band is drawn where at least half "
+                       "of its seeds have not stopped (the stop rule is a triangle count).", captions))
     # the measures against the study's axis: every run, the median and its 95 % interval
-    fig, axs = plot.subplots(2, 4, figsize=(16, 7.5))
+    fig, axs = plot.subplots(2, 4, figsize=(16, 7.5), layout="constrained")
     order = sorted({r[by] for r in runs if r.get(by) is not None})
     others = sorted({tuple((k, v) for k, v in r.items() if k not in ("task", "seed", by, *_measure_names())) for r in runs},
                     key=str)
     rng = np.random.default_rng(0)  # the jitter of the dots only
+    handles: dict[str, Any] = {}  # the legend's entries: the first artist drawn of each kind
     for ax, (m, lab) in zip(axs, STUDY_PANELS):
         for j, other in enumerate(others):
             shift = (j - (len(others) - 1) / 2) * 0.12
@@ -1256,44 +1287,54 @@ def _plot_study(root: Path, name: str, tasks: Sequence[Task], rows: Sequence[Row
                         and tuple((a, b) for a, b in r.items() if a not in ("task", "seed", by, *_measure_names())) == other]
                 if not vals:
                     continue
-                ax.plot(k + shift + rng.uniform(-0.05, 0.05, len(vals)), vals, "o", ms=3, alpha=0.5, color=colors(j % 10))
+                dots, = ax.plot(k + shift + rng.uniform(-0.05, 0.05, len(vals)), vals, "o", ms=3, alpha=0.5,
+                                color=colors(j % 10))
+                handles.setdefault(f"one run (a seed), {study_label(other)}" if len(others) > 1 else "one run (a seed)", dots)
                 cell = next((r for r in table if r.get(by) == v and r["measure"] == m and r.get("median") is not None
                              and all(r.get(a) == b for a, b in other)), None)
                 if cell:
-                    ax.errorbar([k + shift], [cell["median"]], yerr=[[cell["median"] - cell["ci_lo"]], [cell["ci_hi"] - cell["median"]]],
-                                fmt="s", color="k", ms=5, capsize=3, lw=1.2)
+                    bar = ax.errorbar([k + shift], [cell["median"]],
+                                      yerr=[[cell["median"] - cell["ci_lo"]], [cell["ci_hi"] - cell["median"]]],
+                                      fmt="s", color="k", ms=5, capsize=3, lw=1.2)
+                    handles.setdefault("median and its 95 % bootstrap interval (n seeds)", bar)
                     ax.annotate(f"n={cell['n']}", (k + shift, cell["median"]), fontsize=6.5, xytext=(4, 2),
                                 textcoords="offset points")
         if m.startswith("early"):
-            ax.axhline(cal.STEEP_EARLY, color="tab:red", lw=0.8, ls="--")
+            handles.setdefault("early share 2/3 (steep, then level)", ax.axhline(cal.STEEP_EARLY, color="tab:red", lw=0.8, ls="--"))
         if m == "fit_decades":
-            ax.axhline(1.0, color="tab:red", lw=0.8, ls="--")
+            handles.setdefault("one decade (a power law needs it)", ax.axhline(1.0, color="tab:red", lw=0.8, ls=":"))
         ax.set_xticks(range(len(order)), [fmt_value(v) for v in order])
         ax.set_xlabel(axis_label)
-        ax.set_title(lab)
-    fig.tight_layout()
+        ax.set_ylabel(lab)
+    # one legend for every panel, above them (it crosses no dot)
+    if handles:
+        runs_first = sorted(handles, key=lambda text: not text.startswith("one run"))  # the groups' dots, then the rest
+        fig.legend([handles[k] for k in runs_first], runs_first, loc="outside upper center", ncols=min(len(handles), 4),
+                   frameon=False)
     paths.append(_save(fig, root, f"{name}_measures",
-                       "Dots: the runs (one a seed); squares and bars: the median and its 95 % bootstrap interval over the "
-                       "seeds, n seeds. Dashed: early share 2/3 (the paper's 'steep, then level'), one decade of sizes (a "
-                       "power law needs it).", captions))
+                       "Every shape measure against the study's axis. Dots: the runs (one a seed); squares and bars: "
+                       "the median and its 95 % bootstrap interval over the n seeds. Dashed: early share 2/3 (the "
+                       "paper's 'steep, then level'); dotted: one decade of sizes (a power law needs it).", captions))
     # looseness: e0 against the shape measures, with Spearman's rho
-    fig, axs = plot.subplots(1, 3, figsize=(14, 4.2))
+    fig, axs = plot.subplots(1, 3, figsize=(14, 4.6), layout="constrained")
     rho = {c["y"]: c for c in correlations if c.get("group", "all") == "all"}
     for ax, m in zip(axs, ("early_y5", "net_fall", "flat_until")):
         for k, v in enumerate(order):
             pts = [(float(r["e0"]), float(r[m])) for r in runs if r.get(by) == v and r.get(m) is not None and r.get("e0") is not None]
             if pts:
                 ax.plot([p_[0] for p_ in pts], [p_[1] for p_ in pts], "o", ms=4, alpha=0.7, color=colors(k % 10),
-                        label=f"{axis_label} {fmt_value(v)} ({len(pts)} runs)")
+                        label=f"{study_label([(by, v)])} ({len(pts)} runs)")
         c = rho.get(m)
-        ax.set_title(dict(STUDY_PANELS).get(m, m) + (f": Spearman $\\rho$ = {c['rho']:.2f} (p = {c['p']:.2g}, n = {c['n']})"
-                                                    if c and c["rho"] is not None else ""))
+        ax.set_title(f"Spearman $\\rho$ = {c['rho']:.2f} ($p$ = {c['p']:.2g}, n = {c['n']})" if c and c["rho"] is not None
+                     else "")
         ax.set_xlabel(r"$e_0$ of the sub-sample (the loose sample)")
-        if ax.get_legend_handles_labels()[0]:
-            ax.legend(loc="best", fontsize=6.5)
-        else:  # no run has this measure (none compressed far enough): say so rather than draw an empty legend
+        ax.set_ylabel(dict(STUDY_PANELS).get(m, m))
+        if not ax.get_legend_handles_labels()[0]:  # no run has this measure (none compressed far enough): say so
             ax.text(0.5, 0.5, "no run has this measure", transform=ax.transAxes, ha="center", va="center")
-    fig.tight_layout()
+    # one legend, above the panels (the groups are the same in each)
+    drawn = next((ax.get_legend_handles_labels() for ax in axs if ax.get_legend_handles_labels()[0]), None)
+    if drawn:
+        fig.legend(*drawn, loc="outside upper center", ncols=len(drawn[0]), frameon=False)
     paths.append(_save(fig, root, f"{name}_e0", "Every run's loose void ratio $e_0$ against its curve's shape; Spearman's "
                                                 "$\\rho$ over all the runs drawn.", captions))
     _captions_page(root, name, f"Study {name}: figures and captions", captions)

@@ -1,0 +1,103 @@
+"""The figures of `triclast study` obey the house rules, as the shape study's do (tests/test_shape_figures.py).
+
+Each is a PDF beside a 300 dpi PNG (docs/paper.md shows the copies in
+docs/img and links the PDFs); no title over the figure and no caption in
+it (the caption is in ``plots/<study>.md``); every formula in mathtext, a
+study's parameters in the docs' symbols (``$n_x$``, ``$a$``); an x and a y
+label on every panel; a legend wherever a figure holds more than one
+series, one for all the panels of the measures and e0 figures, outside
+them.  Drawn on a tiny size study: 3 x 3 and 4 x 4 samples, a = 0 and 3,
+two or three seeds each.
+"""
+
+import re
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import pytest
+from PIL import Image
+
+from test_figure_notation import ASCII, outside_maths
+from test_shape_figures import MAX_WORDS, _seen, _words
+from triclast.cli import main
+
+FIGURES = ("size_curves", "size_measures", "size_e0")
+
+
+@pytest.fixture(scope="module")
+def size_study(tmp_path_factory):
+    import triclast.ensemble.plots as plots
+
+    seen = {}
+    keep = plots._save
+
+    def collect(fig, root, name, caption, captions):
+        seen[name] = {**_seen(fig), "caption": caption}
+        return keep(fig, root, name, caption, captions)
+
+    out = tmp_path_factory.mktemp("study-figures") / "size"
+    mp = pytest.MonkeyPatch()
+    mp.setattr(plots, "_save", collect)
+    try:
+        assert main(["study", "size", "--sizes", "3,4", "--seeds", "0:3", "--seeds-for", "4=0:2", "--param", "a=0,3",
+                     "--jobs", "1", "--quiet", "--out", str(out)]) == 0
+    finally:
+        mp.undo()
+    return out, seen
+
+
+def test_every_figure_is_a_pdf_beside_a_300_dpi_png(size_study):
+    out, seen = size_study
+    assert set(seen) == set(FIGURES)
+    for name in FIGURES:
+        assert (out / "plots" / f"{name}.pdf").read_bytes().startswith(b"%PDF")
+        assert Image.open(out / "plots" / f"{name}.png").info["dpi"] == pytest.approx((300, 300), abs=0.01)
+
+
+def test_no_caption_or_title_over_the_figure_but_in_the_page(size_study):
+    out, seen = size_study
+    page = (out / "plots" / "size.md").read_text()
+    for name, fig in seen.items():
+        assert fig["suptitle"] == "", f"{name}: a title over the figure ({fig['suptitle']!r}); it belongs in the caption"
+        wordy = [t for t in fig["texts"] if _words(t) > MAX_WORDS]
+        assert not wordy, f"{name}: {wordy} reads as a caption"
+        assert fig["caption"] not in fig["texts"] and f"*{name}*: {fig['caption']}" in page
+        assert f"]({name}.png)" in page and f"[PDF]({name}.pdf)" in page
+
+
+def test_no_figure_writes_a_formula_in_ascii(size_study):
+    _, seen = size_study
+    bad = [(name, t) for name, fig in seen.items() for t in [*fig["texts"], fig["caption"]]
+           if any(re.search(p, outside_maths(t)) for p in ASCII)]
+    assert not bad, f"ASCII maths in the study's figures or captions (write it as mathtext, $...$): {bad}"
+    # the parameters in the docs' symbols, never the column names of the tables
+    texts = [t for fig in seen.values() for t in fig["texts"] + fig["legend_texts"]]
+    assert not [t for t in texts if re.search(r"\bnx\s*=|\ba=\d|size n\b", t)], texts
+
+
+def test_every_panel_has_an_x_and_a_y_label(size_study):
+    _, seen = size_study
+    for name, fig in seen.items():
+        unlabelled = [i for i, p in enumerate(fig["panels"]) if not (p["xlabel"] and p["ylabel"])]
+        assert not unlabelled, f"{name}: panels {unlabelled} without an x or a y label"
+    assert all("$n_x$" in p["xlabel"] for p in seen["size_measures"]["panels"])
+    assert all(r"\sigma_y" in p["xlabel"] and r"$e - e(\sigma_y)$" == p["ylabel"] for p in seen["size_curves"]["panels"])
+
+
+def test_a_legend_for_every_figure_of_more_than_one_series(size_study):
+    _, seen = size_study
+    # the curves: a legend in each of the two panels, a group a line, named in the docs' symbols
+    curves = seen["size_curves"]
+    assert all(p["legend"] for p in curves["panels"]) and not curves["legends"]
+    # the measures and e0 figures: one legend for all their panels, above them (it crosses no dot)
+    for name in ("size_measures", "size_e0"):
+        fig = seen[name]
+        assert len(fig["legends"]) == 1 and not any(p["legend"] for p in fig["panels"]), name
+        over = [i for i, p in enumerate(fig["panels"]) if fig["legends"][0].overlaps(p["extent"])]
+        assert not over, f"{name}: the legend lies over panels {over}"
+    legend = seen["size_measures"]["legend_texts"]
+    assert "median and its 95 % bootstrap interval (n seeds)" in legend
+    assert legend[:2] == ["one run (a seed), $a$ = 0", "one run (a seed), $a$ = 3"], legend
+    assert seen["size_e0"]["legend_texts"] == ["$n_x$ = 3 (6 runs)", "$n_x$ = 4 (4 runs)"]
