@@ -19,7 +19,9 @@ copies).
 It reads only what the study wrote (``size_loads.csv``, ``size.csv``,
 ``size_runs.csv``, ``size_fractal.csv`` and each task's ``grading.csv``,
 ``history.csv``, ``readings.csv`` and ``state.json``), copies the tables to
-``docs/paradox/`` and draws, in the style of the paper's figures,
+``docs/paradox/`` and draws, in the style of the paper's figures (:func:`triclast.plot.style`),
+each as a vector PDF beside a 300 dpi PNG (``paradox_*.pdf`` with every ``paradox_*.png``
+below) and no caption in the picture (the captions are docs/paper.md's),
 
 - ``docs/img/paradox_curves.png``: the compression curves of figure 9 from
   yield, every reading of the sub-sample's void ratio (fixed, moving,
@@ -157,7 +159,15 @@ def debris_at_stop(root, size=10):
     return out
 
 
+def _texts(fig):
+    """Every visible text of *fig* (titles, labels, ticks, legends): what a test reads of a figure it does not see."""
+    import matplotlib.text
+
+    return [t.get_text() for t in fig.findobj(matplotlib.text.Text) if t.get_visible() and t.get_text().strip()]
+
+
 def main(argv=None):
+    """Copy the tables, draw the figures; return every figure's texts by name (``curves``, ``zero_load``, ...)."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("study", help="the study folder (triclast study size ... --out DIR)")
     ap.add_argument("--docs", default="docs", help="the docs folder to write into")
@@ -183,167 +193,159 @@ def main(argv=None):
     (docs / "paradox").mkdir(parents=True, exist_ok=True)
     for name in ("size.csv", "size_runs.csv", "size_loads.csv", "size_fractal.csv"):
         shutil.copyfile(root / name, docs / "paradox" / name)
-    colors = {"fair-share": "tab:blue", "load-paths": "tab:orange"}
-    styles = {10: "-", 20: "--", 40: ":"}
+    written: list[Path] = []
+    texts: dict[str, list[str]] = {}
+    with plot.style():  # the print sizes of triclast's own figures
+        colors = {"fair-share": "tab:blue", "load-paths": "tab:orange"}
+        styles = {10: "-", 20: "--", 40: ":"}
 
-    # the compression curves from yield, every reading (figure 9's, and the two other readings of e)
-    from fractions import Fraction
+        # the compression curves from yield, every reading (figure 9's, and the two other readings of e)
+        from fractions import Fraction
 
-    from triclast.measures import yield_point
+        from triclast.measures import yield_point
 
-    runs = _rows(root / "size_runs.csv")
-    readings = ("fixed", "moving", "whole")
-    grid = np.logspace(0.0, 2.0, 81)
-    fig, axes = plot.subplots(1, 3, figsize=(7.2, 2.8), gridspec_kw={"wspace": 0.38})
-    table = []
-    for key in sorted({(r["stress"], int(r["nx"])) for r in runs}):
-        rule, n = key
-        curves: dict[str, list[np.ndarray]] = {k: [] for k in readings}
-        for r in runs:
-            if (r["stress"], int(r["nx"])) != key:
-                continue
-            hist = [{"pass": int(h["pass"]), "stress": float(h["stress"]), "fractures": int(h["fractures"]),
-                     "n": int(h["n"])} for h in _rows(root / "tasks" / r["task"] / "history.csv")]
-            y = yield_point(hist, Fraction(5, 100))
-            if y is None:
-                continue
-            rd = _rows(root / "tasks" / r["task"] / "readings.csv")
-            pts = [(float(p["stress"]) / y["stress"], p) for p in rd[1:] if p["stress"]]
-            for k in readings:
-                e_from = float(rd[0][k])
-                for x, p in pts:
-                    if x < 1.0:
-                        e_from = float(p[k])
-                xs = np.array([x for x, _ in pts if x >= 1.0])
-                es = np.array([float(p[k]) for x, p in pts if x >= 1.0]) - e_from
-                # e at each grid stress: the last level at or below it (nan beyond the run's last level)
-                idx = np.searchsorted(xs, grid, side="right") - 1
-                v = np.where(idx >= 0, es[np.clip(idx, 0, None)] if len(es) else 0.0, 0.0)
-                v = np.where(grid <= (xs[-1] if len(xs) else 1.0), v, np.nan)
-                curves[k].append(v)
+        runs = _rows(root / "size_runs.csv")
+        readings = ("fixed", "moving", "whole")
+        grid = np.logspace(0.0, 2.0, 81)
+        fig, axes = plot.subplots(1, 3, figsize=(7.2, 2.8), sharey=True, gridspec_kw={"wspace": 0.08})
+        table = []
+        for key in sorted({(r["stress"], int(r["nx"])) for r in runs}):
+            rule, n = key
+            curves: dict[str, list[np.ndarray]] = {k: [] for k in readings}
+            for r in runs:
+                if (r["stress"], int(r["nx"])) != key:
+                    continue
+                hist = [{"pass": int(h["pass"]), "stress": float(h["stress"]), "fractures": int(h["fractures"]),
+                         "n": int(h["n"])} for h in _rows(root / "tasks" / r["task"] / "history.csv")]
+                y = yield_point(hist, Fraction(5, 100))
+                if y is None:
+                    continue
+                rd = _rows(root / "tasks" / r["task"] / "readings.csv")
+                pts = [(float(p["stress"]) / y["stress"], p) for p in rd[1:] if p["stress"]]
+                for k in readings:
+                    e_from = float(rd[0][k])
+                    for x, p in pts:
+                        if x < 1.0:
+                            e_from = float(p[k])
+                    xs = np.array([x for x, _ in pts if x >= 1.0])
+                    es = np.array([float(p[k]) for x, p in pts if x >= 1.0]) - e_from
+                    # e at each grid stress: the last level at or below it (nan beyond the run's last level)
+                    idx = np.searchsorted(xs, grid, side="right") - 1
+                    v = np.where(idx >= 0, es[np.clip(idx, 0, None)] if len(es) else 0.0, 0.0)
+                    v = np.where(grid <= (xs[-1] if len(xs) else 1.0), v, np.nan)
+                    curves[k].append(v)
+            for ax, k in zip(axes, readings):
+                arr = np.array(curves[k])
+                alive = np.sum(~np.isnan(arr), axis=0)
+                ok = alive >= max(1, (len(arr) + 1) // 2)
+                med = np.where(ok, np.nanmedian(np.where(np.isnan(arr), np.nan, arr), axis=0), np.nan)
+                lo = np.where(ok, np.nanpercentile(arr, 5, axis=0), np.nan)
+                hi = np.where(ok, np.nanpercentile(arr, 95, axis=0), np.nan)
+                ax.fill_between(grid, lo, hi, step="post", color=colors[rule], alpha=0.12, lw=0)
+                ax.step(grid, med, styles.get(n, "-"), where="post", color=colors[rule], lw=1,
+                        label=f"{rule}, {n} x {n} ({len(arr)} seeds)")
+                for x, m, a, b, na in zip(grid, med, lo, hi, alive):
+                    table.append({"stress": rule, "nx": n, "reading": k, "sigma_over_sigma_y": f"{x:.6g}",
+                                  "seeds": int(na), "median": "" if np.isnan(m) else f"{m:.6g}",
+                                  "p5": "" if np.isnan(a) else f"{a:.6g}", "p95": "" if np.isnan(b) else f"{b:.6g}"})
+        titles = {"fixed": "(a) sub-sample, fixed window", "moving": "(b) sub-sample, moving window",
+                  "whole": "(c) whole sample below its surface"}
         for ax, k in zip(axes, readings):
-            arr = np.array(curves[k])
-            alive = np.sum(~np.isnan(arr), axis=0)
-            ok = alive >= max(1, (len(arr) + 1) // 2)
-            med = np.where(ok, np.nanmedian(np.where(np.isnan(arr), np.nan, arr), axis=0), np.nan)
-            lo = np.where(ok, np.nanpercentile(arr, 5, axis=0), np.nan)
-            hi = np.where(ok, np.nanpercentile(arr, 95, axis=0), np.nan)
-            ax.fill_between(grid, lo, hi, step="post", color=colors[rule], alpha=0.12, lw=0)
-            ax.step(grid, med, styles.get(n, "-"), where="post", color=colors[rule], lw=1,
-                    label=f"{rule}, {n} x {n} ({len(arr)})")
-            for x, m, a, b, na in zip(grid, med, lo, hi, alive):
-                table.append({"stress": rule, "nx": n, "reading": k, "sigma_over_sigma_y": f"{x:.6g}",
-                              "seeds": int(na), "median": "" if np.isnan(m) else f"{m:.6g}",
-                              "p5": "" if np.isnan(a) else f"{a:.6g}", "p95": "" if np.isnan(b) else f"{b:.6g}"})
-    titles = {"fixed": "(a) sub-sample, fixed window (figure 9)", "moving": "(b) sub-sample, moving window",
-              "whole": "(c) whole sample below the surface"}
-    for ax, k in zip(axes, readings):
+            ax.set_xscale("log")
+            plot.log_ticks(ax, "x")
+            ax.set_xlabel(r"$\sigma/\sigma_y$ (log scale)")
+            ax.set_title(titles[k])
+        axes[0].set_ylabel(r"$e - e(\sigma_y)$")  # the panels share it
+        axes[0].legend(fontsize=6, loc="lower left")
+        with open(docs / "paradox" / "curves_from_yield.csv", "w", newline="") as fh:
+            w = csv.DictWriter(fh, fieldnames=list(table[0]))
+            w.writeheader()
+            w.writerows(table)
+        texts["curves"] = _texts(fig)
+        written += plot.save_all(fig, [docs / "img" / "paradox_curves.pdf", docs / "img" / "paradox_curves.png"])
+
+        # the share of fractures at zero load, pass by pass (binned by stress from yield)
+        loads = _rows(root / "size_loads.csv")
+        fig, axes = plot.subplots(1, 2, figsize=(7.2, 2.9), gridspec_kw={"wspace": 0.32})
+        for key in sorted({(r["stress"], int(r["nx"])) for r in loads}):
+            rule, n = key
+            rows = [r for r in loads if (r["stress"], int(r["nx"])) == key and float(r["from"]) >= 1.0]
+            mid = [float(r["from"]) * (float(r["to"]) / float(r["from"])) ** 0.5 if r["to"] != "inf" else float(r["from"]) * 1.4
+                   for r in rows]
+            lab = f"{rule}, {n} x {n} ({rows[0]['seeds']} seeds)" if rows else rule
+            axes[0].plot(mid, [_f(r["zero_load_share"]) or 0.0 for r in rows], styles.get(n, "-"), marker="o", ms=3,
+                         color=colors[rule], label=lab)
+            axes[1].plot(mid, [_f(r["zero_load_triangles"]) or 0.0 for r in rows], styles.get(n, "-"), marker="o", ms=3,
+                         color=colors[rule], label=lab)
+        for ax in axes:
+            ax.set_xscale("log")
+            ax.set_xlabel(r"stress from yield $\sigma/\sigma_y$ (log scale)")
+            plot.log_ticks(ax, "x")
+        axes[0].set_ylabel("share of the fractures")
+        axes[0].set_title("(a) fractures of triangles carrying no load")
+        axes[1].set_ylabel("share of the triangles")
+        axes[1].set_title("(b) triangles carrying no load")
+        axes[0].legend(fontsize=7, loc="upper left")
+        texts["zero_load"] = _texts(fig)
+        written += plot.save_all(fig, [docs / "img" / "paradox_zero_load.pdf", docs / "img" / "paradox_zero_load.png"])
+
+        # gradings: the sub-sample's final grading by number, median and 5-95 % over the seeds
+        fig, ax = plot.subplots(1, 1, figsize=(4.6, 3.2))
+        ax = ax[0]
+        runs = _rows(root / "size_runs.csv")
+        for key in sorted({(r["stress"], int(r["nx"])) for r in runs}):
+            rule, n = key
+            tasks = [r["task"] for r in runs if (r["stress"], int(r["nx"])) == key]
+            curves = []
+            for t in tasks:
+                g = _rows(root / "tasks" / t / "grading.csv")
+                total = sum(int(r["count_subsample"]) for r in g)
+                if not total:
+                    continue
+                d = {float(r["size"]): int(r["count_subsample"]) for r in g}
+                curves.append(d)
+            sizes = sorted({s for c in curves for s in c})
+            finer = np.array([[sum(v for s2, v in c.items() if s2 <= s) / max(1, sum(c.values())) * 100 for s in sizes]
+                              for c in curves])
+            med = np.median(finer, axis=0)
+            lo, hi = np.percentile(finer, 5, axis=0), np.percentile(finer, 95, axis=0)
+            ax.fill_between(sizes, lo, hi, step="post", color=colors[rule], alpha=0.15, lw=0)
+            ax.step(sizes, med, styles.get(n, "-"), where="post", color=colors[rule], label=f"{rule}, {n} x {n} ({len(curves)} seeds)")
         ax.set_xscale("log")
-        plot.log_ticks(ax, "x")
-        ax.set_xlabel(r"$\sigma/\sigma_y$ (log scale)")
-        ax.set_title(titles[k], fontsize=7)
-    axes[0].set_ylabel(r"$e - e(\sigma_y)$")
-    axes[0].legend(fontsize=6, loc="lower left")
-    with open(docs / "paradox" / "curves_from_yield.csv", "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=list(table[0]))
-        w.writeheader()
-        w.writerows(table)
-    plot.save(axes[0], docs / "img" / "paradox_curves.png",
-              caption="The compression curves from yield under both stress rules: the void ratio of (a) the sub-sample "
-                      "(10-60 % of H, the paper's figure 9), (b) the sub-sample between 10 % and 60 % of the surface "
-                      "height, (c) the whole sample below the surface, less its value at the 5 % yield stress sigma_y, "
-                      "against sigma/sigma_y; the median (line) and 5-95 % (band) of the seeds, drawn where at least "
-                      "half of them still run. The number of seeds in brackets.")
+        ax.set_xlabel(plot.SIZE_LABEL + ", log scale")
+        ax.set_ylabel(r"percentage by number with size $\leq d$")
+        ax.legend(fontsize=7, loc="upper left")
+        texts["grading"] = _texts(fig)
+        written += plot.save_all(fig, [docs / "img" / "paradox_grading.pdf", docs / "img" / "paradox_grading.png"])
 
-    # the share of fractures at zero load, pass by pass (binned by stress from yield)
-    loads = _rows(root / "size_loads.csv")
-    fig, axes = plot.subplots(1, 2, figsize=(7.2, 2.9), gridspec_kw={"wspace": 0.32})
-    for key in sorted({(r["stress"], int(r["nx"])) for r in loads}):
-        rule, n = key
-        rows = [r for r in loads if (r["stress"], int(r["nx"])) == key and float(r["from"]) >= 1.0]
-        mid = [float(r["from"]) * (float(r["to"]) / float(r["from"])) ** 0.5 if r["to"] != "inf" else float(r["from"]) * 1.4
-               for r in rows]
-        lab = f"{rule}, {n} x {n} ({rows[0]['seeds']} seeds)" if rows else rule
-        axes[0].plot(mid, [_f(r["zero_load_share"]) or 0.0 for r in rows], styles.get(n, "-"), marker="o", ms=3,
-                     color=colors[rule], label=lab)
-        axes[1].plot(mid, [_f(r["zero_load_triangles"]) or 0.0 for r in rows], styles.get(n, "-"), marker="o", ms=3,
-                     color=colors[rule], label=lab)
-    for ax in axes:
-        ax.set_xscale("log")
-        ax.set_xlabel(r"stress from yield $\sigma/\sigma_y$ (log scale)")
-        plot.log_ticks(ax, "x")
-    axes[0].set_ylabel("share of the fractures")
-    axes[0].set_title("(a) fractures of triangles carrying no load", fontsize=8)
-    axes[1].set_ylabel("share of the triangles")
-    axes[1].set_title("(b) triangles carrying no load", fontsize=8)
-    axes[0].legend(fontsize=7, loc="upper left")
-    plot.save(axes[0], docs / "img" / "paradox_zero_load.png",
-              caption="The paradox, pass by pass: (a) of the fractures of every pass whose stress falls in a bin of "
-                      "sigma/sigma_y (sigma_y: 5 % of the initial triangles broken), the share that broke a triangle carrying "
-                      "no load at the pass start (the load paths of R22-R25; under the fair share they decide nothing); (b) "
-                      "the mean share of the triangles present that carry none. Pooled over the seeds of each rule and size.")
-
-    # gradings: the sub-sample's final grading by number, median and 5-95 % over the seeds
-    fig, ax = plot.subplots(1, 1, figsize=(4.6, 3.2))
-    ax = ax[0]
-    runs = _rows(root / "size_runs.csv")
-    for key in sorted({(r["stress"], int(r["nx"])) for r in runs}):
-        rule, n = key
-        tasks = [r["task"] for r in runs if (r["stress"], int(r["nx"])) == key]
-        curves = []
-        for t in tasks:
-            g = _rows(root / "tasks" / t / "grading.csv")
-            total = sum(int(r["count_subsample"]) for r in g)
-            if not total:
-                continue
-            d = {float(r["size"]): int(r["count_subsample"]) for r in g}
-            curves.append(d)
-        sizes = sorted({s for c in curves for s in c})
-        finer = np.array([[sum(v for s2, v in c.items() if s2 <= s) / max(1, sum(c.values())) * 100 for s in sizes]
-                          for c in curves])
-        med = np.median(finer, axis=0)
-        lo, hi = np.percentile(finer, 5, axis=0), np.percentile(finer, 95, axis=0)
-        ax.fill_between(sizes, lo, hi, step="post", color=colors[rule], alpha=0.15, lw=0)
-        ax.step(sizes, med, styles.get(n, "-"), where="post", color=colors[rule], label=f"{rule}, {n} x {n} ({len(curves)})")
-    ax.set_xscale("log")
-    ax.set_xlabel(plot.SIZE_LABEL + ", log scale")
-    ax.set_ylabel(r"percentage by number with size $\leq d$")
-    ax.legend(fontsize=7, loc="upper left")
-    plot.save(ax, docs / "img" / "paradox_grading.png",
-              caption="The sub-sample's grading at the stop (2083 triangles per 200 initial ones): the percentage by number "
-                      "of triangles of size <= d, the median (line) and 5-95 % (band) of the seeds, per stress rule and size.")
-
-    # one seed's final samples, coloured by load
-    fig, axes = plot.subplots(1, 2, figsize=(7.2, 3.9), gridspec_kw={"wspace": 0.15})
-    states = {}
-    for rule in ("fair-share", "load-paths"):
-        t = f"nx{args.size}_stress{rule}_seed{args.seed:04d}"
-        st = load_state(root / "tasks" / t / "state.json")
-        lp = LoadPaths(st)
-        lp.update()
-        states[rule] = (st, lp)
-    vals = [float(v) for _, lp in states.values() for v in lp.load.values() if v > 0]
-    rng = (min(vals), max(vals))
-    for ax, (rule, (st, lp)) in zip(axes, states.items()):
-        plot.draw_sample(st, ax=ax, color_by="load", loads=lp.load, linewidth=0.05, load_range=rng)
-        plot.mark_subsample(ax, st.W, st.H, (0.1, 0.6), text=False)
-        zero = sum(1 for v in lp.load.values() if v == 0)
-        ax.set_title(f"{rule}: {len(st)} triangles, {zero} ({100 * zero / len(st):.0f} %) carry no load", fontsize=8)
-    fig.colorbar(axes[0].collections[0], ax=list(axes), orientation="horizontal", label=plot.LOAD_LABEL, shrink=0.6,
-                 pad=0.22, aspect=40)
-    plot.save(axes[0], docs / "img" / "paradox_loads.png",
-              caption=f"Seed {args.seed}, {args.size} x {args.size}, at the stop: the sample coloured by the load each triangle "
-                      "carries per unit "
-                      "stress (the load paths of R22-R25, log scale; pale grey: none). Under the fair share (left) the loads "
-                      "decided nothing; under load paths (right) they decided every fracture.")
+        # one seed's final samples, coloured by load
+        fig, axes = plot.subplots(1, 2, figsize=(7.2, 3.9), gridspec_kw={"wspace": 0.15})
+        states = {}
+        for rule in ("fair-share", "load-paths"):
+            t = f"nx{args.size}_stress{rule}_seed{args.seed:04d}"
+            st = load_state(root / "tasks" / t / "state.json")
+            lp = LoadPaths(st)
+            lp.update()
+            states[rule] = (st, lp)
+        vals = [float(v) for _, lp in states.values() for v in lp.load.values() if v > 0]
+        rng = (min(vals), max(vals))
+        for ax, (rule, (st, lp)) in zip(axes, states.items()):
+            plot.draw_sample(st, ax=ax, color_by="load", loads=lp.load, linewidth=0.05, load_range=rng)
+            plot.mark_subsample(ax, st.W, st.H, (0.1, 0.6), text=False)
+            zero = sum(1 for v in lp.load.values() if v == 0)
+            ax.set_title(f"{rule}: {len(st)} triangles, {zero} ({100 * zero / len(st):.0f} %) carry no load", fontsize=8)
+        fig.colorbar(axes[0].collections[0], ax=list(axes), orientation="horizontal", label=plot.LOAD_LABEL, shrink=0.6,
+                     pad=0.22, aspect=40)
+        texts["loads"] = _texts(fig)
+        written += plot.save_all(fig, [docs / "img" / "paradox_loads.pdf", docs / "img" / "paradox_loads.png"])
     debris = debris_at_stop(root, args.size)
     with open(docs / "paradox" / "debris_at_stop.csv", "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=list(debris[0]))
         w.writeheader()
         w.writerows(debris)
     print(summary_table(docs / "paradox"))
-    print("wrote", docs / "img" / "paradox_curves.png", docs / "img" / "paradox_zero_load.png", docs / "img" / "paradox_grading.png",
-          docs / "img" / "paradox_loads.png", "and", docs / "paradox")
+    print("wrote", *written, "and", docs / "paradox")
+    return texts
 
 
 if __name__ == "__main__":

@@ -446,9 +446,20 @@ def test_a_study_of_the_stress_rule_records_the_loads_and_tables_the_paradox(tmp
 
     pf = load("paradox_figures")
     docs = tmp_path / "docs"
-    pf.main([str(out), "--docs", str(docs), "--size", "4"])
-    for name in ("curves", "zero_load", "grading", "loads"):
-        assert (docs / "img" / f"paradox_{name}.png").stat().st_size > 0
+    texts = pf.main([str(out), "--docs", str(docs), "--size", "4"])
+    import re
+
+    from PIL import Image
+
+    from test_figure_notation import ASCII, outside_maths
+
+    for name in ("curves", "zero_load", "grading", "loads"):  # a vector PDF beside a 300 dpi PNG
+        assert (docs / "img" / f"paradox_{name}.pdf").read_bytes().startswith(b"%PDF")
+        assert Image.open(docs / "img" / f"paradox_{name}.png").info["dpi"] == pytest.approx((300, 300), abs=0.01)
+    # the captions are the page's (in mathtext), not burnt into the pictures (in ASCII, as they were)
+    assert set(texts) == {"curves", "zero_load", "grading", "loads"} and all(texts.values())
+    assert not [(n, s) for n, ts in texts.items() for s in ts
+                if len(outside_maths(s).split()) > 14 or any(re.search(a, outside_maths(s)) for a in ASCII)], texts
     with open(docs / "paradox" / "curves_from_yield.csv") as fh:
         curves = list(csv.DictReader(fh))
     assert {(r["stress"], r["reading"]) for r in curves} == {(s, k) for s in ("fair-share", "load-paths")
@@ -476,6 +487,8 @@ def test_the_paradox_table_in_the_docs_is_the_studys():
         "docs/paper.md 'The paradox': paste the table bench/paradox_figures.py prints")
     for name in ("curves", "zero_load", "grading", "loads"):
         assert f"img/paradox_{name}.png" in section and (docs / "img" / f"paradox_{name}.png").is_file()
+        # the vector figure beside it, linked under its caption
+        assert f"[PDF](img/paradox_{name}.pdf)" in section and (docs / "img" / f"paradox_{name}.pdf").is_file()
 
 
 def test_figure_8b_colours_the_sample_by_load(tmp_path):
