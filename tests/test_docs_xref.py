@@ -144,3 +144,20 @@ def test_the_reference_lists_its_modules():
     modules = xref.reference_modules(Path(__file__).resolve().parents[1] / "docs")
     assert {"triclast.state", "triclast.progress", "triclast.kernel.exact"} <= set(modules)
     assert modules["triclast"] is True  # documented with :ignore-module-all:
+
+
+def test_docstrings_link_the_formats_page_rather_than_name_its_file():
+    # the API reference renders docstrings and #: doc comments: "docs/formats.md" there is dead text, :doc:`/formats` a link
+    import ast
+    import re
+
+    src = Path(__file__).resolve().parents[1] / "src" / "triclast"
+    bare = []
+    for path in sorted(src.rglob("*.py")):
+        text = path.read_text()
+        docs = [ast.get_docstring(n, clean=False) or "" for n in ast.walk(ast.parse(text))
+                if isinstance(n, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef))]
+        docs += re.findall(r"^\s*#:(.*)$", text, re.M)
+        docs += re.findall(r"__doc__ = \"\"\"(.*?)\"\"\"", text, re.S)
+        bare += [f"{path.relative_to(src)}: {d.strip()[:80]}" for d in docs if "docs/formats.md" in d]
+    assert not bare, f"write :doc:`/formats` (a link on the site) where these name docs/formats.md: {bare}"

@@ -6,7 +6,7 @@ checkpoint file holds everything a run needs to go on as if it had never
 stopped:
 
 - the state and the stream's position, as a version-1 state file body
-  (``docs/formats.md``), so the triangles, constraints and unstable list
+  (:doc:`/formats`), so the triangles, constraints and unstable list
   are exactly those of the moment it was written;
 - the fracture effect's progress (:meth:`triclast.effects.fracture.Fracture.progress`):
   the stress ramp, the compression curve so far, the pass summaries;
@@ -83,7 +83,7 @@ VERSION = 2
 
 
 class CheckpointDict(TypedDict):
-    """A checkpoint's body (``triclast-checkpoint``, version 2; docs/formats.md).
+    """A checkpoint's body (``triclast-checkpoint``, version 2; :doc:`/formats`).
 
     ``sha256`` is there once written (:func:`save`); ``path``, the file it
     was read from, only in what :func:`load` returns (it is not hashed).

@@ -14,7 +14,7 @@ The state format (``triclast-state``, version 1) is JSON::
 
 Every coordinate is the exact reduced fraction ``"num/den"``; big integers
 (the PCG64 state) are decimal strings so that no JSON reader rounds them.
-See docs/formats.md.
+See :doc:`/formats`.
 
 Examples
 --------
@@ -130,7 +130,7 @@ class RngDict(TypedDict):
 
 
 class StateDict(TypedDict):
-    """A state file's body (``triclast-state``, version 1; docs/formats.md): what :func:`state_to_dict` returns.
+    """A state file's body (``triclast-state``, version 1; :doc:`/formats`): what :func:`state_to_dict` returns.
 
     The keys the format does not require (its JSON Schema) are not
     required here either; :func:`state_to_dict` writes them all (``rng``

@@ -1,7 +1,7 @@
 """Golden sets: a self-describing record of one triclast run, its reader, and the checks against it.
 
 A golden set is a folder (format ``triclast-golden``, version 2; see
-docs/formats.md for every field and a JSON Schema)::
+:doc:`/formats` for every field and a JSON Schema)::
 
     golden.json           manifest: scene, contract, versions, PCG64 state,
                           run summary, snapshot list, SHA-256 of every file

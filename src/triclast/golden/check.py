@@ -1,7 +1,7 @@
 """Checking a candidate engine's files against a golden set.
 
 A candidate folder holds any subset of the golden set's files, in the
-same formats (docs/formats.md): ``events.jsonl``, ``tape.jsonl``,
+same formats (:doc:`/formats`): ``events.jsonl``, ``tape.jsonl``,
 ``state.json`` (final state), ``snapshots/<step>.json``, ``curves.json``.
 :func:`compare` walks each of them against the golden set and reports the
 first divergence in run order (the earliest event it touches), with its

@@ -1,6 +1,6 @@
 """The golden-set format (``triclast-golden``, version 2): names, exact encodings, line checks.
 
-See docs/formats.md for every field and its JSON Schema.  Exact numbers
+See :doc:`/formats` for every field and its JSON Schema.  Exact numbers
 are exact in the files: coordinates and drops are reduced fractions
 ``"num/den"``, every draw is its 53-bit integer ``b`` (``u = b / 2**53``),
 the 128-bit PCG64 state is a decimal string, and a float64 (the stress) is
@@ -103,7 +103,7 @@ Event = TypedDict("Event", {
     "passes": int,
     "events": int,
 }, total=False)
-Event.__doc__ = """An event of the log (``events.jsonl``, docs/formats.md), as read and checked by :func:`check_events`.
+Event.__doc__ = """An event of the log (``events.jsonl``, :doc:`/formats`), as read and checked by :func:`check_events`.
 
 ``k`` names the kind; every other key is optional here (a candidate's
 event gives any subset of its row; a golden set's holds :data:`EVENT_KEYS`).
@@ -174,7 +174,7 @@ Examples
 
 
 class Draw(TypedDict, total=False):
-    """A draw of the tape (``tape.jsonl``, docs/formats.md), as read and checked by :func:`check_draws`.
+    """A draw of the tape (``tape.jsonl``, :doc:`/formats`), as read and checked by :func:`check_draws`.
 
     Only ``b`` is required (a candidate's draw); a golden set's draw also
     holds :data:`DRAW_KEYS`, and ``c``, ``r``, ``pf``, ``s`` for fracture draws
@@ -262,7 +262,7 @@ class Pcg64Start(TypedDict):
 
 
 class RunSummary(TypedDict):
-    """golden.json's ``run``: what the run did (docs/formats.md).
+    """golden.json's ``run``: what the run did (:doc:`/formats`).
 
     ``sha256`` is the R20 hash of the final state; ``stop`` names why the
     compression stopped (None: it did not run).  Keys of golden.json's
@@ -336,7 +336,7 @@ class SnapshotEntry(TypedDict):
 
 
 class Manifest(TypedDict):
-    """golden.json, a golden set's manifest (``triclast-golden``, version 1 or 2; docs/formats.md).
+    """golden.json, a golden set's manifest (``triclast-golden``, version 1 or 2; :doc:`/formats`).
 
     ``files`` maps every other file of the set to the SHA-256 of its text
     (:func:`sha256_text`); ``u_rule`` is :data:`U_RULE`.  Each key is the
@@ -426,7 +426,7 @@ class InitRow(TypedDict, total=False):
 
 
 class Curves(TypedDict, total=False):
-    """curves.json (docs/formats.md): the initialisation rows, the pass events, the level points, the final grading.
+    """curves.json (:doc:`/formats`): the initialisation rows, the pass events, the level points, the final grading.
 
     ``compression`` holds the level points of R18's compression curve;
     ``grading`` counts the triangles of each generation at the end.  Keys
@@ -945,7 +945,7 @@ def event_keys(version: int) -> dict[str, tuple[str, ...]]:
     return REPLAY_EVENT_KEYS if version == 1 else EVENT_KEYS
 
 
-#: every key of each kind, in the order of docs/formats.md (blocker and p of a move, the vertices of a split's
+#: every key of each kind, in the order of :doc:`/formats` (blocker and p of a move, the vertices of a split's
 #: children, are written by the replay).  A key added later goes at the end of its kind, optional in the
 #: golden reader (EVENT_KEYS) unless the format's version changes with it
 EVENT_ALL_KEYS = {

@@ -203,7 +203,7 @@ class Golden:
         ``{"state": int, "inc": int}``, the bit generator's initial state.
     draws : Draws
     events : list of dict
-        The event log (see docs/formats.md for each kind).
+        The event log (see :doc:`/formats` for each kind).
     snapshots : dict step -> Snapshot
     final : Snapshot
         The final state (``state.json``).

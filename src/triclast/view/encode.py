@@ -110,7 +110,7 @@ def encode_events(events: Iterable[JSONObject], claims: bool = True) -> JSONObje
     Parameters
     ----------
     events : iterable of JSONObject
-        The events (docs/formats.md), checked by :func:`~triclast.view.source.check_events`.
+        The events (:doc:`/formats`), checked by :func:`~triclast.view.source.check_events`.
     claims : bool
         Keep what the events say of their own results (a move's ``p``, a
         split's ``vertices``) for the page to check; False for a log whose

@@ -59,7 +59,7 @@ class RunData:
     start : dict
         id -> (r, (Px, Py, Qx, Qy, Rx, Ry)) exact Fractions: the state before the first event.
     events : list of dict
-        The event log (docs/formats.md).
+        The event log (:doc:`/formats`).
     draws : list of dict or None
         Tape rows with at least ``b``, ``purpose``, ``subject``, ``outcome``, ``event``.
     checks : list of (event, label, sha256)
