@@ -284,6 +284,23 @@ def test_titles_labels_and_the_generation_legend_read_whole(browser, sets, name,
     _, _, _, dom = open_page(browser, page, "event=0&sel=0", tmp_path, with_dom=True)
     sel = html.unescape(re.search(r'<div id="sel-info">(.*?)</div>', dom, re.S).group(1))
     assert "(generation 0, leg 1)" in sel and "2^(-0/2)" not in sel
+    # the scale bar gives its length with its unit, d0
+    bars = re.findall(r'<text class="legend" x="10" y="[\d.]+">([^<]*)</text>', dom)
+    assert bars and all(re.fullmatch(r"(\d+|2\^-\d+) d\u2080", b) for b in bars), bars
+
+
+def test_the_page_prints_as_one_page_of_the_screens_layout(browser, sets, tmp_path):
+    # docs/img/view_*.pdf are the page printed (bench/view_figures.py): one 1400 x 820 px page (1050 x 615 pt), wide layout
+    page = view.write(sets["fragment-cascade"].path, tmp_path / "v.html")
+    pdf = tmp_path / "v.pdf"
+    prof = tmp_path / "profile-print"
+    proc = subprocess.run([browser, *FLAGS, f"--user-data-dir={prof}", "--virtual-time-budget=20000", "--no-pdf-header-footer",
+                           f"--print-to-pdf={pdf}", f"file://{page}#event=383&focus=1"], capture_output=True, text=True,
+                          timeout=120)
+    assert proc.returncode == 0 and pdf.exists(), proc.stderr[-2000:]
+    body = pdf.read_bytes()
+    boxes = re.findall(rb"/MediaBox \[0 0 ([\d.]+) ([\d.]+)\]", body)
+    assert len(boxes) == 1 and [round(float(v)) for v in boxes[0]] == [1050, 615], boxes
 
 
 def test_the_inline_viewer_keeps_its_panels_wide_in_a_notebook_column(browser, sets, tmp_path):

@@ -673,7 +673,8 @@
     // scale bar and legend
     const bar = Math.pow(2, Math.floor(Math.log2(w / 5 / v.z)));
     parts.push('<line x1="10" x2="' + (10 + bar * v.z).toFixed(1) + '" y1="' + (h - 10) + '" y2="' + (h - 10) + '" stroke="#000" stroke-width="2"/>');
-    parts.push('<text class="legend" x="10" y="' + (h - 15) + '">' + esc(bar >= 1 ? String(bar) : "2^" + Math.log2(bar)) + "</text>");
+    // its length in d0, the unit of every length of the model
+    parts.push('<text class="legend" x="10" y="' + (h - 15) + '">' + esc((bar >= 1 ? String(bar) : "2^" + Math.log2(bar)) + " d\u2080") + "</text>");
     if (LI) {
       // the colour bar: log scale of the load per unit stress, decades marked
       const x0 = 10, y0 = 8, bw = 180;
