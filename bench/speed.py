@@ -333,7 +333,9 @@ if hasattr(sp, "Painter"):
     around(sp.Painter, "send", "parent", "send", "sent")
     around(sp.Painter, "files", "parent", "wait", "waited")
     around(sp, "solid_array_files", "child", "fig01", "fig01_done")
-    if hasattr(sp, "loose_sample_sheet"):
+    if hasattr(sp.Painter, "_first"):  # figure 1 drawn on the sheet, the sheet made ready for figure 2
+        around(sp.Painter, "_first", "child", "sheet", "sheet_done")
+    elif hasattr(sp, "loose_sample_sheet"):
         around(sp, "loose_sample_sheet", "child", "sheet", "sheet_done")
     around(sp, "loose_sample_files", "child", "fig02", "fig02_done", flush=True)
 from triclast.cli import main

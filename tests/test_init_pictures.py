@@ -312,3 +312,24 @@ def test_a_painter_started_without_its_solid_array_draws_the_same_bytes():
             painter.begin(solid)
         painter.send(state)
         assert painter.files() == given
+
+
+@pytest.mark.parametrize("seed, nx, ny, iterations", [(0, 10, 10, 1000), (3, 6, 4, 200)])
+def test_both_pictures_drawn_on_one_sheet_are_the_bytes_drawn_from_scratch(seed, nx, ny, iterations):
+    # the painter draws figure 1 on a sheet, then empties it, retitles it and draws figure 2 on it: every PNG and SVG
+    # is the file each picture gives drawn on a figure of its own
+    from triclast import plot
+
+    scene = Scene.from_dict({"sample": {"nx": nx, "ny": ny}, "run": {"seed": seed, "iterations": iterations}})
+    solid = scene.build_state()
+    sim = scene.build_simulation()
+    sim.initialise(iterations)
+    state = sim.state.exact()
+    with sample_pictures.Painter(solid, ["png", "svg"], fork=False) as painter:
+        painter.send(state)
+        drawn = [data for _, data in painter.files()]
+    fresh = [*sample_pictures.solid_array_files(solid, ["png", "svg"]),
+             *sample_pictures.loose_sample_files(state, ["png", "svg"])]
+    assert drawn == fresh
+    sheet = plot.SampleSheet(nx, ny, ax=sample_pictures.new_axes(), title=sample_pictures.SOLID_TITLE)
+    assert sample_pictures.solid_array_files(solid, ["png"], sheet=sheet) == fresh[:1] and not sheet.filled

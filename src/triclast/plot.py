@@ -536,6 +536,9 @@ class SampleSheet:
     :meth:`render` draws the files: the same bytes as ``draw_sample`` and
     :func:`render_all` give from scratch, in about two thirds of the time
     (``triclast init``'s painter makes figure 2 ready while the run goes on).
+    :meth:`again` empties it for another state of the same size, its
+    title changed (``triclast init`` draws both its pictures on one sheet:
+    the axes, ticks and labels are made once).
 
     Parameters
     ----------
@@ -635,7 +638,38 @@ class SampleSheet:
         >>> [data[:5] for data in sheet.render(["png", "svg"], caption="Fig. 2")]
         [b'\\x89PNG\\r', b'<?xml']
         """
-        return render_all(self.ax, list(formats), caption=caption, caption_in=None, dpi=self.dpi, extent=self.extent)
+        # close=False: the caption is taken off again, so that the sheet can take another state (again)
+        return render_all(self.ax, list(formats), caption=caption, caption_in=None, dpi=self.dpi, extent=self.extent,
+                          close=False)
+
+    def again(self, title: str | None = None) -> None:
+        """Take the triangles out, for another state of the same size; with *title*, the title changed (crop measured again).
+
+        Parameters
+        ----------
+        title : str, optional
+            The picture's new title (default: the one it has).
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> import matplotlib; matplotlib.use("Agg")
+        >>> from triclast.state import State
+        >>> sheet = SampleSheet(2, 2, title="Solid array"); _ = sheet.fill(State.solid(2, 2))
+        >>> first = sheet.render(["png"], caption="Fig. 1")
+        >>> sheet.again("Loose sample"); sheet.fill(State.solid(2, 2)), sheet.ax.get_title()
+        (True, 'Loose sample')
+        """
+        self.ax.collections[0].set_paths([])
+        self.filled = False
+        if title is not None and title != self.ax.get_title():
+            self.ax.set_title(title)
+            fig = self.ax.figure
+            # measured with the renderer the last file was drawn with (_renderer_at): the next file reuses it
+            self.extent = fig.get_tightbbox(_renderer_at(fig, self.dpi))
 
 
 def mark_subsample(ax: matplotlib.axes.Axes, width: float, height: float,
@@ -1042,6 +1076,16 @@ def file_format(path: str | pathlib.Path) -> str:
     return Path(path).suffix.lstrip(".").lower() or "png"
 
 
+def _renderer_at(fig: matplotlib.figure.Figure | matplotlib.figure.SubFigure, dpi: float) -> typing.Any:
+    # the renderer the canvas last drew with, when it is at *dpi* (what text measures depends on the resolution alone,
+    # not on the size drawn): its text layouts and parsed mathtext are kept, and a file drawn next at the same crop
+    # draws with it again (a renderer of the whole figure's size, made to measure, would replace it); else a new one
+    last = getattr(fig.canvas, "renderer", None)
+    if last is not None and last.dpi == dpi:
+        return last
+    return fig.canvas.get_renderer()  # type: ignore[attr-defined]  # (Agg-based canvases have it)
+
+
 def render_all(ax_or_fig: matplotlib.axes.Axes | matplotlib.figure.Figure, formats: collections.abc.Sequence[str],
                caption: str | None = None, caption_in: collections.abc.Collection[str] | None = ("png",),
                dpi: int = 300, close: bool = True, names: collections.abc.Sequence[str] | None = None,
@@ -1105,7 +1149,7 @@ def render_all(ax_or_fig: matplotlib.axes.Axes | matplotlib.figure.Figure, forma
     fig.set_dpi(dpi)  # text is measured at the resolution it is drawn at
     try:
         # Agg-based canvases have get_renderer (FigureCanvasBase does not declare it): others fall back on "tight"
-        renderer = fig.canvas.get_renderer()  # type: ignore[attr-defined]
+        renderer = _renderer_at(fig, dpi) if extent is not None else fig.canvas.get_renderer()  # type: ignore[attr-defined]
         engine = fig.get_layout_engine()
         if engine is not None:
             # a constrained (or tight) layout places the axes when the figure is drawn: place them before measuring

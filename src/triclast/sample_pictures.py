@@ -50,10 +50,12 @@ if TYPE_CHECKING:
     from triclast.state import State
 
 __all__ = ["draw", "solid_array", "loose_sample", "solid_array_files", "loose_sample_files", "loose_sample_sheet",
-           "new_axes", "file_formats", "Painter", "NAMES", "LOOSE_TITLE"]
+           "new_axes", "file_formats", "Painter", "NAMES", "SOLID_TITLE", "LOOSE_TITLE"]
 
 #: the two pictures' file names, without the suffix
 NAMES = ("fig01_solid_array", "fig02_loose_sample")
+#: figure 1's title
+SOLID_TITLE = "Solid array"
 #: figure 2's title
 LOOSE_TITLE = "Loose sample"
 
@@ -86,7 +88,7 @@ def new_axes(figsize: tuple[float, float] = (6, 6)) -> matplotlib.axes.Axes:
     return fig.add_subplot()
 
 
-def solid_array_files(solid: State, formats: Sequence[str]) -> list[bytes]:
+def solid_array_files(solid: State, formats: Sequence[str], sheet: plot.SampleSheet | None = None) -> list[bytes]:
     """Figure 1, the solid array, drawn once, as the bytes of one file per format.
 
     Parameters
@@ -95,6 +97,11 @@ def solid_array_files(solid: State, formats: Sequence[str]) -> list[bytes]:
         The solid array (R5).
     formats : sequence of str
         ``"png"``, ``"svg"``: the files' formats.
+    sheet : triclast.plot.SampleSheet, optional
+        An empty sheet of the solid array's size, titled :data:`SOLID_TITLE`:
+        the same bytes, drawn on it (and the sheet emptied again, for figure
+        2: :meth:`triclast.plot.SampleSheet.again`); a state the sheet cannot
+        hold is drawn afresh.
 
     Returns
     -------
@@ -108,7 +115,19 @@ def solid_array_files(solid: State, formats: Sequence[str]) -> list[bytes]:
     >>> png[1:4]
     b'PNG'
     """
-    return _picture(solid, formats, "Solid array", f"Fig. 1 - Solid array of {len(solid)} triangles.")
+    caption = f"Fig. 1 - Solid array of {len(solid)} triangles."
+    if formats and sheet is not None and sheet.ax.get_title() == SOLID_TITLE and sheet.fill(solid):
+        data = sheet.render(formats, caption)
+        sheet.again()
+        return data
+    return _picture(solid, formats, SOLID_TITLE, caption)
+
+
+def _both_sheet(width: int, height: int) -> plot.SampleSheet:
+    # one sheet for both pictures (figure 1 first): the axes, ticks and labels are made once
+    from triclast import plot
+
+    return plot.SampleSheet(width, height, ax=new_axes(), title=SOLID_TITLE)
 
 
 def loose_sample_sheet(width: int, height: int) -> plot.SampleSheet:
@@ -521,6 +540,15 @@ class Painter:
         if self._to_child is not None:
             self._hand(solid)
 
+    def _first(self, solid: State) -> tuple[list[bytes], plot.SampleSheet | None]:
+        # figure 1's files, and the sheet it was drawn on made ready for figure 2 (title, crop)
+        if not self.formats:
+            return [], None
+        sheet = _both_sheet(solid.W, solid.H)
+        first = solid_array_files(solid, self.formats, sheet=sheet)
+        sheet.again(LOOSE_TITLE)
+        return first, sheet
+
     def _child(self, inbox: int, outbox: int) -> None:  # pragma: no cover - runs in the forked child
         try:
             # Ctrl-C reaches the whole foreground process group: the parent decides what it stops, and ends this
@@ -533,8 +561,7 @@ class Painter:
             solid = _receive(inbox)
             if solid is None:
                 os._exit(0)  # the run ended before it had a solid array (an option refused): nothing to draw
-            first = solid_array_files(_state_from_rows(cast(_Rows, solid)), self.formats)
-            sheet = loose_sample_sheet(*cast(_Rows, solid)[:2]) if self.formats else None
+            first, sheet = self._first(_state_from_rows(cast(_Rows, solid)))
             rows = _receive(inbox)
             if rows is None:
                 os._exit(0)  # the run ended without a sample: nothing more to draw
@@ -599,8 +626,8 @@ class Painter:
         if self.pid is None:
             if self._state is None or self.solid is None:
                 raise PictureError("the pictures were asked for before the run's state was given (Painter.send)")
-            data = solid_array_files(self.solid, self.formats) + loose_sample_files(self._state, self.formats)
-            return list(zip(self.names, data))
+            first, sheet = self._first(self.solid)
+            return list(zip(self.names, first + loose_sample_files(self._state, self.formats, sheet=sheet)))
         assert self._from_child is not None  # open while the child runs
         answer = _read_all(self._from_child)
         status = self._reap()
