@@ -506,68 +506,79 @@ def table(rows):
     return "\n".join(lines)
 
 
-def plot(rows, growth_rows, path, growth_path):
+#: the two figures' captions, set under them in docs/accuracy.md (the pictures hold none)
+CAPTIONS = {
+    "accuracy": "Time against divergence, one panel a scene: each mode's median wall time of 1000 initialisation "
+                "iterations and 100 compression passes (log axis), against the median share of the exact engine's "
+                "event log its runs followed before they first diverged (1: never); an open circle where a run failed.",
+    "accuracy_growth": "How the cost grows with the sample (10 x 10, 20 x 20, 40 x 40): the wall time of one "
+                       "initialisation iteration and of one compression pass against the triangle count, log-log.",
+}
+
+
+def plot(rows, growth_rows, out):
+    """accuracy.{pdf,png} and accuracy_growth.{pdf,png} in *out* (a vector PDF beside a 300 dpi PNG, triclast's style)."""
     import matplotlib
 
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from matplotlib.ticker import NullFormatter
-
-    scenes = list(dict.fromkeys(r["scene"] for r in rows))
-    colors = {"exact": "black", "rational": "tab:blue", "float-eps": "tab:orange", "stepping": "tab:red",
-              "shapely": "tab:green", "shapely-float": "tab:purple"}
-    fig, axes = plt.subplots(1, len(scenes), figsize=(4.2 * len(scenes), 4.6), sharey=True, squeeze=False)
-    for ax, scene in zip(axes[0], scenes):
-        for r in (r for r in rows if r["scene"] == scene):
-            ti, tc = r["init_per_1000"], r["compress_per_100"]
-            if ti is None:
-                continue
-            x = ti["median"] + (tc["median"] if tc else 0.0)
-            # how far into the reference log the run stayed identical (1 = to the end)
-            fr = [1.0 if run["first"] is None else run["first"] / run["ref_events"] for run in r["runs"]]
-            y = statistics.median(fr)
-            failed = r["failures"] > 0
-            ax.scatter([x], [y], color=colors[r["mode"]], s=40, zorder=3,
-                       facecolors="none" if failed else colors[r["mode"]], linewidths=1.5)
-            short = r["label"].replace("float-eps ", "").replace("stepping ", "").replace("shapely-float", "sh-float")
-            ax.annotate(short, (x, y), fontsize=6.5, rotation=50, xytext=(2, 3), textcoords="offset points")
-        ax.set_xscale("log")
-        ax.xaxis.set_minor_formatter(NullFormatter())
-        ax.set_ylim(-0.05, 1.25)
-        ax.axhline(1.0, color="grey", lw=0.5, ls=":")
-        ax.set_title(f"{scene}", fontsize=9)
-        ax.set_xlabel("s per 1000 iterations + 100 passes (median)", fontsize=8)
-    axes[0][0].set_ylabel("share of the exact event log before the first divergence\n(median over seeds; 1 = never diverged)", fontsize=8)
     from matplotlib.lines import Line2D
 
-    handles = [Line2D([], [], marker="o", ls="", color=c, label=m) for m, c in colors.items()]
-    handles.append(Line2D([], [], marker="o", ls="", color="grey", markerfacecolor="none", label="a run failed"))
-    axes[0][-1].legend(handles=handles, fontsize=7, loc="lower right")
-    fig.suptitle("What accuracy costs: time against divergence from the exact engine", fontsize=10)
-    fig.tight_layout()
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
+    from triclast import plot as tplot
 
-    fig, axes = plt.subplots(1, 2, figsize=(9, 4))
-    for mode, c in (("exact", "black"), ("rational", "tab:blue"), ("shapely", "tab:green")):
-        g = [x for x in growth_rows if x["mode"] == mode]
-        if not g:
-            continue
-        axes[0].loglog([x["triangles_init"] for x in g], [x["per_iteration"] * 1e3 for x in g], "o-", color=c, label=mode)
-        axes[1].loglog([x["triangles_compress"] for x in g], [x["per_pass"] * 1e3 for x in g], "o-", color=c, label=mode)
-    axes[0].set_xlabel("triangles")
-    axes[0].set_ylabel("ms per initialisation iteration")
-    axes[1].set_xlabel("triangles")
-    axes[1].set_ylabel("ms per compression pass")
-    for a in axes:
-        a.xaxis.set_minor_formatter(NullFormatter())
-        a.yaxis.set_minor_formatter(NullFormatter())
-        a.legend(fontsize=8)
-        a.grid(True, which="both", lw=0.3)
-    fig.suptitle("How cost grows with the sample (10x10, 20x20, 40x40)", fontsize=10)
-    fig.tight_layout()
-    fig.savefig(growth_path, dpi=130)
-    plt.close(fig)
+    out = Path(out)
+    written = []
+    with tplot.style():
+        scenes = list(dict.fromkeys(r["scene"] for r in rows))
+        colors = {"exact": "black", "rational": "tab:blue", "float-eps": "tab:orange", "stepping": "tab:red",
+                  "shapely": "tab:green", "shapely-float": "tab:purple"}
+        fig, axes = tplot.subplots(1, len(scenes), figsize=(2.6 * len(scenes), 3.2), sharey=True)
+        for ax, scene in zip(axes, scenes):
+            for r in (r for r in rows if r["scene"] == scene):
+                ti, tc = r["init_per_1000"], r["compress_per_100"]
+                if ti is None:
+                    continue
+                x = ti["median"] + (tc["median"] if tc else 0.0)
+                # how far into the reference log the run stayed identical (1 = to the end)
+                fr = [1.0 if run["first"] is None else run["first"] / run["ref_events"] for run in r["runs"]]
+                y = statistics.median(fr)
+                failed = r["failures"] > 0
+                ax.scatter([x], [y], color=colors[r["mode"]], s=16, zorder=3,
+                           facecolors="none" if failed else colors[r["mode"]], linewidths=1.0)
+                short = r["label"].replace("float-eps ", "").replace("stepping ", "").replace("shapely-float", "sh-float")
+                ax.annotate(short, (x, y), fontsize=5.5, rotation=50, xytext=(2, 3), textcoords="offset points")
+            ax.set_xscale("log")
+            tplot.log_ticks(ax, "x")
+            ax.set_ylim(-0.05, 1.25)
+            ax.axhline(1.0, color="grey", lw=0.5, ls=":")
+            ax.set_title(scene.replace("x", " x ") + " sample")
+            ax.set_xlabel("time of 1000 iterations + 100 passes (s)")
+        axes[0].set_ylabel("share of the exact log before the first divergence")
+        handles = [Line2D([], [], marker="o", ls="", color=c, label=m) for m, c in colors.items()]
+        handles.append(Line2D([], [], marker="o", ls="", color="grey", markerfacecolor="none", label="a run failed"))
+        fig.legend(handles=handles, loc="outside upper center", ncols=4, frameon=False)
+        fig.set_layout_engine("constrained")
+        written += tplot.save_all(fig, [out / "accuracy.pdf", out / "accuracy.png"])
+
+        fig, axes = tplot.subplots(1, 2, figsize=(7.2, 3.0), layout="constrained")
+        for mode, c in (("exact", "black"), ("rational", "tab:blue"), ("shapely", "tab:green")):
+            g = [x for x in growth_rows if x["mode"] == mode]
+            if not g:
+                continue
+            axes[0].loglog([x["triangles_init"] for x in g], [x["per_iteration"] * 1e3 for x in g], "o-", color=c, label=mode)
+            axes[1].loglog([x["triangles_compress"] for x in g], [x["per_pass"] * 1e3 for x in g], "o-", color=c, label=mode)
+        axes[0].set_xlabel("triangles")
+        axes[0].set_ylabel("time per initialisation iteration (ms)")
+        axes[1].set_xlabel("triangles")
+        axes[1].set_ylabel("time per compression pass (ms)")
+        for a in axes:
+            if a.get_lines():
+                tplot.log_ticks(a, "x")
+                tplot.log_ticks(a, "y")
+            if a.get_legend_handles_labels()[0]:
+                a.legend()
+            a.grid(True, which="both", lw=0.3)
+        written += tplot.save_all(fig, [out / "accuracy_growth.pdf", out / "accuracy_growth.png"])
+    return written
 
 
 def slope(xs, ys):
@@ -621,7 +632,7 @@ def run(out, quick=False, docs=None, log=print):
     (out / "results.json").write_text(json.dumps(results, indent=1, default=str) + "\n")
     (out / "table.md").write_text("\n\n".join([table(rows), growth_table(grow), paper_table(paper), costs_table(costs),
                                                 divergence_table(div)]) + "\n")
-    plot(rows, grow, out / "accuracy.png", out / "accuracy_growth.png")
+    plot(rows, grow, out)
     if docs is not None:
         write_docs(results, Path(docs), out)
     log(f"done in {info['seconds']} s: {out}")
@@ -633,8 +644,9 @@ def write_docs(results, docs, out):
     import shutil
 
     docs.mkdir(parents=True, exist_ok=True)
-    shutil.copy(out / "accuracy.png", docs / "accuracy.png")
-    shutil.copy(out / "accuracy_growth.png", docs / "accuracy_growth.png")
+    for name in ("accuracy", "accuracy_growth"):
+        for suffix in (".pdf", ".png"):
+            shutil.copy(out / f"{name}{suffix}", docs / f"{name}{suffix}")
     md = docs / "accuracy.md"
     text = md.read_text() if md.exists() else ""
     m = results["machine"]
@@ -651,11 +663,15 @@ def write_docs(results, docs, out):
         "",
         "![time against divergence](accuracy.png)",
         "",
+        f"*{CAPTIONS['accuracy']}* ([PDF](accuracy.pdf))",
+        "",
         "### How cost grows",
         "",
         growth_table(results["growth"]),
         "",
         "![cost growth](accuracy_growth.png)",
+        "",
+        f"*{CAPTIONS['accuracy_growth']}* ([PDF](accuracy_growth.pdf))",
         "",
         "### The paper's default run in each mode",
         "",

@@ -53,3 +53,21 @@ def test_bench_shapely_studies_report_fallbacks_and_divergence():
     costs = acc.kernel_costs(sizes=(4,), quick=True, log=lambda s: None)
     assert len({c["contacts"] for c in costs}) == 1  # every kernel counts the same contacts
     assert "shapely-float" in acc.divergence_table(div) and "maxfall" in acc.costs_table(costs)
+
+
+def test_bench_figures_are_a_pdf_beside_a_300_dpi_png_with_their_captions_in_the_page(tmp_path):
+    # docs/accuracy.md's two figures: vector beside raster, no title over them (the captions are the page's), axes in units
+    from PIL import Image
+
+    acc = load("accuracy")
+    rows = acc.run_scene(4, 4, dict(seeds=(0,), iterations=10, passes=4, repeats=1), [("exact", {}), ("float-eps", {"eps": 1e-9})],
+                         log=lambda s: None)
+    grow = acc.growth(sizes=(4, 6), quick=True, log=lambda s: None, modes=("exact",))
+    written = acc.plot(rows, grow, tmp_path)
+    assert [p.name for p in written] == ["accuracy.pdf", "accuracy.png", "accuracy_growth.pdf", "accuracy_growth.png"]
+    for p in written:
+        if p.suffix == ".pdf":
+            assert p.read_bytes().startswith(b"%PDF")
+        else:
+            assert Image.open(p).info["dpi"] == pytest.approx((300, 300), abs=0.01)
+    assert set(acc.CAPTIONS) == {"accuracy", "accuracy_growth"}
