@@ -104,7 +104,7 @@ sim.check()
 display(sim)
 
 # %% mystnb={"image": {"alt": "The scene after the split and the settling, with ids: B (triangle 9) lies on triangle 1, A (triangle 8) has fallen down and to the right to the floor"}}
-ax = plot.draw_sample(sim.state, labels=True, title="after the split")
+ax = plot.draw_sample(sim.state, labels=True, title="after the split", colorbar=True)
 
 # %% [markdown]
 # ## One pass by hand (R16, R17)
@@ -142,5 +142,5 @@ display(run)
 
 # %% mystnb={"image": {"alt": "Left: the scene after the pass, shaded by generation. Right: its contact graph, edges coloured by kind, triangles labelled with C"}}
 fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 3.5))
-plot.draw_sample(run.state, ax=a1, title="after the pass (generation)")
+plot.draw_sample(run.state, ax=a1, title="after the pass", colorbar=True)
 diagnostics.draw_contacts(run, ax=a2)

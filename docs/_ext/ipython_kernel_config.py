@@ -10,3 +10,8 @@ class _NoTcpNotice(logging.Filter):
 
 
 logging.getLogger("IPKernelApp").addFilter(_NoTcpNotice())
+
+# the notebooks' matplotlib figures as SVG: vector on the site, as the pictures of docs/img are (a PDF beside a 300 dpi
+# PNG), where the inline default is a 100 dpi PNG
+c = get_config()  # noqa: F821  (IPython's config files are run with get_config defined)
+c.InlineBackend.figure_formats = {"svg"}

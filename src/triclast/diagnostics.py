@@ -919,7 +919,7 @@ def draw_sweep(state: State | Simulation, tid: int, direction: str | int | None 
     Returns
     -------
     matplotlib.axes.Axes
-        The axes drawn on.
+        The axes drawn on, labelled x/d0 and y/d0.
 
     Examples
     --------
@@ -929,6 +929,8 @@ def draw_sweep(state: State | Simulation, tid: int, direction: str | int | None 
     >>> ax = draw_sweep(st, 1)
     >>> [t.get_text() for t in ax.get_legend().get_texts()]
     ['D: blocked by 0 at (2, 1)', 'L: falls 1 to the floor at (0, 0)-(1, 0)', 'R: blocked by 0 at (2, 1)']
+    >>> ax.get_xlabel(), ax.get_ylabel()   # lengths in d0
+    ('$x/d_0$', '$y/d_0$')
     """
     from matplotlib.collections import PolyCollection
     from matplotlib.patches import Polygon
@@ -984,6 +986,8 @@ def draw_sweep(state: State | Simulation, tid: int, direction: str | int | None 
     ax.set_xlim(x0, x1)
     ax.set_ylim(y0 - (0.05 if y0 <= 0 else 0), y1)
     ax.set_aspect("equal")
+    ax.set_xlabel(plot.X_LABEL)  # lengths in d0, as every picture of a sample
+    ax.set_ylabel(plot.Y_LABEL)
     ax.legend(fontsize=7, loc="upper right")
     import textwrap
 
