@@ -186,6 +186,7 @@ def main(argv=None):
 
     from triclast import plot
     from triclast.effects.loads import LoadPaths
+    from triclast.ensemble.plots import study_label
     from triclast.io import load_state
 
     root = Path(args.study)
@@ -207,7 +208,7 @@ def main(argv=None):
         runs = _rows(root / "size_runs.csv")
         readings = ("fixed", "moving", "whole")
         grid = np.logspace(0.0, 2.0, 81)
-        fig, axes = plot.subplots(1, 3, figsize=(7.2, 2.8), sharey=True, gridspec_kw={"wspace": 0.08})
+        fig, axes = plot.subplots(1, 3, figsize=(7.2, 3.1), sharey=True, layout="constrained")
         table = []
         for key in sorted({(r["stress"], int(r["nx"])) for r in runs}):
             rule, n = key
@@ -243,7 +244,7 @@ def main(argv=None):
                 hi = np.where(ok, np.nanpercentile(arr, 95, axis=0), np.nan)
                 ax.fill_between(grid, lo, hi, step="post", color=colors[rule], alpha=0.12, lw=0)
                 ax.step(grid, med, styles.get(n, "-"), where="post", color=colors[rule], lw=1,
-                        label=f"{rule}, {n} x {n} ({len(arr)} seeds)")
+                        label=f"{study_label([('stress', rule), ('nx', n)])} (n={len(arr)})")
                 for x, m, a, b, na in zip(grid, med, lo, hi, alive):
                     table.append({"stress": rule, "nx": n, "reading": k, "sigma_over_sigma_y": f"{x:.6g}",
                                   "seeds": int(na), "median": "" if np.isnan(m) else f"{m:.6g}",
@@ -256,7 +257,7 @@ def main(argv=None):
             ax.set_xlabel(r"$\sigma/\sigma_y$ (log scale)")
             ax.set_title(titles[k])
         axes[0].set_ylabel(r"$e - e(\sigma_y)$")  # the panels share it
-        axes[0].legend(fontsize=6, loc="lower left")
+        fig.legend(*axes[0].get_legend_handles_labels(), loc="outside upper center", ncols=4, frameon=False)  # over no band
         with open(docs / "paradox" / "curves_from_yield.csv", "w", newline="") as fh:
             w = csv.DictWriter(fh, fieldnames=list(table[0]))
             w.writeheader()
@@ -266,13 +267,13 @@ def main(argv=None):
 
         # the share of fractures at zero load, pass by pass (binned by stress from yield)
         loads = _rows(root / "size_loads.csv")
-        fig, axes = plot.subplots(1, 2, figsize=(7.2, 2.9), gridspec_kw={"wspace": 0.32})
+        fig, axes = plot.subplots(1, 2, figsize=(7.2, 3.2), layout="constrained")
         for key in sorted({(r["stress"], int(r["nx"])) for r in loads}):
             rule, n = key
             rows = [r for r in loads if (r["stress"], int(r["nx"])) == key and float(r["from"]) >= 1.0]
             mid = [float(r["from"]) * (float(r["to"]) / float(r["from"])) ** 0.5 if r["to"] != "inf" else float(r["from"]) * 1.4
                    for r in rows]
-            lab = f"{rule}, {n} x {n} ({rows[0]['seeds']} seeds)" if rows else rule
+            lab = study_label([("stress", rule), ("nx", n)]) + (f" (n={rows[0]['seeds']})" if rows else "")
             axes[0].plot(mid, [_f(r["zero_load_share"]) or 0.0 for r in rows], styles.get(n, "-"), marker="o", ms=3,
                          color=colors[rule], label=lab)
             axes[1].plot(mid, [_f(r["zero_load_triangles"]) or 0.0 for r in rows], styles.get(n, "-"), marker="o", ms=3,
@@ -285,12 +286,12 @@ def main(argv=None):
         axes[0].set_title("(a) fractures of triangles carrying no load")
         axes[1].set_ylabel("share of the triangles")
         axes[1].set_title("(b) triangles carrying no load")
-        axes[0].legend(fontsize=7, loc="upper left")
+        fig.legend(*axes[0].get_legend_handles_labels(), loc="outside upper center", ncols=4, frameon=False)  # over no curve
         texts["zero_load"] = _texts(fig)
         written += plot.save_all(fig, [docs / "img" / "paradox_zero_load.pdf", docs / "img" / "paradox_zero_load.png"])
 
         # gradings: the sub-sample's final grading by number, median and 5-95 % over the seeds
-        fig, ax = plot.subplots(1, 1, figsize=(4.6, 3.2))
+        fig, ax = plot.subplots(1, 1, figsize=(4.6, 3.5), layout="constrained")
         ax = ax[0]
         runs = _rows(root / "size_runs.csv")
         for key in sorted({(r["stress"], int(r["nx"])) for r in runs}):
@@ -310,11 +311,12 @@ def main(argv=None):
             med = np.median(finer, axis=0)
             lo, hi = np.percentile(finer, 5, axis=0), np.percentile(finer, 95, axis=0)
             ax.fill_between(sizes, lo, hi, step="post", color=colors[rule], alpha=0.15, lw=0)
-            ax.step(sizes, med, styles.get(n, "-"), where="post", color=colors[rule], label=f"{rule}, {n} x {n} ({len(curves)} seeds)")
+            ax.step(sizes, med, styles.get(n, "-"), where="post", color=colors[rule],
+                    label=f"{study_label([('stress', rule), ('nx', n)])} (n={len(curves)})")
         ax.set_xscale("log")
         ax.set_xlabel(plot.SIZE_LABEL + ", log scale")
         ax.set_ylabel(r"percentage by number with size $\leq d$")
-        ax.legend(fontsize=7, loc="upper left")
+        fig.legend(*ax.get_legend_handles_labels(), loc="outside upper center", ncols=2, frameon=False)  # over no band
         texts["grading"] = _texts(fig)
         written += plot.save_all(fig, [docs / "img" / "paradox_grading.pdf", docs / "img" / "paradox_grading.png"])
 

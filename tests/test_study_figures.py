@@ -3,7 +3,7 @@
 Each is a PDF beside a 300 dpi PNG (docs/paper.md shows the copies in
 docs/img and links the PDFs); no title over the figure and no caption in
 it (the caption is in ``plots/<study>.md``); every formula in mathtext, a
-study's parameters in the docs' symbols (``$n_x$``, ``$a$``); an x and a y
+study's parameters as the docs write them (``10 x 10``, ``$a$ = 3``); an x and a y
 label on every panel; a legend wherever a figure holds more than one
 series, one for all the panels of the measures and e0 figures, outside
 them.  Drawn on a tiny size study: 3 x 3 and 4 x 4 samples, a = 0 and 3,
@@ -75,6 +75,7 @@ def test_no_figure_writes_a_formula_in_ascii(size_study):
     # the parameters in the docs' symbols, never the column names of the tables
     texts = [t for fig in seen.values() for t in fig["texts"] + fig["legend_texts"]]
     assert not [t for t in texts if re.search(r"\bnx\s*=|\ba=\d|size n\b", t)], texts
+    assert "3 x 3, $a$ = 0 (n=3)" in seen["size_curves"]["texts"]  # a size as the docs' tables write it
 
 
 def test_every_panel_has_an_x_and_a_y_label(size_study):
@@ -100,4 +101,4 @@ def test_a_legend_for_every_figure_of_more_than_one_series(size_study):
     legend = seen["size_measures"]["legend_texts"]
     assert "median and its 95 % bootstrap interval (n seeds)" in legend
     assert legend[:2] == ["one run (a seed), $a$ = 0", "one run (a seed), $a$ = 3"], legend
-    assert seen["size_e0"]["legend_texts"] == ["$n_x$ = 3 (6 runs)", "$n_x$ = 4 (4 runs)"]
+    assert seen["size_e0"]["legend_texts"] == ["3 x 3 (6 runs)", "4 x 4 (4 runs)"]

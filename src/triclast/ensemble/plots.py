@@ -1149,11 +1149,15 @@ STUDY_PANELS = (("early_y5", "early share from yield (5 %)"), ("early", "early s
                 ("fit_decades", "decades of $d/d_0$ in the fit range"))
 
 #: a study parameter as its figures write it (mathtext where the docs write a symbol)
-STUDY_SYMBOLS = {"nx": "$n_x$", "m": "$m$", "a": "$a$", "iterations": "initialisation iterations", "stress": "stress rule"}
+STUDY_SYMBOLS = {"m": "$m$", "a": "$a$", "iterations": "initialisation iterations"}
 
 
 def study_label(params: Iterable[tuple[str, Value]]) -> str:
-    """A study group's legend text, in the docs' notation: ``$n_x$ = 10``, ``$m$ = 3, $a$ = 1.5``.
+    """A study group's legend text, as the docs write it: ``10 x 10``, ``fair-share``, ``$m$ = 3, $a$ = 1.5``.
+
+    A size is written as the docs' tables write it (``nx`` squares a
+    side: ``10 x 10``), a stress rule by its name; every other parameter
+    as ``symbol = value``.
 
     Parameters
     ----------
@@ -1163,14 +1167,21 @@ def study_label(params: Iterable[tuple[str, Value]]) -> str:
     Returns
     -------
     str
-        ``symbol = value`` pairs, comma-separated; "all seeds" for none.
+        Their texts, comma-separated; "all seeds" for none.
 
     Examples
     --------
-    >>> study_label([("nx", 10), ("stress", "load-paths")]), study_label([])
-    ('$n_x$ = 10, stress rule = load-paths', 'all seeds')
+    >>> study_label([("stress", "load-paths"), ("nx", 10)]), study_label([("a", 3.0)]), study_label([])
+    ('load-paths, 10 x 10', '$a$ = 3', 'all seeds')
     """
-    return ", ".join(f"{STUDY_SYMBOLS.get(k, k)} = {fmt_value(v)}" for k, v in params) or "all seeds"
+    def text(key: str, value: Value) -> str:
+        if key == "nx":
+            return f"{fmt_value(value)} x {fmt_value(value)}"
+        if key == "stress":
+            return str(value)
+        return f"{STUDY_SYMBOLS.get(key, key)} = {fmt_value(value)}"
+
+    return ", ".join(text(k, v) for k, v in params) or "all seeds"
 
 
 def plot_study(root: PathArg, name: str, tasks: Sequence[Task], rows: Sequence[Row], runs: Sequence[Mapping[str, Any]],
