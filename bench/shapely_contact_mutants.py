@@ -18,110 +18,72 @@ About a second of CPU per mutant; the whole run is well under a minute.
 from __future__ import annotations
 
 import argparse
-import os
-import shutil
-import subprocess
 import sys
-import tempfile
-import time
-from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
-KERNEL = Path("triclast/kernel/shapely_kernel.py")
+import mutation
+from mutation import Mutant
 
-# (name, what it breaks, text in the kernel, its replacement, equivalent?)
-MUTANTS = [
+KERNEL = "triclast/kernel/shapely_kernel.py"
+
+# (name, what it breaks, text in the kernel, its replacement, why it is equivalent or None)
+MUTANTS = [Mutant(*m) for m in [
     ("reach-finer", "the query's reach of the next generation's tolerance (too short)",
-     "g = EXACT.reach(state, r, eps)", "g = EXACT.reach(state, r + 1, eps)", False),
+     "g = EXACT.reach(state, r, eps)", "g = EXACT.reach(state, r + 1, eps)", None),
     ("reach-largest-generation", "the query's reach at the state's largest generation, not the triangle's own",
-     "g = EXACT.reach(state, r, eps)", "g = EXACT.reach(state, max(x.r for x in tris.values()), eps)", False),
+     "g = EXACT.reach(state, r, eps)", "g = EXACT.reach(state, max(x.r for x in tris.values()), eps)", None),
     ("reach-none", "the query's boxes not grown at all",
-     "g = EXACT.reach(state, r, eps)", "g = 0", False),
+     "g = EXACT.reach(state, r, eps)", "g = 0", None),
     ("tolerance-no-sqrt-half", "odd generations' sqrt(1/2) dropped from the tolerance",
-     "np.where(rmax & 1, _SQRT_HALF, 1.0)", "1.0", False),
+     "np.where(rmax & 1, _SQRT_HALF, 1.0)", "1.0", None),
     ("tolerance-half-bit", "the tolerance's power of two off by one",
-     "tol = np.ldexp(float(eps), -(rmax >> 1))", "tol = np.ldexp(float(eps), -((rmax + 1) >> 1))", False),
+     "tol = np.ldexp(float(eps), -(rmax >> 1))", "tol = np.ldexp(float(eps), -((rmax + 1) >> 1))", None),
     ("tolerance-coarser-generation", "the tolerance of the pair's coarser triangle (np.minimum)",
-     "rmax = np.maximum(rl, rr)", "rmax = np.minimum(rl, rr)", False),
+     "rmax = np.maximum(rl, rr)", "rmax = np.minimum(rl, rr)", None),
     ("margin-inverted-yes", "the 2**-40 margin inverted on the 'in contact' side",
-     "yes = dist <= tol * (1 - DISTANCE_MARGIN)", "yes = dist <= tol * (1 + DISTANCE_MARGIN)", False),
+     "yes = dist <= tol * (1 - DISTANCE_MARGIN)", "yes = dist <= tol * (1 + DISTANCE_MARGIN)", None),
     ("margin-inverted-no", "the 2**-40 margin inverted on the 'no contact' side",
-     "no = dist > tol * (1 + DISTANCE_MARGIN)", "no = dist > tol * (1 - DISTANCE_MARGIN)", False),
+     "no = dist > tol * (1 + DISTANCE_MARGIN)", "no = dist > tol * (1 - DISTANCE_MARGIN)", None),
     ("margin-none", "no margin: every certified distance trusted",
-     "sure = cert & (yes | no)", "sure = cert", False),
+     "sure = cert & (yes | no)", "sure = cert", None),
     ("span-looser", "the 50-bit span one bit looser",
-     "cert = (bl - tz <= SPAN_BITS) &", "cert = (bl - tz <= SPAN_BITS + 1) &", False),
+     "cert = (bl - tz <= SPAN_BITS) &", "cert = (bl - tz <= SPAN_BITS + 1) &", None),
     ("range-10x-looser", "the 500-bit range guard ten times looser",
-     "(scale - tz <= RANGE_BITS) & (bl - scale <= RANGE_BITS)", "(scale - tz <= 10 * RANGE_BITS) & (bl - scale <= RANGE_BITS)", False),
+     "(scale - tz <= RANGE_BITS) & (bl - scale <= RANGE_BITS)", "(scale - tz <= 10 * RANGE_BITS) & (bl - scale <= RANGE_BITS)", None),
     ("range-one-looser", "the 500-bit range guard one bit looser",
-     "(scale - tz <= RANGE_BITS) & (bl - scale <= RANGE_BITS)", "(scale - tz <= RANGE_BITS + 1) & (bl - scale <= RANGE_BITS)", False),
+     "(scale - tz <= RANGE_BITS) & (bl - scale <= RANGE_BITS)", "(scale - tz <= RANGE_BITS + 1) & (bl - scale <= RANGE_BITS)", None),
     ("fallback-no-image-shift", "the exact fallback across the seam drops the image shift",
-     "out[i] = in_contact(a.c, b.c, oxs[i], lhs, rhs, a.s, b.s)", "out[i] = in_contact(a.c, b.c, 0, lhs, rhs, a.s, b.s)", False),
+     "out[i] = in_contact(a.c, b.c, oxs[i], lhs, rhs, a.s, b.s)", "out[i] = in_contact(a.c, b.c, 0, lhs, rhs, a.s, b.s)", None),
     ("fallback-coarser-bounds", "the exact fallback with the coarser triangle's bounds",
-     "lhs, rhs = bounds(max(a.r, b.r), scale)", "lhs, rhs = bounds(min(a.r, b.r), scale)", False),
+     "lhs, rhs = bounds(max(a.r, b.r), scale)", "lhs, rhs = bounds(min(a.r, b.r), scale)", None),
     ("fallback-kinds-swapped", "'beyond float64' and 'arithmetic not exact' counted the wrong way round",
-     "self.fallbacks[CONTACT_BITS if fe else CONTACT_COORD] += 1", "self.fallbacks[CONTACT_COORD if fe else CONTACT_BITS] += 1", False),
+     "self.fallbacks[CONTACT_BITS if fe else CONTACT_COORD] += 1", "self.fallbacks[CONTACT_COORD if fe else CONTACT_BITS] += 1", None),
     ("fallback-tolerance-uncounted", "the near-tolerance fallback not counted",
-     "self.fallbacks[CONTACT_TOL] += 1", "pass", False),
+     "self.fallbacks[CONTACT_TOL] += 1", "pass", None),
     ("decisions-per-call", "contact decisions counted per call, not per pair",
-     'self.decisions["contact"] += n', 'self.decisions["contact"] += 1', False),
+     'self.decisions["contact"] += n', 'self.decisions["contact"] += 1', None),
     ("pairs-twice", "a pair between two updated triangles decided from both sides",
-     "if b is not a and b.id not in done]", "if b is not a]", False),
+     "if b is not a and b.id not in done]", "if b is not a]", None),
     ("polygon-ignores-ox", "polygon(state, t, ox) ignores ox",
      "im = self._image(self._cache(state), state, t, ox)\n        self._polygons([im])",
-     "im = self._image(self._cache(state), state, t, 0)\n        self._polygons([im])", False),
+     "im = self._image(self._cache(state), state, t, 0)\n        self._polygons([im])", None),
     ("overlap-clamped", "a GEOS sweep's overlap clamped to drop 0 instead of raising Overlap",
-     "        if s < 0:\n            raise Overlap()", "        if s < 0:\n            s = 0.0", False),
+     "        if s < 0:\n            raise Overlap()", "        if s < 0:\n            s = 0.0", None),
     ("event-uncounted", "a GEOS hit without a contact event not counted",
-     "self.fallbacks[SWEEP_EVENT] += 1", "pass", False),
+     "self.fallbacks[SWEEP_EVENT] += 1", "pass", None),
     ("event-trusts-geos", "a GEOS hit without a contact event taken as a drop of 0",
      "            self.fallbacks[SWEEP_EVENT] += 1\n            return enter2(t.s, cands.sups[i], cands.oxs[i], d)",
-     "            self.fallbacks[SWEEP_EVENT] += 1\n            return 0", False),
+     "            self.fallbacks[SWEEP_EVENT] += 1\n            return 0", None),
     ("grid-trusted", "a certified drop off the grid rounded instead of handed to the exact sweep",
-     "raise _OffGrid()", "return round(w)", False),
-    # a NaN distance is neither <= nor > a tolerance, so it never is 'sure'; inside the certified range GEOS
-    # gives none, so treating it as 'no' there changes nothing (the range guard is what sends NaNs on)
+     "raise _OffGrid()", "return round(w)", None),
     ("nan-as-no", "a NaN distance taken as 'no contact' where certified",
-     "no = dist > tol * (1 + DISTANCE_MARGIN)", "no = ~(dist <= tol * (1 + DISTANCE_MARGIN))", True),
-]
+     "no = dist > tol * (1 + DISTANCE_MARGIN)", "no = ~(dist <= tol * (1 + DISTANCE_MARGIN))",
+     "a NaN distance is neither <= nor > a tolerance, so it never is 'sure'; inside the certified range GEOS gives"
+     " none, so treating it as 'no' there changes nothing (the range guard is what sends NaNs on)"),
+]]
 
 
 def run(tests: list[str]) -> int:
-    failures = 0
-    t0 = time.process_time()
-    counts = {"killed": 0, "survived": 0, "equivalent": 0, "stale": 0}
-    original = (ROOT / "src" / KERNEL).read_text()
-    with tempfile.TemporaryDirectory(prefix="triclast-mutants-") as tmp:
-        src = Path(tmp) / "src"
-        shutil.copytree(ROOT / "src", src, ignore=shutil.ignore_patterns("__pycache__"))
-        tdir = Path(tmp) / "tests"
-        tdir.mkdir()
-        for t in tests:
-            shutil.copy(ROOT / t, tdir)
-        env = dict(os.environ, PYTHONPATH=str(src), PYTHONDONTWRITEBYTECODE="1")
-        argv = [sys.executable, "-m", "pytest", "-q", "-x", "-p", "no:cacheprovider", "-c", os.devnull, "--rootdir", tmp,
-                "-W", "ignore::RuntimeWarning", *[str(tdir / Path(t).name) for t in tests]]
-        # the unmutated copy must pass, or no kill means anything
-        if subprocess.run(argv, env=env, capture_output=True).returncode != 0:
-            print("the tests fail on the unmutated kernel: fix them first")
-            return 2
-        for name, what, old, new, equivalent in MUTANTS:
-            if original.count(old) != 1:
-                print(f"{name:32s} STALE      ({original.count(old)} occurrences of its text): {what}")
-                counts["stale"] += 1
-                failures += 1
-                continue
-            (src / KERNEL).write_text(original.replace(old, new))
-            killed = subprocess.run(argv, env=env, capture_output=True).returncode != 0
-            verdict = "killed" if killed else ("equivalent" if equivalent else "SURVIVED")
-            counts["killed" if killed else ("equivalent" if equivalent else "survived")] += 1
-            failures += not killed and not equivalent
-            print(f"{name:32s} {verdict:10s} {what}")
-        (src / KERNEL).write_text(original)
-    load = os.getloadavg()[0]
-    print(f"{len(MUTANTS)} mutants: {counts['killed']} killed, {counts['survived']} survived, {counts['equivalent']} equivalent, "
-          f"{counts['stale']} stale; {time.process_time() - t0:.1f} s CPU in this process (load {load:.1f})")
-    return 1 if failures else 0
+    return mutation.run(MUTANTS, lambda box: [("tests", lambda: box.pytest(tests))], KERNEL)
 
 
 def main() -> int:

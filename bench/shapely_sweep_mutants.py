@@ -43,16 +43,13 @@ from __future__ import annotations
 import argparse
 import hashlib
 import json
-import os
-import resource
-import shutil
-import subprocess
 import sys
-import tempfile
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
-KERNEL = Path("triclast/kernel/shapely_kernel.py")
+import mutation
+from mutation import Mutant, Sandbox
+
+KERNEL = "triclast/kernel/shapely_kernel.py"
 
 TESTS = ["tests/test_shapely_contacts.py", "tests/test_shapely_kernel.py", "tests/test_robust_cases.py"]
 #: the tests written against this run's survivors (their own stage, last: a kill there is one nothing before made)
@@ -70,7 +67,7 @@ TIE = ("        for lo, cid, _ in exact:\n"
        "            if best is None or lo < best or (lo == best and cid < bid):")
 
 # (name, what it breaks, text in the kernel, its replacement, why it is equivalent or None)
-MUTANTS: list[tuple[str, str, str, str, str | None]] = [
+MUTANTS: list[Mutant] = [Mutant(*m) for m in [
     # --- the state's bounds (_Floats._certify): one comparison certifies a whole sweep
     ("store-span-looser", "the state's 50-bit span one bit looser",
      "self.ok = longest - lowest <= SPAN_BITS and", "self.ok = longest - lowest <= SPAN_BITS + 1 and", None),
@@ -172,7 +169,7 @@ MUTANTS: list[tuple[str, str, str, str, str | None]] = [
     # --- the counts
     ("sweep-decisions-per-call", "sweep decisions counted per call, not per pair",
      'self.decisions["sweep"] += len(floats)', 'self.decisions["sweep"] += 1', None),
-]
+]]
 
 
 def _golden_child(out: str) -> int:
@@ -206,75 +203,24 @@ def _golden_child(out: str) -> int:
     return 0
 
 
-def cpu() -> float:
-    """CPU seconds of this process and of its finished children."""
-    me, kids = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
-    return me.ru_utime + me.ru_stime + kids.ru_utime + kids.ru_stime
+def stages(box: Sandbox) -> list[mutation.Stage]:
+    """The four stages, in order (the module's docstring)."""
+
+    def golden() -> bool:
+        out = box.root / "golden.json"
+        out.unlink(missing_ok=True)
+        box.python([__file__, "--golden-child", str(out)])
+        return out.exists() and json.loads(out.read_text()) == []
+
+    shapely_files = [t for t in TESTS if "test_shapely_" in t]
+    corpus = [t for t in TESTS if t not in shapely_files]
+    return [("tests", lambda: box.pytest(shapely_files) and box.pytest(corpus, "shapely")), ("golden", golden),
+            ("oracle", lambda: box.pytest(ORACLE, "shapely")), ("sweeps", lambda: box.pytest(SWEEPS))]
 
 
 def run(only: list[str] | None) -> int:
-    failures = 0
-    t0 = cpu()
-    counts = {"killed": 0, "survived": 0, "equivalent": 0, "stale": 0, "equivalent but killed": 0}
-    original = (ROOT / "src" / KERNEL).read_text()
-    mutants = [m for m in MUTANTS if not only or m[0] in only]
-    with tempfile.TemporaryDirectory(prefix="triclast-sweep-mutants-") as tmp:
-        src = Path(tmp) / "src"
-        shutil.copytree(ROOT / "src", src, ignore=shutil.ignore_patterns("__pycache__"))
-        shutil.copytree(ROOT / "tests", Path(tmp) / "tests", ignore=shutil.ignore_patterns("__pycache__"))
-        env = dict(os.environ, PYTHONPATH=str(src), PYTHONDONTWRITEBYTECODE="1")
-        probe = subprocess.run([sys.executable, "-c", "import triclast; print(triclast.__file__)"], env=env,
-                               capture_output=True, text=True).stdout.strip()
-        if not probe.startswith(str(src)):
-            print(f"the child imports {probe}, not the copy: the run would test nothing")
-            return 2
-
-        def pytest(files: list[str], k: str | None) -> bool:
-            argv = [sys.executable, "-m", "pytest", "-q", "-x", "-p", "no:cacheprovider", "-p", "no:xdist", "-c",
-                    os.devnull, "--rootdir", tmp, "-W", "ignore::RuntimeWarning", *(["-k", k] if k else []),
-                    *[str(Path(tmp) / f) for f in files]]
-            return subprocess.run(argv, env=env, capture_output=True, cwd=tmp).returncode == 0
-
-        def golden() -> bool:
-            out = Path(tmp) / "golden.json"
-            subprocess.run([sys.executable, __file__, "--golden-child", str(out)], env=env, capture_output=True, cwd=tmp)
-            return out.exists() and json.loads(out.read_text()) == []
-
-        shapely_files = [t for t in TESTS if "test_shapely_" in t]
-        corpus = [t for t in TESTS if t not in shapely_files]
-        stages = [("tests", lambda: pytest(shapely_files, None) and pytest(corpus, "shapely")), ("golden", golden),
-                  ("oracle", lambda: pytest(ORACLE, "shapely")), ("sweeps", lambda: pytest(SWEEPS, None))]
-        # the unmutated copy must pass every stage, or no kill means anything
-        for stage, ok in stages:
-            if not ok():
-                print(f"stage {stage} fails on the unmutated kernel: fix it first")
-                return 2
-        for name, what, old, new, equivalent in mutants:
-            if original.count(old) != 1:
-                print(f"{name:32s} STALE      ({original.count(old)} occurrences of its text): {what}")
-                counts["stale"] += 1
-                failures += 1
-                continue
-            (src / KERNEL).write_text(original.replace(old, new))
-            killer = next((stage for stage, ok in stages if not ok()), None)
-            if killer is not None:
-                verdict = f"killed:{killer}"
-                counts["killed" if equivalent is None else "equivalent but killed"] += 1
-                failures += equivalent is not None  # an 'equivalent' mutant that a test kills is not equivalent
-            elif equivalent is not None:
-                verdict = "equivalent"
-                counts["equivalent"] += 1
-            else:
-                verdict = "SURVIVED"
-                counts["survived"] += 1
-                failures += 1
-            print(f"{name:32s} {verdict:14s} {what}", flush=True)
-        (src / KERNEL).write_text(original)
-    load = os.getloadavg()[0]
-    print(f"{len(mutants)} mutants: {counts['killed']} killed, {counts['survived']} survived, "
-          f"{counts['equivalent']} equivalent, {counts['stale']} stale, {counts['equivalent but killed']} marked equivalent"
-          f" but killed; {cpu() - t0:.0f} s CPU with the child processes (load {load:.1f})")
-    return 1 if failures else 0
+    return mutation.run([m for m in MUTANTS if not only or m.name in only], stages, KERNEL,
+                        prefix="triclast-sweep-mutants-")
 
 
 def main() -> int:

@@ -1,0 +1,133 @@
+"""The machinery of the hand-written mutation runs under bench/ (one textual change to a copy of the package at a time).
+
+A run's script lists its :class:`Mutant` rows and its stages (callables that
+say whether the copy still passes); :func:`run` copies ``src/`` and
+``tests/`` to a temporary folder, checks that the unmutated copy passes every
+stage (else no kill means anything), then applies each mutant in turn and
+runs the stages in order until one fails (the mutant is *killed* there).
+
+A mutant whose text does not occur exactly once in its file is STALE (the
+code changed: update the mutant).  A mutant marked equivalent (its row
+carries the reason) that a stage kills is counted apart: it was not
+equivalent.  :func:`run` prints one line per mutant and the totals, and
+returns 1 if any mutant not marked equivalent survived or was stale, 2 if
+the unmutated copy fails a stage, else 0.
+
+Used by bench/shapely_contact_mutants.py, bench/shapely_sweep_mutants.py and
+bench/load_path_mutants.py.
+"""
+
+from __future__ import annotations
+
+import os
+import resource
+import shutil
+import subprocess
+import sys
+import tempfile
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import NamedTuple
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+class Mutant(NamedTuple):
+    """One textual change: *old* (occurring once in *file*) replaced by *new*."""
+
+    name: str
+    what: str
+    old: str
+    new: str
+    #: why no run can observe the change (None: it must be killed)
+    equivalent: str | None = None
+    #: the file under src/ it changes (None: the run's default file)
+    file: str | None = None
+
+
+def cpu() -> float:
+    """CPU seconds of this process and of its finished children."""
+    me, kids = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+    return me.ru_utime + me.ru_stime + kids.ru_utime + kids.ru_stime
+
+
+class Sandbox:
+    """A copy of src/ and tests/ in a temporary folder (bench/, docs/, examples/ linked), and children that import it."""
+
+    def __init__(self, tmp: str) -> None:
+        self.root = Path(tmp)
+        self.src = self.root / "src"
+        shutil.copytree(ROOT / "src", self.src, ignore=shutil.ignore_patterns("__pycache__"))
+        shutil.copytree(ROOT / "tests", self.root / "tests", ignore=shutil.ignore_patterns("__pycache__"))
+        # what tests read and never write (a scene file, a docs page, a benchmark they load): the checkout's own
+        for name in ("bench", "docs", "examples"):
+            (self.root / name).symlink_to(ROOT / name, target_is_directory=True)
+        self.env = dict(os.environ, PYTHONPATH=str(self.src), PYTHONDONTWRITEBYTECODE="1")
+
+    def imports_the_copy(self) -> bool:
+        probe = self.python(["-c", "import triclast; print(triclast.__file__)"]).stdout.strip()
+        return probe.startswith(str(self.src))
+
+    def python(self, args: Sequence[str]) -> subprocess.CompletedProcess[str]:
+        """A Python child run in the copy."""
+        return subprocess.run([sys.executable, *args], env=self.env, capture_output=True, text=True, cwd=self.root)
+
+    def pytest(self, files: Sequence[str], k: str | None = None, doctests: bool = False) -> bool:
+        """Whether the test *files* (paths relative to the copy's root) pass in one process, stopping at the first failure."""
+        argv = ["-m", "pytest", "-q", "-x", "-p", "no:cacheprovider", "-p", "no:xdist", "-c", os.devnull, "--rootdir",
+                str(self.root), "-W", "ignore::RuntimeWarning", *(["--doctest-modules"] if doctests else []),
+                *(["-k", k] if k else []), *[str(self.root / f) for f in files]]
+        return self.python(argv).returncode == 0
+
+
+Stage = tuple[str, Callable[[], bool]]
+
+
+def run(mutants: Sequence[Mutant], stages: Callable[[Sandbox], Sequence[Stage]], default_file: str,
+        prefix: str = "triclast-mutants-") -> int:
+    """Apply each mutant to a copy of the package and run *stages* on it; print the verdicts and the totals."""
+    t0 = cpu()
+    failures = 0
+    counts = {"killed": 0, "survived": 0, "equivalent": 0, "stale": 0, "equivalent but killed": 0}
+    with tempfile.TemporaryDirectory(prefix=prefix) as tmp:
+        box = Sandbox(tmp)
+        if not box.imports_the_copy():
+            print("the child does not import the copy: the run would test nothing")
+            return 2
+        steps = stages(box)
+        for stage, ok in steps:
+            if not ok():
+                print(f"stage {stage} fails on the unmutated code: fix it first")
+                return 2
+        originals: dict[str, str] = {}
+        for m in mutants:
+            rel = m.file or default_file
+            path = box.src / rel
+            original = originals.setdefault(rel, (ROOT / "src" / rel).read_text())
+            if original.count(m.old) != 1:
+                print(f"{m.name:34s} STALE          ({original.count(m.old)} occurrences of its text in {rel}): {m.what}")
+                counts["stale"] += 1
+                failures += 1
+                continue
+            path.write_text(original.replace(m.old, m.new))
+            try:
+                killer = next((stage for stage, ok in steps if not ok()), None)
+            finally:
+                path.write_text(original)
+            if killer is not None:
+                verdict = f"killed:{killer}"
+                counts["killed" if m.equivalent is None else "equivalent but killed"] += 1
+                failures += m.equivalent is not None  # an 'equivalent' mutant that a test kills is not equivalent
+            elif m.equivalent is not None:
+                verdict = "equivalent"
+                counts["equivalent"] += 1
+            else:
+                verdict = "SURVIVED"
+                counts["survived"] += 1
+                failures += 1
+            print(f"{m.name:34s} {verdict:14s} {m.what}", flush=True)
+    load = os.getloadavg()[0]
+    print(f"{len(mutants)} mutants: {counts['killed']} killed, {counts['survived']} survived, "
+          f"{counts['equivalent']} equivalent, {counts['stale']} stale, {counts['equivalent but killed']} marked equivalent"
+          f" but killed; {cpu() - t0:.0f} s CPU with the child processes (load {load:.1f})")
+    return 1 if failures else 0
