@@ -322,8 +322,11 @@ if hasattr(sp, "Painter"):
         real_receive = sp._receive
 
         def receive(fd):
-            if "solid_wait" in probe["child"]:
-                return real_receive(fd)
+            if "solid_wait" in probe["child"]:  # the second message: the run's last state
+                try:
+                    return real_receive(fd)
+                finally:
+                    mark("child", "state_got")
             mark("child", "solid_wait")
             try:
                 return real_receive(fd)
@@ -386,12 +389,14 @@ def run_init_probed(src, args, folder):
         else:
             out_extra = {}
         fig2_start = max(par["sent"], ready_wall)
-        ready = fig2_start + (kid["fig02_done"] - kid["fig02"])
+        # figure 2 from the moment the painter has the state in hand (its rebuilding from the rows included)
+        fig2 = kid["fig02_done"] - kid.get("state_got", kid["fig02"])
+        ready = fig2_start + fig2
         out["idle_wall"] = max(par["wait"], ready) + (probe["self"] - par["wait"])
         out["painter_fig01"] = kid["fig01_done"]
         out["painter_ready"] = ready_at
         out["run_at_fork"] = par["forked"]
-        out["painter_fig02"] = kid["fig02_done"] - kid["fig02"]
+        out["painter_fig02"] = fig2
         out["run_tail"] = par["wait"] - par["sent"]
         out["run_at_send"] = par["sent"]
         out["painter_ready_wall"] = ready_wall
