@@ -5,7 +5,9 @@ local processes or Dask), then writes DIR/<study>_runs.csv (one row of
 shape measures a run), DIR/<study>.csv (median, 5-95 %, n and a 95 %
 interval of the median per group and measure),
 DIR/<study>_correlations.csv (Spearman's rank correlation of e0 with the
-shape measures) and DIR/plots/<study>_*.png, and prints the verdict.
+shape measures) and the figures DIR/plots/<study>_*.pdf with a 300 dpi
+PNG beside each (their captions in DIR/plots/<study>.md), and prints
+the verdict.
 
 Every option of the scene file reaches every run (and ``--stress``, the
 stress rule of R21); ``--param KEY=V1,V2`` adds grid axes, and the tables
