@@ -228,7 +228,8 @@ class Falling:
         if self._ct is not t or self._cepoch != self.state.epoch:
             return -1
         cx0, cy0, cx1, cy1 = self._cbox
-        x0, x1, y0, y1 = t.s[0], t.s[1], t.s[2], t.s[3]
+        s = t.s
+        x0, x1, y0, y1 = s[0], s[1], s[2], s[3]
         if y1 > cy1:
             return -1
         dep = y0 - cy0
@@ -298,9 +299,7 @@ class Falling:
         floor2 = 2 * s[2]
         if floor2 == 0:
             return 0, FLOOR
-        depth = s[1] - s[0]  # the margin: the larger side of t's box
-        if s[3] - s[2] > depth:
-            depth = s[3] - s[2]
+        depth = 0  # the margin of a query, set by the first one (most calls find the cached candidates enough)
         tries = 0  # the passes that did not settle it
         own = False  # whether the cached candidates come from a query of this call
         while True:
@@ -308,6 +307,8 @@ class Falling:
             if cov < 0:
                 # the box swept by a fall of up to depth in d: no margin on a side the fall does not move to
                 x0, x1, y0, y1 = s[0], s[1], s[2], s[3]
+                if not own:
+                    depth = x1 - x0 if x1 - x0 > y1 - y0 else y1 - y0  # the larger side of t's box
                 if d == D:
                     box = (x0, y0 - depth, x1, y1)
                 elif d == L:
