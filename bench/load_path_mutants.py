@@ -46,7 +46,11 @@ mutants carry the reason (docs/robustness.md lists them).
 
 Usage::
 
-    nice -n 15 python3 bench/load_path_mutants.py [--only NAME ...]
+    nice -n 15 python3 bench/load_path_mutants.py [--only NAME ...] [--why] [--tests FILE ...]
+
+``--why`` names the first failing test of each kill; ``--tests`` runs the
+mutants against the given test files alone (to show that a new test kills
+its mutant).
 
 A killed mutant costs a few seconds of CPU, a survivor about a minute and a
 half (it runs every stage).
@@ -287,14 +291,17 @@ def main() -> int:
     global CAVE
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--only", nargs="+", help="run only these mutants (by name)")
+    ap.add_argument("--why", action="store_true", help="name the first failing test of each kill")
+    ap.add_argument("--tests", nargs="+", help="run the mutants against these test files alone (one stage)")
     ap.add_argument("--golden-child", help=argparse.SUPPRESS)
     ap.add_argument("--root", help=argparse.SUPPRESS)
     a = ap.parse_args()
     if a.golden_child:
         CAVE = Path(a.root) / CAVE
         return _golden_child(a.golden_child)
-    return mutation.run([m for m in MUTANTS if not a.only or m.name in a.only], stages, LOADS,
-                        prefix="triclast-load-mutants-")
+    chosen = stages if not a.tests else lambda box: [("tests", lambda: box.pytest(a.tests))]
+    return mutation.run([m for m in MUTANTS if not a.only or m.name in a.only], chosen, LOADS,
+                        prefix="triclast-load-mutants-", why=a.why)
 
 
 if __name__ == "__main__":

@@ -63,6 +63,8 @@ class Sandbox:
         for name in ("bench", "docs", "examples"):
             (self.root / name).symlink_to(ROOT / name, target_is_directory=True)
         self.env = dict(os.environ, PYTHONPATH=str(self.src), PYTHONDONTWRITEBYTECODE="1")
+        #: the first failure of the last pytest run that failed
+        self.failure = ""
 
     def imports_the_copy(self) -> bool:
         probe = self.python(["-c", "import triclast; print(triclast.__file__)"]).stdout.strip()
@@ -77,15 +79,23 @@ class Sandbox:
         argv = ["-m", "pytest", "-q", "-x", "-p", "no:cacheprovider", "-p", "no:xdist", "-c", os.devnull, "--rootdir",
                 str(self.root), "-W", "ignore::RuntimeWarning", *(["--doctest-modules"] if doctests else []),
                 *(["-k", k] if k else []), *[str(self.root / f) for f in files]]
-        return self.python(argv).returncode == 0
+        r = self.python(argv)
+        if r.returncode:
+            # what failed first (pytest -x stops there): the verdict line names it with --why
+            lines = [ln for ln in r.stdout.splitlines() if ln.startswith(("FAILED ", "ERROR "))]
+            self.failure = lines[0] if lines else (r.stdout.strip().splitlines() or r.stderr.strip().splitlines() or ["?"])[-1]
+        return r.returncode == 0
 
 
 Stage = tuple[str, Callable[[], bool]]
 
 
 def run(mutants: Sequence[Mutant], stages: Callable[[Sandbox], Sequence[Stage]], default_file: str,
-        prefix: str = "triclast-mutants-") -> int:
-    """Apply each mutant to a copy of the package and run *stages* on it; print the verdicts and the totals."""
+        prefix: str = "triclast-mutants-", why: bool = False) -> int:
+    """Apply each mutant to a copy of the package and run *stages* on it; print the verdicts and the totals.
+
+    With *why*, each kill's line is followed by the first test that failed (pytest's FAILED or ERROR line).
+    """
     t0 = cpu()
     failures = 0
     counts = {"killed": 0, "survived": 0, "equivalent": 0, "stale": 0, "equivalent but killed": 0}
@@ -103,7 +113,7 @@ def run(mutants: Sequence[Mutant], stages: Callable[[Sandbox], Sequence[Stage]],
         for m in mutants:
             rel = m.file or default_file
             path = box.src / rel
-            original = originals.setdefault(rel, (ROOT / "src" / rel).read_text())
+            original = originals.setdefault(rel, path.read_text())  # the copy: the checkout may move meanwhile
             if original.count(m.old) != 1:
                 print(f"{m.name:34s} STALE          ({original.count(m.old)} occurrences of its text in {rel}): {m.what}")
                 counts["stale"] += 1
@@ -126,6 +136,9 @@ def run(mutants: Sequence[Mutant], stages: Callable[[Sandbox], Sequence[Stage]],
                 counts["survived"] += 1
                 failures += 1
             print(f"{m.name:34s} {verdict:14s} {m.what}", flush=True)
+            if killer is not None and why:
+                print(f"{'':34s} {box.failure}", flush=True)
+                box.failure = ""
     load = os.getloadavg()[0]
     print(f"{len(mutants)} mutants: {counts['killed']} killed, {counts['survived']} survived, "
           f"{counts['equivalent']} equivalent, {counts['stale']} stale, {counts['equivalent but killed']} marked equivalent"

@@ -1,0 +1,80 @@
+"""The load paths' rules (R22-R24) where no earlier test held them: each test fails on a mutant that passed the rest.
+
+bench/load_path_mutants.py runs the load paths' mutants (effects/loads.py,
+kernel/support.py, the kernels' ``supports`` and ``above``) against the
+doctests, tests/test_r21_r27_load_paths.py, the load-path golden sets in
+both kernels and the golden load tests; the mutants those let through are
+the reason for each test here (docs/robustness.md lists them).  Every
+answer of the certified Shapely kernel is checked against the exact
+kernel's, and its fallbacks where the documented bounds decide.
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction as F
+
+import pytest
+
+from triclast.build import build_hand_made
+from triclast.kernel.exact import EXACT
+from triclast.kernel.shapely_kernel import LOAD_BITS, LOAD_COORD, SPAN_BITS, ShapelyKernel
+
+
+def flat_top(x: F, y: F, leg: F = F(1)) -> tuple:
+    """An axis-aligned triangle with its flat top at height *y* from *x* to *x* + *leg* (right angle top left)."""
+    return (x, y), (x, y - leg), (x + leg, y)
+
+
+def flat_bottom(x: F, y: F, leg: F = F(1)) -> tuple:
+    """An axis-aligned triangle with its flat bottom at height *y* from *x* to *x* + *leg* (right angle bottom left)."""
+    return (x, y), (x + leg, y), (x, y + leg)
+
+
+def both(width: int, tris: list) -> tuple:
+    """The hand-made state in the exact kernel and in a fresh certified Shapely kernel: (exact state, shapely state, kernel)."""
+    k = ShapelyKernel()
+    ex = build_hand_made(width, 4, tris)
+    return ex, ex.copy(k), k
+
+
+def test_r24_above_is_certified_with_the_reach_and_its_carry_within_50_bits():
+    assert SPAN_BITS == 50
+    # b's flat bottom 2**-k above t's flat top at height 1: the pair's coordinates span k + 2 bits (the
+    # largest below 4, the finest 2**-k), and GEOS sweeps t up by the reach b.y1 - t.y0 + 2**-k (just below
+    # 3: k + 2 bits) to the region's top near 3, one bit more for the carry of the sum: k + 3 in all.
+    # So k = 47 is certified and k = 48 goes to the exact comparison, counted.
+    for k, certified in ((47, True), (48, False)):
+        gap = F(1, 2**k)
+        ex, st, kern = both(16, [flat_top(F(2), F(1)), flat_bottom(F(2), 1 + gap)])
+        assert kern.above(st, st[0], st[1], 0) is EXACT.above(ex, ex[0], ex[1], 0) is True
+        assert dict(kern.fallbacks) == ({} if certified else {LOAD_BITS: 1}), (k, kern.fallbacks)
+
+
+@pytest.mark.parametrize("k", [46, 60])
+def test_r22_an_extent_across_the_seam_is_the_images_also_when_float64_cannot_tell(k):
+    # W = 16: t's flat bottom over [31/2 + 2**-k, 33/2 + 2**-k] at height 1 rests on the image (ox = +W) of b,
+    # stored over [0, 1] with its flat top at 1; the contact is [16, 33/2 + 2**-k], an x-extent of 1/2 + 2**-k.
+    # Its coordinates need k + 5 bits (46: beyond the span; 60: beyond float64), so the extent is the exact one
+    # of the image, counted
+    d = F(1, 2**k)
+    ex, st, kern = both(16, [flat_top(F(0), F(1)), flat_bottom(F(31, 2) + d, F(1))])
+    got = kern.supports(st, st[1], [(st[0], st.Wsc)])
+    assert got == EXACT.supports(ex, ex[1], [(ex[0], ex.Wsc)]) == [(0, st.Wsc, int((F(1, 2) + d) * st.one))]
+    assert kern.fallbacks[LOAD_BITS if k == 46 else LOAD_COORD] == 1, kern.fallbacks
+
+
+def test_r22_a_contact_geos_gives_off_the_vertices_is_never_trusted():
+    # defensive, asked directly: GEOS's intersection of two touching triangles is their common vertex or the
+    # overlap of two collinear edges, ends that are vertices of the two; a contact with an end anywhere else
+    # (here a segment of the right length on the grid, a quarter off) goes to the exact extent, counted
+    import shapely
+
+    from triclast.kernel.shapely_kernel import LOAD_VERTEX
+
+    ex, st, kern = both(16, [flat_top(F(2), F(1)), flat_bottom(F(2), F(1))])
+    cache = kern._cache(st)
+    me, im = kern._image(cache, st, st[1], 0), kern._image(cache, st, st[0], 0)
+    assert kern._extent(st, me, im, shapely.LineString([(2, 1), (3, 1)])) == st.one        # the true contact
+    assert kern._extent(st, me, im, shapely.LineString([(2.25, 1), (3.25, 1)])) is None    # ends off the vertices
+    assert dict(kern.fallbacks) == {LOAD_VERTEX: 1}
+    assert kern.supports(st, st[1], [(st[0], 0)]) == EXACT.supports(ex, ex[1], [(ex[0], 0)]) == [(0, 0, st.one)]
