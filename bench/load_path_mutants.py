@@ -156,8 +156,7 @@ MUTANTS: list[Mutant] = [
            None, None),
     Mutant("envelope-stop-strict", "the envelope's early stop only below the lowest holder's bottom (<, not <=)",
            "if not bare and low is not None and t.s[3] <= low:", "if not bare and low is not None and t.s[3] < low:",
-           "a triangle whose top is at the lowest holder's bottom lies below every holder (a flat separation): it"
-           " takes no piece, and nothing is bare, so going on changes nothing", None),
+           None, None),
     Mutant("envelope-stop-early", "the envelope's early stop one unit above the lowest holder's bottom",
            "if not bare and low is not None and t.s[3] <= low:", "if not bare and low is not None and t.s[3] <= low + 1:",
            None, None),

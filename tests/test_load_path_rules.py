@@ -16,8 +16,10 @@ from fractions import Fraction as F
 import pytest
 
 from triclast.build import build_hand_made
-from triclast.kernel.exact import EXACT
+from triclast.effects.loads import LoadPaths
+from triclast.kernel.exact import EXACT, ExactKernel
 from triclast.kernel.shapely_kernel import LOAD_BITS, LOAD_COORD, SPAN_BITS, ShapelyKernel
+from triclast.state import FLOOR, State
 
 
 def flat_top(x: F, y: F, leg: F = F(1)) -> tuple:
@@ -78,3 +80,42 @@ def test_r22_a_contact_geos_gives_off_the_vertices_is_never_trusted():
     assert kern._extent(st, me, im, shapely.LineString([(2.25, 1), (3.25, 1)])) is None    # ends off the vertices
     assert dict(kern.fallbacks) == {LOAD_VERTEX: 1}
     assert kern.supports(st, st[1], [(st[0], 0)]) == EXACT.supports(ex, ex[1], [(ex[0], 0)]) == [(0, 0, st.one)]
+
+
+def test_r23_a_triangle_on_corners_alone_passes_the_floor_its_equal_share(kernel):
+    # a 'v' of hypotenuse 1 (on top) stands on its apex at (1/2, 0) and leans its left face on the top corner of a
+    # small flat-topped piece at (1/4, 1/4): two corner contacts and no face, so each takes half (R23), the floor too
+    v = ((F(1, 2), F(0)), (F(1), F(1, 2)), (F(0), F(1, 2)))
+    piece = flat_top(F(0), F(1, 4), F(1, 4))
+    st = build_hand_made(3, 2, [v, piece]).copy(kernel)
+    lp = LoadPaths(st)
+    lp.update()
+    assert lp.rests_on[0] == [(FLOOR, 0), (1, 0)] and lp.shares[0] == [(FLOOR, F(1, 2)), (1, F(1, 2))]
+    assert lp.exposed == {0: 1} and lp.load[0] == 1 and lp.load[1] == F(1, 2)     # the piece lies under the 'v'
+    # the floor receives half the 'v' and all of the piece: 1/2 + 1/2, and W = 3 is accounted for exactly
+    assert lp.to_floor == 1 and lp.floor_exposed == 2 and lp.balance() == 0
+
+
+class _CountingAbove(ExactKernel):
+    """The exact kernel, counting the pairs R24's envelope asks about."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.asked: list[tuple[int, int]] = []
+
+    def above(self, state, t, b, ox):
+        self.asked.append((t.id, b.id))
+        return super().above(state, t, b, ox)
+
+
+@pytest.mark.parametrize("pattern", ["/", "\\"])
+def test_r24_the_envelope_stops_below_the_top_row_of_a_solid_array(pattern):
+    # the envelope takes the triangles in descending tops and stops once every x is held and the next top is no
+    # higher than the lowest bottom of a holder: in a solid array, only the top row's triangles are ever compared
+    kern = _CountingAbove()
+    st = State.solid(10, 10, pattern, kernel=kern)
+    lp = LoadPaths(st)
+    lp.update()
+    top_row = {t.id for t in st if t.s[3] == 10 * st.one}
+    assert kern.asked and {i for pair in kern.asked for i in pair} <= top_row
+    assert sum(lp.exposed.values()) == 10 and set(lp.exposed) <= top_row
