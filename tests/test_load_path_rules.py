@@ -19,6 +19,7 @@ from triclast.build import build_hand_made
 from triclast.effects.loads import LoadPaths
 from triclast.kernel.exact import EXACT, ExactKernel
 from triclast.kernel.shapely_kernel import LOAD_BITS, LOAD_COORD, SPAN_BITS, ShapelyKernel
+from triclast.scene import Scene
 from triclast.state import FLOOR, State
 
 
@@ -50,6 +51,17 @@ def test_r24_above_is_certified_with_the_reach_and_its_carry_within_50_bits():
         ex, st, kern = both(16, [flat_top(F(2), F(1)), flat_bottom(F(2), 1 + gap)])
         assert kern.above(st, st[0], st[1], 0) is EXACT.above(ex, ex[0], ex[1], 0) is True
         assert dict(kern.fallbacks) == ({} if certified else {LOAD_BITS: 1}), (k, kern.fallbacks)
+
+
+def test_r24_above_sweeps_one_unit_past_the_upper_triangles_top_and_certifies_that_reach():
+    # the reach is b.y1 - t.y0 plus one unit of the grid: with b's top at 2 - 2**-48 over t's bottom at 0, that is
+    # exactly 2: 50 bits at the scale 2**-48 and one more for the carry of the sum, 51, so GEOS is not trusted
+    # (the coordinates alone span 49 bits)
+    top = 2 - F(1, 2**48)
+    ex, st, kern = both(4, [flat_top(F(0), F(1, 2), F(1, 2)), flat_top(F(0), top)])
+    assert st.scale == 48
+    assert kern.above(st, st[0], st[1], 0) is EXACT.above(ex, ex[0], ex[1], 0) is True
+    assert dict(kern.fallbacks) == {LOAD_BITS: 1}
 
 
 @pytest.mark.parametrize("k", [46, 60])
@@ -119,3 +131,65 @@ def test_r24_the_envelope_stops_below_the_top_row_of_a_solid_array(pattern):
     top_row = {t.id for t in st if t.s[3] == 10 * st.one}
     assert kern.asked and {i for pair in kern.asked for i in pair} <= top_row
     assert sum(lp.exposed.values()) == 10 and set(lp.exposed) <= top_row
+
+
+def _same_as_a_full_update(lp: LoadPaths) -> None:
+    full = LoadPaths(lp.state, unit_weight=lp.unit_weight, incremental=False)
+    full.update()
+    assert lp.rests_on == full.rests_on and lp.shares == full.shares and lp.exposed == full.exposed
+    assert lp.load == full.load and lp.weight_load == full.weight_load and lp.factors == full.factors
+
+
+def test_r23_r25_a_face_replacing_corners_takes_the_load_off_the_corners_it_leaves():
+    # a unit block rests on the apexes of two small roofs at its ends (corners alone, half each).  A flat-topped
+    # piece moves in under the block's middle, touching neither roof: its top face bears the block, which now
+    # passes everything to it (R23).  The roofs, no longer among the block's shares and touching nothing that
+    # changed, must drop to nothing at the next (incremental) update
+    h = F(1, 8)
+    roofs = [((x + h, h), (x, F(0)), (x + 2 * h, F(0))) for x in (F(0), F(3, 4))]
+    block = ((F(1), h), (F(1), h + 1), (F(0), h))
+    piece = flat_top(F(2), h, h)
+    st = build_hand_made(4, 3, [*roofs, block, piece])
+    lp = LoadPaths(st)
+    lp.update()
+    assert lp.shares[2] == [(0, F(1, 2)), (1, F(1, 2))] and lp.load[0] == lp.load[1] == F(1, 2)
+    st.move(st[3], -3 * st.one // 2, 0)
+    st.reindex(st[3])
+    lp.update()
+    assert lp.shares[2] == [(3, 1)] and lp.load[3] == 1
+    assert lp.load[0] == lp.load[1] == 0
+    _same_as_a_full_update(lp)
+
+
+@pytest.mark.parametrize("unit_weight", [0.0, 0.5])
+def test_r24_r25_removing_triangles_one_by_one_the_incremental_loads_are_the_full_ones(unit_weight):
+    # a loose sample (R12), then every third triangle removed in turn with nothing falling: buried triangles whose
+    # supporters lose their load, top ones whose removal uncovers triangles they did not rest on (voids, overhangs)
+    sc = Scene.from_dict({"sample": {"nx": 6, "ny": 6}, "run": {"iterations": 150, "seed": 3}})
+    sim = sc.build_simulation()
+    sim.initialise(sc.iterations)
+    st = sim.state
+    lp = LoadPaths(st, unit_weight=unit_weight)
+    lp.update()
+    for tid in sorted(st.tris)[::3]:
+        st.remove(tid)
+        lp.update()
+        _same_as_a_full_update(lp)
+        assert lp.balance() == 0
+
+
+def test_r24_a_triangle_uncovered_by_a_removal_takes_the_load_over_its_new_exposed_width():
+    # a block rests on a unit pillar's top and overhangs half of a small triangle on the floor that it does not
+    # touch; the block removed, the small triangle's exposed width grows from 1/4 to its whole 1/2, and so does
+    # its load (R24): nothing it rests on or bears changed, only what lies above it
+    pillar = [((F(1), F(0)), (F(1), F(1)), (F(0), F(0))), ((F(0), F(1)), (F(0), F(0)), (F(1), F(1)))]
+    block = ((F(1, 2), F(1)), (F(3, 2), F(1)), (F(1, 2), F(2)))
+    small = flat_bottom(F(5, 4), F(0), F(1, 2))
+    st = build_hand_made(3, 3, [*pillar, block, small])
+    lp = LoadPaths(st)
+    lp.update()
+    assert lp.exposed[3] == lp.load[3] == F(1, 4) and lp.shares[2] == [(1, 1)]
+    st.remove(2)
+    lp.update()
+    assert lp.exposed[3] == lp.load[3] == F(1, 2) and lp.stress_factor(3) == 1
+    _same_as_a_full_update(lp)
