@@ -322,8 +322,11 @@ if hasattr(sp, "Painter"):
         real_receive = sp._receive
 
         def receive(fd):
-            if "solid_wait" in probe["child"]:
-                return real_receive(fd)
+            if "solid_wait" in probe["child"]:  # the second message: the run's last state
+                try:
+                    return real_receive(fd)
+                finally:
+                    mark("child", "state_got")
             mark("child", "solid_wait")
             try:
                 return real_receive(fd)
@@ -333,7 +336,9 @@ if hasattr(sp, "Painter"):
     around(sp.Painter, "send", "parent", "send", "sent")
     around(sp.Painter, "files", "parent", "wait", "waited")
     around(sp, "solid_array_files", "child", "fig01", "fig01_done")
-    if hasattr(sp, "loose_sample_sheet"):
+    if hasattr(sp.Painter, "_first"):  # figure 1 drawn on the sheet, the sheet made ready for figure 2
+        around(sp.Painter, "_first", "child", "sheet", "sheet_done")
+    elif hasattr(sp, "loose_sample_sheet"):
         around(sp, "loose_sample_sheet", "child", "sheet", "sheet_done")
     around(sp, "loose_sample_files", "child", "fig02", "fig02_done", flush=True)
 from triclast.cli import main
@@ -384,12 +389,14 @@ def run_init_probed(src, args, folder):
         else:
             out_extra = {}
         fig2_start = max(par["sent"], ready_wall)
-        ready = fig2_start + (kid["fig02_done"] - kid["fig02"])
+        # figure 2 from the moment the painter has the state in hand (its rebuilding from the rows included)
+        fig2 = kid["fig02_done"] - kid.get("state_got", kid["fig02"])
+        ready = fig2_start + fig2
         out["idle_wall"] = max(par["wait"], ready) + (probe["self"] - par["wait"])
         out["painter_fig01"] = kid["fig01_done"]
         out["painter_ready"] = ready_at
         out["run_at_fork"] = par["forked"]
-        out["painter_fig02"] = kid["fig02_done"] - kid["fig02"]
+        out["painter_fig02"] = fig2
         out["run_tail"] = par["wait"] - par["sent"]
         out["run_at_send"] = par["sent"]
         out["painter_ready_wall"] = ready_wall
