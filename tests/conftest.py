@@ -10,6 +10,9 @@ from triclast.rng import ReplayStream
 from triclast.scene import build_hand_made
 from triclast.simulation import Simulation
 
+# the figure tests' shared rules report a failed assertion as the tests themselves do
+pytest.register_assert_rewrite("figure_rules")
+
 
 def falling_sim(width, height, triangles, draws=(), ids=None, events=True, kernel=None):
     """A simulation of a hand-made scene with only the falling effect, on scripted draws (in *kernel*, default exact)."""

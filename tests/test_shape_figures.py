@@ -9,39 +9,19 @@ one legend, outside every panel, so that it crosses no curve.  Drawn on a
 tiny study: a 2 x 2 grid of (m, a), two seeds each.
 """
 
-import re
-
 import matplotlib
 import matplotlib.transforms
 
 matplotlib.use("Agg")
 
 import pytest
-from PIL import Image
 
-from test_figure_notation import ASCII, outside_maths, texts
+import figure_rules
 from triclast.cli import main
 
 #: the grids of panels (rows m, columns a) and the maps
 GRIDS = ("shape_curves_fixed", "shape_curves_moving", "shape_curves_whole", "shape_normalised", "shape_flow")
 FIGURES = (*GRIDS, "shape_map")
-
-
-def _seen(fig):
-    """What the tests read of a figure, taken as it is saved (the figure is closed afterwards)."""
-    fig.draw_without_rendering()
-    panels = [ax for ax in fig.axes if ax.get_visible() and not hasattr(ax, "_colorbar")]
-    return {
-        "texts": texts(fig),
-        "suptitle": fig.get_suptitle(),
-        "supxlabel": fig.get_supxlabel(),
-        "supylabel": fig.get_supylabel(),
-        "panels": [{"box": ax.get_position().frozen(), "xlabel": ax.get_xlabel(), "ylabel": ax.get_ylabel(),
-                    "extent": ax.get_window_extent().frozen(), "legend": ax.get_legend() is not None}
-                   for ax in panels],
-        "legends": [lg.get_window_extent().frozen() for lg in fig.legends],
-        "legend_texts": [t.get_text() for lg in fig.legends for t in lg.get_texts()],
-    }
 
 
 @pytest.fixture(scope="module")
@@ -52,7 +32,7 @@ def shape_study(tmp_path_factory):
     keep = plots._save
 
     def collect(fig, root, name, caption, captions):
-        seen[name] = {**_seen(fig), "caption": caption}
+        seen[name] = {**figure_rules.seen(fig), "caption": caption}
         return keep(fig, root, name, caption, captions)
 
     tmp = tmp_path_factory.mktemp("shape-figures")
@@ -71,37 +51,18 @@ def shape_study(tmp_path_factory):
 
 def test_every_figure_is_a_pdf_beside_a_300_dpi_png(shape_study):
     out, seen = shape_study
-    assert set(seen) == set(FIGURES)
-    for name in FIGURES:
-        assert (out / "plots" / f"{name}.pdf").read_bytes().startswith(b"%PDF")
-        assert Image.open(out / "plots" / f"{name}.png").info["dpi"] == pytest.approx((300, 300), abs=0.01)
+    figure_rules.assert_pdf_beside_a_300_dpi_png(out / "plots", FIGURES, seen)
 
 
 def test_no_caption_or_title_in_the_picture_but_in_the_page(shape_study):
     out, seen = shape_study
-    page = (out / "plots" / "shape.md").read_text()
-    for name, fig in seen.items():
-        assert fig["suptitle"] == "", f"{name}: a title over the figure ({fig['suptitle']!r}); it belongs in the caption"
-        # no sentence in the picture: the longest text is an axis label or a panel's title
-        wordy = [t for t in fig["texts"] if _words(t) > MAX_WORDS]
-        assert not wordy, f"{name}: {wordy} reads as a caption"
-        assert fig["caption"] not in fig["texts"] and f"*{name}*: {fig['caption']}" in page
-        assert f"]({name}.png)" in page and f"[PDF]({name}.pdf)" in page
+    figure_rules.assert_captions_in_the_page((out / "plots" / "shape.md").read_text(), seen)
 
 
 def test_no_figure_writes_a_formula_in_ascii(shape_study):
     _, seen = shape_study
-    bad = [(name, t) for name, fig in seen.items() for t in [*fig["texts"], fig["caption"]]
-           if any(re.search(p, outside_maths(t)) for p in ASCII)]
+    bad = figure_rules.ascii_maths(seen)
     assert not bad, f"ASCII maths in the shape study's figures or captions (write it as mathtext, $...$): {bad}"
-
-
-#: the most words (outside maths) of a label or a panel's title; a caption has more
-MAX_WORDS = 14
-
-
-def _words(text):
-    return len(outside_maths(text).split())
 
 
 def _labelled(fig, which):
@@ -158,7 +119,7 @@ def test_the_checks_see_a_caption_and_an_unlabelled_panel():
                 r"$x = \log(\sigma/\sigma_1) / \log(\sigma_\mathrm{end}/\sigma_1)$ for each run ($\sigma_1$: its first "
                 r"pass; $\sigma_\mathrm{end}$: its last level). A 'steep, then level' curve falls left of the grey line "
                 "at 1/2 and is flat right of it."):
-        assert _words(old) > MAX_WORDS
+        assert figure_rules.words(old) > figure_rules.MAX_WORDS
     panel = {"box": matplotlib.transforms.Bbox([[0, 0], [1, 1]]), "xlabel": "", "ylabel": "$e$"}
     fig = {"supxlabel": "", "supylabel": "", "panels": [panel]}
     assert not _labelled(fig, "x") and _labelled(fig, "y")

@@ -17,10 +17,8 @@ import matplotlib
 matplotlib.use("Agg")
 
 import pytest
-from PIL import Image
 
-from test_figure_notation import ASCII, outside_maths
-from test_shape_figures import MAX_WORDS, _seen, _words
+import figure_rules
 from triclast.cli import main
 
 FIGURES = ("size_curves", "size_measures", "size_e0")
@@ -34,7 +32,7 @@ def size_study(tmp_path_factory):
     keep = plots._save
 
     def collect(fig, root, name, caption, captions):
-        seen[name] = {**_seen(fig), "caption": caption}
+        seen[name] = {**figure_rules.seen(fig), "caption": caption}
         return keep(fig, root, name, caption, captions)
 
     out = tmp_path_factory.mktemp("study-figures") / "size"
@@ -50,27 +48,17 @@ def size_study(tmp_path_factory):
 
 def test_every_figure_is_a_pdf_beside_a_300_dpi_png(size_study):
     out, seen = size_study
-    assert set(seen) == set(FIGURES)
-    for name in FIGURES:
-        assert (out / "plots" / f"{name}.pdf").read_bytes().startswith(b"%PDF")
-        assert Image.open(out / "plots" / f"{name}.png").info["dpi"] == pytest.approx((300, 300), abs=0.01)
+    figure_rules.assert_pdf_beside_a_300_dpi_png(out / "plots", FIGURES, seen)
 
 
 def test_no_caption_or_title_over_the_figure_but_in_the_page(size_study):
     out, seen = size_study
-    page = (out / "plots" / "size.md").read_text()
-    for name, fig in seen.items():
-        assert fig["suptitle"] == "", f"{name}: a title over the figure ({fig['suptitle']!r}); it belongs in the caption"
-        wordy = [t for t in fig["texts"] if _words(t) > MAX_WORDS]
-        assert not wordy, f"{name}: {wordy} reads as a caption"
-        assert fig["caption"] not in fig["texts"] and f"*{name}*: {fig['caption']}" in page
-        assert f"]({name}.png)" in page and f"[PDF]({name}.pdf)" in page
+    figure_rules.assert_captions_in_the_page((out / "plots" / "size.md").read_text(), seen)
 
 
 def test_no_figure_writes_a_formula_in_ascii(size_study):
     _, seen = size_study
-    bad = [(name, t) for name, fig in seen.items() for t in [*fig["texts"], fig["caption"]]
-           if any(re.search(p, outside_maths(t)) for p in ASCII)]
+    bad = figure_rules.ascii_maths(seen)
     assert not bad, f"ASCII maths in the study's figures or captions (write it as mathtext, $...$): {bad}"
     # the parameters in the docs' symbols, never the column names of the tables
     texts = [t for fig in seen.values() for t in fig["texts"] + fig["legend_texts"]]
