@@ -1,8 +1,8 @@
 """The certified Shapely kernel's sweep side (R7, ``sweeps="filter"``) trusts float64 exactly where its certificate says.
 
 The float filter runs the exact kernel's sweep on float64 supports; one
-comparison of the state's bit bounds certifies a whole sweep, else each
-pair's own profile decides, and every other pair goes to the exact sweep,
+comparison of the state's bit bounds certifies a whole sweep, else the
+bounds of the sweep's own triangles, else each pair's own profile decides, and every other pair goes to the exact sweep,
 counted by kind.  Each test here is built, with exact dyadic coordinates,
 around one piece of that certificate that a mutant of
 kernel/shapely_kernel.py broke without any earlier test noticing
@@ -87,15 +87,36 @@ def test_r07_fragments_below_float64s_smallest_number_fall_exactly(m):
     assert dict(fallbacks) == {SWEEP_COORD: 1}
 
 
-def test_r03_r07_across_the_seam_the_image_shift_carries_a_bit():
+@pytest.mark.parametrize("elsewhere", [[], [flat_bottom(3 + F(1, 2**60), F(0))]])
+def test_r03_r07_across_the_seam_the_image_shift_carries_a_bit(elsewhere):
     # W = 7: a faller sticking out over the seam (x from 6.5 to 7.5) lands 2**-k onto the image of a triangle
     # stored at x 0..1, shifted by 7 to x 7..8: the image's 8 has one bit more than W or any stored coordinate
-    # (k + 4 at the scale 2**-k), so the span is k + 4 only with that carry: 46 is certified, 47 is counted
+    # (k + 4 at the scale 2**-k), so the span is k + 4 only with that carry: 46 is certified, 47 is counted,
+    # by the state's bounds and, with a fragment of fine bits stored at x 3 + 2**-60, by the sweep's own
     for k, certified in ((46, True), (47, False)):
         gap = F(1, 2**k)
-        drop, blocker, fallbacks = maxfall(7, [flat_top(F(0), F(1)), flat_bottom(F(13, 2), 1 + gap)], 1)
+        drop, blocker, fallbacks = maxfall(7, [flat_top(F(0), F(1)), flat_bottom(F(13, 2), 1 + gap), *elsewhere], 1)
         assert (drop, blocker) == (gap, 0)
         assert dict(fallbacks) == ({} if certified else {SWEEP_BITS: 1}), (k, fallbacks)
+
+
+def test_r07_far_from_a_fragment_of_fine_bits_a_sweep_is_certified_by_its_own_bounds():
+    # the fragment stored at 12 + 2**-60 (no float64) widens the state's bounds past 50 bits, so they certify
+    # no sweep; a faller 2**-k above a flat top far from it (a span of k + 2, as above) is then certified
+    # whole by the bounds of its own sweep, which hold every pair's profile: at 48, not at 49, and never
+    # with the fragment among the candidates (each pair's own profile then decides, and the exact sweep)
+    for k, certified in ((48, True), (49, False)):
+        kernel = ShapelyKernel()
+        st = build_hand_made(16, 4, [flat_top(F(2), F(1)), flat_bottom(F(2), 1 + F(1, 2**k)),
+                                     flat_bottom(12 + F(1, 2**60), F(0))]).copy(kernel)
+        t = st[1]
+        near = kernel.candidates(st, t, [(st[0], 0), (t, 0)])
+        store = kernel._floats(st)
+        assert not store.ok
+        assert store.certifies(store.sups[t.id], near.floats) is certified, k
+        assert not store.certifies(store.sups[t.id], kernel.candidates(st, t, [(st[0], 0), (st[2], 0)]).floats)
+        assert kernel.first_contact(st, t, D, near) == EXACT.first_contact(st, t, D, EXACT.candidates(st, t, [(st[0], 0)]))
+        assert dict(kernel.fallbacks) == ({} if certified else {SWEEP_BITS: 1}), (k, kernel.fallbacks)
 
 
 def test_r03_r07_the_exact_fallback_across_the_seam_takes_the_image_shift():

@@ -16,7 +16,10 @@ Sweeps (R7), ``sweeps="filter"`` (default)
     on every certified pair, so the float answer *is* the exact one
     there.  The supports are kept per state and brought up to date from
     the state's change notices, and one comparison of the state's bit
-    bounds certifies every pair of a sweep at once (the kernel's ``_Floats``).
+    bounds certifies every pair of a sweep at once (the kernel's ``_Floats``);
+    when one fragment of fine bits anywhere makes those too wide, the bounds
+    of the sweep's own triangles do, and only a sweep near such a fragment
+    makes each pair's profile.
     GEOS is not asked: it cannot decide a pair in the time the whole
     float sweep of a candidate set takes (docs/accuracy.md measures both).
 Sweeps (R7), ``sweeps="geos"``
@@ -260,13 +263,17 @@ class _Sup:
     """A triangle as the float filter sweeps it: its float supports and its id (what the exact kernel's loop reads).
 
     One object per triangle, updated in place when the triangle moves, so
-    that a list of them made for one sweep still holds for the next.
+    that a list of them made for one sweep still holds for the next.  *tz*
+    and *bl* are its bit profile (:func:`_profile` of its stored integers),
+    what :meth:`_Floats.certifies` bounds a sweep with.
     """
 
-    __slots__ = ("s", "id")
+    __slots__ = ("s", "id", "tz", "bl")
 
     s: Supports  # float64 numbers, typed as the reference's (see first_contact_of)
     id: int
+    tz: int
+    bl: int
 
     def __init__(self, tid: int) -> None:
         self.id = tid
@@ -342,7 +349,7 @@ class _Floats:
                 sup = sups[tid] = _Sup(tid)
             # the exact supports, each rounded once (exact whenever the pair is certified)
             sup.s = cast(Supports, _floats_of(t.s, scale))
-            tz, bl = _profile(t.c)
+            sup.tz, sup.bl = tz, bl = _profile(t.c)
             if tz < tzmin:
                 tzmin = tz
             if bl > blmax:
@@ -357,6 +364,33 @@ class _Floats:
         self.stz = min(self.stz, _lowbit(m))
         self.sbl = max(self.sbl, m.bit_length())
         self._certify()
+
+    def certifies(self, me: _Sup, floats: Sequence[tuple[_Sup, int]]) -> bool:
+        """Whether the bounds of one sweep (*me* against *floats*) certify each of its pairs, when :attr:`ok` does not.
+
+        The state's bounds hold every triangle's bits, so one fragment of
+        fine bits anywhere (a deep split, a long settling cascade) makes
+        them too wide for every sweep; this sweep's own triangles then
+        decide.  Their lowest bit and largest bit length (an image shift
+        taken in as :meth:`widen` takes it, carry bit included) bound every
+        pair's own profile, so True means that each pair would be
+        certified on its own (:meth:`ShapelyKernel._split`), without making
+        the pairs' profiles.
+        """
+        lowest, longest = me.tz, me.bl
+        shifted = False
+        for f, oxf in floats:
+            if f.tz < lowest:
+                lowest = f.tz
+            if f.bl > longest:
+                longest = f.bl
+            if oxf:
+                shifted = True
+        if shifted:
+            lowest = min(lowest, self.stz)
+            longest = max(longest, self.sbl) + 1  # |c + ox| < 2 max(|c|, |ox|)
+        scale = self.scale
+        return longest - lowest <= SPAN_BITS and scale - lowest <= RANGE_BITS and longest - scale <= RANGE_BITS
 
     def _certify(self) -> None:
         lowest, longest, scale = self.tz, self.bl, self.scale
@@ -1121,24 +1155,36 @@ class ShapelyKernel(Kernel):
         q, rem = divmod(num << sc, den)
         return q + (2 * rem >= den)
 
-    def _split(self, state: State, t: Tri, d: int, cands: ShapelyCandidates) -> tuple[list[bool], list[tuple[int, int, int]]]:
+    def _split(self, state: State, t: Tri, d: int, cands: ShapelyCandidates, store: _Floats
+               ) -> tuple[list[bool], list[tuple[int, int, int]]]:
         """Which candidates the filter may decide, and ``(doubled drop, id, ox)`` of the exact kernel for the others.
 
-        Asked only when the state's bounds do not certify every pair at
-        once: each pair's own bit profile decides (see the module docstring).
+        Asked only when neither the state's bounds nor the sweep's own
+        (:meth:`_Floats.certifies`) certify every pair at once: each pair's
+        own bit profile decides (see the module docstring).  *store* is
+        up to date: the profiles it keeps are those of the stored
+        integers, so only an image's is made here.
         """
         scale = state.scale
-        tz, bl = _profile(t.c)
-        texact = all(dyadic.float64_exact(v, scale) for v in t.c)
+        me = store.sups[t.id]
+        tz, bl = me.tz, me.bl
+        texact: bool | None = None
         sure: list[bool] = []
         exact: list[tuple[int, int, int]] = []
-        for (b, ox), gz, gl in zip(cands.pairs, cands.tz.tolist(), cands.bl.tolist()):
-            g = min(tz, gz)
-            top = max(bl, gl)
+        for (b, ox), (f, _) in zip(cands.pairs, cands.floats):
+            if ox:
+                c = b.c
+                gz, gl = _profile((c[0] + ox, c[1], c[2] + ox, c[3], c[4] + ox, c[5]))
+            else:
+                gz, gl = f.tz, f.bl
+            g = tz if tz < gz else gz
+            top = bl if bl > gl else gl
             ok = top - g <= SPAN_BITS and scale - g <= RANGE_BITS and top - scale <= RANGE_BITS
             sure.append(ok)
             if ok:
                 continue
+            if texact is None:
+                texact = all(dyadic.float64_exact(v, scale) for v in t.c)
             c = b.c
             bexact = all(dyadic.float64_exact(v, scale) for v in (c[0] + ox, c[1], c[2] + ox, c[3], c[4] + ox, c[5]))
             self.fallbacks[SWEEP_COORD if not (texact and bexact) else SWEEP_BITS] += 1
@@ -1198,19 +1244,20 @@ class ShapelyKernel(Kernel):
         if store.watch or store.epoch != state.epoch:
             store.sync(state)
         exact: list[tuple[int, int, int]] = []
-        if store.ok:
+        me = store.sups[t.id]
+        if store.ok or (self.certify and store.certifies(me, floats)):
             # every pair certified: the drop is exact, a multiple of 2**-S in range
-            v, bid = first_contact_of(store.sups[t.id].s, d, floats)
+            v, bid = first_contact_of(me.s, d, floats)
             if v is None:
                 return None, None
             w = math.ldexp(v, state.scale)
             if w.is_integer():
                 return int(w), bid
         elif not self.certify:
-            v, bid = first_contact_of(store.sups[t.id].s, d, floats)
+            v, bid = first_contact_of(me.s, d, floats)
         else:
-            sure, exact = self._split(state, t, d, cands)
-            v, bid = first_contact_of(store.sups[t.id].s, d, [f for f, ok in zip(floats, sure) if ok])
+            sure, exact = self._split(state, t, d, cands, store)
+            v, bid = first_contact_of(me.s, d, [f for f, ok in zip(floats, sure) if ok])
         best: int | None = None
         if v is not None:
             try:
@@ -1266,8 +1313,8 @@ class ShapelyKernel(Kernel):
         if self.certify:
             sure: list[bool] = [True] * n
             exact: list[tuple[int, int, int]] = []
-            if not store.ok:
-                sure, exact = self._split(state, t, d, cands)
+            if not store.ok and not store.certifies(me, cands.floats):
+                sure, exact = self._split(state, t, d, cands, store)
             out = [(cid, ox) for _, cid, ox in exact if _ == drop2]
             # a certified entry is exact, so it can equal drop2 only when float64 holds drop2
             if dyadic.float64_exact(drop2, scale):
