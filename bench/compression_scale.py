@@ -14,12 +14,17 @@ that starts at or above 20,000, 50,000, 100,000 triangles) the table
 gives the passes around it (the 10 before and the 10 after), their CPU
 ms per pass and per triangle, and the resident memory per triangle
 (the increase since the loose sample, over the triangles added).  The
-load average is written beside every figure.
+load average is written beside every figure.  Each pass's line of the log
+also holds the state's scale (its finest unit, ``2**-scale``), the kernel's
+sweep decisions and fallbacks to the exact kernel in that pass (a Shapely
+kernel's counters; none for exact) and the garbage collector's full
+collections.
 """
 
 from __future__ import annotations
 
 import argparse
+import gc
 import json
 import os
 import statistics
@@ -60,11 +65,24 @@ def child(spec: dict) -> dict:
     if log:
         log.write(json.dumps(head) + "\n")
     passes = []
+    kernel = sim.state.kernel
+    counted = hasattr(kernel, "decisions")
+
+    def counts() -> tuple[int, int, int]:
+        full = gc.get_stats()[2]["collections"]
+        if not counted:
+            return 0, 0, full
+        return kernel.decisions["sweep"], sum(kernel.fallbacks.values()), full
+
     while frac.stop_reason() is None:
         n = len(sim.state)
+        before = counts()
         c = time.process_time()
         sim.compress(1)
-        passes.append({"n": n, "cpu": time.process_time() - c, "rss": _rss(), "load": _load()})
+        cpu = time.process_time() - c
+        after = counts()
+        passes.append({"n": n, "cpu": cpu, "rss": _rss(), "load": _load(), "scale": sim.state.scale,
+                       "sweeps": after[0] - before[0], "fallbacks": after[1] - before[1], "gc2": after[2] - before[2]})
         if log:
             log.write(json.dumps(passes[-1]) + "\n")
             log.flush()

@@ -27,6 +27,14 @@ What is measured:
   (``Simulation.start``), on 10x10, 40x40 and 100x100;
 - ``compress``: a 10x10 sample initialised 1000 iterations (not timed),
   then 200 compression passes (m = a = 3) and on to 5000 triangles;
+- ``kernels``: the exact and the certified Shapely kernel (``--accuracy
+  shapely``) of this tree on the ``init`` and ``compress`` runs, and on the
+  long run (the default 10 x 10 sample, seed 0, 1000 iterations, then
+  compressed to 20,000 triangles, m = a = 3: 349 passes to 20,242
+  triangles), interleaved, CPU time; with ``--paper`` also ``python -m
+  triclast paper --accuracy MODE`` with defaults as a whole process (its
+  figures included), whose final state and compression curve must be the
+  same bytes on both kernels;
 - ``process``: ``python -m triclast init`` as a whole process (default
   scene: 10x10, 1000 iterations), with and without its pictures, against
   the same iterations in process (``Scene.build_simulation`` +
@@ -120,6 +128,19 @@ def child(spec):
         return {"wall": first, "cpu": first_cpu, "wall_all": time.perf_counter() - t0,
                 "cpu_all": time.process_time() - c0, "hash": state_hash(comp.state), "triangles": len(comp.state),
                 "passes": comp.effect("fracture").passes}
+    if task == "long":
+        # the long run: initialisation and compression to max_triangles in one simulation, on a kernel mode
+        from triclast.accuracy import mode_simulation
+
+        t0, c0 = time.perf_counter(), time.process_time()
+        sim = mode_simulation(spec.get("mode", "exact"), nx=10, ny=10, seed=0,
+                              fracture={"m": 3, "a": 3, "max_triangles": spec["max_triangles"]})
+        sim.initialise(spec["iterations"])
+        sim.compress()
+        kernel = sim.state.kernel
+        return {"wall": time.perf_counter() - t0, "cpu": time.process_time() - c0, "hash": state_hash(sim.state),
+                "triangles": len(sim.state), "passes": sim.effect("fracture").passes,
+                "counts": kernel.counts() if hasattr(kernel, "counts") else None}
     if task == "growth":
         return _growth_child(spec)
     if task == "profile":
@@ -516,10 +537,35 @@ def kernels_bench(src, runs, repeats, log, modes=("exact", "shapely")):
             raise RuntimeError(f"{name}: the kernels end in different states: {hs}")
         keys = [k for k in ("cpu", "cpu_all") if k in rows[modes[0]][0]]
         out[name] = {m: {k: summary([x[k] for x in v]) for k in keys} for m, v in rows.items()}
-        if "cpu_all" in keys:
+        if "cpu_all" in keys or spec["task"] == "long":
             out[name]["triangles"], out[name]["passes"] = rows[modes[0]][0]["triangles"], rows[modes[0]][0]["passes"]
+        if spec["task"] == "long":
+            out[name]["counts"] = {m: v[-1]["counts"] for m, v in rows.items()}
         log(f"  {name}: " + "; ".join(f"{m} CPU {out[name][m]['cpu']['median']:.3f} s" for m in modes)
             + f" ({out[name][modes[1]]['cpu']['median'] / out[name][modes[0]]['cpu']['median']:.2f}x)")
+    return out
+
+
+def paper_kernels_bench(src, repeats, log, modes=("exact", "shapely")):
+    """``triclast paper --accuracy MODE`` with defaults on each kernel of this tree, interleaved; CPU, same outputs."""
+    import hashlib
+
+    rows = {m: [] for m in modes}
+    with tempfile.TemporaryDirectory(prefix="triclast-speed-") as tmp:
+        for _r in range(repeats):
+            for m in modes:
+                folder = Path(tmp) / m
+                got = run_cli(src, ["paper", "--quiet", "--accuracy", m], folder)
+                got["hash"] = hashlib.sha256(b"".join((folder / f).read_bytes()
+                                                      for f in ("state_final.json", "compression.csv"))).hexdigest()
+                got["load"] = os.getloadavg()[0]
+                rows[m].append(got)
+    hs = {x["hash"] for v in rows.values() for x in v}
+    if len(hs) != 1:
+        raise RuntimeError(f"triclast paper: the kernels write different final states or curves: {hs}")
+    out = {m: {k: summary([x[k] for x in v]) for k in ("cpu", "wall", "load")} for m, v in rows.items()}
+    log("  triclast paper: " + "; ".join(f"{m} CPU {out[m]['cpu']['median']:.2f} s" for m in modes)
+        + f" ({out[modes[1]]['cpu']['median'] / out[modes[0]]['cpu']['median']:.2f}x)")
     return out
 
 
@@ -659,6 +705,11 @@ def section(res):
                     e, sh = r["exact"][key], r["shapely"][key]
                     lines.append(f"| {label} | {_row('exact', {key: e}, key)} | {_row('shapely', {key: sh}, key)} "
                                  f"| **{sh['median'] / e['median']:.2f}x** |")
+        pk = res.get("paper_kernels")
+        if pk:
+            e, sh = pk["exact"]["cpu"], pk["shapely"]["cpu"]
+            lines.append(f"| `triclast paper --accuracy MODE`, whole process | {_row('exact', {'cpu': e}, 'cpu')} "
+                         f"| {_row('shapely', {'cpu': sh}, 'cpu')} | **{sh['median'] / e['median']:.2f}x** |")
         lines += [""]
     if res.get("also"):
         for rev, table in res["also"].items():
@@ -751,9 +802,11 @@ def run(out, quick=False, docs=None, log=print, base=BASE, also=(), repeats=None
         compile_tree(this)
         res["this"] = _describe(ROOT)
         trees = {}
+        # --paper times each kernel's paper run with the kernels part, base against this tree otherwise
+        paper_base = paper and ("compare" in parts or "kernels" not in parts)
         try:
             # only the parts that compare trees need the base's
-            for rev in (base, *also) if parts & {"hashes", "compare", "pictures"} or paper else ():
+            for rev in (base, *also) if parts & {"hashes", "compare", "pictures"} or paper_base else ():
                 log(f"worktree of {rev}")
                 trees[rev] = worktree(rev, tmp) / "src"
             init_runs = {}
@@ -790,9 +843,15 @@ def run(out, quick=False, docs=None, log=print, base=BASE, also=(), repeats=None
                 res["pictures"] = pictures_bench({base: trees[base], "this": this}, repeats, log)
             if "kernels" in parts:
                 log("the exact and Shapely kernels, this tree")
-                res["kernels"] = kernels_bench(this, {**{k: v for k, v in init_runs.items() if v["nx"] <= 40}, **comp_runs},
-                                               repeats, log)
-            if paper:
+                most = 20000 if not quick else 2000
+                long_run = {f"the long run: seed 0, 1000 iterations, compressed to {most} triangles":
+                            {"task": "long", "iterations": 1000, "max_triangles": most}}
+                res["kernels"] = kernels_bench(this, {**{k: v for k, v in init_runs.items() if v["nx"] <= 40}, **comp_runs,
+                                                      **long_run}, repeats, log)
+                if paper:
+                    log("triclast paper --accuracy MODE: the exact and Shapely kernels, this tree")
+                    res["paper_kernels"] = paper_kernels_bench(this, max(1, repeats // 2), log)
+            if paper_base:
                 log("triclast paper: base against this tree")
                 res["paper"] = paper_bench({base: trees[base], "this": this}, max(2, repeats // 2), log)
         finally:
