@@ -333,3 +333,53 @@ def test_both_pictures_drawn_on_one_sheet_are_the_bytes_drawn_from_scratch(seed,
     assert drawn == fresh
     sheet = plot.SampleSheet(nx, ny, ax=sample_pictures.new_axes(), title=sample_pictures.SOLID_TITLE)
     assert sample_pictures.solid_array_files(solid, ["png"], sheet=sheet) == fresh[:1] and not sheet.filled
+
+
+_HOLDING = r"""
+import json, os, signal, sys, time
+import triclast.sample_pictures as sp
+from triclast.state import State
+
+folder, ignore = sys.argv[1], sys.argv[2] == "ignore"
+sp.STOP_GRACE = 0.5
+
+
+def holding(*args, **kwargs):
+    # figure 1's drawing stands for matplotlib writing its font cache on a machine's first import: it holds the
+    # lock file matplotlib holds then
+    from matplotlib import cbook
+
+    if ignore:  # a child stuck where no signal reaches Python
+        signal.signal(signal.SIGTERM, signal.SIG_IGN)
+    with cbook._lock_path(os.path.join(folder, "fontlist.json")):
+        open(os.path.join(folder, "holding"), "w").close()
+        time.sleep(60)
+
+
+sp.solid_array_files = holding
+with sp.Painter(State.solid(2, 2), ["png"]) as painter:
+    while not os.path.exists(os.path.join(folder, "holding")):
+        time.sleep(0.01)
+    pid, t0 = painter.pid, time.monotonic()
+    painter.stop()
+    took = time.monotonic() - t0
+print(json.dumps({"pid": pid, "took": took, "reaped": painter.pid is None}))
+"""
+
+
+@pytest.mark.parametrize("ignore", [False, True], ids=["stops", "killed after the grace"])
+def test_a_stopped_painter_runs_matplotlib_s_clean_up_and_leaves_no_lock_file(tmp_path, ignore):
+    # Painter.stop (an option refused, Ctrl-C, SIGTERM, a failed run) asks the child to stop with SIGTERM, which
+    # raises in it: matplotlib's lock beside its font cache is removed on the way out, where a SIGKILL left it (and
+    # every later import then waited 5 s for it, then failed); a child that cannot stop is killed after STOP_GRACE
+    r = subprocess.run([sys.executable, "-c", _HOLDING, str(tmp_path), "ignore" if ignore else "stops"],
+                       capture_output=True, text=True, env=_env(), timeout=120)
+    assert r.returncode == 0, r.stderr
+    seen = json.loads(r.stdout.strip().splitlines()[-1])
+    assert seen["reaped"] and not Path(f"/proc/{seen['pid']}").exists()
+    lock = tmp_path / "fontlist.json.matplotlib-lock"
+    if ignore:
+        assert 0.5 <= seen["took"] < 30
+    else:
+        assert not lock.exists(), "the painter was killed inside matplotlib's lock"
+        assert seen["took"] < 0.5  # stopped at once, not killed after the grace

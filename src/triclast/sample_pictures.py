@@ -36,6 +36,7 @@ import os
 import pickle
 import signal
 import struct
+import time
 from collections.abc import Sequence
 from pathlib import Path
 from types import TracebackType
@@ -50,7 +51,7 @@ if TYPE_CHECKING:
     from triclast.state import State
 
 __all__ = ["draw", "solid_array", "loose_sample", "solid_array_files", "loose_sample_files", "loose_sample_sheet",
-           "new_axes", "file_formats", "Painter", "NAMES", "SOLID_TITLE", "LOOSE_TITLE"]
+           "new_axes", "file_formats", "Painter", "NAMES", "SOLID_TITLE", "LOOSE_TITLE", "STOP_GRACE"]
 
 #: the two pictures' file names, without the suffix
 NAMES = ("fig01_solid_array", "fig02_loose_sample")
@@ -323,6 +324,18 @@ _SHARED = ("numpy", "triclast.state")
 #: what drawing the pictures imports beside: the painter imports it first, while the run imports the engine
 _DRAWING = ("matplotlib.figure", "matplotlib.backends.backend_agg", "matplotlib.collections", "triclast.plot")
 
+#: seconds a painter asked to stop (SIGTERM) is given before it is killed (SIGKILL)
+STOP_GRACE = 2.0
+
+
+class _PaintingStopped(BaseException):
+    """The parent asked the painter to stop (SIGTERM): raised in the child, so that ``finally`` blocks run."""
+
+
+def _stop_painting(signum: int, frame: object) -> None:  # pragma: no cover - runs in the forked child
+    raise _PaintingStopped
+
+
 #: the length of a message between the parent and the painter (``_send``): 8 bytes, big-endian
 _LENGTH = struct.Struct(">Q")
 
@@ -410,8 +423,8 @@ class Painter:
     fork (or ``fork=False``): :meth:`files` draws both here.  The files are
     the same bytes either way.  The child writes nothing: every file is
     written by the caller, so a painter stopped at any moment leaves no
-    file behind; leaving the context (an error, Ctrl-C, SIGTERM) kills a
-    child still drawing and waits for it.
+    file behind; leaving the context (an error, Ctrl-C, SIGTERM) stops a
+    child still drawing and waits for it (:meth:`stop`).
 
     A painter may be started before the solid array is known
     (``solid=None``, what ``triclast init`` does before it imports the
@@ -552,9 +565,10 @@ class Painter:
     def _child(self, inbox: int, outbox: int) -> None:  # pragma: no cover - runs in the forked child
         try:
             # Ctrl-C reaches the whole foreground process group: the parent decides what it stops, and ends this
-            # process itself; SIGTERM sent to this process alone ends it at once (it holds nothing but memory)
+            # process itself with SIGTERM, which raises here: matplotlib's own clean-up runs on the way out (the
+            # lock file beside the font cache it writes on a machine's first import, which a SIGKILL would leave)
             signal.signal(signal.SIGINT, signal.SIG_IGN)
-            signal.signal(signal.SIGTERM, signal.SIG_DFL)
+            signal.signal(signal.SIGTERM, _stop_painting)
             # the imports first: they run while the parent imports the engine and validates the options
             for module in _DRAWING:
                 importlib.import_module(module)
@@ -569,6 +583,8 @@ class Painter:
             import matplotlib
 
             answer = pickle.dumps(("ok", (first + second, matplotlib.__version__)), protocol=pickle.HIGHEST_PROTOCOL)
+        except _PaintingStopped:
+            os._exit(0)  # the parent stopped the run: it reads no answer
         except BaseException as exc:  # whatever it is, the parent reports it in one line
             answer = pickle.dumps(("error", _one_line(exc)))
         try:
@@ -662,6 +678,11 @@ class Painter:
     def stop(self) -> None:
         """End a child still drawing (an interrupted or failed run) and wait for it; nothing if none runs.
 
+        The child is sent SIGTERM, which raises in it, so that the clean-up
+        of what it is in the middle of runs (matplotlib's lock beside the
+        font cache it writes on a machine's first import); one still alive
+        :data:`STOP_GRACE` seconds later is killed.
+
         Examples
         --------
         >>> from triclast.state import State
@@ -669,9 +690,20 @@ class Painter:
         >>> painter.stop(); painter.pid is None
         True
         """
-        if self.pid is not None:
-            try:
-                os.kill(self.pid, signal.SIGKILL)  # it writes nothing: there is nothing for it to finish
-            except ProcessLookupError:
-                pass
-            self._reap()
+        if self.pid is None:
+            return
+        pid = self.pid
+        try:
+            # it writes no file, but matplotlib may be writing its font cache: SIGTERM lets that clean up
+            os.kill(pid, signal.SIGTERM)
+            deadline = time.monotonic() + STOP_GRACE
+            while os.waitpid(pid, os.WNOHANG) == (0, 0):
+                if time.monotonic() > deadline:
+                    os.kill(pid, signal.SIGKILL)  # stuck in a native call: nothing left to protect
+                    break
+                time.sleep(0.002)
+            else:
+                self.pid = None  # reaped above
+        except (ProcessLookupError, ChildProcessError):
+            self.pid = None  # gone already, or reaped by a SIGCHLD handler of the caller's
+        self._reap()
