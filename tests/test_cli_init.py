@@ -156,3 +156,27 @@ def test_init_pictures_never_import_matplotlib_in_the_run_and_give_the_same_byte
     for name in ("fig01_solid_array.svg", "fig02_loose_sample.svg"):  # drawn with its PNG, in the same figure
         assert (tmp_path / "a" / name).read_text().rstrip().endswith("</svg>")
     assert {"fig01_solid_array.svg", "fig02_loose_sample.svg"} <= set(json.loads((tmp_path / "a" / "run.json").read_text())["files"])
+
+
+@pytest.mark.parametrize("triangles, needle", [
+    ("[[0, 0, 2, 0, 0, 2]]", "sample.triangles[0] must be a table with keys p, q, r"),
+    ("[7]", "sample.triangles[0] must be a table with keys p, q, r"),
+    ('"abc"', "sample.triangles must be a list of tables, got str"),
+    ("[{p = [1, 0], q = [1, 1]}]", "sample.triangles[0] must be a table with keys p, q, r"),
+    ("[{p = [1, 0, 5], q = [1, 1], r = [0, 0]}]", "triangle 0 P must be a pair [x, y]"),
+    ('[{p = ["1/3", 0], q = [1, 1], r = [0, 0]}]', "not a dyadic rational"),
+    ("[{p = [0, 0], q = [3, 0], r = [0, 2]}]", "not isosceles"),
+    ("[{p = [1, 0], q = [1, 1], r = [0, 0]}, {p = [1, 0], q = [1, 1], r = [0, 0]}]", "triangles 0 and 1 overlap"),
+])
+@pytest.mark.parametrize("pictures", [[], ["--no-pictures"]], ids=["pictures", "no-pictures"])
+def test_a_malformed_hand_made_triangle_is_one_line_with_or_without_pictures(tmp_path, capsys, triangles, needle, pictures):
+    # the pictures' own check of the coordinates (float64's range, said before the run) reads only what is a
+    # triangle table, and leaves the rest to the scene's validation: a row in another form was a traceback there
+    scene = tmp_path / "hand.toml"
+    scene.write_text(f"[sample]\nwidth = 4\nheight = 4\ntriangles = {triangles}\n[run]\niterations = 2\n")
+    out = tmp_path / "o"
+    assert main(["init", str(scene), "--out", str(out), "--quiet", *pictures]) == 2
+    err = capsys.readouterr().err
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("triclast: error: ") and needle in lines[0], err
+    assert not out.exists()

@@ -163,6 +163,8 @@ def float64_problem(scene: Scene) -> str | None:
     True
     """
     for k, t in enumerate(scene.triangles or ()):
+        if not isinstance(t, Mapping):
+            continue  # build_state names what is wrong with it
         for v in "pqr":
             pt = t.get(v)
             if not isinstance(pt, (list, tuple)) or len(pt) != 2:
