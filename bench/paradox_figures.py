@@ -21,7 +21,8 @@ It reads only what the study wrote (``size_loads.csv``, ``size.csv``,
 ``history.csv``, ``readings.csv`` and ``state.json``), copies the tables to
 ``docs/paradox/`` and draws, in the style of the paper's figures (:func:`triclast.plot.style`),
 each as a vector PDF beside a 300 dpi PNG (``paradox_*.pdf`` with every ``paradox_*.png``
-below) and no caption in the picture (the captions are docs/paper.md's),
+below) and no caption in the picture (the captions are docs/paper.md's); where a figure shades the
+5-95 % of the seeds, its legend shows each series' band behind its median line and keys the two,
 
 - ``docs/img/paradox_curves.png``: the compression curves of figure 9 from
   yield, every reading of the sub-sample's void ratio (fixed, moving,
@@ -159,6 +160,34 @@ def debris_at_stop(root, size=10):
     return out
 
 
+def _band_legend(fig, series, keys_apart):
+    """The legend over the panels: each series as its band behind its median line, and what a line and a band are.
+
+    *series* holds (rule, band, line) in drawing order; each rule gets a column.  The two keys (the median, the
+    5-95 % band) get a column of their own when *keys_apart*, or else close the rules' columns (matplotlib fills
+    a legend's columns one after the other, so the entries are given column by column).
+    """
+    from matplotlib.legend_handler import HandlerTuple
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    columns: dict[str, list] = {}
+    for rule, band, line in series:
+        columns.setdefault(rule, []).append(((band, line), line.get_label()))
+    keys = [(Line2D([], [], color="0.35", lw=1), "median of the seeds"),
+            (Patch(facecolor="0.35", alpha=0.25, lw=0), "5-95 % of the seeds")]
+    cols = list(columns.values())
+    if keys_apart:
+        cols.append(keys)
+    else:
+        for col, key in zip(cols, keys):
+            col.append(key)
+    entries = [e for col in cols for e in col]
+    # ndivide=1: the line drawn over its band, not beside it; a longer handle so that a dashed line reads as dashed
+    return fig.legend([h for h, _ in entries], [t for _, t in entries], handler_map={tuple: HandlerTuple(ndivide=1)},
+                      loc="outside upper center", ncols=len(cols), frameon=False, handlelength=2.6)
+
+
 def _texts(fig):
     """Every visible text of *fig* (titles, labels, ticks, legends): what a test reads of a figure it does not see."""
     import matplotlib.text
@@ -210,6 +239,7 @@ def main(argv=None):
         grid = np.logspace(0.0, 2.0, 81)
         fig, axes = plot.subplots(1, 3, figsize=(7.2, 3.1), sharey=True, layout="constrained")
         table = []
+        curve_series = []  # (rule, band, median line) of the first panel, for the legend
         for key in sorted({(r["stress"], int(r["nx"])) for r in runs}):
             rule, n = key
             curves: dict[str, list[np.ndarray]] = {k: [] for k in readings}
@@ -242,9 +272,11 @@ def main(argv=None):
                 med = np.where(ok, np.nanmedian(np.where(np.isnan(arr), np.nan, arr), axis=0), np.nan)
                 lo = np.where(ok, np.nanpercentile(arr, 5, axis=0), np.nan)
                 hi = np.where(ok, np.nanpercentile(arr, 95, axis=0), np.nan)
-                ax.fill_between(grid, lo, hi, step="post", color=colors[rule], alpha=0.12, lw=0)
-                ax.step(grid, med, styles.get(n, "-"), where="post", color=colors[rule], lw=1,
-                        label=f"{study_label([('stress', rule), ('nx', n)])} (n={len(arr)})")
+                band = ax.fill_between(grid, lo, hi, step="post", color=colors[rule], alpha=0.12, lw=0)
+                (line,) = ax.step(grid, med, styles.get(n, "-"), where="post", color=colors[rule], lw=1,
+                                  label=f"{study_label([('stress', rule), ('nx', n)])} (n={len(arr)})")
+                if ax is axes[0]:
+                    curve_series.append((rule, band, line))
                 for x, m, a, b, na in zip(grid, med, lo, hi, alive):
                     table.append({"stress": rule, "nx": n, "reading": k, "sigma_over_sigma_y": f"{x:.6g}",
                                   "seeds": int(na), "median": "" if np.isnan(m) else f"{m:.6g}",
@@ -257,7 +289,7 @@ def main(argv=None):
             ax.set_xlabel(r"$\sigma/\sigma_y$ (log scale)")
             ax.set_title(titles[k])
         axes[0].set_ylabel(r"$e - e(\sigma_y)$")  # the panels share it
-        fig.legend(*axes[0].get_legend_handles_labels(), loc="outside upper center", ncols=4, frameon=False)  # over no band
+        _band_legend(fig, curve_series, keys_apart=True)  # over no band
         with open(docs / "paradox" / "curves_from_yield.csv", "w", newline="") as fh:
             w = csv.DictWriter(fh, fieldnames=list(table[0]))
             w.writeheader()
@@ -294,6 +326,7 @@ def main(argv=None):
         fig, ax = plot.subplots(1, 1, figsize=(4.6, 3.5), layout="constrained")
         ax = ax[0]
         runs = _rows(root / "size_runs.csv")
+        grading_series = []
         for key in sorted({(r["stress"], int(r["nx"])) for r in runs}):
             rule, n = key
             tasks = [r["task"] for r in runs if (r["stress"], int(r["nx"])) == key]
@@ -310,13 +343,14 @@ def main(argv=None):
                               for c in curves])
             med = np.median(finer, axis=0)
             lo, hi = np.percentile(finer, 5, axis=0), np.percentile(finer, 95, axis=0)
-            ax.fill_between(sizes, lo, hi, step="post", color=colors[rule], alpha=0.15, lw=0)
-            ax.step(sizes, med, styles.get(n, "-"), where="post", color=colors[rule],
-                    label=f"{study_label([('stress', rule), ('nx', n)])} (n={len(curves)})")
+            band = ax.fill_between(sizes, lo, hi, step="post", color=colors[rule], alpha=0.15, lw=0)
+            (line,) = ax.step(sizes, med, styles.get(n, "-"), where="post", color=colors[rule],
+                              label=f"{study_label([('stress', rule), ('nx', n)])} (n={len(curves)})")
+            grading_series.append((rule, band, line))
         ax.set_xscale("log")
         ax.set_xlabel(plot.SIZE_LABEL + ", log scale")
         ax.set_ylabel(r"percentage by number with size $\leq d$")
-        fig.legend(*ax.get_legend_handles_labels(), loc="outside upper center", ncols=2, frameon=False)  # over no band
+        _band_legend(fig, grading_series, keys_apart=False)  # over no band
         texts["grading"] = _texts(fig)
         written += plot.save_all(fig, [docs / "img" / "paradox_grading.pdf", docs / "img" / "paradox_grading.png"])
 

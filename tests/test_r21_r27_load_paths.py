@@ -460,6 +460,8 @@ def test_a_study_of_the_stress_rule_records_the_loads_and_tables_the_paradox(tmp
     assert set(texts) == {"curves", "zero_load", "grading", "loads"} and all(texts.values())
     assert not [(n, s) for n, ts in texts.items() for s in ts
                 if len(outside_maths(s).split()) > 14 or any(re.search(a, outside_maths(s)) for a in ASCII)], texts
+    # the shaded bands are in the legend, as the median lines are (the caption says what they are, the legend which is which)
+    assert all({"median of the seeds", "5-95 % of the seeds"} <= set(texts[n]) for n in ("curves", "grading")), texts
     with open(docs / "paradox" / "curves_from_yield.csv") as fh:
         curves = list(csv.DictReader(fh))
     assert {(r["stress"], r["reading"]) for r in curves} == {(s, k) for s in ("fair-share", "load-paths")
