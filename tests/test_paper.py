@@ -367,3 +367,19 @@ def test_paper_runs_the_study_itself_when_the_second_process_fails(tmp_path, mon
     out = tmp_path / "failed-child"
     assert main(["paper", *SMALL, "--out", str(out)]) == 0
     assert (out / "fig04_periods.csv").read_bytes() == (ref / "fig04_periods.csv").read_bytes()
+
+
+def test_the_report_of_a_sample_without_voids_says_so_instead_of_dividing_by_its_e0(small_run):
+    # `paper --iterations 0` compresses the solid array itself (R5, R12 with no iteration): e0 = 0, and figure 9's
+    # paragraph gave the excursion of e as a share of e0 (a ZeroDivisionError traceback after the whole run)
+    from triclast.paper.options import PaperOptions
+    from triclast.paper.report import report
+    from triclast.scene import Scene
+
+    summary = json.loads((small_run / "summary.json").read_text())
+    scene = Scene.from_dict(json.loads((small_run / "scene.json").read_text()))
+    story = summary["analysis"]["this"]["story"]
+    assert "% of e0: panel (a) shows e" in report(scene, PaperOptions(), summary)
+    story.update(e0=0.0, e_end=0.0, net=0.0, e_max=0.0, e_min=0.0, range=0.0, fall1=0.0, fall2=0.0)
+    assert "The whole excursion is 0.0000, with e0 = 0 (a sample without voids): panel (a)" in report(
+        scene, PaperOptions(), summary)

@@ -548,7 +548,8 @@ def report(scene: Scene, opt: PaperOptions, s: Mapping[str, Any], docs: str | No
                 f"{100 * story['e_min_at']:.0f} %, and ends at {story['e_end']:.4f}: a net change of {-story['net']:+.4f}, fall "
                 f"over the first half of the log-stress range {story['fall1']:.4f}, over the second {story['fall2']:.4f} (early "
                 f"share {_g(story['early'], '.2f')}). The whole excursion is {story['range']:.4f}, "
-                f"{100 * story['range'] / story['e0']:.1f} % of e0: panel (a) shows e, panel (b) magnifies the change."
+                + (f"{100 * story['range'] / story['e0']:.1f} % of e0" if story['e0'] else "with e0 = 0 (a sample without voids)")
+                + ": panel (a) shows e, panel (b) magnifies the change."
                 + ytxt
                 + (f" Over the {len(seeds)} seeds: net change of e {_sp(sp.get('net'), '.4f')} (as a fall), early share from the "
                    f"first fracture {_sp(sp.get('early'), '.2f')}, from yield ({MAIN}) {_sp(sp.get('early_y5'), '.2f')}; flat for "
