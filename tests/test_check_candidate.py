@@ -169,8 +169,6 @@ def test_bad_bookkeeping_is_exit_2(tmp_path, paper20, capsys):
 
 # ------------------------------------------- nothing to compare (issue 13)
 @pytest.mark.parametrize("files, msg", [
-    ({"events.jsonl": ""}, "events.jsonl: holds no event: nothing to compare"),
-    ({"tape.jsonl": ""}, "tape.jsonl: holds no draw: nothing to compare"),
     ({"curves.json": {}}, "curves.json: holds none of initialisation, passes, compression, grading: nothing to compare"),
     ({"curves.json": []}, "curves.json: not a JSON object"),
     ({"curves.json": {"compression": [{"level": "one"}]}}, "level must be a non-negative integer"),
@@ -181,6 +179,28 @@ def test_a_candidate_file_holding_nothing_to_compare_is_never_agree(tmp_path, sm
     cand = folder(tmp_path, "c", files)
     code, out = exit_code_and_error(small.path, cand, capsys)
     assert code == 2 and msg in out.err and "AGREE" not in out.out, out
+
+
+@pytest.mark.parametrize("name, what", [("events.jsonl", "the candidate's event log is empty; golden has"),
+                                        ("tape.jsonl", "the candidate's tape ends after 0 draws")])
+def test_an_empty_event_log_or_tape_is_a_divergence_not_an_agreement(tmp_path, small, name, what):
+    # compared by kind, a log of no event would agree with anything: against a golden set that has events (draws),
+    # it diverges at the first
+    rep = check.compare(small, check.load_candidate(folder(tmp_path, "c", {name: ""})))
+    assert rep.status == "diverge" and rep.first.what.startswith(what), rep.first.what
+
+
+def test_a_golden_set_of_no_event_and_no_draw_agrees_with_its_own_files(tmp_path, capsys):
+    # R12 with 0 iterations and no pass: the right engine logs nothing and draws nothing, and must pass
+    scene = tmp_path / "still.toml"
+    scene.write_text("[sample]\nnx = 3\nny = 3\n[run]\niterations = 0\n[fracture]\npasses = 0\n")
+    gold = tmp_path / "still"
+    assert main(["golden", str(scene), "--out", str(gold)]) == 0
+    assert (gold / "events.jsonl").read_text() == "" and (gold / "tape.jsonl").read_text() == ""
+    capsys.readouterr()
+    assert main(["check", str(gold), str(gold)]) == 0
+    out = capsys.readouterr().out
+    assert "AGREE" in out and "compared events, tape" in out, out
 
 
 def test_an_empty_curve_list_is_a_divergence_not_an_agreement(tmp_path, small):

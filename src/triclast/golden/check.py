@@ -568,15 +568,12 @@ def load_candidate(path: str | Path, lenient: bool = False) -> Candidate:
     cand = Candidate(path)
     p = path / "events.jsonl"
     if p.exists():
+        # an empty log is compared too: it agrees only with a golden set of no event (0 iterations, 0 passes)
         cand.events = check_events(read_jsonl(p, what="event log"), p, lenient, candidate=True)
-        if not cand.events:
-            raise StateFormatError(f"{p}: holds no event: nothing to compare (log your events, or leave the file out)")
         cand.files["events"] = p
     p = path / "tape.jsonl"
     if p.exists():
-        cand.draws = check_draws(read_jsonl(p, what="tape"), p, candidate=True)
-        if not cand.draws:
-            raise StateFormatError(f"{p}: holds no draw: nothing to compare (write your draws, or leave the file out)")
+        cand.draws = check_draws(read_jsonl(p, what="tape"), p, candidate=True)  # empty: as the event log
         cand.files["tape"] = p
     p = path / "state.json"
     if p.exists():
@@ -1071,6 +1068,11 @@ def _children_order_hint(g: Mapping[str, object], c: Mapping[str, object], width
 
 
 def _compare_events(golden: Golden, cev: list[Event], dev: _Dev) -> Divergence | None:
+    if not cev and golden.events:
+        # a log of no event names no kind: compared by kind, it would agree with any golden set
+        g = golden.events[0]
+        return Divergence("events", 0, f"the candidate's event log is empty; golden has {len(golden.events)} events, "
+                          f"{_a(g['k'])} first", index=0, triangle=g.get("id"), expected=g, found=None)
     kinds = {e["k"] for e in cev}
     gsel = [(i, e) for i, e in enumerate(golden.events) if e["k"] in kinds]
     for j, (i, g) in enumerate(gsel):
