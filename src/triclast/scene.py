@@ -162,7 +162,8 @@ def float64_problem(scene: Scene) -> str | None:
     >>> float64_problem(Scene()) is None
     True
     """
-    for k, t in enumerate(scene.triangles or ()):
+    rows: Sequence[object] = scene.triangles or ()  # as the scene file gave them: build_state validates them
+    for k, t in enumerate(rows):
         if not isinstance(t, Mapping):
             continue  # build_state names what is wrong with it
         for v in "pqr":
