@@ -161,31 +161,13 @@ def debris_at_stop(root, size=10):
 
 
 def _band_legend(fig, series, keys_apart):
-    """The legend over the panels: each series as its band behind its median line, and what a line and a band are.
-
-    *series* holds (rule, band, line) in drawing order; each rule gets a column.  The two keys (the median, the
-    5-95 % band) get a column of their own when *keys_apart*, or else close the rules' columns (matplotlib fills
-    a legend's columns one after the other, so the entries are given column by column).
-    """
-    from matplotlib.legend_handler import HandlerTuple
-    from matplotlib.lines import Line2D
-    from matplotlib.patches import Patch
+    """The legend over the panels (:func:`triclast.plot.band_legend`): a column a rule, its series in drawing order."""
+    from triclast import plot
 
     columns: dict[str, list] = {}
     for rule, band, line in series:
-        columns.setdefault(rule, []).append(((band, line), line.get_label()))
-    keys = [(Line2D([], [], color="0.35", lw=1), "median of the seeds"),
-            (Patch(facecolor="0.35", alpha=0.25, lw=0), "5-95 % of the seeds")]
-    cols = list(columns.values())
-    if keys_apart:
-        cols.append(keys)
-    else:
-        for col, key in zip(cols, keys):
-            col.append(key)
-    entries = [e for col in cols for e in col]
-    # ndivide=1: the line drawn over its band, not beside it; a longer handle so that a dashed line reads as dashed
-    return fig.legend([h for h, _ in entries], [t for _, t in entries], handler_map={tuple: HandlerTuple(ndivide=1)},
-                      loc="outside upper center", ncols=len(cols), frameon=False, handlelength=2.6)
+        columns.setdefault(rule, []).append((band, line))
+    return plot.band_legend(fig, list(columns.values()), keys_apart=keys_apart)
 
 
 def _texts(fig):

@@ -28,6 +28,7 @@ if TYPE_CHECKING:
     import matplotlib.colorbar
     import matplotlib.colors
     import matplotlib.figure
+    import matplotlib.legend
     import matplotlib.transforms
     import numpy.typing
 
@@ -37,6 +38,7 @@ if TYPE_CHECKING:
 __all__ = [
     "log_ticks",
     "subplots",
+    "band_legend",
     "style",
     "generation_colors",
     "generation_colorbar",
@@ -329,6 +331,75 @@ def subplots(nrows: int = 1, ncols: int = 1, **kw: typing.Any) -> tuple[matplotl
     fig, grid = plt.subplots(nrows, ncols, squeeze=False, **kw)
     axes: list[matplotlib.axes.Axes] = [ax for row in grid for ax in row]
     return fig, axes
+
+
+def band_legend(fig: matplotlib.figure.Figure,
+                columns: collections.abc.Sequence[collections.abc.Sequence[tuple[typing.Any, typing.Any]]],
+                keys_apart: bool = True, **kw: typing.Any) -> matplotlib.legend.Legend:
+    """The legend of median lines over shaded 5-95 % bands: each series' band behind its line, and what the two are.
+
+    A band drawn with ``fill_between`` has no legend entry of its own; here
+    each series' entry shows its band with its line drawn over it, and two
+    keys say what a line and a band are ("median of the seeds", "5-95 % of
+    the seeds").  Each inner sequence of *columns* is a column of the
+    legend, in order (matplotlib fills a legend a column at a time).
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure the legend goes on (over its panels, crossing none).
+    columns : sequence of sequence of (band, line)
+        The series, column by column: the band (what ``fill_between``
+        returned) and the median line (a ``Line2D`` with its label).
+    keys_apart : bool
+        The two keys in a column of their own (True), or closing the
+        first columns, one each (False: for a legend too narrow for
+        another column).
+    **kw
+        Passed on to ``Figure.legend``; by default ``loc="outside upper
+        center"`` (room made by a constrained layout), no frame.
+
+    Returns
+    -------
+    matplotlib.legend.Legend
+        The legend.
+
+    Examples
+    --------
+    >>> from triclast import plot
+    >>> fig, (ax,) = plot.subplots(1, 1, layout="constrained")
+    >>> band = ax.fill_between([1, 2], [0, 0], [1, 1], alpha=0.2, lw=0)
+    >>> (line,) = ax.plot([1, 2], [0.5, 0.5], label="$m$ = 3 (n=8)")
+    >>> legend = plot.band_legend(fig, [[(band, line)]])
+    >>> [t.get_text() for t in legend.get_texts()]
+    ['$m$ = 3 (n=8)', 'median of the seeds', '5-95 % of the seeds']
+    >>> import matplotlib.pyplot as plt; plt.close(fig)
+    """
+    from matplotlib.legend_handler import HandlerTuple
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    cols: list[list[tuple[typing.Any, str]]] = [[((band, line), line.get_label()) for band, line in col] for col in columns]
+    bands = [band for col in columns for band, _ in col]
+    if not bands:
+        raise ValueError("band_legend: no series to put in the legend")
+    # the key's band as pale as the bands it stands for (but visible on its own)
+    alpha = max(0.2, bands[0].get_alpha() or 0.0)
+    keys = [(Line2D([], [], color="0.35", lw=1), "median of the seeds"),
+            (Patch(facecolor="0.35", alpha=alpha, lw=0), "5-95 % of the seeds")]
+    if keys_apart:
+        cols.append(keys)
+    else:
+        for i, key in enumerate(keys):
+            cols[min(i, len(cols) - 1)].append(key)
+    entries = [e for col in cols for e in col]
+    opts: dict[str, typing.Any] = {"loc": "outside upper center", "frameon": False, "ncols": len(cols),
+                                   # a handle long enough for a dashed line to read as dashed
+                                   "handlelength": 2.6}
+    opts.update(kw)
+    # ndivide=1: the line drawn over its band in one handle, not beside it
+    return fig.legend([h for h, _ in entries], [t for _, t in entries], handler_map={tuple: HandlerTuple(ndivide=1)},
+                      **opts)
 
 
 def _polys(state: State, clip: bool = True) -> tuple[list[numpy.typing.NDArray[np.float64]], list[Tri]]:

@@ -661,27 +661,32 @@ def _plot_calibration(root: Path, tasks: Sequence[Task], rows: Sequence[Row], st
         for extra in ((("m", 3.0), ("a", 3.0)), (("m", 2.0), ("a", 0.0))):
             if extra in grouped and extra not in picks:
                 picks.append(extra)
-    fig, axes = plt.subplots(1, 2, figsize=(7.2, 3.2), sharey=True)
+    fig, axes = plt.subplots(1, 2, figsize=(7.2, 3.5), sharey=True, layout="constrained")
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     drawn = False
+    series: list[list[tuple[Any, Any]]] = [[], []]  # each panel's (band, median line), for the legend
     for i, params in enumerate(picks):
         lab = ", ".join(f"${k}$ = {v:g}" for k, v in params)
         by_stress, by_count = relative_curves(root, grouped.get(params, []))
         drawn = drawn or bool(by_stress)
-        draw_band(by_stress, axes[0], color=colors[i % len(colors)], label=lab)
-        draw_band(by_count, axes[1], log_x=True, color=colors[i % len(colors)], label=lab)
+        for j, (ax, curves) in enumerate(zip(axes, (by_stress, by_count))):
+            before = len(ax.lines)
+            draw_band(curves, ax, log_x=True, color=colors[i % len(colors)], label=lab)
+            if len(ax.lines) > before:  # drawn: its line and its band are the axes' last
+                series[j].append((ax.collections[-1], ax.lines[-1]))
     axes[0].set_xlabel(FIRST_PASS)
     axes[1].set_xlabel("triangles")
     axes[0].set_ylabel(r"$e - e_0$ ($e_0$: the loose sub-sample)")
     if drawn:
         plot.log_ticks(axes[0])
         plot.log_ticks(axes[1])
-        for ax in axes:
-            ax.legend(loc="best")
+        # one legend over both panels (they show the same (m, a)): two series a column, then the band's keys
+        shown = max(series, key=len)
+        if shown:
+            plot.band_legend(fig, [shown[k:k + 2] for k in range(0, len(shown), 2)])
     else:  # no run of the picked (m, a) compressed: an empty log axis cannot be drawn, and there is nothing to label
         for ax in axes:
             ax.text(0.5, 0.5, "no run of these $(m, a)$ compressed", transform=ax.transAxes, ha="center", va="center")
-    fig.tight_layout()
     which = ("the closest $(m, a)$ of three readings, $m = a = 3$ and $m = 2$, $a = 0$" if chosen is None else
              "$(m, a)$ = " + ", ".join(f"({dict(p)['m']:g}, {dict(p)['a']:g})" for p in picks))
     p2 = _save(fig, root, "calibration_curves",
