@@ -46,7 +46,9 @@ import os
 import platform
 import random
 import statistics
+import subprocess
 import sys
+import threading
 import time
 from fractions import Fraction
 from pathlib import Path
@@ -95,14 +97,52 @@ def machine():
         load = os.getloadavg()[0]
     except OSError:
         load = None
+    try:
+        commit = subprocess.run(["git", "describe", "--always", "--dirty"], capture_output=True, text=True,
+                                cwd=Path(__file__).resolve().parent, check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        commit = "?"
     return {
         "date": datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC"),
+        "commit": commit,
         "nproc": os.cpu_count(),
         "cpu": cpu,
         "python": platform.python_version(),
         "platform": platform.platform(),
         "load_at_start": load,
     }
+
+
+class LoadSampler:
+    """The machine's 1-minute load average every *period* seconds while the study runs (a daemon thread)."""
+
+    def __init__(self, period=30.0):
+        self.period = period
+        self.samples = []
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._run, daemon=True)
+
+    def _run(self):
+        while True:
+            try:
+                self.samples.append(round(os.getloadavg()[0], 2))
+            except OSError:
+                return
+            if self._stop.wait(self.period):
+                return
+
+    def __enter__(self):
+        self._thread.start()
+        return self
+
+    def __exit__(self, *exc):
+        self._stop.set()
+        self._thread.join()
+
+    def summary(self):
+        s = self.samples
+        return {"min": min(s), "median": statistics.median(s), "max": max(s), "samples": len(s),
+                "period_s": self.period} if s else None
 
 
 def label(mode, setting):
@@ -116,13 +156,13 @@ def one_run(mode, setting, nx, ny, seed, iterations, passes):
     ti = tc = None
     try:
         sim.start()  # constraints of the solid array: not part of an iteration
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         sim.initialise(iterations)
-        ti = time.perf_counter() - t0
+        ti = time.process_time() - t0
         sim.init_events = len(sim.events)
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         sim.compress(passes)
-        tc = time.perf_counter() - t0
+        tc = time.process_time() - t0
     except Exception as exc:  # a failure of the mode is a result, not a crash of the benchmark
         err = f"{type(exc).__name__}: {exc}"
     return sim, ti, tc, err
@@ -172,11 +212,11 @@ def run_scene(nx, ny, cfg, settings, log=print):
     iters, passes = cfg["iterations"], cfg["passes"]
     refs = {}
     for seed in cfg["seeds"]:
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         refs[seed] = one_run("exact", {}, nx, ny, seed, iters, passes)
         if refs[seed][3]:
             raise RuntimeError(f"the exact reference failed: {refs[seed][3]}")
-        log(f"  {nx}x{ny} seed {seed}: exact reference {time.perf_counter() - t0:.1f} s, {len(refs[seed][0].events)} events")
+        log(f"  {nx}x{ny} seed {seed}: exact reference {time.process_time() - t0:.1f} s, {len(refs[seed][0].events)} events")
     rows = []
     for mode, setting in settings:
         name = label(mode, setting)
@@ -252,13 +292,13 @@ def growth(sizes=GROWTH_SIZES, quick=False, log=print, modes=("exact", "rational
             sim = mode_simulation(mode, nx=n, ny=n, seed=0, fracture=dict(FRACTURE))
             sim.start()
             n0 = len(sim.state)
-            t0 = time.perf_counter()
+            t0 = time.process_time()
             sim.initialise(iters)
-            ti = (time.perf_counter() - t0) / iters
+            ti = (time.process_time() - t0) / iters
             n1 = len(sim.state)
-            t0 = time.perf_counter()
+            t0 = time.process_time()
             sim.compress(passes)
-            tp = (time.perf_counter() - t0) / passes
+            tp = (time.process_time() - t0) / passes
             n2 = len(sim.state)
             out.append({"mode": mode, "n": n, "triangles_init": (n0 + n1) / 2, "per_iteration": ti,
                         "triangles_compress": (n1 + n2) / 2, "per_pass": tp, "iterations": iters, "passes": passes})
@@ -279,12 +319,12 @@ def paper_default(settings=PAPER_SETTINGS, quick=False, log=print):
         row = {"label": label(mode, setting), "mode": mode, "scene": f"{n}x{n}", "iterations": iters, "error": None}
         try:
             sim.start()
-            t0 = time.perf_counter()
+            t0 = time.process_time()
             sim.initialise(iters)
-            row["init_s"] = time.perf_counter() - t0
-            t0 = time.perf_counter()
+            row["init_s"] = time.process_time() - t0
+            t0 = time.process_time()
             row["stopped_by"] = sim.compress()
-            row["compress_s"] = time.perf_counter() - t0
+            row["compress_s"] = time.process_time() - t0
         except Exception as exc:  # a failure of the mode is a result
             row["error"] = f"{type(exc).__name__}: {exc}"
         fr = sim.effect("fracture")
@@ -612,20 +652,24 @@ def run(out, quick=False, docs=None, log=print):
     info = machine()
     cfgs = QUICK if quick else FULL
     settings = QUICK_SETTINGS if quick else SETTINGS
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     rows = []
-    for (nx, ny), cfg in cfgs.items():
-        log(f"scene {nx}x{ny}: seeds {list(cfg['seeds'])}, {cfg['iterations']} iterations, {cfg['passes']} passes")
-        rows += run_scene(nx, ny, cfg, settings, log)
-    log("cost growth")
-    grow = growth(quick=quick, log=log)
-    log("the paper's default run")
-    paper = paper_default(quick=quick, log=log)
-    log("the price of one decision")
-    costs = kernel_costs(sizes=(10, 20) if quick else GROWTH_SIZES, quick=quick, log=log)
-    log("divergence of the Shapely kernels")
-    div = divergence(seeds=range(3) if quick else range(20), quick=quick, log=log)
+    with LoadSampler() as load:
+        for (nx, ny), cfg in cfgs.items():
+            log(f"scene {nx}x{ny}: seeds {list(cfg['seeds'])}, {cfg['iterations']} iterations, {cfg['passes']} passes")
+            rows += run_scene(nx, ny, cfg, settings, log)
+        log("cost growth")
+        grow = growth(quick=quick, log=log)
+        log("the paper's default run")
+        paper = paper_default(quick=quick, log=log)
+        log("the price of one decision")
+        costs = kernel_costs(sizes=(10, 20) if quick else GROWTH_SIZES, quick=quick, log=log)
+        log("divergence of the Shapely kernels")
+        div = divergence(seeds=range(3) if quick else range(20), quick=quick, log=log)
     info["seconds"] = round(time.perf_counter() - t0, 1)
+    info["cpu_seconds"] = round(time.process_time() - c0, 1)
+    info["load"] = load.summary()
+    info["timing"] = "CPU time of the process (time.process_time)"
     info["quick"] = quick
     results = {"machine": info, "config": {f"{k[0]}x{k[1]}": v for k, v in cfgs.items()}, "fracture": FRACTURE,
                "rows": rows, "growth": grow, "paper": paper, "costs": costs, "divergence": div}
@@ -647,6 +691,9 @@ def write_docs(results, docs, out):
     for name in ("accuracy", "accuracy_growth"):
         for suffix in (".pdf", ".png"):
             shutil.copy(out / f"{name}{suffix}", docs / f"{name}{suffix}")
+    # the study's numbers beside the page, so that the figures and the tables can be redrawn without the study
+    (docs / "accuracy").mkdir(exist_ok=True)
+    (docs / "accuracy" / "results.json").write_text(json.dumps(results, indent=1, default=str) + "\n")
     md = docs / "accuracy.md"
     text = md.read_text() if md.exists() else ""
     m = results["machine"]
