@@ -5,13 +5,21 @@ Run from the repository root::
     PYTHONPATH=src python bench/accuracy.py --quick --out /tmp/acc      # a few minutes
     PYTHONPATH=src python bench/accuracy.py --out /tmp/acc --docs       # the full study, docs/accuracy.md
 
-or ``triclast bench accuracy --out DIR [--quick] [--docs]``.
+or ``triclast bench accuracy --out DIR [--quick] [--docs]``.  Run it niced on a
+shared machine (``nice -n 10``).  With ``--docs`` the study's results.json is
+kept beside the page (``docs/accuracy/results.json``), and::
+
+    PYTHONPATH=src python bench/accuracy.py --redraw --out /tmp/acc --docs
+
+redraws the figures and the page's results from it without the study.
 
 For each scene (solid array nx x ny, pattern "/"), seed and mode setting
 the same run is made: ``iterations`` initialisation iterations (R12), then
 ``passes`` compression passes (R15-R18, m = a = 3), with the event log on.
-Per run: the wall time of the iterations and of the passes (the state's
-constraints are recorded before the clock starts); against the exact run
+Per run: the CPU time of the iterations and of the passes (the process's,
+``time.process_time``: the machine is shared, so wall time would measure
+the other jobs; the state's constraints are recorded before the clock
+starts; the load average is sampled every 30 s beside it); against the exact run
 of the same scene and seed: the first diverging event, the final
 sub-sample void ratio difference, broken invariants left (overlaps,
 unstable triangles; exact checks on the exported state), the mean
@@ -344,7 +352,7 @@ def paper_default(settings=PAPER_SETTINGS, quick=False, log=print):
 
 
 def paper_table(rows):
-    lines = ["| mode | init s (1000 it) | compression s | passes | triangles | hash = exact "
+    lines = ["| mode | init CPU s (1000 it) | compression CPU s | passes | triangles | hash = exact "
              "| decisions handed to exact (kinds) | failure |",
              "|---|---|---|---|---|---|---|---|"]
     for r in rows:
@@ -527,7 +535,7 @@ def _t(s):
 
 
 def table(rows):
-    head = ("| scene | mode | init s / 1000 it | compress s / 100 passes | diverged runs | "
+    head = ("| scene | mode | init CPU s / 1000 it | compress CPU s / 100 passes | diverged runs | "
             f"share diverged within {DIVERGE_N} events of compression | "
             "median first divergence, events into compression | diverged in init | max abs de | overlaps | unstable | "
             "mean abs dC | failures | "
@@ -548,12 +556,48 @@ def table(rows):
 
 #: the two figures' captions, set under them in docs/accuracy.md (the pictures hold none)
 CAPTIONS = {
-    "accuracy": "Time against divergence, one panel a scene: each mode's median wall time of 1000 initialisation "
-                "iterations and 100 compression passes (log axis), against the median share of the exact engine's "
-                "event log its runs followed before they first diverged (1: never); an open circle where a run failed.",
-    "accuracy_growth": "How the cost grows with the sample (10 x 10, 20 x 20, 40 x 40): the wall time of one "
-                       "initialisation iteration and of one compression pass against the triangle count, log-log.",
+    "accuracy": "Time against divergence, one panel a scene: each setting's median CPU time of 1000 initialisation "
+                "iterations and 100 compression passes (log axis), against the median over the seeds of the share of "
+                "the exact engine's event log its runs followed before they first diverged (1: they never did); colour "
+                "the mode, marker its tolerance $\\varepsilon$ or step $h$, an open marker where a run failed.",
+    "accuracy_growth": "How the cost grows with the sample (10 x 10, 20 x 20, 40 x 40): the CPU time of one "
+                       "initialisation iteration and of one compression pass against the triangle count (the mean "
+                       "of the timed run's first and last), log-log.",
 }
+
+#: each mode's colour in the figures; within float-eps and stepping a marker tells the settings apart
+COLORS = {"exact": "black", "rational": "tab:blue", "float-eps": "tab:orange", "stepping": "tab:red",
+          "shapely": "tab:green", "shapely-float": "tab:purple"}
+MARKERS = ("v", "s", "D", "^", "P")
+
+
+def setting_text(mode, setting):
+    """A setting's legend text in maths: 'float-eps, $\\varepsilon = 10^{-9}$', 'stepping, $h = 1/64$', 'exact'."""
+    import math
+
+    if "eps" in setting:
+        k = math.log10(setting["eps"])
+        return f"{mode}, $\\varepsilon = 10^{{{round(k)}}}$" if abs(k - round(k)) < 1e-9 else \
+            f"{mode}, $\\varepsilon = {setting['eps']:g}$"
+    if "h" in setting:
+        inv = 1 / setting["h"]
+        dyadic = inv == round(inv) and round(inv) & (round(inv) - 1) == 0  # 1/4, 1/64, ...; 0.1 is written as given
+        return f"{mode}, $h = 1/{round(inv)}$" if dyadic else f"{mode}, $h = {setting['h']:g}$"
+    return mode
+
+
+def setting_styles(rows):
+    """{label: (colour, marker, legend text)} of the rows' settings, in table order."""
+    out, seen = {}, {}
+    for r in rows:
+        if r["label"] in out:
+            continue
+        mode = r["mode"]
+        i = seen.get(mode, 0)
+        seen[mode] = i + 1
+        marker = MARKERS[i % len(MARKERS)] if mode in ("float-eps", "stepping") else "o"
+        out[r["label"]] = (COLORS[mode], marker, setting_text(mode, r.get("setting") or {}))
+    return out
 
 
 def plot(rows, growth_rows, out):
@@ -569,9 +613,8 @@ def plot(rows, growth_rows, out):
     written = []
     with tplot.style():
         scenes = list(dict.fromkeys(r["scene"] for r in rows))
-        colors = {"exact": "black", "rational": "tab:blue", "float-eps": "tab:orange", "stepping": "tab:red",
-                  "shapely": "tab:green", "shapely-float": "tab:purple"}
-        fig, axes = tplot.subplots(1, len(scenes), figsize=(2.6 * len(scenes), 3.2), sharey=True)
+        styles = setting_styles(rows)
+        fig, axes = tplot.subplots(1, len(scenes), figsize=(7.2, 3.9), sharey=True, layout="constrained")
         for ax, scene in zip(axes, scenes):
             for r in (r for r in rows if r["scene"] == scene):
                 ti, tc = r["init_per_1000"], r["compress_per_100"]
@@ -580,36 +623,51 @@ def plot(rows, growth_rows, out):
                 x = ti["median"] + (tc["median"] if tc else 0.0)
                 # how far into the reference log the run stayed identical (1 = to the end)
                 fr = [1.0 if run["first"] is None else run["first"] / run["ref_events"] for run in r["runs"]]
-                y = statistics.median(fr)
-                failed = r["failures"] > 0
-                ax.scatter([x], [y], color=colors[r["mode"]], s=16, zorder=3,
-                           facecolors="none" if failed else colors[r["mode"]], linewidths=1.0)
-                short = r["label"].replace("float-eps ", "").replace("stepping ", "").replace("shapely-float", "sh-float")
-                ax.annotate(short, (x, y), fontsize=5.5, rotation=50, xytext=(2, 3), textcoords="offset points")
+                color, marker, _ = styles[r["label"]]
+                ax.scatter([x], [statistics.median(fr)], s=22, zorder=3, marker=marker, linewidths=0.9,
+                           edgecolors=color, facecolors="none" if r["failures"] > 0 else color)
             ax.set_xscale("log")
             tplot.log_ticks(ax, "x")
-            ax.set_ylim(-0.05, 1.25)
+            ax.set_ylim(-0.05, 1.08)
             ax.axhline(1.0, color="grey", lw=0.5, ls=":")
             ax.set_title(scene.replace("x", " x ") + " sample")
-            ax.set_xlabel("time of 1000 iterations + 100 passes (s)")
-        axes[0].set_ylabel("share of the exact log before the first divergence")
-        handles = [Line2D([], [], marker="o", ls="", color=c, label=m) for m, c in colors.items()]
-        handles.append(Line2D([], [], marker="o", ls="", color="grey", markerfacecolor="none", label="a run failed"))
-        fig.legend(handles=handles, loc="outside upper center", ncols=4, frameon=False)
-        fig.set_layout_engine("constrained")
+        # one x label under the panels (each its own range): too long to repeat under panels a third of a page wide
+        fig.supxlabel("CPU time of 1000 iterations + 100 passes (s, log scale)", fontsize=8)
+        axes[0].set_ylabel("share of the exact event log followed (median)")
+        # the legend a column at a time: the exact and the Shapely modes, float-eps's tolerances, stepping's steps
+        columns = [[k for k in styles if not k.startswith(("float-eps", "stepping"))],
+                   [k for k in styles if k.startswith("float-eps")], [k for k in styles if k.startswith("stepping")]]
+        columns = [c for c in columns if c]
+        columns[0] = columns[0] + ["failed"]
+        rows_n = max(len(c) for c in columns)
+        handles, texts = [], []
+        for col in columns:
+            for k in col + [None] * (rows_n - len(col)):  # a blank entry keeps the columns aligned
+                if k is None:
+                    handles.append(Line2D([], [], ls="", marker=""))
+                    texts.append(" ")
+                elif k == "failed":
+                    handles.append(Line2D([], [], marker="o", ls="", color="grey", markerfacecolor="none"))
+                    texts.append("a run failed (open marker)")
+                else:
+                    color, marker, text = styles[k]
+                    handles.append(Line2D([], [], marker=marker, ls="", color=color))
+                    texts.append(text)
+        fig.legend(handles, texts, loc="outside upper center", ncols=len(columns), frameon=False)
         written += tplot.save_all(fig, [out / "accuracy.pdf", out / "accuracy.png"])
 
         fig, axes = tplot.subplots(1, 2, figsize=(7.2, 3.0), layout="constrained")
-        for mode, c in (("exact", "black"), ("rational", "tab:blue"), ("shapely", "tab:green")):
+        for mode in ("exact", "rational", "shapely"):
             g = [x for x in growth_rows if x["mode"] == mode]
             if not g:
                 continue
+            c = COLORS[mode]
             axes[0].loglog([x["triangles_init"] for x in g], [x["per_iteration"] * 1e3 for x in g], "o-", color=c, label=mode)
             axes[1].loglog([x["triangles_compress"] for x in g], [x["per_pass"] * 1e3 for x in g], "o-", color=c, label=mode)
-        axes[0].set_xlabel("triangles")
-        axes[0].set_ylabel("time per initialisation iteration (ms)")
-        axes[1].set_xlabel("triangles")
-        axes[1].set_ylabel("time per compression pass (ms)")
+        axes[0].set_xlabel("triangles (mean of the timed run)")
+        axes[0].set_ylabel("CPU time per initialisation iteration (ms)")
+        axes[1].set_xlabel("triangles (mean of the timed run)")
+        axes[1].set_ylabel("CPU time per compression pass (ms)")
         for a in axes:
             if a.get_lines():
                 tplot.log_ticks(a, "x")
@@ -632,7 +690,8 @@ def slope(xs, ys):
 
 
 def growth_table(growth_rows):
-    lines = ["| mode | sample | triangles (init) | ms / iteration | triangles (compress) | ms / pass |", "|---|---|---|---|---|---|"]
+    lines = ["| mode | sample | triangles (init) | CPU ms / iteration | triangles (compress) | CPU ms / pass |",
+             "|---|---|---|---|---|---|"]
     for g in growth_rows:
         lines.append(f"| {g['mode']} | {g['n']}x{g['n']} | {g['triangles_init']:.0f} | {g['per_iteration'] * 1e3:.2f} | "
                      f"{g['triangles_compress']:.0f} | {g['per_pass'] * 1e3:.1f} |")
@@ -683,6 +742,30 @@ def run(out, quick=False, docs=None, log=print):
     return results
 
 
+def load_text(m):
+    """The machine's load during the study, as the page says it."""
+    ld = m.get("load")
+    if ld:
+        return (f"load average {ld['min']:.1f}-{ld['max']:.1f} (median {ld['median']:.1f}) on the machine's "
+                f"{m['nproc']} cores while the study ran, sampled every {ld['period_s']:.0f} s (other jobs shared it)")
+    return f"load average {m['load_at_start']:.2f} at the start (other jobs shared the machine)"
+
+
+def redraw(results_path, out, docs=None, log=print):
+    """The figures, table.md (and with *docs* the page's results) from a finished study's results.json, no study run."""
+    results = json.loads(Path(results_path).read_text())
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "table.md").write_text("\n\n".join([table(results["rows"]), growth_table(results["growth"]),
+                                                paper_table(results["paper"]), costs_table(results["costs"]),
+                                                divergence_table(results["divergence"])]) + "\n")
+    written = plot(results["rows"], results["growth"], out)
+    if docs is not None:
+        write_docs(results, Path(docs), out)
+    log(f"redrawn from {results_path}: {', '.join(p.name for p in written)} in {out}")
+    return results
+
+
 def write_docs(results, docs, out):
     """docs/accuracy.md with the table, the plots and the reading (the reading is in docs/accuracy.md's template)."""
     import shutil
@@ -699,9 +782,12 @@ def write_docs(results, docs, out):
     m = results["machine"]
     block = [
         "<!-- results: generated by bench/accuracy.py; everything between these markers is rewritten -->",
-        f"Measured {m['date']} on {m['nproc']} x {m['cpu']}, Python {m['python']} ({m['platform']}); "
-        f"load average {m['load_at_start']:.2f} at the start (other jobs shared the machine); "
-        f"the whole study took {m['seconds']:.0f} s{' (--quick)' if m['quick'] else ''}.",
+        f"Measured {m['date']} at commit {m.get('commit', '?')} on {m['nproc']} x {m['cpu']}, Python {m['python']} "
+        f"({m['platform']}); {load_text(m)}; the whole study took {m['seconds']:.0f} s"
+        + (f" ({m['cpu_seconds']:.0f} s of CPU)" if "cpu_seconds" in m else "") + (" (--quick)" if m["quick"] else "")
+        + f". Times are {'CPU time of the process' if 'cpu_seconds' in m else 'wall time'}; the numbers are kept in "
+        "[accuracy/results.json](accuracy/results.json) (`python bench/accuracy.py --redraw --out DIR --docs` redraws "
+        "the figures and this section from them).",
         "",
         "Runs: " + "; ".join(f"{k}: seeds {list(v['seeds'])}, {v['iterations']} iterations then {v['passes']} passes, "
                              f"{v['repeats']} timing repeat(s)" for k, v in results["config"].items()) + ".",
@@ -723,7 +809,8 @@ def write_docs(results, docs, out):
         "### The paper's default run in each mode",
         "",
         f"{results['paper'][0]['scene']} sample, seed 0, {results['paper'][0]['iterations']} iterations, then the compression "
-        "(m = a = 3) until 2083 triangles or 1193 passes; one run each, wall time.",
+        "(m = a = 3) until 2083 triangles or 1193 passes; one run each, "
+        f"{'CPU time' if 'cpu_seconds' in m else 'wall time'}.",
         "",
         paper_table(results["paper"]),
         "",
@@ -755,8 +842,15 @@ def main(argv=None):
     p.add_argument("--out", required=True, help="folder for results.json, table.md and the plots")
     p.add_argument("--quick", action="store_true", help="a few minutes: fewer settings, seeds, iterations")
     p.add_argument("--docs", nargs="?", const="docs", default=None, help="also rewrite the results of docs/accuracy.md")
+    p.add_argument("--redraw", nargs="?", const="docs/accuracy/results.json", default=None, metavar="RESULTS",
+                   help="run no study: draw the figures and tables (with --docs, the page's results) from a finished "
+                        "study's results.json (default docs/accuracy/results.json)")
     args = p.parse_args(argv)
-    run(args.out, quick=args.quick, docs=args.docs, log=lambda s: print(s, flush=True))
+    log = lambda s: print(s, flush=True)  # noqa: E731
+    if args.redraw is not None:
+        redraw(args.redraw, args.out, docs=args.docs, log=log)
+    else:
+        run(args.out, quick=args.quick, docs=args.docs, log=log)
     return 0
 
 
