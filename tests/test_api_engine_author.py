@@ -120,3 +120,20 @@ def test_bookkeeping_errors_name_what_is_wrong():
         triclast.hand_made(4, 2, tri, constraints={3: (-1, -1, -1)})
     with pytest.raises(SceneError, match="not an id"):
         triclast.hand_made(4, 2, tri, unstable=["x"])
+
+
+@pytest.mark.parametrize("step, args", [
+    ("remove_one", ()), ("enqueue", (0,)), ("fall_one", ()), ("move_one", (0, "D")), ("split_one", (0,)),
+    ("settle", ()), ("iterate", (1,)), ("one_pass", ()), ("compress", (1,)),
+])
+def test_a_step_given_a_state_says_to_make_a_simulation_of_it(step, args):
+    # the steps work on a simulation (its effects and random stream): a state given instead (what a notebook
+    # holds after triclast.solid) was an AttributeError from inside the step
+    state = triclast.solid(3, 3)
+    before = triclast.io.state_hash(state)
+    with pytest.raises(TypeError, match=rf"^{step} takes a Simulation, not a State: make one with "
+                                        r"triclast\.new_simulation\(state\)$"):
+        getattr(triclast, step)(state, *args)
+    with pytest.raises(TypeError, match=rf"^{step} takes a Simulation \(triclast\.new_simulation\), got dict$"):
+        getattr(triclast, step)({}, *args)
+    assert triclast.io.state_hash(state) == before

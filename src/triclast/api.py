@@ -13,6 +13,10 @@ exported from :mod:`triclast` itself.
   iterations, R12), :func:`one_pass` and :func:`compress` (fracture
   passes, R17-R18).
 
+Every step takes the :class:`~triclast.simulation.Simulation` (its
+effects and its random stream); a :class:`~triclast.state.State` given
+instead is refused with a TypeError that says how to make one.
+
 A simulation whose state holds no recorded constraints (a fresh solid
 array, a hand-made state) is *started* by the first step that needs it:
 the constraints of every triangle are recorded and anything loose settles
@@ -367,6 +371,7 @@ def fall_one(sim: Simulation, tid: int | None = None) -> Fall | None:
     >>> fall_one(sim) is None
     True
     """
+    _need_simulation(sim, "fall_one")
     falling = _falling(sim)
     st = sim.state
     if tid is None:
@@ -398,6 +403,15 @@ def _begin(sim: Simulation) -> None:
             sim.resume()
         else:
             sim.start()
+
+
+def _need_simulation(sim: object, name: str) -> None:
+    # a step works on a simulation (its effects, its random stream); a notebook hands it a state often enough
+    if isinstance(sim, Simulation):
+        return
+    if isinstance(sim, State):
+        raise TypeError(f"{name} takes a Simulation, not a State: make one with triclast.new_simulation(state)")
+    raise TypeError(f"{name} takes a Simulation (triclast.new_simulation), got {type(sim).__name__}")
 
 
 def _existing(sim: Simulation, tid: object) -> Tri:
@@ -440,6 +454,7 @@ def move_one(sim: Simulation, tid: int, direction: str | int) -> Sweep:
     >>> sim.state[1].vertices()[0]                  # P, normalised into [0, W) (R3)
     (Fraction(0, 1), Fraction(0, 1))
     """
+    _need_simulation(sim, "move_one")
     from triclast.diagnostics import direction_index, sweep
 
     st = sim.state
@@ -482,6 +497,7 @@ def enqueue(sim: Simulation, tid: int) -> None:
     >>> enqueue(sim, 0); list(sim.state.unstable)
     [0]
     """
+    _need_simulation(sim, "enqueue")
     _existing(sim, tid)
     _begin(sim)
     sim.state.push(tid)
@@ -518,6 +534,7 @@ def split_one(sim: Simulation, tid: int) -> tuple[int, int]:
     >>> sim.state[4].vertices(), sim.state[4].r
     (((Fraction(1, 2), Fraction(1, 2)), (Fraction(0, 1), Fraction(1, 1)), (Fraction(0, 1), Fraction(0, 1))), 1)
     """
+    _need_simulation(sim, "split_one")
     _existing(sim, tid)
     _begin(sim)
     a, b = sim.state.split(tid)
@@ -566,6 +583,7 @@ def remove_one(sim: Simulation, tid: int | None = None) -> int | None:
     >>> remove_one(sim, 4), list(sim.state.unstable)
     (4, [10])
     """
+    _need_simulation(sim, "remove_one")
     st = sim.state
     if tid is None:
         removal = sim.effect("removal")
@@ -613,6 +631,7 @@ def settle(sim: Simulation) -> int:
     >>> settle(sim), len(sim.state.unstable), sim.state[1].vertices()[0]
     (2, 0, (Fraction(0, 1), Fraction(0, 1)))
     """
+    _need_simulation(sim, "settle")
     falling = _falling(sim)
     before = falling.moves
     _begin(sim)
@@ -640,6 +659,7 @@ def iterate(sim: Simulation, n: int = 1) -> Simulation:
     >>> iterate(new_simulation(solid(4, 4), seed=1), 10).iteration
     10
     """
+    _need_simulation(sim, "iterate")
     sim.initialise(n)
     return sim
 
@@ -664,6 +684,7 @@ def one_pass(sim: Simulation) -> PassSummary:
     >>> s = one_pass(sim); s["pass"], s["first"], s["fractures"], s["triangles"]
     (1, True, 1, 19)
     """
+    _need_simulation(sim, "one_pass")
     sim.compress(passes=1)
     fracture = sim.effect("fracture")
     assert fracture is not None  # compress() raised without one
@@ -693,4 +714,5 @@ def compress(sim: Simulation, passes: int | None = None) -> str:
     >>> compress(sim), len(sim.state) >= 30
     ('triangles', True)
     """
+    _need_simulation(sim, "compress")
     return sim.compress(passes=passes)
