@@ -13,12 +13,14 @@ equivalent.  :func:`run` prints one line per mutant and the totals, and
 returns 1 if any mutant not marked equivalent survived or was stale, 2 if
 the unmutated copy fails a stage, else 0.
 
-Used by bench/shapely_contact_mutants.py, bench/shapely_sweep_mutants.py and
-bench/load_path_mutants.py.
+Used by bench/shapely_contact_mutants.py, bench/shapely_sweep_mutants.py,
+bench/shapely_geos_sweep_mutants.py and bench/load_path_mutants.py.
 """
 
 from __future__ import annotations
 
+import hashlib
+import json
 import os
 import resource
 import shutil
@@ -88,6 +90,41 @@ class Sandbox:
 
 
 Stage = tuple[str, Callable[[], bool]]
+
+
+def golden_differences(out: str, sweeps: str = "filter") -> int:
+    """Run every built-in golden suite scene in the (mutated) Shapely kernel and the exact one; write what differs.
+
+    Run in a child of the copy (:meth:`Sandbox.python`): *out* gets the JSON list of the scenes whose R20 hash
+    or event log differ between ``make_kernel("shapely", sweeps=sweeps)`` and the exact kernel (a crash counts).
+    """
+    from triclast.accuracy import mode_hash
+    from triclast.golden import suite
+    from triclast.io import state_hash
+    from triclast.kernel.modes import make_kernel
+
+    def run(name: str, mode: str) -> tuple[str, str]:
+        s = suite.SUITE[name]
+        sc = s.scene()
+        sim = sc.build_simulation(events=True, tape=True, stream=s.stream(sc) if s.stream else None,
+                                  kernel=make_kernel(mode) if mode == "exact" else make_kernel(mode, sweeps=sweeps))
+        sim.initialise(sc.iterations)
+        fr = sim.effect("fracture")
+        if fr is not None and fr.has_stop_rule():
+            sim.compress()
+        sim.finish()
+        h = state_hash(sim.state) if mode == "exact" else mode_hash(sim.state)
+        return h, hashlib.sha256(repr(sim.events).encode()).hexdigest()
+
+    bad = []
+    for name in suite.names():
+        try:
+            if run(name, "shapely") != run(name, "exact"):
+                bad.append(name)
+        except Exception as e:  # a mutant may crash a run: that is a kill too
+            bad.append(f"{name} ({type(e).__name__})")
+    Path(out).write_text(json.dumps(bad))
+    return 0
 
 
 def run(mutants: Sequence[Mutant], stages: Callable[[Sandbox], Sequence[Stage]], default_file: str,

@@ -41,10 +41,8 @@ About 15 to 40 s of CPU a mutant (a survivor runs every stage).
 from __future__ import annotations
 
 import argparse
-import hashlib
 import json
 import sys
-from pathlib import Path
 
 import mutation
 from mutation import Mutant, Sandbox
@@ -172,37 +170,6 @@ MUTANTS: list[Mutant] = [Mutant(*m) for m in [
 ]]
 
 
-def _golden_child(out: str) -> int:
-    """Run every built-in golden suite scene in the (mutated) Shapely kernel and the exact one; write what differs."""
-    from triclast.accuracy import mode_hash
-    from triclast.golden import suite
-    from triclast.io import state_hash
-    from triclast.kernel.modes import make_kernel
-
-    def run(name: str, mode: str) -> tuple[str, str]:
-        s = suite.SUITE[name]
-        sc = s.scene()
-        sim = sc.build_simulation(events=True, tape=True, stream=s.stream(sc) if s.stream else None,
-                                  kernel=make_kernel(mode))
-        sim.initialise(sc.iterations)
-        fr = sim.effect("fracture")
-        if fr is not None and fr.has_stop_rule():
-            sim.compress()
-        sim.finish()
-        h = state_hash(sim.state) if mode == "exact" else mode_hash(sim.state)
-        return h, hashlib.sha256(repr(sim.events).encode()).hexdigest()
-
-    bad = []
-    for name in suite.names():
-        try:
-            if run(name, "shapely") != run(name, "exact"):
-                bad.append(name)
-        except Exception as e:  # a mutant may crash a run: that is a kill too
-            bad.append(f"{name} ({type(e).__name__})")
-    Path(out).write_text(json.dumps(bad))
-    return 0
-
-
 def stages(box: Sandbox) -> list[mutation.Stage]:
     """The four stages, in order (the module's docstring)."""
 
@@ -229,7 +196,7 @@ def main() -> int:
     ap.add_argument("--golden-child", help=argparse.SUPPRESS)
     a = ap.parse_args()
     if a.golden_child:
-        return _golden_child(a.golden_child)
+        return mutation.golden_differences(a.golden_child)
     return run(a.only)
 
 
