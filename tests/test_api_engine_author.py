@@ -137,3 +137,19 @@ def test_a_step_given_a_state_says_to_make_a_simulation_of_it(step, args):
     with pytest.raises(TypeError, match=rf"^{step} takes a Simulation \(triclast\.new_simulation\), got dict$"):
         getattr(triclast, step)({}, *args)
     assert triclast.io.state_hash(state) == before
+
+
+def test_a_function_of_a_state_given_its_simulation_says_to_give_the_state():
+    # draw_sample, state_hash, state_to_dict, save_state: what a notebook cell holds is often the simulation
+    from triclast import io, plot
+
+    sim = triclast.new_simulation(triclast.solid(3, 3))
+    for name, call in [("draw_sample", plot.draw_sample), ("state_hash", io.state_hash), ("state_to_dict", io.state_to_dict)]:
+        with pytest.raises(TypeError, match=rf"^{name} takes a State, got a Simulation: give it its \.state$"):
+            call(sim)
+        with pytest.raises(TypeError, match=rf"^{name} takes a State, got NoneType$"):
+            call(None)
+    with pytest.raises(TypeError, match=r"^save_state takes the path first: save_state\(path, state\)$"):
+        io.save_state(sim.state, "state.json")
+    with pytest.raises(TypeError, match=r"^save_state takes a State, got a Simulation"):
+        io.save_state("state.json", sim)

@@ -48,7 +48,7 @@ from triclast.paths import check_target, regular_file, temp_name
 # the state and the stream are in the signatures (the API reference links them); both modules are loaded with
 # the package, before this one, and neither imports it
 from triclast.rng import Stream
-from triclast.state import State, Tri
+from triclast.state import State, Tri, require_state
 
 __all__ = [
     "STATE_FORMAT",
@@ -259,7 +259,7 @@ def state_hash(state: State) -> str:
     >>> state_hash(st) == hashlib.sha256(b"0 0 1/1 0/1 1/1 1/1 0/1 0/1\n").hexdigest()
     True
     """
-    return _sha256()(canonical_text(state).encode("ascii")).hexdigest()
+    return _sha256()(canonical_text(require_state(state, "state_hash")).encode("ascii")).hexdigest()
 
 
 def state_to_dict(state: State, stream: Stream | None = None) -> StateDict:
@@ -287,7 +287,7 @@ def state_to_dict(state: State, stream: Stream | None = None) -> StateDict:
     >>> d["constraints"], d["unstable"], d["next_id"], d["sha256"] == state_hash(st), "rng" in d
     ({'0': [-1, -1, -1]}, [3], 4, True, False)
     """
-    sc = state.scale
+    sc = require_state(state, "state_to_dict").scale
     d: StateDict = {
         "format": STATE_FORMAT,
         "version": STATE_VERSION,
@@ -654,7 +654,9 @@ def save_state(path: str | Path, state: State, stream: Stream | None = None) -> 
     (True, 1, True)
     >>> tmp.cleanup()
     """
-    write_json(path, state_to_dict(state, stream))
+    if isinstance(path, State):
+        raise TypeError("save_state takes the path first: save_state(path, state)")
+    write_json(path, state_to_dict(require_state(state, "save_state"), stream))
 
 
 def read_text(path: str | Path, what: str = "file", missing: str | None = None) -> str:

@@ -528,6 +528,9 @@ def draw_sample(state: triclast.state.State, ax: matplotlib.axes.Axes | None = N
     """
     from matplotlib.collections import PolyCollection
 
+    from triclast.state import require_state
+
+    require_state(state, "draw_sample")
     if color_by not in COLOR_BY:
         raise SceneError(f"draw_sample(color_by=...): color_by must be one of {', '.join(map(repr, COLOR_BY))}, got {color_by!r}"[:200])
     ax = axes(ax)

@@ -45,7 +45,7 @@ if TYPE_CHECKING:  # Shapely is imported only when a polygon is asked for
     import shapely.geometry
 
 # the type aliases (Pair, Box, Cons, Vertices) are not in __all__: a signature shows what they stand for
-__all__ = ["State", "Tri", "FLOOR", "PATTERNS", "MAX_ID", "square_halves"]
+__all__ = ["State", "Tri", "FLOOR", "PATTERNS", "MAX_ID", "square_halves", "require_state"]
 
 #: the constraint recorded for a triangle that touches the floor (R9)
 FLOOR = -1
@@ -1198,3 +1198,42 @@ class State:
         (0, ((Fraction(1, 1), Fraction(0, 1)), (Fraction(1, 1), Fraction(1, 1)), (Fraction(0, 1), Fraction(0, 1))))
         """
         return {t.id: (t.r, t.vertices()) for t in self}
+
+
+def require_state(obj: object, name: str) -> State:
+    """*obj*, when it is a :class:`State`; else a TypeError naming *name* and what to give it.
+
+    A notebook often holds the simulation where a function wants its
+    state: the error says ``sim.state``.
+
+    Parameters
+    ----------
+    obj : object
+        What the caller was given.
+    name : str
+        The caller's name, for the message.
+
+    Returns
+    -------
+    State
+        *obj* itself.
+
+    Raises
+    ------
+    TypeError
+        *obj* is not a State.
+
+    Examples
+    --------
+    >>> require_state(State.solid(2, 1), "draw_sample").W
+    2
+    >>> require_state("state.json", "draw_sample")
+    Traceback (most recent call last):
+    ...
+    TypeError: draw_sample takes a State, got str
+    """
+    if isinstance(obj, State):
+        return obj
+    if isinstance(getattr(obj, "state", None), State):
+        raise TypeError(f"{name} takes a State, got a {type(obj).__name__}: give it its .state")
+    raise TypeError(f"{name} takes a State, got {type(obj).__name__}")
