@@ -37,7 +37,7 @@ import os
 import sys
 from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
-from typing import IO, Literal, NotRequired, Protocol, TypedDict, TypeVar, overload
+from typing import IO, Literal, NotRequired, Protocol, TypedDict, TypeVar, cast, overload
 
 from triclast.build import build_hand_made, set_bookkeeping
 from triclast.contract import CONTRACT_VERSION
@@ -654,7 +654,7 @@ def save_state(path: str | Path, state: State, stream: Stream | None = None) -> 
     (True, 1, True)
     >>> tmp.cleanup()
     """
-    if isinstance(path, State):
+    if isinstance(cast(object, path), State):  # the arguments swapped: what the annotations cannot stop at run time
         raise TypeError("save_state takes the path first: save_state(path, state)")
     write_json(path, state_to_dict(require_state(state, "save_state"), stream))
 
