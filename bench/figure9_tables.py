@@ -13,6 +13,11 @@ Prints the markdown tables (median, 5-95 % and n over the seeds, with the
 with --docs, copies each study's tables (CSV) to docs/figure9/ and the
 pictures the page shows (PICTURES, PDF and PNG) to docs/img/figure9_*.  Every folder is optional: a table
 whose study is missing is left out.
+
+    PYTHONPATH=src python bench/figure9_tables.py --redraw docs
+
+redraws the pictures that need only the tables (the size study's measures, the looseness study's e0 figure)
+from docs/figure9/ with triclast's own drawing, without the studies.
 """
 
 from __future__ import annotations
@@ -256,12 +261,61 @@ def copy(folder: Path | None, docs: Path, name: str) -> None:
                 shutil.copy(p, docs / "img" / f"figure9_{name}_{p.stem.removeprefix(name + '_')}{suffix}")
 
 
+def typed(rows: list[dict[str, str]]) -> list[dict[str, object]]:
+    """A study table's rows with their numbers as the study had them: int, float, None for an empty cell."""
+    def cell(v: str) -> object:
+        if v == "":
+            return None
+        for kind in (int, float):
+            try:
+                return kind(v)
+            except ValueError:
+                pass
+        return v
+
+    return [{k: cell(v) for k, v in r.items()} for r in rows]
+
+
+#: the figures that need only a study's tables, redrawn from docs/figure9/: (study, figure, docs/img/ name)
+FROM_TABLES = (("size", "measures", "figure9_size_measures"), ("looseness", "e0", "figure9_looseness_e0"))
+
+
+def redraw_from_tables(docs: Path) -> None:
+    """The measures and e0 figures the page shows, redrawn from the study tables kept in docs/figure9/ (no study run).
+
+    The curves figure needs every run's history, which only the study's folder holds: it is copied from there
+    (``--size DIR --docs``), never redrawn here.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from triclast import plot
+    from triclast.ensemble.plots import draw_study_e0, draw_study_measures
+
+    axes = {"size": ("nx", r"sample size $n_x$ (an $n_x \times n_x$ sample)"), "looseness": ("iterations", "initialisation iterations")}
+    for study, figure, target in FROM_TABLES:
+        by, label = axes[study]
+        runs = typed(rows(docs / "figure9" / f"{study}_runs.csv"))
+        with plot.style():
+            if figure == "measures":
+                fig = draw_study_measures(runs, typed(rows(docs / "figure9" / f"{study}.csv")), by, label)
+            else:
+                fig = draw_study_e0(runs, typed(rows(docs / "figure9" / f"{study}_correlations.csv")), by)
+            for p in plot.save_all(fig, [docs / "img" / f"{target}.pdf", docs / "img" / f"{target}.png"]):
+                print("wrote", p)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     for k in ("size", "looseness", "long", "shape"):
         ap.add_argument(f"--{k}", type=Path, default=None)
     ap.add_argument("--docs", type=Path, default=None, help="copy the tables and pictures under this docs folder")
+    ap.add_argument("--redraw", type=Path, default=None, metavar="DOCS",
+                    help="run nothing: redraw the measures and e0 figures from the tables kept in DOCS/figure9/")
     args = ap.parse_args()
+    if args.redraw:
+        redraw_from_tables(args.redraw)
+        return
     if args.size:
         size_tables(args.size)
     if args.looseness:

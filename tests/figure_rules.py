@@ -27,6 +27,7 @@ def seen(fig):
     fig.draw_without_rendering()
     panels = [ax for ax in fig.axes if ax.get_visible() and not hasattr(ax, "_colorbar")]
     return {
+        "inches": tuple(float(v) for v in fig.get_size_inches()),
         "texts": texts(fig),
         "suptitle": fig.get_suptitle(),
         "supxlabel": fig.get_supxlabel(),

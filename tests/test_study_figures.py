@@ -5,8 +5,9 @@ docs/img and links the PDFs); no title over the figure and no caption in
 it (the caption is in ``plots/<study>.md``); every formula in mathtext, a
 study's parameters as the docs write them (``10 x 10``, ``$a$ = 3``); an x and a y
 label on every panel; a legend wherever a figure holds more than one
-series, one for all the panels of the measures and e0 figures, outside
-them.  Drawn on a tiny size study: 3 x 3 and 4 x 4 samples, a = 0 and 3,
+series, one for all the panels of a figure, outside them (the bands
+keyed as the lines are); at most a page's width (7.2 in), where the
+print sizes of the text are the style's.  Drawn on a tiny size study: 3 x 3 and 4 x 4 samples, a = 0 and 3,
 two or three seeds each.
 """
 
@@ -77,11 +78,8 @@ def test_every_panel_has_an_x_and_a_y_label(size_study):
 
 def test_a_legend_for_every_figure_of_more_than_one_series(size_study):
     _, seen = size_study
-    # the curves: a legend in each of the two panels, a group a line, named in the docs' symbols
-    curves = seen["size_curves"]
-    assert all(p["legend"] for p in curves["panels"]) and not curves["legends"]
-    # the measures and e0 figures: one legend for all their panels, above them (it crosses no dot)
-    for name in ("size_measures", "size_e0"):
+    # every figure: one legend for all its panels, above them (it crosses no dot and no curve)
+    for name in FIGURES:
         fig = seen[name]
         assert len(fig["legends"]) == 1 and not any(p["legend"] for p in fig["panels"]), name
         over = [i for i, p in enumerate(fig["panels"]) if fig["legends"][0].overlaps(p["extent"])]
@@ -89,4 +87,13 @@ def test_a_legend_for_every_figure_of_more_than_one_series(size_study):
     legend = seen["size_measures"]["legend_texts"]
     assert "median and its 95 % bootstrap interval (n seeds)" in legend
     assert legend[:2] == ["one run (a seed), $a$ = 0", "one run (a seed), $a$ = 3"], legend
-    assert seen["size_e0"]["legend_texts"] == ["3 x 3 (6 runs)", "4 x 4 (4 runs)"]
+    assert seen["size_e0"]["legend_texts"] == ["3 x 3 (n=6)", "4 x 4 (n=4)"]  # n as the curves' legend writes it
+    # the curves: a group a line over its band, and keys for what a line and a band are
+    assert {"median of the seeds", "5-95 % of the seeds"} <= set(seen["size_curves"]["legend_texts"])
+
+
+def test_a_figure_is_at_most_a_page_wide(size_study):
+    # the style's 8-point text is sized for a figure printed at most 7.2 in wide: a wider one prints it smaller
+    _, seen = size_study
+    wide = {name: fig["inches"] for name, fig in seen.items() if fig["inches"][0] > 7.2 + 1e-9}
+    assert not wide, f"figures wider than a page (7.2 in): {wide}"

@@ -1147,7 +1147,7 @@ def yield_curves(root: PathArg, members: Iterable[tuple[Task, Mapping[str, Any]]
 #: the studies' measures drawn against the study's axis, with their labels
 #: the measures of a study's figures, each with its axis label (every one a ratio or a count: none has a unit)
 STUDY_PANELS = (("early_y5", "early share from yield (5 %)"), ("early", "early share from the first fracture"),
-                ("flat_until", "share of the log-stress range with $e$ flat"), ("net_fall", "net fall of $e$"),
+                ("flat_until", "share of the log-$\\sigma$ range with $e$ flat"), ("net_fall", "net fall of $e$"),
                 ("fall_per_decade_y5", "fall of $e$ per decade of $\\sigma$ from yield"),
                 ("flow_net_share", "net solid area gained / solid area"),
                 ("centroid_drop_share", "fall of the solid's centroid / $H$"),
@@ -1248,51 +1248,107 @@ def plot_study(root: PathArg, name: str, tasks: Sequence[Task], rows: Sequence[R
         return _plot_study(Path(root), name, tasks, rows, runs, table, by, axis_label, correlations)
 
 
+def _study_color(i: int) -> str:
+    """The colour of a study's i-th group (tab10, as hex)."""
+    import matplotlib.colors
+    import matplotlib.pyplot as plt
+
+    return str(matplotlib.colors.to_hex(plt.get_cmap("tab10")(i % 10)))
+
+
 def _plot_study(root: Path, name: str, tasks: Sequence[Task], rows: Sequence[Row], runs: Sequence[Mapping[str, Any]],
                 table: Sequence[Mapping[str, Any]], by: str, axis_label: str,
                 correlations: Sequence[Mapping[str, Any]]) -> list[Path]:
-    import matplotlib.colors
-    import matplotlib.pyplot as plt
-    import numpy as np
-
     from triclast import plot
 
     captions: list[tuple[str, str]] = []
     grouped = groups(tasks, rows)
-    keys = list(grouped)
-    cmap = plt.get_cmap("tab10")
-
-    def colors(i: int) -> str:
-        return matplotlib.colors.to_hex(cmap(i))
     paths: list[Path] = []
 
-    def name_of(key: tuple[tuple[str, Value], ...]) -> str:
-        return study_label(key)
-
-    # curves from yield, one band per group
-    fig, axes = plot.subplots(1, 2, figsize=(12, 4.6), sharex=True)
-    for i, key in enumerate(keys):
-        for ax, reading in zip(axes, ("fixed", "whole")):
+    # curves from yield, one band per group; one legend over both panels (the same groups in each)
+    fig, axes = plot.subplots(1, 2, figsize=(7.2, 3.4), sharex=True, layout="constrained")
+    series: list[list[tuple[Any, Any]]] = [[], []]
+    for i, key in enumerate(grouped):
+        for j, (ax, reading) in enumerate(zip(axes, ("fixed", "whole"))):
             curves = yield_curves(root, grouped[key], reading)
+            before = len(ax.lines)
             if curves:
-                draw_band(curves, ax, color=colors(i % 10), label=name_of(key))
-    for ax, title in zip(axes, ("(a) the sub-sample (fixed window, R13)", "(b) the whole sample below its surface")):
+                draw_band(curves, ax, color=_study_color(i), label=study_label(key))
+            if len(ax.lines) > before:  # drawn: its line and its band are the axes' last
+                series[j].append((ax.collections[-1], ax.lines[-1]))
+    for ax, drawn, title in zip(axes, series, ("(a) the sub-sample (fixed window, R13)",
+                                               "(b) the whole sample below its surface")):
         ax.axhline(0, color="0.6", lw=0.5)
-        ax.set_xlabel(r"stress from yield $\sigma/\sigma_y$ ($\sigma_y$: 5 % of the initial triangles broken)")
+        ax.set_xlabel(r"stress from yield $\sigma/\sigma_y$ (log scale)")
         ax.set_ylabel(r"$e - e(\sigma_y)$")
         ax.set_title(title)
-        if ax.get_legend_handles_labels()[0]:
-            ax.legend(loc="best")
+        if drawn:  # a log axis (draw_band's): its ticks
             plot.log_ticks(ax)
+    shown = max(series, key=len)
+    if shown:
+        plot.band_legend(fig, [shown[k:k + 2] for k in range(0, len(shown), 2)])
     paths.append(_save(fig, root, f"{name}_curves",
-                       "The change of the void ratio from yield, $e - e(\\sigma_y)$, against $\\sigma/\\sigma_y$: the "
-                       "median (line) and 5-95 % (band) of the n seeds of each group. Each band is drawn where at least half "
-                       "of its seeds have not stopped (the stop rule is a triangle count).", captions))
-    # the measures against the study's axis: every run, the median and its 95 % interval
-    fig, axs = plot.subplots(2, 4, figsize=(16, 7.5), layout="constrained")
+                       "The change of the void ratio from yield, $e - e(\\sigma_y)$, against $\\sigma/\\sigma_y$ "
+                       "($\\sigma_y$: 5 % of the initial triangles broken): the median (line) and 5-95 % (band) of "
+                       "the n seeds of each group. Each band is drawn where at least half of its seeds have not "
+                       "stopped (the stop rule is a triangle count).", captions))
+    paths.append(_save(draw_study_measures(runs, table, by, axis_label), root, f"{name}_measures",
+                       "Every shape measure against the study's axis. Dots: the runs (one a seed); squares and bars: "
+                       "the median and its 95 % bootstrap interval over the n seeds. Dashed: early share 2/3 (the "
+                       "paper's 'steep, then level'); dotted: one decade of sizes (a power law needs it).", captions))
+    paths.append(_save(draw_study_e0(runs, correlations, by), root, f"{name}_e0",
+                       "Every run's loose void ratio $e_0$ against its curve's shape; Spearman's "
+                       "$\\rho$ over all the runs drawn.", captions))
+    _captions_page(root, name, f"Study {name}: figures and captions", captions)
+    return paths
+
+
+def draw_study_measures(runs: Sequence[Mapping[str, Any]], table: Sequence[Mapping[str, Any]], by: str,
+                        axis_label: str) -> matplotlib.figure.Figure:
+    """The measures figure of a size or looseness study: every shape measure against the study's axis.
+
+    One panel a measure (:data:`STUDY_PANELS`, four rows of two on a
+    page's width): every run as a dot, the median with its 95 % bootstrap
+    interval as a square with bars, one legend above the panels.  It needs
+    only the study's tables (``<study>_runs.csv`` and ``<study>.csv``, as
+    :func:`plot_study` has them, or read back with their numbers typed), so
+    a finished study's figure can be redrawn from its tables alone.  Draw
+    it inside :func:`triclast.plot.style` for the print sizes.
+
+    Parameters
+    ----------
+    runs : sequence of mapping
+        The runs' measures (``triclast.ensemble.study.analyse``): a value
+        per measure, None where a run has none.
+    table : sequence of mapping
+        The study's table (``triclast.ensemble.study.summarise``).
+    by : str
+        The column the study varies (``nx``, ``iterations``).
+    axis_label : str
+        Its axis label.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (not saved).
+
+    Examples
+    --------
+    >>> runs = [{"task": f"t{n}_{s}", "seed": s, "nx": n, "net_fall": 0.01 * n + 0.001 * s}
+    ...         for n in (10, 20) for s in range(3)]
+    >>> fig = draw_study_measures(runs, [], "nx", "sample size $n_x$")
+    >>> len(fig.axes), [t.get_text() for t in fig.legends[0].get_texts()][:1], fig.axes[0].get_xlabel()
+    (8, ['one run (a seed)'], 'sample size $n_x$')
+    >>> import matplotlib.pyplot as plt; plt.close(fig)
+    """
+    import numpy as np
+
+    from triclast import plot
+
+    fig, axs = plot.subplots(4, 2, figsize=(7.2, 8.6), layout="constrained")
     order = sorted({r[by] for r in runs if r.get(by) is not None})
-    others = sorted({tuple((k, v) for k, v in r.items() if k not in ("task", "seed", by, *_measure_names())) for r in runs},
-                    key=str)
+    skip = ("task", "seed", by, *_measure_names())
+    others = sorted({tuple((k, v) for k, v in r.items() if k not in skip) for r in runs}, key=str)
     rng = np.random.default_rng(0)  # the jitter of the dots only
     handles: dict[str, Any] = {}  # the legend's entries: the first artist drawn of each kind
     for ax, (m, lab) in zip(axs, STUDY_PANELS):
@@ -1300,18 +1356,18 @@ def _plot_study(root: Path, name: str, tasks: Sequence[Task], rows: Sequence[Row
             shift = (j - (len(others) - 1) / 2) * 0.12
             for k, v in enumerate(order):
                 vals = [float(r[m]) for r in runs if r.get(by) == v and r.get(m) is not None
-                        and tuple((a, b) for a, b in r.items() if a not in ("task", "seed", by, *_measure_names())) == other]
+                        and tuple((a, b) for a, b in r.items() if a not in skip) == other]
                 if not vals:
                     continue
                 dots, = ax.plot(k + shift + rng.uniform(-0.05, 0.05, len(vals)), vals, "o", ms=3, alpha=0.5,
-                                color=colors(j % 10))
+                                color=_study_color(j))
                 handles.setdefault(f"one run (a seed), {study_label(other)}" if len(others) > 1 else "one run (a seed)", dots)
                 cell = next((r for r in table if r.get(by) == v and r["measure"] == m and r.get("median") is not None
                              and all(r.get(a) == b for a, b in other)), None)
                 if cell:
                     bar = ax.errorbar([k + shift], [cell["median"]],
                                       yerr=[[cell["median"] - cell["ci_lo"]], [cell["ci_hi"] - cell["median"]]],
-                                      fmt="s", color="k", ms=5, capsize=3, lw=1.2)
+                                      fmt="s", color="k", ms=4, capsize=3, lw=1.0)
                     handles.setdefault("median and its 95 % bootstrap interval (n seeds)", bar)
                     ax.annotate(f"n={cell['n']}", (k + shift, cell["median"]), fontsize=6.5, xytext=(4, 2),
                                 textcoords="offset points")
@@ -1325,36 +1381,85 @@ def _plot_study(root: Path, name: str, tasks: Sequence[Task], rows: Sequence[Row
     # one legend for every panel, above them (it crosses no dot)
     if handles:
         runs_first = sorted(handles, key=lambda text: not text.startswith("one run"))  # the groups' dots, then the rest
-        fig.legend([handles[k] for k in runs_first], runs_first, loc="outside upper center", ncols=min(len(handles), 4),
+        fig.legend([handles[k] for k in runs_first], runs_first, loc="outside upper center", ncols=min(len(handles), 2),
                    frameon=False)
-    paths.append(_save(fig, root, f"{name}_measures",
-                       "Every shape measure against the study's axis. Dots: the runs (one a seed); squares and bars: "
-                       "the median and its 95 % bootstrap interval over the n seeds. Dashed: early share 2/3 (the "
-                       "paper's 'steep, then level'); dotted: one decade of sizes (a power law needs it).", captions))
-    # looseness: e0 against the shape measures, with Spearman's rho
-    fig, axs = plot.subplots(1, 3, figsize=(14, 4.6), layout="constrained")
+    return fig
+
+
+def _p_value(p: float | None) -> str:
+    """'$p = 0.46$', '$p = 6.6 \\times 10^{-16}$' (never Python's 6.6e-16), '$p = 0$': mathtext."""
+    if p is None:
+        return "$p$ undefined"
+    if p == 0 or p >= 1e-3:
+        return f"$p = {p:.2g}$"
+    k = math.floor(math.log10(p))
+    return f"$p = {p / 10 ** k:.1f} \\times 10^{{{k}}}$"
+
+
+def draw_study_e0(runs: Sequence[Mapping[str, Any]], correlations: Sequence[Mapping[str, Any]],
+                  by: str) -> matplotlib.figure.Figure:
+    """The e0 figure of a size or looseness study: every run's loose void ratio against three shape measures.
+
+    Three panels (the early share from yield, the net fall of $e$, the
+    share of the range with $e$ flat), the runs coloured by the study's
+    axis, Spearman's rho over all the runs above each panel, one legend
+    above them.  Like :func:`draw_study_measures` it needs only the
+    study's tables (runs and ``<study>_correlations.csv``).
+
+    Parameters
+    ----------
+    runs : sequence of mapping
+        The runs' measures, with ``e0``.
+    correlations : sequence of mapping
+        ``triclast.ensemble.study.rank_correlations`` (the rows of group ``all`` are shown).
+    by : str
+        The column the study varies.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (not saved).
+
+    Examples
+    --------
+    >>> runs = [{"task": f"t{n}_{s}", "seed": s, "nx": n, "e0": 0.2 + 0.01 * s, "net_fall": 0.01 * s}
+    ...         for n in (10, 20) for s in range(3)]
+    >>> fig = draw_study_e0(runs, [{"group": "all", "y": "net_fall", "rho": 1.0, "p": 0.0, "n": 6}], "nx")
+    >>> [t.get_text() for t in fig.legends[0].get_texts()]
+    ['10 x 10 (n=3)', '20 x 20 (n=3)']
+    >>> print(fig.axes[1].get_title())
+    Spearman $\\rho = 1.00$, $p = 0$
+    >>> _p_value(6.6e-16)
+    '$p = 6.6 \\\\times 10^{-16}$'
+    >>> import matplotlib.pyplot as plt; plt.close(fig)
+    """
+    from triclast import plot
+
+    order = sorted({r[by] for r in runs if r.get(by) is not None})
+    fig, axs = plot.subplots(1, 3, figsize=(7.2, 3.0), layout="constrained")
     rho = {c["y"]: c for c in correlations if c.get("group", "all") == "all"}
     for ax, m in zip(axs, ("early_y5", "net_fall", "flat_until")):
         for k, v in enumerate(order):
             pts = [(float(r["e0"]), float(r[m])) for r in runs if r.get(by) == v and r.get(m) is not None and r.get("e0") is not None]
             if pts:
-                ax.plot([p_[0] for p_ in pts], [p_[1] for p_ in pts], "o", ms=4, alpha=0.7, color=colors(k % 10),
-                        label=f"{study_label([(by, v)])} ({len(pts)} runs)")
+                ax.plot([p_[0] for p_ in pts], [p_[1] for p_ in pts], "o", ms=3, alpha=0.7, color=_study_color(k),
+                        label=f"{study_label([(by, v)])} (n={len(pts)})")
         c = rho.get(m)
-        ax.set_title(f"Spearman $\\rho$ = {c['rho']:.2f} ($p$ = {c['p']:.2g}, n = {c['n']})" if c and c["rho"] is not None
-                     else "")
-        ax.set_xlabel(r"$e_0$ of the sub-sample (the loose sample)")
+        # n is the legend's (the runs of every group), the test Spearman's (the caption's)
+        # in maths, so that a negative rho gets a minus sign, not a hyphen
+        ax.set_title(f"Spearman $\\rho = {c['rho']:.2f}$, {_p_value(c['p'])}" if c and c["rho"] is not None else "")
+        ax.set_xlabel(r"$e_0$ (the loose sub-sample)")
         ax.set_ylabel(dict(STUDY_PANELS).get(m, m))
         if not ax.get_legend_handles_labels()[0]:  # no run has this measure (none compressed far enough): say so
             ax.text(0.5, 0.5, "no run has this measure", transform=ax.transAxes, ha="center", va="center")
     # one legend, above the panels (the groups are the same in each)
     drawn = next((ax.get_legend_handles_labels() for ax in axs if ax.get_legend_handles_labels()[0]), None)
     if drawn:
-        fig.legend(*drawn, loc="outside upper center", ncols=len(drawn[0]), frameon=False)
-    paths.append(_save(fig, root, f"{name}_e0", "Every run's loose void ratio $e_0$ against its curve's shape; Spearman's "
-                                                "$\\rho$ over all the runs drawn.", captions))
-    _captions_page(root, name, f"Study {name}: figures and captions", captions)
-    return paths
+        # one row while it fits the page's width (about 90 characters at the legend's size), else two
+        wide = sum(len(t) for t in drawn[1]) > 90
+        fig.legend(*drawn, loc="outside upper center", ncols=-(-len(drawn[0]) // 2) if wide else len(drawn[0]),
+                   frameon=False)
+    return fig
 
 
 def _measure_names() -> tuple[str, ...]:
