@@ -2,7 +2,7 @@
 
 The float filter decides a fall's distance by the exact kernel's own loop
 (``first_contact_of``) on float64 supports, trusted only where the state's
-bit bounds (or, failing them, the pair's own) certify that float64 does
+bit bounds (or, failing them, the sweep's own, else the pair's own) certify that float64 does
 that arithmetic exactly; every other pair goes to the exact sweep, counted.
 Each mutant here is one textual change to a copy of the package that
 breaks one piece of that certificate: the span and range bounds and their
@@ -53,8 +53,8 @@ TESTS = ["tests/test_shapely_contacts.py", "tests/test_shapely_kernel.py", "test
 #: the tests written against this run's survivors (their own stage, last: a kill there is one nothing before made)
 SWEEPS = ["tests/test_shapely_sweeps.py"]
 # why some mutants change nothing a run can observe (answers, fallback counts, decision counts)
-_PAIRS_WITHIN = ("when the state's bounds refuse a sweep, _split certifies each pair on its own profile, which lies"
-                 " within the state's bounds (the pair's integers are the state's, its image's carry is the +1 the"
+_PAIRS_WITHIN = ("when the state's (or the sweep's) bounds refuse a sweep, _split certifies each pair on its own"
+                 " profile, which lies within those bounds (the pair's integers are the state's, its image's carry is the +1 the"
                  " bounds add): a sweep of span exactly 50 gets every pair certified there, so the same answers and"
                  " counts, only slower")
 _LOWEST_AT_MOST_S = ("implied by the span guard: every model triangle has two coordinates an axis extent 2**-j <= 1"
@@ -105,7 +105,9 @@ MUTANTS: list[Mutant] = [Mutant(*m) for m in [
      "if self.epoch != state.epoch:", "if self.epoch < 0:", None),
     # --- the fallback trigger (first_contact) and the per-pair certificate (_split)
     ("filter-no-fallback", "every sweep trusted in float, certified or not",
-     "        if store.ok:", "        if True:", None),
+     "        if store.ok or (self.certify and store.certifies(me, floats)):", "        if True:", None),
+    ("filter-sweep-bounds-trusted", "a sweep the state's bounds refuse trusted whole without its own certificate",
+     "if store.ok or (self.certify and store.certifies(me, floats)):", "if store.ok or self.certify:", None),
     ("split-trusts-uncertified", "uncertified pairs swept in float too (beside their exact answer)",
      "[f for f, ok in zip(floats, sure) if ok]", "floats", None),
     ("split-span-looser", "the pair's 50-bit span one bit looser",
@@ -127,8 +129,32 @@ MUTANTS: list[Mutant] = [Mutant(*m) for m in [
      "for v in (c[0] + ox, c[1], c[2] + ox, c[3], c[4] + ox, c[5]))", "for v in c)", None),
     ("split-fallback-no-shift", "the exact fallback of a pair across the seam drops the image shift",
      "lo = enter2(t.s, b.s, ox, d)", "lo = enter2(t.s, b.s, 0, d)", None),
-    ("profile-unshifted", "a candidate's bit profile taken without its image shift",
-     "p = _profile(c if not ox else (c[0] + ox, c[1], c[2] + ox, c[3], c[4] + ox, c[5]))", "p = _profile(c)", None),
+    ("split-profile-unshifted", "a candidate's bit profile taken without its image shift",
+     "                gz, gl = _profile((c[0] + ox, c[1], c[2] + ox, c[3], c[4] + ox, c[5]))",
+     "                gz, gl = f.tz, f.bl", None),
+    # --- the sweep's own bounds (_Floats.certifies), asked when the state's refuse
+    ("sweep-bounds-no-carry", "the carry bit of c + ox dropped from a sweep's own bounds",
+     "longest = 1 + max(self.sbl, longest)", "longest = max(self.sbl, longest)", None),
+    ("sweep-bounds-shifts-ignored", "the image shifts left out of a sweep's own bounds",
+     "            if oxf:\n                shifted = True", "            pass", None),
+    ("sweep-bounds-shift-lowbit-ignored", "the shifts' lowest bit left out of a sweep's own bounds",
+     "lowest = min(self.stz, lowest)", "lowest = lowest",
+     "as store-shift-lowbit-ignored: an image shift's lowest set bit is at least S, and a sweep's lowest bit is at"
+     " most S already (each triangle's is)"),
+    ("sweep-bounds-candidates-lowbit-ignored", "a sweep's lowest bit taken from the faller alone",
+     "            if f.tz < lowest:\n                lowest = f.tz", "            pass", None),
+    ("sweep-bounds-candidates-length-ignored", "a sweep's largest magnitude taken from the faller alone",
+     "            if f.bl > longest:\n                longest = f.bl", "            pass", None),
+    ("sweep-bounds-faller-ignored", "a sweep's bounds without the faller's own bits",
+     "lowest, longest = me.tz, me.bl", "lowest, longest = 1 << 30, 0", None),
+    ("sweep-bounds-span-looser", "a sweep's own 50-bit span one bit looser",
+     "return longest - lowest <= SPAN_BITS and", "return longest - lowest <= SPAN_BITS + 1 and", None),
+    ("sweep-bounds-range-fine-looser", "a sweep's own 500-bit range guard on the finest unit one bit looser",
+     "fine <= RANGE_BITS and large", "fine <= RANGE_BITS + 1 and large", None),
+    ("sweep-bounds-range-large-looser", "a sweep's own 500-bit range guard on the largest magnitude one bit looser",
+     "and large <= RANGE_BITS", "and large <= RANGE_BITS + 1", _LOWEST_AT_MOST_S),
+    ("sweep-bounds-span-strict", "a sweep's own span compared with <",
+     "return longest - lowest <= SPAN_BITS and", "return longest - lowest < SPAN_BITS and", _PAIRS_WITHIN),
     # --- the candidates' float view
     ("filter-shift-dropped", "the float sweep's candidates without their image shift (a fresh query)",
      "self.floats = [(sups[b.id], ox and shifts[ox]) for b, ox in pairs if b is not t]",
@@ -156,8 +182,11 @@ MUTANTS: list[Mutant] = [Mutant(*m) for m in [
      TIE, "        for lo, cid, _ in exact:\n            if best is None or lo < best or (lo == best and cid > bid):", None),
     # --- the contacts at a drop (contacts_at)
     ("at-no-fallback", "contacts at a drop: uncertified pairs never handed to the exact sweep",
-     "            if not store.ok:\n                sure, exact = self._split(state, t, d, cands)",
-     "            if False:\n                sure, exact = self._split(state, t, d, cands)", None),
+     "            if not store.ok and not store.certifies(me, cands.floats):\n"
+     "                sure, exact = self._split(state, t, d, cands, store)",
+     "            if False:\n                sure, exact = self._split(state, t, d, cands, store)", None),
+    ("at-sweep-bounds-trusted", "contacts at a drop: a sweep the state's bounds refuse trusted without its own certificate",
+     "if not store.ok and not store.certifies(me, cands.floats):", "if not store.ok and False:", None),
     ("at-exact-dropped", "contacts at a drop: the exact fallbacks' contacts dropped",
      "out = [(cid, ox) for _, cid, ox in exact if _ == drop2]", "out = []", None),
     ("at-uncertified-trusted", "contacts at a drop: float answers of uncertified pairs kept",

@@ -387,10 +387,10 @@ class _Floats:
             if oxf:
                 shifted = True
         if shifted:
-            lowest = min(lowest, self.stz)
-            longest = max(longest, self.sbl) + 1  # |c + ox| < 2 max(|c|, |ox|)
-        scale = self.scale
-        return longest - lowest <= SPAN_BITS and scale - lowest <= RANGE_BITS and longest - scale <= RANGE_BITS
+            lowest = min(self.stz, lowest)
+            longest = 1 + max(self.sbl, longest)  # the carry of c + ox, as in _certify
+        fine, large = self.scale - lowest, longest - self.scale
+        return longest - lowest <= SPAN_BITS and fine <= RANGE_BITS and large <= RANGE_BITS
 
     def _certify(self) -> None:
         lowest, longest, scale = self.tz, self.bl, self.scale
@@ -1177,8 +1177,8 @@ class ShapelyKernel(Kernel):
                 gz, gl = _profile((c[0] + ox, c[1], c[2] + ox, c[3], c[4] + ox, c[5]))
             else:
                 gz, gl = f.tz, f.bl
-            g = tz if tz < gz else gz
-            top = bl if bl > gl else gl
+            g = min(tz, gz)
+            top = max(bl, gl)
             ok = top - g <= SPAN_BITS and scale - g <= RANGE_BITS and top - scale <= RANGE_BITS
             sure.append(ok)
             if ok:
