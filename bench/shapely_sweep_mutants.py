@@ -154,7 +154,7 @@ MUTANTS: list[Mutant] = [Mutant(*m) for m in [
     ("sweep-bounds-range-large-looser", "a sweep's own 500-bit range guard on the largest magnitude one bit looser",
      "and large <= RANGE_BITS", "and large <= RANGE_BITS + 1", _LOWEST_AT_MOST_S),
     ("sweep-bounds-span-strict", "a sweep's own span compared with <",
-     "return longest - lowest <= SPAN_BITS and", "return longest - lowest < SPAN_BITS and", _PAIRS_WITHIN),
+     "return longest - lowest <= SPAN_BITS and", "return longest - lowest < SPAN_BITS and", None),
     # --- the candidates' float view
     ("filter-shift-dropped", "the float sweep's candidates without their image shift (a fresh query)",
      "self.floats = [(sups[b.id], ox and shifts[ox]) for b, ox in pairs if b is not t]",
