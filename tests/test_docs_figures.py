@@ -16,11 +16,7 @@ from PIL import Image
 DOCS = Path(__file__).resolve().parents[1] / "docs"
 
 #: pictures the pages show that are not yet in the house style, and why (each a debt, not a licence)
-NOT_YET = {
-    "accuracy.png": "bench/accuracy.py draws it as a PDF beside a 300 dpi PNG since the docs round of 2026-12-24, but the "
-                    "2026-12-15 study (1838 s) left no results.json to redraw from; its next --docs run replaces it",
-    "accuracy_growth.png": "the same study as accuracy.png",
-}
+NOT_YET: dict[str, str] = {}  # none left since the accuracy study of 2026-12-24 (docs/accuracy/results.json)
 
 
 def shown():
