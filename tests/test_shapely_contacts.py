@@ -274,3 +274,42 @@ def test_an_entry_off_the_grid_is_never_trusted_when_certified():
     assert k.fallbacks[SWEEP_GRID] == 1
     assert k._grid(st, 2.0 ** -st.scale) == 1 and k.fallbacks[SWEEP_GRID] == 1  # on the grid: taken as it is
     assert ShapelyKernel(certify=False)._grid(st, 3 * 2.0 ** -(st.scale + 2)) == 1  # uncertified: the nearest point
+
+
+# ------------------------------------------------------------------------------ the two paths of contacts="pass"
+def _compressed_sample():
+    """A 6 x 6 loose sample crushed for a few passes: fragments of several generations, pairs across the seam."""
+    sim = mode_simulation("exact", nx=6, ny=6, seed=3, fracture=dict(m=3, a=3))
+    sim.initialise(8)
+    sim.compress(4)
+    return sim.state
+
+
+def _deep_pair_state():
+    """Fragments of leg 2**-600 at the seam: integers far beyond int64, decisions beyond float64."""
+    u = F(1, 2**600)
+    x = u + u / 4
+    return build_hand_made(8, 2, [((0, 0), (u, 0), (0, u)), ((x, x), (x - u, x), (x, x - u)),
+                                  ((8 - u / 8, 0), (8 - u / 8, u), (8 - u / 8 - u, 0))])
+
+
+@pytest.mark.parametrize("make", [_compressed_sample, _deep_pair_state])
+def test_r15_the_one_query_and_the_r_tree_paths_ask_the_same_pairs(make):
+    # contacts="pass" asks one STRtree query for a large share of the state and the R-tree triangle by triangle
+    # for a few; both must decide exactly the pairs the protocol's loop (contacts="triangle") decides: the same
+    # contacts, the same number of decisions, the same fallbacks (a float hit the exact boxes do not confirm,
+    # a missed shift or a pair asked from both sides would show here)
+    base = make()
+    n = len(base.tris)
+    ids = sorted(base.tris)
+    for tids in (ids, ids[:: max(1, n // 2)][:2], ids[-1:]):
+        got = {}
+        for way in WAYS:
+            k = ShapelyKernel(contacts=way)
+            st = base.copy(kernel=k)
+            found = sorted((tid, sorted(bs)) for tid, bs in k.contacts_of(st, tids, F(1, 2) if make is _deep_pair_state else EPS))
+            got[way] = (found, dict(k.decisions), dict(k.fallbacks))
+        want = sorted((tid, sorted(bs)) for tid, bs in EXACT.contacts_of(base, tids, F(1, 2) if make is _deep_pair_state else EPS))
+        assert got["pass"] == got["triangle"], (len(tids), n)
+        assert got["pass"][0] == want
+        assert got["pass"][1]["contact"] > 0

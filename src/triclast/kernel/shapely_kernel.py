@@ -40,7 +40,9 @@ Contacts (R15)
     triangle (:meth:`ShapelyKernel.touching`, vectorised over its R-tree
     candidates) or for a whole update at once
     (:meth:`ShapelyKernel.contacts_of`: the R-tree's candidates of every
-    triangle the update recomputes, then one vectorised distance call).
+    triangle the update recomputes, found triangle by triangle for a few and
+    by one ``STRtree`` query for a sixteenth of the state or more, then one
+    vectorised distance call).
 
 Certification
 -------------
@@ -181,6 +183,9 @@ _II = "T********"
 _CHUNK = 4
 _INF = math.inf
 _SQRT_HALF = math.sqrt(0.5)
+#: contacts_of asks one STRtree query when len(tids) * _WHOLE_SET >= the state's triangles, the R-tree per triangle
+#: otherwise (40x40 loose sample, 2880 triangles: 180 of them cost 24 ms one way and 29 the other, 90 cost 13 and 12)
+_WHOLE_SET = 16
 
 
 class _OffGrid(Exception):
@@ -1507,7 +1512,10 @@ class ShapelyKernel(Kernel):
 
         ``contacts="pass"``: the R-tree's candidates of every triangle (boxes
         grown by :meth:`reach`), decided in one vectorised call; a pair of two
-        triangles of *tids* is listed once, from the first of them.
+        triangles of *tids* is listed once, from the first of them.  For a
+        sixteenth of the state or more the same pairs come from one
+        ``STRtree`` query (the per-triangle queries would cost more than the
+        rest of the count); the order of the ids may differ, not the pairs.
         ``contacts="triangle"``: the protocol's loop over :meth:`touching`.
 
         Parameters
@@ -1530,13 +1538,17 @@ class ShapelyKernel(Kernel):
         >>> from triclast.kernel.exact import EXACT
         >>> from triclast.state import State
         >>> k = ShapelyKernel(); st = State.solid(3, 1, kernel=k)
-        >>> k.contacts_of(st, [0, 1], EPS) == EXACT.contacts_of(st, [0, 1], EPS)
-        True
+        >>> [(tid, sorted(ids)) for tid, ids in k.contacts_of(st, [0, 1], EPS)]
+        [(0, [1, 2, 3, 4]), (1, [3, 4, 5])]
+        >>> [(tid, sorted(ids)) for tid, ids in EXACT.contacts_of(st, [0, 1], EPS)]
+        [(0, [1, 2, 3, 4]), (1, [3, 4, 5])]
         """
         if self.contacts == "triangle":
             return super().contacts_of(state, tids, eps)
         if not tids:
             return []
+        if len(tids) * _WHOLE_SET >= len(state.tris):
+            return self._contacts_of_set(state, tids, eps)
         # the protocol's candidates (the state's R-tree, each box grown by reach), decided in one vectorised call
         tris = state.tris
         cache = self._cache(state)
@@ -1568,6 +1580,78 @@ class ShapelyKernel(Kernel):
         for (a, b), yes in zip(tp, got):
             if yes:
                 found.setdefault(a.id, []).append(b.id)
+        return [(tid, found.get(tid, [])) for tid in tids]
+
+    def _contacts_of_set(self, state: State, tids: Sequence[int], eps: Fraction) -> Contacts:
+        """:meth:`contacts_of` for a large share of the state: the same pairs, found by one ``STRtree`` query.
+
+        The per-triangle R-tree queries cost more in Python than the rest of
+        the count; one query of every grown box against a tree of every
+        triangle's float polygon finds a superset of the pairs (float
+        rounding is monotone, so a closed box that meets another exactly
+        still meets it in floats), and each hit is then tested exactly, as
+        the R-tree query does: the pairs, their decisions and their counts are
+        the R-tree path's own.
+        """
+        tris = state.tris
+        cache = self._cache(state)
+        allt = list(tris.values())
+        prim = self._images(cache, state, [(b, 0) for b in allt])
+        self._polygons(prim)
+        tree = shapely.STRtree(_geoms(prim))
+        wsc = state.Wsc
+        lo = min(b.s[0] for b in allt)
+        hi = max(b.s[1] for b in allt)
+        order = {tid: k for k, tid in enumerate(tids)}
+        qa: list[Tri] = []
+        qbox: list[tuple[int, int, int, int]] = []
+        qox: list[int] = []
+        reach: dict[int, int] = {}
+        for tid in tids:
+            a = tris[tid]
+            s = a.s
+            g = reach.get(a.r)
+            if g is None:
+                g = reach[a.r] = EXACT.reach(state, a.r, eps)
+            x0, y0, x1, y1 = s[0] - g, s[2] - g, s[1] + g, s[3] + g
+            # the shifts ox = j W whose image of some stored box can meet [x0, x1] (exact integer bounds)
+            for j in range(-((hi - x0) // wsc), (x1 - lo) // wsc + 1):
+                ox = j * wsc
+                qa.append(a)
+                qbox.append((x0 - ox, y0, x1 - ox, y1))
+                qox.append(ox)
+        fb = np.array([_floats_of(q, state.scale) for q in qbox], dtype=np.float64).reshape(len(qbox), 4)
+        qi, ti = tree.query(shapely.box(fb[:, 0], fb[:, 1], fb[:, 2], fb[:, 3]))
+        # the R-tree path's pairs among the hits: not a itself, not a pair decided from its first triangle,
+        # and the exact closed boxes meet (int64 when the state's integers fit, Python integers otherwise)
+        pos = {b.id: k for k, b in enumerate(allt)}
+        late = len(tids)
+        a_pos = np.array([pos[t.id] for t in qa], dtype=np.int64)
+        a_ord = np.array([order[t.id] for t in qa], dtype=np.int64)
+        b_ord = np.array([order.get(t.id, late) for t in allt], dtype=np.int64)
+        sb = [t.s[:4] for t in allt]
+        try:
+            S, Q = np.array(sb, dtype=np.int64), np.array(qbox, dtype=np.int64)
+        except OverflowError:
+            S, Q = np.array(sb, dtype=object), np.array(qbox, dtype=object)
+        S, Q = S.reshape(len(sb), 4), Q.reshape(len(qbox), 4)
+        Sb, Qa = S[ti], Q[qi]
+        keep = ((a_pos[qi] != ti) & (b_ord[ti] >= a_ord[qi]) & (Sb[:, 0] <= Qa[:, 2]) & (Sb[:, 1] >= Qa[:, 0])
+                & (Sb[:, 2] <= Qa[:, 3]) & (Sb[:, 3] >= Qa[:, 1]))
+        qk, tk = qi[keep], ti[keep]
+        gen = np.array([t.r for t in allt], dtype=np.int64)
+        left = [prim[i] for i in a_pos[qk].tolist()]
+        oxs = [qox[q] for q in qk.tolist()]
+        owner = [qa[q] for q in qk.tolist()]
+        tkl = tk.tolist()
+        others = [allt[i] for i in tkl]
+        right = [self._image(cache, state, t, ox) if ox else prim[i] for t, i, ox in zip(others, tkl, oxs)]
+        tp = list(zip(owner, others))
+        got = self._decide(state, eps, left, right, gen[a_pos[qk]], gen[tk], oxs, tp)
+        found: dict[int, list[int]] = {}
+        for k in np.flatnonzero(got).tolist():
+            a, b = tp[k]
+            found.setdefault(a.id, []).append(b.id)
         return [(tid, found.get(tid, [])) for tid in tids]
 
     # ------------------------------------------------------------------ loads
