@@ -53,14 +53,30 @@ def _contacts(tris, eps, width=8, height=2, kernel=None):
     return sorted(k.contacts_of(st, sorted(st.tris), eps)), k
 
 
+def _padding(width):
+    """At least 64 triangles of whole unit squares from y = 10 up, far from any case: a state that large takes
+    contacts="pass"'s one-query path (a few triangles take its R-tree path)."""
+    rows = -(-32 // width)
+    return [t for j in range(10, 10 + rows) for i in range(width)
+            for t in (((i, j), (i + 1, j), (i, j + 1)), ((i + 1, j + 1), (i, j + 1), (i + 1, j)))]
+
+
 def _agree(tris, eps, width=8, height=2):
-    """The exact kernel's contacts, checked equal to both Shapely ways; returns them and the pass kernel's fallbacks."""
+    """The exact kernel's contacts, checked equal to both Shapely ways, each case alone and beside the padding
+    (both paths of contacts="pass"); returns them and the pass kernel's fallbacks (the padding adds none)."""
     want, _ = _contacts(tris, eps, width, height)
     seen = {}
     for way in WAYS:
         got, k = _contacts(tris, eps, width, height, ShapelyKernel(contacts=way))
         assert got == want, f"contacts={way!r}: {got} against the exact {want}"
         seen[way] = k
+    n = len(tris)
+    padded = tris + _padding(width)
+    for way in WAYS:
+        got, k = _contacts(padded, eps, width, height, ShapelyKernel(contacts=way))
+        mine = [(tid, sorted(b for b in bs if b < n)) for tid, bs in got if tid < n]
+        assert mine == [(tid, sorted(bs)) for tid, bs in want], f"contacts={way!r} beside the padding: {mine}"
+        assert k.fallbacks == seen["pass"].fallbacks, (way, k.fallbacks)
     return want, seen["pass"].fallbacks
 
 
@@ -122,6 +138,17 @@ def test_r15_the_reach_is_each_triangles_own_not_the_finest_generations():
     tris = [_unit_right(F(1)), _leg_left(1 + F(1, 16), F(1)), _leg_left(F(5), F(1, 8))]
     found, _ = _agree(tris, F(1, 8))
     assert _pair(found) and dict(found)[2] == []
+
+
+def test_r15_a_box_beyond_the_reach_by_less_than_float64_resolves_is_no_candidate():
+    # two unit triangles 1/8 + 2**-60 apart, eps 1/8: the reach is exactly 1/8, so their grown boxes do not meet,
+    # but in float64 1 + 1/8 + 2**-60 is 1 + 1/8 and the float boxes do: neither path may ask about the pair
+    # (asked, its distance at the tolerance would be handed to the exact test and counted)
+    gap = F(1, 8) + F(1, 2**60)
+    st = build_hand_made(8, 2, [_unit_right(F(1)), _leg_left(1 + gap, F(1))])
+    assert F(EXACT.reach(st, 0, F(1, 8)), st.one) == F(1, 8) and float(1 + gap) == 1.125
+    found, fallbacks = _agree([_unit_right(F(1)), _leg_left(1 + gap, F(1))], F(1, 8))
+    assert not _pair(found) and sum(fallbacks.values()) == 0
 
 
 # ------------------------------------------------------------------------------ the tolerance

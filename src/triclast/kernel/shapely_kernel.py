@@ -41,7 +41,7 @@ Contacts (R15)
     candidates) or for a whole update at once
     (:meth:`ShapelyKernel.contacts_of`: the R-tree's candidates of every
     triangle the update recomputes, found triangle by triangle for a few and
-    by one ``STRtree`` query for a sixteenth of the state or more, then one
+    by one ``STRtree`` query for 64 or more and a sixteenth of the state, then one
     vectorised distance call).
 
 Certification
@@ -183,9 +183,11 @@ _II = "T********"
 _CHUNK = 4
 _INF = math.inf
 _SQRT_HALF = math.sqrt(0.5)
-#: contacts_of asks one STRtree query when len(tids) * _WHOLE_SET >= the state's triangles, the R-tree per triangle
-#: otherwise (40x40 loose sample, 2880 triangles: 180 of them cost 24 ms one way and 29 the other, 90 cost 13 and 12)
+#: contacts_of asks one STRtree query for _SET_MIN triangles or more when len(tids) * _WHOLE_SET >= the state's
+#: triangles, the R-tree per triangle otherwise (40x40 loose sample, 2880 triangles: 180 of them cost 24 ms one way
+#: and 29 the other, 90 cost 13 and 12, 45 cost 8 and 6)
 _WHOLE_SET = 16
+_SET_MIN = 64
 
 
 class _OffGrid(Exception):
@@ -1512,8 +1514,8 @@ class ShapelyKernel(Kernel):
 
         ``contacts="pass"``: the R-tree's candidates of every triangle (boxes
         grown by :meth:`reach`), decided in one vectorised call; a pair of two
-        triangles of *tids* is listed once, from the first of them.  For a
-        sixteenth of the state or more the same pairs come from one
+        triangles of *tids* is listed once, from the first of them.  For 64
+        triangles or more and a sixteenth of the state the same pairs come from one
         ``STRtree`` query (the per-triangle queries would cost more than the
         rest of the count); the order of the ids may differ, not the pairs.
         ``contacts="triangle"``: the protocol's loop over :meth:`touching`.
@@ -1547,7 +1549,7 @@ class ShapelyKernel(Kernel):
             return super().contacts_of(state, tids, eps)
         if not tids:
             return []
-        if len(tids) * _WHOLE_SET >= len(state.tris):
+        if len(tids) >= _SET_MIN and len(tids) * _WHOLE_SET >= len(state.tris):
             return self._contacts_of_set(state, tids, eps)
         # the protocol's candidates (the state's R-tree, each box grown by reach), decided in one vectorised call
         tris = state.tris
