@@ -13,7 +13,8 @@ equivalent.  :func:`run` prints one line per mutant and the totals, and
 returns 1 if any mutant not marked equivalent survived or was stale, 2 if
 the unmutated copy fails a stage, else 0.
 
-Used by bench/shapely_contact_mutants.py, bench/shapely_sweep_mutants.py, bench/area_mutants.py, bench/dyadic_mutants.py,
+Used by bench/shapely_contact_mutants.py, bench/shapely_sweep_mutants.py, bench/shapely_shared_mutants.py,
+bench/area_mutants.py, bench/dyadic_mutants.py,
 bench/shapely_geos_sweep_mutants.py and bench/load_path_mutants.py.
 """
 
