@@ -80,7 +80,7 @@ _settings.load_profile(_os.environ.get("HYPOTHESIS_PROFILE", "ci"))
 QUICK = (
     "test_r01_r05_geometry.py", "test_r06_r07_maxfall.py", "test_r07_sweep_over_candidates.py",
     "test_r08_r11_rule_and_settling.py",
-    "test_r12_initialisation.py", "test_r13_r14_measures_and_stream.py", "test_r13_subsample_flow.py",
+    "test_r12_initialisation.py", "test_r13_r14_measures_and_stream.py", "test_r13_subsample_flow.py", "test_r13_exact_areas.py",
     "test_r15_coordination.py", "test_r16_weibull.py", "test_r17_passes.py", "test_r17_r18_compression_invariants.py",
     "test_r18_ramp.py", "test_r19_implicit.py", "test_r13_settlement.py", "test_r21_r27_load_paths.py",
     "test_r21_fair_share_suite_unchanged.py",

@@ -383,3 +383,34 @@ def test_a_stopped_painter_runs_matplotlib_s_clean_up_and_leaves_no_lock_file(tm
     else:
         assert not lock.exists(), "the painter was killed inside matplotlib's lock"
         assert seen["took"] < 0.5  # stopped at once, not killed after the grace
+
+
+_STOPPED_AT_ONCE = r"""
+import os, signal, sys
+import triclast.sample_pictures as sp
+
+
+def raising(signum, frame):  # what a run's handler does (triclast.interrupts): the child inherits it at the fork
+    raise KeyboardInterrupt(signal.Signals(signum).name)
+
+
+signal.signal(signal.SIGTERM, raising)
+me = os.getpid()
+for _ in range(int(sys.argv[1])):
+    painter = sp.Painter(None, ["png"])
+    painter.__enter__()
+    painter.stop()  # at once, as a refused option does: the SIGTERM reaches a child that has only just forked
+    if os.getpid() != me:
+        print("escaped", flush=True)  # a child back in the caller's code, past its own os._exit
+        os._exit(3)
+print("done", flush=True)
+"""
+
+
+def test_a_painter_stopped_as_it_forks_never_runs_the_callers_code():
+    # SIGINT and SIGTERM are held across the fork until the child has its own handlers: a SIGTERM landing before
+    # them ran the caller's handler in the child, whose KeyboardInterrupt took the child back into the caller's
+    # code (under pytest-xdist, a copy of the worker that ran on; for a user, a second "triclast: interrupted")
+    r = subprocess.run([sys.executable, "-c", _STOPPED_AT_ONCE, "200"], capture_output=True, text=True, env=_env(),
+                       timeout=60)  # about 1 s; the escaped children of the unheld fork ran on past any timeout
+    assert r.returncode == 0 and r.stdout.split() == ["done"], (r.stdout, r.stderr[-2000:])

@@ -37,7 +37,7 @@ import pickle
 import signal
 import struct
 import time
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from pathlib import Path
 from types import TracebackType
 from typing import TYPE_CHECKING, Literal, cast
@@ -324,6 +324,9 @@ _SHARED = ("numpy", "triclast.state")
 #: what drawing the pictures imports beside: the painter imports it first, while the run imports the engine
 _DRAWING = ("matplotlib.figure", "matplotlib.backends.backend_agg", "matplotlib.collections", "triclast.plot")
 
+#: the signals held across the painter's fork, until the child has its own handlers
+_HELD = {signal.SIGINT, signal.SIGTERM}
+
 #: seconds a painter asked to stop (SIGTERM) is given before it is killed (SIGKILL)
 STOP_GRACE = 2.0
 
@@ -497,9 +500,14 @@ class Painter:
             importlib.import_module(module)
         to_child_r, to_child_w = os.pipe()
         from_child_r, from_child_w = os.pipe()
+        # SIGINT and SIGTERM held across the fork: the child starts with the caller's handlers (a run's raise
+        # KeyboardInterrupt), and one landing before the child has its own would take the child back into the
+        # caller's code; held, it waits until the child's handlers are in place (_child lets it through)
+        mask = signal.pthread_sigmask(signal.SIG_BLOCK, _HELD)
         try:
             pid = os.fork()
         except OSError:
+            signal.pthread_sigmask(signal.SIG_SETMASK, mask)
             # no process to be had (a limit on processes, memory): the pictures are drawn here at the end
             for fd in (to_child_r, to_child_w, from_child_r, from_child_w):
                 os.close(fd)
@@ -509,9 +517,10 @@ class Painter:
             try:
                 os.close(to_child_w)
                 os.close(from_child_r)
-                self._child(to_child_r, from_child_w)
+                self._child(to_child_r, from_child_w, mask)
             finally:
                 os._exit(1)  # never back into the caller's code: that is the parent's
+        signal.pthread_sigmask(signal.SIG_SETMASK, mask)  # a signal held meanwhile reaches the caller now
         os.close(to_child_r)
         os.close(from_child_w)
         self.pid, self._to_child, self._from_child = pid, to_child_w, from_child_r
@@ -562,13 +571,14 @@ class Painter:
         sheet.again(LOOSE_TITLE)
         return first, sheet
 
-    def _child(self, inbox: int, outbox: int) -> None:  # pragma: no cover - runs in the forked child
+    def _child(self, inbox: int, outbox: int, mask: Iterable[int]) -> None:  # pragma: no cover - runs in the forked child
         try:
             # Ctrl-C reaches the whole foreground process group: the parent decides what it stops, and ends this
             # process itself with SIGTERM, which raises here: matplotlib's own clean-up runs on the way out (the
             # lock file beside the font cache it writes on a machine's first import, which a SIGKILL would leave)
             signal.signal(signal.SIGINT, signal.SIG_IGN)
             signal.signal(signal.SIGTERM, _stop_painting)
+            signal.pthread_sigmask(signal.SIG_SETMASK, mask)  # held since the fork (_start): a SIGTERM lands here
             # the imports first: they run while the parent imports the engine and validates the options
             for module in _DRAWING:
                 importlib.import_module(module)
