@@ -19,7 +19,8 @@ every other file.
 
 The painter's run loop (the child's side)::
 
-    ignore SIGINT (Ctrl-C reaches the whole process group: the parent decides)
+    ignore SIGINT (Ctrl-C reaches the whole process group: the parent decides), stop on SIGTERM
+        (both held from the fork until these handlers are set: the caller's must never run here)
     import matplotlib and the picture code
     read the solid array from the parent (end of file: the run ended before it; exit)
     draw figure 1 of it, every format, into memory
