@@ -77,6 +77,14 @@ class Sandbox:
         """A Python child run in the copy."""
         return subprocess.run([sys.executable, *args], env=self.env, capture_output=True, text=True, cwd=self.root)
 
+    def golden_agrees(self, script: str, *extra: str) -> bool:
+        """The golden stage: *script* run in the copy as ``--golden-child OUT [EXTRA]`` (its child calls
+        :func:`golden_differences`); True when it wrote OUT and no scene's R20 hash differs."""
+        out = self.root / f"golden{''.join('-' + e for e in extra)}.json"
+        out.unlink(missing_ok=True)
+        self.python([script, "--golden-child", str(out), *extra])
+        return out.exists() and json.loads(out.read_text()) == []
+
     def pytest(self, files: Sequence[str], k: str | None = None, doctests: bool = False) -> bool:
         """Whether the test *files* (paths relative to the copy's root) pass in one process, stopping at the first failure."""
         argv = ["-m", "pytest", "-q", "-x", "-p", "no:cacheprovider", "-p", "no:xdist", "-c", os.devnull, "--rootdir",

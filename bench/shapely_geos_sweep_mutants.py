@@ -42,7 +42,6 @@ Usage::
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 
 import mutation
@@ -183,14 +182,7 @@ MUTANTS: list[Mutant] = [Mutant(*m) for m in [
 
 def stages(box: Sandbox) -> list[mutation.Stage]:
     """The three stages, in order (the module's docstring)."""
-
-    def golden() -> bool:
-        out = box.root / "golden.json"
-        out.unlink(missing_ok=True)
-        box.python([__file__, "--golden-child", str(out)])
-        return out.exists() and json.loads(out.read_text()) == []
-
-    return [("tests", lambda: box.pytest(TESTS)), ("golden", golden), ("geos", lambda: box.pytest(GEOS))]
+    return [("tests", lambda: box.pytest(TESTS)), ("golden", lambda: box.golden_agrees(__file__)), ("geos", lambda: box.pytest(GEOS))]
 
 
 def main() -> int:

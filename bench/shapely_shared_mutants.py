@@ -33,7 +33,6 @@ Usage::
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 
 import mutation
@@ -107,17 +106,9 @@ MUTANTS: list[Mutant] = [Mutant(*m) for m in [
 
 def stages(box: Sandbox) -> list[mutation.Stage]:
     """The four stages, in order (the module's docstring)."""
-
-    def golden() -> bool:
-        for sweeps in ("filter", "geos"):
-            out = box.root / f"golden-{sweeps}.json"
-            out.unlink(missing_ok=True)
-            box.python([__file__, "--golden-child", str(out), sweeps])
-            if not (out.exists() and json.loads(out.read_text()) == []):
-                return False
-        return True
-
-    return [("tests", lambda: box.pytest(TESTS)), ("golden", golden), ("loads", lambda: box.pytest(LOADS)),
+    return [("tests", lambda: box.pytest(TESTS)),
+            ("golden", lambda: all(box.golden_agrees(__file__, sweeps) for sweeps in ("filter", "geos"))),
+            ("loads", lambda: box.pytest(LOADS)),
             ("shared", lambda: box.pytest(SHARED))]
 
 

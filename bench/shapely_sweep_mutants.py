@@ -41,7 +41,6 @@ About 15 to 40 s of CPU a mutant (a survivor runs every stage).
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 
 import mutation
@@ -202,15 +201,10 @@ MUTANTS: list[Mutant] = [Mutant(*m) for m in [
 def stages(box: Sandbox) -> list[mutation.Stage]:
     """The four stages, in order (the module's docstring)."""
 
-    def golden() -> bool:
-        out = box.root / "golden.json"
-        out.unlink(missing_ok=True)
-        box.python([__file__, "--golden-child", str(out)])
-        return out.exists() and json.loads(out.read_text()) == []
-
     shapely_files = [t for t in TESTS if "test_shapely_" in t]
     corpus = [t for t in TESTS if t not in shapely_files]
-    return [("tests", lambda: box.pytest(shapely_files) and box.pytest(corpus, "shapely")), ("golden", golden),
+    return [("tests", lambda: box.pytest(shapely_files) and box.pytest(corpus, "shapely")),
+            ("golden", lambda: box.golden_agrees(__file__)),
             ("oracle", lambda: box.pytest(ORACLE, "shapely")), ("sweeps", lambda: box.pytest(SWEEPS))]
 
 
