@@ -22,16 +22,19 @@ def falling_sim(width, height, triangles, draws=(), ids=None, events=True, kerne
     return Simulation(state, stream=ReplayStream(list(draws), tape=True), effects=[Falling()], events=events)
 
 
-#: the kernels whose answers must be the contract's (the hard cases run in each)
+#: the kernels whose answers must be the contract's (the differential and metamorphic tests run in each)
 CERTIFIED = ("exact", "shapely")
+#: the kernels the hard cases run in: the certified ones, and the Shapely kernel sweeping by GEOS as well, since its
+#: predicate and float entry drop are another path to the same answers (a few seconds more on these small scenes)
+HARD_CASE_KERNELS = {"exact": {}, "shapely": {}, "shapely-geos": {"sweeps": "geos"}}
 
 
-@pytest.fixture(params=CERTIFIED)
+@pytest.fixture(params=list(HARD_CASE_KERNELS))
 def kernel(request):
-    """A certified kernel (exact, or Shapely certified against it); a Shapely one must never have doubted itself."""
+    """A kernel the hard cases must agree in; a Shapely one must never have doubted itself."""
     from triclast.kernel.modes import make_kernel
 
-    k = make_kernel(request.param)
+    k = make_kernel(request.param.removesuffix("-geos"), **HARD_CASE_KERNELS[request.param])
     yield k
     if k.name == "shapely":
         from triclast.kernel.shapely_kernel import SWEEP_EVENT, SWEEP_GRID

@@ -1,7 +1,8 @@
 """R21-R27: the load-paths stress rule (docs/model.md), on hand-built structures and real runs.
 
-Every hand-built case runs in both certified kernels (the ``kernel``
-fixture: exact, and Shapely certified against it), and the loads are
+Every hand-built case runs in each kernel of the ``kernel`` fixture (exact,
+and Shapely certified against it, sweeping by its float filter and by
+GEOS), and the loads are
 compared with what the rule gives by hand, exactly.
 """
 
