@@ -122,6 +122,27 @@ def test_r15_geos_nan_distances_of_tiny_fragments_warn_no_user():
         _contacts(tris[:2], F(1, 2), kernel=ShapelyKernel(certify=False))
 
 
+@pytest.mark.parametrize("y0", [F(0), F(1, 2)], ids=["on-the-floor", "halfway-up"])
+@pytest.mark.parametrize("eps, touching", [(F(1, 2), True), (EPS, False)], ids=["eps-1/2", "eps-1e-6"])
+def test_r15_geos_divisions_by_zero_beside_a_unit_triangle_warn_no_user(y0, eps, touching):
+    # a fragment of leg u = 2**-600 u/2 to the right of a unit triangle's vertical leg (x = 0), on the floor or
+    # halfway up it: GEOS's point-to-segment distance divides by the fragment's squared edge lengths, which
+    # underflow to 0 (numpy: "divide by zero encountered in distance"), and its answers are wrong (0.0, or the
+    # unit triangle's 0.71 the other way round).  The pair spans more than 500 bits, so the exact test decides
+    # it (in contact at eps 1/2, whose tolerance for the fragment is u/2, not at 1e-6) and nobody is warned;
+    # shapely-float takes GEOS's answer and still says so
+    u = F(1, 2**600)
+    tris = [((0, 0), (0, 1), (-1, 0)), ((u / 2, y0), (3 * u / 2, y0), (u / 2, y0 + u))]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        found, fallbacks = _agree(tris, eps)
+    assert _pair(found) is touching
+    assert fallbacks[CONTACT_BITS if y0 == 0 else CONTACT_COORD] == 1 and sum(fallbacks.values()) == 1
+    with pytest.warns(RuntimeWarning) as seen:  # GEOS's NaNs too ("invalid value")
+        _contacts(tris, eps, kernel=ShapelyKernel(certify=False))
+    assert "divide by zero encountered in distance" in {str(w.message) for w in seen}
+
+
 # ------------------------------------------------------------------------------ the query's reach
 def test_r15_a_gap_just_below_the_default_eps_is_found():
     # the largest multiple of 2**-60 not above 1e-6 (no float64 holds 1e-6; a reach of the float tolerance,

@@ -1405,10 +1405,14 @@ class ShapelyKernel(Kernel):
             self._polygons(left)
             self._polygons(right)
             if self.certify:
-                # GEOS gives NaN (numpy: "invalid value encountered in distance") where squared differences
-                # underflow, for fragments finer than about 2**-536: outside the 500-bit range, so never
-                # certified, and a NaN is neither yes nor no below: no NaN is ever used, so no warning is due
-                with np.errstate(invalid="ignore"):
+                # GEOS's point-to-segment distance divides by the segment's squared length, which underflows
+                # to 0 for an edge shorter than about 2**-537: x/0 ("divide by zero encountered in distance",
+                # a 2**-600 fragment beside a unit triangle) and 0/0 (NaN: "invalid value", two such fragments),
+                # and wrong finite values besides.  Every such pair has a coordinate finer than 2**-500: outside
+                # the 500-bit range, so never certified (a certified pair's edges are at least 2**-500 long,
+                # their squares at least 2**-1000), and the exact test decides it; no such value is used, so no
+                # warning is due
+                with np.errstate(invalid="ignore", divide="ignore"):
                     dist = shapely.distance(_geoms(left), _geoms(right))
             else:
                 dist = shapely.distance(_geoms(left), _geoms(right))  # shapely-float uses every value: it may warn
