@@ -234,7 +234,13 @@ def _sets() -> list[str]:
 
 
 def _golden_child(out: str) -> int:
-    """Write every load-path set's files in the exact and the Shapely kernel, as one SHA-256 per (set, kernel)."""
+    """Write the JSON list of the (set, kernel) whose files differ from the unmutated copy's (a crash counts).
+
+    No load-path set is stored in the repository, so the reference is the copy's first answer, the unmutated
+    code's (:func:`mutation.run` asks every stage of it before any mutant): kept beside *out* as one SHA-256 of
+    every set's files per (set, kernel), and written only when nothing crashed and the Shapely kernel's files are
+    the exact kernel's; that first answer lists what broke either.
+    """
     from triclast.effects.loads import LOAD_PATHS
     from triclast.golden import suite
     from triclast.golden.record import build_files
@@ -246,7 +252,7 @@ def _golden_child(out: str) -> int:
         for mode in ("exact", "shapely"):
             try:
                 if name == "load-paths-cave":
-                    sc, stream = Scene.from_toml(CAVE), None
+                    sc, stream = Scene.from_toml(mutation.ROOT / CAVE), None
                 else:
                     s = suite.SUITE[name]
                     sc = suite.scene(name).replace(stress=LOAD_PATHS)
@@ -257,46 +263,35 @@ def _golden_child(out: str) -> int:
                 got[f"{name} {mode}"] = hashlib.sha256(json.dumps(files, sort_keys=True).encode()).hexdigest()
             except Exception as e:  # a mutant may crash a run: that is a kill too
                 got[f"{name} {mode}"] = f"crash: {type(e).__name__}"
-    Path(out).write_text(json.dumps(got, sort_keys=True))
+    ref = Path(out).with_name("golden-loads-reference.json")
+    if ref.exists():
+        want = json.loads(ref.read_text())
+        bad = sorted(k for k in want.keys() | got.keys() if got.get(k) != want.get(k))
+    else:
+        bad = sorted(k for k, v in got.items() if v.startswith("crash")
+                     or (k.endswith(" shapely") and v != got[k.replace(" shapely", " exact")]))
+        if not bad:
+            ref.write_text(json.dumps(got, sort_keys=True))
+    Path(out).write_text(json.dumps(bad))
     return 0
 
 
 def stages(box: Sandbox) -> list[mutation.Stage]:
     """The stages, in order (the module's docstring); the golden stage's reference is its first answer."""
-    ref: list[str] = []
-
-    def golden() -> bool:
-        out = box.root / "golden-loads.json"
-        out.unlink(missing_ok=True)
-        box.python([__file__, "--golden-child", str(out), "--root", str(mutation.ROOT)])
-        if not out.exists():
-            return False
-        got = out.read_text()
-        if not ref:  # the unmutated copy: its answer is the reference (no crash, Shapely equal to exact)
-            d = json.loads(got)
-            if any(v.startswith("crash") for v in d.values()) or any(
-                    d[k] != d[k.replace(" shapely", " exact")] for k in d if k.endswith(" shapely")):
-                return False
-            ref.append(got)
-        return got == ref[0]
-
     rules = [f for f in RULES if (box.root / f).exists()]
     return [("doctests", lambda: box.pytest(DOCTESTS, doctests=True)), ("tests", lambda: box.pytest(TESTS, f"not {STUDY}")),
-            ("golden", golden), ("golden-tests", lambda: box.pytest(GOLDEN_TESTS)), ("study", lambda: box.pytest(TESTS, STUDY)),
-            *([("rules", lambda: box.pytest(rules))] if rules else [])]
+            ("golden", lambda: box.golden_agrees(__file__)), ("golden-tests", lambda: box.pytest(GOLDEN_TESTS)),
+            ("study", lambda: box.pytest(TESTS, STUDY)), *([("rules", lambda: box.pytest(rules))] if rules else [])]
 
 
 def main() -> int:
-    global CAVE
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--only", nargs="+", help="run only these mutants (by name)")
     ap.add_argument("--why", action="store_true", help="name the first failing test of each kill")
     ap.add_argument("--tests", nargs="+", help="run the mutants against these test files alone (one stage)")
     ap.add_argument("--golden-child", help=argparse.SUPPRESS)
-    ap.add_argument("--root", help=argparse.SUPPRESS)
     a = ap.parse_args()
     if a.golden_child:
-        CAVE = Path(a.root) / CAVE
         return _golden_child(a.golden_child)
     chosen = stages if not a.tests else lambda box: [("tests", lambda: box.pytest(a.tests))]
     return mutation.run([m for m in MUTANTS if not a.only or m.name in a.only], chosen, LOADS,

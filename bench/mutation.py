@@ -78,8 +78,10 @@ class Sandbox:
         return subprocess.run([sys.executable, *args], env=self.env, capture_output=True, text=True, cwd=self.root)
 
     def golden_agrees(self, script: str, *extra: str) -> bool:
-        """The golden stage: *script* run in the copy as ``--golden-child OUT [EXTRA]`` (its child calls
-        :func:`golden_differences`); True when it wrote OUT and no scene's R20 hash differs."""
+        """The golden stage: *script* run in the copy as ``--golden-child OUT [EXTRA]``; True when it wrote OUT and
+        OUT lists nothing that differs (the child's JSON list: :func:`golden_differences`'s scenes whose R20 hash
+        differs from the exact kernel's, or bench/load_path_mutants.py's load-path sets that differ from the
+        unmutated copy's)."""
         out = self.root / f"golden{''.join('-' + e for e in extra)}.json"
         out.unlink(missing_ok=True)
         self.python([script, "--golden-child", str(out), *extra])
