@@ -356,12 +356,14 @@ if hasattr(sp, "Painter"):
         sp._receive = receive
     around(sp.Painter, "send", "parent", "send", "sent")
     around(sp.Painter, "files", "parent", "wait", "waited")
-    around(sp, "solid_array_files", "child", "fig01", "fig01_done")
+    # the child's own figure functions where it has them (it draws from the triangles it is handed, not a state)
+    around(sp, "_solid_files" if hasattr(sp, "_solid_files") else "solid_array_files", "child", "fig01", "fig01_done")
     if hasattr(sp.Painter, "_first"):  # figure 1 drawn on the sheet, the sheet made ready for figure 2
         around(sp.Painter, "_first", "child", "sheet", "sheet_done")
     elif hasattr(sp, "loose_sample_sheet"):
         around(sp, "loose_sample_sheet", "child", "sheet", "sheet_done")
-    around(sp, "loose_sample_files", "child", "fig02", "fig02_done", flush=True)
+    around(sp, "_loose_files" if hasattr(sp, "_loose_files") else "loose_sample_files", "child", "fig02", "fig02_done",
+           flush=True)
 from triclast.cli import main
 
 rc = main(sys.argv[1:])

@@ -66,7 +66,7 @@ def test_a_failure_in_the_painter_is_one_line_a_non_zero_exit_and_no_picture(tmp
     # figure 2 fails in the child (an error, or the child killed): the run says so in one line, exits 2, and
     # writes no picture at all (the child writes nothing; the parent writes only what it was given whole)
     before = ("import os, signal\nimport triclast.sample_pictures as sp\n"
-              f"def failing(state, formats, sheet=None):\n    {fault}\nsp.loose_sample_files = failing")
+              f"def failing(state, formats, sheet):\n    {fault}\nsp._loose_files = failing")
     out = tmp_path / "run"
     r = run_init(out, before=before)
     assert r.returncode == 2
@@ -257,11 +257,11 @@ def run_recorded(tmp_path, out, *extra):
 
 
 def test_the_painter_is_forked_before_the_engine_and_matplotlib_are_imported(tmp_path):
-    # issue 28: the painter imports matplotlib while the run imports the engine, so it forks before the engine; what
-    # both need (numpy, the state) is imported once, before the fork
+    # issue 28: the painter imports numpy and matplotlib while the run imports numpy, the state and the engine, so
+    # it forks before any of them
     r, seen = run_recorded(tmp_path, tmp_path / "run")
     assert r.returncode == 0, r.stderr
-    assert [f["loaded"] for f in seen["forks"]] == [{"numpy": True, "triclast.state": True, "triclast.simulation": False,
+    assert [f["loaded"] for f in seen["forks"]] == [{"numpy": False, "triclast.state": False, "triclast.simulation": False,
                                                      "triclast.effects": False, "triclast.scene": False,
                                                      "matplotlib": False}]
     assert seen["left"] is None
@@ -356,7 +356,7 @@ def holding(*args, **kwargs):
         time.sleep(60)
 
 
-sp.solid_array_files = holding
+sp._solid_files = holding
 with sp.Painter(State.solid(2, 2), ["png"]) as painter:
     while not os.path.exists(os.path.join(folder, "holding")):
         time.sleep(0.01)
@@ -414,3 +414,57 @@ def test_a_painter_stopped_as_it_forks_never_runs_the_callers_code():
     r = subprocess.run([sys.executable, "-c", _STOPPED_AT_ONCE, "200"], capture_output=True, text=True, env=_env(),
                        timeout=60)  # about 1 s; the escaped children of the unheld fork ran on past any timeout
     assert r.returncode == 0 and r.stdout.split() == ["done"], (r.stdout, r.stderr[-2000:])
+
+
+#: a painter forked in a fresh process before the state's modules are imported (as `triclast init` forks it), handed
+#: the solid array and a last state built in argv[2] (Python), its files printed as hex, and which modules the painter
+#: had imported when it drew figure 2 written to argv[1]
+_FORKED_PAINTER = r"""
+import json, sys
+import triclast.sample_pictures as sp
+
+real = sp._loose_files
+
+
+def recording(picture, formats, sheet):
+    with open(sys.argv[1], "w") as fh:
+        json.dump({m: m in sys.modules for m in ("numpy", "matplotlib", "triclast.state", "rtree")}, fh)
+    return real(picture, formats, sheet)
+
+
+sp._loose_files = recording
+with sp.Painter(None, ["png", "svg"]) as painter:
+    from triclast.state import State
+
+    solid = State.solid(3, 2)
+    last = eval(sys.argv[2])
+    painter.begin(solid)
+    painter.send(last)
+    print(json.dumps({"forked": painter.pid is not None, "files": [data.hex() for _, data in painter.files()]}))
+"""
+
+
+@pytest.mark.parametrize("last, state_modules", [
+    ("State.solid(3, 1)", False),                             # a sheet holds it: the painter is handed its triangles
+    ("(lambda s: (s.add((0, 2, 1, 2, 0, 3)), s)[1])(State.solid(3, 2))", True),  # taller than H: drawn afresh
+])
+def test_the_painter_draws_from_the_triangles_it_is_handed_and_imports_the_state_only_for_one_no_sheet_holds(
+        tmp_path, last, state_modules):
+    # issue 28: the painter forks before the run imports numpy or the state and never needs the state's modules
+    # (nor rtree): the run hands it each picture's float triangles (plot.sheet_polygons).  Only a state drawn
+    # otherwise (a triangle above H: a taller picture) goes over as its rows.  Either way the files are the bytes
+    # drawn in process from the states themselves
+    from triclast.state import State
+
+    seen = tmp_path / "modules.json"
+    r = subprocess.run([sys.executable, "-c", _FORKED_PAINTER, str(seen), last], capture_output=True, text=True,
+                       env=_env(), timeout=120)
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout)
+    assert out["forked"]
+    assert json.loads(seen.read_text()) == {"numpy": True, "matplotlib": True, "triclast.state": state_modules,
+                                            "rtree": state_modules}
+    solid, state = State.solid(3, 2), eval(last)
+    fresh = [*sample_pictures.solid_array_files(solid, ["png", "svg"]),
+             *sample_pictures.loose_sample_files(state, ["png", "svg"])]
+    assert [bytes.fromhex(h) for h in out["files"]] == fresh

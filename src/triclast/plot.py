@@ -440,8 +440,13 @@ def _flat(polys: list[numpy.typing.NDArray[np.float64]]) -> list[numpy.typing.ND
 COLOR_BY = ("generation", "size", "load", None)
 
 
+#: the triangles' edges in :func:`draw_sample` (and :class:`SampleSheet`): their colour and width, points
+EDGE_COLOR, EDGE_WIDTH = "k", 0.3
+
+
 def draw_sample(state: triclast.state.State, ax: matplotlib.axes.Axes | None = None, color_by: str | None = "generation",
-                cmap: str | None = None, edgecolor: str = "k", linewidth: float = 0.3, frame: bool = True, labels: bool = False,
+                cmap: str | None = None, edgecolor: str = EDGE_COLOR, linewidth: float = EDGE_WIDTH, frame: bool = True,
+                labels: bool = False,
                 highlight: collections.abc.Iterable[int] = (), title: str | None = None, colorbar: bool = False,
                 subsample: collections.abc.Iterable[fractions.Fraction | float] | None = None,
                 axis_labels: bool = True, top_generation: int | None = None,
@@ -526,15 +531,29 @@ def draw_sample(state: triclast.state.State, ax: matplotlib.axes.Axes | None = N
     >>> ax.collections[0].get_array().mask.tolist()[:2], ax.figure.axes[-1].get_ylabel() == LOAD_LABEL
     ([True, False], True)
     """
-    from matplotlib.collections import PolyCollection
-
     from triclast.state import require_state
 
     require_state(state, "draw_sample")
     if color_by not in COLOR_BY:
         raise SceneError(f"draw_sample(color_by=...): color_by must be one of {', '.join(map(repr, COLOR_BY))}, got {color_by!r}"[:200])
-    ax = axes(ax)
     polys, tris = _polys(state)
+    top = max(state.H, max((t.s[3] for t in state), default=0) / state.one)
+    return _draw_polygons(axes(ax), state.W, state.H, top, polys, tris, color_by=color_by, cmap=cmap, edgecolor=edgecolor,
+                          linewidth=linewidth, frame=frame, labels=labels, highlight=highlight, title=title,
+                          colorbar=colorbar, subsample=subsample, axis_labels=axis_labels,
+                          top_generation=top_generation, loads=loads, load_range=load_range)
+
+
+def _draw_polygons(ax: matplotlib.axes.Axes, width: int, height: int, top: float,
+                   polys: list[numpy.typing.NDArray[np.float64]], tris: list[Tri], *, color_by: str | None,
+                   cmap: str | None, edgecolor: str, linewidth: float, frame: bool, labels: bool,
+                   highlight: collections.abc.Iterable[int], title: str | None, colorbar: bool,
+                   subsample: collections.abc.Iterable[fractions.Fraction | float] | None, axis_labels: bool,
+                   top_generation: int | None, loads: collections.abc.Mapping[int, fractions.Fraction | float] | None,
+                   load_range: tuple[float, float] | None) -> matplotlib.axes.Axes:
+    # draw_sample from the float triangles (_polys) on: a SampleSheet, which knows no state, draws its empty picture here
+    from matplotlib.collections import PolyCollection
+
     gtop = max((t.r for t in tris), default=0) if top_generation is None else top_generation
     if color_by == "generation":
         gens = np.array([t.r for t in tris], dtype=float)
@@ -576,14 +595,13 @@ def draw_sample(state: triclast.state.State, ax: matplotlib.axes.Axes | None = N
     if labels:
         for p, t in zip(polys, tris):
             cx, cy = p.mean(axis=0)
-            if 0 <= cx <= state.W:
+            if 0 <= cx <= width:
                 ax.text(cx, cy, str(t.id), ha="center", va="center", fontsize=6)
-    top = max(state.H, max((t.s[3] for t in state), default=0) / state.one)
-    ax.set_xlim(0, state.W)
+    ax.set_xlim(0, width)
     ax.set_ylim(0, top)
     ax.set_aspect("equal")
     if frame:
-        ax.plot([0, state.W, state.W, 0, 0], [0, 0, state.H, state.H, 0], color="0.4", lw=0.6, ls="--")
+        ax.plot([0, width, width, 0, 0], [0, 0, height, height, 0], color="0.4", lw=0.6, ls="--")
     if colorbar and color_by == "generation":
         generation_colorbar(coll, ax, gtop, shrink=0.7)
     elif colorbar and color_by == "size":
@@ -591,13 +609,48 @@ def draw_sample(state: triclast.state.State, ax: matplotlib.axes.Axes | None = N
     elif colorbar and color_by == "load":
         ax.figure.colorbar(coll, ax=ax, label=LOAD_LABEL, shrink=0.7)
     if subsample is not None:
-        mark_subsample(ax, state.W, state.H, subsample)
+        mark_subsample(ax, width, height, subsample)
     if axis_labels:
         ax.set_xlabel(X_LABEL)
         ax.set_ylabel(Y_LABEL)
     if title:
         ax.set_title(title)
     return ax
+
+
+def sheet_polygons(state: triclast.state.State) -> list[numpy.typing.NDArray[np.float64]] | None:
+    """The float triangles a plain grey picture of *state* draws (wrap-around images too), or None where it draws more.
+
+    What :class:`SampleSheet` puts in (:meth:`SampleSheet.fill_polygons`):
+    numpy and the state are all it needs, so that ``triclast init``
+    computes it in the run and its painter draws without the state's
+    modules.  None for a state :func:`draw_sample` draws otherwise: one
+    reaching above H (a taller picture) or with a triangle too small for
+    float64 where it lies (a dot, with a legend).
+
+    Parameters
+    ----------
+    state : State
+        The sample.
+
+    Returns
+    -------
+    list of (3, 2) float arrays, or None
+        One triangle's corners (in d0) per array, in draw_sample's order.
+
+    Examples
+    --------
+    >>> from triclast.state import State
+    >>> len(sheet_polygons(State.solid(2, 1)))        # 4 triangles, one of them also shown across the seam
+    5
+    >>> tall = State.solid(2, 1); _ = tall.add((0, 2, 1, 2, 0, 3))
+    >>> sheet_polygons(tall) is None
+    True
+    """
+    if max(state.H, max((t.s[3] for t in state), default=0) / state.one) != state.H:
+        return None
+    polys, _ = _polys(state)
+    return None if _flat(polys) else polys
 
 
 class SampleSheet:
@@ -638,10 +691,13 @@ class SampleSheet:
 
     def __init__(self, width: int, height: int, ax: matplotlib.axes.Axes | None = None, title: str | None = None,
                  dpi: int = 300) -> None:
-        from triclast.state import State
-
         self.width, self.height, self.dpi = width, height, dpi
-        self.ax = draw_sample(State(width, height), ax=ax, color_by=None, title=title)
+        # draw_sample's picture of an empty sample of W x H, without the state's modules: triclast init's painter
+        # draws its pictures from the float triangles the run hands it (sheet_polygons) and never imports them
+        self.ax = _draw_polygons(axes(ax), width, height, height, [], [], color_by=None, cmap=None,
+                                 edgecolor=EDGE_COLOR, linewidth=EDGE_WIDTH, frame=True, labels=False, highlight=(),
+                                 title=title, colorbar=False, subsample=None, axis_labels=True, top_generation=None,
+                                 loads=None, load_range=None)
         fig = self.ax.figure
         fig.set_dpi(dpi)  # measured as render_all measures it; the figure stays at that resolution
         # Agg-based canvases have get_renderer (FigureCanvasBase does not declare it)
@@ -675,17 +731,40 @@ class SampleSheet:
         """
         if self.filled or (state.W, state.H) != (self.width, self.height):
             return False
-        if max(state.H, max((t.s[3] for t in state), default=0) / state.one) != self.height:
+        return self.fill_polygons(state.W, state.H, sheet_polygons(state))
+
+    def fill_polygons(self, width: int, height: int,
+                      polys: collections.abc.Sequence[numpy.typing.NDArray[np.float64]] | None) -> bool:
+        """Put the float triangles :func:`sheet_polygons` gave of a W x H state in; False (nothing done) as :meth:`fill`.
+
+        Parameters
+        ----------
+        width, height : int
+            W and H of the state they are of.
+        polys : sequence of (3, 2) float arrays, or None
+            What :func:`sheet_polygons` gave (None: a state the sheet cannot hold).
+
+        Returns
+        -------
+        bool
+            Whether the sheet now holds them.
+
+        Examples
+        --------
+        >>> import matplotlib; matplotlib.use("Agg")
+        >>> from triclast.state import State
+        >>> polys = sheet_polygons(State.solid(2, 2))
+        >>> SampleSheet(2, 2).fill_polygons(2, 2, polys), SampleSheet(2, 2).fill_polygons(2, 2, None)
+        (True, False)
+        """
+        if self.filled or polys is None or (width, height) != (self.width, self.height):
             return False
         from matplotlib.collections import PolyCollection
 
-        polys, _ = _polys(state)
-        if _flat(polys):
-            return False
-        # the one collection draw_sample made, its paths now the triangles': nothing else of the picture changes
+        # the one collection the sheet's empty picture made, its paths now the triangles': nothing else changes
         coll = self.ax.collections[0]
-        assert isinstance(coll, PolyCollection)  # draw_sample's only collection
-        coll.set_verts(polys)
+        assert isinstance(coll, PolyCollection)  # the empty picture's only collection
+        coll.set_verts(list(polys))
         self.filled = True
         return True
 
@@ -1546,7 +1625,8 @@ def draw_slice_bands(state: triclast.state.State, n: int = 20, ax: matplotlib.ax
     return ax
 
 
-__all__ += ["COLOR_BY", "draw_layer_bands", "draw_slice_bands", "mark_subsample", "LENGTH", "X_LABEL", "Y_LABEL", "STRESS_LABEL",
+__all__ += ["COLOR_BY", "EDGE_COLOR", "EDGE_WIDTH", "sheet_polygons"]
+__all__ += ["draw_layer_bands", "draw_slice_bands", "mark_subsample", "LENGTH", "X_LABEL", "Y_LABEL", "STRESS_LABEL",
             "VOID_RATIO_LABEL", "POROSITY_LABEL", "SIZE_LABEL", "GENERATION_LABEL", "STYLE", "GENERATION_0"]
 
 # drawn by the paper and named in docs/api.md (Drawing)

@@ -11,22 +11,26 @@ A short run's pictures cost more than its iterations: importing
 matplotlib's figure machinery alone is about half the default scene's
 whole process (docs/performance.md).  :class:`Painter` takes that off
 the run's way: a child forked as the run starts (``triclast init`` forks
-it before it imports the engine) imports matplotlib, draws figure 1 of
-the solid array the parent hands it while the parent iterates, then
-draws figure 2 of the state the parent hands it at the end, and gives
-both back as bytes; the parent writes them, through the same writer as
-every other file.
+it before it imports numpy, the state or the engine) imports numpy and
+matplotlib, draws figure 1 of the solid array the parent hands it while
+the parent iterates, then draws figure 2 of the state the parent hands
+it at the end, and gives both back as bytes; the parent writes them,
+through the same writer as every other file.  The parent hands over
+each state's float triangles as the picture draws them
+(:func:`triclast.plot.sheet_polygons`, computed in the run), so the
+painter never imports the state's modules (nor rtree); only a state no
+sheet holds goes over as its rows, to be drawn afresh.
 
 The painter's run loop (the child's side)::
 
     ignore SIGINT (Ctrl-C reaches the whole process group: the parent decides), stop on SIGTERM
         (both held from the fork until these handlers are set: the caller's must never run here)
-    import matplotlib and the picture code
-    read the solid array from the parent (end of file: the run ended before it; exit)
-    draw figure 1 of it, every format, into memory
+    import numpy (OpenBLAS on one thread), matplotlib and the picture code
+    read the solid array's triangles from the parent (end of file: the run ended before it; exit)
+    draw figure 1 of them, every format, into memory
     make figure 2 ready: its axes, labels, title and crop (plot.SampleSheet)
-    read the final state from the parent (end of file: the run ended without one; exit)
-    draw figure 2 of it, every format, into memory
+    read the final state's triangles from the parent (end of file: the run ended without one; exit)
+    draw figure 2 of them, every format, into memory
     send ("ok", files) or ("error", one line) to the parent; exit
 """
 
@@ -41,12 +45,14 @@ import time
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 from types import TracebackType
-from typing import TYPE_CHECKING, Literal, cast
+from typing import TYPE_CHECKING, Literal, NamedTuple, cast
 
 from triclast.errors import PictureError, TriclastError
 
 if TYPE_CHECKING:
     import matplotlib.axes
+    import numpy as np
+    import numpy.typing as npt
 
     from triclast import plot
     from triclast.state import State
@@ -117,12 +123,14 @@ def solid_array_files(solid: State, formats: Sequence[str], sheet: plot.SampleSh
     >>> png[1:4]
     b'PNG'
     """
-    caption = f"Fig. 1 - Solid array of {len(solid)} triangles."
-    if formats and sheet is not None and sheet.ax.get_title() == SOLID_TITLE and sheet.fill(solid):
-        data = sheet.render(formats, caption)
-        sheet.again()
-        return data
-    return _picture(solid, formats, SOLID_TITLE, caption)
+    return _solid_files(_picture_of(solid, sheet is not None), formats, sheet)
+
+
+def _solid_files(solid: _Picture, formats: Sequence[str], sheet: plot.SampleSheet | None) -> list[bytes]:
+    data = _files(solid, formats, SOLID_TITLE, f"Fig. 1 - Solid array of {solid.triangles} triangles.", sheet)
+    if sheet is not None and sheet.filled:
+        sheet.again()  # emptied for figure 2
+    return data
 
 
 def _both_sheet(width: int, height: int) -> plot.SampleSheet:
@@ -181,15 +189,56 @@ def loose_sample_files(state: State, formats: Sequence[str], sheet: plot.SampleS
     >>> svg.rstrip().endswith(b"</svg>")
     True
     """
-    caption = f"Fig. 2 - Generation of 'initial' sample ({len(state)} triangles)."
-    if formats and sheet is not None and sheet.fill(state):
-        return sheet.render(formats, caption)
-    return _picture(state, formats, LOOSE_TITLE, caption)
+    return _loose_files(_picture_of(state, sheet is not None), formats, sheet)
 
 
-def _picture(state: State, formats: Sequence[str], title: str, caption: str) -> list[bytes]:
+def _loose_files(state: _Picture, formats: Sequence[str], sheet: plot.SampleSheet | None) -> list[bytes]:
+    return _files(state, formats, LOOSE_TITLE, f"Fig. 2 - Generation of 'initial' sample ({state.triangles} triangles).",
+                  sheet)
+
+
+class _Picture(NamedTuple):
+    """What figure 1 or 2 draws of a state: its size, its number of triangles and its float triangles.
+
+    ``polys`` is :func:`triclast.plot.sheet_polygons`' answer (None: a
+    state no sheet holds, drawn afresh by draw_sample); ``state`` is the
+    state itself, None in the painter, which is handed the triangles alone
+    (and the state's rows only where polys is None).
+    """
+
+    width: int
+    height: int
+    triangles: int
+    polys: list[npt.NDArray[np.float64]] | None
+    state: State | None
+
+
+def _picture_of(state: State, on_sheet: bool = True) -> _Picture:
+    # the float triangles are computed only for a sheet (draw_sample computes its own)
+    from triclast import plot
+
+    return _Picture(state.W, state.H, len(state), plot.sheet_polygons(state) if on_sheet else None, state)
+
+
+def _files(picture: _Picture, formats: Sequence[str], title: str, caption: str,
+           sheet: plot.SampleSheet | None) -> list[bytes]:
     if not formats:
         return []
+    from triclast import plot
+
+    if sheet is not None and sheet.ax.get_title() == title and sheet.fill_polygons(picture.width, picture.height,
+                                                                                    picture.polys):
+        return sheet.render(formats, caption)
+    if picture.state is not None:
+        return _afresh(picture.state, formats, title, caption)
+    # the painter's picture of triangles alone (it is handed the state's rows where no sheet holds them), on a sheet
+    # the picture has to itself: the bytes draw_sample gives
+    sheet = plot.SampleSheet(picture.width, picture.height, ax=new_axes(), title=title)
+    sheet.fill_polygons(picture.width, picture.height, picture.polys)
+    return sheet.render(formats, caption)
+
+
+def _afresh(state: State, formats: Sequence[str], title: str, caption: str) -> list[bytes]:
     from triclast import plot
 
     ax = plot.draw_sample(state, ax=new_axes(), color_by=None, title=title)
@@ -319,11 +368,9 @@ def _can_fork() -> bool:
     return hasattr(os, "fork") and threading.active_count() == 1
 
 
-#: what the painter needs that the run needs too (numpy, the state's modules): imported once, before the fork; a
-#: painter forked before them would import them again beside the run, which makes it no sooner ready
-_SHARED = ("numpy", "triclast.state")
-#: what drawing the pictures imports beside: the painter imports it first, while the run imports the engine
-_DRAWING = ("matplotlib.figure", "matplotlib.backends.backend_agg", "matplotlib.collections", "triclast.plot")
+#: what drawing the pictures imports: the painter, forked before the run imports anything of its own, imports it
+#: while the run imports numpy, the state and the engine; it never needs the state's modules (_message)
+_DRAWING = ("numpy", "matplotlib.figure", "matplotlib.backends.backend_agg", "matplotlib.collections", "triclast.plot")
 
 #: the signals held across the painter's fork, until the child has its own handlers
 _HELD = {signal.SIGINT, signal.SIGTERM}
@@ -387,6 +434,28 @@ def _write_all(fd: int, data: bytes) -> None:
 
 #: a state as it goes through the pipe: W, H, the scale and every triangle (id, generation, integer corners)
 _Rows = tuple[int, int, int, list[tuple[int, int, tuple[int, ...]]]]
+#: a picture as it goes through the pipe (_Picture): W, H, the number of triangles, and either the float triangles a
+#: sheet draws, as one (n, 3, 2) array, or (where no sheet holds them) the state's rows
+_Message = tuple[int, int, int, "npt.NDArray[np.float64] | None", "_Rows | None"]
+
+
+def _message(picture: _Picture) -> _Message:
+    # the painter gets the triangles as the picture draws them, computed here: it never imports the state's modules
+    import numpy as np
+
+    if picture.polys is not None:
+        return picture.width, picture.height, picture.triangles, np.array(picture.polys), None
+    assert picture.state is not None  # a picture made here (_picture_of) holds its state
+    return picture.width, picture.height, picture.triangles, None, _state_rows(picture.state)
+
+
+def _taken(message: _Message) -> _Picture:
+    # the painter's side of _message: the triangles alone, or the state rebuilt (then the state's modules imported)
+    width, height, triangles, polys, rows = message
+    if polys is not None:
+        return _Picture(width, height, triangles, list(polys), None)
+    assert rows is not None  # _message sends one or the other
+    return _Picture(width, height, triangles, None, _state_from_rows(rows))
 
 
 def _state_rows(state: State) -> _Rows:
@@ -497,8 +566,6 @@ class Painter:
         return False
 
     def _start(self) -> None:
-        for module in _SHARED:
-            importlib.import_module(module)
         to_child_r, to_child_w = os.pipe()
         from_child_r, from_child_w = os.pipe()
         # SIGINT and SIGTERM held across the fork: the child starts with the caller's handlers (a run's raise
@@ -532,7 +599,7 @@ class Painter:
         # one state to the child (the solid array, then the run's last); a child that has ended reads none
         assert self._to_child is not None  # open until the last state is handed over
         try:
-            _send(self._to_child, _state_rows(state))
+            _send(self._to_child, _message(_picture_of(state)))
         except BrokenPipeError:
             pass  # the child has ended: files() reads why
 
@@ -563,12 +630,12 @@ class Painter:
         if self._to_child is not None:
             self._hand(solid)
 
-    def _first(self, solid: State) -> tuple[list[bytes], plot.SampleSheet | None]:
+    def _first(self, solid: _Picture) -> tuple[list[bytes], plot.SampleSheet | None]:
         # figure 1's files, and the sheet it was drawn on made ready for figure 2 (title, crop)
         if not self.formats:
             return [], None
-        sheet = _both_sheet(solid.W, solid.H)
-        first = solid_array_files(solid, self.formats, sheet=sheet)
+        sheet = _both_sheet(solid.width, solid.height)
+        first = _solid_files(solid, self.formats, sheet)
         sheet.again(LOOSE_TITLE)
         return first, sheet
 
@@ -580,17 +647,19 @@ class Painter:
             signal.signal(signal.SIGINT, signal.SIG_IGN)
             signal.signal(signal.SIGTERM, _stop_painting)
             signal.pthread_sigmask(signal.SIG_SETMASK, mask)  # held since the fork (_start): a SIGTERM lands here
-            # the imports first: they run while the parent imports the engine and validates the options
+            # the imports first: they run while the parent imports numpy, the state and the engine and validates the
+            # options.  The painter does no linear algebra: OpenBLAS, which numpy loads, starts no threads for it
+            os.environ["OPENBLAS_NUM_THREADS"] = "1"
             for module in _DRAWING:
                 importlib.import_module(module)
             solid = _receive(inbox)
             if solid is None:
                 os._exit(0)  # the run ended before it had a solid array (an option refused): nothing to draw
-            first, sheet = self._first(_state_from_rows(cast(_Rows, solid)))
-            rows = _receive(inbox)
-            if rows is None:
+            first, sheet = self._first(_taken(cast(_Message, solid)))
+            last = _receive(inbox)
+            if last is None:
                 os._exit(0)  # the run ended without a sample: nothing more to draw
-            second = loose_sample_files(_state_from_rows(cast(_Rows, rows)), self.formats, sheet=sheet)
+            second = _loose_files(_taken(cast(_Message, last)), self.formats, sheet)
             import matplotlib
 
             answer = pickle.dumps(("ok", (first + second, matplotlib.__version__)), protocol=pickle.HIGHEST_PROTOCOL)
@@ -653,7 +722,7 @@ class Painter:
         if self.pid is None:
             if self._state is None or self.solid is None:
                 raise PictureError("the pictures were asked for before the run's state was given (Painter.send)")
-            first, sheet = self._first(self.solid)
+            first, sheet = self._first(_picture_of(self.solid))
             return list(zip(self.names, first + loose_sample_files(self._state, self.formats, sheet=sheet)))
         assert self._from_child is not None  # open while the child runs
         answer = _read_all(self._from_child)
