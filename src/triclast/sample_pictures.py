@@ -192,8 +192,8 @@ def loose_sample_files(state: State, formats: Sequence[str], sheet: plot.SampleS
     return _loose_files(_picture_of(state, sheet is not None), formats, sheet)
 
 
-def _loose_files(state: _Picture, formats: Sequence[str], sheet: plot.SampleSheet | None) -> list[bytes]:
-    return _files(state, formats, LOOSE_TITLE, f"Fig. 2 - Generation of 'initial' sample ({state.triangles} triangles).",
+def _loose_files(sample: _Picture, formats: Sequence[str], sheet: plot.SampleSheet | None) -> list[bytes]:
+    return _files(sample, formats, LOOSE_TITLE, f"Fig. 2 - Generation of 'initial' sample ({sample.triangles} triangles).",
                   sheet)
 
 
