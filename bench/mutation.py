@@ -25,9 +25,11 @@ import json
 import os
 import resource
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
+import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import NamedTuple
@@ -68,14 +70,29 @@ class Sandbox:
         self.env = dict(os.environ, PYTHONPATH=str(self.src), PYTHONDONTWRITEBYTECODE="1")
         #: the first failure of the last pytest run that failed
         self.failure = ""
+        #: seconds (wall) a child may run before it is killed and counts as failed (run() sets it per stage)
+        self.timeout: float | None = None
 
     def imports_the_copy(self) -> bool:
         probe = self.python(["-c", "import triclast; print(triclast.__file__)"]).stdout.strip()
         return probe.startswith(str(self.src))
 
     def python(self, args: Sequence[str]) -> subprocess.CompletedProcess[str]:
-        """A Python child run in the copy."""
-        return subprocess.run([sys.executable, *args], env=self.env, capture_output=True, text=True, cwd=self.root)
+        """A Python child run in the copy; one still running after :attr:`timeout` seconds is killed (status -9).
+
+        The child runs in a session of its own, so that a timeout kills what it started too (a test's own
+        ``triclast`` process).
+        """
+        with subprocess.Popen([sys.executable, *args], env=self.env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                              text=True, cwd=self.root, start_new_session=True) as child:
+            try:
+                out, err = child.communicate(timeout=self.timeout)
+            except subprocess.TimeoutExpired:
+                # a mutant that makes a run go on and on is caught, not waited for: the stage fails, which kills it
+                os.killpg(child.pid, signal.SIGKILL)
+                child.communicate()
+                return subprocess.CompletedProcess(args, -9, "", f"timed out after {self.timeout:.0f} s")
+        return subprocess.CompletedProcess(args, child.returncode, out, err)
 
     def golden_agrees(self, script: str, *extra: str) -> bool:
         """The golden stage: *script* run in the copy as ``--golden-child OUT [EXTRA]``; True when it wrote OUT and
@@ -101,6 +118,12 @@ class Sandbox:
 
 
 Stage = tuple[str, Callable[[], bool]]
+
+#: a mutated stage's child is killed (and the mutant counts as killed by that stage) after this many times the
+#: unmutated stage's wall time, or TIMEOUT_FLOOR seconds if that is longer: a mutant that loops for ever (a settling
+#: cascade that never ends) is caught rather than waited for
+TIMEOUT_FACTOR = 10.0
+TIMEOUT_FLOOR = 60.0
 
 
 def golden_differences(out: str, sweeps: str = "filter") -> int:
@@ -153,10 +176,21 @@ def run(mutants: Sequence[Mutant], stages: Callable[[Sandbox], Sequence[Stage]],
             print("the child does not import the copy: the run would test nothing")
             return 2
         steps = stages(box)
+        limits = {}
         for stage, ok in steps:
+            started = time.monotonic()
             if not ok():
                 print(f"stage {stage} fails on the unmutated code: fix it first")
                 return 2
+            # a mutated stage may take TIMEOUT_FACTOR times the unmutated one's wall time (at least TIMEOUT_FLOOR s)
+            limits[stage] = max(TIMEOUT_FLOOR, TIMEOUT_FACTOR * (time.monotonic() - started))
+
+        def passes(stage: str, ok: Callable[[], bool]) -> bool:
+            box.timeout = limits[stage]
+            try:
+                return ok()
+            finally:
+                box.timeout = None
         originals: dict[str, str] = {}
         for m in mutants:
             rel = m.file or default_file
@@ -169,7 +203,7 @@ def run(mutants: Sequence[Mutant], stages: Callable[[Sandbox], Sequence[Stage]],
                 continue
             path.write_text(original.replace(m.old, m.new))
             try:
-                killer = next((stage for stage, ok in steps if not ok()), None)
+                killer = next((stage for stage, ok in steps if not passes(stage, ok)), None)
             finally:
                 path.write_text(original)
             if killer is not None:
