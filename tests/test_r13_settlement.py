@@ -198,3 +198,31 @@ def test_R13_surface_is_the_mean_of_the_highest_solid_by_its_definition(run):
     loose = Scene(nx=4, ny=5, iterations=40, fracture=False).build_simulation()
     loose.initialise(40)
     assert measures.surface_height(loose.state) == brute_surface(loose.state)
+
+
+def _centroid_in_python_integers(st):
+    # the definition itself, sum(area * centroid y) / sum(area), in Python integers and Fractions: no int64 anywhere
+    num = den = 0
+    for t in st:
+        c = t.c
+        a2 = abs((c[2] - c[0]) * (c[5] - c[1]) - (c[3] - c[1]) * (c[4] - c[0]))
+        num += a2 * (c[1] + c[3] + c[5])
+        den += a2
+    return Fraction(num, 3 * den * st.one)
+
+
+@pytest.mark.parametrize("bits", [4, 16, 19, 20, 22, 24])
+def test_R13_the_centroid_stays_exact_when_fine_fragments_refine_the_scale(bits):
+    # a 20 x 20 solid array with one fragment of leg 2**-bits on its top: its coordinates (20 * 2**bits) fit the
+    # int64 path of the measures, but twice a unit triangle's area (2**(2 bits)) times its three heights (up to
+    # 60 * 2**bits) does not from about 19 bits on.  The figure-9 size study's 20 x 20 seed 11 crossed it at pass
+    # 206: its settlement.csv centroid fell from 8.93 to 3.30 d0 in one pass while its surface moved by 0.003 d0
+    st = State.solid(20, 20)
+    st.rescale(bits)
+    leg = 1  # 2**-bits d0
+    st.add((0, 20 * st.one, leg, 20 * st.one, 0, 20 * st.one + leg))
+    assert st.scale == bits
+    exact = _centroid_in_python_integers(st)
+    assert measures.centroid_height(st) == exact
+    assert measures.settlement(st)["centroid"] == exact == Settlement.measure(st)["centroid"]
+    assert 10 < exact < 10 + Fraction(1, 100)  # the array's 10, raised a hair by the fragment

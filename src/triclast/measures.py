@@ -950,8 +950,14 @@ def _centroid(st: State, C: Any) -> Fraction:
             den += a2
     else:
         a2 = _twice_areas(C)
-        # the sums as Python integers: a sum of many int64 products could overflow
-        num = sum(map(int, (a2 * (C[:, 1] + C[:, 3] + C[:, 5])).tolist()))
+        ys = C[:, 1] + C[:, 3] + C[:, 5]
+        # both factors fit int64 (_coords), their product need not: twice a unit triangle's area is one**2, its
+        # three heights up to 3 H one, so from one = 2**19 on a 20-high sample it wraps.  Where the largest product
+        # could pass 2**63 the products are Python integers; the sums always are (a sum of many could overflow)
+        if int(a2.max()) * int(ys.max()) < 1 << 63:
+            num = sum(map(int, (a2 * ys).tolist()))
+        else:
+            num = sum(a * y for a, y in zip(a2.tolist(), ys.tolist()))
         den = sum(map(int, a2.tolist()))
     return Fraction(num, 3 * den * st.one) if den else Fraction(0)
 
