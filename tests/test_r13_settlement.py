@@ -226,3 +226,40 @@ def test_R13_the_centroid_stays_exact_when_fine_fragments_refine_the_scale(bits)
     assert measures.centroid_height(st) == exact
     assert measures.settlement(st)["centroid"] == exact == Settlement.measure(st)["centroid"]
     assert 10 < exact < 10 + Fraction(1, 100)  # the array's 10, raised a hair by the fragment
+
+
+def _settlement_by_definition(st):
+    # top, surface, centroid and whole void ratio from their definitions, in Python integers and Fractions only
+    from triclast.kernel.area import area_below
+
+    h = brute_surface(st)
+    s = sum((area_below(t.c, h * st.one) for t in st), Fraction(0)) / (st.one * st.one)
+    return {"top": Fraction(max(t.c[i] for t in st for i in (1, 3, 5)), st.one), "surface": h,
+            "centroid": _centroid_in_python_integers(st), "whole": (st.W * h - s) / s}
+
+
+# an 8 x 8 array puts the measures' switches at powers of two: coordinates enter int64 (_coords) up to 24 bits, the
+# surface's envelope stays in int64 up to 53 bits (3 W one + top < 2**59) and runs on Python integers from 54 on, and
+# the centroid's products pass 2**63 from 20 bits on
+@pytest.mark.parametrize("bits", [4, 19, 20, 24, 25, 53, 54, 60, 64])
+def test_R13_the_settlement_stays_exact_on_both_sides_of_every_switch_of_the_measures(bits):
+    # one fragment of leg 2**-bits on the top, one unit off the grid of whole d0 (x = 3 + 2**-bits): past 53 bits
+    # its abscissae are no float64, the way a searchsorted through floats lost it (the surface came out as 8 and the
+    # whole void ratio as 0, the fragment not seen)
+    st = State.solid(8, 8)
+    st.rescale(bits)
+    x, y = 3 * st.one + 1, 8 * st.one
+    st.add((x, y, x + 1, y, x, y + 1))
+    assert st.scale == bits
+    exact = _settlement_by_definition(st)
+    assert exact["surface"] == 8 + Fraction(1, 2 * 8 * st.one * st.one)  # the fragment's area over W
+    assert measures.surface_height(st) == exact["surface"]
+    assert measures.centroid_height(st) == exact["centroid"]
+    assert measures.settlement(st) == exact
+    assert Settlement.measure(st) == exact
+    from triclast.kernel.area import area_below
+
+    # a height beyond int64 at the scale too: the int64 heights of the triangles are compared with it as integers
+    heights = [exact["surface"], Fraction(8), 8 + Fraction(1, 2 * st.one), Fraction(9), Fraction(2**70)]
+    assert measures.solid_below_each(st, heights) == [
+        sum((area_below(t.c, h * st.one) for t in st), Fraction(0)) / (st.one * st.one) for h in heights]

@@ -989,7 +989,9 @@ def _top_envelope(coords: Any, w1: int, bound: int) -> tuple[list[int], list[int
     its integral exactly.  Edges have slope 0 or ±1 (R1-R3: no rotation).
     *coords*: a sequence of 6-tuples, or an (n, 6) int64 array.  *bound*
     bounds every |coordinate|: beyond 2**58 the sums run on Python integers
-    instead of int64.
+    instead of int64 (an image's abscissa stays within bound + w1 of 0 and
+    a doubled midpoint within [0, 2 w1], so the largest value, an edge's
+    doubled height at a midpoint, stays under 4 (bound + w1) < 2**61).
     """
     import numpy as np
 
@@ -1007,13 +1009,14 @@ def _top_envelope(coords: Any, w1: int, bound: int) -> tuple[list[int], list[int
     X_ = np.concatenate([np.clip(xs.ravel(), 0, w1), np.array([0, w1], dtype=dt)])
     X = np.unique(X_) if not big else np.array(sorted({int(v) for v in X_}), dtype=object)
     top = np.zeros(len(X) - 1, dtype=dt)
-    key = X if not big else X.astype(float)  # (object arrays are searched through floats, exact for sorting here)
-    i0 = np.searchsorted(key, lo if not big else lo.astype(float), "left")
-    i1 = np.searchsorted(key, hi if not big else hi.astype(float), "left")
+    # object arrays are searched and sorted by comparing their Python integers, never through floats: past 2**53
+    # neighbouring abscissae round to one float64, and a fragment between two of them was given no interval
+    i0 = np.searchsorted(X, lo, "left")
+    i1 = np.searchsorted(X, hi, "left")
     # the highest triangles first: once every interval's top is at least as high as the next triangle's highest
     # point, nothing below can change it (most of a sample lies under its surface layer)
     ymax = ys.max(axis=1)
-    order = np.argsort(-ymax if not big else -ymax.astype(float), kind="stable")
+    order = np.argsort(-ymax, kind="stable")
     start, size = 0, 64
     while start < len(order):
         chunk = order[start:start + size]
