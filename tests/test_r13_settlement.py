@@ -263,3 +263,23 @@ def test_R13_the_settlement_stays_exact_on_both_sides_of_every_switch_of_the_mea
     heights = [exact["surface"], Fraction(8), 8 + Fraction(1, 2 * st.one), Fraction(9), Fraction(2**70)]
     assert measures.solid_below_each(st, heights) == [
         sum((area_below(t.c, h * st.one) for t in st), Fraction(0)) / (st.one * st.one) for h in heights]
+
+
+def test_R13_the_surface_sees_a_fragment_whose_height_float64_ties_with_the_surface_below_it():
+    # past 2**53 the envelope stops early once every interval is at least as high as the next triangle in order of
+    # height.  Ordered through float64, the 2**61-high top row, 33 fragments just below it and one fragment of
+    # 2**-60 on it (x in [2**-60, 2**-59], abscissae float64 holds) tie; the row and 32 fragments fill the first
+    # 64, the 33rd (below the row) passed the test and the one on top was never looked at: the surface came out as 2
+    st = State.solid(32, 2)
+    st.rescale(60)
+    one, h = st.one, 2 * st.one
+    lowers = [t for t in st if t.c[3] == h and t.c[1] == t.c[5] == h - one]  # top-row halves with one vertex at h
+    assert len(lowers) == 32
+    for t in lowers:
+        st.remove(t.id)
+    for t in lowers:  # a fragment of 2**-60 in the corner each lower half left: its highest point 2**-60 below h
+        cx = t.c[0]
+        st.add((cx, h - 1, cx, h, cx - 1, h - 1))
+    st.add((one, h - 3, one, h - 2, one - 1, h - 3))
+    st.add((1, h, 2, h, 1, h + 1))
+    assert measures.surface_height(st) == brute_surface(st)
