@@ -67,6 +67,31 @@ def test_force_replaces_exactly_what_an_earlier_run_wrote(tmp_path):
     assert (out / "notes.md").read_text() == "my notes on this run"
 
 
+@pytest.mark.parametrize("entries, owned", [
+    ([".run.json.f40c8c9c0c93.tmp"], True),                                  # stopped while it wrote its first run.json
+    ([".run.json.f40c8c9c0c93.tmp", ".state.json.0123456789ab.tmp"], True),  # and one file more
+    ([".golden.json.f40c8c9c0c93.tmp"], True),
+    ([".notes.0123456789ab.tmp"], False),     # a name like triclast's, but no manifest being written: not claimed
+    ([".run.json.f40c8c9c0c93.tmp", "mine.txt"], False),  # the user's file is never claimed
+])
+def test_force_claims_the_temporary_files_of_a_run_stopped_before_its_first_run_json(tmp_path, entries, owned):
+    # found by CI: an ensemble stopped by SIGTERM left a task folder holding only `.run.json.<12 hex>.tmp` (its
+    # worker ended while writing the task's first run.json), and the rerun refused the folder as "holding files
+    # triclast did not write".  Before any manifest exists, the manifest's own temporary file says triclast began it
+    from triclast.runfolder import clear_output
+
+    out = tmp_path / "task"
+    out.mkdir()
+    for name in entries:
+        (out / name).write_text("x")
+    if owned:
+        assert sorted(clear_output(out, force=True)) == sorted(entries)
+    else:
+        with pytest.raises(SceneError, match="did not write"):
+            clear_output(out, force=True)
+        assert sorted(p.name for p in out.iterdir()) == sorted(entries)
+
+
 def test_force_replaces_a_golden_set_and_its_snapshots(tmp_path):
     sc = Scene(nx=3, ny=3, iterations=4, fracture=False)
     golden.generate(sc, tmp_path / "g")

@@ -360,7 +360,10 @@ def owned_entries(path: str | Path, also: Iterable[str] = ()) -> tuple[list[str]
     Owned: run.json and what it lists (a run folder), or golden.json and
     what it lists (a golden set), their checkpoint, and triclast's
     temporary files (``.NAME.<12 hex>.tmp``, :func:`triclast.paths.is_temp_name`,
-    and no other dot-name); a sub-folder is owned when all it holds is.
+    and no other dot-name); in a folder with no manifest yet, its
+    temporary files when one of them is the manifest's (``.run.json.<12
+    hex>.tmp``: a run stopped while it wrote its first run.json); a
+    sub-folder is owned when all it holds is.
     Everything else is foreign, and so is whatever triclast never writes
     even where a listed name is: a symbolic link (never followed), a FIFO,
     a device or a socket.
@@ -402,6 +405,8 @@ def owned_entries(path: str | Path, also: Iterable[str] = ()) -> tuple[list[str]
     gold = _json(path / "golden.json")
     if gold is not None and gold.get("format") == "triclast-golden":
         listed |= _listed(gold, "files") | {"golden.json"}
+    manifests = {".run.json", ".golden.json"}
+    begun = not listed and _has_manifest_temp(path, manifests)
     owned: list[str] = []
     foreign: list[str] = []
 
@@ -418,7 +423,9 @@ def owned_entries(path: str | Path, also: Iterable[str] = ()) -> tuple[list[str]
                         foreign.append(name)
                     mine = False
                 continue
-            if stat.S_ISREG(mode) and (name in listed or (listed and is_temp_name(child.name))):
+            # a temporary name is triclast's where a manifest says the folder is (or, before any manifest, where
+            # the manifest's own temporary file lies: a run stopped while it wrote its first run.json)
+            if stat.S_ISREG(mode) and (name in listed or ((listed or (begun and not rel)) and is_temp_name(child.name))):
                 owned.append(name)
             else:
                 foreign.append(name)
@@ -432,6 +439,15 @@ def owned_entries(path: str | Path, also: Iterable[str] = ()) -> tuple[list[str]
     except OSError as exc:
         raise OutputError(f"cannot read the folder {path}: {exc.strerror or exc}") from None
     return sorted(owned), sorted(foreign)
+
+
+def _has_manifest_temp(path: Path, manifests: set[str]) -> bool:
+    # whether the folder holds a temporary file of run.json or golden.json (``.run.json.<12 hex>.tmp``), a regular file
+    try:
+        return any(is_temp_name(c.name) and c.name[:-17] in manifests and stat.S_ISREG(c.lstat().st_mode)
+                   for c in path.iterdir())
+    except (FileNotFoundError, NotADirectoryError):
+        return False
 
 
 def refuse_link(path: Path, what: str = "output folder", fix: str = "give the folder it points to as --out") -> None:
