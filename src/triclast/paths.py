@@ -17,7 +17,7 @@ from pathlib import Path
 
 from triclast.errors import OutputError, StateFormatError
 
-__all__ = ["temp_name", "is_temp_name", "check_target", "regular_file"]
+__all__ = ["temp_name", "is_temp_name", "temp_target", "check_target", "regular_file"]
 
 
 #: triclast's temporary names, and only those: ``.NAME.<12 hex digits>.tmp`` (:func:`temp_name`)
@@ -69,7 +69,29 @@ def is_temp_name(name: str) -> bool:
     >>> is_temp_name(".state.json.0123456789ab.tmp"), is_temp_name(".draft.tmp")
     (True, False)
     """
-    return _TEMP.fullmatch(name) is not None
+    return temp_target(name) is not None
+
+
+def temp_target(name: str) -> str | None:
+    """The name of the file a temporary name of :func:`temp_name` stands for, or None for any other name.
+
+    Parameters
+    ----------
+    name : str
+        A file name, without its folder.
+
+    Returns
+    -------
+    str or None
+        ``NAME`` of ``.NAME.<12 hex digits>.tmp``; None when *name* is not one.
+
+    Examples
+    --------
+    >>> temp_target(".run.json.0123456789ab.tmp"), temp_target(".draft.tmp")
+    ('run.json', None)
+    """
+    m = _TEMP.fullmatch(name)
+    return None if m is None else m["name"]
 
 
 def _kind(mode: int) -> str:

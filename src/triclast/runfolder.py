@@ -65,7 +65,7 @@ from typing import Literal, Self, cast
 
 from triclast.errors import OutputError, SceneError
 from triclast.io import make_folder, write_json
-from triclast.paths import check_target, is_temp_name
+from triclast.paths import check_target, is_temp_name, temp_target
 
 __all__ = ["RunFolder", "RUN_FORMAT", "versions", "read_run", "read_status", "output_path", "owned_entries",
            "clear_output", "remove_entries", "check_replaceable", "check_inside", "process_alive", "FolderLock",
@@ -405,8 +405,7 @@ def owned_entries(path: str | Path, also: Iterable[str] = ()) -> tuple[list[str]
     gold = _json(path / "golden.json")
     if gold is not None and gold.get("format") == "triclast-golden":
         listed |= _listed(gold, "files") | {"golden.json"}
-    manifests = {".run.json", ".golden.json"}
-    begun = not listed and _has_manifest_temp(path, manifests)
+    begun = not listed and _has_manifest_temp(path)
     owned: list[str] = []
     foreign: list[str] = []
 
@@ -441,10 +440,10 @@ def owned_entries(path: str | Path, also: Iterable[str] = ()) -> tuple[list[str]
     return sorted(owned), sorted(foreign)
 
 
-def _has_manifest_temp(path: Path, manifests: set[str]) -> bool:
+def _has_manifest_temp(path: Path) -> bool:
     # whether the folder holds a temporary file of run.json or golden.json (``.run.json.<12 hex>.tmp``), a regular file
     try:
-        return any(is_temp_name(c.name) and c.name[:-17] in manifests and stat.S_ISREG(c.lstat().st_mode)
+        return any(temp_target(c.name) in ("run.json", "golden.json") and stat.S_ISREG(c.lstat().st_mode)
                    for c in path.iterdir())
     except (FileNotFoundError, NotADirectoryError):
         return False
